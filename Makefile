@@ -1,0 +1,44 @@
+# symfish — the two commands a new user needs: `make demo` and `make test`.
+# Both create .venv and install what they need; a second run reuses it.
+
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed-stamp
+APT_PACKAGES := gcc-avr avr-libc binutils-avr simavr libsimavr-dev socat clang
+DEMO_DIR ?= demo-output
+
+.PHONY: demo test venv apt bench firmware clean
+
+$(STAMP): pyproject.toml
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[test]'
+	@touch $(STAMP)
+
+venv: $(STAMP)
+
+# System packages for the firmware build and simulation tests (Debian).
+apt:
+	@missing=""; for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages:$$missing"; \
+	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
+	  $$SUDO apt-get update -q && $$SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -q $$missing; \
+	fi
+
+demo: $(STAMP)
+	$(VENV)/bin/symfish demo --out $(DEMO_DIR)
+
+test: $(STAMP) apt
+	$(PY) -m pytest tests
+
+bench: $(STAMP)
+	$(PY) -m pip install -q -e '.[bench]'
+	@for b in benchmarks/bench_*.py; do echo "# $$b"; $(PY) $$b || exit 1; done
+
+firmware: apt
+	$(MAKE) -C codegen/firmware
+
+clean:
+	rm -rf $(VENV) $(DEMO_DIR) .pytest_cache build *.egg-info

@@ -1,0 +1,55 @@
+"""The ``symfish`` command line: one thin module per verb.
+
+Each verb module defines ``add_parser(subparsers)`` and ``run(args) -> int``;
+``main`` parses, dispatches, and turns a :class:`~symfish.errors.SymfishError`
+into a one-paragraph message and exit status 2 (never a traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from rich.console import Console
+
+from symfish import __version__
+from symfish.errors import SymfishError
+
+__all__ = ["main", "VERBS"]
+
+#: verb name → module (under symfish.cli) that implements it
+VERBS = {
+    "derive": "derive",
+    "demo": "demo",
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every verb's sub-parser."""
+    parser = argparse.ArgumentParser(
+        prog="symfish", description="Robotic-fish dynamics → optimal servo setpoint tables."
+    )
+    parser.add_argument("--version", action="version", version=f"symfish {__version__}")
+    sub = parser.add_subparsers(dest="verb", required=True, metavar="VERB")
+    for verb, module_name in VERBS.items():
+        module = importlib.import_module(f"symfish.cli.{module_name}")
+        p = module.add_parser(sub)
+        p.set_defaults(_run=module.run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``symfish`` console script; returns the exit status."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args._run(args) or 0)
+    except SymfishError as exc:
+        Console(stderr=True).print(f"[bold red]symfish {args.verb}:[/] {exc}", markup=True, highlight=False)
+        return 2
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

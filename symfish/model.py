@@ -1,0 +1,302 @@
+"""The fish model: links, DH joints, servos and water, read from a TOML file.
+
+All quantities are SI (m, kg, s, rad, N·m); the file names each unit in its
+keys (``mass_kg``, ``a_m``, ``stall_torque_N_m``). :func:`load_model` checks the
+whole file and raises one :class:`~symfish.errors.ModelError` listing every
+problem (file, field path, value, what is allowed).
+
+Frames follow standard Denavit–Hartenberg (SPEC §1):
+``T(i-1, i) = Rz(theta_offset_i + q_i) · Tz(d_i) · Tx(a_i) · Rx(alpha_i)``.
+Frame 0 is the head, rigidly attached to the floating base; link ``i`` (0-based
+in :attr:`FishModel.links`) lives in frame ``i``; its COM, inertia and
+geometric centre are expressed in that frame, after the whole DH row.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import tomllib
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+from symfish.errors import ModelError
+from symfish.validate import Reader
+
+__all__ = [
+    "Water", "Servo", "Calibration", "Link", "Joint", "FishModel",
+    "load_model", "bundled_models", "bundled_model_path", "MAX_JOINTS", "BASES",
+]
+
+MAX_JOINTS = 12
+BASES = ("planar", "6dof")
+
+
+@dataclass(frozen=True)
+class Water:
+    """Fluid properties and hydrodynamic coefficients (SI, dimensionless)."""
+
+    density_kg_m3: float
+    gravity_m_s2: float
+    added_mass_coefficient: float
+    drag_coefficient: float
+    friction_coefficient: float
+    source: str
+
+
+@dataclass(frozen=True)
+class Servo:
+    """A DC-motor hobby servo: stall torque (N·m) and no-load speed (rad/s)."""
+
+    name: str
+    stall_torque_N_m: float
+    no_load_speed_rad_s: float
+    voltage_V: float
+    mass_kg: float
+    torque_limit_fraction: float
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """Angle → pulse map: pulse = neutral + direction · us_per_rad · angle (µs)."""
+
+    neutral_us: float
+    us_per_rad: float
+    direction: int
+    min_us: int
+    max_us: int
+    deadband_us: float
+
+
+@dataclass(frozen=True)
+class Link:
+    """A rigid link in its own DH frame: mass (kg), COM (m), inertia about the COM (kg·m²)."""
+
+    name: str
+    mass_kg: float
+    com_m: tuple[float, float, float]
+    inertia_kg_m2: tuple[float, float, float, float, float, float]
+    length_m: float
+    centre_m: tuple[float, float, float]
+    span_m: float
+    volume_m3: float
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A revolute joint: its DH row (m, rad), angle limits (rad), servo and calibration."""
+
+    name: str
+    servo: Servo
+    theta_offset_rad: float
+    d_m: float
+    a_m: float
+    alpha_rad: float
+    angle_min_rad: float
+    angle_max_rad: float
+    calibration: Calibration
+
+
+@dataclass(frozen=True)
+class FishModel:
+    """A validated fish: ``len(links) == len(joints) + 1``; base "planar" or "6dof"."""
+
+    name: str
+    description: str
+    base: str
+    water: Water
+    links: tuple[Link, ...]
+    joints: tuple[Joint, ...]
+    path: str | None
+    sha256: str
+
+    @property
+    def n_joints(self) -> int:
+        """Number of actuated joints n."""
+        return len(self.joints)
+
+    @property
+    def n_base(self) -> int:
+        """Base coordinates: 3 (x, y, yaw) planar, 6 (x, y, z, yaw, pitch, roll) 6-DOF."""
+        return 3 if self.base == "planar" else 6
+
+    @property
+    def n_q(self) -> int:
+        """Generalised coordinates: base + joints."""
+        return self.n_base + self.n_joints
+
+    @property
+    def body_length_m(self) -> float:
+        """Nose-to-tail length: the sum of the link lengths (m)."""
+        return sum(link.length_m for link in self.links)
+
+    @property
+    def total_mass_kg(self) -> float:
+        """Sum of the link masses (kg)."""
+        return sum(link.mass_kg for link in self.links)
+
+
+def bundled_models() -> list[str]:
+    """Names of the model files shipped in :mod:`symfish.models`."""
+    folder = resources.files("symfish.models")
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+
+
+def bundled_model_path(name: str) -> Path:
+    """Path of a bundled model by name (``"paper_fish"``) or file name."""
+    stem = name[:-5] if name.endswith(".toml") else name
+    path = Path(str(resources.files("symfish.models").joinpath(stem + ".toml")))
+    if not path.is_file():
+        raise ModelError(f"no bundled model {name!r}; bundled: {', '.join(bundled_models())}")
+    return path
+
+
+def load_model(source: str | Path) -> FishModel:
+    """Read and validate a model file (a path, or the name of a bundled model)."""
+    path = Path(source)
+    if not path.is_file() and not str(source).endswith(".toml") and "/" not in str(source):
+        path = bundled_model_path(str(source))
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise ModelError(f"cannot read model file {str(path)!r}: {exc.strerror}") from None
+    try:
+        data = tomllib.loads(raw.decode("utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise ModelError(f"{path}: not a valid TOML file: {exc}") from None
+    return parse_model(data, str(path), hashlib.sha256(raw).hexdigest())
+
+
+def parse_model(data: dict, file: str | None = None, sha256: str = "") -> FishModel:
+    """Validate a parsed model table; raise one ModelError listing every problem."""
+    r = Reader(file)
+    r.unknown_keys(data, {"model", "water", "servos", "links", "joints"}, "")
+    head = r.table(data, "model", "")
+    r.unknown_keys(head, {"name", "description", "base"}, "model")
+    name = r.string(head, "name", "model")
+    description = r.string(head, "description", "model", default=name)
+    base = r.string(head, "base", "model", choices=BASES, default="planar")
+    water = _water(r, r.table(data, "water", ""))
+    servos = _servos(r, r.table(data, "servos", ""))
+    links = [_link(r, t, f"links[{i}]") for i, t in enumerate(r.tables(data, "links", "", MAX_JOINTS + 1))]
+    joint_tables = r.tables(data, "joints", "", MAX_JOINTS)
+    joints = [_joint(r, t, f"joints[{i}]", servos) for i, t in enumerate(joint_tables)]
+    if links and joint_tables and len(links) != len(joint_tables) + 1:
+        r.fail("links", f"{len(links)} links, {len(joint_tables)} joints", "need exactly one more link than joints")
+    _unique(r, "links", [link.name for link in links])
+    _unique(r, "joints", [j.name for j in joints])
+    r.raise_if_any(ModelError, f"invalid model file {file or '<table>'}")
+    return FishModel(name, description, base, water, tuple(links), tuple(joints), file, sha256)
+
+
+def _water(r: Reader, t: dict) -> Water:
+    keys = {"density_kg_m3", "gravity_m_s2", "added_mass_coefficient", "drag_coefficient",
+            "friction_coefficient", "source"}
+    r.unknown_keys(t, keys, "water")
+    return Water(
+        density_kg_m3=r.number(t, "density_kg_m3", "water", lo=0.0, hi=2000.0),
+        gravity_m_s2=r.number(t, "gravity_m_s2", "water", lo=0.0, hi=30.0),
+        added_mass_coefficient=r.number(t, "added_mass_coefficient", "water", lo=0.0, hi=5.0),
+        drag_coefficient=r.number(t, "drag_coefficient", "water", lo=0.0, hi=10.0),
+        friction_coefficient=r.number(t, "friction_coefficient", "water", lo=0.0, hi=1.0),
+        source=r.string(t, "source", "water", default="unspecified"),
+    )
+
+
+def _servos(r: Reader, t: dict) -> dict[str, Servo]:
+    servos = {}
+    keys = {"stall_torque_N_m", "no_load_speed_rad_s", "voltage_V", "mass_kg", "torque_limit_fraction"}
+    for sname, st in t.items():
+        path = f"servos.{sname}"
+        if not isinstance(st, dict):
+            r.fail(path, st, "must be a table")
+            continue
+        r.unknown_keys(st, keys, path)
+        servos[sname] = Servo(
+            name=sname,
+            stall_torque_N_m=r.number(st, "stall_torque_N_m", path, lo=0.0, hi=100.0, strict_lo=True),
+            no_load_speed_rad_s=r.number(st, "no_load_speed_rad_s", path, lo=0.0, hi=100.0, strict_lo=True),
+            voltage_V=r.number(st, "voltage_V", path, lo=0.0, hi=48.0, strict_lo=True),
+            mass_kg=r.number(st, "mass_kg", path, lo=0.0, hi=10.0),
+            torque_limit_fraction=r.number(st, "torque_limit_fraction", path, lo=0.0, hi=1.0, strict_lo=True),
+        )
+    return servos
+
+
+def _link(r: Reader, t: dict, path: str) -> Link:
+    keys = {"name", "mass_kg", "com_m", "inertia_kg_m2", "length_m", "centre_m", "span_m", "volume_m3"}
+    r.unknown_keys(t, keys, path)
+    mass = r.number(t, "mass_kg", path, lo=0.0, hi=1000.0, strict_lo=True)
+    inertia = r.vector(t, "inertia_kg_m2", path, 6)
+    _check_inertia(r, inertia, f"{path}.inertia_kg_m2")
+    return Link(
+        name=r.string(t, "name", path),
+        mass_kg=mass,
+        com_m=r.vector(t, "com_m", path, 3),  # type: ignore[arg-type]
+        inertia_kg_m2=inertia,  # type: ignore[arg-type]
+        length_m=r.number(t, "length_m", path, lo=0.0, hi=100.0, strict_lo=True),
+        centre_m=r.vector(t, "centre_m", path, 3),  # type: ignore[arg-type]
+        span_m=r.number(t, "span_m", path, lo=0.0, hi=100.0),
+        volume_m3=r.number(t, "volume_m3", path, lo=0.0, hi=1000.0),
+    )
+
+
+def _check_inertia(r: Reader, inertia: tuple[float, ...], field: str) -> None:
+    ixx, iyy, izz, ixy, ixz, iyz = inertia
+    minors = (ixx, ixx * iyy - ixy**2,
+              ixx * (iyy * izz - iyz**2) - ixy * (ixy * izz - iyz * ixz) + ixz * (ixy * iyz - iyy * ixz))
+    triangle = ixx + iyy >= izz and iyy + izz >= ixx and izz + ixx >= iyy
+    if any(m <= 0 for m in minors) or not triangle:
+        r.fail(field, list(inertia), "must be positive definite and satisfy the triangle inequality")
+
+
+def _joint(r: Reader, t: dict, path: str, servos: dict[str, Servo]) -> Joint:
+    keys = {"name", "servo", "theta_offset_rad", "d_m", "a_m", "alpha_rad",
+            "angle_min_rad", "angle_max_rad", "calibration"}
+    r.unknown_keys(t, keys, path)
+    servo_name = r.string(t, "servo", path)
+    servo = servos.get(servo_name)
+    if servo is None and servo_name != "?":
+        r.fail(f"{path}.servo", servo_name, "must name a [servos.NAME] table: " + ", ".join(servos))
+    lo = r.number(t, "angle_min_rad", path, lo=-math.pi, hi=0.0)
+    hi = r.number(t, "angle_max_rad", path, lo=0.0, hi=math.pi)
+    return Joint(
+        name=r.string(t, "name", path),
+        servo=servo or Servo("?", 1.0, 1.0, 1.0, 0.0, 1.0),
+        theta_offset_rad=r.number(t, "theta_offset_rad", path, lo=-2 * math.pi, hi=2 * math.pi),
+        d_m=r.number(t, "d_m", path, lo=-100.0, hi=100.0),
+        a_m=r.number(t, "a_m", path, lo=-100.0, hi=100.0),
+        alpha_rad=r.number(t, "alpha_rad", path, lo=-2 * math.pi, hi=2 * math.pi),
+        angle_min_rad=lo,
+        angle_max_rad=hi,
+        calibration=_calibration(r, r.table(t, "calibration", path), f"{path}.calibration"),
+    )
+
+
+def _calibration(r: Reader, t: dict, path: str) -> Calibration:
+    r.unknown_keys(t, {"neutral_us", "us_per_rad", "direction", "min_us", "max_us", "deadband_us"}, path)
+    direction = r.integer(t, "direction", path, lo=-1, hi=1)
+    if direction == 0:
+        r.fail(f"{path}.direction", 0, "must be 1 or -1")
+    min_us = r.integer(t, "min_us", path, lo=400, hi=2600)
+    max_us = r.integer(t, "max_us", path, lo=400, hi=2600)
+    neutral = r.number(t, "neutral_us", path, lo=400.0, hi=2600.0)
+    if not min_us < neutral < max_us:
+        r.fail(f"{path}.neutral_us", neutral, f"must lie strictly between min_us={min_us} and max_us={max_us}")
+    return Calibration(
+        neutral_us=neutral,
+        us_per_rad=r.number(t, "us_per_rad", path, lo=0.0, hi=10000.0, strict_lo=True),
+        direction=direction or 1,
+        min_us=min_us,
+        max_us=max_us,
+        deadband_us=r.number(t, "deadband_us", path, lo=0.0, hi=100.0),
+    )
+
+
+def _unique(r: Reader, field: str, names: list[str]) -> None:
+    seen: set[str] = set()
+    for i, n in enumerate(names):
+        if n in seen:
+            r.fail(f"{field}[{i}].name", n, "names must be unique")
+        seen.add(n)

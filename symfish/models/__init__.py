@@ -1,0 +1,1 @@
+"""Bundled model files (TOML); load them with :func:`symfish.model.load_model`."""
