@@ -1,0 +1,139 @@
+"""Named CasADi functions of a derived fish: the compiled form of the dynamics.
+
+Parameters (masses, lengths, water) are **baked in**: the symbolic derivation
+may keep them as symbols, but compilation substitutes the model's numbers and
+CasADi folds the constants, so every function takes states only. Re-derive
+(cheap, cached) to change a parameter.
+
+Functions (inputs → outputs, all column vectors of length nq unless noted):
+
+* ``mass_matrix(q) → D`` (nq×nq), ``coriolis_matrix(q, dq) → C`` (nq×nq),
+  ``gravity(q) → c``, ``bias(q, dq) → h + c``;
+* ``inverse_dynamics(q, dq, ddq) → tau``: CasADi AD of the Lagrangian
+  ``L = T − P`` (an independent route from the symbolic D, C, c; tests check
+  they agree), the cheapest form for batched use;
+* ``forward_dynamics(q, dq, tau) → ddq``: a linear solve with D (QR), not a
+  symbolic inverse;
+* ``energy(q, dq) → (T, P)``: kinetic and potential energy (J);
+* ``link_poses(q) → (origin, rotation, com, centre)``: world positions of each
+  frame origin, COM and geometric centre (3×(n+1), m), rotations (3×3(n+1));
+* ``jacobians(q) → (Jv_com, Jw, Jv_centre)``: world-frame Jacobians stacked per
+  link (3(n+1)×nq).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+import symengine as se
+
+from symfish.compile.translate import to_casadi
+from symfish.derive.dynamics import SymbolicDynamics
+
+__all__ = ["Dynamics", "compile_dynamics", "FUNCTION_NAMES"]
+
+FUNCTION_NAMES = ("mass_matrix", "coriolis_matrix", "gravity", "bias", "inverse_dynamics",
+                  "forward_dynamics", "energy", "link_poses", "jacobians")
+
+
+@dataclass(frozen=True)
+class Dynamics:
+    """Compiled dynamics of one model: named ``casadi.Function`` objects."""
+
+    model_name: str
+    base: str
+    names: tuple[str, ...]
+    n_joints: int
+    functions: dict[str, ca.Function] = field(repr=False)
+
+    @property
+    def n_q(self) -> int:
+        """Number of generalised coordinates."""
+        return len(self.names)
+
+    @property
+    def n_base(self) -> int:
+        """Number of base coordinates (3 planar, 6 spatial)."""
+        return self.n_q - self.n_joints
+
+    def __getattr__(self, name: str) -> ca.Function:
+        functions = self.__dict__.get("functions", {})
+        if name in functions:
+            return functions[name]
+        raise AttributeError(name)
+
+    def instructions(self) -> dict[str, int]:
+        """CasADi instruction count of every function (a size measure)."""
+        return {name: f.n_instructions() for name, f in self.functions.items()}
+
+
+def _flat(matrices: tuple[se.DenseMatrix, ...]) -> list[se.Basic]:
+    return [e for M in matrices for e in M]
+
+
+def _kinetic_energy(sym: SymbolicDynamics) -> se.Basic:
+    kin, dq = sym.kin, se.DenseMatrix(list(sym.kin.dq))
+    T = se.Integer(0)
+    for i, body in enumerate(sym.params.bodies):
+        v, w, vc = kin.Jv_com[i] * dq, kin.Jw_body[i] * dq, kin.Jv_centre[i] * dq
+        T += body.mass * (v.T * v)[0] + (w.T * body.inertia * w)[0]
+        T += sum((body.added_mass[k] * vc[k] ** 2 + body.added_inertia[k] * w[k] ** 2 for k in range(3)),
+                 se.Integer(0))
+    return T / 2
+
+
+def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
+    """Translate a derivation to SX (one CSE pass) and build the named functions."""
+    nq, n_links = sym.n_q, len(sym.params.bodies)
+    q, dq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq)
+    ddq, tau = ca.SX.sym("ddq", nq), ca.SX.sym("tau", nq)
+    symbols: dict[str, object] = {str(k): v for k, v in sym.params.values.items()}
+    symbols.update({str(s): q[i] for i, s in enumerate(sym.kin.q)})
+    symbols.update({str(s): dq[i] for i, s in enumerate(sym.kin.dq)})
+    kin = sym.kin
+    P = sum((b.weight * kin.com[i][2] for i, b in enumerate(sym.params.bodies)), se.Integer(0))
+    groups = {
+        "D": list(sym.D), "C": list(sym.C), "c": list(sym.c), "T": [_kinetic_energy(sym)], "P": [P],
+        "origin": _flat(tuple(T[:3, 3] for T in kin.frames)),
+        "rotation": _flat(tuple(T[:3, :3].T for T in kin.frames)),  # column-major 3×3 blocks
+        "com": _flat(kin.com), "centre": _flat(kin.centre),
+        "Jv_com": _flat(tuple(J.T for J in kin.Jv_com)),
+        "Jw_body": _flat(tuple(J.T for J in kin.Jw_body)),
+        "Jv_centre_body": _flat(tuple(J.T for J in kin.Jv_centre)),
+    }
+    sizes = {k: len(v) for k, v in groups.items()}
+    flat = to_casadi([e for v in groups.values() for e in v], symbols)
+    sx, start = {}, 0
+    for key, size in sizes.items():
+        sx[key] = ca.vertcat(*flat[start:start + size]) if size else ca.SX(0, 1)
+        start += size
+    D = ca.reshape(sx["D"], nq, nq).T
+    D = (D + D.T) / 2  # exact symmetry of the compiled matrix
+    C = ca.reshape(sx["C"], nq, nq).T
+    c = sx["c"]
+    T, Pe = sx["T"], sx["P"]
+    L = T - Pe
+    g_dq = ca.gradient(L, dq)
+    tau_ad = ca.jtimes(g_dq, dq, ddq) + ca.jtimes(g_dq, q, dq) - ca.gradient(L, q)
+    R = [ca.reshape(sx["rotation"][9 * i:9 * i + 9], 3, 3) for i in range(n_links)]
+    stack = lambda key: [ca.reshape(sx[key][3 * nq * i:3 * nq * (i + 1)], nq, 3).T for i in range(n_links)]
+    Jw = ca.vertcat(*[R[i] @ J for i, J in enumerate(stack("Jw_body"))])
+    Jvc = ca.vertcat(*[R[i] @ J for i, J in enumerate(stack("Jv_centre_body"))])
+    Jv_com = ca.vertcat(*stack("Jv_com"))
+    three = lambda key: ca.reshape(sx[key], 3, n_links)
+    bias = C @ dq + c
+    F = ca.Function
+    fns = [
+        F("mass_matrix", [q], [D], ["q"], ["D"]),
+        F("coriolis_matrix", [q, dq], [C], ["q", "dq"], ["C"]),
+        F("gravity", [q], [c], ["q"], ["c"]),
+        F("bias", [q, dq], [bias], ["q", "dq"], ["bias"]),
+        F("inverse_dynamics", [q, dq, ddq], [tau_ad], ["q", "dq", "ddq"], ["tau"]),
+        F("forward_dynamics", [q, dq, tau], [ca.solve(D, tau - bias)], ["q", "dq", "tau"], ["ddq"]),
+        F("energy", [q, dq], [T, Pe], ["q", "dq"], ["T", "P"]),
+        F("link_poses", [q], [three("origin"), ca.horzcat(*R), three("com"), three("centre")],
+          ["q"], ["origin", "rotation", "com", "centre"]),
+        F("jacobians", [q], [Jv_com, Jw, Jvc], ["q"], ["Jv_com", "Jw", "Jv_centre"]),
+    ]
+    return Dynamics(sym.model_name, sym.base, kin.names, len(sym.params.dh), {f.name(): f for f in fns})

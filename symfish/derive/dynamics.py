@@ -1,0 +1,99 @@
+"""Lagrange–Euler dynamics (SPEC eq 1–3) from the chain's kinematics.
+
+``D(q) q̈ + h(q, q̇) + c(q) = τ`` with
+
+* ``D = Σ_links m Jv_comᵀ Jv_com + Jwᵀ I Jw + Jv_cᵀ M_a Jv_c + Jwᵀ I_a Jw``: the
+  rigid bodies plus the entrained water (diagonal added mass ``M_a`` and
+  added inertia ``I_a`` at each link's geometric centre, in the link frame);
+* ``C(q, q̇) = ½ (Ḋ + ∂(D q̇)/∂q − ∂(D q̇)/∂qᵀ)``, the Christoffel form, so
+  ``h = C q̇`` and ``Ḋ − 2C`` is skew-symmetric by construction;
+* ``c = ∂P/∂q`` with ``P = Σ w_i z_com,i``, ``w_i = g (m_i − ρ V_i)``
+  (buoyancy acts at the COM: a documented simplification; ``c = 0`` in the
+  horizontal plane).
+
+No ``simplify`` is called; SymEngine differentiates, and expression size
+stays polynomial in n because velocities are propagated recursively.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import symengine as se
+
+from symfish.derive.kinematics import Kinematics, derive_kinematics
+from symfish.derive.params import ChainParameters, chain_parameters
+from symfish.model import FishModel
+
+__all__ = ["SymbolicDynamics", "derive_dynamics", "derive_chain", "christoffel"]
+
+
+@dataclass(frozen=True)
+class SymbolicDynamics:
+    """D (nq×nq), C (nq×nq), h = C q̇ (nq×1), c (nq×1) with their kinematics."""
+
+    model_name: str
+    base: str
+    kin: Kinematics
+    params: ChainParameters
+    D: se.DenseMatrix
+    C: se.DenseMatrix
+    h: se.DenseMatrix
+    c: se.DenseMatrix
+
+    @property
+    def n_q(self) -> int:
+        """Number of generalised coordinates."""
+        return self.kin.n_q
+
+
+def _weighted_gram(J: se.DenseMatrix, weights: tuple[se.Basic, ...] | se.DenseMatrix) -> se.DenseMatrix:
+    """``Jᵀ W J`` for a diagonal (tuple) or full 3×3 weight W."""
+    W = weights if isinstance(weights, se.DenseMatrix) else se.diag(*weights)
+    return J.T * (W * J)
+
+
+def _mass_matrix(kin: Kinematics, params: ChainParameters) -> se.DenseMatrix:
+    nq = kin.n_q
+    D = se.zeros(nq, nq)
+    for i, body in enumerate(params.bodies):
+        D += body.mass * (kin.Jv_com[i].T * kin.Jv_com[i])  # world frame: no cos²+sin² terms
+        D += _weighted_gram(kin.Jw_body[i], body.inertia)
+        D += _weighted_gram(kin.Jv_centre[i], body.added_mass)
+        D += _weighted_gram(kin.Jw_body[i], body.added_inertia)
+    return se.DenseMatrix(nq, nq, [se.expand(e) if e.is_Number else e for e in D])
+
+
+def derive_chain(model_name: str, base: str, params: ChainParameters) -> SymbolicDynamics:
+    """Derive D, C, h, c for a chain given its base type and parameters."""
+    kin = derive_kinematics(base, params)
+    nq = kin.n_q
+    q, dq = se.DenseMatrix(list(kin.q)), se.DenseMatrix(list(kin.dq))
+    D = _mass_matrix(kin, params)
+    b = D * dq
+    Jb = b.jacobian(q)
+    Ddot = se.zeros(nq, nq)
+    for k in range(nq):
+        Dk = D.diff(kin.q[k])
+        Ddot += Dk * kin.dq[k]
+    C = (Ddot + Jb - Jb.T) / 2
+    h = Jb * dq - (Jb.T * dq) / 2
+    P = sum((body.weight * kin.com[i][2] for i, body in enumerate(params.bodies)), se.Integer(0))
+    c = se.DenseMatrix([P]).jacobian(q).T
+    return SymbolicDynamics(model_name, base, kin, params, D, C, h, c)
+
+
+def derive_dynamics(model: FishModel, symbolic: bool = False, water: bool = True) -> SymbolicDynamics:
+    """Derive the model's dynamics; parameters as numbers or (``symbolic``) as symbols."""
+    return derive_chain(model.name, model.base, chain_parameters(model, symbolic, water))
+
+
+def christoffel(dyn: SymbolicDynamics) -> list[list[list[se.Basic]]]:
+    """The paper's coefficients ``h[i][k][m] = ∂D_ik/∂q_m − ½ ∂D_km/∂q_i`` (SPEC §2).
+
+    ``h_i = Σ_km h[i][k][m] q̇_k q̇_m``. O(nq³) derivatives: for inspection,
+    not used on the hot path.
+    """
+    nq, q, D = dyn.n_q, dyn.kin.q, dyn.D
+    dD = [D.diff(qm) for qm in q]
+    return [[[dD[m][i, k] - dD[i][k, m] / 2 for m in range(nq)] for k in range(nq)] for i in range(nq)]
