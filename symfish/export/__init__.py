@@ -1,0 +1,49 @@
+"""Setpoint tables: calibration (rad → µs), periodic resampling, export formats.
+
+Data flow: joint angles (rad, N × J) → :func:`build_table` (limits checked,
+or clipped on request) → :class:`SetpointTable` → :func:`write_table` (CSV,
+JSON or C header; atomic, deterministic bytes).
+"""
+
+from symfish.export.atomic import atomic_write_bytes, atomic_write_text
+from symfish.export.calibrate import angles_to_pulses, build_table, clipped_count, pulses_to_angles
+from symfish.export.formats import (
+    read_csv,
+    read_json,
+    read_table,
+    render_table,
+    table_to_c_header,
+    table_to_csv,
+    table_to_json,
+    write_c_header,
+    write_csv,
+    write_json,
+    write_table,
+)
+from symfish.export.resample import PeriodicSamples, resample_periodic
+from symfish.export.table import SetpointTable, table_crc16, table_sha256
+
+__all__ = [
+    "SetpointTable",
+    "table_crc16",
+    "table_sha256",
+    "angles_to_pulses",
+    "pulses_to_angles",
+    "build_table",
+    "clipped_count",
+    "resample_periodic",
+    "PeriodicSamples",
+    "atomic_write_bytes",
+    "atomic_write_text",
+    "write_table",
+    "read_table",
+    "render_table",
+    "write_csv",
+    "write_json",
+    "write_c_header",
+    "read_csv",
+    "read_json",
+    "table_to_csv",
+    "table_to_json",
+    "table_to_c_header",
+]

@@ -9,6 +9,7 @@ could let a bad setpoint through (export, upload, firmware) can re-check it.
 from __future__ import annotations
 
 import binascii
+import hashlib
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -16,7 +17,7 @@ import numpy as np
 
 from symfish.errors import ExportError, Problem
 
-__all__ = ["SetpointTable", "table_crc16"]
+__all__ = ["SetpointTable", "table_crc16", "table_sha256"]
 
 
 def table_crc16(pulses_us: np.ndarray) -> int:
@@ -27,6 +28,12 @@ def table_crc16(pulses_us: np.ndarray) -> int:
     """
     data = np.ascontiguousarray(pulses_us, dtype="<u2").tobytes()
     return binascii.crc_hqx(data, 0)
+
+
+def table_sha256(pulses_us: np.ndarray) -> str:
+    """SHA-256 (hex) of the same bytes as :func:`table_crc16` (little-endian uint16)."""
+    data = np.ascontiguousarray(pulses_us, dtype="<u2").tobytes()
+    return hashlib.sha256(data).hexdigest()
 
 
 @dataclass(frozen=True)
@@ -67,6 +74,16 @@ class SetpointTable:
     def crc16(self) -> int:
         """Whole-table CRC-16/XMODEM (see :func:`table_crc16`)."""
         return table_crc16(self.pulses_us)
+
+    @property
+    def samples_sha256(self) -> str:
+        """SHA-256 (hex) of the samples as little-endian uint16 (see :func:`table_sha256`)."""
+        return table_sha256(self.pulses_us)
+
+    @property
+    def times_s(self) -> np.ndarray:
+        """Time of each sample, i / rate_hz (s)."""
+        return np.arange(self.length) / self.rate_hz
 
     def violations(self) -> list[Problem]:
         """Every sample outside its joint's [min_us, max_us], as problems."""

@@ -1,0 +1,92 @@
+"""Write and read setpoint tables by format: CSV, JSON, C header.
+
+:func:`write_table` picks the format from ``fmt`` or the file suffix
+(``.csv``, ``.json``, ``.h``). Every writer re-checks
+:meth:`SetpointTable.check_limits` (and the other checks of a writable table)
+before producing any byte, renders the whole file in memory and writes it
+atomically, so a refused table leaves nothing behind and an existing file is
+never half-overwritten. Output is deterministic: the same table gives the same
+bytes. The per-format modules (:mod:`.csv_format`, :mod:`.json_format`,
+:mod:`.c_header`) document each layout.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from pathlib import Path
+
+from symfish.errors import ExportError, Problem
+from symfish.export.c_header import table_to_c_header, write_c_header
+from symfish.export.csv_format import read_csv, table_to_csv, write_csv
+from symfish.export.json_format import read_json, table_to_json, write_json
+from symfish.export.table import SetpointTable
+
+__all__ = [
+    "FORMATS",
+    "format_for_path",
+    "render_table",
+    "write_table",
+    "read_table",
+    "write_csv",
+    "write_json",
+    "write_c_header",
+    "read_csv",
+    "read_json",
+    "table_to_csv",
+    "table_to_json",
+    "table_to_c_header",
+]
+
+FORMATS: dict[str, str] = {".csv": "csv", ".json": "json", ".h": "h"}
+"""File suffix → format name."""
+
+_RENDER: dict[str, Callable[[SetpointTable], str]] = {
+    "csv": table_to_csv,
+    "json": table_to_json,
+    "h": table_to_c_header,
+}
+_WRITE: dict[str, Callable[[SetpointTable, str | os.PathLike[str]], Path]] = {
+    "csv": write_csv,
+    "json": write_json,
+    "h": write_c_header,
+}
+_READ: dict[str, Callable[[str | os.PathLike[str]], SetpointTable]] = {
+    "csv": read_csv,
+    "json": read_json,
+}
+
+
+def format_for_path(path: str | os.PathLike[str], fmt: str | None = None) -> str:
+    """Format name ("csv", "json", "h") from ``fmt`` or the suffix of ``path``."""
+    if fmt is not None:
+        name = fmt.lower().lstrip(".")
+        name = "h" if name in ("c", "header", "c-header") else name
+        if name not in _RENDER:
+            raise ExportError("unknown table format",
+                              [Problem("fmt", fmt, "one of: csv, json, h")])
+        return name
+    suffix = Path(path).suffix.lower()
+    if suffix not in FORMATS:
+        raise ExportError(f"cannot tell the table format of {str(path)!r}",
+                          [Problem("suffix", suffix, "one of: " + ", ".join(FORMATS))])
+    return FORMATS[suffix]
+
+
+def render_table(table: SetpointTable, fmt: str) -> str:
+    """The text of ``table`` in format ``fmt`` ("csv", "json" or "h"), checked first."""
+    return _RENDER[format_for_path("", fmt)](table)
+
+
+def write_table(table: SetpointTable, path: str | os.PathLike[str], fmt: str | None = None) -> Path:
+    """Write ``table`` to ``path`` in ``fmt`` or the format its suffix names; return the path."""
+    return _WRITE[format_for_path(path, fmt)](table, path)
+
+
+def read_table(path: str | os.PathLike[str], fmt: str | None = None) -> SetpointTable:
+    """Read a CSV or JSON table (C headers are write-only)."""
+    name = format_for_path(path, fmt)
+    if name not in _READ:
+        raise ExportError(f"cannot read {str(path)!r}: C headers are write-only",
+                          [Problem("format", name, "csv or json")])
+    return _READ[name](path)
