@@ -1,0 +1,66 @@
+"""Body waves h(x, t) of the paper's families (SPEC §4) and Lighthill quantities (SPEC §3).
+
+Convention: x (m) from the nose (0) to the tail (L); the default wave travels
+tailward, symfish phase φ = kx − 2πft (``direction="paper"`` gives the paper's
+printed sin(kx + 2πft)). One CasADi definition per family serves NumPy
+evaluation and symbolic use; derivatives are exact (AD).
+
+Example::
+
+    import casadi as ca
+    from symfish.waves import make_wave, lighthill
+
+    wave = make_wave("lh-cubic", L=0.45, k=2 * 3.14159 / 0.43, f=1.1)  # c1..c3: paper defaults
+    h = wave.h([0.0, 0.2, 0.45], 0.1)              # metres, NumPy array
+    d = wave.derivatives(0.45, [0.0, 0.1])          # d.h, d.h_t, d.h_x, d.h_tt, d.h_xt, d.h_xx
+    x, t = ca.SX.sym("x"), ca.SX.sym("t")
+    expr = wave.expr(x, t)                          # CasADi expression, numeric parameters
+    F = wave.spec.function()                        # Function (x, t, p, L) -> (h, h_t, ...)
+    res = lighthill(wave, U=0.15, span=0.08)        # efficiency, thrust (N), power (W)
+"""
+
+from symfish.waves import families as _families  # noqa: F401  (registers the built-ins)
+from symfish.waves.families import BUILTIN_FAMILIES, PUBLISHED_C3, PUBLISHED_C12
+from symfish.waves.lighthill import (
+    LighthillResult,
+    added_mass_per_length,
+    build_lighthill_function,
+    lateral_velocity,
+    lighthill,
+)
+from symfish.waves.nurbs import nurbs_envelope, register_nurbs_family
+from symfish.waves.registry import (
+    DERIVATIVE_NAMES,
+    DIRECTIONS,
+    Family,
+    ParamSpec,
+    families,
+    get_family,
+    register_family,
+)
+from symfish.waves.user import register_sympy_family
+from symfish.waves.wave import Wave, WaveDerivatives, make_wave
+
+__all__ = [
+    "BUILTIN_FAMILIES",
+    "DERIVATIVE_NAMES",
+    "DIRECTIONS",
+    "PUBLISHED_C12",
+    "PUBLISHED_C3",
+    "Family",
+    "LighthillResult",
+    "ParamSpec",
+    "Wave",
+    "WaveDerivatives",
+    "added_mass_per_length",
+    "build_lighthill_function",
+    "families",
+    "get_family",
+    "lateral_velocity",
+    "lighthill",
+    "make_wave",
+    "nurbs_envelope",
+    "register_family",
+    "register_nurbs_family",
+    "register_sympy_family",
+]

@@ -1,0 +1,145 @@
+"""Rational B-spline (NURBS) envelopes for the eq 9 body-wave families.
+
+The envelope is a NURBS *function* of u = x/L ∈ [0, 1]:
+
+    A(u) = Σ wi Pi Ni,p(u) / Σ wi Ni,p(u)
+
+with control values Pi (m), weights wi (> 0, dimensionless), degree p and a
+clamped uniform knot vector. The B-spline basis comes from SciPy
+(``scipy.interpolate.BSpline`` → ``PPoly.from_spline``): each Ni,p is
+converted once, at build time, into its polynomial pieces per knot span; the
+pieces are then written in CasADi operations so that the same envelope works
+with numbers, SX and MX and is differentiable (numerator and denominator are
+the homogeneous-coordinate splines). ``casadi.bspline`` would be the other
+library route but is MX-only. Outside [0, 1] u is clamped to the nearest end.
+
+The wave is ``h = A(x/L) · sin(kx + 2πft)`` (paper convention; symfish's
+default evaluates it tailward, see :mod:`symfish.waves.families`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from functools import lru_cache
+from typing import Any
+
+import casadi as ca
+import numpy as np
+from scipy.interpolate import BSpline, PPoly
+
+from symfish.errors import Problem, WaveError
+from symfish.waves.registry import Family, ParamSpec, register_family
+
+__all__ = [
+    "clamped_uniform_knots",
+    "greville_abscissae",
+    "nurbs_envelope",
+    "register_nurbs_family",
+]
+
+
+def clamped_uniform_knots(n_points: int, degree: int) -> np.ndarray:
+    """Clamped (open) uniform knot vector on [0, 1] for n_points control values."""
+    if degree < 1 or n_points < degree + 1:
+        raise WaveError("a NURBS needs degree >= 1 and at least degree + 1 control points",
+                        [Problem("n_points", n_points, f">= degree + 1 = {degree + 1}")])
+    inner = np.linspace(0.0, 1.0, n_points - degree + 1)[1:-1]
+    return np.concatenate([np.zeros(degree + 1), inner, np.ones(degree + 1)])
+
+
+def greville_abscissae(knots: np.ndarray, degree: int) -> np.ndarray:
+    """Greville points (mean of ``degree`` consecutive inner knots), one per basis."""
+    n = len(knots) - degree - 1
+    return np.array([knots[i + 1:i + 1 + degree].mean() for i in range(n)])
+
+
+@lru_cache(maxsize=64)
+def _pieces(knots: tuple[float, ...], degree: int) -> tuple[np.ndarray, np.ndarray]:
+    """Span starts (n_spans,) and power-basis coefficients (n_basis, n_spans, degree+1)."""
+    t = np.asarray(knots)
+    n = len(t) - degree - 1
+    starts = None
+    coeffs = []
+    for i in range(n):
+        pp = PPoly.from_spline(BSpline(t, np.eye(n)[i], degree, extrapolate=False))
+        keep = np.nonzero(np.diff(pp.x) > 0)[0]
+        starts = pp.x[keep]
+        coeffs.append(pp.c[:, keep].T)  # highest power first
+    return np.asarray(starts), np.asarray(coeffs)
+
+
+def _poly(c: Sequence[Any], s: Any) -> Any:
+    out = c[0]
+    for ci in c[1:]:
+        out = out * s + ci
+    return out
+
+
+def _spline(u: Any, coef: Sequence[Any], starts: np.ndarray, pieces: np.ndarray) -> Any:
+    """Σ coef_i N_i(u) for u in [0, 1], span selected by if_else."""
+    n_basis, n_spans, order = pieces.shape
+    span_polys = []
+    for j in range(n_spans):
+        c = [sum((coef[i] * float(pieces[i, j, m]) for i in range(n_basis)
+                  if pieces[i, j, m] != 0.0), start=0.0) for m in range(order)]
+        span_polys.append(_poly(c, u - float(starts[j])))
+    out = span_polys[-1]
+    for j in range(n_spans - 2, -1, -1):
+        out = ca.if_else(u < float(starts[j + 1]), span_polys[j], out)
+    return out
+
+
+def nurbs_envelope(u: Any, P: Sequence[Any], w: Sequence[Any], degree: int) -> Any:
+    """A(u) = Σ wi Pi Ni,p(u) / Σ wi Ni,p(u), clamped uniform knots, u clamped to [0, 1].
+
+    P (m) and w (> 0) may be numbers or CasADi symbols; the result has the
+    type of the inputs (SX/MX).
+    """
+    if len(P) != len(w):
+        raise WaveError("NURBS control values and weights differ in number",
+                        [Problem("w", len(w), f"{len(P)} weights, one per control value")])
+    knots = clamped_uniform_knots(len(P), degree)
+    starts, pieces = _pieces(tuple(knots), degree)
+    uc = ca.fmin(ca.fmax(u, 0.0), 1.0)
+    num = _spline(uc, [wi * pi for wi, pi in zip(w, P, strict=True)], starts, pieces)
+    den = _spline(uc, list(w), starts, pieces)
+    return num / den
+
+
+def _videler_hess_defaults(n_points: int, degree: int, L: float = 0.45) -> dict[str, float]:
+    """Control values on a Videler–Hess envelope a/L = 0.02 − 0.08u + 0.16u² (L = 0.45 m)."""
+    xi = greville_abscissae(clamped_uniform_knots(n_points, degree), degree)
+    amp = L * (0.02 - 0.08 * xi + 0.16 * xi**2)
+    out = {f"P{i}": round(float(a), 6) for i, a in enumerate(amp)}
+    out.update({f"w{i}": 1.0 for i in range(n_points)})
+    return out
+
+
+def register_nurbs_family(name: str, degree: int, n_points: int,
+                          defaults: Mapping[str, float] | None = None,
+                          replace: bool = False) -> Family:
+    """Register ``name``: h = A(x/L) sin(kx + 2πft), A a degree-p NURBS of n_points.
+
+    Parameters ``P0..P{n-1}`` (m), ``w0..w{n-1}`` (> 0), ``k`` (rad/m), ``f``
+    (Hz). Default control values follow a Videler–Hess envelope of a 0.45 m
+    fish, weights 1, f = 1.1 Hz; k has no default.
+    """
+    clamped_uniform_knots(n_points, degree)  # validates degree / count
+
+    def builder(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> Any:
+        P = [p[f"P{i}"] for i in range(n_points)]
+        w = [p[f"w{i}"] for i in range(n_points)]
+        env = nurbs_envelope(x / L, P, w, degree)
+        return env * ca.sin(p["k"] * x + 2 * math.pi * p["f"] * t)
+
+    specs = [ParamSpec(f"P{i}", "m", "NURBS control value") for i in range(n_points)]
+    specs += [ParamSpec(f"w{i}", "1", "NURBS weight", lo=0.0, lo_open=True)
+              for i in range(n_points)]
+    specs += [ParamSpec("k", "rad/m", "wave number", lo=0.0),
+              ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True)]
+    full_defaults = {**_videler_hess_defaults(n_points, degree), "f": 1.1, **(defaults or {})}
+    doc = (f"eq 9: degree-{degree} NURBS envelope of {n_points} control values "
+           f"(clamped uniform knots, u = x/L) times sin(kx + 2πft).")
+    return register_family(name, builder, specs, full_defaults, convention="paper",
+                           doc=doc, replace=replace)

@@ -1,0 +1,290 @@
+"""The body-wave family registry: parameters, validation, one definition per family.
+
+A family is a *builder* ``builder(x, t, p, L) -> expression`` written once in
+CasADi operations (``casadi.sin``, ``casadi.exp``, ``casadi.if_else``, …):
+``x`` (m, from the nose) and ``t`` (s) are scalar CasADi symbols or
+expressions, ``p`` maps each parameter name to a symbol/number, ``L`` is the
+body length (m). The same builder serves
+
+- symbolic use: :meth:`Family.expr` (SX or MX, for the optimiser), and
+- numeric use: :meth:`Family.function` compiles it once per travelling
+  direction into a named ``casadi.Function`` with exact AD derivatives;
+  :meth:`Family.evaluate` runs it on NumPy arrays in blocks (no Python loop per
+  sample).
+
+``convention`` says which way the builder's wave travels as written:
+``"paper"`` (phase ``kx + 2πft``, toward −x, as printed in the paper) or
+``"tailward"`` (phase ``kx − 2πft``). Asking for the other direction evaluates
+the builder at ``−t``.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from symfish.errors import Problem, WaveError
+
+__all__ = [
+    "DIRECTIONS",
+    "DERIVATIVE_NAMES",
+    "Builder",
+    "ParamSpec",
+    "Family",
+    "register_family",
+    "get_family",
+    "families",
+]
+
+#: Travelling directions: ``"tailward"`` (default, phase kx − 2πft) or ``"paper"``.
+DIRECTIONS = ("tailward", "paper")
+#: Outputs of the compiled derivative function, in order.
+DERIVATIVE_NAMES = ("h", "h_t", "h_x", "h_tt", "h_xt", "h_xx")
+
+Builder = Callable[[Any, Any, Mapping[str, Any], Any], Any]
+
+_BLOCK = 64  # samples inlined per expanded SX block
+_CHUNK_BLOCKS = 16  # blocks per buffered call (1024 samples)
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """One wave parameter: name, SI unit, allowed range ``[lo, hi]``.
+
+    ``lo_open``/``hi_open`` make a bound strict; ``integer`` asks for an
+    integer value (a float such as 3.0 is accepted).
+    """
+
+    name: str
+    unit: str = "1"
+    doc: str = ""
+    lo: float = -math.inf
+    hi: float = math.inf
+    lo_open: bool = False
+    hi_open: bool = False
+    integer: bool = False
+
+    def allowed(self) -> str:
+        """Human-readable range, e.g. ``'finite number > 0 (Hz)'``."""
+        parts = ["integer" if self.integer else "finite number"]
+        if self.lo > -math.inf:
+            parts.append(f"{'>' if self.lo_open else '>='} {self.lo:g}")
+        if self.hi < math.inf:
+            parts.append(f"{'<' if self.hi_open else '<='} {self.hi:g}")
+        return " ".join(parts) + f" ({self.unit})"
+
+    def check(self, value: Any) -> bool:
+        """True when ``value`` is an allowed number."""
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
+            return False
+        v = float(value)
+        if not math.isfinite(v) or (self.integer and v != round(v)):
+            return False
+        if v < self.lo or (self.lo_open and v == self.lo):
+            return False
+        return not (v > self.hi or (self.hi_open and v == self.hi))
+
+
+def _sanitise(name: str) -> str:
+    return re.sub(r"\W", "_", name)
+
+
+@dataclass(frozen=True)
+class Family:
+    """A registered body-wave family (see the module docstring)."""
+
+    name: str
+    builder: Builder
+    params: tuple[ParamSpec, ...]
+    defaults: Mapping[str, float]
+    convention: str = "tailward"
+    doc: str = ""
+    check: Callable[[Mapping[str, float]], list[Problem]] | None = None
+    _cache: dict[Any, Any] = field(default_factory=dict, compare=False, repr=False)
+
+    @property
+    def param_names(self) -> tuple[str, ...]:
+        """Parameter names in parameter-vector order."""
+        return tuple(s.name for s in self.params)
+
+    def validate(self, params: Mapping[str, Any], L: Any) -> dict[str, float]:
+        """Return the complete parameter dict (defaults filled in) or raise WaveError.
+
+        Every problem is reported at once, each naming family, parameter,
+        value and allowed range.
+        """
+        where = f"wave {self.name!r}"
+        probs: list[Problem] = []
+        if not ParamSpec("L", "m", lo=0.0, lo_open=True).check(L):
+            probs.append(Problem(f"{where}: L", L, "body length, finite number > 0 (m)"))
+        known = set(self.param_names)
+        for name in params:
+            if name not in known:
+                probs.append(Problem(f"{where}: {name}", params[name],
+                                     f"unknown parameter; known: {', '.join(self.param_names)}"))
+        full: dict[str, float] = {}
+        for spec in self.params:
+            value = params.get(spec.name, self.defaults.get(spec.name))
+            if value is None:
+                probs.append(Problem(f"{where}: {spec.name}", None,
+                                     f"missing; required {spec.allowed()}"))
+            elif not spec.check(value):
+                probs.append(Problem(f"{where}: {spec.name}", value, spec.allowed()))
+            else:
+                full[spec.name] = float(value)
+        if not probs and self.check is not None:
+            probs.extend(Problem(f"{where}: {p.field}", p.value, p.allowed)
+                         for p in self.check(full))
+        if probs:
+            raise WaveError(f"invalid parameters for wave family {self.name!r}", probs)
+        return full
+
+    def expr(self, x: Any, t: Any, p: Any, L: Any, direction: str = "tailward") -> Any:
+        """The wave ``h(x, t)`` (m) as a CasADi expression.
+
+        ``p`` is a mapping name → value/symbol or a vector (SX/MX/DM/sequence)
+        in :attr:`param_names` order; x, t, L may be SX, MX or numbers.
+        """
+        if direction not in DIRECTIONS:
+            raise WaveError(f"unknown direction {direction!r}",
+                            [Problem("direction", direction, f"one of {DIRECTIONS}")])
+        if not isinstance(p, Mapping):
+            p = {name: p[i] for i, name in enumerate(self.param_names)}
+        t_eff = t if direction == self.convention else -t
+        return self.builder(x, t_eff, p, L)
+
+    def function(self, direction: str = "tailward") -> ca.Function:
+        """Compiled scalar ``casadi.Function`` ``(x, t, p, L) -> (h, h_t, h_x, h_tt, h_xt, h_xx)``.
+
+        Units: h m, h_t m/s, h_x 1, h_tt m/s², h_xt 1/s, h_xx 1/m. Callable
+        with MX/SX arguments to embed it in a larger expression.
+        """
+        key = ("scalar", direction)
+        if key not in self._cache:
+            x, t, L = ca.SX.sym("x"), ca.SX.sym("t"), ca.SX.sym("L")
+            p = ca.SX.sym("p", len(self.params))
+            h = self.expr(x, t, p, L, direction)
+            h_t, h_x = ca.gradient(h, t), ca.gradient(h, x)
+            outs = [h, h_t, h_x, ca.gradient(h_t, t), ca.gradient(h_x, t), ca.gradient(h_x, x)]
+            self._cache[key] = ca.Function(
+                f"wave_{_sanitise(self.name)}_{direction}", [x, t, p, L], outs,
+                ["x", "t", "p", "L"], list(DERIVATIVE_NAMES))
+        return self._cache[key]
+
+    def _chunk_function(self, direction: str, derivatives: bool) -> ca.Function:
+        key = ("chunk", direction, derivatives)
+        if key not in self._cache:
+            f = self.function(direction)
+            if not derivatives:
+                f = f.slice(f.name() + "_h", [0, 1, 2, 3], [0])
+            xb, tb = ca.SX.sym("x", 1, _BLOCK), ca.SX.sym("t", 1, _BLOCK)
+            pb, Lb = ca.SX.sym("p", len(self.params)), ca.SX.sym("L")
+            block = ca.Function("block", [xb, tb, pb, Lb], f.map(_BLOCK)(xb, tb, pb, Lb))
+            self._cache[key] = block.expand().map(
+                f.name() + "_chunk", "serial", _CHUNK_BLOCKS, [2, 3], [])
+        return self._cache[key]
+
+    def evaluate(self, x: Any, t: Any, p: Sequence[float], L: float,
+                 direction: str = "tailward", derivatives: bool = False) -> list[np.ndarray]:
+        """Evaluate on NumPy arrays (broadcast x and t); one array per output.
+
+        With ``derivatives=False`` only ``[h]``; otherwise the six
+        :data:`DERIVATIVE_NAMES`. Raises WaveError on non-finite inputs or
+        outputs (no NaN/inf leaves the library).
+        """
+        xa, ta = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(t, dtype=float))
+        shape, n = xa.shape, xa.size
+        if not (np.isfinite(xa).all() and np.isfinite(ta).all()):
+            raise WaveError(f"wave {self.name!r}: x and t must be finite numbers")
+        fc = self._chunk_function(direction, derivatives)
+        size = _BLOCK * _CHUNK_BLOCKS
+        npad = max(size, -(-n // size) * size)
+        xs, ts = np.zeros(npad), np.zeros(npad)
+        xs[:n], ts[:n] = xa.ravel(), ta.ravel()
+        outs = np.zeros((fc.n_out(), npad))
+        pv, Lv = np.ascontiguousarray(p, dtype=float), np.array([float(L)])
+        buf, run = fc.buffer()
+        buf.set_arg(2, memoryview(pv))
+        buf.set_arg(3, memoryview(Lv))
+        for s in range(0, npad, size):
+            buf.set_arg(0, memoryview(xs[s:s + size]))
+            buf.set_arg(1, memoryview(ts[s:s + size]))
+            for i in range(fc.n_out()):
+                buf.set_res(i, memoryview(outs[i, s:s + size]))
+            run()
+        outs = outs[:, :n]
+        if not np.isfinite(outs).all():
+            j = int(np.argwhere(~np.isfinite(outs))[0, 1])
+            raise WaveError(f"wave {self.name!r} produced a non-finite value",
+                            [Problem("(x, t)", (float(xs[j]), float(ts[j])), "finite output")])
+        return [o.reshape(shape) for o in outs]
+
+
+_REGISTRY: dict[str, Family] = {}
+
+
+def _as_spec(p: str | ParamSpec) -> ParamSpec:
+    return p if isinstance(p, ParamSpec) else ParamSpec(str(p))
+
+
+def register_family(
+    name: str,
+    builder: Builder,
+    params: Sequence[str | ParamSpec],
+    defaults: Mapping[str, float] | None = None,
+    *,
+    convention: str = "tailward",
+    doc: str = "",
+    check: Callable[[Mapping[str, float]], list[Problem]] | None = None,
+    replace: bool = False,
+) -> Family:
+    """Register a family; a plain string parameter means any finite number.
+
+    The builder is traced once with SX symbols here, so a broken builder fails
+    at registration with a WaveError rather than at first use.
+    """
+    if not isinstance(name, str) or not name.strip():
+        raise WaveError("a wave family needs a non-empty name", [Problem("name", name, "str")])
+    if name in _REGISTRY and not replace:
+        raise WaveError(f"wave family {name!r} is already registered (pass replace=True)")
+    if convention not in DIRECTIONS:
+        raise WaveError(f"wave family {name!r}: unknown convention",
+                        [Problem("convention", convention, f"one of {DIRECTIONS}")])
+    specs = tuple(_as_spec(p) for p in params)
+    names = [s.name for s in specs]
+    if len(set(names)) != len(names) or {"x", "t", "L"} & set(names):
+        raise WaveError(f"wave family {name!r}: parameter names must be unique, not x/t/L",
+                        [Problem("params", names, "unique names other than x, t, L")])
+    fam = Family(name, builder, specs, dict(defaults or {}), convention, doc, check)
+    try:
+        h = fam.expr(ca.SX.sym("x"), ca.SX.sym("t"), ca.SX.sym("p", len(specs)), ca.SX.sym("L"),
+                     convention)
+        ok = isinstance(h, (ca.SX, ca.MX, float, int)) and ca.SX(h).shape == (1, 1)
+    except Exception as exc:  # a user builder can fail in any way: report it
+        raise WaveError(f"wave family {name!r}: builder failed on CasADi symbols: {exc}") from exc
+    if not ok:
+        raise WaveError(f"wave family {name!r}: builder must return a scalar CasADi expression",
+                        [Problem("builder", type(h).__name__, "scalar casadi.SX")])
+    _REGISTRY[name] = fam
+    return fam
+
+
+def get_family(name: str) -> Family:
+    """The registered family called ``name``; WaveError lists the known ones."""
+    try:
+        return _REGISTRY[name]
+    except (KeyError, TypeError):
+        raise WaveError(f"unknown wave family {name!r}",
+                        [Problem("family", name, f"one of {', '.join(sorted(_REGISTRY))}")]
+                        ) from None
+
+
+def families() -> tuple[str, ...]:
+    """Names of all registered families, in registration order."""
+    return tuple(_REGISTRY)
