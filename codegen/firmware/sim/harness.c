@@ -1,0 +1,200 @@
+/* simavr harness for the symfish firmware.
+ *
+ *   harness [-m MCU] [-f HZ] [-t SECONDS] [-p] [-o OUT] FIRMWARE.elf
+ *
+ * Loads the ELF into libsimavr and records, in simulated CPU cycles:
+ *   P <joint> <rise_cycle> <width_cycles>   one line per servo pulse
+ *   T <cycle> <byte hex>                    a byte the firmware sent
+ *   R <cycle> <byte hex>                    a byte injected into its UART
+ *   # end cycle=<n> state=<s>               last line
+ * -p opens a pseudo-terminal, prints "PTY <path>" on stdout and bridges it to
+ * USART0; simulated time is then held to wall-clock time (so host timeouts
+ * mean what they say) and injected bytes are paced at the line rate. Without
+ * -p the simulation runs as fast as it can (sleep callback replaced by a
+ * no-op). SIGTERM/SIGINT end the run cleanly.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <pty.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <termios.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <sim_avr.h>
+#include <sim_elf.h>
+#include <sim_irq.h>
+#include <sim_io.h>
+#include <sim_cycle_timers.h>
+#include <avr_ioport.h>
+#include <avr_uart.h>
+
+#define MAX_CH 3
+static FILE *out;
+static avr_t *avr;
+static volatile sig_atomic_t stop;
+static int pty_fd = -1;
+static avr_cycle_count_t rise[MAX_CH], byte_cycles, next_inject;
+static int level[MAX_CH];
+static uint8_t pending[4096];
+static size_t pend_head, pend_tail;
+static int uart_off;
+static avr_irq_t *uart_in;
+static struct timespec wall0;
+
+static void on_signal(int s) { (void)s; stop = 1; }
+static void no_sleep(avr_t *a, avr_cycle_count_t n) { (void)a; (void)n; }
+
+static void on_pin(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq;
+    int ch = (int)(intptr_t)param, v = value ? 1 : 0;
+    if (v == level[ch])
+        return;
+    level[ch] = v;
+    if (v)
+        rise[ch] = avr->cycle;
+    else
+        fprintf(out, "P %d %llu %llu\n", ch, (unsigned long long)rise[ch],
+                (unsigned long long)(avr->cycle - rise[ch]));
+}
+
+static void on_tx(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq; (void)param;
+    uint8_t b = (uint8_t)value;
+    fprintf(out, "T %llu %02x\n", (unsigned long long)avr->cycle, b);
+    if (pty_fd >= 0 && write(pty_fd, &b, 1) != 1)
+        fprintf(out, "# pty write failed: %s\n", strerror(errno));
+}
+
+static void on_xon(struct avr_irq_t *i, uint32_t v, void *p) { (void)i; (void)v; (void)p; uart_off = 0; }
+static void on_xoff(struct avr_irq_t *i, uint32_t v, void *p) { (void)i; (void)v; (void)p; uart_off = 1; }
+
+static double wall_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)(t.tv_sec - wall0.tv_sec) + 1e-9 * (double)(t.tv_nsec - wall0.tv_nsec);
+}
+
+/* Every 50 µs of simulated time: read the pty, inject one paced byte, and
+ * keep simulated time from running ahead of the wall clock. */
+static avr_cycle_count_t pty_tick(avr_t *a, avr_cycle_count_t when, void *param)
+{
+    (void)param;
+    if (pend_tail - pend_head < sizeof pending / 2) {
+        uint8_t buf[256];
+        ssize_t n = read(pty_fd, buf, sizeof buf);
+        for (ssize_t k = 0; k < n; k++)
+            pending[(pend_tail++) % sizeof pending] = buf[k];
+    }
+    if (pend_head != pend_tail && !uart_off && when >= next_inject) {
+        uint8_t b = pending[(pend_head++) % sizeof pending];
+        fprintf(out, "R %llu %02x\n", (unsigned long long)when, b);
+        avr_raise_irq(uart_in, b);
+        next_inject = when + byte_cycles;
+    }
+    double ahead = (double)when / a->frequency - wall_s();
+    if (ahead > 0.001) {
+        struct timespec ts = {0, (long)(ahead * 1e9)};
+        nanosleep(&ts, NULL);
+    }
+    return when + a->frequency / 20000;
+}
+
+static int open_pty(void)
+{
+    int slave;
+    char name[256];
+    struct termios tio;
+    if (openpty(&pty_fd, &slave, name, NULL, NULL) < 0)
+        return -1;
+    tcgetattr(slave, &tio);
+    cfmakeraw(&tio);
+    tcsetattr(slave, TCSANOW, &tio);   /* slave stays open: no EIO on close */
+    fcntl(pty_fd, F_SETFL, fcntl(pty_fd, F_GETFL) | O_NONBLOCK);
+    printf("PTY %s\n", name);
+    fflush(stdout);
+    return 0;
+}
+
+static void connect_pins(const char *mcu)
+{
+    static const int pins328[] = {1, 2}, pins2560[] = {5, 6, 7};
+    int is2560 = strcmp(mcu, "atmega2560") == 0;
+    const int *pins = is2560 ? pins2560 : pins328;
+    int n = is2560 ? 3 : 2;
+    for (int ch = 0; ch < n; ch++) {
+        avr_irq_t *irq = avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('B'), pins[ch]);
+        avr_irq_register_notify(irq, on_pin, (void *)(intptr_t)ch);
+    }
+}
+
+static void connect_uart(void)
+{
+    uint32_t flags = 0;
+    avr_ioctl(avr, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
+    flags &= ~AVR_UART_FLAG_STDIO;
+    avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), on_tx, NULL);
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON), on_xon, NULL);
+    avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XOFF), on_xoff, NULL);
+    uart_in = avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
+}
+
+int main(int argc, char **argv)
+{
+    const char *mcu = "atmega328p", *outpath = NULL;
+    unsigned long freq = 16000000UL;
+    double seconds = 1.0;
+    int use_pty = 0, c;
+    while ((c = getopt(argc, argv, "m:f:t:po:")) != -1) {
+        switch (c) {
+        case 'm': mcu = optarg; break;
+        case 'f': freq = strtoul(optarg, NULL, 10); break;
+        case 't': seconds = atof(optarg); break;
+        case 'p': use_pty = 1; break;
+        case 'o': outpath = optarg; break;
+        default: fprintf(stderr, "usage: %s [-m mcu] [-f hz] [-t s] [-p] [-o out] fw.elf\n", argv[0]); return 2;
+        }
+    }
+    if (optind >= argc) { fprintf(stderr, "no firmware given\n"); return 2; }
+    out = outpath ? fopen(outpath, "w") : stdout;
+    if (!out) { perror(outpath); return 2; }
+    static char obuf[1 << 20];
+    setvbuf(out, obuf, _IOFBF, sizeof obuf);
+    elf_firmware_t fw;
+    memset(&fw, 0, sizeof fw);
+    if (elf_read_firmware(argv[optind], &fw) != 0) { fprintf(stderr, "cannot read %s\n", argv[optind]); return 2; }
+    avr = avr_make_mcu_by_name(mcu);
+    if (!avr) { fprintf(stderr, "unknown mcu %s\n", mcu); return 2; }
+    avr_init(avr);
+    avr_load_firmware(avr, &fw);
+    avr->frequency = (uint32_t)freq;
+    avr->sleep = no_sleep;
+    avr->log = 0;
+    connect_pins(mcu);
+    connect_uart();
+    byte_cycles = freq * 10 / 117647 + 1;   /* one 8N1 character at 117647 baud */
+    signal(SIGTERM, on_signal);
+    signal(SIGINT, on_signal);
+    clock_gettime(CLOCK_MONOTONIC, &wall0);
+    if (use_pty) {
+        if (open_pty() < 0) { perror("openpty"); return 2; }
+        avr_cycle_timer_register(avr, freq / 20000, pty_tick, NULL);
+    }
+    avr_cycle_count_t end = (avr_cycle_count_t)(seconds * (double)freq);
+    int state = cpu_Running;
+    while (!stop && avr->cycle < end) {
+        state = avr_run(avr);
+        if (state == cpu_Done || state == cpu_Crashed)
+            break;
+    }
+    fprintf(out, "# end cycle=%llu state=%d\n", (unsigned long long)avr->cycle, state);
+    fclose(out);
+    return state == cpu_Crashed ? 3 : 0;
+}

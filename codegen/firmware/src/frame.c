@@ -1,0 +1,101 @@
+/* COBS/CRC-16 frame receiver and encoder (see protocol.h for the format). */
+#include <string.h>
+#include "frame.h"
+#include "crc.h"
+
+uint16_t frame_crc(uint16_t crc, const uint8_t *data, uint16_t n)
+{
+    while (n--)
+        crc = _crc_xmodem_update(crc, *data++);
+    return crc;
+}
+
+void frame_rx_init(frame_rx_t *rx)
+{
+    rx->len = 0;
+    rx->overflow = 0;
+}
+
+int8_t frame_decode(const uint8_t *enc, uint8_t n, frame_t *out)
+{
+    uint8_t raw[SYMFISH_RAW_MAX];
+    uint8_t r = 0, i = 0;
+    while (i < n) {
+        uint8_t code = enc[i++];
+        if (code == 0)
+            return FRAME_BAD;
+        uint8_t run = (uint8_t)(code - 1);
+        if (run > n - i || r + run > SYMFISH_RAW_MAX)
+            return FRAME_BAD;
+        for (uint8_t k = 0; k < run; k++) {
+            if (enc[i] == 0)
+                return FRAME_BAD;
+            raw[r++] = enc[i++];
+        }
+        if (code != 0xFF && i < n) {
+            if (r >= SYMFISH_RAW_MAX)
+                return FRAME_BAD;
+            raw[r++] = 0;
+        }
+    }
+    if (r < 4)
+        return FRAME_BAD;
+    uint16_t want = (uint16_t)(raw[r - 2] | ((uint16_t)raw[r - 1] << 8));
+    if (frame_crc(0, raw, (uint16_t)(r - 2)) != want)
+        return FRAME_BAD;
+    out->seq = raw[0];
+    out->type = raw[1];
+    out->len = (uint8_t)(r - 4);
+    memcpy(out->payload, raw + 2, out->len);
+    return FRAME_OK;
+}
+
+int8_t frame_rx_feed(frame_rx_t *rx, uint8_t byte, frame_t *out)
+{
+    if (byte != 0) {
+        if (rx->len < sizeof rx->buf)
+            rx->buf[rx->len++] = byte;
+        else
+            rx->overflow = 1;
+        return FRAME_NONE;
+    }
+    uint8_t n = rx->len, over = rx->overflow;
+    frame_rx_init(rx);
+    if (n == 0 && !over)
+        return FRAME_NONE;          /* idle delimiter: resynchronisation */
+    if (over)
+        return FRAME_BAD;
+    return frame_decode(rx->buf, n, out);
+}
+
+uint8_t frame_encode(uint8_t seq, uint8_t type, const uint8_t *payload,
+                     uint8_t len, uint8_t *out)
+{
+    uint8_t raw[SYMFISH_RAW_MAX];
+    if (len > SYMFISH_MAX_PAYLOAD)
+        len = SYMFISH_MAX_PAYLOAD;
+    raw[0] = seq;
+    raw[1] = type;
+    memcpy(raw + 2, payload, len);
+    uint16_t crc = frame_crc(0, raw, (uint16_t)(len + 2));
+    raw[len + 2] = (uint8_t)crc;
+    raw[len + 3] = (uint8_t)(crc >> 8);
+    uint8_t n = (uint8_t)(len + 4), o = 1, code_at = 0, code = 1;
+    for (uint8_t i = 0; i < n; i++) {
+        if (raw[i] == 0) {
+            out[code_at] = code;
+            code_at = o++;
+            code = 1;
+        } else {
+            out[o++] = raw[i];
+            if (++code == 0xFF) {   /* unreachable for frames < 254 bytes */
+                out[code_at] = code;
+                code_at = o++;
+                code = 1;
+            }
+        }
+    }
+    out[code_at] = code;
+    out[o++] = 0;
+    return o;
+}

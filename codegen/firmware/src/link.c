@@ -1,0 +1,226 @@
+/* Serial link request handlers: hello, begin-table, chunk, commit, start,
+ * stop, set-single-setpoint, status. Uploads go into the RAM buffer that is
+ * not playing; commit checks the whole-table CRC and swaps it in at a frame
+ * boundary, so a bad or interrupted upload leaves the old table playing. */
+#include <string.h>
+#include "link.h"
+#include "board.h"
+#include "crc.h"
+#include "player.h"
+#include "uart.h"
+
+#define NJ BOARD_JOINTS
+#define UP_IDLE 0u
+#define UP_RECEIVING 1u
+
+static uint16_t ram[2][BOARD_RAM_VALUES];
+static struct {
+    uint8_t state, buf, rate;
+    uint16_t length, crc, total, received;
+} up;
+static uint8_t reply[SYMFISH_ENC_MAX + 1], reply_len, last_seq, have_last;
+static uint8_t boot_flags, flash_valid;
+static uint16_t bad_frames;
+
+static uint16_t get16(const uint8_t *p) { return (uint16_t)(p[0] | ((uint16_t)p[1] << 8)); }
+static uint8_t *put16(uint8_t *p, uint16_t v)
+{
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+    return p + 2;
+}
+
+static void send(uint8_t seq, uint8_t type, const uint8_t *payload, uint8_t n)
+{
+    reply_len = frame_encode(seq, type, payload, n, reply);
+    uart_write(reply, reply_len);
+}
+
+static void ack(const frame_t *f, const uint8_t *data, uint8_t n)
+{
+    uint8_t p[SYMFISH_MAX_PAYLOAD];
+    p[0] = f->type;
+    memcpy(p + 1, data, n);
+    send(f->seq, MSG_ACK, p, (uint8_t)(n + 1));
+}
+
+static void nak(uint8_t seq, uint8_t type, uint8_t reason, uint16_t detail)
+{
+    uint8_t p[4] = {type, reason, (uint8_t)detail, (uint8_t)(detail >> 8)};
+    send(seq, MSG_NAK, p, 4);
+}
+
+static uint8_t in_limits(uint8_t j, uint16_t us)
+{
+    return us >= board_min_us[j] && us <= board_max_us[j];
+}
+
+static void on_hello(const frame_t *f)
+{
+    uint8_t p[8 + 6 * NJ], *q = p;
+    *q++ = SYMFISH_PROTO_VERSION;
+    *q++ = SYMFISH_FW_MAJOR;
+    *q++ = SYMFISH_FW_MINOR;
+    *q++ = BOARD_MCU_ID;
+    *q++ = NJ;
+    q = put16(q, BOARD_RAM_VALUES / NJ);
+    *q++ = flash_valid;
+    for (uint8_t j = 0; j < NJ; j++) {
+        q = put16(q, board_min_us[j]);
+        q = put16(q, board_max_us[j]);
+        q = put16(q, board_neutral_us[j]);
+    }
+    ack(f, p, (uint8_t)(q - p));
+}
+
+static void on_begin(const frame_t *f)
+{
+    const uint8_t *p = f->payload;
+    uint16_t length = get16(p + 2);
+    up.state = UP_IDLE;
+    if (p[0] != NJ)
+        return nak(f->seq, f->type, R_BAD_JOINTS, NJ);
+    if (p[1] < SYMFISH_RATE_MIN || p[1] > SYMFISH_RATE_MAX)
+        return nak(f->seq, f->type, R_BAD_RATE, p[1]);
+    if (length == 0 || length > BOARD_RAM_VALUES / NJ)
+        return nak(f->seq, f->type, R_TOO_BIG, BOARD_RAM_VALUES / NJ);
+    const uint16_t *playing = player_active_data();
+    up.buf = playing == ram[0] ? 1 : 0;
+    up.rate = p[1];
+    up.length = length;
+    up.crc = get16(p + 4);
+    up.total = (uint16_t)(length * NJ);
+    up.received = 0;
+    up.state = UP_RECEIVING;
+    ack(f, 0, 0);
+}
+
+static void on_chunk(const frame_t *f)
+{
+    uint16_t offset = get16(f->payload);
+    uint8_t n = (uint8_t)((f->len - 2u) / 2u);
+    if (f->len < 4 || (f->len & 1u))
+        return nak(f->seq, f->type, R_BAD_LENGTH, f->len);
+    if (up.state != UP_RECEIVING)
+        return nak(f->seq, f->type, R_NO_UPLOAD, 0);
+    if (offset != up.received || up.received + n > up.total)
+        return nak(f->seq, f->type, R_BAD_OFFSET, up.received);
+    for (uint8_t k = 0; k < n; k++) {
+        uint16_t v = get16(f->payload + 2 + 2 * k), i = (uint16_t)(offset + k);
+        if (!in_limits((uint8_t)(i % NJ), v)) {
+            up.state = UP_IDLE;   /* the whole upload is void */
+            return nak(f->seq, f->type, R_OUT_OF_LIMITS, i);
+        }
+        ram[up.buf][i] = v;
+    }
+    up.received = (uint16_t)(up.received + n);
+    uint8_t d[2];
+    put16(d, up.received);
+    ack(f, d, 2);
+}
+
+static void on_commit(const frame_t *f)
+{
+    if (up.state != UP_RECEIVING)
+        return nak(f->seq, f->type, R_NO_UPLOAD, 0);
+    if (up.received != up.total)
+        return nak(f->seq, f->type, R_INCOMPLETE, up.received);
+    uint16_t crc = 0;
+    for (uint16_t i = 0; i < up.total; i++) {
+        crc = _crc_xmodem_update(crc, (uint8_t)ram[up.buf][i]);
+        crc = _crc_xmodem_update(crc, (uint8_t)(ram[up.buf][i] >> 8));
+    }
+    up.state = UP_IDLE;
+    if (crc != up.crc)
+        return nak(f->seq, f->type, R_BAD_TABLE_CRC, crc);
+    table_t t = {ram[up.buf], up.length, crc, up.rate, SRC_RAM};
+    player_swap(&t);
+    uint8_t d[2];
+    put16(d, crc);
+    ack(f, d, 2);
+}
+
+static void on_set(const frame_t *f)
+{
+    uint8_t j = f->payload[0];
+    uint16_t us = get16(f->payload + 1);
+    if (j >= NJ)
+        return nak(f->seq, f->type, R_BAD_JOINT, j);
+    if (!in_limits(j, us))
+        return nak(f->seq, f->type, R_OUT_OF_LIMITS, us);
+    player_set_manual(j, us);
+    ack(f, 0, 0);
+}
+
+static void on_status(const frame_t *f)
+{
+    player_status_t st;
+    uint8_t p[24 + 2 * NJ], *q = p;
+    player_status(&st);
+    *q++ = st.mode;
+    *q++ = st.active.source;
+    *q++ = st.active.rate_hz;
+    q = put16(q, st.active.length);
+    q = put16(q, st.active.crc);
+    q = put16(q, st.index);
+    q = put16(q, (uint16_t)st.frames);
+    q = put16(q, (uint16_t)(st.frames >> 16));
+    *q++ = up.state;
+    q = put16(q, up.received);
+    q = put16(q, bad_frames);
+    q = put16(q, uart_overruns);
+    *q++ = boot_flags;
+    for (uint8_t j = 0; j < NJ; j++)
+        q = put16(q, st.pulse_us[j]);
+    ack(f, p, (uint8_t)(q - p));
+}
+
+static const uint8_t want_len[] = {0, 0, 6, 0xFF, 0, 0, 0, 3, 0};
+
+void link_handle(const frame_t *f)
+{
+    if (f->type == MSG_HELLO) {
+        have_last = 0;         /* a new host session: no replay */
+    } else if (have_last && f->seq == last_seq) {
+        uart_write(reply, reply_len);   /* a retry: answer again, once only */
+        return;
+    }
+    if (f->type < MSG_HELLO || f->type > MSG_STATUS)
+        nak(f->seq, f->type, R_UNKNOWN_TYPE, 0);
+    else if (want_len[f->type] != 0xFF && f->len != want_len[f->type])
+        nak(f->seq, f->type, R_BAD_LENGTH, f->len);
+    else if (f->type == MSG_HELLO)
+        on_hello(f);
+    else if (f->type == MSG_BEGIN)
+        on_begin(f);
+    else if (f->type == MSG_CHUNK)
+        on_chunk(f);
+    else if (f->type == MSG_COMMIT)
+        on_commit(f);
+    else if (f->type == MSG_START && player_active_data() == 0)
+        nak(f->seq, f->type, R_NO_TABLE, 0);
+    else if (f->type == MSG_START || f->type == MSG_STOP) {
+        player_set_mode(f->type == MSG_START ? MODE_PLAYING : MODE_NEUTRAL);
+        ack(f, 0, 0);
+    } else if (f->type == MSG_SET)
+        on_set(f);
+    else
+        on_status(f);
+    last_seq = f->seq;
+    have_last = 1;
+}
+
+void link_bad_frame(void)
+{
+    /* Own buffer: the cached reply must survive for a retried request. */
+    uint8_t out[16];
+    bad_frames++;
+    uint8_t p[4] = {0, R_BAD_FRAME, (uint8_t)bad_frames, (uint8_t)(bad_frames >> 8)};
+    uart_write(out, frame_encode(SYMFISH_SEQ_UNSOLICITED, MSG_NAK, p, 4, out));
+}
+
+void link_init(uint8_t reset_flags, uint8_t flash_ok)
+{
+    boot_flags = reset_flags;
+    flash_valid = flash_ok;
+}

@@ -1,0 +1,87 @@
+/* symfish setpoint-table player for Arduino Uno (ATmega328P) and Mega
+ * (ATmega2560) at 16 MHz: boots to neutral, checks the compiled-in table
+ * (CRC and limits) and plays it; the serial link can upload, swap, start,
+ * stop and hold single setpoints. A 250 ms watchdog guards the main loop. */
+#include <avr/io.h>
+#include <avr/interrupt.h>
+#include <avr/pgmspace.h>
+#include <avr/sleep.h>
+#include <avr/wdt.h>
+#include "board.h"
+#include "crc.h"
+#include "frame.h"
+#include "link.h"
+#include "player.h"
+#include "uart.h"
+
+#ifndef SYMFISH_AUTOSTART
+#define SYMFISH_AUTOSTART 1   /* play a valid compiled-in table at boot */
+#endif
+
+uint8_t mcusr_at_boot __attribute__((section(".noinit")));
+
+/* Runs before main: keep the reset cause and stop a watchdog left running. */
+void early_init(void) __attribute__((naked, used, section(".init3")));
+void early_init(void)
+{
+    mcusr_at_boot = MCUSR;
+    MCUSR = 0;
+    wdt_disable();
+}
+
+static uint8_t flash_table_ok(void)
+{
+    uint16_t n = (uint16_t)(board_flash_length * BOARD_JOINTS), crc = 0;
+    if (board_flash_length == 0)
+        return 0;
+    for (uint16_t i = 0; i < n; i++) {
+        uint16_t v = pgm_read_word(board_flash_table + i);
+        uint8_t j = (uint8_t)(i % BOARD_JOINTS);
+        if (v < board_min_us[j] || v > board_max_us[j])
+            return 0;
+        crc = _crc_xmodem_update(crc, (uint8_t)v);
+        crc = _crc_xmodem_update(crc, (uint8_t)(v >> 8));
+    }
+    return crc == board_flash_crc;
+}
+
+int main(void)
+{
+    static frame_t frame;
+    static frame_rx_t rx;
+    uint8_t ok = flash_table_ok();
+    table_t boot = {0, 0, 0, 50, SRC_NONE};
+    if (ok) {
+        boot.data = board_flash_table;
+        boot.length = board_flash_length;
+        boot.crc = board_flash_crc;
+        boot.rate_hz = board_flash_rate;
+        boot.source = SRC_FLASH;
+    }
+    player_init(&boot, ok && SYMFISH_AUTOSTART ? MODE_PLAYING : MODE_NEUTRAL);
+    link_init(mcusr_at_boot, ok);
+    frame_rx_init(&rx);
+    uart_init();
+    wdt_enable(WDTO_250MS);
+    set_sleep_mode(SLEEP_MODE_IDLE);
+    sei();
+    for (;;) {
+        wdt_reset();
+        int16_t c;
+        while ((c = uart_getc()) >= 0) {
+            int8_t r = frame_rx_feed(&rx, (uint8_t)c, &frame);
+            if (r == FRAME_OK)
+                link_handle(&frame);
+            else if (r == FRAME_BAD)
+                link_bad_frame();
+        }
+        cli();
+        if (!uart_rx_pending()) {
+            sleep_enable();
+            sei();
+            sleep_cpu();      /* woken by the timer or the UART */
+            sleep_disable();
+        }
+        sei();
+    }
+}

@@ -1,0 +1,162 @@
+/* Servo pulses from Timer1 in NORMAL mode with the OC1x outputs in TOGGLE
+ * mode: each compare ISR re-arms its channel by advancing OCR1x to the next
+ * edge. Edges are made by the timer hardware, so ISR latency (UART, main
+ * loop) never moves them: no jitter. Timer clock F_CPU/8 = 2 MHz (0.5 µs).
+ * Channel j rises STAGGER_US * j after channel 0, so pulses never overlap
+ * (and the servos' inrush currents are spread); channel 0's rising edge is
+ * the frame boundary where the next sample is latched and tables swap.
+ * Frame period = 1 / table rate (40..100 Hz; 50 Hz when no table).
+ */
+#include <avr/io.h>
+#include <avr/interrupt.h>
+#include <avr/pgmspace.h>
+#include <avr/wdt.h>
+#include <util/atomic.h>
+#include "player.h"
+#include "board.h"
+
+#define TICKS_PER_US (F_CPU / 8000000UL)
+#define STAGGER_US 2500u
+#define NJ BOARD_JOINTS
+
+static table_t active, pending;
+static volatile uint8_t swap_pending;
+static volatile uint8_t mode;
+static volatile uint16_t index_;
+static volatile uint32_t frames;
+static uint16_t manual_us[NJ];
+static uint16_t current_us[NJ];
+static uint16_t width_ticks[NJ];
+static uint16_t rise_at[NJ];
+static uint8_t is_high[NJ];
+static uint16_t period_ticks = (uint16_t)(F_CPU / 8UL / 50UL);
+
+static uint16_t sample(uint16_t i, uint8_t j)
+{
+    const uint16_t *p = active.data + (uint16_t)(i * NJ + j);
+    return active.source == SRC_FLASH ? pgm_read_word(p) : *p;
+}
+
+static void frame_tick(void)
+{
+    if (swap_pending) {
+        active = pending;
+        index_ = 0;
+        swap_pending = 0;
+    }
+    period_ticks = (uint16_t)(F_CPU / 8UL / (active.source ? active.rate_hz : 50u));
+    for (uint8_t j = 0; j < NJ; j++) {
+        uint16_t us = board_neutral_us[j];
+        if (mode == MODE_PLAYING)
+            us = sample(index_, j);
+        else if (mode == MODE_MANUAL)
+            us = manual_us[j];
+        current_us[j] = us;
+        width_ticks[j] = (uint16_t)(us * TICKS_PER_US);
+    }
+    if (mode == MODE_PLAYING && ++index_ >= active.length)
+        index_ = 0;
+    frames++;
+}
+
+#define CHANNEL_ISR(vect, ocr, j)                            \
+    ISR(vect)                                                \
+    {                                                        \
+        if (!is_high[j]) {  /* the pin just rose */          \
+            if ((j) == 0)                                    \
+                frame_tick();                                \
+            ocr = (uint16_t)(rise_at[j] + width_ticks[j]);   \
+            is_high[j] = 1;                                  \
+        } else {            /* the pin just fell */          \
+            rise_at[j] = (uint16_t)(rise_at[j] + period_ticks); \
+            ocr = rise_at[j];                                \
+            is_high[j] = 0;                                  \
+        }                                                    \
+    }
+
+CHANNEL_ISR(TIMER1_COMPA_vect, OCR1A, 0)
+#if NJ > 1
+CHANNEL_ISR(TIMER1_COMPB_vect, OCR1B, 1)
+#endif
+#if NJ > 2
+CHANNEL_ISR(TIMER1_COMPC_vect, OCR1C, 2)
+#endif
+
+void player_init(const table_t *boot, uint8_t start_mode)
+{
+    active = *boot;
+    mode = start_mode;
+    TCCR1B = 0;
+    TCCR1A = 0;
+    TCNT1 = 0;
+    BOARD_SERVO_DDR |= BOARD_SERVO_MASK;
+    uint8_t com = _BV(COM1A0), irq = _BV(OCIE1A);
+    for (uint8_t j = 0; j < NJ; j++)
+        rise_at[j] = (uint16_t)((100u + j * STAGGER_US) * TICKS_PER_US);
+    OCR1A = rise_at[0];
+#if NJ > 1
+    OCR1B = rise_at[1];
+    com |= _BV(COM1B0);
+    irq |= _BV(OCIE1B);
+#endif
+#if NJ > 2
+    OCR1C = rise_at[2];
+    com |= _BV(COM1C0);
+    irq |= _BV(OCIE1C);
+#endif
+    TCCR1A = com;              /* normal mode, toggle OC1x on compare match */
+    TIFR1 = 0xFF;              /* clear stale compare flags */
+    TIMSK1 = irq;
+    TCCR1B = _BV(CS11);        /* clk/8: 0.5 µs per tick */
+}
+
+void player_swap(const table_t *t)
+{
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+        pending = *t;
+        swap_pending = 1;
+    }
+    while (swap_pending)       /* at most one frame (<= 25 ms) */
+        wdt_reset();
+}
+
+void player_set_mode(uint8_t m)
+{
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+        if (m == MODE_MANUAL && mode != MODE_MANUAL)
+            for (uint8_t j = 0; j < NJ; j++)
+                manual_us[j] = current_us[j];
+        if (m == MODE_PLAYING && mode != MODE_PLAYING)
+            index_ = 0;
+        mode = m;
+    }
+}
+
+void player_set_manual(uint8_t joint, uint16_t pulse_us)
+{
+    player_set_mode(MODE_MANUAL);
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+        manual_us[joint] = pulse_us;
+    }
+}
+
+void player_status(player_status_t *st)
+{
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+        st->active = swap_pending ? pending : active;
+        st->mode = mode;
+        st->index = index_;
+        st->frames = frames;
+        for (uint8_t j = 0; j < NJ; j++)
+            st->pulse_us[j] = current_us[j];
+    }
+}
+
+const uint16_t *player_active_data(void)
+{
+    const uint16_t *d;
+    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+        d = swap_pending ? pending.data : active.data;
+    }
+    return d;
+}

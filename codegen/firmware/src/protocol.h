@@ -1,0 +1,57 @@
+/* symfish link protocol: constants shared by the firmware and its host build.
+ *
+ * Wire format (both directions): COBS(raw) 0x00, where
+ *   raw = seq:u8 type:u8 payload[0..SYMFISH_MAX_PAYLOAD] crc:u16le
+ * and crc = CRC-16/XMODEM (poly 0x1021, init 0) over seq, type and payload.
+ * Every request is answered by ACK or NAK with the request's seq; the first
+ * reply payload byte is the request type. NAK adds reason:u8 detail:u16le.
+ * Keep in step with symfish/link/protocol.py.
+ */
+#ifndef SYMFISH_PROTOCOL_H
+#define SYMFISH_PROTOCOL_H
+
+#define SYMFISH_PROTO_VERSION 1u
+#define SYMFISH_FW_MAJOR 1u
+#define SYMFISH_FW_MINOR 0u
+
+#define SYMFISH_MAX_PAYLOAD 66u   /* chunk: offset u16 + 32 samples u16 */
+#define SYMFISH_MAX_CHUNK_VALUES 32u
+#define SYMFISH_RAW_MAX (2u + SYMFISH_MAX_PAYLOAD + 2u)
+#define SYMFISH_ENC_MAX (SYMFISH_RAW_MAX + 2u)
+#define SYMFISH_SEQ_UNSOLICITED 0xFFu
+
+/* request types */
+#define MSG_HELLO 0x01u
+#define MSG_BEGIN 0x02u   /* joints u8, rate_hz u8, length u16, crc u16 */
+#define MSG_CHUNK 0x03u   /* offset u16 (value index), values u16[] */
+#define MSG_COMMIT 0x04u
+#define MSG_START 0x05u
+#define MSG_STOP 0x06u
+#define MSG_SET 0x07u     /* joint u8, pulse_us u16 */
+#define MSG_STATUS 0x08u
+/* reply types */
+#define MSG_ACK 0x80u
+#define MSG_NAK 0x81u
+
+/* NAK reason codes */
+#define R_BAD_FRAME 1u      /* COBS, CRC or length of the frame is wrong */
+#define R_UNKNOWN_TYPE 2u
+#define R_BAD_LENGTH 3u     /* payload length wrong for the type */
+#define R_BAD_JOINTS 4u     /* joint count differs from the board's */
+#define R_BAD_RATE 5u       /* rate outside [RATE_MIN, RATE_MAX] Hz */
+#define R_TOO_BIG 6u        /* table longer than the RAM buffer, or empty */
+#define R_NO_UPLOAD 7u      /* chunk/commit without begin-table */
+#define R_BAD_OFFSET 8u     /* chunk not at the next expected value */
+#define R_OUT_OF_LIMITS 9u  /* a pulse outside the board's per-joint limits */
+#define R_INCOMPLETE 10u    /* commit before every value arrived */
+#define R_BAD_TABLE_CRC 11u /* whole-table CRC differs from begin-table's */
+#define R_NO_TABLE 12u      /* start with no valid table */
+#define R_BAD_JOINT 13u     /* set-single-setpoint joint index out of range */
+
+#define SYMFISH_RATE_MIN 40u
+#define SYMFISH_RATE_MAX 100u
+
+#define MCU_ID_ATMEGA328P 1u
+#define MCU_ID_ATMEGA2560 2u
+
+#endif

@@ -1,0 +1,11 @@
+/* USART0 at 115200 baud (U2X, UBRR 16: 117647 baud, +2.1 %), RX by ISR. */
+#ifndef SYMFISH_UART_H
+#define SYMFISH_UART_H
+#include <stdint.h>
+void uart_init(void);
+/* Next received byte (0..255), or -1 when none is waiting. */
+int16_t uart_getc(void);
+uint8_t uart_rx_pending(void);
+void uart_write(const uint8_t *data, uint8_t n);
+extern volatile uint16_t uart_overruns;
+#endif

@@ -1,0 +1,29 @@
+"""Serial link to the symfish table-player firmware (codegen/firmware).
+
+- :mod:`.protocol`: frames (COBS, CRC-16/XMODEM, sequence numbers, types, reasons);
+- :mod:`.board`: a pyserial session (hello, status, start, stop, setpoints);
+- :mod:`.upload`: checked table uploads with progress bar and dry run;
+- :mod:`.simulator`: the firmware in simavr, behind a pty, for tests and demos.
+"""
+
+from symfish.link.board import Board, RejectedError
+from symfish.link.messages import BoardInfo, BoardStatus
+from symfish.link.protocol import Frame, FrameError, MsgType, Reason, decode_frame, encode_frame
+from symfish.link.upload import UploadReport, plan_upload, upload, upload_table
+
+__all__ = [
+    "Board",
+    "BoardInfo",
+    "BoardStatus",
+    "Frame",
+    "FrameError",
+    "MsgType",
+    "Reason",
+    "RejectedError",
+    "UploadReport",
+    "decode_frame",
+    "encode_frame",
+    "plan_upload",
+    "upload",
+    "upload_table",
+]

@@ -1,0 +1,106 @@
+"""Decoded replies of the board: HELLO (board info) and STATUS."""
+
+from __future__ import annotations
+
+import struct
+from dataclasses import dataclass
+
+from symfish.link.protocol import FrameError
+
+__all__ = ["BoardInfo", "BoardStatus", "MCU_NAMES", "MODE_NAMES", "SOURCE_NAMES"]
+
+MCU_NAMES = {1: "atmega328p", 2: "atmega2560"}
+MODE_NAMES = {0: "neutral", 1: "playing", 2: "manual"}
+SOURCE_NAMES = {0: "none", 1: "flash", 2: "ram"}
+
+
+@dataclass(frozen=True)
+class BoardInfo:
+    """What a board reports on HELLO.
+
+    ``max_samples`` is the longest table its RAM buffer takes; ``min_us``,
+    ``max_us`` and ``neutral_us`` are its compiled-in per-joint pulse limits
+    (µs), which an upload can never widen.
+    """
+
+    proto_version: int
+    fw_version: tuple[int, int]
+    mcu: str
+    joints: int
+    max_samples: int
+    flash_table_valid: bool
+    min_us: tuple[int, ...]
+    max_us: tuple[int, ...]
+    neutral_us: tuple[int, ...]
+
+    @classmethod
+    def from_payload(cls, data: bytes) -> BoardInfo:
+        """Parse the ACK payload of HELLO (after the echoed request type)."""
+        if len(data) < 8:
+            raise FrameError(f"HELLO reply of {len(data)} bytes is too short")
+        proto, major, minor, mcu, joints, max_samples, flash_ok = struct.unpack_from(
+            "<BBBBBHB", data
+        )
+        if len(data) != 8 + 6 * joints:
+            raise FrameError(f"HELLO reply of {len(data)} bytes for {joints} joints")
+        lims = struct.unpack_from(f"<{3 * joints}H", data, 8)
+        return cls(
+            proto_version=proto,
+            fw_version=(major, minor),
+            mcu=MCU_NAMES.get(mcu, f"unknown mcu {mcu}"),
+            joints=joints,
+            max_samples=max_samples,
+            flash_table_valid=bool(flash_ok),
+            min_us=tuple(lims[0::3]),
+            max_us=tuple(lims[1::3]),
+            neutral_us=tuple(lims[2::3]),
+        )
+
+
+@dataclass(frozen=True)
+class BoardStatus:
+    """What a board reports on STATUS.
+
+    ``next_index`` is the table sample the next 1/rate_hz frame plays;
+    ``pulse_us`` the widths (µs) of the current frame, one per joint;
+    ``frames`` counts servo frames since boot.
+    """
+
+    mode: str
+    source: str
+    rate_hz: int
+    length: int
+    crc16: int
+    next_index: int
+    frames: int
+    uploading: bool
+    upload_received: int
+    bad_frames: int
+    uart_overruns: int
+    reset_flags: int
+    pulse_us: tuple[int, ...]
+
+    @classmethod
+    def from_payload(cls, data: bytes) -> BoardStatus:
+        """Parse the ACK payload of STATUS (after the echoed request type)."""
+        head = struct.Struct("<BBBHHHIBHHHB")
+        if len(data) < head.size or (len(data) - head.size) % 2:
+            raise FrameError(f"STATUS reply of {len(data)} bytes is malformed")
+        (mode, src, rate, length, crc, index, frames, up, received, bad, overruns,
+         flags) = head.unpack_from(data)
+        pulses = struct.unpack_from(f"<{(len(data) - head.size) // 2}H", data, head.size)
+        return cls(
+            mode=MODE_NAMES.get(mode, str(mode)),
+            source=SOURCE_NAMES.get(src, str(src)),
+            rate_hz=rate,
+            length=length,
+            crc16=crc,
+            next_index=index,
+            frames=frames,
+            uploading=bool(up),
+            upload_received=received,
+            bad_frames=bad,
+            uart_overruns=overruns,
+            reset_flags=flags,
+            pulse_us=tuple(pulses),
+        )
