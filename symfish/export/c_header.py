@@ -33,6 +33,11 @@ model's order. ``SYMFISH_TABLE_CRC16`` is :attr:`SetpointTable.crc16`
 rate must be a whole number of Hz (the firmware's timer runs on integer Hz).
 Every row ends with a comma (valid C). Text from metadata is sanitised so it
 cannot end the comment.
+
+Size: avr-gcc refuses any single object over 32767 bytes (16-bit ``size_t``),
+i.e. more than 16383 setpoints (``length × joints``), on the ATmega328P and the
+ATmega2560 alike; the writer refuses such a table up front with that reason
+(``max_bytes=None`` lifts the check, e.g. for a host-only build).
 """
 
 from __future__ import annotations
@@ -76,10 +81,27 @@ def _c_list(values: Iterable[int]) -> str:
     return "{" + ", ".join(str(int(v)) for v in values) + "}"
 
 
-def table_to_c_header(table: SetpointTable) -> str:
-    """The C header text of ``table`` (format above; deterministic)."""
+def _check_size(table: SetpointTable, max_bytes: int | None) -> None:
+    size = 2 * table.length * table.joints
+    if max_bytes is not None and size > max_bytes:
+        raise ExportError(
+            "setpoint table too large for one AVR array; nothing written",
+            [Problem("2 bytes × length × joints", size,
+                     f"<= {max_bytes} bytes (avr-gcc's object limit): at most "
+                     f"{max_bytes // (2 * table.joints)} samples of {table.joints} joints; "
+                     "lower the rate or the duration, or pass max_bytes=None for a host build")],
+        )
+
+
+def table_to_c_header(table: SetpointTable, *,
+                      max_bytes: int | None = AVR_MAX_OBJECT_BYTES) -> str:
+    """The C header text of ``table`` (format above; deterministic).
+
+    Refuses a table whose ``symfish_table`` would exceed ``max_bytes`` bytes.
+    """
     check_writable(table)
     rate = _integer_rate(table)
+    _check_size(table, max_bytes)
     model = _comment_safe(model_summary(table.metadata, digits=16))
     wave = _comment_safe(wave_summary(table.metadata))
     rows = np.asarray(table.pulses_us).astype(np.int64).tolist()
@@ -113,7 +135,8 @@ def table_to_c_header(table: SetpointTable) -> str:
     )
 
 
-def write_c_header(table: SetpointTable, path: str | os.PathLike[str]) -> Path:
+def write_c_header(table: SetpointTable, path: str | os.PathLike[str], *,
+                   max_bytes: int | None = AVR_MAX_OBJECT_BYTES) -> Path:
     """Write ``table`` as a C header, atomically; nothing is written if a check fails."""
     check_writable(table, path)
-    return atomic_write_text(path, table_to_c_header(table))
+    return atomic_write_text(path, table_to_c_header(table, max_bytes=max_bytes))

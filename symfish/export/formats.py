@@ -15,6 +15,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from symfish.errors import ExportError, Problem
 from symfish.export.c_header import table_to_c_header, write_c_header
@@ -41,12 +42,12 @@ __all__ = [
 FORMATS: dict[str, str] = {".csv": "csv", ".json": "json", ".h": "h"}
 """File suffix → format name."""
 
-_RENDER: dict[str, Callable[[SetpointTable], str]] = {
+_RENDER: dict[str, Callable[..., str]] = {
     "csv": table_to_csv,
     "json": table_to_json,
     "h": table_to_c_header,
 }
-_WRITE: dict[str, Callable[[SetpointTable, str | os.PathLike[str]], Path]] = {
+_WRITE: dict[str, Callable[..., Path]] = {
     "csv": write_csv,
     "json": write_json,
     "h": write_c_header,
@@ -73,14 +74,22 @@ def format_for_path(path: str | os.PathLike[str], fmt: str | None = None) -> str
     return FORMATS[suffix]
 
 
-def render_table(table: SetpointTable, fmt: str) -> str:
-    """The text of ``table`` in format ``fmt`` ("csv", "json" or "h"), checked first."""
-    return _RENDER[format_for_path("", fmt)](table)
+def render_table(table: SetpointTable, fmt: str, **options: Any) -> str:
+    """The text of ``table`` in format ``fmt`` ("csv", "json" or "h"), checked first.
+
+    ``options`` go to the format's renderer: ``angles=False`` (CSV),
+    ``max_bytes=None`` (C header).
+    """
+    return _RENDER[format_for_path("", fmt)](table, **options)
 
 
-def write_table(table: SetpointTable, path: str | os.PathLike[str], fmt: str | None = None) -> Path:
-    """Write ``table`` to ``path`` in ``fmt`` or the format its suffix names; return the path."""
-    return _WRITE[format_for_path(path, fmt)](table, path)
+def write_table(table: SetpointTable, path: str | os.PathLike[str], fmt: str | None = None,
+                **options: Any) -> Path:
+    """Write ``table`` to ``path`` in ``fmt`` or the format its suffix names; return the path.
+
+    ``options`` as for :func:`render_table`.
+    """
+    return _WRITE[format_for_path(path, fmt)](table, path, **options)
 
 
 def read_table(path: str | os.PathLike[str], fmt: str | None = None) -> SetpointTable:

@@ -108,3 +108,18 @@ def test_three_joint_header_compiles(tmp_path: Path) -> None:
     path = write_table(build_table(model, angles, 20.0, metadata={"wave": WAVE}), tmp_path / "t.h")
     _run([GCC, "-fsyntax-only", "-x", "c", str(path)], tmp_path)  # type: ignore[list-item]
     assert "#define SYMFISH_TABLE_JOINTS 3\n" in path.read_text()
+
+
+def test_table_too_big_for_avr_refused_unless_lifted(paper_fish: FishModel, tmp_path: Path) -> None:
+    from symfish.errors import ExportError
+
+    big = build_table(paper_fish, np.zeros((8192, 2)), 50.0)      # 32768 bytes
+    with pytest.raises(ExportError, match="too large") as err:
+        write_table(big, tmp_path / "big.h")
+    assert "8191 samples" in str(err.value)
+    assert not (tmp_path / "big.h").exists()
+    write_table(big, tmp_path / "big.h", max_bytes=None)
+    fits = build_table(paper_fish, np.zeros((8191, 2)), 50.0)
+    path = write_table(fits, tmp_path / "fits.h")
+    if AVR_GCC is not None:
+        _run([AVR_GCC, "-mmcu=atmega2560", "-fsyntax-only", "-x", "c", str(path)], tmp_path)
