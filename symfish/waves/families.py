@@ -12,8 +12,8 @@ metres; k (rad/m) ≥ 0, f (Hz) > 0.
 
 Departures from the paper (each also in the family's ``doc``):
 
-- ``oscillating-sine`` is a standing wave; it is registered with the tailward
-  convention, so both directions give ``(c1 x + c2 x²) sin(2πft)`` exactly.
+- ``oscillating-sine`` is a standing wave, registered with the ``"standing"``
+  convention: both directions give ``(c1 x + c2 x²) sin(2πft)`` exactly.
 - ``sinc`` (eq 12) reads "sinc" as ``sinc(φ) = sin φ/φ`` of the phase: bounded
   by the envelope, smooth, removable limit 1 at φ = 0 (a pulse travelling at
   c = 2πf/k, decaying away from it — not periodic). At the nose it equals the
@@ -157,7 +157,7 @@ def _nonzero_norm(*names: str) -> Any:
 
 def _register_builtins() -> tuple[str, ...]:
     table = [
-        ("oscillating-sine", oscillating_sine, (C1, C2, F), "tailward", None),
+        ("oscillating-sine", oscillating_sine, (C1, C2, F), "standing", None),
         ("lh-quadratic", lh_quadratic, (C1, C2, K, F), "paper", None),
         ("lh-cubic", lh_cubic, (C1, C2, C3, K, F), "paper", None),
         ("nurb-norm-quadratic", nurb_norm_quadratic, (C1, C2, K, F), "paper",

@@ -11,7 +11,8 @@ converted once, at build time, into its polynomial pieces per knot span; the
 pieces are then written in CasADi operations so that the same envelope works
 with numbers, SX and MX and is differentiable (numerator and denominator are
 the homogeneous-coordinate splines). ``casadi.bspline`` would be the other
-library route but is MX-only. Outside [0, 1] u is clamped to the nearest end.
+library route but is MX-only. Outside [0, 1] u is clamped to the nearest end (derivatives at x = 0 and
+x = L are the one-sided ones from inside the body).
 
 The wave is ``h = A(x/L) · sin(kx + 2πft)`` (paper convention; symfish's
 default evaluates it tailward, see :mod:`symfish.waves.families`).
@@ -101,7 +102,9 @@ def nurbs_envelope(u: Any, P: Sequence[Any], w: Sequence[Any], degree: int) -> A
                         [Problem("w", len(w), f"{len(P)} weights, one per control value")])
     knots = clamped_uniform_knots(len(P), degree)
     starts, pieces = _pieces(tuple(knots), degree)
-    uc = ca.fmin(ca.fmax(u, 0.0), 1.0)
+    # if_else, not fmin/fmax: at u = 0 and u = 1 exactly, AD must give the inside
+    # derivative (fmin/fmax split a tie's derivative in half).
+    uc = ca.if_else(u > 1.0, 1.0, ca.if_else(u < 0.0, 0.0, u))
     num = _spline(uc, [wi * pi for wi, pi in zip(w, P, strict=True)], starts, pieces)
     den = _spline(uc, list(w), starts, pieces)
     return num / den

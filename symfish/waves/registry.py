@@ -15,7 +15,7 @@ body length (m). The same builder serves
 ``convention`` says which way the builder's wave travels as written:
 ``"paper"`` (phase ``kx + 2πft``, toward −x, as printed in the paper) or
 ``"tailward"`` (phase ``kx − 2πft``). Asking for the other direction evaluates
-the builder at ``−t``.
+the builder at ``−t``. ``"standing"`` families ignore the direction.
 """
 
 from __future__ import annotations
@@ -156,7 +156,7 @@ class Family:
                             [Problem("direction", direction, f"one of {DIRECTIONS}")])
         if not isinstance(p, Mapping):
             p = {name: p[i] for i, name in enumerate(self.param_names)}
-        t_eff = t if direction == self.convention else -t
+        t_eff = t if self.convention in (direction, "standing") else -t
         return self.builder(x, t_eff, p, L)
 
     def function(self, direction: str = "tailward") -> ca.Function:
@@ -185,7 +185,7 @@ class Family:
                 f = f.slice(f.name() + "_h", [0, 1, 2, 3], [0])
             xb, tb = ca.SX.sym("x", 1, _BLOCK), ca.SX.sym("t", 1, _BLOCK)
             pb, Lb = ca.SX.sym("p", len(self.params)), ca.SX.sym("L")
-            block = ca.Function("block", [xb, tb, pb, Lb], f.map(_BLOCK)(xb, tb, pb, Lb))
+            block = ca.Function("block", [xb, tb, pb, Lb], f.map(_BLOCK).call([xb, tb, pb, Lb]))
             self._cache[key] = block.expand().map(
                 f.name() + "_chunk", "serial", _CHUNK_BLOCKS, [2, 3], [])
         return self._cache[key]
@@ -253,9 +253,9 @@ def register_family(
         raise WaveError("a wave family needs a non-empty name", [Problem("name", name, "str")])
     if name in _REGISTRY and not replace:
         raise WaveError(f"wave family {name!r} is already registered (pass replace=True)")
-    if convention not in DIRECTIONS:
+    if convention not in (*DIRECTIONS, "standing"):
         raise WaveError(f"wave family {name!r}: unknown convention",
-                        [Problem("convention", convention, f"one of {DIRECTIONS}")])
+                        [Problem("convention", convention, "'tailward', 'paper' or 'standing'")])
     specs = tuple(_as_spec(p) for p in params)
     names = [s.name for s in specs]
     if len(set(names)) != len(names) or {"x", "t", "L"} & set(names):
@@ -263,8 +263,7 @@ def register_family(
                         [Problem("params", names, "unique names other than x, t, L")])
     fam = Family(name, builder, specs, dict(defaults or {}), convention, doc, check)
     try:
-        h = fam.expr(ca.SX.sym("x"), ca.SX.sym("t"), ca.SX.sym("p", len(specs)), ca.SX.sym("L"),
-                     convention)
+        h = fam.expr(ca.SX.sym("x"), ca.SX.sym("t"), ca.SX.sym("p", len(specs)), ca.SX.sym("L"))
         ok = isinstance(h, (ca.SX, ca.MX, float, int)) and ca.SX(h).shape == (1, 1)
     except Exception as exc:  # a user builder can fail in any way: report it
         raise WaveError(f"wave family {name!r}: builder failed on CasADi symbols: {exc}") from exc
