@@ -11,8 +11,8 @@ converted once, at build time, into its polynomial pieces per knot span; the
 pieces are then written in CasADi operations so that the same envelope works
 with numbers, SX and MX and is differentiable (numerator and denominator are
 the homogeneous-coordinate splines). ``casadi.bspline`` would be the other
-library route but is MX-only. Outside [0, 1] u is clamped to the nearest end (derivatives at x = 0 and
-x = L are the one-sided ones from inside the body).
+library route but is MX-only. Outside [0, 1] u is clamped to the nearest end
+(derivatives at x = 0 and x = L are the one-sided ones from inside the body).
 
 The wave is ``h = A(x/L) · sin(kx + 2πft)`` (paper convention; symfish's
 default evaluates it tailward, see :mod:`symfish.waves.families`).

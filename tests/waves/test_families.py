@@ -54,7 +54,8 @@ REFERENCE = {
     "dirichlet-literal": lambda x, t, p: quad(x, p) * np.sin(p["N"] * phase(x, t, p))
     * reg(p["N"] * np.sin(2 * math.pi * p["f"] * t), p["eps"]),
     "dirichlet-damped": lambda x, t, p: np.sin(phase(x, t, p))
-    / np.sqrt(quad(x, p) ** 2 + p["eps_x"] ** 2) * reg(np.sin(2 * math.pi * p["f"] * t), p["eps_t"]),
+    / np.sqrt(quad(x, p) ** 2 + p["eps_x"] ** 2)
+    * reg(np.sin(2 * math.pi * p["f"] * t), p["eps_t"]),
     "anguilliform": lambda x, t, p: quad(x, p) * np.exp(p["alpha"] * (x / L - 1))
     * np.sin(phase(x, t, p)),
 }
