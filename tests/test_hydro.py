@@ -1,0 +1,97 @@
+"""Hydrodynamic generalised forces: hand-computed cases and virtual work."""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from symfish.compile import compile_dynamics
+from symfish.derive import derive_dynamics
+from symfish.hydro import HydroOptions, build_hydro, build_hydro_terms, trailing_edge_mass
+from symfish.model import load_model
+
+EPS = 1e-9  # tiny |v| regularisation so closed forms hold to ~1e-9
+
+
+@pytest.fixture(scope="module")
+def fish():
+    model = load_model("paper_fish")
+    dyn = compile_dynamics(derive_dynamics(model))
+    return model, dyn
+
+
+def test_named_function(fish):
+    model, dyn = fish
+    f = build_hydro(model, dyn)
+    assert f.name() == "hydro_forces"
+    assert f.name_in() == ["q", "dq"] and f.name_out() == ["Q"]
+    assert np.allclose(np.array(f(np.zeros(5), np.zeros(5))), 0.0)
+
+
+def test_forward_translation_is_skin_friction_only(fish):
+    model, dyn = fish
+    f = build_hydro(model, dyn, HydroOptions(eps_m_s=EPS))
+    U, w = 0.2, model.water
+    Q = np.array(f(np.zeros(5), np.array([U, 0, 0, 0, 0]))).ravel()
+    expect = -0.5 * w.density_kg_m3 * w.friction_coefficient * math.pi * U**2 * sum(
+        link.span_m * link.length_m for link in model.links)
+    assert Q[0] == pytest.approx(expect, rel=1e-9)
+    assert np.allclose(Q[1:], 0.0, atol=1e-12)
+
+
+def test_lateral_translation_drag_and_trailing_edge(fish):
+    model, dyn = fish
+    f = build_hydro_terms(model, dyn, HydroOptions(eps_m_s=EPS))
+    V, w = 0.1, model.water
+    outs = f(np.zeros(5), np.array([0, V, 0, 0, 0]))
+    Q_te, Q_drag, Q_fric, F_te, power = (np.array(a).ravel() for a in outs)
+    expect_y = -0.5 * w.density_kg_m3 * w.drag_coefficient * V**2 * sum(
+        link.span_m * link.length_m for link in model.links)
+    assert Q_drag[1] == pytest.approx(expect_y, rel=1e-9)
+    assert np.allclose(Q_fric, 0.0, atol=1e-12)
+    # shed momentum: ½ m w² along the headward tangent, applied at the tail tip
+    assert F_te[0] == pytest.approx(0.5 * trailing_edge_mass(model) * V**2, rel=1e-9)
+    assert F_te[1] == pytest.approx(0.0, abs=1e-12)
+    tip_y_moment = 0.0  # the tip lies on the x axis: the forward force has no yaw moment
+    assert Q_te[2] == pytest.approx(tip_y_moment, abs=1e-12)
+    assert power < 0.0
+
+
+def test_virtual_work_matches_point_forces(fish):
+    """Qᵀ δq equals Σ F·δp with δp from finite differences of the link poses."""
+    model, dyn = fish
+    f = build_hydro_terms(model, dyn, HydroOptions(trailing_edge=True, drag=False, friction=False))
+    rng = np.random.default_rng(1)
+    q, dq = rng.normal(size=5) * 0.3, rng.normal(size=5) * 0.3
+    Q_te, *_rest = f(q, dq)
+    F_te = np.array(_rest[2]).ravel()
+
+    def tip(qq):
+        _o, R, _c, centre = (np.array(a) for a in dyn.link_poses(qq))
+        return centre[:, -1] - R[:, 6] * model.links[-1].length_m / 2
+
+    dqv = rng.normal(size=5)
+    h = 1e-6
+    dp = (tip(q + h * dqv) - tip(q - h * dqv)) / (2 * h)
+    assert float(np.array(Q_te).ravel() @ dqv) == pytest.approx(float(F_te @ dp), rel=1e-6)
+
+
+def test_resistive_power_is_dissipative(fish):
+    model, dyn = fish
+    f = build_hydro_terms(model, dyn, HydroOptions(trailing_edge=False))
+    rng = np.random.default_rng(2)
+    for _ in range(20):
+        q, dq = rng.normal(size=5), rng.normal(size=5)
+        assert float(f(q, dq)[4]) <= 0.0
+
+
+def test_smooth_for_the_optimiser(fish):
+    model, dyn = fish
+    f = build_hydro(model, dyn)
+    q, dq = ca.SX.sym("q", 5), ca.SX.sym("dq", 5)
+    J = ca.Function("J", [q, dq], [ca.jacobian(f(q, dq), dq)])
+    out = np.array(J(np.zeros(5), np.zeros(5)))
+    assert np.isfinite(out).all()
