@@ -1,0 +1,94 @@
+"""From a model to compiled dynamics, with C export and a cross-process JIT cache.
+
+* :func:`build_dynamics` — derive (SymEngine) and compile (CasADi SX); memoised
+  per process by the model's SHA-256.
+* :func:`write_codegen` — the C code of every named function into
+  ``codegen/generated/<model>/`` (deterministic bytes; checked in for the
+  bundled models).
+* :func:`jit_dynamics` — the same functions from a cached shared library: the
+  first call compiles (~0.2 s), later processes load it without deriving
+  again (a few ms), keyed by the model file's hash, symfish's and CasADi's
+  versions.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import casadi as ca
+
+from symfish import __version__
+from symfish.compile.cache import build_library, cache_dir, generate_c, load_external
+from symfish.compile.functions import FUNCTION_NAMES, Dynamics, compile_dynamics
+from symfish.derive.dynamics import derive_dynamics
+from symfish.model import FishModel
+
+__all__ = ["build_dynamics", "write_codegen", "jit_dynamics", "codegen_files"]
+
+_MEMO: dict[tuple[str, str, bool], Dynamics] = {}
+
+
+def _key(model: FishModel, water: bool) -> tuple[str, str, bool]:
+    return (model.name, model.sha256 or repr(model), water)
+
+
+def build_dynamics(model: FishModel, water: bool = True) -> Dynamics:
+    """Derive and compile ``model`` (memoised); ``water=False`` drops added mass and buoyancy."""
+    key = _key(model, water)
+    if key not in _MEMO:
+        _MEMO[key] = compile_dynamics(derive_dynamics(model, water=water))
+    return _MEMO[key]
+
+
+def codegen_files(dyn: Dynamics) -> dict[str, str]:
+    """File name → text of the generated C source and header for ``dyn``."""
+    cg = ca.CodeGenerator(f"{dyn.model_name}.c", {"with_header": True, "verbose": False})
+    for name in FUNCTION_NAMES:
+        cg.add(dyn.functions[name])
+    with tempfile.TemporaryDirectory() as tmp:
+        cg.generate(tmp + os.sep)
+        return {p.name: p.read_text() for p in sorted(Path(tmp).iterdir())}
+
+
+def write_codegen(dyn: Dynamics, folder: str | Path) -> list[Path]:
+    """Write the C source + header into ``folder/<model>/`` atomically; return the paths."""
+    target = Path(folder) / dyn.model_name
+    target.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, text in codegen_files(dyn).items():
+        path = target / name
+        tmp = path.with_suffix(path.suffix + ".tmp")
+        tmp.write_text(text)
+        os.replace(tmp, path)
+        written.append(path)
+    return written
+
+
+def _jit_stem(model: FishModel, water: bool) -> str:
+    ident = f"{model.sha256}|{water}|{__version__}|{ca.__version__}"
+    return f"{model.name}-{hashlib.sha256(ident.encode()).hexdigest()[:16]}"
+
+
+def jit_dynamics(model: FishModel, water: bool = True) -> tuple[Dynamics, bool]:
+    """Compiled-C dynamics from the cache; returns ``(dynamics, was_cached)``."""
+    stem = _jit_stem(model, water)
+    manifest = cache_dir() / f"{stem}.json"
+    if manifest.is_file():
+        meta = json.loads(manifest.read_text())
+        library = Path(meta["library"])
+        if library.is_file():
+            fns = load_external(FUNCTION_NAMES, library)
+            return Dynamics(meta["model"], meta["base"], tuple(meta["names"]), meta["n_joints"], fns), True
+    dyn = build_dynamics(model, water)
+    library = build_library(generate_c([dyn.functions[n] for n in FUNCTION_NAMES]), stem)
+    meta = {"model": dyn.model_name, "base": dyn.base, "names": list(dyn.names),
+            "n_joints": dyn.n_joints, "library": str(library)}
+    tmp = manifest.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(meta, indent=1, sort_keys=True))
+    os.replace(tmp, manifest)
+    fns = load_external(FUNCTION_NAMES, library)
+    return Dynamics(dyn.model_name, dyn.base, dyn.names, dyn.n_joints, fns), False
