@@ -132,12 +132,11 @@ def _int_tuple(text: str, key: str, source: str) -> tuple[int, ...]:
 
 
 def _parse_rows(lines: list[str], first: int, source: str, n_cols: int) -> np.ndarray:
-    rows = [ln for ln in lines[first:] if ln.strip()]
     try:
-        data = np.array([[float(v) for v in ln.split(",")] for ln in rows], dtype=float)
+        data = np.loadtxt(lines[first:], delimiter=",", dtype=float, ndmin=2)
     except ValueError as exc:
-        raise _fail(source, first + 1, f"non-numeric value ({exc})", None, "numbers") from None
-    if data.ndim != 2 or data.shape[1] != n_cols:
+        raise _fail(source, first + 1, f"bad row ({exc})", None, f"{n_cols} numbers") from None
+    if data.shape[1] != n_cols:
         raise _fail(source, first + 1, "wrong number of columns", data.shape, f"{n_cols} columns")
     return data
 
