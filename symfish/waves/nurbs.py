@@ -27,14 +27,13 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
-from scipy.interpolate import BSpline, PPoly
+from scipy.interpolate import BSpline, PPoly, make_lsq_spline
 
 from symfish.errors import Problem, WaveError
 from symfish.waves.registry import Family, ParamSpec, register_family
 
 __all__ = [
     "clamped_uniform_knots",
-    "greville_abscissae",
     "nurbs_envelope",
     "register_nurbs_family",
 ]
@@ -47,12 +46,6 @@ def clamped_uniform_knots(n_points: int, degree: int) -> np.ndarray:
                         [Problem("n_points", n_points, f">= degree + 1 = {degree + 1}")])
     inner = np.linspace(0.0, 1.0, n_points - degree + 1)[1:-1]
     return np.concatenate([np.zeros(degree + 1), inner, np.ones(degree + 1)])
-
-
-def greville_abscissae(knots: np.ndarray, degree: int) -> np.ndarray:
-    """Greville points (mean of ``degree`` consecutive inner knots), one per basis."""
-    n = len(knots) - degree - 1
-    return np.array([knots[i + 1:i + 1 + degree].mean() for i in range(n)])
 
 
 @lru_cache(maxsize=64)
@@ -111,10 +104,16 @@ def nurbs_envelope(u: Any, P: Sequence[Any], w: Sequence[Any], degree: int) -> A
 
 
 def _videler_hess_defaults(n_points: int, degree: int, L: float = 0.45) -> dict[str, float]:
-    """Control values on a Videler–Hess envelope a/L = 0.02 − 0.08u + 0.16u² (L = 0.45 m)."""
-    xi = greville_abscissae(clamped_uniform_knots(n_points, degree), degree)
-    amp = L * (0.02 - 0.08 * xi + 0.16 * xi**2)
-    out = {f"P{i}": round(float(a), 6) for i, a in enumerate(amp)}
+    """Control values (weights 1) of the Videler–Hess envelope a/L = 0.02 − 0.08u + 0.16u².
+
+    Least-squares fit (SciPy ``make_lsq_spline``) on the family's knots; for
+    degree ≥ 2 the spline space contains the quadratic, so the fit is exact.
+    L = 0.45 m (the bundled paper fish).
+    """
+    knots = clamped_uniform_knots(n_points, degree)
+    u = np.linspace(0.0, 1.0, 8 * n_points)
+    amp = make_lsq_spline(u, L * (0.02 - 0.08 * u + 0.16 * u**2), knots, k=degree).c
+    out = {f"P{i}": round(float(a), 9) for i, a in enumerate(amp)}
     out.update({f"w{i}": 1.0 for i in range(n_points)})
     return out
 
@@ -125,8 +124,8 @@ def register_nurbs_family(name: str, degree: int, n_points: int,
     """Register ``name``: h = A(x/L) sin(kx + 2πft), A a degree-p NURBS of n_points.
 
     Parameters ``P0..P{n-1}`` (m), ``w0..w{n-1}`` (> 0), ``k`` (rad/m), ``f``
-    (Hz). Default control values follow a Videler–Hess envelope of a 0.45 m
-    fish, weights 1, f = 1.1 Hz; k has no default.
+    (Hz). Default control values reproduce the Videler–Hess envelope of a
+    0.45 m fish (weights 1, degree >= 2), f = 1.1 Hz; k has no default.
     """
     clamped_uniform_knots(n_points, degree)  # validates degree / count
 
