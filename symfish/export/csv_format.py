@@ -195,7 +195,12 @@ def _verify(table: SetpointTable, fields: dict[str, str], t_s: np.ndarray, sourc
 
 
 def read_csv(path: str | os.PathLike[str]) -> SetpointTable:
-    """Read a table written by :func:`write_csv`; :class:`ExportError` if invalid."""
+    """Read a table written by :func:`write_csv`; :class:`ExportError` if invalid.
+
+    The CRC-16, sha256, sample count and times are verified; the servo limits
+    are not (call ``table.check_limits()`` before use, as the uploader does),
+    so a bad file can still be inspected.
+    """
     try:
         text = Path(path).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:

@@ -134,7 +134,11 @@ def parse_json(text: str, source: str = "<json>") -> SetpointTable:
 
 
 def read_json(path: str | os.PathLike[str]) -> SetpointTable:
-    """Read a table written by :func:`write_json`; :class:`ExportError` if invalid."""
+    """Read a table written by :func:`write_json`; :class:`ExportError` if invalid.
+
+    The CRC-16, sha256 and length are verified; the servo limits are not (call
+    ``table.check_limits()`` before use, as the uploader does).
+    """
     try:
         text = Path(path).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
