@@ -1,8 +1,8 @@
 """Frames of the symfish serial link (host side of codegen/firmware/src/protocol.h).
 
 On the wire a frame is ``COBS(raw) 0x00`` with
-``raw = seq:u8 type:u8 payload crc:u16le`` and ``crc`` the CRC-16/XMODEM of
-``seq``, ``type`` and ``payload`` (:func:`binascii.crc_hqx`, the board uses
+``raw = seq:u8 type:u8 len:u8 payload crc:u16le`` and ``crc`` the
+CRC-16/XMODEM of everything before it (:func:`binascii.crc_hqx`, the board uses
 avr-libc ``_crc_xmodem_update``). Every request is answered with ACK or NAK
 carrying the request's ``seq``; the reply payload starts with the request type,
 a NAK adds ``reason:u8 detail:u16le``. Pulse widths are in microseconds.
@@ -41,7 +41,7 @@ PROTO_VERSION = 1
 MAX_PAYLOAD = 66
 MAX_CHUNK_VALUES = 32
 SEQ_UNSOLICITED = 0xFF
-_MAX_RAW = 2 + MAX_PAYLOAD + 2
+_MAX_RAW = 3 + MAX_PAYLOAD + 2
 
 
 class MsgType(IntEnum):
@@ -121,7 +121,7 @@ def encode_frame(frame: Frame) -> bytes:
         raise FrameError(f"seq {frame.seq} / type {frame.type} do not fit one byte")
     if len(frame.payload) > MAX_PAYLOAD:
         raise FrameError(f"payload of {len(frame.payload)} bytes exceeds {MAX_PAYLOAD}")
-    body = bytes([frame.seq, frame.type]) + frame.payload
+    body = bytes([frame.seq, frame.type, len(frame.payload)]) + frame.payload
     raw = body + struct.pack("<H", binascii.crc_hqx(body, 0))
     return cobs.encode(raw) + b"\x00"
 
@@ -140,12 +140,14 @@ def decode_frame(data: bytes) -> Frame:
         raw = cobs.decode(data)
     except cobs.DecodeError as exc:
         raise FrameError(f"COBS decoding failed: {exc}") from None
-    if not 4 <= len(raw) <= _MAX_RAW:
-        raise FrameError(f"decoded frame of {len(raw)} bytes, allowed 4..{_MAX_RAW}")
+    if not 5 <= len(raw) <= _MAX_RAW:
+        raise FrameError(f"decoded frame of {len(raw)} bytes, allowed 5..{_MAX_RAW}")
+    if raw[2] != len(raw) - 5:
+        raise FrameError(f"length byte {raw[2]} but {len(raw) - 5} payload bytes")
     (crc,) = struct.unpack("<H", raw[-2:])
     if binascii.crc_hqx(raw[:-2], 0) != crc:
         raise FrameError("CRC-16 mismatch")
-    return Frame(seq=raw[0], type=raw[1], payload=bytes(raw[2:-2]))
+    return Frame(seq=raw[0], type=raw[1], payload=bytes(raw[3:-2]))
 
 
 class FrameSplitter:

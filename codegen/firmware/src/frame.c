@@ -38,15 +38,15 @@ int8_t frame_decode(const uint8_t *enc, uint8_t n, frame_t *out)
             raw[r++] = 0;
         }
     }
-    if (r < 4)
+    if (r < 5 || raw[2] != r - 5)
         return FRAME_BAD;
     uint16_t want = (uint16_t)(raw[r - 2] | ((uint16_t)raw[r - 1] << 8));
     if (frame_crc(0, raw, (uint16_t)(r - 2)) != want)
         return FRAME_BAD;
     out->seq = raw[0];
     out->type = raw[1];
-    out->len = (uint8_t)(r - 4);
-    memcpy(out->payload, raw + 2, out->len);
+    out->len = raw[2];
+    memcpy(out->payload, raw + 3, out->len);
     return FRAME_OK;
 }
 
@@ -76,11 +76,12 @@ uint8_t frame_encode(uint8_t seq, uint8_t type, const uint8_t *payload,
         len = SYMFISH_MAX_PAYLOAD;
     raw[0] = seq;
     raw[1] = type;
-    memcpy(raw + 2, payload, len);
-    uint16_t crc = frame_crc(0, raw, (uint16_t)(len + 2));
-    raw[len + 2] = (uint8_t)crc;
-    raw[len + 3] = (uint8_t)(crc >> 8);
-    uint8_t n = (uint8_t)(len + 4), o = 1, code_at = 0, code = 1;
+    raw[2] = len;
+    memcpy(raw + 3, payload, len);
+    uint16_t crc = frame_crc(0, raw, (uint16_t)(len + 3));
+    raw[len + 3] = (uint8_t)crc;
+    raw[len + 4] = (uint8_t)(crc >> 8);
+    uint8_t n = (uint8_t)(len + 5), o = 1, code_at = 0, code = 1;
     for (uint8_t i = 0; i < n; i++) {
         if (raw[i] == 0) {
             out[code_at] = code;

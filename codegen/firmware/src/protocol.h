@@ -1,8 +1,10 @@
 /* symfish link protocol: constants shared by the firmware and its host build.
  *
  * Wire format (both directions): COBS(raw) 0x00, where
- *   raw = seq:u8 type:u8 payload[0..SYMFISH_MAX_PAYLOAD] crc:u16le
- * and crc = CRC-16/XMODEM (poly 0x1021, init 0) over seq, type and payload.
+ *   raw = seq:u8 type:u8 len:u8 payload[len] crc:u16le
+ * and crc = CRC-16/XMODEM (poly 0x1021, init 0) over seq, type, len and
+ * payload. The length byte makes truncated or spliced frames fail for sure,
+ * not only with the CRC's 2^-16 chance; noise passes both with ~2^-24.
  * Every request is answered by ACK or NAK with the request's seq; the first
  * reply payload byte is the request type. NAK adds reason:u8 detail:u16le.
  * Keep in step with symfish/link/protocol.py.
@@ -16,7 +18,7 @@
 
 #define SYMFISH_MAX_PAYLOAD 66u   /* chunk: offset u16 + 32 samples u16 */
 #define SYMFISH_MAX_CHUNK_VALUES 32u
-#define SYMFISH_RAW_MAX (2u + SYMFISH_MAX_PAYLOAD + 2u)
+#define SYMFISH_RAW_MAX (3u + SYMFISH_MAX_PAYLOAD + 2u)
 #define SYMFISH_ENC_MAX (SYMFISH_RAW_MAX + 2u)
 #define SYMFISH_SEQ_UNSOLICITED 0xFFu
 

@@ -1,0 +1,71 @@
+"""Pulses in simavr: the compiled-in table, exact widths, 50 Hz frames, neutral boot."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from fw_helpers import CYCLES_PER_US, make, match_cyclic, sine_table, steady_widths, write_header
+
+from symfish.link.simulator import run_sim
+
+FRAME_CYCLES = 16_000_000 // 50
+MCUS = ["atmega328p", "atmega2560"]
+
+
+@pytest.mark.parametrize("mcu", MCUS)
+def test_pulses_play_the_compiled_table_exactly(fw, mcu):
+    rec = run_sim(fw.harness, fw.elf(mcu), mcu, seconds=3.0)
+    pulses = fw.table.pulses_us
+    for j in range(fw.table.joints):
+        widths = steady_widths(rec, j, skip=0)
+        assert len(widths) >= 145  # 3 s at 50 Hz
+        # sample i plays in frame i, from the first frame on, error 0 µs
+        expect = pulses[np.arange(len(widths)) % len(pulses), j]
+        assert np.max(np.abs(widths - expect)) <= 1.0
+        assert np.array_equal(widths, expect)
+
+
+@pytest.mark.parametrize("mcu", MCUS)
+def test_frames_are_50_hz_and_channels_staggered(fw, mcu):
+    rec = run_sim(fw.harness, fw.elf(mcu), mcu, seconds=2.0)
+    rises0, rises1 = rec.pulses[0][:, 0], rec.pulses[1][:, 0]
+    assert np.all(np.diff(rises0) == FRAME_CYCLES)
+    assert np.all(np.diff(rises1) == FRAME_CYCLES)
+    n = min(len(rises0), len(rises1))
+    assert np.all(rises1[:n] - rises0[:n] == 2500 * CYCLES_PER_US)
+
+
+@pytest.mark.parametrize("mcu", MCUS)
+def test_boots_to_neutral_without_a_table(fw, mcu):
+    rec = run_sim(fw.harness, fw.elf(mcu, notable=True), mcu, seconds=1.0)
+    for j in range(2):
+        widths = steady_widths(rec, j, skip=0)
+        assert len(widths) >= 45
+        assert np.all(widths == 1500)
+        assert np.all(np.diff(rec.pulses[j][:, 0]) == FRAME_CYCLES)
+
+
+def test_table_with_a_bad_crc_is_not_played(tmp_path):
+    table = sine_table(30)
+    header = write_header(table, tmp_path / "bad.h", crc=table.crc16 ^ 0x0101)
+    build = tmp_path / "b"
+    proc = make(build, header, str(build / "atmega328p" / "symfish.elf"), "harness")
+    assert proc.returncode == 0, proc.stderr
+    rec = run_sim(build / "host" / "harness", build / "atmega328p" / "symfish.elf",
+                  "atmega328p", seconds=0.5)
+    assert np.all(steady_widths(rec, 0, skip=0) == 1500)
+    assert np.all(steady_widths(rec, 1, skip=0) == 1500)
+
+
+def test_three_joints_on_mega_and_another_rate(tmp_path):
+    table = sine_table(40, joints=3, rate=80.0)
+    header = write_header(table, tmp_path / "t3.h")
+    build = tmp_path / "b"
+    proc = make(build, header, str(build / "atmega2560" / "symfish.elf"), "harness")
+    assert proc.returncode == 0, proc.stderr
+    rec = run_sim(build / "host" / "harness", build / "atmega2560" / "symfish.elf",
+                  "atmega2560", seconds=1.0)
+    for j in range(3):
+        widths = steady_widths(rec, j, skip=0)
+        assert match_cyclic(widths, table.pulses_us[:, j]) == 0
+        assert np.all(np.diff(rec.pulses[j][:, 0]) == 16_000_000 // 80)
