@@ -22,6 +22,7 @@ __all__ = ["main", "VERBS"]
 VERBS = {
     "derive": "derive",
     "demo": "demo",
+    "upload": "upload",
 }
 
 
