@@ -25,7 +25,8 @@ Departures from the paper (each also in the family's ``doc``):
   ``sin(Nφ)/(N sin 2πft)`` has true poles and lives on as ``dirichlet-literal``
   with ``1/d → d/(d² + ε²)``, d = N sin(2πft).
 - ``dirichlet-damped`` (eq 15) has true poles at x = 0 and sin(2πft) = 0:
-  ``1/(c1 x + c2 x²) → 1/sqrt(d² + eps_x²)`` and ``1/sin(2πft) → s/(s² + eps_t²)``.
+  ``1/(c1 x + c2 x²) → 1/sqrt(d² + eps_x²)`` and ``1/sin(2πft) → s/(s² + eps_t²)``;
+  an amplitude scale ``a`` (m², default 1 = as printed) supplies the missing units.
 - ``anguilliform`` (eq 16) multiplies the printed envelope by the travelling
   sine that the paper's text (not its equation) mentions.
 - ``nurbs-*`` (eq 9) shape the envelope by a rational B-spline (see
@@ -65,12 +66,13 @@ N = ParamSpec("N", "1", "Dirichlet order", lo=1.0, hi=1000.0, integer=True)
 ALPHA = ParamSpec("alpha", "1", "anguilliform growth rate")
 EPS = ParamSpec("eps", "1", "regularisation width of the pole", lo=0.0, lo_open=True)
 EPS_X = ParamSpec("eps_x", "m", "regularisation of 1/(c1 x + c2 x²)", lo=0.0, lo_open=True)
+SCALE = ParamSpec("a", "m^2", "amplitude scale of eq 15 (1: as printed)")
 EPS_T = ParamSpec("eps_t", "1", "regularisation of 1/sin(2πft)", lo=0.0, lo_open=True)
 C_POS = (ParamSpec("c1", "1", lo=0.0), ParamSpec("c2", "1/m", lo=0.0))
 
 DEFAULTS: dict[str, float] = {
     "c1": PUBLISHED_C12[0][0], "c2": PUBLISHED_C12[0][1], "c3": PUBLISHED_C3[0], "f": 1.1,
-    "N": 3.0, "alpha": 2.18, "eps": 0.05, "eps_x": 1e-4, "eps_t": 0.05,
+    "N": 3.0, "alpha": 2.18, "a": 1.0, "eps": 0.05, "eps_x": 1e-4, "eps_t": 0.05,
 }
 
 
@@ -113,30 +115,57 @@ def nurb_norm_cubic(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> Any:
 
 
 def sinc_wave(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> Any:
-    """eq 12 read as (c1 x + c2 x²) · sinc(φ), sinc(φ) = sin φ/φ, limit 1 at φ = 0."""
+    """eq 12 read as (c1 x + c2 x²) · sinc(φ), sinc φ = sin φ/φ (limit 1 at φ = 0).
+
+    Departs from the print (denominator 2πft instead of φ; equal at x = 0):
+    bounded and smooth everywhere, no ε. The printed form is ``sinc-literal``.
+    """
     return _quad(x, p) * sinc(_phase(x, t, p))
 
 
 def sinc_literal(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> Any:
-    """eq 12 as printed, (c1 x + c2 x²) sin φ/(2πft), with 1/d → d/(d² + eps²)."""
+    """eq 12 as printed, (c1 x + c2 x²) sin φ/(2πft), with 1/d → d/(d² + eps²).
+
+    The pole at t = 0 (x ≠ 0) is not removable; the regularisation gives 0 at
+    t = 0, at most 1/(2 eps) times the envelope, and departs from the print by
+    the factor d²/(d² + eps²) (< 1 % once |2πft| > 10 eps). Decays like 1/t.
+    """
     d = 2 * math.pi * p["f"] * t
     return _quad(x, p) * ca.sin(_phase(x, t, p)) * regularised_reciprocal(d, p["eps"])
 
 
 def dirichlet(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> Any:
-    """eq 13–14 read as (c1 x + c2 x²) · sin(Nφ)/(N sin φ), limits ±1 at φ = mπ."""
+    """eq 13–14 read as (c1 x + c2 x²) · sin(Nφ)/(N sin φ), limits ±1 at φ = mπ.
+
+    Departs from the print (denominator N sin(2πft) instead of N sin φ; equal
+    at x = 0): the Dirichlet kernel of the phase, periodic in t, |h| ≤
+    envelope, removable limits only, no ε. N must be an integer (1 gives
+    h = envelope). The printed form is ``dirichlet-literal``.
+    """
     return _quad(x, p) * dirichlet_kernel(_phase(x, t, p), p["N"])
 
 
 def dirichlet_literal(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> Any:
-    """eq 14 as printed, f(x) sin(Nφ)/(N sin 2πft), 1/d → d/(d² + eps²)."""
+    """eq 14 as printed, f(x) sin(Nφ)/(N sin 2πft), 1/d → d/(d² + eps²).
+
+    f(x) = c1 x + c2 x² (eq 13). The poles at sin(2πft) = 0 are not removable
+    (the numerator holds kx); the regularisation gives 0 there and departs
+    from the print by d²/(d² + eps²), d = N sin(2πft).
+    """
     d = p["N"] * ca.sin(2 * math.pi * p["f"] * t)
     return _quad(x, p) * ca.sin(p["N"] * _phase(x, t, p)) * regularised_reciprocal(d, p["eps"])
 
 
 def dirichlet_damped(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> Any:
-    """eq 15: 1/(c1 x + c2 x²) · sin φ/sin(2πft), both poles regularised."""
-    env = regularised_inverse_magnitude(_quad(x, p), p["eps_x"])
+    """eq 15: a/(c1 x + c2 x²) · sin φ/sin(2πft), both poles regularised.
+
+    1/d → 1/sqrt(d² + eps_x²) for the envelope d = c1 x + c2 x² ≥ 0 (finite
+    1/eps_x at the nose) and 1/s → s/(s² + eps_t²) for s = sin(2πft) (0 at
+    the zeros of s). ``a`` (m², default 1: the printed form) fixes the units
+    the print leaves out; with the published coefficients and a = 1 the
+    amplitude is hundreds of metres, so scale ``a`` for a real fish.
+    """
+    env = p["a"] * regularised_inverse_magnitude(_quad(x, p), p["eps_x"])
     s = ca.sin(2 * math.pi * p["f"] * t)
     return env * ca.sin(_phase(x, t, p)) * regularised_reciprocal(s, p["eps_t"])
 
@@ -168,7 +197,7 @@ def _register_builtins() -> tuple[str, ...]:
         ("sinc-literal", sinc_literal, (C1, C2, K, F, EPS), "paper", None),
         ("dirichlet", dirichlet, (C1, C2, K, F, N), "paper", None),
         ("dirichlet-literal", dirichlet_literal, (C1, C2, K, F, N, EPS), "paper", None),
-        ("dirichlet-damped", dirichlet_damped, (*C_POS, K, F, EPS_X, EPS_T), "paper", None),
+        ("dirichlet-damped", dirichlet_damped, (*C_POS, K, F, SCALE, EPS_X, EPS_T), "paper", None),
         ("anguilliform", anguilliform, (C1, C2, K, F, ALPHA), "paper", None),
     ]
     for name, builder, params, convention, check in table:

@@ -53,7 +53,7 @@ REFERENCE = {
     / (p["N"] * np.sin(phase(x, t, p))),
     "dirichlet-literal": lambda x, t, p: quad(x, p) * np.sin(p["N"] * phase(x, t, p))
     * reg(p["N"] * np.sin(2 * math.pi * p["f"] * t), p["eps"]),
-    "dirichlet-damped": lambda x, t, p: np.sin(phase(x, t, p))
+    "dirichlet-damped": lambda x, t, p: p["a"] * np.sin(phase(x, t, p))
     / np.sqrt(quad(x, p) ** 2 + p["eps_x"] ** 2)
     * reg(np.sin(2 * math.pi * p["f"] * t), p["eps_t"]),
     "anguilliform": lambda x, t, p: quad(x, p) * np.exp(p["alpha"] * (x / L - 1))
@@ -115,6 +115,20 @@ def test_removable_limits_of_sinc_and_dirichlet():
             t_m = (K * x - m * math.pi) / (2 * math.pi * F)  # phase = mπ
             expected = (-1.0) ** (m * (N - 1)) * quad(x, wd.params)
             np.testing.assert_allclose(wd.h(x, t_m), expected, rtol=1e-9)
+
+
+@pytest.mark.parametrize("name", ["sinc-literal", "dirichlet-literal", "dirichlet-damped"])
+@pytest.mark.parametrize("direction", ["tailward", "paper"])
+def test_regularised_forms_at_their_poles(name, direction):
+    """At x = 0, t = 0 and the zeros of sin(2πft): the stated regularisation."""
+    w = wave_for(name, direction, **({"a": 0.003} if name == "dirichlet-damped" else {}))
+    x = np.array([0.0, 0.0, 0.2, 0.3, L, 0.1, 0.0])
+    t = np.array([0.0, 0.5 / F, 0.0, 1.0 / F, 1.5 / F, 1e-3, 0.37])
+    sign = 1.0 if direction == "paper" else -1.0
+    ref = REFERENCE[name](x, sign * t, w.params)
+    np.testing.assert_allclose(w.h(x, t), ref, rtol=1e-10, atol=1e-15)
+    poles = {"sinc-literal": [0, 2], "dirichlet-literal": [0, 1, 2, 3, 4]}.get(name, [])
+    np.testing.assert_allclose(w.h(x[poles], t[poles]), 0.0, atol=1e-15)  # 0 at the poles
 
 
 def test_literal_forms_approach_the_paper_far_from_poles():
