@@ -1,0 +1,125 @@
+"""The CasADi recursive Newton–Euler against the Lagrangian inverse dynamics.
+
+:func:`symfish.compile.rnea.build_rnea` is an independent derivation (spatial
+vectors, no SymEngine): at random states it must agree with
+``build_dynamics(model, water).inverse_dynamics`` to 1e-10 relative
+(``max|τ_rnea − τ_lag| / max|τ_lag|``), for the bundled models and for general
+3-D chains (nonzero d, α, θ0, products of inertia) on planar and 6-DOF bases,
+with and without the entrained water. It should also be the smaller function.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from symfish.compile.build import build_dynamics
+from symfish.compile.rnea import build_rnea, spatial_inertia
+from symfish.model import FishModel, load_model, parse_model
+
+RTOL = 1e-10
+N_STATES = 40
+_UPPER = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))  # Ixx Iyy Izz Ixy Ixz Iyz
+
+
+def _spatial_chain(n: int, base: str, seed: int) -> FishModel:
+    """A random valid n-joint chain with a general DH geometry."""
+    rng = np.random.default_rng(seed)
+    links, joints = [], []
+    for i in range(n + 1):
+        sx, sy, sz = rng.uniform(2e-5, 5e-4, size=3)
+        Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+        inertia = Q @ np.diag([sy + sz, sx + sz, sx + sy]) @ Q.T
+        links.append({
+            "name": f"link{i}", "mass_kg": float(rng.uniform(0.05, 0.5)),
+            "com_m": rng.uniform(-0.08, 0.08, 3).tolist(),
+            "inertia_kg_m2": [float(inertia[r, c]) for r, c in _UPPER],
+            "length_m": float(rng.uniform(0.05, 0.2)),
+            "centre_m": rng.uniform(-0.08, 0.08, 3).tolist(),
+            "span_m": float(rng.uniform(0.02, 0.1)), "volume_m3": float(rng.uniform(0.5e-4, 4e-4)),
+        })
+    for i in range(n):
+        joints.append({
+            "name": f"joint{i + 1}", "servo": "S", "theta_offset_rad": float(rng.uniform(-1, 1)),
+            "d_m": float(rng.uniform(-0.05, 0.05)), "a_m": float(-rng.uniform(0.05, 0.2)),
+            "alpha_rad": float(rng.uniform(-1.5, 1.5)), "angle_min_rad": -0.9, "angle_max_rad": 0.9,
+            "calibration": {"neutral_us": 1500, "us_per_rad": 572.96, "direction": 1,
+                            "min_us": 900, "max_us": 2100, "deadband_us": 3},
+        })
+    return parse_model({
+        "model": {"name": f"rnea_chain{n}_{base}_{seed}", "base": base},
+        "water": {"density_kg_m3": 1000.0, "gravity_m_s2": 9.81, "added_mass_coefficient": 1.0,
+                  "drag_coefficient": 1.5, "friction_coefficient": 0.02},
+        "servos": {"S": {"stall_torque_N_m": 1.1, "no_load_speed_rad_s": 5.2, "voltage_V": 6.0,
+                         "mass_kg": 0.06, "torque_limit_fraction": 0.5}},
+        "links": links, "joints": joints,
+    })
+
+
+def _states(nq: int, seed: int, count: int = N_STATES):
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
+        yield rng.uniform(-np.pi, np.pi, nq), rng.normal(size=nq), rng.normal(size=nq)
+
+
+def _worst_error(model: FishModel, water: bool) -> float:
+    rnea, lagrange = build_rnea(model, water), build_dynamics(model, water).inverse_dynamics
+    worst = 0.0
+    for q, dq, ddq in _states(model.n_q, seed=7):
+        ours = np.array(rnea(q, dq, ddq)).ravel()
+        ref = np.array(lagrange(q, dq, ddq)).ravel()
+        worst = max(worst, float(np.max(np.abs(ours - ref)) / np.max(np.abs(ref))))
+    return worst
+
+
+@pytest.mark.parametrize("water", [False, True])
+@pytest.mark.parametrize("name", ["paper_fish", "fish_4link"])
+def test_rnea_matches_lagrangian_bundled(name: str, water: bool) -> None:
+    assert _worst_error(load_model(name), water) <= RTOL
+
+
+@pytest.mark.parametrize("water", [False, True])
+@pytest.mark.parametrize("base", ["planar", "6dof"])
+def test_rnea_matches_lagrangian_spatial_chain(base: str, water: bool) -> None:
+    assert _worst_error(_spatial_chain(2, base, seed=3), water) <= RTOL
+
+
+def test_rnea_ddq_column_is_mass_matrix() -> None:
+    """τ is affine in q̈ with slope D: finite differences in q̈ recover D(q) (exactly)."""
+    model = load_model("paper_fish")
+    rnea, D_fn = build_rnea(model), build_dynamics(model).mass_matrix
+    for q, dq, _ in _states(model.n_q, seed=11, count=5):
+        base = np.array(rnea(q, dq, np.zeros(model.n_q))).ravel()
+        columns = [np.array(rnea(q, dq, e)).ravel() - base for e in np.eye(model.n_q)]
+        D = np.array(D_fn(q))
+        assert np.max(np.abs(np.column_stack(columns) - D)) <= RTOL * np.max(np.abs(D))
+
+
+def test_spatial_inertia_energy() -> None:
+    """½ Vᵀ M V equals the rigid body's ½ m |v_com|² + ½ ωᵀ I ω plus the water's energy."""
+    model = load_model("paper_fish")
+    link = model.links[1]
+    rng = np.random.default_rng(0)
+    w, v = rng.normal(size=3), rng.normal(size=3)
+    ixx, iyy, izz, ixy, ixz, iyz = link.inertia_kg_m2
+    inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+    v_com = v + np.cross(w, link.com_m)
+    expected = 0.5 * link.mass_kg * v_com @ v_com + 0.5 * w @ inertia @ w
+    M = spatial_inertia(model, 1, water=False)
+    V = np.concatenate([w, v])
+    assert np.allclose(M, M.T) and np.all(np.linalg.eigvalsh(M) > 0)
+    assert 0.5 * V @ M @ V == pytest.approx(expected, rel=1e-12)
+    assert 0.5 * V @ spatial_inertia(model, 1, water=True) @ V > expected
+
+
+def test_rnea_function_signature_and_size() -> None:
+    for name in ("paper_fish", "fish_4link"):
+        model = load_model(name)
+        f = build_rnea(model)
+        assert isinstance(f, ca.Function) and f.name() == "inverse_dynamics_rnea"
+        assert [f.name_in(i) for i in range(3)] == ["q", "dq", "ddq"] and f.name_out(0) == "tau"
+        assert f.size1_out(0) == model.n_q
+        lagrange = build_dynamics(model).inverse_dynamics.n_instructions()
+        assert f.n_instructions() < 0.6 * lagrange
+    assert build_rnea(load_model("paper_fish")).n_instructions() <= 300
