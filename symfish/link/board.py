@@ -36,13 +36,20 @@ __all__ = ["Board", "RejectedError", "BAUDRATE"]
 BAUDRATE = 115200
 
 
+def _name(kind: int) -> str:
+    try:
+        return MsgType(kind).name
+    except ValueError:
+        return f"message type 0x{kind:02x}"
+
+
 class RejectedError(LinkError):
     """The board answered a request with NAK; ``reason`` and ``detail`` say why."""
 
-    def __init__(self, port: str, request: MsgType, reason: int, detail: int) -> None:
+    def __init__(self, port: str, request: int, reason: int, detail: int) -> None:
         self.port, self.request, self.reason, self.detail = port, request, reason, detail
         super().__init__(
-            f"board on {port} rejected {request.name}: {reason_text(reason)} (detail {detail})"
+            f"board on {port} rejected {_name(request)}: {reason_text(reason)} (detail {detail})"
         )
 
 
@@ -132,7 +139,7 @@ class Board:
             if not data:
                 time.sleep(0.0002)
 
-    def request(self, kind: MsgType, payload: bytes = b"", *, timeout_s: float | None = None,
+    def request(self, kind: int, payload: bytes = b"", *, timeout_s: float | None = None,
                 retries: int | None = None) -> bytes:
         """Send one request; return the ACK payload after the echoed type.
 
@@ -160,7 +167,7 @@ class Board:
                 raise RejectedError(self.port, kind, reason, detail)
             return reply.payload[1:]
         raise LinkError(
-            f"board on {self.port} did not answer {kind.name} "
+            f"board on {self.port} did not answer {_name(kind)} "
             f"({tries} tries, {timeout:.2f} s each): is the firmware running at "
             f"{self.baudrate} baud?"
         )

@@ -59,11 +59,17 @@ def make(build: Path, header: Path, *targets: str) -> subprocess.CompletedProces
     )
 
 
-def steady_widths(rec: SimRecord, joint: int, skip: int = 1) -> np.ndarray:
-    """Pulse widths of ``joint`` in whole µs, after ``skip`` start-up pulses."""
-    cycles = rec.pulses[joint][skip:, 1]
-    assert np.all(cycles % (CYCLES_PER_US // 2) == 0), "width not on the 0.5 µs timer grid"
-    return cycles / CYCLES_PER_US
+def steady_widths(rec: SimRecord, joint: int, skip: int = 0) -> np.ndarray:
+    """Pulse widths of ``joint`` rounded to whole µs, after ``skip`` pulses.
+
+    simavr applies a compare-match edge after the instruction in flight, so
+    while the CPU is awake an edge can be stamped up to 4 cycles (0.25 µs)
+    late; while it sleeps the stamp is exact. Larger deviations fail here.
+    """
+    us = rec.pulses[joint][skip:, 1] / CYCLES_PER_US
+    whole = np.rint(us)
+    assert np.max(np.abs(us - whole), initial=0.0) <= 0.25, "width off the µs grid"
+    return whole.astype(int)
 
 
 def match_cyclic(widths: np.ndarray, column: np.ndarray) -> int:
@@ -73,4 +79,37 @@ def match_cyclic(widths: np.ndarray, column: np.ndarray) -> int:
         expect = column[(k + np.arange(len(widths))) % n]
         if np.array_equal(widths, expect):
             return k
+    return -1
+
+
+def wire_frames(stream: np.ndarray) -> list[tuple[object, int, int]]:
+    """Decode a (cycle, byte) stream into (Frame, first cycle, last cycle)."""
+    from symfish.link.protocol import FrameError, decode_frame
+
+    out, buf, first = [], bytearray(), None
+    for cycle, byte in stream.tolist():
+        if byte == 0:
+            if buf:
+                try:
+                    out.append((decode_frame(bytes(buf)), first, cycle))
+                except FrameError:
+                    pass
+            buf, first = bytearray(), None
+        else:
+            first = cycle if first is None else first
+            buf.append(byte)
+    return out
+
+
+def switch_point(widths: np.ndarray, old: np.ndarray, new: np.ndarray) -> int:
+    """Index s where ``old`` (from sample 0) gives way to ``new`` (from sample 0).
+
+    Returns -1 unless widths[:s] is the old table played from its start and
+    widths[s:] the new one played from its start.
+    """
+    for s in range(1, len(widths)):
+        tail = widths[s:]
+        if np.array_equal(tail, new[np.arange(len(tail)) % len(new)]):
+            head = widths[:s]
+            return s if np.array_equal(head, old[np.arange(s) % len(old)]) else -1
     return -1

@@ -17,12 +17,12 @@ def test_pulses_play_the_compiled_table_exactly(fw, mcu):
     rec = run_sim(fw.harness, fw.elf(mcu), mcu, seconds=3.0)
     pulses = fw.table.pulses_us
     for j in range(fw.table.joints):
-        widths = steady_widths(rec, j, skip=0)
-        assert len(widths) >= 145  # 3 s at 50 Hz
-        # sample i plays in frame i, from the first frame on, error 0 µs
-        expect = pulses[np.arange(len(widths)) % len(pulses), j]
-        assert np.max(np.abs(widths - expect)) <= 1.0
-        assert np.array_equal(widths, expect)
+        cycles = rec.pulses[j][:, 1]
+        assert len(cycles) >= 145  # 3 s at 50 Hz
+        # sample i plays in frame i, from the first frame on, with 0 µs error
+        expect = pulses[np.arange(len(cycles)) % len(pulses), j]
+        assert np.max(np.abs(cycles / CYCLES_PER_US - expect)) <= 1.0
+        assert np.array_equal(cycles, expect * CYCLES_PER_US)
 
 
 @pytest.mark.parametrize("mcu", MCUS)
