@@ -20,7 +20,6 @@ the builder at ``−t``. ``"standing"`` families ignore the direction.
 
 from __future__ import annotations
 
-import math
 import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -30,6 +29,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.errors import Problem, WaveError
+from symfish.waves.params import ParamSpec
 
 __all__ = [
     "DIRECTIONS",
@@ -51,44 +51,6 @@ Builder = Callable[[Any, Any, Mapping[str, Any], Any], Any]
 
 _BLOCK = 64  # samples inlined per expanded SX block
 _CHUNK_BLOCKS = 16  # blocks per buffered call (1024 samples)
-
-
-@dataclass(frozen=True)
-class ParamSpec:
-    """One wave parameter: name, SI unit, allowed range ``[lo, hi]``.
-
-    ``lo_open``/``hi_open`` make a bound strict; ``integer`` asks for an
-    integer value (a float such as 3.0 is accepted).
-    """
-
-    name: str
-    unit: str = "1"
-    doc: str = ""
-    lo: float = -math.inf
-    hi: float = math.inf
-    lo_open: bool = False
-    hi_open: bool = False
-    integer: bool = False
-
-    def allowed(self) -> str:
-        """Human-readable range, e.g. ``'finite number > 0 (Hz)'``."""
-        parts = ["integer" if self.integer else "finite number"]
-        if self.lo > -math.inf:
-            parts.append(f"{'>' if self.lo_open else '>='} {self.lo:g}")
-        if self.hi < math.inf:
-            parts.append(f"{'<' if self.hi_open else '<='} {self.hi:g}")
-        return " ".join(parts) + f" ({self.unit})"
-
-    def check(self, value: Any) -> bool:
-        """True when ``value`` is an allowed number."""
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
-            return False
-        v = float(value)
-        if not math.isfinite(v) or (self.integer and v != round(v)):
-            return False
-        if v < self.lo or (self.lo_open and v == self.lo):
-            return False
-        return not (v > self.hi or (self.hi_open and v == self.hi))
 
 
 def _sanitise(name: str) -> str:
@@ -155,7 +117,16 @@ class Family:
             raise WaveError(f"unknown direction {direction!r}",
                             [Problem("direction", direction, f"one of {DIRECTIONS}")])
         if not isinstance(p, Mapping):
+            size = p.numel() if hasattr(p, "numel") else len(p)
+            if size != len(self.params):
+                raise WaveError(f"wave {self.name!r}: parameter vector has the wrong size",
+                                [Problem("p", size, f"{len(self.params)} entries: "
+                                         + ", ".join(self.param_names))])
             p = {name: p[i] for i, name in enumerate(self.param_names)}
+        missing = [n for n in self.param_names if n not in p]
+        if missing:
+            raise WaveError(f"wave {self.name!r}: missing parameters",
+                            [Problem("p", missing, "a value or symbol for every parameter")])
         t_eff = t if self.convention in (direction, "standing") else -t
         return self.builder(x, t_eff, p, L)
 
@@ -203,13 +174,18 @@ class Family:
         shape, n = xa.shape, xa.size
         if not (np.isfinite(xa).all() and np.isfinite(ta).all()):
             raise WaveError(f"wave {self.name!r}: x and t must be finite numbers")
+        pv = np.ascontiguousarray(p, dtype=float).ravel()
+        if pv.size != len(self.params) or not np.isfinite(pv).all():
+            raise WaveError(f"wave {self.name!r}: bad parameter vector",
+                            [Problem("p", pv.tolist(), f"{len(self.params)} finite numbers: "
+                                     + ", ".join(self.param_names))])
         fc = self._chunk_function(direction, derivatives)
         size = _BLOCK * _CHUNK_BLOCKS
         npad = max(size, -(-n // size) * size)
         xs, ts = np.zeros(npad), np.zeros(npad)
         xs[:n], ts[:n] = xa.ravel(), ta.ravel()
         outs = np.zeros((fc.n_out(), npad))
-        pv, Lv = np.ascontiguousarray(p, dtype=float), np.array([float(L)])
+        Lv = np.array([float(L)])
         buf, run = fc.buffer()
         buf.set_arg(2, memoryview(pv))
         buf.set_arg(3, memoryview(Lv))

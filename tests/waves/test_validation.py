@@ -137,3 +137,13 @@ def test_user_family_nonfinite_output_is_refused():
     register_family("test-pole", lambda x, t, p, L: p["a"] / x, ["a"], {"a": 1.0}, replace=True)
     with pytest.raises(WaveError, match="non-finite"):
         make_wave("test-pole", L=L).h(np.array([0.1, 0.0]), 0.0)
+
+
+def test_family_level_inputs_are_checked():
+    fam = get_family("lh-quadratic")
+    with pytest.raises(WaveError, match="wrong size"):
+        fam.expr(ca.SX.sym("x"), ca.SX.sym("t"), ca.SX.sym("p", 3), L)
+    with pytest.raises(WaveError, match="missing"):
+        fam.expr(0.1, 0.2, {"c1": 1.0}, L)
+    with pytest.raises(WaveError, match="parameter vector"):
+        fam.evaluate([0.1], [0.2], [1.0, 2.0], L)
