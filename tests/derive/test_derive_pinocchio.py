@@ -1,0 +1,150 @@
+"""symfish's D, h + c and inverse dynamics against Pinocchio (water off).
+
+The same chain is built programmatically in Pinocchio. With standard DH,
+``T(i-1, i) = Rz(θ0_i) · Rz(q_i) · F_i`` where ``F_i = Tz(d_i) Tx(a_i) Rx(α_i)``
+is the fixed part of row i. Pinocchio's joint i therefore sits in joint i-1's
+frame at ``F_{i-1} · Rz(θ0_i)`` (``F_0`` = identity: joint 1 sits on the head's
+frame), and link i's inertia, given in DH frame i, is attached to joint i
+through ``F_i``. Root joints: PX, PY, RZ (planar) or PX, PY, PZ, RZ, RY, RX
+(6-DOF, ``R = Rz(ψ) Ry(θ) Rx(φ)``). Gravity is ``-g`` along world z.
+
+Agreement is the relative error ``max|ours − pin| / max|pin|`` of each matrix
+or vector at each state; the worst over all states must be ≤ 1e-10.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pin = pytest.importorskip("pinocchio")
+
+from derive_helpers import chain_model, compiled, evaluate  # noqa: E402
+
+from symfish.model import FishModel, load_model  # noqa: E402
+
+N_STATES = 100
+RTOL = 1e-10
+
+
+def _se3(R: np.ndarray, p: np.ndarray) -> pin.SE3:
+    return pin.SE3(np.asarray(R, dtype=float), np.asarray(p, dtype=float))
+
+
+def _rz(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _rx(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def _fixed_part(joint) -> pin.SE3:
+    """``Tz(d) Tx(a) Rx(α)`` of a DH row."""
+    return _se3(_rx(joint.alpha_rad), [joint.a_m, 0.0, joint.d_m])
+
+
+def _link_inertia(link) -> pin.Inertia:
+    ixx, iyy, izz, ixy, ixz, iyz = link.inertia_kg_m2
+    inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+    return pin.Inertia(link.mass_kg, np.array(link.com_m), inertia)
+
+
+def pinocchio_chain(model: FishModel) -> pin.Model:
+    """The model's rigid chain (no water) as a Pinocchio model."""
+    pm = pin.Model()
+    pm.gravity.linear = np.array([0.0, 0.0, -model.water.gravity_m_s2])
+    roots = ([pin.JointModelPX(), pin.JointModelPY(), pin.JointModelRZ()] if model.base == "planar"
+             else [pin.JointModelPX(), pin.JointModelPY(), pin.JointModelPZ(),
+                   pin.JointModelRZ(), pin.JointModelRY(), pin.JointModelRX()])
+    parent = 0
+    for k, jm in enumerate(roots):
+        parent = pm.addJoint(parent, jm, pin.SE3.Identity(), f"root{k}")
+    pm.appendBodyToJoint(parent, _link_inertia(model.links[0]), pin.SE3.Identity())
+    previous_fixed = pin.SE3.Identity()
+    for i, joint in enumerate(model.joints):
+        placement = previous_fixed * _se3(_rz(joint.theta_offset_rad), np.zeros(3))
+        parent = pm.addJoint(parent, pin.JointModelRZ(), placement, joint.name)
+        fixed = _fixed_part(joint)
+        pm.appendBodyToJoint(parent, _link_inertia(model.links[i + 1]), fixed)
+        previous_fixed = fixed
+    return pm
+
+
+def _relative(ours: np.ndarray, ref: np.ndarray) -> float:
+    return float(np.max(np.abs(ours - ref)) / np.max(np.abs(ref)))
+
+
+def compare_with_pinocchio(model: FishModel, seed: int) -> dict[str, float]:
+    """Worst relative errors of D, h + c and τ over ``N_STATES`` random states."""
+    dyn = compiled(model, water=False)
+    pm = pinocchio_chain(model)
+    data = pm.createData()
+    assert pm.nq == dyn.n_q == pm.nv
+    rng = np.random.default_rng(seed)
+    worst = {"D": 0.0, "bias": 0.0, "tau": 0.0}
+    for _ in range(N_STATES):
+        q = rng.uniform(-np.pi, np.pi, dyn.n_q)
+        n_position = 2 if model.base == "planar" else 3
+        q[:n_position] *= 0.3  # base position (m)
+        dq, ddq = rng.normal(size=dyn.n_q), rng.normal(size=dyn.n_q)
+        D_pin = pin.crba(pm, data, q).copy()
+        D_pin = np.triu(D_pin) + np.triu(D_pin, 1).T  # CRBA fills the upper triangle only
+        nle = pin.nonLinearEffects(pm, data, q, dq).copy()
+        tau = pin.rnea(pm, data, q, dq, ddq).copy()
+        worst["D"] = max(worst["D"], _relative(evaluate(dyn.mass_matrix, q), D_pin))
+        worst["bias"] = max(worst["bias"], _relative(evaluate(dyn.bias, q, dq).ravel(), nle))
+        worst["tau"] = max(worst["tau"],
+                           _relative(evaluate(dyn.inverse_dynamics, q, dq, ddq).ravel(), tau))
+    return worst
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4])
+def test_planar_chain_matches_pinocchio(n: int) -> None:
+    """General DH rows (θ0, d, α ≠ 0), full inertia tensors, planar base."""
+    worst = compare_with_pinocchio(chain_model(n, "planar", seed=10 + n), seed=n)
+    print(f"planar n={n}: {worst}")
+    assert max(worst.values()) <= RTOL, worst
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4])
+def test_horizontal_planar_chain_matches_pinocchio_and_has_no_gravity(n: int) -> None:
+    """A fish with vertical joints only: same agreement, and c = 0 (SPEC §2)."""
+    model = chain_model(n, "planar", seed=20 + n, spatial_dh=False)
+    worst = compare_with_pinocchio(model, seed=100 + n)
+    assert max(worst.values()) <= RTOL, worst
+    dyn = compiled(model, water=False)
+    q = np.random.default_rng(n).uniform(-np.pi, np.pi, dyn.n_q)
+    assert np.max(np.abs(evaluate(dyn.gravity, q))) == 0.0
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_6dof_chain_matches_pinocchio_with_gravity(n: int) -> None:
+    """Z-Y-X Euler base (PX, PY, PZ, RZ, RY, RX): gravity gives nonzero c."""
+    model = chain_model(n, "6dof", seed=30 + n)
+    worst = compare_with_pinocchio(model, seed=200 + n)
+    print(f"6dof n={n}: {worst}")
+    assert max(worst.values()) <= RTOL, worst
+    dyn = compiled(model, water=False)
+    q = np.random.default_rng(n).uniform(-1.0, 1.0, dyn.n_q)
+    assert np.max(np.abs(evaluate(dyn.gravity, q))) > 0.1  # N or N·m: weight ~ 1 N per link
+
+
+@pytest.mark.parametrize("name", ["paper_fish", "fish_4link"])
+def test_bundled_models_match_pinocchio(name: str) -> None:
+    worst = compare_with_pinocchio(load_model(name), seed=7)
+    assert max(worst.values()) <= RTOL, worst
+
+
+def test_pinocchio_reference_detects_a_wrong_inertia_placement() -> None:
+    """The comparison can fail: link inertia attached at the joint (SPEC pitfall) is caught."""
+    model = chain_model(2, "planar", seed=12)
+    pm = pinocchio_chain(model)
+    pm.inertias[pm.njoints - 1] = _link_inertia(model.links[-1])  # at the joint, not after the row
+    data = pm.createData()
+    dyn = compiled(model, water=False)
+    q, dq = np.full(dyn.n_q, 0.3), np.full(dyn.n_q, -0.2)
+    nle = pin.nonLinearEffects(pm, data, q, dq)
+    assert _relative(evaluate(dyn.bias, q, dq).ravel(), nle) > 1e-3
