@@ -147,3 +147,14 @@ def test_family_level_inputs_are_checked():
         fam.expr(0.1, 0.2, {"c1": 1.0}, L)
     with pytest.raises(WaveError, match="parameter vector"):
         fam.evaluate([0.1], [0.2], [1.0, 2.0], L)
+
+
+def test_package_usage_example_runs():
+    import textwrap
+
+    import symfish.waves as waves
+
+    code = textwrap.dedent(waves.__doc__.split("Example::")[1].strip("\n"))
+    scope: dict = {}
+    exec(code, scope)  # the example in the package docstring must stay true
+    assert scope["res"].thrust > 0 and scope["h"].shape == (3,)
