@@ -100,3 +100,20 @@ def evaluate(f, *args) -> np.ndarray:
     """Call a casadi Function on numpy arrays, returning its first output as an ndarray."""
     out = f(*args)
     return np.array(out[0] if isinstance(out, tuple) else out, dtype=float)
+
+
+@functools.cache
+def symbolic_evaluator(model: FishModel, water: bool = True):
+    """``(q, dq) → (D, h, c)`` evaluated from the symbolic derivation (SymEngine, no CasADi)."""
+    import symengine as se
+
+    dyn = derived(model, water)
+    nq = dyn.n_q
+    f = se.Lambdify(list(dyn.kin.q) + list(dyn.kin.dq), list(dyn.D) + list(dyn.h) + list(dyn.c),
+                    cse=True)
+
+    def evaluate(q: np.ndarray, dq: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        out = np.asarray(f(np.concatenate([q, dq])), dtype=float).ravel()
+        return out[: nq * nq].reshape(nq, nq), out[nq * nq: nq * nq + nq], out[nq * nq + nq:]
+
+    return evaluate
