@@ -1,11 +1,14 @@
 """Frames of the symfish serial link (host side of codegen/firmware/src/protocol.h).
 
 On the wire a frame is ``COBS(raw) 0x00`` with
-``raw = seq:u8 type:u8 len:u8 payload crc:u16le`` and ``crc`` the
-CRC-16/XMODEM of everything before it (:func:`binascii.crc_hqx`, the board uses
-avr-libc ``_crc_xmodem_update``). Every request is answered with ACK or NAK
-carrying the request's ``seq``; the reply payload starts with the request type,
-a NAK adds ``reason:u8 detail:u16le``. Pulse widths are in microseconds.
+``raw = seq:u8 type:u8 len:u8 payload crc:u16le`` and ``crc`` the CRC-16
+of everything before it with the XMODEM polynomial (:func:`binascii.crc_hqx`,
+avr-libc ``_crc_xmodem_update`` on the board) seeded with 0xFFFF, i.e.
+CRC-16/CCITT-FALSE: XMODEM's zero seed cannot see a lost leading 0x00. (The
+whole-table CRC of BEGIN is :attr:`SetpointTable.crc16`, CRC-16/XMODEM.)
+Every request is answered with ACK or NAK carrying the request's ``seq``; the
+reply payload starts with the request type, a NAK adds ``reason:u8 detail:u16le``.
+Pulse widths are in microseconds.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ __all__ = [
     "MAX_PAYLOAD",
     "MAX_CHUNK_VALUES",
     "SEQ_UNSOLICITED",
+    "CRC_INIT",
     "MsgType",
     "Reason",
     "Frame",
@@ -41,6 +45,7 @@ PROTO_VERSION = 1
 MAX_PAYLOAD = 66
 MAX_CHUNK_VALUES = 32
 SEQ_UNSOLICITED = 0xFF
+CRC_INIT = 0xFFFF
 _MAX_RAW = 3 + MAX_PAYLOAD + 2
 
 
@@ -122,7 +127,7 @@ def encode_frame(frame: Frame) -> bytes:
     if len(frame.payload) > MAX_PAYLOAD:
         raise FrameError(f"payload of {len(frame.payload)} bytes exceeds {MAX_PAYLOAD}")
     body = bytes([frame.seq, frame.type, len(frame.payload)]) + frame.payload
-    raw = body + struct.pack("<H", binascii.crc_hqx(body, 0))
+    raw = body + struct.pack("<H", binascii.crc_hqx(body, CRC_INIT))
     return cobs.encode(raw) + b"\x00"
 
 
@@ -145,7 +150,7 @@ def decode_frame(data: bytes) -> Frame:
     if raw[2] != len(raw) - 5:
         raise FrameError(f"length byte {raw[2]} but {len(raw) - 5} payload bytes")
     (crc,) = struct.unpack("<H", raw[-2:])
-    if binascii.crc_hqx(raw[:-2], 0) != crc:
+    if binascii.crc_hqx(raw[:-2], CRC_INIT) != crc:
         raise FrameError("CRC-16 mismatch")
     return Frame(seq=raw[0], type=raw[1], payload=bytes(raw[3:-2]))
 

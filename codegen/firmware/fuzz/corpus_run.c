@@ -88,7 +88,7 @@ int main(int argc, char **argv)
             /* build raw by hand: seq type wrong_len payload crc, then COBS */
             uint8_t raw[SYMFISH_RAW_MAX + 4];
             raw[0] = seq; raw[1] = type; raw[2] = raw_len; memcpy(raw + 3, payload, len);
-            uint16_t crc = frame_crc(0, raw, (uint16_t)(len + 3));
+            uint16_t crc = frame_crc(SYMFISH_CRC_INIT, raw, (uint16_t)(len + 3));
             raw[len + 3] = (uint8_t)crc; raw[len + 4] = (uint8_t)(crc >> 8);
             /* COBS-encode */
             size_t o = 1, code_at = 0; uint8_t code = 1;

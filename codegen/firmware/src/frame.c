@@ -41,7 +41,7 @@ int8_t frame_decode(const uint8_t *enc, uint8_t n, frame_t *out)
     if (r < 5 || raw[2] != r - 5)
         return FRAME_BAD;
     uint16_t want = (uint16_t)(raw[r - 2] | ((uint16_t)raw[r - 1] << 8));
-    if (frame_crc(0, raw, (uint16_t)(r - 2)) != want)
+    if (frame_crc(SYMFISH_CRC_INIT, raw, (uint16_t)(r - 2)) != want)
         return FRAME_BAD;
     out->seq = raw[0];
     out->type = raw[1];
@@ -78,7 +78,7 @@ uint8_t frame_encode(uint8_t seq, uint8_t type, const uint8_t *payload,
     raw[1] = type;
     raw[2] = len;
     memcpy(raw + 3, payload, len);
-    uint16_t crc = frame_crc(0, raw, (uint16_t)(len + 3));
+    uint16_t crc = frame_crc(SYMFISH_CRC_INIT, raw, (uint16_t)(len + 3));
     raw[len + 3] = (uint8_t)crc;
     raw[len + 4] = (uint8_t)(crc >> 8);
     uint8_t n = (uint8_t)(len + 5), o = 1, code_at = 0, code = 1;

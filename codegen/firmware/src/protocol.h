@@ -2,8 +2,10 @@
  *
  * Wire format (both directions): COBS(raw) 0x00, where
  *   raw = seq:u8 type:u8 len:u8 payload[len] crc:u16le
- * and crc = CRC-16/XMODEM (poly 0x1021, init 0) over seq, type, len and
- * payload. The length byte makes truncated or spliced frames fail for sure,
+ * and crc = CRC-16 with the XMODEM polynomial 0x1021 (avr-libc
+ * _crc_xmodem_update, Python binascii.crc_hqx) seeded with 0xFFFF (i.e.
+ * CRC-16/CCITT-FALSE) over seq, type, len and payload: with XMODEM's zero
+ * seed a deleted or added leading 0x00 would go unnoticed. The length byte makes truncated or spliced frames fail for sure,
  * not only with the CRC's 2^-16 chance; noise passes both with ~2^-24.
  * Every request is answered by ACK or NAK with the request's seq; the first
  * reply payload byte is the request type. NAK adds reason:u8 detail:u16le.
@@ -21,6 +23,7 @@
 #define SYMFISH_RAW_MAX (3u + SYMFISH_MAX_PAYLOAD + 2u)
 #define SYMFISH_ENC_MAX (SYMFISH_RAW_MAX + 2u)
 #define SYMFISH_SEQ_UNSOLICITED 0xFFu
+#define SYMFISH_CRC_INIT 0xFFFFu   /* frame CRC seed (the table CRC uses 0) */
 
 /* request types */
 #define MSG_HELLO 0x01u

@@ -1,0 +1,131 @@
+"""Host link error paths and upload rules, against a fake serial port."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from fake_serial import FakeSerial, TableBoard, ack, encode_frame, hello_payload, nak
+
+from symfish.errors import ExportError, LinkError
+from symfish.export.table import SetpointTable
+from symfish.link.board import Board, RejectedError
+from symfish.link.protocol import Frame, MsgType, Reason
+from symfish.link.upload import plan_upload, upload, upload_table
+
+PORT = "/dev/does-not-exist-symfish"
+
+
+def table(n: int = 100, top: int = 1800, rate: float = 50.0) -> SetpointTable:
+    pulses = np.stack([np.linspace(1200, top, n), np.full(n, 1500)], axis=1).round().astype(int)
+    return SetpointTable(("a", "b"), rate, pulses, (900, 900), (2100, 2100), (1500, 1500))
+
+
+def session(responder, **kw) -> tuple[Board, FakeSerial]:
+    board = Board("fake0", timeout_s=kw.pop("timeout_s", 0.05), **kw)
+    board._serial = FakeSerial(responder)
+    return board, board._serial
+
+
+def test_missing_port_names_the_port():
+    with pytest.raises(LinkError, match=f"cannot open serial port {PORT}"):
+        Board(PORT).open()
+
+
+def test_silent_board_times_out_after_retries():
+    board, fake = session(lambda f: b"", retries=2, timeout_s=0.02)
+    with pytest.raises(LinkError, match="fake0 did not answer STATUS .3 tries"):
+        board.status()
+    assert len(fake.requests) == 3 and board.retransmissions == 2
+    assert len({f.seq for f in fake.requests}) == 1  # retries reuse the sequence number
+
+
+def test_version_mismatch_is_reported():
+    board, _ = session(lambda f: ack(f, hello_payload(proto=7)[1:]))
+    with pytest.raises(LinkError, match="protocol v7 .* this host speaks v1"):
+        board.hello()
+
+
+def test_rejection_carries_reason_and_detail():
+    board, _ = session(lambda f: nak(f, Reason.OUT_OF_LIMITS, 5))
+    with pytest.raises(RejectedError, match="fake0 rejected SET: OUT_OF_LIMITS.*detail 5") as e:
+        board.set_setpoint(0, 1500)
+    assert e.value.reason == Reason.OUT_OF_LIMITS and e.value.detail == 5
+
+
+def test_corrupted_and_stale_replies_are_ignored_then_retried():
+    calls = []
+
+    def flaky(f: Frame) -> bytes:
+        calls.append(f.seq)
+        if len(calls) == 1:
+            bad = bytearray(ack(f))
+            bad[2] ^= 0x01
+            return bytes(bad) + encode_frame(Frame((f.seq + 7) % 255, MsgType.ACK, b"\x08"))
+        return ack(f, bytes(21 + 4))
+
+    board, _ = session(flaky)
+    status = board.status()
+    assert board.retransmissions == 1 and calls[0] == calls[1]
+    assert status.mode == "neutral" and status.pulse_us == (0, 0)
+
+
+def test_bad_frame_nak_triggers_an_immediate_retransmission():
+    calls = []
+
+    def noisy(f: Frame) -> bytes:
+        calls.append(f)
+        if len(calls) == 1:
+            return encode_frame(Frame(0xFF, MsgType.NAK, bytes([0, Reason.BAD_FRAME, 1, 0])))
+        return ack(f)
+
+    board, _ = session(noisy, timeout_s=5.0)
+    board.stop()
+    assert board.retransmissions == 1 and len(calls) == 2
+
+
+def test_out_of_limit_table_is_refused_before_the_port_is_opened():
+    bad = table(top=2150)
+    with pytest.raises(ExportError, match="outside the servo limits"):
+        upload_table(PORT, bad)  # an ExportError, not "cannot open": nothing was tried
+
+
+def test_rate_must_be_a_whole_number_of_hz_the_board_plays():
+    with pytest.raises(ExportError, match="rate_hz"):
+        plan_upload(table(rate=30.0))
+    with pytest.raises(ExportError, match="rate_hz"):
+        plan_upload(table(rate=50.5))
+
+
+def test_dry_run_plans_without_a_port():
+    report = upload_table(PORT, table(100), dry_run=True)
+    assert report.dry_run and report.frames == 1 + 7 + 1  # 200 values in chunks of 32
+    assert report.bytes_sent > 400 and 0 < report.line_s < 0.1
+
+
+def test_board_limits_are_checked_before_any_table_byte():
+    fake_board = TableBoard(lo=1000, hi=2000)
+    board, fake = session(fake_board)
+    with pytest.raises(ExportError, match="limits compiled into the board on fake0"):
+        upload(board, table(top=2050), progress=False)
+    assert [f.type for f in fake.requests] == [MsgType.HELLO]
+
+
+def test_joint_count_and_length_must_fit_the_board():
+    board, fake = session(TableBoard(joints=3))
+    with pytest.raises(LinkError, match="drives 3 joints, the table has 2"):
+        upload(board, table(), progress=False)
+    board, fake = session(TableBoard(max_samples=64))
+    with pytest.raises(LinkError, match="at most 64 samples"):
+        upload(board, table(100), progress=False)
+
+
+def test_upload_sends_every_value_in_order_with_progress():
+    fake_board = TableBoard()
+    board, fake = session(fake_board)
+    t = table(100)
+    report = upload(board, t, progress=True, start=True)
+    assert fake_board.values == t.pulses_us.ravel().tolist() and fake_board.committed
+    kinds = [f.type for f in fake.requests]
+    assert kinds[:2] == [MsgType.HELLO, MsgType.BEGIN] and kinds[-2:] == [MsgType.COMMIT,
+                                                                           MsgType.START]
+    assert report.frames == 9 and report.retransmissions == 0 and report.crc16 == t.crc16
