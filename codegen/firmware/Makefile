@@ -48,6 +48,11 @@ $(BUILD)/%/symfish-notable.elf: $(SRC) $(HDR) $(BUILD)/symfish_table.h
 	@mkdir -p $(dir $@)
 	$(CC_AVR) -mmcu=$* $(AVR_CFLAGS) -DSYMFISH_NO_TABLE $(AVR_LDFLAGS) -o $@ $(SRC)
 
+# Test build: the main loop hangs after 25 frames (proves the watchdog).
+$(BUILD)/%/symfish-hang.elf: $(SRC) $(HDR) $(BUILD)/symfish_table.h
+	@mkdir -p $(dir $@)
+	$(CC_AVR) -mmcu=$* $(AVR_CFLAGS) -DSYMFISH_TEST_HANG $(AVR_LDFLAGS) -o $@ $(SRC)
+
 $(BUILD)/%/symfish.hex: $(BUILD)/%/symfish.elf
 	$(OBJCOPY) -O ihex -R .eeprom $< $@
 

@@ -69,3 +69,19 @@ def test_three_joints_on_mega_and_another_rate(tmp_path):
         widths = steady_widths(rec, j, skip=0)
         assert match_cyclic(widths, table.pulses_us[:, j]) == 0
         assert np.all(np.diff(rec.pulses[j][:, 0]) == 16_000_000 // 80)
+
+
+def test_watchdog_resets_a_hung_main_loop(fw, tmp_path):
+    # test-only build whose main loop stops after 25 frames (SYMFISH_TEST_HANG)
+    build = fw.dir
+    header = build / "symfish_table.h"
+    proc = make(build, header, str(build / "atmega328p" / "symfish-hang.elf"))
+    assert proc.returncode == 0, proc.stderr
+    rec = run_sim(fw.harness, build / "atmega328p" / "symfish-hang.elf", "atmega328p", 2.0)
+    us = rec.pulses[0][:, 1] / CYCLES_PER_US
+    col = fw.table.pulses_us[:, 0]
+    restarts = [r for r in range(1, len(us) - 10) if np.array_equal(us[r:r + 10], col[:10])]
+    assert restarts, "the board never rebooted"
+    # pulses keep coming (hardware timer) until the 250 ms watchdog fires
+    assert 25 + 11 <= restarts[0] <= 25 + 15
+    assert np.array_equal(us[:restarts[0] - 1], col[np.arange(restarts[0] - 1) % 50])

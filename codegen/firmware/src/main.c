@@ -66,6 +66,15 @@ int main(void)
     set_sleep_mode(SLEEP_MODE_IDLE);
     sei();
     for (;;) {
+#ifdef SYMFISH_TEST_HANG
+        /* test builds only: the main loop hangs after 0.5 s, the watchdog
+         * must reset the board */
+        player_status_t st;
+        player_status(&st);
+        if (st.frames > 25)
+            for (;;)
+                ;
+#endif
         wdt_reset();
         int16_t c;
         while ((c = uart_getc()) >= 0) {
