@@ -36,8 +36,11 @@ Lagrangian cannot produce:
 
 Every point force ``F`` at world point ``p(q)`` is mapped to generalised
 forces with its point Jacobian, ``Q = Σ J_p(q)ᵀ F``, ``J_p = ∂p/∂q`` built by
-CasADi AD through ``dyn.link_poses`` (so it is exact and independent of the
-stacked ``jacobians`` output). Coefficients ``ρ, Cm, Cd, Cf`` come from the
+CasADi AD through ``dyn.link_poses`` (exact, and independent of the stacked
+``jacobians`` output). A station ``s`` along link i is ``p = c_i + s τ_i``,
+so its velocity is ``v_c + s τ̇`` and the link's stations contribute
+``J_cᵀ Σ f ds + J_τᵀ Σ s f ds``: one forward and one reverse AD sweep for the
+whole chain. Coefficients ``ρ, Cm, Cd, Cf`` come from the
 model file's ``[water]`` table (its ``source`` names their origin).
 
 Assumptions: still water; each link is straight with constant span; no
@@ -83,8 +86,33 @@ def trailing_edge_mass(model: FishModel) -> float:
     return w.added_mass_coefficient * 0.25 * math.pi * w.density_kg_m3 * model.links[-1].span_m ** 2
 
 
-def _smooth_abs(v: ca.SX, eps: float) -> ca.SX:
-    return ca.sqrt(v * v + eps * eps)
+def _link_loads(model: FishModel, opts: HydroOptions, i: int, vc: ca.SX, dtau: ca.SX,
+                tau: ca.SX) -> tuple[ca.SX, ca.SX]:
+    """Resultant ``Σ f ds`` (N) and first moment ``Σ s f ds`` (N·m) of link i's resistive load.
+
+    A station at ``s`` along the axis moves at ``v = v_c + s τ̇``; the
+    generalised force of the load is ``J_cᵀ Σ f ds + J_τᵀ Σ s f ds``.
+    """
+    link, water = model.links[i], model.water
+    rho, eps2 = water.density_kg_m3, opts.eps_m_s ** 2
+    nodes, weights = np.polynomial.legendre.leggauss(opts.gauss_points)
+    half = link.length_m / 2.0
+    F, M = ca.SX.zeros(3), ca.SX.zeros(3)
+    for xi, wi in zip(nodes, weights, strict=True):
+        s, ds = float(xi * half), float(wi * half)
+        v = vc + s * dtau
+        u = ca.dot(v, tau)
+        vn = v - u * tau
+        f = ca.SX.zeros(3)
+        if opts.drag:
+            speed = ca.sqrt(ca.dot(vn, vn) + eps2)
+            f += -0.5 * rho * water.drag_coefficient * link.span_m * speed * vn
+        if opts.friction:
+            perim = math.pi * link.span_m
+            f += -0.5 * rho * water.friction_coefficient * perim * ca.sqrt(u * u + eps2) * u * tau
+        F += f * ds
+        M += f * (s * ds)
+    return F, M
 
 
 def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
@@ -92,42 +120,33 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
     """Generalised forces of each term (nq each) and the world trailing-edge force."""
     if not 1 <= opts.gauss_points <= 5:
         raise ValueError(f"gauss_points must be in 1..5, got {opts.gauss_points}")
-    nq = dyn.n_q
     _origin, rot, _com, centre = dyn.link_poses(q)
-    rho, water = model.water.density_kg_m3, model.water
-    nodes, weights = np.polynomial.legendre.leggauss(opts.gauss_points)
-    Q_drag, Q_fric = ca.SX.zeros(nq), ca.SX.zeros(nq)
-    for i, link in enumerate(model.links):
-        tau = rot[:, 3 * i]  # link axis (frame x), headward
-        half = link.length_m / 2.0
-        for xi, wi in zip(nodes, weights, strict=True):
-            p = centre[:, i] + tau * (xi * half)
-            J = ca.jacobian(p, q)
-            v = J @ dq
-            u = ca.dot(v, tau)
-            vn = v - u * tau
-            ds = wi * half  # quadrature weight × link half-length (m)
-            if opts.drag:
-                speed = _smooth_abs(ca.norm_2(vn), opts.eps_m_s)
-                f_n = -0.5 * rho * water.drag_coefficient * link.span_m * speed * vn
-                Q_drag += J.T @ (f_n * ds)
-            if opts.friction:
-                perim = math.pi * link.span_m
-                speed = _smooth_abs(u, opts.eps_m_s)
-                f_t = -0.5 * rho * water.friction_coefficient * perim * speed * u * tau
-                Q_fric += J.T @ (f_t * ds)
     n = len(model.links) - 1
-    tau = rot[:, 3 * n]
-    tip = centre[:, n] - tau * (model.links[n].length_m / 2.0)
-    J = ca.jacobian(tip, q)
-    v = J @ dq
+    taus = [rot[:, 3 * i] for i in range(n + 1)]  # link axes (frame x), headward
+    geometry = ca.vertcat(*[ca.vertcat(centre[:, i], taus[i]) for i in range(n + 1)])
+    rates = ca.jtimes(geometry, q, dq)  # (v_c, τ̇) of every link
+    loads = {"Q_drag": [], "Q_friction": []}
+    for key, on in (("Q_drag", opts.drag), ("Q_friction", opts.friction)):
+        one = HydroOptions(False, key == "Q_drag", key == "Q_friction",
+                           opts.gauss_points, opts.eps_m_s)
+        for i in range(n + 1):
+            vc, dtau = rates[6 * i:6 * i + 3], rates[6 * i + 3:6 * i + 6]
+            F, M = _link_loads(model, one, i, vc, dtau, taus[i]) if on else (ca.SX.zeros(3),) * 2
+            loads[key] += [F, M]
+    Q_drag = ca.jtimes(geometry, q, ca.vertcat(*loads["Q_drag"]), True)
+    Q_fric = ca.jtimes(geometry, q, ca.vertcat(*loads["Q_friction"]), True)
+    # trailing edge: tip = centre − (ℓ/2) τ of the last link
+    half = model.links[n].length_m / 2.0
+    tau = taus[n]
+    v = rates[6 * n:6 * n + 3] - half * rates[6 * n + 3:6 * n + 6]
     u = ca.dot(v, tau)
     wn = v - u * tau
     m = trailing_edge_mass(model)
     F_te = -m * u * wn + 0.5 * m * ca.dot(wn, wn) * tau
     if not opts.trailing_edge:
         F_te = ca.SX.zeros(3)
-    Q_te = J.T @ F_te
+    tip = centre[:, n] - half * tau
+    Q_te = ca.jtimes(tip, q, F_te, True)
     return {"Q_te": Q_te, "Q_drag": Q_drag, "Q_friction": Q_fric, "F_te": F_te}
 
 

@@ -1,0 +1,1 @@
+"""Free swimming: compiled simulation, heading control, metrics, point-to-point and ORE studies."""

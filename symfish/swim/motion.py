@@ -1,0 +1,108 @@
+"""Joint motion sources for the swimmer: wave → ``joint_motion(t, p) → (q, dq, ddq)``.
+
+:func:`wave_joint_motion` uses the gait stage's chain fit
+(:func:`symfish.gait.motion.build_joint_motion`) when it is installed, and
+otherwise a cheaper fit with the same signature: joints at the fixed
+stations ``x_i`` (cumulative link lengths from the nose), the head held on the
+body axis with joint 1 at ``(ℓ_head, 0)`` as in :mod:`symfish.gait.chain`,
+later joints at ``y_i = h(x_i)``, segment angles from the chords
+``φ_i = atan2(y_{i+1} − y_i, ℓ_i)`` and ``q_i = φ_i − φ_{i−1}``. It differs
+from the chain fit (joints on the midline at exact segment length) at second
+order in the body slope (≈ 1.5 % of the joint amplitude at a 0.06 L tail
+amplitude, 5 % at 0.12 L), and costs ~20× fewer operations, which is what makes a 60 s,
+1 ms-step swim run in under 0.1 s; ``method="chain"`` selects the fit.
+
+:func:`scaled_family` registers a copy of a family with an extra ``gain``
+parameter multiplying ``h`` — used to give every family the same tail
+amplitude in a comparison — and :func:`ramped` multiplies a motion by a
+C² smoother-step ramp ``r(t)`` over ``ramp_s`` seconds so a swim starts from
+rest without an impulsive start.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+
+from symfish.model import FishModel
+from symfish.waves import get_family, register_family
+
+__all__ = ["wave_joint_motion", "chord_joint_motion", "scaled_family", "ramped", "tail_amplitude"]
+
+
+def chord_joint_motion(model: FishModel, family: str, direction: str = "tailward") -> ca.Function:
+    """Fallback "joint_motion" ``(t, p) → (q, dq, ddq)`` (rad, rad/s, rad/s²) from chords."""
+    fam = get_family(family)
+    t, p = ca.SX.sym("t"), ca.SX.sym("p", len(fam.param_names))
+    L = model.body_length_m
+    stations = [model.links[0].length_m]
+    for link in model.links[1:]:
+        stations.append(stations[-1] + link.length_m)
+    h = [ca.SX(0.0)] + [fam.expr(ca.SX(x), t, p, L, direction) for x in stations[1:]]
+    phi_prev, q = 0.0, []
+    for i, link in enumerate(model.links[1:]):
+        phi = ca.atan2(h[i + 1] - h[i], link.length_m)
+        q.append(phi - phi_prev)
+        phi_prev = phi
+    qv = ca.vertcat(*q)
+    dq = ca.jtimes(qv, t, ca.SX(1))
+    ddq = ca.jtimes(dq, t, ca.SX(1))
+    return ca.Function("joint_motion", [t, p], [qv, dq, ddq], ["t", "p"], ["q", "dq", "ddq"])
+
+
+def wave_joint_motion(model: FishModel, family: str, direction: str = "tailward",
+                      method: str = "chord") -> ca.Function:
+    """Joint motion of a wave: ``method="chord"`` (fast) or ``"chain"`` (the gait stage's fit).
+
+    ``"chain"`` falls back to ``"chord"`` when :mod:`symfish.gait` is not installed.
+    """
+    if method == "chord":
+        return chord_joint_motion(model, family, direction)
+    try:
+        from symfish.gait.motion import build_joint_motion
+    except ImportError:
+        return chord_joint_motion(model, family, direction)
+    return build_joint_motion(model, family, L=model.body_length_m, direction=direction)
+
+
+def scaled_family(family: str) -> str:
+    """Register (once) ``"<family>*gain"``: the family's ``h`` times a ``gain`` parameter."""
+    name = f"{family}*gain"
+    base = get_family(family)
+    try:
+        get_family(name)
+        return name
+    except Exception:  # noqa: BLE001  (not registered yet)
+        pass
+
+    def builder(x, t, p, L):  # noqa: ANN001, ANN202
+        return p["gain"] * base.builder(x, t, p, L)
+
+    register_family(name, builder, list(base.params) + ["gain"], {**base.defaults, "gain": 1.0},
+                    convention=base.convention, doc=f"{family} times a gain", check=None)
+    return name
+
+
+def tail_amplitude(family: str, params: dict[str, float], L: float, periods: float = 2.0) -> float:
+    """Peak |h(L, t)| (m) over ``periods`` tail-beat periods (sampled, 512 points)."""
+    import numpy as np
+
+    from symfish.waves import make_wave
+
+    wave = make_wave(family, L=L, **params)
+    f = params.get("f", 1.0) or 1.0
+    t = np.linspace(0.0, periods / f, 512)
+    return float(np.max(np.abs(wave.h(np.full_like(t, L), t))))
+
+
+def ramped(motion: ca.Function, ramp_s: float) -> ca.Function:
+    """``motion`` times ``r(t) = 6s⁵ − 15s⁴ + 10s³``, ``s = clip(t/ramp_s, 0, 1)``."""
+    if ramp_s <= 0:
+        return motion
+    t, p = ca.SX.sym("t"), ca.SX.sym("p", motion.size1_in(1))
+    q, dq, ddq = motion(t, p)
+    s = ca.fmin(ca.fmax(t / ramp_s, 0), 1)
+    r = s**3 * (10 - 15 * s + 6 * s**2)
+    r1 = 30 * s**2 * (1 - s) ** 2 / ramp_s
+    r2 = 60 * s * (1 - s) * (1 - 2 * s) / ramp_s**2
+    outs = [r * q, r1 * q + r * dq, r2 * q + 2 * r1 * dq + r * ddq]
+    return ca.Function("joint_motion", [t, p], outs, ["t", "p"], ["q", "dq", "ddq"])

@@ -1,0 +1,209 @@
+"""The free-swimming fish as an ODE ``ẋ = f(x, p)``: prescribed joints or servo-driven.
+
+State ``x = (t, base or full coordinates, their speeds, controller states)``,
+parameters ``p = (wave parameters, controller parameters)``. Two modes:
+
+* ``"prescribed"``: the joints follow the gait exactly; the base (free, no
+  actuator) obeys the base rows of eq 3,
+  ``D_bb q̈_b = Q_b − D_bj q̈_j − bias_b`` (``Q`` = :mod:`symfish.hydro`), and
+  the joint torques follow from the joint rows,
+  ``τ = D_jb q̈_b + D_jj q̈_j + bias_j − Q_j``;
+* ``"torque"``: every joint is driven by a position-controlled DC servo
+  (:class:`ServoModel`) tracking the gait, its torque saturated by the
+  torque–speed envelope; all of eq 3 is integrated, ``D q̈ = Q + (0, τ) − bias``.
+
+Outputs per sample: ``t`` (s), ``q``, ``dq`` (m, rad; m/s, rad/s), joint
+torques ``tau`` (N·m), hydrodynamic generalised forces ``Q`` (N, N·m), servo
+power ``Σ τ q̇_j`` (W), water power ``Qᵀ q̇`` (W), centre of mass of the rigid
+fish ``com`` (m, x y), tail tip ``tip`` (m, x y) and heading offset ``delta``
+(rad, 0 without a controller).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from symfish.compile.functions import Dynamics
+from symfish.errors import SimulationError
+from symfish.hydro import build_hydro
+from symfish.model import FishModel
+from symfish.swim.control import (
+    N_CONTROL_PARAMS,
+    N_CONTROL_STATES,
+    HeadingController,
+    controller_rhs,
+)
+
+__all__ = ["ServoModel", "SwimSystem", "build_swim", "MODES"]
+
+MODES = ("prescribed", "torque")
+
+
+@dataclass(frozen=True)
+class ServoModel:
+    """Position-controlled DC-motor servos, one per joint.
+
+    The servo's position loop asks ``τ_cmd = kp (q_ref − q) + kd (q̇_ref − q̇)``
+    (N·m/rad, N·m·s/rad). ``envelope`` picks how the motor limits it:
+
+    * ``"dc"`` (default): the DC-motor line with a saturated drive
+      ``u = clip(τ_cmd/τ_stall, −1, 1)``: ``τ = τ_stall (u − q̇/ω_noload)``. When
+      driving (τ q̇ ≥ 0) this is exactly the envelope
+      ``|τ| ≤ τ_stall (1 − |q̇|/ω_noload)``; back-EMF brakes a joint that water
+      or the other links push past ω_noload, so ``|q̇| ≲ ω_noload`` holds;
+    * ``"envelope"``: the symmetric envelope as a hard clip
+      ``|τ| ≤ τ_stall · max(0, 1 − |q̇|/ω_noload)`` (no braking beyond it);
+    * ``"flat"``: ``"dc"`` plus the flat limit ``|τ| ≤ fraction · τ_stall``.
+    """
+
+    stall_torque_N_m: tuple[float, ...]
+    no_load_speed_rad_s: tuple[float, ...]
+    flat_fraction: tuple[float, ...]
+    kp_N_m_rad: float = 12.0
+    kd_N_m_s_rad: float = 0.05
+    envelope: str = "dc"
+
+    @staticmethod
+    def from_model(model: FishModel, **overrides: float | str) -> ServoModel:
+        """Servo data of every joint from the model file; gains may be overridden."""
+        js = model.joints
+        return ServoModel(tuple(j.servo.stall_torque_N_m for j in js),
+                          tuple(j.servo.no_load_speed_rad_s for j in js),
+                          tuple(j.servo.torque_limit_fraction for j in js), **overrides)  # type: ignore[arg-type]
+
+    def torque(self, e: ca.SX, de: ca.SX, dq: ca.SX) -> ca.SX:
+        """Motor torques (N·m) for tracking errors e (rad), de (rad/s) at joint speeds dq."""
+        out = []
+        for i in range(dq.numel()):
+            ts, w = self.stall_torque_N_m[i], self.no_load_speed_rad_s[i]
+            cmd = self.kp_N_m_rad * e[i] + self.kd_N_m_s_rad * de[i]
+            if self.envelope == "envelope":
+                tmax = ts * ca.fmax(0, 1 - ca.fabs(dq[i]) / w)
+                out.append(ca.fmin(ca.fmax(cmd, -tmax), tmax))
+                continue
+            tau = ts * (ca.fmin(ca.fmax(cmd / ts, -1), 1) - dq[i] / w)
+            if self.envelope == "flat":
+                lim = self.flat_fraction[i] * ts
+                tau = ca.fmin(ca.fmax(tau, -lim), lim)
+            out.append(tau)
+        return ca.vertcat(*out)
+
+
+@dataclass(frozen=True)
+class SwimSystem:
+    """A built swimmer: ``rhs(x, p) → ẋ``, ``output(x, p) → y``, ``initial(pose, p) → x0``.
+
+    ``output_names`` label the rows of ``y``: see the module docstring.
+    """
+
+    model_name: str
+    mode: str
+    n_q: int
+    n_base: int
+    n_wave_params: int
+    controller: HeadingController | None
+    output_slices: dict[str, slice]
+    functions: dict[str, ca.Function] = field(repr=False)
+
+    @property
+    def n_x(self) -> int:
+        """State size (time included)."""
+        return self.functions["rhs"].size1_in(0)
+
+    @property
+    def n_p(self) -> int:
+        """Parameter vector size (wave + controller)."""
+        return self.functions["rhs"].size1_in(1)
+
+    def params(self, wave_params: np.ndarray | list[float]) -> np.ndarray:
+        """The full parameter vector: wave parameters then the controller's."""
+        wp = np.asarray(wave_params, dtype=float).ravel()
+        if wp.size != self.n_wave_params:
+            raise SimulationError(f"expected {self.n_wave_params} wave parameters, got {wp.size}")
+        extra = self.controller.params() if self.controller else []
+        return np.concatenate([wp, np.asarray(extra, dtype=float)])
+
+
+def _fish_com(model: FishModel, com: ca.SX) -> ca.SX:
+    masses = np.array([link.mass_kg for link in model.links])
+    return (com[:2, :] @ ca.DM(masses)) / masses.sum()
+
+
+def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: str = "prescribed",
+               hydro: ca.Function | None = None, servo: ServoModel | None = None,
+               controller: HeadingController | None = None) -> SwimSystem:
+    """Assemble the swimmer's ODE from compiled dynamics, hydrodynamics and a joint motion.
+
+    ``motion`` is any Function ``(t, p_wave) → (q_j, dq_j, ddq_j)`` (e.g.
+    :func:`symfish.swim.motion.wave_joint_motion`); ``hydro`` defaults to
+    :func:`symfish.hydro.build_hydro`; ``servo`` (torque mode) to the model's.
+    """
+    if mode not in MODES:
+        raise SimulationError(f"unknown swim mode {mode!r}; choose one of {MODES}")
+    hydro = hydro if hydro is not None else build_hydro(model, dyn)
+    servo = servo or ServoModel.from_model(model)
+    nq, nb = dyn.n_q, dyn.n_base
+    nw = motion.size1_in(1)
+    nc = N_CONTROL_STATES if controller else 0
+    npc = N_CONTROL_PARAMS if controller else 0
+    nqs = nb if mode == "prescribed" else nq
+    x, p = ca.SX.sym("x", 1 + 2 * nqs + nc), ca.SX.sym("p", nw + npc)
+    t, qs, dqs, c = x[0], x[1:1 + nqs], x[1 + nqs:1 + 2 * nqs], x[1 + 2 * nqs:]
+    qw, dqw, ddqw = motion(t, p[:nw])
+    if controller:
+        q_guess = ca.vertcat(qs[:nb], qw) if mode == "prescribed" else qs
+        com_xy = _fish_com(model, dyn.link_poses(q_guess)[2])
+        yaw = qs[nb - 1] if nb == 3 else qs[3]
+        cdot, d0, d1, d2 = controller_rhs(controller, c, com_xy, yaw, p[nw:])
+        qw, dqw, ddqw = qw - d0, dqw - d1, ddqw - d2
+    else:
+        cdot, d0 = ca.SX(0, 1), ca.SX(0)
+    if mode == "prescribed":
+        q, dq = ca.vertcat(qs, qw), ca.vertcat(dqs, dqw)
+    else:
+        q, dq = qs, dqs
+    D, bias, Q = dyn.mass_matrix(q), dyn.bias(q, dq), hydro(q, dq)
+    if mode == "prescribed":
+        ddqb = ca.solve(D[:nb, :nb], Q[:nb] - D[:nb, nb:] @ ddqw - bias[:nb])
+        tau = D[nb:, :nb] @ ddqb + D[nb:, nb:] @ ddqw + bias[nb:] - Q[nb:]
+        ddqs = ddqb
+    else:
+        tau = servo.torque(qw - q[nb:], dqw - dq[nb:], dq[nb:])
+        ddqs = ca.solve(D, Q + ca.vertcat(ca.SX.zeros(nb), tau) - bias)
+    xdot = ca.vertcat(1, dqs, ddqs, cdot)
+    _o, rot, com_links, centre = dyn.link_poses(q)
+    tail = model.links[-1].length_m / 2
+    tip = centre[:2, -1] - rot[:2, 3 * (len(model.links) - 1)] * tail
+    parts = {"t": t, "q": q, "dq": dq, "tau": tau, "Q": Q, "servo_power": ca.dot(tau, dq[nb:]),
+             "water_power": ca.dot(Q, dq), "com": _fish_com(model, com_links), "tip": tip,
+             "delta": d0}
+    slices, start = {}, 0
+    for k, v in parts.items():
+        slices[k] = slice(start, start + v.numel())
+        start += v.numel()
+    y = ca.vertcat(*parts.values())
+    pose = ca.SX.sym("pose", nb)
+    x0 = _initial(model, dyn, motion, mode, controller, pose, p, nw)
+    fns = {"rhs": ca.Function("swim_rhs", [x, p], [xdot], ["x", "p"], ["xdot"]),
+           "output": ca.Function("swim_output", [x, p], [y], ["x", "p"], ["y"]),
+           "initial": ca.Function("swim_initial", [pose, p], [x0], ["pose", "p"], ["x0"])}
+    return SwimSystem(model.name, mode, nq, nb, nw, controller, slices, fns)
+
+
+def _initial(model: FishModel, dyn: Dynamics, motion: ca.Function, mode: str,
+             controller: HeadingController | None, pose: ca.SX, p: ca.SX, nw: int) -> ca.SX:
+    """Start at ``pose`` with zero generalised base momentum (the fish is released at rest)."""
+    nb = dyn.n_base
+    qj, dqj, _ = motion(0, p[:nw])
+    q = ca.vertcat(pose, qj)
+    D = dyn.mass_matrix(q)
+    dqb = -ca.solve(D[:nb, :nb], D[:nb, nb:] @ dqj)
+    ctrl = ca.vertcat(*controller.initial_state(0.0)) if controller else ca.SX(0, 1)
+    if controller:
+        ctrl[0] = pose[nb - 1] if nb == 3 else pose[3]
+    if mode == "prescribed":
+        return ca.vertcat(0, pose, dqb, ctrl)
+    return ca.vertcat(0, q, dqb, dqj, ctrl)

@@ -1,0 +1,82 @@
+"""The compiled swim: conservation laws, straight swimming, servo envelope, divergence."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from symfish.errors import SimulationError
+from symfish.swim.simulate import simulate
+from symfish.swim.system import ServoModel, build_swim
+
+
+def _momentum(dyn, r):
+    D = dyn.mass_matrix.map(len(r.t))(r.q.T)
+    D = np.asarray(D).reshape(dyn.n_q, len(r.t), dyn.n_q)  # rows × samples × cols
+    return np.einsum("isj,sj->si", D, r.dq)
+
+
+def test_dry_fish_com_does_not_move(model, dry_dyn, no_hydro, motion, gait):
+    sysm = build_swim(model, dry_dyn, motion, hydro=no_hydro)
+    r = simulate(sysm, gait, 5.0)
+    drift = np.abs(r.com - r.com[0]).max()
+    assert drift < 1e-8
+    assert np.abs(r.q[:, 3:]).max() > 0.1  # the body did undulate
+
+
+def test_water_free_linear_momentum_is_conserved(model, dry_dyn, no_hydro, motion, gait):
+    sysm = build_swim(model, dry_dyn, motion, hydro=no_hydro)
+    r = simulate(sysm, gait, 3.0)
+    p = _momentum(dry_dyn, r)
+    assert np.abs(p[:, :2]).max() < 1e-9  # zero at the start, stays zero
+    assert np.abs(p[:, 2] - p[0, 2]).max() < 1e-9  # angular momentum too
+
+
+def test_ideal_fluid_added_mass_conserves_impulse(model, dyn, no_hydro, motion, gait):
+    sysm = build_swim(model, dyn, motion, hydro=no_hydro)
+    r = simulate(sysm, gait, 3.0)
+    assert np.abs(_momentum(dyn, r)[:, :3]).max() < 1e-9
+
+
+def test_symmetric_gait_swims_straight(model, dyn, motion, gait):
+    r = simulate(build_swim(model, dyn, motion), gait, 10.0)
+    dx, dy = r.com[-1] - r.com[0]
+    assert dx > 0.5  # swims forward (head first), ~0.15 m/s
+    assert abs(dy) < 0.03 * dx
+    late = r.t > 5.0
+    assert abs(np.mean(r.heading[late])) < 0.03  # rad
+
+
+def test_compiled_equals_interpreted(model, dyn, motion, gait):
+    sysm = build_swim(model, dyn, motion)
+    a = simulate(sysm, gait, 0.5, compiled=True)
+    b = simulate(sysm, gait, 0.5, compiled=False)
+    assert np.allclose(a.q, b.q, atol=1e-12) and np.allclose(a.tau, b.tau, atol=1e-10)
+
+
+def test_servo_envelope_is_respected(model, dyn, motion, gait):
+    servo = ServoModel.from_model(model)
+    fast = gait.copy()
+    fast[3] = 2.5  # Hz: beyond what the servos can follow at this amplitude
+    fast[4] = 20.0
+    r = simulate(build_swim(model, dyn, motion, mode="torque", servo=servo), fast, 4.0)
+    ts, w = np.array(servo.stall_torque_N_m), np.array(servo.no_load_speed_rad_s)
+    dqj = r.dq[:, 3:]
+    driving = r.tau * dqj >= 0
+    bound = ts * np.maximum(0, 1 - np.abs(dqj) / w) + 1e-9
+    assert (np.abs(r.tau)[driving] <= np.broadcast_to(bound, r.tau.shape)[driving]).all()
+    assert (np.abs(dqj) <= w * 1.05).all()
+    assert np.abs(r.tau).max() > 0.5 * ts.min()  # the limit was reached
+
+
+def test_torque_mode_tracks_a_slow_gait(model, dyn, motion, gait):
+    pres = simulate(build_swim(model, dyn, motion), gait, 6.0)
+    torq = simulate(build_swim(model, dyn, motion, mode="torque"), gait, 6.0)
+    U_p, U_t = pres.mean_velocity(3.0)[0], torq.mean_velocity(3.0)[0]
+    assert U_t == pytest.approx(U_p, rel=0.1)
+
+
+def test_divergence_raises(model, dyn, motion, gait):
+    with pytest.raises(SimulationError):
+        simulate(build_swim(model, dyn, motion, mode="torque"), gait, 2.0,
+                 dt_s=0.2, output_dt_s=0.2, compiled=False)
