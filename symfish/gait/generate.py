@@ -1,0 +1,101 @@
+"""Body wave → :class:`~symfish.gait.gait.Gait`: the one call the CLI and notebooks use.
+
+``method="qp"`` (default) fits the chain per sample with joint-angle and
+joint-speed limits (:class:`~symfish.gait.ik.QPIK`); velocities and
+accelerations then come from a (periodic) cubic spline of the angles, or,
+when a limit was active (the angles have corners), from central differences,
+which respect the sampled speed limit where a spline would overshoot it.
+``method="closed-form"`` is the unconstrained recursive fit, evaluated through
+the CasADi "joint_motion" Function, whose dq and ddq are exact (AD).
+
+A periodic wave (one with a frequency ``f`` that repeats after ``1/f``,
+checked numerically) sampled over a whole number of periods gives a periodic
+gait. With speed limits, the QP runs a second pass that starts from the end
+of the first, so the limit also holds across the period boundary.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from symfish.errors import GaitError, Problem
+from symfish.gait.chain import midline_residual, planar_chain
+from symfish.gait.gait import Gait, difference_derivatives, sample_times, spline_derivatives
+from symfish.gait.ik import IKOptions, build_qp_ik
+from symfish.gait.motion import build_joint_motion, evaluate_motion
+from symfish.model import FishModel
+from symfish.waves import Wave
+
+__all__ = ["solve_gait", "is_periodic", "METHODS"]
+
+METHODS = ("qp", "closed-form")
+
+
+def is_periodic(wave: Wave, duration_s: float) -> bool:
+    """True when ``wave`` has a frequency, ``duration_s`` spans whole periods and h repeats."""
+    f = wave.params.get("f")
+    if f is None:
+        return False
+    periods = duration_s * f
+    if abs(periods - round(periods)) > 1e-9 or round(periods) < 1:
+        return False
+    x = np.linspace(0.0, wave.L, 7)[:, None]
+    t = np.linspace(0.0, 1.0 / f, 11)[None, :]
+    h0, h1 = wave.h(x, t), wave.h(x, t + 1.0 / f)
+    return bool(np.max(np.abs(h1 - h0)) <= 1e-9 * max(1e-3, float(np.max(np.abs(h0)))))
+
+
+def _duration(wave: Wave, periods: float, duration_s: float | None) -> float:
+    if duration_s is not None:
+        return float(duration_s)
+    if "f" not in wave.params:
+        raise GaitError(f"wave {wave.family!r} has no frequency: give duration_s",
+                        [Problem("duration_s", None, "finite number > 0 (s)")])
+    if not (isinstance(periods, (int, float)) and math.isfinite(periods) and periods > 0):
+        raise GaitError("invalid gait length", [Problem("periods", periods, "finite number > 0")])
+    return periods / wave.params["f"]
+
+
+def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: float = 1.0,
+               duration_s: float | None = None, method: str = "qp",
+               options: IKOptions | None = None) -> Gait:
+    """Joint trajectories that put ``model``'s chain on ``wave``'s midline.
+
+    ``rate_hz`` (Hz) sample rate; ``periods`` tail-beat periods (or
+    ``duration_s``, s); ``method`` "qp" or "closed-form"; ``options`` the QP
+    settings (limits, stations, backend). GaitError for bad input.
+    """
+    if method not in METHODS:
+        raise GaitError("unknown gait method", [Problem("method", method, f"one of {METHODS}")])
+    if not isinstance(wave, Wave):
+        raise GaitError("solve_gait needs a symfish.waves.Wave",
+                        [Problem("wave", type(wave).__name__, "a Wave from make_wave")])
+    opts = options or IKOptions()
+    chain = planar_chain(model)
+    opts.check(chain.n_joints)
+    duration = _duration(wave, periods, duration_s)
+    t = sample_times(duration, rate_hz)
+    periodic = is_periodic(wave, duration)
+    if method == "closed-form":
+        q, dq, ddq = evaluate_motion(build_joint_motion(model, wave), t, wave.p)
+        active = np.zeros(q.shape, dtype=bool)
+        stations = 0
+    else:
+        ik = build_qp_ik(model, wave, opts)
+        q, active = ik.solve(t)
+        if periodic and opts.speed_limits:
+            q, active = ik.solve(t, start=q[0], q_prev=q[-1])
+        if active.any():
+            dq, ddq = difference_derivatives(t, q, periodic)
+        else:
+            dq, ddq = spline_derivatives(t, q, duration, periodic)
+        stations = opts.stations
+    residual = midline_residual(chain, wave, t, q, stations)
+    if not (np.isfinite(q).all() and np.isfinite(dq).all() and np.isfinite(ddq).all()
+            and np.isfinite(residual).all()):
+        raise GaitError("the gait has non-finite values",
+                        [Problem("wave", wave.family, "a midline the chain can follow")])
+    return Gait(t, q, dq, ddq, chain.joint_names, t.size / duration, duration, periodic, method,
+                residual, active, wave.family, dict(wave.params))

@@ -1,0 +1,271 @@
+"""Inverse kinematics: joint angles that put the chain on the body-wave midline.
+
+Two fits of the chain (see :mod:`symfish.gait.chain` for the wave frame, the
+head held on the body axis, and the fit points):
+
+* :func:`fit_closed_form` — the unconstrained recursive fit: from joint 1,
+  each next joint (and the tail tip) is put on the midline at the segment's
+  length (circle–curve intersection, Newton to convergence), and joint angles
+  are differences of successive segment angles. All samples at once (NumPy).
+* :class:`QPIK` — the least-squares fit with joint-angle limits and
+  joint-speed limits ``|q_k − q_{k−1}| ≤ ω_max Δt``: per sample, Gauss–Newton
+  on the lateral residuals ``r = y_p(q) − h(x_p(q), t)`` of the fit points,
+  each step a small box-constrained QP ``min ½‖J d + r‖² + ½ μ‖d‖²`` solved by
+  a persistent, warm-started sparse OSQP problem (or ``qpsolvers.solve_qp``
+  with ``backend="qpsolvers"``). The damping ``μ`` vanishes at convergence,
+  so it does not move the solution. With ``fast_path`` a step whose
+  unconstrained minimiser is feasible skips the solver: for a convex QP that
+  minimiser *is* the solution.
+
+With the default fit points (joints 2..n and the tail tip, no interior
+stations) the chain can reach the midline exactly and the QP equals the
+closed form when no limit is active; with ``stations > 0`` the QP fits whole
+links in the least-squares sense.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+import osqp
+import qpsolvers
+import scipy.sparse as sp
+
+from symfish.errors import GaitError, Problem
+from symfish.gait.chain import PlanarChain, chain_points, planar_chain
+from symfish.model import FishModel
+from symfish.waves import Wave
+
+__all__ = ["IKOptions", "QPIK", "build_qp_ik", "fit_closed_form", "BACKENDS"]
+
+BACKENDS = ("osqp", "qpsolvers")
+_OSQP_SETTINGS = dict(verbose=False, eps_abs=1e-11, eps_rel=1e-11, polish=False,
+                      warm_starting=True, max_iter=20000, check_termination=5)
+
+
+@dataclass(frozen=True)
+class IKOptions:
+    """Settings of the QP fit.
+
+    ``stations``: interior fit points per segment; ``angle_limits`` /
+    ``speed_limits``: enforce the model's joint limits / the servo no-load
+    speed (or ``max_speed_rad_s``, one value or one per joint, rad/s);
+    ``iterations``/``tol_rad``: Gauss–Newton steps per sample and step size
+    to stop at; ``damping``: μ; ``backend``: "osqp" (persistent) or
+    "qpsolvers"; ``fast_path``: skip the solver when no bound is active.
+    """
+
+    stations: int = 0
+    angle_limits: bool = True
+    speed_limits: bool = True
+    max_speed_rad_s: float | tuple[float, ...] | None = None
+    iterations: int = 10
+    tol_rad: float = 1e-8
+    damping: float = 1e-10
+    backend: str = "osqp"
+    fast_path: bool = True
+
+    def check(self, n_joints: int) -> None:
+        """Raise GaitError listing every invalid setting."""
+        probs = []
+        if not (isinstance(self.stations, int) and 0 <= self.stations <= 20):
+            probs.append(Problem("stations", self.stations, "integer in 0..20"))
+        if not (isinstance(self.iterations, int) and 1 <= self.iterations <= 100):
+            probs.append(Problem("iterations", self.iterations, "integer in 1..100"))
+        if self.backend not in BACKENDS:
+            probs.append(Problem("backend", self.backend, f"one of {BACKENDS}"))
+        speeds = self.max_speed_rad_s
+        if speeds is not None:
+            vals = (speeds,) * n_joints if isinstance(speeds, (int, float)) else tuple(speeds)
+            if len(vals) != n_joints or not all(math.isfinite(v) and v > 0 for v in vals):
+                probs.append(Problem("max_speed_rad_s", speeds,
+                                     f"finite number(s) > 0 (rad/s), one or {n_joints}"))
+        if not (math.isfinite(self.damping) and self.damping >= 0):
+            probs.append(Problem("damping", self.damping, "finite number >= 0"))
+        if probs:
+            raise GaitError("invalid IK options", probs)
+
+
+def fit_closed_form(model: FishModel | PlanarChain, wave: Wave, t: np.ndarray,
+                    tol_m: float = 1e-15, max_iter: int = 60) -> np.ndarray:
+    """Unconstrained recursive fit: joint angles ``(N, n)`` (rad) at times ``t`` (s)."""
+    chain = model if isinstance(model, PlanarChain) else planar_chain(model)
+    ta = np.atleast_1d(np.asarray(t, dtype=float))
+    if not np.isfinite(ta).all():
+        raise GaitError("IK needs finite times", [Problem("t", "non-finite", "finite (s)")])
+    x, y = np.full(ta.shape, chain.head_length_m), np.zeros(ta.shape)
+    phi_prev, q = np.zeros(ta.shape), []
+    for i, length in enumerate(chain.lengths_m):
+        xn = x + length / np.sqrt(1 + ((wave.h(x + length, ta) - y) / length) ** 2)
+        for _ in range(max_iter):
+            d = wave.derivatives(xn, ta)
+            g = (xn - x) ** 2 + (d.h - y) ** 2 - length**2
+            step = g / (2 * (xn - x) + 2 * (d.h - y) * d.h_x)
+            xn = np.clip(xn - step, x + 1e-6 * length, x + length)
+            if np.max(np.abs(step)) < tol_m:
+                break
+        phi = np.arctan2(wave.h(xn, ta) - y, xn - x)
+        q.append(phi - phi_prev - chain.theta_offset_rad[i])
+        x, y, phi_prev = x + length * np.cos(phi), y + length * np.sin(phi), phi
+    return np.stack(q, axis=-1)
+
+
+def _residual_function(chain: PlanarChain, wave: Wave, stations: int,
+                       damping: float) -> ca.Function:
+    """Named "ik_step" ``(q, t, p) → (r, J, Px, c, d)``: residuals, Jacobian, QP data, free step."""
+    n = chain.n_joints
+    q, t = ca.SX.sym("q", n), ca.SX.sym("t")
+    p = ca.SX.sym("p", len(wave.spec.param_names))
+    xs, ys = chain_points(chain, q, stations)
+    fam = wave.spec
+    h = ca.vertcat(*[fam.expr(xs[k], t, p, wave.L, wave.direction) for k in range(xs.numel())])
+    r = ca.densify(ys - h)
+    J = ca.densify(ca.jacobian(r, q))
+    P = J.T @ J + damping * ca.SX.eye(n)
+    c = J.T @ r
+    cols, rows = np.tril_indices(n)
+    Px = ca.vertcat(*[P[int(i), int(j)] for i, j in zip(rows, cols, strict=True)])
+    return ca.Function("ik_step", [q, t, p], [r, J, Px, c, -ca.solve(P, c)],
+                       ["q", "t", "p"], ["r", "J", "Px", "c", "d"])
+
+
+class QPIK:
+    """A built QP-IK problem for one model and wave; :meth:`solve_sample` per sample.
+
+    Build with :func:`build_qp_ik`. Holds a compiled "ik_step" Function
+    (residuals, Jacobian, QP matrices and the unconstrained step in one call)
+    and, for the OSQP backend, one persistent OSQP problem whose matrices and
+    bounds are updated in place and warm-started. ``solver_calls`` counts the
+    QPs handed to the solver (the rest took the fast path).
+    """
+
+    def __init__(self, chain: PlanarChain, wave: Wave, options: IKOptions) -> None:
+        options.check(chain.n_joints)
+        self.chain, self.wave, self.options = chain, wave, options
+        n = chain.n_joints
+        self.lo = np.array(chain.angle_min_rad) if options.angle_limits else np.full(n, -np.pi)
+        self.hi = np.array(chain.angle_max_rad) if options.angle_limits else np.full(n, np.pi)
+        speeds = options.max_speed_rad_s
+        speeds = chain.max_speed_rad_s if speeds is None else speeds
+        self.max_speed = np.broadcast_to(np.asarray(speeds, dtype=float), (n,)).copy()
+        self.function = _residual_function(chain, wave, options.stations, options.damping)
+        m = self.function.size1_out(0)
+        self._in = (np.zeros(n), np.zeros(1), np.ascontiguousarray(wave.p, dtype=float))
+        self._out = (np.zeros(m), np.zeros(m * n), np.zeros(n * (n + 1) // 2),
+                     np.zeros(n), np.zeros(n))
+        self._buf, self._run = self.function.buffer()
+        for i, a in enumerate(self._in):
+            self._buf.set_arg(i, memoryview(a))
+        for i, a in enumerate(self._out):
+            self._buf.set_res(i, memoryview(a))
+        cols, rows = np.tril_indices(n)
+        pattern = sp.csc_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
+        self._osqp = osqp.OSQP()
+        self._osqp.setup(P=pattern, q=np.zeros(n), A=sp.identity(n, format="csc"),
+                         l=-np.ones(n), u=np.ones(n), **_OSQP_SETTINGS)
+        # the C solver object: skips ~40 µs of Python overhead per call (public API as fallback)
+        self._raw = getattr(self._osqp, "_solver", None)
+        self.solver_calls = 0
+
+    def linearise(self, q: np.ndarray, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Lateral residuals r (m) of the fit points and ``J = ∂r/∂q`` (m/rad) at (q, t)."""
+        self._evaluate(q, t)
+        return self._out[0].copy(), self._out[1].reshape(self.chain.n_joints, -1).T.copy()
+
+    def _evaluate(self, q: np.ndarray, t: float) -> None:
+        self._in[0][:] = q
+        self._in[1][0] = t
+        self._run()
+
+    def _osqp_solve(self, Px: np.ndarray, c: np.ndarray, lb: np.ndarray, ub: np.ndarray) -> tuple:
+        if self._raw is not None:
+            self._raw.update_data_mat(P_x=Px, P_i=None, A_x=None, A_i=None)
+            self._raw.update_data_vec(q=c, l=lb, u=ub)
+            self._raw.solve()
+            return self._raw.solution.x, self._raw.info.status
+        self._osqp.update(Px=Px, q=c, l=lb, u=ub)
+        res = self._osqp.solve(raise_error=False)
+        return res.x, res.info.status
+
+    def _qp(self, lb: np.ndarray, ub: np.ndarray) -> np.ndarray:
+        """The step d of the current linearisation within ``[lb, ub]``."""
+        _r, _J, Px, c, d = self._out
+        if self.options.fast_path and np.all(d >= lb) and np.all(d <= ub):
+            return d.copy()
+        self.solver_calls += 1
+        if self.options.backend == "qpsolvers":
+            n = self.chain.n_joints
+            cols, rows = np.tril_indices(n)
+            P = np.zeros((n, n))
+            P[rows, cols] = Px
+            P = P + np.triu(P, 1).T
+            d = qpsolvers.solve_qp(P, c, lb=lb, ub=ub, solver="osqp", **_OSQP_SETTINGS)
+            status = "solved" if d is not None else "failed"
+        else:
+            # P of order 1: OSQP's tolerances are absolute
+            scale = 1.0 / max(float(abs(Px).max()), 1e-300)
+            d, status = self._osqp_solve(Px * scale, c * scale, lb, ub)
+        if d is None or status not in ("solved", "solved inaccurate") or not np.isfinite(d).all():
+            raise GaitError("the IK QP did not solve", [Problem("solver status", status, "solved")])
+        return np.clip(d, lb, ub)
+
+    def bounds(self, q_prev: np.ndarray | None, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """Joint bounds (rad) of the next sample: angle limits ∩ speed limits around q_prev."""
+        lo, hi = self.lo, self.hi
+        if q_prev is not None and self.options.speed_limits:
+            lo = np.maximum(lo, q_prev - self.max_speed * dt)
+            hi = np.minimum(hi, q_prev + self.max_speed * dt)
+        return lo, hi
+
+    def solve_sample(self, t: float, guess: np.ndarray, lo: np.ndarray,
+                     hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Gauss–Newton from ``guess`` within ``[lo, hi]``: angles (rad) and the active mask.
+
+        Stops once a step is below ``tol_rad``: the default fit is a square
+        zero-residual problem, where Gauss–Newton converges quadratically, so
+        the error left after such a step is of order ``tol_rad²``.
+        """
+        q = np.minimum(np.maximum(guess, lo), hi)
+        tol = self.options.tol_rad
+        for _ in range(self.options.iterations):
+            self._evaluate(q, t)
+            d = self._qp(lo - q, hi - q)
+            q = np.minimum(np.maximum(q + d, lo), hi)
+            if abs(d).max() < tol:
+                break
+        return q, (q <= lo + 1e-9) | (q >= hi - 1e-9)
+
+    def solve(self, t: np.ndarray, start: np.ndarray | None = None,
+              q_prev: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Angles ``(N, n)`` and active masks at uniform times ``t``, warm-started in sequence.
+
+        ``start``: initial guess at ``t[0]`` (default: the closed-form fit);
+        ``q_prev``: the angles one sample before ``t[0]`` (its speed limit
+        applies). Each later guess extrapolates the last solutions
+        (quadratically), which leaves one Gauss–Newton step per sample.
+        """
+        n, N = self.chain.n_joints, len(t)
+        dt = float(t[1] - t[0]) if N > 1 else 0.0
+        q, active = np.zeros((N, n)), np.zeros((N, n), dtype=bool)
+        hist = [] if q_prev is None else [np.asarray(q_prev, dtype=float)]
+        if start is None and not hist:
+            start = fit_closed_form(self.chain, self.wave, t[:1])[0]
+        for k in range(N):
+            if len(hist) >= 3:
+                guess = 3 * hist[-1] - 3 * hist[-2] + hist[-3]
+            elif len(hist) == 2:
+                guess = 2 * hist[-1] - hist[-2]
+            else:
+                guess = hist[-1] if start is None or hist else start
+            lo, hi = self.bounds(hist[-1] if hist else None, dt)
+            q[k], active[k] = self.solve_sample(float(t[k]), guess, lo, hi)
+            hist = [*hist[-2:], q[k]]
+        return q, active
+
+
+def build_qp_ik(model: FishModel, wave: Wave, options: IKOptions | None = None) -> QPIK:
+    """Build the QP fit of ``model``'s chain to ``wave`` (see :class:`QPIK`)."""
+    return QPIK(planar_chain(model), wave, options or IKOptions())

@@ -1,0 +1,116 @@
+"""The closed-form chain fit as a CasADi Function: wave parameters → joint motion.
+
+:func:`build_joint_motion` writes the recursive fit of :mod:`symfish.gait.ik`
+symbolically: walking down the chain from joint 1 (fixed with the head at
+``(ℓ_head, 0)`` in the wave frame, see :mod:`symfish.gait.chain`), the next
+joint is put on the midline at the segment's length — the intersection of the
+circle ``|p − p_i| = ℓ_i`` with the curve ``y = h(x, t)``, found by a fixed
+number of Newton steps on ``g(x) = (x − x_i)² + (h(x) − y_i)² − ℓ_i²``
+unrolled in SX, from the chord guess ``x_i + ℓ_i / √(1 + ((h(x_i + ℓ_i) −
+y_i)/ℓ_i)²)``. The iterates are not clamped: a clamp that touches an iterate
+(the guess is exact whenever ``h(x_i + ℓ_i) = y_i``) would cut the AD
+derivatives through it. Segment angles come from the chords, ``φ_i = atan2(Δy, Δx)``, and
+``q_i = φ_i − φ_{i−1} − θ0_i``.
+
+The result is smooth in ``t`` and in the wave parameters wherever the wave is,
+so the optimiser and the simulator differentiate it by AD: ``dq = ∂q/∂t`` and
+``ddq = ∂²q/∂t²`` are forward-mode directional derivatives (``jtimes``), not
+finite differences. With the default 8 Newton steps the fit agrees with the
+converged numeric fit to ~1e-12 rad for body waves of slope up to ~1.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from symfish.errors import GaitError, Problem
+from symfish.gait.chain import planar_chain
+from symfish.model import FishModel
+from symfish.waves import Wave, get_family
+
+__all__ = ["build_joint_motion", "evaluate_motion", "DEFAULT_NEWTON_STEPS"]
+
+DEFAULT_NEWTON_STEPS = 8
+
+
+def _midline(family_name: str, L: float, direction: str) -> tuple[ca.Function, int]:
+    fam = get_family(family_name)
+    x, t = ca.SX.sym("x"), ca.SX.sym("t")
+    p = ca.SX.sym("p", len(fam.param_names))
+    h = fam.expr(x, t, p, L, direction)
+    fn = ca.Function("midline", [x, t, p], [h, ca.jacobian(h, x)], ["x", "t", "p"], ["h", "h_x"])
+    return fn, len(fam.param_names)
+
+
+def _intersect(mid: ca.Function, t: Any, p: Any, xi: Any, yi: Any,
+               length: float, steps: int) -> Any:
+    """x of the circle–midline intersection tailward of ``(xi, yi)``."""
+    h_end = mid(xi + length, t, p)[0]
+    x = xi + length / ca.sqrt(1 + ((h_end - yi) / length) ** 2)
+    for _ in range(steps):
+        h, h_x = mid(x, t, p)
+        g = (x - xi) ** 2 + (h - yi) ** 2 - length**2
+        dg = 2 * (x - xi) + 2 * (h - yi) * h_x
+        x = x - g / dg
+    return x
+
+
+def build_joint_motion(model: FishModel, wave: Wave | str, L: float | None = None,
+                       direction: str = "tailward",
+                       newton_steps: int = DEFAULT_NEWTON_STEPS) -> ca.Function:
+    """Named Function "joint_motion" ``(t, p) → (q, dq, ddq)``.
+
+    ``t`` (s) scalar; ``p`` the wave parameters in the family's
+    ``param_names`` order (SI); outputs per joint: angle (rad), speed (rad/s),
+    acceleration (rad/s²). ``wave`` is a :class:`~symfish.waves.Wave` (its
+    family, L and direction are used) or a family name, then ``L`` (m,
+    default the model's body length) and ``direction`` apply.
+    """
+    if isinstance(wave, Wave):
+        family, L, direction = wave.family, wave.L, wave.direction
+    else:
+        family = wave
+    L = model.body_length_m if L is None else L
+    if not isinstance(newton_steps, int) or not 1 <= newton_steps <= 50:
+        raise GaitError("invalid Newton step count",
+                        [Problem("newton_steps", newton_steps, "integer in 1..50")])
+    chain = planar_chain(model)
+    mid, n_p = _midline(family, float(L), direction)
+    t, p = ca.SX.sym("t"), ca.SX.sym("p", n_p)
+    x, y, phi_prev = ca.SX(chain.head_length_m), ca.SX(0.0), 0.0
+    q = []
+    for i, length in enumerate(chain.lengths_m):
+        xn = _intersect(mid, t, p, x, y, length, newton_steps)
+        yn = mid(xn, t, p)[0]
+        phi = ca.atan2(yn - y, xn - x)
+        q.append(phi - phi_prev - chain.theta_offset_rad[i])
+        x, y, phi_prev = x + length * ca.cos(phi), y + length * ca.sin(phi), phi
+    qv = ca.vertcat(*q)
+    dq = ca.jtimes(qv, t, ca.SX(1))
+    ddq = ca.jtimes(dq, t, ca.SX(1))
+    return ca.Function("joint_motion", [t, p], [qv, dq, ddq], ["t", "p"], ["q", "dq", "ddq"])
+
+
+def evaluate_motion(motion: ca.Function, t: Sequence[float] | np.ndarray,
+                    p: Sequence[float] | np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Evaluate "joint_motion" at all times ``t`` (s) in one mapped call.
+
+    Returns q, dq, ddq as ``(N, n)`` arrays; GaitError if any value is not
+    finite (no NaN leaves the library).
+    """
+    ta = np.atleast_1d(np.asarray(t, dtype=float))
+    pa = np.asarray(p, dtype=float).reshape(-1, 1)
+    if not (np.isfinite(ta).all() and np.isfinite(pa).all()):
+        raise GaitError("joint motion needs finite times and parameters",
+                        [Problem("t, p", "non-finite", "finite numbers")])
+    outs = motion.map(ta.size, "serial")(ta.reshape(1, -1), pa)
+    q, dq, ddq = (np.asarray(o).T for o in outs)
+    if not (np.isfinite(q).all() and np.isfinite(dq).all() and np.isfinite(ddq).all()):
+        bad = int(np.argwhere(~np.isfinite(np.hstack([q, dq, ddq])))[0, 0])
+        raise GaitError("the chain fit produced a non-finite value",
+                        [Problem("t", float(ta[bad]), "a time where the midline meets the chain")])
+    return q, dq, ddq
