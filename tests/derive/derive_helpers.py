@@ -10,6 +10,7 @@ model (a frozen, hashable dataclass) and the water flag.
 from __future__ import annotations
 
 import functools
+import json
 
 import numpy as np
 
@@ -117,3 +118,47 @@ def symbolic_evaluator(model: FishModel, water: bool = True):
         return out[: nq * nq].reshape(nq, nq), out[nq * nq: nq * nq + nq], out[nq * nq + nq:]
 
     return evaluate
+
+
+def to_toml(table: dict) -> str:
+    """Serialise a model table (as :func:`chain_table` or tomllib give it) back to TOML text.
+
+    Enough for model files: scalar keys first, then sub-tables, then arrays of
+    tables (with their own sub-tables). Floats use ``repr`` (``nan``/``inf``
+    are valid TOML).
+    """
+    lines: list[str] = []
+    _toml_table(lines, table, "")
+    return "\n".join(lines) + "\n"
+
+
+def _toml_value(value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False)
+    if isinstance(value, float):
+        return repr(value) if np.isfinite(value) else ("nan" if np.isnan(value) else
+                                                       ("inf" if value > 0 else "-inf"))
+    if isinstance(value, list):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    return str(value)
+
+
+def _toml_table(lines: list[str], table: dict, prefix: str) -> None:
+    def key(k: str) -> str:
+        return f"{prefix}.{json.dumps(k)}" if prefix else json.dumps(k)
+
+    for k, v in table.items():
+        is_array_of_tables = isinstance(v, list) and v and all(isinstance(e, dict) for e in v)
+        if not isinstance(v, dict) and not is_array_of_tables:
+            lines.append(f"{json.dumps(k)} = {_toml_value(v)}")
+    for k, v in table.items():
+        if isinstance(v, dict):
+            lines.append(f"\n[{key(k)}]")
+            _toml_table(lines, v, key(k))
+    for k, v in table.items():
+        if isinstance(v, list) and v and all(isinstance(e, dict) for e in v):
+            for entry in v:
+                lines.append(f"\n[[{key(k)}]]")
+                _toml_table(lines, entry, key(k))
