@@ -1,0 +1,154 @@
+"""Swimming metrics (SPEC §6, §8): plain functions of sampled paths and kinematics.
+
+Every path function takes any sequence of ``(x, y)`` points (m) — a simulated
+trajectory or one digitised from a paper:
+
+* :func:`path_length` — eq 18, ``Σ √((x_{i+1} − x_i)² + (y_{i+1} − y_i)²)``;
+* :func:`deviation_percent` — ``(path − straight)/straight · 100``;
+* :func:`performance_index` — eq 17, ``(d_without − d_with)/d_total``; the
+  paper leaves ``d_total`` vague: symfish uses the baseline's ``d_without``
+  (so PI is the fractional saving of the Lighthill wave over the baseline);
+* :func:`mean_speed` (m/s), :func:`stride_length` (m per tail beat, U/f),
+  :func:`strouhal` (``f A / U``, A the peak-to-peak tail excursion, m),
+  :func:`cost_of_transport` (``E/(m g d)``, dimensionless, E the positive
+  mechanical work of the servos — electrical losses are not modelled);
+* :func:`froude_efficiency` — eq 5 from simulated tail kinematics:
+  ``W = ∂h/∂t`` (lateral tail-tip speed in the frame translating with the
+  mean swimming direction), ``h_x`` the tail slope in that frame,
+  ``V = W + U h_x``, ``ηf = 1 − ½ mean(V²)/mean(W V)``;
+  :func:`lighthill_efficiency` the small-amplitude estimate ``(1 + U/c)/2``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from symfish.errors import Problem, SimulationError
+
+__all__ = [
+    "path_length", "straight_distance", "deviation_percent", "performance_index", "mean_speed",
+    "stride_length", "strouhal", "cost_of_transport", "froude_efficiency",
+    "lighthill_efficiency", "tail_excursion",
+]
+
+G = 9.81
+
+
+Points = Sequence[Sequence[float]] | np.ndarray
+
+
+def _points(xy: Points, name: str = "xy", least: int = 2) -> np.ndarray:
+    a = np.asarray(xy, dtype=float)
+    if a.ndim != 2 or a.shape[1] != 2 or a.shape[0] < least or not np.isfinite(a).all():
+        raise SimulationError(f"{name} must be at least {least} finite (x, y) points",
+                              [Problem(name, getattr(a, "shape", None), f"shape (N ≥ {least}, 2)")])
+    return a
+
+
+def path_length(xy: Sequence[Sequence[float]] | np.ndarray) -> float:
+    """Eq 18: the summed segment lengths of a polyline (m)."""
+    a = _points(xy)
+    return float(np.hypot(*np.diff(a, axis=0).T).sum())
+
+
+def straight_distance(start: Sequence[float], end: Sequence[float]) -> float:
+    """Euclidean distance between two points (m)."""
+    return float(np.hypot(end[0] - start[0], end[1] - start[1]))
+
+
+def deviation_percent(xy: Points, start: Sequence[float] | None = None,
+                      end: Sequence[float] | None = None) -> float:
+    """Excess of the path over the straight line, in % (start/end default to the path's ends)."""
+    a = _points(xy)
+    d = straight_distance(a[0] if start is None else start, a[-1] if end is None else end)
+    if d <= 0:
+        raise SimulationError("deviation undefined: start and end coincide")
+    return (path_length(a) - d) / d * 100.0
+
+
+def performance_index(d_without: float, d_with: float, d_total: float | None = None) -> float:
+    """Eq 17, ``(d_without − d_with)/d_total`` (1); ``d_total`` defaults to ``d_without``."""
+    total = d_without if d_total is None else d_total
+    if not total > 0:
+        raise SimulationError("performance index needs a positive total distance",
+                              [Problem("d_total", total, "> 0 (m)")])
+    return (d_without - d_with) / total
+
+
+def mean_speed(t: Sequence[float] | np.ndarray, xy: Sequence[Sequence[float]] | np.ndarray,
+               t_from: float | None = None) -> float:
+    """Net displacement over elapsed time from ``t_from`` (default: the start) to the end (m/s)."""
+    ta, a = np.asarray(t, dtype=float), _points(xy)
+    i = 0 if t_from is None else int(np.searchsorted(ta, t_from))
+    if i >= len(ta) - 1 or ta[-1] <= ta[i]:
+        raise SimulationError("mean speed needs samples spanning a positive time")
+    return straight_distance(a[i], a[-1]) / (ta[-1] - ta[i])
+
+
+def stride_length(U: float, f: float) -> float:
+    """Distance per tail beat U/f (m)."""
+    return U / f
+
+
+def tail_excursion(tip_xy: np.ndarray, ref_xy: np.ndarray) -> float:
+    """Peak-to-peak lateral excursion (m) of the tail tip about the swimming line.
+
+    The line is the least-squares direction of ``ref_xy`` (e.g. the COM path);
+    the excursion is the range of the tip's offset normal to it.
+    """
+    tip, ref = _points(tip_xy, "tip_xy"), _points(ref_xy, "ref_xy")
+    e = _direction(ref)
+    n = np.array([-e[1], e[0]])
+    lateral = (tip - ref) @ n
+    return float(lateral.max() - lateral.min())
+
+
+def strouhal(f: float, A: float, U: float) -> float:
+    """St = f A / U (1): f (Hz), A peak-to-peak tail excursion (m), U (m/s)."""
+    if not U > 0:
+        raise SimulationError("Strouhal number needs U > 0", [Problem("U", U, "> 0 (m/s)")])
+    return f * A / U
+
+
+def cost_of_transport(energy_J: float, mass_kg: float, distance_m: float) -> float:
+    """Dimensionless cost of transport E/(m g d)."""
+    if not (mass_kg > 0 and distance_m > 0):
+        raise SimulationError("cost of transport needs positive mass and distance")
+    return energy_J / (mass_kg * G * distance_m)
+
+
+def _direction(xy: np.ndarray) -> np.ndarray:
+    d = xy[-1] - xy[0]
+    if np.hypot(*d) == 0:
+        raise SimulationError("the path has no net direction")
+    return d / np.hypot(*d)
+
+
+def froude_efficiency(t: np.ndarray, tip_xy: np.ndarray, tail_axis: np.ndarray,
+                      ref_xy: np.ndarray) -> float:
+    """Eq 5 from simulated kinematics over whole samples ``t`` (use whole periods).
+
+    ``tip_xy`` tail-tip positions (N×2, m), ``tail_axis`` unit headward axis
+    of the last link (N×2), ``ref_xy`` the COM path (N×2, m) giving the mean
+    swimming direction and speed U.
+    """
+    ta, ref = np.asarray(t, dtype=float), _points(ref_xy, "ref_xy", 3)
+    e = _direction(ref)
+    n = np.array([-e[1], e[0]])
+    U = float((ref[-1] - ref[0]) @ e / (ta[-1] - ta[0]))
+    y = np.asarray(tip_xy) @ n
+    W = np.gradient(y, ta)
+    ax = np.asarray(tail_axis)
+    h_x = -(ax @ n) / (ax @ e)  # ∂h/∂x with x running tailward
+    V = W + U * h_x
+    wv = float(np.mean(W * V))
+    if not abs(wv) > 0:
+        raise SimulationError("Froude efficiency undefined: the tail does no work")
+    return 1.0 - 0.5 * float(np.mean(V * V)) / wv
+
+
+def lighthill_efficiency(U: float, f: float, wavelength_m: float) -> float:
+    """Small-amplitude estimate ``(1 + U/c)/2`` with wave speed ``c = f λ`` (m/s)."""
+    return 0.5 * (1.0 + U / (f * wavelength_m))
