@@ -3,12 +3,15 @@
 :class:`Board` sends one request at a time and waits for its ACK/NAK
 (stop-and-wait), retransmitting the same sequence number on a timeout or when
 the board reports a corrupted frame; the board answers a repeated sequence
-number from its reply cache, so a retry never runs a request twice. Every
+number (and type) from its reply cache, so a retry never runs a request
+twice. Every session starts with HELLO (sent automatically if needed), which
+clears that cache, so a new session never receives an old session's reply. Every
 failure is a :class:`~symfish.errors.LinkError` naming the port and the reason.
 """
 
 from __future__ import annotations
 
+import random
 import time
 from types import TracebackType
 from typing import Any
@@ -81,7 +84,7 @@ class Board:
         self.connect_timeout_s = connect_timeout_s
         self.retransmissions = 0
         self.info: BoardInfo | None = None
-        self._seq = 0
+        self._seq = random.randrange(SEQ_UNSOLICITED)
         self._serial: Any = None
         self._splitter = FrameSplitter()
 
@@ -148,6 +151,8 @@ class Board:
         """
         if self._serial is None:
             raise LinkError(f"serial port {self.port} is not open")
+        if self.info is None and kind != MsgType.HELLO:
+            self.hello()
         self._seq = (self._seq + 1) % SEQ_UNSOLICITED  # 0..254; 255 is unsolicited
         wire = b"\x00" + encode_frame(Frame(self._seq, int(kind), payload))
         timeout = self.timeout_s if timeout_s is None else timeout_s

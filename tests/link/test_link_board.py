@@ -9,6 +9,7 @@ from fake_serial import FakeSerial, TableBoard, ack, encode_frame, hello_payload
 from symfish.errors import ExportError, LinkError
 from symfish.export.table import SetpointTable
 from symfish.link.board import Board, RejectedError
+from symfish.link.messages import BoardInfo
 from symfish.link.protocol import Frame, MsgType, Reason
 from symfish.link.upload import plan_upload, upload, upload_table
 
@@ -20,9 +21,12 @@ def table(n: int = 100, top: int = 1800, rate: float = 50.0) -> SetpointTable:
     return SetpointTable(("a", "b"), rate, pulses, (900, 900), (2100, 2100), (1500, 1500))
 
 
-def session(responder, **kw) -> tuple[Board, FakeSerial]:
+def session(responder, greeted: bool = True, **kw) -> tuple[Board, FakeSerial]:
+    """A Board on a fake port; ``greeted`` skips the automatic HELLO."""
     board = Board("fake0", timeout_s=kw.pop("timeout_s", 0.05), **kw)
     board._serial = FakeSerial(responder)
+    if greeted:
+        board.info = BoardInfo.from_payload(hello_payload()[1:])
     return board, board._serial
 
 
@@ -39,8 +43,18 @@ def test_silent_board_times_out_after_retries():
     assert len({f.seq for f in fake.requests}) == 1  # retries reuse the sequence number
 
 
+def test_a_session_starts_with_hello_and_hello_keeps_trying():
+    board, fake = session(lambda f: b"", greeted=False, timeout_s=0.02, connect_timeout_s=0.1)
+    with pytest.raises(LinkError, match="fake0 did not answer HELLO .5 tries"):
+        board.stop()
+    assert {f.type for f in fake.requests} == {MsgType.HELLO}
+    board, fake = session(TableBoard(), greeted=False)
+    board.stop()
+    assert [f.type for f in fake.requests] == [MsgType.HELLO, MsgType.STOP]
+
+
 def test_version_mismatch_is_reported():
-    board, _ = session(lambda f: ack(f, hello_payload(proto=7)[1:]))
+    board, _ = session(lambda f: ack(f, hello_payload(proto=7)[1:]), greeted=False)
     with pytest.raises(LinkError, match="protocol v7 .* this host speaks v1"):
         board.hello()
 

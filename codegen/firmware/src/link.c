@@ -18,7 +18,7 @@ static struct {
     uint8_t state, buf, rate;
     uint16_t length, crc, total, received;
 } up;
-static uint8_t reply[SYMFISH_ENC_MAX + 1], reply_len, last_seq, have_last;
+static uint8_t reply[SYMFISH_ENC_MAX + 1], reply_len, last_seq, last_type, have_last;
 static uint8_t boot_flags, flash_valid;
 static uint16_t bad_frames;
 
@@ -181,8 +181,8 @@ void link_handle(const frame_t *f)
 {
     if (f->type == MSG_HELLO) {
         have_last = 0;         /* a new host session: no replay */
-    } else if (have_last && f->seq == last_seq) {
-        uart_write(reply, reply_len);   /* a retry: answer again, once only */
+    } else if (have_last && f->seq == last_seq && f->type == last_type) {
+        uart_write(reply, reply_len);   /* a retry: answer again, run once */
         return;
     }
     if (f->type < MSG_HELLO || f->type > MSG_STATUS)
@@ -207,6 +207,7 @@ void link_handle(const frame_t *f)
     else
         on_status(f);
     last_seq = f->seq;
+    last_type = f->type;
     have_last = 1;
 }
 
