@@ -26,6 +26,7 @@ links in the least-squares sense.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import casadi as ca
@@ -42,8 +43,12 @@ from symfish.waves import Wave
 __all__ = ["IKOptions", "QPIK", "build_qp_ik", "fit_closed_form", "BACKENDS"]
 
 BACKENDS = ("osqp", "qpsolvers")
-_OSQP_SETTINGS = dict(verbose=False, eps_abs=1e-11, eps_rel=1e-11, polish=False,
-                      warm_starting=True, max_iter=20000, check_termination=5)
+# An inexact step is corrected by the next Gauss–Newton iteration (the outer loop
+# re-linearises and re-solves), so OSQP's iteration cap is not a failure.
+_ACCEPTED = ("solved", "solved inaccurate", "maximum iterations reached")
+_POLISH = "polishing" if int(osqp.__version__.split(".")[0]) >= 1 else "polish"
+_OSQP_SETTINGS = {"verbose": False, "eps_abs": 1e-10, "eps_rel": 1e-10, _POLISH: False,
+                  "warm_starting": True, "max_iter": 10000, "check_termination": 5}
 
 
 @dataclass(frozen=True)
@@ -107,10 +112,22 @@ def fit_closed_form(model: FishModel | PlanarChain, wave: Wave, t: np.ndarray,
             xn = np.clip(xn - step, x + 1e-6 * length, x + length)
             if np.max(np.abs(step)) < tol_m:
                 break
+        _check_reached(wave, ta, xn, x, y, length, i)
         phi = np.arctan2(wave.h(xn, ta) - y, xn - x)
         q.append(phi - phi_prev - chain.theta_offset_rad[i])
         x, y, phi_prev = x + length * np.cos(phi), y + length * np.sin(phi), phi
     return np.stack(q, axis=-1)
+
+
+def _check_reached(wave: Wave, t: np.ndarray, xn: np.ndarray, x: np.ndarray, y: np.ndarray,
+                   length: float, i: int) -> None:
+    """GaitError when the joint found is not on the midline at the segment's length."""
+    miss = np.abs(np.hypot(xn - x, wave.h(xn, t) - y) - length)
+    if not np.all(miss <= 1e-9 * length):
+        k = int(np.argmax(np.where(np.isfinite(miss), miss, np.inf)))
+        raise GaitError(f"segment {i + 1} of the chain cannot reach the midline",
+                        [Problem("t", float(t[k]), "a midline the chain can follow "
+                                 "(smaller amplitude or slope)")])
 
 
 def _residual_function(chain: PlanarChain, wave: Wave, stations: int,
@@ -196,19 +213,22 @@ class QPIK:
         if self.options.fast_path and np.all(d >= lb) and np.all(d <= ub):
             return d.copy()
         self.solver_calls += 1
+        # P of order 1: OSQP's tolerances are absolute
+        scale = 1.0 / max(float(abs(Px).max()), 1e-300)
         if self.options.backend == "qpsolvers":
             n = self.chain.n_joints
             cols, rows = np.tril_indices(n)
             P = np.zeros((n, n))
-            P[rows, cols] = Px
+            P[rows, cols] = Px * scale
             P = P + np.triu(P, 1).T
-            d = qpsolvers.solve_qp(P, c, lb=lb, ub=ub, solver="osqp", **_OSQP_SETTINGS)
+            with warnings.catch_warnings():  # osqp's own deprecation notices
+                warnings.simplefilter("ignore")
+                d = qpsolvers.solve_qp(sp.csc_matrix(P), c * scale, lb=lb, ub=ub, solver="osqp",
+                                       **_OSQP_SETTINGS)
             status = "solved" if d is not None else "failed"
         else:
-            # P of order 1: OSQP's tolerances are absolute
-            scale = 1.0 / max(float(abs(Px).max()), 1e-300)
             d, status = self._osqp_solve(Px * scale, c * scale, lb, ub)
-        if d is None or status not in ("solved", "solved inaccurate") or not np.isfinite(d).all():
+        if d is None or status not in _ACCEPTED or not np.isfinite(d).all():
             raise GaitError("the IK QP did not solve", [Problem("solver status", status, "solved")])
         return np.clip(d, lb, ub)
 
