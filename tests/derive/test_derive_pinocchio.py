@@ -52,8 +52,15 @@ def _link_inertia(link) -> pin.Inertia:
     return pin.Inertia(link.mass_kg, np.array(link.com_m), inertia)
 
 
-def pinocchio_chain(model: FishModel) -> pin.Model:
-    """The model's rigid chain (no water) as a Pinocchio model."""
+def pinocchio_chain(model: FishModel, variant: str = "dh") -> pin.Model:
+    """The model's rigid chain (no water) as a Pinocchio model.
+
+    ``variant`` builds deliberately wrong mappings (SPEC §1 pitfalls), used to
+    show that the comparison detects them: ``"inertia_at_joint"`` (link
+    inertia attached at the joint, before the row's fixed part),
+    ``"offset_dropped"`` (θ0 ignored), ``"craig"`` (joint i placed after row
+    i's own fixed part: the modified convention with the same numbers).
+    """
     pm = pin.Model()
     pm.gravity.linear = np.array([0.0, 0.0, -model.water.gravity_m_s2])
     roots = ([pin.JointModelPX(), pin.JointModelPY(), pin.JointModelRZ()] if model.base == "planar"
@@ -65,10 +72,15 @@ def pinocchio_chain(model: FishModel) -> pin.Model:
     pm.appendBodyToJoint(parent, _link_inertia(model.links[0]), pin.SE3.Identity())
     previous_fixed = pin.SE3.Identity()
     for i, joint in enumerate(model.joints):
-        placement = previous_fixed * _se3(_rz(joint.theta_offset_rad), np.zeros(3))
-        parent = pm.addJoint(parent, pin.JointModelRZ(), placement, joint.name)
+        offset = 0.0 if variant == "offset_dropped" else joint.theta_offset_rad
         fixed = _fixed_part(joint)
-        pm.appendBodyToJoint(parent, _link_inertia(model.links[i + 1]), fixed)
+        if variant == "craig":
+            placement, body = fixed * _se3(_rz(offset), np.zeros(3)), pin.SE3.Identity()
+        else:
+            placement = previous_fixed * _se3(_rz(offset), np.zeros(3))
+            body = pin.SE3.Identity() if variant == "inertia_at_joint" else fixed
+        parent = pm.addJoint(parent, pin.JointModelRZ(), placement, joint.name)
+        pm.appendBodyToJoint(parent, _link_inertia(model.links[i + 1]), body)
         previous_fixed = fixed
     return pm
 
@@ -138,13 +150,32 @@ def test_bundled_models_match_pinocchio(name: str) -> None:
     assert max(worst.values()) <= RTOL, worst
 
 
-def test_pinocchio_reference_detects_a_wrong_inertia_placement() -> None:
-    """The comparison can fail: link inertia attached at the joint (SPEC pitfall) is caught."""
+@pytest.mark.parametrize("variant", ["inertia_at_joint", "offset_dropped", "craig"])
+def test_comparison_detects_wrong_dh_mappings(variant: str) -> None:
+    """The comparison can fail: each SPEC §1 pitfall gives a clearly different τ."""
     model = chain_model(2, "planar", seed=12)
-    pm = pinocchio_chain(model)
-    pm.inertias[pm.njoints - 1] = _link_inertia(model.links[-1])  # at the joint, not after the row
+    pm = pinocchio_chain(model, variant)
     data = pm.createData()
     dyn = compiled(model, water=False)
-    q, dq = np.full(dyn.n_q, 0.3), np.full(dyn.n_q, -0.2)
-    nle = pin.nonLinearEffects(pm, data, q, dq)
-    assert _relative(evaluate(dyn.bias, q, dq).ravel(), nle) > 1e-3
+    rng = np.random.default_rng(0)
+    q, dq, ddq = (rng.normal(size=dyn.n_q) for _ in range(3))
+    tau = pin.rnea(pm, data, q, dq, ddq)
+    assert _relative(evaluate(dyn.inverse_dynamics, q, dq, ddq).ravel(), tau) > 1e-3
+
+
+@pytest.mark.parametrize("base", ["planar", "6dof"])
+def test_coriolis_and_gravity_separately_match_pinocchio(base: str) -> None:
+    """h = C(q, dq) dq against nle − g(q), and c against computeGeneralizedGravity."""
+    model = chain_model(3, base, seed=40)
+    pm = pinocchio_chain(model)
+    data = pm.createData()
+    dyn = compiled(model, water=False)
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        q, dq = rng.uniform(-1.2, 1.2, dyn.n_q), rng.normal(size=dyn.n_q)
+        g = pin.computeGeneralizedGravity(pm, data, q).copy()
+        h_pin = pin.nonLinearEffects(pm, data, q, dq) - g
+        h = evaluate(dyn.coriolis_matrix, q, dq) @ dq
+        assert _relative(h, h_pin) <= RTOL
+        c = evaluate(dyn.gravity, q).ravel()
+        assert np.max(np.abs(c - g)) <= RTOL * max(np.max(np.abs(g)), 1.0)  # N, N·m
