@@ -29,7 +29,11 @@ ELFS := $(foreach m,$(MCUS),$(BUILD)/$(m)/symfish.elf $(BUILD)/$(m)/symfish-nota
 HEXS := $(foreach m,$(MCUS),$(BUILD)/$(m)/symfish.hex)
 
 .PHONY: all firmware harness fuzz size clean
-all: firmware harness
+all: firmware
+# The harness needs libsimavr-dev; without it `make` still builds the firmware.
+ifneq ($(wildcard /usr/include/simavr/sim_avr.h),)
+all: harness
+endif
 firmware: $(ELFS) $(HEXS)
 harness: $(BUILD)/host/harness
 fuzz: $(BUILD)/host/fuzz_frame $(BUILD)/host/corpus_run

@@ -63,7 +63,8 @@ class BoardStatus:
 
     ``next_index`` is the table sample the next 1/rate_hz frame plays;
     ``pulse_us`` the widths (µs) of the current frame, one per joint;
-    ``frames`` counts servo frames since boot.
+    ``frames`` counts servo frames since boot; ``stack_free_bytes`` is the RAM
+    the stack has never reached since boot (high-water mark, bytes).
     """
 
     mode: str
@@ -78,16 +79,17 @@ class BoardStatus:
     bad_frames: int
     uart_overruns: int
     reset_flags: int
+    stack_free_bytes: int
     pulse_us: tuple[int, ...]
 
     @classmethod
     def from_payload(cls, data: bytes) -> BoardStatus:
         """Parse the ACK payload of STATUS (after the echoed request type)."""
-        head = struct.Struct("<BBBHHHIBHHHB")
+        head = struct.Struct("<BBBHHHIBHHHBH")
         if len(data) < head.size or (len(data) - head.size) % 2:
             raise FrameError(f"STATUS reply of {len(data)} bytes is malformed")
         (mode, src, rate, length, crc, index, frames, up, received, bad, overruns,
-         flags) = head.unpack_from(data)
+         flags, stack_free) = head.unpack_from(data)
         pulses = struct.unpack_from(f"<{(len(data) - head.size) // 2}H", data, head.size)
         return cls(
             mode=MODE_NAMES.get(mode, str(mode)),
@@ -102,5 +104,6 @@ class BoardStatus:
             bad_frames=bad,
             uart_overruns=overruns,
             reset_flags=flags,
+            stack_free_bytes=stack_free,
             pulse_us=tuple(pulses),
         )

@@ -91,11 +91,13 @@ def test_bad_uploads_are_rejected_and_the_old_table_keeps_playing(fw):
         expect(Reason.BAD_OFFSET, MsgType.CHUNK, chunks[1])
         expect(Reason.BAD_JOINTS, MsgType.BEGIN, begin_payload(3, 50, 60, 0))
         expect(Reason.BAD_RATE, MsgType.BEGIN, begin_payload(2, 30, 60, 0))
-        expect(Reason.TOO_BIG, MsgType.BEGIN, begin_payload(2, 50, 129, 0))
+        expect(Reason.TOO_BIG, MsgType.BEGIN, begin_payload(2, 50, 101, 0))
         expect(Reason.UNKNOWN_TYPE, 0x42)
         status = board.status()
         time.sleep(1.2)
     assert len(rejections) == 9
+    # static data + the deepest stack seen still leave a quarter of the 2 KiB
+    assert status.stack_free_bytes >= 512, status.stack_free_bytes
     assert (status.source, status.crc16, status.mode) == ("flash", fw.table.crc16, "playing")
     for j in range(2):  # never disturbed: the compiled table from boot to the end
         widths = steady_widths(sim.record, j, skip=0)

@@ -75,7 +75,7 @@ def test_corrupted_and_stale_replies_are_ignored_then_retried():
             bad = bytearray(ack(f))
             bad[2] ^= 0x01
             return bytes(bad) + encode_frame(Frame((f.seq + 7) % 255, MsgType.ACK, b"\x08"))
-        return ack(f, bytes(21 + 4))
+        return ack(f, bytes(23 + 4))
 
     board, _ = session(flaky)
     status = board.status()

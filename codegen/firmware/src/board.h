@@ -15,7 +15,7 @@
 #define BOARD_SERVO_DDR DDRB
 #define BOARD_SERVO_MASK (_BV(PB1) | _BV(PB2))
 #define BOARD_UART_RX_vect USART_RX_vect
-#define BOARD_RAM_VALUES 256u   /* per RAM table buffer (two buffers) */
+#define BOARD_RAM_VALUES 200u   /* per RAM table buffer (two): 100 x 2 samples */
 #elif defined(__AVR_ATmega2560__)
 /* Mega: OC1A = PB5 (D11), OC1B = PB6 (D12), OC1C = PB7 (D13). */
 #define BOARD_MCU_ID MCU_ID_ATMEGA2560

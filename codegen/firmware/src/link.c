@@ -155,7 +155,7 @@ static void on_set(const frame_t *f)
 static void on_status(const frame_t *f)
 {
     player_status_t st;
-    uint8_t p[24 + 2 * NJ], *q = p;
+    uint8_t p[26 + 2 * NJ], *q = p;
     player_status(&st);
     *q++ = st.mode;
     *q++ = st.active.source;
@@ -170,6 +170,7 @@ static void on_status(const frame_t *f)
     q = put16(q, bad_frames);
     q = put16(q, uart_overruns);
     *q++ = boot_flags;
+    q = put16(q, stack_free_bytes());
     for (uint8_t j = 0; j < NJ; j++)
         q = put16(q, st.pulse_us[j]);
     ack(f, p, (uint8_t)(q - p));

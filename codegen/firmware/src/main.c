@@ -29,6 +29,25 @@ void early_init(void)
     wdt_disable();
 }
 
+/* Stack high-water mark: paint the free RAM once, count what stayed painted. */
+#define STACK_PAINT 0xC5u
+extern uint8_t __heap_start;
+
+static void __attribute__((noinline)) stack_paint(void)
+{
+    uint8_t *p = &__heap_start, *top = (uint8_t *)SP - 16;
+    while (p < top)
+        *p++ = STACK_PAINT;
+}
+
+uint16_t stack_free_bytes(void)
+{
+    const uint8_t *p = &__heap_start;
+    while (p <= (const uint8_t *)RAMEND && *p == STACK_PAINT)
+        p++;
+    return (uint16_t)(p - &__heap_start);
+}
+
 static uint8_t flash_table_ok(void)
 {
     uint16_t n = (uint16_t)(board_flash_length * BOARD_JOINTS), crc = 0;
@@ -49,6 +68,7 @@ int main(void)
 {
     static frame_t frame;
     static frame_rx_t rx;
+    stack_paint();
     uint8_t ok = flash_table_ok();
     table_t boot = {0, 0, 0, 50, SRC_NONE};
     if (ok) {
