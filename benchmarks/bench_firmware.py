@@ -54,7 +54,8 @@ def sizes() -> None:
         out = subprocess.run(["avr-size", "-A", str(BUILD / mcu / "symfish.elf")],
                              capture_output=True, text=True, check=True).stdout
         sec = {m[0]: int(m[1]) for m in re.findall(r"^(\.\w+)\s+(\d+)", out, re.M)}
-        flash, ram = sec[".text"] + sec.get(".data", 0), sec.get(".data", 0) + sec.get(".bss", 0)
+        flash = sec[".text"] + sec.get(".data", 0)
+        ram = sec.get(".data", 0) + sec.get(".bss", 0) + sec.get(".noinit", 0)
         fmax, rmax = CAPACITY[mcu]
         emit(bench="avr_size", mcu=mcu, table="2x50", flash_bytes=flash,
              flash_pct=round(100 * flash / fmax, 1), ram_bytes=ram,

@@ -16,7 +16,8 @@ def avr_size(elf) -> tuple[int, int]:
     out = subprocess.run(["avr-size", "-A", str(elf)], capture_output=True, text=True,
                          check=True).stdout
     sec = {m[0]: int(m[1]) for m in re.findall(r"^(\.\w+)\s+(\d+)", out, re.M)}
-    return sec.get(".text", 0) + sec.get(".data", 0), sec.get(".data", 0) + sec.get(".bss", 0)
+    return (sec.get(".text", 0) + sec.get(".data", 0),
+            sec.get(".data", 0) + sec.get(".bss", 0) + sec.get(".noinit", 0))
 
 
 def test_uno_fits_with_a_quarter_to_spare(fw):
