@@ -236,7 +236,13 @@ def compare_golden(dyn: SymbolicDynamics | Any, golden: Mapping[str, Any],
     Tolerances default to the golden file's own (``tolerance`` table), else
     :data:`DEFAULT_RTOL` / :data:`DEFAULT_ATOL`. Entries are visited in the
     order quantity (D, h, c, tau), state, row-major entry. ``model`` (optional)
-    only adds whether its sha256 matches the one recorded.
+    only adds whether its sha256 matches the one recorded. Missing quantities
+    or wrong shapes are listed in ``problems``; a malformed state raises
+    :class:`DerivationError`. Typical use (``symfish derive --check``)::
+
+        report = compare_golden(derive_dynamics(model), load_golden(path), model=model)
+        if not report.ok:
+            print(report)  # names the first differing entry
     """
     tol = golden.get("tolerance") if isinstance(golden.get("tolerance"), Mapping) else {}
     rtol = float(tol.get("rtol", DEFAULT_RTOL)) if rtol is None else rtol
