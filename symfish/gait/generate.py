@@ -10,8 +10,9 @@ the CasADi "joint_motion" Function, whose dq and ddq are exact (AD).
 
 A periodic wave (one with a frequency ``f`` that repeats after ``1/f``,
 checked numerically) sampled over a whole number of periods gives a periodic
-gait. With speed limits, the QP runs a second pass that starts from the end
-of the first, so the limit also holds across the period boundary.
+gait. With speed limits, when a limit was active or the step across the
+period boundary exceeds the limit, the QP runs a second pass that starts from
+the end of the first, so the limit also holds across the boundary.
 """
 
 from __future__ import annotations
@@ -85,8 +86,9 @@ def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: f
     else:
         ik = build_qp_ik(model, wave, opts)
         q, active = ik.solve(t)
-        if periodic and opts.speed_limits:
-            q, active = ik.solve(t, start=q[0], q_prev=q[-1])
+        wraps = np.all(np.abs(q[0] - q[-1]) <= ik.max_speed * (t[1] - t[0]))
+        if periodic and opts.speed_limits and (active.any() or not wraps):
+            q, active = ik.solve(t, start=q[0], q_prev=q[-1], reference=q)
         if active.any():
             dq, ddq = difference_derivatives(t, q, periodic)
         else:

@@ -11,7 +11,7 @@ head held on the body axis, and the fit points):
   joint-speed limits ``|q_k − q_{k−1}| ≤ ω_max Δt``: per sample, Gauss–Newton
   on the lateral residuals ``r = y_p(q) − h(x_p(q), t)`` of the fit points,
   each step a small box-constrained QP ``min ½‖J d + r‖² + ½ μ‖d‖²`` solved by
-  a persistent, warm-started sparse OSQP problem (or ``qpsolvers.solve_qp``
+  a persistent, warm-started sparse OSQP problem (or ``qpsolvers.solve_problem``
   with ``backend="qpsolvers"``). The damping ``μ`` vanishes at convergence,
   so it does not move the solution. With ``fast_path`` a step whose
   unconstrained minimiser is feasible skips the solver: for a convex QP that
@@ -25,128 +25,28 @@ links in the least-squares sense.
 
 from __future__ import annotations
 
-import math
 import warnings
-from dataclasses import dataclass
 
-import casadi as ca
 import numpy as np
 import osqp
 import qpsolvers
 import scipy.sparse as sp
 
 from symfish.errors import GaitError, Problem
-from symfish.gait.chain import PlanarChain, chain_points, planar_chain
+from symfish.gait.chain import PlanarChain, planar_chain
+from symfish.gait.fit import fit_closed_form
+from symfish.gait.ik_step import BACKENDS, IKOptions, step_function
 from symfish.model import FishModel
 from symfish.waves import Wave
 
 __all__ = ["IKOptions", "QPIK", "build_qp_ik", "fit_closed_form", "BACKENDS"]
 
-BACKENDS = ("osqp", "qpsolvers")
 # An inexact step is corrected by the next Gauss–Newton iteration (the outer loop
 # re-linearises and re-solves), so OSQP's iteration cap is not a failure.
 _ACCEPTED = ("solved", "solved inaccurate", "maximum iterations reached")
 _POLISH = "polishing" if int(osqp.__version__.split(".")[0]) >= 1 else "polish"
 _OSQP_SETTINGS = {"verbose": False, "eps_abs": 1e-10, "eps_rel": 1e-10, _POLISH: False,
                   "warm_starting": True, "max_iter": 10000, "check_termination": 5}
-
-
-@dataclass(frozen=True)
-class IKOptions:
-    """Settings of the QP fit.
-
-    ``stations``: interior fit points per segment; ``angle_limits`` /
-    ``speed_limits``: enforce the model's joint limits / the servo no-load
-    speed (or ``max_speed_rad_s``, one value or one per joint, rad/s);
-    ``iterations``/``tol_rad``: Gauss–Newton steps per sample and step size
-    to stop at; ``damping``: μ; ``backend``: "osqp" (persistent) or
-    "qpsolvers"; ``fast_path``: skip the solver when no bound is active.
-    """
-
-    stations: int = 0
-    angle_limits: bool = True
-    speed_limits: bool = True
-    max_speed_rad_s: float | tuple[float, ...] | None = None
-    iterations: int = 10
-    tol_rad: float = 1e-8
-    damping: float = 1e-10
-    backend: str = "osqp"
-    fast_path: bool = True
-
-    def check(self, n_joints: int) -> None:
-        """Raise GaitError listing every invalid setting."""
-        probs = []
-        if not (isinstance(self.stations, int) and 0 <= self.stations <= 20):
-            probs.append(Problem("stations", self.stations, "integer in 0..20"))
-        if not (isinstance(self.iterations, int) and 1 <= self.iterations <= 100):
-            probs.append(Problem("iterations", self.iterations, "integer in 1..100"))
-        if self.backend not in BACKENDS:
-            probs.append(Problem("backend", self.backend, f"one of {BACKENDS}"))
-        speeds = self.max_speed_rad_s
-        if speeds is not None:
-            vals = (speeds,) * n_joints if isinstance(speeds, (int, float)) else tuple(speeds)
-            if len(vals) != n_joints or not all(math.isfinite(v) and v > 0 for v in vals):
-                probs.append(Problem("max_speed_rad_s", speeds,
-                                     f"finite number(s) > 0 (rad/s), one or {n_joints}"))
-        if not (math.isfinite(self.damping) and self.damping >= 0):
-            probs.append(Problem("damping", self.damping, "finite number >= 0"))
-        if probs:
-            raise GaitError("invalid IK options", probs)
-
-
-def fit_closed_form(model: FishModel | PlanarChain, wave: Wave, t: np.ndarray,
-                    tol_m: float = 1e-15, max_iter: int = 60) -> np.ndarray:
-    """Unconstrained recursive fit: joint angles ``(N, n)`` (rad) at times ``t`` (s)."""
-    chain = model if isinstance(model, PlanarChain) else planar_chain(model)
-    ta = np.atleast_1d(np.asarray(t, dtype=float))
-    if not np.isfinite(ta).all():
-        raise GaitError("IK needs finite times", [Problem("t", "non-finite", "finite (s)")])
-    x, y = np.full(ta.shape, chain.head_length_m), np.zeros(ta.shape)
-    phi_prev, q = np.zeros(ta.shape), []
-    for i, length in enumerate(chain.lengths_m):
-        xn = x + length / np.sqrt(1 + ((wave.h(x + length, ta) - y) / length) ** 2)
-        for _ in range(max_iter):
-            d = wave.derivatives(xn, ta)
-            g = (xn - x) ** 2 + (d.h - y) ** 2 - length**2
-            step = g / (2 * (xn - x) + 2 * (d.h - y) * d.h_x)
-            xn = np.clip(xn - step, x + 1e-6 * length, x + length)
-            if np.max(np.abs(step)) < tol_m:
-                break
-        _check_reached(wave, ta, xn, x, y, length, i)
-        phi = np.arctan2(wave.h(xn, ta) - y, xn - x)
-        q.append(phi - phi_prev - chain.theta_offset_rad[i])
-        x, y, phi_prev = x + length * np.cos(phi), y + length * np.sin(phi), phi
-    return np.stack(q, axis=-1)
-
-
-def _check_reached(wave: Wave, t: np.ndarray, xn: np.ndarray, x: np.ndarray, y: np.ndarray,
-                   length: float, i: int) -> None:
-    """GaitError when the joint found is not on the midline at the segment's length."""
-    miss = np.abs(np.hypot(xn - x, wave.h(xn, t) - y) - length)
-    if not np.all(miss <= 1e-9 * length):
-        k = int(np.argmax(np.where(np.isfinite(miss), miss, np.inf)))
-        raise GaitError(f"segment {i + 1} of the chain cannot reach the midline",
-                        [Problem("t", float(t[k]), "a midline the chain can follow "
-                                 "(smaller amplitude or slope)")])
-
-
-def _residual_function(chain: PlanarChain, wave: Wave, stations: int,
-                       damping: float) -> ca.Function:
-    """Named "ik_step" ``(q, t, p) → (r, J, Px, c, d)``: residuals, Jacobian, QP data, free step."""
-    n = chain.n_joints
-    q, t = ca.SX.sym("q", n), ca.SX.sym("t")
-    p = ca.SX.sym("p", len(wave.spec.param_names))
-    xs, ys = chain_points(chain, q, stations)
-    fam = wave.spec
-    h = ca.vertcat(*[fam.expr(xs[k], t, p, wave.L, wave.direction) for k in range(xs.numel())])
-    r = ca.densify(ys - h)
-    J = ca.densify(ca.jacobian(r, q))
-    P = J.T @ J + damping * ca.SX.eye(n)
-    c = J.T @ r
-    cols, rows = np.tril_indices(n)
-    Px = ca.vertcat(*[P[int(i), int(j)] for i, j in zip(rows, cols, strict=True)])
-    return ca.Function("ik_step", [q, t, p], [r, J, Px, c, -ca.solve(P, c)],
-                       ["q", "t", "p"], ["r", "J", "Px", "c", "d"])
 
 
 class QPIK:
@@ -168,7 +68,7 @@ class QPIK:
         speeds = options.max_speed_rad_s
         speeds = chain.max_speed_rad_s if speeds is None else speeds
         self.max_speed = np.broadcast_to(np.asarray(speeds, dtype=float), (n,)).copy()
-        self.function = _residual_function(chain, wave, options.stations, options.damping)
+        self.function = step_function(chain, wave, options.stations, options.damping)
         m = self.function.size1_out(0)
         self._in = (np.zeros(n), np.zeros(1), np.ascontiguousarray(wave.p, dtype=float))
         self._out = (np.zeros(m), np.zeros(m * n), np.zeros(n * (n + 1) // 2),
@@ -223,9 +123,9 @@ class QPIK:
             P = P + np.triu(P, 1).T
             with warnings.catch_warnings():  # osqp's own deprecation notices
                 warnings.simplefilter("ignore")
-                d = qpsolvers.solve_qp(sp.csc_matrix(P), c * scale, lb=lb, ub=ub, solver="osqp",
-                                       **_OSQP_SETTINGS)
-            status = "solved" if d is not None else "failed"
+                problem = qpsolvers.Problem(sp.csc_matrix(P), c * scale, lb=lb, ub=ub)
+                solution = qpsolvers.solve_problem(problem, solver="osqp", **_OSQP_SETTINGS)
+            d, status = solution.x, solution.extras["info"].status
         else:
             d, status = self._osqp_solve(Px * scale, c * scale, lb, ub)
         if d is None or status not in _ACCEPTED or not np.isfinite(d).all():
@@ -244,28 +144,42 @@ class QPIK:
                      hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Gauss–Newton from ``guess`` within ``[lo, hi]``: angles (rad) and the active mask.
 
-        Stops once a step is below ``tol_rad``: the default fit is a square
-        zero-residual problem, where Gauss–Newton converges quadratically, so
-        the error left after such a step is of order ``tol_rad²``.
+        Stops once a step is below ``tol_rad``, or, for the default fit (no
+        interior stations: a square zero-residual problem, where Gauss–Newton
+        is Newton's method and converges quadratically) after a step ``s``
+        that touched no bound with ``10 s² ≤ 1e-3 tol_rad``: the error left
+        is then below ``1e-3 tol_rad``. At 1 kHz this is one step per sample.
         """
         q = np.minimum(np.maximum(guess, lo), hi)
         tol = self.options.tol_rad
+        quadratic = self.options.stations == 0
         for _ in range(self.options.iterations):
             self._evaluate(q, t)
             d = self._qp(lo - q, hi - q)
             q = np.minimum(np.maximum(q + d, lo), hi)
-            if abs(d).max() < tol:
+            step = abs(d).max()
+            if step < tol:
                 break
-        return q, (q <= lo + 1e-9) | (q >= hi - 1e-9)
+            if quadratic and 1e4 * step * step <= tol and not self._touches(q, lo, hi).any():
+                break
+        return q, self._touches(q, lo, hi)
+
+    @staticmethod
+    def _touches(q: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+        return (q <= lo + 1e-9) | (q >= hi - 1e-9)
 
     def solve(self, t: np.ndarray, start: np.ndarray | None = None,
-              q_prev: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+              q_prev: np.ndarray | None = None,
+              reference: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Angles ``(N, n)`` and active masks at uniform times ``t``, warm-started in sequence.
 
         ``start``: initial guess at ``t[0]`` (default: the closed-form fit);
         ``q_prev``: the angles one sample before ``t[0]`` (its speed limit
         applies). Each later guess extrapolates the last solutions
         (quadratically), which leaves one Gauss–Newton step per sample.
+        ``reference``: a previous solution on the same times; once three
+        successive samples agree with it to 1e-12 rad the rest is copied (each
+        sample depends on the past only through its predecessor).
         """
         n, N = self.chain.n_joints, len(t)
         dt = float(t[1] - t[0]) if N > 1 else 0.0
@@ -273,6 +187,7 @@ class QPIK:
         hist = [] if q_prev is None else [np.asarray(q_prev, dtype=float)]
         if start is None and not hist:
             start = fit_closed_form(self.chain, self.wave, t[:1])[0]
+        same = 0
         for k in range(N):
             if len(hist) >= 3:
                 guess = 3 * hist[-1] - 3 * hist[-2] + hist[-3]
@@ -283,7 +198,22 @@ class QPIK:
             lo, hi = self.bounds(hist[-1] if hist else None, dt)
             q[k], active[k] = self.solve_sample(float(t[k]), guess, lo, hi)
             hist = [*hist[-2:], q[k]]
+            if reference is not None:
+                same = same + 1 if np.abs(q[k] - reference[k]).max() <= 1e-12 else 0
+                if same >= 3:
+                    q[k + 1:] = reference[k + 1:]
+                    active[k + 1:] = self._touches_all(reference, k + 1, dt)
+                    break
         return q, active
+
+    def _touches_all(self, q: np.ndarray, start: int, dt: float) -> np.ndarray:
+        """Active masks of stored samples ``q[start:]`` (their bounds from their predecessors)."""
+        lo = np.broadcast_to(self.lo, q[start:].shape)
+        hi = np.broadcast_to(self.hi, q[start:].shape)
+        if self.options.speed_limits:
+            lo = np.maximum(lo, q[start - 1:-1] - self.max_speed * dt)
+            hi = np.minimum(hi, q[start - 1:-1] + self.max_speed * dt)
+        return self._touches(q[start:], lo, hi)
 
 
 def build_qp_ik(model: FishModel, wave: Wave, options: IKOptions | None = None) -> QPIK:

@@ -28,13 +28,15 @@ import casadi as ca
 import numpy as np
 
 from symfish.errors import GaitError, Problem
-from symfish.gait.chain import planar_chain
+from symfish.gait.chain import PlanarChain, planar_chain
 from symfish.model import FishModel
 from symfish.waves import Wave, get_family
 
 __all__ = ["build_joint_motion", "evaluate_motion", "DEFAULT_NEWTON_STEPS"]
 
 DEFAULT_NEWTON_STEPS = 8
+_BUILT: dict[tuple, ca.Function] = {}  # symbolic work once per (chain, family, L, direction, steps)
+_MAPPED: dict[tuple[int, int], tuple[ca.Function, ca.Function]] = {}
 
 
 def _midline(family_name: str, L: float, direction: str) -> tuple[ca.Function, int]:
@@ -79,7 +81,15 @@ def build_joint_motion(model: FishModel, wave: Wave | str, L: float | None = Non
         raise GaitError("invalid Newton step count",
                         [Problem("newton_steps", newton_steps, "integer in 1..50")])
     chain = planar_chain(model)
-    mid, n_p = _midline(family, float(L), direction)
+    key = (chain, family, id(get_family(family).builder), float(L), direction, newton_steps)
+    if key not in _BUILT:
+        _BUILT[key] = _build(chain, family, float(L), direction, newton_steps)
+    return _BUILT[key]
+
+
+def _build(chain: PlanarChain, family: str, L: float, direction: str,
+           newton_steps: int) -> ca.Function:
+    mid, n_p = _midline(family, L, direction)
     t, p = ca.SX.sym("t"), ca.SX.sym("p", n_p)
     x, y, phi_prev = ca.SX(chain.head_length_m), ca.SX(0.0), 0.0
     q = []
@@ -107,7 +117,12 @@ def evaluate_motion(motion: ca.Function, t: Sequence[float] | np.ndarray,
     if not (np.isfinite(ta).all() and np.isfinite(pa).all()):
         raise GaitError("joint motion needs finite times and parameters",
                         [Problem("t, p", "non-finite", "finite numbers")])
-    outs = motion.map(ta.size, "serial")(ta.reshape(1, -1), pa)
+    key = (id(motion), ta.size)
+    if key not in _MAPPED:
+        if len(_MAPPED) > 64:
+            _MAPPED.clear()
+        _MAPPED[key] = (motion, motion.map(ta.size, "serial"))
+    outs = _MAPPED[key][1](ta.reshape(1, -1), pa)
     q, dq, ddq = (np.asarray(o).T for o in outs)
     if not (np.isfinite(q).all() and np.isfinite(dq).all() and np.isfinite(ddq).all()):
         bad = int(np.argwhere(~np.isfinite(np.hstack([q, dq, ddq])))[0, 0])

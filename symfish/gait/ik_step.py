@@ -1,0 +1,96 @@
+"""The pieces of the QP IK that are pure data: its options and its compiled step Function."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from symfish.errors import GaitError, Problem
+from symfish.gait.chain import PlanarChain, chain_points
+from symfish.waves import Wave
+
+__all__ = ["IKOptions", "step_function", "BACKENDS"]
+
+BACKENDS = ("osqp", "qpsolvers")
+
+
+@dataclass(frozen=True)
+class IKOptions:
+    """Settings of the QP fit.
+
+    ``stations``: interior fit points per segment; ``angle_limits`` /
+    ``speed_limits``: enforce the model's joint limits / the servo no-load
+    speed (or ``max_speed_rad_s``, one value or one per joint, rad/s);
+    ``iterations``/``tol_rad``: Gauss–Newton steps per sample and the
+    accuracy to stop at (see :meth:`~symfish.gait.ik.QPIK.solve_sample`);
+    ``damping``: μ; ``backend``: "osqp" (persistent) or "qpsolvers";
+    ``fast_path``: skip the solver when no bound is active.
+    """
+
+    stations: int = 0
+    angle_limits: bool = True
+    speed_limits: bool = True
+    max_speed_rad_s: float | tuple[float, ...] | None = None
+    iterations: int = 10
+    tol_rad: float = 1e-8
+    damping: float = 1e-10
+    backend: str = "osqp"
+    fast_path: bool = True
+
+    def check(self, n_joints: int) -> None:
+        """Raise GaitError listing every invalid setting."""
+        probs = []
+        if not (isinstance(self.stations, int) and 0 <= self.stations <= 20):
+            probs.append(Problem("stations", self.stations, "integer in 0..20"))
+        if not (isinstance(self.iterations, int) and 1 <= self.iterations <= 100):
+            probs.append(Problem("iterations", self.iterations, "integer in 1..100"))
+        if self.backend not in BACKENDS:
+            probs.append(Problem("backend", self.backend, f"one of {BACKENDS}"))
+        speeds = self.max_speed_rad_s
+        if speeds is not None:
+            vals = (speeds,) * n_joints if isinstance(speeds, (int, float)) else tuple(speeds)
+            if len(vals) != n_joints or not all(math.isfinite(v) and v > 0 for v in vals):
+                probs.append(Problem("max_speed_rad_s", speeds,
+                                     f"finite number(s) > 0 (rad/s), one or {n_joints}"))
+        if not (math.isfinite(self.damping) and self.damping >= 0):
+            probs.append(Problem("damping", self.damping, "finite number >= 0"))
+        if probs:
+            raise GaitError("invalid IK options", probs)
+
+
+_STEPS: dict[tuple, ca.Function] = {}  # symbolic work once per (chain, family, L, ...)
+
+
+def step_function(chain: PlanarChain, wave: Wave, stations: int,
+                       damping: float) -> ca.Function:
+    """Named "ik_step" ``(q, t, p) → (r, J, Px, c, d)`` (cached per chain and wave family).
+
+    ``r`` (m) lateral residuals ``y − h(x, t)`` of the movable fit points,
+    ``J = ∂r/∂q`` (m/rad, dense), ``Px`` the upper triangle of ``P = JᵀJ +
+    μI`` column by column (OSQP's CSC order), ``c = Jᵀr``, ``d = −P⁻¹c`` the
+    unconstrained Gauss–Newton step (rad).
+    """
+    key = (chain, wave.family, id(wave.spec.builder), wave.L, wave.direction, stations, damping)
+    if key not in _STEPS:
+        _STEPS[key] = _build_step(chain, wave, stations, damping)
+    return _STEPS[key]
+
+
+def _build_step(chain: PlanarChain, wave: Wave, stations: int, damping: float) -> ca.Function:
+    n = chain.n_joints
+    q, t = ca.SX.sym("q", n), ca.SX.sym("t")
+    p = ca.SX.sym("p", len(wave.spec.param_names))
+    xs, ys = chain_points(chain, q, stations)
+    fam = wave.spec
+    h = ca.vertcat(*[fam.expr(xs[k], t, p, wave.L, wave.direction) for k in range(xs.numel())])
+    r = ca.densify(ys - h)
+    J = ca.densify(ca.jacobian(r, q))
+    P = J.T @ J + damping * ca.SX.eye(n)
+    c = J.T @ r
+    cols, rows = np.tril_indices(n)
+    Px = ca.vertcat(*[P[int(i), int(j)] for i, j in zip(rows, cols, strict=True)])
+    return ca.Function("ik_step", [q, t, p], [r, J, Px, c, -ca.solve(P, c)],
+                       ["q", "t", "p"], ["r", "J", "Px", "c", "d"])
