@@ -27,7 +27,6 @@ from symfish.link.protocol import (
     FrameError,
     FrameSplitter,
     MsgType,
-    Reason,
     decode_frame,
     encode_frame,
     reason_text,
@@ -210,7 +209,3 @@ class Board:
             raise LinkError(f"set-setpoint joint {joint} / {pulse_us} µs out of range")
         self.request(MsgType.SET, set_payload(joint, pulse_us))
 
-
-def is_rejection(exc: BaseException, reason: Reason) -> bool:
-    """True when ``exc`` is a board rejection with this reason code."""
-    return isinstance(exc, RejectedError) and exc.reason == reason

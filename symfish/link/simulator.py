@@ -114,19 +114,21 @@ class SimulatedBoard:
     def __enter__(self) -> SimulatedBoard:
         self._tmp = tempfile.TemporaryDirectory()
         out = os.path.join(self._tmp.name, "record.txt")
+        self._err = open(os.path.join(self._tmp.name, "stderr.txt"), "w+")  # noqa: SIM115
         cmd = [str(self.harness), "-m", self.mcu, "-t", str(self.max_seconds), "-p",
                "-o", out, str(self.elf)]
-        self._proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                      text=True)
+        self._proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=self._err, text=True)
         assert self._proc.stdout is not None
         for line in self._proc.stdout:
             if line.startswith("PTY "):
                 self.port = line.split(None, 1)[1].strip()
                 break
+        self._proc.stdout.close()
         if not self.port:
-            err = self._proc.stderr.read() if self._proc.stderr else ""
             self._proc.kill()
-            raise LinkError(f"simavr harness gave no pty: {err.strip()}")
+            self._proc.wait()
+            self._err.seek(0)
+            raise LinkError(f"simavr harness gave no pty: {self._err.read().strip()}")
         return self
 
     def __exit__(
@@ -144,4 +146,5 @@ class SimulatedBoard:
         try:
             self.record = parse_record(out.read_text()) if out.exists() else None
         finally:
+            self._err.close()
             self._tmp.cleanup()

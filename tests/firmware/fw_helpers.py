@@ -113,3 +113,22 @@ def switch_point(widths: np.ndarray, old: np.ndarray, new: np.ndarray) -> int:
             head = widths[:s]
             return s if np.array_equal(head, old[np.arange(s) % len(old)]) else -1
     return -1
+
+
+def wait_frames(board, n: int, timeout_s: float = 10.0):
+    """Poll STATUS until ``n`` more servo frames have started; return the status.
+
+    Waiting on the board's own frame counter instead of the wall clock keeps
+    the tests right when a loaded host runs the simulation slower than real time.
+    """
+    import time
+
+    start = board.status().frames
+    deadline = time.monotonic() + timeout_s
+    while True:
+        status = board.status()
+        if status.frames >= start + n:
+            return status
+        if time.monotonic() > deadline:
+            raise AssertionError(f"only {status.frames - start} of {n} frames in {timeout_s} s")
+        time.sleep(0.01)

@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import time
-
-from fw_helpers import sine_table, steady_widths, switch_point
+from fw_helpers import sine_table, steady_widths, switch_point, wait_frames
 
 from symfish.cli import main
 from symfish.export.formats import write_table
@@ -30,10 +28,8 @@ def test_cli_upload_plays_the_exported_table(fw, tmp_path, capsys):
             refused = board.status()
         assert main(["upload", str(path), "--port", sim.port, "--start"]) == 0
         assert "sent 7 frames" in capsys.readouterr().out
-        time.sleep(0.2)
         with Board(sim.port) as board:
-            status = board.status()
-        time.sleep(0.2)
+            status = wait_frames(board, 10)
     assert not refused.uploading and refused.upload_received == 0  # nothing was sent
     assert (status.source, status.crc16, status.length) == ("ram", table.crc16, 80)
     widths = steady_widths(sim.record, 0)

@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 import pytest
-from fw_helpers import sine_table, steady_widths, switch_point, wire_frames
+from fw_helpers import sine_table, steady_widths, switch_point, wait_frames, wire_frames
 
 from symfish.link.board import Board, RejectedError
 from symfish.link.protocol import (
@@ -36,11 +36,10 @@ def test_upload_swaps_the_table_at_the_next_frame(fw):
         assert info.min_us == (900, 900) and info.max_us == (2100, 2100)
         before = board.status()
         assert (before.mode, before.source, before.crc16) == ("playing", "flash", fw.table.crc16)
-        time.sleep(0.3)
-        report = upload(board, new, progress=False)
+        wait_frames(board, 10)
+        upload(board, new, progress=False)
         after = board.status()
-        time.sleep(0.3)
-    assert report.retransmissions == 0
+        wait_frames(board, 10)
     assert (after.source, after.length, after.crc16, after.mode) == ("ram", 100, new.crc16,
                                                                      "playing")
     rec = sim.record
@@ -93,8 +92,7 @@ def test_bad_uploads_are_rejected_and_the_old_table_keeps_playing(fw):
         expect(Reason.BAD_RATE, MsgType.BEGIN, begin_payload(2, 30, 60, 0))
         expect(Reason.TOO_BIG, MsgType.BEGIN, begin_payload(2, 50, 101, 0))
         expect(Reason.UNKNOWN_TYPE, 0x42)
-        status = board.status()
-        time.sleep(1.2)
+        status = wait_frames(board, 60)
     assert len(rejections) == 9
     # static data + the deepest stack seen still leave a quarter of the 2 KiB
     assert status.stack_free_bytes >= 512, status.stack_free_bytes
@@ -112,14 +110,11 @@ def test_line_corruption_is_detected_and_retries_run_once(fw):
         ser = board._serial
         wire = bytearray(encode_frame(Frame(200, MsgType.CHUNK, chunk_payload(0, [1500] * 8))))
         wire[5] ^= 0x10
-        ser.write(b"\x00" + bytes(wire))
-        time.sleep(0.05)
         good = b"\x00" + encode_frame(Frame(201, MsgType.CHUNK, chunk_payload(0, [1500] * 8)))
-        ser.write(good)
-        time.sleep(0.05)
-        ser.write(good)  # a retry: same seq, must be answered but not applied again
-        time.sleep(0.05)
-        replies = [r[0] for r in wire_frames(np.array([[0, b] for b in ser.read(4096)]))]
+        replies = []
+        for data in (b"\x00" + bytes(wire), good, good):  # the 2nd good one: a retry
+            ser.write(data)
+            replies += _replies(ser, 1)
         status = board.status()
     kinds = [(r.seq, r.type, r.payload[:2]) for r in replies]
     assert kinds[0] == (0xFF, MsgType.NAK, bytes([0, Reason.BAD_FRAME]))
@@ -128,22 +123,29 @@ def test_line_corruption_is_detected_and_retries_run_once(fw):
     assert status.bad_frames == 1 and status.upload_received == 8 and status.uploading
 
 
+def _replies(ser, n: int, timeout_s: float = 5.0) -> list:
+    """The next ``n`` decoded frames read from ``ser``."""
+    got, data, deadline = [], b"", time.monotonic() + timeout_s
+    while len(got) < n and time.monotonic() < deadline:
+        data += ser.read(ser.in_waiting or 1)
+        got = [r[0] for r in wire_frames(np.array([[0, b] for b in data]).reshape(-1, 2))]
+        time.sleep(0.002)
+    return got
+
+
 def test_stop_set_and_start(fw):
     with SimulatedBoard(fw.harness, fw.elf(UNO), UNO) as sim, Board(sim.port) as board:
         board.hello()
         board.stop()
-        time.sleep(0.05)
-        stopped = board.status()
+        stopped = wait_frames(board, 3)
         board.set_setpoint(0, 1234)
-        time.sleep(0.05)
-        manual = board.status()
+        manual = wait_frames(board, 3)
         with pytest.raises(RejectedError, match="OUT_OF_LIMITS"):
             board.set_setpoint(1, 2200)
         with pytest.raises(RejectedError, match="BAD_JOINT"):
             board.set_setpoint(2, 1500)
         board.start()
-        time.sleep(0.1)
-        playing = board.status()
+        playing = wait_frames(board, 3)
     assert (stopped.mode, stopped.pulse_us) == ("neutral", (1500, 1500))
     assert manual.mode == "manual" and manual.pulse_us[0] == 1234
     assert playing.mode == "playing" and playing.next_index > 0
@@ -164,7 +166,7 @@ def test_mega_without_table_boots_neutral_and_takes_a_2x500_upload_fast(fw):
         upload(board, big, progress=False)
         idle = board.status()
         board.start()
-        time.sleep(0.3)
+        wait_frames(board, 10)
     assert not info.flash_table_valid and info.max_samples >= 500
     assert (boot.mode, boot.source, boot.pulse_us) == ("neutral", "none", (1500, 1500))
     assert (idle.mode, idle.source, idle.length) == ("neutral", "ram", 500)

@@ -119,6 +119,12 @@ static int open_pty(void)
     fcntl(pty_fd, F_SETFL, fcntl(pty_fd, F_GETFL) | O_NONBLOCK);
     printf("PTY %s\n", name);
     fflush(stdout);
+    /* nobody reads stdout after this line: keep later logs from blocking */
+    int devnull = open("/dev/null", O_WRONLY);
+    if (devnull >= 0) {
+        dup2(devnull, STDOUT_FILENO);
+        close(devnull);
+    }
     return 0;
 }
 
