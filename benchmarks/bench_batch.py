@@ -1,0 +1,389 @@
+"""Benchmark: batched inverse dynamics of the paper fish vs Pinocchio and adam-robotics.
+
+Water off (the rigid chain, which the peers can model). Prints one JSON line
+per measurement (``bench`` names it); times are the minimum over repeats, in
+µs per state, because the 2 cores are shared. Variants, all on the same random
+states (``q`` uniform in ±π, ``dq``, ``ddq`` standard normal):
+
+* ``symfish`` — ``Dynamics.inverse_dynamics`` (CasADi AD of the Lagrangian) in
+  a :class:`~symfish.compile.batch.BatchedFunction` (compiled C loop over
+  NumPy rows), 1 and 2 threads;
+* ``rnea`` — :func:`symfish.compile.rnea.build_rnea` in the same C loop;
+* ``trig floor`` — a function computing only sin/cos of ψ, q1…qn per state in
+  the same loop: no variant can beat it (libm sincos dominates these small
+  functions);
+* ``pin.rneaInParallel`` — Pinocchio's batched C++ RNEA (``ModelPool``),
+  1 and 2 threads, on (nq, N) matrices; ``pin.rnea`` from a Python loop on a
+  subset;
+* ``adam`` — adam-robotics' CasADi SX functions built from a URDF of the same
+  chain (free-flyer base restricted to x, y, yaw: its prismatic joints are
+  broken in 0.5.0), τ = M ν̇ + h, in the same C loop and as CasADi's own
+  JIT-compiled ``map`` on ``DM`` inputs (conversion excluded).
+
+``ratio_vs_pin`` is µs/state of the variant over ``pin.rneaInParallel`` with
+the same thread count in the same run (< 1: faster). Agreement lines give the
+worst relative error ``max|τ − τ_pin| / max|τ_pin|`` over 100 states.
+Instruction counts of each inverse-dynamics function for n = 1…6 close.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import tempfile
+import time
+from collections.abc import Callable
+from importlib import metadata
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from symfish.compile.batch import BatchedFunction
+from symfish.compile.build import build_dynamics
+from symfish.compile.rnea import build_rnea
+from symfish.model import FishModel, load_model, parse_model
+
+__all__ = ["main", "chain_model", "pinocchio_chain", "urdf_text", "adam_inverse_dynamics",
+           "trig_floor", "machine_info"]
+
+N_STATES = 100_000
+N_LOOP = 10_000
+REPEATS = 30
+
+
+def _emit(bench: str, **fields: object) -> None:
+    print(json.dumps({"bench": bench, **fields}, sort_keys=True), flush=True)
+
+
+def machine_info() -> dict[str, object]:
+    """nproc, usable cores, CPU model and library versions."""
+    cpu = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    info: dict[str, object] = {"nproc": os.cpu_count(), "cpu_model": cpu,
+                               "python": platform.python_version(), "casadi": ca.__version__}
+    if hasattr(os, "sched_getaffinity"):
+        info["usable_cores"] = len(os.sched_getaffinity(0))
+    for dist in ("pin", "adam-robotics", "numpy"):
+        try:
+            info[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            info[dist] = None
+    return info
+
+
+def chain_model(n: int) -> FishModel:
+    """The paper fish's geometry generalised to n yaw joints (n + 1 equal body links)."""
+    fish = load_model("paper_fish")
+    head, body = fish.links[0], fish.links[1]
+    servo = fish.joints[0].servo
+    j0 = fish.joints[0]
+
+    def link(i: int, src) -> dict:
+        return {"name": f"link{i}", "mass_kg": src.mass_kg, "com_m": list(src.com_m),
+                "inertia_kg_m2": list(src.inertia_kg_m2), "length_m": src.length_m,
+                "centre_m": list(src.centre_m), "span_m": src.span_m, "volume_m3": src.volume_m3}
+
+    def joint(i: int) -> dict:
+        return {"name": f"joint{i + 1}", "servo": servo.name, "theta_offset_rad": 0.0,
+                "d_m": 0.0, "a_m": j0.a_m, "alpha_rad": 0.0, "angle_min_rad": -0.9,
+                "angle_max_rad": 0.9, "calibration": vars(j0.calibration)}
+
+    servo_table = {k: v for k, v in vars(servo).items() if k != "name"}
+    water = {k: v for k, v in vars(fish.water).items()}
+    return parse_model({
+        "model": {"name": f"chain{n}", "base": "planar"}, "water": water,
+        "servos": {servo.name: servo_table},
+        "links": [link(0, head)] + [link(i + 1, body) for i in range(n)],
+        "joints": [joint(i) for i in range(n)],
+    })
+
+
+# --- the same chain in Pinocchio and as a URDF -------------------------------------------------
+
+def _rz(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _rx(a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def _inertia(link) -> np.ndarray:
+    ixx, iyy, izz, ixy, ixz, iyz = link.inertia_kg_m2
+    return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+
+
+def _placements(model: FishModel) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+    """Per DH joint: its placement in the parent joint frame (R, p) and the fixed part F (R, p).
+
+    ``T(i-1, i) = Rz(θ0) Rz(q) F`` with ``F = Tz(d) Tx(a) Rx(α)``: joint i sits at
+    ``F_{i-1} Rz(θ0_i)`` in joint i-1's frame; link i hangs off joint i through F_i.
+    """
+    out, prev_R, prev_p = [], np.eye(3), np.zeros(3)
+    for j in model.joints:
+        R, p = prev_R @ _rz(j.theta_offset_rad), prev_p
+        prev_R, prev_p = _rx(j.alpha_rad), np.array([j.a_m, 0.0, j.d_m])
+        out.append((R, p, prev_R, prev_p))
+    return out
+
+
+def pinocchio_chain(model: FishModel):
+    """The rigid planar chain in Pinocchio: root joints PX, PY, RZ, then RZ joints."""
+    import pinocchio as pin
+
+    pm = pin.Model()
+    pm.gravity.linear = np.array([0.0, 0.0, -model.water.gravity_m_s2])
+    parent = 0
+    for k, jm in enumerate([pin.JointModelPX(), pin.JointModelPY(), pin.JointModelRZ()]):
+        parent = pm.addJoint(parent, jm, pin.SE3.Identity(), f"root{k}")
+
+    def inertia(link) -> pin.Inertia:
+        return pin.Inertia(link.mass_kg, np.array(link.com_m), _inertia(link))
+
+    pm.appendBodyToJoint(parent, inertia(model.links[0]), pin.SE3.Identity())
+    for i, (R, p, FR, Fp) in enumerate(_placements(model)):
+        parent = pm.addJoint(parent, pin.JointModelRZ(), pin.SE3(R, p), model.joints[i].name)
+        pm.appendBodyToJoint(parent, inertia(model.links[i + 1]), pin.SE3(FR, Fp))
+    return pm
+
+
+def _rpy(R: np.ndarray) -> str:
+    """URDF roll-pitch-yaw (``R = Rz(y) Ry(p) Rx(r)``) of a rotation matrix."""
+    roll = math.atan2(R[2, 1], R[2, 2])
+    pitch = -math.asin(max(-1.0, min(1.0, R[2, 0])))
+    yaw = math.atan2(R[1, 0], R[0, 0])
+    return f"{roll:.17g} {pitch:.17g} {yaw:.17g}"
+
+
+def _xyz(p) -> str:
+    return " ".join(f"{float(v):.17g}" for v in p)
+
+
+def _urdf_link(name: str, link, R: np.ndarray, p: np.ndarray) -> str:
+    I = _inertia(link)
+    com = p + R @ np.array(link.com_m)
+    entries = (("xx", 0, 0), ("xy", 0, 1), ("xz", 0, 2), ("yy", 1, 1), ("yz", 1, 2), ("zz", 2, 2))
+    moments = " ".join(f'i{k}="{float(I[r, c]):.17g}"' for k, r, c in entries)
+    return (f'<link name="{name}"><inertial><origin xyz="{_xyz(com)}" rpy="{_rpy(R)}"/>'
+            f'<mass value="{link.mass_kg:.17g}"/><inertia {moments}/></inertial></link>')
+
+
+def urdf_text(model: FishModel) -> str:
+    """URDF of the rigid chain: the head is the (floating) root link, revolute z joints."""
+    head = _urdf_link("link0", model.links[0], np.eye(3), np.zeros(3))
+    parts = [f'<robot name="{model.name}">', head]
+    for i, (R, p, FR, Fp) in enumerate(_placements(model)):
+        parts.append(f'<joint name="{model.joints[i].name}" type="continuous">'
+                     f'<parent link="link{i}"/><child link="link{i + 1}"/>'
+                     f'<origin xyz="{_xyz(p)}" rpy="{_rpy(R)}"/><axis xyz="0 0 1"/></joint>')
+        parts.append(_urdf_link(f"link{i + 1}", model.links[i + 1], FR, Fp))
+    return "\n".join(parts + ["</robot>"])
+
+
+def adam_inverse_dynamics(model: FishModel, folder: str) -> ca.Function:
+    """adam's τ = M ν̇ + h on its free-flyer base, restricted to the planar (x, y, yaw) rows.
+
+    The base is at ``(x, y, 0)`` with yaw ψ; in adam's mixed representation
+    the base velocity is ``(ẋ, ẏ, 0, 0, 0, ψ̇)`` and its derivative ``(ẍ, ÿ, 0, 0, 0, ψ̈)``;
+    the planar generalised forces are the wrench rows (f_x, f_y, n_z).
+    """
+    from adam.casadi import KinDynComputations
+
+    path = Path(folder) / f"{model.name}.urdf"
+    path.write_text(urdf_text(model))
+    g = model.water.gravity_m_s2
+    kd = KinDynComputations(str(path), [j.name for j in model.joints],
+                            gravity=np.array([0.0, 0.0, -g, 0.0, 0.0, 0.0]))
+    nq = model.n_q
+    q, dq, ddq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq), ca.SX.sym("ddq", nq)
+    c, s = ca.cos(q[2]), ca.sin(q[2])
+    H = ca.vertcat(ca.horzcat(c, -s, 0, q[0]), ca.horzcat(s, c, 0, q[1]),
+                   ca.horzcat(0, 0, 1, 0), ca.horzcat(0, 0, 0, 1))
+
+    def lift(x: ca.SX) -> ca.SX:
+        return ca.vertcat(x[0], x[1], 0, 0, 0, x[2])
+
+    joints = slice(3, nq)
+    M = kd.mass_matrix(H, q[joints])
+    h = kd.bias_force(H, q[joints], lift(dq), dq[joints])
+    full = M @ ca.vertcat(lift(ddq), ddq[joints]) + h
+    rows = [0, 1, 5] + list(range(6, 6 + model.n_joints))
+    tau = ca.vertcat(*[full[r] for r in rows])
+    return ca.Function("inverse_dynamics_adam", [q, dq, ddq], [tau], ["q", "dq", "ddq"], ["tau"])
+
+
+# --- measurements ------------------------------------------------------------------------------
+
+Job = tuple[Callable[[], object], int]  # one call, and how many states it evaluates
+
+
+def _round_robin(jobs: dict[str, Job], repeats: int = REPEATS) -> dict[str, float]:
+    """Minimum µs per state of each job, the jobs interleaved so they share the same noise."""
+    best = dict.fromkeys(jobs, math.inf)
+    for fn, _ in jobs.values():
+        fn()  # warm up (thread pools, caches, pages)
+    for _ in range(repeats):
+        for name, (fn, _) in jobs.items():
+            start = time.perf_counter()
+            fn()
+            best[name] = min(best[name], time.perf_counter() - start)
+    return {name: best[name] / jobs[name][1] * 1e6 for name in jobs}
+
+
+def _states(nq: int, n: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    return rng.uniform(-np.pi, np.pi, (n, nq)), rng.normal(size=(n, nq)), rng.normal(size=(n, nq))
+
+
+def _relative(ours: np.ndarray, ref: np.ndarray) -> float:
+    return float(np.max(np.abs(ours - ref)) / np.max(np.abs(ref)))
+
+
+def _agreement(variants: dict[str, ca.Function], pm, q, dq, ddq) -> None:
+    import pinocchio as pin
+
+    data = pm.createData()
+    states = list(zip(q[:100], dq[:100], ddq[:100], strict=True))
+    ref = np.array([pin.rnea(pm, data, *x) for x in states])
+    for name, f in variants.items():
+        ours = np.array([np.array(f(*x)).ravel() for x in states])
+        _emit("agreement", variant=name, peer="pin.rnea", states=100,
+              max_rel_err=float(f"{_relative(ours, ref):.3g}"))
+
+
+def _pin_jobs(pm, q, dq, ddq) -> dict[str, Job]:
+    import pinocchio as pin
+
+    n, qT, dqT, ddqT = len(q), q.T, dq.T, ddq.T  # (nq, N), column-major: one state per column
+    tau = np.empty((pm.nv, n), order="F")
+    jobs: dict[str, Job] = {}
+    for threads in (1, 2):
+        pool = pin.ModelPool(pm, threads)
+        call = lambda p=pool, t=threads: pin.rneaInParallel(t, p, qT, dqT, ddqT, tau)  # noqa: E731
+        jobs[f"pin.rneaInParallel/{threads}"] = (call, n)
+    data, m = pm.createData(), N_LOOP
+
+    def loop() -> list:
+        return [pin.rnea(pm, data, q[k], dq[k], ddq[k]) for k in range(m)]
+
+    jobs["pin.rnea python loop/1"] = (loop, m)
+    return jobs
+
+
+def _batched_jobs(variants: dict[str, ca.Function], q, dq, ddq) -> dict[str, Job]:
+    jobs: dict[str, Job] = {}
+    for name, f in variants.items():
+        for threads in (1, 2):
+            bf, tau = BatchedFunction(f, threads=threads), np.empty_like(q)
+            jobs[f"{name}/{threads}"] = (lambda b=bf, t=tau: b(q, dq, ddq, out=[t]), len(q))
+    return jobs
+
+
+def trig_floor(model: FishModel) -> ca.Function:
+    """Only the sin and cos of every angle (ψ, q1…qn) per state: the floor of any variant."""
+    nq, first = model.n_q, model.n_base - 1
+    q, dq, ddq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq), ca.SX.sym("ddq", nq)
+    angles = q[first:]
+    tau = ca.vertcat(q[:first], ca.sin(angles) * dq[first:] + ca.cos(angles) * ddq[first:])
+    return ca.Function("trig_floor", [q, dq, ddq], [tau], ["q", "dq", "ddq"], ["tau"])
+
+
+def _casadi_map_jit(f: ca.Function, q, dq, ddq) -> Job:
+    """CasADi's own route: a JIT-compiled serial ``map`` over DM inputs (conversion excluded)."""
+    n = len(q)
+    mapped = f.map(n)
+    Q, DQ, DDQ = (ca.MX.sym(s, f.size1_in(0), n) for s in ("Q", "DQ", "DDQ"))
+    jit = ca.Function(f"{f.name()}_map", [Q, DQ, DDQ], [mapped(Q, DQ, DDQ)],
+                      {"jit": True, "compiler": "shell",
+                       "jit_options": {"flags": ["-O3", "-march=native"]}})
+    args = [ca.DM(x.T) for x in (q, dq, ddq)]
+    return (lambda: jit(*args), n)
+
+
+def _instruction_counts(folder: str, adam: bool) -> None:
+    for n in range(1, 7):
+        model = chain_model(n)
+        lagrangian = {w: build_dynamics(model, w).inverse_dynamics for w in (False, True)}
+        row: dict[str, object] = {
+            "joints": n, "water": False,
+            "symfish_lagrangian_ad": lagrangian[False].n_instructions(),
+            "symfish_rnea": build_rnea(model, False).n_instructions(),
+            "symfish_rnea_water_on": build_rnea(model, True).n_instructions(),
+            "symfish_lagrangian_ad_water_on": lagrangian[True].n_instructions(),
+        }
+        if adam:
+            row["adam"] = adam_inverse_dynamics(model, folder).n_instructions()
+        _emit("instructions", **row)
+
+
+def _have(module: str) -> bool:
+    try:
+        __import__(module)
+    except ImportError as exc:
+        _emit("skipped", module=module, reason=str(exc))
+        return False
+    return True
+
+
+def main() -> None:
+    """Run every measurement and print JSON lines."""
+    _emit("machine", **machine_info())
+    model = load_model("paper_fish")
+    dyn = build_dynamics(model, water=False)
+    q, dq, ddq = _states(model.n_q, N_STATES)
+    variants = {"symfish": dyn.inverse_dynamics, "rnea": build_rnea(model, water=False)}
+    have_pin, have_adam = _have("pinocchio"), _have("adam.casadi")
+    with tempfile.TemporaryDirectory() as folder:
+        if have_adam:
+            variants["adam"] = adam_inverse_dynamics(model, folder)
+        jobs = _batched_jobs({**variants, "trig floor": trig_floor(model)}, q, dq, ddq)
+        for name in ("symfish", "adam"):
+            if name in variants:
+                jobs[f"{name} casadi jit map/1"] = _casadi_map_jit(variants[name], q, dq, ddq)
+        if have_pin:
+            pm = pinocchio_chain(model)
+            _agreement(variants, pm, q, dq, ddq)
+            jobs.update(_pin_jobs(pm, q, dq, ddq))
+        times = _round_robin(jobs)
+        for key, us in times.items():
+            name, threads = key.rsplit("/", 1)
+            row = {"variant": name, "threads": int(threads), "us_per_state": round(us, 4),
+                   "states": N_LOOP if "loop" in name else N_STATES, "model": model.name,
+                   "water": False}
+            peer = times.get(f"pin.rneaInParallel/{threads}")
+            if peer and not name.startswith("pin.rneaInParallel"):
+                row.update(peer="pin.rneaInParallel", peer_us_per_state=round(peer, 4),
+                           ratio_vs_pin=round(us / peer, 4))
+            _emit("batched_inverse_dynamics", **row)
+        _emit("target", name="batched inverse dynamics <= 0.05 us/state and >= 10x faster than "
+              "rneaInParallel", **_target(times))
+        _instruction_counts(folder, have_adam)
+
+
+def _target(times: dict[str, float]) -> dict[str, object]:
+    ours = min(v for k, v in times.items() if k.split("/")[0] in ("symfish", "rnea"))
+    floor = min(v for k, v in times.items() if k.startswith("trig floor"))
+    pins = [v for k, v in times.items() if k.startswith("pin.rneaInParallel")]
+    out: dict[str, object] = {"best_symfish_us_per_state": round(ours, 4),
+                              "trig_floor_us_per_state": round(floor, 4)}
+    if pins:
+        out.update(best_pin_us_per_state=round(min(pins), 4), speedup=round(min(pins) / ours, 1),
+                   met=bool(ours <= 0.05 and min(pins) / ours >= 10))
+    else:
+        out["met"] = bool(ours <= 0.05)
+    return out
+
+
+if __name__ == "__main__":
+    main()
