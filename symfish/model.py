@@ -228,8 +228,10 @@ def _link(r: Reader, t: dict, path: str) -> Link:
     keys = {"name", "mass_kg", "com_m", "inertia_kg_m2", "length_m", "centre_m", "span_m", "volume_m3"}
     r.unknown_keys(t, keys, path)
     mass = r.number(t, "mass_kg", path, lo=0.0, hi=1000.0, strict_lo=True)
+    before = len(r.problems)
     inertia = r.vector(t, "inertia_kg_m2", path, 6)
-    _check_inertia(r, inertia, f"{path}.inertia_kg_m2")
+    if len(r.problems) == before:  # a malformed vector is reported once, not again as indefinite
+        _check_inertia(r, inertia, f"{path}.inertia_kg_m2")
     return Link(
         name=r.string(t, "name", path),
         mass_kg=mass,

@@ -74,7 +74,7 @@ class Reader:
         if value is None:
             self.fail(field, None, _range_text(lo, hi, strict_lo, "required number"))
             return _placeholder(lo, hi)
-        if isinstance(value, bool) or not isinstance(value, int | float):
+        if isinstance(value, bool) or not isinstance(value, int | float) or not _fits_float(value):
             self.fail(field, value, _range_text(lo, hi, strict_lo, "must be a number (SI unit in key)"))
             return _placeholder(lo, hi)
         value = float(value)
@@ -100,7 +100,7 @@ class Reader:
         ok = (
             isinstance(value, list)
             and len(value) == size
-            and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+            and all(isinstance(v, int | float) and not isinstance(v, bool) and _fits_float(v) for v in value)
             and all(math.isfinite(float(v)) for v in value)
         )
         if not ok:
@@ -132,6 +132,11 @@ class Reader:
         """Raise ``error`` carrying every problem recorded, if there is any."""
         if self.problems:
             raise error(f"{message}: {len(self.problems)} problem(s)", self.problems)
+
+
+def _fits_float(value: int | float) -> bool:
+    """TOML integers are unbounded; one beyond the float range is not a number we can use."""
+    return not isinstance(value, int) or abs(value) < 1e300
 
 
 def _join(path: str, key: str) -> str:

@@ -12,8 +12,9 @@ Functions (inputs → outputs, all column vectors of length nq unless noted):
 * ``inverse_dynamics(q, dq, ddq) → tau``: CasADi AD of the Lagrangian
   ``L = T − P`` (an independent route from the symbolic D, C, c; tests check
   they agree), the cheapest form for batched use;
-* ``forward_dynamics(q, dq, tau) → ddq``: a linear solve with D (QR), not a
-  symbolic inverse;
+* ``forward_dynamics(q, dq, tau) → ddq``: a linear solve with D through its
+  LDLᵀ factorisation (D is positive definite; backward stable, unlike an
+  unpivoted QR), not a symbolic inverse;
 * ``energy(q, dq) → (T, P)``: kinetic and potential energy (J);
 * ``link_poses(q) → (origin, rotation, com, centre)``: world positions of each
   frame origin, COM and geometric centre (3×(n+1), m), rotations (3×3(n+1));
@@ -117,12 +118,13 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
     g_dq = ca.gradient(L, dq)
     tau_ad = ca.jtimes(g_dq, dq, ddq) + ca.jtimes(g_dq, q, dq) - ca.gradient(L, q)
     R = [ca.reshape(sx["rotation"][9 * i:9 * i + 9], 3, 3) for i in range(n_links)]
-    stack = lambda key: [ca.reshape(sx[key][3 * nq * i:3 * nq * (i + 1)], nq, 3).T for i in range(n_links)]
+    stack = lambda key: [ca.reshape(sx[key][3 * nq * i:3 * nq * (i + 1)], 3, nq) for i in range(n_links)]
     Jw = ca.vertcat(*[R[i] @ J for i, J in enumerate(stack("Jw_body"))])
     Jvc = ca.vertcat(*[R[i] @ J for i, J in enumerate(stack("Jv_centre_body"))])
     Jv_com = ca.vertcat(*stack("Jv_com"))
     three = lambda key: ca.reshape(sx[key], 3, n_links)
     bias = C @ dq + c
+    ldl_d, ldl_lt, ldl_p = ca.ldl(D)
     F = ca.Function
     fns = [
         F("mass_matrix", [q], [D], ["q"], ["D"]),
@@ -130,7 +132,7 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
         F("gravity", [q], [c], ["q"], ["c"]),
         F("bias", [q, dq], [bias], ["q", "dq"], ["bias"]),
         F("inverse_dynamics", [q, dq, ddq], [tau_ad], ["q", "dq", "ddq"], ["tau"]),
-        F("forward_dynamics", [q, dq, tau], [ca.solve(D, tau - bias)], ["q", "dq", "tau"], ["ddq"]),
+        F("forward_dynamics", [q, dq, tau], [ca.ldl_solve(tau - bias, ldl_d, ldl_lt, ldl_p)], ["q", "dq", "tau"], ["ddq"]),
         F("energy", [q, dq], [T, Pe], ["q", "dq"], ["T", "P"]),
         F("link_poses", [q], [three("origin"), ca.horzcat(*R), three("com"), three("centre")],
           ["q"], ["origin", "rotation", "com", "centre"]),

@@ -93,12 +93,6 @@ def test_com_jacobian_check_passes_on_symbolic_kinematics() -> None:
     np.testing.assert_allclose(J_sym, _com_jacobian_fd(dyn, q), atol=1e-8)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG (symfish/compile/functions.py, compile_dynamics, the `stack` lambda): Jacobians are "
-    "flattened from J.T row-major (= J column-major) but rebuilt with "
-    "ca.reshape(flat, nq, 3).T, which scrambles entries whenever nq != 3; it should be "
-    "ca.reshape(flat, 3, nq). jacobians() returns wrong Jv_com, Jw and Jv_centre (paper fish: "
-    "max error 1.04 against finite differences of link_poses)."))
 @pytest.mark.parametrize(("name", "make"), CASES)
 def test_compiled_com_jacobian_matches_finite_differences(name, make) -> None:
     dyn = compiled(make())
@@ -107,10 +101,6 @@ def test_compiled_com_jacobian_matches_finite_differences(name, make) -> None:
     np.testing.assert_allclose(Jv_com, _com_jacobian_fd(dyn, q), atol=1e-8)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG (symfish/compile/functions.py): same reshape error as above for the world angular "
-    "Jacobian Jw = R · Jw_body; for a planar chain every link's world angular velocity is "
-    "(0, 0, psi_dot + sum of joint speeds) and jacobians() does not return that."))
 def test_compiled_angular_jacobian_of_a_horizontal_fish() -> None:
     model = load_model("paper_fish")
     dyn = compiled(model)

@@ -185,20 +185,12 @@ def test_all_problems_are_reported_at_once(tmp_path: Path, paper_fish_table: dic
     assert str(error).count(f"  - {path}: ") == 3
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG (symfish/validate.py, Reader.number and Reader.vector): float(value) on an integer "
-    "beyond float range (tomllib returns arbitrary-precision ints, e.g. mass_kg = 1 followed "
-    "by 400 zeros) raises OverflowError instead of recording a Problem."))
 def test_integer_beyond_float_range_is_a_model_error(tmp_path: Path, paper_fish_text: str) -> None:
     text = paper_fish_text.replace("mass_kg = 0.45", "mass_kg = 1" + "0" * 400, 1)
     error, _ = _load_error(tmp_path, text)
     assert _fields(error) == ["links[0].mass_kg"]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG (symfish/model.py, _link): a non-numeric inertia is reported twice; the second "
-    "problem checks the placeholder [0, 0, 0, 0, 0, 0] for positive definiteness and shows "
-    "the user a value they never wrote."))
 def test_one_bad_inertia_is_one_problem(tmp_path: Path, paper_fish_table: dict) -> None:
     table = copy.deepcopy(paper_fish_table)
     table["links"][0]["inertia_kg_m2"] = [1e-4, 8e-4, 8e-4, 0.0, 0.0, "zero"]
@@ -210,10 +202,10 @@ def test_one_bad_inertia_is_one_problem(tmp_path: Path, paper_fish_table: dict) 
 
 FUZZ = settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
-# Huge integers stay within float range here: beyond it is the xfail bug above.
+# Integers beyond the float range included: TOML integers are unbounded.
 _SCALARS = st.one_of(
     st.none(), st.booleans(),
-    st.integers(-(10**300), 10**300),
+    st.integers(-(10**400), 10**400),
     st.floats(allow_nan=True, allow_infinity=True),
     st.sampled_from([0.0, -0.0, 1e308, -1e308, 5e-324, math.nan, math.inf, 2**63, -(2**63)]),
     st.text(max_size=12),

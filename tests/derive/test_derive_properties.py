@@ -244,18 +244,12 @@ def _forward_dynamics_error(solve: str, pitch: float) -> tuple[float, float]:
 
 
 def test_ldl_solve_meets_the_backward_stable_bound_near_the_pitch_singularity() -> None:
-    """Reference for the xfail below: an SPD solve achieves error ≤ 1e-12 cond(D) at pitch 1.55."""
+    """Reference for the compiled solve below: an SPD solve achieves error ≤ 1e-12 cond(D) at pitch 1.55."""
     error, cond = _forward_dynamics_error("ldl", 1.55)
     assert cond > 1e6
     assert error <= 1e-12 * cond
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG (symfish/compile/functions.py): forward_dynamics uses ca.solve(D, ...) on SX, i.e. "
-    "CasADi's symbolic QR without pivoting (Gram-Schmidt); its error grows like cond(D)^2 eps "
-    "instead of cond(D) eps: at pitch 1.55 rad (cond 4e6) |ddq error| = 6e-5 where LDL^T or "
-    "LAPACK give 1e-11; already at pitch 0 it is 500x worse than LAPACK (1.6e-11 vs 3e-14). "
-    "Fix: ca.ldl / ca.ldl_solve (D is SPD), or an MX linear solver."))
 def test_forward_dynamics_meets_the_backward_stable_bound_near_the_pitch_singularity() -> None:
     error, cond = _forward_dynamics_error("compiled", 1.55)
     assert error <= 1e-12 * cond
