@@ -56,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
         what = "loaded cached library" if cached else "compiled and cached library"
         console.print(f"JIT: {what} in {1e3 * (time.perf_counter() - t0):.1f} ms")
     if args.check is not None:
-        return _check(console, model, dyn, args.check)
+        return _check(console, model, args.check)
     return 0
 
 
@@ -76,10 +76,10 @@ def _summary(console: Console, model, dyn, elapsed: float) -> None:
     console.print(table)
 
 
-def _check(console: Console, model, dyn, golden: str) -> int:
+def _check(console: Console, model, golden: str) -> int:
     from symfish.derive import golden as goldmod
 
     path = Path(golden) if golden else Path("tests/data/golden") / f"{model.name}.json"
-    report = goldmod.compare_golden(dyn, goldmod.read_golden(path))
+    report = goldmod.compare_golden(derive_dynamics(model), goldmod.load_golden(path), model=model)
     console.print(str(report), markup=False, highlight=False)
     return 0 if report.ok else 1

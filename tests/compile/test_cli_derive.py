@@ -34,3 +34,19 @@ def test_bad_inputs_exit_2_with_message(tmp_path, capsys):
     assert "model.name" in err and str(bad) in err
     assert main(["derive", "paper_fish", "--show", "Q"]) == 2
     assert "cannot show" in capsys.readouterr().err
+
+
+def test_check_against_golden_numbers(tmp_path, capsys):
+    import json
+    from pathlib import Path
+
+    golden = Path(__file__).resolve().parents[1] / "data" / "golden" / "paper_fish.json"
+    assert main(["derive", "paper_fish", "--check", str(golden)]) == 0
+    assert "all agree" in capsys.readouterr().out
+    doc = json.loads(golden.read_text())
+    doc["numbers"]["D"][1][0][0] += 1e-3  # perturb one entry of state 1
+    bad = tmp_path / "golden.json"
+    bad.write_text(json.dumps(doc))
+    assert main(["derive", "paper_fish", "--check", str(bad)]) == 1
+    out = capsys.readouterr().out
+    assert "D" in out and "state 1" in out
