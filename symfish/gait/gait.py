@@ -49,6 +49,12 @@ class Gait:
     wave_family: str = ""
     wave_params: Mapping[str, float] = field(default_factory=dict)
 
+    def __post_init__(self) -> None:
+        for name in ("t", "q", "dq", "ddq", "residual_m", "active"):
+            array = np.array(getattr(self, name))  # a private, read-only copy
+            array.setflags(write=False)
+            object.__setattr__(self, name, array)
+
     @property
     def n_joints(self) -> int:
         """Number of joints n."""

@@ -11,8 +11,9 @@ the CasADi "joint_motion" Function, whose dq and ddq are exact (AD).
 A periodic wave (one with a frequency ``f`` that repeats after ``1/f``,
 checked numerically) sampled over a whole number of periods gives a periodic
 gait. With speed limits, when a limit was active or the step across the
-period boundary exceeds the limit, the QP runs a second pass that starts from
-the end of the first, so the limit also holds across the boundary.
+period boundary exceeds the limit, the QP repeats the pass from the end of the
+previous one until the gait closes on itself (at most :data:`MAX_PASSES`), so
+the limit also holds across the boundary.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ import numpy as np
 from symfish.errors import GaitError, Problem
 from symfish.gait.chain import midline_residual, planar_chain
 from symfish.gait.gait import Gait, difference_derivatives, sample_times, spline_derivatives
-from symfish.gait.ik import IKOptions, build_qp_ik
+from symfish.gait.ik import QPIK, IKOptions, build_qp_ik
 from symfish.gait.motion import build_joint_motion, evaluate_motion
 from symfish.model import FishModel
 from symfish.waves import Wave
@@ -59,6 +60,32 @@ def _duration(wave: Wave, periods: float, duration_s: float | None) -> float:
     return periods / wave.params["f"]
 
 
+MAX_PASSES = 40
+
+
+def _settle(ik: QPIK, t: np.ndarray, q: np.ndarray,
+            active: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Repeat the speed-limited pass from the end of the last until the period closes.
+
+    A speed limit makes each sample depend on the one before, so a periodic
+    gait is the steady state of passes over the period, each started from
+    the end of the previous one (and spliced onto it where they agree); the
+    passes converge linearly, and stop once a pass changes nothing (1e-10 rad)
+    and the step across the boundary is within the limit (+1e-9 rad).
+    """
+    step = ik.max_speed * (t[1] - t[0]) + 1e-9
+    if not active.any() and np.all(np.abs(q[0] - q[-1]) <= step):
+        return q, active
+    for _ in range(MAX_PASSES):
+        previous = q
+        q, active = ik.solve(t, start=q[0], q_prev=q[-1], reference=previous)
+        if np.abs(q - previous).max() <= 1e-10 and np.all(np.abs(q[0] - q[-1]) <= step):
+            return q, active
+    raise GaitError("the speed-limited gait does not settle into a period",
+                    [Problem("passes", MAX_PASSES, "a wave the servos can nearly follow: lower "
+                             "the frequency or amplitude, or raise the sample rate")])
+
+
 def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: float = 1.0,
                duration_s: float | None = None, method: str = "qp",
                options: IKOptions | None = None) -> Gait:
@@ -86,9 +113,8 @@ def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: f
     else:
         ik = build_qp_ik(model, wave, opts)
         q, active = ik.solve(t)
-        wraps = np.all(np.abs(q[0] - q[-1]) <= ik.max_speed * (t[1] - t[0]))
-        if periodic and opts.speed_limits and (active.any() or not wraps):
-            q, active = ik.solve(t, start=q[0], q_prev=q[-1], reference=q)
+        if periodic and opts.speed_limits:
+            q, active = _settle(ik, t, q, active)
         if active.any():
             dq, ddq = difference_derivatives(t, q, periodic)
         else:

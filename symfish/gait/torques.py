@@ -60,6 +60,12 @@ class Torques:
     forward_speed_m_s: float
     hydro: bool
 
+    def __post_init__(self) -> None:
+        for name in ("t", "tau", "tau_inertial", "tau_hydro", "base_force"):
+            array = np.array(getattr(self, name))
+            array.setflags(write=False)
+            object.__setattr__(self, name, array)
+
     @property
     def peak_N_m(self) -> np.ndarray:
         """Peak |τ| per joint (N·m)."""

@@ -9,6 +9,8 @@ import tomllib
 import numpy as np
 import pytest
 from conftest import polyline_angles
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.optimize import least_squares
 
 from symfish.errors import GaitError
@@ -71,8 +73,8 @@ def test_limits_are_respected_when_active(model, big_cubic):
     assert (gait.q >= lo - 1e-12).all() and (gait.q <= hi + 1e-12).all()
     steps = np.abs(np.diff(np.vstack([gait.q, gait.q[:1]]), axis=0))  # wraps around the period
     dt = gait.t[1] - gait.t[0]
-    assert (steps <= np.array(chain.max_speed_rad_s) * dt + 1e-12).all()
-    assert (np.abs(gait.dq) <= np.array(chain.max_speed_rad_s) + 1e-9).all()
+    assert (steps <= np.array(chain.max_speed_rad_s) * dt + 1e-9).all()
+    assert (np.abs(gait.dq) <= np.array(chain.max_speed_rad_s) + 1e-6).all()
     free = solve_gait(model, big_cubic, rate_hz=500.0, method="closed-form")
     assert np.abs(free.q).max() > 0.9  # the limits did bind
     assert gait.max_residual_m > free.max_residual_m
@@ -127,3 +129,34 @@ def test_non_planar_chain_is_refused(model):
     data["joints"][1]["alpha_rad"] = 0.5
     with pytest.raises(GaitError, match="alpha_rad"):
         planar_chain(parse_model(data))
+
+
+def test_gait_arrays_are_read_only(model, cubic):
+    gait = solve_gait(model, cubic, rate_hz=50.0)
+    with pytest.raises(ValueError):
+        gait.q[0, 0] = 1.0
+
+
+def test_spliced_second_pass_equals_a_full_one(model, big_cubic):
+    ik = build_qp_ik(model, big_cubic)
+    first, _ = ik.solve(T)
+    full, active_full = ik.solve(T, start=first[0], q_prev=first[-1])
+    spliced, active = ik.solve(T, start=first[0], q_prev=first[-1], reference=first)
+    assert np.abs(full - spliced).max() <= 1e-10
+    assert (active == active_full).all()
+
+
+@settings(max_examples=15, deadline=None)
+@given(c1=st.floats(0.0, 0.3), c3=st.floats(0.0, 0.5), wavelength=st.floats(0.3, 1.0),
+       f=st.floats(0.3, 2.5))
+def test_any_moderate_wave_gives_a_finite_gait_within_limits(model, c1, c3, wavelength, f):
+    wave = make_wave("lh-cubic", L=0.45, c1=c1, c2=0.01736, c3=c3, k=2 * math.pi / wavelength, f=f)
+    gait = solve_gait(model, wave, rate_hz=100.0)
+    chain = planar_chain(model)
+    assert np.isfinite(gait.q).all() and np.isfinite(gait.dq).all() and np.isfinite(gait.ddq).all()
+    assert (np.abs(gait.q) <= 0.9 + 1e-12).all()
+    assert np.isfinite(gait.residual_m).all()
+    if not gait.any_limit_active:
+        free = fit_closed_form(model, wave, gait.t)
+        assert np.abs(free - gait.q).max() <= 1e-8
+    assert (np.abs(gait.dq) <= np.array(chain.max_speed_rad_s) + 1e-6).all()

@@ -105,3 +105,19 @@ def test_bad_input(model, gait, cubic):
     other = load_model("fish_4link")
     with pytest.raises(GaitError, match="does not belong"):
         gait_torques(other, gait)
+
+
+def test_six_dof_base_gives_the_planar_torques(model, cubic):
+    import tomllib
+
+    from symfish.model import bundled_model_path, parse_model
+
+    data = tomllib.loads(bundled_model_path("paper_fish").read_text())
+    data["model"]["base"] = "6dof"
+    spatial = parse_model(data)
+    gait = solve_gait(model, cubic, rate_hz=100.0)
+    gait6 = solve_gait(spatial, cubic, rate_hz=100.0)
+    planar = gait_torques(model, gait, forward_speed_m_s=0.15)
+    six = gait_torques(spatial, gait6, forward_speed_m_s=0.15)
+    assert six.base_force.shape == (gait.n_samples, 6)
+    assert np.abs(six.tau - planar.tau).max() <= 1e-12
