@@ -47,12 +47,12 @@ class HeadingController:
     """
 
     target_m: tuple[float, float] = (0.9, 0.3)
-    kp: float = 0.6
-    ki: float = 0.15
-    max_offset_rad: float = 0.35
+    kp: float = 4.0
+    ki: float = 0.3
+    max_offset_rad: float = 0.5
     filter_s: float = 0.5
     bandwidth_rad_s: float = 6.0
-    stop_radius_m: float = 0.02
+    stop_radius_m: float = 0.03
     enabled: bool = True
 
     def params(self) -> list[float]:

@@ -16,7 +16,10 @@ trajectory or one digitised from a paper:
   ``W = ∂h/∂t`` (lateral tail-tip speed in the frame translating with the
   mean swimming direction), ``h_x`` the tail slope in that frame,
   ``V = W + U h_x``, ``ηf = 1 − ½ mean(V²)/mean(W V)``;
-  :func:`lighthill_efficiency` the small-amplitude estimate ``(1 + U/c)/2``.
+  :func:`chain_froude_efficiency` the same formula on the chain's *intended*
+  kinematics (joint angles, head held on a straight line at U: no recoil);
+  :func:`lighthill_efficiency` the small-amplitude continuous-wave estimate
+  ``(1 + U/c)/2``.
 """
 
 from __future__ import annotations
@@ -30,7 +33,7 @@ from symfish.errors import Problem, SimulationError
 __all__ = [
     "path_length", "straight_distance", "deviation_percent", "performance_index", "mean_speed",
     "stride_length", "strouhal", "cost_of_transport", "froude_efficiency",
-    "lighthill_efficiency", "tail_excursion",
+    "lighthill_efficiency", "tail_excursion", "chain_froude_efficiency",
 ]
 
 G = 9.81
@@ -152,3 +155,20 @@ def froude_efficiency(t: np.ndarray, tip_xy: np.ndarray, tail_axis: np.ndarray,
 def lighthill_efficiency(U: float, f: float, wavelength_m: float) -> float:
     """Small-amplitude estimate ``(1 + U/c)/2`` with wave speed ``c = f λ`` (m/s)."""
     return 0.5 * (1.0 + U / (f * wavelength_m))
+
+
+def chain_froude_efficiency(t: np.ndarray, q_joints: np.ndarray, lengths_m: Sequence[float],
+                            U: float) -> float:
+    """Eq 5 on a planar yaw chain's own kinematics: head on the x axis moving at U (m/s).
+
+    ``q_joints`` (N×n, rad) relative joint angles; ``lengths_m`` the n links
+    behind the head (m), each extending tailward from its joint.
+    """
+    ta, q = np.asarray(t, dtype=float), np.atleast_2d(np.asarray(q_joints, dtype=float))
+    phi = np.cumsum(q, axis=1)
+    lengths = np.asarray(lengths_m, dtype=float)
+    tip = -np.stack([(lengths * np.cos(phi)).sum(1), (lengths * np.sin(phi)).sum(1)], axis=1)
+    tip[:, 0] += U * ta
+    ref = np.c_[U * ta, np.zeros_like(ta)]
+    axis = np.c_[np.cos(phi[:, -1]), np.sin(phi[:, -1])]
+    return froude_efficiency(ta, tip, axis, ref)

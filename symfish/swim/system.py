@@ -37,7 +37,7 @@ from symfish.swim.control import (
     controller_rhs,
 )
 
-__all__ = ["ServoModel", "SwimSystem", "build_swim", "MODES"]
+__all__ = ["ServoModel", "SwimSystem", "build_swim", "spd_solve", "MODES"]
 
 MODES = ("prescribed", "torque")
 
@@ -127,6 +127,29 @@ class SwimSystem:
         return np.concatenate([wp, np.asarray(extra, dtype=float)])
 
 
+def spd_solve(A: ca.SX, b: ca.SX) -> ca.SX:
+    """``A⁻¹ b`` for a symmetric positive-definite A by an unrolled LDLᵀ (no pivoting needed).
+
+    ~n³/6 + n² operations instead of the ~2n³ of a symbolic QR; D (the mass
+    matrix with added mass) is SPD at every configuration.
+    """
+    n = A.shape[0]
+    Lm = [[None] * n for _ in range(n)]
+    d = [None] * n
+    for j in range(n):
+        d[j] = A[j, j] - sum((Lm[j][k] ** 2 * d[k] for k in range(j)), ca.SX(0))
+        for i in range(j + 1, n):
+            acc = sum((Lm[i][k] * Lm[j][k] * d[k] for k in range(j)), ca.SX(0))
+            Lm[i][j] = (A[i, j] - acc) / d[j]
+    z = [None] * n
+    for i in range(n):
+        z[i] = b[i] - sum((Lm[i][k] * z[k] for k in range(i)), ca.SX(0))
+    x = [None] * n
+    for i in reversed(range(n)):
+        x[i] = z[i] / d[i] - sum((Lm[k][i] * x[k] for k in range(i + 1, n)), ca.SX(0))
+    return ca.vertcat(*x)
+
+
 def _fish_com(model: FishModel, com: ca.SX) -> ca.SX:
     masses = np.array([link.mass_kg for link in model.links])
     return (com[:2, :] @ ca.DM(masses)) / masses.sum()
@@ -167,12 +190,12 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
         q, dq = qs, dqs
     D, bias, Q = dyn.mass_matrix(q), dyn.bias(q, dq), hydro(q, dq)
     if mode == "prescribed":
-        ddqb = ca.solve(D[:nb, :nb], Q[:nb] - D[:nb, nb:] @ ddqw - bias[:nb])
+        ddqb = spd_solve(D[:nb, :nb], Q[:nb] - D[:nb, nb:] @ ddqw - bias[:nb])
         tau = D[nb:, :nb] @ ddqb + D[nb:, nb:] @ ddqw + bias[nb:] - Q[nb:]
         ddqs = ddqb
     else:
         tau = servo.torque(qw - q[nb:], dqw - dq[nb:], dq[nb:])
-        ddqs = ca.solve(D, Q + ca.vertcat(ca.SX.zeros(nb), tau) - bias)
+        ddqs = spd_solve(D, Q + ca.vertcat(ca.SX.zeros(nb), tau) - bias)
     xdot = ca.vertcat(1, dqs, ddqs, cdot)
     _o, rot, com_links, centre = dyn.link_poses(q)
     tail = model.links[-1].length_m / 2
@@ -201,9 +224,10 @@ def _initial(model: FishModel, dyn: Dynamics, motion: ca.Function, mode: str,
     q = ca.vertcat(pose, qj)
     D = dyn.mass_matrix(q)
     dqb = -ca.solve(D[:nb, :nb], D[:nb, nb:] @ dqj)
-    ctrl = ca.vertcat(*controller.initial_state(0.0)) if controller else ca.SX(0, 1)
+    ctrl = ca.SX(0, 1)
     if controller:
-        ctrl[0] = pose[nb - 1] if nb == 3 else pose[3]
+        yaw = pose[nb - 1] if nb == 3 else pose[3]
+        ctrl = ca.vertcat(yaw, *controller.initial_state(0.0)[1:])
     if mode == "prescribed":
         return ca.vertcat(0, pose, dqb, ctrl)
     return ca.vertcat(0, q, dqb, dqj, ctrl)

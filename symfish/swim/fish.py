@@ -1,0 +1,105 @@
+"""From a model name and a gait description to a built swimmer (cached per process).
+
+A :class:`Gait` names a wave family and the swimming parameters a study
+varies: tail-beat frequency ``f_hz``, propulsive wavelength ``wavelength_L``
+(in body lengths, ``k = 2π/(λ L)``) and the tail amplitude. With
+``tail_amplitude_L`` set, the family's envelope (its published coefficients,
+SPEC §4) is scaled by a gain so the peak tail excursion over the first two
+beats is ``tail_amplitude_L · L`` — the way every family is compared at equal
+tail amplitude; ``None`` keeps the family's own coefficients (in metres, the
+paper's c1 = 0.002, c2 = 0.00835 give a 2.6 mm tail amplitude on a 0.45 m
+fish, which barely swims).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from symfish.compile import Dynamics, compile_dynamics
+from symfish.derive import derive_dynamics
+from symfish.model import FishModel, load_model
+from symfish.swim.control import HeadingController
+from symfish.swim.motion import ramped, scaled_family, tail_amplitude, wave_joint_motion
+from symfish.swim.system import ServoModel, SwimSystem, build_swim
+from symfish.waves import get_family
+
+__all__ = ["Gait", "Fish", "build_fish", "gait_params"]
+
+_FISH: dict[tuple, Fish] = {}
+_DYN: dict[str, tuple[FishModel, Dynamics]] = {}
+
+
+@dataclass(frozen=True)
+class Gait:
+    """A body-wave gait: family, f (Hz), λ (body lengths), tail amplitude (body lengths).
+
+    ``params`` overrides the family's other parameters (SI);
+    ``ramp_s`` the smooth start (s).
+    """
+
+    family: str = "lh-quadratic"
+    f_hz: float = 1.1
+    wavelength_L: float = 0.95
+    tail_amplitude_L: float | None = 0.1
+    params: Mapping[str, float] = field(default_factory=dict, hash=False)
+    direction: str = "tailward"
+    ramp_s: float = 0.5
+
+
+@dataclass(frozen=True)
+class Fish:
+    """A model with its compiled dynamics and a built swimmer for one family and mode."""
+
+    model: FishModel
+    dyn: Dynamics
+    system: SwimSystem
+    family: str  # the registered (gain-scaled) family actually simulated
+
+
+def _model(name: str | FishModel) -> tuple[FishModel, Dynamics]:
+    if isinstance(name, FishModel):
+        key = name.sha256 or name.name
+        if key not in _DYN:
+            _DYN[key] = (name, compile_dynamics(derive_dynamics(name)))
+        return _DYN[key]
+    if name not in _DYN:
+        model = load_model(name)
+        _DYN[name] = (model, compile_dynamics(derive_dynamics(model)))
+    return _DYN[name]
+
+
+def build_fish(model: str | FishModel = "paper_fish", family: str = "lh-quadratic", *,
+               mode: str = "torque", controller: HeadingController | None = None,
+               direction: str = "tailward", ramp_s: float = 0.5, method: str = "chord",
+               servo: ServoModel | None = None) -> Fish:
+    """Build (or reuse) the swimmer of ``family`` in ``mode`` ("torque" or "prescribed")."""
+    m, dyn = _model(model)
+    key = (m.sha256 or m.name, family, mode, controller, direction, ramp_s, method, servo)
+    if key not in _FISH:
+        scaled = scaled_family(family)
+        motion = ramped(wave_joint_motion(m, scaled, direction, method=method), ramp_s)
+        system = build_swim(m, dyn, motion, mode=mode, controller=controller, servo=servo)
+        _FISH[key] = Fish(m, dyn, system, scaled)
+    return _FISH[key]
+
+
+def gait_params(model: FishModel, gait: Gait) -> np.ndarray:
+    """The scaled family's parameter vector for ``gait`` (family order, gain last)."""
+    fam = get_family(gait.family)
+    L = model.body_length_m
+    values = {**fam.defaults, **dict(gait.params)}
+    if "f" in fam.param_names:
+        values["f"] = gait.f_hz
+    if "k" in fam.param_names:
+        values["k"] = 2 * math.pi / (gait.wavelength_L * L)
+    gain = 1.0
+    if gait.tail_amplitude_L is not None:
+        shape = {k: v for k, v in values.items() if k in fam.param_names}
+        shape["f"] = max(gait.f_hz, 0.5) if "f" in shape else 1.0  # amplitude, not timing
+        peak = tail_amplitude(gait.family, shape, L)
+        gain = gait.tail_amplitude_L * L / peak if peak > 0 else 0.0
+    return np.array([values[n] for n in fam.param_names] + [gain], dtype=float)

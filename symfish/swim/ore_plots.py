@@ -1,0 +1,62 @@
+"""CSV and figures of an operating-region sweep: heat map and the paper-style line plots."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from symfish.swim.ore import ORESweep
+
+__all__ = ["write_sweep", "PAPER_PEAK"]
+
+#: SPEC §7 published peak: 17.35 cm/s at TBF 1.1 Hz (and 17.3 cm/s at λ = 1.45).
+PAPER_PEAK = {"speed_m_s": 0.1735, "f_hz": 1.1, "wavelength": 1.45}
+
+
+def write_sweep(sweep: ORESweep, out_dir: Path) -> None:
+    """Write ``ore.csv`` (f, λ, U rows), ``ore_map.png`` and ``ore_lines.png`` (U vs f, vs λ)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with open(out_dir / "ore.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["f_hz", "wavelength_L", "speed_m_s"])
+        for i, lam in enumerate(sweep.wavelength_L):
+            for j, f in enumerate(sweep.f_hz):
+                w.writerow([f"{f:.6g}", f"{lam:.6g}", f"{sweep.speed[i, j]:.6g}"])
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fp, lp, up = sweep.peak()
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    im = ax.pcolormesh(sweep.f_hz, sweep.wavelength_L, sweep.speed * 100, shading="auto")
+    fig.colorbar(im, ax=ax, label="forward speed (cm/s)")
+    ax.plot([fp], [lp], "w*", ms=12, label=f"peak {up * 100:.2f} cm/s at {fp:.2f} Hz, λ={lp:.2f} L")
+    ax.set(xlabel="tail-beat frequency (Hz)", ylabel="propulsive wavelength λ (body lengths)",
+           title=f"Operating region: {sweep.spec.family}")
+    ax.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out_dir / "ore_map.png", dpi=120)
+    plt.close(fig)
+
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+    n_lam = len(sweep.wavelength_L)
+    for i in np.linspace(0, n_lam - 1, min(5, n_lam)).astype(int):
+        u = sweep.speed[i] * 100
+        j = int(np.argmax(u))
+        a1.plot(sweep.f_hz, u, label=f"λ = {sweep.wavelength_L[i]:.2f} L")
+        a1.plot([sweep.f_hz[j]], [u[j]], "ko", ms=4)
+    a1.set(xlabel="TBF (Hz)", ylabel="speed (cm/s)", title="speed vs TBF (peaks marked)")
+    a1.legend(fontsize=8)
+    for j in np.linspace(0, len(sweep.f_hz) - 1, min(6, len(sweep.f_hz))).astype(int)[1:]:
+        u = sweep.speed[:, j] * 100
+        i = int(np.argmax(u))
+        a2.plot(sweep.wavelength_L, u, label=f"f = {sweep.f_hz[j]:.2f} Hz")
+        a2.plot([sweep.wavelength_L[i]], [u[i]], "ko", ms=4)
+    a2.set(xlabel="λ (body lengths)", ylabel="speed (cm/s)", title="speed vs wavelength")
+    a2.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out_dir / "ore_lines.png", dpi=120)
+    plt.close(fig)

@@ -1,0 +1,201 @@
+"""The paper's closed-loop point-to-point study (SPEC §6), one swim per wave family.
+
+Each family swims from ``start`` to ``target`` — (0.5, 0.0297) → (0.9, 0.3) m
+— under the same :class:`~symfish.swim.control.HeadingController`, in the
+servo-driven mode, every family at the same tail amplitude (0.1 L,
+SPEC §8), tail-beat frequency (1.1 Hz) and wavelength (0.95 L). The fish's
+centre of mass starts on ``start``, by default heading along +x (ψ = 0: it
+has to turn by 34° toward the target; ``heading0_rad`` changes that). A swim
+stops when the COM comes within ``stop_radius_m`` of the target, and its
+path is closed by the straight piece (≤ the stop radius) to it; a family that does not arrive within
+``max_time_s`` is reported with ``arrived=False``, its path as swum, and its
+closest approach.
+
+Per family: path length (eq 18), deviation from the straight line (%), the
+performance index (eq 17) against the non-Lighthill baseline — the same
+controller driving the *oscillating sine* (a standing, non-undulatory wave) —
+``PI = (d_baseline − d_family)/d_baseline``, the time-based index
+``(t_baseline − t_family)/t_baseline``, time to target, positive servo work
+(J) and cost of transport.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from symfish.swim import metrics as M
+from symfish.swim.control import HeadingController
+from symfish.swim.fish import Gait, build_fish, gait_params
+from symfish.swim.simulate import SwimResult, simulate, truncate_at_target
+
+__all__ = ["P2P_FAMILIES", "BASELINE", "P2PRow", "P2PStudy", "run_p2p", "write_p2p", "format_table",
+           "PAPER_DEVIATION_PERCENT", "PAPER_PI_PERCENT"]
+
+BASELINE = "oscillating-sine"
+P2P_FAMILIES = ("oscillating-sine", "lh-quadratic", "lh-cubic", "nurbs-quadratic", "nurbs-cubic",
+                "nurb-norm-quadratic", "nurb-norm-cubic", "sinc", "dirichlet", "dirichlet-damped",
+                "anguilliform")
+#: SPEC §6 published deviations from the shortest path (%), for the side-by-side table.
+PAPER_DEVIATION_PERCENT = {"lh-cubic": 1.2, "lh-quadratic": 1.22, "oscillating-sine": 1.25,
+                           "sinc": 1.27, "dirichlet": 1.28, "anguilliform": 1.24,
+                           "nurbs-cubic": 3.44, "nurbs-quadratic": 4.19}
+#: SPEC §6 published performance indices (%).
+PAPER_PI_PERCENT = {"lh-cubic": 17.94, "lh-quadratic": 16.32, "anguilliform": 14.7}
+
+
+@dataclass(frozen=True)
+class P2PRow:
+    """One family's swim: lengths in m, times in s, energy in J, percentages in %."""
+
+    family: str
+    arrived: bool
+    time_s: float
+    path_length_m: float
+    deviation_percent: float | None
+    pi_percent: float | None
+    pi_time_percent: float | None
+    energy_J: float
+    cost_of_transport: float
+    mean_speed_m_s: float
+    closest_m: float
+    paper_deviation_percent: float | None
+    paper_pi_percent: float | None
+
+
+@dataclass(frozen=True)
+class P2PStudy:
+    """The table (one row per family), the trajectories (COM, N×2 m) and the set-up."""
+
+    rows: tuple[P2PRow, ...]
+    paths: dict[str, np.ndarray]
+    start: tuple[float, float]
+    target: tuple[float, float]
+    straight_m: float
+
+    def row(self, family: str) -> P2PRow:
+        """The row of one family."""
+        return next(r for r in self.rows if r.family == family)
+
+    def best(self) -> P2PRow:
+        """The arrived family with the shortest path."""
+        arrived = [r for r in self.rows if r.arrived] or list(self.rows)
+        return min(arrived, key=lambda r: r.path_length_m)
+
+
+def _swim(family: str, ctrl: HeadingController, start: tuple[float, float], psi0: float,
+          gait: Gait, max_time_s: float, dt_s: float,
+          model: str) -> tuple[SwimResult, bool, float]:
+    fish = build_fish(model, family, mode="torque", controller=ctrl)
+    p = gait_params(fish.model, Gait(family, gait.f_hz, gait.wavelength_L, gait.tail_amplitude_L))
+    masses = np.array([link.mass_kg for link in fish.model.links])
+    q0 = np.zeros(fish.dyn.n_q)
+    q0[2] = psi0
+    com0 = np.asarray(fish.dyn.link_poses(q0)[2])[:2] @ masses / masses.sum()
+    pose = (start[0] - com0[0], start[1] - com0[1], psi0)
+    r = simulate(fish.system, p, max_time_s, pose=pose, dt_s=dt_s, output_dt_s=0.01)
+    closest = float(np.hypot(*(r.com - np.asarray(ctrl.target_m)).T).min())
+    rt, ok = truncate_at_target(r, ctrl.target_m, ctrl.stop_radius_m)
+    return rt, ok, closest
+
+
+def _path(r: SwimResult, ok: bool, target: tuple[float, float]) -> np.ndarray:
+    """The COM path, closed by the last straight piece (≤ stop radius) to the target on arrival."""
+    return np.vstack([r.com, np.asarray(target)[None, :]]) if ok else r.com
+
+
+def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None = None, *,
+            model: str = "paper_fish", start: tuple[float, float] = (0.5, 0.0297),
+            target: tuple[float, float] = (0.9, 0.3), gait: Gait | None = None,
+            controller: HeadingController | None = None, max_time_s: float = 20.0,
+            dt_s: float = 2e-3, heading0_rad: float = 0.0, progress: bool = False) -> P2PStudy:
+    """Swim every family from ``start`` to ``target`` (m) starting at heading ``heading0_rad``.
+
+    Writes ``p2p.csv`` and ``p2p.png`` into ``out_dir`` when given. A
+    ``controller`` brings its own target (``target`` is then ignored).
+    """
+    gait = gait or Gait()
+    ctrl = controller or HeadingController(target_m=target)
+    target = ctrl.target_m
+    fams = list(dict.fromkeys([BASELINE, *families]))
+    runs: dict[str, tuple[SwimResult, bool, float]] = {}
+    from rich.progress import Progress
+
+    with Progress(disable=not progress, transient=True) as bar:
+        task = bar.add_task("point-to-point swims", total=len(fams))
+        for fam in fams:
+            runs[fam] = _swim(fam, ctrl, start, heading0_rad, gait, max_time_s, dt_s, model)
+            bar.advance(task)
+    straight = M.straight_distance(start, target)
+    base_r, base_ok, _ = runs[BASELINE]
+    d_base, t_base = M.path_length(_path(base_r, base_ok, target)), float(base_r.t[-1])
+    mass = build_fish(model, BASELINE, mode="torque", controller=ctrl).model.total_mass_kg
+    rows = []
+    for fam in families:
+        r, ok, closest = runs[fam]
+        d = M.path_length(_path(r, ok, target))
+        work = float(np.trapezoid(np.maximum(r.servo_power, 0.0), r.t))
+        both = ok and base_ok  # indices compare completed swims only
+        rows.append(P2PRow(
+            family=fam, arrived=ok, time_s=float(r.t[-1]), path_length_m=d,
+            deviation_percent=(d - straight) / straight * 100.0 if ok else None,
+            pi_percent=100.0 * M.performance_index(d_base, d) if both else None,
+            pi_time_percent=100.0 * (t_base - float(r.t[-1])) / t_base if both else None,
+            energy_J=work, cost_of_transport=M.cost_of_transport(work, mass, max(d, 1e-9)),
+            mean_speed_m_s=M.mean_speed(r.t, r.com), closest_m=closest,
+            paper_deviation_percent=PAPER_DEVIATION_PERCENT.get(fam),
+            paper_pi_percent=PAPER_PI_PERCENT.get(fam)))
+    paths = {f: _path(runs[f][0], runs[f][1], target) for f in fams}
+    study = P2PStudy(tuple(rows), paths, start, target, straight)
+    if out_dir is not None:
+        write_p2p(study, Path(out_dir))
+    return study
+
+
+def write_p2p(study: P2PStudy, out_dir: Path) -> None:
+    """``p2p.csv`` (one row per family) and ``p2p.png`` (all trajectories on one figure)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with open(out_dir / "p2p.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(P2PRow.__dataclass_fields__))
+        w.writeheader()
+        for r in study.rows:
+            w.writerow(asdict(r))
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 5))
+    (sx, sy), (tx, ty) = study.start, study.target
+    ax.plot([sx, tx], [sy, ty], "k--", lw=1, label="straight line")
+    for fam, xy in study.paths.items():
+        ax.plot(xy[:, 0], xy[:, 1], lw=1.2, label=fam)
+    ax.plot([sx], [sy], "ko")
+    ax.plot([tx], [ty], "r*", ms=12)
+    ax.set(xlabel="x (m)", ylabel="y (m)", title="Closed-loop point-to-point swims (COM)",
+           aspect="equal")
+    ax.legend(fontsize=7, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(out_dir / "p2p.png", dpi=120)
+    plt.close(fig)
+
+
+def format_table(study: P2PStudy) -> str:
+    """The table as aligned text, symfish values beside the paper's."""
+    head = (f"{'family':22s} {'arr':>3s} {'t(s)':>6s} {'path(m)':>8s} {'dev%':>7s} {'paper%':>7s} "
+            f"{'PI%':>7s} {'paperPI':>7s} {'PIt%':>7s} {'E(J)':>7s}")
+    lines = [head]
+    for r in study.rows:
+        v = [_cell(x) for x in (r.deviation_percent, r.paper_deviation_percent, r.pi_percent,
+                                r.paper_pi_percent, r.pi_time_percent)]
+        lines.append(f"{r.family:22s} {'y' if r.arrived else 'n':>3s} {r.time_s:6.2f} "
+                     f"{r.path_length_m:8.4f} {' '.join(v)} {r.energy_J:7.3f}")
+    return "\n".join(lines)
+
+
+def _cell(x: float | None) -> str:
+    return f"{x:7.2f}" if x is not None else "      -"

@@ -1,0 +1,48 @@
+"""The closed-loop point-to-point study on two families (the full table runs in the notebook)."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+
+from symfish.swim.control import HeadingController
+from symfish.swim.fish import Gait, build_fish, gait_params
+from symfish.swim.p2p import BASELINE, format_table, run_p2p
+from symfish.swim.simulate import simulate
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    out = tmp_path_factory.mktemp("p2p")
+    return run_p2p(["lh-quadratic", "lh-cubic"], out), out
+
+
+def test_reaches_the_target_and_writes_outputs(study):
+    s, out = study
+    assert s.straight_m == pytest.approx(0.482765046, abs=1e-9)
+    for r in s.rows:
+        assert r.arrived and 0 < r.time_s < 20
+        assert 0.0 <= r.deviation_percent < 15.0
+        assert r.energy_J > 0
+    rows = list(csv.DictReader(open(out / "p2p.csv")))
+    assert [r["family"] for r in rows] == ["lh-quadratic", "lh-cubic"]
+    assert (out / "p2p.png").stat().st_size > 10_000
+    assert set(s.paths) == {BASELINE, "lh-quadratic", "lh-cubic"}
+    assert "lh-cubic" in format_table(s)
+
+
+def test_travelling_wave_beats_the_standing_wave(study):
+    s, _ = study
+    for r in s.rows:
+        assert r.pi_time_percent > 0  # reaches the target sooner than the oscillating sine
+        assert r.pi_percent is not None
+
+
+def test_positive_offset_turns_left(model):
+    """Sign convention of the heading controller: δ > 0 → ψ increases."""
+    ctrl = HeadingController(target_m=(0.0, 5.0), kp=4.0, ki=0.0)  # target due left
+    fish = build_fish(model, "lh-quadratic", mode="torque", controller=ctrl)
+    r = simulate(fish.system, gait_params(fish.model, Gait()), 3.0, dt_s=2e-3)
+    assert r.delta[-1] > 0.1 and np.mean(r.heading[-50:]) > 0.3
