@@ -37,7 +37,7 @@ def test_hex_files_are_written(fw):
         assert text.startswith(":") and text.rstrip().endswith(":00000001FF")
 
 
-def test_three_joints_build_on_mega_but_not_on_uno(tmp_path):
+def test_three_joints_build_on_mega_but_not_on_uno(fw, tmp_path):
     header = write_header(sine_table(20, joints=3), tmp_path / "t3.h")
     mega = make(tmp_path / "b", header, str(tmp_path / "b" / "atmega2560" / "symfish.elf"))
     assert mega.returncode == 0, mega.stderr
@@ -47,7 +47,7 @@ def test_three_joints_build_on_mega_but_not_on_uno(tmp_path):
 
 
 @pytest.mark.parametrize("rate", [25.0, 200.0])
-def test_unsupported_rate_is_a_compile_error(tmp_path, rate):
+def test_unsupported_rate_is_a_compile_error(fw, tmp_path, rate):
     header = write_header(sine_table(20, rate=rate), tmp_path / "t.h")
     proc = make(tmp_path / "b", header, str(tmp_path / "b" / "atmega328p" / "symfish.elf"))
     assert proc.returncode != 0

@@ -45,7 +45,7 @@ def test_boots_to_neutral_without_a_table(fw, mcu):
         assert np.all(np.diff(rec.pulses[j][:, 0]) == FRAME_CYCLES)
 
 
-def test_table_with_a_bad_crc_is_not_played(tmp_path):
+def test_table_with_a_bad_crc_is_not_played(fw, tmp_path):
     table = sine_table(30)
     header = write_header(table, tmp_path / "bad.h", crc=table.crc16 ^ 0x0101)
     build = tmp_path / "b"
@@ -57,7 +57,7 @@ def test_table_with_a_bad_crc_is_not_played(tmp_path):
     assert np.all(steady_widths(rec, 1, skip=0) == 1500)
 
 
-def test_three_joints_on_mega_and_another_rate(tmp_path):
+def test_three_joints_on_mega_and_another_rate(fw, tmp_path):
     table = sine_table(40, joints=3, rate=80.0)
     header = write_header(table, tmp_path / "t3.h")
     build = tmp_path / "b"
@@ -78,10 +78,14 @@ def test_watchdog_resets_a_hung_main_loop(fw, tmp_path):
     proc = make(build, header, str(build / "atmega328p" / "symfish-hang.elf"))
     assert proc.returncode == 0, proc.stderr
     rec = run_sim(fw.harness, build / "atmega328p" / "symfish-hang.elf", "atmega328p", 2.0)
-    us = rec.pulses[0][:, 1] / CYCLES_PER_US
+    # a busy CPU lets simavr stamp edges up to one instruction late: round to µs
+    exact = rec.pulses[0][:, 1] / CYCLES_PER_US
+    us = np.rint(exact)
     col = fw.table.pulses_us[:, 0]
     restarts = [r for r in range(1, len(us) - 10) if np.array_equal(us[r:r + 10], col[:10])]
     assert restarts, "the board never rebooted"
     # pulses keep coming (hardware timer) until the 250 ms watchdog fires
     assert 25 + 11 <= restarts[0] <= 25 + 15
-    assert np.array_equal(us[:restarts[0] - 1], col[np.arange(restarts[0] - 1) % 50])
+    before = slice(0, restarts[0] - 1)  # the last pulse before the reset is cut short
+    assert np.array_equal(us[before], col[np.arange(restarts[0] - 1) % 50])
+    assert np.max(np.abs(exact[before] - us[before])) <= 0.25

@@ -20,6 +20,7 @@
 #define NJ BOARD_JOINTS
 
 static table_t active, pending;
+static uint16_t pending_period;
 static volatile uint8_t swap_pending;
 static volatile uint8_t mode;
 static volatile uint16_t index_;
@@ -41,10 +42,10 @@ static void frame_tick(void)
 {
     if (swap_pending) {
         active = pending;
+        period_ticks = pending_period;
         index_ = 0;
         swap_pending = 0;
     }
-    period_ticks = (uint16_t)(F_CPU / 8UL / (active.source ? active.rate_hz : 50u));
     for (uint8_t j = 0; j < NJ; j++) {
         uint16_t us = board_neutral_us[j];
         if (mode == MODE_PLAYING)
@@ -82,9 +83,16 @@ CHANNEL_ISR(TIMER1_COMPB_vect, OCR1B, 1)
 CHANNEL_ISR(TIMER1_COMPC_vect, OCR1C, 2)
 #endif
 
+/* Timer ticks per frame; computed outside the ISR (a 32-bit division). */
+static uint16_t frame_period(const table_t *t)
+{
+    return (uint16_t)(F_CPU / 8UL / (t->source ? t->rate_hz : 50u));
+}
+
 void player_init(const table_t *boot, uint8_t start_mode)
 {
     active = *boot;
+    period_ticks = frame_period(boot);
     mode = start_mode;
     TCCR1B = 0;
     TCCR1A = 0;
@@ -112,8 +120,10 @@ void player_init(const table_t *boot, uint8_t start_mode)
 
 void player_swap(const table_t *t)
 {
+    uint16_t period = frame_period(t);
     ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
         pending = *t;
+        pending_period = period;
         swap_pending = 1;
     }
     while (swap_pending)       /* at most one frame (<= 25 ms) */
