@@ -165,10 +165,9 @@ class Board:
                 continue
             if not reply.payload or reply.payload[0] != int(kind):
                 continue
-            if reply.type == MsgType.NAK:
-                reason, detail = (reply.payload + b"\0\0\0")[1], int.from_bytes(
-                    (reply.payload + b"\0\0\0")[2:4], "little")
-                raise RejectedError(self.port, kind, reason, detail)
+            if reply.type == MsgType.NAK:  # type, reason u8, detail u16le
+                pad = reply.payload + bytes(3)
+                raise RejectedError(self.port, kind, pad[1], int.from_bytes(pad[2:4], "little"))
             return reply.payload[1:]
         raise LinkError(
             f"board on {self.port} did not answer {_name(kind)} "

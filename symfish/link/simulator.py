@@ -16,6 +16,7 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import TracebackType
+from typing import IO
 
 import numpy as np
 
@@ -110,6 +111,7 @@ class SimulatedBoard:
         self.record: SimRecord | None = None
         self._tmp: tempfile.TemporaryDirectory[str] | None = None
         self._proc: subprocess.Popen[str] | None = None
+        self._err: IO[str] | None = None
 
     def __enter__(self) -> SimulatedBoard:
         self._tmp = tempfile.TemporaryDirectory()
@@ -146,5 +148,6 @@ class SimulatedBoard:
         try:
             self.record = parse_record(out.read_text()) if out.exists() else None
         finally:
-            self._err.close()
+            if self._err is not None:
+                self._err.close()
             self._tmp.cleanup()
