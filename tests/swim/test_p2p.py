@@ -46,3 +46,16 @@ def test_positive_offset_turns_left(model):
     fish = build_fish(model, "lh-quadratic", mode="torque", controller=ctrl)
     r = simulate(fish.system, gait_params(fish.model, Gait()), 3.0, dt_s=2e-3)
     assert r.delta[-1] > 0.1 and np.mean(r.heading[-50:]) > 0.3
+
+
+def test_run_swim_writes_csv_and_metrics(tmp_path):
+    from symfish.swim.report import run_swim
+
+    rep = run_swim(tmp_path, duration_s=6.0)
+    m = rep.metrics
+    assert 0.1 < m.mean_speed_m_s < 0.5 and 0.2 <= m.strouhal <= 0.4
+    assert m.deviation_percent < 1.0
+    lines = (tmp_path / "swim.csv").read_text().splitlines()
+    assert lines[0].startswith("t_s,x_m,y_m,psi_rad,q1_rad,q2_rad")
+    assert len(lines) == len(rep.result.t) + 1
+    assert (tmp_path / "swim.png").exists() and (tmp_path / "swim_metrics.csv").exists()

@@ -1,0 +1,141 @@
+"""One free swim with its metrics, as the CLI's ``symfish swim`` runs it.
+
+:func:`run_swim` builds the fish, swims ``duration_s`` from rest, measures the
+steady part (the last whole tail-beat periods in the second half of the swim)
+and optionally writes ``swim.csv`` (the sampled state) and ``swim.png``
+(trajectory, joint angles, speed) into a folder.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from symfish.swim import metrics as M
+from symfish.swim.fish import Gait, build_fish, gait_params
+from symfish.swim.simulate import SwimResult, simulate
+
+__all__ = ["SwimMetrics", "SwimReport", "run_swim", "swim_metrics"]
+
+
+@dataclass(frozen=True)
+class SwimMetrics:
+    """Steady-swimming numbers: speed (m/s), stride (body lengths per beat), St (1),
+    tail excursion (m, peak to peak), Froude efficiencies (1: simulated, from the
+    chain's intended kinematics, continuous-wave (1 + U/c)/2), servo power (W),
+    cost of transport (1), path length (m), deviation from a straight line (%).
+    """
+
+    mean_speed_m_s: float
+    stride_L: float
+    strouhal: float
+    tail_excursion_m: float
+    froude_efficiency: float
+    froude_efficiency_chain: float
+    froude_efficiency_lighthill: float
+    mean_servo_power_W: float
+    cost_of_transport: float
+    path_length_m: float
+    deviation_percent: float
+
+
+@dataclass(frozen=True)
+class SwimReport:
+    """The sampled swim, its gait and metrics."""
+
+    result: SwimResult
+    gait: Gait
+    metrics: SwimMetrics
+
+
+def swim_metrics(result: SwimResult, gait: Gait, body_length_m: float, mass_kg: float,
+                 lengths_m: list[float]) -> SwimMetrics:
+    """Metrics of the last whole periods in the second half of ``result``."""
+    f = gait.f_hz
+    T = 1.0 / f if f > 0 else result.t[-1] / 2
+    n = max(1, int((result.t[-1] / 2) / T))
+    sel = result.t >= result.t[-1] - n * T - 1e-9
+    t, com, tip = result.t[sel], result.com[sel], result.tip[sel]
+    U = M.mean_speed(t, com)
+    nb = result.n_base
+    psi = result.q[sel][:, nb - 1:].sum(axis=1)
+    axis = np.c_[np.cos(psi), np.sin(psi)]
+    A = M.tail_excursion(tip, com)
+    moving = U > 1e-6 and f > 0
+    eta = M.froude_efficiency(t[:-1], tip[:-1], axis[:-1], com[:-1]) if moving else 0.0
+    eta_chain = (M.chain_froude_efficiency(t[:-1], result.q[sel][:-1, nb:], lengths_m, U)
+                 if moving else 0.0)
+    eta_lh = M.lighthill_efficiency(U, f, gait.wavelength_L * body_length_m) if moving else 0.0
+    power = float(np.mean(np.maximum(result.servo_power[sel], 0.0)))
+    dist = M.straight_distance(com[0], com[-1])
+    return _floats(
+        mean_speed_m_s=U, stride_L=U / f / body_length_m if f > 0 else 0.0,
+        strouhal=M.strouhal(f, A, U) if moving else 0.0, tail_excursion_m=A,
+        froude_efficiency=eta, froude_efficiency_chain=eta_chain,
+        froude_efficiency_lighthill=eta_lh, mean_servo_power_W=power,
+        cost_of_transport=M.cost_of_transport(power * (t[-1] - t[0]), mass_kg, dist)
+        if dist > 0 else 0.0,
+        path_length_m=M.path_length(result.com),
+        deviation_percent=M.deviation_percent(result.com) if dist > 0 else 0.0)
+
+
+def _floats(**values: float) -> SwimMetrics:
+    return SwimMetrics(**{k: float(v) for k, v in values.items()})
+
+
+def run_swim(out_dir: str | Path | None = None, *, model: str = "paper_fish",
+             family: str = "lh-quadratic", f_hz: float = 1.1, wavelength_L: float = 0.95,
+             tail_amplitude_L: float | None = 0.1, duration_s: float = 20.0,
+             mode: str = "torque", dt_s: float = 1e-3, output_dt_s: float = 0.01) -> SwimReport:
+    """Swim straight from rest; write ``swim.csv`` and ``swim.png`` into ``out_dir`` if given."""
+    gait = Gait(family, f_hz, wavelength_L, tail_amplitude_L)
+    fish = build_fish(model, family, mode=mode)
+    r = simulate(fish.system, gait_params(fish.model, gait), duration_s, dt_s=dt_s,
+                 output_dt_s=output_dt_s)
+    lengths = [-j.a_m for j in fish.model.joints]
+    rep = SwimReport(r, gait, swim_metrics(r, gait, fish.model.body_length_m,
+                                           fish.model.total_mass_kg, lengths))
+    if out_dir is not None:
+        write_swim(rep, Path(out_dir))
+    return rep
+
+
+def write_swim(rep: SwimReport, out_dir: Path) -> None:
+    """``swim.csv`` (t, base pose, joints, torques, power, COM, tip) and ``swim.png``."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    r = rep.result
+    nj = r.tau.shape[1]
+    head = (["t_s", "x_m", "y_m", "psi_rad"] + [f"q{i + 1}_rad" for i in range(nj)]
+            + [f"tau{i + 1}_N_m" for i in range(nj)] + ["servo_power_W", "com_x_m", "com_y_m",
+                                                         "tip_x_m", "tip_y_m"])
+    data = np.column_stack([r.t, r.q, r.tau, r.servo_power, r.com, r.tip])
+    with open(out_dir / "swim.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(head)
+        w.writerows([[f"{v:.9g}" for v in row] for row in data])
+    with open(out_dir / "swim_metrics.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerows(asdict(rep.metrics).items())
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(13, 3.8))
+    a1.plot(r.com[:, 0], r.com[:, 1], label="COM")
+    a1.plot(r.tip[:, 0], r.tip[:, 1], lw=0.5, label="tail tip")
+    a1.set(xlabel="x (m)", ylabel="y (m)", title="trajectory", aspect="equal")
+    a1.legend(fontsize=8)
+    for i in range(nj):
+        a2.plot(r.t, r.q[:, 3 + i], label=f"q{i + 1}")
+    a2.set(xlabel="t (s)", ylabel="joint angle (rad)", title="joints")
+    a2.legend(fontsize=8)
+    a3.plot(r.t, np.hypot(r.dq[:, 0], r.dq[:, 1]))
+    a3.set(xlabel="t (s)", ylabel="head speed (m/s)",
+           title=f"U = {rep.metrics.mean_speed_m_s:.3f} m/s, St = {rep.metrics.strouhal:.2f}")
+    fig.tight_layout()
+    fig.savefig(out_dir / "swim.png", dpi=110)
+    plt.close(fig)
