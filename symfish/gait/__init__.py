@@ -18,7 +18,8 @@ joints bend the chain onto the midline (:mod:`symfish.gait.chain`).
 Function for the optimiser and the simulator.
 """
 
-from symfish.gait.chain import PlanarChain, chain_points, midline_residual, planar_chain
+from symfish.gait.chain import HEADS, PlanarChain, chain_points, planar_chain
+from symfish.gait.fit import head_pose, midline_residual
 from symfish.gait.gait import (
     Gait,
     difference_derivatives,
@@ -36,6 +37,7 @@ __all__ = [
     "BACKENDS",
     "DEFAULT_NEWTON_STEPS",
     "ENVELOPES",
+    "HEADS",
     "METHODS",
     "QPIK",
     "Gait",
@@ -53,6 +55,7 @@ __all__ = [
     "fit_closed_form",
     "gait_from_angles",
     "gait_torques",
+    "head_pose",
     "is_periodic",
     "midline_residual",
     "planar_chain",

@@ -20,6 +20,19 @@ turns segment ``i`` of length ``ℓ_i = −a_i`` (links extend tailward, ``a_i <
 0``) to the absolute angle ``φ_i = Σ_{k≤i} (θ0_k + q_k)``; the next joint
 (or the tail tip, after the last link) is at ``p_{i+1} = p_i + ℓ_i (cos φ_i,
 sin φ_i)``. Joints must be yaw joints (``α_i = 0``): the IK is planar.
+
+Where the head is (``head``)
+----------------------------
+* ``"axis"`` (default): the head frame is the wave frame itself: the head
+  lies on the body axis from the nose ``(0, 0)`` to joint 1 at ``(ℓ_head, 0)``
+  whatever the midline does there (for waves with ``h ≠ 0`` near the head
+  this shows up in the residual).
+* ``"chord"``: the head lies on the midline's chord from the nose
+  ``(0, h(0, t))`` to the midline point at distance ``ℓ_head`` (joint 1), and
+  the chain is expressed in that head frame: the midline is moved rigidly so
+  that the head is on the axis. Joint angles are then relative to the head
+  and invariant to rigid motions of the midline (the head's sway and yaw
+  are what a free fish's head does, "recoil").
 """
 
 from __future__ import annotations
@@ -34,7 +47,8 @@ import numpy as np
 from symfish.errors import GaitError, Problem
 from symfish.model import FishModel
 
-__all__ = ["PlanarChain", "planar_chain", "chain_points", "fit_point_count", "midline_residual"]
+__all__ = ["PlanarChain", "planar_chain", "chain_points", "fit_point_count", "HEADS",
+           "check_head"]
 
 
 @dataclass(frozen=True)
@@ -90,20 +104,32 @@ def planar_chain(model: FishModel) -> PlanarChain:
     )
 
 
+HEADS = ("axis", "chord")
+
+
+def check_head(head: str) -> None:
+    """GaitError unless ``head`` is one of :data:`HEADS`."""
+    if head not in HEADS:
+        raise GaitError("unknown head reference", [Problem("head", head, f"one of {HEADS}")])
+
+
 def fit_point_count(chain: PlanarChain, stations: int) -> int:
     """Movable fit points: joints 2..n, the tail tip, ``stations`` interior points per segment."""
     return chain.n_joints * (1 + stations)
 
 
 def chain_points(chain: PlanarChain, q: Any, stations: int = 0,
-                 include_fixed: bool = False) -> tuple[Any, Any]:
+                 include_fixed: bool = False, pose: tuple[Any, Any] | None = None
+                 ) -> tuple[Any, Any]:
     """Wave-frame coordinates ``(x, y)`` (m) of the fit points for joint angles ``q``.
 
     ``q``: NumPy array ``(..., n)`` (rad) or a CasADi SX/MX column of n.
     Order: the next joint / tail tip of each segment (n points), then
     ``stations`` evenly spaced interior points of each segment. With
     ``include_fixed`` the points fixed with the head (nose, joint 1 and
-    ``stations`` interior points of the head) come first.
+    ``stations`` interior points of the head) come first. ``pose = (y0, φ0)``
+    places the head frame with its nose at ``(0, y0)`` turned by ``φ0`` (rad;
+    arrays broadcast over the leading axes of ``q``), as for ``head="chord"``.
     """
     symbolic = isinstance(q, (ca.SX, ca.MX))
     cos, sin = (ca.cos, ca.sin) if symbolic else (np.cos, np.sin)
@@ -125,27 +151,14 @@ def chain_points(chain: PlanarChain, q: Any, stations: int = 0,
         head = [0.0] + [f * chain.head_length_m for f in fractions] + [chain.head_length_m]
         xs, ys = [h + zero for h in head] + xs, [zero for _ in head] + ys
     if symbolic:
-        return ca.vertcat(*xs), ca.vertcat(*ys)
-    return np.stack(xs, axis=-1), np.stack(ys, axis=-1)
+        X, Y = ca.vertcat(*xs), ca.vertcat(*ys)
+    else:
+        X, Y = np.stack(xs, axis=-1), np.stack(ys, axis=-1)
+    if pose is None:
+        return X, Y
+    y0, phi0 = pose
+    if not symbolic:
+        y0, phi0 = np.asarray(y0)[..., None], np.asarray(phi0)[..., None]
+    c0, s0 = cos(phi0), sin(phi0)
+    return c0 * X - s0 * Y, y0 + s0 * X + c0 * Y
 
-
-def midline_residual(chain: PlanarChain, wave: Any, t: np.ndarray, q: np.ndarray,
-                     stations: int = 0, newton_steps: int = 6) -> np.ndarray:
-    """Per-sample RMS distance (m) of the chain's points to the midline ``y = h(x, t)``.
-
-    All points count, the ones fixed with the head too (nose, joint 1), so the
-    residual shows what holding the head on the axis costs. Each point is
-    projected on the curve by Newton steps on ``(s − px) + (h(s) − py) h_x(s) = 0``;
-    ``wave`` needs ``derivatives(x, t)`` giving ``h``, ``h_x``, ``h_xx``.
-    """
-    px, py = chain_points(chain, q, stations, include_fixed=True)
-    tt = np.broadcast_to(np.asarray(t, dtype=float)[:, None], px.shape)
-    s = px.copy()
-    for _ in range(newton_steps):
-        d = wave.derivatives(s, tt)
-        f = (s - px) + (d.h - py) * d.h_x
-        df = 1.0 + d.h_x**2 + (d.h - py) * d.h_xx
-        s = s - f / np.where(np.abs(df) > 1e-9, df, 1.0)
-    h = wave.h(s, tt)
-    dist2 = (s - px) ** 2 + (h - py) ** 2
-    return np.sqrt(dist2.mean(axis=1))

@@ -1,57 +1,104 @@
 """The unconstrained recursive fit of the chain to a midline (NumPy, all samples at once).
 
-From joint 1 (fixed with the head at ``(ℓ_head, 0)`` in the wave frame, see
-:mod:`symfish.gait.chain`) each next joint, and the tail tip, is put on the
-midline at the segment's length: the intersection of the circle
-``|p − p_i| = ℓ_i`` with ``y = h(x, t)``, by Newton's method on
-``g(x) = (x − x_i)² + (h(x) − y_i)² − ℓ_i²`` until the step is below
-``tol_m``; joint angles are the differences of successive segment angles.
-:mod:`symfish.gait.motion` builds the same fit symbolically (CasADi).
+From joint 1 (see :mod:`symfish.gait.chain` for the wave frame and the two
+head references) each next joint, and the tail tip, is put on the midline at
+the segment's length: the intersection of the circle ``|p − p_i| = ℓ_i`` with
+``y = h(x, t)``, by Newton's method on ``g(x) = (x − x_i)² + (h(x) − y_i)² −
+ℓ_i²`` until the step is below ``tol_m``; joint angles are the differences of
+successive segment angles. With ``head="chord"`` the head is the first such
+segment, from the nose ``(0, h(0, t))``. :mod:`symfish.gait.motion` builds the
+same fit symbolically (CasADi).
 """
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from symfish.errors import GaitError, Problem
-from symfish.gait.chain import PlanarChain, planar_chain
+from symfish.gait.chain import PlanarChain, chain_points, check_head, planar_chain
 from symfish.model import FishModel
 from symfish.waves import Wave
 
-__all__ = ["fit_closed_form"]
+__all__ = ["fit_closed_form", "head_pose", "midline_residual"]
 
 
-def fit_closed_form(model: FishModel | PlanarChain, wave: Wave, t: np.ndarray,
-                    tol_m: float = 1e-15, max_iter: int = 60) -> np.ndarray:
-    """Unconstrained recursive fit: joint angles ``(N, n)`` (rad) at times ``t`` (s)."""
-    chain = model if isinstance(model, PlanarChain) else planar_chain(model)
+def _times(t: Any) -> np.ndarray:
     ta = np.atleast_1d(np.asarray(t, dtype=float))
     if not np.isfinite(ta).all():
         raise GaitError("IK needs finite times", [Problem("t", "non-finite", "finite (s)")])
-    x, y = np.full(ta.shape, chain.head_length_m), np.zeros(ta.shape)
-    phi_prev, q = np.zeros(ta.shape), []
+    return ta
+
+
+def _walk(wave: Wave, t: np.ndarray, x: np.ndarray, y: np.ndarray, length: float, i: int,
+          tol_m: float, max_iter: int) -> tuple[np.ndarray, np.ndarray]:
+    """The midline point tailward of (x, y) at distance ``length``: (x, h)."""
+    xn = x + length / np.sqrt(1 + ((wave.h(x + length, t) - y) / length) ** 2)
+    for _ in range(max_iter):
+        d = wave.derivatives(xn, t)
+        g = (xn - x) ** 2 + (d.h - y) ** 2 - length**2
+        step = g / (2 * (xn - x) + 2 * (d.h - y) * d.h_x)
+        xn = np.clip(xn - step, x + 1e-6 * length, x + length)
+        if np.max(np.abs(step)) < tol_m:
+            break
+    yn = wave.h(xn, t)
+    miss = np.abs(np.hypot(xn - x, yn - y) - length)
+    if not np.all(miss <= 1e-9 * length):
+        k = int(np.argmax(np.where(np.isfinite(miss), miss, np.inf)))
+        raise GaitError(f"segment {i} of the chain cannot reach the midline",
+                        [Problem("t", float(t[k]), "a midline the chain can follow "
+                                 "(smaller amplitude or slope)")])
+    return xn, yn
+
+
+def head_pose(model: FishModel | PlanarChain, wave: Wave, t: Any, head: str = "axis",
+              tol_m: float = 1e-15, max_iter: int = 60) -> tuple[np.ndarray, np.ndarray]:
+    """Nose lateral position y0 (m) and head yaw φ0 (rad) in the wave frame at times t."""
+    check_head(head)
+    chain = model if isinstance(model, PlanarChain) else planar_chain(model)
+    ta = _times(t)
+    if head == "axis":
+        return np.zeros(ta.shape), np.zeros(ta.shape)
+    y0 = wave.h(np.zeros(ta.shape), ta)
+    x1, y1 = _walk(wave, ta, np.zeros(ta.shape), y0, chain.head_length_m, 0, tol_m, max_iter)
+    return y0, np.arctan2(y1 - y0, x1)
+
+
+def fit_closed_form(model: FishModel | PlanarChain, wave: Wave, t: Any, head: str = "axis",
+                    tol_m: float = 1e-15, max_iter: int = 60) -> np.ndarray:
+    """Unconstrained recursive fit: joint angles ``(N, n)`` (rad) at times ``t`` (s)."""
+    chain = model if isinstance(model, PlanarChain) else planar_chain(model)
+    ta = _times(t)
+    y0, phi0 = head_pose(chain, wave, ta, head, tol_m, max_iter)
+    x, y = chain.head_length_m * np.cos(phi0), y0 + chain.head_length_m * np.sin(phi0)
+    phi_prev, q = phi0, []
     for i, length in enumerate(chain.lengths_m):
-        xn = x + length / np.sqrt(1 + ((wave.h(x + length, ta) - y) / length) ** 2)
-        for _ in range(max_iter):
-            d = wave.derivatives(xn, ta)
-            g = (xn - x) ** 2 + (d.h - y) ** 2 - length**2
-            step = g / (2 * (xn - x) + 2 * (d.h - y) * d.h_x)
-            xn = np.clip(xn - step, x + 1e-6 * length, x + length)
-            if np.max(np.abs(step)) < tol_m:
-                break
-        _check_reached(wave, ta, xn, x, y, length, i)
-        phi = np.arctan2(wave.h(xn, ta) - y, xn - x)
+        xn, yn = _walk(wave, ta, x, y, length, i + 1, tol_m, max_iter)
+        phi = np.arctan2(yn - y, xn - x)
         q.append(phi - phi_prev - chain.theta_offset_rad[i])
         x, y, phi_prev = x + length * np.cos(phi), y + length * np.sin(phi), phi
     return np.stack(q, axis=-1)
 
 
-def _check_reached(wave: Wave, t: np.ndarray, xn: np.ndarray, x: np.ndarray, y: np.ndarray,
-                   length: float, i: int) -> None:
-    """GaitError when the joint found is not on the midline at the segment's length."""
-    miss = np.abs(np.hypot(xn - x, wave.h(xn, t) - y) - length)
-    if not np.all(miss <= 1e-9 * length):
-        k = int(np.argmax(np.where(np.isfinite(miss), miss, np.inf)))
-        raise GaitError(f"segment {i + 1} of the chain cannot reach the midline",
-                        [Problem("t", float(t[k]), "a midline the chain can follow "
-                                 "(smaller amplitude or slope)")])
+def midline_residual(chain: PlanarChain, wave: Wave, t: np.ndarray, q: np.ndarray,
+                     stations: int = 0, head: str = "axis", newton_steps: int = 6) -> np.ndarray:
+    """Per-sample RMS distance (m) of the chain's points to the midline ``y = h(x, t)``.
+
+    All points count, the ones fixed with the head too (nose, joint 1), so with
+    ``head="axis"`` the residual shows what holding the head on the axis
+    costs. Each point is projected on the curve by Newton steps on
+    ``(s − px) + (h(s) − py) h_x(s) = 0``.
+    """
+    ta = _times(t)
+    pose = head_pose(chain, wave, ta, head)
+    px, py = chain_points(chain, q, stations, include_fixed=True, pose=pose)
+    tt = np.broadcast_to(ta[:, None], px.shape)
+    s = px.copy()
+    for _ in range(newton_steps):
+        d = wave.derivatives(s, tt)
+        f = (s - px) + (d.h - py) * d.h_x
+        df = 1.0 + d.h_x**2 + (d.h - py) * d.h_xx
+        s = s - f / np.where(np.abs(df) > 1e-9, df, 1.0)
+    dist2 = (s - px) ** 2 + (wave.h(s, tt) - py) ** 2
+    return np.sqrt(dist2.mean(axis=1))

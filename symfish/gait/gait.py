@@ -32,7 +32,8 @@ class Gait:
     sample; ``active`` (N, n) True where a joint-angle or joint-speed limit
     was active in the IK. ``periodic``: the wave repeats after ``duration_s``
     and q, dq, ddq are periodic. ``method``: "closed-form", "qp" or
-    "samples" (built from given angles).
+    "samples" (built from given angles). ``head``: the head reference of the
+    fit, "axis" or "chord" (:mod:`symfish.gait.chain`).
     """
 
     t: np.ndarray
@@ -48,6 +49,7 @@ class Gait:
     active: np.ndarray
     wave_family: str = ""
     wave_params: Mapping[str, float] = field(default_factory=dict)
+    head: str = "axis"
 
     def __post_init__(self) -> None:
         for name in ("t", "q", "dq", "ddq", "residual_m", "active"):

@@ -23,7 +23,8 @@ import math
 import numpy as np
 
 from symfish.errors import GaitError, Problem
-from symfish.gait.chain import midline_residual, planar_chain
+from symfish.gait.chain import planar_chain
+from symfish.gait.fit import midline_residual
 from symfish.gait.gait import Gait, difference_derivatives, sample_times, spline_derivatives
 from symfish.gait.ik import QPIK, IKOptions, build_qp_ik
 from symfish.gait.motion import build_joint_motion, evaluate_motion
@@ -92,8 +93,10 @@ def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: f
     """Joint trajectories that put ``model``'s chain on ``wave``'s midline.
 
     ``rate_hz`` (Hz) sample rate; ``periods`` tail-beat periods (or
-    ``duration_s``, s); ``method`` "qp" or "closed-form"; ``options`` the QP
-    settings (limits, stations, backend). GaitError for bad input.
+    ``duration_s``, s); ``method`` "qp" or "closed-form" (unconstrained: it
+    ignores the joint limits, which :func:`~symfish.gait.check_servos` then
+    reports); ``options`` the fit settings (head reference, limits, stations,
+    backend). GaitError for bad input.
     """
     if method not in METHODS:
         raise GaitError("unknown gait method", [Problem("method", method, f"one of {METHODS}")])
@@ -107,7 +110,8 @@ def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: f
     t = sample_times(duration, rate_hz)
     periodic = is_periodic(wave, duration)
     if method == "closed-form":
-        q, dq, ddq = evaluate_motion(build_joint_motion(model, wave), t, wave.p)
+        motion = build_joint_motion(model, wave, head=opts.head)
+        q, dq, ddq = evaluate_motion(motion, t, wave.p)
         active = np.zeros(q.shape, dtype=bool)
         stations = 0
     else:
@@ -120,10 +124,10 @@ def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: f
         else:
             dq, ddq = spline_derivatives(t, q, duration, periodic)
         stations = opts.stations
-    residual = midline_residual(chain, wave, t, q, stations)
+    residual = midline_residual(chain, wave, t, q, stations, opts.head)
     if not (np.isfinite(q).all() and np.isfinite(dq).all() and np.isfinite(ddq).all()
             and np.isfinite(residual).all()):
         raise GaitError("the gait has non-finite values",
                         [Problem("wave", wave.family, "a midline the chain can follow")])
     return Gait(t, q, dq, ddq, chain.joint_names, t.size / duration, duration, periodic, method,
-                residual, active, wave.family, dict(wave.params))
+                residual, active, wave.family, dict(wave.params), opts.head)

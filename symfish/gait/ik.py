@@ -68,7 +68,7 @@ class QPIK:
         speeds = options.max_speed_rad_s
         speeds = chain.max_speed_rad_s if speeds is None else speeds
         self.max_speed = np.broadcast_to(np.asarray(speeds, dtype=float), (n,)).copy()
-        self.function = step_function(chain, wave, options.stations, options.damping)
+        self.function = step_function(chain, wave, options.stations, options.damping, options.head)
         m = self.function.size1_out(0)
         self._in = (np.zeros(n), np.zeros(1), np.ascontiguousarray(wave.p, dtype=float))
         self._out = (np.zeros(m), np.zeros(m * n), np.zeros(n * (n + 1) // 2),
@@ -186,7 +186,7 @@ class QPIK:
         q, active = np.zeros((N, n)), np.zeros((N, n), dtype=bool)
         hist = [] if q_prev is None else [np.asarray(q_prev, dtype=float)]
         if start is None and not hist:
-            start = fit_closed_form(self.chain, self.wave, t[:1])[0]
+            start = fit_closed_form(self.chain, self.wave, t[:1], self.options.head)[0]
         same = 0
         for k in range(N):
             if len(hist) >= 3:

@@ -9,7 +9,8 @@ import casadi as ca
 import numpy as np
 
 from symfish.errors import GaitError, Problem
-from symfish.gait.chain import PlanarChain, chain_points
+from symfish.gait.chain import HEADS, PlanarChain, chain_points
+from symfish.gait.motion import head_pose_expr, midline_function
 from symfish.waves import Wave
 
 __all__ = ["IKOptions", "step_function", "BACKENDS"]
@@ -27,7 +28,9 @@ class IKOptions:
     ``iterations``/``tol_rad``: Gauss–Newton steps per sample and the
     accuracy to stop at (see :meth:`~symfish.gait.ik.QPIK.solve_sample`);
     ``damping``: μ; ``backend``: "osqp" (persistent) or "qpsolvers";
-    ``fast_path``: skip the solver when no bound is active.
+    ``fast_path``: skip the solver when no bound is active; ``head``: the
+    head reference, "axis" or "chord" (:mod:`symfish.gait.chain`), which the
+    closed-form method of :func:`~symfish.gait.solve_gait` uses too.
     """
 
     stations: int = 0
@@ -39,6 +42,7 @@ class IKOptions:
     damping: float = 1e-10
     backend: str = "osqp"
     fast_path: bool = True
+    head: str = "axis"
 
     def check(self, n_joints: int) -> None:
         """Raise GaitError listing every invalid setting."""
@@ -55,6 +59,8 @@ class IKOptions:
             if len(vals) != n_joints or not all(math.isfinite(v) and v > 0 for v in vals):
                 probs.append(Problem("max_speed_rad_s", speeds,
                                      f"finite number(s) > 0 (rad/s), one or {n_joints}"))
+        if self.head not in HEADS:
+            probs.append(Problem("head", self.head, f"one of {HEADS}"))
         if not (math.isfinite(self.damping) and self.damping >= 0):
             probs.append(Problem("damping", self.damping, "finite number >= 0"))
         if probs:
@@ -64,8 +70,8 @@ class IKOptions:
 _STEPS: dict[tuple, ca.Function] = {}  # symbolic work once per (chain, family, L, ...)
 
 
-def step_function(chain: PlanarChain, wave: Wave, stations: int,
-                       damping: float) -> ca.Function:
+def step_function(chain: PlanarChain, wave: Wave, stations: int, damping: float,
+                  head: str = "axis") -> ca.Function:
     """Named "ik_step" ``(q, t, p) → (r, J, Px, c, d)`` (cached per chain and wave family).
 
     ``r`` (m) lateral residuals ``y − h(x, t)`` of the movable fit points,
@@ -73,17 +79,21 @@ def step_function(chain: PlanarChain, wave: Wave, stations: int,
     μI`` column by column (OSQP's CSC order), ``c = Jᵀr``, ``d = −P⁻¹c`` the
     unconstrained Gauss–Newton step (rad).
     """
-    key = (chain, wave.family, id(wave.spec.builder), wave.L, wave.direction, stations, damping)
+    key = (chain, wave.family, id(wave.spec.builder), wave.L, wave.direction, stations, damping,
+           head)
     if key not in _STEPS:
-        _STEPS[key] = _build_step(chain, wave, stations, damping)
+        _STEPS[key] = _build_step(chain, wave, stations, damping, head)
     return _STEPS[key]
 
 
-def _build_step(chain: PlanarChain, wave: Wave, stations: int, damping: float) -> ca.Function:
+def _build_step(chain: PlanarChain, wave: Wave, stations: int, damping: float,
+                head: str) -> ca.Function:
     n = chain.n_joints
     q, t = ca.SX.sym("q", n), ca.SX.sym("t")
     p = ca.SX.sym("p", len(wave.spec.param_names))
-    xs, ys = chain_points(chain, q, stations)
+    mid, _ = midline_function(wave.family, wave.L, wave.direction)
+    pose = head_pose_expr(mid, t, p, chain.head_length_m, head)
+    xs, ys = chain_points(chain, q, stations, pose=pose)
     fam = wave.spec
     h = ca.vertcat(*[fam.expr(xs[k], t, p, wave.L, wave.direction) for k in range(xs.numel())])
     r = ca.densify(ys - h)

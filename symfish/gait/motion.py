@@ -6,6 +6,7 @@ symbolically: walking down the chain from joint 1 (fixed with the head at
 joint is put on the midline at the segment's length — the intersection of the
 circle ``|p − p_i| = ℓ_i`` with the curve ``y = h(x, t)``, found by a fixed
 number of Newton steps on ``g(x) = (x − x_i)² + (h(x) − y_i)² − ℓ_i²``
+(with ``head="chord"`` the head is the first segment, from the nose)
 unrolled in SX, from the chord guess ``x_i + ℓ_i / √(1 + ((h(x_i + ℓ_i) −
 y_i)/ℓ_i)²)``. The iterates are not clamped: a clamp that touches an iterate
 (the guess is exact whenever ``h(x_i + ℓ_i) = y_i``) would cut the AD
@@ -28,18 +29,20 @@ import casadi as ca
 import numpy as np
 
 from symfish.errors import GaitError, Problem
-from symfish.gait.chain import PlanarChain, planar_chain
+from symfish.gait.chain import PlanarChain, check_head, planar_chain
 from symfish.model import FishModel
 from symfish.waves import Wave, get_family
 
-__all__ = ["build_joint_motion", "evaluate_motion", "DEFAULT_NEWTON_STEPS"]
+__all__ = ["build_joint_motion", "evaluate_motion", "head_pose_expr", "midline_function",
+           "DEFAULT_NEWTON_STEPS"]
 
 DEFAULT_NEWTON_STEPS = 8
 _BUILT: dict[tuple, ca.Function] = {}  # symbolic work once per (chain, family, L, direction, steps)
 _MAPPED: dict[tuple[int, int], tuple[ca.Function, ca.Function]] = {}
 
 
-def _midline(family_name: str, L: float, direction: str) -> tuple[ca.Function, int]:
+def midline_function(family_name: str, L: float, direction: str) -> tuple[ca.Function, int]:
+    """Function "midline" ``(x, t, p) → (h, h_x)`` of a family, and its parameter count."""
     fam = get_family(family_name)
     x, t = ca.SX.sym("x"), ca.SX.sym("t")
     p = ca.SX.sym("p", len(fam.param_names))
@@ -61,8 +64,18 @@ def _intersect(mid: ca.Function, t: Any, p: Any, xi: Any, yi: Any,
     return x
 
 
+def head_pose_expr(mid: ca.Function, t: Any, p: Any, head_length: float, head: str,
+                   steps: int = DEFAULT_NEWTON_STEPS) -> tuple[Any, Any]:
+    """Symbolic nose position y0 (m) and head yaw φ0 (rad), see :mod:`symfish.gait.chain`."""
+    if head == "axis":
+        return ca.SX(0.0), ca.SX(0.0)
+    y0 = mid(0.0, t, p)[0]
+    x1 = _intersect(mid, t, p, ca.SX(0.0), y0, head_length, steps)
+    return y0, ca.atan2(mid(x1, t, p)[0] - y0, x1)
+
+
 def build_joint_motion(model: FishModel, wave: Wave | str, L: float | None = None,
-                       direction: str = "tailward",
+                       direction: str = "tailward", head: str = "axis",
                        newton_steps: int = DEFAULT_NEWTON_STEPS) -> ca.Function:
     """Named Function "joint_motion" ``(t, p) → (q, dq, ddq)``.
 
@@ -70,7 +83,8 @@ def build_joint_motion(model: FishModel, wave: Wave | str, L: float | None = Non
     ``param_names`` order (SI); outputs per joint: angle (rad), speed (rad/s),
     acceleration (rad/s²). ``wave`` is a :class:`~symfish.waves.Wave` (its
     family, L and direction are used) or a family name, then ``L`` (m,
-    default the model's body length) and ``direction`` apply.
+    default the model's body length) and ``direction`` apply. ``head``:
+    "axis" or "chord" (see :mod:`symfish.gait.chain`).
     """
     if isinstance(wave, Wave):
         family, L, direction = wave.family, wave.L, wave.direction
@@ -80,18 +94,21 @@ def build_joint_motion(model: FishModel, wave: Wave | str, L: float | None = Non
     if not isinstance(newton_steps, int) or not 1 <= newton_steps <= 50:
         raise GaitError("invalid Newton step count",
                         [Problem("newton_steps", newton_steps, "integer in 1..50")])
+    check_head(head)
     chain = planar_chain(model)
-    key = (chain, family, id(get_family(family).builder), float(L), direction, newton_steps)
+    key = (chain, family, id(get_family(family).builder), float(L), direction, head, newton_steps)
     if key not in _BUILT:
-        _BUILT[key] = _build(chain, family, float(L), direction, newton_steps)
+        _BUILT[key] = _build(chain, family, float(L), direction, head, newton_steps)
     return _BUILT[key]
 
 
-def _build(chain: PlanarChain, family: str, L: float, direction: str,
+def _build(chain: PlanarChain, family: str, L: float, direction: str, head: str,
            newton_steps: int) -> ca.Function:
-    mid, n_p = _midline(family, L, direction)
+    mid, n_p = midline_function(family, L, direction)
     t, p = ca.SX.sym("t"), ca.SX.sym("p", n_p)
-    x, y, phi_prev = ca.SX(chain.head_length_m), ca.SX(0.0), 0.0
+    y0, phi_prev = head_pose_expr(mid, t, p, chain.head_length_m, head, newton_steps)
+    x = chain.head_length_m * ca.cos(phi_prev)
+    y = y0 + chain.head_length_m * ca.sin(phi_prev)
     q = []
     for i, length in enumerate(chain.lengths_m):
         xn = _intersect(mid, t, p, x, y, length, newton_steps)

@@ -29,23 +29,28 @@ def polyline_angles(t: np.ndarray, a1: float, a2: float, f: float, lag: float) -
 def _register_polyline(model: FishModel) -> None:
     """A midline drawn by the chain itself: h is the chain's polyline at known angles.
 
-    In the wave frame (x from the nose): 0 along the head, then the chain's
-    segments at absolute angles φ1 = q1, φ2 = q1 + q2; the last segment is
-    extended beyond the tail tip.
+    In the wave frame (x from the nose): the head from the nose ``(0, y0)`` at
+    yaw ``φ0`` (both 0 unless ``sway``/``yaw`` are set: a recoiling head), then
+    the chain's segments at absolute angles φ1 = φ0 + q1, φ2 = φ1 + q2; the
+    last segment is extended beyond the tail tip.
     """
     head, l1 = model.links[0].length_m, -model.joints[0].a_m
 
     def builder(x, t, p, L):
         w = 2 * math.pi * p["f"] * t
-        phi1 = p["a1"] * ca.sin(w)
+        y0, phi0 = p["sway"] * ca.sin(w + 1.3), p["yaw"] * ca.sin(w + 0.4)
+        phi1 = phi0 + p["a1"] * ca.sin(w)
         phi2 = phi1 + p["a2"] * ca.sin(w - p["lag"])
-        x2, y2 = head + l1 * ca.cos(phi1), l1 * ca.sin(phi1)
-        seg1 = ca.tan(phi1) * (x - head)
+        x1, y1 = head * ca.cos(phi0), y0 + head * ca.sin(phi0)
+        x2, y2 = x1 + l1 * ca.cos(phi1), y1 + l1 * ca.sin(phi1)
+        seg0 = y0 + ca.tan(phi0) * x
+        seg1 = y1 + ca.tan(phi1) * (x - x1)
         seg2 = y2 + ca.tan(phi2) * (x - x2)
-        return ca.if_else(x <= head, 0 * x, ca.if_else(x <= x2, seg1, seg2))
+        return ca.if_else(x <= x1, seg0, ca.if_else(x <= x2, seg1, seg2))
 
-    register_family(POLYLINE, builder, ["a1", "a2", "f", "lag"],
-                    {"a1": 0.3, "a2": 0.5, "f": 1.1, "lag": 1.0}, replace=True)
+    register_family(POLYLINE, builder, ["a1", "a2", "f", "lag", "sway", "yaw"],
+                    {"a1": 0.3, "a2": 0.5, "f": 1.1, "lag": 1.0, "sway": 0.0, "yaw": 0.0},
+                    replace=True)
 
 
 @pytest.fixture(scope="session")
@@ -53,6 +58,12 @@ def polyline(model: FishModel) -> Wave:
     """A wave the chain represents exactly (joint angles from :func:`polyline_angles`)."""
     _register_polyline(model)
     return make_wave(POLYLINE, L=model.body_length_m)
+
+
+@pytest.fixture(scope="session")
+def recoiling(model: FishModel, polyline: Wave) -> Wave:
+    """The chain-drawn midline with a swaying (1 cm) and yawing (0.1 rad) head."""
+    return polyline.replace(sway=0.01, yaw=0.1)
 
 
 @pytest.fixture(scope="session")

@@ -19,6 +19,7 @@ from symfish.gait import (
     build_qp_ik,
     fit_closed_form,
     gait_from_angles,
+    head_pose,
     is_periodic,
     planar_chain,
     sample_times,
@@ -160,3 +161,29 @@ def test_any_moderate_wave_gives_a_finite_gait_within_limits(model, c1, c3, wave
         free = fit_closed_form(model, wave, gait.t)
         assert np.abs(free - gait.q).max() <= 1e-8
     assert (np.abs(gait.dq) <= np.array(chain.max_speed_rad_s) + 1e-6).all()
+
+
+@pytest.mark.parametrize("method", ["closed-form", "qp"])
+def test_chord_head_recovers_a_recoiling_chain(model, recoiling, method):
+    """head="chord": the midline is expressed in the head frame; joint angles are recovered."""
+    p = recoiling.params
+    exact = polyline_angles(T, p["a1"], p["a2"], p["f"], p["lag"])
+    gait = solve_gait(model, recoiling, rate_hz=200.0, method=method,
+                      options=IKOptions(head="chord"))
+    assert np.abs(gait.q - exact).max() <= 1e-9 and gait.max_residual_m <= 1e-9
+    y0, phi0 = head_pose(model, recoiling, T, "chord")
+    w = 2 * math.pi * p["f"] * T
+    assert np.abs(y0 - 0.01 * np.sin(w + 1.3)).max() <= 1e-12
+    assert np.abs(phi0 - 0.1 * np.sin(w + 0.4)).max() <= 1e-9
+    axis = solve_gait(model, recoiling, rate_hz=200.0, method=method)
+    assert axis.max_residual_m > 1e-3 and np.abs(axis.q - exact).max() > 1e-2
+
+
+def test_chord_head_on_a_smooth_wave(model, cubic):
+    chord = solve_gait(model, cubic, rate_hz=200.0, options=IKOptions(head="chord"))
+    free = fit_closed_form(model, cubic, chord.t, head="chord")
+    assert np.abs(chord.q - free).max() <= 1e-8
+    axis = solve_gait(model, cubic, rate_hz=200.0)
+    assert chord.max_residual_m < axis.max_residual_m
+    with pytest.raises(GaitError, match="head"):
+        solve_gait(model, cubic, options=IKOptions(head="tail"))

@@ -64,10 +64,24 @@ def test_parameter_derivatives_match_finite_differences(model):
             assert np.allclose(fd.ravel(), J[:, j], rtol=1e-5, atol=1e-7)
 
 
+@pytest.mark.parametrize("family", ["lh-cubic", "anguilliform"])
+def test_chord_head_motion_equals_closed_form(model, family):
+    wave = make_wave(family, L=model.body_length_m, f=1.1, **FAMILIES[family])
+    motion = build_joint_motion(model, wave, head="chord")
+    q, dq, _ = evaluate_motion(motion, T, wave.p)
+    assert np.abs(q - fit_closed_form(model, wave, T, head="chord")).max() <= 1e-6
+    h = 1e-6
+    qp = evaluate_motion(motion, T + h, wave.p)[0]
+    qm = evaluate_motion(motion, T - h, wave.p)[0]
+    assert np.allclose((qp - qm) / (2 * h), dq, rtol=1e-5, atol=1e-5)
+
+
 def test_motion_rejects_bad_input(model):
     wave = make_wave("lh-cubic", L=model.body_length_m, f=1.1, **FAMILIES["lh-cubic"])
     with pytest.raises(GaitError, match="newton_steps"):
         build_joint_motion(model, wave, newton_steps=0)
+    with pytest.raises(GaitError, match="head"):
+        build_joint_motion(model, wave, head="tail")
     motion = build_joint_motion(model, "lh-cubic")  # family name: the model's length
     with pytest.raises(GaitError, match="finite"):
         evaluate_motion(motion, [0.0, math.nan], wave.p)
