@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import casadi as ca
 
+from symfish.errors import WaveError
 from symfish.model import FishModel
 from symfish.waves import get_family, register_family
 
@@ -71,7 +72,7 @@ def scaled_family(family: str) -> str:
     try:
         get_family(name)
         return name
-    except Exception:  # noqa: BLE001  (not registered yet)
+    except WaveError:  # not registered yet
         pass
 
     def builder(x, t, p, L):  # noqa: ANN001, ANN202

@@ -29,8 +29,6 @@ from symfish.swim.system import SwimSystem
 __all__ = ["SwimResult", "build_integrator", "simulate", "simulate_batch", "truncate_at_target",
            "result_from_outputs"]
 
-_CACHE: dict[tuple, ca.Function] = {}
-
 
 @dataclass(frozen=True)
 class SwimResult:
@@ -78,9 +76,9 @@ def build_integrator(system: SwimSystem, duration_s: float, dt_s: float = 1e-3,
     """Function ``swim(x0, p) → (y (n_y × N·batch), x_end)`` for N = duration/output_dt samples."""
     K = max(1, round(output_dt_s / dt_s))
     N = max(1, math.ceil(duration_s / (K * dt_s) - 1e-9))
-    key = (id(system.functions["rhs"]), float(dt_s), K, N, bool(compiled), int(batch))
-    if key in _CACHE:
-        return _CACHE[key]
+    key = (float(dt_s), K, N, bool(compiled), int(batch))
+    if key in system.integrators:
+        return system.integrators[key]
     rhs, out = system.functions["rhs"], system.functions["output"]
     x, p = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p)
     h = float(dt_s)
@@ -102,7 +100,7 @@ def build_integrator(system: SwimSystem, duration_s: float, dt_s: float = 1e-3,
                                                    pm := ca.MX.sym("p", system.n_p, batch)],
                            swim(xm, pm), ["x0", "p"], ["y", "x_end"])
     fn = compile_c(swim)[0] if compiled else swim
-    _CACHE[key] = fn
+    system.integrators[key] = fn
     return fn
 
 

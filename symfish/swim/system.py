@@ -107,6 +107,7 @@ class SwimSystem:
     controller: HeadingController | None
     output_slices: dict[str, slice]
     functions: dict[str, ca.Function] = field(repr=False)
+    integrators: dict[tuple, ca.Function] = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def n_x(self) -> int:
