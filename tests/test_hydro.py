@@ -95,3 +95,23 @@ def test_smooth_for_the_optimiser(fish):
     J = ca.Function("J", [q, dq], [ca.jacobian(f(q, dq), dq)])
     out = np.array(J(np.zeros(5), np.zeros(5)))
     assert np.isfinite(out).all()
+
+
+def test_trailing_edge_mean_thrust_is_lighthills(fish):
+    """Small-amplitude tail flapping at forward speed U: mean F_te·x = ½ m mean(W² − U² h_x²)."""
+    model, dyn = fish
+    f = build_hydro_terms(model, dyn, HydroOptions(drag=False, friction=False))
+    U, theta0, w = 0.2, 0.05, 2 * math.pi * 1.5
+    t = np.linspace(0, 2 * math.pi / w, 400, endpoint=False)
+    theta, dtheta = theta0 * np.sin(w * t), theta0 * w * np.cos(w * t)
+    Fx, target = [], []
+    lt = model.links[-1].length_m
+    for th, dth in zip(theta, dtheta, strict=True):
+        q = np.array([0, 0, 0, 0, th])  # head on the axis, tail link turned by θ
+        dq = np.array([U, 0, 0, 0, dth])
+        Fx.append(float(np.array(f(q, dq)[3])[0, 0]))
+        W = -lt * math.cos(th) * dth  # lateral tip speed: the tip is at −ℓ(cos θ, sin θ)
+        h_x = math.tan(th)  # |slope| of the tail midline (only h_x² enters the thrust)
+        target.append(0.5 * trailing_edge_mass(model) * (W**2 - U**2 * h_x**2))
+    assert np.mean(Fx) == pytest.approx(np.mean(target), rel=0.02)
+    assert np.mean(Fx) > 0  # a flapping tail pushes the fish forward

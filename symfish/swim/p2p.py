@@ -88,9 +88,9 @@ class P2PStudy:
 
 
 def _swim(family: str, ctrl: HeadingController, start: tuple[float, float], psi0: float,
-          gait: Gait, max_time_s: float, dt_s: float,
-          model: str) -> tuple[SwimResult, bool, float]:
-    fish = build_fish(model, family, mode="torque", controller=ctrl)
+          gait: Gait, max_time_s: float, dt_s: float, model: str,
+          method: str) -> tuple[SwimResult, bool, float]:
+    fish = build_fish(model, family, mode="torque", controller=ctrl, method=method)
     p = gait_params(fish.model, Gait(family, gait.f_hz, gait.wavelength_L, gait.tail_amplitude_L))
     masses = np.array([link.mass_kg for link in fish.model.links])
     q0 = np.zeros(fish.dyn.n_q)
@@ -112,11 +112,13 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
             model: str = "paper_fish", start: tuple[float, float] = (0.5, 0.0297),
             target: tuple[float, float] = (0.9, 0.3), gait: Gait | None = None,
             controller: HeadingController | None = None, max_time_s: float = 20.0,
-            dt_s: float = 2e-3, heading0_rad: float = 0.0, progress: bool = False) -> P2PStudy:
+            dt_s: float = 2e-3, heading0_rad: float = 0.0, method: str = "chord",
+            progress: bool = False) -> P2PStudy:
     """Swim every family from ``start`` to ``target`` (m) starting at heading ``heading0_rad``.
 
     Writes ``p2p.csv`` and ``p2p.png`` into ``out_dir`` when given. A
     ``controller`` brings its own target (``target`` is then ignored).
+    ``method`` is the wave → joints fit (:func:`symfish.swim.motion.wave_joint_motion`).
     """
     gait = gait or Gait()
     ctrl = controller or HeadingController(target_m=target)
@@ -128,7 +130,8 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
     with Progress(disable=not progress, transient=True) as bar:
         task = bar.add_task("point-to-point swims", total=len(fams))
         for fam in fams:
-            runs[fam] = _swim(fam, ctrl, start, heading0_rad, gait, max_time_s, dt_s, model)
+            runs[fam] = _swim(fam, ctrl, start, heading0_rad, gait, max_time_s, dt_s, model,
+                              method)
             bar.advance(task)
     straight = M.straight_distance(start, target)
     base_r, base_ok, _ = runs[BASELINE]
