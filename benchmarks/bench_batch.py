@@ -59,7 +59,7 @@ def _emit(bench: str, **fields: object) -> None:
 
 
 def machine_info() -> dict[str, object]:
-    """nproc, usable cores, CPU model and library versions."""
+    """nproc, usable cores, CPU model, current load and library versions."""
     cpu = "unknown"
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -72,6 +72,8 @@ def machine_info() -> dict[str, object]:
                                "python": platform.python_version(), "casadi": ca.__version__}
     if hasattr(os, "sched_getaffinity"):
         info["usable_cores"] = len(os.sched_getaffinity(0))
+    if hasattr(os, "getloadavg"):
+        info["load_average_1min"] = round(os.getloadavg()[0], 2)  # other users of the cores
     for dist in ("pin", "adam-robotics", "numpy"):
         try:
             info[dist] = metadata.version(dist)
