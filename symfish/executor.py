@@ -21,7 +21,7 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any, Protocol
 
@@ -31,9 +31,13 @@ __all__ = ["Executor", "LocalExecutor", "DaskExecutor", "get_executor"]
 
 
 class Executor(Protocol):
-    """Anything with ``map(fn, items) -> list`` (in order) and a worker count."""
+    """Anything with ``imap(fn, items)`` (results in item order, as they come) and ``map``."""
 
     workers: int
+
+    def imap(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> Iterator[Any]:
+        """Yield ``fn(item)`` for every item, in item order."""
+        ...
 
     def map(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> list[Any]:
         """Apply ``fn`` to every item; results in item order."""
@@ -46,14 +50,19 @@ class LocalExecutor:
     def __init__(self, workers: int | None = None) -> None:
         self.workers = max(1, int(workers or os.cpu_count() or 1))
 
-    def map(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> list[Any]:
-        """Run ``fn`` over ``items`` in up to ``workers`` processes."""
+    def imap(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> Iterator[Any]:
+        """Run ``fn`` over ``items`` in up to ``workers`` processes, yielding in order."""
         items = list(items)
         if self.workers == 1 or len(items) <= 1:
-            return [fn(item) for item in items]
+            yield from (fn(item) for item in items)
+            return
         ctx = mp.get_context("fork" if sys.platform.startswith("linux") else "spawn")
         with ProcessPoolExecutor(min(self.workers, len(items)), mp_context=ctx) as pool:
-            return list(pool.map(fn, items))
+            yield from pool.map(fn, items)
+
+    def map(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> list[Any]:
+        """Run ``fn`` over ``items``; the results as a list in item order."""
+        return list(self.imap(fn, items))
 
     def __repr__(self) -> str:
         return f"LocalExecutor(workers={self.workers})"
@@ -73,10 +82,14 @@ class DaskExecutor:
         self.client = Client(address, timeout=timeout_s)
         self.workers = max(1, sum(self.client.nthreads().values()))
 
+    def imap(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> Iterator[Any]:
+        """Submit every item to the cluster; yield the results in item order."""
+        for future in self.client.map(fn, list(items), pure=False):
+            yield future.result()
+
     def map(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> list[Any]:
         """Submit every item to the cluster and gather the results in order."""
-        futures = self.client.map(fn, list(items), pure=False)
-        return self.client.gather(futures)
+        return self.client.gather(self.client.map(fn, list(items), pure=False))
 
     def close(self) -> None:
         """Disconnect from the scheduler (the cluster keeps running)."""

@@ -129,8 +129,11 @@ def run_sweep(f_hz: Sequence[float] | None = None, wavelength_L: Sequence[float]
 
     try:
         with Progress(disable=not progress, transient=True) as bar:
-            bar.add_task(f"ORE sweep: {len(W)} swims on {ex!r}", total=None)
-            parts = ex.map(sweep_chunk, tasks)
+            task = bar.add_task(f"ORE sweep: {len(W)} swims on {ex!r}", total=len(W))
+            parts = []
+            for part in ex.imap(sweep_chunk, tasks):
+                parts.append(part)
+                bar.advance(task, len(part))
     finally:
         if executor is None and hasattr(ex, "close"):
             ex.close()  # a client opened here is closed here

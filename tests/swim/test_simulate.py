@@ -80,3 +80,14 @@ def test_divergence_raises(model, dyn, motion, gait):
     with pytest.raises(SimulationError):
         simulate(build_swim(model, dyn, motion, mode="torque"), gait, 2.0,
                  dt_s=0.2, output_dt_s=0.2, compiled=False)
+
+
+def test_batch_equals_single(model, dyn, motion, gait):
+    from symfish.swim.simulate import simulate_batch
+
+    sysm = build_swim(model, dyn, motion, mode="torque")
+    W = np.stack([gait, gait * np.array([1, 1, 1, 1.5, 0.5])])
+    batch = simulate_batch(sysm, W, 2.0, dt_s=5e-3, output_dt_s=0.05)
+    for w, b in zip(W, batch, strict=True):
+        one = simulate(sysm, w, 2.0, dt_s=5e-3, output_dt_s=0.05)
+        assert np.allclose(one.q, b.q, atol=1e-12)
