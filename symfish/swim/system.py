@@ -96,7 +96,11 @@ class ServoModel:
 class SwimSystem:
     """A built swimmer: ``rhs(x, p) → ẋ``, ``output(x, p) → y``, ``initial(pose, p) → x0``.
 
-    ``output_names`` label the rows of ``y``: see the module docstring.
+    State ``x``: ``(t, q_b, q̇_b, c)`` when prescribed, ``(t, q, q̇, c)`` when
+    servo-driven, ``c`` the controller states (:mod:`symfish.swim.control`);
+    ``p = (wave parameters, controller parameters)``. ``output_slices`` name
+    the rows of ``y`` (module docstring). ``integrators`` caches the compiled
+    swims built by :func:`symfish.swim.simulate.build_integrator`.
     """
 
     model_name: str
