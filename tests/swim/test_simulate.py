@@ -91,3 +91,12 @@ def test_batch_equals_single(model, dyn, motion, gait):
     for w, b in zip(W, batch, strict=True):
         one = simulate(sysm, w, 2.0, dt_s=5e-3, output_dt_s=0.05)
         assert np.allclose(one.q, b.q, atol=1e-12)
+
+
+def test_four_link_fish_swims_forward():
+    from symfish.swim.fish import Gait, build_fish, gait_params
+
+    fish = build_fish("fish_4link", "lh-cubic", mode="torque")
+    r = simulate(fish.system, gait_params(fish.model, Gait("lh-cubic")), 6.0, dt_s=2e-3)
+    u = r.mean_velocity(3.0)
+    assert u[0] > 0.1 and abs(u[1]) < 0.1 * u[0]
