@@ -46,8 +46,8 @@ model file's ``[water]`` table (its ``source`` names their origin).
 Assumptions: still water; each link is straight with constant span; no
 interaction between links other than through the chain; no vortex-induced
 lift other than the trailing-edge term; the head's blunt nose has no extra
-form drag (Cf covers the axial drag). Planar and 6-DOF bases are both handled
-(``w_n`` is the full normal velocity vector).
+form drag (Cf covers the axial drag). Written for planar and 6-DOF bases
+(``w_n`` is the full normal velocity vector); tested on planar ones.
 """
 
 from __future__ import annotations
@@ -59,6 +59,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.compile.functions import Dynamics
+from symfish.errors import Problem, SimulationError
 from symfish.model import FishModel
 
 __all__ = ["HydroOptions", "build_hydro", "build_hydro_terms", "trailing_edge_mass"]
@@ -119,7 +120,8 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
            q: ca.SX, dq: ca.SX) -> dict[str, ca.SX]:
     """Generalised forces of each term (nq each) and the world trailing-edge force."""
     if not 1 <= opts.gauss_points <= 5:
-        raise ValueError(f"gauss_points must be in 1..5, got {opts.gauss_points}")
+        raise SimulationError("invalid hydrodynamic options",
+                              [Problem("gauss_points", opts.gauss_points, "integer in 1..5")])
     _origin, rot, _com, centre = dyn.link_poses(q)
     n = len(model.links) - 1
     taus = [rot[:, 3 * i] for i in range(n + 1)]  # link axes (frame x), headward
