@@ -398,7 +398,7 @@ def _simd_jobs(variants: dict[str, ca.Function], folder: str, q, dq, ddq) -> dic
     return jobs
 
 
-def _simd_agreement(f: ca.Function, folder: str, pm, q, dq, ddq) -> None:
+def _simd_agreement(name: str, f: ca.Function, folder: str, pm, q, dq, ddq) -> None:
     import pinocchio as pin
 
     soa = [np.ascontiguousarray(x[:1000].T) for x in (q, dq, ddq)]
@@ -408,7 +408,7 @@ def _simd_agreement(f: ca.Function, folder: str, pm, q, dq, ddq) -> None:
     data = pm.createData()
     ref = np.array([pin.rnea(pm, data, *x) for x in zip(q[:1000], dq[:1000], ddq[:1000],
                                                          strict=True)])
-    _emit("agreement", variant=f"{f.name()} simd prototype (-ffast-math)", peer="pin.rnea",
+    _emit("agreement", variant=f"{name} simd prototype", peer="pin.rnea",
           states=1000, max_rel_err=float(f"{_relative(tau, ref):.3g}"))
 
 
@@ -469,8 +469,8 @@ def main() -> None:
         if have_pin:
             pm = pinocchio_chain(model)
             _agreement(variants, pm, q, dq, ddq)
-            for f in simd.values():
-                _simd_agreement(f, folder, pm, q, dq, ddq)
+            for name, f in simd.items():
+                _simd_agreement(name, f, folder, pm, q, dq, ddq)
             jobs.update(_pin_jobs(pm, q, dq, ddq))
         times = _round_robin(jobs)
         for key, us in times.items():
