@@ -21,6 +21,11 @@ __all__ = ["main", "VERBS"]
 #: verb name → module (under symfish.cli) that implements it
 VERBS = {
     "derive": "derive",
+    "gait": "gait",
+    "export": "export",
+    "swim": "swim",
+    "p2p": "p2p",
+    "sweep": "sweep",
     "demo": "demo",
     "upload": "upload",
 }

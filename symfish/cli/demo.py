@@ -1,26 +1,62 @@
-"""``symfish demo``: the main job on the bundled paper fish, results into one folder."""
+"""``symfish demo``: the main job on the bundled paper fish, results into one folder.
+
+Stages, one function each (``stage_*(demo: Demo) -> list[Path]``, listed in
+:data:`STAGES`; each prints a rule header and the files it wrote):
+
+1. dynamics: derive + compile, C code, pose plot;
+2. gait: Lighthill cubic with the paper's coefficients → gait → servo check →
+   setpoint tables (CSV, JSON, C header) + gait plots;
+3. point to point: the closed-loop study of every wave family (CSV + plot);
+4. operating region: a coarse ORE map (CSV + heat map + line plots).
+
+A stage that raises a :class:`~symfish.errors.SymfishError` is reported and
+the demo goes on with the next; the exit status is then 1.
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
 import time
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from rich.console import Console
 
 from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
+from symfish.errors import SymfishError
 from symfish.model import load_model
 from symfish.plots import plot_poses
 
-__all__ = ["add_parser", "run"]
+__all__ = ["add_parser", "run", "Demo", "Stage", "STAGES", "stage_derive", "stage_gait",
+           "stage_p2p", "stage_ore", "PAPER_WAVE"]
+
+#: The paper's Lighthill cubic (SPEC §4): c1, c2, c3 as published, f = 1.1 Hz; λ in body lengths.
+PAPER_WAVE = {"family": "lh-cubic", "c1": 0.002, "c2": 0.00835, "c3": 0.346, "f": 1.1,
+              "wavelength_L": 0.95}
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p = sub.add_parser("demo", help="run the whole pipeline on the bundled paper fish")
     p.add_argument("--out", default="demo-output", help="folder for results and plots")
     p.add_argument("--model", default="paper_fish", help="model file or bundled name")
+    p.add_argument("--quick", action="store_true", help=argparse.SUPPRESS)  # tiny settings, tests
     return p
+
+
+@dataclass(frozen=True)
+class Demo:
+    """What every stage gets: the console, the output folder, the model, quick (test) mode."""
+
+    console: Console
+    out: Path
+    model: str
+    quick: bool = False
+
+
+Stage = Callable[[Demo], list[Path]]
 
 
 def stage_derive(console: Console, model_name: str, out: Path) -> None:
@@ -48,10 +84,98 @@ def stage_derive(console: Console, model_name: str, out: Path) -> None:
     console.print(f"plot: {plot}")
 
 
+def _stage_derive(demo: Demo) -> list[Path]:
+    stage_derive(demo.console, demo.model, demo.out)  # prints its own header and files
+    return []
+
+
+def _files(console: Console, paths: list[Path]) -> list[Path]:
+    console.print("files: " + ", ".join(str(p) for p in paths), highlight=False, soft_wrap=True)
+    return paths
+
+
+def stage_gait(demo: Demo) -> list[Path]:
+    """Paper's Lighthill cubic → gait → servo check → CSV, JSON, C header tables + gait plots."""
+    from symfish.cli.export import checked_table
+    from symfish.cli.gait import CheckedGait, print_check
+    from symfish.export import write_table
+    from symfish.gait import check_servos, gait_torques, solve_gait
+    from symfish.gait.plots import plot_gait
+    from symfish.waves import make_wave
+
+    c = demo.console
+    c.rule("2. gait: Lighthill cubic with the paper's coefficients (SPEC §4)")
+    model = load_model(demo.model)
+    L = model.body_length_m
+    w = PAPER_WAVE
+    wave = make_wave(w["family"], L=L, c1=w["c1"], c2=w["c2"], c3=w["c3"], f=w["f"],
+                     k=2 * math.pi / (w["wavelength_L"] * L))
+    c.print(f"λ = {w['wavelength_L']} L = {w['wavelength_L'] * L:.4f} m (k = 2π/λ)",
+            highlight=False)
+    gait = solve_gait(model, wave, rate_hz=200.0 if demo.quick else 1000.0)
+    torques = gait_torques(model, gait)
+    cg = CheckedGait(model, wave, gait, torques, check_servos(model, gait, torques))
+    print_check(c, cg)
+    table = checked_table(c, cg, 50.0)
+    stem = demo.out / f"{model.name}-{wave.family}"
+    paths = [write_table(table, stem.with_suffix(s)) for s in (".csv", ".json", ".h")]
+    paths += plot_gait(model, wave, gait, torques, demo.out / "gait")
+    return _files(c, paths)
+
+
+def stage_p2p(demo: Demo) -> list[Path]:
+    """The closed-loop point-to-point table of every wave family (CSV + trajectory plot)."""
+    from symfish.swim import format_table, run_p2p
+    from symfish.swim.p2p import P2P_FAMILIES
+
+    c = demo.console
+    c.rule("3. swimming: closed-loop point-to-point study (SPEC §6)")
+    families = ("lh-cubic",) if demo.quick else P2P_FAMILIES
+    study = run_p2p(families, demo.out / "p2p", model=demo.model,
+                    max_time_s=2.0 if demo.quick else 20.0, progress=True)
+    c.print(format_table(study), markup=False, highlight=False)
+    return _files(c, [demo.out / "p2p" / "p2p.csv", demo.out / "p2p" / "p2p.png"])
+
+
+def stage_ore(demo: Demo) -> list[Path]:
+    """A coarse operating-region map: speed over TBF × wavelength (CSV + heat map + lines)."""
+    from symfish.swim import SweepSpec, run_sweep
+
+    c = demo.console
+    c.rule("4. swimming: operating region (SPEC §7)")
+    nf, nl, swim_s = (4, 3, 2.0) if demo.quick else (25, 25, 5.0)
+    c.print(f"coarse demo grid: {nf} TBFs × {nl} wavelengths, {swim_s:g} s swims "
+            "(`symfish sweep` defaults to 50 × 50 with 10 s swims)", highlight=False)
+    spec = SweepSpec(model=demo.model, duration_s=swim_s, measure_s=swim_s / 2)
+    sweep = run_sweep(np.linspace(0.0, 2.8, nf), np.linspace(1.2, 2.2, nl), demo.out / "ore",
+                      spec=spec, progress=True)
+    f, lam, u = sweep.peak()
+    c.print(f"peak {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L "
+            f"({sweep.meta['swims']} swims in {sweep.meta['wall_s']:.2f} s)", highlight=False)
+    return _files(c, [demo.out / "ore" / n for n in ("ore.csv", "ore_map.png", "ore_lines.png")])
+
+
+#: The demo's stages in order; append to extend the demo.
+STAGES: list[Stage] = [_stage_derive, stage_gait, stage_p2p, stage_ore]
+
+
 def run(args: argparse.Namespace) -> int:
-    console = Console()
+    console = Console(soft_wrap=True)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    stage_derive(console, args.model, out)
-    console.print(f"[bold green]demo finished[/]: results in {out.resolve()}")
+    demo = Demo(console, out, args.model, quick=args.quick)
+    t0 = time.perf_counter()
+    failed = []
+    for stage in list(STAGES):
+        try:
+            stage(demo)
+        except SymfishError as exc:
+            failed.append(stage.__name__)
+            console.print(f"[bold red]{stage.__name__} failed:[/] {exc}", highlight=False)
+    wall = time.perf_counter() - t0
+    if failed:
+        console.print(f"[bold red]demo finished with {len(failed)} failed stage(s)[/] "
+                      f"({', '.join(failed)}) in {wall:.1f} s: results in {out.resolve()}")
+        return 1
+    console.print(f"[bold green]demo finished[/] in {wall:.1f} s: results in {out.resolve()}")
     return 0

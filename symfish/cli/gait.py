@@ -1,0 +1,159 @@
+"""``symfish gait MODEL --wave FAMILY ...``: body wave → gait → torques → servo check + plots.
+
+Also home of the wave options that ``symfish export`` shares
+(:func:`add_wave_arguments`, :func:`wave_from_args`) and of the one call
+both verbs make to go from options to a checked gait (:func:`solve_checked`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from rich.console import Console
+
+from symfish.errors import Problem, WaveError
+from symfish.gait import (
+    ENVELOPES,
+    METHODS,
+    Gait,
+    ServoCheck,
+    Torques,
+    check_servos,
+    gait_torques,
+    solve_gait,
+)
+from symfish.model import FishModel, load_model
+from symfish.waves import Wave, get_family, make_wave
+
+__all__ = ["add_parser", "run", "add_wave_arguments", "add_gait_arguments", "wave_from_args",
+           "wave_label", "solve_checked", "print_check", "CheckedGait", "DEFAULT_WAVELENGTH_L"]
+
+#: Wavelength (body lengths) used for ``k = 2π/(λ L)`` when a family needs k and none is given.
+DEFAULT_WAVELENGTH_L = 0.95
+
+_NAMED = ("c1", "c2", "c3", "k", "f")
+
+
+def add_wave_arguments(p: argparse.ArgumentParser) -> None:
+    """The wave options: --wave, --c1/--c2/--c3/--k/--f, --param NAME=VALUE."""
+    g = p.add_argument_group("body wave (parameters in SI; missing ones take the family defaults)")
+    g.add_argument("--wave", default="lh-cubic", metavar="FAMILY",
+                   help="wave family, e.g. lh-cubic, lh-quadratic, anguilliform (default lh-cubic)")
+    g.add_argument("--c1", type=float, help="linear envelope coefficient (1)")
+    g.add_argument("--c2", type=float, help="quadratic envelope coefficient (1/m)")
+    g.add_argument("--c3", type=float, help="cubic envelope coefficient (1/m²)")
+    g.add_argument("--k", type=float,
+                   help=f"wave number (rad/m); default 2π/({DEFAULT_WAVELENGTH_L}·L) when the "
+                        "family has k")
+    g.add_argument("--f", type=float, help="tail-beat frequency (Hz)")
+    g.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                   help="any other family parameter (repeatable), e.g. --param N=3")
+
+
+def _parse_param(text: str) -> tuple[str, float]:
+    name, sep, value = text.partition("=")
+    try:
+        if not sep or not name.strip():
+            raise ValueError
+        return name.strip(), float(value)
+    except ValueError:
+        raise WaveError("cannot read a --param option",
+                        [Problem("--param", text, "NAME=VALUE with a number, e.g. N=3")]) from None
+
+
+def wave_from_args(args: argparse.Namespace, model: FishModel) -> Wave:
+    """The validated :class:`Wave` the options describe, for ``model``'s body length.
+
+    Unknown parameter names and bad values are WaveErrors from the family
+    registry (they name the parameter, its value and the allowed range).
+    """
+    params = dict(_parse_param(text) for text in args.param)
+    params.update({n: getattr(args, n) for n in _NAMED if getattr(args, n) is not None})
+    L = model.body_length_m
+    if "k" in get_family(args.wave).param_names and "k" not in params:
+        params["k"] = 2 * math.pi / (DEFAULT_WAVELENGTH_L * L)
+    return make_wave(args.wave, L=L, **params)
+
+
+def wave_label(wave: Wave) -> str:
+    """``lh-cubic(c1=0.002, ..., f=1.1)``."""
+    return f"{wave.family}(" + ", ".join(f"{k}={v:.6g}" for k, v in wave.params.items()) + ")"
+
+
+def add_gait_arguments(p: argparse.ArgumentParser, rate_hz: float, rate_help: str) -> None:
+    """MODEL, the wave options, and the IK / servo-check options shared by gait and export."""
+    p.add_argument("model", help="model file (TOML) or bundled model name, e.g. paper_fish")
+    add_wave_arguments(p)
+    g = p.add_argument_group("gait and servo check")
+    g.add_argument("--rate", type=float, default=rate_hz,
+                   help=f"{rate_help} (Hz, default {rate_hz:g})")
+    g.add_argument("--method", choices=METHODS, default="qp",
+                   help="qp: fit with joint-angle and speed limits (default); closed-form: "
+                        "unconstrained fit")
+    g.add_argument("--envelope", choices=ENVELOPES, default="torque-speed",
+                   help="servo limit: DC-motor torque–speed line (default) or flat torque limit")
+    g.add_argument("--speed", type=float, default=0.0, metavar="U",
+                   help="forward speed of the head's path for the torques (m/s, default 0)")
+
+
+@dataclass(frozen=True)
+class CheckedGait:
+    """A model, its wave and gait, the servo torques and their check."""
+
+    model: FishModel
+    wave: Wave
+    gait: Gait
+    torques: Torques
+    check: ServoCheck
+
+
+def solve_checked(args: argparse.Namespace, rate_hz: float, periods: float) -> CheckedGait:
+    """Model → wave → gait → torques → servo check, from the parsed options."""
+    model = load_model(args.model)
+    wave = wave_from_args(args, model)
+    gait = solve_gait(model, wave, rate_hz=rate_hz, periods=periods, method=args.method)
+    torques = gait_torques(model, gait, forward_speed_m_s=args.speed)
+    return CheckedGait(model, wave, gait, torques,
+                       check_servos(model, gait, torques, envelope=args.envelope))
+
+
+def print_check(console: Console, cg: CheckedGait) -> None:
+    """The gait summary, its fit residual and the servo-check report."""
+    g = cg.gait
+    console.print(f"[bold]{cg.model.name}[/]: {wave_label(cg.wave)}", highlight=False,
+                  soft_wrap=True)
+    console.print(f"gait: {g.n_samples} samples over {g.duration_s:.4g} s at {g.rate_hz:.6g} Hz "
+                  f"({g.method}{', periodic' if g.periodic else ''}); fit residual max "
+                  f"{1e3 * g.max_residual_m:.3f} mm, mean {1e3 * float(g.residual_m.mean()):.3f} mm"
+                  + ("; a joint limit was active in the IK" if g.any_limit_active else ""),
+                  highlight=False, soft_wrap=True)
+    head, _, table = cg.check.report().partition("\n")
+    style = "bold green" if cg.check.passed else "bold red"
+    console.print(head, style=style, highlight=False, soft_wrap=True)
+    console.print(table, markup=False, highlight=False, soft_wrap=True)
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "gait", help="body wave → joint trajectories, torques and servo check, with plots",
+        description="Fit the model's chain to a body wave, compute the servo torques and check "
+                    "them against the servo limits. Exit status 1 when the servo check fails.")
+    add_gait_arguments(p, rate_hz=1000.0, rate_help="gait sample rate")
+    p.add_argument("--periods", type=float, default=1.0, help="tail-beat periods (default 1)")
+    p.add_argument("--out", default="gait-output", metavar="DIR",
+                   help="folder for the plots (default gait-output)")
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    from symfish.gait.plots import plot_gait
+
+    console = Console(soft_wrap=True)
+    cg = solve_checked(args, args.rate, args.periods)
+    print_check(console, cg)
+    paths = plot_gait(cg.model, cg.wave, cg.gait, cg.torques, Path(args.out))
+    console.print("plots: " + ", ".join(str(p) for p in paths), highlight=False, soft_wrap=True)
+    return 0 if cg.check.passed else 1

@@ -1,0 +1,77 @@
+"""``symfish p2p``: the closed-loop point-to-point study (SPEC §6), one swim per wave family."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from rich.console import Console
+
+from symfish.cli.swim import add_swim_gait_arguments
+from symfish.swim import format_table, run_p2p
+from symfish.swim.fish import Gait
+from symfish.swim.p2p import BASELINE, P2P_FAMILIES
+from symfish.waves import get_family
+
+__all__ = ["add_parser", "run", "point", "families"]
+
+
+def point(text: str) -> tuple[float, float]:
+    """``X,Y`` in metres."""
+    try:
+        x, y = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not X,Y (two numbers, m)") from None
+    return x, y
+
+
+def families(text: str) -> tuple[str, ...]:
+    """A comma-separated list of wave families; ``all`` for every family of the study."""
+    if text.strip() == "all":
+        return P2P_FAMILIES
+    return tuple(name.strip() for name in text.split(",") if name.strip())
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "p2p", help="closed-loop point-to-point swims, one per wave family (SPEC §6)",
+        description="Swim every family from START to TARGET under the same heading controller; "
+                    f"PI is against the {BASELINE} baseline (always swum).")
+    p.add_argument("--families", type=families, default=P2P_FAMILIES, metavar="F1,F2,...",
+                   help="wave families (default all: " + ", ".join(P2P_FAMILIES) + ")")
+    add_swim_gait_arguments(p)
+    p.add_argument("--start", type=point, default=(0.5, 0.0297), metavar="X,Y",
+                   help="start of the COM (m, default 0.5,0.0297)")
+    p.add_argument("--target", type=point, default=(0.9, 0.3), metavar="X,Y",
+                   help="target (m, default 0.9,0.3)")
+    p.add_argument("--heading", type=float, default=0.0, help="initial heading (rad, default 0)")
+    p.add_argument("--max-time", type=float, default=20.0,
+                   help="give up after this long (s, default 20)")
+    p.add_argument("--dt", type=float, default=2e-3, help="integration step (s, default 0.002)")
+    p.add_argument("--method", choices=("chord", "chain"), default="chord",
+                   help="wave → joints fit: chord (fast, default) or chain (the gait stage's fit)")
+    p.add_argument("--out", default="p2p-output", metavar="DIR",
+                   help="folder for p2p.csv and p2p.png (default p2p-output)")
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    for name in args.families:
+        get_family(name)  # an unknown family fails before any swim
+    console = Console(soft_wrap=True)
+    gait = Gait(BASELINE, args.f, args.wavelength, args.amplitude)
+    study = run_p2p(args.families, args.out, model=args.model, start=args.start,
+                    target=args.target, gait=gait,
+                    max_time_s=args.max_time, dt_s=args.dt, heading0_rad=args.heading,
+                    method=args.method, progress=True)
+    console.rule(f"point to point {study.start} → {study.target} m, straight line "
+                 f"{study.straight_m:.4f} m")
+    console.print(format_table(study), markup=False, highlight=False)
+    best = study.best()
+    console.print(f"shortest path: {best.family} ({best.path_length_m:.4f} m"
+                  + (f", {best.deviation_percent:.2f} % longer than the straight line)"
+                     if best.deviation_percent is not None else ", did not arrive)"),
+                  highlight=False)
+    out = Path(args.out)
+    console.print(f"files: {out / 'p2p.csv'}, {out / 'p2p.png'}", highlight=False)
+    return 0

@@ -1,0 +1,97 @@
+"""``symfish sweep``: the operating-region map (SPEC §7), speed over TBF × wavelength."""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+from rich.console import Console
+
+from symfish.cli.swim import add_swim_gait_arguments
+from symfish.errors import Problem, SimulationError
+from symfish.executor import LocalExecutor
+from symfish.swim import SweepSpec, run_sweep
+from symfish.swim.ore_plots import PAPER_PEAK
+
+__all__ = ["add_parser", "run", "grid", "span", "sweep_spec"]
+
+
+def grid(text: str) -> tuple[int, int]:
+    """``NFxNL``: grid points in frequency × wavelength, each >= 1."""
+    try:
+        nf, nl = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not NFxNL, e.g. 50x50") from None
+    if nf < 1 or nl < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: at least one point each way")
+    return nf, nl
+
+
+def span(text: str) -> tuple[float, float]:
+    """``LO:HI``, two numbers with LO <= HI."""
+    try:
+        lo, hi = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not LO:HI, e.g. 0:2.8") from None
+    if not lo <= hi:
+        raise argparse.ArgumentTypeError(f"{text!r}: LO must not exceed HI")
+    return lo, hi
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    d = SweepSpec()
+    p = sub.add_parser(
+        "sweep", help="operating-region map: forward speed over TBF × wavelength (SPEC §7)",
+        description="Servo-driven swims from rest over a grid of tail-beat frequencies and "
+                    "wavelengths, batched (CasADi map) and run on local cores or a Dask cluster.")
+    p.add_argument("--grid", type=grid, default=(50, 50), metavar="NFxNL",
+                   help="frequencies × wavelengths (default 50x50)")
+    p.add_argument("--f-range", type=span, default=(0.0, 2.8), metavar="LO:HI",
+                   help="tail-beat frequencies (Hz, default 0:2.8)")
+    p.add_argument("--wavelength-range", type=span, default=(1.2, 2.2), metavar="LO:HI",
+                   help="wavelengths (body lengths, default 1.2:2.2)")
+    p.add_argument("--wave", default=d.family, metavar="FAMILY",
+                   help=f"wave family (default {d.family}, c1 = 0.002, c2 = 0.00835)")
+    add_swim_gait_arguments(p, frequency=False)
+    p.add_argument("--duration", type=float, default=d.duration_s,
+                   help=f"each swim (s, default {d.duration_s:g})")
+    p.add_argument("--measure", type=float, default=d.measure_s,
+                   help=f"speed measured over the last MEASURE s (default {d.measure_s:g})")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="run on this Dask distributed scheduler (default: local cores)")
+    p.add_argument("--workers", type=int, help="local worker processes (default: all cores)")
+    p.add_argument("--out", default="sweep-output", metavar="DIR",
+                   help="folder for ore.csv, ore_map.png, ore_lines.png (default sweep-output)")
+    return p
+
+
+def sweep_spec(args: argparse.Namespace) -> SweepSpec:
+    """The :class:`SweepSpec` of the options; SimulationError if the measuring window is bad."""
+    if not 0 < args.measure < args.duration:
+        raise SimulationError("the speed is measured over part of each swim",
+                              [Problem("--measure", args.measure,
+                                       f"> 0 and < --duration ({args.duration:g} s)")])
+    return replace(SweepSpec(), model=args.model, family=args.wave,
+                   tail_amplitude_L=args.amplitude, duration_s=args.duration,
+                   measure_s=args.measure)
+
+
+def run(args: argparse.Namespace) -> int:
+    console = Console(soft_wrap=True)
+    spec = sweep_spec(args)
+    (nf, nl), (f0, f1), (l0, l1) = args.grid, args.f_range, args.wavelength_range
+    executor = None if args.scheduler or args.workers is None else LocalExecutor(args.workers)
+    sweep = run_sweep(np.linspace(f0, f1, nf), np.linspace(l0, l1, nl), args.out, spec=spec,
+                      executor=executor, scheduler=args.scheduler, progress=True)
+    f, lam, u = sweep.peak()
+    console.print(f"{sweep.meta['swims']} swims of {spec.duration_s:g} s in "
+                  f"{sweep.meta['wall_s']:.2f} s on {sweep.meta['executor']}", highlight=False)
+    console.print(f"peak: {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L (paper: "
+                  f"{100 * PAPER_PEAK['speed_m_s']:.2f} cm/s at {PAPER_PEAK['f_hz']:g} Hz, "
+                  f"λ = {PAPER_PEAK['wavelength']:g})", highlight=False)
+    out = Path(args.out)
+    files = [out / n for n in ("ore.csv", "ore_map.png", "ore_lines.png")]
+    console.print("files: " + ", ".join(str(p) for p in files), highlight=False)
+    return 0

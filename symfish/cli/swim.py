@@ -1,0 +1,91 @@
+"""``symfish swim``: one free swim from rest, its steady-swimming metrics, CSV and plot.
+
+Also home of the swimming-gait options ``symfish p2p`` and ``symfish sweep``
+share (:func:`add_swim_gait_arguments`).
+"""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import asdict
+from pathlib import Path
+
+from rich.console import Console
+from rich.table import Table
+
+from symfish.swim import SwimMetrics, run_swim
+from symfish.swim.system import MODES
+
+__all__ = ["add_parser", "run", "add_swim_gait_arguments", "amplitude", "metrics_table"]
+
+_UNITS = {"mean_speed_m_s": "m/s", "stride_L": "L/beat", "strouhal": "1", "tail_excursion_m": "m",
+          "froude_efficiency": "1", "froude_efficiency_chain": "1",
+          "froude_efficiency_lighthill": "1", "mean_servo_power_W": "W",
+          "cost_of_transport": "1", "path_length_m": "m", "deviation_percent": "%"}
+
+
+def amplitude(text: str) -> float | None:
+    """``--amplitude`` value: a tail amplitude in body lengths, or ``none``."""
+    if text.strip().lower() == "none":
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number or 'none'") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: a tail amplitude must be > 0 body lengths")
+    return value
+
+
+def add_swim_gait_arguments(p: argparse.ArgumentParser, frequency: bool = True) -> None:
+    """--model, --f, --wavelength, --amplitude (the gait every swim study shares)."""
+    p.add_argument("--model", default="paper_fish", help="model file or bundled name")
+    if frequency:
+        p.add_argument("--f", type=float, default=1.1, help="tail-beat frequency (Hz, default 1.1)")
+        p.add_argument("--wavelength", type=float, default=0.95, metavar="LAMBDA",
+                       help="propulsive wavelength (body lengths, k = 2π/(λL); default 0.95)")
+    p.add_argument("--amplitude", type=amplitude, default=0.1, metavar="A",
+                   help="tail amplitude (body lengths, the envelope scaled to it; default 0.1); "
+                        "'none' keeps the family's own coefficients")
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    p = sub.add_parser("swim", help="swim straight from rest and report speed, St, efficiency",
+                       description="Simulate the free-swimming fish driven by a body wave "
+                                   "(compiled RK4) and measure its steady swimming.")
+    p.add_argument("--wave", default="lh-quadratic", metavar="FAMILY",
+                   help="wave family (default lh-quadratic)")
+    add_swim_gait_arguments(p)
+    p.add_argument("--duration", type=float, default=20.0, help="swim length (s, default 20)")
+    p.add_argument("--mode", choices=MODES, default="torque",
+                   help="torque: servo-driven with torque/speed saturation (default); "
+                        "prescribed: joints follow the wave exactly")
+    p.add_argument("--dt", type=float, default=1e-3, help="integration step (s, default 0.001)")
+    p.add_argument("--out", default="swim-output", metavar="DIR",
+                   help="folder for swim.csv, swim_metrics.csv, swim.png (default swim-output)")
+    return p
+
+
+def metrics_table(metrics: SwimMetrics, title: str) -> Table:
+    """The metrics as a two-column rich table with units."""
+    table = Table(title=title)
+    table.add_column("metric")
+    table.add_column("value", justify="right")
+    table.add_column("unit")
+    for name, value in asdict(metrics).items():
+        table.add_row(name, f"{value:.4g}", _UNITS.get(name, ""))
+    return table
+
+
+def run(args: argparse.Namespace) -> int:
+    console = Console(soft_wrap=True)
+    with console.status(f"swimming {args.duration:g} s ({args.wave}, {args.mode} mode)"):
+        rep = run_swim(args.out, model=args.model, family=args.wave, f_hz=args.f,
+                       wavelength_L=args.wavelength, tail_amplitude_L=args.amplitude,
+                       duration_s=args.duration, mode=args.mode, dt_s=args.dt)
+    console.print(metrics_table(rep.metrics, f"{args.model}, {args.wave} at {args.f:g} Hz, "
+                                f"λ = {args.wavelength:g} L: steady swimming"))
+    out = Path(args.out)
+    files = [out / n for n in ("swim.csv", "swim_metrics.csv", "swim.png")]
+    console.print("files: " + ", ".join(str(f) for f in files), highlight=False)
+    return 0

@@ -1,0 +1,107 @@
+"""`symfish swim`, `p2p`, `sweep`: small runs write their CSV and plots; bad options are exit 2."""
+
+from __future__ import annotations
+
+import csv
+
+import pytest
+
+from symfish.cli import main
+
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def _rows(path):
+    with open(path, newline="") as fh:
+        return list(csv.reader(fh))
+
+
+def test_swim_prints_metrics_and_writes_files(tmp_path, capsys):
+    out = tmp_path / "swim"
+    assert main(["swim", "--duration", "2", "--dt", "0.002", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "mean_speed_m_s" in text and "strouhal" in text and str(out / "swim.png") in text
+    rows = _rows(out / "swim.csv")
+    assert rows[0][:4] == ["t_s", "x_m", "y_m", "psi_rad"] and len(rows) > 100
+    assert dict(_rows(out / "swim_metrics.csv"))["mean_speed_m_s"]
+    assert (out / "swim.png").read_bytes().startswith(PNG)
+
+
+def test_swim_unknown_family_is_exit_2(tmp_path, capsys):
+    assert main(["swim", "--wave", "no-such-wave", "--out", str(tmp_path)]) == 2
+    assert "no-such-wave" in capsys.readouterr().err
+
+
+def test_p2p_table_and_files(tmp_path, capsys):
+    out = tmp_path / "p2p"
+    args = ["p2p", "--families", "lh-cubic", "--max-time", "3", "--dt", "0.004", "--out", str(out)]
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "family" in text and "lh-cubic" in text and str(out / "p2p.csv") in text
+    rows = _rows(out / "p2p.csv")
+    assert rows[0][:3] == ["family", "arrived", "time_s"]
+    assert [r[0] for r in rows[1:]] == ["lh-cubic"]
+    assert (out / "p2p.png").read_bytes().startswith(PNG)
+
+
+def test_p2p_unknown_family_fails_before_swimming(tmp_path, capsys):
+    assert main(["p2p", "--families", "lh-cubic,nope", "--out", str(tmp_path / "p")]) == 2
+    assert "'nope'" in capsys.readouterr().err
+    assert not (tmp_path / "p").exists()
+
+
+def test_sweep_grid_and_files(tmp_path, capsys):
+    out = tmp_path / "ore"
+    args = ["sweep", "--grid", "3x2", "--f-range", "0.5:1.5", "--duration", "2", "--measure", "1",
+            "--workers", "1", "--out", str(out)]
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "6 swims of 2 s" in text and "peak:" in text
+    rows = _rows(out / "ore.csv")
+    assert rows[0] == ["f_hz", "wavelength_L", "speed_m_s"] and len(rows) == 7
+    assert {float(r[0]) for r in rows[1:]} == {0.5, 1.0, 1.5}
+    assert {float(r[1]) for r in rows[1:]} == {1.2, 2.2}
+    for name in ("ore_map.png", "ore_lines.png"):
+        assert (out / name).read_bytes().startswith(PNG)
+
+
+@pytest.mark.parametrize(("option", "message"), [
+    (["--grid", "50"], "is not NFxNL"),
+    (["--f-range", "2:1"], "LO must not exceed HI"),
+    (["--amplitude", "-1"], "must be > 0"),
+])
+def test_sweep_bad_option_is_an_argparse_error(tmp_path, capsys, option, message):
+    with pytest.raises(SystemExit) as exc:
+        main(["sweep", *option, "--out", str(tmp_path)])
+    assert exc.value.code == 2 and message in capsys.readouterr().err
+
+
+def test_sweep_measuring_window_longer_than_the_swim(tmp_path, capsys):
+    assert main(["sweep", "--duration", "2", "--measure", "3", "--out", str(tmp_path)]) == 2
+    assert "--measure = 3.0" in capsys.readouterr().err
+
+
+@pytest.mark.xfail(strict=True, reason="symfish.executor.DaskExecutor lets distributed's "
+                   "OSError (scheduler unreachable) escape instead of a SymfishError")
+def test_unreachable_scheduler_is_a_clear_error(tmp_path, monkeypatch, capsys):
+    distributed = pytest.importorskip("distributed")
+
+    def refuse(address, timeout):  # what Client does after its connect timeout, without the wait
+        raise OSError(f"Timed out trying to connect to {address} after {timeout} s")
+
+    monkeypatch.setattr(distributed, "Client", refuse)
+    args = ["sweep", "--grid", "2x2", "--duration", "2", "--measure", "1",
+            "--scheduler", "tcp://127.0.0.1:9", "--out", str(tmp_path)]
+    assert main(args) == 2
+    assert "tcp://127.0.0.1:9" in capsys.readouterr().err
+
+
+def test_sweep_on_a_dask_cluster(tmp_path, capsys):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        args = ["sweep", "--grid", "2x2", "--duration", "2", "--measure", "1",
+                "--scheduler", cluster.scheduler_address, "--out", str(tmp_path)]
+        assert main(args) == 0
+    assert "DaskExecutor" in capsys.readouterr().out
+    assert len(_rows(tmp_path / "ore.csv")) == 5
