@@ -6,18 +6,20 @@ per measurement (``bench`` names it); times are the minimum over repeats, in
 states (``q`` uniform in ±π, ``dq``, ``ddq`` standard normal):
 
 * ``symfish`` — ``Dynamics.inverse_dynamics`` (CasADi AD of the Lagrangian) in
-  a :class:`~symfish.compile.batch.BatchedFunction` (compiled C loop over
-  NumPy rows), 1 and 2 threads;
-* ``rnea`` — :func:`symfish.compile.rnea.build_rnea` in the same C loop;
-* ``trig floor`` — a function computing only sin/cos of ψ, q1…qn per state in
-  the same loop: no variant can beat it (libm sincos dominates these small
-  functions);
-* ``symfish simd prototype``, ``rnea simd prototype`` — a prototype kept in this
-  file (:class:`SimdBatch`): the SX instruction list emitted as the body of
-  one loop over states in structure-of-arrays layout ((nq, N), the transpose
-  made once outside the timing), vectorised across states with
-  ``#pragma omp simd`` and glibc's SIMD sin/cos (``-ffast-math``). It is not
-  the shipped :class:`BatchedFunction`; it shows what that could reach;
+  a :class:`~symfish.compile.batch.BatchedFunction` with its default SIMD
+  kernel (:mod:`symfish.compile.simd`: the SX instruction list as one C loop
+  vectorised across states, libmvec sin/cos, ``-ffast-math``) on the user
+  layout (N, nq), one state per row (the kernel transposes blocks of 16 states
+  internally), 1 and 2 threads;
+* ``symfish columns`` — the same kernel on (nq, N) arrays (``layout="columns"``,
+  the transpose made once outside the timing); ``symfish columns incl. numpy
+  transpose`` times ``np.ascontiguousarray(x.T)`` of the three inputs too;
+* ``symfish scalar`` — ``BatchedFunction(simd=False)``: CasADi's generated C
+  of one call in a plain loop over rows (libm sincos bound);
+* ``rnea``, ``rnea columns``, ``rnea scalar`` —
+  :func:`symfish.compile.rnea.build_rnea` in the same kernels;
+* ``trig floor``, ``trig floor scalar`` — a function computing only sin/cos of
+  ψ, q1…qn per state in the same kernels: no variant of that kernel can beat it;
 * ``pin.rneaInParallel`` — Pinocchio's batched C++ RNEA (``ModelPool``),
   1 and 2 threads, on (nq, N) matrices; ``pin.rnea`` from a Python loop on a
   subset;
@@ -53,7 +55,7 @@ from symfish.compile.rnea import build_rnea
 from symfish.model import FishModel, load_model, parse_model
 
 __all__ = ["main", "chain_model", "pinocchio_chain", "urdf_text", "adam_inverse_dynamics",
-           "trig_floor", "machine_info", "simd_source", "SimdBatch"]
+           "trig_floor", "machine_info"]
 
 N_STATES = 100_000
 N_LOOP = 10_000
@@ -290,11 +292,21 @@ def _pin_jobs(pm, q, dq, ddq) -> dict[str, Job]:
 
 
 def _batched_jobs(variants: dict[str, ca.Function], q, dq, ddq) -> dict[str, Job]:
+    """SIMD rows (the default), SIMD columns (with and without the transpose) and scalar rows."""
+    cols = [np.ascontiguousarray(x.T) for x in (q, dq, ddq)]  # once, outside the timing
     jobs: dict[str, Job] = {}
     for name, f in variants.items():
         for threads in (1, 2):
             bf, tau = BatchedFunction(f, threads=threads), np.empty_like(q)
+            assert bf.kernel == "simd", bf.fallback_reason
             jobs[f"{name}/{threads}"] = (lambda b=bf, t=tau: b(q, dq, ddq, out=[t]), len(q))
+            bc, tc = BatchedFunction(f, threads=threads, layout="columns"), np.empty_like(cols[0])
+            jobs[f"{name} columns/{threads}"] = (lambda b=bc, t=tc: b(*cols, out=[t]), len(q))
+            bs = BatchedFunction(f, threads=threads, simd=False)
+            jobs[f"{name} scalar/{threads}"] = (lambda b=bs, t=tau: b(q, dq, ddq, out=[t]), len(q))
+        transposed = lambda b=bc, t=tc: b(*[np.ascontiguousarray(x.T) for x in (q, dq, ddq)],  # noqa: E731
+                                          out=[t])
+        jobs[f"{name} columns incl. numpy transpose/2"] = (transposed, len(q))
     return jobs
 
 
@@ -307,109 +319,17 @@ def trig_floor(model: FishModel) -> ca.Function:
     return ca.Function("trig_floor", [q, dq, ddq], [tau], ["q", "dq", "ddq"], ["tau"])
 
 
-# --- a prototype: the SX algorithm as a loop body vectorised across states ------------------
-
-_C_OPS = {
-    ca.OP_ADD: "{0} + {1}", ca.OP_SUB: "{0} - {1}", ca.OP_MUL: "{0} * {1}", ca.OP_DIV: "{0} / {1}",
-    ca.OP_NEG: "-{0}", ca.OP_SIN: "sin({0})", ca.OP_COS: "cos({0})", ca.OP_SQ: "{0} * {0}",
-    ca.OP_TWICE: "2.0 * {0}", ca.OP_INV: "1.0 / {0}", ca.OP_SQRT: "sqrt({0})",
-    ca.OP_TAN: "tan({0})", ca.OP_EXP: "exp({0})", ca.OP_LOG: "log({0})", ca.OP_FABS: "fabs({0})",
-}
-
-
-def simd_source(f: ca.Function, symbol: str) -> str:
-    """C of ``f`` (an SX function, dense vectors) as the body of one loop over states.
-
-    Arrays are structure-of-arrays, shape (nnz, n) in C order: entry ``i`` of
-    state ``k`` at ``i * n + k``, so every load is contiguous across states.
-    Each work-vector slot becomes a local ``double`` and ``#pragma omp simd``
-    vectorises the loop across states; with ``-ffast-math`` sin/cos become
-    glibc libmvec's SIMD versions (≤ 4 ulp), and ``-fno-builtin-sin/cos``
-    stop GCC from fusing them into ``sincos``, which has no SIMD version and
-    blocks vectorisation.
-    """
-    body = []
-    for k in range(f.n_instructions()):
-        op, arg, res = f.instruction_id(k), f.instruction_input(k), f.instruction_output(k)
-        if op == ca.OP_INPUT:
-            body.append(f"w{res[0]} = in{arg[0]}[{arg[1]} * n + k];")
-        elif op == ca.OP_OUTPUT:
-            body.append(f"out{res[0]}[{res[1]} * n + k] = w{arg[0]};")
-        elif op == ca.OP_CONST:
-            body.append(f"w{res[0]} = {f.instruction_constant(k)!r};")
-        elif op in _C_OPS:
-            body.append(f"w{res[0]} = " + _C_OPS[op].format(*[f"w{a}" for a in arg]) + ";")
-        else:
-            raise ValueError(f"simd_source: CasADi operation {op} not supported")
-    params = [f"const double* restrict in{i}" for i in range(f.n_in())]
-    params += [f"double* restrict out{i}" for i in range(f.n_out())]
-    local = ", ".join(f"w{i}" for i in range(f.sz_w()))
-    return ("#include <math.h>\n"
-            f"void {symbol}({', '.join(params)}, long lo, long hi, long n) {{\n"
-            "  #pragma omp simd\n  for (long k = lo; k < hi; ++k) {\n"
-            f"    double {local};\n    " + "\n    ".join(body) + "\n  }\n}\n")
-
-
-class SimdBatch:
-    """Prototype: :func:`simd_source` compiled with -ffast-math, called on NumPy rows."""
-
-    FLAGS = ("-O3", "-march=native", "-ffast-math", "-fopenmp-simd", "-fno-builtin-sin",
-             "-fno-builtin-cos", "-fPIC", "-shared")
-
-    def __init__(self, f: ca.Function, folder: str, threads: int = 1) -> None:
-        import ctypes
-        import subprocess
-        from concurrent.futures import ThreadPoolExecutor
-
-        sx_in = f.sx_in()
-        f = ca.Function(f.name(), sx_in, [ca.densify(o) for o in f.call(sx_in)])
-        c_file, so = Path(folder) / f"{f.name()}_simd.c", Path(folder) / f"{f.name()}_simd.so"
-        c_file.write_text(simd_source(f, "kernel"))
-        subprocess.run(["gcc", *self.FLAGS, str(c_file), "-o", str(so), "-lm"], check=True)
-        self._fn = ctypes.CDLL(str(so)).kernel
-        self._fn.restype = None
-        self.threads, self.n_out = threads, f.nnz_out(0)
-        self._pool = ThreadPoolExecutor(threads) if threads > 1 else None
-
-    def __call__(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray, out: np.ndarray) -> None:
-        """Write τ into ``out``; all four arrays (nq, N), C order (one coordinate per row)."""
-        import ctypes
-
-        n = q.shape[1]
-        ptrs = [ctypes.c_void_p(a.ctypes.data) for a in (q, dq, ddq, out)]
-        bounds = [int(b) for b in np.linspace(0, n, self.threads + 1)]
-        ranges = list(zip(bounds[:-1], bounds[1:], strict=True))
-        call = lambda lo, hi: self._fn(*ptrs, ctypes.c_long(lo), ctypes.c_long(hi),  # noqa: E731
-                                       ctypes.c_long(n))
-        if self._pool is None:
-            call(0, n)
-        else:
-            for job in [self._pool.submit(call, lo, hi) for lo, hi in ranges]:
-                job.result()
-
-
-def _simd_jobs(variants: dict[str, ca.Function], folder: str, q, dq, ddq) -> dict[str, Job]:
-    soa = [np.ascontiguousarray(x.T) for x in (q, dq, ddq)]  # (nq, N), once, outside the timing
-    jobs: dict[str, Job] = {}
-    for name, f in variants.items():
-        for threads in (1, 2):
-            kernel, tau = SimdBatch(f, folder, threads), np.empty_like(soa[0])
-            jobs[f"{name} simd prototype/{threads}"] = (lambda k=kernel, t=tau: k(*soa, t), len(q))
-    return jobs
-
-
-def _simd_agreement(name: str, f: ca.Function, folder: str, pm, q, dq, ddq) -> None:
+def _simd_agreement(variants: dict[str, ca.Function], pm, q, dq, ddq) -> None:
+    """The SIMD kernel (rows layout) on 1000 states against ``pin.rnea``."""
     import pinocchio as pin
 
-    soa = [np.ascontiguousarray(x[:1000].T) for x in (q, dq, ddq)]
-    tau = np.empty_like(soa[0])
-    SimdBatch(f, folder)(*soa, tau)
-    tau = tau.T
     data = pm.createData()
     ref = np.array([pin.rnea(pm, data, *x) for x in zip(q[:1000], dq[:1000], ddq[:1000],
                                                          strict=True)])
-    _emit("agreement", variant=f"{name} simd prototype", peer="pin.rnea",
-          states=1000, max_rel_err=float(f"{_relative(tau, ref):.3g}"))
+    for name, f in variants.items():
+        (tau,) = BatchedFunction(f, threads=1)(q[:1000], dq[:1000], ddq[:1000])
+        _emit("agreement", variant=f"{name} simd kernel", peer="pin.rnea", states=1000,
+              max_rel_err=float(f"{_relative(tau, ref):.3g}"))
 
 
 def _casadi_map_jit(f: ca.Function, q, dq, ddq) -> Job:
@@ -464,13 +384,10 @@ def main() -> None:
         for name in ("symfish", "adam"):
             if name in variants:
                 jobs[f"{name} casadi jit map/1"] = _casadi_map_jit(variants[name], q, dq, ddq)
-        simd = {k: variants[k] for k in ("symfish", "rnea")}
-        jobs.update(_simd_jobs(simd, folder, q, dq, ddq))
         if have_pin:
             pm = pinocchio_chain(model)
             _agreement(variants, pm, q, dq, ddq)
-            for name, f in simd.items():
-                _simd_agreement(name, f, folder, pm, q, dq, ddq)
+            _simd_agreement(variants, pm, q, dq, ddq)
             jobs.update(_pin_jobs(pm, q, dq, ddq))
         times = _round_robin(jobs)
         for key, us in times.items():
@@ -489,24 +406,25 @@ def main() -> None:
 
 
 def _target(times: dict[str, float]) -> dict[str, object]:
-    ours = min(v for k, v in times.items() if k.split("/")[0] in ("symfish", "rnea"))
-    floor = min(v for k, v in times.items() if k.startswith("trig floor"))
+    """The Target for the default user path (``Dynamics.inverse_dynamics``, rows) and the best."""
+    default = min(v for k, v in times.items() if k.split("/")[0] == "symfish")
+    shipped = [k for k in times if k.split("/")[0].split(" ")[0] in ("symfish", "rnea")
+               and "jit map" not in k]
+    best_key = min(shipped, key=times.__getitem__)
+    floor = min(v for k, v in times.items() if k.split("/")[0] == "trig floor")
     pins = [v for k, v in times.items() if k.startswith("pin.rneaInParallel")]
-    out: dict[str, object] = {"best_symfish_us_per_state": round(ours, 4),
+    out: dict[str, object] = {"default_us_per_state": round(default, 4), "best_variant": best_key,
+                              "best_us_per_state": round(times[best_key], 4),
                               "trig_floor_us_per_state": round(floor, 4)}
-    proto = [v for k, v in times.items() if "simd prototype" in k]
-    if proto:
-        out["best_simd_prototype_us_per_state"] = round(min(proto), 4)
     if pins:
         pin_best = min(pins)
-        out.update(best_pin_us_per_state=round(pin_best, 4), speedup=round(pin_best / ours, 1),
-                   met=bool(ours <= 0.05 and pin_best / ours >= 10))
-        if proto:
-            best = min(proto)
-            out.update(simd_prototype_speedup=round(pin_best / best, 1),
-                       met_by_simd_prototype=bool(best <= 0.05 and pin_best / best >= 10))
+        out.update(best_pin_us_per_state=round(pin_best, 4),
+                   default_speedup=round(pin_best / default, 1),
+                   best_speedup=round(pin_best / times[best_key], 1),
+                   met=bool(default <= 0.05 and pin_best / default >= 10),
+                   met_by_best=bool(times[best_key] <= 0.05 and pin_best / times[best_key] >= 10))
     else:
-        out["met"] = bool(ours <= 0.05)
+        out["met"] = bool(default <= 0.05)
     return out
 
 

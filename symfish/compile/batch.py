@@ -1,11 +1,25 @@
 """Batched evaluation of a compiled function over many states, in C.
 
-:class:`BatchedFunction` generates the C of one CasADi function plus a plain
-loop over states, compiles it once (cached, see :mod:`symfish.compile.cache`)
-and calls it through ``ctypes`` directly on NumPy memory — no conversion to
-``casadi.DM``, no Python loop per state. Work is split in ``threads`` chunks
-run concurrently (ctypes releases the GIL). Inputs are arrays of shape
-(N, nnz_in) in C order, one state per row; outputs likewise.
+:class:`BatchedFunction` compiles one CasADi function plus a loop over states
+once (cached, see :mod:`symfish.compile.cache`) and calls it through
+``ctypes`` directly on NumPy memory — no conversion to ``casadi.DM``, no
+Python loop per state. Work is split in ``threads`` chunks run concurrently
+(ctypes releases the GIL). Two kernels:
+
+* ``simd=True`` (default) — :mod:`symfish.compile.simd`: the SX instruction
+  list as one loop vectorised across states (IEEE arithmetic, libmvec
+  sin/cos/exp/log/pow ≤ 4 ulp; ≲ 1e-14 relative to CasADi's evaluation). If
+  the function has an operation that kernel cannot emit, or it does not
+  compile or load, the scalar kernel is used instead (``kernel`` says which,
+  ``fallback_reason`` why) — nothing is raised;
+* ``simd=False`` — CasADi's generated C of one call in a plain loop over
+  states (IEEE arithmetic, bit-identical to CasADi's generated code).
+
+Layouts: ``layout="rows"`` (default) takes and returns arrays (N, nnz) in C
+order, one state per row; ``layout="columns"`` takes (nnz, N), one state per
+column, which the SIMD kernel reads without any transposition (the rows
+kernel transposes blocks of 16 states in L1 internally; the scalar fallback
+with ``"columns"`` transposes in NumPy).
 """
 
 from __future__ import annotations
@@ -17,6 +31,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.compile.cache import build_library, generate_c
+from symfish.compile.simd import SIMD_FLAGS, UnsupportedOperation, as_sx, simd_source
 from symfish.errors import CompileError
 
 __all__ = ["BatchedFunction"]
@@ -38,49 +53,106 @@ int symfish_batch_{name}(const casadi_real** in, casadi_real** out, long long n)
 
 
 class BatchedFunction:
-    """A CasADi function evaluated over N states by a compiled C loop."""
+    """A CasADi function evaluated over N states by a compiled C loop (see the module doc)."""
 
-    def __init__(self, f: ca.Function, threads: int = 2) -> None:
-        self.f = f
+    def __init__(self, f: ca.Function, threads: int = 2, simd: bool = True,
+                 layout: str = "rows") -> None:
+        if layout not in ("rows", "columns"):
+            raise CompileError(f"layout must be 'rows' or 'columns', got {layout!r}")
+        self.f, self.layout = f, layout
         self.threads = max(1, int(threads))
         self.nnz_in = [f.nnz_in(i) for i in range(f.n_in())]
         self.nnz_out = [f.nnz_out(i) for i in range(f.n_out())]
+        self.kernel: str = "scalar"
+        self.fallback_reason: str | None = None  # why a requested SIMD kernel was not used
+        if simd:
+            try:
+                self._build_simd()
+                self.kernel = "simd"
+            except (UnsupportedOperation, CompileError, OSError) as exc:
+                self.fallback_reason = str(exc)
+        if self.kernel == "scalar":
+            self._build_scalar()
+        self._pool = ThreadPoolExecutor(self.threads) if self.threads > 1 else None
+
+    def _build_simd(self) -> None:
+        symbol = f"symfish_simd_{self.f.name()}"
+        source = simd_source(as_sx(self.f), symbol, self.layout)
+        self.library = build_library(source, f"simd_{self.f.name()}", SIMD_FLAGS)
+        self._fn = getattr(ctypes.CDLL(str(self.library)), symbol)
+        self._fn.restype = None
+        self._fn.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_long, ctypes.c_long,
+                             ctypes.c_long]
+
+    def _build_scalar(self) -> None:
+        f = self.f
         lines = [f"    arg[{i}] = in[{i}] + k * {n};" for i, n in enumerate(self.nnz_in)]
         lines += [f"    res[{i}] = out[{i}] + k * {n};" for i, n in enumerate(self.nnz_out)]
         loop = _LOOP.format(name=f.name(), sz_arg=max(1, f.sz_arg()), sz_res=max(1, f.sz_res()),
-                            sz_iw=max(1, f.sz_iw()), sz_w=max(1, f.sz_w()), set_args="\n".join(lines))
+                            sz_iw=max(1, f.sz_iw()), sz_w=max(1, f.sz_w()),
+                            set_args="\n".join(lines))
         self.library = build_library(generate_c([f], loop), f"batch_{f.name()}")
-        lib = ctypes.CDLL(str(self.library))
-        self._fn = getattr(lib, f"symfish_batch_{f.name()}")
+        self._fn = getattr(ctypes.CDLL(str(self.library)), f"symfish_batch_{f.name()}")
         self._fn.restype = ctypes.c_int
         self._fn.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_longlong]
-        self._pool = ThreadPoolExecutor(self.threads) if self.threads > 1 else None
 
-    def _run(self, ins: list[np.ndarray], outs: list[np.ndarray], lo: int, hi: int) -> int:
-        ptr = lambda a, n: a.ctypes.data + lo * n * 8
-        in_p = (ctypes.c_void_p * len(ins))(*[ptr(a, n) for a, n in zip(ins, self.nnz_in, strict=True)])
-        out_p = (ctypes.c_void_p * len(outs))(*[ptr(a, n) for a, n in zip(outs, self.nnz_out, strict=True)])
+    def _run(self, ins: list[np.ndarray], outs: list[np.ndarray], lo: int, hi: int, n: int) -> int:
+        if self.kernel == "simd":
+            in_p = (ctypes.c_void_p * max(1, len(ins)))(*[a.ctypes.data for a in ins])
+            out_p = (ctypes.c_void_p * max(1, len(outs)))(*[a.ctypes.data for a in outs])
+            self._fn(in_p, out_p, lo, hi, n)
+            return 0
+        ins_at = [a.ctypes.data + lo * w * 8 for a, w in zip(ins, self.nnz_in, strict=True)]
+        outs_at = [a.ctypes.data + lo * w * 8 for a, w in zip(outs, self.nnz_out, strict=True)]
+        in_p = (ctypes.c_void_p * max(1, len(ins)))(*ins_at)
+        out_p = (ctypes.c_void_p * max(1, len(outs)))(*outs_at)
         return self._fn(in_p, out_p, hi - lo)
 
-    def __call__(self, *inputs: np.ndarray, out: list[np.ndarray] | None = None) -> list[np.ndarray]:
-        """Evaluate on arrays of shape (N, nnz_in[i]); return arrays (N, nnz_out[j])."""
+    def _shape(self, n: int, width: int) -> tuple[int, int]:
+        return (width, n) if self.layout == "columns" else (n, width)
+
+    def __call__(self, *inputs: np.ndarray,
+                 out: list[np.ndarray] | None = None) -> list[np.ndarray]:
+        """Evaluate on arrays (N, nnz_in[i]) (``"columns"``: (nnz_in[i], N)); outputs alike.
+
+        ``out`` may give preallocated C-ordered float64 output arrays of the
+        same layout (they are written in place and returned).
+        """
         if len(inputs) != len(self.nnz_in):
-            raise CompileError(f"{self.f.name()} takes {len(self.nnz_in)} inputs, got {len(inputs)}")
-        n = int(np.shape(inputs[0])[0])
+            raise CompileError(f"{self.f.name()} takes {len(self.nnz_in)} inputs, "
+                               f"got {len(inputs)}")
+        axis = 1 if self.layout == "columns" else 0
+        n = int(np.shape(inputs[0])[axis]) if np.ndim(inputs[0]) > axis else 1
         ins = []
         for i, (a, width) in enumerate(zip(inputs, self.nnz_in, strict=True)):
-            arr = np.ascontiguousarray(a, dtype=np.float64).reshape(n, -1) if width else np.zeros((n, 0))
-            if arr.shape != (n, width):
+            arr = np.ascontiguousarray(a, dtype=np.float64)
+            if self.layout == "rows" and width:
+                arr = arr.reshape(n, -1)
+            if arr.shape != self._shape(n, width) and width:
                 raise CompileError(f"{self.f.name()} input {self.f.name_in(i)!r} must have shape "
-                                   f"({n}, {width}), got {np.shape(a)}")
-            ins.append(arr)
-        outs = out if out is not None else [np.empty((n, w)) for w in self.nnz_out]
+                                   f"{self._shape(n, width)}, got {np.shape(a)}")
+            ins.append(arr if width else np.zeros(self._shape(n, 0)))
+        outs = out if out is not None else [np.empty(self._shape(n, w)) for w in self.nnz_out]
+        for j, (o, w) in enumerate(zip(outs, self.nnz_out, strict=True)):
+            if o.shape != self._shape(n, w) or o.dtype != np.float64 or not o.flags.c_contiguous:
+                raise CompileError(f"{self.f.name()} output {j} must be a C-ordered float64 array "
+                                   f"of shape {self._shape(n, w)}")
+        if self.layout == "columns" and self.kernel == "scalar":
+            rows = [np.empty((n, w)) for w in self.nnz_out]
+            self._evaluate([np.ascontiguousarray(a.T) for a in ins], rows, n)
+            for o, r in zip(outs, rows, strict=True):
+                o[...] = r.T
+            return outs
+        self._evaluate(ins, outs, n)
+        return outs
+
+    def _evaluate(self, ins: list[np.ndarray], outs: list[np.ndarray], n: int) -> None:
         bounds = [int(b) for b in np.linspace(0, n, self.threads + 1)]
         if self._pool is None or n < 64:
-            status = [self._run(ins, outs, 0, n)]
+            status = [self._run(ins, outs, 0, n, n)]
         else:
-            jobs = [self._pool.submit(self._run, ins, outs, lo, hi) for lo, hi in zip(bounds[:-1], bounds[1:])]
+            jobs = [self._pool.submit(self._run, ins, outs, lo, hi, n)
+                    for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)]
             status = [j.result() for j in jobs]
         if any(status):
             raise CompileError(f"{self.f.name()} reported an evaluation error")
-        return outs

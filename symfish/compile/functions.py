@@ -32,7 +32,8 @@ import symengine as se
 from symfish.compile.translate import to_casadi
 from symfish.derive.dynamics import SymbolicDynamics
 
-__all__ = ["Dynamics", "compile_dynamics", "FUNCTION_NAMES"]
+__all__ = ["Dynamics", "compile_dynamics", "christoffel_ad", "FUNCTION_NAMES",
+           "SYMBOLIC_H_MAX_JOINTS"]
 
 FUNCTION_NAMES = ("mass_matrix", "coriolis_matrix", "gravity", "bias", "inverse_dynamics",
                   "forward_dynamics", "energy", "link_poses", "jacobians")
@@ -79,13 +80,65 @@ def _kinetic_energy(sym: SymbolicDynamics) -> se.Basic:
     for i, body in enumerate(sym.params.bodies):
         v, w, vc = kin.Jv_com[i] * dq, kin.Jw_body[i] * dq, kin.Jv_centre[i] * dq
         T += body.mass * (v.T * v)[0] + (w.T * body.inertia * w)[0]
-        T += sum((body.added_mass[k] * vc[k] ** 2 + body.added_inertia[k] * w[k] ** 2 for k in range(3)),
-                 se.Integer(0))
+        T += sum((body.added_mass[k] * vc[k] ** 2 + body.added_inertia[k] * w[k] ** 2
+                  for k in range(3)), se.Integer(0))
     return T / 2
 
 
+#: up to this many joints ``h`` is translated from the symbolic ``SymbolicDynamics.h``
+#: (smaller code: 363 vs 514 instructions for the paper fish's ``bias``, +15 ms of CSE);
+#: beyond it AD of D is smaller and far cheaper to build (n = 6: 4317 vs 5242, 0.1 vs 0.85 s)
+SYMBOLIC_H_MAX_JOINTS = 3
+
+
+def _upper(D: se.DenseMatrix) -> list[se.Basic]:
+    """Upper triangle of a symmetric matrix, row by row."""
+    return [D[i, j] for i in range(D.rows) for j in range(i, D.cols)]
+
+
+def _symmetric(upper: ca.SX, nq: int) -> tuple[ca.SX, dict[tuple[int, int], int]]:
+    """The full symmetric matrix from its upper triangle (exactly symmetric), and the index map."""
+    index, D, k = {}, ca.SX(nq, nq), 0
+    for i in range(nq):
+        for j in range(i, nq):
+            index[i, j] = index[j, i] = k
+            D[i, j] = D[j, i] = upper[k]
+            k += 1
+    return D, index
+
+
+def christoffel_ad(upper: ca.SX, q: ca.SX, dq: ca.SX) -> tuple[ca.SX, ca.SX]:
+    """``(C, h)`` by CasADi AD from the upper triangle of D(q) (SX column, row by row).
+
+    ``C = ½ (Ḋ + ∂(D q̇)/∂q − ∂(D q̇)/∂qᵀ)`` with ``Ḋ = Σ_k ∂D/∂q_k q̇_k``, both
+    contractions of one derivative tensor ``∂D_ij/∂q_k`` (upper triangle only);
+    ``Ḋ − 2C = ∂(D q̇)/∂qᵀ − ∂(D q̇)/∂q`` is skew-symmetric by construction.
+    ``h = C q̇ = ∂(D q̇)/∂q q̇ − ½ ∂(q̇ᵀ D q̇)/∂q`` (N·m or N) is formed by two
+    directional derivatives, which is cheaper than ``C @ dq``.
+    """
+    nq = q.numel()
+    D, index = _symmetric(upper, nq)
+    dD = ca.jacobian(upper, q)  # (nq(nq+1)/2, nq): row (i, j), column k
+    Ddot, _ = _symmetric(dD @ dq, nq)
+    # row i of ∂(D q̇)/∂q: Σ_j q̇_j ∂D_ij/∂q
+    Jb = ca.vertcat(*[dq.T @ ca.vertcat(*[dD[index[i, j], :] for j in range(nq)])
+                      for i in range(nq)])
+    C = (Ddot + Jb - Jb.T) / 2
+    b = D @ dq
+    h = ca.jtimes(b, q, dq) - ca.jtimes(b, q, dq, True) / 2
+    return C, h
+
+
 def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
-    """Translate a derivation to SX (one CSE pass) and build the named functions."""
+    """Translate a derivation to SX (one CSE pass) and build the named functions.
+
+    Only D (upper triangle), c, T, P and the kinematics go through SymEngine's
+    CSE; C is built from the translated D by CasADi AD
+    (:func:`christoffel_ad`), which is far cheaper than translating the
+    symbolic C (``sym.C`` stays available for display). ``h`` in ``bias``
+    is the symbolic ``sym.h`` for chains of up to :data:`SYMBOLIC_H_MAX_JOINTS`
+    joints, the AD ``h`` beyond.
+    """
     nq, n_links = sym.n_q, len(sym.params.bodies)
     q, dq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq)
     ddq, tau = ca.SX.sym("ddq", nq), ca.SX.sym("tau", nq)
@@ -95,7 +148,9 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
     kin = sym.kin
     P = sum((b.weight * kin.com[i][2] for i, b in enumerate(sym.params.bodies)), se.Integer(0))
     groups = {
-        "D": list(sym.D), "C": list(sym.C), "c": list(sym.c), "T": [_kinetic_energy(sym)], "P": [P],
+        "D": _upper(sym.D), "c": list(sym.c),
+        "h": list(sym.h) if len(sym.params.dh) <= SYMBOLIC_H_MAX_JOINTS else [],
+        "T": [_kinetic_energy(sym)], "P": [P],
         "origin": _flat(tuple(T[:3, 3] for T in kin.frames)),
         "rotation": _flat(tuple(T[:3, :3].T for T in kin.frames)),  # column-major 3×3 blocks
         "com": _flat(kin.com), "centre": _flat(kin.centre),
@@ -109,21 +164,27 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
     for key, size in sizes.items():
         sx[key] = ca.vertcat(*flat[start:start + size]) if size else ca.SX(0, 1)
         start += size
-    D = ca.reshape(sx["D"], nq, nq).T
-    D = (D + D.T) / 2  # exact symmetry of the compiled matrix
-    C = ca.reshape(sx["C"], nq, nq).T
+    D, _ = _symmetric(sx["D"], nq)
+    C, h = christoffel_ad(sx["D"], q, dq)
+    h = sx["h"] if sizes["h"] else h
     c = sx["c"]
     T, Pe = sx["T"], sx["P"]
     L = T - Pe
     g_dq = ca.gradient(L, dq)
     tau_ad = ca.jtimes(g_dq, dq, ddq) + ca.jtimes(g_dq, q, dq) - ca.gradient(L, q)
     R = [ca.reshape(sx["rotation"][9 * i:9 * i + 9], 3, 3) for i in range(n_links)]
-    stack = lambda key: [ca.reshape(sx[key][3 * nq * i:3 * nq * (i + 1)], 3, nq) for i in range(n_links)]
+
+    def stack(key: str) -> list[ca.SX]:
+        return [ca.reshape(sx[key][3 * nq * i:3 * nq * (i + 1)], 3, nq) for i in range(n_links)]
+
     Jw = ca.vertcat(*[R[i] @ J for i, J in enumerate(stack("Jw_body"))])
     Jvc = ca.vertcat(*[R[i] @ J for i, J in enumerate(stack("Jv_centre_body"))])
     Jv_com = ca.vertcat(*stack("Jv_com"))
-    three = lambda key: ca.reshape(sx[key], 3, n_links)
-    bias = C @ dq + c
+
+    def three(key: str) -> ca.SX:
+        return ca.reshape(sx[key], 3, n_links)
+
+    bias = h + c
     ldl_d, ldl_lt, ldl_p = ca.ldl(D)
     F = ca.Function
     fns = [
@@ -132,10 +193,12 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
         F("gravity", [q], [c], ["q"], ["c"]),
         F("bias", [q, dq], [bias], ["q", "dq"], ["bias"]),
         F("inverse_dynamics", [q, dq, ddq], [tau_ad], ["q", "dq", "ddq"], ["tau"]),
-        F("forward_dynamics", [q, dq, tau], [ca.ldl_solve(tau - bias, ldl_d, ldl_lt, ldl_p)], ["q", "dq", "tau"], ["ddq"]),
+        F("forward_dynamics", [q, dq, tau], [ca.ldl_solve(tau - bias, ldl_d, ldl_lt, ldl_p)],
+          ["q", "dq", "tau"], ["ddq"]),
         F("energy", [q, dq], [T, Pe], ["q", "dq"], ["T", "P"]),
         F("link_poses", [q], [three("origin"), ca.horzcat(*R), three("com"), three("centre")],
           ["q"], ["origin", "rotation", "com", "centre"]),
         F("jacobians", [q], [Jv_com, Jw, Jvc], ["q"], ["Jv_com", "Jw", "Jv_centre"]),
     ]
-    return Dynamics(sym.model_name, sym.base, kin.names, len(sym.params.dh), {f.name(): f for f in fns})
+    return Dynamics(sym.model_name, sym.base, kin.names, len(sym.params.dh),
+                    {f.name(): f for f in fns})

@@ -14,7 +14,10 @@ ROOT = Path(__file__).resolve().parents[2]
 
 @pytest.mark.parametrize("name", bundled_models())
 def test_checked_in_c_code_is_fresh(name):
-    """Regenerating the bundled model's C gives the checked-in bytes (run `symfish derive NAME --codegen`)."""
+    """Regenerating the bundled model's C gives the checked-in bytes.
+
+    Regenerate with ``symfish derive NAME --codegen``.
+    """
     files = codegen_files(build_dynamics(load_model(name)))
     folder = ROOT / "codegen" / "generated" / name
     assert sorted(files) == sorted(p.name for p in folder.iterdir())

@@ -43,7 +43,8 @@ def test_cse_and_memo_share_subexpressions():
                                       2 * (ca.sin(x) * ca.cos(y) + x * y) ** 2,
                                       ca.sin((ca.sin(x) * ca.cos(y) + x * y) ** 2)])
     assert with_cse.n_instructions() < naive.n_instructions()
-    np.testing.assert_allclose(np.array(with_cse(0.3, 0.4)).ravel(), np.array(without(0.3, 0.4)).ravel())
+    np.testing.assert_allclose(np.array(with_cse(0.3, 0.4)).ravel(),
+                               np.array(without(0.3, 0.4)).ravel())
 
 
 def test_numbers_and_constants_fold():

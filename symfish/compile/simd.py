@@ -1,0 +1,160 @@
+"""C of an SX function as one loop over states, vectorised across states (SIMD).
+
+:func:`simd_source` walks a CasADi SX function's instruction list
+(``instruction_id`` / ``_input`` / ``_output`` / ``_constant``) and emits it as
+the body of a single ``for`` loop over states: every work-vector slot becomes
+a local ``double``, so under ``#pragma omp simd`` GCC evaluates 4 (AVX2) or 8
+(AVX-512) states per instruction, and sin/cos/exp/log become glibc libmvec's
+SIMD versions. Two memory layouts:
+
+* ``"rows"`` — (N, nnz) in C order, one state per row (entry ``i`` of state
+  ``k`` at ``k·nnz + i``): the layout of :class:`~symfish.compile.batch.BatchedFunction`.
+  The kernel transposes blocks of :data:`BLOCK` states into stack buffers
+  (L1-resident) before and after the vectorised loop, so no NumPy transpose
+  is needed;
+* ``"columns"`` — (nnz, N) in C order, one state per column (``i·N + k``):
+  contiguous across states, no transposition at all.
+
+Accuracy: arithmetic is IEEE double in CasADi's order (no ``-ffast-math``);
+only sin, cos, exp, log and pow are libmvec's SIMD versions (≤ 4 ulp instead
+of libm's < 1 ulp), declared ``omp declare simd`` here. Against CasADi's own
+evaluation the results agree to ≲ 1e-14 relative (``max|Δ| / max|ref|`` per
+output) on the bundled models; ``tests/compile/test_simd.py`` checks ≤ 1e-12.
+
+``-ffast-math`` would do the same job (glibc declares the SIMD versions only
+under ``__FAST_MATH__``) with the same measured speed and ~1e-15 relative
+accuracy, but GCC 12 then links ``crtfastmath.o`` into the shared library,
+whose constructor switches the *whole process* to flush-denormals-to-zero
+when ctypes loads it — so it is not used.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import casadi as ca
+
+__all__ = ["simd_source", "as_sx", "SIMD_FLAGS", "BLOCK", "UnsupportedOperation"]
+
+#: compiler flags of SIMD kernels: ``-fopenmp-simd`` honours ``#pragma omp simd`` (no OpenMP
+#: runtime); ``-fno-math-errno`` lets sqrt vectorise; ``-fno-builtin-sin/cos`` stop GCC fusing
+#: a sin and a cos of one angle into ``sincos``, which has no SIMD form and blocks
+#: vectorisation; ``-z defs`` turns a missing libmvec symbol into a build error (→ scalar path)
+SIMD_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-fopenmp-simd", "-fno-builtin-sin",
+              "-fno-builtin-cos", "-fPIC", "-shared", "-Wl,-z,defs")
+
+#: libm functions with a SIMD version in glibc's libmvec (since glibc 2.22)
+_VECTOR_MATH = ("sin", "cos", "exp", "log", "pow")
+
+#: states per transposed block in the ``"rows"`` layout
+BLOCK = 16
+
+_UNARY = {
+    ca.OP_NEG: "-{0}", ca.OP_SQ: "{0} * {0}", ca.OP_TWICE: "2.0 * {0}", ca.OP_INV: "1.0 / {0}",
+    ca.OP_SQRT: "__builtin_sqrt({0})", ca.OP_SIN: "sin({0})", ca.OP_COS: "cos({0})",
+    ca.OP_TAN: "tan({0})", ca.OP_EXP: "exp({0})", ca.OP_LOG: "log({0})",
+    ca.OP_FABS: "__builtin_fabs({0})", ca.OP_ASIN: "asin({0})",
+    ca.OP_ACOS: "acos({0})", ca.OP_ATAN: "atan({0})", ca.OP_SINH: "sinh({0})",
+    ca.OP_COSH: "cosh({0})", ca.OP_TANH: "tanh({0})", ca.OP_ERF: "erf({0})",
+    ca.OP_FLOOR: "__builtin_floor({0})", ca.OP_CEIL: "__builtin_ceil({0})",
+    ca.OP_ASSIGN: "{0}",
+    ca.OP_SIGN: "(({0}) > 0.0 ? 1.0 : (({0}) < 0.0 ? -1.0 : 0.0))",
+}
+_BINARY = {
+    ca.OP_ADD: "{0} + {1}", ca.OP_SUB: "{0} - {1}", ca.OP_MUL: "{0} * {1}", ca.OP_DIV: "{0} / {1}",
+    ca.OP_POW: "pow({0}, {1})", ca.OP_CONSTPOW: "pow({0}, {1})", ca.OP_ATAN2: "atan2({0}, {1})",
+    ca.OP_FMIN: "__builtin_fmin({0}, {1})", ca.OP_FMAX: "__builtin_fmax({0}, {1})",
+    ca.OP_FMOD: "fmod({0}, {1})",
+}
+
+
+class UnsupportedOperation(ValueError):
+    """The function uses an operation :func:`simd_source` cannot emit (use the scalar loop)."""
+
+
+def as_sx(f: ca.Function) -> ca.Function:
+    """``f`` as an SX function (``expand`` of an MX function); raises UnsupportedOperation."""
+    if f.is_a("SXFunction"):
+        return f
+    try:
+        return f.expand()
+    except RuntimeError as exc:
+        raise UnsupportedOperation(f"{f.name()} cannot be expanded to SX: {exc}") from None
+
+
+def _constant(value: float) -> str:
+    if math.isnan(value) or math.isinf(value):
+        raise UnsupportedOperation("non-finite constant (undefined under -ffast-math)")
+    return repr(float(value))
+
+
+def _body(f: ca.Function, load: str, store: str) -> list[str]:
+    lines, written = [], set()
+    for k in range(f.n_instructions()):
+        op, arg, res = f.instruction_id(k), f.instruction_input(k), f.instruction_output(k)
+        if op == ca.OP_INPUT:
+            lines.append(f"w{res[0]} = " + load.format(a=arg[0], i=arg[1]) + ";")
+        elif op == ca.OP_OUTPUT:
+            lines.append(store.format(a=res[0], i=res[1]) + f" = w{arg[0]};")
+            written.add((res[0], res[1]))
+        elif op == ca.OP_CONST:
+            lines.append(f"w{res[0]} = {_constant(f.instruction_constant(k))};")
+        elif op in _UNARY:
+            lines.append(f"w{res[0]} = " + _UNARY[op].format(f"w{arg[0]}") + ";")
+        elif op in _BINARY:
+            lines.append(f"w{res[0]} = " + _BINARY[op].format(f"w{arg[0]}", f"w{arg[1]}") + ";")
+        else:
+            raise UnsupportedOperation(f"CasADi operation {op} in {f.name()}")
+    for a in range(f.n_out()):  # nonzeros no instruction writes (CasADi skips structural zeros)
+        lines += [store.format(a=a, i=i) + " = 0.0;" for i in range(f.nnz_out(a))
+                  if (a, i) not in written]
+    return lines
+
+
+def _declarations(body: list[str]) -> str:
+    """Prototypes of the libm functions the body calls (SIMD ones ``omp declare simd``)."""
+    text, out = "\n".join(body), []
+    names = {"sin", "cos", "tan", "exp", "log", "asin", "acos", "atan", "sinh", "cosh", "tanh",
+             "erf", "pow", "atan2", "fmod"}
+    for name in sorted(names):
+        if re.search(rf"\b{name}\(", text):
+            args = "double, double" if name in ("pow", "atan2", "fmod") else "double"
+            simd = "#pragma omp declare simd notinbranch\n" if name in _VECTOR_MATH else ""
+            out.append(f"{simd}double {name}({args});\n")
+    return "".join(out)
+
+
+def simd_source(f: ca.Function, symbol: str, layout: str = "rows") -> str:
+    """C source of ``void symbol(const double** in, double** out, long lo, long hi, long n)``.
+
+    Evaluates states ``lo ≤ k < hi`` of ``n``; ``in[a]`` / ``out[a]`` point at
+    the whole (N, nnz) (``layout="rows"``) or (nnz, N) (``"columns"``) arrays.
+    Raises :class:`UnsupportedOperation` for an operation it cannot emit.
+    """
+    f = as_sx(f)
+    if layout not in ("rows", "columns"):
+        raise ValueError(f"layout must be 'rows' or 'columns', got {layout!r}")
+    local = f"    double {', '.join(f'w{i}' for i in range(max(1, f.sz_w())))};\n"
+    probe = _body(f, "i", "o")
+    head = (_declarations(probe) + f"#define BLOCK {BLOCK}\n"
+            f"void {symbol}(const double** in, double** out, long lo, long hi, long n) {{\n")
+    head += "".join(f"  const double* restrict i{a} = in[{a}];\n" for a in range(f.n_in()))
+    head += "".join(f"  double* restrict o{a} = out[{a}];\n" for a in range(f.n_out()))
+    if layout == "columns":
+        body = _body(f, "i{a}[{i} * n + k]", "o{a}[{i} * n + k]")
+        return (head + "  #pragma omp simd\n  for (long k = lo; k < hi; ++k) {\n" + local
+                + "    " + "\n    ".join(body) + "\n  }\n}\n")
+    body = _body(f, "a{a}[{i} * BLOCK + k]", "r{a}[{i} * BLOCK + k]")
+    bufs = [f"  double a{a}[{max(1, f.nnz_in(a))} * BLOCK];" for a in range(f.n_in())]
+    bufs += [f"  double r{a}[{max(1, f.nnz_out(a))} * BLOCK];" for a in range(f.n_out())]
+    gather = [f"    for (long k = 0; k < m; ++k) for (long i = 0; i < {f.nnz_in(a)}; ++i) "
+              f"a{a}[i * BLOCK + k] = i{a}[(k0 + k) * {f.nnz_in(a)} + i];" for a in range(f.n_in())]
+    scatter = [f"    for (long k = 0; k < m; ++k) for (long i = 0; i < {f.nnz_out(a)}; ++i) "
+               f"o{a}[(k0 + k) * {f.nnz_out(a)} + i] = r{a}[i * BLOCK + k];"
+               for a in range(f.n_out())]
+    return (head + "\n".join(bufs) + "\n  (void)n;\n"
+            "  for (long k0 = lo; k0 < hi; k0 += BLOCK) {\n"
+            "    long m = hi - k0 < BLOCK ? hi - k0 : BLOCK;\n" + "\n".join(gather) + "\n"
+            "    #pragma omp simd\n    for (long k = 0; k < m; ++k) {\n  " + local
+            + "      " + "\n      ".join(body) + "\n    }\n" + "\n".join(scatter) + "\n  }\n}\n")

@@ -1,0 +1,128 @@
+"""The SIMD batched kernel against CasADi's own evaluation, its layouts and its fallback.
+
+Accuracy is ``max|batched − casadi| / max|casadi|`` per output over random
+states (q uniform in ±π, q̇, q̈, τ standard normal), ≤ 1e-12: the kernel is
+compiled with -ffast-math and libmvec sin/cos (see symfish.compile.simd).
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from symfish.compile.batch import BatchedFunction
+from symfish.compile.build import build_dynamics
+from symfish.compile.rnea import build_rnea
+from symfish.compile.simd import UnsupportedOperation, simd_source
+from symfish.errors import CompileError
+from symfish.model import bundled_models, load_model
+
+RTOL = 1e-12
+N = 301  # not a multiple of the block size or the vector width
+
+
+def _inputs(f: ca.Function, n: int, seed: int) -> list[np.ndarray]:
+    rng = np.random.default_rng(seed)
+    out = []
+    for i in range(f.n_in()):
+        scale = np.pi if f.name_in(i) == "q" else 1.0
+        out.append(rng.uniform(-scale, scale, (n, f.nnz_in(i))) if scale != 1.0
+                   else rng.normal(size=(n, f.nnz_in(i))))
+    return out
+
+
+def _reference(f: ca.Function, ins: list[np.ndarray]) -> list[np.ndarray]:
+    """CasADi's evaluation (nonzeros of every output), one state per row."""
+    rows = [[] for _ in range(f.n_out())]
+    for k in range(len(ins[0])):
+        res = f.call([ca.DM(a[k]) for a in ins])
+        for j, r in enumerate(res):
+            rows[j].append(np.array(ca.DM(r).nonzeros()))
+    return [np.array(r).reshape(len(ins[0]), -1) for r in rows]
+
+
+def _worst(ours: list[np.ndarray], ref: list[np.ndarray]) -> float:
+    return max(float(np.max(np.abs(o - r)) / np.max(np.abs(r)))
+               for o, r in zip(ours, ref, strict=True))
+
+
+@pytest.mark.parametrize("name", bundled_models())
+@pytest.mark.parametrize("function", ["mass_matrix", "inverse_dynamics", "bias", "coriolis_matrix",
+                                      "forward_dynamics", "jacobians"])
+def test_simd_matches_casadi(name: str, function: str) -> None:
+    f = build_dynamics(load_model(name)).functions[function]
+    batch = BatchedFunction(f, threads=2, simd=True)
+    assert batch.kernel == "simd", batch.fallback_reason
+    ins = _inputs(f, N, seed=5)
+    assert _worst(batch(*ins), _reference(f, ins)) <= RTOL
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_columns_layout_equals_rows_layout(threads: int) -> None:
+    model = load_model("paper_fish")
+    f = build_rnea(model, water=False)
+    rows = BatchedFunction(f, threads=threads)
+    cols = BatchedFunction(f, threads=threads, layout="columns")
+    ins = _inputs(f, 1000, seed=6)
+    (by_rows,) = rows(*ins)
+    (by_cols,) = cols(*[np.ascontiguousarray(a.T) for a in ins])
+    assert by_cols.shape == (model.n_q, 1000)
+    np.testing.assert_array_equal(by_cols.T, by_rows)
+    assert _worst([by_rows[:50]], _reference(f, [a[:50] for a in ins])) <= RTOL
+
+
+def test_unsupported_operation_falls_back_to_scalar_loop() -> None:
+    x = ca.SX.sym("x", 2)
+    f = ca.Function("has_eq", [x], [ca.vertcat(x[0] == x[1], ca.sin(x[0]))], ["x"], ["y"])
+    with pytest.raises(UnsupportedOperation):
+        simd_source(f, "kernel")
+    batch = BatchedFunction(f, threads=2, simd=True)
+    assert batch.kernel == "scalar" and "operation" in batch.fallback_reason
+    ins = [np.array([[1.0, 1.0], [0.5, 2.0]] * 40)]
+    (y,) = batch(*ins)
+    np.testing.assert_array_equal(y, _reference(f, ins)[0])
+    (y_cols,) = BatchedFunction(f, threads=1, layout="columns")(np.ascontiguousarray(ins[0].T))
+    np.testing.assert_array_equal(y_cols.T, y)
+
+
+def test_mx_function_is_expanded() -> None:
+    x = ca.MX.sym("x", 3)
+    f = ca.Function("mx_fn", [x], [ca.sin(x) * ca.cos(x[0]) + x ** 2])
+    batch = BatchedFunction(f, threads=1)
+    assert batch.kernel == "simd"
+    ins = _inputs(f, 40, seed=1)
+    assert _worst(batch(*ins), _reference(f, ins)) <= RTOL
+
+
+def test_structural_zeros_are_written() -> None:
+    """A sparse output with nonzeros no instruction computes still gets every entry."""
+    x = ca.SX.sym("x", 2)
+    out = ca.SX(3, 1)
+    out[0], out[2] = ca.sin(x[0]), 0  # entry 2 a structural nonzero holding 0
+    f = ca.Function("sparse_out", [x], [out])
+    batch = BatchedFunction(f, threads=1)
+    ins = _inputs(f, 20, seed=2)
+    got = batch(*ins, out=[np.full((20, f.nnz_out(0)), np.nan)])
+    np.testing.assert_allclose(got[0], _reference(f, ins)[0], rtol=RTOL, atol=0)
+
+
+def test_bad_layout_and_output_are_clear_errors() -> None:
+    f = build_rnea(load_model("paper_fish"))
+    with pytest.raises(CompileError, match="layout"):
+        BatchedFunction(f, layout="diagonal")
+    batch = BatchedFunction(f, threads=1)
+    ins = _inputs(f, 10, seed=3)
+    with pytest.raises(CompileError, match="output 0"):
+        batch(*ins, out=[np.empty((10, f.nnz_out(0)), order="F")[:, :2]])
+
+
+def test_loading_a_kernel_keeps_subnormals() -> None:
+    """No flush-to-zero side effect on the process (as a -ffast-math library would have)."""
+    x = ca.SX.sym("x", 2)
+    batch = BatchedFunction(ca.Function("tiny", [x], [x * 0.25]), threads=1)
+    assert batch.kernel == "simd"
+    tiny = np.array([[2.2250738585072014e-308, 1e-310]])
+    (y,) = batch(tiny)
+    np.testing.assert_array_equal(y, tiny * 0.25)
+    assert float(np.float64(2.2250738585072014e-308) / 4.0) > 0.0
