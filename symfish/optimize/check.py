@@ -1,0 +1,77 @@
+"""Re-simulate an optimum with the plain simulator and verify it independently.
+
+The optimiser's transcription uses few, large RK4 steps. :func:`check_solution`
+integrates the same swim at a fine step (default 1 ms, the simulator of
+:mod:`symfish.swim.simulate`) and checks: the end lands near the target, the
+servo envelope and speed limits hold at every fine sample (within a stated
+tolerance), and the path length agrees with the optimiser's.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from symfish.optimize.problem import KI, MAX_OFFSET_RAD, Problem
+from symfish.optimize.solution import CheckReport, Solution
+from symfish.swim.metrics import path_length
+from symfish.swim.simulate import SwimResult, build_integrator, result_from_outputs
+
+__all__ = ["check_solution", "resimulate", "END_TOL_M", "LIMIT_TOL", "PATH_TOL"]
+
+END_TOL_M = 0.01   #: the fine swim may end this much further from the target than the tolerance (m)
+LIMIT_TOL = 0.0    #: envelope use at the fine samples must not exceed 1 (no tolerance)
+PATH_TOL = 0.02    #: relative agreement of the path lengths
+
+
+def _params(problem: Problem, sol: Solution) -> np.ndarray:
+    sc = problem.scenario
+    extra = []
+    if sc.kind == "point-to-point":
+        extra = [*sc.target_m, sol.values.get("gain", sc.fixed.get("gain", 4.0)), KI, MAX_OFFSET_RAD, 1.0]
+    return np.array([*sol.wave_params, *extra])
+
+
+def resimulate(problem: Problem, sol: Solution, dt_s: float = 1e-3,
+               duration_s: float | None = None) -> SwimResult:
+    """The swim of ``sol`` with the plain simulator at step ``dt_s`` (10 ms samples)."""
+    sc, system = problem.scenario, problem.system
+    p = _params(problem, sol)
+    pose = np.array([*sc.start_m, sol.start.get("heading_rad", sc.start_heading_rad)])
+    x0 = np.asarray(system.functions["initial"](pose, p)).ravel()
+    T = float(sol.metrics["duration"]) if duration_s is None else duration_s
+    swim = build_integrator(system, T, dt_s, output_dt_s=dt_s * max(1, round(0.01 / dt_s)), compiled=True)
+    y, _ = swim(x0, p)
+    return result_from_outputs(system, np.asarray(y), np.asarray(system.functions["output"](x0, p)).ravel())
+
+
+def check_solution(problem: Problem, sol: Solution, dt_s: float = 1e-3) -> CheckReport:
+    """Re-simulate ``sol`` at step ``dt_s`` and verify limits, end point and objective."""
+    sc, system = problem.scenario, problem.system
+    res = resimulate(problem, sol, dt_s)
+    nb = system.n_base
+    tau, dq = res.tau, res.dq[:, nb:]
+    use, peaks_t, peaks_w = [], [], []
+    for j, joint in enumerate(sc.model.joints):
+        s = joint.servo
+        w_max = sc.speed_scale * s.no_load_speed_rad_s
+        if sc.envelope == "torque-speed":
+            u = np.abs(tau[:, j]) / (sc.torque_scale * s.stall_torque_N_m) + np.abs(dq[:, j]) / w_max
+        else:
+            u = np.maximum(np.abs(tau[:, j]) / (sc.torque_scale * s.torque_limit_fraction * s.stall_torque_N_m),
+                           np.abs(dq[:, j]) / w_max)
+        use.append(float(u.max()))
+        peaks_t.append(float(np.abs(tau[:, j]).max()))
+        peaks_w.append(float(np.abs(dq[:, j]).max()))
+    notes = []
+    end_err = float(np.hypot(*(res.com[-1] - np.asarray(sc.target_m)))) if sc.target_m else 0.0
+    fine_path = path_length(res.com) + end_err
+    rel = abs(fine_path - sol.metrics["path_length"]) / max(sol.metrics["path_length"], 1e-9)
+    allowed = sc.target_tolerance_m + END_TOL_M
+    if end_err > allowed:
+        notes.append(f"fine swim ends {end_err * 100:.1f} cm from the target (allowed {allowed * 100:.0f} cm)")
+    if max(use) > 1 + LIMIT_TOL:
+        notes.append(f"servo limit use {max(use):.3f} exceeds 1 + {LIMIT_TOL}")
+    if rel > PATH_TOL:
+        notes.append(f"path length {fine_path:.4f} m differs from the optimiser's by {rel * 100:.1f} %")
+    return CheckReport(dt_s, fine_path, end_err, tuple(peaks_t), tuple(peaks_w), tuple(use), rel,
+                       not notes, tuple(notes))

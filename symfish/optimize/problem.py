@@ -1,0 +1,224 @@
+"""Build the waveform-parameter optimisation problem of a scenario (no solving here).
+
+Transcription: **single shooting** of the free-swimming fish
+(:mod:`symfish.swim.system`: prescribed joints from the wave, floating base
+from the base rows of eq 3, hydrodynamics, PI heading controller) with ``N =
+steps_per_period · periods`` classical RK4 steps of length ``T/N``, ``T`` the
+swim duration (a decision variable or fixed). Few, large steps are enough for
+1 Hz gaits; :meth:`Solution.check <symfish.optimize.solution.Solution.check>`
+re-simulates the optimum at a 1 ms step to prove it.
+
+Decision variables (scaled by their ``scale`` to O(1)): the wave family's
+parameters named in the scenario (c1, c2, c3, k, f, ...), the steering
+``gain`` (PI proportional gain k_p, bounded away from zero so the optimiser
+cannot switch the steering off) and ``duration_s``. NLP parameters ``p``:
+start pose (x, y, ψ) and target (x, y), so a built solver re-solves for new
+start headings without rebuilding.
+
+Objectives (``f``): ``path-length`` — eq 18 over the centre-of-mass samples,
+smoothed ``Σ √(Δx² + Δy² + ε²)``, closed with the straight piece from the
+end point to the target, so no path can be shorter than the straight line;
+the end must come within ``target.tolerance_m`` of the target (an
+inequality: far easier for IPOPT than pinning the end exactly);
+``time`` — ``T``; ``energy`` — ``∫ Σ |τ_j q̇_j| dt`` (smoothed); ``cost-of-
+transport`` — energy / (m g · straight distance); ``max-speed`` (periodic) —
+minus the mean forward speed over the last period. ``time_weight · T`` is
+added to every objective: force and speed scale with f², so f and T trade
+along a flat valley (constant number of tail beats); the small time term
+picks the quicker swim on it.
+
+Constraints at every node: the servo torque–speed envelope written exactly
+as four linear inequalities ``±τ/τ_max ± q̇/ω_max ≤ 1`` (``envelope =
+"torque-speed"``; ``"flat"``: ``|τ| ≤ fraction·τ_stall``), the no-load speed
+``|q̇| ≤ ω_max`` — both tightened by ``limits.margin`` (default 5 %) for what
+happens between the coarse nodes —, the joint-angle limits; at the end the target (p2p) or
+the mean speed ``≥ min_mean_speed_m_s`` (periodic).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from symfish.compile.build import build_dynamics
+from symfish.errors import ScenarioError
+from symfish.optimize.scenario import Scenario, Variable
+from symfish.swim.control import HeadingController
+from symfish.swim.motion import ramped, wave_joint_motion
+from symfish.swim.system import SwimSystem, build_swim
+from symfish.waves import get_family
+
+__all__ = ["Problem", "build_problem", "ConstraintGroup", "RAMP_S", "PATH_EPS_M"]
+
+RAMP_S = 0.5        #: the gait ramps up from rest over this time (s)
+PATH_EPS_M = 1e-4   #: smoothing of each path segment length (m)
+KI, MAX_OFFSET_RAD = 0.3, 0.5  #: fixed heading-controller settings
+
+
+@dataclass(frozen=True)
+class ConstraintGroup:
+    """Rows ``[start, stop)`` of g: one limit of one joint over all nodes (or the end condition)."""
+
+    name: str
+    start: int
+    stop: int
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A built NLP: ``nlp`` (x scaled, p = start pose + target), bounds and named groups."""
+
+    scenario: Scenario
+    system: SwimSystem
+    variables: tuple[Variable, ...]
+    n_steps: int
+    nlp: dict = field(repr=False)
+    lbg: np.ndarray = field(repr=False)
+    ubg: np.ndarray = field(repr=False)
+    groups: tuple[ConstraintGroup, ...] = ()
+    functions: dict[str, ca.Function] = field(default_factory=dict, repr=False)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Decision-variable names."""
+        return tuple(v.name for v in self.variables)
+
+    @property
+    def scale(self) -> np.ndarray:
+        """Scale of each decision variable (SI)."""
+        return np.array([v.scale for v in self.variables])
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Scaled lower and upper bounds."""
+        return (np.array([v.lower for v in self.variables]) / self.scale,
+                np.array([v.upper for v in self.variables]) / self.scale)
+
+    def initial(self) -> np.ndarray:
+        """The scenario's initial guess, scaled."""
+        return np.array([v.initial for v in self.variables]) / self.scale
+
+    def parameters(self, heading_rad: float | None = None) -> np.ndarray:
+        """NLP parameter vector: start (x, y, ψ) and target (x, y)."""
+        sc = self.scenario
+        psi = sc.start_heading_rad if heading_rad is None else heading_rad
+        target = sc.target_m if sc.target_m is not None else (0.0, 0.0)
+        return np.array([*sc.start_m, psi, *target])
+
+    def values(self, z_scaled: np.ndarray) -> dict[str, float]:
+        """Decision variables in SI units by name."""
+        return {n: float(v) for n, v in zip(self.names, np.asarray(z_scaled) * self.scale, strict=True)}
+
+
+def _value(sc: Scenario, name: str, v: ca.MX, index: dict[str, int], default: float | None) -> ca.MX | float:
+    if name in index:
+        return v[index[name]]
+    if name in sc.fixed:
+        return sc.fixed[name]
+    if default is None:
+        raise ScenarioError(f"{sc.path}: {name!r} is neither a variable nor fixed, and has no default",
+                            [])
+    return default
+
+
+def _step(system: SwimSystem, nb: int) -> ca.Function:
+    rhs, out, sl = system.functions["rhs"], system.functions["output"], system.output_slices
+    x, p, h = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p), ca.SX.sym("h")
+    k1 = rhs(x, p)
+    k2 = rhs(x + h / 2 * k1, p)
+    k3 = rhs(x + h / 2 * k2, p)
+    k4 = rhs(x + h * k3, p)
+    xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    y = out(xn, p)
+    node = ca.vertcat(y[sl["com"]], y[sl["tau"]], y[sl["dq"]][nb:], y[sl["q"]][nb:])
+    return ca.Function("rk4_node", [x, p, h], [xn, node], ["x", "p", "h"], ["x_next", "node"])
+
+
+def build_problem(sc: Scenario) -> Problem:
+    """Assemble the NLP of scenario ``sc`` (symbolic, cheap: ~0.5 s)."""
+    model = sc.model
+    dyn = build_dynamics(model)
+    fam = get_family(sc.wave)
+    controlled = sc.kind == "point-to-point"
+    motion = ramped(wave_joint_motion(model, sc.wave), RAMP_S)
+    system = build_swim(model, dyn, motion, controller=HeadingController() if controlled else None)
+    nb, nj = dyn.n_base, model.n_joints
+    variables = sc.variables
+    index = {v.name: i for i, v in enumerate(variables)}
+    z = ca.MX.sym("z", len(variables))
+    v = z * ca.DM([var.scale for var in variables])
+    par = ca.MX.sym("p", 5)  # start x, y, psi; target x, y
+    wave = [_value(sc, n, v, index, fam.defaults.get(n)) for n in fam.param_names]
+    f = wave[fam.param_names.index("f")] if "f" in fam.param_names else 1.0
+    T = _value(sc, "duration_s", v, index, None) if controlled else sc.periods / f
+    ctrl = [par[3], par[4], _value(sc, "gain", v, index, 4.0), KI, MAX_OFFSET_RAD, 1.0] if controlled else []
+    P = ca.vertcat(*wave, *ctrl)
+    x0 = system.functions["initial"](par[:3], P)
+    n_steps = sc.steps_per_period * int(np.ceil(sc.periods))
+    roll = _step(system, nb).mapaccum("rollout", n_steps)
+    X, nodes = roll(x0, ca.repmat(P, 1, n_steps), ca.repmat(T / n_steps, 1, n_steps))
+    com0 = system.functions["output"](x0, P)[system.output_slices["com"]]
+    com = ca.horzcat(com0, nodes[0:2, :])
+    tau, dq, qj = (nodes[2 + k * nj:2 + (k + 1) * nj, :] for k in range(3))
+    J, metrics = _objective(sc, model, com, tau, dq, T, n_steps, par)
+    g, lbg, ubg, groups = _constraints(sc, model, com, tau, dq, qj, T, n_steps, par)
+    nlp = {"x": z, "p": par, "f": J + sc.time_weight * T, "g": g}
+    fns = {"trajectory": ca.Function("trajectory", [z, par], [com, tau, dq, qj, T], ["z", "p"],
+                                     ["com", "tau", "dq", "q", "T"]),
+           "objective": ca.Function("objective", [z, par], [nlp["f"], *metrics.values()], ["z", "p"],
+                                    ["f", *metrics]),
+           "constraints": ca.Function("constraints", [z, par], [g], ["z", "p"], ["g"]),
+           "wave_params": ca.Function("wave_params", [z], [ca.vertcat(*wave)], ["z"], ["wave"])}
+    return Problem(sc, system, variables, n_steps, nlp, lbg, ubg, tuple(groups), fns)
+
+
+def _objective(sc: Scenario, model, com, tau, dq, T, n, par) -> tuple[ca.MX, dict[str, ca.MX]]:
+    d = com[:, 1:] - com[:, :-1]
+    path = ca.sum2(ca.sqrt(ca.sum1(d * d) + PATH_EPS_M**2))
+    if sc.kind == "point-to-point":  # close the path with the straight piece left to the target
+        rest = com[:, -1] - par[3:5]
+        path = path + ca.sqrt(ca.sumsqr(rest) + PATH_EPS_M**2)
+    power = ca.sum1(ca.sqrt((tau * dq) ** 2 + 1e-8))
+    energy = ca.sum2(power) * T / n
+    straight = ca.norm_2(par[3:5] - par[:2])
+    last = com[0, -1] - com[0, -1 - max(1, sc.steps_per_period)]
+    speed = last / (T * max(1, sc.steps_per_period) / n)
+    metrics = {"path_length": path, "energy": energy, "duration": T, "mean_speed": speed}
+    chosen = {"path-length": path, "time": T, "energy": energy,
+              "cost-of-transport": energy / (model.total_mass_kg * 9.81 * straight),
+              "max-speed": -speed}[sc.objective]
+    return chosen, metrics
+
+
+def _constraints(sc: Scenario, model, com, tau, dq, qj, T, n, par):
+    rows, lbg, ubg, groups = [], [], [], []
+
+    def add(name: str, expr: ca.MX, lo: float, hi: float) -> None:
+        start = sum(r.numel() for r in rows)
+        rows.append(ca.vec(expr))
+        lbg.extend([lo] * expr.numel())
+        ubg.extend([hi] * expr.numel())
+        groups.append(ConstraintGroup(name, start, start + expr.numel()))
+
+    top = 1.0 - sc.limit_margin  # head-room for what happens between the coarse nodes
+    for j, joint in enumerate(model.joints):
+        servo = joint.servo
+        w_max = sc.speed_scale * servo.no_load_speed_rad_s
+        t_j, w_j = tau[j, :], dq[j, :]
+        if sc.envelope == "torque-speed":
+            t_max = sc.torque_scale * servo.stall_torque_N_m
+            for a, b in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+                add(f"envelope {joint.name} ({'+' if a > 0 else '-'}τ, {'+' if b > 0 else '-'}q̇)",
+                    a * t_j / t_max + b * w_j / w_max, -np.inf, top)
+        else:
+            t_max = sc.torque_scale * servo.torque_limit_fraction * servo.stall_torque_N_m
+            add(f"torque {joint.name}", t_j / t_max, -top, top)
+        add(f"speed {joint.name}", w_j / w_max, -top, top)
+        add(f"angle {joint.name}", qj[j, :], joint.angle_min_rad, joint.angle_max_rad)
+    if sc.kind == "point-to-point":
+        add("reach target", ca.sumsqr(com[:, -1] - par[3:5]) / sc.target_tolerance_m**2, -np.inf, 1.0)
+    elif sc.min_mean_speed_m_s > 0:
+        last = com[0, -1] - com[0, -1 - max(1, sc.steps_per_period)]
+        add("mean speed", last / (T * max(1, sc.steps_per_period) / n), sc.min_mean_speed_m_s, np.inf)
+    return ca.vertcat(*rows), np.array(lbg), np.array(ubg), groups

@@ -1,0 +1,165 @@
+"""``symfish optimize``: solve a scenario from many starts, check, report, plot, export.
+
+:func:`run_optimize` is the whole job behind the CLI verb: load and build the
+scenario, multistart IPOPT through an executor, pick the best feasible
+optimum, re-simulate it at 1 ms (and from every extra start heading), compare
+with the scenario's initial guess (the paper's coefficients for
+``paper_p2p``) on the same objective, write ``result.json`` and plots, and
+with ``export=True`` the setpoint tables of the optimal gait.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from symfish.errors import SolverError
+from symfish.export.atomic import atomic_write_text
+from symfish.optimize.check import CheckReport, check_solution, resimulate
+from symfish.optimize.problem import Problem, build_problem
+from symfish.optimize.scenario import load_scenario
+from symfish.optimize.solution import Solution
+from symfish.optimize.solve import build_solver, solve_multistart
+from symfish.swim.metrics import path_length
+
+__all__ = ["OptimizeReport", "run_optimize", "baseline_path", "heading_check"]
+
+
+@dataclass(frozen=True)
+class OptimizeReport:
+    """Everything one optimisation run produced (SI units; files written)."""
+
+    problem: Problem
+    best: Solution
+    solutions: list[Solution]
+    failures: list[str]
+    check: CheckReport
+    heading_checks: dict[float, float]
+    baseline_path_m: float | None
+    files: list[Path] = field(default_factory=list)
+
+
+def baseline_path(problem: Problem, max_s: float = 20.0) -> tuple[float | None, np.ndarray]:
+    """Path length (m) of the initial guess swimming to the target: fine re-simulation,
+    stopped at the closest approach, closed with the straight segment left."""
+    sc = problem.scenario
+    z0 = problem.initial()
+    guess = Solution(sc.name, problem.values(z0),
+                     tuple(float(w) for w in np.array(problem.functions["wave_params"](z0)).ravel()),
+                     np.nan, {"duration": max_s, "path_length": np.nan}, "initial guess", False, 0, 0.0, ())
+    res = resimulate(problem, guess, 1e-3, duration_s=max_s)
+    if sc.target_m is None:
+        return None, res.com
+    d = np.hypot(*(res.com - np.asarray(sc.target_m)).T)
+    i = int(np.argmin(d))
+    return path_length(res.com[: i + 1]) + float(d[i]), res.com[: i + 1]
+
+
+def _plots(report: OptimizeReport, out: Path, before: np.ndarray) -> list[Path]:
+    import matplotlib.pyplot as plt
+
+    from symfish.plots import save
+
+    sc, prob = report.problem.scenario, report.problem
+    after = resimulate(prob, report.best)
+    fig, ax = plt.subplots(figsize=(6, 5))
+    ax.plot(before[:, 0], before[:, 1], "--", label=f"initial guess ({report.baseline_path_m or 0:.4f} m)")
+    ax.plot(after.com[:, 0], after.com[:, 1], "-", label=f"optimum ({report.check.path_length_m:.4f} m)")
+    if sc.target_m:
+        ax.plot(*zip(sc.start_m, sc.target_m, strict=True), ":k", lw=0.8, label="straight line")
+        ax.plot(*sc.target_m, "r*", ms=10)
+    ax.set_aspect("equal")
+    ax.set(xlabel="x (m)", ylabel="y (m)", title=f"{sc.name}: centre-of-mass path")
+    ax.legend(fontsize=8)
+    paths = [save(fig, out / "trajectory.png")]
+    fig, axes = plt.subplots(sc.model.n_joints, 1, figsize=(7, 2.2 * sc.model.n_joints), sharex=True)
+    for j, (axj, joint) in enumerate(zip(np.atleast_1d(axes), sc.model.joints, strict=True)):
+        s = joint.servo
+        use = np.abs(after.tau[:, j]) / (sc.torque_scale * s.stall_torque_N_m) + \
+            np.abs(after.dq[:, prob.system.n_base + j]) / (sc.speed_scale * s.no_load_speed_rad_s)
+        axj.plot(after.t, use, label="|τ|/τ_stall + |q̇|/ω_noload")
+        axj.axhline(1.0, color="r", lw=1, label="servo envelope")
+        axj.set(ylabel=joint.name)
+        axj.legend(fontsize=7, loc="lower right")
+    np.atleast_1d(axes)[-1].set_xlabel("t (s)")
+    fig.suptitle("servo torque–speed envelope use at the optimum (1 ms re-simulation)")
+    paths.append(save(fig, out / "envelope.png"))
+    return paths
+
+
+def run_optimize(scenario_path: str | Path, out_dir: str | Path, *, starts: int | None = None,
+                 scheduler: str | None = None, export: bool = False, verbose: bool = False) -> OptimizeReport:
+    """Solve ``scenario_path`` (multistart), verify, and write the results into ``out_dir``."""
+    from symfish.executor import get_executor
+
+    sc = load_scenario(scenario_path)
+    problem = build_problem(sc)
+    build_solver(problem, verbose)
+    executor = get_executor(scheduler) if scheduler else None
+    solutions, failures = solve_multistart(problem, starts, executor=executor)
+    if not solutions:
+        raise SolverError(f"{sc.name}: none of the starts reached a feasible optimum; nothing exported",
+                          status="; ".join(sorted(set(failures)))[:500])
+    best = solutions[0]
+    check = check_solution(problem, best)
+    headings = {h: heading_check(problem, best, h) for h in sc.start_headings_rad[1:]}
+    base, before = baseline_path(problem) if sc.kind == "point-to-point" else (None, np.zeros((1, 2)))
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    report = OptimizeReport(problem, best, solutions, failures, check, headings, base)
+    files = _plots(report, out, before)
+    doc = {"best": best.to_dict(), "check": check.__dict__, "baseline_path_m": base,
+           "spread": [s.objective for s in solutions], "failures": failures,
+           "heading_closest_approach_m": {str(h): d for h, d in headings.items()}}
+    files.append(atomic_write_text(out / "result.json", json.dumps(doc, indent=1, sort_keys=True, default=float)))
+    if export:
+        files.extend(_export(problem, best, check, out))
+    report.files.extend(files)
+    return report
+
+
+def heading_check(problem: Problem, sol: Solution, heading_rad: float) -> float:
+    """Closest approach (m) to the target of the optimal gait started at another heading.
+
+    The steering must still bring the fish to the target: the swim runs for
+    1.5 × the optimal duration from ``heading_rad`` with the optimum's wave and gain.
+    """
+    from dataclasses import replace
+
+    moved = replace(sol, start={"heading_rad": heading_rad})
+    res = resimulate(problem, moved, 1e-3, duration_s=1.5 * sol.metrics["duration"])
+    return float(np.min(np.hypot(*(res.com - np.asarray(problem.scenario.target_m)).T)))
+
+
+def _export(problem: Problem, best: Solution, check: CheckReport, out: Path) -> list[Path]:
+    """Tables of the optimal gait: the joint motion the optimiser used, one period, 50 Hz.
+
+    The servo limits are re-checked on the free-swimming fish (the 1 ms
+    re-simulation, :func:`check_solution`) and every setpoint against its pulse
+    limits (:func:`symfish.export.build_table`); a failed check exports nothing.
+    """
+    from symfish.export.gait_tables import table_from_angles, write_tables
+    from symfish.swim.motion import wave_joint_motion
+
+    sc = problem.scenario
+    if not check.passed:
+        raise SolverError(f"{sc.name}: the optimum fails its re-simulation check; nothing exported: "
+                          + "; ".join(check.notes))
+    period = 1.0 / best.values.get("f", sc.fixed.get("f", 1.0))
+    t = np.linspace(0.0, period, 1001)
+    q, _, _ = wave_joint_motion(sc.model, sc.wave).map(len(t))(t[None, :], np.tile(best.wave_params, (len(t), 1)).T)
+    meta = {"wave": {"family": sc.wave, "parameters": dict(zip(_param_names(sc.wave), best.wave_params,
+                                                                strict=True))},
+            "scenario": sc.name, "servo_check": f"free-swimming re-simulation, peak envelope use "
+                                                 f"{max(check.envelope_use):.3f}"}
+    table, _ = table_from_angles(sc.model, t, np.array(q).T, period, 50.0, metadata=meta)
+    return write_tables(table, out, f"{sc.name}_table")
+
+
+def _param_names(family: str) -> tuple[str, ...]:
+    from symfish.waves import get_family
+
+    return get_family(family).param_names

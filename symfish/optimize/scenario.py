@@ -1,0 +1,192 @@
+"""Optimisation scenarios as data: ``ocp/*.toml`` → a validated :class:`Scenario`.
+
+A scenario names the model, the wave family, the objective, the servo limits,
+the decision variables (bounds, initial guess, scale), the discretisation and
+the solver options. :func:`load_scenario` checks the whole file and raises one
+:class:`~symfish.errors.ScenarioError` listing every problem.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from symfish.errors import ModelError, Problem, ScenarioError, WaveError
+from symfish.model import FishModel, load_model
+from symfish.validate import Reader
+
+__all__ = ["Variable", "Scenario", "load_scenario", "KINDS", "OBJECTIVES", "ENVELOPES", "CONTROL_VARIABLES"]
+
+KINDS = ("point-to-point", "periodic")
+OBJECTIVES = ("path-length", "time", "energy", "cost-of-transport", "max-speed")
+ENVELOPES = ("torque-speed", "flat")
+#: decision variables that are not wave parameters
+CONTROL_VARIABLES = ("gain", "duration_s")
+
+
+@dataclass(frozen=True)
+class Variable:
+    """A decision variable in SI units: bounds, initial guess and scale (≈ its size)."""
+
+    name: str
+    lower: float
+    upper: float
+    initial: float
+    scale: float
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated optimisation scenario (SI units; see the module docstring)."""
+
+    name: str
+    description: str
+    path: str
+    model: FishModel
+    wave: str
+    kind: str
+    objective: str
+    start_m: tuple[float, float]
+    start_heading_rad: float
+    target_m: tuple[float, float] | None
+    target_tolerance_m: float
+    envelope: str
+    torque_scale: float
+    speed_scale: float
+    min_mean_speed_m_s: float
+    limit_margin: float
+    variables: tuple[Variable, ...]
+    fixed: dict[str, float]
+    steps_per_period: int
+    periods: float
+    time_weight: float
+    max_iter: int
+    tol: float
+    hessian: str
+    multistart: int
+    seed: int
+    start_headings_rad: tuple[float, ...]
+
+    def variable(self, name: str) -> Variable:
+        """The decision variable called ``name``."""
+        for v in self.variables:
+            if v.name == name:
+                return v
+        raise ScenarioError(f"{self.path}: scenario has no variable {name!r}")
+
+
+def _variables(r: Reader, table: dict, allowed: tuple[str, ...]) -> tuple[tuple[Variable, ...], dict[str, float]]:
+    out, fixed = [], {}
+    for name, spec in table.items():
+        path = f"variables.{name}"
+        if name not in allowed:
+            r.fail(path, name, "not a parameter of the wave family nor one of " + ", ".join(CONTROL_VARIABLES)
+                   + f"; allowed: {', '.join(allowed)}")
+            continue
+        if isinstance(spec, int | float) and not isinstance(spec, bool):
+            fixed[name] = r.number(table, name, "variables")
+            continue
+        if not isinstance(spec, dict):
+            r.fail(path, spec, "must be a number (fixed) or a table {lower, upper, initial[, scale]}")
+            continue
+        r.unknown_keys(spec, {"lower", "upper", "initial", "scale"}, path)
+        lo, hi = r.number(spec, "lower", path), r.number(spec, "upper", path)
+        init = r.number(spec, "initial", path)
+        if not lo < hi:
+            r.fail(f"{path}.upper", hi, f"must exceed lower = {lo:g}")
+        elif not lo <= init <= hi:
+            r.fail(f"{path}.initial", init, f"must lie in [{lo:g}, {hi:g}]")
+        scale = r.number(spec, "scale", path, lo=0.0, strict_lo=True, default=max(abs(lo), abs(hi)) or 1.0)
+        out.append(Variable(name, lo, hi, init, scale))
+    return tuple(out), fixed
+
+
+def _family_parameters(r: Reader, wave: str) -> tuple[str, ...]:
+    from symfish.waves import get_family
+
+    try:
+        return tuple(p.name for p in get_family(wave).params)
+    except WaveError as exc:
+        r.fail("scenario.wave", wave, str(exc).splitlines()[0])
+        return ()
+
+
+def _model(r: Reader, name: str, base: Path) -> FishModel | None:
+    candidate = base / name
+    try:
+        return load_model(candidate if candidate.is_file() else name)
+    except ModelError as exc:
+        r.fail("scenario.model", name, str(exc).splitlines()[0])
+        return None
+
+
+def _point(r: Reader, t: dict, key: str, path: str) -> tuple[float, float]:
+    x, y = r.vector(t, key, path, 2)
+    return (x, y)
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario file."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise ScenarioError(f"cannot read scenario file {str(path)!r}: {exc.strerror}") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise ScenarioError(f"{path}: not a valid TOML file: {exc}") from None
+    r = Reader(str(path))
+    r.unknown_keys(data, {"scenario", "start", "target", "limits", "variables", "discretisation", "solver"}, "")
+    s = r.table(data, "scenario", "")
+    r.unknown_keys(s, {"name", "description", "model", "wave", "kind", "objective"}, "scenario")
+    kind = r.string(s, "kind", "scenario", choices=KINDS)
+    wave = r.string(s, "wave", "scenario")
+    model = _model(r, r.string(s, "model", "scenario"), path.parent)
+    start = r.table(data, "start", "")
+    r.unknown_keys(start, {"position_m", "heading_rad", "headings_rad"}, "start")
+    target = r.table(data, "target", "", required=kind == "point-to-point")
+    r.unknown_keys(target, {"position_m", "tolerance_m"}, "target")
+    lim = r.table(data, "limits", "")
+    r.unknown_keys(lim, {"envelope", "torque_scale", "speed_scale", "min_mean_speed_m_s", "margin"}, "limits")
+    disc = r.table(data, "discretisation", "")
+    r.unknown_keys(disc, {"steps_per_period", "periods", "time_weight"}, "discretisation")
+    sol = r.table(data, "solver", "", required=False)
+    r.unknown_keys(sol, {"max_iter", "tol", "hessian", "multistart", "seed"}, "solver")
+    variables, fixed = _variables(r, r.table(data, "variables", ""), _family_parameters(r, wave) + CONTROL_VARIABLES)
+    headings = start.get("headings_rad", [start.get("heading_rad", 0.0)])
+    if not isinstance(headings, list) or not headings:
+        r.fail("start.headings_rad", headings, "must be a non-empty list of angles (rad)")
+        headings = [0.0]
+    scenario = Scenario(
+        name=r.string(s, "name", "scenario"),
+        description=r.string(s, "description", "scenario", default="(no description)"),
+        path=str(path), model=model, wave=wave, kind=kind,  # type: ignore[arg-type]
+        objective=r.string(s, "objective", "scenario", choices=OBJECTIVES),
+        start_m=_point(r, start, "position_m", "start"),
+        start_heading_rad=r.number(start, "heading_rad", "start", lo=-3.2, hi=3.2, default=0.0),
+        target_m=_point(r, target, "position_m", "target") if kind == "point-to-point" else None,
+        target_tolerance_m=r.number(target, "tolerance_m", "target", lo=0.0, hi=1.0, strict_lo=True,
+                                    default=0.01),
+        envelope=r.string(lim, "envelope", "limits", choices=ENVELOPES, default="torque-speed"),
+        torque_scale=r.number(lim, "torque_scale", "limits", lo=0.0, hi=1.0, strict_lo=True, default=1.0),
+        speed_scale=r.number(lim, "speed_scale", "limits", lo=0.0, hi=1.0, strict_lo=True, default=1.0),
+        min_mean_speed_m_s=r.number(lim, "min_mean_speed_m_s", "limits", lo=0.0, hi=10.0, default=0.0),
+        limit_margin=r.number(lim, "margin", "limits", lo=0.0, hi=0.5, default=0.05),
+        variables=variables, fixed=fixed,
+        steps_per_period=r.integer(disc, "steps_per_period", "discretisation", lo=4, hi=1000),
+        periods=r.number(disc, "periods", "discretisation", lo=0.0, hi=1000.0, strict_lo=True),
+        time_weight=r.number(disc, "time_weight", "discretisation", lo=0.0, hi=1e3, default=0.0),
+        max_iter=int(r.number(sol, "max_iter", "solver", lo=1, hi=1e5, default=300)),
+        tol=r.number(sol, "tol", "solver", lo=0.0, hi=1.0, strict_lo=True, default=1e-6),
+        hessian=r.string(sol, "hessian", "solver", choices=("exact", "limited-memory"), default="exact"),
+        multistart=int(r.number(sol, "multistart", "solver", lo=1, hi=1000, default=1)),
+        seed=int(r.number(sol, "seed", "solver", lo=0, hi=2**31, default=0)),
+        start_headings_rad=tuple(float(h) for h in headings if isinstance(h, int | float)),
+    )
+    r.raise_if_any(ScenarioError, f"invalid scenario file {path}")
+    return scenario
+
+
+def bad(path: str, field: str, value: object, allowed: str) -> ScenarioError:
+    """A one-problem ScenarioError (for checks made after loading)."""
+    return ScenarioError(f"invalid scenario file {path}", [Problem(field, value, allowed, path)])

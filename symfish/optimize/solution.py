@@ -1,0 +1,86 @@
+"""The result of one optimisation, able to check itself.
+
+:class:`Solution` carries the optimum (SI values by name), the solver's
+status, iterations and time, and every constraint group's margin (1 = unused,
+0 = active, < 0 = violated). :meth:`Solution.check` re-simulates the optimum
+with the plain simulator at a fine step and verifies the servo limits and the
+objective independently of the transcription.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["Solution", "GroupMargin", "CheckReport", "ACTIVE_MARGIN"]
+
+ACTIVE_MARGIN = 1e-3  #: a group whose margin is below this is reported as active
+
+
+@dataclass(frozen=True)
+class GroupMargin:
+    """How much of one limit is left: ``margin`` as a fraction of the limit's range."""
+
+    name: str
+    margin: float
+    worst_node: int
+
+    @property
+    def active(self) -> bool:
+        """True when the limit binds at the optimum."""
+        return abs(self.margin) < ACTIVE_MARGIN
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """Independent re-simulation of an optimum (1 ms step): limits and objective."""
+
+    dt_s: float
+    path_length_m: float
+    end_error_m: float
+    peak_torque_N_m: tuple[float, ...]
+    peak_speed_rad_s: tuple[float, ...]
+    envelope_use: tuple[float, ...]
+    objective_error: float
+    passed: bool
+    notes: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Solution:
+    """One solve: values (SI), objective, status and constraint margins."""
+
+    scenario: str
+    values: dict[str, float]
+    wave_params: tuple[float, ...]
+    objective: float
+    metrics: dict[str, float]
+    status: str
+    success: bool
+    iterations: int
+    wall_s: float
+    margins: tuple[GroupMargin, ...]
+    start: dict[str, float] = field(default_factory=dict)
+    z: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
+
+    @property
+    def active(self) -> list[GroupMargin]:
+        """The constraint groups that bind at the optimum."""
+        return [m for m in self.margins if m.active]
+
+    def violations(self, tol: float = 1e-6) -> dict[str, float]:
+        """Each violated group and by how much (fraction of its limit)."""
+        return {m.name: -m.margin for m in self.margins if m.margin < -tol}
+
+    def is_feasible(self, tol: float = 1e-6) -> bool:
+        """True when every constraint holds within ``tol``."""
+        return not self.violations(tol)
+
+    def to_dict(self) -> dict:
+        """A JSON-able summary."""
+        return {"scenario": self.scenario, "values": self.values, "objective": self.objective,
+                "metrics": self.metrics, "status": self.status, "success": self.success,
+                "iterations": self.iterations, "wall_s": self.wall_s, "start": self.start,
+                "active": [m.name for m in self.active],
+                "margins": {m.name: m.margin for m in self.margins}}

@@ -1,0 +1,165 @@
+"""Solve a built problem with IPOPT (exact CasADi derivatives), once or from many starts.
+
+:func:`build_solver` creates the IPOPT ``nlpsol`` of a :class:`Problem`,
+generates its C (objective, constraints, their exact Jacobian and Hessian),
+compiles it once into the symfish cache (keyed by the SHA-256 of the source)
+and loads it: later runs, and every worker of a multistart, skip the build.
+:func:`solve` runs one start; :func:`solve_multistart` runs several through
+an executor (local processes by default; Dask when given a client).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+import threading
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from symfish.compile.cache import build_library
+from symfish.errors import SolverError
+from symfish.optimize.problem import Problem
+from symfish.optimize.solution import GroupMargin, Solution
+
+__all__ = ["build_solver", "solve_problem", "solve_multistart", "start_points", "margins"]
+
+_LOCK = threading.Lock()
+_SOLVERS: dict[tuple, ca.Function] = {}
+#: -O0: the exact-Hessian C is one huge function; gcc -O1 takes ~7× longer to build it
+#: (127 s vs 18 s measured) for a ~3.5× faster solve, not worth it on a first run
+NLP_FLAGS = ("-O0", "-fPIC", "-shared")
+
+
+@contextlib.contextmanager
+def _cwd(path: str) -> Iterator[None]:
+    old = os.getcwd()
+    os.chdir(path)
+    try:
+        yield
+    finally:
+        os.chdir(old)
+
+
+def _options(problem: Problem, verbose: bool) -> dict:
+    sc = problem.scenario
+    return {"ipopt.print_level": 5 if verbose else 0, "print_time": verbose,
+            "ipopt.sb": "yes", "ipopt.max_iter": sc.max_iter, "ipopt.tol": sc.tol,
+            "ipopt.acceptable_tol": max(sc.tol * 100, 1e-4),
+            "ipopt.hessian_approximation": sc.hessian, "error_on_fail": False}
+
+
+def build_solver(problem: Problem, verbose: bool = False, compiled: bool = True) -> ca.Function:
+    """The IPOPT solver of ``problem``, from compiled C (cached on disk) unless ``compiled=False``."""
+    key = (id(problem), verbose, compiled)
+    if key in _SOLVERS:
+        return _SOLVERS[key]
+    opts = _options(problem, verbose)
+    solver = ca.nlpsol("symfish_nlp", "ipopt", problem.nlp, opts)
+    if compiled:
+        with _LOCK, tempfile.TemporaryDirectory() as tmp, _cwd(tmp):
+            solver.generate_dependencies("symfish_nlp.c")
+            source = Path(tmp, "symfish_nlp.c").read_text()
+        library = build_library(source, f"nlp_{problem.scenario.name}", NLP_FLAGS)
+        solver = ca.nlpsol("symfish_nlp", "ipopt", str(library), opts)
+    _SOLVERS[key] = solver
+    return solver
+
+
+def margins(problem: Problem, g: np.ndarray) -> tuple[GroupMargin, ...]:
+    """Remaining fraction of every constraint group at constraint values ``g``."""
+    out = []
+    for grp in problem.groups:
+        lo, hi, val = problem.lbg[grp.start:grp.stop], problem.ubg[grp.start:grp.stop], g[grp.start:grp.stop]
+        span = np.where(np.isfinite(lo) & np.isfinite(hi) & (hi > lo), hi - lo, 1.0)
+        below = np.where(np.isfinite(lo), (val - lo) / span, np.inf)
+        above = np.where(np.isfinite(hi), (hi - val) / span, np.inf)
+        m = np.minimum(below, above)
+        if np.all(lo == hi):  # an equality: its margin is minus its residual
+            m = -np.abs(val - lo)
+        i = int(np.argmin(m))
+        out.append(GroupMargin(grp.name, float(m[i]), i))
+    return tuple(out)
+
+
+def start_points(problem: Problem, count: int, seed: int = 0) -> np.ndarray:
+    """``count`` scaled start points: the scenario's guess, then a seeded Latin hypercube."""
+    lo, hi = problem.bounds()
+    rng = np.random.default_rng(seed)
+    pts = [problem.initial()]
+    m = count - 1
+    if m > 0:
+        strata = (rng.permuted(np.tile(np.arange(m), (len(lo), 1)), axis=1).T + rng.random((m, len(lo)))) / m
+        inner_lo, inner_hi = lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo)
+        pts.extend(inner_lo + strata * (inner_hi - inner_lo))
+    return np.array(pts[:count])
+
+
+def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad: float | None = None,
+          verbose: bool = False, solver: ca.Function | None = None, raise_on_failure: bool = True) -> Solution:
+    """Solve from ``z0`` (scaled; default the scenario's guess); SolverError if infeasible."""
+    solver = solver or build_solver(problem, verbose)
+    lo, hi = problem.bounds()
+    z0 = problem.initial() if z0 is None else np.clip(np.asarray(z0, dtype=float), lo, hi)
+    par = problem.parameters(heading_rad)
+    t0 = time.perf_counter()
+    res = solver(x0=z0, lbx=lo, ubx=hi, lbg=problem.lbg, ubg=problem.ubg, p=par)
+    wall = time.perf_counter() - t0
+    stats = solver.stats()
+    z = np.array(res["x"]).ravel()
+    g = np.array(res["g"]).ravel()
+    obj = problem.functions["objective"](z, par)
+    names = problem.functions["objective"].name_out()
+    metrics = {n: float(v) for n, v in zip(names[1:], obj[1:], strict=True)}
+    sol = Solution(
+        scenario=problem.scenario.name, values=problem.values(z),
+        wave_params=tuple(float(w) for w in np.array(problem.functions["wave_params"](z)).ravel()),
+        objective=float(res["f"]), metrics=metrics, status=str(stats["return_status"]),
+        success=bool(stats["success"]), iterations=int(stats["iter_count"]), wall_s=wall,
+        margins=margins(problem, g), start={"heading_rad": float(par[2])}, z=z)
+    if raise_on_failure and not sol.is_feasible(1e-5):
+        raise SolverError(f"{problem.scenario.name}: no feasible optimum found from this start",
+                          status=sol.status, violations=sol.violations(1e-5))
+    return sol
+
+
+_ACTIVE: dict[str, tuple[Problem, ca.Function]] = {}
+
+
+def _solve_item(item: tuple[str, np.ndarray, float]) -> Solution | str:
+    """Worker: solve one start of the scenario at ``path`` (reuses a forked parent's solver)."""
+    path, z0, heading = item
+    if path not in _ACTIVE:
+        from symfish.optimize.problem import build_problem
+        from symfish.optimize.scenario import load_scenario
+
+        problem = build_problem(load_scenario(path))
+        _ACTIVE[path] = (problem, build_solver(problem))
+    problem, solver = _ACTIVE[path]
+    try:
+        return solve_problem(problem, z0, heading_rad=heading, solver=solver)
+    except SolverError as exc:
+        return str(exc)
+
+
+def solve_multistart(problem: Problem, count: int | None = None, *, seed: int | None = None,
+                     executor=None, headings: list[float] | None = None) -> tuple[list[Solution], list[str]]:
+    """Solve from ``count`` starts (× each start heading); return (feasible solutions best first, failures).
+
+    ``executor`` is any :mod:`symfish.executor` executor (local processes by
+    default, forked so they reuse the compiled solver; Dask with a scheduler).
+    """
+    from symfish.executor import get_executor
+
+    sc = problem.scenario
+    starts = start_points(problem, count or sc.multistart, sc.seed if seed is None else seed)
+    headings = list(headings) if headings is not None else [sc.start_heading_rad]
+    _ACTIVE[sc.path] = (problem, build_solver(problem))
+    items = [(sc.path, z0, h) for h in headings for z0 in starts]
+    results = (executor or get_executor(None)).map(_solve_item, items)
+    good = sorted((r for r in results if isinstance(r, Solution)), key=lambda s: s.objective)
+    return good, [r for r in results if isinstance(r, str)]
