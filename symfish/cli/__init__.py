@@ -38,7 +38,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"symfish {__version__}")
     sub = parser.add_subparsers(dest="verb", required=True, metavar="VERB")
-    for verb, module_name in VERBS.items():
+    for module_name in VERBS.values():
         module = importlib.import_module(f"symfish.cli.{module_name}")
         p = module.add_parser(sub)
         p.set_defaults(_run=module.run)

@@ -109,7 +109,8 @@ def _cross(a: se.DenseMatrix, b: se.DenseMatrix) -> se.DenseMatrix:
     return se.DenseMatrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
-def _base_twist(base: str, q: tuple[se.Symbol, ...], dq: tuple[se.Symbol, ...]) -> tuple[se.DenseMatrix, se.DenseMatrix]:
+def _base_twist(base: str, q: tuple[se.Symbol, ...],
+                dq: tuple[se.Symbol, ...]) -> tuple[se.DenseMatrix, se.DenseMatrix]:
     """Body-frame linear and angular velocity of frame 0, linear in ``dq``."""
     if base == "planar":
         R = rot_z(q[2])
@@ -117,7 +118,8 @@ def _base_twist(base: str, q: tuple[se.Symbol, ...], dq: tuple[se.Symbol, ...]) 
     psi, theta, phi = q[3:6]
     R = rot_z(psi) * rot_y(theta) * rot_x(phi)
     rx, ry = rot_x(phi), rot_y(theta)
-    w = rx.T * ry.T * se.DenseMatrix([0, 0, dq[3]]) + rx.T * se.DenseMatrix([0, dq[4], 0]) + se.DenseMatrix([dq[5], 0, 0])
+    w = (rx.T * ry.T * se.DenseMatrix([0, 0, dq[3]]) + rx.T * se.DenseMatrix([0, dq[4], 0])
+         + se.DenseMatrix([dq[5], 0, 0]))
     return R.T * se.DenseMatrix(list(dq[:3])), w
 
 
