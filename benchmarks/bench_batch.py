@@ -5,10 +5,11 @@ per measurement (``bench`` names it); times are the minimum over repeats, in
 µs per state, because the 2 cores are shared. Variants, all on the same random
 states (``q`` uniform in ±π, ``dq``, ``ddq`` standard normal):
 
-* ``symfish`` — ``Dynamics.inverse_dynamics`` (CasADi AD of the Lagrangian) in
+* ``symfish`` — ``Dynamics.inverse_dynamics`` (recursive Newton–Euler in SX,
+  ``symfish.compile.functions.rnea_function``) in
   a :class:`~symfish.compile.batch.BatchedFunction` with its default SIMD
   kernel (:mod:`symfish.compile.simd`: the SX instruction list as one C loop
-  vectorised across states, libmvec sin/cos, ``-ffast-math``) on the user
+  vectorised across states, libmvec sin/cos, IEEE arithmetic) on the user
   layout (N, nq), one state per row (the kernel transposes blocks of 16 states
   internally), 1 and 2 threads;
 * ``symfish columns`` — the same kernel on (nq, N) arrays (``layout="columns"``,
@@ -16,8 +17,9 @@ states (``q`` uniform in ±π, ``dq``, ``ddq`` standard normal):
   transpose`` times ``np.ascontiguousarray(x.T)`` of the three inputs too;
 * ``symfish scalar`` — ``BatchedFunction(simd=False)``: CasADi's generated C
   of one call in a plain loop over rows (libm sincos bound);
-* ``rnea``, ``rnea columns``, ``rnea scalar`` —
-  :func:`symfish.compile.rnea.build_rnea` in the same kernels;
+* ``symfish lagrange``, ``… columns``, ``… scalar`` —
+  ``Dynamics.inverse_dynamics_lagrange`` (CasADi AD of the Lagrangian) in the
+  same kernels;
 * ``trig floor``, ``trig floor scalar`` — a function computing only sin/cos of
   ψ, q1…qn per state in the same kernels: no variant of that kernel can beat it;
 * ``pin.rneaInParallel`` — Pinocchio's batched C++ RNEA (``ModelPool``),
@@ -347,9 +349,11 @@ def _casadi_map_jit(f: ca.Function, q, dq, ddq) -> Job:
 def _instruction_counts(folder: str, adam: bool) -> None:
     for n in range(1, 7):
         model = chain_model(n)
-        lagrangian = {w: build_dynamics(model, w).inverse_dynamics for w in (False, True)}
+        dyn = {w: build_dynamics(model, w) for w in (False, True)}
+        lagrangian = {w: d.inverse_dynamics_lagrange for w, d in dyn.items()}
         row: dict[str, object] = {
             "joints": n, "water": False,
+            "symfish_inverse_dynamics": dyn[False].inverse_dynamics.n_instructions(),
             "symfish_lagrangian_ad": lagrangian[False].n_instructions(),
             "symfish_rnea": build_rnea(model, False).n_instructions(),
             "symfish_rnea_water_on": build_rnea(model, True).n_instructions(),
@@ -375,7 +379,7 @@ def main() -> None:
     model = load_model("paper_fish")
     dyn = build_dynamics(model, water=False)
     q, dq, ddq = _states(model.n_q, N_STATES)
-    variants = {"symfish": dyn.inverse_dynamics, "rnea": build_rnea(model, water=False)}
+    variants = {"symfish": dyn.inverse_dynamics, "symfish lagrange": dyn.inverse_dynamics_lagrange}
     have_pin, have_adam = _have("pinocchio"), _have("adam.casadi")
     with tempfile.TemporaryDirectory() as folder:
         if have_adam:
@@ -408,8 +412,7 @@ def main() -> None:
 def _target(times: dict[str, float]) -> dict[str, object]:
     """The Target for the default user path (``Dynamics.inverse_dynamics``, rows) and the best."""
     default = min(v for k, v in times.items() if k.split("/")[0] == "symfish")
-    shipped = [k for k in times if k.split("/")[0].split(" ")[0] in ("symfish", "rnea")
-               and "jit map" not in k]
+    shipped = [k for k in times if k.startswith("symfish") and "jit map" not in k]
     best_key = min(shipped, key=times.__getitem__)
     floor = min(v for k, v in times.items() if k.split("/")[0] == "trig floor")
     pins = [v for k, v in times.items() if k.startswith("pin.rneaInParallel")]

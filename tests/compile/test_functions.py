@@ -80,12 +80,13 @@ def test_ddot_minus_2c_is_exactly_skew_and_d_exactly_symmetric() -> None:
 
 def test_function_names_and_sizes_are_unchanged() -> None:
     dyn = compile_dynamics(derive_dynamics(load_model("paper_fish")))
-    assert tuple(dyn.functions) == FUNCTION_NAMES
+    assert set(dyn.functions) == {*FUNCTION_NAMES, "inverse_dynamics_lagrange"}
     io = {name: ([f.name_in(i) for i in range(f.n_in())], [f.name_out(i) for i in range(f.n_out())])
           for name, f in dyn.functions.items()}
     assert io["coriolis_matrix"] == (["q", "dq"], ["C"])
     assert io["bias"] == (["q", "dq"], ["bias"])
     assert io["inverse_dynamics"] == (["q", "dq", "ddq"], ["tau"])
+    assert io["inverse_dynamics_lagrange"] == (["q", "dq", "ddq"], ["tau"])
     assert io["forward_dynamics"] == (["q", "dq", "tau"], ["ddq"])
     sizes = dyn.instructions()
     assert sizes["bias"] < sizes["coriolis_matrix"]  # h is never formed as C q̇

@@ -1,11 +1,13 @@
 """The CasADi recursive Newton–Euler against the Lagrangian inverse dynamics.
 
 :func:`symfish.compile.rnea.build_rnea` is an independent derivation (spatial
-vectors, no SymEngine): at random states it must agree with
-``build_dynamics(model, water).inverse_dynamics`` to 1e-10 relative
+vectors, no SymEngine): at random states it must agree with the Lagrangian AD
+``build_dynamics(model, water).inverse_dynamics_lagrange`` to 1e-10 relative
 (``max|τ_rnea − τ_lag| / max|τ_lag|``), for the bundled models and for general
 3-D chains (nonzero d, α, θ0, products of inertia) on planar and 6-DOF bases,
 with and without the entrained water. It should also be the smaller function.
+``Dynamics.inverse_dynamics`` is the same algorithm built from the derivation's
+parameters (``rnea_function``): it must equal ``build_rnea`` to rounding.
 """
 
 from __future__ import annotations
@@ -64,7 +66,8 @@ def _states(nq: int, seed: int, count: int = N_STATES):
 
 
 def _worst_error(model: FishModel, water: bool) -> float:
-    rnea, lagrange = build_rnea(model, water), build_dynamics(model, water).inverse_dynamics
+    rnea = build_rnea(model, water)
+    lagrange = build_dynamics(model, water).inverse_dynamics_lagrange
     worst = 0.0
     for q, dq, ddq in _states(model.n_q, seed=7):
         ours = np.array(rnea(q, dq, ddq)).ravel()
@@ -83,6 +86,18 @@ def test_rnea_matches_lagrangian_bundled(name: str, water: bool) -> None:
 @pytest.mark.parametrize("base", ["planar", "6dof"])
 def test_rnea_matches_lagrangian_spatial_chain(base: str, water: bool) -> None:
     assert _worst_error(_spatial_chain(2, base, seed=3), water) <= RTOL
+
+
+@pytest.mark.parametrize("water", [False, True])
+@pytest.mark.parametrize("base", ["planar", "6dof"])
+def test_dynamics_inverse_dynamics_is_the_rnea(base: str, water: bool) -> None:
+    """``Dynamics.inverse_dynamics`` (RNEA from ChainParameters) equals ``build_rnea`` (model)."""
+    for model in (_spatial_chain(3, base, seed=4), load_model("fish_4link")):
+        ours, ref = build_dynamics(model, water).inverse_dynamics, build_rnea(model, water)
+        assert ours.name() == "inverse_dynamics"
+        for q, dq, ddq in _states(model.n_q, seed=2, count=20):
+            a, b = (np.array(f(q, dq, ddq)).ravel() for f in (ours, ref))
+            assert np.max(np.abs(a - b)) <= 1e-14 * np.max(np.abs(b))
 
 
 def test_rnea_ddq_column_is_mass_matrix() -> None:
@@ -120,6 +135,6 @@ def test_rnea_function_signature_and_size() -> None:
         assert isinstance(f, ca.Function) and f.name() == "inverse_dynamics_rnea"
         assert [f.name_in(i) for i in range(3)] == ["q", "dq", "ddq"] and f.name_out(0) == "tau"
         assert f.size1_out(0) == model.n_q
-        lagrange = build_dynamics(model).inverse_dynamics.n_instructions()
+        lagrange = build_dynamics(model).inverse_dynamics_lagrange.n_instructions()
         assert f.n_instructions() < 0.6 * lagrange
     assert build_rnea(load_model("paper_fish")).n_instructions() <= 300
