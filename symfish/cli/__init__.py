@@ -26,6 +26,7 @@ VERBS = {
     "swim": "swim",
     "p2p": "p2p",
     "sweep": "sweep",
+    "optimize": "optimize",
     "demo": "demo",
     "upload": "upload",
 }

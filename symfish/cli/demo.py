@@ -155,8 +155,21 @@ def stage_ore(demo: Demo) -> list[Path]:
     return _files(c, [demo.out / "ore" / n for n in ("ore.csv", "ore_map.png", "ore_lines.png")])
 
 
+def stage_optimize(demo: Demo) -> list[Path]:
+    """Optimise the paper scenario (ocp/paper_p2p.toml) and export the optimum's tables."""
+    from symfish.cli.optimize import print_report
+    from symfish.optimize.run import run_optimize
+
+    c = demo.console
+    c.rule("5. waveform optimisation (ocp/paper_p2p.toml)")
+    scenario = Path(__file__).resolve().parents[2] / "ocp" / "paper_p2p.toml"
+    report = run_optimize(scenario, demo.out / "optimize", starts=2 if demo.quick else 4, export=True)
+    print_report(c, report)
+    return report.files
+
+
 #: The demo's stages in order; append to extend the demo.
-STAGES: list[Stage] = [_stage_derive, stage_gait, stage_p2p, stage_ore]
+STAGES: list[Stage] = [_stage_derive, stage_gait, stage_p2p, stage_ore, stage_optimize]
 
 
 def run(args: argparse.Namespace) -> int:

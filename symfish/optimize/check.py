@@ -36,7 +36,8 @@ def resimulate(problem: Problem, sol: Solution, dt_s: float = 1e-3,
     """The swim of ``sol`` with the plain simulator at step ``dt_s`` (10 ms samples)."""
     sc, system = problem.scenario, problem.system
     p = _params(problem, sol)
-    pose = np.array([*sc.start_m, sol.start.get("heading_rad", sc.start_heading_rad)])
+    start = np.array([*sc.start_m, sol.start.get("heading_rad", sc.start_heading_rad), 0.0, 0.0])
+    pose = np.asarray(problem.functions["start_pose"](start)).ravel()
     x0 = np.asarray(system.functions["initial"](pose, p)).ravel()
     T = float(sol.metrics["duration"]) if duration_s is None else duration_s
     swim = build_integrator(system, T, dt_s, output_dt_s=dt_s * max(1, round(0.01 / dt_s)), compiled=True)

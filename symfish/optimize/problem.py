@@ -12,7 +12,7 @@ Decision variables (scaled by their ``scale`` to O(1)): the wave family's
 parameters named in the scenario (c1, c2, c3, k, f, ...), the steering
 ``gain`` (PI proportional gain k_p, bounded away from zero so the optimiser
 cannot switch the steering off) and ``duration_s``. NLP parameters ``p``:
-start pose (x, y, ψ) and target (x, y), so a built solver re-solves for new
+start point of the centre of mass (x, y), start heading ψ and target (x, y), so a built solver re-solves for new
 start headings without rebuilding.
 
 Objectives (``f``): ``path-length`` — eq 18 over the centre-of-mass samples,
@@ -154,7 +154,8 @@ def build_problem(sc: Scenario) -> Problem:
     T = _value(sc, "duration_s", v, index, None) if controlled else sc.periods / f
     ctrl = [par[3], par[4], _value(sc, "gain", v, index, 4.0), KI, MAX_OFFSET_RAD, 1.0] if controlled else []
     P = ca.vertcat(*wave, *ctrl)
-    x0 = system.functions["initial"](par[:3], P)
+    pose = _start_pose(model, dyn, par)
+    x0 = system.functions["initial"](pose, P)
     n_steps = sc.steps_per_period * int(np.ceil(sc.periods))
     roll = _step(system, nb).mapaccum("rollout", n_steps)
     X, nodes = roll(x0, ca.repmat(P, 1, n_steps), ca.repmat(T / n_steps, 1, n_steps))
@@ -169,8 +170,18 @@ def build_problem(sc: Scenario) -> Problem:
            "objective": ca.Function("objective", [z, par], [nlp["f"], *metrics.values()], ["z", "p"],
                                     ["f", *metrics]),
            "constraints": ca.Function("constraints", [z, par], [g], ["z", "p"], ["g"]),
-           "wave_params": ca.Function("wave_params", [z], [ca.vertcat(*wave)], ["z"], ["wave"])}
+           "wave_params": ca.Function("wave_params", [z], [ca.vertcat(*wave)], ["z"], ["wave"]),
+           "start_pose": ca.Function("start_pose", [par], [pose], ["p"], ["pose"])}
     return Problem(sc, system, variables, n_steps, nlp, lbg, ubg, tuple(groups), fns)
+
+
+def _start_pose(model, dyn, par: ca.MX) -> ca.MX:
+    """Base pose that puts the straight fish's centre of mass at the start point, heading ψ."""
+    from symfish.swim.system import fish_com
+
+    com = np.array(ca.DM(fish_com(model, dyn.link_poses(np.zeros(dyn.n_q))[2]))).ravel()
+    c, s = ca.cos(par[2]), ca.sin(par[2])
+    return ca.vertcat(par[0] - (c * com[0] - s * com[1]), par[1] - (s * com[0] + c * com[1]), par[2])
 
 
 def _objective(sc: Scenario, model, com, tau, dq, T, n, par) -> tuple[ca.MX, dict[str, ca.MX]]:

@@ -37,7 +37,7 @@ from symfish.swim.control import (
     controller_rhs,
 )
 
-__all__ = ["ServoModel", "SwimSystem", "build_swim", "spd_solve", "MODES"]
+__all__ = ["ServoModel", "SwimSystem", "build_swim", "fish_com", "spd_solve", "MODES"]
 
 MODES = ("prescribed", "torque")
 
@@ -155,7 +155,8 @@ def spd_solve(A: ca.SX, b: ca.SX) -> ca.SX:
     return ca.vertcat(*x)
 
 
-def _fish_com(model: FishModel, com: ca.SX) -> ca.SX:
+def fish_com(model: FishModel, com: ca.SX) -> ca.SX:
+    """Centre of mass (x, y, m) of the rigid fish from the per-link COM columns (3×(n+1))."""
     masses = np.array([link.mass_kg for link in model.links])
     return (com[:2, :] @ ca.DM(masses)) / masses.sum()
 
@@ -183,7 +184,7 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
     qw, dqw, ddqw = motion(t, p[:nw])
     if controller:
         q_guess = ca.vertcat(qs[:nb], qw) if mode == "prescribed" else qs
-        com_xy = _fish_com(model, dyn.link_poses(q_guess)[2])
+        com_xy = fish_com(model, dyn.link_poses(q_guess)[2])
         yaw = qs[nb - 1] if nb == 3 else qs[3]
         cdot, d0, d1, d2 = controller_rhs(controller, c, com_xy, yaw, p[nw:])
         qw, dqw, ddqw = qw - d0, dqw - d1, ddqw - d2
@@ -206,7 +207,7 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
     tail = model.links[-1].length_m / 2
     tip = centre[:2, -1] - rot[:2, 3 * (len(model.links) - 1)] * tail
     parts = {"t": t, "q": q, "dq": dq, "tau": tau, "Q": Q, "servo_power": ca.dot(tau, dq[nb:]),
-             "water_power": ca.dot(Q, dq), "com": _fish_com(model, com_links), "tip": tip,
+             "water_power": ca.dot(Q, dq), "com": fish_com(model, com_links), "tip": tip,
              "delta": d0}
     slices, start = {}, 0
     for k, v in parts.items():
