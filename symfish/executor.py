@@ -25,9 +25,13 @@ from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any, Protocol
 
-from symfish.errors import MissingBackendError
+from symfish.errors import MissingBackendError, SymfishError
 
-__all__ = ["Executor", "LocalExecutor", "DaskExecutor", "get_executor"]
+__all__ = ["Executor", "ExecutorError", "LocalExecutor", "DaskExecutor", "get_executor"]
+
+
+class ExecutorError(SymfishError):
+    """The executor cannot run the work (e.g. the Dask scheduler is unreachable)."""
 
 
 class Executor(Protocol):
@@ -79,7 +83,11 @@ class DaskExecutor:
                 "Dask distributed is not installed; pip install 'symfish[dask]' "
                 "or run without --scheduler") from None
         self.address = address
-        self.client = Client(address, timeout=timeout_s)
+        try:
+            self.client = Client(address, timeout=timeout_s)
+        except (OSError, TimeoutError) as exc:
+            raise ExecutorError(f"cannot reach the Dask scheduler at {address} within {timeout_s:g} s: {exc}; "
+                                "start one (dask scheduler) or run without --scheduler") from None
         self.workers = max(1, sum(self.client.nthreads().values()))
 
     def imap(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> Iterator[Any]:

@@ -81,8 +81,6 @@ def test_sweep_measuring_window_longer_than_the_swim(tmp_path, capsys):
     assert "--measure = 3.0" in capsys.readouterr().err
 
 
-@pytest.mark.xfail(strict=True, reason="symfish.executor.DaskExecutor lets distributed's "
-                   "OSError (scheduler unreachable) escape instead of a SymfishError")
 def test_unreachable_scheduler_is_a_clear_error(tmp_path, monkeypatch, capsys):
     distributed = pytest.importorskip("distributed")
 
