@@ -31,7 +31,7 @@ demo: $(STAMP)
 	$(VENV)/bin/symfish demo --out $(DEMO_DIR)
 
 test: $(STAMP) apt
-	$(PY) -m pytest tests
+	$(PY) -m pytest tests --nbmake notebooks
 
 bench: $(STAMP)
 	$(PY) -m pip install -q -e '.[bench]'
