@@ -22,67 +22,10 @@ pin = pytest.importorskip("pinocchio")
 from derive_helpers import chain_model, compiled, evaluate  # noqa: E402
 
 from symfish.model import FishModel, load_model  # noqa: E402
+from symfish.reference import pinocchio_chain  # noqa: E402
 
 N_STATES = 100
 RTOL = 1e-10
-
-
-def _se3(R: np.ndarray, p: np.ndarray) -> pin.SE3:
-    return pin.SE3(np.asarray(R, dtype=float), np.asarray(p, dtype=float))
-
-
-def _rz(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _rx(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def _fixed_part(joint) -> pin.SE3:
-    """``Tz(d) Tx(a) Rx(α)`` of a DH row."""
-    return _se3(_rx(joint.alpha_rad), [joint.a_m, 0.0, joint.d_m])
-
-
-def _link_inertia(link) -> pin.Inertia:
-    ixx, iyy, izz, ixy, ixz, iyz = link.inertia_kg_m2
-    inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-    return pin.Inertia(link.mass_kg, np.array(link.com_m), inertia)
-
-
-def pinocchio_chain(model: FishModel, variant: str = "dh") -> pin.Model:
-    """The model's rigid chain (no water) as a Pinocchio model.
-
-    ``variant`` builds deliberately wrong mappings (SPEC §1 pitfalls), used to
-    show that the comparison detects them: ``"inertia_at_joint"`` (link
-    inertia attached at the joint, before the row's fixed part),
-    ``"offset_dropped"`` (θ0 ignored), ``"craig"`` (joint i placed after row
-    i's own fixed part: the modified convention with the same numbers).
-    """
-    pm = pin.Model()
-    pm.gravity.linear = np.array([0.0, 0.0, -model.water.gravity_m_s2])
-    roots = ([pin.JointModelPX(), pin.JointModelPY(), pin.JointModelRZ()] if model.base == "planar"
-             else [pin.JointModelPX(), pin.JointModelPY(), pin.JointModelPZ(),
-                   pin.JointModelRZ(), pin.JointModelRY(), pin.JointModelRX()])
-    parent = 0
-    for k, jm in enumerate(roots):
-        parent = pm.addJoint(parent, jm, pin.SE3.Identity(), f"root{k}")
-    pm.appendBodyToJoint(parent, _link_inertia(model.links[0]), pin.SE3.Identity())
-    previous_fixed = pin.SE3.Identity()
-    for i, joint in enumerate(model.joints):
-        offset = 0.0 if variant == "offset_dropped" else joint.theta_offset_rad
-        fixed = _fixed_part(joint)
-        if variant == "craig":
-            placement, body = fixed * _se3(_rz(offset), np.zeros(3)), pin.SE3.Identity()
-        else:
-            placement = previous_fixed * _se3(_rz(offset), np.zeros(3))
-            body = pin.SE3.Identity() if variant == "inertia_at_joint" else fixed
-        parent = pm.addJoint(parent, pin.JointModelRZ(), placement, joint.name)
-        pm.appendBodyToJoint(parent, _link_inertia(model.links[i + 1]), body)
-        previous_fixed = fixed
-    return pm
 
 
 def _relative(ours: np.ndarray, ref: np.ndarray) -> float:

@@ -1,9 +1,7 @@
 """Torques of a gait: against Pinocchio's RNEA (water off), batching, the hydro split.
 
-Pinocchio chain: root joints PX, PY, RZ; revolute RZ joint i placed in joint
-i-1's frame at ``F_{i-1} · Rz(θ0_i)`` (``F`` = the fixed part ``Tz(d) Tx(a)
-Rx(α)`` of a DH row, identity before joint 1); link i's inertia, given in DH
-frame i (after the whole row), is attached to joint i through ``F_i``.
+Pinocchio chain: :func:`symfish.reference.pinocchio_chain` (root joints PX, PY,
+RZ, then the DH joints; link inertias after the whole DH row).
 """
 
 from __future__ import annotations
@@ -15,41 +13,9 @@ from symfish.compile.build import build_dynamics
 from symfish.errors import GaitError
 from symfish.gait import gait_torques, prescribed_states, solve_gait
 from symfish.hydro import HydroOptions
+from symfish.reference import pinocchio_chain
 
 pin = pytest.importorskip("pinocchio")
-
-
-def _rz(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _rx(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def _inertia(link) -> pin.Inertia:
-    ixx, iyy, izz, ixy, ixz, iyz = link.inertia_kg_m2
-    inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-    return pin.Inertia(link.mass_kg, np.array(link.com_m), inertia)
-
-
-def pinocchio_planar_chain(model) -> pin.Model:
-    pm = pin.Model()
-    pm.gravity.linear = np.array([0.0, 0.0, -model.water.gravity_m_s2])
-    parent = 0
-    for k, jm in enumerate([pin.JointModelPX(), pin.JointModelPY(), pin.JointModelRZ()]):
-        parent = pm.addJoint(parent, jm, pin.SE3.Identity(), f"root{k}")
-    pm.appendBodyToJoint(parent, _inertia(model.links[0]), pin.SE3.Identity())
-    previous = pin.SE3.Identity()
-    for i, joint in enumerate(model.joints):
-        placement = previous * pin.SE3(_rz(joint.theta_offset_rad), np.zeros(3))
-        parent = pm.addJoint(parent, pin.JointModelRZ(), placement, joint.name)
-        fixed = pin.SE3(_rx(joint.alpha_rad), np.array([joint.a_m, 0.0, joint.d_m]))
-        pm.appendBodyToJoint(parent, _inertia(model.links[i + 1]), fixed)
-        previous = fixed
-    return pm
 
 
 @pytest.fixture(scope="module")
@@ -61,7 +27,7 @@ def test_torques_match_pinocchio_with_water_off(model, gait):
     dry = build_dynamics(model, water=False)
     U = 0.15
     torques = gait_torques(model, gait, forward_speed_m_s=U, hydro=False, dynamics=dry)
-    pm = pinocchio_planar_chain(model)
+    pm = pinocchio_chain(model)
     data = pm.createData()
     q, dq, ddq = prescribed_states(gait, 3, U)
     ref = np.array([pin.rnea(pm, data, q[:, k], dq[:, k], ddq[:, k])
