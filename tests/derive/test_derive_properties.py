@@ -90,7 +90,11 @@ def test_Ddot_minus_2C_is_skew_symmetric(name, water, q, dq) -> None:
     model = _model(name)
     q, dq = _state(model, q, dq)
     N, Ddot = (np.array(x) for x in _skew_residual_function(model, water)(q, dq))
-    scale = max(np.max(np.abs(Ddot)), np.max(np.abs(N - Ddot)), 1e-300)
+    # Rounding acts on the terms that cancel, of size |D|·|q̇| (∂D/∂q ~ D for trig
+    # dependence), even when Ḋ and C themselves are tiny (e.g. q̇ = (1, 1e-27, …)).
+    D = np.array(compiled(model, water).mass_matrix(q))
+    terms = np.max(np.abs(D)) * np.max(np.abs(dq))
+    scale = max(np.max(np.abs(Ddot)), np.max(np.abs(N - Ddot)), terms, 1e-300)
     assert np.max(np.abs(N + N.T)) <= 1e-12 * scale
     if np.max(np.abs(dq[-model.n_joints:])) > 0.1:
         assert np.max(np.abs(N)) > 1e-6 * scale
