@@ -12,7 +12,8 @@ that measurement's own peak resident memory. Prints one JSON line each:
     with θ0 = d = α = 0 and symbolic ``a_i``; per body a symbolic mass, COM
     (3) and inertia (6); no water. symfish runs
     :func:`symfish.derive.dynamics.derive_chain` on those parameters, then
-    ``compile_dynamics`` (full D, C, h, c and every named function);
+    ``compile_dynamics`` (full D, C, h, c and every named function; C by
+    CasADi AD of the translated D, ``inverse_dynamics`` by RNEA);
     ``KanesMethod`` (n = 1…6) and ``LagrangesMethod`` (n = 1…``LAGRANGE_MAX``:
     it is far slower) form the mass matrix and forcing.
   - ``general`` — ``derive_dynamics(symbolic=True)`` as a user calls it: all

@@ -22,10 +22,12 @@ evaluation the results agree to ≲ 1e-14 relative (``max|Δ| / max|ref|`` per
 output) on the bundled models; ``tests/compile/test_simd.py`` checks ≤ 1e-12.
 
 ``-ffast-math`` would do the same job (glibc declares the SIMD versions only
-under ``__FAST_MATH__``) with the same measured speed and ~1e-15 relative
-accuracy, but GCC 12 then links ``crtfastmath.o`` into the shared library,
-whose constructor switches the *whole process* to flush-denormals-to-zero
-when ctypes loads it — so it is not used.
+under ``__FAST_MATH__``) at the same measured speed and also ≲ 1e-14 relative
+(≤ 8e-15 measured, ``forward_dynamics`` of fish_4link, where reassociation
+adds to the libmvec error), but GCC 12 then links ``crtfastmath.o`` into the
+shared library, whose constructor switches the *whole process* to
+flush-denormals-to-zero when ctypes loads it (hypothesis, for one, then
+refuses to run) — so it is not used.
 """
 
 from __future__ import annotations
@@ -84,8 +86,10 @@ def as_sx(f: ca.Function) -> ca.Function:
 
 
 def _constant(value: float) -> str:
-    if math.isnan(value) or math.isinf(value):
-        raise UnsupportedOperation("non-finite constant (undefined under -ffast-math)")
+    if math.isnan(value):
+        return "__builtin_nan(\"\")"
+    if math.isinf(value):
+        return "__builtin_inf()" if value > 0 else "(-__builtin_inf())"
     return repr(float(value))
 
 
