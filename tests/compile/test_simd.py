@@ -126,3 +126,14 @@ def test_loading_a_kernel_keeps_subnormals() -> None:
     (y,) = batch(tiny)
     np.testing.assert_array_equal(y, tiny * 0.25)
     assert float(np.float64(2.2250738585072014e-308) / 4.0) > 0.0
+
+
+def test_compile_failure_falls_back_to_scalar_loop(monkeypatch: pytest.MonkeyPatch) -> None:
+    import symfish.compile.batch as batch_module
+
+    monkeypatch.setattr(batch_module, "SIMD_FLAGS", ("-fno-such-flag-for-symfish", "-shared"))
+    f = build_rnea(load_model("paper_fish"))
+    batch = BatchedFunction(f, threads=1)
+    assert batch.kernel == "scalar" and "failed" in batch.fallback_reason
+    ins = _inputs(f, 30, seed=4)
+    np.testing.assert_allclose(batch(*ins)[0], _reference(f, ins)[0], rtol=1e-13, atol=1e-13)
