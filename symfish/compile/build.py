@@ -7,8 +7,9 @@
   bundled models).
 * :func:`jit_dynamics` — the same functions from a cached shared library: the
   first call compiles (~0.2 s), later processes load it without deriving
-  again (a few ms), keyed by the model file's hash, symfish's and CasADi's
-  versions.
+  again (a few ms), keyed by the model file's hash, CasADi's version and a
+  hash of symfish's derivation/compilation sources (so a changed derivation
+  never loads a stale library).
 """
 
 from __future__ import annotations
@@ -68,8 +69,18 @@ def write_codegen(dyn: Dynamics, folder: str | Path) -> list[Path]:
     return written
 
 
+def _code_hash() -> str:
+    """SHA-256 of the derivation and compilation sources: a change to them is a new library."""
+    root = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for path in sorted([*root.joinpath("derive").glob("*.py"), *root.joinpath("compile").glob("*.py"),
+                        root / "model.py"]):
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
 def _jit_stem(model: FishModel, water: bool) -> str:
-    ident = f"{model.sha256}|{water}|{__version__}|{ca.__version__}"
+    ident = f"{model.sha256}|{water}|{__version__}|{ca.__version__}|{_code_hash()}"
     return f"{model.name}-{hashlib.sha256(ident.encode()).hexdigest()[:16]}"
 
 

@@ -18,6 +18,7 @@ stays polynomial in n because velocities are propagated recursively.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import symengine as se
 
@@ -30,16 +31,31 @@ __all__ = ["SymbolicDynamics", "derive_dynamics", "derive_chain", "christoffel"]
 
 @dataclass(frozen=True)
 class SymbolicDynamics:
-    """D (nq×nq), C (nq×nq), h = C q̇ (nq×1), c (nq×1) with their kinematics."""
+    """D (nq×nq), h = C q̇ (nq×1), c (nq×1) with their kinematics; C (nq×nq) on first use.
+
+    ``C`` needs nq derivatives of the whole of D (for Ḋ), the costliest step of
+    a derivation, and only display needs its symbolic form (the compiled
+    ``coriolis_matrix`` is built from D by CasADi AD), so it is derived lazily.
+    """
 
     model_name: str
     base: str
     kin: Kinematics
     params: ChainParameters
     D: se.DenseMatrix
-    C: se.DenseMatrix
     h: se.DenseMatrix
     c: se.DenseMatrix
+
+    @cached_property
+    def C(self) -> se.DenseMatrix:  # noqa: N802  (the textbook name)
+        """Christoffel-form ``C = ½ (Ḋ + ∂(D q̇)/∂q − ∂(D q̇)/∂qᵀ)`` (symbolic)."""
+        nq = self.kin.n_q
+        q, dq = se.DenseMatrix(list(self.kin.q)), se.DenseMatrix(list(self.kin.dq))
+        Jb = (self.D * dq).jacobian(q)
+        Ddot = se.zeros(nq, nq)
+        for k in range(nq):
+            Ddot += self.D.diff(self.kin.q[k]) * self.kin.dq[k]
+        return (Ddot + Jb - Jb.T) / 2
 
     @property
     def n_q(self) -> int:
@@ -65,22 +81,15 @@ def _mass_matrix(kin: Kinematics, params: ChainParameters) -> se.DenseMatrix:
 
 
 def derive_chain(model_name: str, base: str, params: ChainParameters) -> SymbolicDynamics:
-    """Derive D, C, h, c for a chain given its base type and parameters."""
+    """Derive D, h, c (and, on first use, C) for a chain given its base type and parameters."""
     kin = derive_kinematics(base, params)
-    nq = kin.n_q
     q, dq = se.DenseMatrix(list(kin.q)), se.DenseMatrix(list(kin.dq))
     D = _mass_matrix(kin, params)
-    b = D * dq
-    Jb = b.jacobian(q)
-    Ddot = se.zeros(nq, nq)
-    for k in range(nq):
-        Dk = D.diff(kin.q[k])
-        Ddot += Dk * kin.dq[k]
-    C = (Ddot + Jb - Jb.T) / 2
+    Jb = (D * dq).jacobian(q)
     h = Jb * dq - (Jb.T * dq) / 2
     P = sum((body.weight * kin.com[i][2] for i, body in enumerate(params.bodies)), se.Integer(0))
     c = se.DenseMatrix([P]).jacobian(q).T
-    return SymbolicDynamics(model_name, base, kin, params, D, C, h, c)
+    return SymbolicDynamics(model_name, base, kin, params, D, h, c)
 
 
 def derive_dynamics(model: FishModel, symbolic: bool = False, water: bool = True) -> SymbolicDynamics:
