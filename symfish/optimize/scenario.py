@@ -154,8 +154,9 @@ def load_scenario(path: str | Path) -> Scenario:
     r.unknown_keys(sol, {"max_iter", "tol", "hessian", "multistart", "seed"}, "solver")
     variables, fixed = _variables(r, r.table(data, "variables", ""), _family_parameters(r, wave) + CONTROL_VARIABLES)
     headings = start.get("headings_rad", [start.get("heading_rad", 0.0)])
-    if not isinstance(headings, list) or not headings:
-        r.fail("start.headings_rad", headings, "must be a non-empty list of angles (rad)")
+    if (not isinstance(headings, list) or not headings
+            or not all(isinstance(h, int | float) and not isinstance(h, bool) and abs(h) <= 3.2 for h in headings)):
+        r.fail("start.headings_rad", headings, "must be a non-empty list of angles in [-3.2, 3.2] (rad)")
         headings = [0.0]
     scenario = Scenario(
         name=r.string(s, "name", "scenario"),
@@ -181,7 +182,7 @@ def load_scenario(path: str | Path) -> Scenario:
         hessian=r.string(sol, "hessian", "solver", choices=("exact", "limited-memory"), default="exact"),
         multistart=int(r.number(sol, "multistart", "solver", lo=1, hi=1000, default=1)),
         seed=int(r.number(sol, "seed", "solver", lo=0, hi=2**31, default=0)),
-        start_headings_rad=tuple(float(h) for h in headings if isinstance(h, int | float)),
+        start_headings_rad=tuple(float(h) for h in headings),
     )
     r.raise_if_any(ScenarioError, f"invalid scenario file {path}")
     return scenario

@@ -15,7 +15,7 @@ amplitude, 5 % at 0.12 L), and costs ~20× fewer operations, which is what makes
 :func:`scaled_family` registers a copy of a family with an extra ``gain``
 parameter multiplying ``h`` — used to give every family the same tail
 amplitude in a comparison — and :func:`ramped` multiplies a motion by a
-C² smoother-step ramp ``r(t)`` over ``ramp_s`` seconds so a swim starts from
+C³ smoother-step ramp ``r(t)`` over ``ramp_s`` seconds so a swim starts from
 rest without an impulsive start.
 """
 
@@ -96,14 +96,19 @@ def tail_amplitude(family: str, params: dict[str, float], L: float, periods: flo
 
 
 def ramped(motion: ca.Function, ramp_s: float) -> ca.Function:
-    """``motion`` times ``r(t) = 6s⁵ − 15s⁴ + 10s³``, ``s = clip(t/ramp_s, 0, 1)``."""
+    """``motion`` times ``r(t) = 35s⁴ − 84s⁵ + 70s⁶ − 20s⁷``, ``s = clip(t/ramp_s, 0, 1)``.
+
+    A C³ ramp: its third derivative vanishes at both ends, so the joint
+    accelerations stay C¹ in t and a swim's cost has no kink in the duration
+    when a step lands on the end of the ramp (the optimiser differentiates it).
+    """
     if ramp_s <= 0:
         return motion
     t, p = ca.SX.sym("t"), ca.SX.sym("p", motion.size1_in(1))
     q, dq, ddq = motion(t, p)
     s = ca.fmin(ca.fmax(t / ramp_s, 0), 1)
-    r = s**3 * (10 - 15 * s + 6 * s**2)
-    r1 = 30 * s**2 * (1 - s) ** 2 / ramp_s
-    r2 = 60 * s * (1 - s) * (1 - 2 * s) / ramp_s**2
+    r = s**4 * (35 - 84 * s + 70 * s**2 - 20 * s**3)
+    r1 = 140 * s**3 * (1 - s) ** 3 / ramp_s
+    r2 = 420 * s**2 * (1 - s) ** 2 * (1 - 2 * s) / ramp_s**2
     outs = [r * q, r1 * q + r * dq, r2 * q + 2 * r1 * dq + r * ddq]
     return ca.Function("joint_motion", [t, p], outs, ["t", "p"], ["q", "dq", "ddq"])

@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 
 import casadi as ca
-import numpy as np
 import pytest
 
 from symfish.model import FishModel, load_model
@@ -18,12 +17,6 @@ POLYLINE = "test-chain-polyline"
 def model() -> FishModel:
     """The bundled paper fish (3 links, 2 yaw joints)."""
     return load_model("paper_fish")
-
-
-def polyline_angles(t: np.ndarray, a1: float, a2: float, f: float, lag: float) -> np.ndarray:
-    """The joint angles (rad) that draw the polyline midline at times t (s)."""
-    w = 2 * math.pi * f * np.asarray(t, dtype=float)
-    return np.stack([a1 * np.sin(w), a2 * np.sin(w - lag)], axis=-1)
 
 
 def _register_polyline(model: FishModel) -> None:
@@ -55,7 +48,7 @@ def _register_polyline(model: FishModel) -> None:
 
 @pytest.fixture(scope="session")
 def polyline(model: FishModel) -> Wave:
-    """A wave the chain represents exactly (joint angles from :func:`polyline_angles`)."""
+    """A wave the chain represents exactly (joint angles from :func:`gait_helpers.polyline_angles`)."""
     _register_polyline(model)
     return make_wave(POLYLINE, L=model.body_length_m)
 

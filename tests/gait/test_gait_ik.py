@@ -8,7 +8,7 @@ import tomllib
 
 import numpy as np
 import pytest
-from conftest import polyline_angles
+from gait_helpers import polyline_angles
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import least_squares
