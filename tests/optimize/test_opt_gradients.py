@@ -73,16 +73,20 @@ def test_gradient_with_respect_to_another_start_heading(problem, jacobians):
     _assert_close(np.array(jacobians(z, p)[1]), fd)
 
 
-@pytest.mark.xfail(strict=True, reason="objective not differentiable in duration_s at the initial guess: "
-                   "T = 8 s puts RK4 step 4 (t = 4·T/64) exactly on the end of the 0.5 s start-up ramp, where the "
-                   "quintic ramp's ddq has a kink (symfish.swim.motion.ramped: r2 ∝ s(1−s)(1−2s) has slope ≠ 0 at "
-                   "s = 1); one-sided slopes differ by ~4 %, AD returns their mean. Same at every T = 32/(k + c)")
 def test_objective_is_differentiable_at_the_initial_guess(problem, jacobians):
+    """Regression: T = 8 s puts RK4 step 4 (t = 4·T/64) exactly on the end of the 0.5 s start-up ramp.
+
+    With the former quintic ramp the joint accelerations had a kink there and the
+    one-sided slopes in duration_s differed by ~4 % (AD returned their mean);
+    the C³ ramp keeps them equal.
+    """
     z, p = problem.initial(), problem.parameters()
     fn = problem.functions["objective"]
     i = problem.names.index("duration_s")
+    assert problem.values(z)["duration_s"] == 8.0 and problem.n_steps == 64
     e = np.zeros(z.size)
     e[i] = 1e-5
     forward = (float(fn(z + e, p)[0]) - float(fn(z, p)[0])) / 1e-5
     backward = (float(fn(z, p)[0]) - float(fn(z - e, p)[0])) / 1e-5
     assert forward == pytest.approx(backward, rel=1e-3)
+    assert float(np.array(jacobians(z, p)[1]).ravel()[i]) == pytest.approx((forward + backward) / 2, rel=1e-4)

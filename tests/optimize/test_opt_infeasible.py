@@ -11,7 +11,7 @@ then swims slowly with a small tail beat.
 from __future__ import annotations
 
 import pytest
-from conftest import write_scenario
+from opt_helpers import write_scenario
 
 from symfish.errors import SolverError
 from symfish.optimize import build_problem, build_solver, load_scenario, solve_problem

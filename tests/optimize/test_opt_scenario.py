@@ -6,7 +6,7 @@ import re
 
 import numpy as np
 import pytest
-from conftest import OCP, scenario_text, write_scenario
+from opt_helpers import OCP, scenario_text, write_scenario
 
 from symfish.errors import ScenarioError
 from symfish.optimize import build_problem, load_scenario
@@ -148,8 +148,7 @@ def test_fixed_parameter_is_not_a_variable(tmp_path):
     assert "c1" not in [v.name for v in sc.variables]
 
 
-@pytest.mark.xfail(strict=True, reason="load_scenario drops non-number entries of start.headings_rad silently "
-                   "(tuple(... if isinstance(h, int | float))) instead of reporting start.headings_rad")
-def test_bad_heading_entry_is_named(tmp_path):
-    err = _error(tmp_path, scenario_text(("headings_rad = [0.0, 0.3, -0.3]", 'headings_rad = [0.0, "0.3", -0.3]')))
+@pytest.mark.parametrize("headings", ['[0.0, "0.3", -0.3]', "[0.0, 7.0]", "[]", "0.3"])
+def test_bad_start_headings_are_named(tmp_path, headings):
+    err = _error(tmp_path, scenario_text(("headings_rad = [0.0, 0.3, -0.3]", f"headings_rad = {headings}")))
     assert "start.headings_rad" in _fields(err)

@@ -4,9 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import PAPER, STRAIGHT_M
+from opt_helpers import PAPER, STRAIGHT_M, write_scenario
 
-from symfish.optimize import check_solution, resimulate, solve_multistart, solve_problem, start_points
+from symfish.optimize import (
+    build_problem,
+    check_solution,
+    load_scenario,
+    resimulate,
+    solve_multistart,
+    solve_problem,
+    start_points,
+)
 from symfish.optimize.run import heading_check, run_optimize
 from symfish.optimize.solution import ACTIVE_MARGIN
 
@@ -133,3 +141,13 @@ def test_run_optimize_exports_the_tables(tmp_path):
     assert tables, sorted(p.name for p in tmp_path.iterdir())
     assert (tmp_path / "result.json").is_file()
     assert set(report.heading_checks) == {0.3, -0.3}
+
+
+def test_check_fails_when_the_limits_are_tighter_than_the_optimum_used(problem, optimum, tmp_path):
+    """Negative control: the same gait checked against servos 10 % slower must not pass."""
+    path = write_scenario(tmp_path, "slower", ("speed_scale = 1.0", "speed_scale = 0.9"))
+    slower = build_problem(load_scenario(path))
+    report = check_solution(slower, optimum)
+    assert not report.passed
+    assert max(report.envelope_use) > 1.0
+    assert any("servo limit use" in note for note in report.notes)
