@@ -44,9 +44,12 @@ JSON lines (``bench`` field):
   ``ipopt_equal_or_better`` per peer (IPOPT feasible and, if the peer is
   feasible, ≤ its objective + 1e-6), ``ipopt_faster`` per peer;
 * ``multistart`` — 8 starts through ``solve_multistart`` on the local
-  executor (all cores): ``wall_s``, ``target_s`` = 30, ``solutions``,
-  ``failures``, ``objectives`` (best first), ``spread``,
-  ``relative_spread``, ``best`` values;
+  executor (all cores): ``wall_s``, ``target_s`` = 30, ``returned``
+  (solutions it returned), ``failures``; each returned solution's f and g
+  re-evaluated at its ``z``: ``returned_but_not_feasible`` (non-finite or
+  violated — e.g. IPOPT's ``Invalid_Number_Detected`` comes back as a
+  "solution" with objective 0), then over the verified ones ``objectives``
+  (best first), ``spread``, ``relative_spread``, ``best`` values;
 * ``target`` — ``name``, ``value``, ``limit``, ``met``.
 
 Run from the repository root: ``.venv/bin/python benchmarks/bench_optimize.py``
@@ -226,15 +229,25 @@ def compare(start: int, rows: dict[str, dict]) -> dict:
 
 
 def bench_multistart(problem) -> float:
+    """8 starts on the local executor; every returned solution re-evaluated (f and g) before the spread."""
     t0 = time.perf_counter()
     solutions, failures = solve_multistart(problem, MULTISTART)
     wall = time.perf_counter() - t0
-    obj = [s.objective for s in solutions]
-    spread = (max(obj) - min(obj)) if obj else float("nan")
-    emit(bench="multistart", starts=MULTISTART, wall_s=round(wall, 2), target_s=30.0, solutions=len(solutions),
-         failures=len(failures), failure_messages=[f[:160] for f in failures], objectives=obj, spread=spread,
-         relative_spread=spread / min(obj) if obj else float("nan"),
-         statuses=[s.status for s in solutions], best=solutions[0].values if solutions else None)
+    p = problem.parameters()
+    verified, suspect = [], []
+    for s in solutions:
+        f = float(problem.functions["objective"](s.z, p)[0])
+        g = np.array(problem.functions["constraints"](s.z, p)).ravel()
+        ok = np.isfinite(f) and np.isfinite(g).all() and max_violation(problem, s.z, g) <= FEAS_TOL
+        (verified if ok else suspect).append((f, s))
+    obj = sorted(f for f, _ in verified)
+    spread = (obj[-1] - obj[0]) if obj else float("nan")
+    emit(bench="multistart", starts=MULTISTART, wall_s=round(wall, 2), target_s=30.0, returned=len(solutions),
+         failures=len(failures), failure_messages=[f[:160] for f in failures],
+         returned_but_not_feasible=[{"status": s.status, "reported_objective": s.objective, "objective": f}
+                                    for f, s in suspect],
+         objectives=obj, spread=spread, relative_spread=spread / obj[0] if obj else float("nan"),
+         statuses=[s.status for s in solutions], best=min(verified, key=lambda v: v[0])[1].values if obj else None)
     return wall
 
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from opt_helpers import PAPER, STRAIGHT_M, write_scenario
 
+from symfish.errors import SolverError
 from symfish.optimize import (
     build_problem,
     check_solution,
@@ -151,3 +152,39 @@ def test_check_fails_when_the_limits_are_tighter_than_the_optimum_used(problem, 
     assert not report.passed
     assert max(report.envelope_use) > 1.0
     assert any("servo limit use" in note for note in report.notes)
+
+
+@pytest.fixture(scope="module")
+def diverging_start(problem):
+    """A start where the coarse RK4 rollout itself is non-finite (parts of the box blow up)."""
+    p = problem.parameters()
+    for z in start_points(problem, 64, seed=0):
+        if not np.isfinite(float(problem.functions["objective"](z, p)[0])):
+            return z
+    pytest.skip("no start among 64 makes the rollout diverge")
+
+
+NAN_START = ("solve_problem builds the Solution from IPOPT's returned f and g without checking them: on "
+             "Invalid_Number_Detected (non-finite rollout) CasADi returns f = 0 and g = 0, the margins look "
+             "comfortable, is_feasible() is True, nothing is raised, and solve_multistart ranks this "
+             "objective-0 'optimum' first (run_optimize then takes it as best); NaN margins would also pass "
+             "violations() since NaN < -tol is False")
+
+
+@pytest.mark.xfail(strict=True, reason=NAN_START)
+def test_a_diverging_start_is_a_failure(problem, solver, diverging_start):
+    with pytest.raises(SolverError):
+        solve_problem(problem, diverging_start, solver=solver)
+
+
+@pytest.mark.xfail(strict=True, reason=NAN_START)
+def test_a_diverged_solve_is_not_feasible(problem, solver, diverging_start):
+    sol = solve_problem(problem, diverging_start, solver=solver, raise_on_failure=False)
+    assert not sol.is_feasible(), (sol.status, sol.objective, sol.metrics)
+
+
+def test_diverging_start_is_what_the_xfails_think(problem, solver, diverging_start):
+    """The premise of the two xfails above, asserted directly (passes today)."""
+    sol = solve_problem(problem, diverging_start, solver=solver, raise_on_failure=False)
+    assert sol.status == "Invalid_Number_Detected" and not sol.success
+    assert not np.isfinite(sol.metrics["path_length"])
