@@ -55,6 +55,8 @@ from symfish.compile.batch import BatchedFunction
 from symfish.compile.build import build_dynamics
 from symfish.compile.rnea import build_rnea
 from symfish.model import FishModel, load_model, parse_model
+from symfish.reference import dh_fixed_part, link_inertia_matrix, rot_z
+from symfish.reference import pinocchio_chain as reference_chain
 
 __all__ = ["main", "chain_model", "pinocchio_chain", "urdf_text", "adam_inverse_dynamics",
            "trig_floor", "machine_info"]
@@ -121,21 +123,6 @@ def chain_model(n: int) -> FishModel:
 
 # --- the same chain in Pinocchio and as a URDF -------------------------------------------------
 
-def _rz(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _rx(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def _inertia(link) -> np.ndarray:
-    ixx, iyy, izz, ixy, ixz, iyz = link.inertia_kg_m2
-    return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-
-
 def _placements(model: FishModel) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
     """Per DH joint: its placement in the parent joint frame (R, p) and the fixed part F (R, p).
 
@@ -144,30 +131,15 @@ def _placements(model: FishModel) -> list[tuple[np.ndarray, np.ndarray, np.ndarr
     """
     out, prev_R, prev_p = [], np.eye(3), np.zeros(3)
     for j in model.joints:
-        R, p = prev_R @ _rz(j.theta_offset_rad), prev_p
-        prev_R, prev_p = _rx(j.alpha_rad), np.array([j.a_m, 0.0, j.d_m])
+        R, p = prev_R @ rot_z(j.theta_offset_rad), prev_p
+        prev_R, prev_p = dh_fixed_part(j)
         out.append((R, p, prev_R, prev_p))
     return out
 
 
 def pinocchio_chain(model: FishModel):
-    """The rigid planar chain in Pinocchio: root joints PX, PY, RZ, then RZ joints."""
-    import pinocchio as pin
-
-    pm = pin.Model()
-    pm.gravity.linear = np.array([0.0, 0.0, -model.water.gravity_m_s2])
-    parent = 0
-    for k, jm in enumerate([pin.JointModelPX(), pin.JointModelPY(), pin.JointModelRZ()]):
-        parent = pm.addJoint(parent, jm, pin.SE3.Identity(), f"root{k}")
-
-    def inertia(link) -> pin.Inertia:
-        return pin.Inertia(link.mass_kg, np.array(link.com_m), _inertia(link))
-
-    pm.appendBodyToJoint(parent, inertia(model.links[0]), pin.SE3.Identity())
-    for i, (R, p, FR, Fp) in enumerate(_placements(model)):
-        parent = pm.addJoint(parent, pin.JointModelRZ(), pin.SE3(R, p), model.joints[i].name)
-        pm.appendBodyToJoint(parent, inertia(model.links[i + 1]), pin.SE3(FR, Fp))
-    return pm
+    """The rigid chain in Pinocchio (the tests' reference: :mod:`symfish.reference`)."""
+    return reference_chain(model)
 
 
 def _rpy(R: np.ndarray) -> str:
@@ -183,7 +155,7 @@ def _xyz(p) -> str:
 
 
 def _urdf_link(name: str, link, R: np.ndarray, p: np.ndarray) -> str:
-    I = _inertia(link)
+    I = link_inertia_matrix(link)
     com = p + R @ np.array(link.com_m)
     entries = (("xx", 0, 0), ("xy", 0, 1), ("xz", 0, 2), ("yy", 1, 1), ("yz", 1, 2), ("zz", 2, 2))
     moments = " ".join(f'i{k}="{float(I[r, c]):.17g}"' for k, r, c in entries)
