@@ -111,6 +111,7 @@ def test_multistart_sorted_and_feasible(problem, optimum, local_multistart):
     objectives = [s.objective for s in solutions]
     assert objectives == sorted(objectives)
     assert all(s.is_feasible() for s in solutions)
+    assert all(s.metrics["path_length"] >= STRAIGHT_M for s in solutions)  # real swims only (NaN fails)
     # start 0 is the scenario's initial guess: the same optimum as the single solve
     assert min(objectives) <= optimum.objective + 1e-9
     first = start_points(problem, 2, problem.scenario.seed)[0]
