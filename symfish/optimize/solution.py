@@ -70,12 +70,13 @@ class Solution:
         return [m for m in self.margins if m.active]
 
     def violations(self, tol: float = 1e-6) -> dict[str, float]:
-        """Each violated group and by how much (fraction of its limit)."""
-        return {m.name: -m.margin for m in self.margins if m.margin < -tol}
+        """Each violated group and by how much (fraction of its limit); a non-finite margin counts as inf."""
+        return {m.name: (-m.margin if np.isfinite(m.margin) else np.inf)
+                for m in self.margins if not m.margin >= -tol}
 
     def is_feasible(self, tol: float = 1e-6) -> bool:
-        """True when every constraint holds within ``tol``."""
-        return not self.violations(tol)
+        """True when the objective is finite and every constraint holds within ``tol``."""
+        return bool(np.isfinite(self.objective)) and not self.violations(tol)
 
     def to_dict(self) -> dict:
         """A JSON-able summary."""

@@ -111,14 +111,17 @@ def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad
     wall = time.perf_counter() - t0
     stats = solver.stats()
     z = np.array(res["x"]).ravel()
-    g = np.array(res["g"]).ravel()
+    # Re-evaluate at the returned point: after a non-finite rollout IPOPT stops
+    # (Invalid_Number_Detected) and CasADi hands back f = g = 0, which must not
+    # look like a feasible optimum.
+    g = np.array(problem.functions["constraints"](z, par)).ravel()
     obj = problem.functions["objective"](z, par)
     names = problem.functions["objective"].name_out()
     metrics = {n: float(v) for n, v in zip(names[1:], obj[1:], strict=True)}
     sol = Solution(
         scenario=problem.scenario.name, values=problem.values(z),
         wave_params=tuple(float(w) for w in np.array(problem.functions["wave_params"](z)).ravel()),
-        objective=float(res["f"]), metrics=metrics, status=str(stats["return_status"]),
+        objective=float(obj[0]), metrics=metrics, status=str(stats["return_status"]),
         success=bool(stats["success"]), iterations=int(stats["iter_count"]), wall_s=wall,
         margins=margins(problem, g), start={"heading_rad": float(par[2])}, z=z)
     if raise_on_failure and not sol.is_feasible(1e-5):

@@ -165,27 +165,22 @@ def diverging_start(problem):
     pytest.skip("no start among 64 makes the rollout diverge")
 
 
-NAN_START = ("solve_problem builds the Solution from IPOPT's returned f and g without checking them: on "
-             "Invalid_Number_Detected (non-finite rollout) CasADi returns f = 0 and g = 0, the margins look "
-             "comfortable, is_feasible() is True, nothing is raised, and solve_multistart ranks this "
-             "objective-0 'optimum' first (run_optimize then takes it as best); NaN margins would also pass "
-             "violations() since NaN < -tol is False")
+# Regression: on Invalid_Number_Detected (non-finite rollout) CasADi returns f = g = 0; solve_problem
+# re-evaluates at the returned point, so such a start is a failure, never an objective-0 "optimum".
 
 
-@pytest.mark.xfail(strict=True, reason=NAN_START)
 def test_a_diverging_start_is_a_failure(problem, solver, diverging_start):
     with pytest.raises(SolverError):
         solve_problem(problem, diverging_start, solver=solver)
 
 
-@pytest.mark.xfail(strict=True, reason=NAN_START)
 def test_a_diverged_solve_is_not_feasible(problem, solver, diverging_start):
     sol = solve_problem(problem, diverging_start, solver=solver, raise_on_failure=False)
     assert not sol.is_feasible(), (sol.status, sol.objective, sol.metrics)
 
 
 def test_diverging_start_is_what_the_xfails_think(problem, solver, diverging_start):
-    """The premise of the two xfails above, asserted directly (passes today)."""
+    """The premise of the two tests above: the diverged start really is non-finite."""
     sol = solve_problem(problem, diverging_start, solver=solver, raise_on_failure=False)
     assert sol.status == "Invalid_Number_Detected" and not sol.success
     assert not np.isfinite(sol.metrics["path_length"])
