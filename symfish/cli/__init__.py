@@ -54,6 +54,11 @@ def main(argv: list[str] | None = None) -> int:
     except SymfishError as exc:
         Console(stderr=True).print(f"[bold red]symfish {args.verb}:[/] {exc}", markup=True, highlight=False)
         return 2
+    except OSError as exc:  # a file or folder the user named cannot be read or written
+        where = f" {exc.filename}" if exc.filename else ""
+        Console(stderr=True).print(f"[bold red]symfish {args.verb}:[/] cannot use{where}: "
+                                   f"{exc.strerror or exc}", markup=True, highlight=False)
+        return 2
     except KeyboardInterrupt:
         return 130
 

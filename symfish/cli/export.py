@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 from rich.console import Console
 
+from symfish.cli.args import positive_float, positive_int
 from symfish.cli.gait import CheckedGait, add_gait_arguments, print_check, solve_checked
 from symfish.errors import ExportError, Problem
 from symfish.export import (
@@ -43,7 +44,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                     "rate and write it. Refuses (nothing written) when the servo check fails or "
                     "a setpoint is outside its limits, unless --clip.")
     add_gait_arguments(p, rate_hz=50.0, rate_help="table rate")
-    p.add_argument("--periods", type=int, default=1,
+    p.add_argument("--periods", type=positive_int, default=1,
                    help="periods in the table (the one-period loop repeated; default 1)")
     p.add_argument("--format", choices=("csv", "json", "h"),
                    help="table format (default: from the --out suffix, else csv)")
@@ -52,7 +53,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--clip", action="store_true",
                    help="clip out-of-limit setpoints and export despite a failed servo check "
                         "(prints how many samples changed)")
-    p.add_argument("--gait-rate", type=float, default=GAIT_RATE_HZ, help=argparse.SUPPRESS)
+    p.add_argument("--gait-rate", type=positive_float, default=GAIT_RATE_HZ, help=argparse.SUPPRESS)
     return p
 
 

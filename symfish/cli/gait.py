@@ -14,6 +14,7 @@ from pathlib import Path
 
 from rich.console import Console
 
+from symfish.cli.args import finite_float, positive_float
 from symfish.errors import Problem, WaveError
 from symfish.gait import (
     ENVELOPES,
@@ -42,13 +43,13 @@ def add_wave_arguments(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("body wave (parameters in SI; missing ones take the family defaults)")
     g.add_argument("--wave", default="lh-cubic", metavar="FAMILY",
                    help="wave family, e.g. lh-cubic, lh-quadratic, anguilliform (default lh-cubic)")
-    g.add_argument("--c1", type=float, help="linear envelope coefficient (1)")
-    g.add_argument("--c2", type=float, help="quadratic envelope coefficient (1/m)")
-    g.add_argument("--c3", type=float, help="cubic envelope coefficient (1/m²)")
-    g.add_argument("--k", type=float,
+    g.add_argument("--c1", type=finite_float, help="linear envelope coefficient (1)")
+    g.add_argument("--c2", type=finite_float, help="quadratic envelope coefficient (1/m)")
+    g.add_argument("--c3", type=finite_float, help="cubic envelope coefficient (1/m²)")
+    g.add_argument("--k", type=finite_float,
                    help=f"wave number (rad/m); default 2π/({DEFAULT_WAVELENGTH_L}·L) when the "
                         "family has k")
-    g.add_argument("--f", type=float, help="tail-beat frequency (Hz)")
+    g.add_argument("--f", type=positive_float, help="tail-beat frequency (Hz)")
     g.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                    help="any other family parameter (repeatable), e.g. --param N=3")
 
@@ -88,14 +89,14 @@ def add_gait_arguments(p: argparse.ArgumentParser, rate_hz: float, rate_help: st
     p.add_argument("model", help="model file (TOML) or bundled model name, e.g. paper_fish")
     add_wave_arguments(p)
     g = p.add_argument_group("gait and servo check")
-    g.add_argument("--rate", type=float, default=rate_hz,
+    g.add_argument("--rate", type=positive_float, default=rate_hz,
                    help=f"{rate_help} (Hz, default {rate_hz:g})")
     g.add_argument("--method", choices=METHODS, default="qp",
                    help="qp: fit with joint-angle and speed limits (default); closed-form: "
                         "unconstrained fit")
     g.add_argument("--envelope", choices=ENVELOPES, default="torque-speed",
                    help="servo limit: DC-motor torque–speed line (default) or flat torque limit")
-    g.add_argument("--speed", type=float, default=0.0, metavar="U",
+    g.add_argument("--speed", type=finite_float, default=0.0, metavar="U",
                    help="forward speed of the head's path for the torques (m/s, default 0)")
 
 
@@ -142,7 +143,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         description="Fit the model's chain to a body wave, compute the servo torques and check "
                     "them against the servo limits. Exit status 1 when the servo check fails.")
     add_gait_arguments(p, rate_hz=1000.0, rate_help="gait sample rate")
-    p.add_argument("--periods", type=float, default=1.0, help="tail-beat periods (default 1)")
+    p.add_argument("--periods", type=positive_float, default=1.0, help="tail-beat periods (default 1)")
     p.add_argument("--out", default="gait-output", metavar="DIR",
                    help="folder for the plots (default gait-output)")
     return p

@@ -8,6 +8,7 @@ from pathlib import Path
 from rich.console import Console
 from rich.table import Table
 
+from symfish.cli.args import positive_int
 from symfish.optimize.run import OptimizeReport, run_optimize
 
 __all__ = ["add_parser", "run", "print_report"]
@@ -20,7 +21,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                                    "and plots, and with --export the servo setpoint tables.")
     p.add_argument("scenario", help="scenario file, e.g. ocp/paper_p2p.toml")
     p.add_argument("--out", help="folder for results (default optimize-<scenario>)")
-    p.add_argument("--starts", type=int, help="number of starts (default: the scenario's solver.multistart)")
+    p.add_argument("--starts", type=positive_int, help="number of starts (default: the scenario's solver.multistart)")
     p.add_argument("--scheduler", help="Dask scheduler address tcp://host:port (default: local processes)")
     p.add_argument("--export", action="store_true", help="write CSV/JSON/C-header tables of the optimum")
     p.add_argument("--verbose", action="store_true", help="print IPOPT's iteration log")

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from rich.console import Console
 
+from symfish.cli.args import finite_float, positive_float
 from symfish.cli.swim import add_swim_gait_arguments
 from symfish.swim import format_table, run_p2p
 from symfish.swim.fish import Gait
@@ -44,10 +45,10 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                    help="start of the COM (m, default 0.5,0.0297)")
     p.add_argument("--target", type=point, default=(0.9, 0.3), metavar="X,Y",
                    help="target (m, default 0.9,0.3)")
-    p.add_argument("--heading", type=float, default=0.0, help="initial heading (rad, default 0)")
-    p.add_argument("--max-time", type=float, default=20.0,
+    p.add_argument("--heading", type=finite_float, default=0.0, help="initial heading (rad, default 0)")
+    p.add_argument("--max-time", type=positive_float, default=20.0,
                    help="give up after this long (s, default 20)")
-    p.add_argument("--dt", type=float, default=2e-3, help="integration step (s, default 0.002)")
+    p.add_argument("--dt", type=positive_float, default=2e-3, help="integration step (s, default 0.002)")
     p.add_argument("--method", choices=("chord", "chain"), default="chord",
                    help="wave → joints fit: chord (fast, default) or chain (the gait stage's fit)")
     p.add_argument("--out", default="p2p-output", metavar="DIR",

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 from rich.console import Console
 
+from symfish.cli.args import positive_float, positive_int
 from symfish.cli.swim import add_swim_gait_arguments
 from symfish.errors import Problem, SimulationError
 from symfish.executor import LocalExecutor
@@ -55,13 +56,13 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--wave", default=d.family, metavar="FAMILY",
                    help=f"wave family (default {d.family}, c1 = 0.002, c2 = 0.00835)")
     add_swim_gait_arguments(p, frequency=False)
-    p.add_argument("--duration", type=float, default=d.duration_s,
+    p.add_argument("--duration", type=positive_float, default=d.duration_s,
                    help=f"each swim (s, default {d.duration_s:g})")
-    p.add_argument("--measure", type=float, default=d.measure_s,
+    p.add_argument("--measure", type=positive_float, default=d.measure_s,
                    help=f"speed measured over the last MEASURE s (default {d.measure_s:g})")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="run on this Dask distributed scheduler (default: local cores)")
-    p.add_argument("--workers", type=int, help="local worker processes (default: all cores)")
+    p.add_argument("--workers", type=positive_int, help="local worker processes (default: all cores)")
     p.add_argument("--out", default="sweep-output", metavar="DIR",
                    help="folder for ore.csv, ore_map.png, ore_lines.png (default sweep-output)")
     return p

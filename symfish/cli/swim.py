@@ -13,6 +13,7 @@ from pathlib import Path
 from rich.console import Console
 from rich.table import Table
 
+from symfish.cli.args import positive_float
 from symfish.swim import SwimMetrics, run_swim
 from symfish.swim.system import MODES
 
@@ -32,8 +33,8 @@ def amplitude(text: str) -> float | None:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number or 'none'") from None
-    if not value > 0:
-        raise argparse.ArgumentTypeError(f"{text!r}: a tail amplitude must be > 0 body lengths")
+    if not 0 < value <= 0.5:
+        raise argparse.ArgumentTypeError(f"{text!r}: a tail amplitude must be in (0, 0.5] body lengths")
     return value
 
 
@@ -41,8 +42,8 @@ def add_swim_gait_arguments(p: argparse.ArgumentParser, frequency: bool = True) 
     """--model, --f, --wavelength, --amplitude (the gait every swim study shares)."""
     p.add_argument("--model", default="paper_fish", help="model file or bundled name")
     if frequency:
-        p.add_argument("--f", type=float, default=1.1, help="tail-beat frequency (Hz, default 1.1)")
-        p.add_argument("--wavelength", type=float, default=0.95, metavar="LAMBDA",
+        p.add_argument("--f", type=positive_float, default=1.1, help="tail-beat frequency (Hz, default 1.1)")
+        p.add_argument("--wavelength", type=positive_float, default=0.95, metavar="LAMBDA",
                        help="propulsive wavelength (body lengths, k = 2π/(λL); default 0.95)")
     p.add_argument("--amplitude", type=amplitude, default=0.1, metavar="A",
                    help="tail amplitude (body lengths, the envelope scaled to it; default 0.1); "
@@ -56,11 +57,11 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--wave", default="lh-quadratic", metavar="FAMILY",
                    help="wave family (default lh-quadratic)")
     add_swim_gait_arguments(p)
-    p.add_argument("--duration", type=float, default=20.0, help="swim length (s, default 20)")
+    p.add_argument("--duration", type=positive_float, default=20.0, help="swim length (s, default 20)")
     p.add_argument("--mode", choices=MODES, default="torque",
                    help="torque: servo-driven with torque/speed saturation (default); "
                         "prescribed: joints follow the wave exactly")
-    p.add_argument("--dt", type=float, default=1e-3, help="integration step (s, default 0.001)")
+    p.add_argument("--dt", type=positive_float, default=1e-3, help="integration step (s, default 0.001)")
     p.add_argument("--out", default="swim-output", metavar="DIR",
                    help="folder for swim.csv, swim_metrics.csv, swim.png (default swim-output)")
     return p

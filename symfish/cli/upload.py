@@ -6,9 +6,12 @@ import argparse
 
 from rich.console import Console
 
+from symfish.cli.args import nonnegative_int, positive_float
+from symfish.errors import ExportError, Problem
 from symfish.export import read_table
+from symfish.model import FishModel, bundled_models, load_model
 
-__all__ = ["add_parser", "run"]
+__all__ = ["add_parser", "run", "check_against_model"]
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -17,10 +20,12 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                                    "the serial link (COBS frames, CRC-16, acknowledged chunks).")
     p.add_argument("table", help="table file written by `symfish export` (.csv or .json)")
     p.add_argument("--port", required=True, help="serial port, e.g. /dev/ttyACM0")
+    p.add_argument("--model", help="model file or bundled name whose servo limits the table must respect "
+                                   "(default: the model named in the table, when it is bundled)")
     p.add_argument("--dry-run", action="store_true", help="check and plan the upload, send nothing")
     p.add_argument("--start", action="store_true", help="start playing after the commit")
-    p.add_argument("--timeout", type=float, default=0.3, help="reply timeout per frame (s)")
-    p.add_argument("--retries", type=int, default=3, help="retransmissions per frame")
+    p.add_argument("--timeout", type=positive_float, default=0.3, help="reply timeout per frame (s)")
+    p.add_argument("--retries", type=nonnegative_int, default=3, help="retransmissions per frame")
     return p
 
 
@@ -28,6 +33,8 @@ def run(args: argparse.Namespace) -> int:
     from symfish.link.upload import upload_table
 
     table = read_table(args.table)
+    model = _model_for(table, args.model)
+    check_against_model(table, model)
     table.check_limits()  # the host refuses a bad table before anything is sent
     report = upload_table(args.port, table, dry_run=args.dry_run, start=args.start,
                           timeout_s=args.timeout, retries=args.retries)
@@ -36,3 +43,36 @@ def run(args: argparse.Namespace) -> int:
                     f"({report.line_s:.3f} s on the wire at 115200 baud), table CRC 0x{report.crc16:04x}, "
                     f"{report.retransmissions} retransmissions")
     return 0
+
+
+def _model_for(table, name: str | None) -> FishModel | None:
+    """The model to check against: ``--model``, else the bundled model the table names (same hash)."""
+    if name:
+        return load_model(name)
+    meta = table.metadata.get("model") or {}
+    if meta.get("name") in bundled_models():
+        model = load_model(meta["name"])
+        if model.sha256 == meta.get("sha256"):
+            return model
+    return None
+
+
+def check_against_model(table, model: FishModel | None) -> None:
+    """Refuse a table whose own limits are implausible or wider than the model's servos allow."""
+    problems = []
+    for j, name in enumerate(table.joint_names):
+        lo, hi, mid = table.min_us[j], table.max_us[j], table.neutral_us[j]
+        if not 400 <= lo < mid < hi <= 2600:
+            problems.append(Problem(f"joint {name} limits", (lo, mid, hi), "400 <= min < neutral < max <= 2600 µs"))
+    if model is not None:
+        names = tuple(jt.name for jt in model.joints)
+        if tuple(table.joint_names) != names:
+            problems.append(Problem("joints", table.joint_names, f"the model's joints {names}"))
+        else:
+            for j, joint in enumerate(model.joints):
+                cal = joint.calibration
+                if table.min_us[j] < cal.min_us or table.max_us[j] > cal.max_us:
+                    problems.append(Problem(f"joint {joint.name} limits", (table.min_us[j], table.max_us[j]),
+                                            f"within the model's [{cal.min_us}, {cal.max_us}] µs"))
+    if problems:
+        raise ExportError("the table's servo limits are not safe to upload; nothing sent", problems)

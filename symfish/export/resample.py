@@ -48,8 +48,12 @@ def _samples_per_period(period_s: float, rate_hz: float, stretch: bool) -> int:
             Problem("rate_hz", rate_hz, "finite and > 0 Hz"),
         ])
     exact = period_s * rate_hz
-    n = max(int(round(exact)), 1)
-    if not stretch and abs(exact - n) > 1e-6 * max(exact, 1.0):
+    whole = abs(exact - round(exact)) <= 1e-6 * max(exact, 1.0)
+    # Stretch by rounding *up*: the loop then plays slightly slower than the
+    # checked gait, never faster, so its joint speeds and torques stay within
+    # what the servo check passed.
+    n = max(int(round(exact)) if whole else math.ceil(exact), 1)
+    if not stretch and not whole:
         raise ExportError(
             f"one period of {period_s:.6g} s is {exact:.6g} samples at {rate_hz:g} Hz, "
             "not a whole number, so the loop cannot close",
@@ -100,10 +104,11 @@ def resample_periodic(
     :data:`CLOSE_TOL_RAD`) or stop short of it. Returns n = period_s · rate_hz
     samples at phases ``t[0] + k / rate_hz``, k = 0 … n-1, so the last sample
     does not duplicate the first. When period_s · rate_hz is not an integer
-    it is refused, unless ``stretch=True``: then n = round(period_s · rate_hz)
-    samples cover the period and the loop plays at period n / rate_hz
-    (reported in :attr:`PeriodicSamples.period_s`; e.g. 1.1 Hz at 50 Hz plays
-    45 samples, 1.111 Hz).
+    it is refused, unless ``stretch=True``: then n = ceil(period_s · rate_hz)
+    samples cover the period and the loop plays at period n / rate_hz — never
+    faster than the gait that was checked (reported in
+    :attr:`PeriodicSamples.period_s`; e.g. 1.1 Hz at 50 Hz plays 46 samples,
+    1.087 Hz).
     """
     tt = np.asarray(t, dtype=float)
     y = np.asarray(angles, dtype=float)

@@ -96,6 +96,8 @@ def run_optimize(scenario_path: str | Path, out_dir: str | Path, *, starts: int 
     from symfish.executor import get_executor
 
     sc = load_scenario(scenario_path)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)  # an unusable folder fails now, not after the solve
     problem = build_problem(sc)
     build_solver(problem, verbose)
     executor = get_executor(scheduler) if scheduler else None
@@ -107,8 +109,6 @@ def run_optimize(scenario_path: str | Path, out_dir: str | Path, *, starts: int 
     check = check_solution(problem, best)
     headings = {h: heading_check(problem, best, h) for h in sc.start_headings_rad[1:]}
     base, before = baseline_path(problem) if sc.kind == "point-to-point" else (None, np.zeros((1, 2)))
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     report = OptimizeReport(problem, best, solutions, failures, check, headings, base)
     files = _plots(report, out, before)
     doc = {"best": best.to_dict(), "check": check.__dict__, "baseline_path_m": base,
@@ -148,14 +148,22 @@ def _export(problem: Problem, best: Solution, check: CheckReport, out: Path) -> 
     if not check.passed:
         raise SolverError(f"{sc.name}: the optimum fails its re-simulation check; nothing exported: "
                           + "; ".join(check.notes))
-    period = 1.0 / best.values.get("f", sc.fixed.get("f", 1.0))
-    t = np.linspace(0.0, period, 1001)
-    q, _, _ = wave_joint_motion(sc.model, sc.wave).map(len(t))(t[None, :], np.tile(best.wave_params, (len(t), 1)).T)
+    f = best.values.get("f", sc.fixed.get("f"))
+    if f is None:
+        raise SolverError(f"{sc.name}: wave {sc.wave!r} has no tail-beat frequency f; a table must loop")
+    period = 1.0 / f
+    t = np.linspace(0.0, 2 * period, 2001)
+    motion = wave_joint_motion(sc.model, sc.wave).map(len(t))
+    q = np.array(motion(t[None, :], np.tile(best.wave_params, (len(t), 1)).T)[0]).T
+    if not np.allclose(q[:1001], q[1000:], atol=1e-6):
+        raise SolverError(f"{sc.name}: the {sc.wave} gait is not periodic in 1/f = {period:.4g} s, "
+                          "so it cannot loop as a setpoint table; nothing exported")
+    t, q = t[:1001], q[:1001]
     meta = {"wave": {"family": sc.wave, "parameters": dict(zip(_param_names(sc.wave), best.wave_params,
                                                                 strict=True))},
             "scenario": sc.name, "servo_check": f"free-swimming re-simulation, peak envelope use "
                                                  f"{max(check.envelope_use):.3f}"}
-    table, _ = table_from_angles(sc.model, t, np.array(q).T, period, 50.0, metadata=meta)
+    table, _ = table_from_angles(sc.model, t, q, period, 50.0, metadata=meta)
     return write_tables(table, out, f"{sc.name}_table")
 
 

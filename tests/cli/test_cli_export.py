@@ -25,18 +25,18 @@ def test_csv_table_has_units_header_and_one_stretched_period(tmp_path, capsys):
     rc, path = _export(tmp_path, "gait.csv")
     assert rc == 0
     out = capsys.readouterr().out
-    assert "played as 45 samples, i.e. at 1.11111 Hz instead of 1.1 Hz" in out
+    assert "played as 46 samples, i.e. at 1.08696 Hz instead of 1.1 Hz" in out
     lines = path.read_text().splitlines()
     assert lines[0] == "# symfish setpoint table"
-    assert "# wave: lh-cubic" in lines and "# rate_hz: 50.0" in lines and "# samples: 45" in lines
+    assert "# wave: lh-cubic" in lines and "# rate_hz: 50.0" in lines and "# samples: 46" in lines
     assert any(line.startswith("# units: t_s = time (s)") for line in lines)
     header = next(line for line in lines if not line.startswith("#"))
     assert header == "t_s,body_yaw_us,tail_yaw_us,body_yaw_rad,tail_yaw_rad"
     table = read_table(path)
-    assert table.length == 45 and table.rate_hz == 50.0
+    assert table.length == 46 and table.rate_hz == 50.0
     wave = table.metadata["wave"]
     assert wave["family"] == "lh-cubic" and wave["parameters"]["c3"] == 0.346
-    assert table.metadata["gait"]["played_f_hz"] == pytest.approx(50 / 45)
+    assert table.metadata["gait"]["played_f_hz"] == pytest.approx(50 / 46)
 
 
 def test_whole_period_is_not_stretched_and_periods_repeat(tmp_path, capsys):
@@ -53,7 +53,7 @@ def test_c_header_defines_and_compiles(tmp_path):
     rc, path = _export(tmp_path, "table.h", "--format", "h")
     assert rc == 0
     text = path.read_text()
-    for line in ("#define SYMFISH_TABLE_JOINTS 2", "#define SYMFISH_TABLE_LENGTH 45",
+    for line in ("#define SYMFISH_TABLE_JOINTS 2", "#define SYMFISH_TABLE_LENGTH 46",
                  "#define SYMFISH_TABLE_RATE_HZ 50"):
         assert line in text
     assert "PROGMEM = {" in text and "#define SYMFISH_TABLE_CRC16 0x" in text

@@ -25,3 +25,38 @@ def test_missing_port_is_a_link_error(tmp_path, capsys):
     path = _table_file(tmp_path)
     assert main(["upload", str(path), "--port", "/dev/does-not-exist", "--timeout", "0.05"]) == 2
     assert "/dev/does-not-exist" in capsys.readouterr().err
+
+
+def test_table_wider_than_the_model_is_refused(tmp_path, capsys):
+    """Limits in the file are not trusted: the model's calibration bounds them."""
+    import dataclasses
+
+    from symfish.cli.upload import check_against_model
+    from symfish.errors import ExportError
+
+    model = load_model("paper_fish")
+    table = build_table(model, np.zeros((10, 2)), 50.0)
+    wide = dataclasses.replace(table, min_us=(100, 900), max_us=(3000, 2100))
+    import pytest
+
+    with pytest.raises(ExportError, match="not safe to upload") as info:
+        check_against_model(wide, model)
+    assert "body_yaw" in str(info.value)
+    looser = dataclasses.replace(table, min_us=(800, 900))
+    with pytest.raises(ExportError, match=r"within the model's \[900, 2100\]"):
+        check_against_model(looser, model)
+    check_against_model(table, model)  # the table as exported passes
+
+
+def test_unwritable_output_is_exit_2_not_a_traceback(capsys):
+    assert main(["derive", "paper_fish", "--codegen", "/proc/no/such/dir"]) == 2
+    assert "cannot use" in capsys.readouterr().err
+
+
+def test_nan_option_is_rejected_by_the_parser(capsys):
+    import pytest
+
+    with pytest.raises(SystemExit) as info:
+        main(["swim", "--dt", "nan"])
+    assert info.value.code == 2
+    assert "not a finite number" in capsys.readouterr().err

@@ -53,9 +53,9 @@ def test_non_integer_samples_per_period_refused_unless_stretched() -> None:
     with pytest.raises(ExportError, match="not a whole number"):
         resample_periodic(t, y, period, 50.0)
     out = resample_periodic(t, y, period, 50.0, stretch=True)
-    assert out.angles_rad.shape == (45,)
-    assert out.period_s == pytest.approx(0.9)
-    np.testing.assert_allclose(out.angles_rad, np.sin(2 * np.pi * np.arange(45) / 45), atol=1e-6)
+    assert out.angles_rad.shape == (46,)  # rounded up: never played faster
+    assert out.period_s == pytest.approx(0.92)
+    np.testing.assert_allclose(out.angles_rad, np.sin(2 * np.pi * np.arange(46) / 46), atol=1e-6)
 
 
 def test_non_periodic_input_refused() -> None:
@@ -77,3 +77,12 @@ def test_non_periodic_input_refused() -> None:
 def test_bad_input_refused(t: np.ndarray, y: np.ndarray, period: float) -> None:
     with pytest.raises(ExportError):
         resample_periodic(t, y, period, 10.0)
+
+
+def test_stretched_loop_is_never_faster_than_the_gait() -> None:
+    """Rounding the sample count up keeps every played frequency ≤ the checked one."""
+    for f in (0.7, 1.1, 1.3, 1.9, 2.3):
+        period = 1 / f
+        t = np.linspace(0.0, period, 401)
+        out = resample_periodic(t, np.sin(2 * np.pi * f * t), period, 50.0, stretch=True)
+        assert out.period_s >= period - 1e-12
