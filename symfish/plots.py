@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -11,18 +12,20 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from symfish.atomic import atomic_write_bytes  # noqa: E402
 from symfish.compile.functions import Dynamics  # noqa: E402
 
 __all__ = ["plot_poses", "save"]
 
 
 def save(fig: plt.Figure, path: str | Path) -> Path:
-    """Save a figure as PNG (creating the folder) and close it."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120, bbox_inches="tight", metadata={"Software": None})
-    plt.close(fig)
-    return path
+    """Save a figure as PNG (creating the folder, atomically) and close it."""
+    buffer = io.BytesIO()
+    try:
+        fig.savefig(buffer, dpi=120, bbox_inches="tight", metadata={"Software": None}, format="png")
+    finally:
+        plt.close(fig)
+    return atomic_write_bytes(path, buffer.getvalue())  # an old plot is never left half-written
 
 
 def plot_poses(dyn: Dynamics, nose_m: float, poses: Sequence[np.ndarray], path: str | Path,

@@ -49,7 +49,7 @@ def add_wave_arguments(p: argparse.ArgumentParser) -> None:
     g.add_argument("--k", type=finite_float,
                    help=f"wave number (rad/m); default 2π/({DEFAULT_WAVELENGTH_L}·L) when the "
                         "family has k")
-    g.add_argument("--f", type=positive_float, help="tail-beat frequency (Hz)")
+    g.add_argument("--f", type=finite_float, help="tail-beat frequency (Hz)")
     g.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                    help="any other family parameter (repeatable), e.g. --param N=3")
 

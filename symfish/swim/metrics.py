@@ -90,8 +90,17 @@ def mean_speed(t: Sequence[float] | np.ndarray, xy: Sequence[Sequence[float]] | 
     return straight_distance(a[i], a[-1]) / (ta[-1] - ta[i])
 
 
+def _finite(**values: float) -> None:
+    bad = [Problem(k, v, "a finite number") for k, v in values.items() if not np.isfinite(v)]
+    if bad:
+        raise SimulationError("metric inputs must be finite", bad)
+
+
 def stride_length(U: float, f: float) -> float:
     """Distance per tail beat U/f (m)."""
+    _finite(U=U, f=f)
+    if not f > 0:
+        raise SimulationError("stride length needs f > 0", [Problem("f", f, "> 0 (Hz)")])
     return U / f
 
 
@@ -110,6 +119,7 @@ def tail_excursion(tip_xy: np.ndarray, ref_xy: np.ndarray) -> float:
 
 def strouhal(f: float, A: float, U: float) -> float:
     """St = f A / U (1): f (Hz), A peak-to-peak tail excursion (m), U (m/s)."""
+    _finite(f=f, A=A, U=U)
     if not U > 0:
         raise SimulationError("Strouhal number needs U > 0", [Problem("U", U, "> 0 (m/s)")])
     return f * A / U
@@ -117,6 +127,7 @@ def strouhal(f: float, A: float, U: float) -> float:
 
 def cost_of_transport(energy_J: float, mass_kg: float, distance_m: float) -> float:
     """Dimensionless cost of transport E/(m g d)."""
+    _finite(energy_J=energy_J, mass_kg=mass_kg, distance_m=distance_m)
     if not (mass_kg > 0 and distance_m > 0):
         raise SimulationError("cost of transport needs positive mass and distance")
     return energy_J / (mass_kg * G * distance_m)
@@ -154,6 +165,9 @@ def froude_efficiency(t: np.ndarray, tip_xy: np.ndarray, tail_axis: np.ndarray,
 
 def lighthill_efficiency(U: float, f: float, wavelength_m: float) -> float:
     """Small-amplitude estimate ``(1 + U/c)/2`` with wave speed ``c = f λ`` (m/s)."""
+    _finite(U=U, f=f, wavelength_m=wavelength_m)
+    if not (f > 0 and wavelength_m > 0):
+        raise SimulationError("the wave speed f·λ must be > 0", [Problem("f·λ", f * wavelength_m, "> 0 (m/s)")])
     return 0.5 * (1.0 + U / (f * wavelength_m))
 
 

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import csv
+import io
 from pathlib import Path
 
 import numpy as np
 
+from symfish.atomic import atomic_write_text
+from symfish.plots import save
 from symfish.swim.ore import ORESweep
 
 __all__ = ["write_sweep", "PAPER_PEAK"]
@@ -18,12 +21,13 @@ PAPER_PEAK = {"speed_m_s": 0.1735, "f_hz": 1.1, "wavelength": 1.45}
 def write_sweep(sweep: ORESweep, out_dir: Path) -> None:
     """Write ``ore.csv`` (f, λ, U rows), ``ore_map.png`` and ``ore_lines.png`` (U vs f, vs λ)."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    with open(out_dir / "ore.csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["f_hz", "wavelength_L", "speed_m_s"])
-        for i, lam in enumerate(sweep.wavelength_L):
-            for j, f in enumerate(sweep.f_hz):
-                w.writerow([f"{f:.6g}", f"{lam:.6g}", f"{sweep.speed[i, j]:.6g}"])
+    fh = io.StringIO(newline="")
+    w = csv.writer(fh)
+    w.writerow(["f_hz", "wavelength_L", "speed_m_s"])
+    for i, lam in enumerate(sweep.wavelength_L):
+        for j, f in enumerate(sweep.f_hz):
+            w.writerow([f"{f:.6g}", f"{lam:.6g}", f"{sweep.speed[i, j]:.6g}"])
+    atomic_write_text(out_dir / "ore.csv", fh.getvalue())
     import matplotlib
 
     matplotlib.use("Agg")
@@ -38,8 +42,7 @@ def write_sweep(sweep: ORESweep, out_dir: Path) -> None:
            title=f"Operating region: {sweep.spec.family}")
     ax.legend(loc="lower right", fontsize=8)
     fig.tight_layout()
-    fig.savefig(out_dir / "ore_map.png", dpi=120)
-    plt.close(fig)
+    save(fig, out_dir / "ore_map.png")
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
     n_lam = len(sweep.wavelength_L)
@@ -58,5 +61,4 @@ def write_sweep(sweep: ORESweep, out_dir: Path) -> None:
     a2.set(xlabel="λ (body lengths)", ylabel="speed (cm/s)", title="speed vs wavelength")
     a2.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out_dir / "ore_lines.png", dpi=120)
-    plt.close(fig)
+    save(fig, out_dir / "ore_lines.png")

@@ -22,12 +22,15 @@ controller driving the *oscillating sine* (a standing, non-undulatory wave) —
 from __future__ import annotations
 
 import csv
+import io
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
+from symfish.atomic import atomic_write_text
+from symfish.plots import save
 from symfish.swim import metrics as M
 from symfish.swim.control import HeadingController
 from symfish.swim.fish import Gait, build_fish, gait_params
@@ -162,11 +165,12 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
 def write_p2p(study: P2PStudy, out_dir: Path) -> None:
     """``p2p.csv`` (one row per family) and ``p2p.png`` (all trajectories on one figure)."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    with open(out_dir / "p2p.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(P2PRow.__dataclass_fields__))
-        w.writeheader()
-        for r in study.rows:
-            w.writerow(asdict(r))
+    fh = io.StringIO(newline="")
+    w = csv.DictWriter(fh, fieldnames=list(P2PRow.__dataclass_fields__))
+    w.writeheader()
+    for r in study.rows:
+        w.writerow(asdict(r))
+    atomic_write_text(out_dir / "p2p.csv", fh.getvalue())
     import matplotlib
 
     matplotlib.use("Agg")
@@ -183,8 +187,7 @@ def write_p2p(study: P2PStudy, out_dir: Path) -> None:
            aspect="equal")
     ax.legend(fontsize=7, loc="upper left")
     fig.tight_layout()
-    fig.savefig(out_dir / "p2p.png", dpi=120)
-    plt.close(fig)
+    save(fig, out_dir / "p2p.png")
 
 
 def format_table(study: P2PStudy) -> str:

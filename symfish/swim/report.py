@@ -9,11 +9,14 @@ and optionally writes ``swim.csv`` (the sampled state) and ``swim.png``
 from __future__ import annotations
 
 import csv
+import io
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
+from symfish.atomic import atomic_write_text
+from symfish.plots import save
 from symfish.swim import metrics as M
 from symfish.swim.fish import Gait, build_fish, gait_params
 from symfish.swim.simulate import SwimResult, simulate
@@ -112,13 +115,15 @@ def write_swim(rep: SwimReport, out_dir: Path) -> None:
             + [f"tau{i + 1}_N_m" for i in range(nj)] + ["servo_power_W", "com_x_m", "com_y_m",
                                                          "tip_x_m", "tip_y_m"])
     data = np.column_stack([r.t, r.q, r.tau, r.servo_power, r.com, r.tip])
-    with open(out_dir / "swim.csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(head)
-        w.writerows([[f"{v:.9g}" for v in row] for row in data])
-    with open(out_dir / "swim_metrics.csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerows(asdict(rep.metrics).items())
+    fh = io.StringIO(newline="")
+    w = csv.writer(fh)
+    w.writerow(head)
+    w.writerows([[f"{v:.9g}" for v in row] for row in data])
+    atomic_write_text(out_dir / "swim.csv", fh.getvalue())
+    fh = io.StringIO(newline="")
+    w = csv.writer(fh)
+    w.writerows(asdict(rep.metrics).items())
+    atomic_write_text(out_dir / "swim_metrics.csv", fh.getvalue())
     import matplotlib
 
     matplotlib.use("Agg")
@@ -137,5 +142,4 @@ def write_swim(rep: SwimReport, out_dir: Path) -> None:
     a3.set(xlabel="t (s)", ylabel="head speed (m/s)",
            title=f"U = {rep.metrics.mean_speed_m_s:.3f} m/s, St = {rep.metrics.strouhal:.2f}")
     fig.tight_layout()
-    fig.savefig(out_dir / "swim.png", dpi=110)
-    plt.close(fig)
+    save(fig, out_dir / "swim.png")

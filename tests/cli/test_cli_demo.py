@@ -39,7 +39,7 @@ def test_demo_writes_every_stage(quick_demo):
     assert rc == 0, text
     for name in FILES:
         assert (out / name).stat().st_size > 0, name
-    assert "#define SYMFISH_TABLE_LENGTH 45" in (out / "paper_fish-lh-cubic.h").read_text()
+    assert "#define SYMFISH_TABLE_LENGTH 46" in (out / "paper_fish-lh-cubic.h").read_text()
     assert (out / "paper_fish-lh-cubic.csv").read_text().startswith("# symfish setpoint table")
     assert "c3" in (out / "paper_fish-lh-cubic.json").read_text()
 

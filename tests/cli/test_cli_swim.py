@@ -68,7 +68,7 @@ def test_sweep_grid_and_files(tmp_path, capsys):
 @pytest.mark.parametrize(("option", "message"), [
     (["--grid", "50"], "is not NFxNL"),
     (["--f-range", "2:1"], "LO must not exceed HI"),
-    (["--amplitude", "-1"], "must be > 0"),
+    (["--amplitude", "-1"], "a tail amplitude must be in"),
 ])
 def test_sweep_bad_option_is_an_argparse_error(tmp_path, capsys, option, message):
     with pytest.raises(SystemExit) as exc:
