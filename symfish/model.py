@@ -16,13 +16,12 @@ from __future__ import annotations
 
 import hashlib
 import math
-import tomllib
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
 from symfish.errors import ModelError
-from symfish.validate import Reader
+from symfish.validate import Reader, read_toml
 
 __all__ = [
     "Water", "Servo", "Calibration", "Link", "Joint", "FishModel",
@@ -157,14 +156,7 @@ def load_model(source: str | Path) -> FishModel:
     path = Path(source)
     if not path.is_file() and not str(source).endswith(".toml") and "/" not in str(source):
         path = bundled_model_path(str(source))
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise ModelError(f"cannot read model file {str(path)!r}: {exc.strerror}") from None
-    try:
-        data = tomllib.loads(raw.decode("utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise ModelError(f"{path}: not a valid TOML file: {exc}") from None
+    data, raw = read_toml(path, ModelError, "model")
     return parse_model(data, str(path), hashlib.sha256(raw).hexdigest())
 
 

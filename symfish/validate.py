@@ -9,12 +9,14 @@ once at the end with :meth:`Reader.raise_if_any`.
 from __future__ import annotations
 
 import math
+import tomllib
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 from symfish.errors import Problem, SymfishError
 
-__all__ = ["Reader"]
+__all__ = ["Reader", "read_toml"]
 
 
 class Reader:
@@ -156,3 +158,19 @@ def _range_text(lo: float | None, hi: float | None, strict_lo: bool, base: str) 
     lo_s = "-inf" if lo is None else f"{lo:g}"
     hi_s = "inf" if hi is None else f"{hi:g}"
     return f"{base}, in {left}{lo_s}, {hi_s}]"
+
+
+def read_toml(path: Path, error: type[SymfishError], kind: str) -> tuple[dict, bytes]:
+    """Parse a TOML file; ``error`` (naming the file) if it cannot be read or parsed.
+
+    Returns the table and the raw bytes (for hashing). ``kind`` names the file
+    in messages, e.g. ``"model"`` or ``"scenario"``.
+    """
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise error(f"cannot read {kind} file {str(path)!r}: {exc.strerror}") from None
+    try:
+        return tomllib.loads(raw.decode("utf-8")), raw
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise error(f"{path}: not a valid TOML file: {exc}") from None

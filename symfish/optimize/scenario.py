@@ -8,13 +8,12 @@ the solver options. :func:`load_scenario` checks the whole file and raises one
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 from symfish.errors import ModelError, Problem, ScenarioError, WaveError
 from symfish.model import FishModel, load_model
-from symfish.validate import Reader
+from symfish.validate import Reader, read_toml
 
 __all__ = ["Variable", "Scenario", "load_scenario", "KINDS", "OBJECTIVES", "ENVELOPES", "CONTROL_VARIABLES"]
 
@@ -129,12 +128,7 @@ def _point(r: Reader, t: dict, key: str, path: str) -> tuple[float, float]:
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario file."""
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise ScenarioError(f"cannot read scenario file {str(path)!r}: {exc.strerror}") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise ScenarioError(f"{path}: not a valid TOML file: {exc}") from None
+    data, _ = read_toml(path, ScenarioError, "scenario")
     r = Reader(str(path))
     r.unknown_keys(data, {"scenario", "start", "target", "limits", "variables", "discretisation", "solver"}, "")
     s = r.table(data, "scenario", "")
