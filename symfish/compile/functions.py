@@ -39,7 +39,6 @@ import symengine as se
 from symfish.compile import rnea as sv
 from symfish.compile.translate import to_casadi
 from symfish.derive.dynamics import SymbolicDynamics
-from symfish.errors import DerivationError
 
 __all__ = ["Dynamics", "compile_dynamics", "christoffel_ad", "rnea_function", "FUNCTION_NAMES",
            "SYMBOLIC_H_MAX_JOINTS"]
@@ -138,25 +137,10 @@ def christoffel_ad(upper: ca.SX, q: ca.SX, dq: ca.SX) -> tuple[ca.SX, ca.SX]:
     return C, h
 
 
-def _velocity_product(v: ca.SX, M: np.ndarray) -> ca.SX:
-    """``v ×* (M v)`` for a spatial inertia whose linear block is diagonal (N, N·m).
-
-    The linear part enters as the Munk term ``v × (diag(m) v) = (v₂v₃(m₃−m₂), …)``,
-    so a pure translation of a rigid body (m₁ = m₂ = m₃) gives exactly zero, not
-    rounding noise.
-    """
-    w, vl, m = v[:3], v[3:], np.diag(M[3:, 3:])
-    f = ca.DM(ca.sparsify(ca.DM(M))) @ v
-    munk = ca.vertcat(vl[1] * vl[2] * (m[2] - m[1]), vl[2] * vl[0] * (m[0] - m[2]),
-                      vl[0] * vl[1] * (m[1] - m[0]))
-    coupling = ca.DM(ca.sparsify(ca.DM(M[3:, :3]))) @ w  # linear force from ω
-    return ca.vertcat(sv._cross(w, f[:3]) + sv._cross(vl, coupling) + munk, sv._cross(w, f[3:]))
-
-
 def rnea_function(sym: SymbolicDynamics, name: str = "inverse_dynamics") -> ca.Function:
     """``name(q, dq, ddq) → tau`` (N, N·m) by recursive Newton–Euler on ``sym``'s parameters.
 
-    The algorithm of :func:`symfish.compile.rnea.build_rnea` (its helpers), fed
+    The recursion of :func:`symfish.compile.rnea.rnea_tau` (as ``build_rnea``), fed
     from the derivation's :class:`~symfish.derive.params.ChainParameters`
     (symbols replaced by their values) instead of a model file: per link the
     rigid body plus the entrained water as one constant 6×6 spatial inertia,
@@ -186,29 +170,9 @@ def rnea_function(sym: SymbolicDynamics, name: str = "inverse_dynamics") -> ca.F
         M = sv._inertia_at(num(b.com), num(b.inertia).reshape(3, 3), num(b.mass)[0] * np.eye(3))
         M += sv._inertia_at(num(b.centre), np.diag(num(b.added_inertia)),
                             np.diag(num(b.added_mass)))
-        if np.count_nonzero(M[3:, 3:] - np.diag(np.diag(M[3:, 3:]))):
-            raise DerivationError("RNEA needs a diagonal linear inertia block (link frame)")
-        bodies.append((M, ca.SX(ca.DM(num(b.com))), num(b.weight)[0]))
-    v, acc, up, forces = ca.SX.zeros(6), ca.SX.zeros(6), ca.SX([0.0, 0.0, 1.0]), []
-    for k, ((R, p, S), body) in enumerate(zip(joints, bodies, strict=True)):
-        Sk = ca.SX(ca.DM(S))
-        v = sv._to_child(R, p, v) + Sk * dq[k]
-        acc = sv._to_child(R, p, acc) + Sk * ddq[k] + sv._motion_cross(v, Sk * dq[k])
-        up = R.T @ up
-        if body is None:
-            forces.append(ca.SX.zeros(6))
-            continue
-        M, com, weight = body
-        g = -weight * up
-        forces.append(ca.DM(ca.sparsify(ca.DM(M))) @ acc + _velocity_product(v, M)
-                      - ca.vertcat(sv._cross(com, g), g))
-    tau = [None] * nq
-    for k in range(nq - 1, -1, -1):
-        R, p, S = joints[k]
-        tau[k] = ca.dot(ca.SX(ca.DM(S)), forces[k])
-        if k > 0:
-            forces[k - 1] = forces[k - 1] + sv._to_parent(R, p, forces[k])
-    return ca.Function(name, [q, dq, ddq], [ca.vertcat(*tau)], ["q", "dq", "ddq"], ["tau"])
+        bodies.append((M, num(b.com), num(b.weight)[0]))
+    tau = sv.rnea_tau(joints, bodies, dq, ddq)
+    return ca.Function(name, [q, dq, ddq], [tau], ["q", "dq", "ddq"], ["tau"])
 
 
 def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:

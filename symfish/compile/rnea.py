@@ -31,6 +31,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.derive.params import added_mass
+from symfish.errors import DerivationError
 from symfish.model import FishModel
 
 __all__ = ["build_rnea", "spatial_inertia"]
@@ -122,15 +123,66 @@ def _to_parent(R: ca.SX, p: ca.SX, f: ca.SX) -> ca.SX:
     return ca.vertcat(R @ f[:3] + _cross(p, lin), lin)
 
 
-def _link_inertias(model: FishModel, water: bool) -> list[tuple[ca.DM, np.ndarray, float] | None]:
+def _link_inertias(model: FishModel, water: bool) -> list[tuple[np.ndarray, np.ndarray, float] | None]:
     """Per joint: the body it carries (6×6 inertia, COM, weight in N) or None (massless)."""
     g, rho = model.water.gravity_m_s2, model.water.density_kg_m3
-    bodies: list[tuple[ca.DM, np.ndarray, float] | None] = [None] * (model.n_base - 1)
+    bodies: list[tuple[np.ndarray, np.ndarray, float] | None] = [None] * (model.n_base - 1)
     for i, link in enumerate(model.links):
         weight = g * (link.mass_kg - (rho * link.volume_m3 if water else 0.0))
-        M = ca.sparsify(ca.DM(spatial_inertia(model, i, water)))
-        bodies.append((M, np.array(link.com_m), weight))
+        bodies.append((spatial_inertia(model, i, water), np.array(link.com_m), weight))
     return bodies
+
+
+def _velocity_product(v: ca.SX, M: np.ndarray) -> ca.SX:
+    """``v ×* (M v)`` for a spatial inertia whose linear block is diagonal (N, N·m).
+
+    The linear part enters as the Munk term ``v × (diag(m) v) = (v₂v₃(m₃−m₂), …)``,
+    so a pure translation of a rigid body (m₁ = m₂ = m₃) gives exactly zero, not
+    rounding noise.
+    """
+    if np.count_nonzero(M[3:, 3:] - np.diag(np.diag(M[3:, 3:]))):
+        raise DerivationError("RNEA needs a diagonal linear inertia block (link frame)")
+    w, vl, m = v[:3], v[3:], np.diag(M[3:, 3:])
+    f = ca.DM(ca.sparsify(ca.DM(M))) @ v
+    munk = ca.vertcat(vl[1] * vl[2] * (m[2] - m[1]), vl[2] * vl[0] * (m[0] - m[2]),
+                      vl[0] * vl[1] * (m[1] - m[0]))
+    coupling = ca.DM(ca.sparsify(ca.DM(M[3:, :3]))) @ w  # linear force from ω
+    return ca.vertcat(_cross(w, f[:3]) + _cross(vl, coupling) + munk, _cross(w, f[3:]))
+
+
+Joint = tuple[ca.SX, ca.SX, np.ndarray]
+Body = tuple[np.ndarray, np.ndarray, float] | None
+
+
+def rnea_tau(joints: list[Joint], bodies: list[Body], dq: ca.SX, ddq: ca.SX) -> ca.SX:
+    """The recursive Newton–Euler passes: generalised forces τ (N, N·m) of a chain.
+
+    ``joints[k] = (R, p, S)``: rotation and position of joint k's frame in its
+    parent's, and its motion axis (6, angular first); ``bodies[k] = (M, com,
+    weight)``: the 6×6 spatial inertia at the frame origin, the COM (m) where the
+    weight (N, along world −z) acts, or None for a massless joint.
+    """
+    nq = len(joints)
+    v, a, up, forces = ca.SX.zeros(6), ca.SX.zeros(6), ca.SX([0.0, 0.0, 1.0]), []
+    for k, ((R, p, S), body) in enumerate(zip(joints, bodies, strict=True)):
+        axis = ca.SX(ca.DM(S))
+        v = _to_child(R, p, v) + axis * dq[k]
+        a = _to_child(R, p, a) + axis * ddq[k] + _motion_cross(v, axis * dq[k])
+        up = R.T @ up
+        if body is None:
+            forces.append(ca.SX.zeros(6))
+            continue
+        M, com, weight = body
+        gravity = -weight * up
+        forces.append(ca.DM(ca.sparsify(ca.DM(M))) @ a + _velocity_product(v, M)
+                      - ca.vertcat(_cross(ca.SX(ca.DM(com)), gravity), gravity))
+    tau = [None] * nq
+    for k in range(nq - 1, -1, -1):
+        R, p, S = joints[k]
+        tau[k] = ca.dot(ca.SX(ca.DM(S)), forces[k])
+        if k > 0:
+            forces[k - 1] = forces[k - 1] + _to_parent(R, p, forces[k])
+    return ca.vertcat(*tau)
 
 
 def build_rnea(model: FishModel, water: bool = True) -> ca.Function:
@@ -141,26 +193,5 @@ def build_rnea(model: FishModel, water: bool = True) -> ca.Function:
     """
     nq = model.n_q
     q, dq, ddq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq), ca.SX.sym("ddq", nq)
-    joints, bodies = _joints(model, q), _link_inertias(model, water)
-    v, a, up = ca.SX.zeros(6), ca.SX.zeros(6), ca.SX([0.0, 0.0, 1.0])
-    forces = []
-    for k, ((R, p, S), body) in enumerate(zip(joints, bodies, strict=True)):
-        s_dq = ca.SX(ca.DM(S)) * dq[k]
-        v = _to_child(R, p, v) + s_dq
-        a = _to_child(R, p, a) + ca.SX(ca.DM(S)) * ddq[k] + _motion_cross(v, s_dq)
-        up = R.T @ up
-        if body is None:
-            forces.append(ca.SX.zeros(6))
-            continue
-        M, com, weight = body
-        gravity = -weight * up
-        f = M @ a + _force_cross(v, M @ v) - ca.vertcat(_cross(ca.SX(ca.DM(com)), gravity), gravity)
-        forces.append(f)
-    tau = [None] * nq
-    for k in range(nq - 1, -1, -1):
-        R, p, S = joints[k]
-        tau[k] = ca.dot(ca.SX(ca.DM(S)), forces[k])
-        if k > 0:
-            forces[k - 1] = forces[k - 1] + _to_parent(R, p, forces[k])
-    tau_sx = ca.vertcat(*tau)
-    return ca.Function("inverse_dynamics_rnea", [q, dq, ddq], [tau_sx], ["q", "dq", "ddq"], ["tau"])
+    tau = rnea_tau(_joints(model, q), _link_inertias(model, water), dq, ddq)
+    return ca.Function("inverse_dynamics_rnea", [q, dq, ddq], [tau], ["q", "dq", "ddq"], ["tau"])
