@@ -238,10 +238,11 @@ def _link(r: Reader, t: dict, path: str) -> Link:
 
 def _check_inertia(r: Reader, inertia: tuple[float, ...], field: str) -> None:
     ixx, iyy, izz, ixy, ixz, iyz = inertia
-    minors = (ixx, ixx * iyy - ixy**2,
-              ixx * (iyy * izz - iyz**2) - ixy * (ixy * izz - iyz * ixz) + ixz * (ixy * iyz - iyy * ixz))
+    # Products, not ``**``: float ``**`` raises OverflowError on huge values, ``*`` gives inf.
+    minors = (ixx, ixx * iyy - ixy * ixy,
+              ixx * (iyy * izz - iyz * iyz) - ixy * (ixy * izz - iyz * ixz) + ixz * (ixy * iyz - iyy * ixz))
     triangle = ixx + iyy >= izz and iyy + izz >= ixx and izz + ixx >= iyy
-    if any(m <= 0 for m in minors) or not triangle:
+    if not all(math.isfinite(m) and m > 0 for m in minors) or not triangle:
         r.fail(field, list(inertia), "must be positive definite and satisfy the triangle inequality")
 
 

@@ -284,3 +284,13 @@ def test_fuzz_toml_text(paper_fish_text: str, data) -> None:
         path = Path(folder) / "fuzz.toml"
         path.write_text("\n".join(lines) + "\n", encoding="utf-8", errors="surrogatepass")
         _loads_or_model_error(lambda: load_model(path))
+
+
+def test_huge_inertia_is_a_model_error_not_an_overflow(tmp_path) -> None:
+    """Float ``**`` overflows on 1e300; the positive-definiteness check must still report the field."""
+    text = (Path(__file__).resolve().parents[2] / "symfish" / "models" / "paper_fish.toml").read_text()
+    bad = tmp_path / "huge.toml"
+    bad.write_text(text.replace("inertia_kg_m2 = [1.2e-4, 8.0e-4, 8.0e-4, 0.0, 0.0, 0.0]",
+                                "inertia_kg_m2 = [1.2e-4, 8.0e-4, 8.0e-4, 1e300, 0.0, 0.0]", 1))
+    with pytest.raises(ModelError, match=r"links\[0\]\.inertia_kg_m2"):
+        load_model(bad)
