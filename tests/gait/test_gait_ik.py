@@ -9,7 +9,7 @@ import tomllib
 import numpy as np
 import pytest
 from gait_helpers import polyline_angles
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import least_squares
 
@@ -151,6 +151,10 @@ def test_spliced_second_pass_equals_a_full_one(model, big_cubic):
 @given(c1=st.floats(0.0, 0.3), c3=st.floats(0.0, 0.5), wavelength=st.floats(0.3, 1.0),
        f=st.floats(0.3, 2.5))
 def test_any_moderate_wave_gives_a_finite_gait_within_limits(model, c1, c3, wavelength, f):
+    # "Moderate": the midline's peak slope (tail amplitude × k) stays below 1; steeper
+    # midlines are ones the chain cannot reach, which is a GaitError by design.
+    amplitude = c1 * 0.45 + 0.01736 * 0.45**2 + c3 * 0.45**3
+    assume(amplitude * 2 * math.pi / wavelength <= 1.0)
     wave = make_wave("lh-cubic", L=0.45, c1=c1, c2=0.01736, c3=c3, k=2 * math.pi / wavelength, f=f)
     gait = solve_gait(model, wave, rate_hz=100.0)
     chain = planar_chain(model)
