@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from symfish.optimize.problem import KI, MAX_OFFSET_RAD, Problem
+from symfish.optimize.problem import Problem
 from symfish.optimize.solution import CheckReport, Solution
 from symfish.swim.metrics import path_length
 from symfish.swim.simulate import SwimResult, build_integrator, result_from_outputs
@@ -23,21 +23,13 @@ LIMIT_TOL = 0.0    #: envelope use at the fine samples must not exceed 1 (no tol
 PATH_TOL = 0.02    #: relative agreement of the path lengths
 
 
-def _params(problem: Problem, sol: Solution) -> np.ndarray:
-    sc = problem.scenario
-    extra = []
-    if sc.kind == "point-to-point":
-        extra = [*sc.target_m, sol.values.get("gain", sc.fixed.get("gain", 4.0)), KI, MAX_OFFSET_RAD, 1.0]
-    return np.array([*sol.wave_params, *extra])
-
-
 def resimulate(problem: Problem, sol: Solution, dt_s: float = 1e-3,
                duration_s: float | None = None) -> SwimResult:
     """The swim of ``sol`` with the plain simulator at step ``dt_s`` (10 ms samples)."""
-    sc, system = problem.scenario, problem.system
-    p = _params(problem, sol)
-    start = np.array([*sc.start_m, sol.start.get("heading_rad", sc.start_heading_rad), 0.0, 0.0])
-    pose = np.asarray(problem.functions["start_pose"](start)).ravel()
+    system = problem.system
+    par = problem.parameters(sol.start.get("heading_rad"))
+    p = np.asarray(problem.functions["swim_params"](sol.z, par)).ravel()  # the optimiser's own mapping
+    pose = np.asarray(problem.functions["start_pose"](par)).ravel()
     x0 = np.asarray(system.functions["initial"](pose, p)).ravel()
     T = float(sol.metrics["duration"]) if duration_s is None else duration_s
     swim = build_integrator(system, T, dt_s, output_dt_s=dt_s * max(1, round(0.01 / dt_s)), compiled=True)

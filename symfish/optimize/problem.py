@@ -171,7 +171,8 @@ def build_problem(sc: Scenario) -> Problem:
                                     ["f", *metrics]),
            "constraints": ca.Function("constraints", [z, par], [g], ["z", "p"], ["g"]),
            "wave_params": ca.Function("wave_params", [z], [ca.vertcat(*wave)], ["z"], ["wave"]),
-           "start_pose": ca.Function("start_pose", [par], [pose], ["p"], ["pose"])}
+           "start_pose": ca.Function("start_pose", [par], [pose], ["p"], ["pose"]),
+           "swim_params": ca.Function("swim_params", [z, par], [P], ["z", "p"], ["swim_p"])}
     return Problem(sc, system, variables, n_steps, nlp, lbg, ubg, tuple(groups), fns)
 
 

@@ -49,7 +49,7 @@ def baseline_path(problem: Problem, max_s: float = 20.0) -> tuple[float | None, 
     z0 = problem.initial()
     guess = Solution(sc.name, problem.values(z0),
                      tuple(float(w) for w in np.array(problem.functions["wave_params"](z0)).ravel()),
-                     np.nan, {"duration": max_s, "path_length": np.nan}, "initial guess", False, 0, 0.0, ())
+                     np.nan, {"duration": max_s, "path_length": np.nan}, "initial guess", False, 0, 0.0, (), z=z0)
     res = resimulate(problem, guess, 1e-3, duration_s=max_s)
     if sc.target_m is None:
         return None, res.com
