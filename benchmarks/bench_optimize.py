@@ -50,10 +50,13 @@ JSON lines (``bench`` field):
   violated — e.g. IPOPT's ``Invalid_Number_Detected`` comes back as a
   "solution" with objective 0), then over the verified ones ``objectives``
   (best first), ``spread``, ``relative_spread``, ``best`` values;
+* ``budget`` — the 8-start multistart (wall, best verified objective)
+  against each differential-evolution run (wall, objective): which is better
+  for its time (information; the per-start targets are below);
 * ``target`` — ``name``, ``value``, ``limit``, ``met``.
 
 Run from the repository root: ``.venv/bin/python benchmarks/bench_optimize.py``
-(~3–4 min on 2 shared cores).
+(~1 min on 2 shared cores).
 """
 
 from __future__ import annotations
@@ -228,7 +231,16 @@ def compare(start: int, rows: dict[str, dict]) -> dict:
     return line
 
 
-def bench_multistart(problem) -> float:
+def budget(lines: list[dict], ms: dict) -> None:
+    """One 8-start IPOPT multistart against one differential-evolution run: quality for the wall time."""
+    de = [(line["differential_evolution_objective"], line["differential_evolution_wall_s"]) for line in lines]
+    emit(bench="budget", ipopt_multistart_wall_s=ms["wall_s"], ipopt_multistart_best=ms["best_objective"],
+         de_wall_s=[w for _, w in de], de_objectives=[o for o, _ in de],
+         multistart_equal_or_better_than_de=[bool(ms["best_objective"] <= o + OBJ_TOL) for o, _ in de],
+         multistart_faster_than_de=[bool(ms["wall_s"] < w) for _, w in de])
+
+
+def bench_multistart(problem) -> dict:
     """8 starts on the local executor; every returned solution re-evaluated (f and g) before the spread."""
     t0 = time.perf_counter()
     solutions, failures = solve_multistart(problem, MULTISTART)
@@ -248,7 +260,7 @@ def bench_multistart(problem) -> float:
                                     for f, s in suspect],
          objectives=obj, spread=spread, relative_spread=spread / obj[0] if obj else float("nan"),
          statuses=[s.status for s in solutions], best=min(verified, key=lambda v: v[0])[1].values if obj else None)
-    return wall
+    return {"wall_s": wall, "best_objective": obj[0] if obj else float("inf")}
 
 
 def main() -> None:
@@ -276,8 +288,9 @@ def main() -> None:
         rows = {"ipopt": run_ipopt(problem, solver, i, z), "slsqp_fd": run_slsqp(problem, fg, i, z),
                 "differential_evolution": run_de(problem, fg, i, z)}
         lines.append(compare(i, rows))
-    ms_wall = bench_multistart(problem)
-    targets(lines, first_s, ms_wall)
+    ms = bench_multistart(problem)
+    budget(lines, ms)
+    targets(lines, first_s, ms["wall_s"])
 
 
 def targets(lines: list[dict], first_s: float, ms_wall: float) -> None:

@@ -42,12 +42,13 @@ def print_report(console: Console, report: OptimizeReport) -> None:
     for var in report.problem.variables:
         values.add_row(var.name, f"{best.values[var.name]:.6g}", f"{var.lower:g}", f"{var.upper:g}")
     console.print(values)
-    margins = Table(title="constraints (margin: fraction of the limit left; 0 = active)")
+    margins = Table(title="constraints (margin: fraction of the limit left, 0 = active; peak: exact node maximum)")
     margins.add_column("constraint")
     margins.add_column("margin", justify="right")
+    margins.add_column("peak", justify="right")
     margins.add_column("active")
     for m in sorted(best.margins, key=lambda m: m.margin):
-        margins.add_row(m.name, f"{m.margin:.4f}", "yes" if m.active else "")
+        margins.add_row(m.name, f"{m.margin:.4f}", f"{m.peak:.4f}", "yes" if m.active else "")
     console.print(margins)
     c = report.check
     console.print(f"1 ms re-simulation: {'passed' if c.passed else 'FAILED'}; path {c.path_length_m:.5f} m, "

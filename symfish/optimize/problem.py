@@ -4,16 +4,22 @@ Transcription: **single shooting** of the free-swimming fish
 (:mod:`symfish.swim.system`: prescribed joints from the wave, floating base
 from the base rows of eq 3, hydrodynamics, PI heading controller) with ``N =
 steps_per_period · periods`` classical RK4 steps of length ``T/N``, ``T`` the
-swim duration (a decision variable or fixed). Few, large steps are enough for
-1 Hz gaits; :meth:`Solution.check <symfish.optimize.solution.Solution.check>`
-re-simulates the optimum at a 1 ms step to prove it.
+swim duration. Few, large steps are enough for 1 Hz gaits;
+:meth:`Solution.check <symfish.optimize.solution.Solution.check>` re-simulates
+the optimum at a 1 ms step to prove it. The RK4 step is one CasADi Function
+that calls the swim's right-hand side, so the generated C holds the
+right-hand side and its derivatives once, not four times inlined (≈1.3 MB of
+C, built at -O1 in ≈7 s).
 
 Decision variables (scaled by their ``scale`` to O(1)): the wave family's
 parameters named in the scenario (c1, c2, c3, k, f, ...), the steering
 ``gain`` (PI proportional gain k_p, bounded away from zero so the optimiser
-cannot switch the steering off) and ``duration_s``. NLP parameters ``p``:
-start point of the centre of mass (x, y), start heading ψ and target (x, y), so a built solver re-solves for new
-start headings without rebuilding.
+cannot switch the steering off) and the swim length: ``tail_beats`` (``T =
+tail_beats / f``; at most ``periods``, so every beat keeps ``≥
+steps_per_period`` RK4 steps wherever the optimiser goes) or ``duration_s``.
+NLP parameters ``p``: start point of the centre of mass (x, y), start heading
+ψ and target (x, y), so a built solver re-solves for new start headings
+without rebuilding.
 
 Objectives (``f``): ``path-length`` — eq 18 over the centre-of-mass samples,
 smoothed ``Σ √(Δx² + Δy² + ε²)``, closed with the straight piece from the
@@ -27,12 +33,20 @@ added to every objective: force and speed scale with f², so f and T trade
 along a flat valley (constant number of tail beats); the small time term
 picks the quicker swim on it.
 
-Constraints at every node: the servo torque–speed envelope written exactly
-as four linear inequalities ``±τ/τ_max ± q̇/ω_max ≤ 1`` (``envelope =
-"torque-speed"``; ``"flat"``: ``|τ| ≤ fraction·τ_stall``), the no-load speed
-``|q̇| ≤ ω_max`` — both tightened by ``limits.margin`` (default 5 %) for what
-happens between the coarse nodes —, the joint-angle limits; at the end the target (p2p) or
-the mean speed ``≥ min_mean_speed_m_s`` (periodic).
+Constraints: every limit of every joint is **one row** — a smooth maximum
+(:func:`smooth_max`, Kreisselmeier–Steinhauser, ``ρ = KS_RHO``) over its
+values at all nodes, which over-estimates the true peak slightly and so
+errs on the safe side. The servo torque–speed envelope ``|τ|/τ_max +
+|q̇|/ω_max ≤ 1`` enters as the smooth max of its four linear pieces ``±τ/τ_max
+± q̇/ω_max`` (``envelope = "torque-speed"``; it implies ``|q̇| ≤ ω_max``;
+``"flat"``: ``|τ| ≤ fraction·τ_stall`` and ``|q̇| ≤ ω_max`` as two rows),
+tightened by ``limits.margin`` (default 5 %) for what happens between the
+coarse nodes; the joint-angle limits as a fraction of their half-range; at
+the end the target (p2p) or the mean speed ``≥ min_mean_speed_m_s``
+(periodic). Aggregating matters: with one row per node (≈ 770 rows) IPOPT
+needed 60–400 iterations from the same starts and failed from several; with
+the five rows of the paper fish it converges from all eight in 35–115.
+``functions["peaks"]`` gives each row's exact node maximum for the report.
 """
 
 from __future__ import annotations
@@ -50,11 +64,12 @@ from symfish.swim.motion import ramped, wave_joint_motion
 from symfish.swim.system import SwimSystem, build_swim
 from symfish.waves import get_family
 
-__all__ = ["Problem", "build_problem", "ConstraintGroup", "RAMP_S", "PATH_EPS_M"]
+__all__ = ["Problem", "build_problem", "ConstraintGroup", "smooth_max", "RAMP_S", "PATH_EPS_M", "KS_RHO"]
 
 RAMP_S = 0.5        #: the gait ramps up from rest over this time (s)
 PATH_EPS_M = 1e-4   #: smoothing of each path segment length (m)
 KI, MAX_OFFSET_RAD = 0.3, 0.5  #: fixed heading-controller settings
+KS_RHO = 100.0      #: sharpness of the smooth max over a limit's nodes (values normalised to O(1))
 
 
 @dataclass(frozen=True)
@@ -124,7 +139,7 @@ def _value(sc: Scenario, name: str, v: ca.MX, index: dict[str, int], default: fl
 
 def _step(system: SwimSystem, nb: int) -> ca.Function:
     rhs, out, sl = system.functions["rhs"], system.functions["output"], system.output_slices
-    x, p, h = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p), ca.SX.sym("h")
+    x, p, h = ca.MX.sym("x", system.n_x), ca.MX.sym("p", system.n_p), ca.MX.sym("h")
     k1 = rhs(x, p)
     k2 = rhs(x + h / 2 * k1, p)
     k3 = rhs(x + h / 2 * k2, p)
@@ -151,7 +166,7 @@ def build_problem(sc: Scenario) -> Problem:
     par = ca.MX.sym("p", 5)  # start x, y, psi; target x, y
     wave = [_value(sc, n, v, index, fam.defaults.get(n)) for n in fam.param_names]
     f = wave[fam.param_names.index("f")] if "f" in fam.param_names else 1.0
-    T = _value(sc, "duration_s", v, index, None) if controlled else sc.periods / f
+    T = _duration(sc, v, index, f) if controlled else sc.periods / f
     ctrl = [par[3], par[4], _value(sc, "gain", v, index, 4.0), KI, MAX_OFFSET_RAD, 1.0] if controlled else []
     P = ca.vertcat(*wave, *ctrl)
     pose = _start_pose(model, dyn, par)
@@ -163,17 +178,25 @@ def build_problem(sc: Scenario) -> Problem:
     com = ca.horzcat(com0, nodes[0:2, :])
     tau, dq, qj = (nodes[2 + k * nj:2 + (k + 1) * nj, :] for k in range(3))
     J, metrics = _objective(sc, model, com, tau, dq, T, n_steps, par)
-    g, lbg, ubg, groups = _constraints(sc, model, com, tau, dq, qj, T, n_steps, par)
+    g, peaks, lbg, ubg, groups = _constraints(sc, model, com, tau, dq, qj, T, n_steps, par)
     nlp = {"x": z, "p": par, "f": J + sc.time_weight * T, "g": g}
     fns = {"trajectory": ca.Function("trajectory", [z, par], [com, tau, dq, qj, T], ["z", "p"],
                                      ["com", "tau", "dq", "q", "T"]),
            "objective": ca.Function("objective", [z, par], [nlp["f"], *metrics.values()], ["z", "p"],
                                     ["f", *metrics]),
            "constraints": ca.Function("constraints", [z, par], [g], ["z", "p"], ["g"]),
+           "peaks": ca.Function("peaks", [z, par], [peaks], ["z", "p"], ["peak"]),
            "wave_params": ca.Function("wave_params", [z], [ca.vertcat(*wave)], ["z"], ["wave"]),
            "start_pose": ca.Function("start_pose", [par], [pose], ["p"], ["pose"]),
            "swim_params": ca.Function("swim_params", [z, par], [P], ["z", "p"], ["swim_p"])}
     return Problem(sc, system, variables, n_steps, nlp, lbg, ubg, tuple(groups), fns)
+
+
+def _duration(sc: Scenario, v: ca.MX, index: dict[str, int], f: ca.MX | float) -> ca.MX | float:
+    """Swim duration T: ``tail_beats / f`` (every beat gets ≥ steps_per_period steps) or ``duration_s``."""
+    if "tail_beats" in index or "tail_beats" in sc.fixed:
+        return _value(sc, "tail_beats", v, index, None) / f
+    return _value(sc, "duration_s", v, index, None)
 
 
 def _start_pose(model, dyn, par: ca.MX) -> ca.MX:
@@ -203,34 +226,46 @@ def _objective(sc: Scenario, model, com, tau, dq, T, n, par) -> tuple[ca.MX, dic
     return chosen, metrics
 
 
-def _constraints(sc: Scenario, model, com, tau, dq, qj, T, n, par):
-    rows, lbg, ubg, groups = [], [], [], []
+def smooth_max(values: ca.MX, rho: float = KS_RHO) -> ca.MX:
+    """Kreisselmeier–Steinhauser aggregate ``max v + log Σ exp(ρ (v − max v)) / ρ`` of a vector.
 
-    def add(name: str, expr: ca.MX, lo: float, hi: float) -> None:
-        start = sum(r.numel() for r in rows)
-        rows.append(ca.vec(expr))
-        lbg.extend([lo] * expr.numel())
-        ubg.extend([hi] * expr.numel())
-        groups.append(ConstraintGroup(name, start, start + expr.numel()))
+    Smooth, and an upper bound of ``max v`` by at most ``log(len v) / ρ`` (the
+    shift by ``max v`` keeps the exponentials finite; its derivative cancels).
+    """
+    v = ca.vec(values)
+    top = ca.mmax(v)
+    return top + ca.log(ca.sum1(ca.exp(rho * (v - top)))) / rho
+
+
+def _constraints(sc: Scenario, model, com, tau, dq, qj, T, n, par):
+    """g: one smooth-max row per limit and joint, the end condition; and each row's exact node maximum."""
+    rows, peaks, lbg, ubg, groups = [], [], [], [], []
+
+    def add(name: str, nodes: ca.MX, hi: float) -> None:
+        """Row ``smooth_max(nodes) ≤ hi``; ``nodes`` holds one normalised value per node (and sign)."""
+        groups.append(ConstraintGroup(name, len(rows), len(rows) + 1))
+        rows.append(smooth_max(nodes))
+        peaks.append(ca.mmax(ca.vec(nodes)))
+        lbg.append(-np.inf)
+        ubg.append(hi)
 
     top = 1.0 - sc.limit_margin  # head-room for what happens between the coarse nodes
     for j, joint in enumerate(model.joints):
         servo = joint.servo
-        w_max = sc.speed_scale * servo.no_load_speed_rad_s
-        t_j, w_j = tau[j, :], dq[j, :]
-        if sc.envelope == "torque-speed":
-            t_max = sc.torque_scale * servo.stall_torque_N_m
-            for a, b in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
-                add(f"envelope {joint.name} ({'+' if a > 0 else '-'}τ, {'+' if b > 0 else '-'}q̇)",
-                    a * t_j / t_max + b * w_j / w_max, -np.inf, top)
+        w = dq[j, :] / (sc.speed_scale * servo.no_load_speed_rad_s)
+        if sc.envelope == "torque-speed":  # |τ|/τ_max + |q̇|/ω_max ≤ 1 as four linear pieces; implies |q̇| ≤ ω_max
+            t = tau[j, :] / (sc.torque_scale * servo.stall_torque_N_m)
+            add(f"envelope {joint.name}", ca.horzcat(t + w, t - w, -t + w, -t - w), top)
         else:
-            t_max = sc.torque_scale * servo.torque_limit_fraction * servo.stall_torque_N_m
-            add(f"torque {joint.name}", t_j / t_max, -top, top)
-        add(f"speed {joint.name}", w_j / w_max, -top, top)
-        add(f"angle {joint.name}", qj[j, :], joint.angle_min_rad, joint.angle_max_rad)
+            t = tau[j, :] / (sc.torque_scale * servo.torque_limit_fraction * servo.stall_torque_N_m)
+            add(f"torque {joint.name}", ca.horzcat(t, -t), top)
+            add(f"speed {joint.name}", ca.horzcat(w, -w), top)
+        mid, half = (joint.angle_max_rad + joint.angle_min_rad) / 2, (joint.angle_max_rad - joint.angle_min_rad) / 2
+        u = (qj[j, :] - mid) / half
+        add(f"angle {joint.name}", ca.horzcat(u, -u), 1.0)
     if sc.kind == "point-to-point":
-        add("reach target", ca.sumsqr(com[:, -1] - par[3:5]) / sc.target_tolerance_m**2, -np.inf, 1.0)
+        add("reach target", ca.sumsqr(com[:, -1] - par[3:5]) / sc.target_tolerance_m**2, 1.0)
     elif sc.min_mean_speed_m_s > 0:
         last = com[0, -1] - com[0, -1 - max(1, sc.steps_per_period)]
-        add("mean speed", last / (T * max(1, sc.steps_per_period) / n), sc.min_mean_speed_m_s, np.inf)
-    return ca.vertcat(*rows), np.array(lbg), np.array(ubg), groups
+        add("mean speed", -last / (T * max(1, sc.steps_per_period) / n) / sc.min_mean_speed_m_s, -1.0)
+    return ca.vertcat(*rows), ca.vertcat(*peaks), np.array(lbg), np.array(ubg), groups

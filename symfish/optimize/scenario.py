@@ -21,7 +21,7 @@ KINDS = ("point-to-point", "periodic")
 OBJECTIVES = ("path-length", "time", "energy", "cost-of-transport", "max-speed")
 ENVELOPES = ("torque-speed", "flat")
 #: decision variables that are not wave parameters
-CONTROL_VARIABLES = ("gain", "duration_s")
+CONTROL_VARIABLES = ("gain", "duration_s", "tail_beats")
 
 
 @dataclass(frozen=True)
@@ -125,6 +125,25 @@ def _point(r: Reader, t: dict, key: str, path: str) -> tuple[float, float]:
     return (x, y)
 
 
+def _check_duration(r: Reader, kind: str, variables: tuple[Variable, ...], fixed: dict[str, float],
+                    periods: object) -> None:
+    """A point-to-point swim needs its length: ``tail_beats`` (T = beats / f) or ``duration_s``, not both.
+
+    ``tail_beats`` may not exceed ``discretisation.periods``: the transcription
+    has ``steps_per_period · periods`` RK4 steps, so every beat keeps at least
+    ``steps_per_period`` of them.
+    """
+    given = {v.name: v.upper for v in variables} | fixed
+    if kind != "point-to-point":
+        return
+    if ("tail_beats" in given) == ("duration_s" in given):
+        r.fail("variables", sorted(given), "a point-to-point scenario needs exactly one of tail_beats, duration_s")
+    elif ("tail_beats" in given and isinstance(periods, int | float) and not isinstance(periods, bool)
+          and given["tail_beats"] > periods):
+        r.fail("variables.tail_beats", given["tail_beats"],
+               f"at most discretisation.periods = {periods:g} (each beat needs steps_per_period RK4 steps)")
+
+
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario file."""
     path = Path(path)
@@ -147,6 +166,7 @@ def load_scenario(path: str | Path) -> Scenario:
     sol = r.table(data, "solver", "", required=False)
     r.unknown_keys(sol, {"max_iter", "tol", "hessian", "multistart", "seed"}, "solver")
     variables, fixed = _variables(r, r.table(data, "variables", ""), _family_parameters(r, wave) + CONTROL_VARIABLES)
+    _check_duration(r, kind, variables, fixed, disc.get("periods"))
     headings = start.get("headings_rad", [start.get("heading_rad", 0.0)])
     if (not isinstance(headings, list) or not headings
             or not all(isinstance(h, int | float) and not isinstance(h, bool) and abs(h) <= 3.2 for h in headings)):

@@ -20,11 +20,19 @@ ACTIVE_MARGIN = 1e-3  #: a group whose margin is below this is reported as activ
 
 @dataclass(frozen=True)
 class GroupMargin:
-    """How much of one limit is left: ``margin`` as a fraction of the limit's range."""
+    """How much of one limit is left.
+
+    ``margin``: the limit minus its constraint row (a smooth max over the
+    nodes, which slightly over-estimates the peak), in the limit's normalised
+    units (1 = the whole servo envelope); 0 = active, < 0 = violated.
+    ``peak``: the exact maximum over the nodes in the same units (envelope
+    use, |τ|/τ_max, |q̇|/ω_max, angle as a fraction of its half-range, squared
+    end distance over tolerance²).
+    """
 
     name: str
     margin: float
-    worst_node: int
+    peak: float
 
     @property
     def active(self) -> bool:
@@ -78,10 +86,17 @@ class Solution:
         """True when the objective is finite and every constraint holds within ``tol``."""
         return bool(np.isfinite(self.objective)) and not self.violations(tol)
 
+    def check(self, problem, dt_s: float = 1e-3) -> CheckReport:
+        """Re-simulate this optimum of ``problem`` with the plain simulator at ``dt_s`` and verify it."""
+        from symfish.optimize.check import check_solution
+
+        return check_solution(problem, self, dt_s)
+
     def to_dict(self) -> dict:
         """A JSON-able summary."""
         return {"scenario": self.scenario, "values": self.values, "objective": self.objective,
                 "metrics": self.metrics, "status": self.status, "success": self.success,
                 "iterations": self.iterations, "wall_s": self.wall_s, "start": self.start,
                 "active": [m.name for m in self.active],
-                "margins": {m.name: m.margin for m in self.margins}}
+                "margins": {m.name: m.margin for m in self.margins},
+                "peaks": {m.name: m.peak for m in self.margins}}

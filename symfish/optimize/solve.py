@@ -30,9 +30,11 @@ __all__ = ["build_solver", "solve_problem", "solve_multistart", "start_points", 
 
 _LOCK = threading.Lock()
 _SOLVERS: dict[tuple, ca.Function] = {}
-#: -O0: the exact-Hessian C is one huge function; gcc -O1 takes ~7× longer to build it
-#: (127 s vs 18 s measured) for a ~3.5× faster solve, not worth it on a first run
-NLP_FLAGS = ("-O0", "-fPIC", "-shared")
+#: -O1: the generated C keeps the RK4 step as one function and its derivatives as others
+#: (≈1.3 MB), so gcc -O1 builds it in ≈7 s and the solve runs ≈3× faster than at -O0
+#: (-O2 measured no faster than -O1)
+NLP_FLAGS = ("-O1", "-fPIC", "-shared")
+LBFGS_HISTORY = 20  #: L-BFGS pairs kept: 20 halves the iterations of IPOPT's default 6 here
 
 
 @contextlib.contextmanager
@@ -50,7 +52,8 @@ def _options(problem: Problem, verbose: bool) -> dict:
     return {"ipopt.print_level": 5 if verbose else 0, "print_time": verbose,
             "ipopt.sb": "yes", "ipopt.max_iter": sc.max_iter, "ipopt.tol": sc.tol,
             "ipopt.acceptable_tol": max(sc.tol * 100, 1e-4),
-            "ipopt.hessian_approximation": sc.hessian, "error_on_fail": False}
+            "ipopt.hessian_approximation": sc.hessian, "ipopt.limited_memory_max_history": LBFGS_HISTORY,
+            "error_on_fail": False}
 
 
 def build_solver(problem: Problem, verbose: bool = False, compiled: bool = True) -> ca.Function:
@@ -70,20 +73,10 @@ def build_solver(problem: Problem, verbose: bool = False, compiled: bool = True)
     return solver
 
 
-def margins(problem: Problem, g: np.ndarray) -> tuple[GroupMargin, ...]:
-    """Remaining fraction of every constraint group at constraint values ``g``."""
-    out = []
-    for grp in problem.groups:
-        lo, hi, val = problem.lbg[grp.start:grp.stop], problem.ubg[grp.start:grp.stop], g[grp.start:grp.stop]
-        span = np.where(np.isfinite(lo) & np.isfinite(hi) & (hi > lo), hi - lo, 1.0)
-        below = np.where(np.isfinite(lo), (val - lo) / span, np.inf)
-        above = np.where(np.isfinite(hi), (hi - val) / span, np.inf)
-        m = np.minimum(below, above)
-        if np.all(lo == hi):  # an equality: its margin is minus its residual
-            m = -np.abs(val - lo)
-        i = int(np.argmin(m))
-        out.append(GroupMargin(grp.name, float(m[i]), i))
-    return tuple(out)
+def margins(problem: Problem, g: np.ndarray, peaks: np.ndarray) -> tuple[GroupMargin, ...]:
+    """What is left of every limit: ``ubg − g`` of its row, and the exact peak over its nodes."""
+    return tuple(GroupMargin(grp.name, float(problem.ubg[grp.start] - g[grp.start]), float(peaks[i]))
+                 for i, grp in enumerate(problem.groups))
 
 
 def start_points(problem: Problem, count: int, seed: int = 0) -> np.ndarray:
@@ -115,6 +108,7 @@ def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad
     # (Invalid_Number_Detected) and CasADi hands back f = g = 0, which must not
     # look like a feasible optimum.
     g = np.array(problem.functions["constraints"](z, par)).ravel()
+    peaks = np.array(problem.functions["peaks"](z, par)).ravel()
     obj = problem.functions["objective"](z, par)
     names = problem.functions["objective"].name_out()
     metrics = {n: float(v) for n, v in zip(names[1:], obj[1:], strict=True)}
@@ -123,7 +117,7 @@ def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad
         wave_params=tuple(float(w) for w in np.array(problem.functions["wave_params"](z)).ravel()),
         objective=float(obj[0]), metrics=metrics, status=str(stats["return_status"]),
         success=bool(stats["success"]), iterations=int(stats["iter_count"]), wall_s=wall,
-        margins=margins(problem, g), start={"heading_rad": float(par[2])}, z=z)
+        margins=margins(problem, g, peaks), start={"heading_rad": float(par[2])}, z=z)
     if raise_on_failure and not sol.is_feasible(1e-5):
         raise SolverError(f"{problem.scenario.name}: no feasible optimum found from this start",
                           status=sol.status, violations=sol.violations(1e-5))

@@ -73,17 +73,19 @@ def test_gradient_with_respect_to_another_start_heading(problem, jacobians):
     _assert_close(np.array(jacobians(z, p)[1]), fd)
 
 
-def test_objective_is_differentiable_at_the_initial_guess(problem, jacobians):
-    """Regression: T = 8 s puts RK4 step 4 (t = 4·T/64) exactly on the end of the 0.5 s start-up ramp.
+def test_objective_is_differentiable_where_a_step_lands_on_the_ramp_end(problem, jacobians):
+    """Regression: with T = 6.4 s RK4 step 5 (t = 5·T/64) lands exactly on the end of the 0.5 s start-up ramp.
 
     With the former quintic ramp the joint accelerations had a kink there and the
-    one-sided slopes in duration_s differed by ~4 % (AD returned their mean);
-    the C³ ramp keeps them equal.
+    one-sided slopes in the swim duration differed by ~4 % (AD returned their
+    mean); the C³ ramp keeps them equal. T = tail_beats / f = 7.04 / 1.1.
     """
     z, p = problem.initial(), problem.parameters()
     fn = problem.functions["objective"]
-    i = problem.names.index("duration_s")
-    assert problem.values(z)["duration_s"] == 8.0 and problem.n_steps == 64
+    i = problem.names.index("tail_beats")
+    z[i] = 7.04 / problem.scale[i]
+    assert problem.values(z)["f"] == 1.1 and problem.n_steps == 64
+    assert float(fn(z, p)[3]) == pytest.approx(6.4, rel=1e-12)  # the duration output
     e = np.zeros(z.size)
     e[i] = 1e-5
     forward = (float(fn(z + e, p)[0]) - float(fn(z, p)[0])) / 1e-5

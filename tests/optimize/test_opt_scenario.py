@@ -77,7 +77,10 @@ BAD = {
     "unknown variable key": (("initial = 1.1, scale = 2.0", "initial = 1.1, scale = 2.0, step = 0.1"),
                              "variables.f.step"),
     "torque scale out of range": (("torque_scale = 1.0", "torque_scale = 0.0"), "limits.torque_scale"),
-    "non-positive scale": (("scale = 8.0", "scale = -8.0"), "variables.gain.scale"),
+    "non-positive scale": (("initial = 4.0, scale = 8.0", "initial = 4.0, scale = -8.0"), "variables.gain.scale"),
+    "more tail beats than the discretisation has periods": (("tail_beats = { lower = 2.0, upper = 8.0,",
+                                                             "tail_beats = { lower = 2.0, upper = 9.0,"),
+                                                            "variables.tail_beats"),
     "too few steps": (("steps_per_period = 8 ", "steps_per_period = 2 "), "discretisation.steps_per_period"),
     "unknown model": (('model = "paper_fish"', 'model = "no_such_fish"'), "scenario.model"),
     "bad start point": (("position_m = [0.5, 0.0297]", "position_m = [0.5]"), "start.position_m"),
@@ -152,3 +155,20 @@ def test_fixed_parameter_is_not_a_variable(tmp_path):
 def test_bad_start_headings_are_named(tmp_path, headings):
     err = _error(tmp_path, scenario_text(("headings_rad = [0.0, 0.3, -0.3]", f"headings_rad = {headings}")))
     assert "start.headings_rad" in _fields(err)
+
+
+TAIL_BEATS = "tail_beats = { lower = 2.0, upper = 8.0, initial = 6.0, scale = 8.0 }"
+
+
+@pytest.mark.parametrize("swim", ["", TAIL_BEATS + "\nduration_s = 6.0"], ids=["neither", "both"])
+def test_point_to_point_needs_exactly_one_swim_length(tmp_path, swim):
+    err = _error(tmp_path, scenario_text((TAIL_BEATS, swim)))
+    assert "variables" in _fields(err)
+    assert "exactly one of tail_beats, duration_s" in str(err)
+
+
+def test_a_fixed_duration_replaces_the_tail_beats(tmp_path):
+    sc = load_scenario(write_scenario(tmp_path, "fixed_t", (TAIL_BEATS, "duration_s = 6.0")))
+    problem = build_problem(sc)
+    assert "tail_beats" not in problem.names and sc.fixed["duration_s"] == 6.0
+    assert float(problem.functions["objective"](problem.initial(), problem.parameters())[3]) == 6.0

@@ -8,6 +8,7 @@ from opt_helpers import PAPER, STRAIGHT_M, write_scenario
 
 from symfish.errors import SolverError
 from symfish.optimize import (
+    build_solver,
     build_problem,
     check_solution,
     load_scenario,
@@ -33,7 +34,8 @@ def test_optimum_is_feasible_and_converged(problem, optimum):
 
 
 def test_optimum_passes_its_1ms_check(problem, optimum):
-    report = check_solution(problem, optimum)
+    report = optimum.check(problem)
+    assert report == check_solution(problem, optimum)
     assert report.passed, report.notes
     assert report.dt_s == 1e-3
     assert max(report.envelope_use) <= 1.0
@@ -70,19 +72,25 @@ def test_path_starts_at_the_start_point(problem, optimum):
 
 
 def test_margins_and_active_groups_agree_with_g(problem, optimum):
-    g = np.array(problem.functions["constraints"](optimum.z, problem.parameters())).ravel()
-    assert len(optimum.margins) == len(problem.groups)
+    """One smooth-max row per limit: margin = its upper limit − g; peak = the exact node maximum below it."""
+    p = problem.parameters()
+    g = np.array(problem.functions["constraints"](optimum.z, p)).ravel()
+    assert len(optimum.margins) == len(problem.groups) == g.size
+    com, tau, dq, q, _ = (np.array(v) for v in problem.functions["trajectory"](optimum.z, p))
+    sc = problem.scenario
     for m, grp in zip(optimum.margins, problem.groups, strict=True):
-        assert m.name == grp.name
-        lo, hi, val = problem.lbg[grp.start:grp.stop], problem.ubg[grp.start:grp.stop], g[grp.start:grp.stop]
-        two_sided = np.isfinite(lo).all() and np.isfinite(hi).all()
-        span = (hi - lo) if two_sided else np.ones_like(val)
-        left = np.minimum(np.where(np.isfinite(lo), val - lo, np.inf), np.where(np.isfinite(hi), hi - val, np.inf))
-        assert m.margin == pytest.approx(float((left / span).min()), abs=1e-9)
-        assert m.margin == pytest.approx(float((left / span)[m.worst_node]), abs=1e-9)
+        assert m.name == grp.name and grp.stop == grp.start + 1
+        assert m.margin == pytest.approx(problem.ubg[grp.start] - g[grp.start], abs=1e-12)
+        assert m.peak <= g[grp.start] + 1e-12  # the smooth max never under-estimates the peak
         assert m.active == (abs(m.margin) < ACTIVE_MARGIN)
+    by_name = {m.name: m for m in optimum.margins}
+    for j, joint in enumerate(sc.model.joints):  # the envelope's peak recomputed from the nodes
+        use = (np.abs(tau[j]) / (sc.torque_scale * joint.servo.stall_torque_N_m)
+               + np.abs(dq[j]) / (sc.speed_scale * joint.servo.no_load_speed_rad_s))
+        assert by_name[f"envelope {joint.name}"].peak == pytest.approx(use.max(), rel=1e-12)
+    end = np.sum((com[:, -1] - np.array(sc.target_m)) ** 2) / sc.target_tolerance_m**2
+    assert by_name["reach target"].peak == pytest.approx(end, rel=1e-12)
     active = {m.name for m in optimum.active}
-    assert active == {m.name for m in optimum.margins if abs(m.margin) < ACTIVE_MARGIN}
     assert "reach target" in active  # a shortest path stops as soon as it may
     assert active - {"reach target"}, "some servo or angle limit should bind at the optimum"
 
@@ -156,31 +164,52 @@ def test_check_fails_when_the_limits_are_tighter_than_the_optimum_used(problem, 
 
 
 @pytest.fixture(scope="module")
-def diverging_start(problem):
-    """A start where the coarse RK4 rollout itself is non-finite (parts of the box blow up)."""
+def diverging(tmp_path_factory):
+    """(problem, solver, start) where the coarse RK4 rollout itself is non-finite.
+
+    The shipped scenario bounds the swim by tail_beats ≤ periods, so every beat
+    keeps 8 RK4 steps and no start in its box blows up. This copy frees the
+    duration instead (up to 15 s at up to 2 Hz: 30 beats on 64 steps), as the
+    scenario once did, where parts of the box diverge.
+    """
+    path = write_scenario(tmp_path_factory.mktemp("diverging"), "free_duration",
+                          ("tail_beats = { lower = 2.0, upper = 8.0, initial = 6.0, scale = 8.0 }",
+                           "duration_s = { lower = 2.0, upper = 15.0, initial = 8.0, scale = 15.0 }"))
+    problem = build_problem(load_scenario(path))
     p = problem.parameters()
     for z in start_points(problem, 64, seed=0):
         if not np.isfinite(float(problem.functions["objective"](z, p)[0])):
-            return z
-    pytest.skip("no start among 64 makes the rollout diverge")
+            return problem, build_solver(problem, compiled=False), z
+    raise AssertionError("no start among 64 makes the free-duration rollout diverge")
 
 
 # Regression: on Invalid_Number_Detected (non-finite rollout) CasADi returns f = g = 0; solve_problem
 # re-evaluates at the returned point, so such a start is a failure, never an objective-0 "optimum".
 
 
-def test_a_diverging_start_is_a_failure(problem, solver, diverging_start):
+def test_a_diverging_start_is_a_failure(diverging):
+    problem, solver, z = diverging
     with pytest.raises(SolverError):
-        solve_problem(problem, diverging_start, solver=solver)
+        solve_problem(problem, z, solver=solver)
 
 
-def test_a_diverged_solve_is_not_feasible(problem, solver, diverging_start):
-    sol = solve_problem(problem, diverging_start, solver=solver, raise_on_failure=False)
+def test_a_diverged_solve_is_not_feasible(diverging):
+    problem, solver, z = diverging
+    sol = solve_problem(problem, z, solver=solver, raise_on_failure=False)
     assert not sol.is_feasible(), (sol.status, sol.objective, sol.metrics)
 
 
-def test_diverging_start_is_what_the_xfails_think(problem, solver, diverging_start):
+def test_diverging_start_is_what_the_tests_above_think(diverging):
     """The premise of the two tests above: the diverged start really is non-finite."""
-    sol = solve_problem(problem, diverging_start, solver=solver, raise_on_failure=False)
+    problem, solver, z = diverging
+    sol = solve_problem(problem, z, solver=solver, raise_on_failure=False)
     assert sol.status == "Invalid_Number_Detected" and not sol.success
     assert not np.isfinite(sol.metrics["path_length"])
+
+
+def test_no_start_of_the_shipped_box_diverges(problem):
+    """tail_beats ≤ periods keeps ≥ 8 RK4 steps per beat: 64 Latin-hypercube starts all give finite swims."""
+    p = problem.parameters()
+    for z in start_points(problem, 64, seed=0):
+        assert np.isfinite(float(problem.functions["objective"](z, p)[0]))
+        assert np.isfinite(np.array(problem.functions["constraints"](z, p))).all()
