@@ -8,8 +8,8 @@ from opt_helpers import PAPER, STRAIGHT_M, write_scenario
 
 from symfish.errors import SolverError
 from symfish.optimize import (
-    build_solver,
     build_problem,
+    build_solver,
     check_solution,
     load_scenario,
     resimulate,
