@@ -43,9 +43,10 @@ errs on the safe side. The servo torque–speed envelope ``|τ|/τ_max +
 tightened by ``limits.margin`` (default 5 %) for what happens between the
 coarse nodes; the joint-angle limits as a fraction of their half-range; at
 the end the target (p2p) or the mean speed ``≥ min_mean_speed_m_s``
-(periodic). Aggregating matters: with one row per node (≈ 770 rows) IPOPT
-needed 60–400 iterations from the same starts and failed from several; with
-the five rows of the paper fish it converges from all eight in 35–115.
+(periodic). Aggregating matters (measured on paper_p2p): with one row per
+node (≈ 770 rows) IPOPT failed from two of four starts and spent 60–70 % of its
+time outside the function evaluations; with the five rows of the paper fish
+it converges from all eight multistart starts in 35–113 iterations.
 ``functions["peaks"]`` gives each row's exact node maximum for the report.
 """
 
