@@ -16,7 +16,7 @@ from symfish.optimize.solution import CheckReport, Solution
 from symfish.swim.metrics import path_length
 from symfish.swim.simulate import SwimResult, build_integrator, result_from_outputs
 
-__all__ = ["check_solution", "resimulate", "END_TOL_M", "LIMIT_TOL", "PATH_TOL"]
+__all__ = ["check_solution", "limit_use", "resimulate", "END_TOL_M", "LIMIT_TOL", "PATH_TOL"]
 
 END_TOL_M = 0.01   #: the fine swim may end this much further from the target than the tolerance (m)
 LIMIT_TOL = 0.0    #: envelope use at the fine samples must not exceed 1 (no tolerance)
@@ -37,24 +37,29 @@ def resimulate(problem: Problem, sol: Solution, dt_s: float = 1e-3,
     return result_from_outputs(system, np.asarray(y), np.asarray(system.functions["output"](x0, p)).ravel())
 
 
+def limit_use(problem: Problem, res: SwimResult) -> np.ndarray:
+    """Servo limit use of every joint at every sample of ``res`` (samples × joints; 1 = the limit).
+
+    ``envelope = "torque-speed"``: ``|τ|/τ_max + |q̇|/ω_max``; ``"flat"``:
+    ``max(|τ|/(fraction·τ_stall), |q̇|/ω_max)``.
+    """
+    sc = problem.scenario
+    tau, dq = np.abs(res.tau), np.abs(res.dq[:, problem.system.n_base:])
+    servos = [joint.servo for joint in sc.model.joints]
+    w = dq / np.array([sc.speed_scale * s.no_load_speed_rad_s for s in servos])
+    if sc.envelope == "torque-speed":
+        return tau / np.array([sc.torque_scale * s.stall_torque_N_m for s in servos]) + w
+    return np.maximum(tau / np.array([sc.torque_scale * s.torque_limit_fraction * s.stall_torque_N_m
+                                      for s in servos]), w)
+
+
 def check_solution(problem: Problem, sol: Solution, dt_s: float = 1e-3) -> CheckReport:
     """Re-simulate ``sol`` at step ``dt_s`` and verify limits, end point and objective."""
     sc, system = problem.scenario, problem.system
     res = resimulate(problem, sol, dt_s)
-    nb = system.n_base
-    tau, dq = res.tau, res.dq[:, nb:]
-    use, peaks_t, peaks_w = [], [], []
-    for j, joint in enumerate(sc.model.joints):
-        s = joint.servo
-        w_max = sc.speed_scale * s.no_load_speed_rad_s
-        if sc.envelope == "torque-speed":
-            u = np.abs(tau[:, j]) / (sc.torque_scale * s.stall_torque_N_m) + np.abs(dq[:, j]) / w_max
-        else:
-            u = np.maximum(np.abs(tau[:, j]) / (sc.torque_scale * s.torque_limit_fraction * s.stall_torque_N_m),
-                           np.abs(dq[:, j]) / w_max)
-        use.append(float(u.max()))
-        peaks_t.append(float(np.abs(tau[:, j]).max()))
-        peaks_w.append(float(np.abs(dq[:, j]).max()))
+    use = [float(v) for v in limit_use(problem, res).max(axis=0)]
+    peaks_t = [float(v) for v in np.abs(res.tau).max(axis=0)]
+    peaks_w = [float(v) for v in np.abs(res.dq[:, system.n_base:]).max(axis=0)]
     notes = []
     end_err = float(np.hypot(*(res.com[-1] - np.asarray(sc.target_m)))) if sc.target_m else 0.0
     fine_path = path_length(res.com) + end_err

@@ -18,7 +18,7 @@ import numpy as np
 
 from symfish.errors import SolverError
 from symfish.export.atomic import atomic_write_text
-from symfish.optimize.check import CheckReport, check_solution, resimulate
+from symfish.optimize.check import CheckReport, check_solution, limit_use, resimulate
 from symfish.optimize.problem import Problem, build_problem
 from symfish.optimize.scenario import load_scenario
 from symfish.optimize.solution import Solution
@@ -76,16 +76,16 @@ def _plots(report: OptimizeReport, out: Path, before: np.ndarray) -> list[Path]:
     ax.legend(fontsize=8)
     paths = [save(fig, out / "trajectory.png")]
     fig, axes = plt.subplots(sc.model.n_joints, 1, figsize=(7, 2.2 * sc.model.n_joints), sharex=True)
+    use = limit_use(prob, after)
+    label = ("|τ|/τ_stall + |q̇|/ω_noload" if sc.envelope == "torque-speed"
+             else "max(|τ|/τ_limit, |q̇|/ω_noload)")
     for j, (axj, joint) in enumerate(zip(np.atleast_1d(axes), sc.model.joints, strict=True)):
-        s = joint.servo
-        use = np.abs(after.tau[:, j]) / (sc.torque_scale * s.stall_torque_N_m) + \
-            np.abs(after.dq[:, prob.system.n_base + j]) / (sc.speed_scale * s.no_load_speed_rad_s)
-        axj.plot(after.t, use, label="|τ|/τ_stall + |q̇|/ω_noload")
-        axj.axhline(1.0, color="r", lw=1, label="servo envelope")
+        axj.plot(after.t, use[:, j], label=label)
+        axj.axhline(1.0, color="r", lw=1, label="servo limit")
         axj.set(ylabel=joint.name)
         axj.legend(fontsize=7, loc="lower right")
     np.atleast_1d(axes)[-1].set_xlabel("t (s)")
-    fig.suptitle("servo torque–speed envelope use at the optimum (1 ms re-simulation)")
+    fig.suptitle(f"servo {sc.envelope} limit use at the optimum (1 ms re-simulation)")
     paths.append(save(fig, out / "envelope.png"))
     return paths
 
