@@ -133,9 +133,9 @@ def _check_duration(r: Reader, kind: str, variables: tuple[Variable, ...], fixed
     has ``steps_per_period · periods`` RK4 steps, so every beat keeps at least
     ``steps_per_period`` of them.
     """
-    given = {v.name: v.upper for v in variables} | fixed
     if kind != "point-to-point":
         return
+    given = {v.name: v.upper for v in variables} | fixed
     if ("tail_beats" in given) == ("duration_s" in given):
         r.fail("variables", sorted(given), "a point-to-point scenario needs exactly one of tail_beats, duration_s")
     elif ("tail_beats" in given and isinstance(periods, int | float) and not isinstance(periods, bool)

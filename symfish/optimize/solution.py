@@ -1,10 +1,11 @@
 """The result of one optimisation, able to check itself.
 
 :class:`Solution` carries the optimum (SI values by name), the solver's
-status, iterations and time, and every constraint group's margin (1 = unused,
-0 = active, < 0 = violated). :meth:`Solution.check` re-simulates the optimum
-with the plain simulator at a fine step and verifies the servo limits and the
-objective independently of the transcription.
+status, iterations and time, and every limit's margin (what its constraint
+row leaves of the limit: 0 = active, < 0 = violated) with its exact peak.
+:meth:`Solution.check` re-simulates the optimum with the plain simulator at a
+fine step and verifies the servo limits and the objective independently of
+the transcription.
 """
 
 from __future__ import annotations

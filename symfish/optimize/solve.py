@@ -1,10 +1,11 @@
 """Solve a built problem with IPOPT (exact CasADi derivatives), once or from many starts.
 
 :func:`build_solver` creates the IPOPT ``nlpsol`` of a :class:`Problem`,
-generates its C (objective, constraints, their exact Jacobian and Hessian),
+generates its C (objective, constraints, their exact gradient and Jacobian,
+and the Lagrangian's Hessian when the scenario asks for ``hessian = "exact"``),
 compiles it once into the symfish cache (keyed by the SHA-256 of the source)
 and loads it: later runs, and every worker of a multistart, skip the build.
-:func:`solve` runs one start; :func:`solve_multistart` runs several through
+:func:`solve_problem` runs one start; :func:`solve_multistart` runs several through
 an executor (local processes by default; Dask when given a client).
 """
 

@@ -104,7 +104,7 @@ def test_Ddot_minus_2C_is_skew_symmetric(name, water, q, dq) -> None:
 @SETTINGS
 @given(q=_vector(-np.pi, np.pi), dq=_vector(-3.0, 3.0), ddq=_vector(-5.0, 5.0))
 def test_inverse_dynamics_is_D_ddq_plus_bias(name, water, q, dq, ddq) -> None:
-    """AD of the Lagrangian (inverse_dynamics) vs the symbolic D, C, c: relative 1e-10."""
+    """The compiled inverse_dynamics (recursive Newton–Euler) vs D ddq + bias and the symbolic D, h, c: 1e-10."""
     model = _model(name)
     q, dq = _state(model, q, dq)
     ddq = ddq[: model.n_q]
