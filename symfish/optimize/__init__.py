@@ -8,11 +8,11 @@
     print(sol.values, sol.active, check_solution(problem, sol).passed)
 """
 
-from symfish.optimize.check import check_solution, resimulate
+from symfish.optimize.check import CheckReport, check_solution, resimulate
 from symfish.optimize.problem import Problem, build_problem
 from symfish.optimize.run import OptimizeReport, run_optimize
 from symfish.optimize.scenario import Scenario, Variable, load_scenario
-from symfish.optimize.solution import CheckReport, GroupMargin, Solution
+from symfish.optimize.solution import GroupMargin, Solution
 from symfish.optimize.solve import build_solver, solve_multistart, solve_problem, start_points
 
 __all__ = [

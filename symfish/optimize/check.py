@@ -9,18 +9,36 @@ tolerance), and the path length agrees with the optimiser's.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from symfish.optimize.problem import Problem
-from symfish.optimize.solution import CheckReport, Solution
+from symfish.optimize.solution import Solution
 from symfish.swim.metrics import path_length
 from symfish.swim.simulate import SwimResult, build_integrator, result_from_outputs
 
-__all__ = ["check_solution", "limit_use", "resimulate", "END_TOL_M", "LIMIT_TOL", "PATH_TOL"]
+__all__ = ["CheckReport", "check_solution", "limit_use", "resimulate", "END_TOL_M", "LIMIT_TOL",
+           "PATH_TOL"]
 
 END_TOL_M = 0.01   #: the fine swim may end this much further from the target than the tolerance (m)
 LIMIT_TOL = 0.0    #: envelope use at the fine samples must not exceed 1 (no tolerance)
 PATH_TOL = 0.02    #: relative agreement of the path lengths
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """Independent re-simulation of an optimum (1 ms step): limits and objective."""
+
+    dt_s: float
+    path_length_m: float
+    end_error_m: float
+    peak_torque_N_m: tuple[float, ...]
+    peak_speed_rad_s: tuple[float, ...]
+    envelope_use: tuple[float, ...]
+    objective_error: float
+    passed: bool
+    notes: tuple[str, ...] = ()
 
 
 def resimulate(problem: Problem, sol: Solution, dt_s: float = 1e-3,

@@ -1,11 +1,11 @@
-"""The result of one optimisation, able to check itself.
+"""The result of one optimisation: a plain record, independent of the simulator.
 
 :class:`Solution` carries the optimum (SI values by name), the solver's
 status, iterations and time, and every limit's margin (what its constraint
 row leaves of the limit: 0 = active, < 0 = violated) with its exact peak.
-:meth:`Solution.check` re-simulates the optimum with the plain simulator at a
-fine step and verifies the servo limits and the objective independently of
-the transcription.
+:func:`symfish.optimize.check.check_solution` re-simulates an optimum with
+the plain simulator at a fine step and verifies it independently of the
+transcription.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Solution", "GroupMargin", "CheckReport", "ACTIVE_MARGIN"]
+__all__ = ["Solution", "GroupMargin", "ACTIVE_MARGIN"]
 
 ACTIVE_MARGIN = 1e-3  #: a group whose margin is below this is reported as active
 
@@ -39,21 +39,6 @@ class GroupMargin:
     def active(self) -> bool:
         """True when the limit binds at the optimum."""
         return abs(self.margin) < ACTIVE_MARGIN
-
-
-@dataclass(frozen=True)
-class CheckReport:
-    """Independent re-simulation of an optimum (1 ms step): limits and objective."""
-
-    dt_s: float
-    path_length_m: float
-    end_error_m: float
-    peak_torque_N_m: tuple[float, ...]
-    peak_speed_rad_s: tuple[float, ...]
-    envelope_use: tuple[float, ...]
-    objective_error: float
-    passed: bool
-    notes: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -86,12 +71,6 @@ class Solution:
     def is_feasible(self, tol: float = 1e-6) -> bool:
         """True when the objective is finite and every constraint holds within ``tol``."""
         return bool(np.isfinite(self.objective)) and not self.violations(tol)
-
-    def check(self, problem, dt_s: float = 1e-3) -> CheckReport:
-        """Re-simulate this optimum of ``problem`` with the plain simulator at ``dt_s`` and verify it."""
-        from symfish.optimize.check import check_solution
-
-        return check_solution(problem, self, dt_s)
 
     def to_dict(self) -> dict:
         """A JSON-able summary."""

@@ -34,8 +34,7 @@ def test_optimum_is_feasible_and_converged(problem, optimum):
 
 
 def test_optimum_passes_its_1ms_check(problem, optimum):
-    report = optimum.check(problem)
-    assert report == check_solution(problem, optimum)
+    report = check_solution(problem, optimum)
     assert report.passed, report.notes
     assert report.dt_s == 1e-3
     assert max(report.envelope_use) <= 1.0
