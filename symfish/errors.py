@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from typing import Any
 
 __all__ = [
-    "Problem",
+    "BadValue",
     "SymfishError",
     "ModelError",
     "DerivationError",
@@ -29,7 +29,7 @@ __all__ = [
 
 
 @dataclass(frozen=True)
-class Problem:
+class BadValue:
     """One thing wrong with an input: where, what was found, what is allowed."""
 
     field: str
@@ -50,13 +50,13 @@ class SymfishError(Exception):
     message:
         A sentence a user can act on.
     problems:
-        Zero or more :class:`Problem` records, when the error collects several
+        Zero or more :class:`BadValue` records, when the error collects several
         (a model file is validated whole and reports all of them at once).
     """
 
-    def __init__(self, message: str, problems: list[Problem] | None = None) -> None:
+    def __init__(self, message: str, problems: list[BadValue] | None = None) -> None:
         self.message = message
-        self.problems: list[Problem] = list(problems or [])
+        self.problems: list[BadValue] = list(problems or [])
         super().__init__(self._render())
 
     def _render(self) -> str:
@@ -102,7 +102,7 @@ class SolverError(SymfishError):
         message: str,
         status: str | None = None,
         violations: dict[str, float] | None = None,
-        problems: list[Problem] | None = None,
+        problems: list[BadValue] | None = None,
     ) -> None:
         self.status = status
         self.violations = dict(violations or {})

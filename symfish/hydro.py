@@ -59,7 +59,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.compile.functions import Dynamics
-from symfish.errors import Problem, SimulationError
+from symfish.errors import BadValue, SimulationError
 from symfish.model import FishModel
 
 __all__ = ["HydroOptions", "build_hydro", "build_hydro_terms", "trailing_edge_mass"]
@@ -121,7 +121,7 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
     """Generalised forces of each term (nq each) and the world trailing-edge force."""
     if not 1 <= opts.gauss_points <= 5:
         raise SimulationError("invalid hydrodynamic options",
-                              [Problem("gauss_points", opts.gauss_points, "integer in 1..5")])
+                              [BadValue("gauss_points", opts.gauss_points, "integer in 1..5")])
     _origin, rot, _com, centre = dyn.link_poses(q)
     n = len(model.links) - 1
     taus = [rot[:, 3 * i] for i in range(n + 1)]  # link axes (frame x), headward

@@ -1,6 +1,6 @@
 """A field reader that validates a parsed TOML table and collects problems.
 
-Every accessor records a :class:`~symfish.errors.Problem` instead of raising,
+Every accessor records a :class:`~symfish.errors.BadValue` instead of raising,
 so a whole file is checked in one pass and every mistake is reported at once.
 Accessors return a harmless placeholder when a field is bad; the caller raises
 once at the end with :meth:`Reader.raise_if_any`.
@@ -14,7 +14,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from symfish.errors import Problem, SymfishError
+from symfish.errors import BadValue, SymfishError
 
 __all__ = ["Reader", "read_toml"]
 
@@ -24,11 +24,11 @@ class Reader:
 
     def __init__(self, file: str | None) -> None:
         self.file = file
-        self.problems: list[Problem] = []
+        self.problems: list[BadValue] = []
 
     def fail(self, field: str, value: Any, allowed: str) -> None:
         """Record one problem."""
-        self.problems.append(Problem(field, value, allowed, self.file))
+        self.problems.append(BadValue(field, value, allowed, self.file))
 
     def table(self, data: Any, key: str, path: str, required: bool = True) -> dict:
         """A sub-table; ``{}`` when missing or not a table."""

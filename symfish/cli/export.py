@@ -20,7 +20,7 @@ from rich.console import Console
 
 from symfish.cli.args import positive_float, positive_int
 from symfish.cli.gait import CheckedGait, add_gait_arguments, print_check, solve_checked
-from symfish.errors import ExportError, Problem
+from symfish.errors import BadValue, ExportError
 from symfish.export import (
     PeriodicSamples,
     SetpointTable,
@@ -57,13 +57,13 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     return p
 
 
-def servo_problems(cg: CheckedGait) -> list[Problem]:
+def servo_problems(cg: CheckedGait) -> list[BadValue]:
     """One problem per exceeded limit: joint, limit, usage and the first time it is exceeded."""
     problems = []
     for j in cg.check.joints:
         for limit in j.violated:
             first = float(j.violations[limit][0])
-            problems.append(Problem(f"joint {j.name}, {limit} limit",
+            problems.append(BadValue(f"joint {j.name}, {limit} limit",
                                     f"{100 * j.usage[limit]:.1f} % (first at t = {first:.3f} s)",
                                     "<= 100 % of the limit"))
     return problems
@@ -75,7 +75,7 @@ def one_period(cg: CheckedGait, rate_hz: float) -> tuple[PeriodicSamples, bool]:
     if not gait.periodic:
         raise ExportError(f"the {cg.wave.family} gait is not periodic, so it cannot loop "
                           "as a table",
-                          [Problem("wave", cg.wave.family, "a family periodic in t")])
+                          [BadValue("wave", cg.wave.family, "a family periodic in t")])
     period = cg.wave.period
     exact = period * rate_hz
     stretch = abs(exact - round(exact)) > 1e-6 * max(exact, 1.0)
@@ -127,7 +127,7 @@ def checked_table(console: Console, cg: CheckedGait, rate_hz: float, periods: in
 
 def run(args: argparse.Namespace) -> int:
     if args.periods < 1:
-        raise ExportError("invalid table length", [Problem("--periods", args.periods, ">= 1")])
+        raise ExportError("invalid table length", [BadValue("--periods", args.periods, ">= 1")])
     console = Console(soft_wrap=True)
     cg = solve_checked(args, args.gait_rate, 1.0)
     print_check(console, cg)

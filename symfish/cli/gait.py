@@ -15,7 +15,7 @@ from pathlib import Path
 from rich.console import Console
 
 from symfish.cli.args import finite_float, positive_float
-from symfish.errors import Problem, WaveError
+from symfish.errors import BadValue, WaveError
 from symfish.gait import (
     ENVELOPES,
     METHODS,
@@ -62,7 +62,7 @@ def _parse_param(text: str) -> tuple[str, float]:
         return name.strip(), float(value)
     except ValueError:
         raise WaveError("cannot read a --param option",
-                        [Problem("--param", text, "NAME=VALUE with a number, e.g. N=3")]) from None
+                        [BadValue("--param", text, "NAME=VALUE with a number, e.g. N=3")]) from None
 
 
 def wave_from_args(args: argparse.Namespace, model: FishModel) -> Wave:

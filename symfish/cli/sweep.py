@@ -11,7 +11,7 @@ from rich.console import Console
 
 from symfish.cli.args import positive_float, positive_int
 from symfish.cli.swim import add_swim_gait_arguments
-from symfish.errors import Problem, SimulationError
+from symfish.errors import BadValue, SimulationError
 from symfish.executor import LocalExecutor
 from symfish.swim import SweepSpec, run_sweep
 from symfish.swim.ore_plots import PAPER_PEAK
@@ -72,7 +72,7 @@ def sweep_spec(args: argparse.Namespace) -> SweepSpec:
     """The :class:`SweepSpec` of the options; SimulationError if the measuring window is bad."""
     if not 0 < args.measure < args.duration:
         raise SimulationError("the speed is measured over part of each swim",
-                              [Problem("--measure", args.measure,
+                              [BadValue("--measure", args.measure,
                                        f"> 0 and < --duration ({args.duration:g} s)")])
     return replace(SweepSpec(), model=args.model, family=args.wave,
                    tail_amplitude_L=args.amplitude, duration_s=args.duration,

@@ -7,7 +7,7 @@ import argparse
 from rich.console import Console
 
 from symfish.cli.args import nonnegative_int, positive_float
-from symfish.errors import ExportError, Problem
+from symfish.errors import BadValue, ExportError
 from symfish.export import read_table
 from symfish.model import FishModel, bundled_models, load_model
 
@@ -63,16 +63,16 @@ def check_against_model(table, model: FishModel | None) -> None:
     for j, name in enumerate(table.joint_names):
         lo, hi, mid = table.min_us[j], table.max_us[j], table.neutral_us[j]
         if not 400 <= lo < mid < hi <= 2600:
-            problems.append(Problem(f"joint {name} limits", (lo, mid, hi), "400 <= min < neutral < max <= 2600 µs"))
+            problems.append(BadValue(f"joint {name} limits", (lo, mid, hi), "400 <= min < neutral < max <= 2600 µs"))
     if model is not None:
         names = tuple(jt.name for jt in model.joints)
         if tuple(table.joint_names) != names:
-            problems.append(Problem("joints", table.joint_names, f"the model's joints {names}"))
+            problems.append(BadValue("joints", table.joint_names, f"the model's joints {names}"))
         else:
             for j, joint in enumerate(model.joints):
                 cal = joint.calibration
                 if table.min_us[j] < cal.min_us or table.max_us[j] > cal.max_us:
-                    problems.append(Problem(f"joint {joint.name} limits", (table.min_us[j], table.max_us[j]),
+                    problems.append(BadValue(f"joint {joint.name} limits", (table.min_us[j], table.max_us[j]),
                                             f"within the model's [{cal.min_us}, {cal.max_us}] µs"))
     if problems:
         raise ExportError("the table's servo limits are not safe to upload; nothing sent", problems)

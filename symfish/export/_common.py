@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from symfish.errors import ExportError, Problem
+from symfish.errors import BadValue, ExportError
 from symfish.export.table import SetpointTable
 
 __all__ = ["check_writable", "dumps_json", "model_summary", "wave_summary", "FORMAT_NAME"]
@@ -33,45 +33,45 @@ def dumps_json(obj: Any) -> str:
                       allow_nan=False, default=_json_default)
 
 
-def _limit_problems(table: SetpointTable) -> list[Problem]:
-    problems: list[Problem] = []
+def _limit_problems(table: SetpointTable) -> list[BadValue]:
+    problems: list[BadValue] = []
     for key in ("min_us", "max_us", "neutral_us"):
         values = getattr(table, key)
         if len(values) != table.joints:
-            problems.append(Problem(key, values, f"{table.joints} values, one per joint"))
+            problems.append(BadValue(key, values, f"{table.joints} values, one per joint"))
             continue
         for j, v in enumerate(values):
             if not (isinstance(v, int | np.integer) and 0 <= v <= 0xFFFF):
-                problems.append(Problem(f"{key}[{j}]", v, "an integer in [0, 65535] µs"))
+                problems.append(BadValue(f"{key}[{j}]", v, "an integer in [0, 65535] µs"))
     if not problems:
         for j, name in enumerate(table.joint_names):
             lo, mid, hi = table.min_us[j], table.neutral_us[j], table.max_us[j]
             if not lo <= mid <= hi:
-                problems.append(Problem(f"joint {name} limits", (lo, mid, hi),
+                problems.append(BadValue(f"joint {name} limits", (lo, mid, hi),
                                         "min_us <= neutral_us <= max_us"))
     return problems
 
 
-def _sample_problems(table: SetpointTable) -> list[Problem]:
-    problems: list[Problem] = []
+def _sample_problems(table: SetpointTable) -> list[BadValue]:
+    problems: list[BadValue] = []
     if not (isinstance(table.rate_hz, int | float) and math.isfinite(table.rate_hz)
             and table.rate_hz > 0):
-        problems.append(Problem("rate_hz", table.rate_hz, "a finite rate > 0 Hz"))
+        problems.append(BadValue("rate_hz", table.rate_hz, "a finite rate > 0 Hz"))
     if table.length < 1:
-        problems.append(Problem("length", table.length, ">= 1 sample"))
+        problems.append(BadValue("length", table.length, ">= 1 sample"))
     pulses = np.asarray(table.pulses_us)
     if pulses.dtype.kind == "f" and not np.array_equal(pulses, np.rint(pulses)):
-        problems.append(Problem("pulses_us", "non-integer values", "integer microseconds"))
+        problems.append(BadValue("pulses_us", "non-integer values", "integer microseconds"))
     elif pulses.dtype.kind not in "iuf":
-        problems.append(Problem("pulses_us.dtype", str(pulses.dtype), "an integer array"))
+        problems.append(BadValue("pulses_us.dtype", str(pulses.dtype), "an integer array"))
     if table.angles_rad is not None:
         angles = np.asarray(table.angles_rad)
         if angles.shape != pulses.shape or not np.all(np.isfinite(angles)):
-            problems.append(Problem("angles_rad", f"shape {angles.shape}",
+            problems.append(BadValue("angles_rad", f"shape {angles.shape}",
                                     f"finite values of shape {pulses.shape}, or None"))
     for j, name in enumerate(table.joint_names):
         if not name or any(c in name for c in ',\n\r"#') or not name.isprintable():
-            problems.append(Problem(f"joint_names[{j}]", name,
+            problems.append(BadValue(f"joint_names[{j}]", name,
                                     "a non-empty printable name without , \" # or newline"))
     return problems
 
@@ -87,7 +87,7 @@ def check_writable(table: SetpointTable, path: object = None) -> None:
     try:
         dumps_json(table.metadata)
     except (TypeError, ValueError) as exc:
-        problems.append(Problem("metadata", type(table.metadata).__name__,
+        problems.append(BadValue("metadata", type(table.metadata).__name__,
                                 f"JSON-serialisable without NaN/inf ({exc})"))
     if problems:
         where = f" to {str(path)!r}" if path is not None else ""

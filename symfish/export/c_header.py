@@ -49,7 +49,7 @@ from pathlib import Path
 
 import numpy as np
 
-from symfish.errors import ExportError, Problem
+from symfish.errors import BadValue, ExportError
 from symfish.export._common import check_writable, model_summary, wave_summary
 from symfish.export.atomic import atomic_write_text
 from symfish.export.table import SetpointTable
@@ -72,7 +72,7 @@ def _integer_rate(table: SetpointTable) -> int:
     if abs(rate - rounded) > 1e-9 * max(rate, 1.0) or rounded < 1:
         raise ExportError(
             "a C header table needs a whole-number rate; nothing written",
-            [Problem("rate_hz", table.rate_hz, "an integer number of Hz >= 1 for the C header")],
+            [BadValue("rate_hz", table.rate_hz, "an integer number of Hz >= 1 for the C header")],
         )
     return rounded
 
@@ -86,7 +86,7 @@ def _check_size(table: SetpointTable, max_bytes: int | None) -> None:
     if max_bytes is not None and size > max_bytes:
         raise ExportError(
             "setpoint table too large for one AVR array; nothing written",
-            [Problem("2 bytes × length × joints", size,
+            [BadValue("2 bytes × length × joints", size,
                      f"<= {max_bytes} bytes (avr-gcc's object limit): at most "
                      f"{max_bytes // (2 * table.joints)} samples of {table.joints} joints; "
                      "lower the rate or the duration, or pass max_bytes=None for a host build")],

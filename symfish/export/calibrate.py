@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from symfish.errors import ExportError, Problem
+from symfish.errors import BadValue, ExportError
 from symfish.export.table import SetpointTable
 from symfish.model import FishModel
 
@@ -54,7 +54,7 @@ def _angles_2d(model: FishModel, angles_rad: Any) -> np.ndarray:
     if angles.ndim != 2 or angles.shape[1] != model.n_joints or angles.shape[0] < 1:
         raise ExportError(
             "joint angles have the wrong shape",
-            [Problem("angles_rad.shape", tuple(angles.shape),
+            [BadValue("angles_rad.shape", tuple(angles.shape),
                      f"(samples >= 1, {model.n_joints}) for model {model.name!r}")],
         )
     return angles
@@ -102,7 +102,7 @@ def _where(model: FishModel, i: int, j: int, rate_hz: float | None) -> str:
 def _refuse_non_finite(model: FishModel, angles: np.ndarray, rate_hz: float | None) -> None:
     bad = np.argwhere(~np.isfinite(angles))
     if bad.size:
-        problems = [Problem(_where(model, int(i), int(j), rate_hz), float(angles[i, j]),
+        problems = [BadValue(_where(model, int(i), int(j), rate_hz), float(angles[i, j]),
                             "a finite angle in rad") for i, j in bad[:MAX_LISTED]]
         raise ExportError(f"{len(bad)} joint angle(s) are NaN or infinite; no table built",
                           problems)
@@ -118,19 +118,19 @@ def _limit_arrays(model: FishModel) -> dict[str, np.ndarray]:
 
 
 def _limit_problems(model: FishModel, angles: np.ndarray, pulses: np.ndarray,
-                    rate_hz: float) -> tuple[int, list[Problem]]:
+                    rate_hz: float) -> tuple[int, list[BadValue]]:
     """Count and list every sample outside its angle or pulse limit."""
     lim = _limit_arrays(model)
     bad_a = (angles < lim["amin"] - ANGLE_TOL_RAD) | (angles > lim["amax"] + ANGLE_TOL_RAD)
     bad_p = (pulses < lim["pmin"]) | (pulses > lim["pmax"])
-    problems: list[Problem] = []
+    problems: list[BadValue] = []
     for i, j in np.argwhere(bad_a | bad_p)[:MAX_LISTED]:
         where = _where(model, int(i), int(j), rate_hz)
         if bad_a[i, j]:
-            problems.append(Problem(where, float(angles[i, j]),
+            problems.append(BadValue(where, float(angles[i, j]),
                                     f"angle within [{lim['amin'][j]}, {lim['amax'][j]}] rad"))
         if bad_p[i, j]:
-            problems.append(Problem(where, int(pulses[i, j]),
+            problems.append(BadValue(where, int(pulses[i, j]),
                                     f"pulse within [{lim['pmin'][j]}, {lim['pmax'][j]}] µs "
                                     f"(angle {float(angles[i, j]):.6g} rad)"))
     return int(np.count_nonzero(bad_a | bad_p)), problems
@@ -156,7 +156,7 @@ def _check_rate(rate_hz: Any) -> float:
         rate = math.nan
     if not (math.isfinite(rate) and rate > 0.0):
         raise ExportError("invalid table rate",
-                          [Problem("rate_hz", rate_hz, "a finite sample rate > 0 Hz")])
+                          [BadValue("rate_hz", rate_hz, "a finite sample rate > 0 Hz")])
     return rate
 
 

@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 import symfish
-from symfish.errors import ExportError, Problem
+from symfish.errors import BadValue, ExportError
 from symfish.export._common import (
     FORMAT_NAME,
     check_writable,
@@ -100,7 +100,7 @@ def write_csv(table: SetpointTable, path: str | os.PathLike[str], *, angles: boo
 
 def _fail(source: str, line: int, message: str, value: object, allowed: str) -> ExportError:
     return ExportError(f"{source}: not a valid {FORMAT_NAME} CSV: {message}",
-                       [Problem(f"line {line}" if line else "header", value, allowed, source)])
+                       [BadValue(f"line {line}" if line else "header", value, allowed, source)])
 
 
 def _parse_header(lines: list[str], source: str) -> tuple[dict[str, str], int]:

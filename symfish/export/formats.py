@@ -17,7 +17,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from symfish.errors import ExportError, Problem
+from symfish.errors import BadValue, ExportError
 from symfish.export.c_header import table_to_c_header, write_c_header
 from symfish.export.csv_format import read_csv, table_to_csv, write_csv
 from symfish.export.json_format import read_json, table_to_json, write_json
@@ -65,12 +65,12 @@ def format_for_path(path: str | os.PathLike[str], fmt: str | None = None) -> str
         name = "h" if name in ("c", "header", "c-header") else name
         if name not in _RENDER:
             raise ExportError("unknown table format",
-                              [Problem("fmt", fmt, "one of: csv, json, h")])
+                              [BadValue("fmt", fmt, "one of: csv, json, h")])
         return name
     suffix = Path(path).suffix.lower()
     if suffix not in FORMATS:
         raise ExportError(f"cannot tell the table format of {str(path)!r}",
-                          [Problem("suffix", suffix, "one of: " + ", ".join(FORMATS))])
+                          [BadValue("suffix", suffix, "one of: " + ", ".join(FORMATS))])
     return FORMATS[suffix]
 
 
@@ -97,5 +97,5 @@ def read_table(path: str | os.PathLike[str], fmt: str | None = None) -> Setpoint
     name = format_for_path(path, fmt)
     if name not in _READ:
         raise ExportError(f"cannot read {str(path)!r}: C headers are write-only",
-                          [Problem("format", name, "csv or json")])
+                          [BadValue("format", name, "csv or json")])
     return _READ[name](path)

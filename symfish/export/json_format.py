@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 import symfish
-from symfish.errors import ExportError, Problem
+from symfish.errors import BadValue, ExportError
 from symfish.export._common import FORMAT_NAME, check_writable, dumps_json
 from symfish.export.atomic import atomic_write_text
 from symfish.export.table import SetpointTable, table_crc16, table_sha256
@@ -83,7 +83,7 @@ def write_json(table: SetpointTable, path: str | os.PathLike[str]) -> Path:
 
 def _bad(source: str, field: str, value: object, allowed: str) -> ExportError:
     return ExportError(f"{source}: not a valid {FORMAT_NAME} JSON file",
-                       [Problem(field, value, allowed, source)])
+                       [BadValue(field, value, allowed, source)])
 
 
 def _table_from_doc(doc: dict[str, Any], source: str) -> SetpointTable:

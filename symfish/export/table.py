@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from symfish.errors import ExportError, Problem
+from symfish.errors import BadValue, ExportError
 
 __all__ = ["SetpointTable", "table_crc16", "table_sha256"]
 
@@ -85,16 +85,16 @@ class SetpointTable:
         """Time of each sample, i / rate_hz (s)."""
         return np.arange(self.length) / self.rate_hz
 
-    def violations(self) -> list[Problem]:
+    def violations(self) -> list[BadValue]:
         """Every sample outside its joint's [min_us, max_us], as problems."""
-        problems: list[Problem] = []
+        problems: list[BadValue] = []
         pulses = np.asarray(self.pulses_us)
         for j, name in enumerate(self.joint_names):
             lo, hi = self.min_us[j], self.max_us[j]
             bad = np.nonzero((pulses[:, j] < lo) | (pulses[:, j] > hi))[0]
             for i in bad:
                 problems.append(
-                    Problem(
+                    BadValue(
                         field=f"joint {name}, t = {i / self.rate_hz:.4f} s (sample {i})",
                         value=int(pulses[i, j]),
                         allowed=f"pulse within [{lo}, {hi}] µs",

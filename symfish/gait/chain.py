@@ -44,7 +44,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from symfish.errors import GaitError, Problem
+from symfish.errors import BadValue, GaitError
 from symfish.model import FishModel
 
 __all__ = ["PlanarChain", "planar_chain", "chain_points", "fit_point_count", "HEADS",
@@ -85,10 +85,10 @@ def planar_chain(model: FishModel) -> PlanarChain:
     problems = []
     for i, j in enumerate(model.joints):
         if abs(math.remainder(j.alpha_rad, 2 * math.pi)) > 1e-12:
-            problems.append(Problem(f"joints[{i}].alpha_rad", j.alpha_rad,
+            problems.append(BadValue(f"joints[{i}].alpha_rad", j.alpha_rad,
                                     "0: the gait IK handles planar yaw chains only"))
         if not j.a_m < 0:
-            problems.append(Problem(f"joints[{i}].a_m", j.a_m,
+            problems.append(BadValue(f"joints[{i}].a_m", j.a_m,
                                     "< 0: links must extend tailward from their joint"))
     if problems:
         raise GaitError(f"model {model.name!r} is not a planar tailward yaw chain", problems)
@@ -110,7 +110,7 @@ HEADS = ("axis", "chord")
 def check_head(head: str) -> None:
     """GaitError unless ``head`` is one of :data:`HEADS`."""
     if head not in HEADS:
-        raise GaitError("unknown head reference", [Problem("head", head, f"one of {HEADS}")])
+        raise GaitError("unknown head reference", [BadValue("head", head, f"one of {HEADS}")])
 
 
 def fit_point_count(chain: PlanarChain, stations: int) -> int:

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from symfish.errors import GaitError, Problem
+from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import PlanarChain, chain_points, check_head, planar_chain
 from symfish.model import FishModel
 from symfish.waves import Wave
@@ -27,7 +27,7 @@ __all__ = ["fit_closed_form", "head_pose", "midline_residual"]
 def _times(t: Any) -> np.ndarray:
     ta = np.atleast_1d(np.asarray(t, dtype=float))
     if not np.isfinite(ta).all():
-        raise GaitError("IK needs finite times", [Problem("t", "non-finite", "finite (s)")])
+        raise GaitError("IK needs finite times", [BadValue("t", "non-finite", "finite (s)")])
     return ta
 
 
@@ -47,7 +47,7 @@ def _walk(wave: Wave, t: np.ndarray, x: np.ndarray, y: np.ndarray, length: float
     if not np.all(miss <= 1e-9 * length):
         k = int(np.argmax(np.where(np.isfinite(miss), miss, np.inf)))
         raise GaitError(f"segment {i} of the chain cannot reach the midline",
-                        [Problem("t", float(t[k]), "a midline the chain can follow "
+                        [BadValue("t", float(t[k]), "a midline the chain can follow "
                                  "(smaller amplitude or slope)")])
     return xn, yn
 

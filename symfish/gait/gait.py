@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from symfish.errors import GaitError, Problem
+from symfish.errors import BadValue, GaitError
 
 __all__ = ["Gait", "sample_times", "gait_from_angles", "spline_derivatives",
            "difference_derivatives"]
@@ -81,7 +81,7 @@ class Gait:
         """Column of joint ``name``; GaitError for an unknown joint."""
         if name not in self.joint_names:
             raise GaitError(f"unknown joint {name!r}",
-                            [Problem("joint", name, "one of " + ", ".join(self.joint_names))])
+                            [BadValue("joint", name, "one of " + ", ".join(self.joint_names))])
         return self.joint_names.index(name)
 
 
@@ -89,15 +89,15 @@ def sample_times(duration_s: float, rate_hz: float) -> np.ndarray:
     """Uniform sample times over ``[0, duration)`` at (about) ``rate_hz``; see module doc."""
     problems = []
     if not (isinstance(rate_hz, (int, float)) and math.isfinite(rate_hz) and rate_hz > 0):
-        problems.append(Problem("rate_hz", rate_hz, "finite number > 0 (Hz)"))
+        problems.append(BadValue("rate_hz", rate_hz, "finite number > 0 (Hz)"))
     if not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s) and duration_s > 0):
-        problems.append(Problem("duration_s", duration_s, "finite number > 0 (s)"))
+        problems.append(BadValue("duration_s", duration_s, "finite number > 0 (s)"))
     if problems:
         raise GaitError("invalid gait sampling", problems)
     n = max(4, int(round(duration_s * rate_hz)))
     if n > 10_000_000:
         raise GaitError("too many gait samples",
-                        [Problem("duration_s * rate_hz", n, "at most 1e7 samples")])
+                        [BadValue("duration_s * rate_hz", n, "at most 1e7 samples")])
     return np.arange(n) * (duration_s / n)
 
 
@@ -148,12 +148,12 @@ def gait_from_angles(t: Sequence[float] | np.ndarray, q: np.ndarray,
         qa = qa[:, None]
     problems = []
     if ta.ndim != 1 or ta.size < 4 or qa.shape != (ta.size, len(joint_names)):
-        problems.append(Problem("q", qa.shape,
+        problems.append(BadValue("q", qa.shape,
                                 f"shape (N, {len(joint_names)}) with N = len(t) >= 4"))
     elif not (np.isfinite(ta).all() and np.isfinite(qa).all()):
-        problems.append(Problem("t, q", "non-finite", "finite numbers"))
+        problems.append(BadValue("t, q", "non-finite", "finite numbers"))
     elif np.any(np.diff(ta) <= 0) or np.ptp(np.diff(ta)) > 1e-9 * max(1.0, ta[-1]):
-        problems.append(Problem("t", "not uniform", "uniform, increasing sample times"))
+        problems.append(BadValue("t", "not uniform", "uniform, increasing sample times"))
     if problems:
         raise GaitError("invalid gait samples", problems)
     dt = ta[1] - ta[0]

@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from symfish.errors import GaitError, Problem
+from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import planar_chain
 from symfish.gait.fit import midline_residual
 from symfish.gait.gait import Gait, difference_derivatives, sample_times, spline_derivatives
@@ -55,9 +55,9 @@ def _duration(wave: Wave, periods: float, duration_s: float | None) -> float:
         return float(duration_s)
     if "f" not in wave.params:
         raise GaitError(f"wave {wave.family!r} has no frequency: give duration_s",
-                        [Problem("duration_s", None, "finite number > 0 (s)")])
+                        [BadValue("duration_s", None, "finite number > 0 (s)")])
     if not (isinstance(periods, (int, float)) and math.isfinite(periods) and periods > 0):
-        raise GaitError("invalid gait length", [Problem("periods", periods, "finite number > 0")])
+        raise GaitError("invalid gait length", [BadValue("periods", periods, "finite number > 0")])
     return periods / wave.params["f"]
 
 
@@ -83,7 +83,7 @@ def _settle(ik: QPIK, t: np.ndarray, q: np.ndarray,
         if np.abs(q - previous).max() <= 1e-10 and np.all(np.abs(q[0] - q[-1]) <= step):
             return q, active
     raise GaitError("the speed-limited gait does not settle into a period",
-                    [Problem("passes", MAX_PASSES, "a wave the servos can nearly follow: lower "
+                    [BadValue("passes", MAX_PASSES, "a wave the servos can nearly follow: lower "
                              "the frequency or amplitude, or raise the sample rate")])
 
 
@@ -99,10 +99,10 @@ def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: f
     backend). GaitError for bad input.
     """
     if method not in METHODS:
-        raise GaitError("unknown gait method", [Problem("method", method, f"one of {METHODS}")])
+        raise GaitError("unknown gait method", [BadValue("method", method, f"one of {METHODS}")])
     if not isinstance(wave, Wave):
         raise GaitError("solve_gait needs a symfish.waves.Wave",
-                        [Problem("wave", type(wave).__name__, "a Wave from make_wave")])
+                        [BadValue("wave", type(wave).__name__, "a Wave from make_wave")])
     opts = options or IKOptions()
     chain = planar_chain(model)
     opts.check(chain.n_joints)
@@ -128,6 +128,6 @@ def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: f
     if not (np.isfinite(q).all() and np.isfinite(dq).all() and np.isfinite(ddq).all()
             and np.isfinite(residual).all()):
         raise GaitError("the gait has non-finite values",
-                        [Problem("wave", wave.family, "a midline the chain can follow")])
+                        [BadValue("wave", wave.family, "a midline the chain can follow")])
     return Gait(t, q, dq, ddq, chain.joint_names, t.size / duration, duration, periodic, method,
                 residual, active, wave.family, dict(wave.params), opts.head)

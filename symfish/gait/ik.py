@@ -32,7 +32,7 @@ import osqp
 import qpsolvers
 import scipy.sparse as sp
 
-from symfish.errors import GaitError, Problem
+from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import PlanarChain, planar_chain
 from symfish.gait.fit import fit_closed_form
 from symfish.gait.ik_step import BACKENDS, IKOptions, step_function
@@ -129,7 +129,7 @@ class QPIK:
         else:
             d, status = self._osqp_solve(Px * scale, c * scale, lb, ub)
         if d is None or status not in _ACCEPTED or not np.isfinite(d).all():
-            raise GaitError("the IK QP did not solve", [Problem("solver status", status, "solved")])
+            raise GaitError("the IK QP did not solve", [BadValue("solver status", status, "solved")])
         return np.clip(d, lb, ub)
 
     def bounds(self, q_prev: np.ndarray | None, dt: float) -> tuple[np.ndarray, np.ndarray]:

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from symfish.errors import GaitError, Problem
+from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import HEADS, PlanarChain, chain_points
 from symfish.gait.motion import head_pose_expr, midline_function
 from symfish.waves import Wave
@@ -48,21 +48,21 @@ class IKOptions:
         """Raise GaitError listing every invalid setting."""
         probs = []
         if not (isinstance(self.stations, int) and 0 <= self.stations <= 20):
-            probs.append(Problem("stations", self.stations, "integer in 0..20"))
+            probs.append(BadValue("stations", self.stations, "integer in 0..20"))
         if not (isinstance(self.iterations, int) and 1 <= self.iterations <= 100):
-            probs.append(Problem("iterations", self.iterations, "integer in 1..100"))
+            probs.append(BadValue("iterations", self.iterations, "integer in 1..100"))
         if self.backend not in BACKENDS:
-            probs.append(Problem("backend", self.backend, f"one of {BACKENDS}"))
+            probs.append(BadValue("backend", self.backend, f"one of {BACKENDS}"))
         speeds = self.max_speed_rad_s
         if speeds is not None:
             vals = (speeds,) * n_joints if isinstance(speeds, (int, float)) else tuple(speeds)
             if len(vals) != n_joints or not all(math.isfinite(v) and v > 0 for v in vals):
-                probs.append(Problem("max_speed_rad_s", speeds,
+                probs.append(BadValue("max_speed_rad_s", speeds,
                                      f"finite number(s) > 0 (rad/s), one or {n_joints}"))
         if self.head not in HEADS:
-            probs.append(Problem("head", self.head, f"one of {HEADS}"))
+            probs.append(BadValue("head", self.head, f"one of {HEADS}"))
         if not (math.isfinite(self.damping) and self.damping >= 0):
-            probs.append(Problem("damping", self.damping, "finite number >= 0"))
+            probs.append(BadValue("damping", self.damping, "finite number >= 0"))
         if probs:
             raise GaitError("invalid IK options", probs)
 

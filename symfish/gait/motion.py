@@ -28,7 +28,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from symfish.errors import GaitError, Problem
+from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import PlanarChain, check_head, planar_chain
 from symfish.model import FishModel
 from symfish.waves import Wave, get_family
@@ -93,7 +93,7 @@ def build_joint_motion(model: FishModel, wave: Wave | str, L: float | None = Non
     L = model.body_length_m if L is None else L
     if not isinstance(newton_steps, int) or not 1 <= newton_steps <= 50:
         raise GaitError("invalid Newton step count",
-                        [Problem("newton_steps", newton_steps, "integer in 1..50")])
+                        [BadValue("newton_steps", newton_steps, "integer in 1..50")])
     check_head(head)
     chain = planar_chain(model)
     key = (chain, family, id(get_family(family).builder), float(L), direction, head, newton_steps)
@@ -133,7 +133,7 @@ def evaluate_motion(motion: ca.Function, t: Sequence[float] | np.ndarray,
     pa = np.asarray(p, dtype=float).reshape(-1, 1)
     if not (np.isfinite(ta).all() and np.isfinite(pa).all()):
         raise GaitError("joint motion needs finite times and parameters",
-                        [Problem("t, p", "non-finite", "finite numbers")])
+                        [BadValue("t, p", "non-finite", "finite numbers")])
     key = (id(motion), ta.size)
     if key not in _MAPPED:
         if len(_MAPPED) > 64:
@@ -144,5 +144,5 @@ def evaluate_motion(motion: ca.Function, t: Sequence[float] | np.ndarray,
     if not (np.isfinite(q).all() and np.isfinite(dq).all() and np.isfinite(ddq).all()):
         bad = int(np.argwhere(~np.isfinite(np.hstack([q, dq, ddq])))[0, 0])
         raise GaitError("the chain fit produced a non-finite value",
-                        [Problem("t", float(ta[bad]), "a time where the midline meets the chain")])
+                        [BadValue("t", float(ta[bad]), "a time where the midline meets the chain")])
     return q, dq, ddq

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from symfish.errors import GaitError, Problem
+from symfish.errors import BadValue, GaitError
 from symfish.gait.gait import Gait
 from symfish.gait.torques import Torques
 from symfish.model import FishModel
@@ -84,7 +84,7 @@ class ServoCheck:
             if j.name == name:
                 return j
         raise GaitError(f"unknown joint {name!r}",
-                        [Problem("joint", name,
+                        [BadValue("joint", name,
                                  "one of " + ", ".join(j.name for j in self.joints))])
 
     def report(self) -> str:
@@ -137,14 +137,14 @@ def check_servos(model: FishModel, gait: Gait, torques: Torques | None,
     """
     problems = []
     if envelope not in ENVELOPES:
-        problems.append(Problem("envelope", envelope, f"one of {ENVELOPES}"))
+        problems.append(BadValue("envelope", envelope, f"one of {ENVELOPES}"))
     names = tuple(j.name for j in model.joints)
     if gait.joint_names != names:
-        problems.append(Problem("gait.joint_names", gait.joint_names,
+        problems.append(BadValue("gait.joint_names", gait.joint_names,
                                 f"the model's joints {names}"))
     if torques is not None and (torques.tau.shape != gait.q.shape
                                 or not np.array_equal(torques.t, gait.t)):
-        problems.append(Problem("torques", torques.tau.shape,
+        problems.append(BadValue("torques", torques.tau.shape,
                                 f"computed on this gait {gait.q.shape}"))
     if problems:
         raise GaitError("cannot check servos", problems)

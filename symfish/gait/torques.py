@@ -29,7 +29,7 @@ import numpy as np
 
 from symfish.compile.build import build_dynamics
 from symfish.compile.functions import Dynamics
-from symfish.errors import GaitError, Problem
+from symfish.errors import BadValue, GaitError
 from symfish.gait.gait import Gait
 from symfish.hydro import HydroOptions, build_hydro
 from symfish.model import FishModel
@@ -104,11 +104,11 @@ def gait_torques(model: FishModel, gait: Gait, forward_speed_m_s: float = 0.0,
     """
     if not (isinstance(forward_speed_m_s, (int, float)) and math.isfinite(forward_speed_m_s)):
         raise GaitError("invalid forward speed",
-                        [Problem("forward_speed_m_s", forward_speed_m_s, "finite number (m/s)")])
+                        [BadValue("forward_speed_m_s", forward_speed_m_s, "finite number (m/s)")])
     dyn = dynamics or build_dynamics(model)
     if gait.n_joints != dyn.n_joints or gait.joint_names != tuple(j.name for j in model.joints):
         raise GaitError("the gait does not belong to this model",
-                        [Problem("gait.joint_names", gait.joint_names,
+                        [BadValue("gait.joint_names", gait.joint_names,
                                  "the model's joints: " + ", ".join(j.name for j in model.joints))])
     nb, N = dyn.n_base, gait.n_samples
     q, dq, ddq = prescribed_states(gait, nb, float(forward_speed_m_s))
@@ -120,6 +120,6 @@ def gait_torques(model: FishModel, gait: Gait, forward_speed_m_s: float = 0.0,
         load = np.zeros_like(total)
     servo = total - load
     if not np.isfinite(servo).all():
-        raise GaitError("non-finite torques", [Problem("gait", gait.method, "finite states")])
+        raise GaitError("non-finite torques", [BadValue("gait", gait.method, "finite states")])
     return Torques(gait.t, servo[nb:].T, total[nb:].T, -load[nb:].T, servo[:nb].T,
                    gait.joint_names, float(forward_speed_m_s), hydro is not False)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from rich.progress import Progress
 
-from symfish.errors import ExportError, LinkError, Problem
+from symfish.errors import BadValue, ExportError, LinkError
 from symfish.export.table import SetpointTable
 from symfish.link.board import Board
 from symfish.link.messages import BoardInfo
@@ -56,7 +56,7 @@ def _rate(table: SetpointTable) -> int:
     if abs(float(table.rate_hz) - rate) > 1e-9 or not RATE_MIN_HZ <= rate <= RATE_MAX_HZ:
         raise ExportError(
             "the board plays one sample per servo frame; nothing sent",
-            [Problem("rate_hz", table.rate_hz,
+            [BadValue("rate_hz", table.rate_hz,
                      f"a whole number of Hz in {RATE_MIN_HZ}..{RATE_MAX_HZ}")],
         )
     return rate
@@ -90,7 +90,7 @@ def check_for_board(table: SetpointTable, info: BoardInfo, port: str) -> None:
         lo, hi = info.min_us[j], info.max_us[j]
         bad = np.nonzero((pulses[:, j] < lo) | (pulses[:, j] > hi))[0]
         if bad.size:
-            problems.append(Problem(f"joint {name} (sample {int(bad[0])}, {bad.size} in all)",
+            problems.append(BadValue(f"joint {name} (sample {int(bad[0])}, {bad.size} in all)",
                                     int(pulses[bad[0], j]), f"board limits [{lo}, {hi}] µs"))
     if problems:
         raise ExportError(f"table exceeds the limits compiled into the board on {port}; "

@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from symfish.errors import ModelError, Problem, ScenarioError, WaveError
+from symfish.errors import BadValue, ModelError, ScenarioError, WaveError
 from symfish.model import FishModel, load_model
 from symfish.validate import Reader, read_toml
 
@@ -204,4 +204,4 @@ def load_scenario(path: str | Path) -> Scenario:
 
 def bad(path: str, field: str, value: object, allowed: str) -> ScenarioError:
     """A one-problem ScenarioError (for checks made after loading)."""
-    return ScenarioError(f"invalid scenario file {path}", [Problem(field, value, allowed, path)])
+    return ScenarioError(f"invalid scenario file {path}", [BadValue(field, value, allowed, path)])

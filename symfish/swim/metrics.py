@@ -28,7 +28,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from symfish.errors import Problem, SimulationError
+from symfish.errors import BadValue, SimulationError
 
 __all__ = [
     "path_length", "straight_distance", "deviation_percent", "performance_index", "mean_speed",
@@ -46,7 +46,7 @@ def _points(xy: Points, name: str = "xy", least: int = 2) -> np.ndarray:
     a = np.asarray(xy, dtype=float)
     if a.ndim != 2 or a.shape[1] != 2 or a.shape[0] < least or not np.isfinite(a).all():
         raise SimulationError(f"{name} must be at least {least} finite (x, y) points",
-                              [Problem(name, getattr(a, "shape", None), f"shape (N ≥ {least}, 2)")])
+                              [BadValue(name, getattr(a, "shape", None), f"shape (N ≥ {least}, 2)")])
     return a
 
 
@@ -76,7 +76,7 @@ def performance_index(d_without: float, d_with: float, d_total: float | None = N
     total = d_without if d_total is None else d_total
     if not total > 0:
         raise SimulationError("performance index needs a positive total distance",
-                              [Problem("d_total", total, "> 0 (m)")])
+                              [BadValue("d_total", total, "> 0 (m)")])
     return (d_without - d_with) / total
 
 
@@ -91,7 +91,7 @@ def mean_speed(t: Sequence[float] | np.ndarray, xy: Sequence[Sequence[float]] | 
 
 
 def _finite(**values: float) -> None:
-    bad = [Problem(k, v, "a finite number") for k, v in values.items() if not np.isfinite(v)]
+    bad = [BadValue(k, v, "a finite number") for k, v in values.items() if not np.isfinite(v)]
     if bad:
         raise SimulationError("metric inputs must be finite", bad)
 
@@ -100,7 +100,7 @@ def stride_length(U: float, f: float) -> float:
     """Distance per tail beat U/f (m)."""
     _finite(U=U, f=f)
     if not f > 0:
-        raise SimulationError("stride length needs f > 0", [Problem("f", f, "> 0 (Hz)")])
+        raise SimulationError("stride length needs f > 0", [BadValue("f", f, "> 0 (Hz)")])
     return U / f
 
 
@@ -121,7 +121,7 @@ def strouhal(f: float, A: float, U: float) -> float:
     """St = f A / U (1): f (Hz), A peak-to-peak tail excursion (m), U (m/s)."""
     _finite(f=f, A=A, U=U)
     if not U > 0:
-        raise SimulationError("Strouhal number needs U > 0", [Problem("U", U, "> 0 (m/s)")])
+        raise SimulationError("Strouhal number needs U > 0", [BadValue("U", U, "> 0 (m/s)")])
     return f * A / U
 
 
@@ -167,7 +167,7 @@ def lighthill_efficiency(U: float, f: float, wavelength_m: float) -> float:
     """Small-amplitude estimate ``(1 + U/c)/2`` with wave speed ``c = f λ`` (m/s)."""
     _finite(U=U, f=f, wavelength_m=wavelength_m)
     if not (f > 0 and wavelength_m > 0):
-        raise SimulationError("the wave speed f·λ must be > 0", [Problem("f·λ", f * wavelength_m, "> 0 (m/s)")])
+        raise SimulationError("the wave speed f·λ must be > 0", [BadValue("f·λ", f * wavelength_m, "> 0 (m/s)")])
     return 0.5 * (1.0 + U / (f * wavelength_m))
 
 

@@ -41,7 +41,7 @@ from typing import Any
 
 import casadi as ca
 
-from symfish.errors import Problem
+from symfish.errors import BadValue
 from symfish.waves.nurbs import register_nurbs_family
 from symfish.waves.registry import ParamSpec, register_family
 from symfish.waves.special import (
@@ -176,10 +176,10 @@ def anguilliform(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> Any:
 
 
 def _nonzero_norm(*names: str) -> Any:
-    def check(p: Mapping[str, float]) -> list[Problem]:
+    def check(p: Mapping[str, float]) -> list[BadValue]:
         if sum(p[n] ** 2 for n in names) > 0:
             return []
-        return [Problem(",".join(names), tuple(p[n] for n in names),
+        return [BadValue(",".join(names), tuple(p[n] for n in names),
                         "not all zero (the envelope is divided by their norm)")]
     return check
 

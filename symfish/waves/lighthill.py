@@ -26,7 +26,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from symfish.errors import Problem, WaveError
+from symfish.errors import BadValue, WaveError
 from symfish.waves.registry import Family
 from symfish.waves.wave import Wave
 
@@ -61,7 +61,7 @@ class LighthillResult:
 
 def added_mass_per_length(span: float, rho: float = 1000.0, Cm: float = 1.0) -> float:
     """m = Cm · ¼ π ρ s² (kg/m) for span s (m), density ρ (kg/m³), coefficient Cm."""
-    probs = [Problem(n, v, "finite number > 0") for n, v in
+    probs = [BadValue(n, v, "finite number > 0") for n, v in
              (("span", span), ("rho", rho), ("Cm", Cm))
              if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0)]
     if probs:
@@ -90,19 +90,19 @@ def lighthill(wave: Wave, U: float, span: float, rho: float = 1000.0, Cm: float 
     """
     m = added_mass_per_length(span, rho, Cm)
     if not (isinstance(U, (int, float)) and math.isfinite(U)):
-        raise WaveError("invalid forward speed", [Problem("U", U, "finite number (m/s)")])
+        raise WaveError("invalid forward speed", [BadValue("U", U, "finite number (m/s)")])
     if not (isinstance(n, int) and n >= 4):
-        raise WaveError("invalid sample count", [Problem("n", n, "integer >= 4")])
+        raise WaveError("invalid sample count", [BadValue("n", n, "integer >= 4")])
     T = wave.period if period is None else float(period)
     if not (math.isfinite(T) and T > 0):
-        raise WaveError("invalid period", [Problem("period", period, "finite number > 0 (s)")])
+        raise WaveError("invalid period", [BadValue("period", period, "finite number > 0 (s)")])
     t = t0 + T * np.arange(n) / n
     d = wave.derivatives(wave.L, t)
     mean_wv, mean_v2, mean_thr = (float(v) for v in _means(d.h_t, d.h_x, U, np.mean))
     scale = float(np.mean(d.h_t**2)) + U * U * float(np.mean(d.h_x**2))
     if not abs(mean_wv) > 1e-14 * scale:
         raise WaveError(f"wave {wave.family!r}: Froude efficiency undefined at U = {U} m/s",
-                        [Problem("mean(W V)", mean_wv, "non-zero (the tail does work)")])
+                        [BadValue("mean(W V)", mean_wv, "non-zero (the tail does work)")])
     return LighthillResult(
         U=float(U), added_mass=m, mean_WV=mean_wv, mean_V2=mean_v2,
         froude_efficiency=1.0 - 0.5 * mean_v2 / mean_wv,

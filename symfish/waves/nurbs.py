@@ -29,7 +29,7 @@ import casadi as ca
 import numpy as np
 from scipy.interpolate import BSpline, PPoly, make_lsq_spline
 
-from symfish.errors import Problem, WaveError
+from symfish.errors import BadValue, WaveError
 from symfish.waves.registry import Family, ParamSpec, register_family
 
 __all__ = [
@@ -43,7 +43,7 @@ def clamped_uniform_knots(n_points: int, degree: int) -> np.ndarray:
     """Clamped (open) uniform knot vector on [0, 1] for n_points control values."""
     if degree < 1 or n_points < degree + 1:
         raise WaveError("a NURBS needs degree >= 1 and at least degree + 1 control points",
-                        [Problem("n_points", n_points, f">= degree + 1 = {degree + 1}")])
+                        [BadValue("n_points", n_points, f">= degree + 1 = {degree + 1}")])
     inner = np.linspace(0.0, 1.0, n_points - degree + 1)[1:-1]
     return np.concatenate([np.zeros(degree + 1), inner, np.ones(degree + 1)])
 
@@ -92,7 +92,7 @@ def nurbs_envelope(u: Any, P: Sequence[Any], w: Sequence[Any], degree: int) -> A
     """
     if len(P) != len(w):
         raise WaveError("NURBS control values and weights differ in number",
-                        [Problem("w", len(w), f"{len(P)} weights, one per control value")])
+                        [BadValue("w", len(w), f"{len(P)} weights, one per control value")])
     knots = clamped_uniform_knots(len(P), degree)
     starts, pieces = _pieces(tuple(knots), degree)
     # if_else, not fmin/fmax: at u = 0 and u = 1 exactly, AD must give the inside

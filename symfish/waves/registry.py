@@ -28,7 +28,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from symfish.errors import Problem, WaveError
+from symfish.errors import BadValue, WaveError
 from symfish.waves.params import ParamSpec
 
 __all__ = [
@@ -67,7 +67,7 @@ class Family:
     defaults: Mapping[str, float]
     convention: str = "tailward"
     doc: str = ""
-    check: Callable[[Mapping[str, float]], list[Problem]] | None = None
+    check: Callable[[Mapping[str, float]], list[BadValue]] | None = None
     _cache: dict[Any, Any] = field(default_factory=dict, compare=False, repr=False)
 
     @property
@@ -82,26 +82,26 @@ class Family:
         value and allowed range.
         """
         where = f"wave {self.name!r}"
-        probs: list[Problem] = []
+        probs: list[BadValue] = []
         if not ParamSpec("L", "m", lo=0.0, lo_open=True).check(L):
-            probs.append(Problem(f"{where}: L", L, "body length, finite number > 0 (m)"))
+            probs.append(BadValue(f"{where}: L", L, "body length, finite number > 0 (m)"))
         known = set(self.param_names)
         for name in params:
             if name not in known:
-                probs.append(Problem(f"{where}: {name}", params[name],
+                probs.append(BadValue(f"{where}: {name}", params[name],
                                      f"unknown parameter; known: {', '.join(self.param_names)}"))
         full: dict[str, float] = {}
         for spec in self.params:
             value = params.get(spec.name, self.defaults.get(spec.name))
             if value is None:
-                probs.append(Problem(f"{where}: {spec.name}", None,
+                probs.append(BadValue(f"{where}: {spec.name}", None,
                                      f"missing; required {spec.allowed()}"))
             elif not spec.check(value):
-                probs.append(Problem(f"{where}: {spec.name}", value, spec.allowed()))
+                probs.append(BadValue(f"{where}: {spec.name}", value, spec.allowed()))
             else:
                 full[spec.name] = float(value)
         if not probs and self.check is not None:
-            probs.extend(Problem(f"{where}: {p.field}", p.value, p.allowed)
+            probs.extend(BadValue(f"{where}: {p.field}", p.value, p.allowed)
                          for p in self.check(full))
         if probs:
             raise WaveError(f"invalid parameters for wave family {self.name!r}", probs)
@@ -115,18 +115,18 @@ class Family:
         """
         if direction not in DIRECTIONS:
             raise WaveError(f"unknown direction {direction!r}",
-                            [Problem("direction", direction, f"one of {DIRECTIONS}")])
+                            [BadValue("direction", direction, f"one of {DIRECTIONS}")])
         if not isinstance(p, Mapping):
             size = p.numel() if hasattr(p, "numel") else len(p)
             if size != len(self.params):
                 raise WaveError(f"wave {self.name!r}: parameter vector has the wrong size",
-                                [Problem("p", size, f"{len(self.params)} entries: "
+                                [BadValue("p", size, f"{len(self.params)} entries: "
                                          + ", ".join(self.param_names))])
             p = {name: p[i] for i, name in enumerate(self.param_names)}
         missing = [n for n in self.param_names if n not in p]
         if missing:
             raise WaveError(f"wave {self.name!r}: missing parameters",
-                            [Problem("p", missing, "a value or symbol for every parameter")])
+                            [BadValue("p", missing, "a value or symbol for every parameter")])
         t_eff = t if self.convention in (direction, "standing") else -t
         return self.builder(x, t_eff, p, L)
 
@@ -177,7 +177,7 @@ class Family:
         pv = np.ascontiguousarray(p, dtype=float).ravel()
         if pv.size != len(self.params) or not np.isfinite(pv).all():
             raise WaveError(f"wave {self.name!r}: bad parameter vector",
-                            [Problem("p", pv.tolist(), f"{len(self.params)} finite numbers: "
+                            [BadValue("p", pv.tolist(), f"{len(self.params)} finite numbers: "
                                      + ", ".join(self.param_names))])
         fc = self._chunk_function(direction, derivatives)
         size = _BLOCK * _CHUNK_BLOCKS
@@ -199,7 +199,7 @@ class Family:
         if not np.isfinite(outs).all():
             j = int(np.argwhere(~np.isfinite(outs))[0, 1])
             raise WaveError(f"wave {self.name!r} produced a non-finite value",
-                            [Problem("(x, t)", (float(xs[j]), float(ts[j])), "finite output")])
+                            [BadValue("(x, t)", (float(xs[j]), float(ts[j])), "finite output")])
         return [o.reshape(shape) for o in outs]
 
 
@@ -218,7 +218,7 @@ def register_family(
     *,
     convention: str = "tailward",
     doc: str = "",
-    check: Callable[[Mapping[str, float]], list[Problem]] | None = None,
+    check: Callable[[Mapping[str, float]], list[BadValue]] | None = None,
     replace: bool = False,
 ) -> Family:
     """Register a family; a plain string parameter means any finite number.
@@ -227,17 +227,17 @@ def register_family(
     at registration with a WaveError rather than at first use.
     """
     if not isinstance(name, str) or not name.strip():
-        raise WaveError("a wave family needs a non-empty name", [Problem("name", name, "str")])
+        raise WaveError("a wave family needs a non-empty name", [BadValue("name", name, "str")])
     if name in _REGISTRY and not replace:
         raise WaveError(f"wave family {name!r} is already registered (pass replace=True)")
     if convention not in (*DIRECTIONS, "standing"):
         raise WaveError(f"wave family {name!r}: unknown convention",
-                        [Problem("convention", convention, "'tailward', 'paper' or 'standing'")])
+                        [BadValue("convention", convention, "'tailward', 'paper' or 'standing'")])
     specs = tuple(_as_spec(p) for p in params)
     names = [s.name for s in specs]
     if len(set(names)) != len(names) or {"x", "t", "L"} & set(names):
         raise WaveError(f"wave family {name!r}: parameter names must be unique, not x/t/L",
-                        [Problem("params", names, "unique names other than x, t, L")])
+                        [BadValue("params", names, "unique names other than x, t, L")])
     fam = Family(name, builder, specs, dict(defaults or {}), convention, doc, check)
     try:
         h = fam.expr(ca.SX.sym("x"), ca.SX.sym("t"), ca.SX.sym("p", len(specs)), ca.SX.sym("L"))
@@ -246,7 +246,7 @@ def register_family(
         raise WaveError(f"wave family {name!r}: builder failed on CasADi symbols: {exc}") from exc
     if not ok:
         raise WaveError(f"wave family {name!r}: builder must return a scalar CasADi expression",
-                        [Problem("builder", type(h).__name__, "scalar casadi.SX")])
+                        [BadValue("builder", type(h).__name__, "scalar casadi.SX")])
     _REGISTRY[name] = fam
     return fam
 
@@ -257,7 +257,7 @@ def get_family(name: str) -> Family:
         return _REGISTRY[name]
     except (KeyError, TypeError):
         raise WaveError(f"unknown wave family {name!r}",
-                        [Problem("family", name, f"one of {', '.join(sorted(_REGISTRY))}")]
+                        [BadValue("family", name, f"one of {', '.join(sorted(_REGISTRY))}")]
                         ) from None
 
 

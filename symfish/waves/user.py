@@ -18,7 +18,7 @@ from typing import Any
 import casadi as ca
 import sympy as sp
 
-from symfish.errors import Problem, WaveError
+from symfish.errors import BadValue, WaveError
 from symfish.waves.registry import Family, ParamSpec, register_family
 from symfish.waves.special import sinc
 
@@ -50,11 +50,11 @@ def sympy_builder(expr: sp.Expr, params: Sequence[str]) -> Any:
     unknown = [s for s in free if s not in names]
     if unknown:
         raise WaveError("SymPy wave uses unknown symbols",
-                        [Problem("symbols", unknown, f"only {', '.join(names)}")])
+                        [BadValue("symbols", unknown, f"only {', '.join(names)}")])
     funcs = sorted({type(f).__name__ for f in expr.atoms(sp.Function)} - set(CASADI_MODULE))
     if funcs:
         raise WaveError("SymPy wave uses functions without a CasADi translation",
-                        [Problem("functions", funcs, f"one of {', '.join(CASADI_MODULE)}")])
+                        [BadValue("functions", funcs, f"one of {', '.join(CASADI_MODULE)}")])
     fn = sp.lambdify([sp.Symbol(n) for n in names], expr, modules=[CASADI_MODULE])
 
     def builder(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> Any:

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from symfish.errors import Problem, WaveError
+from symfish.errors import BadValue, WaveError
 from symfish.waves.registry import Family, get_family
 
 __all__ = ["Wave", "WaveDerivatives", "make_wave"]
@@ -59,7 +59,7 @@ class Wave:
         fam = get_family(self.family)
         if self.direction not in ("tailward", "paper"):
             raise WaveError(f"wave {self.family!r}: unknown direction",
-                            [Problem("direction", self.direction, "'tailward' or 'paper'")])
+                            [BadValue("direction", self.direction, "'tailward' or 'paper'")])
         full = fam.validate(dict(self.params), self.L)
         object.__setattr__(self, "params", full)
         object.__setattr__(self, "L", float(self.L))
@@ -79,7 +79,7 @@ class Wave:
         """Tail-beat period 1/f (s); WaveError if the family has no ``f``."""
         if "f" not in self.params:
             raise WaveError(f"wave {self.family!r} has no frequency parameter 'f'",
-                            [Problem("f", None, "a period needs f > 0 (Hz)")])
+                            [BadValue("f", None, "a period needs f > 0 (Hz)")])
         return 1.0 / self.params["f"]
 
     def h(self, x: Any, t: Any) -> Any:
