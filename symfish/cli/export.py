@@ -22,6 +22,7 @@ from symfish.cli.args import positive_float, positive_int
 from symfish.cli.gait import CheckedGait, add_gait_arguments, print_check, solve_checked
 from symfish.errors import BadValue, ExportError
 from symfish.export import (
+    TABLE_FORMATS,
     PeriodicSamples,
     SetpointTable,
     build_table,
@@ -46,7 +47,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     add_gait_arguments(p, rate_hz=50.0, rate_help="table rate")
     p.add_argument("--periods", type=positive_int, default=1,
                    help="periods in the table (the one-period loop repeated; default 1)")
-    p.add_argument("--format", choices=("csv", "json", "h"),
+    p.add_argument("--format", choices=TABLE_FORMATS,
                    help="table format (default: from the --out suffix, else csv)")
     p.add_argument("--out", metavar="FILE",
                    help="output file (default <model>-<wave>.<format> in the current folder)")

@@ -8,6 +8,7 @@ JSON or C header; atomic, deterministic bytes).
 from symfish.export.atomic import atomic_write_bytes, atomic_write_text
 from symfish.export.calibrate import angles_to_pulses, build_table, clipped_count, pulses_to_angles
 from symfish.export.formats import (
+    TABLE_FORMATS,
     read_csv,
     read_json,
     read_table,
@@ -24,6 +25,7 @@ from symfish.export.resample import PeriodicSamples, resample_periodic
 from symfish.export.table import SetpointTable, table_crc16, table_sha256
 
 __all__ = [
+    "TABLE_FORMATS",
     "SetpointTable",
     "table_crc16",
     "table_sha256",

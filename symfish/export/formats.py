@@ -24,7 +24,8 @@ from symfish.export.json_format import read_json, table_to_json, write_json
 from symfish.export.table import SetpointTable
 
 __all__ = [
-    "FORMATS",
+    "TABLE_FORMATS",
+    "SUFFIX_FORMATS",
     "format_for_path",
     "render_table",
     "write_table",
@@ -39,7 +40,10 @@ __all__ = [
     "table_to_c_header",
 ]
 
-FORMATS: dict[str, str] = {".csv": "csv", ".json": "json", ".h": "h"}
+TABLE_FORMATS: tuple[str, ...] = ("csv", "json", "h")
+"""Every format a setpoint table can be written in (also the file suffixes)."""
+
+SUFFIX_FORMATS: dict[str, str] = {f".{fmt}": fmt for fmt in TABLE_FORMATS}
 """File suffix → format name."""
 
 _RENDER: dict[str, Callable[..., str]] = {
@@ -68,10 +72,10 @@ def format_for_path(path: str | os.PathLike[str], fmt: str | None = None) -> str
                               [BadValue("fmt", fmt, "one of: csv, json, h")])
         return name
     suffix = Path(path).suffix.lower()
-    if suffix not in FORMATS:
+    if suffix not in SUFFIX_FORMATS:
         raise ExportError(f"cannot tell the table format of {str(path)!r}",
-                          [BadValue("suffix", suffix, "one of: " + ", ".join(FORMATS))])
-    return FORMATS[suffix]
+                          [BadValue("suffix", suffix, "one of: " + ", ".join(SUFFIX_FORMATS))])
+    return SUFFIX_FORMATS[suffix]
 
 
 def render_table(table: SetpointTable, fmt: str, **options: Any) -> str:

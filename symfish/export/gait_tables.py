@@ -11,14 +11,12 @@ from __future__ import annotations
 from pathlib import Path
 
 from symfish.export.calibrate import build_table
-from symfish.export.formats import write_table
+from symfish.export.formats import TABLE_FORMATS, write_table
 from symfish.export.resample import resample_periodic
 from symfish.export.table import SetpointTable
 from symfish.model import FishModel
 
-__all__ = ["table_from_angles", "write_tables", "FORMATS"]
-
-FORMATS = ("csv", "json", "h")
+__all__ = ["table_from_angles", "write_tables"]
 
 
 def table_from_angles(model: FishModel, t, q, period_s: float, rate_hz: float = 50.0, *,
@@ -37,7 +35,7 @@ def table_from_angles(model: FishModel, t, q, period_s: float, rate_hz: float = 
 
 
 def write_tables(table: SetpointTable, folder: str | Path, stem: str,
-                 formats: tuple[str, ...] = FORMATS) -> list[Path]:
+                 formats: tuple[str, ...] = TABLE_FORMATS) -> list[Path]:
     """Write ``table`` as ``folder/stem.<fmt>`` for every format (atomic, deterministic)."""
     folder = Path(folder)
     return [write_table(table, folder / f"{stem}.{fmt}") for fmt in formats]
