@@ -27,7 +27,7 @@ os.environ["SYMFISH_CACHE"] = tempfile.mkdtemp(prefix="symfish-bench-")
 
 import numpy as np  # noqa: E402
 
-from symfish.swim.fish import Gait, build_fish, gait_params  # noqa: E402
+from symfish.swim.fish import SwimWave, build_fish, wave_params  # noqa: E402
 from symfish.swim.motion import chord_joint_motion, ramped  # noqa: E402
 from symfish.swim.ore import run_sweep  # noqa: E402
 from symfish.swim.simulate import build_integrator, simulate  # noqa: E402
@@ -51,7 +51,7 @@ def bench_swims() -> float:
     for mode in ("prescribed", "torque"):
         t0 = time.perf_counter()
         fish = build_fish("paper_fish", "lh-quadratic", mode=mode)
-        p = gait_params(fish.model, Gait(f_hz=1.1))
+        p = wave_params(fish.model, SwimWave(f_hz=1.1))
         build_s = time.perf_counter() - t0
         t0 = time.perf_counter()
         build_integrator(fish.system, 60.0, 1e-3, 0.01)
@@ -73,7 +73,7 @@ def bench_mujoco(symfish_wall: float) -> None:
         emit(bench="mujoco_rollout_60s", skipped="mujoco not installed")
         return
     fish = build_fish("paper_fish", "lh-quadratic", mode="prescribed")
-    p = gait_params(fish.model, Gait(f_hz=1.1))
+    p = wave_params(fish.model, SwimWave(f_hz=1.1))
     motion = ramped(chord_joint_motion(fish.model, fish.family), 0.5)
     runs = [mujoco_swim(fish.model, motion, p, 60.0) for _ in range(3)]
     wall = min(r.wall_s for r in runs)

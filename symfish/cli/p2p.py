@@ -10,7 +10,7 @@ from rich.console import Console
 from symfish.cli.args import finite_float, positive_float
 from symfish.cli.swim import add_swim_gait_arguments
 from symfish.swim import format_table, run_p2p
-from symfish.swim.fish import Gait
+from symfish.swim.fish import SwimWave
 from symfish.swim.p2p import BASELINE, P2P_FAMILIES
 from symfish.waves import get_family
 
@@ -60,9 +60,9 @@ def run(args: argparse.Namespace) -> int:
     for name in args.families:
         get_family(name)  # an unknown family fails before any swim
     console = Console(soft_wrap=True)
-    gait = Gait(BASELINE, args.f, args.wavelength, args.amplitude)
+    wave = SwimWave(BASELINE, args.f, args.wavelength, args.amplitude)
     study = run_p2p(args.families, args.out, model=args.model, start=args.start,
-                    target=args.target, gait=gait,
+                    target=args.target, wave=wave,
                     max_time_s=args.max_time, dt_s=args.dt, heading0_rad=args.heading,
                     method=args.method, progress=True)
     console.rule(f"point to point {study.start} → {study.target} m, straight line "

@@ -9,7 +9,7 @@ and write CSV files and figures into a folder.
 """
 
 from symfish.swim.control import HeadingController
-from symfish.swim.fish import Fish, Gait, build_fish, gait_params
+from symfish.swim.fish import Fish, SwimWave, build_fish, wave_params
 from symfish.swim.ore import ORESweep, SweepSpec, run_sweep
 from symfish.swim.p2p import P2PRow, P2PStudy, format_table, run_p2p
 from symfish.swim.report import SwimMetrics, SwimReport, run_swim
@@ -17,8 +17,8 @@ from symfish.swim.simulate import SwimResult, build_integrator, simulate, simula
 from symfish.swim.system import ServoModel, SwimSystem, build_swim
 
 __all__ = [
-    "Fish", "Gait", "HeadingController", "ORESweep", "P2PRow", "P2PStudy", "ServoModel",
+    "Fish", "SwimWave", "HeadingController", "ORESweep", "P2PRow", "P2PStudy", "ServoModel",
     "SweepSpec", "SwimMetrics", "SwimReport", "SwimResult", "SwimSystem", "build_fish",
-    "build_integrator", "build_swim", "format_table", "gait_params", "run_p2p", "run_sweep",
+    "build_integrator", "build_swim", "format_table", "wave_params", "run_p2p", "run_sweep",
     "run_swim", "simulate", "simulate_batch",
 ]

@@ -1,8 +1,10 @@
-"""From a model name and a gait description to a built swimmer (cached per process).
+"""From a model name and a swimming wave to a built swimmer (cached per process).
 
-A :class:`Gait` names a wave family and the swimming parameters a study
+A :class:`SwimWave` names a wave family and the swimming parameters a study
 varies: tail-beat frequency ``f_hz``, propulsive wavelength ``wavelength_L``
-(in body lengths, ``k = 2π/(λ L)``) and the tail amplitude. With
+(in body lengths, ``k = 2π/(λ L)``) and the tail amplitude. (It is the wave a
+swim runs, not :class:`symfish.gait.Gait`, the sampled joint trajectories the
+gait stage solves from a wave.) With
 ``tail_amplitude_L`` set, the family's envelope (its published coefficients,
 SPEC §4) is scaled by a gain so the peak tail excursion over the first two
 beats is ``tail_amplitude_L · L`` — the way every family is compared at equal
@@ -27,15 +29,15 @@ from symfish.swim.motion import ramped, scaled_family, tail_amplitude, wave_join
 from symfish.swim.system import ServoModel, SwimSystem, build_swim
 from symfish.waves import get_family
 
-__all__ = ["Gait", "Fish", "build_fish", "gait_params"]
+__all__ = ["SwimWave", "Fish", "build_fish", "wave_params"]
 
 _FISH: dict[tuple, Fish] = {}
 _DYN: dict[str, tuple[FishModel, Dynamics]] = {}
 
 
 @dataclass(frozen=True)
-class Gait:
-    """A body-wave gait: family, f (Hz), λ (body lengths), tail amplitude (body lengths).
+class SwimWave:
+    """A body-wave wave: family, f (Hz), λ (body lengths), tail amplitude (body lengths).
 
     ``params`` overrides the family's other parameters (SI);
     ``ramp_s`` the smooth start (s).
@@ -87,19 +89,19 @@ def build_fish(model: str | FishModel = "paper_fish", family: str = "lh-quadrati
     return _FISH[key]
 
 
-def gait_params(model: FishModel, gait: Gait) -> np.ndarray:
-    """The scaled family's parameter vector for ``gait`` (family order, gain last)."""
-    fam = get_family(gait.family)
+def wave_params(model: FishModel, wave: SwimWave) -> np.ndarray:
+    """The scaled family's parameter vector for ``wave`` (family order, gain last)."""
+    fam = get_family(wave.family)
     L = model.body_length_m
-    values = {**fam.defaults, **dict(gait.params)}
+    values = {**fam.defaults, **dict(wave.params)}
     if "f" in fam.param_names:
-        values["f"] = gait.f_hz
+        values["f"] = wave.f_hz
     if "k" in fam.param_names:
-        values["k"] = 2 * math.pi / (gait.wavelength_L * L)
+        values["k"] = 2 * math.pi / (wave.wavelength_L * L)
     gain = 1.0
-    if gait.tail_amplitude_L is not None:
+    if wave.tail_amplitude_L is not None:
         shape = {k: v for k, v in values.items() if k in fam.param_names}
-        shape["f"] = max(gait.f_hz, 0.5) if "f" in shape else 1.0  # amplitude, not timing
-        peak = tail_amplitude(gait.family, shape, L)
-        gain = gait.tail_amplitude_L * L / peak if peak > 0 else 0.0
+        shape["f"] = max(wave.f_hz, 0.5) if "f" in shape else 1.0  # amplitude, not timing
+        peak = tail_amplitude(wave.family, shape, L)
+        gain = wave.tail_amplitude_L * L / peak if peak > 0 else 0.0
     return np.array([values[n] for n in fam.param_names] + [gain], dtype=float)

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from symfish.executor import Executor, get_executor
-from symfish.swim.fish import Gait, build_fish, gait_params
+from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.simulate import build_integrator, result_from_outputs
 
 __all__ = ["SweepSpec", "ORESweep", "run_sweep", "sweep_chunk", "sweep_params"]
@@ -63,7 +63,7 @@ class ORESweep:
 def sweep_params(spec: SweepSpec, f_hz: np.ndarray, wavelength_L: np.ndarray) -> np.ndarray:
     """Wave parameter vectors (nλ·nf × n_wave), λ-major, for the scaled family."""
     fish = build_fish(spec.model, spec.family, mode="torque")
-    ref = gait_params(fish.model, Gait(spec.family, 1.0, 1.0, spec.tail_amplitude_L,
+    ref = wave_params(fish.model, SwimWave(spec.family, 1.0, 1.0, spec.tail_amplitude_L,
                                        dict(spec.params)))
     from symfish.waves import get_family
 

@@ -33,7 +33,7 @@ from symfish.atomic import atomic_write_text
 from symfish.plots import save
 from symfish.swim import metrics as M
 from symfish.swim.control import HeadingController
-from symfish.swim.fish import Gait, build_fish, gait_params
+from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.simulate import SwimResult, simulate, truncate_at_target
 
 __all__ = ["P2P_FAMILIES", "BASELINE", "P2PRow", "P2PStudy", "run_p2p", "write_p2p", "format_table",
@@ -91,10 +91,10 @@ class P2PStudy:
 
 
 def _swim(family: str, ctrl: HeadingController, start: tuple[float, float], psi0: float,
-          gait: Gait, max_time_s: float, dt_s: float, model: str,
+          wave: SwimWave, max_time_s: float, dt_s: float, model: str,
           method: str) -> tuple[SwimResult, bool, float]:
     fish = build_fish(model, family, mode="torque", controller=ctrl, method=method)
-    p = gait_params(fish.model, Gait(family, gait.f_hz, gait.wavelength_L, gait.tail_amplitude_L))
+    p = wave_params(fish.model, SwimWave(family, wave.f_hz, wave.wavelength_L, wave.tail_amplitude_L))
     masses = np.array([link.mass_kg for link in fish.model.links])
     q0 = np.zeros(fish.dyn.n_q)
     q0[2] = psi0
@@ -113,7 +113,7 @@ def _path(r: SwimResult, ok: bool, target: tuple[float, float]) -> np.ndarray:
 
 def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None = None, *,
             model: str = "paper_fish", start: tuple[float, float] = (0.5, 0.0297),
-            target: tuple[float, float] = (0.9, 0.3), gait: Gait | None = None,
+            target: tuple[float, float] = (0.9, 0.3), wave: SwimWave | None = None,
             controller: HeadingController | None = None, max_time_s: float = 20.0,
             dt_s: float = 2e-3, heading0_rad: float = 0.0, method: str = "chord",
             progress: bool = False) -> P2PStudy:
@@ -123,7 +123,7 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
     ``controller`` brings its own target (``target`` is then ignored).
     ``method`` is the wave → joints fit (:func:`symfish.swim.motion.wave_joint_motion`).
     """
-    gait = gait or Gait()
+    wave = wave or SwimWave()
     ctrl = controller or HeadingController(target_m=target)
     target = ctrl.target_m
     fams = list(dict.fromkeys([BASELINE, *families]))
@@ -133,7 +133,7 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
     with Progress(disable=not progress, transient=True) as bar:
         task = bar.add_task("point-to-point swims", total=len(fams))
         for fam in fams:
-            runs[fam] = _swim(fam, ctrl, start, heading0_rad, gait, max_time_s, dt_s, model,
+            runs[fam] = _swim(fam, ctrl, start, heading0_rad, wave, max_time_s, dt_s, model,
                               method)
             bar.advance(task)
     straight = M.straight_distance(start, target)

@@ -18,7 +18,7 @@ import numpy as np
 from symfish.atomic import atomic_write_text
 from symfish.plots import save
 from symfish.swim import metrics as M
-from symfish.swim.fish import Gait, build_fish, gait_params
+from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.simulate import SwimResult, simulate
 
 __all__ = ["SwimMetrics", "SwimReport", "run_swim", "swim_metrics"]
@@ -47,17 +47,17 @@ class SwimMetrics:
 
 @dataclass(frozen=True)
 class SwimReport:
-    """The sampled swim, its gait and metrics."""
+    """The sampled swim, its wave and metrics."""
 
     result: SwimResult
-    gait: Gait
+    wave: SwimWave
     metrics: SwimMetrics
 
 
-def swim_metrics(result: SwimResult, gait: Gait, body_length_m: float, mass_kg: float,
+def swim_metrics(result: SwimResult, wave: SwimWave, body_length_m: float, mass_kg: float,
                  lengths_m: list[float]) -> SwimMetrics:
     """Metrics of the last whole periods in the second half of ``result``."""
-    f = gait.f_hz
+    f = wave.f_hz
     T = 1.0 / f if f > 0 else result.t[-1] / 2
     n = max(1, int((result.t[-1] / 2) / T))
     sel = result.t >= result.t[-1] - n * T - 1e-9
@@ -71,7 +71,7 @@ def swim_metrics(result: SwimResult, gait: Gait, body_length_m: float, mass_kg: 
     eta = M.froude_efficiency(t[:-1], tip[:-1], axis[:-1], com[:-1]) if moving else 0.0
     eta_chain = (M.chain_froude_efficiency(t[:-1], result.q[sel][:-1, nb:], lengths_m, U)
                  if moving else 0.0)
-    eta_lh = M.lighthill_efficiency(U, f, gait.wavelength_L * body_length_m) if moving else 0.0
+    eta_lh = M.lighthill_efficiency(U, f, wave.wavelength_L * body_length_m) if moving else 0.0
     power = float(np.mean(np.maximum(result.servo_power[sel], 0.0)))
     dist = M.straight_distance(com[0], com[-1])
     return _floats(
@@ -94,12 +94,12 @@ def run_swim(out_dir: str | Path | None = None, *, model: str = "paper_fish",
              tail_amplitude_L: float | None = 0.1, duration_s: float = 20.0,
              mode: str = "torque", dt_s: float = 1e-3, output_dt_s: float = 0.01) -> SwimReport:
     """Swim straight from rest; write ``swim.csv`` and ``swim.png`` into ``out_dir`` if given."""
-    gait = Gait(family, f_hz, wavelength_L, tail_amplitude_L)
+    wave = SwimWave(family, f_hz, wavelength_L, tail_amplitude_L)
     fish = build_fish(model, family, mode=mode)
-    r = simulate(fish.system, gait_params(fish.model, gait), duration_s, dt_s=dt_s,
+    r = simulate(fish.system, wave_params(fish.model, wave), duration_s, dt_s=dt_s,
                  output_dt_s=output_dt_s)
     lengths = [-j.a_m for j in fish.model.joints]
-    rep = SwimReport(r, gait, swim_metrics(r, gait, fish.model.body_length_m,
+    rep = SwimReport(r, wave, swim_metrics(r, wave, fish.model.body_length_m,
                                            fish.model.total_mass_kg, lengths))
     if out_dir is not None:
         write_swim(rep, Path(out_dir))

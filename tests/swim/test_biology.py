@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from symfish.swim import metrics as M
-from symfish.swim.fish import Gait, build_fish, gait_params
+from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.simulate import simulate
 
 
@@ -33,7 +33,7 @@ def servo_fish():
 def swims(servo_fish):
     out = {}
     for f in (0.4, 0.6, 0.8, 1.0, 1.2):
-        p = gait_params(servo_fish.model, Gait(f_hz=f))
+        p = wave_params(servo_fish.model, SwimWave(f_hz=f))
         out[f] = simulate(servo_fish.system, p, 20.0, dt_s=5e-3, output_dt_s=0.005)
     return out
 

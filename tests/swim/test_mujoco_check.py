@@ -6,7 +6,7 @@ import pytest
 
 pytest.importorskip("mujoco")
 
-from symfish.swim.fish import Gait, build_fish, gait_params  # noqa: E402
+from symfish.swim.fish import SwimWave, build_fish, wave_params  # noqa: E402
 from symfish.swim.motion import chord_joint_motion, ramped  # noqa: E402
 from symfish.swim.mujoco_check import mujoco_swim  # noqa: E402
 from symfish.swim.simulate import simulate  # noqa: E402
@@ -14,7 +14,7 @@ from symfish.swim.simulate import simulate  # noqa: E402
 
 def test_both_swim_forward():
     fish = build_fish("paper_fish", "lh-quadratic", mode="prescribed")
-    p = gait_params(fish.model, Gait(f_hz=1.1))
+    p = wave_params(fish.model, SwimWave(f_hz=1.1))
     ours = simulate(fish.system, p, 8.0)
     motion = ramped(chord_joint_motion(fish.model, fish.family), 0.5)
     theirs = mujoco_swim(fish.model, motion, p, 8.0)

@@ -94,9 +94,9 @@ def test_batch_equals_single(model, dyn, motion, gait):
 
 
 def test_four_link_fish_swims_forward():
-    from symfish.swim.fish import Gait, build_fish, gait_params
+    from symfish.swim.fish import SwimWave, build_fish, wave_params
 
     fish = build_fish("fish_4link", "lh-cubic", mode="torque")
-    r = simulate(fish.system, gait_params(fish.model, Gait("lh-cubic")), 6.0, dt_s=2e-3)
+    r = simulate(fish.system, wave_params(fish.model, SwimWave("lh-cubic")), 6.0, dt_s=2e-3)
     u = r.mean_velocity(3.0)
     assert u[0] > 0.1 and abs(u[1]) < 0.1 * u[0]
