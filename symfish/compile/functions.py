@@ -36,7 +36,7 @@ import casadi as ca
 import numpy as np
 import symengine as se
 
-from symfish.compile import rnea as sv
+from symfish.compile.rnea import LinkBody, rnea_chain
 from symfish.compile.translate import to_casadi
 from symfish.derive.dynamics import SymbolicDynamics
 
@@ -140,39 +140,24 @@ def christoffel_ad(upper: ca.SX, q: ca.SX, dq: ca.SX) -> tuple[ca.SX, ca.SX]:
 def rnea_function(sym: SymbolicDynamics, name: str = "inverse_dynamics") -> ca.Function:
     """``name(q, dq, ddq) → tau`` (N, N·m) by recursive Newton–Euler on ``sym``'s parameters.
 
-    The recursion of :func:`symfish.compile.rnea.rnea_tau` (as ``build_rnea``), fed
+    :func:`symfish.compile.rnea.rnea_chain` (the assembly ``build_rnea`` uses), fed
     from the derivation's :class:`~symfish.derive.params.ChainParameters`
     (symbols replaced by their values) instead of a model file: per link the
     rigid body plus the entrained water as one constant 6×6 spatial inertia,
     the weight ``w_i`` (N) along world −z at the COM.
     """
-    values, nq, n = sym.params.values, sym.n_q, len(sym.params.dh)
+    values = sym.params.values
 
     def num(m: object) -> np.ndarray:
         entries = list(m) if isinstance(m, (tuple, se.DenseMatrix)) else [m]
         return np.array([float(se.sympify(e).subs(values)) for e in entries])
 
-    q, dq, ddq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq), ca.SX.sym("ddq", nq)
-    joints, bodies = [], [None] * (nq - n - 1)
-    for k, kind in enumerate(sv._BASES[sym.base]):
-        axis, S, p = sv._AXES[kind[1]], np.zeros(6), ca.SX.zeros(3)
-        S[(3 if kind[0] == "P" else 0) + axis] = 1.0
-        if kind[0] == "P":
-            p[axis] = q[k]
-        joints.append((ca.SX.eye(3) if kind[0] == "P" else sv._rot(axis, q[k]), p, S))
-    for i, row in enumerate(sym.params.dh):
-        theta0, d, a, alpha = num(row)
-        Rz = sv._rot(2, theta0 + q[nq - n + i])
-        sa, cal = np.sin(alpha), np.cos(alpha)
-        joints.append((Rz @ sv._rot(0, alpha) if alpha else Rz, Rz @ ca.vertcat(a, 0.0, d),
-                       np.array([0.0, sa, cal, 0.0, a * cal, -a * sa])))
-    for b in sym.params.bodies:
-        M = sv._inertia_at(num(b.com), num(b.inertia).reshape(3, 3), num(b.mass)[0] * np.eye(3))
-        M += sv._inertia_at(num(b.centre), np.diag(num(b.added_inertia)),
-                            np.diag(num(b.added_mass)))
-        bodies.append((M, num(b.com), num(b.weight)[0]))
-    tau = sv.rnea_tau(joints, bodies, dq, ddq)
-    return ca.Function(name, [q, dq, ddq], [tau], ["q", "dq", "ddq"], ["tau"])
+    dh = [tuple(float(v) for v in num(row)) for row in sym.params.dh]
+    bodies = [LinkBody(float(num(b.mass)[0]), tuple(num(b.com)), num(b.inertia).reshape(3, 3),
+                       tuple(num(b.centre)), tuple(num(b.added_mass)), tuple(num(b.added_inertia)),
+                       float(num(b.weight)[0]))
+              for b in sym.params.bodies]
+    return rnea_chain(sym.base, dh, bodies, name)
 
 
 def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:

@@ -26,6 +26,8 @@ result is about 2–3× smaller than the AD of the Lagrangian.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
@@ -34,7 +36,10 @@ from symfish.derive.params import added_mass
 from symfish.errors import DerivationError
 from symfish.model import FishModel
 
-__all__ = ["build_rnea", "spatial_inertia"]
+__all__ = ["DHRow", "LinkBody", "build_rnea", "model_chain", "rnea_chain", "rnea_tau", "spatial_inertia"]
+
+Joint = tuple[ca.SX, ca.SX, np.ndarray]
+Body = tuple[np.ndarray, np.ndarray, float] | None
 
 _AXES = {"X": 0, "Y": 1, "Z": 2}
 _BASES = {"planar": ("PX", "PY", "RZ"), "6dof": ("PX", "PY", "PZ", "RZ", "RY", "RX")}
@@ -51,19 +56,57 @@ def _inertia_at(point: np.ndarray, rotational: np.ndarray, linear: np.ndarray) -
     return B.T @ np.block([[rotational, np.zeros((3, 3))], [np.zeros((3, 3)), linear]]) @ B
 
 
+#: one DH row (θ0, d, a, α): rad, m, m, rad
+DHRow = tuple[float, float, float, float]
+
+
+@dataclass(frozen=True)
+class LinkBody:
+    """One link's inertial data in numbers (SI), in the link's DH frame.
+
+    ``mass_kg`` at ``com_m`` with ``inertia_kg_m2`` (3×3) about the COM; the
+    entrained water at ``centre_m`` with diagonal ``added_mass_kg`` (kg, along
+    the frame's x, y, z) and ``added_inertia_kg_m2`` (kg·m², about x, y, z);
+    ``weight_N`` the net downward force (gravity minus buoyancy) at the COM.
+    """
+
+    mass_kg: float
+    com_m: tuple[float, float, float]
+    inertia_kg_m2: np.ndarray
+    centre_m: tuple[float, float, float]
+    added_mass_kg: tuple[float, float, float]
+    added_inertia_kg_m2: tuple[float, float, float]
+    weight_N: float
+
+    @property
+    def spatial_inertia(self) -> np.ndarray:
+        """Constant 6×6 spatial inertia of the link and its water (angular, linear; about the origin)."""
+        M = _inertia_at(np.array(self.com_m), np.asarray(self.inertia_kg_m2), self.mass_kg * np.eye(3))
+        return M + _inertia_at(np.array(self.centre_m), np.diag(self.added_inertia_kg_m2),
+                               np.diag(self.added_mass_kg))
+
+
+def model_chain(model: FishModel, water: bool = True) -> tuple[list[DHRow], list[LinkBody]]:
+    """The model's DH rows (one per joint) and link bodies (head first; ``water=False``: dry)."""
+    g, rho = model.water.gravity_m_s2, model.water.density_kg_m3
+    dh = [(j.theta_offset_rad, j.d_m, j.a_m, j.alpha_rad) for j in model.joints]
+    bodies = []
+    for i, link in enumerate(model.links):
+        ixx, iyy, izz, ixy, ixz, iyz = link.inertia_kg_m2
+        ma, ia = added_mass(model, i) if water else (0.0, 0.0)
+        bodies.append(LinkBody(
+            link.mass_kg, tuple(link.com_m), np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]),
+            tuple(link.centre_m), (0.0, ma, ma), (0.0, ia, ia),
+            g * (link.mass_kg - (rho * link.volume_m3 if water else 0.0))))
+    return dh, bodies
+
+
 def spatial_inertia(model: FishModel, link_index: int, water: bool = True) -> np.ndarray:
     """Constant 6×6 spatial inertia of one link (+ its water) in its DH frame (SI).
 
     Ordered (angular, linear) about the frame origin: ``f = M a`` for a body at rest.
     """
-    link = model.links[link_index]
-    ixx, iyy, izz, ixy, ixz, iyz = link.inertia_kg_m2
-    inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-    M = _inertia_at(np.array(link.com_m), inertia, link.mass_kg * np.eye(3))
-    if water:
-        ma, ia = added_mass(model, link_index)
-        M = M + _inertia_at(np.array(link.centre_m), np.diag([0.0, ia, ia]), np.diag([0.0, ma, ma]))
-    return M
+    return model_chain(model, water)[1][link_index].spatial_inertia
 
 
 def _rot(axis: int, angle: ca.SX | float) -> ca.SX:
@@ -89,10 +132,10 @@ def _force_cross(v: ca.SX, f: ca.SX) -> ca.SX:
     return ca.vertcat(_cross(v[:3], f[:3]) + _cross(v[3:], f[3:]), _cross(v[:3], f[3:]))
 
 
-def _joints(model: FishModel, q: ca.SX) -> list[tuple[ca.SX, ca.SX, ca.DM]]:
+def _joints(base: str, dh: Sequence[DHRow], q: ca.SX) -> list[Joint]:
     """Per joint: rotation R and offset p of the child frame in the parent, and S (child frame)."""
-    out = []
-    for k, kind in enumerate(_BASES[model.base]):
+    out: list[Joint] = []
+    for k, kind in enumerate(_BASES[base]):
         axis, S = _AXES[kind[1]], np.zeros(6)
         if kind[0] == "P":
             p = ca.SX.zeros(3)
@@ -102,12 +145,13 @@ def _joints(model: FishModel, q: ca.SX) -> list[tuple[ca.SX, ca.SX, ca.DM]]:
         else:
             S[axis] = 1.0
             out.append((_rot(axis, q[k]), ca.SX.zeros(3), S))
-    for i, j in enumerate(model.joints):
-        Rz = _rot(2, j.theta_offset_rad + q[model.n_base + i])
-        R = Rz @ _rot(0, j.alpha_rad) if j.alpha_rad else Rz
-        p = Rz @ ca.vertcat(j.a_m, 0.0, j.d_m)
-        sa, cal = math.sin(j.alpha_rad), math.cos(j.alpha_rad)
-        out.append((R, p, np.array([0.0, sa, cal, 0.0, j.a_m * cal, -j.a_m * sa])))
+    n_base = len(out)
+    for i, (theta0, d, a, alpha) in enumerate(dh):
+        Rz = _rot(2, theta0 + q[n_base + i])
+        R = Rz @ _rot(0, alpha) if alpha else Rz
+        p = Rz @ ca.vertcat(a, 0.0, d)
+        sa, cal = math.sin(alpha), math.cos(alpha)
+        out.append((R, p, np.array([0.0, sa, cal, 0.0, a * cal, -a * sa])))
     return out
 
 
@@ -121,16 +165,6 @@ def _to_parent(R: ca.SX, p: ca.SX, f: ca.SX) -> ca.SX:
     """Force vector (n, f) at the child origin → parent frame and origin."""
     lin = R @ f[3:]
     return ca.vertcat(R @ f[:3] + _cross(p, lin), lin)
-
-
-def _link_inertias(model: FishModel, water: bool) -> list[tuple[np.ndarray, np.ndarray, float] | None]:
-    """Per joint: the body it carries (6×6 inertia, COM, weight in N) or None (massless)."""
-    g, rho = model.water.gravity_m_s2, model.water.density_kg_m3
-    bodies: list[tuple[np.ndarray, np.ndarray, float] | None] = [None] * (model.n_base - 1)
-    for i, link in enumerate(model.links):
-        weight = g * (link.mass_kg - (rho * link.volume_m3 if water else 0.0))
-        bodies.append((spatial_inertia(model, i, water), np.array(link.com_m), weight))
-    return bodies
 
 
 def _velocity_product(v: ca.SX, M: np.ndarray) -> ca.SX:
@@ -148,10 +182,6 @@ def _velocity_product(v: ca.SX, M: np.ndarray) -> ca.SX:
                       vl[0] * vl[1] * (m[1] - m[0]))
     coupling = ca.DM(ca.sparsify(ca.DM(M[3:, :3]))) @ w  # linear force from ω
     return ca.vertcat(_cross(w, f[:3]) + _cross(vl, coupling) + munk, _cross(w, f[3:]))
-
-
-Joint = tuple[ca.SX, ca.SX, np.ndarray]
-Body = tuple[np.ndarray, np.ndarray, float] | None
 
 
 def rnea_tau(joints: list[Joint], bodies: list[Body], dq: ca.SX, ddq: ca.SX) -> ca.SX:
@@ -185,13 +215,31 @@ def rnea_tau(joints: list[Joint], bodies: list[Body], dq: ca.SX, ddq: ca.SX) -> 
     return ca.vertcat(*tau)
 
 
+def rnea_chain(base: str, dh: Sequence[DHRow], bodies: Sequence[LinkBody],
+               name: str = "inverse_dynamics_rnea") -> ca.Function:
+    """``name(q, dq, ddq) → tau`` (N, N·m) of a chain given in numbers; q = base then joints.
+
+    ``base``: "planar" or "6dof" (the massless base joints); ``dh``: one DH row
+    per joint; ``bodies``: the head (carried by the last base joint) then one
+    link per joint. The one chain assembly both :func:`build_rnea` (from a
+    model file) and :func:`symfish.compile.functions.rnea_function` (from a
+    derivation's parameters) use.
+    """
+    if len(bodies) != len(dh) + 1:
+        raise DerivationError(f"RNEA chain: {len(bodies)} bodies for {len(dh)} joints (need joints + 1)")
+    n_base = len(_BASES[base])
+    nq = n_base + len(dh)
+    q, dq, ddq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq), ca.SX.sym("ddq", nq)
+    carried: list[Body] = [None] * (n_base - 1)
+    carried += [(b.spatial_inertia, np.array(b.com_m), b.weight_N) for b in bodies]
+    tau = rnea_tau(_joints(base, dh, q), carried, dq, ddq)
+    return ca.Function(name, [q, dq, ddq], [tau], ["q", "dq", "ddq"], ["tau"])
+
+
 def build_rnea(model: FishModel, water: bool = True) -> ca.Function:
     """``inverse_dynamics_rnea(q, dq, ddq) → tau`` (SI; q = base then joints, ``Dynamics.names``).
 
     Same inputs, outputs and physics as ``Dynamics.inverse_dynamics`` from
     :func:`symfish.compile.build.build_dynamics` with the same ``water`` flag.
     """
-    nq = model.n_q
-    q, dq, ddq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq), ca.SX.sym("ddq", nq)
-    tau = rnea_tau(_joints(model, q), _link_inertias(model, water), dq, ddq)
-    return ca.Function("inverse_dynamics_rnea", [q, dq, ddq], [tau], ["q", "dq", "ddq"], ["tau"])
+    return rnea_chain(model.base, *model_chain(model, water))
