@@ -153,7 +153,7 @@ class Board:
         if self.info is None and kind != MsgType.HELLO:
             self.hello()
         self._seq = (self._seq + 1) % SEQ_UNSOLICITED  # 0..254; 255 is unsolicited
-        wire = b"\x00" + encode_frame(Frame(self._seq, int(kind), payload))
+        wire = encode_frame(Frame(self._seq, int(kind), payload))
         timeout = self.timeout_s if timeout_s is None else timeout_s
         tries = 1 + (self.retries if retries is None else retries)
         for attempt in range(tries):
@@ -193,6 +193,13 @@ class Board:
     def status(self) -> BoardStatus:
         """The board's mode, active table, frame counter and current pulses."""
         return BoardStatus.from_payload(self.request(MsgType.STATUS))
+
+    def clear_reset(self) -> int:
+        """Tell the board its last reset was seen; return the flags it cleared.
+
+        Until then STATUS reports them (:attr:`BoardStatus.reset_cause`).
+        """
+        return self.request(MsgType.CLEAR_RESET)[0]
 
     def start(self) -> None:
         """Play the active table from its first sample."""

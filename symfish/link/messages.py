@@ -7,11 +7,26 @@ from dataclasses import dataclass
 
 from symfish.link.protocol import FrameError
 
-__all__ = ["BoardInfo", "BoardStatus", "MCU_NAMES", "MODE_NAMES", "SOURCE_NAMES"]
+__all__ = ["BoardInfo", "BoardStatus", "MCU_NAMES", "MODE_NAMES", "SOURCE_NAMES", "RESET_UNSEEN",
+           "reset_cause"]
 
 MCU_NAMES = {1: "atmega328p", 2: "atmega2560"}
 MODE_NAMES = {0: "neutral", 1: "playing", 2: "manual"}
 SOURCE_NAMES = {0: "none", 1: "flash", 2: "ram"}
+RESET_UNSEEN = 0x80  # STATUS reset flags: a reset the host has not cleared
+_MCUSR_BITS = ((0x01, "power-on"), (0x02, "external"), (0x04, "brown-out"),
+               (0x08, "watchdog"), (0x10, "jtag"))
+
+
+def reset_cause(flags: int) -> tuple[str, ...]:
+    """Names of the reset causes in STATUS reset flags (MCUSR | RESET_UNSEEN).
+
+    ``()`` once the host cleared them; ``("unknown",)`` for a reset whose
+    MCUSR was 0 (e.g. cleared by a bootloader).
+    """
+    if not flags & RESET_UNSEEN:
+        return ()
+    return tuple(name for bit, name in _MCUSR_BITS if flags & bit) or ("unknown",)
 
 
 @dataclass(frozen=True)
@@ -64,7 +79,10 @@ class BoardStatus:
     ``next_index`` is the table sample the next 1/rate_hz frame plays;
     ``pulse_us`` the widths (µs) of the current frame, one per joint;
     ``frames`` counts servo frames since boot; ``stack_free_bytes`` is the RAM
-    the stack has never reached since boot (high-water mark, bytes).
+    the stack has never reached since boot (high-water mark, bytes);
+    ``reset_flags`` the MCU's reset cause (MCUSR) with :data:`RESET_UNSEEN`,
+    kept until :meth:`~symfish.link.board.Board.clear_reset`. After any reset
+    but a power-on the board starts stopped at neutral.
     """
 
     mode: str
@@ -81,6 +99,11 @@ class BoardStatus:
     reset_flags: int
     stack_free_bytes: int
     pulse_us: tuple[int, ...]
+
+    @property
+    def reset_cause(self) -> tuple[str, ...]:
+        """Causes of a reset the host has not cleared yet (see :func:`reset_cause`)."""
+        return reset_cause(self.reset_flags)
 
     @classmethod
     def from_payload(cls, data: bytes) -> BoardStatus:

@@ -1,13 +1,16 @@
 """Frames of the symfish serial link (host side of codegen/firmware/src/protocol.h).
 
-On the wire a frame is ``COBS(raw) 0x00`` with
+On the wire a frame is ``0x00 COBS(raw) 0x00`` with
 ``raw = seq:u8 type:u8 len:u8 payload crc:u16le`` and ``crc`` the CRC-16
 of everything before it with the XMODEM polynomial (:func:`binascii.crc_hqx`,
 avr-libc ``_crc_xmodem_update`` on the board) seeded with 0xFFFF, i.e.
 CRC-16/CCITT-FALSE: XMODEM's zero seed cannot see a lost leading 0x00. (The
 whole-table CRC of BEGIN is :attr:`SetpointTable.crc16`, CRC-16/XMODEM.)
-Every request is answered with ACK or NAK carrying the request's ``seq``; the
-reply payload starts with the request type, a NAK adds ``reason:u8 detail:u16le``.
+The leading delimiter ends whatever a reset cut short (on either side) before
+the frame starts, so a truncated frame never merges with the next one;
+receivers skip empty frames. Every request is answered with ACK or NAK
+carrying the request's ``seq``; the reply payload starts with the request
+type, a NAK adds ``reason:u8 detail:u16le``.
 Pulse widths are in microseconds.
 """
 
@@ -41,7 +44,7 @@ __all__ = [
     "reason_text",
 ]
 
-PROTO_VERSION = 1
+PROTO_VERSION = 2  # v2: leading delimiter, CLEAR_RESET, sticky reset flags
 MAX_PAYLOAD = 66
 MAX_CHUNK_VALUES = 32
 SEQ_UNSOLICITED = 0xFF
@@ -60,6 +63,7 @@ class MsgType(IntEnum):
     STOP = 0x06
     SET = 0x07
     STATUS = 0x08
+    CLEAR_RESET = 0x09
     ACK = 0x80
     NAK = 0x81
 
@@ -121,24 +125,24 @@ class Frame:
 
 
 def encode_frame(frame: Frame) -> bytes:
-    """The wire bytes of ``frame``: COBS-encoded, ending with the 0x00 delimiter."""
+    """The wire bytes of ``frame``: COBS-encoded between two 0x00 delimiters."""
     if not (0 <= frame.seq <= 0xFF and 0 <= frame.type <= 0xFF):
         raise FrameError(f"seq {frame.seq} / type {frame.type} do not fit one byte")
     if len(frame.payload) > MAX_PAYLOAD:
         raise FrameError(f"payload of {len(frame.payload)} bytes exceeds {MAX_PAYLOAD}")
     body = bytes([frame.seq, frame.type, len(frame.payload)]) + frame.payload
     raw = body + struct.pack("<H", binascii.crc_hqx(body, CRC_INIT))
-    return cobs.encode(raw) + b"\x00"
+    return b"\x00" + cobs.encode(raw) + b"\x00"
 
 
 def decode_frame(data: bytes) -> Frame:
-    """Decode one frame (with or without its trailing delimiter).
+    """Decode one frame (with or without its delimiters).
 
     Raises :class:`FrameError` for anything but a valid frame; nothing else
     escapes, whatever the input bytes.
     """
-    if data.endswith(b"\x00"):
-        data = data[:-1]
+    data = data[1:] if data.startswith(b"\x00") else data
+    data = data[:-1] if data.endswith(b"\x00") else data
     if b"\x00" in data:
         raise FrameError("a zero byte inside a COBS frame")
     try:
@@ -156,7 +160,11 @@ def decode_frame(data: bytes) -> Frame:
 
 
 class FrameSplitter:
-    """Cut a byte stream at 0x00 delimiters into encoded frames."""
+    """Cut a byte stream at 0x00 delimiters into encoded frames.
+
+    Leading and repeated delimiters (empty frames) are skipped; bytes cut
+    short by a reset come out as one (invalid) frame of their own.
+    """
 
     def __init__(self, max_len: int = 4 * _MAX_RAW) -> None:
         self._buf = bytearray()

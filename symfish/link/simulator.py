@@ -33,12 +33,15 @@ class SimRecord:
 
     ``pulses[j]`` is an (n, 2) int array of (rise cycle, width in cycles) for
     joint j; ``tx``/``rx`` are (n, 2) arrays of (cycle, byte) the firmware
-    sent / received.
+    sent / received; ``resets`` an (n, 2) array of (cycle, MCUSR after the
+    reset) for every MCU reset (watchdog, or :meth:`SimulatedBoard.reset`).
+    Cycles count from power-on, across resets.
     """
 
     pulses: dict[int, np.ndarray] = field(default_factory=dict)
     tx: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=np.int64))
     rx: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=np.int64))
+    resets: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=np.int64))
     end_cycle: int = 0
     f_cpu_hz: int = F_CPU_HZ
 
@@ -52,10 +55,9 @@ class SimRecord:
 
 
 def parse_record(text: str, f_cpu_hz: int = F_CPU_HZ) -> SimRecord:
-    """Parse the harness output (``P``/``T``/``R`` lines, ``# end`` last)."""
+    """Parse the harness output (``P``/``T``/``R``/``X`` lines, ``# end`` last)."""
     pulses: dict[int, list[tuple[int, int]]] = {}
-    tx: list[tuple[int, int]] = []
-    rx: list[tuple[int, int]] = []
+    streams: dict[str, list[tuple[int, int]]] = {"T": [], "R": [], "X": []}
     end = -1
     for line in text.splitlines():
         parts = line.split()
@@ -63,16 +65,17 @@ def parse_record(text: str, f_cpu_hz: int = F_CPU_HZ) -> SimRecord:
             continue
         if parts[0] == "P":
             pulses.setdefault(int(parts[1]), []).append((int(parts[2]), int(parts[3])))
-        elif parts[0] in ("T", "R"):
-            (tx if parts[0] == "T" else rx).append((int(parts[1]), int(parts[2], 16)))
+        elif parts[0] in streams:
+            streams[parts[0]].append((int(parts[1]), int(parts[2], 16)))
         elif line.startswith("# end"):
             end = int(line.split("cycle=")[1].split()[0])
     if end < 0:
         raise LinkError("simavr harness output has no '# end' line: did it crash?")
     return SimRecord(
         pulses={j: np.array(v, dtype=np.int64).reshape(-1, 2) for j, v in pulses.items()},
-        tx=np.array(tx, dtype=np.int64).reshape(-1, 2),
-        rx=np.array(rx, dtype=np.int64).reshape(-1, 2),
+        tx=np.array(streams["T"], dtype=np.int64).reshape(-1, 2),
+        rx=np.array(streams["R"], dtype=np.int64).reshape(-1, 2),
+        resets=np.array(streams["X"], dtype=np.int64).reshape(-1, 2),
         end_cycle=end,
         f_cpu_hz=f_cpu_hz,
     )
@@ -132,6 +135,16 @@ class SimulatedBoard:
             self._err.seek(0)
             raise LinkError(f"simavr harness gave no pty: {self._err.read().strip()}")
         return self
+
+    def reset(self) -> None:
+        """Pull the board's reset pin (an external reset, as its reset button).
+
+        The simulation goes on in real time behind the same pty; the reset is
+        logged in :attr:`SimRecord.resets`.
+        """
+        if self._proc is None or self._proc.poll() is not None:
+            raise LinkError("the simulated board is not running")
+        self._proc.send_signal(signal.SIGUSR1)
 
     def __exit__(
         self, t: type[BaseException] | None, e: BaseException | None, tb: TracebackType | None

@@ -120,7 +120,7 @@ def upload(board: Board, table: SetpointTable, *, progress: bool = True,
 
 def _report(plan: list[tuple[MsgType, bytes]], wall: float, retx: int, crc: int,
             dry: bool) -> UploadReport:
-    sent = sum(1 + len(encode_frame(Frame(0, int(k), p))) for k, p in plan)
+    sent = sum(len(encode_frame(Frame(0, int(k), p))) for k, p in plan)
     return UploadReport(frames=len(plan), bytes_sent=sent, line_s=sent * 10 / 115200,
                         wall_s=wall, retransmissions=retx, crc16=crc, dry_run=dry)
 

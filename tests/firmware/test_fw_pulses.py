@@ -71,21 +71,28 @@ def test_three_joints_on_mega_and_another_rate(fw, tmp_path):
         assert np.all(np.diff(rec.pulses[j][:, 0]) == 16_000_000 // 80)
 
 
-def test_watchdog_resets_a_hung_main_loop(fw, tmp_path):
+def test_watchdog_resets_a_hung_main_loop_and_the_board_comes_up_stopped(fw):
     # test-only build whose main loop stops after 25 frames (SYMFISH_TEST_HANG)
     build = fw.dir
     header = build / "symfish_table.h"
     proc = make(build, header, str(build / "atmega328p" / "symfish-hang.elf"))
     assert proc.returncode == 0, proc.stderr
     rec = run_sim(fw.harness, build / "atmega328p" / "symfish-hang.elf", "atmega328p", 2.0)
+    assert len(rec.resets) >= 1, "the board never rebooted"
+    assert rec.resets[0, 1] == 0x08  # MCUSR: WDRF, a watchdog reset
+    rises = rec.pulses[0][:, 0]
     # a busy CPU lets simavr stamp edges up to one instruction late: round to µs
     exact = rec.pulses[0][:, 1] / CYCLES_PER_US
     us = np.rint(exact)
     col = fw.table.pulses_us[:, 0]
-    restarts = [r for r in range(1, len(us) - 10) if np.array_equal(us[r:r + 10], col[:10])]
-    assert restarts, "the board never rebooted"
+    first = int(np.searchsorted(rises, rec.resets[0, 0]))  # first pulse after the reset
     # pulses keep coming (hardware timer) until the 250 ms watchdog fires
-    assert 25 + 11 <= restarts[0] <= 25 + 15
-    before = slice(0, restarts[0] - 1)  # the last pulse before the reset is cut short
-    assert np.array_equal(us[before], col[np.arange(restarts[0] - 1) % 50])
+    assert 25 + 11 <= first <= 25 + 15
+    before = slice(0, first - 1)  # the last pulse before the reset may be cut short
+    assert np.array_equal(us[before], col[np.arange(first - 1) % 50])
     assert np.max(np.abs(exact[before] - us[before])) <= 0.25
+    # issue 11: after a watchdog reset the board stays at neutral (it used to
+    # replay its compiled table from sample 0)
+    upto = int(np.searchsorted(rises, rec.resets[1, 0])) if len(rec.resets) > 1 else len(us)
+    after = us[first:upto - 1]
+    assert len(after) >= 20 and np.all(after == 1500), after[:10]

@@ -6,6 +6,7 @@ import struct
 from collections.abc import Callable
 
 from symfish.link.protocol import (
+    PROTO_VERSION,
     Frame,
     FrameError,
     FrameSplitter,
@@ -17,7 +18,7 @@ from symfish.link.protocol import (
 Responder = Callable[[Frame], bytes]
 
 
-def hello_payload(proto: int = 1, joints: int = 2, max_samples: int = 128,
+def hello_payload(proto: int = PROTO_VERSION, joints: int = 2, max_samples: int = 128,
                   lo: int = 900, hi: int = 2100) -> bytes:
     """The ACK payload of HELLO as the firmware builds it."""
     head = bytes([MsgType.HELLO, proto, 1, 0, 1, joints]) + struct.pack("<HB", max_samples, 1)

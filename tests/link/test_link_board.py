@@ -10,7 +10,7 @@ from symfish.errors import ExportError, LinkError
 from symfish.export.table import SetpointTable
 from symfish.link.board import Board, RejectedError
 from symfish.link.messages import BoardInfo
-from symfish.link.protocol import Frame, MsgType, Reason
+from symfish.link.protocol import PROTO_VERSION, Frame, MsgType, Reason
 from symfish.link.upload import plan_upload, upload, upload_table
 
 PORT = "/dev/does-not-exist-symfish"
@@ -55,7 +55,7 @@ def test_a_session_starts_with_hello_and_hello_keeps_trying():
 
 def test_version_mismatch_is_reported():
     board, _ = session(lambda f: ack(f, hello_payload(proto=7)[1:]), greeted=False)
-    with pytest.raises(LinkError, match="protocol v7 .* this host speaks v1"):
+    with pytest.raises(LinkError, match=f"protocol v7 .* this host speaks v{PROTO_VERSION}"):
         board.hello()
 
 

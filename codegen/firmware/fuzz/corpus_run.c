@@ -100,6 +100,7 @@ int main(int argc, char **argv)
             m = o;
         } else {
             m = frame_encode(seq, type, payload, len, enc);
+            memmove(enc, enc + 1, --m);   /* drop the leading delimiter */
             if (feed(&rx, enc, m - 1, &f) != 1 || f.seq != seq || f.type != type ||
                 f.len != len || memcmp(f.payload, payload, len))
                 lost_good++;

@@ -6,12 +6,24 @@
  *   P <joint> <rise_cycle> <width_cycles>   one line per servo pulse
  *   T <cycle> <byte hex>                    a byte the firmware sent
  *   R <cycle> <byte hex>                    a byte injected into its UART
+ *   X <cycle> <mcusr hex>                   the MCU was reset (watchdog, or -p's
+ *                                           SIGUSR1 = the reset pin)
  *   # end cycle=<n> state=<s>               last line
+ * Cycles count from power-on and keep counting across resets (simavr itself
+ * restarts avr->cycle at 0 on a reset).
  * -p opens a pseudo-terminal, prints "PTY <path>" on stdout and bridges it to
  * USART0; simulated time is then held to wall-clock time (so host timeouts
  * mean what they say) and injected bytes are paced at the line rate. Without
  * -p the simulation runs as fast as it can (sleep callback replaced by a
- * no-op). SIGTERM/SIGINT end the run cleanly.
+ * no-op). SIGTERM/SIGINT end the run cleanly; SIGUSR1 pulls the reset pin
+ * (an external reset, EXTRF), as pressing the Arduino's reset button.
+ *
+ * A reset in simavr 1.6 cancels every cycle timer (the pty reader and the
+ * real-time throttle would stop: the run would race ahead and the pty go
+ * deaf) and empties the UART input FIFO without signalling XON (injection
+ * would stay blocked). A hook on avr->reset notes the reset; the run loop
+ * then re-arms the timer, releases the flow control and carries the cycle
+ * count over.
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -35,7 +47,10 @@
 #define MAX_CH 3
 static FILE *out;
 static avr_t *avr;
-static volatile sig_atomic_t stop;
+static volatile sig_atomic_t stop, reset_pin;
+static void (*core_reset)(avr_t *);
+static avr_cycle_count_t cycle_base, reset_at;
+static int reset_seen, resets;
 static int pty_fd = -1;
 static avr_cycle_count_t rise[MAX_CH], byte_cycles, next_inject;
 static int level[MAX_CH];
@@ -46,6 +61,10 @@ static avr_irq_t *uart_in;
 static struct timespec wall0;
 
 static void on_signal(int s) { (void)s; stop = 1; }
+static void on_usr1(int s) { (void)s; reset_pin = 1; }
+
+/* Simulated cycles since power-on, across resets. */
+static avr_cycle_count_t now(void) { return cycle_base + avr->cycle; }
 static void no_sleep(avr_t *a, avr_cycle_count_t n) { (void)a; (void)n; }
 
 static void on_pin(struct avr_irq_t *irq, uint32_t value, void *param)
@@ -56,17 +75,17 @@ static void on_pin(struct avr_irq_t *irq, uint32_t value, void *param)
         return;
     level[ch] = v;
     if (v)
-        rise[ch] = avr->cycle;
+        rise[ch] = now();
     else
         fprintf(out, "P %d %llu %llu\n", ch, (unsigned long long)rise[ch],
-                (unsigned long long)(avr->cycle - rise[ch]));
+                (unsigned long long)(now() - rise[ch]));
 }
 
 static void on_tx(struct avr_irq_t *irq, uint32_t value, void *param)
 {
     (void)irq; (void)param;
     uint8_t b = (uint8_t)value;
-    fprintf(out, "T %llu %02x\n", (unsigned long long)avr->cycle, b);
+    fprintf(out, "T %llu %02x\n", (unsigned long long)now(), b);
     if (pty_fd >= 0 && write(pty_fd, &b, 1) != 1)
         fprintf(out, "# pty write failed: %s\n", strerror(errno));
 }
@@ -81,8 +100,9 @@ static double wall_s(void)
     return (double)(t.tv_sec - wall0.tv_sec) + 1e-9 * (double)(t.tv_nsec - wall0.tv_nsec);
 }
 
-/* Every 50 µs of simulated time: read the pty, inject one paced byte, and
- * keep simulated time from running ahead of the wall clock. */
+/* Every 50 µs of simulated time (and at each byte's time while bytes wait):
+ * read the pty, inject one byte paced at the line rate, and keep simulated
+ * time from running ahead of the wall clock. */
 static avr_cycle_count_t pty_tick(avr_t *a, avr_cycle_count_t when, void *param)
 {
     (void)param;
@@ -94,16 +114,52 @@ static avr_cycle_count_t pty_tick(avr_t *a, avr_cycle_count_t when, void *param)
     }
     if (pend_head != pend_tail && !uart_off && when >= next_inject) {
         uint8_t b = pending[(pend_head++) % sizeof pending];
-        fprintf(out, "R %llu %02x\n", (unsigned long long)when, b);
+        fprintf(out, "R %llu %02x\n", (unsigned long long)(cycle_base + when), b);
         avr_raise_irq(uart_in, b);
         next_inject = when + byte_cycles;
     }
-    double ahead = (double)when / a->frequency - wall_s();
+    double ahead = (double)(cycle_base + when) / a->frequency - wall_s();
     if (ahead > 0.001) {
         struct timespec ts = {0, (long)(ahead * 1e9)};
         nanosleep(&ts, NULL);
     }
-    return when + a->frequency / 20000;
+    avr_cycle_count_t next = when + a->frequency / 20000;
+    if (pend_head != pend_tail && next_inject > when && next_inject < next)
+        next = next_inject;   /* the next byte exactly at the line rate */
+    return next;
+}
+
+/* avr->reset hook: runs inside avr_reset, after simavr cancelled the cycle
+ * timers and before it restarts avr->cycle, so only take note here. */
+static void on_reset(avr_t *a)
+{
+    if (core_reset)
+        core_reset(a);
+    reset_at = a->cycle;
+    reset_seen = 1;
+}
+
+/* After a reset: keep the cycle count going, re-arm the pty timer, release
+ * the UART flow control simavr left blocked, and log the reset cause. */
+static void after_reset(void)
+{
+    reset_seen = 0;
+    if (avr->cycle < reset_at)
+        cycle_base += reset_at - avr->cycle;
+    next_inject = 0;
+    uart_off = 0;
+    if (pty_fd >= 0)
+        avr_cycle_timer_register(avr, avr->frequency / 20000, pty_tick, NULL);
+    resets++;
+    /* MCUSR is I/O register 0x34 (data address 0x54) on both MCUs */
+    fprintf(out, "X %llu %02x\n", (unsigned long long)now(), avr->data[0x54]);
+}
+
+static void pull_reset_pin(void)
+{
+    reset_pin = 0;
+    avr_reset(avr);
+    avr_regbit_set(avr, avr->reset_flags.extrf);
 }
 
 static int open_pty(void)
@@ -183,11 +239,14 @@ int main(int argc, char **argv)
     avr->frequency = (uint32_t)freq;
     avr->sleep = no_sleep;
     avr->log = 0;
+    core_reset = avr->reset;
+    avr->reset = on_reset;
     connect_pins(mcu);
     connect_uart();
     byte_cycles = freq * 10 / 117647 + 1;   /* one 8N1 character at 117647 baud */
     signal(SIGTERM, on_signal);
     signal(SIGINT, on_signal);
+    signal(SIGUSR1, on_usr1);
     clock_gettime(CLOCK_MONOTONIC, &wall0);
     if (use_pty) {
         if (open_pty() < 0) { perror("openpty"); return 2; }
@@ -195,12 +254,17 @@ int main(int argc, char **argv)
     }
     avr_cycle_count_t end = (avr_cycle_count_t)(seconds * (double)freq);
     int state = cpu_Running;
-    while (!stop && avr->cycle < end) {
+    while (!stop && now() < end) {
+        if (reset_pin)
+            pull_reset_pin();
         state = avr_run(avr);
+        if (reset_seen)
+            after_reset();
         if (state == cpu_Done || state == cpu_Crashed)
             break;
     }
-    fprintf(out, "# end cycle=%llu state=%d\n", (unsigned long long)avr->cycle, state);
+    fprintf(out, "# end cycle=%llu state=%d resets=%d\n", (unsigned long long)now(), state,
+            resets);
     fclose(out);
     return state == cpu_Crashed ? 3 : 0;
 }

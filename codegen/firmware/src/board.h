@@ -15,6 +15,7 @@
 #define BOARD_SERVO_DDR DDRB
 #define BOARD_SERVO_MASK (_BV(PB1) | _BV(PB2))
 #define BOARD_UART_RX_vect USART_RX_vect
+#define BOARD_UART_UDRE_vect USART_UDRE_vect
 #define BOARD_RAM_VALUES 200u   /* per RAM table buffer (two): 100 x 2 samples */
 #elif defined(__AVR_ATmega2560__)
 /* Mega: OC1A = PB5 (D11), OC1B = PB6 (D12), OC1C = PB7 (D13). */
@@ -23,6 +24,7 @@
 #define BOARD_SERVO_DDR DDRB
 #define BOARD_SERVO_MASK (_BV(PB5) | _BV(PB6) | _BV(PB7))
 #define BOARD_UART_RX_vect USART0_RX_vect
+#define BOARD_UART_UDRE_vect USART0_UDRE_vect
 #define BOARD_RAM_VALUES 1500u  /* 2 x 750 or 3 x 500 samples per buffer */
 #else
 #error "symfish firmware supports atmega328p (Uno) and atmega2560 (Mega) only"

@@ -68,32 +68,34 @@ int8_t frame_rx_feed(frame_rx_t *rx, uint8_t byte, frame_t *out)
     return frame_decode(rx->buf, n, out);
 }
 
+_Static_assert(SYMFISH_RAW_MAX < 254u, "one COBS block per frame");
+
 uint8_t frame_encode(uint8_t seq, uint8_t type, const uint8_t *payload,
                      uint8_t len, uint8_t *out)
 {
-    uint8_t raw[SYMFISH_RAW_MAX];
+    /* The raw frame is built at out + 2 and COBS-encoded in place: the byte
+     * written at out[o] is never ahead of the raw byte read (o == 2 + i). */
     if (len > SYMFISH_MAX_PAYLOAD)
         len = SYMFISH_MAX_PAYLOAD;
+    uint8_t *raw = out + 2;
+    memmove(raw + 3, payload, len);
     raw[0] = seq;
     raw[1] = type;
     raw[2] = len;
-    memcpy(raw + 3, payload, len);
     uint16_t crc = frame_crc(SYMFISH_CRC_INIT, raw, (uint16_t)(len + 3));
     raw[len + 3] = (uint8_t)crc;
     raw[len + 4] = (uint8_t)(crc >> 8);
-    uint8_t n = (uint8_t)(len + 5), o = 1, code_at = 0, code = 1;
+    uint8_t n = (uint8_t)(len + 5), o = 2, code_at = 1, code = 1;
+    out[0] = 0;                     /* leading delimiter */
     for (uint8_t i = 0; i < n; i++) {
-        if (raw[i] == 0) {
+        uint8_t b = raw[i];
+        if (b == 0) {
             out[code_at] = code;
             code_at = o++;
             code = 1;
         } else {
-            out[o++] = raw[i];
-            if (++code == 0xFF) {   /* unreachable for frames < 254 bytes */
-                out[code_at] = code;
-                code_at = o++;
-                code = 1;
-            }
+            out[o++] = b;
+            code++;                 /* < 0xFF: frames are shorter than 254 */
         }
     }
     out[code_at] = code;

@@ -24,10 +24,11 @@ typedef struct {
 void frame_rx_init(frame_rx_t *rx);
 /* Feed one received byte; returns FRAME_NONE, FRAME_OK or FRAME_BAD. */
 int8_t frame_rx_feed(frame_rx_t *rx, uint8_t byte, frame_t *out);
-/* Decode one COBS-encoded frame (without delimiter); FRAME_OK or FRAME_BAD. */
+/* Decode one COBS-encoded frame (without delimiters); FRAME_OK or FRAME_BAD. */
 int8_t frame_decode(const uint8_t *enc, uint8_t n, frame_t *out);
-/* Encode seq/type/payload into out (>= SYMFISH_ENC_MAX + 1 bytes), with the
- * trailing 0x00 delimiter; returns the byte count. */
+/* Encode seq/type/payload into out (>= SYMFISH_WIRE_MAX bytes) as
+ * 0x00 COBS(raw) 0x00; returns the byte count. payload may lie inside out
+ * (e.g. at out + 5, where it ends up in the raw frame): no second buffer. */
 uint8_t frame_encode(uint8_t seq, uint8_t type, const uint8_t *payload,
                      uint8_t len, uint8_t *out);
 uint16_t frame_crc(uint16_t crc, const uint8_t *data, uint16_t n);

@@ -1,5 +1,5 @@
 /* Serial link request handlers: hello, begin-table, chunk, commit, start,
- * stop, set-single-setpoint, status. Uploads go into the RAM buffer that is
+ * stop, set-single-setpoint, status, clear-reset. Uploads go into the RAM buffer that is
  * not playing; commit checks the whole-table CRC and swaps it in at a frame
  * boundary, so a bad or interrupted upload leaves the old table playing. */
 #include <string.h>
@@ -18,8 +18,12 @@ static struct {
     uint8_t state, buf, rate;
     uint16_t length, crc, total, received;
 } up;
-static uint8_t reply[SYMFISH_ENC_MAX + 1], reply_len, last_seq, last_type, have_last;
-static uint8_t boot_flags, flash_valid;
+/* The last reply, as sent: a retried request is answered from it. Replies
+ * are built in place, payload at reply + 5 (frame_encode's raw layout), so
+ * no handler needs a second buffer on the stack. */
+static uint8_t reply[SYMFISH_WIRE_MAX], reply_len, last_seq, last_type, have_last;
+#define OUT (reply + 6)   /* ACK data, after the echoed request type */
+static uint8_t reset_flags, flash_valid;
 static uint16_t bad_frames;
 
 static uint16_t get16(const uint8_t *p) { return (uint16_t)(p[0] | ((uint16_t)p[1] << 8)); }
@@ -30,24 +34,27 @@ static uint8_t *put16(uint8_t *p, uint16_t v)
     return p + 2;
 }
 
-static void send(uint8_t seq, uint8_t type, const uint8_t *payload, uint8_t n)
+/* Encode the n payload bytes at reply + 5 and queue them (never blocks: the
+ * main loop only hands over a frame when a whole reply fits the TX ring). */
+static void finish(uint8_t seq, uint8_t type, uint8_t n)
 {
-    reply_len = frame_encode(seq, type, payload, n, reply);
+    reply_len = frame_encode(seq, type, reply + 5, n, reply);
     uart_write(reply, reply_len);
 }
 
-static void ack(const frame_t *f, const uint8_t *data, uint8_t n)
+/* ACK with the n data bytes the handler wrote at OUT. */
+static void ack(const frame_t *f, uint8_t n)
 {
-    uint8_t p[SYMFISH_MAX_PAYLOAD];
-    p[0] = f->type;
-    memcpy(p + 1, data, n);
-    send(f->seq, MSG_ACK, p, (uint8_t)(n + 1));
+    reply[5] = f->type;
+    finish(f->seq, MSG_ACK, (uint8_t)(n + 1));
 }
 
 static void nak(uint8_t seq, uint8_t type, uint8_t reason, uint16_t detail)
 {
-    uint8_t p[4] = {type, reason, (uint8_t)detail, (uint8_t)(detail >> 8)};
-    send(seq, MSG_NAK, p, 4);
+    reply[5] = type;
+    reply[6] = reason;
+    put16(reply + 7, detail);
+    finish(seq, MSG_NAK, 4);
 }
 
 static uint8_t in_limits(uint8_t j, uint16_t us)
@@ -57,7 +64,7 @@ static uint8_t in_limits(uint8_t j, uint16_t us)
 
 static void on_hello(const frame_t *f)
 {
-    uint8_t p[8 + 6 * NJ], *q = p;
+    uint8_t *q = OUT;
     *q++ = SYMFISH_PROTO_VERSION;
     *q++ = SYMFISH_FW_MAJOR;
     *q++ = SYMFISH_FW_MINOR;
@@ -70,7 +77,7 @@ static void on_hello(const frame_t *f)
         q = put16(q, board_max_us[j]);
         q = put16(q, board_neutral_us[j]);
     }
-    ack(f, p, (uint8_t)(q - p));
+    ack(f, (uint8_t)(q - OUT));
 }
 
 static void on_begin(const frame_t *f)
@@ -92,7 +99,7 @@ static void on_begin(const frame_t *f)
     up.total = (uint16_t)(length * NJ);
     up.received = 0;
     up.state = UP_RECEIVING;
-    ack(f, 0, 0);
+    ack(f, 0);
 }
 
 static void on_chunk(const frame_t *f)
@@ -114,9 +121,8 @@ static void on_chunk(const frame_t *f)
         ram[up.buf][i] = v;
     }
     up.received = (uint16_t)(up.received + n);
-    uint8_t d[2];
-    put16(d, up.received);
-    ack(f, d, 2);
+    put16(OUT, up.received);
+    ack(f, 2);
 }
 
 static void on_commit(const frame_t *f)
@@ -135,9 +141,8 @@ static void on_commit(const frame_t *f)
         return nak(f->seq, f->type, R_BAD_TABLE_CRC, crc);
     table_t t = {ram[up.buf], up.length, crc, up.rate, SRC_RAM};
     player_swap(&t);
-    uint8_t d[2];
-    put16(d, crc);
-    ack(f, d, 2);
+    put16(OUT, crc);
+    ack(f, 2);
 }
 
 static void on_set(const frame_t *f)
@@ -149,13 +154,13 @@ static void on_set(const frame_t *f)
     if (!in_limits(j, us))
         return nak(f->seq, f->type, R_OUT_OF_LIMITS, us);
     player_set_manual(j, us);
-    ack(f, 0, 0);
+    ack(f, 0);
 }
 
 static void on_status(const frame_t *f)
 {
     player_status_t st;
-    uint8_t p[26 + 2 * NJ], *q = p;
+    uint8_t *q = OUT;
     player_status(&st);
     *q++ = st.mode;
     *q++ = st.active.source;
@@ -169,14 +174,22 @@ static void on_status(const frame_t *f)
     q = put16(q, up.received);
     q = put16(q, bad_frames);
     q = put16(q, uart_overruns);
-    *q++ = boot_flags;
+    *q++ = reset_flags;
     q = put16(q, stack_free_bytes());
     for (uint8_t j = 0; j < NJ; j++)
         q = put16(q, st.pulse_us[j]);
-    ack(f, p, (uint8_t)(q - p));
+    ack(f, (uint8_t)(q - OUT));
 }
 
-static const uint8_t want_len[] = {0, 0, 6, 0xFF, 0, 0, 0, 3, 0};
+/* The host has seen the reset: report the flags once more and clear them. */
+static void on_clear_reset(const frame_t *f)
+{
+    OUT[0] = reset_flags;
+    reset_flags = 0;
+    ack(f, 1);
+}
+
+static const uint8_t want_len[] = {0, 0, 6, 0xFF, 0, 0, 0, 3, 0, 0};
 
 void link_handle(const frame_t *f)
 {
@@ -186,7 +199,7 @@ void link_handle(const frame_t *f)
         uart_write(reply, reply_len);   /* a retry: answer again, run once */
         return;
     }
-    if (f->type < MSG_HELLO || f->type > MSG_STATUS)
+    if (f->type < MSG_HELLO || f->type > MSG_CLEAR_RESET)
         nak(f->seq, f->type, R_UNKNOWN_TYPE, 0);
     else if (want_len[f->type] != 0xFF && f->len != want_len[f->type])
         nak(f->seq, f->type, R_BAD_LENGTH, f->len);
@@ -202,11 +215,13 @@ void link_handle(const frame_t *f)
         nak(f->seq, f->type, R_NO_TABLE, 0);
     else if (f->type == MSG_START || f->type == MSG_STOP) {
         player_set_mode(f->type == MSG_START ? MODE_PLAYING : MODE_NEUTRAL);
-        ack(f, 0, 0);
+        ack(f, 0);
     } else if (f->type == MSG_SET)
         on_set(f);
-    else
+    else if (f->type == MSG_STATUS)
         on_status(f);
+    else
+        on_clear_reset(f);
     last_seq = f->seq;
     last_type = f->type;
     have_last = 1;
@@ -221,8 +236,8 @@ void link_bad_frame(void)
     uart_write(out, frame_encode(SYMFISH_SEQ_UNSOLICITED, MSG_NAK, p, 4, out));
 }
 
-void link_init(uint8_t reset_flags, uint8_t flash_ok)
+void link_init(uint8_t mcusr, uint8_t flash_ok)
 {
-    boot_flags = reset_flags;
+    reset_flags = (uint8_t)(mcusr | SYMFISH_RESET_UNSEEN);
     flash_valid = flash_ok;
 }

@@ -1,9 +1,11 @@
-/* Request handlers of the serial link (one reply per valid frame). */
+/* Request handlers of the serial link (one reply per frame, queued on the
+ * TX ring: call only when uart_tx_free() >= SYMFISH_WIRE_MAX). */
 #ifndef SYMFISH_LINK_H
 #define SYMFISH_LINK_H
 #include <stdint.h>
 #include "frame.h"
-void link_init(uint8_t reset_flags, uint8_t flash_ok);
+/* mcusr: the reset cause at boot, reported in STATUS until CLEAR_RESET. */
+void link_init(uint8_t mcusr, uint8_t flash_ok);
 void link_handle(const frame_t *f);
 void link_bad_frame(void);
 /* Bytes of RAM the stack has never reached since boot (main.c). */

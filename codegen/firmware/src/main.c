@@ -1,7 +1,11 @@
 /* symfish setpoint-table player for Arduino Uno (ATmega328P) and Mega
  * (ATmega2560) at 16 MHz: boots to neutral, checks the compiled-in table
- * (CRC and limits) and plays it; the serial link can upload, swap, start,
- * stop and hold single setpoints. A 250 ms watchdog guards the main loop. */
+ * (CRC and limits) and, after a power-on reset only, plays it; after a
+ * watchdog, external or brown-out reset it stays at neutral and reports the
+ * cause until the host clears it. The serial link can upload, swap, start,
+ * stop and hold single setpoints. A 250 ms watchdog guards the main loop,
+ * which does a bounded amount of work per pass (at most one frame, and only
+ * when its reply fits the TX ring), so no input stream can starve it. */
 #include <avr/io.h>
 #include <avr/interrupt.h>
 #include <avr/pgmspace.h>
@@ -15,8 +19,37 @@
 #include "uart.h"
 
 #ifndef SYMFISH_AUTOSTART
-#define SYMFISH_AUTOSTART 1   /* play a valid compiled-in table at boot */
+#define SYMFISH_AUTOSTART 1   /* play a valid compiled-in table at power-on */
 #endif
+
+/* Only a power-on reset may start the servos by itself. */
+static uint8_t powered_on(uint8_t mcusr)
+{
+    return (mcusr & _BV(PORF)) && !(mcusr & _BV(WDRF));
+}
+
+/* One main-loop pass of serial work: bytes until one frame is complete (at
+ * most a frame's worth), and only while a whole reply fits the TX ring;
+ * otherwise the bytes wait in the RX ring (back-pressure). */
+static void serve(frame_rx_t *rx, frame_t *frame)
+{
+    for (uint8_t n = 0; n < SYMFISH_WIRE_MAX; n++) {
+        if (uart_tx_free() < SYMFISH_WIRE_MAX)
+            return;
+        int16_t c = uart_getc();
+        if (c < 0)
+            return;
+        int8_t r = frame_rx_feed(rx, (uint8_t)c, frame);
+        if (r == FRAME_OK) {
+            link_handle(frame);
+            return;
+        }
+        if (r == FRAME_BAD) {
+            link_bad_frame();
+            return;
+        }
+    }
+}
 
 uint8_t mcusr_at_boot __attribute__((section(".noinit")));
 
@@ -78,7 +111,8 @@ int main(void)
         boot.rate_hz = board_flash_rate;
         boot.source = SRC_FLASH;
     }
-    player_init(&boot, ok && SYMFISH_AUTOSTART ? MODE_PLAYING : MODE_NEUTRAL);
+    uint8_t start = ok && SYMFISH_AUTOSTART && powered_on(mcusr_at_boot);
+    player_init(&boot, start ? MODE_PLAYING : MODE_NEUTRAL);
     link_init(mcusr_at_boot, ok);
     frame_rx_init(&rx);
     uart_init();
@@ -96,19 +130,12 @@ int main(void)
                 ;
 #endif
         wdt_reset();
-        int16_t c;
-        while ((c = uart_getc()) >= 0) {
-            int8_t r = frame_rx_feed(&rx, (uint8_t)c, &frame);
-            if (r == FRAME_OK)
-                link_handle(&frame);
-            else if (r == FRAME_BAD)
-                link_bad_frame();
-        }
+        serve(&rx, &frame);
         cli();
-        if (!uart_rx_pending()) {
+        if (!uart_rx_pending() || uart_tx_free() < SYMFISH_WIRE_MAX) {
             sleep_enable();
             sei();
-            sleep_cpu();      /* woken by the timer or the UART */
+            sleep_cpu();      /* woken by the timer or the UART (RX or TX) */
             sleep_disable();
         }
         sei();

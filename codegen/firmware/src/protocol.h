@@ -1,12 +1,15 @@
 /* symfish link protocol: constants shared by the firmware and its host build.
  *
- * Wire format (both directions): COBS(raw) 0x00, where
+ * Wire format (both directions): 0x00 COBS(raw) 0x00, where
  *   raw = seq:u8 type:u8 len:u8 payload[len] crc:u16le
  * and crc = CRC-16 with the XMODEM polynomial 0x1021 (avr-libc
  * _crc_xmodem_update, Python binascii.crc_hqx) seeded with 0xFFFF (i.e.
  * CRC-16/CCITT-FALSE) over seq, type, len and payload: with XMODEM's zero
  * seed a deleted or added leading 0x00 would go unnoticed. The length byte makes truncated or spliced frames fail for sure,
  * not only with the CRC's 2^-16 chance; noise passes both with ~2^-24.
+ * Every frame starts with the delimiter too, so a frame cut short (by a reset
+ * of either side) ends there and never merges with the next one; receivers
+ * skip empty frames (leading or repeated delimiters).
  * Every request is answered by ACK or NAK with the request's seq; the first
  * reply payload byte is the request type. NAK adds reason:u8 detail:u16le.
  * Keep in step with symfish/link/protocol.py.
@@ -14,14 +17,17 @@
 #ifndef SYMFISH_PROTOCOL_H
 #define SYMFISH_PROTOCOL_H
 
-#define SYMFISH_PROTO_VERSION 1u
+/* v2: frames start with 0x00; CLEAR_RESET; STATUS reset flags stay set
+ * (with RESET_UNSEEN) until CLEAR_RESET. */
+#define SYMFISH_PROTO_VERSION 2u
 #define SYMFISH_FW_MAJOR 1u
-#define SYMFISH_FW_MINOR 0u
+#define SYMFISH_FW_MINOR 1u
 
 #define SYMFISH_MAX_PAYLOAD 66u   /* chunk: offset u16 + 32 samples u16 */
 #define SYMFISH_MAX_CHUNK_VALUES 32u
 #define SYMFISH_RAW_MAX (3u + SYMFISH_MAX_PAYLOAD + 2u)
-#define SYMFISH_ENC_MAX (SYMFISH_RAW_MAX + 2u)
+#define SYMFISH_ENC_MAX (SYMFISH_RAW_MAX + 2u)  /* COBS(raw) and one delimiter */
+#define SYMFISH_WIRE_MAX (SYMFISH_ENC_MAX + 1u) /* a whole frame on the wire */
 #define SYMFISH_SEQ_UNSOLICITED 0xFFu
 #define SYMFISH_CRC_INIT 0xFFFFu   /* frame CRC seed (the table CRC uses 0) */
 
@@ -34,6 +40,7 @@
 #define MSG_STOP 0x06u
 #define MSG_SET 0x07u     /* joint u8, pulse_us u16 */
 #define MSG_STATUS 0x08u
+#define MSG_CLEAR_RESET 0x09u  /* ACK data: the reset flags it cleared u8 */
 /* reply types */
 #define MSG_ACK 0x80u
 #define MSG_NAK 0x81u
@@ -55,6 +62,13 @@
 
 #define SYMFISH_RATE_MIN 40u
 #define SYMFISH_RATE_MAX 100u
+
+/* STATUS reset flags: MCUSR at boot (PORF 0x01, EXTRF 0x02, BORF 0x04,
+ * WDRF 0x08, JTRF 0x10) | RESET_UNSEEN, kept until CLEAR_RESET. Only a
+ * power-on reset (PORF without WDRF) autostarts the compiled-in table; after
+ * any other reset, or an unknown cause (MCUSR 0, e.g. cleared by a
+ * bootloader), the board starts stopped at neutral. */
+#define SYMFISH_RESET_UNSEEN 0x80u
 
 #define MCU_ID_ATMEGA328P 1u
 #define MCU_ID_ATMEGA2560 2u

@@ -1,12 +1,16 @@
-/* USART0 driver: interrupt-driven receive ring, polled transmit. */
+/* USART0 driver: interrupt-driven receive and transmit rings. Nothing here
+ * waits on the line, except uart_write when the caller did not check
+ * uart_tx_free first (it then feeds the watchdog while the ring drains). */
 #include <avr/io.h>
 #include <avr/interrupt.h>
+#include <avr/wdt.h>
 #include "uart.h"
 #include "board.h"
 
-#define RX_SIZE 128u                 /* power of two */
-static volatile uint8_t rx_buf[RX_SIZE];
-static volatile uint8_t rx_head, rx_tail;
+#define RX_SIZE 128u                 /* powers of two */
+#define TX_SIZE 128u
+static volatile uint8_t rx_buf[RX_SIZE], tx_buf[TX_SIZE];
+static volatile uint8_t rx_head, rx_tail, tx_head, tx_tail;
 volatile uint16_t uart_overruns;
 
 ISR(BOARD_UART_RX_vect)
@@ -20,6 +24,16 @@ ISR(BOARD_UART_RX_vect)
     }
     rx_buf[rx_head] = b;
     rx_head = next;
+}
+
+ISR(BOARD_UART_UDRE_vect)
+{
+    if (tx_tail == tx_head) {
+        UCSR0B &= (uint8_t)~_BV(UDRIE0);   /* ring empty: stop asking */
+        return;
+    }
+    UDR0 = tx_buf[tx_tail];
+    tx_tail = (uint8_t)((tx_tail + 1u) & (TX_SIZE - 1u));
 }
 
 void uart_init(void)
@@ -47,11 +61,19 @@ int16_t uart_getc(void)
     return b;
 }
 
+uint8_t uart_tx_free(void)
+{
+    return (uint8_t)((tx_tail - tx_head - 1u) & (TX_SIZE - 1u));
+}
+
 void uart_write(const uint8_t *data, uint8_t n)
 {
     while (n--) {
-        while (!(UCSR0A & _BV(UDRE0)))
-            ;
-        UDR0 = *data++;
+        uint8_t next = (uint8_t)((tx_head + 1u) & (TX_SIZE - 1u));
+        while (next == tx_tail)     /* full: only if the caller skipped uart_tx_free */
+            wdt_reset();
+        tx_buf[tx_head] = *data++;
+        tx_head = next;
+        UCSR0B |= _BV(UDRIE0);      /* the ISR is the only one to clear it */
     }
 }
