@@ -1,7 +1,8 @@
 /* Serial link request handlers: hello, begin-table, chunk, commit, start,
- * stop, set-single-setpoint, status, clear-reset. Uploads go into the RAM buffer that is
- * not playing; commit checks the whole-table CRC and swaps it in at a frame
- * boundary, so a bad or interrupted upload leaves the old table playing. */
+ * stop, set-single-setpoint, status, clear-reset. Uploads go into the RAM
+ * buffer that is not playing; commit checks the whole-table CRC and swaps it
+ * in at a frame boundary, so a bad or interrupted upload leaves the old table
+ * playing. */
 #include <string.h>
 #include "link.h"
 #include "board.h"
