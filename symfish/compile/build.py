@@ -23,6 +23,7 @@ from pathlib import Path
 import casadi as ca
 
 from symfish import __version__
+from symfish.atomic import atomic_write_text
 from symfish.compile.cache import build_library, cache_dir, generate_c, load_external
 from symfish.compile.functions import FUNCTION_NAMES, Dynamics, compile_dynamics
 from symfish.derive.dynamics import derive_dynamics
@@ -58,15 +59,7 @@ def codegen_files(dyn: Dynamics) -> dict[str, str]:
 def write_codegen(dyn: Dynamics, folder: str | Path) -> list[Path]:
     """Write the C source + header into ``folder/<model>/`` atomically; return the paths."""
     target = Path(folder) / dyn.model_name
-    target.mkdir(parents=True, exist_ok=True)
-    written = []
-    for name, text in codegen_files(dyn).items():
-        path = target / name
-        tmp = path.with_suffix(path.suffix + ".tmp")
-        tmp.write_text(text)
-        os.replace(tmp, path)
-        written.append(path)
-    return written
+    return [atomic_write_text(target / name, text) for name, text in codegen_files(dyn).items()]
 
 
 def _code_hash() -> str:
@@ -84,22 +77,30 @@ def _jit_stem(model: FishModel, water: bool) -> str:
     return f"{model.name}-{hashlib.sha256(ident.encode()).hexdigest()[:16]}"
 
 
+def _read_manifest(manifest: Path) -> dict | None:
+    """The cache manifest's fields, or None when it is missing or unreadable (then rebuilt)."""
+    try:
+        meta = json.loads(manifest.read_text())
+    except (OSError, ValueError):
+        return None
+    keys = ("model", "base", "names", "n_joints", "library")
+    return meta if isinstance(meta, dict) and all(k in meta for k in keys) else None
+
+
 def jit_dynamics(model: FishModel, water: bool = True) -> tuple[Dynamics, bool]:
     """Compiled-C dynamics from the cache; returns ``(dynamics, was_cached)``."""
     stem = _jit_stem(model, water)
     manifest = cache_dir() / f"{stem}.json"
-    if manifest.is_file():
-        meta = json.loads(manifest.read_text())
-        library = Path(meta["library"])
-        if library.is_file():
-            fns = load_external(FUNCTION_NAMES, library)
-            return Dynamics(meta["model"], meta["base"], tuple(meta["names"]), meta["n_joints"], fns), True
+    meta = _read_manifest(manifest)
+    if meta is not None and Path(meta["library"]).is_file():
+        fns = load_external(FUNCTION_NAMES, Path(meta["library"]))
+        return Dynamics(meta["model"], meta["base"], tuple(meta["names"]), meta["n_joints"], fns), True
     dyn = build_dynamics(model, water)
     library = build_library(generate_c([dyn.functions[n] for n in FUNCTION_NAMES]), stem)
     meta = {"model": dyn.model_name, "base": dyn.base, "names": list(dyn.names),
             "n_joints": dyn.n_joints, "library": str(library)}
-    tmp = manifest.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(meta, indent=1, sort_keys=True))
-    os.replace(tmp, manifest)
+    # A unique temporary name per writer: processes building the same model at once
+    # (multistarts, Dask workers) each rename a whole manifest, never each other's.
+    atomic_write_text(manifest, json.dumps(meta, indent=1, sort_keys=True))
     fns = load_external(FUNCTION_NAMES, library)
     return Dynamics(dyn.model_name, dyn.base, dyn.names, dyn.n_joints, fns), False

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 import symengine as se
 
+from symfish.atomic import atomic_write_text
 from symfish.derive.dynamics import SymbolicDynamics, derive_dynamics
 from symfish.errors import DerivationError
 from symfish.model import FishModel
@@ -161,8 +162,7 @@ def write_golden(model: FishModel, path: Path | str,
     """Derive ``model`` and write its golden numbers as JSON to ``path``; return the document."""
     path = Path(path)
     doc = golden_document(model, states, path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
+    atomic_write_text(path, json.dumps(doc, indent=1) + "\n")
     return doc
 
 
