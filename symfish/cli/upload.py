@@ -23,6 +23,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--model", help="model file or bundled name whose servo limits the table must respect "
                                    "(default: the model named in the table, when it is bundled)")
     p.add_argument("--dry-run", action="store_true", help="check and plan the upload, send nothing")
+    p.add_argument("--allow-unverified", action="store_true",
+                   help="accept a table file without its crc16/samples_sha256 (an edit goes unnoticed)")
     p.add_argument("--start", action="store_true", help="start playing after the commit")
     p.add_argument("--timeout", type=positive_float, default=0.3, help="reply timeout per frame (s)")
     p.add_argument("--retries", type=nonnegative_int, default=3, help="retransmissions per frame")
@@ -32,14 +34,19 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     from symfish.link.upload import upload_table
 
-    table = read_table(args.table)
+    console = Console()
+    table = read_table(args.table, allow_unverified=args.allow_unverified)
+    if args.allow_unverified:
+        console.print(f"[yellow]warning:[/] {args.table}: read with --allow-unverified: its CRC "
+                      "and hash are checked only if present (an edit may go unnoticed)",
+                      highlight=False)
     model = _model_for(table, args.model)
     check_against_model(table, model)
     table.check_limits()  # the host refuses a bad table before anything is sent
     report = upload_table(args.port, table, dry_run=args.dry_run, start=args.start,
                           timeout_s=args.timeout, retries=args.retries)
     verb = "would send" if report.dry_run else "sent"
-    Console().print(f"{verb} {report.frames} frames, {report.bytes_sent} bytes "
+    console.print(f"{verb} {report.frames} frames, {report.bytes_sent} bytes "
                     f"({report.line_s:.3f} s on the wire at 115200 baud), table CRC 0x{report.crc16:04x}, "
                     f"{report.retransmissions} retransmissions")
     return 0

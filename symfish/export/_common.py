@@ -11,7 +11,8 @@ import numpy as np
 from symfish.errors import BadValue, ExportError
 from symfish.export.table import SetpointTable
 
-__all__ = ["check_writable", "dumps_json", "model_summary", "wave_summary", "FORMAT_NAME"]
+__all__ = ["check_writable", "dumps_json", "model_summary", "wave_summary", "FORMAT_NAME",
+           "missing_integrity"]
 
 FORMAT_NAME = "symfish setpoint table"
 
@@ -112,3 +113,12 @@ def wave_summary(metadata: dict[str, Any]) -> str:
     if isinstance(wave, str) and wave:
         return wave
     return "unknown"
+
+
+def missing_integrity(source: str, what: str, key: str) -> ExportError:
+    """The refusal of a table file without its ``crc16`` or ``samples_sha256`` (``what``: line/key)."""
+    return ExportError(
+        f"{source}: the table's integrity {what} {key!r} is missing, so an edited or "
+        "corrupted sample cannot be detected; nothing read (pass allow_unverified=True, "
+        "or `symfish upload --allow-unverified`, to use it anyway)",
+        [BadValue(key, None, f"a required {what}", source)])

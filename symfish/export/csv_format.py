@@ -21,7 +21,8 @@ Layout (deterministic bytes, ``\\n`` line ends, no timestamps)::
 
 Times are printed ``%.6f`` (µs resolution), angles ``%.9f`` (nrad), pulses as
 integers; the ``_rad`` columns are present when the table carries angles.
-:func:`read_csv` checks the CRC and hash, so a hand-edited file is caught.
+:func:`read_csv` requires and checks the CRC and hash, so a hand-edited file is
+caught; a file without them is refused unless ``allow_unverified=True``.
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ from symfish.export._common import (
     FORMAT_NAME,
     check_writable,
     dumps_json,
+    missing_integrity,
     model_summary,
     wave_summary,
 )
@@ -141,8 +143,14 @@ def _parse_rows(lines: list[str], first: int, source: str, n_cols: int) -> np.nd
     return data
 
 
-def parse_csv(text: str, source: str = "<csv>") -> SetpointTable:
-    """A :class:`SetpointTable` from CSV text written by :func:`table_to_csv`."""
+def parse_csv(text: str, source: str = "<csv>", *,
+              allow_unverified: bool = False) -> SetpointTable:
+    """A :class:`SetpointTable` from CSV text written by :func:`table_to_csv`.
+
+    The ``crc16`` and ``samples_sha256`` lines are required (and checked);
+    ``allow_unverified=True`` accepts a table that lacks them (a table that
+    has them is checked all the same).
+    """
     lines = text.splitlines()
     fields, col_line = _parse_header(lines, source)
     names = tuple(_require(fields, "joints", source).split(","))
@@ -173,12 +181,21 @@ def parse_csv(text: str, source: str = "<csv>") -> SetpointTable:
         angles_rad=data[:, 1 + j:] if with_angles else None,
         metadata=metadata if isinstance(metadata, dict) else {},
     )
-    _verify(table, fields, data[:, 0], source)
+    _verify(table, fields, data[:, 0], source, allow_unverified)
     return table
 
 
-def _verify(table: SetpointTable, fields: dict[str, str], t_s: np.ndarray, source: str) -> None:
+def _require_integrity(fields: dict[str, str], source: str) -> None:
+    for key in ("crc16", "samples_sha256"):
+        if key not in fields:
+            raise missing_integrity(source, "line", f"# {key}:")
+
+
+def _verify(table: SetpointTable, fields: dict[str, str], t_s: np.ndarray, source: str,
+            allow_unverified: bool = False) -> None:
     """Check sample count, times, CRC and hash against the header."""
+    if not allow_unverified:
+        _require_integrity(fields, source)
     if fields.get("samples") not in (None, str(table.length)):
         raise _fail(source, 0, "sample count differs from the header", table.length,
                     f"{fields['samples']} samples")
@@ -194,10 +211,11 @@ def _verify(table: SetpointTable, fields: dict[str, str], t_s: np.ndarray, sourc
                     table_sha256(table.pulses_us))
 
 
-def read_csv(path: str | os.PathLike[str]) -> SetpointTable:
+def read_csv(path: str | os.PathLike[str], *, allow_unverified: bool = False) -> SetpointTable:
     """Read a table written by :func:`write_csv`; :class:`ExportError` if invalid.
 
-    The CRC-16, sha256, sample count and times are verified; the servo limits
+    The CRC-16, sha256, sample count and times are verified (a file without
+    the CRC or hash line is refused unless ``allow_unverified``); the servo limits
     are not (call ``table.check_limits()`` before use, as the uploader does),
     so a bad file can still be inspected.
     """
@@ -205,4 +223,4 @@ def read_csv(path: str | os.PathLike[str]) -> SetpointTable:
         text = Path(path).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise ExportError(f"cannot read {str(path)!r}: {exc}") from None
-    return parse_csv(text, str(path))
+    return parse_csv(text, str(path), allow_unverified=allow_unverified)

@@ -56,7 +56,7 @@ _WRITE: dict[str, Callable[..., Path]] = {
     "json": write_json,
     "h": write_c_header,
 }
-_READ: dict[str, Callable[[str | os.PathLike[str]], SetpointTable]] = {
+_READ: dict[str, Callable[..., SetpointTable]] = {
     "csv": read_csv,
     "json": read_json,
 }
@@ -96,10 +96,15 @@ def write_table(table: SetpointTable, path: str | os.PathLike[str], fmt: str | N
     return _WRITE[format_for_path(path, fmt)](table, path, **options)
 
 
-def read_table(path: str | os.PathLike[str], fmt: str | None = None) -> SetpointTable:
-    """Read a CSV or JSON table (C headers are write-only)."""
+def read_table(path: str | os.PathLike[str], fmt: str | None = None, *,
+               allow_unverified: bool = False) -> SetpointTable:
+    """Read a CSV or JSON table (C headers are write-only).
+
+    Its CRC-16 and samples sha256 must be present and right; a file without
+    them is refused unless ``allow_unverified=True``.
+    """
     name = format_for_path(path, fmt)
     if name not in _READ:
         raise ExportError(f"cannot read {str(path)!r}: C headers are write-only",
                           [BadValue("format", name, "csv or json")])
-    return _READ[name](path)
+    return _READ[name](path, allow_unverified=allow_unverified)

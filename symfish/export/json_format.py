@@ -28,7 +28,7 @@ import numpy as np
 
 import symfish
 from symfish.errors import BadValue, ExportError
-from symfish.export._common import FORMAT_NAME, check_writable, dumps_json
+from symfish.export._common import FORMAT_NAME, check_writable, dumps_json, missing_integrity
 from symfish.export.atomic import atomic_write_text
 from symfish.export.table import SetpointTable, table_crc16, table_sha256
 
@@ -109,8 +109,13 @@ def _table_from_doc(doc: dict[str, Any], source: str) -> SetpointTable:
     return table
 
 
-def parse_json(text: str, source: str = "<json>") -> SetpointTable:
-    """A :class:`SetpointTable` from JSON text written by :func:`table_to_json`."""
+def parse_json(text: str, source: str = "<json>", *,
+               allow_unverified: bool = False) -> SetpointTable:
+    """A :class:`SetpointTable` from JSON text written by :func:`table_to_json`.
+
+    ``crc16`` and ``samples_sha256`` are required and checked;
+    ``allow_unverified=True`` accepts a document that lacks them.
+    """
     try:
         doc = json.loads(text)
     except ValueError as exc:
@@ -127,20 +132,25 @@ def parse_json(text: str, source: str = "<json>") -> SetpointTable:
         ("samples_sha256", doc.get("samples_sha256"), table_sha256(table.pulses_us)),
     ]
     for key, stated, actual in checks:
+        if stated is None and allow_unverified and key != "length":
+            continue
+        if stated is None and key != "length":
+            raise missing_integrity(source, "key", key)
         if stated != actual:
             raise _bad(source, key, stated, f"{actual!r} computed from the samples "
                        "(file edited or corrupt)")
     return table
 
 
-def read_json(path: str | os.PathLike[str]) -> SetpointTable:
+def read_json(path: str | os.PathLike[str], *, allow_unverified: bool = False) -> SetpointTable:
     """Read a table written by :func:`write_json`; :class:`ExportError` if invalid.
 
-    The CRC-16, sha256 and length are verified; the servo limits are not (call
+    The CRC-16, sha256 and length are verified (a document without the CRC
+    or hash is refused unless ``allow_unverified``); the servo limits are not (call
     ``table.check_limits()`` before use, as the uploader does).
     """
     try:
         text = Path(path).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise ExportError(f"cannot read {str(path)!r}: {exc}") from None
-    return parse_json(text, str(path))
+    return parse_json(text, str(path), allow_unverified=allow_unverified)

@@ -50,7 +50,8 @@ def test_table_wider_than_the_model_is_refused(tmp_path, capsys):
 
 def test_unwritable_output_is_exit_2_not_a_traceback(capsys):
     assert main(["derive", "paper_fish", "--codegen", "/proc/no/such/dir"]) == 2
-    assert "cannot use" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "/proc/no/such/dir" in err and "Traceback" not in err
 
 
 def test_nan_option_is_rejected_by_the_parser(capsys):
@@ -60,3 +61,24 @@ def test_nan_option_is_rejected_by_the_parser(capsys):
         main(["swim", "--dt", "nan"])
     assert info.value.code == 2
     assert "not a finite number" in capsys.readouterr().err
+
+
+def test_upload_refuses_a_csv_without_integrity_lines(tmp_path, capsys):
+    """Issue 11 defect 4: an edited CSV without crc16/samples_sha256 was sent (rc 0)."""
+    from symfish.export import read_table
+
+    path = write_table(read_table(_table_file(tmp_path)), tmp_path / "gait.csv")
+    lines = path.read_text().splitlines(keepends=True)
+    row = next(k for k, line in enumerate(lines) if line.startswith("0.020000,"))
+    fields = lines[row].split(",")
+    fields[1] = str(int(fields[1]) + 7)
+    lines[row] = ",".join(fields)
+    path.write_text("".join(line for line in lines
+                            if not line.startswith(("# crc16:", "# samples_sha256:"))))
+    assert main(["upload", str(path), "--port", "/dev/does-not-exist", "--dry-run"]) == 2
+    err = capsys.readouterr().err
+    assert "crc16" in err and "gait.csv" in err and "--allow-unverified" in err
+    assert main(["upload", str(path), "--port", "/dev/does-not-exist", "--dry-run",
+                 "--allow-unverified"]) == 0
+    out = capsys.readouterr().out
+    assert "unverified" in out and "would send" in out

@@ -218,3 +218,44 @@ def test_header_comment_cannot_be_broken_by_metadata(table: SetpointTable) -> No
     evil = dataclasses.replace(table, metadata={"wave": {"family": "x */ int y; /*\n"}})
     second = table_to_c_header(evil).splitlines()[1]
     assert second.count("*/") == 1 and second.endswith("*/")
+
+
+def _strip_integrity(text: str) -> str:
+    """An edited table: one µs value changed, the crc16 and samples_sha256 lines deleted."""
+    text = text.replace("\n0.020000,1", "\n0.020000,2", 1)
+    return "".join(line for line in text.splitlines(keepends=True)
+                   if not line.startswith(("# crc16:", "# samples_sha256:")))
+
+
+def test_csv_without_integrity_lines_is_refused(table: SetpointTable, tmp_path: Path) -> None:
+    """Issue 11 defect 4: the edited table was read (and uploaded) without complaint."""
+    csv = write_table(table, tmp_path / "t.csv")
+    csv.write_text(_strip_integrity(csv.read_text()))
+    with pytest.raises(ExportError, match="crc16") as info:
+        read_csv(csv)
+    assert str(csv) in str(info.value) and "allow_unverified" in str(info.value)
+    with pytest.raises(ExportError, match="crc16"):
+        read_table(csv)
+    edited = read_table(csv, allow_unverified=True)  # only when the user says so
+    assert edited.pulses_us[1, 0] != table.pulses_us[1, 0]
+    only_sha = write_table(table, tmp_path / "sha.csv")
+    only_sha.write_text("".join(line for line in only_sha.read_text().splitlines(keepends=True)
+                                if not line.startswith("# samples_sha256:")))
+    with pytest.raises(ExportError, match="samples_sha256"):
+        read_csv(only_sha)
+
+
+def test_json_without_integrity_keys_needs_allow_unverified(table: SetpointTable,
+                                                            tmp_path: Path) -> None:
+    js = write_table(table, tmp_path / "t.json")
+    doc = json.loads(js.read_text())
+    doc["samples"][1][0] += 1
+    del doc["crc16"], doc["samples_sha256"]
+    js.write_text(json.dumps(doc))
+    with pytest.raises(ExportError, match="crc16"):
+        read_json(js)
+    assert read_table(js, allow_unverified=True).pulses_us[1, 0] == table.pulses_us[1, 0] + 1
+    doc["crc16"] = table.crc16  # present and wrong is refused even then
+    js.write_text(json.dumps(doc))
+    with pytest.raises(ExportError, match="crc16"):
+        read_table(js, allow_unverified=True)
