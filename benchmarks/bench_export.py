@@ -87,9 +87,9 @@ def main() -> None:
               _median_s(lambda: (d / "p.json").write_text(peer_json())), js.stat().st_size)
         _emit("render_json (no I/O)", _median_s(lambda: render_table(table, "json")),
               "json.dumps of tolist()", _median_s(peer_json))
-        h = write_c_header(table, d / "t.h", max_bytes=None)
+        h = write_c_header(table, d / "t.h", host_only=True)
         _emit("write_c_header", _median_s(lambda: write_c_header(table, d / "t.h",
-                                                                 max_bytes=None)),
+                                                                 host_only=True)),
               "numpy.savetxt rows '  {%d, %d, %d},'",
               _median_s(lambda: np.savetxt(d / "p.h", pulses, fmt="  {%d, %d, %d},")),
               h.stat().st_size)

@@ -1,7 +1,10 @@
 # symfish firmware: setpoint-table player for Arduino Uno and Mega (16 MHz).
-#   make                     both MCUs, with and without the compiled-in table,
+#   make                     every MCU that can play the table (Uno: <= 2 joints,
+#                            Mega: <= 3), with and without the compiled-in table,
 #                            plus the simavr harness
-#   make TABLE=path/to.h     use an exported table header (default table_default.h)
+#   make TABLE=path/to.h     use an exported table header (default table_default.h);
+#                            a 3-joint table builds for the Mega (atmega2560) only
+#   make MCUS=atmega2560     only these MCUs (refused up front if one cannot play it)
 #   make BUILD=/tmp/fw       put every output under another directory
 #   make fuzz                host build of the frame parser + libFuzzer (clang)
 #   make size                avr-size of both MCUs
@@ -9,8 +12,51 @@
 
 TABLE ?= table_default.h
 BUILD ?= build
-MCUS  := atmega328p atmega2560
 F_CPU := 16000000UL
+
+# What the firmware plays (symfish/export/firmware.py states it; a test checks
+# these against it and src/board.h, src/protocol.h). The MCUs are picked from
+# the table's joint count, so a table a board cannot play fails here, first,
+# with the reason, instead of deep in the C build.
+ALL_MCUS := atmega328p atmega2560
+BOARD_atmega328p := Uno
+BOARD_atmega2560 := Mega
+MAX_JOINTS_atmega328p := 2
+MAX_JOINTS_atmega2560 := 3
+RATE_MIN := 40
+RATE_MAX := 100
+ifneq ($(filter-out clean fuzz harness,$(or $(MAKECMDGOALS),all)),)
+ifeq ($(wildcard $(TABLE)),)
+$(error table header TABLE=$(TABLE) not found (write one with: symfish export MODEL --format h --out FILE.h))
+endif
+TABLE_JOINTS := $(shell sed -n 's/^\#define SYMFISH_TABLE_JOINTS \([0-9][0-9]*\).*/\1/p' "$(TABLE)")
+TABLE_RATE := $(shell sed -n 's/^\#define SYMFISH_TABLE_RATE_HZ \([0-9][0-9]*\).*/\1/p' "$(TABLE)")
+ifeq ($(TABLE_JOINTS)$(TABLE_RATE),)
+$(error $(TABLE) is not a symfish table header (no SYMFISH_TABLE_JOINTS / SYMFISH_TABLE_RATE_HZ))
+endif
+ifneq ($(shell [ $(TABLE_RATE) -ge $(RATE_MIN) ] && [ $(TABLE_RATE) -le $(RATE_MAX) ] && echo ok),ok)
+$(error $(TABLE): rate $(TABLE_RATE) Hz, the firmware plays $(RATE_MIN)-$(RATE_MAX) Hz (one sample per servo frame); export it again with --rate in that range)
+endif
+fits = $(shell [ $(TABLE_JOINTS) -ge 1 ] && [ $(TABLE_JOINTS) -le $(MAX_JOINTS_$(1)) ] && echo $(1))
+FIT_MCUS := $(strip $(foreach m,$(ALL_MCUS),$(call fits,$(m))))
+ifeq ($(FIT_MCUS),)
+$(error $(TABLE): $(TABLE_JOINTS) joints; the Uno drives at most 2 and the Mega at most 3 (one Timer1 channel per joint))
+endif
+ifeq ($(origin MCUS),undefined)
+MCUS := $(FIT_MCUS)
+ifneq ($(MCUS),$(ALL_MCUS))
+$(info $(TABLE): $(TABLE_JOINTS) joints: building for $(foreach m,$(MCUS),$(m) ($(BOARD_$(m)))) only)
+endif
+else
+BAD_MCUS := $(filter-out $(FIT_MCUS),$(MCUS))
+ifneq ($(filter-out $(ALL_MCUS),$(MCUS)),)
+$(error MCUS=$(MCUS): the firmware supports $(ALL_MCUS))
+endif
+ifneq ($(BAD_MCUS),)
+$(error $(TABLE) has $(TABLE_JOINTS) joints; $(foreach m,$(BAD_MCUS),$(m) ($(BOARD_$(m))) drives at most $(MAX_JOINTS_$(m)));  build it for: MCUS="$(FIT_MCUS)")
+endif
+endif
+endif
 
 CC_AVR  ?= avr-gcc
 OBJCOPY ?= avr-objcopy

@@ -6,7 +6,10 @@ slightly stretched, and the played frequency is printed), repeated
 ``--periods`` times, calibrated to pulse widths and written atomically with
 deterministic bytes. A gait that fails the servo check, or any setpoint
 outside a joint's limits, is refused (exit 2, nothing written) unless
-``--clip``.
+``--clip``. A C header the firmware cannot play (rate, joints, size, pulse
+range; :mod:`symfish.export.firmware`) is refused with the reason and the board
+it would fit; ``--mcu`` checks for one board (also for CSV/JSON, which are
+otherwise only warned about).
 """
 
 from __future__ import annotations
@@ -22,14 +25,18 @@ from symfish.cli.args import positive_float, positive_int
 from symfish.cli.gait import CheckedGait, add_gait_arguments, print_check, solve_checked
 from symfish.errors import BadValue, ExportError
 from symfish.export import (
+    MCUS,
     TABLE_FORMATS,
     PeriodicSamples,
     SetpointTable,
     build_table,
+    check_playable,
     clipped_count,
     resample_periodic,
     write_table,
 )
+from symfish.export.firmware import boards_for
+from symfish.export.formats import format_for_path
 
 __all__ = ["add_parser", "run", "checked_table", "one_period", "table_metadata",
            "servo_problems"]
@@ -51,6 +58,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                    help="table format (default: from the --out suffix, else csv)")
     p.add_argument("--out", metavar="FILE",
                    help="output file (default <model>-<wave>.<format> in the current folder)")
+    p.add_argument("--mcu", choices=tuple(MCUS),
+                   help="board the table is for (uno: 2 joints, mega: 3); refuses a table it "
+                        "cannot play (default: any board, C header only)")
     p.add_argument("--clip", action="store_true",
                    help="clip out-of-limit setpoints and export despite a failed servo check "
                         "(prints how many samples changed)")
@@ -126,6 +136,19 @@ def checked_table(console: Console, cg: CheckedGait, rate_hz: float, periods: in
                        metadata=table_metadata(cg, samples, periods), clip=clip)
 
 
+def _check_uploadable(console: Console, table: SetpointTable, mcu: str | None) -> None:
+    """CSV/JSON are for uploads: refuse for ``--mcu``'s board, else warn if no board takes it."""
+    if mcu is not None:
+        check_playable(table, mcu, compiled=False)
+    elif not boards_for(table, compiled=False):
+        try:
+            check_playable(table, compiled=False)
+        except ExportError as exc:
+            reasons = "; ".join(str(p) for p in exc.problems)
+            console.print(f"[yellow]note:[/] no symfish board can take this table as an "
+                          f"upload ({reasons})", highlight=False, soft_wrap=True)
+
+
 def run(args: argparse.Namespace) -> int:
     if args.periods < 1:
         raise ExportError("invalid table length", [BadValue("--periods", args.periods, ">= 1")])
@@ -134,10 +157,20 @@ def run(args: argparse.Namespace) -> int:
     print_check(console, cg)
     table = checked_table(console, cg, args.rate, args.periods, args.clip)
     path, fmt = _out_path(args, cg)
-    written = write_table(table, path, fmt)
+    fmt = format_for_path(path, fmt)
+    if fmt == "h":
+        written = write_table(table, path, fmt, mcu=args.mcu)
+    else:
+        _check_uploadable(console, table, args.mcu)
+        written = write_table(table, path, fmt)
     console.print(f"table: {written} ({table.length} samples × {table.joints} joints at "
                   f"{table.rate_hz:g} Hz, CRC-16 0x{table.crc16:04x})", highlight=False,
                   soft_wrap=True)
+    if fmt == "h":
+        boards = " or ".join(m.label for m in boards_for(table, compiled=True))
+        console.print(f"plays on {boards}: symfish flash {written} --mcu "
+                      f"{args.mcu or boards_for(table, compiled=True)[0].key} --port PORT",
+                      highlight=False, soft_wrap=True)
     if args.clip:
         per_joint = table.metadata.get("clipped_per_joint", {})
         console.print(f"clipped {clipped_count(table)} sample(s) to the joint and servo limits "

@@ -2,11 +2,13 @@
 
 Data flow: joint angles (rad, N × J) → :func:`build_table` (limits checked,
 or clipped on request) → :class:`SetpointTable` → :func:`write_table` (CSV,
-JSON or C header; atomic, deterministic bytes).
+JSON or C header; atomic, deterministic bytes). :mod:`.firmware` states what
+the firmware plays (rates, joints per board, table sizes, pulse range).
 """
 
 from symfish.export.atomic import atomic_write_bytes, atomic_write_text
 from symfish.export.calibrate import angles_to_pulses, build_table, clipped_count, pulses_to_angles
+from symfish.export.firmware import MCUS, Mcu, check_playable, get_mcu, playable_problems
 from symfish.export.formats import (
     TABLE_FORMATS,
     read_csv,
@@ -26,6 +28,11 @@ from symfish.export.table import SetpointTable, table_crc16, table_sha256
 
 __all__ = [
     "TABLE_FORMATS",
+    "MCUS",
+    "Mcu",
+    "check_playable",
+    "get_mcu",
+    "playable_problems",
     "SetpointTable",
     "table_crc16",
     "table_sha256",

@@ -29,15 +29,17 @@ The format is fixed (the firmware is built against it)::
 
 Samples are in µs, row = sample (time i / RATE_HZ s), column = joint in the
 model's order. ``SYMFISH_TABLE_CRC16`` is :attr:`SetpointTable.crc16`
-(CRC-16/XMODEM over the samples as little-endian uint16, sample-major). The
-rate must be a whole number of Hz (the firmware's timer runs on integer Hz).
-Every row ends with a comma (valid C). Text from metadata is sanitised so it
-cannot end the comment.
+(CRC-16/XMODEM over the samples as little-endian uint16, sample-major). Every
+row ends with a comma (valid C). Text from metadata is sanitised so it cannot
+end the comment.
 
-Size: avr-gcc refuses any single object over 32767 bytes (16-bit ``size_t``),
-i.e. more than 16383 setpoints (``length × joints``), on the ATmega328P and the
-ATmega2560 alike; the writer refuses such a table up front with that reason
-(``max_bytes=None`` lifts the check, e.g. for a host-only build).
+A header is firmware input, so the writer refuses (before any byte is
+written) a table the firmware cannot play: :func:`symfish.export.firmware.check_playable`
+names the reason (rate outside 40–100 Hz, more joints than the board drives,
+a table larger than its flash, a pulse outside the firmware's range) and the
+board it would fit. ``mcu="uno"|"mega"`` checks for that board; otherwise any
+board that fits will do. ``host_only=True`` skips these checks (a whole-number
+rate is still required), e.g. for a host build or a benchmark.
 """
 
 from __future__ import annotations
@@ -52,12 +54,10 @@ import numpy as np
 from symfish.errors import BadValue, ExportError
 from symfish.export._common import check_writable, model_summary, wave_summary
 from symfish.export.atomic import atomic_write_text
+from symfish.export.firmware import AVR_MAX_OBJECT_BYTES, Mcu, check_playable
 from symfish.export.table import SetpointTable
 
 __all__ = ["table_to_c_header", "write_c_header", "AVR_MAX_OBJECT_BYTES"]
-
-AVR_MAX_OBJECT_BYTES = 32767
-"""Largest single object avr-gcc accepts (16-bit ``size_t``): 16383 uint16 setpoints."""
 
 
 def _comment_safe(text: str) -> str:
@@ -81,27 +81,17 @@ def _c_list(values: Iterable[int]) -> str:
     return "{" + ", ".join(str(int(v)) for v in values) + "}"
 
 
-def _check_size(table: SetpointTable, max_bytes: int | None) -> None:
-    size = 2 * table.length * table.joints
-    if max_bytes is not None and size > max_bytes:
-        raise ExportError(
-            "setpoint table too large for one AVR array; nothing written",
-            [BadValue("2 bytes × length × joints", size,
-                     f"<= {max_bytes} bytes (avr-gcc's object limit): at most "
-                     f"{max_bytes // (2 * table.joints)} samples of {table.joints} joints; "
-                     "lower the rate or the duration, or pass max_bytes=None for a host build")],
-        )
-
-
-def table_to_c_header(table: SetpointTable, *,
-                      max_bytes: int | None = AVR_MAX_OBJECT_BYTES) -> str:
+def table_to_c_header(table: SetpointTable, *, mcu: str | Mcu | None = None,
+                      host_only: bool = False) -> str:
     """The C header text of ``table`` (format above; deterministic).
 
-    Refuses a table whose ``symfish_table`` would exceed ``max_bytes`` bytes.
+    Refuses a table the firmware on ``mcu`` (default: any board) cannot play,
+    unless ``host_only``.
     """
     check_writable(table)
     rate = _integer_rate(table)
-    _check_size(table, max_bytes)
+    if not host_only:
+        check_playable(table, mcu, compiled=True)
     model = _comment_safe(model_summary(table.metadata, digits=16))
     wave = _comment_safe(wave_summary(table.metadata))
     rows = np.asarray(table.pulses_us).astype(np.int64).tolist()
@@ -136,7 +126,7 @@ def table_to_c_header(table: SetpointTable, *,
 
 
 def write_c_header(table: SetpointTable, path: str | os.PathLike[str], *,
-                   max_bytes: int | None = AVR_MAX_OBJECT_BYTES) -> Path:
+                   mcu: str | Mcu | None = None, host_only: bool = False) -> Path:
     """Write ``table`` as a C header, atomically; nothing is written if a check fails."""
     check_writable(table, path)
-    return atomic_write_text(path, table_to_c_header(table, max_bytes=max_bytes))
+    return atomic_write_text(path, table_to_c_header(table, mcu=mcu, host_only=host_only))

@@ -82,7 +82,7 @@ def render_table(table: SetpointTable, fmt: str, **options: Any) -> str:
     """The text of ``table`` in format ``fmt`` ("csv", "json" or "h"), checked first.
 
     ``options`` go to the format's renderer: ``angles=False`` (CSV),
-    ``max_bytes=None`` (C header).
+    ``mcu="uno"|"mega"`` or ``host_only=True`` (C header).
     """
     return _RENDER[format_for_path("", fmt)](table, **options)
 

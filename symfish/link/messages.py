@@ -5,12 +5,13 @@ from __future__ import annotations
 import struct
 from dataclasses import dataclass
 
+from symfish.export.firmware import MCUS
 from symfish.link.protocol import FrameError
 
 __all__ = ["BoardInfo", "BoardStatus", "MCU_NAMES", "MODE_NAMES", "SOURCE_NAMES", "RESET_UNSEEN",
            "reset_cause"]
 
-MCU_NAMES = {1: "atmega328p", 2: "atmega2560"}
+MCU_NAMES = {m.mcu_id: m.name for m in MCUS.values()}
 MODE_NAMES = {0: "neutral", 1: "playing", 2: "manual"}
 SOURCE_NAMES = {0: "none", 1: "flash", 2: "ram"}
 RESET_UNSEEN = 0x80  # STATUS reset flags: a reset the host has not cleared

@@ -1,9 +1,11 @@
 """Upload a :class:`~symfish.export.table.SetpointTable` to a board.
 
 The host refuses a table before sending any of it when it breaks its own servo
-limits (:meth:`SetpointTable.check_limits`, :class:`ExportError`), when its
-rate is not a whole number of Hz in 40..100, or (after HELLO) when it does not
-fit the board: joint count, RAM buffer length, the board's compiled-in limits.
+limits (:meth:`SetpointTable.check_limits`, :class:`ExportError`), when no
+board of the firmware contract (:mod:`symfish.export.firmware`: rate 40..100
+Hz, joints, RAM buffer, pulse range) can play it, or (after HELLO) when it does
+not fit the board that answered: its MCU, joint count, RAM buffer length and
+compiled-in limits.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import numpy as np
 from rich.progress import Progress
 
 from symfish.errors import BadValue, ExportError, LinkError
+from symfish.export.firmware import MCUS, RATE_MAX_HZ, RATE_MIN_HZ, check_playable
 from symfish.export.table import SetpointTable
 from symfish.link.board import Board
 from symfish.link.messages import BoardInfo
@@ -29,10 +32,6 @@ from symfish.link.protocol import (
 
 __all__ = ["RATE_MIN_HZ", "RATE_MAX_HZ", "UploadReport", "plan_upload", "check_for_board",
            "upload", "upload_table"]
-
-RATE_MIN_HZ = 40
-RATE_MAX_HZ = 100
-
 
 @dataclass(frozen=True)
 class UploadReport:
@@ -51,21 +50,11 @@ class UploadReport:
     dry_run: bool
 
 
-def _rate(table: SetpointTable) -> int:
-    rate = int(round(float(table.rate_hz)))
-    if abs(float(table.rate_hz) - rate) > 1e-9 or not RATE_MIN_HZ <= rate <= RATE_MAX_HZ:
-        raise ExportError(
-            "the board plays one sample per servo frame; nothing sent",
-            [BadValue("rate_hz", table.rate_hz,
-                     f"a whole number of Hz in {RATE_MIN_HZ}..{RATE_MAX_HZ}")],
-        )
-    return rate
-
-
 def plan_upload(table: SetpointTable) -> list[tuple[MsgType, bytes]]:
     """Check ``table`` and build every request of its upload (begin, chunks, commit)."""
     table.check_limits()
-    rate = _rate(table)
+    check_playable(table, compiled=False, consequence="nothing sent")
+    rate = int(round(float(table.rate_hz)))
     values = np.ascontiguousarray(table.pulses_us, dtype=np.int64).ravel().tolist()
     plan = [(MsgType.BEGIN, begin_payload(table.joints, rate, table.length, table.crc16))]
     for off in range(0, len(values), MAX_CHUNK_VALUES):
@@ -76,6 +65,9 @@ def plan_upload(table: SetpointTable) -> list[tuple[MsgType, bytes]]:
 
 def check_for_board(table: SetpointTable, info: BoardInfo, port: str) -> None:
     """Refuse a table this board cannot take, before any of it is sent."""
+    if info.mcu in {m.name for m in MCUS.values()}:
+        check_playable(table, info.mcu, compiled=False,
+                       consequence=f"nothing sent to the board on {port}")
     if table.joints != info.joints:
         raise LinkError(
             f"board on {port} drives {info.joints} joints, the table has {table.joints}")

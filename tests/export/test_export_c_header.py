@@ -105,7 +105,7 @@ def test_three_joint_header_compiles(tmp_path: Path) -> None:
 
     model: FishModel = load_model("fish_4link")
     angles = 0.2 * np.sin(np.linspace(0, 2 * np.pi, 20, endpoint=False))[:, None] * np.ones(3)
-    path = write_table(build_table(model, angles, 20.0, metadata={"wave": WAVE}), tmp_path / "t.h")
+    path = write_table(build_table(model, angles, 50.0, metadata={"wave": WAVE}), tmp_path / "t.h")
     _run([GCC, "-fsyntax-only", "-x", "c", str(path)], tmp_path)  # type: ignore[list-item]
     assert "#define SYMFISH_TABLE_JOINTS 3\n" in path.read_text()
 
@@ -114,11 +114,11 @@ def test_table_too_big_for_avr_refused_unless_lifted(paper_fish: FishModel, tmp_
     from symfish.errors import ExportError
 
     big = build_table(paper_fish, np.zeros((8192, 2)), 50.0)      # 32768 bytes
-    with pytest.raises(ExportError, match="too large") as err:
+    with pytest.raises(ExportError, match="no symfish board") as err:
         write_table(big, tmp_path / "big.h")
     assert "8191 samples" in str(err.value)
     assert not (tmp_path / "big.h").exists()
-    write_table(big, tmp_path / "big.h", max_bytes=None)
+    write_table(big, tmp_path / "big.h", host_only=True)
     fits = build_table(paper_fish, np.zeros((8191, 2)), 50.0)
     path = write_table(fits, tmp_path / "fits.h")
     if AVR_GCC is not None:

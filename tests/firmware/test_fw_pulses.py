@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from fw_helpers import CYCLES_PER_US, make, match_cyclic, sine_table, steady_widths, write_header
 
+from symfish.export.firmware import PULSE_MAX_US
 from symfish.link.simulator import run_sim
 
 FRAME_CYCLES = 16_000_000 // 50
@@ -32,7 +33,7 @@ def test_frames_are_50_hz_and_channels_staggered(fw, mcu):
     assert np.all(np.diff(rises0) == FRAME_CYCLES)
     assert np.all(np.diff(rises1) == FRAME_CYCLES)
     n = min(len(rises0), len(rises1))
-    assert np.all(rises1[:n] - rises0[:n] == 2500 * CYCLES_PER_US)
+    assert np.all(rises1[:n] - rises0[:n] == PULSE_MAX_US * CYCLES_PER_US)  # the stagger
 
 
 @pytest.mark.parametrize("mcu", MCUS)

@@ -30,6 +30,14 @@
 #error "symfish firmware supports atmega328p (Uno) and atmega2560 (Mega) only"
 #endif
 
+/* More joints than Timer1 channels: table.c stops the build with that reason
+ * (and the Makefile refuses such a table before compiling anything); clamping
+ * here keeps the other files from burying it under undefined-OCR1C errors. */
+#if BOARD_JOINTS > BOARD_MAX_JOINTS
+#undef BOARD_JOINTS
+#define BOARD_JOINTS BOARD_MAX_JOINTS
+#endif
+
 #ifndef F_CPU
 #error "F_CPU must be set (16000000UL)"
 #endif

@@ -2,7 +2,8 @@
  * mode: each compare ISR re-arms its channel by advancing OCR1x to the next
  * edge. Edges are made by the timer hardware, so ISR latency (UART, main
  * loop) never moves them: no jitter. Timer clock F_CPU/8 = 2 MHz (0.5 µs).
- * Channel j rises STAGGER_US * j after channel 0, so pulses never overlap
+ * Channel j rises STAGGER_US * j after channel 0, and STAGGER_US is the
+ * longest pulse the firmware plays (SYMFISH_PULSE_MAX_US), so pulses never overlap
  * (and the servos' inrush currents are spread); channel 0's rising edge is
  * the frame boundary where the next sample is latched and tables swap.
  * Frame period = 1 / table rate (40..100 Hz; 50 Hz when no table).
@@ -16,7 +17,7 @@
 #include "board.h"
 
 #define TICKS_PER_US (F_CPU / 8000000UL)
-#define STAGGER_US 2500u
+#define STAGGER_US SYMFISH_PULSE_MAX_US
 #define NJ BOARD_JOINTS
 
 static table_t active, pending;

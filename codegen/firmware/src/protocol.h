@@ -60,8 +60,12 @@
 #define R_NO_TABLE 12u      /* start with no valid table */
 #define R_BAD_JOINT 13u     /* set-single-setpoint joint index out of range */
 
+/* What the firmware plays; symfish/export/firmware.py states the same
+ * numbers (checked by tests/firmware/test_fw_contract.py). */
 #define SYMFISH_RATE_MIN 40u
 #define SYMFISH_RATE_MAX 100u
+#define SYMFISH_PULSE_MIN_US 400u   /* the compare ISR re-arms well within it */
+#define SYMFISH_PULSE_MAX_US 2600u  /* also the stagger between channels */
 
 /* STATUS reset flags: MCUSR at boot (PORF 0x01, EXTRF 0x02, BORF 0x04,
  * WDRF 0x08, JTRF 0x10) | RESET_UNSEEN, kept until CLEAR_RESET. Only a
