@@ -42,19 +42,18 @@ FIT_MCUS := $(strip $(foreach m,$(ALL_MCUS),$(call fits,$(m))))
 ifeq ($(FIT_MCUS),)
 $(error $(TABLE): $(TABLE_JOINTS) joints; the Uno drives at most 2 and the Mega at most 3 (one Timer1 channel per joint))
 endif
+# A rule for one MCU stops first, with the reason, when that MCU cannot play the table.
+need_fit = $(if $(filter $(1),$(FIT_MCUS)),,$(error $(TABLE) has $(TABLE_JOINTS) joints; $(1) ($(BOARD_$(1))) drives at most $(MAX_JOINTS_$(1)); build it for: MCUS="$(FIT_MCUS)"))
 ifeq ($(origin MCUS),undefined)
 MCUS := $(FIT_MCUS)
 ifneq ($(MCUS),$(ALL_MCUS))
 $(info $(TABLE): $(TABLE_JOINTS) joints: building for $(foreach m,$(MCUS),$(m) ($(BOARD_$(m)))) only)
 endif
 else
-BAD_MCUS := $(filter-out $(FIT_MCUS),$(MCUS))
 ifneq ($(filter-out $(ALL_MCUS),$(MCUS)),)
 $(error MCUS=$(MCUS): the firmware supports $(ALL_MCUS))
 endif
-ifneq ($(BAD_MCUS),)
-$(error $(TABLE) has $(TABLE_JOINTS) joints; $(foreach m,$(BAD_MCUS),$(m) ($(BOARD_$(m))) drives at most $(MAX_JOINTS_$(m)));  build it for: MCUS="$(FIT_MCUS)")
-endif
+$(foreach m,$(MCUS),$(call need_fit,$(m)))
 endif
 endif
 
@@ -91,16 +90,16 @@ $(BUILD)/symfish_table.h: FORCE
 FORCE:
 
 $(BUILD)/%/symfish.elf: $(SRC) $(HDR) $(BUILD)/symfish_table.h
-	@mkdir -p $(dir $@)
+	$(call need_fit,$*)@mkdir -p $(dir $@)
 	$(CC_AVR) -mmcu=$* $(AVR_CFLAGS) $(AVR_LDFLAGS) -o $@ $(SRC)
 
 $(BUILD)/%/symfish-notable.elf: $(SRC) $(HDR) $(BUILD)/symfish_table.h
-	@mkdir -p $(dir $@)
+	$(call need_fit,$*)@mkdir -p $(dir $@)
 	$(CC_AVR) -mmcu=$* $(AVR_CFLAGS) -DSYMFISH_NO_TABLE $(AVR_LDFLAGS) -o $@ $(SRC)
 
 # Test build: the main loop hangs after 25 frames (proves the watchdog).
 $(BUILD)/%/symfish-hang.elf: $(SRC) $(HDR) $(BUILD)/symfish_table.h
-	@mkdir -p $(dir $@)
+	$(call need_fit,$*)@mkdir -p $(dir $@)
 	$(CC_AVR) -mmcu=$* $(AVR_CFLAGS) -DSYMFISH_TEST_HANG $(AVR_LDFLAGS) -o $@ $(SRC)
 
 $(BUILD)/%/symfish.hex: $(BUILD)/%/symfish.elf

@@ -9,6 +9,7 @@ from rich.console import Console
 from symfish.cli.args import nonnegative_int, positive_float
 from symfish.errors import BadValue, ExportError
 from symfish.export import read_table
+from symfish.export.firmware import PULSE_MAX_US, PULSE_MIN_US
 from symfish.model import FishModel, bundled_models, load_model
 
 __all__ = ["add_parser", "run", "check_against_model"]
@@ -41,6 +42,11 @@ def run(args: argparse.Namespace) -> int:
                       "and hash are checked only if present (an edit may go unnoticed)",
                       highlight=False)
     model = _model_for(table, args.model)
+    if model is None:
+        console.print(f"note: {_model_label(table)} is not a bundled model (or its file changed): "
+                      "skipped the model check; the table's own and the board's limits still "
+                      "apply (--model FILE checks it against that model)", highlight=False,
+                      soft_wrap=True)
     check_against_model(table, model)
     table.check_limits()  # the host refuses a bad table before anything is sent
     report = upload_table(args.port, table, dry_run=args.dry_run, start=args.start,
@@ -64,13 +70,19 @@ def _model_for(table, name: str | None) -> FishModel | None:
     return None
 
 
+def _model_label(table) -> str:
+    meta = table.metadata.get("model") or {}
+    return f"the table's model {meta['name']!r}" if meta.get("name") else "the table's model (unnamed)"
+
+
 def check_against_model(table, model: FishModel | None) -> None:
     """Refuse a table whose own limits are implausible or wider than the model's servos allow."""
     problems = []
     for j, name in enumerate(table.joint_names):
         lo, hi, mid = table.min_us[j], table.max_us[j], table.neutral_us[j]
-        if not 400 <= lo < mid < hi <= 2600:
-            problems.append(BadValue(f"joint {name} limits", (lo, mid, hi), "400 <= min < neutral < max <= 2600 µs"))
+        if not PULSE_MIN_US <= lo < mid < hi <= PULSE_MAX_US:
+            problems.append(BadValue(f"joint {name} limits", (lo, mid, hi),
+                                    f"{PULSE_MIN_US} <= min < neutral < max <= {PULSE_MAX_US} µs"))
     if model is not None:
         names = tuple(jt.name for jt in model.joints)
         if tuple(table.joint_names) != names:

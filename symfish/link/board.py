@@ -210,8 +210,18 @@ class Board:
         self.request(MsgType.STOP)
 
     def set_setpoint(self, joint: int, pulse_us: int) -> None:
-        """Stop the table and hold ``joint`` at ``pulse_us`` (µs); others hold."""
-        if not (0 <= joint <= 0xFF and 0 <= pulse_us <= 0xFFFF):
-            raise LinkError(f"set-setpoint joint {joint} / {pulse_us} µs out of range")
-        self.request(MsgType.SET, set_payload(joint, pulse_us))
+        """Stop the table and hold ``joint`` at ``pulse_us`` (µs); others hold.
 
+        Checked on the host first against the joint count and the per-joint
+        limits the board reported on HELLO: an out-of-limit setpoint is never
+        sent (:class:`LinkError`); the board checks again.
+        """
+        info = self.info if self.info is not None else self.hello()
+        if not (isinstance(joint, int) and 0 <= joint < info.joints):
+            raise LinkError(f"set-setpoint joint {joint!r}: the board on {self.port} drives "
+                            f"joints 0..{info.joints - 1}; nothing sent")
+        lo, hi = info.min_us[joint], info.max_us[joint]
+        if not (isinstance(pulse_us, int) and lo <= pulse_us <= hi):
+            raise LinkError(f"set-setpoint {pulse_us!r} µs for joint {joint} is outside the "
+                            f"limits of the board on {self.port}, [{lo}, {hi}] µs; nothing sent")
+        self.request(MsgType.SET, set_payload(joint, pulse_us))

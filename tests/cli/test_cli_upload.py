@@ -82,3 +82,19 @@ def test_upload_refuses_a_csv_without_integrity_lines(tmp_path, capsys):
                  "--allow-unverified"]) == 0
     out = capsys.readouterr().out
     assert "unverified" in out and "would send" in out
+
+
+def test_upload_of_a_non_bundled_models_table_says_it_skipped_the_model_check(tmp_path, capsys):
+    import dataclasses
+
+    from symfish.export import read_table
+
+    table = read_table(_table_file(tmp_path))
+    mine = dataclasses.replace(table, metadata={"model": {"name": "my_fish", "sha256": "ab"}})
+    path = write_table(mine, tmp_path / "mine.json")
+    assert main(["upload", str(path), "--port", "/dev/does-not-exist", "--dry-run"]) == 0
+    out = capsys.readouterr().out
+    notes = [line for line in out.splitlines() if "skipped the model check" in line]
+    assert len(notes) == 1 and "my_fish" in notes[0]
+    assert main(["upload", str(_table_file(tmp_path)), "--port", "/dev/x", "--dry-run"]) == 0
+    assert "skipped the model check" not in capsys.readouterr().out  # bundled: checked

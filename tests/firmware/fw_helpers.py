@@ -41,9 +41,14 @@ def sine_table(n: int, joints: int = 2, amp: float = 300.0, rate: float = 50.0,
                          (1500,) * joints)
 
 
-def write_header(table: SetpointTable, path: Path, crc: int | None = None) -> Path:
-    """The exporter's C header of ``table``; ``crc`` overrides its checksum."""
-    text = table_to_c_header(table)
+def write_header(table: SetpointTable, path: Path, crc: int | None = None,
+                 host_only: bool = False) -> Path:
+    """The exporter's C header of ``table``; ``crc`` overrides its checksum.
+
+    ``host_only`` skips the exporter's firmware checks, to make headers the
+    firmware must refuse.
+    """
+    text = table_to_c_header(table, host_only=host_only)
     if crc is not None:
         text = re.sub(r"SYMFISH_TABLE_CRC16 0x[0-9a-f]+u", f"SYMFISH_TABLE_CRC16 0x{crc:04x}u",
                       text)

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from fw_helpers import sine_table, steady_widths, switch_point, wait_frames, wire_frames
 
+from symfish.errors import LinkError
 from symfish.link.board import Board, RejectedError
 from symfish.link.protocol import (
     Frame,
@@ -20,6 +21,7 @@ from symfish.link.protocol import (
     begin_payload,
     chunk_payload,
     encode_frame,
+    set_payload,
 )
 from symfish.link.simulator import SimulatedBoard
 from symfish.link.upload import plan_upload, upload
@@ -144,10 +146,12 @@ def test_stop_set_and_start(fw):
         stopped = wait_frames(board, 3)
         board.set_setpoint(0, 1234)
         manual = wait_frames(board, 3)
+        with pytest.raises(LinkError, match=r"outside the limits .*\[900, 2100\] µs; nothing"):
+            board.set_setpoint(1, 2200)  # refused by the host; the board refuses it too:
         with pytest.raises(RejectedError, match="OUT_OF_LIMITS"):
-            board.set_setpoint(1, 2200)
+            board.request(MsgType.SET, set_payload(1, 2200))
         with pytest.raises(RejectedError, match="BAD_JOINT"):
-            board.set_setpoint(2, 1500)
+            board.request(MsgType.SET, set_payload(2, 1500))
         board.start()
         playing = wait_frames(board, 3)
     assert (stopped.mode, stopped.pulse_us) == ("neutral", (1500, 1500))

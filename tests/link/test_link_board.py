@@ -143,3 +143,16 @@ def test_upload_sends_every_value_in_order_with_progress():
     assert kinds[:2] == [MsgType.HELLO, MsgType.BEGIN] and kinds[-2:] == [MsgType.COMMIT,
                                                                            MsgType.START]
     assert report.frames == 9 and report.retransmissions == 0 and report.crc16 == t.crc16
+
+
+def test_setpoints_outside_the_boards_limits_are_never_sent():
+    """The host checks the per-joint limits from HELLO, not only 0..65535 (issue 11)."""
+    board, fake = session(lambda f: ack(f))  # limits [900, 2100] µs, 2 joints
+    for joint, us, reason in [(0, 899, r"\[900, 2100\]"), (1, 2101, r"\[900, 2100\]"),
+                              (0, 70000, "outside"), (2, 1500, "joints 0..1"),
+                              (-1, 1500, "joints 0..1")]:
+        with pytest.raises(LinkError, match=reason):
+            board.set_setpoint(joint, us)
+    assert fake.requests == []  # nothing went on the wire
+    board.set_setpoint(1, 2100)
+    assert [f.type for f in fake.requests] == [MsgType.SET]
