@@ -89,9 +89,9 @@ def table_to_c_header(table: SetpointTable, *, mcu: str | Mcu | None = None,
     unless ``host_only``.
     """
     check_writable(table)
-    rate = _integer_rate(table)
     if not host_only:
         check_playable(table, mcu, compiled=True)
+    rate = _integer_rate(table)
     model = _comment_safe(model_summary(table.metadata, digits=16))
     wave = _comment_safe(wave_summary(table.metadata))
     rows = np.asarray(table.pulses_us).astype(np.int64).tolist()

@@ -112,3 +112,24 @@ def test_setpoint_outside_pulse_limits_is_refused(tmp_path, capsys):
     assert not path.exists()
     assert main([*args, "--clip"]) == 0
     assert "clipped" in capsys.readouterr().out and path.exists()
+
+
+def test_unplayable_header_is_refused_at_export_with_the_reason(tmp_path, capsys):
+    """Issue 11: --rate 30 --format h succeeded and the firmware build then hit #error."""
+    rc, path = _export(tmp_path, "slow.h", "--rate", "30", "--format", "h")
+    err = " ".join(capsys.readouterr().err.split())  # rich wraps long lines
+    assert rc == 2 and not path.exists()
+    assert "no symfish board can play this table" in err and "40..100" in err
+    rc, csv = _export(tmp_path, "slow.csv", "--rate", "30")  # CSV: a one-line note
+    out = capsys.readouterr().out
+    assert rc == 0 and csv.exists() and "note: no symfish board can take this table" in out
+
+
+def test_three_joint_header_for_the_uno_names_the_mega(tmp_path, capsys):
+    args = ["export", "fish_4link", "--gait-rate", "200", "--format", "h"]
+    assert main([*args, "--mcu", "uno", "--out", str(tmp_path / "uno.h")]) == 2
+    err = " ".join(capsys.readouterr().err.split())
+    assert "the Uno (atmega328p) cannot play this table (it would fit the Mega" in err
+    assert "joints = 3: at most 2" in err and not (tmp_path / "uno.h").exists()
+    assert main([*args, "--out", str(tmp_path / "any.h")]) == 0
+    assert "plays on the Mega (atmega2560): symfish flash" in capsys.readouterr().out
