@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
-APT_PACKAGES := gcc-avr avr-libc binutils-avr simavr libsimavr-dev socat clang
+APT_PACKAGES := gcc-avr avr-libc binutils-avr simavr libsimavr-dev socat clang avrdude
 DEMO_DIR ?= demo-output
 
 .PHONY: demo test venv apt bench firmware clean

@@ -29,6 +29,7 @@ VERBS = {
     "optimize": "optimize",
     "demo": "demo",
     "upload": "upload",
+    "flash": "flash",
 }
 
 

@@ -55,9 +55,10 @@ from symfish.errors import BadValue, ExportError
 from symfish.export._common import check_writable, model_summary, wave_summary
 from symfish.export.atomic import atomic_write_text
 from symfish.export.firmware import AVR_MAX_OBJECT_BYTES, Mcu, check_playable
-from symfish.export.table import SetpointTable
+from symfish.export.table import SetpointTable, table_crc16
 
-__all__ = ["table_to_c_header", "write_c_header", "AVR_MAX_OBJECT_BYTES"]
+__all__ = ["table_to_c_header", "write_c_header", "parse_c_header", "read_c_header",
+           "AVR_MAX_OBJECT_BYTES"]
 
 
 def _comment_safe(text: str) -> str:
@@ -130,3 +131,53 @@ def write_c_header(table: SetpointTable, path: str | os.PathLike[str], *,
     """Write ``table`` as a C header, atomically; nothing is written if a check fails."""
     check_writable(table, path)
     return atomic_write_text(path, table_to_c_header(table, mcu=mcu, host_only=host_only))
+
+
+def _define(text: str, name: str, source: str, pattern: str = r"(\d+)") -> str:
+    match = re.search(rf"^#define {name} {pattern}\s*$", text, re.M)
+    if match is None:
+        raise ExportError(f"{source}: not a symfish table header",
+                          [Problem(name, None, f"a '#define {name}' line", source)])
+    return match.group(1)
+
+
+def _limits(text: str, name: str, source: str) -> tuple[int, ...]:
+    match = re.search(rf"symfish_{name}\[SYMFISH_TABLE_JOINTS\] = \{{([\d, ]*)\}};", text)
+    if match is None:
+        raise ExportError(f"{source}: not a symfish table header",
+                          [Problem(f"symfish_{name}", None, "one value per joint", source)])
+    return tuple(int(v) for v in match.group(1).split(","))
+
+
+def parse_c_header(text: str, source: str = "<header>") -> SetpointTable:
+    """The table of a header written by :func:`table_to_c_header` (joint names
+    ``joint1``…, no metadata); :class:`ExportError` if it is not one, or if its
+    samples do not match its length or CRC (edited or corrupt)."""
+    joints = int(_define(text, "SYMFISH_TABLE_JOINTS", source))
+    length = int(_define(text, "SYMFISH_TABLE_LENGTH", source))
+    rate = int(_define(text, "SYMFISH_TABLE_RATE_HZ", source))
+    crc = int(_define(text, "SYMFISH_TABLE_CRC16", source, r"0x([0-9a-fA-F]{1,4})u"), 16)
+    body = text.partition("PROGMEM = {\n")[2].partition("};")[0]
+    rows = [[int(v) for v in row.split(",")] for row in re.findall(r"\{([\d, ]+)\},", body)]
+    pulses = np.array(rows, dtype=np.int64).reshape(-1, joints) if rows else np.zeros((0, joints))
+    if pulses.shape != (length, joints) or any(len(r) != joints for r in rows):
+        raise ExportError(f"{source}: the table's samples do not match its defines (edited?)",
+                          [Problem("symfish_table", f"{len(rows)} rows",
+                                   f"{length} rows of {joints} values", source)])
+    if table_crc16(pulses) != crc:
+        raise ExportError(f"{source}: CRC-16 mismatch (file edited or corrupt)",
+                          [Problem("SYMFISH_TABLE_CRC16", f"0x{crc:04x}",
+                                   f"0x{table_crc16(pulses):04x} computed from the samples",
+                                   source)])
+    names = tuple(f"joint{k + 1}" for k in range(joints))
+    return SetpointTable(names, float(rate), pulses, _limits(text, "min_us", source),
+                         _limits(text, "max_us", source), _limits(text, "neutral_us", source))
+
+
+def read_c_header(path: str | os.PathLike[str]) -> SetpointTable:
+    """Read a table header written by :func:`write_c_header` (see :func:`parse_c_header`)."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ExportError(f"cannot read {str(path)!r}: {exc}") from None
+    return parse_c_header(text, str(path))

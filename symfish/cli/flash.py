@@ -1,0 +1,40 @@
+"""``symfish flash TABLE.h --mcu uno|mega --port PORT``: build the firmware with a table, flash it."""
+
+from __future__ import annotations
+
+import argparse
+
+from rich.console import Console
+
+from symfish.export.firmware import MCUS
+
+__all__ = ["add_parser", "run"]
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    p = sub.add_parser("flash", help="build the firmware with a table header and flash a board",
+                       description="Build codegen/firmware with TABLE.h (written by `symfish export "
+                                   "--format h`), flash it through the Arduino bootloader with "
+                                   "avrdude, then check the board answers HELLO with that table.")
+    p.add_argument("table", help="C header written by `symfish export ... --format h`")
+    p.add_argument("--mcu", required=True, choices=tuple(MCUS),
+                   help="uno (ATmega328P, <= 2 joints) or mega (ATmega2560, <= 3 joints)")
+    p.add_argument("--port", required=True, help="serial port of the board, e.g. /dev/ttyACM0")
+    p.add_argument("--avrdude", default="avrdude", help="avrdude executable (default: on PATH)")
+    p.add_argument("--build", metavar="DIR",
+                   help="firmware build folder (default: $SYMFISH_CACHE/firmware)")
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    from symfish.link.flash import flash_board
+
+    console = Console(soft_wrap=True, highlight=False)
+    report = flash_board(args.table, args.mcu, args.port, avrdude=args.avrdude,
+                         build_dir=args.build, log=console.print)
+    info = report.info
+    console.print(f"flashed {report.hex_path} onto {report.mcu.label} on {args.port} "
+                  f"(build {report.build_s:.1f} s, avrdude {report.flash_s:.1f} s); the board "
+                  f"answers: firmware {info.fw_version[0]}.{info.fw_version[1]}, {info.mcu}, "
+                  f"{info.joints} joints, table CRC 0x{report.table_crc16:04x}")
+    return 0

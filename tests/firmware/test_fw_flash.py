@@ -1,0 +1,124 @@
+"""`symfish flash`: build with a table, avrdude with the bootloader settings, then HELLO.
+
+Debian bookworm's avrdude 7.1 has no dry-run programmer (it came in 7.2), so
+the flash step is checked by its exact command line (and by the installed
+avrdude knowing those programmer and part names), the image by its bytes
+(the hex is the ELF that simavr runs, and it fits beside the bootloader),
+and the HELLO step against that ELF in simavr behind a pty, standing in for
+the freshly flashed board. A recording stand-in for avrdude logs its argv.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+from fw_helpers import require, sine_table, steady_widths, write_header
+
+from symfish.cli import main
+from symfish.errors import LinkError
+from symfish.export.firmware import MCUS
+from symfish.link.flash import avrdude_command, build_firmware, flash_board
+from symfish.link.simulator import SimulatedBoard
+
+UNO = "atmega328p"
+
+
+def recording_avrdude(tmp_path: Path, rc: int = 0, stderr: str = "") -> tuple[Path, Path]:
+    """An executable that writes its arguments, one per line, to a log and exits ``rc``."""
+    log, exe = tmp_path / "avrdude-argv.txt", tmp_path / "avrdude"
+    exe.write_text(f"#!/bin/sh\nprintf '%s\\n' \"$@\" > '{log}'\nprintf '%s\\n' '{stderr}' >&2\n"
+                   f"exit {rc}\n")
+    exe.chmod(0o755)
+    return exe, log
+
+
+def hex_bytes(path: Path) -> tuple[int, int]:
+    """(data bytes, highest address + 1) of an Intel hex file (record type 00)."""
+    total = top = 0
+    for line in path.read_text().split():
+        n, addr, kind = int(line[1:3], 16), int(line[3:7], 16), int(line[7:9], 16)
+        if kind == 0:
+            total, top = total + n, max(top, addr + n)
+    return total, top
+
+
+def test_avrdude_command_lines_use_the_arduino_bootloaders():
+    assert avrdude_command("uno", "/dev/ttyACM0", "/b/symfish.hex") == [
+        "avrdude", "-c", "arduino", "-p", "m328p", "-b", "115200", "-P", "/dev/ttyACM0",
+        "-U", "flash:w:/b/symfish.hex:i"]
+    assert avrdude_command("mega", "/dev/ttyACM1", "/b/symfish.hex") == [
+        "avrdude", "-c", "wiring", "-p", "m2560", "-b", "115200", "-D", "-P", "/dev/ttyACM1",
+        "-U", "flash:w:/b/symfish.hex:i"]
+    require(["avrdude"])
+    programmers = subprocess.run(["avrdude", "-c", "?"], capture_output=True, text=True).stderr
+    parts = subprocess.run(["avrdude", "-p", "?"], capture_output=True, text=True).stderr
+    for programmer, part in (("arduino", "m328p"), ("wiring", "m2560")):
+        assert f"\n  {programmer} " in programmers and f"\n  {part} " in parts
+
+
+def test_flash_builds_flashes_and_the_board_answers_hello(fw, tmp_path, capsys):
+    require(["avr-objcopy"])
+    table = sine_table(60, amp=200.0, phase=1.0)
+    header = write_header(table, tmp_path / "gait.h")
+    build = tmp_path / "build"
+    image = build_firmware(header, "uno", build)  # what flash_board flashes (make is a no-op then)
+    elf = image.with_suffix(".elf")
+    again = tmp_path / "again.hex"
+    subprocess.run(["avr-objcopy", "-O", "ihex", "-R", ".eeprom", str(elf), str(again)], check=True)
+    assert image.read_bytes() == again.read_bytes()
+    size, top = hex_bytes(image)
+    assert size > 4000 and top <= MCUS["uno"].flash_bytes - MCUS["uno"].bootloader_bytes
+    avrdude, log = recording_avrdude(tmp_path)
+    with SimulatedBoard(fw.harness, elf, UNO) as sim:
+        rc = main(["flash", str(header), "--mcu", "uno", "--port", sim.port,
+                   "--avrdude", str(avrdude), "--build", str(build)])
+        port = sim.port
+    out = capsys.readouterr().out
+    assert rc == 0, out
+    assert log.read_text().splitlines() == avrdude_command("uno", port, image)[1:]
+    assert f"table CRC 0x{table.crc16:04x}" in out and "atmega328p, 2 joints" in out
+    widths = steady_widths(sim.record, 1, skip=5)  # the board played the flashed table
+    column = table.pulses_us[:, 1]
+    assert len(widths) > 10 and set(widths.tolist()) <= set(column.tolist())
+
+
+def test_a_board_running_other_firmware_is_reported(fw, tmp_path):
+    header = write_header(sine_table(30, amp=100.0), tmp_path / "other.h")
+    avrdude, _ = recording_avrdude(tmp_path)
+    with SimulatedBoard(fw.harness, fw.elf(UNO), UNO) as sim, \
+            pytest.raises(LinkError, match="does not run the firmware just flashed"):
+        flash_board(header, "uno", sim.port, avrdude=str(avrdude), build_dir=tmp_path / "b",
+                    connect_timeout_s=3.0)
+
+
+def test_missing_avrdude_or_port_is_a_link_error_before_any_build(tmp_path):
+    header = write_header(sine_table(20), tmp_path / "t.h")
+    build = tmp_path / "never"
+    with pytest.raises(LinkError, match="avrdude not found .*apt-get install avrdude"):
+        flash_board(header, "uno", "/dev/null", avrdude=str(tmp_path / "no-avrdude"),
+                    build_dir=build)
+    avrdude, _ = recording_avrdude(tmp_path)
+    with pytest.raises(LinkError, match="serial port /dev/ttyNOPE0 does not exist"):
+        flash_board(header, "uno", "/dev/ttyNOPE0", avrdude=str(avrdude), build_dir=build)
+    assert not build.exists()
+
+
+def test_failing_avrdude_is_a_link_error_with_its_reason(fw, tmp_path):
+    header = write_header(sine_table(20), tmp_path / "t.h")
+    avrdude, _ = recording_avrdude(tmp_path, rc=1,
+                                   stderr="avrdude: stk500_recv(): programmer is not responding")
+    with pytest.raises(LinkError, match="exit 1.*programmer is not responding"):
+        flash_board(header, "mega", "/dev/null", avrdude=str(avrdude), build_dir=tmp_path / "b")
+
+
+def test_a_table_the_board_cannot_play_is_refused_before_building(tmp_path, capsys):
+    header = write_header(sine_table(20, joints=3), tmp_path / "t3.h")
+    avrdude = shutil.which("true") or "true"
+    assert main(["flash", str(header), "--mcu", "uno", "--port", "/dev/null", "--avrdude",
+                 avrdude, "--build", str(tmp_path / "b")]) == 2
+    err = " ".join(capsys.readouterr().err.split())
+    assert "it would fit the Mega (atmega2560)); nothing flashed" in err
+    assert not (tmp_path / "b").exists()
