@@ -35,7 +35,7 @@ from symfish.link.board import BAUDRATE, Board
 from symfish.link.messages import BoardInfo
 
 __all__ = ["AVRDUDE_SETTINGS", "FlashReport", "firmware_dir", "build_firmware",
-           "avrdude_command", "flash_board"]
+           "avrdude_command", "flash_hex", "flash_board"]
 
 AVRDUDE_SETTINGS: dict[str, tuple[str, ...]] = {
     "uno": ("-c", "arduino", "-p", "m328p", "-b", "115200"),
@@ -106,7 +106,14 @@ def _check_tools(avrdude: str, port: str) -> str:
     return exe
 
 
-def _run_avrdude(cmd: list[str], port: str) -> None:
+def flash_hex(hex_path: str | os.PathLike[str], mcu: str | Mcu, port: str, *,
+              avrdude: str = "avrdude") -> list[str]:
+    """Flash ``hex_path`` through the bootloader of the board on ``port``; return the command.
+
+    :class:`LinkError` when avrdude or the port is missing, or avrdude fails
+    (its last lines of output in the message).
+    """
+    cmd = avrdude_command(mcu, port, hex_path, avrdude=_check_tools(avrdude, port))
     try:
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
     except subprocess.TimeoutExpired:
@@ -114,6 +121,7 @@ def _run_avrdude(cmd: list[str], port: str) -> None:
     if proc.returncode != 0:
         tail = "\n".join(proc.stderr.strip().splitlines()[-6:])
         raise LinkError(f"avrdude failed (exit {proc.returncode}) flashing {port}: {tail}")
+    return cmd
 
 
 def _check_board(board: Board, mcu: Mcu, table: SetpointTable) -> BoardInfo:
@@ -147,15 +155,14 @@ def flash_board(header: str | os.PathLike[str], mcu: str | Mcu, port: str, *,
     board = get_mcu(mcu)
     table = read_c_header(header)
     check_playable(table, board, compiled=True, consequence="nothing flashed")
-    exe = _check_tools(avrdude, port)
+    _check_tools(avrdude, port)  # before the build: a missing tool or port fails fast
     t0 = time.monotonic()
     say(f"building the firmware for {board.label} with {header}")
     build = Path(build_dir) if build_dir is not None else cache_dir() / "firmware"
     hex_path = build_firmware(header, board, build, firmware=firmware)
     t1 = time.monotonic()
-    cmd = avrdude_command(board, port, hex_path, avrdude=exe)
-    say("flashing: " + " ".join(cmd))
-    _run_avrdude(cmd, port)
+    say("flashing: " + " ".join(avrdude_command(board, port, hex_path, avrdude=avrdude)))
+    cmd = flash_hex(hex_path, board, port, avrdude=avrdude)
     t2 = time.monotonic()
     say(f"waiting for the board on {port} to answer HELLO at {BAUDRATE} baud")
     with Board(port, connect_timeout_s=connect_timeout_s) as link:

@@ -1,11 +1,12 @@
 """`symfish flash`: build with a table, avrdude with the bootloader settings, then HELLO.
 
-Debian bookworm's avrdude 7.1 has no dry-run programmer (it came in 7.2), so
-the flash step is checked by its exact command line (and by the installed
-avrdude knowing those programmer and part names), the image by its bytes
-(the hex is the ELF that simavr runs, and it fits beside the bootloader),
-and the HELLO step against that ELF in simavr behind a pty, standing in for
-the freshly flashed board. A recording stand-in for avrdude logs its argv.
+Debian bookworm's avrdude 7.1 has no dry-run programmer (it came in 7.2).
+So the real avrdude runs the exact command line against stand-ins for the
+two bootloaders behind a pty (``stk500.py``: Optiboot's STK500 v1 for the Uno,
+stk500boot's STK500 v2 for the Mega), and what they received must be the
+hex, byte for byte; the hex is the ELF that simavr runs, and that ELF in
+simavr behind a pty stands in for the freshly flashed board for the HELLO
+step (with a recording stand-in for avrdude, which logs its argv).
 """
 
 from __future__ import annotations
@@ -16,11 +17,12 @@ from pathlib import Path
 
 import pytest
 from fw_helpers import require, sine_table, steady_widths, write_header
+from stk500 import Optiboot, Stk500v2Boot
 
 from symfish.cli import main
 from symfish.errors import LinkError
 from symfish.export.firmware import MCUS
-from symfish.link.flash import avrdude_command, build_firmware, flash_board
+from symfish.link.flash import avrdude_command, build_firmware, flash_board, flash_hex
 from symfish.link.simulator import SimulatedBoard
 
 UNO = "atmega328p"
@@ -35,14 +37,16 @@ def recording_avrdude(tmp_path: Path, rc: int = 0, stderr: str = "") -> tuple[Pa
     return exe, log
 
 
-def hex_bytes(path: Path) -> tuple[int, int]:
-    """(data bytes, highest address + 1) of an Intel hex file (record type 00)."""
-    total = top = 0
+def hex_image(path: Path) -> bytearray:
+    """The bytes of an Intel hex file from address 0 (record types 00 and 01 only)."""
+    image = bytearray()
     for line in path.read_text().split():
         n, addr, kind = int(line[1:3], 16), int(line[3:7], 16), int(line[7:9], 16)
+        assert kind in (0, 1), f"unexpected record type {kind}"
         if kind == 0:
-            total, top = total + n, max(top, addr + n)
-    return total, top
+            image.extend(b"\xff" * max(0, addr + n - len(image)))
+            image[addr:addr + n] = bytes.fromhex(line[9:9 + 2 * n])
+    return image
 
 
 def test_avrdude_command_lines_use_the_arduino_bootloaders():
@@ -59,6 +63,24 @@ def test_avrdude_command_lines_use_the_arduino_bootloaders():
         assert f"\n  {programmer} " in programmers and f"\n  {part} " in parts
 
 
+@pytest.mark.parametrize("key", ["uno", "mega"])
+def test_real_avrdude_writes_the_hex_through_the_bootloader(fw, key):
+    """avrdude 7.1 with the exact options programs and verifies the image, nothing else."""
+    require(["avrdude"])
+    mcu = MCUS[key]
+    image = fw.dir / mcu.name / "symfish.hex"
+    boot_cls = Optiboot if key == "uno" else Stk500v2Boot
+    with boot_cls() as boot:
+        cmd = flash_hex(image, key, boot.port)
+    data = hex_image(image)
+    assert cmd == avrdude_command(key, boot.port, image, avrdude=cmd[0])
+    assert boot.flash[:len(data)] == data and len(data) > 4000
+    assert set(boot.flash[len(data):]) == {0xFF}  # nothing written beyond the image
+    if key == "mega":
+        assert 0x12 not in boot.commands  # -D: no chip erase, which stk500boot mishandles
+        assert 0x14 in boot.commands  # avrdude read the flash back and verified it
+
+
 def test_flash_builds_flashes_and_the_board_answers_hello(fw, tmp_path, capsys):
     require(["avr-objcopy"])
     table = sine_table(60, amp=200.0, phase=1.0)
@@ -69,8 +91,8 @@ def test_flash_builds_flashes_and_the_board_answers_hello(fw, tmp_path, capsys):
     again = tmp_path / "again.hex"
     subprocess.run(["avr-objcopy", "-O", "ihex", "-R", ".eeprom", str(elf), str(again)], check=True)
     assert image.read_bytes() == again.read_bytes()
-    size, top = hex_bytes(image)
-    assert size > 4000 and top <= MCUS["uno"].flash_bytes - MCUS["uno"].bootloader_bytes
+    top = len(hex_image(image))
+    assert 4000 < top <= MCUS["uno"].flash_bytes - MCUS["uno"].bootloader_bytes
     avrdude, log = recording_avrdude(tmp_path)
     with SimulatedBoard(fw.harness, elf, UNO) as sim:
         rc = main(["flash", str(header), "--mcu", "uno", "--port", sim.port,
