@@ -137,7 +137,7 @@ def _define(text: str, name: str, source: str, pattern: str = r"(\d+)") -> str:
     match = re.search(rf"^#define {name} {pattern}\s*$", text, re.M)
     if match is None:
         raise ExportError(f"{source}: not a symfish table header",
-                          [Problem(name, None, f"a '#define {name}' line", source)])
+                          [BadValue(name, None, f"a '#define {name}' line", source)])
     return match.group(1)
 
 
@@ -145,7 +145,7 @@ def _limits(text: str, name: str, source: str) -> tuple[int, ...]:
     match = re.search(rf"symfish_{name}\[SYMFISH_TABLE_JOINTS\] = \{{([\d, ]*)\}};", text)
     if match is None:
         raise ExportError(f"{source}: not a symfish table header",
-                          [Problem(f"symfish_{name}", None, "one value per joint", source)])
+                          [BadValue(f"symfish_{name}", None, "one value per joint", source)])
     return tuple(int(v) for v in match.group(1).split(","))
 
 
@@ -162,11 +162,11 @@ def parse_c_header(text: str, source: str = "<header>") -> SetpointTable:
     pulses = np.array(rows, dtype=np.int64).reshape(-1, joints) if rows else np.zeros((0, joints))
     if pulses.shape != (length, joints) or any(len(r) != joints for r in rows):
         raise ExportError(f"{source}: the table's samples do not match its defines (edited?)",
-                          [Problem("symfish_table", f"{len(rows)} rows",
+                          [BadValue("symfish_table", f"{len(rows)} rows",
                                    f"{length} rows of {joints} values", source)])
     if table_crc16(pulses) != crc:
         raise ExportError(f"{source}: CRC-16 mismatch (file edited or corrupt)",
-                          [Problem("SYMFISH_TABLE_CRC16", f"0x{crc:04x}",
+                          [BadValue("SYMFISH_TABLE_CRC16", f"0x{crc:04x}",
                                    f"0x{table_crc16(pulses):04x} computed from the samples",
                                    source)])
     names = tuple(f"joint{k + 1}" for k in range(joints))
