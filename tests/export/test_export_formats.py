@@ -138,7 +138,7 @@ def test_writer_refuses_out_of_limit_and_writes_nothing(table: SetpointTable, tm
 
 def test_non_integer_rate_refused_for_header_only(paper_fish: FishModel, tmp_path: Path) -> None:
     t = build_table(paper_fish, gait_angles(), 45.5)
-    with pytest.raises(ExportError, match="whole-number rate"):
+    with pytest.raises(ExportError, match="a whole number of Hz in 40..100"):
         write_table(t, tmp_path / "t.h")
     assert not (tmp_path / "t.h").exists()
     assert read_json(write_table(t, tmp_path / "t.json")).rate_hz == 45.5
