@@ -16,12 +16,13 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from fw_helpers import require, sine_table, steady_widths, write_header
+from fw_helpers import require, sine_table, steady_widths, wait_frames, write_header
 from stk500 import Optiboot, Stk500v2Boot
 
 from symfish.cli import main
 from symfish.errors import LinkError
 from symfish.export.firmware import MCUS
+from symfish.link.board import Board
 from symfish.link.flash import avrdude_command, build_firmware, flash_board, flash_hex
 from symfish.link.simulator import SimulatedBoard
 
@@ -98,10 +99,13 @@ def test_flash_builds_flashes_and_the_board_answers_hello(fw, tmp_path, capsys):
         rc = main(["flash", str(header), "--mcu", "uno", "--port", sim.port,
                    "--avrdude", str(avrdude), "--build", str(build)])
         port = sim.port
+        with Board(sim.port) as board:
+            status = wait_frames(board, 15)
     out = capsys.readouterr().out
     assert rc == 0, out
     assert log.read_text().splitlines() == avrdude_command("uno", port, image)[1:]
     assert f"table CRC 0x{table.crc16:04x}" in out and "atmega328p, 2 joints" in out
+    assert (status.mode, status.source, status.crc16) == ("playing", "flash", table.crc16)
     widths = steady_widths(sim.record, 1, skip=5)  # the board played the flashed table
     column = table.pulses_us[:, 1]
     assert len(widths) > 10 and set(widths.tolist()) <= set(column.tolist())
