@@ -21,6 +21,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                    help="uno (ATmega328P, <= 2 joints) or mega (ATmega2560, <= 3 joints)")
     p.add_argument("--port", required=True, help="serial port of the board, e.g. /dev/ttyACM0")
     p.add_argument("--avrdude", default="avrdude", help="avrdude executable (default: on PATH)")
+    p.add_argument("--start", action="store_true",
+                   help="start playing after the check (a reset board comes up stopped)")
     p.add_argument("--build", metavar="DIR",
                    help="firmware build folder (default: $SYMFISH_CACHE/firmware)")
     return p
@@ -31,10 +33,13 @@ def run(args: argparse.Namespace) -> int:
 
     console = Console(soft_wrap=True, highlight=False)
     report = flash_board(args.table, args.mcu, args.port, avrdude=args.avrdude,
-                         build_dir=args.build, log=console.print)
+                         build_dir=args.build, start=args.start, log=console.print)
     info = report.info
     console.print(f"flashed {report.hex_path} onto {report.mcu.label} on {args.port} "
                   f"(build {report.build_s:.1f} s, avrdude {report.flash_s:.1f} s); the board "
                   f"answers: firmware {info.fw_version[0]}.{info.fw_version[1]}, {info.mcu}, "
-                  f"{info.joints} joints, table CRC 0x{report.table_crc16:04x}")
+                  f"{info.joints} joints, table CRC 0x{report.table_crc16:04x}, {report.mode}")
+    if report.mode != "playing":
+        console.print("the board is stopped at neutral (it comes up so after a reset); "
+                      "--start plays the table")
     return 0

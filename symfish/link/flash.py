@@ -13,7 +13,8 @@
    ``-c wiring -p m2560 -b 115200 -D``);
 5. open the port, HELLO the board (it reboots after flashing) and check it
    runs this build: MCU, joint count, limits, a valid compiled table whose
-   CRC (STATUS) is the header's.
+   CRC (STATUS) is the header's; with ``start=True``, START it (a board
+   that was not powered on fresh comes up stopped at neutral).
 """
 
 from __future__ import annotations
@@ -46,12 +47,17 @@ AVRDUDE_SETTINGS: dict[str, tuple[str, ...]] = {
 
 @dataclass(frozen=True)
 class FlashReport:
-    """What :func:`flash_board` did: the image, the avrdude command, the board's HELLO."""
+    """What :func:`flash_board` did: the image, the avrdude command, the board's HELLO.
+
+    ``mode`` is the board's mode at the end ("playing", or "neutral" when it
+    came up stopped and was not started); ``build_s``/``flash_s`` wall times (s).
+    """
 
     mcu: Mcu
     hex_path: Path
     command: tuple[str, ...]
     info: BoardInfo
+    mode: str
     table_crc16: int
     build_s: float
     flash_s: float
@@ -143,7 +149,7 @@ def _check_board(board: Board, mcu: Mcu, table: SetpointTable) -> BoardInfo:
 def flash_board(header: str | os.PathLike[str], mcu: str | Mcu, port: str, *,
                 avrdude: str = "avrdude", build_dir: str | os.PathLike[str] | None = None,
                 firmware: str | os.PathLike[str] | None = None, connect_timeout_s: float = 8.0,
-                log: Callable[[str], None] | None = None) -> FlashReport:
+                start: bool = False, log: Callable[[str], None] | None = None) -> FlashReport:
     """Build the firmware with ``header``, flash it onto the board on ``port``, HELLO it.
 
     ``log`` receives one line per step. Raises :class:`ExportError` for a table
@@ -167,4 +173,7 @@ def flash_board(header: str | os.PathLike[str], mcu: str | Mcu, port: str, *,
     say(f"waiting for the board on {port} to answer HELLO at {BAUDRATE} baud")
     with Board(port, connect_timeout_s=connect_timeout_s) as link:
         info = _check_board(link, board, table)
-    return FlashReport(board, hex_path, tuple(cmd), info, table.crc16, t1 - t0, t2 - t1)
+        if start:
+            link.start()
+        mode = link.status().mode
+    return FlashReport(board, hex_path, tuple(cmd), info, mode, table.crc16, t1 - t0, t2 - t1)

@@ -16,7 +16,14 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from fw_helpers import require, sine_table, steady_widths, wait_frames, write_header
+from fw_helpers import (
+    match_cyclic,
+    require,
+    sine_table,
+    steady_widths,
+    wait_frames,
+    write_header,
+)
 from stk500 import Optiboot, Stk500v2Boot
 
 from symfish.cli import main
@@ -96,19 +103,26 @@ def test_flash_builds_flashes_and_the_board_answers_hello(fw, tmp_path, capsys):
     assert 4000 < top <= MCUS["uno"].flash_bytes - MCUS["uno"].bootloader_bytes
     avrdude, log = recording_avrdude(tmp_path)
     with SimulatedBoard(fw.harness, elf, UNO) as sim:
-        rc = main(["flash", str(header), "--mcu", "uno", "--port", sim.port,
-                   "--avrdude", str(avrdude), "--build", str(build)])
+        with Board(sim.port) as board:
+            board.stop()  # as after a reset: stopped at neutral
+        args = ["flash", str(header), "--mcu", "uno", "--port", sim.port,
+                "--avrdude", str(avrdude), "--build", str(build)]
+        rc_stopped = main(args)
+        stopped = capsys.readouterr().out
+        rc = main([*args, "--start"])
         port = sim.port
         with Board(sim.port) as board:
             status = wait_frames(board, 15)
     out = capsys.readouterr().out
+    stopped = " ".join(stopped.split())
+    assert rc_stopped == 0 and f"0x{table.crc16:04x}, neutral the board is stopped" in stopped
     assert rc == 0, out
+    assert "CRC 0x" in out and "playing" in out and "stopped" not in out
     assert log.read_text().splitlines() == avrdude_command("uno", port, image)[1:]
     assert f"table CRC 0x{table.crc16:04x}" in out and "atmega328p, 2 joints" in out
     assert (status.mode, status.source, status.crc16) == ("playing", "flash", table.crc16)
-    widths = steady_widths(sim.record, 1, skip=5)  # the board played the flashed table
-    column = table.pulses_us[:, 1]
-    assert len(widths) > 10 and set(widths.tolist()) <= set(column.tolist())
+    widths = steady_widths(sim.record, 1, skip=5)  # after --start it played the flashed table
+    assert len(widths) > 30 and match_cyclic(widths[-15:], table.pulses_us[:, 1]) >= 0
 
 
 def test_a_board_running_other_firmware_is_reported(fw, tmp_path):
