@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import shlex
 import sys
 
 from rich.console import Console
@@ -30,6 +31,7 @@ VERBS = {
     "demo": "demo",
     "upload": "upload",
     "flash": "flash",
+    "animate": "animate",
 }
 
 
@@ -50,6 +52,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``symfish`` console script; returns the exit status."""
     args = build_parser().parse_args(argv)
+    args.command_line = shlex.join(["symfish", *(sys.argv[1:] if argv is None else argv)])
     try:
         return int(args._run(args) or 0)
     except SymfishError as exc:

@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 import math
 
-__all__ = ["finite_float", "positive_float", "positive_int", "nonnegative_int"]
+__all__ = ["finite_float", "positive_float", "positive_int", "nonnegative_int", "add_result_arguments",
+           "result_formats"]
 
 
 def finite_float(text: str) -> float:
@@ -45,3 +46,21 @@ def positive_int(text: str) -> int:
 def nonnegative_int(text: str) -> int:
     """An integer ≥ 0."""
     return _int_at_least(text, 0)
+
+
+#: ``--format`` choices → the table formats written (CSV stays the default)
+_FORMATS = {"csv": ("csv",), "nc": ("nc",), "both": ("csv", "nc")}
+
+
+def add_result_arguments(p: argparse.ArgumentParser, animate: bool = False) -> None:
+    """``--format csv|nc|both`` (and ``--animate``) for a study's output folder."""
+    p.add_argument("--format", choices=tuple(_FORMATS), default="csv", dest="result_format",
+                   help="tables as CSV (default), NetCDF (xarray Dataset with units and provenance) or both")
+    if animate:
+        p.add_argument("--animate", action="store_true",
+                       help="also write an animation of the swim (GIF; the p2p study's shortest path)")
+
+
+def result_formats(args: argparse.Namespace) -> tuple[str, ...]:
+    """The formats ``--format`` asks for."""
+    return _FORMATS[args.result_format]

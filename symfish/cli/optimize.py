@@ -25,6 +25,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--scheduler", help="Dask scheduler address tcp://host:port (default: local processes)")
     p.add_argument("--export", action="store_true", help="write CSV/JSON/C-header tables of the optimum")
     p.add_argument("--verbose", action="store_true", help="print IPOPT's iteration log")
+    p.add_argument("--format", choices=("json", "nc"), default="json", dest="result_format",
+                   help="json: result.json only (default); nc: also multistart.nc, every start as an "
+                        "xarray Dataset (parameters, objective, status)")
     return p
 
 
@@ -70,6 +73,8 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out or f"optimize-{Path(args.scenario).stem}")
     with console.status("optimising (building the compiled solver on first use)…"):
         report = run_optimize(args.scenario, out, starts=args.starts, scheduler=args.scheduler,
-                              export=args.export, verbose=args.verbose)
+                              export=args.export, verbose=args.verbose,
+                              formats=("nc",) if args.result_format == "nc" else (),
+                              command=args.command_line)
     print_report(console, report)
     return 0 if report.check.passed else 1

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from rich.console import Console
 
-from symfish.cli.args import finite_float, positive_float
+from symfish.cli.args import add_result_arguments, finite_float, positive_float, result_formats
 from symfish.cli.swim import add_swim_gait_arguments
 from symfish.swim import format_table, run_p2p
 from symfish.swim.fish import SwimWave
@@ -52,7 +51,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--method", choices=("chord", "chain"), default="chord",
                    help="wave → joints fit: chord (fast, default) or chain (the gait stage's fit)")
     p.add_argument("--out", default="p2p-output", metavar="DIR",
-                   help="folder for p2p.csv and p2p.png (default p2p-output)")
+                   help="folder for p2p.csv (or p2p.nc), p2p.png (default p2p-output)")
+    add_result_arguments(p, animate=True)
     return p
 
 
@@ -64,7 +64,8 @@ def run(args: argparse.Namespace) -> int:
     study = run_p2p(args.families, args.out, model=args.model, start=args.start,
                     target=args.target, wave=wave,
                     max_time_s=args.max_time, dt_s=args.dt, heading0_rad=args.heading,
-                    method=args.method, progress=True)
+                    method=args.method, progress=True, formats=result_formats(args),
+                    animate=args.animate, command=args.command_line)
     console.rule(f"point to point {study.start} → {study.target} m, straight line "
                  f"{study.straight_m:.4f} m")
     console.print(format_table(study), markup=False, highlight=False)
@@ -73,6 +74,5 @@ def run(args: argparse.Namespace) -> int:
                   + (f", {best.deviation_percent:.2f} % longer than the straight line)"
                      if best.deviation_percent is not None else ", did not arrive)"),
                   highlight=False)
-    out = Path(args.out)
-    console.print(f"files: {out / 'p2p.csv'}, {out / 'p2p.png'}", highlight=False)
+    console.print("files: " + ", ".join(str(p) for p in study.files), highlight=False)
     return 0

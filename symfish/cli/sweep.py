@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 from rich.console import Console
 
-from symfish.cli.args import positive_float, positive_int
+from symfish.cli.args import add_result_arguments, positive_float, positive_int, result_formats
 from symfish.cli.swim import add_swim_gait_arguments
 from symfish.errors import BadValue, SimulationError
 from symfish.executor import LocalExecutor
@@ -64,7 +63,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                    help="run on this Dask distributed scheduler (default: local cores)")
     p.add_argument("--workers", type=positive_int, help="local worker processes (default: all cores)")
     p.add_argument("--out", default="sweep-output", metavar="DIR",
-                   help="folder for ore.csv, ore_map.png, ore_lines.png (default sweep-output)")
+                   help="folder for ore.csv (or ore.nc), ore_map.png, ore_lines.png (default sweep-output)")
+    add_result_arguments(p)
     return p
 
 
@@ -85,14 +85,13 @@ def run(args: argparse.Namespace) -> int:
     (nf, nl), (f0, f1), (l0, l1) = args.grid, args.f_range, args.wavelength_range
     executor = None if args.scheduler or args.workers is None else LocalExecutor(args.workers)
     sweep = run_sweep(np.linspace(f0, f1, nf), np.linspace(l0, l1, nl), args.out, spec=spec,
-                      executor=executor, scheduler=args.scheduler, progress=True)
+                      executor=executor, scheduler=args.scheduler, progress=True,
+                      formats=result_formats(args), command=args.command_line)
     f, lam, u = sweep.peak()
     console.print(f"{sweep.meta['swims']} swims of {spec.duration_s:g} s in "
                   f"{sweep.meta['wall_s']:.2f} s on {sweep.meta['executor']}", highlight=False)
     console.print(f"peak: {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L (paper: "
                   f"{100 * PAPER_PEAK['speed_m_s']:.2f} cm/s at {PAPER_PEAK['f_hz']:g} Hz, "
                   f"λ = {PAPER_PEAK['wavelength']:g})", highlight=False)
-    out = Path(args.out)
-    files = [out / n for n in ("ore.csv", "ore_map.png", "ore_lines.png")]
-    console.print("files: " + ", ".join(str(p) for p in files), highlight=False)
+    console.print("files: " + ", ".join(str(p) for p in sweep.files), highlight=False)
     return 0

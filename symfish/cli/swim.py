@@ -8,12 +8,11 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import asdict
-from pathlib import Path
 
 from rich.console import Console
 from rich.table import Table
 
-from symfish.cli.args import positive_float
+from symfish.cli.args import add_result_arguments, positive_float, result_formats
 from symfish.swim import SwimMetrics, run_swim
 from symfish.swim.system import MODES
 
@@ -63,7 +62,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                         "prescribed: joints follow the wave exactly")
     p.add_argument("--dt", type=positive_float, default=1e-3, help="integration step (s, default 0.001)")
     p.add_argument("--out", default="swim-output", metavar="DIR",
-                   help="folder for swim.csv, swim_metrics.csv, swim.png (default swim-output)")
+                   help="folder for swim.csv + swim_metrics.csv (or swim.nc), swim.png (default swim-output)")
+    add_result_arguments(p, animate=True)
     return p
 
 
@@ -83,10 +83,9 @@ def run(args: argparse.Namespace) -> int:
     with console.status(f"swimming {args.duration:g} s ({args.wave}, {args.mode} mode)"):
         rep = run_swim(args.out, model=args.model, family=args.wave, f_hz=args.f,
                        wavelength_L=args.wavelength, tail_amplitude_L=args.amplitude,
-                       duration_s=args.duration, mode=args.mode, dt_s=args.dt)
+                       duration_s=args.duration, mode=args.mode, dt_s=args.dt,
+                       formats=result_formats(args), animate=args.animate, command=args.command_line)
     console.print(metrics_table(rep.metrics, f"{args.model}, {args.wave} at {args.f:g} Hz, "
                                 f"λ = {args.wavelength:g} L: steady swimming"))
-    out = Path(args.out)
-    files = [out / n for n in ("swim.csv", "swim_metrics.csv", "swim.png")]
-    console.print("files: " + ", ".join(str(f) for f in files), highlight=False)
+    console.print("files: " + ", ".join(str(f) for f in rep.files), highlight=False)
     return 0

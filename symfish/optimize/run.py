@@ -22,7 +22,7 @@ from symfish.optimize.check import CheckReport, check_solution, limit_use, resim
 from symfish.optimize.problem import Problem, build_problem
 from symfish.optimize.scenario import load_scenario
 from symfish.optimize.solution import Solution
-from symfish.optimize.solve import build_solver, solve_multistart
+from symfish.optimize.solve import build_solver, solve_starts, split_starts
 from symfish.swim.metrics import path_length
 
 __all__ = ["OptimizeReport", "run_optimize", "baseline_path", "heading_check"]
@@ -40,6 +40,13 @@ class OptimizeReport:
     heading_checks: dict[float, float]
     baseline_path_m: float | None
     files: list[Path] = field(default_factory=list)
+    starts: list = field(default_factory=list, repr=False)  #: every start (z0, heading, Solution | error)
+
+    def to_dataset(self, command: str | None = None):
+        """Every start of the multistart as an xarray Dataset (:func:`symfish.optimize.starts.multistart_dataset`)."""
+        from symfish.optimize.starts import multistart_dataset
+
+        return multistart_dataset(self.problem, self.starts, command)
 
 
 def baseline_path(problem: Problem, max_s: float = 20.0) -> tuple[float | None, np.ndarray]:
@@ -91,8 +98,13 @@ def _plots(report: OptimizeReport, out: Path, before: np.ndarray) -> list[Path]:
 
 
 def run_optimize(scenario_path: str | Path, out_dir: str | Path, *, starts: int | None = None,
-                 scheduler: str | None = None, export: bool = False, verbose: bool = False) -> OptimizeReport:
-    """Solve ``scenario_path`` (multistart), verify, and write the results into ``out_dir``."""
+                 scheduler: str | None = None, export: bool = False, verbose: bool = False,
+                 formats: tuple[str, ...] = (), command: str | None = None) -> OptimizeReport:
+    """Solve ``scenario_path`` (multistart), verify, and write the results into ``out_dir``.
+
+    ``formats`` containing ``"nc"`` also writes ``multistart.nc`` (every start,
+    :meth:`OptimizeReport.to_dataset`).
+    """
     from symfish.executor import get_executor
 
     sc = load_scenario(scenario_path)
@@ -101,7 +113,8 @@ def run_optimize(scenario_path: str | Path, out_dir: str | Path, *, starts: int 
     problem = build_problem(sc)
     build_solver(problem, verbose)
     executor = get_executor(scheduler) if scheduler else None
-    solutions, failures = solve_multistart(problem, starts, executor=executor)
+    runs = solve_starts(problem, starts, executor=executor)
+    solutions, failures = split_starts(problem, runs)
     if not solutions:
         raise SolverError(f"{sc.name}: none of the starts reached a feasible optimum; nothing exported",
                           status="; ".join(sorted(set(failures)))[:500])
@@ -109,12 +122,16 @@ def run_optimize(scenario_path: str | Path, out_dir: str | Path, *, starts: int 
     check = check_solution(problem, best)
     headings = {h: heading_check(problem, best, h) for h in sc.start_headings_rad[1:]}
     base, before = baseline_path(problem) if sc.kind == "point-to-point" else (None, np.zeros((1, 2)))
-    report = OptimizeReport(problem, best, solutions, failures, check, headings, base)
+    report = OptimizeReport(problem, best, solutions, failures, check, headings, base, starts=runs)
     files = _plots(report, out, before)
     doc = {"best": best.to_dict(), "check": check.__dict__, "baseline_path_m": base,
            "spread": [s.objective for s in solutions], "failures": failures,
            "heading_closest_approach_m": {str(h): d for h, d in headings.items()}}
     files.append(atomic_write_text(out / "result.json", json.dumps(doc, indent=1, sort_keys=True, default=float)))
+    if "nc" in formats:
+        from symfish.labelled import write_netcdf
+
+        files.append(write_netcdf(report.to_dataset(command), out / "multistart.nc"))
     if export:
         files.extend(_export(problem, best, check, out))
     report.files.extend(files)

@@ -27,7 +27,8 @@ from symfish.errors import SolverError
 from symfish.optimize.problem import Problem
 from symfish.optimize.solution import GroupMargin, Solution
 
-__all__ = ["build_solver", "solve_problem", "solve_multistart", "start_points", "margins"]
+__all__ = ["build_solver", "solve_problem", "solve_multistart", "solve_starts", "split_starts",
+           "start_points", "margins"]
 
 _LOCK = threading.Lock()
 _SOLVERS: dict[tuple, ca.Function] = {}
@@ -139,14 +140,14 @@ def _solve_item(item: tuple[str, np.ndarray, float]) -> Solution | str:
         _ACTIVE[path] = (problem, build_solver(problem))
     problem, solver = _ACTIVE[path]
     try:
-        return solve_problem(problem, z0, heading_rad=heading, solver=solver)
+        return solve_problem(problem, z0, heading_rad=heading, solver=solver, raise_on_failure=False)
     except SolverError as exc:
         return str(exc)
 
 
-def solve_multistart(problem: Problem, count: int | None = None, *, seed: int | None = None,
-                     executor=None, headings: list[float] | None = None) -> tuple[list[Solution], list[str]]:
-    """Solve from ``count`` starts (× each start heading); return (feasible solutions best first, failures).
+def solve_starts(problem: Problem, count: int | None = None, *, seed: int | None = None, executor=None,
+                 headings: list[float] | None = None) -> list[tuple[np.ndarray, float, Solution | str]]:
+    """Every start in order: (scaled start point, heading rad, its Solution — feasible or not — or an error).
 
     ``executor`` is any :mod:`symfish.executor` executor (local processes by
     default, forked so they reuse the compiled solver; Dask with a scheduler).
@@ -159,5 +160,25 @@ def solve_multistart(problem: Problem, count: int | None = None, *, seed: int | 
     _ACTIVE[sc.path] = (problem, build_solver(problem))
     items = [(sc.path, z0, h) for h in headings for z0 in starts]
     results = (executor or get_executor(None)).map(_solve_item, items)
-    good = sorted((r for r in results if isinstance(r, Solution)), key=lambda s: s.objective)
-    return good, [r for r in results if isinstance(r, str)]
+    return [(z0, h, r) for (_, z0, h), r in zip(items, results, strict=True)]
+
+
+def split_starts(problem: Problem, runs: list[tuple[np.ndarray, float, Solution | str]],
+                 tol: float = 1e-5) -> tuple[list[Solution], list[str]]:
+    """(feasible solutions best first, one message per start without a feasible optimum)."""
+    good, failures = [], []
+    for _z0, _h, r in runs:
+        if isinstance(r, Solution) and r.is_feasible(tol):
+            good.append(r)
+        elif isinstance(r, Solution):
+            failures.append(str(SolverError(f"{problem.scenario.name}: no feasible optimum found from this start",
+                                            status=r.status, violations=r.violations(tol))))
+        else:
+            failures.append(r)
+    return sorted(good, key=lambda s: s.objective), failures
+
+
+def solve_multistart(problem: Problem, count: int | None = None, *, seed: int | None = None,
+                     executor=None, headings: list[float] | None = None) -> tuple[list[Solution], list[str]]:
+    """Solve from ``count`` starts (× each start heading); return (feasible solutions best first, failures)."""
+    return split_starts(problem, solve_starts(problem, count, seed=seed, executor=executor, headings=headings))

@@ -17,47 +17,19 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from symfish.executor import Executor, get_executor
+from symfish.swim import metrics as M
 from symfish.swim.fish import SwimWave, build_fish, wave_params
-from symfish.swim.simulate import build_integrator, result_from_outputs
+from symfish.swim.ore_plots import write_sweep
+from symfish.swim.ore_result import ORESweep, SweepSpec
+from symfish.swim.simulate import SwimResult, build_integrator, result_from_outputs
 
-__all__ = ["SweepSpec", "ORESweep", "run_sweep", "sweep_chunk", "sweep_params"]
-
-
-@dataclass(frozen=True)
-class SweepSpec:
-    """What every grid point shares: model, family, envelope, swim length (s), step (s)."""
-
-    model: str = "paper_fish"
-    family: str = "lh-quadratic"
-    params: tuple[tuple[str, float], ...] = (("c1", 0.002), ("c2", 0.00835))
-    tail_amplitude_L: float | None = 0.1
-    duration_s: float = 10.0
-    measure_s: float = 4.0
-    dt_s: float = 0.01
-    output_dt_s: float = 0.1
-    chunk: int = 50
-
-
-@dataclass(frozen=True)
-class ORESweep:
-    """``speed[i, j]`` (m/s) at ``wavelength_L[i]`` (body lengths) and ``f_hz[j]`` (Hz)."""
-
-    f_hz: np.ndarray
-    wavelength_L: np.ndarray
-    speed: np.ndarray
-    spec: SweepSpec
-    meta: dict = field(default_factory=dict, compare=False)
-
-    def peak(self) -> tuple[float, float, float]:
-        """(f Hz, λ body lengths, U m/s) of the fastest grid point."""
-        i, j = np.unravel_index(int(np.argmax(self.speed)), self.speed.shape)
-        return float(self.f_hz[j]), float(self.wavelength_L[i]), float(self.speed[i, j])
+__all__ = ["SweepSpec", "ORESweep", "run_sweep", "sweep_chunk", "sweep_params", "grid_metrics"]
 
 
 def sweep_params(spec: SweepSpec, f_hz: np.ndarray, wavelength_L: np.ndarray) -> np.ndarray:
@@ -81,8 +53,18 @@ def sweep_params(spec: SweepSpec, f_hz: np.ndarray, wavelength_L: np.ndarray) ->
     return np.array(rows)
 
 
+def _window(r: SwimResult, measure_s: float) -> tuple[float, float, float]:
+    """(speed m/s, mean positive servo power W, tail excursion m) over the last ``measure_s``."""
+    k = int(np.searchsorted(r.t, r.t[-1] - measure_s))
+    speed = float(np.hypot(*(r.com[-1] - r.com[k]))) / (r.t[-1] - r.t[k])
+    power = float(np.mean(np.maximum(r.servo_power[k:], 0.0)))
+    moved = np.hypot(*(r.com[-1] - r.com[k])) > 0
+    excursion = M.tail_excursion(r.tip[k:], r.com[k:]) if moved else 0.0
+    return speed, power, excursion
+
+
 def sweep_chunk(task: tuple[SweepSpec, np.ndarray]) -> np.ndarray:
-    """Speeds (m/s) of one chunk of parameter rows: one batched compiled call."""
+    """(n × 3) speed (m/s), mean servo power (W), tail excursion (m) of one chunk of rows."""
     spec, W = task
     fish = build_fish(spec.model, spec.family, mode="torque")
     system, M = fish.system, spec.chunk
@@ -94,24 +76,36 @@ def sweep_chunk(task: tuple[SweepSpec, np.ndarray]) -> np.ndarray:
     Y = np.asarray(fn(X0, P)[0])
     N = Y.shape[1] // M
     Y0 = np.asarray(system.functions["output"].map(M)(X0, P))
-    out = np.empty(n)
+    out = np.empty((n, 3))
     for i in range(n):
-        r = result_from_outputs(system, Y[:, i * N:(i + 1) * N], Y0[:, i])
-        t0 = r.t[-1] - spec.measure_s
-        k = int(np.searchsorted(r.t, t0))
-        out[i] = float(np.hypot(*(r.com[-1] - r.com[k]))) / (r.t[-1] - r.t[k])
+        out[i] = _window(result_from_outputs(system, Y[:, i * N:(i + 1) * N], Y0[:, i]), spec.measure_s)
     return out
+
+
+def grid_metrics(f_hz: np.ndarray, wavelength_m: np.ndarray, speed: np.ndarray,
+                 excursion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Strouhal number and Lighthill efficiency ([λ, f] arrays); 0 where the fish does not swim."""
+    st, eta = np.zeros_like(speed), np.zeros_like(speed)
+    for i, lam in enumerate(wavelength_m):
+        for j, f in enumerate(f_hz):
+            if f > 0 and speed[i, j] > 1e-6:
+                st[i, j] = M.strouhal(f, excursion[i, j], speed[i, j])
+                eta[i, j] = M.lighthill_efficiency(speed[i, j], f, lam)
+    return st, eta
 
 
 def run_sweep(f_hz: Sequence[float] | None = None, wavelength_L: Sequence[float] | None = None,
               out_dir: str | Path | None = None, *, spec: SweepSpec | None = None,
               executor: Executor | None = None, scheduler: str | None = None,
-              progress: bool = False) -> ORESweep:
-    """Forward speed over the grid (defaults: 50 TBFs in 0–2.8 Hz × 50 λ in 1.2–2.2 L).
+              progress: bool = False, formats: Sequence[str] = ("csv",),
+              command: str | None = None) -> ORESweep:
+    """Forward speed, power, St, efficiency over the grid (defaults: 50 TBFs in 0–2.8 Hz × 50 λ in 1.2–2.2 L).
 
     ``scheduler`` (``tcp://host:port``) runs the chunks on Dask; otherwise
-    ``executor`` or a local process pool. Writes ``ore.csv``, ``ore_map.png``
-    and ``ore_lines.png`` into ``out_dir`` when given.
+    ``executor`` or a local process pool. Writes ``ore.csv`` and/or ``ore.nc``
+    (``formats``), ``ore_map.png`` and ``ore_lines.png`` into ``out_dir`` when
+    given, as one set (:mod:`symfish.fileset`); ``sweep.files`` lists them.
+    ``command`` is recorded in the NetCDF file (default: this process's).
     """
     import time
 
@@ -138,10 +132,12 @@ def run_sweep(f_hz: Sequence[float] | None = None, wavelength_L: Sequence[float]
         if executor is None and hasattr(ex, "close"):
             ex.close()  # a client opened here is closed here
     wall = time.perf_counter() - t0
-    speed = np.concatenate(parts).reshape(len(lam), len(f))
-    sweep = ORESweep(f, lam, speed, spec, {"wall_s": wall, "executor": repr(ex), "swims": len(W)})
+    grid = np.concatenate(parts).reshape(len(lam), len(f), 3)
+    speed, power, excursion = grid[..., 0], grid[..., 1], grid[..., 2]
+    st, eta = grid_metrics(f, lam * fish.model.body_length_m, speed, excursion)
+    sweep = ORESweep(f, lam, speed, spec, {"wall_s": wall, "executor": repr(ex), "swims": len(W)},
+                     power=power, strouhal=st, efficiency=eta)
     if out_dir is not None:
-        from symfish.swim.ore_plots import write_sweep
-
-        write_sweep(sweep, Path(out_dir))
+        files = write_sweep(sweep, Path(out_dir), formats, model=fish.model, command=command)
+        sweep = replace(sweep, files=tuple(files))
     return sweep

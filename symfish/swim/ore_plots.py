@@ -1,33 +1,62 @@
-"""CSV and figures of an operating-region sweep: heat map and the paper-style line plots."""
+"""Files of an operating-region sweep: CSV and/or NetCDF, heat map and the paper-style line plots."""
 
 from __future__ import annotations
 
 import csv
 import io
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
 from symfish.atomic import atomic_write_text
+from symfish.fileset import FileSet
+from symfish.labelled import check_formats
 from symfish.plots import save
-from symfish.swim.ore import ORESweep
+from symfish.swim.ore_result import ORESweep
 
 __all__ = ["write_sweep", "PAPER_PEAK"]
+
 
 #: SPEC §7 published peak: 17.35 cm/s at TBF 1.1 Hz (and 17.3 cm/s at λ = 1.45).
 PAPER_PEAK = {"speed_m_s": 0.1735, "f_hz": 1.1, "wavelength": 1.45}
 
 
-def write_sweep(sweep: ORESweep, out_dir: Path) -> None:
-    """Write ``ore.csv`` (f, λ, U rows), ``ore_map.png`` and ``ore_lines.png`` (U vs f, vs λ)."""
-    out_dir.mkdir(parents=True, exist_ok=True)
+def write_sweep(sweep: ORESweep, out_dir: Path, formats: Sequence[str] = ("csv",), *, model=None,
+                command: str | None = None) -> list[Path]:
+    """Write ``ore.csv`` and/or ``ore.nc``, ``ore_map.png``, ``ore_lines.png`` as one set; return the paths.
+
+    The CSV has one row per grid point (f, λ, speed, power, St, efficiency);
+    the NetCDF file is :meth:`ORESweep.to_dataset` (``model`` and ``command``
+    go into its provenance).
+    """
+    formats = check_formats(formats)
+    with FileSet(out_dir, "ore") as fs:
+        if "csv" in formats:
+            atomic_write_text(fs.path("ore.csv"), _csv(sweep))
+        if "nc" in formats:
+            from symfish.labelled import write_netcdf
+
+            write_netcdf(sweep.to_dataset(model, command), fs.path("ore.nc"))
+        _map(sweep, fs.path("ore_map.png"))
+        _lines(sweep, fs.path("ore_lines.png"))
+    return fs.paths
+
+
+def _csv(sweep: ORESweep) -> str:
     fh = io.StringIO(newline="")
     w = csv.writer(fh)
-    w.writerow(["f_hz", "wavelength_L", "speed_m_s"])
+    w.writerow(["f_hz", "wavelength_L", "speed_m_s", "mean_servo_power_W", "strouhal", "efficiency"])
+    zero = np.zeros_like(sweep.speed)
+    extra = [zero if a is None else a for a in (sweep.power, sweep.strouhal, sweep.efficiency)]
     for i, lam in enumerate(sweep.wavelength_L):
         for j, f in enumerate(sweep.f_hz):
-            w.writerow([f"{f:.6g}", f"{lam:.6g}", f"{sweep.speed[i, j]:.6g}"])
-    atomic_write_text(out_dir / "ore.csv", fh.getvalue())
+            w.writerow([f"{f:.6g}", f"{lam:.6g}", f"{sweep.speed[i, j]:.6g}",
+                        *(f"{a[i, j]:.6g}" for a in extra)])
+    return fh.getvalue()
+
+
+def _map(sweep: ORESweep, path: Path) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -42,7 +71,11 @@ def write_sweep(sweep: ORESweep, out_dir: Path) -> None:
            title=f"Operating region: {sweep.spec.family}")
     ax.legend(loc="lower right", fontsize=8)
     fig.tight_layout()
-    save(fig, out_dir / "ore_map.png")
+    save(fig, path)
+
+
+def _lines(sweep: ORESweep, path: Path) -> None:
+    import matplotlib.pyplot as plt
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
     n_lam = len(sweep.wavelength_L)
@@ -61,4 +94,4 @@ def write_sweep(sweep: ORESweep, out_dir: Path) -> None:
     a2.set(xlabel="λ (body lengths)", ylabel="speed (cm/s)", title="speed vs wavelength")
     a2.legend(fontsize=8)
     fig.tight_layout()
-    save(fig, out_dir / "ore_lines.png")
+    save(fig, path)

@@ -24,17 +24,25 @@ from __future__ import annotations
 import csv
 import io
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from symfish.atomic import atomic_write_text
+from symfish.fileset import FileSet
+from symfish.labelled import check_formats
+from symfish.model import FishModel
 from symfish.plots import save
 from symfish.swim import metrics as M
 from symfish.swim.control import HeadingController
 from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.simulate import SwimResult, simulate, truncate_at_target
+from symfish.swim.track import LinkTrack, link_track, swim_dataset
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = ["P2P_FAMILIES", "BASELINE", "P2PRow", "P2PStudy", "run_p2p", "write_p2p", "format_table",
            "PAPER_DEVIATION_PERCENT", "PAPER_PI_PERCENT"]
@@ -70,15 +78,32 @@ class P2PRow:
     paper_pi_percent: float | None
 
 
+#: units of the P2PRow fields in the Dataset (booleans and names have none)
+_ROW_UNITS = {"time_s": "s", "path_length_m": "m", "deviation_percent": "%", "pi_percent": "%",
+              "pi_time_percent": "%", "energy_J": "J", "cost_of_transport": "1",
+              "mean_speed_m_s": "m s-1", "closest_m": "m", "paper_deviation_percent": "%",
+              "paper_pi_percent": "%", "arrived": "1"}
+
+
 @dataclass(frozen=True)
 class P2PStudy:
-    """The table (one row per family), the trajectories (COM, N×2 m) and the set-up."""
+    """The table (one row per family), the trajectories (COM, N×2 m) and the set-up.
+
+    ``swims``, ``tracks`` and ``arrived`` (every family's sampled swim, link
+    poses and arrival, baseline included) feed :meth:`to_dataset` and the animation; ``files``
+    lists what was written.
+    """
 
     rows: tuple[P2PRow, ...]
     paths: dict[str, np.ndarray]
     start: tuple[float, float]
     target: tuple[float, float]
     straight_m: float
+    swims: dict[str, SwimResult] = field(default_factory=dict, compare=False, repr=False)
+    tracks: dict[str, LinkTrack] = field(default_factory=dict, compare=False, repr=False)
+    model: FishModel | None = field(default=None, compare=False, repr=False)
+    arrived: dict[str, bool] = field(default_factory=dict, compare=False, repr=False)
+    files: tuple[Path, ...] = field(default=(), compare=False)
 
     def row(self, family: str) -> P2PRow:
         """The row of one family."""
@@ -89,10 +114,36 @@ class P2PStudy:
         arrived = [r for r in self.rows if r.arrived] or list(self.rows)
         return min(arrived, key=lambda r: r.path_length_m)
 
+    def to_dataset(self, command: str | None = None) -> xr.Dataset:
+        """Every family's swim on (``family``, ``time_s``, ``link``, ``joint``) plus the table per family.
+
+        Table fields are variables on ``family`` (``time_s`` of the table is
+        ``time_to_target_s``; None → NaN); the baseline family has only its swim.
+        """
+        from symfish.labelled import provenance
+
+        attrs = provenance(self.model, command, study="point-to-point", baseline=BASELINE,
+                           start_x_m=self.start[0], start_y_m=self.start[1],
+                           target_x_m=self.target[0], target_y_m=self.target[1],
+                           straight_m=self.straight_m, shortest_path_family=self.best().family)
+        ds = swim_dataset(self.swims, self.tracks, attrs)
+        fams = list(ds["family"].values)
+        for name, units in _ROW_UNITS.items():
+            col = np.full(len(fams), np.nan)
+            for r in self.rows:
+                v = getattr(r, name)
+                col[fams.index(r.family)] = np.nan if v is None else float(v)
+            key = "time_to_target_s" if name == "time_s" else name
+            if name == "arrived":
+                col = np.array([bool(self.arrived.get(f, False)) for f in fams])
+            ds[key] = ("family", col, {"units": units, "long_name": name.replace("_", " ")})
+        ds["path_length_m"].attrs["long_name"] = "COM path length, closed to the target on arrival"
+        return ds
+
 
 def _swim(family: str, ctrl: HeadingController, start: tuple[float, float], psi0: float,
           wave: SwimWave, max_time_s: float, dt_s: float, model: str,
-          method: str) -> tuple[SwimResult, bool, float]:
+          method: str) -> tuple[SwimResult, bool, float, LinkTrack]:
     fish = build_fish(model, family, mode="torque", controller=ctrl, method=method)
     p = wave_params(fish.model, SwimWave(family, wave.f_hz, wave.wavelength_L, wave.tail_amplitude_L))
     masses = np.array([link.mass_kg for link in fish.model.links])
@@ -103,7 +154,7 @@ def _swim(family: str, ctrl: HeadingController, start: tuple[float, float], psi0
     r = simulate(fish.system, p, max_time_s, pose=pose, dt_s=dt_s, output_dt_s=0.01)
     closest = float(np.hypot(*(r.com - np.asarray(ctrl.target_m)).T).min())
     rt, ok = truncate_at_target(r, ctrl.target_m, ctrl.stop_radius_m)
-    return rt, ok, closest
+    return rt, ok, closest, link_track(fish.model, fish.dyn, rt)
 
 
 def _path(r: SwimResult, ok: bool, target: tuple[float, float]) -> np.ndarray:
@@ -116,10 +167,14 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
             target: tuple[float, float] = (0.9, 0.3), wave: SwimWave | None = None,
             controller: HeadingController | None = None, max_time_s: float = 20.0,
             dt_s: float = 2e-3, heading0_rad: float = 0.0, method: str = "chord",
-            progress: bool = False) -> P2PStudy:
+            progress: bool = False, formats: Sequence[str] = ("csv",), animate: bool = False,
+            command: str | None = None) -> P2PStudy:
     """Swim every family from ``start`` to ``target`` (m) starting at heading ``heading0_rad``.
 
-    Writes ``p2p.csv`` and ``p2p.png`` into ``out_dir`` when given. A
+    Writes ``p2p.csv`` and/or ``p2p.nc`` (``formats``; the NetCDF file holds
+    every swim, :meth:`P2PStudy.to_dataset`), ``p2p.png`` and with
+    ``animate`` ``p2p.gif`` (the shortest path's swim) into ``out_dir`` when
+    given, as one set; ``study.files`` lists them. A
     ``controller`` brings its own target (``target`` is then ignored).
     ``method`` is the wave → joints fit (:func:`symfish.swim.motion.wave_joint_motion`).
     """
@@ -127,7 +182,8 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
     ctrl = controller or HeadingController(target_m=target)
     target = ctrl.target_m
     fams = list(dict.fromkeys([BASELINE, *families]))
-    runs: dict[str, tuple[SwimResult, bool, float]] = {}
+    formats = check_formats(formats)
+    runs: dict[str, tuple[SwimResult, bool, float, LinkTrack]] = {}
     from rich.progress import Progress
 
     with Progress(disable=not progress, transient=True) as bar:
@@ -137,12 +193,12 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
                               method)
             bar.advance(task)
     straight = M.straight_distance(start, target)
-    base_r, base_ok, _ = runs[BASELINE]
+    base_r, base_ok, _, _ = runs[BASELINE]
     d_base, t_base = M.path_length(_path(base_r, base_ok, target)), float(base_r.t[-1])
     mass = build_fish(model, BASELINE, mode="torque", controller=ctrl).model.total_mass_kg
     rows = []
     for fam in families:
-        r, ok, closest = runs[fam]
+        r, ok, closest, _ = runs[fam]
         d = M.path_length(_path(r, ok, target))
         work = float(np.trapezoid(np.maximum(r.servo_power, 0.0), r.t))
         both = ok and base_ok  # indices compare completed swims only
@@ -156,21 +212,42 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
             paper_deviation_percent=PAPER_DEVIATION_PERCENT.get(fam),
             paper_pi_percent=PAPER_PI_PERCENT.get(fam)))
     paths = {f: _path(runs[f][0], runs[f][1], target) for f in fams}
-    study = P2PStudy(tuple(rows), paths, start, target, straight)
+    study = P2PStudy(tuple(rows), paths, start, target, straight,
+                     swims={f: runs[f][0] for f in fams}, tracks={f: runs[f][3] for f in fams},
+                     arrived={f: runs[f][1] for f in fams},
+                     model=build_fish(model, BASELINE, mode="torque", controller=ctrl).model)
     if out_dir is not None:
-        write_p2p(study, Path(out_dir))
+        files = write_p2p(study, Path(out_dir), formats, animate=animate, command=command)
+        study = replace(study, files=tuple(files))
     return study
 
 
-def write_p2p(study: P2PStudy, out_dir: Path) -> None:
-    """``p2p.csv`` (one row per family) and ``p2p.png`` (all trajectories on one figure)."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    fh = io.StringIO(newline="")
-    w = csv.DictWriter(fh, fieldnames=list(P2PRow.__dataclass_fields__))
-    w.writeheader()
-    for r in study.rows:
-        w.writerow(asdict(r))
-    atomic_write_text(out_dir / "p2p.csv", fh.getvalue())
+def write_p2p(study: P2PStudy, out_dir: Path, formats: Sequence[str] = ("csv",), *,
+              animate: bool = False, command: str | None = None) -> list[Path]:
+    """``p2p.csv``/``p2p.nc``, ``p2p.png`` (all trajectories) [and ``p2p.gif``] as one set; the paths."""
+    formats = check_formats(formats)
+    with FileSet(out_dir, "p2p") as fs:
+        if "csv" in formats:
+            fh = io.StringIO(newline="")
+            w = csv.DictWriter(fh, fieldnames=list(P2PRow.__dataclass_fields__))
+            w.writeheader()
+            for r in study.rows:
+                w.writerow(asdict(r))
+            atomic_write_text(fs.path("p2p.csv"), fh.getvalue())
+        ds = study.to_dataset(command) if "nc" in formats or animate else None
+        if "nc" in formats:
+            from symfish.labelled import write_netcdf
+
+            write_netcdf(ds, fs.path("p2p.nc"))
+        _figure(study, fs.path("p2p.png"))
+        if animate:
+            from symfish.swim.animate import animate_dataset
+
+            animate_dataset(ds, fs.path("p2p.gif"), family=study.best().family)
+    return fs.paths
+
+
+def _figure(study: P2PStudy, path: Path) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -187,7 +264,7 @@ def write_p2p(study: P2PStudy, out_dir: Path) -> None:
            aspect="equal")
     ax.legend(fontsize=7, loc="upper left")
     fig.tight_layout()
-    save(fig, out_dir / "p2p.png")
+    save(fig, path)
 
 
 def format_table(study: P2PStudy) -> str:

@@ -10,16 +10,25 @@ from __future__ import annotations
 
 import csv
 import io
-from dataclasses import asdict, dataclass
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from symfish.atomic import atomic_write_text
+from symfish.fileset import FileSet
+from symfish.labelled import check_formats
+from symfish.model import FishModel
 from symfish.plots import save
 from symfish.swim import metrics as M
 from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.simulate import SwimResult, simulate
+from symfish.swim.track import LinkTrack, link_track, swim_dataset
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 __all__ = ["SwimMetrics", "SwimReport", "run_swim", "swim_metrics"]
 
@@ -45,13 +54,35 @@ class SwimMetrics:
     deviation_percent: float
 
 
+_METRIC_UNITS = {"mean_speed_m_s": "m s-1", "stride_L": "body lengths", "strouhal": "1",
+                 "tail_excursion_m": "m", "froude_efficiency": "1", "froude_efficiency_chain": "1",
+                 "froude_efficiency_lighthill": "1", "mean_servo_power_W": "W",
+                 "cost_of_transport": "1", "path_length_m": "m", "deviation_percent": "%"}
+
+
 @dataclass(frozen=True)
 class SwimReport:
-    """The sampled swim, its wave and metrics."""
+    """The sampled swim, its wave and metrics; its link poses, model and the files written."""
 
     result: SwimResult
     wave: SwimWave
     metrics: SwimMetrics
+    track: LinkTrack | None = field(default=None, compare=False, repr=False)
+    model: FishModel | None = field(default=None, compare=False, repr=False)
+    files: tuple[Path, ...] = field(default=(), compare=False)
+
+    def to_dataset(self, command: str | None = None) -> xr.Dataset:
+        """The swim on (``time_s``, ``link``, ``joint``), the metrics as scalar variables, with units."""
+        from symfish.labelled import provenance
+
+        g = self.wave
+        attrs = provenance(self.model, command, study="swim", family=g.family, f_hz=g.f_hz,
+                           wavelength_L=g.wavelength_L, tail_amplitude_L=g.tail_amplitude_L,
+                           swim_mode=self.result.meta.get("mode"))
+        ds = swim_dataset(self.result, self.track, attrs)
+        for name, value in asdict(self.metrics).items():
+            ds[name] = ((), value, {"units": _METRIC_UNITS[name], "long_name": name.replace("_", " ")})
+        return ds
 
 
 def swim_metrics(result: SwimResult, wave: SwimWave, body_length_m: float, mass_kg: float,
@@ -92,23 +123,47 @@ def _floats(**values: float) -> SwimMetrics:
 def run_swim(out_dir: str | Path | None = None, *, model: str = "paper_fish",
              family: str = "lh-quadratic", f_hz: float = 1.1, wavelength_L: float = 0.95,
              tail_amplitude_L: float | None = 0.1, duration_s: float = 20.0,
-             mode: str = "torque", dt_s: float = 1e-3, output_dt_s: float = 0.01) -> SwimReport:
-    """Swim straight from rest; write ``swim.csv`` and ``swim.png`` into ``out_dir`` if given."""
+             mode: str = "torque", dt_s: float = 1e-3, output_dt_s: float = 0.01,
+             formats: Sequence[str] = ("csv",), animate: bool = False,
+             command: str | None = None) -> SwimReport:
+    """Swim straight from rest; write the swim's files into ``out_dir`` if given (:func:`write_swim`)."""
     wave = SwimWave(family, f_hz, wavelength_L, tail_amplitude_L)
     fish = build_fish(model, family, mode=mode)
     r = simulate(fish.system, wave_params(fish.model, wave), duration_s, dt_s=dt_s,
                  output_dt_s=output_dt_s)
     lengths = [-j.a_m for j in fish.model.joints]
+    formats = check_formats(formats)
     rep = SwimReport(r, wave, swim_metrics(r, wave, fish.model.body_length_m,
-                                           fish.model.total_mass_kg, lengths))
+                                           fish.model.total_mass_kg, lengths),
+                     link_track(fish.model, fish.dyn, r), fish.model)
     if out_dir is not None:
-        write_swim(rep, Path(out_dir))
+        files = write_swim(rep, Path(out_dir), formats, animate=animate, command=command)
+        rep = replace(rep, files=tuple(files))
     return rep
 
 
-def write_swim(rep: SwimReport, out_dir: Path) -> None:
-    """``swim.csv`` (t, base pose, joints, torques, power, COM, tip) and ``swim.png``."""
-    out_dir.mkdir(parents=True, exist_ok=True)
+def write_swim(rep: SwimReport, out_dir: Path, formats: Sequence[str] = ("csv",), *,
+               animate: bool = False, command: str | None = None) -> list[Path]:
+    """As one set: ``swim.csv`` + ``swim_metrics.csv`` (CSV) and/or ``swim.nc`` (NetCDF,
+    :meth:`SwimReport.to_dataset`), ``swim.png`` and with ``animate`` ``swim.gif``; the paths."""
+    formats = check_formats(formats)
+    with FileSet(out_dir, "swim") as fs:
+        if "csv" in formats:
+            _csv(rep, fs)
+        ds = rep.to_dataset(command) if "nc" in formats or animate else None
+        if "nc" in formats:
+            from symfish.labelled import write_netcdf
+
+            write_netcdf(ds, fs.path("swim.nc"))
+        _figure(rep, fs.path("swim.png"))
+        if animate:
+            from symfish.swim.animate import animate_dataset
+
+            animate_dataset(ds, fs.path("swim.gif"))
+    return fs.paths
+
+
+def _csv(rep: SwimReport, fs: FileSet) -> None:
     r = rep.result
     nj = r.tau.shape[1]
     head = (["t_s", "x_m", "y_m", "psi_rad"] + [f"q{i + 1}_rad" for i in range(nj)]
@@ -119,11 +174,16 @@ def write_swim(rep: SwimReport, out_dir: Path) -> None:
     w = csv.writer(fh)
     w.writerow(head)
     w.writerows([[f"{v:.9g}" for v in row] for row in data])
-    atomic_write_text(out_dir / "swim.csv", fh.getvalue())
+    atomic_write_text(fs.path("swim.csv"), fh.getvalue())
     fh = io.StringIO(newline="")
     w = csv.writer(fh)
     w.writerows(asdict(rep.metrics).items())
-    atomic_write_text(out_dir / "swim_metrics.csv", fh.getvalue())
+    atomic_write_text(fs.path("swim_metrics.csv"), fh.getvalue())
+
+
+def _figure(rep: SwimReport, path: Path) -> None:
+    r = rep.result
+    nj = r.tau.shape[1]
     import matplotlib
 
     matplotlib.use("Agg")
@@ -142,4 +202,4 @@ def write_swim(rep: SwimReport, out_dir: Path) -> None:
     a3.set(xlabel="t (s)", ylabel="head speed (m/s)",
            title=f"U = {rep.metrics.mean_speed_m_s:.3f} m/s, St = {rep.metrics.strouhal:.2f}")
     fig.tight_layout()
-    save(fig, out_dir / "swim.png")
+    save(fig, path)

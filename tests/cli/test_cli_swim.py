@@ -53,12 +53,18 @@ def test_p2p_unknown_family_fails_before_swimming(tmp_path, capsys):
 def test_sweep_grid_and_files(tmp_path, capsys):
     out = tmp_path / "ore"
     args = ["sweep", "--grid", "3x2", "--f-range", "0.5:1.5", "--duration", "2", "--measure", "1",
-            "--workers", "1", "--out", str(out)]
+            "--workers", "1", "--out", str(out), "--format", "both"]
     assert main(args) == 0
     text = capsys.readouterr().out
-    assert "6 swims of 2 s" in text and "peak:" in text
+    assert "6 swims of 2 s" in text and "peak:" in text and str(out / "ore.nc") in text
     rows = _rows(out / "ore.csv")
-    assert rows[0] == ["f_hz", "wavelength_L", "speed_m_s"] and len(rows) == 7
+    assert rows[0] == ["f_hz", "wavelength_L", "speed_m_s", "mean_servo_power_W", "strouhal",
+                       "efficiency"] and len(rows) == 7
+    import xarray as xr
+
+    with xr.open_dataset(out / "ore.nc", engine="scipy") as ds:
+        assert ds.sizes == {"frequency_hz": 3, "wavelength_L": 2}
+        assert ds.attrs["command"] == "symfish " + " ".join(args)
     assert {float(r[0]) for r in rows[1:]} == {0.5, 1.0, 1.5}
     assert {float(r[1]) for r in rows[1:]} == {1.2, 2.2}
     for name in ("ore_map.png", "ore_lines.png"):

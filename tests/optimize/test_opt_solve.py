@@ -143,13 +143,28 @@ def test_dask_cluster_gives_the_same_best(problem, local_multistart):
 
 
 def test_run_optimize_exports_the_tables(tmp_path):
-    report = run_optimize(PAPER, tmp_path, starts=1, export=True)
+    report = run_optimize(PAPER, tmp_path, starts=1, export=True, formats=("nc",), command="symfish optimize t")
     assert report.check.passed and report.best.is_feasible()
     assert report.baseline_path_m is not None and report.check.path_length_m < report.baseline_path_m
     tables = sorted(p.name for p in tmp_path.iterdir() if p.name.startswith("paper_p2p_table."))
     assert tables, sorted(p.name for p in tmp_path.iterdir())
     assert (tmp_path / "result.json").is_file()
     assert set(report.heading_checks) == {0.3, -0.3}
+    import xarray as xr
+
+    with xr.open_dataset(tmp_path / "multistart.nc", engine="scipy") as ds:
+        ds = ds.load()
+    names = list(report.problem.names)
+    assert ds["value"].dims == ("start", "parameter") and list(ds["parameter"].values) == names
+    assert ds.sizes["start"] == 1 and ds.attrs["command"] == "symfish optimize t"
+    assert ds.attrs["model_sha256"] == report.problem.scenario.model.sha256
+    assert [float(ds["value"].sel(start=0, parameter=n)) for n in names] == [report.best.values[n] for n in names]
+    assert np.allclose(ds["start_value"].values[0], report.problem.initial() * report.problem.scale, rtol=0,
+                       atol=1e-15)  # start 0 is the scenario's guess
+    assert float(ds["objective"][0]) == report.best.objective and str(ds["status"].values[0]) == report.best.status
+    assert bool(ds["feasible"][0]) and int(ds["iterations"][0]) == report.best.iterations
+    units = dict(zip(names, ds["parameter_units"].values, strict=True))
+    assert units["f"] == "Hz" and units["gain"] == "1" and ds["objective"].attrs["units"] == "m"
 
 
 def test_check_fails_when_the_limits_are_tighter_than_the_optimum_used(problem, optimum, tmp_path):

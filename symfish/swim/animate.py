@@ -1,0 +1,181 @@
+"""Animations of a saved swim: the fish's links, its midline, the path so far, the target, the time.
+
+:func:`animate_dataset` draws a swim Dataset (:func:`symfish.swim.track.swim_dataset`,
+as saved by ``swim``/``p2p --format nc``) frame by frame in a fixed top view:
+each link as its outline (a length × span rectangle about its centre, turned
+to its heading; the head link in :data:`HEAD_COLOUR`, the others in
+:data:`BODY_COLOUR`), the midline through the joints, the centre of mass's
+path so far, the target when the swim had one, and the time. Frames are
+``fps`` per simulated second (real time). A ``.gif`` is written by Pillow
+(matplotlib's ``PillowWriter``), an ``.mp4`` by ffmpeg when it is installed.
+:func:`animate_file` is ``symfish animate RESULT``. Only planar swims exist;
+a 6-DOF dataset is refused.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from symfish.errors import ExportError, SimulationError
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+__all__ = ["Animation", "animate_dataset", "animate_file", "default_suffix", "HEAD_COLOUR",
+           "BODY_COLOUR"]
+
+HEAD_COLOUR = "#e6550d"  #: fill of the head link (orange)
+BODY_COLOUR = "#3182bd"  #: fill of the other links (blue)
+
+
+@dataclass(frozen=True)
+class Animation:
+    """What was written: the file, frames, pixel size, the sample index of each frame, and the
+    axes' data → pixel map (origin top left, as in the image) of the drawn frames."""
+
+    path: Path
+    frames: int
+    size_px: tuple[int, int]
+    samples: np.ndarray
+    to_pixels: object
+
+    def pixel(self, x: float, y: float) -> tuple[float, float]:
+        """Image (column, row) of world point (x, y) m."""
+        return self.to_pixels(x, y)
+
+
+def default_suffix() -> str:
+    """``.mp4`` when ffmpeg is installed, else ``.gif``."""
+    from matplotlib import animation
+
+    return ".mp4" if animation.writers.is_available("ffmpeg") else ".gif"
+
+
+def _one_swim(ds: xr.Dataset, family: str | None) -> tuple[xr.Dataset, str]:
+    if ds.attrs.get("base", "planar") != "planar":
+        raise SimulationError(f"animation of a {ds.attrs['base']} swim: only planar swims can be "
+                              "animated (no 6-DOF swim exists yet)")
+    if "family" not in ds.dims:
+        return ds, str(ds.attrs.get("family", ""))
+    names = [str(f) for f in ds["family"].values]
+    if family is None:
+        family = str(ds.attrs.get("shortest_path_family", names[0]))
+    if family not in names:
+        raise ExportError(f"family {family!r} is not in this result; it has {', '.join(names)}")
+    one = ds.sel(family=family)
+    n = int(one["n_samples"]) if "n_samples" in one else one.sizes["time_s"]
+    return one.isel(time_s=slice(0, n)), family
+
+
+def _outline(x: float, y: float, angle: float, length: float, span: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    u = np.array([[0.5, 0.5], [-0.5, 0.5], [-0.5, -0.5], [0.5, -0.5]]) * [length, span]
+    return np.c_[x + u[:, 0] * c - u[:, 1] * s, y + u[:, 0] * s + u[:, 1] * c]
+
+
+def _limits(lx: np.ndarray, ly: np.ndarray, reach: float, target: tuple[float, float] | None):
+    xs, ys = [lx.min() - reach, lx.max() + reach], [ly.min() - reach, ly.max() + reach]
+    if target is not None:
+        xs += [target[0] - reach / 2, target[0] + reach / 2]
+        ys += [target[1] - reach / 2, target[1] + reach / 2]
+    return (min(xs), max(xs)), (min(ys), max(ys))
+
+
+def animate_dataset(ds: xr.Dataset, path: str | Path, *, family: str | None = None, fps: float = 15.0,
+                    size_in: tuple[float, float] = (6.4, 4.8), dpi: int = 100) -> Animation:
+    """Animate one swim of ``ds`` (``family`` of a p2p result, default its shortest path) into ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib import animation
+    from matplotlib.patches import Polygon
+
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".gif", ".mp4"):
+        raise ExportError(f"animation {str(path)!r}: the file must end in .gif or .mp4")
+    if suffix == ".mp4" and not animation.writers.is_available("ffmpeg"):
+        raise ExportError(f"animation {str(path)!r}: MP4 needs ffmpeg, which is not installed; "
+                          "write a .gif instead")
+    one, label = _one_swim(ds, family)
+    t = one["time_s"].values
+    lx, ly, la = (one[k].values for k in ("link_x", "link_y", "link_angle"))
+    length, span = one["link_length"].values, one["link_span"].values
+    cx, cy = one["com_x"].values, one["com_y"].values
+    target = ((float(one.attrs["target_x_m"]), float(one.attrs["target_y_m"]))
+              if "target_x_m" in one.attrs else None)
+    samples = np.searchsorted(t, np.arange(0.0, t[-1] + 1e-9, 1.0 / fps))
+    samples = np.minimum(samples, len(t) - 1)
+    fig, ax = plt.subplots(figsize=size_in, dpi=dpi)
+    xlim, ylim = _limits(lx, ly, float(length.max()), target)
+    ax.set(xlim=xlim, ylim=ylim, aspect="equal", xlabel="x (m)", ylabel="y (m)",
+           title=f"{one.attrs.get('model', 'fish')}: {label}".rstrip(": "))
+    ax.set_autoscale_on(False)
+    path_line, = ax.plot([], [], "-", color="0.55", lw=1, label="COM path")
+    mid_line, = ax.plot([], [], "k-", lw=1, label="midline")
+    links = [ax.add_patch(Polygon(np.zeros((4, 2)), closed=True, ec="k", lw=0.5,
+                                  fc=HEAD_COLOUR if k == 0 else BODY_COLOUR))
+             for k in range(len(length))]
+    if target is not None:
+        ax.plot(*target, marker="*", color="red", ms=12, ls="none", label="target")
+    clock = ax.text(0.02, 0.95, "", transform=ax.transAxes, va="top")
+    ax.legend(loc="lower right", fontsize=7)
+    fig.tight_layout()
+
+    def draw(i: int) -> None:
+        s = samples[i]
+        for k, patch in enumerate(links):
+            patch.set_xy(_outline(lx[s, k], ly[s, k], la[s, k], length[k], span[k]))
+        ends = np.c_[lx[s] - np.cos(la[s]) * length / 2, ly[s] - np.sin(la[s]) * length / 2]
+        nose = [lx[s, 0] + np.cos(la[s, 0]) * length[0] / 2, ly[s, 0] + np.sin(la[s, 0]) * length[0] / 2]
+        mid = np.vstack([nose, ends])
+        mid_line.set_data(mid[:, 0], mid[:, 1])
+        path_line.set_data(cx[: s + 1], cy[: s + 1])
+        clock.set_text(f"t = {t[s]:5.2f} s")
+
+    writer = (animation.PillowWriter(fps=fps) if suffix == ".gif"
+              else animation.FFMpegWriter(fps=fps))
+    height = fig.bbox.height
+
+    def to_pixels(x: float, y: float) -> tuple[float, float]:
+        px, py = ax.transData.transform((x, y))
+        return float(px), float(height - py)
+
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
+    os.close(fd)
+    try:
+        with writer.saving(fig, tmp, dpi):
+            for i in range(len(samples)):
+                draw(i)
+                writer.grab_frame()  # one full draw per frame
+        os.replace(tmp, path)
+    except OSError as exc:
+        raise ExportError(f"cannot write {str(path)!r}: {exc.strerror or exc}") from None
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        plt.close(fig)
+    size = (int(round(fig.bbox.width)), int(round(height)))
+    return Animation(path, len(samples), size, samples, to_pixels)
+
+
+def animate_file(result: str | Path, out: str | Path | None = None, *, family: str | None = None,
+                 fps: float = 15.0) -> Animation:
+    """``symfish animate RESULT``: animate a saved swim/p2p NetCDF result (default out: beside it)."""
+    from symfish.labelled import open_result
+
+    src = Path(result)
+    ds = open_result(src)
+    if "link_x" not in ds:
+        raise ExportError(f"{str(src)!r} holds no swim (no link poses): animate a swim.nc or p2p.nc")
+    target = Path(out) if out is not None else src.with_name(
+        src.stem + (f"_{family}" if family else "") + default_suffix())
+    return animate_dataset(ds, target, family=family, fps=fps)
