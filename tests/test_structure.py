@@ -15,8 +15,8 @@ import symfish
 
 PACKAGE = Path(symfish.__file__).parent
 
-#: cycles another change removes (issue 10: the sweep writer); a stale entry fails the test
-KNOWN_CYCLES: set[frozenset[str]] = {frozenset({"symfish.swim.ore", "symfish.swim.ore_plots"})}
+#: cycles another change removes; a stale entry fails the test (the sweep writer's is gone)
+KNOWN_CYCLES: set[frozenset[str]] = set()
 
 
 def module_files() -> dict[str, Path]:
