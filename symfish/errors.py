@@ -25,6 +25,8 @@ __all__ = [
     "ExportError",
     "LinkError",
     "MissingBackendError",
+    "MarkerError",
+    "IdentifyError",
 ]
 
 
@@ -129,3 +131,11 @@ class LinkError(SymfishError):
 
 class MissingBackendError(SymfishError):
     """An optional backend (Pinocchio, MuJoCo, Dask, a compiler) is missing."""
+
+
+class MarkerError(SymfishError):
+    """A tracked-marker recording is unreadable or invalid (file, row, column in the message)."""
+
+
+class IdentifyError(SymfishError):
+    """A model cannot be identified from, or used to predict, the given recordings."""
