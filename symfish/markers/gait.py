@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from symfish.errors import MarkerError, Problem
+from symfish.errors import BadValue, MarkerError
 from symfish.gait.chain import planar_chain
 from symfish.markers.midline import chain_polyline, frame_angles, polyline_distance
 from symfish.markers.read import Recording
@@ -93,7 +93,7 @@ def measured_gait(rec: Recording, model: FishModel, max_order: int = 6,
     ``f_hz`` defaults to the measured tail-beat frequency (:func:`summarise`).
     """
     if not 1 <= max_order <= 20:
-        raise MarkerError("invalid Fourier order", [Problem("max_order", max_order, "1 to 20")])
+        raise MarkerError("invalid Fourier order", [BadValue("max_order", max_order, "1 to 20")])
     f = summarise(rec).tail_beat_hz if f_hz is None else float(f_hz)
     chain = planar_chain(model)
     q, frames, cubic = frame_angles(rec, model)
@@ -111,7 +111,7 @@ def measured_gait(rec: Recording, model: FishModel, max_order: int = 6,
     if (qs < lo).any() or (qs > hi).any():
         j = int(np.argmax(((qs < lo) | (qs > hi)).any(axis=0)))
         raise MarkerError(f"{rec.file}: the measured motion leaves joint {j + 1}'s range",
-                          [Problem(f"joints[{j}]", f"{math.degrees(np.abs(qs[:, j]).max()):.1f} deg",
+                          [BadValue(f"joints[{j}]", f"{math.degrees(np.abs(qs[:, j]).max()):.1f} deg",
                                    f"within [{lo[j]:.3g}, {hi[j]:.3g}] rad", rec.file)])
     return MeasuredGait(rec.file, f, K, fits[K - 1], resid[K - 1], floor, _rms_mm(cubic), tuple(resid),
                         rec.t, q)

@@ -25,7 +25,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from symfish.errors import MarkerError, Problem
+from symfish.errors import BadValue, MarkerError
 from symfish.gait.chain import PlanarChain, planar_chain
 from symfish.gait.fit import fit_closed_form
 from symfish.markers.read import Recording
@@ -84,7 +84,7 @@ def body_frames(rec: Recording, chain: PlanarChain) -> BodyFrames:
                  if k not in rec.head and x[:, k].mean() >= chain.head_length_m)
     if len(tail) < 3:
         raise MarkerError(f"{rec.file}: too few tail markers for a midline",
-                          [Problem("markers", len(tail), f"at least 3 markers behind joint 1 "
+                          [BadValue("markers", len(tail), f"at least 3 markers behind joint 1 "
                                    f"({chain.head_length_m:.3g} m behind the nose)", rec.file)])
     offsets = y[:, tail].mean(axis=0)
     return BodyFrames(rec.t, tail, x[:, tail], y[:, tail] - offsets, offsets)

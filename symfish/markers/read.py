@@ -35,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
-from symfish.errors import MarkerError, Problem
+from symfish.errors import BadValue, MarkerError
 
 __all__ = ["MarkerScale", "Recording", "parse_scale", "parse_pair", "read_markers"]
 
@@ -92,9 +92,9 @@ def parse_pair(text: str, what: str = "head") -> tuple[int, int]:
     try:
         a, b = (int(v) for v in str(text).split(","))
     except ValueError:
-        raise MarkerError(f"invalid {what} markers", [Problem(what, text, "two marker indices 'I,J'")]) from None
+        raise MarkerError(f"invalid {what} markers", [BadValue(what, text, "two marker indices 'I,J'")]) from None
     if a < 0 or b < 0 or a == b:
-        raise MarkerError(f"invalid {what} markers", [Problem(what, text, "two different indices ≥ 0")])
+        raise MarkerError(f"invalid {what} markers", [BadValue(what, text, "two different indices ≥ 0")])
     return a, b
 
 
@@ -107,7 +107,7 @@ def parse_scale(text: str) -> MarkerScale:
     except ValueError:
         d = math.nan
     if not (math.isfinite(d) and 0 < d < 100):
-        raise MarkerError("invalid scale", [Problem("scale", text, "'I,J=DISTANCE_M' with 0 < distance < 100 m")])
+        raise MarkerError("invalid scale", [BadValue("scale", text, "'I,J=DISTANCE_M' with 0 < distance < 100 m")])
     return MarkerScale(a, b, d)
 
 
@@ -117,7 +117,7 @@ def _fail(file: str, message: str, row: int | None, col: int | None, value: obje
         where.append(f"row {row}")
     if col is not None:
         where.append(f"column {col} ({'xy'[(col - 1) % 2]}{(col - 1) // 2})")
-    return MarkerError(f"{file}: {message}", [Problem(", ".join(where) or "file", value, allowed, file)])
+    return MarkerError(f"{file}: {message}", [BadValue(", ".join(where) or "file", value, allowed, file)])
 
 
 def _cells(file: str, raw: bytes) -> tuple[np.ndarray, list[tuple[int, int]]]:
@@ -231,7 +231,7 @@ def read_markers(path: str | Path, fps: float, scale: MarkerScale | None = None,
     """
     file = str(path)
     if not (math.isfinite(fps) and 1 <= fps <= 100000):
-        raise MarkerError("invalid frame rate", [Problem("fps", fps, "1 to 100000 frames per second", file)])
+        raise MarkerError("invalid frame rate", [BadValue("fps", fps, "1 to 100000 frames per second", file)])
     try:
         raw = Path(path).read_bytes()
     except OSError as exc:

@@ -27,7 +27,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from symfish.errors import MarkerError, Problem
+from symfish.errors import BadValue, MarkerError
 from symfish.markers.read import Recording
 
 __all__ = ["HeadTrack", "MarkerSummary", "head_track", "track_from_markers", "track_speed", "dominant_frequency",
@@ -78,7 +78,7 @@ def track_from_markers(t: np.ndarray, front: np.ndarray, rear: np.ndarray, file:
     if not np.all(norm > 0):
         i = int(np.argmin(norm))
         raise MarkerError(f"{file}: head markers coincide",
-                          [Problem(f"row {i + 1}", 0.0, "distinct head markers", file)])
+                          [BadValue(f"row {i + 1}", 0.0, "distinct head markers", file)])
     axis = d / norm[:, None]
     yaw = np.unwrap(np.arctan2(axis[:, 1], axis[:, 0]))
     return HeadTrack(np.asarray(t, dtype=float), (front + rear) / 2, axis, yaw)
@@ -130,19 +130,20 @@ def summarise(rec: Recording, tail_marker: int | None = None, min_beats: float =
     k = rec.n_markers - 1 if tail_marker is None else int(tail_marker)
     if not 0 <= k < rec.n_markers or k in rec.head:
         raise MarkerError(f"{rec.file}: invalid tail marker",
-                          [Problem("tail_marker", tail_marker, f"a non-head marker index < {rec.n_markers}", rec.file)])
+                          [BadValue("tail_marker", tail_marker, f"a non-head marker index < {rec.n_markers}",
+                                    rec.file)])
     track = head_track(rec)
     lat = _lateral(rec, track, k)
     f = dominant_frequency(lat, rec.fps)
     if f * rec.duration_s < min_beats:
         raise MarkerError(f"{rec.file}: too short to measure a tail beat",
-                          [Problem("duration_s", rec.duration_s, f"at least {min_beats} beats of the "
+                          [BadValue("duration_s", rec.duration_s, f"at least {min_beats} beats of the "
                                    f"{f:.3g} Hz peak", rec.file)])
     amp = _sine_amplitude(rec.t, lat, f)
     speed = track_speed(track)
     if not speed > 0:
         raise MarkerError(f"{rec.file}: the fish does not swim forward",
-                          [Problem("speed_m_s", speed, "> 0 (head marker 0 must be the front one)", rec.file)])
+                          [BadValue("speed_m_s", speed, "> 0 (head marker 0 must be the front one)", rec.file)])
     drift = float(np.polyfit(rec.t, track.yaw, 1)[0] * rec.duration_s)
     return MarkerSummary(rec.file, rec.n_frames, rec.duration_s, f, amp, speed, speed / f,
                          f * 2 * amp / speed, math.degrees(drift), rec.metres_per_unit, dict(rec.repairs))

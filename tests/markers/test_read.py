@@ -137,7 +137,10 @@ def _mangled(draw):
         elif kind == "cut":
             cells = cells[:j]
         elif kind == "jump":
-            cells[j] = str(float(cells[j]) + draw(st.floats(-1e5, 1e5)))
+            try:
+                cells[j] = str(float(cells[j]) + draw(st.floats(-1e5, 1e5)))
+            except ValueError:  # an earlier mutation already broke this cell
+                pass
         elif kind == "text":
             cells[j] = draw(st.text(max_size=8))
         rows[i] = ",".join(cells) if kind != "drop" else ""
