@@ -4,15 +4,23 @@ Prints one JSON line per measurement (``bench`` names it). Times are the
 minimum over repeats (the 2 cores are shared), compile times are measured
 with a fresh ``SYMFISH_CACHE`` so they are cold.
 
-* ``swim_60s`` — 60 s of the paper fish at a 1 ms RK4 step (60 000 steps),
-  Lighthill-quadratic gait at 1.1 Hz, 0.1 L tail amplitude, outputs at
-  100 Hz; ``prescribed`` joints and ``torque`` (servo-driven) modes; target
-  ≤ 0.08 s and ≥ 5× faster than MuJoCo;
+* ``swim_60s`` — 60 s of the paper fish and of ``fish_4link`` at a 1 ms
+  bound (both get RK4 at 1 ms from :func:`symfish.swim.step.choose_step`,
+  60 000 steps), Lighthill-quadratic gait at 1.1 Hz, 0.1 L tail amplitude,
+  outputs at 100 Hz, rolled out in 2000-sample chunks; ``prescribed`` joints
+  and ``torque`` (servo-driven) modes; ``choose_s`` the one-off step choice
+  (Jacobians at 17 states); target ≤ 0.08 s (paper fish) and ≥ 5× faster
+  than MuJoCo;
 * ``mujoco_rollout_60s`` — the same fish, same joint motion through position
   actuators, MuJoCo 4 ``rollout`` at 1 ms, legacy inertia-box fluid model;
 * ``ore`` — 25×25 and 50×50 grids (TBF 0–2.8 Hz × λ 1.2–2.2 L) of 10 s
-  servo-driven swims at a 10 ms step, on the local executor (all cores);
-  target ≤ 5 s for 50×50, cost linear in grid size.
+  servo-driven swims at a 10 ms step bound (the chosen step is reported:
+  9.1 ms for the paper fish, 2.8 ms for ``fish_4link``), on the local
+  executor (all cores); target ≤ 5 s for the paper fish's 50×50.
+* ``property`` (only with ``--property N``) — N random planar fish (2–6
+  joints, 0.01–2 kg, 0.02–0.3 m, spans 0.01–0.2 m) × every wave family, 10 s
+  default swims against their half-step runs (tests/swim/test_property_swim.py
+  runs 4 such cases): worst relative disagreement in distance, methods used.
 """
 
 from __future__ import annotations
@@ -20,6 +28,7 @@ from __future__ import annotations
 import json
 import os
 import platform
+import sys
 import tempfile
 import time
 
@@ -29,8 +38,9 @@ import numpy as np  # noqa: E402
 
 from symfish.swim.fish import SwimWave, build_fish, wave_params  # noqa: E402
 from symfish.swim.motion import chord_joint_motion, ramped  # noqa: E402
-from symfish.swim.ore import run_sweep  # noqa: E402
-from symfish.swim.simulate import build_integrator, simulate  # noqa: E402
+from symfish.swim.ore import SweepSpec, run_sweep  # noqa: E402
+from symfish.swim.simulate import CHUNK_SAMPLES, build_integrator, simulate  # noqa: E402
+from symfish.swim.step import choose_step  # noqa: E402
 
 
 def emit(**kw: object) -> None:
@@ -46,22 +56,29 @@ def best(fn, repeats: int) -> float:
     return min(times)
 
 
-def bench_swims() -> float:
+def bench_swims(model: str) -> float:
     walls = {}
     for mode in ("prescribed", "torque"):
         t0 = time.perf_counter()
-        fish = build_fish("paper_fish", "lh-quadratic", mode=mode)
+        fish = build_fish(model, "lh-quadratic", mode=mode)
         p = wave_params(fish.model, SwimWave(f_hz=1.1))
         build_s = time.perf_counter() - t0
         t0 = time.perf_counter()
-        build_integrator(fish.system, 60.0, 1e-3, 0.01)
+        choice = choose_step(fish.system, fish.system.params(p), 1e-3, 0.01)
+        choose_s = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        build_integrator(fish.system, CHUNK_SAMPLES * 0.01, choice.dt_s, 0.01)
         compile_s = time.perf_counter() - t0
         r = simulate(fish.system, p, 60.0)
         wall = best(lambda fish=fish, p=p: simulate(fish.system, p, 60.0), 7)
         walls[mode] = wall
-        emit(bench="swim_60s", mode=mode, steps=60000, wall_s=round(wall, 4),
-             us_per_step=round(wall / 60000 * 1e6, 3), build_s=round(build_s, 3),
-             cold_compile_s=round(compile_s, 3), target_s=0.08,
+        steps = round(60.0 / r.meta["dt_s"])
+        emit(bench="swim_60s", model=model, mode=mode, method=r.meta["method"],
+             dt_s=r.meta["dt_s"], steps=steps, wall_s=round(wall, 4),
+             us_per_step=round(wall / steps * 1e6, 3), build_s=round(build_s, 3),
+             choose_s=round(choose_s, 3), cold_compile_s=round(compile_s, 3),
+             target_s=0.08 if model == "paper_fish" else None,
+             stiffness_per_s=round(choice.stiffness_per_s, 1),
              mean_speed_m_s=round(float(r.mean_velocity(30.0)[0]), 4))
     return walls["prescribed"]
 
@@ -83,23 +100,59 @@ def bench_mujoco(symfish_wall: float) -> None:
          speedup_symfish_vs_mujoco=round(wall / symfish_wall, 2), target_speedup=5.0)
 
 
-def bench_ore() -> None:
-    fish = build_fish("paper_fish", "lh-quadratic", mode="torque")
+def bench_ore(model: str) -> None:
+    fish = build_fish(model, "lh-quadratic", mode="torque")
     del fish
+    spec = SweepSpec(model=model)
     for n in (25, 50):
         f, lam = np.linspace(0.0, 2.8, n), np.linspace(1.2, 2.2, n)
         t0 = time.perf_counter()
-        s = run_sweep(f, lam)
+        s = run_sweep(f, lam, spec=spec)
         total = time.perf_counter() - t0
         fp, lp, up = s.peak()
-        emit(bench="ore", grid=f"{n}x{n}", swims=n * n, swim_s=10.0, dt_s=0.01,
+        emit(bench="ore", model=model, grid=f"{n}x{n}", swims=n * n, swim_s=10.0,
+             dt_bound_s=spec.dt_s, method=s.meta["method"], dt_s=round(s.meta["dt_s"], 6),
              sweep_wall_s=round(s.meta["wall_s"], 3), total_with_setup_s=round(total, 3),
              us_per_swim=round(s.meta["wall_s"] / (n * n) * 1e6, 1), executor=s.meta["executor"],
              peak_speed_m_s=round(up, 4), peak_f_hz=round(fp, 3), peak_wavelength_L=round(lp, 3),
-             target_s=5.0 if n == 50 else None)
+             target_s=5.0 if n == 50 and model == "paper_fish" else None)
+
+
+def bench_property(n_models: int) -> None:
+    """Random fish × every family against their half-step runs (module docstring)."""
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests", "swim"))
+    from hypothesis import HealthCheck, given, settings
+    from test_property_swim import FAMILIES, converged_swim, fish_and_family
+
+    rows: list[dict] = []
+
+    @settings(max_examples=n_models, deadline=None, database=None,
+              suppress_health_check=list(HealthCheck))
+    @given(fish_and_family())
+    def one(case):
+        model, _ = case
+        worst, methods, t0 = 0.0, set(), time.perf_counter()
+        for fam in FAMILIES:
+            err, dist, method = converged_swim(model, fam)
+            worst = max(worst, err / max(dist, 1e-9))
+            methods.add(method)
+        rows.append({"joints": model.n_joints, "mass_kg": round(model.total_mass_kg, 3),
+                     "length_m": round(model.body_length_m, 3), "worst_rel": worst,
+                     "methods": sorted(methods), "wall_s": round(time.perf_counter() - t0, 1)})
+        emit(bench="property", **rows[-1])
+
+    one()
+    emit(bench="property_summary", models=len(rows), families=len(FAMILIES),
+         swims=2 * len(rows) * len(FAMILIES),
+         worst_rel=max(r["worst_rel"] for r in rows) if rows else None)
 
 
 if __name__ == "__main__":
-    wall = bench_swims()
+    if "--property" in sys.argv:
+        bench_property(int(sys.argv[sys.argv.index("--property") + 1]))
+        sys.exit(0)
+    wall = bench_swims("paper_fish")
     bench_mujoco(wall)
-    bench_ore()
+    bench_swims("fish_4link")
+    bench_ore("paper_fish")
+    bench_ore("fish_4link")

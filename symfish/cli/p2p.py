@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 
 from rich.console import Console
 
@@ -10,7 +11,7 @@ from symfish.cli.args import add_result_arguments, finite_float, positive_float,
 from symfish.cli.swim import add_swim_gait_arguments
 from symfish.swim import format_table, run_p2p
 from symfish.swim.fish import SwimWave
-from symfish.swim.p2p import BASELINE, P2P_FAMILIES
+from symfish.swim.p2p import BASELINE, MAX_TIME_S, P2P_FAMILIES
 from symfish.waves import get_family
 
 __all__ = ["add_parser", "run", "point", "families"]
@@ -22,6 +23,8 @@ def point(text: str) -> tuple[float, float]:
         x, y = (float(v) for v in text.split(","))
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not X,Y (two numbers, m)") from None
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise argparse.ArgumentTypeError(f"{text!r}: X and Y must be finite (m)")
     return x, y
 
 
@@ -46,8 +49,10 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                    help="target (m, default 0.9,0.3)")
     p.add_argument("--heading", type=finite_float, default=0.0, help="initial heading (rad, default 0)")
     p.add_argument("--max-time", type=positive_float, default=20.0,
-                   help="give up after this long (s, default 20)")
-    p.add_argument("--dt", type=positive_float, default=2e-3, help="integration step (s, default 0.002)")
+                   help=f"give up after this long (s, default 20, at most {MAX_TIME_S:g})")
+    p.add_argument("--dt", type=positive_float, default=2e-3,
+                   help="largest integration step (s, default 0.002; the step is chosen from the "
+                        "model, smaller when its servos and light links make it stiff)")
     p.add_argument("--method", choices=("chord", "chain"), default="chord",
                    help="wave → joints fit: chord (fast, default) or chain (the gait stage's fit)")
     p.add_argument("--out", default="p2p-output", metavar="DIR",

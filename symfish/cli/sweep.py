@@ -57,6 +57,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     add_swim_gait_arguments(p, frequency=False)
     p.add_argument("--duration", type=positive_float, default=d.duration_s,
                    help=f"each swim (s, default {d.duration_s:g})")
+    p.add_argument("--dt", type=positive_float, default=d.dt_s,
+                   help=f"largest integration step (s, default {d.dt_s:g}; the step is chosen "
+                        "from the model, smaller when it is stiff)")
     p.add_argument("--measure", type=positive_float, default=d.measure_s,
                    help=f"speed measured over the last MEASURE s (default {d.measure_s:g})")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
@@ -76,7 +79,7 @@ def sweep_spec(args: argparse.Namespace) -> SweepSpec:
                                        f"> 0 and < --duration ({args.duration:g} s)")])
     return replace(SweepSpec(), model=args.model, family=args.wave,
                    tail_amplitude_L=args.amplitude, duration_s=args.duration,
-                   measure_s=args.measure)
+                   measure_s=args.measure, dt_s=args.dt)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -88,8 +91,9 @@ def run(args: argparse.Namespace) -> int:
                       executor=executor, scheduler=args.scheduler, progress=True,
                       formats=result_formats(args), command=args.command_line)
     f, lam, u = sweep.peak()
-    console.print(f"{sweep.meta['swims']} swims of {spec.duration_s:g} s in "
-                  f"{sweep.meta['wall_s']:.2f} s on {sweep.meta['executor']}", highlight=False)
+    console.print(f"{sweep.meta['swims']} swims of {spec.duration_s:g} s ({sweep.meta['method']}, "
+                  f"step {1e3 * sweep.meta['dt_s']:.3g} ms) in {sweep.meta['wall_s']:.2f} s on "
+                  f"{sweep.meta['executor']}", highlight=False)
     console.print(f"peak: {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L (paper: "
                   f"{100 * PAPER_PEAK['speed_m_s']:.2f} cm/s at {PAPER_PEAK['f_hz']:g} Hz, "
                   f"λ = {PAPER_PEAK['wavelength']:g})", highlight=False)

@@ -52,7 +52,8 @@ def add_swim_gait_arguments(p: argparse.ArgumentParser, frequency: bool = True) 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p = sub.add_parser("swim", help="swim straight from rest and report speed, St, efficiency",
                        description="Simulate the free-swimming fish driven by a body wave "
-                                   "(compiled RK4) and measure its steady swimming.")
+                                   "(compiled RK4 at a step chosen from the model; CVODES for a stiff fish) "
+                                   "and measure its steady swimming.")
     p.add_argument("--wave", default="lh-quadratic", metavar="FAMILY",
                    help="wave family (default lh-quadratic)")
     add_swim_gait_arguments(p)
@@ -60,7 +61,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--mode", choices=MODES, default="torque",
                    help="torque: servo-driven with torque/speed saturation (default); "
                         "prescribed: joints follow the wave exactly")
-    p.add_argument("--dt", type=positive_float, default=1e-3, help="integration step (s, default 0.001)")
+    p.add_argument("--dt", type=positive_float, default=1e-3,
+                   help="largest integration step (s, default 0.001; the step is chosen from the "
+                        "model, smaller when its servos and light links make it stiff)")
     p.add_argument("--out", default="swim-output", metavar="DIR",
                    help="folder for swim.csv + swim_metrics.csv (or swim.nc), swim.png (default swim-output)")
     add_result_arguments(p, animate=True)

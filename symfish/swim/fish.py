@@ -84,7 +84,10 @@ def build_fish(model: str | FishModel = "paper_fish", family: str = "lh-quadrati
     if key not in _FISH:
         scaled = scaled_family(family)
         motion = ramped(wave_joint_motion(m, scaled, direction, method=method), ramp_s)
-        system = build_swim(m, dyn, motion, mode=mode, controller=controller, servo=servo)
+        names = list(get_family(scaled).param_names)
+        system = build_swim(m, dyn, motion, mode=mode, controller=controller, servo=servo,
+                            family=family, ramp_s=ramp_s,
+                            frequency_index=names.index("f") if "f" in names else None)
         _FISH[key] = Fish(m, dyn, system, scaled)
     return _FISH[key]
 

@@ -41,8 +41,9 @@ class ORESweep:
     Over the last ``measure_s`` of every swim: ``speed`` (m/s, net COM
     displacement / time), ``power`` (W, mean positive servo power),
     ``strouhal`` (1, f·A/U with A the tail tip's peak-to-peak excursion),
-    ``efficiency`` (1, Lighthill's (1 + U/c)/2, c = f λ). Power and excursion
-    come from samples every ``spec.output_dt_s``. A point that does not swim
+    ``efficiency`` (1, Lighthill's (1 + U/c)/2, c = f λ). Power comes from the
+    servo work integrated at the simulation rate, excursion from samples every
+    ``spec.output_dt_s``; ``spec.dt_s`` bounds the step (``meta`` holds the step used). A point that does not swim
     (f = 0 or U ≈ 0) has St = η = 0. ``files``: what was written.
     """
 

@@ -8,8 +8,14 @@ centre of mass starts on ``start``, by default heading along +x (ψ = 0: it
 has to turn by 34° toward the target; ``heading0_rad`` changes that). A swim
 stops when the COM comes within ``stop_radius_m`` of the target, and its
 path is closed by the straight piece (≤ the stop radius) to it; a family that does not arrive within
-``max_time_s`` is reported with ``arrived=False``, its path as swum, and its
-closest approach.
+``max_time_s`` (at most ``MAX_TIME_S``) is reported with ``arrived=False``, its path as swum, and its
+closest approach. Each swim is rolled out in 2 s chunks and stops at arrival;
+its samples (100 Hz) are kept for the table, the NetCDF file and the animation,
+so memory is bounded by ``MAX_TIME_S`` (≈ 25 MB per family at most); energy is
+the servo work integrated at the simulation rate. The step is chosen from the model
+(:func:`symfish.swim.step.choose_step`), ``dt_s`` bounding it; a swim that
+still fails raises :class:`~symfish.errors.SimulationError` naming the
+family, the time and the state.
 
 Per family: path length (eq 18), deviation from the straight line (%), the
 performance index (eq 17) against the non-Lighthill baseline — the same
@@ -31,6 +37,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from symfish.atomic import atomic_write_text
+from symfish.errors import BadValue, SimulationError
 from symfish.fileset import FileSet
 from symfish.labelled import check_formats
 from symfish.model import FishModel
@@ -38,14 +45,19 @@ from symfish.plots import save
 from symfish.swim import metrics as M
 from symfish.swim.control import HeadingController
 from symfish.swim.fish import SwimWave, build_fish, wave_params
-from symfish.swim.simulate import SwimResult, simulate, truncate_at_target
+from symfish.swim.simulate import SwimResult, result_from_outputs, rollout, step_for
 from symfish.swim.track import LinkTrack, link_track, swim_dataset
 
 if TYPE_CHECKING:
     import xarray as xr
 
 __all__ = ["P2P_FAMILIES", "BASELINE", "P2PRow", "P2PStudy", "run_p2p", "write_p2p", "format_table",
-           "PAPER_DEVIATION_PERCENT", "PAPER_PI_PERCENT"]
+           "PAPER_DEVIATION_PERCENT", "PAPER_PI_PERCENT", "MAX_TIME_S", "check_p2p_inputs"]
+
+#: The longest point-to-point swim (s); longer ones are refused before any swim.
+MAX_TIME_S = 600.0
+_OUTPUT_DT_S = 0.01
+_CHUNK = 200  # samples (2 s) per compiled call: arrival is checked after each
 
 BASELINE = "oscillating-sine"
 P2P_FAMILIES = ("oscillating-sine", "lh-quadratic", "lh-cubic", "nurbs-quadratic", "nurbs-cubic",
@@ -142,19 +154,55 @@ class P2PStudy:
 
 
 def _swim(family: str, ctrl: HeadingController, start: tuple[float, float], psi0: float,
-          wave: SwimWave, max_time_s: float, dt_s: float, model: str,
-          method: str) -> tuple[SwimResult, bool, float, LinkTrack]:
+          wave: SwimWave, max_time_s: float, dt_s: float, model: str, method: str,
+          compiled: bool) -> tuple[SwimResult, bool, float, LinkTrack]:
     fish = build_fish(model, family, mode="torque", controller=ctrl, method=method)
-    p = wave_params(fish.model, SwimWave(family, wave.f_hz, wave.wavelength_L, wave.tail_amplitude_L))
+    system = fish.system
+    p = system.params(wave_params(fish.model, SwimWave(family, wave.f_hz, wave.wavelength_L,
+                                                       wave.tail_amplitude_L)))
     masses = np.array([link.mass_kg for link in fish.model.links])
     q0 = np.zeros(fish.dyn.n_q)
-    q0[2] = psi0
+    q0[system.n_base - 1] = psi0
     com0 = np.asarray(fish.dyn.link_poses(q0)[2])[:2] @ masses / masses.sum()
-    pose = (start[0] - com0[0], start[1] - com0[1], psi0)
-    r = simulate(fish.system, p, max_time_s, pose=pose, dt_s=dt_s, output_dt_s=0.01)
-    closest = float(np.hypot(*(r.com - np.asarray(ctrl.target_m)).T).min())
-    rt, ok = truncate_at_target(r, ctrl.target_m, ctrl.stop_radius_m)
-    return rt, ok, closest, link_track(fish.model, fish.dyn, rt)
+    pose = np.array([start[0] - com0[0], start[1] - com0[1], psi0])
+    x0 = np.asarray(system.functions["initial"](pose, p)).ravel()
+    y0 = np.asarray(system.functions["output"](x0, p)).ravel()
+    com, target = system.output_slices["com"], np.asarray(ctrl.target_m)
+    n = max(1, int(np.ceil(max_time_s / _OUTPUT_DT_S - 1e-9)))
+    choice = step_for(system, p, dt_s, _OUTPUT_DT_S, compiled=compiled)
+    blocks, closest, ok = [], float(np.hypot(*(y0[com] - target))), False
+    for Y in rollout(system, p, x0, n, choice, compiled, chunk=_CHUNK):
+        d = np.hypot(*(Y[:, com] - target).T)
+        closest = min(closest, float(d.min()))
+        hit = np.flatnonzero(d <= ctrl.stop_radius_m)
+        blocks.append(Y[: hit[0] + 1] if hit.size else Y)
+        if hit.size:
+            ok = True
+            break
+    meta = {"method": choice.method, "dt_s": choice.dt_s, "stiffness_per_s": choice.stiffness_per_s}
+    r = result_from_outputs(system, np.vstack(blocks).T, y0, meta=meta)
+    return r, ok, closest, link_track(fish.model, fish.dyn, r)
+
+
+def check_p2p_inputs(start: tuple[float, float], target: tuple[float, float], heading0_rad: float,
+                     max_time_s: float, dt_s: float, stop_radius_m: float) -> None:
+    """SimulationError listing every bad input: non-finite points, a target within the stop
+    radius of the start, a swim longer than ``MAX_TIME_S``, a non-positive step bound."""
+    bad = []
+    for name, pt in (("start", start), ("target", target)):
+        if len(pt) != 2 or not all(np.isfinite(v) for v in pt):
+            bad.append(BadValue(name, tuple(pt), "two finite numbers X,Y (m)"))
+    if not bad and M.straight_distance(start, target) <= stop_radius_m:
+        bad.append(BadValue("target", tuple(target),
+                           f"farther than the stop radius {stop_radius_m:g} m from the start {tuple(start)}"))
+    if not np.isfinite(heading0_rad):
+        bad.append(BadValue("heading", heading0_rad, "a finite angle (rad)"))
+    if not (np.isfinite(max_time_s) and 0 < max_time_s <= MAX_TIME_S):
+        bad.append(BadValue("max_time", max_time_s, f"> 0 and ≤ {MAX_TIME_S:g} s"))
+    if not (np.isfinite(dt_s) and dt_s > 0):
+        bad.append(BadValue("dt", dt_s, "> 0 (s)"))
+    if bad:
+        raise SimulationError("invalid point-to-point swim", bad)
 
 
 def _path(r: SwimResult, ok: bool, target: tuple[float, float]) -> np.ndarray:
@@ -168,7 +216,7 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
             controller: HeadingController | None = None, max_time_s: float = 20.0,
             dt_s: float = 2e-3, heading0_rad: float = 0.0, method: str = "chord",
             progress: bool = False, formats: Sequence[str] = ("csv",), animate: bool = False,
-            command: str | None = None) -> P2PStudy:
+            command: str | None = None, compiled: bool = True) -> P2PStudy:
     """Swim every family from ``start`` to ``target`` (m) starting at heading ``heading0_rad``.
 
     Writes ``p2p.csv`` and/or ``p2p.nc`` (``formats``; the NetCDF file holds
@@ -176,11 +224,13 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
     ``animate`` ``p2p.gif`` (the shortest path's swim) into ``out_dir`` when
     given, as one set; ``study.files`` lists them. A
     ``controller`` brings its own target (``target`` is then ignored).
-    ``method`` is the wave → joints fit (:func:`symfish.swim.motion.wave_joint_motion`).
+    ``method`` is the wave → joints fit (:func:`symfish.swim.motion.wave_joint_motion`);
+    ``dt_s`` bounds the step; ``compiled=False`` swims interpreted (no C compiler needed).
     """
     wave = wave or SwimWave()
     ctrl = controller or HeadingController(target_m=target)
     target = ctrl.target_m
+    check_p2p_inputs(start, target, heading0_rad, max_time_s, dt_s, ctrl.stop_radius_m)
     fams = list(dict.fromkeys([BASELINE, *families]))
     formats = check_formats(formats)
     runs: dict[str, tuple[SwimResult, bool, float, LinkTrack]] = {}
@@ -190,7 +240,7 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
         task = bar.add_task("point-to-point swims", total=len(fams))
         for fam in fams:
             runs[fam] = _swim(fam, ctrl, start, heading0_rad, wave, max_time_s, dt_s, model,
-                              method)
+                              method, compiled)
             bar.advance(task)
     straight = M.straight_distance(start, target)
     base_r, base_ok, _, _ = runs[BASELINE]
@@ -200,7 +250,7 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
     for fam in families:
         r, ok, closest, _ = runs[fam]
         d = M.path_length(_path(r, ok, target))
-        work = float(np.trapezoid(np.maximum(r.servo_power, 0.0), r.t))
+        work = float(r.servo_work[-1])
         both = ok and base_ok  # indices compare completed swims only
         rows.append(P2PRow(
             family=fam, arrived=ok, time_s=float(r.t[-1]), path_length_m=d,

@@ -103,7 +103,7 @@ def swim_metrics(result: SwimResult, wave: SwimWave, body_length_m: float, mass_
     eta_chain = (M.chain_froude_efficiency(t[:-1], result.q[sel][:-1, nb:], lengths_m, U)
                  if moving else 0.0)
     eta_lh = M.lighthill_efficiency(U, f, wave.wavelength_L * body_length_m) if moving else 0.0
-    power = float(np.mean(np.maximum(result.servo_power[sel], 0.0)))
+    power = _mean_positive_power(result, sel)
     dist = M.straight_distance(com[0], com[-1])
     return _floats(
         mean_speed_m_s=U, stride_L=U / f / body_length_m if f > 0 else 0.0,
@@ -116,6 +116,16 @@ def swim_metrics(result: SwimResult, wave: SwimWave, body_length_m: float, mass_
         deviation_percent=M.deviation_percent(result.com) if dist > 0 else 0.0)
 
 
+def _mean_positive_power(result: SwimResult, sel: np.ndarray) -> float:
+    """Mean positive servo power (W) over the selected samples: from the work integrated at
+    the simulation rate when the swim has it (samples of a fast gait alias), else the samples."""
+    t = result.t[sel]
+    if result.servo_work is not None and t[-1] > t[0]:
+        w = result.servo_work[sel]
+        return float((w[-1] - w[0]) / (t[-1] - t[0]))
+    return float(np.mean(np.maximum(result.servo_power[sel], 0.0)))
+
+
 def _floats(**values: float) -> SwimMetrics:
     return SwimMetrics(**{k: float(v) for k, v in values.items()})
 
@@ -126,11 +136,17 @@ def run_swim(out_dir: str | Path | None = None, *, model: str = "paper_fish",
              mode: str = "torque", dt_s: float = 1e-3, output_dt_s: float = 0.01,
              formats: Sequence[str] = ("csv",), animate: bool = False,
              command: str | None = None) -> SwimReport:
-    """Swim straight from rest; write the swim's files into ``out_dir`` if given (:func:`write_swim`)."""
+    """Swim straight from rest; write the swim's files into ``out_dir`` if given (:func:`write_swim`).
+
+    ``dt_s`` bounds the integration step (chosen from the model). Samples are
+    taken every ``output_dt_s``, or at least 40 per tail beat (a 50 Hz gait is
+    sampled every 0.5 ms), so the kinematic metrics see the whole beat.
+    """
     wave = SwimWave(family, f_hz, wavelength_L, tail_amplitude_L)
     fish = build_fish(model, family, mode=mode)
+    out_dt = min(output_dt_s, 1.0 / (40.0 * f_hz)) if f_hz > 0 else output_dt_s
     r = simulate(fish.system, wave_params(fish.model, wave), duration_s, dt_s=dt_s,
-                 output_dt_s=output_dt_s)
+                 output_dt_s=out_dt)
     lengths = [-j.a_m for j in fish.model.joints]
     formats = check_formats(formats)
     rep = SwimReport(r, wave, swim_metrics(r, wave, fish.model.body_length_m,

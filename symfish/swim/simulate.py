@@ -1,33 +1,50 @@
-"""Compiled fixed-step swims: RK4 step → ``mapaccum`` → one call per swim (or per batch).
+"""Compiled swims: one step → ``mapaccum`` → one call per chunk of samples (or per batch).
 
 :func:`build_integrator` turns a :class:`~symfish.swim.system.SwimSystem`
-into a CasADi Function ``swim(x0, p) → (y, x_end)``: a classical RK4 step
-(``dt_s``), repeated ``K = output_dt/dt`` times in an inner ``mapaccum`` and
-sampled every ``output_dt`` in an outer one, so the whole swim is one call with
-no Python loop per step. With ``compiled=True`` the function is generated as C
-and compiled once (cached on disk, :mod:`symfish.swim.compiled`). ``batch=M``
-maps it over M parameter sets (``casadi`` ``map``) so a sweep is one call per
-chunk of the grid.
+into a CasADi Function ``swim(x0, p) → (y, x_end)``: an RK4 step of
+:mod:`symfish.swim.step` (length ``dt_s``),
+repeated ``K = output_dt/dt`` times in an inner ``mapaccum`` and sampled
+every ``output_dt`` in an outer one, so a block of samples is one call with
+no Python loop per step. Below the sampled outputs ``y`` carries one more row:
+the positive servo work ``∫ max(Σ τ q̇, 0) dt`` (J) since ``x0``, summed at the
+simulation rate (so power and cost of transport do not alias with the
+samples). With ``compiled=True`` the function is generated as C and compiled
+once (cached on disk, :mod:`symfish.swim.compiled`). ``batch=M`` maps it
+over M parameter sets (``casadi`` ``map``) so a sweep is one call per chunk
+of the grid.
 
-:func:`simulate` runs one swim and returns a :class:`SwimResult`; a swim that
+:func:`simulate` runs one swim: the step is chosen from the model
+(:func:`symfish.swim.step.choose_step`; ``dt_s`` is an upper bound; a fish
+too stiff for RK4 is integrated by CVODES, :func:`cvodes_chunk`), the
+rollout runs in chunks of at most ``CHUNK_SAMPLES`` samples (checked as they
+come, so a diverging swim stops early) and a swim keeps at most
+``MAX_SAMPLES`` samples — a longer one is refused up front. A swim that
 goes non-finite or faster than ``max_speed`` raises
-:class:`~symfish.errors.SimulationError` (no NaN is ever returned).
+:class:`~symfish.errors.SimulationError` naming the model, family, time and
+state (no NaN is ever returned).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 
-from symfish.errors import SimulationError
+from symfish.errors import BadValue, SimulationError
 from symfish.swim.compiled import compile_c
+from symfish.swim.step import ATOL, RK4_FLOOR_S, RK4_FLOOR_VM_S, RTOL, StepChoice, build_step, choose_step
 from symfish.swim.system import SwimSystem
 
 __all__ = ["SwimResult", "build_integrator", "simulate", "simulate_batch", "truncate_at_target",
-           "result_from_outputs"]
+           "result_from_outputs", "rollout", "step_for", "cvodes_chunk", "sample_count", "MAX_SAMPLES", "CHUNK_SAMPLES"]
+
+#: The most samples one swim keeps (≈ 70 MB for a 6-joint fish); longer swims are refused.
+MAX_SAMPLES = 200_000
+#: Samples per compiled call of a chunked rollout.
+CHUNK_SAMPLES = 2000
 
 
 @dataclass(frozen=True)
@@ -36,7 +53,9 @@ class SwimResult:
 
     ``q``/``dq`` (N×nq: m, rad / m/s, rad/s), ``tau`` joint torques (N·m),
     ``Q`` hydrodynamic generalised forces, ``servo_power`` / ``water_power``
-    (W), ``com`` and ``tip`` (N×2, m), ``delta`` heading offset (rad).
+    (W), ``com`` and ``tip`` (N×2, m), ``delta`` heading offset (rad),
+    ``servo_work`` the positive servo work since the start (J), integrated
+    at the simulation rate. ``meta`` names the model, mode, method and step.
     """
 
     t: np.ndarray
@@ -51,6 +70,7 @@ class SwimResult:
     delta: np.ndarray
     n_base: int = 3
     meta: dict = field(default_factory=dict, compare=False)
+    servo_work: np.ndarray | None = None
 
     @property
     def xy(self) -> np.ndarray:
@@ -72,31 +92,33 @@ class SwimResult:
 
 def build_integrator(system: SwimSystem, duration_s: float, dt_s: float = 1e-3,
                      output_dt_s: float = 0.01, compiled: bool = True,
-                     batch: int = 1) -> ca.Function:
-    """Function ``swim(x0, p) → (y (n_y × N·batch), x_end)`` for N = duration/output_dt samples."""
+                     batch: int = 1, method: str = "rk4") -> ca.Function:
+    """Function ``swim(x0, p) → (y (n_y+1 × N·batch), x_end)`` for N = duration/output_dt samples.
+
+    The last row of ``y`` is the positive servo work since ``x0`` (J).
+    """
     K = max(1, round(output_dt_s / dt_s))
     N = max(1, math.ceil(duration_s / (K * dt_s) - 1e-9))
-    key = (float(dt_s), K, N, bool(compiled), int(batch))
+    key = (float(dt_s), K, N, bool(compiled), int(batch), method)
     if key in system.integrators:
         return system.integrators[key]
-    rhs, out = system.functions["rhs"], system.functions["output"]
-    x, p = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p)
+    out, nx = system.functions["output"], system.n_x
+    step = build_step(system, float(dt_s), method)
+    xw, p = ca.SX.sym("xw", nx + 1), ca.SX.sym("p", system.n_p)
+    xp = step(xw[:nx], p)
     h = float(dt_s)
-    k1 = rhs(x, p)
-    k2 = rhs(x + h / 2 * k1, p)
-    k3 = rhs(x + h / 2 * k2, p)
-    k4 = rhs(x + h * k3, p)
-    step = ca.Function("rk4", [x, p], [ca.cse(x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4))])
-    xm, pm = ca.MX.sym("x", system.n_x), ca.MX.sym("p", system.n_p)
-    inner = step.mapaccum("steps", K)
+    acc = ca.Function("step_work", [xw, p], [ca.vertcat(xp[:nx], xw[nx] + h * ca.fmax(xp[nx], 0))])
+    xm, pm = ca.MX.sym("x", nx + 1), ca.MX.sym("p", system.n_p)
+    inner = acc.mapaccum("steps", K)
     x_k = inner(xm, ca.repmat(pm, 1, K))[:, -1]
-    chunk = ca.Function("chunk", [xm, pm], [x_k, out(x_k, pm)])
+    chunk = ca.Function("chunk", [xm, pm], [x_k, ca.vertcat(out(x_k[:nx], pm), x_k[nx])])
     outer = chunk.mapaccum("samples", N)
-    X, Y = outer(xm, ca.repmat(pm, 1, N))
-    swim = ca.Function("swim", [xm, pm], [Y, X[:, -1]], ["x0", "p"], ["y", "x_end"])
+    x0, p0 = ca.MX.sym("x0", nx), ca.MX.sym("p", system.n_p)
+    X, Y = outer(ca.vertcat(x0, 0), ca.repmat(p0, 1, N))
+    swim = ca.Function("swim", [x0, p0], [Y, X[:nx, -1]], ["x0", "p"], ["y", "x_end"])
     if batch > 1:
         swim = swim.map(batch, "serial")
-        swim = ca.Function(f"swim_batch{batch}", [xm := ca.MX.sym("x0", system.n_x, batch),
+        swim = ca.Function(f"swim_batch{batch}", [xm := ca.MX.sym("x0", nx, batch),
                                                    pm := ca.MX.sym("p", system.n_p, batch)],
                            swim(xm, pm), ["x0", "p"], ["y", "x_end"])
     fn = compile_c(swim)[0] if compiled else swim
@@ -104,51 +126,169 @@ def build_integrator(system: SwimSystem, duration_s: float, dt_s: float = 1e-3,
     return fn
 
 
-def result_from_outputs(system: SwimSystem, y: np.ndarray, y0: np.ndarray,
-                        max_speed: float = 50.0) -> SwimResult:
-    """Unpack a (n_y × N) output block (plus the initial sample y0) into a SwimResult."""
-    Y = np.hstack([np.asarray(y0).reshape(-1, 1), np.asarray(y)]).T
-    s = system.output_slices
+def _fail(system: SwimSystem, Y: np.ndarray, max_speed: float) -> None:
+    """Raise SimulationError at the first non-finite or too fast sample of Y (samples × n_y)."""
+    s, nb = system.output_slices, system.n_base
     bad = ~np.isfinite(Y).all(axis=1)
-    nb = system.n_base
-    fast = np.abs(Y[:, s["dq"]][:, : nb - 1 if nb == 3 else 3]).max(axis=1) > max_speed
-    if bad.any() or fast.any():
-        i = int(np.argmax(bad | fast))
-        raise SimulationError(
-            f"the swim diverged at t = {Y[i, 0]:.4g} s ("
-            + ("non-finite state" if bad[i] else f"base speed above {max_speed} m/s")
-            + "); reduce dt_s or check the gait and the model")
+    with np.errstate(invalid="ignore"):
+        fast = np.abs(Y[:, s["dq"]][:, : nb - 1 if nb == 3 else 3]).max(axis=1) > max_speed
+    if not (bad.any() or fast.any()):
+        return
+    i = int(np.argmax(bad | fast))
+    last = Y[i] if not bad[i] else (Y[i - 1] if i > 0 else Y[i])
+    fam = f", {system.family}" if system.family else ""
+    raise SimulationError(
+        f"the swim of {system.model_name} ({system.mode} mode{fam}) diverged at "
+        f"t = {Y[i, 0]:.4g} s (" + ("non-finite state" if bad[i] else f"base speed above {max_speed} m/s")
+        + f"); state at t = {last[0]:.4g} s: q = {np.array2string(last[s['q']], precision=4)}, "
+        f"dq = {np.array2string(last[s['dq']], precision=4)}; try a smaller dt bound or check "
+        "the gait and the model",
+        [BadValue("t_s", float(Y[i, 0]), "a finite swim")])
+
+
+def result_from_outputs(system: SwimSystem, y: np.ndarray, y0: np.ndarray,
+                        max_speed: float = 50.0, meta: dict | None = None) -> SwimResult:
+    """Unpack a (n_y [+1 work row] × N) output block (plus the initial sample y0) into a SwimResult."""
+    y = np.asarray(y)
+    y0 = np.asarray(y0, dtype=float).ravel()
+    if y.shape[0] == y0.size + 1:
+        y0 = np.r_[y0, 0.0]
+    Y = np.hstack([y0.reshape(-1, 1), y]).T
+    _fail(system, Y, max_speed)
+    s = system.output_slices
     col = lambda k: Y[:, s[k]]  # noqa: E731
     one = lambda k: Y[:, s[k]][:, 0]  # noqa: E731
+    work = Y[:, -1] if Y.shape[1] > s["delta"].stop else None
     return SwimResult(t=Y[:, 0], q=col("q"), dq=col("dq"), tau=col("tau"), Q=col("Q"),
                       servo_power=one("servo_power"), water_power=one("water_power"),
-                      com=col("com"), tip=col("tip"), delta=one("delta"), n_base=nb,
-                      meta={"mode": system.mode, "model": system.model_name})
+                      com=col("com"), tip=col("tip"), delta=one("delta"), n_base=system.n_base,
+                      meta={"mode": system.mode, "model": system.model_name,
+                            "family": system.family, **(meta or {})}, servo_work=work)
+
+
+def step_for(system: SwimSystem, p: np.ndarray, dt_s: float, output_dt_s: float,
+             method: str = "auto", compiled: bool = True) -> StepChoice:
+    """The step to use: chosen from the model (``method="auto"``, ``dt_s`` a bound) or as given."""
+    if method == "auto":
+        return choose_step(system, p, dt_s, output_dt_s, RK4_FLOOR_S if compiled else RK4_FLOOR_VM_S)
+    K = max(1, round(output_dt_s / dt_s))
+    return StepChoice(method, output_dt_s / K, K, float("nan"))
+
+
+def sample_count(duration_s: float, output_dt_s: float) -> int:
+    """Samples of a swim; SimulationError for a bad duration or more than ``MAX_SAMPLES``."""
+    if not (math.isfinite(duration_s) and duration_s > 0):
+        raise SimulationError("a swim needs a positive, finite duration",
+                              [BadValue("duration_s", duration_s, "> 0 (s)")])
+    n = max(1, math.ceil(duration_s / output_dt_s - 1e-9))
+    if n > MAX_SAMPLES:
+        raise SimulationError(
+            f"a swim of {duration_s:g} s sampled every {output_dt_s:g} s has {n} samples; "
+            f"symfish keeps at most {MAX_SAMPLES}",
+            [BadValue("duration_s", duration_s, f"≤ {MAX_SAMPLES * output_dt_s:g} s at this sampling")])
+    return n
+
+
+def cvodes_chunk(system: SwimSystem, output_dt_s: float, n: int, max_step_s: float) -> ca.Function:
+    """``F(x0, p) → (xf (n_x × n), qf (1 × n))``: CVODES over n samples, qf the positive servo work."""
+    key = ("cvodes", float(output_dt_s), int(n), float(max_step_s))
+    if key not in system.integrators:
+        x, p = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p)
+        dae = {"x": x, "p": p, "ode": system.functions["rhs"](x, p),
+               "quad": ca.fmax(system.functions["power"](x, p), 0)}
+        grid = [output_dt_s * (i + 1) for i in range(n)]
+        opts = {"abstol": ATOL, "reltol": RTOL, "max_step_size": float(max_step_s),
+                "max_num_steps": 1_000_000, "disable_internal_warnings": True}
+        system.integrators[key] = ca.integrator("swim_cvodes", "cvodes", dae, 0.0, grid, opts)
+    return system.integrators[key]
+
+
+def _cvodes_blocks(system: SwimSystem, p: np.ndarray, x: np.ndarray, n_samples: int,
+                   choice: StepChoice, chunk: int) -> Iterator[np.ndarray]:
+    nc = min(n_samples, chunk)
+    F = cvodes_chunk(system, choice.per_sample * choice.dt_s, nc, choice.dt_s)
+    out = system.functions["output"].map(nc)
+    left = n_samples
+    while left > 0:
+        try:
+            r = F(x0=x, p=p)
+        except RuntimeError as e:
+            fam = f", {system.family}" if system.family else ""
+            raise SimulationError(
+                f"the swim of {system.model_name} ({system.mode} mode{fam}) failed in CVODES "
+                f"after t = {x[0]:.4g} s; state there: {np.array2string(x, precision=4)} "
+                f"({str(e).splitlines()[0][:120]})") from None
+        xf = np.asarray(r["xf"])
+        Y = np.vstack([np.asarray(out(xf, np.repeat(p[:, None], nc, axis=1))),
+                       np.asarray(r["qf"])]).T[: min(nc, left)]
+        x = xf[:, -1].copy()
+        left -= Y.shape[0]
+        yield Y
+
+
+def rollout(system: SwimSystem, p: np.ndarray, x0: np.ndarray, n_samples: int,
+            choice: StepChoice, compiled: bool = True,
+            chunk: int = CHUNK_SAMPLES) -> Iterator[np.ndarray]:
+    """Output blocks (samples × (n_y + 1), the last column the servo work since x0, J) of a swim.
+
+    Runs ``n_samples`` samples in compiled chunks of at most ``chunk``;
+    each block is checked for divergence before it is yielded.
+    """
+    if choice.method == "cvodes":
+        work = 0.0
+        for Y in _cvodes_blocks(system, np.asarray(p, dtype=float), np.asarray(x0, dtype=float).ravel(),
+                                n_samples, choice, chunk):
+            _fail(system, Y, 50.0)
+            Y[:, -1] += work
+            work = float(Y[-1, -1])
+            yield Y
+        return
+    n_chunks = max(1, math.ceil(n_samples / chunk))
+    nc = math.ceil(n_samples / n_chunks)
+    fn = build_integrator(system, nc * choice.per_sample * choice.dt_s, choice.dt_s,
+                          choice.per_sample * choice.dt_s, compiled, method=choice.method)
+    x, work, left = np.asarray(x0, dtype=float).ravel(), 0.0, n_samples
+    while left > 0:
+        y, x_end = fn(x, p)
+        Y = np.asarray(y).T[: min(nc, left)].copy()
+        _fail(system, Y, 50.0)
+        Y[:, -1] += work
+        work = float(Y[-1, -1])
+        x = np.asarray(x_end).ravel()
+        left -= Y.shape[0]
+        yield Y
 
 
 def simulate(system: SwimSystem, wave_params: np.ndarray | list[float], duration_s: float,
              *, pose: tuple[float, ...] | None = None, dt_s: float = 1e-3,
-             output_dt_s: float = 0.01, compiled: bool = True) -> SwimResult:
-    """One swim of ``duration_s`` seconds from ``pose`` (base coordinates, default 0) at rest."""
+             output_dt_s: float = 0.01, compiled: bool = True, method: str = "auto") -> SwimResult:
+    """One swim of ``duration_s`` s from ``pose`` (base coordinates, default 0) at rest.
+
+    ``dt_s`` bounds the step (``method="auto"``, the default) or is the step
+    of ``method`` ("rk4"; "cvodes": its bound); samples every ``output_dt_s``
+    (rounded to a whole number of steps).
+    """
     p = system.params(wave_params)
+    n = sample_count(duration_s, output_dt_s)
+    choice = step_for(system, p, dt_s, output_dt_s, method, compiled)
     pose_v = np.zeros(system.n_base) if pose is None else np.asarray(pose, dtype=float)
     x0 = np.asarray(system.functions["initial"](pose_v, p)).ravel()
-    fn = build_integrator(system, duration_s, dt_s, output_dt_s, compiled)
-    y, _ = fn(x0, p)
+    blocks = list(rollout(system, p, x0, n, choice, compiled))
     y0 = np.asarray(system.functions["output"](x0, p)).ravel()
-    return result_from_outputs(system, np.asarray(y), y0)
+    meta = {"method": choice.method, "dt_s": choice.dt_s, "stiffness_per_s": choice.stiffness_per_s}
+    return result_from_outputs(system, np.vstack(blocks).T, y0, meta=meta)
 
 
 def simulate_batch(system: SwimSystem, wave_params: np.ndarray, duration_s: float,
                    *, dt_s: float = 5e-3, output_dt_s: float = 0.05,
-                   compiled: bool = True) -> list[SwimResult]:
+                   compiled: bool = True, method: str = "rk4") -> list[SwimResult]:
     """Swims for each row of ``wave_params`` (M × n_wave) in one mapped call, from rest at 0."""
     W = np.atleast_2d(np.asarray(wave_params, dtype=float))
     M = W.shape[0]
     P = np.stack([system.params(w) for w in W], axis=1)
     init = system.functions["initial"].map(M)
     X0 = np.asarray(init(np.zeros((system.n_base, M)), P))
-    fn = build_integrator(system, duration_s, dt_s, output_dt_s, compiled, batch=M)
+    fn = build_integrator(system, duration_s, dt_s, output_dt_s, compiled, batch=M, method=method)
     Y, _ = fn(X0, P)
     Y = np.asarray(Y)
     N = Y.shape[1] // M
@@ -166,4 +306,5 @@ def truncate_at_target(result: SwimResult, target: tuple[float, float],
     n = int(hit[0]) + 1
     arrays = {k: getattr(result, k)[:n] for k in ("t", "q", "dq", "tau", "Q", "servo_power",
                                                  "water_power", "com", "tip", "delta")}
-    return SwimResult(**arrays, n_base=result.n_base, meta=dict(result.meta)), True
+    work = None if result.servo_work is None else result.servo_work[:n]
+    return SwimResult(**arrays, n_base=result.n_base, meta=dict(result.meta), servo_work=work), True

@@ -37,7 +37,8 @@ from symfish.swim.control import (
     controller_rhs,
 )
 
-__all__ = ["ServoModel", "SwimSystem", "build_swim", "fish_com", "spd_solve", "MODES"]
+__all__ = ["ServoModel", "SwimSystem", "build_swim", "fish_com", "spd_solve", "ldl_factor", "ldl_solve",
+           "MODES"]
 
 MODES = ("prescribed", "torque")
 
@@ -100,7 +101,12 @@ class SwimSystem:
     servo-driven, ``c`` the controller states (:mod:`symfish.swim.control`);
     ``p = (wave parameters, controller parameters)``. ``output_slices`` name
     the rows of ``y`` (module docstring). ``integrators`` caches the compiled
-    swims built by :func:`symfish.swim.simulate.build_integrator`.
+    swims built by :func:`symfish.swim.simulate.build_integrator`. ``family``
+    (the wave family simulated), ``ramp_s`` (its smooth start, s),
+    ``body_length_m`` and ``frequency_index`` (the position of the tail-beat
+    frequency in ``p``, if any) tell :func:`symfish.swim.step.choose_step`
+    where a beat is; ``functions`` also holds ``power`` (servo power, W) and
+    ``probe`` (a state on the gait at time t, swimming at a given speed).
     """
 
     model_name: str
@@ -112,6 +118,10 @@ class SwimSystem:
     output_slices: dict[str, slice]
     functions: dict[str, ca.Function] = field(repr=False)
     integrators: dict[tuple, ca.Function] = field(default_factory=dict, repr=False, compare=False)
+    family: str = ""
+    ramp_s: float = 0.0
+    body_length_m: float = 1.0
+    frequency_index: int | None = None
 
     @property
     def n_x(self) -> int:
@@ -132,27 +142,38 @@ class SwimSystem:
         return np.concatenate([wp, np.asarray(extra, dtype=float)])
 
 
+def ldl_factor(A: ca.SX) -> tuple[list[list], list]:
+    """Unrolled LDLᵀ of a symmetric positive-definite A: (unit lower L by rows, diagonal d)."""
+    n = A.shape[0]
+    Lm: list[list] = [[None] * n for _ in range(n)]
+    d: list = [None] * n
+    for j in range(n):
+        d[j] = A[j, j] - sum((Lm[j][k] ** 2 * d[k] for k in range(j)), ca.SX(0))
+        for i in range(j + 1, n):
+            acc = sum((Lm[i][k] * Lm[j][k] * d[k] for k in range(j)), ca.SX(0))
+            Lm[i][j] = (A[i, j] - acc) / d[j]
+    return Lm, d
+
+
+def ldl_solve(Lm: list[list], d: list, b: ca.SX) -> ca.SX:
+    """``A⁻¹ b`` from :func:`ldl_factor`'s factors (forward, diagonal, backward)."""
+    n = len(d)
+    z: list = [None] * n
+    for i in range(n):
+        z[i] = b[i] - sum((Lm[i][k] * z[k] for k in range(i)), ca.SX(0))
+    x: list = [None] * n
+    for i in reversed(range(n)):
+        x[i] = z[i] / d[i] - sum((Lm[k][i] * x[k] for k in range(i + 1, n)), ca.SX(0))
+    return ca.vertcat(*x)
+
+
 def spd_solve(A: ca.SX, b: ca.SX) -> ca.SX:
     """``A⁻¹ b`` for a symmetric positive-definite A by an unrolled LDLᵀ (no pivoting needed).
 
     ~n³/6 + n² operations instead of the ~2n³ of a symbolic QR; D (the mass
     matrix with added mass) is SPD at every configuration.
     """
-    n = A.shape[0]
-    Lm = [[None] * n for _ in range(n)]
-    d = [None] * n
-    for j in range(n):
-        d[j] = A[j, j] - sum((Lm[j][k] ** 2 * d[k] for k in range(j)), ca.SX(0))
-        for i in range(j + 1, n):
-            acc = sum((Lm[i][k] * Lm[j][k] * d[k] for k in range(j)), ca.SX(0))
-            Lm[i][j] = (A[i, j] - acc) / d[j]
-    z = [None] * n
-    for i in range(n):
-        z[i] = b[i] - sum((Lm[i][k] * z[k] for k in range(i)), ca.SX(0))
-    x = [None] * n
-    for i in reversed(range(n)):
-        x[i] = z[i] / d[i] - sum((Lm[k][i] * x[k] for k in range(i + 1, n)), ca.SX(0))
-    return ca.vertcat(*x)
+    return ldl_solve(*ldl_factor(A), b)
 
 
 def fish_com(model: FishModel, com: ca.SX) -> ca.SX:
@@ -163,7 +184,8 @@ def fish_com(model: FishModel, com: ca.SX) -> ca.SX:
 
 def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: str = "prescribed",
                hydro: ca.Function | None = None, servo: ServoModel | None = None,
-               controller: HeadingController | None = None) -> SwimSystem:
+               controller: HeadingController | None = None, family: str = "",
+               ramp_s: float = 0.0, frequency_index: int | None = None) -> SwimSystem:
     """Assemble the swimmer's ODE from compiled dynamics, hydrodynamics and a joint motion.
 
     ``motion`` is any Function ``(t, p_wave) → (q_j, dq_j, ddq_j)`` (e.g.
@@ -214,26 +236,36 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
         slices[k] = slice(start, start + v.numel())
         start += v.numel()
     y = ca.vertcat(*parts.values())
-    pose = ca.SX.sym("pose", nb)
-    x0 = _initial(model, dyn, motion, mode, controller, pose, p, nw)
+    pose, u = ca.SX.sym("pose", nb), ca.SX.sym("u")
+    x0 = _initial(model, dyn, motion, mode, controller, pose, p, nw, 0, 0)
+    xt = _initial(model, dyn, motion, mode, controller, pose, p, nw, t, u)
     fns = {"rhs": ca.Function("swim_rhs", [x, p], [xdot], ["x", "p"], ["xdot"]),
            "output": ca.Function("swim_output", [x, p], [y], ["x", "p"], ["y"]),
-           "initial": ca.Function("swim_initial", [pose, p], [x0], ["pose", "p"], ["x0"])}
-    return SwimSystem(model.name, mode, nq, nb, nw, controller, slices, fns)
+           "initial": ca.Function("swim_initial", [pose, p], [x0], ["pose", "p"], ["x0"]),
+           "probe": ca.Function("swim_probe", [t, pose, u, p], [xt], ["t", "pose", "u", "p"], ["x"]),
+           "power": ca.Function("swim_power", [x, p], [parts["servo_power"]], ["x", "p"], ["P"])}
+    return SwimSystem(model.name, mode, nq, nb, nw, controller, slices, fns, family=family,
+                      ramp_s=ramp_s, body_length_m=model.body_length_m,
+                      frequency_index=frequency_index)
 
 
 def _initial(model: FishModel, dyn: Dynamics, motion: ca.Function, mode: str,
-             controller: HeadingController | None, pose: ca.SX, p: ca.SX, nw: int) -> ca.SX:
-    """Start at ``pose`` with zero generalised base momentum (the fish is released at rest)."""
+             controller: HeadingController | None, pose: ca.SX, p: ca.SX, nw: int,
+             t: ca.SX | float, u: ca.SX | float) -> ca.SX:
+    """A state at time ``t``: joints on the gait, base at ``pose`` with zero generalised base
+    momentum plus a forward speed ``u`` (m/s) along the heading (``t = u = 0``: released at rest).
+    """
     nb = dyn.n_base
-    qj, dqj, _ = motion(0, p[:nw])
+    qj, dqj, _ = motion(t, p[:nw])
     q = ca.vertcat(pose, qj)
     D = dyn.mass_matrix(q)
     dqb = -ca.solve(D[:nb, :nb], D[:nb, nb:] @ dqj)
+    yaw = pose[nb - 1] if nb == 3 else pose[3]
+    dqb[0] += u * ca.cos(yaw)
+    dqb[1] += u * ca.sin(yaw)
     ctrl = ca.SX(0, 1)
     if controller:
-        yaw = pose[nb - 1] if nb == 3 else pose[3]
         ctrl = ca.vertcat(yaw, *controller.initial_state(0.0)[1:])
     if mode == "prescribed":
-        return ca.vertcat(0, pose, dqb, ctrl)
-    return ca.vertcat(0, q, dqb, dqj, ctrl)
+        return ca.vertcat(t, pose, dqb, ctrl)
+    return ca.vertcat(t, q, dqb, dqj, ctrl)

@@ -1,0 +1,159 @@
+"""One integration step of a swim, and the step chosen from the model's stiffness.
+
+Two methods:
+
+* ``"rk4"`` — classical Runge–Kutta, 4th order, explicit: :func:`build_step`
+  is a CasADi SX Function ``step(x, p) → (x_next, P)`` (P the servo power at
+  x, W) that :mod:`symfish.swim.simulate` repeats in a compiled ``mapaccum``;
+* ``"cvodes"`` — SUNDIALS CVODES through ``casadi.integrator``: variable-order
+  BDF with Newton iterations on the exact (AD) Jacobian and local error
+  control (``RTOL``, ``ATOL``), its step bounded by the user's ``dt``. It is
+  for fish too stiff for an explicit step.
+
+Light links with large added mass sit on a servo whose damping
+(≈ 0.26 N·m·s/rad for an HS-5646WP: back-EMF ``τ_stall/ω_noload`` plus the
+loop's ``k_d``) is large for their inertia: the stiffest eigenvalue of
+``∂f/∂x`` is ``≈ −S/I`` — −281 s⁻¹ for the paper fish, −951 s⁻¹ for
+``fish_4link``, −2·10⁶ s⁻¹ for 2 cm, 10 g links. :func:`choose_step`
+linearises the swim at representative states (at rest, and on the gait at
+eight phases of a beat swimming at 0 and 1 body length per second) and takes
+the largest RK4 step ``≤ dt_max`` (a divisor of the output interval) whose
+one-step amplification ``R(hλ)``, for every eigenvalue λ of the Jacobian made
+5 % stiffer than measured (along a 6 s paper-fish swim the stiffest mode
+varied by 1 %), is at most 1 for a damped mode and at most ``exp(2 h Re λ)``
+for a growing one (a straight-swimming fish is directionally unstable:
+``∂f/∂x`` has eigenvalues of a few 1/s with positive real part). When that
+step would be below both ``dt_max`` and a floor (``RK4_FLOOR_S`` for compiled swims,
+``RK4_FLOOR_VM_S`` for interpreted ones) the swim uses CVODES instead.
+
+(A two-stage Rosenbrock-W step with the servo terms implicit was tried and
+dropped: at 1 ms on ``fish_4link`` its distance was 0.4 % and its servo work
+124 % off an RK4 reference, against 2·10⁻⁸ and 2·10⁻⁵ for RK4 at the same step.)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from symfish.errors import BadValue, SimulationError
+from symfish.swim.system import SwimSystem
+
+__all__ = ["METHODS", "StepChoice", "build_step", "choose_step", "linearisations", "RK4_FLOOR_S",
+           "RK4_FLOOR_VM_S", "RTOL", "ATOL"]
+
+METHODS = ("rk4", "cvodes")
+MARGIN = 1.05
+#: Below this RK4 step (s) a compiled swim is integrated by CVODES instead ...
+RK4_FLOOR_S = 1e-4
+#: ... and an interpreted one (CasADi's virtual machine, ~100× slower per RK4 step).
+RK4_FLOOR_VM_S = 1e-3
+#: CVODES relative and absolute tolerances (state in m, rad, m/s, rad/s).
+RTOL, ATOL = 1e-7, 1e-9
+
+
+@dataclass(frozen=True)
+class StepChoice:
+    """The method (``"rk4"``/``"cvodes"``), step ``dt_s`` (s; CVODES: its bound), steps per
+    output sample, and the stiffest eigenvalue magnitude of the linearised swim (1/s)."""
+
+    method: str
+    dt_s: float
+    per_sample: int
+    stiffness_per_s: float
+
+
+def build_step(system: SwimSystem, h: float, method: str = "rk4") -> ca.Function:
+    """``step(x, p) → (x_next, P)``: one RK4 step of length ``h`` (s); P the servo power at x (W)."""
+    if method != "rk4":
+        raise SimulationError(f"no fixed step for method {method!r}; the fixed step is 'rk4'")
+    rhs = system.functions["rhs"]
+    x, p = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p)
+    k1 = rhs(x, p)
+    k2 = rhs(x + h / 2 * k1, p)
+    k3 = rhs(x + h / 2 * k2, p)
+    k4 = rhs(x + h * k3, p)
+    xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    power = system.functions["power"](x, p)
+    return ca.Function("rk4_step", [x, p], [ca.cse(ca.vertcat(xn, power))], ["x", "p"], ["xp"])
+
+
+def _rk4_growth(eig: np.ndarray, h: float) -> np.ndarray:
+    """``|R(hλ)|`` of RK4 for each eigenvalue λ of J (its one-step matrix's spectrum)."""
+    z = h * eig
+    return np.abs(1 + z * (1 + z / 2 * (1 + z / 3 * (1 + z / 4))))
+
+
+def _stable(eigs: list[np.ndarray], h: float) -> bool:
+    """Every mode, made 5 % stiffer, grows per step at most as its own exp(2 h Re λ) (≤ 1 if damped)."""
+    for eig in eigs:
+        allowed = np.maximum(1.0, np.exp(2 * h * MARGIN * eig.real))
+        if not np.all(_rk4_growth(MARGIN * eig, h) <= allowed + 1e-9):
+            return False
+    return True
+
+
+def linearisations(system: SwimSystem, p: np.ndarray) -> list[np.ndarray]:
+    """``∂f/∂x`` at the representative states (module docstring)."""
+    fns, nb = system.functions, system.n_base
+    jac = _jacobian(system)
+    T = 1.0 / max(_frequency_hint(system, p), 0.1)
+    states = [np.asarray(fns["initial"](np.zeros(nb), p)).ravel()]
+    for u in (0.0, system.body_length_m):
+        for k in range(8):
+            t = system.ramp_s + 2 * T + k * T / 8
+            states.append(np.asarray(fns["probe"](t, np.zeros(nb), u, p)).ravel())
+    return [np.asarray(jac(x, p)) for x in states]
+
+
+def _jacobian(system: SwimSystem) -> ca.Function:
+    """``∂f/∂x (x, p)``, built once per system (kept with its integrators)."""
+    key = ("jacobian",)
+    if key not in system.integrators:
+        x, p = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p)
+        J = ca.jacobian(system.functions["rhs"](x, p), x)
+        system.integrators[key] = ca.Function("swim_jacobian", [x, p], [J])
+    return system.integrators[key]
+
+
+def _frequency_hint(system: SwimSystem, p: np.ndarray) -> float:
+    """The gait's tail-beat frequency (Hz) when its wave has an ``f`` parameter, else 1."""
+    i = system.frequency_index
+    return float(p[i]) if i is not None and np.isfinite(p[i]) and p[i] > 0 else 1.0
+
+
+def choose_step(system: SwimSystem, p: np.ndarray, dt_max_s: float, output_dt_s: float,
+                floor_s: float = RK4_FLOOR_S) -> StepChoice:
+    """The method and step for a swim: RK4 at the largest stable step ``≤ dt_max_s`` dividing
+    ``output_dt_s``, or CVODES (step bounded by ``dt_max_s``) when that step is below both
+    ``dt_max_s`` and ``floor_s``.
+    """
+    if not (math.isfinite(dt_max_s) and dt_max_s > 0 and math.isfinite(output_dt_s) and output_dt_s > 0):
+        raise SimulationError("the step bound and output interval must be positive",
+                              [BadValue("dt_s", dt_max_s, "> 0 (s)"), BadValue("output_dt_s", output_dt_s, "> 0 (s)")])
+    p = np.asarray(p, dtype=float)
+    key = ("step", p.tobytes(), float(dt_max_s), float(output_dt_s), float(floor_s))
+    if key not in system.integrators:
+        system.integrators[key] = _choose(system, p, dt_max_s, output_dt_s, floor_s)
+    return system.integrators[key]
+
+
+def _choose(system: SwimSystem, p: np.ndarray, dt_max_s: float, output_dt_s: float,
+            floor_s: float) -> StepChoice:
+    lins = linearisations(system, p)
+    if not all(np.isfinite(J).all() for J in lins):
+        raise SimulationError(f"{system.model_name} ({system.family or 'this gait'}): the swim's "
+                              "right-hand side is not finite on the gait; check the gait parameters")
+    eigs = [np.linalg.eigvals(J) for J in lins]
+    stiff = max(float(np.abs(e).max()) for e in eigs)
+    k = max(1, math.ceil(output_dt_s / dt_max_s - 1e-9))
+    floor = min(floor_s, output_dt_s / k)
+    while output_dt_s / k >= floor * (1 - 1e-9):
+        if _stable(eigs, output_dt_s / k):
+            return StepChoice("rk4", output_dt_s / k, k, stiff)
+        k += 1 if k < 64 else k // 8
+    k = max(1, math.ceil(output_dt_s / dt_max_s - 1e-9))
+    return StepChoice("cvodes", output_dt_s / k, k, stiff)
