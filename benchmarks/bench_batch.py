@@ -22,12 +22,14 @@ states (``q`` uniform in ±π, ``dq``, ``ddq`` standard normal):
   same kernels;
 * ``trig floor``, ``trig floor scalar`` — a function computing only sin/cos of
   ψ, q1…qn per state in the same kernels: no variant of that kernel can beat it;
-* ``pin.rneaInParallel`` — Pinocchio's batched C++ RNEA (``ModelPool``),
+* ``pin.rneaInParallel`` — Pinocchio's batched C++ RNEA on the model its URDF
+  parser builds from symfish's URDF export (``ModelPool``),
   1 and 2 threads, on (nq, N) matrices; ``pin.rnea`` from a Python loop on a
   subset;
-* ``adam`` — adam-robotics' CasADi SX functions built from a URDF of the same
-  chain (free-flyer base restricted to x, y, yaw: its prismatic joints are
-  broken in 0.5.0), τ = M ν̇ + h, in the same C loop and as CasADi's own
+* ``adam`` — adam-robotics' CasADi SX functions built from symfish's URDF
+  export of the same chain (:func:`symfish.interop.urdf.urdf_text`;
+  free-flyer base restricted to x, y, yaw: its prismatic joints are broken in
+  0.5.0), τ = M ν̇ + h, in the same C loop and as CasADi's own
   JIT-compiled ``map`` on ``DM`` inputs (conversion excluded).
 
 ``ratio_vs_pin`` is µs/state of the variant over ``pin.rneaInParallel`` with
@@ -54,8 +56,8 @@ import numpy as np
 from symfish.compile.batch import BatchedFunction
 from symfish.compile.build import build_dynamics
 from symfish.compile.rnea import build_rnea
+from symfish.interop.urdf import urdf_text
 from symfish.model import FishModel, load_model, parse_model
-from symfish.reference import dh_fixed_part, link_inertia_matrix, rot_z
 from symfish.reference import pinocchio_chain as reference_chain
 
 __all__ = ["main", "chain_model", "pinocchio_chain", "urdf_text", "adam_inverse_dynamics",
@@ -121,58 +123,11 @@ def chain_model(n: int) -> FishModel:
     })
 
 
-# --- the same chain in Pinocchio and as a URDF -------------------------------------------------
-
-def _placements(model: FishModel) -> list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
-    """Per DH joint: its placement in the parent joint frame (R, p) and the fixed part F (R, p).
-
-    ``T(i-1, i) = Rz(θ0) Rz(q) F`` with ``F = Tz(d) Tx(a) Rx(α)``: joint i sits at
-    ``F_{i-1} Rz(θ0_i)`` in joint i-1's frame; link i hangs off joint i through F_i.
-    """
-    out, prev_R, prev_p = [], np.eye(3), np.zeros(3)
-    for j in model.joints:
-        R, p = prev_R @ rot_z(j.theta_offset_rad), prev_p
-        prev_R, prev_p = dh_fixed_part(j)
-        out.append((R, p, prev_R, prev_p))
-    return out
-
+# --- the same chain in Pinocchio and adam (both from symfish's URDF export) ----------------------
 
 def pinocchio_chain(model: FishModel):
-    """The rigid chain in Pinocchio (the tests' reference: :mod:`symfish.reference`)."""
+    """The rigid chain in Pinocchio: its URDF parser on symfish's URDF export (:mod:`symfish.reference`)."""
     return reference_chain(model)
-
-
-def _rpy(R: np.ndarray) -> str:
-    """URDF roll-pitch-yaw (``R = Rz(y) Ry(p) Rx(r)``) of a rotation matrix."""
-    roll = math.atan2(R[2, 1], R[2, 2])
-    pitch = -math.asin(max(-1.0, min(1.0, R[2, 0])))
-    yaw = math.atan2(R[1, 0], R[0, 0])
-    return f"{roll:.17g} {pitch:.17g} {yaw:.17g}"
-
-
-def _xyz(p) -> str:
-    return " ".join(f"{float(v):.17g}" for v in p)
-
-
-def _urdf_link(name: str, link, R: np.ndarray, p: np.ndarray) -> str:
-    I = link_inertia_matrix(link)
-    com = p + R @ np.array(link.com_m)
-    entries = (("xx", 0, 0), ("xy", 0, 1), ("xz", 0, 2), ("yy", 1, 1), ("yz", 1, 2), ("zz", 2, 2))
-    moments = " ".join(f'i{k}="{float(I[r, c]):.17g}"' for k, r, c in entries)
-    return (f'<link name="{name}"><inertial><origin xyz="{_xyz(com)}" rpy="{_rpy(R)}"/>'
-            f'<mass value="{link.mass_kg:.17g}"/><inertia {moments}/></inertial></link>')
-
-
-def urdf_text(model: FishModel) -> str:
-    """URDF of the rigid chain: the head is the (floating) root link, revolute z joints."""
-    head = _urdf_link("link0", model.links[0], np.eye(3), np.zeros(3))
-    parts = [f'<robot name="{model.name}">', head]
-    for i, (R, p, FR, Fp) in enumerate(_placements(model)):
-        parts.append(f'<joint name="{model.joints[i].name}" type="continuous">'
-                     f'<parent link="link{i}"/><child link="link{i + 1}"/>'
-                     f'<origin xyz="{_xyz(p)}" rpy="{_rpy(R)}"/><axis xyz="0 0 1"/></joint>')
-        parts.append(_urdf_link(f"link{i + 1}", model.links[i + 1], FR, Fp))
-    return "\n".join(parts + ["</robot>"])
 
 
 def adam_inverse_dynamics(model: FishModel, folder: str) -> ca.Function:

@@ -1,8 +1,14 @@
 """Independent reference implementations for tests and benchmarks (optional extras).
 
-:func:`pinocchio_chain` builds a fish model's rigid chain (no water) in
-Pinocchio (PyPI ``pin``): root joints PX, PY, RZ (planar) or PX, PY, PZ, RZ,
-RY, RX (the Z-Y-X Euler base), then one revolute RZ joint per DH row. Joint
+:func:`pinocchio_chain` is a fish model's rigid chain (no water) in Pinocchio
+(PyPI ``pin``): Pinocchio's own URDF parser reads symfish's URDF export
+(:func:`symfish.interop.urdf.urdf_text`) under the matching root joint
+(:func:`pinocchio_root`): a composite PX, PY, RZ (planar) or PX, PY, PZ, RZ,
+RY, RX (the Z-Y-X Euler base), so Pinocchio's coordinates are symfish's.
+
+:func:`pinocchio_chain_by_hand` builds the same chain joint by joint with
+Pinocchio's API (the cross-check of the URDF route, and of the deliberately
+wrong variants below): one revolute RZ joint per DH row. Joint
 ``i`` sits in joint ``i-1``'s frame at ``F_{i-1} · Rz(θ0_i)``, where ``F =
 Tz(d) Tx(a) Rx(α)`` is the fixed part of a DH row (identity before joint 1);
 link ``i``'s inertia, given in DH frame ``i`` (after the whole row), hangs off
@@ -22,23 +28,13 @@ from typing import Any
 import numpy as np
 
 from symfish.errors import MissingBackendError
+from symfish.interop.frames import rot_x, rot_z
 from symfish.model import FishModel, Joint, Link
 
-__all__ = ["pinocchio_chain", "dh_fixed_part", "link_inertia_matrix", "rot_x", "rot_z", "VARIANTS"]
+__all__ = ["pinocchio_chain", "pinocchio_chain_by_hand", "pinocchio_root", "pinocchio_from_urdf",
+           "dh_fixed_part", "link_inertia_matrix", "rot_x", "rot_z", "VARIANTS"]
 
 VARIANTS = ("dh", "inertia_at_joint", "offset_dropped", "craig")
-
-
-def rot_z(a: float) -> np.ndarray:
-    """Rotation matrix about z (rad)."""
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def rot_x(a: float) -> np.ndarray:
-    """Rotation matrix about x (rad)."""
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
 def dh_fixed_part(joint: Joint) -> tuple[np.ndarray, np.ndarray]:
@@ -60,8 +56,39 @@ def _pin() -> Any:
     return pinocchio
 
 
+def pinocchio_root(base: str) -> Any:
+    """The root joint whose coordinates are symfish's base coordinates (planar or 6dof)."""
+    pin = _pin()
+    root = pin.JointModelComposite()
+    names = ("PX", "PY", "RZ") if base == "planar" else ("PX", "PY", "PZ", "RZ", "RY", "RX")
+    for name in names:
+        root.addJoint(getattr(pin, f"JointModel{name}")())
+    return root
+
+
+def pinocchio_from_urdf(urdf: str, base: str, gravity_m_s2: float) -> Any:
+    """A ``pinocchio.Model`` from URDF text under :func:`pinocchio_root` (gravity −g along z)."""
+    pin = _pin()
+    pm = pin.buildModelFromXML(urdf, pinocchio_root(base))
+    pm.gravity.linear = np.array([0.0, 0.0, -gravity_m_s2])
+    return pm
+
+
 def pinocchio_chain(model: FishModel, variant: str = "dh") -> Any:
-    """The model's rigid chain as a ``pinocchio.Model`` (gravity along −z world)."""
+    """The model's rigid chain as a ``pinocchio.Model`` (gravity along −z world).
+
+    ``variant="dh"``: Pinocchio's URDF parser on symfish's URDF export; any
+    other variant: :func:`pinocchio_chain_by_hand`.
+    """
+    if variant != "dh":
+        return pinocchio_chain_by_hand(model, variant)
+    from symfish.interop.urdf import urdf_text
+
+    return pinocchio_from_urdf(urdf_text(model), model.base, model.water.gravity_m_s2)
+
+
+def pinocchio_chain_by_hand(model: FishModel, variant: str = "dh") -> Any:
+    """The chain built joint by joint with Pinocchio's API (see the module docstring)."""
     pin = _pin()
     se3 = lambda R, p: pin.SE3(np.asarray(R, dtype=float), np.asarray(p, dtype=float))  # noqa: E731
     inertia = lambda link: pin.Inertia(link.mass_kg, np.array(link.com_m), link_inertia_matrix(link))  # noqa: E731

@@ -32,6 +32,8 @@ VERBS = {
     "upload": "upload",
     "flash": "flash",
     "animate": "animate",
+    "export-model": "export_model",
+    "import-model": "import_model",
 }
 
 

@@ -1,0 +1,44 @@
+"""``symfish import-model ROBOT.urdf --out MODEL.toml [--base planar|6dof]``: a URDF chain in."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from rich.console import Console
+
+from symfish.interop.frames import nums, rpy_of
+from symfish.interop.urdf_import import import_urdf, write_imported
+from symfish.model import BASES
+
+__all__ = ["add_parser", "run"]
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "import-model", help="import a URDF serial chain of revolute joints as a model file",
+        description="Fit DH rows to the URDF's joint axes (common normals), move the inertias into "
+                    "the DH frames and write a model file; what a URDF lacks (spans, servos, "
+                    "calibration, water) is filled with placeholders marked ASSUMPTION.")
+    p.add_argument("urdf", help="URDF file: a serial chain of revolute (and fixed) joints")
+    p.add_argument("--out", metavar="MODEL.toml", help="output model file (default <robot>.toml)")
+    p.add_argument("--base", choices=BASES, default="planar", help="floating base (default planar)")
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    imported = import_urdf(args.urdf, args.base)
+    out = Path(args.out) if args.out else Path(imported.model.name + ".toml")
+    write_imported(imported, out)
+    model, console = imported.model, Console(soft_wrap=True)
+    console.print(f"wrote {out}: {len(model.links)} links, {model.n_joints} revolute joints, "
+                  f"base {model.base}", markup=False, highlight=False)
+    frame = imported.base_frame
+    console.print(f"base coordinates: DH frame 0, at xyz [{nums(frame.p)}] m, rpy "
+                  f"[{nums(rpy_of(frame.R))}] rad in root link {imported.root_link!r}",
+                  markup=False, highlight=False)
+    console.print(f"assumed ({len(imported.assumptions)}; marked ASSUMPTION in the file):",
+                  markup=False, highlight=False)
+    for note in imported.assumptions:
+        console.print(f"  - {note}", markup=False, highlight=False)
+    return 0
