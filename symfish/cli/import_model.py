@@ -21,14 +21,14 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                     "the DH frames and write a model file; what a URDF lacks (spans, servos, "
                     "calibration, water) is filled with placeholders marked ASSUMPTION.")
     p.add_argument("urdf", help="URDF file: a serial chain of revolute (and fixed) joints")
-    p.add_argument("--out", metavar="MODEL.toml", help="output model file (default <robot>.toml)")
+    p.add_argument("--out", metavar="MODEL.toml", help="output model file (default: the URDF's name with .toml)")
     p.add_argument("--base", choices=BASES, default="planar", help="floating base (default planar)")
     return p
 
 
 def run(args: argparse.Namespace) -> int:
     imported = import_urdf(args.urdf, args.base)
-    out = Path(args.out) if args.out else Path(imported.model.name + ".toml")
+    out = Path(args.out) if args.out else Path(Path(args.urdf).stem + ".toml")
     write_imported(imported, out)
     model, console = imported.model, Console(soft_wrap=True)
     console.print(f"wrote {out}: {len(model.links)} links, {model.n_joints} revolute joints, "

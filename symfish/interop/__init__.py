@@ -10,9 +10,13 @@
 * :mod:`symfish.interop.urdf_import` — :func:`import_urdf`: URDF → model TOML.
 """
 
+from pathlib import Path
+
+from symfish.errors import ExportError
 from symfish.interop.mjcf import mjcf_text, write_mjcf
 from symfish.interop.urdf import urdf_text, write_urdf
 from symfish.interop.urdf_import import ImportedModel, import_urdf, write_imported
+from symfish.model import FishModel
 
 __all__ = ["urdf_text", "write_urdf", "mjcf_text", "write_mjcf", "import_urdf", "write_imported",
            "ImportedModel", "export_model", "FORMATS"]
@@ -20,10 +24,8 @@ __all__ = ["urdf_text", "write_urdf", "mjcf_text", "write_mjcf", "import_urdf", 
 FORMATS = ("urdf", "mjcf")
 
 
-def export_model(model, fmt: str, out) -> object:
-    """Write ``model`` (a :class:`~symfish.model.FishModel`) as ``fmt`` ("urdf"/"mjcf") to ``out``."""
-    from symfish.errors import ExportError
-
+def export_model(model: FishModel, fmt: str, out: str | Path) -> Path:
+    """Write ``model`` as ``fmt`` ("urdf" or "mjcf") to ``out`` atomically; return the path."""
     if fmt == "urdf":
         return write_urdf(model, out)
     if fmt == "mjcf":

@@ -196,8 +196,10 @@ def _walk(file: str, robot: str, root_name: str, links: dict, children: dict) ->
                 body.box = _box(file, links[name], pose)
             for j in children[name]:
                 child_pose = pose @ _origin(file, j, f"joint {j.get('name')!r}")
-                target = (j.find("child").get("link"), child_pose)
-                (stack.append(target) if j.get("type") == "fixed" else moving.append((j, child_pose)))
+                if j.get("type") == "fixed":
+                    stack.append((j.find("child").get("link"), child_pose))
+                else:
+                    moving.append((j, child_pose))
         bodies.append(body)
         if len(moving) > 1:
             names = [j.get("name") for j, _ in moving]
