@@ -122,7 +122,7 @@ def test_export_import_round_trip_gives_identical_dynamics(n: int, base: str, sp
     assert worst <= RTOL
 
 
-def test_bundled_fish_round_trip_keeps_rows_and_water_dynamics(tmp_path) -> None:
+def test_bundled_fish_round_trip_keeps_rows_and_link_geometry(tmp_path) -> None:
     fish = load_model("fish_4link")
     (tmp_path / "f.urdf").write_text(urdf_text(fish))
     back = import_urdf(tmp_path / "f.urdf").model
