@@ -24,6 +24,7 @@ import casadi as ca
 
 from symfish import __version__
 from symfish.atomic import atomic_write_text
+from symfish.caches import Memo
 from symfish.compile.cache import build_library, cache_dir, generate_c, load_external
 from symfish.compile.functions import FUNCTION_NAMES, Dynamics, compile_dynamics
 from symfish.derive.dynamics import derive_dynamics
@@ -31,7 +32,7 @@ from symfish.model import FishModel
 
 __all__ = ["build_dynamics", "write_codegen", "jit_dynamics", "codegen_files"]
 
-_MEMO: dict[tuple[str, str, bool], Dynamics] = {}
+_MEMO: Memo[Dynamics] = Memo("compiled dynamics", 16)  #: per (model, water)
 
 
 def _key(model: FishModel, water: bool) -> tuple[str, str, bool]:
@@ -40,10 +41,7 @@ def _key(model: FishModel, water: bool) -> tuple[str, str, bool]:
 
 def build_dynamics(model: FishModel, water: bool = True) -> Dynamics:
     """Derive and compile ``model`` (memoised); ``water=False`` drops added mass and buoyancy."""
-    key = _key(model, water)
-    if key not in _MEMO:
-        _MEMO[key] = compile_dynamics(derive_dynamics(model, water=water))
-    return _MEMO[key]
+    return _MEMO.get(_key(model, water), lambda: compile_dynamics(derive_dynamics(model, water=water)))
 
 
 def codegen_files(dyn: Dynamics) -> dict[str, str]:

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from symfish.caches import Memo
 from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import HEADS, PlanarChain, chain_points
 from symfish.gait.motion import head_pose_expr, midline_function
@@ -67,7 +68,7 @@ class IKOptions:
             raise GaitError("invalid IK options", probs)
 
 
-_STEPS: dict[tuple, ca.Function] = {}  # symbolic work once per (chain, family, L, ...)
+_STEPS: Memo[ca.Function] = Memo("IK step functions", 32)  #: per (chain, family, L, ...)
 
 
 def step_function(chain: PlanarChain, wave: Wave, stations: int, damping: float,
@@ -81,9 +82,7 @@ def step_function(chain: PlanarChain, wave: Wave, stations: int, damping: float,
     """
     key = (chain, wave.family, id(wave.spec.builder), wave.L, wave.direction, stations, damping,
            head)
-    if key not in _STEPS:
-        _STEPS[key] = _build_step(chain, wave, stations, damping, head)
-    return _STEPS[key]
+    return _STEPS.get(key, lambda: _build_step(chain, wave, stations, damping, head))
 
 
 def _build_step(chain: PlanarChain, wave: Wave, stations: int, damping: float,

@@ -28,6 +28,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from symfish.caches import Memo
 from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import PlanarChain, check_head, planar_chain
 from symfish.model import FishModel
@@ -37,8 +38,9 @@ __all__ = ["build_joint_motion", "evaluate_motion", "head_pose_expr", "midline_f
            "DEFAULT_NEWTON_STEPS"]
 
 DEFAULT_NEWTON_STEPS = 8
-_BUILT: dict[tuple, ca.Function] = {}  # symbolic work once per (chain, family, L, direction, steps)
-_MAPPED: dict[tuple[int, int], tuple[ca.Function, ca.Function]] = {}
+_BUILT: Memo[ca.Function] = Memo("joint motions", 32)  #: per (chain, family, L, direction, steps)
+#: per (motion, sample count): the mapped Function, kept with its motion (so the id stays its own)
+_MAPPED: Memo[tuple[ca.Function, ca.Function]] = Memo("mapped joint motions", 64)
 
 
 def midline_function(family_name: str, L: float, direction: str) -> tuple[ca.Function, int]:
@@ -97,9 +99,7 @@ def build_joint_motion(model: FishModel, wave: Wave | str, L: float | None = Non
     check_head(head)
     chain = planar_chain(model)
     key = (chain, family, id(get_family(family).builder), float(L), direction, head, newton_steps)
-    if key not in _BUILT:
-        _BUILT[key] = _build(chain, family, float(L), direction, head, newton_steps)
-    return _BUILT[key]
+    return _BUILT.get(key, lambda: _build(chain, family, float(L), direction, head, newton_steps))
 
 
 def _build(chain: PlanarChain, family: str, L: float, direction: str, head: str,
@@ -134,12 +134,8 @@ def evaluate_motion(motion: ca.Function, t: Sequence[float] | np.ndarray,
     if not (np.isfinite(ta).all() and np.isfinite(pa).all()):
         raise GaitError("joint motion needs finite times and parameters",
                         [BadValue("t, p", "non-finite", "finite numbers")])
-    key = (id(motion), ta.size)
-    if key not in _MAPPED:
-        if len(_MAPPED) > 64:
-            _MAPPED.clear()
-        _MAPPED[key] = (motion, motion.map(ta.size, "serial"))
-    outs = _MAPPED[key][1](ta.reshape(1, -1), pa)
+    mapped = _MAPPED.get((id(motion), ta.size), lambda: (motion, motion.map(ta.size, "serial")))[1]
+    outs = mapped(ta.reshape(1, -1), pa)
     q, dq, ddq = (np.asarray(o).T for o in outs)
     if not (np.isfinite(q).all() and np.isfinite(dq).all() and np.isfinite(ddq).all()):
         bad = int(np.argwhere(~np.isfinite(np.hstack([q, dq, ddq])))[0, 0])

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from symfish.caches import Memo
 from symfish.compile.build import build_dynamics
 from symfish.compile.functions import Dynamics
 from symfish.errors import BadValue, GaitError
@@ -36,7 +37,7 @@ from symfish.model import FishModel
 
 __all__ = ["Torques", "gait_torques", "prescribed_states"]
 
-_HYDRO: dict[tuple[str, str, HydroOptions], ca.Function] = {}
+_HYDRO: Memo[ca.Function] = Memo("gait hydrodynamics", 16)  #: per (model, dynamics, options)
 
 
 @dataclass(frozen=True)
@@ -87,9 +88,7 @@ def prescribed_states(gait: Gait, n_base: int,
 
 def _hydro_function(model: FishModel, dyn: Dynamics, options: HydroOptions) -> ca.Function:
     key = (model.sha256 or repr(model), dyn.model_name, options)
-    if key not in _HYDRO:
-        _HYDRO[key] = build_hydro(model, dyn, options)
-    return _HYDRO[key]
+    return _HYDRO.get(key, lambda: build_hydro(model, dyn, options))
 
 
 def gait_torques(model: FishModel, gait: Gait, forward_speed_m_s: float = 0.0,

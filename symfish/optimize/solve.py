@@ -22,16 +22,19 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from symfish.caches import Memo
 from symfish.compile.cache import build_library
 from symfish.errors import SolverError
-from symfish.optimize.problem import Problem
+from symfish.optimize.problem import Problem, build_problem
+from symfish.optimize.scenario import load_scenario
 from symfish.optimize.solution import GroupMargin, Solution
 
 __all__ = ["build_solver", "solve_problem", "solve_multistart", "solve_starts", "split_starts",
            "start_points", "margins"]
 
 _LOCK = threading.Lock()
-_SOLVERS: dict[tuple, ca.Function] = {}
+#: per (problem, verbose, compiled); the entry keeps its problem, so the id is not reused
+_SOLVERS: Memo[tuple[Problem, ca.Function]] = Memo("IPOPT solvers", 4)
 #: -O1: the generated C keeps the RK4 step as one function and its derivatives as others
 #: (≈1.3 MB), so gcc -O1 builds it in ≈7 s and the solve runs ≈3× faster than at -O0
 #: (-O2 measured no faster than -O1)
@@ -60,9 +63,11 @@ def _options(problem: Problem, verbose: bool) -> dict:
 
 def build_solver(problem: Problem, verbose: bool = False, compiled: bool = True) -> ca.Function:
     """The IPOPT solver of ``problem``, from compiled C (cached on disk) unless ``compiled=False``."""
-    key = (id(problem), verbose, compiled)
-    if key in _SOLVERS:
-        return _SOLVERS[key]
+    return _SOLVERS.get((id(problem), verbose, compiled),
+                        lambda: (problem, _build_solver(problem, verbose, compiled)))[1]
+
+
+def _build_solver(problem: Problem, verbose: bool, compiled: bool) -> ca.Function:
     opts = _options(problem, verbose)
     solver = ca.nlpsol("symfish_nlp", "ipopt", problem.nlp, opts)
     if compiled:
@@ -71,7 +76,6 @@ def build_solver(problem: Problem, verbose: bool = False, compiled: bool = True)
             source = Path(tmp, "symfish_nlp.c").read_text()
         library = build_library(source, f"nlp_{problem.scenario.name}", NLP_FLAGS)
         solver = ca.nlpsol("symfish_nlp", "ipopt", str(library), opts)
-    _SOLVERS[key] = solver
     return solver
 
 
@@ -126,19 +130,18 @@ def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad
     return sol
 
 
-_ACTIVE: dict[str, tuple[Problem, ca.Function]] = {}
+_ACTIVE: Memo[tuple[Problem, ca.Function]] = Memo("multistart problems", 4)  #: per scenario path
 
 
 def _solve_item(item: tuple[str, np.ndarray, float]) -> Solution | str:
     """Worker: solve one start of the scenario at ``path`` (reuses a forked parent's solver)."""
     path, z0, heading = item
-    if path not in _ACTIVE:
-        from symfish.optimize.problem import build_problem
-        from symfish.optimize.scenario import load_scenario
 
+    def build() -> tuple[Problem, ca.Function]:
         problem = build_problem(load_scenario(path))
-        _ACTIVE[path] = (problem, build_solver(problem))
-    problem, solver = _ACTIVE[path]
+        return problem, build_solver(problem)
+
+    problem, solver = _ACTIVE.get(path, build)
     try:
         return solve_problem(problem, z0, heading_rad=heading, solver=solver, raise_on_failure=False)
     except SolverError as exc:
@@ -157,7 +160,7 @@ def solve_starts(problem: Problem, count: int | None = None, *, seed: int | None
     sc = problem.scenario
     starts = start_points(problem, count or sc.multistart, sc.seed if seed is None else seed)
     headings = list(headings) if headings is not None else [sc.start_heading_rad]
-    _ACTIVE[sc.path] = (problem, build_solver(problem))
+    _ACTIVE.put(sc.path, (problem, build_solver(problem)))
     items = [(sc.path, z0, h) for h in headings for z0 in starts]
     results = (executor or get_executor(None)).map(_solve_item, items)
     return [(z0, h, r) for (_, z0, h), r in zip(items, results, strict=True)]

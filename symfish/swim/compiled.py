@@ -13,18 +13,16 @@ from pathlib import Path
 
 import casadi as ca
 
+from symfish.caches import Memo
 from symfish.compile.cache import build_library, generate_c, load_external
 
 __all__ = ["compile_c", "SWIM_FLAGS"]
 
 SWIM_FLAGS = ("-O3", "-march=native", "-fPIC", "-shared", "-fno-math-errno")
-_LOADED: dict[str, ca.Function] = {}
+_LOADED: Memo[ca.Function] = Memo("loaded swim libraries", 32)  #: per library path
 
 
 def compile_c(fn: ca.Function) -> tuple[ca.Function, Path]:
     """The function compiled to C (loaded from the cache when present) and its library path."""
     library = build_library(generate_c([fn]), fn.name(), SWIM_FLAGS)
-    key = str(library)
-    if key not in _LOADED:
-        _LOADED[key] = load_external([fn.name()], library)[fn.name()]
-    return _LOADED[key], library
+    return _LOADED.get(str(library), lambda: load_external([fn.name()], library)[fn.name()]), library

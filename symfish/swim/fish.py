@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from symfish.caches import Memo
 from symfish.compile import Dynamics, compile_dynamics
 from symfish.derive import derive_dynamics
 from symfish.model import FishModel, load_model
@@ -31,8 +32,8 @@ from symfish.waves import get_family
 
 __all__ = ["SwimWave", "Fish", "build_fish", "wave_params"]
 
-_FISH: dict[tuple, Fish] = {}
-_DYN: dict[str, tuple[FishModel, Dynamics]] = {}
+_FISH: Memo[Fish] = Memo("swimmers", 32)  #: per (model, family, mode, controller, ...)
+_DYN: Memo[tuple[FishModel, Dynamics]] = Memo("swim models", 16)  #: per model name or file hash
 
 
 @dataclass(frozen=True)
@@ -64,14 +65,13 @@ class Fish:
 
 def _model(name: str | FishModel) -> tuple[FishModel, Dynamics]:
     if isinstance(name, FishModel):
-        key = name.sha256 or name.name
-        if key not in _DYN:
-            _DYN[key] = (name, compile_dynamics(derive_dynamics(name)))
-        return _DYN[key]
-    if name not in _DYN:
+        return _DYN.get(name.sha256 or name.name, lambda: (name, compile_dynamics(derive_dynamics(name))))
+
+    def build() -> tuple[FishModel, Dynamics]:
         model = load_model(name)
-        _DYN[name] = (model, compile_dynamics(derive_dynamics(model)))
-    return _DYN[name]
+        return model, compile_dynamics(derive_dynamics(model))
+
+    return _DYN.get(name, build)
 
 
 def build_fish(model: str | FishModel = "paper_fish", family: str = "lh-quadratic", *,
@@ -81,15 +81,17 @@ def build_fish(model: str | FishModel = "paper_fish", family: str = "lh-quadrati
     """Build (or reuse) the swimmer of ``family`` in ``mode`` ("torque" or "prescribed")."""
     m, dyn = _model(model)
     key = (m.sha256 or m.name, family, mode, controller, direction, ramp_s, method, servo)
-    if key not in _FISH:
+
+    def build() -> Fish:
         scaled = scaled_family(family)
         motion = ramped(wave_joint_motion(m, scaled, direction, method=method), ramp_s)
         names = list(get_family(scaled).param_names)
         system = build_swim(m, dyn, motion, mode=mode, controller=controller, servo=servo,
                             family=family, ramp_s=ramp_s,
                             frequency_index=names.index("f") if "f" in names else None)
-        _FISH[key] = Fish(m, dyn, system, scaled)
-    return _FISH[key]
+        return Fish(m, dyn, system, scaled)
+
+    return _FISH.get(key, build)
 
 
 def wave_params(model: FishModel, wave: SwimWave) -> np.ndarray:

@@ -29,6 +29,7 @@ import casadi as ca
 import numpy as np
 from scipy.interpolate import BSpline, PPoly, make_lsq_spline
 
+from symfish.caches import register_clear
 from symfish.errors import BadValue, WaveError
 from symfish.waves.registry import Family, ParamSpec, register_family
 
@@ -61,6 +62,9 @@ def _pieces(knots: tuple[float, ...], degree: int) -> tuple[np.ndarray, np.ndarr
         starts = pp.x[keep]
         coeffs.append(pp.c[:, keep].T)  # highest power first
     return np.asarray(starts), np.asarray(coeffs)
+
+
+register_clear("NURBS basis pieces", _pieces.cache_clear)
 
 
 def _poly(c: Sequence[Any], s: Any) -> Any:
