@@ -15,11 +15,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.interpolate import CubicSpline
+from scipy.ndimage import convolve1d
+from scipy.signal.windows import hann
 
 from symfish.errors import BadValue, GaitError
 
 __all__ = ["Gait", "sample_times", "gait_from_angles", "spline_derivatives",
-           "difference_derivatives"]
+           "difference_derivatives", "round_corners"]
 
 
 @dataclass(frozen=True)
@@ -132,6 +134,27 @@ def difference_derivatives(t: np.ndarray, q: np.ndarray,
         return (nxt - prv) / (2 * dt), (nxt - 2 * q + prv) / dt**2
     dq = np.gradient(q, dt, axis=0)
     return dq, np.gradient(dq, dt, axis=0)
+
+
+def round_corners(q: np.ndarray, width_samples: int, periodic: bool) -> np.ndarray:
+    """``q`` (N, n) averaged over a Hann window of ``width_samples``: the corners of a limited fit rounded.
+
+    A speed-limited fit reverses a joint at full speed within one sample, so
+    its second difference grows as 1/Δt (a torque spike set by the sample
+    rate, not by the motion). The window is a convex combination (weights
+    ≥ 0, sum 1), so every bound of the samples survives exactly: angles stay
+    within the range the samples span and ``|q_{k+1} − q_k|`` within the
+    largest step of ``q`` (the speed limit); the second difference becomes
+    ``≈ 4 ω_max / width`` at a full-speed reversal, independent of Δt. Wraps
+    around when ``periodic`` (the fit then closes on itself within the speed
+    limit), else holds the end values. A width below 3 samples returns ``q``.
+    """
+    if width_samples < 3:
+        return np.array(q, dtype=float)
+    odd = width_samples | 1  # centred on the sample
+    w = hann(odd + 2)[1:-1]  # the zero end points carry no weight
+    return convolve1d(np.asarray(q, dtype=float), w / w.sum(), axis=0,
+                      mode="wrap" if periodic else "nearest")
 
 
 def gait_from_angles(t: Sequence[float] | np.ndarray, q: np.ndarray,

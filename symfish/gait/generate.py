@@ -3,8 +3,12 @@
 ``method="qp"`` (default) fits the chain per sample with joint-angle and
 joint-speed limits (:class:`~symfish.gait.ik.QPIK`); velocities and
 accelerations then come from a (periodic) cubic spline of the angles, or,
-when a limit was active (the angles have corners), from central differences,
-which respect the sampled speed limit where a spline would overshoot it.
+when a limit was active (the angles have corners), the corners are rounded
+over ``IKOptions.corner_s`` by a window that keeps every limit
+(:func:`~symfish.gait.gait.round_corners`: without it a full-speed reversal
+within one sample gives an acceleration, and a torque, that grows with the
+sample rate) and the derivatives are central differences, which respect the
+sampled speed limit where a spline would overshoot it.
 ``method="closed-form"`` is the unconstrained recursive fit, evaluated through
 the CasADi "joint_motion" Function, whose dq and ddq are exact (AD).
 
@@ -25,7 +29,13 @@ import numpy as np
 from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import planar_chain
 from symfish.gait.fit import midline_residual
-from symfish.gait.gait import Gait, difference_derivatives, sample_times, spline_derivatives
+from symfish.gait.gait import (
+    Gait,
+    difference_derivatives,
+    round_corners,
+    sample_times,
+    spline_derivatives,
+)
 from symfish.gait.ik import QPIK, IKOptions, build_qp_ik
 from symfish.gait.motion import build_joint_motion, evaluate_motion
 from symfish.model import FishModel
@@ -120,9 +130,14 @@ def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: f
         if periodic and opts.speed_limits:
             q, active = _settle(ik, t, q, active)
         if active.any():
+            width = round(opts.corner_time(wave.params.get("f")) * t.size / duration)
+            q = round_corners(q, min(width, t.size), periodic)
             dq, ddq = difference_derivatives(t, q, periodic)
         else:
             dq, ddq = spline_derivatives(t, q, duration, periodic)
+            if opts.speed_limits and (np.abs(dq) > ik.max_speed).any():
+                # samples just inside the limit, a spline just outside it: differences keep it
+                dq, ddq = difference_derivatives(t, q, periodic)
         stations = opts.stations
     residual = midline_residual(chain, wave, t, q, stations, opts.head)
     if not (np.isfinite(q).all() and np.isfinite(dq).all() and np.isfinite(ddq).all()

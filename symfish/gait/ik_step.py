@@ -14,9 +14,11 @@ from symfish.gait.chain import HEADS, PlanarChain, chain_points
 from symfish.gait.motion import head_pose_expr, midline_function
 from symfish.waves import Wave
 
-__all__ = ["IKOptions", "step_function", "BACKENDS"]
+__all__ = ["IKOptions", "step_function", "BACKENDS", "CORNER_PERIODS", "CORNER_S"]
 
 BACKENDS = ("osqp", "qpsolvers")
+CORNER_PERIODS = 0.1  #: default rounding time of a limited fit's corners, in wave periods
+CORNER_S = 0.05       #: the same for a wave without a frequency (s)
 
 
 @dataclass(frozen=True)
@@ -32,6 +34,12 @@ class IKOptions:
     ``fast_path``: skip the solver when no bound is active; ``head``: the
     head reference, "axis" or "chord" (:mod:`symfish.gait.chain`), which the
     closed-form method of :func:`~symfish.gait.solve_gait` uses too.
+    ``corner_s``: when a limit was active, :func:`~symfish.gait.solve_gait`
+    rounds the fit's corners over this time (s; a Hann window that keeps
+    every limit, :func:`~symfish.gait.gait.round_corners`), so the
+    accelerations and torques do not depend on the sample rate; ``None``:
+    :data:`CORNER_PERIODS` of the wave's period (:data:`CORNER_S` without a
+    frequency); 0: no rounding.
     """
 
     stations: int = 0
@@ -44,6 +52,13 @@ class IKOptions:
     backend: str = "osqp"
     fast_path: bool = True
     head: str = "axis"
+    corner_s: float | None = None
+
+    def corner_time(self, f_hz: float | None) -> float:
+        """The rounding time (s) for a wave of frequency ``f_hz`` (None: no frequency)."""
+        if self.corner_s is not None:
+            return float(self.corner_s)
+        return CORNER_PERIODS / f_hz if f_hz else CORNER_S
 
     def check(self, n_joints: int) -> None:
         """Raise GaitError listing every invalid setting."""
@@ -64,6 +79,8 @@ class IKOptions:
             probs.append(BadValue("head", self.head, f"one of {HEADS}"))
         if not (math.isfinite(self.damping) and self.damping >= 0):
             probs.append(BadValue("damping", self.damping, "finite number >= 0"))
+        if self.corner_s is not None and not (math.isfinite(self.corner_s) and self.corner_s >= 0):
+            probs.append(BadValue("corner_s", self.corner_s, "finite number >= 0 (s)"))
         if probs:
             raise GaitError("invalid IK options", probs)
 

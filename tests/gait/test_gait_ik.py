@@ -9,7 +9,7 @@ import tomllib
 import numpy as np
 import pytest
 from gait_helpers import polyline_angles
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import least_squares
 
@@ -150,6 +150,8 @@ def test_spliced_second_pass_equals_a_full_one(model, big_cubic):
 @settings(max_examples=15, deadline=None)
 @given(c1=st.floats(0.0, 0.3), c3=st.floats(0.0, 0.5), wavelength=st.floats(0.3, 1.0),
        f=st.floats(0.3, 2.5))
+# found by hypothesis: no limit active (steps 5.2398 rad/s), the spline's dq 5.2411 > 5.24
+@example(c1=0.236328125, c3=0.0, wavelength=0.8055292111152661, f=0.9935425350384699)
 def test_any_moderate_wave_gives_a_finite_gait_within_limits(model, c1, c3, wavelength, f):
     # "Moderate": the midline's peak slope (tail amplitude × k) stays below 1; steeper
     # midlines are ones the chain cannot reach, which is a GaitError by design.

@@ -1,0 +1,52 @@
+"""Speed-limited gaits: honest accelerations (issue 10).
+
+Before the corner rounding, ``gait paper_fish --c3 1 --f 2`` reversed the tail
+joint at full speed within one sample: the central second difference was
+``2 ω_max / Δt`` and the peak torque grew with the sample rate (18.6 N·m at
+200 Hz, 21.0 at 250 Hz, 34.1 at 500 Hz, 71 N·m at 1 kHz).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from symfish.gait import gait_torques, planar_chain, solve_gait
+from symfish.gait.gait import round_corners
+from symfish.model import load_model
+from symfish.waves import make_wave
+
+
+def _wave(model, c3: float, f: float):
+    L = model.body_length_m
+    return make_wave("lh-cubic", L=L, c3=c3, f=f, k=2 * math.pi / (0.95 * L))
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.floats(-1.0, 1.0), min_size=8, max_size=60), st.integers(3, 15), st.booleans())
+def test_round_corners_keeps_every_bound(steps, width, periodic):
+    q = np.cumsum(steps)[:, None] * np.array([[1.0, -0.5]])
+    smooth = round_corners(q, width, periodic)
+    wrap = np.vstack([q, q[:1]]) if periodic else q
+    limit = np.abs(np.diff(wrap, axis=0)).max(axis=0)
+    swrap = np.vstack([smooth, smooth[:1]]) if periodic else smooth
+    assert (np.abs(np.diff(swrap, axis=0)) <= limit + 1e-12).all()
+    assert (smooth >= q.min(axis=0) - 1e-12).all() and (smooth <= q.max(axis=0) + 1e-12).all()
+
+
+def test_speed_limited_torques_do_not_depend_on_the_sample_rate():
+    model = load_model("paper_fish")
+    wave = _wave(model, 1.0, 2.0)
+    speed = np.array(planar_chain(model).max_speed_rad_s)
+    peaks = []
+    for rate in (250.0, 500.0):
+        gait = solve_gait(model, wave, rate_hz=rate)
+        assert gait.any_limit_active and gait.periodic
+        assert (np.abs(gait.dq) <= speed + 1e-6).all()
+        peaks.append(np.abs(gait_torques(model, gait).tau).max(axis=0))
+    # before: 21.0 and 34.1 N·m at the body joint (the spike grows with the rate)
+    assert np.allclose(peaks[0], peaks[1], rtol=0.03), peaks
+    assert peaks[1].max() < 5.0, peaks
