@@ -22,7 +22,13 @@ import numpy as np
 from rich.console import Console
 
 from symfish.cli.args import positive_float, positive_int
-from symfish.cli.gait import CheckedGait, add_gait_arguments, print_check, solve_checked
+from symfish.cli.gait import (
+    CheckedGait,
+    add_gait_arguments,
+    gait_progress,
+    print_check,
+    solve_checked,
+)
 from symfish.errors import BadValue, ExportError
 from symfish.export import (
     MCUS,
@@ -153,7 +159,7 @@ def run(args: argparse.Namespace) -> int:
     if args.periods < 1:
         raise ExportError("invalid table length", [BadValue("--periods", args.periods, ">= 1")])
     console = Console(soft_wrap=True)
-    cg = solve_checked(args, args.gait_rate, 1.0)
+    cg = solve_checked(args, args.gait_rate, 1.0, progress=gait_progress())
     print_check(console, cg)
     table = checked_table(console, cg, args.rate, args.periods, args.clip)
     path, fmt = _out_path(args, cg)

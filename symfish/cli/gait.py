@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -30,7 +31,8 @@ from symfish.model import FishModel, load_model
 from symfish.waves import Wave, get_family, make_wave
 
 __all__ = ["add_parser", "run", "add_wave_arguments", "add_gait_arguments", "wave_from_args",
-           "wave_label", "solve_checked", "print_check", "CheckedGait", "DEFAULT_WAVELENGTH_L"]
+           "wave_label", "solve_checked", "gait_progress", "print_check", "CheckedGait",
+           "DEFAULT_WAVELENGTH_L"]
 
 #: Wavelength (body lengths) used for ``k = 2π/(λ L)`` when a family needs k and none is given.
 DEFAULT_WAVELENGTH_L = 0.95
@@ -111,14 +113,25 @@ class CheckedGait:
     check: ServoCheck
 
 
-def solve_checked(args: argparse.Namespace, rate_hz: float, periods: float) -> CheckedGait:
-    """Model → wave → gait → torques → servo check, from the parsed options."""
+def solve_checked(args: argparse.Namespace, rate_hz: float, periods: float,
+                  progress: Callable[[str], None] | None = None) -> CheckedGait:
+    """Model → wave → gait → torques → servo check, from the parsed options.
+
+    ``progress`` gets the gait fit's progress lines (see :func:`solve_gait`).
+    """
     model = load_model(args.model)
     wave = wave_from_args(args, model)
-    gait = solve_gait(model, wave, rate_hz=rate_hz, periods=periods, method=args.method)
+    gait = solve_gait(model, wave, rate_hz=rate_hz, periods=periods, method=args.method,
+                      progress=progress)
     torques = gait_torques(model, gait, forward_speed_m_s=args.speed)
     return CheckedGait(model, wave, gait, torques,
                        check_servos(model, gait, torques, envelope=args.envelope))
+
+
+def gait_progress() -> Callable[[str], None]:
+    """Plain ``gait: …`` progress lines on stderr (a terminal or not)."""
+    status = Console(stderr=True, soft_wrap=True)
+    return lambda line: status.print(f"gait: {line}", markup=False, highlight=False)
 
 
 def print_check(console: Console, cg: CheckedGait) -> None:
@@ -153,7 +166,7 @@ def run(args: argparse.Namespace) -> int:
     from symfish.gait.plots import plot_gait
 
     console = Console(soft_wrap=True)
-    cg = solve_checked(args, args.rate, args.periods)
+    cg = solve_checked(args, args.rate, args.periods, progress=gait_progress())
     print_check(console, cg)
     paths = plot_gait(cg.model, cg.wave, cg.gait, cg.torques, Path(args.out))
     console.print("plots: " + ", ".join(str(p) for p in paths), highlight=False, soft_wrap=True)

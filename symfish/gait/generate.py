@@ -15,14 +15,16 @@ the CasADi "joint_motion" Function, whose dq and ddq are exact (AD).
 A periodic wave (one with a frequency ``f`` that repeats after ``1/f``,
 checked numerically) sampled over a whole number of periods gives a periodic
 gait. With speed limits, when a limit was active or the step across the
-period boundary exceeds the limit, the QP repeats the pass from the end of the
-previous one until the gait closes on itself (at most :data:`MAX_PASSES`), so
-the limit also holds across the boundary.
+period boundary exceeds the limit, the QP passes over the period again from
+the end of the previous pass until the gait closes on itself
+(:func:`~symfish.gait.settle.settle_period`: accelerated, bounded, with a
+clear error when it cannot close), so the limit also holds across the boundary.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -36,8 +38,9 @@ from symfish.gait.gait import (
     sample_times,
     spline_derivatives,
 )
-from symfish.gait.ik import QPIK, IKOptions, build_qp_ik
+from symfish.gait.ik import IKOptions, build_qp_ik
 from symfish.gait.motion import build_joint_motion, evaluate_motion
+from symfish.gait.settle import settle_period
 from symfish.model import FishModel
 from symfish.waves import Wave
 
@@ -71,42 +74,18 @@ def _duration(wave: Wave, periods: float, duration_s: float | None) -> float:
     return periods / wave.params["f"]
 
 
-MAX_PASSES = 40
-
-
-def _settle(ik: QPIK, t: np.ndarray, q: np.ndarray,
-            active: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Repeat the speed-limited pass from the end of the last until the period closes.
-
-    A speed limit makes each sample depend on the one before, so a periodic
-    gait is the steady state of passes over the period, each started from
-    the end of the previous one (and spliced onto it where they agree); the
-    passes converge linearly, and stop once a pass changes nothing (1e-10 rad)
-    and the step across the boundary is within the limit (+1e-9 rad).
-    """
-    step = ik.max_speed * (t[1] - t[0]) + 1e-9
-    if not active.any() and np.all(np.abs(q[0] - q[-1]) <= step):
-        return q, active
-    for _ in range(MAX_PASSES):
-        previous = q
-        q, active = ik.solve(t, start=q[0], q_prev=q[-1], reference=previous)
-        if np.abs(q - previous).max() <= 1e-10 and np.all(np.abs(q[0] - q[-1]) <= step):
-            return q, active
-    raise GaitError("the speed-limited gait does not settle into a period",
-                    [BadValue("passes", MAX_PASSES, "a wave the servos can nearly follow: lower "
-                             "the frequency or amplitude, or raise the sample rate")])
-
-
 def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: float = 1.0,
                duration_s: float | None = None, method: str = "qp",
-               options: IKOptions | None = None) -> Gait:
+               options: IKOptions | None = None,
+               progress: Callable[[str], None] | None = None) -> Gait:
     """Joint trajectories that put ``model``'s chain on ``wave``'s midline.
 
     ``rate_hz`` (Hz) sample rate; ``periods`` tail-beat periods (or
     ``duration_s``, s); ``method`` "qp" or "closed-form" (unconstrained: it
     ignores the joint limits, which :func:`~symfish.gait.check_servos` then
     reports); ``options`` the fit settings (head reference, limits, stations,
-    backend). GaitError for bad input.
+    backend); ``progress`` gets a plain line per pass of a long,
+    speed-limited fit. GaitError for bad input or a fit that cannot close.
     """
     if method not in METHODS:
         raise GaitError("unknown gait method", [BadValue("method", method, f"one of {METHODS}")])
@@ -126,9 +105,11 @@ def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: f
         stations = 0
     else:
         ik = build_qp_ik(model, wave, opts)
+        if progress is not None:
+            progress(f"fitting {t.size} samples with the joint limits")
         q, active = ik.solve(t)
         if periodic and opts.speed_limits:
-            q, active = _settle(ik, t, q, active)
+            q, active = settle_period(ik, t, q, active, progress)
         if active.any():
             width = round(opts.corner_time(wave.params.get("f")) * t.size / duration)
             q = round_corners(q, min(width, t.size), periodic)

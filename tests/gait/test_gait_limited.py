@@ -1,23 +1,31 @@
-"""Speed-limited gaits: honest accelerations (issue 10).
+"""Speed-limited gaits: honest accelerations, and a period that closes or fails fast (issue 10).
 
 Before the corner rounding, ``gait paper_fish --c3 1 --f 2`` reversed the tail
 joint at full speed within one sample: the central second difference was
 ``2 ω_max / Δt`` and the peak torque grew with the sample rate (18.6 N·m at
-200 Hz, 21.0 at 250 Hz, 34.1 at 500 Hz, 71 N·m at 1 kHz).
+200 Hz, 21.0 at 250 Hz, 34.1 at 500 Hz, 71 N·m at 1 kHz). Before the accelerated settling,
+the 4-joint fish's c3 = 0.8, f = 2 Hz gait ran 40 plain passes (87 s at 1 kHz)
+and then failed: the passes close the period by only a factor 0.73 each.
 """
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from symfish.errors import GaitError
 from symfish.gait import gait_torques, planar_chain, solve_gait
+from symfish.gait import settle as settle_module
 from symfish.gait.gait import round_corners
 from symfish.model import load_model
 from symfish.waves import make_wave
+
+FOUR_JOINTS = Path(__file__).parents[1] / "data" / "four_joint_fish.toml"
 
 
 def _wave(model, c3: float, f: float):
@@ -50,3 +58,24 @@ def test_speed_limited_torques_do_not_depend_on_the_sample_rate():
     # before: 21.0 and 34.1 N·m at the body joint (the spike grows with the rate)
     assert np.allclose(peaks[0], peaks[1], rtol=0.03), peaks
     assert peaks[1].max() < 5.0, peaks
+
+
+def test_slowly_closing_speed_limited_gait_settles_with_progress():
+    model = load_model(FOUR_JOINTS)
+    lines: list[str] = []
+    gait = solve_gait(model, _wave(model, 0.8, 2.0), rate_hz=100.0, progress=lines.append)
+    passes = [line for line in lines if "pass" in line]
+    assert 1 <= len(passes) < settle_module.MAX_PASSES, lines
+    steps = np.abs(np.diff(np.vstack([gait.q, gait.q[:1]]), axis=0))
+    dt = gait.t[1] - gait.t[0]
+    assert (steps <= np.array(planar_chain(model).max_speed_rad_s) * dt + 1e-8).all()
+
+
+def test_a_gait_that_cannot_close_fails_fast_naming_the_joint(monkeypatch):
+    monkeypatch.setattr(settle_module, "MAX_PASSES", 3)
+    model = load_model(FOUR_JOINTS)
+    lines: list[str] = []
+    with pytest.raises(GaitError, match=r"after 3 passes .* at yaw\d, which the wave drives at up "
+                                        r"to [\d.]+ rad/s against the servo's 5.24 rad/s"):
+        solve_gait(model, _wave(model, 0.8, 2.0), rate_hz=100.0, progress=lines.append)
+    assert len([line for line in lines if "pass" in line]) == 3
