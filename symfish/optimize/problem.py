@@ -5,8 +5,8 @@ Transcription: **single shooting** of the free-swimming fish
 from the base rows of eq 3, hydrodynamics, PI heading controller) with ``N =
 steps_per_period · periods`` classical RK4 steps of length ``T/N``, ``T`` the
 swim duration. Few, large steps are enough for 1 Hz gaits;
-:meth:`Solution.check <symfish.optimize.solution.Solution.check>` re-simulates
-the optimum at a 1 ms step to prove it. The RK4 step is one CasADi Function
+:func:`~symfish.optimize.check.check_solution` re-simulates the optimum at a
+1 ms step to prove it. The RK4 step is one CasADi Function
 that calls the swim's right-hand side, so the generated C holds the
 right-hand side and its derivatives once, not four times inlined (≈1.3 MB of
 C, built at -O1 in ≈7 s).
