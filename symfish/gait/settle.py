@@ -76,6 +76,22 @@ def _passes_needed(gaps: list[float], tol: float) -> float:
     return float(np.log(tol / gaps[-1]) / np.log(rate))
 
 
+def _close(q: np.ndarray, step: np.ndarray) -> np.ndarray:
+    """``q`` with its last sample moved (by at most the closing gap) within ``step`` of both neighbours.
+
+    The last sample is already within ``step`` (rad) of the one before; the
+    period closes to the fit's accuracy, so the step to sample 0 may exceed the
+    limit by that much. Projecting onto the intersection of the two ranges
+    keeps the speed limit exact across the boundary, and the angle limits
+    (both neighbours are within them).
+    """
+    out = np.array(q)
+    lo = np.maximum(out[-2], out[0]) - step
+    hi = np.minimum(out[-2], out[0]) + step
+    out[-1] = np.clip(out[-1], lo, np.maximum(lo, hi))
+    return out
+
+
 def settle_period(ik: QPIK, t: np.ndarray, q: np.ndarray, active: np.ndarray,
                   progress: Progress | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The periodic speed-limited fit from a first pass ``q`` (N, n) rad; GaitError if it won't close.
@@ -103,7 +119,7 @@ def settle_period(ik: QPIK, t: np.ndarray, q: np.ndarray, active: np.ndarray,
         if progress is not None:
             progress(f"speed-limited gait, pass {k}: the period closes within {gaps[-1]:.1e} rad")
         if gaps[-1] <= ik.options.tol_rad:
-            return q, active
+            return _close(q, step - 1e-9), active
         if gaps[-1] < best[0]:
             best = (gaps[-1], q[-1].copy())
         elif k - int(np.argmin(gaps)) > STALL_PASSES:

@@ -68,7 +68,8 @@ def test_slowly_closing_speed_limited_gait_settles_with_progress():
     assert 1 <= len(passes) < settle_module.MAX_PASSES, lines
     steps = np.abs(np.diff(np.vstack([gait.q, gait.q[:1]]), axis=0))
     dt = gait.t[1] - gait.t[0]
-    assert (steps <= np.array(planar_chain(model).max_speed_rad_s) * dt + 1e-8).all()
+    assert (steps <= np.array(planar_chain(model).max_speed_rad_s) * dt + 1e-12).all()
+    assert (np.abs(gait.dq) <= np.array(planar_chain(model).max_speed_rad_s) + 1e-9).all()
 
 
 def test_a_gait_that_cannot_close_fails_fast_naming_the_joint(monkeypatch):
@@ -79,3 +80,12 @@ def test_a_gait_that_cannot_close_fails_fast_naming_the_joint(monkeypatch):
                                         r"to [\d.]+ rad/s against the servo's 5.24 rad/s"):
         solve_gait(model, _wave(model, 0.8, 2.0), rate_hz=100.0, progress=lines.append)
     assert len([line for line in lines if "pass" in line]) == 3
+
+
+def test_closing_moves_the_last_sample_into_the_speed_limit():
+    step = np.array([0.01, 0.02])
+    q = np.array([0.0, 0.008, 0.0, -0.008, -0.01 - 3e-9])[:, None] * np.array([1.0, 2.0])  # wrap > step
+    closed = settle_module._close(q, step)
+    wrap = np.abs(np.diff(np.vstack([closed, closed[:1]]), axis=0))
+    assert (wrap <= step + 1e-15).all()
+    assert np.abs(closed - q).max() <= 6e-9 + 1e-15 and (closed[:-1] == q[:-1]).all()
