@@ -77,18 +77,23 @@ def _passes_needed(gaps: list[float], tol: float) -> float:
 
 
 def _close(q: np.ndarray, step: np.ndarray) -> np.ndarray:
-    """``q`` with its last sample moved (by at most the closing gap) within ``step`` of both neighbours.
+    """``q`` (N, n) with the speed limit ``|Δq| ≤ step`` (rad) made exact across the period boundary.
 
-    The last sample is already within ``step`` (rad) of the one before; the
-    period closes to the fit's accuracy, so the step to sample 0 may exceed the
-    limit by that much. Projecting onto the intersection of the two ranges
-    keeps the speed limit exact across the boundary, and the angle limits
-    (both neighbours are within them).
+    The period closes to the fit's accuracy, so the step from the last sample
+    to sample 0 may exceed the limit by that much. Each joint's last sample is
+    clamped into the range sample 0 allows, and, where that breaks the step
+    before it (a joint at full speed across the boundary), the clamp runs
+    backwards until a step has room: every sample moves by at most the
+    closing gap, towards its neighbour, so the angle limits hold too.
     """
     out = np.array(q)
-    lo = np.maximum(out[-2], out[0]) - step
-    hi = np.minimum(out[-2], out[0]) + step
-    out[-1] = np.clip(out[-1], lo, np.maximum(lo, hi))
+    for j in range(out.shape[1]):
+        w, x = step[j], out[:, j]
+        x[-1] = np.clip(x[-1], x[0] - w, x[0] + w)
+        for k in range(len(x) - 2, 0, -1):
+            if abs(x[k + 1] - x[k]) <= w:
+                break
+            x[k] = np.clip(x[k], x[k + 1] - w, x[k + 1] + w)
     return out
 
 

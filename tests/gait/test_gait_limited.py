@@ -82,10 +82,14 @@ def test_a_gait_that_cannot_close_fails_fast_naming_the_joint(monkeypatch):
     assert len([line for line in lines if "pass" in line]) == 3
 
 
-def test_closing_moves_the_last_sample_into_the_speed_limit():
+def test_closing_makes_the_speed_limit_exact_across_the_boundary():
     step = np.array([0.01, 0.02])
-    q = np.array([0.0, 0.008, 0.0, -0.008, -0.01 - 3e-9])[:, None] * np.array([1.0, 2.0])  # wrap > step
+    # joint 0: the wrap step 3e-9 over its limit; joint 1: at full speed across the boundary
+    q = np.column_stack([[0.0, 0.008, 0.0, -0.008, -0.008, -0.008, -0.01 - 3e-9],
+                         [0.02 + 3e-9, 0.03, 0.03, 0.01, -0.01, -0.02, 0.0]])
+    assert (np.abs(np.diff(q, axis=0)) <= step + 1e-15).all()
     closed = settle_module._close(q, step)
     wrap = np.abs(np.diff(np.vstack([closed, closed[:1]]), axis=0))
     assert (wrap <= step + 1e-15).all()
-    assert np.abs(closed - q).max() <= 6e-9 + 1e-15 and (closed[:-1] == q[:-1]).all()
+    assert np.abs(closed - q).max() <= 3e-9 + 1e-15 and (closed[0] == q[0]).all()
+    assert (closed[:4] == q[:4]).all()  # the clamp stops where a step has room
