@@ -43,6 +43,14 @@ so its velocity is ``v_c + s τ̇`` and the link's stations contribute
 whole chain. Coefficients ``ρ, Cm, Cd, Cf`` come from the
 model file's ``[water]`` table (its ``source`` names their origin).
 
+Runtime coefficients: with ``coefficients=True`` the Function takes a third
+input ``c`` = (``added_mass``, ``drag``, ``friction``, ``trailing_edge``) —
+Cm (in the trailing-edge mass), Cd, Cf and a dimensionless scale of the
+trailing-edge force (1 = Lighthill's) — instead of the model file's values,
+so one compiled swim serves every value; :func:`default_coefficients` is the
+model file's vector. (Cm also scales the added mass inside ``D`` and ``C``:
+:mod:`symfish.swim.coefficients` handles that part.)
+
 Assumptions: still water; each link is straight with constant span; no
 interaction between links other than through the chain; no vortex-induced
 lift other than the trailing-edge term; the head's blunt nose has no extra
@@ -62,7 +70,17 @@ from symfish.compile.functions import Dynamics
 from symfish.errors import BadValue, SimulationError
 from symfish.model import FishModel
 
-__all__ = ["HydroOptions", "build_hydro", "build_hydro_terms", "trailing_edge_mass"]
+__all__ = ["HydroOptions", "build_hydro", "build_hydro_terms", "trailing_edge_mass",
+           "COEFFICIENT_NAMES", "default_coefficients"]
+
+#: the runtime hydrodynamic coefficients, in the order of the ``c`` input
+COEFFICIENT_NAMES = ("added_mass", "drag", "friction", "trailing_edge")
+
+
+def default_coefficients(model: FishModel) -> np.ndarray:
+    """The model file's coefficient vector (Cm, Cd, Cf, trailing-edge scale 1)."""
+    w = model.water
+    return np.array([w.added_mass_coefficient, w.drag_coefficient, w.friction_coefficient, 1.0])
 
 
 @dataclass(frozen=True)
@@ -88,7 +106,7 @@ def trailing_edge_mass(model: FishModel) -> float:
 
 
 def _link_loads(model: FishModel, opts: HydroOptions, i: int, vc: ca.SX, dtau: ca.SX,
-                tau: ca.SX) -> tuple[ca.SX, ca.SX]:
+                tau: ca.SX, cd: float | ca.SX, cf: float | ca.SX) -> tuple[ca.SX, ca.SX]:
     """Resultant ``Σ f ds`` (N) and first moment ``Σ s f ds`` (N·m) of link i's resistive load.
 
     A station at ``s`` along the axis moves at ``v = v_c + s τ̇``; the
@@ -107,18 +125,21 @@ def _link_loads(model: FishModel, opts: HydroOptions, i: int, vc: ca.SX, dtau: c
         f = ca.SX.zeros(3)
         if opts.drag:
             speed = ca.sqrt(ca.dot(vn, vn) + eps2)
-            f += -0.5 * rho * water.drag_coefficient * link.span_m * speed * vn
+            f += -0.5 * rho * cd * link.span_m * speed * vn
         if opts.friction:
             perim = math.pi * link.span_m
-            f += -0.5 * rho * water.friction_coefficient * perim * ca.sqrt(u * u + eps2) * u * tau
+            f += -0.5 * rho * cf * perim * ca.sqrt(u * u + eps2) * u * tau
         F += f * ds
         M += f * (s * ds)
     return F, M
 
 
 def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
-           q: ca.SX, dq: ca.SX) -> dict[str, ca.SX]:
-    """Generalised forces of each term (nq each) and the world trailing-edge force."""
+           q: ca.SX, dq: ca.SX, c: ca.SX | None = None) -> dict[str, ca.SX]:
+    """Generalised forces of each term (nq each) and the world trailing-edge force.
+
+    ``c``: runtime coefficients (:data:`COEFFICIENT_NAMES`), None for the model file's.
+    """
     if not 1 <= opts.gauss_points <= 5:
         raise SimulationError("invalid hydrodynamic options",
                               [BadValue("gauss_points", opts.gauss_points, "integer in 1..5")])
@@ -127,13 +148,15 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
     taus = [rot[:, 3 * i] for i in range(n + 1)]  # link axes (frame x), headward
     geometry = ca.vertcat(*[ca.vertcat(centre[:, i], taus[i]) for i in range(n + 1)])
     rates = ca.jtimes(geometry, q, dq)  # (v_c, τ̇) of every link
+    w = model.water
+    cd, cf = (w.drag_coefficient, w.friction_coefficient) if c is None else (c[1], c[2])
     loads = {"Q_drag": [], "Q_friction": []}
     for key, on in (("Q_drag", opts.drag), ("Q_friction", opts.friction)):
         one = HydroOptions(False, key == "Q_drag", key == "Q_friction",
                            opts.gauss_points, opts.eps_m_s)
         for i in range(n + 1):
             vc, dtau = rates[6 * i:6 * i + 3], rates[6 * i + 3:6 * i + 6]
-            F, M = _link_loads(model, one, i, vc, dtau, taus[i]) if on else (ca.SX.zeros(3),) * 2
+            F, M = _link_loads(model, one, i, vc, dtau, taus[i], cd, cf) if on else (ca.SX.zeros(3),) * 2
             loads[key] += [F, M]
     Q_drag = ca.jtimes(geometry, q, ca.vertcat(*loads["Q_drag"]), True)
     Q_fric = ca.jtimes(geometry, q, ca.vertcat(*loads["Q_friction"]), True)
@@ -144,6 +167,8 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
     u = ca.dot(v, tau)
     wn = v - u * tau
     m = trailing_edge_mass(model)
+    if c is not None:  # Cm c[0] instead of the file's, times the trailing-edge scale c[3]
+        m = c[0] * c[3] * 0.25 * math.pi * w.density_kg_m3 * model.links[-1].span_m ** 2
     F_te = -m * u * wn + 0.5 * m * ca.dot(wn, wn) * tau
     if not opts.trailing_edge:
         F_te = ca.SX.zeros(3)
@@ -153,8 +178,8 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
 
 
 def build_hydro(model: FishModel, dyn: Dynamics,
-                options: HydroOptions | None = None) -> ca.Function:
-    """Named ``casadi.Function`` "hydro_forces" ``(q, dq) → Q``.
+                options: HydroOptions | None = None, coefficients: bool = False) -> ca.Function:
+    """Named ``casadi.Function`` "hydro_forces" ``(q, dq) → Q``, or ``(q, dq, c) → Q`` with ``coefficients``.
 
     ``q`` (m, rad), ``dq`` (m/s, rad/s), ``Q`` (N for base translations,
     N·m for rotations and joints): the generalised hydrodynamic force of the
@@ -162,9 +187,12 @@ def build_hydro(model: FishModel, dyn: Dynamics,
     """
     opts = options or HydroOptions()
     q, dq = ca.SX.sym("q", dyn.n_q), ca.SX.sym("dq", dyn.n_q)
-    t = _terms(model, dyn, opts, q, dq)
+    c = ca.SX.sym("c", len(COEFFICIENT_NAMES)) if coefficients else None
+    t = _terms(model, dyn, opts, q, dq, c)
     Q = t["Q_te"] + t["Q_drag"] + t["Q_friction"]
-    return ca.Function("hydro_forces", [q, dq], [Q], ["q", "dq"], ["Q"])
+    if c is None:
+        return ca.Function("hydro_forces", [q, dq], [Q], ["q", "dq"], ["Q"])
+    return ca.Function("hydro_forces", [q, dq, c], [Q], ["q", "dq", "c"], ["Q"])
 
 
 def build_hydro_terms(model: FishModel, dyn: Dynamics,

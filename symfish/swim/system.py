@@ -30,6 +30,7 @@ from symfish.compile.functions import Dynamics
 from symfish.errors import SimulationError
 from symfish.hydro import build_hydro
 from symfish.model import FishModel
+from symfish.swim.coefficients import COEFFICIENT_NAMES, CoefficientLoads, coefficient_loads, default_coefficients
 from symfish.swim.control import (
     N_CONTROL_PARAMS,
     N_CONTROL_STATES,
@@ -122,6 +123,8 @@ class SwimSystem:
     ramp_s: float = 0.0
     body_length_m: float = 1.0
     frequency_index: int | None = None
+    coefficient_names: tuple[str, ...] = ()
+    default_coefficients: tuple[float, ...] = ()
 
     @property
     def n_x(self) -> int:
@@ -133,13 +136,22 @@ class SwimSystem:
         """Parameter vector size (wave + controller)."""
         return self.functions["rhs"].size1_in(1)
 
-    def params(self, wave_params: np.ndarray | list[float]) -> np.ndarray:
-        """The full parameter vector: wave parameters then the controller's."""
+    def params(self, wave_params: np.ndarray | list[float],
+               coefficients: np.ndarray | list[float] | None = None) -> np.ndarray:
+        """The full parameter vector: wave parameters, the controller's, then the hydrodynamic coefficients.
+
+        ``coefficients`` (:attr:`coefficient_names` order) default to the model file's;
+        only a system built with ``coefficients=True`` has them.
+        """
         wp = np.asarray(wave_params, dtype=float).ravel()
         if wp.size != self.n_wave_params:
             raise SimulationError(f"expected {self.n_wave_params} wave parameters, got {wp.size}")
         extra = self.controller.params() if self.controller else []
-        return np.concatenate([wp, np.asarray(extra, dtype=float)])
+        coef = self.default_coefficients if coefficients is None else np.asarray(coefficients, dtype=float).ravel()
+        if len(coef) != len(self.coefficient_names):
+            raise SimulationError(f"expected {len(self.coefficient_names)} coefficients "
+                                  f"{self.coefficient_names}, got {len(coef)}")
+        return np.concatenate([wp, np.asarray(extra, dtype=float), np.asarray(coef, dtype=float)])
 
 
 def ldl_factor(A: ca.SX) -> tuple[list[list], list]:
@@ -185,30 +197,36 @@ def fish_com(model: FishModel, com: ca.SX) -> ca.SX:
 def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: str = "prescribed",
                hydro: ca.Function | None = None, servo: ServoModel | None = None,
                controller: HeadingController | None = None, family: str = "",
-               ramp_s: float = 0.0, frequency_index: int | None = None) -> SwimSystem:
+               ramp_s: float = 0.0, frequency_index: int | None = None,
+               coefficients: bool = False) -> SwimSystem:
     """Assemble the swimmer's ODE from compiled dynamics, hydrodynamics and a joint motion.
 
     ``motion`` is any Function ``(t, p_wave) → (q_j, dq_j, ddq_j)`` (e.g.
     :func:`symfish.swim.motion.wave_joint_motion`); ``hydro`` defaults to
     :func:`symfish.hydro.build_hydro`; ``servo`` (torque mode) to the model's.
+    With ``coefficients`` the hydrodynamic coefficients are the last entries of
+    ``p`` (:mod:`symfish.swim.coefficients`; ``hydro`` then takes ``(q, dq, c)``).
     """
     if mode not in MODES:
         raise SimulationError(f"unknown swim mode {mode!r}; choose one of {MODES}")
-    hydro = hydro if hydro is not None else build_hydro(model, dyn)
+    hydro = hydro if hydro is not None else build_hydro(model, dyn, coefficients=coefficients)
+    loads = coefficient_loads(model, dyn, hydro) if coefficients else None
+    nco = len(COEFFICIENT_NAMES) if coefficients else 0
     servo = servo or ServoModel.from_model(model)
     nq, nb = dyn.n_q, dyn.n_base
     nw = motion.size1_in(1)
     nc = N_CONTROL_STATES if controller else 0
     npc = N_CONTROL_PARAMS if controller else 0
     nqs = nb if mode == "prescribed" else nq
-    x, p = ca.SX.sym("x", 1 + 2 * nqs + nc), ca.SX.sym("p", nw + npc)
+    x, p = ca.SX.sym("x", 1 + 2 * nqs + nc), ca.SX.sym("p", nw + npc + nco)
+    coef = p[nw + npc:]
     t, qs, dqs, c = x[0], x[1:1 + nqs], x[1 + nqs:1 + 2 * nqs], x[1 + 2 * nqs:]
     qw, dqw, ddqw = motion(t, p[:nw])
     if controller:
         q_guess = ca.vertcat(qs[:nb], qw) if mode == "prescribed" else qs
         com_xy = fish_com(model, dyn.link_poses(q_guess)[2])
         yaw = qs[nb - 1] if nb == 3 else qs[3]
-        cdot, d0, d1, d2 = controller_rhs(controller, c, com_xy, yaw, p[nw:])
+        cdot, d0, d1, d2 = controller_rhs(controller, c, com_xy, yaw, p[nw:nw + npc])
         qw, dqw, ddqw = qw - d0, dqw - d1, ddqw - d2
     else:
         cdot, d0 = ca.SX(0, 1), ca.SX(0)
@@ -216,7 +234,7 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
         q, dq = ca.vertcat(qs, qw), ca.vertcat(dqs, dqw)
     else:
         q, dq = qs, dqs
-    D, bias, Q = dyn.mass_matrix(q), dyn.bias(q, dq), hydro(q, dq)
+    D, bias, Q = loads(q, dq, coef) if loads else (dyn.mass_matrix(q), dyn.bias(q, dq), hydro(q, dq))
     if mode == "prescribed":
         ddqb = spd_solve(D[:nb, :nb], Q[:nb] - D[:nb, nb:] @ ddqw - bias[:nb])
         tau = D[nb:, :nb] @ ddqb + D[nb:, nb:] @ ddqw + bias[nb:] - Q[nb:]
@@ -237,8 +255,8 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
         start += v.numel()
     y = ca.vertcat(*parts.values())
     pose, u = ca.SX.sym("pose", nb), ca.SX.sym("u")
-    x0 = _initial(model, dyn, motion, mode, controller, pose, p, nw, 0, 0)
-    xt = _initial(model, dyn, motion, mode, controller, pose, p, nw, t, u)
+    x0 = _initial(model, dyn, motion, mode, controller, pose, p, nw, 0, 0, loads)
+    xt = _initial(model, dyn, motion, mode, controller, pose, p, nw, t, u, loads)
     fns = {"rhs": ca.Function("swim_rhs", [x, p], [xdot], ["x", "p"], ["xdot"]),
            "output": ca.Function("swim_output", [x, p], [y], ["x", "p"], ["y"]),
            "initial": ca.Function("swim_initial", [pose, p], [x0], ["pose", "p"], ["x0"]),
@@ -246,19 +264,21 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
            "power": ca.Function("swim_power", [x, p], [parts["servo_power"]], ["x", "p"], ["P"])}
     return SwimSystem(model.name, mode, nq, nb, nw, controller, slices, fns, family=family,
                       ramp_s=ramp_s, body_length_m=model.body_length_m,
-                      frequency_index=frequency_index)
+                      frequency_index=frequency_index,
+                      coefficient_names=COEFFICIENT_NAMES if coefficients else (),
+                      default_coefficients=tuple(default_coefficients(model)) if coefficients else ())
 
 
 def _initial(model: FishModel, dyn: Dynamics, motion: ca.Function, mode: str,
              controller: HeadingController | None, pose: ca.SX, p: ca.SX, nw: int,
-             t: ca.SX | float, u: ca.SX | float) -> ca.SX:
+             t: ca.SX | float, u: ca.SX | float, loads: CoefficientLoads | None = None) -> ca.SX:
     """A state at time ``t``: joints on the gait, base at ``pose`` with zero generalised base
     momentum plus a forward speed ``u`` (m/s) along the heading (``t = u = 0``: released at rest).
     """
     nb = dyn.n_base
     qj, dqj, _ = motion(t, p[:nw])
     q = ca.vertcat(pose, qj)
-    D = dyn.mass_matrix(q)
+    D = loads.mass_matrix(q, p[p.numel() - len(COEFFICIENT_NAMES):]) if loads else dyn.mass_matrix(q)
     dqb = -ca.solve(D[:nb, :nb], D[:nb, nb:] @ dqj)
     yaw = pose[nb - 1] if nb == 3 else pose[3]
     dqb[0] += u * ca.cos(yaw)

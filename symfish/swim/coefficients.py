@@ -1,0 +1,66 @@
+"""Hydrodynamic coefficients as runtime inputs of a swim: ``D``, ``bias`` and ``Q`` of ``c``.
+
+``c = (added_mass, drag, friction, trailing_edge)``
+(:data:`symfish.hydro.COEFFICIENT_NAMES`). Drag, friction and the
+trailing-edge term are inputs of :func:`symfish.hydro.build_hydro`. The added
+mass also lives in the derived dynamics, where it enters linearly (each
+link's ``m_a ∝ Cm``), so with the model file's value ``Cm0``::
+
+    D(q; Cm)       = D(q) + (Cm − Cm0) · (D₁(q) − D₀(q))
+    bias(q, q̇; Cm) = bias(q, q̇) + (Cm − Cm0) · (bias₁ − bias₀)
+
+``D``/``bias`` the model's own compiled dynamics, ``D₁``/``D₀`` those of the
+model with ``Cm = 1`` and ``Cm = 0`` (buoyancy cancels in the difference). At
+the file's value the correction is exactly zero, so the default vector gives
+the model's own dynamics bit for bit; :func:`default_coefficients` is it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import casadi as ca
+
+from symfish.compile import Dynamics
+from symfish.compile.build import build_dynamics
+from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
+from symfish.model import FishModel
+
+__all__ = ["COEFFICIENT_NAMES", "default_coefficients", "CoefficientLoads", "coefficient_loads"]
+
+
+@dataclasses.dataclass(frozen=True)
+class CoefficientLoads:
+    """``D``, ``bias`` and hydrodynamic ``Q`` of a model as functions of the runtime coefficients."""
+
+    dyn: Dynamics
+    unit: Dynamics
+    zero: Dynamics
+    hydro: ca.Function
+    cm0: float
+
+    def __call__(self, q: ca.SX, dq: ca.SX, c: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
+        """(D, bias, Q) at (q, q̇) for coefficients c (module docstring)."""
+        k = c[0] - self.cm0
+        D = self.dyn.mass_matrix(q) + k * (self.unit.mass_matrix(q) - self.zero.mass_matrix(q))
+        bias = self.dyn.bias(q, dq) + k * (self.unit.bias(q, dq) - self.zero.bias(q, dq))
+        return D, bias, self.hydro(q, dq, c)
+
+    def mass_matrix(self, q: ca.SX, c: ca.SX) -> ca.SX:
+        """D(q; Cm) alone."""
+        k = c[0] - self.cm0
+        return self.dyn.mass_matrix(q) + k * (self.unit.mass_matrix(q) - self.zero.mass_matrix(q))
+
+
+def _with_cm(model: FishModel, cm: float) -> FishModel:
+    water = dataclasses.replace(model.water, added_mass_coefficient=cm)
+    return dataclasses.replace(model, water=water, sha256=f"{model.sha256}:Cm={cm}")
+
+
+def coefficient_loads(model: FishModel, dyn: Dynamics, hydro: ca.Function | None = None) -> CoefficientLoads:
+    """The coefficient-dependent loads of ``model`` (``hydro`` must take ``(q, dq, c)``)."""
+    from symfish.hydro import build_hydro
+
+    hydro = hydro if hydro is not None else build_hydro(model, dyn, coefficients=True)
+    return CoefficientLoads(dyn, build_dynamics(_with_cm(model, 1.0)), build_dynamics(_with_cm(model, 0.0)),
+                            hydro, model.water.added_mass_coefficient)
