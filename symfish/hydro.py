@@ -78,9 +78,9 @@ COEFFICIENT_NAMES = ("added_mass", "drag", "friction", "trailing_edge")
 
 
 def default_coefficients(model: FishModel) -> np.ndarray:
-    """The model file's coefficient vector (Cm, Cd, Cf, trailing-edge scale 1)."""
+    """The model file's coefficient vector (Cm, Cd, Cf, trailing-edge scale; the scale defaults to 1)."""
     w = model.water
-    return np.array([w.added_mass_coefficient, w.drag_coefficient, w.friction_coefficient, 1.0])
+    return np.array([w.added_mass_coefficient, w.drag_coefficient, w.friction_coefficient, w.trailing_edge_scale])
 
 
 @dataclass(frozen=True)
@@ -100,9 +100,11 @@ class HydroOptions:
 
 
 def trailing_edge_mass(model: FishModel) -> float:
-    """Added mass per unit length at the caudal fin, ``Cm · ¼ π ρ s_tail²`` (kg/m)."""
+    """Added mass per unit length at the caudal fin, ``Cm · ¼ π ρ s_tail²`` (kg/m), times the file's
+    ``trailing_edge_scale`` (default 1) — the mass the trailing-edge force uses."""
     w = model.water
-    return w.added_mass_coefficient * 0.25 * math.pi * w.density_kg_m3 * model.links[-1].span_m ** 2
+    m = w.added_mass_coefficient * 0.25 * math.pi * w.density_kg_m3 * model.links[-1].span_m ** 2
+    return m if w.trailing_edge_scale == 1.0 else m * w.trailing_edge_scale
 
 
 def _link_loads(model: FishModel, opts: HydroOptions, i: int, vc: ca.SX, dtau: ca.SX,

@@ -42,6 +42,7 @@ class Water:
     drag_coefficient: float
     friction_coefficient: float
     source: str
+    trailing_edge_scale: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -163,7 +164,9 @@ def load_model(source: str | Path) -> FishModel:
 def parse_model(data: dict, file: str | None = None, sha256: str = "") -> FishModel:
     """Validate a parsed model table; raise one ModelError listing every problem."""
     r = Reader(file)
-    r.unknown_keys(data, {"model", "water", "servos", "links", "joints"}, "")
+    r.unknown_keys(data, {"model", "water", "servos", "links", "joints", "provenance"}, "")
+    if not isinstance(data.get("provenance", {}), dict):  # written by `symfish identify`, kept as is
+        r.fail("provenance", data.get("provenance"), "must be a table")
     head = r.table(data, "model", "")
     r.unknown_keys(head, {"name", "description", "base"}, "model")
     name = r.string(head, "name", "model")
@@ -184,7 +187,7 @@ def parse_model(data: dict, file: str | None = None, sha256: str = "") -> FishMo
 
 def _water(r: Reader, t: dict) -> Water:
     keys = {"density_kg_m3", "gravity_m_s2", "added_mass_coefficient", "drag_coefficient",
-            "friction_coefficient", "source"}
+            "friction_coefficient", "source", "trailing_edge_scale"}
     r.unknown_keys(t, keys, "water")
     return Water(
         density_kg_m3=r.number(t, "density_kg_m3", "water", lo=0.0, hi=2000.0),
@@ -193,6 +196,7 @@ def _water(r: Reader, t: dict) -> Water:
         drag_coefficient=r.number(t, "drag_coefficient", "water", lo=0.0, hi=10.0),
         friction_coefficient=r.number(t, "friction_coefficient", "water", lo=0.0, hi=1.0),
         source=r.string(t, "source", "water", default="unspecified"),
+        trailing_edge_scale=r.number(t, "trailing_edge_scale", "water", lo=0.0, hi=10.0, default=1.0),
     )
 
 

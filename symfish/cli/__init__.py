@@ -34,6 +34,8 @@ VERBS = {
     "animate": "animate",
     "export-model": "export_model",
     "import-model": "import_model",
+    "identify": "identify",
+    "predict": "predict",
 }
 
 

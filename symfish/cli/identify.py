@@ -1,0 +1,106 @@
+"""``symfish identify`` and ``symfish predict``: calibrate a model on marker recordings, predict speeds.
+
+The jobs are :func:`symfish.identify.run.run_identify` and :func:`~symfish.identify.run.run_predict`;
+this module parses arguments and prints.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from rich.console import Console
+from rich.table import Table
+
+from symfish.cli.args import positive_float
+from symfish.errors import MarkerError
+from symfish.hydro import COEFFICIENT_NAMES
+from symfish.identify.run import run_identify, run_predict, write_predictions
+from symfish.markers import parse_pair, parse_scale
+
+__all__ = ["add_parser", "add_predict_parser", "run", "run_predict_cli", "add_recording_arguments"]
+
+
+def _arg(parse):  # MarkerError → an argparse message
+    def convert(text: str):
+        try:
+            return parse(text)
+        except MarkerError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+    return convert
+
+
+def add_recording_arguments(p: argparse.ArgumentParser) -> None:
+    """MODEL, --markers (repeatable), --fps, --scale, --head, --repair."""
+    p.add_argument("model", help="model file or bundled name (e.g. srl_tendon_fish)")
+    p.add_argument("--markers", action="append", required=True, metavar="CSV",
+                   help="tracker CSV (frames × x0,y0,x1,y1,…); repeat for several recordings")
+    p.add_argument("--fps", type=positive_float, required=True, help="frame rate (frames/s)")
+    p.add_argument("--scale", type=_arg(parse_scale), default=None, metavar="I,J=METRES",
+                   help="markers I and J are METRES apart (files in pixels); omit for files in metres")
+    p.add_argument("--head", type=_arg(parse_pair), default=(0, 1), metavar="FRONT,REAR",
+                   help="the head's front (nose) and rear markers (default 0,1)")
+    p.add_argument("--repair", action="store_true",
+                   help="interpolate lost or jumping markers (counts reported) instead of refusing the file")
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    p = sub.add_parser("identify", help="fit the hydrodynamic coefficients to marker recordings",
+                       description="Least squares of the simulated vs measured head track (exact CasADi "
+                                   "Jacobians); writes DIR/<model>-calibrated.toml, identify.json, identify.png.")
+    add_recording_arguments(p)
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--fit", default=",".join(COEFFICIENT_NAMES), metavar="NAMES",
+                   help=f"comma-separated coefficients to fit (default all: {','.join(COEFFICIENT_NAMES)})")
+    return p
+
+
+def add_predict_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    p = sub.add_parser("predict", help="swim a model with measured kinematics; measured vs predicted speed",
+                       description="Replays each recording's body motion on MODEL and compares the cruising "
+                                   "speed (head-marker midpoint along the head axis) with the measured one.")
+    add_recording_arguments(p)
+    p.add_argument("--json", default=None, metavar="FILE", help="write the table as JSON")
+    p.add_argument("--plot", default=None, metavar="PNG", help="speed vs tail-beat frequency plot")
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    console = Console(soft_wrap=True)
+    fit = tuple(n.strip() for n in args.fit.split(",") if n.strip())
+    rep = run_identify(args.model, args.markers, args.fps, args.scale, args.head, args.out, fit,
+                       args.repair, progress=console.print)
+    f = rep.fit
+    table = Table(title=f"{rep.model.name}: identified coefficients")
+    for col in ("coefficient", "start", "fitted", "std. error"):
+        table.add_column(col, justify="right")
+    for i, name in enumerate(f.names):
+        table.add_row(name, f"{f.start[list(COEFFICIENT_NAMES).index(name)]:.4g}", f"{f.values[i]:.4g}",
+                      f"{f.std_errors[i]:.2g}")
+    console.print(table)
+    for file, rms in f.residual_rms_m.items():
+        console.print(f"residual {Path(file).name}: {1000 * rms:.2f} mm RMS")
+    console.print(f"{f.rollouts} rollouts, {f.jacobians} Jacobian evaluations, fit {f.seconds:.1f} s "
+                  f"(+ {rep.build_seconds:.1f} s building the replay)")
+    for w in f.warnings:
+        console.print(f"[yellow]warning:[/] {w}")
+    console.print(f"wrote {rep.calibrated}, {rep.json}, {rep.plot}")
+    return 0
+
+
+def run_predict_cli(args: argparse.Namespace) -> int:
+    console = Console(soft_wrap=True)
+    preds = run_predict(args.model, args.markers, args.fps, args.scale, args.head, args.plot, args.repair,
+                        progress=console.print)
+    table = Table(title="measured vs predicted cruising speed")
+    for col in ("recording", "tail beat (Hz)", "measured (m/s)", "predicted (m/s)", "error (%)"):
+        table.add_column(col, justify="right")
+    for p in preds:
+        table.add_row(Path(p.file).name, f"{p.tail_beat_hz:.3f}", f"{p.measured_speed_m_s:.4f}",
+                      f"{p.predicted_speed_m_s:.4f}", f"{p.error_pct:+.1f}")
+    console.print(table)
+    if args.json:
+        console.print(f"wrote {write_predictions(preds, args.json)}")
+    if args.plot:
+        console.print(f"wrote {args.plot}")
+    return 0

@@ -1,0 +1,1 @@
+"""Identify a model's hydrodynamic coefficients from marker recordings; predict speeds."""

@@ -1,0 +1,103 @@
+"""Write the calibrated model file: the input model's text with fitted [water] values and provenance.
+
+The input file is edited line by line (comments and layout kept): in its
+``[water]`` table the fitted coefficients replace the old values (a missing
+key is added), ``source`` says where they come from, and a ``[provenance]``
+table records the recordings (file name and SHA-256), the date, the
+residuals and the standard errors. The text is checked with
+:func:`symfish.model.parse_model` before it is written (atomically); the input
+model is never overwritten.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import hashlib
+import re
+import tomllib
+from pathlib import Path
+
+from symfish.atomic import atomic_write_text
+from symfish.errors import IdentifyError, Problem
+from symfish.identify.fit import Fit
+from symfish.model import FishModel, parse_model
+
+__all__ = ["WATER_KEYS", "calibrated_text", "write_calibrated"]
+
+#: coefficient name → [water] key
+WATER_KEYS = {"added_mass": "added_mass_coefficient", "drag": "drag_coefficient",
+              "friction": "friction_coefficient", "trailing_edge": "trailing_edge_scale"}
+
+
+def _toml_value(v: object) -> str:
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(type(v))
+
+
+def _set_in_table(lines: list[str], table: str, values: dict[str, object]) -> list[str]:
+    """Replace or add ``key = value`` lines inside ``[table]``."""
+    start = next((i for i, line in enumerate(lines) if line.strip() == f"[{table}]"), None)
+    if start is None:
+        raise IdentifyError(f"the model file has no [{table}] table line to edit")
+    end = next((i for i in range(start + 1, len(lines)) if lines[i].lstrip().startswith("[")), len(lines))
+    todo = dict(values)
+    for i in range(start + 1, end):
+        m = re.match(r"\s*([A-Za-z0-9_]+)\s*=", lines[i])
+        if m and m.group(1) in todo:
+            lines[i] = f"{m.group(1)} = {_toml_value(todo.pop(m.group(1)))}"
+    insert = [f"{k} = {_toml_value(v)}" for k, v in todo.items()]
+    while end > start + 1 and not lines[end - 1].strip():
+        end -= 1
+    return lines[:end] + insert + lines[end:]
+
+
+def calibrated_text(model: FishModel, fit: Fit, files: dict[str, str], when: str | None = None) -> str:
+    """The calibrated model file's text (``files``: recording path → SHA-256)."""
+    if not model.path:
+        raise IdentifyError("the model has no source file to calibrate")
+    raw = Path(model.path).read_text(encoding="utf-8")
+    lines = raw.splitlines()
+    values: dict[str, object] = {WATER_KEYS[n]: float(v) for n, v in zip(fit.names, fit.values, strict=True)}
+    values["source"] = f"symfish identify on {', '.join(Path(f).name for f in files)}"
+    lines = _set_in_table(lines, "water", values)
+    when = when or _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
+    prov = ["", "# Written by `symfish identify` (the values above in [water] are fitted; see identify.json).",
+            "[provenance]",
+            f"calibrated_from = {_toml_value(Path(model.path).name)}",
+            f"calibrated_from_sha256 = {_toml_value(model.sha256)}",
+            f"date = {_toml_value(when)}",
+            f"recordings = {_toml_value([Path(f).name for f in files])}",
+            f"recordings_sha256 = {_toml_value(list(files.values()))}",
+            f"fitted = {_toml_value(list(fit.names))}",
+            f"values = {_toml_value([float(v) for v in fit.values])}",
+            f"std_errors = {_toml_value([float(v) for v in fit.std_errors])}",
+            f"residual_rms_m = {_toml_value([float(v) for v in fit.residual_rms_m.values()])}",
+            f"warnings = {_toml_value(list(fit.warnings))}"]
+    if any(line.strip() == "[provenance]" for line in lines):
+        cut = next(i for i, line in enumerate(lines) if line.strip() == "[provenance]")
+        lines = lines[:cut]
+    text = "\n".join(lines + prov) + "\n"
+    try:
+        parse_model(tomllib.loads(text), "<calibrated>", hashlib.sha256(text.encode()).hexdigest())
+    except tomllib.TOMLDecodeError as exc:  # pragma: no cover - the writer's own bug
+        raise IdentifyError("the calibrated model text is not valid TOML",
+                            [Problem("toml", str(exc), "valid")]) from None
+    return text
+
+
+def write_calibrated(model: FishModel, fit: Fit, files: dict[str, str], out_dir: str | Path) -> Path:
+    """Write ``out_dir/<model>-calibrated.toml``; refuse to overwrite the input model."""
+    target = Path(out_dir) / f"{model.name}-calibrated.toml"
+    if model.path and target.resolve() == Path(model.path).resolve():
+        raise IdentifyError("refusing to overwrite the input model",
+                            [Problem("out", str(out_dir), "a folder other than the model file's, or another name")])
+    return atomic_write_text(target, calibrated_text(model, fit, files))

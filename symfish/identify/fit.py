@@ -1,0 +1,190 @@
+"""Least-squares identification of the hydrodynamic coefficients from recordings, and predictions.
+
+:func:`identify` minimises ``½ Σ_recordings |r(c)|²`` (:mod:`symfish.identify.track`)
+over the coefficients named in ``fit`` (the others stay at the model's
+values) with SciPy's bounded trust-region least squares (``trf``, a
+Levenberg–Marquardt-type Gauss–Newton method) and the exact Jacobian of the
+replayed swim. Uncertainty from the Jacobian at the optimum: ``cov = σ² (JᵀJ)⁻¹``,
+``σ² = |r|² / (m − p)``; the standard errors treat the frame residuals as
+independent, which they are not (they are smooth in time), so they are a
+lower bound. Rank deficiency: when the column-scaled Jacobian's condition
+number exceeds ``1e6`` or two coefficients correlate beyond ±0.98, a warning
+names the pair (e.g. drag and friction indistinguishable on the data).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from symfish.errors import IdentifyError, Problem
+from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
+from symfish.identify.replay import N_START, Replay, ReplayCase
+from symfish.identify.track import predicted_speed, run_case
+from symfish.markers.summary import track_speed
+
+__all__ = ["BOUNDS", "Fit", "Prediction", "identify", "predict", "fit_statistics"]
+
+#: physical bounds of each coefficient (lower, upper)
+BOUNDS = {"added_mass": (0.05, 3.0), "drag": (0.0, 10.0), "friction": (0.0, 1.0), "trailing_edge": (0.0, 3.0)}
+CONDITION_LIMIT = 1e6
+CORRELATION_LIMIT = 0.98
+
+
+@dataclass(frozen=True)
+class Fit:
+    """An identification: fitted values, standard errors, correlation, residual per recording (RMS, m)."""
+
+    names: tuple[str, ...]
+    values: np.ndarray
+    std_errors: np.ndarray
+    correlation: np.ndarray
+    coefficients: np.ndarray
+    start: np.ndarray
+    residual_rms_m: dict[str, float]
+    condition: float
+    warnings: tuple[str, ...]
+    rollouts: int
+    jacobians: int
+    seconds: float
+    status: str
+    history: list[float] = field(default_factory=list)
+    start_velocities: list[np.ndarray] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """Measured and predicted cruising speed of one recording (m/s), error in %."""
+
+    file: str
+    tail_beat_hz: float
+    measured_speed_m_s: float
+    predicted_speed_m_s: float
+
+    @property
+    def error_pct(self) -> float:
+        """(predicted − measured) / measured × 100."""
+        return 100.0 * (self.predicted_speed_m_s - self.measured_speed_m_s) / self.measured_speed_m_s
+
+    def as_dict(self) -> dict:
+        """The JSON row of ``symfish predict``."""
+        return {"file": self.file, "tail_beat_hz": self.tail_beat_hz,
+                "measured_speed_m_s": self.measured_speed_m_s,
+                "predicted_speed_m_s": self.predicted_speed_m_s, "error_pct": self.error_pct}
+
+
+def _check_names(fit: Sequence[str]) -> list[int]:
+    bad = [n for n in fit if n not in COEFFICIENT_NAMES]
+    if bad or not fit or len(set(fit)) != len(fit):
+        raise IdentifyError("invalid coefficients to fit",
+                            [Problem("fit", list(fit), f"distinct names among {COEFFICIENT_NAMES}")])
+    return [COEFFICIENT_NAMES.index(n) for n in fit]
+
+
+def fit_statistics(J: np.ndarray, r: np.ndarray, names: Sequence[str]) -> tuple[np.ndarray, np.ndarray,
+                                                                                float, list[str]]:
+    """Standard errors, correlation matrix, scaled condition number and rank warnings from J and r."""
+    m, p = J.shape
+    scale = np.linalg.norm(J, axis=0)
+    scale[scale == 0] = 1.0
+    sv = np.linalg.svd(J / scale, compute_uv=False)
+    cond = float(sv[0] / sv[-1]) if sv[-1] > 0 else math.inf
+    sigma2 = float(r @ r) / max(1, m - p)
+    cov = sigma2 * np.linalg.pinv(J.T @ J)
+    se = np.sqrt(np.clip(np.diag(cov), 0, None))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = cov / np.outer(se, se)
+    corr = np.where(np.isfinite(corr), corr, 0.0)
+    warnings = []
+    if cond > CONDITION_LIMIT:
+        warnings.append(f"rank-deficient fit: scaled condition number {cond:.3g} > {CONDITION_LIMIT:.0e}")
+    for i in range(p):
+        for j in range(i + 1, p):
+            if abs(corr[i, j]) > CORRELATION_LIMIT:
+                warnings.append(f"{names[i]} and {names[j]} are indistinguishable on these data "
+                                f"(correlation {corr[i, j]:+.3f})")
+    return se, corr, cond, warnings
+
+
+def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = COEFFICIENT_NAMES,
+             start: np.ndarray | None = None, progress: Callable[[int, float], None] | None = None,
+             max_evaluations: int = 40) -> Fit:
+    """Fit the coefficients ``fit`` on ``cases`` (module docstring); start from the model's values.
+
+    Each recording's start velocity (Ẋ, Ẏ, ψ̇) is fitted with them as a nuisance
+    parameter (3 per recording; the standard errors are the coefficients'
+    marginal ones, nuisance included).
+    """
+    idx = _check_names(fit)
+    if not cases:
+        raise IdentifyError("identify needs at least one recording")
+    c0 = default_coefficients(replay.model) if start is None else np.asarray(start, dtype=float)
+    k, nc = len(idx), replay.n_coefficients
+    lo = np.concatenate([[BOUNDS[n][0] for n in fit], np.full(N_START * len(cases), -5.0)])
+    hi = np.concatenate([[BOUNDS[n][1] for n in fit], np.full(N_START * len(cases), 5.0)])
+    counts, cache, history = {"rollouts": 0, "jacobians": 0}, {}, []
+
+    def full(theta: np.ndarray) -> np.ndarray:
+        c = c0.copy()
+        c[idx] = theta[:k]
+        return c
+
+    def evaluate(theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        key = theta.tobytes()
+        if key not in cache:
+            runs = [run_case(replay, case, full(theta), v0=theta[k + N_START * i:k + N_START * (i + 1)])
+                    for i, case in enumerate(cases)]
+            counts["rollouts"] += len(runs)
+            blocks = []
+            for i, run in enumerate(runs):
+                B = np.zeros((run.r.size, theta.size))
+                B[:, :k] = run.J[:, idx]
+                B[:, k + N_START * i:k + N_START * (i + 1)] = run.J[:, nc:]
+                blocks.append(B)
+            cache.clear()
+            cache[key] = (np.concatenate([run.r for run in runs]), np.concatenate(blocks), runs)
+            history.append(float(cache[key][0] @ cache[key][0]))
+            if progress:
+                progress(len(history), history[-1])
+        return cache[key][0], cache[key][1]
+
+    def jac(theta: np.ndarray) -> np.ndarray:
+        counts["jacobians"] += 1
+        return evaluate(theta)[1]
+
+    t0 = time.perf_counter()
+    theta0 = np.concatenate([np.clip(c0[idx], lo[:k] + 1e-9, hi[:k] - 1e-9)] + [c.x0[4:7] for c in cases])
+    sol = least_squares(lambda th: evaluate(th)[0], theta0, jac=jac, bounds=(lo, hi), method="trf",
+                        x_scale="jac", max_nfev=max_evaluations, xtol=1e-8, ftol=1e-10)
+    r, J = evaluate(sol.x)
+    runs = cache[sol.x.tobytes()][2]
+    names = list(fit) + [f"{v}[{i}]" for i in range(len(cases)) for v in ("vx0", "vy0", "wz0")]
+    se, corr, cond, warnings = fit_statistics(J, r, names)
+    warnings = [w for w in warnings if not ("[" in w.split(" and ")[0] and "[" in w.split(" and ")[-1])]
+    rms = {case.recording.file: float(np.sqrt(np.mean(run.r[: case.recording.n_frames] ** 2)))
+           for case, run in zip(cases, runs, strict=True)}
+    at_bound = [n for n, v, a, b in zip(fit, sol.x[:k], lo[:k], hi[:k], strict=True)
+                if min(v - a, b - v) < 1e-6 * (b - a)]
+    if at_bound:
+        warnings.append("at a physical bound (the data push beyond it): " + ", ".join(at_bound))
+    return Fit(tuple(fit), sol.x[:k].copy(), se[:k], corr[:k, :k], full(sol.x), c0, rms, cond, tuple(warnings),
+               counts["rollouts"], counts["jacobians"], time.perf_counter() - t0, sol.message, history,
+               start_velocities=[sol.x[k + N_START * i:k + N_START * (i + 1)].copy() for i in range(len(cases))])
+
+
+def predict(replay: Replay, cases: Sequence[ReplayCase], coefficients: np.ndarray) -> list[Prediction]:
+    """Swim each recording's measured kinematics with ``coefficients``; measured vs predicted speed.
+
+    Each swim starts from the recording's measured initial state (no fitting on it).
+    """
+    out = []
+    for case in cases:
+        run = run_case(replay, case, np.asarray(coefficients, dtype=float), with_jacobian=False)
+        out.append(Prediction(case.recording.file, case.gait.f_hz, track_speed(case.track),
+                              predicted_speed(replay, case, run.poses)))
+    return out

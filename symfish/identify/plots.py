@@ -1,0 +1,74 @@
+"""Figures of an identification and a prediction: simulated vs measured head, lateral motion, speeds."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from symfish.identify.fit import Prediction
+from symfish.identify.replay import Replay, ReplayCase
+from symfish.identify.track import measured_along, simulated_track
+from symfish.markers.midline import chain_polyline
+from symfish.plots import plt, save
+
+__all__ = ["plot_fit", "plot_speeds"]
+
+
+def _name(case: ReplayCase) -> str:
+    return Path(case.recording.file).stem
+
+
+def plot_fit(replay: Replay, cases: Sequence[ReplayCase], poses: Sequence[np.ndarray],
+             path: str | Path, title: str) -> Path:
+    """Three rows per recording: head position vs time, trajectory overlay, lateral tail-tip motion."""
+    from symfish.gait.chain import planar_chain
+
+    chain = planar_chain(replay.model)
+    fig, axes = plt.subplots(3, len(cases), figsize=(4.2 * len(cases), 9), squeeze=False)
+    for j, (case, P) in enumerate(zip(cases, poses, strict=True)):
+        sim = simulated_track(replay, case, P)
+        t = case.recording.t
+        ax = axes[0, j]
+        ax.plot(t, measured_along(case.track), "k-", label="measured")
+        ax.plot(t, measured_along(sim), "C1--", label="simulated")
+        ax.set(title=_name(case), xlabel="t (s)", ylabel="head distance along its axis (m)")
+        ax.legend(fontsize=7)
+        ax = axes[1, j]
+        ax.plot(*case.track.xy.T, "k-", lw=1, label="measured head")
+        ax.plot(*sim.xy.T, "C1--", lw=1, label="simulated head")
+        ax.set(xlabel="x (m)", ylabel="y (m)", aspect="equal")
+        ax.legend(fontsize=7)
+        ax = axes[2, j]
+        tip = chain_polyline(chain, case.gait.angles(t))[:, -1, 1]
+        rec = case.recording
+        e, n0 = case.track.axis, rec.xy[:, rec.head[0]]
+        rel = rec.xy[:, -1] - n0
+        lateral = -(rel[:, 0] * -e[:, 1] + rel[:, 1] * e[:, 0])
+        ax.plot(t, 1000 * (lateral - lateral.mean()), "k.", ms=2, label="fin marker (head frame)")
+        ax.plot(t, 1000 * tip, "C1-", lw=1, label="replayed chain tip")
+        ax.set(xlabel="t (s)", ylabel="lateral (mm)")
+        ax.legend(fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    return save(fig, path)
+
+
+def plot_speeds(predictions: Sequence[Prediction], path: str | Path, title: str,
+                peer: Sequence[float] | None = None, fitted_on: Sequence[str] = ()) -> Path:
+    """Cruising speed vs tail-beat frequency: measured points, predictions (and the EBT peer)."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    f = np.array([p.tail_beat_hz for p in predictions])
+    ax.plot(f, [p.measured_speed_m_s for p in predictions], "ko", label="measured")
+    ax.plot(f, [p.predicted_speed_m_s for p in predictions], "C1s--", label="symfish prediction")
+    if peer is not None:
+        ax.plot(f, peer, "C2^:", label="EBT peer")
+    for p in predictions:
+        if Path(p.file).name in fitted_on:
+            ax.annotate("fit", (p.tail_beat_hz, p.measured_speed_m_s), textcoords="offset points",
+                        xytext=(4, -10), fontsize=7)
+    ax.set(xlabel="tail-beat frequency (Hz)", ylabel="cruising speed (m/s)", title=title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return save(fig, path)

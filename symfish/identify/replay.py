@@ -1,0 +1,143 @@
+"""Swim a model with a recording's measured body motion, and the exact sensitivities to the coefficients.
+
+The swimmer is :func:`symfish.swim.system.build_swim` in prescribed mode with
+the joint motion :func:`symfish.markers.gait.fourier_motion` and the
+hydrodynamic coefficients as runtime inputs (:mod:`symfish.swim.coefficients`).
+One compiled C library, ``frame(x, S, p) → (x⁺, S⁺)``, advances the state
+``x`` and its sensitivity ``S = ∂x/∂(c, v₀)`` (n_x × 7: the 4 coefficients and
+the 3 initial base velocities) by one video frame: ``substeps`` classical RK4
+steps, each ``x ← G(x)``, ``S ← G_x S + G_c E`` with ``G_x``, ``G_c`` the
+exact forward-mode AD derivatives of the step (``E`` selects the coefficient
+columns) — the derivative of the discrete swim itself, not a finite difference. The same library serves every
+recording (the Fourier coefficients and f are in ``p``) and every
+coefficient value.
+
+Start (the measured initial state): the base pose from the head markers at the
+first frame, its velocity from a smooth fit (quadratic plus two harmonics of
+the tail-beat frequency) over the first two beats, differentiated at t = 0.
+The velocity is the least-known part of it (tracking noise, differentiated),
+so :func:`symfish.identify.fit.identify` refines it per recording as a
+nuisance parameter (``S``'s last three columns).
+ASSUMED: the front head marker is at the nose; the simulated head markers sit
+on the head axis at the nose and ``head_distance_m`` behind it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from symfish.compile.build import build_dynamics
+from symfish.compile.cache import build_library, generate_c, load_external
+from symfish.errors import IdentifyError, Problem, SymfishError
+from symfish.hydro import COEFFICIENT_NAMES
+from symfish.markers.gait import MeasuredGait, fourier_basis, fourier_motion
+from symfish.markers.read import Recording
+from symfish.markers.summary import HeadTrack, head_track
+from symfish.model import FishModel
+from symfish.swim.system import SwimSystem, build_swim
+
+__all__ = ["Replay", "ReplayCase", "build_replay", "replay_case", "initial_state", "N_START"]
+
+N_START = 3  # initial base velocities (Ẋ, Ẏ, ψ̇) carried as sensitivity columns
+
+# A big function (~2 MB of C): -O0 compiles it ~10× faster than -O1 (50 s vs 540 s on a loaded
+# 2-core machine) and runs it ~3.4× slower (9 vs 2.7 ms a frame).
+REPLAY_FLAGS = ("-O0", "-fPIC", "-shared")
+
+
+@dataclass(frozen=True)
+class Replay:
+    """A model's replay swimmer: ``system`` and the compiled one-frame step with sensitivities."""
+
+    model: FishModel
+    system: SwimSystem
+    order: int
+    fps: float
+    substeps: int
+    frame: ca.Function
+
+    @property
+    def n_coefficients(self) -> int:
+        """Number of runtime coefficients (4)."""
+        return len(COEFFICIENT_NAMES)
+
+
+@dataclass(frozen=True)
+class ReplayCase:
+    """One recording ready to replay: its gait, measured head track, start state, head-marker spacing."""
+
+    recording: Recording
+    gait: MeasuredGait
+    track: HeadTrack
+    x0: np.ndarray
+    head_distance_m: float
+
+
+def build_replay(model: FishModel, fps: float, order: int = 6, substeps: int = 1,
+                 compiled: bool = True) -> Replay:
+    """The replay swimmer of ``model`` at ``fps`` frames/s, RK4 step ``1/(fps·substeps)`` s."""
+    dyn = build_dynamics(model)
+    system = build_swim(model, dyn, fourier_motion(model.n_joints, order), coefficients=True)
+    nx, npar, nc = system.n_x, system.n_p, len(COEFFICIENT_NAMES)
+    rhs, h = system.functions["rhs"], 1.0 / (fps * substeps)
+    ns = nc + N_START
+    x, S, p = ca.MX.sym("x", nx), ca.MX.sym("S", nx, ns), ca.MX.sym("p", npar)
+    k1 = rhs(x, p)
+    k2 = rhs(x + h / 2 * k1, p)
+    k3 = rhs(x + h / 2 * k2, p)
+    k4 = rhs(x + h * k3, p)
+    xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    E = np.zeros((npar, ns))
+    E[npar - nc:, :nc] = np.eye(nc)                              # d/dc: S on x, the identity on c
+    seed = ca.vertcat(S, ca.DM(E))
+    Sn = ca.jtimes(xn, ca.vertcat(x, p), seed)
+    step = ca.Function("replay_step", [x, S, p], [xn, Sn])
+    Xs, Ss = step.mapaccum("frame", substeps, [0, 1], [0, 1])(x, S, p)   # every substep, side by side
+    frame = ca.Function(f"replay_{model.name}_{order}", [x, S, p], [Xs[:, -1], Ss[:, -ns:]], ["x", "S", "p"],
+                        ["x_next", "S_next"])
+    if compiled:
+        library = build_library(generate_c([frame]), frame.name(), REPLAY_FLAGS)
+        frame = load_external([frame.name()], library)[frame.name()]
+    return Replay(model, system, order, float(fps), int(substeps), frame)
+
+
+def _smooth_start(t: np.ndarray, v: np.ndarray, f: float) -> tuple[float, float]:
+    """Value and time derivative at t = 0 of a quadratic + two-harmonic fit over the first two beats."""
+    n = max(8, min(len(t), int(math.ceil(2.0 / f * (len(t) - 1) / t[-1])) + 1))
+    tt, vv = t[:n], v[:n]
+    B = np.concatenate([np.stack([np.ones(n), tt, tt**2], 1), fourier_basis(tt, f, 2)[:, 1:]], axis=1)
+    coef = np.linalg.lstsq(B, vv, rcond=None)[0]
+    w = 2 * math.pi * f
+    return float(coef[0] + coef[3] + coef[5]), float(coef[1] + w * coef[4] + 2 * w * coef[6])
+
+
+def initial_state(model: FishModel, track: HeadTrack, f: float, head_distance_m: float) -> np.ndarray:
+    """Prescribed-mode start state ``(t=0, X, Y, ψ, Ẋ, Ẏ, ψ̇)`` of frame 0 (joint 1) from the head track."""
+    ahead = model.links[0].length_m - head_distance_m / 2       # joint 1 → head-marker midpoint
+    origin = track.xy - ahead * track.axis
+    pose, rate = zip(*(_smooth_start(track.t, v, f) for v in (origin[:, 0], origin[:, 1], track.yaw)),
+                     strict=True)
+    return np.array([0.0, *pose, *rate])
+
+
+def replay_case(replay: Replay, rec: Recording, gait: MeasuredGait) -> ReplayCase:
+    """Prepare a recording for :func:`symfish.identify.fit.simulate_case`."""
+    if abs(rec.fps - replay.fps) > 1e-9:
+        raise IdentifyError("recordings must share the frame rate of the replay",
+                            [Problem("fps", rec.fps, f"{replay.fps} (as the first recording)", rec.file)])
+    if gait.order > replay.order:
+        raise IdentifyError(f"{rec.file}: gait order {gait.order} above the replay's {replay.order}")
+    if replay.model.base != "planar":
+        raise IdentifyError("identification needs a planar model", [Problem("model.base", replay.model.base,
+                                                                             "planar")])
+    track = head_track(rec)
+    d = float(np.median(np.linalg.norm(rec.xy[:, rec.head[0]] - rec.xy[:, rec.head[1]], axis=1)))
+    try:
+        x0 = initial_state(replay.model, track, gait.f_hz, d)
+    except (ValueError, np.linalg.LinAlgError) as exc:  # pragma: no cover - defensive
+        raise SymfishError(f"{rec.file}: cannot estimate the initial state ({exc})") from None
+    return ReplayCase(rec, gait, track, x0, d)

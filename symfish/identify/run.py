@@ -1,0 +1,118 @@
+"""The identify and predict jobs (one library function each; the CLI, demo and notebook call them).
+
+:func:`run_identify` reads the recordings, fits their gaits, builds (or loads
+from the cache) the model's replay library, fits the coefficients, and writes
+``<model>-calibrated.toml``, ``identify.json`` and ``identify.png`` into the
+output folder. :func:`run_predict` swims a model with each recording's measured
+kinematics and compares the cruising speeds (``predict.json``-style rows, a
+speed-vs-frequency plot).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from symfish.atomic import atomic_write_text
+from symfish.errors import IdentifyError, Problem
+from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
+from symfish.identify.calibrated import write_calibrated
+from symfish.identify.fit import Fit, Prediction, identify, predict
+from symfish.identify.plots import plot_fit, plot_speeds
+from symfish.identify.replay import Replay, ReplayCase, build_replay, replay_case
+from symfish.identify.track import run_case
+from symfish.markers import MarkerScale, read_markers, summarise
+from symfish.markers.gait import measured_gait
+from symfish.model import FishModel, load_model
+
+__all__ = ["IdentifyReport", "load_cases", "run_identify", "run_predict", "write_predictions"]
+
+Progress = Callable[[str], None]
+
+
+@dataclass(frozen=True)
+class IdentifyReport:
+    """What :func:`run_identify` did: the fit, the files it wrote, the recordings' figures."""
+
+    model: FishModel
+    fit: Fit
+    calibrated: Path
+    json: Path
+    plot: Path
+    summaries: list[dict]
+    build_seconds: float
+
+
+def load_cases(model: FishModel, files: Sequence[str | Path], fps: float, scale: MarkerScale | None,
+               head: tuple[int, int], repair: bool = False, order: int = 6,
+               progress: Progress | None = None) -> tuple[Replay, list[ReplayCase], float]:
+    """Read recordings, fit their gaits, build the replay: (replay, cases, build seconds)."""
+    import time
+
+    if not files:
+        raise IdentifyError("no recordings given", [Problem("--markers", [], "one or more CSV files")])
+    recs = [read_markers(f, fps, scale, head, repair=repair) for f in files]
+    gaits = [measured_gait(r, model, max_order=order) for r in recs]
+    for r, g in zip(recs, gaits, strict=True):
+        if progress:
+            progress(f"{Path(r.file).name}: {g.f_hz:.3f} Hz, Fourier order {g.order}, "
+                     f"body residual {g.residual_mm:.2f} mm")
+    t0 = time.perf_counter()
+    if progress:
+        progress(f"building the replay swimmer of {model.name} (compiled once, then cached)")
+    replay = build_replay(model, fps, order=max(g.order for g in gaits))
+    return replay, [replay_case(replay, r, g) for r, g in zip(recs, gaits, strict=True)], time.perf_counter() - t0
+
+
+def run_identify(model_source: str | Path, files: Sequence[str | Path], fps: float,
+                 scale: MarkerScale | None, head: tuple[int, int], out_dir: str | Path,
+                 fit: Sequence[str] = COEFFICIENT_NAMES, repair: bool = False,
+                 progress: Progress | None = None) -> IdentifyReport:
+    """Identify ``model_source``'s coefficients on ``files`` and write the results into ``out_dir``."""
+    model = load_model(model_source)
+    replay, cases, build_s = load_cases(model, files, fps, scale, head, repair, progress=progress)
+    step = (lambda i, v: progress(f"  evaluation {i}: ½|r|² = {v / 2:.4g} m²")) if progress else None
+    result = identify(replay, cases, fit, progress=step)
+    out = Path(out_dir)
+    shas = {c.recording.file: c.recording.sha256 for c in cases}
+    calibrated = write_calibrated(model, result, shas, out)
+    poses = [run_case(replay, c, result.coefficients, with_jacobian=False).poses for c in cases]
+    plot = plot_fit(replay, cases, poses, out / "identify.png", f"{model.name}: identified coefficients")
+    summaries = [summarise(c.recording).as_dict() for c in cases]
+    doc = {"model": model.name, "model_sha256": model.sha256, "calibrated_model": calibrated.name,
+           "fitted": list(result.names), "values": result.values.tolist(),
+           "std_errors": result.std_errors.tolist(), "correlation": result.correlation.tolist(),
+           "coefficients": dict(zip(COEFFICIENT_NAMES, result.coefficients.tolist(), strict=True)),
+           "start": dict(zip(COEFFICIENT_NAMES, result.start.tolist(), strict=True)),
+           "condition_number": result.condition, "warnings": list(result.warnings),
+           "residual_rms_m": result.residual_rms_m, "rollouts": result.rollouts,
+           "jacobian_evaluations": result.jacobians, "fit_seconds": result.seconds,
+           "build_seconds": build_s, "status": result.status,
+           "recordings": [{"file": c.recording.file, "sha256": c.recording.sha256,
+                           "fourier_order": c.gait.order, "body_residual_mm": c.gait.residual_mm, **s}
+                          for c, s in zip(cases, summaries, strict=True)]}
+    js = atomic_write_text(out / "identify.json", json.dumps(doc, indent=2) + "\n")
+    return IdentifyReport(model, result, calibrated, js, plot, summaries, build_s)
+
+
+def run_predict(model_source: str | Path, files: Sequence[str | Path], fps: float,
+                scale: MarkerScale | None, head: tuple[int, int], plot: str | Path | None = None,
+                repair: bool = False, progress: Progress | None = None) -> list[Prediction]:
+    """Measured vs predicted cruising speed of each recording swum by ``model_source``."""
+    model = load_model(model_source)
+    replay, cases, _ = load_cases(model, files, fps, scale, head, repair, progress=progress)
+    preds = predict(replay, cases, default_coefficients(model))
+    if plot is not None:
+        plot_speeds(preds, plot, f"{model.name}: measured vs predicted speed")
+    return preds
+
+
+def write_predictions(preds: Sequence[Prediction], path: str | Path) -> Path:
+    """``{"recordings": [{file, tail_beat_hz, measured_speed_m_s, predicted_speed_m_s, error_pct}]}``."""
+    rows = [p.as_dict() for p in preds]
+    mean = float(np.mean([abs(p.error_pct) for p in preds])) if preds else float("nan")
+    return atomic_write_text(path, json.dumps({"recordings": rows, "mean_abs_error_pct": mean}, indent=2) + "\n")

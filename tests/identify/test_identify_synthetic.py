@@ -1,0 +1,120 @@
+"""Identifiability on synthetic data: swim a model with known coefficients, track its head with
+1–2 mm noise and dropped frames, fit, and recover the coefficients (or warn when they cannot be told apart)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from symfish.hydro import default_coefficients
+from symfish.identify.fit import fit_statistics, identify, predict
+from symfish.identify.replay import ReplayCase, initial_state
+from symfish.identify.track import run_case
+from symfish.markers import head_track, read_markers
+from symfish.markers.gait import MeasuredGait
+
+FPS = 30.0
+N = 91                      # 3 s
+WARM = 60                   # 2 s of swimming before the recording starts
+TRUE = np.array([1.0, 2.4, 0.045, 0.8])   # what the synthetic water really is
+
+
+def _gait(f: float, amp: float) -> MeasuredGait:
+    coeffs = np.array([[0.0, amp * 0.6, 0.0], [0.0, amp * math.cos(1.2), amp * math.sin(1.2)]])
+    t = np.arange(N) / FPS
+    return MeasuredGait("synthetic", f, 1, coeffs, 0.0, 0.0, 0.0, (0.0,), t, np.zeros((N, 2)))
+
+
+def _synthetic_case(replay, tmp_path, name: str, f: float, noise_m: float, seed: int, drop: int) -> ReplayCase:
+    """A recording made by the model itself (true coefficients), written as CSV, read back with --repair."""
+    model = replay.model
+    gait = _gait(f, 0.5)
+    d = 0.1
+    # the truth swims WARM frames (from 0.15 m/s straight ahead) before the recording starts at t = 0,
+    # so the recording shows a steady swim, as a real one does
+    x0 = np.array([-WARM / FPS, 0.0, 0.0, 0.0, 0.15, 0.0, 0.0])
+    truth = ReplayCase(None, gait, None, x0, d)   # type: ignore[arg-type]
+    poses = run_case(replay, _PosesOnly(truth, WARM + N), TRUE, with_jacobian=False).poses[WARM:]
+    e = np.stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])], 1)
+    front = poses[:, :2] + model.links[0].length_m * e
+    rear = front - d * e
+    rng = np.random.default_rng(seed)
+    xy = np.stack([front, rear], 1) + rng.normal(0, noise_m, (N, 2, 2))
+    rows = [",".join(f"{v:.6f}" for v in row) for row in xy.reshape(N, 4)]
+    for k in rng.choice(np.arange(5, N - 5), drop, replace=False):   # dropped frames: empty cells
+        rows[k] = ",,,"
+    path = tmp_path / f"{name}.csv"
+    path.write_text("\n".join(rows) + "\n")
+    rec = read_markers(path, FPS, None, (0, 1), repair=True, min_frames=30)
+    assert rec.repairs["missing"] == 2 * drop
+    track = head_track(rec)
+    return ReplayCase(rec, gait, track, initial_state(model, track, f, d), d)
+
+
+class _PosesOnly:
+    """A ReplayCase stand-in for generating the truth (no recording, no track)."""
+
+    def __init__(self, case: ReplayCase, n: int) -> None:
+        self.gait, self.x0, self.head_distance_m = case.gait, case.x0, case.head_distance_m
+        self.recording = type("R", (), {"n_frames": n, "file": "truth"})()
+        self.track = type("T", (), {"xy": np.zeros((n, 2)), "yaw": np.zeros(n), "t": np.arange(n) / FPS})()
+
+
+@pytest.fixture(scope="module")
+def cases(paper_replay, tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("synthetic")
+    return [_synthetic_case(paper_replay, tmp, "slow", 0.9, 0.0015, 1, 3),
+            _synthetic_case(paper_replay, tmp, "fast", 1.6, 0.0015, 2, 3)]
+
+
+def test_one_coefficient_is_recovered_within_2_percent(paper_replay, cases):
+    start = TRUE.copy()
+    start[2] = 0.02                      # friction starts at the typical value, the others are known
+    fit = identify(paper_replay, cases, fit=("friction",), start=start)
+    assert fit.values[0] == pytest.approx(TRUE[2], rel=0.02)
+    assert not fit.warnings
+    assert fit.rollouts >= 2 and fit.jacobians >= 1
+    assert all(rms < 0.003 for rms in fit.residual_rms_m.values())   # residual at the noise level
+
+
+def test_indistinguishable_pair_is_within_2_sigma_and_warned(paper_replay, cases):
+    """Friction and the trailing-edge scale both only set the speed level of a straight swim."""
+    start = TRUE.copy()
+    start[[2, 3]] = [0.02, 1.0]
+    fit = identify(paper_replay, cases, fit=("friction", "trailing_edge"), start=start)
+    assert np.all(np.abs(fit.values - TRUE[[2, 3]]) <= 2 * fit.std_errors), (fit.values, fit.std_errors)
+    assert any("friction and trailing_edge are indistinguishable" in w for w in fit.warnings)
+    assert abs(fit.correlation[0, 1]) > 0.98
+
+
+def test_exact_jacobian_matches_finite_differences(paper_replay, cases):
+    """The sensitivity-propagated Jacobian is that of the discrete swim (central differences agree)."""
+    c = default_coefficients(paper_replay.model)
+    run = run_case(paper_replay, cases[0], c)
+    v0 = cases[0].x0[4:7]
+    for j in (1, 4):                      # drag, and the start velocity Ẋ
+        h = 1e-6
+        z = np.concatenate([c, v0])
+        zp, zm = z.copy(), z.copy()
+        zp[j] += h
+        zm[j] -= h
+        rp = run_case(paper_replay, cases[0], zp[:4], False, zp[4:]).r
+        rm = run_case(paper_replay, cases[0], zm[:4], False, zm[4:]).r
+        fd = (rp - rm) / (2 * h)
+        assert np.allclose(run.J[:, j], fd, rtol=1e-4, atol=1e-7 * max(1.0, np.abs(fd).max()))
+
+
+def test_rank_deficiency_warning_fires_on_identical_columns():
+    J = np.array([[1.0, 2.0], [2.0, 4.0000001], [3.0, 6.0]])
+    _, corr, cond, warnings = fit_statistics(J, np.array([0.1, -0.1, 0.05]), ["drag", "friction"])
+    assert cond > 1e6 and any("drag and friction" in w for w in warnings)
+    _, _, cond2, warnings2 = fit_statistics(np.eye(3)[:, :2], np.zeros(3), ["drag", "friction"])
+    assert cond2 == pytest.approx(1.0) and not warnings2
+
+
+def test_predict_reports_the_measured_protocol(paper_replay, cases):
+    preds = predict(paper_replay, cases, TRUE)
+    for p in preds:   # the true water predicts its own recordings' speed (noise aside)
+        assert abs(p.error_pct) < 2.0
