@@ -18,7 +18,7 @@ import tomllib
 from pathlib import Path
 
 from symfish.atomic import atomic_write_text
-from symfish.errors import IdentifyError, Problem
+from symfish.errors import BadValue, IdentifyError
 from symfish.identify.fit import Fit
 from symfish.model import FishModel, parse_model
 
@@ -90,7 +90,7 @@ def calibrated_text(model: FishModel, fit: Fit, files: dict[str, str], when: str
         parse_model(tomllib.loads(text), "<calibrated>", hashlib.sha256(text.encode()).hexdigest())
     except tomllib.TOMLDecodeError as exc:  # pragma: no cover - the writer's own bug
         raise IdentifyError("the calibrated model text is not valid TOML",
-                            [Problem("toml", str(exc), "valid")]) from None
+                            [BadValue("toml", str(exc), "valid")]) from None
     return text
 
 
@@ -99,5 +99,5 @@ def write_calibrated(model: FishModel, fit: Fit, files: dict[str, str], out_dir:
     target = Path(out_dir) / f"{model.name}-calibrated.toml"
     if model.path and target.resolve() == Path(model.path).resolve():
         raise IdentifyError("refusing to overwrite the input model",
-                            [Problem("out", str(out_dir), "a folder other than the model file's, or another name")])
+                            [BadValue("out", str(out_dir), "a folder other than the model file's, or another name")])
     return atomic_write_text(target, calibrated_text(model, fit, files))

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import least_squares
 
-from symfish.errors import IdentifyError, Problem
+from symfish.errors import BadValue, IdentifyError
 from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
 from symfish.identify.replay import N_START, Replay, ReplayCase
 from symfish.identify.track import predicted_speed, run_case
@@ -82,7 +82,7 @@ def _check_names(fit: Sequence[str]) -> list[int]:
     bad = [n for n in fit if n not in COEFFICIENT_NAMES]
     if bad or not fit or len(set(fit)) != len(fit):
         raise IdentifyError("invalid coefficients to fit",
-                            [Problem("fit", list(fit), f"distinct names among {COEFFICIENT_NAMES}")])
+                            [BadValue("fit", list(fit), f"distinct names among {COEFFICIENT_NAMES}")])
     return [COEFFICIENT_NAMES.index(n) for n in fit]
 
 

@@ -32,7 +32,7 @@ import numpy as np
 
 from symfish.compile.build import build_dynamics
 from symfish.compile.cache import build_library, generate_c, load_external
-from symfish.errors import IdentifyError, Problem, SymfishError
+from symfish.errors import BadValue, IdentifyError, SymfishError
 from symfish.hydro import COEFFICIENT_NAMES
 from symfish.markers.gait import MeasuredGait, fourier_basis, fourier_motion
 from symfish.markers.read import Recording
@@ -128,11 +128,11 @@ def replay_case(replay: Replay, rec: Recording, gait: MeasuredGait) -> ReplayCas
     """Prepare a recording for :func:`symfish.identify.fit.simulate_case`."""
     if abs(rec.fps - replay.fps) > 1e-9:
         raise IdentifyError("recordings must share the frame rate of the replay",
-                            [Problem("fps", rec.fps, f"{replay.fps} (as the first recording)", rec.file)])
+                            [BadValue("fps", rec.fps, f"{replay.fps} (as the first recording)", rec.file)])
     if gait.order > replay.order:
         raise IdentifyError(f"{rec.file}: gait order {gait.order} above the replay's {replay.order}")
     if replay.model.base != "planar":
-        raise IdentifyError("identification needs a planar model", [Problem("model.base", replay.model.base,
+        raise IdentifyError("identification needs a planar model", [BadValue("model.base", replay.model.base,
                                                                              "planar")])
     track = head_track(rec)
     d = float(np.median(np.linalg.norm(rec.xy[:, rec.head[0]] - rec.xy[:, rec.head[1]], axis=1)))

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from symfish.atomic import atomic_write_text
-from symfish.errors import IdentifyError, Problem
+from symfish.errors import BadValue, IdentifyError
 from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
 from symfish.identify.calibrated import write_calibrated
 from symfish.identify.fit import Fit, Prediction, identify, predict
@@ -54,7 +54,7 @@ def load_cases(model: FishModel, files: Sequence[str | Path], fps: float, scale:
     import time
 
     if not files:
-        raise IdentifyError("no recordings given", [Problem("--markers", [], "one or more CSV files")])
+        raise IdentifyError("no recordings given", [BadValue("--markers", [], "one or more CSV files")])
     recs = [read_markers(f, fps, scale, head, repair=repair) for f in files]
     gaits = [measured_gait(r, model, max_order=order) for r in recs]
     for r, g in zip(recs, gaits, strict=True):
