@@ -1,0 +1,100 @@
+"""``symfish identify`` and ``symfish predict`` end to end on recordings the paper fish made itself."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+
+import numpy as np
+import pytest
+
+from symfish.cli import main
+from symfish.gait.chain import planar_chain
+from symfish.identify.replay import ReplayCase
+from symfish.identify.track import run_case
+from symfish.markers.gait import MeasuredGait, fourier_basis
+from symfish.markers.midline import chain_polyline
+from symfish.model import bundled_model_path, load_model
+
+FPS, N, WARM = 30.0, 121, 60
+FRICTION = 0.045                      # the synthetic water: the file's values except Cf
+
+
+def _recording(replay, path, f: float) -> None:
+    """Markers (nose, head, four on the tail) of the paper fish swimming with true Cf, in mm."""
+    model = replay.model
+    chain = planar_chain(model)
+    amp = 0.5
+    coeffs = np.array([[0.0, amp * 0.6, 0.0], [0.0, amp * math.cos(1.2), amp * math.sin(1.2)]])
+    t = np.arange(N) / FPS
+    gait = MeasuredGait("truth", f, 1, coeffs, 0, 0, 0, (0,), t, np.zeros((N, 2)))
+    x0 = np.array([-WARM / FPS, 0.0, 0.0, 0.0, 0.15, 0.0, 0.0])
+
+    class Truth:
+        recording = type("R", (), {"n_frames": WARM + N, "file": "truth"})()
+        track = type("T", (), {"xy": np.zeros((WARM + N, 2)), "yaw": np.zeros(WARM + N)})()
+
+    truth = ReplayCase(None, gait, None, x0, 0.1)  # type: ignore[arg-type]
+    Truth.gait, Truth.x0, Truth.head_distance_m = gait, x0, 0.1
+    c = np.array([1.0, 1.5, FRICTION, 1.0])
+    poses = run_case(replay, Truth, c, with_jacobian=False).poses[WARM:]
+    assert truth.gait is gait
+    V = chain_polyline(chain, fourier_basis(t, f, 1) @ coeffs.T)          # nose, joint 1, joint 2, tip
+    local = np.stack([V[:, 0], np.stack([np.full(N, 0.1), np.zeros(N)], 1), (V[:, 1] + V[:, 2]) / 2, V[:, 2],
+                      (V[:, 2] + V[:, 3]) / 2, V[:, 3]], 1)
+    e = np.stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])], 1)
+    n = np.stack([-e[:, 1], e[:, 0]], 1)
+    nose = poses[:, :2] + model.links[0].length_m * e
+    xy = nose[:, None] - local[..., :1] * e[:, None] - local[..., 1:] * n[:, None]
+    xy += np.random.default_rng(int(f * 10)).normal(0, 0.001, xy.shape)
+    path.write_text("\n".join(",".join(f"{1000 * v:.2f}" for v in row) for row in xy.reshape(N, -1)) + "\n")
+
+
+@pytest.fixture(scope="module")
+def recordings(paper_replay, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("recordings")
+    paths = [folder / "slow.csv", folder / "fast.csv"]
+    for p, f in zip(paths, (0.9, 1.6), strict=True):
+        _recording(paper_replay, p, f)
+    return paths
+
+
+def test_identify_then_predict(recordings, tmp_path, capsys):
+    before = hashlib.sha256(bundled_model_path("paper_fish").read_bytes()).hexdigest()
+    args = []
+    for p in recordings:
+        args += ["--markers", str(p)]
+    common = args + ["--fps", "30", "--scale", "0,1=0.1", "--head", "0,1"]
+    assert main(["identify", "paper_fish", *common, "--out", str(tmp_path), "--fit", "friction"]) == 0
+    out = capsys.readouterr().out
+    assert "friction" in out and "rollouts" in out
+    doc = json.loads((tmp_path / "identify.json").read_text())
+    assert doc["fitted"] == ["friction"]
+    # measured: 0.0376 (−16 %): the gait is rebuilt from the markers (cubic midline through a two-link
+    # body with a 0.5 rad kink), and the friction absorbs the thrust that reconstruction loses
+    assert doc["values"][0] == pytest.approx(FRICTION, rel=0.25)
+    assert doc["rollouts"] >= 2 and doc["jacobian_evaluations"] >= 1
+    assert (tmp_path / "identify.png").stat().st_size > 10_000
+    calibrated = load_model(tmp_path / "paper_fish-calibrated.toml")      # round-trips through load_model
+    assert calibrated.water.friction_coefficient == pytest.approx(doc["values"][0], rel=1e-12)
+    assert hashlib.sha256(bundled_model_path("paper_fish").read_bytes()).hexdigest() == before
+    text = (tmp_path / "paper_fish-calibrated.toml").read_text()
+    assert "[provenance]" in text and hashlib.sha256(recordings[0].read_bytes()).hexdigest() in text
+
+    js = tmp_path / "predict.json"
+    assert main(["predict", str(tmp_path / "paper_fish-calibrated.toml"), *common, "--json", str(js),
+                 "--plot", str(tmp_path / "speeds.png")]) == 0
+    rows = json.loads(js.read_text())["recordings"]
+    assert [set(r) for r in rows] == [{"file", "tail_beat_hz", "measured_speed_m_s", "predicted_speed_m_s",
+                                       "error_pct"}] * 2
+    assert all(abs(r["error_pct"]) < 5 for r in rows)
+    assert (tmp_path / "speeds.png").is_file()
+
+
+def test_bad_recording_is_one_clean_error(tmp_path, capsys):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("x0,y0,x1,y1\n1,2,3,4\n")
+    assert main(["identify", "paper_fish", "--markers", str(bad), "--fps", "30", "--out", str(tmp_path)]) == 2
+    err = " ".join(capsys.readouterr().err.split())   # rich wraps long lines
+    assert "header" in err and "row 1" in err and "Traceback" not in err
