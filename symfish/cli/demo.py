@@ -31,7 +31,7 @@ from symfish.model import load_model
 from symfish.plots import plot_poses
 
 __all__ = ["add_parser", "run", "Demo", "Stage", "STAGES", "stage_derive", "stage_gait",
-           "stage_p2p", "stage_ore", "PAPER_WAVE"]
+           "stage_p2p", "stage_ore", "stage_calibrate", "PAPER_WAVE"]
 
 #: The paper's Lighthill cubic (SPEC §4): c1, c2, c3 as published, f = 1.1 Hz; λ in body lengths.
 PAPER_WAVE = {"family": "lh-cubic", "c1": 0.002, "c2": 0.00835, "c3": 0.346, "f": 1.1,
@@ -168,8 +168,39 @@ def stage_optimize(demo: Demo) -> list[Path]:
     return report.files
 
 
+def stage_calibrate(demo: Demo) -> list[Path]:
+    """The real fish: recordings' figures and gaits; (full demo) identify on two, predict all four."""
+    from symfish.data import FISHSIM_RECORDINGS, data_path
+    from symfish.identify.run import run_identify, run_predict, write_predictions
+    from symfish.markers import parse_scale, read_markers, summarise
+    from symfish.markers.gait import measured_gait
+
+    c = demo.console
+    c.rule("6. calibration against a real fish (symfish/data/fishsim, srl_tendon_fish)")
+    model, scale = load_model("srl_tendon_fish"), parse_scale("0,1=0.142")
+    files = [data_path("fishsim/" + n) for n in FISHSIM_RECORDINGS]
+    for f in files:
+        rec = read_markers(f, 60.0, scale)
+        s, g = summarise(rec), measured_gait(rec, model)
+        c.print(f"{f.name}: {s.tail_beat_hz:.3f} Hz, {s.speed_m_s:.4f} m/s, stride {s.stride_m:.3f} m, "
+                f"St {s.strouhal:.2f}; gait order {g.order}, body residual {g.residual_mm:.2f} mm", highlight=False)
+    if demo.quick:
+        c.print("quick mode: identify/predict skipped (their first run compiles the replay swimmer)")
+        return []
+    out = demo.out / "calibrate"
+    rep = run_identify(model.path, files[1:3], 60.0, scale, (0, 1), out, progress=c.print)
+    c.print(", ".join(f"{n} = {v:.4g} ± {e:.2g}" for n, v, e in zip(rep.fit.names, rep.fit.values,
+                                                                    rep.fit.std_errors, strict=True)))
+    preds = run_predict(rep.calibrated, files, 60.0, scale, (0, 1), out / "speeds.png")
+    for p in preds:
+        c.print(f"{Path(p.file).name}: measured {p.measured_speed_m_s:.4f} m/s, predicted "
+                f"{p.predicted_speed_m_s:.4f} m/s ({p.error_pct:+.1f} %)", highlight=False)
+    return _files(c, [rep.calibrated, rep.json, rep.plot, write_predictions(preds, out / "predict.json"),
+                      out / "speeds.png"])
+
+
 #: The demo's stages in order; append to extend the demo.
-STAGES: list[Stage] = [_stage_derive, stage_gait, stage_p2p, stage_ore, stage_optimize]
+STAGES: list[Stage] = [_stage_derive, stage_gait, stage_p2p, stage_ore, stage_optimize, stage_calibrate]
 
 
 def run(args: argparse.Namespace) -> int:

@@ -65,3 +65,10 @@ def test_failing_stage_is_reported_and_the_demo_goes_on(tmp_path, monkeypatch, c
     assert "stage_p2p failed: p2p exploded on purpose" in text
     assert "1 failed stage(s)" in text
     assert (tmp_path / "ore" / "ore.csv").exists()
+
+
+def test_demo_shows_the_calibration_stage(quick_demo):
+    _, text, _ = quick_demo
+    text = " ".join(text.split())
+    assert "6. calibration against a real fish" in text
+    assert "markers_f1_00.csv: 0.747 Hz" in text and "markers_f2_25.csv: 1.663 Hz" in text
