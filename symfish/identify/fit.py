@@ -169,7 +169,7 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = C
     rms = {case.recording.file: float(np.sqrt(np.mean(run.r[: case.recording.n_frames] ** 2)))
            for case, run in zip(cases, runs, strict=True)}
     at_bound = [n for n, v, a, b in zip(fit, sol.x[:k], lo[:k], hi[:k], strict=True)
-                if min(v - a, b - v) < 1e-6 * (b - a)]
+                if min(v - a, b - v) < 1e-3 * (b - a)]
     if at_bound:
         warnings.append("at a physical bound (the data push beyond it): " + ", ".join(at_bound))
     return Fit(tuple(fit), sol.x[:k].copy(), se[:k], corr[:k, :k], full(sol.x), c0, rms, cond, tuple(warnings),

@@ -14,15 +14,15 @@ The simulated head markers are on the head axis at the nose and
   heading drift is left out: the replayed gait is symmetric (the markers'
   mean offsets are removed), so no coefficient can produce it.
 
-Everything is a CasADi expression of the pose samples, so the residual's
-Jacobian ``∂r/∂c = (∂r/∂pose) · (∂pose/∂c)`` is exact.
+The residual's Jacobian ``∂r/∂c = (∂r/∂pose) · (∂pose/∂c)`` is exact: the
+pose sensitivities come from the replay's AD, the rest by the chain rule
+written out here (the increments, the mean yaw, the linear detrend).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-import casadi as ca
 import numpy as np
 
 from symfish.errors import SimulationError
@@ -33,7 +33,6 @@ __all__ = ["CaseRun", "run_case", "residual", "simulated_track", "measured_along
            "YAW_WEIGHT_M"]
 
 YAW_WEIGHT_M = 0.05
-_TRACK_FNS: dict[tuple[int, float], ca.Function] = {}
 
 
 @dataclass(frozen=True)
@@ -68,34 +67,40 @@ def run_case(replay: Replay, case: ReplayCase, c: np.ndarray, with_jacobian: boo
         poses[k], sens[k] = x[1:4], S[1:4]
     if not (np.isfinite(poses).all() and np.isfinite(sens).all()):
         raise SimulationError(f"{case.recording.file}: the replay diverged at coefficients {list(np.round(c, 6))}")
-    fn = _track_function(n, case, replay)
-    r, Jp = (np.asarray(v) for v in fn(poses.ravel(), measured_along(case.track), case.track.yaw))
-    r = r.ravel()
-    J = Jp @ sens.reshape(n * 3, nc) if with_jacobian else np.zeros((r.size, nc))
+    r, J = _residual(replay, case, poses, sens if with_jacobian else None)
     return CaseRun(poses, sens, r, J)
 
 
-def _detrend_matrix(n: int) -> np.ndarray:
-    t = np.arange(n, dtype=float)
-    A = np.stack([np.ones(n), t], 1)
-    return np.eye(n) - A @ np.linalg.pinv(A)
+def _detrend(x: np.ndarray) -> np.ndarray:
+    """x minus its least-squares straight line over the frame index (along axis 0)."""
+    t = np.arange(x.shape[0], dtype=float)
+    A = np.stack([np.ones_like(t), t], 1)
+    coef = np.linalg.lstsq(A, x.reshape(x.shape[0], -1), rcond=None)[0]
+    return x - (A @ coef).reshape(x.shape)
 
 
-def _track_function(n: int, case: ReplayCase, replay: Replay) -> ca.Function:
-    """Function ``(poses (3N), s_meas (N), yaw_meas (N)) → (r, ∂r/∂poses)``."""
+def _residual(replay: Replay, case: ReplayCase, poses: np.ndarray,
+              sens: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """Residual (2N) and, with ``sens`` (N×3×m), its exact Jacobian (2N×m), by the chain rule."""
     a = replay.model.links[0].length_m - case.head_distance_m / 2
-    key = (n, round(a, 12))
-    if key in _TRACK_FNS:
-        return _TRACK_FNS[key]
-    pv, sm, ym = ca.SX.sym("poses", 3 * n), ca.SX.sym("s_meas", n), ca.SX.sym("yaw_meas", n)
-    P = ca.reshape(pv, 3, n)
-    mid = P[:2, :] + a * ca.vertcat(ca.cos(P[2, :]), ca.sin(P[2, :]))
-    s_sim = _cum_along(mid, P[2, :]).T
-    D = ca.DM(_detrend_matrix(n))
-    r = ca.vertcat(s_sim - sm, YAW_WEIGHT_M * (D @ (P[2, :].T - ym)))
-    fn = ca.Function("track_residual", [pv, sm, ym], [r, ca.jacobian(r, pv)])
-    _TRACK_FNS[key] = fn
-    return fn
+    psi = poses[:, 2]
+    e = np.stack([np.cos(psi), np.sin(psi)], 1)
+    mid = poses[:, :2] + a * e
+    ybar = (psi[1:] + psi[:-1]) / 2
+    eb = np.stack([np.cos(ybar), np.sin(ybar)], 1)
+    step = np.diff(mid, axis=0)
+    s_sim = np.concatenate([[0.0], np.cumsum(np.einsum("ij,ij->i", step, eb))])
+    r = np.concatenate([s_sim - measured_along(case.track), YAW_WEIGHT_M * _detrend(psi - case.track.yaw)])
+    if sens is None:
+        return r, np.zeros((r.size, 0))
+    eperp = np.stack([-e[:, 1], e[:, 0]], 1)
+    dmid = sens[:, :2, :] + a * eperp[:, :, None] * sens[:, None, 2, :]           # N×2×m
+    dstep = np.diff(dmid, axis=0)
+    dybar = (sens[1:, 2, :] + sens[:-1, 2, :]) / 2                               # (N−1)×m
+    ebperp = np.stack([-eb[:, 1], eb[:, 0]], 1)
+    dinc = np.einsum("ijk,ij->ik", dstep, eb) + np.einsum("ij,ij->i", step, ebperp)[:, None] * dybar
+    ds = np.concatenate([np.zeros((1, sens.shape[2])), np.cumsum(dinc, axis=0)])
+    return r, np.concatenate([ds, YAW_WEIGHT_M * _detrend(sens[:, 2, :])])
 
 
 def measured_along(track: HeadTrack) -> np.ndarray:
@@ -104,18 +109,6 @@ def measured_along(track: HeadTrack) -> np.ndarray:
     ybar = (track.yaw[1:] + track.yaw[:-1]) / 2
     inc = step[:, 0] * np.cos(ybar) + step[:, 1] * np.sin(ybar)
     return np.concatenate([[0.0], np.cumsum(inc)])
-
-
-def _cum_along(mid: ca.SX, yaw: ca.SX) -> ca.SX:
-    """Along-axis distance (1×N, m) from the first sample: Σ Δm · e(ψ̄)."""
-    step = mid[:, 1:] - mid[:, :-1]
-    ybar = (yaw[1:] + yaw[:-1]) / 2
-    inc = step[0, :] * ca.cos(ybar) + step[1, :] * ca.sin(ybar)
-    out, acc = [ca.SX(0)], ca.SX(0)
-    for k in range(inc.numel()):
-        acc = acc + inc[k]
-        out.append(acc)
-    return ca.horzcat(*out)
 
 
 def simulated_track(replay: Replay, case: ReplayCase, poses: np.ndarray) -> HeadTrack:
