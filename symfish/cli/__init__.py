@@ -15,6 +15,7 @@ import sys
 from rich.console import Console
 
 from symfish import __version__
+from symfish.cli.args import resolve_model
 from symfish.errors import SymfishError
 
 __all__ = ["main", "VERBS"]
@@ -29,6 +30,7 @@ VERBS = {
     "sweep": "sweep",
     "optimize": "optimize",
     "demo": "demo",
+    "families": "families",
     "upload": "upload",
     "flash": "flash",
     "animate": "animate",
@@ -55,7 +57,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``symfish`` console script; returns the exit status."""
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    resolve_model(args, parser)
     args.command_line = shlex.join(["symfish", *(sys.argv[1:] if argv is None else argv)])
     try:
         return int(args._run(args) or 0)

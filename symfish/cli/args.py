@@ -6,7 +6,7 @@ import argparse
 import math
 
 __all__ = ["finite_float", "positive_float", "positive_int", "nonnegative_int", "add_result_arguments",
-           "result_formats"]
+           "result_formats", "add_model_argument", "resolve_model"]
 
 
 def finite_float(text: str) -> float:
@@ -64,3 +64,26 @@ def add_result_arguments(p: argparse.ArgumentParser, animate: bool = False) -> N
 def result_formats(args: argparse.Namespace) -> tuple[str, ...]:
     """The formats ``--format`` asks for."""
     return _FORMATS[args.result_format]
+
+
+def add_model_argument(p: argparse.ArgumentParser, default: str = "paper_fish") -> None:
+    """The model, the same way on every verb: ``symfish VERB MODEL`` or ``--model MODEL``.
+
+    :func:`resolve_model` (called by :func:`symfish.cli.main`) merges the two
+    spellings into ``args.model``.
+    """
+    p.add_argument("model", nargs="?", default=None, metavar="MODEL",
+                   help=f"model file (TOML) or bundled model name (default {default})")
+    p.add_argument("--model", dest="model_option", metavar="MODEL", default=None,
+                   help="the same, as an option")
+    p.set_defaults(_model_default=default)
+
+
+def resolve_model(args: argparse.Namespace, parser: argparse.ArgumentParser) -> None:
+    """Set ``args.model`` from the positional MODEL or ``--model`` (an error if they differ)."""
+    if not hasattr(args, "_model_default"):
+        return
+    given = [m for m in (args.model, args.model_option) if m is not None]
+    if len(set(given)) > 1:
+        parser.error(f"two models given: {given[0]!r} and --model {given[1]!r}")
+    args.model = given[0] if given else args._model_default

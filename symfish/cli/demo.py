@@ -1,13 +1,18 @@
-"""``symfish demo``: the main job on the bundled paper fish, results into one folder.
+"""``symfish demo [--model MODEL]``: the main job on one fish (default the paper fish).
 
 Stages, one function each (``stage_*(demo: Demo) -> list[Path]``, listed in
-:data:`STAGES`; each prints a rule header and the files it wrote):
+:data:`STAGES`; each prints a rule header and the files it wrote), every one
+on the demo's model:
 
 1. dynamics: derive + compile, C code, pose plot;
-2. gait: Lighthill cubic with the paper's coefficients → gait → servo check →
-   setpoint tables (CSV, JSON, C header) + gait plots;
+2. gait: the default wave (:data:`symfish.waves.DEFAULT_WAVE`, the paper's
+   Lighthill cubic) → checked gait → setpoint tables (CSV, JSON, C header),
+   by :func:`symfish.export.gait_table`, + gait plots;
 3. point to point: the closed-loop study of every wave family (CSV + plot);
-4. operating region: a coarse ORE map (CSV + heat map + line plots).
+4. operating region: a coarse ORE map (CSV + heat map + line plots);
+5. optimisation: ``ocp/paper_p2p.toml`` with its model replaced by the demo's
+   (the scenario actually solved is written to ``optimize/scenario.toml``),
+   and the optimum's setpoint tables.
 
 A stage that raises a :class:`~symfish.errors.SymfishError` is reported and
 the demo goes on with the next; the exit status is then 1.
@@ -16,7 +21,6 @@ the demo goes on with the next; the exit status is then 1.
 from __future__ import annotations
 
 import argparse
-import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -25,24 +29,27 @@ from pathlib import Path
 import numpy as np
 from rich.console import Console
 
+from symfish.cli.args import add_model_argument
+from symfish.cli.progress import step
 from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
 from symfish.errors import SymfishError
 from symfish.model import load_model
 from symfish.plots import plot_poses
+from symfish.waves import DEFAULT_WAVE, wave_for
 
 __all__ = ["add_parser", "run", "Demo", "Stage", "STAGES", "stage_derive", "stage_gait",
-           "stage_p2p", "stage_ore", "stage_calibrate", "PAPER_WAVE"]
+           "stage_p2p", "stage_ore", "stage_optimize", "stage_calibrate", "SCENARIO"]
 
-#: The paper's Lighthill cubic (SPEC §4): c1, c2, c3 as published, f = 1.1 Hz; λ in body lengths.
-PAPER_WAVE = {"family": "lh-cubic", "c1": 0.002, "c2": 0.00835, "c3": 0.346, "f": 1.1,
-              "wavelength_L": 0.95}
+#: The optimisation scenario of stage 5 (its model is replaced by the demo's).
+SCENARIO = Path(__file__).resolve().parents[2] / "ocp" / "paper_p2p.toml"
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    p = sub.add_parser("demo", help="run the whole pipeline on the bundled paper fish")
+    p = sub.add_parser("demo", help="run the whole pipeline on one fish (default the paper fish)")
     p.add_argument("--out", default="demo-output", help="folder for results and plots")
-    p.add_argument("--model", default="paper_fish", help="model file or bundled name")
-    p.add_argument("--quick", action="store_true", help=argparse.SUPPRESS)  # tiny settings, tests
+    add_model_argument(p)
+    p.add_argument("--quick", action="store_true",
+                   help="tiny settings (a few seconds per stage): checks a model goes through")
     return p
 
 
@@ -95,31 +102,26 @@ def _files(console: Console, paths: list[Path]) -> list[Path]:
 
 
 def stage_gait(demo: Demo) -> list[Path]:
-    """Paper's Lighthill cubic → gait → servo check → CSV, JSON, C header tables + gait plots."""
-    from symfish.cli.export import checked_table
-    from symfish.cli.gait import CheckedGait, print_check
-    from symfish.export import write_table
-    from symfish.gait import check_servos, gait_torques, solve_gait
+    """The default wave → checked gait → CSV, JSON, C header tables + gait plots."""
+    from symfish.cli.export import print_table_notes
+    from symfish.cli.gait import print_check
+    from symfish.export import gait_table, write_tables
+    from symfish.gait import GaitOptions
     from symfish.gait.plots import plot_gait
-    from symfish.waves import make_wave
 
     c = demo.console
-    c.rule("2. gait: Lighthill cubic with the paper's coefficients (SPEC §4)")
+    c.rule("2. gait: the default wave, the paper's Lighthill cubic (SPEC §4)")
     model = load_model(demo.model)
-    L = model.body_length_m
-    w = PAPER_WAVE
-    wave = make_wave(w["family"], L=L, c1=w["c1"], c2=w["c2"], c3=w["c3"], f=w["f"],
-                     k=2 * math.pi / (w["wavelength_L"] * L))
-    c.print(f"λ = {w['wavelength_L']} L = {w['wavelength_L'] * L:.4f} m (k = 2π/λ)",
-            highlight=False)
-    gait = solve_gait(model, wave, rate_hz=200.0 if demo.quick else 1000.0)
-    torques = gait_torques(model, gait)
-    cg = CheckedGait(model, wave, gait, torques, check_servos(model, gait, torques))
-    print_check(c, cg)
-    table = checked_table(c, cg, 50.0)
-    stem = demo.out / f"{model.name}-{wave.family}"
-    paths = [write_table(table, stem.with_suffix(s)) for s in (".csv", ".json", ".h")]
-    paths += plot_gait(model, wave, gait, torques, demo.out / "gait")
+    wave = wave_for(model.body_length_m)
+    lam = DEFAULT_WAVE.wavelength_L
+    c.print(f"λ = {lam} L = {lam * model.body_length_m:.4f} m (k = 2π/λ)", highlight=False)
+    with step(c, "gait, servo check and table"):
+        gt = gait_table(model, wave, options=GaitOptions(rate_hz=200.0 if demo.quick else 1000.0))
+    print_check(c, gt.checked)
+    print_table_notes(c, gt)
+    paths = write_tables(gt.table, demo.out, f"{model.name}-{wave.family}")
+    cg = gt.checked
+    paths += plot_gait(model, wave, cg.gait, cg.torques, demo.out / "gait")
     return _files(c, paths)
 
 
@@ -139,6 +141,7 @@ def stage_p2p(demo: Demo) -> list[Path]:
 
 def stage_ore(demo: Demo) -> list[Path]:
     """A coarse operating-region map: speed over TBF × wavelength (CSV + heat map + lines)."""
+    from symfish.cli.sweep import edge_note
     from symfish.swim import SweepSpec, run_sweep
 
     c = demo.console
@@ -150,20 +153,24 @@ def stage_ore(demo: Demo) -> list[Path]:
     sweep = run_sweep(np.linspace(0.0, 2.8, nf), np.linspace(1.2, 2.2, nl), demo.out / "ore",
                       spec=spec, progress=True)
     f, lam, u = sweep.peak()
-    c.print(f"peak {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L "
+    c.print(f"peak {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L{edge_note(sweep)} "
             f"({sweep.meta['swims']} swims in {sweep.meta['wall_s']:.2f} s)", highlight=False)
     return _files(c, [demo.out / "ore" / n for n in ("ore.csv", "ore_map.png", "ore_lines.png")])
 
 
 def stage_optimize(demo: Demo) -> list[Path]:
-    """Optimise the paper scenario (ocp/paper_p2p.toml) and export the optimum's tables."""
+    """Optimise the paper's point-to-point scenario for the demo's model and export the tables."""
     from symfish.cli.optimize import print_report
     from symfish.optimize.run import run_optimize
+    from symfish.optimize.scenario import scenario_with_model
 
     c = demo.console
-    c.rule("5. waveform optimisation (ocp/paper_p2p.toml)")
-    scenario = Path(__file__).resolve().parents[2] / "ocp" / "paper_p2p.toml"
-    report = run_optimize(scenario, demo.out / "optimize", starts=2 if demo.quick else 4, export=True)
+    folder = demo.out / "optimize"
+    folder.mkdir(parents=True, exist_ok=True)
+    scenario = scenario_with_model(SCENARIO, demo.model, folder / "scenario.toml")
+    c.rule(f"5. waveform optimisation ({SCENARIO.name} for {load_model(demo.model).name})")
+    with step(c, "optimising (the compiled solver is built on first use)"):
+        report = run_optimize(scenario, folder, starts=2 if demo.quick else 4, export=True)
     print_report(c, report)
     return report.files
 

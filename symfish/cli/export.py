@@ -1,10 +1,9 @@
 """``symfish export MODEL --wave FAMILY ... --format csv|json|h``: gait → setpoint table file.
 
-One period of the checked gait is resampled to the table rate (a periodic
-spline; when the period is not a whole number of table samples it is played
-slightly stretched, and the played frequency is printed), repeated
-``--periods`` times, calibrated to pulse widths and written atomically with
-deterministic bytes. A gait that fails the servo check, or any setpoint
+The job is :func:`symfish.export.gait_table` (one period of the checked gait,
+resampled to the table rate, repeated ``--periods`` times, calibrated to
+pulse widths); this module parses, prints and writes the file atomically
+with deterministic bytes. A gait that fails the servo check, or any setpoint
 outside a joint's limits, is refused (exit 2, nothing written) unless
 ``--clip``. A C header the firmware cannot play (rate, joints, size, pulse
 range; :mod:`symfish.export.firmware`) is refused with the reason and the board
@@ -16,38 +15,30 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
 
-import numpy as np
 from rich.console import Console
 
 from symfish.cli.args import positive_float, positive_int
-from symfish.cli.gait import (
-    CheckedGait,
-    add_gait_arguments,
-    gait_progress,
-    print_check,
-    solve_checked,
-)
-from symfish.errors import BadValue, ExportError
+from symfish.cli.gait import add_gait_arguments, gait_options, print_check, wave_from_args
+from symfish.cli.progress import step
+from symfish.errors import ExportError
 from symfish.export import (
     MCUS,
     TABLE_FORMATS,
-    PeriodicSamples,
+    GaitTable,
     SetpointTable,
-    build_table,
     check_playable,
     clipped_count,
-    resample_periodic,
+    gait_table,
     write_table,
 )
 from symfish.export.firmware import boards_for
 from symfish.export.formats import format_for_path
+from symfish.model import load_model
 
-__all__ = ["add_parser", "run", "checked_table", "one_period", "table_metadata",
-           "servo_problems"]
+__all__ = ["add_parser", "run", "print_table_notes", "GAIT_RATE_HZ"]
 
-#: Gait samples per period used to build the table (resampled to the table rate).
+#: Gait samples per second used to build the table (resampled to the table rate).
 GAIT_RATE_HZ = 1000.0
 
 
@@ -74,72 +65,12 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     return p
 
 
-def servo_problems(cg: CheckedGait) -> list[BadValue]:
-    """One problem per exceeded limit: joint, limit, usage and the first time it is exceeded."""
-    problems = []
-    for j in cg.check.joints:
-        for limit in j.violated:
-            first = float(j.violations[limit][0])
-            problems.append(BadValue(f"joint {j.name}, {limit} limit",
-                                    f"{100 * j.usage[limit]:.1f} % (first at t = {first:.3f} s)",
-                                    "<= 100 % of the limit"))
-    return problems
-
-
-def one_period(cg: CheckedGait, rate_hz: float) -> tuple[PeriodicSamples, bool]:
-    """One period of the gait at ``rate_hz``, and whether it had to be stretched."""
-    gait = cg.gait
-    if not gait.periodic:
-        raise ExportError(f"the {cg.wave.family} gait is not periodic, so it cannot loop "
-                          "as a table",
-                          [BadValue("wave", cg.wave.family, "a family periodic in t")])
-    period = cg.wave.period
-    exact = period * rate_hz
-    stretch = abs(exact - round(exact)) > 1e-6 * max(exact, 1.0)
-    return resample_periodic(gait.t, gait.q, period, rate_hz, stretch=stretch), stretch
-
-
-def table_metadata(cg: CheckedGait, samples: PeriodicSamples, periods: int) -> dict[str, Any]:
-    """Wave family + parameters, and how the table was made from the gait."""
-    return {
-        "wave": {"family": cg.wave.family, "parameters": dict(cg.wave.params),
-                 "direction": cg.wave.direction},
-        "gait": {"method": cg.gait.method, "head": cg.gait.head, "periods": periods,
-                 "played_f_hz": 1.0 / samples.period_s},
-        "servo_check": {"envelope": cg.check.envelope, "passed": cg.check.passed},
-    }
-
-
-def _out_path(args: argparse.Namespace, cg: CheckedGait) -> tuple[Path, str | None]:
-    if args.out:
-        return Path(args.out), args.format
-    fmt = args.format or "csv"
-    return Path(f"{cg.model.name}-{cg.wave.family}.{fmt}"), fmt
-
-
-def checked_table(console: Console, cg: CheckedGait, rate_hz: float, periods: int = 1,
-                  clip: bool = False) -> SetpointTable:
-    """The table of ``periods`` loops of the gait at ``rate_hz``; ExportError if it fails a check.
-
-    Refuses a gait that fails the servo check unless ``clip`` (then warns);
-    prints the played frequency when the period had to be stretched.
-    """
-    if not cg.check.passed:
-        if not clip:
-            raise ExportError("the gait fails the servo check; nothing written "
-                              "(--clip exports it anyway)", servo_problems(cg))
-        console.print("[yellow]warning:[/] the gait fails the servo check; exporting it "
-                      "because of --clip")
-    samples, stretched = one_period(cg, rate_hz)
-    n = samples.angles_rad.shape[0]
-    if stretched:
-        console.print(f"one period ({cg.wave.period:.6g} s) is {cg.wave.period * rate_hz:.4g} "
-                      f"samples at {rate_hz:g} Hz: played as {n} samples, i.e. at "
-                      f"{1.0 / samples.period_s:.6g} Hz instead of {cg.wave.params['f']:.6g} Hz",
-                      highlight=False, soft_wrap=True)
-    angles = np.tile(samples.angles_rad, (periods, 1))
-    return build_table(cg.model, angles, rate_hz,
-                       metadata=table_metadata(cg, samples, periods), clip=clip)
+def print_table_notes(console: Console, gt: GaitTable) -> None:
+    """The notes of a table (stretched period, exported on clip or on the free-swim check)."""
+    for note in gt.notes:
+        style = "yellow" if "exceed" in note or "fails" in note or "despite" in note else None
+        console.print(("warning: " if style else "") + note, style=style, highlight=False,
+                      soft_wrap=True)
 
 
 def _check_uploadable(console: Console, table: SetpointTable, mcu: str | None) -> None:
@@ -156,14 +87,17 @@ def _check_uploadable(console: Console, table: SetpointTable, mcu: str | None) -
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.periods < 1:
-        raise ExportError("invalid table length", [BadValue("--periods", args.periods, ">= 1")])
     console = Console(soft_wrap=True)
-    cg = solve_checked(args, args.gait_rate, 1.0, progress=gait_progress())
-    print_check(console, cg)
-    table = checked_table(console, cg, args.rate, args.periods, args.clip)
-    path, fmt = _out_path(args, cg)
-    fmt = format_for_path(path, fmt)
+    model = load_model(args.model)
+    wave = wave_from_args(args, model)
+    with step(console, f"gait of {model.name} ({wave.family}) and its table"):
+        gt = gait_table(model, wave, rate_hz=args.rate, periods=args.periods, clip=args.clip,
+                        options=gait_options(args, args.gait_rate))
+    print_check(console, gt.checked)
+    print_table_notes(console, gt)
+    table = gt.table
+    path = Path(args.out) if args.out else Path(f"{model.name}-{wave.family}.{args.format or 'csv'}")
+    fmt = format_for_path(path, args.format)
     if fmt == "h":
         written = write_table(table, path, fmt, mcu=args.mcu)
     else:

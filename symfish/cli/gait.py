@@ -8,50 +8,41 @@ both verbs make to go from options to a checked gait (:func:`solve_checked`).
 from __future__ import annotations
 
 import argparse
-import math
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
 
 from rich.console import Console
 
-from symfish.cli.args import finite_float, positive_float
+from symfish.cli.args import add_model_argument, finite_float, positive_float
+from symfish.cli.progress import step
 from symfish.errors import BadValue, WaveError
-from symfish.gait import (
-    ENVELOPES,
-    METHODS,
-    Gait,
-    ServoCheck,
-    Torques,
-    check_servos,
-    gait_torques,
-    solve_gait,
-)
+from symfish.gait import ENVELOPES, METHODS, CheckedGait, GaitOptions, checked_gait
 from symfish.model import FishModel, load_model
-from symfish.waves import Wave, get_family, make_wave
+from symfish.waves import DEFAULT_WAVE, Wave, wave_for, wave_label
 
 __all__ = ["add_parser", "run", "add_wave_arguments", "add_gait_arguments", "wave_from_args",
-           "wave_label", "solve_checked", "gait_progress", "print_check", "CheckedGait",
-           "DEFAULT_WAVELENGTH_L"]
-
-#: Wavelength (body lengths) used for ``k = 2π/(λ L)`` when a family needs k and none is given.
-DEFAULT_WAVELENGTH_L = 0.95
+           "wave_label", "solve_checked", "gait_progress", "print_check", "gait_options", "CheckedGait"]
 
 _NAMED = ("c1", "c2", "c3", "k", "f")
+_D = DEFAULT_WAVE
 
 
 def add_wave_arguments(p: argparse.ArgumentParser) -> None:
-    """The wave options: --wave, --c1/--c2/--c3/--k/--f, --param NAME=VALUE."""
-    g = p.add_argument_group("body wave (parameters in SI; missing ones take the family defaults)")
-    g.add_argument("--wave", default="lh-cubic", metavar="FAMILY",
-                   help="wave family, e.g. lh-cubic, lh-quadratic, anguilliform (default lh-cubic)")
+    """The wave options: --wave, --c1/--c2/--c3/--k/--f, --wavelength, --param NAME=VALUE."""
+    g = p.add_argument_group(
+        "body wave (SI; default: the paper's lh-cubic, c1 = 0.002, c2 = 0.00835, c3 = 0.346, "
+        "f = 1.1 Hz, λ = 0.95 L; another family takes its own defaults; `symfish families` "
+        "lists them)")
+    g.add_argument("--wave", default=_D.family, metavar="FAMILY",
+                   help=f"wave family (default {_D.family})")
     g.add_argument("--c1", type=finite_float, help="linear envelope coefficient (1)")
     g.add_argument("--c2", type=finite_float, help="quadratic envelope coefficient (1/m)")
     g.add_argument("--c3", type=finite_float, help="cubic envelope coefficient (1/m²)")
-    g.add_argument("--k", type=finite_float,
-                   help=f"wave number (rad/m); default 2π/({DEFAULT_WAVELENGTH_L}·L) when the "
-                        "family has k")
-    g.add_argument("--f", type=finite_float, help="tail-beat frequency (Hz)")
+    g.add_argument("--k", type=finite_float, help="wave number (rad/m); default 2π/(λ·L) with λ from --wavelength, "
+                        f"i.e. 2π/({_D.wavelength_L:g}·L)")
+    g.add_argument("--wavelength", type=positive_float, default=_D.wavelength_L, metavar="LAMBDA",
+                   help=f"propulsive wavelength λ (body lengths) for k; default {_D.wavelength_L:g}")
+    g.add_argument("--f", type=finite_float, help=f"tail-beat frequency (Hz, default {_D.f_hz:g})")
     g.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                    help="any other family parameter (repeatable), e.g. --param N=3")
 
@@ -67,28 +58,26 @@ def _parse_param(text: str) -> tuple[str, float]:
                         [BadValue("--param", text, "NAME=VALUE with a number, e.g. N=3")]) from None
 
 
+def wave_params(args: argparse.Namespace) -> dict[str, float]:
+    """The parameters the options name (``--param`` first, the named options override)."""
+    params = dict(_parse_param(text) for text in args.param)
+    params.update({n: getattr(args, n) for n in _NAMED if getattr(args, n) is not None})
+    return params
+
+
 def wave_from_args(args: argparse.Namespace, model: FishModel) -> Wave:
     """The validated :class:`Wave` the options describe, for ``model``'s body length.
 
-    Unknown parameter names and bad values are WaveErrors from the family
-    registry (they name the parameter, its value and the allowed range).
+    Missing parameters are completed by :func:`symfish.waves.wave_for` (the
+    default wave's for its family, the family defaults otherwise). Unknown
+    names and bad values are WaveErrors naming the parameter, value and range.
     """
-    params = dict(_parse_param(text) for text in args.param)
-    params.update({n: getattr(args, n) for n in _NAMED if getattr(args, n) is not None})
-    L = model.body_length_m
-    if "k" in get_family(args.wave).param_names and "k" not in params:
-        params["k"] = 2 * math.pi / (DEFAULT_WAVELENGTH_L * L)
-    return make_wave(args.wave, L=L, **params)
-
-
-def wave_label(wave: Wave) -> str:
-    """``lh-cubic(c1=0.002, ..., f=1.1)``."""
-    return f"{wave.family}(" + ", ".join(f"{k}={v:.6g}" for k, v in wave.params.items()) + ")"
+    return wave_for(model.body_length_m, args.wave, wave_params(args), args.wavelength)
 
 
 def add_gait_arguments(p: argparse.ArgumentParser, rate_hz: float, rate_help: str) -> None:
     """MODEL, the wave options, and the IK / servo-check options shared by gait and export."""
-    p.add_argument("model", help="model file (TOML) or bundled model name, e.g. paper_fish")
+    add_model_argument(p)
     add_wave_arguments(p)
     g = p.add_argument_group("gait and servo check")
     g.add_argument("--rate", type=positive_float, default=rate_hz,
@@ -102,15 +91,10 @@ def add_gait_arguments(p: argparse.ArgumentParser, rate_hz: float, rate_help: st
                    help="forward speed of the head's path for the torques (m/s, default 0)")
 
 
-@dataclass(frozen=True)
-class CheckedGait:
-    """A model, its wave and gait, the servo torques and their check."""
-
-    model: FishModel
-    wave: Wave
-    gait: Gait
-    torques: Torques
-    check: ServoCheck
+def gait_options(args: argparse.Namespace, rate_hz: float) -> GaitOptions:
+    """The :class:`GaitOptions` of the parsed options, sampled at ``rate_hz``."""
+    return GaitOptions(rate_hz=rate_hz, method=args.method, envelope=args.envelope,
+                       forward_speed_m_s=args.speed)
 
 
 def solve_checked(args: argparse.Namespace, rate_hz: float, periods: float,
@@ -120,12 +104,8 @@ def solve_checked(args: argparse.Namespace, rate_hz: float, periods: float,
     ``progress`` gets the gait fit's progress lines (see :func:`solve_gait`).
     """
     model = load_model(args.model)
-    wave = wave_from_args(args, model)
-    gait = solve_gait(model, wave, rate_hz=rate_hz, periods=periods, method=args.method,
-                      progress=progress)
-    torques = gait_torques(model, gait, forward_speed_m_s=args.speed)
-    return CheckedGait(model, wave, gait, torques,
-                       check_servos(model, gait, torques, envelope=args.envelope))
+    return checked_gait(model, wave_from_args(args, model), gait_options(args, rate_hz), periods,
+                        progress=progress)
 
 
 def gait_progress() -> Callable[[str], None]:
@@ -166,7 +146,8 @@ def run(args: argparse.Namespace) -> int:
     from symfish.gait.plots import plot_gait
 
     console = Console(soft_wrap=True)
-    cg = solve_checked(args, args.rate, args.periods, progress=gait_progress())
+    with step(console, f"gait of {args.model} ({args.wave}), torques and servo check"):
+        cg = solve_checked(args, args.rate, args.periods, progress=gait_progress())
     print_check(console, cg)
     paths = plot_gait(cg.model, cg.wave, cg.gait, cg.torques, Path(args.out))
     console.print("plots: " + ", ".join(str(p) for p in paths), highlight=False, soft_wrap=True)

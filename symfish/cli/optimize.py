@@ -9,9 +9,10 @@ from rich.console import Console
 from rich.table import Table
 
 from symfish.cli.args import positive_int
+from symfish.cli.progress import step
 from symfish.optimize.run import OptimizeReport, run_optimize
 
-__all__ = ["add_parser", "run", "print_report"]
+__all__ = ["add_parser", "run", "print_report", "objective_line"]
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -31,12 +32,55 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     return p
 
 
+_OBJECTIVES = {  # objective → (what it is, unit, metric)
+    "path-length": ("path length", "m", "path_length"),
+    "time": ("swim duration", "s", "duration"),
+    "energy": ("servo energy", "J", "energy"),
+    "cost-of-transport": ("cost of transport", "1", None),
+    "max-speed": ("minus the mean speed", "m/s", None),
+}
+
+
+def objective_line(report: OptimizeReport) -> str:
+    """The objective as what it is: the main term and the time term, with units."""
+    best, sc = report.best, report.problem.scenario
+    what, unit, _ = _OBJECTIVES[sc.objective]
+    T = best.metrics.get("duration", float("nan"))
+    main = best.objective - sc.time_weight * T
+    if sc.time_weight:
+        return (f"objective {best.objective:.6g} = {what} {main:.6g} {unit} + time term "
+                f"{sc.time_weight:g} × T ({T:.4g} s)")
+    return f"objective {best.objective:.6g} = {what} ({unit})"
+
+
+def _margin_table(report: OptimizeReport) -> Table:
+    best, prob = report.best, report.problem
+    head = 100 * prob.scenario.limit_margin
+    bounds = {g.name: float(prob.ubg[g.start]) for g in prob.groups}
+    table = Table(title=f"constraints at the optimum — servo-limit rows are bounded at "
+                        f"{1 - prob.scenario.limit_margin:g} of the limit ({head:g} % head-room for "
+                        "the motion between the coarse nodes; the 1 ms re-simulation may use up to "
+                        "100 %); margin: what the row leaves of its bound (0 = active); peak: exact "
+                        "node maximum as a fraction of the limit", title_justify="left")
+    for name, justify in (("constraint", "left"), ("bound", "right"), ("margin", "right"),
+                          ("peak", "right"), ("active", "left")):
+        table.add_column(name, justify=justify)
+    for m in sorted(best.margins, key=lambda m: m.margin):
+        bound = bounds.get(m.name)
+        table.add_row(m.name, "" if bound is None else f"{bound:.4g}", f"{m.margin:.4f}",
+                      f"{m.peak:.4f}", "yes" if m.active else "")
+    return table
+
+
 def print_report(console: Console, report: OptimizeReport) -> None:
     """Status, objective, iterations, time, values, active constraints with margins, checks."""
     best, sc = report.best, report.problem.scenario
-    console.print(f"[bold]{sc.name}[/]: {sc.objective} with {sc.wave}, {len(report.solutions)} feasible of "
-                  f"{len(report.solutions) + len(report.failures)} starts")
-    console.print(f"best: {best.status}, objective {best.objective:.6g}, {best.iterations} iterations, "
+    console.print(f"[bold]{sc.name}[/]: {sc.objective} with {sc.wave} on {sc.model.name}, "
+                  f"{len(report.solutions)} feasible of {report.n_starts} starts")
+    if report.diverged_starts:
+        console.print(f"{report.diverged_starts} of {report.n_starts} starts hit a diverging rollout "
+                      "(IPOPT stepped back from the non-finite trial points)", highlight=False)
+    console.print(f"best: {best.status}, {objective_line(report)}, {best.iterations} iterations, "
                   f"{best.wall_s:.2f} s; spread of objectives: "
                   + ", ".join(f"{s.objective:.5f}" for s in report.solutions), highlight=False)
     values = Table(title="optimal parameters")
@@ -45,25 +89,25 @@ def print_report(console: Console, report: OptimizeReport) -> None:
     for var in report.problem.variables:
         values.add_row(var.name, f"{best.values[var.name]:.6g}", f"{var.lower:g}", f"{var.upper:g}")
     console.print(values)
-    margins = Table(title="constraints (margin: fraction of the limit left, 0 = active; peak: exact node maximum)")
-    margins.add_column("constraint")
-    margins.add_column("margin", justify="right")
-    margins.add_column("peak", justify="right")
-    margins.add_column("active")
-    for m in sorted(best.margins, key=lambda m: m.margin):
-        margins.add_row(m.name, f"{m.margin:.4f}", f"{m.peak:.4f}", "yes" if m.active else "")
-    console.print(margins)
+    console.print(_margin_table(report))
     c = report.check
-    console.print(f"1 ms re-simulation: {'passed' if c.passed else 'FAILED'}; path {c.path_length_m:.5f} m, "
-                  f"end {100 * c.end_error_m:.2f} cm from the target, peak envelope use "
-                  + ", ".join(f"{u:.3f}" for u in c.envelope_use) + ("; " + "; ".join(c.notes) if c.notes else ""),
-                  highlight=False)
+    where = (f", end {100 * c.end_error_m:.2f} cm from the target" if sc.target_m is not None else "")
+    console.print(f"1 ms re-simulation: {'passed' if c.passed else 'FAILED'}; path {c.path_length_m:.5f} m"
+                  f"{where}, peak {sc.envelope} limit use (1 = the servo limit) "
+                  + ", ".join(f"{j.name} {u:.3f}" for j, u in zip(sc.model.joints, c.envelope_use,
+                                                                 strict=True))
+                  + ("; " + "; ".join(c.notes) if c.notes else ""), highlight=False)
     if report.baseline_path_m is not None:
         gain = 100 * (report.baseline_path_m - c.path_length_m) / report.baseline_path_m
         console.print(f"initial guess (scenario's coefficients): path {report.baseline_path_m:.5f} m; "
                       f"optimum is {gain:.2f} % shorter", highlight=False)
+    misses = report.heading_misses()
     for h, d in report.heading_checks.items():
         console.print(f"start heading {h:+.2f} rad: closest approach {100 * d:.2f} cm", highlight=False)
+    for h, d in misses.items():
+        console.print(f"[yellow]warning:[/] started at heading {h:+.2f} rad the optimal gait passes "
+                      f"{100 * d:.2f} cm from the target, outside its {100 * sc.target_tolerance_m:g} cm "
+                      "tolerance: the optimum is not robust to that start heading", highlight=False)
     for path in report.files:
         console.print(f"wrote {path}", highlight=False)
 
@@ -71,7 +115,8 @@ def print_report(console: Console, report: OptimizeReport) -> None:
 def run(args: argparse.Namespace) -> int:
     console = Console(soft_wrap=True)
     out = Path(args.out or f"optimize-{Path(args.scenario).stem}")
-    with console.status("optimising (building the compiled solver on first use)…"):
+    with step(console, f"optimising {Path(args.scenario).name} (the compiled solver is built on "
+                       "first use)"):
         report = run_optimize(args.scenario, out, starts=args.starts, scheduler=args.scheduler,
                               export=args.export, verbose=args.verbose,
                               formats=("nc",) if args.result_format == "nc" else (),

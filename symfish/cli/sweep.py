@@ -14,8 +14,23 @@ from symfish.errors import BadValue, SimulationError
 from symfish.executor import LocalExecutor
 from symfish.swim import SweepSpec, run_sweep
 from symfish.swim.ore_plots import PAPER_PEAK
+from symfish.waves import DEFAULT_WAVE, get_family
 
-__all__ = ["add_parser", "run", "grid", "span", "sweep_spec"]
+__all__ = ["add_parser", "run", "grid", "span", "sweep_spec", "edge_note"]
+
+
+def edge_note(sweep) -> str:  # noqa: ANN001 - an ORESweep
+    """``" — on the edge of the grid (…)"`` when the fastest point is on a grid boundary."""
+    i, j = np.unravel_index(int(np.argmax(sweep.speed)), sweep.speed.shape)  # as peak()
+    sides = []
+    if sweep.f_hz.size > 1 and j in (0, sweep.f_hz.size - 1):
+        sides.append("frequency")
+    if sweep.wavelength_L.size > 1 and i in (0, sweep.wavelength_L.size - 1):
+        sides.append("wavelength")
+    if not sides:
+        return ""
+    return (f" — on the edge of the grid ({' and '.join(sides)} range): the true peak may lie "
+            "outside it")
 
 
 def grid(text: str) -> tuple[int, int]:
@@ -53,8 +68,10 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--wavelength-range", type=span, default=(1.2, 2.2), metavar="LO:HI",
                    help="wavelengths (body lengths, default 1.2:2.2)")
     p.add_argument("--wave", default=d.family, metavar="FAMILY",
-                   help=f"wave family (default {d.family}, c1 = 0.002, c2 = 0.00835)")
-    add_swim_gait_arguments(p, frequency=False)
+                   help=f"wave family (default {d.family} with the default wave's c1 = 0.002, "
+                        "c2 = 0.00835, c3 = 0.346; another family takes its own defaults, see "
+                        "`symfish families`)")
+    add_swim_gait_arguments(p, frequency=False, amplitude_default=None)
     p.add_argument("--duration", type=positive_float, default=d.duration_s,
                    help=f"each swim (s, default {d.duration_s:g})")
     p.add_argument("--dt", type=positive_float, default=d.dt_s,
@@ -77,7 +94,9 @@ def sweep_spec(args: argparse.Namespace) -> SweepSpec:
         raise SimulationError("the speed is measured over part of each swim",
                               [BadValue("--measure", args.measure,
                                        f"> 0 and < --duration ({args.duration:g} s)")])
-    return replace(SweepSpec(), model=args.model, family=args.wave,
+    get_family(args.wave)  # an unknown family fails before any swim
+    params = SweepSpec().params if args.wave == DEFAULT_WAVE.family else ()
+    return replace(SweepSpec(), model=args.model, family=args.wave, params=params,
                    tail_amplitude_L=args.amplitude, duration_s=args.duration,
                    measure_s=args.measure, dt_s=args.dt)
 
@@ -94,8 +113,9 @@ def run(args: argparse.Namespace) -> int:
     console.print(f"{sweep.meta['swims']} swims of {spec.duration_s:g} s ({sweep.meta['method']}, "
                   f"step {1e3 * sweep.meta['dt_s']:.3g} ms) in {sweep.meta['wall_s']:.2f} s on "
                   f"{sweep.meta['executor']}", highlight=False)
-    console.print(f"peak: {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L (paper: "
-                  f"{100 * PAPER_PEAK['speed_m_s']:.2f} cm/s at {PAPER_PEAK['f_hz']:g} Hz, "
-                  f"λ = {PAPER_PEAK['wavelength']:g})", highlight=False)
+    paper = (f" (paper: {100 * PAPER_PEAK['speed_m_s']:.2f} cm/s at {PAPER_PEAK['f_hz']:g} Hz, "
+             f"λ = {PAPER_PEAK['wavelength']:g})") if args.model == "paper_fish" else ""
+    console.print(f"peak: {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L{edge_note(sweep)}"
+                  f"{paper}", highlight=False)
     console.print("files: " + ", ".join(str(p) for p in sweep.files), highlight=False)
     return 0

@@ -1,7 +1,8 @@
 """``symfish swim``: one free swim from rest, its steady-swimming metrics, CSV and plot.
 
-Also home of the swimming-gait options ``symfish p2p`` and ``symfish sweep``
-share (:func:`add_swim_gait_arguments`).
+It takes the wave options of ``symfish gait``/``export`` (``--wave``,
+``--c1..--f``, ``--wavelength``, ``--param``). Also home of the swimming-gait
+options ``symfish p2p`` and ``symfish sweep`` share (:func:`add_swim_gait_arguments`).
 """
 
 from __future__ import annotations
@@ -12,9 +13,13 @@ from dataclasses import asdict
 from rich.console import Console
 from rich.table import Table
 
-from symfish.cli.args import add_result_arguments, positive_float, result_formats
+from symfish.cli.args import add_model_argument, add_result_arguments, positive_float, result_formats
+from symfish.cli.gait import add_wave_arguments, wave_from_args
+from symfish.cli.progress import step
+from symfish.model import load_model
 from symfish.swim import SwimMetrics, run_swim
 from symfish.swim.system import MODES
+from symfish.waves import DEFAULT_WAVE, wave_label
 
 __all__ = ["add_parser", "run", "add_swim_gait_arguments", "amplitude", "metrics_table"]
 
@@ -37,26 +42,34 @@ def amplitude(text: str) -> float | None:
     return value
 
 
-def add_swim_gait_arguments(p: argparse.ArgumentParser, frequency: bool = True) -> None:
-    """--model, --f, --wavelength, --amplitude (the gait every swim study shares)."""
-    p.add_argument("--model", default="paper_fish", help="model file or bundled name")
+def add_swim_gait_arguments(p: argparse.ArgumentParser, frequency: bool = True,
+                            amplitude_default: float | None = 0.1) -> None:
+    """MODEL / --model, --f, --wavelength, --amplitude (the gait the swim studies share)."""
+    add_model_argument(p)
     if frequency:
-        p.add_argument("--f", type=positive_float, default=1.1, help="tail-beat frequency (Hz, default 1.1)")
-        p.add_argument("--wavelength", type=positive_float, default=0.95, metavar="LAMBDA",
-                       help="propulsive wavelength (body lengths, k = 2π/(λL); default 0.95)")
-    p.add_argument("--amplitude", type=amplitude, default=0.1, metavar="A",
-                   help="tail amplitude (body lengths, the envelope scaled to it; default 0.1); "
-                        "'none' keeps the family's own coefficients")
+        p.add_argument("--f", type=positive_float, default=DEFAULT_WAVE.f_hz,
+                       help=f"tail-beat frequency (Hz, default {DEFAULT_WAVE.f_hz:g})")
+        p.add_argument("--wavelength", type=positive_float, default=DEFAULT_WAVE.wavelength_L,
+                       metavar="LAMBDA", help="propulsive wavelength (body lengths, k = 2π/(λL); "
+                       f"default {DEFAULT_WAVE.wavelength_L:g})")
+    shown = "none" if amplitude_default is None else f"{amplitude_default:g}"
+    p.add_argument("--amplitude", type=amplitude, default=amplitude_default, metavar="A",
+                   help="tail amplitude (body lengths): the envelope is scaled to it; 'none' "
+                        f"keeps the wave's own coefficients (default {shown})")
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p = sub.add_parser("swim", help="swim straight from rest and report speed, St, efficiency",
                        description="Simulate the free-swimming fish driven by a body wave "
-                                   "(compiled RK4 at a step chosen from the model; CVODES for a stiff fish) "
-                                   "and measure its steady swimming.")
-    p.add_argument("--wave", default="lh-quadratic", metavar="FAMILY",
-                   help="wave family (default lh-quadratic)")
-    add_swim_gait_arguments(p)
+                                   "(compiled RK4 at a step chosen from the model; CVODES for a stiff "
+                                   "fish) and measure its steady swimming. The wave "
+                                   "options are those of `symfish gait` and `symfish export`, so "
+                                   "an exported gait can be swum as it is.")
+    add_model_argument(p)
+    add_wave_arguments(p)
+    p.add_argument("--amplitude", type=amplitude, default=None, metavar="A",
+                   help="rescale the envelope to this tail amplitude (body lengths); default "
+                        "none: the wave as given")
     p.add_argument("--duration", type=positive_float, default=20.0, help="swim length (s, default 20)")
     p.add_argument("--mode", choices=MODES, default="torque",
                    help="torque: servo-driven with torque/speed saturation (default); "
@@ -83,12 +96,12 @@ def metrics_table(metrics: SwimMetrics, title: str) -> Table:
 
 def run(args: argparse.Namespace) -> int:
     console = Console(soft_wrap=True)
-    with console.status(f"swimming {args.duration:g} s ({args.wave}, {args.mode} mode)"):
-        rep = run_swim(args.out, model=args.model, family=args.wave, f_hz=args.f,
-                       wavelength_L=args.wavelength, tail_amplitude_L=args.amplitude,
+    model = load_model(args.model)
+    wave = wave_from_args(args, model)
+    with step(console, f"swimming {args.duration:g} s ({wave.family}, {args.mode} mode)"):
+        rep = run_swim(args.out, model=model, wave=wave, tail_amplitude_L=args.amplitude,
                        duration_s=args.duration, mode=args.mode, dt_s=args.dt,
                        formats=result_formats(args), animate=args.animate, command=args.command_line)
-    console.print(metrics_table(rep.metrics, f"{args.model}, {args.wave} at {args.f:g} Hz, "
-                                f"λ = {args.wavelength:g} L: steady swimming"))
+    console.print(metrics_table(rep.metrics, f"{model.name}, {wave_label(wave)}: steady swimming"))
     console.print("files: " + ", ".join(str(f) for f in rep.files), highlight=False)
     return 0

@@ -23,10 +23,22 @@ from symfish.export.formats import (
     write_json,
     write_table,
 )
+from symfish.export.gait_tables import (
+    FreeSwimCheck,
+    GaitTable,
+    gait_table,
+    servo_problems,
+    write_tables,
+)
 from symfish.export.resample import PeriodicSamples, resample_periodic
 from symfish.export.table import SetpointTable, table_crc16, table_sha256
 
 __all__ = [
+    "gait_table",
+    "GaitTable",
+    "FreeSwimCheck",
+    "servo_problems",
+    "write_tables",
     "TABLE_FORMATS",
     "MCUS",
     "Mcu",

@@ -19,6 +19,7 @@ Function for the optimiser and the simulator.
 """
 
 from symfish.gait.chain import HEADS, PlanarChain, chain_points, planar_chain
+from symfish.gait.checked import CheckedGait, GaitOptions, checked_gait
 from symfish.gait.fit import head_pose, midline_residual
 from symfish.gait.gait import (
     Gait,
@@ -35,6 +36,9 @@ from symfish.gait.torques import Torques, gait_torques, prescribed_states
 
 __all__ = [
     "BACKENDS",
+    "CheckedGait",
+    "GaitOptions",
+    "checked_gait",
     "DEFAULT_NEWTON_STEPS",
     "ENVELOPES",
     "HEADS",

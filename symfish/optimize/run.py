@@ -22,7 +22,7 @@ from symfish.optimize.check import CheckReport, check_solution, limit_use, resim
 from symfish.optimize.problem import Problem, build_problem
 from symfish.optimize.scenario import load_scenario
 from symfish.optimize.solution import Solution
-from symfish.optimize.solve import build_solver, solve_starts, split_starts
+from symfish.optimize.solve import build_solver, diverged_starts, solve_starts, split_starts
 from symfish.swim.metrics import path_length
 
 __all__ = ["OptimizeReport", "run_optimize", "baseline_path", "heading_check"]
@@ -47,6 +47,17 @@ class OptimizeReport:
         from symfish.optimize.starts import multistart_dataset
 
         return multistart_dataset(self.problem, self.starts, command)
+    diverged_starts: int = 0  #: starts whose IPOPT iterations met a non-finite (diverging) rollout
+
+    @property
+    def n_starts(self) -> int:
+        """Starts solved (feasible or not)."""
+        return len(self.solutions) + len(self.failures)
+
+    def heading_misses(self) -> dict[float, float]:
+        """The extra start headings whose closest approach misses the target tolerance (m)."""
+        tol = self.problem.scenario.target_tolerance_m
+        return {h: d for h, d in self.heading_checks.items() if d > tol}
 
 
 def baseline_path(problem: Problem, max_s: float = 20.0) -> tuple[float | None, np.ndarray]:
@@ -104,28 +115,47 @@ def run_optimize(scenario_path: str | Path, out_dir: str | Path, *, starts: int 
 
     ``formats`` containing ``"nc"`` also writes ``multistart.nc`` (every start,
     :meth:`OptimizeReport.to_dataset`).
-    """
-    from symfish.executor import get_executor
 
+    A run that fails leaves no empty ``out_dir`` behind (a folder that existed stays).
+    """
     sc = load_scenario(scenario_path)
     out = Path(out_dir)
+    created = not out.exists()
     out.mkdir(parents=True, exist_ok=True)  # an unusable folder fails now, not after the solve
+    try:
+        return _solve_and_write(sc, out, starts, scheduler, export, verbose, formats, command)
+    except BaseException:
+        if created and out.is_dir() and not any(out.iterdir()):
+            out.rmdir()  # no empty folder left behind by a failed run
+        raise
+
+
+def _solve_and_write(sc, out: Path, starts: int | None, scheduler: str | None, export: bool,
+                     verbose: bool, formats: tuple[str, ...], command: str | None) -> OptimizeReport:
+    from symfish.executor import get_executor
+
     problem = build_problem(sc)
     build_solver(problem, verbose)
     executor = get_executor(scheduler) if scheduler else None
     runs = solve_starts(problem, starts, executor=executor)
     solutions, failures = split_starts(problem, runs)
+    diverged = diverged_starts(solutions, failures)
     if not solutions:
-        raise SolverError(f"{sc.name}: none of the starts reached a feasible optimum; nothing exported",
-                          status="; ".join(sorted(set(failures)))[:500])
+        n = len(failures)
+        hit = f"; {diverged} of {n} hit a diverging rollout" if diverged else ""
+        raise SolverError(f"{sc.name}: none of the {n} starts reached a feasible optimum{hit}; "
+                          "nothing exported", status="; ".join(sorted(set(failures)))[:500])
     best = solutions[0]
     check = check_solution(problem, best)
-    headings = {h: heading_check(problem, best, h) for h in sc.start_headings_rad[1:]}
+    headings = ({h: heading_check(problem, best, h) for h in sc.start_headings_rad[1:]}
+                if sc.target_m is not None else {})
     base, before = baseline_path(problem) if sc.kind == "point-to-point" else (None, np.zeros((1, 2)))
-    report = OptimizeReport(problem, best, solutions, failures, check, headings, base, starts=runs)
+    report = OptimizeReport(problem, best, solutions, failures, check, headings, base, starts=runs,
+                            diverged_starts=diverged)
     files = _plots(report, out, before)
     doc = {"best": best.to_dict(), "check": check.__dict__, "baseline_path_m": base,
            "spread": [s.objective for s in solutions], "failures": failures,
+           "diverged_starts": diverged,
            "heading_closest_approach_m": {str(h): d for h, d in headings.items()}}
     files.append(atomic_write_text(out / "result.json", json.dumps(doc, indent=1, sort_keys=True, default=float)))
     if "nc" in formats:
@@ -152,36 +182,31 @@ def heading_check(problem: Problem, sol: Solution, heading_rad: float) -> float:
 
 
 def _export(problem: Problem, best: Solution, check: CheckReport, out: Path) -> list[Path]:
-    """Tables of the optimal gait: the joint motion the optimiser used, one period, 50 Hz.
+    """Tables of the optimal gait by :func:`symfish.export.gait_table`, one period at 50 Hz.
 
-    The servo limits are re-checked on the free-swimming fish (the 1 ms
-    re-simulation, :func:`check_solution`) and every setpoint against its pulse
-    limits (:func:`symfish.export.build_table`); a failed check exports nothing.
+    The joint motion is the optimiser's own (the chord fit, ``method="chord"``);
+    the governing servo check is the free-swimming 1 ms re-simulation
+    (:func:`check_solution`), the tethered check is recorded beside it, and
+    every setpoint is checked against its pulse limits. A failed check exports
+    nothing.
     """
-    from symfish.export.gait_tables import table_from_angles, write_tables
-    from symfish.swim.motion import wave_joint_motion
+    from symfish.export import FreeSwimCheck, gait_table, write_tables
+    from symfish.gait import GaitOptions
+    from symfish.waves import make_wave
 
     sc = problem.scenario
     if not check.passed:
         raise SolverError(f"{sc.name}: the optimum fails its re-simulation check; nothing exported: "
                           + "; ".join(check.notes))
-    f = best.values.get("f", sc.fixed.get("f"))
-    if f is None:
+    params = dict(zip(_param_names(sc.wave), best.wave_params, strict=True))
+    if "f" not in params:
         raise SolverError(f"{sc.name}: wave {sc.wave!r} has no tail-beat frequency f; a table must loop")
-    period = 1.0 / f
-    t = np.linspace(0.0, 2 * period, 2001)
-    motion = wave_joint_motion(sc.model, sc.wave).map(len(t))
-    q = np.array(motion(t[None, :], np.tile(best.wave_params, (len(t), 1)).T)[0]).T
-    if not np.allclose(q[:1001], q[1000:], atol=1e-6):
-        raise SolverError(f"{sc.name}: the {sc.wave} gait is not periodic in 1/f = {period:.4g} s, "
-                          "so it cannot loop as a setpoint table; nothing exported")
-    t, q = t[:1001], q[:1001]
-    meta = {"wave": {"family": sc.wave, "parameters": dict(zip(_param_names(sc.wave), best.wave_params,
-                                                                strict=True))},
-            "scenario": sc.name, "servo_check": f"free-swimming re-simulation, peak envelope use "
-                                                 f"{max(check.envelope_use):.3f}"}
-    table, _ = table_from_angles(sc.model, t, q, period, 50.0, metadata=meta)
-    return write_tables(table, out, f"{sc.name}_table")
+    wave = make_wave(sc.wave, L=sc.model.body_length_m, **params)
+    swim = FreeSwimCheck(True, f"free-swimming 1 ms re-simulation, peak {sc.envelope} limit use "
+                               + ", ".join(f"{u:.3f}" for u in check.envelope_use))
+    gt = gait_table(sc.model, wave, options=GaitOptions(method="chord", envelope=sc.envelope),
+                    free_swim=swim, metadata={"scenario": sc.name})
+    return write_tables(gt.table, out, f"{sc.name}_table")
 
 
 def _param_names(family: str) -> tuple[str, ...]:

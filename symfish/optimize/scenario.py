@@ -15,7 +15,8 @@ from symfish.errors import BadValue, ModelError, ScenarioError, WaveError
 from symfish.model import FishModel, load_model
 from symfish.validate import Reader, read_toml
 
-__all__ = ["Variable", "Scenario", "load_scenario", "KINDS", "OBJECTIVES", "ENVELOPES", "CONTROL_VARIABLES"]
+__all__ = ["Variable", "Scenario", "load_scenario", "scenario_with_model", "model_source",
+           "KINDS", "OBJECTIVES", "ENVELOPES", "CONTROL_VARIABLES"]
 
 KINDS = ("point-to-point", "periodic")
 OBJECTIVES = ("path-length", "time", "energy", "cost-of-transport", "max-speed")
@@ -111,13 +112,53 @@ def _family_parameters(r: Reader, wave: str) -> tuple[str, ...]:
         return ()
 
 
+def model_source(name: str, base: Path) -> str | Path:
+    """Where ``scenario.model`` points: a bundled name, or a path from the scenario's folder.
+
+    A value ending in ``.toml`` or holding a ``/`` is a file path, read relative
+    to the folder of the scenario file (an absolute path stays as it is);
+    anything else is the name of a bundled model.
+    """
+    if name.endswith(".toml") or "/" in name or "\\" in name:
+        return base / name
+    return name
+
+
 def _model(r: Reader, name: str, base: Path) -> FishModel | None:
-    candidate = base / name
     try:
-        return load_model(candidate if candidate.is_file() else name)
+        return load_model(model_source(name, base))
     except ModelError as exc:
         r.fail("scenario.model", name, str(exc).splitlines()[0])
         return None
+
+
+def scenario_with_model(path: str | Path, model: str | Path, out: str | Path) -> Path:
+    """Write a copy of the scenario at ``path`` to ``out`` with ``scenario.model`` = ``model``.
+
+    ``model`` is a bundled name or a model file (written as an absolute path);
+    the scenario is renamed ``<model name>_<scenario name>`` unless the model is
+    the scenario's own. The copy is validated (:func:`load_scenario`) before
+    it is returned, so a model the scenario cannot use fails here.
+    """
+    import json
+    import re
+
+    from symfish.atomic import atomic_write_text
+
+    path, out = Path(path), Path(out)
+    text = path.read_text(encoding="utf-8")
+    original = load_scenario(path)
+    chosen = load_model(model)
+    ref = str(Path(model).resolve()) if Path(model).is_file() else str(model)
+    line = f"model = {json.dumps(ref)}"
+    text, n = re.subn(r'(?m)^model\s*=\s*"[^"]*"', lambda _: line, text, count=1)
+    if n != 1:
+        raise bad(str(path), "scenario.model", "missing", "a model = \"...\" line to replace")
+    if chosen.sha256 != original.model.sha256:
+        text = re.sub(r'(?m)^name\s*=\s*"([^"]*)"', f'name = "{chosen.name}_\\1"', text, count=1)
+    atomic_write_text(out, text)
+    load_scenario(out)
+    return out
 
 
 def _point(r: Reader, t: dict, key: str, path: str) -> tuple[float, float]:

@@ -57,6 +57,8 @@ class Solution:
     margins: tuple[GroupMargin, ...]
     start: dict[str, float] = field(default_factory=dict)
     z: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
+    #: IPOPT trial points whose rollout diverged (non-finite), stepped back from
+    nan_evaluations: int = 0
 
     @property
     def active(self) -> list[GroupMargin]:

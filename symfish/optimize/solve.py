@@ -12,6 +12,7 @@ an executor (local processes by default; Dask when given a client).
 from __future__ import annotations
 
 import contextlib
+import io
 import os
 import tempfile
 import threading
@@ -30,8 +31,10 @@ from symfish.optimize.scenario import load_scenario
 from symfish.optimize.solution import GroupMargin, Solution
 
 __all__ = ["build_solver", "solve_problem", "solve_multistart", "solve_starts", "split_starts",
-           "start_points", "margins"]
+           "start_points", "margins", "diverged_starts", "DIVERGED"]
 
+#: the words a failed start's message carries when its rollout diverged (counted by the report)
+DIVERGED = "hit a diverging rollout"
 _LOCK = threading.Lock()
 #: per (problem, verbose, compiled); the entry keeps its problem, so the id is not reused
 _SOLVERS: Memo[tuple[Problem, ca.Function]] = Memo("IPOPT solvers", 4)
@@ -40,6 +43,22 @@ _SOLVERS: Memo[tuple[Problem, ca.Function]] = Memo("IPOPT solvers", 4)
 #: (-O2 measured no faster than -O1)
 NLP_FLAGS = ("-O1", "-fPIC", "-shared")
 LBFGS_HISTORY = 20  #: L-BFGS pairs kept: 20 halves the iterations of IPOPT's default 6 here
+
+
+@contextlib.contextmanager
+def _quiet(verbose: bool) -> Iterator[io.StringIO | None]:
+    """Keep CasADi's evaluation warnings ("NaN detected ...") off the terminal, for counting.
+
+    CasADi prints them through Python's ``sys.stdout``/``sys.stderr``; IPOPT's
+    own output is already off (``print_level`` 0, ``sb``). ``verbose`` leaves
+    everything on the terminal.
+    """
+    if verbose:
+        yield None
+        return
+    log = io.StringIO()
+    with contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
+        yield log
 
 
 @contextlib.contextmanager
@@ -106,8 +125,10 @@ def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad
     z0 = problem.initial() if z0 is None else np.clip(np.asarray(z0, dtype=float), lo, hi)
     par = problem.parameters(heading_rad)
     t0 = time.perf_counter()
-    res = solver(x0=z0, lbx=lo, ubx=hi, lbg=problem.lbg, ubg=problem.ubg, p=par)
+    with _quiet(verbose) as log:
+        res = solver(x0=z0, lbx=lo, ubx=hi, lbg=problem.lbg, ubg=problem.ubg, p=par)
     wall = time.perf_counter() - t0
+    nan_evaluations = log.getvalue().count("NaN detected") if log is not None else 0
     stats = solver.stats()
     z = np.array(res["x"]).ravel()
     # Re-evaluate at the returned point: after a non-finite rollout IPOPT stops
@@ -123,9 +144,11 @@ def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad
         wave_params=tuple(float(w) for w in np.array(problem.functions["wave_params"](z)).ravel()),
         objective=float(obj[0]), metrics=metrics, status=str(stats["return_status"]),
         success=bool(stats["success"]), iterations=int(stats["iter_count"]), wall_s=wall,
-        margins=margins(problem, g, peaks), start={"heading_rad": float(par[2])}, z=z)
+        margins=margins(problem, g, peaks), start={"heading_rad": float(par[2])}, z=z,
+        nan_evaluations=nan_evaluations)
     if raise_on_failure and not sol.is_feasible(1e-5):
-        raise SolverError(f"{problem.scenario.name}: no feasible optimum found from this start",
+        hit = f" ({DIVERGED})" if nan_evaluations else ""
+        raise SolverError(f"{problem.scenario.name}: no feasible optimum found from this start{hit}",
                           status=sol.status, violations=sol.violations(1e-5))
     return sol
 
@@ -174,7 +197,8 @@ def split_starts(problem: Problem, runs: list[tuple[np.ndarray, float, Solution 
         if isinstance(r, Solution) and r.is_feasible(tol):
             good.append(r)
         elif isinstance(r, Solution):
-            failures.append(str(SolverError(f"{problem.scenario.name}: no feasible optimum found from this start",
+            hit = f" ({DIVERGED})" if r.nan_evaluations else ""
+            failures.append(str(SolverError(f"{problem.scenario.name}: no feasible optimum found from this start{hit}",
                                             status=r.status, violations=r.violations(tol))))
         else:
             failures.append(r)
@@ -185,3 +209,8 @@ def solve_multistart(problem: Problem, count: int | None = None, *, seed: int | 
                      executor=None, headings: list[float] | None = None) -> tuple[list[Solution], list[str]]:
     """Solve from ``count`` starts (× each start heading); return (feasible solutions best first, failures)."""
     return split_starts(problem, solve_starts(problem, count, seed=seed, executor=executor, headings=headings))
+
+
+def diverged_starts(solutions: list[Solution], failures: list[str]) -> int:
+    """How many starts met a non-finite (diverging) rollout on the way, solved or not."""
+    return sum(s.nan_evaluations > 0 for s in solutions) + sum(DIVERGED in f for f in failures)

@@ -4,9 +4,12 @@ Every grid point is a servo-driven swim (:mod:`symfish.swim.system`,
 ``mode="torque"``, so the servos' torque–speed envelope shapes the map) of
 ``duration_s`` from rest; its speed is the COM's net displacement over the
 last ``measure_s`` divided by that time. Wavelength is in body lengths
-(``k = 2π/(λ L)``); the envelope is the family's with the paper's
-coefficients (c1 = 0.002, c2 = 0.00835), scaled to ``tail_amplitude_L``
-(see :mod:`symfish.swim.fish`).
+(``k = 2π/(λ L)``); the envelope is by default that of
+:data:`symfish.waves.DEFAULT_WAVE` (the paper's lh-cubic, c1 = 0.002,
+c2 = 0.00835, c3 = 0.346) as given, or scaled to ``tail_amplitude_L``
+(see :mod:`symfish.swim.fish`). ``family="lh-quadratic"``,
+``params=(("c1", 0.002), ("c2", 0.00835))``, ``tail_amplitude_L=0.1`` is the
+setting of SPEC §7 with the envelope raised to a 0.1 L tail amplitude.
 
 The grid is cut into chunks of ``chunk`` parameter sets; each chunk is one
 call of a compiled, ``map``-batched swim function, and the chunks run on an

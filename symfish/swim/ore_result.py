@@ -13,6 +13,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from symfish.waves import DEFAULT_WAVE
+
 if TYPE_CHECKING:
     import xarray as xr
 
@@ -24,9 +26,10 @@ class SweepSpec:
     """What every grid point shares: model, family, envelope, swim length (s), step (s)."""
 
     model: str = "paper_fish"
-    family: str = "lh-quadratic"
-    params: tuple[tuple[str, float], ...] = (("c1", 0.002), ("c2", 0.00835))
-    tail_amplitude_L: float | None = 0.1
+    family: str = DEFAULT_WAVE.family
+    params: tuple[tuple[str, float], ...] = tuple(
+        (k, v) for k, v in DEFAULT_WAVE.params.items() if k != "f")
+    tail_amplitude_L: float | None = None
     duration_s: float = 10.0
     measure_s: float = 4.0
     dt_s: float = 0.01

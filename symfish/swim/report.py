@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
@@ -20,17 +21,18 @@ import numpy as np
 from symfish.atomic import atomic_write_text
 from symfish.fileset import FileSet
 from symfish.labelled import check_formats
-from symfish.model import FishModel
+from symfish.model import FishModel, load_model
 from symfish.plots import save
 from symfish.swim import metrics as M
 from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.simulate import SwimResult, simulate
 from symfish.swim.track import LinkTrack, link_track, swim_dataset
+from symfish.waves import DEFAULT_WAVE, Wave, wave_for
 
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["SwimMetrics", "SwimReport", "run_swim", "swim_metrics"]
+__all__ = ["SwimMetrics", "SwimReport", "run_swim", "swim_metrics", "swim_wave"]
 
 
 @dataclass(frozen=True)
@@ -130,27 +132,45 @@ def _floats(**values: float) -> SwimMetrics:
     return SwimMetrics(**{k: float(v) for k, v in values.items()})
 
 
-def run_swim(out_dir: str | Path | None = None, *, model: str = "paper_fish",
-             family: str = "lh-quadratic", f_hz: float = 1.1, wavelength_L: float = 0.95,
-             tail_amplitude_L: float | None = 0.1, duration_s: float = 20.0,
-             mode: str = "torque", dt_s: float = 1e-3, output_dt_s: float = 0.01,
-             formats: Sequence[str] = ("csv",), animate: bool = False,
+def swim_wave(wave: Wave, tail_amplitude_L: float | None = None) -> SwimWave:
+    """The swimmer's :class:`SwimWave` of a :class:`~symfish.waves.Wave` (family and parameters).
+
+    ``tail_amplitude_L`` (body lengths) rescales the envelope to that tail
+    amplitude; ``None`` swims the wave as given.
+    """
+    f = float(wave.params.get("f", DEFAULT_WAVE.f_hz))
+    k = wave.params.get("k")
+    lam = 2 * math.pi / (k * wave.L) if k else DEFAULT_WAVE.wavelength_L
+    return SwimWave(wave.family, f, lam, tail_amplitude_L, dict(wave.params), wave.direction)
+
+
+def run_swim(out_dir: str | Path | None = None, *, model: str | FishModel = "paper_fish",
+             wave: Wave | None = None, family: str | None = None, f_hz: float | None = None,
+             wavelength_L: float | None = None, tail_amplitude_L: float | None = None,
+             duration_s: float = 20.0, mode: str = "torque", dt_s: float = 1e-3,
+             output_dt_s: float = 0.01, formats: Sequence[str] = ("csv",), animate: bool = False,
              command: str | None = None) -> SwimReport:
     """Swim straight from rest; write the swim's files into ``out_dir`` if given (:func:`write_swim`).
 
-    ``dt_s`` bounds the integration step (chosen from the model). Samples are
-    taken every ``output_dt_s``, or at least 40 per tail beat (a 50 Hz gait is
-    sampled every 0.5 ms), so the kinematic metrics see the whole beat.
+    The wave is ``wave``, or :func:`symfish.waves.wave_for` of ``family``,
+    ``f_hz`` and ``wavelength_L`` (default: :data:`symfish.waves.DEFAULT_WAVE`).
+    ``tail_amplitude_L`` rescales its envelope to that tail amplitude (body
+    lengths); ``None`` (default) swims it as given. ``dt_s`` bounds the integration
+    step (chosen from the model). Samples are taken every ``output_dt_s``, or at
+    least 40 per tail beat, so the kinematic metrics see the whole beat.
     """
-    wave = SwimWave(family, f_hz, wavelength_L, tail_amplitude_L)
-    fish = build_fish(model, family, mode=mode)
-    out_dt = min(output_dt_s, 1.0 / (40.0 * f_hz)) if f_hz > 0 else output_dt_s
-    r = simulate(fish.system, wave_params(fish.model, wave), duration_s, dt_s=dt_s,
+    m = model if isinstance(model, FishModel) else load_model(model)
+    if wave is None:
+        wave = wave_for(m.body_length_m, family, {} if f_hz is None else {"f": f_hz}, wavelength_L)
+    sw = swim_wave(wave, tail_amplitude_L)
+    fish = build_fish(m, wave.family, mode=mode, direction=wave.direction)
+    out_dt = min(output_dt_s, 1.0 / (40.0 * sw.f_hz)) if sw.f_hz > 0 else output_dt_s
+    r = simulate(fish.system, wave_params(fish.model, sw), duration_s, dt_s=dt_s,
                  output_dt_s=out_dt)
     lengths = [-j.a_m for j in fish.model.joints]
     formats = check_formats(formats)
-    rep = SwimReport(r, wave, swim_metrics(r, wave, fish.model.body_length_m,
-                                           fish.model.total_mass_kg, lengths),
+    rep = SwimReport(r, sw, swim_metrics(r, sw, fish.model.body_length_m,
+                                         fish.model.total_mass_kg, lengths),
                      link_track(fish.model, fish.dyn, r), fish.model)
     if out_dir is not None:
         files = write_swim(rep, Path(out_dir), formats, animate=animate, command=command)
@@ -208,10 +228,12 @@ def _figure(rep: SwimReport, path: Path) -> None:
     fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(13, 3.8))
     a1.plot(r.com[:, 0], r.com[:, 1], label="COM")
     a1.plot(r.tip[:, 0], r.tip[:, 1], lw=0.5, label="tail tip")
-    a1.set(xlabel="x (m)", ylabel="y (m)", title="trajectory", aspect="equal")
+    a1.set(xlabel="x (m)", ylabel="y (m)", title="trajectory")
+    a1.set_aspect("equal", adjustable="datalim")  # equal axes; the panel keeps its size
     a1.legend(fontsize=8)
     for i in range(nj):
-        a2.plot(r.t, r.q[:, 3 + i], label=f"q{i + 1}")
+        name = rep.model.joints[i].name if rep.model is not None else f"q{i + 1}"
+        a2.plot(r.t, r.q[:, r.n_base + i], label=name)
     a2.set(xlabel="t (s)", ylabel="joint angle (rad)", title="joints")
     a2.legend(fontsize=8)
     a3.plot(r.t, np.hypot(r.dq[:, 0], r.dq[:, 1]))

@@ -20,6 +20,7 @@ Example::
 """
 
 from symfish.waves import families as _families  # noqa: F401  (registers the built-ins)
+from symfish.waves.defaults import DEFAULT_WAVE, WaveChoice, wave_for, wave_label
 from symfish.waves.families import BUILTIN_FAMILIES, PUBLISHED_C3, PUBLISHED_C12
 from symfish.waves.lighthill import (
     LighthillResult,
@@ -43,6 +44,10 @@ from symfish.waves.wave import Wave, WaveDerivatives, make_wave
 
 __all__ = [
     "BUILTIN_FAMILIES",
+    "DEFAULT_WAVE",
+    "WaveChoice",
+    "wave_for",
+    "wave_label",
     "DERIVATIVE_NAMES",
     "DIRECTIONS",
     "PUBLISHED_C12",

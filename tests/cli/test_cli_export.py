@@ -90,7 +90,7 @@ def test_clip_writes_and_counts(tmp_path, capsys):
     out = capsys.readouterr().out
     n = read_table(path).metadata["clipped_samples"]
     assert n > 0 and f"clipped {n} sample(s)" in out
-    assert "fails the servo check; exporting it because of --clip" in out
+    assert "warning: the gait fails the servo check; exported anyway because of clip" in out
 
 
 def _narrow_model(tmp_path):

@@ -1,0 +1,68 @@
+"""``symfish families [FAMILY]``: the registered wave families and their parameters."""
+
+from __future__ import annotations
+
+import argparse
+
+from rich.console import Console
+from rich.table import Table
+
+from symfish.waves import DEFAULT_WAVE, families, get_family
+
+__all__ = ["add_parser", "run", "family_table"]
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    p = sub.add_parser("families", help="list the wave families and their parameters",
+                       description="Every registered body-wave family (`--wave FAMILY` of gait, "
+                                   "export, swim, p2p, sweep) with its parameters: unit, allowed "
+                                   "range and default.")
+    p.add_argument("family", nargs="?", help="show only this family, with its description")
+    return p
+
+
+def family_table(name: str) -> Table:
+    """One family's parameters: name, unit, allowed range, default (the default wave's, if it is)."""
+    fam = get_family(name)
+    own = DEFAULT_WAVE.params if name == DEFAULT_WAVE.family else {}
+    table = Table(title=name + (" (the default wave)" if own else ""), title_justify="left")
+    for col in ("parameter", "unit", "allowed", "default", "meaning"):
+        table.add_column(col)
+    for spec in fam.params:
+        default = own.get(spec.name, fam.defaults.get(spec.name))
+        if spec.name == "k" and default is None:
+            shown = f"2π/({DEFAULT_WAVE.wavelength_L:g} L)"
+        else:
+            shown = "required" if default is None else f"{default:g}"
+        table.add_row(spec.name, spec.unit, spec.allowed(), shown, spec.doc)
+    return table
+
+
+def _defaults_line(name: str) -> str:
+    fam = get_family(name)
+    own = DEFAULT_WAVE.params if name == DEFAULT_WAVE.family else {}
+    parts = []
+    for spec in fam.params:
+        default = own.get(spec.name, fam.defaults.get(spec.name))
+        value = f"{default:g}" if default is not None else (
+            f"2π/({DEFAULT_WAVE.wavelength_L:g} L)" if spec.name == "k" else "?")
+        parts.append(f"{spec.name}={value}" + (f" {spec.unit}" if spec.unit != "1" else ""))
+    return ", ".join(parts)
+
+
+def run(args: argparse.Namespace) -> int:
+    console = Console(soft_wrap=True)
+    if args.family:
+        fam = get_family(args.family)  # an unknown name is a WaveError listing the families
+        console.print(family_table(args.family))
+        console.print(fam.doc.strip(), markup=False, highlight=False)
+        return 0
+    names = [n for n in families() if "*" not in n]
+    width = max(len(n) for n in names)
+    for name in names:
+        mark = "  (default wave)" if name == DEFAULT_WAVE.family else ""
+        console.print(f"{name:<{width}}  {_defaults_line(name)}{mark}", markup=False,
+                      highlight=False)
+    console.print(f"{len(names)} families; `symfish families NAME` shows one with its allowed "
+                  "ranges and description", highlight=False)
+    return 0

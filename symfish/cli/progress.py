@@ -1,0 +1,30 @@
+"""Progress of a long step on the terminal *and* outside one (a log, a pipe, CI).
+
+On a terminal :func:`step` shows a rich spinner; elsewhere it prints one
+plain line when the step starts and one when it ends, with its wall time,
+so a redirected run still shows what it is doing.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import time
+from collections.abc import Iterator
+
+from rich.console import Console
+
+__all__ = ["step"]
+
+
+@contextlib.contextmanager
+def step(console: Console, what: str) -> Iterator[None]:
+    """Show ``what`` while the block runs (spinner on a terminal, plain lines otherwise)."""
+    t0 = time.perf_counter()
+    if console.is_terminal:
+        with console.status(what):
+            yield
+        return
+    console.print(f"{what} …", markup=False, highlight=False, soft_wrap=True)
+    yield
+    console.print(f"{what}: done in {time.perf_counter() - t0:.1f} s", markup=False,
+                  highlight=False, soft_wrap=True)
