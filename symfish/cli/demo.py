@@ -121,7 +121,7 @@ def stage_gait(demo: Demo) -> list[Path]:
     print_table_notes(c, gt)
     paths = write_tables(gt.table, demo.out, f"{model.name}-{wave.family}")
     cg = gt.checked
-    paths += plot_gait(model, wave, cg.gait, cg.torques, demo.out / "gait")
+    paths += plot_gait(model, wave, cg.gait, cg.torques, demo.out / "gait", cg.check.envelope)
     return _files(c, paths)
 
 

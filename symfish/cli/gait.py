@@ -149,6 +149,6 @@ def run(args: argparse.Namespace) -> int:
     with step(console, f"gait of {args.model} ({args.wave}), torques and servo check"):
         cg = solve_checked(args, args.rate, args.periods, progress=gait_progress())
     print_check(console, cg)
-    paths = plot_gait(cg.model, cg.wave, cg.gait, cg.torques, Path(args.out))
+    paths = plot_gait(cg.model, cg.wave, cg.gait, cg.torques, Path(args.out), cg.check.envelope)
     console.print("plots: " + ", ".join(str(p) for p in paths), highlight=False, soft_wrap=True)
     return 0 if cg.check.passed else 1

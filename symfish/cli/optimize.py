@@ -55,13 +55,8 @@ def objective_line(report: OptimizeReport) -> str:
 
 def _margin_table(report: OptimizeReport) -> Table:
     best, prob = report.best, report.problem
-    head = 100 * prob.scenario.limit_margin
     bounds = {g.name: float(prob.ubg[g.start]) for g in prob.groups}
-    table = Table(title=f"constraints at the optimum — servo-limit rows are bounded at "
-                        f"{1 - prob.scenario.limit_margin:g} of the limit ({head:g} % head-room for "
-                        "the motion between the coarse nodes; the 1 ms re-simulation may use up to "
-                        "100 %); margin: what the row leaves of its bound (0 = active); peak: exact "
-                        "node maximum as a fraction of the limit", title_justify="left")
+    table = Table(title="constraints at the optimum", title_justify="left")
     for name, justify in (("constraint", "left"), ("bound", "right"), ("margin", "right"),
                           ("peak", "right"), ("active", "left")):
         table.add_column(name, justify=justify)
@@ -89,6 +84,11 @@ def print_report(console: Console, report: OptimizeReport) -> None:
     for var in report.problem.variables:
         values.add_row(var.name, f"{best.values[var.name]:.6g}", f"{var.lower:g}", f"{var.upper:g}")
     console.print(values)
+    head = sc.limit_margin
+    console.print(f"servo-limit rows are bounded at {1 - head:g} of the limit ({100 * head:g} % "
+                  "head-room for the motion between the coarse nodes; the 1 ms re-simulation may "
+                  "use up to 100 %); margin: what a row leaves of its bound (0 = active); peak: the "
+                  "exact node maximum as a fraction of the limit", highlight=False)
     console.print(_margin_table(report))
     c = report.check
     where = (f", end {100 * c.end_error_m:.2f} cm from the target" if sc.target_m is not None else "")

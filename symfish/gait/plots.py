@@ -78,8 +78,15 @@ def plot_joint_angles(model: FishModel, gait: Gait, path: str | Path) -> Path:
     return save(fig, path)
 
 
-def plot_torques(model: FishModel, gait: Gait, torques: Torques, path: str | Path) -> Path:
-    """Servo torque over time (flat limit dashed) and in the torque–speed plane (envelope line)."""
+def plot_torques(model: FishModel, gait: Gait, torques: Torques, path: str | Path,
+                 envelope: str = "torque-speed") -> Path:
+    """Servo torque over time (flat limit dashed) and in the torque–speed plane (envelope line).
+
+    ``envelope`` is the limit the servo check used ("torque-speed" or "flat"):
+    it is drawn thick and named "checked" in the legends and the title; the
+    other limit is drawn thin, for reference.
+    """
+    checked_line = envelope == "torque-speed"
     fig, axes = plt.subplots(2, gait.n_joints, figsize=(4.5 * gait.n_joints, 6.5), squeeze=False)
     for i, joint in enumerate(model.joints):
         servo = joint.servo
@@ -87,14 +94,16 @@ def plot_torques(model: FishModel, gait: Gait, torques: Torques, path: str | Pat
         t_ax, e_ax = axes[0, i], axes[1, i]
         t_ax.plot(torques.t, torques.tau[:, i], label="τ servo")
         t_ax.plot(torques.t, torques.tau_hydro[:, i], lw=0.8, label="τ hydro part")
-        for limit in (-flat, flat):
-            t_ax.axhline(limit, color="r", ls="--", lw=1)
-        t_ax.set(title=f"{joint.name}: torque (flat limit dashed)", xlabel="t (s)",
-                 ylabel="τ (N·m)")
+        for n, limit in enumerate((-flat, flat)):
+            t_ax.axhline(limit, color="r", ls="--", lw=0.8 if checked_line else 2.0,
+                         label=None if n else ("flat limit" + ("" if checked_line else " (checked)")))
+        t_ax.set(title=f"{joint.name}: torque", xlabel="t (s)", ylabel="τ (N·m)")
         t_ax.legend(fontsize=7)
         w0, stall = servo.no_load_speed_rad_s, servo.stall_torque_N_m
-        e_ax.plot([0.0, w0], [stall, 0.0], "r-", lw=1.5, label="torque–speed envelope")
-        e_ax.axhline(flat, color="r", ls="--", lw=1, label="flat limit")
+        e_ax.plot([0.0, w0], [stall, 0.0], "r-", lw=2.0 if checked_line else 0.8,
+                  label="torque–speed envelope" + (" (checked)" if checked_line else ""))
+        e_ax.axhline(flat, color="r", ls="--", lw=0.8 if checked_line else 2.0,
+                     label="flat limit" + ("" if checked_line else " (checked)"))
         e_ax.plot(np.abs(gait.dq[:, i]), np.abs(torques.tau[:, i]), ".", ms=2, label="samples")
         e_ax.set(title=f"{joint.name}: |τ| vs |q̇|", xlabel="|q̇| (rad/s)", ylabel="|τ| (N·m)")
         e_ax.set_xlim(left=0.0)
@@ -102,14 +111,20 @@ def plot_torques(model: FishModel, gait: Gait, torques: Torques, path: str | Pat
         e_ax.legend(fontsize=7)
         for ax in (t_ax, e_ax):
             ax.grid(alpha=0.3)
+    other = "flat torque limit" if checked_line else "torque–speed envelope"
+    fig.suptitle(f"servo check against the {'torque–speed envelope' if checked_line else 'flat torque limit'}"
+                 f" (thick); the {other} thin, for reference")
     fig.tight_layout()
     return save(fig, path)
 
 
 def plot_gait(model: FishModel, wave: Wave, gait: Gait, torques: Torques,
-              out_dir: str | Path) -> list[Path]:
-    """The three figures into ``out_dir``: midline.png, joint_angles.png, torques.png."""
+              out_dir: str | Path, envelope: str = "torque-speed") -> list[Path]:
+    """The three figures into ``out_dir``: midline.png, joint_angles.png, torques.png.
+
+    ``envelope``: the servo limit that was checked (see :func:`plot_torques`).
+    """
     out = Path(out_dir)
     return [plot_midline(model, wave, gait, out / "midline.png"),
             plot_joint_angles(model, gait, out / "joint_angles.png"),
-            plot_torques(model, gait, torques, out / "torques.png")]
+            plot_torques(model, gait, torques, out / "torques.png", envelope)]

@@ -144,7 +144,8 @@ def _solve_and_write(sc, out: Path, starts: int | None, scheduler: str | None, e
         n = len(failures)
         hit = f"; {diverged} of {n} hit a diverging rollout" if diverged else ""
         raise SolverError(f"{sc.name}: none of the {n} starts reached a feasible optimum{hit}; "
-                          "nothing exported", status="; ".join(sorted(set(failures)))[:500])
+                          "nothing exported",
+                          status="; ".join(sorted({f.removeprefix(f"{sc.name}: ") for f in failures}))[:500])
     best = solutions[0]
     check = check_solution(problem, best)
     headings = ({h: heading_check(problem, best, h) for h in sc.start_headings_rad[1:]}

@@ -245,7 +245,9 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
     straight = M.straight_distance(start, target)
     base_r, base_ok, _, _ = runs[BASELINE]
     d_base, t_base = M.path_length(_path(base_r, base_ok, target)), float(base_r.t[-1])
-    mass = build_fish(model, BASELINE, mode="torque", controller=ctrl).model.total_mass_kg
+    fish_model = build_fish(model, BASELINE, mode="torque", controller=ctrl).model
+    mass = fish_model.total_mass_kg
+    paper = fish_model.name == "paper_fish"  # the published columns belong to the paper's fish
     rows = []
     for fam in families:
         r, ok, closest, _ = runs[fam]
@@ -259,8 +261,8 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
             pi_time_percent=100.0 * (t_base - float(r.t[-1])) / t_base if both else None,
             energy_J=work, cost_of_transport=M.cost_of_transport(work, mass, max(d, 1e-9)),
             mean_speed_m_s=M.mean_speed(r.t, r.com), closest_m=closest,
-            paper_deviation_percent=PAPER_DEVIATION_PERCENT.get(fam),
-            paper_pi_percent=PAPER_PI_PERCENT.get(fam)))
+            paper_deviation_percent=PAPER_DEVIATION_PERCENT.get(fam) if paper else None,
+            paper_pi_percent=PAPER_PI_PERCENT.get(fam) if paper else None))
     paths = {f: _path(runs[f][0], runs[f][1], target) for f in fams}
     study = P2PStudy(tuple(rows), paths, start, target, straight,
                      swims={f: runs[f][0] for f in fams}, tracks={f: runs[f][3] for f in fams},
@@ -306,25 +308,43 @@ def _figure(study: P2PStudy, path: Path) -> None:
     fig, ax = plt.subplots(figsize=(7, 5))
     (sx, sy), (tx, ty) = study.start, study.target
     ax.plot([sx, tx], [sy, ty], "k--", lw=1, label="straight line")
-    for fam, xy in study.paths.items():
-        ax.plot(xy[:, 0], xy[:, 1], lw=1.2, label=fam)
+    arrived = {r.family: r.arrived for r in study.rows}
+    colours = plt.get_cmap("tab20")(np.linspace(0, 1, max(len(study.paths), 2)))
+    styles = ("-", "--", "-.", ":")
+    box = [np.array([[sx, sy], [tx, ty]])]
+    for n, (fam, xy) in enumerate(study.paths.items()):
+        ok = arrived.get(fam, bool(np.hypot(*(xy[-1] - study.target)) < 1e-6))
+        ax.plot(xy[:, 0], xy[:, 1], styles[n % len(styles)] if ok else ":", color=colours[n],
+                lw=1.2, label=fam if ok else f"{fam} (did not arrive)")
+        if ok:
+            box.append(xy)
     ax.plot([sx], [sy], "ko")
     ax.plot([tx], [ty], "r*", ms=12)
-    ax.set(xlabel="x (m)", ylabel="y (m)", title="Closed-loop point-to-point swims (COM)",
-           aspect="equal")
+    # the axes frame the swims that arrived (a family that wandered off is clipped, marked)
+    pts = np.vstack(box)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    pad = 0.08 * float(max(hi - lo)) + 0.01
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set(xlabel="x (m)", ylabel="y (m)", title="Closed-loop point-to-point swims (COM)")
     ax.legend(fontsize=7, loc="upper left")
     fig.tight_layout()
     save(fig, path)
 
 
 def format_table(study: P2PStudy) -> str:
-    """The table as aligned text, symfish values beside the paper's."""
-    head = (f"{'family':22s} {'arr':>3s} {'t(s)':>6s} {'path(m)':>8s} {'dev%':>7s} {'paper%':>7s} "
-            f"{'PI%':>7s} {'paperPI':>7s} {'PIt%':>7s} {'E(J)':>7s}")
+    """The table as aligned text, symfish values beside the paper's (paper fish only)."""
+    paper = any(r.paper_deviation_percent is not None or r.paper_pi_percent is not None
+                for r in study.rows)
+    cols = [("dev%", "deviation_percent")] + ([("paper%", "paper_deviation_percent")] if paper else [])
+    cols += [("PI%", "pi_percent")] + ([("paperPI", "paper_pi_percent")] if paper else [])
+    cols += [("PIt%", "pi_time_percent")]
+    head = (f"{'family':22s} {'arr':>3s} {'t(s)':>6s} {'path(m)':>8s} "
+            + " ".join(f"{c:>7s}" for c, _ in cols) + f" {'E(J)':>7s}")
     lines = [head]
     for r in study.rows:
-        v = [_cell(x) for x in (r.deviation_percent, r.paper_deviation_percent, r.pi_percent,
-                                r.paper_pi_percent, r.pi_time_percent)]
+        v = [_cell(getattr(r, name)) for _, name in cols]
         lines.append(f"{r.family:22s} {'y' if r.arrived else 'n':>3s} {r.time_s:6.2f} "
                      f"{r.path_length_m:8.4f} {' '.join(v)} {r.energy_J:7.3f}")
     return "\n".join(lines)
