@@ -110,7 +110,7 @@ def stage_gait(demo: Demo) -> list[Path]:
     from symfish.gait.plots import plot_gait
 
     c = demo.console
-    c.rule("2. gait: the default wave, the paper's Lighthill cubic (SPEC §4)")
+    c.rule("2. gait: the default wave, the paper's Lighthill cubic")
     model = load_model(demo.model)
     wave = wave_for(model.body_length_m)
     lam = DEFAULT_WAVE.wavelength_L
@@ -131,10 +131,11 @@ def stage_p2p(demo: Demo) -> list[Path]:
     from symfish.swim.p2p import P2P_FAMILIES
 
     c = demo.console
-    c.rule("3. swimming: closed-loop point-to-point study (SPEC §6)")
+    c.rule("3. swimming: closed-loop point-to-point study")
     families = ("lh-cubic",) if demo.quick else P2P_FAMILIES
-    study = run_p2p(families, demo.out / "p2p", model=demo.model,
-                    max_time_s=2.0 if demo.quick else 20.0, progress=True)
+    with step(c, f"{len(families)} point-to-point swims", spinner=False):
+        study = run_p2p(families, demo.out / "p2p", model=demo.model,
+                        max_time_s=2.0 if demo.quick else 20.0, progress=True)
     c.print(format_table(study), markup=False, highlight=False)
     return _files(c, [demo.out / "p2p" / "p2p.csv", demo.out / "p2p" / "p2p.png"])
 
@@ -145,13 +146,14 @@ def stage_ore(demo: Demo) -> list[Path]:
     from symfish.swim import SweepSpec, run_sweep
 
     c = demo.console
-    c.rule("4. swimming: operating region (SPEC §7)")
+    c.rule("4. swimming: operating region")
     nf, nl, swim_s = (4, 3, 2.0) if demo.quick else (25, 25, 5.0)
     c.print(f"coarse demo grid: {nf} TBFs × {nl} wavelengths, {swim_s:g} s swims "
             "(`symfish sweep` defaults to 50 × 50 with 10 s swims)", highlight=False)
     spec = SweepSpec(model=demo.model, duration_s=swim_s, measure_s=swim_s / 2)
-    sweep = run_sweep(np.linspace(0.0, 2.8, nf), np.linspace(1.2, 2.2, nl), demo.out / "ore",
-                      spec=spec, progress=True)
+    with step(c, f"{nf * nl} swims", spinner=False):
+        sweep = run_sweep(np.linspace(0.0, 2.8, nf), np.linspace(1.2, 2.2, nl), demo.out / "ore",
+                          spec=spec, progress=True)
     f, lam, u = sweep.peak()
     c.print(f"peak {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L{edge_note(sweep)} "
             f"({sweep.meta['swims']} swims in {sweep.meta['wall_s']:.2f} s)", highlight=False)

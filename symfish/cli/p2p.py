@@ -8,6 +8,7 @@ import math
 from rich.console import Console
 
 from symfish.cli.args import add_result_arguments, finite_float, positive_float, result_formats
+from symfish.cli.progress import step
 from symfish.cli.swim import add_swim_gait_arguments
 from symfish.swim import format_table, run_p2p
 from symfish.swim.fish import SwimWave
@@ -37,7 +38,7 @@ def families(text: str) -> tuple[str, ...]:
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p = sub.add_parser(
-        "p2p", help="closed-loop point-to-point swims, one per wave family (SPEC §6)",
+        "p2p", help="closed-loop point-to-point swims, one per wave family (the paper's study)",
         description="Swim every family from START to TARGET under the same heading controller; "
                     f"PI is against the {BASELINE} baseline (always swum).")
     p.add_argument("--families", type=families, default=P2P_FAMILIES, metavar="F1,F2,...",
@@ -66,11 +67,13 @@ def run(args: argparse.Namespace) -> int:
         get_family(name)  # an unknown family fails before any swim
     console = Console(soft_wrap=True)
     wave = SwimWave(BASELINE, args.f, args.wavelength, args.amplitude)
-    study = run_p2p(args.families, args.out, model=args.model, start=args.start,
-                    target=args.target, wave=wave,
-                    max_time_s=args.max_time, dt_s=args.dt, heading0_rad=args.heading,
-                    method=args.method, progress=True, formats=result_formats(args),
-                    animate=args.animate, command=args.command_line)
+    n = len(dict.fromkeys([BASELINE, *args.families]))
+    with step(console, f"{n} point-to-point swims (up to {args.max_time:g} s each)", spinner=False):
+        study = run_p2p(args.families, args.out, model=args.model, start=args.start,
+                        target=args.target, wave=wave,
+                        max_time_s=args.max_time, dt_s=args.dt, heading0_rad=args.heading,
+                        method=args.method, progress=True, formats=result_formats(args),
+                        animate=args.animate, command=args.command_line)
     console.rule(f"point to point {study.start} → {study.target} m, straight line "
                  f"{study.straight_m:.4f} m")
     console.print(format_table(study), markup=False, highlight=False)

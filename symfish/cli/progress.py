@@ -17,10 +17,17 @@ __all__ = ["step"]
 
 
 @contextlib.contextmanager
-def step(console: Console, what: str) -> Iterator[None]:
-    """Show ``what`` while the block runs (spinner on a terminal, plain lines otherwise)."""
+def step(console: Console, what: str, spinner: bool = True) -> Iterator[None]:
+    """Show ``what`` while the block runs (spinner on a terminal, plain lines otherwise).
+
+    ``spinner=False`` for a block that draws its own progress bar on a terminal
+    (rich allows one live display at a time): then only the plain lines, off a terminal.
+    """
     t0 = time.perf_counter()
     if console.is_terminal:
+        if not spinner:
+            yield
+            return
         with console.status(what):
             yield
         return

@@ -9,6 +9,7 @@ import numpy as np
 from rich.console import Console
 
 from symfish.cli.args import add_result_arguments, positive_float, positive_int, result_formats
+from symfish.cli.progress import step
 from symfish.cli.swim import add_swim_gait_arguments
 from symfish.errors import BadValue, SimulationError
 from symfish.executor import LocalExecutor
@@ -58,7 +59,7 @@ def span(text: str) -> tuple[float, float]:
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     d = SweepSpec()
     p = sub.add_parser(
-        "sweep", help="operating-region map: forward speed over TBF × wavelength (SPEC §7)",
+        "sweep", help="operating-region map: forward speed over TBF × wavelength",
         description="Servo-driven swims from rest over a grid of tail-beat frequencies and "
                     "wavelengths, batched (CasADi map) and run on local cores or a Dask cluster.")
     p.add_argument("--grid", type=grid, default=(50, 50), metavar="NFxNL",
@@ -106,9 +107,10 @@ def run(args: argparse.Namespace) -> int:
     spec = sweep_spec(args)
     (nf, nl), (f0, f1), (l0, l1) = args.grid, args.f_range, args.wavelength_range
     executor = None if args.scheduler or args.workers is None else LocalExecutor(args.workers)
-    sweep = run_sweep(np.linspace(f0, f1, nf), np.linspace(l0, l1, nl), args.out, spec=spec,
-                      executor=executor, scheduler=args.scheduler, progress=True,
-                      formats=result_formats(args), command=args.command_line)
+    with step(console, f"{nf * nl} swims of {spec.duration_s:g} s", spinner=False):
+        sweep = run_sweep(np.linspace(f0, f1, nf), np.linspace(l0, l1, nl), args.out, spec=spec,
+                          executor=executor, scheduler=args.scheduler, progress=True,
+                          formats=result_formats(args), command=args.command_line)
     f, lam, u = sweep.peak()
     console.print(f"{sweep.meta['swims']} swims of {spec.duration_s:g} s ({sweep.meta['method']}, "
                   f"step {1e3 * sweep.meta['dt_s']:.3g} ms) in {sweep.meta['wall_s']:.2f} s on "

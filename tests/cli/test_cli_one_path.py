@@ -112,3 +112,23 @@ def test_demo_model_is_used_by_every_stage(tmp_path, monkeypatch, capsys):
     assert scenario.name == "user_fish_5link_paper_p2p"
     text = capsys.readouterr().out
     assert "5. waveform optimisation (paper_p2p.toml for user_fish_5link)" in text
+
+
+def test_help_texts_cite_no_document_outside_the_repository(capsys):
+    from symfish.cli import VERBS
+
+    root = Path(__file__).resolve().parents[2]
+    for verb in VERBS:
+        with pytest.raises(SystemExit):
+            main([verb, "--help"])
+        text = capsys.readouterr().out
+        for doc in ("SPEC", "ARCHITECTURE", "STYLE.md"):
+            if doc in text:
+                assert list(root.glob(f"**/{doc}*")), f"`symfish {verb} --help` cites {doc}"
+
+
+def test_long_steps_print_plain_progress_lines_off_a_terminal(tmp_path, capsys):
+    assert main(["gait", "paper_fish", "--rate", "200", "--out", str(tmp_path)]) == 0
+    text = capsys.readouterr().out
+    assert "gait of paper_fish (lh-cubic), torques and servo check …" in text
+    assert "gait of paper_fish (lh-cubic), torques and servo check: done in " in text
