@@ -118,9 +118,9 @@ def test_help_texts_cite_no_document_outside_the_repository(capsys):
     from symfish.cli import VERBS
 
     root = Path(__file__).resolve().parents[2]
-    for verb in VERBS:
+    for verb in ["--help", *VERBS]:  # `symfish --help` lists each verb's one-line help
         with pytest.raises(SystemExit):
-            main([verb, "--help"])
+            main([verb] if verb == "--help" else [verb, "--help"])
         text = capsys.readouterr().out
         for doc in ("SPEC", "ARCHITECTURE", "STYLE.md"):
             if doc in text:
