@@ -42,7 +42,7 @@ def test_netcdf_dims_coords_units_and_values(saved):
     for name, values in (("speed", sweep.speed), ("mean_servo_power", sweep.power),
                          ("strouhal", sweep.strouhal), ("efficiency", sweep.efficiency)):
         assert np.array_equal(ds[name].values, values.T), name
-    assert str(ds["family"].values) == "lh-quadratic"
+    assert str(ds["family"].values) == sweep.spec.family == "lh-cubic"  # the default wave's
     assert ds.attrs["model_sha256"] == load_model("paper_fish").sha256
     assert ds.attrs["command"] == "symfish sweep --test" and ds.attrs["symfish_version"] == "0.1.0"
     assert ds.attrs["measure_s"] == 2.0
@@ -69,7 +69,7 @@ def test_csv_matches_and_files_are_a_set(saved):
 
 
 def test_several_families_stack_along_family():
-    spec = SweepSpec()
+    spec = SweepSpec(family="lh-quadratic", params=(("c1", 0.002), ("c2", 0.00835)))
     a = ORESweep(F, LAM, np.ones((2, 3)), spec)
     b = ORESweep(F, LAM, 2 * np.ones((2, 3)), SweepSpec(family="lh-cubic"))
     ds = combine_sweeps([a, b], command="x")
