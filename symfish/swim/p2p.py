@@ -326,7 +326,7 @@ def _figure(study: P2PStudy, path: Path) -> None:
     pad = 0.08 * float(max(hi - lo)) + 0.01
     ax.set_xlim(lo[0] - pad, hi[0] + pad)
     ax.set_ylim(lo[1] - pad, hi[1] + pad)
-    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_aspect("equal", adjustable="box")  # the limits set above stay; the box adapts
     ax.set(xlabel="x (m)", ylabel="y (m)", title="Closed-loop point-to-point swims (COM)")
     ax.legend(fontsize=7, loc="upper left")
     fig.tight_layout()

@@ -36,7 +36,9 @@ def test_p2p_table_and_files(tmp_path, capsys):
     out = tmp_path / "p2p"
     args = ["p2p", "--families", "lh-cubic", "--max-time", "3", "--dt", "0.004", "--out", str(out)]
     assert main(args) == 0
-    text = capsys.readouterr().out
+    captured = capsys.readouterr()
+    text = captured.out
+    assert "Ignoring fixed" not in captured.err  # the plot's limits and aspect agree (no matplotlib chatter)
     assert "family" in text and "lh-cubic" in text and str(out / "p2p.csv") in text
     rows = _rows(out / "p2p.csv")
     assert rows[0][:3] == ["family", "arrived", "time_s"]
