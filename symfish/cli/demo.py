@@ -106,6 +106,7 @@ def stage_gait(demo: Demo) -> list[Path]:
     from symfish.cli.export import print_table_notes
     from symfish.cli.gait import print_check
     from symfish.export import gait_table, write_tables
+    from symfish.export.gait_tables import playable_formats
     from symfish.gait import GaitOptions
     from symfish.gait.plots import plot_gait
 
@@ -119,7 +120,10 @@ def stage_gait(demo: Demo) -> list[Path]:
         gt = gait_table(model, wave, options=GaitOptions(rate_hz=200.0 if demo.quick else 1000.0))
     print_check(c, gt.checked)
     print_table_notes(c, gt)
-    paths = write_tables(gt.table, demo.out, f"{model.name}-{wave.family}")
+    formats, header_notes = playable_formats(gt.table)
+    for note in header_notes:
+        c.print(f"[yellow]note:[/] {note}", highlight=False, soft_wrap=True)
+    paths = write_tables(gt.table, demo.out, f"{model.name}-{wave.family}", formats)
     cg = gt.checked
     paths += plot_gait(model, wave, cg.gait, cg.torques, demo.out / "gait", cg.check.envelope)
     return _files(c, paths)

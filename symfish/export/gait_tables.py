@@ -32,6 +32,7 @@ import numpy as np
 
 from symfish.errors import BadValue, ExportError
 from symfish.export.calibrate import build_table
+from symfish.export.firmware import MCUS, boards_for, playable_problems
 from symfish.export.formats import TABLE_FORMATS, write_table
 from symfish.export.resample import resample_periodic
 from symfish.export.table import SetpointTable
@@ -39,7 +40,7 @@ from symfish.gait import CheckedGait, Gait, GaitOptions, ServoCheck, checked_gai
 from symfish.model import FishModel
 from symfish.waves import Wave
 
-__all__ = ["GaitTable", "FreeSwimCheck", "gait_table", "servo_problems", "write_tables"]
+__all__ = ["GaitTable", "FreeSwimCheck", "gait_table", "playable_formats", "servo_problems", "write_tables"]
 
 
 @dataclass(frozen=True)
@@ -162,6 +163,20 @@ def gait_table(model: FishModel, wave: Wave, *, rate_hz: float = 50.0, periods: 
     table = build_table(model, angles, rate_hz, clip=clip,
                         metadata=_metadata(cg, played, periods, free_swim, metadata))
     return GaitTable(cg, table, played, stretched, tuple(notes))
+
+
+def playable_formats(table: SetpointTable) -> tuple[tuple[str, ...], list[str]]:
+    """The formats ``table`` may be written in, and a note when the C header is left out.
+
+    CSV and JSON are data anyone can read; a C header is firmware for a board
+    (:mod:`symfish.export.firmware`), so it is written only when some board
+    can compile the table in.
+    """
+    if boards_for(table, compiled=True):
+        return TABLE_FORMATS, []
+    reasons = "; ".join(str(p) for m in MCUS.values() for p in playable_problems(table, m, compiled=True))
+    return (tuple(f for f in TABLE_FORMATS if f != "h"),
+            [f"no C header written: no symfish board can play this table ({reasons})"])
 
 
 def write_tables(table: SetpointTable, folder: str | Path, stem: str,

@@ -192,6 +192,7 @@ def _export(problem: Problem, best: Solution, check: CheckReport, out: Path) -> 
     nothing.
     """
     from symfish.export import FreeSwimCheck, gait_table, write_tables
+    from symfish.export.gait_tables import playable_formats
     from symfish.gait import GaitOptions
     from symfish.waves import make_wave
 
@@ -207,7 +208,7 @@ def _export(problem: Problem, best: Solution, check: CheckReport, out: Path) -> 
                                + ", ".join(f"{u:.3f}" for u in check.envelope_use))
     gt = gait_table(sc.model, wave, options=GaitOptions(method="chord", envelope=sc.envelope),
                     free_swim=swim, metadata={"scenario": sc.name})
-    return write_tables(gt.table, out, f"{sc.name}_table")
+    return write_tables(gt.table, out, f"{sc.name}_table", playable_formats(gt.table)[0])
 
 
 def _param_names(family: str) -> tuple[str, ...]:

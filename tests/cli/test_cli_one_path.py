@@ -105,6 +105,7 @@ def test_demo_model_is_used_by_every_stage(tmp_path, monkeypatch, capsys):
     assert main(["demo", "--quick", "--model", str(USER_FISH), "--out", str(tmp_path)]) == 1
     table = read_table(tmp_path / "user_fish_5link-lh-cubic.json")
     assert table.joint_names == ("yaw1", "yaw2", "yaw3", "yaw4")
+    assert not (tmp_path / "user_fish_5link-lh-cubic.h").exists()   # no board plays 4 joints
     assert seen["p2p"] == seen["ore"] == str(USER_FISH)
     optimised = seen["optimize"]
     assert optimised.name == "user_fish_5link" and optimised.n_joints == 4
@@ -112,6 +113,23 @@ def test_demo_model_is_used_by_every_stage(tmp_path, monkeypatch, capsys):
     assert scenario.name == "user_fish_5link_paper_p2p"
     text = capsys.readouterr().out
     assert "5. waveform optimisation (paper_p2p.toml for user_fish_5link)" in text
+    assert "no C header written: no symfish board can play this table" in text
+    assert "stage_gait failed" not in text
+
+
+def test_tables_leave_out_the_c_header_only_when_no_board_plays_them():
+    from symfish.export import TABLE_FORMATS
+    from symfish.export.gait_tables import playable_formats
+
+    tables = {}
+    for name in ("paper_fish", str(USER_FISH)):
+        model = load_model(name)
+        tables[name] = gait_table(model, wave_for(model.body_length_m),
+                                  options=GaitOptions(rate_hz=200.0)).table
+    assert playable_formats(tables["paper_fish"]) == (TABLE_FORMATS, [])
+    formats, notes = playable_formats(tables[str(USER_FISH)])
+    assert "h" not in formats and set(formats) == set(TABLE_FORMATS) - {"h"}
+    assert len(notes) == 1 and "joints = 4" in notes[0] and "Mega" in notes[0]
 
 
 def test_help_texts_cite_no_document_outside_the_repository(capsys):

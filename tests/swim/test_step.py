@@ -59,8 +59,13 @@ def test_dt_is_a_bound_not_a_requirement(model, dyn, motion, gait):
 
 
 def test_fish_4link_sweeps_at_the_default_bound():
-    """Was "swim diverged at t = 0.1 s … reduce dt_s" at the fixed 10 ms step."""
-    spec = SweepSpec(model="fish_4link", duration_s=3.0, measure_s=1.5)
+    """Was "swim diverged at t = 0.1 s … reduce dt_s" at the fixed 10 ms step.
+
+    The wave is named (lh-quadratic at 0.1 L, the sweep's old default): the
+    default wave's small amplitude swims slower than the 1 cm/s checked here.
+    """
+    spec = SweepSpec(model="fish_4link", family="lh-quadratic", tail_amplitude_L=0.1,
+                     duration_s=3.0, measure_s=1.5)
     s = run_sweep([0.5, 1.5, 2.5], [1.2, 1.7, 2.2], spec=spec, executor=_Inline())
     assert np.isfinite(s.speed).all() and (s.speed > 0.01).all() and s.speed.max() < 1.0
     assert s.meta["method"] == "rk4" and s.meta["dt_s"] < 0.003
