@@ -15,7 +15,7 @@ from rich.table import Table
 from symfish.cli.args import positive_float
 from symfish.errors import MarkerError
 from symfish.hydro import COEFFICIENT_NAMES
-from symfish.identify.run import run_identify, run_predict, write_predictions
+from symfish.identify.run import run_identify, run_predict, write_predictions, write_predictions_netcdf
 from symfish.markers import parse_pair, parse_scale
 
 __all__ = ["add_parser", "add_predict_parser", "run", "run_predict_cli", "add_recording_arguments"]
@@ -61,6 +61,7 @@ def add_predict_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentPars
                                    "speed (head-marker midpoint along the head axis) with the measured one.")
     add_recording_arguments(p)
     p.add_argument("--json", default=None, metavar="FILE", help="write the table as JSON")
+    p.add_argument("--nc", default=None, metavar="FILE", help="write the table as NetCDF (xarray Dataset)")
     p.add_argument("--plot", default=None, metavar="PNG", help="speed vs tail-beat frequency plot")
     return p
 
@@ -84,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
                   f"(+ {rep.build_seconds:.1f} s building the replay)")
     for w in f.warnings:
         console.print(f"[yellow]warning:[/] {w}")
-    console.print(f"wrote {rep.calibrated}, {rep.json}, {rep.plot}")
+    console.print(f"wrote {rep.calibrated}, {rep.json}, {rep.netcdf}, {rep.plot}")
     return 0
 
 
@@ -101,6 +102,8 @@ def run_predict_cli(args: argparse.Namespace) -> int:
     console.print(table)
     if args.json:
         console.print(f"wrote {write_predictions(preds, args.json)}")
+    if args.nc:
+        console.print(f"wrote {write_predictions_netcdf(args.model, preds, args.nc)}")
     if args.plot:
         console.print(f"wrote {args.plot}")
     return 0

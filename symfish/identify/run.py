@@ -2,9 +2,10 @@
 
 :func:`run_identify` reads the recordings, fits their gaits, builds (or loads
 from the cache) the model's replay library, fits the coefficients, and writes
-``<model>-calibrated.toml``, ``identify.json`` and ``identify.png`` into the
-output folder. :func:`run_predict` swims a model with each recording's measured
-kinematics and compares the cruising speeds (``predict.json``-style rows, a
+``<model>-calibrated.toml``, ``identify.json``, ``identify.nc`` (the fit as a
+labelled Dataset) and ``identify.png`` into the output folder.
+:func:`run_predict` swims a model with each recording's measured kinematics
+and compares the cruising speeds (``predict.json``-style rows, a
 speed-vs-frequency plot).
 """
 
@@ -22,14 +23,17 @@ from symfish.errors import BadValue, IdentifyError
 from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
 from symfish.identify.calibrated import write_calibrated
 from symfish.identify.fit import Fit, Prediction, identify, predict
+from symfish.identify.labelled import fit_dataset, predictions_dataset
 from symfish.identify.plots import plot_fit, plot_speeds
 from symfish.identify.replay import Replay, ReplayCase, build_replay, replay_case
 from symfish.identify.track import run_case
+from symfish.labelled import write_netcdf
 from symfish.markers import MarkerScale, read_markers, summarise
 from symfish.markers.gait import measured_gait
 from symfish.model import FishModel, load_model
 
-__all__ = ["IdentifyReport", "load_cases", "run_identify", "run_predict", "write_predictions"]
+__all__ = ["IdentifyReport", "load_cases", "run_identify", "run_predict", "write_predictions",
+           "write_predictions_netcdf"]
 
 Progress = Callable[[str], None]
 
@@ -43,6 +47,7 @@ class IdentifyReport:
     calibrated: Path
     json: Path
     plot: Path
+    netcdf: Path
     summaries: list[dict]
     build_seconds: float
 
@@ -96,7 +101,8 @@ def run_identify(model_source: str | Path, files: Sequence[str | Path], fps: flo
                            "fourier_order": c.gait.order, "body_residual_mm": c.gait.residual_mm, **s}
                           for c, s in zip(cases, summaries, strict=True)]}
     js = atomic_write_text(out / "identify.json", json.dumps(doc, indent=2) + "\n")
-    return IdentifyReport(model, result, calibrated, js, plot, summaries, build_s)
+    nc = write_netcdf(fit_dataset(model, result, shas), out / "identify.nc")
+    return IdentifyReport(model, result, calibrated, js, plot, nc, summaries, build_s)
 
 
 def run_predict(model_source: str | Path, files: Sequence[str | Path], fps: float,
@@ -116,3 +122,8 @@ def write_predictions(preds: Sequence[Prediction], path: str | Path) -> Path:
     rows = [p.as_dict() for p in preds]
     mean = float(np.mean([abs(p.error_pct) for p in preds])) if preds else float("nan")
     return atomic_write_text(path, json.dumps({"recordings": rows, "mean_abs_error_pct": mean}, indent=2) + "\n")
+
+
+def write_predictions_netcdf(model_source: str | Path, preds: Sequence[Prediction], path: str | Path) -> Path:
+    """The predictions as a labelled NetCDF Dataset (:func:`~symfish.identify.labelled.predictions_dataset`)."""
+    return write_netcdf(predictions_dataset(load_model(model_source), preds), path)

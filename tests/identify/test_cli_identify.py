@@ -13,6 +13,7 @@ from symfish.cli import main
 from symfish.gait.chain import planar_chain
 from symfish.identify.replay import ReplayCase
 from symfish.identify.track import run_case
+from symfish.labelled import open_result
 from symfish.markers.gait import MeasuredGait, fourier_basis
 from symfish.markers.midline import chain_polyline
 from symfish.model import bundled_model_path, load_model
@@ -82,10 +83,22 @@ def test_identify_then_predict(recordings, tmp_path, capsys):
     text = (tmp_path / "paper_fish-calibrated.toml").read_text()
     assert "[provenance]" in text and hashlib.sha256(recordings[0].read_bytes()).hexdigest() in text
 
-    js = tmp_path / "predict.json"
+    ds = open_result(tmp_path / "identify.nc")              # the fit as a labelled Dataset
+    assert list(ds["value"].coords["coefficient"].values) == ["friction"]
+    assert ds["value"].values[0] == doc["values"][0] and ds["std_error"].values[0] == doc["std_errors"][0]
+    assert ds["correlation"].dims == ("coefficient", "coefficient_2") and ds["value"].attrs["units"] == "1"
+    assert list(ds["recording"].values) == [p.name for p in recordings]
+    assert ds["residual_rms"].attrs["units"] == "m" and ds.attrs["model_sha256"] == before
+    assert list(ds["recording_sha256"].values) == [hashlib.sha256(p.read_bytes()).hexdigest() for p in recordings]
+
+    js, nc = tmp_path / "predict.json", tmp_path / "predict.nc"
     assert main(["predict", str(tmp_path / "paper_fish-calibrated.toml"), *common, "--json", str(js),
-                 "--plot", str(tmp_path / "speeds.png")]) == 0
+                 "--nc", str(nc), "--plot", str(tmp_path / "speeds.png")]) == 0
     rows = json.loads(js.read_text())["recordings"]
+    pred = open_result(nc)
+    assert pred["predicted_speed"].attrs["units"] == "m/s" and pred.attrs["study"] == "predict"
+    assert pred["error"].values.tolist() == [r["error_pct"] for r in rows]
+    assert pred["measured_speed"].values.tolist() == [r["measured_speed_m_s"] for r in rows]
     assert [set(r) for r in rows] == [{"file", "tail_beat_hz", "measured_speed_m_s", "predicted_speed_m_s",
                                        "error_pct"}] * 2
     assert all(abs(r["error_pct"]) < 5 for r in rows)
