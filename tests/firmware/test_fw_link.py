@@ -113,6 +113,8 @@ def test_line_corruption_is_detected_and_retries_run_once(fw):
     with SimulatedBoard(fw.harness, fw.elf(UNO), UNO) as sim, Board(sim.port) as board:
         board.hello()
         board.request(MsgType.BEGIN, begin_payload(2, 50, 40, 0))
+        # counted from here: bytes lost while the board was still starting up count too
+        bad_before = board.status().bad_frames
         ser = board._serial
         wire = bytearray(encode_frame(Frame(200, MsgType.CHUNK, chunk_payload(0, [1500] * 8))))
         wire[5] ^= 0x10
@@ -126,7 +128,7 @@ def test_line_corruption_is_detected_and_retries_run_once(fw):
     assert kinds[0] == (0xFF, MsgType.NAK, bytes([0, Reason.BAD_FRAME]))
     assert kinds[1] == kinds[2] == (201, MsgType.ACK, bytes([MsgType.CHUNK, 8]))
     assert replies[1] == replies[2]
-    assert status.bad_frames == 1 and status.upload_received == 8 and status.uploading
+    assert status.bad_frames - bad_before == 1 and status.upload_received == 8 and status.uploading
 
 
 def _replies(ser, n: int, timeout_s: float = 5.0) -> list:
