@@ -21,7 +21,6 @@ from rich.console import Console
 from symfish.cli.args import positive_float, positive_int
 from symfish.cli.gait import add_gait_arguments, gait_options, print_check, wave_from_args
 from symfish.cli.progress import step
-from symfish.errors import ExportError
 from symfish.export import (
     MCUS,
     TABLE_FORMATS,
@@ -32,7 +31,7 @@ from symfish.export import (
     gait_table,
     write_table,
 )
-from symfish.export.firmware import boards_for
+from symfish.export.firmware import boards_for, unplayable_reasons
 from symfish.export.formats import format_for_path
 from symfish.model import load_model
 
@@ -77,13 +76,9 @@ def _check_uploadable(console: Console, table: SetpointTable, mcu: str | None) -
     """CSV/JSON are for uploads: refuse for ``--mcu``'s board, else warn if no board takes it."""
     if mcu is not None:
         check_playable(table, mcu, compiled=False)
-    elif not boards_for(table, compiled=False):
-        try:
-            check_playable(table, compiled=False)
-        except ExportError as exc:
-            reasons = "; ".join(str(p) for p in exc.problems)
-            console.print(f"[yellow]note:[/] no symfish board can take this table as an "
-                          f"upload ({reasons})", highlight=False, soft_wrap=True)
+    elif reasons := unplayable_reasons(table, compiled=False):
+        console.print(f"[yellow]note:[/] no symfish board can take this table as an "
+                      f"upload ({'; '.join(str(p) for p in reasons)})", highlight=False, soft_wrap=True)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -34,7 +34,7 @@ from symfish.export.table import SetpointTable
 
 __all__ = ["RATE_MIN_HZ", "RATE_MAX_HZ", "PULSE_MIN_US", "PULSE_MAX_US", "AVR_MAX_OBJECT_BYTES",
            "CODE_RESERVE_BYTES", "Mcu", "MCUS", "get_mcu", "playable_problems", "boards_for",
-           "check_playable"]
+           "check_playable", "unplayable_reasons"]
 
 RATE_MIN_HZ = 40
 """Slowest table rate (Hz): one sample per servo frame of at most 25 ms."""
@@ -155,6 +155,14 @@ def boards_for(table: SetpointTable, *, compiled: bool) -> list[Mcu]:
     return [m for m in MCUS.values() if not playable_problems(table, m, compiled=compiled)]
 
 
+def unplayable_reasons(table: SetpointTable, *, compiled: bool) -> list[BadValue]:
+    """Why no board can play ``table``, one problem per field (empty when some board can)."""
+    if boards_for(table, compiled=compiled):
+        return []
+    reasons = {p.field: p for m in MCUS.values() for p in playable_problems(table, m, compiled=compiled)}
+    return list(reasons.values())
+
+
 def check_playable(table: SetpointTable, mcu: str | Mcu | None = None, *, compiled: bool,
                    consequence: str = "nothing written") -> Mcu:
     """The board that plays ``table`` (``mcu``, else the first that fits); ExportError if none.
@@ -165,10 +173,8 @@ def check_playable(table: SetpointTable, mcu: str | Mcu | None = None, *, compil
     if mcu is None:
         if fits:
             return fits[0]
-        reasons = {p.field: p for m in MCUS.values()
-                   for p in playable_problems(table, m, compiled=compiled)}
         raise ExportError(f"no symfish board can play this table; {consequence}",
-                          list(reasons.values()))
+                          unplayable_reasons(table, compiled=compiled))
     board = get_mcu(mcu)
     problems = playable_problems(table, board, compiled=compiled)
     if problems:

@@ -32,7 +32,7 @@ import numpy as np
 
 from symfish.errors import BadValue, ExportError
 from symfish.export.calibrate import build_table
-from symfish.export.firmware import MCUS, boards_for, playable_problems
+from symfish.export.firmware import unplayable_reasons
 from symfish.export.formats import TABLE_FORMATS, write_table
 from symfish.export.resample import resample_periodic
 from symfish.export.table import SetpointTable
@@ -172,11 +172,12 @@ def playable_formats(table: SetpointTable) -> tuple[tuple[str, ...], list[str]]:
     (:mod:`symfish.export.firmware`), so it is written only when some board
     can compile the table in.
     """
-    if boards_for(table, compiled=True):
+    reasons = unplayable_reasons(table, compiled=True)
+    if not reasons:
         return TABLE_FORMATS, []
-    reasons = "; ".join(str(p) for m in MCUS.values() for p in playable_problems(table, m, compiled=True))
     return (tuple(f for f in TABLE_FORMATS if f != "h"),
-            [f"no C header written: no symfish board can play this table ({reasons})"])
+            ["no C header written: no symfish board can play this table ("
+             + "; ".join(str(p) for p in reasons) + ")"])
 
 
 def write_tables(table: SetpointTable, folder: str | Path, stem: str,
