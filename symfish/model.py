@@ -71,7 +71,15 @@ class Calibration:
 
 @dataclass(frozen=True)
 class Link:
-    """A rigid link in its own DH frame: mass (kg), COM (m), inertia about the COM (kg·m²)."""
+    """A rigid link in its own DH frame: mass (kg), COM (m), inertia about the COM (kg·m²).
+
+    The section: ``span_m`` is its extent along the link frame's z axis (the
+    depth, for a yaw chain whose frames keep z up) and ``width_m`` its extent
+    along the frame's y axis (default ``span_m``: a round section). Added mass
+    and normal drag for motion along y use the extent along z, and vice versa.
+    Buoyancy ``ρ g V`` acts at ``buoyancy_centre_m`` (frame i; default the
+    geometric centre ``centre_m``).
+    """
 
     name: str
     mass_kg: float
@@ -81,6 +89,18 @@ class Link:
     centre_m: tuple[float, float, float]
     span_m: float
     volume_m3: float
+    width_m: float | None = None
+    buoyancy_centre_m: tuple[float, float, float] | None = None
+
+    @property
+    def section_m(self) -> tuple[float, float]:
+        """Extents of the section along the link frame's y and z axes (m)."""
+        return (self.span_m if self.width_m is None else self.width_m, self.span_m)
+
+    @property
+    def buoyancy_centre(self) -> tuple[float, float, float]:
+        """Centre of buoyancy in the link frame (m); the geometric centre unless the file gives one."""
+        return self.centre_m if self.buoyancy_centre_m is None else self.buoyancy_centre_m
 
 
 @dataclass(frozen=True)
@@ -135,6 +155,32 @@ class FishModel:
     def total_mass_kg(self) -> float:
         """Sum of the link masses (kg)."""
         return sum(link.mass_kg for link in self.links)
+
+    def joint_kinds(self) -> tuple[tuple[str, int], ...]:
+        """Each joint's axis in the straight body (q = 0), seen in the head frame.
+
+        ``("yaw", s)`` for an axis along ``s·z₀`` (bends the body sideways),
+        ``("pitch", s)`` for an axis along ``s·y₀`` (bends it up or down),
+        ``("other", 0)`` otherwise (to within 1e-6). A positive angle of a
+        yaw joint with ``s = +1`` turns the links behind it counter-clockwise
+        seen from above; of a pitch joint with ``s = +1``, nose-down (the
+        links behind it, which extend backwards, swing up).
+        """
+        R = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+        kinds = []
+        for j in self.joints:
+            axis = [R[0][2], R[1][2], R[2][2]]  # joint i turns about z of frame i-1
+            if abs(abs(axis[2]) - 1.0) < 1e-6:
+                kinds.append(("yaw", 1 if axis[2] > 0 else -1))
+            elif abs(abs(axis[1]) - 1.0) < 1e-6:
+                kinds.append(("pitch", 1 if axis[1] > 0 else -1))
+            else:
+                kinds.append(("other", 0))
+            ct, st = math.cos(j.theta_offset_rad), math.sin(j.theta_offset_rad)
+            ca_, sa = math.cos(j.alpha_rad), math.sin(j.alpha_rad)
+            step = [[ct, -st * ca_, st * sa], [st, ct * ca_, -ct * sa], [0.0, sa, ca_]]
+            R = [[sum(R[r][k] * step[k][c] for k in range(3)) for c in range(3)] for r in range(3)]
+        return tuple(kinds)
 
 
 def bundled_models() -> list[str]:
@@ -221,7 +267,8 @@ def _servos(r: Reader, t: dict) -> dict[str, Servo]:
 
 
 def _link(r: Reader, t: dict, path: str) -> Link:
-    keys = {"name", "mass_kg", "com_m", "inertia_kg_m2", "length_m", "centre_m", "span_m", "volume_m3"}
+    keys = {"name", "mass_kg", "com_m", "inertia_kg_m2", "length_m", "centre_m", "span_m", "volume_m3",
+            "width_m", "buoyancy_centre_m"}
     r.unknown_keys(t, keys, path)
     mass = r.number(t, "mass_kg", path, lo=0.0, hi=1000.0, strict_lo=True)
     before = len(r.problems)
@@ -237,6 +284,9 @@ def _link(r: Reader, t: dict, path: str) -> Link:
         centre_m=r.vector(t, "centre_m", path, 3),  # type: ignore[arg-type]
         span_m=r.number(t, "span_m", path, lo=0.0, hi=100.0),
         volume_m3=r.number(t, "volume_m3", path, lo=0.0, hi=1000.0),
+        width_m=r.number(t, "width_m", path, lo=0.0, hi=100.0) if "width_m" in t else None,
+        buoyancy_centre_m=(r.vector(t, "buoyancy_centre_m", path, 3)  # type: ignore[arg-type]
+                           if "buoyancy_centre_m" in t else None),
     )
 
 

@@ -51,10 +51,14 @@ def _worst(ours: list[np.ndarray], ref: list[np.ndarray]) -> float:
 @pytest.mark.parametrize("function", ["mass_matrix", "inverse_dynamics", "bias", "coriolis_matrix",
                                       "forward_dynamics", "jacobians"])
 def test_simd_matches_casadi(name: str, function: str) -> None:
-    f = build_dynamics(load_model(name)).functions[function]
+    model = load_model(name)
+    f = build_dynamics(model).functions[function]
     batch = BatchedFunction(f, threads=2, simd=True)
     assert batch.kernel == "simd", batch.fallback_reason
     ins = _inputs(f, N, seed=5)
+    if function == "forward_dynamics" and model.base == "6dof":
+        # D is singular at the Z-Y-X Euler pitch ±π/2, where q̈ is undefined: keep |θ| ≤ 0.4 π
+        ins[0][:, 4] *= 0.4
     assert _worst(batch(*ins), _reference(f, ins)) <= RTOL
 
 
