@@ -17,7 +17,9 @@ that importing a study does not pay for it.
 
 from __future__ import annotations
 
+import hashlib
 import io
+import json
 import shlex
 import sys
 from collections.abc import Sequence
@@ -87,9 +89,6 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
 
 def _check_listed(path: Path, raw: bytes) -> None:
     """A file that a result-set manifest beside it lists must be the file that run wrote."""
-    import hashlib
-    import json
-
     for manifest in path.parent.glob("*.manifest.json"):
         try:
             digest = json.loads(manifest.read_text())["files"].get(path.name)

@@ -29,6 +29,7 @@ import numpy as np
 
 from symfish.errors import MissingBackendError
 from symfish.interop.frames import rot_x, rot_z
+from symfish.interop.urdf import urdf_text
 from symfish.model import FishModel, Joint, Link
 
 __all__ = ["pinocchio_chain", "pinocchio_chain_by_hand", "pinocchio_root", "pinocchio_from_urdf",
@@ -82,7 +83,6 @@ def pinocchio_chain(model: FishModel, variant: str = "dh") -> Any:
     """
     if variant != "dh":
         return pinocchio_chain_by_hand(model, variant)
-    from symfish.interop.urdf import urdf_text
 
     return pinocchio_from_urdf(urdf_text(model), model.base, model.water.gravity_m_s2)
 

@@ -1,17 +1,22 @@
-"""The package's import structure: no cycles between symfish modules.
+"""The package's import structure: no cycles between symfish modules; imports deferred only when it pays.
 
 Every ``import`` statement counts, module-level and in-function alike: an
 import tucked into a function to dodge a cycle is still a cycle (the two
-modules still need each other), it only fails later.
+modules still need each other), it only fails later. An import inside a
+function is there only to defer a heavy third-party package (:data:`HEAVY`)
+that its module (or, for a CLI verb, the command line) has not loaded yet.
 """
 
 from __future__ import annotations
 
 import ast
 import graphlib
+import subprocess
+import sys
 from pathlib import Path
 
 import symfish
+from symfish.cli import VERBS
 
 PACKAGE = Path(symfish.__file__).parent
 
@@ -89,3 +94,128 @@ def test_no_import_cycles() -> None:
     stale = [" ↔ ".join(sorted(c)) for c in KNOWN_CYCLES - cycles]
     assert not unexpected, f"import cycles: {unexpected}"
     assert not stale, f"these cycles are gone, delete them from KNOWN_CYCLES: {stale}"
+
+
+#: third-party packages worth deferring: each costs 0.3–1.7 s to import (measured:
+#: matplotlib.pyplot 1.7, distributed 1.3, scipy.optimize 1.1, sympy 0.8, osqp 0.8,
+#: qpsolvers 0.75, pinocchio 0.6, mujoco 0.5); casadi, numpy, symengine, rich cost < 0.15 s
+HEAVY = {"matplotlib", "distributed", "dask", "scipy", "sympy", "osqp", "qpsolvers", "pinocchio",
+         "mujoco", "geomdl", "xarray", "pandas"}
+
+
+def _names(node: ast.Import | ast.ImportFrom, module: str, is_package: bool,
+           files: dict[str, Path]) -> set[str]:
+    if isinstance(node, ast.Import):
+        return {alias.name for alias in node.names}
+    base = _target(module, is_package, node)
+    return {f"{base}.{a.name}" if f"{base}.{a.name}" in files else base for a in node.names}
+
+
+class _Imports(ast.NodeVisitor):
+    """Import statements that run on import (``top``) and those inside functions (``inner``)."""
+
+    def __init__(self) -> None:
+        self.top: list[ast.Import | ast.ImportFrom] = []
+        self.inner: list[tuple[str, ast.Import | ast.ImportFrom]] = []
+        self._function: list[str] = []
+
+    def visit_FunctionDef(self, node: ast.FunctionDef | ast.AsyncFunctionDef) -> None:
+        self._function.append(node.name)
+        self.generic_visit(node)
+        self._function.pop()
+
+    visit_AsyncFunctionDef = visit_FunctionDef
+
+    def visit_If(self, node: ast.If) -> None:
+        test = node.test
+        if (test.id if isinstance(test, ast.Name) else getattr(test, "attr", None)) == "TYPE_CHECKING":
+            for child in node.orelse:  # the body never runs: annotations only
+                self.visit(child)
+        else:
+            self.generic_visit(node)
+
+    def visit_Import(self, node: ast.Import | ast.ImportFrom) -> None:
+        if self._function:
+            self.inner.append((self._function[0], node))
+        else:
+            self.top.append(node)
+
+    visit_ImportFrom = visit_Import
+
+
+def _scan(path: Path) -> _Imports:
+    found = _Imports()
+    found.visit(ast.parse(path.read_text(encoding="utf-8")))
+    return found
+
+
+def heavy_on_import() -> dict[str, set[str]]:
+    """Module → the heavy packages importing it pulls in (through module-level imports)."""
+    files = module_files()
+    direct = {}
+    for name, path in files.items():
+        pkg = path.name == "__init__.py"
+        direct[name] = set().union(*(_names(n, name, pkg, files) for n in _scan(path).top))
+    memo: dict[str, set[str]] = {}
+
+    def visit(name: str, seen: frozenset[str]) -> set[str]:
+        if name in memo:
+            return memo[name]
+        found = {d.split(".")[0] for d in direct[name] if d.split(".")[0] in HEAVY}
+        parents = [name.rsplit(".", i)[0] for i in range(1, name.count(".") + 1)]
+        for dep in [*direct[name], *parents]:  # importing a.b.c runs a and a.b first
+            if dep in files and dep not in seen:
+                found |= visit(dep, seen | {dep})
+        memo[name] = found
+        return found
+
+    return {name: visit(name, frozenset({name})) for name in files}
+
+
+def cli_on_start() -> set[str]:
+    """The heavy packages every verb finds loaded: ``symfish`` imports all verb modules to parse."""
+    heavy = heavy_on_import()
+    return set().union(heavy["symfish.cli"], *(heavy[f"symfish.cli.{m}"] for m in VERBS.values()))
+
+
+def deferred_imports() -> list[tuple[str, str, str, set[str]]]:
+    """Every in-function import: (module, function, imported, heavy packages it defers).
+
+    What a function's import defers is what its module has not loaded already;
+    for a CLI verb module that is also what the other verb modules load, since
+    the command line imports them all before it runs a verb.
+    """
+    files, heavy, cli = module_files(), heavy_on_import(), cli_on_start()
+    out = []
+    for name, path in files.items():
+        loaded = heavy[name] | (cli if name.startswith("symfish.cli.") else set())
+        for function, node in _scan(path).inner:
+            for dep in _names(node, name, path.name == "__init__.py", files):
+                pulls = heavy.get(dep, {dep.split(".")[0]} & HEAVY)
+                out.append((name, function, dep, pulls - loaded))
+    return out
+
+
+#: modules another change rewrites; a stale entry fails (the sweep writer's ore <-> ore_plots is done)
+KNOWN_NEEDLESS: set[str] = set()
+
+
+def test_in_function_imports_only_defer_heavy_packages() -> None:
+    found = [(m, f"{m}.{f}: {dep}") for m, f, dep, defers in deferred_imports() if not defers]
+    stale = KNOWN_NEEDLESS - {m for m, _ in found}
+    assert not stale, f"no needless in-function import left in {stale}: delete from KNOWN_NEEDLESS"
+    needless = sorted({line for m, line in found if m not in KNOWN_NEEDLESS})
+    assert not needless, "move these imports to the top of their module:\n" + "\n".join(needless)
+
+
+def test_the_deferral_check_sees_a_heavy_import() -> None:
+    found = {(m, dep): defers for m, _, dep, defers in deferred_imports()}
+    assert found[("symfish.swim.mujoco_check", "mujoco")] == {"mujoco"}
+
+
+def test_the_cli_start_up_is_what_the_check_assumes() -> None:
+    """The heavy packages ``symfish`` really loads to build its parser = those the AST walk predicts."""
+    code = ("import sys; from symfish.cli import build_parser; build_parser(); "
+            f"print(sorted({{m.split('.')[0] for m in sys.modules}} & {set(HEAVY)!r}))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert ast.literal_eval(done.stdout.strip()) == sorted(cli_on_start())

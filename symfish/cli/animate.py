@@ -7,6 +7,7 @@ import argparse
 from rich.console import Console
 
 from symfish.cli.args import positive_float
+from symfish.swim.animate import animate_file
 
 __all__ = ["add_parser", "run"]
 
@@ -25,8 +26,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from symfish.swim.animate import animate_file
-
     console = Console(soft_wrap=True)
     with console.status(f"animating {args.result}"):
         anim = animate_file(args.result, args.out, family=args.family, fps=args.fps)

@@ -30,11 +30,27 @@ import numpy as np
 from rich.console import Console
 
 from symfish.cli.args import add_model_argument
+from symfish.cli.export import print_table_notes
+from symfish.cli.gait import print_check
+from symfish.cli.optimize import print_report
 from symfish.cli.progress import step
+from symfish.cli.sweep import edge_note
 from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
+from symfish.data import FISHSIM_RECORDINGS, data_path
 from symfish.errors import SymfishError
+from symfish.export import gait_table, write_tables
+from symfish.export.gait_tables import playable_formats
+from symfish.gait import GaitOptions
+from symfish.gait.plots import plot_gait
+from symfish.identify.run import run_identify, run_predict, write_predictions
+from symfish.markers import parse_scale, read_markers, summarise
+from symfish.markers.gait import measured_gait
 from symfish.model import load_model
+from symfish.optimize.run import run_optimize
+from symfish.optimize.scenario import scenario_with_model
 from symfish.plots import plot_poses
+from symfish.swim import SweepSpec, format_table, run_p2p, run_sweep
+from symfish.swim.p2p import P2P_FAMILIES
 from symfish.waves import DEFAULT_WAVE, wave_for
 
 __all__ = ["add_parser", "run", "Demo", "Stage", "STAGES", "stage_derive", "stage_gait",
@@ -103,13 +119,6 @@ def _files(console: Console, paths: list[Path]) -> list[Path]:
 
 def stage_gait(demo: Demo) -> list[Path]:
     """The default wave → checked gait → CSV, JSON, C header tables + gait plots."""
-    from symfish.cli.export import print_table_notes
-    from symfish.cli.gait import print_check
-    from symfish.export import gait_table, write_tables
-    from symfish.export.gait_tables import playable_formats
-    from symfish.gait import GaitOptions
-    from symfish.gait.plots import plot_gait
-
     c = demo.console
     c.rule("2. gait: the default wave, the paper's Lighthill cubic")
     model = load_model(demo.model)
@@ -131,9 +140,6 @@ def stage_gait(demo: Demo) -> list[Path]:
 
 def stage_p2p(demo: Demo) -> list[Path]:
     """The closed-loop point-to-point table of every wave family (CSV + trajectory plot)."""
-    from symfish.swim import format_table, run_p2p
-    from symfish.swim.p2p import P2P_FAMILIES
-
     c = demo.console
     c.rule("3. swimming: closed-loop point-to-point study")
     families = ("lh-cubic",) if demo.quick else P2P_FAMILIES
@@ -146,9 +152,6 @@ def stage_p2p(demo: Demo) -> list[Path]:
 
 def stage_ore(demo: Demo) -> list[Path]:
     """A coarse operating-region map: speed over TBF × wavelength (CSV + heat map + lines)."""
-    from symfish.cli.sweep import edge_note
-    from symfish.swim import SweepSpec, run_sweep
-
     c = demo.console
     c.rule("4. swimming: operating region")
     nf, nl, swim_s = (4, 3, 2.0) if demo.quick else (25, 25, 5.0)
@@ -166,10 +169,6 @@ def stage_ore(demo: Demo) -> list[Path]:
 
 def stage_optimize(demo: Demo) -> list[Path]:
     """Optimise the paper's point-to-point scenario for the demo's model and export the tables."""
-    from symfish.cli.optimize import print_report
-    from symfish.optimize.run import run_optimize
-    from symfish.optimize.scenario import scenario_with_model
-
     c = demo.console
     folder = demo.out / "optimize"
     folder.mkdir(parents=True, exist_ok=True)
@@ -183,11 +182,6 @@ def stage_optimize(demo: Demo) -> list[Path]:
 
 def stage_calibrate(demo: Demo) -> list[Path]:
     """The real fish: recordings' figures and gaits; (full demo) identify on two, predict all four."""
-    from symfish.data import FISHSIM_RECORDINGS, data_path
-    from symfish.identify.run import run_identify, run_predict, write_predictions
-    from symfish.markers import parse_scale, read_markers, summarise
-    from symfish.markers.gait import measured_gait
-
     c = demo.console
     c.rule("6. calibration against a real fish (symfish/data/fishsim, srl_tendon_fish)")
     model, scale = load_model("srl_tendon_fish"), parse_scale("0,1=0.142")

@@ -10,6 +10,7 @@ from rich.console import Console
 from rich.table import Table
 
 from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
+from symfish.derive import golden as goldmod
 from symfish.derive.dynamics import derive_dynamics
 from symfish.derive.inspect import WHAT_HELP, show
 from symfish.model import load_model
@@ -77,8 +78,6 @@ def _summary(console: Console, model, dyn, elapsed: float) -> None:
 
 
 def _check(console: Console, model, golden: str) -> int:
-    from symfish.derive import golden as goldmod
-
     path = Path(golden) if golden else Path("tests/data/golden") / f"{model.name}.json"
     report = goldmod.compare_golden(derive_dynamics(model), goldmod.load_golden(path), model=model)
     console.print(str(report), markup=False, highlight=False)

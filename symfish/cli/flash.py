@@ -7,6 +7,7 @@ import argparse
 from rich.console import Console
 
 from symfish.export.firmware import MCUS
+from symfish.link.flash import flash_board
 
 __all__ = ["add_parser", "run"]
 
@@ -29,8 +30,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from symfish.link.flash import flash_board
-
     console = Console(soft_wrap=True, highlight=False)
     report = flash_board(args.table, args.mcu, args.port, avrdude=args.avrdude,
                          build_dir=args.build, start=args.start, log=console.print)

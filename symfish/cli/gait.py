@@ -17,6 +17,7 @@ from symfish.cli.args import add_model_argument, finite_float, positive_float
 from symfish.cli.progress import step
 from symfish.errors import BadValue, WaveError
 from symfish.gait import ENVELOPES, METHODS, CheckedGait, GaitOptions, checked_gait
+from symfish.gait.plots import plot_gait
 from symfish.model import FishModel, load_model
 from symfish.waves import DEFAULT_WAVE, Wave, wave_for, wave_label
 
@@ -143,8 +144,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from symfish.gait.plots import plot_gait
-
     console = Console(soft_wrap=True)
     with step(console, f"gait of {args.model} ({args.wave}), torques and servo check"):
         cg = solve_checked(args, args.rate, args.periods, progress=gait_progress())

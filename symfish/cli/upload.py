@@ -10,6 +10,7 @@ from symfish.cli.args import nonnegative_int, positive_float
 from symfish.errors import BadValue, ExportError
 from symfish.export import read_table
 from symfish.export.firmware import PULSE_MAX_US, PULSE_MIN_US
+from symfish.link.upload import upload_table
 from symfish.model import FishModel, bundled_models, load_model
 
 __all__ = ["add_parser", "run", "check_against_model"]
@@ -33,8 +34,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from symfish.link.upload import upload_table
-
     console = Console()
     table = read_table(args.table, allow_unverified=args.allow_unverified)
     if args.allow_unverified:

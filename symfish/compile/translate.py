@@ -13,6 +13,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import casadi as ca
+import symengine
 
 from symfish.errors import DerivationError
 
@@ -90,8 +91,6 @@ def _fold(args: list[Any], op: Callable[[Any, Any], Any]) -> Any:
 
 def _cse(exprs: Sequence[Any]) -> tuple[list[tuple[Any, Any]], list[Any]]:
     if exprs and type(exprs[0]).__module__.startswith("symengine"):
-        import symengine
-
         return symengine.cse(list(exprs))
     import sympy
 
@@ -111,6 +110,4 @@ def to_casadi(exprs: Sequence[Any], symbols: Mapping[str, Any], cse: bool = True
 
 
 def _sympify(value: Any) -> Any:
-    import symengine
-
     return symengine.sympify(value)

@@ -15,6 +15,7 @@ import symengine as se
 import sympy as sp
 
 from symfish.derive.dynamics import SymbolicDynamics
+from symfish.derive.kinematics import dh_transform
 from symfish.errors import DerivationError
 
 __all__ = ["Shown", "show", "WHAT_HELP"]
@@ -56,8 +57,6 @@ def _frame(dyn: SymbolicDynamics, i: int, j: int) -> se.DenseMatrix:
 
 def _relative_to_head(dyn: SymbolicDynamics, j: int) -> se.DenseMatrix:
     """T_0_j: the chain from the head without the base pose (product of DH rows)."""
-    from symfish.derive.kinematics import dh_transform
-
     nb = dyn.n_q - len(dyn.params.dh)
     T = se.eye(4)
     for k in range(j):

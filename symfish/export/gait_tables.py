@@ -36,8 +36,18 @@ from symfish.export.firmware import unplayable_reasons
 from symfish.export.formats import TABLE_FORMATS, write_table
 from symfish.export.resample import resample_periodic
 from symfish.export.table import SetpointTable
-from symfish.gait import CheckedGait, Gait, GaitOptions, ServoCheck, checked_gait, sample_times
+from symfish.gait import (
+    CheckedGait,
+    Gait,
+    GaitOptions,
+    ServoCheck,
+    checked_gait,
+    evaluate_motion,
+    is_periodic,
+    sample_times,
+)
 from symfish.model import FishModel
+from symfish.swim.motion import chord_joint_motion
 from symfish.waves import Wave
 
 __all__ = ["GaitTable", "FreeSwimCheck", "gait_table", "playable_formats", "servo_problems", "write_tables"]
@@ -76,9 +86,6 @@ def servo_problems(check: ServoCheck) -> list[BadValue]:
 
 def _chord_gait(model: FishModel, wave: Wave, rate_hz: float) -> Gait:
     """One period of the swimmer's chord fit (exact AD derivatives), as a :class:`Gait`."""
-    from symfish.gait import evaluate_motion, is_periodic
-    from symfish.swim.motion import chord_joint_motion
-
     t = sample_times(wave.period, rate_hz)
     motion = chord_joint_motion(model, wave.family, wave.direction)
     q, dq, ddq = evaluate_motion(motion, t, wave.p)

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from symfish.gait.chain import planar_chain
 from symfish.identify.fit import Prediction
 from symfish.identify.replay import Replay, ReplayCase
 from symfish.identify.track import measured_along, simulated_track
@@ -23,8 +24,6 @@ def _name(case: ReplayCase) -> str:
 def plot_fit(replay: Replay, cases: Sequence[ReplayCase], poses: Sequence[np.ndarray],
              path: str | Path, title: str) -> Path:
     """Three rows per recording: head position vs time, trajectory overlay, lateral tail-tip motion."""
-    from symfish.gait.chain import planar_chain
-
     chain = planar_chain(replay.model)
     fig, axes = plt.subplots(3, len(cases), figsize=(4.2 * len(cases), 9), squeeze=False)
     for j, (case, P) in enumerate(zip(cases, poses, strict=True)):

@@ -12,6 +12,7 @@ speed-vs-frequency plot).
 from __future__ import annotations
 
 import json
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -56,8 +57,6 @@ def load_cases(model: FishModel, files: Sequence[str | Path], fps: float, scale:
                head: tuple[int, int], repair: bool = False, order: int = 6,
                progress: Progress | None = None) -> tuple[Replay, list[ReplayCase], float]:
     """Read recordings, fit their gaits, build the replay: (replay, cases, build seconds)."""
-    import time
-
     if not files:
         raise IdentifyError("no recordings given", [BadValue("--markers", [], "one or more CSV files")])
     recs = [read_markers(f, fps, scale, head, repair=repair) for f in files]

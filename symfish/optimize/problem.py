@@ -62,7 +62,7 @@ from symfish.errors import ScenarioError
 from symfish.optimize.scenario import Scenario, Variable
 from symfish.swim.control import HeadingController
 from symfish.swim.motion import ramped, wave_joint_motion
-from symfish.swim.system import SwimSystem, build_swim
+from symfish.swim.system import SwimSystem, build_swim, fish_com
 from symfish.waves import get_family
 
 __all__ = ["Problem", "build_problem", "ConstraintGroup", "smooth_max", "RAMP_S", "PATH_EPS_M", "KS_RHO"]
@@ -202,8 +202,6 @@ def _duration(sc: Scenario, v: ca.MX, index: dict[str, int], f: ca.MX | float) -
 
 def _start_pose(model, dyn, par: ca.MX) -> ca.MX:
     """Base pose that puts the straight fish's centre of mass at the start point, heading ψ."""
-    from symfish.swim.system import fish_com
-
     com = np.array(ca.DM(fish_com(model, dyn.link_poses(np.zeros(dyn.n_q))[2]))).ravel()
     c, s = ca.cos(par[2]), ca.sin(par[2])
     return ca.vertcat(par[0] - (c * com[0] - s * com[1]), par[1] - (s * com[0] + c * com[1]), par[2])

@@ -11,19 +11,28 @@ with ``export=True`` the setpoint tables of the optimal gait.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+import matplotlib.pyplot as plt
 import numpy as np
 
 from symfish.errors import SolverError
+from symfish.executor import get_executor
+from symfish.export import FreeSwimCheck, gait_table, write_tables
 from symfish.export.atomic import atomic_write_text
+from symfish.export.gait_tables import playable_formats
+from symfish.gait import GaitOptions
+from symfish.labelled import write_netcdf
 from symfish.optimize.check import CheckReport, check_solution, limit_use, resimulate
 from symfish.optimize.problem import Problem, build_problem
 from symfish.optimize.scenario import load_scenario
 from symfish.optimize.solution import Solution
 from symfish.optimize.solve import build_solver, diverged_starts, solve_starts, split_starts
+from symfish.optimize.starts import multistart_dataset
+from symfish.plots import save
 from symfish.swim.metrics import path_length
+from symfish.waves import get_family, make_wave
 
 __all__ = ["OptimizeReport", "run_optimize", "baseline_path", "heading_check"]
 
@@ -44,8 +53,6 @@ class OptimizeReport:
 
     def to_dataset(self, command: str | None = None):
         """Every start of the multistart as an xarray Dataset (:func:`symfish.optimize.starts.multistart_dataset`)."""
-        from symfish.optimize.starts import multistart_dataset
-
         return multistart_dataset(self.problem, self.starts, command)
     diverged_starts: int = 0  #: starts whose IPOPT iterations met a non-finite (diverging) rollout
 
@@ -77,10 +84,6 @@ def baseline_path(problem: Problem, max_s: float = 20.0) -> tuple[float | None, 
 
 
 def _plots(report: OptimizeReport, out: Path, before: np.ndarray) -> list[Path]:
-    import matplotlib.pyplot as plt
-
-    from symfish.plots import save
-
     sc, prob = report.problem.scenario, report.problem
     after = resimulate(prob, report.best)
     fig, ax = plt.subplots(figsize=(6, 5))
@@ -132,8 +135,6 @@ def run_optimize(scenario_path: str | Path, out_dir: str | Path, *, starts: int 
 
 def _solve_and_write(sc, out: Path, starts: int | None, scheduler: str | None, export: bool,
                      verbose: bool, formats: tuple[str, ...], command: str | None) -> OptimizeReport:
-    from symfish.executor import get_executor
-
     problem = build_problem(sc)
     build_solver(problem, verbose)
     executor = get_executor(scheduler) if scheduler else None
@@ -160,8 +161,6 @@ def _solve_and_write(sc, out: Path, starts: int | None, scheduler: str | None, e
            "heading_closest_approach_m": {str(h): d for h, d in headings.items()}}
     files.append(atomic_write_text(out / "result.json", json.dumps(doc, indent=1, sort_keys=True, default=float)))
     if "nc" in formats:
-        from symfish.labelled import write_netcdf
-
         files.append(write_netcdf(report.to_dataset(command), out / "multistart.nc"))
     if export:
         files.extend(_export(problem, best, check, out))
@@ -175,8 +174,6 @@ def heading_check(problem: Problem, sol: Solution, heading_rad: float) -> float:
     The steering must still bring the fish to the target: the swim runs for
     1.5 × the optimal duration from ``heading_rad`` with the optimum's wave and gain.
     """
-    from dataclasses import replace
-
     moved = replace(sol, start={"heading_rad": heading_rad})
     res = resimulate(problem, moved, 1e-3, duration_s=1.5 * sol.metrics["duration"])
     return float(np.min(np.hypot(*(res.com - np.asarray(problem.scenario.target_m)).T)))
@@ -191,11 +188,6 @@ def _export(problem: Problem, best: Solution, check: CheckReport, out: Path) -> 
     every setpoint is checked against its pulse limits. A failed check exports
     nothing.
     """
-    from symfish.export import FreeSwimCheck, gait_table, write_tables
-    from symfish.export.gait_tables import playable_formats
-    from symfish.gait import GaitOptions
-    from symfish.waves import make_wave
-
     sc = problem.scenario
     if not check.passed:
         raise SolverError(f"{sc.name}: the optimum fails its re-simulation check; nothing exported: "
@@ -212,6 +204,4 @@ def _export(problem: Problem, best: Solution, check: CheckReport, out: Path) -> 
 
 
 def _param_names(family: str) -> tuple[str, ...]:
-    from symfish.waves import get_family
-
     return get_family(family).param_names

@@ -8,12 +8,16 @@ the solver options. :func:`load_scenario` checks the whole file and raises one
 
 from __future__ import annotations
 
+import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from symfish.atomic import atomic_write_text
 from symfish.errors import BadValue, ModelError, ScenarioError, WaveError
 from symfish.model import FishModel, load_model
 from symfish.validate import Reader, read_toml
+from symfish.waves import get_family
 
 __all__ = ["Variable", "Scenario", "load_scenario", "scenario_with_model", "model_source",
            "KINDS", "OBJECTIVES", "ENVELOPES", "CONTROL_VARIABLES"]
@@ -103,8 +107,6 @@ def _variables(r: Reader, table: dict, allowed: tuple[str, ...]) -> tuple[tuple[
 
 
 def _family_parameters(r: Reader, wave: str) -> tuple[str, ...]:
-    from symfish.waves import get_family
-
     try:
         return tuple(p.name for p in get_family(wave).params)
     except WaveError as exc:
@@ -140,11 +142,6 @@ def scenario_with_model(path: str | Path, model: str | Path, out: str | Path) ->
     the scenario's own. The copy is validated (:func:`load_scenario`) before
     it is returned, so a model the scenario cannot use fails here.
     """
-    import json
-    import re
-
-    from symfish.atomic import atomic_write_text
-
     path, out = Path(path), Path(out)
     text = path.read_text(encoding="utf-8")
     original = load_scenario(path)

@@ -26,6 +26,7 @@ import numpy as np
 from symfish.caches import Memo
 from symfish.compile.cache import build_library
 from symfish.errors import SolverError
+from symfish.executor import get_executor
 from symfish.optimize.problem import Problem, build_problem
 from symfish.optimize.scenario import load_scenario
 from symfish.optimize.solution import GroupMargin, Solution
@@ -178,8 +179,6 @@ def solve_starts(problem: Problem, count: int | None = None, *, seed: int | None
     ``executor`` is any :mod:`symfish.executor` executor (local processes by
     default, forked so they reuse the compiled solver; Dask with a scheduler).
     """
-    from symfish.executor import get_executor
-
     sc = problem.scenario
     starts = start_points(problem, count or sc.multistart, sc.seed if seed is None else seed)
     headings = list(headings) if headings is not None else [sc.start_heading_rad]

@@ -15,8 +15,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from symfish.labelled import provenance
 from symfish.optimize.problem import Problem
 from symfish.optimize.solution import Solution
+from symfish.waves import get_family
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -32,8 +34,6 @@ _OBJECTIVE_UNITS = {"path-length": "m", "time": "s", "energy": "J", "cost-of-tra
 
 def variable_units(problem: Problem) -> list[str]:
     """The SI unit of each decision variable (a wave parameter's from its family)."""
-    from symfish.waves import get_family
-
     wave = {p.name: p.unit for p in get_family(problem.scenario.wave).params}
     return [wave.get(n, _OTHER_UNITS.get(n, "1")) for n in problem.names]
 
@@ -42,8 +42,6 @@ def multistart_dataset(problem: Problem, runs: list[tuple[np.ndarray, float, Sol
                        command: str | None = None, tol: float = 1e-5) -> xr.Dataset:
     """Every start of a multistart (see the module docstring), with units and provenance."""
     import xarray as xr
-
-    from symfish.labelled import provenance
 
     sc, names = problem.scenario, list(problem.names)
     n, m = len(runs), len(names)

@@ -21,9 +21,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import matplotlib.pyplot as plt  # the Agg backend: symfish.plots sets it on import
 import numpy as np
+from matplotlib import animation
+from matplotlib.patches import Polygon
 
 from symfish.errors import ExportError, SimulationError
+from symfish.labelled import open_result
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -53,8 +57,6 @@ class Animation:
 
 def default_suffix() -> str:
     """``.mp4`` when ffmpeg is installed, else ``.gif``."""
-    from matplotlib import animation
-
     return ".mp4" if animation.writers.is_available("ffmpeg") else ".gif"
 
 
@@ -91,13 +93,6 @@ def _limits(lx: np.ndarray, ly: np.ndarray, reach: float, target: tuple[float, f
 def animate_dataset(ds: xr.Dataset, path: str | Path, *, family: str | None = None, fps: float = 15.0,
                     size_in: tuple[float, float] = (6.4, 4.8), dpi: int = 100) -> Animation:
     """Animate one swim of ``ds`` (``family`` of a p2p result, default its shortest path) into ``path``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib import animation
-    from matplotlib.patches import Polygon
-
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in (".gif", ".mp4"):
@@ -170,8 +165,6 @@ def animate_dataset(ds: xr.Dataset, path: str | Path, *, family: str | None = No
 def animate_file(result: str | Path, out: str | Path | None = None, *, family: str | None = None,
                  fps: float = 15.0) -> Animation:
     """``symfish animate RESULT``: animate a saved swim/p2p NetCDF result (default out: beside it)."""
-    from symfish.labelled import open_result
-
     src = Path(result)
     ds = open_result(src)
     if "link_x" not in ds:

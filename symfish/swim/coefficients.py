@@ -23,7 +23,7 @@ import casadi as ca
 
 from symfish.compile import Dynamics
 from symfish.compile.build import build_dynamics
-from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
+from symfish.hydro import COEFFICIENT_NAMES, build_hydro, default_coefficients
 from symfish.model import FishModel
 
 __all__ = ["COEFFICIENT_NAMES", "default_coefficients", "CoefficientLoads", "coefficient_loads"]
@@ -59,8 +59,6 @@ def _with_cm(model: FishModel, cm: float) -> FishModel:
 
 def coefficient_loads(model: FishModel, dyn: Dynamics, hydro: ca.Function | None = None) -> CoefficientLoads:
     """The coefficient-dependent loads of ``model`` (``hydro`` must take ``(q, dq, c)``)."""
-    from symfish.hydro import build_hydro
-
     hydro = hydro if hydro is not None else build_hydro(model, dyn, coefficients=True)
     return CoefficientLoads(dyn, build_dynamics(_with_cm(model, 1.0)), build_dynamics(_with_cm(model, 0.0)),
                             hydro, model.water.added_mass_coefficient)

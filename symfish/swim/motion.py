@@ -22,10 +22,12 @@ rest without an impulsive start.
 from __future__ import annotations
 
 import casadi as ca
+import numpy as np
 
 from symfish.errors import WaveError
+from symfish.gait.motion import build_joint_motion
 from symfish.model import FishModel
-from symfish.waves import get_family, register_family
+from symfish.waves import get_family, make_wave, register_family
 
 __all__ = ["wave_joint_motion", "chord_joint_motion", "scaled_family", "ramped", "tail_amplitude"]
 
@@ -52,15 +54,8 @@ def chord_joint_motion(model: FishModel, family: str, direction: str = "tailward
 
 def wave_joint_motion(model: FishModel, family: str, direction: str = "tailward",
                       method: str = "chord") -> ca.Function:
-    """Joint motion of a wave: ``method="chord"`` (fast) or ``"chain"`` (the gait stage's fit).
-
-    ``"chain"`` falls back to ``"chord"`` when :mod:`symfish.gait` is not installed.
-    """
+    """Joint motion of a wave: ``method="chord"`` (fast) or ``"chain"`` (the gait stage's fit)."""
     if method == "chord":
-        return chord_joint_motion(model, family, direction)
-    try:
-        from symfish.gait.motion import build_joint_motion
-    except ImportError:
         return chord_joint_motion(model, family, direction)
     return build_joint_motion(model, family, L=model.body_length_m, direction=direction)
 
@@ -85,10 +80,6 @@ def scaled_family(family: str) -> str:
 
 def tail_amplitude(family: str, params: dict[str, float], L: float, periods: float = 2.0) -> float:
     """Peak |h(L, t)| (m) over ``periods`` tail-beat periods (sampled, 512 points)."""
-    import numpy as np
-
-    from symfish.waves import make_wave
-
     wave = make_wave(family, L=L, **params)
     f = params.get("f", 1.0) or 1.0
     t = np.linspace(0.0, periods / f, 512)

@@ -23,11 +23,13 @@ a fish too stiff for RK4 is swum point by point with CVODES.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+from rich.progress import Progress
 
 from symfish.errors import SimulationError
 from symfish.executor import Executor, get_executor
@@ -37,6 +39,7 @@ from symfish.swim.ore_plots import write_sweep
 from symfish.swim.ore_result import ORESweep, SweepSpec
 from symfish.swim.simulate import SwimResult, build_integrator, result_from_outputs, sample_count, simulate
 from symfish.swim.step import StepChoice, choose_step
+from symfish.waves import get_family
 
 __all__ = ["SweepSpec", "ORESweep", "run_sweep", "sweep_chunk", "sweep_params", "grid_metrics",
            "sweep_step"]
@@ -47,7 +50,6 @@ def sweep_params(spec: SweepSpec, f_hz: np.ndarray, wavelength_L: np.ndarray) ->
     fish = build_fish(spec.model, spec.family, mode="torque")
     ref = wave_params(fish.model, SwimWave(spec.family, 1.0, 1.0, spec.tail_amplitude_L,
                                        dict(spec.params)))
-    from symfish.waves import get_family
 
     names = list(get_family(spec.family).param_names)
     L = fish.model.body_length_m
@@ -149,8 +151,6 @@ def run_sweep(f_hz: Sequence[float] | None = None, wavelength_L: Sequence[float]
     given, as one set (:mod:`symfish.fileset`); ``sweep.files`` lists them.
     ``command`` is recorded in the NetCDF file (default: this process's).
     """
-    import time
-
     spec = spec or SweepSpec()
     f = np.linspace(0.0, 2.8, 50) if f_hz is None else np.asarray(f_hz, dtype=float)
     lam = np.linspace(1.2, 2.2, 50) if wavelength_L is None else np.asarray(wavelength_L, float)
@@ -163,7 +163,6 @@ def run_sweep(f_hz: Sequence[float] | None = None, wavelength_L: Sequence[float]
     tasks = [(spec, W[i:i + spec.chunk], choice) for i in range(0, len(W), spec.chunk)]
     ex = executor or get_executor(scheduler)
     t0 = time.perf_counter()
-    from rich.progress import Progress
 
     try:
         with Progress(disable=not progress, transient=True) as bar:

@@ -7,11 +7,12 @@ import io
 from collections.abc import Sequence
 from pathlib import Path
 
+import matplotlib.pyplot as plt  # the Agg backend: symfish.plots sets it on import
 import numpy as np
 
 from symfish.atomic import atomic_write_text
 from symfish.fileset import FileSet
-from symfish.labelled import check_formats
+from symfish.labelled import check_formats, write_netcdf
 from symfish.plots import save
 from symfish.swim.ore_result import ORESweep
 
@@ -35,8 +36,6 @@ def write_sweep(sweep: ORESweep, out_dir: Path, formats: Sequence[str] = ("csv",
         if "csv" in formats:
             atomic_write_text(fs.path("ore.csv"), _csv(sweep))
         if "nc" in formats:
-            from symfish.labelled import write_netcdf
-
             write_netcdf(sweep.to_dataset(model, command), fs.path("ore.nc"))
         _map(sweep, fs.path("ore_map.png"))
         _lines(sweep, fs.path("ore_lines.png"))
@@ -57,11 +56,6 @@ def _csv(sweep: ORESweep) -> str:
 
 
 def _map(sweep: ORESweep, path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     fp, lp, up = sweep.peak()
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     im = ax.pcolormesh(sweep.f_hz, sweep.wavelength_L, sweep.speed * 100, shading="auto")
@@ -75,8 +69,6 @@ def _map(sweep: ORESweep, path: Path) -> None:
 
 
 def _lines(sweep: ORESweep, path: Path) -> None:
-    import matplotlib.pyplot as plt
-
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
     n_lam = len(sweep.wavelength_L)
     for i in np.linspace(0, n_lam - 1, min(5, n_lam)).astype(int):

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from symfish.labelled import provenance, var
 from symfish.waves import DEFAULT_WAVE
 
 if TYPE_CHECKING:
@@ -73,8 +74,6 @@ class ORESweep:
         provenance attributes.
         """
         import xarray as xr
-
-        from symfish.labelled import provenance, var
 
         dims = ("frequency_hz", "wavelength_L")
         data = {"speed": var(dims, self.speed.T, "m s-1", "forward speed of the centre of mass")}

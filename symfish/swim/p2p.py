@@ -34,15 +34,18 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import matplotlib.pyplot as plt  # the Agg backend: symfish.plots sets it on import
 import numpy as np
+from rich.progress import Progress
 
 from symfish.atomic import atomic_write_text
 from symfish.errors import BadValue, SimulationError
 from symfish.fileset import FileSet
-from symfish.labelled import check_formats
+from symfish.labelled import check_formats, provenance, write_netcdf
 from symfish.model import FishModel
 from symfish.plots import save
 from symfish.swim import metrics as M
+from symfish.swim.animate import animate_dataset
 from symfish.swim.control import HeadingController
 from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.simulate import SwimResult, result_from_outputs, rollout, step_for
@@ -132,8 +135,6 @@ class P2PStudy:
         Table fields are variables on ``family`` (``time_s`` of the table is
         ``time_to_target_s``; None → NaN); the baseline family has only its swim.
         """
-        from symfish.labelled import provenance
-
         attrs = provenance(self.model, command, study="point-to-point", baseline=BASELINE,
                            start_x_m=self.start[0], start_y_m=self.start[1],
                            target_x_m=self.target[0], target_y_m=self.target[1],
@@ -234,7 +235,6 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
     fams = list(dict.fromkeys([BASELINE, *families]))
     formats = check_formats(formats)
     runs: dict[str, tuple[SwimResult, bool, float, LinkTrack]] = {}
-    from rich.progress import Progress
 
     with Progress(disable=not progress, transient=True) as bar:
         task = bar.add_task("point-to-point swims", total=len(fams))
@@ -288,23 +288,14 @@ def write_p2p(study: P2PStudy, out_dir: Path, formats: Sequence[str] = ("csv",),
             atomic_write_text(fs.path("p2p.csv"), fh.getvalue())
         ds = study.to_dataset(command) if "nc" in formats or animate else None
         if "nc" in formats:
-            from symfish.labelled import write_netcdf
-
             write_netcdf(ds, fs.path("p2p.nc"))
         _figure(study, fs.path("p2p.png"))
         if animate:
-            from symfish.swim.animate import animate_dataset
-
             animate_dataset(ds, fs.path("p2p.gif"), family=study.best().family)
     return fs.paths
 
 
 def _figure(study: P2PStudy, path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     fig, ax = plt.subplots(figsize=(7, 5))
     (sx, sy), (tx, ty) = study.start, study.target
     ax.plot([sx, tx], [sy, ty], "k--", lw=1, label="straight line")

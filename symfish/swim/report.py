@@ -16,14 +16,16 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import matplotlib.pyplot as plt  # the Agg backend: symfish.plots sets it on import
 import numpy as np
 
 from symfish.atomic import atomic_write_text
 from symfish.fileset import FileSet
-from symfish.labelled import check_formats
+from symfish.labelled import check_formats, provenance, write_netcdf
 from symfish.model import FishModel, load_model
 from symfish.plots import save
 from symfish.swim import metrics as M
+from symfish.swim.animate import animate_dataset
 from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.simulate import SwimResult, simulate
 from symfish.swim.track import LinkTrack, link_track, swim_dataset
@@ -75,8 +77,6 @@ class SwimReport:
 
     def to_dataset(self, command: str | None = None) -> xr.Dataset:
         """The swim on (``time_s``, ``link``, ``joint``), the metrics as scalar variables, with units."""
-        from symfish.labelled import provenance
-
         g = self.wave
         attrs = provenance(self.model, command, study="swim", family=g.family, f_hz=g.f_hz,
                            wavelength_L=g.wavelength_L, tail_amplitude_L=g.tail_amplitude_L,
@@ -188,13 +188,9 @@ def write_swim(rep: SwimReport, out_dir: Path, formats: Sequence[str] = ("csv",)
             _csv(rep, fs)
         ds = rep.to_dataset(command) if "nc" in formats or animate else None
         if "nc" in formats:
-            from symfish.labelled import write_netcdf
-
             write_netcdf(ds, fs.path("swim.nc"))
         _figure(rep, fs.path("swim.png"))
         if animate:
-            from symfish.swim.animate import animate_dataset
-
             animate_dataset(ds, fs.path("swim.gif"))
     return fs.paths
 
@@ -220,11 +216,6 @@ def _csv(rep: SwimReport, fs: FileSet) -> None:
 def _figure(rep: SwimReport, path: Path) -> None:
     r = rep.result
     nj = r.tau.shape[1]
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(13, 3.8))
     a1.plot(r.com[:, 0], r.com[:, 1], label="COM")
     a1.plot(r.tip[:, 0], r.tip[:, 1], lw=0.5, label="tail tip")

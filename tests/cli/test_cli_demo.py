@@ -7,7 +7,6 @@ import sys
 
 import pytest
 
-import symfish.swim
 from symfish.cli import demo, main
 from symfish.errors import SimulationError
 
@@ -58,7 +57,7 @@ def test_failing_stage_is_reported_and_the_demo_goes_on(tmp_path, monkeypatch, c
     def broken(*args, **kwargs):
         raise SimulationError("p2p exploded on purpose")
 
-    monkeypatch.setattr(symfish.swim, "run_p2p", broken)
+    monkeypatch.setattr(demo, "run_p2p", broken)
     monkeypatch.setattr(demo, "STAGES", [demo.stage_p2p, demo.stage_ore])
     assert main(["demo", "--out", str(tmp_path), "--quick"]) == 1
     text = capsys.readouterr().out

@@ -80,9 +80,6 @@ def test_families_lists_every_family_with_its_parameters(capsys):
 
 def test_demo_model_is_used_by_every_stage(tmp_path, monkeypatch, capsys):
     """A 4-joint user fish: the gait stage runs for real, the heavy stages record their model."""
-    import symfish.optimize.run
-    import symfish.swim
-
     seen = {}
 
     def p2p(families, out, *, model, **kw):
@@ -97,9 +94,9 @@ def test_demo_model_is_used_by_every_stage(tmp_path, monkeypatch, capsys):
         seen["optimize"] = load_scenario(scenario).model
         raise SolverError("stopped by the test")
 
-    monkeypatch.setattr(symfish.swim, "run_p2p", p2p)
-    monkeypatch.setattr(symfish.swim, "run_sweep", sweep)
-    monkeypatch.setattr(symfish.optimize.run, "run_optimize", optimize)
+    monkeypatch.setattr(demo, "run_p2p", p2p)
+    monkeypatch.setattr(demo, "run_sweep", sweep)
+    monkeypatch.setattr(demo, "run_optimize", optimize)
     monkeypatch.setattr(demo, "STAGES", [demo.stage_gait, demo.stage_p2p, demo.stage_ore,
                                          demo.stage_optimize])
     assert main(["demo", "--quick", "--model", str(USER_FISH), "--out", str(tmp_path)]) == 1
