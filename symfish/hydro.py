@@ -2,33 +2,49 @@
 
 What is modelled, and what is not (so nothing is counted twice)
 ----------------------------------------------------------------
-The compiled dynamics (:mod:`symfish.compile.functions`) already carry the
-*ideal-fluid reactive* load: each link's entrained water, lateral added mass
-``m_a = Cm · ¼ π ρ s² · ℓ`` at its geometric centre plus the yaw inertia
-``m_a ℓ² / 12`` of that strip, no added mass along the axis. Its Lagrangian
-gives exactly Lighthill's ``−d/dt ∫ m w n da`` (and the Munk moments) link by
-link, so it lives in ``D`` and ``C``. This module adds the two things the
-Lagrangian cannot produce:
+Each link's section has two extents, ``(s_y, s_z) = Link.section_m`` along
+its frame's y and z axes (``span_m`` is ``s_z``; a round section has
+``s_y = s_z``, the planar models' case). The compiled dynamics
+(:mod:`symfish.compile.functions`) already carry the *ideal-fluid reactive*
+load: each link's entrained water at its geometric centre — added mass
+``m_y = Cm · ¼ π ρ s_z² · ℓ`` for motion along y, ``m_z = Cm · ¼ π ρ s_y² · ℓ``
+along z, none along the axis; the inertia of those strips about z and y
+(``m_y ℓ²/12``, ``m_z ℓ²/12``) and, for a non-round (elliptic) section, the
+roll added inertia ``Cm π ρ (a² − b²)²/8 · ℓ`` (:func:`symfish.derive.params.entrained_water`).
+Its Lagrangian gives exactly Lighthill's ``−d/dt ∫ m w n da`` (and the Munk
+moments) link by link, so it lives in ``D`` and ``C``; so do the hydrostatics
+(weight at each COM, buoyancy ``ρ g V`` at each centre of buoyancy). This
+module adds what the Lagrangian cannot produce:
 
 1. **Trailing-edge reactive force** of large-amplitude elongated-body theory
    (Lighthill 1971; Candelier, Boyer & Leroyer, JFM 2011; Porez, Boyer &
    Ijspeert, IJRR 2014): the water shed at the caudal fin carries momentum
    away, giving, at the tail tip,
 
-   ``F_te = −m u w_n + ½ m |w_n|² τ``,  ``m = Cm · ¼ π ρ s_tail²`` (kg/m),
+   ``F_te = −u M w_n + ½ (w_nᵀ M w_n) τ``,  ``M = m_y e_y e_yᵀ + m_z e_z e_zᵀ``,
 
-   with ``τ`` the unit tangent of the last link pointing headward (its frame's
-   x axis), ``u = v·τ`` and ``w_n = v − u τ`` the tangential and normal
-   velocity of the tip relative to still water. For small amplitudes its
-   period mean is Lighthill's thrust ``½ m mean(W² − U² h_x²)`` (SPEC §3).
+   ``m_y = Cm · ¼ π ρ s_z²``, ``m_z = Cm · ¼ π ρ s_y²`` (kg/m) the tail
+   section's added masses, ``e_y``, ``e_z`` its frame's axes, ``τ`` the unit
+   tangent of the last link pointing headward (its frame's x axis),
+   ``u = v·τ`` and ``w_n = v − u τ`` the tangential and normal velocity of
+   the tip relative to still water. Round section: ``M w_n = m w_n``, the
+   planar form ``−m u w_n + ½ m |w_n|² τ``. For small amplitudes its period
+   mean is Lighthill's thrust ``½ m mean(W² − U² h_x²)`` (SPEC §3).
 
 2. **Resistive forces** per link, per unit length, at each of ``gauss_points``
    Gauss–Legendre stations along the link axis (``centre ± s · τ``):
 
-   - normal (pressure) drag ``f_n = −½ ρ Cd s |v_n| v_n``,
-   - tangential skin friction ``f_t = −½ ρ Cf (π s) |u| u τ``: wetted
-     perimeter taken as ``π s`` (a circular section of diameter ``s``; the
-     model has no body width — an assumption, absorbed into Cf).
+   - normal (pressure) drag on the extent projected across the flow:
+     ``f_n = −½ ρ Cd √(s_z² v_y² + s_y² v_z²) v_n`` (``v_y``, ``v_z`` the
+     normal velocity's components on the frame's y and z): moving along y a
+     section meets its extent along z, along z its extent along y; round:
+     ``−½ ρ Cd s |v_n| v_n``;
+   - tangential skin friction ``f_t = −½ ρ Cf P |u| u τ`` on the section's
+     perimeter P (an ellipse of the two extents, :func:`perimeter_m`; round:
+     ``π s``);
+   - roll drag of a non-round section, ``M_x = −¼ ρ Cd (a² − b²)² |ω_x| ω_x``
+     per unit length (a, b the half-extents; the cross-flow drag on the
+     edges of a turning flat section; zero for a round one).
 
    ``|·|`` is regularised as ``√(v² + ε²)`` (ε = ``eps_m_s``, default
    1 mm/s) so the forces are smooth for the optimiser; the error is below
@@ -51,11 +67,13 @@ so one compiled swim serves every value; :func:`default_coefficients` is the
 model file's vector. (Cm also scales the added mass inside ``D`` and ``C``:
 :mod:`symfish.swim.coefficients` handles that part.)
 
-Assumptions: still water; each link is straight with constant span; no
-interaction between links other than through the chain; no vortex-induced
-lift other than the trailing-edge term; the head's blunt nose has no extra
-form drag (Cf covers the axial drag). Written for planar and 6-DOF bases
-(``w_n`` is the full normal velocity vector); tested on planar ones.
+Assumptions: still water; each link is straight with a constant elliptic
+section; no interaction between links other than through the chain; no
+vortex-induced lift other than the trailing-edge term (no lift on a section
+at an angle of attack to its axis); the head's blunt nose has no extra form
+drag (Cf covers the axial drag). Planar and 6-DOF bases share every formula;
+tests/swim/test_swim_3d.py checks the 6-DOF swim (planar equivalence,
+righting periods, sinking speed against the analytic terminal velocity).
 """
 
 from __future__ import annotations
@@ -65,12 +83,14 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
+from scipy.special import ellipe
 
 from symfish.compile.functions import Dynamics
 from symfish.errors import BadValue, SimulationError
-from symfish.model import FishModel
+from symfish.model import FishModel, Link
 
-__all__ = ["HydroOptions", "build_hydro", "build_hydro_terms", "trailing_edge_mass",
+__all__ = ["HydroOptions", "build_hydro", "build_hydro_terms", "trailing_edge_mass", "trailing_edge_masses",
+           "perimeter_m",
            "COEFFICIENT_NAMES", "default_coefficients"]
 
 #: the runtime hydrodynamic coefficients, in the order of the ``c`` input
@@ -99,16 +119,53 @@ class HydroOptions:
     eps_m_s: float = 1e-3
 
 
-def trailing_edge_mass(model: FishModel) -> float:
-    """Added mass per unit length at the caudal fin, ``Cm · ¼ π ρ s_tail²`` (kg/m), times the file's
-    ``trailing_edge_scale`` (default 1) — the mass the trailing-edge force uses."""
+def trailing_edge_masses(model: FishModel) -> tuple[float, float]:
+    """Added mass per unit length of the caudal fin's section for motion along its frame's y and z
+    (kg/m): ``Cm · ¼ π ρ s_z²`` and ``Cm · ¼ π ρ s_y²`` (``(s_y, s_z) = Link.section_m``), times the
+    file's ``trailing_edge_scale`` (default 1)."""
     w = model.water
-    m = w.added_mass_coefficient * 0.25 * math.pi * w.density_kg_m3 * model.links[-1].span_m ** 2
-    return m if w.trailing_edge_scale == 1.0 else m * w.trailing_edge_scale
+    k = w.added_mass_coefficient * 0.25 * math.pi * w.density_kg_m3
+    sy, sz = model.links[-1].section_m
+    m = (k * sz ** 2, k * sy ** 2)
+    return m if w.trailing_edge_scale == 1.0 else (m[0] * w.trailing_edge_scale, m[1] * w.trailing_edge_scale)
+
+
+def trailing_edge_mass(model: FishModel) -> float:
+    """Added mass per unit length at the caudal fin for motion along its frame's y, ``Cm · ¼ π ρ s_tail²``
+    (kg/m), times the file's ``trailing_edge_scale`` (default 1) — the mass the in-plane trailing-edge
+    force uses (:func:`trailing_edge_masses` gives both directions)."""
+    return trailing_edge_masses(model)[0]
+
+
+def perimeter_m(section: tuple[float, float]) -> float:
+    """Perimeter (m) of an elliptic section of extents ``(s_y, s_z)``: ``π s`` when round, else
+    ``4 a E(1 − b²/a²)`` (a ≥ b the half-extents, E the complete elliptic integral of the second kind)."""
+    sy, sz = section
+    if sy == sz:
+        return math.pi * sz
+    a, b = max(sy, sz) / 2, min(sy, sz) / 2
+    return float(4 * a * ellipe(1 - (b / a) ** 2))
+
+
+def _normal_drag(link: Link, vn: ca.SX, axes: tuple[ca.SX, ca.SX], k: float | ca.SX, eps2: float) -> ca.SX:
+    """Quadratic cross-flow drag per unit length (N/m) on normal velocity vn; ``k = ½ ρ Cd``.
+
+    Round section: ``−k s |v_n| v_n``. Elliptic section, extents ``(s_y, s_z)``
+    along the frame's y and z: the drag of the extent projected normal to
+    ``v_n``, ``−k √(s_z² v_y² + s_y² v_z²) v_n`` (``v_y``, ``v_z`` the
+    components on the frame's y and z axes): moving along y it meets the
+    extent along z and vice versa, and it reduces to the round form when
+    ``s_y = s_z``. ``|·|`` regularised by ``ε² s_y s_z``.
+    """
+    sy, sz = link.section_m
+    if sy == sz:
+        return -k * sz * ca.sqrt(ca.dot(vn, vn) + eps2) * vn
+    vy, vz = ca.dot(vn, axes[0]), ca.dot(vn, axes[1])
+    return -k * ca.sqrt(sz * sz * vy * vy + sy * sy * vz * vz + eps2 * sy * sz) * vn
 
 
 def _link_loads(model: FishModel, opts: HydroOptions, i: int, vc: ca.SX, dtau: ca.SX,
-                tau: ca.SX, cd: float | ca.SX, cf: float | ca.SX) -> tuple[ca.SX, ca.SX]:
+                frame: tuple[ca.SX, ca.SX, ca.SX], cd: float | ca.SX, cf: float | ca.SX) -> tuple[ca.SX, ca.SX]:
     """Resultant ``Σ f ds`` (N) and first moment ``Σ s f ds`` (N·m) of link i's resistive load.
 
     A station at ``s`` along the axis moves at ``v = v_c + s τ̇``; the
@@ -116,6 +173,7 @@ def _link_loads(model: FishModel, opts: HydroOptions, i: int, vc: ca.SX, dtau: c
     """
     link, water = model.links[i], model.water
     rho, eps2 = water.density_kg_m3, opts.eps_m_s ** 2
+    tau = frame[0]
     nodes, weights = np.polynomial.legendre.leggauss(opts.gauss_points)
     half = link.length_m / 2.0
     F, M = ca.SX.zeros(3), ca.SX.zeros(3)
@@ -126,11 +184,9 @@ def _link_loads(model: FishModel, opts: HydroOptions, i: int, vc: ca.SX, dtau: c
         vn = v - u * tau
         f = ca.SX.zeros(3)
         if opts.drag:
-            speed = ca.sqrt(ca.dot(vn, vn) + eps2)
-            f += -0.5 * rho * cd * link.span_m * speed * vn
+            f += _normal_drag(link, vn, frame[1:], 0.5 * rho * cd, eps2)
         if opts.friction:
-            perim = math.pi * link.span_m
-            f += -0.5 * rho * cf * perim * ca.sqrt(u * u + eps2) * u * tau
+            f += -0.5 * rho * cf * perimeter_m(link.section_m) * ca.sqrt(u * u + eps2) * u * tau
         F += f * ds
         M += f * (s * ds)
     return F, M
@@ -148,6 +204,7 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
     _origin, rot, _com, centre = dyn.link_poses(q)
     n = len(model.links) - 1
     taus = [rot[:, 3 * i] for i in range(n + 1)]  # link axes (frame x), headward
+    frames = [(rot[:, 3 * i], rot[:, 3 * i + 1], rot[:, 3 * i + 2]) for i in range(n + 1)]
     geometry = ca.vertcat(*[ca.vertcat(centre[:, i], taus[i]) for i in range(n + 1)])
     rates = ca.jtimes(geometry, q, dq)  # (v_c, τ̇) of every link
     w = model.water
@@ -158,9 +215,11 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
                            opts.gauss_points, opts.eps_m_s)
         for i in range(n + 1):
             vc, dtau = rates[6 * i:6 * i + 3], rates[6 * i + 3:6 * i + 6]
-            F, M = _link_loads(model, one, i, vc, dtau, taus[i], cd, cf) if on else (ca.SX.zeros(3),) * 2
+            F, M = _link_loads(model, one, i, vc, dtau, frames[i], cd, cf) if on else (ca.SX.zeros(3),) * 2
             loads[key] += [F, M]
     Q_drag = ca.jtimes(geometry, q, ca.vertcat(*loads["Q_drag"]), True)
+    if opts.drag:
+        Q_drag += _roll_drag(model, q, dq, frames, 0.25 * w.density_kg_m3 * cd, opts.eps_m_s)
     Q_fric = ca.jtimes(geometry, q, ca.vertcat(*loads["Q_friction"]), True)
     # trailing edge: tip = centre − (ℓ/2) τ of the last link
     half = model.links[n].length_m / 2.0
@@ -168,15 +227,57 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
     v = rates[6 * n:6 * n + 3] - half * rates[6 * n + 3:6 * n + 6]
     u = ca.dot(v, tau)
     wn = v - u * tau
-    m = trailing_edge_mass(model)
-    if c is not None:  # Cm c[0] instead of the file's, times the trailing-edge scale c[3]
-        m = c[0] * c[3] * 0.25 * math.pi * w.density_kg_m3 * model.links[-1].span_m ** 2
-    F_te = -m * u * wn + 0.5 * m * ca.dot(wn, wn) * tau
+    F_te = _trailing_edge(model, wn, u, frames[n], c)
     if not opts.trailing_edge:
         F_te = ca.SX.zeros(3)
     tip = centre[:, n] - half * tau
     Q_te = ca.jtimes(tip, q, F_te, True)
     return {"Q_te": Q_te, "Q_drag": Q_drag, "Q_friction": Q_fric, "F_te": F_te}
+
+
+def _roll_drag(model: FishModel, q: ca.SX, dq: ca.SX, frames: list[tuple[ca.SX, ca.SX, ca.SX]],
+               k: float | ca.SX, eps: float) -> ca.SX:
+    """Generalised force (nq) of the roll drag of the non-round links, ``k = ¼ ρ Cd``.
+
+    A section of half-extents a, b rolling at ``ω_x`` meets cross-flow drag on
+    its edges: per unit length ``M_x = −¼ ρ Cd (a² − b²)² |ω_x| ω_x`` (a flat
+    plate of half-width a: ``2 ∫₀ᵃ ½ ρ Cd (ω r)² r dr``; zero for a round
+    section, which pushes no water by turning). ``ω_x = ė_y · e_z``;
+    ``|ω_x|`` regularised by ``ε / max(a, b)``.
+    """
+    rows = [(i, link) for i, link in enumerate(model.links) if link.section_m[0] != link.section_m[1]]
+    if not rows:
+        return ca.SX.zeros(q.numel())
+    ey = ca.vertcat(*[frames[i][1] for i, _ in rows])
+    dey = ca.jtimes(ey, q, dq)
+    moments = []
+    for j, (i, link) in enumerate(rows):
+        a, b = link.section_m[0] / 2, link.section_m[1] / 2
+        wx = ca.dot(dey[3 * j:3 * j + 3], frames[i][2])
+        rate = ca.sqrt(wx * wx + (eps / max(a, b)) ** 2)
+        moments.append(frames[i][2] * (-k * (a * a - b * b) ** 2 * link.length_m * rate * wx))
+    return ca.jtimes(ey, q, ca.vertcat(*moments), True)
+
+
+def _trailing_edge(model: FishModel, wn: ca.SX, u: ca.SX, frame: tuple[ca.SX, ca.SX, ca.SX],
+                   c: ca.SX | None) -> ca.SX:
+    """``F_te = −u M w_n + ½ (w_nᵀ M w_n) τ`` (N), ``M = m_y e_y e_yᵀ + m_z e_z e_zᵀ`` (kg/m).
+
+    ``m_y``, ``m_z`` the tail section's added masses (:func:`trailing_edge_masses`,
+    or from the runtime Cm ``c[0]`` and scale ``c[3]``); round: ``M w_n = m w_n``.
+    """
+    tau, ey, ez = frame
+    if c is None:
+        my, mz = trailing_edge_masses(model)
+    else:
+        k = c[0] * c[3] * 0.25 * math.pi * model.water.density_kg_m3
+        sy, sz = model.links[-1].section_m
+        my, mz = k * sz ** 2, k * sy ** 2
+    if model.links[-1].section_m[0] == model.links[-1].section_m[1]:
+        return -my * u * wn + 0.5 * my * ca.dot(wn, wn) * tau
+    wy, wz = ca.dot(wn, ey), ca.dot(wn, ez)
+    Mw = my * wy * ey + mz * wz * ez
+    return -u * Mw + 0.5 * (wy * my * wy + wz * mz * wz) * tau
 
 
 def build_hydro(model: FishModel, dyn: Dynamics,

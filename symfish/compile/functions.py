@@ -38,7 +38,7 @@ import symengine as se
 
 from symfish.compile.rnea import LinkBody, rnea_chain
 from symfish.compile.translate import to_casadi
-from symfish.derive.dynamics import SymbolicDynamics
+from symfish.derive.dynamics import SymbolicDynamics, potential_energy
 
 __all__ = ["Dynamics", "compile_dynamics", "christoffel_ad", "rnea_function", "FUNCTION_NAMES",
            "SYMBOLIC_H_MAX_JOINTS"]
@@ -155,7 +155,7 @@ def rnea_function(sym: SymbolicDynamics, name: str = "inverse_dynamics") -> ca.F
     dh = [tuple(float(v) for v in num(row)) for row in sym.params.dh]
     bodies = [LinkBody(float(num(b.mass)[0]), tuple(num(b.com)), num(b.inertia).reshape(3, 3),
                        tuple(num(b.centre)), tuple(num(b.added_mass)), tuple(num(b.added_inertia)),
-                       float(num(b.weight)[0]))
+                       float(num(b.weight)[0]), float(num(b.buoyancy)[0]), tuple(num(b.buoyancy_offset)))
               for b in sym.params.bodies]
     return rnea_chain(sym.base, dh, bodies, name)
 
@@ -167,8 +167,11 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
     CSE; C is built from the translated D by CasADi AD
     (:func:`christoffel_ad`), which is far cheaper than translating the
     symbolic C (``sym.C`` stays available for display). ``h`` in ``bias``
-    is the symbolic ``sym.h`` for chains of up to :data:`SYMBOLIC_H_MAX_JOINTS`
-    joints, the AD ``h`` beyond.
+    is the symbolic ``sym.h`` for planar chains of up to
+    :data:`SYMBOLIC_H_MAX_JOINTS` joints, the AD ``h`` beyond; on a 6-DOF
+    base ``bias`` is the recursive Newton–Euler ``inverse_dynamics(q, q̇, 0)``
+    (the same ``h + c``: 1.3 k instructions for paper_fish_3d against 14 k by
+    AD of its Euler-angle D).
     """
     nq, n_links = sym.n_q, len(sym.params.bodies)
     q, dq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq)
@@ -177,10 +180,10 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
     symbols.update({str(s): q[i] for i, s in enumerate(sym.kin.q)})
     symbols.update({str(s): dq[i] for i, s in enumerate(sym.kin.dq)})
     kin = sym.kin
-    P = sum((b.weight * kin.com[i][2] for i, b in enumerate(sym.params.bodies)), se.Integer(0))
+    P = potential_energy(kin, sym.params)
     groups = {
         "D": _upper(sym.D), "c": list(sym.c),
-        "h": list(sym.h) if len(sym.params.dh) <= SYMBOLIC_H_MAX_JOINTS else [],
+        "h": list(sym.h) if len(sym.params.dh) <= SYMBOLIC_H_MAX_JOINTS and sym.base == "planar" else [],
         "T": [_kinetic_energy(sym)], "P": [P],
         "origin": _flat(tuple(T[:3, 3] for T in kin.frames)),
         "rotation": _flat(tuple(T[:3, :3].T for T in kin.frames)),  # column-major 3×3 blocks
@@ -215,7 +218,8 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
     def three(key: str) -> ca.SX:
         return ca.reshape(sx[key], 3, n_links)
 
-    bias = h + c
+    rnea = rnea_function(sym)
+    bias = h + c if sym.base == "planar" else rnea(q, dq, ca.SX.zeros(nq))
     ldl_d, ldl_lt, ldl_p = ca.ldl(D)
     F = ca.Function
     fns = [
@@ -223,7 +227,7 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
         F("coriolis_matrix", [q, dq], [C], ["q", "dq"], ["C"]),
         F("gravity", [q], [c], ["q"], ["c"]),
         F("bias", [q, dq], [bias], ["q", "dq"], ["bias"]),
-        rnea_function(sym),
+        rnea,
         F("inverse_dynamics_lagrange", [q, dq, ddq], [tau_ad], ["q", "dq", "ddq"], ["tau"]),
         F("forward_dynamics", [q, dq, tau], [ca.ldl_solve(tau - bias, ldl_d, ldl_lt, ldl_p)],
           ["q", "dq", "tau"], ["ddq"]),

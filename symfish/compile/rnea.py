@@ -11,13 +11,15 @@ origin (Featherstone's conventions, angular part first).
   ``S = (0, sin α, cos α, 0, a cos α, −a sin α)``.
 * Each link carries a constant 6×6 spatial inertia in its frame: the rigid
   body (mass at the COM, rotational inertia about the COM) plus, with
-  ``water=True``, the entrained water (added mass ``(0, m_a, m_a)`` at the
-  geometric centre along the link axes and added inertia ``(0, I_a, I_a)``,
-  :func:`symfish.derive.params.added_mass`). Because ``M`` is constant in the
+  ``water=True``, the entrained water (added mass ``(0, m_y, m_z)`` at the
+  geometric centre along the link axes and added inertia ``(I_x, I_y, I_z)``,
+  :func:`symfish.derive.params.entrained_water`). Because ``M`` is constant in the
   body frame the Newton–Euler (Kirchhoff) equation ``f = M a + v ×* M v``
   holds for the non-rigid water inertia too.
 * Gravity minus buoyancy, ``w_i = g (m_i − ρ V_i)`` (``g m_i`` without water),
-  pulls each COM along world −z, as in :mod:`symfish.derive.dynamics`.
+  pulls each COM along world −z; buoyancy acting at the centre of buoyancy
+  instead adds the couple ``b_i × (B_i up)`` (``B_i = ρ g V_i``, ``b_i`` the
+  centre of buoyancy minus the COM), as in :mod:`symfish.derive.dynamics`.
 
 Parameters are baked in as numbers, so CasADi folds every constant; the
 result is about 2–3× smaller than the AD of the Lagrangian.
@@ -32,14 +34,14 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from symfish.derive.params import added_mass
+from symfish.derive.params import entrained_water, quarter_turns
 from symfish.errors import DerivationError
 from symfish.model import FishModel
 
 __all__ = ["DHRow", "LinkBody", "build_rnea", "model_chain", "rnea_chain", "rnea_tau", "spatial_inertia"]
 
 Joint = tuple[ca.SX, ca.SX, np.ndarray]
-Body = tuple[np.ndarray, np.ndarray, float] | None
+Body = tuple[np.ndarray, np.ndarray, float, np.ndarray, float] | None
 
 _AXES = {"X": 0, "Y": 1, "Z": 2}
 _BASES = {"planar": ("PX", "PY", "RZ"), "6dof": ("PX", "PY", "PZ", "RZ", "RY", "RX")}
@@ -67,7 +69,8 @@ class LinkBody:
     ``mass_kg`` at ``com_m`` with ``inertia_kg_m2`` (3×3) about the COM; the
     entrained water at ``centre_m`` with diagonal ``added_mass_kg`` (kg, along
     the frame's x, y, z) and ``added_inertia_kg_m2`` (kg·m², about x, y, z);
-    ``weight_N`` the net downward force (gravity minus buoyancy) at the COM.
+    ``weight_N`` the net downward force (gravity minus buoyancy) at the COM;
+    ``buoyancy_N`` (``ρ g V``) at ``buoyancy_offset_m`` from the COM adds a couple.
     """
 
     mass_kg: float
@@ -77,6 +80,8 @@ class LinkBody:
     added_mass_kg: tuple[float, float, float]
     added_inertia_kg_m2: tuple[float, float, float]
     weight_N: float
+    buoyancy_N: float = 0.0
+    buoyancy_offset_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     @property
     def spatial_inertia(self) -> np.ndarray:
@@ -93,11 +98,15 @@ def model_chain(model: FishModel, water: bool = True) -> tuple[list[DHRow], list
     bodies = []
     for i, link in enumerate(model.links):
         ixx, iyy, izz, ixy, ixz, iyz = link.inertia_kg_m2
-        ma, ia = added_mass(model, i) if water else (0.0, 0.0)
+        w = entrained_water(model, i) if water else None
+        madd = (0.0, w.mass_y, w.mass_z) if w else (0.0, 0.0, 0.0)
+        iadd = (w.inertia_x, w.inertia_y, w.inertia_z) if w else (0.0, 0.0, 0.0)
+        offset = tuple(b - c for b, c in zip(link.buoyancy_centre, link.com_m, strict=True))
         bodies.append(LinkBody(
             link.mass_kg, tuple(link.com_m), np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]),
-            tuple(link.centre_m), (0.0, ma, ma), (0.0, ia, ia),
-            g * (link.mass_kg - (rho * link.volume_m3 if water else 0.0))))
+            tuple(link.centre_m), madd, iadd,
+            g * (link.mass_kg - (rho * link.volume_m3 if water else 0.0)),
+            g * rho * link.volume_m3 if water else 0.0, offset if water else (0.0, 0.0, 0.0)))
     return dh, bodies
 
 
@@ -109,8 +118,19 @@ def spatial_inertia(model: FishModel, link_index: int, water: bool = True) -> np
     return model_chain(model, water)[1][link_index].spatial_inertia
 
 
+def _sincos(angle: float) -> tuple[float, float]:
+    """(sin, cos) of a constant angle, exact at multiples of π/2 (so cos(π/2) is 0, not 6e-17)."""
+    k = quarter_turns(angle)
+    if k is None:
+        return math.sin(angle), math.cos(angle)
+    return ((0.0, 1.0), (1.0, 0.0), (0.0, -1.0), (-1.0, 0.0))[k % 4]
+
+
 def _rot(axis: int, angle: ca.SX | float) -> ca.SX:
-    c, s = ca.cos(angle), ca.sin(angle)
+    if isinstance(angle, float | int):
+        s, c = _sincos(float(angle))
+    else:
+        c, s = ca.cos(angle), ca.sin(angle)
     i, j = (axis + 1) % 3, (axis + 2) % 3
     R = ca.SX.eye(3)
     R[i, i], R[i, j], R[j, i], R[j, j] = c, -s, s, c
@@ -150,7 +170,7 @@ def _joints(base: str, dh: Sequence[DHRow], q: ca.SX) -> list[Joint]:
         Rz = _rot(2, theta0 + q[n_base + i])
         R = Rz @ _rot(0, alpha) if alpha else Rz
         p = Rz @ ca.vertcat(a, 0.0, d)
-        sa, cal = math.sin(alpha), math.cos(alpha)
+        sa, cal = _sincos(alpha)
         out.append((R, p, np.array([0.0, sa, cal, 0.0, a * cal, -a * sa])))
     return out
 
@@ -189,8 +209,10 @@ def rnea_tau(joints: list[Joint], bodies: list[Body], dq: ca.SX, ddq: ca.SX) -> 
 
     ``joints[k] = (R, p, S)``: rotation and position of joint k's frame in its
     parent's, and its motion axis (6, angular first); ``bodies[k] = (M, com,
-    weight)``: the 6×6 spatial inertia at the frame origin, the COM (m) where the
-    weight (N, along world −z) acts, or None for a massless joint.
+    weight, offset, buoyancy)``: the 6×6 spatial inertia at the frame origin, the COM
+    (m) where the weight (N, along world −z) acts, the centre of buoyancy minus the
+    COM (m) and the buoyancy (N, up) whose couple that offset gives, or None for a
+    massless joint.
     """
     nq = len(joints)
     v, a, up, forces = ca.SX.zeros(6), ca.SX.zeros(6), ca.SX([0.0, 0.0, 1.0]), []
@@ -202,10 +224,13 @@ def rnea_tau(joints: list[Joint], bodies: list[Body], dq: ca.SX, ddq: ca.SX) -> 
         if body is None:
             forces.append(ca.SX.zeros(6))
             continue
-        M, com, weight = body
+        M, com, weight, offset, buoyancy = body
         gravity = -weight * up
-        forces.append(ca.DM(ca.sparsify(ca.DM(M))) @ a + _velocity_product(v, M)
-                      - ca.vertcat(_cross(ca.SX(ca.DM(com)), gravity), gravity))
+        f = (ca.DM(ca.sparsify(ca.DM(M))) @ a + _velocity_product(v, M)
+             - ca.vertcat(_cross(ca.SX(ca.DM(com)), gravity), gravity))
+        if buoyancy and np.any(offset):
+            f = f - ca.vertcat(_cross(ca.SX(ca.DM(offset)), buoyancy * up), ca.SX.zeros(3))
+        forces.append(f)
     tau = [None] * nq
     for k in range(nq - 1, -1, -1):
         R, p, S = joints[k]
@@ -231,7 +256,8 @@ def rnea_chain(base: str, dh: Sequence[DHRow], bodies: Sequence[LinkBody],
     nq = n_base + len(dh)
     q, dq, ddq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq), ca.SX.sym("ddq", nq)
     carried: list[Body] = [None] * (n_base - 1)
-    carried += [(b.spatial_inertia, np.array(b.com_m), b.weight_N) for b in bodies]
+    carried += [(b.spatial_inertia, np.array(b.com_m), b.weight_N, np.array(b.buoyancy_offset_m), b.buoyancy_N)
+                for b in bodies]
     tau = rnea_tau(_joints(base, dh, q), carried, dq, ddq)
     return ca.Function(name, [q, dq, ddq], [tau], ["q", "dq", "ddq"], ["tau"])
 

@@ -3,13 +3,18 @@
 ``D(q) q̈ + h(q, q̇) + c(q) = τ`` with
 
 * ``D = Σ_links m Jv_comᵀ Jv_com + Jwᵀ I Jw + Jv_cᵀ M_a Jv_c + Jwᵀ I_a Jw``: the
-  rigid bodies plus the entrained water (diagonal added mass ``M_a`` and
-  added inertia ``I_a`` at each link's geometric centre, in the link frame);
+  rigid bodies plus the entrained water (diagonal added mass ``M_a = (0,
+  m_y, m_z)`` and added inertia ``I_a = (I_x, I_y, I_z)`` at each link's
+  geometric centre, in the link frame, from the section's two extents:
+  :func:`symfish.derive.params.entrained_water`);
 * ``C(q, q̇) = ½ (Ḋ + ∂(D q̇)/∂q − ∂(D q̇)/∂qᵀ)``, the Christoffel form, so
   ``h = C q̇`` and ``Ḋ − 2C`` is skew-symmetric by construction;
-* ``c = ∂P/∂q`` with ``P = Σ w_i z_com,i``, ``w_i = g (m_i − ρ V_i)``
-  (buoyancy acts at the COM: a documented simplification; ``c = 0`` in the
-  horizontal plane).
+* ``c = ∂P/∂q`` with ``P = Σ g (m_i z_com,i − ρ V_i z_cob,i)``: weight at
+  each link's COM, buoyancy ``ρ g V_i`` at its centre of buoyancy
+  (``Link.buoyancy_centre``), written as ``w_i z_com,i − B_i (R_i b_i)_z``
+  with ``w_i = g (m_i − ρ V_i)``, ``B_i = ρ g V_i`` and ``b_i`` the centre of
+  buoyancy minus the COM in frame i (so a link whose two centres coincide
+  has exactly the COM-only term); ``c = 0`` in the horizontal plane.
 
 No ``simplify`` is called; SymEngine differentiates, and expression size
 stays polynomial in n because velocities are propagated recursively.
@@ -26,7 +31,7 @@ from symfish.derive.kinematics import Kinematics, derive_kinematics
 from symfish.derive.params import ChainParameters, chain_parameters
 from symfish.model import FishModel
 
-__all__ = ["SymbolicDynamics", "derive_dynamics", "derive_chain", "christoffel"]
+__all__ = ["SymbolicDynamics", "derive_dynamics", "derive_chain", "christoffel", "potential_energy"]
 
 
 @dataclass(frozen=True)
@@ -80,6 +85,17 @@ def _mass_matrix(kin: Kinematics, params: ChainParameters) -> se.DenseMatrix:
     return se.DenseMatrix(nq, nq, [se.expand(e) if e.is_Number else e for e in D])
 
 
+def potential_energy(kin: Kinematics, params: ChainParameters) -> se.Basic:
+    """``P = Σ w_i z_com,i − B_i (R_i b_i)_z`` (J): weight at the COMs, buoyancy at the centres of buoyancy."""
+    P = se.Integer(0)
+    for i, body in enumerate(params.bodies):
+        P += body.weight * kin.com[i][2]
+        if body.buoyancy != 0:
+            R = kin.frames[i][:3, :3]
+            P -= body.buoyancy * (R[2, :] * body.buoyancy_offset)[0]
+    return P
+
+
 def derive_chain(model_name: str, base: str, params: ChainParameters) -> SymbolicDynamics:
     """Derive D, h, c (and, on first use, C) for a chain given its base type and parameters."""
     kin = derive_kinematics(base, params)
@@ -87,8 +103,7 @@ def derive_chain(model_name: str, base: str, params: ChainParameters) -> Symboli
     D = _mass_matrix(kin, params)
     Jb = (D * dq).jacobian(q)
     h = Jb * dq - (Jb.T * dq) / 2
-    P = sum((body.weight * kin.com[i][2] for i, body in enumerate(params.bodies)), se.Integer(0))
-    c = se.DenseMatrix([P]).jacobian(q).T
+    c = se.DenseMatrix([potential_energy(kin, params)]).jacobian(q).T
     return SymbolicDynamics(model_name, base, kin, params, D, h, c)
 
 

@@ -15,7 +15,8 @@ import symengine as se
 
 from symfish.model import FishModel
 
-__all__ = ["BodyParameters", "ChainParameters", "chain_parameters", "added_mass"]
+__all__ = ["BodyParameters", "ChainParameters", "chain_parameters", "added_mass", "entrained_water",
+           "EntrainedWater", "quarter_turns"]
 
 
 @dataclass(frozen=True)
@@ -25,7 +26,10 @@ class BodyParameters:
     ``mass`` at ``com``; ``inertia`` (3×3) about the COM; the entrained water
     acts at ``centre`` with the diagonal added-mass ``added_mass`` (kg, along
     the frame's x, y, z) and ``added_inertia`` (kg·m², about x, y, z);
-    ``weight`` is the net downward force (N) of gravity minus buoyancy.
+    ``weight`` is the net downward force (N) of gravity minus buoyancy at the
+    COM, and ``buoyancy`` (N, ``ρ g V``) with ``buoyancy_offset`` (m, frame
+    i: centre of buoyancy minus COM) the couple of buoyancy acting at the
+    centre of buoyancy rather than at the COM (zero offset: no couple).
     """
 
     mass: se.Basic
@@ -35,6 +39,21 @@ class BodyParameters:
     added_mass: tuple[se.Basic, se.Basic, se.Basic]
     added_inertia: tuple[se.Basic, se.Basic, se.Basic]
     weight: se.Basic
+    buoyancy: se.Basic = se.Integer(0)
+    buoyancy_offset: se.DenseMatrix = field(default_factory=lambda: se.zeros(3, 1))
+
+
+@dataclass(frozen=True)
+class EntrainedWater:
+    """A link's entrained water in its frame (SI): added mass along y and z (kg), added
+    inertia about x (roll), y and z (kg·m²); ``round`` when the section is round."""
+
+    mass_y: float
+    mass_z: float
+    inertia_x: float
+    inertia_y: float
+    inertia_z: float
+    round: bool
 
 
 @dataclass(frozen=True)
@@ -46,23 +65,51 @@ class ChainParameters:
     values: dict[se.Symbol, float] = field(default_factory=dict)
 
 
-def added_mass(model: FishModel, link_index: int) -> tuple[float, float]:
-    """Lateral added mass (kg) and added yaw inertia (kg·m²) of one link.
+def entrained_water(model: FishModel, link_index: int) -> EntrainedWater:
+    """Added mass and added inertia of one link's entrained water, in its frame.
 
-    Lighthill's slender-body value per unit length ``Cm · ¼ π ρ s²`` (SPEC §2)
-    over the link length ℓ; the yaw inertia of that strip about the link's
-    geometric centre is ``m_a ℓ² / 12``. There is no added mass along the axis.
+    Strip theory over the link length ℓ with Lighthill's slender-body value
+    per unit length (SPEC §2), the section's extents ``(s_y, s_z) =
+    Link.section_m`` (along the frame's y and z):
+
+    * motion along y pushes the extent along z: ``m_y = Cm ¼ π ρ s_z² ℓ``;
+      along z, the extent along y: ``m_z = Cm ¼ π ρ s_y² ℓ``; none along x;
+    * rotation about z moves the strip along y: ``I_z = m_y ℓ²/12`` (about
+      the geometric centre), about y: ``I_y = m_z ℓ²/12``;
+    * roll (about x) of an elliptic section with half-extents a, b:
+      ``I_x = Cm π ρ (a² − b²)² / 8 · ℓ`` (zero for a round one).
     """
     link, water = model.links[link_index], model.water
-    ma = water.added_mass_coefficient * 0.25 * math.pi * water.density_kg_m3 * link.span_m**2 * link.length_m
-    return ma, ma * link.length_m**2 / 12.0
+    k = water.added_mass_coefficient * 0.25 * math.pi * water.density_kg_m3
+    sy, sz = link.section_m
+    my = k * link.span_m**2 * link.length_m  # evaluated in the planar derivation's order, bit for bit
+    if sy == sz:
+        iz = my * link.length_m**2 / 12.0
+        return EntrainedWater(my, my, 0.0, iz, iz, True)
+    mz = k * sy**2 * link.length_m
+    a2, b2 = (sy / 2) ** 2, (sz / 2) ** 2
+    ix = water.added_mass_coefficient * math.pi * water.density_kg_m3 * (a2 - b2) ** 2 / 8.0 * link.length_m
+    return EntrainedWater(my, mz, ix, mz * link.length_m**2 / 12.0, my * link.length_m**2 / 12.0, False)
+
+
+def added_mass(model: FishModel, link_index: int) -> tuple[float, float]:
+    """Added mass (kg) for motion along the frame's y and added yaw inertia (kg·m², about z).
+
+    The in-plane values of :func:`entrained_water` (all a planar swim uses).
+    """
+    w = entrained_water(model, link_index)
+    return w.mass_y, w.inertia_z
 
 
 def chain_parameters(model: FishModel, symbolic: bool = False, water: bool = True) -> ChainParameters:
     """The model's parameters as exact numbers, or as named symbols when ``symbolic``.
 
     ``water=False`` drops the entrained-water added mass and buoyancy (the
-    rigid chain, as Pinocchio or sympy.mechanics would model it).
+    rigid chain, as Pinocchio or sympy.mechanics would model it). Buoyancy
+    ``ρ g V`` is split as a force at the COM (inside ``weight``) plus, when
+    the centre of buoyancy is elsewhere, the couple ``buoyancy`` ×
+    ``buoyancy_offset``; with the two centres together the parameters (and
+    so D, h, c) are exactly those of a COM-only model.
     """
     values: dict[se.Symbol, float] = {}
 
@@ -73,16 +120,20 @@ def chain_parameters(model: FishModel, symbolic: bool = False, water: bool = Tru
             return s
         return _exact(value)
 
+    def angle(name: str, value: float) -> se.Basic:
+        """A DH angle; a multiple of π/2 (to 1e-12 rad) becomes exact, so cos(π/2) is 0, not 6e-17."""
+        k = quarter_turns(value)
+        return par(name, value) if symbolic or k is None else se.pi * k / 2
+
     dh = tuple(
-        (par(f"theta0_{i+1}", j.theta_offset_rad), par(f"d_{i+1}", j.d_m),
-         par(f"a_{i+1}", j.a_m), par(f"alpha_{i+1}", j.alpha_rad))
+        (angle(f"theta0_{i+1}", j.theta_offset_rad), par(f"d_{i+1}", j.d_m),
+         par(f"a_{i+1}", j.a_m), angle(f"alpha_{i+1}", j.alpha_rad))
         for i, j in enumerate(model.joints)
     )
     g, rho = model.water.gravity_m_s2, model.water.density_kg_m3
     bodies = []
     for i, link in enumerate(model.links):
         ixx, iyy, izz, ixy, ixz, iyz = link.inertia_kg_m2
-        ma, ia = added_mass(model, i) if water else (0.0, 0.0)
         weight = g * (link.mass_kg - (rho * link.volume_m3 if water else 0.0))
         inertia = [[par(f"Ixx_{i}", ixx), par(f"Ixy_{i}", ixy), par(f"Ixz_{i}", ixz)],
                    [None, par(f"Iyy_{i}", iyy), par(f"Iyz_{i}", iyz)],
@@ -90,18 +141,49 @@ def chain_parameters(model: FishModel, symbolic: bool = False, water: bool = Tru
         for r in range(3):
             for c in range(r):
                 inertia[r][c] = inertia[c][r]
-        mlat = par(f"ma_{i}", ma)
-        ilat = par(f"Ia_{i}", ia)
+        madd, iadd = _water_parameters(model, i, water, par)
+        offset = [b - c for b, c in zip(link.buoyancy_centre, link.com_m, strict=True)]
+        buoyant = water and link.volume_m3 > 0 and any(offset)
         bodies.append(BodyParameters(
             mass=par(f"m_{i}", link.mass_kg),
             com=se.DenseMatrix(3, 1, [par(f"c{ax}_{i}", v) for ax, v in zip("xyz", link.com_m, strict=True)]),
             inertia=se.DenseMatrix(inertia),
             centre=se.DenseMatrix(3, 1, [par(f"g{ax}_{i}", v) for ax, v in zip("xyz", link.centre_m, strict=True)]),
-            added_mass=(se.Integer(0), mlat, mlat),
-            added_inertia=(se.Integer(0), ilat, ilat),
+            added_mass=madd,
+            added_inertia=iadd,
             weight=par(f"w_{i}", weight),
+            buoyancy=par(f"B_{i}", g * rho * link.volume_m3) if buoyant else se.Integer(0),
+            buoyancy_offset=(se.DenseMatrix(3, 1, [par(f"b{ax}_{i}", v) for ax, v in zip("xyz", offset, strict=True)])
+                             if buoyant else se.zeros(3, 1)),
         ))
     return ChainParameters(dh, tuple(bodies), values)
+
+
+Triple = tuple[se.Basic, se.Basic, se.Basic]
+
+
+def _water_parameters(model: FishModel, i: int, water: bool, par) -> tuple[Triple, Triple]:
+    """Link i's added mass (x, y, z) and added inertia (about x, y, z) as parameters.
+
+    A round section keeps one symbol for both lateral directions (``ma_i``,
+    ``Ia_i``) and an exact zero roll term, as the planar derivation always had.
+    """
+    zero = se.Integer(0)
+    if not water:
+        m, ia = par(f"ma_{i}", 0.0), par(f"Ia_{i}", 0.0)
+        return (zero, m, m), (zero, ia, ia)
+    w = entrained_water(model, i)
+    if w.round:
+        m, ia = par(f"ma_{i}", w.mass_y), par(f"Ia_{i}", w.inertia_z)
+        return (zero, m, m), (zero, ia, ia)
+    return ((zero, par(f"may_{i}", w.mass_y), par(f"maz_{i}", w.mass_z)),
+            (par(f"Iax_{i}", w.inertia_x), par(f"Iay_{i}", w.inertia_y), par(f"Iaz_{i}", w.inertia_z)))
+
+
+def quarter_turns(angle_rad: float) -> int | None:
+    """k when ``angle_rad`` is k·π/2 to within 1e-12 rad (|k| ≤ 8), else None."""
+    k = round(angle_rad / (math.pi / 2))
+    return k if abs(k) <= 8 and abs(angle_rad - k * math.pi / 2) <= 1e-12 else None
 
 
 def _exact(value: float) -> se.Basic:

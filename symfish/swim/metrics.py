@@ -1,9 +1,12 @@
 """Swimming metrics (SPEC §6, §8): plain functions of sampled paths and kinematics.
 
 Every path function takes any sequence of ``(x, y)`` points (m) — a simulated
-trajectory or one digitised from a paper:
+trajectory or one digitised from a paper — and the path functions
+(:func:`path_length`, :func:`straight_distance`, :func:`deviation_percent`,
+:func:`mean_speed`) also ``(x, y, z)`` points of a 3-D swim:
 
-* :func:`path_length` — eq 18, ``Σ √((x_{i+1} − x_i)² + (y_{i+1} − y_i)²)``;
+* :func:`path_length` — eq 18, ``Σ √((x_{i+1} − x_i)² + (y_{i+1} − y_i)²)``,
+  in 3-D with ``+ (z_{i+1} − z_i)²`` under the root;
 * :func:`deviation_percent` — ``(path − straight)/straight · 100``;
 * :func:`performance_index` — eq 17, ``(d_without − d_with)/d_total``; the
   paper leaves ``d_total`` vague: symfish uses the baseline's ``d_without``
@@ -42,29 +45,35 @@ G = 9.81
 Points = Sequence[Sequence[float]] | np.ndarray
 
 
-def _points(xy: Points, name: str = "xy", least: int = 2) -> np.ndarray:
+def _points(xy: Points, name: str = "xy", least: int = 2, dims: tuple[int, ...] = (2,)) -> np.ndarray:
     a = np.asarray(xy, dtype=float)
-    if a.ndim != 2 or a.shape[1] != 2 or a.shape[0] < least or not np.isfinite(a).all():
-        raise SimulationError(f"{name} must be at least {least} finite (x, y) points",
-                              [BadValue(name, getattr(a, "shape", None), f"shape (N ≥ {least}, 2)")])
+    if a.ndim != 2 or a.shape[1] not in dims or a.shape[0] < least or not np.isfinite(a).all():
+        what = " or ".join({2: "(x, y)", 3: "(x, y, z)"}[d] for d in dims)
+        raise SimulationError(f"{name} must be at least {least} finite {what} points",
+                              [BadValue(name, getattr(a, "shape", None),
+                                        f"shape (N ≥ {least}, {' or '.join(map(str, dims))})")])
     return a
 
 
 def path_length(xy: Sequence[Sequence[float]] | np.ndarray) -> float:
-    """Eq 18: the summed segment lengths of a polyline (m)."""
-    a = _points(xy)
-    return float(np.hypot(*np.diff(a, axis=0).T).sum())
+    """Eq 18: the summed segment lengths of a polyline of (x, y) or (x, y, z) points (m)."""
+    a = _points(xy, dims=(2, 3))
+    if a.shape[1] == 2:
+        return float(np.hypot(*np.diff(a, axis=0).T).sum())
+    return float(np.linalg.norm(np.diff(a, axis=0), axis=1).sum())
 
 
 def straight_distance(start: Sequence[float], end: Sequence[float]) -> float:
-    """Euclidean distance between two points (m)."""
+    """Euclidean distance between two points (m): (x, y), or (x, y, z) when both have three."""
+    if len(start) == 3 and len(end) == 3:
+        return float(np.linalg.norm(np.asarray(end, dtype=float) - np.asarray(start, dtype=float)))
     return float(np.hypot(end[0] - start[0], end[1] - start[1]))
 
 
 def deviation_percent(xy: Points, start: Sequence[float] | None = None,
                       end: Sequence[float] | None = None) -> float:
     """Excess of the path over the straight line, in % (start/end default to the path's ends)."""
-    a = _points(xy)
+    a = _points(xy, dims=(2, 3))
     d = straight_distance(a[0] if start is None else start, a[-1] if end is None else end)
     if d <= 0:
         raise SimulationError("deviation undefined: start and end coincide")
@@ -83,7 +92,7 @@ def performance_index(d_without: float, d_with: float, d_total: float | None = N
 def mean_speed(t: Sequence[float] | np.ndarray, xy: Sequence[Sequence[float]] | np.ndarray,
                t_from: float | None = None) -> float:
     """Net displacement over elapsed time from ``t_from`` (default: the start) to the end (m/s)."""
-    ta, a = np.asarray(t, dtype=float), _points(xy)
+    ta, a = np.asarray(t, dtype=float), _points(xy, dims=(2, 3))
     i = 0 if t_from is None else int(np.searchsorted(ta, t_from))
     if i >= len(ta) - 1 or ta[-1] <= ta[i]:
         raise SimulationError("mean speed needs samples spanning a positive time")

@@ -35,7 +35,8 @@ __all__ = ["MujocoSwim", "fish_mjcf", "mujoco_swim"]
 
 @dataclass(frozen=True)
 class MujocoSwim:
-    """MuJoCo rollout: times (s), head pose (N×3: x m, y m, yaw rad), mean speed (m/s), wall (s)."""
+    """MuJoCo rollout: times (s), head pose (planar: N×3 x m, y m, yaw rad; 6-DOF: N×7 x, y, z m
+    and the unit quaternion), mean velocity (m/s; x y, plus z on a 6-DOF base), wall (s)."""
 
     t: np.ndarray
     pose: np.ndarray
@@ -44,21 +45,24 @@ class MujocoSwim:
     fluid_model: str = "legacy inertia-box (density, viscosity)"
 
 
-def fish_mjcf(model: FishModel, dt_s: float = 1e-3, kp: float = 12.0, kv: float = 0.3) -> str:
-    """MJCF text of the fish on a planar root with position actuators on every joint (no gravity)."""
+def fish_mjcf(model: FishModel, dt_s: float = 1e-3, kp: float = 12.0, kv: float = 0.3,
+              base: str = "planar") -> str:
+    """MJCF text of the fish on a planar root (or, ``base="6dof"``, a free joint) with position
+    actuators on every joint (no gravity)."""
     return mjcf_text(model, timestep_s=dt_s, gravity=False, viscosity_Pa_s=0.0009, integrator="RK4",
-                     kp=kp, kv=kv, force_limited=False, base="planar")
+                     kp=kp, kv=kv, force_limited=False, base=base)
 
 
 def mujoco_swim(model: FishModel, motion: ca.Function, wave_params: np.ndarray,
-                duration_s: float, dt_s: float = 1e-3) -> MujocoSwim:
-    """Roll the MuJoCo fish out for ``duration_s`` with controls ``q_ref(t)`` from ``motion``."""
+                duration_s: float, dt_s: float = 1e-3, base: str = "planar") -> MujocoSwim:
+    """Roll the MuJoCo fish out for ``duration_s`` with controls ``q_ref(t)`` from ``motion``
+    (``base="6dof"``: a free joint at the head, :func:`fish_mjcf`)."""
     try:
         import mujoco
         from mujoco import rollout
     except ImportError:
         raise MissingBackendError("MuJoCo is not installed: pip install mujoco") from None
-    m = mujoco.MjModel.from_xml_string(fish_mjcf(model, dt_s))
+    m = mujoco.MjModel.from_xml_string(fish_mjcf(model, dt_s, base=base))
     d = mujoco.MjData(m)
     n = int(round(duration_s / dt_s))
     t = dt_s * np.arange(n)
@@ -70,7 +74,8 @@ def mujoco_swim(model: FishModel, motion: ca.Function, wave_params: np.ndarray,
     t0 = time.perf_counter()
     state, _ = rollout.rollout(m, d, state0[None, :], ctrl)
     wall = time.perf_counter() - t0
-    pose = state[0, :, 1:4]  # state = (time, qpos, qvel, ...): x, y, psi
+    dims = 2 if base == "planar" else 3
+    pose = state[0, :, 1:4] if base == "planar" else state[0, :, 1:8]  # state = (time, qpos, qvel, ...)
     half = n // 2
-    v = (pose[-1, :2] - pose[half, :2]) / (t[-1] - t[half])
+    v = (pose[-1, :dims] - pose[half, :dims]) / (t[-1] - t[half])
     return MujocoSwim(t + dt_s, pose, v, wall)

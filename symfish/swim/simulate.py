@@ -21,7 +21,10 @@ come, so a diverging swim stops early) and a swim keeps at most
 ``MAX_SAMPLES`` samples — a longer one is refused up front. A swim that
 goes non-finite or faster than ``max_speed`` raises
 :class:`~symfish.errors.SimulationError` naming the model, family, time and
-state (no NaN is ever returned).
+state (no NaN is ever returned). On a 6-DOF base a sample with pitch
+``|θ| > PITCH_LIMIT_RAD`` (85°) raises too: the Z-Y-X Euler angles are
+singular at ±90° (yaw and roll become one axis, their rates unbounded), so
+the swim stops, naming time and state, before the integrator meets it.
 """
 
 from __future__ import annotations
@@ -39,12 +42,15 @@ from symfish.swim.step import ATOL, RK4_FLOOR_S, RK4_FLOOR_VM_S, RTOL, StepChoic
 from symfish.swim.system import SwimSystem
 
 __all__ = ["SwimResult", "build_integrator", "simulate", "simulate_batch", "truncate_at_target",
-           "result_from_outputs", "rollout", "step_for", "cvodes_chunk", "sample_count", "MAX_SAMPLES", "CHUNK_SAMPLES"]
+           "result_from_outputs", "rollout", "step_for", "cvodes_chunk", "sample_count", "MAX_SAMPLES", "CHUNK_SAMPLES",
+           "PITCH_LIMIT_RAD"]
 
 #: The most samples one swim keeps (≈ 70 MB for a 6-joint fish); longer swims are refused.
 MAX_SAMPLES = 200_000
 #: Samples per compiled call of a chunked rollout.
 CHUNK_SAMPLES = 2000
+#: A 6-DOF swim whose pitch exceeds this (rad, 85°) is stopped: Z-Y-X Euler angles are singular at 90°.
+PITCH_LIMIT_RAD = math.radians(85.0)
 
 
 @dataclass(frozen=True)
@@ -53,7 +59,8 @@ class SwimResult:
 
     ``q``/``dq`` (N×nq: m, rad / m/s, rad/s), ``tau`` joint torques (N·m),
     ``Q`` hydrodynamic generalised forces, ``servo_power`` / ``water_power``
-    (W), ``com`` and ``tip`` (N×2, m), ``delta`` heading offset (rad),
+    (W), ``com`` and ``tip`` (m; N×2 (x, y) for a planar fish, N×3 (x, y, z)
+    on a 6-DOF base), ``delta`` heading offset (rad),
     ``servo_work`` the positive servo work since the start (J), integrated
     at the simulation rate. ``meta`` names the model, mode, method and step.
     """
@@ -74,16 +81,28 @@ class SwimResult:
 
     @property
     def xy(self) -> np.ndarray:
-        """The trajectory used by the metrics: the centre of mass (N×2, m)."""
-        return self.com
+        """The centre of mass seen from above (N×2, m: x, y); :attr:`com` is the full path."""
+        return self.com[:, :2]
+
+    @property
+    def xyz(self) -> np.ndarray:
+        """The centre of mass in 3-D (N×3, m); z = 0 for a planar fish."""
+        return self.com if self.com.shape[1] == 3 else np.c_[self.com, np.zeros(len(self.com))]
 
     @property
     def heading(self) -> np.ndarray:
         """Head yaw ψ (rad) per sample."""
         return self.q[:, self.n_base - 1] if self.n_base == 3 else self.q[:, 3]
 
+    @property
+    def attitude(self) -> np.ndarray:
+        """Head yaw, pitch, roll (ψ, θ, φ; rad) per sample (N×3; pitch and roll 0 for a planar fish)."""
+        if self.n_base == 3:
+            return np.c_[self.heading, np.zeros((len(self.t), 2))]
+        return self.q[:, 3:6]
+
     def mean_velocity(self, t_from: float) -> np.ndarray:
-        """Mean COM velocity (m/s, x y) from time ``t_from`` to the end."""
+        """Mean COM velocity (m/s; x y, plus z on a 6-DOF base) from time ``t_from`` to the end."""
         i = int(np.searchsorted(self.t, t_from))
         if i >= len(self.t) - 1:
             raise SimulationError(f"no samples after t = {t_from} s")
@@ -127,22 +146,32 @@ def build_integrator(system: SwimSystem, duration_s: float, dt_s: float = 1e-3,
 
 
 def _fail(system: SwimSystem, Y: np.ndarray, max_speed: float) -> None:
-    """Raise SimulationError at the first non-finite or too fast sample of Y (samples × n_y)."""
+    """Raise SimulationError at the first non-finite, too fast or (6-DOF) near-vertical sample of Y."""
     s, nb = system.output_slices, system.n_base
     bad = ~np.isfinite(Y).all(axis=1)
     with np.errstate(invalid="ignore"):
         fast = np.abs(Y[:, s["dq"]][:, : nb - 1 if nb == 3 else 3]).max(axis=1) > max_speed
-    if not (bad.any() or fast.any()):
+        steep = np.abs(Y[:, s["q"].start + 4]) > PITCH_LIMIT_RAD if nb == 6 else np.zeros(len(Y), bool)
+    if not (bad.any() or fast.any() or steep.any()):
         return
-    i = int(np.argmax(bad | fast))
+    i = int(np.argmax(bad | fast | steep))
     last = Y[i] if not bad[i] else (Y[i - 1] if i > 0 else Y[i])
     fam = f", {system.family}" if system.family else ""
+    state = (f"state at t = {last[0]:.4g} s: q = {np.array2string(last[s['q']], precision=4)}, "
+             f"dq = {np.array2string(last[s['dq']], precision=4)}")
+    if steep[i] and not bad[i]:
+        raise SimulationError(
+            f"the swim of {system.model_name} ({system.mode} mode{fam}) pitched to "
+            f"{math.degrees(Y[i, s['q'].start + 4]):.1f}° at t = {Y[i, 0]:.4g} s, beyond "
+            f"±{math.degrees(PITCH_LIMIT_RAD):.0f}°: the Z-Y-X Euler angles of the 6-DOF base are "
+            f"singular at ±90°; {state}",
+            [BadValue("theta_rad", float(Y[i, s["q"].start + 4]), f"|θ| ≤ {PITCH_LIMIT_RAD:.4f} rad")])
     raise SimulationError(
         f"the swim of {system.model_name} ({system.mode} mode{fam}) diverged at "
         f"t = {Y[i, 0]:.4g} s (" + ("non-finite state" if bad[i] else f"base speed above {max_speed} m/s")
-        + f"); state at t = {last[0]:.4g} s: q = {np.array2string(last[s['q']], precision=4)}, "
-        f"dq = {np.array2string(last[s['dq']], precision=4)}; try a smaller dt bound or check "
-        "the gait and the model",
+        + f"); {state}; try a smaller dt bound or check the gait and the model"
+        + ("; the pitch was near ±90°, where the Euler angles are singular"
+           if nb == 6 and abs(last[s["q"].start + 4]) > math.radians(60.0) else ""),
         [BadValue("t_s", float(Y[i, 0]), "a finite swim")])
 
 
@@ -296,10 +325,14 @@ def simulate_batch(system: SwimSystem, wave_params: np.ndarray, duration_s: floa
     return [result_from_outputs(system, Y[:, i * N:(i + 1) * N], Y0[:, i]) for i in range(M)]
 
 
-def truncate_at_target(result: SwimResult, target: tuple[float, float],
+def truncate_at_target(result: SwimResult, target: tuple[float, ...],
                        radius_m: float) -> tuple[SwimResult, bool]:
-    """The swim up to the first sample within ``radius_m`` of ``target``, and whether it arrived."""
-    d = np.hypot(result.com[:, 0] - target[0], result.com[:, 1] - target[1])
+    """The swim up to the first sample within ``radius_m`` of ``target``, and whether it arrived.
+
+    A 2-D target (x, y) is compared with the COM seen from above; a 3-D one with its 3-D path.
+    """
+    tgt = np.asarray(target, dtype=float)
+    d = np.linalg.norm((result.xyz if tgt.size == 3 else result.xy) - tgt, axis=1)
     hit = np.flatnonzero(d <= radius_m)
     if hit.size == 0:
         return result, False

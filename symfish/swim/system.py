@@ -15,8 +15,15 @@ parameters ``p = (wave parameters, controller parameters)``. Two modes:
 Outputs per sample: ``t`` (s), ``q``, ``dq`` (m, rad; m/s, rad/s), joint
 torques ``tau`` (N·m), hydrodynamic generalised forces ``Q`` (N, N·m), servo
 power ``Σ τ q̇_j`` (W), water power ``Qᵀ q̇`` (W), centre of mass of the rigid
-fish ``com`` (m, x y), tail tip ``tip`` (m, x y) and heading offset ``delta``
-(rad, 0 without a controller).
+fish ``com`` (m: x y for a planar fish, x y z on a 6-DOF base), tail tip
+``tip`` (m, the same columns) and heading offset ``delta`` (rad, 0 without a
+controller).
+
+The base may be planar ``(x, y, ψ)`` or 6-DOF ``(x, y, z, ψ, θ, φ)`` (Z-Y-X
+Euler angles): one code path, the model's derived dynamics carrying
+hydrostatics (weight at the COMs, buoyancy at the centres of buoyancy) and
+:mod:`symfish.hydro` the 3-D water loads. The Euler angles are singular at
+pitch ±90°; :mod:`symfish.swim.simulate` refuses a swim that comes near it.
 """
 
 from __future__ import annotations
@@ -30,6 +37,7 @@ from symfish.compile.functions import Dynamics
 from symfish.errors import SimulationError
 from symfish.hydro import build_hydro
 from symfish.model import FishModel
+from symfish.swim.base6 import euler_map
 from symfish.swim.coefficients import COEFFICIENT_NAMES, CoefficientLoads, coefficient_loads, default_coefficients
 from symfish.swim.control import (
     N_CONTROL_PARAMS,
@@ -38,8 +46,8 @@ from symfish.swim.control import (
     controller_rhs,
 )
 
-__all__ = ["ServoModel", "SwimSystem", "build_swim", "fish_com", "spd_solve", "ldl_factor", "ldl_solve",
-           "MODES"]
+__all__ = ["ServoModel", "SwimSystem", "build_swim", "fish_com", "position_rows", "spd_solve", "ldl_factor",
+           "ldl_solve", "MODES"]
 
 MODES = ("prescribed", "torque")
 
@@ -188,10 +196,16 @@ def spd_solve(A: ca.SX, b: ca.SX) -> ca.SX:
     return ldl_solve(*ldl_factor(A), b)
 
 
+def position_rows(model: FishModel) -> int:
+    """Rows of a position output: 2 (x, y) for a planar fish, 3 (x, y, z) on a 6-DOF base."""
+    return 2 if model.base == "planar" else 3
+
+
 def fish_com(model: FishModel, com: ca.SX) -> ca.SX:
-    """Centre of mass (x, y, m) of the rigid fish from the per-link COM columns (3×(n+1))."""
+    """Centre of mass (m) of the rigid fish from the per-link COM columns (3×(n+1)):
+    (x, y) for a planar fish, (x, y, z) on a 6-DOF base."""
     masses = np.array([link.mass_kg for link in model.links])
-    return (com[:2, :] @ ca.DM(masses)) / masses.sum()
+    return (com[:position_rows(model), :] @ ca.DM(masses)) / masses.sum()
 
 
 def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: str = "prescribed",
@@ -224,7 +238,7 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
     qw, dqw, ddqw = motion(t, p[:nw])
     if controller:
         q_guess = ca.vertcat(qs[:nb], qw) if mode == "prescribed" else qs
-        com_xy = fish_com(model, dyn.link_poses(q_guess)[2])
+        com_xy = fish_com(model, dyn.link_poses(q_guess)[2])[:2]
         yaw = qs[nb - 1] if nb == 3 else qs[3]
         cdot, d0, d1, d2 = controller_rhs(controller, c, com_xy, yaw, p[nw:nw + npc])
         qw, dqw, ddqw = qw - d0, dqw - d1, ddqw - d2
@@ -234,18 +248,22 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
         q, dq = ca.vertcat(qs, qw), ca.vertcat(dqs, dqw)
     else:
         q, dq = qs, dqs
-    D, bias, Q = loads(q, dq, coef) if loads else (dyn.mass_matrix(q), dyn.bias(q, dq), hydro(q, dq))
-    if mode == "prescribed":
-        ddqb = spd_solve(D[:nb, :nb], Q[:nb] - D[:nb, nb:] @ ddqw - bias[:nb])
-        tau = D[nb:, :nb] @ ddqb + D[nb:, nb:] @ ddqw + bias[nb:] - Q[nb:]
-        ddqs = ddqb
+    if nb == 6:
+        tau, ddqs, Q = _level_frame_rhs(dyn, hydro, loads, coef, mode, servo, q, dq, qw, dqw, ddqw)
     else:
-        tau = servo.torque(qw - q[nb:], dqw - dq[nb:], dq[nb:])
-        ddqs = spd_solve(D, Q + ca.vertcat(ca.SX.zeros(nb), tau) - bias)
+        D, bias, Q = loads(q, dq, coef) if loads else (dyn.mass_matrix(q), dyn.bias(q, dq), hydro(q, dq))
+        if mode == "prescribed":
+            ddqb = spd_solve(D[:nb, :nb], Q[:nb] - D[:nb, nb:] @ ddqw - bias[:nb])
+            tau = D[nb:, :nb] @ ddqb + D[nb:, nb:] @ ddqw + bias[nb:] - Q[nb:]
+            ddqs = ddqb
+        else:
+            tau = servo.torque(qw - q[nb:], dqw - dq[nb:], dq[nb:])
+            ddqs = spd_solve(D, Q + ca.vertcat(ca.SX.zeros(nb), tau) - bias)
     xdot = ca.vertcat(1, dqs, ddqs, cdot)
     _o, rot, com_links, centre = dyn.link_poses(q)
     tail = model.links[-1].length_m / 2
-    tip = centre[:2, -1] - rot[:2, 3 * (len(model.links) - 1)] * tail
+    rows = position_rows(model)
+    tip = centre[:rows, -1] - rot[:rows, 3 * (len(model.links) - 1)] * tail
     parts = {"t": t, "q": q, "dq": dq, "tau": tau, "Q": Q, "servo_power": ca.dot(tau, dq[nb:]),
              "water_power": ca.dot(Q, dq), "com": fish_com(model, com_links), "tip": tip,
              "delta": d0}
@@ -267,6 +285,31 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
                       frequency_index=frequency_index,
                       coefficient_names=COEFFICIENT_NAMES if coefficients else (),
                       default_coefficients=tuple(default_coefficients(model)) if coefficients else ())
+
+
+def _level_frame_rhs(dyn: Dynamics, hydro: ca.Function, loads: CoefficientLoads | None, coef: ca.SX,
+                     mode: str, servo: ServoModel, q: ca.SX, dq: ca.SX, qw: ca.SX, dqw: ca.SX,
+                     ddqw: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
+    """(τ, base or full q̈, Q) of a 6-DOF swim with D and Q of the level fish at the origin.
+
+    :mod:`symfish.swim.base6`: ``D(q₀) (G q̈) = G⁻ᵀ (Q + (0, τ) − bias)`` with
+    ``G⁻ᵀ Q = Q(q₀, G q̇)``; the same equations as the planar branch, fewer operations.
+    """
+    nb = 6
+    G = euler_map(q[:nb], q.numel() - nb)
+    q0, u0 = ca.vertcat(ca.SX.zeros(nb), q[nb:]), G.apply(dq)
+    if loads:
+        D0, Q0, bias = loads.mass_matrix(q0, coef), loads.hydro(q0, u0, coef), loads(q, dq, coef)[1]
+    else:
+        D0, Q0, bias = dyn.mass_matrix(q0), hydro(q0, u0), dyn.bias(q, dq)
+    r = Q0 - G.inverse_transpose(bias)  # G⁻ᵀ (Q − bias); the joint rows are unchanged by G
+    if mode == "prescribed":
+        ab = spd_solve(D0[:nb, :nb], r[:nb] - D0[:nb, nb:] @ ddqw)  # G_b q̈_b
+        tau = D0[nb:, :nb] @ ab + D0[nb:, nb:] @ ddqw - r[nb:]
+        return tau, G.inverse(ca.vertcat(ab, ddqw))[:nb], G.transpose(Q0)
+    tau = servo.torque(qw - q[nb:], dqw - dq[nb:], dq[nb:])
+    a = spd_solve(D0, r + ca.vertcat(ca.SX.zeros(nb), tau))
+    return tau, G.inverse(a), G.transpose(Q0)
 
 
 def _initial(model: FishModel, dyn: Dynamics, motion: ca.Function, mode: str,

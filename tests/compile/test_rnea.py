@@ -5,7 +5,9 @@ vectors, no SymEngine): at random states it must agree with the Lagrangian AD
 ``build_dynamics(model, water).inverse_dynamics_lagrange`` to 1e-10 relative
 (``max|τ_rnea − τ_lag| / max|τ_lag|``), for the bundled models and for general
 3-D chains (nonzero d, α, θ0, products of inertia) on planar and 6-DOF bases,
-with and without the entrained water. It should also be the smaller function.
+with and without the entrained water (non-round sections: added mass and
+inertia differ along y and z, roll added inertia; buoyancy at a centre of
+buoyancy away from the COM). It should also be the smaller function.
 ``Dynamics.inverse_dynamics`` is the same algorithm built from the derivation's
 parameters (``rnea_function``): it must equal ``build_rnea`` to rounding.
 """
@@ -40,6 +42,7 @@ def _spatial_chain(n: int, base: str, seed: int) -> FishModel:
             "length_m": float(rng.uniform(0.05, 0.2)),
             "centre_m": rng.uniform(-0.08, 0.08, 3).tolist(),
             "span_m": float(rng.uniform(0.02, 0.1)), "volume_m3": float(rng.uniform(0.5e-4, 4e-4)),
+            "width_m": float(rng.uniform(0.01, 0.1)),  # a non-round section: anisotropic water
         })
     for i in range(n):
         joints.append({

@@ -84,3 +84,14 @@ def test_bad_input_raises():
         path_length([(0, 0)])
     with pytest.raises(SimulationError):
         path_length([(0, 0), (np.nan, 1)])
+
+
+def test_path_length_in_3d() -> None:
+    """Eq 18 in 3-D: segment lengths √(Δx² + Δy² + Δz²); a planar path is unchanged."""
+    pts = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 2.0], [1.0, 2.0, 5.0]])
+    assert path_length(pts) == pytest.approx(6.0, rel=1e-15)
+    assert path_length(pts[:, :2]) == pytest.approx(np.sqrt(5.0), rel=1e-15)
+    assert straight_distance(pts[0], pts[2]) == pytest.approx(np.sqrt(30.0), rel=1e-15)
+    assert deviation_percent(pts) == pytest.approx((6.0 - np.sqrt(30.0)) / np.sqrt(30.0) * 100)
+    with pytest.raises(SimulationError, match=r"\(x, y\) or \(x, y, z\)"):
+        path_length(np.zeros((3, 4)))
