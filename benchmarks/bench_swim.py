@@ -13,6 +13,12 @@ with a fresh ``SYMFISH_CACHE`` so they are cold.
   than MuJoCo;
 * ``mujoco_rollout_60s`` — the same fish, same joint motion through position
   actuators, MuJoCo 4 ``rollout`` at 1 ms, legacy inertia-box fluid model;
+* ``swim3d_60s`` — 60 s of ``paper_fish_3d`` on its 6-DOF base at a 1 ms
+  bound (RK4 at 1 ms chosen), both modes, a travelling wave on its two yaw
+  joints (0.3 and 0.45 rad, 1.1 Hz, 1.2 rad apart) and a 0.1 rad pitch beat
+  on the head-body pitch joint (:func:`motion_3d`), outputs at 100 Hz;
+  target ≤ 0.2 s and ≥ 5× faster than ``mujoco_rollout_3d_60s`` — MuJoCo's
+  ``rollout`` of the same fish on a free joint with the same joint motion;
 * ``ore`` — 25×25 and 50×50 grids (TBF 0–2.8 Hz × λ 1.2–2.2 L) of 10 s
   servo-driven swims at a 10 ms step bound (the chosen step is reported:
   9.1 ms for the paper fish, 2.8 ms for ``fish_4link``), on the local
@@ -34,13 +40,17 @@ import time
 
 os.environ["SYMFISH_CACHE"] = tempfile.mkdtemp(prefix="symfish-bench-")
 
+import casadi as ca  # noqa: E402
 import numpy as np  # noqa: E402
 
+from symfish.compile.build import build_dynamics  # noqa: E402
+from symfish.model import load_model  # noqa: E402
 from symfish.swim.fish import SwimWave, build_fish, wave_params  # noqa: E402
 from symfish.swim.motion import chord_joint_motion, ramped  # noqa: E402
 from symfish.swim.ore import SweepSpec, run_sweep  # noqa: E402
 from symfish.swim.simulate import CHUNK_SAMPLES, build_integrator, simulate  # noqa: E402
 from symfish.swim.step import choose_step  # noqa: E402
+from symfish.swim.system import build_swim  # noqa: E402
 
 
 def emit(**kw: object) -> None:
@@ -100,6 +110,56 @@ def bench_mujoco(symfish_wall: float) -> None:
          speedup_symfish_vs_mujoco=round(wall / symfish_wall, 2), target_speedup=5.0)
 
 
+def motion_3d() -> ca.Function:
+    """paper_fish_3d's joints (head_yaw, body_pitch, tail_yaw, tail_pitch) (rad), ramped over 0.5 s;
+    parameters (yaw amplitude rad, f Hz)."""
+    t, p = ca.SX.sym("t"), ca.SX.sym("p", 2)
+    w = 2 * np.pi * p[1] * t
+    q = ca.vertcat(p[0] * ca.sin(w), 0.1 * ca.sin(w), 1.5 * p[0] * ca.sin(w - 1.2), 0)
+    dq = ca.jtimes(q, t, ca.DM(1))
+    return ramped(ca.Function("joint_motion", [t, p], [q, dq, ca.jtimes(dq, t, ca.DM(1))],
+                              ["t", "p"], ["q", "dq", "ddq"]), 0.5)
+
+
+def bench_swims_3d() -> float:
+    """``swim3d_60s`` (module docstring); returns the prescribed wall (s)."""
+    model = load_model("paper_fish_3d")
+    dyn, motion, p = build_dynamics(model), motion_3d(), np.array([0.3, 1.1])
+    walls = {}
+    for mode in ("prescribed", "torque"):
+        t0 = time.perf_counter()
+        system = build_swim(model, dyn, motion, mode=mode)
+        build_s = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        choice = choose_step(system, system.params(p), 1e-3, 0.01)
+        choose_s = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        build_integrator(system, CHUNK_SAMPLES * 0.01, choice.dt_s, 0.01)
+        compile_s = time.perf_counter() - t0
+        r = simulate(system, p, 60.0)
+        walls[mode] = wall = best(lambda system=system: simulate(system, p, 60.0), 7)
+        steps = round(60.0 / r.meta["dt_s"])
+        emit(bench="swim3d_60s", model=model.name, mode=mode, method=r.meta["method"],
+             dt_s=r.meta["dt_s"], steps=steps, wall_s=round(wall, 4),
+             us_per_step=round(wall / steps * 1e6, 3), build_s=round(build_s, 3),
+             choose_s=round(choose_s, 3), cold_compile_s=round(compile_s, 3), target_s=0.2,
+             stiffness_per_s=round(choice.stiffness_per_s, 1),
+             mean_velocity_m_s=[round(float(v), 4) for v in r.mean_velocity(30.0)],
+             pitch_roll_range_deg=[round(float(np.degrees(np.ptp(r.q[:, k]))), 2) for k in (4, 5)])
+    try:
+        from symfish.swim.mujoco_check import mujoco_swim
+    except ImportError:
+        emit(bench="mujoco_rollout_3d_60s", skipped="mujoco not installed")
+        return walls["prescribed"]
+    runs = [mujoco_swim(model, motion, p, 60.0, base="6dof") for _ in range(3)]
+    wall = min(r.wall_s for r in runs)
+    emit(bench="mujoco_rollout_3d_60s", model=model.name, steps=60000, wall_s=round(wall, 4),
+         us_per_step=round(wall / 60000 * 1e6, 3), fluid_model=runs[0].fluid_model,
+         mean_velocity_m_s=[round(float(v), 5) for v in runs[0].mean_velocity],
+         speedup_symfish_vs_mujoco=round(wall / walls["prescribed"], 2), target_speedup=5.0)
+    return walls["prescribed"]
+
+
 def bench_ore(model: str) -> None:
     fish = build_fish(model, "lh-quadratic", mode="torque")
     del fish
@@ -151,8 +211,12 @@ if __name__ == "__main__":
     if "--property" in sys.argv:
         bench_property(int(sys.argv[sys.argv.index("--property") + 1]))
         sys.exit(0)
+    if "--3d" in sys.argv:
+        bench_swims_3d()
+        sys.exit(0)
     wall = bench_swims("paper_fish")
     bench_mujoco(wall)
+    bench_swims_3d()
     bench_swims("fish_4link")
     bench_ore("paper_fish")
     bench_ore("fish_4link")

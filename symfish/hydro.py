@@ -193,10 +193,13 @@ def _link_loads(model: FishModel, opts: HydroOptions, i: int, vc: ca.SX, dtau: c
 
 
 def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
-           q: ca.SX, dq: ca.SX, c: ca.SX | None = None) -> dict[str, ca.SX]:
+           q: ca.SX, dq: ca.SX, c: ca.SX | None = None, fused: bool = False) -> dict[str, ca.SX]:
     """Generalised forces of each term (nq each) and the world trailing-edge force.
 
     ``c``: runtime coefficients (:data:`COEFFICIENT_NAMES`), None for the model file's.
+    ``fused``: only their sum ``Q``, by one reverse sweep through the link geometry
+    (the trailing-edge force at ``tip = c − (ℓ/2) τ`` enters as ``F`` on ``c`` and
+    ``−(ℓ/2) F`` on ``τ``); otherwise one sweep per term.
     """
     if not 1 <= opts.gauss_points <= 5:
         raise SimulationError("invalid hydrodynamic options",
@@ -205,8 +208,10 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
     n = len(model.links) - 1
     taus = [rot[:, 3 * i] for i in range(n + 1)]  # link axes (frame x), headward
     frames = [(rot[:, 3 * i], rot[:, 3 * i + 1], rot[:, 3 * i + 2]) for i in range(n + 1)]
-    geometry = ca.vertcat(*[ca.vertcat(centre[:, i], taus[i]) for i in range(n + 1)])
-    rates = ca.jtimes(geometry, q, dq)  # (v_c, τ̇) of every link
+    flat = [i for i, link in enumerate(model.links) if link.section_m[0] != link.section_m[1]]
+    geometry = ca.vertcat(*[ca.vertcat(centre[:, i], taus[i]) for i in range(n + 1)],
+                          *[frames[i][1] for i in flat])  # then e_y of each non-round link (roll)
+    rates = ca.jtimes(geometry, q, dq)  # (v_c, τ̇) of every link, then ė_y
     w = model.water
     cd, cf = (w.drag_coefficient, w.friction_coefficient) if c is None else (c[1], c[2])
     loads = {"Q_drag": [], "Q_friction": []}
@@ -217,10 +222,9 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
             vc, dtau = rates[6 * i:6 * i + 3], rates[6 * i + 3:6 * i + 6]
             F, M = _link_loads(model, one, i, vc, dtau, frames[i], cd, cf) if on else (ca.SX.zeros(3),) * 2
             loads[key] += [F, M]
-    Q_drag = ca.jtimes(geometry, q, ca.vertcat(*loads["Q_drag"]), True)
-    if opts.drag:
-        Q_drag += _roll_drag(model, q, dq, frames, 0.25 * w.density_kg_m3 * cd, opts.eps_m_s)
-    Q_fric = ca.jtimes(geometry, q, ca.vertcat(*loads["Q_friction"]), True)
+    roll = _roll_drag(model, flat, rates[6 * (n + 1):], frames, 0.25 * w.density_kg_m3 * cd, opts.eps_m_s)
+    loads["Q_drag"] += roll if opts.drag else [ca.SX.zeros(3)] * len(flat)
+    loads["Q_friction"] += [ca.SX.zeros(3)] * len(flat)
     # trailing edge: tip = centre − (ℓ/2) τ of the last link
     half = model.links[n].length_m / 2.0
     tau = taus[n]
@@ -230,33 +234,37 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
     F_te = _trailing_edge(model, wn, u, frames[n], c)
     if not opts.trailing_edge:
         F_te = ca.SX.zeros(3)
+    if fused:
+        total = ca.vertcat(*loads["Q_drag"]) + ca.vertcat(*loads["Q_friction"])
+        total[6 * n:6 * n + 3] += F_te
+        total[6 * n + 3:6 * n + 6] -= half * F_te
+        return {"Q": ca.jtimes(geometry, q, total, True)}
+    Q_drag = ca.jtimes(geometry, q, ca.vertcat(*loads["Q_drag"]), True)
+    Q_fric = ca.jtimes(geometry, q, ca.vertcat(*loads["Q_friction"]), True)
     tip = centre[:, n] - half * tau
     Q_te = ca.jtimes(tip, q, F_te, True)
     return {"Q_te": Q_te, "Q_drag": Q_drag, "Q_friction": Q_fric, "F_te": F_te}
 
 
-def _roll_drag(model: FishModel, q: ca.SX, dq: ca.SX, frames: list[tuple[ca.SX, ca.SX, ca.SX]],
-               k: float | ca.SX, eps: float) -> ca.SX:
-    """Generalised force (nq) of the roll drag of the non-round links, ``k = ¼ ρ Cd``.
+def _roll_drag(model: FishModel, flat: list[int], dey: ca.SX, frames: list[tuple[ca.SX, ca.SX, ca.SX]],
+               k: float | ca.SX, eps: float) -> list[ca.SX]:
+    """Loads on ``e_y`` of the non-round links ``flat`` (rates ``dey``) from their roll drag, ``k = ¼ ρ Cd``.
 
     A section of half-extents a, b rolling at ``ω_x`` meets cross-flow drag on
     its edges: per unit length ``M_x = −¼ ρ Cd (a² − b²)² |ω_x| ω_x`` (a flat
     plate of half-width a: ``2 ∫₀ᵃ ½ ρ Cd (ω r)² r dr``; zero for a round
-    section, which pushes no water by turning). ``ω_x = ė_y · e_z``;
+    section, which pushes no water by turning). ``ω_x = ė_y · e_z``, so the
+    moment's power is ``(M_x e_z) · ė_y``: the load on ``e_y`` is ``M_x e_z``.
     ``|ω_x|`` regularised by ``ε / max(a, b)``.
     """
-    rows = [(i, link) for i, link in enumerate(model.links) if link.section_m[0] != link.section_m[1]]
-    if not rows:
-        return ca.SX.zeros(q.numel())
-    ey = ca.vertcat(*[frames[i][1] for i, _ in rows])
-    dey = ca.jtimes(ey, q, dq)
-    moments = []
-    for j, (i, link) in enumerate(rows):
+    out = []
+    for j, i in enumerate(flat):
+        link = model.links[i]
         a, b = link.section_m[0] / 2, link.section_m[1] / 2
         wx = ca.dot(dey[3 * j:3 * j + 3], frames[i][2])
         rate = ca.sqrt(wx * wx + (eps / max(a, b)) ** 2)
-        moments.append(frames[i][2] * (-k * (a * a - b * b) ** 2 * link.length_m * rate * wx))
-    return ca.jtimes(ey, q, ca.vertcat(*moments), True)
+        out.append(frames[i][2] * (-k * (a * a - b * b) ** 2 * link.length_m * rate * wx))
+    return out
 
 
 def _trailing_edge(model: FishModel, wn: ca.SX, u: ca.SX, frame: tuple[ca.SX, ca.SX, ca.SX],
@@ -291,8 +299,11 @@ def build_hydro(model: FishModel, dyn: Dynamics,
     opts = options or HydroOptions()
     q, dq = ca.SX.sym("q", dyn.n_q), ca.SX.sym("dq", dyn.n_q)
     c = ca.SX.sym("c", len(COEFFICIENT_NAMES)) if coefficients else None
-    t = _terms(model, dyn, opts, q, dq, c)
-    Q = t["Q_te"] + t["Q_drag"] + t["Q_friction"]
+    if model.base == "planar":  # one sweep per term: the planar figures' exact summation order
+        t = _terms(model, dyn, opts, q, dq, c)
+        Q = t["Q_te"] + t["Q_drag"] + t["Q_friction"]
+    else:
+        Q = _terms(model, dyn, opts, q, dq, c, fused=True)["Q"]
     if c is None:
         return ca.Function("hydro_forces", [q, dq], [Q], ["q", "dq"], ["Q"])
     return ca.Function("hydro_forces", [q, dq, c], [Q], ["q", "dq", "c"], ["Q"])

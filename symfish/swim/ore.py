@@ -71,13 +71,13 @@ def _window(r: SwimResult, measure_s: float) -> tuple[float, float, float]:
     The power is the servo work integrated at the simulation rate over the window.
     """
     k = int(np.searchsorted(r.t, r.t[-1] - measure_s))
-    speed = float(np.hypot(*(r.com[-1] - r.com[k]))) / (r.t[-1] - r.t[k])
+    speed = float(np.hypot(*(r.xy[-1] - r.xy[k]))) / (r.t[-1] - r.t[k])  # seen from above
     if r.servo_work is not None:
         power = float(r.servo_work[-1] - r.servo_work[k]) / (r.t[-1] - r.t[k])
     else:
         power = float(np.mean(np.maximum(r.servo_power[k:], 0.0)))
-    moved = np.hypot(*(r.com[-1] - r.com[k])) > 0
-    excursion = M.tail_excursion(r.tip[k:], r.com[k:]) if moved else 0.0
+    moved = np.hypot(*(r.xy[-1] - r.xy[k])) > 0
+    excursion = M.tail_excursion(r.tip[k:, :2], r.xy[k:]) if moved else 0.0
     return speed, power, excursion
 
 

@@ -36,7 +36,7 @@ import pytest
 from symfish.compile import compile_dynamics
 from symfish.derive import derive_dynamics
 from symfish.errors import SimulationError
-from symfish.hydro import HydroOptions, build_hydro
+from symfish.hydro import HydroOptions, build_hydro, default_coefficients
 from symfish.model import bundled_model_path, load_model, parse_model
 from symfish.swim.motion import chord_joint_motion, ramped, scaled_family
 from symfish.swim.simulate import rollout, simulate, step_for
@@ -306,3 +306,29 @@ def test_pitching_past_85_degrees_is_refused_with_time_and_state() -> None:
     text = str(err.value)
     assert "singular" in text and "85°" in text and "t = " in text and "q = [" in text
     assert err.value.problems[0].field == "theta_rad"
+
+
+# --- runtime coefficients on a 6-DOF fish ---------------------------------------------------------
+
+def test_runtime_coefficients_on_a_6dof_fish() -> None:
+    """``coefficients=True``: the model file's vector gives the same Q; the swim the same path,
+    and a doubled drag coefficient a different one."""
+    model = load_model("paper_fish_3d")
+    dyn = compile_dynamics(derive_dynamics(model))
+    fixed, runtime = build_hydro(model, dyn), build_hydro(model, dyn, coefficients=True)
+    c0 = default_coefficients(model)
+    rng = np.random.default_rng(5)
+    for _ in range(5):
+        q, dq = rng.uniform(-0.6, 0.6, dyn.n_q), rng.normal(size=dyn.n_q)
+        a, b = np.asarray(fixed(q, dq)).ravel(), np.asarray(runtime(q, dq, c0)).ravel()
+        assert np.abs(a - b).max() <= 1e-12 * np.abs(a).max()
+    t, p = ca.SX.sym("t"), ca.SX.sym("p", 1)
+    gait = _motion(4, p[0] * ca.vertcat(ca.sin(7 * t), 0.3 * ca.sin(7 * t), 1.5 * ca.sin(7 * t - 1.2), 0), p, t)
+    plain = simulate(build_swim(model, dyn, gait), [0.3], 0.5, **RK4)
+    system = build_swim(model, dyn, gait, coefficients=True)
+    same = simulate(system, [0.3], 0.5, **RK4)
+    assert np.abs(same.q - plain.q).max() <= 1e-10
+    c = system.params([0.3], coefficients=c0 * np.array([1.0, 2.0, 1.0, 1.0]))
+    x0 = np.asarray(system.functions["initial"](np.zeros(6), c)).ravel()
+    Y = np.vstack(list(rollout(system, c, x0, 50, step_for(system, c, 1e-3, 0.01, "rk4", False), False)))
+    assert np.abs(Y[-1, system.output_slices["q"]] - plain.q[-1]).max() > 1e-6
