@@ -46,6 +46,12 @@ class CoefficientLoads:
         bias = self.dyn.bias(q, dq) + k * (self.unit.bias(q, dq) - self.zero.bias(q, dq))
         return D, bias, self.hydro(q, dq, c)
 
+    def inverse_dynamics(self, q: ca.SX, dq: ca.SX, ddq: ca.SX, c: ca.SX) -> ca.SX:
+        """``D(q; Cm) q̈ + bias(q, q̇; Cm)`` by the recursive Newton–Euler functions (linear in Cm too)."""
+        k = c[0] - self.cm0
+        rnea = self.dyn.inverse_dynamics(q, dq, ddq)
+        return rnea + k * (self.unit.inverse_dynamics(q, dq, ddq) - self.zero.inverse_dynamics(q, dq, ddq))
+
     def mass_matrix(self, q: ca.SX, c: ca.SX) -> ca.SX:
         """D(q; Cm) alone."""
         k = c[0] - self.cm0

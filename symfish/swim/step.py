@@ -14,7 +14,9 @@ Light links with large added mass sit on a servo whose damping
 (≈ 0.26 N·m·s/rad for an HS-5646WP: back-EMF ``τ_stall/ω_noload`` plus the
 loop's ``k_d``) is large for their inertia: the stiffest eigenvalue of
 ``∂f/∂x`` is ``≈ −S/I`` — −281 s⁻¹ for the paper fish, −951 s⁻¹ for
-``fish_4link``, −2·10⁶ s⁻¹ for 2 cm, 10 g links. :func:`choose_step`
+``fish_4link``, −2·10⁶ s⁻¹ for 2 cm, 10 g links; on its 6-DOF base
+``paper_fish_3d`` measures 19 s⁻¹ prescribed and 1007 s⁻¹ servo-driven (its
+2 cm, 70 g brackets), RK4 at a 1 ms bound either way. :func:`choose_step`
 linearises the swim at representative states (at rest, and on the gait at
 eight phases of a beat swimming at 0 and 1 body length per second) and takes
 the largest RK4 step ``≤ dt_max`` (a divisor of the output interval) whose

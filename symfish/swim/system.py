@@ -294,19 +294,26 @@ def _level_frame_rhs(dyn: Dynamics, hydro: ca.Function, loads: CoefficientLoads 
 
     :mod:`symfish.swim.base6`: ``D(q₀) (G q̈) = G⁻ᵀ (Q + (0, τ) − bias)`` with
     ``G⁻ᵀ Q = Q(q₀, G q̇)``; the same equations as the planar branch, fewer operations.
+    Prescribed joints need only the base block of ``D(q₀)``: ``D_bj q̈_j + bias``
+    is one recursive Newton–Euler pass at ``q̈ = (0, q̈_j)`` (paper_fish_3d:
+    919 + 992 instructions instead of 1500 + 976 for D's base rows and the bias).
     """
     nb = 6
     G = euler_map(q[:nb], q.numel() - nb)
     q0, u0 = ca.vertcat(ca.SX.zeros(nb), q[nb:]), G.apply(dq)
     if loads:
-        D0, Q0, bias = loads.mass_matrix(q0, coef), loads.hydro(q0, u0, coef), loads(q, dq, coef)[1]
+        D0, Q0 = loads.mass_matrix(q0, coef), loads.hydro(q0, u0, coef)
     else:
-        D0, Q0, bias = dyn.mass_matrix(q0), hydro(q0, u0), dyn.bias(q, dq)
-    r = Q0 - G.inverse_transpose(bias)  # G⁻ᵀ (Q − bias); the joint rows are unchanged by G
+        D0, Q0 = dyn.mass_matrix(q0), hydro(q0, u0)
     if mode == "prescribed":
-        ab = spd_solve(D0[:nb, :nb], r[:nb] - D0[:nb, nb:] @ ddqw)  # G_b q̈_b
-        tau = D0[nb:, :nb] @ ab + D0[nb:, nb:] @ ddqw - r[nb:]
+        # RNEA at q̈ = (0, q̈_j): (D_bj q̈_j + bias_b, D_jj q̈_j + bias_j) in one pass
+        zero = ca.vertcat(ca.SX.zeros(nb), ddqw)
+        rn = loads.inverse_dynamics(q, dq, zero, coef) if loads else dyn.inverse_dynamics(q, dq, zero)
+        ab = spd_solve(D0[:nb, :nb], Q0[:nb] - G.inverse_transpose(rn)[:nb])  # G_b q̈_b
+        tau = D0[nb:, :nb] @ ab + rn[nb:] - Q0[nb:]
         return tau, G.inverse(ca.vertcat(ab, ddqw))[:nb], G.transpose(Q0)
+    bias = loads(q, dq, coef)[1] if loads else dyn.bias(q, dq)
+    r = Q0 - G.inverse_transpose(bias)  # G⁻ᵀ (Q − bias); the joint rows are unchanged by G
     tau = servo.torque(qw - q[nb:], dqw - dq[nb:], dq[nb:])
     a = spd_solve(D0, r + ca.vertcat(ca.SX.zeros(nb), tau))
     return tau, G.inverse(a), G.transpose(Q0)
