@@ -27,6 +27,8 @@ with a fresh ``SYMFISH_CACHE`` so they are cold.
   joints, 0.01–2 kg, 0.02–0.3 m, spans 0.01–0.2 m) × every wave family, 10 s
   default swims against their half-step runs (tests/swim/test_property_swim.py
   runs 4 such cases): worst relative disagreement in distance, methods used.
+
+``--3d`` runs only the 6-DOF case and its peer; ``--no-ore`` skips the sweeps.
 """
 
 from __future__ import annotations
@@ -217,6 +219,8 @@ if __name__ == "__main__":
     wall = bench_swims("paper_fish")
     bench_mujoco(wall)
     bench_swims_3d()
+    if "--no-ore" in sys.argv:
+        sys.exit(0)
     bench_swims("fish_4link")
     bench_ore("paper_fish")
     bench_ore("fish_4link")
