@@ -57,7 +57,13 @@ def link_track(model: FishModel, dyn: Dynamics, result: SwimResult) -> LinkTrack
 def _series(r: SwimResult, track: LinkTrack) -> dict[str, tuple[tuple[str, ...], np.ndarray, str, str]]:
     nb = r.n_base
     T, J, K = ("time_s",), ("time_s", "joint"), ("time_s", "link")
-    return {
+    spatial = {} if r.com.shape[1] == 2 else {
+        "com_z": (T, r.com[:, 2], "m", "centre of mass z (up)"),
+        "tip_z": (T, r.tip[:, 2], "m", "tail tip z (up)"),
+        "pitch": (T, r.attitude[:, 1], "rad", "head pitch (Z-Y-X Euler)"),
+        "roll": (T, r.attitude[:, 2], "rad", "head roll (Z-Y-X Euler)"),
+    }
+    return {**{
         "com_x": (T, r.com[:, 0], "m", "centre of mass x"),
         "com_y": (T, r.com[:, 1], "m", "centre of mass y"),
         "tip_x": (T, r.tip[:, 0], "m", "tail tip x"),
@@ -69,7 +75,7 @@ def _series(r: SwimResult, track: LinkTrack) -> dict[str, tuple[tuple[str, ...],
         "link_x": (K, track.centre[:, :, 0], "m", "link centre x"),
         "link_y": (K, track.centre[:, :, 1], "m", "link centre y"),
         "link_angle": (K, track.angle, "rad", "link heading (x axis, headward)"),
-    }
+    }, **spatial}
 
 
 def _pad(values: np.ndarray, n: int) -> np.ndarray:

@@ -41,6 +41,7 @@ from symfish.model import bundled_model_path, load_model, parse_model
 from symfish.swim.motion import chord_joint_motion, ramped, scaled_family
 from symfish.swim.simulate import rollout, simulate, step_for
 from symfish.swim.system import ServoModel, build_swim
+from symfish.swim.track import link_track, swim_dataset
 
 RHO, G = 1000.0, 9.81
 RK4 = {"dt_s": 1e-3, "method": "rk4", "compiled": False}
@@ -290,6 +291,9 @@ def test_sinking_speed_matches_the_analytic_terminal_velocity() -> None:
     assert -r.dq[-1, 2] == pytest.approx(v, rel=1e-6)
     assert np.abs(r.dq[:, [0, 1, 3, 4, 5]]).max() <= 1e-9  # no drift, no rotation
     assert r.com[-1, 2] < -1.0
+    assert r.mean_velocity(3.0)[2] == pytest.approx(-v, rel=1e-5)
+    ds = swim_dataset(r, link_track(model, dyn, r), {})  # the labelled swim carries depth and attitude
+    assert float(ds["com_z"][-1]) == r.com[-1, 2] and "roll" in ds and "pitch" in ds
 
 
 # --- the Euler singularity ------------------------------------------------------------------------
