@@ -16,7 +16,7 @@ from symfish.optimize import load_scenario
 from symfish.swim import SweepSpec
 from symfish.waves import DEFAULT_WAVE, families, wave_for
 
-USER_FISH = Path(__file__).resolve().parents[1] / "data" / "user_fish_5link.toml"
+USER_FISH = Path(__file__).resolve().parents[1] / "data" / "four_joint_fish.toml"
 
 
 def test_export_writes_exactly_the_library_gait_table(tmp_path):
@@ -100,16 +100,16 @@ def test_demo_model_is_used_by_every_stage(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(demo, "STAGES", [demo.stage_gait, demo.stage_p2p, demo.stage_ore,
                                          demo.stage_optimize])
     assert main(["demo", "--quick", "--model", str(USER_FISH), "--out", str(tmp_path)]) == 1
-    table = read_table(tmp_path / "user_fish_5link-lh-cubic.json")
+    table = read_table(tmp_path / "four_joint_fish-lh-cubic.json")
     assert table.joint_names == ("yaw1", "yaw2", "yaw3", "yaw4")
-    assert not (tmp_path / "user_fish_5link-lh-cubic.h").exists()   # no board plays 4 joints
+    assert not (tmp_path / "four_joint_fish-lh-cubic.h").exists()   # no board plays 4 joints
     assert seen["p2p"] == seen["ore"] == str(USER_FISH)
     optimised = seen["optimize"]
-    assert optimised.name == "user_fish_5link" and optimised.n_joints == 4
+    assert optimised.name == "four_joint_fish" and optimised.n_joints == 4
     scenario = load_scenario(tmp_path / "optimize" / "scenario.toml")
-    assert scenario.name == "user_fish_5link_paper_p2p"
+    assert scenario.name == "four_joint_fish_paper_p2p"
     text = capsys.readouterr().out
-    assert "5. waveform optimisation (paper_p2p.toml for user_fish_5link)" in text
+    assert "5. waveform optimisation (paper_p2p.toml for four_joint_fish)" in text
     assert "no C header written: no symfish board can play this table" in text
     assert "stage_gait failed" not in text
 

@@ -23,7 +23,7 @@ from symfish.swim.report import run_swim
 from symfish.swim.simulate import MAX_SAMPLES, simulate
 from symfish.swim.step import choose_step
 
-USER_FISH = Path(__file__).parent.parent / "data" / "user_fish_4joint.toml"
+USER_FISH = Path(__file__).parent.parent / "data" / "four_joint_fish.toml"
 
 
 class _Inline:
