@@ -73,7 +73,7 @@ def bench_swims(model: str) -> float:
     for mode in ("prescribed", "torque"):
         t0 = time.perf_counter()
         fish = build_fish(model, "lh-quadratic", mode=mode)
-        p = wave_params(fish.model, SwimWave(f_hz=1.1))
+        p = wave_params(fish.model, SwimWave("lh-quadratic", f_hz=1.1, tail_amplitude_L=0.1))
         build_s = time.perf_counter() - t0
         t0 = time.perf_counter()
         choice = choose_step(fish.system, fish.system.params(p), 1e-3, 0.01)
@@ -102,7 +102,7 @@ def bench_mujoco(symfish_wall: float) -> None:
         emit(bench="mujoco_rollout_60s", skipped="mujoco not installed")
         return
     fish = build_fish("paper_fish", "lh-quadratic", mode="prescribed")
-    p = wave_params(fish.model, SwimWave(f_hz=1.1))
+    p = wave_params(fish.model, SwimWave("lh-quadratic", f_hz=1.1, tail_amplitude_L=0.1))
     motion = ramped(chord_joint_motion(fish.model, fish.family), 0.5)
     runs = [mujoco_swim(fish.model, motion, p, 60.0) for _ in range(3)]
     wall = min(r.wall_s for r in runs)

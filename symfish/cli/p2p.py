@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from dataclasses import replace
 
 from rich.console import Console
 
@@ -11,8 +12,7 @@ from symfish.cli.args import add_result_arguments, finite_float, positive_float,
 from symfish.cli.progress import step
 from symfish.cli.swim import add_swim_gait_arguments
 from symfish.swim import format_table, run_p2p
-from symfish.swim.fish import SwimWave
-from symfish.swim.p2p import BASELINE, MAX_TIME_S, P2P_FAMILIES
+from symfish.swim.p2p import BASELINE, MAX_TIME_S, P2P_FAMILIES, P2P_WAVE
 from symfish.waves import get_family
 
 __all__ = ["add_parser", "run", "point", "families"]
@@ -43,7 +43,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                     f"PI is against the {BASELINE} baseline (always swum).")
     p.add_argument("--families", type=families, default=P2P_FAMILIES, metavar="F1,F2,...",
                    help="wave families (default all: " + ", ".join(P2P_FAMILIES) + ")")
-    add_swim_gait_arguments(p)
+    add_swim_gait_arguments(p, amplitude_default=P2P_WAVE.tail_amplitude_L)
     p.add_argument("--start", type=point, default=(0.5, 0.0297), metavar="X,Y",
                    help="start of the COM (m, default 0.5,0.0297)")
     p.add_argument("--target", type=point, default=(0.9, 0.3), metavar="X,Y",
@@ -66,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
     for name in args.families:
         get_family(name)  # an unknown family fails before any swim
     console = Console(soft_wrap=True)
-    wave = SwimWave(BASELINE, args.f, args.wavelength, args.amplitude)
+    wave = replace(P2P_WAVE, f_hz=args.f, wavelength_L=args.wavelength, tail_amplitude_L=args.amplitude)
     n = len(dict.fromkeys([BASELINE, *args.families]))
     with step(console, f"{n} point-to-point swims (up to {args.max_time:g} s each)", spinner=False):
         study = run_p2p(args.families, args.out, model=args.model, start=args.start,

@@ -42,8 +42,8 @@ def amplitude(text: str) -> float | None:
     return value
 
 
-def add_swim_gait_arguments(p: argparse.ArgumentParser, frequency: bool = True,
-                            amplitude_default: float | None = 0.1) -> None:
+def add_swim_gait_arguments(p: argparse.ArgumentParser, frequency: bool = True, *,
+                            amplitude_default: float | None) -> None:
     """MODEL / --model, --f, --wavelength, --amplitude (the gait the swim studies share)."""
     add_model_argument(p)
     if frequency:

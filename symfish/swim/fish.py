@@ -2,7 +2,10 @@
 
 A :class:`SwimWave` names a wave family and the swimming parameters a study
 varies: tail-beat frequency ``f_hz``, propulsive wavelength ``wavelength_L``
-(in body lengths, ``k = 2π/(λ L)``) and the tail amplitude. (It is the wave a
+(in body lengths, ``k = 2π/(λ L)``) and the tail amplitude. Its defaults are
+:data:`symfish.waves.DEFAULT_WAVE` as given (what ``symfish swim`` swims
+without wave options); the family's other parameters are
+:func:`symfish.waves.family_defaults`, the rule every verb uses. (It is the wave a
 swim runs, not :class:`symfish.gait.Gait`, the sampled joint trajectories the
 gait stage solves from a wave.) With
 ``tail_amplitude_L`` set, the family's envelope (its published coefficients,
@@ -28,7 +31,7 @@ from symfish.model import FishModel, load_model
 from symfish.swim.control import HeadingController
 from symfish.swim.motion import ramped, scaled_family, tail_amplitude, wave_joint_motion
 from symfish.swim.system import ServoModel, SwimSystem, build_swim
-from symfish.waves import get_family
+from symfish.waves import DEFAULT_WAVE, family_defaults, get_family
 
 __all__ = ["SwimWave", "Fish", "build_fish", "wave_params"]
 
@@ -38,16 +41,18 @@ _DYN: Memo[tuple[FishModel, Dynamics]] = Memo("swim models", 16)  #: per model n
 
 @dataclass(frozen=True)
 class SwimWave:
-    """A body-wave wave: family, f (Hz), λ (body lengths), tail amplitude (body lengths).
+    """A body wave to swim: family, f (Hz), λ (body lengths), tail amplitude (body lengths).
 
-    ``params`` overrides the family's other parameters (SI);
-    ``ramp_s`` the smooth start (s).
+    The defaults are :data:`symfish.waves.DEFAULT_WAVE`, unscaled
+    (``tail_amplitude_L=None``: the family's envelope as given).
+    ``params`` overrides the family's other parameters (SI, completed by
+    :func:`symfish.waves.family_defaults`); ``ramp_s`` the smooth start (s).
     """
 
-    family: str = "lh-quadratic"
-    f_hz: float = 1.1
-    wavelength_L: float = 0.95
-    tail_amplitude_L: float | None = 0.1
+    family: str = DEFAULT_WAVE.family
+    f_hz: float = DEFAULT_WAVE.f_hz
+    wavelength_L: float = DEFAULT_WAVE.wavelength_L
+    tail_amplitude_L: float | None = None
     params: Mapping[str, float] = field(default_factory=dict, hash=False)
     direction: str = "tailward"
     ramp_s: float = 0.5
@@ -74,7 +79,7 @@ def _model(name: str | FishModel) -> tuple[FishModel, Dynamics]:
     return _DYN.get(name, build)
 
 
-def build_fish(model: str | FishModel = "paper_fish", family: str = "lh-quadratic", *,
+def build_fish(model: str | FishModel = "paper_fish", family: str = DEFAULT_WAVE.family, *,
                mode: str = "torque", controller: HeadingController | None = None,
                direction: str = "tailward", ramp_s: float = 0.5, method: str = "chord",
                servo: ServoModel | None = None) -> Fish:
@@ -98,7 +103,7 @@ def wave_params(model: FishModel, wave: SwimWave) -> np.ndarray:
     """The scaled family's parameter vector for ``wave`` (family order, gain last)."""
     fam = get_family(wave.family)
     L = model.body_length_m
-    values = {**fam.defaults, **dict(wave.params)}
+    values = {**family_defaults(wave.family), **dict(wave.params)}
     if "f" in fam.param_names:
         values["f"] = wave.f_hz
     if "k" in fam.param_names:

@@ -2,8 +2,11 @@
 
 Each family swims from ``start`` to ``target`` — (0.5, 0.0297) → (0.9, 0.3) m
 — under the same :class:`~symfish.swim.control.HeadingController`, in the
-servo-driven mode, every family at the same tail amplitude (0.1 L,
-SPEC §8), tail-beat frequency (1.1 Hz) and wavelength (0.95 L). The fish's
+servo-driven mode, every family at the same tail amplitude
+(:data:`TAIL_AMPLITUDE_L` = 0.1 L, SPEC §8), tail-beat frequency (1.1 Hz) and
+wavelength (0.95 L) — :data:`P2P_WAVE`, the default of ``run_p2p`` and
+``symfish p2p`` — each family with its own other parameters
+(:func:`symfish.waves.family_defaults`). The fish's
 centre of mass starts on ``start``, by default heading along +x (ψ = 0: it
 has to turn by 34° toward the target; ``heading0_rad`` changes that). A swim
 stops when the COM comes within ``stop_radius_m`` of the target, and its
@@ -48,6 +51,7 @@ from symfish.swim import metrics as M
 from symfish.swim.animate import animate_dataset
 from symfish.swim.control import HeadingController
 from symfish.swim.fish import SwimWave, build_fish, wave_params
+from symfish.swim.p2p_notes import notes
 from symfish.swim.simulate import SwimResult, result_from_outputs, rollout, step_for
 from symfish.swim.track import LinkTrack, link_track, swim_dataset
 
@@ -55,7 +59,8 @@ if TYPE_CHECKING:
     import xarray as xr
 
 __all__ = ["P2P_FAMILIES", "BASELINE", "P2PRow", "P2PStudy", "run_p2p", "write_p2p", "format_table",
-           "PAPER_DEVIATION_PERCENT", "PAPER_PI_PERCENT", "MAX_TIME_S", "check_p2p_inputs"]
+           "PAPER_DEVIATION_PERCENT", "PAPER_PI_PERCENT", "MAX_TIME_S", "check_p2p_inputs",
+           "TAIL_AMPLITUDE_L", "P2P_WAVE"]
 
 #: The longest point-to-point swim (s); longer ones are refused before any swim.
 MAX_TIME_S = 600.0
@@ -63,6 +68,10 @@ _OUTPUT_DT_S = 0.01
 _CHUNK = 200  # samples (2 s) per compiled call: arrival is checked after each
 
 BASELINE = "oscillating-sine"
+#: every family's tail amplitude in the study (body lengths, SPEC §8)
+TAIL_AMPLITUDE_L = 0.1
+#: the study's wave: the default wave's frequency and wavelength at TAIL_AMPLITUDE_L (family: each)
+P2P_WAVE = SwimWave(tail_amplitude_L=TAIL_AMPLITUDE_L)
 P2P_FAMILIES = ("oscillating-sine", "lh-quadratic", "lh-cubic", "nurbs-quadratic", "nurbs-cubic",
                 "nurb-norm-quadratic", "nurb-norm-cubic", "sinc", "dirichlet", "dirichlet-damped",
                 "anguilliform")
@@ -213,7 +222,7 @@ def _path(r: SwimResult, ok: bool, target: tuple[float, float]) -> np.ndarray:
 
 def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None = None, *,
             model: str = "paper_fish", start: tuple[float, float] = (0.5, 0.0297),
-            target: tuple[float, float] = (0.9, 0.3), wave: SwimWave | None = None,
+            target: tuple[float, float] = (0.9, 0.3), wave: SwimWave = P2P_WAVE,
             controller: HeadingController | None = None, max_time_s: float = 20.0,
             dt_s: float = 2e-3, heading0_rad: float = 0.0, method: str = "chord",
             progress: bool = False, formats: Sequence[str] = ("csv",), animate: bool = False,
@@ -228,7 +237,6 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
     ``method`` is the wave → joints fit (:func:`symfish.swim.motion.wave_joint_motion`);
     ``dt_s`` bounds the step; ``compiled=False`` swims interpreted (no C compiler needed).
     """
-    wave = wave or SwimWave()
     ctrl = controller or HeadingController(target_m=target)
     target = ctrl.target_m
     check_p2p_inputs(start, target, heading0_rad, max_time_s, dt_s, ctrl.stop_radius_m)
@@ -325,7 +333,8 @@ def _figure(study: P2PStudy, path: Path) -> None:
 
 
 def format_table(study: P2PStudy) -> str:
-    """The table as aligned text, symfish values beside the paper's (paper fish only)."""
+    """The table as aligned text, symfish values beside the paper's (paper fish only), and a
+    note for each family that swam another's motion exactly (:mod:`symfish.swim.p2p_notes`)."""
     paper = any(r.paper_deviation_percent is not None or r.paper_pi_percent is not None
                 for r in study.rows)
     cols = [("dev%", "deviation_percent")] + ([("paper%", "paper_deviation_percent")] if paper else [])
@@ -338,7 +347,7 @@ def format_table(study: P2PStudy) -> str:
         v = [_cell(getattr(r, name)) for _, name in cols]
         lines.append(f"{r.family:22s} {'y' if r.arrived else 'n':>3s} {r.time_s:6.2f} "
                      f"{r.path_length_m:8.4f} {' '.join(v)} {r.energy_J:7.3f}")
-    return "\n".join(lines)
+    return "\n".join(lines + notes(study.swims))  # families that swam one motion under two names
 
 
 def _cell(x: float | None) -> str:

@@ -20,7 +20,7 @@ Example::
 """
 
 from symfish.waves import families as _families  # noqa: F401  (registers the built-ins)
-from symfish.waves.defaults import DEFAULT_WAVE, WaveChoice, wave_for, wave_label
+from symfish.waves.defaults import DEFAULT_WAVE, WaveChoice, family_defaults, wave_for, wave_label
 from symfish.waves.families import BUILTIN_FAMILIES, PUBLISHED_C3, PUBLISHED_C12
 from symfish.waves.lighthill import (
     LighthillResult,
@@ -45,6 +45,7 @@ from symfish.waves.wave import Wave, WaveDerivatives, make_wave
 __all__ = [
     "BUILTIN_FAMILIES",
     "DEFAULT_WAVE",
+    "family_defaults",
     "WaveChoice",
     "wave_for",
     "wave_label",

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from symfish.waves.registry import get_family
 from symfish.waves.wave import Wave, make_wave
 
-__all__ = ["WaveChoice", "DEFAULT_WAVE", "wave_for", "wave_label"]
+__all__ = ["WaveChoice", "DEFAULT_WAVE", "family_defaults", "wave_for", "wave_label"]
 
 
 @dataclass(frozen=True)
@@ -49,6 +49,18 @@ class WaveChoice:
 DEFAULT_WAVE = WaveChoice("lh-cubic", {"c1": 0.002, "c2": 0.00835, "c3": 0.346, "f": 1.1}, 0.95)
 
 
+def family_defaults(family: str) -> dict[str, float]:
+    """The SI parameters a wave of ``family`` takes when none is given.
+
+    The default family takes :data:`DEFAULT_WAVE`'s; any other family its
+    registered defaults (``k`` has none: it comes from a wavelength).
+    """
+    values = dict(get_family(family).defaults)
+    if family == DEFAULT_WAVE.family:
+        values.update(DEFAULT_WAVE.params)
+    return values
+
+
 def wave_for(body_length_m: float, family: str | None = None,
              params: Mapping[str, float] | None = None, wavelength_L: float | None = None,
              direction: str = "tailward") -> Wave:
@@ -61,9 +73,7 @@ def wave_for(body_length_m: float, family: str | None = None,
     """
     name = family or DEFAULT_WAVE.family
     fam = get_family(name)
-    values: dict[str, float] = {}
-    if name == DEFAULT_WAVE.family:
-        values.update(DEFAULT_WAVE.params)
+    values = family_defaults(name)
     values.update(params or {})
     lam = DEFAULT_WAVE.wavelength_L if wavelength_L is None else wavelength_L
     if "k" in fam.param_names and "k" not in values:

@@ -30,7 +30,12 @@ Departures from the paper (each also in the family's ``doc``):
 - ``anguilliform`` (eq 16) multiplies the printed envelope by the travelling
   sine that the paper's text (not its equation) mentions.
 - ``nurbs-*`` (eq 9) shape the envelope by a rational B-spline (see
-  :mod:`symfish.waves.nurbs`) times ``sin φ``.
+  :mod:`symfish.waves.nurbs`) times ``sin φ``. Their default control values
+  fit the same Videler-Hess envelope, which degree 2 and 3 both hold exactly:
+  at their defaults ``nurbs-quadratic`` and ``nurbs-cubic`` are one wave.
+- ``nurb-norm-*`` (eq 10-11) are the Lighthill envelopes over a constant norm;
+  at an equal tail amplitude (the p2p study) they swim the Lighthill waves
+  with the same coefficients, so their rows repeat those digit for digit.
 """
 
 from __future__ import annotations
@@ -104,12 +109,20 @@ def lh_cubic(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> Any:
 
 
 def nurb_norm_quadratic(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> Any:
-    """eq 10: (c1 x + c2 x²)/sqrt(c1² + c2²) · sin(kx + 2πft); needs c1² + c2² > 0."""
+    """eq 10: (c1 x + c2 x²)/sqrt(c1² + c2²) · sin(kx + 2πft); needs c1² + c2² > 0.
+
+    lh-quadratic over a constant: scaled to a tail amplitude (p2p, sweep
+    --amplitude) it is lh-quadratic with the same c1, c2, to rounding.
+    """
     return _quad(x, p) / ca.sqrt(p["c1"] ** 2 + p["c2"] ** 2) * ca.sin(_phase(x, t, p))
 
 
 def nurb_norm_cubic(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> Any:
-    """eq 11: cubic envelope / sqrt(c1² + c2² + c3²) · sin(kx + 2πft)."""
+    """eq 11: cubic envelope / sqrt(c1² + c2² + c3²) · sin(kx + 2πft).
+
+    lh-cubic over a constant: scaled to a tail amplitude (p2p, sweep
+    --amplitude) it is lh-cubic with the same c1, c2, c3, to rounding.
+    """
     norm = ca.sqrt(p["c1"] ** 2 + p["c2"] ** 2 + p["c3"] ** 2)
     return _cubic(x, p) / norm * ca.sin(_phase(x, t, p))
 

@@ -129,7 +129,9 @@ def register_nurbs_family(name: str, degree: int, n_points: int,
 
     Parameters ``P0..P{n-1}`` (m), ``w0..w{n-1}`` (> 0), ``k`` (rad/m), ``f``
     (Hz). Default control values reproduce the Videler–Hess envelope of a
-    0.45 m fish (weights 1, degree >= 2), f = 1.1 Hz; k has no default.
+    0.45 m fish (weights 1, degree >= 2), f = 1.1 Hz; k has no default. Being
+    exact, they give the same envelope for every degree >= 2 and point count:
+    nurbs-quadratic and nurbs-cubic at their defaults are one wave.
     """
     clamped_uniform_knots(n_points, degree)  # validates degree / count
 
@@ -146,6 +148,7 @@ def register_nurbs_family(name: str, degree: int, n_points: int,
               ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True)]
     full_defaults = {**_videler_hess_defaults(n_points, degree), "f": 1.1, **(defaults or {})}
     doc = (f"eq 9: degree-{degree} NURBS envelope of {n_points} control values "
-           f"(clamped uniform knots, u = x/L) times sin(kx + 2πft).")
+           f"(clamped uniform knots, u = x/L) times sin(kx + 2πft). The default control "
+           f"values fit the Videler–Hess envelope exactly (the same curve at every degree >= 2).")
     return register_family(name, builder, specs, full_defaults, convention="paper",
                            doc=doc, replace=replace)

@@ -3,6 +3,8 @@ the model spelled the same way on every verb, `symfish families`, demo --model e
 
 from __future__ import annotations
 
+import inspect
+import math
 from pathlib import Path
 
 import pytest
@@ -40,6 +42,43 @@ def test_one_default_wave_for_gait_export_swim_and_sweep(capsys):
     text = capsys.readouterr().out
     for option in ("--c1", "--c3", "--param", "--wavelength", "--wave"):
         assert option in text  # the wave options of gait/export
+
+
+def _captured(monkeypatch, module, name: str, argv: list[str]) -> dict:
+    seen = {}
+
+    def capture(*args, **kwargs):
+        seen.update(kwargs)
+        raise SimulationError("stopped by the test")
+
+    monkeypatch.setattr(module, name, capture)
+    assert main(argv) == 2
+    return seen
+
+
+def test_the_library_swims_the_default_wave_the_cli_swims(tmp_path, monkeypatch):
+    """``SwimWave()`` / ``run_p2p()`` swim what ``symfish swim`` / ``symfish p2p`` swim by default."""
+    import symfish.cli.p2p
+    import symfish.cli.swim
+    from symfish.swim import SwimWave, run_p2p, wave_params
+    from symfish.swim.p2p import P2P_FAMILIES, P2P_WAVE
+    from symfish.swim.report import swim_wave
+
+    model = load_model("paper_fish")
+    swim = _captured(monkeypatch, symfish.cli.swim, "run_swim", ["swim", "--out", str(tmp_path)])
+    cli = wave_params(model, swim_wave(swim["wave"], swim["tail_amplitude_L"]))
+    library = wave_params(model, SwimWave())
+    assert cli.tolist() == library.tolist()
+    k = 2 * math.pi / (DEFAULT_WAVE.wavelength_L * model.body_length_m)
+    assert library.tolist() == [0.002, 0.00835, 0.346, k, 1.1, 1.0]  # DEFAULT_WAVE, gain 1
+
+    p2p = _captured(monkeypatch, symfish.cli.p2p, "run_p2p", ["p2p", "--out", str(tmp_path)])
+    default = inspect.signature(run_p2p).parameters["wave"].default
+    assert default is P2P_WAVE and p2p["wave"] == P2P_WAVE
+    for family in P2P_FAMILIES:  # each family at the study's frequency, wavelength and amplitude
+        one = [wave_params(model, SwimWave(family, w.f_hz, w.wavelength_L, w.tail_amplitude_L))
+               for w in (p2p["wave"], default)]
+        assert one[0].tolist() == one[1].tolist()
 
 
 def test_swim_swims_the_wave_the_options_name(tmp_path, capsys):

@@ -33,7 +33,7 @@ def servo_fish():
 def swims(servo_fish):
     out = {}
     for f in (0.4, 0.6, 0.8, 1.0, 1.2):
-        p = wave_params(servo_fish.model, SwimWave(f_hz=f))
+        p = wave_params(servo_fish.model, SwimWave("lh-quadratic", f_hz=f, tail_amplitude_L=0.1))
         out[f] = simulate(servo_fish.system, p, 20.0, dt_s=5e-3, output_dt_s=0.005)
     return out
 

@@ -14,7 +14,7 @@ from symfish.swim.simulate import simulate  # noqa: E402
 
 def test_both_swim_forward():
     fish = build_fish("paper_fish", "lh-quadratic", mode="prescribed")
-    p = wave_params(fish.model, SwimWave(f_hz=1.1))
+    p = wave_params(fish.model, SwimWave("lh-quadratic", f_hz=1.1, tail_amplitude_L=0.1))
     ours = simulate(fish.system, p, 8.0)
     motion = ramped(chord_joint_motion(fish.model, fish.family), 0.5)
     theirs = mujoco_swim(fish.model, motion, p, 8.0)

@@ -44,7 +44,7 @@ def test_positive_offset_turns_left(model):
     """Sign convention of the heading controller: δ > 0 → ψ increases."""
     ctrl = HeadingController(target_m=(0.0, 5.0), kp=4.0, ki=0.0)  # target due left
     fish = build_fish(model, "lh-quadratic", mode="torque", controller=ctrl)
-    r = simulate(fish.system, wave_params(fish.model, SwimWave()), 3.0, dt_s=2e-3)
+    r = simulate(fish.system, wave_params(fish.model, SwimWave("lh-quadratic", tail_amplitude_L=0.1)), 3.0, dt_s=2e-3)
     assert r.delta[-1] > 0.1 and np.mean(r.heading[-50:]) > 0.3
 
 

@@ -40,7 +40,7 @@ def converged_swim(model, family: str) -> tuple[float, float, str]:
     """(|Δa − Δb| (m), |Δb| (m), method): end displacements of a default 10 s swim and of its
     half-step run."""
     fish = build_fish(model, family, mode="torque")
-    p = wave_params(fish.model, SwimWave(family))
+    p = wave_params(fish.model, SwimWave(family, tail_amplitude_L=0.1))
     a = simulate(fish.system, p, 10.0, compiled=False)
     b = simulate(fish.system, p, 10.0, dt_s=a.meta["dt_s"] / 2, compiled=False)
     da, db = a.com[-1] - a.com[0], b.com[-1] - b.com[0]

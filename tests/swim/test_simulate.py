@@ -98,6 +98,7 @@ def test_four_link_fish_swims_forward():
     from symfish.swim.fish import SwimWave, build_fish, wave_params
 
     fish = build_fish("fish_4link", "lh-cubic", mode="torque")
-    r = simulate(fish.system, wave_params(fish.model, SwimWave("lh-cubic")), 6.0, dt_s=2e-3)
+    wave = SwimWave("lh-cubic", tail_amplitude_L=0.1, params={"c3": 0.01})  # written for this wave
+    r = simulate(fish.system, wave_params(fish.model, wave), 6.0, dt_s=2e-3)
     u = r.mean_velocity(3.0)
     assert u[0] > 0.1 and abs(u[1]) < 0.1 * u[0]

@@ -42,7 +42,8 @@ def test_user_fixture_is_the_4_joint_paper_fish_variant():
 def test_step_from_the_stiffness(model, bound, stiffness, step):
     """RK4's real stability limit is |hλ| ≤ 2.785: the step keeps 5 % head-room under it."""
     fish = build_fish(model, "lh-quadratic", mode="torque")
-    c = choose_step(fish.system, fish.system.params(wave_params(fish.model, SwimWave())), bound, 0.1)
+    p = fish.system.params(wave_params(fish.model, SwimWave("lh-quadratic", tail_amplitude_L=0.1)))
+    c = choose_step(fish.system, p, bound, 0.1)
     assert c.method == "rk4" and c.stiffness_per_s == pytest.approx(stiffness, rel=0.01)
     assert c.dt_s == pytest.approx(step) and 1.05 * c.stiffness_per_s * c.dt_s < 2.785
 
@@ -83,7 +84,7 @@ def test_stiff_light_fish_swims_with_cvodes():
     """2 cm, 10 g links on a stock servo: stiffness ~10⁶ 1/s, no stable RK4 step worth taking."""
     m = random_fish([0.01] * 3, [0.02] * 3, [0.01] * 3)
     fish = build_fish(m, "lh-quadratic", mode="torque")
-    p = wave_params(fish.model, SwimWave())
+    p = wave_params(fish.model, SwimWave("lh-quadratic", tail_amplitude_L=0.1))
     a = simulate(fish.system, p, 3.0, compiled=False)
     b = simulate(fish.system, p, 3.0, dt_s=5e-4, compiled=False)
     assert a.meta["method"] == "cvodes" and a.meta["stiffness_per_s"] > 1e6
