@@ -115,3 +115,69 @@ def test_trailing_edge_mean_thrust_is_lighthills(fish):
         target.append(0.5 * trailing_edge_mass(model) * (W**2 - U**2 * h_x**2))
     assert np.mean(Fx) == pytest.approx(np.mean(target), rel=0.02)
     assert np.mean(Fx) > 0  # a flapping tail pushes the fish forward
+
+
+# --- 3-D sections (issue 13) ----------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def fish3d():
+    model = load_model("paper_fish_3d")
+    return model, compile_dynamics(derive_dynamics(model))
+
+
+def test_3d_translations_meet_the_extent_across_the_flow(fish3d):
+    """Straight, level paper_fish_3d translating sideways (y) or up (z), drag only: the force is
+    ½ ρ Cd v² Σ ℓ × (depth for sideways motion, width for vertical motion) — per link its extent
+    across the flow (the brackets' frames have y up, z to the right: their extents swap)."""
+    model, dyn = fish3d
+    f = build_hydro(model, dyn, HydroOptions(trailing_edge=False, friction=False, eps_m_s=EPS))
+    v, w = 0.1, model.water
+    k = 0.5 * w.density_kg_m3 * w.drag_coefficient * v * v
+    depth = sum(link.length_m * (link.section_m[0] if "bracket" in link.name else link.section_m[1])
+                for link in model.links)
+    width = sum(link.length_m * (link.section_m[1] if "bracket" in link.name else link.section_m[0])
+                for link in model.links)
+    assert depth > 2 * width
+    for axis, extent in ((1, depth), (2, width)):
+        dq = np.zeros(dyn.n_q)
+        dq[axis] = v
+        Q = np.array(f(np.zeros(dyn.n_q), dq)).ravel()
+        assert Q[axis] == pytest.approx(-k * extent, rel=1e-6)
+        assert np.abs(np.delete(Q[:3], axis)).max() <= 1e-9 * k * extent
+
+
+def test_3d_skin_friction_uses_the_elliptic_perimeter(fish3d):
+    """Forward motion: friction ½ ρ Cf U² Σ P ℓ with P = 4 a E(1 − b²/a²) (round: π s; flat: → 2 s_y)."""
+    from scipy.special import ellipe
+
+    from symfish.hydro import perimeter_m
+
+    model, dyn = fish3d
+    assert perimeter_m((0.05, 0.05)) == math.pi * 0.05
+    assert perimeter_m((0.1, 1e-9)) == pytest.approx(0.2, rel=1e-6)
+    assert perimeter_m((0.08, 0.05)) == pytest.approx(4 * 0.04 * ellipe(1 - (0.025 / 0.04) ** 2))
+    f = build_hydro(model, dyn, HydroOptions(trailing_edge=False, drag=False, eps_m_s=EPS))
+    U, w = 0.2, model.water
+    dq = np.zeros(dyn.n_q)
+    dq[0] = U
+    Q = np.array(f(np.zeros(dyn.n_q), dq)).ravel()
+    expect = -0.5 * w.density_kg_m3 * w.friction_coefficient * U**2 * sum(
+        perimeter_m(link.section_m) * link.length_m for link in model.links)
+    assert Q[0] == pytest.approx(expect, rel=1e-6)
+
+
+def test_3d_trailing_edge_uses_the_added_mass_of_the_motion_direction(fish3d):
+    """A straight fish moving forward at U and sideways/up at W: ``F_te = −m U W`` along the normal
+    velocity and ``½ m W²`` along the axis, m from the tail's depth (sideways) or its width (up)."""
+    model, dyn = fish3d
+    terms = build_hydro_terms(model, dyn, HydroOptions(eps_m_s=EPS))
+    U, W, w = 0.3, 0.05, model.water
+    sy, sz = model.links[-1].section_m
+    for axis, extent in ((1, sz), (2, sy)):
+        dq = np.zeros(dyn.n_q)
+        dq[0], dq[axis] = U, W
+        F = np.array(terms(np.zeros(dyn.n_q), dq)[3]).ravel()
+        m = w.added_mass_coefficient * 0.25 * math.pi * w.density_kg_m3 * extent**2
+        # straight fish: the tail's axis τ is world +x, so u = U and w_n = W along the axis
+        assert F[axis] == pytest.approx(-m * U * W, rel=1e-9)
+        assert F[0] == pytest.approx(0.5 * m * W * W, rel=1e-9)
