@@ -7,10 +7,11 @@ import math
 import casadi as ca
 import numpy as np
 import pytest
+from scipy.special import ellipe
 
 from symfish.compile import compile_dynamics
 from symfish.derive import derive_dynamics
-from symfish.hydro import HydroOptions, build_hydro, build_hydro_terms, trailing_edge_mass
+from symfish.hydro import HydroOptions, build_hydro, build_hydro_terms, perimeter_m, trailing_edge_mass
 from symfish.model import load_model
 
 EPS = 1e-9  # tiny |v| regularisation so closed forms hold to ~1e-9
@@ -148,10 +149,6 @@ def test_3d_translations_meet_the_extent_across_the_flow(fish3d):
 
 def test_3d_skin_friction_uses_the_elliptic_perimeter(fish3d):
     """Forward motion: friction ½ ρ Cf U² Σ P ℓ with P = 4 a E(1 − b²/a²) (round: π s; flat: → 2 s_y)."""
-    from scipy.special import ellipe
-
-    from symfish.hydro import perimeter_m
-
     model, dyn = fish3d
     assert perimeter_m((0.05, 0.05)) == math.pi * 0.05
     assert perimeter_m((0.1, 1e-9)) == pytest.approx(0.2, rel=1e-6)
