@@ -220,6 +220,9 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
     :func:`symfish.hydro.build_hydro`; ``servo`` (torque mode) to the model's.
     With ``coefficients`` the hydrodynamic coefficients are the last entries of
     ``p`` (:mod:`symfish.swim.coefficients`; ``hydro`` then takes ``(q, dq, c)``).
+    On a 6-DOF base ``hydro`` is evaluated for the level fish at the origin
+    (:mod:`symfish.swim.base6`), so it must be a still-water load: unchanged
+    when the whole fish is moved or turned (no currents, no depth dependence).
     """
     if mode not in MODES:
         raise SimulationError(f"unknown swim mode {mode!r}; choose one of {MODES}")
