@@ -11,6 +11,7 @@ from rich.table import Table
 from symfish.cli.args import positive_int
 from symfish.cli.progress import step
 from symfish.optimize.run import OptimizeReport, run_optimize
+from symfish.optimize.sensitivity import STEP_PCT
 
 __all__ = ["add_parser", "run", "print_report", "objective_line"]
 
@@ -67,6 +68,17 @@ def _margin_table(report: OptimizeReport) -> Table:
     return table
 
 
+def _sensitivity_table(report: OptimizeReport) -> Table:
+    sens = report.sensitivity
+    table = Table(title="sensitivity of the optimum to the water model (dJ*/dc by AD, envelope theorem)",
+                  title_justify="left")
+    for name in ("coefficient", "value", "dJ*/dc", f"J* change for +{STEP_PCT:g} %"):
+        table.add_column(name, justify="left" if name == "coefficient" else "right")
+    for n, v, g, e in zip(sens.names, sens.values, sens.gradient, sens.effect_pct, strict=True):
+        table.add_row(n, f"{v:.4g}", f"{g:+.4g}", f"{e:+.3f} %")
+    return table
+
+
 def print_report(console: Console, report: OptimizeReport) -> None:
     """Status, objective, iterations, time, values, active constraints with margins, checks."""
     best, sc = report.best, report.problem.scenario
@@ -90,6 +102,11 @@ def print_report(console: Console, report: OptimizeReport) -> None:
                   "use up to 100 %); margin: what a row leaves of its bound (0 = active); peak: the "
                   "exact node maximum as a fraction of the limit", highlight=False)
     console.print(_margin_table(report))
+    if report.sensitivity is not None:
+        console.print(_sensitivity_table(report))
+        console.print(f"the optimum depends most on {report.sensitivity.dominant()} (first order, "
+                      "valid for small changes: a large one can move the optimum to another basin)",
+                      highlight=False)
     c = report.check
     where = (f", end {100 * c.end_error_m:.2f} cm from the target" if sc.target_m is not None else "")
     console.print(f"1 ms re-simulation: {'passed' if c.passed else 'FAILED'}; path {c.path_length_m:.5f} m"

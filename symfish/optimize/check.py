@@ -45,7 +45,7 @@ def resimulate(problem: Problem, sol: Solution, dt_s: float = 1e-3,
                duration_s: float | None = None) -> SwimResult:
     """The swim of ``sol`` with the plain simulator at step ``dt_s`` (10 ms samples)."""
     system = problem.system
-    par = problem.parameters(sol.start.get("heading_rad"))
+    par = problem.parameters(sol.start.get("heading_rad"), sol.coefficients or None)
     p = np.asarray(problem.functions["swim_params"](sol.z, par)).ravel()  # the optimiser's own mapping
     pose = np.asarray(problem.functions["start_pose"](par)).ravel()
     x0 = np.asarray(system.functions["initial"](pose, p)).ravel()

@@ -18,8 +18,12 @@ cannot switch the steering off) and the swim length: ``tail_beats`` (``T =
 tail_beats / f``; at most ``periods``, so every beat keeps ``≥
 steps_per_period`` RK4 steps wherever the optimiser goes) or ``duration_s``.
 NLP parameters ``p``: start point of the centre of mass (x, y), start heading
-ψ and target (x, y), so a built solver re-solves for new start headings
-without rebuilding.
+ψ, target (x, y) and the hydrodynamic coefficients ``c``
+(:data:`symfish.swim.coefficients.COEFFICIENT_NAMES`: added mass, drag,
+friction, trailing-edge scale; the model file's values by default), so a built
+solver re-solves for new start headings or coefficients (a calibrated water
+model) without rebuilding, and the optimum's sensitivity to each coefficient
+is the Lagrangian's gradient in ``p`` (:mod:`symfish.optimize.sensitivity`).
 
 Objectives (``f``): ``path-length`` — eq 18 over the centre-of-mass samples,
 smoothed ``Σ √(Δx² + Δy² + ε²)``, closed with the straight piece from the
@@ -60,17 +64,20 @@ import numpy as np
 from symfish.compile.build import build_dynamics
 from symfish.errors import ScenarioError
 from symfish.optimize.scenario import Scenario, Variable
+from symfish.swim.coefficients import COEFFICIENT_NAMES
 from symfish.swim.control import HeadingController
 from symfish.swim.motion import ramped, wave_joint_motion
 from symfish.swim.system import SwimSystem, build_swim, fish_com
 from symfish.waves import get_family
 
-__all__ = ["Problem", "build_problem", "ConstraintGroup", "smooth_max", "RAMP_S", "PATH_EPS_M", "KS_RHO"]
+__all__ = ["Problem", "build_problem", "ConstraintGroup", "smooth_max", "RAMP_S", "PATH_EPS_M", "KS_RHO",
+           "N_POSE_PARAMS"]
 
 RAMP_S = 0.5        #: the gait ramps up from rest over this time (s)
 PATH_EPS_M = 1e-4   #: smoothing of each path segment length (m)
 KI, MAX_OFFSET_RAD = 0.3, 0.5  #: fixed heading-controller settings
 KS_RHO = 100.0      #: sharpness of the smooth max over a limit's nodes (values normalised to O(1))
+N_POSE_PARAMS = 5   #: p = (start x, y, ψ, target x, y, coefficients...)
 
 
 @dataclass(frozen=True)
@@ -115,12 +122,23 @@ class Problem:
         """The scenario's initial guess, scaled."""
         return np.array([v.initial for v in self.variables]) / self.scale
 
-    def parameters(self, heading_rad: float | None = None) -> np.ndarray:
-        """NLP parameter vector: start (x, y, ψ) and target (x, y)."""
+    @property
+    def coefficient_names(self) -> tuple[str, ...]:
+        """Names of the hydrodynamic coefficients at the end of ``p``."""
+        return self.system.coefficient_names
+
+    def parameters(self, heading_rad: float | None = None,
+                   coefficients: np.ndarray | list[float] | None = None) -> np.ndarray:
+        """NLP parameter vector: start (x, y, ψ), target (x, y), coefficients (default the model file's)."""
         sc = self.scenario
         psi = sc.start_heading_rad if heading_rad is None else heading_rad
         target = sc.target_m if sc.target_m is not None else (0.0, 0.0)
-        return np.array([*sc.start_m, psi, *target])
+        coef = self.system.default_coefficients if coefficients is None else coefficients
+        coef = np.asarray(coef, dtype=float).ravel()
+        if coef.size != len(self.coefficient_names):
+            raise ScenarioError(f"{sc.path}: expected {len(self.coefficient_names)} coefficients "
+                                f"{self.coefficient_names}, got {coef.size}")
+        return np.array([*sc.start_m, psi, *target, *coef])
 
     def values(self, z_scaled: np.ndarray) -> dict[str, float]:
         """Decision variables in SI units by name."""
@@ -158,18 +176,19 @@ def build_problem(sc: Scenario) -> Problem:
     fam = get_family(sc.wave)
     controlled = sc.kind == "point-to-point"
     motion = ramped(wave_joint_motion(model, sc.wave), RAMP_S)
-    system = build_swim(model, dyn, motion, controller=HeadingController() if controlled else None)
+    system = build_swim(model, dyn, motion, controller=HeadingController() if controlled else None,
+                        coefficients=True)
     nb, nj = dyn.n_base, model.n_joints
     variables = sc.variables
     index = {v.name: i for i, v in enumerate(variables)}
     z = ca.MX.sym("z", len(variables))
     v = z * ca.DM([var.scale for var in variables])
-    par = ca.MX.sym("p", 5)  # start x, y, psi; target x, y
+    par = ca.MX.sym("p", N_POSE_PARAMS + len(COEFFICIENT_NAMES))  # start x, y, psi; target x, y; c
     wave = [_value(sc, n, v, index, fam.defaults.get(n)) for n in fam.param_names]
     f = wave[fam.param_names.index("f")] if "f" in fam.param_names else 1.0
     T = _duration(sc, v, index, f) if controlled else sc.periods / f
     ctrl = [par[3], par[4], _value(sc, "gain", v, index, 4.0), KI, MAX_OFFSET_RAD, 1.0] if controlled else []
-    P = ca.vertcat(*wave, *ctrl)
+    P = ca.vertcat(*wave, *ctrl, par[N_POSE_PARAMS:])
     pose = _start_pose(model, dyn, par)
     x0 = system.functions["initial"](pose, P)
     n_steps = sc.steps_per_period * int(np.ceil(sc.periods))

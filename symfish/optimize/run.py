@@ -5,7 +5,11 @@ scenario, multistart IPOPT through an executor, pick the best feasible
 optimum, re-simulate it at 1 ms (and from every extra start heading), compare
 with the scenario's initial guess (the paper's coefficients for
 ``paper_p2p``) on the same objective, write ``result.json`` and plots, and
-with ``export=True`` the setpoint tables of the optimal gait.
+with ``export=True`` the setpoint tables of the optimal gait. The report
+carries the optimum's sensitivity to each hydrodynamic coefficient
+(:mod:`symfish.optimize.sensitivity`, ``∂J*/∂c`` by AD), so a user sees which
+coefficient of the water model matters — the ones worth calibrating
+(``symfish identify``) before trusting the optimum.
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from symfish.labelled import write_netcdf
 from symfish.optimize.check import CheckReport, check_solution, limit_use, resimulate
 from symfish.optimize.problem import Problem, build_problem
 from symfish.optimize.scenario import load_scenario
+from symfish.optimize.sensitivity import Sensitivity, coefficient_sensitivity
 from symfish.optimize.solution import Solution
 from symfish.optimize.solve import build_solver, diverged_starts, solve_starts, split_starts
 from symfish.optimize.starts import multistart_dataset
@@ -55,6 +60,7 @@ class OptimizeReport:
         """Every start of the multistart as an xarray Dataset (:func:`symfish.optimize.starts.multistart_dataset`)."""
         return multistart_dataset(self.problem, self.starts, command)
     diverged_starts: int = 0  #: starts whose IPOPT iterations met a non-finite (diverging) rollout
+    sensitivity: Sensitivity | None = None  #: ∂J*/∂c of the best optimum
 
     @property
     def n_starts(self) -> int:
@@ -153,11 +159,11 @@ def _solve_and_write(sc, out: Path, starts: int | None, scheduler: str | None, e
                 if sc.target_m is not None else {})
     base, before = baseline_path(problem) if sc.kind == "point-to-point" else (None, np.zeros((1, 2)))
     report = OptimizeReport(problem, best, solutions, failures, check, headings, base, starts=runs,
-                            diverged_starts=diverged)
+                            diverged_starts=diverged, sensitivity=coefficient_sensitivity(problem, best))
     files = _plots(report, out, before)
     doc = {"best": best.to_dict(), "check": check.__dict__, "baseline_path_m": base,
            "spread": [s.objective for s in solutions], "failures": failures,
-           "diverged_starts": diverged,
+           "diverged_starts": diverged, "coefficient_sensitivity": report.sensitivity.to_dict(),
            "heading_closest_approach_m": {str(h): d for h, d in headings.items()}}
     files.append(atomic_write_text(out / "result.json", json.dumps(doc, indent=1, sort_keys=True, default=float)))
     if "nc" in formats:

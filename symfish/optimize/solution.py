@@ -59,6 +59,11 @@ class Solution:
     z: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
     #: IPOPT trial points whose rollout diverged (non-finite), stepped back from
     nan_evaluations: int = 0
+    #: IPOPT's multipliers of the constraint rows (Lagrangian ``f + lam_gᵀ g``), for sensitivities
+    lam_g: np.ndarray | None = field(default=None, repr=False)
+    lam_x: np.ndarray | None = field(default=None, repr=False)  #: IPOPT's multipliers of the bounds on z
+    #: the hydrodynamic coefficients solved with (``Problem.coefficient_names``; empty = the model file's)
+    coefficients: tuple[float, ...] = ()
 
     @property
     def active(self) -> list[GroupMargin]:

@@ -27,7 +27,7 @@ from symfish.caches import Memo
 from symfish.compile.cache import build_library
 from symfish.errors import SolverError
 from symfish.executor import get_executor
-from symfish.optimize.problem import Problem, build_problem
+from symfish.optimize.problem import N_POSE_PARAMS, Problem, build_problem
 from symfish.optimize.scenario import load_scenario
 from symfish.optimize.solution import GroupMargin, Solution
 
@@ -72,23 +72,33 @@ def _cwd(path: str) -> Iterator[None]:
         os.chdir(old)
 
 
-def _options(problem: Problem, verbose: bool) -> dict:
+#: IPOPT options of a warm start from a converged primal–dual point (the same local optimum is tracked)
+WARM_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-8,
+                "ipopt.warm_start_bound_push": 1e-9, "ipopt.warm_start_slack_bound_push": 1e-9,
+                "ipopt.warm_start_mult_bound_push": 1e-9}
+
+
+def _options(problem: Problem, verbose: bool, warm: bool = False) -> dict:
     sc = problem.scenario
-    return {"ipopt.print_level": 5 if verbose else 0, "print_time": verbose,
+    return (WARM_OPTIONS if warm else {}) | {"ipopt.print_level": 5 if verbose else 0, "print_time": verbose,
             "ipopt.sb": "yes", "ipopt.max_iter": sc.max_iter, "ipopt.tol": sc.tol,
             "ipopt.acceptable_tol": max(sc.tol * 100, 1e-4),
             "ipopt.hessian_approximation": sc.hessian, "ipopt.limited_memory_max_history": LBFGS_HISTORY,
             "error_on_fail": False}
 
 
-def build_solver(problem: Problem, verbose: bool = False, compiled: bool = True) -> ca.Function:
-    """The IPOPT solver of ``problem``, from compiled C (cached on disk) unless ``compiled=False``."""
-    return _SOLVERS.get((id(problem), verbose, compiled),
-                        lambda: (problem, _build_solver(problem, verbose, compiled)))[1]
+def build_solver(problem: Problem, verbose: bool = False, compiled: bool = True, warm: bool = False) -> ca.Function:
+    """The IPOPT solver of ``problem``, from compiled C (cached on disk) unless ``compiled=False``.
+
+    ``warm``: the same compiled functions with IPOPT's warm-start options
+    (:data:`WARM_OPTIONS`), for :func:`solve_problem`'s ``warm_from``.
+    """
+    return _SOLVERS.get((id(problem), verbose, compiled, warm),
+                        lambda: (problem, _build_solver(problem, verbose, compiled, warm)))[1]
 
 
-def _build_solver(problem: Problem, verbose: bool, compiled: bool) -> ca.Function:
-    opts = _options(problem, verbose)
+def _build_solver(problem: Problem, verbose: bool, compiled: bool, warm: bool = False) -> ca.Function:
+    opts = _options(problem, verbose, warm)
     solver = ca.nlpsol("symfish_nlp", "ipopt", problem.nlp, opts)
     if compiled:
         with _LOCK, tempfile.TemporaryDirectory() as tmp, _cwd(tmp):
@@ -119,15 +129,29 @@ def start_points(problem: Problem, count: int, seed: int = 0) -> np.ndarray:
 
 
 def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad: float | None = None,
-          verbose: bool = False, solver: ca.Function | None = None, raise_on_failure: bool = True) -> Solution:
-    """Solve from ``z0`` (scaled; default the scenario's guess); SolverError if infeasible."""
+          verbose: bool = False, solver: ca.Function | None = None, raise_on_failure: bool = True,
+          coefficients: np.ndarray | list[float] | None = None, warm_from: Solution | None = None) -> Solution:
+    """Solve from ``z0`` (scaled; default the scenario's guess); SolverError if infeasible.
+
+    ``coefficients``: the hydrodynamic coefficients (``problem.coefficient_names``
+    order; default the model file's) — the same compiled solver serves every value.
+    ``warm_from``: start from that optimum's primal–dual point with IPOPT's warm
+    start (``z0`` and ``solver`` are then ignored), so a small change of the
+    coefficients or the start heading follows the same local optimum instead of
+    searching afresh.
+    """
+    warm = {}
+    if warm_from is not None:
+        solver, z0 = build_solver(problem, verbose, warm=True), warm_from.z
+        warm = {"lam_x0": warm_from.lam_x, "lam_g0": warm_from.lam_g}
     solver = solver or build_solver(problem, verbose)
     lo, hi = problem.bounds()
     z0 = problem.initial() if z0 is None else np.clip(np.asarray(z0, dtype=float), lo, hi)
-    par = problem.parameters(heading_rad)
+    par = problem.parameters(heading_rad, coefficients)
     t0 = time.perf_counter()
     with _quiet(verbose) as log:
-        res = solver(x0=z0, lbx=lo, ubx=hi, lbg=problem.lbg, ubg=problem.ubg, p=par)
+        res = solver(x0=z0, lbx=lo, ubx=hi, lbg=problem.lbg, ubg=problem.ubg, p=par,
+                     **{k: v for k, v in warm.items() if v is not None})
     wall = time.perf_counter() - t0
     nan_evaluations = log.getvalue().count("NaN detected") if log is not None else 0
     stats = solver.stats()
@@ -146,7 +170,9 @@ def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad
         objective=float(obj[0]), metrics=metrics, status=str(stats["return_status"]),
         success=bool(stats["success"]), iterations=int(stats["iter_count"]), wall_s=wall,
         margins=margins(problem, g, peaks), start={"heading_rad": float(par[2])}, z=z,
-        nan_evaluations=nan_evaluations)
+        nan_evaluations=nan_evaluations, lam_g=np.array(res["lam_g"]).ravel(),
+        lam_x=np.array(res["lam_x"]).ravel(),
+        coefficients=tuple(float(c) for c in par[N_POSE_PARAMS:]))
     if raise_on_failure and not sol.is_feasible(1e-5):
         hit = f" ({DIVERGED})" if nan_evaluations else ""
         raise SolverError(f"{problem.scenario.name}: no feasible optimum found from this start{hit}",

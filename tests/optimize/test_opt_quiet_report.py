@@ -46,6 +46,10 @@ def _report(problem, optimum, **changes) -> str:
                                                           "start (hit a diverging rollout)"],
                             check, {0.3: 0.002, -0.3: 0.05}, 0.51, diverged_starts=1)
     report = dataclasses.replace(report, **changes)
+    if report.sensitivity is None:
+        from symfish.optimize.sensitivity import coefficient_sensitivity
+
+        report = dataclasses.replace(report, sensitivity=coefficient_sensitivity(problem, optimum))
     console = Console(file=io.StringIO(), width=400)
     print_report(console, report)
     return console.file.getvalue()
@@ -62,6 +66,8 @@ def test_report_names_the_objective_the_head_room_and_a_heading_miss(problem, op
     assert "from the target" in text
     assert "heading -0.30 rad the optimal gait passes 5.00 cm from the target, outside its 1 cm" in text
     assert "heading +0.30 rad the optimal gait" not in text  # 0.2 cm is within the tolerance
+    assert "sensitivity of the optimum to the water model" in text
+    assert "the optimum depends most on added_mass" in text  # measured: −0.36 % of J* per +10 %
 
 
 def test_cruise_report_has_no_distance_to_a_target(problem, optimum):

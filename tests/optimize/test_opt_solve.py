@@ -150,6 +150,15 @@ def test_run_optimize_exports_the_tables(tmp_path):
     assert tables, sorted(p.name for p in tmp_path.iterdir())
     assert (tmp_path / "result.json").is_file()
     assert set(report.heading_checks) == {0.3, -0.3}
+    import json
+
+    from symfish.optimize.sensitivity import coefficient_sensitivity
+
+    sens = json.loads((tmp_path / "result.json").read_text())["coefficient_sensitivity"]
+    direct = coefficient_sensitivity(report.problem, report.best)  # the best start's multipliers, here
+    assert list(sens) == list(report.problem.coefficient_names)
+    assert [sens[n]["dJ_dc"] for n in sens] == list(direct.gradient)
+    assert [sens[n]["value"] for n in sens] == list(report.problem.parameters()[5:])
     import xarray as xr
 
     with xr.open_dataset(tmp_path / "multistart.nc", engine="scipy") as ds:
