@@ -34,6 +34,8 @@ __all__ = ["BOUNDS", "Fit", "Prediction", "identify", "predict", "fit_statistics
 BOUNDS = {"added_mass": (0.05, 3.0), "drag": (0.0, 10.0), "friction": (0.0, 1.0), "trailing_edge": (0.0, 3.0)}
 CONDITION_LIMIT = 1e6
 CORRELATION_LIMIT = 0.98
+#: converged when an accepted step moves every parameter by less than this fraction of its standard error
+STEP_TOL_SIGMA = 0.01
 
 
 @dataclass(frozen=True)
@@ -111,9 +113,27 @@ def fit_statistics(J: np.ndarray, r: np.ndarray, names: Sequence[str]) -> tuple[
     return se, corr, cond, warnings
 
 
+def _standard_errors(J: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """√diag(σ² (JᵀJ)⁺), σ² = |r|²/(m − p)."""
+    m, p = J.shape
+    cov = float(r @ r) / max(1, m - p) * np.linalg.pinv(J.T @ J)
+    return np.sqrt(np.clip(np.diag(cov), 0, None))
+
+
+def _gauss_newton_step(J: np.ndarray, r: np.ndarray, x: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """The undamped Gauss–Newton step, parameters held at a bound they are pushed against left out."""
+    g = J.T @ r
+    span = hi - lo
+    held = ((x - lo <= 1e-6 * span) & (g > 0)) | ((hi - x <= 1e-6 * span) & (g < 0))
+    step = np.zeros_like(x)
+    free = ~held
+    step[free] = -np.linalg.lstsq(J[:, free], r, rcond=None)[0]
+    return step
+
+
 def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = COEFFICIENT_NAMES,
              start: np.ndarray | None = None, progress: Callable[[int, float], None] | None = None,
-             max_evaluations: int = 40) -> Fit:
+             max_evaluations: int = 40, method: str = "trf", step_tol_sigma: float = STEP_TOL_SIGMA) -> Fit:
     """Fit the coefficients ``fit`` on ``cases`` (module docstring); start from the model's values.
 
     Each recording's start velocity (Ẋ, Ẏ, ψ̇) is fitted with them as a nuisance
@@ -157,10 +177,19 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = C
         counts["jacobians"] += 1
         return evaluate(theta)[1]
 
+    def converged(x: np.ndarray) -> None:
+        """Stop once the full Gauss–Newton step would move every parameter by < step_tol_sigma σ."""
+        r, J = evaluate(x)
+        if np.all(np.abs(_gauss_newton_step(J, r, x, lo, hi)) <= step_tol_sigma * _standard_errors(J, r)):
+            raise StopIteration
+
     t0 = time.perf_counter()
     theta0 = np.concatenate([np.clip(c0[idx], lo[:k] + 1e-9, hi[:k] - 1e-9)] + [c.x0[4:7] for c in cases])
-    sol = least_squares(lambda th: evaluate(th)[0], theta0, jac=jac, bounds=(lo, hi), method="trf",
-                        x_scale="jac", max_nfev=max_evaluations, xtol=1e-8, ftol=1e-10)
+    sol = least_squares(lambda th: evaluate(th)[0], theta0, jac=jac, bounds=(lo, hi), method=method,
+                        x_scale="jac", max_nfev=max_evaluations, xtol=1e-10, ftol=1e-12,
+                        callback=converged)
+    if sol.status == -2:
+        sol.message = f"converged: the Gauss–Newton step is < {step_tol_sigma:g} σ in every parameter"
     r, J = evaluate(sol.x)
     runs = cache[sol.x.tobytes()][2]
     names = list(fit) + [f"{v}[{i}]" for i in range(len(cases)) for v in ("vx0", "vy0", "wz0")]

@@ -172,3 +172,23 @@ def test_a_fixed_duration_replaces_the_tail_beats(tmp_path):
     problem = build_problem(sc)
     assert "tail_beats" not in problem.names and sc.fixed["duration_s"] == 6.0
     assert float(problem.functions["objective"](problem.initial(), problem.parameters())[3]) == 6.0
+
+
+def test_calibrated_scenario_swims_the_identified_water():
+    """ocp/srl_cruise_calibrated.toml points at the model `symfish identify` wrote; its optimiser's
+    rollout takes the identified coefficients (NLP parameters), not the bundled model's typical ones."""
+    import tomllib
+
+    from symfish.hydro import default_coefficients
+    from symfish.model import load_model
+
+    sc = load_scenario(OCP / "srl_cruise_calibrated.toml")
+    calibrated = OCP / "models" / "srl_tendon_fish-calibrated.toml"
+    provenance = tomllib.loads(calibrated.read_text(encoding="utf-8"))["provenance"]
+    assert sc.model.sha256 == load_model(calibrated).sha256
+    assert provenance["calibrated_from"] == "srl_tendon_fish.toml"
+    fitted = dict(zip(provenance["fitted"], provenance["values"], strict=True))
+    problem = build_problem(sc)
+    coef = dict(zip(problem.coefficient_names, problem.parameters()[5:], strict=True))
+    assert coef == pytest.approx(fitted, rel=1e-12)
+    assert not np.allclose(default_coefficients(load_model("srl_tendon_fish")), list(coef.values()))
