@@ -2,9 +2,17 @@
 
 :func:`identify` minimises ``½ Σ_recordings |r(c)|²`` (:mod:`symfish.identify.track`)
 over the coefficients named in ``fit`` (the others stay at the model's
-values) with SciPy's bounded trust-region least squares (``trf``, a
-Levenberg–Marquardt-type Gauss–Newton method) and the exact Jacobian of the
-replayed swim. Uncertainty from the Jacobian at the optimum: ``cov = σ² (JᵀJ)⁻¹``,
+values) with SciPy's bounded least squares, ``dogbox`` (a trust-region
+Gauss–Newton method whose active set pins a coefficient the data push
+against a physical bound — on the real recordings added mass and the
+trailing-edge scale end there; the interior-point ``trf`` crawled along that
+bound and stopped at its evaluation cap, measured) and the exact Jacobian of
+the replayed swim. It stops when it has **converged**: when the full
+Gauss–Newton step from the current point would move every parameter by less
+than ``STEP_TOL_SIGMA`` (0.1) of its standard error — a change the data cannot
+tell from noise — not at the evaluation cap (which remains as a guard; the
+status says which).
+Uncertainty from the Jacobian at the optimum: ``cov = σ² (JᵀJ)⁻¹``,
 ``σ² = |r|² / (m − p)``; the standard errors treat the frame residuals as
 independent, which they are not (they are smooth in time), so they are a
 lower bound. Rank deficiency: when the column-scaled Jacobian's condition
@@ -35,7 +43,7 @@ BOUNDS = {"added_mass": (0.05, 3.0), "drag": (0.0, 10.0), "friction": (0.0, 1.0)
 CONDITION_LIMIT = 1e6
 CORRELATION_LIMIT = 0.98
 #: converged when an accepted step moves every parameter by less than this fraction of its standard error
-STEP_TOL_SIGMA = 0.01
+STEP_TOL_SIGMA = 0.1
 
 
 @dataclass(frozen=True)
@@ -133,7 +141,7 @@ def _gauss_newton_step(J: np.ndarray, r: np.ndarray, x: np.ndarray, lo: np.ndarr
 
 def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = COEFFICIENT_NAMES,
              start: np.ndarray | None = None, progress: Callable[[int, float], None] | None = None,
-             max_evaluations: int = 40, method: str = "trf", step_tol_sigma: float = STEP_TOL_SIGMA) -> Fit:
+             max_evaluations: int = 80, step_tol_sigma: float = STEP_TOL_SIGMA) -> Fit:
     """Fit the coefficients ``fit`` on ``cases`` (module docstring); start from the model's values.
 
     Each recording's start velocity (Ẋ, Ẏ, ψ̇) is fitted with them as a nuisance
@@ -185,7 +193,7 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = C
 
     t0 = time.perf_counter()
     theta0 = np.concatenate([np.clip(c0[idx], lo[:k] + 1e-9, hi[:k] - 1e-9)] + [c.x0[4:7] for c in cases])
-    sol = least_squares(lambda th: evaluate(th)[0], theta0, jac=jac, bounds=(lo, hi), method=method,
+    sol = least_squares(lambda th: evaluate(th)[0], theta0, jac=jac, bounds=(lo, hi), method="dogbox",
                         x_scale="jac", max_nfev=max_evaluations, xtol=1e-10, ftol=1e-12,
                         callback=converged)
     if sol.status == -2:
