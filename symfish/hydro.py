@@ -41,7 +41,9 @@ module adds what the Lagrangian cannot produce:
      ``−½ ρ Cd s |v_n| v_n``;
    - tangential skin friction ``f_t = −½ ρ Cf P |u| u τ`` on the section's
      perimeter P (an ellipse of the two extents, :func:`perimeter_m`; round:
-     ``π s``);
+     ``π s``); with ``[water] friction_law = "laminar"`` the
+     Reynolds-dependent Blasius law instead, ``Cf = C · 0.664/√Re_x``
+     (force ∝ U^1.5; :mod:`symfish.skin_friction`);
    - roll drag of a non-round section, ``M_x = −¼ ρ Cd (a² − b²)² |ω_x| ω_x``
      per unit length (a, b the half-extents; the cross-flow drag on the
      edges of a turning flat section; zero for a round one).
@@ -88,6 +90,7 @@ from scipy.special import ellipe
 from symfish.compile.functions import Dynamics
 from symfish.errors import BadValue, SimulationError
 from symfish.model import FishModel, Link
+from symfish.skin_friction import friction_speed
 
 __all__ = ["HydroOptions", "build_hydro", "build_hydro_terms", "trailing_edge_mass", "trailing_edge_masses",
            "perimeter_m",
@@ -186,7 +189,7 @@ def _link_loads(model: FishModel, opts: HydroOptions, i: int, vc: ca.SX, dtau: c
         if opts.drag:
             f += _normal_drag(link, vn, frame[1:], 0.5 * rho * cd, eps2)
         if opts.friction:
-            f += -0.5 * rho * cf * perimeter_m(link.section_m) * ca.sqrt(u * u + eps2) * u * tau
+            f += -0.5 * rho * cf * perimeter_m(link.section_m) * friction_speed(model, i, u, eps2) * u * tau
         F += f * ds
         M += f * (s * ds)
     return F, M

@@ -43,6 +43,10 @@ class Water:
     friction_coefficient: float
     source: str
     trailing_edge_scale: float = 1.0
+    #: skin-friction law (:data:`symfish.skin_friction.FRICTION_LAWS`): "quadratic" (constant Cf,
+    #: force ∝ U²) or "laminar" (Blasius, Cf ∝ Re^−½, force ∝ U^1.5; friction_coefficient scales it)
+    friction_law: str = "quadratic"
+    kinematic_viscosity_m2_s: float = 1.0e-6  #: ν of the water (fresh water at 20 °C), for Re
 
 
 @dataclass(frozen=True)
@@ -233,16 +237,22 @@ def parse_model(data: dict, file: str | None = None, sha256: str = "") -> FishMo
 
 def _water(r: Reader, t: dict) -> Water:
     keys = {"density_kg_m3", "gravity_m_s2", "added_mass_coefficient", "drag_coefficient",
-            "friction_coefficient", "source", "trailing_edge_scale"}
+            "friction_coefficient", "source", "trailing_edge_scale", "friction_law", "kinematic_viscosity_m2_s"}
     r.unknown_keys(t, keys, "water")
+    law = r.string(t, "friction_law", "water", choices=("quadratic", "laminar"), default="quadratic")
     return Water(
         density_kg_m3=r.number(t, "density_kg_m3", "water", lo=0.0, hi=2000.0),
         gravity_m_s2=r.number(t, "gravity_m_s2", "water", lo=0.0, hi=30.0),
         added_mass_coefficient=r.number(t, "added_mass_coefficient", "water", lo=0.0, hi=5.0),
         drag_coefficient=r.number(t, "drag_coefficient", "water", lo=0.0, hi=10.0),
-        friction_coefficient=r.number(t, "friction_coefficient", "water", lo=0.0, hi=1.0),
+        # quadratic: Cf itself; laminar: the multiple of Blasius' flat-plate value
+        friction_coefficient=r.number(t, "friction_coefficient", "water", lo=0.0,
+                                      hi=1.0 if law == "quadratic" else 100.0),
         source=r.string(t, "source", "water", default="unspecified"),
         trailing_edge_scale=r.number(t, "trailing_edge_scale", "water", lo=0.0, hi=10.0, default=1.0),
+        friction_law=law or "quadratic",
+        kinematic_viscosity_m2_s=r.number(t, "kinematic_viscosity_m2_s", "water", lo=1e-8, hi=1e-3,
+                                          default=1.0e-6),
     )
 
 

@@ -17,6 +17,7 @@ from symfish.errors import MarkerError
 from symfish.hydro import COEFFICIENT_NAMES
 from symfish.identify.run import run_identify, run_predict, write_predictions, write_predictions_netcdf
 from symfish.markers import parse_pair, parse_scale
+from symfish.skin_friction import FRICTION_LAWS
 
 __all__ = ["add_parser", "add_predict_parser", "run", "run_predict_cli", "add_recording_arguments"]
 
@@ -52,6 +53,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--out", required=True, metavar="DIR", help="output folder")
     p.add_argument("--fit", default=",".join(COEFFICIENT_NAMES), metavar="NAMES",
                    help=f"comma-separated coefficients to fit (default all: {','.join(COEFFICIENT_NAMES)})")
+    p.add_argument("--friction-law", choices=FRICTION_LAWS, default=None,
+                   help="skin friction: quadratic (constant Cf, force ∝ U²) or laminar (Blasius, Cf ∝ Re^-½, "
+                        "force ∝ U^1.5; friction = the multiple of the flat-plate value); default the model file's")
     return p
 
 
@@ -70,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
     console = Console(soft_wrap=True)
     fit = tuple(n.strip() for n in args.fit.split(",") if n.strip())
     rep = run_identify(args.model, args.markers, args.fps, args.scale, args.head, args.out, fit,
-                       args.repair, progress=console.print)
+                       args.repair, progress=console.print, friction_law=args.friction_law)
     f = rep.fit
     table = Table(title=f"{rep.model.name}: identified coefficients")
     for col in ("coefficient", "start", "fitted", "std. error"):

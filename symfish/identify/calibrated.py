@@ -67,6 +67,9 @@ def calibrated_text(model: FishModel, fit: Fit, files: dict[str, str], when: str
     raw = Path(model.path).read_text(encoding="utf-8")
     lines = raw.splitlines()
     values: dict[str, object] = {WATER_KEYS[n]: float(v) for n, v in zip(fit.names, fit.values, strict=True)}
+    if model.water.friction_law != "quadratic":  # the law swum, and its coefficient even when not fitted
+        values.setdefault("friction_coefficient", float(model.water.friction_coefficient))
+        values["friction_law"] = model.water.friction_law
     values["source"] = f"symfish identify on {', '.join(Path(f).name for f in files)}"
     lines = _set_in_table(lines, "water", values)
     when = when or _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")

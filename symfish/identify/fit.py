@@ -35,11 +35,22 @@ from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
 from symfish.identify.replay import N_START, Replay, ReplayCase
 from symfish.identify.track import predicted_speed, run_case
 from symfish.markers.summary import track_speed
+from symfish.model import FishModel
 
-__all__ = ["BOUNDS", "Fit", "Prediction", "identify", "predict", "fit_statistics"]
+__all__ = ["BOUNDS", "LAMINAR_FRICTION_BOUNDS", "coefficient_bounds", "Fit", "Prediction", "identify", "predict",
+           "fit_statistics"]
 
-#: physical bounds of each coefficient (lower, upper)
+#: physical bounds of each coefficient (lower, upper); friction's under the quadratic law (Cf)
 BOUNDS = {"added_mass": (0.05, 3.0), "drag": (0.0, 10.0), "friction": (0.0, 1.0), "trailing_edge": (0.0, 3.0)}
+#: friction under the laminar law is the multiple of Blasius' flat-plate value
+LAMINAR_FRICTION_BOUNDS = (0.0, 100.0)
+
+
+def coefficient_bounds(name: str, model: FishModel) -> tuple[float, float]:
+    """(lower, upper) of coefficient ``name`` for ``model``'s friction law."""
+    if name == "friction" and model.water.friction_law == "laminar":
+        return LAMINAR_FRICTION_BOUNDS
+    return BOUNDS[name]
 CONDITION_LIMIT = 1e6
 CORRELATION_LIMIT = 0.98
 #: converged when an accepted step moves every parameter by less than this fraction of its standard error
@@ -153,8 +164,8 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = C
         raise IdentifyError("identify needs at least one recording")
     c0 = default_coefficients(replay.model) if start is None else np.asarray(start, dtype=float)
     k, nc = len(idx), replay.n_coefficients
-    lo = np.concatenate([[BOUNDS[n][0] for n in fit], np.full(N_START * len(cases), -5.0)])
-    hi = np.concatenate([[BOUNDS[n][1] for n in fit], np.full(N_START * len(cases), 5.0)])
+    lo = np.concatenate([[coefficient_bounds(n, replay.model)[0] for n in fit], np.full(N_START * len(cases), -5.0)])
+    hi = np.concatenate([[coefficient_bounds(n, replay.model)[1] for n in fit], np.full(N_START * len(cases), 5.0)])
     counts, cache, history = {"rollouts": 0, "jacobians": 0}, {}, []
 
     def full(theta: np.ndarray) -> np.ndarray:

@@ -32,6 +32,7 @@ from symfish.labelled import write_netcdf
 from symfish.markers import MarkerScale, read_markers, summarise
 from symfish.markers.gait import measured_gait
 from symfish.model import FishModel, load_model
+from symfish.skin_friction import with_friction_law
 
 __all__ = ["IdentifyReport", "load_cases", "run_identify", "run_predict", "write_predictions",
            "write_predictions_netcdf"]
@@ -75,9 +76,15 @@ def load_cases(model: FishModel, files: Sequence[str | Path], fps: float, scale:
 def run_identify(model_source: str | Path, files: Sequence[str | Path], fps: float,
                  scale: MarkerScale | None, head: tuple[int, int], out_dir: str | Path,
                  fit: Sequence[str] = COEFFICIENT_NAMES, repair: bool = False,
-                 progress: Progress | None = None) -> IdentifyReport:
-    """Identify ``model_source``'s coefficients on ``files`` and write the results into ``out_dir``."""
+                 progress: Progress | None = None, friction_law: str | None = None) -> IdentifyReport:
+    """Identify ``model_source``'s coefficients on ``files`` and write the results into ``out_dir``.
+
+    ``friction_law`` (:data:`symfish.skin_friction.FRICTION_LAWS`) swims the model
+    under that skin-friction law instead of its file's (the calibrated file records it).
+    """
     model = load_model(model_source)
+    if friction_law is not None:
+        model = with_friction_law(model, friction_law)
     replay, cases, build_s = load_cases(model, files, fps, scale, head, repair, progress=progress)
     step = (lambda i, v: progress(f"  evaluation {i}: ½|r|² = {v / 2:.4g} m²")) if progress else None
     result = identify(replay, cases, fit, progress=step)
@@ -88,6 +95,7 @@ def run_identify(model_source: str | Path, files: Sequence[str | Path], fps: flo
     plot = plot_fit(replay, cases, poses, out / "identify.png", f"{model.name}: identified coefficients")
     summaries = [summarise(c.recording).as_dict() for c in cases]
     doc = {"model": model.name, "model_sha256": model.sha256, "calibrated_model": calibrated.name,
+           "friction_law": model.water.friction_law,
            "fitted": list(result.names), "values": result.values.tolist(),
            "std_errors": result.std_errors.tolist(), "correlation": result.correlation.tolist(),
            "coefficients": dict(zip(COEFFICIENT_NAMES, result.coefficients.tolist(), strict=True)),

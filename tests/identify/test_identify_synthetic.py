@@ -27,7 +27,8 @@ def _gait(f: float, amp: float) -> MeasuredGait:
     return MeasuredGait("synthetic", f, 1, coeffs, 0.0, 0.0, 0.0, (0.0,), t, np.zeros((N, 2)))
 
 
-def _synthetic_case(replay, tmp_path, name: str, f: float, noise_m: float, seed: int, drop: int) -> ReplayCase:
+def _synthetic_case(replay, tmp_path, name: str, f: float, noise_m: float, seed: int, drop: int,
+                    truth_c: np.ndarray = TRUE) -> ReplayCase:
     """A recording made by the model itself (true coefficients), written as CSV, read back with --repair."""
     model = replay.model
     gait = _gait(f, 0.5)
@@ -36,7 +37,7 @@ def _synthetic_case(replay, tmp_path, name: str, f: float, noise_m: float, seed:
     # so the recording shows a steady swim, as a real one does
     x0 = np.array([-WARM / FPS, 0.0, 0.0, 0.0, 0.15, 0.0, 0.0])
     truth = ReplayCase(None, gait, None, x0, d)   # type: ignore[arg-type]
-    poses = run_case(replay, _PosesOnly(truth, WARM + N), TRUE, with_jacobian=False).poses[WARM:]
+    poses = run_case(replay, _PosesOnly(truth, WARM + N), truth_c, with_jacobian=False).poses[WARM:]
     e = np.stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])], 1)
     front = poses[:, :2] + model.links[0].length_m * e
     rear = front - d * e

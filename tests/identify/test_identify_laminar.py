@@ -1,0 +1,42 @@
+"""Identifiability of the laminar (Blasius) friction law's coefficient on synthetic data, and its calibrated file."""
+
+from __future__ import annotations
+
+import tomllib
+
+import numpy as np
+import pytest
+from conftest import FPS
+from test_identify_synthetic import _synthetic_case
+
+from symfish.identify.calibrated import calibrated_text
+from symfish.identify.fit import LAMINAR_FRICTION_BOUNDS, coefficient_bounds, identify
+from symfish.identify.replay import build_replay
+from symfish.model import load_model, parse_model
+from symfish.skin_friction import with_friction_law
+
+TRUE_LAMINAR = np.array([1.0, 2.4, 6.0, 0.8])  #: friction = 6 × Blasius' flat-plate value
+
+
+@pytest.fixture(scope="module")
+def laminar():
+    model = with_friction_law(load_model("paper_fish"), "laminar")
+    replay = build_replay(model, FPS, order=1, substeps=2, compiled=False)
+    return model, replay
+
+
+def test_laminar_friction_multiple_is_recovered_within_2_percent(laminar, tmp_path):
+    model, replay = laminar
+    assert model.water.friction_law == "laminar" and model.water.friction_coefficient == 1.0
+    assert coefficient_bounds("friction", model) == LAMINAR_FRICTION_BOUNDS
+    cases = [_synthetic_case(replay, tmp_path, "slow", 0.9, 0.0015, 1, 3, TRUE_LAMINAR),
+             _synthetic_case(replay, tmp_path, "fast", 1.6, 0.0015, 2, 3, TRUE_LAMINAR)]
+    start = TRUE_LAMINAR.copy()
+    start[2] = 1.0                        # from the smooth flat plate; the others known
+    fit = identify(replay, cases, fit=("friction",), start=start)
+    assert fit.values[0] == pytest.approx(TRUE_LAMINAR[2], rel=0.02)
+    assert fit.status.startswith("converged")
+    text = calibrated_text(model, fit, {"slow.csv": "0" * 64, "fast.csv": "1" * 64}, when="2026-01-01T00:00:00Z")
+    back = parse_model(tomllib.loads(text))          # the law is written with its coefficient
+    assert back.water.friction_law == "laminar"
+    assert back.water.friction_coefficient == pytest.approx(fit.values[0], rel=1e-12)
