@@ -76,7 +76,8 @@ def calibrated_text(model: FishModel, fit: Fit, files: dict[str, str], when: str
     prov = ["", "# Written by `symfish identify` (the values above in [water] are fitted; see identify.json).",
             "[provenance]",
             f"calibrated_from = {_toml_value(Path(model.path).name)}",
-            f"calibrated_from_sha256 = {_toml_value(model.sha256)}",
+            # the input file's own hash (a model changed in memory, e.g. another friction law, carries a suffix)
+            f"calibrated_from_sha256 = {_toml_value(model.sha256.split(':', 1)[0])}",
             f"date = {_toml_value(when)}",
             f"recordings = {_toml_value([Path(f).name for f in files])}",
             f"recordings_sha256 = {_toml_value(list(files.values()))}",

@@ -6,8 +6,7 @@ import tomllib
 
 import numpy as np
 import pytest
-from conftest import FPS
-from test_identify_synthetic import _synthetic_case
+from test_identify_synthetic import FPS, _synthetic_case
 
 from symfish.identify.calibrated import calibrated_text
 from symfish.identify.fit import LAMINAR_FRICTION_BOUNDS, coefficient_bounds, identify
@@ -37,6 +36,8 @@ def test_laminar_friction_multiple_is_recovered_within_2_percent(laminar, tmp_pa
     assert fit.values[0] == pytest.approx(TRUE_LAMINAR[2], rel=0.02)
     assert fit.status.startswith("converged")
     text = calibrated_text(model, fit, {"slow.csv": "0" * 64, "fast.csv": "1" * 64}, when="2026-01-01T00:00:00Z")
+    # the input file's own SHA-256 (written with a ":friction_law=laminar" suffix before the fix)
+    assert f'calibrated_from_sha256 = "{load_model("paper_fish").sha256}"' in text
     back = parse_model(tomllib.loads(text))          # the law is written with its coefficient
     assert back.water.friction_law == "laminar"
     assert back.water.friction_coefficient == pytest.approx(fit.values[0], rel=1e-12)
