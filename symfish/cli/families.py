@@ -61,8 +61,10 @@ def run(args: argparse.Namespace) -> int:
     width = max(len(n) for n in names)
     for name in names:
         mark = "  (default wave)" if name == DEFAULT_WAVE.family else ""
+        mark += "  (3-D: h_y, h_z)" if get_family(name).is_3d else ""
         console.print(f"{name:<{width}}  {_defaults_line(name)}{mark}", markup=False,
                       highlight=False)
     console.print(f"{len(names)} families; `symfish families NAME` shows one with its allowed "
-                  "ranges and description", highlight=False)
+                  "ranges and description; any planar family F is also F+roll (in a plane "
+                  "rolled by `roll` rad)", highlight=False)
     return 0

@@ -1,8 +1,8 @@
 """Joint motion sources for the swimmer: wave → ``joint_motion(t, p) → (q, dq, ddq)``.
 
 :func:`wave_joint_motion` uses the gait stage's chain fit
-(:func:`symfish.gait.motion.build_joint_motion`) when it is installed, and
-otherwise a cheaper fit with the same signature: joints at the fixed
+(:func:`symfish.gait.motion.build_joint_motion`, ``method="chain"``) or a cheaper
+fit with the same signature: joints at the fixed
 stations ``x_i`` (cumulative link lengths from the nose), the head held on the
 body axis with joint 1 at ``(ℓ_head, 0)`` as in :mod:`symfish.gait.chain`,
 later joints at ``y_i = h(x_i)``, segment angles from the chords
@@ -11,6 +11,12 @@ from the chain fit (joints on the midline at exact segment length) at second
 order in the body slope (≈ 1.5 % of the joint amplitude at a 0.06 L tail
 amplitude, 5 % at 0.12 L), and costs ~20× fewer operations, which is what makes a 60 s,
 1 ms-step swim run in under 0.1 s; ``method="chain"`` selects the fit.
+
+A model with pitch joints (``FishModel.joint_kinds``, e.g. ``paper_fish_3d``)
+takes the 3-D versions of both fits (:mod:`symfish.gait.motion3d`), for
+planar and 3-D families alike: the Function gives all joints in model order,
+and a planar family leaves the pitch joints at 0. A yaw-only model and a 3-D
+family is a GaitError (its joints cannot follow h_z).
 
 :func:`scaled_family` registers a copy of a family with an extra ``gain``
 parameter multiplying ``h`` — used to give every family the same tail
@@ -24,12 +30,17 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from symfish.errors import WaveError
-from symfish.gait.motion import build_joint_motion
+from symfish.errors import BadValue, GaitError, WaveError
+from symfish.gait.motion import build_joint_motion, spatial_fit_needed
+from symfish.gait.motion3d import chord_spatial_motion
 from symfish.model import FishModel
 from symfish.waves import get_family, make_wave, register_family
 
-__all__ = ["wave_joint_motion", "chord_joint_motion", "scaled_family", "ramped", "tail_amplitude"]
+__all__ = ["wave_joint_motion", "chord_joint_motion", "scaled_family", "ramped", "tail_amplitude",
+           "METHODS"]
+
+#: The wave → joints fits of :func:`wave_joint_motion`.
+METHODS = ("chord", "chain")
 
 
 def chord_joint_motion(model: FishModel, family: str, direction: str = "tailward") -> ca.Function:
@@ -54,7 +65,17 @@ def chord_joint_motion(model: FishModel, family: str, direction: str = "tailward
 
 def wave_joint_motion(model: FishModel, family: str, direction: str = "tailward",
                       method: str = "chord") -> ca.Function:
-    """Joint motion of a wave: ``method="chord"`` (fast) or ``"chain"`` (the gait stage's fit)."""
+    """Joint motion ``(t, p) → (q, dq, ddq)`` (rad, rad/s, rad/s²) of every joint for a wave.
+
+    ``method="chord"`` (fast) or ``"chain"`` (the gait stage's fit); ``p``
+    the family's parameters in ``param_names`` order.
+    """
+    if method not in METHODS:
+        raise GaitError("unknown wave → joints fit",
+                        [BadValue("method", method, f"one of {METHODS}")])
+    spatial = spatial_fit_needed(model, family)
+    if method == "chord" and spatial is not None:
+        return chord_spatial_motion(spatial, family, model.body_length_m, direction)
     if method == "chord":
         return chord_joint_motion(model, family, direction)
     return build_joint_motion(model, family, L=model.body_length_m, direction=direction)
@@ -71,19 +92,22 @@ def scaled_family(family: str) -> str:
         pass
 
     def builder(x, t, p, L):  # noqa: ANN001, ANN202
-        return p["gain"] * base.builder(x, t, p, L)
+        h = base.builder(x, t, p, L)
+        return tuple(p["gain"] * c for c in h) if base.is_3d else p["gain"] * h
 
     register_family(name, builder, list(base.params) + ["gain"], {**base.defaults, "gain": 1.0},
-                    convention=base.convention, doc=f"{family} times a gain", check=None)
+                    convention=base.convention, doc=f"{family} times a gain", check=None,
+                    components=base.components)
     return name
 
 
 def tail_amplitude(family: str, params: dict[str, float], L: float, periods: float = 2.0) -> float:
-    """Peak |h(L, t)| (m) over ``periods`` tail-beat periods (sampled, 512 points)."""
+    """Peak |h(L, t)| (m; the norm of (h_y, h_z) for a 3-D wave) over ``periods`` periods (512 samples)."""
     wave = make_wave(family, L=L, **params)
     f = params.get("f", 1.0) or 1.0
     t = np.linspace(0.0, periods / f, 512)
-    return float(np.max(np.abs(wave.h(np.full_like(t, L), t))))
+    h_y, h_z = wave.components(np.full_like(t, L), t)
+    return float(np.max(np.hypot(h_y, h_z)))
 
 
 def ramped(motion: ca.Function, ramp_s: float) -> ca.Function:

@@ -3,7 +3,10 @@
 Convention: x (m) from the nose (0) to the tail (L); the default wave travels
 tailward, symfish phase φ = kx − 2πft (``direction="paper"`` gives the paper's
 printed sin(kx + 2πft)). One CasADi definition per family serves NumPy
-evaluation and symbolic use; derivatives are exact (AD).
+evaluation and symbolic use; derivatives are exact (AD). 3-D families
+(:mod:`symfish.waves.spatial`: ``helical``, ``<planar family>+roll`` such as
+``lh-cubic+roll``, ``nurbs3d-quadratic``/``-cubic``) have a lateral and a
+vertical component; their ``h`` has a trailing axis (h_y, h_z).
 
 Example::
 
@@ -17,9 +20,12 @@ Example::
     expr = wave.expr(x, t)                          # CasADi expression, numeric parameters
     F = wave.spec.function()                        # Function (x, t, p, L) -> (h, h_t, ...)
     res = lighthill(wave, U=0.15, span=0.08)        # efficiency, thrust (N), power (W)
+    helix = make_wave("helical", L=0.45, k=2 * 3.14159 / 0.43, handedness=-1)  # 3-D
+    h_y, h_z = helix.components(0.45, 0.1)           # lateral, vertical (m)
 """
 
 from symfish.waves import families as _families  # noqa: F401  (registers the built-ins)
+from symfish.waves import spatial as _spatial  # noqa: F401  (registers the 3-D families)
 from symfish.waves.defaults import DEFAULT_WAVE, WaveChoice, family_defaults, wave_for, wave_label
 from symfish.waves.families import BUILTIN_FAMILIES, PUBLISHED_C3, PUBLISHED_C12
 from symfish.waves.lighthill import (
@@ -29,21 +35,34 @@ from symfish.waves.lighthill import (
     lateral_velocity,
     lighthill,
 )
-from symfish.waves.nurbs import nurbs_envelope, register_nurbs_family
+from symfish.waves.nurbs import (
+    nurbs_envelope,
+    nurbs_envelope_yz,
+    register_nurbs3d_family,
+    register_nurbs_family,
+)
 from symfish.waves.registry import (
     DERIVATIVE_NAMES,
     DIRECTIONS,
     Family,
     ParamSpec,
+    add_resolver,
     families,
     get_family,
     register_family,
 )
+from symfish.waves.spatial import ROLL_SUFFIX, SPATIAL_FAMILIES, rolled_family
 from symfish.waves.user import register_sympy_family
 from symfish.waves.wave import Wave, WaveDerivatives, make_wave
 
 __all__ = [
     "BUILTIN_FAMILIES",
+    "ROLL_SUFFIX",
+    "SPATIAL_FAMILIES",
+    "add_resolver",
+    "nurbs_envelope_yz",
+    "register_nurbs3d_family",
+    "rolled_family",
     "DEFAULT_WAVE",
     "family_defaults",
     "WaveChoice",

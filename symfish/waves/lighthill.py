@@ -75,6 +75,13 @@ def lateral_velocity(wave: Wave, x: Any, t: Any, U: float) -> np.ndarray:
     return d.h_t + U * d.h_x
 
 
+def _planar_only(family: Family) -> None:
+    if family.is_3d:
+        raise WaveError(f"Lighthill's elongated-body quantities here are planar: wave family "
+                        f"{family.name!r} has a vertical component",
+                        [BadValue("family", family.name, "a planar family (h_z = 0)")])
+
+
 def _means(W: Any, hx: Any, U: Any, mean: Any) -> tuple[Any, Any, Any]:
     V = W + U * hx
     return mean(W * V), mean(V * V), mean(W * W - U * U * hx * hx)
@@ -88,6 +95,7 @@ def lighthill(wave: Wave, U: float, span: float, rho: float = 1000.0, Cm: float 
     samples per period starting at t0 (s); period (s) defaults to 1/f.
     Raises WaveError when mean(W V) = 0 (no work done: ηf undefined).
     """
+    _planar_only(wave.spec)
     m = added_mass_per_length(span, rho, Cm)
     if not (isinstance(U, (int, float)) and math.isfinite(U)):
         raise WaveError("invalid forward speed", [BadValue("U", U, "finite number (m/s)")])
@@ -118,6 +126,7 @@ def build_lighthill_function(family: Family, n: int = 64,
     uniform samples over one period 1/f starting at t = 0. Same formulas, same
     compiled wave. ηf divides by mean(W V): keep it away from 0 in a problem.
     """
+    _planar_only(family)
     if "f" not in family.param_names:
         raise WaveError(f"wave family {family.name!r} has no frequency 'f' to set a period")
     F = family.function(direction)

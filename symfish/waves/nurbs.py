@@ -36,7 +36,9 @@ from symfish.waves.registry import Family, ParamSpec, register_family
 __all__ = [
     "clamped_uniform_knots",
     "nurbs_envelope",
+    "nurbs_envelope_yz",
     "register_nurbs_family",
+    "register_nurbs3d_family",
 ]
 
 
@@ -107,6 +109,26 @@ def nurbs_envelope(u: Any, P: Sequence[Any], w: Sequence[Any], degree: int) -> A
     return num / den
 
 
+def nurbs_envelope_yz(u: Any, P: Sequence[Any], Z: Sequence[Any], w: Sequence[Any],
+                      degree: int) -> tuple[Any, Any]:
+    """The two components of a NURBS with control points ``(Pi, Zi)`` (m) and weights wi.
+
+    Shared weights: ``A_y = Σ wi Pi Ni / Σ wi Ni`` and ``A_z = Σ wi Zi Ni / Σ wi Ni``
+    (homogeneous coordinates of a curve in the plane of (y, z) values); with
+    all ``Zi = 0``, ``A_y`` is :func:`nurbs_envelope` and ``A_z = 0``.
+    """
+    if not len(P) == len(Z) == len(w):
+        raise WaveError("NURBS control points and weights differ in number",
+                        [BadValue("Z, w", (len(Z), len(w)), f"{len(P)} each, one per point")])
+    knots = clamped_uniform_knots(len(P), degree)
+    starts, pieces = _pieces(tuple(knots), degree)
+    uc = ca.if_else(u > 1.0, 1.0, ca.if_else(u < 0.0, 0.0, u))
+    den = _spline(uc, list(w), starts, pieces)
+    num_y = _spline(uc, [wi * pi for wi, pi in zip(w, P, strict=True)], starts, pieces)
+    num_z = _spline(uc, [wi * zi for wi, zi in zip(w, Z, strict=True)], starts, pieces)
+    return num_y / den, num_z / den
+
+
 def _videler_hess_defaults(n_points: int, degree: int, L: float = 0.45) -> dict[str, float]:
     """Control values (weights 1) of the Videler–Hess envelope a/L = 0.02 − 0.08u + 0.16u².
 
@@ -152,3 +174,45 @@ def register_nurbs_family(name: str, degree: int, n_points: int,
            f"values fit the Videler–Hess envelope exactly (the same curve at every degree >= 2).")
     return register_family(name, builder, specs, full_defaults, convention="paper",
                            doc=doc, replace=replace)
+
+
+def register_nurbs3d_family(name: str, degree: int, n_points: int,
+                            defaults: Mapping[str, float] | None = None,
+                            replace: bool = False) -> Family:
+    """Register the 3-D ``name``: ``h_y = A_y(x/L) sin φ``, ``h_z = A_z(x/L) sin(φ + phase_z)``.
+
+    ``(A_y, A_z)`` is a degree-p NURBS of n_points two-component control
+    points ``(P_i, Z_i)`` (m) with shared weights ``w_i`` (> 0), see
+    :func:`nurbs_envelope_yz`; φ = kx + 2πft (paper convention) and
+    ``phase_z`` (rad) the vertical component's phase lead. With every
+    ``Z_i = 0`` the wave is the planar :func:`register_nurbs_family` wave of
+    the same P, w, k, f. Defaults: P the Videler–Hess envelope, Z half of it,
+    ``phase_z = π/2`` (an elliptic helix whose vertical axis is half the
+    lateral one), f = 1.1 Hz; k has no default.
+    """
+    clamped_uniform_knots(n_points, degree)
+
+    def builder(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> tuple[Any, Any]:
+        P = [p[f"P{i}"] for i in range(n_points)]
+        Z = [p[f"Z{i}"] for i in range(n_points)]
+        w = [p[f"w{i}"] for i in range(n_points)]
+        a_y, a_z = nurbs_envelope_yz(x / L, P, Z, w, degree)
+        phi = p["k"] * x + 2 * math.pi * p["f"] * t
+        return a_y * ca.sin(phi), a_z * ca.sin(phi + p["phase_z"])
+
+    specs = [ParamSpec(f"P{i}", "m", "NURBS control point, lateral") for i in range(n_points)]
+    specs += [ParamSpec(f"Z{i}", "m", "NURBS control point, vertical") for i in range(n_points)]
+    specs += [ParamSpec(f"w{i}", "1", "NURBS weight", lo=0.0, lo_open=True)
+              for i in range(n_points)]
+    specs += [ParamSpec("k", "rad/m", "wave number", lo=0.0),
+              ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True),
+              ParamSpec("phase_z", "rad", "phase lead of the vertical component")]
+    base = _videler_hess_defaults(n_points, degree)
+    vertical = {f"Z{i}": round(0.5 * base[f"P{i}"], 9) for i in range(n_points)}
+    full_defaults = {**base, **vertical, "f": 1.1, "phase_z": round(math.pi / 2, 15),
+                     **(defaults or {})}
+    doc = (f"eq 9 in 3-D: degree-{degree} NURBS of {n_points} control points (P_i, Z_i) with "
+           f"shared weights (clamped uniform knots, u = x/L): h_y = A_y sin(kx + 2πft), "
+           f"h_z = A_z sin(kx + 2πft + phase_z).")
+    return register_family(name, builder, specs, full_defaults, convention="paper",
+                           doc=doc, replace=replace, components=2)

@@ -16,6 +16,15 @@ body length (m). The same builder serves
 ``"paper"`` (phase ``kx + 2πft``, toward −x, as printed in the paper) or
 ``"tailward"`` (phase ``kx − 2πft``). Asking for the other direction evaluates
 the builder at ``−t``. ``"standing"`` families ignore the direction.
+
+3-D families (``components=2``) describe a midline with a lateral and a
+vertical component: their builder returns the pair ``(h_y, h_z)`` (m) — wave
+frame x from the nose to the tail, y to the fish's right, z up (see
+:mod:`symfish.gait.chain`). Their :meth:`Family.expr` is the 2×1 column
+``(h_y; h_z)``, :meth:`Family.function` has 2×1 outputs and
+:meth:`Family.evaluate` arrays with a trailing axis of 2. Planar families
+(``components=1``, the default) are the special case ``h_z = 0``: nothing
+about them changes; :meth:`Family.expr_yz` gives both components of any family.
 """
 
 from __future__ import annotations
@@ -40,6 +49,7 @@ __all__ = [
     "register_family",
     "get_family",
     "families",
+    "add_resolver",
 ]
 
 #: Travelling directions: ``"tailward"`` (default, phase kx − 2πft) or ``"paper"``.
@@ -68,7 +78,13 @@ class Family:
     convention: str = "tailward"
     doc: str = ""
     check: Callable[[Mapping[str, float]], list[BadValue]] | None = None
+    components: int = 1
     _cache: dict[Any, Any] = field(default_factory=dict, compare=False, repr=False)
+
+    @property
+    def is_3d(self) -> bool:
+        """True for a family with a vertical component h_z (``components == 2``)."""
+        return self.components == 2
 
     @property
     def param_names(self) -> tuple[str, ...]:
@@ -108,7 +124,7 @@ class Family:
         return full
 
     def expr(self, x: Any, t: Any, p: Any, L: Any, direction: str = "tailward") -> Any:
-        """The wave ``h(x, t)`` (m) as a CasADi expression.
+        """The wave ``h(x, t)`` (m) as a CasADi expression (2×1 ``(h_y; h_z)`` if 3-D).
 
         ``p`` is a mapping name → value/symbol or a vector (SX/MX/DM/sequence)
         in :attr:`param_names` order; x, t, L may be SX, MX or numbers.
@@ -128,22 +144,32 @@ class Family:
             raise WaveError(f"wave {self.name!r}: missing parameters",
                             [BadValue("p", missing, "a value or symbol for every parameter")])
         t_eff = t if self.convention in (direction, "standing") else -t
-        return self.builder(x, t_eff, p, L)
+        h = self.builder(x, t_eff, p, L)
+        return ca.vertcat(*h) if self.is_3d and isinstance(h, (tuple, list)) else h
+
+    def expr_yz(self, x: Any, t: Any, p: Any, L: Any, direction: str = "tailward"
+                ) -> tuple[Any, Any]:
+        """Lateral and vertical components ``(h_y, h_z)`` (m); ``h_z = 0`` for a planar family."""
+        h = self.expr(x, t, p, L, direction)
+        if self.is_3d:
+            return h[0], h[1]
+        return h, 0 * h
 
     def function(self, direction: str = "tailward") -> ca.Function:
         """Compiled scalar ``casadi.Function`` ``(x, t, p, L) -> (h, h_t, h_x, h_tt, h_xt, h_xx)``.
 
-        Units: h m, h_t m/s, h_x 1, h_tt m/s², h_xt 1/s, h_xx 1/m. Callable
-        with MX/SX arguments to embed it in a larger expression.
+        Units: h m, h_t m/s, h_x 1, h_tt m/s², h_xt 1/s, h_xx 1/m; each
+        output is 2×1 ``(y; z)`` for a 3-D family. Callable with MX/SX
+        arguments to embed it in a larger expression.
         """
         key = ("scalar", direction)
         if key not in self._cache:
             x, t, L = ca.SX.sym("x"), ca.SX.sym("t"), ca.SX.sym("L")
             p = ca.SX.sym("p", len(self.params))
             h = self.expr(x, t, p, L, direction)
-            h_t, h_x = ca.gradient(h, t), ca.gradient(h, x)
-            outs = ca.cse([h, h_t, h_x, ca.gradient(h_t, t), ca.gradient(h_x, t),
-                           ca.gradient(h_x, x)])  # common subexpressions: ~25 % fewer ops
+            d = ca.jacobian if self.is_3d else ca.gradient  # 2×1 columns for a 3-D family
+            h_t, h_x = d(h, t), d(h, x)
+            outs = ca.cse([h, h_t, h_x, d(h_t, t), d(h_x, t), d(h_x, x)])  # common subexpressions: ~25 % fewer ops
             self._cache[key] = ca.Function(
                 f"wave_{_sanitise(self.name)}_{direction}", [x, t, p, L], outs,
                 ["x", "t", "p", "L"], list(DERIVATIVE_NAMES))
@@ -167,7 +193,8 @@ class Family:
         """Evaluate on NumPy arrays (broadcast x and t); one array per output.
 
         With ``derivatives=False`` only ``[h]``; otherwise the six
-        :data:`DERIVATIVE_NAMES`. Raises WaveError on non-finite inputs or
+        :data:`DERIVATIVE_NAMES`; a 3-D family's arrays have a trailing axis
+        of 2 (y, z). Raises WaveError on non-finite inputs or
         outputs (no NaN/inf leaves the library).
         """
         xa, ta = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(t, dtype=float))
@@ -184,7 +211,8 @@ class Family:
         npad = max(size, -(-n // size) * size)
         xs, ts = np.zeros(npad), np.zeros(npad)
         xs[:n], ts[:n] = xa.ravel(), ta.ravel()
-        outs = np.zeros((fc.n_out(), npad))
+        rows = self.components
+        outs = np.zeros((fc.n_out(), npad, rows))  # CasADi's column-major 2×n is (n, 2) C-order
         Lv = np.array([float(L)])
         buf, run = fc.buffer()
         buf.set_arg(2, memoryview(pv))
@@ -193,17 +221,20 @@ class Family:
             buf.set_arg(0, memoryview(xs[s:s + size]))
             buf.set_arg(1, memoryview(ts[s:s + size]))
             for i in range(fc.n_out()):
-                buf.set_res(i, memoryview(outs[i, s:s + size]))
+                buf.set_res(i, memoryview(outs[i, s:s + size].reshape(-1)))
             run()
         outs = outs[:, :n]
         if not np.isfinite(outs).all():
             j = int(np.argwhere(~np.isfinite(outs))[0, 1])
             raise WaveError(f"wave {self.name!r} produced a non-finite value",
                             [BadValue("(x, t)", (float(xs[j]), float(ts[j])), "finite output")])
-        return [o.reshape(shape) for o in outs]
+        tail = (rows,) if self.is_3d else ()
+        return [o.reshape(shape + tail) for o in outs]
 
 
 _REGISTRY: dict[str, Family] = {}
+#: name → Family or None: derived families made on first use (e.g. ``"lh-cubic+roll"``)
+_RESOLVERS: list[Callable[[str], Family | None]] = []
 
 
 def _as_spec(p: str | ParamSpec) -> ParamSpec:
@@ -220,11 +251,14 @@ def register_family(
     doc: str = "",
     check: Callable[[Mapping[str, float]], list[BadValue]] | None = None,
     replace: bool = False,
+    components: int = 1,
 ) -> Family:
     """Register a family; a plain string parameter means any finite number.
 
-    The builder is traced once with SX symbols here, so a broken builder fails
-    at registration with a WaveError rather than at first use.
+    ``components=2`` registers a 3-D family whose builder returns
+    ``(h_y, h_z)`` (see the module docstring). The builder is traced once
+    with SX symbols here, so a broken builder fails at registration with a
+    WaveError rather than at first use.
     """
     if not isinstance(name, str) or not name.strip():
         raise WaveError("a wave family needs a non-empty name", [BadValue("name", name, "str")])
@@ -233,32 +267,50 @@ def register_family(
     if convention not in (*DIRECTIONS, "standing"):
         raise WaveError(f"wave family {name!r}: unknown convention",
                         [BadValue("convention", convention, "'tailward', 'paper' or 'standing'")])
+    if components not in (1, 2):
+        raise WaveError(f"wave family {name!r}: unknown component count",
+                        [BadValue("components", components, "1 (planar) or 2 (h_y, h_z)")])
     specs = tuple(_as_spec(p) for p in params)
     names = [s.name for s in specs]
     if len(set(names)) != len(names) or {"x", "t", "L"} & set(names):
         raise WaveError(f"wave family {name!r}: parameter names must be unique, not x/t/L",
                         [BadValue("params", names, "unique names other than x, t, L")])
-    fam = Family(name, builder, specs, dict(defaults or {}), convention, doc, check)
+    fam = Family(name, builder, specs, dict(defaults or {}), convention, doc, check, components)
     try:
         h = fam.expr(ca.SX.sym("x"), ca.SX.sym("t"), ca.SX.sym("p", len(specs)), ca.SX.sym("L"))
-        ok = isinstance(h, (ca.SX, ca.MX, float, int)) and ca.SX(h).shape == (1, 1)
+        ok = isinstance(h, (ca.SX, ca.MX, float, int)) and ca.SX(h).shape == (components, 1)
     except Exception as exc:  # a user builder can fail in any way: report it
         raise WaveError(f"wave family {name!r}: builder failed on CasADi symbols: {exc}") from exc
     if not ok:
-        raise WaveError(f"wave family {name!r}: builder must return a scalar CasADi expression",
-                        [BadValue("builder", type(h).__name__, "scalar casadi.SX")])
+        want = "scalar casadi.SX" if components == 1 else "a pair (h_y, h_z) of scalar SX"
+        raise WaveError(f"wave family {name!r}: builder must return {want}",
+                        [BadValue("builder", type(h).__name__, want)])
     _REGISTRY[name] = fam
     return fam
 
 
 def get_family(name: str) -> Family:
-    """The registered family called ``name``; WaveError lists the known ones."""
+    """The registered family called ``name``; WaveError lists the known ones.
+
+    A name no family has yet is offered to the resolvers (see
+    :func:`add_resolver`), which register derived families on first use.
+    """
     try:
         return _REGISTRY[name]
     except (KeyError, TypeError):
+        for resolve in _RESOLVERS if isinstance(name, str) else ():
+            fam = resolve(name)
+            if fam is not None:
+                return fam
         raise WaveError(f"unknown wave family {name!r}",
                         [BadValue("family", name, f"one of {', '.join(sorted(_REGISTRY))}")]
                         ) from None
+
+
+def add_resolver(resolve: Callable[[str], Family | None]) -> None:
+    """Let ``resolve(name)`` register (and return) a derived family, or return None."""
+    if resolve not in _RESOLVERS:
+        _RESOLVERS.append(resolve)
 
 
 def families() -> tuple[str, ...]:

@@ -25,7 +25,7 @@ class WaveDerivatives:
 
     h (m), h_t = ∂h/∂t (m/s), h_x = ∂h/∂x (1), h_tt = ∂²h/∂t² (m/s²),
     h_xt = ∂²h/∂x∂t (1/s), h_xx = ∂²h/∂x² (1/m); arrays of the broadcast
-    shape of x and t.
+    shape of x and t (with a trailing axis (y, z) of 2 for a 3-D wave).
     """
 
     h: np.ndarray
@@ -82,10 +82,25 @@ class Wave:
                             [BadValue("f", None, "a period needs f > 0 (Hz)")])
         return 1.0 / self.params["f"]
 
+    @property
+    def is_3d(self) -> bool:
+        """True when the family has a vertical component h_z."""
+        return self.spec.is_3d
+
     def h(self, x: Any, t: Any) -> Any:
-        """Lateral midline displacement h(x, t) (m); x (m) and t (s) broadcast."""
+        """Midline displacement h(x, t) (m); x (m) and t (s) broadcast.
+
+        Lateral for a planar wave; ``(..., 2)`` (h_y, h_z) for a 3-D wave.
+        """
         (h,) = self.spec.evaluate(x, t, self.p, self.L, self.direction, derivatives=False)
         return _unwrap(h)
+
+    def components(self, x: Any, t: Any) -> tuple[Any, Any]:
+        """Lateral and vertical displacements ``(h_y, h_z)`` (m); h_z = 0 for a planar wave."""
+        (h,) = self.spec.evaluate(x, t, self.p, self.L, self.direction, derivatives=False)
+        if self.is_3d:
+            return _unwrap(h[..., 0]), _unwrap(h[..., 1])
+        return _unwrap(h), _unwrap(np.zeros_like(h))
 
     def derivatives(self, x: Any, t: Any) -> WaveDerivatives:
         """h and its exact AD derivatives at (x, t), see :class:`WaveDerivatives`."""

@@ -20,10 +20,11 @@ from hypothesis import strategies as st
 
 from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.simulate import simulate
-from symfish.waves import families
+from symfish.waves import families, get_family
 
-#: The registered wave families (not the gain-scaled copies swims register as they go).
-FAMILIES = tuple(f for f in families() if "*" not in f)
+#: The registered planar wave families (not the gain-scaled copies swims register as they
+#: go, nor the 3-D families, which these yaw-only fish refuse).
+FAMILIES = tuple(f for f in families() if "*" not in f and not get_family(f).is_3d)
 
 
 @st.composite

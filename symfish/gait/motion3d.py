@@ -1,0 +1,159 @@
+"""3-D chain fits as CasADi Functions: wave parameters → joint motion of a yaw/pitch chain.
+
+Two fits of a :class:`~symfish.gait.spatial.SpatialChain` to a midline
+``(s, h_y(s, t), h_z(s, t))`` (any family: a planar one has ``h_z = 0``),
+the head held on the body axis (joint 1 at wave-frame ``(ℓ_head, 0, 0)``):
+
+* :func:`build_spatial_motion` — the chain fit: unit by unit down the chain
+  (see :mod:`symfish.gait.spatial`), the unit's joint angles and the midline
+  parameter ``s`` of its far end solve ``P_end(q) = C(s)`` (3 equations for a
+  2-DOF unit; the two components in the joint's bending plane for a 1-DOF
+  unit) by a fixed number of Newton steps unrolled in SX from ``q = 0``,
+  ``s = s_start + ℓ_unit``. Exact AD derivatives, as the planar fit of
+  :mod:`symfish.gait.motion`. :func:`spatial_fit_function` adds the size of
+  the last Newton residual, so a numeric caller can check convergence.
+* :func:`chord_spatial_motion` — the swimmer's cheap fit: unit ends at the
+  fixed stations ``x_e`` (cumulative lengths from the nose) on the midline,
+  ``C_e = C(x_e)``; from the unit's start ``C_s`` each joint of the unit in
+  turn points the rest of the unit at ``C_e`` within its bending plane:
+  ``θ0_i + q_i = atan2(−e_y, −e_x)`` with ``e`` the vector from the joint to
+  ``C_e`` in the joint's parent frame (the pitch joint of a yaw/pitch pair
+  sits a bracket behind the yaw joint, and aims from there). For a planar
+  chain and wave it is the planar chord fit of
+  :func:`symfish.swim.motion.chord_joint_motion`.
+
+Both return named "joint_motion" Functions ``(t, p) → (q, dq, ddq)`` for all
+joints in model order; a planar family leaves every pitch joint at 0.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import casadi as ca
+
+from symfish.caches import Memo
+from symfish.errors import BadValue, GaitError
+from symfish.gait.spatial import SpatialChain, joint_step, rot_x, rot_z
+from symfish.waves import get_family
+
+__all__ = ["build_spatial_motion", "spatial_fit_function", "chord_spatial_motion",
+           "midline3_function", "DEFAULT_NEWTON_STEPS_3D"]
+
+DEFAULT_NEWTON_STEPS_3D = 8
+_BUILT: Memo[ca.Function] = Memo("3-D joint motions", 32)
+
+
+def midline3_function(family: str, L: float, direction: str) -> tuple[ca.Function, int]:
+    """Function "midline3" ``(s, t, p) → T`` : the midline point at ``s`` in the head frame (3×1)."""
+    fam = get_family(family)
+    s, t = ca.SX.sym("s"), ca.SX.sym("t")
+    p = ca.SX.sym("p", len(fam.param_names))
+    h_y, h_z = fam.expr_yz(s, t, p, L, direction)
+    return ca.Function("midline3", [s, t, p], [wave_to_head_expr(s, h_y, h_z, 0.0)],
+                       ["s", "t", "p"], ["T"]), len(fam.param_names)
+
+
+def wave_to_head_expr(x: Any, y: Any, z: Any, head_length: float) -> Any:
+    """``(ℓ_head − x, −y, z)`` without a chain (``head_length`` added later)."""
+    return ca.vertcat(head_length - x, -y, z)
+
+
+def _unit_function(chain: SpatialChain, unit: tuple[int, ...], mid: ca.Function,
+                   n_p: int) -> ca.Function:
+    """``(z, P, R, t, p) → (F, J, P_end, R_end)`` of one unit, z = (q_unit, s)."""
+    k = len(unit)
+    z, P, R = ca.SX.sym("z", k + 1), ca.SX.sym("P", 3), ca.SX.sym("R", 3, 3)
+    t, p = ca.SX.sym("t"), ca.SX.sym("p", n_p)
+    P_end, R_end = P, R
+    for j, i in enumerate(unit):
+        P_end, R_end = joint_step(chain, i, z[j], P_end, R_end)
+    T = mid(z[k], t, p) + ca.DM([chain.head_length_m, 0.0, 0.0])
+    F3 = P_end - T
+    F = F3 if k == 2 else ca.vertcat(R[:, 0].T @ F3, R[:, 1].T @ F3)
+    return ca.Function("ik_unit", [z, P, R, t, p], [F, ca.jacobian(F, z), P_end, R_end])
+
+
+def _fit(chain: SpatialChain, family: str, L: float, direction: str,
+         steps: int) -> tuple[Any, Any, Any, Any]:
+    """Symbols t, p and the unrolled fit's q (n) and largest residual norm (m)."""
+    mid, n_p = midline3_function(family, L, direction)
+    t, p = ca.SX.sym("t"), ca.SX.sym("p", n_p)
+    P, R, s = ca.SX.zeros(3), ca.SX.eye(3), ca.SX(chain.head_length_m)
+    q, miss = [], ca.SX(0.0)
+    for unit in chain.units:
+        G = _unit_function(chain, unit, mid, n_p)
+        z = ca.vertcat(ca.SX.zeros(len(unit)), s + sum(-chain.a_m[i] for i in unit))
+        for _ in range(steps):
+            F, J, _, _ = G(z, P, R, t, p)
+            z = z - ca.solve(J, F)
+        F, _, P, R = G(z, P, R, t, p)
+        miss = ca.fmax(miss, ca.norm_2(F))
+        q += [z[j] for j in range(len(unit))]
+        s = z[len(unit)]
+    return t, p, ca.vertcat(*q), miss
+
+
+def _checked(chain: SpatialChain, steps: int) -> None:
+    if not isinstance(steps, int) or not 1 <= steps <= 50:
+        raise GaitError("invalid Newton step count",
+                        [BadValue("newton_steps", steps, "integer in 1..50")])
+
+
+def build_spatial_motion(chain: SpatialChain, family: str, L: float, direction: str = "tailward",
+                         newton_steps: int = DEFAULT_NEWTON_STEPS_3D) -> ca.Function:
+    """Named Function "joint_motion" ``(t, p) → (q, dq, ddq)`` of the 3-D chain fit (rad, rad/s, rad/s²)."""
+    _checked(chain, newton_steps)
+    key = ("chain", chain, family, id(get_family(family).builder), float(L), direction,
+           newton_steps)
+
+    def build() -> ca.Function:
+        t, p, qv, _ = _fit(chain, family, float(L), direction, newton_steps)
+        return _motion(t, p, qv)
+    return _BUILT.get(key, build)
+
+
+def spatial_fit_function(chain: SpatialChain, family: str, L: float, direction: str = "tailward",
+                         newton_steps: int = 12) -> ca.Function:
+    """Function "spatial_fit" ``(t, p) → (q, miss)``: angles (rad) and the last residual (m)."""
+    _checked(chain, newton_steps)
+    key = ("fit", chain, family, id(get_family(family).builder), float(L), direction, newton_steps)
+
+    def build() -> ca.Function:
+        t, p, qv, miss = _fit(chain, family, float(L), direction, newton_steps)
+        return ca.Function("spatial_fit", [t, p], [qv, miss], ["t", "p"], ["q", "miss"])
+    return _BUILT.get(key, build)
+
+
+def _motion(t: Any, p: Any, qv: Any) -> ca.Function:
+    dq = ca.jtimes(qv, t, ca.SX(1))
+    ddq = ca.jtimes(dq, t, ca.SX(1))
+    return ca.Function("joint_motion", [t, p], [qv, dq, ddq], ["t", "p"], ["q", "dq", "ddq"])
+
+
+def chord_spatial_motion(chain: SpatialChain, family: str, L: float,
+                         direction: str = "tailward") -> ca.Function:
+    """Named Function "joint_motion" ``(t, p) → (q, dq, ddq)`` of the 3-D chord fit (see module doc)."""
+    key = ("chord", chain, family, id(get_family(family).builder), float(L), direction)
+    return _BUILT.get(key, lambda: _chord(chain, family, float(L), direction))
+
+
+def _chord(chain: SpatialChain, family: str, L: float, direction: str) -> ca.Function:
+    mid, n_p = midline3_function(family, L, direction)
+    t, p = ca.SX.sym("t"), ca.SX.sym("p", n_p)
+    R = ca.SX.eye(3)
+    x_s, C_s = chain.head_length_m, ca.DM([0.0, 0.0, 0.0])  # joint 1, head on the axis
+    q = []
+    for unit in chain.units:
+        x_e = x_s + sum(-chain.a_m[i] for i in unit)
+        C_e = mid(x_e, t, p) + ca.DM([chain.head_length_m, 0.0, 0.0])
+        P = C_s
+        for i in unit:  # each joint points the rest of the unit at the station C_e
+            e = R.T @ (C_e - P)
+            beta = ca.atan2(-e[1], -e[0])
+            q.append(beta - chain.theta_offset_rad[i])
+            A = R @ rot_z(beta)
+            P = P + A @ ca.DM([chain.a_m[i], 0.0, chain.d_m[i]])
+            R = A @ rot_x(chain.alpha_rad[i])
+        x_s, C_s = x_e, C_e
+    return _motion(t, p, ca.vertcat(*q))
