@@ -20,6 +20,16 @@ minimum over repeats (the 2 cores are shared with other work).
   the whole bounded nonlinear fit per sample from the previous solution.
   ``max_dq_vs_osqp`` is the largest angle difference from the OSQP result
   (rad). Target ≤ 50 µs per sample.
+* the same two on ``paper_fish_3d`` (yaw/pitch universal joints: the 3-D
+  chain of :mod:`symfish.gait.spatial`, 4 joints, 3-D residuals) with the
+  ``helical`` wave: ``helical`` (no limit active) and ``helical-large``
+  (c3 = 1.1: the pitch joints' ±0.5 rad and the speed limits active), with
+  the same peers on the same residuals — the 3-D IK cost against the planar.
+* ``joint_motion`` — the swimmer's "joint_motion" Functions
+  (:func:`symfish.swim.motion.wave_joint_motion`, chord and chain fits):
+  CasADi instruction count and µs per sample of one mapped call over a
+  period at 1 kHz, planar paper fish + lh-cubic against paper_fish_3d +
+  lh-cubic and + helical.
 """
 
 from __future__ import annotations
@@ -43,8 +53,10 @@ from symfish.gait import (
     solve_gait,
 )
 from symfish.gait.ik import QPIK
+from symfish.gait.motion import evaluate_motion
 from symfish.model import load_model
-from symfish.waves import Wave, make_wave
+from symfish.swim.motion import wave_joint_motion
+from symfish.waves import Wave, make_wave, wave_for
 
 __all__ = ["main"]
 
@@ -92,7 +104,7 @@ def _pipeline(model, wave: Wave, method: str) -> None:
 
     cold = _best(run, 1)
     total = _best(run)
-    _emit("pipeline", method=method, wave=wave.family, cold_ms=round(1e3 * cold, 2),
+    _emit("pipeline", model=model.name, method=method, wave=wave.family, cold_ms=round(1e3 * cold, 2),
           total_ms=round(1e3 * total, 2), target_ms=50.0,
           **{k: (round(v, 2) if isinstance(v, float) else v) for k, v in stages.items()})
 
@@ -143,7 +155,7 @@ def _qp_ik(model, name: str, wave: Wave) -> None:
         ik.solver_calls = 0
         best, q = _timed_solve(ik, tt, repeats)
         ref = q if ref is None else ref
-        _emit("qp_ik", wave=name, variant=variant, us_per_sample=round(1e6 * best / tt.size, 2),
+        _emit("qp_ik", model=model.name, wave=name, variant=variant, us_per_sample=round(1e6 * best / tt.size, 2),
               samples=tt.size, target_us=50.0,
               solver_calls_per_sample=round(ik.solver_calls / tt.size / repeats, 3),
               max_dq_vs_osqp=float(np.abs(q - ref[:tt.size]).max()))
@@ -156,9 +168,20 @@ def _qp_ik(model, name: str, wave: Wave) -> None:
             out["q"] = _peer_solve(ik, tt, peer)
 
         best = _best(run, 3)
-        _emit("qp_ik", wave=name, variant=peer, us_per_sample=round(1e6 * best / tt.size, 2),
+        _emit("qp_ik", model=model.name, wave=name, variant=peer, us_per_sample=round(1e6 * best / tt.size, 2),
               samples=tt.size, target_us=50.0,
               max_dq_vs_osqp=float(np.abs(out["q"] - ref[:tt.size]).max()))
+
+
+def _joint_motion(model, family: str) -> None:
+    wave = wave_for(model.body_length_m, family)
+    t = sample_times(1 / F_HZ, 1000.0)
+    for method in ("chord", "chain"):
+        motion = wave_joint_motion(model, family, method=method)
+        evaluate_motion(motion, t, wave.p)
+        best = _best(lambda motion=motion: evaluate_motion(motion, t, wave.p))
+        _emit("joint_motion", model=model.name, wave=family, method=method,
+              instructions=motion.n_instructions(), us_per_sample=round(1e6 * best / t.size, 3))
 
 
 def main() -> None:
@@ -170,6 +193,16 @@ def main() -> None:
     _pipeline(model, waves["paper-large"], "qp")
     for name, wave in waves.items():
         _qp_ik(model, name, wave)
+    fish3d = load_model("paper_fish_3d")
+    waves3d = {"helical": wave_for(fish3d.body_length_m, "helical"),
+               "helical-large": wave_for(fish3d.body_length_m, "helical", {"c3": 1.1})}
+    for method in ("closed-form", "qp"):
+        _pipeline(fish3d, waves3d["helical"], method)
+    _pipeline(fish3d, waves3d["helical-large"], "qp")
+    for name, wave in waves3d.items():
+        _qp_ik(fish3d, name, wave)
+    for fish, family in ((model, "lh-cubic"), (fish3d, "lh-cubic"), (fish3d, "helical")):
+        _joint_motion(fish, family)
 
 
 if __name__ == "__main__":

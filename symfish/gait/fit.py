@@ -18,6 +18,8 @@ import numpy as np
 
 from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import PlanarChain, chain_points, check_head, planar_chain
+from symfish.gait.fit3d import fit_closed_form_3d, midline_residual_3d
+from symfish.gait.spatial import SpatialChain, spatial_fit_needed
 from symfish.model import FishModel
 from symfish.waves import Wave
 
@@ -65,9 +67,18 @@ def head_pose(model: FishModel | PlanarChain, wave: Wave, t: Any, head: str = "a
     return y0, np.arctan2(y1 - y0, x1)
 
 
-def fit_closed_form(model: FishModel | PlanarChain, wave: Wave, t: Any, head: str = "axis",
-                    tol_m: float = 1e-15, max_iter: int = 60) -> np.ndarray:
-    """Unconstrained recursive fit: joint angles ``(N, n)`` (rad) at times ``t`` (s)."""
+def fit_closed_form(model: FishModel | PlanarChain | SpatialChain, wave: Wave, t: Any,
+                    head: str = "axis", tol_m: float = 1e-15, max_iter: int = 60) -> np.ndarray:
+    """Unconstrained recursive fit: joint angles ``(N, n)`` (rad) at times ``t`` (s).
+
+    A model with pitch joints (or a :class:`~symfish.gait.spatial.SpatialChain`)
+    takes the 3-D fit :func:`~symfish.gait.fit3d.fit_closed_form_3d` (head on the axis).
+    """
+    spatial = model if isinstance(model, SpatialChain) else (
+        None if isinstance(model, PlanarChain) else spatial_fit_needed(model, wave.family))
+    if spatial is not None:
+        _axis_only(head)
+        return fit_closed_form_3d(spatial, wave, t)
     chain = model if isinstance(model, PlanarChain) else planar_chain(model)
     ta = _times(t)
     y0, phi0 = head_pose(chain, wave, ta, head, tol_m, max_iter)
@@ -81,15 +92,29 @@ def fit_closed_form(model: FishModel | PlanarChain, wave: Wave, t: Any, head: st
     return np.stack(q, axis=-1)
 
 
-def midline_residual(chain: PlanarChain, wave: Wave, t: np.ndarray, q: np.ndarray,
-                     stations: int = 0, head: str = "axis", newton_steps: int = 6) -> np.ndarray:
+def _axis_only(head: str) -> None:
+    check_head(head)
+    if head != "axis":
+        raise GaitError("the 3-D chain fit holds the head on the body axis",
+                        [BadValue("head", head, "'axis' for a chain with pitch joints")])
+
+
+def midline_residual(chain: PlanarChain | SpatialChain, wave: Wave, t: np.ndarray,
+                     q: np.ndarray, stations: int = 0, head: str = "axis",
+                     newton_steps: int = 6) -> np.ndarray:
     """Per-sample RMS distance (m) of the chain's points to the midline ``y = h(x, t)``.
+
+    A :class:`~symfish.gait.spatial.SpatialChain` is measured against the 3-D
+    midline (:func:`~symfish.gait.fit3d.midline_residual_3d`).
 
     All points count, the ones fixed with the head too (nose, joint 1), so with
     ``head="axis"`` the residual shows what holding the head on the axis
     costs. Each point is projected on the curve by Newton steps on
     ``(s − px) + (h(s) − py) h_x(s) = 0``.
     """
+    if isinstance(chain, SpatialChain):
+        _axis_only(head)
+        return midline_residual_3d(chain, wave, t, q, stations, newton_steps)
     ta = _times(t)
     pose = head_pose(chain, wave, ta, head)
     px, py = chain_points(chain, q, stations, include_fixed=True, pose=pose)

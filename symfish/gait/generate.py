@@ -11,6 +11,8 @@ sample rate) and the derivatives are central differences, which respect the
 sampled speed limit where a spline would overshoot it.
 ``method="closed-form"`` is the unconstrained recursive fit, evaluated through
 the CasADi "joint_motion" Function, whose dq and ddq are exact (AD).
+A model with pitch joints (``paper_fish_3d``) is fitted as its 3-D chain, to
+planar and 3-D waves alike (:mod:`symfish.gait.spatial`, head on the axis).
 
 A periodic wave (one with a frequency ``f`` that repeats after ``1/f``,
 checked numerically) sampled over a whole number of periods gives a periodic
@@ -31,6 +33,7 @@ import numpy as np
 from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import planar_chain
 from symfish.gait.fit import midline_residual
+from symfish.gait.fit3d import fit_closed_form_3d
 from symfish.gait.gait import (
     Gait,
     difference_derivatives,
@@ -41,6 +44,7 @@ from symfish.gait.gait import (
 from symfish.gait.ik import IKOptions, build_qp_ik
 from symfish.gait.motion import build_joint_motion, evaluate_motion
 from symfish.gait.settle import settle_period
+from symfish.gait.spatial import spatial_fit_needed
 from symfish.model import FishModel
 from symfish.waves import Wave
 
@@ -93,7 +97,8 @@ def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: f
         raise GaitError("solve_gait needs a symfish.waves.Wave",
                         [BadValue("wave", type(wave).__name__, "a Wave from make_wave")])
     opts = options or IKOptions()
-    chain = planar_chain(model)
+    spatial = spatial_fit_needed(model, wave.family)  # a yaw/pitch chain, or None if planar
+    chain = planar_chain(model) if spatial is None else spatial
     opts.check(chain.n_joints)
     duration = _duration(wave, periods, duration_s)
     t = sample_times(duration, rate_hz)
@@ -101,6 +106,8 @@ def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: f
     if method == "closed-form":
         motion = build_joint_motion(model, wave, head=opts.head)
         q, dq, ddq = evaluate_motion(motion, t, wave.p)
+        if spatial is not None:
+            fit_closed_form_3d(spatial, wave, t)  # GaitError where a unit misses the midline
         active = np.zeros(q.shape, dtype=bool)
         stations = 0
     else:

@@ -21,6 +21,13 @@ With the default fit points (joints 2..n and the tail tip, no interior
 stations) the chain can reach the midline exactly and the QP equals the
 closed form when no limit is active; with ``stations > 0`` the QP fits whole
 links in the least-squares sense.
+
+A model with pitch joints is fitted as its 3-D chain
+(:mod:`symfish.gait.spatial`): the residuals are lateral and vertical,
+``(y_p − h_y(x_p), z_p − h_z(x_p))``, of the units' far ends (with
+``stations``: of every joint, the tail tip and the interior points), the
+limits are the same, and the start is the 3-D closed form
+(:func:`~symfish.gait.fit3d.fit_closed_form_3d`).
 """
 
 from __future__ import annotations
@@ -36,6 +43,7 @@ from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import PlanarChain, planar_chain
 from symfish.gait.fit import fit_closed_form
 from symfish.gait.ik_step import BACKENDS, IKOptions, step_function
+from symfish.gait.spatial import SpatialChain, spatial_fit_needed
 from symfish.model import FishModel
 from symfish.waves import Wave
 
@@ -59,7 +67,7 @@ class QPIK:
     QPs handed to the solver (the rest took the fast path).
     """
 
-    def __init__(self, chain: PlanarChain, wave: Wave, options: IKOptions) -> None:
+    def __init__(self, chain: PlanarChain | SpatialChain, wave: Wave, options: IKOptions) -> None:
         options.check(chain.n_joints)
         self.chain, self.wave, self.options = chain, wave, options
         n = chain.n_joints
@@ -70,6 +78,8 @@ class QPIK:
         self.max_speed = np.broadcast_to(np.asarray(speeds, dtype=float), (n,)).copy()
         self.function = step_function(chain, wave, options.stations, options.damping, options.head)
         m = self.function.size1_out(0)
+        #: a square zero-residual problem (Gauss–Newton is Newton's method): see solve_sample
+        self.square = options.stations == 0 and m == n
         self._in = (np.zeros(n), np.zeros(1), np.ascontiguousarray(wave.p, dtype=float))
         self._out = (np.zeros(m), np.zeros(m * n), np.zeros(n * (n + 1) // 2),
                      np.zeros(n), np.zeros(n))
@@ -152,7 +162,7 @@ class QPIK:
         """
         q = np.minimum(np.maximum(guess, lo), hi)
         tol = self.options.tol_rad
-        quadratic = self.options.stations == 0
+        quadratic = self.square
         for _ in range(self.options.iterations):
             self._evaluate(q, t)
             d = self._qp(lo - q, hi - q)
@@ -217,5 +227,14 @@ class QPIK:
 
 
 def build_qp_ik(model: FishModel, wave: Wave, options: IKOptions | None = None) -> QPIK:
-    """Build the QP fit of ``model``'s chain to ``wave`` (see :class:`QPIK`)."""
-    return QPIK(planar_chain(model), wave, options or IKOptions())
+    """Build the QP fit of ``model``'s chain to ``wave`` (see :class:`QPIK`).
+
+    A model with pitch joints gets its :class:`~symfish.gait.spatial.SpatialChain`
+    (3-D residuals, head on the axis); a yaw-only model and a 3-D wave is a GaitError.
+    """
+    options = options or IKOptions()
+    spatial = spatial_fit_needed(model, wave.family)
+    if spatial is not None and options.head != "axis":
+        raise GaitError("the 3-D chain fit holds the head on the body axis",
+                        [BadValue("head", options.head, "'axis' for a chain with pitch joints")])
+    return QPIK(planar_chain(model) if spatial is None else spatial, wave, options)

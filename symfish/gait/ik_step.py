@@ -12,6 +12,7 @@ from symfish.caches import Memo
 from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import HEADS, PlanarChain, chain_points
 from symfish.gait.motion import head_pose_expr, midline_function
+from symfish.gait.spatial import SpatialChain, forward_points
 from symfish.waves import Wave
 
 __all__ = ["IKOptions", "step_function", "BACKENDS", "CORNER_PERIODS", "CORNER_S"]
@@ -88,18 +89,53 @@ class IKOptions:
 _STEPS: Memo[ca.Function] = Memo("IK step functions", 32)  #: per (chain, family, L, ...)
 
 
-def step_function(chain: PlanarChain, wave: Wave, stations: int, damping: float,
+def step_function(chain: PlanarChain | SpatialChain, wave: Wave, stations: int, damping: float,
                   head: str = "axis") -> ca.Function:
     """Named "ik_step" ``(q, t, p) → (r, J, Px, c, d)`` (cached per chain and wave family).
 
-    ``r`` (m) lateral residuals ``y − h(x, t)`` of the movable fit points,
+    ``r`` (m) lateral residuals ``y − h(x, t)`` of the movable fit points
+    (for a :class:`~symfish.gait.spatial.SpatialChain`: lateral and vertical
+    residuals ``(y − h_y(x), z − h_z(x))`` of the units' far ends, or, with
+    ``stations``, of every joint, the tail tip and the interior stations),
     ``J = ∂r/∂q`` (m/rad, dense), ``Px`` the upper triangle of ``P = JᵀJ +
     μI`` column by column (OSQP's CSC order), ``c = Jᵀr``, ``d = −P⁻¹c`` the
     unconstrained Gauss–Newton step (rad).
     """
     key = (chain, wave.family, id(wave.spec.builder), wave.L, wave.direction, stations, damping,
            head)
+    if isinstance(chain, SpatialChain):
+        return _STEPS.get(key, lambda: _build_step_3d(chain, wave, stations, damping))
     return _STEPS.get(key, lambda: _build_step(chain, wave, stations, damping, head))
+
+
+def _residual_3d(chain: SpatialChain, wave: Wave, q: ca.SX, t: ca.SX, p: ca.SX,
+                 stations: int) -> ca.SX:
+    pts = forward_points(chain, q, stations)
+    if stations == 0:
+        pts = ca.horzcat(*[pts[:, u[-1]] for u in chain.units])
+    r = []
+    for k in range(pts.size2()):
+        h_y, h_z = wave.spec.expr_yz(pts[0, k], t, p, wave.L, wave.direction)
+        r += [pts[1, k] - h_y, pts[2, k] - h_z]
+    return ca.densify(ca.vertcat(*r))
+
+
+def _build_step_3d(chain: SpatialChain, wave: Wave, stations: int, damping: float) -> ca.Function:
+    n = chain.n_joints
+    q, t = ca.SX.sym("q", n), ca.SX.sym("t")
+    p = ca.SX.sym("p", len(wave.spec.param_names))
+    return _step_outputs(q, t, p, _residual_3d(chain, wave, q, t, p, stations), damping)
+
+
+def _step_outputs(q: ca.SX, t: ca.SX, p: ca.SX, r: ca.SX, damping: float) -> ca.Function:
+    n = q.numel()
+    J = ca.densify(ca.jacobian(r, q))
+    P = J.T @ J + damping * ca.SX.eye(n)
+    c = J.T @ r
+    cols, rows = np.tril_indices(n)
+    Px = ca.vertcat(*[P[int(i), int(j)] for i, j in zip(rows, cols, strict=True)])
+    return ca.Function("ik_step", [q, t, p], [r, J, Px, c, -ca.solve(P, c)],
+                       ["q", "t", "p"], ["r", "J", "Px", "c", "d"])
 
 
 def _build_step(chain: PlanarChain, wave: Wave, stations: int, damping: float,
@@ -112,11 +148,4 @@ def _build_step(chain: PlanarChain, wave: Wave, stations: int, damping: float,
     xs, ys = chain_points(chain, q, stations, pose=pose)
     fam = wave.spec
     h = ca.vertcat(*[fam.expr(xs[k], t, p, wave.L, wave.direction) for k in range(xs.numel())])
-    r = ca.densify(ys - h)
-    J = ca.densify(ca.jacobian(r, q))
-    P = J.T @ J + damping * ca.SX.eye(n)
-    c = J.T @ r
-    cols, rows = np.tril_indices(n)
-    Px = ca.vertcat(*[P[int(i), int(j)] for i, j in zip(rows, cols, strict=True)])
-    return ca.Function("ik_step", [q, t, p], [r, J, Px, c, -ca.solve(P, c)],
-                       ["q", "t", "p"], ["r", "J", "Px", "c", "d"])
+    return _step_outputs(q, t, p, ca.densify(ys - h), damping)

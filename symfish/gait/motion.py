@@ -32,12 +32,12 @@ from symfish.caches import Memo
 from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import PlanarChain, check_head, planar_chain
 from symfish.gait.motion3d import build_spatial_motion
-from symfish.gait.spatial import SpatialChain, is_planar_model, spatial_chain
+from symfish.gait.spatial import spatial_fit_needed
 from symfish.model import FishModel
 from symfish.waves import Wave, get_family
 
 __all__ = ["build_joint_motion", "evaluate_motion", "head_pose_expr", "midline_function",
-           "DEFAULT_NEWTON_STEPS", "spatial_fit_needed"]
+           "DEFAULT_NEWTON_STEPS"]
 
 DEFAULT_NEWTON_STEPS = 8
 _BUILT: Memo[ca.Function] = Memo("joint motions", 32)  #: per (chain, family, L, direction, steps)
@@ -111,22 +111,6 @@ def build_joint_motion(model: FishModel, wave: Wave | str, L: float | None = Non
     chain = planar_chain(model)
     key = (chain, family, id(get_family(family).builder), float(L), direction, head, newton_steps)
     return _BUILT.get(key, lambda: _build(chain, family, float(L), direction, head, newton_steps))
-
-
-def spatial_fit_needed(model: FishModel, family: str) -> SpatialChain | None:
-    """The 3-D chain when ``model`` has pitch joints, None for a planar chain and family.
-
-    GaitError for a planar (yaw-only) model and a 3-D family: its joints cannot
-    follow a vertical component.
-    """
-    if not is_planar_model(model):
-        return spatial_chain(model)
-    if get_family(family).is_3d:
-        raise GaitError(f"model {model.name!r} bends only sideways (every joint is a yaw "
-                        f"joint): the 3-D wave family {family!r} needs pitch joints",
-                        [BadValue("family", family, "a planar family for this model, or a "
-                                 "model with pitch joints (e.g. paper_fish_3d)")])
-    return None
 
 
 def _build(chain: PlanarChain, family: str, L: float, direction: str, head: str,

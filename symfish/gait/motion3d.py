@@ -8,8 +8,9 @@ the head held on the body axis (joint 1 at wave-frame ``(ℓ_head, 0, 0)``):
   (see :mod:`symfish.gait.spatial`), the unit's joint angles and the midline
   parameter ``s`` of its far end solve ``P_end(q) = C(s)`` (3 equations for a
   2-DOF unit; the two components in the joint's bending plane for a 1-DOF
-  unit) by a fixed number of Newton steps unrolled in SX from ``q = 0``,
-  ``s = s_start + ℓ_unit``. Exact AD derivatives, as the planar fit of
+  unit) by a fixed number of Newton steps unrolled in SX, from the chord
+  guess ``s0 = s_start + ℓ/√(1 + |C_yz(s_start + ℓ) − P_yz|²/ℓ²)`` (ℓ the
+  unit's straight length) with the unit's joints aimed at ``C(s0)``. Exact AD derivatives, as the planar fit of
   :mod:`symfish.gait.motion`. :func:`spatial_fit_function` adds the size of
   the last Newton residual, so a numeric caller can check convergence.
 * :func:`chord_spatial_motion` — the swimmer's cheap fit: unit ends at the
@@ -83,7 +84,7 @@ def _fit(chain: SpatialChain, family: str, L: float, direction: str,
     q, miss = [], ca.SX(0.0)
     for unit in chain.units:
         G = _unit_function(chain, unit, mid, n_p)
-        z = ca.vertcat(ca.SX.zeros(len(unit)), s + sum(-chain.a_m[i] for i in unit))
+        z = _guess(chain, unit, mid, t, p, P, R, s)
         for _ in range(steps):
             F, J, _, _ = G(z, P, R, t, p)
             z = z - ca.solve(J, F)
@@ -92,6 +93,29 @@ def _fit(chain: SpatialChain, family: str, L: float, direction: str,
         q += [z[j] for j in range(len(unit))]
         s = z[len(unit)]
     return t, p, ca.vertcat(*q), miss
+
+
+def _aim(chain: SpatialChain, unit: tuple[int, ...], target: Any, P: Any, R: Any) -> list[Any]:
+    """Angles that point each joint of ``unit`` in turn, from where it is, at ``target``."""
+    q = []
+    for i in unit:
+        e = R.T @ (target - P)
+        beta = ca.atan2(-e[1], -e[0])
+        q.append(beta - chain.theta_offset_rad[i])
+        A = R @ rot_z(beta)
+        P = P + A @ ca.DM([chain.a_m[i], 0.0, chain.d_m[i]])
+        R = A @ rot_x(chain.alpha_rad[i])
+    return q
+
+
+def _guess(chain: SpatialChain, unit: tuple[int, ...], mid: ca.Function, t: Any, p: Any,
+           P: Any, R: Any, s: Any) -> Any:
+    """Newton's start: s on the chord guess, the joints aimed at the midline point there."""
+    length = sum(-chain.a_m[i] for i in unit)
+    offset = ca.DM([chain.head_length_m, 0.0, 0.0])
+    far = mid(s + length, t, p) + offset
+    s0 = s + length / ca.sqrt(1 + ca.sumsqr(far[1:] - P[1:]) / length**2)
+    return ca.vertcat(*_aim(chain, unit, mid(s0, t, p) + offset, P, R), s0)
 
 
 def _checked(chain: SpatialChain, steps: int) -> None:
@@ -147,13 +171,9 @@ def _chord(chain: SpatialChain, family: str, L: float, direction: str) -> ca.Fun
     for unit in chain.units:
         x_e = x_s + sum(-chain.a_m[i] for i in unit)
         C_e = mid(x_e, t, p) + ca.DM([chain.head_length_m, 0.0, 0.0])
-        P = C_s
-        for i in unit:  # each joint points the rest of the unit at the station C_e
-            e = R.T @ (C_e - P)
-            beta = ca.atan2(-e[1], -e[0])
-            q.append(beta - chain.theta_offset_rad[i])
-            A = R @ rot_z(beta)
-            P = P + A @ ca.DM([chain.a_m[i], 0.0, chain.d_m[i]])
-            R = A @ rot_x(chain.alpha_rad[i])
+        q_unit = _aim(chain, unit, C_e, C_s, R)  # each joint points the rest at C_e
+        for i, qi in zip(unit, q_unit, strict=True):
+            R = R @ rot_z(chain.theta_offset_rad[i] + qi) @ rot_x(chain.alpha_rad[i])
+        q += q_unit
         x_s, C_s = x_e, C_e
     return _motion(t, p, ca.vertcat(*q))

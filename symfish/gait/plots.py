@@ -5,7 +5,8 @@ and returns its path. Units on the axes: m, s, rad, rad/s, N·m.
 
 * :func:`plot_midline` — the body-wave midline ``h(x, t)`` at a few instants
   of the first period, with the chain the IK fitted to it (wave frame, x from
-  the nose; the lateral axis is exaggerated);
+  the nose; the lateral axis is exaggerated); top and side views for a model
+  with pitch joints;
 * :func:`plot_joint_angles` — ``q(t)`` and ``q̇(t)`` per joint with the joint
   angle limits and the servo no-load speed;
 * :func:`plot_torques` — ``τ(t)`` per joint with the flat torque limit, and the
@@ -22,6 +23,8 @@ import numpy as np
 from symfish.gait.chain import chain_points, planar_chain
 from symfish.gait.fit import head_pose
 from symfish.gait.gait import Gait
+from symfish.gait.plots3d import plot_midline_3d, snapshot_indices
+from symfish.gait.spatial import is_planar_model, spatial_chain
 from symfish.gait.torques import Torques
 from symfish.model import FishModel
 from symfish.plots import save  # also selects the Agg backend
@@ -32,12 +35,15 @@ __all__ = ["plot_midline", "plot_joint_angles", "plot_torques", "plot_gait"]
 
 def plot_midline(model: FishModel, wave: Wave, gait: Gait, path: str | Path,
                  snapshots: int = 6) -> Path:
-    """Midline and fitted chain at ``snapshots`` instants evenly spread over the first period."""
+    """Midline and fitted chain at ``snapshots`` instants evenly spread over the first period.
+
+    A model with pitch joints gets the top and side views of
+    :func:`~symfish.gait.plots3d.plot_midline_3d`.
+    """
+    if not is_planar_model(model):
+        return plot_midline_3d(model.name, spatial_chain(model), wave, gait, path, snapshots)
     chain = planar_chain(model)
-    period = wave.period if "f" in wave.params else gait.duration_s
-    count = max(1, min(snapshots, gait.n_samples))
-    idx = np.unique(np.searchsorted(gait.t, np.arange(count) * period / count))
-    idx = idx[idx < gait.n_samples]
+    idx = snapshot_indices(wave, gait, snapshots)
     t = gait.t[idx]
     px, py = chain_points(chain, gait.q[idx], include_fixed=True,
                           pose=head_pose(chain, wave, t, gait.head))

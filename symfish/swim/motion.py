@@ -31,8 +31,9 @@ import casadi as ca
 import numpy as np
 
 from symfish.errors import BadValue, GaitError, WaveError
-from symfish.gait.motion import build_joint_motion, spatial_fit_needed
+from symfish.gait.motion import build_joint_motion
 from symfish.gait.motion3d import chord_spatial_motion
+from symfish.gait.spatial import spatial_fit_needed
 from symfish.model import FishModel
 from symfish.waves import get_family, make_wave, register_family
 
@@ -44,7 +45,14 @@ METHODS = ("chord", "chain")
 
 
 def chord_joint_motion(model: FishModel, family: str, direction: str = "tailward") -> ca.Function:
-    """Fallback "joint_motion" ``(t, p) → (q, dq, ddq)`` (rad, rad/s, rad/s²) from chords."""
+    """The chord fit's "joint_motion" ``(t, p) → (q, dq, ddq)`` (rad, rad/s, rad/s²).
+
+    A model with pitch joints takes the 3-D chord fit
+    (:func:`symfish.gait.motion3d.chord_spatial_motion`).
+    """
+    spatial = spatial_fit_needed(model, family)
+    if spatial is not None:
+        return chord_spatial_motion(spatial, family, model.body_length_m, direction)
     fam = get_family(family)
     t, p = ca.SX.sym("t"), ca.SX.sym("p", len(fam.param_names))
     L = model.body_length_m
@@ -73,9 +81,6 @@ def wave_joint_motion(model: FishModel, family: str, direction: str = "tailward"
     if method not in METHODS:
         raise GaitError("unknown wave → joints fit",
                         [BadValue("method", method, f"one of {METHODS}")])
-    spatial = spatial_fit_needed(model, family)
-    if method == "chord" and spatial is not None:
-        return chord_spatial_motion(spatial, family, model.body_length_m, direction)
     if method == "chord":
         return chord_joint_motion(model, family, direction)
     return build_joint_motion(model, family, L=model.body_length_m, direction=direction)
