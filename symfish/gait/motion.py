@@ -31,7 +31,7 @@ import numpy as np
 from symfish.caches import Memo
 from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import PlanarChain, check_head, planar_chain
-from symfish.gait.motion3d import build_spatial_motion
+from symfish.gait.motion3d import DEFAULT_NEWTON_STEPS_3D, build_spatial_motion
 from symfish.gait.spatial import spatial_fit_needed
 from symfish.model import FishModel
 from symfish.waves import Wave, get_family
@@ -80,7 +80,7 @@ def head_pose_expr(mid: ca.Function, t: Any, p: Any, head_length: float, head: s
 
 def build_joint_motion(model: FishModel, wave: Wave | str, L: float | None = None,
                        direction: str = "tailward", head: str = "axis",
-                       newton_steps: int = DEFAULT_NEWTON_STEPS) -> ca.Function:
+                       newton_steps: int | None = None) -> ca.Function:
     """Named Function "joint_motion" ``(t, p) → (q, dq, ddq)``.
 
     ``t`` (s) scalar; ``p`` the wave parameters in the family's
@@ -88,7 +88,9 @@ def build_joint_motion(model: FishModel, wave: Wave | str, L: float | None = Non
     acceleration (rad/s²). ``wave`` is a :class:`~symfish.waves.Wave` (its
     family, L and direction are used) or a family name, then ``L`` (m,
     default the model's body length) and ``direction`` apply. ``head``:
-    "axis" or "chord" (see :mod:`symfish.gait.chain`).
+    "axis" or "chord" (see :mod:`symfish.gait.chain`). ``newton_steps``:
+    unrolled Newton steps per segment (default :data:`DEFAULT_NEWTON_STEPS`;
+    per unit, :data:`~symfish.gait.motion3d.DEFAULT_NEWTON_STEPS_3D`, in 3-D).
 
     A model with pitch joints (or a 3-D family) takes the 3-D chain fit of
     :func:`symfish.gait.motion3d.build_spatial_motion` (head on the axis).
@@ -98,11 +100,13 @@ def build_joint_motion(model: FishModel, wave: Wave | str, L: float | None = Non
     else:
         family = wave
     L = model.body_length_m if L is None else L
+    spatial = spatial_fit_needed(model, family)
+    if newton_steps is None:
+        newton_steps = DEFAULT_NEWTON_STEPS if spatial is None else DEFAULT_NEWTON_STEPS_3D
     if not isinstance(newton_steps, int) or not 1 <= newton_steps <= 50:
         raise GaitError("invalid Newton step count",
                         [BadValue("newton_steps", newton_steps, "integer in 1..50")])
     check_head(head)
-    spatial = spatial_fit_needed(model, family)
     if spatial is not None:
         if head != "axis":
             raise GaitError("the 3-D chain fit holds the head on the body axis",

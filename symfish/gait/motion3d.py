@@ -41,23 +41,19 @@ from symfish.waves import get_family
 __all__ = ["build_spatial_motion", "spatial_fit_function", "chord_spatial_motion",
            "midline3_function", "DEFAULT_NEWTON_STEPS_3D"]
 
-DEFAULT_NEWTON_STEPS_3D = 8
+DEFAULT_NEWTON_STEPS_3D = 6  #: the aimed start converges in 4 (to 2e-16 m at a 0.8 L tail amplitude)
 _BUILT: Memo[ca.Function] = Memo("3-D joint motions", 32)
 
 
 def midline3_function(family: str, L: float, direction: str) -> tuple[ca.Function, int]:
-    """Function "midline3" ``(s, t, p) → T`` : the midline point at ``s`` in the head frame (3×1)."""
+    """Function "midline3" ``(s, t, p) → T``: the midline point at ``s`` in the head frame less
+    the nose's offset, ``(−s, −h_y, h_z)`` (m; add ``(ℓ_head, 0, 0)`` for the point itself)."""
     fam = get_family(family)
     s, t = ca.SX.sym("s"), ca.SX.sym("t")
     p = ca.SX.sym("p", len(fam.param_names))
     h_y, h_z = fam.expr_yz(s, t, p, L, direction)
-    return ca.Function("midline3", [s, t, p], [wave_to_head_expr(s, h_y, h_z, 0.0)],
+    return ca.Function("midline3", [s, t, p], [ca.vertcat(-s, -h_y, h_z)],
                        ["s", "t", "p"], ["T"]), len(fam.param_names)
-
-
-def wave_to_head_expr(x: Any, y: Any, z: Any, head_length: float) -> Any:
-    """``(ℓ_head − x, −y, z)`` without a chain (``head_length`` added later)."""
-    return ca.vertcat(head_length - x, -y, z)
 
 
 def _unit_function(chain: SpatialChain, unit: tuple[int, ...], mid: ca.Function,
@@ -138,7 +134,7 @@ def build_spatial_motion(chain: SpatialChain, family: str, L: float, direction: 
 
 
 def spatial_fit_function(chain: SpatialChain, family: str, L: float, direction: str = "tailward",
-                         newton_steps: int = 12) -> ca.Function:
+                         newton_steps: int = DEFAULT_NEWTON_STEPS_3D) -> ca.Function:
     """Function "spatial_fit" ``(t, p) → (q, miss)``: angles (rad) and the last residual (m)."""
     _checked(chain, newton_steps)
     key = ("fit", chain, family, id(get_family(family).builder), float(L), direction, newton_steps)

@@ -40,7 +40,7 @@ from symfish.waves import get_family
 
 __all__ = ["SpatialChain", "spatial_chain", "is_planar_model", "spatial_fit_needed",
            "forward_points", "points_function",
-           "head_to_wave", "wave_to_head"]
+           "head_to_wave"]
 
 
 @dataclass(frozen=True)
@@ -186,11 +186,6 @@ def forward_points(chain: SpatialChain, q: Any, stations: int = 0) -> ca.SX:
 def head_to_wave(chain: SpatialChain, P: Any) -> Any:
     """Head-frame points (3 × m) → wave frame: ``(ℓ_head − X, −Y, Z)``."""
     return ca.vertcat(chain.head_length_m - P[0, :], -P[1, :], P[2, :])
-
-
-def wave_to_head(chain: SpatialChain, x: Any, y: Any, z: Any) -> Any:
-    """A wave-frame point → head frame (3 × 1)."""
-    return ca.vertcat(chain.head_length_m - x, -y, z)
 
 
 def points_function(chain: SpatialChain, stations: int = 0) -> ca.Function:
