@@ -13,7 +13,8 @@ from symfish.caches import Memo, memos
 
 #: module-level mutable maps that are not caches (what users register must stay)
 NOT_CACHES = {("symfish.waves.registry", "_REGISTRY"), ("symfish.caches", "_MEMOS"),
-              ("symfish.caches", "_CLEARERS")}
+              ("symfish.caches", "_CLEARERS"),
+              ("symfish.waves.registry", "_RESOLVERS")}  # registered resolvers, deduplicated
 
 
 def test_memo_drops_the_least_recently_used_beyond_maxsize():
