@@ -12,7 +12,13 @@ on the demo's model:
 4. operating region: a coarse ORE map (CSV + heat map + line plots);
 5. optimisation: ``ocp/paper_p2p.toml`` with its model replaced by the demo's
    (the scenario actually solved is written to ``optimize/scenario.toml``),
-   and the optimum's setpoint tables.
+   and the optimum's setpoint tables;
+6. calibration against the real fish's recordings;
+7. a 3-D manoeuvre: the closed-loop swim to a target 0.2 m deeper and 90° to
+   the side (:data:`MANOEUVRE_3D`), heading and depth controlled, with its 3-D
+   plots in ``p2p3d/``. It swims the demo's model when that is a 6-DOF fish;
+   a planar demo model cannot leave its plane, so the stage then swims the
+   bundled ``paper_fish_3d`` and says so in its header.
 
 A stage that raises a :class:`~symfish.errors.SymfishError` is reported and
 the demo goes on with the next; the exit status is then 1.
@@ -54,10 +60,13 @@ from symfish.swim.p2p import P2P_FAMILIES
 from symfish.waves import DEFAULT_WAVE, wave_for
 
 __all__ = ["add_parser", "run", "Demo", "Stage", "STAGES", "stage_derive", "stage_gait",
-           "stage_p2p", "stage_ore", "stage_optimize", "stage_calibrate", "SCENARIO"]
+           "stage_p2p", "stage_ore", "stage_optimize", "stage_calibrate", "stage_manoeuvre_3d",
+           "SCENARIO", "MANOEUVRE_3D"]
 
 #: The optimisation scenario of stage 5 (its model is replaced by the demo's).
 SCENARIO = Path(__file__).resolve().parents[2] / "ocp" / "paper_p2p.toml"
+#: Stage 7: start and target of the centre of mass (m, z up): 0.2 m deeper, 90° to the left.
+MANOEUVRE_3D = ((0.0, 0.0, 0.0), (0.0, 1.5, -0.2))
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -207,8 +216,30 @@ def stage_calibrate(demo: Demo) -> list[Path]:
                       out / "speeds.png"])
 
 
+def stage_manoeuvre_3d(demo: Demo) -> list[Path]:
+    """A 3-D manoeuvre: heading and depth control to a target deeper and to the side (CSV + 3-D plots)."""
+    c = demo.console
+    model = load_model(demo.model)
+    spatial = model.base != "planar"
+    name = model.name if spatial else "paper_fish_3d"
+    c.rule(f"7. 3-D manoeuvre: {name}, 0.2 m deeper and 90° to the side")
+    if not spatial:
+        c.print(f"{model.name} is planar: the bundled 6-DOF fish {name} swims this stage", highlight=False)
+    start, target = MANOEUVRE_3D
+    with step(c, "3-D point-to-point swims (interpreted: no C build)", spinner=False):
+        study = run_p2p(("lh-cubic",), demo.out / "p2p3d", model=demo.model if spatial else name,
+                        start=start, target=target, max_time_s=2.0 if demo.quick else 20.0, progress=True)
+    c.print(format_table(study), markup=False, highlight=False)
+    r = study.swims["lh-cubic"]
+    c.print(f"lh-cubic: {'arrived' if study.arrived['lh-cubic'] else 'not arrived'} after {r.t[-1]:.2f} s, "
+            f"depth {-r.com[-1, 2]:.3f} m, heading {np.degrees(r.q[-1, 3]):.0f}°, 3-D path "
+            f"{study.row('lh-cubic').path_length_m:.3f} m (straight {study.straight_m:.3f} m)", highlight=False)
+    return _files(c, [demo.out / "p2p3d" / "p2p.csv", demo.out / "p2p3d" / "p2p.png"])
+
+
 #: The demo's stages in order; append to extend the demo.
-STAGES: list[Stage] = [_stage_derive, stage_gait, stage_p2p, stage_ore, stage_optimize, stage_calibrate]
+STAGES: list[Stage] = [_stage_derive, stage_gait, stage_p2p, stage_ore, stage_optimize, stage_calibrate,
+                       stage_manoeuvre_3d]
 
 
 def run(args: argparse.Namespace) -> int:

@@ -1,4 +1,8 @@
-"""``symfish p2p``: the closed-loop point-to-point study (SPEC §6), one swim per wave family."""
+"""``symfish p2p``: the closed-loop point-to-point study (SPEC §6), one swim per wave family.
+
+On a 6-DOF model (e.g. ``paper_fish_3d``) ``--start`` and ``--target`` take
+X,Y,Z (m; a missing Z is 0) and the swims are three-dimensional.
+"""
 
 from __future__ import annotations
 
@@ -18,15 +22,17 @@ from symfish.waves import get_family
 __all__ = ["add_parser", "run", "point", "families"]
 
 
-def point(text: str) -> tuple[float, float]:
-    """``X,Y`` in metres."""
+def point(text: str) -> tuple[float, ...]:
+    """``X,Y`` or ``X,Y,Z`` in metres (Z for a 6-DOF model)."""
     try:
-        x, y = (float(v) for v in text.split(","))
+        values = tuple(float(v) for v in text.split(","))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not X,Y (two numbers, m)") from None
-    if not (math.isfinite(x) and math.isfinite(y)):
-        raise argparse.ArgumentTypeError(f"{text!r}: X and Y must be finite (m)")
-    return x, y
+        values = ()
+    if len(values) not in (2, 3):
+        raise argparse.ArgumentTypeError(f"{text!r} is not X,Y or X,Y,Z (two or three numbers, m)")
+    if not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"{text!r}: the coordinates must be finite (m)")
+    return values
 
 
 def families(text: str) -> tuple[str, ...]:
@@ -44,10 +50,10 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--families", type=families, default=P2P_FAMILIES, metavar="F1,F2,...",
                    help="wave families (default all: " + ", ".join(P2P_FAMILIES) + ")")
     add_swim_gait_arguments(p, amplitude_default=P2P_WAVE.tail_amplitude_L)
-    p.add_argument("--start", type=point, default=(0.5, 0.0297), metavar="X,Y",
-                   help="start of the COM (m, default 0.5,0.0297)")
-    p.add_argument("--target", type=point, default=(0.9, 0.3), metavar="X,Y",
-                   help="target (m, default 0.9,0.3)")
+    p.add_argument("--start", type=point, default=(0.5, 0.0297), metavar="X,Y[,Z]",
+                   help="start of the COM (m, default 0.5,0.0297; Z (up) for a 6-DOF model)")
+    p.add_argument("--target", type=point, default=(0.9, 0.3), metavar="X,Y[,Z]",
+                   help="target (m, default 0.9,0.3; Z (up) for a 6-DOF model, default 0)")
     p.add_argument("--heading", type=finite_float, default=0.0, help="initial heading (rad, default 0)")
     p.add_argument("--max-time", type=positive_float, default=20.0,
                    help=f"give up after this long (s, default 20, at most {MAX_TIME_S:g})")

@@ -15,6 +15,7 @@ import numpy as np
 
 from symfish.optimize.problem import Problem
 from symfish.optimize.solution import Solution
+from symfish.swim.control import target_distance
 from symfish.swim.metrics import path_length
 from symfish.swim.simulate import SwimResult, build_integrator, result_from_outputs
 
@@ -42,15 +43,18 @@ class CheckReport:
 
 
 def resimulate(problem: Problem, sol: Solution, dt_s: float = 1e-3,
-               duration_s: float | None = None) -> SwimResult:
-    """The swim of ``sol`` with the plain simulator at step ``dt_s`` (10 ms samples)."""
+               duration_s: float | None = None, compiled: bool | None = None) -> SwimResult:
+    """The swim of ``sol`` with the plain simulator at step ``dt_s`` (10 ms samples);
+    ``compiled=False`` runs it interpreted (no C compiler, no build time), the
+    default for a 6-DOF fish (its C takes longer to build than the swim to interpret)."""
     system = problem.system
     par = problem.parameters(sol.start.get("heading_rad"), sol.coefficients or None)
     p = np.asarray(problem.functions["swim_params"](sol.z, par)).ravel()  # the optimiser's own mapping
     pose = np.asarray(problem.functions["start_pose"](par)).ravel()
     x0 = np.asarray(system.functions["initial"](pose, p)).ravel()
     T = float(sol.metrics["duration"]) if duration_s is None else duration_s
-    swim = build_integrator(system, T, dt_s, output_dt_s=dt_s * max(1, round(0.01 / dt_s)), compiled=True)
+    compiled = system.n_base == 3 if compiled is None else compiled
+    swim = build_integrator(system, T, dt_s, output_dt_s=dt_s * max(1, round(0.01 / dt_s)), compiled=compiled)
     y, _ = swim(x0, p)
     return result_from_outputs(system, np.asarray(y), np.asarray(system.functions["output"](x0, p)).ravel())
 
@@ -71,15 +75,15 @@ def limit_use(problem: Problem, res: SwimResult) -> np.ndarray:
                                       for s in servos]), w)
 
 
-def check_solution(problem: Problem, sol: Solution, dt_s: float = 1e-3) -> CheckReport:
+def check_solution(problem: Problem, sol: Solution, dt_s: float = 1e-3, compiled: bool | None = None) -> CheckReport:
     """Re-simulate ``sol`` at step ``dt_s`` and verify limits, end point and objective."""
     sc, system = problem.scenario, problem.system
-    res = resimulate(problem, sol, dt_s)
+    res = resimulate(problem, sol, dt_s, compiled=compiled)
     use = [float(v) for v in limit_use(problem, res).max(axis=0)]
     peaks_t = [float(v) for v in np.abs(res.tau).max(axis=0)]
     peaks_w = [float(v) for v in np.abs(res.dq[:, system.n_base:]).max(axis=0)]
     notes = []
-    end_err = float(np.hypot(*(res.com[-1] - np.asarray(sc.target_m)))) if sc.target_m else 0.0
+    end_err = float(target_distance(res.com[-1:], sc.target_m)[0]) if sc.target_m else 0.0
     fine_path = path_length(res.com) + end_err
     rel = abs(fine_path - sol.metrics["path_length"]) / max(sol.metrics["path_length"], 1e-9)
     allowed = sc.target_tolerance_m + END_TOL_M

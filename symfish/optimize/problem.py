@@ -24,6 +24,11 @@ friction, trailing-edge scale; the model file's values by default), so a built
 solver re-solves for new start headings or coefficients (a calibrated water
 model) without rebuilding, and the optimum's sensitivity to each coefficient
 is the Lagrangian's gradient in ``p`` (:mod:`symfish.optimize.sensitivity`).
+On a 6-DOF base (e.g. ``paper_fish_3d``) the points are (x, y, z): ``p = (x,
+y, z, ψ, x_T, y_T, z_T, c)`` (:attr:`Problem.n_pose` pose entries before
+``c``), the controller also steers depth (its pitch channel at the model's
+default settings, :func:`~symfish.swim.control.scaled_controller`) and paths
+and the end condition are 3-D.
 
 Objectives (``f``): ``path-length`` — eq 18 over the centre-of-mass samples,
 smoothed ``Σ √(Δx² + Δy² + ε²)``, closed with the straight piece from the
@@ -65,7 +70,7 @@ from symfish.compile.build import build_dynamics
 from symfish.errors import ScenarioError
 from symfish.optimize.scenario import Scenario, Variable
 from symfish.swim.coefficients import COEFFICIENT_NAMES
-from symfish.swim.control import HeadingController
+from symfish.swim.control import HeadingController, scaled_controller
 from symfish.swim.motion import ramped, wave_joint_motion
 from symfish.swim.system import SwimSystem, build_swim, fish_com
 from symfish.waves import get_family
@@ -127,12 +132,22 @@ class Problem:
         """Names of the hydrodynamic coefficients at the end of ``p``."""
         return self.system.coefficient_names
 
+    @property
+    def dims(self) -> int:
+        """Coordinates of a point: 2 (x, y) for a planar fish, 3 (x, y, z) on a 6-DOF base."""
+        return len(self.scenario.start_m)
+
+    @property
+    def n_pose(self) -> int:
+        """Entries of ``p`` before the coefficients: start (x, y[, z]), ψ, target (x, y[, z])."""
+        return 2 * self.dims + 1
+
     def parameters(self, heading_rad: float | None = None,
                    coefficients: np.ndarray | list[float] | None = None) -> np.ndarray:
-        """NLP parameter vector: start (x, y, ψ), target (x, y), coefficients (default the model file's)."""
+        """NLP parameter vector: start (x, y[, z], ψ), target (x, y[, z]), coefficients (default the model file's)."""
         sc = self.scenario
         psi = sc.start_heading_rad if heading_rad is None else heading_rad
-        target = sc.target_m if sc.target_m is not None else (0.0, 0.0)
+        target = sc.target_m if sc.target_m is not None else (0.0,) * self.dims
         coef = self.system.default_coefficients if coefficients is None else coefficients
         coef = np.asarray(coef, dtype=float).ravel()
         if coef.size != len(self.coefficient_names):
@@ -176,27 +191,32 @@ def build_problem(sc: Scenario) -> Problem:
     fam = get_family(sc.wave)
     controlled = sc.kind == "point-to-point"
     motion = ramped(wave_joint_motion(model, sc.wave), RAMP_S)
+    depth = scaled_controller(model)  # the pitch channel's settings (6-DOF)
     system = build_swim(model, dyn, motion, controller=HeadingController() if controlled else None,
                         coefficients=True)
     nb, nj = dyn.n_base, model.n_joints
+    d = len(sc.start_m)  # 2, or 3 on a 6-DOF base
     variables = sc.variables
     index = {v.name: i for i, v in enumerate(variables)}
     z = ca.MX.sym("z", len(variables))
     v = z * ca.DM([var.scale for var in variables])
-    par = ca.MX.sym("p", N_POSE_PARAMS + len(COEFFICIENT_NAMES))  # start x, y, psi; target x, y; c
+    n_pose = 2 * d + 1  # N_POSE_PARAMS on a planar base
+    par = ca.MX.sym("p", n_pose + len(COEFFICIENT_NAMES))  # start x, y[, z], psi; target x, y[, z]; c
     wave = [_value(sc, n, v, index, fam.defaults.get(n)) for n in fam.param_names]
     f = wave[fam.param_names.index("f")] if "f" in fam.param_names else 1.0
     T = _duration(sc, v, index, f) if controlled else sc.periods / f
-    ctrl = [par[3], par[4], _value(sc, "gain", v, index, 4.0), KI, MAX_OFFSET_RAD, 1.0] if controlled else []
-    P = ca.vertcat(*wave, *ctrl, par[N_POSE_PARAMS:])
-    pose = _start_pose(model, dyn, par)
+    ctrl = [par[d + 1], par[d + 2], _value(sc, "gain", v, index, 4.0), KI, MAX_OFFSET_RAD, 1.0] if controlled else []
+    if controlled and nb == 6:
+        ctrl += [par[2 * d], depth.kp_pitch, depth.ki_pitch, depth.max_pitch_offset_rad]
+    P = ca.vertcat(*wave, *ctrl, par[n_pose:])
+    pose = _start_pose(model, dyn, par, d)
     x0 = system.functions["initial"](pose, P)
     n_steps = sc.steps_per_period * int(np.ceil(sc.periods))
     roll = _step(system, nb).mapaccum("rollout", n_steps)
     X, nodes = roll(x0, ca.repmat(P, 1, n_steps), ca.repmat(T / n_steps, 1, n_steps))
     com0 = system.functions["output"](x0, P)[system.output_slices["com"]]
-    com = ca.horzcat(com0, nodes[0:2, :])
-    tau, dq, qj = (nodes[2 + k * nj:2 + (k + 1) * nj, :] for k in range(3))
+    com = ca.horzcat(com0, nodes[0:d, :])
+    tau, dq, qj = (nodes[d + k * nj:d + (k + 1) * nj, :] for k in range(3))
     J, metrics = _objective(sc, model, com, tau, dq, T, n_steps, par)
     g, peaks, lbg, ubg, groups = _constraints(sc, model, com, tau, dq, qj, T, n_steps, par)
     nlp = {"x": z, "p": par, "f": J + sc.time_weight * T, "g": g}
@@ -219,22 +239,29 @@ def _duration(sc: Scenario, v: ca.MX, index: dict[str, int], f: ca.MX | float) -
     return _value(sc, "duration_s", v, index, None)
 
 
-def _start_pose(model, dyn, par: ca.MX) -> ca.MX:
-    """Base pose that puts the straight fish's centre of mass at the start point, heading ψ."""
+def _start_pose(model, dyn, par: ca.MX, d: int = 2) -> ca.MX:
+    """Base pose that puts the straight fish's centre of mass at the start point, heading ψ
+    (planar ``(x, y, ψ)``; 6-DOF ``(x, y, z, ψ, 0, 0)``, level)."""
     com = np.array(ca.DM(fish_com(model, dyn.link_poses(np.zeros(dyn.n_q))[2]))).ravel()
-    c, s = ca.cos(par[2]), ca.sin(par[2])
-    return ca.vertcat(par[0] - (c * com[0] - s * com[1]), par[1] - (s * com[0] + c * com[1]), par[2])
+    psi = par[d]
+    c, s = ca.cos(psi), ca.sin(psi)
+    x, y = par[0] - (c * com[0] - s * com[1]), par[1] - (s * com[0] + c * com[1])
+    if d == 2:
+        return ca.vertcat(x, y, psi)
+    return ca.vertcat(x, y, par[2] - com[2], psi, 0, 0)
 
 
 def _objective(sc: Scenario, model, com, tau, dq, T, n, par) -> tuple[ca.MX, dict[str, ca.MX]]:
     d = com[:, 1:] - com[:, :-1]
     path = ca.sum2(ca.sqrt(ca.sum1(d * d) + PATH_EPS_M**2))
+    dims = com.shape[0]
+    start, target = par[:dims], par[dims + 1:2 * dims + 1]
     if sc.kind == "point-to-point":  # close the path with the straight piece left to the target
-        rest = com[:, -1] - par[3:5]
+        rest = com[:, -1] - target
         path = path + ca.sqrt(ca.sumsqr(rest) + PATH_EPS_M**2)
     power = ca.sum1(ca.sqrt((tau * dq) ** 2 + 1e-8))
     energy = ca.sum2(power) * T / n
-    straight = ca.norm_2(par[3:5] - par[:2])
+    straight = ca.norm_2(target - start)
     last = com[0, -1] - com[0, -1 - max(1, sc.steps_per_period)]
     speed = last / (T * max(1, sc.steps_per_period) / n)
     metrics = {"path_length": path, "energy": energy, "duration": T, "mean_speed": speed}
@@ -282,7 +309,8 @@ def _constraints(sc: Scenario, model, com, tau, dq, qj, T, n, par):
         u = (qj[j, :] - mid) / half
         add(f"angle {joint.name}", ca.horzcat(u, -u), 1.0)
     if sc.kind == "point-to-point":
-        add("reach target", ca.sumsqr(com[:, -1] - par[3:5]) / sc.target_tolerance_m**2, 1.0)
+        dims = com.shape[0]
+        add("reach target", ca.sumsqr(com[:, -1] - par[dims + 1:2 * dims + 1]) / sc.target_tolerance_m**2, 1.0)
     elif sc.min_mean_speed_m_s > 0:
         last = com[0, -1] - com[0, -1 - max(1, sc.steps_per_period)]
         add("mean speed", -last / (T * max(1, sc.steps_per_period) / n) / sc.min_mean_speed_m_s, -1.0)

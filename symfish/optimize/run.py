@@ -36,6 +36,7 @@ from symfish.optimize.solution import Solution
 from symfish.optimize.solve import build_solver, diverged_starts, solve_starts, split_starts
 from symfish.optimize.starts import multistart_dataset
 from symfish.plots import save
+from symfish.swim.control import target_distance
 from symfish.swim.metrics import path_length
 from symfish.waves import get_family, make_wave
 
@@ -84,7 +85,7 @@ def baseline_path(problem: Problem, max_s: float = 20.0) -> tuple[float | None, 
     res = resimulate(problem, guess, 1e-3, duration_s=max_s)
     if sc.target_m is None:
         return None, res.com
-    d = np.hypot(*(res.com - np.asarray(sc.target_m)).T)
+    d = target_distance(res.com, sc.target_m)
     i = int(np.argmin(d))
     return path_length(res.com[: i + 1]) + float(d[i]), res.com[: i + 1]
 
@@ -92,15 +93,19 @@ def baseline_path(problem: Problem, max_s: float = 20.0) -> tuple[float | None, 
 def _plots(report: OptimizeReport, out: Path, before: np.ndarray) -> list[Path]:
     sc, prob = report.problem.scenario, report.problem
     after = resimulate(prob, report.best)
-    fig, ax = plt.subplots(figsize=(6, 5))
-    ax.plot(before[:, 0], before[:, 1], "--", label=f"initial guess ({report.baseline_path_m or 0:.4f} m)")
-    ax.plot(after.com[:, 0], after.com[:, 1], "-", label=f"optimum ({report.check.path_length_m:.4f} m)")
-    if sc.target_m:
-        ax.plot(*zip(sc.start_m, sc.target_m, strict=True), ":k", lw=0.8, label="straight line")
-        ax.plot(*sc.target_m, "r*", ms=10)
-    ax.set_aspect("equal")
-    ax.set(xlabel="x (m)", ylabel="y (m)", title=f"{sc.name}: centre-of-mass path")
-    ax.legend(fontsize=8)
+    views = [(1, "y (m)", "top view")] if prob.dims == 3 else [(1, "y (m)", "")]
+    views += [(2, "z (m, up)", "side view")] if prob.dims == 3 else []
+    fig, axes = plt.subplots(1, len(views), figsize=(6 * len(views), 5), squeeze=False)
+    for ax, (j, ylabel, view) in zip(axes[0], views, strict=True):
+        ax.plot(before[:, 0], before[:, j], "--", label=f"initial guess ({report.baseline_path_m or 0:.4f} m)")
+        ax.plot(after.com[:, 0], after.com[:, j], "-", label=f"optimum ({report.check.path_length_m:.4f} m)")
+        if sc.target_m:
+            ax.plot([sc.start_m[0], sc.target_m[0]], [sc.start_m[j], sc.target_m[j]], ":k", lw=0.8,
+                    label="straight line")
+            ax.plot([sc.target_m[0]], [sc.target_m[j]], "r*", ms=10)
+        ax.set_aspect("equal")
+        ax.set(xlabel="x (m)", ylabel=ylabel, title=f"{sc.name}: centre-of-mass path" + (f", {view}" if view else ""))
+        ax.legend(fontsize=8)
     paths = [save(fig, out / "trajectory.png")]
     fig, axes = plt.subplots(sc.model.n_joints, 1, figsize=(7, 2.2 * sc.model.n_joints), sharex=True)
     use = limit_use(prob, after)
@@ -182,7 +187,7 @@ def heading_check(problem: Problem, sol: Solution, heading_rad: float) -> float:
     """
     moved = replace(sol, start={"heading_rad": heading_rad})
     res = resimulate(problem, moved, 1e-3, duration_s=1.5 * sol.metrics["duration"])
-    return float(np.min(np.hypot(*(res.com - np.asarray(problem.scenario.target_m)).T)))
+    return float(np.min(target_distance(res.com, problem.scenario.target_m)))
 
 
 def _export(problem: Problem, best: Solution, check: CheckReport, out: Path) -> list[Path]:

@@ -51,9 +51,9 @@ class Scenario:
     wave: str
     kind: str
     objective: str
-    start_m: tuple[float, float]
+    start_m: tuple[float, ...]
     start_heading_rad: float
-    target_m: tuple[float, float] | None
+    target_m: tuple[float, ...] | None
     target_tolerance_m: float
     envelope: str
     torque_scale: float
@@ -158,9 +158,18 @@ def scenario_with_model(path: str | Path, model: str | Path, out: str | Path) ->
     return out
 
 
-def _point(r: Reader, t: dict, key: str, path: str) -> tuple[float, float]:
-    x, y = r.vector(t, key, path, 2)
-    return (x, y)
+def _point(r: Reader, t: dict, key: str, path: str, model: FishModel | None) -> tuple[float, ...]:
+    """(x, y) for a planar fish; (x, y, z) on a 6-DOF base, where a 2-D point means z = 0."""
+    spatial = model is not None and model.base != "planar"
+    value = t.get(key) if isinstance(t, dict) else None
+    if spatial and isinstance(value, list) and len(value) == 2:
+        return (*r.vector(t, key, path, 2), 0.0)
+    if spatial:
+        return r.vector(t, key, path, 3)
+    if isinstance(value, list) and len(value) == 3:
+        r.fail(f"{path}.{key}", value, "must be a list of 2 finite numbers (x, y): a planar fish swims in the plane")
+        return (0.0, 0.0)
+    return r.vector(t, key, path, 2)
 
 
 def _check_duration(r: Reader, kind: str, variables: tuple[Variable, ...], fixed: dict[str, float],
@@ -215,9 +224,9 @@ def load_scenario(path: str | Path) -> Scenario:
         description=r.string(s, "description", "scenario", default="(no description)"),
         path=str(path), model=model, wave=wave, kind=kind,  # type: ignore[arg-type]
         objective=r.string(s, "objective", "scenario", choices=OBJECTIVES),
-        start_m=_point(r, start, "position_m", "start"),
+        start_m=_point(r, start, "position_m", "start", model),
         start_heading_rad=r.number(start, "heading_rad", "start", lo=-3.2, hi=3.2, default=0.0),
-        target_m=_point(r, target, "position_m", "target") if kind == "point-to-point" else None,
+        target_m=_point(r, target, "position_m", "target", model) if kind == "point-to-point" else None,
         target_tolerance_m=r.number(target, "tolerance_m", "target", lo=0.0, hi=1.0, strict_lo=True,
                                     default=0.01),
         envelope=r.string(lim, "envelope", "limits", choices=ENVELOPES, default="torque-speed"),

@@ -30,7 +30,7 @@ import numpy as np
 
 from symfish.caches import Memo
 from symfish.errors import SolverError
-from symfish.optimize.problem import N_POSE_PARAMS, Problem
+from symfish.optimize.problem import Problem
 from symfish.optimize.solution import Solution
 
 __all__ = ["Sensitivity", "coefficient_sensitivity", "lagrangian_gradient", "STEP_PCT"]
@@ -71,7 +71,7 @@ def lagrangian_gradient(problem: Problem) -> ca.Function:
         nlp = problem.nlp
         lam = ca.MX.sym("lam_g", nlp["g"].numel())
         lag = nlp["f"] + ca.dot(lam, nlp["g"])
-        grad = ca.gradient(lag, nlp["p"])[N_POSE_PARAMS:]
+        grad = ca.gradient(lag, nlp["p"])[problem.n_pose:]
         return problem, ca.Function("dL_dc", [nlp["x"], nlp["p"], lam], [grad], ["z", "p", "lam_g"], ["dL_dc"])
 
     return _FUNCTIONS.get(id(problem), build)[1]
@@ -83,5 +83,5 @@ def coefficient_sensitivity(problem: Problem, sol: Solution) -> Sensitivity:
         raise SolverError(f"{problem.scenario.name}: the solution carries no constraint multipliers (lam_g)")
     par = problem.parameters(sol.start.get("heading_rad"), sol.coefficients or None)
     grad = np.asarray(lagrangian_gradient(problem)(sol.z, par, sol.lam_g)).ravel()
-    return Sensitivity(problem.coefficient_names, tuple(float(c) for c in par[N_POSE_PARAMS:]),
+    return Sensitivity(problem.coefficient_names, tuple(float(c) for c in par[problem.n_pose:]),
                        tuple(float(g) for g in grad), float(sol.objective))

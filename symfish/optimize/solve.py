@@ -27,7 +27,7 @@ from symfish.caches import Memo
 from symfish.compile.cache import build_library
 from symfish.errors import SolverError
 from symfish.executor import get_executor
-from symfish.optimize.problem import N_POSE_PARAMS, Problem, build_problem
+from symfish.optimize.problem import Problem, build_problem
 from symfish.optimize.scenario import load_scenario
 from symfish.optimize.solution import GroupMargin, Solution
 
@@ -87,12 +87,18 @@ def _options(problem: Problem, verbose: bool, warm: bool = False) -> dict:
             "error_on_fail": False}
 
 
-def build_solver(problem: Problem, verbose: bool = False, compiled: bool = True, warm: bool = False) -> ca.Function:
+def build_solver(problem: Problem, verbose: bool = False, compiled: bool | None = None,
+                 warm: bool = False) -> ca.Function:
     """The IPOPT solver of ``problem``, from compiled C (cached on disk) unless ``compiled=False``.
 
     ``warm``: the same compiled functions with IPOPT's warm-start options
     (:data:`WARM_OPTIONS`), for :func:`solve_problem`'s ``warm_from``.
+    The default ``compiled`` compiles a planar fish's NLP and interprets a 6-DOF
+    fish's (CasADi's VM): one start of ``paper_p2p_3d`` solved interpreted in 64 s
+    (86 iterations, 2 shared cores at load ≈ 6), while the C of one 6-DOF swim
+    alone takes ~15–40 s to build (the NLP's C, with its derivatives, was not timed).
     """
+    compiled = problem.system.n_base == 3 if compiled is None else compiled
     return _SOLVERS.get((id(problem), verbose, compiled, warm),
                         lambda: (problem, _build_solver(problem, verbose, compiled, warm)))[1]
 
@@ -169,10 +175,10 @@ def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad
         wave_params=tuple(float(w) for w in np.array(problem.functions["wave_params"](z)).ravel()),
         objective=float(obj[0]), metrics=metrics, status=str(stats["return_status"]),
         success=bool(stats["success"]), iterations=int(stats["iter_count"]), wall_s=wall,
-        margins=margins(problem, g, peaks), start={"heading_rad": float(par[2])}, z=z,
+        margins=margins(problem, g, peaks), start={"heading_rad": float(par[problem.dims])}, z=z,
         nan_evaluations=nan_evaluations, lam_g=np.array(res["lam_g"]).ravel(),
         lam_x=np.array(res["lam_x"]).ravel(),
-        coefficients=tuple(float(c) for c in par[N_POSE_PARAMS:]))
+        coefficients=tuple(float(c) for c in par[problem.n_pose:]))
     if raise_on_failure and not sol.is_feasible(1e-5):
         hit = f" ({DIVERGED})" if nan_evaluations else ""
         raise SolverError(f"{problem.scenario.name}: no feasible optimum found from this start{hit}",

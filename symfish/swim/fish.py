@@ -33,7 +33,7 @@ from symfish.swim.motion import ramped, scaled_family, tail_amplitude, wave_join
 from symfish.swim.system import ServoModel, SwimSystem, build_swim
 from symfish.waves import DEFAULT_WAVE, family_defaults, get_family
 
-__all__ = ["SwimWave", "Fish", "build_fish", "wave_params"]
+__all__ = ["SwimWave", "Fish", "build_fish", "swim_model", "wave_params"]
 
 _FISH: Memo[Fish] = Memo("swimmers", 32)  #: per (model, family, mode, controller, ...)
 _DYN: Memo[tuple[FishModel, Dynamics]] = Memo("swim models", 16)  #: per model name or file hash
@@ -66,6 +66,11 @@ class Fish:
     dyn: Dynamics
     system: SwimSystem
     family: str  # the registered (gain-scaled) family actually simulated
+
+
+def swim_model(name: str | FishModel) -> tuple[FishModel, Dynamics]:
+    """The model (a bundled name, a file or a FishModel) and its compiled dynamics (cached)."""
+    return _model(name)
 
 
 def _model(name: str | FishModel) -> tuple[FishModel, Dynamics]:

@@ -26,6 +26,15 @@ controller driving the *oscillating sine* (a standing, non-undulatory wave) —
 ``PI = (d_baseline − d_family)/d_baseline``, the time-based index
 ``(t_baseline − t_family)/t_baseline``, time to target, positive servo work
 (J) and cost of transport.
+
+On a 6-DOF base (e.g. ``paper_fish_3d``) the study is three-dimensional:
+``start`` and ``target`` are (x, y, z) points (a 2-D point means z = 0), the
+controller steers heading and depth (:mod:`symfish.swim.control`), a swim
+stops at the first sample within the stop radius in 3-D, and the path length
+is eq 18 in 3-D (with the z differences under the root). Plots
+(:mod:`symfish.swim.p2p_plots`): the 3-D trajectories with their top and side
+projections, depth and attitude against time. The default controller's offset
+bounds are shared among the model's joints (:func:`~symfish.swim.control.scaled_controller`).
 """
 
 from __future__ import annotations
@@ -37,7 +46,6 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import matplotlib.pyplot as plt  # the Agg backend: symfish.plots sets it on import
 import numpy as np
 from rich.progress import Progress
 
@@ -46,12 +54,12 @@ from symfish.errors import BadValue, SimulationError
 from symfish.fileset import FileSet
 from symfish.labelled import check_formats, provenance, write_netcdf
 from symfish.model import FishModel
-from symfish.plots import save
 from symfish.swim import metrics as M
 from symfish.swim.animate import animate_dataset
-from symfish.swim.control import HeadingController
-from symfish.swim.fish import SwimWave, build_fish, wave_params
+from symfish.swim.control import HeadingController, scaled_controller, target_distance
+from symfish.swim.fish import SwimWave, build_fish, swim_model, wave_params
 from symfish.swim.p2p_notes import notes
+from symfish.swim.p2p_plots import p2p_figure
 from symfish.swim.simulate import SwimResult, result_from_outputs, rollout, step_for
 from symfish.swim.track import LinkTrack, link_track, swim_dataset
 
@@ -60,7 +68,7 @@ if TYPE_CHECKING:
 
 __all__ = ["P2P_FAMILIES", "BASELINE", "P2PRow", "P2PStudy", "run_p2p", "write_p2p", "format_table",
            "PAPER_DEVIATION_PERCENT", "PAPER_PI_PERCENT", "MAX_TIME_S", "check_p2p_inputs",
-           "TAIL_AMPLITUDE_L", "P2P_WAVE"]
+           "TAIL_AMPLITUDE_L", "P2P_WAVE", "p2p_points"]
 
 #: The longest point-to-point swim (s); longer ones are refused before any swim.
 MAX_TIME_S = 600.0
@@ -111,7 +119,7 @@ _ROW_UNITS = {"time_s": "s", "path_length_m": "m", "deviation_percent": "%", "pi
 
 @dataclass(frozen=True)
 class P2PStudy:
-    """The table (one row per family), the trajectories (COM, N×2 m) and the set-up.
+    """The table (one row per family), the trajectories (COM, N×2 m; N×3 on a 6-DOF base) and the set-up.
 
     ``swims``, ``tracks`` and ``arrived`` (every family's sampled swim, link
     poses and arrival, baseline included) feed :meth:`to_dataset` and the animation; ``files``
@@ -120,8 +128,8 @@ class P2PStudy:
 
     rows: tuple[P2PRow, ...]
     paths: dict[str, np.ndarray]
-    start: tuple[float, float]
-    target: tuple[float, float]
+    start: tuple[float, ...]
+    target: tuple[float, ...]
     straight_m: float
     swims: dict[str, SwimResult] = field(default_factory=dict, compare=False, repr=False)
     tracks: dict[str, LinkTrack] = field(default_factory=dict, compare=False, repr=False)
@@ -147,6 +155,8 @@ class P2PStudy:
         attrs = provenance(self.model, command, study="point-to-point", baseline=BASELINE,
                            start_x_m=self.start[0], start_y_m=self.start[1],
                            target_x_m=self.target[0], target_y_m=self.target[1],
+                           start_z_m=self.start[2] if len(self.start) > 2 else None,
+                           target_z_m=self.target[2] if len(self.target) > 2 else None,
                            straight_m=self.straight_m, shortest_path_family=self.best().family)
         ds = swim_dataset(self.swims, self.tracks, attrs)
         fams = list(ds["family"].values)
@@ -163,26 +173,35 @@ class P2PStudy:
         return ds
 
 
-def _swim(family: str, ctrl: HeadingController, start: tuple[float, float], psi0: float,
-          wave: SwimWave, max_time_s: float, dt_s: float, model: str, method: str,
+def _start_pose(fish, start: tuple[float, ...], psi0: float) -> np.ndarray:
+    """Base pose that puts the straight fish's centre of mass on ``start`` (2 or 3 m), heading ψ0."""
+    nb, dims = fish.system.n_base, len(start)
+    yaw = nb - 1 if nb == 3 else 3
+    masses = np.array([link.mass_kg for link in fish.model.links])
+    q0 = np.zeros(fish.dyn.n_q)
+    q0[yaw] = psi0
+    com0 = np.asarray(fish.dyn.link_poses(q0)[2])[:dims] @ masses / masses.sum()
+    pose = np.zeros(nb)
+    pose[:dims] = np.asarray(start, dtype=float) - com0
+    pose[yaw] = psi0
+    return pose
+
+
+def _swim(family: str, ctrl: HeadingController, start: tuple[float, ...], psi0: float,
+          wave: SwimWave, max_time_s: float, dt_s: float, model: str | FishModel, method: str,
           compiled: bool) -> tuple[SwimResult, bool, float, LinkTrack]:
     fish = build_fish(model, family, mode="torque", controller=ctrl, method=method)
     system = fish.system
     p = system.params(wave_params(fish.model, SwimWave(family, wave.f_hz, wave.wavelength_L,
                                                        wave.tail_amplitude_L)))
-    masses = np.array([link.mass_kg for link in fish.model.links])
-    q0 = np.zeros(fish.dyn.n_q)
-    q0[system.n_base - 1] = psi0
-    com0 = np.asarray(fish.dyn.link_poses(q0)[2])[:2] @ masses / masses.sum()
-    pose = np.array([start[0] - com0[0], start[1] - com0[1], psi0])
-    x0 = np.asarray(system.functions["initial"](pose, p)).ravel()
+    x0 = np.asarray(system.functions["initial"](_start_pose(fish, start, psi0), p)).ravel()
     y0 = np.asarray(system.functions["output"](x0, p)).ravel()
-    com, target = system.output_slices["com"], np.asarray(ctrl.target_m)
+    com, target = system.output_slices["com"], tuple(ctrl.target_m)
     n = max(1, int(np.ceil(max_time_s / _OUTPUT_DT_S - 1e-9)))
     choice = step_for(system, p, dt_s, _OUTPUT_DT_S, compiled=compiled)
-    blocks, closest, ok = [], float(np.hypot(*(y0[com] - target))), False
+    blocks, closest, ok = [], float(target_distance(y0[com], target)[0]), False
     for Y in rollout(system, p, x0, n, choice, compiled, chunk=_CHUNK):
-        d = np.hypot(*(Y[:, com] - target).T)
+        d = target_distance(Y[:, com], target)
         closest = min(closest, float(d.min()))
         hit = np.flatnonzero(d <= ctrl.stop_radius_m)
         blocks.append(Y[: hit[0] + 1] if hit.size else Y)
@@ -194,14 +213,31 @@ def _swim(family: str, ctrl: HeadingController, start: tuple[float, float], psi0
     return r, ok, closest, link_track(fish.model, fish.dyn, r)
 
 
-def check_p2p_inputs(start: tuple[float, float], target: tuple[float, float], heading0_rad: float,
+def p2p_points(model: FishModel, start: Sequence[float], target: Sequence[float]
+               ) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """``start`` and ``target`` in the model's space: (x, y) for a planar fish, (x, y, z) on a
+    6-DOF base (a 2-D point there means z = 0). SimulationError for a 3-D point on a planar fish."""
+    dims = 2 if model.base == "planar" else 3
+    out, bad = [], []
+    for name, pt in (("start", start), ("target", target)):
+        pt = tuple(float(v) for v in pt)
+        if len(pt) not in (2, dims):
+            what = "X,Y (m): a planar fish swims in the plane" if dims == 2 else "X,Y or X,Y,Z (m)"
+            bad.append(BadValue(name, pt, f"{what} ({model.name})"))
+        out.append(pt + (0.0,) * (dims - len(pt)) if len(pt) < dims else pt)
+    if bad:
+        raise SimulationError(f"invalid point-to-point swim of {model.name}", bad)
+    return out[0], out[1]
+
+
+def check_p2p_inputs(start: tuple[float, ...], target: tuple[float, ...], heading0_rad: float,
                      max_time_s: float, dt_s: float, stop_radius_m: float) -> None:
     """SimulationError listing every bad input: non-finite points, a target within the stop
     radius of the start, a swim longer than ``MAX_TIME_S``, a non-positive step bound."""
     bad = []
     for name, pt in (("start", start), ("target", target)):
-        if len(pt) != 2 or not all(np.isfinite(v) for v in pt):
-            bad.append(BadValue(name, tuple(pt), "two finite numbers X,Y (m)"))
+        if len(pt) not in (2, 3) or len(pt) != len(start) or not all(np.isfinite(v) for v in pt):
+            bad.append(BadValue(name, tuple(pt), "finite numbers X,Y (m), or X,Y,Z for a 6-DOF fish"))
     if not bad and M.straight_distance(start, target) <= stop_radius_m:
         bad.append(BadValue("target", tuple(target),
                            f"farther than the stop radius {stop_radius_m:g} m from the start {tuple(start)}"))
@@ -215,31 +251,39 @@ def check_p2p_inputs(start: tuple[float, float], target: tuple[float, float], he
         raise SimulationError("invalid point-to-point swim", bad)
 
 
-def _path(r: SwimResult, ok: bool, target: tuple[float, float]) -> np.ndarray:
+def _path(r: SwimResult, ok: bool, target: tuple[float, ...]) -> np.ndarray:
     """The COM path, closed by the last straight piece (≤ stop radius) to the target on arrival."""
     return np.vstack([r.com, np.asarray(target)[None, :]]) if ok else r.com
 
 
 def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None = None, *,
-            model: str = "paper_fish", start: tuple[float, float] = (0.5, 0.0297),
-            target: tuple[float, float] = (0.9, 0.3), wave: SwimWave = P2P_WAVE,
+            model: str | FishModel = "paper_fish", start: Sequence[float] = (0.5, 0.0297),
+            target: Sequence[float] = (0.9, 0.3), wave: SwimWave = P2P_WAVE,
             controller: HeadingController | None = None, max_time_s: float = 20.0,
             dt_s: float = 2e-3, heading0_rad: float = 0.0, method: str = "chord",
             progress: bool = False, formats: Sequence[str] = ("csv",), animate: bool = False,
-            command: str | None = None, compiled: bool = True) -> P2PStudy:
+            command: str | None = None, compiled: bool | None = None) -> P2PStudy:
     """Swim every family from ``start`` to ``target`` (m) starting at heading ``heading0_rad``.
 
     Writes ``p2p.csv`` and/or ``p2p.nc`` (``formats``; the NetCDF file holds
     every swim, :meth:`P2PStudy.to_dataset`), ``p2p.png`` and with
     ``animate`` ``p2p.gif`` (the shortest path's swim) into ``out_dir`` when
     given, as one set; ``study.files`` lists them. A
-    ``controller`` brings its own target (``target`` is then ignored).
+    ``controller`` brings its own target (``target`` is then ignored); the
+    default one is :func:`~symfish.swim.control.scaled_controller` of the model.
+    On a 6-DOF model ``start`` and ``target`` are (x, y, z) (m; z = 0 if left out).
     ``method`` is the wave → joints fit (:func:`symfish.swim.motion.wave_joint_motion`);
-    ``dt_s`` bounds the step; ``compiled=False`` swims interpreted (no C compiler needed).
+    ``dt_s`` bounds the step; ``compiled=False`` swims interpreted (no C compiler needed);
+    the default (``None``) compiles a planar fish's swims and interprets a 6-DOF
+    fish's: compiling one 6-DOF swim's C takes ~15–40 s, more than interpreting a
+    20 s swim (≈ 7 s on 2 shared cores), and every family is a new swim.
     """
-    ctrl = controller or HeadingController(target_m=target)
-    target = ctrl.target_m
+    fish_model = swim_model(model)[0]
+    start, target = p2p_points(fish_model, start, controller.target_m if controller else target)
+    ctrl = replace(controller, target_m=target) if controller else scaled_controller(
+        fish_model, HeadingController(target_m=target))
     check_p2p_inputs(start, target, heading0_rad, max_time_s, dt_s, ctrl.stop_radius_m)
+    compiled = fish_model.base == "planar" if compiled is None else compiled
     fams = list(dict.fromkeys([BASELINE, *families]))
     formats = check_formats(formats)
     runs: dict[str, tuple[SwimResult, bool, float, LinkTrack]] = {}
@@ -253,7 +297,6 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
     straight = M.straight_distance(start, target)
     base_r, base_ok, _, _ = runs[BASELINE]
     d_base, t_base = M.path_length(_path(base_r, base_ok, target)), float(base_r.t[-1])
-    fish_model = build_fish(model, BASELINE, mode="torque", controller=ctrl).model
     mass = fish_model.total_mass_kg
     paper = fish_model.name == "paper_fish"  # the published columns belong to the paper's fish
     rows = []
@@ -274,8 +317,7 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
     paths = {f: _path(runs[f][0], runs[f][1], target) for f in fams}
     study = P2PStudy(tuple(rows), paths, start, target, straight,
                      swims={f: runs[f][0] for f in fams}, tracks={f: runs[f][3] for f in fams},
-                     arrived={f: runs[f][1] for f in fams},
-                     model=build_fish(model, BASELINE, mode="torque", controller=ctrl).model)
+                     arrived={f: runs[f][1] for f in fams}, model=fish_model)
     if out_dir is not None:
         files = write_p2p(study, Path(out_dir), formats, animate=animate, command=command)
         study = replace(study, files=tuple(files))
@@ -297,39 +339,10 @@ def write_p2p(study: P2PStudy, out_dir: Path, formats: Sequence[str] = ("csv",),
         ds = study.to_dataset(command) if "nc" in formats or animate else None
         if "nc" in formats:
             write_netcdf(ds, fs.path("p2p.nc"))
-        _figure(study, fs.path("p2p.png"))
+        p2p_figure(study, fs.path("p2p.png"))
         if animate:
             animate_dataset(ds, fs.path("p2p.gif"), family=study.best().family)
     return fs.paths
-
-
-def _figure(study: P2PStudy, path: Path) -> None:
-    fig, ax = plt.subplots(figsize=(7, 5))
-    (sx, sy), (tx, ty) = study.start, study.target
-    ax.plot([sx, tx], [sy, ty], "k--", lw=1, label="straight line")
-    arrived = {r.family: r.arrived for r in study.rows}
-    colours = plt.get_cmap("tab20")(np.linspace(0, 1, max(len(study.paths), 2)))
-    styles = ("-", "--", "-.", ":")
-    box = [np.array([[sx, sy], [tx, ty]])]
-    for n, (fam, xy) in enumerate(study.paths.items()):
-        ok = arrived.get(fam, bool(np.hypot(*(xy[-1] - study.target)) < 1e-6))
-        ax.plot(xy[:, 0], xy[:, 1], styles[n % len(styles)] if ok else ":", color=colours[n],
-                lw=1.2, label=fam if ok else f"{fam} (did not arrive)")
-        if ok:
-            box.append(xy)
-    ax.plot([sx], [sy], "ko")
-    ax.plot([tx], [ty], "r*", ms=12)
-    # the axes frame the swims that arrived (a family that wandered off is clipped, marked)
-    pts = np.vstack(box)
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    pad = 0.08 * float(max(hi - lo)) + 0.01
-    ax.set_xlim(lo[0] - pad, hi[0] + pad)
-    ax.set_ylim(lo[1] - pad, hi[1] + pad)
-    ax.set_aspect("equal", adjustable="box")  # the limits set above stay; the box adapts
-    ax.set(xlabel="x (m)", ylabel="y (m)", title="Closed-loop point-to-point swims (COM)")
-    ax.legend(fontsize=7, loc="upper left")
-    fig.tight_layout()
-    save(fig, path)
 
 
 def format_table(study: P2PStudy) -> str:

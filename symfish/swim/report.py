@@ -16,25 +16,24 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import matplotlib.pyplot as plt  # the Agg backend: symfish.plots sets it on import
 import numpy as np
 
 from symfish.atomic import atomic_write_text
 from symfish.fileset import FileSet
 from symfish.labelled import check_formats, provenance, write_netcdf
 from symfish.model import FishModel, load_model
-from symfish.plots import save
 from symfish.swim import metrics as M
 from symfish.swim.animate import animate_dataset
 from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.simulate import SwimResult, simulate
+from symfish.swim.swim_plots import swim_figure
 from symfish.swim.track import LinkTrack, link_track, swim_dataset
 from symfish.waves import DEFAULT_WAVE, Wave, wave_for
 
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["SwimMetrics", "SwimReport", "run_swim", "swim_metrics", "swim_wave"]
+__all__ = ["SwimMetrics", "SwimReport", "run_swim", "swim_metrics", "swim_wave", "yaw_chain"]
 
 
 @dataclass(frozen=True)
@@ -87,26 +86,57 @@ class SwimReport:
         return ds
 
 
+def yaw_chain(model: FishModel) -> tuple[np.ndarray, list[float]]:
+    """The fish seen from above: each yaw joint's sign (0 for the others) and the length (m)
+    from each yaw joint to the next (the links between them, pitch brackets included).
+
+    For a planar fish every joint is a yaw joint and the lengths are the links' ``-a_m``.
+    """
+    kinds = model.joint_kinds()
+    signs = np.array([float(sign) if kind == "yaw" else 0.0 for kind, sign in kinds])
+    lengths: list[float] = []
+    for j, joint in enumerate(model.joints):
+        if kinds[j][0] == "yaw" or not lengths:
+            lengths.append(-joint.a_m)
+        else:
+            lengths[-1] += -joint.a_m
+    return signs, lengths
+
+
+def _horizontal(result: SwimResult, sel: np.ndarray, model: FishModel | None,
+                lengths_m: list[float]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, list[float]]:
+    """(COM x y, tip x y, tail heading, yaw-joint angles, their lengths) of the selected samples."""
+    nb, q = result.n_base, result.q[sel]
+    if nb == 3 or model is None:
+        return result.com[sel], result.tip[sel], q[:, nb - 1:].sum(axis=1), q[:, nb:], lengths_m
+    signs, lengths = yaw_chain(model)
+    qy = q[:, nb:][:, signs != 0] * signs[signs != 0]
+    return result.com[sel][:, :2], result.tip[sel][:, :2], q[:, 3] + qy.sum(axis=1), qy, lengths
+
+
 def swim_metrics(result: SwimResult, wave: SwimWave, body_length_m: float, mass_kg: float,
-                 lengths_m: list[float]) -> SwimMetrics:
-    """Metrics of the last whole periods in the second half of ``result``."""
+                 lengths_m: list[float], model: FishModel | None = None) -> SwimMetrics:
+    """Metrics of the last whole periods in the second half of ``result``.
+
+    On a 6-DOF base (``model`` given) the tail kinematics are those seen from
+    above (the yaw joints, :func:`yaw_chain`); speed and path length are 3-D.
+    """
     f = wave.f_hz
     T = 1.0 / f if f > 0 else result.t[-1] / 2
     n = max(1, int((result.t[-1] / 2) / T))
     sel = result.t >= result.t[-1] - n * T - 1e-9
-    t, com, tip = result.t[sel], result.com[sel], result.tip[sel]
-    U = M.mean_speed(t, com)
-    nb = result.n_base
-    psi = result.q[sel][:, nb - 1:].sum(axis=1)
+    t, com3 = result.t[sel], result.com[sel]
+    com, tip, psi, q_yaw, lengths_m = _horizontal(result, sel, model, lengths_m)
+    U = M.mean_speed(t, com3)
     axis = np.c_[np.cos(psi), np.sin(psi)]
     A = M.tail_excursion(tip, com)
     moving = U > 1e-6 and f > 0
     eta = M.froude_efficiency(t[:-1], tip[:-1], axis[:-1], com[:-1]) if moving else 0.0
-    eta_chain = (M.chain_froude_efficiency(t[:-1], result.q[sel][:-1, nb:], lengths_m, U)
+    eta_chain = (M.chain_froude_efficiency(t[:-1], q_yaw[:-1], lengths_m, U)
                  if moving else 0.0)
     eta_lh = M.lighthill_efficiency(U, f, wave.wavelength_L * body_length_m) if moving else 0.0
     power = _mean_positive_power(result, sel)
-    dist = M.straight_distance(com[0], com[-1])
+    dist = M.straight_distance(com3[0], com3[-1])
     return _floats(
         mean_speed_m_s=U, stride_L=U / f / body_length_m if f > 0 else 0.0,
         strouhal=M.strouhal(f, A, U) if moving else 0.0, tail_excursion_m=A,
@@ -149,7 +179,7 @@ def run_swim(out_dir: str | Path | None = None, *, model: str | FishModel = "pap
              wavelength_L: float | None = None, tail_amplitude_L: float | None = None,
              duration_s: float = 20.0, mode: str = "torque", dt_s: float = 1e-3,
              output_dt_s: float = 0.01, formats: Sequence[str] = ("csv",), animate: bool = False,
-             command: str | None = None) -> SwimReport:
+             command: str | None = None, compiled: bool | None = None) -> SwimReport:
     """Swim straight from rest; write the swim's files into ``out_dir`` if given (:func:`write_swim`).
 
     The wave is ``wave``, or :func:`symfish.waves.wave_for` of ``family``,
@@ -158,6 +188,8 @@ def run_swim(out_dir: str | Path | None = None, *, model: str | FishModel = "pap
     lengths); ``None`` (default) swims it as given. ``dt_s`` bounds the integration
     step (chosen from the model). Samples are taken every ``output_dt_s``, or at
     least 40 per tail beat, so the kinematic metrics see the whole beat.
+    ``compiled`` (default: a planar fish yes, a 6-DOF fish no — its C build takes
+    longer than an interpreted swim of a few tens of seconds) picks the simulator.
     """
     m = model if isinstance(model, FishModel) else load_model(model)
     if wave is None:
@@ -166,11 +198,11 @@ def run_swim(out_dir: str | Path | None = None, *, model: str | FishModel = "pap
     fish = build_fish(m, wave.family, mode=mode, direction=wave.direction)
     out_dt = min(output_dt_s, 1.0 / (40.0 * sw.f_hz)) if sw.f_hz > 0 else output_dt_s
     r = simulate(fish.system, wave_params(fish.model, sw), duration_s, dt_s=dt_s,
-                 output_dt_s=out_dt)
+                 output_dt_s=out_dt, compiled=m.base == "planar" if compiled is None else compiled)
     lengths = [-j.a_m for j in fish.model.joints]
     formats = check_formats(formats)
     rep = SwimReport(r, sw, swim_metrics(r, sw, fish.model.body_length_m,
-                                         fish.model.total_mass_kg, lengths),
+                                         fish.model.total_mass_kg, lengths, fish.model),
                      link_track(fish.model, fish.dyn, r), fish.model)
     if out_dir is not None:
         files = write_swim(rep, Path(out_dir), formats, animate=animate, command=command)
@@ -189,7 +221,7 @@ def write_swim(rep: SwimReport, out_dir: Path, formats: Sequence[str] = ("csv",)
         ds = rep.to_dataset(command) if "nc" in formats or animate else None
         if "nc" in formats:
             write_netcdf(ds, fs.path("swim.nc"))
-        _figure(rep, fs.path("swim.png"))
+        swim_figure(rep, fs.path("swim.png"))
         if animate:
             animate_dataset(ds, fs.path("swim.gif"))
     return fs.paths
@@ -198,9 +230,11 @@ def write_swim(rep: SwimReport, out_dir: Path, formats: Sequence[str] = ("csv",)
 def _csv(rep: SwimReport, fs: FileSet) -> None:
     r = rep.result
     nj = r.tau.shape[1]
-    head = (["t_s", "x_m", "y_m", "psi_rad"] + [f"q{i + 1}_rad" for i in range(nj)]
-            + [f"tau{i + 1}_N_m" for i in range(nj)] + ["servo_power_W", "com_x_m", "com_y_m",
-                                                         "tip_x_m", "tip_y_m"])
+    base = ["x_m", "y_m", "psi_rad"] if r.n_base == 3 else ["x_m", "y_m", "z_m", "psi_rad", "theta_rad", "phi_rad"]
+    axes = "xyz"[: r.com.shape[1]]
+    head = (["t_s", *base] + [f"q{i + 1}_rad" for i in range(nj)]
+            + [f"tau{i + 1}_N_m" for i in range(nj)] + ["servo_power_W"]
+            + [f"com_{a}_m" for a in axes] + [f"tip_{a}_m" for a in axes])
     data = np.column_stack([r.t, r.q, r.tau, r.servo_power, r.com, r.tip])
     fh = io.StringIO(newline="")
     w = csv.writer(fh)
@@ -211,24 +245,3 @@ def _csv(rep: SwimReport, fs: FileSet) -> None:
     w = csv.writer(fh)
     w.writerows(asdict(rep.metrics).items())
     atomic_write_text(fs.path("swim_metrics.csv"), fh.getvalue())
-
-
-def _figure(rep: SwimReport, path: Path) -> None:
-    r = rep.result
-    nj = r.tau.shape[1]
-    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(13, 3.8))
-    a1.plot(r.com[:, 0], r.com[:, 1], label="COM")
-    a1.plot(r.tip[:, 0], r.tip[:, 1], lw=0.5, label="tail tip")
-    a1.set(xlabel="x (m)", ylabel="y (m)", title="trajectory")
-    a1.set_aspect("equal", adjustable="datalim")  # equal axes; the panel keeps its size
-    a1.legend(fontsize=8)
-    for i in range(nj):
-        name = rep.model.joints[i].name if rep.model is not None else f"q{i + 1}"
-        a2.plot(r.t, r.q[:, r.n_base + i], label=name)
-    a2.set(xlabel="t (s)", ylabel="joint angle (rad)", title="joints")
-    a2.legend(fontsize=8)
-    a3.plot(r.t, np.hypot(r.dq[:, 0], r.dq[:, 1]))
-    a3.set(xlabel="t (s)", ylabel="head speed (m/s)",
-           title=f"U = {rep.metrics.mean_speed_m_s:.3f} m/s, St = {rep.metrics.strouhal:.2f}")
-    fig.tight_layout()
-    save(fig, path)

@@ -39,12 +39,7 @@ from symfish.hydro import build_hydro
 from symfish.model import FishModel
 from symfish.swim.base6 import euler_map
 from symfish.swim.coefficients import COEFFICIENT_NAMES, CoefficientLoads, coefficient_loads, default_coefficients
-from symfish.swim.control import (
-    N_CONTROL_PARAMS,
-    N_CONTROL_STATES,
-    HeadingController,
-    controller_rhs,
-)
+from symfish.swim.control import HeadingController, climb_angle, control_sizes, steer
 
 __all__ = ["ServoModel", "SwimSystem", "build_swim", "fish_com", "position_rows", "spd_solve", "ldl_factor",
            "ldl_solve", "MODES"]
@@ -154,7 +149,7 @@ class SwimSystem:
         wp = np.asarray(wave_params, dtype=float).ravel()
         if wp.size != self.n_wave_params:
             raise SimulationError(f"expected {self.n_wave_params} wave parameters, got {wp.size}")
-        extra = self.controller.params() if self.controller else []
+        extra = self.controller.params(self.n_base) if self.controller else []
         coef = self.default_coefficients if coefficients is None else np.asarray(coefficients, dtype=float).ravel()
         if len(coef) != len(self.coefficient_names):
             raise SimulationError(f"expected {len(self.coefficient_names)} coefficients "
@@ -232,19 +227,19 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
     servo = servo or ServoModel.from_model(model)
     nq, nb = dyn.n_q, dyn.n_base
     nw = motion.size1_in(1)
-    nc = N_CONTROL_STATES if controller else 0
-    npc = N_CONTROL_PARAMS if controller else 0
+    nc, npc = control_sizes(nb) if controller else (0, 0)
     nqs = nb if mode == "prescribed" else nq
     x, p = ca.SX.sym("x", 1 + 2 * nqs + nc), ca.SX.sym("p", nw + npc + nco)
     coef = p[nw + npc:]
     t, qs, dqs, c = x[0], x[1:1 + nqs], x[1 + nqs:1 + 2 * nqs], x[1 + 2 * nqs:]
     qw, dqw, ddqw = motion(t, p[:nw])
-    if controller:
+    if controller:  # heading (and on a 6-DOF base depth) offsets on the wave (symfish.swim.control)
         q_guess = ca.vertcat(qs[:nb], qw) if mode == "prescribed" else qs
-        com_xy = fish_com(model, dyn.link_poses(q_guess)[2])[:2]
-        yaw = qs[nb - 1] if nb == 3 else qs[3]
-        cdot, d0, d1, d2 = controller_rhs(controller, c, com_xy, yaw, p[nw:nw + npc])
-        qw, dqw, ddqw = qw - d0, dqw - d1, ddqw - d2
+        com_now = fish_com(model, dyn.link_poses(q_guess)[2])
+        dq_guess = ca.vertcat(dqs[:nb], dqw) if mode == "prescribed" else dqs
+        com_rate = None if nb == 3 else _com_rate(model, dyn)(q_guess, dq_guess)  # depth: the COM's climb
+        cdot, (o0, o1, o2), d0 = steer(controller, model, c, com_now, qs[:nb], com_rate, p[nw:nw + npc])
+        qw, dqw, ddqw = qw - o0, dqw - o1, ddqw - o2
     else:
         cdot, d0 = ca.SX(0, 1), ca.SX(0)
     if mode == "prescribed":
@@ -322,6 +317,13 @@ def _level_frame_rhs(dyn: Dynamics, hydro: ca.Function, loads: CoefficientLoads 
     return tau, G.inverse(a), G.transpose(Q0)
 
 
+def _com_rate(model: FishModel, dyn: Dynamics) -> ca.Function:
+    """``(q, q̇) → d/dt com`` (m/s) of the rigid fish (for the depth controller)."""
+    q, dq = ca.SX.sym("q", dyn.n_q), ca.SX.sym("dq", dyn.n_q)
+    com = fish_com(model, dyn.link_poses(q)[2])
+    return ca.Function("com_rate", [q, dq], [ca.jtimes(com, q, dq)], ["q", "dq"], ["com_rate"])
+
+
 def _initial(model: FishModel, dyn: Dynamics, motion: ca.Function, mode: str,
              controller: HeadingController | None, pose: ca.SX, p: ca.SX, nw: int,
              t: ca.SX | float, u: ca.SX | float, loads: CoefficientLoads | None = None) -> ca.SX:
@@ -338,7 +340,7 @@ def _initial(model: FishModel, dyn: Dynamics, motion: ca.Function, mode: str,
     dqb[1] += u * ca.sin(yaw)
     ctrl = ca.SX(0, 1)
     if controller:
-        ctrl = ca.vertcat(yaw, *controller.initial_state(0.0)[1:])
+        ctrl = ca.vertcat(*controller.initial_state(yaw, None if nb == 3 else climb_angle(dqb[:3])))
     if mode == "prescribed":
         return ca.vertcat(t, pose, dqb, ctrl)
     return ca.vertcat(t, q, dqb, dqj, ctrl)

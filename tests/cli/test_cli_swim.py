@@ -111,3 +111,31 @@ def test_sweep_on_a_dask_cluster(tmp_path, capsys):
         assert main(args) == 0
     assert "DaskExecutor" in capsys.readouterr().out
     assert len(_rows(tmp_path / "ore.csv")) == 5
+
+
+def test_p2p_3d_point_on_a_planar_fish_is_refused(tmp_path, capsys):
+    assert main(["p2p", "--families", "lh-cubic", "--target", "0.9,0.3,-0.2", "--out", str(tmp_path / "p")]) == 2
+    assert "planar fish swims in the plane" in capsys.readouterr().err
+    assert not (tmp_path / "p").exists()
+
+
+def test_p2p_point_needs_two_or_three_numbers(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["p2p", "--target", "1,2,3,4", "--out", str(tmp_path / "p")])
+    assert exc.value.code == 2 and "X,Y or X,Y,Z" in capsys.readouterr().err
+
+
+def test_p2p_and_swim_on_a_6dof_fish(tmp_path, capsys):
+    out = tmp_path / "p2p3d"
+    args = ["p2p", "--model", "paper_fish_3d", "--families", "lh-cubic", "--start", "0,0,0",
+            "--target", "0,1.5,-0.2", "--max-time", "12", "--out", str(out)]
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "(0.0, 0.0, 0.0) → (0.0, 1.5, -0.2) m" in text and "lh-cubic                 y" in text
+    assert (out / "p2p.png").read_bytes().startswith(PNG)
+    out = tmp_path / "swim3d"
+    assert main(["swim", "--model", "paper_fish_3d", "--duration", "2", "--out", str(out)]) == 0
+    rows = _rows(out / "swim.csv")
+    assert rows[0][:7] == ["t_s", "x_m", "y_m", "z_m", "psi_rad", "theta_rad", "phi_rad"]
+    assert rows[0][-6:] == ["com_x_m", "com_y_m", "com_z_m", "tip_x_m", "tip_y_m", "tip_z_m"]
+    assert (out / "swim.png").read_bytes().startswith(PNG)
