@@ -22,7 +22,7 @@ from symfish.swim.simulate import simulate
 from symfish.waves import DEFAULT_WAVE
 
 DATA = Path(__file__).resolve().parents[1] / "data"
-#: Controlled planar swims made by main at 821c722, before the 3-D controller (3 s, 1 ms RK4,
+#: Controlled planar swims made by main at 441511a, before the 3-D controller (3 s, 1 ms RK4,
 #: interpreted, every 0.1 s): the planar controller must be the special case, unchanged.
 GOLDEN = DATA / "golden" / "planar_controlled_swims.npz"
 
@@ -32,7 +32,8 @@ GOLDEN = DATA / "golden" / "planar_controlled_swims.npz"
 def test_planar_controlled_swim_is_unchanged(model, mode):
     ref = np.load(GOLDEN)
     fish = build_fish(model, "lh-cubic", mode=mode, controller=HeadingController(target_m=(0.5, 0.6)))
-    r = simulate(fish.system, wave_params(fish.model, SwimWave("lh-cubic")), 3.0, pose=(0.1, -0.05, 0.2),
+    wave = SwimWave("lh-cubic", 1.1, 0.95, 0.1)  # 1.1 Hz, 0.95 L, 0.1 L tail amplitude
+    r = simulate(fish.system, wave_params(fish.model, wave), 3.0, pose=(0.1, -0.05, 0.2),
                  dt_s=1e-3, output_dt_s=0.1, method="rk4", compiled=False)
     assert np.abs(r.delta).max() > 0.1  # the controller acted
     np.testing.assert_allclose(r.q, ref[f"{model}_{mode}_q"], rtol=0, atol=1e-12)
