@@ -58,7 +58,7 @@ def test_positive_pitch_offset_dives():
     """Sign convention of the depth channel: a target far below → tail pitched down (ε > 0), the fish dives."""
     ctrl = HeadingController(target_m=(3.0, 0.0, -1.0))
     fish = build_fish("paper_fish_3d", "lh-cubic", mode="torque", controller=ctrl)
-    r = simulate(fish.system, wave_params(fish.model, SwimWave("lh-cubic")), 5.0, dt_s=1e-3,
+    r = simulate(fish.system, wave_params(fish.model, SwimWave("lh-cubic", 1.1, 0.95, 0.1)), 5.0, dt_s=1e-3,
                  method="rk4", compiled=False)
     tail_pitch = r.q[:, r.n_base + 3]  # joint_kinds sign −1: q = wave + ε
     assert tail_pitch[r.t > 1].mean() > 0.1
