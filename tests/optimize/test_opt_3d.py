@@ -37,7 +37,7 @@ def test_the_3d_scenario_has_3d_points():
     sc = load_scenario(SCENARIO)
     assert sc.model.base == "6dof" and len(sc.start_m) == 3 and sc.target_m == (0.9, 0.3, -0.05)
     problem = build_problem(sc)
-    assert problem.parameters().tolist() == [0.5, 0.0297, 0.0, 0.0, 0.9, 0.3, -0.05]
+    assert problem.n_pose == 7 and problem.parameters()[:7].tolist() == [0.5, 0.0297, 0.0, 0.0, 0.9, 0.3, -0.05]
 
 
 def test_solves_near_its_optimum_and_passes_the_1ms_check(tmp_path):
