@@ -73,6 +73,18 @@ def test_sweep_grid_and_files(tmp_path, capsys):
         assert (out / name).read_bytes().startswith(PNG)
 
 
+def test_sweep_a_6dof_fish(tmp_path, capsys):
+    """Issue 13 item 6: the sweep takes a 6-DOF model; speeds are finite and forward in the top view."""
+    out = tmp_path / "ore3d"
+    args = ["sweep", "paper_fish_3d", "--grid", "2x1", "--f-range", "1:2", "--duration", "2", "--measure", "1",
+            "--workers", "1", "--out", str(out)]
+    assert main(args) == 0
+    assert "2 swims of 2 s" in capsys.readouterr().out
+    rows = _rows(out / "ore.csv")
+    speeds = [float(r[2]) for r in rows[1:]]
+    assert len(speeds) == 2 and all(0.01 < v < 1.0 for v in speeds) and speeds[1] > speeds[0]  # faster at 2 Hz
+
+
 @pytest.mark.parametrize(("option", "message"), [
     (["--grid", "50"], "is not NFxNL"),
     (["--f-range", "2:1"], "LO must not exceed HI"),
