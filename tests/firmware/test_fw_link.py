@@ -48,17 +48,22 @@ def test_upload_swaps_the_table_at_the_next_frame(fw):
     commit = [r for r in wire_frames(rec.rx) if r[0].type == MsgType.COMMIT]
     assert len(commit) == 1
     t_commit = commit[0][2]
+    ack = next(r for r in wire_frames(rec.tx) if r[0].type == MsgType.ACK
+               and r[0].payload[:1] == bytes([MsgType.COMMIT]))
     for j in range(2):
         widths = steady_widths(rec, j, skip=0)
         s = switch_point(widths, fw.table.pulses_us[:, j], new.pulses_us[:, j])
         assert s > 0, f"joint {j}: pulses are not old table, then new table"
         if j == 0:  # the swap happens at the first frame boundary after the commit is handled
             rises = rec.pulses[0][:, 0]
-            # t_commit is when the last byte arrived; the main loop needs a moment to
-            # decode and check it, so a commit landing just before a boundary swaps at
-            # the next one. Allow that handling latency (1 ms), never a whole frame more.
-            latency = F // 1000
+            # t_commit is when the last byte arrived. Handling it checks the CRC of the
+            # whole table (200 words through _crc_xmodem_update, with the pulse ISRs
+            # firing: measured up to 1.35 ms), so a commit landing that close before a
+            # boundary swaps at the next one. Allow 3 ms of handling, never a whole frame
+            # (20 ms) more; the ACK is sent once the swap is done, so it follows it.
+            latency = 3 * F // 1000
             assert rises[s - 1] < t_commit + latency and t_commit <= rises[s] <= t_commit + F // 50 + latency
+            assert rises[s] <= ack[1] <= rises[s] + latency
 
 
 def test_bad_uploads_are_rejected_and_the_old_table_keeps_playing(fw):
