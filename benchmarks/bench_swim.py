@@ -19,6 +19,8 @@ with a fresh ``SYMFISH_CACHE`` so they are cold.
   on the head-body pitch joint (:func:`motion_3d`), outputs at 100 Hz;
   target ≤ 0.2 s and ≥ 5× faster than ``mujoco_rollout_3d_60s`` — MuJoCo's
   ``rollout`` of the same fish on a free joint with the same joint motion;
+  ``wave="hand"`` that wave, ``wave="helical"`` the registered right-handed
+  ``helical`` family through the swims' chord fit (every joint moves);
 * ``ore`` — 25×25 and 50×50 grids (TBF 0–2.8 Hz × λ 1.2–2.2 L) of 10 s
   servo-driven swims at a 10 ms step bound (the chosen step is reported:
   9.1 ms for the paper fish, 2.8 ms for ``fish_4link``), on the local
@@ -48,11 +50,12 @@ import numpy as np  # noqa: E402
 from symfish.compile.build import build_dynamics  # noqa: E402
 from symfish.model import load_model  # noqa: E402
 from symfish.swim.fish import SwimWave, build_fish, wave_params  # noqa: E402
-from symfish.swim.motion import chord_joint_motion, ramped  # noqa: E402
+from symfish.swim.motion import chord_joint_motion, ramped, wave_joint_motion  # noqa: E402
 from symfish.swim.ore import SweepSpec, run_sweep  # noqa: E402
 from symfish.swim.simulate import CHUNK_SAMPLES, build_integrator, simulate  # noqa: E402
 from symfish.swim.step import choose_step  # noqa: E402
 from symfish.swim.system import build_swim  # noqa: E402
+from symfish.waves import wave_for  # noqa: E402
 
 
 def emit(**kw: object) -> None:
@@ -123,10 +126,22 @@ def motion_3d() -> ca.Function:
                               ["t", "p"], ["q", "dq", "ddq"]), 0.5)
 
 
-def bench_swims_3d() -> float:
-    """``swim3d_60s`` (module docstring); returns the prescribed wall (s)."""
+def helical_motion(model) -> tuple[ca.Function, np.ndarray]:  # noqa: ANN001
+    """paper_fish_3d's joints on the bundled right-handed ``helical`` wave (the swims' chord fit), ramped."""
+    wave = wave_for(model.body_length_m, "helical", {"handedness": 1.0})
+    return ramped(wave_joint_motion(model, "helical"), 0.5), wave.p
+
+
+def bench_swims_3d(wave: str = "hand") -> float:
+    """``swim3d_60s`` (module docstring); returns the prescribed wall (s).
+
+    ``wave="hand"``: :func:`motion_3d`; ``"helical"``: the registered helical family.
+    """
     model = load_model("paper_fish_3d")
-    dyn, motion, p = build_dynamics(model), motion_3d(), np.array([0.3, 1.1])
+    dyn = build_dynamics(model)
+    motion, p = motion_3d(), np.array([0.3, 1.1])
+    if wave == "helical":
+        motion, p = helical_motion(model)
     walls = {}
     for mode in ("prescribed", "torque"):
         t0 = time.perf_counter()
@@ -141,7 +156,7 @@ def bench_swims_3d() -> float:
         r = simulate(system, p, 60.0)
         walls[mode] = wall = best(lambda system=system: simulate(system, p, 60.0), 7)
         steps = round(60.0 / r.meta["dt_s"])
-        emit(bench="swim3d_60s", model=model.name, mode=mode, method=r.meta["method"],
+        emit(bench="swim3d_60s", model=model.name, wave=wave, mode=mode, method=r.meta["method"],
              dt_s=r.meta["dt_s"], steps=steps, wall_s=round(wall, 4),
              us_per_step=round(wall / steps * 1e6, 3), build_s=round(build_s, 3),
              choose_s=round(choose_s, 3), cold_compile_s=round(compile_s, 3), target_s=0.2,
@@ -155,7 +170,7 @@ def bench_swims_3d() -> float:
         return walls["prescribed"]
     runs = [mujoco_swim(model, motion, p, 60.0, base="6dof") for _ in range(3)]
     wall = min(r.wall_s for r in runs)
-    emit(bench="mujoco_rollout_3d_60s", model=model.name, steps=60000, wall_s=round(wall, 4),
+    emit(bench="mujoco_rollout_3d_60s", model=model.name, wave=wave, steps=60000, wall_s=round(wall, 4),
          us_per_step=round(wall / 60000 * 1e6, 3), fluid_model=runs[0].fluid_model,
          mean_velocity_m_s=[round(float(v), 5) for v in runs[0].mean_velocity],
          speedup_symfish_vs_mujoco=round(wall / walls["prescribed"], 2), target_speedup=5.0)
@@ -215,10 +230,12 @@ if __name__ == "__main__":
         sys.exit(0)
     if "--3d" in sys.argv:
         bench_swims_3d()
+        bench_swims_3d("helical")
         sys.exit(0)
     wall = bench_swims("paper_fish")
     bench_mujoco(wall)
     bench_swims_3d()
+    bench_swims_3d("helical")
     if "--no-ore" in sys.argv:
         sys.exit(0)
     bench_swims("fish_4link")

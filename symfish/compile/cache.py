@@ -47,16 +47,21 @@ def generate_c(functions: Sequence[ca.Function], extra: str = "") -> str:
     return cg.dump() + extra
 
 
-def _compiler() -> str:
-    for cc in (os.environ.get("CC"), "gcc", "cc", "clang"):
+def _compiler(prefer: Sequence[str] = ()) -> str:
+    """``$CC`` if set, else the first of ``prefer``, gcc, cc, clang that is installed."""
+    for cc in (os.environ.get("CC"), *prefer, "gcc", "cc", "clang"):
         if cc and shutil.which(cc):
             return cc
     raise CompileError("no C compiler found (set CC, or install gcc: apt-get install gcc)")
 
 
-def build_library(source: str, stem: str, flags: Sequence[str] = DEFAULT_FLAGS) -> Path:
-    """Compile ``source`` to a shared library in the cache; reuse it if present."""
-    cc = _compiler()
+def build_library(source: str, stem: str, flags: Sequence[str] = DEFAULT_FLAGS,
+                  prefer: Sequence[str] = ()) -> Path:
+    """Compile ``source`` to a shared library in the cache; reuse it if present.
+
+    ``prefer``: compilers to try before gcc (``$CC`` still wins); flags must suit every one.
+    """
+    cc = _compiler(prefer)
     key = hashlib.sha256("\0".join([source, cc, *flags]).encode()).hexdigest()[:20]
     target = cache_dir() / f"{stem}-{key}.so"
     if target.is_file():

@@ -1,7 +1,8 @@
 """Generated-C compilation of the swim functions, through the shared compile cache.
 
-:func:`compile_c` generates a function's C, compiles it once with the system C
-compiler into the content-hashed cache of :mod:`symfish.compile.cache`
+:func:`compile_c` generates a function's C, compiles it once — with clang when it
+is installed (:data:`SWIM_COMPILERS`), else gcc; ``$CC`` overrides — into the
+content-hashed cache of :mod:`symfish.compile.cache`
 (``$SYMFISH_CACHE``, default ``~/.cache/symfish``) and loads it with
 ``casadi.external``; the same C is never compiled twice, and a process loads
 each library once. Failures raise :class:`~symfish.errors.CompileError`.
@@ -16,13 +17,18 @@ import casadi as ca
 from symfish.caches import Memo
 from symfish.compile.cache import build_library, generate_c, load_external
 
-__all__ = ["compile_c", "SWIM_FLAGS"]
+__all__ = ["compile_c", "SWIM_FLAGS", "SWIM_COMPILERS"]
 
-SWIM_FLAGS = ("-O3", "-march=native", "-fPIC", "-shared", "-fno-math-errno")
+#: ``-ffp-contract=fast`` (fused multiply-adds) is gcc's own default for C; clang's is "on"
+SWIM_FLAGS = ("-O3", "-march=native", "-fPIC", "-shared", "-fno-math-errno", "-ffp-contract=fast")
+#: clang schedules the swims' long straight-line RK4 steps better than gcc: the kernel of a
+#: 60 s, 1 ms swim of the paper fish ran in 0.068 s against gcc's 0.096 s (same flags, IEEE
+#: semantics kept, results equal to ~1e-13), of paper_fish_3d in 0.16 s against 0.19 s
+SWIM_COMPILERS = ("clang",)
 _LOADED: Memo[ca.Function] = Memo("loaded swim libraries", 32)  #: per library path
 
 
 def compile_c(fn: ca.Function) -> tuple[ca.Function, Path]:
     """The function compiled to C (loaded from the cache when present) and its library path."""
-    library = build_library(generate_c([fn]), fn.name(), SWIM_FLAGS)
+    library = build_library(generate_c([fn]), fn.name(), SWIM_FLAGS, SWIM_COMPILERS)
     return _LOADED.get(str(library), lambda: load_external([fn.name()], library)[fn.name()]), library
