@@ -276,14 +276,24 @@ def rollout(system: SwimSystem, p: np.ndarray, x0: np.ndarray, n_samples: int,
     nc = math.ceil(n_samples / n_chunks)
     fn = build_integrator(system, nc * choice.per_sample * choice.dt_s, choice.dt_s,
                           choice.per_sample * choice.dt_s, compiled, method=choice.method)
-    x, work, left = np.asarray(x0, dtype=float).ravel(), 0.0, n_samples
+    # Called through a buffer: CasADi reads x, p and writes y, x_end in these arrays' memory
+    # (y column-major = an (N, n_y + 1) C array), with no DM round trip (~9 ms per 60 s swim).
+    x = np.array(x0, dtype=float).ravel()
+    pv = np.ascontiguousarray(p, dtype=float).ravel()
+    y, x_end = np.empty((fn.size2_out(0), fn.size1_out(0))), np.empty(fn.size1_out(1))
+    buf, call = fn.buffer()
+    for i, a in enumerate((x, pv)):
+        buf.set_arg(i, memoryview(a))
+    for i, a in enumerate((y, x_end)):
+        buf.set_res(i, memoryview(a))
+    work, left = 0.0, n_samples
     while left > 0:
-        y, x_end = fn(x, p)
-        Y = np.asarray(y).T[: min(nc, left)].copy()
+        call()
+        Y = y[: min(nc, left)].copy()
         _fail(system, Y, 50.0)
         Y[:, -1] += work
         work = float(Y[-1, -1])
-        x = np.asarray(x_end).ravel()
+        x[:] = x_end
         left -= Y.shape[0]
         yield Y
 
