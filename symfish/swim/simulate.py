@@ -279,7 +279,7 @@ def rollout(system: SwimSystem, p: np.ndarray, x0: np.ndarray, n_samples: int,
     # Called through a buffer: CasADi reads x, p and writes y, x_end in these arrays' memory
     # (y column-major = an (N, n_y + 1) C array), with no DM round trip (~9 ms per 60 s swim).
     x = np.array(x0, dtype=float).ravel()
-    pv = np.ascontiguousarray(p, dtype=float).ravel()
+    pv = np.array(p, dtype=float).ravel()  # copies: the caller may change p while this runs
     y, x_end = np.empty((fn.size2_out(0), fn.size1_out(0))), np.empty(fn.size1_out(1))
     buf, call = fn.buffer()
     for i, a in enumerate((x, pv)):
