@@ -82,19 +82,19 @@ def _figure_3d(study: P2PStudy, path: Path) -> Path:
     line = np.vstack([s, g])
     colours = _colours(len(study.paths))
     box = [line]
+    side_axis = 1 if abs(g[1] - s[1]) > abs(g[0] - s[0]) else 0  # the side seen across the swim
     for n, (fam, p) in enumerate(study.paths.items()):
         ok = _arrived(study, fam, p)
         style = dict(color=colours[n], lw=1.2, ls="-" if ok else ":")
         label = fam if ok else f"{fam} (did not arrive)"
         a3.plot(p[:, 0], p[:, 1], p[:, 2], **style, label=label)
         top.plot(p[:, 0], p[:, 1], **style)
-        side.plot(p[:, 0], p[:, 2], **style)
+        side.plot(p[:, side_axis], p[:, 2], **style)
         r = study.swims.get(fam)
         if r is not None:
             depth.plot(r.t, -r.com[:, 2], **style, label=label)
         if ok:
             box.append(p)
-    side_axis = 1 if abs(g[1] - s[1]) > abs(g[0] - s[0]) else 0  # the side seen across the swim
     for ax, cols in ((top, (0, 1)), (side, (side_axis, 2))):
         ax.plot(line[:, cols[0]], line[:, cols[1]], "k--", lw=1)
         ax.plot([s[cols[0]]], [s[cols[1]]], "ko")

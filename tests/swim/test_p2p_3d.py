@@ -54,6 +54,20 @@ def test_plots_and_dataset(study):
     assert ds.attrs["target_z_m"] == -0.2 and ds.attrs["start_z_m"] == 0.0
 
 
+def test_side_view_draws_the_swims_across_the_side_it_names(study, tmp_path, monkeypatch):
+    """The target lies to the side (y): the side view is y–z for the paths too, not only for the line."""
+    from symfish.swim import p2p_plots
+
+    figs = []
+    monkeypatch.setattr(p2p_plots, "save", lambda fig, path: figs.append(fig) or path)
+    s, _ = study
+    p2p_plots.p2p_figure(s, tmp_path / "p2p.png")
+    side = next(ax for ax in figs[0].axes if ax.get_title() == "side view (y–z)")
+    path = s.paths["lh-cubic"]
+    drawn = [ln for ln in side.get_lines() if len(ln.get_xdata()) == len(path)]
+    assert drawn and np.allclose(drawn[0].get_xdata(), path[:, 1]) and np.allclose(drawn[0].get_ydata(), path[:, 2])
+
+
 def test_positive_pitch_offset_dives():
     """Sign convention of the depth channel: a target far below → tail pitched down (ε > 0), the fish dives."""
     ctrl = HeadingController(target_m=(3.0, 0.0, -1.0))
