@@ -12,13 +12,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from symfish.model import load_model
 from symfish.swim import run_swim
 from symfish.waves import wave_for
 
 
 def _mean_roll(family: str, **params: float) -> float:
     """Mean roll angle φ (rad) over 2–4 s of a 4 s swim of paper_fish_3d from rest."""
-    r = run_swim(model="paper_fish_3d", wave=wave_for(0.45, family, params), duration_s=4.0).result
+    model = load_model("paper_fish_3d")
+    r = run_swim(model=model, wave=wave_for(model.body_length_m, family, params), duration_s=4.0).result
     return float(r.q[r.t >= 2.0, 5].mean())
 
 
