@@ -92,8 +92,8 @@ from symfish.errors import BadValue, SimulationError
 from symfish.model import FishModel, Link
 from symfish.skin_friction import friction_speed
 
-__all__ = ["HydroOptions", "build_hydro", "build_hydro_terms", "trailing_edge_mass", "trailing_edge_masses",
-           "perimeter_m",
+__all__ = ["HydroOptions", "build_hydro", "build_hydro_terms", "build_link_water", "trailing_edge_mass",
+           "trailing_edge_masses", "perimeter_m",
            "COEFFICIENT_NAMES", "default_coefficients"]
 
 #: the runtime hydrodynamic coefficients, in the order of the ``c`` input
@@ -253,21 +253,24 @@ def _roll_drag(model: FishModel, flat: list[int], dey: ca.SX, frames: list[tuple
                k: float | ca.SX, eps: float) -> list[ca.SX]:
     """Loads on ``e_y`` of the non-round links ``flat`` (rates ``dey``) from their roll drag, ``k = ¼ ρ Cd``.
 
+    ``ω_x = ė_y · e_z``, so the moment's (:func:`_roll_moment`) power is
+    ``(M_x e_z) · ė_y``: the load on ``e_y`` is ``M_x e_z``.
+    """
+    return [frames[i][2] * _roll_moment(model.links[i], ca.dot(dey[3 * j:3 * j + 3], frames[i][2]), k, eps)
+            for j, i in enumerate(flat)]
+
+
+def _roll_moment(link: Link, wx: ca.SX, k: float | ca.SX, eps: float) -> ca.SX:
+    """Roll-drag moment about the link axis (N·m) at roll rate ``wx`` (rad/s), ``k = ¼ ρ Cd``.
+
     A section of half-extents a, b rolling at ``ω_x`` meets cross-flow drag on
     its edges: per unit length ``M_x = −¼ ρ Cd (a² − b²)² |ω_x| ω_x`` (a flat
     plate of half-width a: ``2 ∫₀ᵃ ½ ρ Cd (ω r)² r dr``; zero for a round
-    section, which pushes no water by turning). ``ω_x = ė_y · e_z``, so the
-    moment's power is ``(M_x e_z) · ė_y``: the load on ``e_y`` is ``M_x e_z``.
-    ``|ω_x|`` regularised by ``ε / max(a, b)``.
+    section, which pushes no water by turning). ``|ω_x|`` regularised by ``ε / max(a, b)``.
     """
-    out = []
-    for j, i in enumerate(flat):
-        link = model.links[i]
-        a, b = link.section_m[0] / 2, link.section_m[1] / 2
-        wx = ca.dot(dey[3 * j:3 * j + 3], frames[i][2])
-        rate = ca.sqrt(wx * wx + (eps / max(a, b)) ** 2)
-        out.append(frames[i][2] * (-k * (a * a - b * b) ** 2 * link.length_m * rate * wx))
-    return out
+    a, b = link.section_m[0] / 2, link.section_m[1] / 2
+    rate = ca.sqrt(wx * wx + (eps / max(a, b)) ** 2)
+    return -k * (a * a - b * b) ** 2 * link.length_m * rate * wx
 
 
 def _trailing_edge(model: FishModel, wn: ca.SX, u: ca.SX, frame: tuple[ca.SX, ca.SX, ca.SX],
@@ -327,3 +330,41 @@ def build_hydro_terms(model: FishModel, dyn: Dynamics,
     names = ["Q_te", "Q_drag", "Q_friction", "F_te"]
     return ca.Function("hydro_terms", [q, dq], [t[k] for k in names] + [power],
                        ["q", "dq"], names + ["power"])
+
+
+def build_link_water(model: FishModel, options: HydroOptions | None = None,
+                     coefficients: bool = False) -> ca.Function:
+    """"link_water" ``(twists[, c]) → w``: the same loads as :func:`build_hydro`, link by link.
+
+    ``twists`` (6×(n+1), head first): each link's ``(ω, v)`` (rad/s, m/s of its
+    frame origin) in its own frame; ``w`` (6×(n+1)): the water's wrench
+    ``(n, f)`` on each link about its frame origin, in its frame (N·m, N) —
+    resistive loads, roll drag and, on the last link, the trailing-edge force.
+    In a link's frame its axes are constants (no rotation matrices, no
+    Jacobians): what the 6-DOF swim feeds its head-frame Newton–Euler pass
+    (:func:`symfish.compile.rnea.rnea_body_chain`); mapped to generalised
+    forces it is ``hydro_forces`` (a test checks the two to rounding).
+    """
+    opts = options or HydroOptions()
+    n = len(model.links)
+    nu = ca.SX.sym("twists", 6, n)
+    c = ca.SX.sym("c", len(COEFFICIENT_NAMES)) if coefficients else None
+    w = model.water
+    cd, cf = (w.drag_coefficient, w.friction_coefficient) if c is None else (c[1], c[2])
+    axes = (ca.DM([1.0, 0.0, 0.0]), ca.DM([0.0, 1.0, 0.0]), ca.DM([0.0, 0.0, 1.0]))
+    columns = []
+    for i, link in enumerate(model.links):
+        omega, v = nu[:3, i], nu[3:, i]
+        r_c = ca.DM(link.centre_m)
+        F, M = _link_loads(model, opts, i, v + ca.cross(omega, r_c), ca.cross(omega, axes[0]), axes, cd, cf)
+        moment = ca.cross(r_c, F) + ca.cross(axes[0], M)
+        if opts.drag and link.section_m[0] != link.section_m[1]:
+            moment[0] += _roll_moment(link, omega[0], 0.25 * w.density_kg_m3 * cd, opts.eps_m_s)
+        if opts.trailing_edge and i == n - 1:
+            r_t = r_c - link.length_m / 2.0 * axes[0]
+            v_t = v + ca.cross(omega, r_t)
+            F_te = _trailing_edge(model, v_t - v_t[0] * axes[0], v_t[0], axes, c)
+            F, moment = F + F_te, moment + ca.cross(r_t, F_te)
+        columns.append(ca.vertcat(moment, F))
+    ins, names = ([nu], ["twists"]) if c is None else ([nu, c], ["twists", "c"])
+    return ca.Function("link_water", ins, [ca.horzcat(*columns)], names, ["w"])

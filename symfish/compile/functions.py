@@ -25,7 +25,10 @@ Functions (inputs → outputs, all column vectors of length nq unless noted):
 * ``link_poses(q) → (origin, rotation, com, centre)``: world positions of each
   frame origin, COM and geometric centre (3×(n+1), m), rotations (3×3(n+1));
 * ``jacobians(q) → (Jv_com, Jw, Jv_centre)``: world-frame Jacobians stacked per
-  link (3(n+1)×nq).
+  link (3(n+1)×nq);
+* 6-DOF base only, ``inverse_dynamics_body(qj, u, du, up) → tau``: the RNEA in
+  the head's own frame (:func:`symfish.compile.rnea.rnea_body_chain`), what the
+  6-DOF swim evaluates; interpreted only, like ``inverse_dynamics_lagrange``.
 """
 
 from __future__ import annotations
@@ -36,7 +39,7 @@ import casadi as ca
 import numpy as np
 import symengine as se
 
-from symfish.compile.rnea import LinkBody, rnea_chain
+from symfish.compile.rnea import LinkBody, rnea_body_chain, rnea_chain
 from symfish.compile.translate import to_casadi
 from symfish.derive.dynamics import SymbolicDynamics, potential_energy
 
@@ -137,8 +140,12 @@ def christoffel_ad(upper: ca.SX, q: ca.SX, dq: ca.SX) -> tuple[ca.SX, ca.SX]:
     return C, h
 
 
-def rnea_function(sym: SymbolicDynamics, name: str = "inverse_dynamics") -> ca.Function:
+def rnea_function(sym: SymbolicDynamics, name: str = "inverse_dynamics",
+                  body_frame: bool = False) -> ca.Function:
     """``name(q, dq, ddq) → tau`` (N, N·m) by recursive Newton–Euler on ``sym``'s parameters.
+
+    ``body_frame`` (a 6-DOF base): the head-frame form ``(qj, u, du, up) → tau`` of
+    :func:`symfish.compile.rnea.rnea_body_chain` instead.
 
     :func:`symfish.compile.rnea.rnea_chain` (the assembly ``build_rnea`` uses), fed
     from the derivation's :class:`~symfish.derive.params.ChainParameters`
@@ -157,6 +164,8 @@ def rnea_function(sym: SymbolicDynamics, name: str = "inverse_dynamics") -> ca.F
                        tuple(num(b.centre)), tuple(num(b.added_mass)), tuple(num(b.added_inertia)),
                        float(num(b.weight)[0]), float(num(b.buoyancy)[0]), tuple(num(b.buoyancy_offset)))
               for b in sym.params.bodies]
+    if body_frame:
+        return rnea_body_chain(dh, bodies, name)
     return rnea_chain(sym.base, dh, bodies, name)
 
 
@@ -236,5 +245,7 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
           ["q"], ["origin", "rotation", "com", "centre"]),
         F("jacobians", [q], [Jv_com, Jw, Jvc], ["q"], ["Jv_com", "Jw", "Jv_centre"]),
     ]
+    if sym.base == "6dof":
+        fns.append(rnea_function(sym, "inverse_dynamics_body", body_frame=True))
     return Dynamics(sym.model_name, sym.base, kin.names, len(sym.params.dh),
                     {f.name(): f for f in fns})

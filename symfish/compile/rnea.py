@@ -38,7 +38,8 @@ from symfish.derive.params import entrained_water, quarter_turns
 from symfish.errors import DerivationError
 from symfish.model import FishModel
 
-__all__ = ["DHRow", "LinkBody", "build_rnea", "model_chain", "rnea_chain", "rnea_tau", "spatial_inertia"]
+__all__ = ["DHRow", "LinkBody", "build_rnea", "model_chain", "rnea_body_chain", "rnea_chain", "rnea_tau",
+           "spatial_inertia"]
 
 Joint = tuple[ca.SX, ca.SX, np.ndarray]
 Body = tuple[np.ndarray, np.ndarray, float, np.ndarray, float] | None
@@ -165,9 +166,14 @@ def _joints(base: str, dh: Sequence[DHRow], q: ca.SX) -> list[Joint]:
         else:
             S[axis] = 1.0
             out.append((_rot(axis, q[k]), ca.SX.zeros(3), S))
-    n_base = len(out)
+    return out + _dh_joints(dh, q[len(out):])
+
+
+def _dh_joints(dh: Sequence[DHRow], qj: ca.SX) -> list[Joint]:
+    """:func:`_joints` of the DH rows alone (``qj`` the joint angles, rad)."""
+    out: list[Joint] = []
     for i, (theta0, d, a, alpha) in enumerate(dh):
-        Rz = _rot(2, theta0 + q[n_base + i])
+        Rz = _rot(2, theta0 + qj[i])
         R = Rz @ _rot(0, alpha) if alpha else Rz
         p = Rz @ ca.vertcat(a, 0.0, d)
         sa, cal = _sincos(alpha)
@@ -214,30 +220,54 @@ def rnea_tau(joints: list[Joint], bodies: list[Body], dq: ca.SX, ddq: ca.SX) -> 
     COM (m) and the buoyancy (N, up) whose couple that offset gives, or None for a
     massless joint.
     """
+    return _passes(joints, bodies, dq, ddq, ca.SX.zeros(6), ca.SX.zeros(6), ca.SX([0.0, 0.0, 1.0]))[0]
+
+
+def _body_force(body: Body, v: ca.SX, a: ca.SX, up: ca.SX) -> ca.SX:
+    """The wrench (n, f) a body needs at its frame origin: ``M a + v ×* M v`` less weight and buoyancy."""
+    if body is None:
+        return ca.SX.zeros(6)
+    M, com, weight, offset, buoyancy = body
+    gravity = -weight * up
+    f = (ca.DM(ca.sparsify(ca.DM(M))) @ a + _velocity_product(v, M)
+         - ca.vertcat(_cross(ca.SX(ca.DM(com)), gravity), gravity))
+    if buoyancy and np.any(offset):
+        f = f - ca.vertcat(_cross(ca.SX(ca.DM(offset)), buoyancy * up), ca.SX.zeros(3))
+    return f
+
+
+def _passes(joints: list[Joint], bodies: list[Body], dq: ca.SX, ddq: ca.SX, v: ca.SX, a: ca.SX,
+            up: ca.SX, root: Body = None, external: list[ca.SX] | None = None) -> tuple[ca.SX, ca.SX, list[ca.SX]]:
+    """Both passes from a root moving with twist ``v``, acceleration ``a`` (its frame), world up ``up``.
+
+    ``root`` (a body or None) rides on the root frame itself; ``external`` (root
+    first, then one per joint) are wrenches (n, f) applied to the bodies at their
+    frame origins, in their frames. Returns τ of every joint, the wrench (n, f)
+    the root must exert on its own frame, and the twists (root first).
+    """
     nq = len(joints)
-    v, a, up, forces = ca.SX.zeros(6), ca.SX.zeros(6), ca.SX([0.0, 0.0, 1.0]), []
+    external = external or [None] * (nq + 1)
+
+    def net(body: Body, v: ca.SX, a: ca.SX, up: ca.SX, w: ca.SX | None) -> ca.SX:
+        f = _body_force(body, v, a, up)
+        return f if w is None else f - w
+    root_force, forces, twists = net(root, v, a, up, external[0]), [], [v]
     for k, ((R, p, S), body) in enumerate(zip(joints, bodies, strict=True)):
         axis = ca.SX(ca.DM(S))
         v = _to_child(R, p, v) + axis * dq[k]
         a = _to_child(R, p, a) + axis * ddq[k] + _motion_cross(v, axis * dq[k])
         up = R.T @ up
-        if body is None:
-            forces.append(ca.SX.zeros(6))
-            continue
-        M, com, weight, offset, buoyancy = body
-        gravity = -weight * up
-        f = (ca.DM(ca.sparsify(ca.DM(M))) @ a + _velocity_product(v, M)
-             - ca.vertcat(_cross(ca.SX(ca.DM(com)), gravity), gravity))
-        if buoyancy and np.any(offset):
-            f = f - ca.vertcat(_cross(ca.SX(ca.DM(offset)), buoyancy * up), ca.SX.zeros(3))
-        forces.append(f)
+        forces.append(net(body, v, a, up, external[k + 1]))
+        twists.append(v)
     tau = [None] * nq
     for k in range(nq - 1, -1, -1):
         R, p, S = joints[k]
         tau[k] = ca.dot(ca.SX(ca.DM(S)), forces[k])
         if k > 0:
             forces[k - 1] = forces[k - 1] + _to_parent(R, p, forces[k])
-    return ca.vertcat(*tau)
+        else:
+            root_force = root_force + _to_parent(R, p, forces[0])
+    return ca.vertcat(*tau), root_force, twists
 
 
 def rnea_chain(base: str, dh: Sequence[DHRow], bodies: Sequence[LinkBody],
@@ -260,6 +290,41 @@ def rnea_chain(base: str, dh: Sequence[DHRow], bodies: Sequence[LinkBody],
                 for b in bodies]
     tau = rnea_tau(_joints(base, dh, q), carried, dq, ddq)
     return ca.Function(name, [q, dq, ddq], [tau], ["q", "dq", "ddq"], ["tau"])
+
+
+def rnea_body_chain(dh: Sequence[DHRow], bodies: Sequence[LinkBody],
+                    name: str = "inverse_dynamics_body") -> ca.Function:
+    """``name(qj, u, du, up, w) → (tau, twists)``: a 6-DOF chain's RNEA in the head's own frame.
+
+    The head moves with body twist ``ν = (ω, v)`` (its frame's components), given
+    in the level fish's generalised speeds ``u = (v, S ω, q̇_j)``, ``S ω =
+    (ω_z, ω_y, ω_x)`` (:mod:`symfish.swim.base6`), ``du`` their time derivatives
+    (``ν̇`` is the head's spatial acceleration in its frame), ``up`` world up in
+    the head frame (``Rᵀ e_z``: gravity and buoyancy point along it), ``w``
+    (6×(n+1), head first) external wrenches (n, f) on each link at its frame
+    origin, in its frame (N·m, N; the water's, :func:`symfish.hydro.build_link_water`).
+    ``tau`` (N, N·m) is ordered as ``u``: the force and the reordered moment
+    ``S n`` the head needs, then the joints' τ; ``twists`` (6×(n+1)) every
+    link's (ω, v) in its frame. With ``w = 0`` and ``u = G q̇``,
+    ``du = G q̈ + Ġ q̇``, ``tau = G⁻ᵀ inverse_dynamics(q, q̇, q̈)`` at any pose.
+    The joint transforms depend on ``qj`` alone, so a swim whose joints are
+    prescribed shares them between the RK4 stages at one time.
+    """
+    if len(bodies) != len(dh) + 1:
+        raise DerivationError(f"RNEA chain: {len(bodies)} bodies for {len(dh)} joints (need joints + 1)")
+    nj = len(dh)
+    qj, u, du, up = ca.SX.sym("qj", nj), ca.SX.sym("u", 6 + nj), ca.SX.sym("du", 6 + nj), ca.SX.sym("up", 3)
+    w = ca.SX.sym("w", 6, nj + 1)
+
+    def twist(x: ca.SX) -> ca.SX:
+        return ca.vertcat(x[5], x[4], x[3], x[0], x[1], x[2])
+    carried = [(b.spatial_inertia, np.array(b.com_m), b.weight_N, np.array(b.buoyancy_offset_m), b.buoyancy_N)
+               for b in bodies]
+    tau, root, twists = _passes(_dh_joints(dh, qj), carried[1:], u[6:], du[6:], twist(u), twist(du), up,
+                                carried[0], [w[:, i] for i in range(nj + 1)])
+    out = ca.vertcat(root[3:], root[2], root[1], root[0], tau)
+    return ca.Function(name, [qj, u, du, up, w], [out, ca.horzcat(*twists)],
+                       ["qj", "u", "du", "up", "w"], ["tau", "twists"])
 
 
 def build_rnea(model: FishModel, water: bool = True) -> ca.Function:

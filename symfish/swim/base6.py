@@ -15,10 +15,14 @@ the hydrodynamic forces are those of the level fish at the origin (no
 base-angle trigonometry: 1.5 k instead of 2.3 k instructions for the base
 rows of paper_fish_3d's D, 1.9 k instead of 2.8 k for its water loads), and
 ``G⁻¹`` is explicit (``R``, and ``W⁻¹`` with its ``1/cos θ``: the Euler
-singularity, kept away by :mod:`symfish.swim.simulate`). The bias
-``h + c`` (gravity, Euler-rate terms) stays in the original coordinates.
-Used by :func:`symfish.swim.system.build_swim` for every 6-DOF swim; the
-planar base uses ``D``, ``Q`` directly.
+singularity, kept away by :mod:`symfish.swim.simulate`). The bias is the
+head-frame Newton–Euler pass at the twist ``u = G q̇``
+(``inverse_dynamics_body``, gravity along ``Rᵀ e_z``), which makes the
+equations ``D(q₀) u̇ + b = Q + (0, τ)`` in ``u``; :meth:`EulerMap.rate` gives
+the ``Ġ q̇`` that turns ``u̇`` back into ``q̈ = G⁻¹ (u̇ − Ġ q̇)``. The model's
+water enters that pass link by link in the links' frames. Used by
+:func:`symfish.swim.system.build_swim` for every 6-DOF swim; the planar base
+uses ``D``, ``Q`` directly.
 """
 
 from __future__ import annotations
@@ -38,6 +42,7 @@ class EulerMap:
     W: ca.SX
     W_inv: ca.SX
     n_joints: int
+    angles: tuple[ca.SX, ca.SX, ca.SX, ca.SX] = ()  #: (cos θ, sin θ, cos φ, sin φ)
 
     def _blocks(self, v: ca.SX, lin: ca.SX, ang: ca.SX) -> ca.SX:
         return ca.vertcat(lin @ v[:3], ang @ v[3:6], v[6:])
@@ -58,6 +63,19 @@ class EulerMap:
         """``Gᵀ f``."""
         return self._blocks(f, self.R, self.W.T @ _S.T)
 
+    def rate(self, dq: ca.SX) -> ca.SX:
+        """``Ġ q̇``, so that ``d/dt (G q̇) = G q̈ + Ġ q̇``: ``(−ω × Rᵀ ṗ, S Ẇ q̇_a, 0)``."""
+        w, v = self.W @ dq[3:6], self.R.T @ dq[:3]
+        return ca.vertcat(-ca.cross(w, v), _S @ self.W_dot(dq[3:6]), ca.SX.zeros(self.n_joints))
+
+    def W_dot(self, rates: ca.SX) -> ca.SX:
+        """``Ẇ q̇_a`` for Euler rates ``q̇_a = (ψ̇, θ̇, φ̇)`` (rad/s²)."""
+        dpsi, dth, dph = rates[0], rates[1], rates[2]
+        cth, sth, cph, sph = self.angles
+        return ca.vertcat(-cth * dth * dpsi,
+                          (cph * cth * dph - sph * sth * dth) * dpsi - sph * dph * dth,
+                          (-sph * cth * dph - cph * sth * dth) * dpsi - cph * dph * dth)
+
 
 #: (ω_x, ω_y, ω_z) → the zero pose's Euler rates (ψ̇, θ̇, φ̇)
 _S = ca.DM([[0, 0, 1], [0, 1, 0], [1, 0, 0]])
@@ -75,4 +93,4 @@ def euler_map(qb: ca.SX, n_joints: int) -> EulerMap:
     W = ca.vertcat(ca.horzcat(-sth, 0, 1), ca.horzcat(sph * cth, cph, 0), ca.horzcat(cph * cth, -sph, 0))
     W_inv = ca.vertcat(ca.horzcat(0, sph / cth, cph / cth), ca.horzcat(0, cph, -sph),
                        ca.horzcat(1, sph * sth / cth, cph * sth / cth))
-    return EulerMap(Rz @ Ry @ Rx, W, W_inv, n_joints)
+    return EulerMap(Rz @ Ry @ Rx, W, W_inv, n_joints, (cth, sth, cph, sph))

@@ -52,6 +52,15 @@ class CoefficientLoads:
         rnea = self.dyn.inverse_dynamics(q, dq, ddq)
         return rnea + k * (self.unit.inverse_dynamics(q, dq, ddq) - self.zero.inverse_dynamics(q, dq, ddq))
 
+    def body_dynamics(self, qj: ca.SX, u: ca.SX, du: ca.SX, up: ca.SX, w: ca.SX,
+                      c: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """The head-frame RNEA ``inverse_dynamics_body`` of a 6-DOF model (tau, twists), linear in Cm
+        likewise (the external wrenches ``w`` cancel in the difference)."""
+        k = c[0] - self.cm0
+        tau, twists = self.dyn.inverse_dynamics_body(qj, u, du, up, w)
+        unit, zero = (d.inverse_dynamics_body(qj, u, du, up, w)[0] for d in (self.unit, self.zero))
+        return tau + k * (unit - zero), twists
+
     def mass_matrix(self, q: ca.SX, c: ca.SX) -> ca.SX:
         """D(q; Cm) alone."""
         k = c[0] - self.cm0

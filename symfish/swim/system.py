@@ -35,7 +35,7 @@ import numpy as np
 
 from symfish.compile.functions import Dynamics
 from symfish.errors import SimulationError
-from symfish.hydro import build_hydro
+from symfish.hydro import build_hydro, build_link_water
 from symfish.model import FishModel
 from symfish.swim.base6 import euler_map
 from symfish.swim.coefficients import COEFFICIENT_NAMES, CoefficientLoads, coefficient_loads, default_coefficients
@@ -221,6 +221,7 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
     """
     if mode not in MODES:
         raise SimulationError(f"unknown swim mode {mode!r}; choose one of {MODES}")
+    own_water = hydro is None
     hydro = hydro if hydro is not None else build_hydro(model, dyn, coefficients=coefficients)
     loads = coefficient_loads(model, dyn, hydro) if coefficients else None
     nco = len(COEFFICIENT_NAMES) if coefficients else 0
@@ -247,7 +248,8 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
     else:
         q, dq = qs, dqs
     if nb == 6:
-        tau, ddqs, Q = _level_frame_rhs(dyn, hydro, loads, coef, mode, servo, q, dq, qw, dqw, ddqw)
+        water = _Water(hydro, build_link_water(model, coefficients=coefficients) if own_water else None, loads)
+        tau, ddqs, Q = _level_frame_rhs(dyn, water, coef, mode, servo, q, dq, qw, dqw, ddqw)
     else:
         D, bias, Q = loads(q, dq, coef) if loads else (dyn.mass_matrix(q), dyn.bias(q, dq), hydro(q, dq))
         if mode == "prescribed":
@@ -285,36 +287,57 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
                       default_coefficients=tuple(default_coefficients(model)) if coefficients else ())
 
 
-def _level_frame_rhs(dyn: Dynamics, hydro: ca.Function, loads: CoefficientLoads | None, coef: ca.SX,
-                     mode: str, servo: ServoModel, q: ca.SX, dq: ca.SX, qw: ca.SX, dqw: ca.SX,
-                     ddqw: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
-    """(τ, base or full q̈, Q) of a 6-DOF swim with D and Q of the level fish at the origin.
+def _level_frame_rhs(dyn: Dynamics, water: _Water, coef: ca.SX, mode: str, servo: ServoModel,
+                     q: ca.SX, dq: ca.SX, qw: ca.SX, dqw: ca.SX, ddqw: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
+    """(τ, base or full q̈, Q) of a 6-DOF swim, its loads in the head's own frame.
 
-    :mod:`symfish.swim.base6`: ``D(q₀) (G q̈) = G⁻ᵀ (Q + (0, τ) − bias)`` with
-    ``G⁻ᵀ Q = Q(q₀, G q̇)``; the same equations as the planar branch, fewer operations.
-    Prescribed joints need only the base block of ``D(q₀)``: ``D_bj q̈_j + bias``
-    is one recursive Newton–Euler pass at ``q̈ = (0, q̈_j)`` (paper_fish_3d:
-    919 + 992 instructions instead of 1500 + 976 for D's base rows and the bias).
+    :mod:`symfish.swim.base6`: with ``u = G q̇`` the equations are
+    ``D(q₀) u̇ + b(q_j, u, Rᵀe_z) = Q(q₀, u) + (0, τ)``, ``b`` the head-frame
+    recursive Newton–Euler bias (``inverse_dynamics_body``: gravity and buoyancy
+    along the head frame's up), and ``q̈ = G⁻¹ (u̇ − Ġ q̇)``. The model's own
+    water (``water.links``) enters that pass as each link's wrench in its frame,
+    from the twists of the same pass (:func:`symfish.hydro.build_link_water`);
+    a caller's ``hydro`` Function enters as ``Q(q₀, u)``. ``D(q₀)`` and the
+    RNEA's joint transforms depend on the joint angles alone. Prescribed joints
+    need only the base block of ``D(q₀)``: ``D_bj q̈_j + b`` is one head-frame
+    pass at ``u̇ = (0, q̈_j)``.
     """
-    nb = 6
+    nb, loads = 6, water.loads
     G = euler_map(q[:nb], q.numel() - nb)
-    q0, u0 = ca.vertcat(ca.SX.zeros(nb), q[nb:]), G.apply(dq)
-    if loads:
-        D0, Q0 = loads.mass_matrix(q0, coef), loads.hydro(q0, u0, coef)
-    else:
-        D0, Q0 = dyn.mass_matrix(q0), hydro(q0, u0)
+    q0, u0, up = ca.vertcat(ca.SX.zeros(nb), q[nb:]), G.apply(dq), G.R[2, :].T
+    D0 = loads.mass_matrix(q0, coef) if loads else dyn.mass_matrix(q0)
+    Q0 = loads.hydro(q0, u0, coef) if loads else water.hydro(q0, u0)  # the outputs' Q; the links' below
+    none = ca.SX.zeros(6, q.numel() - nb + 1)
+
+    def rnea(du: ca.SX, w: ca.SX) -> tuple[ca.SX, ca.SX]:
+        if loads:
+            return loads.body_dynamics(q[nb:], u0, du, up, w, coef)
+        return dyn.inverse_dynamics_body(q[nb:], u0, du, up, w)
+
+    def bias(du: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """``D_·j q̈_j + b − Q`` for ``du = (0, q̈_j)`` (and the Q it subtracted)."""
+        if water.links is None:
+            return rnea(du, none)[0] - Q0
+        w = water.links(rnea(du, none)[1], coef) if loads else water.links(rnea(du, none)[1])
+        return rnea(du, w)[0]
     if mode == "prescribed":
-        # RNEA at q̈ = (0, q̈_j): (D_bj q̈_j + bias_b, D_jj q̈_j + bias_j) in one pass
-        zero = ca.vertcat(ca.SX.zeros(nb), ddqw)
-        rn = loads.inverse_dynamics(q, dq, zero, coef) if loads else dyn.inverse_dynamics(q, dq, zero)
-        ab = spd_solve(D0[:nb, :nb], Q0[:nb] - G.inverse_transpose(rn)[:nb])  # G_b q̈_b
-        tau = D0[nb:, :nb] @ ab + rn[nb:] - Q0[nb:]
-        return tau, G.inverse(ca.vertcat(ab, ddqw))[:nb], G.transpose(Q0)
-    bias = loads(q, dq, coef)[1] if loads else dyn.bias(q, dq)
-    r = Q0 - G.inverse_transpose(bias)  # G⁻ᵀ (Q − bias); the joint rows are unchanged by G
+        rn = bias(ca.vertcat(ca.SX.zeros(nb), ddqw))  # (D_bj q̈_j + b_b − Q_b, D_jj q̈_j + b_j − Q_j)
+        ab = spd_solve(D0[:nb, :nb], -rn[:nb])  # u̇ of the head
+        tau = D0[nb:, :nb] @ ab + rn[nb:]
+        return tau, G.inverse(ca.vertcat(ab, ddqw) - G.rate(dq))[:nb], G.transpose(Q0)
     tau = servo.torque(qw - q[nb:], dqw - dq[nb:], dq[nb:])
-    a = spd_solve(D0, r + ca.vertcat(ca.SX.zeros(nb), tau))
-    return tau, G.inverse(a), G.transpose(Q0)
+    a = spd_solve(D0, ca.vertcat(ca.SX.zeros(nb), tau) - bias(ca.SX.zeros(q.numel())))
+    return tau, G.inverse(a - G.rate(dq)), G.transpose(Q0)
+
+
+@dataclass(frozen=True)
+class _Water:
+    """A swim's water: ``hydro(q, q̇[, c]) → Q``, and, for the model's own water on a 6-DOF
+    base, ``links`` (:func:`symfish.hydro.build_link_water`); ``loads`` with runtime coefficients."""
+
+    hydro: ca.Function
+    links: ca.Function | None
+    loads: CoefficientLoads | None
 
 
 def _com_rate(model: FishModel, dyn: Dynamics) -> ca.Function:

@@ -1,0 +1,88 @@
+"""The 6-DOF swim's head-frame loads against the Euler-angle and world-frame forms they replace.
+
+* ``inverse_dynamics_body`` (the RNEA in the head's frame, gravity along the
+  head frame's up) equals ``G⁻ᵀ inverse_dynamics(q, q̇, q̈)`` (the RNEA on the
+  Euler-angle coordinates, itself checked against Pinocchio) with ``u = G q̇``
+  and ``du = G q̈ + Ġ q̇`` — which checks ``EulerMap.rate`` too;
+* the water's link-frame wrenches (``build_link_water``), pushed through that
+  pass, equal ``hydro_forces`` (point forces mapped by AD Jacobians in the
+  world frame) at the level pose, with the model file's and with runtime
+  coefficients.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from symfish.compile.build import build_dynamics
+from symfish.hydro import HydroOptions, build_hydro, build_link_water
+from symfish.model import load_model
+from symfish.swim.base6 import euler_map
+
+
+@pytest.fixture(scope="module")
+def fish3d():
+    model = load_model("paper_fish_3d")
+    return model, build_dynamics(model)
+
+
+def _random_states(nq: int, n: int = 6) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    rng = np.random.default_rng(7)
+    out = []
+    for _ in range(n):
+        q = rng.normal(size=nq)
+        q[4] = rng.uniform(-1.2, 1.2)  # pitch away from the Euler singularity
+        out.append((q, rng.normal(size=nq), rng.normal(size=nq)))
+    return out
+
+
+def test_head_frame_rnea_is_the_euler_angle_rnea_mapped_by_g(fish3d) -> None:
+    _, dyn = fish3d
+    nq, nj = dyn.n_q, dyn.n_joints
+    q, dq, ddq = (ca.SX.sym(k, nq) for k in ("q", "dq", "ddq"))
+    G = euler_map(q[:6], nj)
+    body, _ = dyn.inverse_dynamics_body(q[6:], G.apply(dq), G.apply(ddq) + G.rate(dq), G.R[2, :].T,
+                                        ca.SX.zeros(6, nj + 1))
+    ref = G.inverse_transpose(dyn.inverse_dynamics(q, dq, ddq))
+    f = ca.Function("f", [q, dq, ddq], [body, ref])
+    for state in _random_states(nq):
+        got, want = (np.asarray(v).ravel() for v in f(*state))
+        assert np.max(np.abs(got - want)) <= 1e-12 * max(1.0, np.max(np.abs(want)))
+
+
+@pytest.mark.parametrize("coefficients", [False, True])
+def test_link_frame_water_is_the_world_frame_hydro(fish3d, coefficients: bool) -> None:
+    model, dyn = fish3d
+    nq, nj = dyn.n_q, dyn.n_joints
+    qj, u, up = ca.SX.sym("qj", nj), ca.SX.sym("u", nq), ca.SX.sym("up", 3)
+    c = ca.SX.sym("c", 4)
+    extra = [c] if coefficients else []
+    zero_a, none = ca.SX.zeros(nq), ca.SX.zeros(6, nj + 1)
+    twists = dyn.inverse_dynamics_body(qj, u, zero_a, up, none)[1]
+    w = build_link_water(model, coefficients=coefficients)(twists, *extra)
+    # each body's force is (inertial − w): the difference of two passes is −(generalised water force)
+    pushed = dyn.inverse_dynamics_body(qj, u, zero_a, up, none)[0] - dyn.inverse_dynamics_body(qj, u, zero_a, up, w)[0]
+    world = build_hydro(model, dyn, coefficients=coefficients)(ca.vertcat(ca.SX.zeros(6), qj), u, *extra)
+    f = ca.Function("f", [qj, u, up, c], [pushed, world])
+    rng = np.random.default_rng(3)
+    for _ in range(6):
+        coef = [rng.uniform(0.5, 1.5), rng.uniform(0.5, 2.0), rng.uniform(0.002, 0.02), rng.uniform(0.5, 1.5)]
+        got, want = (np.asarray(v).ravel() for v in f(rng.normal(size=nj) * 0.6, rng.normal(size=nq), [0, 0, 1], coef))
+        assert np.max(np.abs(want)) > 0.1  # the water pushes: not a comparison of zeros
+        assert np.max(np.abs(got - want)) <= 1e-12 * np.max(np.abs(want))
+
+
+def test_link_frame_water_follows_the_switches(fish3d) -> None:
+    """With every term off the wrenches vanish; each term alone is a part of the whole."""
+    model, _ = fish3d
+    n = len(model.links)
+    nu = np.random.default_rng(5).normal(size=(6, n))
+    off = build_link_water(model, HydroOptions(trailing_edge=False, drag=False, friction=False))(nu)
+    assert np.all(np.asarray(off) == 0.0)
+    parts = [np.asarray(build_link_water(model, HydroOptions(trailing_edge=te, drag=d, friction=fr))(nu))
+             for te, d, fr in ((True, False, False), (False, True, False), (False, False, True))]
+    whole = np.asarray(build_link_water(model)(nu))
+    assert all(np.max(np.abs(p)) > 0 for p in parts)
+    assert np.allclose(sum(parts), whole, rtol=1e-13, atol=1e-15)
