@@ -38,7 +38,7 @@ import numpy as np
 
 from symfish.errors import BadValue, SimulationError
 from symfish.swim.compiled import compile_c
-from symfish.swim.step import ATOL, RK4_FLOOR_S, RK4_FLOOR_VM_S, RTOL, StepChoice, build_step, choose_step
+from symfish.swim.step import ATOL, RK4_FLOOR_S, RK4_FLOOR_VM_S, RTOL, StepChoice, build_step, cached_terms, choose_step
 from symfish.swim.system import SwimSystem
 
 __all__ = ["SwimResult", "build_integrator", "simulate", "simulate_batch", "truncate_at_target",
@@ -121,15 +121,17 @@ def build_integrator(system: SwimSystem, duration_s: float, dt_s: float = 1e-3,
     key = (float(dt_s), K, N, bool(compiled), int(batch), method)
     if key in system.integrators:
         return system.integrators[key]
-    out, nx = system.functions["output"], system.n_x
+    out, nx, nT = system.functions["output"], system.n_x, cached_terms(system)
     step = build_step(system, float(dt_s), method)
-    xw, p = ca.SX.sym("xw", nx + 1), ca.SX.sym("p", system.n_p)
-    xp = step(xw[:nx], p)
+    xw, p = ca.SX.sym("xw", nx + nT + 1), ca.SX.sym("p", system.n_p)  # state, time terms, work
+    xp = step(xw[:nx + nT], p)
     h = float(dt_s)
-    acc = ca.Function("step_work", [xw, p], [ca.vertcat(xp[:nx], xw[nx] + h * ca.fmax(xp[nx], 0))])
+    acc = ca.Function("step_work", [xw, p], [ca.vertcat(xp[:nx + nT], xw[-1] + h * ca.fmax(xp[-1], 0))])
     xm, pm = ca.MX.sym("x", nx + 1), ca.MX.sym("p", system.n_p)
     inner = acc.mapaccum("steps", K)
-    x_k = inner(xm, ca.repmat(pm, 1, K))[:, -1]
+    start = ca.vertcat(xm[:nx], system.functions["time_terms"](xm[:nx], pm), xm[nx]) if nT else xm
+    x_k = inner(start, ca.repmat(pm, 1, K))[:, -1]
+    x_k = ca.vertcat(x_k[:nx], x_k[-1])
     chunk = ca.Function("chunk", [xm, pm], [x_k, ca.vertcat(out(x_k[:nx], pm), x_k[nx])])
     outer = chunk.mapaccum("samples", N)
     x0, p0 = ca.MX.sym("x0", nx), ca.MX.sym("p", system.n_p)

@@ -44,7 +44,7 @@ import numpy as np
 from symfish.errors import BadValue, SimulationError
 from symfish.swim.system import SwimSystem
 
-__all__ = ["METHODS", "StepChoice", "build_step", "choose_step", "linearisations", "RK4_FLOOR_S",
+__all__ = ["METHODS", "StepChoice", "build_step", "cached_terms", "choose_step", "linearisations", "RK4_FLOOR_S",
            "RK4_FLOOR_VM_S", "RTOL", "ATOL"]
 
 METHODS = ("rk4", "cvodes")
@@ -69,18 +69,50 @@ class StepChoice:
 
 
 def build_step(system: SwimSystem, h: float, method: str = "rk4") -> ca.Function:
-    """``step(x, p) → (x_next, P)``: one RK4 step of length ``h`` (s); P the servo power at x (W)."""
+    """``step(xa, p) → (xa_next, P)``: one RK4 step of length ``h`` (s); P the servo power at x (W).
+
+    ``xa = (x, T)``: the state, then the terms that depend on time alone
+    (``system.functions["time_terms"]``, empty for most swims: the joint motion
+    and mass-matrix terms of a prescribed 6-DOF swim without a controller). The
+    step evaluates them at ``t + h/2`` and ``t + h`` and hands the latter on, so
+    consecutive steps do not compute ``T(t)`` twice (:func:`cached_terms` gives the first).
+    """
     if method != "rk4":
         raise SimulationError(f"no fixed step for method {method!r}; the fixed step is 'rk4'")
-    rhs = system.functions["rhs"]
-    x, p = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p)
-    k1 = rhs(x, p)
-    k2 = rhs(x + h / 2 * k1, p)
-    k3 = rhs(x + h / 2 * k2, p)
-    k4 = rhs(x + h * k3, p)
+    fns, nx = system.functions, system.n_x
+    nT = cached_terms(system)
+    xa, p = ca.SX.sym("x", nx + nT), ca.SX.sym("p", system.n_p)
+    x = xa[:nx]
+    if nT:
+        terms, rhs_T = fns["time_terms"], fns["rhs_cached"]
+        T1, T2, T4 = xa[nx:], terms(x + h / 2 * _time_direction(nx), p), terms(x + h * _time_direction(nx), p)
+        k1 = rhs_T(x, p, T1)
+        k2 = rhs_T(x + h / 2 * k1, p, T2)
+        k3 = rhs_T(x + h / 2 * k2, p, T2)
+        k4 = rhs_T(x + h * k3, p, T4)
+        power, tail = fns["power_cached"](x, p, T1), [T4]
+    else:
+        rhs = fns["rhs"]
+        k1 = rhs(x, p)
+        k2 = rhs(x + h / 2 * k1, p)
+        k3 = rhs(x + h / 2 * k2, p)
+        k4 = rhs(x + h * k3, p)
+        power, tail = fns["power"](x, p), []
     xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    power = system.functions["power"](x, p)
-    return ca.Function("rk4_step", [x, p], [ca.cse(ca.vertcat(xn, power))], ["x", "p"], ["xp"])
+    return ca.Function("rk4_step", [xa, p], [ca.cse(ca.vertcat(xn, *tail, power))], ["x", "p"], ["xp"])
+
+
+def _time_direction(nx: int) -> ca.DM:
+    """The state direction of time alone (ṫ = 1; the other states do not enter the time terms)."""
+    e = ca.DM.zeros(nx)
+    e[0] = 1.0
+    return e
+
+
+def cached_terms(system: SwimSystem) -> int:
+    """How many time-only terms a step of ``system`` carries beside the state (0: none)."""
+    fns = system.functions
+    return fns["time_terms"].size1_out(0) if "time_terms" in fns else 0
 
 
 def _rk4_growth(eig: np.ndarray, h: float) -> np.ndarray:

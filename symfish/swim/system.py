@@ -243,13 +243,20 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
         qw, dqw, ddqw = qw - o0, dqw - o1, ddqw - o2
     else:
         cdot, d0 = ca.SX(0, 1), ca.SX(0)
+    terms = T = None
+    if mode == "prescribed" and controller is None and nb == 6:  # joint terms of (t, p) alone: cached
+        terms = ca.vertcat(qw, dqw, ddqw, _joint_terms(dyn, loads, coef, qw))
+        T = ca.SX.sym("T", terms.numel())
+        nj = nq - nb
+        qw, dqw, ddqw = T[:nj], T[nj:2 * nj], T[2 * nj:3 * nj]
     if mode == "prescribed":
         q, dq = ca.vertcat(qs, qw), ca.vertcat(dqs, dqw)
     else:
         q, dq = qs, dqs
     if nb == 6:
         water = _Water(hydro, build_link_water(model, coefficients=coefficients) if own_water else None, loads)
-        tau, ddqs, Q = _level_frame_rhs(dyn, water, coef, mode, servo, q, dq, qw, dqw, ddqw)
+        tau, ddqs, Q = _level_frame_rhs(dyn, water, coef, mode, servo, q, dq, qw, dqw, ddqw,
+                                        None if T is None else T[3 * (nq - nb):])
     else:
         D, bias, Q = loads(q, dq, coef) if loads else (dyn.mass_matrix(q), dyn.bias(q, dq), hydro(q, dq))
         if mode == "prescribed":
@@ -271,7 +278,13 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
     for k, v in parts.items():
         slices[k] = slice(start, start + v.numel())
         start += v.numel()
-    y = ca.vertcat(*parts.values())
+    y, power = ca.vertcat(*parts.values()), parts["servo_power"]
+    cache = {}
+    if T is not None:
+        cache = {"time_terms": ca.Function("swim_time_terms", [x, p], [terms], ["x", "p"], ["T"]),
+                 "rhs_cached": ca.Function("swim_rhs_cached", [x, p, T], [xdot], ["x", "p", "T"], ["xdot"]),
+                 "power_cached": ca.Function("swim_power_cached", [x, p, T], [power], ["x", "p", "T"], ["P"])}
+        xdot, y, power = (ca.substitute(e, T, terms) for e in (xdot, y, power))
     pose, u = ca.SX.sym("pose", nb), ca.SX.sym("u")
     x0 = _initial(model, dyn, motion, mode, controller, pose, p, nw, 0, 0, loads)
     xt = _initial(model, dyn, motion, mode, controller, pose, p, nw, t, u, loads)
@@ -279,7 +292,7 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
            "output": ca.Function("swim_output", [x, p], [y], ["x", "p"], ["y"]),
            "initial": ca.Function("swim_initial", [pose, p], [x0], ["pose", "p"], ["x0"]),
            "probe": ca.Function("swim_probe", [t, pose, u, p], [xt], ["t", "pose", "u", "p"], ["x"]),
-           "power": ca.Function("swim_power", [x, p], [parts["servo_power"]], ["x", "p"], ["P"])}
+           "power": ca.Function("swim_power", [x, p], [power], ["x", "p"], ["P"]), **cache}
     return SwimSystem(model.name, mode, nq, nb, nw, controller, slices, fns, family=family,
                       ramp_s=ramp_s, body_length_m=model.body_length_m,
                       frequency_index=frequency_index,
@@ -287,8 +300,28 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
                       default_coefficients=tuple(default_coefficients(model)) if coefficients else ())
 
 
+def _joint_terms(dyn: Dynamics, loads: CoefficientLoads | None, coef: ca.SX, qj: ca.SX) -> ca.SX:
+    """The prescribed 6-DOF swim's terms of the joint angles alone: ``D(q₀)``'s base block as
+    its LDLᵀ factors (L below the diagonal by rows, then d) and the joint-base block ``D_jb`` (by columns)."""
+    q0 = ca.vertcat(ca.SX.zeros(6), qj)
+    D0 = loads.mass_matrix(q0, coef) if loads else dyn.mass_matrix(q0)
+    Lm, d = ldl_factor(D0[:6, :6])
+    return ca.vertcat(*[Lm[i][j] for i in range(6) for j in range(i)], *d, ca.vec(D0[6:, :6]))
+
+
+def _unpack_joint_terms(terms: ca.SX, nj: int) -> tuple[list[list], list, ca.SX]:
+    """:func:`_joint_terms`' vector back to (L, d, D_jb)."""
+    Lm: list[list] = [[None] * 6 for _ in range(6)]
+    k = 0
+    for i in range(6):
+        for j in range(i):
+            Lm[i][j], k = terms[k], k + 1
+    return Lm, [terms[k + i] for i in range(6)], ca.reshape(terms[k + 6:k + 6 + 6 * nj], nj, 6)
+
+
 def _level_frame_rhs(dyn: Dynamics, water: _Water, coef: ca.SX, mode: str, servo: ServoModel,
-                     q: ca.SX, dq: ca.SX, qw: ca.SX, dqw: ca.SX, ddqw: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
+                     q: ca.SX, dq: ca.SX, qw: ca.SX, dqw: ca.SX, ddqw: ca.SX,
+                     joint_terms: ca.SX | None = None) -> tuple[ca.SX, ca.SX, ca.SX]:
     """(τ, base or full q̈, Q) of a 6-DOF swim, its loads in the head's own frame.
 
     :mod:`symfish.swim.base6`: with ``u = G q̇`` the equations are
@@ -305,7 +338,6 @@ def _level_frame_rhs(dyn: Dynamics, water: _Water, coef: ca.SX, mode: str, servo
     nb, loads = 6, water.loads
     G = euler_map(q[:nb], q.numel() - nb)
     q0, u0, up = ca.vertcat(ca.SX.zeros(nb), q[nb:]), G.apply(dq), G.R[2, :].T
-    D0 = loads.mass_matrix(q0, coef) if loads else dyn.mass_matrix(q0)
     Q0 = loads.hydro(q0, u0, coef) if loads else water.hydro(q0, u0)  # the outputs' Q; the links' below
     none = ca.SX.zeros(6, q.numel() - nb + 1)
 
@@ -314,18 +346,23 @@ def _level_frame_rhs(dyn: Dynamics, water: _Water, coef: ca.SX, mode: str, servo
             return loads.body_dynamics(q[nb:], u0, du, up, w, coef)
         return dyn.inverse_dynamics_body(q[nb:], u0, du, up, w)
 
-    def bias(du: ca.SX) -> tuple[ca.SX, ca.SX]:
-        """``D_·j q̈_j + b − Q`` for ``du = (0, q̈_j)`` (and the Q it subtracted)."""
+    def bias(du: ca.SX) -> ca.SX:
+        """``D(q₀) du + b − Q`` (in ``u``'s order) for ``du = (0, q̈_j)`` or 0."""
         if water.links is None:
             return rnea(du, none)[0] - Q0
         w = water.links(rnea(du, none)[1], coef) if loads else water.links(rnea(du, none)[1])
         return rnea(du, w)[0]
     if mode == "prescribed":
+        nj = q.numel() - nb
+        if joint_terms is None:
+            joint_terms = _joint_terms(dyn, loads, coef, q[nb:])
+        Lm, d, D_jb = _unpack_joint_terms(joint_terms, nj)
         rn = bias(ca.vertcat(ca.SX.zeros(nb), ddqw))  # (D_bj q̈_j + b_b − Q_b, D_jj q̈_j + b_j − Q_j)
-        ab = spd_solve(D0[:nb, :nb], -rn[:nb])  # u̇ of the head
-        tau = D0[nb:, :nb] @ ab + rn[nb:]
+        ab = ldl_solve(Lm, d, -rn[:nb])  # u̇ of the head
+        tau = D_jb @ ab + rn[nb:]
         return tau, G.inverse(ca.vertcat(ab, ddqw) - G.rate(dq))[:nb], G.transpose(Q0)
     tau = servo.torque(qw - q[nb:], dqw - dq[nb:], dq[nb:])
+    D0 = loads.mass_matrix(q0, coef) if loads else dyn.mass_matrix(q0)
     a = spd_solve(D0, ca.vertcat(ca.SX.zeros(nb), tau) - bias(ca.SX.zeros(q.numel())))
     return tau, G.inverse(a - G.rate(dq)), G.transpose(Q0)
 

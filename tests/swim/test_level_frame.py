@@ -7,10 +7,14 @@
 * the water's link-frame wrenches (``build_link_water``), pushed through that
   pass, equal ``hydro_forces`` (point forces mapped by AD Jacobians in the
   world frame) at the level pose, with the model file's and with runtime
-  coefficients.
+  coefficients;
+* a prescribed swim that hands its time-only terms from step to step swims
+  as the same system stepping without them.
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 import casadi as ca
 import numpy as np
@@ -20,6 +24,11 @@ from symfish.compile.build import build_dynamics
 from symfish.hydro import HydroOptions, build_hydro, build_link_water
 from symfish.model import load_model
 from symfish.swim.base6 import euler_map
+from symfish.swim.motion import wave_joint_motion
+from symfish.swim.simulate import simulate
+from symfish.swim.step import cached_terms
+from symfish.swim.system import build_swim
+from symfish.waves import wave_for
 
 
 @pytest.fixture(scope="module")
@@ -86,3 +95,21 @@ def test_link_frame_water_follows_the_switches(fish3d) -> None:
     whole = np.asarray(build_link_water(model)(nu))
     assert all(np.max(np.abs(p)) > 0 for p in parts)
     assert np.allclose(sum(parts), whole, rtol=1e-13, atol=1e-15)
+
+
+def test_a_step_that_hands_its_time_terms_on_swims_the_same(fish3d) -> None:
+    """The prescribed 6-DOF swim carries its joint-only terms from one RK4 step to the next
+    (``time_terms``); the same system stepping without them gives the same swim."""
+    model, dyn = fish3d
+    system = build_swim(model, dyn, wave_joint_motion(model, "helical"))
+    assert cached_terms(system) > 0
+    plain = dataclasses.replace(system, integrators={}, functions={
+        k: f for k, f in system.functions.items() if k not in ("time_terms", "rhs_cached", "power_cached")})
+    assert cached_terms(plain) == 0
+    p = wave_for(model.body_length_m, "helical", {"handedness": 1.0}).p
+    a, b = simulate(system, p, 3.0), simulate(plain, p, 3.0)
+    assert np.ptp(a.q[:, 0]) > 0.05  # it swims
+    for field in ("q", "dq", "tau", "servo_work"):
+        x, y = getattr(a, field), getattr(b, field)
+        assert np.max(np.abs(x - y)) <= 1e-10 * max(1.0, np.max(np.abs(y)))
+    assert cached_terms(build_swim(model, dyn, wave_joint_motion(model, "helical"), mode="torque")) == 0
