@@ -25,7 +25,7 @@ from symfish.hydro import HydroOptions, build_hydro, build_link_water
 from symfish.model import load_model
 from symfish.swim.base6 import euler_map
 from symfish.swim.motion import wave_joint_motion
-from symfish.swim.simulate import simulate
+from symfish.swim.simulate import rollout, simulate, step_for
 from symfish.swim.step import cached_terms
 from symfish.swim.system import build_swim
 from symfish.waves import wave_for
@@ -113,3 +113,24 @@ def test_a_step_that_hands_its_time_terms_on_swims_the_same(fish3d) -> None:
         x, y = getattr(a, field), getattr(b, field)
         assert np.max(np.abs(x - y)) <= 1e-10 * max(1.0, np.max(np.abs(y)))
     assert cached_terms(build_swim(model, dyn, wave_joint_motion(model, "helical"), mode="torque")) == 0
+
+
+@pytest.mark.parametrize("mode", ["prescribed", "torque"])
+def test_runtime_coefficients_swim_as_a_model_file_with_them(fish3d, mode: str) -> None:
+    """The coefficient-input 6-DOF swim (added mass through three dynamics' head-frame passes,
+    the link water's c) at other values is the swim of a model file derived with them."""
+    model, dyn = fish3d
+    motion = wave_joint_motion(model, "helical")
+    p = wave_for(model.body_length_m, "helical", {"handedness": 1.0}).p
+    c = np.array([1.3, 2.1, 0.035, 0.8])
+    water = dataclasses.replace(model.water, added_mass_coefficient=1.3, drag_coefficient=2.1,
+                                friction_coefficient=0.035, trailing_edge_scale=0.8)
+    other = dataclasses.replace(model, water=water, sha256="test-other-coefficients-3d")
+    reference = simulate(build_swim(other, build_dynamics(other), motion, mode=mode), p, 1.0)
+    system = build_swim(model, dyn, motion, mode=mode, coefficients=True)
+    pc = system.params(p, c)
+    x0 = np.asarray(system.functions["initial"](np.zeros(6), pc)).ravel()
+    Y = np.vstack(list(rollout(system, pc, x0, 100, step_for(system, pc, 1e-3, 0.01, "rk4", True), True)))
+    q = Y[:, system.output_slices["q"]]
+    assert np.max(np.abs(q - reference.q[1:])) <= 1e-9
+    assert np.max(np.abs(simulate(system, p, 1.0).q - reference.q)) > 1e-3  # the defaults swim otherwise
