@@ -275,8 +275,9 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
     ``method`` is the wave → joints fit (:func:`symfish.swim.motion.wave_joint_motion`);
     ``dt_s`` bounds the step; ``compiled=False`` swims interpreted (no C compiler needed);
     the default (``None``) compiles a planar fish's swims and interprets a 6-DOF
-    fish's: compiling one 6-DOF swim's C takes ~15–40 s, more than interpreting a
-    20 s swim (≈ 7 s on 2 shared cores), and every family is a new swim.
+    fish's: one family's 3-D point-to-point (paper_fish_3d to (0, 1.5, −0.2), an
+    11 s swim) took 2.8 s interpreted against 5.3 s compiled with clang and 7.5 s
+    with gcc, compile included (2 shared cores, load 2.5), and every family is a new swim.
     """
     fish_model = swim_model(model)[0]
     start, target = p2p_points(fish_model, start, controller.target_m if controller else target)
