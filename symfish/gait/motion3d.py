@@ -21,7 +21,8 @@ the head held on the body axis (joint 1 at wave-frame ``(ℓ_head, 0, 0)``):
   ``C_e`` in the joint's parent frame (the pitch joint of a yaw/pitch pair
   sits a bracket behind the yaw joint, and aims from there). For a planar
   chain and wave it is the planar chord fit of
-  :func:`symfish.swim.motion.chord_joint_motion`.
+  :func:`symfish.swim.motion.chord_joint_motion`. Built in
+  :mod:`symfish.gait.chord3d` (time derivatives in closed form, re-exported here).
 
 Both return named "joint_motion" Functions ``(t, p) → (q, dq, ddq)`` for all
 joints in model order; a planar family leaves every pitch joint at 0.
@@ -35,6 +36,7 @@ import casadi as ca
 
 from symfish.caches import Memo
 from symfish.errors import BadValue, GaitError
+from symfish.gait.chord3d import chord_spatial_motion
 from symfish.gait.spatial import SpatialChain, joint_step, rot_x, rot_z
 from symfish.waves import get_family
 
@@ -149,27 +151,3 @@ def _motion(t: Any, p: Any, qv: Any) -> ca.Function:
     dq = ca.jtimes(qv, t, ca.SX(1))
     ddq = ca.jtimes(dq, t, ca.SX(1))
     return ca.Function("joint_motion", [t, p], [qv, dq, ddq], ["t", "p"], ["q", "dq", "ddq"])
-
-
-def chord_spatial_motion(chain: SpatialChain, family: str, L: float,
-                         direction: str = "tailward") -> ca.Function:
-    """Named Function "joint_motion" ``(t, p) → (q, dq, ddq)`` of the 3-D chord fit (see module doc)."""
-    key = ("chord", chain, family, id(get_family(family).builder), float(L), direction)
-    return _BUILT.get(key, lambda: _chord(chain, family, float(L), direction))
-
-
-def _chord(chain: SpatialChain, family: str, L: float, direction: str) -> ca.Function:
-    mid, n_p = midline3_function(family, L, direction)
-    t, p = ca.SX.sym("t"), ca.SX.sym("p", n_p)
-    R = ca.SX.eye(3)
-    x_s, C_s = chain.head_length_m, ca.DM([0.0, 0.0, 0.0])  # joint 1, head on the axis
-    q = []
-    for unit in chain.units:
-        x_e = x_s + sum(-chain.a_m[i] for i in unit)
-        C_e = mid(x_e, t, p) + ca.DM([chain.head_length_m, 0.0, 0.0])
-        q_unit = _aim(chain, unit, C_e, C_s, R)  # each joint points the rest at C_e
-        for i, qi in zip(unit, q_unit, strict=True):
-            R = R @ rot_z(chain.theta_offset_rad[i] + qi) @ rot_x(chain.alpha_rad[i])
-        q += q_unit
-        x_s, C_s = x_e, C_e
-    return _motion(t, p, ca.vertcat(*q))
