@@ -18,6 +18,11 @@ independent, which they are not (they are smooth in time), so they are a
 lower bound. Rank deficiency: when the column-scaled Jacobian's condition
 number exceeds ``1e6`` or two coefficients correlate beyond ±0.98, a warning
 names the pair (e.g. drag and friction indistinguishable on the data).
+The solver's linear algebra (the ~1 200 × 10 Jacobian's least squares, a few
+per step) runs on one BLAS thread (``threadpoolctl``): OpenBLAS's threads cost
+more than they give at that size and, spinning, slow the rollouts too (on
+the shared 2-core machine, measured: the fit on f1_00 + f1_75 took 3.5 s with
+two threads, 1.0 s with one).
 """
 
 from __future__ import annotations
@@ -29,6 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import least_squares
+from threadpoolctl import threadpool_limits
 
 from symfish.errors import BadValue, IdentifyError
 from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
@@ -204,9 +210,10 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = C
 
     t0 = time.perf_counter()
     theta0 = np.concatenate([np.clip(c0[idx], lo[:k] + 1e-9, hi[:k] - 1e-9)] + [c.x0[4:7] for c in cases])
-    sol = least_squares(lambda th: evaluate(th)[0], theta0, jac=jac, bounds=(lo, hi), method="dogbox",
-                        x_scale="jac", max_nfev=max_evaluations, xtol=1e-10, ftol=1e-12,
-                        callback=converged)
+    with threadpool_limits(1, user_api="blas"):    # small dense algebra: BLAS threads only cost (docstring)
+        sol = least_squares(lambda th: evaluate(th)[0], theta0, jac=jac, bounds=(lo, hi), method="dogbox",
+                            x_scale="jac", max_nfev=max_evaluations, xtol=1e-10, ftol=1e-12,
+                            callback=converged)
     if sol.status == -2:
         sol.message = f"converged: the Gauss–Newton step is < {step_tol_sigma:g} σ in every parameter"
     r, J = evaluate(sol.x)

@@ -6,11 +6,19 @@ hydrodynamic coefficients as runtime inputs (:mod:`symfish.swim.coefficients`).
 One compiled C library, ``frame(x, S, p) → (x⁺, S⁺)``, advances the state
 ``x`` and its sensitivity ``S = ∂x/∂(c, v₀)`` (n_x × 7: the 4 coefficients and
 the 3 initial base velocities) by one video frame: ``substeps`` classical RK4
-steps, each ``x ← G(x)``, ``S ← G_x S + G_c E`` with ``G_x``, ``G_c`` the
-exact forward-mode AD derivatives of the step (``E`` selects the coefficient
-columns) — the derivative of the discrete swim itself, not a finite difference. The same library serves every
-recording (the Fourier coefficients and f are in ``p``) and every
-coefficient value.
+steps ``x ← G(x)``, and ``S ← G_x S + G_c E`` by the chain rule through the
+four stages, each stage ``K = f_x S_stage + f_c E`` with ``f_x``, ``f_c`` the
+exact (SX AD) Jacobians of the right-hand side at that stage (``E`` selects
+the coefficient columns) — the derivative of the discrete swim itself, not a
+finite difference. The same library serves every recording (the Fourier
+coefficients and f are in ``p``) and every coefficient value. The swimmer is
+built ``lean`` (the base rows by Newton–Euler, two dynamics for the added
+mass: 3 024 operations in ``f`` for srl_tendon_fish instead of 9 548), and a
+stage with its Jacobians costs 15.6 k operations where the earlier
+forward-mode ``jtimes`` of the whole step with 7 seeds cost 128 k (9.5 k +
+119 k) per stage: 380 kB of C instead of 3 MB, compiled with clang -O1
+(:data:`REPLAY_FLAGS`). A whole
+recording is one call (:meth:`Replay.rollout`: CasADi loops the frames).
 
 Start (the measured initial state): the base pose from the head markers at the
 first frame, its velocity from a smooth fit (quadratic plus two harmonics of
@@ -25,7 +33,7 @@ on the head axis at the nose and ``head_distance_m`` behind it.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
@@ -44,9 +52,10 @@ __all__ = ["Replay", "ReplayCase", "build_replay", "replay_case", "initial_state
 
 N_START = 3  # initial base velocities (Ẋ, Ẏ, ψ̇) carried as sensitivity columns
 
-# A big function (~2 MB of C): -O0 compiles it ~10× faster than -O1 (50 s vs 540 s on a loaded
-# 2-core machine) and runs it ~3.4× slower (9 vs 2.7 ms a frame).
-REPLAY_FLAGS = ("-O0", "-fPIC", "-shared")
+#: 380 kB of C for srl_tendon_fish: clang -O1 minimised compile + fit (3.4 s + 108 rollouts of
+#: 7.3 ms; -O0: 0.6 s + 24 ms, -O2: 4.4 s + 11 ms; gcc -O1: 4.0 s + 9.9 ms; loaded 2-core machine)
+REPLAY_FLAGS = ("-O1", "-fPIC", "-shared")
+REPLAY_COMPILERS = ("clang",)  #: tried before gcc; ``$CC`` still wins
 
 
 @dataclass(frozen=True)
@@ -59,11 +68,21 @@ class Replay:
     fps: float
     substeps: int
     frame: ca.Function
+    _rollouts: dict[int, ca.Function] = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def n_coefficients(self) -> int:
         """Number of runtime coefficients (4)."""
         return len(COEFFICIENT_NAMES)
+
+    def rollout(self, n_frames: int) -> ca.Function:
+        """``(x₀, S₀, p) → (X, S)``: ``n_frames − 1`` frame steps in one call (``frame``'s
+        ``mapaccum``, looped by CasADi, not Python), every state and sensitivity side by side."""
+        if n_frames not in self._rollouts:
+            steps = self.frame.mapaccum("frames", n_frames - 1, [0, 1], [0, 1])
+            x, S, p = (ca.MX.sym(n, self.frame.sparsity_in(i)) for i, n in enumerate(("x", "S", "p")))
+            self._rollouts[n_frames] = ca.Function("rollout", [x, S, p], steps(x, S, ca.repmat(p, 1, n_frames - 1)))
+        return self._rollouts[n_frames]
 
 
 @dataclass(frozen=True)
@@ -77,30 +96,46 @@ class ReplayCase:
     head_distance_m: float
 
 
+def _stage(system: SwimSystem, nc: int) -> ca.Function:
+    """``(x, p) → (f, ∂f/∂x, ∂f/∂c)``: the ODE's right-hand side and its exact Jacobians (SX AD,
+    structural zeros skipped), ``c`` the last ``nc`` entries of ``p``."""
+    rhs = system.functions["rhs"]
+    x, p = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p)
+    f = rhs(x, p)
+    return ca.Function("replay_stage", [x, p], [f, ca.jacobian(f, x), ca.jacobian(f, p[system.n_p - nc:])])
+
+
+def _rk4_frame(system: SwimSystem, nc: int, h: float) -> ca.Function:
+    """One RK4 step of ``x`` and of ``S = ∂x/∂(c, v₀)``: each stage ``K = f_x S_stage + f_c E``."""
+    stage, ns = _stage(system, nc), nc + N_START
+    x, S, p = ca.MX.sym("x", system.n_x), ca.MX.sym("S", system.n_x, ns), ca.MX.sym("p", system.n_p)
+
+    def at(xs: ca.MX, Ss: ca.MX) -> tuple[ca.MX, ca.MX]:
+        f, fx, fc = stage(xs, p)
+        return f, fx @ Ss + ca.horzcat(fc, ca.MX(system.n_x, N_START))
+
+    k1, K1 = at(x, S)
+    k2, K2 = at(x + h / 2 * k1, S + h / 2 * K1)
+    k3, K3 = at(x + h / 2 * k2, S + h / 2 * K2)
+    k4, K4 = at(x + h * k3, S + h * K3)
+    return ca.Function("replay_step", [x, S, p], [x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4),
+                                                 S + h / 6 * (K1 + 2 * K2 + 2 * K3 + K4)])
+
+
 def build_replay(model: FishModel, fps: float, order: int = 6, substeps: int = 1,
                  compiled: bool = True) -> Replay:
     """The replay swimmer of ``model`` at ``fps`` frames/s, RK4 step ``1/(fps·substeps)`` s."""
     dyn = build_dynamics(model)
-    system = build_swim(model, dyn, fourier_motion(model.n_joints, order), coefficients=True)
+    system = build_swim(model, dyn, fourier_motion(model.n_joints, order), coefficients=True, lean=True)
     nx, npar, nc = system.n_x, system.n_p, len(COEFFICIENT_NAMES)
-    rhs, h = system.functions["rhs"], 1.0 / (fps * substeps)
     ns = nc + N_START
     x, S, p = ca.MX.sym("x", nx), ca.MX.sym("S", nx, ns), ca.MX.sym("p", npar)
-    k1 = rhs(x, p)
-    k2 = rhs(x + h / 2 * k1, p)
-    k3 = rhs(x + h / 2 * k2, p)
-    k4 = rhs(x + h * k3, p)
-    xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    E = np.zeros((npar, ns))
-    E[npar - nc:, :nc] = np.eye(nc)                              # d/dc: S on x, the identity on c
-    seed = ca.vertcat(S, ca.DM(E))
-    Sn = ca.jtimes(xn, ca.vertcat(x, p), seed)
-    step = ca.Function("replay_step", [x, S, p], [xn, Sn])
+    step = _rk4_frame(system, nc, 1.0 / (fps * substeps))
     Xs, Ss = step.mapaccum("frame", substeps, [0, 1], [0, 1])(x, S, p)   # every substep, side by side
     frame = ca.Function(f"replay_{model.name}_{order}", [x, S, p], [Xs[:, -1], Ss[:, -ns:]], ["x", "S", "p"],
                         ["x_next", "S_next"])
     if compiled:
-        library = build_library(generate_c([frame]), frame.name(), REPLAY_FLAGS)
+        library = build_library(generate_c([frame]), frame.name(), REPLAY_FLAGS, REPLAY_COMPILERS)
         frame = load_external([frame.name()], library)[frame.name()]
     return Replay(model, system, order, float(fps), int(substeps), frame)
 

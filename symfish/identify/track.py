@@ -61,10 +61,16 @@ def run_case(replay: Replay, case: ReplayCase, c: np.ndarray, with_jacobian: boo
     n = case.recording.n_frames
     poses, sens = np.empty((n, 3)), np.empty((n, 3, nc))
     poses[0], sens[0] = x[1:4], S[1:4]
-    for k in range(1, n):
-        xn, Sn = replay.frame(x, S, p)
-        x, S = np.asarray(xn).ravel(), np.asarray(Sn)
-        poses[k], sens[k] = x[1:4], S[1:4]
+    # frames 1 … n−1 in one call, through a buffer: CasADi reads x, S, p and writes every state and
+    # sensitivity into these arrays (column-major: X as (n−1)×n_x, S as (n−1)×nc×n_x), no DM round trip
+    Xs, Ss = np.empty((n - 1, x.size)), np.empty((n - 1, nc, x.size))
+    buf, call = replay.rollout(n).buffer()
+    for i, a in enumerate((x, S.ravel(order="F"), np.ascontiguousarray(p, dtype=float))):
+        buf.set_arg(i, memoryview(a))
+    for i, a in enumerate((Xs, Ss)):
+        buf.set_res(i, memoryview(a))
+    call()
+    poses[1:], sens[1:] = Xs[:, 1:4], Ss[:, :, 1:4].transpose(0, 2, 1)
     if not (np.isfinite(poses).all() and np.isfinite(sens).all()):
         raise SimulationError(f"{case.recording.file}: the replay diverged at coefficients {list(np.round(c, 6))}")
     r, J = _residual(replay, case, poses, sens if with_jacobian else None)

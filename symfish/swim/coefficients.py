@@ -13,6 +13,10 @@ link's ``m_a ∝ Cm``), so with the model file's value ``Cm0``::
 model with ``Cm = 1`` and ``Cm = 0`` (buoyancy cancels in the difference). At
 the file's value the correction is exactly zero, so the default vector gives
 the model's own dynamics bit for bit; :func:`default_coefficients` is it.
+:meth:`CoefficientLoads.base_rows` is the lean form a prescribed swim needs
+(the base block of ``D`` and one Newton–Euler pass per dynamics, as
+``X₀ + Cm (X₁ − X₀)``: two dynamics instead of three, equal to the form above
+to rounding, not bit for bit).
 """
 
 from __future__ import annotations
@@ -60,6 +64,14 @@ class CoefficientLoads:
         tau, twists = self.dyn.inverse_dynamics_body(qj, u, du, up, w)
         unit, zero = (d.inverse_dynamics_body(qj, u, du, up, w)[0] for d in (self.unit, self.zero))
         return tau + k * (unit - zero), twists
+
+    def base_rows(self, q: ca.SX, dq: ca.SX, ddq_j: ca.SX, c: ca.SX, nb: int) -> tuple[ca.SX, ca.SX]:
+        """``(D_bb, D_bj q̈_j + bias)`` at Cm = c[0]: the base block of D and the Newton–Euler
+        inverse dynamics at ``q̈ = (0, q̈_j)`` (all rows), each as ``X₀ + Cm (X₁ − X₀)``."""
+        acc = ca.vertcat(ca.SX.zeros(nb), ddq_j)
+        D0, D1 = self.zero.mass_matrix(q)[:nb, :nb], self.unit.mass_matrix(q)[:nb, :nb]
+        r0, r1 = self.zero.inverse_dynamics(q, dq, acc), self.unit.inverse_dynamics(q, dq, acc)
+        return D0 + c[0] * (D1 - D0), r0 + c[0] * (r1 - r0)
 
     def mass_matrix(self, q: ca.SX, c: ca.SX) -> ca.SX:
         """D(q; Cm) alone."""

@@ -40,6 +40,8 @@ from symfish.model import FishModel
 from symfish.swim.base6 import euler_map
 from symfish.swim.coefficients import COEFFICIENT_NAMES, CoefficientLoads, coefficient_loads, default_coefficients
 from symfish.swim.control import HeadingController, climb_angle, control_sizes, steer
+from symfish.swim.ldl import ldl_factor, ldl_solve, spd_solve
+from symfish.swim.lean import lean_planar_rhs
 
 __all__ = ["ServoModel", "SwimSystem", "build_swim", "fish_com", "position_rows", "spd_solve", "ldl_factor",
            "ldl_solve", "MODES"]
@@ -157,40 +159,6 @@ class SwimSystem:
         return np.concatenate([wp, np.asarray(extra, dtype=float), np.asarray(coef, dtype=float)])
 
 
-def ldl_factor(A: ca.SX) -> tuple[list[list], list]:
-    """Unrolled LDLᵀ of a symmetric positive-definite A: (unit lower L by rows, diagonal d)."""
-    n = A.shape[0]
-    Lm: list[list] = [[None] * n for _ in range(n)]
-    d: list = [None] * n
-    for j in range(n):
-        d[j] = A[j, j] - sum((Lm[j][k] ** 2 * d[k] for k in range(j)), ca.SX(0))
-        for i in range(j + 1, n):
-            acc = sum((Lm[i][k] * Lm[j][k] * d[k] for k in range(j)), ca.SX(0))
-            Lm[i][j] = (A[i, j] - acc) / d[j]
-    return Lm, d
-
-
-def ldl_solve(Lm: list[list], d: list, b: ca.SX) -> ca.SX:
-    """``A⁻¹ b`` from :func:`ldl_factor`'s factors (forward, diagonal, backward)."""
-    n = len(d)
-    z: list = [None] * n
-    for i in range(n):
-        z[i] = b[i] - sum((Lm[i][k] * z[k] for k in range(i)), ca.SX(0))
-    x: list = [None] * n
-    for i in reversed(range(n)):
-        x[i] = z[i] / d[i] - sum((Lm[k][i] * x[k] for k in range(i + 1, n)), ca.SX(0))
-    return ca.vertcat(*x)
-
-
-def spd_solve(A: ca.SX, b: ca.SX) -> ca.SX:
-    """``A⁻¹ b`` for a symmetric positive-definite A by an unrolled LDLᵀ (no pivoting needed).
-
-    ~n³/6 + n² operations instead of the ~2n³ of a symbolic QR; D (the mass
-    matrix with added mass) is SPD at every configuration.
-    """
-    return ldl_solve(*ldl_factor(A), b)
-
-
 def position_rows(model: FishModel) -> int:
     """Rows of a position output: 2 (x, y) for a planar fish, 3 (x, y, z) on a 6-DOF base."""
     return 2 if model.base == "planar" else 3
@@ -207,7 +175,7 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
                hydro: ca.Function | None = None, servo: ServoModel | None = None,
                controller: HeadingController | None = None, family: str = "",
                ramp_s: float = 0.0, frequency_index: int | None = None,
-               coefficients: bool = False) -> SwimSystem:
+               coefficients: bool = False, lean: bool = False) -> SwimSystem:
     """Assemble the swimmer's ODE from compiled dynamics, hydrodynamics and a joint motion.
 
     ``motion`` is any Function ``(t, p_wave) → (q_j, dq_j, ddq_j)`` (e.g.
@@ -218,6 +186,10 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
     On a 6-DOF base ``hydro`` is evaluated for the level fish at the origin
     (:mod:`symfish.swim.base6`), so it must be a still-water load: unchanged
     when the whole fish is moved or turned (no currents, no depth dependence).
+    ``lean`` (planar base, prescribed mode): the base rows from ``D_bb`` and one
+    Newton–Euler pass (:func:`symfish.swim.lean.lean_planar_rhs`), a third of the operations
+    (srl_tendon_fish with coefficients: 3 024 instead of 9 548 in ``rhs``); the
+    same ODE to rounding (~1e-15), not bit for bit with the default form.
     """
     if mode not in MODES:
         raise SimulationError(f"unknown swim mode {mode!r}; choose one of {MODES}")
@@ -253,7 +225,9 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
         q, dq = ca.vertcat(qs, qw), ca.vertcat(dqs, dqw)
     else:
         q, dq = qs, dqs
-    if nb == 6:
+    if lean and mode == "prescribed" and nb == 3:
+        tau, ddqs, Q = lean_planar_rhs(dyn, hydro, loads, coef, q, dq, ddqw)
+    elif nb == 6:
         water = _Water(hydro, build_link_water(model, coefficients=coefficients) if own_water else None, loads)
         tau, ddqs, Q = _level_frame_rhs(dyn, water, coef, mode, servo, q, dq, qw, dqw, ddqw,
                                         None if T is None else T[3 * (nq - nb):])

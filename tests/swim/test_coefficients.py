@@ -63,3 +63,20 @@ def test_trailing_edge_and_friction_act_in_the_right_direction(systems, gait):
 def test_wrong_coefficient_count_is_refused(systems, gait):
     with pytest.raises(SimulationError, match="expected 4 coefficients"):
         systems[1].params(gait, [1.0, 2.0])
+
+
+@pytest.mark.parametrize("coefficients", [False, True])
+def test_lean_form_is_the_same_ode(model, dyn, motion, coefficients):
+    """``lean=True`` (base rows by Newton–Euler, two dynamics for Cm) gives the default form's ẋ and
+    outputs (τ, Q, …) to rounding, at random states and coefficients away from the file's."""
+    full = build_swim(model, dyn, motion, coefficients=coefficients)
+    lean = build_swim(model, dyn, motion, coefficients=coefficients, lean=True)
+    assert lean.functions["rhs"].n_instructions() < full.functions["rhs"].n_instructions()
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        x = rng.normal(0.0, 0.5, full.n_x)
+        c = rng.uniform([0.2, 0.5, 0.01, 0.3], [2.5, 4.0, 0.08, 2.0]) if coefficients else None
+        p = full.params(rng.normal(0.0, 0.3, full.n_wave_params), c)
+        for name in ("rhs", "output"):
+            a, b = (np.asarray(s.functions[name](x, p)).ravel() for s in (full, lean))
+            assert np.allclose(a, b, rtol=1e-12, atol=1e-12 * np.abs(a).max()), name
