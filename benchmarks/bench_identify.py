@@ -3,10 +3,14 @@
 Prints JSON lines (``bench`` names each):
 
 * ``machine`` — cores and the 1-minute load average (the 2 cores are shared);
+* ``replay_phases``, ``fit_phases`` — where the time goes (cProfile, quadratic law, a cold cache of
+  its own): deriving the dynamics (the model's and those at Cm = 0 and 1), assembling the swim, the
+  stage Jacobians, C generation, the C compiler, loading; in the fit the rollouts (compiled), the
+  residual and its Jacobian (NumPy), the solver's own algebra and its callback, and the counts;
 Everything below runs once per skin-friction law (``friction_law``: ``quadratic``, constant Cf;
 ``laminar``, Blasius Cf ∝ Re^−½ — :mod:`symfish.skin_friction`), each line naming it:
 
-* ``replay_build`` — building the replay swimmer and compiling its frame step (cold cache, ``-O0``),
+* ``replay_build`` — building the replay swimmer and compiling its frame step (cold cache, clang ``-O1``),
   then again from the cache;
 * ``identify`` — the fit on ``markers_f1_00`` + ``markers_f1_75``: wall time (``cold_total_s`` adds
   the cold build), rollouts, Jacobian evaluations, fitted values, standard errors, final cost,
@@ -16,20 +20,24 @@ Everything below runs once per skin-friction law (``friction_law``: ``quadratic`
   (two constants fitted on the same two recordings, :mod:`symfish.identify.ebt`);
 * ``summary`` — mean |error| over the held-out recordings, for symfish and the peer.
 
-Run: ``.venv/bin/python benchmarks/bench_identify.py`` (minutes on a loaded machine: the compile dominates).
+Run: ``.venv/bin/python benchmarks/bench_identify.py`` (≈ 30 s on the loaded 2-core machine: the C compiles dominate).
 """
 
 from __future__ import annotations
 
+import cProfile
 import json
 import os
+import pstats
 import tempfile
 import time
+from pathlib import Path
 
 os.environ["SYMFISH_CACHE"] = tempfile.mkdtemp(prefix="symfish-bench-")
 
 import numpy as np  # noqa: E402
 
+from symfish.caches import clear_caches  # noqa: E402
 from symfish.data import FISHSIM_RECORDINGS, data_path  # noqa: E402
 from symfish.identify.ebt import ebt_inputs, fit_ebt  # noqa: E402
 from symfish.identify.fit import identify, predict  # noqa: E402
@@ -44,6 +52,46 @@ TRAIN = ("markers_f1_00.csv", "markers_f1_75.csv")
 
 def emit(**kw: object) -> None:
     print(json.dumps(kw), flush=True)
+
+
+def _cumulative(stats: pstats.Stats, *names: str) -> float:
+    """Cumulative seconds of the profiled functions called ``names`` (file:function suffixes)."""
+    return sum(v[3] for (f, _, fn), v in stats.stats.items() if any(f"{f}:{fn}".endswith(n) for n in names))
+
+
+def phases(recs: dict, gaits: dict) -> None:
+    """``replay_phases`` and ``fit_phases`` of the quadratic law, cold (a cache folder and in-process
+    memos of their own, cleared again after), under cProfile."""
+    cache = os.environ["SYMFISH_CACHE"]
+    os.environ["SYMFISH_CACHE"] = tempfile.mkdtemp(prefix="symfish-bench-phases-")
+    clear_caches()
+    model = load_model("srl_tendon_fish")
+    order = max(g.order for g in gaits.values())
+    prof = cProfile.Profile()
+    t0 = time.perf_counter()
+    replay = prof.runcall(build_replay, model, 60.0, order=order)
+    total = time.perf_counter() - t0
+    st = pstats.Stats(prof)
+    swim = _cumulative(st, "system.py:build_swim") - _cumulative(st, "coefficients.py:coefficient_loads")
+    part = {"derive_s": _cumulative(st, "build.py:build_dynamics"), "swim_assembly_s": swim,
+            "stage_jacobians_s": _cumulative(st, "replay.py:_rk4_frame"),
+            "generate_c_s": _cumulative(st, "cache.py:generate_c"),
+            "c_compiler_s": _cumulative(st, "subprocess.py:run"), "load_s": _cumulative(st, "cache.py:load_external")}
+    emit(bench="replay_phases", friction_law="quadratic", total_s=total, **part,
+         other_s=total - sum(part.values()), rhs_instructions=replay.system.functions["rhs"].n_instructions(),
+         library_bytes=sum(p.stat().st_size for p in Path(os.environ["SYMFISH_CACHE"]).glob("replay_*.so")))
+    cases = [replay_case(replay, recs[n], gaits[n]) for n in TRAIN]
+    prof = cProfile.Profile()
+    fit = prof.runcall(identify, replay, cases)
+    st = pstats.Stats(prof)
+    run, resid = _cumulative(st, "track.py:run_case"), _cumulative(st, "track.py:_residual")
+    algebra = _cumulative(st, "dogbox.py:dogbox") - _cumulative(st, "fit.py:evaluate")
+    emit(bench="fit_phases", friction_law="quadratic", total_s=fit.seconds, rollouts_s=run - resid,
+         residual_and_jacobian_s=resid, solver_and_callback_s=algebra,
+         per_rollout_ms=1e3 * (run - resid) / fit.rollouts, frames_per_rollout=[c.recording.n_frames for c in cases],
+         rollouts=fit.rollouts, jacobians=fit.jacobians, evaluations=len(fit.history), status=fit.status)
+    os.environ["SYMFISH_CACHE"] = cache
+    clear_caches()
 
 
 def run_law(law: str, recs: dict, gaits: dict, peer) -> None:
@@ -87,6 +135,7 @@ def main() -> None:
     recs = {n: read_markers(data_path("fishsim/" + n), 60.0, parse_scale("0,1=0.142")) for n in FISHSIM_RECORDINGS}
     gaits = {n: measured_gait(r, model) for n, r in recs.items()}
     peer = fit_ebt([ebt_inputs(recs[n]) for n in TRAIN])
+    phases(recs, gaits)
     for law in FRICTION_LAWS:
         run_law(law, recs, gaits, peer)
     emit(bench="machine_after", load_average_1min=os.getloadavg()[0])

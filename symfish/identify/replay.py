@@ -68,7 +68,7 @@ class Replay:
     fps: float
     substeps: int
     frame: ca.Function
-    _rollouts: dict[int, ca.Function] = field(default_factory=dict, repr=False, compare=False)
+    _rollouts: dict[int, ca.Function] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def n_coefficients(self) -> int:
