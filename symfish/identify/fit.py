@@ -18,6 +18,9 @@ independent, which they are not (they are smooth in time), so they are a
 lower bound. Rank deficiency: when the column-scaled Jacobian's condition
 number exceeds ``1e6`` or two coefficients correlate beyond ±0.98, a warning
 names the pair (e.g. drag and friction indistinguishable on the data).
+A trial step whose replay diverges (a coefficient set the swim cannot follow)
+is rejected like any step that raises the cost — its residuals are
+``DIVERGED_RESIDUAL`` — and the trust region shrinks; a warning counts them.
 The solver's linear algebra (the ~1 200 × 10 Jacobian's least squares, a few
 per step) runs on one BLAS thread (``threadpoolctl``): OpenBLAS's threads cost
 more than they give at that size and, spinning, slow the rollouts too (on
@@ -36,7 +39,7 @@ import numpy as np
 from scipy.optimize import least_squares
 from threadpoolctl import threadpool_limits
 
-from symfish.errors import BadValue, IdentifyError
+from symfish.errors import BadValue, IdentifyError, SimulationError
 from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
 from symfish.identify.replay import N_START, Replay, ReplayCase
 from symfish.identify.track import predicted_speed, run_case
@@ -61,6 +64,8 @@ CONDITION_LIMIT = 1e6
 CORRELATION_LIMIT = 0.98
 #: converged when an accepted step moves every parameter by less than this fraction of its standard error
 STEP_TOL_SIGMA = 0.1
+#: each residual (m) of a trial point whose replay diverges: far above any swim's, so the step is rejected
+DIVERGED_RESIDUAL = 1e3
 
 
 @dataclass(frozen=True)
@@ -172,7 +177,7 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = C
     k, nc = len(idx), replay.n_coefficients
     lo = np.concatenate([[coefficient_bounds(n, replay.model)[0] for n in fit], np.full(N_START * len(cases), -5.0)])
     hi = np.concatenate([[coefficient_bounds(n, replay.model)[1] for n in fit], np.full(N_START * len(cases), 5.0)])
-    counts, cache, history = {"rollouts": 0, "jacobians": 0}, {}, []
+    counts, cache, history, sizes = {"rollouts": 0, "jacobians": 0, "diverged": 0}, {}, [], {}
 
     def full(theta: np.ndarray) -> np.ndarray:
         c = c0.copy()
@@ -182,8 +187,16 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = C
     def evaluate(theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         key = theta.tobytes()
         if key not in cache:
-            runs = [run_case(replay, case, full(theta), v0=theta[k + N_START * i:k + N_START * (i + 1)])
-                    for i, case in enumerate(cases)]
+            try:
+                runs = [run_case(replay, case, full(theta), v0=theta[k + N_START * i:k + N_START * (i + 1)])
+                        for i, case in enumerate(cases)]
+            except SimulationError:
+                if not history:  # the start itself: nothing to fall back on
+                    raise
+                counts["diverged"] += 1  # a trial step the swim cannot follow: rejected, not fatal
+                r = np.full(sizes["r"], DIVERGED_RESIDUAL)
+                return r, np.zeros((r.size, theta.size))
+            sizes["r"] = sum(run.r.size for run in runs)
             counts["rollouts"] += len(runs)
             blocks = []
             for i, run in enumerate(runs):
@@ -227,6 +240,8 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = C
                 if min(v - a, b - v) < 1e-3 * (b - a)]
     if at_bound:
         warnings.append("at a physical bound (the data push beyond it): " + ", ".join(at_bound))
+    if counts["diverged"]:
+        warnings.append(f"{counts['diverged']} trial step(s) made a replay diverge and were rejected")
     return Fit(tuple(fit), sol.x[:k].copy(), se[:k], corr[:k, :k], full(sol.x), c0, rms, cond, tuple(warnings),
                counts["rollouts"], counts["jacobians"], time.perf_counter() - t0, sol.message, history,
                start_velocities=[sol.x[k + N_START * i:k + N_START * (i + 1)].copy() for i in range(len(cases))])

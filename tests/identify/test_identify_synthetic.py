@@ -119,3 +119,26 @@ def test_predict_reports_the_measured_protocol(paper_replay, cases):
     preds = predict(paper_replay, cases, TRUE)
     for p in preds:   # the true water predicts its own recordings' speed (noise aside)
         assert abs(p.error_pct) < 2.0
+
+
+def test_a_trial_step_whose_replay_diverges_is_rejected_not_fatal(paper_replay, cases, monkeypatch):
+    """A coefficient set the swim cannot follow (here: the first trial step, made to diverge) is a
+    rejected step: the trust region shrinks, the fit still recovers the friction and says it rejected one."""
+    import symfish.identify.fit as fit_module
+    from symfish.errors import SimulationError
+
+    real = fit_module.run_case
+    tripped = []
+
+    def fragile(replay, case, c, **kw):  # noqa: ANN001, ANN202
+        if c[2] != 0.02 and not tripped:
+            tripped.append(c[2])
+            raise SimulationError("the replay diverged (test)")
+        return real(replay, case, c, **kw)
+    monkeypatch.setattr(fit_module, "run_case", fragile)
+    start = TRUE.copy()
+    start[2] = 0.02
+    fit = identify(paper_replay, cases, fit=("friction",), start=start)
+    assert tripped, "no trial step: the test did not exercise the rejection"
+    assert fit.values[0] == pytest.approx(TRUE[2], rel=0.02)
+    assert any("1 trial step(s) made a replay diverge" in w for w in fit.warnings)
