@@ -18,7 +18,11 @@ Everything below runs once per skin-friction law (``friction_law``: ``quadratic`
   fishsim project used ≈ 2 000 rollouts);
 * ``predict`` — one line per recording: measured and predicted speed, error (%), and the EBT peer's
   (two constants fitted on the same two recordings, :mod:`symfish.identify.ebt`);
-* ``summary`` — mean |error| over the held-out recordings, for symfish and the peer.
+* ``summary`` — mean |error| over the held-out recordings, for symfish and the peer;
+* ``crossval`` (only with ``--crossval``) — the same fit on other sets of recordings: all four
+  (how well one coefficient set can follow every recording at once), each leave-one-out triple
+  and the two extremes (f0_50 + f2_25), at a 200-evaluation cap: errors of all four predictions,
+  the held-out mean, the worst in-sample error, fitted values, status and warnings.
 
 Run: ``.venv/bin/python benchmarks/bench_identify.py`` (≈ 30 s on the loaded 2-core machine: the C compiles dominate).
 """
@@ -29,6 +33,7 @@ import cProfile
 import json
 import os
 import pstats
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -129,6 +134,26 @@ def run_law(law: str, recs: dict, gaits: dict, peer) -> None:
          ebt_alpha=peer.alpha, ebt_beta=peer.beta)
 
 
+def crossval(law: str, recs: dict, gaits: dict) -> None:
+    """``crossval`` lines (module docstring)."""
+    model = with_friction_law(load_model("srl_tendon_fish"), law)
+    replay = build_replay(model, 60.0, order=max(g.order for g in gaits.values()))
+    names = list(FISHSIM_RECORDINGS)
+    cases = {n: replay_case(replay, recs[n], gaits[n]) for n in names}
+    sets = {"all_four": names, "extremes": [names[0], names[-1]]}
+    sets.update({f"without_{n[8:-4]}": [m for m in names if m != n] for n in names})
+    for label, train in sets.items():
+        fit = identify(replay, [cases[n] for n in train], max_evaluations=200)
+        predictions = predict(replay, list(cases.values()), fit.coefficients)
+        errors = {os.path.basename(p.file): p.error_pct for p in predictions}
+        held = [abs(e) for n, e in errors.items() if n not in train]
+        emit(bench="crossval", friction_law=law, fit_on=label, errors_pct=errors,
+             held_out_mean_abs_error_pct=float(np.mean(held)) if held else None,
+             in_sample_max_abs_error_pct=max(abs(errors[n]) for n in train),
+             fitted=dict(zip(fit.names, fit.values.tolist(), strict=True)), evaluations=len(fit.history),
+             status=fit.status, warnings=list(fit.warnings), fit_s=fit.seconds)
+
+
 def main() -> None:
     emit(bench="machine", cores=os.cpu_count(), load_average_1min=os.getloadavg()[0])
     model = load_model("srl_tendon_fish")
@@ -138,6 +163,9 @@ def main() -> None:
     phases(recs, gaits)
     for law in FRICTION_LAWS:
         run_law(law, recs, gaits, peer)
+    if "--crossval" in sys.argv:
+        for law in FRICTION_LAWS:
+            crossval(law, recs, gaits)
     emit(bench="machine_after", load_average_1min=os.getloadavg()[0])
 
 
