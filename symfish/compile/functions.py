@@ -26,7 +26,7 @@ Functions (inputs → outputs, all column vectors of length nq unless noted):
   frame origin, COM and geometric centre (3×(n+1), m), rotations (3×3(n+1));
 * ``jacobians(q) → (Jv_com, Jw, Jv_centre)``: world-frame Jacobians stacked per
   link (3(n+1)×nq);
-* 6-DOF base only, ``inverse_dynamics_body(qj, u, du, up) → tau``: the RNEA in
+* 6-DOF base only, ``inverse_dynamics_body(qj, u, du, up, w) → (tau, twists)``: the RNEA in
   the head's own frame (:func:`symfish.compile.rnea.rnea_body_chain`), what the
   6-DOF swim evaluates; interpreted only, like ``inverse_dynamics_lagrange``.
 """
@@ -144,7 +144,7 @@ def rnea_function(sym: SymbolicDynamics, name: str = "inverse_dynamics",
                   body_frame: bool = False) -> ca.Function:
     """``name(q, dq, ddq) → tau`` (N, N·m) by recursive Newton–Euler on ``sym``'s parameters.
 
-    ``body_frame`` (a 6-DOF base): the head-frame form ``(qj, u, du, up) → tau`` of
+    ``body_frame`` (a 6-DOF base): the head-frame form ``(qj, u, du, up, w) → (tau, twists)`` of
     :func:`symfish.compile.rnea.rnea_body_chain` instead.
 
     :func:`symfish.compile.rnea.rnea_chain` (the assembly ``build_rnea`` uses), fed

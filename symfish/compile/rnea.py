@@ -6,6 +6,10 @@ origin (Featherstone's conventions, angular part first).
 
 * The base is a chain of massless joints: PX, PY, RZ (planar) or PX, PY, PZ,
   RZ, RY, RX (6-DOF, ``R = Rz(ψ) Ry(θ) Rx(φ)``), then the head (frame 0).
+  :func:`rnea_body_chain` is the 6-DOF chain's other form: the passes start
+  at the head, given its twist and acceleration in its own frame and world up
+  there, with external wrenches on every link (the water's) and the links'
+  twists as a second output.
 * DH joint i maps frame i-1 to frame i by ``Rz(θ0_i + q_i) Tz(d_i) Tx(a_i)
   Rx(α_i)``; its motion subspace in frame i is constant:
   ``S = (0, sin α, cos α, 0, a cos α, −a sin α)``.

@@ -19,8 +19,8 @@ lower bound. Rank deficiency: when the column-scaled Jacobian's condition
 number exceeds ``1e6`` or two coefficients correlate beyond ±0.98, a warning
 names the pair (e.g. drag and friction indistinguishable on the data).
 A trial step whose replay diverges (a coefficient set the swim cannot follow)
-is rejected like any step that raises the cost — its residuals are
-``DIVERGED_RESIDUAL`` — and the trust region shrinks; a warning counts them.
+is rejected: its residuals are infinite, which SciPy's trust-region methods
+never accept (they shrink the region and try again); a warning counts them.
 The solver's linear algebra (the ~1 200 × 10 Jacobian's least squares, a few
 per step) runs on one BLAS thread (``threadpoolctl``): OpenBLAS's threads cost
 more than they give at that size and, spinning, slow the rollouts too (on
@@ -64,8 +64,6 @@ CONDITION_LIMIT = 1e6
 CORRELATION_LIMIT = 0.98
 #: converged when an accepted step moves every parameter by less than this fraction of its standard error
 STEP_TOL_SIGMA = 0.1
-#: each residual (m) of a trial point whose replay diverges: far above any swim's, so the step is rejected
-DIVERGED_RESIDUAL = 1e3
 
 
 @dataclass(frozen=True)
@@ -178,6 +176,7 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = C
     lo = np.concatenate([[coefficient_bounds(n, replay.model)[0] for n in fit], np.full(N_START * len(cases), -5.0)])
     hi = np.concatenate([[coefficient_bounds(n, replay.model)[1] for n in fit], np.full(N_START * len(cases), 5.0)])
     counts, cache, history, sizes = {"rollouts": 0, "jacobians": 0, "diverged": 0}, {}, [], {}
+    diverged: set[bytes] = set()
 
     def full(theta: np.ndarray) -> np.ndarray:
         c = c0.copy()
@@ -194,8 +193,8 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = C
                 if not history:  # the start itself: nothing to fall back on
                     raise
                 counts["diverged"] += 1  # a trial step the swim cannot follow: rejected, not fatal
-                r = np.full(sizes["r"], DIVERGED_RESIDUAL)
-                return r, np.zeros((r.size, theta.size))
+                diverged.add(key)
+                return np.full(sizes["r"], np.inf), np.zeros((sizes["r"], theta.size))
             sizes["r"] = sum(run.r.size for run in runs)
             counts["rollouts"] += len(runs)
             blocks = []
@@ -212,6 +211,8 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = C
         return cache[key][0], cache[key][1]
 
     def jac(theta: np.ndarray) -> np.ndarray:
+        if theta.tobytes() in diverged:  # scipy never accepts a non-finite trial point
+            raise IdentifyError("the fit asked for the Jacobian at a point whose replay diverged")
         counts["jacobians"] += 1
         return evaluate(theta)[1]
 

@@ -42,7 +42,7 @@ class EulerMap:
     W: ca.SX
     W_inv: ca.SX
     n_joints: int
-    angles: tuple[ca.SX, ca.SX, ca.SX, ca.SX] = ()  #: (cos θ, sin θ, cos φ, sin φ)
+    angles: tuple[ca.SX, ca.SX, ca.SX, ca.SX]  #: (cos θ, sin θ, cos φ, sin φ)
 
     def _blocks(self, v: ca.SX, lin: ca.SX, ang: ca.SX) -> ca.SX:
         return ca.vertcat(lin @ v[:3], ang @ v[3:6], v[6:])

@@ -3,8 +3,9 @@
 Two methods:
 
 * ``"rk4"`` — classical Runge–Kutta, 4th order, explicit: :func:`build_step`
-  is a CasADi SX Function ``step(x, p) → (x_next, P)`` (P the servo power at
-  x, W) that :mod:`symfish.swim.simulate` repeats in a compiled ``mapaccum``;
+  is a CasADi SX Function ``step(xa, p) → (xa_next, P)`` (P the servo power at
+  x, W; ``xa`` the state and any time-only terms it hands on, :func:`cached_terms`)
+  that :mod:`symfish.swim.simulate` repeats in a compiled ``mapaccum``;
 * ``"cvodes"`` — SUNDIALS CVODES through ``casadi.integrator``: variable-order
   BDF with Newton iterations on the exact (AD) Jacobian and local error
   control (``RTOL``, ``ATOL``), its step bounded by the user's ``dt``. It is

@@ -112,7 +112,11 @@ class SwimSystem:
     ``body_length_m`` and ``frequency_index`` (the position of the tail-beat
     frequency in ``p``, if any) tell :func:`symfish.swim.step.choose_step`
     where a beat is; ``functions`` also holds ``power`` (servo power, W) and
-    ``probe`` (a state on the gait at time t, swimming at a given speed).
+    ``probe`` (a state on the gait at time t, swimming at a given speed), and
+    for a prescribed 6-DOF swim without a controller ``time_terms(x, p) → T``
+    (the terms of time alone: joint motion, ``D(q₀)`` factors; reads ``x[0]``
+    only), ``rhs_cached(x, p, T)`` and ``power_cached(x, p, T)``, which an RK4
+    step uses to hand ``T`` on (:func:`symfish.swim.step.build_step`).
     """
 
     model_name: str

@@ -25,7 +25,7 @@ from symfish.hydro import HydroOptions, build_hydro, build_link_water
 from symfish.model import load_model
 from symfish.swim.base6 import euler_map
 from symfish.swim.motion import wave_joint_motion
-from symfish.swim.simulate import rollout, simulate, step_for
+from symfish.swim.simulate import build_integrator, rollout, simulate, step_for
 from symfish.swim.step import cached_terms
 from symfish.swim.system import build_swim
 from symfish.waves import wave_for
@@ -61,19 +61,29 @@ def test_head_frame_rnea_is_the_euler_angle_rnea_mapped_by_g(fish3d) -> None:
         assert np.max(np.abs(got - want)) <= 1e-12 * max(1.0, np.max(np.abs(want)))
 
 
-@pytest.mark.parametrize("coefficients", [False, True])
-def test_link_frame_water_is_the_world_frame_hydro(fish3d, coefficients: bool) -> None:
-    model, dyn = fish3d
+def _round_fish3d():
+    """paper_fish_3d with round sections (width = span): the round branches of drag and trailing edge."""
+    model = load_model("paper_fish_3d")
+    links = tuple(dataclasses.replace(link, width_m=None) for link in model.links)
+    model = dataclasses.replace(model, links=links, sha256="test-round-paper-fish-3d")
+    return model, build_dynamics(model)
+
+
+@pytest.mark.parametrize(("coefficients", "variant"), [(False, "flat"), (True, "flat"), (False, "round"),
+                                                       (False, "2 gauss points")])
+def test_link_frame_water_is_the_world_frame_hydro(fish3d, coefficients: bool, variant: str) -> None:
+    model, dyn = _round_fish3d() if variant == "round" else fish3d
+    opts = HydroOptions(gauss_points=2) if variant == "2 gauss points" else None
     nq, nj = dyn.n_q, dyn.n_joints
     qj, u, up = ca.SX.sym("qj", nj), ca.SX.sym("u", nq), ca.SX.sym("up", 3)
     c = ca.SX.sym("c", 4)
     extra = [c] if coefficients else []
     zero_a, none = ca.SX.zeros(nq), ca.SX.zeros(6, nj + 1)
     twists = dyn.inverse_dynamics_body(qj, u, zero_a, up, none)[1]
-    w = build_link_water(model, coefficients=coefficients)(twists, *extra)
+    w = build_link_water(model, opts, coefficients=coefficients)(twists, *extra)
     # each body's force is (inertial − w): the difference of two passes is −(generalised water force)
     pushed = dyn.inverse_dynamics_body(qj, u, zero_a, up, none)[0] - dyn.inverse_dynamics_body(qj, u, zero_a, up, w)[0]
-    world = build_hydro(model, dyn, coefficients=coefficients)(ca.vertcat(ca.SX.zeros(6), qj), u, *extra)
+    world = build_hydro(model, dyn, opts, coefficients=coefficients)(ca.vertcat(ca.SX.zeros(6), qj), u, *extra)
     f = ca.Function("f", [qj, u, up, c], [pushed, world])
     rng = np.random.default_rng(3)
     for _ in range(6):
@@ -134,3 +144,18 @@ def test_runtime_coefficients_swim_as_a_model_file_with_them(fish3d, mode: str) 
     q = Y[:, system.output_slices["q"]]
     assert np.max(np.abs(q - reference.q[1:])) <= 1e-9
     assert np.max(np.abs(simulate(system, p, 1.0).q - reference.q)) > 1e-3  # the defaults swim otherwise
+
+
+def test_a_batch_of_cached_swims_is_the_swims_one_by_one(fish3d) -> None:
+    """``batch=2`` maps the swim with its time-only terms over two parameter sets."""
+    model, dyn = fish3d
+    system = build_swim(model, dyn, wave_joint_motion(model, "helical"))
+    p = wave_for(model.body_length_m, "helical", {"handedness": 1.0}).p
+    ps = np.stack([system.params(p), system.params(p * [1, 1, 1, 1, 1.2, 1])], 1)
+    x0 = np.stack([np.asarray(system.functions["initial"](np.zeros(6), ps[:, i])).ravel() for i in range(2)], 1)
+    one = build_integrator(system, 0.2, 1e-3, 0.01, compiled=False)
+    both = build_integrator(system, 0.2, 1e-3, 0.01, compiled=False, batch=2)
+    Y = np.asarray(both(x0, ps)[0])
+    singles = [np.asarray(one(x0[:, i], ps[:, i])[0]) for i in range(2)]
+    assert np.max(np.abs(singles[0] - singles[1])) > 1e-4  # two different swims
+    assert np.allclose(Y, np.hstack(singles), rtol=0, atol=1e-12)
