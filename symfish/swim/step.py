@@ -76,7 +76,8 @@ def build_step(system: SwimSystem, h: float, method: str = "rk4") -> ca.Function
     (``system.functions["time_terms"]``, empty for most swims: the joint motion
     and mass-matrix terms of a prescribed 6-DOF swim without a controller). The
     step evaluates them at ``t + h/2`` and ``t + h`` and hands the latter on, so
-    consecutive steps do not compute ``T(t)`` twice (:func:`cached_terms` gives the first).
+    consecutive steps do not compute ``T(t)`` twice (:func:`cached_terms` counts them; the
+    compiled swim computes the first at its start).
     """
     if method != "rk4":
         raise SimulationError(f"no fixed step for method {method!r}; the fixed step is 'rk4'")
@@ -86,7 +87,7 @@ def build_step(system: SwimSystem, h: float, method: str = "rk4") -> ca.Function
     x = xa[:nx]
     if nT:
         terms, rhs_T = fns["time_terms"], fns["rhs_cached"]
-        T1, T2, T4 = xa[nx:], terms(x + h / 2 * _time_direction(nx), p), terms(x + h * _time_direction(nx), p)
+        T1, T2, T4 = xa[nx:], terms(x[0] + h / 2, p), terms(x[0] + h, p)
         k1 = rhs_T(x, p, T1)
         k2 = rhs_T(x + h / 2 * k1, p, T2)
         k3 = rhs_T(x + h / 2 * k2, p, T2)
@@ -101,13 +102,6 @@ def build_step(system: SwimSystem, h: float, method: str = "rk4") -> ca.Function
         power, tail = fns["power"](x, p), []
     xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
     return ca.Function("rk4_step", [xa, p], [ca.cse(ca.vertcat(xn, *tail, power))], ["x", "p"], ["xp"])
-
-
-def _time_direction(nx: int) -> ca.DM:
-    """The state direction of time alone (ṫ = 1; the other states do not enter the time terms)."""
-    e = ca.DM.zeros(nx)
-    e[0] = 1.0
-    return e
 
 
 def cached_terms(system: SwimSystem) -> int:

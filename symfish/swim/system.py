@@ -113,9 +113,9 @@ class SwimSystem:
     frequency in ``p``, if any) tell :func:`symfish.swim.step.choose_step`
     where a beat is; ``functions`` also holds ``power`` (servo power, W) and
     ``probe`` (a state on the gait at time t, swimming at a given speed), and
-    for a prescribed 6-DOF swim without a controller ``time_terms(x, p) → T``
-    (the terms of time alone: joint motion, ``D(q₀)`` factors; reads ``x[0]``
-    only), ``rhs_cached(x, p, T)`` and ``power_cached(x, p, T)``, which an RK4
+    for a prescribed 6-DOF swim without a controller ``time_terms(t, p) → T``
+    (the terms of time alone: joint motion, ``D(q₀)`` factors),
+    ``rhs_cached(x, p, T)`` and ``power_cached(x, p, T)``, which an RK4
     step uses to hand ``T`` on (:func:`symfish.swim.step.build_step`).
     """
 
@@ -259,7 +259,7 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
     y, power = ca.vertcat(*parts.values()), parts["servo_power"]
     cache = {}
     if T is not None:
-        cache = {"time_terms": ca.Function("swim_time_terms", [x, p], [terms], ["x", "p"], ["T"]),
+        cache = {"time_terms": ca.Function("swim_time_terms", [t, p], [terms], ["t", "p"], ["T"]),
                  "rhs_cached": ca.Function("swim_rhs_cached", [x, p, T], [xdot], ["x", "p", "T"], ["xdot"]),
                  "power_cached": ca.Function("swim_power_cached", [x, p, T], [power], ["x", "p", "T"], ["P"])}
         xdot, y, power = (ca.substitute(e, T, terms) for e in (xdot, y, power))
