@@ -231,10 +231,7 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
     # trailing edge: tip = centre − (ℓ/2) τ of the last link
     half = model.links[n].length_m / 2.0
     tau = taus[n]
-    v = rates[6 * n:6 * n + 3] - half * rates[6 * n + 3:6 * n + 6]
-    u = ca.dot(v, tau)
-    wn = v - u * tau
-    F_te = _trailing_edge(model, wn, u, frames[n], c)
+    F_te = _trailing_edge(model, rates[6 * n:6 * n + 3] - half * rates[6 * n + 3:6 * n + 6], frames[n], c)
     if not opts.trailing_edge:
         F_te = ca.SX.zeros(3)
     if fused:
@@ -273,14 +270,17 @@ def _roll_moment(link: Link, wx: ca.SX, k: float | ca.SX, eps: float) -> ca.SX:
     return -k * (a * a - b * b) ** 2 * link.length_m * rate * wx
 
 
-def _trailing_edge(model: FishModel, wn: ca.SX, u: ca.SX, frame: tuple[ca.SX, ca.SX, ca.SX],
+def _trailing_edge(model: FishModel, v: ca.SX, frame: tuple[ca.SX, ca.SX, ca.SX],
                    c: ca.SX | None) -> ca.SX:
     """``F_te = −u M w_n + ½ (w_nᵀ M w_n) τ`` (N), ``M = m_y e_y e_yᵀ + m_z e_z e_zᵀ`` (kg/m).
 
+    ``v`` the tip's velocity (m/s), ``u = v·τ``, ``w_n = v − u τ`` (``frame = (τ, e_y, e_z)``);
     ``m_y``, ``m_z`` the tail section's added masses (:func:`trailing_edge_masses`,
     or from the runtime Cm ``c[0]`` and scale ``c[3]``); round: ``M w_n = m w_n``.
     """
     tau, ey, ez = frame
+    u = ca.dot(v, tau)
+    wn = v - u * tau
     if c is None:
         my, mz = trailing_edge_masses(model)
     else:
@@ -362,8 +362,7 @@ def build_link_water(model: FishModel, options: HydroOptions | None = None,
             moment[0] += _roll_moment(link, omega[0], 0.25 * w.density_kg_m3 * cd, opts.eps_m_s)
         if opts.trailing_edge and i == n - 1:
             r_t = r_c - link.length_m / 2.0 * axes[0]
-            v_t = v + ca.cross(omega, r_t)
-            F_te = _trailing_edge(model, v_t - v_t[0] * axes[0], v_t[0], axes, c)
+            F_te = _trailing_edge(model, v + ca.cross(omega, r_t), axes, c)
             F, moment = F + F_te, moment + ca.cross(r_t, F_te)
         columns.append(ca.vertcat(moment, F))
     ins, names = ([nu], ["twists"]) if c is None else ([nu, c], ["twists", "c"])
