@@ -12,10 +12,9 @@ import importlib
 import shlex
 import sys
 
-from rich.console import Console
-
 from symfish import __version__
 from symfish.cli.args import resolve_model
+from symfish.cli.console import make_console
 from symfish.errors import SymfishError
 
 __all__ = ["main", "VERBS"]
@@ -64,11 +63,11 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args._run(args) or 0)
     except SymfishError as exc:
-        Console(stderr=True).print(f"[bold red]symfish {args.verb}:[/] {exc}", markup=True, highlight=False)
+        make_console(stderr=True).print(f"[bold red]symfish {args.verb}:[/] {exc}", markup=True, highlight=False)
         return 2
     except OSError as exc:  # a file or folder the user named cannot be read or written
         where = f" {exc.filename}" if exc.filename else ""
-        Console(stderr=True).print(f"[bold red]symfish {args.verb}:[/] cannot use{where}: "
+        make_console(stderr=True).print(f"[bold red]symfish {args.verb}:[/] cannot use{where}: "
                                    f"{exc.strerror or exc}", markup=True, highlight=False)
         return 2
     except KeyboardInterrupt:

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from rich.console import Console
-
 from symfish.cli.args import positive_float
+from symfish.cli.console import make_console
 from symfish.swim.animate import animate_file
 
 __all__ = ["add_parser", "run"]
@@ -26,7 +25,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    console = Console(soft_wrap=True)
+    console = make_console()
     with console.status(f"animating {args.result}"):
         anim = animate_file(args.result, args.out, family=args.family, fps=args.fps)
     console.print(f"wrote {anim.path}: {anim.frames} frames, {anim.size_px[0]}×{anim.size_px[1]} px",

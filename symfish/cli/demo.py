@@ -36,6 +36,7 @@ import numpy as np
 from rich.console import Console
 
 from symfish.cli.args import add_model_argument
+from symfish.cli.console import make_console
 from symfish.cli.export import print_table_notes
 from symfish.cli.gait import print_check
 from symfish.cli.optimize import print_report
@@ -243,7 +244,7 @@ STAGES: list[Stage] = [_stage_derive, stage_gait, stage_p2p, stage_ore, stage_op
 
 
 def run(args: argparse.Namespace) -> int:
-    console = Console(soft_wrap=True)
+    console = make_console()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     demo = Demo(console, out, args.model, quick=args.quick)

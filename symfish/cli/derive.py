@@ -9,6 +9,7 @@ from pathlib import Path
 from rich.console import Console
 from rich.table import Table
 
+from symfish.cli.console import make_console
 from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
 from symfish.derive import golden as goldmod
 from symfish.derive.dynamics import derive_dynamics
@@ -35,7 +36,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    console = Console()
+    console = make_console()
     model = load_model(args.model)
     water = not args.no_water
     if args.show:

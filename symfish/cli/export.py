@@ -19,6 +19,7 @@ from pathlib import Path
 from rich.console import Console
 
 from symfish.cli.args import positive_float, positive_int
+from symfish.cli.console import make_console
 from symfish.cli.gait import add_gait_arguments, gait_options, print_check, wave_from_args
 from symfish.cli.progress import step
 from symfish.export import (
@@ -82,7 +83,7 @@ def _check_uploadable(console: Console, table: SetpointTable, mcu: str | None) -
 
 
 def run(args: argparse.Namespace) -> int:
-    console = Console(soft_wrap=True)
+    console = make_console()
     model = load_model(args.model)
     wave = wave_from_args(args, model)
     with step(console, f"gait of {model.name} ({wave.family}) and its table"):

@@ -5,8 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rich.console import Console
-
+from symfish.cli.console import make_console
 from symfish.interop import FORMATS, export_model
 from symfish.model import load_model
 
@@ -45,6 +44,6 @@ def run(args: argparse.Namespace) -> int:
     base = (f"floating base not in the file: attach a {root} root joint to {model.links[0].name!r}"
             if fmt == "urdf" else
             "root: " + ("slide x, slide y, hinge z" if model.base == "planar" else "freejoint"))
-    Console(soft_wrap=True).print(f"wrote {out} ({fmt.upper()}: {len(model.links)} links, {model.n_joints} revolute "
+    make_console().print(f"wrote {out} ({fmt.upper()}: {len(model.links)} links, {model.n_joints} revolute "
                     f"joints; {base})", markup=False, highlight=False)
     return 0

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import argparse
 
-from rich.console import Console
 from rich.table import Table
 
+from symfish.cli.console import make_console
 from symfish.waves import DEFAULT_WAVE, families, get_family
 
 __all__ = ["add_parser", "run", "family_table"]
@@ -51,7 +51,7 @@ def _defaults_line(name: str) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    console = Console(soft_wrap=True)
+    console = make_console()
     if args.family:
         fam = get_family(args.family)  # an unknown name is a WaveError listing the families
         console.print(family_table(args.family))

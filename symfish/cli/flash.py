@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from rich.console import Console
-
+from symfish.cli.console import make_console
 from symfish.export.firmware import MCUS
 from symfish.link.flash import flash_board
 
@@ -30,7 +29,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    console = Console(soft_wrap=True, highlight=False)
+    console = make_console()
     report = flash_board(args.table, args.mcu, args.port, avrdude=args.avrdude,
                          build_dir=args.build, start=args.start, log=console.print)
     info = report.info

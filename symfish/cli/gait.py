@@ -14,6 +14,7 @@ from pathlib import Path
 from rich.console import Console
 
 from symfish.cli.args import add_model_argument, finite_float, positive_float
+from symfish.cli.console import make_console
 from symfish.cli.progress import step
 from symfish.errors import BadValue, WaveError
 from symfish.gait import ENVELOPES, METHODS, CheckedGait, GaitOptions, checked_gait
@@ -111,7 +112,7 @@ def solve_checked(args: argparse.Namespace, rate_hz: float, periods: float,
 
 def gait_progress() -> Callable[[str], None]:
     """Plain ``gait: …`` progress lines on stderr (a terminal or not)."""
-    status = Console(stderr=True, soft_wrap=True)
+    status = make_console(stderr=True)
     return lambda line: status.print(f"gait: {line}", markup=False, highlight=False)
 
 
@@ -144,7 +145,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    console = Console(soft_wrap=True)
+    console = make_console()
     with step(console, f"gait of {args.model} ({args.wave}), torques and servo check"):
         cg = solve_checked(args, args.rate, args.periods, progress=gait_progress())
     print_check(console, cg)

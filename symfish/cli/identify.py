@@ -9,10 +9,10 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rich.console import Console
 from rich.table import Table
 
 from symfish.cli.args import positive_float
+from symfish.cli.console import make_console
 from symfish.errors import MarkerError
 from symfish.hydro import COEFFICIENT_NAMES
 from symfish.identify.run import run_identify, run_predict, write_predictions, write_predictions_netcdf
@@ -71,7 +71,7 @@ def add_predict_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentPars
 
 
 def run(args: argparse.Namespace) -> int:
-    console = Console(soft_wrap=True)
+    console = make_console()
     fit = tuple(n.strip() for n in args.fit.split(",") if n.strip())
     rep = run_identify(args.model, args.markers, args.fps, args.scale, args.head, args.out, fit,
                        args.repair, progress=console.print, friction_law=args.friction_law)
@@ -94,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def run_predict_cli(args: argparse.Namespace) -> int:
-    console = Console(soft_wrap=True)
+    console = make_console()
     preds = run_predict(args.model, args.markers, args.fps, args.scale, args.head, args.plot, args.repair,
                         progress=console.print)
     table = Table(title="measured vs predicted cruising speed")

@@ -5,8 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rich.console import Console
-
+from symfish.cli.console import make_console
 from symfish.interop.frames import nums, rpy_of
 from symfish.interop.urdf_import import import_urdf, write_imported
 from symfish.model import BASES
@@ -30,7 +29,7 @@ def run(args: argparse.Namespace) -> int:
     imported = import_urdf(args.urdf, args.base)
     out = Path(args.out) if args.out else Path(Path(args.urdf).stem + ".toml")
     write_imported(imported, out)
-    model, console = imported.model, Console(soft_wrap=True)
+    model, console = imported.model, make_console()
     console.print(f"wrote {out}: {len(model.links)} links, {model.n_joints} revolute joints, "
                   f"base {model.base}", markup=False, highlight=False)
     frame = imported.base_frame

@@ -9,6 +9,7 @@ from rich.console import Console
 from rich.table import Table
 
 from symfish.cli.args import positive_int
+from symfish.cli.console import make_console
 from symfish.cli.progress import step
 from symfish.optimize.run import OptimizeReport, run_optimize
 from symfish.optimize.sensitivity import STEP_PCT
@@ -130,7 +131,7 @@ def print_report(console: Console, report: OptimizeReport) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    console = Console(soft_wrap=True)
+    console = make_console()
     out = Path(args.out or f"optimize-{Path(args.scenario).stem}")
     with step(console, f"optimising {Path(args.scenario).name} (the compiled solver is built on "
                        "first use)"):

@@ -10,9 +10,8 @@ import argparse
 import math
 from dataclasses import replace
 
-from rich.console import Console
-
 from symfish.cli.args import add_result_arguments, finite_float, positive_float, result_formats
+from symfish.cli.console import make_console
 from symfish.cli.progress import step
 from symfish.cli.swim import add_swim_gait_arguments
 from symfish.swim import format_table, run_p2p
@@ -71,7 +70,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     for name in args.families:
         get_family(name)  # an unknown family fails before any swim
-    console = Console(soft_wrap=True)
+    console = make_console()
     wave = replace(P2P_WAVE, f_hz=args.f, wavelength_L=args.wavelength, tail_amplitude_L=args.amplitude)
     n = len(dict.fromkeys([BASELINE, *args.families]))
     with step(console, f"{n} point-to-point swims (up to {args.max_time:g} s each)", spinner=False):

@@ -6,9 +6,9 @@ import argparse
 from dataclasses import replace
 
 import numpy as np
-from rich.console import Console
 
 from symfish.cli.args import add_result_arguments, positive_float, positive_int, result_formats
+from symfish.cli.console import make_console
 from symfish.cli.progress import step
 from symfish.cli.swim import add_swim_gait_arguments
 from symfish.errors import BadValue, SimulationError
@@ -103,7 +103,7 @@ def sweep_spec(args: argparse.Namespace) -> SweepSpec:
 
 
 def run(args: argparse.Namespace) -> int:
-    console = Console(soft_wrap=True)
+    console = make_console()
     spec = sweep_spec(args)
     (nf, nl), (f0, f1), (l0, l1) = args.grid, args.f_range, args.wavelength_range
     executor = None if args.scheduler or args.workers is None else LocalExecutor(args.workers)

@@ -10,10 +10,10 @@ from __future__ import annotations
 import argparse
 from dataclasses import asdict
 
-from rich.console import Console
 from rich.table import Table
 
 from symfish.cli.args import add_model_argument, add_result_arguments, positive_float, result_formats
+from symfish.cli.console import make_console
 from symfish.cli.gait import add_wave_arguments, wave_from_args
 from symfish.cli.progress import step
 from symfish.model import load_model
@@ -95,7 +95,7 @@ def metrics_table(metrics: SwimMetrics, title: str) -> Table:
 
 
 def run(args: argparse.Namespace) -> int:
-    console = Console(soft_wrap=True)
+    console = make_console()
     model = load_model(args.model)
     wave = wave_from_args(args, model)
     with step(console, f"swimming {args.duration:g} s ({wave.family}, {args.mode} mode)"):

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from rich.console import Console
-
 from symfish.cli.args import nonnegative_int, positive_float
+from symfish.cli.console import make_console
 from symfish.errors import BadValue, ExportError
 from symfish.export import read_table
 from symfish.export.firmware import PULSE_MAX_US, PULSE_MIN_US
@@ -34,7 +33,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    console = Console()
+    console = make_console()
     table = read_table(args.table, allow_unverified=args.allow_unverified)
     if args.allow_unverified:
         console.print(f"[yellow]warning:[/] {args.table}: read with --allow-unverified: its CRC "

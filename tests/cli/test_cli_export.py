@@ -117,7 +117,7 @@ def test_setpoint_outside_pulse_limits_is_refused(tmp_path, capsys):
 def test_unplayable_header_is_refused_at_export_with_the_reason(tmp_path, capsys):
     """Issue 11: --rate 30 --format h succeeded and the firmware build then hit #error."""
     rc, path = _export(tmp_path, "slow.h", "--rate", "30", "--format", "h")
-    err = " ".join(capsys.readouterr().err.split())  # rich wraps long lines
+    err = capsys.readouterr().err
     assert rc == 2 and not path.exists()
     assert "no symfish board can play this table" in err and "40..100" in err
     rc, csv = _export(tmp_path, "slow.csv", "--rate", "30")  # CSV: a one-line note

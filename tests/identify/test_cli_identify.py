@@ -109,5 +109,5 @@ def test_bad_recording_is_one_clean_error(tmp_path, capsys):
     bad = tmp_path / "bad.csv"
     bad.write_text("x0,y0,x1,y1\n1,2,3,4\n")
     assert main(["identify", "paper_fish", "--markers", str(bad), "--fps", "30", "--out", str(tmp_path)]) == 2
-    err = " ".join(capsys.readouterr().err.split())   # rich wraps long lines
+    err = capsys.readouterr().err
     assert "header" in err and "row 1" in err and "Traceback" not in err

@@ -1,0 +1,27 @@
+"""The one way the CLI makes a rich console: nothing it prints is hard-wrapped off a terminal.
+
+On a terminal rich fits tables to the window and soft-wraps text (the terminal folds
+long lines itself). Off a terminal (a pipe, a log, CI, a test's captured stream) the
+width of the window means nothing: every line is printed whole, whatever ``COLUMNS``
+says, so an error message that names ``joint 'j2'.type`` is never split mid-phrase.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from rich.console import Console
+
+__all__ = ["make_console", "OFF_TERMINAL_WIDTH"]
+
+#: the width rich lays tables out in off a terminal: wide enough that no line is folded
+OFF_TERMINAL_WIDTH = 10_000
+
+
+def make_console(stderr: bool = False) -> Console:
+    """A console on stdout (or ``stderr``) that soft-wraps, highlights nothing and,
+    off a terminal, lays everything out in one unfolded line."""
+    stream = sys.stderr if stderr else sys.stdout
+    tty = hasattr(stream, "isatty") and stream.isatty()
+    return Console(stderr=stderr, soft_wrap=True, highlight=False,
+                   width=None if tty else OFF_TERMINAL_WIDTH)
