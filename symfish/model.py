@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
+from symfish.bounds import INERTIA_KG_M2, POSITION_M
 from symfish.errors import ModelError
 from symfish.validate import Reader, read_toml
 
@@ -282,20 +283,20 @@ def _link(r: Reader, t: dict, path: str) -> Link:
     r.unknown_keys(t, keys, path)
     mass = r.number(t, "mass_kg", path, lo=0.0, hi=1000.0, strict_lo=True)
     before = len(r.problems)
-    inertia = r.vector(t, "inertia_kg_m2", path, 6)
+    inertia = r.vector(t, "inertia_kg_m2", path, 6, INERTIA_KG_M2)
     if len(r.problems) == before:  # a malformed vector is reported once, not again as indefinite
         _check_inertia(r, inertia, f"{path}.inertia_kg_m2")
     return Link(
         name=r.string(t, "name", path),
         mass_kg=mass,
-        com_m=r.vector(t, "com_m", path, 3),  # type: ignore[arg-type]
+        com_m=r.vector(t, "com_m", path, 3, POSITION_M),  # type: ignore[arg-type]
         inertia_kg_m2=inertia,  # type: ignore[arg-type]
         length_m=r.number(t, "length_m", path, lo=0.0, hi=100.0, strict_lo=True),
-        centre_m=r.vector(t, "centre_m", path, 3),  # type: ignore[arg-type]
+        centre_m=r.vector(t, "centre_m", path, 3, POSITION_M),  # type: ignore[arg-type]
         span_m=r.number(t, "span_m", path, lo=0.0, hi=100.0),
         volume_m3=r.number(t, "volume_m3", path, lo=0.0, hi=1000.0),
         width_m=r.number(t, "width_m", path, lo=0.0, hi=100.0) if "width_m" in t else None,
-        buoyancy_centre_m=(r.vector(t, "buoyancy_centre_m", path, 3)  # type: ignore[arg-type]
+        buoyancy_centre_m=(r.vector(t, "buoyancy_centre_m", path, 3, POSITION_M)  # type: ignore[arg-type]
                            if "buoyancy_centre_m" in t else None),
     )
 

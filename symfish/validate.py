@@ -14,7 +14,9 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from symfish.bounds import Bound
 from symfish.errors import BadValue, SymfishError
+from symfish.guard import check_depth, guarded, read_input
 
 __all__ = ["Reader", "read_toml"]
 
@@ -95,8 +97,9 @@ class Reader:
             return lo
         return value
 
-    def vector(self, data: Mapping, key: str, path: str, size: int) -> tuple[float, ...]:
-        """A list of ``size`` finite numbers."""
+    def vector(self, data: Mapping, key: str, path: str, size: int,
+               bound: Bound | None = None) -> tuple[float, ...]:
+        """A list of ``size`` finite numbers, each within ``bound`` when one is given."""
         field = _join(path, key)
         value = data.get(key)
         ok = (
@@ -107,6 +110,9 @@ class Reader:
         )
         if not ok:
             self.fail(field, value, f"must be a list of {size} finite numbers")
+            return (0.0,) * size
+        if bound is not None and not all(bound.holds(float(v)) for v in value):
+            self.fail(field, value, f"each {bound.text()}")
             return (0.0,) * size
         return tuple(float(v) for v in value)
 
@@ -164,13 +170,14 @@ def read_toml(path: Path, error: type[SymfishError], kind: str) -> tuple[dict, b
     """Parse a TOML file; ``error`` (naming the file) if it cannot be read or parsed.
 
     Returns the table and the raw bytes (for hashing). ``kind`` names the file
-    in messages, e.g. ``"model"`` or ``"scenario"``.
+    in messages and picks its size limit (:data:`symfish.guard.LIMITS_MB`):
+    ``"model"`` or ``"scenario"``. Nesting is bounded (:func:`symfish.guard.check_depth`).
     """
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise error(f"cannot read {kind} file {str(path)!r}: {exc.strerror}") from None
-    try:
-        return tomllib.loads(raw.decode("utf-8")), raw
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise error(f"{path}: not a valid TOML file: {exc}") from None
+    raw = read_input(path, kind, error)
+    with guarded(error, str(path), "a valid TOML file"):
+        try:
+            data = tomllib.loads(raw.decode("utf-8"))
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+            raise error(f"{path}: not a valid TOML file: {exc}") from None
+    check_depth(data, str(path), error)
+    return data, raw

@@ -12,6 +12,8 @@ import importlib
 import shlex
 import sys
 
+from rich.markup import escape
+
 from symfish import __version__
 from symfish.cli.args import resolve_model
 from symfish.cli.console import make_console
@@ -63,12 +65,15 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args._run(args) or 0)
     except SymfishError as exc:
-        make_console(stderr=True).print(f"[bold red]symfish {args.verb}:[/] {exc}", markup=True, highlight=False)
+        # the message quotes the user's values: a "[/x]" in them is text, not rich markup
+        make_console(stderr=True).print(f"[bold red]symfish {args.verb}:[/] {escape(str(exc))}", markup=True,
+                                        highlight=False)
         return 2
     except OSError as exc:  # a file or folder the user named cannot be read or written
         where = f" {exc.filename}" if exc.filename else ""
-        make_console(stderr=True).print(f"[bold red]symfish {args.verb}:[/] cannot use{where}: "
-                                   f"{exc.strerror or exc}", markup=True, highlight=False)
+        make_console(stderr=True).print(f"[bold red]symfish {args.verb}:[/] cannot use"
+                                        f"{escape(f'{where}: {exc.strerror or exc}')}", markup=True,
+                                        highlight=False)
         return 2
     except KeyboardInterrupt:
         return 130

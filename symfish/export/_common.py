@@ -4,15 +4,18 @@ from __future__ import annotations
 
 import json
 import math
+import os
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from symfish.errors import BadValue, ExportError
 from symfish.export.table import SetpointTable
+from symfish.guard import guarded, read_input
 
 __all__ = ["check_writable", "dumps_json", "model_summary", "wave_summary", "FORMAT_NAME",
-           "missing_integrity"]
+           "missing_integrity", "read_table_file"]
 
 FORMAT_NAME = "symfish setpoint table"
 
@@ -122,3 +125,16 @@ def missing_integrity(source: str, what: str, key: str) -> ExportError:
         "corrupted sample cannot be detected; nothing read (pass allow_unverified=True, "
         "or `symfish upload --allow-unverified`, to use it anyway)",
         [BadValue(key, None, f"a required {what}", source)])
+
+
+def read_table_file(path: str | os.PathLike[str], parse: Callable[[str, str], SetpointTable]) -> SetpointTable:
+    """``parse(text, file)`` of a table file, read under the guard: size limit
+    (:data:`symfish.guard.LIMITS_MB` ``"table"``), UTF-8, and any error other than an
+    :class:`ExportError` (or a NumPy warning) turned into one naming the file."""
+    raw = read_input(path, "table", ExportError)
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ExportError(f"cannot read {str(path)!r}: not UTF-8 text (byte {exc.start})") from None
+    with guarded(ExportError, str(path), "a symfish setpoint table"):
+        return parse(text, str(path))

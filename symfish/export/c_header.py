@@ -52,7 +52,7 @@ from pathlib import Path
 import numpy as np
 
 from symfish.errors import BadValue, ExportError
-from symfish.export._common import check_writable, model_summary, wave_summary
+from symfish.export._common import check_writable, model_summary, read_table_file, wave_summary
 from symfish.export.atomic import atomic_write_text
 from symfish.export.firmware import AVR_MAX_OBJECT_BYTES, Mcu, check_playable
 from symfish.export.table import SetpointTable, table_crc16
@@ -176,8 +176,4 @@ def parse_c_header(text: str, source: str = "<header>") -> SetpointTable:
 
 def read_c_header(path: str | os.PathLike[str]) -> SetpointTable:
     """Read a table header written by :func:`write_c_header` (see :func:`parse_c_header`)."""
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ExportError(f"cannot read {str(path)!r}: {exc}") from None
-    return parse_c_header(text, str(path))
+    return read_table_file(path, parse_c_header)

@@ -41,6 +41,7 @@ from symfish.export._common import (
     dumps_json,
     missing_integrity,
     model_summary,
+    read_table_file,
     wave_summary,
 )
 from symfish.export.atomic import atomic_write_text
@@ -219,8 +220,4 @@ def read_csv(path: str | os.PathLike[str], *, allow_unverified: bool = False) ->
     are not (call ``table.check_limits()`` before use, as the uploader does),
     so a bad file can still be inspected.
     """
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ExportError(f"cannot read {str(path)!r}: {exc}") from None
-    return parse_csv(text, str(path), allow_unverified=allow_unverified)
+    return read_table_file(path, lambda text, file: parse_csv(text, file, allow_unverified=allow_unverified))

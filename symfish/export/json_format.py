@@ -28,7 +28,7 @@ import numpy as np
 
 import symfish
 from symfish.errors import BadValue, ExportError
-from symfish.export._common import FORMAT_NAME, check_writable, dumps_json, missing_integrity
+from symfish.export._common import FORMAT_NAME, check_writable, dumps_json, missing_integrity, read_table_file
 from symfish.export.atomic import atomic_write_text
 from symfish.export.table import SetpointTable, table_crc16, table_sha256
 
@@ -149,8 +149,4 @@ def read_json(path: str | os.PathLike[str], *, allow_unverified: bool = False) -
     or hash is refused unless ``allow_unverified``); the servo limits are not (call
     ``table.check_limits()`` before use, as the uploader does).
     """
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ExportError(f"cannot read {str(path)!r}: {exc}") from None
-    return parse_json(text, str(path), allow_unverified=allow_unverified)
+    return read_table_file(path, lambda text, file: parse_json(text, file, allow_unverified=allow_unverified))

@@ -31,6 +31,7 @@ import numpy as np
 
 from symfish.atomic import atomic_write_text
 from symfish.errors import BadValue, ModelError
+from symfish.guard import guarded
 from symfish.interop.dh_fit import DhRow, dh_frames, fit_dh
 from symfish.interop.frames import Pose, num, rpy_of
 from symfish.interop.model_toml import Field, model_toml
@@ -146,7 +147,11 @@ def import_urdf(path: str | Path, base: str = "planar") -> ImportedModel:
     """Import a URDF serial chain of revolute joints as a symfish model (see the module docstring)."""
     if base not in BASES:
         raise ModelError(f"unknown base {base!r}: one of {', '.join(BASES)}")
-    chain = read_urdf_chain(path)
+    with guarded(ModelError, str(path), "a URDF chain symfish can import"):  # no NumPy warning escapes
+        return _import(read_urdf_chain(path), base)
+
+
+def _import(chain: UrdfChain, base: str) -> ImportedModel:
     last_box = chain.bodies[-1].box
     frame0, rows = fit_dh([j.point_m for j in chain.joints], [j.axis for j in chain.joints],
                           None if last_box is None else last_box[0].R)

@@ -15,6 +15,7 @@ Everything is expressed in the root link's frame at q = 0 (SI units, as URDF).
 
 from __future__ import annotations
 
+import io
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
@@ -22,11 +23,20 @@ from pathlib import Path
 
 import numpy as np
 
+from symfish.bounds import ANGLE_RAD, EFFORT_N_M, INERTIA_KG_M2, LENGTH_M, MASS_KG, POSITION_M, SPEED_RAD_S, Bound
 from symfish.errors import BadValue, ModelError
+from symfish.guard import read_input
 from symfish.interop.frames import Pose, rpy_matrix
 from symfish.model import MAX_JOINTS
 
-__all__ = ["UrdfBody", "UrdfJoint", "UrdfChain", "read_urdf_chain"]
+__all__ = ["UrdfBody", "UrdfJoint", "UrdfChain", "read_urdf_chain", "MAX_ELEMENTS"]
+
+#: Most <link> plus <joint> elements a URDF may hold: a 12-joint chain with fixed side frames
+#: (sensors, fins) needs a few dozen.
+MAX_ELEMENTS = 2000
+#: An axis is a direction (normalised on reading); a component beyond this is a typo.
+_AXIS = Bound(-1.0e6, 1.0e6, "1", "an axis is a direction, normalised on reading")
+_LIMIT = Bound(-1.0e6, 1.0e6, "rad", "a limit beyond ±π is clipped to ±π; beyond 1e6 it is a typo")
 
 
 @dataclass
@@ -69,7 +79,7 @@ def _fail(file: str, field_: str, value, allowed: str) -> ModelError:
     return ModelError(f"cannot import URDF {file}", [BadValue(field_, value, allowed, file)])
 
 
-def _vector(file: str, el: ET.Element | None, key: str, default: str, where: str) -> np.ndarray:
+def _vector(file: str, el: ET.Element | None, key: str, default: str, where: str, bound: Bound) -> np.ndarray:
     text = default if el is None else el.get(key, default)
     try:
         v = np.array([float(x) for x in text.split()], dtype=float)
@@ -77,16 +87,19 @@ def _vector(file: str, el: ET.Element | None, key: str, default: str, where: str
         v = np.array([])
     if v.shape != (3,) or not np.all(np.isfinite(v)):
         raise _fail(file, f"{where}.{key}", text, "three finite numbers")
+    if not all(bound.holds(float(x)) for x in v):
+        raise _fail(file, f"{where}.{key}", text, f"three numbers, each {bound.text()}")
     return v
 
 
 def _origin(file: str, el: ET.Element, where: str) -> Pose:
     o = el.find("origin")
-    return Pose(rpy_matrix(_vector(file, o, "rpy", "0 0 0", f"{where}.origin")),
-                _vector(file, o, "xyz", "0 0 0", f"{where}.origin"))
+    return Pose(rpy_matrix(_vector(file, o, "rpy", "0 0 0", f"{where}.origin", ANGLE_RAD)),
+                _vector(file, o, "xyz", "0 0 0", f"{where}.origin", POSITION_M))
 
 
-def _number(file: str, el: ET.Element | None, key: str, where: str, default: float | None = None) -> float:
+def _number(file: str, el: ET.Element | None, key: str, where: str, bound: Bound,
+            default: float | None = None) -> float:
     text = None if el is None else el.get(key)
     if text is None:
         if default is not None:
@@ -98,6 +111,8 @@ def _number(file: str, el: ET.Element | None, key: str, where: str, default: flo
         raise _fail(file, f"{where}.{key}", text, "must be a number") from None
     if not math.isfinite(value):
         raise _fail(file, f"{where}.{key}", text, "must be finite")
+    if not bound.holds(value):
+        raise _fail(file, f"{where}.{key}", text, f"must be {bound.text()}")
     return value
 
 
@@ -106,11 +121,9 @@ def _add_inertial(file: str, body: UrdfBody, link: ET.Element, pose: Pose) -> No
     if inertial is None:
         return
     where = f"link {link.get('name')!r}.inertial"
-    m = _number(file, inertial.find("mass"), "value", f"{where}.mass")
-    if m < 0:
-        raise _fail(file, f"{where}.mass.value", m, "must be >= 0 kg")
+    m = _number(file, inertial.find("mass"), "value", f"{where}.mass", MASS_KG)
     el = inertial.find("inertia")
-    ixx, ixy, ixz, iyy, iyz, izz = (_number(file, el, k, f"{where}.inertia", 0.0)
+    ixx, ixy, ixz, iyy, iyz, izz = (_number(file, el, k, f"{where}.inertia", INERTIA_KG_M2, 0.0)
                                     for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"))
     frame = pose @ _origin(file, inertial, where)
     I = frame.R @ np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]) @ frame.R.T
@@ -135,19 +148,21 @@ def _box(file: str, link: ET.Element, pose: Pose) -> tuple[Pose, np.ndarray] | N
             if box is not None:
                 where = f"link {link.get('name')!r}.{tag}.geometry.box"
                 return pose @ _origin(file, shape, f"link {link.get('name')!r}.{tag}"), \
-                    _vector(file, box, "size", "", where)
+                    _vector(file, box, "size", "", where, LENGTH_M)
     return None
 
 
 def _read(path: Path) -> ET.Element:
+    raw = read_input(path, "URDF", ModelError)  # refused by its size before any parsing
     try:
-        root = ET.parse(path).getroot()
-    except OSError as exc:
-        raise ModelError(f"cannot read URDF {path}: {exc.strerror or exc}") from None
+        root = ET.parse(io.BytesIO(raw)).getroot()
     except ET.ParseError as exc:
         raise ModelError(f"URDF {path} is not well-formed XML: {exc}") from None
     if root.tag != "robot":
         raise _fail(str(path), "root element", root.tag, "a URDF file's root element is <robot>")
+    count = len(root.findall("link")) + len(root.findall("joint"))
+    if count > MAX_ELEMENTS:
+        raise _fail(str(path), "<link> and <joint> elements", count, f"at most {MAX_ELEMENTS}")
     return root
 
 
@@ -220,7 +235,7 @@ def _walk(file: str, robot: str, root_name: str, links: dict, children: dict) ->
 
 def _joint(file: str, j: ET.Element, pose: Pose) -> UrdfJoint:
     where = f"joint {j.get('name')!r}"
-    axis = _vector(file, j.find("axis"), "xyz", "1 0 0", f"{where}.axis")
+    axis = _vector(file, j.find("axis"), "xyz", "1 0 0", f"{where}.axis", _AXIS)
     norm = float(np.linalg.norm(axis))
     if norm < 1e-12:
         raise _fail(file, f"{where}.axis.xyz", axis.tolist(), "a nonzero direction")
@@ -228,7 +243,7 @@ def _joint(file: str, j: ET.Element, pose: Pose) -> UrdfJoint:
     if limit is None:
         raise _fail(file, f"{where}.limit", None, "a revolute joint needs <limit lower upper effort velocity>")
     return UrdfJoint(j.get("name"), pose.p, pose.R @ (axis / norm),
-                     _number(file, limit, "lower", f"{where}.limit", 0.0),
-                     _number(file, limit, "upper", f"{where}.limit", 0.0),
-                     _number(file, limit, "effort", f"{where}.limit", 0.0),
-                     _number(file, limit, "velocity", f"{where}.limit", 0.0))
+                     _number(file, limit, "lower", f"{where}.limit", _LIMIT, 0.0),
+                     _number(file, limit, "upper", f"{where}.limit", _LIMIT, 0.0),
+                     _number(file, limit, "effort", f"{where}.limit", EFFORT_N_M, 0.0),
+                     _number(file, limit, "velocity", f"{where}.limit", SPEED_RAD_S, 0.0))

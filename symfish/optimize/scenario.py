@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from symfish.atomic import atomic_write_text
+from symfish.bounds import SWIM_POSITION_M
 from symfish.errors import BadValue, ModelError, ScenarioError, WaveError
 from symfish.model import FishModel, load_model
 from symfish.validate import Reader, read_toml
@@ -27,6 +28,9 @@ OBJECTIVES = ("path-length", "time", "energy", "cost-of-transport", "max-speed")
 ENVELOPES = ("torque-speed", "flat")
 #: decision variables that are not wave parameters
 CONTROL_VARIABLES = ("gain", "duration_s", "tail_beats")
+#: Largest magnitude of a variable's bound, start or fixed value (SI): no wave parameter, gain or
+#: duration of a fish's swim comes near 1e6 (a frequency of 1 MHz, a swim of 11 days)
+_VALUE_LIMIT = 1.0e6
 
 
 @dataclass(frozen=True)
@@ -89,19 +93,20 @@ def _variables(r: Reader, table: dict, allowed: tuple[str, ...]) -> tuple[tuple[
                    + f"; allowed: {', '.join(allowed)}")
             continue
         if isinstance(spec, int | float) and not isinstance(spec, bool):
-            fixed[name] = r.number(table, name, "variables")
+            fixed[name] = r.number(table, name, "variables", lo=-_VALUE_LIMIT, hi=_VALUE_LIMIT)
             continue
         if not isinstance(spec, dict):
             r.fail(path, spec, "must be a number (fixed) or a table {lower, upper, initial[, scale]}")
             continue
         r.unknown_keys(spec, {"lower", "upper", "initial", "scale"}, path)
-        lo, hi = r.number(spec, "lower", path), r.number(spec, "upper", path)
-        init = r.number(spec, "initial", path)
+        lo, hi = (r.number(spec, k, path, lo=-_VALUE_LIMIT, hi=_VALUE_LIMIT) for k in ("lower", "upper"))
+        init = r.number(spec, "initial", path, lo=-_VALUE_LIMIT, hi=_VALUE_LIMIT)
         if not lo < hi:
             r.fail(f"{path}.upper", hi, f"must exceed lower = {lo:g}")
         elif not lo <= init <= hi:
             r.fail(f"{path}.initial", init, f"must lie in [{lo:g}, {hi:g}]")
-        scale = r.number(spec, "scale", path, lo=0.0, strict_lo=True, default=max(abs(lo), abs(hi)) or 1.0)
+        scale = r.number(spec, "scale", path, lo=0.0, hi=_VALUE_LIMIT, strict_lo=True,
+                         default=max(abs(lo), abs(hi)) or 1.0)
         out.append(Variable(name, lo, hi, init, scale))
     return tuple(out), fixed
 
@@ -163,13 +168,13 @@ def _point(r: Reader, t: dict, key: str, path: str, model: FishModel | None) -> 
     spatial = model is not None and model.base != "planar"
     value = t.get(key) if isinstance(t, dict) else None
     if spatial and isinstance(value, list) and len(value) == 2:
-        return (*r.vector(t, key, path, 2), 0.0)
+        return (*r.vector(t, key, path, 2, SWIM_POSITION_M), 0.0)
     if spatial:
-        return r.vector(t, key, path, 3)
+        return r.vector(t, key, path, 3, SWIM_POSITION_M)
     if isinstance(value, list) and len(value) == 3:
         r.fail(f"{path}.{key}", value, "must be a list of 2 finite numbers (x, y): a planar fish swims in the plane")
         return (0.0, 0.0)
-    return r.vector(t, key, path, 2)
+    return r.vector(t, key, path, 2, SWIM_POSITION_M)
 
 
 def _check_duration(r: Reader, kind: str, variables: tuple[Variable, ...], fixed: dict[str, float],
