@@ -83,8 +83,13 @@ def run(args: argparse.Namespace) -> int:
         table.add_row(name, f"{f.start[list(COEFFICIENT_NAMES).index(name)]:.4g}", f"{f.values[i]:.4g}",
                       f"{f.std_errors[i]:.2g}")
     console.print(table)
-    for file, rms in f.residual_rms_m.items():
-        console.print(f"residual {Path(file).name}: {1000 * rms:.2f} mm RMS")
+    for (file, rms), b in zip(f.residual_rms_m.items(), rep.beats, strict=True):
+        console.print(f"residual {Path(file).name}: {1000 * rms:.2f} mm RMS; within a beat (measured / simulated): "
+                      f"yaw {b['yaw_amplitude_measured_deg']:.1f}° / {b['yaw_amplitude_simulated_deg']:.1f}°, "
+                      f"surge {1000 * b['surge_amplitude_measured_m_s']:.1f} / "
+                      f"{1000 * b['surge_amplitude_simulated_m_s']:.1f} mm/s; tail tip "
+                      f"{100 * b['tip_amplitude_ratio']:.1f} % of the fin marker's amplitude, "
+                      f"{b['tip_phase_deg']:+.1f}°")
     console.print(f"{f.rollouts} rollouts, {f.jacobians} Jacobian evaluations, fit {f.seconds:.1f} s "
                   f"(+ {rep.build_seconds:.1f} s building the replay)")
     for w in f.warnings:

@@ -22,8 +22,12 @@ def _name(case: ReplayCase) -> str:
 
 
 def plot_fit(replay: Replay, cases: Sequence[ReplayCase], poses: Sequence[np.ndarray],
-             path: str | Path, title: str) -> Path:
-    """Three rows per recording: head position vs time, trajectory overlay, lateral tail-tip motion."""
+             path: str | Path, title: str, beats: Sequence[dict] | None = None) -> Path:
+    """Three rows per recording: head position vs time, trajectory overlay, lateral tail-tip motion.
+
+    ``beats`` (:func:`symfish.identify.beat.beat_figures` per recording) titles the rows with the
+    within-beat figures: yaw and surge amplitudes measured / simulated, the tip's amplitude and phase.
+    """
     chain = planar_chain(replay.model)
     fig, axes = plt.subplots(3, len(cases), figsize=(4.2 * len(cases), 9), squeeze=False)
     for j, (case, P) in enumerate(zip(cases, poses, strict=True)):
@@ -39,6 +43,11 @@ def plot_fit(replay: Replay, cases: Sequence[ReplayCase], poses: Sequence[np.nda
         ax.plot(*sim.xy.T, "C1--", lw=1, label="simulated head")
         ax.set(xlabel="x (m)", ylabel="y (m)", aspect="equal")
         ax.legend(fontsize=7)
+        if beats:
+            b = beats[j]
+            ax.set_title(f"yaw {b['yaw_amplitude_measured_deg']:.1f}° / {b['yaw_amplitude_simulated_deg']:.1f}°, "
+                         f"surge {1000 * b['surge_amplitude_measured_m_s']:.0f} / "
+                         f"{1000 * b['surge_amplitude_simulated_m_s']:.0f} mm/s (meas. / sim.)", fontsize=8)
         ax = axes[2, j]
         tip = chain_polyline(chain, case.gait.angles(t))[:, -1, 1]
         rec = case.recording
@@ -48,6 +57,10 @@ def plot_fit(replay: Replay, cases: Sequence[ReplayCase], poses: Sequence[np.nda
         ax.plot(t, 1000 * (lateral - lateral.mean()), "k.", ms=2, label="fin marker (head frame)")
         ax.plot(t, 1000 * tip, "C1-", lw=1, label="replayed chain tip")
         ax.set(xlabel="t (s)", ylabel="lateral (mm)")
+        if beats:
+            b = beats[j]
+            ax.set_title(f"tip amplitude {100 * b['tip_amplitude_ratio']:.1f} % of the fin marker's, "
+                         f"phase {b['tip_phase_deg']:+.1f}°", fontsize=8)
         ax.legend(fontsize=7)
     fig.suptitle(title)
     fig.tight_layout()

@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +22,7 @@ import numpy as np
 from symfish.atomic import atomic_write_text
 from symfish.errors import BadValue, IdentifyError
 from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
+from symfish.identify.beat import beat_figures
 from symfish.identify.calibrated import write_calibrated
 from symfish.identify.fit import Fit, Prediction, identify, predict
 from symfish.identify.labelled import fit_dataset, predictions_dataset
@@ -52,6 +53,7 @@ class IdentifyReport:
     netcdf: Path
     summaries: list[dict]
     build_seconds: float
+    beats: list[dict] = field(default_factory=list)
 
 
 def load_cases(model: FishModel, files: Sequence[str | Path], fps: float, scale: MarkerScale | None,
@@ -92,7 +94,8 @@ def run_identify(model_source: str | Path, files: Sequence[str | Path], fps: flo
     shas = {c.recording.file: c.recording.sha256 for c in cases}
     calibrated = write_calibrated(model, result, shas, out)
     poses = [run_case(replay, c, result.coefficients, with_jacobian=False).poses for c in cases]
-    plot = plot_fit(replay, cases, poses, out / "identify.png", f"{model.name}: identified coefficients")
+    beats = [beat_figures(replay, c, P) for c, P in zip(cases, poses, strict=True)]
+    plot = plot_fit(replay, cases, poses, out / "identify.png", f"{model.name}: identified coefficients", beats)
     summaries = [summarise(c.recording).as_dict() for c in cases]
     doc = {"model": model.name, "model_sha256": model.sha256, "calibrated_model": calibrated.name,
            "friction_law": model.water.friction_law,
@@ -105,11 +108,12 @@ def run_identify(model_source: str | Path, files: Sequence[str | Path], fps: flo
            "jacobian_evaluations": result.jacobians, "fit_seconds": result.seconds,
            "build_seconds": build_s, "status": result.status,
            "recordings": [{"file": c.recording.file, "sha256": c.recording.sha256,
-                           "fourier_order": c.gait.order, "body_residual_mm": c.gait.residual_mm, **s}
-                          for c, s in zip(cases, summaries, strict=True)]}
+                           "fourier_order": c.gait.order, "body_residual_mm": c.gait.residual_mm, **s,
+                           "within_beat": b}
+                          for c, s, b in zip(cases, summaries, beats, strict=True)]}
     js = atomic_write_text(out / "identify.json", json.dumps(doc, indent=2) + "\n")
     nc = write_netcdf(fit_dataset(model, result, shas), out / "identify.nc")
-    return IdentifyReport(model, result, calibrated, js, plot, nc, summaries, build_s)
+    return IdentifyReport(model, result, calibrated, js, plot, nc, summaries, build_s, beats)
 
 
 def run_predict(model_source: str | Path, files: Sequence[str | Path], fps: float,

@@ -15,12 +15,26 @@ markers are unusable):
    squares: it passes through joint 1 on the rigid body's axis (``y = 0``)
    with a free slope;
 3. :func:`symfish.gait.fit.fit_closed_form` puts the model's chain on that
-   midline (each joint on the curve at its segment length) → joint angles.
+   midline (each joint on the curve at its segment length) → joint angles;
+4. when the last tail marker lies on the last link (behind the last joint:
+   the fin-tip marker), the chain's tip follows it: the tail markers'
+   along-body distances behind joint 1 are first scaled so the fin marker's
+   (95th percentile over the frames of its distance from joint 1, the
+   nearly straight tail) is the model's tail length (:func:`fit_tail_length`),
+   and after step 3 the last joint's angle is set so the chain's tip has
+   the fin marker's lateral position (:func:`tip_on_marker`). Lateral
+   positions are never scaled. Measured on the bundled recordings: their
+   fin marker is 0.220–0.226 m behind joint 1 where the model's tail is
+   0.189 m (0.188 m in f0_50; the video scales come from the head markers
+   and differ by a few %), and the cubic smooths the rigid fin's swing
+   away: the tip's swing was 82–89 % of the fin marker's (fundamental; 104 %
+   at 0.38 Hz) and lagged by up to 8°; now it is within 0.6 % and 0.3°, the
+   body residual as before (1.7–3.7 mm per frame).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from types import SimpleNamespace
 
 import numpy as np
@@ -32,7 +46,8 @@ from symfish.markers.read import Recording
 from symfish.markers.summary import head_track
 from symfish.model import FishModel
 
-__all__ = ["BodyFrames", "CubicMidline", "body_frames", "chain_polyline", "frame_angles", "polyline_distance"]
+__all__ = ["BodyFrames", "CubicMidline", "body_frames", "chain_polyline", "frame_angles", "polyline_distance",
+           "fit_tail_length", "tip_on_marker"]
 
 
 @dataclass(frozen=True)
@@ -134,6 +149,40 @@ def frame_angles(rec: Recording, model: FishModel) -> tuple[np.ndarray, BodyFram
     """Joint angles (N×n, rad) per frame, the body frames, and the cubic-fit residual (N, m)."""
     chain = planar_chain(model)
     frames = body_frames(rec, chain)
+    last_joint = chain.head_length_m + float(np.sum(chain.lengths_m[:-1]))
+    fin = frames.x[:, -1].mean() > last_joint   # the last tail marker is on the last link: the fin tip
+    if fin:
+        frames = fit_tail_length(frames, chain)
     c, resid = _cubic_fit(frames, chain.head_length_m)
     q = fit_closed_form(chain, CubicMidline(frames.t, c, chain.head_length_m), frames.t)  # type: ignore[arg-type]
+    if fin:
+        q = tip_on_marker(chain, q, frames.y[:, -1], rec.file)
     return q, frames, resid
+
+
+def fit_tail_length(frames: BodyFrames, chain: PlanarChain) -> BodyFrames:
+    """``frames`` with the along-body distances behind joint 1 scaled so the last marker's 95th-percentile
+    distance from joint 1 is the chain's tail length (module docstring, step 4); lateral ones unchanged."""
+    x1 = chain.head_length_m
+    reach = float(np.percentile(np.hypot(frames.x[:, -1] - x1, frames.y[:, -1]), 95))
+    return replace(frames, x=x1 + (frames.x - x1) * (float(np.sum(chain.lengths_m)) / reach))
+
+
+def tip_on_marker(chain: PlanarChain, q: np.ndarray, y_tip: np.ndarray, file: str = "") -> np.ndarray:
+    """``q`` (N×n, rad) with the last joint's angle set so the chain's tip is at lateral ``y_tip`` (N, m).
+
+    The last link keeps its length; it turns about the last joint, whose
+    position the other angles fix. MarkerError when the marker is farther
+    sideways from the last joint than the link is long.
+    """
+    V = chain_polyline(chain, q)
+    before = np.cumsum(q + np.asarray(chain.theta_offset_rad), axis=1)[:, -2]
+    reach = (np.asarray(y_tip, dtype=float) - V[:, -2, 1]) / chain.lengths_m[-1]
+    if not np.all(np.abs(reach) < 1.0):
+        i = int(np.argmax(np.abs(reach)))
+        raise MarkerError(f"{file}: the fin marker is out of the last link's reach",
+                          [BadValue(f"frame {i + 1}", f"{abs(reach[i]) * chain.lengths_m[-1]:.4g} m sideways",
+                                    f"< the last link's {chain.lengths_m[-1]:.4g} m", file)])
+    out = np.array(q, dtype=float, copy=True)
+    out[:, -1] = np.arcsin(reach) - before - chain.theta_offset_rad[-1]
+    return out

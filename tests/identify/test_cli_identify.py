@@ -77,6 +77,11 @@ def test_identify_then_predict(recordings, tmp_path, capsys):
     assert doc["values"][0] == pytest.approx(FRICTION, rel=0.25)
     assert doc["rollouts"] >= 2 and doc["jacobian_evaluations"] >= 1
     assert (tmp_path / "identify.png").stat().st_size > 10_000
+    for rec in doc["recordings"]:                           # within a beat: the replay is the recording
+        b = rec["within_beat"]
+        assert b["tip_amplitude_ratio"] == pytest.approx(1.0, abs=0.03) and abs(b["tip_phase_deg"]) < 5.0
+        # measured: 16.3° / 16.9° and 16.4° / 16.9° (the fitted water is the truth's to ~16 % in Cf)
+        assert b["yaw_amplitude_simulated_deg"] == pytest.approx(b["yaw_amplitude_measured_deg"], rel=0.1)
     calibrated = load_model(tmp_path / "paper_fish-calibrated.toml")      # round-trips through load_model
     assert calibrated.water.friction_coefficient == pytest.approx(doc["values"][0], rel=1e-12)
     assert hashlib.sha256(bundled_model_path("paper_fish").read_bytes()).hexdigest() == before

@@ -52,8 +52,13 @@ def test_synthetic_joint_motion_is_recovered():
     assert g.midline_residual_mm < 0.5
     true_q = fourier_basis(g.t, F, 1) @ COEFFS.T
     assert np.abs(g.angles(g.t) - true_q).max() < 0.1
-    shift = np.linalg.norm(chain_polyline(CHAIN, g.angles(g.t)) - chain_polyline(CHAIN, true_q), axis=2)
-    assert shift.max() < 2.5e-3 and np.sqrt((shift**2).mean()) < 1.2e-3
+    got, true = chain_polyline(CHAIN, g.angles(g.t)), chain_polyline(CHAIN, true_q)
+    shift = np.linalg.norm(got - true, axis=2)
+    # the tip follows the fin marker's lateral position (issue 20), offset-free: the recording's mean
+    # lateral offsets are removed over 7.2 beats, a 2.2 mm bias on the true tip's
+    tip_error = (got[:, -1, 1] - got[:, -1, 1].mean()) - (true[:, -1, 1] - true[:, -1, 1].mean())
+    assert np.abs(tip_error).max() < 2e-4
+    assert shift.max() < 2.8e-3 and np.sqrt((shift**2).mean()) < 1.3e-3   # measured 2.60 / 1.23 mm (was 2.47 / 1.14)
 
 
 def test_noise_gives_a_residual_at_the_noise_level():
@@ -84,3 +89,33 @@ def test_fourier_motion_matches_the_series_and_its_derivatives():
         assert np.allclose(dq, (qp - qm) / (2 * h), atol=1e-8)
         dp, dm = (np.asarray(fn(t + s, p)[1]).ravel() for s in (h, -h))
         assert np.allclose(ddq, (dp - dm) / (2 * h), atol=1e-6)
+
+
+def test_replayed_tip_follows_the_fin_marker_on_every_recording(fishsim):
+    """Issue 20 item 3: the series' chain tip swings with marker 8 (fundamental at f): amplitude within
+    3 %, phase within 5° (the cubic midline alone gave 82–104 % and up to 8° of lag)."""
+    from symfish.identify.beat import harmonic
+    from symfish.markers.midline import body_frames
+
+    for name, rec in fishsim.items():
+        g = measured_gait(rec, MODEL)
+        fin = body_frames(rec, CHAIN).y[:, -1]
+        tip = chain_polyline(CHAIN, g.angles(rec.t))[:, -1, 1]
+        (a_fin, p_fin), (a_tip, p_tip) = harmonic(rec.t, fin, g.f_hz), harmonic(rec.t, tip, g.f_hz)
+        assert a_tip == pytest.approx(a_fin, rel=0.03), name
+        assert abs(math.degrees((p_tip - p_fin + math.pi) % (2 * math.pi) - math.pi)) < 5.0, name
+
+
+def test_tip_on_marker_puts_the_tip_there_and_keeps_the_other_angles():
+    from symfish.errors import MarkerError
+    from symfish.markers.midline import tip_on_marker
+
+    q = fourier_basis(np.linspace(0, 1, 40), F, 1) @ COEFFS.T
+    y = 0.8 * chain_polyline(CHAIN, q)[:, -1, 1] + 0.01
+    out = tip_on_marker(CHAIN, q, y)
+    assert np.allclose(chain_polyline(CHAIN, out)[:, -1, 1], y, atol=1e-12)
+    assert np.array_equal(out[:, :-1], q[:, :-1])
+    far = y.copy()
+    far[7] = chain_polyline(CHAIN, q)[7, -2, 1] + 1.01 * CHAIN.lengths_m[-1]
+    with pytest.raises(MarkerError, match="out of the last link's reach"):
+        tip_on_marker(CHAIN, q, far, "f.csv")
