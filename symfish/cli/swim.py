@@ -1,5 +1,9 @@
 """``symfish swim``: one free swim from rest, its steady-swimming metrics, CSV and plot.
 
+The swim lasts at least ``--duration`` and goes on until it is steady by the
+rule of :mod:`symfish.swim.steady`, at most ``--max-duration``; the verb says
+how long it swam and whether (and from when) the metrics are steady.
+
 It takes the wave options of ``symfish gait``/``export`` (``--wave``,
 ``--c1..--f``, ``--wavelength``, ``--param``). Also home of the swimming-gait
 options ``symfish p2p`` and ``symfish sweep`` share (:func:`add_swim_gait_arguments`).
@@ -9,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import asdict
+from typing import TYPE_CHECKING
 
 from rich.table import Table
 
@@ -21,7 +26,14 @@ from symfish.swim import SwimMetrics, run_swim
 from symfish.swim.system import MODES
 from symfish.waves import DEFAULT_WAVE, wave_label
 
-__all__ = ["add_parser", "run", "add_swim_gait_arguments", "amplitude", "metrics_table"]
+if TYPE_CHECKING:
+    from symfish.swim.steady import Steady
+
+__all__ = ["add_parser", "run", "add_swim_gait_arguments", "amplitude", "metrics_table",
+           "steady_line", "MAX_SWIM_S"]
+
+#: the longest swim `symfish swim` swims looking for steady swimming (s)
+MAX_SWIM_S = 120.0
 
 _UNITS = {"mean_speed_m_s": "m/s", "stride_L": "L/beat", "strouhal": "1", "tail_excursion_m": "m",
           "froude_efficiency": "1", "froude_efficiency_chain": "1",
@@ -70,7 +82,13 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--amplitude", type=amplitude, default=None, metavar="A",
                    help="rescale the envelope to this tail amplitude (body lengths); default "
                         "none: the wave as given")
-    p.add_argument("--duration", type=positive_float, default=20.0, help="swim length (s, default 20)")
+    p.add_argument("--duration", type=positive_float, default=20.0,
+                   help="shortest swim (s, default 20): the swim goes on until steady "
+                        "(its speed, and on a 6-DOF base its pitch and roll, settled over the "
+                        "last beats), at most --max-duration")
+    p.add_argument("--max-duration", type=positive_float, default=MAX_SWIM_S, metavar="S",
+                   help=f"longest swim (s, default {MAX_SWIM_S:g}); a swim not steady by then "
+                        "is reported as not steady. Equal to --duration: exactly that long")
     p.add_argument("--mode", choices=MODES, default="torque",
                    help="torque: servo-driven with torque/speed saturation (default); "
                         "prescribed: joints follow the wave exactly")
@@ -94,14 +112,37 @@ def metrics_table(metrics: SwimMetrics, title: str) -> Table:
     return table
 
 
+def steady_line(steady: Steady, swum_s: float, max_s: float) -> str:
+    """One sentence: how long the swim took and whether its metrics are steady."""
+    if steady.steady is None:
+        return f"swam {swum_s:.3g} s; steady: does not apply ({steady.reason})"
+    if steady.steady:
+        return (f"steady after {swum_s:.3g} s: metrics over the last {steady.beats} beats "
+                f"(from t = {steady.t_from_s:.3g} s); {steady.reason}")
+    bound = " (the --max-duration bound)" if swum_s >= max_s - 1e-9 else ""
+    return (f"NOT STEADY after {swum_s:.3g} s{bound}: the metrics below are not steady values; "
+            f"{steady.reason}")
+
+
 def run(args: argparse.Namespace) -> int:
+    from symfish.errors import BadValue, SimulationError
+
     console = make_console()
+    if args.max_duration < args.duration:
+        raise SimulationError("the longest swim must not be shorter than the shortest",
+                              [BadValue("--max-duration", args.max_duration,
+                                        f"≥ --duration ({args.duration:g} s)")])
     model = load_model(args.model)
     wave = wave_from_args(args, model)
-    with step(console, f"swimming {args.duration:g} s ({wave.family}, {args.mode} mode)"):
+    with step(console, f"swimming {args.duration:g}–{args.max_duration:g} s until steady "
+                       f"({wave.family}, {args.mode} mode)"):
         rep = run_swim(args.out, model=model, wave=wave, tail_amplitude_L=args.amplitude,
-                       duration_s=args.duration, mode=args.mode, dt_s=args.dt,
-                       formats=result_formats(args), animate=args.animate, command=args.command_line)
-    console.print(metrics_table(rep.metrics, f"{model.name}, {wave_label(wave)}: steady swimming"))
+                       duration_s=args.duration, max_duration_s=args.max_duration,
+                       mode=args.mode, dt_s=args.dt, formats=result_formats(args),
+                       animate=args.animate, command=args.command_line)
+    console.print(steady_line(rep.steady, float(rep.result.t[-1]), args.max_duration),
+                  highlight=False)
+    title = "steady swimming" if rep.steady.steady else "swimming (not steady)"
+    console.print(metrics_table(rep.metrics, f"{model.name}, {wave_label(wave)}: {title}"))
     console.print("files: " + ", ".join(str(f) for f in rep.files), highlight=False)
     return 0

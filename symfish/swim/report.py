@@ -1,7 +1,11 @@
 """One free swim with its metrics, as the CLI's ``symfish swim`` runs it.
 
-:func:`run_swim` builds the fish, swims ``duration_s`` from rest, measures the
-steady part (the last whole tail-beat periods in the second half of the swim)
+
+:func:`run_swim` builds the fish, swims from rest — ``duration_s``, or with
+``max_duration_s`` at least ``duration_s`` and until steady
+(:mod:`symfish.swim.steady`, :mod:`symfish.swim.settle`) — judges whether it
+is steady, measures it over whole beats of the rule's last window (the last
+whole beats in the second half of the swim where the rule does not apply)
 and optionally writes ``swim.csv`` (the sampled state) and ``swim.png``
 (trajectory, joint angles, speed) into a folder.
 """
@@ -25,7 +29,9 @@ from symfish.model import FishModel, load_model
 from symfish.swim import metrics as M
 from symfish.swim.animate import animate_dataset
 from symfish.swim.fish import SwimWave, build_fish, wave_params
+from symfish.swim.settle import simulate_until_steady, swim_steady
 from symfish.swim.simulate import SwimResult, simulate
+from symfish.swim.steady import Steady
 from symfish.swim.swim_plots import swim_figure
 from symfish.swim.track import LinkTrack, link_track, swim_dataset
 from symfish.waves import DEFAULT_WAVE, Wave, wave_for
@@ -65,11 +71,13 @@ _METRIC_UNITS = {"mean_speed_m_s": "m s-1", "stride_L": "body lengths", "strouha
 
 @dataclass(frozen=True)
 class SwimReport:
-    """The sampled swim, its wave and metrics; its link poses, model and the files written."""
+    """The sampled swim, its wave and metrics, the steady rule's verdict (``steady``); its
+    link poses, model and the files written."""
 
     result: SwimResult
     wave: SwimWave
     metrics: SwimMetrics
+    steady: Steady = field(default_factory=lambda: Steady(False, "not judged"), compare=False)
     track: LinkTrack | None = field(default=None, compare=False, repr=False)
     model: FishModel | None = field(default=None, compare=False, repr=False)
     files: tuple[Path, ...] = field(default=(), compare=False)
@@ -83,6 +91,14 @@ class SwimReport:
         ds = swim_dataset(self.result, self.track, attrs)
         for name, value in asdict(self.metrics).items():
             ds[name] = ((), value, {"units": _METRIC_UNITS[name], "long_name": name.replace("_", " ")})
+        s = self.steady
+        ds["steady"] = ((), np.int8(-1 if s.steady is None else int(s.steady)),
+                        {"units": "1", "long_name": "steady by symfish.swim.steady: 1 yes, 0 no, "
+                                                    "-1 the rule does not apply (f = 0)",
+                         "reason": s.reason})
+        if s.measured:
+            ds["steady_from_s"] = ((), s.t_from_s, {"units": "s",
+                                                   "long_name": "start of the measured whole beats"})
         return ds
 
 
@@ -115,19 +131,25 @@ def _horizontal(result: SwimResult, sel: np.ndarray, model: FishModel | None,
 
 
 def swim_metrics(result: SwimResult, wave: SwimWave, body_length_m: float, mass_kg: float,
-                 lengths_m: list[float], model: FishModel | None = None) -> SwimMetrics:
-    """Metrics of the last whole periods in the second half of ``result``.
+                 lengths_m: list[float], model: FishModel | None = None,
+                 steady: Steady | None = None) -> SwimMetrics:
+    """Metrics over the whole beats of the steady rule's last window (``steady``, when it
+    held both windows; its speed is the window's), else the last whole periods in the
+    second half of ``result``.
 
     On a 6-DOF base (``model`` given) the tail kinematics are those seen from
     above (the yaw joints, :func:`yaw_chain`); speed and path length are 3-D.
     """
     f = wave.f_hz
-    T = 1.0 / f if f > 0 else result.t[-1] / 2
-    n = max(1, int((result.t[-1] / 2) / T))
-    sel = result.t >= result.t[-1] - n * T - 1e-9
+    if steady is not None and steady.measured:
+        sel = result.t >= steady.t_from_s - 1e-9
+    else:
+        T = 1.0 / f if f > 0 else result.t[-1] / 2
+        n = max(1, int((result.t[-1] / 2) / T))
+        sel = result.t >= result.t[-1] - n * T - 1e-9
     t, com3 = result.t[sel], result.com[sel]
     com, tip, psi, q_yaw, lengths_m = _horizontal(result, sel, model, lengths_m)
-    U = M.mean_speed(t, com3)
+    U = steady.speed_m_s if steady is not None and steady.measured else M.mean_speed(t, com3)
     axis = np.c_[np.cos(psi), np.sin(psi)]
     A = M.tail_excursion(tip, com)
     moving = U > 1e-6 and f > 0
@@ -177,7 +199,8 @@ def swim_wave(wave: Wave, tail_amplitude_L: float | None = None) -> SwimWave:
 def run_swim(out_dir: str | Path | None = None, *, model: str | FishModel = "paper_fish",
              wave: Wave | None = None, family: str | None = None, f_hz: float | None = None,
              wavelength_L: float | None = None, tail_amplitude_L: float | None = None,
-             duration_s: float = 20.0, mode: str = "torque", dt_s: float = 1e-3,
+             duration_s: float = 20.0, max_duration_s: float | None = None,
+             mode: str = "torque", dt_s: float = 1e-3,
              output_dt_s: float = 0.01, formats: Sequence[str] = ("csv",), animate: bool = False,
              command: str | None = None, compiled: bool | None = None) -> SwimReport:
     """Swim straight from rest; write the swim's files into ``out_dir`` if given (:func:`write_swim`).
@@ -186,7 +209,9 @@ def run_swim(out_dir: str | Path | None = None, *, model: str | FishModel = "pap
     ``f_hz`` and ``wavelength_L`` (default: :data:`symfish.waves.DEFAULT_WAVE`).
     ``tail_amplitude_L`` rescales its envelope to that tail amplitude (body
     lengths); ``None`` (default) swims it as given. ``dt_s`` bounds the integration
-    step (chosen from the model). Samples are taken every ``output_dt_s``, or at
+    step (chosen from the model). ``max_duration_s`` (s) swims at least ``duration_s``
+    and on until steady, at most that long; ``None`` swims exactly ``duration_s``
+    (the verdict says whether that was steady). Samples are taken every ``output_dt_s``, or at
     least 40 per tail beat, so the kinematic metrics see the whole beat.
     ``compiled`` (default: a planar fish yes, a 6-DOF fish no — its C build takes
     longer than an interpreted swim of a few tens of seconds) picks the simulator.
@@ -197,13 +222,19 @@ def run_swim(out_dir: str | Path | None = None, *, model: str | FishModel = "pap
     sw = swim_wave(wave, tail_amplitude_L)
     fish = build_fish(m, wave.family, mode=mode, direction=wave.direction)
     out_dt = min(output_dt_s, 1.0 / (40.0 * sw.f_hz)) if sw.f_hz > 0 else output_dt_s
-    r = simulate(fish.system, wave_params(fish.model, sw), duration_s, dt_s=dt_s,
-                 output_dt_s=out_dt, compiled=m.base == "planar" if compiled is None else compiled)
-    lengths = [-j.a_m for j in fish.model.joints]
+    compiled = m.base == "planar" if compiled is None else compiled
     formats = check_formats(formats)
+    w = wave_params(fish.model, sw)
+    if max_duration_s is None:
+        r = simulate(fish.system, w, duration_s, dt_s=dt_s, output_dt_s=out_dt, compiled=compiled)
+        verdict = swim_steady(r, sw.f_hz)
+    else:
+        r, verdict = simulate_until_steady(fish.system, w, sw.f_hz, duration_s, max_duration_s,
+                                           dt_s=dt_s, output_dt_s=out_dt, compiled=compiled)
+    lengths = [-j.a_m for j in fish.model.joints]
     rep = SwimReport(r, sw, swim_metrics(r, sw, fish.model.body_length_m,
-                                         fish.model.total_mass_kg, lengths, fish.model),
-                     link_track(fish.model, fish.dyn, r), fish.model)
+                                         fish.model.total_mass_kg, lengths, fish.model, verdict),
+                     verdict, link_track(fish.model, fish.dyn, r), fish.model)
     if out_dir is not None:
         files = write_swim(rep, Path(out_dir), formats, animate=animate, command=command)
         rep = replace(rep, files=tuple(files))
@@ -244,4 +275,8 @@ def _csv(rep: SwimReport, fs: FileSet) -> None:
     fh = io.StringIO(newline="")
     w = csv.writer(fh)
     w.writerows(asdict(rep.metrics).items())
+    s = rep.steady
+    w.writerows([("steady", "n/a" if s.steady is None else int(s.steady)),
+                 ("swim_s", f"{r.t[-1]:.9g}"),
+                 ("steady_from_s", f"{s.t_from_s:.9g}" if s.measured else "n/a")])
     atomic_write_text(fs.path("swim_metrics.csv"), fh.getvalue())
