@@ -21,6 +21,7 @@ from symfish.cli.args import add_model_argument, add_result_arguments, positive_
 from symfish.cli.console import make_console
 from symfish.cli.gait import add_wave_arguments, wave_from_args
 from symfish.cli.progress import step
+from symfish.errors import BadValue, SimulationError
 from symfish.model import load_model
 from symfish.swim import SwimMetrics, run_swim
 from symfish.swim.system import MODES
@@ -125,8 +126,6 @@ def steady_line(steady: Steady, swum_s: float, max_s: float) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from symfish.errors import BadValue, SimulationError
-
     console = make_console()
     if args.max_duration < args.duration:
         raise SimulationError("the longest swim must not be shorter than the shortest",
