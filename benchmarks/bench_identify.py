@@ -18,11 +18,16 @@ Everything below runs once per skin-friction law (``friction_law``: ``quadratic`
   fishsim project used ≈ 2 000 rollouts);
 * ``predict`` — one line per recording: measured and predicted speed, error (%), and the EBT peer's
   (two constants fitted on the same two recordings, :mod:`symfish.identify.ebt`);
-* ``summary`` — mean |error| over the held-out recordings, for symfish and the peer;
+* ``summary`` — mean |error| over the held-out recordings, for symfish and the peer, and how many held-out
+  measured speeds fall inside their prediction's 95 % band (coefficient covariance inflated for correlated
+  frames, :mod:`symfish.identify.uncertainty`) with the bands' mean half-width (% of the prediction);
 * ``crossval`` (only with ``--crossval``) — the same fit on other sets of recordings: all four
   (how well one coefficient set can follow every recording at once), each leave-one-out triple
   and the two extremes (f0_50 + f2_25), at a 200-evaluation cap: errors of all four predictions,
-  the held-out mean, the worst in-sample error, fitted values, status and warnings.
+  the held-out mean, the worst in-sample error, fitted values, status and warnings, each held-out
+  prediction's 95 % band and whether it covers the measured speed;
+* ``band_coverage`` (with ``--crossval``) — over the leave-one-out fits: the fraction of held-out
+  measured speeds inside their band, and the bands' mean half-width (% of the prediction).
 
 Run: ``.venv/bin/python benchmarks/bench_identify.py`` (≈ 30 s on the loaded 2-core machine: the C compiles dominate).
 """
@@ -119,8 +124,8 @@ def run_law(law: str, recs: dict, gaits: dict, peer) -> None:
          residual_rms_mm={os.path.basename(k): 1000 * v for k, v in fit.residual_rms_m.items()},
          cost_m2=fit.history[-1] / 2, warnings=list(fit.warnings), status=fit.status,
          target_cold_s=10.0, target_cached_s=3.0)
-    ours, theirs = [], []
-    for p in predict(replay, list(cases.values()), fit.coefficients):
+    ours, theirs, covered, halves = [], [], [], []
+    for p in predict(replay, list(cases.values()), fit.coefficients, fit.covariance, fit.names):
         name = os.path.basename(p.file)
         ebt = peer.speed(ebt_inputs(recs[name]))
         ebt_err = 100 * (ebt - p.measured_speed_m_s) / p.measured_speed_m_s
@@ -129,9 +134,20 @@ def run_law(law: str, recs: dict, gaits: dict, peer) -> None:
         if name not in TRAIN:
             ours.append(abs(p.error_pct))
             theirs.append(abs(ebt_err))
+            covered.append(_covers(p))
+            halves.append(_half_width_pct(p))
     emit(bench="summary", friction_law=law, held_out_mean_abs_error_pct=float(np.mean(ours)),
          ebt_held_out_mean_abs_error_pct=float(np.mean(theirs)), floor_pct=10.0,
-         ebt_alpha=peer.alpha, ebt_beta=peer.beta)
+         ebt_alpha=peer.alpha, ebt_beta=peer.beta, covariance_inflation=fit.inflation,
+         held_out_band_coverage=float(np.mean(covered)), band_mean_half_width_pct=float(np.mean(halves)))
+
+
+def _covers(p) -> bool:
+    return bool(p.predicted_speed_low_m_s <= p.measured_speed_m_s <= p.predicted_speed_high_m_s)
+
+
+def _half_width_pct(p) -> float:
+    return 50.0 * (p.predicted_speed_high_m_s - p.predicted_speed_low_m_s) / p.predicted_speed_m_s
 
 
 def crossval(law: str, recs: dict, gaits: dict) -> None:
@@ -142,16 +158,27 @@ def crossval(law: str, recs: dict, gaits: dict) -> None:
     cases = {n: replay_case(replay, recs[n], gaits[n]) for n in names}
     sets = {"all_four": names, "extremes": [names[0], names[-1]]}
     sets.update({f"without_{n[8:-4]}": [m for m in names if m != n] for n in names})
+    covered, halves = [], []
     for label, train in sets.items():
         fit = identify(replay, [cases[n] for n in train], max_evaluations=200)
-        predictions = predict(replay, list(cases.values()), fit.coefficients)
+        predictions = predict(replay, list(cases.values()), fit.coefficients, fit.covariance, fit.names)
         errors = {os.path.basename(p.file): p.error_pct for p in predictions}
         held = [abs(e) for n, e in errors.items() if n not in train]
+        bands = {os.path.basename(p.file): {"measured": p.measured_speed_m_s, "low": p.predicted_speed_low_m_s,
+                                            "predicted": p.predicted_speed_m_s, "high": p.predicted_speed_high_m_s,
+                                            "covers": _covers(p)}
+                 for p in predictions if os.path.basename(p.file) not in train}
+        if label.startswith("without_"):
+            covered += [b["covers"] for b in bands.values()]
+            halves += [_half_width_pct(p) for p in predictions if os.path.basename(p.file) not in train]
         emit(bench="crossval", friction_law=law, fit_on=label, errors_pct=errors,
              held_out_mean_abs_error_pct=float(np.mean(held)) if held else None,
              in_sample_max_abs_error_pct=max(abs(errors[n]) for n in train),
              fitted=dict(zip(fit.names, fit.values.tolist(), strict=True)), evaluations=len(fit.history),
-             status=fit.status, warnings=list(fit.warnings), fit_s=fit.seconds)
+             status=fit.status, warnings=list(fit.warnings), fit_s=fit.seconds, covariance_inflation=fit.inflation,
+             held_out_bands=bands)
+    emit(bench="band_coverage", friction_law=law, fits="leave-one-out", held_out=len(covered),
+         coverage=float(np.mean(covered)), mean_half_width_pct=float(np.mean(halves)), nominal=0.95)
 
 
 def main() -> None:

@@ -103,12 +103,17 @@ def run_predict_cli(args: argparse.Namespace) -> int:
     preds = run_predict(args.model, args.markers, args.fps, args.scale, args.head, args.plot, args.repair,
                         progress=console.print)
     table = Table(title="measured vs predicted cruising speed")
-    for col in ("recording", "tail beat (Hz)", "measured (m/s)", "predicted (m/s)", "error (%)"):
+    for col in ("recording", "tail beat (Hz)", "measured (m/s)", "predicted (m/s)", "95 % band (m/s)", "error (%)"):
         table.add_column(col, justify="right")
     for p in preds:
+        band = ("–" if p.predicted_speed_low_m_s is None
+                else f"{p.predicted_speed_low_m_s:.4f}–{p.predicted_speed_high_m_s:.4f}")
         table.add_row(Path(p.file).name, f"{p.tail_beat_hz:.3f}", f"{p.measured_speed_m_s:.4f}",
-                      f"{p.predicted_speed_m_s:.4f}", f"{p.error_pct:+.1f}")
+                      f"{p.predicted_speed_m_s:.4f}", band, f"{p.error_pct:+.1f}")
     console.print(table)
+    if preds and preds[0].predicted_speed_low_m_s is None:
+        console.print("no 95 % bands: the model file records no calibration covariance (calibrate it with "
+                      "`symfish identify`)")
     if args.json:
         console.print(f"wrote {write_predictions(preds, args.json)}")
     if args.nc:

@@ -4,7 +4,11 @@ The input file is edited line by line (comments and layout kept): in its
 ``[water]`` table the fitted coefficients replace the old values (a missing
 key is added), ``source`` says where they come from, and a ``[provenance]``
 table records the recordings (file name and SHA-256), the date, the
-residuals and the standard errors. The text is checked with
+residuals, the standard errors, the covariance of the fitted values (inflated
+for correlated frames, :mod:`symfish.identify.uncertainty`, with its factor)
+and the fitted band: the recordings' measured tail-beat frequency (Hz) and
+tail amplitude (m) ranges (``band_tail_beat_hz``, ``band_tail_amplitude_m``),
+which :func:`read_calibration` hands to predict and the optimiser. The text is checked with
 :func:`symfish.model.parse_model` before it is written (atomically); the input
 model is never overwritten.
 """
@@ -15,14 +19,17 @@ import datetime as _dt
 import hashlib
 import re
 import tomllib
+from dataclasses import dataclass
 from pathlib import Path
+
+import numpy as np
 
 from symfish.atomic import atomic_write_text
 from symfish.errors import BadValue, IdentifyError
 from symfish.identify.fit import Fit
 from symfish.model import FishModel, parse_model
 
-__all__ = ["WATER_KEYS", "calibrated_text", "write_calibrated"]
+__all__ = ["WATER_KEYS", "Calibration", "calibrated_text", "read_calibration", "write_calibrated"]
 
 #: coefficient name → [water] key
 WATER_KEYS = {"added_mass": "added_mass_coefficient", "drag": "drag_coefficient",
@@ -60,8 +67,44 @@ def _set_in_table(lines: list[str], table: str, values: dict[str, object]) -> li
     return lines[:end] + insert + lines[end:]
 
 
-def calibrated_text(model: FishModel, fit: Fit, files: dict[str, str], when: str | None = None) -> str:
-    """The calibrated model file's text (``files``: recording path → SHA-256)."""
+@dataclass(frozen=True)
+class Calibration:
+    """What a calibrated file's [provenance] says: fitted names, values, covariance (or None), fitted band."""
+
+    fitted: tuple[str, ...]
+    values: tuple[float, ...]
+    covariance: np.ndarray | None
+    tail_beat_hz: tuple[float, float] | None
+    tail_amplitude_m: tuple[float, float] | None
+
+
+def read_calibration(model: FishModel) -> Calibration | None:
+    """The calibration recorded in ``model``'s file ([provenance] of ``symfish identify``), None if none.
+
+    A file written before covariance and band were recorded gives None for them.
+    """
+    if not model.path or not Path(model.path).is_file():
+        return None
+    prov = tomllib.loads(Path(model.path).read_text(encoding="utf-8")).get("provenance")
+    if not isinstance(prov, dict) or "fitted" not in prov:
+        return None
+    cov = prov.get("covariance")
+    k = len(prov["fitted"])
+    cov_arr = np.asarray(cov, dtype=float) if cov is not None else None
+    if cov_arr is not None and cov_arr.shape != (k, k):
+        raise IdentifyError(f"{model.path}: invalid calibration covariance",
+                            [BadValue("provenance.covariance", list(cov_arr.shape), f"{k}×{k} (one per fitted)",
+                                      str(model.path))])
+    band = {key: tuple(float(v) for v in prov[key]) if key in prov else None
+            for key in ("band_tail_beat_hz", "band_tail_amplitude_m")}
+    return Calibration(tuple(prov["fitted"]), tuple(float(v) for v in prov.get("values", [])), cov_arr,
+                       band["band_tail_beat_hz"], band["band_tail_amplitude_m"])  # type: ignore[arg-type]
+
+
+def calibrated_text(model: FishModel, fit: Fit, files: dict[str, str], when: str | None = None,
+                    band: dict[str, tuple[float, float]] | None = None) -> str:
+    """The calibrated model file's text (``files``: recording path → SHA-256; ``band``: the recordings'
+    ``tail_beat_hz`` and ``tail_amplitude_m`` ranges)."""
     if not model.path:
         raise IdentifyError("the model has no source file to calibrate")
     raw = Path(model.path).read_text(encoding="utf-8")
@@ -86,6 +129,11 @@ def calibrated_text(model: FishModel, fit: Fit, files: dict[str, str], when: str
             f"std_errors = {_toml_value([float(v) for v in fit.std_errors])}",
             f"residual_rms_m = {_toml_value([float(v) for v in fit.residual_rms_m.values()])}",
             f"warnings = {_toml_value(list(fit.warnings))}"]
+    if fit.covariance is not None:
+        prov += [f"covariance = {_toml_value([[float(v) for v in row] for row in fit.covariance])}",
+                 f"covariance_inflation = {_toml_value(float(fit.inflation))}"]
+    for key, (lo, hi) in (band or {}).items():
+        prov.append(f"band_{key} = {_toml_value([float(lo), float(hi)])}")
     if any(line.strip() == "[provenance]" for line in lines):
         cut = next(i for i, line in enumerate(lines) if line.strip() == "[provenance]")
         lines = lines[:cut]
@@ -98,10 +146,11 @@ def calibrated_text(model: FishModel, fit: Fit, files: dict[str, str], when: str
     return text
 
 
-def write_calibrated(model: FishModel, fit: Fit, files: dict[str, str], out_dir: str | Path) -> Path:
+def write_calibrated(model: FishModel, fit: Fit, files: dict[str, str], out_dir: str | Path,
+                     band: dict[str, tuple[float, float]] | None = None) -> Path:
     """Write ``out_dir/<model>-calibrated.toml``; refuse to overwrite the input model."""
     target = Path(out_dir) / f"{model.name}-calibrated.toml"
     if model.path and target.resolve() == Path(model.path).resolve():
         raise IdentifyError("refusing to overwrite the input model",
                             [BadValue("out", str(out_dir), "a folder other than the model file's, or another name")])
-    return atomic_write_text(target, calibrated_text(model, fit, files))
+    return atomic_write_text(target, calibrated_text(model, fit, files, band=band))

@@ -15,7 +15,9 @@ status says which).
 Uncertainty from the Jacobian at the optimum: ``cov = σ² (JᵀJ)⁻¹``,
 ``σ² = |r|² / (m − p)``; the standard errors treat the frame residuals as
 independent, which they are not (they are smooth in time), so they are a
-lower bound. Rank deficiency: when the column-scaled Jacobian's condition
+lower bound; :attr:`Fit.covariance` is that covariance inflated by the
+residuals' autocorrelation time (:mod:`symfish.identify.uncertainty`), the one
+prediction bands use. Rank deficiency: when the column-scaled Jacobian's condition
 number exceeds ``1e6`` or two coefficients correlate beyond ±0.98, a warning
 names the pair (e.g. drag and friction indistinguishable on the data).
 A trial step whose replay diverges (a coefficient set the swim cannot follow)
@@ -43,6 +45,7 @@ from symfish.errors import BadValue, IdentifyError, SimulationError
 from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
 from symfish.identify.replay import N_START, Replay, ReplayCase
 from symfish.identify.track import predicted_speed, run_case
+from symfish.identify.uncertainty import inflated_covariance, speed_band, speed_gradient
 from symfish.markers.summary import track_speed
 from symfish.model import FishModel
 
@@ -85,16 +88,22 @@ class Fit:
     status: str
     history: list[float] = field(default_factory=list)
     start_velocities: list[np.ndarray] = field(default_factory=list)
+    #: covariance of ``values`` inflated for correlated frames, and its factor τ (:mod:`~symfish.identify.uncertainty`)
+    covariance: np.ndarray | None = None
+    inflation: float = 1.0
 
 
 @dataclass(frozen=True)
 class Prediction:
-    """Measured and predicted cruising speed of one recording (m/s), error in %."""
+    """Measured and predicted cruising speed of one recording (m/s), error in %; the prediction's 95 %
+    band (low, high) from the coefficient covariance, None without one."""
 
     file: str
     tail_beat_hz: float
     measured_speed_m_s: float
     predicted_speed_m_s: float
+    predicted_speed_low_m_s: float | None = None
+    predicted_speed_high_m_s: float | None = None
 
     @property
     def error_pct(self) -> float:
@@ -105,7 +114,9 @@ class Prediction:
         """The JSON row of ``symfish predict``."""
         return {"file": self.file, "tail_beat_hz": self.tail_beat_hz,
                 "measured_speed_m_s": self.measured_speed_m_s,
-                "predicted_speed_m_s": self.predicted_speed_m_s, "error_pct": self.error_pct}
+                "predicted_speed_m_s": self.predicted_speed_m_s,
+                "predicted_speed_low_m_s": self.predicted_speed_low_m_s,
+                "predicted_speed_high_m_s": self.predicted_speed_high_m_s, "error_pct": self.error_pct}
 
 
 def _check_names(fit: Sequence[str]) -> list[int]:
@@ -243,19 +254,29 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = C
         warnings.append("at a physical bound (the data push beyond it): " + ", ".join(at_bound))
     if counts["diverged"]:
         warnings.append(f"{counts['diverged']} trial step(s) made a replay diverge and were rejected")
+    cov, tau = inflated_covariance(J, r, [b for run in runs for b in np.split(run.r, 2)])  # distance, yaw
     return Fit(tuple(fit), sol.x[:k].copy(), se[:k], corr[:k, :k], full(sol.x), c0, rms, cond, tuple(warnings),
                counts["rollouts"], counts["jacobians"], time.perf_counter() - t0, sol.message, history,
-               start_velocities=[sol.x[k + N_START * i:k + N_START * (i + 1)].copy() for i in range(len(cases))])
+               start_velocities=[sol.x[k + N_START * i:k + N_START * (i + 1)].copy() for i in range(len(cases))],
+               covariance=cov[:k, :k], inflation=tau)
 
 
-def predict(replay: Replay, cases: Sequence[ReplayCase], coefficients: np.ndarray) -> list[Prediction]:
+def predict(replay: Replay, cases: Sequence[ReplayCase], coefficients: np.ndarray,
+            covariance: np.ndarray | None = None, fitted: Sequence[str] = ()) -> list[Prediction]:
     """Swim each recording's measured kinematics with ``coefficients``; measured vs predicted speed.
 
     Each swim starts from the recording's measured initial state (no fitting on it).
+    With ``covariance`` (of the coefficients ``fitted``, e.g. :attr:`Fit.covariance`)
+    each prediction carries its 95 % band (:func:`symfish.identify.uncertainty.speed_band`).
     """
+    idx = _check_names(fitted) if covariance is not None else []
     out = []
     for case in cases:
-        run = run_case(replay, case, np.asarray(coefficients, dtype=float), with_jacobian=False)
-        out.append(Prediction(case.recording.file, case.gait.f_hz, track_speed(case.track),
-                              predicted_speed(replay, case, run.poses)))
+        run = run_case(replay, case, np.asarray(coefficients, dtype=float), with_jacobian=covariance is not None)
+        speed = predicted_speed(replay, case, run.poses)
+        band: tuple[float | None, float | None] = (None, None)
+        if covariance is not None:
+            n = case.recording.n_frames
+            band = speed_band(speed, speed_gradient(case.recording.t, run.J[:n, idx]), covariance)
+        out.append(Prediction(case.recording.file, case.gait.f_hz, track_speed(case.track), speed, *band))
     return out

@@ -52,11 +52,18 @@ def fit_dataset(model: FishModel, fit: Fit, shas: dict[str, str], command: str |
 
 
 def predictions_dataset(model: FishModel, preds: Sequence[Prediction], command: str | None = None) -> xr.Dataset:
-    """Measured vs predicted cruising speed of each recording as a Dataset."""
+    """Measured vs predicted cruising speed of each recording as a Dataset (with the 95 % band's
+    ``predicted_speed_low`` / ``_high`` when every prediction has one)."""
     import xarray as xr
 
+    band = {}
+    if preds and all(p.predicted_speed_low_m_s is not None for p in preds):
+        band = {f"predicted_speed_{end}": var("recording", np.array([getattr(p, f"predicted_speed_{end}_m_s")
+                                                                     for p in preds]), "m/s",
+                                              f"{end} end of the prediction's 95 % band (coefficient covariance)")
+                for end in ("low", "high")}
     return xr.Dataset(
-        {"tail_beat_frequency": var("recording", np.array([p.tail_beat_hz for p in preds]), "Hz",
+        {**band, "tail_beat_frequency": var("recording", np.array([p.tail_beat_hz for p in preds]), "Hz",
                                     "measured dominant tail-beat frequency"),
          "measured_speed": var("recording", np.array([p.measured_speed_m_s for p in preds]), "m/s",
                                "measured cruising speed (head-marker midpoint along the head axis)"),

@@ -69,13 +69,24 @@ def plot_fit(replay: Replay, cases: Sequence[ReplayCase], poses: Sequence[np.nda
 
 def plot_speeds(predictions: Sequence[Prediction], path: str | Path, title: str,
                 peer: Sequence[float] | None = None, fitted_on: Sequence[str] = ()) -> Path:
-    """Cruising speed vs tail-beat frequency: measured points, predictions (and the EBT peer)."""
+    """Cruising speed vs tail-beat frequency: measured points, predictions with their 95 % bands as error
+    bars where they have one (and the EBT peer); one point per recording, none joined by a line."""
     fig, ax = plt.subplots(figsize=(6, 4))
     f = np.array([p.tail_beat_hz for p in predictions])
     ax.plot(f, [p.measured_speed_m_s for p in predictions], "ko", label="measured")
-    ax.plot(f, [p.predicted_speed_m_s for p in predictions], "C1s--", label="symfish prediction")
+    speed = np.array([p.predicted_speed_m_s for p in predictions])
+    banded = [p.predicted_speed_low_m_s is not None for p in predictions]
+    if any(banded):
+        lo = np.array([p.predicted_speed_low_m_s if b else p.predicted_speed_m_s
+                       for p, b in zip(predictions, banded, strict=True)])
+        hi = np.array([p.predicted_speed_high_m_s if b else p.predicted_speed_m_s
+                       for p, b in zip(predictions, banded, strict=True)])
+        ax.errorbar(f, speed, yerr=[speed - lo, hi - speed], fmt="C1s", ls="none", capsize=3,
+                    label="symfish prediction (95 % band)")
+    else:
+        ax.plot(f, speed, "C1s", ls="none", label="symfish prediction")
     if peer is not None:
-        ax.plot(f, peer, "C2^:", label="EBT peer")
+        ax.plot(f, peer, "C2^", ls="none", label="EBT peer")
     for p in predictions:
         if Path(p.file).name in fitted_on:
             ax.annotate("fit", (p.tail_beat_hz, p.measured_speed_m_s), textcoords="offset points",

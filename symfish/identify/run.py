@@ -23,7 +23,7 @@ from symfish.atomic import atomic_write_text
 from symfish.errors import BadValue, IdentifyError
 from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
 from symfish.identify.beat import beat_figures
-from symfish.identify.calibrated import write_calibrated
+from symfish.identify.calibrated import read_calibration, write_calibrated
 from symfish.identify.fit import Fit, Prediction, identify, predict
 from symfish.identify.labelled import fit_dataset, predictions_dataset
 from symfish.identify.plots import plot_fit, plot_speeds
@@ -92,15 +92,19 @@ def run_identify(model_source: str | Path, files: Sequence[str | Path], fps: flo
     result = identify(replay, cases, fit, progress=step)
     out = Path(out_dir)
     shas = {c.recording.file: c.recording.sha256 for c in cases}
-    calibrated = write_calibrated(model, result, shas, out)
+    summaries = [summarise(c.recording).as_dict() for c in cases]
+    band = {key: (min(s[key] for s in summaries), max(s[key] for s in summaries))
+            for key in ("tail_beat_hz", "tail_amplitude_m")}
+    calibrated = write_calibrated(model, result, shas, out, band)
     poses = [run_case(replay, c, result.coefficients, with_jacobian=False).poses for c in cases]
     beats = [beat_figures(replay, c, P) for c, P in zip(cases, poses, strict=True)]
     plot = plot_fit(replay, cases, poses, out / "identify.png", f"{model.name}: identified coefficients", beats)
-    summaries = [summarise(c.recording).as_dict() for c in cases]
     doc = {"model": model.name, "model_sha256": model.sha256, "calibrated_model": calibrated.name,
            "friction_law": model.water.friction_law,
            "fitted": list(result.names), "values": result.values.tolist(),
            "std_errors": result.std_errors.tolist(), "correlation": result.correlation.tolist(),
+           "covariance": None if result.covariance is None else result.covariance.tolist(),
+           "covariance_inflation": result.inflation, "band": band,
            "coefficients": dict(zip(COEFFICIENT_NAMES, result.coefficients.tolist(), strict=True)),
            "start": dict(zip(COEFFICIENT_NAMES, result.start.tolist(), strict=True)),
            "condition_number": result.condition, "warnings": list(result.warnings),
@@ -119,20 +123,34 @@ def run_identify(model_source: str | Path, files: Sequence[str | Path], fps: flo
 def run_predict(model_source: str | Path, files: Sequence[str | Path], fps: float,
                 scale: MarkerScale | None, head: tuple[int, int], plot: str | Path | None = None,
                 repair: bool = False, progress: Progress | None = None) -> list[Prediction]:
-    """Measured vs predicted cruising speed of each recording swum by ``model_source``."""
+    """Measured vs predicted cruising speed of each recording swum by ``model_source``.
+
+    A calibrated model (its file records the fit's covariance, :func:`read_calibration`) gives each
+    prediction its 95 % band; any other model gives none (the JSON fields are null).
+    """
     model = load_model(model_source)
     replay, cases, _ = load_cases(model, files, fps, scale, head, repair, progress=progress)
-    preds = predict(replay, cases, default_coefficients(model))
+    cal = read_calibration(model)
+    with_band = cal is not None and cal.covariance is not None
+    preds = predict(replay, cases, default_coefficients(model), cal.covariance if with_band else None,
+                    cal.fitted if with_band else ())
     if plot is not None:
         plot_speeds(preds, plot, f"{model.name}: measured vs predicted speed")
     return preds
 
 
 def write_predictions(preds: Sequence[Prediction], path: str | Path) -> Path:
-    """``{"recordings": [{file, tail_beat_hz, measured_speed_m_s, predicted_speed_m_s, error_pct}]}``."""
+    """``{"recordings": [{file, tail_beat_hz, measured_speed_m_s, predicted_speed_m_s, predicted_speed_low_m_s,
+    predicted_speed_high_m_s, error_pct}], "mean_abs_error_pct", "band_coverage"}`` (the band fields null, and
+    ``band_coverage`` null, without a calibration covariance; coverage = the fraction of measured speeds
+    inside their band)."""
     rows = [p.as_dict() for p in preds]
-    mean = float(np.mean([abs(p.error_pct) for p in preds])) if preds else float("nan")
-    return atomic_write_text(path, json.dumps({"recordings": rows, "mean_abs_error_pct": mean}, indent=2) + "\n")
+    mean = float(np.mean([abs(p.error_pct) for p in preds])) if preds else None
+    banded = [p for p in preds if p.predicted_speed_low_m_s is not None]
+    coverage = (float(np.mean([p.predicted_speed_low_m_s <= p.measured_speed_m_s <= p.predicted_speed_high_m_s
+                               for p in banded])) if banded else None)
+    return atomic_write_text(path, json.dumps({"recordings": rows, "mean_abs_error_pct": mean,
+                                               "band_coverage": coverage}, indent=2) + "\n")
 
 
 def write_predictions_netcdf(model_source: str | Path, preds: Sequence[Prediction], path: str | Path) -> Path:

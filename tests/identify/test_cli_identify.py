@@ -11,6 +11,7 @@ import pytest
 
 from symfish.cli import main
 from symfish.gait.chain import planar_chain
+from symfish.identify.calibrated import read_calibration
 from symfish.identify.replay import ReplayCase
 from symfish.identify.track import run_case
 from symfish.labelled import open_result
@@ -105,8 +106,17 @@ def test_identify_then_predict(recordings, tmp_path, capsys):
     assert pred["error"].values.tolist() == [r["error_pct"] for r in rows]
     assert pred["measured_speed"].values.tolist() == [r["measured_speed_m_s"] for r in rows]
     assert [set(r) for r in rows] == [{"file", "tail_beat_hz", "measured_speed_m_s", "predicted_speed_m_s",
-                                       "error_pct"}] * 2
+                                       "predicted_speed_low_m_s", "predicted_speed_high_m_s", "error_pct"}] * 2
     assert all(abs(r["error_pct"]) < 5 for r in rows)
+    for r in rows:                                          # the calibrated file's covariance gives the bands
+        assert r["predicted_speed_low_m_s"] < r["predicted_speed_m_s"] < r["predicted_speed_high_m_s"]
+    assert pred["predicted_speed_low"].values.tolist() == [r["predicted_speed_low_m_s"] for r in rows]
+    cal = read_calibration(calibrated)
+    assert cal.covariance.shape == (1, 1) and cal.covariance[0, 0] == pytest.approx(doc["covariance"][0][0])
+    assert cal.tail_beat_hz == tuple(doc["band"]["tail_beat_hz"]) and cal.tail_beat_hz[0] < cal.tail_beat_hz[1]
+    assert main(["predict", "paper_fish", *common, "--json", str(js)]) == 0   # no calibration: no bands
+    assert "no 95 % bands" in capsys.readouterr().out
+    assert all(r["predicted_speed_low_m_s"] is None for r in json.loads(js.read_text())["recordings"])
     assert (tmp_path / "speeds.png").is_file()
 
 

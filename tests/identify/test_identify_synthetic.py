@@ -142,3 +142,36 @@ def test_a_trial_step_whose_replay_diverges_is_rejected_not_fatal(paper_replay, 
     assert tripped, "no trial step: the test did not exercise the rejection"
     assert fit.values[0] == pytest.approx(TRUE[2], rel=0.02)
     assert any("1 trial step(s) made a replay diverge" in w for w in fit.warnings)
+
+
+def test_speed_band_gradient_matches_finite_differences_of_the_predicted_speed(paper_replay, cases):
+    """∂U/∂c from the replay's exact Jacobian equals central differences of the predicted speed."""
+    from symfish.identify.track import predicted_speed
+    from symfish.identify.uncertainty import speed_gradient
+
+    case, h = cases[1], 1e-6
+    run = run_case(paper_replay, case, TRUE)
+    g = speed_gradient(case.recording.t, run.J[: case.recording.n_frames, :4])
+    for j in range(4):
+        cp, cm = TRUE.copy(), TRUE.copy()
+        cp[j] += h
+        cm[j] -= h
+        fd = [predicted_speed(paper_replay, case, run_case(paper_replay, case, c, with_jacobian=False).poses)
+              for c in (cp, cm)]
+        assert g[j] == pytest.approx((fd[0] - fd[1]) / (2 * h), rel=1e-4, abs=1e-9)
+
+
+def test_a_fit_carries_an_inflated_covariance_and_predict_its_bands(paper_replay, cases):
+    from symfish.identify.uncertainty import Z95
+
+    fit = identify(paper_replay, cases, ["friction"])
+    assert fit.covariance.shape == (1, 1) and fit.inflation >= 1.0
+    # the inflated variance is τ × the independent-frames one (whose root is the standard error)
+    assert fit.covariance[0, 0] == pytest.approx(fit.inflation * fit.std_errors[0] ** 2, rel=1e-9)
+    plain = predict(paper_replay, cases, fit.coefficients)
+    banded = predict(paper_replay, cases, fit.coefficients, fit.covariance, fit.names)
+    for p, b in zip(plain, banded, strict=True):
+        assert p.predicted_speed_low_m_s is None and b.predicted_speed_m_s == p.predicted_speed_m_s
+        assert b.predicted_speed_low_m_s < b.predicted_speed_m_s < b.predicted_speed_high_m_s
+        half = (b.predicted_speed_high_m_s - b.predicted_speed_low_m_s) / 2
+        assert half / Z95 < 0.05 * b.predicted_speed_m_s
