@@ -17,11 +17,13 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p = sub.add_parser(
         "import-model", help="import a URDF serial chain of revolute joints as a model file",
         description="Fit DH rows to the URDF's joint axes (common normals), move the inertias into "
-                    "the DH frames and write a model file; what a URDF lacks (spans, servos, "
-                    "calibration, water) is filled with placeholders marked ASSUMPTION.")
+                    "the DH frames and write a model file. A URDF symfish wrote comes back whole (its "
+                    "symfish extension holds water, servos, calibration, sections); what a URDF lacks "
+                    "is filled with placeholders marked ASSUMPTION and listed.")
     p.add_argument("urdf", help="URDF file: a serial chain of revolute (and fixed) joints")
     p.add_argument("--out", metavar="MODEL.toml", help="output model file (default: the URDF's name with .toml)")
-    p.add_argument("--base", choices=BASES, default="planar", help="floating base (default planar)")
+    p.add_argument("--base", choices=BASES, default=None,
+                   help="floating base (default: the one a symfish-written URDF names, else planar)")
     return p
 
 

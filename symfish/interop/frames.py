@@ -103,12 +103,11 @@ def inertia_matrix(link: Link) -> np.ndarray:
 def box_size(link: Link) -> tuple[float, float, float]:
     """Display/contact box edges (m): length along x, width along y, span along z of DH frame i.
 
-    The width makes the box's volume the link's displaced volume,
-    ``volume / (length · span)``; any edge below :data:`MIN_BOX_M` is drawn that thin.
+    The width and span are the section's two extents (:attr:`~symfish.model.Link.section_m`);
+    any edge below :data:`MIN_BOX_M` is drawn that thin.
     """
-    span = max(link.span_m, MIN_BOX_M)
-    width = link.volume_m3 / (link.length_m * span) if link.volume_m3 > 0 else 0.0
-    return (max(link.length_m, MIN_BOX_M), max(width, MIN_BOX_M), span)
+    width, span = link.section_m
+    return (max(link.length_m, MIN_BOX_M), max(width, MIN_BOX_M), max(span, MIN_BOX_M))
 
 
 def rpy_matrix(rpy) -> np.ndarray:

@@ -13,9 +13,14 @@ Root, from the model's base: **planar** — ``slide`` x, ``slide`` y and a
 coordinates; **6dof** — a ``freejoint``: ``qpos = (x, y, z, quaternion, q)``,
 ``qvel = (world linear velocity, body angular velocity, dq)``.
 
-``<option>``: ``density`` = the model's water density (MuJoCo's fluid
-model), ``viscosity`` as given (the model has none; default 0), gravity
-``-g`` along z unless ``gravity=False``. Actuators: one ``position``
+``<option>``: MuJoCo's fluid model where it has an equivalent —
+``density`` = the water density, ``viscosity`` = its dynamic viscosity
+``ρ · ν`` (unless given) — and gravity ``-g`` along z unless
+``gravity=False``. ``<custom>``: everything else the model file says, one
+``numeric`` or ``text`` field per key named ``symfish/<section>[/<name>]/<key>``
+(:func:`symfish.interop.extension.flat_fields`): the whole ``[water]`` table,
+the servos, each link's section extents, volume and centres (DH frame i),
+each joint's servo, DH row and calibration. Actuators: one ``position``
 actuator per servo, ``ctrlrange`` = the angle limits, ``forcerange`` =
 ± ``torque_limit_fraction · stall_torque`` unless ``force_limited=False``;
 ``kp`` defaults to that torque over 0.05 rad and ``kv`` to ``kp · 0.025 s``.
@@ -29,6 +34,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from symfish.atomic import atomic_write_text
+from symfish.interop.extension import flat_fields, is_numeric, model_tables, toml_value
 from symfish.interop.frames import (
     Pose,
     box_size,
@@ -67,8 +73,17 @@ def _root(head: ET.Element, base: str) -> None:
         ET.SubElement(head, "joint", name=name, type=kind, axis=axis)
 
 
+def _custom(root: ET.Element, model: FishModel) -> None:
+    custom = ET.SubElement(root, "custom")
+    for name, value in flat_fields(model_tables(model)).items():
+        if is_numeric(value):
+            ET.SubElement(custom, "numeric", name=name, data=nums(value if isinstance(value, list) else [value]))
+        else:
+            ET.SubElement(custom, "text", name=name, data=toml_value(value))
+
+
 def mjcf_text(model: FishModel, *, timestep_s: float = 1e-3, gravity: bool = True,
-              viscosity_Pa_s: float = 0.0, integrator: str | None = None,
+              viscosity_Pa_s: float | None = None, integrator: str | None = None,
               kp: float | None = None, kv: float | None = None, force_limited: bool = True,
               base: str | None = None) -> str:
     """MJCF text of the model (see the module docstring); ``base`` overrides the model's root."""
@@ -78,11 +93,15 @@ def mjcf_text(model: FishModel, *, timestep_s: float = 1e-3, gravity: bool = Tru
     root.append(ET.Comment(header_comment(model, "MJCF", note)))
     ET.SubElement(root, "compiler", angle="radian", autolimits="true")
     g = model.water.gravity_m_s2 if gravity else 0.0
-    option = {"timestep": num(timestep_s), "density": num(model.water.density_kg_m3),
+    water = model.water
+    if viscosity_Pa_s is None:
+        viscosity_Pa_s = water.density_kg_m3 * water.kinematic_viscosity_m2_s
+    option = {"timestep": num(timestep_s), "density": num(water.density_kg_m3),
               "viscosity": num(viscosity_Pa_s), "gravity": nums((0.0, 0.0, -g))}
     if integrator:
         option["integrator"] = integrator
     ET.SubElement(root, "option", option)
+    _custom(root, model)
     world = ET.SubElement(root, "worldbody")
     offsets = link_offsets(model)
     body = ET.SubElement(world, "body", name=model.links[0].name)

@@ -13,6 +13,7 @@ import json
 from dataclasses import dataclass
 from typing import Any
 
+from symfish.interop.extension import toml_value
 from symfish.interop.frames import num
 
 __all__ = ["Field", "model_toml"]
@@ -37,6 +38,8 @@ def _value(v: Any) -> str:
         return num(v)
     if isinstance(v, list | tuple):
         return "[" + ", ".join(_value(float(x) if not isinstance(x, str) else x) for x in v) + "]"
+    if isinstance(v, dict):
+        return toml_value(v)
     return num(float(v))
 
 

@@ -8,12 +8,18 @@ link i the frame of joint i, whose ``origin`` (xyz, rpy) in link i-1 is
   the COM in a frame rotated by ``Rx(α_i)`` from the joint frame — the DH
   frame's axes, so the six numbers are the model file's own;
 * ``visual`` and ``collision``: a box of length × width × span along the DH
-  frame's x, y, z at the link's geometric centre (width = volume / (length ·
-  span), see :func:`~symfish.interop.frames.box_size`).
+  frame's x, y, z at the link's geometric centre (the section's two extents,
+  see :func:`~symfish.interop.frames.box_size`);
+* ``<symfish:link>``: the model file's own link data URDF has no place for
+  (section extents, volume, centres of buoyancy; :mod:`symfish.interop.urdf_ext`).
 
 Joints are ``revolute`` with ``lower``/``upper`` from the angle limits,
 ``effort`` = ``torque_limit_fraction · stall_torque`` (N·m, the flat torque
-limit symfish checks) and ``velocity`` = the servo's no-load speed (rad/s).
+limit symfish checks) and ``velocity`` = the servo's no-load speed (rad/s);
+each carries a ``<symfish:joint>`` (its servo, DH row and calibration). The
+robot carries ``<symfish:model>``, ``<symfish:water>`` (the whole ``[water]``
+table) and a ``<symfish:servo>`` per servo, so :func:`symfish.interop.import_urdf`
+gets the model file back; other URDF readers skip the namespace.
 
 The floating base is **not** in the file (URDF has no planar/free root in a
 serial chain): the loader adds it. symfish's base coordinates are the pose
@@ -33,6 +39,7 @@ from pathlib import Path
 
 from symfish import __version__
 from symfish.atomic import atomic_write_text
+from symfish.interop.extension import ModelTables, model_tables
 from symfish.interop.frames import (
     Pose,
     box_size,
@@ -43,6 +50,7 @@ from symfish.interop.frames import (
     nums,
     rpy_of,
 )
+from symfish.interop.urdf_ext import NAMESPACE, PREFIX, ext_element
 from symfish.model import FishModel, Link
 
 __all__ = ["urdf_text", "write_urdf", "header_comment"]
@@ -59,7 +67,7 @@ def _origin(parent: ET.Element, pose: Pose) -> None:
     ET.SubElement(parent, "origin", xyz=nums(pose.p), rpy=nums(rpy_of(pose.R)))
 
 
-def _link(link: Link, offset: Pose) -> ET.Element:
+def _link(link: Link, offset: Pose, tables: ModelTables) -> ET.Element:
     el = ET.Element("link", name=link.name)
     inertial = ET.SubElement(el, "inertial")
     _origin(inertial, Pose(offset.R, offset.point(link.com_m)))
@@ -71,7 +79,15 @@ def _link(link: Link, offset: Pose) -> ET.Element:
         shape = ET.SubElement(el, tag)
         _origin(shape, Pose(offset.R, offset.point(link.centre_m)))
         ET.SubElement(ET.SubElement(shape, "geometry"), "box", size=nums(box_size(link)))
+    el.append(ext_element("link", tables.links[link.name]))
     return el
+
+
+def _robot_extension(robot: ET.Element, tables: ModelTables) -> None:
+    robot.append(ext_element("model", tables.model))
+    robot.append(ext_element("water", tables.water))
+    for name, servo in tables.servos.items():
+        robot.append(ext_element("servo", servo, name=name))
 
 
 def urdf_text(model: FishModel) -> str:
@@ -79,10 +95,12 @@ def urdf_text(model: FishModel) -> str:
     note = ("Floating base not included: attach a planar (x, y, yaw) or 6-DOF root joint to "
             f"link {model.links[0].name!r} (this model's base: {model.base}); gravity -g along world z, "
             f"g = {num(model.water.gravity_m_s2)} m/s^2.")
-    robot = ET.Element("robot", name=model.name)
+    robot = ET.Element("robot", {"name": model.name, f"xmlns:{PREFIX}": NAMESPACE})
     robot.append(ET.Comment(header_comment(model, "URDF", note)))
+    tables = model_tables(model)
+    _robot_extension(robot, tables)
     offsets = link_offsets(model)
-    robot.append(_link(model.links[0], offsets[0]))
+    robot.append(_link(model.links[0], offsets[0], tables))
     for i, (joint, placement) in enumerate(zip(model.joints, joint_placements(model), strict=True)):
         el = ET.SubElement(robot, "joint", name=joint.name, type="revolute")
         ET.SubElement(el, "parent", link=model.links[i].name)
@@ -93,7 +111,8 @@ def urdf_text(model: FishModel) -> str:
         ET.SubElement(el, "limit", lower=num(joint.angle_min_rad), upper=num(joint.angle_max_rad),
                       effort=num(servo.torque_limit_fraction * servo.stall_torque_N_m),
                       velocity=num(servo.no_load_speed_rad_s))
-        robot.append(_link(model.links[i + 1], offsets[i + 1]))
+        el.append(ext_element("joint", tables.joints[joint.name]))
+        robot.append(_link(model.links[i + 1], offsets[i + 1], tables))
     ET.indent(robot, space="  ")
     return '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
 

@@ -9,15 +9,23 @@ coordinates are the pose of DH frame 0, fixed in the root link at
 +z through its origin, e.g. for any URDF symfish exported); the file's header
 states it.
 
-What a URDF does not hold is filled with placeholders, each marked
-``# ASSUMPTION`` in the file and listed in :attr:`ImportedModel.assumptions`:
-water (fresh water, the bundled fish's coefficients), calibration (1500 µs
-neutral, 572.96 µs/rad), servo voltage and mass, ``torque_limit_fraction``
-0.5 (stall torque = 2 × URDF effort; a missing effort or velocity takes the
-HS-5646WP's), and — for a link without a box visual/collision — its length,
-centre, span 0 (no water forces on it) and volume mass / density (neutrally
-buoyant). A link with a box gets length, span and centre from the box
-(edges along the DH frame's x and z) and its volume.
+A URDF symfish wrote carries the symfish extension
+(:mod:`symfish.interop.urdf_ext`): its water, servos, calibrations, base and
+link sections are taken as written and its DH rows when they reproduce the
+URDF's joint axes and boxes (:func:`symfish.interop.import_ext.stored_rows`),
+so export → import gives the model file back.
+
+What the file does not hold is filled with placeholders, each marked
+``# ASSUMPTION`` in the file and listed, field by field, in
+:attr:`ImportedModel.assumptions`: water (fresh water, the bundled fish's
+coefficients), calibration (1500 µs neutral, 572.96 µs/rad), servo voltage and
+mass, ``torque_limit_fraction`` 0.5 (stall torque = 2 × URDF effort; a missing
+effort or velocity takes the HS-5646WP's), the base (planar) and — for a link
+without a box visual/collision — its length, centre, span 0 (no water forces
+on it), width and volume mass / density (neutrally buoyant). A link with a box
+gets length, width, span and centre from the box (edges along the DH frame's
+x, y and z); its volume (the box's) and centre of buoyancy (the box centre)
+are listed as assumed.
 """
 
 from __future__ import annotations
@@ -33,8 +41,11 @@ from symfish.atomic import atomic_write_text
 from symfish.errors import BadValue, ModelError
 from symfish.guard import guarded
 from symfish.interop.dh_fit import DhRow, dh_frames, fit_dh
+from symfish.interop.extension import ModelTables
 from symfish.interop.frames import Pose, num, rpy_of
+from symfish.interop.import_ext import ext_servos, joint_extra, stored_rows, water_fields
 from symfish.interop.model_toml import Field, model_toml
+from symfish.interop.urdf_ext import read_urdf_extension
 from symfish.interop.urdf_read import UrdfBody, UrdfChain, UrdfJoint, read_urdf_chain
 from symfish.model import BASES, FishModel, parse_model
 
@@ -60,37 +71,50 @@ class ImportedModel:
     source: str
 
 
-def _body_fields(body: UrdfBody, frame: Pose, default_length: float, density: float,
-                 file: str) -> tuple[dict[str, Field], list[str]]:
+def _inertial_fields(body: UrdfBody, frame: Pose, file: str) -> dict[str, Field]:
     if body.mass_kg <= 0:
         raise ModelError(f"cannot import URDF {file}", [BadValue(
             f"link {body.name!r}.inertial.mass", body.mass_kg,
             f"symfish needs a mass > 0 per moving body (links merged: {body.links})", file)])
-    inv = frame.inverse()
     I = frame.R.T @ body.inertia_kg_m2 @ frame.R
     fields: dict[str, Field] = {
         "name": Field(body.name), "mass_kg": Field(body.mass_kg),
-        "com_m": Field([float(v) for v in inv.point(body.com_m)]),
+        "com_m": Field([float(v) for v in frame.inverse().point(body.com_m)]),
         "inertia_kg_m2": Field([I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]]),
     }
     if len(body.links) > 1:
         fields["name"] = Field(body.name, f"merged across fixed joints: {', '.join(body.links)}")
-    notes: list[str] = []
+    return fields
+
+
+def _geometry(body: UrdfBody, frame: Pose, default_length: float,
+              density: float) -> tuple[dict[str, Field], dict[str, str]]:
+    """The link's section, volume and centres from its box (or placeholders), and what was assumed."""
+    inv = frame.inverse()
     if body.box is not None:
         box_frame, size = body.box
         A = np.abs(frame.R.T @ box_frame.R)  # box edges projected on the DH axes
-        fields["length_m"] = Field(float(A[0] @ size))
-        fields["centre_m"] = Field([float(v) for v in inv.point(box_frame.p)])
-        fields["span_m"] = Field(float(A[2] @ size))
-        fields["volume_m3"] = Field(float(np.prod(size)))
-        return fields, notes
+        return ({"length_m": Field(float(A[0] @ size)),
+                 "centre_m": Field([float(v) for v in inv.point(box_frame.p)]),
+                 "span_m": Field(float(A[2] @ size)), "width_m": Field(float(A[1] @ size)),
+                 "volume_m3": Field(float(np.prod(size)), "ASSUMPTION: the box's volume")},
+                {"volume_m3": "the box's volume", "buoyancy_centre_m": "the box's centre"})
     why = "no box visual/collision in the URDF"
-    fields["length_m"] = Field(max(default_length, 1e-3), f"ASSUMPTION ({why}): joint-to-joint distance")
-    fields["centre_m"] = Field(fields["com_m"].value, "ASSUMPTION: at the COM")
-    fields["span_m"] = Field(0.0, "ASSUMPTION: 0 = no water forces on this link; set the body depth")
-    fields["volume_m3"] = Field(body.mass_kg / density, "ASSUMPTION: neutrally buoyant, mass / density")
-    notes.append(f"link {body.name!r}: length, centre, span and volume are placeholders ({why})")
-    return fields, notes
+    com = [float(v) for v in inv.point(body.com_m)]
+    return ({"length_m": Field(max(default_length, 1e-3), f"ASSUMPTION ({why}): joint-to-joint distance"),
+             "centre_m": Field(com, "ASSUMPTION: at the COM"),
+             "span_m": Field(0.0, "ASSUMPTION: 0 = no water forces on this link; set the body depth"),
+             "volume_m3": Field(body.mass_kg / density, "ASSUMPTION: neutrally buoyant, mass / density")},
+            {"length_m": f"joint-to-joint distance ({why})", "centre_m": "the COM",
+             "span_m": "0 (no water forces)", "width_m": "the span", "volume_m3": "mass / density (neutral)",
+             "buoyancy_centre_m": "the centre"})
+
+
+def _ext_geometry(ext: ModelTables | None, name: str) -> dict[str, Field] | None:
+    table = None if ext is None else ext.links.get(name)
+    if table is None or not all(k in table for k in ("length_m", "centre_m", "span_m", "volume_m3")):
+        return None
+    return {k: Field(v) for k, v in table.items()}
 
 
 def _limits(joint: UrdfJoint, file: str, notes: list[str]) -> tuple[Field, Field]:
@@ -115,6 +139,8 @@ def _servo_key(joint: UrdfJoint) -> tuple[float, float, bool]:
 
 
 def _servos(chain: UrdfChain, notes: list[str]) -> tuple[dict[str, dict[str, Field]], list[str]]:
+    notes.append(f"servos: voltage 6 V, mass 0 kg, torque_limit_fraction {_FRACTION} (stall = effort / "
+                 f"{_FRACTION})")
     names: dict[tuple[float, float, bool], str] = {}
     per_joint = []
     for joint in chain.joints:
@@ -134,49 +160,71 @@ def _servos(chain: UrdfChain, notes: list[str]) -> tuple[dict[str, dict[str, Fie
     return tables, per_joint
 
 
-def _joint_fields(joint: UrdfJoint, row: DhRow, servo: str, file: str, notes: list[str]) -> dict[str, Field]:
+def _joint_fields(joint: UrdfJoint, row: DhRow, servo: str, file: str, notes: list[str],
+                 ext: ModelTables | None) -> dict[str, Field]:
     lo, hi = _limits(joint, file, notes)
-    note = "ASSUMPTION: placeholder calibration, calibrate the servo"
-    calibration = {k: Field(v, note if k == "neutral_us" else None) for k, v in _CALIBRATION.items()}
-    return {"name": Field(joint.name), "servo": Field(servo), "theta_offset_rad": Field(row.theta_offset_rad),
-            "d_m": Field(row.d_m), "a_m": Field(row.a_m), "alpha_rad": Field(row.alpha_rad),
-            "angle_min_rad": lo, "angle_max_rad": hi, "calibration": calibration}
+    fields = {"name": Field(joint.name), "servo": Field(servo), "theta_offset_rad": Field(row.theta_offset_rad),
+              "d_m": Field(row.d_m), "a_m": Field(row.a_m), "alpha_rad": Field(row.alpha_rad),
+              "angle_min_rad": lo, "angle_max_rad": hi}
+    extra = joint_extra(ext, joint.name)  # the calibration and any other key of the extension
+    if "calibration" not in extra:
+        note = "ASSUMPTION: placeholder calibration, calibrate the servo"
+        extra["calibration"] = {k: Field(v, note if k == "neutral_us" else None) for k, v in _CALIBRATION.items()}
+        notes.append(f"joint {joint.name!r}: calibration = placeholder pulses (1500 us neutral, 572.96 us/rad)")
+    return {**fields, **extra}
 
 
-def import_urdf(path: str | Path, base: str = "planar") -> ImportedModel:
-    """Import a URDF serial chain of revolute joints as a symfish model (see the module docstring)."""
-    if base not in BASES:
+def _links(chain: UrdfChain, rows: list[DhRow], frames: list[Pose], ext: ModelTables | None,
+           use_geometry: bool, density: float, notes: list[str]) -> list[dict[str, Field]]:
+    links = []
+    for k, body in enumerate(chain.bodies):
+        fields = _inertial_fields(body, frames[k], chain.file)
+        stored = _ext_geometry(ext, body.name) if use_geometry else None
+        if stored is None:
+            # link k joins axis k to axis k+1: row k's offsets (the head and the last link: 2 × COM reach)
+            length = float(np.hypot(rows[k - 1].a_m, rows[k - 1].d_m)) if 1 <= k < len(rows) else 0.0
+            stored, assumed = _geometry(body, frames[k], length or 2 * _reach(frames[k], body), density)
+            notes.append(f"link {body.name!r}: " + "; ".join(f"{key} = {what}" for key, what in assumed.items()))
+        links.append({**fields, **stored})
+    return links
+
+
+def import_urdf(path: str | Path, base: str | None = None) -> ImportedModel:
+    """Import a URDF serial chain of revolute joints as a symfish model (see the module docstring).
+
+    ``base``: "planar" or "6dof"; ``None`` takes the symfish extension's, else "planar".
+    """
+    if base is not None and base not in BASES:
         raise ModelError(f"unknown base {base!r}: one of {', '.join(BASES)}")
     with guarded(ModelError, str(path), "a URDF chain symfish can import"):  # no NumPy warning escapes
-        return _import(read_urdf_chain(path), base)
+        return _import(read_urdf_chain(path), read_urdf_extension(path), base)
 
 
-def _import(chain: UrdfChain, base: str) -> ImportedModel:
+def _import(chain: UrdfChain, ext: ModelTables | None, base: str | None) -> ImportedModel:
+    notes: list[str] = []
+    if base is None:
+        base = (ext.model.get("base") if ext is not None else None) or "planar"
+        if ext is None:
+            notes.append("base: planar (a URDF has no floating base; --base 6dof for a 6-DOF one)")
     last_box = chain.bodies[-1].box
     frame0, rows = fit_dh([j.point_m for j in chain.joints], [j.axis for j in chain.joints],
                           None if last_box is None else last_box[0].R)
+    stored, why = stored_rows(ext, chain, frame0)
+    if why:
+        notes.append(why)
+    rows = stored or rows
     frames = dh_frames(frame0, rows)
-    notes = ["water: placeholder values (fresh water, the bundled fish's coefficients)",
-             "calibration: placeholder pulses (1500 us neutral, 572.96 us/rad) for every joint",
-             f"servos: voltage 6 V, mass 0 kg, torque_limit_fraction {_FRACTION} (stall = effort / "
-             f"{_FRACTION})"]
-    density = PLACEHOLDER_WATER["density_kg_m3"]
-    links = []
-    for k, body in enumerate(chain.bodies):
-        # link k joins axis k to axis k+1: row k's offsets (the head and the last link: 2 × COM reach)
-        length = float(np.hypot(rows[k - 1].a_m, rows[k - 1].d_m)) if 1 <= k < len(rows) else 0.0
-        fields, more = _body_fields(body, frames[k], length or 2 * _reach(frames[k], body), density, chain.file)
-        links.append(fields)
-        notes += more
-    servos, per_joint = _servos(chain, notes)
-    joints = [_joint_fields(j, r, s, chain.file, notes)
+    water, more = water_fields(ext, PLACEHOLDER_WATER)
+    notes += more
+    links = _links(chain, rows, frames, ext, stored is not None, float(water["density_kg_m3"].value), notes)
+    servos, per_joint = ext_servos(ext, chain, notes) or _servos(chain, notes)
+    joints = [_joint_fields(j, r, s, chain.file, notes, ext)
               for j, r, s in zip(chain.joints, rows, per_joint, strict=True)]
-    header = _header(chain, base, frame0)
-    water = {k: Field(v, "ASSUMPTION") for k, v in PLACEHOLDER_WATER.items()}
-    water["source"] = Field("placeholder values written by symfish import-model")
-    text = model_toml(header, {"name": Field(chain.name), "description": Field(
-        f"imported from {Path(chain.file).name} by symfish import-model"), "base": Field(base)},
-        water, servos, links, joints)
+    description = (ext.model.get("description") if ext is not None else None) or \
+        f"imported from {Path(chain.file).name} by symfish import-model"
+    text = model_toml(_header(chain, base, frame0, ext is not None, stored is not None),
+                      {"name": Field(chain.name), "description": Field(description), "base": Field(base)},
+                      water, servos, links, joints)
     model = parse_model(tomllib.loads(text), f"<imported from {chain.file}>")
     tilt = math.acos(max(-1.0, min(1.0, float(frame0.R[2, 2]))))
     if base == "planar" and tilt > 1e-9:
@@ -190,10 +238,13 @@ def _reach(frame: Pose, body: UrdfBody) -> float:
     return float(np.linalg.norm(body.com_m - frame.p))
 
 
-def _header(chain: UrdfChain, base: str, frame0: Pose) -> list[str]:
+def _header(chain: UrdfChain, base: str, frame0: Pose, extension: bool, stored: bool) -> list[str]:
+    rows = ("DH rows from the symfish extension (they reproduce the URDF's joint axes and boxes)." if stored
+            else "DH rows fitted to the joint axes (common normals).")
     return [
         f"Imported by symfish import-model from {Path(chain.file).name} (robot {chain.name!r}).",
-        "Joint angles are the URDF's. DH rows fitted to the joint axes (common normals).",
+        f"Joint angles are the URDF's. {rows}",
+        *(["Water, servos, calibration and link sections from its symfish extension."] if extension else []),
         f"Base ({base}): the pose of DH frame 0, which sits in root link {chain.root_link!r} at",
         f"  xyz = [{', '.join(num(v) for v in frame0.p)}] m,",
         f"  rpy = [{', '.join(num(v) for v in rpy_of(frame0.R))}] rad (URDF roll, pitch, yaw).",

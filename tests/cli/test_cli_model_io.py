@@ -34,7 +34,7 @@ def test_import_model_writes_a_loadable_model_and_lists_assumptions(tmp_path, ca
     printed = capsys.readouterr().out
     assert "4 links, 3 revolute joints, base 6dof" in printed
     assert "base coordinates: DH frame 0" in printed and "assumed (" in printed
-    assert "link 'upper': length, centre, span and volume are placeholders" in printed
+    assert "link 'upper': length_m = joint-to-joint distance" in printed and "volume_m3 = mass / density" in printed
     model = load_model(out)
     assert model.base == "6dof" and model.n_joints == 3
 

@@ -80,7 +80,7 @@ def test_a_wrong_inertia_frame_is_detected() -> None:
 
 
 def test_urdf_fields_limits_and_boxes() -> None:
-    model = load_model("paper_fish")
+    model = load_model("paper_fish_3d")  # sections with width_m != span_m
     root = ET.fromstring(urdf_text(model))
     links = root.findall("link")
     assert [link.get("name") for link in links] == [link.name for link in model.links]
@@ -91,10 +91,9 @@ def test_urdf_fields_limits_and_boxes() -> None:
         assert float(limit.get("upper")) == joint.angle_max_rad
         assert float(limit.get("effort")) == pytest.approx(0.5 * 1.108, rel=1e-15)
         assert float(limit.get("velocity")) == joint.servo.no_load_speed_rad_s
-    for link, el in zip(model.links, links, strict=True):
+    for link, el in zip(model.links, links, strict=True):  # both extents of the section
         size = [float(v) for v in el.find("visual/geometry/box").get("size").split()]
-        assert size[0] == link.length_m and size[2] == link.span_m
-        assert np.prod(size) == pytest.approx(link.volume_m3, rel=1e-12)
+        assert size == [link.length_m, link.width_m, link.span_m]
         assert el.find("collision/geometry/box").get("size") == el.find("visual/geometry/box").get("size")
 
 
