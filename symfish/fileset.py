@@ -15,24 +15,37 @@ A failure or kill before commit leaves the old set exactly as it was; a kill
 inside the rename loop leaves a folder without a manifest, which
 :func:`check_set` (used by every symfish reader of a result folder) refuses.
 Files of the folder that are not in the set are never touched. A staging
-folder left by a killed process is removed by the next run into that folder.
+folder left by a killed process is removed by the next run into that folder
+(:func:`remove_stale`, called when a run starts and again before it writes).
+A writer holds an exclusive :func:`fcntl.flock` on ``.lock`` in its staging
+folder for as long as it lives; the kernel drops the lock when the process
+dies, however it dies, so a folder whose lock can be taken is stale. (The
+process id in the folder's name is not evidence: a killed writer not yet
+reaped by its parent still has one, and a new process, in another container
+say, may have been given the same.) A folder without ``.lock`` (from a symfish
+before locks) is stale once its process is gone or it is an hour old.
 """
 
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import hashlib
 import json
 import os
 import shutil
 import tempfile
+import time
 from pathlib import Path
 from types import TracebackType
 
 from symfish.atomic import atomic_write_text
 from symfish.errors import ExportError
 
-__all__ = ["FileSet", "check_set", "manifest_path"]
+__all__ = ["FileSet", "check_set", "manifest_path", "remove_stale"]
+
+_LOCK = ".lock"  #: the lock file a live writer holds inside its staging folder
+_UNLOCKED_STALE_S = 3600.0  #: a staging folder without a lock file is stale after this long (s)
 
 
 def manifest_path(out_dir: str | Path, name: str) -> Path:
@@ -54,15 +67,51 @@ def _alive(pid: int) -> bool:
     return True
 
 
-def _remove_stale(out_dir: Path, name: str) -> None:
-    """Staging folders of set ``name`` whose writing process is gone."""
-    for folder in out_dir.glob(f".{name}.staging-*"):
+def _unlocked_stale(folder: Path) -> bool:
+    """A staging folder without a lock file: being created this instant, or left by an old symfish."""
+    try:
+        pid = int(folder.name.split("-")[1])
+        age = time.time() - folder.stat().st_mtime
+    except (IndexError, ValueError, OSError):
+        return False
+    return not _alive(pid) or age > _UNLOCKED_STALE_S
+
+
+def remove_stale(out_dir: str | Path, name: str) -> int:
+    """Remove the staging folders of set ``name`` in ``out_dir`` whose writer is gone; return how many."""
+    removed = 0
+    for folder in Path(out_dir).glob(f".{name}.staging-*"):
         try:
-            pid = int(folder.name.split("-")[1])
-        except (IndexError, ValueError):
+            fd = os.open(folder / _LOCK, os.O_RDONLY)
+        except FileNotFoundError:
+            if _unlocked_stale(folder):
+                shutil.rmtree(folder, ignore_errors=True)
+                removed += 1
             continue
-        if not _alive(pid):
+        except OSError:
+            continue
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)  # taken: no living writer holds it
             shutil.rmtree(folder, ignore_errors=True)
+            removed += 1
+        except OSError:
+            pass  # a live writer's folder
+        finally:
+            os.close(fd)
+    return removed
+
+
+def _locked_staging(out_dir: Path, name: str) -> tuple[Path, int]:
+    """A new staging folder and the open, locked descriptor of its ``.lock``.
+
+    The lock file is created and locked under a temporary name and then renamed
+    into place, so a ``.lock`` that another run finds is always already held.
+    """
+    staging = Path(tempfile.mkdtemp(prefix=f".{name}.staging-{os.getpid()}-", dir=out_dir))
+    fd = os.open(staging / ".lock.new", os.O_CREAT | os.O_WRONLY, 0o600)
+    fcntl.flock(fd, fcntl.LOCK_EX)
+    os.replace(staging / ".lock.new", staging / _LOCK)
+    return staging, fd
 
 
 class FileSet:
@@ -82,13 +131,13 @@ class FileSet:
         self.paths: list[Path] = []
         self._names: list[str] = []
         self._staging: Path | None = None
+        self._lock: int | None = None
 
     def __enter__(self) -> FileSet:
         try:
             self.out_dir.mkdir(parents=True, exist_ok=True)
-            _remove_stale(self.out_dir, self.name)
-            self._staging = Path(tempfile.mkdtemp(prefix=f".{self.name}.staging-{os.getpid()}-",
-                                                  dir=self.out_dir))
+            remove_stale(self.out_dir, self.name)
+            self._staging, self._lock = _locked_staging(self.out_dir, self.name)
         except OSError as exc:
             raise ExportError(f"cannot write into {str(self.out_dir)!r}: {exc.strerror or exc}") from None
         return self
@@ -97,7 +146,8 @@ class FileSet:
         """The staged path to write ``filename`` to (a plain name, no folders)."""
         if self._staging is None:
             raise ExportError(f"file set {self.name!r}: path() outside its 'with' block")
-        if Path(filename).name != filename or filename.endswith(".manifest.json"):
+        if (Path(filename).name != filename or filename.endswith(".manifest.json")
+                or filename in (_LOCK, ".lock.new")):
             raise ExportError(f"file set {self.name!r}: {filename!r} is not a plain file name")
         if filename not in self._names:
             self._names.append(filename)
@@ -111,7 +161,9 @@ class FileSet:
         finally:
             if self._staging is not None:
                 shutil.rmtree(self._staging, ignore_errors=True)
-            self._staging = None
+            if self._lock is not None:
+                os.close(self._lock)  # after the folder is gone: no one removes a live writer's files
+            self._staging, self._lock = None, None
 
     def _commit(self) -> None:
         assert self._staging is not None

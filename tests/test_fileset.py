@@ -122,3 +122,76 @@ def test_sweep_writer_killed_at_random_moments(tmp_path):
         got = {name: p.read_bytes() for name, p in files.items()}
         assert any(all(got[n] == r[n] for n in got) for r in ref.values())  # exactly one run's files
     assert whole + refused >= 4 and whole >= 3
+
+
+STAGER = textwrap.dedent("""
+    import sys, time
+    from symfish.fileset import FileSet
+    with FileSet(sys.argv[1], "ore") as fs:
+        fs.path("ore.csv").write_text("half")
+        print("staged", flush=True)
+        time.sleep(600)
+""")
+
+
+def _staging(folder: Path) -> list[Path]:
+    return sorted(folder.glob(".ore.staging-*"))
+
+
+def test_a_killed_writer_not_yet_reaped_leaves_nothing_to_the_next_run(tmp_path):
+    """Fails before: the killed writer, a zombie until its parent waits, still 'had' its pid."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.Popen([sys.executable, "-c", STAGER, str(tmp_path)], env=env, stdout=subprocess.PIPE,
+                            text=True)
+    try:
+        assert proc.stdout.readline().strip() == "staged"
+        assert len(_staging(tmp_path)) == 1
+        proc.send_signal(signal.SIGKILL)
+        deadline = time.monotonic() + 60
+        while Path(f"/proc/{proc.pid}/stat").read_text().split(") ")[1][0] != "Z":  # dead, not reaped
+            assert time.monotonic() < deadline
+            time.sleep(0.01)
+        with FileSet(tmp_path, "ore") as fs:
+            fs.path("a.txt").write_text("a")
+        assert _staging(tmp_path) == []
+    finally:
+        proc.kill()
+        proc.wait()
+        proc.stdout.close()
+
+
+def test_an_unlocked_staging_folder_under_a_living_pid_is_stale(tmp_path):
+    """Fails before: a folder named after a pid that is alive (here this one: a reused pid) was kept."""
+    stale = tmp_path / f".ore.staging-{os.getpid()}-old"
+    stale.mkdir()
+    (stale / ".lock").write_text("")
+    with FileSet(tmp_path, "ore") as fs:
+        fs.path("a.txt").write_text("a")
+    assert not stale.exists()
+
+
+def test_a_live_writers_staging_is_kept_by_another_run(tmp_path):
+    with FileSet(tmp_path, "ore") as first:
+        first.path("a.txt").write_text("first")
+        with FileSet(tmp_path, "ore") as second:
+            second.path("a.txt").write_text("second")
+            assert len(_staging(tmp_path)) == 2
+        assert first.path("a.txt").read_text() == "first"
+    assert (tmp_path / "a.txt").read_text() == "first" and _staging(tmp_path) == []
+
+
+def test_a_sweep_removes_stale_staging_before_it_computes(tmp_path, monkeypatch):
+    """Fails before: only a sweep that got as far as writing its files cleaned up."""
+    import symfish.swim.ore as ore
+
+    stale = tmp_path / f".ore.staging-{os.getpid()}-old"
+    stale.mkdir()
+    (stale / ".lock").write_text("")
+
+    def stop(*args, **kwargs):
+        raise RuntimeError("stopped before computing")
+
+    monkeypatch.setattr(ore, "build_fish", stop)
+    with pytest.raises(RuntimeError, match="stopped"):
+        ore.run_sweep([1.0], [1.5], tmp_path)
+    assert not stale.exists()

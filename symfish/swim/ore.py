@@ -33,6 +33,7 @@ from rich.progress import Progress
 
 from symfish.errors import SimulationError
 from symfish.executor import Executor, get_executor
+from symfish.fileset import remove_stale
 from symfish.swim import metrics as M
 from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.ore_plots import write_sweep
@@ -152,6 +153,8 @@ def run_sweep(f_hz: Sequence[float] | None = None, wavelength_L: Sequence[float]
     ``command`` is recorded in the NetCDF file (default: this process's).
     """
     spec = spec or SweepSpec()
+    if out_dir is not None:
+        remove_stale(out_dir, "ore")  # left by a killed sweep: gone before this one starts
     f = np.linspace(0.0, 2.8, 50) if f_hz is None else np.asarray(f_hz, dtype=float)
     lam = np.linspace(1.2, 2.2, 50) if wavelength_L is None else np.asarray(wavelength_L, float)
     W = sweep_params(spec, f, lam)

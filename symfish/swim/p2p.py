@@ -51,7 +51,7 @@ from rich.progress import Progress
 
 from symfish.atomic import atomic_write_text
 from symfish.errors import BadValue, SimulationError
-from symfish.fileset import FileSet
+from symfish.fileset import FileSet, remove_stale
 from symfish.labelled import check_formats, provenance, write_netcdf
 from symfish.model import FishModel
 from symfish.swim import metrics as M
@@ -279,6 +279,8 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
     11 s swim) took 2.8 s interpreted against 5.3 s compiled with clang and 7.5 s
     with gcc, compile included (2 shared cores, load 2.5), and every family is a new swim.
     """
+    if out_dir is not None:
+        remove_stale(out_dir, "p2p")  # left by a killed run: gone before this one starts
     fish_model = swim_model(model)[0]
     start, target = p2p_points(fish_model, start, controller.target_m if controller else target)
     ctrl = replace(controller, target_m=target) if controller else scaled_controller(

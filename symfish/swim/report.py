@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from symfish.atomic import atomic_write_text
-from symfish.fileset import FileSet
+from symfish.fileset import FileSet, remove_stale
 from symfish.labelled import check_formats, provenance, write_netcdf
 from symfish.model import FishModel, load_model
 from symfish.swim import metrics as M
@@ -216,6 +216,8 @@ def run_swim(out_dir: str | Path | None = None, *, model: str | FishModel = "pap
     ``compiled`` (default: a planar fish yes, a 6-DOF fish no — its C build takes
     longer than an interpreted swim of a few tens of seconds) picks the simulator.
     """
+    if out_dir is not None:
+        remove_stale(out_dir, "swim")  # left by a killed run: gone before this one starts
     m = model if isinstance(model, FishModel) else load_model(model)
     if wave is None:
         wave = wave_for(m.body_length_m, family, {} if f_hz is None else {"f": f_hz}, wavelength_L)
