@@ -13,7 +13,8 @@ import math
 from dataclasses import dataclass
 
 __all__ = ["Bound", "POSITION_M", "LENGTH_M", "MASS_KG", "INERTIA_KG_M2", "ANGLE_RAD", "EFFORT_N_M",
-           "SPEED_RAD_S", "SWIM_POSITION_M"]
+           "SPEED_RAD_S", "SWIM_POSITION_M",
+           "RESULT_POSITION_M", "RESULT_ANGLE_RAD"]
 
 
 @dataclass(frozen=True)
@@ -53,3 +54,8 @@ SPEED_RAD_S = Bound(0.0, 100.0, "rad/s", "the fastest no-load servo speed the mo
 #: A start or target point of an optimised swim (m, world frame).
 SWIM_POSITION_M = Bound(-1000.0, 1000.0, "m", "an optimised swim covers at most a few hundred body "
                         "lengths of the largest fish")
+#: A position in a saved swim result (m, world frame).
+RESULT_POSITION_M = Bound(-1.0e4, 1.0e4, "m", "a simulated swim covers at most a few hundred metres; "
+                          "10 km is a corrupted file")
+#: A heading in a saved swim result (rad, unwrapped: turning circles add up).
+RESULT_ANGLE_RAD = Bound(-1.0e4, 1.0e4, "rad", "1600 turns: more than any saved swim makes")

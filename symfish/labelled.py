@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 from symfish import __version__
 from symfish.atomic import atomic_write_bytes
 from symfish.errors import ExportError
+from symfish.guard import guarded, read_input
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -100,20 +101,21 @@ def _check_listed(path: Path, raw: bytes) -> None:
 
 
 def open_result(path: str | Path) -> xr.Dataset:
-    """Read a symfish NetCDF result into memory; ExportError naming the file if it is not one."""
+    """Read a symfish NetCDF result into memory; ExportError naming the file if it is not one.
+
+    The file may be at most :data:`symfish.guard.LIMITS_MB` ``"result"`` MB
+    (``SYMFISH_MAX_INPUT_MB`` raises it).
+    """
     import xarray as xr
 
     p = Path(path)
-    try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        raise ExportError(f"cannot read {str(p)!r}: {exc.strerror or exc}") from None
+    raw = read_input(p, "result", ExportError)
     _check_listed(p, raw)
-    try:
+    # a corrupted header sends SciPy's reader into KeyError/IndexError/struct.error: the guard
+    # turns each into an ExportError naming the file
+    with guarded(ExportError, repr(str(p)), "a NetCDF file"):
         with xr.open_dataset(io.BytesIO(raw), engine=NETCDF_ENGINE) as ds:
             loaded = ds.load()
-    except (ValueError, TypeError, OSError) as exc:
-        raise ExportError(f"{str(p)!r} is not a NetCDF file: {exc}") from None
     if "symfish_version" not in loaded.attrs:
         raise ExportError(f"{str(p)!r} is a NetCDF file but not a symfish result (no symfish_version "
                           "attribute)")

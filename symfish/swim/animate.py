@@ -26,15 +26,18 @@ import numpy as np
 from matplotlib import animation
 from matplotlib.patches import Polygon
 
-from symfish.errors import ExportError, SimulationError
+from symfish.bounds import LENGTH_M, RESULT_ANGLE_RAD, RESULT_POSITION_M, Bound
+from symfish.errors import BadValue, ExportError, SimulationError
+from symfish.guard import guarded
 from symfish.labelled import open_result
 
 if TYPE_CHECKING:
     import xarray as xr
 
 __all__ = ["Animation", "animate_dataset", "animate_file", "default_suffix", "HEAD_COLOUR",
-           "BODY_COLOUR"]
+           "BODY_COLOUR", "MAX_FRAMES"]
 
+MAX_FRAMES = 100_000  #: most frames an animation may have (1.9 h of swim at 15 frames/s)
 HEAD_COLOUR = "#e6550d"  #: fill of the head link (orange)
 BODY_COLOUR = "#3182bd"  #: fill of the other links (blue)
 
@@ -76,6 +79,40 @@ def _one_swim(ds: xr.Dataset, family: str | None) -> tuple[xr.Dataset, str]:
     return one.isel(time_s=slice(0, n)), family
 
 
+_T, _TL, _L = ("time_s",), ("time_s", "link"), ("link",)
+#: what a swim needs: variable → its dimensions and the bound of its values
+_SWIM_VARIABLES = {"time_s": (_T, Bound(0.0, 1.0e6, "s", "11 days: no saved swim is longer")),
+                   "link_x": (_TL, RESULT_POSITION_M), "link_y": (_TL, RESULT_POSITION_M),
+                   "link_angle": (_TL, RESULT_ANGLE_RAD), "link_length": (_L, LENGTH_M),
+                   "link_span": (_L, LENGTH_M), "com_x": (_T, RESULT_POSITION_M), "com_y": (_T, RESULT_POSITION_M)}
+
+
+def _check_swim(one: xr.Dataset, file: str) -> None:
+    """ExportError naming the variable when a (possibly corrupted) swim cannot be drawn."""
+    def bad(name: str, value: object, allowed: str) -> ExportError:
+        return ExportError(f"{file}: not a swim that can be animated", [BadValue(name, value, allowed, file)])
+
+    for name, (dims, bound) in _SWIM_VARIABLES.items():
+        if name not in one.variables:
+            raise bad(name, None, "a variable of every swim result")
+        v = one[name]
+        if v.dims != dims or v.dtype.kind not in "fiu":
+            raise bad(name, f"{v.dtype} on {v.dims}", f"numbers on {dims}")
+        values = v.values.astype(float)
+        outside = ~(np.isfinite(values) & (values >= bound.lo) & (values <= bound.hi))
+        if outside.any():
+            raise bad(name, float(values[outside][0]), f"each {bound.text()}")
+    t = one["time_s"].values
+    if t.size < 1 or one.sizes["link"] < 1 or np.any(np.diff(t) <= 0):
+        raise bad("time_s", f"{t.size} samples, {one.sizes['link']} links", "increasing times, one link or more")
+    if np.any(one["link_length"].values <= 0):
+        raise bad("link_length", one["link_length"].values.tolist(), "positive lengths")
+    for key in ("target_x_m", "target_y_m"):
+        value = one.attrs.get(key, 0.0)
+        if not (isinstance(value, int | float | np.number) and RESULT_POSITION_M.holds(float(value))):
+            raise bad(key, value, RESULT_POSITION_M.text())
+
+
 def _outline(x: float, y: float, angle: float, length: float, span: float) -> np.ndarray:
     c, s = np.cos(angle), np.sin(angle)
     u = np.array([[0.5, 0.5], [-0.5, 0.5], [-0.5, -0.5], [0.5, -0.5]]) * [length, span]
@@ -101,7 +138,11 @@ def animate_dataset(ds: xr.Dataset, path: str | Path, *, family: str | None = No
         raise ExportError(f"animation {str(path)!r}: MP4 needs ffmpeg, which is not installed; "
                           "write a .gif instead")
     one, label = _one_swim(ds, family)
+    _check_swim(one, repr(str(ds.encoding.get("source", "the dataset"))))
     t = one["time_s"].values
+    if not (np.isfinite(fps) and fps > 0) or t[-1] * fps >= MAX_FRAMES:
+        raise ExportError(f"animation {str(path)!r}: {t[-1]:.6g} s at {fps:g} frames/s", [BadValue(
+            "frames", f"{t[-1] * fps:.6g}", f"fps > 0 and at most {MAX_FRAMES} frames")])
     lx, ly, la = (one[k].values for k in ("link_x", "link_y", "link_angle"))
     length, span = one["link_length"].values, one["link_span"].values
     cx, cy = one["com_x"].values, one["com_y"].values
@@ -169,6 +210,8 @@ def animate_file(result: str | Path, out: str | Path | None = None, *, family: s
     ds = open_result(src)
     if "link_x" not in ds:
         raise ExportError(f"{str(src)!r} holds no swim (no link poses): animate a swim.nc or p2p.nc")
+    ds.encoding["source"] = str(src)
     target = Path(out) if out is not None else src.with_name(
         src.stem + (f"_{family}" if family else "") + default_suffix())
-    return animate_dataset(ds, target, family=family, fps=fps)
+    with guarded(ExportError, repr(str(src)), "a swim that can be animated"):  # whatever slipped past the checks
+        return animate_dataset(ds, target, family=family, fps=fps)
