@@ -85,6 +85,10 @@ def print_report(console: Console, report: OptimizeReport) -> None:
     best, sc = report.best, report.problem.scenario
     console.print(f"[bold]{sc.name}[/]: {sc.objective} with {sc.wave} on {sc.model.name}, "
                   f"{len(report.solutions)} feasible of {report.n_starts} starts")
+    if sc.band_note:
+        console.print(sc.band_note, highlight=False)
+    if sc.band_warning:
+        console.print(f"[yellow]warning:[/] {sc.band_warning}", highlight=False)
     if report.diverged_starts:
         console.print(f"{report.diverged_starts} of {report.n_starts} starts hit a diverging rollout "
                       "(IPOPT stepped back from the non-finite trial points)", highlight=False)

@@ -61,17 +61,39 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                         "model, smaller when its servos and light links make it stiff)")
     p.add_argument("--method", choices=("chord", "chain"), default="chord",
                    help="wave → joints fit: chord (fast, default) or chain (the gait stage's fit)")
+    p.add_argument("--widen-band", action="store_true",
+                   help="on a calibrated model, swim the frequency and amplitude asked even outside its fitted "
+                        "band (default: moved to the band's nearest edge)")
     p.add_argument("--out", default="p2p-output", metavar="DIR",
                    help="folder for p2p.csv (or p2p.nc), p2p.png (default p2p-output)")
     add_result_arguments(p, animate=True)
     return p
 
 
+def _in_band(console, model_name: str, f: float, amplitude_L: float | None,  # noqa: ANN001 - a rich Console
+             widen: bool) -> tuple[float, float | None]:
+    """Frequency and amplitude (body lengths) kept in a calibrated model's band (:mod:`symfish.band`), said."""
+    from symfish.band import keep_in_band
+    from symfish.model import load_model
+
+    model = load_model(model_name)
+    L = model.body_length_m
+    amp = None if amplitude_L is None else (amplitude_L * L,) * 2
+    (f, _), amp, note, warning = keep_in_band(model, (f, f), amp, widen)
+    if note:
+        console.print(f"f = {f:.4g} Hz" + ("" if amp is None else f", tail amplitude {amp[0]:.4g} m") + f": {note}",
+                      highlight=False)
+    if warning:
+        console.print(f"[yellow]warning:[/] {warning}", highlight=False)
+    return f, None if amp is None else amp[0] / L
+
+
 def run(args: argparse.Namespace) -> int:
     for name in args.families:
         get_family(name)  # an unknown family fails before any swim
     console = make_console()
-    wave = replace(P2P_WAVE, f_hz=args.f, wavelength_L=args.wavelength, tail_amplitude_L=args.amplitude)
+    f, amplitude = _in_band(console, args.model, args.f, args.amplitude, args.widen_band)
+    wave = replace(P2P_WAVE, f_hz=f, wavelength_L=args.wavelength, tail_amplitude_L=amplitude)
     n = len(dict.fromkeys([BASELINE, *args.families]))
     with step(console, f"{n} point-to-point swims (up to {args.max_time:g} s each)", spinner=False):
         study = run_p2p(args.families, args.out, model=args.model, start=args.start,

@@ -83,10 +83,30 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="run on this Dask distributed scheduler (default: local cores)")
     p.add_argument("--workers", type=positive_int, help="local worker processes (default: all cores)")
+    p.add_argument("--widen-band", action="store_true",
+                   help="on a calibrated model, sweep the frequencies (and amplitude) asked even outside its "
+                        "fitted band (default: kept inside it)")
     p.add_argument("--out", default="sweep-output", metavar="DIR",
                    help="folder for ore.csv (or ore.nc), ore_map.png, ore_lines.png (default sweep-output)")
     add_result_arguments(p)
     return p
+
+
+def _in_band(console, spec: SweepSpec, f_range: tuple[float, float],  # noqa: ANN001 - a rich Console
+             widen: bool) -> tuple[tuple[float, float], SweepSpec]:
+    """The frequency range (and amplitude) kept in a calibrated model's band (:mod:`symfish.band`), said."""
+    from symfish.band import keep_in_band
+    from symfish.model import load_model
+
+    model = load_model(spec.model)
+    L = model.body_length_m
+    amp = None if spec.tail_amplitude_L is None else (spec.tail_amplitude_L * L,) * 2
+    f_range, amp, note, warning = keep_in_band(model, f_range, amp, widen)
+    if note:
+        console.print(note, highlight=False)
+    if warning:
+        console.print(f"[yellow]warning:[/] {warning}", highlight=False)
+    return f_range, spec if amp is None else replace(spec, tail_amplitude_L=amp[0] / L)
 
 
 def sweep_spec(args: argparse.Namespace) -> SweepSpec:
@@ -106,6 +126,7 @@ def run(args: argparse.Namespace) -> int:
     console = make_console()
     spec = sweep_spec(args)
     (nf, nl), (f0, f1), (l0, l1) = args.grid, args.f_range, args.wavelength_range
+    (f0, f1), spec = _in_band(console, spec, (f0, f1), args.widen_band)
     executor = None if args.scheduler or args.workers is None else LocalExecutor(args.workers)
     with step(console, f"{nf * nl} swims of {spec.duration_s:g} s", spinner=False):
         sweep = run_sweep(np.linspace(f0, f1, nf), np.linspace(l0, l1, nl), args.out, spec=spec,

@@ -7,8 +7,8 @@ table records the recordings (file name and SHA-256), the date, the
 residuals, the standard errors, the covariance of the fitted values (inflated
 for correlated frames, :mod:`symfish.identify.uncertainty`, with its factor)
 and the fitted band: the recordings' measured tail-beat frequency (Hz) and
-tail amplitude (m) ranges (``band_tail_beat_hz``, ``band_tail_amplitude_m``),
-which :func:`read_calibration` hands to predict and the optimiser. The text is checked with
+tail amplitude (m) ranges (``band_tail_beat_hz``, ``band_tail_amplitude_m``;
+:mod:`symfish.band` defines them and hands them to the optimiser and the studies). The text is checked with
 :func:`symfish.model.parse_model` before it is written (atomically); the input
 model is never overwritten.
 """

@@ -227,10 +227,16 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = C
         counts["jacobians"] += 1
         return evaluate(theta)[1]
 
+    accepted: list[float] = []
+
     def converged(x: np.ndarray) -> None:
-        """Stop once the full Gauss–Newton step would move every parameter by < step_tol_sigma σ."""
+        """Stop once the full Gauss–Newton step would move every parameter by < step_tol_sigma σ
+        and the last accepted step lowered the cost by < 1 % (far from the optimum σ, taken from
+        the residual, is large too: the step test alone stopped a fit at its start, measured)."""
         r, J = evaluate(x)
-        if np.all(np.abs(_gauss_newton_step(J, r, x, lo, hi)) <= step_tol_sigma * _standard_errors(J, r)):
+        accepted.append(float(r @ r))
+        settled = len(accepted) > 1 and accepted[-2] - accepted[-1] < 0.01 * accepted[-1]
+        if settled and np.all(np.abs(_gauss_newton_step(J, r, x, lo, hi)) <= step_tol_sigma * _standard_errors(J, r)):
             raise StopIteration
 
     t0 = time.perf_counter()

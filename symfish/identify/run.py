@@ -93,11 +93,12 @@ def run_identify(model_source: str | Path, files: Sequence[str | Path], fps: flo
     out = Path(out_dir)
     shas = {c.recording.file: c.recording.sha256 for c in cases}
     summaries = [summarise(c.recording).as_dict() for c in cases]
-    band = {key: (min(s[key] for s in summaries), max(s[key] for s in summaries))
-            for key in ("tail_beat_hz", "tail_amplitude_m")}
-    calibrated = write_calibrated(model, result, shas, out, band)
     poses = [run_case(replay, c, result.coefficients, with_jacobian=False).poses for c in cases]
     beats = [beat_figures(replay, c, P) for c, P in zip(cases, poses, strict=True)]
+    # the fitted band (symfish.band): measured tail-beat frequencies, fin amplitudes in the head frame
+    freqs, amps = [s["tail_beat_hz"] for s in summaries], [b["fin_marker_amplitude_m"] for b in beats]
+    band = {"tail_beat_hz": (min(freqs), max(freqs)), "tail_amplitude_m": (min(amps), max(amps))}
+    calibrated = write_calibrated(model, result, shas, out, band)
     plot = plot_fit(replay, cases, poses, out / "identify.png", f"{model.name}: identified coefficients", beats)
     doc = {"model": model.name, "model_sha256": model.sha256, "calibrated_model": calibrated.name,
            "friction_law": model.water.friction_law,

@@ -4,6 +4,12 @@ A scenario names the model, the wave family, the objective, the servo limits,
 the decision variables (bounds, initial guess, scale), the discretisation and
 the solver options. :func:`load_scenario` checks the whole file and raises one
 :class:`~symfish.errors.ScenarioError` listing every problem.
+
+On a calibrated model (:mod:`symfish.band`) the tail-beat frequency ``f`` is
+kept inside the model's fitted band by default: its bounds are clipped to it
+(a fixed ``f`` outside it is refused), and :attr:`Scenario.band_note` says so;
+``[limits] calibrated_band = "widen"`` keeps the file's bounds and sets
+:attr:`Scenario.band_warning` when they leave the band.
 """
 
 from __future__ import annotations
@@ -75,6 +81,8 @@ class Scenario:
     multistart: int
     seed: int
     start_headings_rad: tuple[float, ...]
+    band_note: str = ""
+    band_warning: str = ""
 
     def variable(self, name: str) -> Variable:
         """The decision variable called ``name``."""
@@ -109,6 +117,27 @@ def _variables(r: Reader, table: dict, allowed: tuple[str, ...]) -> tuple[tuple[
                          default=max(abs(lo), abs(hi)) or 1.0)
         out.append(Variable(name, lo, hi, init, scale))
     return tuple(out), fixed
+
+
+def _in_band(r: Reader, model: FishModel | None, variables: tuple[Variable, ...], fixed: dict[str, float],
+             how: str) -> tuple[tuple[Variable, ...], str, str]:
+    """``f`` kept in a calibrated model's band (module docstring): (variables, note, warning)."""
+    from symfish.band import keep_in_band
+
+    f = next((v for v in variables if v.name == "f"), None)
+    given = (f.lower, f.upper) if f is not None else (fixed["f"],) * 2 if "f" in fixed else None
+    if model is None or given is None:
+        return variables, "", ""
+    (lo, hi), _, note, warning = keep_in_band(model, given, None, widen=how == "widen")
+    if not note:
+        return variables, "", ""
+    if f is None:
+        if (lo, hi) != given:
+            r.fail("variables.f", fixed["f"], f"in [{lo:g}, {hi:g}] Hz, {note}")
+        return variables, f"f = {fixed['f']:g} Hz: {note}", warning
+    kept = Variable("f", lo, hi, min(max(f.initial, lo), hi), f.scale)
+    note = f"f in {lo:.4g}–{hi:.4g} Hz: {note}; the optimiser does not bound the tail amplitude"
+    return tuple(kept if v is f else v for v in variables), note, warning
 
 
 def _family_parameters(r: Reader, wave: str) -> tuple[str, ...]:
@@ -212,13 +241,16 @@ def load_scenario(path: str | Path) -> Scenario:
     target = r.table(data, "target", "", required=kind == "point-to-point")
     r.unknown_keys(target, {"position_m", "tolerance_m"}, "target")
     lim = r.table(data, "limits", "")
-    r.unknown_keys(lim, {"envelope", "torque_scale", "speed_scale", "min_mean_speed_m_s", "margin"}, "limits")
+    r.unknown_keys(lim, {"envelope", "torque_scale", "speed_scale", "min_mean_speed_m_s", "margin",
+                         "calibrated_band"}, "limits")
     disc = r.table(data, "discretisation", "")
     r.unknown_keys(disc, {"steps_per_period", "periods", "time_weight"}, "discretisation")
     sol = r.table(data, "solver", "", required=False)
     r.unknown_keys(sol, {"max_iter", "tol", "hessian", "multistart", "seed"}, "solver")
     variables, fixed = _variables(r, r.table(data, "variables", ""), _family_parameters(r, wave) + CONTROL_VARIABLES)
     _check_duration(r, kind, variables, fixed, disc.get("periods"))
+    how = r.string(lim, "calibrated_band", "limits", choices=("keep", "widen"), default="keep")
+    variables, band_note, band_warning = _in_band(r, model, variables, fixed, how)
     headings = start.get("headings_rad", [start.get("heading_rad", 0.0)])
     if (not isinstance(headings, list) or not headings
             or not all(isinstance(h, int | float) and not isinstance(h, bool) and abs(h) <= 3.2 for h in headings)):
@@ -249,6 +281,7 @@ def load_scenario(path: str | Path) -> Scenario:
         multistart=int(r.number(sol, "multistart", "solver", lo=1, hi=1000, default=1)),
         seed=int(r.number(sol, "seed", "solver", lo=0, hi=2**31, default=0)),
         start_headings_rad=tuple(float(h) for h in headings),
+        band_note=band_note, band_warning=band_warning,
     )
     r.raise_if_any(ScenarioError, f"invalid scenario file {path}")
     return scenario

@@ -29,7 +29,8 @@ def write_sweep(sweep: ORESweep, out_dir: Path, formats: Sequence[str] = ("csv",
 
     The CSV has one row per grid point (f, λ, speed, power, St, efficiency);
     the NetCDF file is :meth:`ORESweep.to_dataset` (``model`` and ``command``
-    go into its provenance).
+    go into its provenance). On a calibrated ``model`` the map outlines its
+    fitted tail-beat frequency band (:mod:`symfish.band`).
     """
     formats = check_formats(formats)
     with FileSet(out_dir, "ore") as fs:
@@ -37,7 +38,7 @@ def write_sweep(sweep: ORESweep, out_dir: Path, formats: Sequence[str] = ("csv",
             atomic_write_text(fs.path("ore.csv"), _csv(sweep))
         if "nc" in formats:
             write_netcdf(sweep.to_dataset(model, command), fs.path("ore.nc"))
-        _map(sweep, fs.path("ore_map.png"))
+        _map(sweep, fs.path("ore_map.png"), model)
         _lines(sweep, fs.path("ore_lines.png"))
     return fs.paths
 
@@ -55,11 +56,23 @@ def _csv(sweep: ORESweep) -> str:
     return fh.getvalue()
 
 
-def _map(sweep: ORESweep, path: Path) -> None:
+def _mark_band(ax, model) -> None:  # noqa: ANN001 - a matplotlib Axes, a FishModel or None
+    """Outline a calibrated model's fitted tail-beat frequency band on the map (nothing without one)."""
+    from symfish.band import fitted_band
+
+    band = fitted_band(model) if model is not None else None
+    if band is not None and band.tail_beat_hz is not None:
+        lo, hi = band.tail_beat_hz
+        ax.axvspan(lo, hi, fill=False, hatch="//", ec="w", lw=1.2,
+                   label=f"calibrated band {lo:.2f}–{hi:.2f} Hz ({', '.join(band.recordings)})")
+
+
+def _map(sweep: ORESweep, path: Path, model=None) -> None:  # noqa: ANN001 - a FishModel or None
     fp, lp, up = sweep.peak()
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     im = ax.pcolormesh(sweep.f_hz, sweep.wavelength_L, sweep.speed * 100, shading="auto")
     fig.colorbar(im, ax=ax, label="forward speed (cm/s)")
+    _mark_band(ax, model)
     ax.plot([fp], [lp], "w*", ms=12, label=f"peak {up * 100:.2f} cm/s at {fp:.2f} Hz, λ={lp:.2f} L")
     ax.set(xlabel="tail-beat frequency (Hz)", ylabel="propulsive wavelength λ (body lengths)",
            title=f"Operating region: {sweep.spec.family}")
