@@ -197,7 +197,9 @@ def deferred_imports() -> list[tuple[str, str, str, set[str]]]:
 
 
 #: modules another change rewrites; a stale entry fails (the sweep writer's ore <-> ore_plots is done)
-KNOWN_NEEDLESS: set[str] = set()
+#: symfish.cli.status defers symfish.link for the fast-start CLI the lead is landing (the other
+#: verbs still load it at start until then)
+KNOWN_NEEDLESS: set[str] = {"symfish.cli.status"}
 
 
 def test_in_function_imports_only_defer_heavy_packages() -> None:

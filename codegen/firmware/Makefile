@@ -63,7 +63,7 @@ AVRSIZE ?= avr-size
 CC_HOST ?= gcc
 CLANG   ?= clang
 
-SRC := src/main.c src/player.c src/link.c src/uart.c src/frame.c src/table.c
+SRC := src/main.c src/player.c src/link.c src/uart.c src/frame.c src/table.c src/store.c
 HDR := $(wildcard src/*.h)
 AVR_CFLAGS := -std=gnu99 -Os -g -Wall -Wextra -Wno-unused-variable -Werror \
   -ffunction-sections -fdata-sections -DF_CPU=$(F_CPU) -Isrc -I$(BUILD)

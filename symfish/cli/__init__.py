@@ -34,6 +34,7 @@ VERBS = {
     "families": "families",
     "upload": "upload",
     "flash": "flash",
+    "status": "status",
     "animate": "animate",
     "export-model": "export_model",
     "import-model": "import_model",

@@ -9,6 +9,7 @@ from symfish.cli.console import make_console
 from symfish.errors import BadValue, ExportError
 from symfish.export import read_table
 from symfish.export.firmware import PULSE_MAX_US, PULSE_MIN_US
+from symfish.link.slew import model_max_step_us
 from symfish.link.upload import upload_table
 from symfish.model import FishModel, bundled_models, load_model
 
@@ -27,6 +28,12 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--allow-unverified", action="store_true",
                    help="accept a table file without its crc16/samples_sha256 (an edit goes unnoticed)")
     p.add_argument("--start", action="store_true", help="start playing after the commit")
+    p.add_argument("--persist", action="store_true",
+                   help="also write the table to the board's EEPROM, where it replaces the "
+                        "compiled-in table at power-on (about 3.3 ms a byte; progress shown)")
+    p.add_argument("--max-step-us", type=_steps, metavar="N[,N...]",
+                   help="slew limit per joint, µs per frame (default: from the model's servo "
+                        "speed, else 3000 µs/s)")
     p.add_argument("--timeout", type=positive_float, default=0.3, help="reply timeout per frame (s)")
     p.add_argument("--retries", type=nonnegative_int, default=3, help="retransmissions per frame")
     return p
@@ -47,13 +54,40 @@ def run(args: argparse.Namespace) -> int:
                       soft_wrap=True)
     check_against_model(table, model)
     table.check_limits()  # the host refuses a bad table before anything is sent
+    steps = args.max_step_us
+    if steps is not None and len(steps) == 1:
+        steps = steps * table.joints
+    if steps is None and model is not None:
+        steps = model_max_step_us(model, table.rate_hz)
     report = upload_table(args.port, table, dry_run=args.dry_run, start=args.start,
+                          persist=args.persist, max_step_us=steps,
                           timeout_s=args.timeout, retries=args.retries)
     verb = "would send" if report.dry_run else "sent"
     console.print(f"{verb} {report.frames} frames, {report.bytes_sent} bytes "
                     f"({report.line_s:.3f} s on the wire at 115200 baud), table CRC 0x{report.crc16:04x}, "
+                    f"slew limit {'/'.join(map(str, report.max_step_us))} µs per frame, "
                     f"{report.retransmissions} retransmissions")
+    if not report.dry_run:
+        console.print(f"checked: the board plays table CRC 0x{report.crc16:04x}, "
+                      f"{table.length} samples of {table.joints} joints at "
+                      f"{int(round(float(table.rate_hz)))} Hz", highlight=False)
+    if report.persisted_bytes:
+        console.print(f"persisted: {report.persisted_bytes} bytes of EEPROM in "
+                      f"{report.persist_s:.1f} s; the board plays this table after a power cycle",
+                      highlight=False)
+    elif args.persist:
+        console.print("would persist it to the board's EEPROM", highlight=False)
     return 0
+
+
+def _steps(text: str) -> tuple[int, ...]:
+    try:
+        steps = tuple(int(v) for v in text.split(","))
+    except ValueError:
+        steps = ()
+    if not steps or not all(1 <= s <= 0xFFFF for s in steps):
+        raise argparse.ArgumentTypeError(f"{text!r}: whole µs per frame, 1..65535, one or one per joint")
+    return steps
 
 
 def _model_for(table, name: str | None) -> FishModel | None:

@@ -21,6 +21,7 @@ import serial
 from symfish.errors import LinkError
 from symfish.link.messages import BoardInfo, BoardStatus
 from symfish.link.protocol import (
+    DEFAULT_SET_TIMEOUT_MS,
     PROTO_VERSION,
     SEQ_UNSOLICITED,
     Frame,
@@ -185,7 +186,8 @@ class Board:
             raise LinkError(
                 f"board on {self.port} speaks link protocol v{info.proto_version} "
                 f"(firmware {info.fw_version[0]}.{info.fw_version[1]}), this host speaks "
-                f"v{PROTO_VERSION}: rebuild and flash codegen/firmware"
+                f"v{PROTO_VERSION}: flash the firmware of this symfish (symfish flash), "
+                f"or use the symfish release that speaks v{info.proto_version}; nothing sent"
             )
         self.info = info
         return info
@@ -209,12 +211,18 @@ class Board:
         """Stop playing: every joint goes to its neutral pulse."""
         self.request(MsgType.STOP)
 
-    def set_setpoint(self, joint: int, pulse_us: int) -> None:
+    def set_setpoint(self, joint: int, pulse_us: int, *,
+                     timeout_s: float = DEFAULT_SET_TIMEOUT_MS / 1000) -> None:
         """Stop the table and hold ``joint`` at ``pulse_us`` (µs); others hold.
 
-        Checked on the host first against the joint count and the per-joint
-        limits the board reported on HELLO: an out-of-limit setpoint is never
-        sent (:class:`LinkError`); the board checks again.
+        The board moves there within its slew limit, and returns the joint to
+        neutral (within the limit) when no new setpoint for it arrives within
+        ``timeout_s`` (s, 0.001..65.535): a host streaming setpoints must send
+        each joint faster than that. Joints it does not send hold their pulse
+        under the same timeout. Checked on the host first against the joint
+        count and the per-joint limits the board reported on HELLO: an
+        out-of-limit setpoint is never sent (:class:`LinkError`); the board
+        checks again.
         """
         info = self.info if self.info is not None else self.hello()
         if not (isinstance(joint, int) and 0 <= joint < info.joints):
@@ -224,4 +232,16 @@ class Board:
         if not (isinstance(pulse_us, int) and lo <= pulse_us <= hi):
             raise LinkError(f"set-setpoint {pulse_us!r} µs for joint {joint} is outside the "
                             f"limits of the board on {self.port}, [{lo}, {hi}] µs; nothing sent")
-        self.request(MsgType.SET, set_payload(joint, pulse_us))
+        timeout_ms = round(float(timeout_s) * 1000)
+        if not 1 <= timeout_ms <= 0xFFFF:
+            raise LinkError(f"set-setpoint timeout {timeout_s!r} s: allowed 0.001..65.535 s; "
+                            "nothing sent")
+        self.request(MsgType.SET, set_payload(joint, pulse_us, timeout_ms))
+
+    def persist(self) -> int:
+        """Start writing the active uploaded table to EEPROM; return the record's bytes.
+
+        The board writes it in the background (about 3.3 ms a byte) and keeps
+        serving requests; :attr:`BoardStatus.stored` says when it is ``valid``.
+        """
+        return int.from_bytes(self.request(MsgType.PERSIST)[:2], "little")

@@ -27,6 +27,7 @@ from symfish.errors import LinkError
 
 __all__ = [
     "PROTO_VERSION",
+    "DEFAULT_SET_TIMEOUT_MS",
     "MAX_PAYLOAD",
     "MAX_CHUNK_VALUES",
     "SEQ_UNSOLICITED",
@@ -44,7 +45,8 @@ __all__ = [
     "reason_text",
 ]
 
-PROTO_VERSION = 2  # v2: leading delimiter, CLEAR_RESET, sticky reset flags
+PROTO_VERSION = 3  # v3: slew limits in BEGIN, failsafe timeout in SET, PERSIST, STATUS v3
+DEFAULT_SET_TIMEOUT_MS = 250
 MAX_PAYLOAD = 66
 MAX_CHUNK_VALUES = 32
 SEQ_UNSOLICITED = 0xFF
@@ -64,6 +66,7 @@ class MsgType(IntEnum):
     SET = 0x07
     STATUS = 0x08
     CLEAR_RESET = 0x09
+    PERSIST = 0x0A
     ACK = 0x80
     NAK = 0x81
 
@@ -84,6 +87,10 @@ class Reason(IntEnum):
     BAD_TABLE_CRC = 11
     NO_TABLE = 12
     BAD_JOINT = 13
+    SLEW = 14
+    BUSY = 15
+    BAD_TIMEOUT = 16
+    BAD_STEP = 17
 
 
 _REASON_TEXT = {
@@ -100,6 +107,11 @@ _REASON_TEXT = {
     Reason.BAD_TABLE_CRC: "whole-table CRC mismatch (detail: CRC the board computed)",
     Reason.NO_TABLE: "no valid table to start",
     Reason.BAD_JOINT: "joint index out of range (detail: joint)",
+    Reason.SLEW: "a step between consecutive samples (or from the last back to the first) "
+                 "exceeds the joint's slew limit (detail: value index)",
+    Reason.BUSY: "the board is writing its EEPROM (detail: bytes left)",
+    Reason.BAD_TIMEOUT: "SET failsafe timeout of 0 ms",
+    Reason.BAD_STEP: "slew limit of 0 µs per frame (detail: joint)",
 }
 
 
@@ -183,9 +195,16 @@ class FrameSplitter:
         return out
 
 
-def begin_payload(joints: int, rate_hz: int, length: int, crc16: int) -> bytes:
-    """BEGIN payload: joint count, rate (Hz), samples, whole-table CRC."""
-    return struct.pack("<BBHH", joints, rate_hz, length, crc16)
+def begin_payload(joints: int, rate_hz: int, length: int, crc16: int,
+                  max_step_us: tuple[int, ...]) -> bytes:
+    """BEGIN payload: joint count, rate (Hz), samples, whole-table CRC, slew limit per joint.
+
+    ``max_step_us[j]`` is the largest change of joint j's pulse per frame (µs,
+    1..65535) the board plays or accepts between consecutive samples.
+    """
+    if len(max_step_us) != joints:
+        raise FrameError(f"{len(max_step_us)} slew limits for {joints} joints")
+    return struct.pack(f"<BBHH{joints}H", joints, rate_hz, length, crc16, *max_step_us)
 
 
 def chunk_payload(offset: int, values: list[int]) -> bytes:
@@ -195,6 +214,6 @@ def chunk_payload(offset: int, values: list[int]) -> bytes:
     return struct.pack(f"<H{len(values)}H", offset, *values)
 
 
-def set_payload(joint: int, pulse_us: int) -> bytes:
-    """SET payload: joint index and pulse width (µs)."""
-    return struct.pack("<BH", joint, pulse_us)
+def set_payload(joint: int, pulse_us: int, timeout_ms: int = DEFAULT_SET_TIMEOUT_MS) -> bytes:
+    """SET payload: joint index, pulse width (µs), failsafe timeout (ms, 1..65535)."""
+    return struct.pack("<BHH", joint, pulse_us, timeout_ms)

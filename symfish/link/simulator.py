@@ -88,12 +88,22 @@ def _check(harness: Path, elf: Path) -> None:
             raise LinkError(f"{what} not found at {p}")
 
 
-def run_sim(harness: Path, elf: Path, mcu: str, seconds: float) -> SimRecord:
-    """Run ``elf`` for ``seconds`` of simulated time, no UART input."""
+def _eeprom_args(eeprom: Path | None) -> list[str]:
+    return [] if eeprom is None else ["-e", str(eeprom)]
+
+
+def run_sim(harness: Path, elf: Path, mcu: str, seconds: float,
+            eeprom: Path | None = None) -> SimRecord:
+    """Run ``elf`` for ``seconds`` of simulated time, no UART input.
+
+    ``eeprom``: a file holding the MCU's EEPROM across runs (loaded at
+    power-on if it exists, saved when the run ends).
+    """
     _check(harness, elf)
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "record.txt"
-        cmd = [str(harness), "-m", mcu, "-t", str(seconds), "-o", str(out), str(elf)]
+        cmd = [str(harness), "-m", mcu, "-t", str(seconds), "-o", str(out),
+               *_eeprom_args(eeprom), str(elf)]
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
         if proc.returncode != 0:
             raise LinkError(f"simavr harness failed ({proc.returncode}): {proc.stderr.strip()}")
@@ -105,11 +115,16 @@ class SimulatedBoard:
 
     Use as a context manager; after exit, ``.record`` holds the
     :class:`SimRecord` of the whole run. ``max_seconds`` bounds the run.
+    ``eeprom``: a file holding the EEPROM across runs: each run is a power-on
+    with that EEPROM, and leaving the context is a power cut that saves it as
+    it is at that moment (e.g. in the middle of a write).
     """
 
-    def __init__(self, harness: Path, elf: Path, mcu: str, max_seconds: float = 60.0) -> None:
+    def __init__(self, harness: Path, elf: Path, mcu: str, max_seconds: float = 60.0,
+                 eeprom: Path | None = None) -> None:
         _check(harness, elf)
         self.harness, self.elf, self.mcu, self.max_seconds = harness, elf, mcu, max_seconds
+        self.eeprom = eeprom
         self.port = ""
         self.record: SimRecord | None = None
         self._tmp: tempfile.TemporaryDirectory[str] | None = None
@@ -121,7 +136,7 @@ class SimulatedBoard:
         out = os.path.join(self._tmp.name, "record.txt")
         self._err = open(os.path.join(self._tmp.name, "stderr.txt"), "w+")  # noqa: SIM115
         cmd = [str(self.harness), "-m", self.mcu, "-t", str(self.max_seconds), "-p",
-               "-o", out, str(self.elf)]
+               "-o", out, *_eeprom_args(self.eeprom), str(self.elf)]
         self._proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=self._err, text=True)
         assert self._proc.stdout is not None
         for line in self._proc.stdout:

@@ -137,3 +137,32 @@ def wait_frames(board, n: int, timeout_s: float = 10.0):
         if time.monotonic() > deadline:
             raise AssertionError(f"only {status.frames - start} of {n} frames in {timeout_s} s")
         time.sleep(0.01)
+
+
+def ramp_frames(rec: SimRecord, table: SetpointTable, skip: int = 0,
+                upto: int | None = None) -> int:
+    """Frames (after ``skip``) before every joint plays ``table`` from sample 0 to the end
+    (or to pulse ``upto``).
+
+    The board ramps to the first sample within its slew limit before it plays
+    a table (at power-on, START and a swap while playing); -1 if the pulses
+    are not a ramp followed by the table.
+    """
+    widths = [steady_widths(rec, j)[skip:upto] for j in range(table.joints)]
+    n = min(len(w) for w in widths)
+    for k in range(n - 1):
+        idx = np.arange(n - k) % table.length
+        if all(np.array_equal(w[k:n], table.pulses_us[idx, j]) for j, w in enumerate(widths)):
+            return k
+    return -1
+
+
+def max_step(widths: np.ndarray) -> int:
+    """Largest change of a pulse width from one frame to the next (µs)."""
+    return int(np.max(np.abs(np.diff(np.asarray(widths, dtype=np.int64))), initial=0))
+
+
+def board_steps(table: SetpointTable) -> np.ndarray:
+    """The slew limit the firmware derives for a compiled-in table (its own largest step, >= 10)."""
+    p = np.asarray(table.pulses_us, dtype=np.int64)
+    return np.maximum(np.abs(np.roll(p, -1, axis=0) - p).max(axis=0), 10)

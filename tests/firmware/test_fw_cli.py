@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from fw_helpers import sine_table, steady_widths, switch_point, wait_frames
+from fw_helpers import max_step, ramp_frames, sine_table, steady_widths, wait_frames
 
 from symfish.cli import main
 from symfish.export.formats import write_table
@@ -22,7 +22,8 @@ def test_cli_upload_plays_the_exported_table(fw, tmp_path, capsys):
     with SimulatedBoard(fw.harness, fw.elf(mcu), mcu) as sim:
         assert main(["upload", str(path), "--port", sim.port, "--dry-run"]) == 0
         assert "would send 7 frames" in capsys.readouterr().out
-        assert main(["upload", str(wide_path), "--port", sim.port]) == 2
+        # a slew limit that lets the jump to 2300 µs through to the board-limit check
+        assert main(["upload", str(wide_path), "--port", sim.port, "--max-step-us", "1200"]) == 2
         assert "limits compiled into the board" in capsys.readouterr().err
         with Board(sim.port) as board:
             refused = board.status()
@@ -32,11 +33,17 @@ def test_cli_upload_plays_the_exported_table(fw, tmp_path, capsys):
             status = wait_frames(board, 10)
     assert not refused.uploading and refused.upload_received == 0  # nothing was sent
     assert (status.source, status.crc16, status.length) == ("ram", table.crc16, 80)
-    widths = steady_widths(sim.record, 0)
-    assert switch_point(widths, fw.table.pulses_us[:, 0], table.pulses_us[:, 0]) > 0
+    # the compiled table after the power-on ramp, then (ramped in at 60 µs per frame,
+    # the default slew limit) the uploaded one
+    k = ramp_frames(sim.record, fw.table, upto=15)
+    widths = steady_widths(sim.record, 0, skip=k)
+    swap = next(i for i, w in enumerate(widths) if w != fw.table.pulses_us[i % 50, 0])
+    assert swap > 0 and max_step(widths[swap - 1:]) <= 60
+    assert ramp_frames(sim.record, table, skip=k + swap) >= 0
 
 
 def test_cli_names_a_missing_port(tmp_path, capsys):
     path = write_table(sine_table(20), tmp_path / "gait.json")
-    assert main(["upload", str(path), "--port", "/dev/nonexistent-symfish"]) == 2
+    assert main(["upload", str(path), "--port", "/dev/nonexistent-symfish",
+                 "--max-step-us", "200"]) == 2
     assert "cannot open serial port /dev/nonexistent-symfish" in capsys.readouterr().err

@@ -58,6 +58,8 @@ def test_board_constants_equal_the_c_headers(headers: Path, key: str) -> None:
     assert _int(c, "SYMFISH_PULSE_MIN_US") == contract.PULSE_MIN_US
     assert _int(c, "SYMFISH_PULSE_MAX_US") == contract.PULSE_MAX_US
     assert _int(c, "__PTRDIFF_MAX__") == contract.AVR_MAX_OBJECT_BYTES  # avr-gcc's object limit
+    # issue 23: a whole RAM buffer fits one EEPROM record (14-byte header, values, CRC)
+    assert 14 + 2 * mcu.ram_values + 2 <= _int(c, "E2END") + 1
 
 
 def test_makefile_states_the_same_contract() -> None:

@@ -112,7 +112,7 @@ def test_flash_builds_flashes_and_the_board_answers_hello(fw, tmp_path, capsys):
         rc = main([*args, "--start"])
         port = sim.port
         with Board(sim.port) as board:
-            status = wait_frames(board, 15)
+            status = wait_frames(board, 30)  # START ramps in within the slew limit first
     out = capsys.readouterr().out
     stopped = " ".join(stopped.split())
     assert rc_stopped == 0 and f"0x{table.crc16:04x}, neutral the board is stopped" in stopped

@@ -71,12 +71,12 @@ def test_floods_neither_reset_nor_start_a_stopped_board(fw):
         board.hello()
         upload(board, table, progress=False)
         board.stop()
-        before = wait_frames(board, 2)
+        before = wait_frames(board, 8)  # at neutral within the slew limit (60 µs/frame)
         after = {}
         for name, data in floods().items():
             after[name] = _flood(board, data)
         board.start()
-        playing = wait_frames(board, 5)
+        playing = wait_frames(board, 10)  # ramped in, then the table
     rec = sim.record
     assert len(rec.resets) == 0, f"the board reset at cycles {rec.resets[:, 0].tolist()}"
     for name, st in after.items():
@@ -91,7 +91,7 @@ def test_floods_neither_reset_nor_start_a_stopped_board(fw):
     assert len(starts) == 1 and len(stops) == 1
     for j in range(2):
         rises = rec.pulses[j][:, 0]
-        held = (rises > stops[0][2] + 16_000_000 // 50) & (rises < starts[0][2])
+        held = (rises > stops[0][2] + 6 * 16_000_000 // 50) & (rises < starts[0][2])
         widths = np.rint(rec.pulses[j][held, 1] / CYCLES_PER_US)
         assert len(widths) > 100 and np.all(widths == 1500), j
         # and after the START the uploaded table plays from its first sample

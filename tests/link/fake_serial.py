@@ -25,6 +25,16 @@ def hello_payload(proto: int = PROTO_VERSION, joints: int = 2, max_samples: int 
     return head + b"".join(struct.pack("<HHH", lo, hi, 1500) for _ in range(joints))
 
 
+def status_payload(joints: int = 2, source: int = 2, rate: int = 50, length: int = 0,
+                   crc: int = 0, steps: tuple[int, ...] = (), stored: int = 0,
+                   stored_crc: int = 0, written: int = 0, total: int = 0) -> bytes:
+    """The ACK data of STATUS (v3) as the firmware builds it (mode neutral, pulses 1500)."""
+    head = struct.pack("<BBBBHHHIBHHHBHBHHHBB", 0, source, joints, rate, length, crc, 0, 0, 0,
+                       0, 0, 0, 0, 512, stored, stored_crc, written, total, 0, 0)
+    steps = steps or (1,) * joints
+    return head + struct.pack(f"<{joints}H{joints}H", *steps, *([1500] * joints))
+
+
 def ack(req: Frame, data: bytes = b"") -> bytes:
     return encode_frame(Frame(req.seq, MsgType.ACK, bytes([req.type]) + data))
 
@@ -75,12 +85,15 @@ class TableBoard:
         self.hello = hello_payload(**hello)
         self.values: list[int] = []
         self.committed = False
+        self.begin: tuple[int, ...] = ()
+        self.persisted = False
 
     def __call__(self, f: Frame) -> bytes:
         if f.type == MsgType.HELLO:
             return ack(f, self.hello[1:])
         if f.type == MsgType.BEGIN:
             self.values = []
+            self.begin = struct.unpack(f"<BBHH{f.payload[0]}H", f.payload)
             return ack(f)
         if f.type == MsgType.CHUNK:
             off, *vals = struct.unpack(f"<H{(len(f.payload) - 2) // 2}H", f.payload)
@@ -91,4 +104,13 @@ class TableBoard:
         if f.type == MsgType.COMMIT:
             self.committed = True
             return ack(f, b"\0\0")
+        if f.type == MsgType.STATUS:
+            joints, rate, length, crc, *steps = self.begin or (2, 50, 0, 0, 1, 1)
+            size = 16 + 2 * length * joints
+            return ack(f, status_payload(joints, 3 if self.persisted else 2, rate, length, crc,
+                                         tuple(steps), 1 if self.persisted else 0, crc,
+                                         size if self.persisted else 0, size))
+        if f.type == MsgType.PERSIST:
+            self.persisted = True
+            return ack(f, struct.pack("<H", 16 + 2 * len(self.values)))
         return ack(f)

@@ -4,7 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fake_serial import FakeSerial, TableBoard, ack, encode_frame, hello_payload, nak
+from fake_serial import (
+    FakeSerial,
+    TableBoard,
+    ack,
+    encode_frame,
+    hello_payload,
+    nak,
+    status_payload,
+)
 
 from symfish.errors import ExportError, LinkError
 from symfish.export.table import SetpointTable
@@ -17,7 +25,9 @@ PORT = "/dev/does-not-exist-symfish"
 
 
 def table(n: int = 100, top: int = 1800, rate: float = 50.0) -> SetpointTable:
-    pulses = np.stack([np.linspace(1200, top, n), np.full(n, 1500)], axis=1).round().astype(int)
+    """Joint a up from 1200 µs to ``top`` and back down (no jump at the wrap), b still."""
+    ramp = np.concatenate([np.linspace(1200, top, n - n // 2), np.linspace(top, 1200, n // 2 + 2)[1:-1]])
+    pulses = np.stack([ramp, np.full(n, 1500)], axis=1).round().astype(int)
     return SetpointTable(("a", "b"), rate, pulses, (900, 900), (2100, 2100), (1500, 1500))
 
 
@@ -75,7 +85,7 @@ def test_corrupted_and_stale_replies_are_ignored_then_retried():
             bad = bytearray(ack(f))
             bad[2] ^= 0x01
             return bytes(bad) + encode_frame(Frame((f.seq + 7) % 255, MsgType.ACK, b"\x08"))
-        return ack(f, bytes(23 + 4))
+        return ack(f, status_payload()[:-4] + bytes(4))  # pulses 0 µs
 
     board, _ = session(flaky)
     status = board.status()
@@ -140,7 +150,9 @@ def test_upload_sends_every_value_in_order_with_progress():
     report = upload(board, t, progress=True, start=True)
     assert fake_board.values == t.pulses_us.ravel().tolist() and fake_board.committed
     kinds = [f.type for f in fake.requests]
-    assert kinds[:2] == [MsgType.HELLO, MsgType.BEGIN] and kinds[-2:] == [MsgType.COMMIT,
+    # after the commit the host reads STATUS back (identity check), then starts
+    assert kinds[:2] == [MsgType.HELLO, MsgType.BEGIN] and kinds[-3:] == [MsgType.COMMIT,
+                                                                           MsgType.STATUS,
                                                                            MsgType.START]
     assert report.frames == 9 and report.retransmissions == 0 and report.crc16 == t.crc16
 
@@ -156,3 +168,54 @@ def test_setpoints_outside_the_boards_limits_are_never_sent():
     assert fake.requests == []  # nothing went on the wire
     board.set_setpoint(1, 2100)
     assert [f.type for f in fake.requests] == [MsgType.SET]
+
+
+def test_a_v2_board_is_refused_naming_both_versions():
+    board, fake = session(lambda f: ack(f, hello_payload(proto=2)[1:]), greeted=False)
+    with pytest.raises(LinkError, match=r"speaks link protocol v2 .* this host speaks v3") as e:
+        upload(board, table(), progress=False)
+    assert "nothing sent" in str(e.value)
+    assert [f.type for f in fake.requests] == [MsgType.HELLO]
+
+
+def test_upload_checks_the_boards_table_after_the_commit():
+    class WrongTable(TableBoard):
+        def __call__(self, f: Frame) -> bytes:
+            if f.type == MsgType.STATUS:  # the board plays something else
+                return ack(f, status_payload(crc=0x1234, length=100, steps=(60, 60)))
+            return super().__call__(f)
+
+    board, _ = session(WrongTable())
+    with pytest.raises(LinkError, match=r"does not play the uploaded table after the commit: "
+                                        r"CRC 0x1234 \(expected 0x[0-9a-f]{4}\)$"):
+        upload(board, table(), progress=False, max_step_us=(60, 60))
+
+
+def test_persist_waits_for_the_board_and_reports_a_bad_record():
+    board, fake = session(TableBoard())
+    t = table()
+    report = upload(board, t, progress=True, persist=True)
+    assert report.persisted_bytes == 16 + 400
+    assert MsgType.PERSIST in [f.type for f in fake.requests]
+
+    class BadRecord(TableBoard):
+        def __call__(self, f: Frame) -> bytes:
+            if f.type == MsgType.STATUS and self.persisted:
+                joints, rate, length, crc, *steps = self.begin
+                return ack(f, status_payload(joints, 2, rate, length, crc, tuple(steps), 6))
+            return super().__call__(f)
+
+    board, _ = session(BadRecord())
+    with pytest.raises(LinkError, match="did not persist the table: its EEPROM record is "
+                                        r"invalid \(CRC mismatch\)"):
+        upload(board, t, progress=False, persist=True)
+
+
+def test_set_carries_the_failsafe_timeout():
+    board, fake = session(lambda f: ack(f))
+    board.set_setpoint(0, 1600)
+    board.set_setpoint(1, 1400, timeout_s=1.5)
+    assert [f.payload for f in fake.requests] == [bytes([0, 0x40, 0x06, 250, 0]),
+                                                  bytes([1, 0x78, 0x05, 0xDC, 0x05])]
+    with pytest.raises(LinkError, match="timeout 0 s"):
+        board.set_setpoint(0, 1500, timeout_s=0)

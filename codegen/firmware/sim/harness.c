@@ -1,6 +1,6 @@
 /* simavr harness for the symfish firmware.
  *
- *   harness [-m MCU] [-f HZ] [-t SECONDS] [-p] [-o OUT] FIRMWARE.elf
+ *   harness [-m MCU] [-f HZ] [-t SECONDS] [-p] [-o OUT] [-e EEPROM] FIRMWARE.elf
  *
  * Loads the ELF into libsimavr and records, in simulated CPU cycles:
  *   P <joint> <rise_cycle> <width_cycles>   one line per servo pulse
@@ -17,6 +17,13 @@
  * -p the simulation runs as fast as it can (sleep callback replaced by a
  * no-op). SIGTERM/SIGINT end the run cleanly; SIGUSR1 pulls the reset pin
  * (an external reset, EXTRF), as pressing the Arduino's reset button.
+ * -e keeps the EEPROM in a file across runs: loaded at power-on (when the
+ * file exists; a new chip's EEPROM is all 0xFF) and saved when the run ends,
+ * however it ends (time up, SIGTERM, SIGINT), so ending a run is a power cut
+ * and the next run with the same file a power-on with that EEPROM.
+ * simavr 1.6 writes an EEPROM byte at once and clears EEPE right away; the
+ * harness keeps EEPE set for 3.4 ms after each byte (the datasheets give
+ * 3.3 ms per byte), so firmware that polls it runs at the real chip's pace.
  *
  * A reset in simavr 1.6 cancels every cycle timer (the pty reader and the
  * real-time throttle would stop: the run would race ahead and the pty go
@@ -43,8 +50,11 @@
 #include <sim_cycle_timers.h>
 #include <avr_ioport.h>
 #include <avr_uart.h>
+#include <avr_eeprom.h>
 
 #define MAX_CH 3
+/* EECR (I/O 0x1F, data 0x3F) on both MCUs: EEPE bit 1, EEMPE bit 2. */
+#define EECR_DATA 0x3F
 static FILE *out;
 static avr_t *avr;
 static volatile sig_atomic_t stop, reset_pin;
@@ -148,11 +158,69 @@ static void after_reset(void)
         cycle_base += reset_at - avr->cycle;
     next_inject = 0;
     uart_off = 0;
+    avr->data[EECR_DATA] &= (uint8_t)~0x02;   /* its completion timer is gone */
     if (pty_fd >= 0)
         avr_cycle_timer_register(avr, avr->frequency / 20000, pty_tick, NULL);
     resets++;
     /* MCUSR is I/O register 0x34 (data address 0x54) on both MCUs */
     fprintf(out, "X %llu %02x\n", (unsigned long long)now(), avr->data[0x54]);
+}
+
+static avr_io_write_t ee_write_core;
+static void *ee_param;
+
+static avr_cycle_count_t ee_done(avr_t *a, avr_cycle_count_t when, void *param)
+{
+    (void)when; (void)param;
+    a->data[EECR_DATA] &= (uint8_t)~0x02;
+    return 0;
+}
+
+static void ee_write(avr_t *a, avr_io_addr_t addr, uint8_t v, void *param)
+{
+    (void)param;
+    uint8_t armed = a->data[EECR_DATA] & 0x04;
+    ee_write_core(a, addr, v, ee_param);
+    if (armed && (v & 0x02)) {   /* a byte was written: busy for 3.4 ms */
+        a->data[EECR_DATA] |= 0x02;
+        avr_cycle_timer_register_usec(a, 3400, ee_done, NULL);
+    }
+}
+
+static void slow_eeprom(void)
+{
+    int io = AVR_DATA_TO_IO(EECR_DATA);
+    ee_write_core = avr->io[io].w.c;
+    ee_param = avr->io[io].w.param;
+    avr->io[io].w.c = ee_write;
+}
+
+/* The EEPROM image: loaded before the first instruction, saved at the end
+ * (written to PATH.tmp and renamed, so a killed harness never leaves half a file). */
+static int eeprom_io(const char *path, int save)
+{
+    static uint8_t img[4096];
+    avr_eeprom_desc_t d = {.ee = img, .offset = 0, .size = avr->e2end + 1};
+    if (d.size > sizeof img)
+        return -1;
+    if (save) {
+        char tmp[4096];
+        snprintf(tmp, sizeof tmp, "%s.tmp", path);
+        avr_ioctl(avr, AVR_IOCTL_EEPROM_GET, &d);
+        FILE *f = fopen(tmp, "wb");
+        if (!f || fwrite(d.ee, 1, d.size, f) != d.size || fclose(f) != 0)
+            return -1;
+        return rename(tmp, path);
+    }
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return errno == ENOENT ? 0 : -1;
+    memset(img, 0xFF, sizeof img);
+    size_t n = fread(img, 1, d.size, f);
+    fclose(f);
+    (void)n;
+    avr_ioctl(avr, AVR_IOCTL_EEPROM_SET, &d);
+    return 0;
 }
 
 static void pull_reset_pin(void)
@@ -210,18 +278,19 @@ static void connect_uart(void)
 
 int main(int argc, char **argv)
 {
-    const char *mcu = "atmega328p", *outpath = NULL;
+    const char *mcu = "atmega328p", *outpath = NULL, *eeprom = NULL;
     unsigned long freq = 16000000UL;
     double seconds = 1.0;
     int use_pty = 0, c;
-    while ((c = getopt(argc, argv, "m:f:t:po:")) != -1) {
+    while ((c = getopt(argc, argv, "m:f:t:po:e:")) != -1) {
         switch (c) {
         case 'm': mcu = optarg; break;
         case 'f': freq = strtoul(optarg, NULL, 10); break;
         case 't': seconds = atof(optarg); break;
         case 'p': use_pty = 1; break;
         case 'o': outpath = optarg; break;
-        default: fprintf(stderr, "usage: %s [-m mcu] [-f hz] [-t s] [-p] [-o out] fw.elf\n", argv[0]); return 2;
+        case 'e': eeprom = optarg; break;
+        default: fprintf(stderr, "usage: %s [-m mcu] [-f hz] [-t s] [-p] [-o out] [-e eeprom] fw.elf\n", argv[0]); return 2;
         }
     }
     if (optind >= argc) { fprintf(stderr, "no firmware given\n"); return 2; }
@@ -237,6 +306,8 @@ int main(int argc, char **argv)
     avr_init(avr);
     avr_load_firmware(avr, &fw);
     avr->frequency = (uint32_t)freq;
+    if (eeprom && eeprom_io(eeprom, 0) != 0) { perror(eeprom); return 2; }
+    slow_eeprom();
     avr->sleep = no_sleep;
     avr->log = 0;
     core_reset = avr->reset;
@@ -263,6 +334,8 @@ int main(int argc, char **argv)
         if (state == cpu_Done || state == cpu_Crashed)
             break;
     }
+    if (eeprom && eeprom_io(eeprom, 1) != 0)
+        fprintf(out, "# eeprom save to %s failed: %s\n", eeprom, strerror(errno));
     fprintf(out, "# end cycle=%llu state=%d resets=%d\n", (unsigned long long)now(), state,
             resets);
     fclose(out);

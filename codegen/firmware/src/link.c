@@ -1,13 +1,17 @@
 /* Serial link request handlers: hello, begin-table, chunk, commit, start,
- * stop, set-single-setpoint, status, clear-reset. Uploads go into the RAM
- * buffer that is not playing; commit checks the whole-table CRC and swaps it
- * in at a frame boundary, so a bad or interrupted upload leaves the old table
+ * stop, set-single-setpoint, status, clear-reset, persist. Uploads go into
+ * the RAM buffer that is not playing; chunks and commit check every step
+ * between consecutive samples (and from the last back to the first) against
+ * the upload's slew limit, commit checks the whole-table CRC and swaps it in
+ * at a frame boundary, so a bad or interrupted upload leaves the old table
  * playing. */
 #include <string.h>
+#include <avr/pgmspace.h>
 #include "link.h"
 #include "board.h"
 #include "crc.h"
 #include "player.h"
+#include "store.h"
 #include "uart.h"
 
 #define NJ BOARD_JOINTS
@@ -18,6 +22,7 @@ static uint16_t ram[2][BOARD_RAM_VALUES];
 static struct {
     uint8_t state, buf, rate;
     uint16_t length, crc, total, received;
+    uint16_t step[NJ];
 } up;
 /* The last reply, as sent: a retried request is answered from it. Replies
  * are built in place, payload at reply + 5 (frame_encode's raw layout), so
@@ -63,6 +68,17 @@ static uint8_t in_limits(uint8_t j, uint16_t us)
     return us >= board_min_us[j] && us <= board_max_us[j];
 }
 
+/* Does going from a to b break joint j's slew limit of the upload? */
+static uint8_t jumps(uint8_t j, uint16_t a, uint16_t b)
+{
+    return (uint16_t)(a > b ? a - b : b - a) > up.step[j];
+}
+
+uint16_t *link_buffer(uint8_t i)
+{
+    return ram[i];
+}
+
 static void on_hello(const frame_t *f)
 {
     uint8_t *q = OUT;
@@ -86,12 +102,19 @@ static void on_begin(const frame_t *f)
     const uint8_t *p = f->payload;
     uint16_t length = get16(p + 2);
     up.state = UP_IDLE;
+    if (f->len < 6 || f->len != 6u + 2u * p[0])   /* a slew limit per joint */
+        return nak(f->seq, f->type, R_BAD_LENGTH, f->len);
+    if (store_state() == STORE_WRITING)   /* the table being persisted must stay */
+        return nak(f->seq, f->type, R_BUSY, (uint16_t)(store_total() - store_written()));
     if (p[0] != NJ)
         return nak(f->seq, f->type, R_BAD_JOINTS, NJ);
     if (p[1] < SYMFISH_RATE_MIN || p[1] > SYMFISH_RATE_MAX)
         return nak(f->seq, f->type, R_BAD_RATE, p[1]);
     if (length == 0 || length > BOARD_RAM_VALUES / NJ)
         return nak(f->seq, f->type, R_TOO_BIG, BOARD_RAM_VALUES / NJ);
+    for (uint8_t j = 0; j < NJ; j++)
+        if ((up.step[j] = get16(p + 6 + 2 * j)) == 0)
+            return nak(f->seq, f->type, R_BAD_STEP, j);
     const uint16_t *playing = player_active_data();
     up.buf = playing == ram[0] ? 1 : 0;
     up.rate = p[1];
@@ -115,9 +138,10 @@ static void on_chunk(const frame_t *f)
         return nak(f->seq, f->type, R_BAD_OFFSET, up.received);
     for (uint8_t k = 0; k < n; k++) {
         uint16_t v = get16(f->payload + 2 + 2 * k), i = (uint16_t)(offset + k);
-        if (!in_limits((uint8_t)(i % NJ), v)) {
+        uint8_t j = (uint8_t)(i % NJ);
+        if (!in_limits(j, v) || (i >= NJ && jumps(j, ram[up.buf][i - NJ], v))) {
             up.state = UP_IDLE;   /* the whole upload is void */
-            return nak(f->seq, f->type, R_OUT_OF_LIMITS, i);
+            return nak(f->seq, f->type, in_limits(j, v) ? R_SLEW : R_OUT_OF_LIMITS, i);
         }
         ram[up.buf][i] = v;
     }
@@ -140,7 +164,13 @@ static void on_commit(const frame_t *f)
     up.state = UP_IDLE;
     if (crc != up.crc)
         return nak(f->seq, f->type, R_BAD_TABLE_CRC, crc);
-    table_t t = {ram[up.buf], up.length, crc, up.rate, SRC_RAM};
+    uint16_t last = (uint16_t)(up.total - NJ);
+    table_t t = {ram[up.buf], up.length, crc, up.rate, SRC_RAM, {1, 1, 1}};
+    for (uint8_t j = 0; j < NJ; j++) {
+        if (jumps(j, ram[up.buf][last + j], ram[up.buf][j]))   /* the loop's wrap */
+            return nak(f->seq, f->type, R_SLEW, (uint16_t)(last + j));
+        t.step_us[j] = up.step[j];
+    }
     player_swap(&t);
     put16(OUT, crc);
     ack(f, 2);
@@ -149,25 +179,44 @@ static void on_commit(const frame_t *f)
 static void on_set(const frame_t *f)
 {
     uint8_t j = f->payload[0];
-    uint16_t us = get16(f->payload + 1);
+    uint16_t us = get16(f->payload + 1), timeout_ms = get16(f->payload + 3);
     if (j >= NJ)
         return nak(f->seq, f->type, R_BAD_JOINT, j);
     if (!in_limits(j, us))
         return nak(f->seq, f->type, R_OUT_OF_LIMITS, us);
-    player_set_manual(j, us);
+    if (timeout_ms == 0)
+        return nak(f->seq, f->type, R_BAD_TIMEOUT, 0);
+    player_set_manual(j, us, timeout_ms);
     ack(f, 0);
+}
+
+/* Write the active uploaded table to EEPROM, in the background; the host
+ * polls STATUS for the progress and the result. */
+static void on_persist(const frame_t *f)
+{
+    const table_t *t = player_active();   /* swaps happen only inside COMMIT */
+    if (store_state() == STORE_WRITING)
+        return nak(f->seq, f->type, R_BUSY, (uint16_t)(store_total() - store_written()));
+    if (t->source != SRC_RAM && t->source != SRC_PERSISTED)
+        return nak(f->seq, f->type, R_NO_TABLE, t->source);
+    if (STORE_BYTES(t->length * NJ) > E2END + 1u)   /* never, for these buffers */
+        return nak(f->seq, f->type, R_TOO_BIG, (uint16_t)(E2END + 1u));
+    put16(OUT, store_begin());
+    ack(f, 2);
 }
 
 static void on_status(const frame_t *f)
 {
     player_status_t st;
+    const table_t *t = player_active();   /* swaps happen only inside COMMIT */
     uint8_t *q = OUT;
     player_status(&st);
     *q++ = st.mode;
-    *q++ = st.active.source;
-    *q++ = st.active.rate_hz;
-    q = put16(q, st.active.length);
-    q = put16(q, st.active.crc);
+    *q++ = t->source;
+    *q++ = NJ;
+    *q++ = t->rate_hz;
+    q = put16(q, t->length);
+    q = put16(q, t->crc);
     q = put16(q, st.index);
     q = put16(q, (uint16_t)st.frames);
     q = put16(q, (uint16_t)(st.frames >> 16));
@@ -177,6 +226,14 @@ static void on_status(const frame_t *f)
     q = put16(q, uart_overruns);
     *q++ = reset_flags;
     q = put16(q, stack_free_bytes());
+    *q++ = store_state();
+    q = put16(q, store_crc());
+    q = put16(q, store_written());
+    q = put16(q, store_total());
+    *q++ = st.ramping;
+    *q++ = st.failsafe;
+    for (uint8_t j = 0; j < NJ; j++)
+        q = put16(q, t->step_us[j]);
     for (uint8_t j = 0; j < NJ; j++)
         q = put16(q, st.pulse_us[j]);
     ack(f, (uint8_t)(q - OUT));
@@ -190,7 +247,7 @@ static void on_clear_reset(const frame_t *f)
     ack(f, 1);
 }
 
-static const uint8_t want_len[] = {0, 0, 6, 0xFF, 0, 0, 0, 3, 0, 0};
+static const uint8_t want_len[] PROGMEM = {0, 0, 0xFF, 0xFF, 0, 0, 0, 5, 0, 0, 0};
 
 void link_handle(const frame_t *f)
 {
@@ -200,9 +257,10 @@ void link_handle(const frame_t *f)
         uart_write(reply, reply_len);   /* a retry: answer again, run once */
         return;
     }
-    if (f->type < MSG_HELLO || f->type > MSG_CLEAR_RESET)
+    if (f->type < MSG_HELLO || f->type > MSG_PERSIST)
         nak(f->seq, f->type, R_UNKNOWN_TYPE, 0);
-    else if (want_len[f->type] != 0xFF && f->len != want_len[f->type])
+    else if (pgm_read_byte(&want_len[f->type]) != 0xFF
+             && f->len != pgm_read_byte(&want_len[f->type]))
         nak(f->seq, f->type, R_BAD_LENGTH, f->len);
     else if (f->type == MSG_HELLO)
         on_hello(f);
@@ -221,6 +279,8 @@ void link_handle(const frame_t *f)
         on_set(f);
     else if (f->type == MSG_STATUS)
         on_status(f);
+    else if (f->type == MSG_PERSIST)
+        on_persist(f);
     else
         on_clear_reset(f);
     last_seq = f->seq;

@@ -8,6 +8,8 @@
 void link_init(uint8_t mcusr, uint8_t flash_ok);
 void link_handle(const frame_t *f);
 void link_bad_frame(void);
+/* RAM table buffer i (0 or 1) of BOARD_RAM_VALUES values. */
+uint16_t *link_buffer(uint8_t i);
 /* Bytes of RAM the stack has never reached since boot (main.c). */
 uint16_t stack_free_bytes(void);
 #endif

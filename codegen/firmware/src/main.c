@@ -1,8 +1,9 @@
 /* symfish setpoint-table player for Arduino Uno (ATmega328P) and Mega
- * (ATmega2560) at 16 MHz: boots to neutral, checks the compiled-in table
- * (CRC and limits) and, after a power-on reset only, plays it; after a
- * watchdog, external or brown-out reset it stays at neutral and reports the
- * cause until the host clears it. The serial link can upload, swap, start,
+ * (ATmega2560) at 16 MHz: boots to neutral, checks the persisted table in
+ * EEPROM and the compiled-in table (CRC and limits) and, after a power-on
+ * reset only, ramps into the persisted one if valid, else the compiled one;
+ * after a watchdog, external or brown-out reset it stays at neutral and
+ * reports the cause until the host clears it. The serial link can upload, swap, start,
  * stop and hold single setpoints. A 250 ms watchdog guards the main loop,
  * which does a bounded amount of work per pass (at most one frame, and only
  * when its reply fits the TX ring), so no input stream can starve it. */
@@ -16,6 +17,7 @@
 #include "frame.h"
 #include "link.h"
 #include "player.h"
+#include "store.h"
 #include "uart.h"
 
 #ifndef SYMFISH_AUTOSTART
@@ -81,7 +83,10 @@ uint16_t stack_free_bytes(void)
     return (uint16_t)(p - &__heap_start);
 }
 
-static uint8_t flash_table_ok(void)
+/* Check the compiled-in table (limits, CRC); its largest step from one
+ * sample to the next (cyclically, at least SYMFISH_DEFAULT_STEP_US) becomes
+ * its slew limit in step[]. */
+static uint8_t flash_table_ok(uint16_t *step)
 {
     uint16_t n = (uint16_t)(board_flash_length * BOARD_JOINTS), crc = 0;
     if (board_flash_length == 0)
@@ -89,21 +94,24 @@ static uint8_t flash_table_ok(void)
     for (uint16_t i = 0; i < n; i++) {
         uint16_t v = pgm_read_word(board_flash_table + i);
         uint8_t j = (uint8_t)(i % BOARD_JOINTS);
+        uint16_t next = pgm_read_word(board_flash_table + (i + BOARD_JOINTS) % n);
+        uint16_t d = v > next ? v - next : next - v;
         if (v < board_min_us[j] || v > board_max_us[j])
             return 0;
+        if (d > step[j])
+            step[j] = d;
         crc = _crc_xmodem_update(crc, (uint8_t)v);
         crc = _crc_xmodem_update(crc, (uint8_t)(v >> 8));
     }
     return crc == board_flash_crc;
 }
 
-int main(void)
+/* Pick and start the boot table; its locals leave the stack afterwards. */
+static void __attribute__((noinline)) start_player(void)
 {
-    static frame_t frame;
-    static frame_rx_t rx;
-    stack_paint();
-    uint8_t ok = flash_table_ok();
-    table_t boot = {0, 0, 0, 50, SRC_NONE};
+    table_t boot = {0, 0, 0, 50, SRC_NONE,
+                    {SYMFISH_DEFAULT_STEP_US, SYMFISH_DEFAULT_STEP_US, SYMFISH_DEFAULT_STEP_US}};
+    uint8_t ok = flash_table_ok(boot.step_us);
     if (ok) {
         boot.data = board_flash_table;
         boot.length = board_flash_length;
@@ -111,9 +119,19 @@ int main(void)
         boot.rate_hz = board_flash_rate;
         boot.source = SRC_FLASH;
     }
-    uint8_t start = ok && SYMFISH_AUTOSTART && powered_on(mcusr_at_boot);
+    /* a valid persisted table takes the compiled table's place */
+    uint8_t persisted = store_load(link_buffer(0), BOARD_RAM_VALUES, &boot) == STORE_VALID;
+    uint8_t start = (ok || persisted) && SYMFISH_AUTOSTART && powered_on(mcusr_at_boot);
     player_init(&boot, start ? MODE_PLAYING : MODE_NEUTRAL);
     link_init(mcusr_at_boot, ok);
+}
+
+int main(void)
+{
+    static frame_t frame;
+    static frame_rx_t rx;
+    stack_paint();
+    start_player();
     frame_rx_init(&rx);
     uart_init();
     wdt_enable(WDTO_250MS);
@@ -131,8 +149,11 @@ int main(void)
 #endif
         wdt_reset();
         serve(&rx, &frame);
+        store_poll();
         cli();
-        if (!uart_rx_pending() || uart_tx_free() < SYMFISH_WIRE_MAX) {
+        /* no sleep while the EEPROM is written: its ready flag wakes nothing */
+        if ((!uart_rx_pending() || uart_tx_free() < SYMFISH_WIRE_MAX)
+            && store_state() != STORE_WRITING) {
             sleep_enable();
             sei();
             sleep_cpu();      /* woken by the timer or the UART (RX or TX) */

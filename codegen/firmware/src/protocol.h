@@ -18,10 +18,14 @@
 #define SYMFISH_PROTOCOL_H
 
 /* v2: frames start with 0x00; CLEAR_RESET; STATUS reset flags stay set
- * (with RESET_UNSEEN) until CLEAR_RESET. */
-#define SYMFISH_PROTO_VERSION 2u
+ * (with RESET_UNSEEN) until CLEAR_RESET.
+ * v3: BEGIN carries the per-joint slew limit, SET its failsafe timeout;
+ * PERSIST; STATUS adds joints, persisted-table state, failsafe and slew.
+ * HELLO's request and reply layout is the same in every version (the
+ * version is its first reply byte), so either side can name both. */
+#define SYMFISH_PROTO_VERSION 3u
 #define SYMFISH_FW_MAJOR 1u
-#define SYMFISH_FW_MINOR 1u
+#define SYMFISH_FW_MINOR 2u
 
 #define SYMFISH_MAX_PAYLOAD 66u   /* chunk: offset u16 + 32 samples u16 */
 #define SYMFISH_MAX_CHUNK_VALUES 32u
@@ -33,14 +37,17 @@
 
 /* request types */
 #define MSG_HELLO 0x01u
-#define MSG_BEGIN 0x02u   /* joints u8, rate_hz u8, length u16, crc u16 */
+#define MSG_BEGIN 0x02u   /* joints u8, rate_hz u8, length u16, crc u16,
+                             max step u16 per joint (µs per frame) */
 #define MSG_CHUNK 0x03u   /* offset u16 (value index), values u16[] */
 #define MSG_COMMIT 0x04u
 #define MSG_START 0x05u
 #define MSG_STOP 0x06u
-#define MSG_SET 0x07u     /* joint u8, pulse_us u16 */
+#define MSG_SET 0x07u     /* joint u8, pulse_us u16, timeout_ms u16 */
 #define MSG_STATUS 0x08u
 #define MSG_CLEAR_RESET 0x09u  /* ACK data: the reset flags it cleared u8 */
+#define MSG_PERSIST 0x0Au /* write the active uploaded table to EEPROM;
+                             ACK data: bytes to write u16 */
 /* reply types */
 #define MSG_ACK 0x80u
 #define MSG_NAK 0x81u
@@ -59,6 +66,10 @@
 #define R_BAD_TABLE_CRC 11u /* whole-table CRC differs from begin-table's */
 #define R_NO_TABLE 12u      /* start with no valid table */
 #define R_BAD_JOINT 13u     /* set-single-setpoint joint index out of range */
+#define R_SLEW 14u          /* a step between samples above the joint's limit */
+#define R_BUSY 15u          /* the EEPROM is being written (detail: bytes left) */
+#define R_BAD_TIMEOUT 16u   /* SET failsafe timeout of 0 ms */
+#define R_BAD_STEP 17u      /* BEGIN slew limit of 0 (detail: joint) */
 
 /* What the firmware plays; symfish/export/firmware.py states the same
  * numbers (checked by tests/firmware/test_fw_contract.py). */
@@ -73,6 +84,21 @@
  * any other reset, or an unknown cause (MCUSR 0, e.g. cleared by a
  * bootloader), the board starts stopped at neutral. */
 #define SYMFISH_RESET_UNSEEN 0x80u
+
+/* STATUS persisted-table state (EEPROM): why it is (not) used at boot. */
+#define STORE_NONE 0u          /* blank EEPROM: nothing was persisted */
+#define STORE_VALID 1u
+#define STORE_WRITING 2u       /* a PERSIST is being written now */
+#define STORE_INCOMPLETE 3u    /* a write never finished (power lost) */
+#define STORE_BAD_VERSION 4u
+#define STORE_BAD_SHAPE 5u     /* joints, rate or length this board cannot play */
+#define STORE_BAD_CRC 6u       /* record or table CRC mismatch */
+#define STORE_OUT_OF_LIMITS 7u
+#define STORE_FORMAT 1u        /* version of the EEPROM record */
+
+/* Slew limit (µs per frame) when no uploaded limit applies: the compiled
+ * table's own largest step (at least this), or this with no table. */
+#define SYMFISH_DEFAULT_STEP_US 10u
 
 #define MCU_ID_ATMEGA328P 1u
 #define MCU_ID_ATMEGA2560 2u
