@@ -166,3 +166,18 @@ def board_steps(table: SetpointTable) -> np.ndarray:
     """The slew limit the firmware derives for a compiled-in table (its own largest step, >= 10)."""
     p = np.asarray(table.pulses_us, dtype=np.int64)
     return np.maximum(np.abs(np.roll(p, -1, axis=0) - p).max(axis=0), 10)
+
+
+def status_after_reset(board, timeout_s: float = 10.0):
+    """STATUS once the board answers again after a reset."""
+    import time
+
+    from symfish.errors import LinkError
+
+    deadline = time.monotonic() + timeout_s
+    while True:
+        try:
+            return board.status()
+        except LinkError:
+            if time.monotonic() > deadline:
+                raise

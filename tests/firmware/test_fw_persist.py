@@ -10,7 +10,15 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from fw_helpers import CYCLES_PER_US, max_step, ramp_frames, sine_table, steady_widths, wait_frames
+from fw_helpers import (
+    CYCLES_PER_US,
+    max_step,
+    ramp_frames,
+    sine_table,
+    status_after_reset,
+    steady_widths,
+    wait_frames,
+)
 
 from symfish.cli import main
 from symfish.export.formats import write_table
@@ -24,18 +32,6 @@ F = 16_000_000
 RECORD_HEADER = 14  # marker, format, joints, rate, length, CRC, 3 slew limits
 
 
-def _after_reset(board: Board, timeout_s: float = 10.0):
-    from symfish.errors import LinkError
-
-    deadline = time.monotonic() + timeout_s
-    while True:
-        try:
-            return board.status()
-        except LinkError:
-            if time.monotonic() > deadline:
-                raise
-
-
 def test_a_persisted_table_survives_a_reset_and_plays_after_a_power_cycle(fw, tmp_path, capsys):
     table = sine_table(100, amp=200.0, phase=1.0)
     eeprom = tmp_path / "uno.eeprom"
@@ -47,7 +43,7 @@ def test_a_persisted_table_survives_a_reset_and_plays_after_a_power_cycle(fw, tm
             persisted = board.status()
             sim.reset()  # the reset pin: not a power-on, the board stays stopped
             time.sleep(0.05)
-            after_reset = _after_reset(board)
+            after_reset = status_after_reset(board)
             held = wait_frames(board, 5)
     assert f"persisted: {16 + 400} bytes of EEPROM" in out, out
     assert (persisted.source, persisted.stored, persisted.stored_crc16) == (

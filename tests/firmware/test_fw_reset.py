@@ -11,7 +11,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from fw_helpers import CYCLES_PER_US, make, sine_table, wait_frames
+from fw_helpers import CYCLES_PER_US, make, sine_table, status_after_reset, wait_frames
 
 from symfish.errors import LinkError
 from symfish.link.board import Board
@@ -20,17 +20,6 @@ from symfish.link.upload import upload
 
 UNO = "atmega328p"
 F = 16_000_000
-
-
-def _status_after_reset(board: Board, timeout_s: float = 10.0):
-    """STATUS once the board answers again after a reset."""
-    deadline = time.monotonic() + timeout_s
-    while True:
-        try:
-            return board.status()
-        except LinkError:
-            if time.monotonic() > deadline:
-                raise
 
 
 def test_external_reset_mid_session_board_stops_and_host_goes_on(fw):
@@ -45,7 +34,7 @@ def test_external_reset_mid_session_board_stops_and_host_goes_on(fw):
         playing = wait_frames(board, 5)
         sim.reset()  # the reset pin, while the RAM table plays
         time.sleep(0.05)
-        after = _status_after_reset(board)
+        after = status_after_reset(board)
         held = wait_frames(board, 10)
         second_clear = board.clear_reset()
         upload(board, table, progress=False)
