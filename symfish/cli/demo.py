@@ -41,7 +41,7 @@ from symfish.cli.export import print_table_notes
 from symfish.cli.gait import print_check
 from symfish.cli.optimize import print_report
 from symfish.cli.progress import step
-from symfish.cli.sweep import edge_note
+from symfish.cli.sweep import edge_note, status_summary
 from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
 from symfish.data import FISHSIM_RECORDINGS, data_path
 from symfish.errors import SymfishError
@@ -57,6 +57,7 @@ from symfish.optimize.run import run_optimize
 from symfish.optimize.scenario import scenario_with_model
 from symfish.plots import plot_poses
 from symfish.swim import SweepSpec, format_table, run_p2p, run_sweep
+from symfish.swim.ore import DEFAULT_WAVELENGTH_L
 from symfish.swim.p2p import P2P_FAMILIES
 from symfish.waves import DEFAULT_WAVE, wave_for
 
@@ -166,13 +167,16 @@ def stage_ore(demo: Demo) -> list[Path]:
     c.rule("4. swimming: operating region")
     nf, nl, swim_s = (4, 3, 2.0) if demo.quick else (25, 25, 5.0)
     c.print(f"coarse demo grid: {nf} TBFs × {nl} wavelengths, {swim_s:g} s swims "
-            "(`symfish sweep` defaults to 50 × 50 with 10 s swims)", highlight=False)
-    spec = SweepSpec(model=demo.model, duration_s=swim_s, measure_s=swim_s / 2)
+            "(`symfish sweep` defaults to 50 × 50 with 10–30 s swims)", highlight=False)
+    spec = SweepSpec(model=demo.model, duration_s=swim_s, max_duration_s=4 * swim_s,
+                     measure_s=swim_s / 2)  # each swim on until steady, at most 4 × swim_s
+    lam0, lam1 = DEFAULT_WAVELENGTH_L[[0, -1]]
     with step(c, f"{nf * nl} swims", spinner=False):
-        sweep = run_sweep(np.linspace(0.0, 2.8, nf), np.linspace(1.2, 2.2, nl), demo.out / "ore",
+        sweep = run_sweep(np.linspace(0.0, 2.8, nf), np.linspace(lam0, lam1, nl), demo.out / "ore",
                           spec=spec, progress=True)
     f, lam, u = sweep.peak()
-    c.print(f"peak {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L{edge_note(sweep)} "
+    c.print(status_summary(sweep), highlight=False)
+    c.print(f"peak (steady cells) {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L{edge_note(sweep)} "
             f"({sweep.meta['swims']} swims in {sweep.meta['wall_s']:.2f} s)", highlight=False)
     return _files(c, [demo.out / "ore" / n for n in ("ore.csv", "ore_map.png", "ore_lines.png")])
 

@@ -1,4 +1,11 @@
-"""``symfish sweep``: the operating-region map (SPEC §7), speed over TBF × wavelength."""
+"""``symfish sweep``: the operating-region map (SPEC §7), speed over TBF × wavelength.
+
+Every cell swims until steady (:mod:`symfish.swim.steady`) within ``--max-duration``;
+the summary counts the steady, not steady, no-beat (f = 0) and failed cells and
+those whose servos saturate. Exit status 0 when every cell swam, 1 when some
+cells failed (each listed with its reason; the others are kept and written),
+2 for bad options.
+"""
 
 from __future__ import annotations
 
@@ -10,19 +17,21 @@ import numpy as np
 from symfish.cli.args import add_result_arguments, positive_float, positive_int, result_formats
 from symfish.cli.console import make_console
 from symfish.cli.progress import step
-from symfish.cli.swim import add_swim_gait_arguments
+from symfish.cli.swim import add_swim_gait_arguments, duration_span
 from symfish.errors import BadValue, SimulationError
 from symfish.executor import LocalExecutor
 from symfish.swim import SweepSpec, run_sweep
 from symfish.swim.ore_plots import PAPER_PEAK
+from symfish.swim.ore_result import FAILED, NO_BEATS, NOT_STEADY, STEADY
 from symfish.waves import DEFAULT_WAVE, get_family
 
-__all__ = ["add_parser", "run", "grid", "span", "sweep_spec", "edge_note"]
+__all__ = ["add_parser", "run", "grid", "span", "sweep_spec", "edge_note", "status_summary"]
 
 
 def edge_note(sweep) -> str:  # noqa: ANN001 - an ORESweep
     """``" — on the edge of the grid (…)"`` when the fastest point is on a grid boundary."""
-    i, j = np.unravel_index(int(np.argmax(sweep.speed)), sweep.speed.shape)  # as peak()
+    f, lam, _ = sweep.peak()
+    i, j = int(np.flatnonzero(sweep.wavelength_L == lam)[0]), int(np.flatnonzero(sweep.f_hz == f)[0])
     sides = []
     if sweep.f_hz.size > 1 and j in (0, sweep.f_hz.size - 1):
         sides.append("frequency")
@@ -66,20 +75,26 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                    help="frequencies × wavelengths (default 50x50)")
     p.add_argument("--f-range", type=span, default=(0.0, 2.8), metavar="LO:HI",
                    help="tail-beat frequencies (Hz, default 0:2.8)")
-    p.add_argument("--wavelength-range", type=span, default=(1.2, 2.2), metavar="LO:HI",
-                   help="wavelengths (body lengths, default 1.2:2.2)")
+    p.add_argument("--wavelength-range", type=span, default=(0.8, 2.2), metavar="LO:HI",
+                   help="wavelengths (body lengths, default 0.8:2.2: the paper's 1.2:2.2 and the "
+                        f"default wave's {DEFAULT_WAVE.wavelength_L:g})")
     p.add_argument("--wave", default=d.family, metavar="FAMILY",
                    help=f"wave family (default {d.family} with the default wave's c1 = 0.002, "
                         "c2 = 0.00835, c3 = 0.346; another family takes its own defaults, see "
                         "`symfish families`)")
     add_swim_gait_arguments(p, frequency=False, amplitude_default=None)
     p.add_argument("--duration", type=positive_float, default=d.duration_s,
-                   help=f"each swim (s, default {d.duration_s:g})")
+                   help=f"shortest swim (s, default {d.duration_s:g}); a cell not yet steady "
+                        "swims on, at most --max-duration")
+    p.add_argument("--max-duration", type=positive_float, default=d.max_duration_s, metavar="S",
+                   help=f"longest swim (s, default {d.max_duration_s:g}); a cell not steady by then "
+                        "is marked not steady (hatched on the map, status in ore.nc)")
     p.add_argument("--dt", type=positive_float, default=d.dt_s,
                    help=f"largest integration step (s, default {d.dt_s:g}; the step is chosen "
                         "from the model, smaller when it is stiff)")
     p.add_argument("--measure", type=positive_float, default=d.measure_s,
-                   help=f"speed measured over the last MEASURE s (default {d.measure_s:g})")
+                   help="speed of a cell the steady rule cannot measure (too short for its two "
+                        f"windows) taken over the last MEASURE s (default {d.measure_s:g})")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="run on this Dask distributed scheduler (default: local cores)")
     p.add_argument("--workers", type=positive_int, help="local worker processes (default: all cores)")
@@ -115,11 +130,29 @@ def sweep_spec(args: argparse.Namespace) -> SweepSpec:
         raise SimulationError("the speed is measured over part of each swim",
                               [BadValue("--measure", args.measure,
                                        f"> 0 and < --duration ({args.duration:g} s)")])
+    if args.max_duration < args.duration:
+        raise SimulationError("the longest swim must not be shorter than the shortest",
+                              [BadValue("--max-duration", args.max_duration,
+                                        f"≥ --duration ({args.duration:g} s)")])
     get_family(args.wave)  # an unknown family fails before any swim
     params = SweepSpec().params if args.wave == DEFAULT_WAVE.family else ()
     return replace(SweepSpec(), model=args.model, family=args.wave, params=params,
                    tail_amplitude_L=args.amplitude, duration_s=args.duration,
-                   measure_s=args.measure, dt_s=args.dt)
+                   max_duration_s=args.max_duration, measure_s=args.measure, dt_s=args.dt)
+
+
+def status_summary(sweep) -> str:  # noqa: ANN001 - an ORESweep
+    """``"N steady, N not steady within S s (hatched), …"``: the cells by the steady rule."""
+    if sweep.status is None:
+        return "steady rule not applied"
+    n = {k: int((sweep.status == k).sum()) for k in (STEADY, NOT_STEADY, NO_BEATS, FAILED)}
+    parts = [f"{n[STEADY]} steady", f"{n[NOT_STEADY]} not steady within "
+             f"{sweep.spec.max_duration_s:g} s (hatched)", f"{n[NO_BEATS]} at f = 0 (no beats)"]
+    if n[FAILED]:
+        parts.append(f"{n[FAILED]} failed")
+    sat = int(sweep.saturated.sum()) if sweep.saturated is not None else 0
+    return (f"cells: {', '.join(parts)}; servo saturated in {sat} (dotted); "
+            f"swims of {sweep.swim_s.min():.3g}–{sweep.swim_s.max():.3g} s")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -128,17 +161,21 @@ def run(args: argparse.Namespace) -> int:
     (nf, nl), (f0, f1), (l0, l1) = args.grid, args.f_range, args.wavelength_range
     (f0, f1), spec = _in_band(console, spec, (f0, f1), args.widen_band)
     executor = None if args.scheduler or args.workers is None else LocalExecutor(args.workers)
-    with step(console, f"{nf * nl} swims of {spec.duration_s:g} s", spinner=False):
+    with step(console, f"{nf * nl} swims of {duration_span(spec.duration_s, spec.max_duration_s)}",
+              spinner=False):
         sweep = run_sweep(np.linspace(f0, f1, nf), np.linspace(l0, l1, nl), args.out, spec=spec,
                           executor=executor, scheduler=args.scheduler, progress=True,
                           formats=result_formats(args), command=args.command_line)
     f, lam, u = sweep.peak()
-    console.print(f"{sweep.meta['swims']} swims of {spec.duration_s:g} s ({sweep.meta['method']}, "
+    console.print(f"{sweep.meta['swims']} swims ({sweep.meta['method']}, "
                   f"step {1e3 * sweep.meta['dt_s']:.3g} ms) in {sweep.meta['wall_s']:.2f} s on "
                   f"{sweep.meta['executor']}", highlight=False)
     paper = (f" (paper: {100 * PAPER_PEAK['speed_m_s']:.2f} cm/s at {PAPER_PEAK['f_hz']:g} Hz, "
              f"λ = {PAPER_PEAK['wavelength']:g})") if args.model == "paper_fish" else ""
-    console.print(f"peak: {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L{edge_note(sweep)}"
-                  f"{paper}", highlight=False)
+    console.print(status_summary(sweep), highlight=False)
+    console.print(f"peak (steady cells): {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L"
+                  f"{edge_note(sweep)}{paper}", highlight=False)
+    for line in sweep.failures:
+        console.print(f"failed cell: {line}", highlight=False, markup=False)
     console.print("files: " + ", ".join(str(p) for p in sweep.files), highlight=False)
-    return 0
+    return 1 if sweep.failures else 0

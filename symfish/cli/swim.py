@@ -31,7 +31,7 @@ if TYPE_CHECKING:
     from symfish.swim.steady import Steady
 
 __all__ = ["add_parser", "run", "add_swim_gait_arguments", "amplitude", "metrics_table",
-           "steady_line", "MAX_SWIM_S"]
+           "steady_line", "duration_span", "MAX_SWIM_S"]
 
 #: the longest swim `symfish swim` swims looking for steady swimming (s)
 MAX_SWIM_S = 120.0
@@ -113,6 +113,11 @@ def metrics_table(metrics: SwimMetrics, title: str) -> Table:
     return table
 
 
+def duration_span(lo: float, hi: float) -> str:
+    """``"2–30 s"``, or ``"2 s"`` when both are equal."""
+    return f"{lo:g} s" if lo == hi else f"{lo:g}–{hi:g} s"
+
+
 def steady_line(steady: Steady, swum_s: float, max_s: float) -> str:
     """One sentence: how long the swim took and whether its metrics are steady."""
     if steady.steady is None:
@@ -133,7 +138,7 @@ def run(args: argparse.Namespace) -> int:
                                         f"≥ --duration ({args.duration:g} s)")])
     model = load_model(args.model)
     wave = wave_from_args(args, model)
-    with step(console, f"swimming {args.duration:g}–{args.max_duration:g} s until steady "
+    with step(console, f"swimming {duration_span(args.duration, args.max_duration)} until steady "
                        f"({wave.family}, {args.mode} mode)"):
         rep = run_swim(args.out, model=model, wave=wave, tail_amplitude_L=args.amplitude,
                        duration_s=args.duration, max_duration_s=args.max_duration,

@@ -31,19 +31,33 @@ from pathlib import Path
 import numpy as np
 from rich.progress import Progress
 
-from symfish.errors import SimulationError
+from symfish.errors import BadValue, SimulationError
 from symfish.executor import Executor, get_executor
 from symfish.fileset import remove_stale
 from symfish.swim import metrics as M
 from symfish.swim.fish import SwimWave, build_fish, wave_params
+from symfish.swim.ore_cells import round_s, sweep_chunk
 from symfish.swim.ore_plots import write_sweep
 from symfish.swim.ore_result import ORESweep, SweepSpec
-from symfish.swim.simulate import SwimResult, build_integrator, result_from_outputs, sample_count, simulate
+from symfish.swim.simulate import build_integrator, sample_count
 from symfish.swim.step import StepChoice, choose_step
 from symfish.waves import get_family
 
 __all__ = ["SweepSpec", "ORESweep", "run_sweep", "sweep_chunk", "sweep_params", "grid_metrics",
-           "sweep_step"]
+           "sweep_step", "DEFAULT_F_HZ", "DEFAULT_WAVELENGTH_L"]
+
+#: the default grid: 50 tail-beat frequencies (Hz) ...
+DEFAULT_F_HZ = np.linspace(0.0, 2.8, 50)
+#: ... × 50 wavelengths (body lengths): the paper's 1.2–2.2 L widened to hold the default
+#: wave's 0.95 L (:data:`symfish.waves.DEFAULT_WAVE`)
+DEFAULT_WAVELENGTH_L = np.linspace(0.8, 2.2, 50)
+
+
+def _check_spec(spec: SweepSpec) -> None:
+    if not (spec.duration_s > 0 and spec.max_duration_s >= spec.duration_s):
+        raise SimulationError("the longest sweep swim must not be shorter than the shortest",
+                              [BadValue("max_duration_s", spec.max_duration_s,
+                                        f"≥ duration_s ({spec.duration_s:g} s)")])
 
 
 def sweep_params(spec: SweepSpec, f_hz: np.ndarray, wavelength_L: np.ndarray) -> np.ndarray:
@@ -66,22 +80,6 @@ def sweep_params(spec: SweepSpec, f_hz: np.ndarray, wavelength_L: np.ndarray) ->
     return np.array(rows)
 
 
-def _window(r: SwimResult, measure_s: float) -> tuple[float, float, float]:
-    """(speed m/s, mean positive servo power W, tail excursion m) over the last ``measure_s``.
-
-    The power is the servo work integrated at the simulation rate over the window.
-    """
-    k = int(np.searchsorted(r.t, r.t[-1] - measure_s))
-    speed = float(np.hypot(*(r.xy[-1] - r.xy[k]))) / (r.t[-1] - r.t[k])  # seen from above
-    if r.servo_work is not None:
-        power = float(r.servo_work[-1] - r.servo_work[k]) / (r.t[-1] - r.t[k])
-    else:
-        power = float(np.mean(np.maximum(r.servo_power[k:], 0.0)))
-    moved = np.hypot(*(r.xy[-1] - r.xy[k])) > 0
-    excursion = M.tail_excursion(r.tip[k:, :2], r.xy[k:]) if moved else 0.0
-    return speed, power, excursion
-
-
 def sweep_step(spec: SweepSpec, W: np.ndarray) -> StepChoice:
     """The step of the whole grid: the smallest chosen at the rows of lowest and highest f."""
     system = build_fish(spec.model, spec.family, mode="torque").system
@@ -90,41 +88,6 @@ def sweep_step(spec: SweepSpec, W: np.ndarray) -> StepChoice:
     rows = [W[int(np.argmin(W[:, i]))], W[int(np.argmax(W[:, i]))]] if i is not None else [W[0]]
     choices = [choose_step(system, system.params(w), spec.dt_s, spec.output_dt_s) for w in rows]
     return min(choices, key=lambda c: (c.method == "rk4", c.dt_s))
-
-
-def sweep_chunk(task: tuple) -> np.ndarray:
-    """(n × 3) speed (m/s), mean servo power (W), tail excursion (m) of one chunk of rows:
-    one batched compiled call (RK4), or one CVODES swim per row for a fish too stiff for RK4.
-    ``task`` is ``(spec, rows)`` or ``(spec, rows, StepChoice)``."""
-    spec, W = task[0], task[1]
-    fish = build_fish(spec.model, spec.family, mode="torque")
-    system, M = fish.system, spec.chunk
-    choice = task[2] if len(task) > 2 else sweep_step(spec, W)
-    n = W.shape[0]
-    if choice.method != "rk4":
-        return np.array([_window(simulate(system, w, spec.duration_s, dt_s=spec.dt_s,
-                                          output_dt_s=spec.output_dt_s, method=choice.method),
-                                 spec.measure_s) for w in W])
-    Wp = np.vstack([W, np.repeat(W[-1:], M - n, axis=0)]) if n < M else W
-    P = np.stack([system.params(w) for w in Wp], axis=1)
-    X0 = np.asarray(system.functions["initial"].map(M)(np.zeros((system.n_base, M)), P))
-    fn = build_integrator(system, spec.duration_s, choice.dt_s, spec.output_dt_s, True, batch=M)
-    Y = np.asarray(fn(X0, P)[0])
-    N = Y.shape[1] // M
-    Y0 = np.asarray(system.functions["output"].map(M)(X0, P))
-    out = np.empty((n, 3))
-    for i in range(n):
-        try:
-            r = result_from_outputs(system, Y[:, i * N:(i + 1) * N], Y0[:, i])
-        except SimulationError as e:
-            raise SimulationError(f"sweep point {_point(system, W[i])}: {e}") from None
-        out[i] = _window(r, spec.measure_s)
-    return out
-
-
-def _point(system, w: np.ndarray) -> str:  # noqa: ANN001
-    i = system.frequency_index
-    return f"f = {w[i]:.4g} Hz" if i is not None else "the gait"
 
 
 def grid_metrics(f_hz: np.ndarray, wavelength_m: np.ndarray, speed: np.ndarray,
@@ -144,7 +107,10 @@ def run_sweep(f_hz: Sequence[float] | None = None, wavelength_L: Sequence[float]
               executor: Executor | None = None, scheduler: str | None = None,
               progress: bool = False, formats: Sequence[str] = ("csv",),
               command: str | None = None) -> ORESweep:
-    """Forward speed, power, St, efficiency over the grid (defaults: 50 TBFs in 0–2.8 Hz × 50 λ in 1.2–2.2 L).
+    """Forward speed, power, St, efficiency over the grid (defaults: :data:`DEFAULT_F_HZ` ×
+    :data:`DEFAULT_WAVELENGTH_L`, which holds the default wave's 0.95 L), each cell judged
+    by the steady rule (:mod:`symfish.swim.ore_cells`; ``sweep.status``), the servo
+    saturation of its measured beats, and a diverged cell's reason (``sweep.failures``).
 
     ``scheduler`` (``tcp://host:port``) runs the chunks on Dask; otherwise
     ``executor`` or a local process pool. Writes ``ore.csv`` and/or ``ore.nc``
@@ -153,15 +119,18 @@ def run_sweep(f_hz: Sequence[float] | None = None, wavelength_L: Sequence[float]
     ``command`` is recorded in the NetCDF file (default: this process's).
     """
     spec = spec or SweepSpec()
+    _check_spec(spec)
     if out_dir is not None:
         remove_stale(out_dir, "ore")  # left by a killed sweep: gone before this one starts
-    f = np.linspace(0.0, 2.8, 50) if f_hz is None else np.asarray(f_hz, dtype=float)
-    lam = np.linspace(1.2, 2.2, 50) if wavelength_L is None else np.asarray(wavelength_L, float)
-    W = sweep_params(spec, f, lam)
+    f = DEFAULT_F_HZ if f_hz is None else np.asarray(f_hz, dtype=float)
+    lam = DEFAULT_WAVELENGTH_L if wavelength_L is None else np.asarray(wavelength_L, float)
+    # frequency-major: a chunk holds cells of one beat, which settle alike (ore_cells)
+    order = np.arange(len(lam) * len(f)).reshape(len(lam), len(f)).T.ravel()
+    W = sweep_params(spec, f, lam)[order]
     fish = build_fish(spec.model, spec.family, mode="torque")
     choice = sweep_step(spec, W)
     if choice.method == "rk4":  # compile once in the parent; forked workers reuse it
-        build_integrator(fish.system, spec.duration_s, choice.dt_s, spec.output_dt_s, True,
+        build_integrator(fish.system, round_s(spec), choice.dt_s, spec.output_dt_s, True,
                          batch=spec.chunk)
     tasks = [(spec, W[i:i + spec.chunk], choice) for i in range(0, len(W), spec.chunk)]
     ex = executor or get_executor(scheduler)
@@ -170,20 +139,28 @@ def run_sweep(f_hz: Sequence[float] | None = None, wavelength_L: Sequence[float]
     try:
         with Progress(disable=not progress, transient=True) as bar:
             task = bar.add_task(f"ORE sweep: {len(W)} swims on {ex!r}", total=len(W))
-            parts = []
-            for part in ex.imap(sweep_chunk, tasks):
+            parts, reasons = [], []
+            for part, why in ex.imap(sweep_chunk, tasks):
                 parts.append(part)
+                reasons += why
                 bar.advance(task, len(part))
     finally:
         if executor is None and hasattr(ex, "close"):
             ex.close()  # a client opened here is closed here
     wall = time.perf_counter() - t0
-    grid = np.concatenate(parts).reshape(len(lam), len(f), 3)
+    flat = np.empty((len(W), parts[0].shape[1]))
+    flat[order] = np.concatenate(parts)
+    grid = flat.reshape(len(lam), len(f), -1)
     speed, power, excursion = grid[..., 0], grid[..., 1], grid[..., 2]
+    status = grid[..., 3].astype(np.int8)
     st, eta = grid_metrics(f, lam * fish.model.body_length_m, speed, excursion)
+    failures = tuple(f"f = {f[k % len(f)]:.4g} Hz, λ = {lam[k // len(f)]:.4g} L: {why}"
+                     for k, why in zip(order, reasons, strict=True) if why is not None)
     sweep = ORESweep(f, lam, speed, spec, {"wall_s": wall, "executor": repr(ex), "swims": len(W),
                                            "method": choice.method, "dt_s": choice.dt_s},
-                     power=power, strouhal=st, efficiency=eta)
+                     power=power, strouhal=st, efficiency=eta, status=status,
+                     saturated=grid[..., 4] > 0, swim_s=grid[..., 5],
+                     failures=failures)
     if out_dir is not None:
         files = write_sweep(sweep, Path(out_dir), formats, model=fish.model, command=command)
         sweep = replace(sweep, files=tuple(files))

@@ -19,12 +19,29 @@ from symfish.waves import DEFAULT_WAVE
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["SweepSpec", "ORESweep", "combine_sweeps"]
+__all__ = ["SweepSpec", "ORESweep", "combine_sweeps", "STEADY", "NOT_STEADY", "NO_BEATS", "FAILED",
+           "STATUS_MEANINGS"]
+
+#: cell status codes (the NetCDF ``status`` variable): steady by :mod:`symfish.swim.steady` ...
+STEADY = 1
+#: ... not steady within ``max_duration_s`` ...
+NOT_STEADY = 0
+#: ... the rule does not apply: f = 0, no beats (no motion, not a steady speed) ...
+NO_BEATS = -1
+#: ... the swim diverged (``ORESweep.failures`` says where and why; its numbers are 0)
+FAILED = -2
+STATUS_MEANINGS = {STEADY: "steady", NOT_STEADY: "not steady", NO_BEATS: "no beats (f = 0)",
+                   FAILED: "failed"}
 
 
 @dataclass(frozen=True)
 class SweepSpec:
-    """What every grid point shares: model, family, envelope, swim length (s), step (s)."""
+    """What every grid point shares: model, family, envelope, swim length (s), step (s).
+
+    Each swim lasts ``duration_s`` and, until it is steady, further ``duration_s`` at a
+    time up to ``max_duration_s`` (:mod:`symfish.swim.ore_cells`); ``measure_s`` is the
+    window of a swim the rule cannot measure (shorter than its two windows, or f = 0).
+    """
 
     model: str = "paper_fish"
     family: str = DEFAULT_WAVE.family
@@ -32,6 +49,7 @@ class SweepSpec:
         (k, v) for k, v in DEFAULT_WAVE.params.items() if k != "f")
     tail_amplitude_L: float | None = None
     duration_s: float = 10.0
+    max_duration_s: float = 30.0
     measure_s: float = 4.0
     dt_s: float = 0.01
     output_dt_s: float = 0.1
@@ -48,7 +66,11 @@ class ORESweep:
     ``efficiency`` (1, Lighthill's (1 + U/c)/2, c = f λ). Power comes from the
     servo work integrated at the simulation rate, excursion from samples every
     ``spec.output_dt_s``; ``spec.dt_s`` bounds the step (``meta`` holds the step used). A point that does not swim
-    (f = 0 or U ≈ 0) has St = η = 0. ``files``: what was written.
+    (f = 0 or U ≈ 0), or is not steady, has St = η = 0. ``status`` (int8: the codes
+    :data:`STEADY`, :data:`NOT_STEADY`, :data:`NO_BEATS`, :data:`FAILED`), ``saturated``
+    (some servo's drive at full in the measured beats' samples), ``swim_s`` (how long each
+    cell swam, s), ``failures`` (one line per failed cell: where, when, the state).
+    ``files``: what was written.
     """
 
     f_hz: np.ndarray
@@ -59,11 +81,19 @@ class ORESweep:
     power: np.ndarray | None = None
     strouhal: np.ndarray | None = None
     efficiency: np.ndarray | None = None
+    status: np.ndarray | None = None
+    saturated: np.ndarray | None = None
+    swim_s: np.ndarray | None = None
+    failures: tuple[str, ...] = ()
     files: tuple[Path, ...] = field(default=(), compare=False)
 
     def peak(self) -> tuple[float, float, float]:
-        """(f Hz, λ body lengths, U m/s) of the fastest grid point."""
-        i, j = np.unravel_index(int(np.argmax(self.speed)), self.speed.shape)
+        """(f Hz, λ body lengths, U m/s) of the fastest steady grid point (of any point when
+        no status is known or none is steady)."""
+        speed = self.speed
+        if self.status is not None and (self.status == STEADY).any():
+            speed = np.where(self.status == STEADY, self.speed, -np.inf)
+        i, j = np.unravel_index(int(np.argmax(speed)), speed.shape)
         return float(self.f_hz[j]), float(self.wavelength_L[i]), float(self.speed[i, j])
 
     def to_dataset(self, model=None, command: str | None = None) -> xr.Dataset:
@@ -83,6 +113,15 @@ class ORESweep:
                 ("efficiency", self.efficiency, "1", "Lighthill's Froude efficiency (1 + U/c)/2")):
             if values is not None:
                 data[name] = var(dims, values.T, units, long)
+        if self.status is not None:
+            data["status"] = var(dims, self.status.T.astype(np.int8), "1",
+                                 "steady rule: " + ", ".join(f"{k} {v}" for k, v in
+                                                             STATUS_MEANINGS.items()))
+        if self.saturated is not None:
+            data["servo_saturated"] = var(dims, self.saturated.T.astype(np.int8), "1",
+                                          "a servo drive at full in the measured beats (1)")
+        if self.swim_s is not None:
+            data["swim_s"] = var(dims, self.swim_s.T, "s", "length of the swim")
         s = self.spec
         coords = {"frequency_hz": ("frequency_hz", self.f_hz, {"units": "Hz",
                                                                "long_name": "tail-beat frequency"}),
@@ -91,8 +130,11 @@ class ORESweep:
                   "family": ((), s.family, {"long_name": "wave family"})}
         attrs = provenance(model, command, study="operating-region sweep", model_name=s.model,
                            tail_amplitude_L=s.tail_amplitude_L, duration_s=s.duration_s,
+                           max_duration_s=s.max_duration_s,
                            measure_s=s.measure_s, dt_s=s.dt_s, output_dt_s=s.output_dt_s,
                            wave_params=repr(dict(s.params)))
+        if self.failures:
+            attrs["failed_cells"] = "\n".join(self.failures)
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
 

@@ -10,7 +10,7 @@ from symfish.swim.ore import SweepSpec, run_sweep
 
 F = np.array([0.0, 0.8, 1.6, 2.4])
 LAM = np.array([1.2, 1.7, 2.2])
-SPEC = SweepSpec(duration_s=4.0, measure_s=2.0, chunk=5)
+SPEC = SweepSpec(duration_s=4.0, max_duration_s=4.0, measure_s=2.0, chunk=5)
 
 
 @pytest.fixture(scope="module")

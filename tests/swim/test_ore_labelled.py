@@ -18,7 +18,7 @@ from symfish.swim.ore_result import ORESweep, combine_sweeps
 
 F = np.array([0.0, 1.0, 1.6])
 LAM = np.array([1.2, 2.2])
-SPEC = SweepSpec(duration_s=4.0, measure_s=2.0, chunk=5)  # the spec of test_ore: compiled once
+SPEC = SweepSpec(duration_s=4.0, max_duration_s=4.0, measure_s=2.0, chunk=5)  # the spec of test_ore: compiled once
 
 
 @pytest.fixture(scope="module")

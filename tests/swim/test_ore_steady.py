@@ -1,0 +1,94 @@
+"""The ORE sweep under the steady rule: swims go on only where needed, every cell has a status,
+a failed cell keeps the others, the default grid holds the default wave."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import symfish.swim.ore_cells as cells
+from symfish.cli import main
+from symfish.errors import SimulationError
+from symfish.executor import LocalExecutor
+from symfish.swim.fish import build_fish
+from symfish.swim.ore import DEFAULT_WAVELENGTH_L, SweepSpec, run_sweep, sweep_params
+from symfish.swim.ore_result import FAILED, NO_BEATS, NOT_STEADY, STEADY
+from symfish.swim.settle import simulate_until_steady
+from symfish.waves import DEFAULT_WAVE
+
+F = np.array([0.0, 0.8, 2.4])
+LAM = np.array([1.2])
+SPEC = SweepSpec(duration_s=4.0, max_duration_s=12.0, measure_s=2.0, chunk=5)
+
+
+@pytest.fixture(scope="module")
+def swept(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ore")
+    return run_sweep(F, LAM, out, spec=SPEC, executor=LocalExecutor(1), formats=("csv", "nc")), out
+
+
+def test_status_per_cell_and_swims_extended_only_where_needed(swept):
+    sweep, out = swept
+    assert sweep.status.tolist() == [[NO_BEATS, NOT_STEADY, STEADY]]
+    assert sweep.swim_s[0, 0] == pytest.approx(4.0)  # f = 0: the rule does not apply, no extension
+    assert sweep.swim_s[0, 1] == pytest.approx(12.0)  # 0.8 Hz: not steady by the bound
+    assert 4.0 < sweep.swim_s[0, 2] <= 12.0 + 1e-9
+    assert sweep.peak()[0] == 2.4  # the fastest steady cell
+    with xr.open_dataset(out / "ore.nc", engine="scipy") as ds:
+        assert ds["status"].dtype == np.int8 and ds["status"].values.ravel().tolist() == [-1, 0, 1]
+        assert "not steady" in ds["status"].attrs["long_name"]
+        for name in ds.data_vars:
+            assert np.isfinite(ds[name].values).all(), name
+
+
+def test_a_steady_cell_agrees_with_a_swim_by_the_same_rule(swept):
+    """The cell's speed against a 1 ms-bounded swim sampled every 10 ms, steady by the rule."""
+    sweep = swept[0]
+    fish = build_fish(SPEC.model, SPEC.family, mode="torque")
+    w = sweep_params(SPEC, np.array([2.4]), LAM)[0]
+    r, v = simulate_until_steady(fish.system, w, 2.4, 10.0, 40.0)
+    assert v.steady is True
+    assert sweep.speed[0, 2] == pytest.approx(v.speed_m_s, rel=0.02)
+
+
+def test_the_default_grid_holds_the_default_wave():
+    assert DEFAULT_WAVELENGTH_L.min() <= DEFAULT_WAVE.wavelength_L <= DEFAULT_WAVELENGTH_L.max()
+    from symfish.cli import build_parser
+
+    args = build_parser().parse_args(["sweep"])
+    lo, hi = args.wavelength_range
+    assert lo <= DEFAULT_WAVE.wavelength_L <= hi
+
+
+def _fail_second_cell(monkeypatch):
+    real, calls = cells.result_from_outputs, {"n": 0}
+
+    def flaky(system, y, y0, *a, **k):  # the second cell of the chunk diverges
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise SimulationError("the swim of paper_fish diverged at t = 3.2 s (non-finite state)")
+        return real(system, y, y0, *a, **k)
+
+    monkeypatch.setattr(cells, "result_from_outputs", flaky)
+
+
+def test_a_failed_cell_keeps_the_others(monkeypatch):
+    _fail_second_cell(monkeypatch)
+    spec = SweepSpec(duration_s=4.0, max_duration_s=4.0, measure_s=2.0, chunk=5)
+    sweep = run_sweep(np.array([1.0, 1.6, 2.4]), LAM, spec=spec, executor=LocalExecutor(1))
+    assert sweep.status[0, 1] == FAILED and sweep.speed[0, 1] == 0.0
+    assert (sweep.status[0, [0, 2]] != FAILED).all() and (sweep.speed[0, [0, 2]] > 0.05).all()
+    assert len(sweep.failures) == 1 and "f = 1.6 Hz" in sweep.failures[0]
+    assert "t = 3.2 s" in sweep.failures[0]
+
+
+def test_cli_exit_1_when_a_cell_failed(monkeypatch, tmp_path, capsys):
+    _fail_second_cell(monkeypatch)
+    args = ["sweep", "--grid", "3x1", "--f-range", "1:2.4", "--wavelength-range", "1.2:1.2",
+            "--duration", "4", "--max-duration", "4", "--measure", "2", "--workers", "1",
+            "--out", str(tmp_path)]
+    assert main(args) == 1
+    text = capsys.readouterr().out
+    assert "1 failed" in text and "failed cell: f = 1.7 Hz" in text
+    assert len((tmp_path / "ore.csv").read_text().splitlines()) == 4  # every cell kept
