@@ -68,14 +68,26 @@ def pulse_error(table: SetpointTable, seconds: float = 10.0) -> None:
         rec = run_sim(BUILD / "host" / "harness", BUILD / mcu / "symfish.elf", mcu, seconds)
         wall = time.monotonic() - t0
         errs, periods = [], []
+        ramp = _ramp_frames(rec, table)
         for j in range(2):
-            us = rec.widths_us(j)
+            us = rec.widths_us(j)[ramp:]
             errs.append(np.abs(us - table.pulses_us[np.arange(len(us)) % table.length, j]))
             periods.append(np.diff(rec.pulses[j][:, 0]) / F)
         err, per = np.concatenate(errs), np.concatenate(periods)
-        emit(bench="pulse_error", mcu=mcu, sim_s=seconds, wall_s=round(wall, 3),
+        emit(bench="pulse_error", mcu=mcu, sim_s=seconds, wall_s=round(wall, 3), ramp_frames=ramp,
              pulses=int(err.size), max_error_us=float(err.max()), mean_error_us=float(err.mean()),
              frame_period_ms_min=1e3 * float(per.min()), frame_period_ms_max=1e3 * float(per.max()))
+
+
+def _ramp_frames(rec, table: SetpointTable) -> int:
+    """Frames of the power-on ramp (neutral to sample 0 within the slew limit) before the table."""
+    w = [np.rint(rec.widths_us(j)) for j in range(2)]
+    n = min(len(x) for x in w)
+    for k in range(min(n, 50)):
+        idx = np.arange(n - k) % table.length
+        if all(np.array_equal(w[j][k:n], table.pulses_us[idx, j]) for j in range(2)):
+            return k
+    raise SystemExit("the compiled table never played after the power-on ramp")
 
 
 def upload_time() -> None:
