@@ -22,10 +22,11 @@ from pathlib import Path
 
 from symfish.bounds import INERTIA_KG_M2, POSITION_M
 from symfish.errors import ModelError
+from symfish.marker_layout import MarkerLayout, parse_markers
 from symfish.validate import Reader, read_toml
 
 __all__ = [
-    "Water", "Servo", "Calibration", "Link", "Joint", "FishModel",
+    "Water", "Servo", "Calibration", "Link", "Joint", "FishModel", "MarkerLayout",
     "load_model", "bundled_models", "bundled_model_path", "MAX_JOINTS", "BASES",
 ]
 
@@ -135,6 +136,7 @@ class FishModel:
     joints: tuple[Joint, ...]
     path: str | None
     sha256: str
+    markers: MarkerLayout | None = None  #: the marker layout of its recordings, if the file gives one
 
     @property
     def n_joints(self) -> int:
@@ -215,7 +217,7 @@ def load_model(source: str | Path) -> FishModel:
 def parse_model(data: dict, file: str | None = None, sha256: str = "") -> FishModel:
     """Validate a parsed model table; raise one ModelError listing every problem."""
     r = Reader(file)
-    r.unknown_keys(data, {"model", "water", "servos", "links", "joints", "provenance"}, "")
+    r.unknown_keys(data, {"model", "water", "servos", "links", "joints", "provenance", "markers"}, "")
     if not isinstance(data.get("provenance", {}), dict):  # written by `symfish identify`, kept as is
         r.fail("provenance", data.get("provenance"), "must be a table")
     head = r.table(data, "model", "")
@@ -232,8 +234,9 @@ def parse_model(data: dict, file: str | None = None, sha256: str = "") -> FishMo
         r.fail("links", f"{len(links)} links, {len(joint_tables)} joints", "need exactly one more link than joints")
     _unique(r, "links", [link.name for link in links])
     _unique(r, "joints", [j.name for j in joints])
+    markers = parse_markers(r, data["markers"]) if "markers" in data else None
     r.raise_if_any(ModelError, f"invalid model file {file or '<table>'}")
-    return FishModel(name, description, base, water, tuple(links), tuple(joints), file, sha256)
+    return FishModel(name, description, base, water, tuple(links), tuple(joints), file, sha256, markers)
 
 
 def _water(r: Reader, t: dict) -> Water:

@@ -32,6 +32,7 @@ from symfish.identify.track import run_case
 from symfish.labelled import write_netcdf
 from symfish.markers import MarkerScale, read_markers, summarise
 from symfish.markers.gait import measured_gait
+from symfish.markers.layout import check_layout
 from symfish.model import FishModel, load_model
 from symfish.skin_friction import with_friction_law
 
@@ -63,6 +64,11 @@ def load_cases(model: FishModel, files: Sequence[str | Path], fps: float, scale:
     if not files:
         raise IdentifyError("no recordings given", [BadValue("--markers", [], "one or more CSV files")])
     recs = [read_markers(f, fps, scale, head, repair=repair) for f in files]
+    if progress:
+        progress(f"frame rate {fps:g} frames/s (from --fps; a recording cannot reveal a wrong one)")
+    for r in recs:
+        if model.markers is not None:
+            check_layout(r, model.markers)
     gaits = [measured_gait(r, model, max_order=order) for r in recs]
     for r, g in zip(recs, gaits, strict=True):
         if progress:

@@ -23,7 +23,15 @@ column, 1-based as an editor shows them) and what may be repaired
   position — tracker loss or a swap): an error, or with ``repair`` the frames
   until it comes back are interpolated the same way (``repairs["jumps"]``);
 * a gap longer than ``max_gap_frames``, or a marker lost at more than half
-  of the frames: an error even with ``repair``.
+  of the frames: an error even with ``repair``;
+* a frame identical to the one before (a repeated video frame): an error, or
+  with ``repair`` interpolated like a lost marker (``repairs["duplicates"]``
+  frames); more than 10 % of the frames repeated (a resampled video, e.g.
+  every frame doubled) is an error even with ``repair``.
+
+A wrong frame rate cannot be seen in a recording: it rescales time alone, so
+speeds and frequencies scale with it while stride and Strouhal number stay
+the same. The caller's ``fps`` is used as given (and printed by the CLI).
 """
 
 from __future__ import annotations
@@ -36,8 +44,12 @@ from pathlib import Path
 import numpy as np
 
 from symfish.errors import BadValue, MarkerError
+from symfish.guard import read_input
 
-__all__ = ["MarkerScale", "Recording", "parse_scale", "parse_pair", "read_markers"]
+__all__ = ["MarkerScale", "Recording", "parse_scale", "parse_pair", "read_markers", "MAX_DUPLICATE_FRACTION"]
+
+#: Most repeated frames (rows equal to the row before) ``repair`` interpolates, as a fraction of the frames
+MAX_DUPLICATE_FRACTION = 0.1
 
 
 @dataclass(frozen=True)
@@ -120,8 +132,8 @@ def _fail(file: str, message: str, row: int | None, col: int | None, value: obje
     return MarkerError(f"{file}: {message}", [BadValue(", ".join(where) or "file", value, allowed, file)])
 
 
-def _cells(file: str, raw: bytes) -> tuple[np.ndarray, list[tuple[int, int]]]:
-    """Parse the text into a float array; return it and the (row, col) of missing cells (0-based)."""
+def _cells(file: str, raw: bytes) -> tuple[np.ndarray, list[tuple[int, int, str]]]:
+    """Parse the text into a float array; return it and the (row, col, text) of missing cells (0-based)."""
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -148,10 +160,28 @@ def _cells(file: str, raw: bytes) -> tuple[np.ndarray, list[tuple[int, int]]]:
                 msg = "a header row (not supported: remove it)" if r == 0 else "a cell is not a number"
                 raise _fail(file, msg, r + 1, c + 1, s[:40], "a number (empty/NaN = lost marker)") from None
             if not math.isfinite(v):
-                missing.append((r, c))
+                missing.append((r, c, s[:40] or "(empty)"))
                 v = math.nan
             data[r, c] = v
     return data, missing
+
+
+def _duplicates(file: str, data: np.ndarray, repair: bool) -> int:
+    """Rows identical to the row before (a repeated video frame): an error, or with ``repair``
+    blanked in place (interpolated like lost markers); their count. More than
+    :data:`MAX_DUPLICATE_FRACTION` of the frames repeated is an error even with ``repair``."""
+    same = np.flatnonzero(np.all(data[1:] == data[:-1], axis=1)) + 1
+    if not same.size:
+        return 0
+    n = data.shape[0]
+    if not repair or same.size > MAX_DUPLICATE_FRACTION * n:
+        why = ("a resampled video or a tracker that repeats frames: the frame rate of the file is not the "
+               "camera's; remove the repeats" if same.size > MAX_DUPLICATE_FRACTION * n
+               else "distinct rows, or repair=True (--repair) to interpolate repeated frames")
+        raise _fail(file, f"{same.size} of {n} frames repeat the row before", int(same[0]) + 1, None,
+                    f"{same.size} repeated frames", why)
+    data[same] = math.nan
+    return int(same.size)
 
 
 def _scale(file: str, xy: np.ndarray, scale: MarkerScale | None) -> float:
@@ -186,13 +216,13 @@ def _lost_frames(xy: np.ndarray, k: int, step_m: float) -> np.ndarray:
 
 
 def _repair(file: str, xy: np.ndarray, step_m: float, max_gap: int, repair: bool,
-            missing: list[tuple[int, int]]) -> dict[str, int]:
+            missing: list[tuple[int, int, str]]) -> dict[str, int]:
     """Interpolate lost marker-frames in place (or raise); return the counts."""
     if missing and not repair:
-        r, c = missing[0]
-        raise _fail(file, f"empty or NaN cell ({len(missing)} in all)", r + 1, c + 1, "",
+        r, c, text = missing[0]
+        raise _fail(file, f"empty or NaN/inf cell ({len(missing)} in all)", r + 1, c + 1, text,
                     "a number, or repair=True (--repair) to interpolate lost markers")
-    counts = {"missing": len({(r, c // 2) for r, c in missing}), "jumps": 0}
+    counts = {"missing": len({(r, c // 2) for r, c, _ in missing}), "jumps": 0}
     n = xy.shape[0]
     for k in range(xy.shape[1]):
         absent = ~np.isfinite(xy[:, k]).all(axis=1)
@@ -232,11 +262,9 @@ def read_markers(path: str | Path, fps: float, scale: MarkerScale | None = None,
     file = str(path)
     if not (math.isfinite(fps) and 1 <= fps <= 100000):
         raise MarkerError("invalid frame rate", [BadValue("fps", fps, "1 to 100000 frames per second", file)])
-    try:
-        raw = Path(path).read_bytes()
-    except OSError as exc:
-        raise MarkerError(f"cannot read marker file {file}: {exc.strerror or exc}") from None
+    raw = read_input(path, "marker", MarkerError)  # at most LIMITS_MB["marker"] MB
     data, missing = _cells(file, raw)
+    duplicates = _duplicates(file, data, repair)
     if data.shape[0] < min_frames:
         raise _fail(file, "too few frames", None, None, data.shape[0], f"at least {min_frames} frames")
     xy = data.reshape(data.shape[0], -1, 2)
@@ -245,6 +273,6 @@ def read_markers(path: str | Path, fps: float, scale: MarkerScale | None = None,
             raise _fail(file, "head marker out of range", None, None, i, f"a marker index < {xy.shape[1]}")
     mpu = _scale(file, xy, scale)
     xy = xy * mpu
-    repairs = _repair(file, xy, max_speed_m_s / fps, max_gap_frames, repair, missing)
+    repairs = _repair(file, xy, max_speed_m_s / fps, max_gap_frames, repair, missing) | {"duplicates": duplicates}
     return Recording(file, float(fps), xy, (int(head[0]), int(head[1])), mpu,
                      hashlib.sha256(raw).hexdigest(), repairs)

@@ -37,7 +37,7 @@ def _rows(a: np.ndarray) -> list[str]:
 def test_real_file_scale_is_about_a_millimetre_per_pixel(fishsim):
     for rec in fishsim.values():
         assert 1.0e-3 <= rec.metres_per_unit <= 1.07e-3
-        assert rec.repairs == {"missing": 0, "jumps": 0}
+        assert rec.repairs == {"missing": 0, "jumps": 0, "duplicates": 0}
         d = np.linalg.norm(rec.xy[:, 0] - rec.xy[:, 1], axis=1)
         assert abs(np.median(d) - 0.142) < 1e-12
 
@@ -94,7 +94,7 @@ def test_repair_interpolates_and_counts(tmp_path):
     rows = _rows(bad)
     _set(30, 0, "")(rows)           # marker 0, empty x
     rec = read_markers(_write(tmp_path, rows), 60, SCALE, repair=True)
-    assert rec.repairs == {"missing": 2, "jumps": 3}
+    assert rec.repairs == {"missing": 2, "jumps": 3, "duplicates": 0}
     scale = rec.metres_per_unit
     # the repaired cells are the linear interpolation of the true, smooth path: within 0.2 px
     assert np.abs(rec.xy.reshape(len(good), -1) / scale - good).max() < 0.2
