@@ -2,6 +2,10 @@
 
 On a 6-DOF model (e.g. ``paper_fish_3d``) ``--start`` and ``--target`` take
 X,Y,Z (m; a missing Z is 0) and the swims are three-dimensional.
+
+A family whose swim fails is a row with its reason, time and state; the others
+are kept and written. Exit status 0 when every swim (the baseline's included)
+ran, 1 when some failed, 2 for bad options.
 """
 
 from __future__ import annotations
@@ -18,7 +22,7 @@ from symfish.swim import format_table, run_p2p
 from symfish.swim.p2p import BASELINE, MAX_TIME_S, P2P_FAMILIES, P2P_WAVE
 from symfish.waves import get_family
 
-__all__ = ["add_parser", "run", "point", "families"]
+__all__ = ["add_parser", "run", "point", "families", "baseline"]
 
 
 def point(text: str) -> tuple[float, ...]:
@@ -41,13 +45,22 @@ def families(text: str) -> tuple[str, ...]:
     return tuple(name.strip() for name in text.split(",") if name.strip())
 
 
+def baseline(text: str) -> str | None:
+    """A wave family, or ``none``."""
+    return None if text.strip().lower() == "none" else text.strip()
+
+
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p = sub.add_parser(
         "p2p", help="closed-loop point-to-point swims, one per wave family (the paper's study)",
         description="Swim every family from START to TARGET under the same heading controller; "
-                    f"PI is against the {BASELINE} baseline (always swum).")
+                    f"PI is against a baseline (--baseline, default {BASELINE}). Exit status 1 "
+                    "when some family's swim failed (its row says why), 0 when all ran.")
     p.add_argument("--families", type=families, default=P2P_FAMILIES, metavar="F1,F2,...",
                    help="wave families (default all: " + ", ".join(P2P_FAMILIES) + ")")
+    p.add_argument("--baseline", type=baseline, default=BASELINE, metavar="FAMILY",
+                   help=f"family the performance indices compare with (default {BASELINE}); "
+                        "'none': no baseline swim, no indices")
     add_swim_gait_arguments(p, amplitude_default=P2P_WAVE.tail_amplitude_L)
     p.add_argument("--start", type=point, default=(0.5, 0.0297), metavar="X,Y[,Z]",
                    help="start of the COM (m, default 0.5,0.0297; Z (up) for a 6-DOF model)")
@@ -89,15 +102,15 @@ def _in_band(console, model_name: str, f: float, amplitude_L: float | None,  # n
 
 
 def run(args: argparse.Namespace) -> int:
-    for name in args.families:
+    for name in (*args.families, *([args.baseline] if args.baseline else [])):
         get_family(name)  # an unknown family fails before any swim
     console = make_console()
     f, amplitude = _in_band(console, args.model, args.f, args.amplitude, args.widen_band)
     wave = replace(P2P_WAVE, f_hz=f, wavelength_L=args.wavelength, tail_amplitude_L=amplitude)
-    n = len(dict.fromkeys([BASELINE, *args.families]))
+    n = len(dict.fromkeys(([args.baseline] if args.baseline else []) + list(args.families)))
     with step(console, f"{n} point-to-point swims (up to {args.max_time:g} s each)", spinner=False):
         study = run_p2p(args.families, args.out, model=args.model, start=args.start,
-                        target=args.target, wave=wave,
+                        target=args.target, wave=wave, baseline=args.baseline,
                         max_time_s=args.max_time, dt_s=args.dt, heading0_rad=args.heading,
                         method=args.method, progress=True, formats=result_formats(args),
                         animate=args.animate, command=args.command_line)
@@ -105,9 +118,14 @@ def run(args: argparse.Namespace) -> int:
                  f"{study.straight_m:.4f} m")
     console.print(format_table(study), markup=False, highlight=False)
     best = study.best()
-    console.print(f"shortest path: {best.family} ({best.path_length_m:.4f} m"
-                  + (f", {best.deviation_percent:.2f} % longer than the straight line)"
-                     if best.deviation_percent is not None else ", did not arrive)"),
-                  highlight=False)
+    if best.failure is None:
+        console.print(f"shortest path: {best.family} ({best.path_length_m:.4f} m"
+                      + (f", {best.deviation_percent:.2f} % longer than the straight line)"
+                         if best.deviation_percent is not None else ", did not arrive)"),
+                      highlight=False)
+    if study.failed:
+        console.print(f"{len(study.failed)} swim(s) failed: "
+                      + ", ".join(r.family for r in study.failed) + " (reasons in their rows)",
+                      highlight=False)
     console.print("files: " + ", ".join(str(p) for p in study.files), highlight=False)
-    return 0
+    return 1 if study.failed else 0

@@ -58,15 +58,16 @@ from symfish.swim import metrics as M
 from symfish.swim.animate import animate_dataset
 from symfish.swim.control import HeadingController, scaled_controller, target_distance
 from symfish.swim.fish import SwimWave, build_fish, swim_model, wave_params
-from symfish.swim.p2p_notes import notes
 from symfish.swim.p2p_plots import p2p_figure
+from symfish.swim.p2p_table import format_table
+from symfish.swim.settle import swim_steady
 from symfish.swim.simulate import SwimResult, result_from_outputs, rollout, step_for
 from symfish.swim.track import LinkTrack, link_track, swim_dataset
 
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["P2P_FAMILIES", "BASELINE", "P2PRow", "P2PStudy", "run_p2p", "write_p2p", "format_table",
+__all__ = ["P2P_FAMILIES", "BASELINE", "SwimFailed", "P2PRow", "P2PStudy", "run_p2p", "write_p2p", "format_table",
            "PAPER_DEVIATION_PERCENT", "PAPER_PI_PERCENT", "MAX_TIME_S", "check_p2p_inputs",
            "TAIL_AMPLITUDE_L", "P2P_WAVE", "p2p_points"]
 
@@ -93,7 +94,14 @@ PAPER_PI_PERCENT = {"lh-cubic": 17.94, "lh-quadratic": 16.32, "anguilliform": 14
 
 @dataclass(frozen=True)
 class P2PRow:
-    """One family's swim: lengths in m, times in s, energy in J, percentages in %."""
+    """One family's swim: lengths in m, times in s, energy in J, percentages in %.
+
+    ``mean_speed_m_s`` is the manoeuvre's net displacement over its time (no steady
+    claim); ``cruise_speed_m_s`` the steady speed by :mod:`symfish.swim.steady`, only
+    where the swim reached steady swimming (else None). A family whose swim failed
+    has ``failure`` (the reason, with the time and state), ``time_s`` the last good
+    sample's time and None for what it did not swim.
+    """
 
     family: str
     arrived: bool
@@ -108,13 +116,15 @@ class P2PRow:
     closest_m: float
     paper_deviation_percent: float | None
     paper_pi_percent: float | None
+    cruise_speed_m_s: float | None = None
+    failure: str | None = None
 
 
 #: units of the P2PRow fields in the Dataset (booleans and names have none)
 _ROW_UNITS = {"time_s": "s", "path_length_m": "m", "deviation_percent": "%", "pi_percent": "%",
               "pi_time_percent": "%", "energy_J": "J", "cost_of_transport": "1",
               "mean_speed_m_s": "m s-1", "closest_m": "m", "paper_deviation_percent": "%",
-              "paper_pi_percent": "%", "arrived": "1"}
+              "paper_pi_percent": "%", "arrived": "1", "cruise_speed_m_s": "m s-1"}
 
 
 @dataclass(frozen=True)
@@ -136,15 +146,22 @@ class P2PStudy:
     model: FishModel | None = field(default=None, compare=False, repr=False)
     arrived: dict[str, bool] = field(default_factory=dict, compare=False, repr=False)
     files: tuple[Path, ...] = field(default=(), compare=False)
+    baseline: str | None = BASELINE
 
     def row(self, family: str) -> P2PRow:
         """The row of one family."""
         return next(r for r in self.rows if r.family == family)
 
     def best(self) -> P2PRow:
-        """The arrived family with the shortest path."""
-        arrived = [r for r in self.rows if r.arrived] or list(self.rows)
-        return min(arrived, key=lambda r: r.path_length_m)
+        """The arrived family with the shortest path (of those that swam, if none arrived)."""
+        swam = [r for r in self.rows if r.failure is None] or list(self.rows)
+        arrived = [r for r in swam if r.arrived] or swam
+        return min(arrived, key=lambda r: r.path_length_m if r.path_length_m is not None else np.inf)
+
+    @property
+    def failed(self) -> tuple[P2PRow, ...]:
+        """The rows whose swim failed (the baseline's included)."""
+        return tuple(r for r in self.rows if r.failure is not None)
 
     def to_dataset(self, command: str | None = None) -> xr.Dataset:
         """Every family's swim on (``family``, ``time_s``, ``link``, ``joint``) plus the table per family.
@@ -152,7 +169,9 @@ class P2PStudy:
         Table fields are variables on ``family`` (``time_s`` of the table is
         ``time_to_target_s``; None → NaN); the baseline family has only its swim.
         """
-        attrs = provenance(self.model, command, study="point-to-point", baseline=BASELINE,
+        attrs = provenance(self.model, command, study="point-to-point", baseline=self.baseline or "none",
+                           failed_families="\n".join(f"{r.family}: {r.failure}" for r in self.rows
+                                                     if r.failure) or None,
                            start_x_m=self.start[0], start_y_m=self.start[1],
                            target_x_m=self.target[0], target_y_m=self.target[1],
                            start_z_m=self.start[2] if len(self.start) > 2 else None,
@@ -162,7 +181,7 @@ class P2PStudy:
         fams = list(ds["family"].values)
         for name, units in _ROW_UNITS.items():
             col = np.full(len(fams), np.nan)
-            for r in self.rows:
+            for r in (r for r in self.rows if r.family in fams):
                 v = getattr(r, name)
                 col[fams.index(r.family)] = np.nan if v is None else float(v)
             key = "time_to_target_s" if name == "time_s" else name
@@ -171,6 +190,13 @@ class P2PStudy:
             ds[key] = ("family", col, {"units": units, "long_name": name.replace("_", " ")})
         ds["path_length_m"].attrs["long_name"] = "COM path length, closed to the target on arrival"
         return ds
+
+
+class SwimFailed(SimulationError):
+    """A family's swim failed: the reason (time, state), last good time (s), closest (m)."""
+    def __init__(self, message: str, t_s: float, closest_m: float) -> None:
+        super().__init__(message)
+        self.t_s, self.closest_m = t_s, closest_m
 
 
 def _start_pose(fish, start: tuple[float, ...], psi0: float) -> np.ndarray:
@@ -200,14 +226,17 @@ def _swim(family: str, ctrl: HeadingController, start: tuple[float, ...], psi0: 
     n = max(1, int(np.ceil(max_time_s / _OUTPUT_DT_S - 1e-9)))
     choice = step_for(system, p, dt_s, _OUTPUT_DT_S, compiled=compiled)
     blocks, closest, ok = [], float(target_distance(y0[com], target)[0]), False
-    for Y in rollout(system, p, x0, n, choice, compiled, chunk=_CHUNK):
-        d = target_distance(Y[:, com], target)
-        closest = min(closest, float(d.min()))
-        hit = np.flatnonzero(d <= ctrl.stop_radius_m)
-        blocks.append(Y[: hit[0] + 1] if hit.size else Y)
-        if hit.size:
-            ok = True
-            break
+    try:
+        for Y in rollout(system, p, x0, n, choice, compiled, chunk=_CHUNK):
+            d = target_distance(Y[:, com], target)
+            closest = min(closest, float(d.min()))
+            hit = np.flatnonzero(d <= ctrl.stop_radius_m)
+            blocks.append(Y[: hit[0] + 1] if hit.size else Y)
+            if hit.size:
+                ok = True
+                break
+    except SimulationError as e:
+        raise SwimFailed(str(e), float(blocks[-1][-1, 0]) if blocks else 0.0, closest) from None
     meta = {"method": choice.method, "dt_s": choice.dt_s, "stiffness_per_s": choice.stiffness_per_s}
     r = result_from_outputs(system, np.vstack(blocks).T, y0, meta=meta)
     return r, ok, closest, link_track(fish.model, fish.dyn, r)
@@ -259,11 +288,17 @@ def _path(r: SwimResult, ok: bool, target: tuple[float, ...]) -> np.ndarray:
 def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None = None, *,
             model: str | FishModel = "paper_fish", start: Sequence[float] = (0.5, 0.0297),
             target: Sequence[float] = (0.9, 0.3), wave: SwimWave = P2P_WAVE,
+            baseline: str | None = BASELINE,
             controller: HeadingController | None = None, max_time_s: float = 20.0,
             dt_s: float = 2e-3, heading0_rad: float = 0.0, method: str = "chord",
             progress: bool = False, formats: Sequence[str] = ("csv",), animate: bool = False,
             command: str | None = None, compiled: bool | None = None) -> P2PStudy:
     """Swim every family from ``start`` to ``target`` (m) starting at heading ``heading0_rad``.
+
+    The performance indices compare with ``baseline`` (default :data:`BASELINE`; ``None``:
+    no baseline, no indices). A family whose swim fails (diverges, pitches past 85°) is a
+    row with its reason, time and state (``study.failed``); the others are kept. A
+    failed baseline is a row too (its indices are then None).
 
     Writes ``p2p.csv`` and/or ``p2p.nc`` (``formats``; the NetCDF file holds
     every swim, :meth:`P2PStudy.to_dataset`), ``p2p.png`` and with
@@ -287,27 +322,40 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
         fish_model, HeadingController(target_m=target))
     check_p2p_inputs(start, target, heading0_rad, max_time_s, dt_s, ctrl.stop_radius_m)
     compiled = fish_model.base == "planar" if compiled is None else compiled
-    fams = list(dict.fromkeys([BASELINE, *families]))
+    fams = list(dict.fromkeys(([baseline] if baseline else []) + list(families)))
     formats = check_formats(formats)
     runs: dict[str, tuple[SwimResult, bool, float, LinkTrack]] = {}
+    failures: dict[str, SwimFailed] = {}
 
     with Progress(disable=not progress, transient=True) as bar:
         task = bar.add_task("point-to-point swims", total=len(fams))
         for fam in fams:
-            runs[fam] = _swim(fam, ctrl, start, heading0_rad, wave, max_time_s, dt_s, model,
-                              method, compiled)
+            try:
+                runs[fam] = _swim(fam, ctrl, start, heading0_rad, wave, max_time_s, dt_s, model,
+                                  method, compiled)
+            except SimulationError as e:
+                failures[fam] = e if isinstance(e, SwimFailed) else SwimFailed(str(e), 0.0, np.nan)
             bar.advance(task)
     straight = M.straight_distance(start, target)
-    base_r, base_ok, _, _ = runs[BASELINE]
-    d_base, t_base = M.path_length(_path(base_r, base_ok, target)), float(base_r.t[-1])
+    base = runs.get(baseline) if baseline else None
+    d_base = M.path_length(_path(base[0], base[1], target)) if base else None
+    t_base = float(base[0].t[-1]) if base else None
     mass = fish_model.total_mass_kg
     paper = fish_model.name == "paper_fish"  # the published columns belong to the paper's fish
+    shown = list(families) + ([baseline] if baseline in failures and baseline not in families else [])
     rows = []
-    for fam in families:
+    for fam in shown:
+        pub = (PAPER_DEVIATION_PERCENT.get(fam), PAPER_PI_PERCENT.get(fam)) if paper else (None, None)
+        if fam in failures:
+            e, what = failures[fam], "baseline " if fam == baseline else ""
+            rows.append(P2PRow(fam, False, e.t_s, None, None, None, None, None, None, None,
+                               e.closest_m, *pub, failure=f"{what}swim failed: {e}"))
+            continue
         r, ok, closest, _ = runs[fam]
         d = M.path_length(_path(r, ok, target))
         work = float(r.servo_work[-1])
-        both = ok and base_ok  # indices compare completed swims only
+        both = ok and base is not None and base[1]  # indices compare completed swims only
+        cruise = swim_steady(r, wave.f_hz)
         rows.append(P2PRow(
             family=fam, arrived=ok, time_s=float(r.t[-1]), path_length_m=d,
             deviation_percent=(d - straight) / straight * 100.0 if ok else None,
@@ -315,12 +363,13 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
             pi_time_percent=100.0 * (t_base - float(r.t[-1])) / t_base if both else None,
             energy_J=work, cost_of_transport=M.cost_of_transport(work, mass, max(d, 1e-9)),
             mean_speed_m_s=M.mean_speed(r.t, r.com), closest_m=closest,
-            paper_deviation_percent=PAPER_DEVIATION_PERCENT.get(fam) if paper else None,
-            paper_pi_percent=PAPER_PI_PERCENT.get(fam) if paper else None))
+            paper_deviation_percent=pub[0], paper_pi_percent=pub[1],
+            cruise_speed_m_s=cruise.speed_m_s if cruise.steady else None))
+    fams = [f for f in fams if f in runs]
     paths = {f: _path(runs[f][0], runs[f][1], target) for f in fams}
     study = P2PStudy(tuple(rows), paths, start, target, straight,
                      swims={f: runs[f][0] for f in fams}, tracks={f: runs[f][3] for f in fams},
-                     arrived={f: runs[f][1] for f in fams}, model=fish_model)
+                     arrived={f: runs[f][1] for f in fams}, model=fish_model, baseline=baseline)
     if out_dir is not None:
         files = write_p2p(study, Path(out_dir), formats, animate=animate, command=command)
         study = replace(study, files=tuple(files))
@@ -346,25 +395,3 @@ def write_p2p(study: P2PStudy, out_dir: Path, formats: Sequence[str] = ("csv",),
         if animate:
             animate_dataset(ds, fs.path("p2p.gif"), family=study.best().family)
     return fs.paths
-
-
-def format_table(study: P2PStudy) -> str:
-    """The table as aligned text, symfish values beside the paper's (paper fish only), and a
-    note for each family that swam another's motion exactly (:mod:`symfish.swim.p2p_notes`)."""
-    paper = any(r.paper_deviation_percent is not None or r.paper_pi_percent is not None
-                for r in study.rows)
-    cols = [("dev%", "deviation_percent")] + ([("paper%", "paper_deviation_percent")] if paper else [])
-    cols += [("PI%", "pi_percent")] + ([("paperPI", "paper_pi_percent")] if paper else [])
-    cols += [("PIt%", "pi_time_percent")]
-    head = (f"{'family':22s} {'arr':>3s} {'t(s)':>6s} {'path(m)':>8s} "
-            + " ".join(f"{c:>7s}" for c, _ in cols) + f" {'E(J)':>7s}")
-    lines = [head]
-    for r in study.rows:
-        v = [_cell(getattr(r, name)) for _, name in cols]
-        lines.append(f"{r.family:22s} {'y' if r.arrived else 'n':>3s} {r.time_s:6.2f} "
-                     f"{r.path_length_m:8.4f} {' '.join(v)} {r.energy_J:7.3f}")
-    return "\n".join(lines + notes(study.swims))  # families that swam one motion under two names
-
-
-def _cell(x: float | None) -> str:
-    return f"{x:7.2f}" if x is not None else "      -"
