@@ -79,7 +79,8 @@ from scipy.optimize import Bounds, NonlinearConstraint, differential_evolution, 
 
 from symfish.compile.cache import build_library, generate_c  # noqa: E402
 from symfish.optimize import build_problem, build_solver, load_scenario, solve_multistart, start_points  # noqa: E402
-from symfish.optimize.solve import NLP_FLAGS, solve_problem  # noqa: E402
+from symfish.optimize.nlpcode import NLP_FLAGS  # noqa: E402
+from symfish.optimize.solve import solve_problem  # noqa: E402
 
 SCENARIO = Path(__file__).resolve().parents[1] / "ocp" / "paper_p2p.toml"
 N_STARTS, MULTISTART = 4, 8

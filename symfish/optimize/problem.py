@@ -171,16 +171,30 @@ def _value(sc: Scenario, name: str, v: ca.MX, index: dict[str, int], default: fl
     return default
 
 
-def _step(system: SwimSystem, nb: int) -> ca.Function:
+def _stage(system: SwimSystem, nb: int) -> ca.Function:
+    """One SX kernel ``(x, p) → (ẋ, node)``: the right-hand side and the node values (centre of
+    mass, joint torques, speeds, angles) at the same state, common subexpressions shared.
+
+    ``max_num_dir = 1``: its derivatives are generated for one direction and
+    looped over the NLP's, so the C holds the kernel and its derivative once
+    each instead of one copy per decision variable.
+    """
     rhs, out, sl = system.functions["rhs"], system.functions["output"], system.output_slices
+    x, p = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p)
+    y = out(x, p)
+    both = ca.cse(ca.vertcat(rhs(x, p), y[sl["com"]], y[sl["tau"]], y[sl["dq"]][nb:], y[sl["q"]][nb:]))
+    return ca.Function("swim_stage", [x, p], [both[:system.n_x], both[system.n_x:]], ["x", "p"],
+                       ["xdot", "node"], {"max_num_dir": 1})
+
+
+def _step(system: SwimSystem, stage: ca.Function) -> ca.Function:
+    """One classical RK4 step ``(x, p, h) → (x⁺, node at x)``: four calls of one kernel."""
     x, p, h = ca.MX.sym("x", system.n_x), ca.MX.sym("p", system.n_p), ca.MX.sym("h")
-    k1 = rhs(x, p)
-    k2 = rhs(x + h / 2 * k1, p)
-    k3 = rhs(x + h / 2 * k2, p)
-    k4 = rhs(x + h * k3, p)
+    k1, node = stage(x, p)
+    k2 = stage(x + h / 2 * k1, p)[0]
+    k3 = stage(x + h / 2 * k2, p)[0]
+    k4 = stage(x + h * k3, p)[0]
     xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    y = out(xn, p)
-    node = ca.vertcat(y[sl["com"]], y[sl["tau"]], y[sl["dq"]][nb:], y[sl["q"]][nb:])
     return ca.Function("rk4_node", [x, p, h], [xn, node], ["x", "p", "h"], ["x_next", "node"])
 
 
@@ -212,10 +226,11 @@ def build_problem(sc: Scenario) -> Problem:
     pose = _start_pose(model, dyn, par, d)
     x0 = system.functions["initial"](pose, P)
     n_steps = sc.steps_per_period * int(np.ceil(sc.periods))
-    roll = _step(system, nb).mapaccum("rollout", n_steps)
-    X, nodes = roll(x0, ca.repmat(P, 1, n_steps), ca.repmat(T / n_steps, 1, n_steps))
-    com0 = system.functions["output"](x0, P)[system.output_slices["com"]]
-    com = ca.horzcat(com0, nodes[0:d, :])
+    stage = _stage(system, nb)
+    roll = _step(system, stage).mapaccum("rollout", n_steps)
+    X, before = roll(x0, ca.repmat(P, 1, n_steps), ca.repmat(T / n_steps, 1, n_steps))
+    nodes = ca.horzcat(before[:, 1:], stage(X[:, -1], P)[1])  # the nodes after each step
+    com = ca.horzcat(before[0:d, 0], nodes[0:d, :])
     tau, dq, qj = (nodes[d + k * nj:d + (k + 1) * nj, :] for k in range(3))
     J, metrics = _objective(sc, model, com, tau, dq, T, n_steps, par)
     g, peaks, lbg, ubg, groups = _constraints(sc, model, com, tau, dq, qj, T, n_steps, par)

@@ -13,20 +13,17 @@ from __future__ import annotations
 
 import contextlib
 import io
-import os
-import tempfile
 import threading
 import time
 from collections.abc import Iterator
-from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
 from symfish.caches import Memo
-from symfish.compile.cache import build_library
 from symfish.errors import SolverError
 from symfish.executor import get_executor
+from symfish.optimize.nlpcode import nlp_library, oracle
 from symfish.optimize.problem import Problem, build_problem
 from symfish.optimize.scenario import load_scenario
 from symfish.optimize.solution import GroupMargin, Solution
@@ -39,10 +36,6 @@ DIVERGED = "hit a diverging rollout"
 _LOCK = threading.Lock()
 #: per (problem, verbose, compiled); the entry keeps its problem, so the id is not reused
 _SOLVERS: Memo[tuple[Problem, ca.Function]] = Memo("IPOPT solvers", 4)
-#: -O1: the generated C keeps the RK4 step as one function and its derivatives as others
-#: (≈1.3 MB), so gcc -O1 builds it in ≈7 s and the solve runs ≈3× faster than at -O0
-#: (-O2 measured no faster than -O1)
-NLP_FLAGS = ("-O1", "-fPIC", "-shared")
 LBFGS_HISTORY = 20  #: L-BFGS pairs kept: 20 halves the iterations of IPOPT's default 6 here
 
 
@@ -60,16 +53,6 @@ def _quiet(verbose: bool) -> Iterator[io.StringIO | None]:
     log = io.StringIO()
     with contextlib.redirect_stdout(log), contextlib.redirect_stderr(log):
         yield log
-
-
-@contextlib.contextmanager
-def _cwd(path: str) -> Iterator[None]:
-    old = os.getcwd()
-    os.chdir(path)
-    try:
-        yield
-    finally:
-        os.chdir(old)
 
 
 #: IPOPT options of a warm start from a converged primal–dual point (the same local optimum is tracked)
@@ -105,12 +88,11 @@ def build_solver(problem: Problem, verbose: bool = False, compiled: bool | None 
 
 def _build_solver(problem: Problem, verbose: bool, compiled: bool, warm: bool = False) -> ca.Function:
     opts = _options(problem, verbose, warm)
-    solver = ca.nlpsol("symfish_nlp", "ipopt", problem.nlp, opts)
+    nlp = oracle(problem)
+    solver = ca.nlpsol("symfish_nlp", "ipopt", nlp, opts)
     if compiled:
-        with _LOCK, tempfile.TemporaryDirectory() as tmp, _cwd(tmp):
-            solver.generate_dependencies("symfish_nlp.c")
-            source = Path(tmp, "symfish_nlp.c").read_text()
-        library = build_library(source, f"nlp_{problem.scenario.name}", NLP_FLAGS)
+        with _LOCK:
+            library = nlp_library(problem, solver, nlp)
         solver = ca.nlpsol("symfish_nlp", "ipopt", str(library), opts)
     return solver
 

@@ -110,7 +110,8 @@ def test_failed_optimize_is_one_message_and_leaves_no_folder(tmp_path):
     run = subprocess.run([sys.executable, "-m", "symfish.cli", "optimize", str(path), "--starts", "1",
                           "--out", str(out)], capture_output=True, text=True, env=env, timeout=600)
     assert run.returncode == 2
-    assert "none of the 1 starts reached a feasible optimum; nothing exported" in " ".join(run.stderr.split())
+    message = " ".join(run.stderr.split())  # the start may also be counted as one that hit a diverging rollout
+    assert "none of the 1 starts reached a feasible optimum;" in message and "; nothing exported" in message
     for word in CHATTER:
         assert word not in run.stderr and word not in run.stdout
     assert not out.exists()
