@@ -43,11 +43,16 @@ from pathlib import Path
 
 import numpy as np
 
+from symfish.bounds import Bound
 from symfish.errors import BadValue, MarkerError
 from symfish.guard import read_input
 
-__all__ = ["MarkerScale", "Recording", "parse_scale", "parse_pair", "read_markers", "MAX_DUPLICATE_FRACTION"]
+__all__ = ["MarkerScale", "Recording", "parse_scale", "parse_pair", "read_markers", "MAX_DUPLICATE_FRACTION",
+           "MARKER_COORDINATE"]
 
+#: A marker coordinate as the tracker writes it (pixels, or metres)
+MARKER_COORDINATE = Bound(-1.0e6, 1.0e6, "px or m", "a camera image is at most a few 10 000 pixels "
+                          "across, a tank far less in metres")
 #: Most repeated frames (rows equal to the row before) ``repair`` interpolates, as a fraction of the frames
 MAX_DUPLICATE_FRACTION = 0.1
 
@@ -162,6 +167,8 @@ def _cells(file: str, raw: bytes) -> tuple[np.ndarray, list[tuple[int, int, str]
             if not math.isfinite(v):
                 missing.append((r, c, s[:40] or "(empty)"))
                 v = math.nan
+            elif not MARKER_COORDINATE.holds(v):
+                raise _fail(file, "a cell is out of range", r + 1, c + 1, s[:40], MARKER_COORDINATE.text())
             data[r, c] = v
     return data, missing
 
