@@ -245,3 +245,15 @@ class Board:
         serving requests; :attr:`BoardStatus.stored` says when it is ``valid``.
         """
         return int.from_bytes(self.request(MsgType.PERSIST)[:2], "little")
+
+    def forget(self) -> bool:
+        """Invalidate the board's persisted table, so the compiled one plays at power-on.
+
+        Returns True when the persisted table was the one playing: the board
+        then restarts (watchdog reset) and comes up stopped with the compiled
+        table; the next request greets it again.
+        """
+        restarted = bool(self.request(MsgType.FORGET)[:1] == b"\x01")
+        if restarted:
+            self.info = None
+        return restarted

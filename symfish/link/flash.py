@@ -172,6 +172,12 @@ def flash_board(header: str | os.PathLike[str], mcu: str | Mcu, port: str, *,
     t2 = time.monotonic()
     say(f"waiting for the board on {port} to answer HELLO at {BAUDRATE} baud")
     with Board(port, connect_timeout_s=connect_timeout_s) as link:
+        link.hello()
+        held = link.status()
+        if held.source == "persisted":  # an `upload --persist` table replaces the compiled one
+            say(f"the board holds a persisted table (CRC 0x{held.crc16:04x}) that would play "
+                "instead of the flashed one: forgetting it (the board restarts)")
+            link.forget()
         info = _check_board(link, board, table)
         if start:
             link.start()

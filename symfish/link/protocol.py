@@ -67,6 +67,7 @@ class MsgType(IntEnum):
     STATUS = 0x08
     CLEAR_RESET = 0x09
     PERSIST = 0x0A
+    FORGET = 0x0B
     ACK = 0x80
     NAK = 0x81
 

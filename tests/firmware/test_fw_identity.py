@@ -58,9 +58,11 @@ def test_hello_is_the_same_in_every_version_so_an_old_host_can_name_both(fw):
             time.sleep(0.1)
             for enc in split.feed(board._serial.read(board._serial.in_waiting or 1)):
                 try:
-                    replies.append(decode_frame(enc))
+                    frame = decode_frame(enc)
                 except FrameError:
-                    pass  # bytes of the board starting up
+                    continue  # bytes of the board starting up
+                if frame.seq == 7 and frame.type == MsgType.ACK:  # not an unsolicited NAK
+                    replies.append(frame)
         reply = replies[0]
         info = BoardInfo.from_payload(reply.payload[1:])  # the layout v2 hosts parse
         board.info = info

@@ -116,3 +116,32 @@ def test_a_corrupted_record_is_ignored_with_the_reason(fw, tmp_path):
         idle = wait_frames(board, 3)
     assert boot.stored == "invalid (CRC mismatch)"
     assert (idle.source, idle.crc16, idle.mode) == ("flash", fw.table.crc16, "playing")
+
+
+def test_flash_forgets_a_persisted_table_so_the_flashed_one_plays(fw, tmp_path):
+    """avrdude leaves the EEPROM alone: the record would replace the newly flashed table."""
+    from test_fw_flash import recording_avrdude
+
+    from symfish.link.flash import flash_board
+
+    eeprom = tmp_path / "uno.eeprom"
+    header = fw.dir / "symfish_table.h"  # the table fw's ELF was built with
+    avrdude, _ = recording_avrdude(tmp_path)
+    lines = []
+    with SimulatedBoard(fw.harness, fw.elf(UNO), UNO, eeprom=eeprom) as sim:
+        with Board(sim.port) as board:
+            upload(board, sine_table(60, amp=100.0), progress=False, persist=True)
+            assert board.forget() is True  # it was playing: the board restarts
+            restarted = status_after_reset(board)
+            assert board.forget() is False  # nothing left to forget: no restart
+            upload(board, sine_table(60, amp=100.0), progress=False, persist=True)
+        report = flash_board(header, "uno", sim.port, avrdude=str(avrdude),
+                             build_dir=fw.dir, log=lines.append)
+        with Board(sim.port) as board:
+            after = board.status()
+    assert (restarted.source, restarted.stored, restarted.mode) == ("flash", "none", "neutral")
+    assert restarted.reset_cause == ("watchdog",)
+    assert any("holds a persisted table" in line for line in lines)
+    assert report.table_crc16 == fw.table.crc16
+    assert (after.source, after.crc16, after.stored) == ("flash", fw.table.crc16, "none")
+    assert eeprom.read_bytes()[0] == 0xFF  # the marker: blank, the record is void

@@ -7,6 +7,7 @@
  * playing. */
 #include <string.h>
 #include <avr/pgmspace.h>
+#include <avr/wdt.h>
 #include "link.h"
 #include "board.h"
 #include "crc.h"
@@ -239,6 +240,26 @@ static void on_status(const frame_t *f)
     ack(f, (uint8_t)(q - OUT));
 }
 
+/* Invalidate the persisted table. If it is the one playing, restart (the
+ * watchdog, 15 ms after the ACK left the TX ring): the board comes up
+ * stopped with the compiled table, as after any reset but a power-on. */
+static void on_forget(const frame_t *f)
+{
+    if (store_state() == STORE_WRITING)
+        return nak(f->seq, f->type, R_BUSY, (uint16_t)(store_total() - store_written()));
+    uint8_t playing = player_active()->source == SRC_PERSISTED;
+    store_forget();
+    OUT[0] = playing;
+    ack(f, 1);
+    if (!playing)
+        return;
+    while (uart_tx_free() != SYMFISH_TX_RING - 1u)
+        wdt_reset();
+    wdt_enable(WDTO_15MS);
+    for (;;)
+        ;
+}
+
 /* The host has seen the reset: report the flags once more and clear them. */
 static void on_clear_reset(const frame_t *f)
 {
@@ -247,7 +268,7 @@ static void on_clear_reset(const frame_t *f)
     ack(f, 1);
 }
 
-static const uint8_t want_len[] PROGMEM = {0, 0, 0xFF, 0xFF, 0, 0, 0, 5, 0, 0, 0};
+static const uint8_t want_len[] PROGMEM = {0, 0, 0xFF, 0xFF, 0, 0, 0, 5, 0, 0, 0, 0};
 
 void link_handle(const frame_t *f)
 {
@@ -257,7 +278,7 @@ void link_handle(const frame_t *f)
         uart_write(reply, reply_len);   /* a retry: answer again, run once */
         return;
     }
-    if (f->type < MSG_HELLO || f->type > MSG_PERSIST)
+    if (f->type < MSG_HELLO || f->type > MSG_FORGET)
         nak(f->seq, f->type, R_UNKNOWN_TYPE, 0);
     else if (pgm_read_byte(&want_len[f->type]) != 0xFF
              && f->len != pgm_read_byte(&want_len[f->type]))
@@ -281,6 +302,8 @@ void link_handle(const frame_t *f)
         on_status(f);
     else if (f->type == MSG_PERSIST)
         on_persist(f);
+    else if (f->type == MSG_FORGET)
+        on_forget(f);
     else
         on_clear_reset(f);
     last_seq = f->seq;

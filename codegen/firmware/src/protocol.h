@@ -48,6 +48,8 @@
 #define MSG_CLEAR_RESET 0x09u  /* ACK data: the reset flags it cleared u8 */
 #define MSG_PERSIST 0x0Au /* write the active uploaded table to EEPROM;
                              ACK data: bytes to write u16 */
+#define MSG_FORGET 0x0Bu  /* invalidate the persisted table; ACK data: 1 if it
+                             was playing (the board then restarts, stopped) */
 /* reply types */
 #define MSG_ACK 0x80u
 #define MSG_NAK 0x81u

@@ -136,6 +136,13 @@ void store_poll(void)
     pos++;
 }
 
+void store_forget(void)
+{
+    eeprom_write_byte(EE(0), MARK_BLANK);
+    eeprom_busy_wait();   /* 3.3 ms, well within the watchdog */
+    state = STORE_NONE;
+}
+
 uint8_t store_state(void) { return state; }
 uint16_t store_written(void) { return pos < total ? pos : total; }
 uint16_t store_total(void) { return total; }

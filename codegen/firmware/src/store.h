@@ -24,6 +24,8 @@ uint16_t store_begin(void);
 /* One main-loop step: writes at most one byte, only when the EEPROM is
  * ready (never waits, ~3.3 ms per byte). */
 void store_poll(void);
+/* Invalidate the record (marker back to blank); waits for that one byte. */
+void store_forget(void);
 uint8_t store_state(void);
 uint16_t store_written(void);  /* bytes of the record written so far */
 uint16_t store_total(void);    /* bytes of the record being (or last) written */

@@ -8,7 +8,7 @@
 #include "board.h"
 
 #define RX_SIZE 128u                 /* powers of two */
-#define TX_SIZE 128u
+#define TX_SIZE SYMFISH_TX_RING
 static volatile uint8_t rx_buf[RX_SIZE], tx_buf[TX_SIZE];
 static volatile uint8_t rx_head, rx_tail, tx_head, tx_tail;
 volatile uint16_t uart_overruns;

@@ -3,6 +3,7 @@
 #ifndef SYMFISH_UART_H
 #define SYMFISH_UART_H
 #include <stdint.h>
+#define SYMFISH_TX_RING 128u   /* bytes of the transmit ring */
 void uart_init(void);
 /* Next received byte (0..255), or -1 when none is waiting. */
 int16_t uart_getc(void);
