@@ -47,7 +47,7 @@ PULSE_MAX_US = 2600
 AVR_MAX_OBJECT_BYTES = 32767
 """Largest single object avr-gcc accepts (16-bit ``size_t``): 16383 uint16 setpoints."""
 CODE_RESERVE_BYTES = 8192
-"""Flash kept for the firmware's code and data (measured 7.5 KB without a table on the Mega; a test keeps it below)."""
+"""Flash kept for the firmware's code and data (measured 7.6 KB without a table on the Mega; a test keeps it below)."""
 
 
 @dataclass(frozen=True)
