@@ -14,12 +14,14 @@ from dataclasses import replace
 
 import numpy as np
 
+from symfish.band import keep_in_band
 from symfish.cli.args import add_result_arguments, positive_float, positive_int, result_formats
 from symfish.cli.console import make_console
 from symfish.cli.progress import step
 from symfish.cli.swim import add_swim_gait_arguments, duration_span
 from symfish.errors import BadValue, SimulationError
 from symfish.executor import LocalExecutor
+from symfish.model import load_model
 from symfish.swim import SweepSpec, run_sweep
 from symfish.swim.ore_plots import PAPER_PEAK
 from symfish.swim.ore_result import FAILED, NO_BEATS, NOT_STEADY, STEADY
@@ -110,9 +112,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 def _in_band(console, spec: SweepSpec, f_range: tuple[float, float],  # noqa: ANN001 - a rich Console
              widen: bool) -> tuple[tuple[float, float], SweepSpec]:
     """The frequency range (and amplitude) kept in a calibrated model's band (:mod:`symfish.band`), said."""
-    from symfish.band import keep_in_band
-    from symfish.model import load_model
-
     model = load_model(spec.model)
     L = model.body_length_m
     amp = None if spec.tail_amplitude_L is None else (spec.tail_amplitude_L * L,) * 2

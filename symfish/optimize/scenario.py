@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from symfish.atomic import atomic_write_text
+from symfish.band import keep_in_band
 from symfish.bounds import SWIM_POSITION_M
 from symfish.errors import BadValue, ModelError, ScenarioError, WaveError
 from symfish.model import FishModel, load_model
@@ -122,8 +123,6 @@ def _variables(r: Reader, table: dict, allowed: tuple[str, ...]) -> tuple[tuple[
 def _in_band(r: Reader, model: FishModel | None, variables: tuple[Variable, ...], fixed: dict[str, float],
              how: str) -> tuple[tuple[Variable, ...], str, str]:
     """``f`` kept in a calibrated model's band (module docstring): (variables, note, warning)."""
-    from symfish.band import keep_in_band
-
     f = next((v for v in variables if v.name == "f"), None)
     given = (f.lower, f.upper) if f is not None else (fixed["f"],) * 2 if "f" in fixed else None
     if model is None or given is None:

@@ -12,6 +12,7 @@ import numpy as np
 from matplotlib.patches import Rectangle
 
 from symfish.atomic import atomic_write_text
+from symfish.band import fitted_band
 from symfish.fileset import FileSet
 from symfish.labelled import check_formats, write_netcdf
 from symfish.plots import save
@@ -66,8 +67,6 @@ def _csv(sweep: ORESweep) -> str:
 
 def _mark_band(ax, model) -> None:  # noqa: ANN001 - a matplotlib Axes, a FishModel or None
     """Outline a calibrated model's fitted tail-beat frequency band on the map (nothing without one)."""
-    from symfish.band import fitted_band
-
     band = fitted_band(model) if model is not None else None
     if band is not None and band.tail_beat_hz is not None:
         lo, hi = band.tail_beat_hz
