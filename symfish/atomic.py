@@ -19,7 +19,7 @@ from pathlib import Path
 
 from symfish.errors import ExportError
 
-__all__ = ["atomic_write_bytes", "atomic_write_text"]
+__all__ = ["atomic_write_bytes", "atomic_write_text", "file_mode"]
 
 
 @functools.cache
@@ -36,6 +36,11 @@ def _target_mode(path: Path) -> int:
         return stat.S_IMODE(path.stat().st_mode)
     except OSError:
         return _default_mode()
+
+
+def file_mode(path: str | os.PathLike[str]) -> int:
+    """The permission bits a file written at ``path`` gets: an existing file's, else 0o666 & ~umask."""
+    return _target_mode(Path(path))
 
 
 def _fsync_dir(folder: Path) -> None:

@@ -13,7 +13,8 @@ __all__ = ["add_parser", "run"]
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p = sub.add_parser("animate", help="animate a saved swim (swim.nc or p2p.nc from --format nc)",
-                       description="Draw the fish swimming — each link's outline (length × span), the "
+                       description="Draw the fish swimming — each link's outline (length × width "
+                                   "seen from above; a side view for a 6-DOF swim), the "
                                    "midline, the path so far, the target, the time — as a GIF, or an "
                                    "MP4 when ffmpeg is installed.")
     p.add_argument("result", metavar="RESULT", help="swim.nc or p2p.nc written with --format nc")

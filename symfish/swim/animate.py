@@ -2,14 +2,17 @@
 
 :func:`animate_dataset` draws a swim Dataset (:func:`symfish.swim.track.swim_dataset`,
 as saved by ``swim``/``p2p --format nc``) frame by frame in a fixed top view:
-each link as its outline (a length × span rectangle about its centre, turned
-to its heading; the head link in :data:`HEAD_COLOUR`, the others in
-:data:`BODY_COLOUR`), the midline through the joints, the centre of mass's
-path so far, the target when the swim had one, and the time. Frames are
+each link as its outline (a length × width rectangle about its centre — the
+width is the link's extent across the flow, ``width_m``, the span where the
+file has none — turned to its heading; the head link in :data:`HEAD_COLOUR`,
+the others in :data:`BODY_COLOUR`), the midline through the joints, the centre
+of mass's path so far, the target when the swim had one, and the time. A
+6-DOF swim gets a side view (x–z) beside it: each link as its projected length
+× span (its vertical extent), the COM's depth path and the target's depth. The
+file gets the mode every other written file gets (0o666 & ~umask, :func:`symfish.atomic.file_mode`). Frames are
 ``fps`` per simulated second (real time). A ``.gif`` is written by Pillow
 (matplotlib's ``PillowWriter``), an ``.mp4`` by ffmpeg when it is installed.
-:func:`animate_file` is ``symfish animate RESULT``. Only planar swims exist;
-a 6-DOF dataset is refused.
+:func:`animate_file` is ``symfish animate RESULT``.
 """
 
 from __future__ import annotations
@@ -26,8 +29,9 @@ import numpy as np
 from matplotlib import animation
 from matplotlib.patches import Polygon
 
+from symfish.atomic import file_mode
 from symfish.bounds import LENGTH_M, RESULT_ANGLE_RAD, RESULT_POSITION_M, Bound
-from symfish.errors import BadValue, ExportError, SimulationError
+from symfish.errors import BadValue, ExportError
 from symfish.guard import guarded
 from symfish.labelled import open_result
 
@@ -64,9 +68,6 @@ def default_suffix() -> str:
 
 
 def _one_swim(ds: xr.Dataset, family: str | None) -> tuple[xr.Dataset, str]:
-    if ds.attrs.get("base", "planar") != "planar":
-        raise SimulationError(f"animation of a {ds.attrs['base']} swim: only planar swims can be "
-                              "animated (no 6-DOF swim exists yet)")
     if "family" not in ds.dims:
         return ds, str(ds.attrs.get("family", ""))
     names = [str(f) for f in ds["family"].values]
@@ -87,13 +88,20 @@ _SWIM_VARIABLES = {"time_s": (_T, Bound(0.0, 1.0e6, "s", "11 days: no saved swim
                    "link_span": (_L, LENGTH_M), "com_x": (_T, RESULT_POSITION_M), "com_y": (_T, RESULT_POSITION_M)}
 
 
+#: what a swim may have (a 6-DOF swim's side view, the links' widths): checked when present
+_OPTIONAL = {"link_width": (_L, LENGTH_M), "link_z": (_TL, RESULT_POSITION_M),
+             "link_elevation": (_TL, RESULT_ANGLE_RAD), "com_z": (_T, RESULT_POSITION_M)}
+
+
 def _check_swim(one: xr.Dataset, file: str) -> None:
     """ExportError naming the variable when a (possibly corrupted) swim cannot be drawn."""
     def bad(name: str, value: object, allowed: str) -> ExportError:
         return ExportError(f"{file}: not a swim that can be animated", [BadValue(name, value, allowed, file)])
 
-    for name, (dims, bound) in _SWIM_VARIABLES.items():
+    for name, (dims, bound) in {**_SWIM_VARIABLES, **_OPTIONAL}.items():
         if name not in one.variables:
+            if name in _OPTIONAL:
+                continue
             raise bad(name, None, "a variable of every swim result")
         v = one[name]
         if v.dims != dims or v.dtype.kind not in "fiu":
@@ -127,6 +135,46 @@ def _limits(lx: np.ndarray, ly: np.ndarray, reach: float, target: tuple[float, f
     return (min(xs), max(xs)), (min(ys), max(ys))
 
 
+def _patches(ax, n: int) -> list[Polygon]:  # noqa: ANN001
+    return [ax.add_patch(Polygon(np.zeros((4, 2)), closed=True, ec="k", lw=0.5,
+                                 fc=HEAD_COLOUR if k == 0 else BODY_COLOUR)) for k in range(n)]
+
+
+def _side_view(one: xr.Dataset) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(link z (N×n, m), side-view angle in the x–z plane (rad), elevation (rad))."""
+    h, e = one["link_angle"].values, one["link_elevation"].values
+    return one["link_z"].values, np.arctan2(np.sin(e), np.cos(e) * np.cos(h)), e
+
+
+def _side_axes(ax, one: xr.Dataset, side, length: np.ndarray, xlim):  # noqa: ANN001, ANN202
+    """Set up the x–z side view; the function that draws sample s into it."""
+    lz, angle, e = side
+    lx, la = one["link_x"].values, one["link_angle"].values
+    side_len = length * np.hypot(np.cos(e) * np.cos(la), np.sin(e))
+    span = one["link_span"].values
+    cz = one["com_z"].values if "com_z" in one else lz.mean(axis=1)
+    reach = float(length.max())
+    zs = [lz.min() - reach, lz.max() + reach]
+    if "target_z_m" in one.attrs and one.attrs["target_z_m"] is not None:
+        tz = float(one.attrs["target_z_m"])
+        zs += [tz - reach / 2, tz + reach / 2]
+        ax.axhline(tz, color="red", lw=0.8, ls="--", label="target depth")
+    ax.set(xlim=xlim, ylim=(min(zs), max(zs)), aspect="equal", xlabel="x (m)", ylabel="z (m, up)",
+           title="side (x–z)")
+    ax.set_autoscale_on(False)
+    path, = ax.plot([], [], "-", color="0.55", lw=1, label="COM path")
+    links = _patches(ax, len(length))
+    ax.legend(loc="lower right", fontsize=7)
+    cx = one["com_x"].values
+
+    def draw(s: int) -> None:
+        for k, patch in enumerate(links):
+            patch.set_xy(_outline(lx[s, k], lz[s, k], angle[s, k], side_len[s, k], span[k]))
+        path.set_data(cx[: s + 1], cz[: s + 1])
+
+    return draw
+
+
 def animate_dataset(ds: xr.Dataset, path: str | Path, *, family: str | None = None, fps: float = 15.0,
                     size_in: tuple[float, float] = (6.4, 4.8), dpi: int = 100) -> Animation:
     """Animate one swim of ``ds`` (``family`` of a p2p result, default its shortest path) into ``path``."""
@@ -144,38 +192,46 @@ def animate_dataset(ds: xr.Dataset, path: str | Path, *, family: str | None = No
         raise ExportError(f"animation {str(path)!r}: {t[-1]:.6g} s at {fps:g} frames/s", [BadValue(
             "frames", f"{t[-1] * fps:.6g}", f"fps > 0 and at most {MAX_FRAMES} frames")])
     lx, ly, la = (one[k].values for k in ("link_x", "link_y", "link_angle"))
-    length, span = one["link_length"].values, one["link_span"].values
+    length = one["link_length"].values
+    width = one["link_width"].values if "link_width" in one else one["link_span"].values
+    side = _side_view(one) if "link_z" in one else None
+    top_len = length * np.cos(side[2]) if side is not None else np.broadcast_to(length, la.shape)
     cx, cy = one["com_x"].values, one["com_y"].values
     target = ((float(one.attrs["target_x_m"]), float(one.attrs["target_y_m"]))
               if "target_x_m" in one.attrs else None)
     samples = np.searchsorted(t, np.arange(0.0, t[-1] + 1e-9, 1.0 / fps))
     samples = np.minimum(samples, len(t) - 1)
-    fig, ax = plt.subplots(figsize=size_in, dpi=dpi)
+    if side is None:
+        fig, ax = plt.subplots(figsize=size_in, dpi=dpi)
+    else:
+        fig, (ax, ax_side) = plt.subplots(1, 2, figsize=(size_in[0] * 1.8, size_in[1]), dpi=dpi)
     xlim, ylim = _limits(lx, ly, float(length.max()), target)
     ax.set(xlim=xlim, ylim=ylim, aspect="equal", xlabel="x (m)", ylabel="y (m)",
-           title=f"{one.attrs.get('model', 'fish')}: {label}".rstrip(": "))
+           title=f"{one.attrs.get('model', 'fish')}: {label}".rstrip(": ") + (" — top" if side else ""))
     ax.set_autoscale_on(False)
     path_line, = ax.plot([], [], "-", color="0.55", lw=1, label="COM path")
     mid_line, = ax.plot([], [], "k-", lw=1, label="midline")
-    links = [ax.add_patch(Polygon(np.zeros((4, 2)), closed=True, ec="k", lw=0.5,
-                                  fc=HEAD_COLOUR if k == 0 else BODY_COLOUR))
-             for k in range(len(length))]
+    links = _patches(ax, len(length))
     if target is not None:
         ax.plot(*target, marker="*", color="red", ms=12, ls="none", label="target")
     clock = ax.text(0.02, 0.95, "", transform=ax.transAxes, va="top")
     ax.legend(loc="lower right", fontsize=7)
+    draw_side = _side_axes(ax_side, one, side, length, xlim) if side is not None else None
     fig.tight_layout()
 
     def draw(i: int) -> None:
         s = samples[i]
         for k, patch in enumerate(links):
-            patch.set_xy(_outline(lx[s, k], ly[s, k], la[s, k], length[k], span[k]))
-        ends = np.c_[lx[s] - np.cos(la[s]) * length / 2, ly[s] - np.sin(la[s]) * length / 2]
-        nose = [lx[s, 0] + np.cos(la[s, 0]) * length[0] / 2, ly[s, 0] + np.sin(la[s, 0]) * length[0] / 2]
+            patch.set_xy(_outline(lx[s, k], ly[s, k], la[s, k], top_len[s, k], width[k]))
+        ends = np.c_[lx[s] - np.cos(la[s]) * top_len[s] / 2, ly[s] - np.sin(la[s]) * top_len[s] / 2]
+        nose = [lx[s, 0] + np.cos(la[s, 0]) * top_len[s, 0] / 2,
+                ly[s, 0] + np.sin(la[s, 0]) * top_len[s, 0] / 2]
         mid = np.vstack([nose, ends])
         mid_line.set_data(mid[:, 0], mid[:, 1])
         path_line.set_data(cx[: s + 1], cy[: s + 1])
         clock.set_text(f"t = {t[s]:5.2f} s")
+        if draw_side is not None:
+            draw_side(s)
 
     writer = (animation.PillowWriter(fps=fps) if suffix == ".gif"
               else animation.FFMpegWriter(fps=fps))
@@ -192,6 +248,7 @@ def animate_dataset(ds: xr.Dataset, path: str | Path, *, family: str | None = No
             for i in range(len(samples)):
                 draw(i)
                 writer.grab_frame()  # one full draw per frame
+        os.chmod(tmp, file_mode(path))  # mkstemp made it 0600
         os.replace(tmp, path)
     except OSError as exc:
         raise ExportError(f"cannot write {str(path)!r}: {exc.strerror or exc}") from None

@@ -30,7 +30,10 @@ __all__ = ["LinkTrack", "link_track", "swim_dataset"]
 
 @dataclass(frozen=True)
 class LinkTrack:
-    """Per sample and link: ``centre`` (N×n×2, m), ``angle`` (N×n, rad); per link: names, sizes (m)."""
+    """Per sample and link: ``centre`` (N×n×2, m), ``angle`` (N×n, rad: heading of the link's
+    x axis seen from above); per link: names, sizes (m: length, ``span_m`` the vertical
+    extent, ``width_m`` the extent across the flow). On a 6-DOF base also ``centre_z``
+    (N×n, m, up) and ``elevation`` (N×n, rad: the x axis above the horizontal)."""
 
     names: tuple[str, ...]
     joints: tuple[str, ...]
@@ -38,6 +41,9 @@ class LinkTrack:
     span_m: np.ndarray
     centre: np.ndarray
     angle: np.ndarray
+    width_m: np.ndarray | None = None
+    centre_z: np.ndarray | None = None
+    elevation: np.ndarray | None = None
 
 
 def link_track(model: FishModel, dyn: Dynamics, result: SwimResult) -> LinkTrack:
@@ -45,13 +51,18 @@ def link_track(model: FishModel, dyn: Dynamics, result: SwimResult) -> LinkTrack
     n, nl = len(result.t), len(model.links)
     poses = dyn.functions["link_poses"].map(n)
     _o, rot, _com, centre = (np.asarray(a) for a in poses(result.q.T))
-    centre = centre.reshape(3, n, nl)[:2].transpose(1, 2, 0)
+    centre3 = centre.reshape(3, n, nl)
     rot = rot.reshape(3, n, 3 * nl)
-    axis_x = rot[:2, :, 0::3]  # each link's x axis (2 × N × n)
+    axis_x = rot[:, :, 0::3]  # each link's x axis (3 × N × n)
     angle = np.arctan2(axis_x[1], axis_x[0])
+    spatial = result.n_base == 6
     return LinkTrack(tuple(link.name for link in model.links), tuple(j.name for j in model.joints),
                      np.array([link.length_m for link in model.links]),
-                     np.array([link.span_m for link in model.links]), centre, angle)
+                     np.array([link.span_m for link in model.links]),
+                     centre3[:2].transpose(1, 2, 0), angle,
+                     np.array([link.section_m[0] for link in model.links]),
+                     centre3[2] if spatial else None,
+                     np.arcsin(np.clip(axis_x[2], -1.0, 1.0)) if spatial else None)
 
 
 def _series(r: SwimResult, track: LinkTrack) -> dict[str, tuple[tuple[str, ...], np.ndarray, str, str]]:
@@ -63,6 +74,9 @@ def _series(r: SwimResult, track: LinkTrack) -> dict[str, tuple[tuple[str, ...],
         "pitch": (T, r.attitude[:, 1], "rad", "head pitch (Z-Y-X Euler)"),
         "roll": (T, r.attitude[:, 2], "rad", "head roll (Z-Y-X Euler)"),
     }
+    if track.centre_z is not None:
+        spatial["link_z"] = (K, track.centre_z, "m", "link centre z (up)")
+        spatial["link_elevation"] = (K, track.elevation, "rad", "link x axis above the horizontal")
     return {**{
         "com_x": (T, r.com[:, 0], "m", "centre of mass x"),
         "com_y": (T, r.com[:, 1], "m", "centre of mass y"),
@@ -109,7 +123,10 @@ def swim_dataset(swims: SwimResult | Mapping[str, SwimResult],
             full = ("family", *dims)
         data[name] = (full, values, {"units": units, "long_name": long})
     data["link_length"] = ("link", first.length_m, {"units": "m", "long_name": "link length"})
-    data["link_span"] = ("link", first.span_m, {"units": "m", "long_name": "link span"})
+    data["link_span"] = ("link", first.span_m, {"units": "m", "long_name": "link span (vertical)"})
+    if first.width_m is not None:
+        data["link_width"] = ("link", first.width_m,
+                              {"units": "m", "long_name": "link width (across the flow)"})
     coords = {"time_s": ("time_s", longest.t, {"units": "s", "long_name": "time"}),
               "link": ("link", list(first.names)), "joint": ("joint", list(first.joints))}
     if not single:

@@ -8,7 +8,7 @@ from matplotlib.colors import to_rgb
 from PIL import Image
 
 from symfish.cli import main
-from symfish.errors import ExportError, SimulationError
+from symfish.errors import ExportError
 from symfish.labelled import open_result
 from symfish.swim.animate import BODY_COLOUR, HEAD_COLOUR, animate_dataset
 from symfish.swim.report import run_swim
@@ -74,9 +74,6 @@ def test_refusals(swim, tmp_path):
     ds = open_result(out / "swim.nc")
     with pytest.raises(ExportError, match=".gif or .mp4"):
         animate_dataset(ds, tmp_path / "a.avi")
-    ds.attrs["base"] = "6dof"
-    with pytest.raises(SimulationError, match="only planar swims"):
-        animate_dataset(ds, tmp_path / "a.gif")
     from matplotlib import animation
 
     if not animation.writers.is_available("ffmpeg"):
