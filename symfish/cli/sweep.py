@@ -24,7 +24,7 @@ from symfish.executor import LocalExecutor
 from symfish.model import load_model
 from symfish.swim import SweepSpec, run_sweep
 from symfish.swim.ore_plots import PAPER_PEAK
-from symfish.swim.ore_result import FAILED, NO_BEATS, NOT_STEADY, STEADY
+from symfish.swim.ore_result import status_summary
 from symfish.waves import DEFAULT_WAVE, get_family
 
 __all__ = ["add_parser", "run", "grid", "span", "sweep_spec", "edge_note", "status_summary"]
@@ -138,20 +138,6 @@ def sweep_spec(args: argparse.Namespace) -> SweepSpec:
     return replace(SweepSpec(), model=args.model, family=args.wave, params=params,
                    tail_amplitude_L=args.amplitude, duration_s=args.duration,
                    max_duration_s=args.max_duration, measure_s=args.measure, dt_s=args.dt)
-
-
-def status_summary(sweep) -> str:  # noqa: ANN001 - an ORESweep
-    """``"N steady, N not steady within S s (hatched), …"``: the cells by the steady rule."""
-    if sweep.status is None:
-        return "steady rule not applied"
-    n = {k: int((sweep.status == k).sum()) for k in (STEADY, NOT_STEADY, NO_BEATS, FAILED)}
-    parts = [f"{n[STEADY]} steady", f"{n[NOT_STEADY]} not steady within "
-             f"{sweep.spec.max_duration_s:g} s (hatched)", f"{n[NO_BEATS]} at f = 0 (no beats)"]
-    if n[FAILED]:
-        parts.append(f"{n[FAILED]} failed")
-    sat = int(sweep.saturated.sum()) if sweep.saturated is not None else 0
-    return (f"cells: {', '.join(parts)}; servo saturated in {sat} (dotted); "
-            f"swims of {sweep.swim_s.min():.3g}–{sweep.swim_s.max():.3g} s")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -20,7 +20,7 @@ if TYPE_CHECKING:
     import xarray as xr
 
 __all__ = ["SweepSpec", "ORESweep", "combine_sweeps", "STEADY", "NOT_STEADY", "NO_BEATS", "FAILED",
-           "STATUS_MEANINGS"]
+           "STATUS_MEANINGS", "status_summary"]
 
 #: cell status codes (the NetCDF ``status`` variable): steady by :mod:`symfish.swim.steady` ...
 STEADY = 1
@@ -144,3 +144,17 @@ def combine_sweeps(sweeps: list[ORESweep], model=None, command: str | None = Non
 
     return xr.concat([s.to_dataset(model, command) for s in sweeps], dim="family",
                      combine_attrs="drop_conflicts")
+
+
+def status_summary(sweep: ORESweep) -> str:
+    """``"N steady, N not steady within S s (hatched), …"``: the cells by the steady rule."""
+    if sweep.status is None:
+        return "steady rule not applied"
+    n = {k: int((sweep.status == k).sum()) for k in (STEADY, NOT_STEADY, NO_BEATS, FAILED)}
+    parts = [f"{n[STEADY]} steady", f"{n[NOT_STEADY]} not steady within "
+             f"{sweep.spec.max_duration_s:g} s (hatched)", f"{n[NO_BEATS]} at f = 0 (no beats)"]
+    if n[FAILED]:
+        parts.append(f"{n[FAILED]} failed")
+    sat = int(sweep.saturated.sum()) if sweep.saturated is not None else 0
+    return (f"cells: {', '.join(parts)}; servo saturated in {sat} (dotted); "
+            f"swims of {sweep.swim_s.min():.3g}–{sweep.swim_s.max():.3g} s")
