@@ -14,6 +14,7 @@ from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
 from symfish.derive import golden as goldmod
 from symfish.derive.dynamics import derive_dynamics
 from symfish.derive.inspect import WHAT_HELP, show
+from symfish.errors import BadValue, DerivationError
 from symfish.model import load_model
 
 __all__ = ["add_parser", "run"]
@@ -27,8 +28,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                    help="write C code into DIR/<model>/ (default codegen/generated)")
     p.add_argument("--jit", action="store_true", help="compile to a cached shared library and load it")
     p.add_argument("--show", metavar="WHAT", help=f"print symbolic entries: {WHAT_HELP}")
-    p.add_argument("--latex", action="store_true", help="with --show: print LaTeX")
-    p.add_argument("--symbolic", action="store_true", help="with --show: keep parameters as symbols")
+    p.add_argument("--latex", action="store_true", help="with --show: print LaTeX (an error without --show)")
+    p.add_argument("--symbolic", action="store_true",
+                   help="with --show: keep parameters as symbols (an error without --show)")
     p.add_argument("--no-water", action="store_true", help="drop entrained water and buoyancy")
     p.add_argument("--check", nargs="?", const="", metavar="GOLDEN",
                    help="compare against golden numbers (default tests/data/golden/<model>.json)")
@@ -37,6 +39,10 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     console = make_console()
+    orphans = [flag for flag, given in (("--latex", args.latex), ("--symbolic", args.symbolic)) if given]
+    if orphans and not args.show:
+        raise DerivationError(f"{' and '.join(orphans)} only change what --show prints", [BadValue(
+            orphans[0], True, f"needs --show WHAT ({WHAT_HELP})")])
     model = load_model(args.model)
     water = not args.no_water
     if args.show:
@@ -44,6 +50,9 @@ def run(args: argparse.Namespace) -> int:
         console.print(shown.latex() if args.latex else shown.text(), markup=False, highlight=False)
         console.print(f"# {shown.operations} operations; symbols: {', '.join(shown.symbols)}",
                       markup=False, highlight=False)
+        if shown.invariant:
+            console.print(f"# {', '.join(shown.invariant)} set to 0: the dynamics do not change when the "
+                          "fish is shifted or turned about the vertical", markup=False, highlight=False)
         return 0
     t0 = time.perf_counter()
     dyn = build_dynamics(model, water=water)

@@ -7,7 +7,7 @@ import argparse
 from rich.table import Table
 
 from symfish.cli.console import make_console
-from symfish.waves import DEFAULT_WAVE, families, get_family
+from symfish.waves import DEFAULT_WAVE, families, family_defaults, get_family
 
 __all__ = ["add_parser", "run", "family_table"]
 
@@ -24,12 +24,13 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 def family_table(name: str) -> Table:
     """One family's parameters: name, unit, allowed range, default (the default wave's, if it is)."""
     fam = get_family(name)
-    own = DEFAULT_WAVE.params if name == DEFAULT_WAVE.family else {}
-    table = Table(title=name + (" (the default wave)" if own else ""), title_justify="left")
+    own = family_defaults(name)
+    table = Table(title=name + (" (the default wave)" if name == DEFAULT_WAVE.family else ""),
+                  title_justify="left")
     for col in ("parameter", "unit", "allowed", "default", "meaning"):
         table.add_column(col)
     for spec in fam.params:
-        default = own.get(spec.name, fam.defaults.get(spec.name))
+        default = own.get(spec.name)
         if spec.name == "k" and default is None:
             shown = f"2π/({DEFAULT_WAVE.wavelength_L:g} L)"
         else:
@@ -40,10 +41,10 @@ def family_table(name: str) -> Table:
 
 def _defaults_line(name: str) -> str:
     fam = get_family(name)
-    own = DEFAULT_WAVE.params if name == DEFAULT_WAVE.family else {}
+    own = family_defaults(name)
     parts = []
     for spec in fam.params:
-        default = own.get(spec.name, fam.defaults.get(spec.name))
+        default = own.get(spec.name)
         value = f"{default:g}" if default is not None else (
             f"2π/({DEFAULT_WAVE.wavelength_L:g} L)" if spec.name == "k" else "?")
         parts.append(f"{spec.name}={value}" + (f" {spec.unit}" if spec.unit != "1" else ""))

@@ -32,10 +32,11 @@ def _arg(parse):  # MarkerError → an argparse message
 
 
 def add_recording_arguments(p: argparse.ArgumentParser) -> None:
-    """MODEL, --markers (repeatable), --fps, --scale, --head, --repair."""
+    """MODEL, --markers (one or more files; repeatable), --fps, --scale, --head, --repair."""
     p.add_argument("model", help="model file or bundled name (e.g. srl_tendon_fish)")
-    p.add_argument("--markers", action="append", required=True, metavar="CSV",
-                   help="tracker CSV (frames × x0,y0,x1,y1,…); repeat for several recordings")
+    p.add_argument("--markers", action="extend", nargs="+", required=True, metavar="CSV",
+                   help="tracker CSV (frames × x0,y0,x1,y1,…); several recordings as --markers A.csv B.csv "
+                        "or --markers A.csv --markers B.csv")
     p.add_argument("--fps", type=positive_float, required=True, help="frame rate (frames/s)")
     p.add_argument("--scale", type=_arg(parse_scale), default=None, metavar="I,J=METRES",
                    help="markers I and J are METRES apart (files in pixels); omit for files in metres")

@@ -4,6 +4,13 @@
 from frame 0 to frame 2 —, or one entry such as ``"D[3,4]"``) returns a
 :class:`Shown` with the SymPy form of the selection, its operation count and
 the symbols it contains. Indices are 0-based, as in NumPy.
+
+D, C, h and c do not change when the whole fish is shifted or turned about
+the vertical (gravity is along world z; the water forces are taken in the
+links' own frames), so in those the base's ``x, y, z, psi`` are set to 0 —
+exactly, not as an approximation; the sums over them cancel only after
+trigonometric identities SymPy would take minutes to find
+(:attr:`Shown.invariant` names them).
 """
 
 from __future__ import annotations
@@ -18,7 +25,7 @@ from symfish.derive.dynamics import SymbolicDynamics
 from symfish.derive.kinematics import dh_transform
 from symfish.errors import DerivationError
 
-__all__ = ["Shown", "show", "WHAT_HELP"]
+__all__ = ["Shown", "show", "WHAT_HELP", "INVARIANT"]
 
 WHAT_HELP = "D, C, h, c, T_i_j (frame i to frame j, 0 = head), or one entry such as D[3,4]"
 _ENTRY = re.compile(r"^(D|C|h|c)\[(\d+)(?:,\s*(\d+))?\]$")
@@ -33,6 +40,7 @@ class Shown:
     expr: sp.Basic
     operations: int
     symbols: tuple[str, ...]
+    invariant: tuple[str, ...] = ()  #: base coordinates the selection does not depend on (set to 0)
 
     def text(self) -> str:
         """Plain-text rendering (``sympy.pretty``-free, one line per entry)."""
@@ -80,10 +88,21 @@ def _select(dyn: SymbolicDynamics, what: str) -> se.Basic | se.DenseMatrix:
     raise DerivationError(f"cannot show {what!r}: use {WHAT_HELP}")
 
 
+#: Base coordinates D, C, h and c do not depend on (a shift, a turn about the vertical).
+INVARIANT = ("x", "y", "z", "psi")
+
+
 def show(dyn: SymbolicDynamics, what: str) -> Shown:
-    """The expression ``what`` of a derivation, as SymPy, with counts."""
-    sel = _select(dyn, what.strip())
+    """The expression ``what`` of a derivation, as SymPy, with counts (see the module docstring)."""
+    what = what.strip()
+    sel = _select(dyn, what)
+    invariant: tuple[str, ...] = ()
+    if not _FRAME.match(what):
+        base = list(dyn.kin.q)[: dyn.n_q - len(dyn.params.dh)]
+        fixed = [s for s in base if str(s) in INVARIANT]
+        sel = sel.subs({s: 0 for s in fixed})
+        invariant = tuple(str(s) for s in fixed)
     expr = sp.Matrix(sp.sympify(sel)) if isinstance(sel, se.DenseMatrix) else sp.sympify(sel)
     ops = int(sp.count_ops(expr))
     names = tuple(sorted(str(s) for s in expr.free_symbols))
-    return Shown(what.strip(), expr, ops, names)
+    return Shown(what, expr, ops, names, invariant)

@@ -6,7 +6,7 @@ trajectories, their top (x–y) and side (x–z, or y–z when the target lies m
 along y) projections, depth against time
 (every family), and the attitude (yaw ψ, pitch θ, roll φ) of the shortest
 path's swim against time. Families that did not arrive are drawn dotted and
-marked, and the projections are framed on the swims that arrived.
+marked; the views are framed on every path (none is clipped).
 """
 
 from __future__ import annotations
@@ -62,11 +62,10 @@ def _figure_planar(study: P2PStudy, path: Path) -> Path:
         ok = _arrived(study, fam, xy)
         ax.plot(xy[:, 0], xy[:, 1], styles[n % len(styles)] if ok else ":", color=colours[n],
                 lw=1.2, label=fam if ok else f"{fam} (did not arrive)")
-        if ok:
-            box.append(xy)
+        box.append(xy)
     ax.plot([sx], [sy], "ko")
     ax.plot([tx], [ty], "r*", ms=12)
-    _frame(ax, box, (0, 1))  # the swims that arrived (a family that wandered off is clipped, marked)
+    _frame(ax, box, (0, 1))  # every path, the ones that did not arrive too
     ax.set(xlabel="x (m)", ylabel="y (m)", title="Closed-loop point-to-point swims (COM)")
     ax.legend(fontsize=7, loc="upper left")
     fig.tight_layout()
@@ -93,8 +92,7 @@ def _figure_3d(study: P2PStudy, path: Path) -> Path:
         r = study.swims.get(fam)
         if r is not None:
             depth.plot(r.t, -r.com[:, 2], **style, label=label)
-        if ok:
-            box.append(p)
+        box.append(p)
     for ax, cols in ((top, (0, 1)), (side, (side_axis, 2))):
         ax.plot(line[:, cols[0]], line[:, cols[1]], "k--", lw=1)
         ax.plot([s[cols[0]]], [s[cols[1]]], "ko")
@@ -116,8 +114,8 @@ def _figure_3d(study: P2PStudy, path: Path) -> Path:
     if r is not None:
         for k, name in enumerate(("yaw ψ", "pitch θ (+ nose down)", "roll φ")):
             att.plot(r.t, np.degrees(r.q[:, 3 + k]), lw=1, label=name)
+        att.legend(fontsize=8)
     att.set(xlabel="t (s)", ylabel="angle (deg)", title=f"head attitude, {best}")
-    att.legend(fontsize=8)
     fig.suptitle(f"Closed-loop 3-D point-to-point swims: {tuple(study.start)} → {tuple(study.target)} m")
     fig.tight_layout()
     return save(fig, path)

@@ -15,8 +15,9 @@ larger tail excursion: ±4.6 cm (0.093 L) on a 0.50 m fish.
 
 :func:`wave_for` completes a choice: a parameter given wins; otherwise
 ``k`` comes from the wavelength (default 0.95 L) and, for the default
-family, the other parameters from :data:`DEFAULT_WAVE`; any other family
-takes its registered defaults.
+family, the other parameters from :data:`DEFAULT_WAVE`; a family derived from
+another (``lh-cubic+roll``) takes its parent's; any other family its
+registered defaults.
 """
 
 from __future__ import annotations
@@ -25,10 +26,12 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+from symfish.errors import WaveError
 from symfish.waves.registry import get_family
 from symfish.waves.wave import Wave, make_wave
 
-__all__ = ["WaveChoice", "DEFAULT_WAVE", "family_defaults", "wave_for", "wave_label"]
+__all__ = ["WaveChoice", "DEFAULT_WAVE", "family_defaults", "parent_family", "wave_for", "wave_label",
+           "DERIVED_SEPARATORS"]
 
 
 @dataclass(frozen=True)
@@ -42,20 +45,40 @@ class WaveChoice:
     @property
     def f_hz(self) -> float:
         """The tail-beat frequency (Hz)."""
-        return float(self.params.get("f", get_family(self.family).defaults.get("f", 1.1)))
+        return float(self.params.get("f", family_defaults(self.family).get("f", 1.1)))
 
 
 #: The default wave (see the module docstring): paper lh-cubic, c3 = 0.346, 1.1 Hz, λ = 0.95 L.
 DEFAULT_WAVE = WaveChoice("lh-cubic", {"c1": 0.002, "c2": 0.00835, "c3": 0.346, "f": 1.1}, 0.95)
 
 
+#: How a derived family's name joins its parent's and its own part: ``lh-cubic+roll``, ``lh-cubic*gain``.
+DERIVED_SEPARATORS = ("+", "*")
+
+
+def parent_family(family: str) -> str | None:
+    """The family a derived one is made from (``"lh-cubic"`` for ``"lh-cubic+roll"``), else None."""
+    cut = max(family.rfind(sep) for sep in DERIVED_SEPARATORS)
+    if cut <= 0:
+        return None
+    try:
+        get_family(family[:cut])
+    except WaveError:
+        return None
+    return family[:cut]
+
+
 def family_defaults(family: str) -> dict[str, float]:
     """The SI parameters a wave of ``family`` takes when none is given.
 
-    The default family takes :data:`DEFAULT_WAVE`'s; any other family its
-    registered defaults (``k`` has none: it comes from a wavelength).
+    The default family takes :data:`DEFAULT_WAVE`'s; a derived family
+    (``lh-cubic+roll``) its parent's, plus its own (``roll``); any other
+    family its registered defaults (``k`` has none: it comes from a wavelength).
     """
     values = dict(get_family(family).defaults)
+    parent = parent_family(family)
+    if parent is not None:
+        values.update(family_defaults(parent))
     if family == DEFAULT_WAVE.family:
         values.update(DEFAULT_WAVE.params)
     return values
