@@ -46,6 +46,7 @@ from symfish.export._common import (
 )
 from symfish.export.atomic import atomic_write_text
 from symfish.export.table import SetpointTable, table_crc16, table_sha256
+from symfish.guard import check_depth
 
 __all__ = ["table_to_csv", "write_csv", "read_csv", "parse_csv"]
 
@@ -158,9 +159,10 @@ def parse_csv(text: str, source: str = "<csv>", *,
     try:
         rate = float(_require(fields, "rate_hz", source))
         metadata = json.loads(fields.get("metadata", "{}"))
-    except ValueError as exc:
-        raise _fail(source, 0, f"bad rate_hz or metadata ({exc})", None,
+    except (ValueError, RecursionError) as exc:
+        raise _fail(source, 0, f"bad rate_hz or metadata ({exc or 'nested too deeply'})", None,
                     "a number / JSON") from None
+    check_depth(metadata, source, ExportError)
     columns = lines[col_line].split(",")
     base = ["t_s"] + [f"{n}_us" for n in names]
     with_angles = columns == base + [f"{n}_rad" for n in names]

@@ -31,6 +31,7 @@ from symfish.errors import BadValue, ExportError
 from symfish.export._common import FORMAT_NAME, check_writable, dumps_json, missing_integrity, read_table_file
 from symfish.export.atomic import atomic_write_text
 from symfish.export.table import SetpointTable, table_crc16, table_sha256
+from symfish.guard import check_depth
 
 __all__ = [
     "table_to_dict", "table_to_json", "write_json", "read_json", "parse_json", "FORMAT_VERSION",
@@ -118,8 +119,9 @@ def parse_json(text: str, source: str = "<json>", *,
     """
     try:
         doc = json.loads(text)
-    except ValueError as exc:
-        raise _bad(source, "document", str(exc), "valid JSON") from None
+    except (ValueError, RecursionError) as exc:
+        raise _bad(source, "document", str(exc) or "nested past the parser's recursion", "valid JSON") from None
+    check_depth(doc, source, ExportError)
     if not isinstance(doc, dict) or doc.get("format") != FORMAT_NAME:
         raise _bad(source, "format", doc.get("format") if isinstance(doc, dict) else doc,
                    repr(FORMAT_NAME))

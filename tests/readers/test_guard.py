@@ -99,3 +99,12 @@ def test_an_error_quoting_markup_like_text_is_printed_as_text(tmp_path, capsys) 
     assert 'base = "[/x]"' in path.read_text()
     assert main(["derive", str(path)]) == 2  # was a rich MarkupError traceback
     assert "model.base = '[/x]'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("depth", [40, 100_000])
+def test_a_deeply_nested_json_table_is_an_export_error(depth) -> None:
+    from symfish.errors import ExportError
+    from symfish.export.json_format import parse_json
+
+    with pytest.raises(ExportError, match="nested|recursion"):  # 100 000 deep was a RecursionError
+        parse_json('{"metadata": ' + "[" * depth + "]" * depth + "}")
