@@ -6,7 +6,8 @@ return) picks one node and deletes it, replaces it with a hostile leaf (NaN,
 wraps it in nesting (up to 200 levels: deeper is the corpus's job, past Python's
 recursion) or doubles a list. A mutation of bytes truncates,
 overwrites, inserts or deletes a span, or inserts unicode text. Every input
-stays small: the bundled file plus at most a few hundred bytes.
+stays small: the bundled file plus at most a few hundred bytes. Documents are written
+back as TOML with :func:`symfish.interop.extension.toml_value`.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from typing import Any
 from hypothesis import strategies as st
 
 from symfish.errors import SymfishError
+from symfish.interop.extension import toml_value
 
 __all__ = ["LEAVES", "mutated_bytes", "mutated_document", "toml_text", "ends_in_symfish_error_or"]
 
@@ -107,26 +109,9 @@ def mutated_bytes(draw: st.DrawFn, raw: bytes) -> bytes:
     return raw[:at] + raw[at + len(span):]
 
 
-def _toml_value(v: Any) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        return "nan" if math.isnan(v) else ("inf" if v > 0 else "-inf") if math.isinf(v) else repr(v)
-    if isinstance(v, str):
-        return json.dumps(v, ensure_ascii=False)
-    if isinstance(v, list):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
-    if isinstance(v, dict):
-        return "{" + ", ".join(f"{json.dumps(str(k), ensure_ascii=False)} = {_toml_value(x)}"
-                               for k, x in v.items()) + "}"
-    raise TypeError(type(v))
-
-
 def toml_text(doc: dict) -> str:
     """``doc`` as TOML, one ``key = value`` line per top-level key (inline tables and arrays)."""
-    return "".join(f"{json.dumps(str(k), ensure_ascii=False)} = {_toml_value(v)}\n" for k, v in doc.items())
+    return "".join(f"{json.dumps(str(k))} = {toml_value(v)}\n" for k, v in doc.items())
 
 
 def ends_in_symfish_error_or(call: Callable[[], Any], valid: Callable[[Any], None]) -> str:
