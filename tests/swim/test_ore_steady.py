@@ -92,3 +92,24 @@ def test_cli_exit_1_when_a_cell_failed(monkeypatch, tmp_path, capsys):
     text = capsys.readouterr().out
     assert "1 failed" in text and "failed cell: f = 1.7 Hz" in text
     assert len((tmp_path / "ore.csv").read_text().splitlines()) == 4  # every cell kept
+
+
+def test_drive_saturation_is_full_drive_on_the_dc_line():
+    from symfish.model import load_model
+    from symfish.swim.simulate import SwimResult
+    from symfish.swim.system import ServoModel
+
+    servo = ServoModel.from_model(load_model("paper_fish"))
+    n, nj = 5, len(servo.stall_torque_N_m)
+    ts, w = np.asarray(servo.stall_torque_N_m), np.asarray(servo.no_load_speed_rad_s)
+    dq = np.zeros((n, 3 + nj))
+    dq[:, 3:] = 0.5 * w  # joints at half the no-load speed
+    z = np.zeros(n)
+
+    def result(tau):
+        return SwimResult(np.arange(n) * 0.1, np.zeros((n, 3 + nj)), dq, tau, np.zeros((n, 3 + nj)),
+                          z, z, np.zeros((n, 2)), np.zeros((n, 2)), z)
+
+    sel = np.ones(n, bool)
+    assert cells.drive_saturated(result(np.tile(0.5 * ts, (n, 1))), sel, servo)  # u = 1: full drive
+    assert not cells.drive_saturated(result(np.tile(0.4 * ts, (n, 1))), sel, servo)
