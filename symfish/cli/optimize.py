@@ -80,6 +80,21 @@ def _sensitivity_table(report: OptimizeReport) -> Table:
     return table
 
 
+def _starts_table(report: OptimizeReport) -> Table:
+    """One row per start: heading, IPOPT's status (or the failure's reason), objective, iterations, time."""
+    table = Table(title="multistart: every start", title_justify="left")
+    for name in ("start", "heading", "state", "objective", "iterations", "time"):
+        table.add_column(name, justify="left" if name == "state" else "right")
+    for i, (_z0, heading, r) in enumerate(report.starts):
+        if isinstance(r, str):
+            table.add_row(str(i), f"{heading:+.2f}", f"failed: {r}", "", "", "")
+            continue
+        state = "feasible" if r.is_feasible(1e-5) else "infeasible: " + ", ".join(r.violations(1e-5))
+        table.add_row(str(i), f"{heading:+.2f}", f"{r.status}, {state}", f"{r.objective:.5f}",
+                      str(r.iterations), f"{r.wall_s:.2f} s")
+    return table
+
+
 def print_report(console: Console, report: OptimizeReport) -> None:
     """Status, objective, iterations, time, values, active constraints with margins, checks."""
     best, sc = report.best, report.problem.scenario
@@ -95,6 +110,7 @@ def print_report(console: Console, report: OptimizeReport) -> None:
     console.print(f"best: {best.status}, {objective_line(report)}, {best.iterations} iterations, "
                   f"{best.wall_s:.2f} s; spread of objectives: "
                   + ", ".join(f"{s.objective:.5f}" for s in report.solutions), highlight=False)
+    console.print(_starts_table(report))
     values = Table(title="optimal parameters")
     for name in ("name", "value", "lower", "upper"):
         values.add_column(name)
@@ -130,8 +146,15 @@ def print_report(console: Console, report: OptimizeReport) -> None:
         console.print(f"[yellow]warning:[/] started at heading {h:+.2f} rad the optimal gait passes "
                       f"{100 * d:.2f} cm from the target, outside its {100 * sc.target_tolerance_m:g} cm "
                       "tolerance: the optimum is not robust to that start heading", highlight=False)
+    for line in c.violations:
+        console.print(f"  servo limit broken: {line}", highlight=False)
     for path in report.files:
         console.print(f"wrote {path}", highlight=False)
+    if report.export_refused:
+        console.print(f"[red]{report.export_refused}[/]", highlight=False)
+    if not c.passed:
+        for tip in c.advice:
+            console.print(f"what to change: {tip}", highlight=False)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -144,4 +167,4 @@ def run(args: argparse.Namespace) -> int:
                               formats=("nc",) if args.result_format == "nc" else (),
                               command=args.command_line)
     print_report(console, report)
-    return 0 if report.check.passed else 1
+    return 0 if report.check.passed and not report.failures else 1

@@ -19,8 +19,8 @@ from symfish.swim.control import target_distance
 from symfish.swim.metrics import path_length
 from symfish.swim.simulate import SwimResult, build_integrator, result_from_outputs
 
-__all__ = ["CheckReport", "check_solution", "limit_use", "resimulate", "END_TOL_M", "LIMIT_TOL",
-           "PATH_TOL"]
+__all__ = ["CheckReport", "check_solution", "limit_use", "resimulate", "limit_violations", "END_TOL_M",
+           "LIMIT_TOL", "PATH_TOL"]
 
 END_TOL_M = 0.01   #: the fine swim may end this much further from the target than the tolerance (m)
 LIMIT_TOL = 0.0    #: envelope use at the fine samples must not exceed 1 (no tolerance)
@@ -40,6 +40,8 @@ class CheckReport:
     objective_error: float
     passed: bool
     notes: tuple[str, ...] = ()
+    violations: tuple[str, ...] = ()  #: where and when the fine swim broke a servo limit (one line each)
+    advice: tuple[str, ...] = ()      #: what to change in the scenario so the check can pass
 
 
 def resimulate(problem: Problem, sol: Solution, dt_s: float = 1e-3,
@@ -93,5 +95,39 @@ def check_solution(problem: Problem, sol: Solution, dt_s: float = 1e-3, compiled
         notes.append(f"servo limit use {max(use):.3f} exceeds 1 + {LIMIT_TOL}")
     if rel > PATH_TOL:
         notes.append(f"path length {fine_path:.4f} m differs from the optimiser's by {rel * 100:.1f} %")
+    where = limit_violations(problem, res)
     return CheckReport(dt_s, fine_path, end_err, tuple(peaks_t), tuple(peaks_w), tuple(use), rel,
-                       not notes, tuple(notes))
+                       not notes, tuple(notes), where, _advice(problem, sol, max(use), end_err > allowed,
+                                                               rel > PATH_TOL))
+
+
+def limit_violations(problem: Problem, res: SwimResult) -> tuple[str, ...]:
+    """One line per joint whose servo limit use exceeds 1 + LIMIT_TOL in ``res``: peak, when, how long."""
+    sc, use = problem.scenario, limit_use(problem, res)
+    lines = []
+    for j, joint in enumerate(sc.model.joints):
+        over = use[:, j] > 1 + LIMIT_TOL
+        if over.any():
+            k = int(np.argmax(use[:, j]))
+            t_over = res.t[over]
+            lines.append(f"{joint.name} ({joint.servo.name}): {sc.envelope} limit use {use[k, j]:.3f} at "
+                         f"t = {res.t[k]:.3f} s, above 1 from {t_over[0]:.3f} to {t_over[-1]:.3f} s "
+                         f"({over.sum()} of {len(over)} samples)")
+    return tuple(lines)
+
+
+def _advice(problem: Problem, sol: Solution, peak_use: float, end_miss: bool, path_off: bool) -> tuple[str, ...]:
+    """What to change in the scenario file when the check fails (nothing when it passes)."""
+    sc, tips = problem.scenario, []
+    if peak_use > 1 + LIMIT_TOL:
+        node_peak = max((m.peak for m in sol.margins if not m.name.startswith(("angle", "reach", "mean"))),
+                        default=peak_use)
+        margin = min(0.5, sc.limit_margin + max(peak_use - 1, 0.0) + 0.02)
+        tips.append(f"the fine swim peaks at {peak_use:.3f} where the coarse nodes see {node_peak:.3f}: "
+                    f"raise limits.margin from {sc.limit_margin:g} to about {margin:.2f}, or refine the "
+                    f"nodes (discretisation.steps_per_period = {sc.steps_per_period} → "
+                    f"{2 * sc.steps_per_period})")
+    if end_miss or path_off:
+        tips.append(f"the coarse RK4 steps drift from the fine swim: raise discretisation.steps_per_period "
+                    f"({sc.steps_per_period} → {2 * sc.steps_per_period})")
+    return tuple(tips)

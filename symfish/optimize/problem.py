@@ -44,8 +44,11 @@ picks the quicker swim on it.
 
 Constraints: every limit of every joint is **one row** — a smooth maximum
 (:func:`smooth_max`, Kreisselmeier–Steinhauser, ``ρ = KS_RHO``) over its
-values at all nodes, which over-estimates the true peak slightly and so
-errs on the safe side. The servo torque–speed envelope ``|τ|/τ_max +
+values at all ``N + 1`` nodes, ``t = 0`` included, which over-estimates the
+true peak slightly and so errs on the safe side. The node at ``t = 0``
+matters: the steering offset starts at once while the wave ramps in, so a
+servo's load peaks at the very start (taper5_p2p: 1.077 of its envelope at
+``t = 0`` in the 1 ms re-simulation, 0.7 at the first node after it). The servo torque–speed envelope ``|τ|/τ_max +
 |q̇|/ω_max ≤ 1`` enters as the smooth max of its four linear pieces ``±τ/τ_max
 ± q̇/ω_max`` (``envelope = "torque-speed"``; it implies ``|q̇| ≤ ω_max``;
 ``"flat"``: ``|τ| ≤ fraction·τ_stall`` and ``|q̇| ≤ ω_max`` as two rows),
@@ -229,10 +232,10 @@ def build_problem(sc: Scenario) -> Problem:
     stage = _stage(system, nb)
     roll = _step(system, stage).mapaccum("rollout", n_steps)
     X, before = roll(x0, ca.repmat(P, 1, n_steps), ca.repmat(T / n_steps, 1, n_steps))
-    nodes = ca.horzcat(before[:, 1:], stage(X[:, -1], P)[1])  # the nodes after each step
-    com = ca.horzcat(before[0:d, 0], nodes[0:d, :])
+    nodes = ca.horzcat(before, stage(X[:, -1], P)[1])  # t = 0, T/N, ..., T
+    com = nodes[0:d, :]
     tau, dq, qj = (nodes[d + k * nj:d + (k + 1) * nj, :] for k in range(3))
-    J, metrics = _objective(sc, model, com, tau, dq, T, n_steps, par)
+    J, metrics = _objective(sc, model, com, tau[:, 1:], dq[:, 1:], T, n_steps, par)
     g, peaks, lbg, ubg, groups = _constraints(sc, model, com, tau, dq, qj, T, n_steps, par)
     nlp = {"x": z, "p": par, "f": J + sc.time_weight * T, "g": g}
     fns = {"trajectory": ca.Function("trajectory", [z, par], [com, tau, dq, qj, T], ["z", "p"],

@@ -62,6 +62,7 @@ class OptimizeReport:
         return multistart_dataset(self.problem, self.starts, command)
     diverged_starts: int = 0  #: starts whose IPOPT iterations met a non-finite (diverging) rollout
     sensitivity: Sensitivity | None = None  #: ∂J*/∂c of the best optimum
+    export_refused: str | None = None  #: why ``export=True`` wrote no tables (the check failed), else None
 
     @property
     def n_starts(self) -> int:
@@ -173,9 +174,12 @@ def _solve_and_write(sc, out: Path, starts: int | None, scheduler: str | None, e
     files.append(atomic_write_text(out / "result.json", json.dumps(doc, indent=1, sort_keys=True, default=float)))
     if "nc" in formats:
         files.append(write_netcdf(report.to_dataset(command), out / "multistart.nc"))
-    if export:
-        files.extend(_export(problem, best, check, out))
     report.files.extend(files)
+    if export and not check.passed:  # the report, its files and the reason survive; no table is written
+        return replace(report, export_refused=f"{sc.name}: the optimum fails its re-simulation check; "
+                                              "nothing exported: " + "; ".join(check.notes))
+    if export:
+        report.files.extend(_export(problem, best, check, out))
     return report
 
 

@@ -21,7 +21,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.caches import Memo
-from symfish.errors import SolverError
+from symfish.errors import SolverError, SymfishError
 from symfish.executor import get_executor
 from symfish.optimize.nlpcode import nlp_library, oracle
 from symfish.optimize.problem import Problem, build_problem
@@ -179,11 +179,14 @@ def _solve_item(item: tuple[str, np.ndarray, float]) -> Solution | str:
         problem = build_problem(load_scenario(path))
         return problem, build_solver(problem)
 
-    problem, solver = _ACTIVE.get(path, build)
-    try:
+    t0 = time.perf_counter()
+    try:  # one start's failure is its own row: it never loses the other starts
+        problem, solver = _ACTIVE.get(path, build)
         return solve_problem(problem, z0, heading_rad=heading, solver=solver, raise_on_failure=False)
     except SolverError as exc:
-        return str(exc)
+        return f"{exc} (after {time.perf_counter() - t0:.1f} s)"
+    except (SymfishError, RuntimeError, ArithmeticError, ValueError) as exc:
+        return f"{type(exc).__name__}: {exc} (after {time.perf_counter() - t0:.1f} s)"
 
 
 def solve_starts(problem: Problem, count: int | None = None, *, seed: int | None = None, executor=None,
