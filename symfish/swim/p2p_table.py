@@ -9,17 +9,12 @@ with, and a note for each family that swam another's motion exactly
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from symfish.swim.p2p_notes import notes
-
-if TYPE_CHECKING:
-    from symfish.swim.p2p import P2PStudy
 
 __all__ = ["format_table", "baseline_line"]
 
 
-def baseline_line(study: P2PStudy) -> str:
+def baseline_line(study) -> str:  # noqa: ANN001 - a P2PStudy (symfish.swim.p2p imports this module)
     """What the performance indices (PI%, PIt%) compare with, and how that swim went."""
     name = study.baseline
     if name is None:
@@ -31,7 +26,7 @@ def baseline_line(study: P2PStudy) -> str:
     return f"baseline (PI%, PIt%): {name}, {how}"
 
 
-def format_table(study: P2PStudy) -> str:
+def format_table(study) -> str:  # noqa: ANN001 - a P2PStudy
     """The table as aligned text (module docstring)."""
     paper = any(r.paper_deviation_percent is not None or r.paper_pi_percent is not None
                 for r in study.rows)
