@@ -23,12 +23,11 @@ from __future__ import annotations
 import contextlib
 import math
 import os
+import sys
 import warnings
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
-
-import numpy as np
 
 from symfish.errors import BadValue, SymfishError
 
@@ -104,7 +103,10 @@ def guarded(error: type[SymfishError], file: str, what: str) -> Iterator[None]:
     ``what`` says what the file failed to be, e.g. ``"a NetCDF file"``. A
     :class:`SymfishError` passes through unchanged.
     """
-    with warnings.catch_warnings(), np.errstate(all="raise"):
+    numpy = sys.modules.get("numpy")  # a reader that computes with NumPy has loaded it already;
+    # the TOML readers do not, and the command line reads model files without loading it
+    raising = numpy.errstate(all="raise") if numpy else contextlib.nullcontext()
+    with warnings.catch_warnings(), raising:
         warnings.simplefilter("ignore")  # a library's deprecation notice is not the user's business
         warnings.simplefilter("error", RuntimeWarning)  # overflow, invalid value: the file is bad
         try:

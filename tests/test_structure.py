@@ -43,20 +43,52 @@ def _target(module: str, is_package: bool, node: ast.ImportFrom) -> str:
     return ".".join(base + ([node.module] if node.module else []))
 
 
+def lazy_targets(node: ast.AST) -> set[str]:
+    """The modules a ``lazy_exports(__name__, {module: names}, first=(...))`` call imports on use."""
+    if not (isinstance(node, ast.Call) and getattr(node.func, "id", None) == "lazy_exports"):
+        return set()
+    found = set()
+    for arg in [*node.args[1:], *(k.value for k in node.keywords)]:
+        keys = arg.keys if isinstance(arg, ast.Dict) else getattr(arg, "elts", [])
+        found.update(k.value for k in keys if isinstance(k, ast.Constant) and isinstance(k.value, str))
+    return found
+
+
+def lazy_names() -> dict[str, dict[str, str]]:
+    """Package → {name: the module it is lazily exported from} (see :mod:`symfish.lazy`)."""
+    out: dict[str, dict[str, str]] = {}
+    for name, path in module_files().items():
+        if path.name != "__init__.py":
+            continue
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "lazy_exports":
+                exports = node.args[1]
+                for key, value in zip(exports.keys, exports.values, strict=True):
+                    out.setdefault(name, {}).update({e.value: key.value for e in value.elts})
+    return out
+
+
+def _from_target(base: str, alias: str, files: dict[str, Path], lazy: dict[str, dict[str, str]]) -> str:
+    """The module ``from base import alias`` loads: a submodule, a lazy export's module, or base."""
+    if f"{base}.{alias}" in files:
+        return f"{base}.{alias}"
+    return lazy.get(base, {}).get(alias, base)
+
+
 def import_graph() -> dict[str, set[str]]:
-    """Module → the symfish modules it imports anywhere in its body (itself excluded)."""
-    files = module_files()
+    """Module → the symfish modules it imports anywhere in its body, lazily exported ones
+    included (itself excluded)."""
+    files, lazy = module_files(), lazy_names()
     graph: dict[str, set[str]] = {}
     for name, path in files.items():
         edges = set()
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            edges |= lazy_targets(node)
             if isinstance(node, ast.Import):
                 edges.update(alias.name for alias in node.names)
             elif isinstance(node, ast.ImportFrom):
                 base = _target(name, path.name == "__init__.py", node)
-                for alias in node.names:
-                    full = f"{base}.{alias.name}"
-                    edges.add(full if full in files else base)
+                edges.update(_from_target(base, alias.name, files, lazy) for alias in node.names)
         graph[name] = {e for e in edges if e in files and e != name}
     return graph
 
@@ -96,19 +128,20 @@ def test_no_import_cycles() -> None:
     assert not stale, f"these cycles are gone, delete them from KNOWN_CYCLES: {stale}"
 
 
-#: third-party packages worth deferring: each costs 0.3–1.7 s to import (measured:
-#: matplotlib.pyplot 1.7, distributed 1.3, scipy.optimize 1.1, sympy 0.8, osqp 0.8,
-#: qpsolvers 0.75, pinocchio 0.6, mujoco 0.5); casadi, numpy, symengine, rich cost < 0.15 s
+#: third-party packages worth deferring: the command line must start in well under a second,
+#: and each of these costs from a tenth of a second (numpy, casadi, symengine) to over a second
+#: (matplotlib.pyplot, distributed, scipy.optimize) to import; rich and the standard library stay
 HEAVY = {"matplotlib", "distributed", "dask", "scipy", "sympy", "osqp", "qpsolvers", "pinocchio",
-         "mujoco", "geomdl", "xarray", "pandas"}
+         "mujoco", "geomdl", "xarray", "pandas", "numpy", "casadi", "symengine", "PIL", "serial",
+         "cobs", "threadpoolctl"}
 
 
 def _names(node: ast.Import | ast.ImportFrom, module: str, is_package: bool,
-           files: dict[str, Path]) -> set[str]:
+           files: dict[str, Path], lazy: dict[str, dict[str, str]]) -> set[str]:
     if isinstance(node, ast.Import):
         return {alias.name for alias in node.names}
     base = _target(module, is_package, node)
-    return {f"{base}.{a.name}" if f"{base}.{a.name}" in files else base for a in node.names}
+    return {_from_target(base, a.name, files, lazy) for a in node.names}
 
 
 class _Imports(ast.NodeVisitor):
@@ -151,11 +184,11 @@ def _scan(path: Path) -> _Imports:
 
 def heavy_on_import() -> dict[str, set[str]]:
     """Module → the heavy packages importing it pulls in (through module-level imports)."""
-    files = module_files()
+    files, lazy = module_files(), lazy_names()
     direct = {}
     for name, path in files.items():
         pkg = path.name == "__init__.py"
-        direct[name] = set().union(*(_names(n, name, pkg, files) for n in _scan(path).top))
+        direct[name] = set().union(*(_names(n, name, pkg, files, lazy) for n in _scan(path).top))
     memo: dict[str, set[str]] = {}
 
     def visit(name: str, seen: frozenset[str]) -> set[str]:
@@ -185,21 +218,19 @@ def deferred_imports() -> list[tuple[str, str, str, set[str]]]:
     for a CLI verb module that is also what the other verb modules load, since
     the command line imports them all before it runs a verb.
     """
-    files, heavy, cli = module_files(), heavy_on_import(), cli_on_start()
+    files, heavy, cli, lazy = module_files(), heavy_on_import(), cli_on_start(), lazy_names()
     out = []
     for name, path in files.items():
         loaded = heavy[name] | (cli if name.startswith("symfish.cli.") else set())
         for function, node in _scan(path).inner:
-            for dep in _names(node, name, path.name == "__init__.py", files):
+            for dep in _names(node, name, path.name == "__init__.py", files, lazy):
                 pulls = heavy.get(dep, {dep.split(".")[0]} & HEAVY)
                 out.append((name, function, dep, pulls - loaded))
     return out
 
 
 #: modules another change rewrites; a stale entry fails (the sweep writer's ore <-> ore_plots is done)
-#: symfish.cli.status defers symfish.link for the fast-start CLI the lead is landing (the other
-#: verbs still load it at start until then)
-KNOWN_NEEDLESS: set[str] = {"symfish.cli.status"}
+KNOWN_NEEDLESS: set[str] = set()
 
 
 def test_in_function_imports_only_defer_heavy_packages() -> None:
@@ -221,3 +252,30 @@ def test_the_cli_start_up_is_what_the_check_assumes() -> None:
             f"print(sorted({{m.split('.')[0] for m in sys.modules}} & {set(HEAVY)!r}))")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert ast.literal_eval(done.stdout.strip()) == sorted(cli_on_start())
+
+
+#: what ``symfish --help`` or ``symfish VERB --help`` may load: the standard library, rich and the
+#: command line's own modules (about 250 today; ``import numpy`` alone is 185), none of HEAVY
+START_UP_MODULES = 320
+
+
+def _start_up(argv: list[str]) -> tuple[int, list[str]]:
+    code = (f"import sys\nfrom symfish.cli import main\ntry:\n    main({argv!r})\nexcept SystemExit:\n    pass\n"
+            "print(len(sys.modules), sorted({m.split('.')[0] for m in sys.modules}))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    count, loaded = done.stdout.strip().splitlines()[-1].split(" ", 1)
+    return int(count), sorted(set(ast.literal_eval(loaded)) & HEAVY)
+
+
+def test_the_command_line_starts_without_the_heavy_stack() -> None:
+    """The parser names every verb and option without importing the work behind them (counted
+    modules, not timed): a verb imports NumPy, CasADi, … when it runs."""
+    for argv in (["--help"], *([verb, "--help"] for verb in VERBS)):
+        count, heavy = _start_up(argv)
+        assert not heavy, f"symfish {' '.join(argv)} loads {heavy}"
+        assert count <= START_UP_MODULES, f"symfish {' '.join(argv)} loads {count} modules"
+
+
+def test_the_start_up_check_sees_a_heavy_import() -> None:
+    count, heavy = _start_up(["families"])  # a verb that runs: it loads the wave stage (CasADi)
+    assert "casadi" in heavy and count > START_UP_MODULES

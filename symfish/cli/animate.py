@@ -6,7 +6,6 @@ import argparse
 
 from symfish.cli.args import positive_float
 from symfish.cli.console import make_console
-from symfish.swim.animate import animate_file
 
 __all__ = ["add_parser", "run"]
 
@@ -26,6 +25,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
+    from symfish.swim.animate import animate_file
+
     console = make_console()
     with console.status(f"animating {args.result}"):
         anim = animate_file(args.result, args.out, family=args.family, fps=args.fps)

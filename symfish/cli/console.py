@@ -11,11 +11,24 @@ from __future__ import annotations
 import sys
 
 from rich.console import Console
+from rich.rule import Rule
 
-__all__ = ["make_console", "OFF_TERMINAL_WIDTH"]
+__all__ = ["make_console", "OFF_TERMINAL_WIDTH", "RULE_WIDTH"]
 
 #: the width rich lays tables out in off a terminal: wide enough that no line is folded
 OFF_TERMINAL_WIDTH = 10_000
+#: a heading rule off a terminal (which has no window to fill) is this many columns
+RULE_WIDTH = 80
+
+
+class _Console(Console):
+    """A console whose heading rules, off a terminal, are :data:`RULE_WIDTH` wide."""
+
+    def rule(self, title: str = "", **options) -> None:  # noqa: ANN003 - rich's Rule options
+        if self.is_terminal:
+            super().rule(title, **options)
+        else:
+            self.print(Rule(title, **options), width=min(self.width, RULE_WIDTH))
 
 
 def make_console(stderr: bool = False) -> Console:
@@ -23,5 +36,5 @@ def make_console(stderr: bool = False) -> Console:
     off a terminal, lays everything out in one unfolded line."""
     stream = sys.stderr if stderr else sys.stdout
     tty = hasattr(stream, "isatty") and stream.isatty()
-    return Console(stderr=stderr, soft_wrap=True, highlight=False,
+    return _Console(stderr=stderr, soft_wrap=True, highlight=False,
                    width=None if tty else OFF_TERMINAL_WIDTH)

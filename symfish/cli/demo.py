@@ -32,7 +32,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 from rich.console import Console
 
 from symfish.cli.args import add_model_argument
@@ -41,25 +40,12 @@ from symfish.cli.export import print_table_notes
 from symfish.cli.gait import print_check
 from symfish.cli.optimize import print_report
 from symfish.cli.progress import step
-from symfish.cli.sweep import edge_note, status_summary
-from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
+from symfish.cli.sweep import edge_note
 from symfish.data import FISHSIM_RECORDINGS, data_path
 from symfish.errors import SymfishError
-from symfish.export import gait_table, write_tables
-from symfish.export.gait_tables import playable_formats
-from symfish.gait import GaitOptions
-from symfish.gait.plots import plot_gait
-from symfish.identify.run import run_identify, run_predict, write_predictions
-from symfish.markers import parse_scale, read_markers, summarise
-from symfish.markers.gait import measured_gait
 from symfish.model import load_model
-from symfish.optimize.run import run_optimize
-from symfish.optimize.scenario import scenario_with_model
-from symfish.plots import plot_poses
-from symfish.swim import SweepSpec, format_table, run_p2p, run_sweep
-from symfish.swim.ore import DEFAULT_WAVELENGTH_L
-from symfish.swim.p2p import P2P_FAMILIES
-from symfish.waves import DEFAULT_WAVE, wave_for
+from symfish.swim.options import P2P_FAMILIES
+from symfish.waves.options import DEFAULT_WAVE
 
 __all__ = ["add_parser", "run", "Demo", "Stage", "STAGES", "stage_derive", "stage_gait",
            "stage_p2p", "stage_ore", "stage_optimize", "stage_calibrate", "stage_manoeuvre_3d",
@@ -95,6 +81,11 @@ Stage = Callable[[Demo], list[Path]]
 
 def stage_derive(console: Console, model_name: str, out: Path) -> None:
     """Derive + compile, print a summary, write the C code and a pose plot."""
+    import numpy as np
+
+    from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
+    from symfish.plots import plot_poses
+
     model = load_model(model_name)
     t0 = time.perf_counter()
     dyn = build_dynamics(model)
@@ -130,6 +121,12 @@ def _files(console: Console, paths: list[Path]) -> list[Path]:
 
 def stage_gait(demo: Demo) -> list[Path]:
     """The default wave → checked gait → CSV, JSON, C header tables + gait plots."""
+    from symfish.export import gait_table, write_tables
+    from symfish.export.gait_tables import playable_formats
+    from symfish.gait import GaitOptions
+    from symfish.gait.plots import plot_gait
+    from symfish.waves import wave_for
+
     c = demo.console
     c.rule("2. gait: the default wave, the paper's Lighthill cubic")
     model = load_model(demo.model)
@@ -151,6 +148,8 @@ def stage_gait(demo: Demo) -> list[Path]:
 
 def stage_p2p(demo: Demo) -> list[Path]:
     """The closed-loop point-to-point table of every wave family (CSV + trajectory plot)."""
+    from symfish.swim import format_table, run_p2p
+
     c = demo.console
     c.rule("3. swimming: closed-loop point-to-point study")
     families = ("lh-cubic",) if demo.quick else P2P_FAMILIES
@@ -163,6 +162,12 @@ def stage_p2p(demo: Demo) -> list[Path]:
 
 def stage_ore(demo: Demo) -> list[Path]:
     """A coarse operating-region map: speed over TBF × wavelength (CSV + heat map + lines)."""
+    import numpy as np
+
+    from symfish.swim import SweepSpec, run_sweep
+    from symfish.swim.ore import DEFAULT_WAVELENGTH_L
+    from symfish.swim.ore_result import status_summary
+
     c = demo.console
     c.rule("4. swimming: operating region")
     nf, nl, swim_s = (4, 3, 2.0) if demo.quick else (25, 25, 5.0)
@@ -183,6 +188,9 @@ def stage_ore(demo: Demo) -> list[Path]:
 
 def stage_optimize(demo: Demo) -> list[Path]:
     """Optimise the paper's point-to-point scenario for the demo's model and export the tables."""
+    from symfish.optimize.run import run_optimize
+    from symfish.optimize.scenario import scenario_with_model
+
     c = demo.console
     folder = demo.out / "optimize"
     folder.mkdir(parents=True, exist_ok=True)
@@ -196,6 +204,10 @@ def stage_optimize(demo: Demo) -> list[Path]:
 
 def stage_calibrate(demo: Demo) -> list[Path]:
     """The real fish: recordings' figures and gaits; (full demo) identify on two, predict all four."""
+    from symfish.identify.run import run_identify, run_predict, write_predictions
+    from symfish.markers import parse_scale, read_markers, summarise
+    from symfish.markers.gait import measured_gait
+
     c = demo.console
     c.rule("6. calibration against a real fish (symfish/data/fishsim, srl_tendon_fish)")
     model, scale = load_model("srl_tendon_fish"), parse_scale("0,1=0.142")
@@ -223,6 +235,10 @@ def stage_calibrate(demo: Demo) -> list[Path]:
 
 def stage_manoeuvre_3d(demo: Demo) -> list[Path]:
     """A 3-D manoeuvre: heading and depth control to a target deeper and to the side (CSV + 3-D plots)."""
+    import numpy as np
+
+    from symfish.swim import format_table, run_p2p
+
     c = demo.console
     model = load_model(demo.model)
     spatial = model.base != "planar"

@@ -10,10 +10,7 @@ from rich.console import Console
 from rich.table import Table
 
 from symfish.cli.console import make_console
-from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
-from symfish.derive import golden as goldmod
-from symfish.derive.dynamics import derive_dynamics
-from symfish.derive.inspect import WHAT_HELP, show
+from symfish.derive.options import WHAT_HELP
 from symfish.errors import BadValue, DerivationError
 from symfish.model import load_model
 
@@ -21,6 +18,7 @@ __all__ = ["add_parser", "run"]
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+
     p = sub.add_parser("derive", help="derive and compile a fish model's dynamics",
                        description="Derive D, h, C, c of a model (path or bundled name) and compile them.")
     p.add_argument("model", help="model file (TOML) or bundled model name, e.g. paper_fish")
@@ -38,6 +36,10 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
+    from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
+    from symfish.derive.dynamics import derive_dynamics
+    from symfish.derive.inspect import show
+
     console = make_console()
     orphans = [flag for flag, given in (("--latex", args.latex), ("--symbolic", args.symbolic)) if given]
     if orphans and not args.show:
@@ -88,6 +90,9 @@ def _summary(console: Console, model, dyn, elapsed: float) -> None:
 
 
 def _check(console: Console, model, golden: str) -> int:
+    from symfish.derive import golden as goldmod
+    from symfish.derive.dynamics import derive_dynamics
+
     path = Path(golden) if golden else Path("tests/data/golden") / f"{model.name}.json"
     report = goldmod.compare_golden(derive_dynamics(model), goldmod.load_golden(path), model=model)
     console.print(str(report), markup=False, highlight=False)

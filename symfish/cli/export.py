@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from rich.console import Console
 
@@ -22,19 +23,12 @@ from symfish.cli.args import positive_float, positive_int
 from symfish.cli.console import make_console
 from symfish.cli.gait import add_gait_arguments, gait_options, print_check, wave_from_args
 from symfish.cli.progress import step
-from symfish.export import (
-    MCUS,
-    TABLE_FORMATS,
-    GaitTable,
-    SetpointTable,
-    check_playable,
-    clipped_count,
-    gait_table,
-    write_table,
-)
-from symfish.export.firmware import boards_for, unplayable_reasons
-from symfish.export.formats import format_for_path
+from symfish.export.firmware import MCUS, boards_for, check_playable, unplayable_reasons
+from symfish.export.options import TABLE_FORMATS
 from symfish.model import load_model
+
+if TYPE_CHECKING:
+    from symfish.export import GaitTable, SetpointTable
 
 __all__ = ["add_parser", "run", "print_table_notes", "GAIT_RATE_HZ"]
 
@@ -43,6 +37,7 @@ GAIT_RATE_HZ = 1000.0
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+
     p = sub.add_parser(
         "export", help="write a gait's servo setpoint table (CSV, JSON or C header)",
         description="Solve and check the gait of a body wave, resample one period to the table "
@@ -83,6 +78,9 @@ def _check_uploadable(console: Console, table: SetpointTable, mcu: str | None) -
 
 
 def run(args: argparse.Namespace) -> int:
+    from symfish.export import clipped_count, gait_table, write_table
+    from symfish.export.formats import format_for_path
+
     console = make_console()
     model = load_model(args.model)
     wave = wave_from_args(args, model)

@@ -7,7 +7,7 @@ import argparse
 from rich.table import Table
 
 from symfish.cli.console import make_console
-from symfish.waves import DEFAULT_WAVE, families, family_defaults, get_family
+from symfish.waves.options import DEFAULT_WAVE
 
 __all__ = ["add_parser", "run", "family_table"]
 
@@ -23,6 +23,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def family_table(name: str) -> Table:
     """One family's parameters: name, unit, allowed range, default (the default wave's, if it is)."""
+    from symfish.waves import family_defaults, get_family
+
     fam = get_family(name)
     own = family_defaults(name)
     table = Table(title=name + (" (the default wave)" if name == DEFAULT_WAVE.family else ""),
@@ -40,6 +42,8 @@ def family_table(name: str) -> Table:
 
 
 def _defaults_line(name: str) -> str:
+    from symfish.waves import family_defaults, get_family
+
     fam = get_family(name)
     own = family_defaults(name)
     parts = []
@@ -52,6 +56,8 @@ def _defaults_line(name: str) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from symfish.waves import families, get_family
+
     console = make_console()
     if args.family:
         fam = get_family(args.family)  # an unknown name is a WaveError listing the families

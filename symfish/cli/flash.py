@@ -6,7 +6,6 @@ import argparse
 
 from symfish.cli.console import make_console
 from symfish.export.firmware import MCUS
-from symfish.link.flash import flash_board
 
 __all__ = ["add_parser", "run"]
 
@@ -29,6 +28,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
+    from symfish.link.flash import flash_board
+
     console = make_console()
     report = flash_board(args.table, args.mcu, args.port, avrdude=args.avrdude,
                          build_dir=args.build, start=args.start, log=console.print)

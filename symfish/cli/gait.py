@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from rich.console import Console
 
@@ -17,13 +18,16 @@ from symfish.cli.args import add_model_argument, finite_float, positive_float
 from symfish.cli.console import make_console
 from symfish.cli.progress import step
 from symfish.errors import BadValue, WaveError
-from symfish.gait import ENVELOPES, METHODS, CheckedGait, GaitOptions, checked_gait
-from symfish.gait.plots import plot_gait
+from symfish.gait.options import ENVELOPES, METHODS
 from symfish.model import FishModel, load_model
-from symfish.waves import DEFAULT_WAVE, Wave, wave_for, wave_label
+from symfish.waves.options import DEFAULT_WAVE
+
+if TYPE_CHECKING:
+    from symfish.gait import CheckedGait, GaitOptions
+    from symfish.waves import Wave
 
 __all__ = ["add_parser", "run", "add_wave_arguments", "add_gait_arguments", "wave_from_args",
-           "wave_label", "solve_checked", "gait_progress", "print_check", "gait_options", "CheckedGait"]
+           "solve_checked", "gait_progress", "print_check", "gait_options"]
 
 _NAMED = ("c1", "c2", "c3", "k", "f")
 _D = DEFAULT_WAVE
@@ -74,11 +78,14 @@ def wave_from_args(args: argparse.Namespace, model: FishModel) -> Wave:
     default wave's for its family, the family defaults otherwise). Unknown
     names and bad values are WaveErrors naming the parameter, value and range.
     """
+    from symfish.waves import wave_for
+
     return wave_for(model.body_length_m, args.wave, wave_params(args), args.wavelength)
 
 
 def add_gait_arguments(p: argparse.ArgumentParser, rate_hz: float, rate_help: str) -> None:
     """MODEL, the wave options, and the IK / servo-check options shared by gait and export."""
+
     add_model_argument(p)
     add_wave_arguments(p)
     g = p.add_argument_group("gait and servo check")
@@ -95,6 +102,8 @@ def add_gait_arguments(p: argparse.ArgumentParser, rate_hz: float, rate_help: st
 
 def gait_options(args: argparse.Namespace, rate_hz: float) -> GaitOptions:
     """The :class:`GaitOptions` of the parsed options, sampled at ``rate_hz``."""
+    from symfish.gait import GaitOptions
+
     return GaitOptions(rate_hz=rate_hz, method=args.method, envelope=args.envelope,
                        forward_speed_m_s=args.speed)
 
@@ -105,6 +114,8 @@ def solve_checked(args: argparse.Namespace, rate_hz: float, periods: float,
 
     ``progress`` gets the gait fit's progress lines (see :func:`solve_gait`).
     """
+    from symfish.gait import checked_gait
+
     model = load_model(args.model)
     return checked_gait(model, wave_from_args(args, model), gait_options(args, rate_hz), periods,
                         progress=progress)
@@ -118,6 +129,8 @@ def gait_progress() -> Callable[[str], None]:
 
 def print_check(console: Console, cg: CheckedGait) -> None:
     """The gait summary, its fit residual and the servo-check report."""
+    from symfish.waves import wave_label
+
     g = cg.gait
     console.print(f"[bold]{cg.model.name}[/]: {wave_label(cg.wave)}", highlight=False,
                   soft_wrap=True)
@@ -145,6 +158,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
+    from symfish.gait.plots import plot_gait
+
     console = make_console()
     with step(console, f"gait of {args.model} ({args.wave}), torques and servo check"):
         cg = solve_checked(args, args.rate, args.periods, progress=gait_progress())

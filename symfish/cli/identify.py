@@ -14,18 +14,16 @@ from rich.table import Table
 from symfish.cli.args import positive_float
 from symfish.cli.console import make_console
 from symfish.errors import MarkerError
-from symfish.hydro import COEFFICIENT_NAMES
-from symfish.identify.run import run_identify, run_predict, write_predictions, write_predictions_netcdf
-from symfish.markers import parse_pair, parse_scale
-from symfish.skin_friction import FRICTION_LAWS
 
 __all__ = ["add_parser", "add_predict_parser", "run", "run_predict_cli", "add_recording_arguments"]
 
 
-def _arg(parse):  # MarkerError → an argparse message
+def _arg(parser: str):  # symfish.markers.read.<parser>, called on the option's text; MarkerError → argparse
     def convert(text: str):
+        from symfish.markers import read  # NumPy: loaded only when the option is given
+
         try:
-            return parse(text)
+            return getattr(read, parser)(text)
         except MarkerError as exc:
             raise argparse.ArgumentTypeError(str(exc)) from None
     return convert
@@ -38,9 +36,9 @@ def add_recording_arguments(p: argparse.ArgumentParser) -> None:
                    help="tracker CSV (frames × x0,y0,x1,y1,…); several recordings as --markers A.csv B.csv "
                         "or --markers A.csv --markers B.csv")
     p.add_argument("--fps", type=positive_float, required=True, help="frame rate (frames/s)")
-    p.add_argument("--scale", type=_arg(parse_scale), default=None, metavar="I,J=METRES",
+    p.add_argument("--scale", type=_arg("parse_scale"), default=None, metavar="I,J=METRES",
                    help="markers I and J are METRES apart (files in pixels); omit for files in metres")
-    p.add_argument("--head", type=_arg(parse_pair), default=(0, 1), metavar="FRONT,REAR",
+    p.add_argument("--head", type=_arg("parse_pair"), default=(0, 1), metavar="FRONT,REAR",
                    help="the head's front (nose) and rear markers (default 0,1)")
     p.add_argument("--repair", action="store_true",
                    help="interpolate lost or jumping markers (counts reported) instead of refusing the file")
@@ -52,9 +50,10 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                                    "Jacobians); writes DIR/<model>-calibrated.toml, identify.json, identify.png.")
     add_recording_arguments(p)
     p.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    p.add_argument("--fit", default=",".join(COEFFICIENT_NAMES), metavar="NAMES",
-                   help=f"comma-separated coefficients to fit (default all: {','.join(COEFFICIENT_NAMES)})")
-    p.add_argument("--friction-law", choices=FRICTION_LAWS, default=None,
+    p.add_argument("--fit", default=None, metavar="NAMES",
+                   help="comma-separated coefficients to fit (default: every coefficient of the model's water "
+                        "model, as the calibrated file lists them)")
+    p.add_argument("--friction-law", default=None, metavar="LAW",
                    help="skin friction: quadratic (constant Cf, force ∝ U²) or laminar (Blasius, Cf ∝ Re^-½, "
                         "force ∝ U^1.5; friction = the multiple of the flat-plate value); default the model file's")
     return p
@@ -72,8 +71,11 @@ def add_predict_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentPars
 
 
 def run(args: argparse.Namespace) -> int:
+    from symfish.hydro import COEFFICIENT_NAMES
+    from symfish.identify.run import run_identify
+
     console = make_console()
-    fit = tuple(n.strip() for n in args.fit.split(",") if n.strip())
+    fit = COEFFICIENT_NAMES if args.fit is None else tuple(n.strip() for n in args.fit.split(",") if n.strip())
     rep = run_identify(args.model, args.markers, args.fps, args.scale, args.head, args.out, fit,
                        args.repair, progress=console.print, friction_law=args.friction_law)
     f = rep.fit
@@ -100,6 +102,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def run_predict_cli(args: argparse.Namespace) -> int:
+    from symfish.identify.run import run_predict, write_predictions, write_predictions_netcdf
+
     console = make_console()
     preds = run_predict(args.model, args.markers, args.fps, args.scale, args.head, args.plot, args.repair,
                         progress=console.print)

@@ -6,8 +6,6 @@ import argparse
 from pathlib import Path
 
 from symfish.cli.console import make_console
-from symfish.interop.frames import nums, rpy_of
-from symfish.interop.urdf_import import import_urdf, write_imported
 from symfish.model import BASES
 
 __all__ = ["add_parser", "run"]
@@ -28,6 +26,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
+    from symfish.interop.frames import nums, rpy_of
+    from symfish.interop.urdf_import import import_urdf, write_imported
+
     imported = import_urdf(args.urdf, args.base)
     out = Path(args.out) if args.out else Path(Path(args.urdf).stem + ".toml")
     write_imported(imported, out)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from rich.console import Console
 from rich.table import Table
@@ -11,8 +12,9 @@ from rich.table import Table
 from symfish.cli.args import positive_int
 from symfish.cli.console import make_console
 from symfish.cli.progress import step
-from symfish.optimize.run import OptimizeReport, run_optimize
-from symfish.optimize.sensitivity import STEP_PCT
+
+if TYPE_CHECKING:
+    from symfish.optimize.run import OptimizeReport
 
 __all__ = ["add_parser", "run", "print_report", "objective_line"]
 
@@ -70,6 +72,8 @@ def _margin_table(report: OptimizeReport) -> Table:
 
 
 def _sensitivity_table(report: OptimizeReport) -> Table:
+    from symfish.optimize.sensitivity import STEP_PCT
+
     sens = report.sensitivity
     table = Table(title="sensitivity of the optimum to the water model (dJ*/dc by AD, envelope theorem)",
                   title_justify="left")
@@ -158,6 +162,8 @@ def print_report(console: Console, report: OptimizeReport) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from symfish.optimize.run import run_optimize
+
     console = make_console()
     out = Path(args.out or f"optimize-{Path(args.scenario).stem}")
     with step(console, f"optimising {Path(args.scenario).name} (the compiled solver is built on "

@@ -20,9 +20,7 @@ from symfish.cli.console import make_console
 from symfish.cli.progress import step
 from symfish.cli.swim import add_swim_gait_arguments
 from symfish.model import load_model
-from symfish.swim import format_table, run_p2p
-from symfish.swim.p2p import BASELINE, MAX_TIME_S, P2P_FAMILIES, P2P_WAVE
-from symfish.waves import get_family
+from symfish.swim.options import BASELINE, MAX_TIME_S, P2P_FAMILIES, TAIL_AMPLITUDE_L
 
 __all__ = ["add_parser", "run", "point", "families", "baseline"]
 
@@ -42,6 +40,7 @@ def point(text: str) -> tuple[float, ...]:
 
 def families(text: str) -> tuple[str, ...]:
     """A comma-separated list of wave families; ``all`` for every family of the study."""
+
     if text.strip() == "all":
         return P2P_FAMILIES
     return tuple(name.strip() for name in text.split(",") if name.strip())
@@ -63,7 +62,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--baseline", type=baseline, default=BASELINE, metavar="FAMILY",
                    help=f"family the performance indices compare with (default {BASELINE}); "
                         "'none': no baseline swim, no indices")
-    add_swim_gait_arguments(p, amplitude_default=P2P_WAVE.tail_amplitude_L)
+    add_swim_gait_arguments(p, amplitude_default=TAIL_AMPLITUDE_L)
     p.add_argument("--start", type=point, default=(0.5, 0.0297), metavar="X,Y[,Z]",
                    help="start of the COM (m, default 0.5,0.0297; Z (up) for a 6-DOF model)")
     p.add_argument("--target", type=point, default=(0.9, 0.3), metavar="X,Y[,Z]",
@@ -101,6 +100,10 @@ def _in_band(console, model_name: str, f: float, amplitude_L: float | None,  # n
 
 
 def run(args: argparse.Namespace) -> int:
+    from symfish.swim import format_table, run_p2p
+    from symfish.swim.p2p import P2P_WAVE
+    from symfish.waves import get_family
+
     for name in (*args.families, *([args.baseline] if args.baseline else [])):
         get_family(name)  # an unknown family fails before any swim
     console = make_console()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from symfish.cli.args import nonnegative_int, positive_float
+from symfish.cli.console import make_console
 
 __all__ = ["add_parser", "run"]
 
@@ -22,7 +23,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from symfish.cli.console import make_console
     from symfish.link.identity import describe, read_identity
 
     ident = read_identity(args.port, timeout_s=args.timeout, retries=args.retries)

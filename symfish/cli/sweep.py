@@ -12,8 +12,6 @@ from __future__ import annotations
 import argparse
 from dataclasses import replace
 
-import numpy as np
-
 from symfish.band import keep_in_band
 from symfish.cli.args import add_result_arguments, positive_float, positive_int, result_formats
 from symfish.cli.console import make_console
@@ -22,16 +20,16 @@ from symfish.cli.swim import add_swim_gait_arguments, duration_span
 from symfish.errors import BadValue, SimulationError
 from symfish.executor import LocalExecutor
 from symfish.model import load_model
-from symfish.swim import SweepSpec, run_sweep
-from symfish.swim.ore_plots import PAPER_PEAK
-from symfish.swim.ore_result import status_summary
-from symfish.waves import DEFAULT_WAVE, get_family
+from symfish.swim.options import SweepSpec
+from symfish.waves.options import DEFAULT_WAVE
 
-__all__ = ["add_parser", "run", "grid", "span", "sweep_spec", "edge_note", "status_summary"]
+__all__ = ["add_parser", "run", "grid", "span", "sweep_spec", "edge_note"]
 
 
 def edge_note(sweep) -> str:  # noqa: ANN001 - an ORESweep
     """``" — on the edge of the grid (…)"`` when the fastest point is on a grid boundary."""
+    import numpy as np
+
     f, lam, _ = sweep.peak()
     i, j = int(np.flatnonzero(sweep.wavelength_L == lam)[0]), int(np.flatnonzero(sweep.f_hz == f)[0])
     sides = []
@@ -125,6 +123,8 @@ def _in_band(console, spec: SweepSpec, f_range: tuple[float, float],  # noqa: AN
 
 def sweep_spec(args: argparse.Namespace) -> SweepSpec:
     """The :class:`SweepSpec` of the options; SimulationError if the measuring window is bad."""
+    from symfish.waves import get_family
+
     if not 0 < args.measure < args.duration:
         raise SimulationError("the speed is measured over part of each swim",
                               [BadValue("--measure", args.measure,
@@ -141,6 +141,12 @@ def sweep_spec(args: argparse.Namespace) -> SweepSpec:
 
 
 def run(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from symfish.swim import run_sweep
+    from symfish.swim.ore_plots import PAPER_PEAK
+    from symfish.swim.ore_result import status_summary
+
     console = make_console()
     spec = sweep_spec(args)
     (nf, nl), (f0, f1), (l0, l1) = args.grid, args.f_range, args.wavelength_range

@@ -23,9 +23,11 @@ from symfish.cli.gait import add_wave_arguments, wave_from_args
 from symfish.cli.progress import step
 from symfish.errors import BadValue, SimulationError
 from symfish.model import load_model
-from symfish.swim import SwimMetrics, run_swim
-from symfish.swim.system import MODES
-from symfish.waves import DEFAULT_WAVE, wave_label
+from symfish.swim.options import MODES
+from symfish.waves.options import DEFAULT_WAVE
+
+if TYPE_CHECKING:
+    from symfish.swim import SwimMetrics
 
 if TYPE_CHECKING:
     from symfish.swim.steady import Steady
@@ -58,6 +60,7 @@ def amplitude(text: str) -> float | None:
 def add_swim_gait_arguments(p: argparse.ArgumentParser, frequency: bool = True, *,
                             amplitude_default: float | None) -> None:
     """MODEL / --model, --f, --wavelength, --amplitude (the gait the swim studies share)."""
+
     add_model_argument(p)
     if frequency:
         p.add_argument("--f", type=positive_float, default=DEFAULT_WAVE.f_hz,
@@ -72,6 +75,7 @@ def add_swim_gait_arguments(p: argparse.ArgumentParser, frequency: bool = True, 
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+
     p = sub.add_parser("swim", help="swim straight from rest and report speed, St, efficiency",
                        description="Simulate the free-swimming fish driven by a body wave "
                                    "(compiled RK4 at a step chosen from the model; CVODES for a stiff "
@@ -131,6 +135,9 @@ def steady_line(steady: Steady, swum_s: float, max_s: float) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from symfish.swim import run_swim
+    from symfish.waves import wave_label
+
     console = make_console()
     if args.max_duration < args.duration:
         raise SimulationError("the longest swim must not be shorter than the shortest",

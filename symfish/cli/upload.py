@@ -7,10 +7,7 @@ import argparse
 from symfish.cli.args import nonnegative_int, positive_float
 from symfish.cli.console import make_console
 from symfish.errors import BadValue, ExportError
-from symfish.export import read_table
 from symfish.export.firmware import PULSE_MAX_US, PULSE_MIN_US
-from symfish.link.slew import model_max_step_us
-from symfish.link.upload import upload_table
 from symfish.model import FishModel, bundled_models, load_model
 
 __all__ = ["add_parser", "run", "check_against_model"]
@@ -40,6 +37,10 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
+    from symfish.export import read_table
+    from symfish.link.slew import model_max_step_us
+    from symfish.link.upload import upload_table
+
     console = make_console()
     table = read_table(args.table, allow_unverified=args.allow_unverified)
     if args.allow_unverified:

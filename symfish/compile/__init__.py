@@ -1,6 +1,10 @@
 """Compilation: SymEngine/SymPy → CasADi SX → named Functions, C code and shared libraries."""
 
-from symfish.compile.functions import FUNCTION_NAMES, Dynamics, compile_dynamics
-from symfish.compile.translate import to_casadi
+from symfish.lazy import lazy_exports
 
 __all__ = ["Dynamics", "FUNCTION_NAMES", "compile_dynamics", "to_casadi"]
+
+__getattr__, __dir__ = lazy_exports(__name__, {
+    "symfish.compile.functions": ("FUNCTION_NAMES", "Dynamics", "compile_dynamics"),
+    "symfish.compile.translate": ("to_casadi",),
+})

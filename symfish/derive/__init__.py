@@ -5,9 +5,7 @@ SymEngine matrices that convert losslessly to SymPy (``sympy.sympify``) for
 display, LaTeX and user code. See :func:`derive_dynamics`.
 """
 
-from symfish.derive.dynamics import SymbolicDynamics, derive_dynamics
-from symfish.derive.kinematics import Kinematics, derive_kinematics
-from symfish.derive.params import ChainParameters, chain_parameters
+from symfish.lazy import lazy_exports
 
 __all__ = [
     "ChainParameters",
@@ -17,3 +15,9 @@ __all__ = [
     "derive_dynamics",
     "derive_kinematics",
 ]
+
+__getattr__, __dir__ = lazy_exports(__name__, {
+    "symfish.derive.dynamics": ("SymbolicDynamics", "derive_dynamics"),
+    "symfish.derive.kinematics": ("Kinematics", "derive_kinematics"),
+    "symfish.derive.params": ("ChainParameters", "chain_parameters"),
+})

@@ -23,11 +23,11 @@ import sympy as sp
 
 from symfish.derive.dynamics import SymbolicDynamics
 from symfish.derive.kinematics import dh_transform
+from symfish.derive.options import WHAT_HELP
 from symfish.errors import DerivationError
 
 __all__ = ["Shown", "show", "WHAT_HELP", "INVARIANT"]
 
-WHAT_HELP = "D, C, h, c, T_i_j (frame i to frame j, 0 = head), or one entry such as D[3,4]"
 _ENTRY = re.compile(r"^(D|C|h|c)\[(\d+)(?:,\s*(\d+))?\]$")
 _FRAME = re.compile(r"^T_(\d+)_(\d+)$")
 

@@ -6,32 +6,7 @@ JSON or C header; atomic, deterministic bytes). :mod:`.firmware` states what
 the firmware plays (rates, joints per board, table sizes, pulse range).
 """
 
-from symfish.export.atomic import atomic_write_bytes, atomic_write_text
-from symfish.export.calibrate import angles_to_pulses, build_table, clipped_count, pulses_to_angles
-from symfish.export.firmware import MCUS, Mcu, check_playable, get_mcu, playable_problems
-from symfish.export.formats import (
-    TABLE_FORMATS,
-    read_csv,
-    read_json,
-    read_table,
-    render_table,
-    table_to_c_header,
-    table_to_csv,
-    table_to_json,
-    write_c_header,
-    write_csv,
-    write_json,
-    write_table,
-)
-from symfish.export.gait_tables import (
-    FreeSwimCheck,
-    GaitTable,
-    gait_table,
-    servo_problems,
-    write_tables,
-)
-from symfish.export.resample import PeriodicSamples, resample_periodic
-from symfish.export.table import SetpointTable, table_crc16, table_sha256
+from symfish.lazy import lazy_exports
 
 __all__ = [
     "gait_table",
@@ -68,3 +43,18 @@ __all__ = [
     "table_to_json",
     "table_to_c_header",
 ]
+
+__getattr__, __dir__ = lazy_exports(__name__, {
+    "symfish.export.atomic": ("atomic_write_bytes", "atomic_write_text"),
+    "symfish.export.calibrate": ("angles_to_pulses", "build_table", "clipped_count", "pulses_to_angles"),
+    "symfish.export.firmware": ("MCUS", "Mcu", "check_playable", "get_mcu", "playable_problems"),
+    "symfish.export.formats": (
+        "TABLE_FORMATS", "read_csv", "read_json", "read_table", "render_table", "table_to_c_header",
+        "table_to_csv", "table_to_json", "write_c_header", "write_csv", "write_json", "write_table",
+    ),
+    "symfish.export.gait_tables": (
+        "FreeSwimCheck", "GaitTable", "gait_table", "servo_problems", "write_tables",
+    ),
+    "symfish.export.resample": ("PeriodicSamples", "resample_periodic"),
+    "symfish.export.table": ("SetpointTable", "table_crc16", "table_sha256"),
+})

@@ -26,11 +26,12 @@ and the board it would fit.
 from __future__ import annotations
 
 from dataclasses import dataclass
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from symfish.errors import BadValue, ExportError
-from symfish.export.table import SetpointTable
+
+if TYPE_CHECKING:
+    from symfish.export.table import SetpointTable
 
 __all__ = ["RATE_MIN_HZ", "RATE_MAX_HZ", "PULSE_MIN_US", "PULSE_MAX_US", "AVR_MAX_OBJECT_BYTES",
            "CODE_RESERVE_BYTES", "Mcu", "MCUS", "get_mcu", "playable_problems", "boards_for",
@@ -115,6 +116,8 @@ def _rate_problems(table: SetpointTable) -> list[BadValue]:
 
 
 def _pulse_problems(table: SetpointTable) -> list[BadValue]:
+    import numpy as np  # the board table itself is read by the command line without NumPy
+
     problems = []
     allowed = f"in the firmware's pulse range {PULSE_MIN_US}..{PULSE_MAX_US} µs"
     for key in ("min_us", "max_us", "neutral_us"):

@@ -21,6 +21,7 @@ from symfish.errors import BadValue, ExportError
 from symfish.export.c_header import table_to_c_header, write_c_header
 from symfish.export.csv_format import read_csv, table_to_csv, write_csv
 from symfish.export.json_format import read_json, table_to_json, write_json
+from symfish.export.options import TABLE_FORMATS
 from symfish.export.table import SetpointTable
 
 __all__ = [
@@ -40,7 +41,6 @@ __all__ = [
     "table_to_c_header",
 ]
 
-TABLE_FORMATS: tuple[str, ...] = ("csv", "json", "h")
 """Every format a setpoint table can be written in (also the file suffixes)."""
 
 SUFFIX_FORMATS: dict[str, str] = {f".{fmt}": fmt for fmt in TABLE_FORMATS}

@@ -18,21 +18,7 @@ joints bend the chain onto the midline (:mod:`symfish.gait.chain`).
 Function for the optimiser and the simulator.
 """
 
-from symfish.gait.chain import HEADS, PlanarChain, chain_points, planar_chain
-from symfish.gait.checked import CheckedGait, GaitOptions, checked_gait
-from symfish.gait.fit import head_pose, midline_residual
-from symfish.gait.gait import (
-    Gait,
-    difference_derivatives,
-    gait_from_angles,
-    sample_times,
-    spline_derivatives,
-)
-from symfish.gait.generate import METHODS, is_periodic, solve_gait
-from symfish.gait.ik import BACKENDS, QPIK, IKOptions, build_qp_ik, fit_closed_form
-from symfish.gait.motion import DEFAULT_NEWTON_STEPS, build_joint_motion, evaluate_motion
-from symfish.gait.servo import ENVELOPES, JointCheck, ServoCheck, check_servos
-from symfish.gait.torques import Torques, gait_torques, prescribed_states
+from symfish.lazy import lazy_exports
 
 __all__ = [
     "BACKENDS",
@@ -68,3 +54,17 @@ __all__ = [
     "solve_gait",
     "spline_derivatives",
 ]
+
+__getattr__, __dir__ = lazy_exports(__name__, {
+    "symfish.gait.chain": ("HEADS", "PlanarChain", "chain_points", "planar_chain"),
+    "symfish.gait.checked": ("CheckedGait", "GaitOptions", "checked_gait"),
+    "symfish.gait.fit": ("head_pose", "midline_residual"),
+    "symfish.gait.gait": (
+        "Gait", "difference_derivatives", "gait_from_angles", "sample_times", "spline_derivatives",
+    ),
+    "symfish.gait.generate": ("METHODS", "is_periodic", "solve_gait"),
+    "symfish.gait.ik": ("BACKENDS", "QPIK", "IKOptions", "build_qp_ik", "fit_closed_form"),
+    "symfish.gait.motion": ("DEFAULT_NEWTON_STEPS", "build_joint_motion", "evaluate_motion"),
+    "symfish.gait.servo": ("ENVELOPES", "JointCheck", "ServoCheck", "check_servos"),
+    "symfish.gait.torques": ("Torques", "gait_torques", "prescribed_states"),
+})

@@ -43,6 +43,7 @@ from symfish.gait.gait import (
 )
 from symfish.gait.ik import IKOptions, build_qp_ik
 from symfish.gait.motion import build_joint_motion, evaluate_motion
+from symfish.gait.options import METHODS
 from symfish.gait.settle import settle_period
 from symfish.gait.spatial import spatial_fit_needed
 from symfish.model import FishModel
@@ -50,7 +51,6 @@ from symfish.waves import Wave
 
 __all__ = ["solve_gait", "is_periodic", "METHODS"]
 
-METHODS = ("qp", "closed-form")
 
 
 def is_periodic(wave: Wave, duration_s: float) -> bool:

@@ -23,12 +23,12 @@ import numpy as np
 
 from symfish.errors import BadValue, GaitError
 from symfish.gait.gait import Gait
+from symfish.gait.options import ENVELOPES
 from symfish.gait.torques import Torques
 from symfish.model import FishModel
 
 __all__ = ["JointCheck", "ServoCheck", "check_servos", "ENVELOPES"]
 
-ENVELOPES = ("torque-speed", "flat")
 _TOL = 1e-9
 
 

@@ -10,13 +10,16 @@
 * :mod:`symfish.interop.urdf_import` — :func:`import_urdf`: URDF → model TOML.
 """
 
+from __future__ import annotations
+
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from symfish.errors import ExportError
-from symfish.interop.mjcf import mjcf_text, write_mjcf
-from symfish.interop.urdf import urdf_text, write_urdf
-from symfish.interop.urdf_import import ImportedModel, import_urdf, write_imported
-from symfish.model import FishModel
+from symfish.lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from symfish.model import FishModel
 
 __all__ = ["urdf_text", "write_urdf", "mjcf_text", "write_mjcf", "import_urdf", "write_imported",
            "ImportedModel", "export_model", "FORMATS"]
@@ -27,7 +30,18 @@ FORMATS = ("urdf", "mjcf")
 def export_model(model: FishModel, fmt: str, out: str | Path) -> Path:
     """Write ``model`` as ``fmt`` ("urdf" or "mjcf") to ``out`` atomically; return the path."""
     if fmt == "urdf":
+        from symfish.interop.urdf import write_urdf  # NumPy: loaded when a file is written
+
         return write_urdf(model, out)
     if fmt == "mjcf":
+        from symfish.interop.mjcf import write_mjcf
+
         return write_mjcf(model, out)
     raise ExportError(f"unknown model format {fmt!r}: one of {', '.join(FORMATS)}")
+
+
+__getattr__, __dir__ = lazy_exports(__name__, {
+    "symfish.interop.mjcf": ("mjcf_text", "write_mjcf"),
+    "symfish.interop.urdf": ("urdf_text", "write_urdf"),
+    "symfish.interop.urdf_import": ("ImportedModel", "import_urdf", "write_imported"),
+})

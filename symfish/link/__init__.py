@@ -6,10 +6,7 @@
 - :mod:`.simulator`: the firmware in simavr, behind a pty, for tests and demos.
 """
 
-from symfish.link.board import Board, RejectedError
-from symfish.link.messages import BoardInfo, BoardStatus
-from symfish.link.protocol import Frame, FrameError, MsgType, Reason, decode_frame, encode_frame
-from symfish.link.upload import UploadReport, plan_upload, upload, upload_table
+from symfish.lazy import lazy_exports
 
 __all__ = [
     "Board",
@@ -27,3 +24,10 @@ __all__ = [
     "upload",
     "upload_table",
 ]
+
+__getattr__, __dir__ = lazy_exports(__name__, {
+    "symfish.link.board": ("Board", "RejectedError"),
+    "symfish.link.messages": ("BoardInfo", "BoardStatus"),
+    "symfish.link.protocol": ("Frame", "FrameError", "MsgType", "Reason", "decode_frame", "encode_frame"),
+    "symfish.link.upload": ("UploadReport", "plan_upload", "upload", "upload_table"),
+})

@@ -7,18 +7,17 @@
     print(summarise(rec))       # tail-beat frequency, amplitude, speed, Strouhal, drift
 """
 
-from symfish.markers.read import MarkerScale, Recording, parse_pair, parse_scale, read_markers
-from symfish.markers.summary import (
-    HeadTrack,
-    MarkerSummary,
-    dominant_frequency,
-    head_track,
-    summarise,
-    track_from_markers,
-    track_speed,
-)
+from symfish.lazy import lazy_exports
 
 __all__ = [
     "HeadTrack", "MarkerScale", "MarkerSummary", "Recording", "dominant_frequency", "head_track",
     "parse_pair", "parse_scale", "read_markers", "summarise", "track_from_markers", "track_speed",
 ]
+
+__getattr__, __dir__ = lazy_exports(__name__, {
+    "symfish.markers.read": ("MarkerScale", "Recording", "parse_pair", "parse_scale", "read_markers"),
+    "symfish.markers.summary": (
+        "HeadTrack", "MarkerSummary", "dominant_frequency", "head_track", "summarise",
+        "track_from_markers", "track_speed",
+    ),
+})

@@ -23,6 +23,7 @@ from symfish.atomic import atomic_write_text
 from symfish.band import keep_in_band
 from symfish.bounds import SWIM_POSITION_M
 from symfish.errors import BadValue, ModelError, ScenarioError, WaveError
+from symfish.gait.options import ENVELOPES
 from symfish.model import FishModel, load_model
 from symfish.validate import Reader, read_toml
 from symfish.waves import get_family
@@ -32,7 +33,6 @@ __all__ = ["Variable", "Scenario", "load_scenario", "scenario_with_model", "mode
 
 KINDS = ("point-to-point", "periodic")
 OBJECTIVES = ("path-length", "time", "energy", "cost-of-transport", "max-speed")
-ENVELOPES = ("torque-speed", "flat")
 #: decision variables that are not wave parameters
 CONTROL_VARIABLES = ("gain", "duration_s", "tail_beats")
 #: Largest magnitude of a variable's bound, start or fixed value (SI): no wave parameter, gain or

@@ -9,13 +9,7 @@ Pipeline: :func:`~symfish.swim.fish.build_fish` (model + wave family → a
 and write CSV files and figures into a folder.
 """
 
-from symfish.swim.control import HeadingController
-from symfish.swim.fish import Fish, SwimWave, build_fish, wave_params
-from symfish.swim.ore import ORESweep, SweepSpec, run_sweep
-from symfish.swim.p2p import P2PRow, P2PStudy, format_table, run_p2p
-from symfish.swim.report import SwimMetrics, SwimReport, run_swim
-from symfish.swim.simulate import SwimResult, build_integrator, simulate, simulate_batch
-from symfish.swim.system import ServoModel, SwimSystem, build_swim
+from symfish.lazy import lazy_exports
 
 __all__ = [
     "Fish", "SwimWave", "HeadingController", "ORESweep", "P2PRow", "P2PStudy", "ServoModel",
@@ -23,3 +17,13 @@ __all__ = [
     "build_integrator", "build_swim", "format_table", "wave_params", "run_p2p", "run_sweep",
     "run_swim", "simulate", "simulate_batch",
 ]
+
+__getattr__, __dir__ = lazy_exports(__name__, {
+    "symfish.swim.control": ("HeadingController",),
+    "symfish.swim.fish": ("Fish", "SwimWave", "build_fish", "wave_params"),
+    "symfish.swim.ore": ("ORESweep", "SweepSpec", "run_sweep"),
+    "symfish.swim.p2p": ("P2PRow", "P2PStudy", "format_table", "run_p2p"),
+    "symfish.swim.report": ("SwimMetrics", "SwimReport", "run_swim"),
+    "symfish.swim.simulate": ("SwimResult", "build_integrator", "simulate", "simulate_batch"),
+    "symfish.swim.system": ("ServoModel", "SwimSystem", "build_swim"),
+})

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from symfish.labelled import provenance, var
-from symfish.waves import DEFAULT_WAVE
+from symfish.swim.options import SweepSpec
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -32,28 +32,6 @@ NO_BEATS = -1
 FAILED = -2
 STATUS_MEANINGS = {STEADY: "steady", NOT_STEADY: "not steady", NO_BEATS: "no beats (f = 0)",
                    FAILED: "failed"}
-
-
-@dataclass(frozen=True)
-class SweepSpec:
-    """What every grid point shares: model, family, envelope, swim length (s), step (s).
-
-    Each swim lasts ``duration_s`` and, until it is steady, further ``duration_s`` at a
-    time up to ``max_duration_s`` (:mod:`symfish.swim.ore_cells`); ``measure_s`` is the
-    window of a swim the rule cannot measure (shorter than its two windows, or f = 0).
-    """
-
-    model: str = "paper_fish"
-    family: str = DEFAULT_WAVE.family
-    params: tuple[tuple[str, float], ...] = tuple(
-        (k, v) for k, v in DEFAULT_WAVE.params.items() if k != "f")
-    tail_amplitude_L: float | None = None
-    duration_s: float = 10.0
-    max_duration_s: float = 30.0
-    measure_s: float = 4.0
-    dt_s: float = 0.01
-    output_dt_s: float = 0.1
-    chunk: int = 50
 
 
 @dataclass(frozen=True)

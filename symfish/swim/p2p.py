@@ -58,6 +58,7 @@ from symfish.swim import metrics as M
 from symfish.swim.animate import animate_dataset
 from symfish.swim.control import HeadingController, scaled_controller, target_distance
 from symfish.swim.fish import SwimWave, build_fish, swim_model, wave_params
+from symfish.swim.options import BASELINE, MAX_TIME_S, P2P_FAMILIES, TAIL_AMPLITUDE_L
 from symfish.swim.p2p_plots import p2p_figure
 from symfish.swim.p2p_table import format_table
 from symfish.swim.settle import swim_steady
@@ -71,19 +72,11 @@ __all__ = ["P2P_FAMILIES", "BASELINE", "SwimFailed", "P2PRow", "P2PStudy", "run_
            "PAPER_DEVIATION_PERCENT", "PAPER_PI_PERCENT", "MAX_TIME_S", "check_p2p_inputs",
            "TAIL_AMPLITUDE_L", "P2P_WAVE", "p2p_points"]
 
-#: The longest point-to-point swim (s); longer ones are refused before any swim.
-MAX_TIME_S = 600.0
 _OUTPUT_DT_S = 0.01
 _CHUNK = 200  # samples (2 s) per compiled call: arrival is checked after each
 
-BASELINE = "oscillating-sine"
-#: every family's tail amplitude in the study (body lengths, SPEC §8)
-TAIL_AMPLITUDE_L = 0.1
 #: the study's wave: the default wave's frequency and wavelength at TAIL_AMPLITUDE_L (family: each)
 P2P_WAVE = SwimWave(tail_amplitude_L=TAIL_AMPLITUDE_L)
-P2P_FAMILIES = ("oscillating-sine", "lh-quadratic", "lh-cubic", "nurbs-quadratic", "nurbs-cubic",
-                "nurb-norm-quadratic", "nurb-norm-cubic", "sinc", "dirichlet", "dirichlet-damped",
-                "anguilliform")
 #: SPEC §6 published deviations from the shortest path (%), for the side-by-side table.
 PAPER_DEVIATION_PERCENT = {"lh-cubic": 1.2, "lh-quadratic": 1.22, "oscillating-sine": 1.25,
                            "sinc": 1.27, "dirichlet": 1.28, "anguilliform": 1.24,

@@ -42,11 +42,11 @@ from symfish.swim.coefficients import COEFFICIENT_NAMES, CoefficientLoads, coeff
 from symfish.swim.control import HeadingController, climb_angle, control_sizes, steer
 from symfish.swim.ldl import ldl_factor, ldl_solve, spd_solve
 from symfish.swim.lean import lean_planar_rhs
+from symfish.swim.options import MODES
 
 __all__ = ["ServoModel", "SwimSystem", "build_swim", "fish_com", "position_rows", "spd_solve", "ldl_factor",
            "ldl_solve", "MODES"]
 
-MODES = ("prescribed", "torque")
 
 
 @dataclass(frozen=True)

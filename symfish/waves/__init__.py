@@ -24,36 +24,7 @@ Example::
     h_y, h_z = helix.components(0.45, 0.1)           # lateral, vertical (m)
 """
 
-from symfish.waves import families as _families  # noqa: F401  (registers the built-ins)
-from symfish.waves import spatial as _spatial  # noqa: F401  (registers the 3-D families)
-from symfish.waves.defaults import DEFAULT_WAVE, WaveChoice, family_defaults, wave_for, wave_label
-from symfish.waves.families import BUILTIN_FAMILIES, PUBLISHED_C3, PUBLISHED_C12
-from symfish.waves.lighthill import (
-    LighthillResult,
-    added_mass_per_length,
-    build_lighthill_function,
-    lateral_velocity,
-    lighthill,
-)
-from symfish.waves.nurbs import (
-    nurbs_envelope,
-    nurbs_envelope_yz,
-    register_nurbs3d_family,
-    register_nurbs_family,
-)
-from symfish.waves.registry import (
-    DERIVATIVE_NAMES,
-    DIRECTIONS,
-    Family,
-    ParamSpec,
-    add_resolver,
-    families,
-    get_family,
-    register_family,
-)
-from symfish.waves.spatial import ROLL_SUFFIX, SPATIAL_FAMILIES, rolled_family
-from symfish.waves.user import register_sympy_family
-from symfish.waves.wave import Wave, WaveDerivatives, make_wave
+from symfish.lazy import lazy_exports
 
 __all__ = [
     "BUILTIN_FAMILIES",
@@ -89,3 +60,20 @@ __all__ = [
     "register_nurbs_family",
     "register_sympy_family",
 ]
+
+__getattr__, __dir__ = lazy_exports(__name__, {
+    "symfish.waves.options": ("DEFAULT_WAVE", "WaveChoice"),
+    "symfish.waves.defaults": ("family_defaults", "wave_for", "wave_label"),
+    "symfish.waves.builtin": ("BUILTIN_FAMILIES", "PUBLISHED_C3", "PUBLISHED_C12"),
+    "symfish.waves.lighthill": (
+        "LighthillResult", "added_mass_per_length", "build_lighthill_function", "lateral_velocity", "lighthill",
+    ),
+    "symfish.waves.nurbs": ("nurbs_envelope", "nurbs_envelope_yz", "register_nurbs3d_family", "register_nurbs_family"),
+    "symfish.waves.registry": (
+        "DERIVATIVE_NAMES", "DIRECTIONS", "Family", "ParamSpec", "add_resolver", "families", "get_family",
+        "register_family",
+    ),
+    "symfish.waves.spatial": ("ROLL_SUFFIX", "SPATIAL_FAMILIES", "rolled_family"),
+    "symfish.waves.user": ("register_sympy_family",),
+    "symfish.waves.wave": ("Wave", "WaveDerivatives", "make_wave"),
+}, first=("symfish.waves.builtin", "symfish.waves.spatial"))  # the built-in families, registered

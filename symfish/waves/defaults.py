@@ -24,32 +24,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 
 from symfish.errors import WaveError
+from symfish.waves.options import DEFAULT_WAVE, WaveChoice
 from symfish.waves.registry import get_family
 from symfish.waves.wave import Wave, make_wave
 
 __all__ = ["WaveChoice", "DEFAULT_WAVE", "family_defaults", "parent_family", "wave_for", "wave_label",
            "DERIVED_SEPARATORS"]
-
-
-@dataclass(frozen=True)
-class WaveChoice:
-    """A family with some SI parameters and a wavelength in body lengths (for k)."""
-
-    family: str
-    params: Mapping[str, float] = field(default_factory=dict, hash=False)
-    wavelength_L: float = 0.95
-
-    @property
-    def f_hz(self) -> float:
-        """The tail-beat frequency (Hz)."""
-        return float(self.params.get("f", family_defaults(self.family).get("f", 1.1)))
-
-
-#: The default wave (see the module docstring): paper lh-cubic, c3 = 0.346, 1.1 Hz, λ = 0.95 L.
-DEFAULT_WAVE = WaveChoice("lh-cubic", {"c1": 0.002, "c2": 0.00835, "c3": 0.346, "f": 1.1}, 0.95)
 
 
 #: How a derived family's name joins its parent's and its own part: ``lh-cubic+roll``, ``lh-cubic*gain``.

@@ -15,7 +15,7 @@ library route but is MX-only. Outside [0, 1] u is clamped to the nearest end
 (derivatives at x = 0 and x = L are the one-sided ones from inside the body).
 
 The wave is ``h = A(x/L) · sin(kx + 2πft)`` (paper convention; symfish's
-default evaluates it tailward, see :mod:`symfish.waves.families`).
+default evaluates it tailward, see :mod:`symfish.waves.builtin`).
 """
 
 from __future__ import annotations

@@ -60,7 +60,7 @@ def test_failing_stage_is_reported_and_the_demo_goes_on(tmp_path, monkeypatch, c
     def broken(*args, **kwargs):
         raise SimulationError("p2p exploded on purpose")
 
-    monkeypatch.setattr(demo, "run_p2p", broken)
+    monkeypatch.setattr("symfish.swim.run_p2p", broken)  # the stage imports it when it runs
     monkeypatch.setattr(demo, "STAGES", [demo.stage_p2p, demo.stage_ore])
     assert main(["demo", "--out", str(tmp_path), "--quick"]) == 1
     text = capsys.readouterr().out

@@ -44,35 +44,33 @@ def test_one_default_wave_for_gait_export_swim_and_sweep(capsys):
         assert option in text  # the wave options of gait/export
 
 
-def _captured(monkeypatch, module, name: str, argv: list[str]) -> dict:
+def _captured(monkeypatch, target: str, argv: list[str]) -> dict:
     seen = {}
 
     def capture(*args, **kwargs):
         seen.update(kwargs)
         raise SimulationError("stopped by the test")
 
-    monkeypatch.setattr(module, name, capture)
+    monkeypatch.setattr(target, capture)  # the library function the verb imports when it runs
     assert main(argv) == 2
     return seen
 
 
 def test_the_library_swims_the_default_wave_the_cli_swims(tmp_path, monkeypatch):
     """``SwimWave()`` / ``run_p2p()`` swim what ``symfish swim`` / ``symfish p2p`` swim by default."""
-    import symfish.cli.p2p
-    import symfish.cli.swim
     from symfish.swim import SwimWave, run_p2p, wave_params
     from symfish.swim.p2p import P2P_FAMILIES, P2P_WAVE
     from symfish.swim.report import swim_wave
 
     model = load_model("paper_fish")
-    swim = _captured(monkeypatch, symfish.cli.swim, "run_swim", ["swim", "--out", str(tmp_path)])
+    swim = _captured(monkeypatch, "symfish.swim.run_swim", ["swim", "--out", str(tmp_path)])
     cli = wave_params(model, swim_wave(swim["wave"], swim["tail_amplitude_L"]))
     library = wave_params(model, SwimWave())
     assert cli.tolist() == library.tolist()
     k = 2 * math.pi / (DEFAULT_WAVE.wavelength_L * model.body_length_m)
     assert library.tolist() == [0.002, 0.00835, 0.346, k, 1.1, 1.0]  # DEFAULT_WAVE, gain 1
 
-    p2p = _captured(monkeypatch, symfish.cli.p2p, "run_p2p", ["p2p", "--out", str(tmp_path)])
+    p2p = _captured(monkeypatch, "symfish.swim.run_p2p", ["p2p", "--out", str(tmp_path)])
     default = inspect.signature(run_p2p).parameters["wave"].default
     assert default is P2P_WAVE and p2p["wave"] == P2P_WAVE
     for family in P2P_FAMILIES:  # each family at the study's frequency, wavelength and amplitude
@@ -133,9 +131,9 @@ def test_demo_model_is_used_by_every_stage(tmp_path, monkeypatch, capsys):
         seen["optimize"] = load_scenario(scenario).model
         raise SolverError("stopped by the test")
 
-    monkeypatch.setattr(demo, "run_p2p", p2p)
-    monkeypatch.setattr(demo, "run_sweep", sweep)
-    monkeypatch.setattr(demo, "run_optimize", optimize)
+    monkeypatch.setattr("symfish.swim.run_p2p", p2p)  # the stages import these when they run
+    monkeypatch.setattr("symfish.swim.run_sweep", sweep)
+    monkeypatch.setattr("symfish.optimize.run.run_optimize", optimize)
     monkeypatch.setattr(demo, "STAGES", [demo.stage_gait, demo.stage_p2p, demo.stage_ore,
                                          demo.stage_optimize])
     assert main(["demo", "--quick", "--model", str(USER_FISH), "--out", str(tmp_path)]) == 1

@@ -55,3 +55,9 @@ def test_on_a_terminal_the_window_width_is_kept(monkeypatch):
     finally:
         os.close(leader)
         os.close(follower)
+
+
+def test_a_heading_rule_off_a_terminal_is_a_line_not_the_whole_layout_width(capsys):
+    make_console().rule("1. dynamics")
+    (line,) = capsys.readouterr().out.splitlines()
+    assert "1. dynamics" in line and len(line) == 80

@@ -1,0 +1,34 @@
+"""The default body wave and a partial wave choice — standard library only.
+
+The command line shows these defaults without loading the wave stage (CasADi);
+:mod:`symfish.waves.defaults` completes a choice into a :class:`~symfish.waves.Wave`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+__all__ = ["WaveChoice", "DEFAULT_WAVE"]
+
+
+@dataclass(frozen=True)
+class WaveChoice:
+    """A family with some SI parameters and a wavelength in body lengths (for k)."""
+
+    family: str
+    params: Mapping[str, float] = field(default_factory=dict, hash=False)
+    wavelength_L: float = 0.95
+
+    @property
+    def f_hz(self) -> float:
+        """The tail-beat frequency (Hz)."""
+        if "f" in self.params:
+            return float(self.params["f"])
+        from symfish.waves.defaults import family_defaults  # the family's own default: loads CasADi
+
+        return float(family_defaults(self.family).get("f", 1.1))
+
+
+#: The default wave (see :mod:`symfish.waves.defaults`): paper lh-cubic, c3 = 0.346, 1.1 Hz, λ = 0.95 L.
+DEFAULT_WAVE = WaveChoice("lh-cubic", {"c1": 0.002, "c2": 0.00835, "c3": 0.346, "f": 1.1}, 0.95)
