@@ -13,7 +13,8 @@ joint placement and angle limits stay in those):
   centre and centre of buoyancy, in the link's DH frame i — the file's own
   numbers); fields left at their default (``None``) are omitted;
 * ``joints``: per joint name, the servo's name, the DH row and the
-  ``calibration`` table.
+  ``calibration`` table;
+* ``tables``: the model's other tables (``[markers]``), generic.
 
 In MJCF (:func:`flat_fields`) each value is one ``<custom>`` field named
 ``symfish/<section>[/<name>]/<key>``: a ``<numeric>`` for numbers and lists of
@@ -45,6 +46,8 @@ IN_FORMAT_LINK_KEYS = ("name", "mass_kg", "com_m", "inertia_kg_m2")
 #: Joint fields the URDF/MJCF elements themselves hold.
 IN_FORMAT_JOINT_KEYS = ("name", "angle_min_rad", "angle_max_rad")
 
+#: FishModel fields the tables above hold (or the file's identity): the rest are its other tables.
+_MODEL_FIELDS = ("name", "description", "base", "water", "links", "joints", "path", "sha256")
 _LITERAL = re.compile(r"[ !#-&(-~]*")  # printable ASCII without ' (and without ")
 _BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
 
@@ -58,6 +61,7 @@ class ModelTables:
     servos: dict[str, dict[str, Any]]
     links: dict[str, dict[str, Any]]
     joints: dict[str, dict[str, Any]]
+    tables: dict[str, dict[str, Any]] = dataclasses.field(default_factory=dict)  #: other tables ([markers])
 
 
 def _plain(value: Any) -> Any:
@@ -87,6 +91,7 @@ def model_tables(model: FishModel) -> ModelTables:
         servos=servos,
         links={link.name: _fields(link, IN_FORMAT_LINK_KEYS) for link in model.links},
         joints=joints,
+        tables={k: v for k, v in _fields(model, _MODEL_FIELDS).items() if isinstance(v, dict)},
     )
 
 
@@ -137,6 +142,8 @@ def flat_fields(tables: ModelTables) -> dict[str, Any]:
 
     put("symfish/model", tables.model)
     put("symfish/water", tables.water)
+    for name, table in tables.tables.items():
+        put(f"symfish/{name}", table)
     for section, named in (("servo", tables.servos), ("link", tables.links), ("joint", tables.joints)):
         for name, table in named.items():
             put(f"symfish/{section}/{name}", table)

@@ -88,6 +88,8 @@ def _robot_extension(robot: ET.Element, tables: ModelTables) -> None:
     robot.append(ext_element("water", tables.water))
     for name, servo in tables.servos.items():
         robot.append(ext_element("servo", servo, name=name))
+    for name, table in tables.tables.items():
+        robot.append(ext_element("table", table, name=name))
 
 
 def urdf_text(model: FishModel) -> str:

@@ -5,8 +5,9 @@ Namespace :data:`NAMESPACE` (prefix ``symfish``), written by
 :func:`symfish.interop.urdf_import.import_urdf`:
 
 * under ``<robot>``: ``<symfish:model description base/>``,
-  ``<symfish:water …/>`` (every key of the ``[water]`` table) and one
-  ``<symfish:servo name …/>`` per servo;
+  ``<symfish:water …/>`` (every key of the ``[water]`` table), one
+  ``<symfish:servo name …/>`` per servo and one ``<symfish:table name …/>``
+  per other table of the model (``[markers]``);
 * in each ``<link>``: ``<symfish:link …/>`` — ``length_m``, ``span_m``,
   ``width_m``, ``volume_m3``, ``centre_m``, ``buoyancy_centre_m`` (points in
   the link's DH frame i, as in the model file);
@@ -66,5 +67,7 @@ def read_urdf_extension(path: str | Path) -> ModelTables | None:
              for el in root.findall("link") if el.find(f"{ns}link") is not None}
     joints = {el.get("name"): _table(el.find(f"{ns}joint"), file, f"joint {el.get('name')!r}.symfish:joint")
               for el in root.findall("joint") if el.find(f"{ns}joint") is not None}
+    tables = {el.get("name", ""): _table(el, file, f"symfish:table {el.get('name')!r}", ("name",))
+              for el in root.findall(f"{ns}table")}
     return ModelTables(_table(head, file, "symfish:model"), _table(root.find(f"{ns}water"), file, "symfish:water"),
-                       servos, links, joints)
+                       servos, links, joints, tables)

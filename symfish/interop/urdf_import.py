@@ -224,7 +224,8 @@ def _import(chain: UrdfChain, ext: ModelTables | None, base: str | None) -> Impo
         f"imported from {Path(chain.file).name} by symfish import-model"
     text = model_toml(_header(chain, base, frame0, ext is not None, stored is not None),
                       {"name": Field(chain.name), "description": Field(description), "base": Field(base)},
-                      water, servos, links, joints)
+                      water, servos, links, joints,
+                      {} if ext is None else {n: {k: Field(v) for k, v in t.items()} for n, t in ext.tables.items()})
     model = parse_model(tomllib.loads(text), f"<imported from {chain.file}>")
     tilt = math.acos(max(-1.0, min(1.0, float(frame0.R[2, 2]))))
     if base == "planar" and tilt > 1e-9:

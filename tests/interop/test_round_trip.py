@@ -91,7 +91,8 @@ def _round_trip(model: FishModel, tmp_path: Path) -> FishModel:
 
 
 def _assert_same_file(a: FishModel, b: FishModel) -> None:
-    assert (b.name, b.description, b.base, b.water) == (a.name, a.description, a.base, a.water)
+    whole = [f.name for f in dataclasses.fields(a) if f.name not in ("links", "joints", "path", "sha256")]
+    assert [getattr(b, k) for k in whole] == [getattr(a, k) for k in whole]  # water, base, markers, …
     for ja, jb in zip(a.joints, b.joints, strict=True):
         assert (jb.name, jb.servo, jb.calibration, jb.angle_min_rad, jb.angle_max_rad) == \
             (ja.name, ja.servo, ja.calibration, ja.angle_min_rad, ja.angle_max_rad)
