@@ -21,13 +21,10 @@ class WaveChoice:
     wavelength_L: float = 0.95
 
     @property
-    def f_hz(self) -> float:
-        """The tail-beat frequency (Hz)."""
-        if "f" in self.params:
-            return float(self.params["f"])
-        from symfish.waves.defaults import family_defaults  # the family's own default: loads CasADi
-
-        return float(family_defaults(self.family).get("f", 1.1))
+    def f_hz(self) -> float | None:
+        """The tail-beat frequency (Hz) the choice names; None leaves the family's own
+        (:func:`symfish.waves.family_defaults`)."""
+        return float(self.params["f"]) if "f" in self.params else None
 
 
 #: The default wave (see :mod:`symfish.waves.defaults`): paper lh-cubic, c3 = 0.346, 1.1 Hz, λ = 0.95 L.
