@@ -73,3 +73,27 @@ def test_only_the_kernels_are_optimised():
     glue_at, kernel_at = text.index("/* glue:("), text.index(f"/* a_{KERNEL}:(")
     assert kernel_at < off < glue_at < on
     assert text.count("#pragma clang optimize off") == text.count("#pragma clang optimize on") == 1
+
+
+def test_a_new_target_or_bound_gives_the_same_c(problem):
+    """The C (hence the cached library) does not depend on the target, the start or a bound."""
+    import dataclasses
+
+    from symfish.optimize import build_problem
+    from symfish.optimize.nlpcode import nlp_source, oracle
+    from symfish.optimize.solve import _options
+
+    def source(pr):
+        nlp = oracle(pr)
+        return nlp_source(ca.nlpsol("s", "ipopt", nlp, _options(pr, False)), nlp)
+
+    sc = problem.scenario
+    moved = dataclasses.replace(
+        sc, target_m=(sc.target_m[0] + 0.1, sc.target_m[1] - 0.05), start_m=(0.4, 0.0), limit_margin=0.1,
+        variables=tuple(dataclasses.replace(v, upper=v.upper * 0.9, initial=min(v.initial, v.upper * 0.9))
+                        for v in sc.variables))
+    other = build_problem(moved)
+    assert not np.array_equal(other.ubg, problem.ubg) and not np.array_equal(other.bounds()[1], problem.bounds()[1])
+    assert source(other) == source(problem)
+    finer = build_problem(dataclasses.replace(sc, steps_per_period=sc.steps_per_period + 1))
+    assert source(finer) != source(problem)  # the structure is in the C
