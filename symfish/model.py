@@ -24,6 +24,7 @@ from symfish.bounds import INERTIA_KG_M2, POSITION_M
 from symfish.errors import ModelError
 from symfish.marker_layout import MarkerLayout, parse_markers
 from symfish.validate import Reader, read_toml
+from symfish.water.catalogue import OPTIONAL, term_specs
 
 __all__ = [
     "Water", "Servo", "Calibration", "Link", "Joint", "FishModel", "MarkerLayout",
@@ -49,6 +50,10 @@ class Water:
     #: force ∝ U²) or "laminar" (Blasius, Cf ∝ Re^−½, force ∝ U^1.5; friction_coefficient scales it)
     friction_law: str = "quadratic"
     kinematic_viscosity_m2_s: float = 1.0e-6  #: ν of the water (fresh water at 20 °C), for Re
+    #: optional hydrodynamic terms the file names (:data:`symfish.water.catalogue.OPTIONAL`), in order
+    terms: tuple[str, ...] = ()
+    #: their coefficients' values as ``([water] key, value)`` pairs, sorted by key (absent: the term's default)
+    extra: tuple[tuple[str, float], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -241,9 +246,13 @@ def parse_model(data: dict, file: str | None = None, sha256: str = "") -> FishMo
 
 def _water(r: Reader, t: dict) -> Water:
     keys = {"density_kg_m3", "gravity_m_s2", "added_mass_coefficient", "drag_coefficient",
-            "friction_coefficient", "source", "trailing_edge_scale", "friction_law", "kinematic_viscosity_m2_s"}
-    r.unknown_keys(t, keys, "water")
+            "friction_coefficient", "source", "trailing_edge_scale", "friction_law", "kinematic_viscosity_m2_s",
+            "terms"}
+    terms = _terms(r, t)
+    optional = term_specs(terms)
+    r.unknown_keys(t, keys | {s.key for s in optional}, "water")
     law = r.string(t, "friction_law", "water", choices=("quadratic", "laminar"), default="quadratic")
+    extra = {s.key: r.number(t, s.key, "water", lo=s.lo, hi=s.hi) for s in optional if s.key in t}
     return Water(
         density_kg_m3=r.number(t, "density_kg_m3", "water", lo=0.0, hi=2000.0),
         gravity_m_s2=r.number(t, "gravity_m_s2", "water", lo=0.0, hi=30.0),
@@ -257,7 +266,23 @@ def _water(r: Reader, t: dict) -> Water:
         friction_law=law or "quadratic",
         kinematic_viscosity_m2_s=r.number(t, "kinematic_viscosity_m2_s", "water", lo=1e-8, hi=1e-3,
                                           default=1.0e-6),
+        terms=terms,
+        extra=tuple(sorted(extra.items())),
     )
+
+
+def _terms(r: Reader, t: dict) -> tuple[str, ...]:
+    """``[water] terms``: a list of distinct optional term names (default none)."""
+    names = t.get("terms", [])
+    allowed = ", ".join(OPTIONAL) or "none defined"
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+        r.fail("water.terms", names, f"a list of term names among: {allowed}")
+        return ()
+    bad = [n for n in names if n not in OPTIONAL]
+    if bad or len(set(names)) != len(names):
+        r.fail("water.terms", names, f"distinct term names among: {allowed}")
+        return tuple(n for n in dict.fromkeys(names) if n in OPTIONAL)
+    return tuple(names)
 
 
 def _servos(r: Reader, t: dict) -> dict[str, Servo]:

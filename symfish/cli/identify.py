@@ -71,11 +71,11 @@ def add_predict_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentPars
 
 
 def run(args: argparse.Namespace) -> int:
-    from symfish.hydro import COEFFICIENT_NAMES
     from symfish.identify.run import run_identify
+    from symfish.water.records import coefficient_names
 
     console = make_console()
-    fit = COEFFICIENT_NAMES if args.fit is None else tuple(n.strip() for n in args.fit.split(",") if n.strip())
+    fit = None if args.fit is None else tuple(n.strip() for n in args.fit.split(",") if n.strip())
     rep = run_identify(args.model, args.markers, args.fps, args.scale, args.head, args.out, fit,
                        args.repair, progress=console.print, friction_law=args.friction_law)
     f = rep.fit
@@ -83,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
     for col in ("coefficient", "start", "fitted", "std. error"):
         table.add_column(col, justify="right")
     for i, name in enumerate(f.names):
-        table.add_row(name, f"{f.start[list(COEFFICIENT_NAMES).index(name)]:.4g}", f"{f.values[i]:.4g}",
+        table.add_row(name, f"{f.start[list(coefficient_names(rep.model)).index(name)]:.4g}", f"{f.values[i]:.4g}",
                       f"{f.std_errors[i]:.2g}")
     console.print(table)
     for (file, rms), b in zip(f.residual_rms_m.items(), rep.beats, strict=True):

@@ -28,12 +28,13 @@ from symfish.atomic import atomic_write_text
 from symfish.errors import BadValue, IdentifyError
 from symfish.identify.fit import Fit
 from symfish.model import FishModel, parse_model
+from symfish.water.catalogue import CORE
+from symfish.water.records import record
 
 __all__ = ["WATER_KEYS", "Calibration", "calibrated_text", "read_calibration", "write_calibrated"]
 
-#: coefficient name → [water] key
-WATER_KEYS = {"added_mass": "added_mass_coefficient", "drag": "drag_coefficient",
-              "friction": "friction_coefficient", "trailing_edge": "trailing_edge_scale"}
+#: today's coefficient names → [water] key (every model's: its records' ``key``)
+WATER_KEYS = {s.name: s.key for s in CORE}
 
 
 def _toml_value(v: object) -> str:
@@ -109,7 +110,7 @@ def calibrated_text(model: FishModel, fit: Fit, files: dict[str, str], when: str
         raise IdentifyError("the model has no source file to calibrate")
     raw = Path(model.path).read_text(encoding="utf-8")
     lines = raw.splitlines()
-    values: dict[str, object] = {WATER_KEYS[n]: float(v) for n, v in zip(fit.names, fit.values, strict=True)}
+    values: dict[str, object] = {record(model, n).key: float(v) for n, v in zip(fit.names, fit.values, strict=True)}
     if model.water.friction_law != "quadratic":  # the law swum, and its coefficient even when not fitted
         values.setdefault("friction_coefficient", float(model.water.friction_coefficient))
         values["friction_law"] = model.water.friction_law

@@ -42,27 +42,28 @@ from scipy.optimize import least_squares
 from threadpoolctl import threadpool_limits
 
 from symfish.errors import BadValue, IdentifyError, SimulationError
-from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
 from symfish.identify.replay import N_START, Replay, ReplayCase
 from symfish.identify.track import predicted_speed, run_case
 from symfish.identify.uncertainty import inflated_covariance, speed_band, speed_gradient
 from symfish.markers.summary import track_speed
 from symfish.model import FishModel
+from symfish.water.catalogue import CORE, LAMINAR_FRICTION
+from symfish.water.records import coefficient_names, default_coefficients, record
 
 __all__ = ["BOUNDS", "LAMINAR_FRICTION_BOUNDS", "coefficient_bounds", "Fit", "Prediction", "identify", "predict",
            "fit_statistics"]
 
-#: physical bounds of each coefficient (lower, upper); friction's under the quadratic law (Cf)
-BOUNDS = {"added_mass": (0.05, 3.0), "drag": (0.0, 10.0), "friction": (0.0, 1.0), "trailing_edge": (0.0, 3.0)}
+#: physical ranges of today's coefficients (lower, upper); friction's under the quadratic law (Cf) —
+#: the records' (:mod:`symfish.water.catalogue`, with their sources)
+BOUNDS = {s.name: (s.lo, s.hi) for s in CORE}
 #: friction under the laminar law is the multiple of Blasius' flat-plate value
-LAMINAR_FRICTION_BOUNDS = (0.0, 100.0)
+LAMINAR_FRICTION_BOUNDS = (LAMINAR_FRICTION.lo, LAMINAR_FRICTION.hi)
 
 
 def coefficient_bounds(name: str, model: FishModel) -> tuple[float, float]:
-    """(lower, upper) of coefficient ``name`` for ``model``'s friction law."""
-    if name == "friction" and model.water.friction_law == "laminar":
-        return LAMINAR_FRICTION_BOUNDS
-    return BOUNDS[name]
+    """(lower, upper): the physical range of coefficient ``name``'s record for ``model``."""
+    return record(model, name).range
+
 CONDITION_LIMIT = 1e6
 CORRELATION_LIMIT = 0.98
 #: converged when an accepted step moves every parameter by less than this fraction of its standard error
@@ -119,12 +120,12 @@ class Prediction:
                 "predicted_speed_high_m_s": self.predicted_speed_high_m_s, "error_pct": self.error_pct}
 
 
-def _check_names(fit: Sequence[str]) -> list[int]:
-    bad = [n for n in fit if n not in COEFFICIENT_NAMES]
+def _check_names(fit: Sequence[str], names: Sequence[str]) -> list[int]:
+    bad = [n for n in fit if n not in names]
     if bad or not fit or len(set(fit)) != len(fit):
         raise IdentifyError("invalid coefficients to fit",
-                            [BadValue("fit", list(fit), f"distinct names among {COEFFICIENT_NAMES}")])
-    return [COEFFICIENT_NAMES.index(n) for n in fit]
+                            [BadValue("fit", list(fit), f"distinct names among {tuple(names)}")])
+    return [list(names).index(n) for n in fit]
 
 
 def fit_statistics(J: np.ndarray, r: np.ndarray, names: Sequence[str]) -> tuple[np.ndarray, np.ndarray,
@@ -170,16 +171,20 @@ def _gauss_newton_step(J: np.ndarray, r: np.ndarray, x: np.ndarray, lo: np.ndarr
     return step
 
 
-def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] = COEFFICIENT_NAMES,
+def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] | None = None,
              start: np.ndarray | None = None, progress: Callable[[int, float], None] | None = None,
              max_evaluations: int = 80, step_tol_sigma: float = STEP_TOL_SIGMA) -> Fit:
-    """Fit the coefficients ``fit`` on ``cases`` (module docstring); start from the model's values.
+    """Fit the coefficients ``fit`` (default: every identifiable record of the model) on ``cases``
+    (module docstring), each within its record's physical range; start from the model's values.
 
     Each recording's start velocity (Ẋ, Ẏ, ψ̇) is fitted with them as a nuisance
     parameter (3 per recording; the standard errors are the coefficients'
     marginal ones, nuisance included).
     """
-    idx = _check_names(fit)
+    names = coefficient_names(replay.model)
+    if fit is None:
+        fit = [n for n in names if record(replay.model, n).spec.identifiable]
+    idx = _check_names(fit, names)
     if not cases:
         raise IdentifyError("identify needs at least one recording")
     c0 = default_coefficients(replay.model) if start is None else np.asarray(start, dtype=float)

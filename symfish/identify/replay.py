@@ -41,12 +41,12 @@ import numpy as np
 from symfish.compile.build import build_dynamics
 from symfish.compile.cache import build_library, generate_c, load_external
 from symfish.errors import BadValue, IdentifyError, SymfishError
-from symfish.hydro import COEFFICIENT_NAMES
 from symfish.markers.gait import MeasuredGait, fourier_basis, fourier_motion
 from symfish.markers.read import Recording
 from symfish.markers.summary import HeadTrack, head_track
 from symfish.model import FishModel
 from symfish.swim.system import SwimSystem, build_swim
+from symfish.water.records import coefficient_names
 
 __all__ = ["Replay", "ReplayCase", "build_replay", "replay_case", "initial_state", "N_START"]
 
@@ -72,8 +72,8 @@ class Replay:
 
     @property
     def n_coefficients(self) -> int:
-        """Number of runtime coefficients (4)."""
-        return len(COEFFICIENT_NAMES)
+        """Number of runtime coefficients (the model's records; 4 with no optional term)."""
+        return len(self.system.coefficient_names)
 
     def rollout(self, n_frames: int) -> ca.Function:
         """``(x₀, S₀, p) → (X, S)``: ``n_frames − 1`` frame steps in one call (``frame``'s
@@ -127,7 +127,7 @@ def build_replay(model: FishModel, fps: float, order: int = 6, substeps: int = 1
     """The replay swimmer of ``model`` at ``fps`` frames/s, RK4 step ``1/(fps·substeps)`` s."""
     dyn = build_dynamics(model)
     system = build_swim(model, dyn, fourier_motion(model.n_joints, order), coefficients=True, lean=True)
-    nx, npar, nc = system.n_x, system.n_p, len(COEFFICIENT_NAMES)
+    nx, npar, nc = system.n_x, system.n_p, len(coefficient_names(model))
     ns = nc + N_START
     x, S, p = ca.MX.sym("x", nx), ca.MX.sym("S", nx, ns), ca.MX.sym("p", npar)
     step = _rk4_frame(system, nc, 1.0 / (fps * substeps))

@@ -21,7 +21,6 @@ import numpy as np
 
 from symfish.atomic import atomic_write_text
 from symfish.errors import BadValue, IdentifyError
-from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
 from symfish.identify.beat import beat_figures
 from symfish.identify.calibrated import read_calibration, write_calibrated
 from symfish.identify.fit import Fit, Prediction, identify, predict
@@ -35,6 +34,7 @@ from symfish.markers.gait import measured_gait
 from symfish.markers.layout import check_layout
 from symfish.model import FishModel, load_model
 from symfish.skin_friction import with_friction_law
+from symfish.water.records import coefficient_names, default_coefficients
 
 __all__ = ["IdentifyReport", "load_cases", "run_identify", "run_predict", "write_predictions",
            "write_predictions_netcdf"]
@@ -83,7 +83,7 @@ def load_cases(model: FishModel, files: Sequence[str | Path], fps: float, scale:
 
 def run_identify(model_source: str | Path, files: Sequence[str | Path], fps: float,
                  scale: MarkerScale | None, head: tuple[int, int], out_dir: str | Path,
-                 fit: Sequence[str] = COEFFICIENT_NAMES, repair: bool = False,
+                 fit: Sequence[str] | None = None, repair: bool = False,
                  progress: Progress | None = None, friction_law: str | None = None) -> IdentifyReport:
     """Identify ``model_source``'s coefficients on ``files`` and write the results into ``out_dir``.
 
@@ -112,8 +112,8 @@ def run_identify(model_source: str | Path, files: Sequence[str | Path], fps: flo
            "std_errors": result.std_errors.tolist(), "correlation": result.correlation.tolist(),
            "covariance": None if result.covariance is None else result.covariance.tolist(),
            "covariance_inflation": result.inflation, "band": band,
-           "coefficients": dict(zip(COEFFICIENT_NAMES, result.coefficients.tolist(), strict=True)),
-           "start": dict(zip(COEFFICIENT_NAMES, result.start.tolist(), strict=True)),
+           "coefficients": dict(zip(coefficient_names(model), result.coefficients.tolist(), strict=True)),
+           "start": dict(zip(coefficient_names(model), result.start.tolist(), strict=True)),
            "condition_number": result.condition, "warnings": list(result.warnings),
            "residual_rms_m": result.residual_rms_m, "rollouts": result.rollouts,
            "jacobian_evaluations": result.jacobians, "fit_seconds": result.seconds,

@@ -48,11 +48,13 @@ from symfish.interop.model_toml import Field, model_toml
 from symfish.interop.urdf_ext import read_urdf_extension
 from symfish.interop.urdf_read import UrdfBody, UrdfChain, UrdfJoint, read_urdf_chain
 from symfish.model import BASES, FishModel, parse_model
+from symfish.water.catalogue import CORE
 
 __all__ = ["ImportedModel", "import_urdf", "write_imported", "PLACEHOLDER_WATER", "PLACEHOLDER_SERVO"]
 
-PLACEHOLDER_WATER = {"density_kg_m3": 1000.0, "gravity_m_s2": 9.81, "added_mass_coefficient": 1.0,
-                     "drag_coefficient": 1.5, "friction_coefficient": 0.02}
+#: fresh water and today's terms' coefficients at their records' defaults (:data:`symfish.water.catalogue.CORE`)
+PLACEHOLDER_WATER = {"density_kg_m3": 1000.0, "gravity_m_s2": 9.81,
+                     **{s.key: s.default for s in CORE if s.key != "trailing_edge_scale"}}
 PLACEHOLDER_SERVO = {"stall_torque_N_m": 1.108, "no_load_speed_rad_s": 5.24}  # HS-5646WP
 _CALIBRATION = {"neutral_us": 1500, "us_per_rad": 572.96, "direction": 1, "min_us": 900,
                 "max_us": 2100, "deadband_us": 3}

@@ -72,7 +72,7 @@ import numpy as np
 from symfish.compile.build import build_dynamics
 from symfish.errors import ScenarioError
 from symfish.optimize.scenario import Scenario, Variable
-from symfish.swim.coefficients import COEFFICIENT_NAMES
+from symfish.swim.coefficients import coefficient_names
 from symfish.swim.control import HeadingController, scaled_controller
 from symfish.swim.motion import ramped, wave_joint_motion
 from symfish.swim.system import SwimSystem, build_swim, fish_com
@@ -218,7 +218,7 @@ def build_problem(sc: Scenario) -> Problem:
     z = ca.MX.sym("z", len(variables))
     v = z * ca.DM([var.scale for var in variables])
     n_pose = 2 * d + 1  # N_POSE_PARAMS on a planar base
-    par = ca.MX.sym("p", n_pose + len(COEFFICIENT_NAMES))  # start x, y[, z], psi; target x, y[, z]; c
+    par = ca.MX.sym("p", n_pose + len(coefficient_names(sc.model)))  # start x, y[, z], psi; target x, y[, z]; c
     wave = [_value(sc, n, v, index, fam.defaults.get(n)) for n in fam.param_names]
     f = wave[fam.param_names.index("f")] if "f" in fam.param_names else 1.0
     T = _duration(sc, v, index, f) if controlled else sc.periods / f

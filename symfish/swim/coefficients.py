@@ -1,8 +1,9 @@
 """Hydrodynamic coefficients as runtime inputs of a swim: ``D``, ``bias`` and ``Q`` of ``c``.
 
-``c = (added_mass, drag, friction, trailing_edge)``
-(:data:`symfish.hydro.COEFFICIENT_NAMES`). Drag, friction and the
-trailing-edge term are inputs of :func:`symfish.hydro.build_hydro`. The added
+``c`` = the model's coefficient records' values
+(:func:`symfish.water.records.coefficient_names`; with no optional term
+``(added_mass, drag, friction, trailing_edge)``). The wrench terms' coefficients
+are inputs of :func:`symfish.water.hydro.build_hydro`. The added
 mass also lives in the derived dynamics, where it enters linearly (each
 link's ``m_a ∝ Cm``), so with the model file's value ``Cm0``::
 
@@ -27,10 +28,11 @@ import casadi as ca
 
 from symfish.compile import Dynamics
 from symfish.compile.build import build_dynamics
-from symfish.hydro import COEFFICIENT_NAMES, build_hydro, default_coefficients
 from symfish.model import FishModel
+from symfish.water.hydro import COEFFICIENT_NAMES, build_hydro
+from symfish.water.records import coefficient_names, default_coefficients
 
-__all__ = ["COEFFICIENT_NAMES", "default_coefficients", "CoefficientLoads", "coefficient_loads"]
+__all__ = ["COEFFICIENT_NAMES", "coefficient_names", "default_coefficients", "CoefficientLoads", "coefficient_loads"]
 
 
 @dataclasses.dataclass(frozen=True)

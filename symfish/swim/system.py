@@ -38,7 +38,7 @@ from symfish.errors import SimulationError
 from symfish.hydro import build_hydro, build_link_water
 from symfish.model import FishModel
 from symfish.swim.base6 import euler_map
-from symfish.swim.coefficients import COEFFICIENT_NAMES, CoefficientLoads, coefficient_loads, default_coefficients
+from symfish.swim.coefficients import CoefficientLoads, coefficient_loads, coefficient_names, default_coefficients
 from symfish.swim.control import HeadingController, climb_angle, control_sizes, steer
 from symfish.swim.ldl import ldl_factor, ldl_solve, spd_solve
 from symfish.swim.lean import lean_planar_rhs
@@ -200,7 +200,7 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
     own_water = hydro is None
     hydro = hydro if hydro is not None else build_hydro(model, dyn, coefficients=coefficients)
     loads = coefficient_loads(model, dyn, hydro) if coefficients else None
-    nco = len(COEFFICIENT_NAMES) if coefficients else 0
+    nco = len(coefficient_names(model)) if coefficients else 0
     servo = servo or ServoModel.from_model(model)
     nq, nb = dyn.n_q, dyn.n_base
     nw = motion.size1_in(1)
@@ -274,7 +274,7 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
     return SwimSystem(model.name, mode, nq, nb, nw, controller, slices, fns, family=family,
                       ramp_s=ramp_s, body_length_m=model.body_length_m,
                       frequency_index=frequency_index,
-                      coefficient_names=COEFFICIENT_NAMES if coefficients else (),
+                      coefficient_names=coefficient_names(model) if coefficients else (),
                       default_coefficients=tuple(default_coefficients(model)) if coefficients else ())
 
 
@@ -371,7 +371,7 @@ def _initial(model: FishModel, dyn: Dynamics, motion: ca.Function, mode: str,
     nb = dyn.n_base
     qj, dqj, _ = motion(t, p[:nw])
     q = ca.vertcat(pose, qj)
-    D = loads.mass_matrix(q, p[p.numel() - len(COEFFICIENT_NAMES):]) if loads else dyn.mass_matrix(q)
+    D = loads.mass_matrix(q, p[p.numel() - len(coefficient_names(model)):]) if loads else dyn.mass_matrix(q)
     dqb = -ca.solve(D[:nb, :nb], D[:nb, nb:] @ dqj)
     yaw = pose[nb - 1] if nb == 3 else pose[3]
     dqb[0] += u * ca.cos(yaw)

@@ -1,0 +1,81 @@
+"""Skin-friction laws of the resistive hydrodynamics: the speed factor of the tangential force per link.
+
+:mod:`symfish.hydro` writes the tangential skin friction on a station of
+link ``i`` (per unit length, wetted perimeter ``π s``) as::
+
+    f_t = −½ ρ C π s · φ(u) · u τ
+
+with ``u`` the station's axial speed relative to still water and ``C`` the
+``friction`` coefficient. The law chooses ``φ`` (model file
+``[water] friction_law``):
+
+* ``"quadratic"`` — ``φ = |u|``: constant ``Cf = C``, force ∝ U²;
+* ``"laminar"`` — Blasius' flat-plate boundary layer, started at the nose:
+  the local skin-friction coefficient at arc length ``x`` from the nose is
+  ``c_f(x) = 0.664 / √Re_x``, ``Re_x = |u| x / ν``, so the force ∝ U^1.5
+  (``C`` is then the multiple of Blasius' value: 1 = a smooth flat plate).
+  On a rigid straight link ``u`` is the same at every station (``τ̇ ⊥ τ``),
+  so the link's mean of ``c_f`` is exact in closed form,
+  ``0.664 √(ν/|u|) · 2 (√x_b − √x_a) / ℓ`` over the link's span
+  ``[x_a, x_b]`` of arc length, and ``φ = k_i |u|^½`` with
+  ``k_i = 0.664 √ν · 2 (√x_b − √x_a) / ℓ``.
+
+``|u|`` is regularised as ``√(u² + ε²)`` (and ``|u|^½`` as ``(u² + ε²)^¼``) so
+both laws are smooth for the optimiser and the sensitivities. ASSUMED for the
+laminar law: the links are in series from the nose (link 0 is the head), the
+boundary layer starts at the nose and stays laminar and attached along the
+body (Re ≈ 10⁴–10⁵ for the bundled fish), and the body's undulation does not
+change it (a real swimmer's boundary layer is thinned by it: the multiple
+``C`` absorbs that, as it absorbs the wetted-perimeter assumption).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import casadi as ca
+
+from symfish.errors import BadValue, SimulationError
+from symfish.model import FishModel
+
+__all__ = ["FRICTION_LAWS", "BLASIUS_LOCAL", "friction_speed", "laminar_factor", "with_friction_law"]
+
+FRICTION_LAWS = ("quadratic", "laminar")
+BLASIUS_LOCAL = 0.664  #: Blasius: local c_f √Re_x of a laminar flat-plate boundary layer
+
+
+def laminar_factor(model: FishModel, i: int) -> float:
+    """``k_i = 0.664 √ν · 2 (√x_b − √x_a) / ℓ_i`` (m^½ s^-½) of link ``i`` (module docstring)."""
+    xa = sum(link.length_m for link in model.links[:i])
+    length = model.links[i].length_m
+    nu = model.water.kinematic_viscosity_m2_s
+    if length <= 0.0:  # a zero-length link (a joint bracket) has no stations' weight: the local value
+        return BLASIUS_LOCAL * math.sqrt(nu / xa) if xa > 0.0 else 0.0
+    return BLASIUS_LOCAL * math.sqrt(nu) * 2.0 * (math.sqrt(xa + length) - math.sqrt(xa)) / length
+
+
+def friction_speed(model: FishModel, i: int, u: ca.SX, eps2: float) -> ca.SX:
+    """``φ(u)`` of link ``i`` under the model's friction law (m/s for quadratic; see the docstring)."""
+    law = model.water.friction_law
+    if law == "quadratic":
+        return ca.sqrt(u * u + eps2)
+    if law == "laminar":
+        return laminar_factor(model, i) * (u * u + eps2) ** 0.25
+    raise SimulationError("unknown friction law",
+                          [BadValue("water.friction_law", law, " or ".join(FRICTION_LAWS), model.path or "")])
+
+
+def with_friction_law(model: FishModel, law: str) -> FishModel:
+    """``model`` with ``[water] friction_law = law``; a changed law starts its coefficient at 1.
+
+    The friction coefficient means a different thing under each law (Cf itself,
+    or the multiple of Blasius' value), so switching law resets it to 1 (the
+    laminar law's smooth flat plate; 1 is also a valid, if large, quadratic Cf).
+    """
+    if law not in FRICTION_LAWS:
+        raise SimulationError("unknown friction law", [BadValue("friction_law", law, " or ".join(FRICTION_LAWS))])
+    if law == model.water.friction_law:
+        return model
+    water = dataclasses.replace(model.water, friction_law=law, friction_coefficient=1.0)
+    return dataclasses.replace(model, water=water, sha256=f"{model.sha256}:friction_law={law}")
