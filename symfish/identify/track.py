@@ -12,7 +12,14 @@ The simulated head markers are on the head axis at the nose and
 * ``w_ψ · (ψ_sim − ψ_meas)`` with both linear trends removed (``w_ψ`` m/rad,
   default 0.05: 1° counts as 0.9 mm): the head's yaw recoil. The measured
   heading drift is left out: the replayed gait is symmetric (the markers'
-  mean offsets are removed), so no coefficient can produce it.
+  mean offsets are removed), so no coefficient can produce it;
+* one entry ``w_U · (U_sim − U_meas)``: the cruising speed, the slope of
+  the along-axis distance over time (:func:`symfish.markers.summary.track_speed`,
+  so it is the number :func:`predicted_speed` reports), weighted
+  ``w_U = SPEED_WEIGHT · T √(N/3)`` (s; T the recording's duration, N its
+  frames): with ``SPEED_WEIGHT = 1`` a speed error counts once more as much
+  as the linear trend it leaves in the N distance residuals, so the fit
+  matches the head track within a beat *and* the speed it is judged by.
 
 The residual's Jacobian ``∂r/∂c = (∂r/∂pose) · (∂pose/∂c)`` is exact: the
 pose sensitivities come from the replay's AD, the rest by the chain rule
@@ -30,9 +37,10 @@ from symfish.identify.replay import N_START, Replay, ReplayCase
 from symfish.markers.summary import HeadTrack, track_speed
 
 __all__ = ["CaseRun", "run_case", "residual", "simulated_track", "measured_along", "predicted_speed",
-           "YAW_WEIGHT_M"]
+           "YAW_WEIGHT_M", "SPEED_WEIGHT"]
 
 YAW_WEIGHT_M = 0.05
+SPEED_WEIGHT = 1.0  #: the speed residual's weight, in units of T √(N/3) (module docstring)
 
 
 @dataclass(frozen=True)
@@ -87,7 +95,7 @@ def _detrend(x: np.ndarray) -> np.ndarray:
 
 def _residual(replay: Replay, case: ReplayCase, poses: np.ndarray,
               sens: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-    """Residual (2N) and, with ``sens`` (N×3×m), its exact Jacobian (2N×m), by the chain rule."""
+    """Residual (2N + 1) and, with ``sens`` (N×3×m), its exact Jacobian ((2N + 1)×m), by the chain rule."""
     a = replay.model.links[0].length_m - case.head_distance_m / 2
     psi = poses[:, 2]
     e = np.stack([np.cos(psi), np.sin(psi)], 1)
@@ -96,7 +104,11 @@ def _residual(replay: Replay, case: ReplayCase, poses: np.ndarray,
     eb = np.stack([np.cos(ybar), np.sin(ybar)], 1)
     step = np.diff(mid, axis=0)
     s_sim = np.concatenate([[0.0], np.cumsum(np.einsum("ij,ij->i", step, eb))])
-    r = np.concatenate([s_sim - measured_along(case.track), YAW_WEIGHT_M * _detrend(psi - case.track.yaw)])
+    s_meas = measured_along(case.track)
+    t = np.arange(psi.size) / replay.fps  # the frame times (the recording's, from its first frame)
+    slope = _slope_weights(t)
+    r = np.concatenate([s_sim - s_meas, YAW_WEIGHT_M * _detrend(psi - case.track.yaw),
+                        [_speed_weight(t) * slope @ (s_sim - s_meas)]])
     if sens is None:
         return r, np.zeros((r.size, 0))
     eperp = np.stack([-e[:, 1], e[:, 0]], 1)
@@ -106,7 +118,19 @@ def _residual(replay: Replay, case: ReplayCase, poses: np.ndarray,
     ebperp = np.stack([-eb[:, 1], eb[:, 0]], 1)
     dinc = np.einsum("ijk,ij->ik", dstep, eb) + np.einsum("ij,ij->i", step, ebperp)[:, None] * dybar
     ds = np.concatenate([np.zeros((1, sens.shape[2])), np.cumsum(dinc, axis=0)])
-    return r, np.concatenate([ds, YAW_WEIGHT_M * _detrend(sens[:, 2, :])])
+    return r, np.concatenate([ds, YAW_WEIGHT_M * _detrend(sens[:, 2, :]),
+                              _speed_weight(t) * (slope @ ds)[None, :]])
+
+
+def _slope_weights(t: np.ndarray) -> np.ndarray:
+    """``a`` with ``a · s`` the least-squares slope of ``s`` over ``t`` (``np.polyfit(t, s, 1)[0]``)."""
+    dt = t - t.mean()
+    return dt / (dt @ dt)
+
+
+def _speed_weight(t: np.ndarray) -> float:
+    """``w_U = SPEED_WEIGHT · T √(N/3)`` (s)."""
+    return SPEED_WEIGHT * float(t[-1] - t[0]) * float(np.sqrt(t.size / 3.0))
 
 
 def measured_along(track: HeadTrack) -> np.ndarray:

@@ -61,7 +61,21 @@ LAMINAR_FRICTION = CoefficientSpec(
     "skin_friction")
 
 #: optional terms (named in ``[water] terms``) and their coefficients
-OPTIONAL: dict[str, tuple[CoefficientSpec, ...]] = {}
+OPTIONAL: dict[str, tuple[CoefficientSpec, ...]] = {
+    "head_form_drag": (CoefficientSpec(
+        "form_drag", "form_drag_coefficient", 0.5, 0.05, 1.2,
+        "axial pressure drag on the frontal area: streamlined nose 0.05–0.1, hemisphere 0.3, flat-faced "
+        "cylinder 0.8 (Hoerner 1965, ch. 3)", "1 (C_D on the head's frontal area)", True, "head_form_drag"),),
+    "boundary_layer_thinning": (CoefficientSpec(
+        "thinning", "boundary_layer_thinning", 1.0, 0.1, 30.0,
+        "friction raised 1.5–5× by the normal motion of the body (Bone & Lighthill 1974; "
+        "Ehrenstein & Eloy 2013)", "1 (weight of v_n² in the slip speed)", True, "boundary_layer_thinning"),),
+    "trailing_edge_stall": (CoefficientSpec(
+        "stall_ratio", "trailing_edge_stall_ratio", 1.5, 0.3, 10.0,
+        "flow separation at the fin above St ≈ 0.4 (Triantafyllou et al. 1993; Anderson et al. 1998): half "
+        "the force lost at a tip lateral/forward speed ratio of order 1", "1 (w_n/u at half force)", True,
+        "trailing_edge_stall"),),
+}
 
 
 def term_specs(terms: tuple[str, ...]) -> tuple[CoefficientSpec, ...]:

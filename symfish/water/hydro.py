@@ -237,6 +237,12 @@ def _points(model: FishModel, opts: HydroOptions, terms: list[Term], motions: li
             for k in motions if t.applies(model, k.index)]
 
 
+def _along(s: float, x: ca.SX) -> ca.SX:
+    """``s x``, written ``−(|s| x)`` when ``s < 0`` so that a sum with it is a difference (CasADi
+    simplifies ``(a + b) − b`` to ``a``, not ``(a + b) + (−b)``: the tail tip's position and velocity)."""
+    return -((-s) * x) if s < 0 else s * x
+
+
 def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
            q: ca.SX, dq: ca.SX, c: ca.SX | None = None, fused: bool = False) -> dict[str, ca.SX]:
     """Generalised forces ``Q_<group>`` of each group of terms (nq each) and the world trailing-edge force.
@@ -259,13 +265,13 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
         for g in groups:
             for i, s, F in points[g]:
                 total[6 * i:6 * i + 3] += F
-                total[6 * i + 3:6 * i + 6] += s * F
+                total[6 * i + 3:6 * i + 6] += _along(s, F)
         return {"Q": ca.jtimes(w.geometry, q, total, True)}
     out = {}
     for g in groups:
         Q = ca.jtimes(w.geometry, q, ca.vertcat(*loads[g]), True) if g != "te" else ca.SX.zeros(dyn.n_q)
         for i, s, F in points[g]:
-            Q += ca.jtimes(w.centres[:, i] + s * w.motions[i].frame[0], q, F, True)
+            Q += ca.jtimes(w.centres[:, i] + _along(s, w.motions[i].frame[0]), q, F, True)
         out[f"Q_{g}"] = Q
     out["F_te"] = F_te
     return out

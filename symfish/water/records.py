@@ -19,7 +19,7 @@ from symfish.model import FishModel
 from symfish.water.catalogue import CORE, CoefficientSpec, spec, term_specs
 
 __all__ = ["Coefficient", "coefficient_records", "coefficient_names", "default_coefficients", "record",
-           "with_coefficients"]
+           "with_coefficients", "with_terms"]
 
 _CORE_FIELDS = {"added_mass": "added_mass_coefficient", "drag": "drag_coefficient",
                 "friction": "friction_coefficient", "trailing_edge": "trailing_edge_scale"}
@@ -91,3 +91,15 @@ def with_coefficients(model: FishModel, values: dict[str, float], tag: str = "")
     water = dataclasses.replace(w, **core, extra=tuple(sorted(extra.items())))
     suffix = tag or ",".join(f"{k}={v!r}" for k, v in sorted(values.items()))
     return dataclasses.replace(model, water=water, sha256=f"{model.sha256}:{suffix}")
+
+
+def with_terms(model: FishModel, terms: tuple[str, ...], friction_law: str | None = None) -> FishModel:
+    """``model`` swum with the optional ``terms`` (their coefficients at the file's values or their
+    defaults) and, if given, another friction law (whose coefficient then starts at its default)."""
+    w = model.water
+    changes: dict = {"terms": tuple(terms)}
+    if friction_law is not None and friction_law != w.friction_law:
+        changes.update(friction_law=friction_law, friction_coefficient=spec("friction", friction_law).default)
+    water = dataclasses.replace(w, **changes)
+    tag = f"terms={','.join(terms)}" + (f",friction_law={friction_law}" if friction_law else "")
+    return dataclasses.replace(model, water=water, sha256=f"{model.sha256}:{tag}")

@@ -67,8 +67,8 @@ class LinkMotion:
 
     def point_velocity(self, s: float) -> ca.SX:
         """The same, as a point force's velocity: in the link frame ``v + ω × (r_c + s e_x)``."""
-        if self.twist is None:
-            return self.velocity(s)
+        if self.twist is None:  # behind the centre as ``v_c − |s| τ̇``: CasADi then cancels ``v_c``'s own τ̇ part
+            return self.vc - (-s) * self.dtau if s < 0 else self.vc + s * self.dtau
         omega, v, r_c = self.twist
         return v + ca.cross(omega, r_c + s * ca.DM([1.0, 0.0, 0.0]))
 

@@ -1,21 +1,31 @@
-# Writes tests/data/golden/water_loads.npz: the water loads of the four bundled models at random states,
-# generated with the hydro.py of commit 547c415 (before the terms protocol), which the terms must reproduce.
-# Usage: python water_loads_make.py OUT.npz
-import sys, numpy as np, casadi as ca
-from symfish.model import load_model
+"""Write tests/data/golden/water_loads.npz: the water loads of the four bundled models at random states.
+
+Generated with the hydro.py of commit 547c415 (before the terms protocol), which the terms must
+reproduce. Usage: ``python water_loads_make.py OUT.npz``.
+"""
+
+import sys
+
+import numpy as np
+
 from symfish.compile.build import build_dynamics
-from symfish.hydro import build_hydro, build_hydro_terms, build_link_water, HydroOptions
+from symfish.hydro import HydroOptions, build_hydro, build_hydro_terms, build_link_water
+from symfish.model import load_model
+
 out = {}
 rng = np.random.default_rng(1)
 for name in ["paper_fish", "fish_4link", "srl_tendon_fish", "paper_fish_3d"]:
-    m = load_model(name); dyn = build_dynamics(m)
-    q = rng.normal(size=dyn.n_q) * 0.3; dq = rng.normal(size=dyn.n_q) * 0.3
+    m = load_model(name)
+    dyn = build_dynamics(m)
+    q = rng.normal(size=dyn.n_q) * 0.3
+    dq = rng.normal(size=dyn.n_q) * 0.3
     c = np.array([1.3, 2.1, 0.035, 0.8])
     for opts in [HydroOptions(), HydroOptions(gauss_points=2, eps_m_s=1e-4), HydroOptions(drag=False)]:
         tag = f"{name}-{opts.gauss_points}-{opts.drag}"
         out[tag + "-Q"] = np.array(build_hydro(m, dyn, opts)(q, dq))
         out[tag + "-Qc"] = np.array(build_hydro(m, dyn, opts, coefficients=True)(q, dq, c))
-        for k, v in zip(["te", "drag", "fric", "Fte", "P"], build_hydro_terms(m, dyn, opts)(q, dq)):
+        outs = build_hydro_terms(m, dyn, opts)(q, dq)
+        for k, v in zip(["te", "drag", "fric", "Fte", "P"], outs[:5], strict=True):
             out[tag + "-T" + k] = np.array(v)
         nu = rng.normal(size=(6, len(m.links))) * 0.3
         out[tag + "-W"] = np.array(build_link_water(m, opts)(nu))
