@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from rich.console import Console
 from rich.table import Table
 
 from symfish.cli.args import positive_float
@@ -53,6 +54,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--fit", default=None, metavar="NAMES",
                    help="comma-separated coefficients to fit (default: every coefficient of the model's water "
                         "model, as the calibrated file lists them)")
+    p.add_argument("--crossval", action="store_true",
+                   help="instead of one fit: leave-one-out of each candidate term set on the recordings "
+                        "(three or more); prints term set × recording held out × error, and the selected set")
     p.add_argument("--friction-law", default=None, metavar="LAW",
                    help="skin friction: quadratic (constant Cf, force ∝ U²) or laminar (Blasius, Cf ∝ Re^-½, "
                         "force ∝ U^1.5; friction = the multiple of the flat-plate value); default the model file's")
@@ -75,6 +79,8 @@ def run(args: argparse.Namespace) -> int:
     from symfish.water.records import coefficient_names
 
     console = make_console()
+    if args.crossval:
+        return _run_crossval(args, console)
     fit = None if args.fit is None else tuple(n.strip() for n in args.fit.split(",") if n.strip())
     rep = run_identify(args.model, args.markers, args.fps, args.scale, args.head, args.out, fit,
                        args.repair, progress=console.print, friction_law=args.friction_law)
@@ -125,4 +131,21 @@ def run_predict_cli(args: argparse.Namespace) -> int:
         console.print(f"wrote {write_predictions_netcdf(args.model, preds, args.nc)}")
     if args.plot:
         console.print(f"wrote {args.plot}")
+    return 0
+
+
+def _run_crossval(args: argparse.Namespace, console: Console) -> int:
+    from symfish.identify.crossval import crossval, selected
+    from symfish.model import load_model
+
+    results = crossval(load_model(args.model), args.markers, args.fps, args.scale, args.head, progress=console.print)
+    files = [h.file for h in results[0].held_out]
+    table = Table(title="leave-one-out: error of the held-out recording's speed (%)")
+    for col in ("term set", *files, "mean |error| %", "mean |error| mm/s", "fits on a bound"):
+        table.add_column(col, justify="right")
+    for r in results:
+        table.add_row(r.term_set.name, *(f"{h.error_pct:+.1f}" for h in r.held_out), f"{r.mean_abs_error_pct:.1f}",
+                      f"{1000 * r.mean_abs_error_m_s:.1f}", str(r.fits_on_a_bound))
+    console.print(table)
+    console.print(f"selected: {selected(results).term_set.name}")
     return 0

@@ -114,6 +114,8 @@ def calibrated_text(model: FishModel, fit: Fit, files: dict[str, str], when: str
     if model.water.friction_law != "quadratic":  # the law swum, and its coefficient even when not fitted
         values.setdefault("friction_coefficient", float(model.water.friction_coefficient))
         values["friction_law"] = model.water.friction_law
+    if model.water.terms:  # the optional terms swum (their coefficients' keys come with the fitted values)
+        values["terms"] = list(model.water.terms)
     values["source"] = f"symfish identify on {', '.join(Path(f).name for f in files)}"
     lines = _set_in_table(lines, "water", values)
     when = when or _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
@@ -128,6 +130,8 @@ def calibrated_text(model: FishModel, fit: Fit, files: dict[str, str], when: str
             f"fitted = {_toml_value(list(fit.names))}",
             f"values = {_toml_value([float(v) for v in fit.values])}",
             f"std_errors = {_toml_value([float(v) for v in fit.std_errors])}",
+            # each fitted coefficient's physical range (its record's), in the order of `fitted`
+            f"ranges = {_toml_value([list(record(model, n).range) for n in fit.names])}",
             f"residual_rms_m = {_toml_value([float(v) for v in fit.residual_rms_m.values()])}",
             f"warnings = {_toml_value(list(fit.warnings))}"]
     if fit.covariance is not None:
