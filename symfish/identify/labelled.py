@@ -16,10 +16,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from symfish.hydro import COEFFICIENT_NAMES
 from symfish.identify.fit import Fit, Prediction
 from symfish.labelled import provenance, var
 from symfish.model import FishModel
+from symfish.water.records import coefficient_names
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -45,7 +45,7 @@ def fit_dataset(model: FishModel, fit: Fit, shas: dict[str, str], command: str |
                              "RMS residual of the head track"),
          "recording_sha256": ("recording", np.array([shas.get(f, "") for f in files], dtype=str))},
         coords={"coefficient": list(fit.names), "coefficient_2": list(fit.names),
-                "all_coefficients": list(COEFFICIENT_NAMES), "recording": [Path(f).name for f in files]},
+                "all_coefficients": list(coefficient_names(model)), "recording": [Path(f).name for f in files]},
         attrs=provenance(model, command, study="identify", status=fit.status, rollouts=fit.rollouts,
                          jacobian_evaluations=fit.jacobians, condition_number=float(fit.condition),
                          fit_seconds=float(fit.seconds), warnings="; ".join(fit.warnings) or "none"))

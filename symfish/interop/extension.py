@@ -78,6 +78,16 @@ def _fields(obj: Any, skip: tuple[str, ...]) -> dict[str, Any]:
             if f.name not in skip and getattr(obj, f.name) is not None}
 
 
+def _water_table(model: FishModel) -> dict[str, Any]:
+    """The ``[water]`` table as its file has it: every field, the optional terms' list only when it names
+    some, and their coefficients as their own keys (not the ``extra`` pairs they are kept in)."""
+    w = model.water
+    table = _fields(w, ("terms", "extra"))
+    if w.terms:
+        table["terms"] = list(w.terms)
+    return {**table, **dict(w.extra)}
+
+
 def model_tables(model: FishModel) -> ModelTables:
     """The model's extension tables (see the module docstring)."""
     servos = {j.servo.name: _fields(j.servo, ("name",)) for j in model.joints}
@@ -87,7 +97,7 @@ def model_tables(model: FishModel) -> ModelTables:
         joints[j.name] = {"servo": j.servo.name, **table}
     return ModelTables(
         model={"description": model.description, "base": model.base},
-        water=_fields(model.water, ()),
+        water=_water_table(model),
         servos=servos,
         links={link.name: _fields(link, IN_FORMAT_LINK_KEYS) for link in model.links},
         joints=joints,

@@ -20,6 +20,8 @@ import pytest
 from symfish.compile.build import build_dynamics
 from symfish.errors import ModelError
 from symfish.hydro import HydroOptions, build_hydro, build_hydro_terms, build_link_water, perimeter_m
+from symfish.interop.urdf import urdf_text
+from symfish.interop.urdf_import import import_urdf
 from symfish.model import load_model, parse_model
 from symfish.water.fish_terms import frontal_area_m2
 from symfish.water.records import coefficient_names, default_coefficients, with_terms
@@ -133,3 +135,17 @@ def test_terms_and_their_keys_are_read_and_checked() -> None:
         parse_model(tomllib.loads(text.replace("[water]\n", "[water]\nform_drag_coefficient = 0.7\n", 1)), "f.toml")
     assert "form_drag_coefficient" in str(err.value)
     assert with_friction_law(load_model("srl_tendon_fish"), "laminar").water.terms == ()
+
+
+def test_a_model_with_terms_round_trips_through_urdf(tmp_path) -> None:
+    """The [water] table stays plain keys: the URDF extension carries the terms and their coefficients."""
+    text = Path(load_model("fish_4link").path).read_text()
+    named = text.replace("[water]\n", '[water]\nterms = ["head_form_drag"]\nform_drag_coefficient = 0.7\n', 1)
+    model = parse_model(tomllib.loads(named), str(tmp_path / "f.toml"))
+    (tmp_path / "f.urdf").write_text(urdf_text(model))
+    back = import_urdf(tmp_path / "f.urdf").model
+    assert back.water.terms == ("head_form_drag",) and back.water.extra == (("form_drag_coefficient", 0.7),)
+    plain = load_model("fish_4link")
+    (tmp_path / "p.urdf").write_text(urdf_text(plain))
+    assert "terms" not in (tmp_path / "p.urdf").read_text()  # a model naming none writes what it did
+    assert import_urdf(tmp_path / "p.urdf").model.water == plain.water
