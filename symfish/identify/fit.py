@@ -265,7 +265,10 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] | N
         warnings.append("at a physical bound (the data push beyond it): " + ", ".join(at_bound))
     if counts["diverged"]:
         warnings.append(f"{counts['diverged']} trial step(s) made a replay diverge and were rejected")
-    cov, tau = inflated_covariance(J, r, [b for run in runs for b in np.split(run.r, 2)])  # distance, yaw
+    # the autocorrelation blocks: each recording's distance and yaw residuals (its one speed entry has none)
+    blocks = [b for case, run in zip(cases, runs, strict=True)
+              for b in np.split(run.r[:2 * case.recording.n_frames], 2)]
+    cov, tau = inflated_covariance(J, r, blocks)
     return Fit(tuple(fit), sol.x[:k].copy(), se[:k], corr[:k, :k], full(sol.x), c0, rms, cond, tuple(warnings),
                counts["rollouts"], counts["jacobians"], time.perf_counter() - t0, sol.message, history,
                start_velocities=[sol.x[k + N_START * i:k + N_START * (i + 1)].copy() for i in range(len(cases))],
@@ -280,7 +283,7 @@ def predict(replay: Replay, cases: Sequence[ReplayCase], coefficients: np.ndarra
     With ``covariance`` (of the coefficients ``fitted``, e.g. :attr:`Fit.covariance`)
     each prediction carries its 95 % band (:func:`symfish.identify.uncertainty.speed_band`).
     """
-    idx = _check_names(fitted) if covariance is not None else []
+    idx = _check_names(fitted, coefficient_names(replay.model)) if covariance is not None else []
     out = []
     for case in cases:
         run = run_case(replay, case, np.asarray(coefficients, dtype=float), with_jacobian=covariance is not None)
