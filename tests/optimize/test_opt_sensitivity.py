@@ -1,11 +1,12 @@
 """∂J*/∂c of an optimum (envelope theorem, CasADi AD) against finite differences of re-solved optima.
 
 The paper scenario at a tight tolerance (1e-9) so the optimum's multipliers are
-accurate; each coefficient is moved by ±0.5 % and the problem re-solved by a warm
+accurate; each coefficient is moved by ±0.2 % and the problem re-solved by a warm
 start from the optimum's primal–dual point (the same compiled solver: the
-coefficients are NLP parameters). Measured agreement ≈ 1e-5 relative; at ±2 %
-the added-mass and trailing-edge re-solves already jump to another local optimum
-(Δz ≈ 0.7 scaled), so the step is kept small and the re-solve must stay near.
+coefficients are NLP parameters). Measured agreement ≈ 1e-5 relative. Since the
+limit rows include the node at t = 0, the added-mass and trailing-edge re-solves
+already jump to another local optimum at ±0.5 % (Δz 0.12–0.45 scaled; ±0.2 %
+moves z by 0.002–0.003), so the step is kept small and the re-solve must stay near.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from symfish.optimize.problem import N_POSE_PARAMS
 from symfish.optimize.sensitivity import coefficient_sensitivity
 from symfish.swim.coefficients import COEFFICIENT_NAMES, default_coefficients
 
-STEP = 0.005  #: relative step of each coefficient
+STEP = 0.002  #: relative step of each coefficient
 
 
 @pytest.fixture(scope="module")
