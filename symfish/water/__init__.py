@@ -11,4 +11,4 @@
 terms read the model.)
 """
 
-__all__: list[str] = []
+__all__: tuple[str, ...] = ()  # a namespace of modules: it exports no names itself

@@ -27,6 +27,7 @@ def test_cli_upload_plays_the_exported_table(fw, tmp_path, capsys):
         assert "limits compiled into the board" in capsys.readouterr().err
         with Board(sim.port) as board:
             refused = board.status()
+            wait_frames(board, 20)  # the compiled table plays past pulse 15 (ramp included) first
         assert main(["upload", str(path), "--port", sim.port, "--start"]) == 0
         assert "sent 7 frames" in capsys.readouterr().out
         with Board(sim.port) as board:
