@@ -4,15 +4,21 @@
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
-STAMP  := $(VENV)/.installed-stamp
+RUNTIME := $(VENV)/.runtime-stamp
+STAMP   := $(VENV)/.installed-stamp
 APT_PACKAGES := gcc-avr avr-libc binutils-avr simavr libsimavr-dev socat clang avrdude
 DEMO_DIR ?= demo-output
 
 .PHONY: demo test venv apt bench firmware clean
 
-$(STAMP): pyproject.toml
+# The runtime only (what `make demo` needs), then the test tools on top (`make test`).
+$(RUNTIME): pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e .
+	@touch $(RUNTIME)
+
+$(STAMP): $(RUNTIME)
 	$(PY) -m pip install -q -e '.[test]'
 	@touch $(STAMP)
 
@@ -27,7 +33,7 @@ apt:
 	  $$SUDO apt-get update -q && $$SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -q $$missing; \
 	fi
 
-demo: $(STAMP)
+demo: $(RUNTIME)
 	$(VENV)/bin/symfish demo --out $(DEMO_DIR)
 
 test: $(STAMP) apt

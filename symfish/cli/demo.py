@@ -44,6 +44,7 @@ from symfish.cli.sweep import edge_note
 from symfish.data import FISHSIM_RECORDINGS, data_path
 from symfish.errors import SymfishError
 from symfish.model import load_model
+from symfish.resources import scenario_path
 from symfish.swim.options import P2P_FAMILIES
 from symfish.waves.options import DEFAULT_WAVE
 
@@ -52,7 +53,7 @@ __all__ = ["add_parser", "run", "Demo", "Stage", "STAGES", "stage_derive", "stag
            "SCENARIO", "MANOEUVRE_3D"]
 
 #: The optimisation scenario of stage 5 (its model is replaced by the demo's).
-SCENARIO = Path(__file__).resolve().parents[2] / "ocp" / "paper_p2p.toml"
+SCENARIO = scenario_path("paper_p2p.toml")
 #: Stage 7: start and target of the centre of mass (m, z up): 0.2 m deeper, 90° to the left.
 MANOEUVRE_3D = ((0.0, 0.0, 0.0), (0.0, 1.5, -0.2))
 

@@ -18,6 +18,7 @@ import hashlib
 import json
 import os
 import tempfile
+from importlib import resources
 from pathlib import Path
 
 import casadi as ca
@@ -62,7 +63,7 @@ def write_codegen(dyn: Dynamics, folder: str | Path) -> list[Path]:
 
 def _code_hash() -> str:
     """SHA-256 of the derivation and compilation sources: a change to them is a new library."""
-    root = Path(__file__).resolve().parents[1]
+    root = Path(str(resources.files("symfish")))
     digest = hashlib.sha256()
     for path in sorted([*root.joinpath("derive").glob("*.py"), *root.joinpath("compile").glob("*.py"),
                         root / "model.py"]):

@@ -28,12 +28,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from symfish.compile.cache import cache_dir
-from symfish.errors import CompileError, LinkError
+from symfish.errors import CompileError, LinkError, SymfishError
 from symfish.export.c_header import read_c_header
 from symfish.export.firmware import Mcu, check_playable, get_mcu
 from symfish.export.table import SetpointTable
 from symfish.link.board import BAUDRATE, Board
 from symfish.link.messages import BoardInfo
+from symfish.resources import firmware_path
 
 __all__ = ["AVRDUDE_SETTINGS", "FlashReport", "firmware_dir", "build_firmware",
            "avrdude_command", "flash_hex", "flash_board"]
@@ -64,11 +65,14 @@ class FlashReport:
 
 
 def firmware_dir() -> Path:
-    """``codegen/firmware`` of this source tree; LinkError if it is not there."""
-    folder = Path(__file__).resolve().parents[2] / "codegen" / "firmware"
+    """The bundled firmware sources (``codegen/firmware``); LinkError if this install lacks them."""
+    try:
+        folder = firmware_path()
+    except SymfishError as exc:
+        raise LinkError(f"{exc}: pass firmware=/path/to/codegen/firmware") from None
     if not (folder / "Makefile").is_file():
-        raise LinkError(f"firmware sources not found at {folder} (symfish flash needs the "
-                        "source checkout: pass firmware=/path/to/codegen/firmware)")
+        raise LinkError(f"firmware sources incomplete at {folder} (no Makefile): "
+                        "pass firmware=/path/to/codegen/firmware")
     return folder
 
 
