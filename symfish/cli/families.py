@@ -23,26 +23,27 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def family_table(name: str) -> Table:
     """One family's parameters: name, unit, allowed range, default (the default wave's, if it is)."""
-    from symfish.waves import family_defaults, get_family
+    from symfish.waves import WAVE_NUMBER, family_defaults, get_family
 
     fam = get_family(name)
     own = family_defaults(name)
     table = Table(title=name + (" (the default wave)" if name == DEFAULT_WAVE.family else ""),
                   title_justify="left")
-    for col in ("parameter", "unit", "allowed", "default", "meaning"):
+    for col in ("parameter", "role", "unit", "allowed", "default", "meaning"):
         table.add_column(col)
     for spec in fam.params:
         default = own.get(spec.name)
-        if spec.name == "k" and default is None:
+        if spec.role == WAVE_NUMBER and default is None:
             shown = f"2π/({DEFAULT_WAVE.wavelength_L:g} L)"
         else:
             shown = "required" if default is None else f"{default:g}"
-        table.add_row(spec.name, spec.unit, spec.allowed(), shown, spec.doc)
+        table.add_row(spec.name, (spec.role or "").replace("_", " "), spec.unit, spec.allowed(), shown,
+                      spec.doc)
     return table
 
 
 def _defaults_line(name: str) -> str:
-    from symfish.waves import family_defaults, get_family
+    from symfish.waves import WAVE_NUMBER, family_defaults, get_family
 
     fam = get_family(name)
     own = family_defaults(name)
@@ -50,7 +51,7 @@ def _defaults_line(name: str) -> str:
     for spec in fam.params:
         default = own.get(spec.name)
         value = f"{default:g}" if default is not None else (
-            f"2π/({DEFAULT_WAVE.wavelength_L:g} L)" if spec.name == "k" else "?")
+            f"2π/({DEFAULT_WAVE.wavelength_L:g} L)" if spec.role == WAVE_NUMBER else "?")
         parts.append(f"{spec.name}={value}" + (f" {spec.unit}" if spec.unit != "1" else ""))
     return ", ".join(parts)
 
@@ -64,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
         console.print(family_table(args.family))
         console.print(fam.doc.strip(), markup=False, highlight=False)
         return 0
-    names = [n for n in families() if "*" not in n]
+    names = list(families())
     width = max(len(n) for n in names)
     for name in names:
         mark = "  (default wave)" if name == DEFAULT_WAVE.family else ""

@@ -29,7 +29,7 @@ if TYPE_CHECKING:
 __all__ = ["add_parser", "run", "add_wave_arguments", "add_gait_arguments", "wave_from_args",
            "solve_checked", "gait_progress", "print_check", "gait_options"]
 
-_NAMED = ("c1", "c2", "c3", "k", "f")
+_NAMED = ("c1", "c2", "c3")
 _D = DEFAULT_WAVE
 
 
@@ -44,11 +44,13 @@ def add_wave_arguments(p: argparse.ArgumentParser) -> None:
     g.add_argument("--c1", type=finite_float, help="linear envelope coefficient (1)")
     g.add_argument("--c2", type=finite_float, help="quadratic envelope coefficient (1/m)")
     g.add_argument("--c3", type=finite_float, help="cubic envelope coefficient (1/m²)")
-    g.add_argument("--k", type=finite_float, help="wave number (rad/m); default 2π/(λ·L) with λ from --wavelength, "
+    g.add_argument("--k", type=finite_float, help="wave number (rad/m: the family's wave-number "
+                        "parameter, whatever its name); default 2π/(λ·L) with λ from --wavelength, "
                         f"i.e. 2π/({_D.wavelength_L:g}·L)")
     g.add_argument("--wavelength", type=positive_float, default=_D.wavelength_L, metavar="LAMBDA",
                    help=f"propulsive wavelength λ (body lengths) for k; default {_D.wavelength_L:g}")
-    g.add_argument("--f", type=finite_float, help=f"tail-beat frequency (Hz, default {_D.f_hz:g})")
+    g.add_argument("--f", type=finite_float, help="tail-beat frequency (Hz: the family's frequency "
+                        f"parameter, whatever its name; default {_D.f_hz:g})")
     g.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                    help="any other family parameter (repeatable), e.g. --param N=3")
 
@@ -65,7 +67,8 @@ def _parse_param(text: str) -> tuple[str, float]:
 
 
 def wave_params(args: argparse.Namespace) -> dict[str, float]:
-    """The parameters the options name (``--param`` first, the named options override)."""
+    """The parameters the options name (``--param`` first, the named options override);
+    ``--f`` and ``--k`` set roles, not names (:func:`wave_from_args`)."""
     params = dict(_parse_param(text) for text in args.param)
     params.update({n: getattr(args, n) for n in _NAMED if getattr(args, n) is not None})
     return params
@@ -80,7 +83,8 @@ def wave_from_args(args: argparse.Namespace, model: FishModel) -> Wave:
     """
     from symfish.waves import wave_for
 
-    return wave_for(model.body_length_m, args.wave, wave_params(args), args.wavelength)
+    return wave_for(model.body_length_m, args.wave, wave_params(args), args.wavelength,
+                    f_hz=args.f, k_rad_m=args.k)
 
 
 def add_gait_arguments(p: argparse.ArgumentParser, rate_hz: float, rate_help: str) -> None:

@@ -147,7 +147,7 @@ def gait_table(model: FishModel, wave: Wave, *, rate_hz: float = 50.0, periods: 
     """
     if not isinstance(periods, int) or periods < 1:
         raise ExportError("invalid table length", [BadValue("periods", periods, "an integer >= 1")])
-    if "f" not in wave.params:
+    if wave.frequency_hz is None:
         raise ExportError(f"the {wave.family} wave has no tail-beat frequency, so it cannot loop "
                           "as a table", [BadValue("wave", wave.family, "a family periodic in t")])
     options = options or GaitOptions()
@@ -165,7 +165,7 @@ def gait_table(model: FishModel, wave: Wave, *, rate_hz: float = 50.0, periods: 
     if stretched:
         notes.append(f"one period ({wave.period:.6g} s) is {exact:.4g} samples at {rate_hz:g} Hz: "
                      f"played as {n} samples, i.e. at {played:.6g} Hz instead of "
-                     f"{wave.params['f']:.6g} Hz")
+                     f"{wave.frequency_hz:.6g} Hz")
     angles = np.tile(samples.angles_rad, (periods, 1))
     table = build_table(model, angles, rate_hz, clip=clip,
                         metadata=_metadata(cg, played, periods, free_swim, metadata))

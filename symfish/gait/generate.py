@@ -55,7 +55,7 @@ __all__ = ["solve_gait", "is_periodic", "METHODS"]
 
 def is_periodic(wave: Wave, duration_s: float) -> bool:
     """True when ``wave`` has a frequency, ``duration_s`` spans whole periods and h repeats."""
-    f = wave.params.get("f")
+    f = wave.frequency_hz
     if f is None:
         return False
     periods = duration_s * f
@@ -70,12 +70,12 @@ def is_periodic(wave: Wave, duration_s: float) -> bool:
 def _duration(wave: Wave, periods: float, duration_s: float | None) -> float:
     if duration_s is not None:
         return float(duration_s)
-    if "f" not in wave.params:
+    if wave.frequency_hz is None:
         raise GaitError(f"wave {wave.family!r} has no frequency: give duration_s",
                         [BadValue("duration_s", None, "finite number > 0 (s)")])
     if not (isinstance(periods, (int, float)) and math.isfinite(periods) and periods > 0):
         raise GaitError("invalid gait length", [BadValue("periods", periods, "finite number > 0")])
-    return periods / wave.params["f"]
+    return periods / wave.frequency_hz
 
 
 def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: float = 1.0,
@@ -118,7 +118,7 @@ def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: f
         if periodic and opts.speed_limits:
             q, active = settle_period(ik, t, q, active, progress)
         if active.any():
-            width = round(opts.corner_time(wave.params.get("f")) * t.size / duration)
+            width = round(opts.corner_time(wave.frequency_hz) * t.size / duration)
             q = round_corners(q, min(width, t.size), periodic)
             dq, ddq = difference_derivatives(t, q, periodic)
         else:

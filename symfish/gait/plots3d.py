@@ -23,7 +23,7 @@ __all__ = ["plot_midline_3d", "snapshot_indices"]
 
 def snapshot_indices(wave: Wave, gait: Gait, snapshots: int) -> np.ndarray:
     """Sample indices of ``snapshots`` instants evenly spread over the first period."""
-    period = wave.period if "f" in wave.params else gait.duration_s
+    period = wave.period if wave.frequency_hz is not None else gait.duration_s
     count = max(1, min(snapshots, gait.n_samples))
     idx = np.unique(np.searchsorted(gait.t, np.arange(count) * period / count))
     return idx[idx < gait.n_samples]

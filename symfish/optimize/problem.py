@@ -76,7 +76,7 @@ from symfish.swim.coefficients import coefficient_names
 from symfish.swim.control import HeadingController, scaled_controller
 from symfish.swim.motion import ramped, wave_joint_motion
 from symfish.swim.system import SwimSystem, build_swim, fish_com
-from symfish.waves import get_family
+from symfish.waves import FREQUENCY, get_family
 
 __all__ = ["Problem", "build_problem", "ConstraintGroup", "smooth_max", "RAMP_S", "PATH_EPS_M", "KS_RHO",
            "N_POSE_PARAMS"]
@@ -220,7 +220,8 @@ def build_problem(sc: Scenario) -> Problem:
     n_pose = 2 * d + 1  # N_POSE_PARAMS on a planar base
     par = ca.MX.sym("p", n_pose + len(coefficient_names(sc.model)))  # start x, y[, z], psi; target x, y[, z]; c
     wave = [_value(sc, n, v, index, fam.defaults.get(n)) for n in fam.param_names]
-    f = wave[fam.param_names.index("f")] if "f" in fam.param_names else 1.0
+    i_f = fam.role_index(FREQUENCY)
+    f = wave[i_f] if i_f is not None else 1.0  # a family without a frequency: periods of 1 s
     T = _duration(sc, v, index, f) if controlled else sc.periods / f
     ctrl = [par[d + 1], par[d + 2], _value(sc, "gain", v, index, 4.0), KI, MAX_OFFSET_RAD, 1.0] if controlled else []
     if controlled and nb == 6:

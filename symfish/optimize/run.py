@@ -208,8 +208,9 @@ def _export(problem: Problem, best: Solution, check: CheckReport, out: Path) -> 
         raise SolverError(f"{sc.name}: the optimum fails its re-simulation check; nothing exported: "
                           + "; ".join(check.notes))
     params = dict(zip(_param_names(sc.wave), best.wave_params, strict=True))
-    if "f" not in params:
-        raise SolverError(f"{sc.name}: wave {sc.wave!r} has no tail-beat frequency f; a table must loop")
+    if get_family(sc.wave).frequency is None:
+        raise SolverError(f"{sc.name}: wave {sc.wave!r} has no tail-beat frequency (role 'frequency'); "
+                          "a table must loop")
     wave = make_wave(sc.wave, L=sc.model.body_length_m, **params)
     swim = FreeSwimCheck(True, f"free-swimming 1 ms re-simulation, peak {sc.envelope} limit use "
                                + ", ".join(f"{u:.3f}" for u in check.envelope_use))

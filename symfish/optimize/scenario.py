@@ -120,11 +120,20 @@ def _variables(r: Reader, table: dict, allowed: tuple[str, ...]) -> tuple[tuple[
     return tuple(out), fixed
 
 
+def _frequency(wave: str) -> str:
+    """The name of the family's frequency-role parameter ("" if none or unknown)."""
+    try:
+        return get_family(wave).frequency or ""
+    except WaveError:
+        return ""  # reported by _family_parameters
+
+
 def _in_band(r: Reader, model: FishModel | None, variables: tuple[Variable, ...], fixed: dict[str, float],
-             how: str) -> tuple[tuple[Variable, ...], str, str]:
-    """``f`` kept in a calibrated model's band (module docstring): (variables, note, warning)."""
-    f = next((v for v in variables if v.name == "f"), None)
-    given = (f.lower, f.upper) if f is not None else (fixed["f"],) * 2 if "f" in fixed else None
+             how: str, fname: str) -> tuple[tuple[Variable, ...], str, str]:
+    """The frequency (parameter ``fname``) kept in a calibrated model's band (module docstring):
+    (variables, note, warning)."""
+    f = next((v for v in variables if v.name == fname), None) if fname else None
+    given = (f.lower, f.upper) if f is not None else (fixed[fname],) * 2 if fname in fixed else None
     if model is None or given is None:
         return variables, "", ""
     (lo, hi), _, note, warning = keep_in_band(model, given, None, widen=how == "widen")
@@ -132,10 +141,10 @@ def _in_band(r: Reader, model: FishModel | None, variables: tuple[Variable, ...]
         return variables, "", ""
     if f is None:
         if (lo, hi) != given:
-            r.fail("variables.f", fixed["f"], f"in [{lo:g}, {hi:g}] Hz, {note}")
-        return variables, f"f = {fixed['f']:g} Hz: {note}", warning
-    kept = Variable("f", lo, hi, min(max(f.initial, lo), hi), f.scale)
-    note = f"f in {lo:.4g}–{hi:.4g} Hz: {note}; the optimiser does not bound the tail amplitude"
+            r.fail(f"variables.{fname}", fixed[fname], f"in [{lo:g}, {hi:g}] Hz, {note}")
+        return variables, f"{fname} = {fixed[fname]:g} Hz: {note}", warning
+    kept = Variable(fname, lo, hi, min(max(f.initial, lo), hi), f.scale)
+    note = f"{fname} in {lo:.4g}–{hi:.4g} Hz: {note}; the optimiser does not bound the tail amplitude"
     return tuple(kept if v is f else v for v in variables), note, warning
 
 
@@ -249,7 +258,7 @@ def load_scenario(path: str | Path) -> Scenario:
     variables, fixed = _variables(r, r.table(data, "variables", ""), _family_parameters(r, wave) + CONTROL_VARIABLES)
     _check_duration(r, kind, variables, fixed, disc.get("periods"))
     how = r.string(lim, "calibrated_band", "limits", choices=("keep", "widen"), default="keep")
-    variables, band_note, band_warning = _in_band(r, model, variables, fixed, how)
+    variables, band_note, band_warning = _in_band(r, model, variables, fixed, how, _frequency(wave))
     headings = start.get("headings_rad", [start.get("heading_rad", 0.0)])
     if (not isinstance(headings, list) or not headings
             or not all(isinstance(h, int | float) and not isinstance(h, bool) and abs(h) <= 3.2 for h in headings)):

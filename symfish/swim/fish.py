@@ -2,7 +2,8 @@
 
 A :class:`SwimWave` names a wave family and the swimming parameters a study
 varies: tail-beat frequency ``f_hz``, propulsive wavelength ``wavelength_L``
-(in body lengths, ``k = 2π/(λ L)``) and the tail amplitude. Its defaults are
+(in body lengths, ``k = 2π/(λ L)``) — the family's frequency and wave-number
+roles (:mod:`symfish.waves.params`), whatever its parameters are called — and the tail amplitude. Its defaults are
 :data:`symfish.waves.DEFAULT_WAVE` as given (what ``symfish swim`` swims
 without wave options); the family's other parameters are
 :func:`symfish.waves.family_defaults`, the rule every verb uses. (It is the wave a
@@ -31,7 +32,7 @@ from symfish.model import FishModel, load_model
 from symfish.swim.control import HeadingController
 from symfish.swim.motion import ramped, scaled_family, tail_amplitude, wave_joint_motion
 from symfish.swim.system import ServoModel, SwimSystem, build_swim
-from symfish.waves import DEFAULT_WAVE, family_defaults, get_family
+from symfish.waves import DEFAULT_WAVE, FREQUENCY, family_defaults, family_key, get_family
 
 __all__ = ["SwimWave", "Fish", "build_fish", "swim_model", "wave_params"]
 
@@ -88,35 +89,46 @@ def build_fish(model: str | FishModel = "paper_fish", family: str = DEFAULT_WAVE
                mode: str = "torque", controller: HeadingController | None = None,
                direction: str = "tailward", ramp_s: float = 0.5, method: str = "chord",
                servo: ServoModel | None = None) -> Fish:
-    """Build (or reuse) the swimmer of ``family`` in ``mode`` ("torque" or "prescribed")."""
+    """Build (or reuse) the swimmer of ``family`` in ``mode`` ("torque" or "prescribed").
+
+    Swimmers are cached by the family's identity (:func:`symfish.waves.family_key`):
+    registering the family again builds a new one.
+    """
     m, dyn = _model(model)
-    key = (m.sha256 or m.name, family, mode, controller, direction, ramp_s, method, servo)
+    key = (m.sha256 or m.name, family_key(family), mode, controller, direction, ramp_s, method, servo)
 
     def build() -> Fish:
         scaled = scaled_family(family)
         motion = ramped(wave_joint_motion(m, scaled, direction, method=method), ramp_s)
-        names = list(get_family(scaled).param_names)
         system = build_swim(m, dyn, motion, mode=mode, controller=controller, servo=servo,
                             family=family, ramp_s=ramp_s,
-                            frequency_index=names.index("f") if "f" in names else None)
+                            frequency_index=get_family(scaled).role_index(FREQUENCY))
         return Fish(m, dyn, system, scaled)
 
     return _FISH.get(key, build)
 
 
 def wave_params(model: FishModel, wave: SwimWave) -> np.ndarray:
-    """The scaled family's parameter vector for ``wave`` (family order, gain last)."""
+    """The scaled family's parameter vector for ``wave``, in its ``param_names`` order.
+
+    ``f_hz`` and ``wavelength_L`` set the family's frequency and wave-number
+    roles (whatever the parameters are called); the gain role holds the
+    tail-amplitude gain.
+    """
     fam = get_family(wave.family)
+    scaled = get_family(scaled_family(wave.family))
     L = model.body_length_m
     values = {**family_defaults(wave.family), **dict(wave.params)}
-    if "f" in fam.param_names:
-        values["f"] = wave.f_hz
-    if "k" in fam.param_names:
-        values["k"] = 2 * math.pi / (wave.wavelength_L * L)
+    if fam.frequency is not None:
+        values[fam.frequency] = wave.f_hz
+    if fam.wave_number is not None:
+        values[fam.wave_number] = 2 * math.pi / (wave.wavelength_L * L)
     gain = 1.0
     if wave.tail_amplitude_L is not None:
         shape = {k: v for k, v in values.items() if k in fam.param_names}
-        shape["f"] = max(wave.f_hz, 0.5) if "f" in shape else 1.0  # amplitude, not timing
+        if fam.frequency is not None:
+            shape[fam.frequency] = max(wave.f_hz, 0.5)  # amplitude, not timing
         peak = tail_amplitude(wave.family, shape, L)
         gain = wave.tail_amplitude_L * L / peak if peak > 0 else 0.0
-    return np.array([values[n] for n in fam.param_names] + [gain], dtype=float)
+    values[scaled.gain or "gain"] = gain
+    return np.array([values[n] for n in scaled.param_names], dtype=float)

@@ -18,9 +18,9 @@ planar and 3-D families alike: the Function gives all joints in model order,
 and a planar family leaves the pitch joints at 0. A yaw-only model and a 3-D
 family is a GaitError (its joints cannot follow h_z).
 
-:func:`scaled_family` registers a copy of a family with an extra ``gain``
-parameter multiplying ``h`` — used to give every family the same tail
-amplitude in a comparison — and :func:`ramped` multiplies a motion by a
+:func:`scaled_family` (:mod:`symfish.waves.scaled`, re-exported here) registers
+a copy of a family with an extra ``gain`` parameter multiplying ``h`` — used to
+give every family the same tail amplitude in a comparison — and :func:`ramped` multiplies a motion by a
 C³ smoother-step ramp ``r(t)`` over ``ramp_s`` seconds so a swim starts from
 rest without an impulsive start.
 """
@@ -30,12 +30,13 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from symfish.errors import BadValue, GaitError, WaveError
+from symfish.errors import BadValue, GaitError
 from symfish.gait.motion import build_joint_motion
 from symfish.gait.motion3d import chord_spatial_motion
 from symfish.gait.spatial import spatial_fit_needed
 from symfish.model import FishModel
-from symfish.waves import get_family, make_wave, register_family
+from symfish.waves import get_family, make_wave
+from symfish.waves.scaled import scaled_family
 
 __all__ = ["wave_joint_motion", "chord_joint_motion", "scaled_family", "ramped", "tail_amplitude",
            "METHODS"]
@@ -86,30 +87,10 @@ def wave_joint_motion(model: FishModel, family: str, direction: str = "tailward"
     return build_joint_motion(model, family, L=model.body_length_m, direction=direction)
 
 
-def scaled_family(family: str) -> str:
-    """Register (once) ``"<family>*gain"``: the family's ``h`` times a ``gain`` parameter."""
-    name = f"{family}*gain"
-    base = get_family(family)
-    try:
-        get_family(name)
-        return name
-    except WaveError:  # not registered yet
-        pass
-
-    def builder(x, t, p, L):  # noqa: ANN001, ANN202
-        h = base.builder(x, t, p, L)
-        return tuple(p["gain"] * c for c in h) if base.is_3d else p["gain"] * h
-
-    register_family(name, builder, list(base.params) + ["gain"], {**base.defaults, "gain": 1.0},
-                    convention=base.convention, doc=f"{family} times a gain", check=None,
-                    components=base.components)
-    return name
-
-
 def tail_amplitude(family: str, params: dict[str, float], L: float, periods: float = 2.0) -> float:
     """Peak |h(L, t)| (m; the norm of (h_y, h_z) for a 3-D wave) over ``periods`` periods (512 samples)."""
     wave = make_wave(family, L=L, **params)
-    f = params.get("f", 1.0) or 1.0
+    f = wave.frequency_hz or 1.0  # a family without a frequency: 2 s
     t = np.linspace(0.0, periods / f, 512)
     h_y, h_z = wave.components(np.full_like(t, L), t)
     return float(np.max(np.hypot(h_y, h_z)))

@@ -41,7 +41,7 @@ from symfish.swim.ore_plots import write_sweep
 from symfish.swim.ore_result import ORESweep, SweepSpec
 from symfish.swim.simulate import build_integrator, sample_count
 from symfish.swim.step import StepChoice, choose_step
-from symfish.waves import get_family
+from symfish.waves import FREQUENCY, WAVE_NUMBER, get_family
 
 __all__ = ["SweepSpec", "ORESweep", "run_sweep", "sweep_chunk", "sweep_params", "grid_metrics",
            "sweep_step", "DEFAULT_F_HZ", "DEFAULT_WAVELENGTH_L"]
@@ -61,21 +61,23 @@ def _check_spec(spec: SweepSpec) -> None:
 
 
 def sweep_params(spec: SweepSpec, f_hz: np.ndarray, wavelength_L: np.ndarray) -> np.ndarray:
-    """Wave parameter vectors (nλ·nf × n_wave), λ-major, for the scaled family."""
+    """Wave parameter vectors (nλ·nf × n_wave), λ-major, for the scaled family: the
+    family's frequency and wave-number roles set from the grid."""
     fish = build_fish(spec.model, spec.family, mode="torque")
     ref = wave_params(fish.model, SwimWave(spec.family, 1.0, 1.0, spec.tail_amplitude_L,
                                        dict(spec.params)))
 
-    names = list(get_family(spec.family).param_names)
+    fam = get_family(fish.family)  # the scaled family: ``ref``'s layout
+    i_f, i_k = fam.role_index(FREQUENCY), fam.role_index(WAVE_NUMBER)
     L = fish.model.body_length_m
     rows = []
     for lam in wavelength_L:
         for f in f_hz:
             row = ref.copy()
-            if "f" in names:
-                row[names.index("f")] = f
-            if "k" in names:
-                row[names.index("k")] = 2 * math.pi / (lam * L)
+            if i_f is not None:
+                row[i_f] = f
+            if i_k is not None:
+                row[i_k] = 2 * math.pi / (lam * L)
             rows.append(row)
     return np.array(rows)
 

@@ -190,8 +190,8 @@ def swim_wave(wave: Wave, tail_amplitude_L: float | None = None) -> SwimWave:
     ``tail_amplitude_L`` (body lengths) rescales the envelope to that tail
     amplitude; ``None`` swims the wave as given.
     """
-    f = float(wave.params.get("f", DEFAULT_WAVE.f_hz))
-    k = wave.params.get("k")
+    f = wave.frequency_hz if wave.frequency_hz is not None else DEFAULT_WAVE.f_hz
+    k = wave.wave_number
     lam = 2 * math.pi / (k * wave.L) if k else DEFAULT_WAVE.wavelength_L
     return SwimWave(wave.family, f, lam, tail_amplitude_L, dict(wave.params), wave.direction)
 
@@ -220,7 +220,7 @@ def run_swim(out_dir: str | Path | None = None, *, model: str | FishModel = "pap
         remove_stale(out_dir, "swim")  # left by a killed run: gone before this one starts
     m = model if isinstance(model, FishModel) else load_model(model)
     if wave is None:
-        wave = wave_for(m.body_length_m, family, {} if f_hz is None else {"f": f_hz}, wavelength_L)
+        wave = wave_for(m.body_length_m, family, None, wavelength_L, f_hz=f_hz)
     sw = swim_wave(wave, tail_amplitude_L)
     fish = build_fish(m, wave.family, mode=mode, direction=wave.direction)
     out_dt = min(output_dt_s, 1.0 / (40.0 * sw.f_hz)) if sw.f_hz > 0 else output_dt_s

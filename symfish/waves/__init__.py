@@ -27,7 +27,16 @@ Example::
 from symfish.lazy import lazy_exports
 
 __all__ = [
+    "AMPLITUDE",
     "BUILTIN_FAMILIES",
+    "FREQUENCY",
+    "GAIN",
+    "GAIN_SUFFIX",
+    "ROLE_UNITS",
+    "WAVE_NUMBER",
+    "family_key",
+    "lookup",
+    "scaled_family",
     "ROLL_SUFFIX",
     "SPATIAL_FAMILIES",
     "add_resolver",
@@ -71,9 +80,11 @@ __getattr__, __dir__ = lazy_exports(__name__, {
     "symfish.waves.nurbs": ("nurbs_envelope", "nurbs_envelope_yz", "register_nurbs3d_family", "register_nurbs_family"),
     "symfish.waves.registry": (
         "DERIVATIVE_NAMES", "DIRECTIONS", "Family", "ParamSpec", "add_resolver", "families", "get_family",
-        "register_family",
+        "family_key", "lookup", "register_family",
     ),
     "symfish.waves.spatial": ("ROLL_SUFFIX", "SPATIAL_FAMILIES", "rolled_family"),
+    "symfish.waves.params": ("AMPLITUDE", "FREQUENCY", "GAIN", "ROLE_UNITS", "WAVE_NUMBER"),
+    "symfish.waves.scaled": ("GAIN_SUFFIX", "scaled_family"),
     "symfish.waves.user": ("register_sympy_family",),
     "symfish.waves.wave": ("Wave", "WaveDerivatives", "make_wave"),
-}, first=("symfish.waves.builtin", "symfish.waves.spatial"))  # the built-in families, registered
+}, first=("symfish.waves.builtin", "symfish.waves.spatial", "symfish.waves.scaled"))  # built-in families, resolvers

@@ -48,6 +48,7 @@ import casadi as ca
 
 from symfish.errors import BadValue
 from symfish.waves.nurbs import register_nurbs_family
+from symfish.waves.params import AMPLITUDE, FREQUENCY, WAVE_NUMBER
 from symfish.waves.registry import ParamSpec, register_family
 from symfish.waves.special import (
     dirichlet_kernel,
@@ -65,13 +66,13 @@ PUBLISHED_C3 = (0.01, 0.346)
 C1 = ParamSpec("c1", "1", "linear envelope coefficient")
 C2 = ParamSpec("c2", "1/m", "quadratic envelope coefficient")
 C3 = ParamSpec("c3", "1/m^2", "cubic envelope coefficient")
-K = ParamSpec("k", "rad/m", "wave number 2π/λ", lo=0.0)
-F = ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True)
+K = ParamSpec("k", "rad/m", "wave number 2π/λ", lo=0.0, role=WAVE_NUMBER)
+F = ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True, role=FREQUENCY)
 N = ParamSpec("N", "1", "Dirichlet order", lo=1.0, hi=1000.0, integer=True)
 ALPHA = ParamSpec("alpha", "1", "anguilliform growth rate")
 EPS = ParamSpec("eps", "1", "regularisation width of the pole", lo=0.0, lo_open=True)
 EPS_X = ParamSpec("eps_x", "m", "regularisation of 1/(c1 x + c2 x²)", lo=0.0, lo_open=True)
-SCALE = ParamSpec("a", "m^2", "amplitude scale of eq 15 (1: as printed)")
+SCALE = ParamSpec("a", "m^2", "amplitude scale of eq 15 (1: as printed)", role=AMPLITUDE)
 EPS_T = ParamSpec("eps_t", "1", "regularisation of 1/sin(2πft)", lo=0.0, lo_open=True)
 C_POS = (ParamSpec("c1", "1", lo=0.0), ParamSpec("c2", "1/m", lo=0.0))
 

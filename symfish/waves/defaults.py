@@ -16,8 +16,9 @@ larger tail excursion: ±4.6 cm (0.093 L) on a 0.50 m fish.
 :func:`wave_for` completes a choice: a parameter given wins; otherwise
 ``k`` comes from the wavelength (default 0.95 L) and, for the default
 family, the other parameters from :data:`DEFAULT_WAVE`; a family derived from
-another (``lh-cubic+roll``) takes its parent's; any other family its
-registered defaults.
+another (``lh-cubic+roll``: its ``derived_from``) takes its parent's; any other
+family its registered defaults. The frequency and wave number are found by
+their roles (:mod:`symfish.waves.params`), never by name.
 """
 
 from __future__ import annotations
@@ -25,29 +26,22 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
-from symfish.errors import WaveError
+from symfish.errors import BadValue, WaveError
 from symfish.waves.options import DEFAULT_WAVE, WaveChoice
-from symfish.waves.registry import get_family
+from symfish.waves.params import FREQUENCY, WAVE_NUMBER
+from symfish.waves.registry import Family, get_family
 from symfish.waves.wave import Wave, make_wave
 
-__all__ = ["WaveChoice", "DEFAULT_WAVE", "family_defaults", "parent_family", "wave_for", "wave_label",
-           "DERIVED_SEPARATORS"]
-
-
-#: How a derived family's name joins its parent's and its own part: ``lh-cubic+roll``, ``lh-cubic*gain``.
-DERIVED_SEPARATORS = ("+", "*")
+__all__ = ["WaveChoice", "DEFAULT_WAVE", "family_defaults", "parent_family", "wave_for", "wave_label"]
 
 
 def parent_family(family: str) -> str | None:
     """The family a derived one is made from (``"lh-cubic"`` for ``"lh-cubic+roll"``), else None."""
-    cut = max(family.rfind(sep) for sep in DERIVED_SEPARATORS)
-    if cut <= 0:
-        return None
     try:
-        get_family(family[:cut])
+        parent = get_family(family).derived_from
     except WaveError:
         return None
-    return family[:cut]
+    return None if parent is None else parent.name
 
 
 def family_defaults(family: str) -> dict[str, float]:
@@ -55,7 +49,7 @@ def family_defaults(family: str) -> dict[str, float]:
 
     The default family takes :data:`DEFAULT_WAVE`'s; a derived family
     (``lh-cubic+roll``) its parent's, plus its own (``roll``); any other
-    family its registered defaults (``k`` has none: it comes from a wavelength).
+    family its registered defaults (the wave number has none: it comes from a wavelength).
     """
     values = dict(get_family(family).defaults)
     parent = parent_family(family)
@@ -68,22 +62,38 @@ def family_defaults(family: str) -> dict[str, float]:
 
 def wave_for(body_length_m: float, family: str | None = None,
              params: Mapping[str, float] | None = None, wavelength_L: float | None = None,
-             direction: str = "tailward") -> Wave:
+             direction: str = "tailward", *, f_hz: float | None = None,
+             k_rad_m: float | None = None) -> Wave:
     """The validated :class:`Wave` of a (partial) choice for a body ``body_length_m`` long.
 
     ``family`` defaults to the default wave's; ``params`` (SI) override;
-    ``wavelength_L`` (body lengths) sets ``k = 2π/(λ L)`` when the family has
-    ``k`` and no ``k`` is given. WaveError (naming the parameter, value and
+    ``f_hz`` sets the family's frequency-role parameter and ``k_rad_m`` its
+    wave-number parameter, whatever they are called (WaveError for a family
+    without one); ``wavelength_L`` (body lengths) sets the wave number
+    ``2π/(λ L)`` when none is given. WaveError (naming the parameter, value and
     range) for a bad value.
     """
     name = family or DEFAULT_WAVE.family
     fam = get_family(name)
     values = family_defaults(name)
     values.update(params or {})
+    for role, value in ((FREQUENCY, f_hz), (WAVE_NUMBER, k_rad_m)):
+        if value is not None:
+            values[_role_param(fam, role, value)] = value
     lam = DEFAULT_WAVE.wavelength_L if wavelength_L is None else wavelength_L
-    if "k" in fam.param_names and "k" not in values:
-        values["k"] = 2 * math.pi / (lam * body_length_m)
+    k = fam.wave_number
+    if k is not None and k not in values:
+        values[k] = 2 * math.pi / (lam * body_length_m)
     return make_wave(name, L=body_length_m, direction=direction, **values)
+
+
+def _role_param(fam: Family, role: str, value: float) -> str:
+    name = fam.role(role)
+    if name is None:
+        raise WaveError(f"wave family {fam.name!r} has no {role.replace('_', ' ')} parameter",
+                        [BadValue(role, value, f"a family with a {role!r} role; "
+                                  f"{fam.name} has {', '.join(fam.param_names) or 'no parameters'}")])
+    return name
 
 
 def wave_label(wave: Wave) -> str:

@@ -27,6 +27,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.errors import BadValue, WaveError
+from symfish.waves.params import FREQUENCY
 from symfish.waves.registry import Family
 from symfish.waves.wave import Wave
 
@@ -127,13 +128,15 @@ def build_lighthill_function(family: Family, n: int = 64,
     compiled wave. ηf divides by mean(W V): keep it away from 0 in a problem.
     """
     _planar_only(family)
-    if "f" not in family.param_names:
-        raise WaveError(f"wave family {family.name!r} has no frequency 'f' to set a period")
+    i_f = family.role_index(FREQUENCY)
+    if i_f is None:
+        raise WaveError(f"wave family {family.name!r} has no frequency parameter (role 'frequency') "
+                        "to set a period")
     F = family.function(direction)
     Fm = F.map(f"{F.name()}_period", "serial", n, [2, 3], [])
     p = ca.MX.sym("p", len(family.params))
     L, U, m = ca.MX.sym("L"), ca.MX.sym("U"), ca.MX.sym("m")
-    freq = p[family.param_names.index("f")]
+    freq = p[i_f]
     t = ca.DM(np.arange(n)).T / (n * freq)
     outs = Fm(L * ca.DM.ones(1, n), t, p, L)
     mean_wv, mean_v2, mean_thr = _means(outs[1], outs[2], U, lambda a: ca.sum2(a) / n)

@@ -31,6 +31,7 @@ from scipy.interpolate import BSpline, PPoly, make_lsq_spline
 
 from symfish.caches import register_clear
 from symfish.errors import BadValue, WaveError
+from symfish.waves.params import FREQUENCY, WAVE_NUMBER
 from symfish.waves.registry import Family, ParamSpec, register_family
 
 __all__ = [
@@ -166,8 +167,8 @@ def register_nurbs_family(name: str, degree: int, n_points: int,
     specs = [ParamSpec(f"P{i}", "m", "NURBS control value") for i in range(n_points)]
     specs += [ParamSpec(f"w{i}", "1", "NURBS weight", lo=0.0, lo_open=True)
               for i in range(n_points)]
-    specs += [ParamSpec("k", "rad/m", "wave number", lo=0.0),
-              ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True)]
+    specs += [ParamSpec("k", "rad/m", "wave number", lo=0.0, role=WAVE_NUMBER),
+              ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True, role=FREQUENCY)]
     full_defaults = {**_videler_hess_defaults(n_points, degree), "f": 1.1, **(defaults or {})}
     doc = (f"eq 9: degree-{degree} NURBS envelope of {n_points} control values "
            f"(clamped uniform knots, u = x/L) times sin(kx + 2πft). The default control "
@@ -204,8 +205,8 @@ def register_nurbs3d_family(name: str, degree: int, n_points: int,
     specs += [ParamSpec(f"Z{i}", "m", "NURBS control point, vertical") for i in range(n_points)]
     specs += [ParamSpec(f"w{i}", "1", "NURBS weight", lo=0.0, lo_open=True)
               for i in range(n_points)]
-    specs += [ParamSpec("k", "rad/m", "wave number", lo=0.0),
-              ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True),
+    specs += [ParamSpec("k", "rad/m", "wave number", lo=0.0, role=WAVE_NUMBER),
+              ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True, role=FREQUENCY),
               ParamSpec("phase_z", "rad", "phase lead of the vertical component")]
     base = _videler_hess_defaults(n_points, degree)
     vertical = {f"Z{i}": round(0.5 * base[f"P{i}"], 9) for i in range(n_points)}

@@ -29,6 +29,7 @@ about them changes; :meth:`Family.expr_yz` gives both components of any family.
 
 from __future__ import annotations
 
+import itertools
 import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -38,7 +39,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.errors import BadValue, WaveError
-from symfish.waves.params import ParamSpec
+from symfish.waves.params import FREQUENCY, GAIN, WAVE_NUMBER, ParamSpec, assign_roles
 
 __all__ = [
     "DIRECTIONS",
@@ -50,6 +51,8 @@ __all__ = [
     "get_family",
     "families",
     "add_resolver",
+    "family_key",
+    "lookup",
 ]
 
 #: Travelling directions: ``"tailward"`` (default, phase kx − 2πft) or ``"paper"``.
@@ -79,6 +82,9 @@ class Family:
     doc: str = ""
     check: Callable[[Mapping[str, float]], list[BadValue]] | None = None
     components: int = 1
+    listed: bool = True
+    derived_from: Family | None = field(default=None, compare=False, repr=False)
+    serial: int = field(default=0, compare=False)
     _cache: dict[Any, Any] = field(default_factory=dict, compare=False, repr=False)
 
     @property
@@ -90,6 +96,29 @@ class Family:
     def param_names(self) -> tuple[str, ...]:
         """Parameter names in parameter-vector order."""
         return tuple(s.name for s in self.params)
+
+    def role(self, role: str) -> str | None:
+        """The name of the parameter holding ``role`` (:mod:`symfish.waves.params`), or None."""
+        return next((s.name for s in self.params if s.role == role), None)
+
+    def role_index(self, role: str) -> int | None:
+        """The position of ``role``'s parameter in the parameter vector, or None."""
+        return next((i for i, s in enumerate(self.params) if s.role == role), None)
+
+    @property
+    def frequency(self) -> str | None:
+        """The tail-beat frequency's parameter name (Hz), or None for a family without one."""
+        return self.role(FREQUENCY)
+
+    @property
+    def wave_number(self) -> str | None:
+        """The wave number's parameter name (rad/m), or None."""
+        return self.role(WAVE_NUMBER)
+
+    @property
+    def gain(self) -> str | None:
+        """The tail-amplitude gain's parameter name (1), or None."""
+        return self.role(GAIN)
 
     def validate(self, params: Mapping[str, Any], L: Any) -> dict[str, float]:
         """Return the complete parameter dict (defaults filled in) or raise WaveError.
@@ -233,6 +262,7 @@ class Family:
 
 
 _REGISTRY: dict[str, Family] = {}
+_SERIAL = itertools.count(1)  #: one number per registration, never reused (unlike id())
 #: name → Family or None: derived families made on first use (e.g. ``"lh-cubic+roll"``)
 _RESOLVERS: list[Callable[[str], Family | None]] = []
 
@@ -252,13 +282,24 @@ def register_family(
     check: Callable[[Mapping[str, float]], list[BadValue]] | None = None,
     replace: bool = False,
     components: int = 1,
+    roles: Mapping[str, str] | None = None,
+    listed: bool = True,
+    derived_from: Family | None = None,
 ) -> Family:
     """Register a family; a plain string parameter means any finite number.
 
-    ``components=2`` registers a 3-D family whose builder returns
-    ``(h_y, h_z)`` (see the module docstring). The builder is traced once
-    with SX symbols here, so a broken builder fails at registration with a
-    WaveError rather than at first use.
+    ``roles`` maps a role (:mod:`symfish.waves.params`: ``"frequency"``,
+    ``"wave_number"``, ``"amplitude"``, ``"gain"``) to the parameter holding
+    it, e.g. ``{"frequency": "omega", "wave_number": "kappa"}`` (or give
+    :class:`ParamSpec` objects their ``role``): every later stage finds the
+    frequency and wave number by role, never by name. ``components=2``
+    registers a 3-D family whose builder returns ``(h_y, h_z)`` (see the
+    module docstring). ``listed=False`` keeps a family out of :func:`families`
+    (one made for the library's own use, such as a study's gain-scaled copy);
+    ``derived_from`` is the family it is built on: replacing that one makes
+    this one stale, and :func:`get_family` derives it again. The builder is
+    traced once with SX symbols here, so a broken builder fails at
+    registration with a WaveError rather than at first use.
     """
     if not isinstance(name, str) or not name.strip():
         raise WaveError("a wave family needs a non-empty name", [BadValue("name", name, "str")])
@@ -270,12 +311,15 @@ def register_family(
     if components not in (1, 2):
         raise WaveError(f"wave family {name!r}: unknown component count",
                         [BadValue("components", components, "1 (planar) or 2 (h_y, h_z)")])
-    specs = tuple(_as_spec(p) for p in params)
+    specs, role_probs = assign_roles(tuple(_as_spec(p) for p in params), roles)
+    if role_probs:
+        raise WaveError(f"wave family {name!r}: bad parameter roles", role_probs)
     names = [s.name for s in specs]
     if len(set(names)) != len(names) or {"x", "t", "L"} & set(names):
         raise WaveError(f"wave family {name!r}: parameter names must be unique, not x/t/L",
                         [BadValue("params", names, "unique names other than x, t, L")])
-    fam = Family(name, builder, specs, dict(defaults or {}), convention, doc, check, components)
+    fam = Family(name, builder, specs, dict(defaults or {}), convention, doc, check, components,
+                 listed, derived_from, next(_SERIAL))
     try:
         h = fam.expr(ca.SX.sym("x"), ca.SX.sym("t"), ca.SX.sym("p", len(specs)), ca.SX.sym("L"))
         ok = isinstance(h, (ca.SX, ca.MX, float, int)) and ca.SX(h).shape == (components, 1)
@@ -296,7 +340,10 @@ def get_family(name: str) -> Family:
     :func:`add_resolver`), which register derived families on first use.
     """
     try:
-        return _REGISTRY[name]
+        fam = _REGISTRY[name]
+        if not _stale(fam):
+            return fam
+        raise KeyError(name)  # built on a family since replaced: derive it again
     except (KeyError, TypeError):
         for resolve in _RESOLVERS if isinstance(name, str) else ():
             fam = resolve(name)
@@ -313,6 +360,30 @@ def add_resolver(resolve: Callable[[str], Family | None]) -> None:
         _RESOLVERS.append(resolve)
 
 
+def _stale(fam: Family) -> bool:
+    """True when ``fam`` is built on a family no longer registered under its name."""
+    parent = fam.derived_from
+    while parent is not None:
+        if _REGISTRY.get(parent.name) is not parent:
+            return True
+        parent = parent.derived_from
+    return False
+
+
+def lookup(name: str) -> Family | None:
+    """The registered, current family ``name`` (none of those it is built on replaced since),
+    or None; unlike :func:`get_family` it never derives one."""
+    fam = _REGISTRY.get(name)
+    return None if fam is None or _stale(fam) else fam
+
+
+def family_key(name: str) -> tuple[str, int]:
+    """``(name, serial)`` of the family ``name`` resolves to now: a cache key that changes
+    when the family (or one it is built on) is registered again."""
+    return name, get_family(name).serial
+
+
 def families() -> tuple[str, ...]:
-    """Names of all registered families, in registration order."""
-    return tuple(_REGISTRY)
+    """Names users may give ``--wave``, in registration order: every registered family
+    except those made for the library's own use (``listed=False``)."""
+    return tuple(n for n, fam in _REGISTRY.items() if fam.listed)

@@ -31,12 +31,13 @@ import casadi as ca
 
 from symfish.errors import BadValue, WaveError
 from symfish.waves.nurbs import register_nurbs3d_family
+from symfish.waves.params import FREQUENCY, WAVE_NUMBER
 from symfish.waves.registry import (
     Family,
     ParamSpec,
     add_resolver,
-    families,
     get_family,
+    lookup,
     register_family,
 )
 
@@ -71,8 +72,9 @@ def rolled_family(base_name: str) -> Family:
     WaveError if the base family is unknown or already 3-D.
     """
     name = base_name + ROLL_SUFFIX
-    if name in families():
-        return get_family(name)
+    existing = lookup(name)
+    if existing is not None:
+        return existing
     base = get_family(base_name)
     if base.is_3d or "roll" in base.param_names:
         raise WaveError(f"only a planar family can be rolled: {base_name!r} is 3-D",
@@ -85,7 +87,8 @@ def rolled_family(base_name: str) -> Family:
     doc = (f"{base_name} in a plane rolled by `roll` (rad) about the body axis: "
            f"h_y = h cos(roll), h_z = h sin(roll).\n\n{base.doc}")
     return register_family(name, builder, (*base.params, ROLL), {**base.defaults, "roll": 0.0},
-                           convention=base.convention, doc=doc, check=base.check, components=2)
+                           convention=base.convention, doc=doc, check=base.check, components=2,
+                           replace=True, derived_from=base)
 
 
 def _resolve_rolled(name: str) -> Family | None:
@@ -103,8 +106,8 @@ def _register_spatial() -> tuple[str, ...]:
                     (ParamSpec("c1", "1", "linear envelope coefficient"),
                      ParamSpec("c2", "1/m", "quadratic envelope coefficient"),
                      ParamSpec("c3", "1/m^2", "cubic envelope coefficient"),
-                     ParamSpec("k", "rad/m", "wave number 2π/λ", lo=0.0),
-                     ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True),
+                     ParamSpec("k", "rad/m", "wave number 2π/λ", lo=0.0, role=WAVE_NUMBER),
+                     ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True, role=FREQUENCY),
                      HANDEDNESS),
                     HELICAL_DEFAULTS, convention="paper", doc=helical.__doc__ or "",
                     check=_nonzero_handedness, replace=True, components=2)

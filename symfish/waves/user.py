@@ -72,9 +72,14 @@ def register_sympy_family(
     *,
     convention: str = "tailward",
     replace: bool = False,
+    roles: Mapping[str, str] | None = None,
 ) -> Family:
-    """Register a family from a SymPy expression (or string) in x, t, L and ``params``."""
+    """Register a family from a SymPy expression (or string) in x, t, L and ``params``.
+
+    ``roles`` as in :func:`symfish.waves.register_family`, e.g.
+    ``{"frequency": "f", "wave_number": "k"}``.
+    """
     names = [p.name if isinstance(p, ParamSpec) else str(p) for p in params]
     builder = sympy_builder(expr, names)
     return register_family(name, builder, params, defaults, convention=convention,
-                           doc=builder.__doc__ or "", replace=replace)
+                           doc=builder.__doc__ or "", replace=replace, roles=roles)

@@ -1,7 +1,8 @@
 """The :class:`Wave` object: a family plus validated parameter values.
 
 Units: x in metres from the nose (0) to the tail (L), t in seconds, h in
-metres; parameters in SI (f in Hz, k in rad/m).
+metres; parameters in SI (the frequency in Hz, the wave number in rad/m, found
+by role: :attr:`Wave.frequency_hz`, :attr:`Wave.wave_number`).
 """
 
 from __future__ import annotations
@@ -75,12 +76,25 @@ class Wave:
         return np.array([self.params[n] for n in self.spec.param_names])
 
     @property
+    def frequency_hz(self) -> float | None:
+        """The tail-beat frequency (Hz): the parameter of the family's frequency role, or None."""
+        name = self.spec.frequency
+        return None if name is None else float(self.params[name])
+
+    @property
+    def wave_number(self) -> float | None:
+        """The wave number (rad/m): the parameter of the family's wave-number role, or None."""
+        name = self.spec.wave_number
+        return None if name is None else float(self.params[name])
+
+    @property
     def period(self) -> float:
-        """Tail-beat period 1/f (s); WaveError if the family has no ``f``."""
-        if "f" not in self.params:
-            raise WaveError(f"wave {self.family!r} has no frequency parameter 'f'",
-                            [BadValue("f", None, "a period needs f > 0 (Hz)")])
-        return 1.0 / self.params["f"]
+        """Tail-beat period 1/f (s); WaveError if the family has no frequency role."""
+        f = self.frequency_hz
+        if f is None:
+            raise WaveError(f"wave {self.family!r} has no frequency parameter (role 'frequency')",
+                            [BadValue("frequency", None, "a period needs a frequency > 0 (Hz)")])
+        return 1.0 / f
 
     @property
     def is_3d(self) -> bool:

@@ -28,7 +28,8 @@ def pure(x, t, p, L):
     return p["a"] * ca.sin(p["k"] * x - 2 * math.pi * p["f"] * t)
 
 
-register_family("test-pure-travelling", pure, ["a", "k", "f"], {"a": 0.02}, replace=True)
+register_family("test-pure-travelling", pure, ["a", "k", "f"], {"a": 0.02}, replace=True,
+                roles={"frequency": "f", "wave_number": "k"})
 
 
 @settings(max_examples=40, deadline=None)
