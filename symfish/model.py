@@ -24,7 +24,7 @@ from symfish.bounds import INERTIA_KG_M2, POSITION_M
 from symfish.errors import ModelError
 from symfish.marker_layout import MarkerLayout, parse_markers
 from symfish.validate import Reader, read_toml
-from symfish.water.catalogue import OPTIONAL, term_specs
+from symfish.water.catalogue import FRICTION_LAWS, OPTIONAL, term_specs
 
 __all__ = [
     "Water", "Servo", "Calibration", "Link", "Joint", "FishModel", "MarkerLayout",
@@ -47,7 +47,8 @@ class Water:
     source: str
     trailing_edge_scale: float = 1.0
     #: skin-friction law (:data:`symfish.skin_friction.FRICTION_LAWS`): "quadratic" (constant Cf,
-    #: force ∝ U²) or "laminar" (Blasius, Cf ∝ Re^−½, force ∝ U^1.5; friction_coefficient scales it)
+    #: force ∝ U²), "laminar" (Blasius, Cf ∝ Re^−½, force ∝ U^1.5; friction_coefficient scales it),
+    #: "ittc57" or "transition" (a body's C_F(Re) with its form factor; :mod:`symfish.water.friction_laws`)
     friction_law: str = "quadratic"
     kinematic_viscosity_m2_s: float = 1.0e-6  #: ν of the water (fresh water at 20 °C), for Re
     #: optional hydrodynamic terms the file names (:data:`symfish.water.catalogue.OPTIONAL`), in order
@@ -251,7 +252,7 @@ def _water(r: Reader, t: dict) -> Water:
     terms = _terms(r, t)
     optional = term_specs(terms)
     r.unknown_keys(t, keys | {s.key for s in optional}, "water")
-    law = r.string(t, "friction_law", "water", choices=("quadratic", "laminar"), default="quadratic")
+    law = r.string(t, "friction_law", "water", choices=FRICTION_LAWS, default="quadratic")
     extra = {s.key: r.number(t, s.key, "water", lo=s.lo, hi=s.hi) for s in optional if s.key in t}
     return Water(
         density_kg_m3=r.number(t, "density_kg_m3", "water", lo=0.0, hi=2000.0),

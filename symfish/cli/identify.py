@@ -59,8 +59,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                    help="instead of one fit: leave-one-out of each candidate term set on the recordings "
                         "(three or more); prints term set × recording held out × error, and the selected set")
     p.add_argument("--friction-law", default=None, metavar="LAW",
-                   help="skin friction: quadratic (constant Cf, force ∝ U²) or laminar (Blasius, Cf ∝ Re^-½, "
-                        "force ∝ U^1.5; friction = the multiple of the flat-plate value); default the model file's")
+                   help="skin friction: quadratic (constant Cf, force ∝ U²), laminar (Blasius, Cf ∝ Re^-½, "
+                        "force ∝ U^1.5), ittc57 or transition (a body's Cf(Re) times its form factor); friction = "
+                        "the multiple of the law's smooth-plate value; default the model file's")
     return p
 
 

@@ -10,6 +10,16 @@ with ``u`` the station's axial speed relative to still water and ``C`` the
 ``[water] friction_law``):
 
 * ``"quadratic"`` — ``φ = |u|``: constant ``Cf = C``, force ∝ U²;
+* ``"ittc57"``, ``"transition"`` — laws whose coefficient follows the Reynolds
+  number, given as the mean ``C_F(Re)`` of a body from its nose
+  (:mod:`symfish.water.friction_laws`: the ITTC-57 line; Prandtl–Schlichting's
+  transition joined to Blasius), each times Hoerner's form factor ``1 + k``
+  of the body (:func:`form_factor`). On a link spanning ``[x_a, x_b]`` of arc
+  length from the nose, moving axially at ``U``, the friction is the body's
+  over ``[0, x_b]`` minus that over ``[0, x_a]``: ``φ = U (1 + k) (x_b C_F(U x_b/ν)
+  − x_a C_F(U x_a/ν)) / ℓ`` (:func:`mean_law_speed`; ``C`` is the multiple of it:
+  1 = a smooth body). For Blasius' mean law this difference is exactly the
+  laminar law below;
 * ``"laminar"`` — Blasius' flat-plate boundary layer, started at the nose:
   the local skin-friction coefficient at arc length ``x`` from the nose is
   ``c_f(x) = 0.664 / √Re_x``, ``Re_x = |u| x / ν``, so the force ∝ U^1.5
@@ -38,10 +48,11 @@ import casadi as ca
 
 from symfish.errors import BadValue, SimulationError
 from symfish.model import FishModel
+from symfish.water.catalogue import FRICTION_LAWS
+from symfish.water.friction_laws import MEAN_LAWS, hoerner_form_factor
 
-__all__ = ["FRICTION_LAWS", "BLASIUS_LOCAL", "friction_speed", "laminar_factor", "with_friction_law"]
-
-FRICTION_LAWS = ("quadratic", "laminar")
+__all__ = ["FRICTION_LAWS", "BLASIUS_LOCAL", "friction_speed", "laminar_factor", "with_friction_law",
+           "form_factor", "mean_law_speed", "link_span_m"]
 BLASIUS_LOCAL = 0.664  #: Blasius: local c_f √Re_x of a laminar flat-plate boundary layer
 
 
@@ -55,6 +66,30 @@ def laminar_factor(model: FishModel, i: int) -> float:
     return BLASIUS_LOCAL * math.sqrt(nu) * 2.0 * (math.sqrt(xa + length) - math.sqrt(xa)) / length
 
 
+def link_span_m(model: FishModel, i: int) -> tuple[float, float]:
+    """``(x_a, x_b)``: arc length (m) from the nose to link ``i``'s front and rear end (links in series)."""
+    xa = sum(link.length_m for link in model.links[:i])
+    return xa, xa + model.links[i].length_m
+
+
+def form_factor(model: FishModel) -> float:
+    """Hoerner's ``1 + k`` of the body: diameter the head's (link 0's) larger extent, length the chain's.
+    ASSUMED: the head is the thickest section (the caudal fin's span is not a thickness)."""
+    return hoerner_form_factor(max(model.links[0].section_m), sum(link.length_m for link in model.links))
+
+
+def mean_law_speed(model: FishModel, i: int, speed2: ca.SX, eps2: float) -> ca.SX:
+    """``φ`` (m/s) of link ``i`` under a mean-``C_F`` law at axial speed ``√(speed2 + ε²)`` (module docstring);
+    a zero-length link takes the local value ``(1 + k) C_F(U x_a/ν) U``."""
+    law = MEAN_LAWS[model.water.friction_law]
+    nu, U = model.water.kinematic_viscosity_m2_s, ca.sqrt(speed2 + eps2)
+    xa, xb = link_span_m(model, i)
+    length = xb - xa
+    head = xa * law(U * xa / nu) if xa > 0.0 else 0.0
+    mean = law(U * xa / nu) if length <= 0.0 else (xb * law(U * xb / nu) - head) / length
+    return form_factor(model) * mean * U
+
+
 def friction_speed(model: FishModel, i: int, u: ca.SX, eps2: float) -> ca.SX:
     """``φ(u)`` of link ``i`` under the model's friction law (m/s for quadratic; see the docstring)."""
     law = model.water.friction_law
@@ -62,6 +97,8 @@ def friction_speed(model: FishModel, i: int, u: ca.SX, eps2: float) -> ca.SX:
         return ca.sqrt(u * u + eps2)
     if law == "laminar":
         return laminar_factor(model, i) * (u * u + eps2) ** 0.25
+    if law in MEAN_LAWS:
+        return mean_law_speed(model, i, u * u, eps2)
     raise SimulationError("unknown friction law",
                           [BadValue("water.friction_law", law, " or ".join(FRICTION_LAWS), model.path or "")])
 
@@ -70,8 +107,8 @@ def with_friction_law(model: FishModel, law: str) -> FishModel:
     """``model`` with ``[water] friction_law = law``; a changed law starts its coefficient at 1.
 
     The friction coefficient means a different thing under each law (Cf itself,
-    or the multiple of Blasius' value), so switching law resets it to 1 (the
-    laminar law's smooth flat plate; 1 is also a valid, if large, quadratic Cf).
+    or the multiple of the law's smooth plate or body), so switching law resets it to 1 (the
+    smooth plate; 1 is also a valid, if large, quadratic Cf).
     """
     if law not in FRICTION_LAWS:
         raise SimulationError("unknown friction law", [BadValue("friction_law", law, " or ".join(FRICTION_LAWS))])
