@@ -16,7 +16,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["CoefficientSpec", "CORE", "OPTIONAL", "LAMINAR_FRICTION", "term_specs", "spec"]
+__all__ = ["CoefficientSpec", "CORE", "OPTIONAL", "LAMINAR_FRICTION", "BODY_FRICTION", "FRICTION_LAWS",
+           "term_specs", "spec"]
+
+#: the skin-friction laws of ``[water] friction_law`` (:mod:`symfish.water.skin_friction`)
+FRICTION_LAWS = ("quadratic", "laminar", "ittc57", "transition")
 
 
 @dataclass(frozen=True)
@@ -60,6 +64,15 @@ LAMINAR_FRICTION = CoefficientSpec(
     "(Bone & Lighthill; Ehrenstein & Eloy 2013)", "1 (multiple of Blasius' 0.664/√Re_x)", True,
     "skin_friction")
 
+#: the friction coefficient under the Reynolds-dependent body laws (ITTC-57, transition): the multiple of the
+#: law's smooth body (with its form factor)
+BODY_FRICTION = CoefficientSpec(
+    "friction", "friction_coefficient", 1.0, 0.5, 5.0,
+    "1 = a smooth body of revolution (the law's C_F(Re) times Hoerner's form factor); the normal motion of an "
+    "undulating body thins its boundary layer, raising friction 1.5–5× (Bone & Lighthill 1974; Ehrenstein & "
+    "Eloy 2013; Anderson, McGillis & Grosenbaugh 2001 measured 1.5–3× on swimming fish)",
+    "1 (multiple of the law's (1 + k) C_F(Re))", True, "skin_friction")
+
 #: optional terms (named in ``[water] terms``) and their coefficients
 OPTIONAL: dict[str, tuple[CoefficientSpec, ...]] = {
     "head_form_drag": (CoefficientSpec(
@@ -87,6 +100,8 @@ def spec(name: str, friction_law: str = "quadratic", terms: tuple[str, ...] = ()
     """The spec of coefficient ``name`` (the friction coefficient's depends on the law)."""
     if name == "friction" and friction_law == "laminar":
         return LAMINAR_FRICTION
+    if name == "friction" and friction_law in ("ittc57", "transition"):
+        return BODY_FRICTION
     for s in CORE + term_specs(terms):
         if s.name == name:
             return s

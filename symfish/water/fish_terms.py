@@ -18,8 +18,17 @@ import math
 import casadi as ca
 
 from symfish.model import FishModel
-from symfish.water.skin_friction import friction_speed
-from symfish.water.terms import Coefs, DistributedTerm, LinkMotion, PointTerm, Term, TrailingEdge, perimeter_m
+from symfish.water.friction_laws import MEAN_LAWS
+from symfish.water.skin_friction import friction_speed, mean_law_speed
+from symfish.water.terms import (
+    Coefs,
+    DistributedTerm,
+    LinkMotion,
+    PointTerm,
+    Term,
+    TrailingEdge,
+    perimeter_m,
+)
 
 __all__ = ["OPTIONAL_TERMS", "HeadFormDrag", "BoundaryLayerThinning", "TrailingEdgeStall", "frontal_area_m2"]
 
@@ -61,7 +70,8 @@ class BoundaryLayerThinning(DistributedTerm):
     ``f = −½ ρ C P [φ(√(u² + γ v_n²)) − φ(|u|)]/|u|·u τ`` (``φ`` the model's friction law's speed factor),
 
     so the friction of a link grows by ``(1 + γ (v_n/u)²)^{1/4}`` under the laminar law and by
-    ``(1 + γ (v_n/u)²)^{1/2}`` under the quadratic one. Bone & Lighthill (1974) argued that a
+    ``(1 + γ (v_n/u)²)^{1/2}`` under the quadratic one; under a law of the Reynolds number
+    (ITTC-57, transition) ``φ`` is evaluated at the slip speed itself. Bone & Lighthill (1974) argued that a
     section moving normally to itself thins its boundary layer, raising friction several-fold;
     Ehrenstein & Eloy (2013, JFM 715) computed the increase for an undulating plate (friction
     scaling with the square root of the normal speed at large amplitude, the laminar form above).
@@ -73,11 +83,14 @@ class BoundaryLayerThinning(DistributedTerm):
     def station(self, model: FishModel, k: LinkMotion, v: ca.SX, u: ca.SX, vn: ca.SX, c: Coefs,
                 eps2: float) -> ca.SX:
         slip2 = u * u + c["thinning"] * ca.dot(vn, vn)
-        # φ(u)·u at the slip speed: φ scales as |u|^p, so φ(slip) = φ(u)·((slip² + ε²)/(u² + ε²))^{p/2}
         base = friction_speed(model, k.index, u, eps2)
+        rho = model.water.density_kg_m3
+        if model.water.friction_law in MEAN_LAWS:  # a law of Re: evaluated at the slip speed itself
+            extra = mean_law_speed(model, k.index, slip2, eps2) - base
+            return -0.5 * rho * c["friction"] * perimeter_m(k.link.section_m) * extra * u * k.frame[0]
+        # φ(u)·u at the slip speed: φ scales as |u|^p, so φ(slip) = φ(u)·((slip² + ε²)/(u² + ε²))^{p/2}
         power = 0.25 if model.water.friction_law == "laminar" else 0.5
         ratio = ((slip2 + eps2) / (u * u + eps2)) ** power
-        rho = model.water.density_kg_m3
         return -0.5 * rho * c["friction"] * perimeter_m(k.link.section_m) * base * (ratio - 1.0) * u * k.frame[0]
 
 
