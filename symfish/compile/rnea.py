@@ -104,7 +104,7 @@ def model_chain(model: FishModel, water: bool = True) -> tuple[list[DHRow], list
     for i, link in enumerate(model.links):
         ixx, iyy, izz, ixy, ixz, iyz = link.inertia_kg_m2
         w = entrained_water(model, i) if water else None
-        madd = (0.0, w.mass_y, w.mass_z) if w else (0.0, 0.0, 0.0)
+        madd = (w.mass_x, w.mass_y, w.mass_z) if w else (0.0, 0.0, 0.0)
         iadd = (w.inertia_x, w.inertia_y, w.inertia_z) if w else (0.0, 0.0, 0.0)
         offset = tuple(b - c for b, c in zip(link.buoyancy_centre, link.com_m, strict=True))
         bodies.append(LinkBody(

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import symengine as se
 
 from symfish.model import FishModel
+from symfish.water.lamb import head_water
 
 __all__ = ["BodyParameters", "ChainParameters", "chain_parameters", "added_mass", "entrained_water",
            "EntrainedWater", "quarter_turns"]
@@ -54,6 +55,7 @@ class EntrainedWater:
     inertia_y: float
     inertia_z: float
     round: bool
+    mass_x: float = 0.0  #: along the axis (surge): only the head of a model naming ``head_added_mass``
 
 
 @dataclass(frozen=True)
@@ -78,8 +80,14 @@ def entrained_water(model: FishModel, link_index: int) -> EntrainedWater:
       the geometric centre), about y: ``I_y = m_z ℓ²/12``;
     * roll (about x) of an elliptic section with half-extents a, b:
       ``I_x = Cm π ρ (a² − b²)² / 8 · ℓ`` (zero for a round one).
+
+    The head (link 0) of a model whose ``[water] terms`` name ``head_added_mass``
+    instead has Lamb's finite-length values, with surge, independent of Cm
+    (:func:`symfish.water.lamb.head_water`).
     """
     link, water = model.links[link_index], model.water
+    if link_index == 0 and "head_added_mass" in water.terms:
+        return _head_water(model)
     k = water.added_mass_coefficient * 0.25 * math.pi * water.density_kg_m3
     sy, sz = link.section_m
     my = k * link.span_m**2 * link.length_m  # evaluated in the planar derivation's order, bit for bit
@@ -90,6 +98,15 @@ def entrained_water(model: FishModel, link_index: int) -> EntrainedWater:
     a2, b2 = (sy / 2) ** 2, (sz / 2) ** 2
     ix = water.added_mass_coefficient * math.pi * water.density_kg_m3 * (a2 - b2) ** 2 / 8.0 * link.length_m
     return EntrainedWater(my, mz, ix, mz * link.length_m**2 / 12.0, my * link.length_m**2 / 12.0, False)
+
+
+def _head_water(model: FishModel) -> EntrainedWater:
+    link, water = model.links[0], model.water
+    h = head_water(link.length_m, link.section_m, link.volume_m3, water.density_kg_m3)
+    sy, sz = link.section_m
+    a2, b2 = (sy / 2) ** 2, (sz / 2) ** 2
+    ix = water.added_mass_coefficient * math.pi * water.density_kg_m3 * (a2 - b2) ** 2 / 8.0 * link.length_m
+    return EntrainedWater(h.mass_y, h.mass_z, ix, h.inertia_y, h.inertia_z, sy == sz, h.mass_x)
 
 
 def added_mass(model: FishModel, link_index: int) -> tuple[float, float]:
@@ -173,10 +190,11 @@ def _water_parameters(model: FishModel, i: int, water: bool, par) -> tuple[Tripl
         m, ia = par(f"ma_{i}", 0.0), par(f"Ia_{i}", 0.0)
         return (zero, m, m), (zero, ia, ia)
     w = entrained_water(model, i)
+    surge = par(f"max_{i}", w.mass_x) if w.mass_x else zero
     if w.round:
         m, ia = par(f"ma_{i}", w.mass_y), par(f"Ia_{i}", w.inertia_z)
-        return (zero, m, m), (zero, ia, ia)
-    return ((zero, par(f"may_{i}", w.mass_y), par(f"maz_{i}", w.mass_z)),
+        return (surge, m, m), (zero, ia, ia)
+    return ((surge, par(f"may_{i}", w.mass_y), par(f"maz_{i}", w.mass_z)),
             (par(f"Iax_{i}", w.inertia_x), par(f"Iay_{i}", w.inertia_y), par(f"Iaz_{i}", w.inertia_z)))
 
 

@@ -88,6 +88,8 @@ OPTIONAL: dict[str, tuple[CoefficientSpec, ...]] = {
         "flow separation at the fin above St ≈ 0.4 (Triantafyllou et al. 1993; Anderson et al. 1998): half "
         "the force lost at a tip lateral/forward speed ratio of order 1", "1 (w_n/u at half force)", True,
         "trailing_edge_stall"),),
+    # Lamb's finite-length added mass of the head, surge included: from its geometry, no coefficient
+    "head_added_mass": (),
 }
 
 

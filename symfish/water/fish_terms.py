@@ -8,7 +8,9 @@ range and its source — is in :data:`symfish.water.catalogue.OPTIONAL`.
 * :class:`BoundaryLayerThinning` (``boundary_layer_thinning``) — skin friction raised by the
   undulation;
 * :class:`TrailingEdgeStall` (``trailing_edge_stall``) — the trailing-edge force lost when the
-  fin's lateral speed dominates the forward one (high Strouhal number).
+  fin's lateral speed dominates the forward one (high Strouhal number);
+* :class:`HeadAddedMass` (``head_added_mass``) — the head's added mass, yaw inertia and surge
+  added mass as a body of finite length (Lamb's coefficients).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from symfish.water.skin_friction import friction_speed, mean_law_speed
 from symfish.water.terms import (
     Coefs,
     DistributedTerm,
+    InertiaTerm,
     LinkMotion,
     PointTerm,
     Term,
@@ -30,7 +33,8 @@ from symfish.water.terms import (
     perimeter_m,
 )
 
-__all__ = ["OPTIONAL_TERMS", "HeadFormDrag", "BoundaryLayerThinning", "TrailingEdgeStall", "frontal_area_m2"]
+__all__ = ["OPTIONAL_TERMS", "HeadFormDrag", "BoundaryLayerThinning", "TrailingEdgeStall", "HeadAddedMass",
+           "frontal_area_m2"]
 
 
 def frontal_area_m2(model: FishModel) -> float:
@@ -126,6 +130,17 @@ class TrailingEdgeStall(PointTerm):
         return s, -TrailingEdge.force(model, v, k.frame, c) * r2 / (1.0 + r2)
 
 
+class HeadAddedMass(InertiaTerm):
+    """The head's entrained water as a body of finite length (Lamb 1932, §373): surge ``k₁ ρ V``, sway and
+    yaw the strip values times Lamb's ``k₂`` and ``k'`` for the head's length-to-height ratio, none scaled
+    by the fitted ``added_mass`` (:mod:`symfish.water.lamb`; in ``D`` through
+    :func:`symfish.derive.params.entrained_water`). Strip theory overstates a short, deep head's lateral
+    added mass and yaw inertia and gives no surge added mass at all: the head's recoil and surge
+    oscillation within a beat are what they set."""
+
+    name, group = "head_added_mass", "head_added_mass"
+
+
 #: name → term; each one's coefficients are in :data:`symfish.water.catalogue.OPTIONAL`
 OPTIONAL_TERMS: dict[str, Term] = {t.name: t for t in (HeadFormDrag(), BoundaryLayerThinning(),
-                                                       TrailingEdgeStall())}
+                                                       TrailingEdgeStall(), HeadAddedMass())}
