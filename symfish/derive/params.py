@@ -8,13 +8,14 @@ with numbers bakes the model in and keeps the expressions small. Either way
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
 import symengine as se
 
 from symfish.model import FishModel
-from symfish.water.lamb import head_water
+from symfish.water.lamb import fin_reduction, head_water
 
 __all__ = ["BodyParameters", "ChainParameters", "chain_parameters", "added_mass", "entrained_water",
            "EntrainedWater", "quarter_turns"]
@@ -83,11 +84,14 @@ def entrained_water(model: FishModel, link_index: int) -> EntrainedWater:
 
     The head (link 0) of a model whose ``[water] terms`` name ``head_added_mass``
     instead has Lamb's finite-length values, with surge, independent of Cm
-    (:func:`symfish.water.lamb.head_water`).
+    (:func:`symfish.water.lamb.head_water`); with ``fin_added_mass`` the last
+    link's lateral values are a plate's (:func:`symfish.water.lamb.fin_reduction`, times Cm).
     """
     link, water = model.links[link_index], model.water
     if link_index == 0 and "head_added_mass" in water.terms:
         return _head_water(model)
+    if link_index == len(model.links) - 1 and "fin_added_mass" in water.terms:
+        return _fin_water(model)
     k = water.added_mass_coefficient * 0.25 * math.pi * water.density_kg_m3
     sy, sz = link.section_m
     my = k * link.span_m**2 * link.length_m  # evaluated in the planar derivation's order, bit for bit
@@ -107,6 +111,16 @@ def _head_water(model: FishModel) -> EntrainedWater:
     a2, b2 = (sy / 2) ** 2, (sz / 2) ** 2
     ix = water.added_mass_coefficient * math.pi * water.density_kg_m3 * (a2 - b2) ** 2 / 8.0 * link.length_m
     return EntrainedWater(h.mass_y, h.mass_z, ix, h.inertia_y, h.inertia_z, sy == sz, h.mass_x)
+
+
+def _fin_water(model: FishModel) -> EntrainedWater:
+    link, water = model.links[-1], model.water
+    plain = dataclasses.replace(model, water=dataclasses.replace(water, terms=()))
+    w = entrained_water(plain, len(model.links) - 1)
+    sy, sz = link.section_m
+    ky, kz = fin_reduction(link.length_m, sz), fin_reduction(link.length_m, sy)  # y pushes s_z, z pushes s_y
+    return dataclasses.replace(w, mass_y=ky * w.mass_y, mass_z=kz * w.mass_z, inertia_y=kz * w.inertia_y,
+                               inertia_z=ky * w.inertia_z)
 
 
 def added_mass(model: FishModel, link_index: int) -> tuple[float, float]:

@@ -90,6 +90,8 @@ OPTIONAL: dict[str, tuple[CoefficientSpec, ...]] = {
         "trailing_edge_stall"),),
     # Lamb's finite-length added mass of the head, surge included: from its geometry, no coefficient
     "head_added_mass": (),
+    # the caudal fin's added mass as a plate of its chord and span (times Cm): from its geometry
+    "fin_added_mass": (),
 }
 
 

@@ -10,7 +10,8 @@ range and its source — is in :data:`symfish.water.catalogue.OPTIONAL`.
 * :class:`TrailingEdgeStall` (``trailing_edge_stall``) — the trailing-edge force lost when the
   fin's lateral speed dominates the forward one (high Strouhal number);
 * :class:`HeadAddedMass` (``head_added_mass``) — the head's added mass, yaw inertia and surge
-  added mass as a body of finite length (Lamb's coefficients).
+  added mass as a body of finite length (Lamb's coefficients);
+* :class:`FinAddedMass` (``fin_added_mass``) — the caudal fin's added mass as a plate, not a strip.
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ from symfish.water.terms import (
 )
 
 __all__ = ["OPTIONAL_TERMS", "HeadFormDrag", "BoundaryLayerThinning", "TrailingEdgeStall", "HeadAddedMass",
-           "frontal_area_m2"]
+           "FinAddedMass", "frontal_area_m2"]
 
 
 def frontal_area_m2(model: FishModel) -> float:
@@ -141,6 +142,18 @@ class HeadAddedMass(InertiaTerm):
     name, group = "head_added_mass", "head_added_mass"
 
 
+class FinAddedMass(InertiaTerm):
+    """The caudal fin's added mass as a thin plate of the last link's chord ℓ and span s moving normal to
+    itself, ``C_A ρ (π/4) a² b`` (a ≤ b its sides; DNV-RP-C205 Table A-2 after Meyerhoff 1970), instead
+    of strip theory's ``¼ π ρ s² ℓ`` (which assumes ℓ ≫ s): a factor :func:`~symfish.water.lamb.fin_reduction`
+    on the last link's entrained water (in ``D``) and on the trailing-edge mass, both still times the fitted
+    ``added_mass``. For srl_tendon_fish's 0.073 × 0.20 m fin it is 0.30; the fits without it ended with
+    ``added_mass × trailing_edge`` at 0.14–0.25 — the missing physics they compensated for."""
+
+    name, group = "fin_added_mass", "fin_added_mass"
+
+
 #: name → term; each one's coefficients are in :data:`symfish.water.catalogue.OPTIONAL`
 OPTIONAL_TERMS: dict[str, Term] = {t.name: t for t in (HeadFormDrag(), BoundaryLayerThinning(),
-                                                       TrailingEdgeStall(), HeadAddedMass())}
+                                                       TrailingEdgeStall(), HeadAddedMass(),
+                                                       FinAddedMass())}

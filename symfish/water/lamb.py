@@ -1,4 +1,12 @@
-"""Added mass of the head as a body of finite length: Lamb's coefficients of a prolate spheroid.
+"""Added mass of the head and the caudal fin as bodies of finite size (not strips).
+
+Head: Lamb's coefficients of a prolate spheroid (below). Fin: a thin plate of
+chord ℓ and span s moving normal to itself has the added mass ``C_A ρ (π/4) a² b``
+(a ≤ b its sides; DNV-RP-C205 Table A-2, after Meyerhoff 1970), which for a
+fin whose span exceeds its chord is far below strip theory's ``¼ π ρ s² ℓ``
+(srl_tendon_fish: 0.073 × 0.20 m, 0.30 of it): :func:`fin_reduction`, applied
+with the ``fin_added_mass`` term to the last link's entrained water and to the
+trailing-edge mass (both still times the fitted ``added_mass``, ``Cm``).
 
 Strip theory (each section's ``¼ π ρ s²`` per unit length, :func:`symfish.derive.params.entrained_water`)
 is exact for a slender body and overstates the lateral added mass and yaw
@@ -34,7 +42,10 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-__all__ = ["LambCoefficients", "lamb_coefficients", "head_water", "HeadWater"]
+import numpy as np
+
+__all__ = ["LambCoefficients", "lamb_coefficients", "head_water", "HeadWater", "PLATE_CA", "plate_coefficient",
+           "fin_reduction"]
 
 
 class LambCoefficients(NamedTuple):
@@ -84,3 +95,25 @@ def head_water(length_m: float, section_m: tuple[float, float], volume_m3: float
     iz = lz.k_yaw * strip * sz ** 2 * length_m ** 2 / 12.0
     iy = ly.k_yaw * strip * sy ** 2 * length_m ** 2 / 12.0
     return HeadWater(axial.k1 * density_kg_m3 * volume, my, mz, iy, iz, lz, ly)
+
+
+#: rectangular flat plate moving normal to itself, sides a ≤ b: added mass ``C_A ρ (π/4) a² b`` —
+#: (b/a, C_A) from DNV-RP-C205 (2010) Table A-2 (after Meyerhoff 1970); b/a → ∞ is the 2-D strip, 1
+PLATE_CA = ((1.0, 0.579), (1.25, 0.642), (1.5, 0.690), (1.59, 0.704), (2.0, 0.757), (2.5, 0.801),
+            (3.0, 0.830), (3.17, 0.840), (4.0, 0.872), (5.0, 0.897), (6.25, 0.917), (8.0, 0.934),
+            (10.0, 0.947), (math.inf, 1.0))
+
+
+def plate_coefficient(aspect: float) -> float:
+    """``C_A`` of a rectangular plate of side ratio ``aspect = b/a ≥ 1`` (linear in a/b between the table's rows)."""
+    if aspect < 1.0:
+        raise ValueError(f"side ratio {aspect} < 1 (b/a of a plate, a the shorter side)")
+    inv = [1.0 / b for b, _ in reversed(PLATE_CA)]
+    return float(np.interp(1.0 / aspect, inv, [c for _, c in reversed(PLATE_CA)]))
+
+
+def fin_reduction(chord_m: float, span_m: float) -> float:
+    """The caudal fin's added mass as a plate, over strip theory's ``¼ π ρ s² ℓ`` (s the span, ℓ the
+    chord): ``C_A(b/a) a² b / (s² ℓ)`` with a, b the shorter and longer of the two (ℓ ≪ s: ≈ ℓ/s)."""
+    a, b = min(chord_m, span_m), max(chord_m, span_m)
+    return plate_coefficient(b / a) * a * a * b / (span_m * span_m * chord_m)

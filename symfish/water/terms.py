@@ -38,12 +38,13 @@ import casadi as ca
 from scipy.special import ellipe
 
 from symfish.model import FishModel, Link
+from symfish.water.lamb import fin_reduction
 from symfish.water.records import coefficient_records
 from symfish.water.skin_friction import friction_speed
 
 __all__ = ["LinkMotion", "Coefs", "Term", "DistributedTerm", "PointTerm", "RollTerm", "InertiaTerm",
            "AddedMass", "TrailingEdge", "NormalDrag", "SkinFriction", "RollDrag", "CORE_TERMS",
-           "trailing_edge_masses", "perimeter_m"]
+           "trailing_edge_masses", "fin_reductions", "perimeter_m"]
 
 
 @dataclass(frozen=True)
@@ -141,12 +142,25 @@ def perimeter_m(section: tuple[float, float]) -> float:
 def trailing_edge_masses(model: FishModel) -> tuple[float, float]:
     """Added mass per unit length of the caudal fin's section for motion along its frame's y and z
     (kg/m): ``Cm · ¼ π ρ s_z²`` and ``Cm · ¼ π ρ s_y²`` (``(s_y, s_z) = Link.section_m``), times the
-    file's ``trailing_edge_scale`` (default 1)."""
+    file's ``trailing_edge_scale`` (default 1) and, with the ``fin_added_mass`` term, the plate's
+    reduction (:func:`fin_reductions`)."""
     w = model.water
     k = w.added_mass_coefficient * 0.25 * math.pi * w.density_kg_m3
     sy, sz = model.links[-1].section_m
     m = (k * sz ** 2, k * sy ** 2)
+    if "fin_added_mass" in w.terms:
+        ky, kz = fin_reductions(model)
+        m = (m[0] * ky, m[1] * kz)
     return m if w.trailing_edge_scale == 1.0 else (m[0] * w.trailing_edge_scale, m[1] * w.trailing_edge_scale)
+
+
+def fin_reductions(model: FishModel) -> tuple[float, float]:
+    """The ``fin_added_mass`` term's factors on the fin's added mass along y and z (1, 1 without the term):
+    the plate of the last link's length and span over strip theory (:func:`symfish.water.lamb.fin_reduction`)."""
+    if "fin_added_mass" not in model.water.terms:
+        return 1.0, 1.0
+    link = model.links[-1]
+    return fin_reduction(link.length_m, link.section_m[1]), fin_reduction(link.length_m, link.section_m[0])
 
 
 class AddedMass(InertiaTerm):
@@ -183,6 +197,9 @@ class TrailingEdge(PointTerm):
             kk = c["added_mass"] * c["trailing_edge"] * 0.25 * math.pi * model.water.density_kg_m3
             sy, sz = model.links[-1].section_m
             my, mz = kk * sz ** 2, kk * sy ** 2
+            if "fin_added_mass" in model.water.terms:
+                ky, kz = fin_reductions(model)
+                my, mz = my * ky, mz * kz
         if model.links[-1].section_m[0] == model.links[-1].section_m[1]:
             return -my * u * wn + 0.5 * my * ca.dot(wn, wn) * tau
         wy, wz = ca.dot(wn, ey), ca.dot(wn, ez)

@@ -1,6 +1,7 @@
-"""The head's added mass as a body of finite length (Lamb's prolate spheroid): the coefficients against
-Lamb's table, the entrained water of srl_tendon_fish's head, and the dynamics that carry it (the derived
-Lagrangian against the recursive Newton–Euler pass, and the runtime Cm blend)."""
+"""The head's added mass as a body of finite length (Lamb's prolate spheroid) and the caudal fin's as a
+plate: the coefficients against Lamb's and DNV's tables, the entrained water of srl_tendon_fish's head and
+fin, and the dynamics that carry it (the derived Lagrangian against the recursive Newton–Euler pass, the
+runtime Cm blend, the trailing-edge mass)."""
 
 from __future__ import annotations
 
@@ -15,8 +16,9 @@ from symfish.compile.rnea import build_rnea
 from symfish.derive.params import entrained_water
 from symfish.model import load_model
 from symfish.swim.coefficients import coefficient_loads
-from symfish.water.lamb import head_water, lamb_coefficients
-from symfish.water.records import coefficient_names, with_terms
+from symfish.hydro import build_hydro, trailing_edge_masses
+from symfish.water.lamb import fin_reduction, head_water, lamb_coefficients, plate_coefficient
+from symfish.water.records import coefficient_names, default_coefficients, with_terms
 
 
 @pytest.mark.parametrize(("aspect", "k1", "k2", "k_yaw"), [
@@ -104,3 +106,35 @@ def test_runtime_cm_blend_scales_only_the_tail() -> None:
     qv = np.random.default_rng(3).uniform(-0.5, 0.5, model.n_q)
     cv = np.array([0.6, 1.5, 0.02, 1.0])
     assert np.allclose(np.array(f(qv, cv)), np.array(ref(qv)), rtol=1e-12, atol=1e-14)
+
+
+def test_plate_coefficient_table_and_limits() -> None:
+    """DNV-RP-C205 Table A-2: square 0.579, b/a = 2 0.757, 4 0.872; b/a → ∞ the strip (1)."""
+    assert plate_coefficient(1.0) == 0.579 and plate_coefficient(2.0) == 0.757 and plate_coefficient(4.0) == 0.872
+    assert plate_coefficient(1e12) == pytest.approx(1.0, abs=1e-9)
+    assert 0.830 < plate_coefficient(3.1) < 0.840
+    with pytest.raises(ValueError):
+        plate_coefficient(0.9)
+
+
+def test_fin_reduction_of_srl_and_the_slender_limit() -> None:
+    """srl's fin link 0.073 × 0.20: C_A(2.74) (0.073/0.20) = 0.816 × 0.365 = 0.298; a chord ≫ span → strip."""
+    assert fin_reduction(0.073, 0.20) == pytest.approx(plate_coefficient(0.2 / 0.073) * 0.073 / 0.2, rel=1e-12)
+    assert fin_reduction(0.073, 0.20) == pytest.approx(0.298, abs=1e-3)
+    assert fin_reduction(100.0, 0.2) == pytest.approx(1.0, abs=2e-3)
+
+
+def test_fin_term_scales_the_fins_water_and_trailing_edge_mass() -> None:
+    model, plain = _srl(("fin_added_mass",)), _srl(())
+    k, last = fin_reduction(0.073, 0.20), len(model.links) - 1
+    a, b = entrained_water(model, last), entrained_water(plain, last)
+    assert a.mass_y == pytest.approx(k * b.mass_y, rel=1e-12) and a.inertia_z == pytest.approx(k * b.inertia_z)
+    assert entrained_water(model, 0) == entrained_water(plain, 0)
+    assert trailing_edge_masses(model)[0] == pytest.approx(k * trailing_edge_masses(plain)[0], rel=1e-12)
+    dyn = build_dynamics(model)
+    fixed, runtime = build_hydro(model, dyn), build_hydro(model, dyn, coefficients=True)
+    rng = np.random.default_rng(1)
+    for _ in range(5):  # the runtime trailing-edge force at the file's coefficients is the file's
+        q, dq = rng.uniform(-0.5, 0.5, model.n_q), rng.normal(size=model.n_q)
+        assert np.allclose(np.array(fixed(q, dq)), np.array(runtime(q, dq, default_coefficients(model))),
+                           rtol=1e-12, atol=1e-14)
