@@ -59,7 +59,8 @@ def objective_line(report: OptimizeReport) -> str:
 
 def _margin_table(report: OptimizeReport) -> Table:
     best, prob = report.best, report.problem
-    bounds = {g.name: float(prob.ubg[g.start]) for g in prob.groups}
+    ubg = best.ubg if best.ubg is not None else prob.ubg
+    bounds = {g.name: float(ubg[g.start]) for g in prob.groups}
     table = Table(title="constraints at the optimum", title_justify="left")
     for name, justify in (("constraint", "left"), ("bound", "right"), ("margin", "right"),
                           ("peak", "right"), ("active", "left")):
@@ -132,6 +133,11 @@ def print_report(console: Console, report: OptimizeReport) -> None:
         console.print(f"the optimum depends most on {report.sensitivity.dominant()} (first order, "
                       "valid for small changes: a large one can move the optimum to another basin)",
                       highlight=False)
+    if len(report.attempts) > 1:
+        console.print("optima checked by the 1 ms re-simulation (the best that passed is reported):",
+                      highlight=False)
+        for a in report.attempts:
+            console.print(f"  {a.line()}", highlight=False)
     c = report.check
     where = (f", end {100 * c.end_error_m:.2f} cm from the target" if sc.target_m is not None else "")
     console.print(f"1 ms re-simulation: {'passed' if c.passed else 'FAILED'}; path {c.path_length_m:.5f} m"

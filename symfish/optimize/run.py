@@ -2,7 +2,9 @@
 
 :func:`run_optimize` is the whole job behind the CLI verb: load and build the
 scenario, multistart IPOPT through an executor, pick the best feasible
-optimum, re-simulate it at 1 ms (and from every extra start heading), compare
+optimum that passes its 1 ms re-simulation check (:mod:`symfish.optimize.secure`:
+the best, re-solved with its violated servo rows tightened, or the next start),
+re-simulate it from every extra start heading, compare
 with the scenario's initial guess (the paper's coefficients for
 ``paper_p2p``) on the same objective, write ``result.json`` and plots, and
 with ``export=True`` the setpoint tables of the optimal gait. The report
@@ -28,9 +30,10 @@ from symfish.export.atomic import atomic_write_text
 from symfish.export.gait_tables import playable_formats
 from symfish.gait import GaitOptions
 from symfish.labelled import write_netcdf
-from symfish.optimize.check import CheckReport, check_solution, limit_use, resimulate
+from symfish.optimize.check import CheckReport, limit_use, resimulate
 from symfish.optimize.problem import Problem, build_problem
 from symfish.optimize.scenario import load_scenario
+from symfish.optimize.secure import Attempt, secure_optimum
 from symfish.optimize.sensitivity import Sensitivity, coefficient_sensitivity
 from symfish.optimize.solution import Solution
 from symfish.optimize.solve import build_solver, diverged_starts, solve_starts, split_starts
@@ -63,6 +66,8 @@ class OptimizeReport:
     diverged_starts: int = 0  #: starts whose IPOPT iterations met a non-finite (diverging) rollout
     sensitivity: Sensitivity | None = None  #: ∂J*/∂c of the best optimum
     export_refused: str | None = None  #: why ``export=True`` wrote no tables (the check failed), else None
+    #: every optimum checked on the way to ``best`` (:func:`symfish.optimize.secure.secure_optimum`)
+    attempts: tuple[Attempt, ...] = ()
 
     @property
     def n_starts(self) -> int:
@@ -159,17 +164,22 @@ def _solve_and_write(sc, out: Path, starts: int | None, scheduler: str | None, e
         raise SolverError(f"{sc.name}: none of the {n} starts reached a feasible optimum{hit}; "
                           "nothing exported",
                           status="; ".join(sorted({f.removeprefix(f"{sc.name}: ") for f in failures}))[:500])
-    best = solutions[0]
-    check = check_solution(problem, best)
+    index = {id(r): i for i, (_z, _h, r) in enumerate(runs)}
+    secured = secure_optimum(problem, solutions, [f"start {index.get(id(s), '?')}" for s in solutions])
+    best, check = secured.solution, secured.check
     headings = ({h: heading_check(problem, best, h) for h in sc.start_headings_rad[1:]}
                 if sc.target_m is not None else {})
     base, before = baseline_path(problem) if sc.kind == "point-to-point" else (None, np.zeros((1, 2)))
     report = OptimizeReport(problem, best, solutions, failures, check, headings, base, starts=runs,
-                            diverged_starts=diverged, sensitivity=coefficient_sensitivity(problem, best))
+                            diverged_starts=diverged, sensitivity=coefficient_sensitivity(problem, best),
+                            attempts=secured.attempts)
     files = _plots(report, out, before)
     doc = {"best": best.to_dict(), "check": check.__dict__, "baseline_path_m": base,
            "spread": [s.objective for s in solutions], "failures": failures,
-           "diverged_starts": diverged, "coefficient_sensitivity": report.sensitivity.to_dict(),
+           "diverged_starts": diverged, "checked": [a.line() for a in secured.attempts],
+           "bounds": {g.name: float((best.ubg if best.ubg is not None else problem.ubg)[g.start])
+                      for g in problem.groups},
+           "coefficient_sensitivity": report.sensitivity.to_dict(),
            "heading_closest_approach_m": {str(h): d for h, d in headings.items()}}
     files.append(atomic_write_text(out / "result.json", json.dumps(doc, indent=1, sort_keys=True, default=float)))
     if "nc" in formats:
@@ -199,7 +209,7 @@ def _export(problem: Problem, best: Solution, check: CheckReport, out: Path) -> 
 
     The joint motion is the optimiser's own (the chord fit, ``method="chord"``);
     the governing servo check is the free-swimming 1 ms re-simulation
-    (:func:`check_solution`), the tethered check is recorded beside it, and
+    (:func:`symfish.optimize.check.check_solution`), the tethered check is recorded beside it, and
     every setpoint is checked against its pulse limits. A failed check exports
     nothing.
     """

@@ -64,6 +64,8 @@ class Solution:
     lam_x: np.ndarray | None = field(default=None, repr=False)  #: IPOPT's multipliers of the bounds on z
     #: the hydrodynamic coefficients solved with (``Problem.coefficient_names``; empty = the model file's)
     coefficients: tuple[float, ...] = ()
+    #: the constraint rows' upper bounds it was solved with (None: the problem's own)
+    ubg: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def active(self) -> list[GroupMargin]:

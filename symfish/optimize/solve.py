@@ -97,9 +97,12 @@ def _build_solver(problem: Problem, verbose: bool, compiled: bool, warm: bool = 
     return solver
 
 
-def margins(problem: Problem, g: np.ndarray, peaks: np.ndarray) -> tuple[GroupMargin, ...]:
-    """What is left of every limit: ``ubg − g`` of its row, and the exact peak over its nodes."""
-    return tuple(GroupMargin(grp.name, float(problem.ubg[grp.start] - g[grp.start]), float(peaks[i]))
+def margins(problem: Problem, g: np.ndarray, peaks: np.ndarray,
+            ubg: np.ndarray | None = None) -> tuple[GroupMargin, ...]:
+    """What is left of every limit: ``ubg − g`` of its row (``ubg`` default the problem's), and the
+    exact peak over its nodes."""
+    ubg = problem.ubg if ubg is None else ubg
+    return tuple(GroupMargin(grp.name, float(ubg[grp.start] - g[grp.start]), float(peaks[i]))
                  for i, grp in enumerate(problem.groups))
 
 
@@ -118,7 +121,8 @@ def start_points(problem: Problem, count: int, seed: int = 0) -> np.ndarray:
 
 def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad: float | None = None,
           verbose: bool = False, solver: ca.Function | None = None, raise_on_failure: bool = True,
-          coefficients: np.ndarray | list[float] | None = None, warm_from: Solution | None = None) -> Solution:
+          coefficients: np.ndarray | list[float] | None = None, warm_from: Solution | None = None,
+          ubg: np.ndarray | None = None) -> Solution:
     """Solve from ``z0`` (scaled; default the scenario's guess); SolverError if infeasible.
 
     ``coefficients``: the hydrodynamic coefficients (``problem.coefficient_names``
@@ -127,7 +131,11 @@ def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad
     start (``z0`` and ``solver`` are then ignored), so a small change of the
     coefficients or the start heading follows the same local optimum instead of
     searching afresh.
+    ``ubg``: upper bounds of the constraint rows (default ``problem.ubg``), e.g. a servo-limit
+    row tightened after a failed re-simulation (:mod:`symfish.optimize.secure`); the same
+    compiled solver serves every bound.
     """
+    ubg = problem.ubg if ubg is None else np.asarray(ubg, dtype=float)
     warm = {}
     if warm_from is not None:
         solver, z0 = build_solver(problem, verbose, warm=True), warm_from.z
@@ -138,7 +146,7 @@ def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad
     par = problem.parameters(heading_rad, coefficients)
     t0 = time.perf_counter()
     with _quiet(verbose) as log:
-        res = solver(x0=z0, lbx=lo, ubx=hi, lbg=problem.lbg, ubg=problem.ubg, p=par,
+        res = solver(x0=z0, lbx=lo, ubx=hi, lbg=problem.lbg, ubg=ubg, p=par,
                      **{k: v for k, v in warm.items() if v is not None})
     wall = time.perf_counter() - t0
     nan_evaluations = log.getvalue().count("NaN detected") if log is not None else 0
@@ -157,7 +165,7 @@ def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad
         wave_params=tuple(float(w) for w in np.array(problem.functions["wave_params"](z)).ravel()),
         objective=float(obj[0]), metrics=metrics, status=str(stats["return_status"]),
         success=bool(stats["success"]), iterations=int(stats["iter_count"]), wall_s=wall,
-        margins=margins(problem, g, peaks), start={"heading_rad": float(par[problem.dims])}, z=z,
+        margins=margins(problem, g, peaks, ubg), ubg=ubg, start={"heading_rad": float(par[problem.dims])}, z=z,
         nan_evaluations=nan_evaluations, lam_g=np.array(res["lam_g"]).ravel(),
         lam_x=np.array(res["lam_x"]).ravel(),
         coefficients=tuple(float(c) for c in par[problem.n_pose:]))
