@@ -5,9 +5,11 @@ Stages, one function each (``stage_*(demo: Demo) -> list[Path]``, listed in
 on the demo's model:
 
 1. dynamics: derive + compile, C code, pose plot;
-2. gait: the default wave (:data:`symfish.waves.DEFAULT_WAVE`, the paper's
-   Lighthill cubic) → checked gait → setpoint tables (CSV, JSON, C header),
-   by :func:`symfish.export.gait_table`, + gait plots;
+2. gait: a wave the fish's servos can play (:func:`symfish.gait.playable.playable_wave`:
+   the ``--wave``/``--param`` options of ``symfish gait`` as given, else the
+   default wave, the paper's Lighthill cubic, its amplitude scaled down until
+   the servo check passes) → checked gait → setpoint tables (CSV, JSON, C
+   header), by :func:`symfish.export.gait_table`, + gait plots;
 3. point to point: the closed-loop study of every wave family (CSV + plot);
 4. operating region: a coarse ORE map (CSV + heat map + line plots);
 5. optimisation: ``ocp/paper_p2p.toml`` with its model replaced by the demo's
@@ -27,9 +29,10 @@ the demo goes on with the next; the exit status is then 1.
 from __future__ import annotations
 
 import argparse
+import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from rich.console import Console
@@ -37,7 +40,7 @@ from rich.console import Console
 from symfish.cli.args import add_model_argument
 from symfish.cli.console import make_console
 from symfish.cli.export import print_table_notes
-from symfish.cli.gait import print_check
+from symfish.cli.gait import add_wave_arguments, print_check, wave_params
 from symfish.cli.optimize import print_report
 from symfish.cli.progress import step
 from symfish.cli.sweep import edge_note
@@ -46,7 +49,6 @@ from symfish.errors import SymfishError
 from symfish.model import load_model
 from symfish.resources import scenario_path
 from symfish.swim.options import P2P_FAMILIES
-from symfish.waves.options import DEFAULT_WAVE
 
 __all__ = ["add_parser", "run", "Demo", "Stage", "STAGES", "stage_derive", "stage_gait",
            "stage_p2p", "stage_ore", "stage_optimize", "stage_calibrate", "stage_manoeuvre_3d",
@@ -64,17 +66,22 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     add_model_argument(p)
     p.add_argument("--quick", action="store_true",
                    help="tiny settings (a few seconds per stage): checks a model goes through")
+    add_wave_arguments(p)
     return p
 
 
 @dataclass(frozen=True)
 class Demo:
-    """What every stage gets: the console, the output folder, the model, quick (test) mode."""
+    """What every stage gets: the console, the output folder, the model, quick (test) mode, and
+    the wave options (family, SI parameters, wavelength in body lengths) of stage 2."""
 
     console: Console
     out: Path
     model: str
     quick: bool = False
+    wave_family: str | None = None
+    wave_params: dict[str, float] = field(default_factory=dict)
+    wavelength_L: float | None = None
 
 
 Stage = Callable[[Demo], list[Path]]
@@ -121,21 +128,28 @@ def _files(console: Console, paths: list[Path]) -> list[Path]:
 
 
 def stage_gait(demo: Demo) -> list[Path]:
-    """The default wave → checked gait → CSV, JSON, C header tables + gait plots."""
+    """A wave its servos can play → checked gait → CSV, JSON, C header tables + gait plots."""
     from symfish.export import gait_table, write_tables
     from symfish.export.gait_tables import playable_formats
     from symfish.gait import GaitOptions
+    from symfish.gait.playable import playable_wave
     from symfish.gait.plots import plot_gait
-    from symfish.waves import wave_for
+    from symfish.waves import wave_label
 
     c = demo.console
-    c.rule("2. gait: the default wave, the paper's Lighthill cubic")
+    c.rule("2. gait: a wave its servos can play")
     model = load_model(demo.model)
-    wave = wave_for(model.body_length_m)
-    lam = DEFAULT_WAVE.wavelength_L
-    c.print(f"λ = {lam} L = {lam * model.body_length_m:.4f} m (k = 2π/λ)", highlight=False)
+    options = GaitOptions(rate_hz=200.0 if demo.quick else 1000.0)
+    with step(c, "choosing the wave (servo check)"):
+        chosen = playable_wave(model, options, family=demo.wave_family, params=demo.wave_params,
+                               wavelength_L=demo.wavelength_L)
+    wave = chosen.wave
+    c.print(f"{wave_label(wave)}: {chosen.note()}", highlight=False, soft_wrap=True)
+    if "k" in wave.params:
+        lam = 2 * math.pi / wave.params["k"]
+        c.print(f"λ = {lam / model.body_length_m:.3g} L = {lam:.4f} m (k = 2π/λ)", highlight=False)
     with step(c, "gait, servo check and table"):
-        gt = gait_table(model, wave, options=GaitOptions(rate_hz=200.0 if demo.quick else 1000.0))
+        gt = gait_table(model, wave, options=options)
     print_check(c, gt.checked)
     print_table_notes(c, gt)
     formats, header_notes = playable_formats(gt.table)
@@ -266,9 +280,11 @@ STAGES: list[Stage] = [_stage_derive, stage_gait, stage_p2p, stage_ore, stage_op
 
 def run(args: argparse.Namespace) -> int:
     console = make_console()
+    params = wave_params(args)  # a bad --param is refused before anything is written
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    demo = Demo(console, out, args.model, quick=args.quick)
+    demo = Demo(console, out, args.model, quick=args.quick, wave_family=args.wave,
+                wave_params=params, wavelength_L=args.wavelength)
     t0 = time.perf_counter()
     failed = []
     for stage in list(STAGES):
