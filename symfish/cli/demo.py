@@ -73,7 +73,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 @dataclass(frozen=True)
 class Demo:
     """What every stage gets: the console, the output folder, the model, quick (test) mode, and
-    the wave options (family, SI parameters, wavelength in body lengths) of stage 2."""
+    the wave options of stage 2 (family, SI parameters, wavelength in body lengths, frequency Hz,
+    wave number rad/m: :func:`symfish.waves.wave_for`'s)."""
 
     console: Console
     out: Path
@@ -82,6 +83,8 @@ class Demo:
     wave_family: str | None = None
     wave_params: dict[str, float] = field(default_factory=dict)
     wavelength_L: float | None = None
+    f_hz: float | None = None
+    k_rad_m: float | None = None
 
 
 Stage = Callable[[Demo], list[Path]]
@@ -142,11 +145,11 @@ def stage_gait(demo: Demo) -> list[Path]:
     options = GaitOptions(rate_hz=200.0 if demo.quick else 1000.0)
     with step(c, "choosing the wave (servo check)"):
         chosen = playable_wave(model, options, family=demo.wave_family, params=demo.wave_params,
-                               wavelength_L=demo.wavelength_L)
+                               wavelength_L=demo.wavelength_L, f_hz=demo.f_hz, k_rad_m=demo.k_rad_m)
     wave = chosen.wave
     c.print(f"{wave_label(wave)}: {chosen.note()}", highlight=False, soft_wrap=True)
-    if "k" in wave.params:
-        lam = 2 * math.pi / wave.params["k"]
+    if wave.wave_number:
+        lam = 2 * math.pi / wave.wave_number
         c.print(f"λ = {lam / model.body_length_m:.3g} L = {lam:.4f} m (k = 2π/λ)", highlight=False)
     with step(c, "gait, servo check and table"):
         gt = gait_table(model, wave, options=options)
@@ -284,7 +287,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     demo = Demo(console, out, args.model, quick=args.quick, wave_family=args.wave,
-                wave_params=params, wavelength_L=args.wavelength)
+                wave_params=params, wavelength_L=args.wavelength, f_hz=args.f, k_rad_m=args.k)
     t0 = time.perf_counter()
     failed = []
     for stage in list(STAGES):
