@@ -48,7 +48,7 @@ from symfish.data import FISHSIM_RECORDINGS, data_path
 from symfish.errors import SymfishError
 from symfish.model import load_model
 from symfish.resources import scenario_path
-from symfish.swim.options import P2P_FAMILIES
+from symfish.swim.options import p2p_families
 
 __all__ = ["add_parser", "run", "Demo", "Stage", "STAGES", "stage_derive", "stage_gait",
            "stage_p2p", "stage_ore", "stage_optimize", "stage_calibrate", "stage_manoeuvre_3d",
@@ -170,7 +170,7 @@ def stage_p2p(demo: Demo) -> list[Path]:
 
     c = demo.console
     c.rule("3. swimming: closed-loop point-to-point study")
-    families = ("lh-cubic",) if demo.quick else P2P_FAMILIES
+    families = ("lh-cubic",) if demo.quick else p2p_families()
     with step(c, f"{len(families)} point-to-point swims", spinner=False):
         study = run_p2p(families, demo.out / "p2p", model=demo.model,
                         max_time_s=2.0 if demo.quick else 20.0, progress=True)

@@ -20,7 +20,7 @@ from symfish.cli.console import make_console
 from symfish.cli.progress import step
 from symfish.cli.swim import add_swim_gait_arguments
 from symfish.model import load_model
-from symfish.swim.options import BASELINE, MAX_TIME_S, P2P_FAMILIES, TAIL_AMPLITUDE_L
+from symfish.swim.options import BASELINE, MAX_TIME_S, TAIL_AMPLITUDE_L, p2p_families
 
 __all__ = ["add_parser", "run", "point", "families", "baseline"]
 
@@ -38,11 +38,11 @@ def point(text: str) -> tuple[float, ...]:
     return values
 
 
-def families(text: str) -> tuple[str, ...]:
-    """A comma-separated list of wave families; ``all`` for every family of the study."""
+def families(text: str) -> tuple[str, ...] | None:
+    """A comma-separated list of wave families; ``all`` (None) for every family of the study."""
 
     if text.strip() == "all":
-        return P2P_FAMILIES
+        return None
     return tuple(name.strip() for name in text.split(",") if name.strip())
 
 
@@ -57,8 +57,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         description="Swim every family from START to TARGET under the same heading controller; "
                     f"PI is against a baseline (--baseline, default {BASELINE}). Exit status 1 "
                     "when some family's swim failed (its row says why), 0 when all ran.")
-    p.add_argument("--families", type=families, default=P2P_FAMILIES, metavar="F1,F2,...",
-                   help="wave families (default all: " + ", ".join(P2P_FAMILIES) + ")")
+    p.add_argument("--families", type=families, default=None, metavar="F1,F2,...",
+                   help="wave families (default all: every planar family of the study, the paper's "
+                        "eleven and any registered since; `symfish families` lists them)")
     p.add_argument("--baseline", type=baseline, default=BASELINE, metavar="FAMILY",
                    help=f"family the performance indices compare with (default {BASELINE}); "
                         "'none': no baseline swim, no indices")
@@ -104,6 +105,7 @@ def run(args: argparse.Namespace) -> int:
     from symfish.swim.p2p import P2P_WAVE
     from symfish.waves import get_family
 
+    args.families = p2p_families() if args.families is None else args.families
     for name in (*args.families, *([args.baseline] if args.baseline else [])):
         get_family(name)  # an unknown family fails before any swim
     console = make_console()

@@ -24,6 +24,7 @@ from symfish.cli.progress import step
 from symfish.errors import BadValue, SimulationError
 from symfish.model import load_model
 from symfish.swim.options import MODES
+from symfish.swim.units import for_people
 from symfish.waves.options import DEFAULT_WAVE
 
 if TYPE_CHECKING:
@@ -37,11 +38,6 @@ __all__ = ["add_parser", "run", "add_swim_gait_arguments", "amplitude", "metrics
 
 #: the longest swim `symfish swim` swims looking for steady swimming (s)
 MAX_SWIM_S = 120.0
-
-_UNITS = {"mean_speed_m_s": "m/s", "stride_L": "L/beat", "strouhal": "1", "tail_excursion_m": "m",
-          "froude_efficiency": "1", "froude_efficiency_chain": "1",
-          "froude_efficiency_lighthill": "1", "mean_servo_power_W": "W",
-          "cost_of_transport": "1", "path_length_m": "m", "deviation_percent": "%"}
 
 
 def amplitude(text: str) -> float | None:
@@ -113,7 +109,7 @@ def metrics_table(metrics: SwimMetrics, title: str) -> Table:
     table.add_column("value", justify="right")
     table.add_column("unit")
     for name, value in asdict(metrics).items():
-        table.add_row(name, f"{value:.4g}", _UNITS.get(name, ""))
+        table.add_row(name, f"{value:.4g}", for_people(name))
     return table
 
 

@@ -40,7 +40,7 @@ import casadi as ca
 
 from symfish.caches import Memo
 from symfish.gait.spatial import SpatialChain, rot_x
-from symfish.waves import get_family
+from symfish.waves import family_key, get_family
 
 __all__ = ["chord_spatial_motion"]
 
@@ -156,5 +156,5 @@ def chord_spatial_motion(chain: SpatialChain, family: str, L: float,
                          direction: str = "tailward") -> ca.Function:
     """Named Function "joint_motion" ``(t, p) → (q, dq, ddq)`` (rad, rad/s, rad/s²) of the
     3-D chord fit, all joints in model order (see module doc)."""
-    key = ("chord", chain, family, id(get_family(family).builder), float(L), direction)
+    key = ("chord", chain, family_key(family), float(L), direction)
     return _BUILT.get(key, lambda: _chord(chain, family, float(L), direction))

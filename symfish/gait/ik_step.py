@@ -13,7 +13,7 @@ from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import HEADS, PlanarChain, chain_points
 from symfish.gait.motion import head_pose_expr, midline_function
 from symfish.gait.spatial import SpatialChain, forward_points
-from symfish.waves import Wave
+from symfish.waves import Wave, family_key
 
 __all__ = ["IKOptions", "step_function", "BACKENDS", "CORNER_PERIODS", "CORNER_S"]
 
@@ -101,8 +101,7 @@ def step_function(chain: PlanarChain | SpatialChain, wave: Wave, stations: int, 
     μI`` column by column (OSQP's CSC order), ``c = Jᵀr``, ``d = −P⁻¹c`` the
     unconstrained Gauss–Newton step (rad).
     """
-    key = (chain, wave.family, id(wave.spec.builder), wave.L, wave.direction, stations, damping,
-           head)
+    key = (chain, family_key(wave.family), wave.L, wave.direction, stations, damping, head)
     if isinstance(chain, SpatialChain):
         return _STEPS.get(key, lambda: _build_step_3d(chain, wave, stations, damping))
     return _STEPS.get(key, lambda: _build_step(chain, wave, stations, damping, head))

@@ -34,7 +34,7 @@ from symfish.gait.chain import PlanarChain, check_head, planar_chain
 from symfish.gait.motion3d import DEFAULT_NEWTON_STEPS_3D, build_spatial_motion
 from symfish.gait.spatial import spatial_fit_needed
 from symfish.model import FishModel
-from symfish.waves import Wave, get_family
+from symfish.waves import Wave, family_key, get_family
 
 __all__ = ["build_joint_motion", "evaluate_motion", "head_pose_expr", "midline_function",
            "DEFAULT_NEWTON_STEPS"]
@@ -113,7 +113,7 @@ def build_joint_motion(model: FishModel, wave: Wave | str, L: float | None = Non
                             [BadValue("head", head, "'axis' for a 3-D chain or wave")])
         return build_spatial_motion(spatial, family, float(L), direction, newton_steps)
     chain = planar_chain(model)
-    key = (chain, family, id(get_family(family).builder), float(L), direction, head, newton_steps)
+    key = (chain, family_key(family), float(L), direction, head, newton_steps)
     return _BUILT.get(key, lambda: _build(chain, family, float(L), direction, head, newton_steps))
 
 

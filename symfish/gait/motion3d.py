@@ -38,7 +38,7 @@ from symfish.caches import Memo
 from symfish.errors import BadValue, GaitError
 from symfish.gait.chord3d import chord_spatial_motion
 from symfish.gait.spatial import SpatialChain, joint_step, rot_x, rot_z
-from symfish.waves import get_family
+from symfish.waves import family_key, get_family
 
 __all__ = ["build_spatial_motion", "spatial_fit_function", "chord_spatial_motion",
            "midline3_function", "DEFAULT_NEWTON_STEPS_3D"]
@@ -126,8 +126,7 @@ def build_spatial_motion(chain: SpatialChain, family: str, L: float, direction: 
                          newton_steps: int = DEFAULT_NEWTON_STEPS_3D) -> ca.Function:
     """Named Function "joint_motion" ``(t, p) → (q, dq, ddq)`` of the 3-D chain fit (rad, rad/s, rad/s²)."""
     _checked(chain, newton_steps)
-    key = ("chain", chain, family, id(get_family(family).builder), float(L), direction,
-           newton_steps)
+    key = ("chain", chain, family_key(family), float(L), direction, newton_steps)
 
     def build() -> ca.Function:
         t, p, qv, _ = _fit(chain, family, float(L), direction, newton_steps)
@@ -139,7 +138,7 @@ def spatial_fit_function(chain: SpatialChain, family: str, L: float, direction: 
                          newton_steps: int = DEFAULT_NEWTON_STEPS_3D) -> ca.Function:
     """Function "spatial_fit" ``(t, p) → (q, miss)``: angles (rad) and the last residual (m)."""
     _checked(chain, newton_steps)
-    key = ("fit", chain, family, id(get_family(family).builder), float(L), direction, newton_steps)
+    key = ("fit", chain, family_key(family), float(L), direction, newton_steps)
 
     def build() -> ca.Function:
         t, p, qv, miss = _fit(chain, family, float(L), direction, newton_steps)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from symfish.waves.options import DEFAULT_WAVE
 
-__all__ = ["SweepSpec", "MODES", "MAX_TIME_S", "BASELINE", "TAIL_AMPLITUDE_L", "P2P_FAMILIES"]
+__all__ = ["SweepSpec", "MODES", "MAX_TIME_S", "BASELINE", "TAIL_AMPLITUDE_L", "p2p_families"]
 
 #: how the joints move: ``prescribed`` (exactly the wave) or ``torque`` (servo-driven, saturating)
 MODES = ("prescribed", "torque")
@@ -17,10 +17,23 @@ MAX_TIME_S = 600.0
 BASELINE = "oscillating-sine"
 #: every family's tail amplitude in the point-to-point study (body lengths, SPEC §8)
 TAIL_AMPLITUDE_L = 0.1
-#: the families of the point-to-point study (SPEC §6)
-P2P_FAMILIES = ("oscillating-sine", "lh-quadratic", "lh-cubic", "nurbs-quadratic", "nurbs-cubic",
-                "nurb-norm-quadratic", "nurb-norm-cubic", "sinc", "dirichlet", "dirichlet-damped",
-                "anguilliform")
+
+
+def p2p_families() -> tuple[str, ...]:
+    """The families of the point-to-point study (SPEC §6), from the registry: every listed planar
+    family with a frequency that is not kept out of the studies (``study=False``), in
+    registration order — the built-in ones are the paper's eleven, and a family registered
+    later enters too. (Loads the wave stage.)"""
+    from symfish.waves import families, get_family
+
+    chosen = (get_family(name) for name in families())
+    return tuple(f.name for f in chosen if f.study and not f.is_3d and f.frequency is not None)
+
+
+def __getattr__(name: str) -> tuple[str, ...]:
+    if name == "P2P_FAMILIES":  # the old constant: derived when read
+        return p2p_families()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 @dataclass(frozen=True)

@@ -58,7 +58,7 @@ from symfish.swim import metrics as M
 from symfish.swim.animate import animate_dataset
 from symfish.swim.control import HeadingController, scaled_controller, target_distance
 from symfish.swim.fish import SwimWave, build_fish, swim_model, wave_params
-from symfish.swim.options import BASELINE, MAX_TIME_S, P2P_FAMILIES, TAIL_AMPLITUDE_L
+from symfish.swim.options import BASELINE, MAX_TIME_S, TAIL_AMPLITUDE_L, p2p_families
 from symfish.swim.p2p_plots import p2p_figure
 from symfish.swim.p2p_table import format_table
 from symfish.swim.settle import swim_steady
@@ -68,7 +68,7 @@ from symfish.swim.track import LinkTrack, link_track, swim_dataset
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["P2P_FAMILIES", "BASELINE", "SwimFailed", "P2PRow", "P2PStudy", "run_p2p", "write_p2p", "format_table",
+__all__ = ["p2p_families", "BASELINE", "SwimFailed", "P2PRow", "P2PStudy", "run_p2p", "write_p2p", "format_table",
            "PAPER_DEVIATION_PERCENT", "PAPER_PI_PERCENT", "MAX_TIME_S", "check_p2p_inputs",
            "TAIL_AMPLITUDE_L", "P2P_WAVE", "p2p_points"]
 
@@ -278,7 +278,7 @@ def _path(r: SwimResult, ok: bool, target: tuple[float, ...]) -> np.ndarray:
     return np.vstack([r.com, np.asarray(target)[None, :]]) if ok else r.com
 
 
-def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None = None, *,
+def run_p2p(families: Sequence[str] | None = None, out_dir: str | Path | None = None, *,
             model: str | FishModel = "paper_fish", start: Sequence[float] = (0.5, 0.0297),
             target: Sequence[float] = (0.9, 0.3), wave: SwimWave = P2P_WAVE,
             baseline: str | None = BASELINE,
@@ -315,6 +315,7 @@ def run_p2p(families: Sequence[str] = P2P_FAMILIES, out_dir: str | Path | None =
         fish_model, HeadingController(target_m=target))
     check_p2p_inputs(start, target, heading0_rad, max_time_s, dt_s, ctrl.stop_radius_m)
     compiled = fish_model.base == "planar" if compiled is None else compiled
+    families = p2p_families() if families is None else families  # None: every family of the study
     fams = list(dict.fromkeys(([baseline] if baseline else []) + list(families)))
     formats = check_formats(formats)
     runs: dict[str, tuple[SwimResult, bool, float, LinkTrack]] = {}

@@ -34,6 +34,7 @@ from symfish.swim.simulate import SwimResult, simulate
 from symfish.swim.steady import Steady
 from symfish.swim.swim_plots import swim_figure
 from symfish.swim.track import LinkTrack, link_track, swim_dataset
+from symfish.swim.units import udunits
 from symfish.waves import DEFAULT_WAVE, Wave, wave_for
 
 if TYPE_CHECKING:
@@ -63,12 +64,6 @@ class SwimMetrics:
     deviation_percent: float
 
 
-_METRIC_UNITS = {"mean_speed_m_s": "m s-1", "stride_L": "body lengths", "strouhal": "1",
-                 "tail_excursion_m": "m", "froude_efficiency": "1", "froude_efficiency_chain": "1",
-                 "froude_efficiency_lighthill": "1", "mean_servo_power_W": "W",
-                 "cost_of_transport": "1", "path_length_m": "m", "deviation_percent": "%"}
-
-
 @dataclass(frozen=True)
 class SwimReport:
     """The sampled swim, its wave and metrics, the steady rule's verdict (``steady``); its
@@ -90,7 +85,7 @@ class SwimReport:
                            swim_mode=self.result.meta.get("mode"))
         ds = swim_dataset(self.result, self.track, attrs)
         for name, value in asdict(self.metrics).items():
-            ds[name] = ((), value, {"units": _METRIC_UNITS[name], "long_name": name.replace("_", " ")})
+            ds[name] = ((), value, {"units": udunits(name), "long_name": name.replace("_", " ")})
         s = self.steady
         ds["steady"] = ((), np.int8(-1 if s.steady is None else int(s.steady)),
                         {"units": "1", "long_name": "steady by symfish.swim.steady: 1 yes, 0 no, "

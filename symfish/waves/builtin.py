@@ -203,6 +203,8 @@ def _register_builtins() -> tuple[str, ...]:
         ("oscillating-sine", oscillating_sine, (C1, C2, F), "standing", None),
         ("lh-quadratic", lh_quadratic, (C1, C2, K, F), "paper", None),
         ("lh-cubic", lh_cubic, (C1, C2, C3, K, F), "paper", None),
+        ("nurbs-quadratic", 2, 4),
+        ("nurbs-cubic", 3, 5),
         ("nurb-norm-quadratic", nurb_norm_quadratic, (C1, C2, K, F), "paper",
          _nonzero_norm("c1", "c2")),
         ("nurb-norm-cubic", nurb_norm_cubic, (C1, C2, C3, K, F), "paper",
@@ -214,13 +216,21 @@ def _register_builtins() -> tuple[str, ...]:
         ("dirichlet-damped", dirichlet_damped, (*C_POS, K, F, SCALE, EPS_X, EPS_T), "paper", None),
         ("anguilliform", anguilliform, (C1, C2, K, F, ALPHA), "paper", None),
     ]
-    for name, builder, params, convention, check in table:
+    for name, *row in table:
+        if len(row) == 2:  # a NURBS envelope: degree, control points
+            register_nurbs_family(name, degree=row[0], n_points=row[1], replace=True)
+            continue
+        builder, params, convention, check = row
         defaults = {s.name: DEFAULTS[s.name] for s in params if s.name in DEFAULTS}
         register_family(name, builder, params, defaults, convention=convention,
-                        doc=builder.__doc__ or "", check=check, replace=True)
-    register_nurbs_family("nurbs-quadratic", degree=2, n_points=4, replace=True)
-    register_nurbs_family("nurbs-cubic", degree=3, n_points=5, replace=True)
-    return (*(row[0] for row in table), "nurbs-quadratic", "nurbs-cubic")
+                        doc=builder.__doc__ or "", check=check, replace=True,
+                        study=name not in PRINTED_WITH_POLES)
+    return tuple(row[0] for row in table)
+
+
+#: The printed forms with true poles, registered with ``study=False``: kept out of the family
+#: comparisons (the point-to-point study, :func:`symfish.swim.options.p2p_families`).
+PRINTED_WITH_POLES = ("sinc-literal", "dirichlet-literal")
 
 
 BUILTIN_FAMILIES: tuple[str, ...] = _register_builtins()

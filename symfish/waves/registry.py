@@ -83,6 +83,7 @@ class Family:
     check: Callable[[Mapping[str, float]], list[BadValue]] | None = None
     components: int = 1
     listed: bool = True
+    study: bool = True
     derived_from: Family | None = field(default=None, compare=False, repr=False)
     serial: int = field(default=0, compare=False)
     _cache: dict[Any, Any] = field(default_factory=dict, compare=False, repr=False)
@@ -285,6 +286,7 @@ def register_family(
     roles: Mapping[str, str] | None = None,
     listed: bool = True,
     derived_from: Family | None = None,
+    study: bool = True,
 ) -> Family:
     """Register a family; a plain string parameter means any finite number.
 
@@ -295,7 +297,8 @@ def register_family(
     frequency and wave number by role, never by name. ``components=2``
     registers a 3-D family whose builder returns ``(h_y, h_z)`` (see the
     module docstring). ``listed=False`` keeps a family out of :func:`families`
-    (one made for the library's own use, such as a study's gain-scaled copy);
+    (one made for the library's own use, such as a study's gain-scaled copy),
+    ``study=False`` out of the family comparisons (:func:`symfish.swim.options.p2p_families`);
     ``derived_from`` is the family it is built on: replacing that one makes
     this one stale, and :func:`get_family` derives it again. The builder is
     traced once with SX symbols here, so a broken builder fails at
@@ -319,7 +322,7 @@ def register_family(
         raise WaveError(f"wave family {name!r}: parameter names must be unique, not x/t/L",
                         [BadValue("params", names, "unique names other than x, t, L")])
     fam = Family(name, builder, specs, dict(defaults or {}), convention, doc, check, components,
-                 listed, derived_from, next(_SERIAL))
+                 listed, study, derived_from, next(_SERIAL))
     try:
         h = fam.expr(ca.SX.sym("x"), ca.SX.sym("t"), ca.SX.sym("p", len(specs)), ca.SX.sym("L"))
         ok = isinstance(h, (ca.SX, ca.MX, float, int)) and ca.SX(h).shape == (components, 1)

@@ -59,7 +59,7 @@ def _captured(monkeypatch, target: str, argv: list[str]) -> dict:
 def test_the_library_swims_the_default_wave_the_cli_swims(tmp_path, monkeypatch):
     """``SwimWave()`` / ``run_p2p()`` swim what ``symfish swim`` / ``symfish p2p`` swim by default."""
     from symfish.swim import SwimWave, run_p2p, wave_params
-    from symfish.swim.p2p import P2P_FAMILIES, P2P_WAVE
+    from symfish.swim.p2p import P2P_WAVE, p2p_families
     from symfish.swim.report import swim_wave
 
     model = load_model("paper_fish")
@@ -73,7 +73,7 @@ def test_the_library_swims_the_default_wave_the_cli_swims(tmp_path, monkeypatch)
     p2p = _captured(monkeypatch, "symfish.swim.run_p2p", ["p2p", "--out", str(tmp_path)])
     default = inspect.signature(run_p2p).parameters["wave"].default
     assert default is P2P_WAVE and p2p["wave"] == P2P_WAVE
-    for family in P2P_FAMILIES:  # each family at the study's frequency, wavelength and amplitude
+    for family in p2p_families():  # each family at the study's frequency, wavelength and amplitude
         one = [wave_params(model, SwimWave(family, w.f_hz, w.wavelength_L, w.tail_amplitude_L))
                for w in (p2p["wave"], default)]
         assert one[0].tolist() == one[1].tolist()

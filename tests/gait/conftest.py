@@ -43,7 +43,7 @@ def _register_polyline(model: FishModel) -> None:
 
     register_family(POLYLINE, builder, ["a1", "a2", "f", "lag", "sway", "yaw"],
                     {"a1": 0.3, "a2": 0.5, "f": 1.1, "lag": 1.0, "sway": 0.0, "yaw": 0.0},
-                    replace=True, roles={"frequency": "f"})
+                    replace=True, roles={"frequency": "f"}, study=False)
 
 
 @pytest.fixture(scope="session")

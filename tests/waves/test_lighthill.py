@@ -29,7 +29,7 @@ def pure(x, t, p, L):
 
 
 register_family("test-pure-travelling", pure, ["a", "k", "f"], {"a": 0.02}, replace=True,
-                roles={"frequency": "f", "wave_number": "k"})
+                roles={"frequency": "f", "wave_number": "k"}, study=False)
 
 
 @settings(max_examples=40, deadline=None)

@@ -44,7 +44,7 @@ def _register() -> None:
                      ParamSpec("kappa", "rad/m", lo=0.0)],
                     {k: v for k, v in DEFAULT_WAVE.params.items() if k != "f"} | {"omega": 1.1},
                     convention="paper", replace=True,
-                    roles={FREQUENCY: "omega", WAVE_NUMBER: "kappa"})
+                    roles={FREQUENCY: "omega", WAVE_NUMBER: "kappa"}, study=False)
 
 
 _register()
