@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -12,13 +13,40 @@ from symfish.identify.fit import Prediction
 from symfish.identify.replay import Replay, ReplayCase
 from symfish.identify.track import measured_along, simulated_track
 from symfish.markers.midline import chain_polyline
+from symfish.markers.summary import HeadTrack
 from symfish.plots import plt, save
 
-__all__ = ["plot_fit", "plot_speeds"]
+__all__ = ["plot_fit", "plot_speeds", "head_paths", "heading_drift_deg", "HEADING_NOTE"]
+
+#: Why the simulated head does not follow the measured one's turn (the x–y panel's legend title).
+HEADING_NOTE = ("same start pose; the replayed gait is symmetric,\nso it cannot turn: the fit compares "
+                "distance\nalong the head axis and detrended yaw, not the turn")
 
 
 def _name(case: ReplayCase) -> str:
     return Path(case.recording.file).stem
+
+
+def heading_drift_deg(track: HeadTrack) -> float:
+    """The head's turn over a track (deg): the straight-line fit of its yaw times its duration,
+    as :func:`symfish.markers.summarise` reports it."""
+    return math.degrees(float(np.polyfit(track.t, track.yaw, 1)[0] * (track.t[-1] - track.t[0])))
+
+
+def head_paths(ax, measured: HeadTrack, simulated: HeadTrack) -> None:
+    """The measured and simulated head paths in x–y (m), one metre as long on both axes.
+
+    The two headings part because the recorded fish turns (its heading drift,
+    in the legend) and the replay cannot: its gait is the recording's made
+    symmetric, so it holds its start heading, and the fit compares the distance
+    along the head axis and the detrended yaw, leaving the turn out
+    (:mod:`symfish.identify.track`). The legend's title says so.
+    """
+    ax.plot(*measured.xy.T, "k-", lw=1, label=f"measured head (turns {heading_drift_deg(measured):+.1f}°)")
+    ax.plot(*simulated.xy.T, "C1--", lw=1, label=f"simulated head (turns {heading_drift_deg(simulated):+.1f}°)")
+    ax.set(xlabel="x (m)", ylabel="y (m)")
+    ax.set_aspect("equal", adjustable="datalim")  # 1:1, the panel keeps its size
+    ax.legend(fontsize=7, title=HEADING_NOTE, title_fontsize=6)
 
 
 def plot_fit(replay: Replay, cases: Sequence[ReplayCase], poses: Sequence[np.ndarray],
@@ -39,10 +67,7 @@ def plot_fit(replay: Replay, cases: Sequence[ReplayCase], poses: Sequence[np.nda
         ax.set(title=_name(case), xlabel="t (s)", ylabel="head distance along its axis (m)")
         ax.legend(fontsize=7)
         ax = axes[1, j]
-        ax.plot(*case.track.xy.T, "k-", lw=1, label="measured head")
-        ax.plot(*sim.xy.T, "C1--", lw=1, label="simulated head")
-        ax.set(xlabel="x (m)", ylabel="y (m)", aspect="equal")
-        ax.legend(fontsize=7)
+        head_paths(ax, case.track, sim)
         if beats:
             b = beats[j]
             ax.set_title(f"yaw {b['yaw_amplitude_measured_deg']:.1f}° / {b['yaw_amplitude_simulated_deg']:.1f}°, "
