@@ -63,6 +63,10 @@ class EulerMap:
         """``Gᵀ f``."""
         return self._blocks(f, self.R, self.W.T @ _S.T)
 
+    def matrix(self) -> ca.SX:
+        """``G`` itself (nq × nq)."""
+        return ca.diagcat(self.R.T, _S @ self.W, ca.SX.eye(self.n_joints))
+
     def rate(self, dq: ca.SX) -> ca.SX:
         """``Ġ q̇``, so that ``d/dt (G q̇) = G q̈ + Ġ q̇``: ``(−ω × Rᵀ ṗ, S Ẇ q̇_a, 0)``."""
         w, v = self.W @ dq[3:6], self.R.T @ dq[:3]

@@ -58,6 +58,9 @@ def _check_spec(spec: SweepSpec) -> None:
         raise SimulationError("the longest sweep swim must not be shorter than the shortest",
                               [BadValue("max_duration_s", spec.max_duration_s,
                                         f"≥ duration_s ({spec.duration_s:g} s)")])
+    if spec.method not in ("auto", "rk4"):
+        raise SimulationError("unknown sweep step method",
+                              [BadValue("method", spec.method, "'auto' or 'rk4'")])
 
 
 def sweep_params(spec: SweepSpec, f_hz: np.ndarray, wavelength_L: np.ndarray) -> np.ndarray:
@@ -88,8 +91,15 @@ def sweep_step(spec: SweepSpec, W: np.ndarray) -> StepChoice:
     sample_count(spec.duration_s, spec.output_dt_s)
     i = system.frequency_index
     rows = [W[int(np.argmin(W[:, i]))], W[int(np.argmax(W[:, i]))]] if i is not None else [W[0]]
-    choices = [choose_step(system, system.params(w), spec.dt_s, spec.output_dt_s) for w in rows]
-    return min(choices, key=lambda c: (c.method == "rk4", c.dt_s))
+    choices = [choose_step(system, system.params(w), spec.dt_s, spec.output_dt_s,
+                           rosw=spec.method != "rk4") for w in rows]
+    for method in ("cvodes", "rosw", "rk4"):  # one step for every cell: the most cautious
+        picked = [c for c in choices if c.method == method]
+        if method == "rosw" and picked and len(picked) < len(choices):
+            continue  # RK4 at some rows: RK4 (its step does not depend on the beat) at all
+        if picked:
+            return min(picked, key=lambda c: c.dt_s)
+    raise AssertionError(choices)
 
 
 def grid_metrics(f_hz: np.ndarray, wavelength_m: np.ndarray, speed: np.ndarray,
@@ -131,9 +141,9 @@ def run_sweep(f_hz: Sequence[float] | None = None, wavelength_L: Sequence[float]
     W = sweep_params(spec, f, lam)[order]
     fish = build_fish(spec.model, spec.family, mode="torque")
     choice = sweep_step(spec, W)
-    if choice.method == "rk4":  # compile once in the parent; forked workers reuse it
+    if choice.method != "cvodes":  # compile once in the parent; forked workers reuse it
         build_integrator(fish.system, round_s(spec), choice.dt_s, spec.output_dt_s, True,
-                         batch=spec.chunk)
+                         batch=spec.chunk, method=choice.method)
     tasks = [(spec, W[i:i + spec.chunk], choice) for i in range(0, len(W), spec.chunk)]
     ex = executor or get_executor(scheduler)
     t0 = time.perf_counter()

@@ -87,14 +87,14 @@ def _one(spec, system, w: np.ndarray, choice, servo: ServoModel, f: float):  # n
 
 def sweep_chunk(task: tuple) -> tuple[np.ndarray, list[str | None]]:
     """(n × len(COLUMNS)) numbers and n failure reasons of one chunk of rows: batched
-    compiled calls (RK4), or one CVODES swim per row for a fish too stiff for RK4.
+    compiled calls (RK4 or Rosenbrock-W), or one CVODES swim per row for a fish too stiff for RK4.
     ``task`` is ``(spec, rows, StepChoice)``."""
     spec, W, choice = task
     fish = build_fish(spec.model, spec.family, mode="torque")
     system, servo = fish.system, ServoModel.from_model(fish.model)
     i_f = system.frequency_index
     freq = [float(w[i_f]) if i_f is not None else 0.0 for w in W]
-    if choice.method != "rk4":
+    if choice.method == "cvodes":
         cells = [_one(spec, system, w, choice, servo, f) for w, f in zip(W, freq, strict=True)]
         return np.array([c[0] for c in cells]), [c[1] for c in cells]
     return _batched(spec, system, servo, W, freq, choice)
@@ -106,7 +106,8 @@ def _batched(spec, system, servo, W, freq, choice):  # noqa: ANN001, ANN202
     P = np.stack([system.params(w) for w in Wp], axis=1)
     X = np.asarray(system.functions["initial"].map(M_)(np.zeros((system.n_base, M_)), P))
     Y0 = np.asarray(system.functions["output"].map(M_)(X, P))
-    fn = build_integrator(system, round_s(spec), choice.dt_s, spec.output_dt_s, True, batch=M_)
+    fn = build_integrator(system, round_s(spec), choice.dt_s, spec.output_dt_s, True, batch=M_,
+                          method=choice.method)
     blocks: list[list[np.ndarray]] = [[] for _ in range(n)]
     out, why = np.zeros((n, len(COLUMNS))), [None] * n
     pending, work, swum = set(range(n)), np.zeros(M_), 0.0

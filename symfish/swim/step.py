@@ -1,11 +1,14 @@
 """One integration step of a swim, and the step chosen from the model's stiffness.
 
-Two methods:
+Three methods:
 
 * ``"rk4"`` — classical Runge–Kutta, 4th order, explicit: :func:`build_step`
   is a CasADi SX Function ``step(xa, p) → (xa_next, P)`` (P the servo power at
   x, W; ``xa`` the state and any time-only terms it hands on, :func:`cached_terms`)
   that :mod:`symfish.swim.simulate` repeats in a compiled ``mapaccum``;
+* ``"rosw"`` — ROS34PW2, a Rosenbrock-W step with the servo loop linearly implicit
+  (:mod:`symfish.swim.rosw`, torque mode only), the same ``step(x, p) → (x_next, P)``:
+  its step is bounded by accuracy, not by the stiffest servo/link mode;
 * ``"cvodes"`` — SUNDIALS CVODES through ``casadi.integrator``: variable-order
   BDF with Newton iterations on the exact (AD) Jacobian and local error
   control (``RTOL``, ``ATOL``), its step bounded by the user's ``dt``. It is
@@ -29,9 +32,22 @@ for a growing one (a straight-swimming fish is directionally unstable:
 step would be below both ``dt_max`` and a floor (``RK4_FLOOR_S`` for compiled swims,
 ``RK4_FLOOR_VM_S`` for interpreted ones) the swim uses CVODES instead.
 
+Where that RK4 step is set by the stiffness (below the bound's own step) a
+servo-driven swim takes the ``"rosw"`` step instead: the largest dividing the
+output interval that is at most ``dt_max``, 1/``ROSW_STEPS_PER_BEAT`` of a beat
+and ``ROSW_MAX_HL/|λ|max``, at least ``ROSW_FLOOR_S``, and whose one-step matrix
+(the linearisations with the step's ``W``, and with each drive switched about
+its saturation in ``W`` or in ``∂f/∂x``) grows no mode faster than the swim.
+An RK4 step at its stability edge damps the stiff mode hardly at all
+(``|R(hλ)| ≈ 0.9``), and the servo work, summed from τ q̇ at the steps,
+suffers: the paper fish at 9.1 ms does 11 % less work than at 1 ms; ROS34PW2
+at 10 ms is within 0.1 % (``benchmarks/README.md``). A swim whose RK4 step is
+the bound's (the 1 ms default on every bundled fish) is integrated exactly as before.
+
 (A two-stage Rosenbrock-W step with the servo terms implicit was tried and
 dropped: at 1 ms on ``fish_4link`` its distance was 0.4 % and its servo work
-124 % off an RK4 reference, against 2·10⁻⁸ and 2·10⁻⁵ for RK4 at the same step.)
+124 % off an RK4 reference. Its ``W`` lacked the gait's pull ``∂τ/∂t``: without
+that column ROS34PW2 too swam the paper fish 11 % too far at 10 ms; with it, 0.06 %.)
 """
 
 from __future__ import annotations
@@ -43,17 +59,28 @@ import casadi as ca
 import numpy as np
 
 from symfish.errors import BadValue, SimulationError
+from symfish.swim.rosw import build_rosw_step, rosw_amplification, servo_jacobian
 from symfish.swim.system import SwimSystem
 
 __all__ = ["METHODS", "StepChoice", "build_step", "cached_terms", "choose_step", "linearisations", "RK4_FLOOR_S",
            "RK4_FLOOR_VM_S", "RTOL", "ATOL"]
 
-METHODS = ("rk4", "cvodes")
+METHODS = ("rk4", "rosw", "cvodes")
 MARGIN = 1.05
 #: Below this RK4 step (s) a compiled swim is integrated by CVODES instead ...
 RK4_FLOOR_S = 1e-4
 #: ... and an interpreted one (CasADi's virtual machine, ~100× slower per RK4 step).
 RK4_FLOOR_VM_S = 1e-3
+#: The Rosenbrock-W step (``"rosw"``) is bounded by accuracy, not stiffness: at most 1/54 of a
+#: tail beat (f = 2.8 Hz: 6.6 ms; fish_4link's hardest, saturated cell 2.8 Hz, λ = 0.8 L then
+#: swims within 1.2 % of RK4 at 0.25 ms) ...
+ROSW_STEPS_PER_BEAT = 54
+#: ... and ``|hλ| ≤`` this: a stiffer fish's drives saturate and recover within a step, which a
+#: step over the kink resolves poorly (a fish of 2 cm, 10 g links swam 32 % short at 5 ms, |hλ| =
+#: 2600; a 4-joint random fish at |hλ| = 50 1.4 % short).
+ROSW_MAX_HL = 20.0
+#: ... and a step under this (s) is left to RK4 or CVODES.
+ROSW_FLOOR_S = 1e-3
 #: CVODES relative and absolute tolerances (state in m, rad, m/s, rad/s).
 RTOL, ATOL = 1e-7, 1e-9
 
@@ -79,8 +106,10 @@ def build_step(system: SwimSystem, h: float, method: str = "rk4") -> ca.Function
     consecutive steps do not compute ``T(t)`` twice (:func:`cached_terms` counts them; the
     compiled swim computes the first at its start).
     """
+    if method == "rosw":
+        return build_rosw_step(system, h)
     if method != "rk4":
-        raise SimulationError(f"no fixed step for method {method!r}; the fixed step is 'rk4'")
+        raise SimulationError(f"no fixed step for method {method!r}; the fixed steps are 'rk4' and 'rosw'")
     fns, nx = system.functions, system.n_x
     nT = cached_terms(system)
     xa, p = ca.SX.sym("x", nx + nT), ca.SX.sym("p", system.n_p)
@@ -127,15 +156,20 @@ def _stable(eigs: list[np.ndarray], h: float) -> bool:
 
 def linearisations(system: SwimSystem, p: np.ndarray) -> list[np.ndarray]:
     """``∂f/∂x`` at the representative states (module docstring)."""
-    fns, nb = system.functions, system.n_base
     jac = _jacobian(system)
+    return [np.asarray(jac(x, p)) for x in _states(system, p)]
+
+
+def _states(system: SwimSystem, p: np.ndarray) -> list[np.ndarray]:
+    """At rest, and on the gait at eight phases of a beat swimming at 0 and 1 L/s."""
+    fns, nb = system.functions, system.n_base
     T = 1.0 / max(_frequency_hint(system, p), 0.1)
     states = [np.asarray(fns["initial"](np.zeros(nb), p)).ravel()]
     for u in (0.0, system.body_length_m):
         for k in range(8):
             t = system.ramp_s + 2 * T + k * T / 8
             states.append(np.asarray(fns["probe"](t, np.zeros(nb), u, p)).ravel())
-    return [np.asarray(jac(x, p)) for x in states]
+    return states
 
 
 def _jacobian(system: SwimSystem) -> ca.Function:
@@ -155,7 +189,7 @@ def _frequency_hint(system: SwimSystem, p: np.ndarray) -> float:
 
 
 def choose_step(system: SwimSystem, p: np.ndarray, dt_max_s: float, output_dt_s: float,
-                floor_s: float = RK4_FLOOR_S) -> StepChoice:
+                floor_s: float = RK4_FLOOR_S, rosw: bool = True) -> StepChoice:
     """The method and step for a swim: RK4 at the largest stable step ``≤ dt_max_s`` dividing
     ``output_dt_s``, or CVODES (step bounded by ``dt_max_s``) when that step is below both
     ``dt_max_s`` and ``floor_s``.
@@ -164,25 +198,62 @@ def choose_step(system: SwimSystem, p: np.ndarray, dt_max_s: float, output_dt_s:
         raise SimulationError("the step bound and output interval must be positive",
                               [BadValue("dt_s", dt_max_s, "> 0 (s)"), BadValue("output_dt_s", output_dt_s, "> 0 (s)")])
     p = np.asarray(p, dtype=float)
-    key = ("step", p.tobytes(), float(dt_max_s), float(output_dt_s), float(floor_s))
+    key = ("step", p.tobytes(), float(dt_max_s), float(output_dt_s), float(floor_s), rosw)
     if key not in system.integrators:
-        system.integrators[key] = _choose(system, p, dt_max_s, output_dt_s, floor_s)
+        system.integrators[key] = _choose(system, p, dt_max_s, output_dt_s, floor_s, rosw)
     return system.integrators[key]
 
 
 def _choose(system: SwimSystem, p: np.ndarray, dt_max_s: float, output_dt_s: float,
-            floor_s: float) -> StepChoice:
+            floor_s: float, rosw_ok: bool) -> StepChoice:
     lins = linearisations(system, p)
     if not all(np.isfinite(J).all() for J in lins):
         raise SimulationError(f"{system.model_name} ({system.family or 'this gait'}): the swim's "
                               "right-hand side is not finite on the gait; check the gait parameters")
     eigs = [np.linalg.eigvals(J) for J in lins]
     stiff = max(float(np.abs(e).max()) for e in eigs)
-    k = max(1, math.ceil(output_dt_s / dt_max_s - 1e-9))
-    floor = min(floor_s, output_dt_s / k)
+    k0 = max(1, math.ceil(output_dt_s / dt_max_s - 1e-9))
+    floor = min(floor_s, output_dt_s / k0)
+    rk4 = _largest(lambda h: _stable(eigs, h), k0, output_dt_s, floor)
+    if rosw_ok and "stiff" in system.functions and (rk4 is None or rk4 > k0):
+        pairs = _rosw_pairs(system, p, lins)
+        grow = [max(0.0, float(np.linalg.eigvals(J).real.max())) for J, _W in pairs]
+        h_max = min(dt_max_s, ROSW_MAX_HL / stiff, 1.0 / (ROSW_STEPS_PER_BEAT * _frequency_hint(system, p)))
+        kw = max(k0, math.ceil(output_dt_s / h_max - 1e-9))
+        rosw = _largest(lambda h: _rosw_stable(pairs, grow, h), kw, output_dt_s,
+                        min(max(floor, ROSW_FLOOR_S), output_dt_s / k0))
+        if rosw is not None:
+            return StepChoice("rosw", output_dt_s / rosw, rosw, stiff)
+    if rk4 is not None:
+        return StepChoice("rk4", output_dt_s / rk4, rk4, stiff)
+    return StepChoice("cvodes", output_dt_s / k0, k0, stiff)
+
+
+def _largest(stable, k: int, output_dt_s: float, floor: float) -> int | None:  # noqa: ANN001
+    """The fewest steps per sample (from k) whose step ``stable(h)`` accepts, down to ``floor`` (s)."""
     while output_dt_s / k >= floor * (1 - 1e-9):
-        if _stable(eigs, output_dt_s / k):
-            return StepChoice("rk4", output_dt_s / k, k, stiff)
+        if stable(output_dt_s / k):
+            return k
         k += 1 if k < 64 else k // 8
-    k = max(1, math.ceil(output_dt_s / dt_max_s - 1e-9))
-    return StepChoice("cvodes", output_dt_s / k, k, stiff)
+    return None
+
+
+def _rosw_pairs(system: SwimSystem, p: np.ndarray, lins: list[np.ndarray]) -> list[tuple]:
+    """(∂f/∂x, W) at each representative state, and with the drives' saturation switched in the
+    step's ``W`` or in ``∂f/∂x`` (a drive that saturates or recovers within a step)."""
+    pairs = []
+    for x, J in zip(_states(system, p), lins, strict=True):
+        W, W2 = servo_jacobian(system, x, p), servo_jacobian(system, x, p, other=True)
+        pairs += [(J, W), (J, W2), (J - W + W2, W)]
+    return pairs
+
+
+def _rosw_stable(pairs: list[tuple], grow: list[float], h: float) -> bool:
+    """ROS34PW2 with the servo-loop ``W``, every mode made 5 % stiffer: its one-step matrix's
+    spectral radius at most ``exp(2 h Re λ_max)`` (≤ 1 when every mode is damped)."""
+    for (J, W), g in zip(pairs, grow, strict=True):
+        rho = float(np.abs(np.linalg.eigvals(rosw_amplification(J, W, MARGIN * h))).max())
+        if not (np.isfinite(rho) and rho <= math.exp(2 * h * MARGIN * g) + 1e-9):
+            return False
+    return True
+

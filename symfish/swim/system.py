@@ -43,6 +43,7 @@ from symfish.swim.control import HeadingController, climb_angle, control_sizes, 
 from symfish.swim.ldl import ldl_factor, ldl_solve, spd_solve
 from symfish.swim.lean import lean_planar_rhs
 from symfish.swim.options import MODES
+from symfish.swim.servo_loop import servo_loop
 
 __all__ = ["ServoModel", "SwimSystem", "build_swim", "fish_com", "position_rows", "spd_solve", "ldl_factor",
            "ldl_solve", "MODES"]
@@ -245,6 +246,8 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
             tau = servo.torque(qw - q[nb:], dqw - dq[nb:], dq[nb:])
             ddqs = spd_solve(D, Q + ca.vertcat(ca.SX.zeros(nb), tau) - bias)
     xdot = ca.vertcat(1, dqs, ddqs, cdot)
+    stiff = servo_loop(dyn, loads, coef, t, q, dqs, tau, nb, servo.kp_N_m_rad, servo.kd_N_m_s_rad) \
+        if mode == "torque" else None
     _o, rot, com_links, centre = dyn.link_poses(q)
     tail = model.links[-1].length_m / 2
     rows = position_rows(model)
@@ -271,6 +274,9 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
            "initial": ca.Function("swim_initial", [pose, p], [x0], ["pose", "p"], ["x0"]),
            "probe": ca.Function("swim_probe", [t, pose, u, p], [xt], ["t", "pose", "u", "p"], ["x"]),
            "power": ca.Function("swim_power", [x, p], [power], ["x", "p"], ["P"]), **cache}
+    if stiff is not None:
+        fns["stiff"] = ca.Function("swim_servo_loop", [x, p], list(stiff), ["x", "p"],
+                                     ["M_v", "k_q", "k_v", "tau_t", "k_q_alt", "k_v_alt"])
     return SwimSystem(model.name, mode, nq, nb, nw, controller, slices, fns, family=family,
                       ramp_s=ramp_s, body_length_m=model.body_length_m,
                       frequency_index=frequency_index,

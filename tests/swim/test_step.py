@@ -43,7 +43,7 @@ def test_step_from_the_stiffness(model, bound, stiffness, step):
     """RK4's real stability limit is |hλ| ≤ 2.785: the step keeps 5 % head-room under it."""
     fish = build_fish(model, "lh-quadratic", mode="torque")
     p = fish.system.params(wave_params(fish.model, SwimWave("lh-quadratic", tail_amplitude_L=0.1)))
-    c = choose_step(fish.system, p, bound, 0.1)
+    c = choose_step(fish.system, p, bound, 0.1, rosw=False)
     assert c.method == "rk4" and c.stiffness_per_s == pytest.approx(stiffness, rel=0.01)
     assert c.dt_s == pytest.approx(step) and 1.05 * c.stiffness_per_s * c.dt_s < 2.785
 
@@ -55,8 +55,9 @@ def test_dt_is_a_bound_not_a_requirement(model, dyn, motion, gait):
     sysm = build_swim(model, dyn, motion, mode="torque")
     coarse = simulate(sysm, gait, 3.0, dt_s=0.2, output_dt_s=0.2, compiled=False)
     fine = simulate(sysm, gait, 3.0, dt_s=1e-3, output_dt_s=0.2, compiled=False)
-    assert coarse.meta["dt_s"] < 0.01
-    assert np.abs(coarse.com - fine.com).max() < 1e-4
+    assert coarse.meta["method"] == "rosw" and coarse.meta["dt_s"] <= 1 / 54  # no f known: 1 Hz; RK4 < 0.01
+    moved = np.hypot(*(fine.com[-1] - fine.com[0]))
+    assert np.abs(coarse.com - fine.com).max() < 0.01 * moved
 
 
 def test_fish_4link_sweeps_at_the_default_bound():
@@ -69,7 +70,7 @@ def test_fish_4link_sweeps_at_the_default_bound():
                      duration_s=3.0, measure_s=1.5)
     s = run_sweep([0.5, 1.5, 2.5], [1.2, 1.7, 2.2], spec=spec, executor=_Inline())
     assert np.isfinite(s.speed).all() and (s.speed > 0.01).all() and s.speed.max() < 1.0
-    assert s.meta["method"] == "rk4" and s.meta["dt_s"] < 0.003
+    assert s.meta["method"] == "rosw" and s.meta["dt_s"] > 0.005  # RK4 would need 2.8 ms
 
 
 def test_user_fish_point_to_point_at_the_default_bound():

@@ -1,0 +1,134 @@
+"""The Rosenbrock-W step (issue 22 item 3): its method, its structured solve, its accuracy.
+
+ROS34PW2 is a W-method: order 3 whatever ``W`` is (checked against ``scipy.linalg.expm``
+on random linear systems), L-stable when ``W`` is the Jacobian. The compiled step's
+eliminated stage solve equals the dense textbook form; on the bundled fish it swims
+within 1 % of RK4's distance and 2 % of its servo work at a 1 ms step (issue 22's floor),
+and random fish that choose it meet the same floor against RK4 at a small step.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from fishgen import random_fish
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+from scipy.linalg import expm
+
+from symfish.swim.fish import SwimWave, build_fish, wave_params
+from symfish.swim.rosw import ALPHA, GAMMA, GAMMAS, B, build_rosw_step, rosw_amplification, servo_jacobian
+from symfish.swim.simulate import simulate
+from symfish.swim.step import _jacobian, choose_step
+
+
+def _linear(seed: int, n: int = 6) -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    J = rng.normal(size=(n, n)) - 3 * np.eye(n)
+    return J, rng.normal(size=(n, n))
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+@pytest.mark.parametrize("w", ["zero", "random", "exact"])
+def test_order_3_for_any_W(seed, w):
+    """Local error ∝ h⁴ (global h³): halving h divides ‖R(h) − e^{hJ}‖ by ≈ 16."""
+    J, Wr = _linear(seed)
+    W = {"zero": 0 * J, "random": Wr, "exact": J}[w]
+    err = [np.abs(rosw_amplification(J, W, h) - expm(h * J)).max() for h in (0.02, 0.01)]
+    assert err[0] / err[1] > 12
+
+
+def test_L_stable_and_stiffly_accurate():
+    """W exact: a stiff mode's amplification R(hλ) vanishes as 1/|hλ| (L-stable; 3/|hλ| here),
+    a slow one's is e^{hλ} to the method's order."""
+    J = -np.diag([1e8, 1e6, 1e4, 1.0])
+    R = np.diag(rosw_amplification(J, J, 0.01))
+    assert np.all(np.abs(R[:3]) * np.array([1e6, 1e4, 1e2]) < 3.0)
+    assert R[3] == pytest.approx(np.exp(-0.01), rel=1e-8)
+    assert sum(B) == pytest.approx(1.0, abs=1e-14)
+    assert [a + g for a, g in zip(ALPHA[3], GAMMAS[3], strict=True)] + [GAMMA] == pytest.approx(B, abs=1e-14)
+
+
+def _on_gait(model: str):
+    fish = build_fish(model, "lh-quadratic", mode="torque")
+    p = fish.system.params(wave_params(fish.model, SwimWave("lh-quadratic", tail_amplitude_L=0.1)))
+    x = np.asarray(fish.system.functions["probe"](2.3, np.zeros(3), 0.2, p)).ravel()
+    return fish.system, p, x
+
+
+def test_compiled_step_is_the_dense_textbook_step():
+    """The step's eliminated, LDLᵀ-solved stages equal (I − hγW) k = h f + h W Σγk solved densely."""
+    system, p, x = _on_gait("fish_4link")
+    h = 0.01
+    W = servo_jacobian(system, x, p)
+    A = np.linalg.inv(np.eye(len(x)) - h * GAMMA * W)
+    f = system.functions["rhs"]
+    ks: list[np.ndarray] = []
+    for i in range(4):
+        xi = x + sum((a * k for a, k in zip(ALPHA[i], ks, strict=True)), np.zeros_like(x))
+        g = sum((c * k for c, k in zip(GAMMAS[i], ks, strict=True)), np.zeros_like(x))
+        ks.append(A @ (h * np.asarray(f(xi, p)).ravel() + h * W @ g))
+    dense = x + sum(b * k for b, k in zip(B, ks, strict=True))
+    step = np.asarray(build_rosw_step(system, h)(x, p)).ravel()[:-1]
+    assert np.abs(step - dense).max() <= 1e-10 * np.abs(dense).max()
+
+
+def test_W_is_the_servo_part_of_the_jacobian():
+    """On a tracking (unsaturated) state the time column — the gait's pull through the servo,
+    the only explicit time dependence — is exactly the Jacobian's; the joint-speed block is
+    the stiff part: what is left has eigenvalues below a tenth of the stiffest."""
+    system, p, x = _on_gait("fish_4link")
+    J, W = np.asarray(_jacobian(system)(x, p)), servo_jacobian(system, x, p)
+    assert np.allclose(W[:, 0], J[:, 0], rtol=1e-9, atol=1e-9 * np.abs(J[:, 0]).max())
+    assert np.abs(np.linalg.eigvals(J - W)).max() < 0.1 * np.abs(np.linalg.eigvals(J)).max()
+
+
+def _swim_pair(model, w, bound: float, ref_dt: float, duration: float = 10.0):
+    a = simulate(model, w, duration, dt_s=bound, output_dt_s=0.1, compiled=False)
+    b = simulate(model, w, duration, dt_s=ref_dt, output_dt_s=0.1, compiled=False, method="rk4")
+    da, db = a.com[-1] - a.com[0], b.com[-1] - b.com[0]
+    return a, np.hypot(*(da - db)), np.hypot(*db), a.servo_work[-1] / b.servo_work[-1] - 1
+
+
+@pytest.mark.parametrize("model", ["paper_fish", "fish_4link"])
+def test_accuracy_against_rk4(model):
+    """The accuracy table (benchmarks/README.md) on two bundled fish: the sweep's 10 ms bound,
+    ROS34PW2 chosen, against RK4 at 1 ms — distance within 1 %, servo work within 2 %."""
+    fish = build_fish(model, mode="torque")
+    w = wave_params(fish.model, SwimWave(tail_amplitude_L=0.1))
+    a, err, dist, work = _swim_pair(fish.system, w, 0.01, 1e-3)
+    assert a.meta["method"] == "rosw" and a.meta["dt_s"] == pytest.approx(0.01)
+    assert err <= 0.01 * dist and abs(work) <= 0.02
+
+
+@pytest.mark.parametrize("model", ["paper_fish", "fish_4link", "four_joint"])
+def test_rk4_where_the_bound_sets_its_step(model):
+    """At the 1 ms default RK4 is stable on every bundled fish: the swims (and goldens) keep it."""
+    from pathlib import Path
+    name = str(Path(__file__).parent.parent / "data" / "four_joint_fish.toml") if model == "four_joint" else model
+    fish = build_fish(name, mode="torque")
+    p = fish.system.params(wave_params(fish.model, SwimWave(tail_amplitude_L=0.1)))
+    assert choose_step(fish.system, p, 1e-3, 0.01).method == "rk4"
+
+
+@st.composite
+def moderate_fish(draw):
+    n = draw(st.integers(2, 4))
+    masses = draw(st.lists(st.floats(0.05, 1.5), min_size=n + 1, max_size=n + 1))
+    lengths = draw(st.lists(st.floats(0.05, 0.3), min_size=n + 1, max_size=n + 1))
+    spans = draw(st.lists(st.floats(0.02, 0.15), min_size=n + 1, max_size=n + 1))
+    return random_fish(masses, lengths, spans)
+
+
+@settings(max_examples=3, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much])
+@given(moderate_fish())
+def test_random_fish_rosw_against_rk4(model):
+    """Random fish that choose ROS34PW2 under the 10 ms bound swim 5 s within 1 % (+0.1 mm) of
+    RK4's distance at a small step (≤ 0.5/|λ|max) and within 2 % of its servo work."""
+    fish = build_fish(model, mode="torque")
+    w = wave_params(fish.model, SwimWave(tail_amplitude_L=0.1))
+    c = choose_step(fish.system, fish.system.params(w), 0.01, 0.1, 1e-3)
+    assume(c.method == "rosw" and c.stiffness_per_s < 4000)
+    _a, err, dist, work = _swim_pair(fish.system, w, 0.01, min(1e-3, 0.5 / c.stiffness_per_s), 5.0)
+    assert err <= 0.01 * dist + 1e-4 and abs(work) <= 0.02
