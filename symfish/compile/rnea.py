@@ -152,11 +152,6 @@ def _motion_cross(v: ca.SX, m: ca.SX) -> ca.SX:
     return ca.vertcat(_cross(v[:3], m[:3]), _cross(v[:3], m[3:]) + _cross(v[3:], m[:3]))
 
 
-def _force_cross(v: ca.SX, f: ca.SX) -> ca.SX:
-    """``v ×* f`` for a motion vector (ω, v) and a force vector (n, f)."""
-    return ca.vertcat(_cross(v[:3], f[:3]) + _cross(v[3:], f[3:]), _cross(v[:3], f[3:]))
-
-
 def _joints(base: str, dh: Sequence[DHRow], q: ca.SX) -> list[Joint]:
     """Per joint: rotation R and offset p of the child frame in the parent, and S (child frame)."""
     out: list[Joint] = []

@@ -47,7 +47,7 @@ import numpy as np
 from symfish.errors import BadValue, GaitError
 from symfish.model import FishModel
 
-__all__ = ["PlanarChain", "planar_chain", "chain_points", "fit_point_count", "HEADS",
+__all__ = ["PlanarChain", "planar_chain", "chain_points", "HEADS",
            "check_head"]
 
 
@@ -111,11 +111,6 @@ def check_head(head: str) -> None:
     """GaitError unless ``head`` is one of :data:`HEADS`."""
     if head not in HEADS:
         raise GaitError("unknown head reference", [BadValue("head", head, f"one of {HEADS}")])
-
-
-def fit_point_count(chain: PlanarChain, stations: int) -> int:
-    """Movable fit points: joints 2..n, the tail tip, ``stations`` interior points per segment."""
-    return chain.n_joints * (1 + stations)
 
 
 def chain_points(chain: PlanarChain, q: Any, stations: int = 0,

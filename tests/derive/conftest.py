@@ -1,20 +1,15 @@
-"""Fixtures for the derivation tests (helpers live in ``derive_helpers``)."""
+"""Fixtures for the derivation tests (helpers live in ``tests.helpers.derive``)."""
 
 from __future__ import annotations
 
 import copy
-import sys
 import tomllib
 from collections.abc import Callable
-from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parent))  # derive_helpers, under any pytest import mode
-
-from derive_helpers import chain_model, chain_table  # noqa: E402
-
-from symfish.model import FishModel, bundled_model_path, load_model  # noqa: E402
+from symfish.model import FishModel, bundled_model_path, load_model
+from tests.helpers.derive import chain_model, chain_table
 
 
 @pytest.fixture(scope="session")

@@ -13,7 +13,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from derive_helpers import chain_model, compiled
 
 from symfish.derive import derive_dynamics
 from symfish.derive.golden import (
@@ -27,6 +26,7 @@ from symfish.derive.golden import (
 )
 from symfish.errors import DerivationError
 from symfish.model import load_model
+from tests.helpers.derive import chain_model, compiled
 
 GOLDEN = Path(__file__).resolve().parents[1] / "data" / "golden"
 MODELS = ["paper_fish", "fish_4link"]

@@ -13,9 +13,9 @@ import math
 
 import numpy as np
 import pytest
-from derive_helpers import chain_model, compiled, evaluate
 
 from symfish.model import FishModel, load_model
+from tests.helpers.derive import chain_model, compiled, evaluate
 
 
 def _lateral_added_mass(model: FishModel) -> float:

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from derive_helpers import chain_model, compiled
 
 from symfish.model import FishModel, load_model
+from tests.helpers.derive import chain_model, compiled
 
 CASES = [
     ("paper_fish", lambda: load_model("paper_fish")),

@@ -13,10 +13,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
-from derive_helpers import chain_model, compiled, evaluate
 from sympy.physics import mechanics as me
 
 from symfish.model import FishModel
+from tests.helpers.derive import chain_model, compiled, evaluate
 
 RTOL = 1e-9
 

@@ -14,12 +14,12 @@ import tempfile
 from pathlib import Path
 
 import pytest
-from derive_helpers import chain_table, to_toml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from symfish.errors import ModelError, SymfishError
 from symfish.model import MAX_JOINTS, FishModel, load_model, parse_model
+from tests.helpers.derive import chain_table, to_toml
 
 
 def _write(tmp_path: Path, table_or_text: dict | str, name: str = "fish.toml") -> Path:

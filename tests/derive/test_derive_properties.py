@@ -14,13 +14,13 @@ import casadi as ca
 import numpy as np
 import pytest
 import symengine as se
-from derive_helpers import chain_model, compiled, derived, evaluate, symbolic_evaluator
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from symfish.derive.dynamics import christoffel
 from symfish.model import FishModel, load_model
+from tests.helpers.derive import chain_model, compiled, derived, evaluate, symbolic_evaluator
 
 MAX_NQ = 9
 PITCH_MAX = 1.2  # rad: 6-DOF states keep |pitch| ≤ 1.2 (cond(D) ≲ 1e4 for these chains)

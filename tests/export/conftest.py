@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import pytest
-from export_testdata import WAVE, gait_angles
 
 from symfish.export import SetpointTable, build_table
 from symfish.model import FishModel, load_model
+from tests.helpers.export import WAVE, gait_angles
 
 
 @pytest.fixture(scope="session")

@@ -10,10 +10,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from export_testdata import WAVE
 
 from symfish.export import SetpointTable, build_table, write_table
 from symfish.model import FishModel
+from tests.helpers.export import WAVE
 
 GCC = shutil.which("gcc")
 AVR_GCC = shutil.which("avr-gcc")

@@ -9,7 +9,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from export_testdata import WAVE, gait_angles
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -26,6 +25,7 @@ from symfish.export import (
     write_table,
 )
 from symfish.model import FishModel
+from tests.helpers.export import WAVE, gait_angles
 
 
 def _same(a: SetpointTable, b: SetpointTable, angle_tol: float = 0.0) -> None:

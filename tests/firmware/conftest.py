@@ -6,9 +6,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
-from fw_helpers import make, require, sine_table, write_header
 
 from symfish.export.table import SetpointTable
+from tests.helpers.firmware import make, require, sine_table, write_header
 
 SIMAVR_HEADER = "/usr/include/simavr/sim_avr.h"
 

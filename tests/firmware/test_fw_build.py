@@ -2,22 +2,13 @@
 
 from __future__ import annotations
 
-import re
 import subprocess
 
 import pytest
-from fw_helpers import FIRMWARE, make, sine_table, write_header
+
+from tests.helpers.firmware import FIRMWARE, avr_size, make, sine_table, write_header
 
 UNO_FLASH, UNO_RAM = 32768, 2048
-
-
-def avr_size(elf) -> tuple[int, int]:
-    """(flash bytes, static RAM bytes) of an ELF, from avr-size -A."""
-    out = subprocess.run(["avr-size", "-A", str(elf)], capture_output=True, text=True,
-                         check=True).stdout
-    sec = {m[0]: int(m[1]) for m in re.findall(r"^(\.\w+)\s+(\d+)", out, re.M)}
-    return (sec.get(".text", 0) + sec.get(".data", 0),
-            sec.get(".data", 0) + sec.get(".bss", 0) + sec.get(".noinit", 0))
 
 
 def test_uno_fits_with_a_quarter_to_spare(fw):

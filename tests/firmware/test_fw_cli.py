@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-from fw_helpers import max_step, ramp_frames, sine_table, steady_widths, wait_frames
-
 from symfish.cli import main
 from symfish.export.formats import write_table
 from symfish.export.table import SetpointTable
 from symfish.link.board import Board
 from symfish.link.simulator import SimulatedBoard
+from tests.helpers.firmware import max_step, ramp_frames, sine_table, steady_widths, wait_frames
 
 
 def test_cli_upload_plays_the_exported_table(fw, tmp_path, capsys):

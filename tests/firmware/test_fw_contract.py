@@ -12,12 +12,11 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from fw_helpers import FIRMWARE, make, require, sine_table, write_header
-from test_fw_build import avr_size
 
 from symfish.errors import ExportError
 from symfish.export import firmware as contract
 from symfish.export.c_header import table_to_c_header
+from tests.helpers.firmware import FIRMWARE, avr_size, make, require, sine_table, write_header
 
 
 def _macros(mcu: str, include: Path) -> dict[str, str]:

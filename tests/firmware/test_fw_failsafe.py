@@ -5,12 +5,12 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from fw_helpers import max_step, sine_table, steady_widths, wait_frames, wire_frames
 
 from symfish.link.board import Board
 from symfish.link.protocol import MsgType
 from symfish.link.simulator import SimulatedBoard
 from symfish.link.upload import upload
+from tests.helpers.firmware import max_step, sine_table, steady_widths, wait_frames, wire_frames
 
 UNO = "atmega328p"
 F = 16_000_000

@@ -16,15 +16,6 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from fw_helpers import (
-    match_cyclic,
-    require,
-    sine_table,
-    steady_widths,
-    wait_frames,
-    write_header,
-)
-from stk500 import Optiboot, Stk500v2Boot
 
 from symfish.cli import main
 from symfish.errors import LinkError
@@ -32,17 +23,18 @@ from symfish.export.firmware import MCUS
 from symfish.link.board import Board
 from symfish.link.flash import avrdude_command, build_firmware, flash_board, flash_hex
 from symfish.link.simulator import SimulatedBoard
+from tests.helpers.firmware import (
+    match_cyclic,
+    recording_avrdude,
+    require,
+    sine_table,
+    steady_widths,
+    wait_frames,
+    write_header,
+)
+from tests.helpers.stk500 import Optiboot, Stk500v2Boot
 
 UNO = "atmega328p"
-
-
-def recording_avrdude(tmp_path: Path, rc: int = 0, stderr: str = "") -> tuple[Path, Path]:
-    """An executable that writes its arguments, one per line, to a log and exits ``rc``."""
-    log, exe = tmp_path / "avrdude-argv.txt", tmp_path / "avrdude"
-    exe.write_text(f"#!/bin/sh\nprintf '%s\\n' \"$@\" > '{log}'\nprintf '%s\\n' '{stderr}' >&2\n"
-                   f"exit {rc}\n")
-    exe.chmod(0o755)
-    return exe, log
 
 
 def hex_image(path: Path) -> bytearray:

@@ -12,7 +12,6 @@ import random
 import time
 
 import numpy as np
-from fw_helpers import CYCLES_PER_US, sine_table, steady_widths, wait_frames, wire_frames
 
 from symfish.errors import LinkError
 from symfish.link.board import Board
@@ -20,6 +19,7 @@ from symfish.link.messages import BoardStatus
 from symfish.link.protocol import Frame, MsgType, encode_frame
 from symfish.link.simulator import SimulatedBoard
 from symfish.link.upload import upload
+from tests.helpers.firmware import CYCLES_PER_US, sine_table, steady_widths, wait_frames, wire_frames
 
 UNO = "atmega328p"
 LINE_BYTES_PER_S = 11_764  # 117 647 baud, 10 bits per byte

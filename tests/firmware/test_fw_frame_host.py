@@ -5,9 +5,8 @@ from __future__ import annotations
 import random
 import subprocess
 
-from fw_helpers import FIRMWARE, require
-
 from symfish.link.protocol import Frame, decode_frame, encode_frame
+from tests.helpers.firmware import FIRMWARE, require
 
 MAIN = r"""
 #include <stdio.h>

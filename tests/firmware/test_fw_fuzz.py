@@ -8,7 +8,8 @@ import subprocess
 import time
 
 import pytest
-from fw_helpers import FIRMWARE, require
+
+from tests.helpers.firmware import FIRMWARE, require
 
 
 @pytest.fixture(scope="module")

@@ -6,7 +6,6 @@ import struct
 import time
 
 import pytest
-from fw_helpers import sine_table
 
 from symfish.cli import main
 from symfish.export.formats import write_table
@@ -22,6 +21,7 @@ from symfish.link.protocol import (
     encode_frame,
 )
 from symfish.link.simulator import SimulatedBoard
+from tests.helpers.firmware import sine_table
 
 UNO = "atmega328p"
 

@@ -10,16 +10,6 @@ import time
 
 import numpy as np
 import pytest
-from fw_helpers import (
-    board_steps,
-    max_step,
-    ramp_frames,
-    sine_table,
-    steady_widths,
-    switch_point,
-    wait_frames,
-    wire_frames,
-)
 
 from symfish.errors import LinkError
 from symfish.link.board import Board, RejectedError
@@ -34,6 +24,16 @@ from symfish.link.protocol import (
 )
 from symfish.link.simulator import SimulatedBoard
 from symfish.link.upload import plan_upload, upload
+from tests.helpers.firmware import (
+    board_steps,
+    max_step,
+    ramp_frames,
+    sine_table,
+    steady_widths,
+    switch_point,
+    wait_frames,
+    wire_frames,
+)
 
 UNO = "atmega328p"
 F = 16_000_000

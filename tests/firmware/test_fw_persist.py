@@ -10,21 +10,22 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from fw_helpers import (
-    CYCLES_PER_US,
-    max_step,
-    ramp_frames,
-    sine_table,
-    status_after_reset,
-    steady_widths,
-    wait_frames,
-)
 
 from symfish.cli import main
 from symfish.export.formats import write_table
 from symfish.link.board import Board
 from symfish.link.simulator import SimulatedBoard, run_sim
 from symfish.link.upload import upload
+from tests.helpers.firmware import (
+    CYCLES_PER_US,
+    max_step,
+    ramp_frames,
+    recording_avrdude,
+    sine_table,
+    status_after_reset,
+    steady_widths,
+    wait_frames,
+)
 
 UNO = "atmega328p"
 MEGA = "atmega2560"
@@ -120,8 +121,6 @@ def test_a_corrupted_record_is_ignored_with_the_reason(fw, tmp_path):
 
 def test_flash_forgets_a_persisted_table_so_the_flashed_one_plays(fw, tmp_path):
     """avrdude leaves the EEPROM alone: the record would replace the newly flashed table."""
-    from test_fw_flash import recording_avrdude
-
     from symfish.link.flash import flash_board
 
     eeprom = tmp_path / "uno.eeprom"

@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fw_helpers import (
+
+from symfish.export.firmware import PULSE_MAX_US
+from symfish.link.simulator import run_sim
+from tests.helpers.firmware import (
     CYCLES_PER_US,
     board_steps,
     make,
@@ -14,9 +17,6 @@ from fw_helpers import (
     steady_widths,
     write_header,
 )
-
-from symfish.export.firmware import PULSE_MAX_US
-from symfish.link.simulator import run_sim
 
 FRAME_CYCLES = 16_000_000 // 50
 MCUS = ["atmega328p", "atmega2560"]

@@ -11,12 +11,12 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from fw_helpers import CYCLES_PER_US, make, sine_table, status_after_reset, wait_frames
 
 from symfish.errors import LinkError
 from symfish.link.board import Board
 from symfish.link.simulator import SimulatedBoard
 from symfish.link.upload import upload
+from tests.helpers.firmware import CYCLES_PER_US, make, sine_table, status_after_reset, wait_frames
 
 UNO = "atmega328p"
 F = 16_000_000

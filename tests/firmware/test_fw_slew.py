@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fw_helpers import board_steps, max_step, ramp_frames, sine_table, steady_widths, wait_frames
 
 from symfish.errors import ExportError
 from symfish.export.table import SetpointTable
@@ -13,6 +12,7 @@ from symfish.link.board import Board, RejectedError
 from symfish.link.protocol import MsgType, Reason, begin_payload, chunk_payload
 from symfish.link.simulator import SimulatedBoard
 from symfish.link.upload import plan_upload, upload
+from tests.helpers.firmware import board_steps, max_step, ramp_frames, sine_table, steady_widths, wait_frames
 
 UNO = "atmega328p"
 

@@ -48,7 +48,7 @@ def _register_polyline(model: FishModel) -> None:
 
 @pytest.fixture(scope="session")
 def polyline(model: FishModel) -> Wave:
-    """A wave the chain represents exactly (joint angles from :func:`gait_helpers.polyline_angles`)."""
+    """A wave the chain represents exactly (joint angles from :func:`tests.helpers.gait.polyline_angles`)."""
     _register_polyline(model)
     return make_wave(POLYLINE, L=model.body_length_m)
 

@@ -8,7 +8,6 @@ import tomllib
 
 import numpy as np
 import pytest
-from gait_helpers import polyline_angles
 from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import least_squares
@@ -27,6 +26,7 @@ from symfish.gait import (
 )
 from symfish.model import bundled_model_path, parse_model
 from symfish.waves import make_wave
+from tests.helpers.gait import polyline_angles
 
 T = sample_times(1 / 1.1, 200.0)
 

@@ -6,13 +6,13 @@ import tomllib
 
 import numpy as np
 import pytest
-from test_identify_synthetic import FPS, _synthetic_case
 
 from symfish.identify.calibrated import calibrated_text
 from symfish.identify.fit import LAMINAR_FRICTION_BOUNDS, coefficient_bounds, identify
 from symfish.identify.replay import build_replay
 from symfish.model import load_model, parse_model
 from symfish.skin_friction import with_friction_law
+from tests.helpers.identify import FPS, synthetic_case
 
 TRUE_LAMINAR = np.array([1.0, 2.4, 6.0, 0.8])  #: friction = 6 × Blasius' flat-plate value
 
@@ -28,8 +28,8 @@ def test_laminar_friction_multiple_is_recovered_within_2_percent(laminar, tmp_pa
     model, replay = laminar
     assert model.water.friction_law == "laminar" and model.water.friction_coefficient == 1.0
     assert coefficient_bounds("friction", model) == LAMINAR_FRICTION_BOUNDS
-    cases = [_synthetic_case(replay, tmp_path, "slow", 0.9, 0.0015, 1, 3, TRUE_LAMINAR),
-             _synthetic_case(replay, tmp_path, "fast", 1.6, 0.0015, 2, 3, TRUE_LAMINAR)]
+    cases = [synthetic_case(replay, tmp_path, "slow", 0.9, 0.0015, 1, 3, TRUE_LAMINAR),
+             synthetic_case(replay, tmp_path, "fast", 1.6, 0.0015, 2, 3, TRUE_LAMINAR)]
     start = TRUE_LAMINAR.copy()
     start[2] = 1.0                        # from the smooth flat plate; the others known
     fit = identify(replay, cases, fit=("friction",), start=start)

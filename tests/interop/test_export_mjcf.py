@@ -13,12 +13,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from derive_helpers import chain_model
-from interop_helpers import random_states, relative, symfish_terms
 
 from symfish.interop.frames import quat_of, rot_x, rot_y, rot_z
 from symfish.interop.mjcf import mjcf_text, write_mjcf
 from symfish.model import load_model
+from tests.helpers.derive import chain_model
+from tests.helpers.interop import random_states, relative, symfish_terms
 
 mujoco = pytest.importorskip("mujoco")
 

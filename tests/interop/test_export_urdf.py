@@ -14,12 +14,12 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
-from derive_helpers import chain_model
-from interop_helpers import random_states, relative, symfish_terms
 
 from symfish.interop.urdf import urdf_text, write_urdf
 from symfish.model import load_model
 from symfish.reference import pinocchio_chain_by_hand, pinocchio_from_urdf
+from tests.helpers.derive import chain_model
+from tests.helpers.interop import random_states, relative, symfish_terms
 
 pin = pytest.importorskip("pinocchio")
 

@@ -19,8 +19,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from derive_helpers import chain_model, compiled, evaluate
-from interop_helpers import random_states, relative, symfish_terms
 
 from symfish.errors import ModelError
 from symfish.interop.dh_fit import dh_frames, fit_dh
@@ -29,6 +27,8 @@ from symfish.interop.urdf import urdf_text
 from symfish.interop.urdf_import import import_urdf, write_imported
 from symfish.model import load_model
 from symfish.reference import pinocchio_from_urdf
+from tests.helpers.derive import chain_model, compiled, evaluate
+from tests.helpers.interop import random_states, relative, symfish_terms
 
 pin = pytest.importorskip("pinocchio")
 

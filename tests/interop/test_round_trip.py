@@ -23,8 +23,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from derive_helpers import compiled, evaluate
-from interop_helpers import random_states
 
 from symfish.interop.extension import flat_fields, model_tables
 from symfish.interop.frames import quat_of, rot_x, rot_y, rot_z
@@ -32,6 +30,8 @@ from symfish.interop.mjcf import mjcf_text
 from symfish.interop.urdf import urdf_text
 from symfish.interop.urdf_import import import_urdf
 from symfish.model import FishModel, bundled_models, load_model
+from tests.helpers.derive import compiled, evaluate
+from tests.helpers.interop import random_states
 
 ROOT = Path(__file__).parent.parent.parent
 MODELS = bundled_models() + sorted(str(p.relative_to(ROOT)) for p in (ROOT / "ocp" / "models").glob("*.toml"))

@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fake_serial import (
+
+from symfish.errors import ExportError, LinkError
+from symfish.export.table import SetpointTable
+from symfish.link.board import Board, RejectedError
+from symfish.link.messages import BoardInfo
+from symfish.link.protocol import PROTO_VERSION, Frame, MsgType, Reason
+from symfish.link.upload import plan_upload, upload, upload_table
+from tests.helpers.fake_serial import (
     FakeSerial,
     TableBoard,
     ack,
@@ -13,13 +20,6 @@ from fake_serial import (
     nak,
     status_payload,
 )
-
-from symfish.errors import ExportError, LinkError
-from symfish.export.table import SetpointTable
-from symfish.link.board import Board, RejectedError
-from symfish.link.messages import BoardInfo
-from symfish.link.protocol import PROTO_VERSION, Frame, MsgType, Reason
-from symfish.link.upload import plan_upload, upload, upload_table
 
 PORT = "/dev/does-not-exist-symfish"
 

@@ -7,10 +7,10 @@ first solver build compiles (~5 s); everything else reuses it.
 from __future__ import annotations
 
 import pytest
-from opt_helpers import PAPER
 
 from symfish.optimize import build_problem, build_solver, load_scenario, solve_problem
 from symfish.optimize.run import baseline_path
+from tests.helpers.optimize import PAPER
 
 
 @pytest.fixture(scope="session")

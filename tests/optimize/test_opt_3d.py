@@ -12,11 +12,11 @@ import re
 
 import numpy as np
 import pytest
-from opt_helpers import OCP, scenario_text
 
 from symfish.errors import ScenarioError
 from symfish.optimize import build_problem, build_solver, load_scenario, solve_problem
 from symfish.optimize.check import check_solution
+from tests.helpers.optimize import OCP, scenario_text
 
 SCENARIO = OCP / "paper_p2p_3d.toml"
 #: the optimum of the full solve, rounded, as the test's initial guess (SI)

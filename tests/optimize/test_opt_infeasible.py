@@ -11,11 +11,11 @@ then swims slowly with a small tail beat.
 from __future__ import annotations
 
 import pytest
-from opt_helpers import write_scenario
 
 from symfish.errors import SolverError
 from symfish.optimize import build_problem, build_solver, load_scenario, solve_problem
 from symfish.optimize.run import run_optimize
+from tests.helpers.optimize import write_scenario
 
 NAME = "paper_p2p_slow_servos"
 

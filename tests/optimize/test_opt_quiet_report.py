@@ -12,7 +12,6 @@ import sys
 from pathlib import Path
 
 import pytest
-from opt_helpers import PAPER, scenario_text, write_scenario
 from rich.console import Console
 
 from symfish.cli.optimize import objective_line, print_report
@@ -22,6 +21,7 @@ from symfish.optimize.check import check_solution
 from symfish.optimize.run import OptimizeReport
 from symfish.optimize.scenario import scenario_with_model
 from symfish.optimize.solve import diverged_starts
+from tests.helpers.optimize import PAPER, scenario_text, write_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 MODELS = ROOT / "symfish" / "models"

@@ -6,10 +6,10 @@ import re
 
 import numpy as np
 import pytest
-from opt_helpers import OCP, scenario_text, write_scenario
 
 from symfish.errors import ScenarioError
 from symfish.optimize import build_problem, load_scenario
+from tests.helpers.optimize import OCP, scenario_text, write_scenario
 
 SHIPPED = sorted(OCP.glob("*.toml"))
 

@@ -12,12 +12,12 @@ import dataclasses
 
 import numpy as np
 import pytest
-from opt_helpers import write_scenario
 
 from symfish.optimize import build_problem, solve_problem
 from symfish.optimize.check import check_solution
 from symfish.optimize.run import run_optimize
 from symfish.optimize.secure import PAD, fine_row_peaks, secure_optimum, tightened_bounds
+from tests.helpers.optimize import write_scenario
 
 
 @pytest.fixture(scope="module")

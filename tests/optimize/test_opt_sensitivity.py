@@ -13,12 +13,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from opt_helpers import write_scenario
 
 from symfish.optimize import build_problem, build_solver, load_scenario, solve_problem
 from symfish.optimize.problem import N_POSE_PARAMS
 from symfish.optimize.sensitivity import coefficient_sensitivity
 from symfish.swim.coefficients import COEFFICIENT_NAMES, default_coefficients
+from tests.helpers.optimize import write_scenario
 
 STEP = 0.002  #: relative step of each coefficient
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from opt_helpers import PAPER, STRAIGHT_M, write_scenario
 
 from symfish.errors import SolverError
 from symfish.optimize import (
@@ -19,6 +18,7 @@ from symfish.optimize import (
 )
 from symfish.optimize.run import heading_check, run_optimize
 from symfish.optimize.solution import ACTIVE_MARGIN
+from tests.helpers.optimize import PAPER, STRAIGHT_M, write_scenario
 
 
 def test_optimum_is_feasible_and_converged(problem, optimum):

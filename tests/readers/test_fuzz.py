@@ -20,7 +20,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fuzz_helpers import LEAVES, ends_in_symfish_error_or, mutated_bytes, mutated_document, toml_text
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -35,6 +34,7 @@ from symfish.markers.layout import check_layout
 from symfish.model import FishModel, bundled_model_path, bundled_models, load_model, parse_model
 from symfish.optimize.scenario import load_scenario
 from symfish.swim.animate import animate_file
+from tests.helpers.fuzz import LEAVES, ends_in_symfish_error_or, mutated_bytes, mutated_document, toml_text
 
 TESTS = Path(__file__).parent.parent
 CORPUS = TESTS / "data" / "fuzz-corpus"

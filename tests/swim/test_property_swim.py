@@ -14,13 +14,13 @@ the test to ~half a minute on a loaded 2-core machine; ``benchmarks/bench_swim.p
 from __future__ import annotations
 
 import numpy as np
-from fishgen import random_fish
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.simulate import simulate
 from symfish.waves import families, get_family
+from tests.helpers.fishgen import random_fish
 
 #: The registered planar wave families (not the gain-scaled copies swims register as they
 #: go, nor the 3-D families, which these yaw-only fish refuse).

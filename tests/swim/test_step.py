@@ -12,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fishgen import random_fish
 
 from symfish.errors import SimulationError
 from symfish.model import load_model
@@ -22,6 +21,7 @@ from symfish.swim.p2p import MAX_TIME_S, run_p2p
 from symfish.swim.report import run_swim
 from symfish.swim.simulate import MAX_SAMPLES, simulate
 from symfish.swim.step import choose_step
+from tests.helpers.fishgen import random_fish
 
 USER_FISH = Path(__file__).parent.parent / "data" / "four_joint_fish.toml"
 

@@ -1,4 +1,4 @@
-"""Helpers shared by the gait tests (a uniquely named module: every tests/* folder has a conftest)."""
+"""Helpers shared by the gait tests: the joint angles of the chain-drawn polyline."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""Test data shared by the export tests (a uniquely named module, unlike conftest)."""
+"""Test data shared by the export tests: a wave and its gait angles."""
 
 from __future__ import annotations
 

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
-from derive_helpers import compiled, evaluate
 
 from symfish.model import FishModel
+from tests.helpers.derive import compiled, evaluate
 
 __all__ = ["relative", "random_states", "symfish_terms"]
 

@@ -181,3 +181,21 @@ def status_after_reset(board, timeout_s: float = 10.0):
         except LinkError:
             if time.monotonic() > deadline:
                 raise
+
+
+def avr_size(elf) -> tuple[int, int]:
+    """(flash bytes, static RAM bytes) of an ELF, from avr-size -A."""
+    out = subprocess.run(["avr-size", "-A", str(elf)], capture_output=True, text=True,
+                         check=True).stdout
+    sec = {m[0]: int(m[1]) for m in re.findall(r"^(\.\w+)\s+(\d+)", out, re.M)}
+    return (sec.get(".text", 0) + sec.get(".data", 0),
+            sec.get(".data", 0) + sec.get(".bss", 0) + sec.get(".noinit", 0))
+
+
+def recording_avrdude(tmp_path: Path, rc: int = 0, stderr: str = "") -> tuple[Path, Path]:
+    """An executable that writes its arguments, one per line, to a log and exits ``rc``."""
+    log, exe = tmp_path / "avrdude-argv.txt", tmp_path / "avrdude"
+    exe.write_text(f"#!/bin/sh\nprintf '%s\\n' \"$@\" > '{log}'\nprintf '%s\\n' '{stderr}' >&2\n"
+                   f"exit {rc}\n")
+    exe.chmod(0o755)
+    return exe, log
