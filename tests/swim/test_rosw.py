@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from fishgen import random_fish
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from scipy.linalg import expm
@@ -20,6 +19,7 @@ from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.rosw import ALPHA, GAMMA, GAMMAS, B, build_rosw_step, rosw_amplification, servo_jacobian
 from symfish.swim.simulate import simulate
 from symfish.swim.step import _jacobian, choose_step
+from tests.helpers.fishgen import random_fish
 
 
 def _linear(seed: int, n: int = 6) -> tuple[np.ndarray, np.ndarray]:
