@@ -25,6 +25,7 @@ from symfish.cli.gait import add_gait_arguments, gait_options, print_check, wave
 from symfish.cli.progress import step
 from symfish.export.firmware import MCUS, boards_for, check_playable, unplayable_reasons
 from symfish.export.options import TABLE_FORMATS
+from symfish.link.boards import board_help
 from symfish.model import load_model
 
 if TYPE_CHECKING:
@@ -51,7 +52,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="FILE",
                    help="output file (default <model>-<wave>.<format> in the current folder)")
     p.add_argument("--mcu", choices=tuple(MCUS),
-                   help="board the table is for (uno: 2 joints, mega: 3); refuses a table it "
+                   help=f"board the table is for: {board_help()}; refuses a table it "
                         "cannot play (default: any board, C header only)")
     p.add_argument("--clip", action="store_true",
                    help="clip out-of-limit setpoints and export despite a failed servo check "

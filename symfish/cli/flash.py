@@ -6,6 +6,7 @@ import argparse
 
 from symfish.cli.console import make_console
 from symfish.export.firmware import MCUS
+from symfish.link.boards import board_help
 
 __all__ = ["add_parser", "run"]
 
@@ -17,7 +18,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                                    "avrdude, then check the board answers HELLO with that table.")
     p.add_argument("table", help="C header written by `symfish export ... --format h`")
     p.add_argument("--mcu", required=True, choices=tuple(MCUS),
-                   help="uno (ATmega328P, <= 2 joints) or mega (ATmega2560, <= 3 joints)")
+                   help=board_help())
     p.add_argument("--port", required=True, help="serial port of the board, e.g. /dev/ttyACM0")
     p.add_argument("--avrdude", default="avrdude", help="avrdude executable (default: on PATH)")
     p.add_argument("--start", action="store_true",

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from symfish.errors import BadValue, ExportError
+from symfish.link.boards import BOARDS
 
 if TYPE_CHECKING:
     from symfish.export.table import SetpointTable
@@ -53,7 +54,7 @@ CODE_RESERVE_BYTES = 8192
 
 @dataclass(frozen=True)
 class Mcu:
-    """One board the firmware runs on.
+    """One board the firmware runs on, as the host's limits need it (from :data:`symfish.link.boards.BOARDS`).
 
     ``name`` is avr-gcc's ``-mmcu`` (and the firmware build folder);
     ``mcu_id`` the id HELLO reports; ``ram_values`` the setpoints of one RAM
@@ -88,10 +89,10 @@ class Mcu:
 
 
 MCUS: dict[str, Mcu] = {
-    "uno": Mcu("uno", "atmega328p", "Uno", 1, 2, 200, 32 * 1024, 512),
-    "mega": Mcu("mega", "atmega2560", "Mega", 2, 3, 1500, 256 * 1024, 8 * 1024),
+    b.key: Mcu(b.key, b.mcu, b.label, b.mcu_id, b.max_joints, b.ram_values, b.flash_bytes, b.bootloader_bytes)
+    for b in BOARDS
 }
-"""The boards, by the short name the CLI takes (``--mcu uno|mega``)."""
+"""The boards of :data:`symfish.link.boards.BOARDS`, by the short name the CLI takes (``--mcu uno|mega``)."""
 
 
 def get_mcu(name: str | Mcu) -> Mcu:

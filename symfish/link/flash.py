@@ -33,17 +33,16 @@ from symfish.export.c_header import read_c_header
 from symfish.export.firmware import Mcu, check_playable, get_mcu
 from symfish.export.table import SetpointTable
 from symfish.link.board import BAUDRATE, Board
+from symfish.link.boards import BOARDS
 from symfish.link.messages import BoardInfo
 from symfish.resources import firmware_path
 
 __all__ = ["AVRDUDE_SETTINGS", "FlashReport", "firmware_dir", "build_firmware",
            "avrdude_command", "flash_hex", "flash_board"]
 
-AVRDUDE_SETTINGS: dict[str, tuple[str, ...]] = {
-    "uno": ("-c", "arduino", "-p", "m328p", "-b", "115200"),
-    "mega": ("-c", "wiring", "-p", "m2560", "-b", "115200", "-D"),
-}
-"""avrdude options for each board's stock bootloader (Optiboot; stk500v2 with no chip erase)."""
+AVRDUDE_SETTINGS: dict[str, tuple[str, ...]] = {b.key: b.avrdude_args for b in BOARDS}
+"""avrdude options for each board's stock bootloader (Optiboot; stk500v2 with no chip erase),
+from :data:`symfish.link.boards.BOARDS`."""
 
 
 @dataclass(frozen=True)
