@@ -14,6 +14,8 @@ from symfish.derive import derive_dynamics
 from symfish.errors import ModelError
 from symfish.hydro import HydroOptions, build_hydro
 from symfish.model import bundled_model_path, load_model, parse_model
+from symfish.water.records import with_terms
+from symfish.water.skin_friction import with_friction_law
 
 EPS = 1e-9  # tiny |v| regularisation so the closed forms hold to ~1e-9
 
@@ -26,7 +28,7 @@ def _laminar(model, spans=None):
 
 @pytest.fixture(scope="module")
 def srl():
-    model = load_model("srl_tendon_fish")
+    model = with_friction_law(with_terms(load_model("srl_tendon_fish"), ()), "quadratic")  # friction alone
     return model, compile_dynamics(derive_dynamics(model))
 
 
@@ -72,11 +74,12 @@ def _water_text(**changes: str) -> dict:
 
 
 def test_friction_law_is_read_and_checked():
-    assert load_model("srl_tendon_fish").water.friction_law == "quadratic"
+    assert load_model("srl_tendon_fish").water.friction_law == "laminar"  # the selected set's (issue 20)
+    assert load_model("paper_fish").water.friction_law == "quadratic"   # the default
     assert parse_model(_water_text(friction_law="laminar", friction_coefficient=8.0)).water.friction_law == "laminar"
     with pytest.raises(ModelError) as err:
         parse_model(_water_text(friction_law="turbulent"))
     assert "water.friction_law" in str(err.value) and "turbulent" in str(err.value)
     with pytest.raises(ModelError) as err:  # a Blasius multiple of 8 is no quadratic Cf
-        parse_model(_water_text(friction_coefficient=8.0))
+        parse_model(_water_text(friction_law="quadratic", friction_coefficient=8.0))
     assert "water.friction_coefficient" in str(err.value)

@@ -142,11 +142,12 @@ def _run_crossval(args: argparse.Namespace, console: Console) -> int:
     results = crossval(load_model(args.model), args.markers, args.fps, args.scale, args.head, progress=console.print)
     files = [h.file for h in results[0].held_out]
     table = Table(title="leave-one-out: error of the held-out recording's speed (%)")
-    for col in ("term set", *files, "mean |error| %", "mean |error| mm/s", "fits on a bound"):
+    for col in ("term set", *files, "mean |error| %", "mean |error| mm/s", "fits on a bound", "95 % band covers"):
         table.add_column(col, justify="right")
     for r in results:
+        cover = "" if r.band_coverage is None else f"{round(r.band_coverage * len(r.held_out))}/{len(r.held_out)}"
         table.add_row(r.term_set.name, *(f"{h.error_pct:+.1f}" for h in r.held_out), f"{r.mean_abs_error_pct:.1f}",
-                      f"{1000 * r.mean_abs_error_m_s:.1f}", str(r.fits_on_a_bound))
+                      f"{1000 * r.mean_abs_error_m_s:.1f}", str(r.fits_on_a_bound), cover)
     console.print(table)
     console.print(f"selected: {selected(results).term_set.name}")
     return 0

@@ -46,8 +46,11 @@ TERM_SETS = (
     TermSet("quadratic", "quadratic"),
     TermSet("laminar", "laminar"),
     TermSet("laminar+form", "laminar", ("head_form_drag",)),
-    TermSet("laminar+thinning", "laminar", ("boundary_layer_thinning",)),
-    TermSet("laminar+stall", "laminar", ("trailing_edge_stall",)),
+    TermSet("ittc57+form", "ittc57", ("head_form_drag",)),
+    TermSet("transition+form", "transition", ("head_form_drag",)),
+    TermSet("laminar+form+fin", "laminar", ("head_form_drag", "fin_added_mass")),
+    TermSet("laminar+form+head+fin", "laminar", ("head_form_drag", "head_added_mass", "fin_added_mass")),
+    TermSet("ittc57+form+head+fin", "ittc57", ("head_form_drag", "head_added_mass", "fin_added_mass")),
     TermSet("laminar+form+stall", "laminar", ("head_form_drag", "trailing_edge_stall")),
 )
 
@@ -64,6 +67,16 @@ class HeldOut:
     at_bound: tuple[str, ...]
     status: str
     seconds: float
+    #: the prediction's 95 % band (m/s) from the fit's covariance (None without one)
+    low_m_s: float | None = None
+    high_m_s: float | None = None
+
+    @property
+    def covered(self) -> bool | None:
+        """Whether the band covers the measured speed (None without a band)."""
+        if self.low_m_s is None or self.high_m_s is None:
+            return None
+        return self.low_m_s <= self.measured_m_s <= self.high_m_s
 
     @property
     def error_pct(self) -> float:
@@ -90,6 +103,12 @@ class SetResult:
         return float(np.mean([abs(h.predicted_m_s - h.measured_m_s) for h in self.held_out]))
 
     @property
+    def band_coverage(self) -> float | None:
+        """Fraction of the held-out measured speeds inside their 95 % band (None without bands)."""
+        cov = [h.covered for h in self.held_out if h.covered is not None]
+        return float(np.mean(cov)) if cov else None
+
+    @property
     def fits_on_a_bound(self) -> int:
         """How many of its fits ended with a coefficient on its range's bound."""
         return sum(1 for h in self.held_out if h.at_bound)
@@ -113,13 +132,14 @@ def crossval(model: FishModel, files: Sequence[str | Path], fps: float, scale: M
         cases = [replay_case(replay, r, g) for r, g in zip(recs, gaits, strict=True)]
         for i, case in enumerate(cases):
             fit = identify(replay, [c for j, c in enumerate(cases) if j != i], max_evaluations=max_evaluations)
-            pred = predict(replay, [case], fit.coefficients)[0]
+            pred = predict(replay, [case], fit.coefficients, fit.covariance, fit.names)[0]
             bound = next((w for w in fit.warnings if w.startswith("at a physical bound")), "")
             at = tuple(n.strip() for n in bound.split(":", 1)[1].split(",")) if bound else ()
             result.held_out.append(HeldOut(Path(case.recording.file).name, pred.measured_speed_m_s,
                                            pred.predicted_speed_m_s, dict(zip(fit.names, fit.values.tolist(),
                                                                               strict=True)),
-                                           at, fit.status, fit.seconds))
+                                           at, fit.status, fit.seconds, pred.predicted_speed_low_m_s,
+                                           pred.predicted_speed_high_m_s))
             if progress:
                 progress(f"{ts.name}: {Path(case.recording.file).name} held out: {pred.error_pct:+.1f} %"
                          + (f" (on a bound: {', '.join(at)})" if at else ""))

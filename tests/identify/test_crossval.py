@@ -7,7 +7,7 @@ import pytest
 from symfish.errors import IdentifyError
 from symfish.identify.crossval import TERM_SETS, HeldOut, SetResult, TermSet, crossval, selected
 from symfish.model import load_model
-from symfish.water.catalogue import OPTIONAL
+from symfish.water.catalogue import FRICTION_LAWS, OPTIONAL
 
 
 def _result(name: str, errors: list[float], bound: bool = False) -> SetResult:
@@ -29,10 +29,18 @@ def test_the_selected_set_has_the_least_held_out_error_among_those_off_their_bou
 def test_candidate_sets_name_known_terms() -> None:
     assert len({t.name for t in TERM_SETS}) == len(TERM_SETS)
     for t in TERM_SETS:
-        assert t.friction_law in ("quadratic", "laminar") and all(n in OPTIONAL for n in t.terms)
+        assert t.friction_law in FRICTION_LAWS and all(n in OPTIONAL for n in t.terms)
 
 
 def test_leave_one_out_needs_three_recordings(tmp_path) -> None:
     with pytest.raises(IdentifyError) as err:
         crossval(load_model("srl_tendon_fish"), [tmp_path / "a.csv", tmp_path / "b.csv"], 60.0, None, (0, 1))
     assert "--markers" in str(err.value) and "three" in str(err.value)
+
+
+def test_band_coverage_counts_the_held_out_speeds_inside_their_bands() -> None:
+    r = SetResult(TermSet("x", "laminar"))
+    r.held_out.append(HeldOut("a", 0.10, 0.11, {}, (), "converged", 0.0, 0.09, 0.12))   # covers
+    r.held_out.append(HeldOut("b", 0.10, 0.13, {}, (), "converged", 0.0, 0.12, 0.14))   # misses
+    assert [h.covered for h in r.held_out] == [True, False] and r.band_coverage == 0.5
+    assert _result("n", [1.0]).band_coverage is None  # no band: no coverage

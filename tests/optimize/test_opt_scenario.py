@@ -179,7 +179,7 @@ def test_calibrated_scenario_swims_the_identified_water():
     rollout takes the identified coefficients (NLP parameters), not the bundled model's typical ones."""
     import tomllib
 
-    from symfish.hydro import default_coefficients
+    from symfish.hydro import coefficient_names, default_coefficients
     from symfish.model import load_model
 
     sc = load_scenario(OCP / "srl_cruise_calibrated.toml")
@@ -191,4 +191,6 @@ def test_calibrated_scenario_swims_the_identified_water():
     problem = build_problem(sc)
     coef = dict(zip(problem.coefficient_names, problem.parameters()[5:], strict=True))
     assert coef == pytest.approx(fitted, rel=1e-12)
-    assert not np.allclose(default_coefficients(load_model("srl_tendon_fish")), list(coef.values()))
+    bundled = load_model("srl_tendon_fish")  # uncalibrated (its term set's defaults): other values
+    plain = dict(zip(coefficient_names(bundled), default_coefficients(bundled), strict=True))
+    assert not np.allclose([plain[k] for k in coef], list(coef.values()))

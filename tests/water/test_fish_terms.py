@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import tomllib
 from pathlib import Path
 
@@ -121,7 +122,7 @@ def test_link_frame_wrenches_equal_the_world_frame_with_each_term(term: str) -> 
 
 
 def test_terms_and_their_keys_are_read_and_checked() -> None:
-    text = Path(load_model("srl_tendon_fish").path).read_text()
+    text = re.sub(r"\nterms = .*\n", "\n", Path(load_model("srl_tendon_fish").path).read_text())  # none named
     named = text.replace("[water]\n", '[water]\nterms = ["head_form_drag", "trailing_edge_stall"]\n'
                                       "form_drag_coefficient = 0.7\n", 1)
     model = parse_model(tomllib.loads(named), "fish.toml")
@@ -134,7 +135,7 @@ def test_terms_and_their_keys_are_read_and_checked() -> None:
     with pytest.raises(ModelError) as err:  # a term's key without the term
         parse_model(tomllib.loads(text.replace("[water]\n", "[water]\nform_drag_coefficient = 0.7\n", 1)), "f.toml")
     assert "form_drag_coefficient" in str(err.value)
-    assert with_friction_law(load_model("srl_tendon_fish"), "laminar").water.terms == ()
+    assert with_friction_law(load_model("fish_4link"), "laminar").water.terms == ()  # a law adds no term
 
 
 def test_a_model_with_terms_round_trips_through_urdf(tmp_path) -> None:

@@ -65,7 +65,7 @@ def test_hoerner_form_factor() -> None:
 
 @pytest.fixture(scope="module")
 def srl():
-    model = load_model("srl_tendon_fish")
+    model = with_terms(load_model("srl_tendon_fish"), ())  # friction alone (the file names form drag)
     return model, build_dynamics(model)
 
 

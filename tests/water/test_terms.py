@@ -52,12 +52,13 @@ def test_records_name_the_model_files_values_within_their_ranges() -> None:
     for name in bundled_models():
         model = load_model(name)
         records = coefficient_records(model)
-        assert coefficient_names(model) == ("added_mass", "drag", "friction", "trailing_edge")
+        extra = {"srl_tendon_fish": ("form_drag",)}.get(name, ())  # its file names the selected term set
+        assert coefficient_names(model) == ("added_mass", "drag", "friction", "trailing_edge") + extra
         w = model.water
-        assert [r.value for r in records] == [w.added_mass_coefficient, w.drag_coefficient,
-                                             w.friction_coefficient, w.trailing_edge_scale]
-        assert [r.key for r in records] == ["added_mass_coefficient", "drag_coefficient", "friction_coefficient",
-                                           "trailing_edge_scale"]
+        assert [r.value for r in records[:4]] == [w.added_mass_coefficient, w.drag_coefficient,
+                                                 w.friction_coefficient, w.trailing_edge_scale]
+        assert [r.key for r in records[:4]] == ["added_mass_coefficient", "drag_coefficient", "friction_coefficient",
+                                               "trailing_edge_scale"]
         for r in records:
             lo, hi = r.range
             assert lo <= r.value <= hi, (name, r.name)

@@ -1,9 +1,12 @@
 """Write tests/data/golden/water_loads.npz: the water loads of the four bundled models at random states.
 
 Generated with the hydro.py of commit 547c415 (before the terms protocol), which the terms must
-reproduce. Usage: ``python water_loads_make.py OUT.npz``.
+reproduce. srl_tendon_fish is taken with the [water] table it had then (quadratic law, typical
+coefficients, no optional term): its bundled file now names the selected term set (issue 20).
+Usage: ``python water_loads_make.py OUT.npz``.
 """
 
+import dataclasses
 import sys
 
 import numpy as np
@@ -16,6 +19,10 @@ out = {}
 rng = np.random.default_rng(1)
 for name in ["paper_fish", "fish_4link", "srl_tendon_fish", "paper_fish_3d"]:
     m = load_model(name)
+    if name == "srl_tendon_fish":  # as the file was at 547c415
+        m = dataclasses.replace(m, water=dataclasses.replace(
+            m.water, added_mass_coefficient=1.0, drag_coefficient=1.5, friction_coefficient=0.02,
+            trailing_edge_scale=1.0, friction_law="quadratic", terms=(), extra=()), sha256=m.sha256 + ":547c415")
     dyn = build_dynamics(m)
     q = rng.normal(size=dyn.n_q) * 0.3
     dq = rng.normal(size=dyn.n_q) * 0.3
