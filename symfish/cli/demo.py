@@ -239,14 +239,16 @@ def stage_calibrate(demo: Demo) -> list[Path]:
         c.print("quick mode: identify/predict skipped (their first run compiles the replay swimmer)")
         return []
     out = demo.out / "calibrate"
-    # the laminar (Blasius) skin friction: the better fit on these recordings, converged in 19 evaluations
-    rep = run_identify(model.path, files[1:3], 60.0, scale, (0, 1), out, progress=c.print, friction_law="laminar")
+    # the bundled model's water is the term set leave-one-out selects (symfish identify --crossval)
+    rep = run_identify(model.path, files[1:3], 60.0, scale, (0, 1), out, progress=c.print)
     c.print(", ".join(f"{n} = {v:.4g} ± {e:.2g}" for n, v, e in zip(rep.fit.names, rep.fit.values,
                                                                     rep.fit.std_errors, strict=True)))
     preds = run_predict(rep.calibrated, files, 60.0, scale, (0, 1), out / "speeds.png")
     for p in preds:
+        band = ("" if p.predicted_speed_low_m_s is None else
+                f", 95 % band {p.predicted_speed_low_m_s:.4f}–{p.predicted_speed_high_m_s:.4f}")
         c.print(f"{Path(p.file).name}: measured {p.measured_speed_m_s:.4f} m/s, predicted "
-                f"{p.predicted_speed_m_s:.4f} m/s ({p.error_pct:+.1f} %)", highlight=False)
+                f"{p.predicted_speed_m_s:.4f} m/s ({p.error_pct:+.1f} %{band})", highlight=False)
     return _files(c, [rep.calibrated, rep.json, rep.plot, write_predictions(preds, out / "predict.json"),
                       out / "speeds.png"])
 
