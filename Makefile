@@ -36,8 +36,10 @@ apt:
 demo: $(RUNTIME)
 	$(VENV)/bin/symfish demo --out $(DEMO_DIR)
 
+# The whole suite and the notebooks, one test file per worker process (pytest-xdist;
+# a file's module fixtures are built once), as many workers as cores, at most 4.
 test: $(STAMP) apt
-	$(PY) -m pytest tests --nbmake notebooks
+	$(PY) -m pytest tests --nbmake notebooks -n auto --maxprocesses 4 --dist loadfile
 
 bench: $(STAMP)
 	$(PY) -m pip install -q -e '.[bench]'
