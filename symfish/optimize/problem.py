@@ -73,7 +73,7 @@ from symfish.compile.build import build_dynamics
 from symfish.errors import ScenarioError
 from symfish.optimize.scenario import Scenario, Variable
 from symfish.swim.coefficients import coefficient_names
-from symfish.swim.control import HeadingController, scaled_controller
+from symfish.swim.control import HeadingController, control_vector, scaled_controller
 from symfish.swim.motion import ramped, wave_joint_motion
 from symfish.swim.system import SwimSystem, build_swim, fish_com
 from symfish.waves import FREQUENCY, get_family
@@ -223,9 +223,11 @@ def build_problem(sc: Scenario) -> Problem:
     i_f = fam.role_index(FREQUENCY)
     f = wave[i_f] if i_f is not None else 1.0  # a family without a frequency: periods of 1 s
     T = _duration(sc, v, index, f) if controlled else sc.periods / f
-    ctrl = [par[d + 1], par[d + 2], _value(sc, "gain", v, index, 4.0), KI, MAX_OFFSET_RAD, 1.0] if controlled else []
-    if controlled and nb == 6:
-        ctrl += [par[2 * d], depth.kp_pitch, depth.ki_pitch, depth.max_pitch_offset_rad]
+    ctrl = control_vector({"target_x": par[d + 1], "target_y": par[d + 2], "kp": _value(sc, "gain", v, index, 4.0),
+                           "ki": KI, "max_offset": MAX_OFFSET_RAD, "on": 1.0,
+                           "target_z": par[2 * d] if nb == 6 else 0.0, "kp_pitch": depth.kp_pitch,
+                           "ki_pitch": depth.ki_pitch, "max_pitch_offset": depth.max_pitch_offset_rad},
+                          nb) if controlled else []
     P = ca.vertcat(*wave, *ctrl, par[n_pose:])
     pose = _start_pose(model, dyn, par, d)
     x0 = system.functions["initial"](pose, P)

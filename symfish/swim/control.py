@@ -71,7 +71,9 @@ Stopping rule: a swim ends when the centre of mass first comes within
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -79,12 +81,18 @@ import numpy as np
 from symfish.errors import BadValue, SimulationError
 from symfish.model import FishModel
 
-__all__ = ["HeadingController", "N_CONTROL_STATES", "N_CONTROL_PARAMS", "controller_rhs",
+__all__ = ["HeadingController", "N_CONTROL_STATES", "N_CONTROL_PARAMS", "CONTROL_PARAMS", "CONTROL_PARAMS_6DOF",
+           "control_params", "control_vector", "controller_rhs",
            "control_sizes", "steer", "offset_basis", "scaled_controller", "target_distance",
            "climb_angle", "REFERENCE_JOINTS", "CLIMB_V0_M_S"]
 
 N_CONTROL_STATES = 4  #: planar base
-N_CONTROL_PARAMS = 6  #: planar base
+#: The controller's slice of the swim parameter vector, by name: the heading channel (target x, y
+#: in m, k_p, k_i, offset bound in rad, on = 1/off = 0), then on a 6-DOF base the depth channel.
+CONTROL_PARAMS: tuple[str, ...] = ("target_x", "target_y", "kp", "ki", "max_offset", "on")
+CONTROL_PARAMS_6DOF: tuple[str, ...] = (*CONTROL_PARAMS, "target_z", "kp_pitch", "ki_pitch",
+                                        "max_pitch_offset")
+N_CONTROL_PARAMS = len(CONTROL_PARAMS)  #: planar base
 CLIMB_V0_M_S = 0.01  #: regularises the climb angle at rest (m/s)
 #: joints per channel the default offset bounds are set for (the paper fish's two yaw joints)
 REFERENCE_JOINTS = 2
@@ -131,10 +139,11 @@ class HeadingController:
         if n_base == 3 and len(self.target_m) > 2:
             raise SimulationError("a planar fish swims in the plane: its target is (x, y)",
                                   [BadValue("target_m", tuple(self.target_m), "two numbers (m) for a planar base")])
-        planar = [tx, ty, self.kp, self.ki, self.max_offset_rad, 1.0 if self.enabled else 0.0]
-        if n_base == 3:
-            return planar
-        return planar + [tz, self.kp_pitch, self.ki_pitch, self.max_pitch_offset_rad]
+        values = {"target_x": tx, "target_y": ty, "kp": self.kp, "ki": self.ki,
+                  "max_offset": self.max_offset_rad, "on": 1.0 if self.enabled else 0.0, "target_z": tz,
+                  "kp_pitch": self.kp_pitch, "ki_pitch": self.ki_pitch,
+                  "max_pitch_offset": self.max_pitch_offset_rad}
+        return control_vector(values, n_base)
 
     def initial_state(self, psi0: float, gamma0: float | None = None) -> list:
         """Controller states at the start: filters on the initial heading (and climb angle
@@ -143,9 +152,23 @@ class HeadingController:
         return planar if gamma0 is None else planar + [gamma0, 0.0, 0.0, 0.0]
 
 
+def control_params(n_base: int) -> tuple[str, ...]:
+    """The names of the controller's parameters, in vector order, on a planar (3) or 6-DOF (6) base."""
+    return CONTROL_PARAMS if n_base == 3 else CONTROL_PARAMS_6DOF
+
+
+def control_vector(values: Mapping[str, Any], n_base: int) -> list[Any]:
+    """``values`` (name → number or symbol) as the controller's slice of the parameter vector."""
+    return [values[name] for name in control_params(n_base)]
+
+
+def _named(pc: ca.SX, n_base: int) -> dict[str, ca.SX]:
+    return {name: pc[i] for i, name in enumerate(control_params(n_base))}
+
+
 def control_sizes(n_base: int) -> tuple[int, int]:
     """(controller states, controller parameters) on a planar (3) or 6-DOF (6) base."""
-    return (N_CONTROL_STATES, N_CONTROL_PARAMS) if n_base == 3 else (8, 10)
+    return (N_CONTROL_STATES if n_base == 3 else 2 * N_CONTROL_STATES, len(control_params(n_base)))
 
 
 def scaled_controller(model: FishModel, ctrl: HeadingController | None = None) -> HeadingController:
@@ -205,7 +228,8 @@ def controller_rhs(ctrl: HeadingController, c: ca.SX, pos: ca.SX, psi: ca.SX,
                    pc: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
     """(ċ, δ, δ̇, δ̈) of the heading channel for states ``c``, COM ``pos`` (x, y), head yaw ``psi``."""
     psi_f, z, delta, ddelta = c[0], c[1], c[2], c[3]
-    xt, yt, kp, ki, dmax, on = (pc[i] for i in range(N_CONTROL_PARAMS))
+    p = _named(pc, 3)  # the heading channel leads either layout
+    xt, yt, kp, ki, dmax, on = (p[n] for n in CONTROL_PARAMS)
     beta = ca.atan2(yt - pos[1], xt - pos[0])
     e = ca.atan2(ca.sin(beta - psi_f), ca.cos(beta - psi_f))
     zdot, dddelta = _channel(e, z, delta, ddelta, kp, ki, dmax, on, ctrl.bandwidth_rad_s)
@@ -223,7 +247,9 @@ def _depth_rhs(ctrl: HeadingController, c: ca.SX, pos: ca.SX, gamma: ca.SX,
     """(ċ_θ, ε, ε̇, ε̈) of the depth channel: states ``c`` = (γ_f, z_θ, ε, ε̇), COM ``pos``
     (x, y, z), the head's climb angle ``gamma``."""
     gamma_f, z, eps, deps = c[0], c[1], c[2], c[3]
-    xt, yt, on, zt, kp, ki, emax = pc[0], pc[1], pc[5], pc[6], pc[7], pc[8], pc[9]
+    p = _named(pc, 6)
+    xt, yt, on, zt, kp, ki, emax = (p[n] for n in ("target_x", "target_y", "on", "target_z", "kp_pitch",
+                                                   "ki_pitch", "max_pitch_offset"))
     rho2 = (xt - pos[0]) ** 2 + (yt - pos[1]) ** 2 + 1e-6
     look = ctrl.lookahead_m
     rho = ca.sqrt(rho2) * look / ca.sqrt(rho2 + look * look)  # the shorter of ρ and Δ, smoothly
