@@ -8,6 +8,19 @@ evaluation and symbolic use; derivatives are exact (AD). 3-D families
 ``lh-cubic+roll``, ``nurbs3d-quadratic``/``-cubic``) have a lateral and a
 vertical component; their ``h`` has a trailing axis (h_y, h_z).
 
+Adding a wave family is one :func:`register_family` call (a row of the table in
+:mod:`symfish.waves.builtin` for a built-in one, or user code; SymPy:
+:func:`register_sympy_family`) that declares its parameters' roles —
+``roles={"frequency": "omega", "wave_number": "kappa"}`` or ``ParamSpec(...,
+role=...)`` (:mod:`symfish.waves.params`). Every verb finds the frequency and
+wave number by role: gait, export, swim (``--f``, ``--wavelength``), sweep,
+optimiser and report work unchanged, ``symfish families`` lists it, and a
+planar family with a frequency joins the point-to-point study
+(:func:`symfish.swim.options.p2p_families`; ``study=False`` keeps it out).
+Re-registering a family (``replace=True``) rebuilds its cached swimmers, gait
+fits and derived copies (``+roll``, ``*gain``). Its test:
+``tests/waves/test_roles.py`` shows the walk.
+
 Example::
 
     import casadi as ca

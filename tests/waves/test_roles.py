@@ -71,6 +71,7 @@ def test_roles_are_declared_with_units():
     assert fam.role_index(FREQUENCY) == 0 and fam.role_index(WAVE_NUMBER) == 4
     lh = get_family("lh-cubic")
     assert (lh.frequency, lh.wave_number) == ("f", "k")
+    assert get_family(DEFAULT_WAVE.family).frequency == DEFAULT_WAVE.frequency  # the CLI's light copy
 
 
 def test_bad_roles_are_refused_naming_them():
