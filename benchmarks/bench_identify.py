@@ -3,6 +3,8 @@
 Prints JSON lines (``bench`` names each):
 
 * ``machine`` — cores and the 1-minute load average (the 2 cores are shared);
+* ``fin_kinematics`` — per recording, the fin's angle (markers 7 → 8 against the replayed chain's last
+  link) and Lighthill's normal speed at the tip from each (what the reactive thrust sees);
 * ``replay_phases``, ``fit_phases`` — where the time goes (cProfile, the bundled model, a cold cache of
   its own): deriving the dynamics (the model's and those at Cm = 0 and 1), assembling the swim, the
   stage Jacobians, C generation, the C compiler, loading; in the fit the rollouts (compiled), the
@@ -36,6 +38,7 @@ from __future__ import annotations
 
 import cProfile
 import json
+import math
 import os
 import pstats
 import sys
@@ -49,12 +52,15 @@ import numpy as np  # noqa: E402
 
 from symfish.caches import clear_caches  # noqa: E402
 from symfish.data import FISHSIM_RECORDINGS, data_path  # noqa: E402
+from symfish.gait.chain import planar_chain  # noqa: E402
+from symfish.identify.beat import harmonic  # noqa: E402
 from symfish.identify.crossval import crossval, selected  # noqa: E402
 from symfish.identify.ebt import ebt_inputs, fit_ebt  # noqa: E402
 from symfish.identify.fit import identify, predict  # noqa: E402
 from symfish.identify.replay import build_replay, replay_case  # noqa: E402
-from symfish.markers import parse_scale, read_markers  # noqa: E402
+from symfish.markers import parse_scale, read_markers, summarise  # noqa: E402
 from symfish.markers.gait import measured_gait  # noqa: E402
+from symfish.markers.midline import body_frames, chain_polyline  # noqa: E402
 from symfish.model import load_model  # noqa: E402
 from symfish.water.records import record, with_terms  # noqa: E402
 
@@ -180,6 +186,30 @@ def loo(model) -> None:
     emit(bench="loo_selected", term_set=selected(results).term_set.name)
 
 
+def fin_kinematics(model, recs: dict, gaits: dict) -> None:
+    """``fin_kinematics`` per recording: the fin's angle in the head frame (markers 7 → 8, and the replayed
+    chain's last link) at the tail-beat frequency, amplitude (deg) and phase difference, and Lighthill's
+    normal speed at the tip ``|i ω h + U h_x|`` (m/s, U the measured speed) from each — what the reactive
+    thrust ``½ m W²`` sees."""
+    chain = planar_chain(model)
+    for n, r in recs.items():
+        g, U = gaits[n], summarise(r).speed_m_s
+        bf = body_frames(r, chain)
+        k7, k8 = bf.markers.index(7), bf.markers.index(8)
+        P = chain_polyline(chain, g.angles(r.t))
+        om, out = 2 * math.pi * g.f_hz, {}
+        for label, dx, dy, tip in (("measured", bf.x[:, k8] - bf.x[:, k7], bf.y[:, k8] - bf.y[:, k7], bf.y[:, k8]),
+                                   ("simulated", *(P[:, -1] - P[:, -2]).T, P[:, -1, 1])):
+            a, pa = harmonic(r.t, np.arctan2(dy, dx), g.f_hz)
+            h, ph = harmonic(r.t, tip, g.f_hz)
+            out[label] = (a, pa, abs(1j * om * h * np.exp(1j * ph) + U * a * np.exp(1j * pa)))
+        (am, pm, wm), (a_s, ps, ws) = out["measured"], out["simulated"]
+        emit(bench="fin_kinematics", file=n, fin_angle_measured_deg=math.degrees(am),
+             fin_angle_simulated_deg=math.degrees(a_s),
+             fin_angle_phase_deg=math.degrees((ps - pm + math.pi) % (2 * math.pi) - math.pi),
+             tip_normal_speed_measured_m_s=wm, tip_normal_speed_simulated_m_s=ws)
+
+
 def _load() -> dict:
     with open("/proc/loadavg", encoding="ascii") as f:
         one, five, fifteen = (float(x) for x in f.read().split()[:3])
@@ -192,6 +222,7 @@ def main() -> None:
     recs = {n: read_markers(data_path("fishsim/" + n), 60.0, parse_scale("0,1=0.142")) for n in FISHSIM_RECORDINGS}
     gaits = {n: measured_gait(r, model) for n, r in recs.items()}
     peer = fit_ebt([ebt_inputs(recs[n]) for n in TRAIN])
+    fin_kinematics(model, recs, gaits)
     phases(recs, gaits)
     run_set("bundled", model, recs, gaits, peer)
     run_set("quadratic", with_terms(model, (), "quadratic"), recs, gaits, peer)
