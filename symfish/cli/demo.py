@@ -13,8 +13,8 @@ on the demo's model:
 3. point to point: the closed-loop study of every wave family (CSV + plot);
 4. operating region: a coarse ORE map (CSV + heat map + line plots);
 5. optimisation: ``ocp/paper_p2p.toml`` with its model replaced by the demo's
-   (the scenario actually solved is written to ``optimize/scenario.toml``),
-   and the optimum's setpoint tables;
+   (the scenario actually solved is written to ``optimize/scenario.toml``;
+   ``--quick``: one start, :data:`QUICK_OPTIMIZE`), and the optimum's setpoint tables;
 6. calibration against the real fish's recordings;
 7. a 3-D manoeuvre: the closed-loop swim to a target 0.2 m deeper and 90° to
    the side (:data:`MANOEUVRE_3D`), heading and depth controlled, with its 3-D
@@ -52,10 +52,16 @@ from symfish.swim.options import p2p_families
 
 __all__ = ["add_parser", "run", "Demo", "Stage", "STAGES", "stage_derive", "stage_gait",
            "stage_p2p", "stage_ore", "stage_optimize", "stage_calibrate", "stage_manoeuvre_3d",
-           "SCENARIO", "MANOEUVRE_3D"]
+           "SCENARIO", "MANOEUVRE_3D", "QUICK_OPTIMIZE"]
 
 #: The optimisation scenario of stage 5 (its model is replaced by the demo's).
 SCENARIO = scenario_path("paper_p2p.toml")
+#: Stage 5 in quick mode: one start on half the RK4 steps (4 per period), with 10 % head-room for
+#: what happens between them. A 6-DOF fish's NLP is interpreted: one start of paper_fish_3d took
+#: 44 s of CPU at 8 steps per period and 5 % (103 iterations); 10 s at 4 and 5 %, whose 1 ms check
+#: failed at 1.015 and took two tightened re-solves (26 s more); 8 s at 4 and 10 % (35 iterations),
+#: passing its check at 0.981.
+QUICK_OPTIMIZE = {"steps_per_period": 4, "margin": 0.1}
 #: Stage 7: start and target of the centre of mass (m, z up): 0.2 m deeper, 90° to the left.
 MANOEUVRE_3D = ((0.0, 0.0, 0.0), (0.0, 1.5, -0.2))
 
@@ -90,8 +96,8 @@ class Demo:
 Stage = Callable[[Demo], list[Path]]
 
 
-def stage_derive(console: Console, model_name: str, out: Path) -> None:
-    """Derive + compile, print a summary, write the C code and a pose plot."""
+def stage_derive(console: Console, model_name: str, out: Path, quick: bool = False) -> None:
+    """Derive + compile (``quick``: derive only), print a summary, write the C code and a pose plot."""
     import numpy as np
 
     from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
@@ -107,9 +113,11 @@ def stage_derive(console: Console, model_name: str, out: Path) -> None:
     counts = dyn.instructions()
     console.print("instructions: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
     paths = write_codegen(dyn, out / "codegen")
-    _, cached = jit_dynamics(model)
-    console.print(f"C code: {', '.join(str(p) for p in paths)} "
-                  f"(shared library {'loaded from cache' if cached else 'compiled and cached'})")
+    if quick:  # clang on a 6-DOF fish's dynamics took 14 s of CPU; no later quick stage loads it
+        built = "not compiled in quick mode; the full demo compiles and caches it"
+    else:
+        built = "loaded from cache" if jit_dynamics(model)[1] else "compiled and cached"
+    console.print(f"C code: {', '.join(str(p) for p in paths)} (shared library {built})")
     nose = model.links[0].length_m
     poses = [np.zeros(dyn.n_q)]
     for angles in ([0.3, -0.4], [-0.5, 0.6], [0.6, 0.6]):
@@ -121,7 +129,7 @@ def stage_derive(console: Console, model_name: str, out: Path) -> None:
 
 
 def _stage_derive(demo: Demo) -> list[Path]:
-    stage_derive(demo.console, demo.model, demo.out)  # prints its own header and files
+    stage_derive(demo.console, demo.model, demo.out, demo.quick)  # prints its own header and files
     return []
 
 
@@ -212,10 +220,11 @@ def stage_optimize(demo: Demo) -> list[Path]:
     c = demo.console
     folder = demo.out / "optimize"
     folder.mkdir(parents=True, exist_ok=True)
-    scenario = scenario_with_model(SCENARIO, demo.model, folder / "scenario.toml")
+    scenario = scenario_with_model(SCENARIO, demo.model, folder / "scenario.toml",
+                                   QUICK_OPTIMIZE if demo.quick else None)
     c.rule(f"5. waveform optimisation ({SCENARIO.name} for {load_model(demo.model).name})")
     with step(c, "optimising (the compiled solver is built on first use)"):
-        report = run_optimize(scenario, folder, starts=2 if demo.quick else 4, export=True)
+        report = run_optimize(scenario, folder, starts=1 if demo.quick else 4, export=True)
     print_report(c, report)
     return report.files
 

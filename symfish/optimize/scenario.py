@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -176,16 +177,25 @@ def _model(r: Reader, name: str, base: Path) -> FishModel | None:
         return None
 
 
-def scenario_with_model(path: str | Path, model: str | Path, out: str | Path) -> Path:
+def scenario_with_model(path: str | Path, model: str | Path, out: str | Path,
+                        settings: Mapping[str, int | float] | None = None) -> Path:
     """Write a copy of the scenario at ``path`` to ``out`` with ``scenario.model`` = ``model``.
 
     ``model`` is a bundled name or a model file (written as an absolute path);
     the scenario is renamed ``<model name>_<scenario name>`` unless the model is
-    the scenario's own. The copy is validated (:func:`load_scenario`) before
-    it is returned, so a model the scenario cannot use fails here.
+    the scenario's own. ``settings`` replaces the values of top-level keys of
+    its tables by name (e.g. ``{"steps_per_period": 4}``; a key the file lacks
+    is an error), so the copy is the scenario actually solved. The copy is
+    validated (:func:`load_scenario`) before it is returned, so a model or a
+    setting the scenario cannot use fails here.
     """
     path, out = Path(path), Path(out)
     text = path.read_text(encoding="utf-8")
+    for key, value in (settings or {}).items():
+        text, n = re.subn(rf"(?m)^({re.escape(key)}\s*=\s*)[^#\n]*?(\s*(#.*)?)$",
+                          lambda m, v=value: f"{m.group(1)}{v!r}{m.group(2)}", text, count=1)
+        if n != 1:
+            raise bad(str(path), key, "missing", f"a {key} = ... line to replace")
     original = load_scenario(path)
     chosen = load_model(model)
     ref = str(Path(model).resolve()) if Path(model).is_file() else str(model)

@@ -42,6 +42,11 @@ def test_demo_writes_every_stage(quick_demo):
     assert "#define SYMFISH_TABLE_LENGTH 46" in (out / "paper_fish-lh-cubic.h").read_text()
     assert (out / "paper_fish-lh-cubic.csv").read_text().startswith("# symfish setpoint table")
     assert "c3" in (out / "paper_fish-lh-cubic.json").read_text()
+    from symfish.optimize import load_scenario
+
+    solved = load_scenario(out / "optimize" / "scenario.toml")  # the quick settings, as solved
+    assert (solved.steps_per_period, solved.limit_margin) == tuple(demo.QUICK_OPTIMIZE.values())
+    assert (out / "optimize" / "paper_p2p_table.json").stat().st_size > 0  # its check passed: exported
 
 
 def test_demo_prints_stage_headers_and_files(quick_demo):

@@ -102,6 +102,19 @@ def test_scenario_with_model_rewrites_model_and_name(tmp_path):
     assert same.name == "paper_p2p"
 
 
+def test_scenario_with_model_replaces_settings_by_name(tmp_path):
+    """The demo's quick settings: values replaced, comments and every other line kept."""
+    out = scenario_with_model(PAPER, "paper_fish_3d", tmp_path / "q.toml", {"steps_per_period": 4, "margin": 0.1})
+    sc, base = load_scenario(out), load_scenario(PAPER)
+    assert (sc.steps_per_period, sc.limit_margin) == (4, 0.1)
+    assert (sc.periods, sc.max_iter, sc.target_m[:2]) == (base.periods, base.max_iter, base.target_m)
+    text = out.read_text(encoding="utf-8")
+    assert "steps_per_period = 4                 # RK4 steps per nominal period" in text
+    assert len(text.splitlines()) == len(PAPER.read_text(encoding="utf-8").splitlines())
+    with pytest.raises(ScenarioError, match="no_such_key"):
+        scenario_with_model(PAPER, "paper_fish", tmp_path / "bad.toml", {"no_such_key": 1})
+
+
 def test_failed_optimize_is_one_message_and_leaves_no_folder(tmp_path):
     """Subprocess: what a user's terminal shows (worker processes included)."""
     path = write_scenario(tmp_path, "paper_p2p_slow_servos", ("speed_scale = 1.0", "speed_scale = 0.05"))
