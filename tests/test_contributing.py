@@ -19,7 +19,8 @@ from symfish.waves import wave_for
 w = wave_for(0.45, "my-wave", f_hz=0.8)
 print(w.params["freq"])
 g = solve_gait(load_model("paper_fish"), w, rate_hz=100.0)
-print(g.q.shape[1], abs(g.q).max() > 0)
+m = load_model("paper_fish")
+print(g.q.shape[1] == m.n_joints, abs(g.q).max() > 0)
 """
 
 
@@ -30,4 +31,4 @@ def test_the_wave_family_example_registers_a_family_every_stage_can_use():
     assert out.returncode == 0, out.stderr
     freq, shape = out.stdout.split("\n")[:2]
     assert float(freq) == 0.8  # the frequency found by its role, not by the name "f"
-    assert shape == "3 True"
+    assert shape == "True True"  # every joint of the paper fish, and it moves
