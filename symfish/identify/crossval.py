@@ -48,6 +48,7 @@ TERM_SETS = (
     TermSet("laminar+form", "laminar", ("head_form_drag",)),
     TermSet("ittc57+form", "ittc57", ("head_form_drag",)),
     TermSet("transition+form", "transition", ("head_form_drag",)),
+    TermSet("laminar+form+head", "laminar", ("head_form_drag", "head_added_mass")),
     TermSet("laminar+form+fin", "laminar", ("head_form_drag", "fin_added_mass")),
     TermSet("laminar+form+head+fin", "laminar", ("head_form_drag", "head_added_mass", "fin_added_mass")),
     TermSet("ittc57+form+head+fin", "ittc57", ("head_form_drag", "head_added_mass", "fin_added_mass")),

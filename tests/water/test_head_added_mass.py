@@ -63,7 +63,7 @@ def test_srl_head_water_is_lambs_at_its_length_to_height() -> None:
     assert w.inertia_z == pytest.approx(k.k_yaw * strip * 0.362 ** 2 / 12, rel=1e-12)
     assert w.mass_x == pytest.approx(k.k1 * 1000 * 1.45e-3, rel=1e-12) and w.mass_x == pytest.approx(0.1362, rel=1e-3)
     assert entrained_water(_srl(cm=1.0), 0) == w
-    plain = entrained_water(load_model("srl_tendon_fish"), 0)  # no term: strip theory at Cm = 1, no surge
+    plain = entrained_water(with_terms(load_model("srl_tendon_fish"), ()), 0)  # no term: strip at Cm = 1, no surge
     assert plain.mass_x == 0.0 and plain.mass_y == pytest.approx(strip, rel=1e-12)
     assert entrained_water(model, 1).mass_y == pytest.approx(0.3 * entrained_water(_srl(cm=1.0), 1).mass_y)
     hw = head_water(0.362, (0.1, 0.1), 0.0, 1000.0)  # no volume: the elliptic prism's
