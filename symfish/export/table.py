@@ -42,13 +42,20 @@ class SetpointTable:
 
     Attributes
     ----------
-    joint_names: names of the joints, one per column.
-    rate_hz: sample rate of the table (Hz).
-    pulses_us: integer pulse widths (µs), shape (length, joints).
-    min_us, max_us: per-joint pulse limits (µs) the table must respect.
-    neutral_us: per-joint neutral pulse (µs), the safe position.
-    angles_rad: the joint angles (rad) the pulses encode, shape (length, joints).
-    metadata: model name + hash, wave family + parameters, etc. (JSON-able).
+    joint_names
+        Names of the joints, one per column.
+    rate_hz
+        Sample rate of the table (Hz).
+    pulses_us
+        Integer pulse widths (µs), shape (length, joints).
+    min_us, max_us
+        Per-joint pulse limits (µs) the table must respect.
+    neutral_us
+        Per-joint neutral pulse (µs), the safe position.
+    angles_rad
+        The joint angles (rad) the pulses encode, shape (length, joints).
+    metadata
+        Model name + hash, wave family + parameters, etc. (JSON-able).
     """
 
     joint_names: tuple[str, ...]

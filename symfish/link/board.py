@@ -61,11 +61,15 @@ class Board:
 
     Parameters
     ----------
-    port: serial device (``/dev/ttyACM0``, a pty path, or a pyserial URL).
-    timeout_s: how long to wait for each reply before a retry (s).
-    retries: retransmissions of one request before giving up.
-    connect_timeout_s: how long :meth:`hello` keeps trying, e.g. while an
-        Arduino reboots after the port opened (s).
+    port
+        Serial device (``/dev/ttyACM0``, a pty path, or a pyserial URL).
+    timeout_s
+        How long to wait for each reply before a retry (s).
+    retries
+        Retransmissions of one request before giving up.
+    connect_timeout_s
+        How long :meth:`hello` keeps trying, e.g. while an Arduino reboots
+        after the port opened (s).
     """
 
     def __init__(
