@@ -9,7 +9,7 @@ STAMP   := $(VENV)/.installed-stamp
 APT_PACKAGES := gcc-avr avr-libc binutils-avr simavr libsimavr-dev socat clang avrdude
 DEMO_DIR ?= demo-output
 
-.PHONY: demo test venv apt bench firmware clean
+.PHONY: demo test docs venv apt bench firmware clean
 
 # The runtime only (what `make demo` needs), then the test tools on top (`make test`).
 $(RUNTIME): pyproject.toml
@@ -36,10 +36,15 @@ apt:
 demo: $(RUNTIME)
 	$(VENV)/bin/symfish demo --out $(DEMO_DIR)
 
-# The whole suite and the notebooks, one test file per worker process (pytest-xdist;
-# a file's module fixtures are built once), as many workers as cores, at most 4.
+# The whole suite, one test file per worker process (pytest-xdist; a file's module fixtures
+# are built once), as many workers as cores, at most 4. The notebooks run once, in
+# tests/test_docs.py's build of the site.
 test: $(STAMP) apt
-	$(PY) -m pytest tests --nbmake notebooks -n auto --maxprocesses 4 --dist loadfile
+	$(PY) -m pytest tests -n auto --maxprocesses 4 --dist loadfile
+
+# The documentation site (docs/, Sphinx): executes the notebooks, warnings are errors.
+docs: $(STAMP)
+	$(PY) -m sphinx -b html -W --keep-going -n docs docs/_build/html
 
 bench: $(STAMP)
 	$(PY) -m pip install -q -e '.[bench]'
@@ -49,4 +54,4 @@ firmware: apt
 	$(MAKE) -C codegen/firmware
 
 clean:
-	rm -rf $(VENV) $(DEMO_DIR) .pytest_cache build *.egg-info
+	rm -rf $(VENV) $(DEMO_DIR) .pytest_cache build *.egg-info docs/_build

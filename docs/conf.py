@@ -58,12 +58,18 @@ autodoc_preserve_defaults = True
 # without network) are the only ones let through.
 nitpicky = True
 nitpick_ignore_regex = [
-    (r"py:.*", r"(np|numpy|ca|casadi|xr|xarray|pd|pandas|se|symengine|sp|sympy|mpl|matplotlib|plt|scipy"
-               r"|serial|rich|pathlib|collections|typing|types|ctypes|concurrent|dask|distributed|argparse"
-               r"|threading|subprocess|io|os|enum|dataclasses|datetime|numbers|tomllib|xml|PIL"
-               r"|threadpoolctl|qpsolvers|osqp|pinocchio|pin|mujoco|abc|json|contextlib|binascii|fcntl|hashlib|math|functools|itertools|weakref|shutil|tempfile|signal|socket|selectors|struct|zlib|cobs)(\..*)?"),
-    (r"py:class", r"(Path|Callable|Iterable|Iterator|Sequence|Mapping|MutableMapping|Any|TypeVar"
-                  r"|NDArray|ArrayLike|Literal|Self|Generator|Hashable|Event|Popen)"),
+    (
+        r"py:.*",
+        r"(np|numpy|ca|casadi|xr|xarray|pd|pandas|se|symengine|sp|sympy|mpl|matplotlib|plt|scipy"
+        r"|serial|rich|pathlib|collections|typing|types|ctypes|concurrent|dask|distributed|argparse"
+        r"|threading|subprocess|io|os|enum|dataclasses|datetime|numbers|tomllib|xml|PIL"
+        r"|threadpoolctl|qpsolvers|osqp|pinocchio|pin|mujoco|abc|json|contextlib|binascii|fcntl|hashlib|math|functools|itertools|weakref|shutil|tempfile|signal|socket|selectors|struct|zlib|cobs)(\..*)?",
+    ),
+    (
+        r"py:class",
+        r"(Path|Callable|Iterable|Iterator|Sequence|Mapping|MutableMapping|Any|TypeVar"
+        r"|NDArray|ArrayLike|Literal|Self|Generator|Hashable|Event|Popen)",
+    ),
     (r"py:.*", r"symfish\..*\.[A-Z]"),  # TypeVars
     (r"py:class", r"(tuple|dict|list|set|frozenset|type)\[.*"),  # builtin generics split by autodoc
     (r"py:func", r"fcntl\..*"),

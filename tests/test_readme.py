@@ -1,4 +1,6 @@
-"""The README's snippets run as written.
+"""The snippets of the README and of the documentation pages (``docs/**/*.md``) run as written.
+
+Each file runs in its own scratch folder and namespace:
 
 * ```python blocks run in order in one namespace, in a scratch folder;
 * ```sh blocks run line by line there (``symfish`` is this tree's CLI; a
@@ -7,7 +9,8 @@
   naming a serial port (``/dev/tty...``: it needs a board) is skipped; a line
   whose comment says ``refused`` must exit with status 2;
 * ```console blocks: the ``$`` command runs and its output must be the lines
-  shown (whitespace-normalised, since the terminal width wraps lines).
+  shown (whitespace-normalised, since the terminal width wraps lines);
+* ```text blocks (excerpts of output) and blocks of other kinds are not run.
 
 The scratch folder holds links to ``symfish/`` and ``ocp/`` so the paths the
 README uses from the repository root work.
@@ -28,8 +31,12 @@ ROOT = Path(__file__).resolve().parents[1]
 BLOCK = re.compile(r"^```(\w+)\n(.*?)^```", re.S | re.M)
 
 
-def _blocks() -> list[tuple[str, str]]:
-    return [(m.group(1), m.group(2)) for m in BLOCK.finditer((ROOT / "README.md").read_text())]
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
+PAGES = [p for p in PAGES if "_build" not in p.parts and "notebooks" not in p.parts]
+
+
+def _blocks(page: Path) -> list[tuple[str, str]]:
+    return [(m.group(1), m.group(2)) for m in BLOCK.finditer(page.read_text())]
 
 
 def _env() -> dict[str, str]:
@@ -46,25 +53,27 @@ def _shell(line: str, cwd: Path) -> subprocess.CompletedProcess:
                           timeout=600)
 
 
-@pytest.fixture(scope="module")
-def scratch(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("readme")
+def _scratch(tmp_path: Path) -> Path:
     for name in ("symfish", "ocp"):
-        (folder / name).symlink_to(ROOT / name)
-    return folder
+        (tmp_path / name).symlink_to(ROOT / name)
+    return tmp_path
 
 
-def test_the_readme_has_snippets_of_every_kind():
-    kinds = {kind for kind, _ in _blocks()}
+def test_the_pages_have_snippets_of_every_kind():
+    kinds = {kind for page in PAGES for kind, _ in _blocks(page)}
     assert {"python", "sh", "console"} <= kinds
+    assert {kind for kind, _ in _blocks(ROOT / "README.md")} >= {"python", "sh"}
 
 
-def test_readme_snippets_run_as_written(scratch, monkeypatch):
+@pytest.mark.parametrize("page", [p for p in PAGES if any(k in ("python", "sh", "console") for k, _ in _blocks(p))],
+                         ids=lambda p: str(p.relative_to(ROOT)))
+def test_snippets_run_as_written(page, tmp_path, monkeypatch):
+    scratch = _scratch(tmp_path)
     monkeypatch.chdir(scratch)
     namespace: dict = {}
-    for kind, text in _blocks():
+    for kind, text in _blocks(page):
         if kind == "python":
-            exec(compile(text, "README.md", "exec"), namespace)  # noqa: S102 - the README's own code
+            exec(compile(text, str(page.relative_to(ROOT)), "exec"), namespace)  # noqa: S102 - the page's own code
         elif kind == "sh":
             for line in text.splitlines():
                 if not line.strip() or line.lstrip().startswith("#") or "/dev/tty" in line:

@@ -39,39 +39,36 @@ MEANING: dict[str, str] = {
     "water.added_mass_coefficient": "Cm: multiple of Lighthill's added mass ¼πρs² per unit length.",
     "water.drag_coefficient": "Cd: cross-flow drag coefficient on the section's projected extent.",
     "water.friction_coefficient": "Skin friction: Cf itself (`quadratic`) or the multiple of Blasius' "
-                                  "flat-plate value (`laminar`).",
+    "flat-plate value (`laminar`).",
     "water.source": "Where the coefficients come from (free text, copied into provenance).",
     "water.trailing_edge_scale": "Multiple of Lighthill's large-amplitude trailing-edge force.",
     "water.friction_law": "`quadratic` (constant Cf, force ∝ U²) or `laminar` (Blasius, Cf ∝ Re^−½).",
     "water.kinematic_viscosity_m2_s": "Kinematic viscosity ν of the water (m²/s), for the Reynolds number.",
     "water.terms": "Optional hydrodynamic terms switched on, by name "
-                   "(`symfish.water.catalogue.OPTIONAL`); each adds its coefficient key below.",
-    "water.form_drag_coefficient": "`head_form_drag` term: axial pressure drag coefficient on the head's "
-                                   "frontal area.",
+    "(`symfish.water.catalogue.OPTIONAL`); each adds its coefficient key below.",
+    "water.form_drag_coefficient": "`head_form_drag` term: axial pressure drag coefficient on the head's frontal area.",
     "water.boundary_layer_thinning": "`boundary_layer_thinning` term: weight of the normal speed in the "
-                                     "skin-friction slip speed.",
+    "skin-friction slip speed.",
     "water.trailing_edge_stall_ratio": "`trailing_edge_stall` term: tip lateral/forward speed ratio at "
-                                       "which the trailing-edge force is halved.",
+    "which the trailing-edge force is halved.",
     "servos": "One table per servo type, `[servos.NAME]`; joints name it.",
     "servos.NAME.stall_torque_N_m": "Stall torque at `voltage_V` (N·m).",
     "servos.NAME.no_load_speed_rad_s": "No-load speed at `voltage_V` (rad/s).",
     "servos.NAME.voltage_V": "Supply voltage the two figures above are quoted at (V).",
     "servos.NAME.mass_kg": "The servo's mass (kg), for the record (links carry the mass).",
     "servos.NAME.torque_limit_fraction": "Flat torque limit as a fraction of the stall torque, used by "
-                                         "the servo check and exported as URDF `effort`.",
+    "the servo check and exported as URDF `effort`.",
     "links": "`[[links]]`, nose to tail, one more than joints; link i lives in DH frame i.",
     "links[].name": "Unique link name.",
     "links[].mass_kg": "Mass (kg).",
     "links[].com_m": "Centre of mass in the link's frame (m).",
     "links[].inertia_kg_m2": "Inertia about the COM, `[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]` (kg·m²), positive "
-                             "definite and satisfying the triangle inequality.",
+    "definite and satisfying the triangle inequality.",
     "links[].length_m": "Length along the link's axis (m); the body length is their sum.",
     "links[].centre_m": "Geometric centre in the link's frame (m): where the water acts.",
-    "links[].span_m": "Extent of the section along the frame's z axis (m): the depth, for added mass "
-                      "and drag.",
+    "links[].span_m": "Extent of the section along the frame's z axis (m): the depth, for added mass and drag.",
     "links[].volume_m3": "Displaced volume (m³): buoyancy ρgV.",
-    "links[].width_m": "Extent of the section along the frame's y axis (m); default `span_m` (a round "
-                       "section).",
+    "links[].width_m": "Extent of the section along the frame's y axis (m); default `span_m` (a round section).",
     "links[].buoyancy_centre_m": "Centre of buoyancy in the link's frame (m); default `centre_m`.",
     "joints": "`[[joints]]`: joint i connects link i to link i + 1; its DH row places frame i.",
     "joints[].name": "Unique joint name.",
@@ -82,8 +79,7 @@ MEANING: dict[str, str] = {
     "joints[].alpha_rad": "DH twist α about the new x (rad).",
     "joints[].angle_min_rad": "Lower joint-angle limit (rad).",
     "joints[].angle_max_rad": "Upper joint-angle limit (rad).",
-    "joints[].calibration": "Angle → pulse map of the joint's servo: "
-                            "pulse = neutral + direction · us_per_rad · angle.",
+    "joints[].calibration": "Angle → pulse map of the joint's servo: pulse = neutral + direction · us_per_rad · angle.",
     "joints[].calibration.neutral_us": "Pulse at angle 0 (µs), strictly between `min_us` and `max_us`.",
     "joints[].calibration.us_per_rad": "Pulse change per radian (µs/rad).",
     "joints[].calibration.direction": "+1 or −1: the servo's sense of rotation.",
@@ -92,10 +88,10 @@ MEANING: dict[str, str] = {
     "joints[].calibration.deadband_us": "The servo's dead band (µs).",
     "markers": "Optional: which tracked markers the fish's recordings hold (`symfish.marker_layout`).",
     "markers.positions_m": "Each marker's distance behind marker 0 along the straight body (m), in "
-                           "column order, non-decreasing, 2 to 64 of them.",
+    "column order, non-decreasing, 2 to 64 of them.",
     "markers.tolerance_m": "How far a recording's median marker distances may be off (m, RMS).",
     "provenance": "Written by `symfish identify`: the recordings' SHA-256, the fit, its covariance and "
-                  "band; kept as is (see the calibration page).",
+    "band; kept as is (see the calibration page).",
 }
 
 
@@ -127,8 +123,10 @@ def _range(lo, hi, strict_lo: bool = False) -> str:
 def _recording(fields: dict[str, Field], servo_names: set[str], accepted: list[str], label: str):
     from symfish.validate import Reader
 
-    saved = {name: getattr(Reader, name) for name in ("number", "integer", "vector", "string", "table",
-                                                      "tables", "unknown_keys")}
+    saved = {
+        name: getattr(Reader, name)
+        for name in ("number", "integer", "vector", "string", "table", "tables", "unknown_keys")
+    }
 
     def note(path: str, key: str, kind: str, allowed: str = "", default: str = ""):
         full = _normal(f"{path}.{key}" if path else key, servo_names)
@@ -155,8 +153,13 @@ def _recording(fields: dict[str, Field], servo_names: set[str], accepted: list[s
         return saved["vector"](self, data, key, path, size, bound)
 
     def string(self, data, key, path, choices=None, default=None):
-        note(path, key, "string", " / ".join(f"`{c}`" for c in choices) if choices else "non-empty",
-             "" if default is None else f"`{default}`")
+        note(
+            path,
+            key,
+            "string",
+            " / ".join(f"`{c}`" for c in choices) if choices else "non-empty",
+            "" if default is None else f"`{default}`",
+        )
         return saved["string"](self, data, key, path, choices, default)
 
     def table(self, data, key, path, required=True):
@@ -175,8 +178,15 @@ def _recording(fields: dict[str, Field], servo_names: set[str], accepted: list[s
         return saved["unknown_keys"](self, data, allowed, path)
 
     try:
-        for name, fn in (("number", number), ("integer", integer), ("vector", vector), ("string", string),
-                         ("table", table), ("tables", tables), ("unknown_keys", unknown_keys)):
+        for name, fn in (
+            ("number", number),
+            ("integer", integer),
+            ("vector", vector),
+            ("string", string),
+            ("table", table),
+            ("tables", tables),
+            ("unknown_keys", unknown_keys),
+        ):
             setattr(Reader, name, fn)
         yield
     finally:
@@ -218,7 +228,7 @@ def _delete(data: dict, path: str) -> dict:
             node.pop(key, None)
             return
         for item in items:
-            for child in (item if isinstance(item, list) else [item]):
+            for child in item if isinstance(item, list) else [item]:
                 if isinstance(child, dict):
                     drop(child, tail)
 
@@ -275,8 +285,17 @@ def _cell(text: str) -> str:
 def field_table() -> tuple[list[str], list[str], list[str]]:
     """The table's reST lines, the fields without a meaning, and the meanings without a field."""
     fields = reader_fields()
-    lines = [".. list-table::", "   :header-rows: 1", "   :widths: 22 10 20 10 38", "",
-             "   * - field", "     - type", "     - allowed", "     - default", "     - meaning"]
+    lines = [
+        ".. list-table::",
+        "   :header-rows: 1",
+        "   :widths: 22 10 20 10 38",
+        "",
+        "   * - field",
+        "     - type",
+        "     - allowed",
+        "     - default",
+        "     - meaning",
+    ]
     for f in fields.values():
         default = f.default or ("required" if f.required else "optional")
         cells = [f"``{f.path}``", f.kind, "; ".join(f.allowed) or "—", default, MEANING.get(f.path, "")]
@@ -292,11 +311,17 @@ class ModelFieldsDirective(SphinxDirective):
     def run(self) -> list[nodes.Node]:
         lines, undocumented, stale = field_table()
         for path in undocumented:
-            LOG.warning("model field %r is read by symfish.model but has no meaning in docs/_ext/model_fields.py",
-                        path, location=self.get_location())
+            LOG.warning(
+                "model field %r is read by symfish.model but has no meaning in docs/_ext/model_fields.py",
+                path,
+                location=self.get_location(),
+            )
         for path in stale:
-            LOG.warning("docs/_ext/model_fields.py describes %r, which symfish.model does not read", path,
-                        location=self.get_location())
+            LOG.warning(
+                "docs/_ext/model_fields.py describes %r, which symfish.model does not read",
+                path,
+                location=self.get_location(),
+            )
         node = nodes.container()
         self.state.nested_parse(StringList(lines, source="<symfish-model-fields>"), 0, node)
         return node.children

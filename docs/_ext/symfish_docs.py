@@ -111,6 +111,7 @@ def _candidates(objects, target: str, module: str | None) -> list[str]:
     tail = target.split(".")[-1] if target.startswith("symfish.") else target
     found = [name for name in objects if name.endswith("." + tail)]
     if len(found) > 1 and module:  # the nearest to the referring module
+
         def shared(name: str) -> int:
             return len([a for a, b in zip(name.split("."), module.split("."), strict=False) if a == b])
 

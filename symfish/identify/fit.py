@@ -25,9 +25,7 @@ is rejected: its residuals are infinite, which SciPy's trust-region methods
 never accept (they shrink the region and try again); a warning counts them.
 The solver's linear algebra (the ~1 200 × 10 Jacobian's least squares, a few
 per step) runs on one BLAS thread (``threadpoolctl``): OpenBLAS's threads cost
-more than they give at that size and, spinning, slow the rollouts too (on
-the shared 2-core machine, measured: the fit on f1_00 + f1_75 took 3.5 s with
-two threads, 1.0 s with one).
+more than they give at that size and, spinning, slow the rollouts too.
 """
 
 from __future__ import annotations

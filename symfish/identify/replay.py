@@ -13,11 +13,9 @@ the coefficient columns) — the derivative of the discrete swim itself, not a
 finite difference. The same library serves every recording (the Fourier
 coefficients and f are in ``p``) and every coefficient value. The swimmer is
 built ``lean`` (the base rows by Newton–Euler, two dynamics for the added
-mass: 3 024 operations in ``f`` for srl_tendon_fish instead of 9 548), and a
-stage with its Jacobians costs 15.6 k operations where the earlier
-forward-mode ``jtimes`` of the whole step with 7 seeds cost 128 k (9.5 k +
-119 k) per stage: 380 kB of C instead of 3 MB, compiled with clang -O1
-(:data:`REPLAY_FLAGS`). A whole
+mass), and each stage carries its own SX Jacobians rather than a
+forward-mode ``jtimes`` of the whole step, so the C stays small; it is
+compiled with clang -O1 (:data:`REPLAY_FLAGS`). A whole
 recording is one call (:meth:`Replay.rollout`: CasADi loops the frames).
 
 Start (the measured initial state): the base pose from the head markers at the
@@ -52,8 +50,8 @@ __all__ = ["Replay", "ReplayCase", "build_replay", "replay_case", "initial_state
 
 N_START = 3  # initial base velocities (Ẋ, Ẏ, ψ̇) carried as sensitivity columns
 
-#: 380 kB of C for srl_tendon_fish: clang -O1 minimised compile + fit (3.4 s + 108 rollouts of
-#: 7.3 ms; -O0: 0.6 s + 24 ms, -O2: 4.4 s + 11 ms; gcc -O1: 4.0 s + 9.9 ms; loaded 2-core machine)
+#: compiler flags of the replay's C: clang -O1 gave the shortest compile + fit of -O0 to -O2 and gcc
+#: (the figures: benchmarks/HISTORY.md)
 REPLAY_FLAGS = ("-O1", "-fPIC", "-shared")
 REPLAY_COMPILERS = ("clang",)  #: tried before gcc; ``$CC`` still wins
 

@@ -94,7 +94,10 @@ def track_speed(track: HeadTrack) -> float:
 
 
 def dominant_frequency(signal: np.ndarray, fps: float, pad: int = 16) -> float:
-    """Peak frequency (Hz) of a detrended signal: Hann window, zero padding to ``pad`` times the length, parabolic refinement."""
+    """Peak frequency (Hz) of a detrended signal.
+
+    Hann window, zero padding to ``pad`` times the length, parabolic refinement.
+    """
     x = np.asarray(signal, dtype=float)
     t = np.arange(x.size)
     x = x - np.polyval(np.polyfit(t, x, 1), t)

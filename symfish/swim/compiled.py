@@ -21,9 +21,8 @@ __all__ = ["compile_c", "SWIM_FLAGS", "SWIM_COMPILERS"]
 
 #: ``-ffp-contract=fast`` (fused multiply-adds) is gcc's own default for C; clang's is "on"
 SWIM_FLAGS = ("-O3", "-march=native", "-fPIC", "-shared", "-fno-math-errno", "-ffp-contract=fast")
-#: clang schedules the swims' long straight-line RK4 steps better than gcc: the kernel of a
-#: 60 s, 1 ms swim of the paper fish ran in 0.068 s against gcc's 0.096 s (same flags, IEEE
-#: semantics kept, results equal to ~1e-13), of paper_fish_3d in 0.16 s against 0.19 s
+#: compilers tried in order: clang schedules the swims' long straight-line RK4 steps better
+#: than gcc (same flags, IEEE semantics kept, results equal to ~1e-13; figures: the benchmarks page)
 SWIM_COMPILERS = ("clang",)
 _LOADED: Memo[ca.Function] = Memo("loaded swim libraries", 32)  #: per library path
 

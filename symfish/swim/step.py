@@ -69,7 +69,7 @@ METHODS = ("rk4", "rosw", "cvodes")
 MARGIN = 1.05
 #: Below this RK4 step (s) a compiled swim is integrated by CVODES instead ...
 RK4_FLOOR_S = 1e-4
-#: ... and an interpreted one (CasADi's virtual machine, ~100× slower per RK4 step).
+#: ... and an interpreted one (CasADi's virtual machine, far costlier per RK4 step).
 RK4_FLOOR_VM_S = 1e-3
 #: The Rosenbrock-W step (``"rosw"``) is bounded by accuracy, not stiffness: at most 1/54 of a
 #: tail beat (f = 2.8 Hz: 6.6 ms; fish_4link's hardest, saturated cell 2.8 Hz, λ = 0.8 L then

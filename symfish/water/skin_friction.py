@@ -1,9 +1,11 @@
 """Skin-friction laws of the resistive hydrodynamics: the speed factor of the tangential force per link.
 
-:mod:`symfish.hydro` writes the tangential skin friction on a station of
-link ``i`` (per unit length, wetted perimeter ``π s``) as::
+:mod:`symfish.water.terms` writes the tangential skin friction on a station of
+link ``i`` (per unit length, on the wetted perimeter ``P`` of its section: the
+ellipse through the section's two extents, :func:`symfish.water.terms.perimeter_m`,
+``π s`` for a round section) as::
 
-    f_t = −½ ρ C π s · φ(u) · u τ
+    f_t = −½ ρ C P · φ(u) · u τ
 
 with ``u`` the station's axial speed relative to still water and ``C`` the
 ``friction`` coefficient. The law chooses ``φ`` (model file
