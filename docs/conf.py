@@ -52,7 +52,6 @@ nb_merge_streams = True
 autodoc_default_options = {"members": True, "undoc-members": True, "show-inheritance": True}
 autodoc_member_order = "bysource"
 autodoc_typehints = "signature"
-autodoc_preserve_defaults = True
 
 # Unresolved references fail the build; names of libraries outside symfish (no intersphinx
 # without network) are the only ones let through.

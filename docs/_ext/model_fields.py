@@ -45,7 +45,7 @@ MEANING: dict[str, str] = {
     "water.friction_law": "`quadratic` (constant Cf, force ∝ U²) or `laminar` (Blasius, Cf ∝ Re^−½).",
     "water.kinematic_viscosity_m2_s": "Kinematic viscosity ν of the water (m²/s), for the Reynolds number.",
     "water.terms": "Optional hydrodynamic terms switched on, by name "
-    "(`symfish.water.catalogue.OPTIONAL`); each adds its coefficient key below.",
+    "(`symfish.water.catalogue.OPTIONAL`); each adds the coefficient key named with it in this table.",
     "water.form_drag_coefficient": "`head_form_drag` term: axial pressure drag coefficient on the head's frontal area.",
     "water.boundary_layer_thinning": "`boundary_layer_thinning` term: weight of the normal speed in the "
     "skin-friction slip speed.",
@@ -279,29 +279,25 @@ def reader_fields() -> dict[str, Field]:
 
 
 def _cell(text: str) -> str:
-    return text.replace("|", "\\|")
+    return text.replace("|", "\\|").replace("\n", " ")
 
 
 def field_table() -> tuple[list[str], list[str], list[str]]:
-    """The table's reST lines, the fields without a meaning, and the meanings without a field."""
+    """The table's Markdown lines, the fields without a meaning, and the meanings without a field."""
     fields = reader_fields()
-    lines = [
-        ".. list-table::",
-        "   :header-rows: 1",
-        "   :widths: 22 10 20 10 38",
-        "",
-        "   * - field",
-        "     - type",
-        "     - allowed",
-        "     - default",
-        "     - meaning",
-    ]
-    for f in fields.values():
+    tops = [p for p in fields if "." not in p]
+    rank = {p: i for i, p in enumerate(fields)}
+
+    def key(path: str) -> tuple:
+        top = path.split(".")[0]
+        return (tops.index(top) if top in tops else len(tops), "." in path, not fields[path].required, rank[path])
+
+    lines = ["| field | type | allowed | default | meaning |", "|---|---|---|---|---|"]
+    for path in sorted(fields, key=key):
+        f = fields[path]
         default = f.default or ("required" if f.required else "optional")
-        cells = [f"``{f.path}``", f.kind, "; ".join(f.allowed) or "—", default, MEANING.get(f.path, "")]
-        cells = [_cell(c).replace("`", "``").replace("````", "``") if i == 4 else c for i, c in enumerate(cells)]
-        lines.append(f"   * - {cells[0]}")
-        lines += [f"     - {c or '—'}" for c in cells[1:]]
+        cells = [f"`{f.path}`", f.kind, "; ".join(f.allowed) or "—", default, MEANING.get(f.path, "")]
+        lines.append("| " + " | ".join(_cell(c) or "—" for c in cells) + " |")
     return lines, [p for p in fields if p not in MEANING], [p for p in MEANING if p not in fields]
 
 
@@ -323,5 +319,5 @@ class ModelFieldsDirective(SphinxDirective):
                 location=self.get_location(),
             )
         node = nodes.container()
-        self.state.nested_parse(StringList(lines, source="<symfish-model-fields>"), 0, node)
+        self.state.nested_parse(StringList(lines, source="<symfish-model-fields>"), self.content_offset, node)
         return node.children

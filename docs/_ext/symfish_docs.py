@@ -87,6 +87,21 @@ def numpy_sections(app, what, name, obj, options, lines: list[str]) -> None:
     lines[:] = NumpyDocstring(lines, config, app, what, name, obj, options).lines()
 
 
+_TAILS: dict[int, dict[str, list[str]]] = {}
+
+
+def _by_tail(objects) -> dict[str, list[str]]:
+    """Documented names by their last component (rebuilt when the set of objects changes)."""
+    key = len(objects)
+    if key not in _TAILS:
+        _TAILS.clear()
+        index: dict[str, list[str]] = {}
+        for name in objects:
+            index.setdefault(name.rsplit(".", 1)[-1], []).append(name)
+        _TAILS[key] = index
+    return _TAILS[key]
+
+
 def _candidates(objects, target: str, module: str | None) -> list[str]:
     """Documented names that ``target`` can mean: itself, a re-export's home, a unique suffix match."""
     if target in objects:
@@ -109,7 +124,8 @@ def _candidates(objects, target: str, module: str | None) -> list[str]:
     except AttributeError:
         pass
     tail = target.split(".")[-1] if target.startswith("symfish.") else target
-    found = [name for name in objects if name.endswith("." + tail)]
+    found = list(_by_tail(objects).get(tail.split(".")[-1], ()))
+    found = [name for name in found if name.endswith("." + tail)]
     if len(found) > 1 and module:  # the nearest to the referring module
 
         def shared(name: str) -> int:
@@ -120,12 +136,33 @@ def _candidates(objects, target: str, module: str | None) -> list[str]:
     return found
 
 
+def _exists(target: str, module: str | None, cls: str | None) -> bool:
+    """True when ``target`` names a real object: absolute, or in the referring module or class."""
+    prefixes = [""] + [f"{module}.{cls}." if cls else ""] * bool(module) + [f"{module}."] * bool(module)
+    for prefix in prefixes:
+        parts = (prefix + target).split(".")
+        for cut in range(len(parts), 0, -1):
+            try:
+                obj = importlib.import_module(".".join(parts[:cut]))
+            except (ImportError, ValueError):
+                continue
+            try:
+                for attr in parts[cut:]:
+                    obj = getattr(obj, attr)
+            except AttributeError:
+                break
+            return True
+    return False
+
+
 def resolve_short_names(app, env, node, contnode):
     """Resolve ``ExportError`` or ``symfish.waves.DEFAULT_WAVE`` to the one object they name.
 
     Docstrings name objects as the code imports them: unqualified, or through a
-    package that re-exports them. A name that fits no documented object, or
-    several equally near ones, stays unresolved (a warning, an error under -W).
+    package that re-exports them. A name of an object that exists but is not
+    documented (not in its module's ``__all__``) is shown as code, unlinked. A
+    name that fits no object at all — a typo, a renamed or removed function —
+    stays unresolved (a warning, an error under -W).
     """
     if node.get("refdomain") != "py":
         return None
@@ -134,7 +171,8 @@ def resolve_short_names(app, env, node, contnode):
     objects = env.get_domain("py").objects
     found = _candidates(objects, node["reftarget"], node.get("py:module"))
     if len(found) != 1:
-        return None
+        # a name that exists but is not part of the documented API (not in __all__) reads as code
+        return contnode if _exists(node["reftarget"], node.get("py:module"), node.get("py:class")) else None
     entry = objects[found[0]]
     return make_refnode(app.builder, node["refdoc"], entry.docname, entry.node_id, contnode, found[0])
 

@@ -158,7 +158,8 @@ def initial_state(model: FishModel, track: HeadTrack, f: float, head_distance_m:
 
 
 def replay_case(replay: Replay, rec: Recording, gait: MeasuredGait) -> ReplayCase:
-    """Prepare a recording for :func:`symfish.identify.fit.simulate_case`."""
+    """Prepare a recording for the fit and the prediction (:func:`symfish.identify.fit.identify`,
+    :func:`symfish.identify.fit.predict`)."""
     if abs(rec.fps - replay.fps) > 1e-9:
         raise IdentifyError("recordings must share the frame rate of the replay",
                             [BadValue("fps", rec.fps, f"{replay.fps} (as the first recording)", rec.file)])
