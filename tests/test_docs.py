@@ -9,18 +9,26 @@ the configuration has no intersphinx.
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
-sys.path.insert(0, str(DOCS / "_ext"))
 
-import model_fields  # noqa: E402  (docs/_ext, the extension the site uses)
+
+def _extension(name: str):
+    """A module of docs/_ext (the site's own extension), loaded from its file."""
+    spec = importlib.util.spec_from_file_location(name, DOCS / "_ext" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # dataclasses look their module up there
+    spec.loader.exec_module(module)
+    return module
+
+
+model_fields = _extension("model_fields")
 
 
 def test_every_model_field_the_reader_reads_is_described_and_no_other():
@@ -52,7 +60,6 @@ def test_every_public_module_is_in_the_api_reference():
     assert not missing, f"add to a page in docs/api/: {missing}"
 
 
-@pytest.mark.slow
 def test_the_site_builds_without_warnings(tmp_path):
     env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg", "SYMFISH_DOCS_EXECUTE": "force"}
     run = subprocess.run(
