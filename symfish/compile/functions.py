@@ -28,7 +28,9 @@ Functions (inputs → outputs, all column vectors of length nq unless noted):
   link (3(n+1)×nq);
 * 6-DOF base only, ``inverse_dynamics_body(qj, u, du, up, w) → (tau, twists)``: the RNEA in
   the head's own frame (:func:`symfish.compile.rnea.rnea_body_chain`), what the
-  6-DOF swim evaluates; interpreted only, like ``inverse_dynamics_lagrange``.
+  6-DOF swim evaluates; interpreted only, like ``inverse_dynamics_lagrange``; and its forward
+  form ``forward_dynamics_body(qj, u, tau, up, w, f_u) → du`` (the articulated-body algorithm,
+  :func:`symfish.compile.aba.aba_body_chain`), what a servo-driven 6-DOF swim evaluates.
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ import casadi as ca
 import numpy as np
 import symengine as se
 
+from symfish.compile.aba import aba_body_chain
 from symfish.compile.rnea import LinkBody, rnea_body_chain, rnea_chain
 from symfish.compile.translate import to_casadi
 from symfish.derive.dynamics import SymbolicDynamics, potential_energy
@@ -140,6 +143,22 @@ def christoffel_ad(upper: ca.SX, q: ca.SX, dq: ca.SX) -> tuple[ca.SX, ca.SX]:
     return C, h
 
 
+def chain_numbers(sym: SymbolicDynamics) -> tuple[list, list[LinkBody]]:
+    """``sym``'s DH rows and link bodies in numbers (symbols replaced by their values)."""
+    values = sym.params.values
+
+    def num(m: object) -> np.ndarray:
+        entries = list(m) if isinstance(m, (tuple, se.DenseMatrix)) else [m]
+        return np.array([float(se.sympify(e).subs(values)) for e in entries])
+
+    dh = [tuple(float(v) for v in num(row)) for row in sym.params.dh]
+    bodies = [LinkBody(float(num(b.mass)[0]), tuple(num(b.com)), num(b.inertia).reshape(3, 3),
+                       tuple(num(b.centre)), tuple(num(b.added_mass)), tuple(num(b.added_inertia)),
+                       float(num(b.weight)[0]), float(num(b.buoyancy)[0]), tuple(num(b.buoyancy_offset)))
+              for b in sym.params.bodies]
+    return dh, bodies
+
+
 def rnea_function(sym: SymbolicDynamics, name: str = "inverse_dynamics",
                   body_frame: bool = False) -> ca.Function:
     """``name(q, dq, ddq) → tau`` (N, N·m) by recursive Newton–Euler on ``sym``'s parameters.
@@ -153,17 +172,7 @@ def rnea_function(sym: SymbolicDynamics, name: str = "inverse_dynamics",
     rigid body plus the entrained water as one constant 6×6 spatial inertia,
     the weight ``w_i`` (N) along world −z at the COM.
     """
-    values = sym.params.values
-
-    def num(m: object) -> np.ndarray:
-        entries = list(m) if isinstance(m, (tuple, se.DenseMatrix)) else [m]
-        return np.array([float(se.sympify(e).subs(values)) for e in entries])
-
-    dh = [tuple(float(v) for v in num(row)) for row in sym.params.dh]
-    bodies = [LinkBody(float(num(b.mass)[0]), tuple(num(b.com)), num(b.inertia).reshape(3, 3),
-                       tuple(num(b.centre)), tuple(num(b.added_mass)), tuple(num(b.added_inertia)),
-                       float(num(b.weight)[0]), float(num(b.buoyancy)[0]), tuple(num(b.buoyancy_offset)))
-              for b in sym.params.bodies]
+    dh, bodies = chain_numbers(sym)
     if body_frame:
         return rnea_body_chain(dh, bodies, name)
     return rnea_chain(sym.base, dh, bodies, name)
@@ -247,5 +256,6 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
     ]
     if sym.base == "6dof":
         fns.append(rnea_function(sym, "inverse_dynamics_body", body_frame=True))
+        fns.append(aba_body_chain(*chain_numbers(sym)))
     return Dynamics(sym.model_name, sym.base, kin.names, len(sym.params.dh),
                     {f.name(): f for f in fns})

@@ -315,7 +315,9 @@ def _level_frame_rhs(dyn: Dynamics, water: _Water, coef: ca.SX, mode: str, servo
     water (``water.links``) enters that pass as each link's wrench in its frame,
     from the twists of the same pass (:func:`symfish.hydro.build_link_water`);
     a caller's ``hydro`` Function enters as ``Q(q₀, u)``. ``D(q₀)`` and the
-    RNEA's joint transforms depend on the joint angles alone. Prescribed joints
+    RNEA's joint transforms depend on the joint angles alone. Servo-driven joints take ``u̇`` from
+    the articulated-body algorithm (``forward_dynamics_body``, O(n), no ``D(q₀)``; with runtime
+    coefficients, which blend D, ``D(q₀)`` is factorised). Prescribed joints
     need only the base block of ``D(q₀)``: ``D_bj q̈_j + b`` is one head-frame
     pass at ``u̇ = (0, q̈_j)``.
     """
@@ -346,8 +348,14 @@ def _level_frame_rhs(dyn: Dynamics, water: _Water, coef: ca.SX, mode: str, servo
         tau = D_jb @ ab + rn[nb:]
         return tau, G.inverse(ca.vertcat(ab, ddqw) - G.rate(dq))[:nb], G.transpose(Q0)
     tau = servo.torque(qw - q[nb:], dqw - dq[nb:], dq[nb:])
-    D0 = loads.mass_matrix(q0, coef) if loads else dyn.mass_matrix(q0)
-    a = spd_solve(D0, ca.vertcat(ca.SX.zeros(nb), tau) - bias(ca.SX.zeros(q.numel())))
+    if loads:  # runtime coefficients blend D: factorise it
+        D0 = loads.mass_matrix(q0, coef)
+        a = spd_solve(D0, ca.vertcat(ca.SX.zeros(nb), tau) - bias(ca.SX.zeros(q.numel())))
+    elif water.links is None:  # articulated bodies, the caller's water as generalised forces
+        a = dyn.forward_dynamics_body(q[nb:], u0, tau, up, none, Q0)
+    else:  # articulated bodies, the model's water as the links' wrenches
+        twists = rnea(ca.SX.zeros(q.numel()), none)[1]
+        a = dyn.forward_dynamics_body(q[nb:], u0, tau, up, water.links(twists), ca.SX.zeros(q.numel()))
     return tau, G.inverse(a - G.rate(dq)), G.transpose(Q0)
 
 
