@@ -24,3 +24,16 @@ def _private_cache(tmp_path_factory: pytest.TempPathFactory) -> None:
     cache = root / "symfish-cache"
     cache.mkdir(exist_ok=True)
     os.environ["SYMFISH_CACHE"] = str(cache)
+
+
+@pytest.fixture(scope="session")
+def paper_replay():
+    """Replay swimmer of the paper fish at 30 frames/s, Fourier order 1, CasADi VM (no C compile).
+
+    Here, not in tests/identify, because the identify CLI test in tests/cli uses it too.
+    """
+    from symfish.identify.replay import build_replay
+    from symfish.model import load_model
+    from tests.helpers.identify import FPS
+
+    return build_replay(load_model("paper_fish"), FPS, order=1, substeps=2, compiled=False)
