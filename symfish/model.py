@@ -21,6 +21,7 @@ from importlib import resources
 from pathlib import Path
 
 from symfish.bounds import INERTIA_KG_M2, POSITION_M
+from symfish.derive.options import BASES
 from symfish.errors import ModelError
 from symfish.marker_layout import MarkerLayout, parse_markers
 from symfish.validate import Reader, read_toml
@@ -32,7 +33,6 @@ __all__ = [
 ]
 
 MAX_JOINTS = 12
-BASES = ("planar", "6dof")
 
 
 @dataclass(frozen=True)

@@ -211,21 +211,42 @@ def cli_on_start() -> set[str]:
     return set().union(heavy["symfish.cli"], *(heavy[f"symfish.cli.{m}"] for m in VERBS.values()))
 
 
-def deferred_imports() -> list[tuple[str, str, str, set[str]]]:
-    """Every in-function import: (module, function, imported, heavy packages it defers).
+def cli_start_modules() -> set[str]:
+    """The symfish modules the command line loads before it runs a verb (module-level imports)."""
+    files, lazy = module_files(), lazy_names()
+    todo, seen = ["symfish.cli", *(f"symfish.cli.{m}" for m in VERBS.values())], set()
+    while todo:
+        name = todo.pop()
+        if name in seen or name not in files:
+            continue
+        seen.add(name)
+        path = files[name]
+        todo += [name.rsplit(".", i)[0] for i in range(1, name.count(".") + 1)]
+        for node in _scan(path).top:
+            todo += _names(node, name, path.name == "__init__.py", files, lazy)
+    return seen
 
-    What a function's import defers is what its module has not loaded already;
-    for a CLI verb module that is also what the other verb modules load, since
-    the command line imports them all before it runs a verb.
+
+def deferred_imports() -> list[tuple[str, str, str, set[str]]]:
+    """Every in-function import: (module, function, imported, what it defers).
+
+    What a function's import defers is the heavy packages its module has not
+    loaded already; for a CLI verb module that is also what the other verb
+    modules load, since the command line imports them all before it runs a
+    verb, and a symfish module the command line does not load to start (a
+    verb's work, kept off ``symfish --help``'s module count).
     """
     files, heavy, cli, lazy = module_files(), heavy_on_import(), cli_on_start(), lazy_names()
+    start = cli_start_modules()
     out = []
     for name, path in files.items():
-        loaded = heavy[name] | (cli if name.startswith("symfish.cli.") else set())
+        in_cli = name.startswith("symfish.cli.")
+        loaded = heavy[name] | (cli if in_cli else set())
         for function, node in _scan(path).inner:
             for dep in _names(node, name, path.name == "__init__.py", files, lazy):
                 pulls = heavy.get(dep, {dep.split(".")[0]} & HEAVY)
-                out.append((name, function, dep, pulls - loaded))
+                own = {dep} if in_cli and dep in files and dep not in start else set()
+                out.append((name, function, dep, (pulls - loaded) | own))
     return out
 
 
@@ -244,6 +265,8 @@ def test_in_function_imports_only_defer_heavy_packages() -> None:
 def test_the_deferral_check_sees_a_heavy_import() -> None:
     found = {(m, dep): defers for m, _, dep, defers in deferred_imports()}
     assert found[("symfish.swim.mujoco_check", "mujoco")] == {"mujoco"}
+    assert found[("symfish.cli.swim", "symfish.model")] == {"symfish.model"}  # a verb's work, off the start
+    assert "symfish.model" not in cli_start_modules() and "symfish.cli.console" in cli_start_modules()
 
 
 def test_the_cli_start_up_is_what_the_check_assumes() -> None:
@@ -255,8 +278,9 @@ def test_the_cli_start_up_is_what_the_check_assumes() -> None:
 
 
 #: what ``symfish --help`` or ``symfish VERB --help`` may load: the standard library, rich and the
-#: command line's own modules (about 250 today; ``import numpy`` alone is 185), none of HEAVY
-START_UP_MODULES = 320
+#: command line's own modules (207 today: the model reader, the executor and the band load with the
+#: verb that needs them; ``import numpy`` alone is 185), none of HEAVY
+START_UP_MODULES = 230
 
 
 def _start_up(argv: list[str]) -> tuple[int, list[str]]:

@@ -44,18 +44,15 @@ from symfish.cli.gait import add_wave_arguments, print_check, wave_params
 from symfish.cli.optimize import print_report
 from symfish.cli.progress import step
 from symfish.cli.sweep import edge_note
-from symfish.data import FISHSIM_RECORDINGS, data_path
 from symfish.errors import SymfishError
-from symfish.model import load_model
-from symfish.resources import scenario_path
 from symfish.swim.options import p2p_families
 
 __all__ = ["add_parser", "run", "Demo", "Stage", "STAGES", "stage_derive", "stage_gait",
            "stage_p2p", "stage_ore", "stage_optimize", "stage_calibrate", "stage_manoeuvre_3d",
            "SCENARIO", "MANOEUVRE_3D", "QUICK_OPTIMIZE"]
 
-#: The optimisation scenario of stage 5 (its model is replaced by the demo's).
-SCENARIO = scenario_path("paper_p2p.toml")
+#: The bundled optimisation scenario of stage 5 (its model is replaced by the demo's).
+SCENARIO = "paper_p2p.toml"  # in symfish.resources (ocp/)
 #: Stage 5 in quick mode: one start on half the RK4 steps (4 per period), with 10 % head-room for
 #: what happens between them. A 6-DOF fish's NLP is interpreted: one start of paper_fish_3d took
 #: 44 s of CPU at 8 steps per period and 5 % (103 iterations); 10 s at 4 and 5 %, whose 1 ms check
@@ -101,6 +98,7 @@ def stage_derive(console: Console, model_name: str, out: Path, quick: bool = Fal
     import numpy as np
 
     from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
+    from symfish.model import load_model
     from symfish.plots import plot_poses
 
     model = load_model(model_name)
@@ -145,6 +143,7 @@ def stage_gait(demo: Demo) -> list[Path]:
     from symfish.gait import GaitOptions
     from symfish.gait.playable import playable_wave
     from symfish.gait.plots import plot_gait
+    from symfish.model import load_model
     from symfish.waves import wave_label
 
     c = demo.console
@@ -214,15 +213,17 @@ def stage_ore(demo: Demo) -> list[Path]:
 
 def stage_optimize(demo: Demo) -> list[Path]:
     """Optimise the paper's point-to-point scenario for the demo's model and export the tables."""
+    from symfish.model import load_model
     from symfish.optimize.run import run_optimize
     from symfish.optimize.scenario import scenario_with_model
+    from symfish.resources import scenario_path
 
     c = demo.console
     folder = demo.out / "optimize"
     folder.mkdir(parents=True, exist_ok=True)
-    scenario = scenario_with_model(SCENARIO, demo.model, folder / "scenario.toml",
+    scenario = scenario_with_model(scenario_path(SCENARIO), demo.model, folder / "scenario.toml",
                                    QUICK_OPTIMIZE if demo.quick else None)
-    c.rule(f"5. waveform optimisation ({SCENARIO.name} for {load_model(demo.model).name})")
+    c.rule(f"5. waveform optimisation ({SCENARIO} for {load_model(demo.model).name})")
     with step(c, "optimising (the compiled solver is built on first use)"):
         report = run_optimize(scenario, folder, starts=1 if demo.quick else 4, export=True)
     print_report(c, report)
@@ -231,9 +232,11 @@ def stage_optimize(demo: Demo) -> list[Path]:
 
 def stage_calibrate(demo: Demo) -> list[Path]:
     """The real fish: recordings' figures and gaits; (full demo) identify on two, predict all four."""
+    from symfish.data import FISHSIM_RECORDINGS, data_path
     from symfish.identify.run import run_identify, run_predict, write_predictions
     from symfish.markers import parse_scale, read_markers, summarise
     from symfish.markers.gait import measured_gait
+    from symfish.model import load_model
 
     c = demo.console
     c.rule("6. calibration against a real fish (symfish/data/fishsim, srl_tendon_fish)")
@@ -266,6 +269,7 @@ def stage_manoeuvre_3d(demo: Demo) -> list[Path]:
     """A 3-D manoeuvre: heading and depth control to a target deeper and to the side (CSV + 3-D plots)."""
     import numpy as np
 
+    from symfish.model import load_model
     from symfish.swim import format_table, run_p2p
 
     c = demo.console

@@ -12,7 +12,6 @@ from rich.table import Table
 from symfish.cli.console import make_console
 from symfish.derive.options import WHAT_HELP
 from symfish.errors import BadValue, DerivationError
-from symfish.model import load_model
 
 __all__ = ["add_parser", "run"]
 
@@ -39,6 +38,7 @@ def run(args: argparse.Namespace) -> int:
     from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
     from symfish.derive.dynamics import derive_dynamics
     from symfish.derive.inspect import show
+    from symfish.model import load_model
 
     console = make_console()
     orphans = [flag for flag, given in (("--latex", args.latex), ("--symbolic", args.symbolic)) if given]

@@ -26,7 +26,6 @@ from symfish.cli.progress import step
 from symfish.export.firmware import MCUS, boards_for, check_playable, unplayable_reasons
 from symfish.export.options import TABLE_FORMATS
 from symfish.link.boards import board_help
-from symfish.model import load_model
 
 if TYPE_CHECKING:
     from symfish.export import GaitTable, SetpointTable
@@ -81,6 +80,7 @@ def _check_uploadable(console: Console, table: SetpointTable, mcu: str | None) -
 def run(args: argparse.Namespace) -> int:
     from symfish.export import clipped_count, gait_table, write_table
     from symfish.export.formats import format_for_path
+    from symfish.model import load_model
 
     console = make_console()
     model = load_model(args.model)

@@ -7,7 +7,6 @@ from pathlib import Path
 
 from symfish.cli.console import make_console
 from symfish.interop import FORMATS, export_model
-from symfish.model import load_model
 
 __all__ = ["add_parser", "run", "format_of"]
 
@@ -36,6 +35,7 @@ def format_of(fmt: str | None, out: str | None) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from symfish.model import load_model
     model = load_model(args.model)
     fmt = format_of(args.format, args.out)
     out = Path(args.out) if args.out else Path(model.name + _SUFFIX[fmt])

@@ -19,11 +19,11 @@ from symfish.cli.console import make_console
 from symfish.cli.progress import step
 from symfish.errors import BadValue, WaveError
 from symfish.gait.options import ENVELOPES, METHODS
-from symfish.model import FishModel, load_model
 from symfish.waves.options import DEFAULT_WAVE
 
 if TYPE_CHECKING:
     from symfish.gait import CheckedGait, GaitOptions
+    from symfish.model import FishModel
     from symfish.waves import Wave
 
 __all__ = ["add_parser", "run", "add_wave_arguments", "add_gait_arguments", "wave_from_args",
@@ -119,6 +119,7 @@ def solve_checked(args: argparse.Namespace, rate_hz: float, periods: float,
     ``progress`` gets the gait fit's progress lines (see :func:`solve_gait`).
     """
     from symfish.gait import checked_gait
+    from symfish.model import load_model
 
     model = load_model(args.model)
     return checked_gait(model, wave_from_args(args, model), gait_options(args, rate_hz), periods,

@@ -15,7 +15,6 @@ from rich.table import Table
 from symfish.cli.args import positive_float
 from symfish.cli.console import make_console
 from symfish.errors import MarkerError
-from symfish.model import load_model
 
 __all__ = ["add_parser", "add_predict_parser", "run", "run_predict_cli", "add_recording_arguments"]
 
@@ -138,6 +137,7 @@ def run_predict_cli(args: argparse.Namespace) -> int:
 
 def _run_crossval(args: argparse.Namespace, console: Console) -> int:
     from symfish.identify.crossval import crossval, selected
+    from symfish.model import load_model
 
     results = crossval(load_model(args.model), args.markers, args.fps, args.scale, args.head, progress=console.print)
     files = [h.file for h in results[0].held_out]

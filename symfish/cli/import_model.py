@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from symfish.cli.console import make_console
-from symfish.model import BASES
+from symfish.derive.options import BASES
 
 __all__ = ["add_parser", "run"]
 

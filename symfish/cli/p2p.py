@@ -14,12 +14,10 @@ import argparse
 import math
 from dataclasses import replace
 
-from symfish.band import keep_in_band
 from symfish.cli.args import add_result_arguments, finite_float, positive_float, result_formats
 from symfish.cli.console import make_console
 from symfish.cli.progress import step
 from symfish.cli.swim import add_swim_gait_arguments
-from symfish.model import load_model
 from symfish.swim.options import BASELINE, MAX_TIME_S, TAIL_AMPLITUDE_L, p2p_families
 
 __all__ = ["add_parser", "run", "point", "families", "baseline"]
@@ -88,6 +86,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 def _in_band(console, model_name: str, f: float, amplitude_L: float | None,  # noqa: ANN001 - a rich Console
              widen: bool) -> tuple[float, float | None]:
     """Frequency and amplitude (body lengths) kept in a calibrated model's band (:mod:`symfish.band`), said."""
+    from symfish.band import keep_in_band
+    from symfish.model import load_model
     model = load_model(model_name)
     L = model.body_length_m
     amp = None if amplitude_L is None else (amplitude_L * L,) * 2

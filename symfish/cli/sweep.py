@@ -12,14 +12,11 @@ from __future__ import annotations
 import argparse
 from dataclasses import replace
 
-from symfish.band import keep_in_band
 from symfish.cli.args import add_result_arguments, positive_float, positive_int, result_formats
 from symfish.cli.console import make_console
 from symfish.cli.progress import step
 from symfish.cli.swim import add_swim_gait_arguments, duration_span
 from symfish.errors import BadValue, SimulationError
-from symfish.executor import LocalExecutor
-from symfish.model import load_model
 from symfish.swim.options import SweepSpec
 from symfish.waves.options import DEFAULT_WAVE
 
@@ -110,6 +107,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 def _in_band(console, spec: SweepSpec, f_range: tuple[float, float],  # noqa: ANN001 - a rich Console
              widen: bool) -> tuple[tuple[float, float], SweepSpec]:
     """The frequency range (and amplitude) kept in a calibrated model's band (:mod:`symfish.band`), said."""
+    from symfish.band import keep_in_band
+    from symfish.model import load_model
     model = load_model(spec.model)
     L = model.body_length_m
     amp = None if spec.tail_amplitude_L is None else (spec.tail_amplitude_L * L,) * 2
@@ -143,6 +142,7 @@ def sweep_spec(args: argparse.Namespace) -> SweepSpec:
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
+    from symfish.executor import LocalExecutor
     from symfish.swim import run_sweep
     from symfish.swim.ore_plots import PAPER_PEAK
     from symfish.swim.ore_result import status_summary

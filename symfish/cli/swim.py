@@ -22,7 +22,6 @@ from symfish.cli.console import make_console
 from symfish.cli.gait import add_wave_arguments, wave_from_args
 from symfish.cli.progress import step
 from symfish.errors import BadValue, SimulationError
-from symfish.model import load_model
 from symfish.swim.options import MODES
 from symfish.swim.units import for_people
 from symfish.waves.options import DEFAULT_WAVE
@@ -131,6 +130,7 @@ def steady_line(steady: Steady, swum_s: float, max_s: float) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from symfish.model import load_model
     from symfish.swim import run_swim
     from symfish.waves import wave_label
 

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
 from symfish.cli.args import nonnegative_int, positive_float
 from symfish.cli.console import make_console
 from symfish.errors import BadValue, ExportError
 from symfish.export.firmware import PULSE_MAX_US, PULSE_MIN_US
-from symfish.model import FishModel, bundled_models, load_model
+
+if TYPE_CHECKING:
+    from symfish.model import FishModel
 
 __all__ = ["add_parser", "run", "check_against_model"]
 
@@ -93,6 +96,7 @@ def _steps(text: str) -> tuple[int, ...]:
 
 def _model_for(table, name: str | None) -> FishModel | None:
     """The model to check against: ``--model``, else the bundled model the table names (same hash)."""
+    from symfish.model import bundled_models, load_model
     if name:
         return load_model(name)
     meta = table.metadata.get("model") or {}
