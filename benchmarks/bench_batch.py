@@ -60,8 +60,7 @@ from symfish.interop.urdf import urdf_text
 from symfish.model import FishModel, load_model, parse_model
 from symfish.reference import pinocchio_chain as reference_chain
 
-__all__ = ["main", "chain_model", "pinocchio_chain", "urdf_text", "adam_inverse_dynamics",
-           "trig_floor", "machine_info"]
+__all__ = ["main", "chain_model", "pinocchio_chain", "urdf_text", "adam_inverse_dynamics", "trig_floor", "machine_info"]
 
 N_STATES = 100_000
 N_LOOP = 10_000
@@ -82,8 +81,12 @@ def machine_info() -> dict[str, object]:
                 break
     except OSError:
         pass
-    info: dict[str, object] = {"nproc": os.cpu_count(), "cpu_model": cpu,
-                               "python": platform.python_version(), "casadi": ca.__version__}
+    info: dict[str, object] = {
+        "nproc": os.cpu_count(),
+        "cpu_model": cpu,
+        "python": platform.python_version(),
+        "casadi": ca.__version__,
+    }
     if hasattr(os, "sched_getaffinity"):
         info["usable_cores"] = len(os.sched_getaffinity(0))
     if hasattr(os, "getloadavg"):
@@ -104,26 +107,45 @@ def chain_model(n: int) -> FishModel:
     j0 = fish.joints[0]
 
     def link(i: int, src) -> dict:
-        return {"name": f"link{i}", "mass_kg": src.mass_kg, "com_m": list(src.com_m),
-                "inertia_kg_m2": list(src.inertia_kg_m2), "length_m": src.length_m,
-                "centre_m": list(src.centre_m), "span_m": src.span_m, "volume_m3": src.volume_m3}
+        return {
+            "name": f"link{i}",
+            "mass_kg": src.mass_kg,
+            "com_m": list(src.com_m),
+            "inertia_kg_m2": list(src.inertia_kg_m2),
+            "length_m": src.length_m,
+            "centre_m": list(src.centre_m),
+            "span_m": src.span_m,
+            "volume_m3": src.volume_m3,
+        }
 
     def joint(i: int) -> dict:
-        return {"name": f"joint{i + 1}", "servo": servo.name, "theta_offset_rad": 0.0,
-                "d_m": 0.0, "a_m": j0.a_m, "alpha_rad": 0.0, "angle_min_rad": -0.9,
-                "angle_max_rad": 0.9, "calibration": vars(j0.calibration)}
+        return {
+            "name": f"joint{i + 1}",
+            "servo": servo.name,
+            "theta_offset_rad": 0.0,
+            "d_m": 0.0,
+            "a_m": j0.a_m,
+            "alpha_rad": 0.0,
+            "angle_min_rad": -0.9,
+            "angle_max_rad": 0.9,
+            "calibration": vars(j0.calibration),
+        }
 
     servo_table = {k: v for k, v in vars(servo).items() if k != "name"}
     water = {k: v for k, v in vars(fish.water).items()}
-    return parse_model({
-        "model": {"name": f"chain{n}", "base": "planar"}, "water": water,
-        "servos": {servo.name: servo_table},
-        "links": [link(0, head)] + [link(i + 1, body) for i in range(n)],
-        "joints": [joint(i) for i in range(n)],
-    })
+    return parse_model(
+        {
+            "model": {"name": f"chain{n}", "base": "planar"},
+            "water": water,
+            "servos": {servo.name: servo_table},
+            "links": [link(0, head)] + [link(i + 1, body) for i in range(n)],
+            "joints": [joint(i) for i in range(n)],
+        }
+    )
 
 
 # --- the same chain in Pinocchio and adam (both from symfish's URDF export) ----------------------
+
 
 def pinocchio_chain(model: FishModel):
     """The rigid chain in Pinocchio: its URDF parser on symfish's URDF export (:mod:`symfish.reference`)."""
@@ -142,13 +164,13 @@ def adam_inverse_dynamics(model: FishModel, folder: str) -> ca.Function:
     path = Path(folder) / f"{model.name}.urdf"
     path.write_text(urdf_text(model))
     g = model.water.gravity_m_s2
-    kd = KinDynComputations(str(path), [j.name for j in model.joints],
-                            gravity=np.array([0.0, 0.0, -g, 0.0, 0.0, 0.0]))
+    kd = KinDynComputations(str(path), [j.name for j in model.joints], gravity=np.array([0.0, 0.0, -g, 0.0, 0.0, 0.0]))
     nq = model.n_q
     q, dq, ddq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq), ca.SX.sym("ddq", nq)
     c, s = ca.cos(q[2]), ca.sin(q[2])
-    H = ca.vertcat(ca.horzcat(c, -s, 0, q[0]), ca.horzcat(s, c, 0, q[1]),
-                   ca.horzcat(0, 0, 1, 0), ca.horzcat(0, 0, 0, 1))
+    H = ca.vertcat(
+        ca.horzcat(c, -s, 0, q[0]), ca.horzcat(s, c, 0, q[1]), ca.horzcat(0, 0, 1, 0), ca.horzcat(0, 0, 0, 1)
+    )
 
     def lift(x: ca.SX) -> ca.SX:
         return ca.vertcat(x[0], x[1], 0, 0, 0, x[2])
@@ -197,8 +219,7 @@ def _agreement(variants: dict[str, ca.Function], pm, q, dq, ddq) -> None:
     ref = np.array([pin.rnea(pm, data, *x) for x in states])
     for name, f in variants.items():
         ours = np.array([np.array(f(*x)).ravel() for x in states])
-        _emit("agreement", variant=name, peer="pin.rnea", states=100,
-              max_rel_err=float(f"{_relative(ours, ref):.3g}"))
+        _emit("agreement", variant=name, peer="pin.rnea", states=100, max_rel_err=float(f"{_relative(ours, ref):.3g}"))
 
 
 def _pin_jobs(pm, q, dq, ddq) -> dict[str, Job]:
@@ -233,8 +254,10 @@ def _batched_jobs(variants: dict[str, ca.Function], q, dq, ddq) -> dict[str, Job
             jobs[f"{name} columns/{threads}"] = (lambda b=bc, t=tc: b(*cols, out=[t]), len(q))
             bs = BatchedFunction(f, threads=threads, simd=False)
             jobs[f"{name} scalar/{threads}"] = (lambda b=bs, t=tau: b(q, dq, ddq, out=[t]), len(q))
-        transposed = lambda b=bc, t=tc: b(*[np.ascontiguousarray(x.T) for x in (q, dq, ddq)],  # noqa: E731
-                                          out=[t])
+
+        def transposed(b=bc, t=tc):
+            return b(*[np.ascontiguousarray(x.T) for x in (q, dq, ddq)], out=[t])
+
         jobs[f"{name} columns incl. numpy transpose/2"] = (transposed, len(q))
     return jobs
 
@@ -253,12 +276,16 @@ def _simd_agreement(variants: dict[str, ca.Function], pm, q, dq, ddq) -> None:
     import pinocchio as pin
 
     data = pm.createData()
-    ref = np.array([pin.rnea(pm, data, *x) for x in zip(q[:1000], dq[:1000], ddq[:1000],
-                                                         strict=True)])
+    ref = np.array([pin.rnea(pm, data, *x) for x in zip(q[:1000], dq[:1000], ddq[:1000], strict=True)])
     for name, f in variants.items():
         (tau,) = BatchedFunction(f, threads=1)(q[:1000], dq[:1000], ddq[:1000])
-        _emit("agreement", variant=f"{name} simd kernel", peer="pin.rnea", states=1000,
-              max_rel_err=float(f"{_relative(tau, ref):.3g}"))
+        _emit(
+            "agreement",
+            variant=f"{name} simd kernel",
+            peer="pin.rnea",
+            states=1000,
+            max_rel_err=float(f"{_relative(tau, ref):.3g}"),
+        )
 
 
 def _casadi_map_jit(f: ca.Function, q, dq, ddq) -> Job:
@@ -266,9 +293,12 @@ def _casadi_map_jit(f: ca.Function, q, dq, ddq) -> Job:
     n = len(q)
     mapped = f.map(n)
     Q, DQ, DDQ = (ca.MX.sym(s, f.size1_in(0), n) for s in ("Q", "DQ", "DDQ"))
-    jit = ca.Function(f"{f.name()}_map", [Q, DQ, DDQ], [mapped(Q, DQ, DDQ)],
-                      {"jit": True, "compiler": "shell",
-                       "jit_options": {"flags": ["-O3", "-march=native"]}})
+    jit = ca.Function(
+        f"{f.name()}_map",
+        [Q, DQ, DDQ],
+        [mapped(Q, DQ, DDQ)],
+        {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O3", "-march=native"]}},
+    )
     args = [ca.DM(x.T) for x in (q, dq, ddq)]
     return (lambda: jit(*args), n)
 
@@ -279,7 +309,8 @@ def _instruction_counts(folder: str, adam: bool) -> None:
         dyn = {w: build_dynamics(model, w) for w in (False, True)}
         lagrangian = {w: d.inverse_dynamics_lagrange for w, d in dyn.items()}
         row: dict[str, object] = {
-            "joints": n, "water": False,
+            "joints": n,
+            "water": False,
             "symfish_inverse_dynamics": dyn[False].inverse_dynamics.n_instructions(),
             "symfish_lagrangian_ad": lagrangian[False].n_instructions(),
             "symfish_rnea": build_rnea(model, False).n_instructions(),
@@ -323,16 +354,25 @@ def main() -> None:
         times = _round_robin(jobs)
         for key, us in times.items():
             name, threads = key.rsplit("/", 1)
-            row = {"variant": name, "threads": int(threads), "us_per_state": round(us, 4),
-                   "states": N_LOOP if "loop" in name else N_STATES, "model": model.name,
-                   "water": False}
+            row = {
+                "variant": name,
+                "threads": int(threads),
+                "us_per_state": round(us, 4),
+                "states": N_LOOP if "loop" in name else N_STATES,
+                "model": model.name,
+                "water": False,
+            }
             peer = times.get(f"pin.rneaInParallel/{threads}")
             if peer and not name.startswith("pin.rneaInParallel"):
-                row.update(peer="pin.rneaInParallel", peer_us_per_state=round(peer, 4),
-                           ratio_vs_pin=round(us / peer, 4))
+                row.update(
+                    peer="pin.rneaInParallel", peer_us_per_state=round(peer, 4), ratio_vs_pin=round(us / peer, 4)
+                )
             _emit("batched_inverse_dynamics", **row)
-        _emit("target", name="batched inverse dynamics <= 0.05 us/state and >= 10x faster than "
-              "rneaInParallel", **_target(times))
+        _emit(
+            "target",
+            name="batched inverse dynamics <= 0.05 us/state and >= 10x faster than rneaInParallel",
+            **_target(times),
+        )
         _instruction_counts(folder, have_adam)
 
 
@@ -343,16 +383,21 @@ def _target(times: dict[str, float]) -> dict[str, object]:
     best_key = min(shipped, key=times.__getitem__)
     floor = min(v for k, v in times.items() if k.split("/")[0] == "trig floor")
     pins = [v for k, v in times.items() if k.startswith("pin.rneaInParallel")]
-    out: dict[str, object] = {"default_us_per_state": round(default, 4), "best_variant": best_key,
-                              "best_us_per_state": round(times[best_key], 4),
-                              "trig_floor_us_per_state": round(floor, 4)}
+    out: dict[str, object] = {
+        "default_us_per_state": round(default, 4),
+        "best_variant": best_key,
+        "best_us_per_state": round(times[best_key], 4),
+        "trig_floor_us_per_state": round(floor, 4),
+    }
     if pins:
         pin_best = min(pins)
-        out.update(best_pin_us_per_state=round(pin_best, 4),
-                   default_speedup=round(pin_best / default, 1),
-                   best_speedup=round(pin_best / times[best_key], 1),
-                   met=bool(default <= 0.05 and pin_best / default >= 10),
-                   met_by_best=bool(times[best_key] <= 0.05 and pin_best / times[best_key] >= 10))
+        out.update(
+            best_pin_us_per_state=round(pin_best, 4),
+            default_speedup=round(pin_best / default, 1),
+            best_speedup=round(pin_best / times[best_key], 1),
+            met=bool(default <= 0.05 and pin_best / default >= 10),
+            met_by_best=bool(times[best_key] <= 0.05 and pin_best / times[best_key] >= 10),
+        )
     else:
         out["met"] = bool(default <= 0.05)
     return out

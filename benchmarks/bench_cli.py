@@ -34,8 +34,7 @@ def _run(code: str, repeat: int) -> dict:
         done = subprocess.run([sys.executable, "-c", COUNT + code], capture_output=True, text=True)
         times.append(time.perf_counter() - t0)
         modules = int(done.stderr.strip().splitlines()[-1])
-    return {"median_s": round(statistics.median(times), 4), "best_s": round(min(times), 4),
-            "modules": modules}
+    return {"median_s": round(statistics.median(times), 4), "best_s": round(min(times), 4), "modules": modules}
 
 
 def main() -> None:
@@ -43,14 +42,20 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=7)
     args = ap.parse_args()
     print(json.dumps({"bench": "machine", "cores": os.cpu_count(), "load_1min": os.getloadavg()[0]}))
-    peers = {"python -c pass": "pass", "python -c 'import numpy'": "import numpy",
-             "python -c 'import casadi'": "import casadi"}
+    peers = {
+        "python -c pass": "pass",
+        "python -c 'import numpy'": "import numpy",
+        "python -c 'import casadi'": "import casadi",
+    }
     for name, code in peers.items():
         print(json.dumps({"bench": "startup", "command": name, "peer": True, **_run(code, args.repeat)}))
     for argv in (["--help"], *([verb, "--help"] for verb in VERBS)):
         code = f"from symfish.cli import main\ntry:\n    main({argv!r})\nexcept SystemExit:\n    pass"
-        print(json.dumps({"bench": "startup", "command": "symfish " + " ".join(argv), "peer": False,
-                          **_run(code, args.repeat)}))
+        print(
+            json.dumps(
+                {"bench": "startup", "command": "symfish " + " ".join(argv), "peer": False, **_run(code, args.repeat)}
+            )
+        )
 
 
 if __name__ == "__main__":

@@ -59,6 +59,7 @@ def _maxrss_mib() -> float:
 
 # --- children: one measurement each ------------------------------------------------------------
 
+
 def _symfish_parameters(n: int, general: bool):
     """Symbolic parameters of the n-joint chain, the same set the sympy.mechanics chain has.
 
@@ -78,8 +79,7 @@ def _symfish_parameters(n: int, general: bool):
         return params
     zero = se.Integer(0)
     dh = tuple((zero, zero, a, zero) for _, _, a, _ in params.dh)
-    bodies = tuple(replace(b, added_mass=(zero,) * 3, added_inertia=(zero,) * 3)
-                   for b in params.bodies)
+    bodies = tuple(replace(b, added_mass=(zero,) * 3, added_inertia=(zero,) * 3) for b in params.bodies)
     return replace(params, dh=dh, bodies=bodies)
 
 
@@ -95,11 +95,15 @@ def _child_symfish(n: int, general: bool) -> dict:
     derived = time.perf_counter()
     dyn = compile_dynamics(sym)
     end = time.perf_counter()
-    ops = {k: int(sum(se.count_ops(e) for e in M)) for k, M in
-           (("D", sym.D), ("C", sym.C), ("h", sym.h), ("c", sym.c))}
-    return {"seconds": end - start, "derive_s": derived - start, "compile_s": end - derived,
-            "ops": ops["D"] + ops["h"] + ops["c"], "ops_by_matrix": ops,
-            "casadi_instructions": dyn.instructions()}
+    ops = {k: int(sum(se.count_ops(e) for e in M)) for k, M in (("D", sym.D), ("C", sym.C), ("h", sym.h), ("c", sym.c))}
+    return {
+        "seconds": end - start,
+        "derive_s": derived - start,
+        "compile_s": end - derived,
+        "ops": ops["D"] + ops["h"] + ops["c"],
+        "ops_by_matrix": ops,
+        "casadi_instructions": dyn.instructions(),
+    }
 
 
 def _mechanics_chain(n: int, general: bool):
@@ -200,13 +204,22 @@ def _child_jit(_: int, __: bool) -> dict:
     return {"seconds": end - start, "cached": cached, "works": bool(np.all(np.isfinite(tau)))}
 
 
-CHILDREN = {"symfish": _child_symfish, "kane": _child_kane, "lagrange": _child_lagrange,
-            "paper_fish": _child_paper_fish, "jit": _child_jit}
+CHILDREN = {
+    "symfish": _child_symfish,
+    "kane": _child_kane,
+    "lagrange": _child_lagrange,
+    "paper_fish": _child_paper_fish,
+    "jit": _child_jit,
+}
 
 #: (tool, chain) → largest n measured; the general-DH sympy.mechanics runs are slow
-PLAN = {("symfish", "planar"): N_MAX, ("kane", "planar"): N_MAX,
-        ("lagrange", "planar"): LAGRANGE_MAX, ("symfish", "general"): N_MAX,
-        ("kane", "general"): KANE_GENERAL_MAX}
+PLAN = {
+    ("symfish", "planar"): N_MAX,
+    ("kane", "planar"): N_MAX,
+    ("lagrange", "planar"): LAGRANGE_MAX,
+    ("symfish", "general"): N_MAX,
+    ("kane", "general"): KANE_GENERAL_MAX,
+}
 
 
 def _child(kind: str, n: int, chain: str) -> None:
@@ -225,11 +238,11 @@ def _child(kind: str, n: int, chain: str) -> None:
 
 # --- parent ------------------------------------------------------------------------------------
 
+
 def _run_once(kind: str, n: int, chain: str, env: dict | None) -> dict:
     cmd = [sys.executable, __file__, "--child", kind, str(n), chain]
     try:
-        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=TIMEOUT_S,
-                              env={**os.environ, **(env or {})})
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=TIMEOUT_S, env={**os.environ, **(env or {})})
     except subprocess.TimeoutExpired:
         return {"error": f"timeout after {TIMEOUT_S} s"}
     if proc.returncode != 0:
@@ -238,8 +251,7 @@ def _run_once(kind: str, n: int, chain: str, env: dict | None) -> dict:
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def _run(kind: str, n: int = 0, chain: str = "planar", env: dict | None = None,
-         repeats: int = 1) -> dict:
+def _run(kind: str, n: int = 0, chain: str = "planar", env: dict | None = None, repeats: int = 1) -> dict:
     """The fastest of ``repeats`` fresh-process runs (peak memory: the largest)."""
     runs = [_run_once(kind, n, chain, env) for _ in range(repeats)]
     good = [r for r in runs if "seconds" in r]
@@ -274,8 +286,7 @@ def _scaling() -> dict[tuple[str, str], dict[int, dict]]:
             out = {"tool": tool, "chain": chain, "joints": n, "parameters": "symbolic", **row}
             ours = results["symfish", chain].get(n, {}).get("seconds")
             if tool != "symfish" and ours and "seconds" in row:
-                out.update(symfish_s=ours, ratio_symfish_vs_peer=ours / row["seconds"],
-                           speedup=row["seconds"] / ours)
+                out.update(symfish_s=ours, ratio_symfish_vs_peer=ours / row["seconds"], speedup=row["seconds"] / ours)
             _emit("derive", **_round(out))
     return results
 
@@ -286,25 +297,37 @@ def _targets(results: dict[tuple[str, str], dict[int, dict]], paper: dict, jit: 
     growth = None  # geometric mean over n = 3 … N_MAX: single steps are too noisy on shared cores
     if 3 in times and N_MAX in times:
         growth = (times[N_MAX] / times[3]) ** (1.0 / (N_MAX - 3))
-    peak = max((r.get("peak_rss_mib", 0.0) for rows in results.values() for r in rows.values()),
-               default=0.0)
+    peak = max((r.get("peak_rss_mib", 0.0) for rows in results.values() for r in rows.values()), default=0.0)
     six = planar.get(N_MAX, {}).get("seconds")
     checks = [
         ("paper fish derive + compile <= 0.5 s", paper.get("seconds"), 0.5),
         (f"{N_MAX}-joint planar chain, symbolic, derive + compile <= 2 s", six, 2.0),
-        (f"{N_MAX}-joint general-DH chain + water, symbolic, derive + compile <= 2 s",
-         general.get(N_MAX, {}).get("seconds"), 2.0),
+        (
+            f"{N_MAX}-joint general-DH chain + water, symbolic, derive + compile <= 2 s",
+            general.get(N_MAX, {}).get("seconds"),
+            2.0,
+        ),
         (f"per-joint time growth <= 1.8x (planar; geometric mean n = 3 -> {N_MAX})", growth, 1.8),
         ("peak memory <= 1 GiB (MiB, worst child)", peak, 1024.0),
         ("second jit_dynamics (cached .so from disk) <= 10 ms (s)", jit.get("seconds"), 0.010),
     ]
     for name, value, limit in checks:
-        _emit("target", name=name, value=None if value is None else round(value, 4),
-              limit=limit, met=value is not None and value <= limit)
+        _emit(
+            "target",
+            name=name,
+            value=None if value is None else round(value, 4),
+            limit=limit,
+            met=value is not None and value <= limit,
+        )
     kane = results["kane", "planar"].get(N_MAX, {}).get("seconds")
     if six and kane:
-        _emit("target", name=f"{N_MAX}-joint planar chain >= 5x faster than KanesMethod",
-              value=round(kane / six, 2), limit=5.0, met=kane / six >= 5.0)
+        _emit(
+            "target",
+            name=f"{N_MAX}-joint planar chain >= 5x faster than KanesMethod",
+            value=round(kane / six, 2),
+            limit=5.0,
+            met=kane / six >= 5.0,
+        )
 
 
 def main() -> None:

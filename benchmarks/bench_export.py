@@ -45,10 +45,16 @@ def _median_s(fn: Callable[[], object]) -> float:
     return statistics.median(times)
 
 
-def _emit(name: str, seconds: float, peer: str | None = None, peer_s: float | None = None,
-          size: int | None = None) -> None:
-    row: dict[str, object] = {"bench": name, "median_s": round(seconds, 6),
-                              "samples": SAMPLES, "joints": 3, "repeats": REPEATS}
+def _emit(
+    name: str, seconds: float, peer: str | None = None, peer_s: float | None = None, size: int | None = None
+) -> None:
+    row: dict[str, object] = {
+        "bench": name,
+        "median_s": round(seconds, 6),
+        "samples": SAMPLES,
+        "joints": 3,
+        "repeats": REPEATS,
+    }
     if size is not None:
         row["bytes"] = size
     if peer is not None and peer_s is not None:
@@ -69,34 +75,58 @@ def main() -> None:
         d = Path(tmp)
         csv = write_csv(table, d / "t.csv")
         peer_fmt = "%.6f" + ",%d" * 3 + ",%.9f" * 3
-        _emit("write_csv", _median_s(lambda: write_csv(table, d / "t.csv")),
-              "numpy.savetxt", _median_s(lambda: np.savetxt(d / "p.csv", columns, fmt=peer_fmt,
-                                                            delimiter=",")),
-              csv.stat().st_size)
-        _emit("render_csv (no I/O)", _median_s(lambda: render_table(table, "csv")),
-              "numpy.savetxt to StringIO",
-              _median_s(lambda: np.savetxt(io.StringIO(), columns, fmt=peer_fmt)))
+        _emit(
+            "write_csv",
+            _median_s(lambda: write_csv(table, d / "t.csv")),
+            "numpy.savetxt",
+            _median_s(lambda: np.savetxt(d / "p.csv", columns, fmt=peer_fmt, delimiter=",")),
+            csv.stat().st_size,
+        )
+        _emit(
+            "render_csv (no I/O)",
+            _median_s(lambda: render_table(table, "csv")),
+            "numpy.savetxt to StringIO",
+            _median_s(lambda: np.savetxt(io.StringIO(), columns, fmt=peer_fmt)),
+        )
         js = write_json(table, d / "t.json")
 
         def peer_json() -> str:
             doc = {"samples": pulses.tolist(), "angles_rad": angles.tolist()}
             return json.dumps(doc, sort_keys=True)
 
-        _emit("write_json", _median_s(lambda: write_json(table, d / "t.json")),
-              "json.dumps + write_text",
-              _median_s(lambda: (d / "p.json").write_text(peer_json())), js.stat().st_size)
-        _emit("render_json (no I/O)", _median_s(lambda: render_table(table, "json")),
-              "json.dumps of tolist()", _median_s(peer_json))
+        _emit(
+            "write_json",
+            _median_s(lambda: write_json(table, d / "t.json")),
+            "json.dumps + write_text",
+            _median_s(lambda: (d / "p.json").write_text(peer_json())),
+            js.stat().st_size,
+        )
+        _emit(
+            "render_json (no I/O)",
+            _median_s(lambda: render_table(table, "json")),
+            "json.dumps of tolist()",
+            _median_s(peer_json),
+        )
         h = write_c_header(table, d / "t.h", host_only=True)
-        _emit("write_c_header", _median_s(lambda: write_c_header(table, d / "t.h",
-                                                                 host_only=True)),
-              "numpy.savetxt rows '  {%d, %d, %d},'",
-              _median_s(lambda: np.savetxt(d / "p.h", pulses, fmt="  {%d, %d, %d},")),
-              h.stat().st_size)
-        _emit("read_csv", _median_s(lambda: read_csv(csv)), "numpy.loadtxt",
-              _median_s(lambda: np.loadtxt(csv, delimiter=",", comments="#", skiprows=15)))
-        _emit("read_json", _median_s(lambda: read_json(js)), "json.loads(read_text)",
-              _median_s(lambda: json.loads(js.read_text())))
+        _emit(
+            "write_c_header",
+            _median_s(lambda: write_c_header(table, d / "t.h", host_only=True)),
+            "numpy.savetxt rows '  {%d, %d, %d},'",
+            _median_s(lambda: np.savetxt(d / "p.h", pulses, fmt="  {%d, %d, %d},")),
+            h.stat().st_size,
+        )
+        _emit(
+            "read_csv",
+            _median_s(lambda: read_csv(csv)),
+            "numpy.loadtxt",
+            _median_s(lambda: np.loadtxt(csv, delimiter=",", comments="#", skiprows=15)),
+        )
+        _emit(
+            "read_json",
+            _median_s(lambda: read_json(js)),
+            "json.loads(read_text)",
+            _median_s(lambda: json.loads(js.read_text())),
+        )
 
 
 if __name__ == "__main__":

@@ -45,21 +45,29 @@ def build(table: SetpointTable) -> None:
     BUILD.mkdir(parents=True, exist_ok=True)
     header = BUILD / "bench_table.h"
     header.write_text(table_to_c_header(table))
-    subprocess.run(["make", "-s", "-C", str(FW), f"BUILD={BUILD}", f"TABLE={header}", "all"],
-                   check=True, capture_output=True)
+    subprocess.run(
+        ["make", "-s", "-C", str(FW), f"BUILD={BUILD}", f"TABLE={header}", "all"], check=True, capture_output=True
+    )
 
 
 def sizes() -> None:
     for mcu in MCUS:
-        out = subprocess.run(["avr-size", "-A", str(BUILD / mcu / "symfish.elf")],
-                             capture_output=True, text=True, check=True).stdout
+        out = subprocess.run(
+            ["avr-size", "-A", str(BUILD / mcu / "symfish.elf")], capture_output=True, text=True, check=True
+        ).stdout
         sec = {m[0]: int(m[1]) for m in re.findall(r"^(\.\w+)\s+(\d+)", out, re.M)}
         flash = sec[".text"] + sec.get(".data", 0)
         ram = sec.get(".data", 0) + sec.get(".bss", 0) + sec.get(".noinit", 0)
         fmax, rmax = CAPACITY[mcu]
-        emit(bench="avr_size", mcu=mcu, table="2x50", flash_bytes=flash,
-             flash_pct=round(100 * flash / fmax, 1), ram_bytes=ram,
-             ram_pct=round(100 * ram / rmax, 1))
+        emit(
+            bench="avr_size",
+            mcu=mcu,
+            table="2x50",
+            flash_bytes=flash,
+            flash_pct=round(100 * flash / fmax, 1),
+            ram_bytes=ram,
+            ram_pct=round(100 * ram / rmax, 1),
+        )
 
 
 def pulse_error(table: SetpointTable, seconds: float = 10.0) -> None:
@@ -74,9 +82,18 @@ def pulse_error(table: SetpointTable, seconds: float = 10.0) -> None:
             errs.append(np.abs(us - table.pulses_us[np.arange(len(us)) % table.length, j]))
             periods.append(np.diff(rec.pulses[j][:, 0]) / F)
         err, per = np.concatenate(errs), np.concatenate(periods)
-        emit(bench="pulse_error", mcu=mcu, sim_s=seconds, wall_s=round(wall, 3), ramp_frames=ramp,
-             pulses=int(err.size), max_error_us=float(err.max()), mean_error_us=float(err.mean()),
-             frame_period_ms_min=1e3 * float(per.min()), frame_period_ms_max=1e3 * float(per.max()))
+        emit(
+            bench="pulse_error",
+            mcu=mcu,
+            sim_s=seconds,
+            wall_s=round(wall, 3),
+            ramp_frames=ramp,
+            pulses=int(err.size),
+            max_error_us=float(err.max()),
+            mean_error_us=float(err.mean()),
+            frame_period_ms_min=1e3 * float(per.min()),
+            frame_period_ms_max=1e3 * float(per.max()),
+        )
 
 
 def _ramp_frames(rec, table: SetpointTable) -> int:
@@ -101,10 +118,17 @@ def upload_time() -> None:
     done = next(e for f, _, e in tx if f.payload[:1] == bytes([MsgType.COMMIT]))
     # while the CPU is busy, simavr stamps an edge after the instruction in flight
     us = np.concatenate([sim.record.widths_us(j) for j in range(2)])
-    emit(bench="upload_2x500", mcu=mcu, sim_s=round((done - begin) / F, 4),
-         wall_s=round(report.wall_s, 4), line_s=round(report.line_s, 4), frames=report.frames,
-         bytes=report.bytes_sent, retransmissions=report.retransmissions,
-         pulse_stamp_jitter_us=float(np.max(np.abs(us - np.rint(us)))))
+    emit(
+        bench="upload_2x500",
+        mcu=mcu,
+        sim_s=round((done - begin) / F, 4),
+        wall_s=round(report.wall_s, 4),
+        line_s=round(report.line_s, 4),
+        frames=report.frames,
+        bytes=report.bytes_sent,
+        retransmissions=report.retransmissions,
+        pulse_stamp_jitter_us=float(np.max(np.abs(us - np.rint(us)))),
+    )
 
 
 def _frames(stream: np.ndarray) -> list[tuple[object, int, int]]:
@@ -123,14 +147,12 @@ def _frames(stream: np.ndarray) -> list[tuple[object, int, int]]:
 
 
 def fuzz() -> None:
-    proc = subprocess.run(["make", "-s", "-C", str(FW), f"BUILD={BUILD}", "fuzz"],
-                          capture_output=True, text=True)
+    proc = subprocess.run(["make", "-s", "-C", str(FW), f"BUILD={BUILD}", "fuzz"], capture_output=True, text=True)
     if proc.returncode != 0:
         emit(bench="fuzz", skipped="clang missing or fuzz build failed")
         return
     t0 = time.monotonic()
-    out = subprocess.run([str(BUILD / "host" / "corpus_run"), "1000000"], capture_output=True,
-                         text=True).stdout
+    out = subprocess.run([str(BUILD / "host" / "corpus_run"), "1000000"], capture_output=True, text=True).stdout
     emit(bench="fuzz_corpus", wall_s=round(time.monotonic() - t0, 3), **json.loads(out))
 
 

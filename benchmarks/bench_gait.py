@@ -104,9 +104,16 @@ def _pipeline(model, wave: Wave, method: str) -> None:
 
     cold = _best(run, 1)
     total = _best(run)
-    _emit("pipeline", model=model.name, method=method, wave=wave.family, cold_ms=round(1e3 * cold, 2),
-          total_ms=round(1e3 * total, 2), target_ms=50.0,
-          **{k: (round(v, 2) if isinstance(v, float) else v) for k, v in stages.items()})
+    _emit(
+        "pipeline",
+        model=model.name,
+        method=method,
+        wave=wave.family,
+        cold_ms=round(1e3 * cold, 2),
+        total_ms=round(1e3 * total, 2),
+        target_ms=50.0,
+        **{k: (round(v, 2) if isinstance(v, float) else v) for k, v in stages.items()},
+    )
 
 
 def _peer_solve(ik: QPIK, t: np.ndarray, peer: str) -> np.ndarray:
@@ -119,16 +126,30 @@ def _peer_solve(ik: QPIK, t: np.ndarray, peer: str) -> np.ndarray:
         x0 = np.clip(guess if prev is None else prev, lo, hi)
         tk = float(tk)
         if peer == "scipy.least_squares":
-            res = least_squares(lambda x, tk=tk: ik.linearise(x, tk)[0], x0,
-                                jac=lambda x, tk=tk: ik.linearise(x, tk)[1], bounds=(lo, hi),
-                                method="trf", xtol=1e-12, ftol=1e-12, gtol=1e-12)
+            res = least_squares(
+                lambda x, tk=tk: ik.linearise(x, tk)[0],
+                x0,
+                jac=lambda x, tk=tk: ik.linearise(x, tk)[1],
+                bounds=(lo, hi),
+                method="trf",
+                xtol=1e-12,
+                ftol=1e-12,
+                gtol=1e-12,
+            )
         else:
+
             def fun(x: np.ndarray, tk: float = tk) -> tuple[float, np.ndarray]:
                 r, J = ik.linearise(x, tk)
                 return 0.5 * float(r @ r), J.T @ r
-            res = minimize(fun, x0, jac=True, method="SLSQP",
-                           bounds=list(zip(lo, hi, strict=True)),
-                           options={"ftol": 1e-16, "maxiter": 100})
+
+            res = minimize(
+                fun,
+                x0,
+                jac=True,
+                method="SLSQP",
+                bounds=list(zip(lo, hi, strict=True)),
+                options={"ftol": 1e-16, "maxiter": 100},
+            )
         q[k] = prev = res.x
     return q
 
@@ -146,8 +167,7 @@ def _qp_ik(model, name: str, wave: Wave) -> None:
     t = sample_times(1 / F_HZ, 1000.0)
     ref = None
     for variant in ("osqp", "osqp+fast", "qpsolvers"):
-        opts = IKOptions(fast_path=variant == "osqp+fast",
-                         backend="qpsolvers" if variant == "qpsolvers" else "osqp")
+        opts = IKOptions(fast_path=variant == "osqp+fast", backend="qpsolvers" if variant == "qpsolvers" else "osqp")
         ik = build_qp_ik(model, wave, opts)
         repeats = 3 if variant == "qpsolvers" else REPEATS
         tt = t if variant != "qpsolvers" else t[:100]
@@ -155,10 +175,17 @@ def _qp_ik(model, name: str, wave: Wave) -> None:
         ik.solver_calls = 0
         best, q = _timed_solve(ik, tt, repeats)
         ref = q if ref is None else ref
-        _emit("qp_ik", model=model.name, wave=name, variant=variant, us_per_sample=round(1e6 * best / tt.size, 2),
-              samples=tt.size, target_us=50.0,
-              solver_calls_per_sample=round(ik.solver_calls / tt.size / repeats, 3),
-              max_dq_vs_osqp=float(np.abs(q - ref[:tt.size]).max()))
+        _emit(
+            "qp_ik",
+            model=model.name,
+            wave=name,
+            variant=variant,
+            us_per_sample=round(1e6 * best / tt.size, 2),
+            samples=tt.size,
+            target_us=50.0,
+            solver_calls_per_sample=round(ik.solver_calls / tt.size / repeats, 3),
+            max_dq_vs_osqp=float(np.abs(q - ref[: tt.size]).max()),
+        )
     ik = build_qp_ik(model, wave)
     tt = t[:200]
     for peer in ("scipy.least_squares", "scipy.SLSQP"):
@@ -168,9 +195,16 @@ def _qp_ik(model, name: str, wave: Wave) -> None:
             out["q"] = _peer_solve(ik, tt, peer)
 
         best = _best(run, 3)
-        _emit("qp_ik", model=model.name, wave=name, variant=peer, us_per_sample=round(1e6 * best / tt.size, 2),
-              samples=tt.size, target_us=50.0,
-              max_dq_vs_osqp=float(np.abs(out["q"] - ref[:tt.size]).max()))
+        _emit(
+            "qp_ik",
+            model=model.name,
+            wave=name,
+            variant=peer,
+            us_per_sample=round(1e6 * best / tt.size, 2),
+            samples=tt.size,
+            target_us=50.0,
+            max_dq_vs_osqp=float(np.abs(out["q"] - ref[: tt.size]).max()),
+        )
 
 
 def _joint_motion(model, family: str) -> None:
@@ -180,8 +214,14 @@ def _joint_motion(model, family: str) -> None:
         motion = wave_joint_motion(model, family, method=method)
         evaluate_motion(motion, t, wave.p)
         best = _best(lambda motion=motion: evaluate_motion(motion, t, wave.p))
-        _emit("joint_motion", model=model.name, wave=family, method=method,
-              instructions=motion.n_instructions(), us_per_sample=round(1e6 * best / t.size, 3))
+        _emit(
+            "joint_motion",
+            model=model.name,
+            wave=family,
+            method=method,
+            instructions=motion.n_instructions(),
+            us_per_sample=round(1e6 * best / t.size, 3),
+        )
 
 
 def main() -> None:
@@ -194,8 +234,10 @@ def main() -> None:
     for name, wave in waves.items():
         _qp_ik(model, name, wave)
     fish3d = load_model("paper_fish_3d")
-    waves3d = {"helical": wave_for(fish3d.body_length_m, "helical"),
-               "helical-large": wave_for(fish3d.body_length_m, "helical", {"c3": 1.1})}
+    waves3d = {
+        "helical": wave_for(fish3d.body_length_m, "helical"),
+        "helical-large": wave_for(fish3d.body_length_m, "helical", {"c3": 1.1}),
+    }
     for method in ("closed-form", "qp"):
         _pipeline(fish3d, waves3d["helical"], method)
     _pipeline(fish3d, waves3d["helical-large"], "qp")

@@ -90,23 +90,43 @@ def phases(recs: dict, gaits: dict) -> None:
     total = time.perf_counter() - t0
     st = pstats.Stats(prof)
     swim = _cumulative(st, "system.py:build_swim") - _cumulative(st, "coefficients.py:coefficient_loads")
-    part = {"derive_s": _cumulative(st, "build.py:build_dynamics"), "swim_assembly_s": swim,
-            "stage_jacobians_s": _cumulative(st, "replay.py:_rk4_frame"),
-            "generate_c_s": _cumulative(st, "cache.py:generate_c"),
-            "c_compiler_s": _cumulative(st, "subprocess.py:run"), "load_s": _cumulative(st, "cache.py:load_external")}
-    emit(bench="replay_phases", term_set="bundled", total_s=total, **part,
-         other_s=total - sum(part.values()), rhs_instructions=replay.system.functions["rhs"].n_instructions(),
-         library_bytes=sum(p.stat().st_size for p in Path(os.environ["SYMFISH_CACHE"]).glob("replay_*.so")))
+    part = {
+        "derive_s": _cumulative(st, "build.py:build_dynamics"),
+        "swim_assembly_s": swim,
+        "stage_jacobians_s": _cumulative(st, "replay.py:_rk4_frame"),
+        "generate_c_s": _cumulative(st, "cache.py:generate_c"),
+        "c_compiler_s": _cumulative(st, "subprocess.py:run"),
+        "load_s": _cumulative(st, "cache.py:load_external"),
+    }
+    emit(
+        bench="replay_phases",
+        term_set="bundled",
+        total_s=total,
+        **part,
+        other_s=total - sum(part.values()),
+        rhs_instructions=replay.system.functions["rhs"].n_instructions(),
+        library_bytes=sum(p.stat().st_size for p in Path(os.environ["SYMFISH_CACHE"]).glob("replay_*.so")),
+    )
     cases = [replay_case(replay, recs[n], gaits[n]) for n in TRAIN]
     prof = cProfile.Profile()
     fit = prof.runcall(identify, replay, cases)
     st = pstats.Stats(prof)
     run, resid = _cumulative(st, "track.py:run_case"), _cumulative(st, "track.py:_residual")
     algebra = _cumulative(st, "dogbox.py:dogbox") - _cumulative(st, "fit.py:evaluate")
-    emit(bench="fit_phases", term_set="bundled", total_s=fit.seconds, rollouts_s=run - resid,
-         residual_and_jacobian_s=resid, solver_and_callback_s=algebra,
-         per_rollout_ms=1e3 * (run - resid) / fit.rollouts, frames_per_rollout=[c.recording.n_frames for c in cases],
-         rollouts=fit.rollouts, jacobians=fit.jacobians, evaluations=len(fit.history), status=fit.status)
+    emit(
+        bench="fit_phases",
+        term_set="bundled",
+        total_s=fit.seconds,
+        rollouts_s=run - resid,
+        residual_and_jacobian_s=resid,
+        solver_and_callback_s=algebra,
+        per_rollout_ms=1e3 * (run - resid) / fit.rollouts,
+        frames_per_rollout=[c.recording.n_frames for c in cases],
+        rollouts=fit.rollouts,
+        jacobians=fit.jacobians,
+        evaluations=len(fit.history),
+        status=fit.status,
+    )
     os.environ["SYMFISH_CACHE"] = cache
     clear_caches()
 
@@ -130,34 +150,62 @@ def run_set(label: str, model, recs: dict, gaits: dict, peer) -> None:
     again = identify(replay, [cases[n] for n in TRAIN])
     emit(bench="replay_build", term_set=label, cold_s=cold, cached_s=cached, fourier_order=order)
     bound = next((w for w in fit.warnings if w.startswith("at a physical bound")), "")
-    emit(bench="identify", term_set=label, friction_law=model.water.friction_law, terms=list(model.water.terms),
-         fit_s=fit.seconds, cold_total_s=cold + fit.seconds, cached_total_s=cached + again.seconds,
-         rollouts=fit.rollouts, jacobians=fit.jacobians,
-         fitted=dict(zip(fit.names, fit.values.tolist(), strict=True)), ranges=_record_ranges(model, fit.names),
-         on_a_bound=[n.strip() for n in bound.split(":", 1)[1].split(",")] if bound else [],
-         std_errors=dict(zip(fit.names, fit.std_errors.tolist(), strict=True)),
-         residual_rms_mm={os.path.basename(k): 1000 * v for k, v in fit.residual_rms_m.items()},
-         cost_m2=fit.history[-1] / 2, warnings=list(fit.warnings), status=fit.status,
-         target_cold_s=10.0, target_cached_s=3.0)
+    emit(
+        bench="identify",
+        term_set=label,
+        friction_law=model.water.friction_law,
+        terms=list(model.water.terms),
+        fit_s=fit.seconds,
+        cold_total_s=cold + fit.seconds,
+        cached_total_s=cached + again.seconds,
+        rollouts=fit.rollouts,
+        jacobians=fit.jacobians,
+        fitted=dict(zip(fit.names, fit.values.tolist(), strict=True)),
+        ranges=_record_ranges(model, fit.names),
+        on_a_bound=[n.strip() for n in bound.split(":", 1)[1].split(",")] if bound else [],
+        std_errors=dict(zip(fit.names, fit.std_errors.tolist(), strict=True)),
+        residual_rms_mm={os.path.basename(k): 1000 * v for k, v in fit.residual_rms_m.items()},
+        cost_m2=fit.history[-1] / 2,
+        warnings=list(fit.warnings),
+        status=fit.status,
+        target_cold_s=10.0,
+        target_cached_s=3.0,
+    )
     ours, mm, theirs, covered, halves = [], [], [], [], []
     for p in predict(replay, list(cases.values()), fit.coefficients, fit.covariance, fit.names):
         name = os.path.basename(p.file)
         ebt = peer.speed(ebt_inputs(recs[name]))
         ebt_err = 100 * (ebt - p.measured_speed_m_s) / p.measured_speed_m_s
-        emit(bench="predict", term_set=label, file=name, held_out=name not in TRAIN,
-             **{k: v for k, v in p.as_dict().items() if k != "file"}, covers=_covers(p),
-             ebt_speed_m_s=ebt, ebt_error_pct=ebt_err)
+        emit(
+            bench="predict",
+            term_set=label,
+            file=name,
+            held_out=name not in TRAIN,
+            **{k: v for k, v in p.as_dict().items() if k != "file"},
+            covers=_covers(p),
+            ebt_speed_m_s=ebt,
+            ebt_error_pct=ebt_err,
+        )
         if name not in TRAIN:
             ours.append(abs(p.error_pct))
             mm.append(1000 * abs(p.predicted_speed_m_s - p.measured_speed_m_s))
             theirs.append(abs(ebt_err))
             covered.append(_covers(p))
             halves.append(_half_width_pct(p))
-    emit(bench="summary", term_set=label, held_out_mean_abs_error_pct=float(np.mean(ours)),
-         held_out_mean_abs_error_mm_s=float(np.mean(mm)),
-         ebt_held_out_mean_abs_error_pct=float(np.mean(theirs)), floor_pct=5.0, floor_mm_s=7.0,
-         ebt_alpha=peer.alpha, ebt_beta=peer.beta, covariance_inflation=fit.inflation,
-         held_out_band_coverage=float(np.mean(covered)), band_mean_half_width_pct=float(np.mean(halves)))
+    emit(
+        bench="summary",
+        term_set=label,
+        held_out_mean_abs_error_pct=float(np.mean(ours)),
+        held_out_mean_abs_error_mm_s=float(np.mean(mm)),
+        ebt_held_out_mean_abs_error_pct=float(np.mean(theirs)),
+        floor_pct=5.0,
+        floor_mm_s=7.0,
+        ebt_alpha=peer.alpha,
+        ebt_beta=peer.beta,
+        covariance_inflation=fit.inflation,
+        held_out_band_coverage=float(np.mean(covered)),
+        band_mean_half_width_pct=float(np.mean(halves)),
+    )
 
 
 def _covers(p) -> bool:
@@ -174,15 +222,33 @@ def loo(model) -> None:
     results = crossval(model, files, 60.0, parse_scale("0,1=0.142"), (0, 1))
     for r in results:
         for h in r.held_out:
-            emit(bench="loo", term_set=r.term_set.name, held_out=h.file, measured_m_s=h.measured_m_s,
-                 predicted_m_s=h.predicted_m_s, error_pct=h.error_pct, low_m_s=h.low_m_s, high_m_s=h.high_m_s,
-                 covers=h.covered, fitted=h.values, on_a_bound=list(h.at_bound), status=h.status,
-                 fit_s=h.seconds)
-        emit(bench="loo_set", term_set=r.term_set.name, friction_law=r.term_set.friction_law,
-             terms=list(r.term_set.terms), mean_abs_error_pct=r.mean_abs_error_pct,
-             mean_abs_error_mm_s=1000 * r.mean_abs_error_m_s, fits_on_a_bound=r.fits_on_a_bound,
-             band_coverage=r.band_coverage, build_s=r.build_seconds,
-             fit_s=float(sum(h.seconds for h in r.held_out)))
+            emit(
+                bench="loo",
+                term_set=r.term_set.name,
+                held_out=h.file,
+                measured_m_s=h.measured_m_s,
+                predicted_m_s=h.predicted_m_s,
+                error_pct=h.error_pct,
+                low_m_s=h.low_m_s,
+                high_m_s=h.high_m_s,
+                covers=h.covered,
+                fitted=h.values,
+                on_a_bound=list(h.at_bound),
+                status=h.status,
+                fit_s=h.seconds,
+            )
+        emit(
+            bench="loo_set",
+            term_set=r.term_set.name,
+            friction_law=r.term_set.friction_law,
+            terms=list(r.term_set.terms),
+            mean_abs_error_pct=r.mean_abs_error_pct,
+            mean_abs_error_mm_s=1000 * r.mean_abs_error_m_s,
+            fits_on_a_bound=r.fits_on_a_bound,
+            band_coverage=r.band_coverage,
+            build_s=r.build_seconds,
+            fit_s=float(sum(h.seconds for h in r.held_out)),
+        )
     emit(bench="loo_selected", term_set=selected(results).term_set.name)
 
 
@@ -198,16 +264,23 @@ def fin_kinematics(model, recs: dict, gaits: dict) -> None:
         k7, k8 = bf.markers.index(7), bf.markers.index(8)
         P = chain_polyline(chain, g.angles(r.t))
         om, out = 2 * math.pi * g.f_hz, {}
-        for label, dx, dy, tip in (("measured", bf.x[:, k8] - bf.x[:, k7], bf.y[:, k8] - bf.y[:, k7], bf.y[:, k8]),
-                                   ("simulated", *(P[:, -1] - P[:, -2]).T, P[:, -1, 1])):
+        for label, dx, dy, tip in (
+            ("measured", bf.x[:, k8] - bf.x[:, k7], bf.y[:, k8] - bf.y[:, k7], bf.y[:, k8]),
+            ("simulated", *(P[:, -1] - P[:, -2]).T, P[:, -1, 1]),
+        ):
             a, pa = harmonic(r.t, np.arctan2(dy, dx), g.f_hz)
             h, ph = harmonic(r.t, tip, g.f_hz)
             out[label] = (a, pa, abs(1j * om * h * np.exp(1j * ph) + U * a * np.exp(1j * pa)))
         (am, pm, wm), (a_s, ps, ws) = out["measured"], out["simulated"]
-        emit(bench="fin_kinematics", file=n, fin_angle_measured_deg=math.degrees(am),
-             fin_angle_simulated_deg=math.degrees(a_s),
-             fin_angle_phase_deg=math.degrees((ps - pm + math.pi) % (2 * math.pi) - math.pi),
-             tip_normal_speed_measured_m_s=wm, tip_normal_speed_simulated_m_s=ws)
+        emit(
+            bench="fin_kinematics",
+            file=n,
+            fin_angle_measured_deg=math.degrees(am),
+            fin_angle_simulated_deg=math.degrees(a_s),
+            fin_angle_phase_deg=math.degrees((ps - pm + math.pi) % (2 * math.pi) - math.pi),
+            tip_normal_speed_measured_m_s=wm,
+            tip_normal_speed_simulated_m_s=ws,
+        )
 
 
 def _load() -> dict:

@@ -86,8 +86,15 @@ SCENARIO = Path(__file__).resolve().parents[1] / "ocp" / "paper_p2p.toml"
 N_STARTS, MULTISTART = 4, 8
 FEAS_TOL, OBJ_TOL = 1e-6, 1e-6
 DIVERGED_F, DIVERGED_G = 1e3, 1e6
-DE_SETTINGS = {"popsize": 15, "maxiter": 250, "tol": 0.0, "mutation": (0.5, 1.0), "recombination": 0.7,
-               "polish": False, "init": "latinhypercube"}
+DE_SETTINGS = {
+    "popsize": 15,
+    "maxiter": 250,
+    "tol": 0.0,
+    "mutation": (0.5, 1.0),
+    "recombination": 0.7,
+    "polish": False,
+    "init": "latinhypercube",
+}
 SLSQP_OPTIONS = {"maxiter": 300, "ftol": 1e-10}
 
 
@@ -99,12 +106,21 @@ def machine_info() -> dict[str, object]:
     """nproc, usable cores, CPU model, current load and library versions."""
     cpu = "unknown"
     try:
-        cpu = next(line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
-                   if line.startswith("model name"))
+        cpu = next(
+            line.split(":", 1)[1].strip()
+            for line in Path("/proc/cpuinfo").read_text().splitlines()
+            if line.startswith("model name")
+        )
     except (OSError, StopIteration):
         pass
-    info: dict[str, object] = {"nproc": os.cpu_count(), "cpu_model": cpu, "python": platform.python_version(),
-                               "casadi": ca.__version__, "scipy": scipy.__version__, "numpy": np.__version__}
+    info: dict[str, object] = {
+        "nproc": os.cpu_count(),
+        "cpu_model": cpu,
+        "python": platform.python_version(),
+        "casadi": ca.__version__,
+        "scipy": scipy.__version__,
+        "numpy": np.__version__,
+    }
     if hasattr(os, "sched_getaffinity"):
         info["usable_cores"] = len(os.sched_getaffinity(0))
     if hasattr(os, "getloadavg"):
@@ -153,8 +169,9 @@ class Rollouts:
 def peer_function(problem) -> tuple[ca.Function, float]:
     """The NLP's f and g as one compiled function (the NLP's flags), and its compile time."""
     t0 = time.perf_counter()
-    fg = ca.Function("bench_fg", [problem.nlp["x"], problem.nlp["p"]], [problem.nlp["f"], problem.nlp["g"]],
-                     ["z", "p"], ["f", "g"])
+    fg = ca.Function(
+        "bench_fg", [problem.nlp["x"], problem.nlp["p"]], [problem.nlp["f"], problem.nlp["g"]], ["z", "p"], ["f", "g"]
+    )
     lib = build_library(generate_c([fg]), "bench_fg", NLP_FLAGS)
     return ca.external("bench_fg", str(lib)), time.perf_counter() - t0
 
@@ -165,15 +182,27 @@ def max_violation(problem, z: np.ndarray, g: np.ndarray) -> float:
     return float(max(0.0, np.nanmax(rows[np.isfinite(rows)])))
 
 
-def record(problem, method: str, start: int, z: np.ndarray, wall: float, status: str, iterations: int,
-           evaluations: dict) -> dict:
+def record(
+    problem, method: str, start: int, z: np.ndarray, wall: float, status: str, iterations: int, evaluations: dict
+) -> dict:
     p = problem.parameters()
     out = [float(v) for v in problem.functions["objective"](z, p)]
     g = np.array(problem.functions["constraints"](z, p)).ravel()
     viol = max_violation(problem, z, g)
-    row = {"method": method, "start": start, "wall_s": round(wall, 3), **evaluations, "objective": out[0],
-           "path_length_m": out[1], "duration_s": out[3], "max_violation": viol, "feasible": viol <= FEAS_TOL,
-           "status": status, "iterations": iterations, "values": problem.values(z)}
+    row = {
+        "method": method,
+        "start": start,
+        "wall_s": round(wall, 3),
+        **evaluations,
+        "objective": out[0],
+        "path_length_m": out[1],
+        "duration_s": out[3],
+        "max_violation": viol,
+        "feasible": viol <= FEAS_TOL,
+        "status": status,
+        "iterations": iterations,
+        "values": problem.values(z),
+    }
     emit(bench="solve", **row)
     return row
 
@@ -183,8 +212,12 @@ def run_ipopt(problem, solver, start: int, z0: np.ndarray) -> dict:
     sol = solve_problem(problem, z0, solver=solver, raise_on_failure=False)
     wall = time.perf_counter() - t0
     st = solver.stats()
-    evals = {"n_f": st["n_call_nlp_f"], "n_g": st["n_call_nlp_g"], "n_grad_f": st["n_call_nlp_grad_f"],
-             "n_jac_g": st["n_call_nlp_jac_g"]}
+    evals = {
+        "n_f": st["n_call_nlp_f"],
+        "n_g": st["n_call_nlp_g"],
+        "n_grad_f": st["n_call_nlp_grad_f"],
+        "n_jac_g": st["n_call_nlp_jac_g"],
+    }
     return record(problem, "ipopt", start, sol.z, wall, sol.status, sol.iterations, evals)
 
 
@@ -199,11 +232,25 @@ def run_slsqp(problem, fg, start: int, z0: np.ndarray) -> dict:
     t0 = time.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        res = minimize(ro.f, z0, method="SLSQP", bounds=Bounds(lo, hi),
-                       constraints=[{"type": "ineq", "fun": inequality(problem, ro)}], options=SLSQP_OPTIONS)
+        res = minimize(
+            ro.f,
+            z0,
+            method="SLSQP",
+            bounds=Bounds(lo, hi),
+            constraints=[{"type": "ineq", "fun": inequality(problem, ro)}],
+            options=SLSQP_OPTIONS,
+        )
     wall = time.perf_counter() - t0
-    return record(problem, "slsqp_fd", start, res.x, wall, res.message, int(res.nit),
-                  {"rollouts": ro.count, "diverged": ro.diverged})
+    return record(
+        problem,
+        "slsqp_fd",
+        start,
+        res.x,
+        wall,
+        res.message,
+        int(res.nit),
+        {"rollouts": ro.count, "diverged": ro.diverged},
+    )
 
 
 def run_de(problem, fg, start: int, z0: np.ndarray) -> dict:
@@ -212,22 +259,42 @@ def run_de(problem, fg, start: int, z0: np.ndarray) -> dict:
     t0 = time.perf_counter()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        res = differential_evolution(ro.f, Bounds(lo, hi), x0=z0, seed=start,
-                                     constraints=NonlinearConstraint(ro.g, problem.lbg, problem.ubg), **DE_SETTINGS)
+        res = differential_evolution(
+            ro.f,
+            Bounds(lo, hi),
+            x0=z0,
+            seed=start,
+            constraints=NonlinearConstraint(ro.g, problem.lbg, problem.ubg),
+            **DE_SETTINGS,
+        )
     wall = time.perf_counter() - t0
-    return record(problem, "differential_evolution", start, res.x, wall, res.message, int(res.nit),
-                  {"rollouts": ro.count, "diverged": ro.diverged})
+    return record(
+        problem,
+        "differential_evolution",
+        start,
+        res.x,
+        wall,
+        res.message,
+        int(res.nit),
+        {"rollouts": ro.count, "diverged": ro.diverged},
+    )
 
 
 def compare(start: int, rows: dict[str, dict]) -> dict:
     ip = rows["ipopt"]
     peers = {m: r for m, r in rows.items() if m != "ipopt"}
-    better = {m: bool(ip["feasible"] and (not r["feasible"] or ip["objective"] <= r["objective"] + OBJ_TOL))
-              for m, r in peers.items()}
+    better = {
+        m: bool(ip["feasible"] and (not r["feasible"] or ip["objective"] <= r["objective"] + OBJ_TOL))
+        for m, r in peers.items()
+    }
     faster = {m: ip["wall_s"] < r["wall_s"] for m, r in peers.items()}
-    line = {"start": start, **{f"{m}_objective": r["objective"] for m, r in rows.items()},
-            **{f"{m}_wall_s": r["wall_s"] for m, r in rows.items()},
-            "ipopt_equal_or_better": better, "ipopt_faster": faster}
+    line = {
+        "start": start,
+        **{f"{m}_objective": r["objective"] for m, r in rows.items()},
+        **{f"{m}_wall_s": r["wall_s"] for m, r in rows.items()},
+        "ipopt_equal_or_better": better,
+        "ipopt_faster": faster,
+    }
     emit(bench="compare", **line)
     return line
 
@@ -235,10 +302,15 @@ def compare(start: int, rows: dict[str, dict]) -> dict:
 def budget(lines: list[dict], ms: dict) -> None:
     """One 8-start IPOPT multistart against one differential-evolution run: quality for the wall time."""
     de = [(line["differential_evolution_objective"], line["differential_evolution_wall_s"]) for line in lines]
-    emit(bench="budget", ipopt_multistart_wall_s=ms["wall_s"], ipopt_multistart_best=ms["best_objective"],
-         de_wall_s=[w for _, w in de], de_objectives=[o for o, _ in de],
-         multistart_equal_or_better_than_de=[bool(ms["best_objective"] <= o + OBJ_TOL) for o, _ in de],
-         multistart_faster_than_de=[bool(ms["wall_s"] < w) for _, w in de])
+    emit(
+        bench="budget",
+        ipopt_multistart_wall_s=ms["wall_s"],
+        ipopt_multistart_best=ms["best_objective"],
+        de_wall_s=[w for _, w in de],
+        de_objectives=[o for o, _ in de],
+        multistart_equal_or_better_than_de=[bool(ms["best_objective"] <= o + OBJ_TOL) for o, _ in de],
+        multistart_faster_than_de=[bool(ms["wall_s"] < w) for _, w in de],
+    )
 
 
 def bench_multistart(problem) -> dict:
@@ -255,12 +327,23 @@ def bench_multistart(problem) -> dict:
         (verified if ok else suspect).append((f, s))
     obj = sorted(f for f, _ in verified)
     spread = (obj[-1] - obj[0]) if obj else float("nan")
-    emit(bench="multistart", starts=MULTISTART, wall_s=round(wall, 2), target_s=30.0, returned=len(solutions),
-         failures=len(failures), failure_messages=[f[:160] for f in failures],
-         returned_but_not_feasible=[{"status": s.status, "reported_objective": s.objective, "objective": f}
-                                    for f, s in suspect],
-         objectives=obj, spread=spread, relative_spread=spread / obj[0] if obj else float("nan"),
-         statuses=[s.status for s in solutions], best=min(verified, key=lambda v: v[0])[1].values if obj else None)
+    emit(
+        bench="multistart",
+        starts=MULTISTART,
+        wall_s=round(wall, 2),
+        target_s=30.0,
+        returned=len(solutions),
+        failures=len(failures),
+        failure_messages=[f[:160] for f in failures],
+        returned_but_not_feasible=[
+            {"status": s.status, "reported_objective": s.objective, "objective": f} for f, s in suspect
+        ],
+        objectives=obj,
+        spread=spread,
+        relative_spread=spread / obj[0] if obj else float("nan"),
+        statuses=[s.status for s in solutions],
+        best=min(verified, key=lambda v: v[0])[1].values if obj else None,
+    )
     return {"wall_s": wall, "best_objective": obj[0] if obj else float("inf")}
 
 
@@ -280,14 +363,23 @@ def main() -> None:
     t0 = time.perf_counter()
     for _ in range(200):
         fg(z0, p)
-    emit(bench="build", problem_s=round(problem_s, 3), first_solver_s=round(first_s, 2),
-         cached_solver_s=round(cached_s, 3), peer_fg_compile_s=round(fg_s, 2),
-         fg_eval_us=round((time.perf_counter() - t0) / 200 * 1e6, 1), flags=list(NLP_FLAGS))
+    emit(
+        bench="build",
+        problem_s=round(problem_s, 3),
+        first_solver_s=round(first_s, 2),
+        cached_solver_s=round(cached_s, 3),
+        peer_fg_compile_s=round(fg_s, 2),
+        fg_eval_us=round((time.perf_counter() - t0) / 200 * 1e6, 1),
+        flags=list(NLP_FLAGS),
+    )
     starts = start_points(problem, N_STARTS, problem.scenario.seed)
     lines = []
     for i, z in enumerate(starts):
-        rows = {"ipopt": run_ipopt(problem, solver, i, z), "slsqp_fd": run_slsqp(problem, fg, i, z),
-                "differential_evolution": run_de(problem, fg, i, z)}
+        rows = {
+            "ipopt": run_ipopt(problem, solver, i, z),
+            "slsqp_fd": run_slsqp(problem, fg, i, z),
+            "differential_evolution": run_de(problem, fg, i, z),
+        }
         lines.append(compare(i, rows))
     ms = bench_multistart(problem)
     budget(lines, ms)
@@ -296,8 +388,11 @@ def main() -> None:
 
 def targets(lines: list[dict], first_s: float, ms_wall: float) -> None:
     per_start = max(line["ipopt_wall_s"] for line in lines)
-    checks = [("per_start_s (slowest IPOPT start, cached solver)", per_start, 5.0),
-              ("first_build_s", first_s, 30.0), ("multistart_8_s", ms_wall, 30.0)]
+    checks = [
+        ("per_start_s (slowest IPOPT start, cached solver)", per_start, 5.0),
+        ("first_build_s", first_s, 30.0),
+        ("multistart_8_s", ms_wall, 30.0),
+    ]
     for name, value, limit in checks:
         emit(bench="target", name=name, value=round(value, 3), limit=limit, met=bool(value <= limit))
     for what in ("ipopt_equal_or_better", "ipopt_faster"):

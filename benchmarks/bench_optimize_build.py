@@ -36,7 +36,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = sorted(str(p) for p in (ROOT / "ocp").glob("*.toml")) + [
-    str(ROOT / "tests" / "data" / "user-fish" / "taper5_p2p.toml")]
+    str(ROOT / "tests" / "data" / "user-fish" / "taper5_p2p.toml")
+]
 
 _CHILD = r"""
 import json, sys, time, dataclasses
@@ -69,8 +70,13 @@ print(json.dumps({"bench": "build", "scenario": sc.name, "model": sc.model.name,
 
 
 def _machine() -> dict:
-    return {"bench": "machine", "nproc": os.cpu_count(), "load_average_1min": os.getloadavg()[0],
-            "cpu_model": platform.processor() or platform.machine(), "python": platform.python_version()}
+    return {
+        "bench": "machine",
+        "nproc": os.cpu_count(),
+        "load_average_1min": os.getloadavg()[0],
+        "cpu_model": platform.processor() or platform.machine(),
+        "python": platform.python_version(),
+    }
 
 
 def main() -> None:

@@ -41,14 +41,18 @@ from symfish.swim.settle import simulate_until_steady  # noqa: E402
 from symfish.waves import wave_for  # noqa: E402
 
 DATA = Path(__file__).resolve().parents[1] / "tests" / "data"
-FISH = {"taper5": (str(DATA / "user-fish" / "taper5.toml"), {"c3": 0.15, "f": 0.8}),
-        "four_joint_fish": (str(DATA / "four_joint_fish.toml"), {}),
-        "fish_4link": ("fish_4link", {})}
+FISH = {
+    "taper5": (str(DATA / "user-fish" / "taper5.toml"), {"c3": 0.15, "f": 0.8}),
+    "four_joint_fish": (str(DATA / "four_joint_fish.toml"), {}),
+    "fish_4link": ("fish_4link", {}),
+}
 
 
 def emit(**kw: object) -> None:
-    print(json.dumps({"machine": f"{platform.machine()} {os.cpu_count()} cores",
-                      "load": os.getloadavg()[0], **kw}), flush=True)
+    print(
+        json.dumps({"machine": f"{platform.machine()} {os.cpu_count()} cores", "load": os.getloadavg()[0], **kw}),
+        flush=True,
+    )
 
 
 def bench_swims(name: str) -> None:
@@ -56,9 +60,11 @@ def bench_swims(name: str) -> None:
     model = load_model(path)
     wave = wave_for(model.body_length_m, None, params, None)
     out = {}
-    for key, kw in (("fixed5", {"duration_s": 5.0}),
-                    ("until", {"duration_s": 5.0, "max_duration_s": 120.0}),
-                    ("long40", {"duration_s": 40.0})):
+    for key, kw in (
+        ("fixed5", {"duration_s": 5.0}),
+        ("until", {"duration_s": 5.0, "max_duration_s": 120.0}),
+        ("long40", {"duration_s": 40.0}),
+    ):
         t0 = time.perf_counter()
         rep = run_swim(model=model, wave=wave, **kw)
         out[f"{key}_speed_m_s"] = round(rep.metrics.mean_speed_m_s, 5)
@@ -66,9 +72,15 @@ def bench_swims(name: str) -> None:
         out[f"{key}_swum_s"] = round(float(rep.result.t[-1]), 3)
         out[f"{key}_wall_s"] = round(time.perf_counter() - t0, 3)
     ref = out["long40_speed_m_s"]
-    emit(bench="swim5", fish=name, wave=params or "default", **out,
-         agree_percent=round(100 * (out["until_speed_m_s"] / ref - 1), 3),
-         fixed5_error_percent=round(100 * (out["fixed5_speed_m_s"] / ref - 1), 3), floor_percent=2.0)
+    emit(
+        bench="swim5",
+        fish=name,
+        wave=params or "default",
+        **out,
+        agree_percent=round(100 * (out["until_speed_m_s"] / ref - 1), 3),
+        fixed5_error_percent=round(100 * (out["fixed5_speed_m_s"] / ref - 1), 3),
+        floor_percent=2.0,
+    )
 
 
 def bench_map(name: str, n: int, cells: int) -> None:
@@ -79,20 +91,26 @@ def bench_map(name: str, n: int, cells: int) -> None:
     f, lam = np.linspace(0.0, 2.8, n), np.linspace(0.8, 2.2, n)
     build_fish(path, spec.family, mode="torque")
     walls = {}
-    for key, s in (("fixed10", SweepSpec(**{**spec.__dict__, "max_duration_s": spec.duration_s})),
-                   ("steady", spec)):
+    for key, s in (("fixed10", SweepSpec(**{**spec.__dict__, "max_duration_s": spec.duration_s})), ("steady", spec)):
         t0 = time.perf_counter()
         sweep = run_sweep(f, lam, spec=s)
         walls[key] = (time.perf_counter() - t0, sweep)
     sweep = walls["steady"][1]
     st = sweep.status
-    emit(bench="map", fish=name, grid=f"{n}x{n}", wall_fixed10_s=round(walls["fixed10"][0], 3),
-         wall_steady_s=round(walls["steady"][0], 3),
-         slowdown=round(walls["steady"][0] / walls["fixed10"][0], 3),
-         steady=int((st == STEADY).sum()), not_steady=int((st == 0).sum()),
-         no_beats=int((st == -1).sum()), failed=int((st == -2).sum()),
-         saturated=int(sweep.saturated.sum()),
-         fixed10_cells_steady=int((walls["fixed10"][1].status == STEADY).sum()))
+    emit(
+        bench="map",
+        fish=name,
+        grid=f"{n}x{n}",
+        wall_fixed10_s=round(walls["fixed10"][0], 3),
+        wall_steady_s=round(walls["steady"][0], 3),
+        slowdown=round(walls["steady"][0] / walls["fixed10"][0], 3),
+        steady=int((st == STEADY).sum()),
+        not_steady=int((st == 0).sum()),
+        no_beats=int((st == -1).sum()),
+        failed=int((st == -2).sum()),
+        saturated=int(sweep.saturated.sum()),
+        fixed10_cells_steady=int((walls["fixed10"][1].status == STEADY).sum()),
+    )
     idx = np.argwhere(st == STEADY)
     pick = idx[np.linspace(0, len(idx) - 1, min(cells, len(idx))).astype(int)] if len(idx) else idx
     fish = build_fish(path, spec.family, mode="torque")
@@ -102,10 +120,16 @@ def bench_map(name: str, n: int, cells: int) -> None:
         _r, v = simulate_until_steady(fish.system, w, float(f[j]), 10.0, 60.0)
         if v.steady:
             errs.append(100 * (sweep.speed[i, j] / v.speed_m_s - 1))
-    emit(bench="map_vs_swim", fish=name, grid=f"{n}x{n}", cells=len(errs),
-         max_abs_percent=round(float(np.max(np.abs(errs))), 3) if errs else None,
-         mean_percent=round(float(np.mean(errs)), 3) if errs else None, floor_percent=2.0,
-         model_sha256=model.sha256)
+    emit(
+        bench="map_vs_swim",
+        fish=name,
+        grid=f"{n}x{n}",
+        cells=len(errs),
+        max_abs_percent=round(float(np.max(np.abs(errs))), 3) if errs else None,
+        mean_percent=round(float(np.mean(errs)), 3) if errs else None,
+        floor_percent=2.0,
+        model_sha256=model.sha256,
+    )
 
 
 if __name__ == "__main__":

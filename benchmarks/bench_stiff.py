@@ -33,8 +33,7 @@ from symfish.swim.ore_result import STEADY  # noqa: E402
 from symfish.swim.simulate import build_integrator  # noqa: E402
 
 DATA = Path(__file__).resolve().parents[1] / "tests" / "data"
-FISH = {"paper_fish": "paper_fish", "fish_4link": "fish_4link",
-        "four_joint_fish": str(DATA / "four_joint_fish.toml")}
+FISH = {"paper_fish": "paper_fish", "fish_4link": "fish_4link", "four_joint_fish": str(DATA / "four_joint_fish.toml")}
 
 
 def emit(**kw: object) -> None:
@@ -58,8 +57,9 @@ def bench_fish(name: str, n: int) -> dict:
         order = np.arange(n * n).reshape(n, n).T.ravel()
         choice = sweep_step(spec, sweep_params(spec, f, lam)[order])
         if choice.method != "cvodes":  # compiled before the clock starts
-            build_integrator(system, round_s(spec), choice.dt_s, spec.output_dt_s, True,
-                             batch=spec.chunk, method=choice.method)
+            build_integrator(
+                system, round_s(spec), choice.dt_s, spec.output_dt_s, True, batch=spec.chunk, method=choice.method
+            )
         t0 = time.perf_counter()
         sweep = run_sweep(f, lam, spec=spec)
         out[method] = (time.perf_counter() - t0, sweep)
@@ -68,14 +68,27 @@ def bench_fish(name: str, n: int) -> dict:
     sp = _agreement(s_au.speed, s_rk.speed, both)
     pw = _agreement(s_au.power, s_rk.power, both & (s_rk.power > 0))
     for method, (wall, s) in out.items():
-        row = {"bench": "ore_map", "fish": name, "grid": f"{n}x{n}", "method_option": method,
-               "method": s.meta["method"], "dt_s": round(s.meta["dt_s"], 6), "wall_s": round(wall, 3),
-               "steady": int((s.status == STEADY).sum()), "saturated": int(s.saturated.sum()),
-               "load_average_1min": os.getloadavg()[0]}
+        row = {
+            "bench": "ore_map",
+            "fish": name,
+            "grid": f"{n}x{n}",
+            "method_option": method,
+            "method": s.meta["method"],
+            "dt_s": round(s.meta["dt_s"], 6),
+            "wall_s": round(wall, 3),
+            "steady": int((s.status == STEADY).sum()),
+            "saturated": int(s.saturated.sum()),
+            "load_average_1min": os.getloadavg()[0],
+        }
         if method == "auto":
-            row.update(speedup_vs_rk4=round(w_rk / w_au, 3), cells_compared=int(both.sum()),
-                       speed_max_abs_percent=sp[0], speed_median_abs_percent=sp[1],
-                       power_max_abs_percent=pw[0], power_median_abs_percent=pw[1])
+            row.update(
+                speedup_vs_rk4=round(w_rk / w_au, 3),
+                cells_compared=int(both.sum()),
+                speed_max_abs_percent=sp[0],
+                speed_median_abs_percent=sp[1],
+                power_max_abs_percent=pw[0],
+                power_median_abs_percent=pw[1],
+            )
         emit(**row)
     return {"auto": w_au, "rk4": w_rk}
 
@@ -83,12 +96,23 @@ def bench_fish(name: str, n: int) -> dict:
 if __name__ == "__main__":
     n = int(sys.argv[sys.argv.index("--map") + 1]) if "--map" in sys.argv else 50
     names = [sys.argv[sys.argv.index("--fish") + 1]] if "--fish" in sys.argv else list(FISH)
-    emit(bench="machine", machine=f"{platform.machine()} {os.cpu_count()} cores",
-         cpu=platform.processor() or platform.machine(), load_average_1min=os.getloadavg()[0])
+    emit(
+        bench="machine",
+        machine=f"{platform.machine()} {os.cpu_count()} cores",
+        cpu=platform.processor() or platform.machine(),
+        load_average_1min=os.getloadavg()[0],
+    )
     walls = {name: bench_fish(name, n) for name in names}
     if "paper_fish" in walls:
         ref = walls["paper_fish"]
         for name, w in walls.items():
-            emit(bench="ratio", fish=name, grid=f"{n}x{n}", auto_vs_paper_fish_auto=round(w["auto"] / ref["auto"], 3),
-                 rk4_vs_paper_fish_rk4=round(w["rk4"] / ref["rk4"], 3), floor=2.0,
-                 met=bool(w["auto"] / ref["auto"] <= 2.0), load_average_1min=os.getloadavg()[0])
+            emit(
+                bench="ratio",
+                fish=name,
+                grid=f"{n}x{n}",
+                auto_vs_paper_fish_auto=round(w["auto"] / ref["auto"], 3),
+                rk4_vs_paper_fish_rk4=round(w["rk4"] / ref["rk4"], 3),
+                floor=2.0,
+                met=bool(w["auto"] / ref["auto"] <= 2.0),
+                load_average_1min=os.getloadavg()[0],
+            )

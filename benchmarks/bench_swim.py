@@ -88,13 +88,22 @@ def bench_swims(model: str) -> float:
         wall = best(lambda fish=fish, p=p: simulate(fish.system, p, 60.0), 7)
         walls[mode] = wall
         steps = round(60.0 / r.meta["dt_s"])
-        emit(bench="swim_60s", model=model, mode=mode, method=r.meta["method"],
-             dt_s=r.meta["dt_s"], steps=steps, wall_s=round(wall, 4),
-             us_per_step=round(wall / steps * 1e6, 3), build_s=round(build_s, 3),
-             choose_s=round(choose_s, 3), cold_compile_s=round(compile_s, 3),
-             target_s=0.08 if model == "paper_fish" else None,
-             stiffness_per_s=round(choice.stiffness_per_s, 1),
-             mean_speed_m_s=round(float(r.mean_velocity(30.0)[0]), 4))
+        emit(
+            bench="swim_60s",
+            model=model,
+            mode=mode,
+            method=r.meta["method"],
+            dt_s=r.meta["dt_s"],
+            steps=steps,
+            wall_s=round(wall, 4),
+            us_per_step=round(wall / steps * 1e6, 3),
+            build_s=round(build_s, 3),
+            choose_s=round(choose_s, 3),
+            cold_compile_s=round(compile_s, 3),
+            target_s=0.08 if model == "paper_fish" else None,
+            stiffness_per_s=round(choice.stiffness_per_s, 1),
+            mean_speed_m_s=round(float(r.mean_velocity(30.0)[0]), 4),
+        )
     return walls["prescribed"]
 
 
@@ -109,10 +118,16 @@ def bench_mujoco(symfish_wall: float) -> None:
     motion = ramped(chord_joint_motion(fish.model, fish.family), 0.5)
     runs = [mujoco_swim(fish.model, motion, p, 60.0) for _ in range(3)]
     wall = min(r.wall_s for r in runs)
-    emit(bench="mujoco_rollout_60s", steps=60000, wall_s=round(wall, 4),
-         us_per_step=round(wall / 60000 * 1e6, 3), fluid_model=runs[0].fluid_model,
-         mean_speed_m_s=round(float(runs[0].mean_velocity[0]), 5),
-         speedup_symfish_vs_mujoco=round(wall / symfish_wall, 2), target_speedup=5.0)
+    emit(
+        bench="mujoco_rollout_60s",
+        steps=60000,
+        wall_s=round(wall, 4),
+        us_per_step=round(wall / 60000 * 1e6, 3),
+        fluid_model=runs[0].fluid_model,
+        mean_speed_m_s=round(float(runs[0].mean_velocity[0]), 5),
+        speedup_symfish_vs_mujoco=round(wall / symfish_wall, 2),
+        target_speedup=5.0,
+    )
 
 
 def motion_3d() -> ca.Function:
@@ -122,8 +137,9 @@ def motion_3d() -> ca.Function:
     w = 2 * np.pi * p[1] * t
     q = ca.vertcat(p[0] * ca.sin(w), 0.1 * ca.sin(w), 1.5 * p[0] * ca.sin(w - 1.2), 0)
     dq = ca.jtimes(q, t, ca.DM(1))
-    return ramped(ca.Function("joint_motion", [t, p], [q, dq, ca.jtimes(dq, t, ca.DM(1))],
-                              ["t", "p"], ["q", "dq", "ddq"]), 0.5)
+    return ramped(
+        ca.Function("joint_motion", [t, p], [q, dq, ca.jtimes(dq, t, ca.DM(1))], ["t", "p"], ["q", "dq", "ddq"]), 0.5
+    )
 
 
 def helical_motion(model) -> tuple[ca.Function, np.ndarray]:  # noqa: ANN001
@@ -156,13 +172,24 @@ def bench_swims_3d(wave: str = "hand") -> float:
         r = simulate(system, p, 60.0)
         walls[mode] = wall = best(lambda system=system: simulate(system, p, 60.0), 7)
         steps = round(60.0 / r.meta["dt_s"])
-        emit(bench="swim3d_60s", model=model.name, wave=wave, mode=mode, method=r.meta["method"],
-             dt_s=r.meta["dt_s"], steps=steps, wall_s=round(wall, 4),
-             us_per_step=round(wall / steps * 1e6, 3), build_s=round(build_s, 3),
-             choose_s=round(choose_s, 3), cold_compile_s=round(compile_s, 3), target_s=0.2,
-             stiffness_per_s=round(choice.stiffness_per_s, 1),
-             mean_velocity_m_s=[round(float(v), 4) for v in r.mean_velocity(30.0)],
-             pitch_roll_range_deg=[round(float(np.degrees(np.ptp(r.q[:, k]))), 2) for k in (4, 5)])
+        emit(
+            bench="swim3d_60s",
+            model=model.name,
+            wave=wave,
+            mode=mode,
+            method=r.meta["method"],
+            dt_s=r.meta["dt_s"],
+            steps=steps,
+            wall_s=round(wall, 4),
+            us_per_step=round(wall / steps * 1e6, 3),
+            build_s=round(build_s, 3),
+            choose_s=round(choose_s, 3),
+            cold_compile_s=round(compile_s, 3),
+            target_s=0.2,
+            stiffness_per_s=round(choice.stiffness_per_s, 1),
+            mean_velocity_m_s=[round(float(v), 4) for v in r.mean_velocity(30.0)],
+            pitch_roll_range_deg=[round(float(np.degrees(np.ptp(r.q[:, k]))), 2) for k in (4, 5)],
+        )
     try:
         from symfish.swim.mujoco_check import mujoco_swim
     except ImportError:
@@ -170,10 +197,18 @@ def bench_swims_3d(wave: str = "hand") -> float:
         return walls["prescribed"]
     runs = [mujoco_swim(model, motion, p, 60.0, base="6dof") for _ in range(3)]
     wall = min(r.wall_s for r in runs)
-    emit(bench="mujoco_rollout_3d_60s", model=model.name, wave=wave, steps=60000, wall_s=round(wall, 4),
-         us_per_step=round(wall / 60000 * 1e6, 3), fluid_model=runs[0].fluid_model,
-         mean_velocity_m_s=[round(float(v), 5) for v in runs[0].mean_velocity],
-         speedup_symfish_vs_mujoco=round(wall / walls["prescribed"], 2), target_speedup=5.0)
+    emit(
+        bench="mujoco_rollout_3d_60s",
+        model=model.name,
+        wave=wave,
+        steps=60000,
+        wall_s=round(wall, 4),
+        us_per_step=round(wall / 60000 * 1e6, 3),
+        fluid_model=runs[0].fluid_model,
+        mean_velocity_m_s=[round(float(v), 5) for v in runs[0].mean_velocity],
+        speedup_symfish_vs_mujoco=round(wall / walls["prescribed"], 2),
+        target_speedup=5.0,
+    )
     return walls["prescribed"]
 
 
@@ -187,12 +222,24 @@ def bench_ore(model: str) -> None:
         s = run_sweep(f, lam, spec=spec)
         total = time.perf_counter() - t0
         fp, lp, up = s.peak()
-        emit(bench="ore", model=model, grid=f"{n}x{n}", swims=n * n, swim_s=10.0,
-             dt_bound_s=spec.dt_s, method=s.meta["method"], dt_s=round(s.meta["dt_s"], 6),
-             sweep_wall_s=round(s.meta["wall_s"], 3), total_with_setup_s=round(total, 3),
-             us_per_swim=round(s.meta["wall_s"] / (n * n) * 1e6, 1), executor=s.meta["executor"],
-             peak_speed_m_s=round(up, 4), peak_f_hz=round(fp, 3), peak_wavelength_L=round(lp, 3),
-             target_s=5.0 if n == 50 and model == "paper_fish" else None)
+        emit(
+            bench="ore",
+            model=model,
+            grid=f"{n}x{n}",
+            swims=n * n,
+            swim_s=10.0,
+            dt_bound_s=spec.dt_s,
+            method=s.meta["method"],
+            dt_s=round(s.meta["dt_s"], 6),
+            sweep_wall_s=round(s.meta["wall_s"], 3),
+            total_with_setup_s=round(total, 3),
+            us_per_swim=round(s.meta["wall_s"] / (n * n) * 1e6, 1),
+            executor=s.meta["executor"],
+            peak_speed_m_s=round(up, 4),
+            peak_f_hz=round(fp, 3),
+            peak_wavelength_L=round(lp, 3),
+            target_s=5.0 if n == 50 and model == "paper_fish" else None,
+        )
 
 
 def bench_property(n_models: int) -> None:
@@ -203,8 +250,7 @@ def bench_property(n_models: int) -> None:
 
     rows: list[dict] = []
 
-    @settings(max_examples=n_models, deadline=None, database=None,
-              suppress_health_check=list(HealthCheck))
+    @settings(max_examples=n_models, deadline=None, database=None, suppress_health_check=list(HealthCheck))
     @given(fish_and_family())
     def one(case):
         model, _ = case
@@ -213,15 +259,26 @@ def bench_property(n_models: int) -> None:
             err, dist, method = converged_swim(model, fam)
             worst = max(worst, err / max(dist, 1e-9))
             methods.add(method)
-        rows.append({"joints": model.n_joints, "mass_kg": round(model.total_mass_kg, 3),
-                     "length_m": round(model.body_length_m, 3), "worst_rel": worst,
-                     "methods": sorted(methods), "wall_s": round(time.perf_counter() - t0, 1)})
+        rows.append(
+            {
+                "joints": model.n_joints,
+                "mass_kg": round(model.total_mass_kg, 3),
+                "length_m": round(model.body_length_m, 3),
+                "worst_rel": worst,
+                "methods": sorted(methods),
+                "wall_s": round(time.perf_counter() - t0, 1),
+            }
+        )
         emit(bench="property", **rows[-1])
 
     one()
-    emit(bench="property_summary", models=len(rows), families=len(FAMILIES),
-         swims=2 * len(rows) * len(FAMILIES),
-         worst_rel=max(r["worst_rel"] for r in rows) if rows else None)
+    emit(
+        bench="property_summary",
+        models=len(rows),
+        families=len(FAMILIES),
+        swims=2 * len(rows) * len(FAMILIES),
+        worst_rel=max(r["worst_rel"] for r in rows) if rows else None,
+    )
 
 
 if __name__ == "__main__":

@@ -49,8 +49,14 @@ def numpy_lh_cubic_derivatives(x: np.ndarray, t: np.ndarray, p: dict[str, float]
     ph = k * x - w * t
     s, c = np.sin(ph), np.cos(ph)
     h_x = denv * s + env * k * c
-    return (env * s, -w * env * c, h_x, -w * w * env * s, -w * (denv * c - env * k * s),
-            ddenv * s + 2 * denv * k * c - env * k * k * s)
+    return (
+        env * s,
+        -w * env * c,
+        h_x,
+        -w * w * env * s,
+        -w * (denv * c - env * k * s),
+        ddenv * s + 2 * denv * k * c - env * k * k * s,
+    )
 
 
 def main() -> None:
@@ -64,25 +70,54 @@ def main() -> None:
         w.derivatives(x[:10], t[:10])
         w.h(x[:10], t[:10])
         emit(bench="wave_build_s", family=name, impl="symfish", value=time.perf_counter() - t0)
-        emit(bench="wave_h_ns_per_sample", family=name, impl="symfish", n=N,
-             value=per_sample_ns(lambda w=w: w.h(x, t)))
-        emit(bench="wave_derivs_ns_per_sample", family=name, impl="symfish", n=N, outputs=6,
-             value=per_sample_ns(lambda w=w: w.derivatives(x, t)))
+        emit(bench="wave_h_ns_per_sample", family=name, impl="symfish", n=N, value=per_sample_ns(lambda w=w: w.h(x, t)))
+        emit(
+            bench="wave_derivs_ns_per_sample",
+            family=name,
+            impl="symfish",
+            n=N,
+            outputs=6,
+            value=per_sample_ns(lambda w=w: w.derivatives(x, t)),
+        )
         f = fam.function()
-        emit(bench="wave_derivs_ns_per_sample", family=name, impl="casadi-naive-row-call",
-             n=N, outputs=6, value=per_sample_ns(lambda f=f, w=w: f(xr, tr, w.p, L)))
+        emit(
+            bench="wave_derivs_ns_per_sample",
+            family=name,
+            impl="casadi-naive-row-call",
+            n=N,
+            outputs=6,
+            value=per_sample_ns(lambda f=f, w=w: f(xr, tr, w.p, L)),
+        )
     w = make_wave("lh-cubic", L=L, k=K, f=F)
-    emit(bench="wave_h_ns_per_sample", family="lh-cubic", impl="numpy-formula", n=N,
-         value=per_sample_ns(lambda: numpy_lh_cubic(x, t, w.params)))
-    emit(bench="wave_derivs_ns_per_sample", family="lh-cubic", impl="numpy-analytic", n=N,
-         outputs=6, value=per_sample_ns(lambda: numpy_lh_cubic_derivatives(x, t, w.params)))
+    emit(
+        bench="wave_h_ns_per_sample",
+        family="lh-cubic",
+        impl="numpy-formula",
+        n=N,
+        value=per_sample_ns(lambda: numpy_lh_cubic(x, t, w.params)),
+    )
+    emit(
+        bench="wave_derivs_ns_per_sample",
+        family="lh-cubic",
+        impl="numpy-analytic",
+        n=N,
+        outputs=6,
+        value=per_sample_ns(lambda: numpy_lh_cubic_derivatives(x, t, w.params)),
+    )
     ref = numpy_lh_cubic_derivatives(x, t, w.params)
     got = w.derivatives(x, t)
-    err = max(float(np.max(np.abs(a - getattr(got, n)))) for a, n in
-              zip(ref, ("h", "h_t", "h_x", "h_tt", "h_xt", "h_xx"), strict=True))
+    err = max(
+        float(np.max(np.abs(a - getattr(got, n))))
+        for a, n in zip(ref, ("h", "h_t", "h_x", "h_tt", "h_xt", "h_xx"), strict=True)
+    )
     emit(bench="wave_derivs_max_abs_diff_vs_numpy", family="lh-cubic", value=err)
-    emit(bench="lighthill_us_per_call", family="lh-cubic", impl="symfish", n_per_period=256,
-         value=per_sample_ns(lambda: lighthill(w, U=0.15, span=0.08), n=1, repeat=50) / 1e3)
+    emit(
+        bench="lighthill_us_per_call",
+        family="lh-cubic",
+        impl="symfish",
+        n_per_period=256,
+        value=per_sample_ns(lambda: lighthill(w, U=0.15, span=0.08), n=1, repeat=50) / 1e3,
+    )
 
 
 if __name__ == "__main__":

@@ -47,8 +47,9 @@ def fitted_band(model: FishModel) -> FittedBand | None:
         v = prov.get(key)
         return (float(v[0]), float(v[1])) if isinstance(v, list) and len(v) == 2 else None
 
-    return FittedBand(pair("band_tail_beat_hz"), pair("band_tail_amplitude_m"),
-                      tuple(str(r) for r in prov.get("recordings", [])))
+    return FittedBand(
+        pair("band_tail_beat_hz"), pair("band_tail_amplitude_m"), tuple(str(r) for r in prov.get("recordings", []))
+    )
 
 
 def band_text(band: FittedBand) -> str:
@@ -70,9 +71,12 @@ def clip_range(lo: float, hi: float, band: tuple[float, float]) -> tuple[float, 
     return edge, edge
 
 
-def keep_in_band(model: FishModel, f_hz: tuple[float, float] | None = None,
-                 amplitude_m: tuple[float, float] | None = None,
-                 widen: bool = False) -> tuple[tuple[float, float] | None, tuple[float, float] | None, str, str]:
+def keep_in_band(
+    model: FishModel,
+    f_hz: tuple[float, float] | None = None,
+    amplitude_m: tuple[float, float] | None = None,
+    widen: bool = False,
+) -> tuple[tuple[float, float] | None, tuple[float, float] | None, str, str]:
     """Frequency and amplitude ranges kept in ``model``'s band: ``(f, amplitude, note, warning)``.
 
     A single value is a range with lo = hi. ``note`` is the one line saying what
@@ -83,15 +87,19 @@ def keep_in_band(model: FishModel, f_hz: tuple[float, float] | None = None,
     if band is None:
         return f_hz, amplitude_m, "", ""
     where = f"{model.name}'s calibrated band ({band_text(band)}; fitted on {', '.join(band.recordings)})"
-    pairs = ((f_hz, band.tail_beat_hz, "tail-beat frequency", "Hz"),
-             (amplitude_m, band.tail_amplitude_m, "tail amplitude", "m"))
+    pairs = (
+        (f_hz, band.tail_beat_hz, "tail-beat frequency", "Hz"),
+        (amplitude_m, band.tail_amplitude_m, "tail amplitude", "m"),
+    )
     handled = [name for r, b, name, _ in pairs if r is not None and b is not None]
     what = " and ".join(handled) or "nothing"
     if widen:
-        outside = [f"{name} {r[0]:.3g}–{r[1]:.3g} {unit}" for r, b, name, unit in pairs
-                   if r is not None and b is not None and (r[0] < b[0] - 1e-12 or r[1] > b[1] + 1e-12)]
-        warning = (f"outside {where}: {', '.join(outside)} — the coefficients are no evidence there"
-                   if outside else "")
+        outside = [
+            f"{name} {r[0]:.3g}–{r[1]:.3g} {unit}"
+            for r, b, name, unit in pairs
+            if r is not None and b is not None and (r[0] < b[0] - 1e-12 or r[1] > b[1] + 1e-12)
+        ]
+        warning = f"outside {where}: {', '.join(outside)} — the coefficients are no evidence there" if outside else ""
         return f_hz, amplitude_m, f"{what} not kept inside {where}: widened as asked", warning
     kept = [clip_range(*r, b) if r is not None and b is not None else r for r, b, *_ in pairs]
     return kept[0], kept[1], f"{what} kept inside {where} (widen it explicitly to leave it)", ""

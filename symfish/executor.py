@@ -80,14 +80,16 @@ class DaskExecutor:
             from distributed import Client
         except ImportError:
             raise MissingBackendError(
-                "Dask distributed is not installed; pip install 'symfish[dask]' "
-                "or run without --scheduler") from None
+                "Dask distributed is not installed; pip install 'symfish[dask]' or run without --scheduler"
+            ) from None
         self.address = address
         try:
             self.client = Client(address, timeout=timeout_s)
         except (OSError, TimeoutError) as exc:
-            raise ExecutorError(f"cannot reach the Dask scheduler at {address} within {timeout_s:g} s: {exc}; "
-                                "start one (dask scheduler) or run without --scheduler") from None
+            raise ExecutorError(
+                f"cannot reach the Dask scheduler at {address} within {timeout_s:g} s: {exc}; "
+                "start one (dask scheduler) or run without --scheduler"
+            ) from None
         self.workers = max(1, sum(self.client.nthreads().values()))
 
     def imap(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> Iterator[Any]:

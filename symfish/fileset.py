@@ -146,15 +146,13 @@ class FileSet:
         """The staged path to write ``filename`` to (a plain name, no folders)."""
         if self._staging is None:
             raise ExportError(f"file set {self.name!r}: path() outside its 'with' block")
-        if (Path(filename).name != filename or filename.endswith(".manifest.json")
-                or filename in (_LOCK, ".lock.new")):
+        if Path(filename).name != filename or filename.endswith(".manifest.json") or filename in (_LOCK, ".lock.new"):
             raise ExportError(f"file set {self.name!r}: {filename!r} is not a plain file name")
         if filename not in self._names:
             self._names.append(filename)
         return self._staging / filename
 
-    def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None,
-                 tb: TracebackType | None) -> None:
+    def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None) -> None:
         try:
             if kind is None:
                 self._commit()
@@ -169,8 +167,10 @@ class FileSet:
         assert self._staging is not None
         missing = [n for n in self._names if not (self._staging / n).is_file()]
         if missing:
-            raise ExportError(f"file set {self.name!r}: {', '.join(missing)} never written; "
-                              f"nothing in {str(self.out_dir)!r} was changed")
+            raise ExportError(
+                f"file set {self.name!r}: {', '.join(missing)} never written; "
+                f"nothing in {str(self.out_dir)!r} was changed"
+            )
         hashes = {n: _sha256(self._staging / n) for n in self._names}
         manifest = manifest_path(self.out_dir, self.name)
         try:
@@ -198,9 +198,11 @@ def check_set(out_dir: str | Path, name: str) -> dict[str, Path]:
         doc = json.loads(manifest.read_text())
         files = dict(doc["files"])
     except FileNotFoundError:
-        raise ExportError(f"{str(out)!r} holds no complete {name!r} result set: {manifest.name} is "
-                          "missing (a run was interrupted while writing, or the folder is not a "
-                          "symfish result); run it again") from None
+        raise ExportError(
+            f"{str(out)!r} holds no complete {name!r} result set: {manifest.name} is "
+            "missing (a run was interrupted while writing, or the folder is not a "
+            "symfish result); run it again"
+        ) from None
     except (OSError, ValueError, KeyError, TypeError) as exc:
         raise ExportError(f"{str(manifest)!r} is not a symfish manifest: {exc}") from None
     paths = {}
@@ -209,7 +211,9 @@ def check_set(out_dir: str | Path, name: str) -> dict[str, Path]:
         if not path.is_file():
             raise ExportError(f"{str(out)!r}: {fname} of the {name!r} set is missing")
         if _sha256(path) != digest:
-            raise ExportError(f"{str(out)!r}: {fname} is not the file of this {name!r} run "
-                              "(changed after it was written, or from another run)")
+            raise ExportError(
+                f"{str(out)!r}: {fname} is not the file of this {name!r} run "
+                "(changed after it was written, or from another run)"
+            )
         paths[fname] = path
     return paths

@@ -39,7 +39,12 @@ __all__ = ["LIMITS_MB", "LIMIT_ENV", "MAX_DEPTH", "input_limit", "read_input", "
 #: for 10 minutes is ≈ 60 MB of CSV; a result file of a large sweep ≈ 100 MB;
 #: a setpoint table for a board is < 100 kB (the Mega's flash is 256 kB).
 LIMITS_MB: dict[str, float] = {
-    "model": 4.0, "scenario": 1.0, "URDF": 8.0, "marker": 128.0, "result": 1024.0, "table": 16.0,
+    "model": 4.0,
+    "scenario": 1.0,
+    "URDF": 8.0,
+    "marker": 128.0,
+    "result": 1024.0,
+    "table": 16.0,
 }
 LIMIT_ENV = "SYMFISH_MAX_INPUT_MB"  #: raises every limit of :data:`LIMITS_MB` to at least this (MB)
 #: Deepest nesting of tables and arrays in a TOML or JSON input (the formats use ≤ 4).
@@ -68,17 +73,26 @@ def read_input(path: str | Path, kind: str, error: type[SymfishError]) -> bytes:
     try:
         size = p.stat().st_size
         if size > limit:
-            raise error(f"{kind} file {str(p)!r} is too large", [BadValue(
-                "file size", f"{size / 1048576:.3g} MB",
-                f"at most {limit / 1048576:.3g} MB for a {kind} file (set {LIMIT_ENV}=<MB> to raise it)",
-                str(p))])
+            raise error(
+                f"{kind} file {str(p)!r} is too large",
+                [
+                    BadValue(
+                        "file size",
+                        f"{size / 1048576:.3g} MB",
+                        f"at most {limit / 1048576:.3g} MB for a {kind} file (set {LIMIT_ENV}=<MB> to raise it)",
+                        str(p),
+                    )
+                ],
+            )
         with p.open("rb") as fh:
             raw = fh.read(limit + 1)  # a file that grew since stat() is cut off here
     except OSError as exc:
         raise error(f"cannot read {kind} file {str(p)!r}: {exc.strerror or exc}") from None
     if len(raw) > limit:
-        raise error(f"{kind} file {str(p)!r} is too large (more than {limit / 1048576:.3g} MB; "
-                    f"set {LIMIT_ENV}=<MB> to raise it)")
+        raise error(
+            f"{kind} file {str(p)!r} is too large (more than {limit / 1048576:.3g} MB; "
+            f"set {LIMIT_ENV}=<MB> to raise it)"
+        )
     return raw
 
 
@@ -88,8 +102,14 @@ def check_depth(data: Any, file: str, error: type[SymfishError], limit: int = MA
     while stack:
         value, where, depth = stack.pop()
         if depth > limit:
-            raise error(f"{file}: nested too deeply", [BadValue(
-                where or "document", f"more than {limit} levels", f"at most {limit} nested tables/arrays", file)])
+            raise error(
+                f"{file}: nested too deeply",
+                [
+                    BadValue(
+                        where or "document", f"more than {limit} levels", f"at most {limit} nested tables/arrays", file
+                    )
+                ],
+            )
         if isinstance(value, Mapping):
             stack.extend((v, f"{where}.{k}" if where else str(k), depth + 1) for k, v in value.items())
         elif isinstance(value, list | tuple):
@@ -114,9 +134,14 @@ def guarded(error: type[SymfishError], file: str, what: str) -> Iterator[None]:
         except SymfishError:
             raise
         except RecursionError:
-            raise error(f"{file}: nested too deeply to be {what}", [BadValue(
-                "document", "deeper than Python's parser recursion", f"at most {MAX_DEPTH} nested levels",
-                file)]) from None
+            raise error(
+                f"{file}: nested too deeply to be {what}",
+                [
+                    BadValue(
+                        "document", "deeper than Python's parser recursion", f"at most {MAX_DEPTH} nested levels", file
+                    )
+                ],
+            ) from None
         except MemoryError:
             raise error(f"{file}: not {what} (it asks for more memory than there is)") from None
         except Exception as exc:  # noqa: BLE001 - the fence: whatever a parser raises on a bad file

@@ -34,12 +34,10 @@ from symfish.guard import guarded, read_input
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["provenance", "write_netcdf", "open_result", "var", "check_formats", "NETCDF_ENGINE",
-           "RESULT_FORMATS"]
+__all__ = ["provenance", "write_netcdf", "open_result", "var", "check_formats", "NETCDF_ENGINE", "RESULT_FORMATS"]
 
 NETCDF_ENGINE = "scipy"  #: NetCDF 3 through scipy.io: no HDF5 library needed
-_RESERVED = {"fp", "filename", "mode", "use_mmap", "version_byte", "maskandscale", "dimensions",
-             "variables"}
+_RESERVED = {"fp", "filename", "mode", "use_mmap", "version_byte", "maskandscale", "dimensions", "variables"}
 RESULT_FORMATS = ("csv", "nc")  #: table formats of the studies: CSV (the default) and NetCDF
 
 
@@ -58,8 +56,10 @@ def provenance(model: Any = None, command: str | None = None, **extra: Any) -> d
     values that are None are left out (NetCDF attributes cannot be null),
     booleans become 0/1.
     """
-    attrs: dict[str, Any] = {"symfish_version": __version__,
-                             "command": command if command is not None else shlex.join(sys.argv)}
+    attrs: dict[str, Any] = {
+        "symfish_version": __version__,
+        "command": command if command is not None else shlex.join(sys.argv),
+    }
     if model is not None:
         attrs["model"] = model.name
         attrs["model_sha256"] = model.sha256
@@ -96,8 +96,9 @@ def _check_listed(path: Path, raw: bytes) -> None:
         except (OSError, ValueError, KeyError, AttributeError):
             continue
         if digest is not None and digest != hashlib.sha256(raw).hexdigest():
-            raise ExportError(f"{str(path)!r} is not the file {manifest.name} lists (changed after the "
-                              "run, or from another run)")
+            raise ExportError(
+                f"{str(path)!r} is not the file {manifest.name} lists (changed after the run, or from another run)"
+            )
 
 
 def open_result(path: str | Path) -> xr.Dataset:
@@ -117,6 +118,5 @@ def open_result(path: str | Path) -> xr.Dataset:
         with xr.open_dataset(io.BytesIO(raw), engine=NETCDF_ENGINE) as ds:
             loaded = ds.load()
     if "symfish_version" not in loaded.attrs:
-        raise ExportError(f"{str(p)!r} is a NetCDF file but not a symfish result (no symfish_version "
-                          "attribute)")
+        raise ExportError(f"{str(p)!r} is a NetCDF file but not a symfish result (no symfish_version attribute)")
     return loaded

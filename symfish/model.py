@@ -28,8 +28,18 @@ from symfish.validate import Reader, read_toml
 from symfish.water.catalogue import FRICTION_LAWS, OPTIONAL, term_specs
 
 __all__ = [
-    "Water", "Servo", "Calibration", "Link", "Joint", "FishModel", "MarkerLayout",
-    "load_model", "bundled_models", "bundled_model_path", "MAX_JOINTS", "BASES",
+    "Water",
+    "Servo",
+    "Calibration",
+    "Link",
+    "Joint",
+    "FishModel",
+    "MarkerLayout",
+    "load_model",
+    "bundled_models",
+    "bundled_model_path",
+    "MAX_JOINTS",
+    "BASES",
 ]
 
 MAX_JOINTS = 12
@@ -246,9 +256,18 @@ def parse_model(data: dict, file: str | None = None, sha256: str = "") -> FishMo
 
 
 def _water(r: Reader, t: dict) -> Water:
-    keys = {"density_kg_m3", "gravity_m_s2", "added_mass_coefficient", "drag_coefficient",
-            "friction_coefficient", "source", "trailing_edge_scale", "friction_law", "kinematic_viscosity_m2_s",
-            "terms"}
+    keys = {
+        "density_kg_m3",
+        "gravity_m_s2",
+        "added_mass_coefficient",
+        "drag_coefficient",
+        "friction_coefficient",
+        "source",
+        "trailing_edge_scale",
+        "friction_law",
+        "kinematic_viscosity_m2_s",
+        "terms",
+    }
     terms = _terms(r, t)
     optional = term_specs(terms)
     r.unknown_keys(t, keys | {s.key for s in optional}, "water")
@@ -260,13 +279,13 @@ def _water(r: Reader, t: dict) -> Water:
         added_mass_coefficient=r.number(t, "added_mass_coefficient", "water", lo=0.0, hi=5.0),
         drag_coefficient=r.number(t, "drag_coefficient", "water", lo=0.0, hi=10.0),
         # quadratic: Cf itself; laminar: the multiple of Blasius' flat-plate value
-        friction_coefficient=r.number(t, "friction_coefficient", "water", lo=0.0,
-                                      hi=1.0 if law == "quadratic" else 100.0),
+        friction_coefficient=r.number(
+            t, "friction_coefficient", "water", lo=0.0, hi=1.0 if law == "quadratic" else 100.0
+        ),
         source=r.string(t, "source", "water", default="unspecified"),
         trailing_edge_scale=r.number(t, "trailing_edge_scale", "water", lo=0.0, hi=10.0, default=1.0),
         friction_law=law or "quadratic",
-        kinematic_viscosity_m2_s=r.number(t, "kinematic_viscosity_m2_s", "water", lo=1e-8, hi=1e-3,
-                                          default=1.0e-6),
+        kinematic_viscosity_m2_s=r.number(t, "kinematic_viscosity_m2_s", "water", lo=1e-8, hi=1e-3, default=1.0e-6),
         terms=terms,
         extra=tuple(sorted(extra.items())),
     )
@@ -307,8 +326,18 @@ def _servos(r: Reader, t: dict) -> dict[str, Servo]:
 
 
 def _link(r: Reader, t: dict, path: str) -> Link:
-    keys = {"name", "mass_kg", "com_m", "inertia_kg_m2", "length_m", "centre_m", "span_m", "volume_m3",
-            "width_m", "buoyancy_centre_m"}
+    keys = {
+        "name",
+        "mass_kg",
+        "com_m",
+        "inertia_kg_m2",
+        "length_m",
+        "centre_m",
+        "span_m",
+        "volume_m3",
+        "width_m",
+        "buoyancy_centre_m",
+    }
     r.unknown_keys(t, keys, path)
     mass = r.number(t, "mass_kg", path, lo=0.0, hi=1000.0, strict_lo=True)
     before = len(r.problems)
@@ -325,24 +354,39 @@ def _link(r: Reader, t: dict, path: str) -> Link:
         span_m=r.number(t, "span_m", path, lo=0.0, hi=100.0),
         volume_m3=r.number(t, "volume_m3", path, lo=0.0, hi=1000.0),
         width_m=r.number(t, "width_m", path, lo=0.0, hi=100.0) if "width_m" in t else None,
-        buoyancy_centre_m=(r.vector(t, "buoyancy_centre_m", path, 3, POSITION_M)  # type: ignore[arg-type]
-                           if "buoyancy_centre_m" in t else None),
+        buoyancy_centre_m=(
+            r.vector(t, "buoyancy_centre_m", path, 3, POSITION_M)  # type: ignore[arg-type]
+            if "buoyancy_centre_m" in t
+            else None
+        ),
     )
 
 
 def _check_inertia(r: Reader, inertia: tuple[float, ...], field: str) -> None:
     ixx, iyy, izz, ixy, ixz, iyz = inertia
     # Products, not ``**``: float ``**`` raises OverflowError on huge values, ``*`` gives inf.
-    minors = (ixx, ixx * iyy - ixy * ixy,
-              ixx * (iyy * izz - iyz * iyz) - ixy * (ixy * izz - iyz * ixz) + ixz * (ixy * iyz - iyy * ixz))
+    minors = (
+        ixx,
+        ixx * iyy - ixy * ixy,
+        ixx * (iyy * izz - iyz * iyz) - ixy * (ixy * izz - iyz * ixz) + ixz * (ixy * iyz - iyy * ixz),
+    )
     triangle = ixx + iyy >= izz and iyy + izz >= ixx and izz + ixx >= iyy
     if not all(math.isfinite(m) and m > 0 for m in minors) or not triangle:
         r.fail(field, list(inertia), "must be positive definite and satisfy the triangle inequality")
 
 
 def _joint(r: Reader, t: dict, path: str, servos: dict[str, Servo]) -> Joint:
-    keys = {"name", "servo", "theta_offset_rad", "d_m", "a_m", "alpha_rad",
-            "angle_min_rad", "angle_max_rad", "calibration"}
+    keys = {
+        "name",
+        "servo",
+        "theta_offset_rad",
+        "d_m",
+        "a_m",
+        "alpha_rad",
+        "angle_min_rad",
+        "angle_max_rad",
+        "calibration",
+    }
     r.unknown_keys(t, keys, path)
     servo_name = r.string(t, "servo", path)
     servo = servos.get(servo_name)

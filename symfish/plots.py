@@ -28,8 +28,9 @@ def save(fig: plt.Figure, path: str | Path) -> Path:
     return atomic_write_bytes(path, buffer.getvalue())  # an old plot is never left half-written
 
 
-def plot_poses(dyn: Dynamics, nose_m: float, poses: Sequence[np.ndarray], path: str | Path,
-               labels: Sequence[str] | None = None) -> Path:
+def plot_poses(
+    dyn: Dynamics, nose_m: float, poses: Sequence[np.ndarray], path: str | Path, labels: Sequence[str] | None = None
+) -> Path:
     """Top view of the fish chain at several poses ``q`` (nq each); head nose at ``nose_m`` in frame 0."""
     fig, ax = plt.subplots(figsize=(7, 4))
     for k, q in enumerate(poses):
@@ -37,8 +38,8 @@ def plot_poses(dyn: Dynamics, nose_m: float, poses: Sequence[np.ndarray], path: 
         head_x = rotation[:, 0]
         nose = origin[:, 0] + nose_m * head_x
         pts = np.column_stack([nose, origin])
-        label = labels[k] if labels else f"q = {np.round(q[dyn.n_base:], 2)}"
-        line, = ax.plot(pts[0], pts[1], "-o", ms=3, label=label)
+        label = labels[k] if labels else f"q = {np.round(q[dyn.n_base :], 2)}"
+        (line,) = ax.plot(pts[0], pts[1], "-o", ms=3, label=label)
         ax.plot(com[0], com[1], "x", color=line.get_color())
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")

@@ -32,8 +32,17 @@ from symfish.interop.frames import rot_x, rot_z
 from symfish.interop.urdf import urdf_text
 from symfish.model import FishModel, Joint, Link
 
-__all__ = ["pinocchio_chain", "pinocchio_chain_by_hand", "pinocchio_root", "pinocchio_from_urdf",
-           "dh_fixed_part", "link_inertia_matrix", "rot_x", "rot_z", "VARIANTS"]
+__all__ = [
+    "pinocchio_chain",
+    "pinocchio_chain_by_hand",
+    "pinocchio_root",
+    "pinocchio_from_urdf",
+    "dh_fixed_part",
+    "link_inertia_matrix",
+    "rot_x",
+    "rot_z",
+    "VARIANTS",
+]
 
 VARIANTS = ("dh", "inertia_at_joint", "offset_dropped", "craig")
 
@@ -94,9 +103,18 @@ def pinocchio_chain_by_hand(model: FishModel, variant: str = "dh") -> Any:
     inertia = lambda link: pin.Inertia(link.mass_kg, np.array(link.com_m), link_inertia_matrix(link))  # noqa: E731
     pm = pin.Model()
     pm.gravity.linear = np.array([0.0, 0.0, -model.water.gravity_m_s2])
-    roots = ([pin.JointModelPX(), pin.JointModelPY(), pin.JointModelRZ()] if model.base == "planar"
-             else [pin.JointModelPX(), pin.JointModelPY(), pin.JointModelPZ(),
-                   pin.JointModelRZ(), pin.JointModelRY(), pin.JointModelRX()])
+    roots = (
+        [pin.JointModelPX(), pin.JointModelPY(), pin.JointModelRZ()]
+        if model.base == "planar"
+        else [
+            pin.JointModelPX(),
+            pin.JointModelPY(),
+            pin.JointModelPZ(),
+            pin.JointModelRZ(),
+            pin.JointModelRY(),
+            pin.JointModelRX(),
+        ]
+    )
     parent = 0
     for k, jm in enumerate(roots):
         parent = pm.addJoint(parent, jm, pin.SE3.Identity(), f"root{k}")

@@ -97,8 +97,7 @@ class Reader:
             return lo
         return value
 
-    def vector(self, data: Mapping, key: str, path: str, size: int,
-               bound: Bound | None = None) -> tuple[float, ...]:
+    def vector(self, data: Mapping, key: str, path: str, size: int, bound: Bound | None = None) -> tuple[float, ...]:
         """A list of ``size`` finite numbers, each within ``bound`` when one is given."""
         field = _join(path, key)
         value = data.get(key)
@@ -117,7 +116,11 @@ class Reader:
         return tuple(float(v) for v in value)
 
     def string(
-        self, data: Mapping, key: str, path: str, choices: tuple[str, ...] | None = None,
+        self,
+        data: Mapping,
+        key: str,
+        path: str,
+        choices: tuple[str, ...] | None = None,
         default: str | None = None,
     ) -> str:
         """A non-empty string, optionally one of ``choices``."""

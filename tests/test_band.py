@@ -40,7 +40,7 @@ def test_keep_clips_to_the_band_and_widen_warns():
     assert "kept inside" in note and warning == ""
     f, amp, note, warning = keep_in_band(CALIBRATED, (0.5, 2.25), None, widen=True)
     assert f == (0.5, 2.25) and amp is None and "widened" in note and "2.25" in warning
-    assert keep_in_band(CALIBRATED, (0.9, 1.0), None, widen=True)[3] == ""          # inside: no warning
+    assert keep_in_band(CALIBRATED, (0.9, 1.0), None, widen=True)[3] == ""  # inside: no warning
     assert keep_in_band(load_model("srl_tendon_fish"), (0.5, 2.25)) == ((0.5, 2.25), None, "", "")
     assert clip_range(2.0, 2.0, (0.7, 1.3)) == (1.3, 1.3) and clip_range(0.1, 0.2, (0.7, 1.3)) == (0.7, 0.7)
 
@@ -60,8 +60,9 @@ def test_the_calibrated_cruise_keeps_f_in_the_band_unless_widened(tmp_path):
     assert "kept inside" in sc.band_note and sc.band_warning == ""
     widen = ("margin = 0.08", 'margin = 0.08\ncalibrated_band = "widen"')
     wide = load_scenario(_scenario(tmp_path, "wide.toml", widen))
-    fixed = _scenario(tmp_path, "fixed.toml", ("f = { lower = 0.5, upper = 2.25, initial = 1.0, scale = 2.25 }",
-                                               "f = 2.0"))
+    fixed = _scenario(
+        tmp_path, "fixed.toml", ("f = { lower = 0.5, upper = 2.25, initial = 1.0, scale = 2.25 }", "f = 2.0")
+    )
     with pytest.raises(ScenarioError, match="variables.f"):
         load_scenario(fixed)
     assert (wide.variable("f").lower, wide.variable("f").upper) == (0.5, 2.25)
@@ -94,7 +95,7 @@ def test_the_ore_map_outlines_the_calibrated_band():
 
     fig, ax = plt.subplots()
     _mark_band(ax, CALIBRATED)
-    _mark_band(ax, load_model("srl_tendon_fish"))                   # uncalibrated: nothing
+    _mark_band(ax, load_model("srl_tendon_fish"))  # uncalibrated: nothing
     assert len(ax.patches) == 1
     x0, x1 = ax.patches[0].get_x(), ax.patches[0].get_x() + ax.patches[0].get_width()
     assert (x0, x1) == pytest.approx(BAND.tail_beat_hz) and "calibrated band" in ax.patches[0].get_label()

@@ -12,9 +12,12 @@ import symfish
 from symfish.caches import Memo, memos
 
 #: module-level mutable maps that are not caches (what users register must stay)
-NOT_CACHES = {("symfish.waves.registry", "_REGISTRY"), ("symfish.caches", "_MEMOS"),
-              ("symfish.caches", "_CLEARERS"),
-              ("symfish.waves.registry", "_RESOLVERS")}  # registered resolvers, deduplicated
+NOT_CACHES = {
+    ("symfish.waves.registry", "_REGISTRY"),
+    ("symfish.caches", "_MEMOS"),
+    ("symfish.caches", "_CLEARERS"),
+    ("symfish.waves.registry", "_RESOLVERS"),
+}  # registered resolvers, deduplicated
 
 
 def test_memo_drops_the_least_recently_used_beyond_maxsize():
@@ -54,8 +57,11 @@ def _empty_container(value: ast.expr | None) -> bool:
         return not value.keys
     if isinstance(value, (ast.List, ast.Set)):
         return not value.elts
-    return (isinstance(value, ast.Call) and not value.args
-            and ast.unparse(value.func) in ("dict", "list", "set", "OrderedDict"))
+    return (
+        isinstance(value, ast.Call)
+        and not value.args
+        and ast.unparse(value.func) in ("dict", "list", "set", "OrderedDict")
+    )
 
 
 def _unbounded_caches(name: str, tree: ast.Module) -> list[str]:
@@ -68,17 +74,21 @@ def _unbounded_caches(name: str, tree: ast.Module) -> list[str]:
             target = node.targets[0]
         else:
             target = None
-        if (isinstance(target, ast.Name) and _empty_container(node.value)
-                and (name, target.id) not in NOT_CACHES):
+        if isinstance(target, ast.Name) and _empty_container(node.value) and (name, target.id) not in NOT_CACHES:
             found.append(f"{name}.{target.id} (an empty container: use symfish.caches.Memo)")
         if isinstance(node, ast.FunctionDef):
             for dec in node.decorator_list:
                 call = dec.func if isinstance(dec, ast.Call) else dec
                 label = ast.unparse(call)
                 unbounded = label.endswith("cache") and not label.endswith("lru_cache")
-                unbounded |= isinstance(dec, ast.Call) and label.endswith("lru_cache") and any(
-                    kw.arg == "maxsize" and isinstance(kw.value, ast.Constant) and kw.value.value is None
-                    for kw in dec.keywords)
+                unbounded |= (
+                    isinstance(dec, ast.Call)
+                    and label.endswith("lru_cache")
+                    and any(
+                        kw.arg == "maxsize" and isinstance(kw.value, ast.Constant) and kw.value.value is None
+                        for kw in dec.keywords
+                    )
+                )
                 if unbounded and node.args.args:  # an argument-free function caches one value
                     found.append(f"{name}.{node.name} (an unbounded functools cache)")
     return found
@@ -94,16 +104,33 @@ def test_no_module_keeps_an_unbounded_cache():
 
 
 def test_the_unbounded_cache_finder_finds_one():
-    tree = ast.parse("_CACHE: dict[str, int] = {}\n_T = {'a': 1}\n@functools.cache\ndef f(x):\n"
-                     "    return x\n@lru_cache(maxsize=8)\ndef g(x):\n    return x\n")
+    tree = ast.parse(
+        "_CACHE: dict[str, int] = {}\n_T = {'a': 1}\n@functools.cache\ndef f(x):\n"
+        "    return x\n@lru_cache(maxsize=8)\ndef g(x):\n    return x\n"
+    )
     assert len(_unbounded_caches("m", tree)) == 2
 
 
 def test_every_memo_module_registers_its_memo():
-    for module in ("symfish.compile.build", "symfish.swim.fish", "symfish.gait.ik_step",
-                   "symfish.gait.motion", "symfish.gait.torques", "symfish.swim.compiled",
-                   "symfish.optimize.solve"):
+    for module in (
+        "symfish.compile.build",
+        "symfish.swim.fish",
+        "symfish.gait.ik_step",
+        "symfish.gait.motion",
+        "symfish.gait.torques",
+        "symfish.swim.compiled",
+        "symfish.optimize.solve",
+    ):
         importlib.import_module(module)
-    assert {"compiled dynamics", "swimmers", "swim models", "IK step functions", "joint motions",
-            "mapped joint motions", "gait hydrodynamics", "loaded swim libraries", "IPOPT solvers",
-            "multistart problems"} <= set(memos())
+    assert {
+        "compiled dynamics",
+        "swimmers",
+        "swim models",
+        "IK step functions",
+        "joint motions",
+        "mapped joint motions",
+        "gait hydrodynamics",
+        "loaded swim libraries",
+        "IPOPT solvers",
+        "multistart problems",
+    } <= set(memos())

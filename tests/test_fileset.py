@@ -64,8 +64,9 @@ def test_check_set_refuses_a_mixed_or_unfinished_folder(tmp_path):
 
 def test_foreign_files_kept_and_stale_staging_removed(tmp_path):
     (tmp_path / "notes.txt").write_text("mine")
-    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
-                          text=True, check=True).stdout.strip()
+    dead = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True, check=True
+    ).stdout.strip()
     stale = tmp_path / f".ore.staging-{dead}-abc"
     stale.mkdir()
     (stale / "ore.csv").write_text("half")
@@ -99,13 +100,13 @@ def test_sweep_writer_killed_at_random_moments(tmp_path):
     env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
     ref = {}
     for k in (1, 2):  # the two sets the writer alternates between
-        ore_plots.write_sweep(ORESweep(F, LAM, k * np.arange(6.0).reshape(2, 3) / 100, SweepSpec()),
-                              tmp_path / f"ref{k}")
+        ore_plots.write_sweep(
+            ORESweep(F, LAM, k * np.arange(6.0).reshape(2, 3) / 100, SweepSpec()), tmp_path / f"ref{k}"
+        )
         ref[k] = _snapshot(tmp_path / f"ref{k}")
     out, whole, refused = tmp_path / "out", 0, 0
     for _ in range(5):
-        proc = subprocess.Popen([sys.executable, "-c", WRITER, str(out)], env=env, stdout=subprocess.PIPE,
-                                text=True)
+        proc = subprocess.Popen([sys.executable, "-c", WRITER, str(out)], env=env, stdout=subprocess.PIPE, text=True)
         assert proc.stdout.readline().strip() == "ready"
         time.sleep(float(rng.uniform(0.3, 1.5)))
         proc.send_signal(signal.SIGKILL)
@@ -141,8 +142,7 @@ def _staging(folder: Path) -> list[Path]:
 def test_a_killed_writer_not_yet_reaped_leaves_nothing_to_the_next_run(tmp_path):
     """Fails before: the killed writer, a zombie until its parent waits, still 'had' its pid."""
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.Popen([sys.executable, "-c", STAGER, str(tmp_path)], env=env, stdout=subprocess.PIPE,
-                            text=True)
+    proc = subprocess.Popen([sys.executable, "-c", STAGER, str(tmp_path)], env=env, stdout=subprocess.PIPE, text=True)
     try:
         assert proc.stdout.readline().strip() == "staged"
         assert len(_staging(tmp_path)) == 1

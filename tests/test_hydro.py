@@ -37,8 +37,14 @@ def test_forward_translation_is_skin_friction_only(fish):
     f = build_hydro(model, dyn, HydroOptions(eps_m_s=EPS))
     U, w = 0.2, model.water
     Q = np.array(f(np.zeros(5), np.array([U, 0, 0, 0, 0]))).ravel()
-    expect = -0.5 * w.density_kg_m3 * w.friction_coefficient * math.pi * U**2 * sum(
-        link.span_m * link.length_m for link in model.links)
+    expect = (
+        -0.5
+        * w.density_kg_m3
+        * w.friction_coefficient
+        * math.pi
+        * U**2
+        * sum(link.span_m * link.length_m for link in model.links)
+    )
     assert Q[0] == pytest.approx(expect, rel=1e-9)
     assert np.allclose(Q[1:], 0.0, atol=1e-12)
 
@@ -49,8 +55,9 @@ def test_lateral_translation_drag_and_trailing_edge(fish):
     V, w = 0.1, model.water
     outs = f(np.zeros(5), np.array([0, V, 0, 0, 0]))
     Q_te, Q_drag, Q_fric, F_te, power = (np.array(a).ravel() for a in outs)
-    expect_y = -0.5 * w.density_kg_m3 * w.drag_coefficient * V**2 * sum(
-        link.span_m * link.length_m for link in model.links)
+    expect_y = (
+        -0.5 * w.density_kg_m3 * w.drag_coefficient * V**2 * sum(link.span_m * link.length_m for link in model.links)
+    )
     assert Q_drag[1] == pytest.approx(expect_y, rel=1e-9)
     assert np.allclose(Q_fric, 0.0, atol=1e-12)
     # shed momentum: ½ m w² along the headward tangent, applied at the tail tip
@@ -120,6 +127,7 @@ def test_trailing_edge_mean_thrust_is_lighthills(fish):
 
 # --- 3-D sections (issue 13) ----------------------------------------------------------------------
 
+
 @pytest.fixture(scope="module")
 def fish3d():
     model = load_model("paper_fish_3d")
@@ -134,10 +142,12 @@ def test_3d_translations_meet_the_extent_across_the_flow(fish3d):
     f = build_hydro(model, dyn, HydroOptions(trailing_edge=False, friction=False, eps_m_s=EPS))
     v, w = 0.1, model.water
     k = 0.5 * w.density_kg_m3 * w.drag_coefficient * v * v
-    depth = sum(link.length_m * (link.section_m[0] if "bracket" in link.name else link.section_m[1])
-                for link in model.links)
-    width = sum(link.length_m * (link.section_m[1] if "bracket" in link.name else link.section_m[0])
-                for link in model.links)
+    depth = sum(
+        link.length_m * (link.section_m[0] if "bracket" in link.name else link.section_m[1]) for link in model.links
+    )
+    width = sum(
+        link.length_m * (link.section_m[1] if "bracket" in link.name else link.section_m[0]) for link in model.links
+    )
     assert depth > 2 * width
     for axis, extent in ((1, depth), (2, width)):
         dq = np.zeros(dyn.n_q)
@@ -158,8 +168,13 @@ def test_3d_skin_friction_uses_the_elliptic_perimeter(fish3d):
     dq = np.zeros(dyn.n_q)
     dq[0] = U
     Q = np.array(f(np.zeros(dyn.n_q), dq)).ravel()
-    expect = -0.5 * w.density_kg_m3 * w.friction_coefficient * U**2 * sum(
-        perimeter_m(link.section_m) * link.length_m for link in model.links)
+    expect = (
+        -0.5
+        * w.density_kg_m3
+        * w.friction_coefficient
+        * U**2
+        * sum(perimeter_m(link.section_m) * link.length_m for link in model.links)
+    )
     assert Q[0] == pytest.approx(expect, rel=1e-6)
 
 

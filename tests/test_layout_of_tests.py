@@ -29,25 +29,35 @@ def _imported(tree: ast.AST) -> list[str]:
 
 
 def test_no_test_module_imports_another_or_a_conftest():
-    bad = [(str(p.relative_to(TESTS)), name) for p in _sources()
-           for name in _imported(ast.parse(p.read_text(encoding="utf-8")))
-           if name.rsplit(".", 1)[-1].startswith("test_") or name.rsplit(".", 1)[-1] == "conftest"]
+    bad = [
+        (str(p.relative_to(TESTS)), name)
+        for p in _sources()
+        for name in _imported(ast.parse(p.read_text(encoding="utf-8")))
+        if name.rsplit(".", 1)[-1].startswith("test_") or name.rsplit(".", 1)[-1] == "conftest"
+    ]
     assert bad == []
 
 
 def test_nothing_in_the_tests_edits_sys_path():
-    bad = [str(p.relative_to(TESTS)) for p in _sources()
-           for node in ast.walk(ast.parse(p.read_text(encoding="utf-8")))
-           if isinstance(node, ast.Attribute) and node.attr == "path"
-           and isinstance(node.value, ast.Name) and node.value.id == "sys"]
+    bad = [
+        str(p.relative_to(TESTS))
+        for p in _sources()
+        for node in ast.walk(ast.parse(p.read_text(encoding="utf-8")))
+        if isinstance(node, ast.Attribute)
+        and node.attr == "path"
+        and isinstance(node.value, ast.Name)
+        and node.value.id == "sys"
+    ]
     assert bad == []
 
 
 def test_every_module_that_is_not_a_test_or_conftest_is_a_helper():
     allowed = {"__init__.py", "conftest.py"}
-    bad = [str(p.relative_to(TESTS)) for p in _sources()
-           if not p.name.startswith("test_") and p.name not in allowed
-           and p.parent != TESTS / "helpers"]
+    bad = [
+        str(p.relative_to(TESTS))
+        for p in _sources()
+        if not p.name.startswith("test_") and p.name not in allowed and p.parent != TESTS / "helpers"
+    ]
     assert bad == []
 
 

@@ -10,8 +10,18 @@ import types
 
 import pytest
 
-LAZY_PACKAGES = ["symfish.compile", "symfish.derive", "symfish.export", "symfish.gait", "symfish.interop",
-                 "symfish.link", "symfish.markers", "symfish.optimize", "symfish.swim", "symfish.waves"]
+LAZY_PACKAGES = [
+    "symfish.compile",
+    "symfish.derive",
+    "symfish.export",
+    "symfish.gait",
+    "symfish.interop",
+    "symfish.link",
+    "symfish.markers",
+    "symfish.optimize",
+    "symfish.swim",
+    "symfish.waves",
+]
 
 
 @pytest.mark.parametrize("package", LAZY_PACKAGES)
@@ -24,20 +34,38 @@ def test_every_public_name_resolves_to_what_its_module_defines(package):
 
 
 def test_a_same_named_submodule_does_not_replace_the_export():
-    done = subprocess.run([sys.executable, "-c", (
-        "import symfish.waves.lighthill\n"           # the submodule first, as another module would
-        "from symfish.waves import lighthill, families\n"
-        "import symfish.waves.builtin\n"
-        "print(callable(lighthill), type(lighthill).__name__, len(families()) > 10)")],
-        capture_output=True, text=True, check=True)
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            (
+                "import symfish.waves.lighthill\n"  # the submodule first, as another module would
+                "from symfish.waves import lighthill, families\n"
+                "import symfish.waves.builtin\n"
+                "print(callable(lighthill), type(lighthill).__name__, len(families()) > 10)"
+            ),
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert done.stdout.split() == ["True", "function", "True"]
 
 
 def test_importing_a_package_loads_none_of_its_exports():
-    done = subprocess.run([sys.executable, "-c", (
-        "import sys\nimport symfish.swim, symfish.waves, symfish.gait, symfish.export, symfish.optimize\n"
-        "print(sorted(m for m in sys.modules if m in ('numpy', 'casadi', 'scipy', 'sympy')))")],
-        capture_output=True, text=True, check=True)
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            (
+                "import sys\nimport symfish.swim, symfish.waves, symfish.gait, symfish.export, symfish.optimize\n"
+                "print(sorted(m for m in sys.modules if m in ('numpy', 'casadi', 'scipy', 'sympy')))"
+            ),
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert done.stdout.strip() == "[]"
 
 

@@ -49,8 +49,7 @@ def _shell(line: str, cwd: Path) -> subprocess.CompletedProcess:
         line = shlex.join([sys.executable, "-m", "symfish.cli", *words[1:]])
     elif words and words[0] == "make":
         return subprocess.run(["make", "-n", *words[1:]], cwd=ROOT, capture_output=True, text=True)
-    return subprocess.run(line, shell=True, cwd=cwd, capture_output=True, text=True, env=_env(),
-                          timeout=600)
+    return subprocess.run(line, shell=True, cwd=cwd, capture_output=True, text=True, env=_env(), timeout=600)
 
 
 def _scratch(tmp_path: Path) -> Path:
@@ -65,8 +64,11 @@ def test_the_pages_have_snippets_of_every_kind():
     assert {kind for kind, _ in _blocks(ROOT / "README.md")} >= {"python", "sh"}
 
 
-@pytest.mark.parametrize("page", [p for p in PAGES if any(k in ("python", "sh", "console") for k, _ in _blocks(p))],
-                         ids=lambda p: str(p.relative_to(ROOT)))
+@pytest.mark.parametrize(
+    "page",
+    [p for p in PAGES if any(k in ("python", "sh", "console") for k, _ in _blocks(p))],
+    ids=lambda p: str(p.relative_to(ROOT)),
+)
 def test_snippets_run_as_written(page, tmp_path, monkeypatch):
     scratch = _scratch(tmp_path)
     monkeypatch.chdir(scratch)

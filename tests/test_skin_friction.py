@@ -75,7 +75,7 @@ def _water_text(**changes: str) -> dict:
 
 def test_friction_law_is_read_and_checked():
     assert load_model("srl_tendon_fish").water.friction_law == "laminar"  # the selected set's (issue 20)
-    assert load_model("paper_fish").water.friction_law == "quadratic"   # the default
+    assert load_model("paper_fish").water.friction_law == "quadratic"  # the default
     assert parse_model(_water_text(friction_law="laminar", friction_coefficient=8.0)).water.friction_law == "laminar"
     with pytest.raises(ModelError) as err:
         parse_model(_water_text(friction_law="turbulent"))

@@ -39,7 +39,7 @@ def _target(module: str, is_package: bool, node: ast.ImportFrom) -> str:
     if not node.level:
         return node.module or ""
     base = module.split(".") if is_package else module.split(".")[:-1]
-    base = base[:len(base) - node.level + 1]
+    base = base[: len(base) - node.level + 1]
     return ".".join(base + ([node.module] if node.module else []))
 
 
@@ -131,13 +131,36 @@ def test_no_import_cycles() -> None:
 #: third-party packages worth deferring: the command line must start in well under a second,
 #: and each of these costs from a tenth of a second (numpy, casadi, symengine) to over a second
 #: (matplotlib.pyplot, distributed, scipy.optimize) to import; rich and the standard library stay
-HEAVY = {"matplotlib", "distributed", "dask", "scipy", "sympy", "osqp", "qpsolvers", "pinocchio",
-         "mujoco", "geomdl", "xarray", "pandas", "numpy", "casadi", "symengine", "PIL", "serial",
-         "cobs", "threadpoolctl"}
+HEAVY = {
+    "matplotlib",
+    "distributed",
+    "dask",
+    "scipy",
+    "sympy",
+    "osqp",
+    "qpsolvers",
+    "pinocchio",
+    "mujoco",
+    "geomdl",
+    "xarray",
+    "pandas",
+    "numpy",
+    "casadi",
+    "symengine",
+    "PIL",
+    "serial",
+    "cobs",
+    "threadpoolctl",
+}
 
 
-def _names(node: ast.Import | ast.ImportFrom, module: str, is_package: bool,
-           files: dict[str, Path], lazy: dict[str, dict[str, str]]) -> set[str]:
+def _names(
+    node: ast.Import | ast.ImportFrom,
+    module: str,
+    is_package: bool,
+    files: dict[str, Path],
+    lazy: dict[str, dict[str, str]],
+) -> set[str]:
     if isinstance(node, ast.Import):
         return {alias.name for alias in node.names}
     base = _target(module, is_package, node)
@@ -271,8 +294,10 @@ def test_the_deferral_check_sees_a_heavy_import() -> None:
 
 def test_the_cli_start_up_is_what_the_check_assumes() -> None:
     """The heavy packages ``symfish`` really loads to build its parser = those the AST walk predicts."""
-    code = ("import sys; from symfish.cli import build_parser; build_parser(); "
-            f"print(sorted({{m.split('.')[0] for m in sys.modules}} & {set(HEAVY)!r}))")
+    code = (
+        "import sys; from symfish.cli import build_parser; build_parser(); "
+        f"print(sorted({{m.split('.')[0] for m in sys.modules}} & {set(HEAVY)!r}))"
+    )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert ast.literal_eval(done.stdout.strip()) == sorted(cli_on_start())
 
@@ -284,8 +309,10 @@ START_UP_MODULES = 230
 
 
 def _start_up(argv: list[str]) -> tuple[int, list[str]]:
-    code = (f"import sys\nfrom symfish.cli import main\ntry:\n    main({argv!r})\nexcept SystemExit:\n    pass\n"
-            "print(len(sys.modules), sorted({m.split('.')[0] for m in sys.modules}))")
+    code = (
+        f"import sys\nfrom symfish.cli import main\ntry:\n    main({argv!r})\nexcept SystemExit:\n    pass\n"
+        "print(len(sys.modules), sorted({m.split('.')[0] for m in sys.modules}))"
+    )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     count, loaded = done.stdout.strip().splitlines()[-1].split(" ", 1)
     return int(count), sorted(set(ast.literal_eval(loaded)) & HEAVY)

@@ -67,14 +67,17 @@ def main(argv: list[str] | None = None) -> int:
         return int(args._run(args) or 0)
     except SymfishError as exc:
         # the message quotes the user's values: a "[/x]" in them is text, not rich markup
-        make_console(stderr=True).print(f"[bold red]symfish {args.verb}:[/] {escape(str(exc))}", markup=True,
-                                        highlight=False)
+        make_console(stderr=True).print(
+            f"[bold red]symfish {args.verb}:[/] {escape(str(exc))}", markup=True, highlight=False
+        )
         return 2
     except OSError as exc:  # a file or folder the user named cannot be read or written
         where = f" {exc.filename}" if exc.filename else ""
-        make_console(stderr=True).print(f"[bold red]symfish {args.verb}:[/] cannot use"
-                                        f"{escape(f'{where}: {exc.strerror or exc}')}", markup=True,
-                                        highlight=False)
+        make_console(stderr=True).print(
+            f"[bold red]symfish {args.verb}:[/] cannot use{escape(f'{where}: {exc.strerror or exc}')}",
+            markup=True,
+            highlight=False,
+        )
         return 2
     except KeyboardInterrupt:
         return 130

@@ -5,8 +5,16 @@ from __future__ import annotations
 import argparse
 import math
 
-__all__ = ["finite_float", "positive_float", "positive_int", "nonnegative_int", "add_result_arguments",
-           "result_formats", "add_model_argument", "resolve_model"]
+__all__ = [
+    "finite_float",
+    "positive_float",
+    "positive_int",
+    "nonnegative_int",
+    "add_result_arguments",
+    "result_formats",
+    "add_model_argument",
+    "resolve_model",
+]
 
 
 def finite_float(text: str) -> float:
@@ -54,11 +62,19 @@ _FORMATS = {"csv": ("csv",), "nc": ("nc",), "both": ("csv", "nc")}
 
 def add_result_arguments(p: argparse.ArgumentParser, animate: bool = False) -> None:
     """``--format csv|nc|both`` (and ``--animate``) for a study's output folder."""
-    p.add_argument("--format", choices=tuple(_FORMATS), default="csv", dest="result_format",
-                   help="tables as CSV (default), NetCDF (xarray Dataset with units and provenance) or both")
+    p.add_argument(
+        "--format",
+        choices=tuple(_FORMATS),
+        default="csv",
+        dest="result_format",
+        help="tables as CSV (default), NetCDF (xarray Dataset with units and provenance) or both",
+    )
     if animate:
-        p.add_argument("--animate", action="store_true",
-                       help="also write an animation of the swim (GIF; the p2p study's shortest path)")
+        p.add_argument(
+            "--animate",
+            action="store_true",
+            help="also write an animation of the swim (GIF; the p2p study's shortest path)",
+        )
 
 
 def result_formats(args: argparse.Namespace) -> tuple[str, ...]:
@@ -72,10 +88,14 @@ def add_model_argument(p: argparse.ArgumentParser, default: str = "paper_fish") 
     :func:`resolve_model` (called by :func:`symfish.cli.main`) merges the two
     spellings into ``args.model``.
     """
-    p.add_argument("model", nargs="?", default=None, metavar="MODEL",
-                   help=f"model file (TOML) or bundled model name (default {default})")
-    p.add_argument("--model", dest="model_option", metavar="MODEL", default=None,
-                   help="the same, as an option")
+    p.add_argument(
+        "model",
+        nargs="?",
+        default=None,
+        metavar="MODEL",
+        help=f"model file (TOML) or bundled model name (default {default})",
+    )
+    p.add_argument("--model", dest="model_option", metavar="MODEL", default=None, help="the same, as an option")
     p.set_defaults(_model_default=default)
 
 

@@ -36,5 +36,4 @@ def make_console(stderr: bool = False) -> Console:
     off a terminal, lays everything out in one unfolded line."""
     stream = sys.stderr if stderr else sys.stdout
     tty = hasattr(stream, "isatty") and stream.isatty()
-    return _Console(stderr=stderr, soft_wrap=True, highlight=False,
-                   width=None if tty else OFF_TERMINAL_WIDTH)
+    return _Console(stderr=stderr, soft_wrap=True, highlight=False, width=None if tty else OFF_TERMINAL_WIDTH)

@@ -47,9 +47,23 @@ from symfish.cli.sweep import edge_note
 from symfish.errors import SymfishError
 from symfish.swim.options import p2p_families
 
-__all__ = ["add_parser", "run", "Demo", "Stage", "STAGES", "stage_derive", "stage_gait",
-           "stage_p2p", "stage_ore", "stage_optimize", "stage_calibrate", "stage_manoeuvre_3d",
-           "SCENARIO", "MANOEUVRE_3D", "QUICK_OPTIMIZE"]
+__all__ = [
+    "add_parser",
+    "run",
+    "Demo",
+    "Stage",
+    "STAGES",
+    "stage_derive",
+    "stage_gait",
+    "stage_p2p",
+    "stage_ore",
+    "stage_optimize",
+    "stage_calibrate",
+    "stage_manoeuvre_3d",
+    "SCENARIO",
+    "MANOEUVRE_3D",
+    "QUICK_OPTIMIZE",
+]
 
 #: The bundled optimisation scenario of stage 5 (its model is replaced by the demo's).
 SCENARIO = "paper_p2p.toml"  # in symfish.resources (ocp/)
@@ -67,8 +81,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p = sub.add_parser("demo", help="run the whole pipeline on one fish (default the paper fish)")
     p.add_argument("--out", default="demo-output", help="folder for results and plots")
     add_model_argument(p)
-    p.add_argument("--quick", action="store_true",
-                   help="tiny settings (a few seconds per stage): checks a model goes through")
+    p.add_argument(
+        "--quick", action="store_true", help="tiny settings (a few seconds per stage): checks a model goes through"
+    )
     add_wave_arguments(p)
     return p
 
@@ -106,8 +121,10 @@ def stage_derive(console: Console, model_name: str, out: Path, quick: bool = Fal
     dyn = build_dynamics(model)
     elapsed = time.perf_counter() - t0
     console.rule(f"1. dynamics of {model.name}")
-    console.print(f"coordinates q = ({', '.join(dyn.names)}); D {dyn.n_q}×{dyn.n_q}, "
-                  f"h and c {dyn.n_q}; derive + compile {1e3 * elapsed:.0f} ms")
+    console.print(
+        f"coordinates q = ({', '.join(dyn.names)}); D {dyn.n_q}×{dyn.n_q}, "
+        f"h and c {dyn.n_q}; derive + compile {1e3 * elapsed:.0f} ms"
+    )
     counts = dyn.instructions()
     console.print("instructions: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
     paths = write_codegen(dyn, out / "codegen")
@@ -120,7 +137,7 @@ def stage_derive(console: Console, model_name: str, out: Path, quick: bool = Fal
     poses = [np.zeros(dyn.n_q)]
     for angles in ([0.3, -0.4], [-0.5, 0.6], [0.6, 0.6]):
         q = np.zeros(dyn.n_q)
-        q[dyn.n_base:] = (angles * dyn.n_joints)[: dyn.n_joints]
+        q[dyn.n_base :] = (angles * dyn.n_joints)[: dyn.n_joints]
         poses.append(q)
     plot = plot_poses(dyn, nose, poses, out / "poses.png")
     console.print(f"plot: {plot}")
@@ -151,8 +168,15 @@ def stage_gait(demo: Demo) -> list[Path]:
     model = load_model(demo.model)
     options = GaitOptions(rate_hz=200.0 if demo.quick else 1000.0)
     with step(c, "choosing the wave (servo check)"):
-        chosen = playable_wave(model, options, family=demo.wave_family, params=demo.wave_params,
-                               wavelength_L=demo.wavelength_L, f_hz=demo.f_hz, k_rad_m=demo.k_rad_m)
+        chosen = playable_wave(
+            model,
+            options,
+            family=demo.wave_family,
+            params=demo.wave_params,
+            wavelength_L=demo.wavelength_L,
+            f_hz=demo.f_hz,
+            k_rad_m=demo.k_rad_m,
+        )
     wave = chosen.wave
     c.print(f"{wave_label(wave)}: {chosen.note()}", highlight=False, soft_wrap=True)
     if wave.wave_number:
@@ -179,8 +203,9 @@ def stage_p2p(demo: Demo) -> list[Path]:
     c.rule("3. swimming: closed-loop point-to-point study")
     families = ("lh-cubic",) if demo.quick else p2p_families()
     with step(c, f"{len(families)} point-to-point swims", spinner=False):
-        study = run_p2p(families, demo.out / "p2p", model=demo.model,
-                        max_time_s=2.0 if demo.quick else 20.0, progress=True)
+        study = run_p2p(
+            families, demo.out / "p2p", model=demo.model, max_time_s=2.0 if demo.quick else 20.0, progress=True
+        )
     c.print(format_table(study), markup=False, highlight=False)
     return _files(c, [demo.out / "p2p" / "p2p.csv", demo.out / "p2p" / "p2p.png"])
 
@@ -196,18 +221,26 @@ def stage_ore(demo: Demo) -> list[Path]:
     c = demo.console
     c.rule("4. swimming: operating region")
     nf, nl, swim_s = (4, 3, 2.0) if demo.quick else (25, 25, 5.0)
-    c.print(f"coarse demo grid: {nf} TBFs × {nl} wavelengths, {swim_s:g} s swims "
-            "(`symfish sweep` defaults to 50 × 50 with 10–30 s swims)", highlight=False)
-    spec = SweepSpec(model=demo.model, duration_s=swim_s, max_duration_s=4 * swim_s,
-                     measure_s=swim_s / 2)  # each swim on until steady, at most 4 × swim_s
+    c.print(
+        f"coarse demo grid: {nf} TBFs × {nl} wavelengths, {swim_s:g} s swims "
+        "(`symfish sweep` defaults to 50 × 50 with 10–30 s swims)",
+        highlight=False,
+    )
+    spec = SweepSpec(
+        model=demo.model, duration_s=swim_s, max_duration_s=4 * swim_s, measure_s=swim_s / 2
+    )  # each swim on until steady, at most 4 × swim_s
     lam0, lam1 = DEFAULT_WAVELENGTH_L[[0, -1]]
     with step(c, f"{nf * nl} swims", spinner=False):
-        sweep = run_sweep(np.linspace(0.0, 2.8, nf), np.linspace(lam0, lam1, nl), demo.out / "ore",
-                          spec=spec, progress=True)
+        sweep = run_sweep(
+            np.linspace(0.0, 2.8, nf), np.linspace(lam0, lam1, nl), demo.out / "ore", spec=spec, progress=True
+        )
     f, lam, u = sweep.peak()
     c.print(status_summary(sweep), highlight=False)
-    c.print(f"peak (steady cells) {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L{edge_note(sweep)} "
-            f"({sweep.meta['swims']} swims in {sweep.meta['wall_s']:.2f} s)", highlight=False)
+    c.print(
+        f"peak (steady cells) {100 * u:.2f} cm/s at {f:.3g} Hz, λ = {lam:.3g} L{edge_note(sweep)} "
+        f"({sweep.meta['swims']} swims in {sweep.meta['wall_s']:.2f} s)",
+        highlight=False,
+    )
     return _files(c, [demo.out / "ore" / n for n in ("ore.csv", "ore_map.png", "ore_lines.png")])
 
 
@@ -221,8 +254,9 @@ def stage_optimize(demo: Demo) -> list[Path]:
     c = demo.console
     folder = demo.out / "optimize"
     folder.mkdir(parents=True, exist_ok=True)
-    scenario = scenario_with_model(scenario_path(SCENARIO), demo.model, folder / "scenario.toml",
-                                   QUICK_OPTIMIZE if demo.quick else None)
+    scenario = scenario_with_model(
+        scenario_path(SCENARIO), demo.model, folder / "scenario.toml", QUICK_OPTIMIZE if demo.quick else None
+    )
     c.rule(f"5. waveform optimisation ({SCENARIO} for {load_model(demo.model).name})")
     with step(c, "optimising (the compiled solver is built on first use)"):
         report = run_optimize(scenario, folder, starts=1 if demo.quick else 4, export=True)
@@ -245,24 +279,38 @@ def stage_calibrate(demo: Demo) -> list[Path]:
     for f in files:
         rec = read_markers(f, 60.0, scale)
         s, g = summarise(rec), measured_gait(rec, model)
-        c.print(f"{f.name}: {s.tail_beat_hz:.3f} Hz, {s.speed_m_s:.4f} m/s, stride {s.stride_m:.3f} m, "
-                f"St {s.strouhal:.2f}; gait order {g.order}, body residual {g.residual_mm:.2f} mm", highlight=False)
+        c.print(
+            f"{f.name}: {s.tail_beat_hz:.3f} Hz, {s.speed_m_s:.4f} m/s, stride {s.stride_m:.3f} m, "
+            f"St {s.strouhal:.2f}; gait order {g.order}, body residual {g.residual_mm:.2f} mm",
+            highlight=False,
+        )
     if demo.quick:
         c.print("quick mode: identify/predict skipped (their first run compiles the replay swimmer)")
         return []
     out = demo.out / "calibrate"
     # the bundled model's water is the term set leave-one-out selects (symfish identify --crossval)
     rep = run_identify(model.path, files[1:3], 60.0, scale, (0, 1), out, progress=c.print)
-    c.print(", ".join(f"{n} = {v:.4g} ± {e:.2g}" for n, v, e in zip(rep.fit.names, rep.fit.values,
-                                                                    rep.fit.std_errors, strict=True)))
+    c.print(
+        ", ".join(
+            f"{n} = {v:.4g} ± {e:.2g}"
+            for n, v, e in zip(rep.fit.names, rep.fit.values, rep.fit.std_errors, strict=True)
+        )
+    )
     preds = run_predict(rep.calibrated, files, 60.0, scale, (0, 1), out / "speeds.png")
     for p in preds:
-        band = ("" if p.predicted_speed_low_m_s is None else
-                f", 95 % band {p.predicted_speed_low_m_s:.4f}–{p.predicted_speed_high_m_s:.4f}")
-        c.print(f"{Path(p.file).name}: measured {p.measured_speed_m_s:.4f} m/s, predicted "
-                f"{p.predicted_speed_m_s:.4f} m/s ({p.error_pct:+.1f} %{band})", highlight=False)
-    return _files(c, [rep.calibrated, rep.json, rep.plot, write_predictions(preds, out / "predict.json"),
-                      out / "speeds.png"])
+        band = (
+            ""
+            if p.predicted_speed_low_m_s is None
+            else f", 95 % band {p.predicted_speed_low_m_s:.4f}–{p.predicted_speed_high_m_s:.4f}"
+        )
+        c.print(
+            f"{Path(p.file).name}: measured {p.measured_speed_m_s:.4f} m/s, predicted "
+            f"{p.predicted_speed_m_s:.4f} m/s ({p.error_pct:+.1f} %{band})",
+            highlight=False,
+        )
+    return _files(
+        c, [rep.calibrated, rep.json, rep.plot, write_predictions(preds, out / "predict.json"), out / "speeds.png"]
+    )
 
 
 def stage_manoeuvre_3d(demo: Demo) -> list[Path]:
@@ -281,19 +329,36 @@ def stage_manoeuvre_3d(demo: Demo) -> list[Path]:
         c.print(f"{model.name} is planar: the bundled 6-DOF fish {name} swims this stage", highlight=False)
     start, target = MANOEUVRE_3D
     with step(c, "3-D point-to-point swims (interpreted: no C build)", spinner=False):
-        study = run_p2p(("lh-cubic",), demo.out / "p2p3d", model=demo.model if spatial else name,
-                        start=start, target=target, max_time_s=2.0 if demo.quick else 20.0, progress=True)
+        study = run_p2p(
+            ("lh-cubic",),
+            demo.out / "p2p3d",
+            model=demo.model if spatial else name,
+            start=start,
+            target=target,
+            max_time_s=2.0 if demo.quick else 20.0,
+            progress=True,
+        )
     c.print(format_table(study), markup=False, highlight=False)
     r = study.swims["lh-cubic"]
-    c.print(f"lh-cubic: {'arrived' if study.arrived['lh-cubic'] else 'not arrived'} after {r.t[-1]:.2f} s, "
-            f"depth {-r.com[-1, 2]:.3f} m, heading {np.degrees(r.q[-1, 3]):.0f}°, 3-D path "
-            f"{study.row('lh-cubic').path_length_m:.3f} m (straight {study.straight_m:.3f} m)", highlight=False)
+    c.print(
+        f"lh-cubic: {'arrived' if study.arrived['lh-cubic'] else 'not arrived'} after {r.t[-1]:.2f} s, "
+        f"depth {-r.com[-1, 2]:.3f} m, heading {np.degrees(r.q[-1, 3]):.0f}°, 3-D path "
+        f"{study.row('lh-cubic').path_length_m:.3f} m (straight {study.straight_m:.3f} m)",
+        highlight=False,
+    )
     return _files(c, [demo.out / "p2p3d" / "p2p.csv", demo.out / "p2p3d" / "p2p.png"])
 
 
 #: The demo's stages in order; append to extend the demo.
-STAGES: list[Stage] = [_stage_derive, stage_gait, stage_p2p, stage_ore, stage_optimize, stage_calibrate,
-                       stage_manoeuvre_3d]
+STAGES: list[Stage] = [
+    _stage_derive,
+    stage_gait,
+    stage_p2p,
+    stage_ore,
+    stage_optimize,
+    stage_calibrate,
+    stage_manoeuvre_3d,
+]
 
 
 def run(args: argparse.Namespace) -> int:
@@ -301,8 +366,17 @@ def run(args: argparse.Namespace) -> int:
     params = wave_params(args)  # a bad --param is refused before anything is written
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    demo = Demo(console, out, args.model, quick=args.quick, wave_family=args.wave,
-                wave_params=params, wavelength_L=args.wavelength, f_hz=args.f, k_rad_m=args.k)
+    demo = Demo(
+        console,
+        out,
+        args.model,
+        quick=args.quick,
+        wave_family=args.wave,
+        wave_params=params,
+        wavelength_L=args.wavelength,
+        f_hz=args.f,
+        k_rad_m=args.k,
+    )
     t0 = time.perf_counter()
     failed = []
     for stage in list(STAGES):
@@ -313,8 +387,10 @@ def run(args: argparse.Namespace) -> int:
             console.print(f"[bold red]{stage.__name__} failed:[/] {exc}", highlight=False)
     wall = time.perf_counter() - t0
     if failed:
-        console.print(f"[bold red]demo finished with {len(failed)} failed stage(s)[/] "
-                      f"({', '.join(failed)}) in {wall:.1f} s: results in {out.resolve()}")
+        console.print(
+            f"[bold red]demo finished with {len(failed)} failed stage(s)[/] "
+            f"({', '.join(failed)}) in {wall:.1f} s: results in {out.resolve()}"
+        )
         return 1
     console.print(f"[bold green]demo finished[/] in {wall:.1f} s: results in {out.resolve()}")
     return 0

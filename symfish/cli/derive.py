@@ -18,19 +18,33 @@ __all__ = ["add_parser", "run"]
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
-    p = sub.add_parser("derive", help="derive and compile a fish model's dynamics",
-                       description="Derive D, h, C, c of a model (path or bundled name) and compile them.")
+    p = sub.add_parser(
+        "derive",
+        help="derive and compile a fish model's dynamics",
+        description="Derive D, h, C, c of a model (path or bundled name) and compile them.",
+    )
     p.add_argument("model", help="model file (TOML) or bundled model name, e.g. paper_fish")
-    p.add_argument("--codegen", nargs="?", const="codegen/generated", metavar="DIR",
-                   help="write C code into DIR/<model>/ (default codegen/generated)")
+    p.add_argument(
+        "--codegen",
+        nargs="?",
+        const="codegen/generated",
+        metavar="DIR",
+        help="write C code into DIR/<model>/ (default codegen/generated)",
+    )
     p.add_argument("--jit", action="store_true", help="compile to a cached shared library and load it")
     p.add_argument("--show", metavar="WHAT", help=f"print symbolic entries: {WHAT_HELP}")
     p.add_argument("--latex", action="store_true", help="with --show: print LaTeX (an error without --show)")
-    p.add_argument("--symbolic", action="store_true",
-                   help="with --show: keep parameters as symbols (an error without --show)")
+    p.add_argument(
+        "--symbolic", action="store_true", help="with --show: keep parameters as symbols (an error without --show)"
+    )
     p.add_argument("--no-water", action="store_true", help="drop entrained water and buoyancy")
-    p.add_argument("--check", nargs="?", const="", metavar="GOLDEN",
-                   help="compare against golden numbers (default tests/data/golden/<model>.json)")
+    p.add_argument(
+        "--check",
+        nargs="?",
+        const="",
+        metavar="GOLDEN",
+        help="compare against golden numbers (default tests/data/golden/<model>.json)",
+    )
     return p
 
 
@@ -43,18 +57,25 @@ def run(args: argparse.Namespace) -> int:
     console = make_console()
     orphans = [flag for flag, given in (("--latex", args.latex), ("--symbolic", args.symbolic)) if given]
     if orphans and not args.show:
-        raise DerivationError(f"{' and '.join(orphans)} only change what --show prints", [BadValue(
-            orphans[0], True, f"needs --show WHAT ({WHAT_HELP})")])
+        raise DerivationError(
+            f"{' and '.join(orphans)} only change what --show prints",
+            [BadValue(orphans[0], True, f"needs --show WHAT ({WHAT_HELP})")],
+        )
     model = load_model(args.model)
     water = not args.no_water
     if args.show:
         shown = show(derive_dynamics(model, symbolic=args.symbolic, water=water), args.show)
         console.print(shown.latex() if args.latex else shown.text(), markup=False, highlight=False)
-        console.print(f"# {shown.operations} operations; symbols: {', '.join(shown.symbols)}",
-                      markup=False, highlight=False)
+        console.print(
+            f"# {shown.operations} operations; symbols: {', '.join(shown.symbols)}", markup=False, highlight=False
+        )
         if shown.invariant:
-            console.print(f"# {', '.join(shown.invariant)} set to 0: the dynamics do not change when the "
-                          "fish is shifted or turned about the vertical", markup=False, highlight=False)
+            console.print(
+                f"# {', '.join(shown.invariant)} set to 0: the dynamics do not change when the "
+                "fish is shifted or turned about the vertical",
+                markup=False,
+                highlight=False,
+            )
         return 0
     t0 = time.perf_counter()
     dyn = build_dynamics(model, water=water)
@@ -74,11 +95,15 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _summary(console: Console, model, dyn, elapsed: float) -> None:
-    console.print(f"[bold]{model.name}[/]: {model.n_joints} joints, {model.base} base, "
-                  f"{model.total_mass_kg:.3f} kg, {model.body_length_m:.3f} m")
+    console.print(
+        f"[bold]{model.name}[/]: {model.n_joints} joints, {model.base} base, "
+        f"{model.total_mass_kg:.3f} kg, {model.body_length_m:.3f} m"
+    )
     console.print(f"coordinates q = ({', '.join(dyn.names)})")
-    console.print(f"D {dyn.n_q}×{dyn.n_q}, C {dyn.n_q}×{dyn.n_q}, h {dyn.n_q}, c {dyn.n_q}; "
-                  f"derive + compile {1e3 * elapsed:.1f} ms")
+    console.print(
+        f"D {dyn.n_q}×{dyn.n_q}, C {dyn.n_q}×{dyn.n_q}, h {dyn.n_q}, c {dyn.n_q}; "
+        f"derive + compile {1e3 * elapsed:.1f} ms"
+    )
     table = Table(title="compiled functions")
     table.add_column("function")
     table.add_column("inputs")

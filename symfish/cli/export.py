@@ -39,23 +39,29 @@ GAIT_RATE_HZ = 1000.0
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
     p = sub.add_parser(
-        "export", help="write a gait's servo setpoint table (CSV, JSON or C header)",
+        "export",
+        help="write a gait's servo setpoint table (CSV, JSON or C header)",
         description="Solve and check the gait of a body wave, resample one period to the table "
-                    "rate and write it. Refuses (nothing written) when the servo check fails or "
-                    "a setpoint is outside its limits, unless --clip.")
+        "rate and write it. Refuses (nothing written) when the servo check fails or "
+        "a setpoint is outside its limits, unless --clip.",
+    )
     add_gait_arguments(p, rate_hz=50.0, rate_help="table rate")
-    p.add_argument("--periods", type=positive_int, default=1,
-                   help="periods in the table (the one-period loop repeated; default 1)")
-    p.add_argument("--format", choices=TABLE_FORMATS,
-                   help="table format (default: from the --out suffix, else csv)")
-    p.add_argument("--out", metavar="FILE",
-                   help="output file (default <model>-<wave>.<format> in the current folder)")
-    p.add_argument("--mcu", choices=tuple(MCUS),
-                   help=f"board the table is for: {board_help()}; refuses a table it "
-                        "cannot play (default: any board, C header only)")
-    p.add_argument("--clip", action="store_true",
-                   help="clip out-of-limit setpoints and export despite a failed servo check "
-                        "(prints how many samples changed)")
+    p.add_argument(
+        "--periods", type=positive_int, default=1, help="periods in the table (the one-period loop repeated; default 1)"
+    )
+    p.add_argument("--format", choices=TABLE_FORMATS, help="table format (default: from the --out suffix, else csv)")
+    p.add_argument("--out", metavar="FILE", help="output file (default <model>-<wave>.<format> in the current folder)")
+    p.add_argument(
+        "--mcu",
+        choices=tuple(MCUS),
+        help=f"board the table is for: {board_help()}; refuses a table it "
+        "cannot play (default: any board, C header only)",
+    )
+    p.add_argument(
+        "--clip",
+        action="store_true",
+        help="clip out-of-limit setpoints and export despite a failed servo check (prints how many samples changed)",
+    )
     p.add_argument("--gait-rate", type=positive_float, default=GAIT_RATE_HZ, help=argparse.SUPPRESS)
     return p
 
@@ -64,8 +70,7 @@ def print_table_notes(console: Console, gt: GaitTable) -> None:
     """The notes of a table (stretched period, exported on clip or on the free-swim check)."""
     for note in gt.notes:
         style = "yellow" if "exceed" in note or "fails" in note or "despite" in note else None
-        console.print(("warning: " if style else "") + note, style=style, highlight=False,
-                      soft_wrap=True)
+        console.print(("warning: " if style else "") + note, style=style, highlight=False, soft_wrap=True)
 
 
 def _check_uploadable(console: Console, table: SetpointTable, mcu: str | None) -> None:
@@ -73,8 +78,12 @@ def _check_uploadable(console: Console, table: SetpointTable, mcu: str | None) -
     if mcu is not None:
         check_playable(table, mcu, compiled=False)
     elif reasons := unplayable_reasons(table, compiled=False):
-        console.print(f"[yellow]note:[/] no symfish board can take this table as an "
-                      f"upload ({'; '.join(str(p) for p in reasons)})", highlight=False, soft_wrap=True)
+        console.print(
+            f"[yellow]note:[/] no symfish board can take this table as an "
+            f"upload ({'; '.join(str(p) for p in reasons)})",
+            highlight=False,
+            soft_wrap=True,
+        )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -86,8 +95,14 @@ def run(args: argparse.Namespace) -> int:
     model = load_model(args.model)
     wave = wave_from_args(args, model)
     with step(console, f"gait of {model.name} ({wave.family}) and its table"):
-        gt = gait_table(model, wave, rate_hz=args.rate, periods=args.periods, clip=args.clip,
-                        options=gait_options(args, args.gait_rate))
+        gt = gait_table(
+            model,
+            wave,
+            rate_hz=args.rate,
+            periods=args.periods,
+            clip=args.clip,
+            options=gait_options(args, args.gait_rate),
+        )
     print_check(console, gt.checked)
     print_table_notes(console, gt)
     table = gt.table
@@ -98,16 +113,25 @@ def run(args: argparse.Namespace) -> int:
     else:
         _check_uploadable(console, table, args.mcu)
         written = write_table(table, path, fmt)
-    console.print(f"table: {written} ({table.length} samples × {table.joints} joints at "
-                  f"{table.rate_hz:g} Hz, CRC-16 0x{table.crc16:04x})", highlight=False,
-                  soft_wrap=True)
+    console.print(
+        f"table: {written} ({table.length} samples × {table.joints} joints at "
+        f"{table.rate_hz:g} Hz, CRC-16 0x{table.crc16:04x})",
+        highlight=False,
+        soft_wrap=True,
+    )
     if fmt == "h":
         boards = " or ".join(m.label for m in boards_for(table, compiled=True))
-        console.print(f"plays on {boards}: symfish flash {written} --mcu "
-                      f"{args.mcu or boards_for(table, compiled=True)[0].key} --port PORT",
-                      highlight=False, soft_wrap=True)
+        console.print(
+            f"plays on {boards}: symfish flash {written} --mcu "
+            f"{args.mcu or boards_for(table, compiled=True)[0].key} --port PORT",
+            highlight=False,
+            soft_wrap=True,
+        )
     if args.clip:
         per_joint = table.metadata.get("clipped_per_joint", {})
-        console.print(f"clipped {clipped_count(table)} sample(s) to the joint and servo limits "
-                      f"(per joint: {per_joint})", highlight=False, soft_wrap=True)
+        console.print(
+            f"clipped {clipped_count(table)} sample(s) to the joint and servo limits (per joint: {per_joint})",
+            highlight=False,
+            soft_wrap=True,
+        )
     return 0

@@ -15,13 +15,16 @@ _SUFFIX = {"urdf": ".urdf", "mjcf": ".xml"}
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p = sub.add_parser(
-        "export-model", help="write the model as URDF (Pinocchio, adam, RViz) or MJCF (MuJoCo)",
+        "export-model",
+        help="write the model as URDF (Pinocchio, adam, RViz) or MJCF (MuJoCo)",
         description="Write the model's rigid chain as URDF (floating base left to the loader: "
-                    "a planar or free-flyer root joint) or MJCF (with its root joint, water density "
-                    "and servo actuators). Deterministic bytes, written atomically.")
+        "a planar or free-flyer root joint) or MJCF (with its root joint, water density "
+        "and servo actuators). Deterministic bytes, written atomically.",
+    )
     p.add_argument("model", help="model file (TOML) or bundled model name, e.g. paper_fish")
-    p.add_argument("--format", choices=FORMATS,
-                   help="urdf or mjcf (default: from the --out suffix: .urdf, .xml/.mjcf; else urdf)")
+    p.add_argument(
+        "--format", choices=FORMATS, help="urdf or mjcf (default: from the --out suffix: .urdf, .xml/.mjcf; else urdf)"
+    )
     p.add_argument("--out", metavar="FILE", help="output file (default <model>.urdf or <model>.xml)")
     return p
 
@@ -36,14 +39,20 @@ def format_of(fmt: str | None, out: str | None) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from symfish.model import load_model
+
     model = load_model(args.model)
     fmt = format_of(args.format, args.out)
     out = Path(args.out) if args.out else Path(model.name + _SUFFIX[fmt])
     export_model(model, fmt, out)
-    root = ("planar (x, y, yaw)" if model.base == "planar" else "6-DOF")
-    base = (f"floating base not in the file: attach a {root} root joint to {model.links[0].name!r}"
-            if fmt == "urdf" else
-            "root: " + ("slide x, slide y, hinge z" if model.base == "planar" else "freejoint"))
-    make_console().print(f"wrote {out} ({fmt.upper()}: {len(model.links)} links, {model.n_joints} revolute "
-                    f"joints; {base})", markup=False, highlight=False)
+    root = "planar (x, y, yaw)" if model.base == "planar" else "6-DOF"
+    base = (
+        f"floating base not in the file: attach a {root} root joint to {model.links[0].name!r}"
+        if fmt == "urdf"
+        else "root: " + ("slide x, slide y, hinge z" if model.base == "planar" else "freejoint")
+    )
+    make_console().print(
+        f"wrote {out} ({fmt.upper()}: {len(model.links)} links, {model.n_joints} revolute joints; {base})",
+        markup=False,
+        highlight=False,
+    )
     return 0

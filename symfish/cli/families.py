@@ -13,10 +13,13 @@ __all__ = ["add_parser", "run", "family_table"]
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    p = sub.add_parser("families", help="list the wave families and their parameters",
-                       description="Every registered body-wave family (`--wave FAMILY` of gait, "
-                                   "export, swim, p2p, sweep) with its parameters: unit, allowed "
-                                   "range and default.")
+    p = sub.add_parser(
+        "families",
+        help="list the wave families and their parameters",
+        description="Every registered body-wave family (`--wave FAMILY` of gait, "
+        "export, swim, p2p, sweep) with its parameters: unit, allowed "
+        "range and default.",
+    )
     p.add_argument("family", nargs="?", help="show only this family, with its description")
     return p
 
@@ -27,8 +30,7 @@ def family_table(name: str) -> Table:
 
     fam = get_family(name)
     own = family_defaults(name)
-    table = Table(title=name + (" (the default wave)" if name == DEFAULT_WAVE.family else ""),
-                  title_justify="left")
+    table = Table(title=name + (" (the default wave)" if name == DEFAULT_WAVE.family else ""), title_justify="left")
     for col in ("parameter", "role", "unit", "allowed", "default", "meaning"):
         table.add_column(col)
     for spec in fam.params:
@@ -37,8 +39,7 @@ def family_table(name: str) -> Table:
             shown = f"2π/({DEFAULT_WAVE.wavelength_L:g} L)"
         else:
             shown = "required" if default is None else f"{default:g}"
-        table.add_row(spec.name, (spec.role or "").replace("_", " "), spec.unit, spec.allowed(), shown,
-                      spec.doc)
+        table.add_row(spec.name, (spec.role or "").replace("_", " "), spec.unit, spec.allowed(), shown, spec.doc)
     return table
 
 
@@ -50,8 +51,11 @@ def _defaults_line(name: str) -> str:
     parts = []
     for spec in fam.params:
         default = own.get(spec.name)
-        value = f"{default:g}" if default is not None else (
-            f"2π/({DEFAULT_WAVE.wavelength_L:g} L)" if spec.role == WAVE_NUMBER else "?")
+        value = (
+            f"{default:g}"
+            if default is not None
+            else (f"2π/({DEFAULT_WAVE.wavelength_L:g} L)" if spec.role == WAVE_NUMBER else "?")
+        )
         parts.append(f"{spec.name}={value}" + (f" {spec.unit}" if spec.unit != "1" else ""))
     return ", ".join(parts)
 
@@ -70,9 +74,11 @@ def run(args: argparse.Namespace) -> int:
     for name in names:
         mark = "  (default wave)" if name == DEFAULT_WAVE.family else ""
         mark += "  (3-D: h_y, h_z)" if get_family(name).is_3d else ""
-        console.print(f"{name:<{width}}  {_defaults_line(name)}{mark}", markup=False,
-                      highlight=False)
-    console.print(f"{len(names)} families; `symfish families NAME` shows one with its allowed "
-                  "ranges and description; any planar family F is also F+roll (in a plane "
-                  "rolled by `roll` rad)", highlight=False)
+        console.print(f"{name:<{width}}  {_defaults_line(name)}{mark}", markup=False, highlight=False)
+    console.print(
+        f"{len(names)} families; `symfish families NAME` shows one with its allowed "
+        "ranges and description; any planar family F is also F+roll (in a plane "
+        "rolled by `roll` rad)",
+        highlight=False,
+    )
     return 0

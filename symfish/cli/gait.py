@@ -26,8 +26,17 @@ if TYPE_CHECKING:
     from symfish.model import FishModel
     from symfish.waves import Wave
 
-__all__ = ["add_parser", "run", "add_wave_arguments", "add_gait_arguments", "wave_from_args",
-           "solve_checked", "gait_progress", "print_check", "gait_options"]
+__all__ = [
+    "add_parser",
+    "run",
+    "add_wave_arguments",
+    "add_gait_arguments",
+    "wave_from_args",
+    "solve_checked",
+    "gait_progress",
+    "print_check",
+    "gait_options",
+]
 
 _NAMED = ("c1", "c2", "c3")
 _D = DEFAULT_WAVE
@@ -38,21 +47,38 @@ def add_wave_arguments(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group(
         "body wave (SI; default: the paper's lh-cubic, c1 = 0.002, c2 = 0.00835, c3 = 0.346, "
         "f = 1.1 Hz, λ = 0.95 L; another family takes its own defaults; `symfish families` "
-        "lists them)")
-    g.add_argument("--wave", default=_D.family, metavar="FAMILY",
-                   help=f"wave family (default {_D.family})")
+        "lists them)"
+    )
+    g.add_argument("--wave", default=_D.family, metavar="FAMILY", help=f"wave family (default {_D.family})")
     g.add_argument("--c1", type=finite_float, help="linear envelope coefficient (1)")
     g.add_argument("--c2", type=finite_float, help="quadratic envelope coefficient (1/m)")
     g.add_argument("--c3", type=finite_float, help="cubic envelope coefficient (1/m²)")
-    g.add_argument("--k", type=finite_float, help="wave number (rad/m: the family's wave-number "
-                        "parameter, whatever its name); default 2π/(λ·L) with λ from --wavelength, "
-                        f"i.e. 2π/({_D.wavelength_L:g}·L)")
-    g.add_argument("--wavelength", type=positive_float, default=_D.wavelength_L, metavar="LAMBDA",
-                   help=f"propulsive wavelength λ (body lengths) for k; default {_D.wavelength_L:g}")
-    g.add_argument("--f", type=finite_float, help="tail-beat frequency (Hz: the family's frequency "
-                        f"parameter, whatever its name; default {_D.f_hz:g})")
-    g.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
-                   help="any other family parameter (repeatable), e.g. --param N=3")
+    g.add_argument(
+        "--k",
+        type=finite_float,
+        help="wave number (rad/m: the family's wave-number "
+        "parameter, whatever its name); default 2π/(λ·L) with λ from --wavelength, "
+        f"i.e. 2π/({_D.wavelength_L:g}·L)",
+    )
+    g.add_argument(
+        "--wavelength",
+        type=positive_float,
+        default=_D.wavelength_L,
+        metavar="LAMBDA",
+        help=f"propulsive wavelength λ (body lengths) for k; default {_D.wavelength_L:g}",
+    )
+    g.add_argument(
+        "--f",
+        type=finite_float,
+        help=f"tail-beat frequency (Hz: the family's frequency parameter, whatever its name; default {_D.f_hz:g})",
+    )
+    g.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="any other family parameter (repeatable), e.g. --param N=3",
+    )
 
 
 def _parse_param(text: str) -> tuple[str, float]:
@@ -62,8 +88,9 @@ def _parse_param(text: str) -> tuple[str, float]:
             raise ValueError
         return name.strip(), float(value)
     except ValueError:
-        raise WaveError("cannot read a --param option",
-                        [BadValue("--param", text, "NAME=VALUE with a number, e.g. N=3")]) from None
+        raise WaveError(
+            "cannot read a --param option", [BadValue("--param", text, "NAME=VALUE with a number, e.g. N=3")]
+        ) from None
 
 
 def wave_params(args: argparse.Namespace) -> dict[str, float]:
@@ -83,8 +110,7 @@ def wave_from_args(args: argparse.Namespace, model: FishModel) -> Wave:
     """
     from symfish.waves import wave_for
 
-    return wave_for(model.body_length_m, args.wave, wave_params(args), args.wavelength,
-                    f_hz=args.f, k_rad_m=args.k)
+    return wave_for(model.body_length_m, args.wave, wave_params(args), args.wavelength, f_hz=args.f, k_rad_m=args.k)
 
 
 def add_gait_arguments(p: argparse.ArgumentParser, rate_hz: float, rate_help: str) -> None:
@@ -93,27 +119,38 @@ def add_gait_arguments(p: argparse.ArgumentParser, rate_hz: float, rate_help: st
     add_model_argument(p)
     add_wave_arguments(p)
     g = p.add_argument_group("gait and servo check")
-    g.add_argument("--rate", type=positive_float, default=rate_hz,
-                   help=f"{rate_help} (Hz, default {rate_hz:g})")
-    g.add_argument("--method", choices=METHODS, default="qp",
-                   help="qp: fit with joint-angle and speed limits (default); closed-form: "
-                        "unconstrained fit")
-    g.add_argument("--envelope", choices=ENVELOPES, default="torque-speed",
-                   help="servo limit: DC-motor torque–speed line (default) or flat torque limit")
-    g.add_argument("--speed", type=finite_float, default=0.0, metavar="U",
-                   help="forward speed of the head's path for the torques (m/s, default 0)")
+    g.add_argument("--rate", type=positive_float, default=rate_hz, help=f"{rate_help} (Hz, default {rate_hz:g})")
+    g.add_argument(
+        "--method",
+        choices=METHODS,
+        default="qp",
+        help="qp: fit with joint-angle and speed limits (default); closed-form: unconstrained fit",
+    )
+    g.add_argument(
+        "--envelope",
+        choices=ENVELOPES,
+        default="torque-speed",
+        help="servo limit: DC-motor torque–speed line (default) or flat torque limit",
+    )
+    g.add_argument(
+        "--speed",
+        type=finite_float,
+        default=0.0,
+        metavar="U",
+        help="forward speed of the head's path for the torques (m/s, default 0)",
+    )
 
 
 def gait_options(args: argparse.Namespace, rate_hz: float) -> GaitOptions:
     """The :class:`GaitOptions` of the parsed options, sampled at ``rate_hz``."""
     from symfish.gait import GaitOptions
 
-    return GaitOptions(rate_hz=rate_hz, method=args.method, envelope=args.envelope,
-                       forward_speed_m_s=args.speed)
+    return GaitOptions(rate_hz=rate_hz, method=args.method, envelope=args.envelope, forward_speed_m_s=args.speed)
 
 
-def solve_checked(args: argparse.Namespace, rate_hz: float, periods: float,
-                  progress: Callable[[str], None] | None = None) -> CheckedGait:
+def solve_checked(
+    args: argparse.Namespace, rate_hz: float, periods: float, progress: Callable[[str], None] | None = None
+) -> CheckedGait:
     """Model → wave → gait → torques → servo check, from the parsed options.
 
     ``progress`` gets the gait fit's progress lines (see :func:`solve_gait`).
@@ -122,8 +159,7 @@ def solve_checked(args: argparse.Namespace, rate_hz: float, periods: float,
     from symfish.model import load_model
 
     model = load_model(args.model)
-    return checked_gait(model, wave_from_args(args, model), gait_options(args, rate_hz), periods,
-                        progress=progress)
+    return checked_gait(model, wave_from_args(args, model), gait_options(args, rate_hz), periods, progress=progress)
 
 
 def gait_progress() -> Callable[[str], None]:
@@ -137,13 +173,15 @@ def print_check(console: Console, cg: CheckedGait) -> None:
     from symfish.waves import wave_label
 
     g = cg.gait
-    console.print(f"[bold]{cg.model.name}[/]: {wave_label(cg.wave)}", highlight=False,
-                  soft_wrap=True)
-    console.print(f"gait: {g.n_samples} samples over {g.duration_s:.4g} s at {g.rate_hz:.6g} Hz "
-                  f"({g.method}{', periodic' if g.periodic else ''}); fit residual max "
-                  f"{1e3 * g.max_residual_m:.3f} mm, mean {1e3 * float(g.residual_m.mean()):.3f} mm"
-                  + ("; a joint limit was active in the IK" if g.any_limit_active else ""),
-                  highlight=False, soft_wrap=True)
+    console.print(f"[bold]{cg.model.name}[/]: {wave_label(cg.wave)}", highlight=False, soft_wrap=True)
+    console.print(
+        f"gait: {g.n_samples} samples over {g.duration_s:.4g} s at {g.rate_hz:.6g} Hz "
+        f"({g.method}{', periodic' if g.periodic else ''}); fit residual max "
+        f"{1e3 * g.max_residual_m:.3f} mm, mean {1e3 * float(g.residual_m.mean()):.3f} mm"
+        + ("; a joint limit was active in the IK" if g.any_limit_active else ""),
+        highlight=False,
+        soft_wrap=True,
+    )
     head, _, table = cg.check.report().partition("\n")
     style = "bold green" if cg.check.passed else "bold red"
     console.print(head, style=style, highlight=False, soft_wrap=True)
@@ -152,13 +190,14 @@ def print_check(console: Console, cg: CheckedGait) -> None:
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p = sub.add_parser(
-        "gait", help="body wave → joint trajectories, torques and servo check, with plots",
+        "gait",
+        help="body wave → joint trajectories, torques and servo check, with plots",
         description="Fit the model's chain to a body wave, compute the servo torques and check "
-                    "them against the servo limits. Exit status 1 when the servo check fails.")
+        "them against the servo limits. Exit status 1 when the servo check fails.",
+    )
     add_gait_arguments(p, rate_hz=1000.0, rate_help="gait sample rate")
     p.add_argument("--periods", type=positive_float, default=1.0, help="tail-beat periods (default 1)")
-    p.add_argument("--out", default="gait-output", metavar="DIR",
-                   help="folder for the plots (default gait-output)")
+    p.add_argument("--out", default="gait-output", metavar="DIR", help="folder for the plots (default gait-output)")
     return p
 
 

@@ -51,50 +51,98 @@ def baseline(text: str) -> str | None:
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p = sub.add_parser(
-        "p2p", help="closed-loop point-to-point swims, one per wave family (the paper's study)",
+        "p2p",
+        help="closed-loop point-to-point swims, one per wave family (the paper's study)",
         description="Swim every family from START to TARGET under the same heading controller; "
-                    f"PI is against a baseline (--baseline, default {BASELINE}). Exit status 1 "
-                    "when some family's swim failed (its row says why), 0 when all ran.")
-    p.add_argument("--families", type=families, default=None, metavar="F1,F2,...",
-                   help="wave families (default all: every planar family of the study, the paper's "
-                        "eleven and any registered since; `symfish families` lists them)")
-    p.add_argument("--baseline", type=baseline, default=BASELINE, metavar="FAMILY",
-                   help=f"family the performance indices compare with (default {BASELINE}); "
-                        "'none': no baseline swim, no indices")
+        f"PI is against a baseline (--baseline, default {BASELINE}). Exit status 1 "
+        "when some family's swim failed (its row says why), 0 when all ran.",
+    )
+    p.add_argument(
+        "--families",
+        type=families,
+        default=None,
+        metavar="F1,F2,...",
+        help="wave families (default all: every planar family of the study, the paper's "
+        "eleven and any registered since; `symfish families` lists them)",
+    )
+    p.add_argument(
+        "--baseline",
+        type=baseline,
+        default=BASELINE,
+        metavar="FAMILY",
+        help=f"family the performance indices compare with (default {BASELINE}); 'none': no baseline swim, no indices",
+    )
     add_swim_gait_arguments(p, amplitude_default=TAIL_AMPLITUDE_L)
-    p.add_argument("--start", type=point, default=(0.5, 0.0297), metavar="X,Y[,Z]",
-                   help="start of the COM (m, default 0.5,0.0297; Z (up) for a 6-DOF model)")
-    p.add_argument("--target", type=point, default=(0.9, 0.3), metavar="X,Y[,Z]",
-                   help="target (m, default 0.9,0.3; Z (up) for a 6-DOF model, default 0)")
+    p.add_argument(
+        "--start",
+        type=point,
+        default=(0.5, 0.0297),
+        metavar="X,Y[,Z]",
+        help="start of the COM (m, default 0.5,0.0297; Z (up) for a 6-DOF model)",
+    )
+    p.add_argument(
+        "--target",
+        type=point,
+        default=(0.9, 0.3),
+        metavar="X,Y[,Z]",
+        help="target (m, default 0.9,0.3; Z (up) for a 6-DOF model, default 0)",
+    )
     p.add_argument("--heading", type=finite_float, default=0.0, help="initial heading (rad, default 0)")
-    p.add_argument("--max-time", type=positive_float, default=20.0,
-                   help=f"give up after this long (s, default 20, at most {MAX_TIME_S:g})")
-    p.add_argument("--dt", type=positive_float, default=2e-3,
-                   help="largest integration step (s, default 0.002; the step is chosen from the "
-                        "model, smaller when its servos and light links make it stiff)")
-    p.add_argument("--method", choices=("chord", "chain"), default="chord",
-                   help="wave → joints fit: chord (fast, default) or chain (the gait stage's fit)")
-    p.add_argument("--widen-band", action="store_true",
-                   help="on a calibrated model, swim the frequency and amplitude asked even outside its fitted "
-                        "band (default: moved to the band's nearest edge)")
-    p.add_argument("--out", default="p2p-output", metavar="DIR",
-                   help="folder for p2p.csv (or p2p.nc), p2p.png (default p2p-output)")
+    p.add_argument(
+        "--max-time",
+        type=positive_float,
+        default=20.0,
+        help=f"give up after this long (s, default 20, at most {MAX_TIME_S:g})",
+    )
+    p.add_argument(
+        "--dt",
+        type=positive_float,
+        default=2e-3,
+        help="largest integration step (s, default 0.002; the step is chosen from the "
+        "model, smaller when its servos and light links make it stiff)",
+    )
+    p.add_argument(
+        "--method",
+        choices=("chord", "chain"),
+        default="chord",
+        help="wave → joints fit: chord (fast, default) or chain (the gait stage's fit)",
+    )
+    p.add_argument(
+        "--widen-band",
+        action="store_true",
+        help="on a calibrated model, swim the frequency and amplitude asked even outside its fitted "
+        "band (default: moved to the band's nearest edge)",
+    )
+    p.add_argument(
+        "--out",
+        default="p2p-output",
+        metavar="DIR",
+        help="folder for p2p.csv (or p2p.nc), p2p.png (default p2p-output)",
+    )
     add_result_arguments(p, animate=True)
     return p
 
 
-def _in_band(console, model_name: str, f: float, amplitude_L: float | None,  # noqa: ANN001 - a rich Console
-             widen: bool) -> tuple[float, float | None]:
+def _in_band(
+    console,
+    model_name: str,
+    f: float,
+    amplitude_L: float | None,  # noqa: ANN001 - a rich Console
+    widen: bool,
+) -> tuple[float, float | None]:
     """Frequency and amplitude (body lengths) kept in a calibrated model's band (:mod:`symfish.band`), said."""
     from symfish.band import keep_in_band
     from symfish.model import load_model
+
     model = load_model(model_name)
     L = model.body_length_m
     amp = None if amplitude_L is None else (amplitude_L * L,) * 2
     (f, _), amp, note, warning = keep_in_band(model, (f, f), amp, widen)
     if note:
-        console.print(f"f = {f:.4g} Hz" + ("" if amp is None else f", tail amplitude {amp[0]:.4g} m") + f": {note}",
-                      highlight=False)
+        console.print(
+            f"f = {f:.4g} Hz" + ("" if amp is None else f", tail amplitude {amp[0]:.4g} m") + f": {note}",
+            highlight=False,
+        )
     if warning:
         console.print(f"[yellow]warning:[/] {warning}", highlight=False)
     return f, None if amp is None else amp[0] / L
@@ -113,23 +161,42 @@ def run(args: argparse.Namespace) -> int:
     wave = replace(P2P_WAVE, f_hz=f, wavelength_L=args.wavelength, tail_amplitude_L=amplitude)
     n = len(dict.fromkeys(([args.baseline] if args.baseline else []) + list(args.families)))
     with step(console, f"{n} point-to-point swims (up to {args.max_time:g} s each)", spinner=False):
-        study = run_p2p(args.families, args.out, model=args.model, start=args.start,
-                        target=args.target, wave=wave, baseline=args.baseline,
-                        max_time_s=args.max_time, dt_s=args.dt, heading0_rad=args.heading,
-                        method=args.method, progress=True, formats=result_formats(args),
-                        animate=args.animate, command=args.command_line)
-    console.rule(f"point to point {study.start} → {study.target} m, straight line "
-                 f"{study.straight_m:.4f} m")
+        study = run_p2p(
+            args.families,
+            args.out,
+            model=args.model,
+            start=args.start,
+            target=args.target,
+            wave=wave,
+            baseline=args.baseline,
+            max_time_s=args.max_time,
+            dt_s=args.dt,
+            heading0_rad=args.heading,
+            method=args.method,
+            progress=True,
+            formats=result_formats(args),
+            animate=args.animate,
+            command=args.command_line,
+        )
+    console.rule(f"point to point {study.start} → {study.target} m, straight line {study.straight_m:.4f} m")
     console.print(format_table(study), markup=False, highlight=False)
     best = study.best()
     if best.failure is None:
-        console.print(f"shortest path: {best.family} ({best.path_length_m:.4f} m"
-                      + (f", {best.deviation_percent:.2f} % longer than the straight line)"
-                         if best.deviation_percent is not None else ", did not arrive)"),
-                      highlight=False)
+        console.print(
+            f"shortest path: {best.family} ({best.path_length_m:.4f} m"
+            + (
+                f", {best.deviation_percent:.2f} % longer than the straight line)"
+                if best.deviation_percent is not None
+                else ", did not arrive)"
+            ),
+            highlight=False,
+        )
     if study.failed:
-        console.print(f"{len(study.failed)} swim(s) failed: "
-                      + ", ".join(r.family for r in study.failed) + " (reasons in their rows)",
-                      highlight=False)
+        console.print(
+            f"{len(study.failed)} swim(s) failed: "
+            + ", ".join(r.family for r in study.failed)
+            + " (reasons in their rows)",
+            highlight=False,
+        )
     console.print("files: " + ", ".join(str(p) for p in study.files), highlight=False)
     return 1 if study.failed else 0

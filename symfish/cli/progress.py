@@ -33,5 +33,4 @@ def step(console: Console, what: str, spinner: bool = True) -> Iterator[None]:
         return
     console.print(f"{what} …", markup=False, highlight=False, soft_wrap=True)
     yield
-    console.print(f"{what}: done in {time.perf_counter() - t0:.1f} s", markup=False,
-                  highlight=False, soft_wrap=True)
+    console.print(f"{what}: done in {time.perf_counter() - t0:.1f} s", markup=False, highlight=False, soft_wrap=True)

@@ -11,11 +11,14 @@ __all__ = ["add_parser", "run"]
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    p = sub.add_parser("status", help="show the board's tables (active, persisted) and reset cause",
-                       description="Greet the board over the serial link and print its firmware, "
-                                   "the active table's source, CRC, length, rate, joints and slew "
-                                   "limit, the persisted (EEPROM) table's state, the outputs and "
-                                   "the cause of its last reset. Changes nothing on the board.")
+    p = sub.add_parser(
+        "status",
+        help="show the board's tables (active, persisted) and reset cause",
+        description="Greet the board over the serial link and print its firmware, "
+        "the active table's source, CRC, length, rate, joints and slew "
+        "limit, the persisted (EEPROM) table's state, the outputs and "
+        "the cause of its last reset. Changes nothing on the board.",
+    )
     p.add_argument("--port", required=True, help="serial port, e.g. /dev/ttyACM0")
     p.add_argument("--timeout", type=positive_float, default=0.3, help="reply timeout per frame (s)")
     p.add_argument("--retries", type=nonnegative_int, default=3, help="retransmissions per frame")

@@ -32,8 +32,16 @@ if TYPE_CHECKING:
 if TYPE_CHECKING:
     from symfish.swim.steady import Steady
 
-__all__ = ["add_parser", "run", "add_swim_gait_arguments", "amplitude", "metrics_table",
-           "steady_line", "duration_span", "MAX_SWIM_S"]
+__all__ = [
+    "add_parser",
+    "run",
+    "add_swim_gait_arguments",
+    "amplitude",
+    "metrics_table",
+    "steady_line",
+    "duration_span",
+    "MAX_SWIM_S",
+]
 
 #: the longest swim `symfish swim` swims looking for steady swimming (s)
 MAX_SWIM_S = 120.0
@@ -52,51 +60,92 @@ def amplitude(text: str) -> float | None:
     return value
 
 
-def add_swim_gait_arguments(p: argparse.ArgumentParser, frequency: bool = True, *,
-                            amplitude_default: float | None) -> None:
+def add_swim_gait_arguments(
+    p: argparse.ArgumentParser, frequency: bool = True, *, amplitude_default: float | None
+) -> None:
     """MODEL / --model, --f, --wavelength, --amplitude (the gait the swim studies share)."""
 
     add_model_argument(p)
     if frequency:
-        p.add_argument("--f", type=positive_float, default=DEFAULT_WAVE.f_hz,
-                       help=f"tail-beat frequency (Hz, default {DEFAULT_WAVE.f_hz:g})")
-        p.add_argument("--wavelength", type=positive_float, default=DEFAULT_WAVE.wavelength_L,
-                       metavar="LAMBDA", help="propulsive wavelength (body lengths, k = 2π/(λL); "
-                       f"default {DEFAULT_WAVE.wavelength_L:g})")
+        p.add_argument(
+            "--f",
+            type=positive_float,
+            default=DEFAULT_WAVE.f_hz,
+            help=f"tail-beat frequency (Hz, default {DEFAULT_WAVE.f_hz:g})",
+        )
+        p.add_argument(
+            "--wavelength",
+            type=positive_float,
+            default=DEFAULT_WAVE.wavelength_L,
+            metavar="LAMBDA",
+            help=f"propulsive wavelength (body lengths, k = 2π/(λL); default {DEFAULT_WAVE.wavelength_L:g})",
+        )
     shown = "none" if amplitude_default is None else f"{amplitude_default:g}"
-    p.add_argument("--amplitude", type=amplitude, default=amplitude_default, metavar="A",
-                   help="tail amplitude (body lengths): the envelope is scaled to it; 'none' "
-                        f"keeps the wave's own coefficients (default {shown})")
+    p.add_argument(
+        "--amplitude",
+        type=amplitude,
+        default=amplitude_default,
+        metavar="A",
+        help="tail amplitude (body lengths): the envelope is scaled to it; 'none' "
+        f"keeps the wave's own coefficients (default {shown})",
+    )
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
-    p = sub.add_parser("swim", help="swim straight from rest and report speed, St, efficiency",
-                       description="Simulate the free-swimming fish driven by a body wave "
-                                   "(compiled RK4 at a step chosen from the model; CVODES for a stiff "
-                                   "fish) and measure its steady swimming. The wave "
-                                   "options are those of `symfish gait` and `symfish export`, so "
-                                   "an exported gait can be swum as it is.")
+    p = sub.add_parser(
+        "swim",
+        help="swim straight from rest and report speed, St, efficiency",
+        description="Simulate the free-swimming fish driven by a body wave "
+        "(compiled RK4 at a step chosen from the model; CVODES for a stiff "
+        "fish) and measure its steady swimming. The wave "
+        "options are those of `symfish gait` and `symfish export`, so "
+        "an exported gait can be swum as it is.",
+    )
     add_model_argument(p)
     add_wave_arguments(p)
-    p.add_argument("--amplitude", type=amplitude, default=None, metavar="A",
-                   help="rescale the envelope to this tail amplitude (body lengths); default "
-                        "none: the wave as given")
-    p.add_argument("--duration", type=positive_float, default=20.0,
-                   help="shortest swim (s, default 20): the swim goes on until steady "
-                        "(its speed, and on a 6-DOF base its pitch and roll, settled over the "
-                        "last beats), at most --max-duration")
-    p.add_argument("--max-duration", type=positive_float, default=MAX_SWIM_S, metavar="S",
-                   help=f"longest swim (s, default {MAX_SWIM_S:g}); a swim not steady by then "
-                        "is reported as not steady. Equal to --duration: exactly that long")
-    p.add_argument("--mode", choices=MODES, default="torque",
-                   help="torque: servo-driven with torque/speed saturation (default); "
-                        "prescribed: joints follow the wave exactly")
-    p.add_argument("--dt", type=positive_float, default=1e-3,
-                   help="largest integration step (s, default 0.001; the step is chosen from the "
-                        "model, smaller when its servos and light links make it stiff)")
-    p.add_argument("--out", default="swim-output", metavar="DIR",
-                   help="folder for swim.csv + swim_metrics.csv (or swim.nc), swim.png (default swim-output)")
+    p.add_argument(
+        "--amplitude",
+        type=amplitude,
+        default=None,
+        metavar="A",
+        help="rescale the envelope to this tail amplitude (body lengths); default none: the wave as given",
+    )
+    p.add_argument(
+        "--duration",
+        type=positive_float,
+        default=20.0,
+        help="shortest swim (s, default 20): the swim goes on until steady "
+        "(its speed, and on a 6-DOF base its pitch and roll, settled over the "
+        "last beats), at most --max-duration",
+    )
+    p.add_argument(
+        "--max-duration",
+        type=positive_float,
+        default=MAX_SWIM_S,
+        metavar="S",
+        help=f"longest swim (s, default {MAX_SWIM_S:g}); a swim not steady by then "
+        "is reported as not steady. Equal to --duration: exactly that long",
+    )
+    p.add_argument(
+        "--mode",
+        choices=MODES,
+        default="torque",
+        help="torque: servo-driven with torque/speed saturation (default); prescribed: joints follow the wave exactly",
+    )
+    p.add_argument(
+        "--dt",
+        type=positive_float,
+        default=1e-3,
+        help="largest integration step (s, default 0.001; the step is chosen from the "
+        "model, smaller when its servos and light links make it stiff)",
+    )
+    p.add_argument(
+        "--out",
+        default="swim-output",
+        metavar="DIR",
+        help="folder for swim.csv + swim_metrics.csv (or swim.nc), swim.png (default swim-output)",
+    )
     add_result_arguments(p, animate=True)
     return p
 
@@ -122,11 +171,12 @@ def steady_line(steady: Steady, swum_s: float, max_s: float) -> str:
     if steady.steady is None:
         return f"swam {swum_s:.3g} s; steady: does not apply ({steady.reason})"
     if steady.steady:
-        return (f"steady after {swum_s:.3g} s: metrics over the last {steady.beats} beats "
-                f"(from t = {steady.t_from_s:.3g} s); {steady.reason}")
+        return (
+            f"steady after {swum_s:.3g} s: metrics over the last {steady.beats} beats "
+            f"(from t = {steady.t_from_s:.3g} s); {steady.reason}"
+        )
     bound = " (the --max-duration bound)" if swum_s >= max_s - 1e-9 else ""
-    return (f"NOT STEADY after {swum_s:.3g} s{bound}: the metrics below are not steady values; "
-            f"{steady.reason}")
+    return f"NOT STEADY after {swum_s:.3g} s{bound}: the metrics below are not steady values; {steady.reason}"
 
 
 def run(args: argparse.Namespace) -> int:
@@ -136,19 +186,30 @@ def run(args: argparse.Namespace) -> int:
 
     console = make_console()
     if args.max_duration < args.duration:
-        raise SimulationError("the longest swim must not be shorter than the shortest",
-                              [BadValue("--max-duration", args.max_duration,
-                                        f"≥ --duration ({args.duration:g} s)")])
+        raise SimulationError(
+            "the longest swim must not be shorter than the shortest",
+            [BadValue("--max-duration", args.max_duration, f"≥ --duration ({args.duration:g} s)")],
+        )
     model = load_model(args.model)
     wave = wave_from_args(args, model)
-    with step(console, f"swimming {duration_span(args.duration, args.max_duration)} until steady "
-                       f"({wave.family}, {args.mode} mode)"):
-        rep = run_swim(args.out, model=model, wave=wave, tail_amplitude_L=args.amplitude,
-                       duration_s=args.duration, max_duration_s=args.max_duration,
-                       mode=args.mode, dt_s=args.dt, formats=result_formats(args),
-                       animate=args.animate, command=args.command_line)
-    console.print(steady_line(rep.steady, float(rep.result.t[-1]), args.max_duration),
-                  highlight=False)
+    with step(
+        console,
+        f"swimming {duration_span(args.duration, args.max_duration)} until steady ({wave.family}, {args.mode} mode)",
+    ):
+        rep = run_swim(
+            args.out,
+            model=model,
+            wave=wave,
+            tail_amplitude_L=args.amplitude,
+            duration_s=args.duration,
+            max_duration_s=args.max_duration,
+            mode=args.mode,
+            dt_s=args.dt,
+            formats=result_formats(args),
+            animate=args.animate,
+            command=args.command_line,
+        )
+    console.print(steady_line(rep.steady, float(rep.result.t[-1]), args.max_duration), highlight=False)
     title = "steady swimming" if rep.steady.steady else "swimming (not steady)"
     console.print(metrics_table(rep.metrics, f"{model.name}, {wave_label(wave)}: {title}"))
     console.print("files: " + ", ".join(str(f) for f in rep.files), highlight=False)

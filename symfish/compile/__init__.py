@@ -4,7 +4,10 @@ from symfish.lazy import lazy_exports
 
 __all__ = ["Dynamics", "FUNCTION_NAMES", "compile_dynamics", "to_casadi"]
 
-__getattr__, __dir__ = lazy_exports(__name__, {
-    "symfish.compile.functions": ("FUNCTION_NAMES", "Dynamics", "compile_dynamics"),
-    "symfish.compile.translate": ("to_casadi",),
-})
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "symfish.compile.functions": ("FUNCTION_NAMES", "Dynamics", "compile_dynamics"),
+        "symfish.compile.translate": ("to_casadi",),
+    },
+)

@@ -41,8 +41,7 @@ def _twist(x: ca.SX) -> ca.SX:
     return ca.vertcat(x[5], x[4], x[3], x[0], x[1], x[2])
 
 
-def aba_body_chain(dh: Sequence[DHRow], bodies: Sequence[LinkBody],
-                   name: str = "forward_dynamics_body") -> ca.Function:
+def aba_body_chain(dh: Sequence[DHRow], bodies: Sequence[LinkBody], name: str = "forward_dynamics_body") -> ca.Function:
     """``name(qj, u, tau, up, w, f_u) → du``: the head-frame chain's accelerations (SI).
 
     ``qj`` joint angles (rad), ``u`` the level fish's generalised speeds (m/s,
@@ -57,8 +56,9 @@ def aba_body_chain(dh: Sequence[DHRow], bodies: Sequence[LinkBody],
     nj = len(dh)
     qj, u, tau, up = ca.SX.sym("qj", nj), ca.SX.sym("u", 6 + nj), ca.SX.sym("tau", nj), ca.SX.sym("up", 3)
     w, fu = ca.SX.sym("w", 6, nj + 1), ca.SX.sym("f_u", 6 + nj)
-    carried = [(b.spatial_inertia, np.array(b.com_m), b.weight_N, np.array(b.buoyancy_offset_m), b.buoyancy_N)
-               for b in bodies]
+    carried = [
+        (b.spatial_inertia, np.array(b.com_m), b.weight_N, np.array(b.buoyancy_offset_m), b.buoyancy_N) for b in bodies
+    ]
     joints = _dh_joints(dh, qj)
     v, ups, cs, ps = [_twist(u)], [up], [None], []
     for k, (R, p, S) in enumerate(joints):

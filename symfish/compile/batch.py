@@ -55,8 +55,7 @@ int symfish_batch_{name}(const casadi_real** in, casadi_real** out, long long n)
 class BatchedFunction:
     """A CasADi function evaluated over N states by a compiled C loop (see the module doc)."""
 
-    def __init__(self, f: ca.Function, threads: int = 2, simd: bool = True,
-                 layout: str = "rows") -> None:
+    def __init__(self, f: ca.Function, threads: int = 2, simd: bool = True, layout: str = "rows") -> None:
         if layout not in ("rows", "columns"):
             raise CompileError(f"layout must be 'rows' or 'columns', got {layout!r}")
         self.f, self.layout = f, layout
@@ -81,16 +80,20 @@ class BatchedFunction:
         self.library = build_library(source, f"simd_{self.f.name()}", SIMD_FLAGS)
         self._fn = getattr(ctypes.CDLL(str(self.library)), symbol)
         self._fn.restype = None
-        self._fn.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_long, ctypes.c_long,
-                             ctypes.c_long]
+        self._fn.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_long, ctypes.c_long, ctypes.c_long]
 
     def _build_scalar(self) -> None:
         f = self.f
         lines = [f"    arg[{i}] = in[{i}] + k * {n};" for i, n in enumerate(self.nnz_in)]
         lines += [f"    res[{i}] = out[{i}] + k * {n};" for i, n in enumerate(self.nnz_out)]
-        loop = _LOOP.format(name=f.name(), sz_arg=max(1, f.sz_arg()), sz_res=max(1, f.sz_res()),
-                            sz_iw=max(1, f.sz_iw()), sz_w=max(1, f.sz_w()),
-                            set_args="\n".join(lines))
+        loop = _LOOP.format(
+            name=f.name(),
+            sz_arg=max(1, f.sz_arg()),
+            sz_res=max(1, f.sz_res()),
+            sz_iw=max(1, f.sz_iw()),
+            sz_w=max(1, f.sz_w()),
+            set_args="\n".join(lines),
+        )
         self.library = build_library(generate_c([f], loop), f"batch_{f.name()}")
         self._fn = getattr(ctypes.CDLL(str(self.library)), f"symfish_batch_{f.name()}")
         self._fn.restype = ctypes.c_int
@@ -111,16 +114,14 @@ class BatchedFunction:
     def _shape(self, n: int, width: int) -> tuple[int, int]:
         return (width, n) if self.layout == "columns" else (n, width)
 
-    def __call__(self, *inputs: np.ndarray,
-                 out: list[np.ndarray] | None = None) -> list[np.ndarray]:
+    def __call__(self, *inputs: np.ndarray, out: list[np.ndarray] | None = None) -> list[np.ndarray]:
         """Evaluate on arrays (N, nnz_in[i]) (``"columns"``: (nnz_in[i], N)); outputs alike.
 
         ``out`` may give preallocated C-ordered float64 output arrays of the
         same layout (they are written in place and returned).
         """
         if len(inputs) != len(self.nnz_in):
-            raise CompileError(f"{self.f.name()} takes {len(self.nnz_in)} inputs, "
-                               f"got {len(inputs)}")
+            raise CompileError(f"{self.f.name()} takes {len(self.nnz_in)} inputs, got {len(inputs)}")
         axis = 1 if self.layout == "columns" else 0
         n = int(np.shape(inputs[0])[axis]) if np.ndim(inputs[0]) > axis else 1
         ins = []
@@ -129,14 +130,17 @@ class BatchedFunction:
             if self.layout == "rows" and width:
                 arr = arr.reshape(n, -1)
             if arr.shape != self._shape(n, width) and width:
-                raise CompileError(f"{self.f.name()} input {self.f.name_in(i)!r} must have shape "
-                                   f"{self._shape(n, width)}, got {np.shape(a)}")
+                raise CompileError(
+                    f"{self.f.name()} input {self.f.name_in(i)!r} must have shape "
+                    f"{self._shape(n, width)}, got {np.shape(a)}"
+                )
             ins.append(arr if width else np.zeros(self._shape(n, 0)))
         outs = out if out is not None else [np.empty(self._shape(n, w)) for w in self.nnz_out]
         for j, (o, w) in enumerate(zip(outs, self.nnz_out, strict=True)):
             if o.shape != self._shape(n, w) or o.dtype != np.float64 or not o.flags.c_contiguous:
-                raise CompileError(f"{self.f.name()} output {j} must be a C-ordered float64 array "
-                                   f"of shape {self._shape(n, w)}")
+                raise CompileError(
+                    f"{self.f.name()} output {j} must be a C-ordered float64 array of shape {self._shape(n, w)}"
+                )
         if self.layout == "columns" and self.kernel == "scalar":
             rows = [np.empty((n, w)) for w in self.nnz_out]
             self._evaluate([np.ascontiguousarray(a.T) for a in ins], rows, n)
@@ -151,8 +155,10 @@ class BatchedFunction:
         if self._pool is None or n < 64:
             status = [self._run(ins, outs, 0, n, n)]
         else:
-            jobs = [self._pool.submit(self._run, ins, outs, lo, hi, n)
-                    for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)]
+            jobs = [
+                self._pool.submit(self._run, ins, outs, lo, hi, n)
+                for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)
+            ]
             status = [j.result() for j in jobs]
         if any(status):
             raise CompileError(f"{self.f.name()} reported an evaluation error")

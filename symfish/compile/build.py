@@ -65,8 +65,9 @@ def _code_hash() -> str:
     """SHA-256 of the derivation and compilation sources: a change to them is a new library."""
     root = Path(str(resources.files("symfish")))
     digest = hashlib.sha256()
-    for path in sorted([*root.joinpath("derive").glob("*.py"), *root.joinpath("compile").glob("*.py"),
-                        root / "model.py"]):
+    for path in sorted(
+        [*root.joinpath("derive").glob("*.py"), *root.joinpath("compile").glob("*.py"), root / "model.py"]
+    ):
         digest.update(path.read_bytes())
     return digest.hexdigest()
 
@@ -96,8 +97,13 @@ def jit_dynamics(model: FishModel, water: bool = True) -> tuple[Dynamics, bool]:
         return Dynamics(meta["model"], meta["base"], tuple(meta["names"]), meta["n_joints"], fns), True
     dyn = build_dynamics(model, water)
     library = build_library(generate_c([dyn.functions[n] for n in FUNCTION_NAMES]), stem)
-    meta = {"model": dyn.model_name, "base": dyn.base, "names": list(dyn.names),
-            "n_joints": dyn.n_joints, "library": str(library)}
+    meta = {
+        "model": dyn.model_name,
+        "base": dyn.base,
+        "names": list(dyn.names),
+        "n_joints": dyn.n_joints,
+        "library": str(library),
+    }
     # A unique temporary name per writer: processes building the same model at once
     # (multistarts, Dask workers) each rename a whole manifest, never each other's.
     atomic_write_text(manifest, json.dumps(meta, indent=1, sort_keys=True))

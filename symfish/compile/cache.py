@@ -55,8 +55,7 @@ def _compiler(prefer: Sequence[str] = ()) -> str:
     raise CompileError("no C compiler found (set CC, or install gcc: apt-get install gcc)")
 
 
-def build_library(source: str, stem: str, flags: Sequence[str] = DEFAULT_FLAGS,
-                  prefer: Sequence[str] = ()) -> Path:
+def build_library(source: str, stem: str, flags: Sequence[str] = DEFAULT_FLAGS, prefer: Sequence[str] = ()) -> Path:
     """Compile ``source`` to a shared library in the cache; reuse it if present.
 
     ``prefer``: compilers to try before gcc (``$CC`` still wins); flags must suit every one.
@@ -70,8 +69,7 @@ def build_library(source: str, stem: str, flags: Sequence[str] = DEFAULT_FLAGS,
         c_file = Path(tmp) / f"{stem}.c"
         c_file.write_text(source)
         so_tmp = Path(tmp) / f"{stem}.so"
-        proc = subprocess.run([cc, *flags, str(c_file), "-o", str(so_tmp), "-lm"],
-                              capture_output=True, text=True)
+        proc = subprocess.run([cc, *flags, str(c_file), "-o", str(so_tmp), "-lm"], capture_output=True, text=True)
         if proc.returncode != 0:
             raise CompileError(f"{cc} failed on generated code for {stem}: {proc.stderr.strip()[:2000]}")
         os.replace(so_tmp, target)

@@ -46,11 +46,19 @@ from symfish.compile.rnea import LinkBody, rnea_body_chain, rnea_chain
 from symfish.compile.translate import to_casadi
 from symfish.derive.dynamics import SymbolicDynamics, potential_energy
 
-__all__ = ["Dynamics", "compile_dynamics", "christoffel_ad", "rnea_function", "FUNCTION_NAMES",
-           "SYMBOLIC_H_MAX_JOINTS"]
+__all__ = ["Dynamics", "compile_dynamics", "christoffel_ad", "rnea_function", "FUNCTION_NAMES", "SYMBOLIC_H_MAX_JOINTS"]
 
-FUNCTION_NAMES = ("mass_matrix", "coriolis_matrix", "gravity", "bias", "inverse_dynamics",
-                  "forward_dynamics", "energy", "link_poses", "jacobians")
+FUNCTION_NAMES = (
+    "mass_matrix",
+    "coriolis_matrix",
+    "gravity",
+    "bias",
+    "inverse_dynamics",
+    "forward_dynamics",
+    "energy",
+    "link_poses",
+    "jacobians",
+)
 
 
 @dataclass(frozen=True)
@@ -94,8 +102,7 @@ def _kinetic_energy(sym: SymbolicDynamics) -> se.Basic:
     for i, body in enumerate(sym.params.bodies):
         v, w, vc = kin.Jv_com[i] * dq, kin.Jw_body[i] * dq, kin.Jv_centre[i] * dq
         T += body.mass * (v.T * v)[0] + (w.T * body.inertia * w)[0]
-        T += sum((body.added_mass[k] * vc[k] ** 2 + body.added_inertia[k] * w[k] ** 2
-                  for k in range(3)), se.Integer(0))
+        T += sum((body.added_mass[k] * vc[k] ** 2 + body.added_inertia[k] * w[k] ** 2 for k in range(3)), se.Integer(0))
     return T / 2
 
 
@@ -135,8 +142,7 @@ def christoffel_ad(upper: ca.SX, q: ca.SX, dq: ca.SX) -> tuple[ca.SX, ca.SX]:
     dD = ca.jacobian(upper, q)  # (nq(nq+1)/2, nq): row (i, j), column k
     Ddot, _ = _symmetric(dD @ dq, nq)
     # row i of ∂(D q̇)/∂q: Σ_j q̇_j ∂D_ij/∂q
-    Jb = ca.vertcat(*[dq.T @ ca.vertcat(*[dD[index[i, j], :] for j in range(nq)])
-                      for i in range(nq)])
+    Jb = ca.vertcat(*[dq.T @ ca.vertcat(*[dD[index[i, j], :] for j in range(nq)]) for i in range(nq)])
     C = (Ddot + Jb - Jb.T) / 2
     b = D @ dq
     h = ca.jtimes(b, q, dq) - ca.jtimes(b, q, dq, True) / 2
@@ -152,15 +158,24 @@ def chain_numbers(sym: SymbolicDynamics) -> tuple[list, list[LinkBody]]:
         return np.array([float(se.sympify(e).subs(values)) for e in entries])
 
     dh = [tuple(float(v) for v in num(row)) for row in sym.params.dh]
-    bodies = [LinkBody(float(num(b.mass)[0]), tuple(num(b.com)), num(b.inertia).reshape(3, 3),
-                       tuple(num(b.centre)), tuple(num(b.added_mass)), tuple(num(b.added_inertia)),
-                       float(num(b.weight)[0]), float(num(b.buoyancy)[0]), tuple(num(b.buoyancy_offset)))
-              for b in sym.params.bodies]
+    bodies = [
+        LinkBody(
+            float(num(b.mass)[0]),
+            tuple(num(b.com)),
+            num(b.inertia).reshape(3, 3),
+            tuple(num(b.centre)),
+            tuple(num(b.added_mass)),
+            tuple(num(b.added_inertia)),
+            float(num(b.weight)[0]),
+            float(num(b.buoyancy)[0]),
+            tuple(num(b.buoyancy_offset)),
+        )
+        for b in sym.params.bodies
+    ]
     return dh, bodies
 
 
-def rnea_function(sym: SymbolicDynamics, name: str = "inverse_dynamics",
-                  body_frame: bool = False) -> ca.Function:
+def rnea_function(sym: SymbolicDynamics, name: str = "inverse_dynamics", body_frame: bool = False) -> ca.Function:
     """``name(q, dq, ddq) → tau`` (N, N·m) by recursive Newton–Euler on ``sym``'s parameters.
 
     ``body_frame`` (a 6-DOF base): the head-frame form ``(qj, u, du, up, w) → (tau, twists)`` of
@@ -200,12 +215,15 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
     kin = sym.kin
     P = potential_energy(kin, sym.params)
     groups = {
-        "D": _upper(sym.D), "c": list(sym.c),
+        "D": _upper(sym.D),
+        "c": list(sym.c),
         "h": list(sym.h) if len(sym.params.dh) <= SYMBOLIC_H_MAX_JOINTS and sym.base == "planar" else [],
-        "T": [_kinetic_energy(sym)], "P": [P],
+        "T": [_kinetic_energy(sym)],
+        "P": [P],
         "origin": _flat(tuple(T[:3, 3] for T in kin.frames)),
         "rotation": _flat(tuple(T[:3, :3].T for T in kin.frames)),  # column-major 3×3 blocks
-        "com": _flat(kin.com), "centre": _flat(kin.centre),
+        "com": _flat(kin.com),
+        "centre": _flat(kin.centre),
         "Jv_com": _flat(tuple(J.T for J in kin.Jv_com)),
         "Jw_body": _flat(tuple(J.T for J in kin.Jw_body)),
         "Jv_centre_body": _flat(tuple(J.T for J in kin.Jv_centre)),
@@ -214,7 +232,7 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
     flat = to_casadi([e for v in groups.values() for e in v], symbols)
     sx, start = {}, 0
     for key, size in sizes.items():
-        sx[key] = ca.vertcat(*flat[start:start + size]) if size else ca.SX(0, 1)
+        sx[key] = ca.vertcat(*flat[start : start + size]) if size else ca.SX(0, 1)
         start += size
     D, _ = _symmetric(sx["D"], nq)
     C, h = christoffel_ad(sx["D"], q, dq)
@@ -224,10 +242,10 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
     L = T - Pe
     g_dq = ca.gradient(L, dq)
     tau_ad = ca.jtimes(g_dq, dq, ddq) + ca.jtimes(g_dq, q, dq) - ca.gradient(L, q)
-    R = [ca.reshape(sx["rotation"][9 * i:9 * i + 9], 3, 3) for i in range(n_links)]
+    R = [ca.reshape(sx["rotation"][9 * i : 9 * i + 9], 3, 3) for i in range(n_links)]
 
     def stack(key: str) -> list[ca.SX]:
-        return [ca.reshape(sx[key][3 * nq * i:3 * nq * (i + 1)], 3, nq) for i in range(n_links)]
+        return [ca.reshape(sx[key][3 * nq * i : 3 * nq * (i + 1)], 3, nq) for i in range(n_links)]
 
     Jw = ca.vertcat(*[R[i] @ J for i, J in enumerate(stack("Jw_body"))])
     Jvc = ca.vertcat(*[R[i] @ J for i, J in enumerate(stack("Jv_centre_body"))])
@@ -247,15 +265,24 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
         F("bias", [q, dq], [bias], ["q", "dq"], ["bias"]),
         rnea,
         F("inverse_dynamics_lagrange", [q, dq, ddq], [tau_ad], ["q", "dq", "ddq"], ["tau"]),
-        F("forward_dynamics", [q, dq, tau], [ca.ldl_solve(tau - bias, ldl_d, ldl_lt, ldl_p)],
-          ["q", "dq", "tau"], ["ddq"]),
+        F(
+            "forward_dynamics",
+            [q, dq, tau],
+            [ca.ldl_solve(tau - bias, ldl_d, ldl_lt, ldl_p)],
+            ["q", "dq", "tau"],
+            ["ddq"],
+        ),
         F("energy", [q, dq], [T, Pe], ["q", "dq"], ["T", "P"]),
-        F("link_poses", [q], [three("origin"), ca.horzcat(*R), three("com"), three("centre")],
-          ["q"], ["origin", "rotation", "com", "centre"]),
+        F(
+            "link_poses",
+            [q],
+            [three("origin"), ca.horzcat(*R), three("com"), three("centre")],
+            ["q"],
+            ["origin", "rotation", "com", "centre"],
+        ),
         F("jacobians", [q], [Jv_com, Jw, Jvc], ["q"], ["Jv_com", "Jw", "Jv_centre"]),
     ]
     if sym.base == "6dof":
         fns.append(rnea_function(sym, "inverse_dynamics_body", body_frame=True))
         fns.append(aba_body_chain(*chain_numbers(sym)))
-    return Dynamics(sym.model_name, sym.base, kin.names, len(sym.params.dh),
-                    {f.name(): f for f in fns})
+    return Dynamics(sym.model_name, sym.base, kin.names, len(sym.params.dh), {f.name(): f for f in fns})

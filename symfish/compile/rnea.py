@@ -42,8 +42,16 @@ from symfish.derive.params import entrained_water, quarter_turns
 from symfish.errors import DerivationError
 from symfish.model import FishModel
 
-__all__ = ["DHRow", "LinkBody", "build_rnea", "model_chain", "rnea_body_chain", "rnea_chain", "rnea_tau",
-           "spatial_inertia"]
+__all__ = [
+    "DHRow",
+    "LinkBody",
+    "build_rnea",
+    "model_chain",
+    "rnea_body_chain",
+    "rnea_chain",
+    "rnea_tau",
+    "spatial_inertia",
+]
 
 Joint = tuple[ca.SX, ca.SX, np.ndarray]
 Body = tuple[np.ndarray, np.ndarray, float, np.ndarray, float] | None
@@ -92,8 +100,7 @@ class LinkBody:
     def spatial_inertia(self) -> np.ndarray:
         """Constant 6×6 spatial inertia of the link and its water (angular, linear; about the origin)."""
         M = _inertia_at(np.array(self.com_m), np.asarray(self.inertia_kg_m2), self.mass_kg * np.eye(3))
-        return M + _inertia_at(np.array(self.centre_m), np.diag(self.added_inertia_kg_m2),
-                               np.diag(self.added_mass_kg))
+        return M + _inertia_at(np.array(self.centre_m), np.diag(self.added_inertia_kg_m2), np.diag(self.added_mass_kg))
 
 
 def model_chain(model: FishModel, water: bool = True) -> tuple[list[DHRow], list[LinkBody]]:
@@ -107,11 +114,19 @@ def model_chain(model: FishModel, water: bool = True) -> tuple[list[DHRow], list
         madd = (w.mass_x, w.mass_y, w.mass_z) if w else (0.0, 0.0, 0.0)
         iadd = (w.inertia_x, w.inertia_y, w.inertia_z) if w else (0.0, 0.0, 0.0)
         offset = tuple(b - c for b, c in zip(link.buoyancy_centre, link.com_m, strict=True))
-        bodies.append(LinkBody(
-            link.mass_kg, tuple(link.com_m), np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]),
-            tuple(link.centre_m), madd, iadd,
-            g * (link.mass_kg - (rho * link.volume_m3 if water else 0.0)),
-            g * rho * link.volume_m3 if water else 0.0, offset if water else (0.0, 0.0, 0.0)))
+        bodies.append(
+            LinkBody(
+                link.mass_kg,
+                tuple(link.com_m),
+                np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]),
+                tuple(link.centre_m),
+                madd,
+                iadd,
+                g * (link.mass_kg - (rho * link.volume_m3 if water else 0.0)),
+                g * rho * link.volume_m3 if water else 0.0,
+                offset if water else (0.0, 0.0, 0.0),
+            )
+        )
     return dh, bodies
 
 
@@ -143,8 +158,7 @@ def _rot(axis: int, angle: ca.SX | float) -> ca.SX:
 
 
 def _cross(a: ca.SX, b: ca.SX) -> ca.SX:
-    return ca.vertcat(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                      a[0] * b[1] - a[1] * b[0])
+    return ca.vertcat(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
 def _motion_cross(v: ca.SX, m: ca.SX) -> ca.SX:
@@ -165,7 +179,7 @@ def _joints(base: str, dh: Sequence[DHRow], q: ca.SX) -> list[Joint]:
         else:
             S[axis] = 1.0
             out.append((_rot(axis, q[k]), ca.SX.zeros(3), S))
-    return out + _dh_joints(dh, q[len(out):])
+    return out + _dh_joints(dh, q[len(out) :])
 
 
 def _dh_joints(dh: Sequence[DHRow], qj: ca.SX) -> list[Joint]:
@@ -203,8 +217,7 @@ def _velocity_product(v: ca.SX, M: np.ndarray) -> ca.SX:
         raise DerivationError("RNEA needs a diagonal linear inertia block (link frame)")
     w, vl, m = v[:3], v[3:], np.diag(M[3:, 3:])
     f = ca.DM(ca.sparsify(ca.DM(M))) @ v
-    munk = ca.vertcat(vl[1] * vl[2] * (m[2] - m[1]), vl[2] * vl[0] * (m[0] - m[2]),
-                      vl[0] * vl[1] * (m[1] - m[0]))
+    munk = ca.vertcat(vl[1] * vl[2] * (m[2] - m[1]), vl[2] * vl[0] * (m[0] - m[2]), vl[0] * vl[1] * (m[1] - m[0]))
     coupling = ca.DM(ca.sparsify(ca.DM(M[3:, :3]))) @ w  # linear force from ω
     return ca.vertcat(_cross(w, f[:3]) + _cross(vl, coupling) + munk, _cross(w, f[3:]))
 
@@ -228,15 +241,27 @@ def _body_force(body: Body, v: ca.SX, a: ca.SX, up: ca.SX) -> ca.SX:
         return ca.SX.zeros(6)
     M, com, weight, offset, buoyancy = body
     gravity = -weight * up
-    f = (ca.DM(ca.sparsify(ca.DM(M))) @ a + _velocity_product(v, M)
-         - ca.vertcat(_cross(ca.SX(ca.DM(com)), gravity), gravity))
+    f = (
+        ca.DM(ca.sparsify(ca.DM(M))) @ a
+        + _velocity_product(v, M)
+        - ca.vertcat(_cross(ca.SX(ca.DM(com)), gravity), gravity)
+    )
     if buoyancy and np.any(offset):
         f = f - ca.vertcat(_cross(ca.SX(ca.DM(offset)), buoyancy * up), ca.SX.zeros(3))
     return f
 
 
-def _passes(joints: list[Joint], bodies: list[Body], dq: ca.SX, ddq: ca.SX, v: ca.SX, a: ca.SX,
-            up: ca.SX, root: Body = None, external: list[ca.SX] | None = None) -> tuple[ca.SX, ca.SX, list[ca.SX]]:
+def _passes(
+    joints: list[Joint],
+    bodies: list[Body],
+    dq: ca.SX,
+    ddq: ca.SX,
+    v: ca.SX,
+    a: ca.SX,
+    up: ca.SX,
+    root: Body = None,
+    external: list[ca.SX] | None = None,
+) -> tuple[ca.SX, ca.SX, list[ca.SX]]:
     """Both passes from a root moving with twist ``v``, acceleration ``a`` (its frame), world up ``up``.
 
     ``root`` (a body or None) rides on the root frame itself; ``external`` (root
@@ -250,6 +275,7 @@ def _passes(joints: list[Joint], bodies: list[Body], dq: ca.SX, ddq: ca.SX, v: c
     def net(body: Body, v: ca.SX, a: ca.SX, up: ca.SX, w: ca.SX | None) -> ca.SX:
         f = _body_force(body, v, a, up)
         return f if w is None else f - w
+
     root_force, forces, twists = net(root, v, a, up, external[0]), [], [v]
     for k, ((R, p, S), body) in enumerate(zip(joints, bodies, strict=True)):
         axis = ca.SX(ca.DM(S))
@@ -269,8 +295,9 @@ def _passes(joints: list[Joint], bodies: list[Body], dq: ca.SX, ddq: ca.SX, v: c
     return ca.vertcat(*tau), root_force, twists
 
 
-def rnea_chain(base: str, dh: Sequence[DHRow], bodies: Sequence[LinkBody],
-               name: str = "inverse_dynamics_rnea") -> ca.Function:
+def rnea_chain(
+    base: str, dh: Sequence[DHRow], bodies: Sequence[LinkBody], name: str = "inverse_dynamics_rnea"
+) -> ca.Function:
     """``name(q, dq, ddq) → tau`` (N, N·m) of a chain given in numbers; q = base then joints.
 
     ``base``: "planar" or "6dof" (the massless base joints); ``dh``: one DH row
@@ -285,14 +312,16 @@ def rnea_chain(base: str, dh: Sequence[DHRow], bodies: Sequence[LinkBody],
     nq = n_base + len(dh)
     q, dq, ddq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq), ca.SX.sym("ddq", nq)
     carried: list[Body] = [None] * (n_base - 1)
-    carried += [(b.spatial_inertia, np.array(b.com_m), b.weight_N, np.array(b.buoyancy_offset_m), b.buoyancy_N)
-                for b in bodies]
+    carried += [
+        (b.spatial_inertia, np.array(b.com_m), b.weight_N, np.array(b.buoyancy_offset_m), b.buoyancy_N) for b in bodies
+    ]
     tau = rnea_tau(_joints(base, dh, q), carried, dq, ddq)
     return ca.Function(name, [q, dq, ddq], [tau], ["q", "dq", "ddq"], ["tau"])
 
 
-def rnea_body_chain(dh: Sequence[DHRow], bodies: Sequence[LinkBody],
-                    name: str = "inverse_dynamics_body") -> ca.Function:
+def rnea_body_chain(
+    dh: Sequence[DHRow], bodies: Sequence[LinkBody], name: str = "inverse_dynamics_body"
+) -> ca.Function:
     """``name(qj, u, du, up, w) → (tau, twists)``: a 6-DOF chain's RNEA in the head's own frame.
 
     The head moves with body twist ``ν = (ω, v)`` (its frame's components), given
@@ -317,13 +346,25 @@ def rnea_body_chain(dh: Sequence[DHRow], bodies: Sequence[LinkBody],
 
     def twist(x: ca.SX) -> ca.SX:
         return ca.vertcat(x[5], x[4], x[3], x[0], x[1], x[2])
-    carried = [(b.spatial_inertia, np.array(b.com_m), b.weight_N, np.array(b.buoyancy_offset_m), b.buoyancy_N)
-               for b in bodies]
-    tau, root, twists = _passes(_dh_joints(dh, qj), carried[1:], u[6:], du[6:], twist(u), twist(du), up,
-                                carried[0], [w[:, i] for i in range(nj + 1)])
+
+    carried = [
+        (b.spatial_inertia, np.array(b.com_m), b.weight_N, np.array(b.buoyancy_offset_m), b.buoyancy_N) for b in bodies
+    ]
+    tau, root, twists = _passes(
+        _dh_joints(dh, qj),
+        carried[1:],
+        u[6:],
+        du[6:],
+        twist(u),
+        twist(du),
+        up,
+        carried[0],
+        [w[:, i] for i in range(nj + 1)],
+    )
     out = ca.vertcat(root[3:], root[2], root[1], root[0], tau)
-    return ca.Function(name, [qj, u, du, up, w], [out, ca.horzcat(*twists)],
-                       ["qj", "u", "du", "up", "w"], ["tau", "twists"])
+    return ca.Function(
+        name, [qj, u, du, up, w], [out, ca.horzcat(*twists)], ["qj", "u", "du", "up", "w"], ["tau", "twists"]
+    )
 
 
 def build_rnea(model: FishModel, water: bool = True) -> ca.Function:

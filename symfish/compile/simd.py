@@ -43,8 +43,17 @@ __all__ = ["simd_source", "as_sx", "SIMD_FLAGS", "BLOCK", "UnsupportedOperation"
 #: runtime); ``-fno-math-errno`` lets sqrt vectorise; ``-fno-builtin-sin/cos`` stop GCC fusing
 #: a sin and a cos of one angle into ``sincos``, which has no SIMD form and blocks
 #: vectorisation; ``-z defs`` turns a missing libmvec symbol into a build error (→ scalar path)
-SIMD_FLAGS = ("-O3", "-march=native", "-fno-math-errno", "-fopenmp-simd", "-fno-builtin-sin",
-              "-fno-builtin-cos", "-fPIC", "-shared", "-Wl,-z,defs")
+SIMD_FLAGS = (
+    "-O3",
+    "-march=native",
+    "-fno-math-errno",
+    "-fopenmp-simd",
+    "-fno-builtin-sin",
+    "-fno-builtin-cos",
+    "-fPIC",
+    "-shared",
+    "-Wl,-z,defs",
+)
 
 #: libm functions with a SIMD version in glibc's libmvec (since glibc 2.22)
 _VECTOR_MATH = ("sin", "cos", "exp", "log", "pow")
@@ -53,20 +62,39 @@ _VECTOR_MATH = ("sin", "cos", "exp", "log", "pow")
 BLOCK = 16
 
 _UNARY = {
-    ca.OP_NEG: "-{0}", ca.OP_SQ: "{0} * {0}", ca.OP_TWICE: "2.0 * {0}", ca.OP_INV: "1.0 / {0}",
-    ca.OP_SQRT: "__builtin_sqrt({0})", ca.OP_SIN: "sin({0})", ca.OP_COS: "cos({0})",
-    ca.OP_TAN: "tan({0})", ca.OP_EXP: "exp({0})", ca.OP_LOG: "log({0})",
-    ca.OP_FABS: "__builtin_fabs({0})", ca.OP_ASIN: "asin({0})",
-    ca.OP_ACOS: "acos({0})", ca.OP_ATAN: "atan({0})", ca.OP_SINH: "sinh({0})",
-    ca.OP_COSH: "cosh({0})", ca.OP_TANH: "tanh({0})", ca.OP_ERF: "erf({0})",
-    ca.OP_FLOOR: "__builtin_floor({0})", ca.OP_CEIL: "__builtin_ceil({0})",
+    ca.OP_NEG: "-{0}",
+    ca.OP_SQ: "{0} * {0}",
+    ca.OP_TWICE: "2.0 * {0}",
+    ca.OP_INV: "1.0 / {0}",
+    ca.OP_SQRT: "__builtin_sqrt({0})",
+    ca.OP_SIN: "sin({0})",
+    ca.OP_COS: "cos({0})",
+    ca.OP_TAN: "tan({0})",
+    ca.OP_EXP: "exp({0})",
+    ca.OP_LOG: "log({0})",
+    ca.OP_FABS: "__builtin_fabs({0})",
+    ca.OP_ASIN: "asin({0})",
+    ca.OP_ACOS: "acos({0})",
+    ca.OP_ATAN: "atan({0})",
+    ca.OP_SINH: "sinh({0})",
+    ca.OP_COSH: "cosh({0})",
+    ca.OP_TANH: "tanh({0})",
+    ca.OP_ERF: "erf({0})",
+    ca.OP_FLOOR: "__builtin_floor({0})",
+    ca.OP_CEIL: "__builtin_ceil({0})",
     ca.OP_ASSIGN: "{0}",
     ca.OP_SIGN: "(({0}) > 0.0 ? 1.0 : (({0}) < 0.0 ? -1.0 : 0.0))",
 }
 _BINARY = {
-    ca.OP_ADD: "{0} + {1}", ca.OP_SUB: "{0} - {1}", ca.OP_MUL: "{0} * {1}", ca.OP_DIV: "{0} / {1}",
-    ca.OP_POW: "pow({0}, {1})", ca.OP_CONSTPOW: "pow({0}, {1})", ca.OP_ATAN2: "atan2({0}, {1})",
-    ca.OP_FMIN: "__builtin_fmin({0}, {1})", ca.OP_FMAX: "__builtin_fmax({0}, {1})",
+    ca.OP_ADD: "{0} + {1}",
+    ca.OP_SUB: "{0} - {1}",
+    ca.OP_MUL: "{0} * {1}",
+    ca.OP_DIV: "{0} / {1}",
+    ca.OP_POW: "pow({0}, {1})",
+    ca.OP_CONSTPOW: "pow({0}, {1})",
+    ca.OP_ATAN2: "atan2({0}, {1})",
+    ca.OP_FMIN: "__builtin_fmin({0}, {1})",
+    ca.OP_FMAX: "__builtin_fmax({0}, {1})",
     ca.OP_FMOD: "fmod({0}, {1})",
 }
 
@@ -87,7 +115,7 @@ def as_sx(f: ca.Function) -> ca.Function:
 
 def _constant(value: float) -> str:
     if math.isnan(value):
-        return "__builtin_nan(\"\")"
+        return '__builtin_nan("")'
     if math.isinf(value):
         return "__builtin_inf()" if value > 0 else "(-__builtin_inf())"
     return repr(float(value))
@@ -111,16 +139,30 @@ def _body(f: ca.Function, load: str, store: str) -> list[str]:
         else:
             raise UnsupportedOperation(f"CasADi operation {op} in {f.name()}")
     for a in range(f.n_out()):  # nonzeros no instruction writes (CasADi skips structural zeros)
-        lines += [store.format(a=a, i=i) + " = 0.0;" for i in range(f.nnz_out(a))
-                  if (a, i) not in written]
+        lines += [store.format(a=a, i=i) + " = 0.0;" for i in range(f.nnz_out(a)) if (a, i) not in written]
     return lines
 
 
 def _declarations(body: list[str]) -> str:
     """Prototypes of the libm functions the body calls (SIMD ones ``omp declare simd``)."""
     text, out = "\n".join(body), []
-    names = {"sin", "cos", "tan", "exp", "log", "asin", "acos", "atan", "sinh", "cosh", "tanh",
-             "erf", "pow", "atan2", "fmod"}
+    names = {
+        "sin",
+        "cos",
+        "tan",
+        "exp",
+        "log",
+        "asin",
+        "acos",
+        "atan",
+        "sinh",
+        "cosh",
+        "tanh",
+        "erf",
+        "pow",
+        "atan2",
+        "fmod",
+    }
     for name in sorted(names):
         if re.search(rf"\b{name}\(", text):
             args = "double, double" if name in ("pow", "atan2", "fmod") else "double"
@@ -141,24 +183,44 @@ def simd_source(f: ca.Function, symbol: str, layout: str = "rows") -> str:
         raise ValueError(f"layout must be 'rows' or 'columns', got {layout!r}")
     local = f"    double {', '.join(f'w{i}' for i in range(max(1, f.sz_w())))};\n"
     probe = _body(f, "i", "o")
-    head = (_declarations(probe) + f"#define BLOCK {BLOCK}\n"
-            f"void {symbol}(const double** in, double** out, long lo, long hi, long n) {{\n")
+    head = (
+        _declarations(probe) + f"#define BLOCK {BLOCK}\n"
+        f"void {symbol}(const double** in, double** out, long lo, long hi, long n) {{\n"
+    )
     head += "".join(f"  const double* restrict i{a} = in[{a}];\n" for a in range(f.n_in()))
     head += "".join(f"  double* restrict o{a} = out[{a}];\n" for a in range(f.n_out()))
     if layout == "columns":
         body = _body(f, "i{a}[{i} * n + k]", "o{a}[{i} * n + k]")
-        return (head + "  #pragma omp simd\n  for (long k = lo; k < hi; ++k) {\n" + local
-                + "    " + "\n    ".join(body) + "\n  }\n}\n")
+        return (
+            head
+            + "  #pragma omp simd\n  for (long k = lo; k < hi; ++k) {\n"
+            + local
+            + "    "
+            + "\n    ".join(body)
+            + "\n  }\n}\n"
+        )
     body = _body(f, "a{a}[{i} * BLOCK + k]", "r{a}[{i} * BLOCK + k]")
     bufs = [f"  double a{a}[{max(1, f.nnz_in(a))} * BLOCK];" for a in range(f.n_in())]
     bufs += [f"  double r{a}[{max(1, f.nnz_out(a))} * BLOCK];" for a in range(f.n_out())]
-    gather = [f"    for (long k = 0; k < m; ++k) for (long i = 0; i < {f.nnz_in(a)}; ++i) "
-              f"a{a}[i * BLOCK + k] = i{a}[(k0 + k) * {f.nnz_in(a)} + i];" for a in range(f.n_in())]
-    scatter = [f"    for (long k = 0; k < m; ++k) for (long i = 0; i < {f.nnz_out(a)}; ++i) "
-               f"o{a}[(k0 + k) * {f.nnz_out(a)} + i] = r{a}[i * BLOCK + k];"
-               for a in range(f.n_out())]
-    return (head + "\n".join(bufs) + "\n  (void)n;\n"
-            "  for (long k0 = lo; k0 < hi; k0 += BLOCK) {\n"
-            "    long m = hi - k0 < BLOCK ? hi - k0 : BLOCK;\n" + "\n".join(gather) + "\n"
-            "    #pragma omp simd\n    for (long k = 0; k < m; ++k) {\n  " + local
-            + "      " + "\n      ".join(body) + "\n    }\n" + "\n".join(scatter) + "\n  }\n}\n")
+    gather = [
+        f"    for (long k = 0; k < m; ++k) for (long i = 0; i < {f.nnz_in(a)}; ++i) "
+        f"a{a}[i * BLOCK + k] = i{a}[(k0 + k) * {f.nnz_in(a)} + i];"
+        for a in range(f.n_in())
+    ]
+    scatter = [
+        f"    for (long k = 0; k < m; ++k) for (long i = 0; i < {f.nnz_out(a)}; ++i) "
+        f"o{a}[(k0 + k) * {f.nnz_out(a)} + i] = r{a}[i * BLOCK + k];"
+        for a in range(f.n_out())
+    ]
+    return (
+        head + "\n".join(bufs) + "\n  (void)n;\n"
+        "  for (long k0 = lo; k0 < hi; k0 += BLOCK) {\n"
+        "    long m = hi - k0 < BLOCK ? hi - k0 : BLOCK;\n" + "\n".join(gather) + "\n"
+        "    #pragma omp simd\n    for (long k = 0; k < m; ++k) {\n  "
+        + local
+        + "      "
+        + "\n      ".join(body)
+        + "\n    }\n"
+        + "\n".join(scatter)
+        + "\n  }\n}\n"
+    )

@@ -21,10 +21,24 @@ __all__ = ["to_casadi", "FUNCTIONS"]
 
 #: SymPy/SymEngine function class name → CasADi operation
 FUNCTIONS: dict[str, Callable[..., Any]] = {
-    "sin": ca.sin, "cos": ca.cos, "tan": ca.tan, "exp": ca.exp, "log": ca.log,
-    "sqrt": ca.sqrt, "Abs": ca.fabs, "sign": ca.sign, "tanh": ca.tanh, "sinh": ca.sinh,
-    "cosh": ca.cosh, "asin": ca.asin, "acos": ca.acos, "atan": ca.atan, "atan2": ca.atan2,
-    "Max": ca.fmax, "Min": ca.fmin, "erf": ca.erf,
+    "sin": ca.sin,
+    "cos": ca.cos,
+    "tan": ca.tan,
+    "exp": ca.exp,
+    "log": ca.log,
+    "sqrt": ca.sqrt,
+    "Abs": ca.fabs,
+    "sign": ca.sign,
+    "tanh": ca.tanh,
+    "sinh": ca.sinh,
+    "cosh": ca.cosh,
+    "asin": ca.asin,
+    "acos": ca.acos,
+    "atan": ca.atan,
+    "atan2": ca.atan2,
+    "Max": ca.fmax,
+    "Min": ca.fmin,
+    "erf": ca.erf,
 }
 _CONSTANTS = {"Pi": math.pi, "pi": math.pi, "E": math.e, "Exp1": math.e}
 
@@ -65,8 +79,9 @@ class _Translator:
             try:
                 return self.symbols[str(expr)]
             except KeyError:
-                raise DerivationError(f"symbol {str(expr)!r} has no CasADi value; known: "
-                                      f"{', '.join(sorted(self.symbols))}") from None
+                raise DerivationError(
+                    f"symbol {str(expr)!r} has no CasADi value; known: {', '.join(sorted(self.symbols))}"
+                ) from None
         args = [self(a) for a in expr.args]
         if kind == "Add":
             return _fold(args, lambda a, b: a + b)

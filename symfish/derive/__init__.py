@@ -16,8 +16,11 @@ __all__ = [
     "derive_kinematics",
 ]
 
-__getattr__, __dir__ = lazy_exports(__name__, {
-    "symfish.derive.dynamics": ("SymbolicDynamics", "derive_dynamics"),
-    "symfish.derive.kinematics": ("Kinematics", "derive_kinematics"),
-    "symfish.derive.params": ("ChainParameters", "chain_parameters"),
-})
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "symfish.derive.dynamics": ("SymbolicDynamics", "derive_dynamics"),
+        "symfish.derive.kinematics": ("Kinematics", "derive_kinematics"),
+        "symfish.derive.params": ("ChainParameters", "chain_parameters"),
+    },
+)

@@ -35,9 +35,17 @@ from symfish.errors import DerivationError
 from symfish.model import FishModel
 
 __all__ = [
-    "GOLDEN_FORMAT", "QUANTITIES", "DEFAULT_RTOL", "DEFAULT_ATOL",
-    "GoldenMismatch", "GoldenReport",
-    "golden_states", "golden_numbers", "golden_document", "write_golden", "load_golden",
+    "GOLDEN_FORMAT",
+    "QUANTITIES",
+    "DEFAULT_RTOL",
+    "DEFAULT_ATOL",
+    "GoldenMismatch",
+    "GoldenReport",
+    "golden_states",
+    "golden_numbers",
+    "golden_document",
+    "write_golden",
+    "load_golden",
     "compare_golden",
 ]
 
@@ -76,7 +84,7 @@ def _symbolic_evaluator(dyn: SymbolicDynamics):
 
     def evaluate(q: np.ndarray, dq: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         out = np.asarray(f(np.concatenate([q, dq, values])), dtype=float).ravel()
-        return out[: nq * nq].reshape(nq, nq), out[nq * nq: nq * nq + nq], out[nq * nq + nq:]
+        return out[: nq * nq].reshape(nq, nq), out[nq * nq : nq * nq + nq], out[nq * nq + nq :]
 
     return evaluate
 
@@ -122,21 +130,26 @@ def _vector(state: State, key: str, index: int, n_q: int) -> np.ndarray:
     except (TypeError, ValueError):
         vec = np.zeros(0)
     if value is None or vec.shape != (n_q,) or not np.all(np.isfinite(vec)):
-        raise DerivationError(
-            f"golden state {index}: {key!r} must be {n_q} finite numbers, got {value!r}")
+        raise DerivationError(f"golden state {index}: {key!r} must be {n_q} finite numbers, got {value!r}")
     return vec
 
 
 def _regenerate_command(model: FishModel, path: Path) -> str:
-    bundled = model.path is not None and Path(model.path).parent.name == "models" \
+    bundled = (
+        model.path is not None
+        and Path(model.path).parent.name == "models"
         and Path(model.path).parent.parent.name == "symfish"
+    )
     source = model.name if bundled or not model.path else model.path
-    return ("python -c \"from symfish.model import load_model; from symfish.derive.golden import "
-            f"write_golden; write_golden(load_model('{source}'), '{path}')\"")
+    return (
+        'python -c "from symfish.model import load_model; from symfish.derive.golden import '
+        f"write_golden; write_golden(load_model('{source}'), '{path}')\""
+    )
 
 
-def golden_document(model: FishModel, states: Sequence[State] | None = None,
-                    path: Path | str = "golden.json") -> dict[str, Any]:
+def golden_document(
+    model: FishModel, states: Sequence[State] | None = None, path: Path | str = "golden.json"
+) -> dict[str, Any]:
     """The golden JSON document of ``model`` (water on) at ``states`` (default: golden_states)."""
     dyn = derive_dynamics(model, water=True)
     states = [dict(s) for s in (states if states is not None else golden_states(dyn.n_q))]
@@ -149,16 +162,15 @@ def golden_document(model: FishModel, states: Sequence[State] | None = None,
         "water": True,
         "tolerance": {"rtol": DEFAULT_RTOL, "atol": DEFAULT_ATOL},
         "note": "Numbers of D, h = C(q, dq) dq, c and tau = D ddq + h + c (SI units) "
-                "from symfish.derive.derive_dynamics(model, water=True). Regenerate only "
-                "after a deliberate change of the model or the physics, with the command below.",
+        "from symfish.derive.derive_dynamics(model, water=True). Regenerate only "
+        "after a deliberate change of the model or the physics, with the command below.",
         "regenerate": _regenerate_command(model, Path(path)),
         "states": states,
         "numbers": golden_numbers(dyn, states),
     }
 
 
-def write_golden(model: FishModel, path: Path | str,
-                 states: Sequence[State] | None = None) -> dict[str, Any]:
+def write_golden(model: FishModel, path: Path | str, states: Sequence[State] | None = None) -> dict[str, Any]:
     """Derive ``model`` and write its golden numbers as JSON to ``path``; return the document."""
     path = Path(path)
     doc = golden_document(model, states, path)
@@ -193,9 +205,11 @@ class GoldenMismatch:
 
     def __str__(self) -> str:
         where = f"{self.function}[{', '.join(map(str, self.entry))}]"
-        return (f"{where} at state {self.state}: expected {self.expected!r}, got {self.got!r} "
-                f"(|difference| {abs(self.got - self.expected):.3g} "
-                f"> tolerance {self.tolerance:.3g})")
+        return (
+            f"{where} at state {self.state}: expected {self.expected!r}, got {self.got!r} "
+            f"(|difference| {abs(self.got - self.expected):.3g} "
+            f"> tolerance {self.tolerance:.3g})"
+        )
 
 
 @dataclass(frozen=True)
@@ -228,9 +242,13 @@ class GoldenReport:
         return "\n".join(lines)
 
 
-def compare_golden(dyn: SymbolicDynamics | Any, golden: Mapping[str, Any],
-                   rtol: float | None = None, atol: float | None = None,
-                   model: FishModel | None = None) -> GoldenReport:
+def compare_golden(
+    dyn: SymbolicDynamics | Any,
+    golden: Mapping[str, Any],
+    rtol: float | None = None,
+    atol: float | None = None,
+    model: FishModel | None = None,
+) -> GoldenReport:
     """Compare a fresh derivation with golden numbers; report the first differing entry.
 
     Tolerances default to the golden file's own (``tolerance`` table), else
@@ -275,6 +293,7 @@ def compare_golden(dyn: SymbolicDynamics | Any, golden: Mapping[str, Any],
         worst = max(worst, float(np.nanmax(err)) if err.size else 0.0)
         if first is None and bad.any():
             idx = tuple(int(i) for i in np.argwhere(bad)[0])
-            first = GoldenMismatch(key, idx[0], idx[1:], float(expected[idx]), float(got[idx]),
-                                   atol + rtol * abs(float(expected[idx])))
+            first = GoldenMismatch(
+                key, idx[0], idx[1:], float(expected[idx]), float(got[idx]), atol + rtol * abs(float(expected[idx]))
+            )
     return GoldenReport(name, n_compared, n_diff, worst, first, problems, sha)

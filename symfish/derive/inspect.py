@@ -46,8 +46,12 @@ class Shown:
         """Plain-text rendering (``sympy.pretty``-free, one line per entry)."""
         if isinstance(self.expr, sp.MatrixBase):
             rows, cols = self.expr.shape
-            lines = [f"{self.label}[{i},{j}] = {self.expr[i, j]}"
-                     for i in range(rows) for j in range(cols) if self.expr[i, j] != 0]
+            lines = [
+                f"{self.label}[{i},{j}] = {self.expr[i, j]}"
+                for i in range(rows)
+                for j in range(cols)
+                if self.expr[i, j] != 0
+            ]
             return "\n".join(lines) or f"{self.label} = 0"
         return f"{self.label} = {self.expr}"
 

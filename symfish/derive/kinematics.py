@@ -58,12 +58,14 @@ def homogeneous(rotation: se.DenseMatrix, translation: se.DenseMatrix) -> se.Den
 def dh_transform(theta: se.Basic, d: se.Basic, a: se.Basic, alpha: se.Basic) -> se.DenseMatrix:
     """Standard DH transform ``Rz(theta) Tz(d) Tx(a) Rx(alpha)``."""
     ct, st, ca, sa = se.cos(theta), se.sin(theta), se.cos(alpha), se.sin(alpha)
-    return se.DenseMatrix([
-        [ct, -st * ca, st * sa, a * ct],
-        [st, ct * ca, -ct * sa, a * st],
-        [0, sa, ca, d],
-        [0, 0, 0, 1],
-    ])
+    return se.DenseMatrix(
+        [
+            [ct, -st * ca, st * sa, a * ct],
+            [st, ct * ca, -ct * sa, a * st],
+            [0, sa, ca, d],
+            [0, 0, 0, 1],
+        ]
+    )
 
 
 def coordinate_names(base: str, n_joints: int) -> tuple[str, ...]:
@@ -109,8 +111,9 @@ def _cross(a: se.DenseMatrix, b: se.DenseMatrix) -> se.DenseMatrix:
     return se.DenseMatrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
-def _base_twist(base: str, q: tuple[se.Symbol, ...],
-                dq: tuple[se.Symbol, ...]) -> tuple[se.DenseMatrix, se.DenseMatrix]:
+def _base_twist(
+    base: str, q: tuple[se.Symbol, ...], dq: tuple[se.Symbol, ...]
+) -> tuple[se.DenseMatrix, se.DenseMatrix]:
     """Body-frame linear and angular velocity of frame 0, linear in ``dq``."""
     if base == "planar":
         R = rot_z(q[2])
@@ -118,8 +121,11 @@ def _base_twist(base: str, q: tuple[se.Symbol, ...],
     psi, theta, phi = q[3:6]
     R = rot_z(psi) * rot_y(theta) * rot_x(phi)
     rx, ry = rot_x(phi), rot_y(theta)
-    w = (rx.T * ry.T * se.DenseMatrix([0, 0, dq[3]]) + rx.T * se.DenseMatrix([0, dq[4], 0])
-         + se.DenseMatrix([dq[5], 0, 0]))
+    w = (
+        rx.T * ry.T * se.DenseMatrix([0, 0, dq[3]])
+        + rx.T * se.DenseMatrix([0, dq[4], 0])
+        + se.DenseMatrix([dq[5], 0, 0])
+    )
     return R.T * se.DenseMatrix(list(dq[:3])), w
 
 
@@ -158,5 +164,15 @@ def derive_kinematics(base: str, params: ChainParameters) -> Kinematics:
         jw_body.append(w.jacobian(dqvec))
         jv_centre.append((v + _cross(w, body.centre)).jacobian(dqvec))
         jv_com_body.append((v + _cross(w, body.com)).jacobian(dqvec))
-    return Kinematics(names, q, dq, tuple(frames), tuple(com), tuple(centre),
-                      tuple(jv_com), tuple(jw_body), tuple(jv_centre), tuple(jv_com_body))
+    return Kinematics(
+        names,
+        q,
+        dq,
+        tuple(frames),
+        tuple(com),
+        tuple(centre),
+        tuple(jv_com),
+        tuple(jw_body),
+        tuple(jv_centre),
+        tuple(jv_com_body),
+    )

@@ -17,8 +17,15 @@ import symengine as se
 from symfish.model import FishModel
 from symfish.water.lamb import fin_reduction, head_water
 
-__all__ = ["BodyParameters", "ChainParameters", "chain_parameters", "added_mass", "entrained_water",
-           "EntrainedWater", "quarter_turns"]
+__all__ = [
+    "BodyParameters",
+    "ChainParameters",
+    "chain_parameters",
+    "added_mass",
+    "entrained_water",
+    "EntrainedWater",
+    "quarter_turns",
+]
 
 
 @dataclass(frozen=True)
@@ -119,8 +126,9 @@ def _fin_water(model: FishModel) -> EntrainedWater:
     w = entrained_water(plain, len(model.links) - 1)
     sy, sz = link.section_m
     ky, kz = fin_reduction(link.length_m, sz), fin_reduction(link.length_m, sy)  # y pushes s_z, z pushes s_y
-    return dataclasses.replace(w, mass_y=ky * w.mass_y, mass_z=kz * w.mass_z, inertia_y=kz * w.inertia_y,
-                               inertia_z=ky * w.inertia_z)
+    return dataclasses.replace(
+        w, mass_y=ky * w.mass_y, mass_z=kz * w.mass_z, inertia_y=kz * w.inertia_y, inertia_z=ky * w.inertia_z
+    )
 
 
 def added_mass(model: FishModel, link_index: int) -> tuple[float, float]:
@@ -157,8 +165,12 @@ def chain_parameters(model: FishModel, symbolic: bool = False, water: bool = Tru
         return par(name, value) if symbolic or k is None else se.pi * k / 2
 
     dh = tuple(
-        (angle(f"theta0_{i+1}", j.theta_offset_rad), par(f"d_{i+1}", j.d_m),
-         par(f"a_{i+1}", j.a_m), angle(f"alpha_{i+1}", j.alpha_rad))
+        (
+            angle(f"theta0_{i + 1}", j.theta_offset_rad),
+            par(f"d_{i + 1}", j.d_m),
+            par(f"a_{i + 1}", j.a_m),
+            angle(f"alpha_{i + 1}", j.alpha_rad),
+        )
         for i, j in enumerate(model.joints)
     )
     g, rho = model.water.gravity_m_s2, model.water.density_kg_m3
@@ -166,27 +178,34 @@ def chain_parameters(model: FishModel, symbolic: bool = False, water: bool = Tru
     for i, link in enumerate(model.links):
         ixx, iyy, izz, ixy, ixz, iyz = link.inertia_kg_m2
         weight = g * (link.mass_kg - (rho * link.volume_m3 if water else 0.0))
-        inertia = [[par(f"Ixx_{i}", ixx), par(f"Ixy_{i}", ixy), par(f"Ixz_{i}", ixz)],
-                   [None, par(f"Iyy_{i}", iyy), par(f"Iyz_{i}", iyz)],
-                   [None, None, par(f"Izz_{i}", izz)]]
+        inertia = [
+            [par(f"Ixx_{i}", ixx), par(f"Ixy_{i}", ixy), par(f"Ixz_{i}", ixz)],
+            [None, par(f"Iyy_{i}", iyy), par(f"Iyz_{i}", iyz)],
+            [None, None, par(f"Izz_{i}", izz)],
+        ]
         for r in range(3):
             for c in range(r):
                 inertia[r][c] = inertia[c][r]
         madd, iadd = _water_parameters(model, i, water, par)
         offset = [b - c for b, c in zip(link.buoyancy_centre, link.com_m, strict=True)]
         buoyant = water and link.volume_m3 > 0 and any(offset)
-        bodies.append(BodyParameters(
-            mass=par(f"m_{i}", link.mass_kg),
-            com=se.DenseMatrix(3, 1, [par(f"c{ax}_{i}", v) for ax, v in zip("xyz", link.com_m, strict=True)]),
-            inertia=se.DenseMatrix(inertia),
-            centre=se.DenseMatrix(3, 1, [par(f"g{ax}_{i}", v) for ax, v in zip("xyz", link.centre_m, strict=True)]),
-            added_mass=madd,
-            added_inertia=iadd,
-            weight=par(f"w_{i}", weight),
-            buoyancy=par(f"B_{i}", g * rho * link.volume_m3) if buoyant else se.Integer(0),
-            buoyancy_offset=(se.DenseMatrix(3, 1, [par(f"b{ax}_{i}", v) for ax, v in zip("xyz", offset, strict=True)])
-                             if buoyant else se.zeros(3, 1)),
-        ))
+        bodies.append(
+            BodyParameters(
+                mass=par(f"m_{i}", link.mass_kg),
+                com=se.DenseMatrix(3, 1, [par(f"c{ax}_{i}", v) for ax, v in zip("xyz", link.com_m, strict=True)]),
+                inertia=se.DenseMatrix(inertia),
+                centre=se.DenseMatrix(3, 1, [par(f"g{ax}_{i}", v) for ax, v in zip("xyz", link.centre_m, strict=True)]),
+                added_mass=madd,
+                added_inertia=iadd,
+                weight=par(f"w_{i}", weight),
+                buoyancy=par(f"B_{i}", g * rho * link.volume_m3) if buoyant else se.Integer(0),
+                buoyancy_offset=(
+                    se.DenseMatrix(3, 1, [par(f"b{ax}_{i}", v) for ax, v in zip("xyz", offset, strict=True)])
+                    if buoyant
+                    else se.zeros(3, 1)
+                ),
+            )
+        )
     return ChainParameters(dh, tuple(bodies), values)
 
 
@@ -208,8 +227,10 @@ def _water_parameters(model: FishModel, i: int, water: bool, par) -> tuple[Tripl
     if w.round:
         m, ia = par(f"ma_{i}", w.mass_y), par(f"Ia_{i}", w.inertia_z)
         return (surge, m, m), (zero, ia, ia)
-    return ((surge, par(f"may_{i}", w.mass_y), par(f"maz_{i}", w.mass_z)),
-            (par(f"Iax_{i}", w.inertia_x), par(f"Iay_{i}", w.inertia_y), par(f"Iaz_{i}", w.inertia_z)))
+    return (
+        (surge, par(f"may_{i}", w.mass_y), par(f"maz_{i}", w.mass_z)),
+        (par(f"Iax_{i}", w.inertia_x), par(f"Iay_{i}", w.inertia_y), par(f"Iaz_{i}", w.inertia_z)),
+    )
 
 
 def quarter_turns(angle_rad: float) -> int | None:

@@ -44,17 +44,34 @@ __all__ = [
     "table_to_c_header",
 ]
 
-__getattr__, __dir__ = lazy_exports(__name__, {
-    "symfish.export.atomic": ("atomic_write_bytes", "atomic_write_text"),
-    "symfish.export.calibrate": ("angles_to_pulses", "build_table", "clipped_count", "pulses_to_angles"),
-    "symfish.export.firmware": ("MCUS", "Mcu", "check_playable", "get_mcu", "playable_problems"),
-    "symfish.export.formats": (
-        "TABLE_FORMATS", "read_csv", "read_json", "read_table", "render_table", "table_to_c_header",
-        "table_to_csv", "table_to_json", "write_c_header", "write_csv", "write_json", "write_table",
-    ),
-    "symfish.export.gait_tables": (
-        "FreeSwimCheck", "GaitTable", "gait_table", "servo_problems", "write_tables",
-    ),
-    "symfish.export.resample": ("PeriodicSamples", "resample_periodic"),
-    "symfish.export.table": ("SetpointTable", "table_crc16", "table_sha256"),
-})
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "symfish.export.atomic": ("atomic_write_bytes", "atomic_write_text"),
+        "symfish.export.calibrate": ("angles_to_pulses", "build_table", "clipped_count", "pulses_to_angles"),
+        "symfish.export.firmware": ("MCUS", "Mcu", "check_playable", "get_mcu", "playable_problems"),
+        "symfish.export.formats": (
+            "TABLE_FORMATS",
+            "read_csv",
+            "read_json",
+            "read_table",
+            "render_table",
+            "table_to_c_header",
+            "table_to_csv",
+            "table_to_json",
+            "write_c_header",
+            "write_csv",
+            "write_json",
+            "write_table",
+        ),
+        "symfish.export.gait_tables": (
+            "FreeSwimCheck",
+            "GaitTable",
+            "gait_table",
+            "servo_problems",
+            "write_tables",
+        ),
+        "symfish.export.resample": ("PeriodicSamples", "resample_periodic"),
+        "symfish.export.table": ("SetpointTable", "table_crc16", "table_sha256"),
+    },
+)

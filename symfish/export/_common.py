@@ -14,8 +14,15 @@ from symfish.errors import BadValue, ExportError
 from symfish.export.table import SetpointTable
 from symfish.guard import guarded, read_input
 
-__all__ = ["check_writable", "dumps_json", "model_summary", "wave_summary", "FORMAT_NAME",
-           "missing_integrity", "read_table_file"]
+__all__ = [
+    "check_writable",
+    "dumps_json",
+    "model_summary",
+    "wave_summary",
+    "FORMAT_NAME",
+    "missing_integrity",
+    "read_table_file",
+]
 
 FORMAT_NAME = "symfish setpoint table"
 
@@ -33,8 +40,9 @@ def _json_default(obj: Any) -> Any:
 
 def dumps_json(obj: Any) -> str:
     """Deterministic JSON: sorted keys, compact separators, ASCII, no NaN/inf."""
-    return json.dumps(obj, sort_keys=True, separators=(",", ":"), ensure_ascii=True,
-                      allow_nan=False, default=_json_default)
+    return json.dumps(
+        obj, sort_keys=True, separators=(",", ":"), ensure_ascii=True, allow_nan=False, default=_json_default
+    )
 
 
 def _limit_problems(table: SetpointTable) -> list[BadValue]:
@@ -51,15 +59,13 @@ def _limit_problems(table: SetpointTable) -> list[BadValue]:
         for j, name in enumerate(table.joint_names):
             lo, mid, hi = table.min_us[j], table.neutral_us[j], table.max_us[j]
             if not lo <= mid <= hi:
-                problems.append(BadValue(f"joint {name} limits", (lo, mid, hi),
-                                        "min_us <= neutral_us <= max_us"))
+                problems.append(BadValue(f"joint {name} limits", (lo, mid, hi), "min_us <= neutral_us <= max_us"))
     return problems
 
 
 def _sample_problems(table: SetpointTable) -> list[BadValue]:
     problems: list[BadValue] = []
-    if not (isinstance(table.rate_hz, int | float) and math.isfinite(table.rate_hz)
-            and table.rate_hz > 0):
+    if not (isinstance(table.rate_hz, int | float) and math.isfinite(table.rate_hz) and table.rate_hz > 0):
         problems.append(BadValue("rate_hz", table.rate_hz, "a finite rate > 0 Hz"))
     if table.length < 1:
         problems.append(BadValue("length", table.length, ">= 1 sample"))
@@ -71,12 +77,12 @@ def _sample_problems(table: SetpointTable) -> list[BadValue]:
     if table.angles_rad is not None:
         angles = np.asarray(table.angles_rad)
         if angles.shape != pulses.shape or not np.all(np.isfinite(angles)):
-            problems.append(BadValue("angles_rad", f"shape {angles.shape}",
-                                    f"finite values of shape {pulses.shape}, or None"))
+            problems.append(
+                BadValue("angles_rad", f"shape {angles.shape}", f"finite values of shape {pulses.shape}, or None")
+            )
     for j, name in enumerate(table.joint_names):
         if not name or any(c in name for c in ',\n\r"#') or not name.isprintable():
-            problems.append(BadValue(f"joint_names[{j}]", name,
-                                    "a non-empty printable name without , \" # or newline"))
+            problems.append(BadValue(f"joint_names[{j}]", name, 'a non-empty printable name without , " # or newline'))
     return problems
 
 
@@ -91,8 +97,9 @@ def check_writable(table: SetpointTable, path: object = None) -> None:
     try:
         dumps_json(table.metadata)
     except (TypeError, ValueError) as exc:
-        problems.append(BadValue("metadata", type(table.metadata).__name__,
-                                f"JSON-serialisable without NaN/inf ({exc})"))
+        problems.append(
+            BadValue("metadata", type(table.metadata).__name__, f"JSON-serialisable without NaN/inf ({exc})")
+        )
     if problems:
         where = f" to {str(path)!r}" if path is not None else ""
         raise ExportError(f"setpoint table cannot be written{where}; nothing written", problems)
@@ -124,7 +131,8 @@ def missing_integrity(source: str, what: str, key: str) -> ExportError:
         f"{source}: the table's integrity {what} {key!r} is missing, so an edited or "
         "corrupted sample cannot be detected; nothing read (pass allow_unverified=True, "
         "or `symfish upload --allow-unverified`, to use it anyway)",
-        [BadValue(key, None, f"a required {what}", source)])
+        [BadValue(key, None, f"a required {what}", source)],
+    )
 
 
 def read_table_file(path: str | os.PathLike[str], parse: Callable[[str, str], SetpointTable]) -> SetpointTable:

@@ -57,8 +57,7 @@ from symfish.export.atomic import atomic_write_text
 from symfish.export.firmware import AVR_MAX_OBJECT_BYTES, Mcu, check_playable
 from symfish.export.table import SetpointTable, table_crc16
 
-__all__ = ["table_to_c_header", "write_c_header", "parse_c_header", "read_c_header",
-           "AVR_MAX_OBJECT_BYTES"]
+__all__ = ["table_to_c_header", "write_c_header", "parse_c_header", "read_c_header", "AVR_MAX_OBJECT_BYTES"]
 
 
 def _comment_safe(text: str) -> str:
@@ -82,8 +81,7 @@ def _c_list(values: Iterable[int]) -> str:
     return "{" + ", ".join(str(int(v)) for v in values) + "}"
 
 
-def table_to_c_header(table: SetpointTable, *, mcu: str | Mcu | None = None,
-                      host_only: bool = False) -> str:
+def table_to_c_header(table: SetpointTable, *, mcu: str | Mcu | None = None, host_only: bool = False) -> str:
     """The C header text of ``table`` (format above; deterministic).
 
     Refuses a table the firmware on ``mcu`` (default: any board) cannot play,
@@ -126,8 +124,9 @@ def table_to_c_header(table: SetpointTable, *, mcu: str | Mcu | None = None,
     )
 
 
-def write_c_header(table: SetpointTable, path: str | os.PathLike[str], *,
-                   mcu: str | Mcu | None = None, host_only: bool = False) -> Path:
+def write_c_header(
+    table: SetpointTable, path: str | os.PathLike[str], *, mcu: str | Mcu | None = None, host_only: bool = False
+) -> Path:
     """Write ``table`` as a C header, atomically; nothing is written if a check fails."""
     check_writable(table, path)
     return atomic_write_text(path, table_to_c_header(table, mcu=mcu, host_only=host_only))
@@ -136,16 +135,18 @@ def write_c_header(table: SetpointTable, path: str | os.PathLike[str], *,
 def _define(text: str, name: str, source: str, pattern: str = r"(\d+)") -> str:
     match = re.search(rf"^#define {name} {pattern}\s*$", text, re.M)
     if match is None:
-        raise ExportError(f"{source}: not a symfish table header",
-                          [BadValue(name, None, f"a '#define {name}' line", source)])
+        raise ExportError(
+            f"{source}: not a symfish table header", [BadValue(name, None, f"a '#define {name}' line", source)]
+        )
     return match.group(1)
 
 
 def _limits(text: str, name: str, source: str) -> tuple[int, ...]:
     match = re.search(rf"symfish_{name}\[SYMFISH_TABLE_JOINTS\] = \{{([\d, ]*)\}};", text)
     if match is None:
-        raise ExportError(f"{source}: not a symfish table header",
-                          [BadValue(f"symfish_{name}", None, "one value per joint", source)])
+        raise ExportError(
+            f"{source}: not a symfish table header", [BadValue(f"symfish_{name}", None, "one value per joint", source)]
+        )
     return tuple(int(v) for v in match.group(1).split(","))
 
 
@@ -161,17 +162,31 @@ def parse_c_header(text: str, source: str = "<header>") -> SetpointTable:
     rows = [[int(v) for v in row.split(",")] for row in re.findall(r"\{([\d, ]+)\},", body)]
     pulses = np.array(rows, dtype=np.int64).reshape(-1, joints) if rows else np.zeros((0, joints))
     if pulses.shape != (length, joints) or any(len(r) != joints for r in rows):
-        raise ExportError(f"{source}: the table's samples do not match its defines (edited?)",
-                          [BadValue("symfish_table", f"{len(rows)} rows",
-                                   f"{length} rows of {joints} values", source)])
+        raise ExportError(
+            f"{source}: the table's samples do not match its defines (edited?)",
+            [BadValue("symfish_table", f"{len(rows)} rows", f"{length} rows of {joints} values", source)],
+        )
     if table_crc16(pulses) != crc:
-        raise ExportError(f"{source}: CRC-16 mismatch (file edited or corrupt)",
-                          [BadValue("SYMFISH_TABLE_CRC16", f"0x{crc:04x}",
-                                   f"0x{table_crc16(pulses):04x} computed from the samples",
-                                   source)])
+        raise ExportError(
+            f"{source}: CRC-16 mismatch (file edited or corrupt)",
+            [
+                BadValue(
+                    "SYMFISH_TABLE_CRC16",
+                    f"0x{crc:04x}",
+                    f"0x{table_crc16(pulses):04x} computed from the samples",
+                    source,
+                )
+            ],
+        )
     names = tuple(f"joint{k + 1}" for k in range(joints))
-    return SetpointTable(names, float(rate), pulses, _limits(text, "min_us", source),
-                         _limits(text, "max_us", source), _limits(text, "neutral_us", source))
+    return SetpointTable(
+        names,
+        float(rate),
+        pulses,
+        _limits(text, "min_us", source),
+        _limits(text, "max_us", source),
+        _limits(text, "neutral_us", source),
+    )
 
 
 def read_c_header(path: str | os.PathLike[str]) -> SetpointTable:

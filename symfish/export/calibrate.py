@@ -54,8 +54,13 @@ def _angles_2d(model: FishModel, angles_rad: Any) -> np.ndarray:
     if angles.ndim != 2 or angles.shape[1] != model.n_joints or angles.shape[0] < 1:
         raise ExportError(
             "joint angles have the wrong shape",
-            [BadValue("angles_rad.shape", tuple(angles.shape),
-                     f"(samples >= 1, {model.n_joints}) for model {model.name!r}")],
+            [
+                BadValue(
+                    "angles_rad.shape",
+                    tuple(angles.shape),
+                    f"(samples >= 1, {model.n_joints}) for model {model.name!r}",
+                )
+            ],
         )
     return angles
 
@@ -102,10 +107,11 @@ def _where(model: FishModel, i: int, j: int, rate_hz: float | None) -> str:
 def _refuse_non_finite(model: FishModel, angles: np.ndarray, rate_hz: float | None) -> None:
     bad = np.argwhere(~np.isfinite(angles))
     if bad.size:
-        problems = [BadValue(_where(model, int(i), int(j), rate_hz), float(angles[i, j]),
-                            "a finite angle in rad") for i, j in bad[:MAX_LISTED]]
-        raise ExportError(f"{len(bad)} joint angle(s) are NaN or infinite; no table built",
-                          problems)
+        problems = [
+            BadValue(_where(model, int(i), int(j), rate_hz), float(angles[i, j]), "a finite angle in rad")
+            for i, j in bad[:MAX_LISTED]
+        ]
+        raise ExportError(f"{len(bad)} joint angle(s) are NaN or infinite; no table built", problems)
 
 
 def _limit_arrays(model: FishModel) -> dict[str, np.ndarray]:
@@ -117,8 +123,9 @@ def _limit_arrays(model: FishModel) -> dict[str, np.ndarray]:
     }
 
 
-def _limit_problems(model: FishModel, angles: np.ndarray, pulses: np.ndarray,
-                    rate_hz: float) -> tuple[int, list[BadValue]]:
+def _limit_problems(
+    model: FishModel, angles: np.ndarray, pulses: np.ndarray, rate_hz: float
+) -> tuple[int, list[BadValue]]:
     """Count and list every sample outside its angle or pulse limit."""
     lim = _limit_arrays(model)
     bad_a = (angles < lim["amin"] - ANGLE_TOL_RAD) | (angles > lim["amax"] + ANGLE_TOL_RAD)
@@ -127,12 +134,17 @@ def _limit_problems(model: FishModel, angles: np.ndarray, pulses: np.ndarray,
     for i, j in np.argwhere(bad_a | bad_p)[:MAX_LISTED]:
         where = _where(model, int(i), int(j), rate_hz)
         if bad_a[i, j]:
-            problems.append(BadValue(where, float(angles[i, j]),
-                                    f"angle within [{lim['amin'][j]}, {lim['amax'][j]}] rad"))
+            problems.append(
+                BadValue(where, float(angles[i, j]), f"angle within [{lim['amin'][j]}, {lim['amax'][j]}] rad")
+            )
         if bad_p[i, j]:
-            problems.append(BadValue(where, int(pulses[i, j]),
-                                    f"pulse within [{lim['pmin'][j]}, {lim['pmax'][j]}] µs "
-                                    f"(angle {float(angles[i, j]):.6g} rad)"))
+            problems.append(
+                BadValue(
+                    where,
+                    int(pulses[i, j]),
+                    f"pulse within [{lim['pmin'][j]}, {lim['pmax'][j]}] µs (angle {float(angles[i, j]):.6g} rad)",
+                )
+            )
     return int(np.count_nonzero(bad_a | bad_p)), problems
 
 
@@ -155,8 +167,7 @@ def _check_rate(rate_hz: Any) -> float:
     except (TypeError, ValueError):
         rate = math.nan
     if not (math.isfinite(rate) and rate > 0.0):
-        raise ExportError("invalid table rate",
-                          [BadValue("rate_hz", rate_hz, "a finite sample rate > 0 Hz")])
+        raise ExportError("invalid table rate", [BadValue("rate_hz", rate_hz, "a finite sample rate > 0 Hz")])
     return rate
 
 
@@ -193,17 +204,14 @@ def build_table(
     if clip:
         angles, pulses, changed = _clip(model, angles)
         meta["clipped_samples"] = int(np.count_nonzero(changed.any(axis=1)))
-        meta["clipped_per_joint"] = {
-            j.name: int(n) for j, n in zip(model.joints, changed.sum(axis=0), strict=True)
-        }
+        meta["clipped_per_joint"] = {j.name: int(n) for j, n in zip(model.joints, changed.sum(axis=0), strict=True)}
     else:
         angles = angles.copy()
         pulses = angles_to_pulses(model, angles)
         count, problems = _limit_problems(model, angles, pulses, rate)
         if count:
             raise ExportError(
-                f"{count} setpoint(s) outside the joint or servo limits; no table built "
-                "(clip=True clips them)",
+                f"{count} setpoint(s) outside the joint or servo limits; no table built (clip=True clips them)",
                 problems,
             )
     pulses.setflags(write=False)

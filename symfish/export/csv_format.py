@@ -103,15 +103,16 @@ def write_csv(table: SetpointTable, path: str | os.PathLike[str], *, angles: boo
 
 
 def _fail(source: str, line: int, message: str, value: object, allowed: str) -> ExportError:
-    return ExportError(f"{source}: not a valid {FORMAT_NAME} CSV: {message}",
-                       [BadValue(f"line {line}" if line else "header", value, allowed, source)])
+    return ExportError(
+        f"{source}: not a valid {FORMAT_NAME} CSV: {message}",
+        [BadValue(f"line {line}" if line else "header", value, allowed, source)],
+    )
 
 
 def _parse_header(lines: list[str], source: str) -> tuple[dict[str, str], int]:
     """``# key: value`` lines up to the column line; return them and its index."""
     if not lines or lines[0].strip() != f"# {FORMAT_NAME}":
-        raise _fail(source, 1, "missing title line", lines[0] if lines else "",
-                    f"'# {FORMAT_NAME}'")
+        raise _fail(source, 1, "missing title line", lines[0] if lines else "", f"'# {FORMAT_NAME}'")
     fields: dict[str, str] = {}
     for k, line in enumerate(lines[1:], start=1):
         if not line.startswith("#"):
@@ -145,8 +146,7 @@ def _parse_rows(lines: list[str], first: int, source: str, n_cols: int) -> np.nd
     return data
 
 
-def parse_csv(text: str, source: str = "<csv>", *,
-              allow_unverified: bool = False) -> SetpointTable:
+def parse_csv(text: str, source: str = "<csv>", *, allow_unverified: bool = False) -> SetpointTable:
     """A :class:`SetpointTable` from CSV text written by :func:`table_to_csv`.
 
     The ``crc16`` and ``samples_sha256`` lines are required (and checked);
@@ -160,18 +160,18 @@ def parse_csv(text: str, source: str = "<csv>", *,
         rate = float(_require(fields, "rate_hz", source))
         metadata = json.loads(fields.get("metadata", "{}"))
     except (ValueError, RecursionError) as exc:
-        raise _fail(source, 0, f"bad rate_hz or metadata ({exc or 'nested too deeply'})", None,
-                    "a number / JSON") from None
+        raise _fail(
+            source, 0, f"bad rate_hz or metadata ({exc or 'nested too deeply'})", None, "a number / JSON"
+        ) from None
     check_depth(metadata, source, ExportError)
     columns = lines[col_line].split(",")
     base = ["t_s"] + [f"{n}_us" for n in names]
     with_angles = columns == base + [f"{n}_rad" for n in names]
     if columns != base and not with_angles:
-        raise _fail(source, col_line + 1, "columns do not match the joints", columns,
-                    ",".join(base))
+        raise _fail(source, col_line + 1, "columns do not match the joints", columns, ",".join(base))
     data = _parse_rows(lines, col_line + 1, source, len(columns))
     j = len(names)
-    pulses = data[:, 1:1 + j]
+    pulses = data[:, 1 : 1 + j]
     if not np.array_equal(pulses, np.rint(pulses)):
         raise _fail(source, col_line + 2, "non-integer pulse", None, "integer µs")
     table = SetpointTable(
@@ -181,7 +181,7 @@ def parse_csv(text: str, source: str = "<csv>", *,
         min_us=_int_tuple(_require(fields, "min_us", source), "min_us", source),
         max_us=_int_tuple(_require(fields, "max_us", source), "max_us", source),
         neutral_us=_int_tuple(_require(fields, "neutral_us", source), "neutral_us", source),
-        angles_rad=data[:, 1 + j:] if with_angles else None,
+        angles_rad=data[:, 1 + j :] if with_angles else None,
         metadata=metadata if isinstance(metadata, dict) else {},
     )
     _verify(table, fields, data[:, 0], source, allow_unverified)
@@ -194,24 +194,22 @@ def _require_integrity(fields: dict[str, str], source: str) -> None:
             raise missing_integrity(source, "line", f"# {key}:")
 
 
-def _verify(table: SetpointTable, fields: dict[str, str], t_s: np.ndarray, source: str,
-            allow_unverified: bool = False) -> None:
+def _verify(
+    table: SetpointTable, fields: dict[str, str], t_s: np.ndarray, source: str, allow_unverified: bool = False
+) -> None:
     """Check sample count, times, CRC and hash against the header."""
     if not allow_unverified:
         _require_integrity(fields, source)
     if fields.get("samples") not in (None, str(table.length)):
-        raise _fail(source, 0, "sample count differs from the header", table.length,
-                    f"{fields['samples']} samples")
+        raise _fail(source, 0, "sample count differs from the header", table.length, f"{fields['samples']} samples")
     if not np.allclose(t_s, np.arange(table.length) / table.rate_hz, rtol=0.0, atol=1e-6):
         raise _fail(source, 0, "t_s column is not i / rate_hz", None, f"rate {table.rate_hz} Hz")
     crc = fields.get("crc16")
     if crc is not None and crc.lower() != f"0x{table_crc16(table.pulses_us):04x}":
-        raise _fail(source, 0, "CRC-16 mismatch (file edited or corrupt)", crc,
-                    f"0x{table_crc16(table.pulses_us):04x}")
+        raise _fail(source, 0, "CRC-16 mismatch (file edited or corrupt)", crc, f"0x{table_crc16(table.pulses_us):04x}")
     sha = fields.get("samples_sha256")
     if sha is not None and sha != table_sha256(table.pulses_us):
-        raise _fail(source, 0, "samples sha256 mismatch (file edited or corrupt)", sha,
-                    table_sha256(table.pulses_us))
+        raise _fail(source, 0, "samples sha256 mismatch (file edited or corrupt)", sha, table_sha256(table.pulses_us))
 
 
 def read_csv(path: str | os.PathLike[str], *, allow_unverified: bool = False) -> SetpointTable:

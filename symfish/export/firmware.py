@@ -34,9 +34,21 @@ from symfish.link.boards import BOARDS
 if TYPE_CHECKING:
     from symfish.export.table import SetpointTable
 
-__all__ = ["RATE_MIN_HZ", "RATE_MAX_HZ", "PULSE_MIN_US", "PULSE_MAX_US", "AVR_MAX_OBJECT_BYTES",
-           "CODE_RESERVE_BYTES", "Mcu", "MCUS", "get_mcu", "playable_problems", "boards_for",
-           "check_playable", "unplayable_reasons"]
+__all__ = [
+    "RATE_MIN_HZ",
+    "RATE_MAX_HZ",
+    "PULSE_MIN_US",
+    "PULSE_MAX_US",
+    "AVR_MAX_OBJECT_BYTES",
+    "CODE_RESERVE_BYTES",
+    "Mcu",
+    "MCUS",
+    "get_mcu",
+    "playable_problems",
+    "boards_for",
+    "check_playable",
+    "unplayable_reasons",
+]
 
 RATE_MIN_HZ = 40
 """Slowest table rate (Hz): one sample per servo frame of at most 25 ms."""
@@ -110,9 +122,13 @@ def _rate_problems(table: SetpointTable) -> list[BadValue]:
     rate = float(table.rate_hz)
     whole = abs(rate - round(rate)) <= 1e-9 * max(abs(rate), 1.0)
     if not (whole and RATE_MIN_HZ <= round(rate) <= RATE_MAX_HZ):
-        return [BadValue("rate_hz", table.rate_hz,
-                        f"a whole number of Hz in {RATE_MIN_HZ}..{RATE_MAX_HZ} "
-                        "(the firmware plays one sample per servo frame)")]
+        return [
+            BadValue(
+                "rate_hz",
+                table.rate_hz,
+                f"a whole number of Hz in {RATE_MIN_HZ}..{RATE_MAX_HZ} (the firmware plays one sample per servo frame)",
+            )
+        ]
     return []
 
 
@@ -129,8 +145,11 @@ def _pulse_problems(table: SetpointTable) -> list[BadValue]:
     bad = (pulses < PULSE_MIN_US) | (pulses > PULSE_MAX_US)
     if pulses.ndim == 2 and bad.any():
         i, j = (int(v) for v in np.argwhere(bad)[0])
-        problems.append(BadValue(f"sample {i} of joint {table.joint_names[j]} "
-                                f"({int(bad.sum())} in all)", int(pulses[i, j]), allowed))
+        problems.append(
+            BadValue(
+                f"sample {i} of joint {table.joint_names[j]} ({int(bad.sum())} in all)", int(pulses[i, j]), allowed
+            )
+        )
     return problems
 
 
@@ -143,14 +162,17 @@ def playable_problems(table: SetpointTable, mcu: str | Mcu, *, compiled: bool) -
     board = get_mcu(mcu)
     problems = _rate_problems(table)
     if table.joints > board.max_joints:
-        problems.append(BadValue("joints", table.joints,
-                                f"at most {board.max_joints} on {board.label} (one Timer1 "
-                                "channel per joint)"))
+        problems.append(
+            BadValue(
+                "joints", table.joints, f"at most {board.max_joints} on {board.label} (one Timer1 channel per joint)"
+            )
+        )
     limit = board.max_samples(table.joints, compiled)
     if table.length > limit:
         where = "its flash (compiled-in table)" if compiled else "its RAM upload buffer"
-        problems.append(BadValue("length", table.length,
-                                f"at most {limit} samples of {table.joints} joints in {where}"))
+        problems.append(
+            BadValue("length", table.length, f"at most {limit} samples of {table.joints} joints in {where}")
+        )
     return problems + _pulse_problems(table)
 
 
@@ -167,8 +189,9 @@ def unplayable_reasons(table: SetpointTable, *, compiled: bool) -> list[BadValue
     return list(reasons.values())
 
 
-def check_playable(table: SetpointTable, mcu: str | Mcu | None = None, *, compiled: bool,
-                   consequence: str = "nothing written") -> Mcu:
+def check_playable(
+    table: SetpointTable, mcu: str | Mcu | None = None, *, compiled: bool, consequence: str = "nothing written"
+) -> Mcu:
     """The board that plays ``table`` (``mcu``, else the first that fits); ExportError if none.
 
     The error names every reason and, when only another board fits, that board.
@@ -177,13 +200,12 @@ def check_playable(table: SetpointTable, mcu: str | Mcu | None = None, *, compil
     if mcu is None:
         if fits:
             return fits[0]
-        raise ExportError(f"no symfish board can play this table; {consequence}",
-                          unplayable_reasons(table, compiled=compiled))
+        raise ExportError(
+            f"no symfish board can play this table; {consequence}", unplayable_reasons(table, compiled=compiled)
+        )
     board = get_mcu(mcu)
     problems = playable_problems(table, board, compiled=compiled)
     if problems:
-        other = (f"it would fit {' or '.join(m.label for m in fits)}" if fits
-                 else "no symfish board plays it")
-        raise ExportError(f"{board.label} cannot play this table ({other}); {consequence}",
-                          problems)
+        other = f"it would fit {' or '.join(m.label for m in fits)}" if fits else "no symfish board plays it"
+        raise ExportError(f"{board.label} cannot play this table ({other}); {consequence}", problems)
     return board

@@ -68,13 +68,14 @@ def format_for_path(path: str | os.PathLike[str], fmt: str | None = None) -> str
         name = fmt.lower().lstrip(".")
         name = "h" if name in ("c", "header", "c-header") else name
         if name not in _RENDER:
-            raise ExportError("unknown table format",
-                              [BadValue("fmt", fmt, "one of: csv, json, h")])
+            raise ExportError("unknown table format", [BadValue("fmt", fmt, "one of: csv, json, h")])
         return name
     suffix = Path(path).suffix.lower()
     if suffix not in SUFFIX_FORMATS:
-        raise ExportError(f"cannot tell the table format of {str(path)!r}",
-                          [BadValue("suffix", suffix, "one of: " + ", ".join(SUFFIX_FORMATS))])
+        raise ExportError(
+            f"cannot tell the table format of {str(path)!r}",
+            [BadValue("suffix", suffix, "one of: " + ", ".join(SUFFIX_FORMATS))],
+        )
     return SUFFIX_FORMATS[suffix]
 
 
@@ -87,8 +88,7 @@ def render_table(table: SetpointTable, fmt: str, **options: Any) -> str:
     return _RENDER[format_for_path("", fmt)](table, **options)
 
 
-def write_table(table: SetpointTable, path: str | os.PathLike[str], fmt: str | None = None,
-                **options: Any) -> Path:
+def write_table(table: SetpointTable, path: str | os.PathLike[str], fmt: str | None = None, **options: Any) -> Path:
     """Write ``table`` to ``path`` in ``fmt`` or the format its suffix names; return the path.
 
     ``options`` as for :func:`render_table`.
@@ -96,8 +96,9 @@ def write_table(table: SetpointTable, path: str | os.PathLike[str], fmt: str | N
     return _WRITE[format_for_path(path, fmt)](table, path, **options)
 
 
-def read_table(path: str | os.PathLike[str], fmt: str | None = None, *,
-               allow_unverified: bool = False) -> SetpointTable:
+def read_table(
+    path: str | os.PathLike[str], fmt: str | None = None, *, allow_unverified: bool = False
+) -> SetpointTable:
     """Read a CSV or JSON table (C headers are write-only).
 
     Its CRC-16 and samples sha256 must be present and right; a file without
@@ -105,6 +106,7 @@ def read_table(path: str | os.PathLike[str], fmt: str | None = None, *,
     """
     name = format_for_path(path, fmt)
     if name not in _READ:
-        raise ExportError(f"cannot read {str(path)!r}: C headers are write-only",
-                          [BadValue("format", name, "csv or json")])
+        raise ExportError(
+            f"cannot read {str(path)!r}: C headers are write-only", [BadValue("format", name, "csv or json")]
+        )
     return _READ[name](path, allow_unverified=allow_unverified)

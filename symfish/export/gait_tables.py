@@ -78,9 +78,13 @@ def servo_problems(check: ServoCheck) -> list[BadValue]:
     for j in check.joints:
         for limit in j.violated:
             first = float(j.violations[limit][0])
-            problems.append(BadValue(f"joint {j.name}, {limit} limit",
-                                    f"{100 * j.usage[limit]:.1f} % (first at t = {first:.3f} s)",
-                                    "<= 100 % of the limit"))
+            problems.append(
+                BadValue(
+                    f"joint {j.name}, {limit} limit",
+                    f"{100 * j.usage[limit]:.1f} % (first at t = {first:.3f} s)",
+                    "<= 100 % of the limit",
+                )
+            )
     return problems
 
 
@@ -91,27 +95,46 @@ def _chord_gait(model: FishModel, wave: Wave, rate_hz: float) -> Gait:
     q, dq, ddq = evaluate_motion(motion, t, wave.p)
     names = tuple(j.name for j in model.joints)
     periodic = is_periodic(wave, wave.period)
-    return Gait(t, q, dq, ddq, names, t.size / wave.period, wave.period, periodic, "chord",
-                np.zeros(t.size), np.zeros(q.shape, dtype=bool), wave.family, dict(wave.params),
-                "axis")
+    return Gait(
+        t,
+        q,
+        dq,
+        ddq,
+        names,
+        t.size / wave.period,
+        wave.period,
+        periodic,
+        "chord",
+        np.zeros(t.size),
+        np.zeros(q.shape, dtype=bool),
+        wave.family,
+        dict(wave.params),
+        "axis",
+    )
 
 
-def _metadata(cg: CheckedGait, played_hz: float, periods: int, free_swim: FreeSwimCheck | None,
-              extra: Mapping[str, Any] | None) -> dict[str, Any]:
+def _metadata(
+    cg: CheckedGait, played_hz: float, periods: int, free_swim: FreeSwimCheck | None, extra: Mapping[str, Any] | None
+) -> dict[str, Any]:
     check = cg.check
-    tethered = {"kind": "tethered gait (head on a steady path)", "envelope": check.envelope,
-                "passed": check.passed,
-                "peak_use": {j.name: round(max(j.usage.values()), 6) for j in check.joints}}
+    tethered = {
+        "kind": "tethered gait (head on a steady path)",
+        "envelope": check.envelope,
+        "passed": check.passed,
+        "peak_use": {j.name: round(max(j.usage.values()), 6) for j in check.joints},
+    }
     meta: dict[str, Any] = {
-        "wave": {"family": cg.wave.family, "parameters": dict(cg.wave.params),
-                 "direction": cg.wave.direction},
-        "gait": {"method": cg.gait.method, "head": cg.gait.head, "periods": periods,
-                 "played_f_hz": played_hz},
+        "wave": {"family": cg.wave.family, "parameters": dict(cg.wave.params), "direction": cg.wave.direction},
+        "gait": {"method": cg.gait.method, "head": cg.gait.head, "periods": periods, "played_f_hz": played_hz},
         "servo_check": tethered,
     }
     if free_swim is not None:
-        meta["servo_check"] = {"kind": "free-swimming re-simulation", "passed": free_swim.passed,
-                               "summary": free_swim.summary, "tethered": tethered}
+        meta["servo_check"] = {
+            "kind": "free-swimming re-simulation",
+            "passed": free_swim.passed,
+            "summary": free_swim.summary,
+            "tethered": tethered,
+        }
     meta.update(extra or {})
     return meta
 
@@ -120,24 +143,40 @@ def _governing(cg: CheckedGait, free_swim: FreeSwimCheck | None, clip: bool) -> 
     """Refuse a failed governing check unless ``clip``; the notes to print."""
     if free_swim is not None:
         if not free_swim.passed and not clip:
-            raise ExportError("the free-swimming servo check failed; nothing written",
-                              [BadValue("servo check", free_swim.summary, "passed")])
-        notes = [] if cg.check.passed else [
-            "the tethered check of this gait (head held on its path) exceeds a servo limit; the "
-            f"table is exported on the free-swimming check: {free_swim.summary}"]
+            raise ExportError(
+                "the free-swimming servo check failed; nothing written",
+                [BadValue("servo check", free_swim.summary, "passed")],
+            )
+        notes = (
+            []
+            if cg.check.passed
+            else [
+                "the tethered check of this gait (head held on its path) exceeds a servo limit; the "
+                f"table is exported on the free-swimming check: {free_swim.summary}"
+            ]
+        )
         return notes + (["exported despite a failed servo check (clip)"] if not free_swim.passed else [])
     if cg.check.passed:
         return []
     if not clip:
-        raise ExportError("the gait fails the servo check; nothing written "
-                          "(clip=True, or --clip, exports it anyway)", servo_problems(cg.check))
+        raise ExportError(
+            "the gait fails the servo check; nothing written (clip=True, or --clip, exports it anyway)",
+            servo_problems(cg.check),
+        )
     return ["the gait fails the servo check; exported anyway because of clip"]
 
 
-def gait_table(model: FishModel, wave: Wave, *, rate_hz: float = 50.0, periods: int = 1,
-               clip: bool = False, options: GaitOptions | None = None,
-               free_swim: FreeSwimCheck | None = None,
-               metadata: Mapping[str, Any] | None = None) -> GaitTable:
+def gait_table(
+    model: FishModel,
+    wave: Wave,
+    *,
+    rate_hz: float = 50.0,
+    periods: int = 1,
+    clip: bool = False,
+    options: GaitOptions | None = None,
+    free_swim: FreeSwimCheck | None = None,
+    metadata: Mapping[str, Any] | None = None,
+) -> GaitTable:
     """The checked setpoint table of ``periods`` loops of ``wave`` on ``model`` at ``rate_hz`` (Hz).
 
     See the module docstring for the steps. ``options.method`` may be "qp",
@@ -148,14 +187,18 @@ def gait_table(model: FishModel, wave: Wave, *, rate_hz: float = 50.0, periods: 
     if not isinstance(periods, int) or periods < 1:
         raise ExportError("invalid table length", [BadValue("periods", periods, "an integer >= 1")])
     if wave.frequency_hz is None:
-        raise ExportError(f"the {wave.family} wave has no tail-beat frequency, so it cannot loop "
-                          "as a table", [BadValue("wave", wave.family, "a family periodic in t")])
+        raise ExportError(
+            f"the {wave.family} wave has no tail-beat frequency, so it cannot loop as a table",
+            [BadValue("wave", wave.family, "a family periodic in t")],
+        )
     options = options or GaitOptions()
     gait = _chord_gait(model, wave, options.rate_hz) if options.method == "chord" else None
     cg = checked_gait(model, wave, options, periods=1.0, gait=gait)
     if not cg.gait.periodic:
-        raise ExportError(f"the {wave.family} gait is not periodic, so it cannot loop as a table",
-                          [BadValue("wave", wave.family, "a family periodic in t")])
+        raise ExportError(
+            f"the {wave.family} gait is not periodic, so it cannot loop as a table",
+            [BadValue("wave", wave.family, "a family periodic in t")],
+        )
     notes = _governing(cg, free_swim, clip)
     exact = wave.period * rate_hz
     stretched = abs(exact - round(exact)) > 1e-6 * max(exact, 1.0)
@@ -163,12 +206,13 @@ def gait_table(model: FishModel, wave: Wave, *, rate_hz: float = 50.0, periods: 
     played = 1.0 / samples.period_s
     n = samples.angles_rad.shape[0]
     if stretched:
-        notes.append(f"one period ({wave.period:.6g} s) is {exact:.4g} samples at {rate_hz:g} Hz: "
-                     f"played as {n} samples, i.e. at {played:.6g} Hz instead of "
-                     f"{wave.frequency_hz:.6g} Hz")
+        notes.append(
+            f"one period ({wave.period:.6g} s) is {exact:.4g} samples at {rate_hz:g} Hz: "
+            f"played as {n} samples, i.e. at {played:.6g} Hz instead of "
+            f"{wave.frequency_hz:.6g} Hz"
+        )
     angles = np.tile(samples.angles_rad, (periods, 1))
-    table = build_table(model, angles, rate_hz, clip=clip,
-                        metadata=_metadata(cg, played, periods, free_swim, metadata))
+    table = build_table(model, angles, rate_hz, clip=clip, metadata=_metadata(cg, played, periods, free_swim, metadata))
     return GaitTable(cg, table, played, stretched, tuple(notes))
 
 
@@ -182,13 +226,15 @@ def playable_formats(table: SetpointTable) -> tuple[tuple[str, ...], list[str]]:
     reasons = unplayable_reasons(table, compiled=True)
     if not reasons:
         return TABLE_FORMATS, []
-    return (tuple(f for f in TABLE_FORMATS if f != "h"),
-            ["no C header written: no symfish board can play this table ("
-             + "; ".join(str(p) for p in reasons) + ")"])
+    return (
+        tuple(f for f in TABLE_FORMATS if f != "h"),
+        ["no C header written: no symfish board can play this table (" + "; ".join(str(p) for p in reasons) + ")"],
+    )
 
 
-def write_tables(table: SetpointTable, folder: str | Path, stem: str,
-                 formats: tuple[str, ...] = TABLE_FORMATS) -> list[Path]:
+def write_tables(
+    table: SetpointTable, folder: str | Path, stem: str, formats: tuple[str, ...] = TABLE_FORMATS
+) -> list[Path]:
     """Write ``table`` as ``folder/stem.<fmt>`` for every format (atomic, deterministic)."""
     folder = Path(folder)
     return [write_table(table, folder / f"{stem}.{fmt}") for fmt in formats]

@@ -34,7 +34,12 @@ from symfish.export.table import SetpointTable, table_crc16, table_sha256
 from symfish.guard import check_depth
 
 __all__ = [
-    "table_to_dict", "table_to_json", "write_json", "read_json", "parse_json", "FORMAT_VERSION",
+    "table_to_dict",
+    "table_to_json",
+    "write_json",
+    "read_json",
+    "parse_json",
+    "FORMAT_VERSION",
 ]
 
 FORMAT_VERSION = 1
@@ -83,8 +88,7 @@ def write_json(table: SetpointTable, path: str | os.PathLike[str]) -> Path:
 
 
 def _bad(source: str, field: str, value: object, allowed: str) -> ExportError:
-    return ExportError(f"{source}: not a valid {FORMAT_NAME} JSON file",
-                       [BadValue(field, value, allowed, source)])
+    return ExportError(f"{source}: not a valid {FORMAT_NAME} JSON file", [BadValue(field, value, allowed, source)])
 
 
 def _table_from_doc(doc: dict[str, Any], source: str) -> SetpointTable:
@@ -110,8 +114,7 @@ def _table_from_doc(doc: dict[str, Any], source: str) -> SetpointTable:
     return table
 
 
-def parse_json(text: str, source: str = "<json>", *,
-               allow_unverified: bool = False) -> SetpointTable:
+def parse_json(text: str, source: str = "<json>", *, allow_unverified: bool = False) -> SetpointTable:
     """A :class:`SetpointTable` from JSON text written by :func:`table_to_json`.
 
     ``crc16`` and ``samples_sha256`` are required and checked;
@@ -123,8 +126,7 @@ def parse_json(text: str, source: str = "<json>", *,
         raise _bad(source, "document", str(exc) or "nested past the parser's recursion", "valid JSON") from None
     check_depth(doc, source, ExportError)
     if not isinstance(doc, dict) or doc.get("format") != FORMAT_NAME:
-        raise _bad(source, "format", doc.get("format") if isinstance(doc, dict) else doc,
-                   repr(FORMAT_NAME))
+        raise _bad(source, "format", doc.get("format") if isinstance(doc, dict) else doc, repr(FORMAT_NAME))
     table = _table_from_doc(doc, source)
     if table.pulses_us.ndim != 2 or table.pulses_us.shape[1] != table.joints:
         raise _bad(source, "samples", table.pulses_us.shape, "rows of one value per joint")
@@ -139,8 +141,7 @@ def parse_json(text: str, source: str = "<json>", *,
         if stated is None and key != "length":
             raise missing_integrity(source, "key", key)
         if stated != actual:
-            raise _bad(source, key, stated, f"{actual!r} computed from the samples "
-                       "(file edited or corrupt)")
+            raise _bad(source, key, stated, f"{actual!r} computed from the samples (file edited or corrupt)")
     return table
 
 

@@ -43,10 +43,13 @@ class PeriodicSamples(NamedTuple):
 
 def _samples_per_period(period_s: float, rate_hz: float, stretch: bool) -> int:
     if not (math.isfinite(period_s) and period_s > 0 and math.isfinite(rate_hz) and rate_hz > 0):
-        raise ExportError("invalid period or rate", [
-            BadValue("period_s", period_s, "finite and > 0 s"),
-            BadValue("rate_hz", rate_hz, "finite and > 0 Hz"),
-        ])
+        raise ExportError(
+            "invalid period or rate",
+            [
+                BadValue("period_s", period_s, "finite and > 0 s"),
+                BadValue("rate_hz", rate_hz, "finite and > 0 Hz"),
+            ],
+        )
     exact = period_s * rate_hz
     whole = abs(exact - round(exact)) <= 1e-6 * max(exact, 1.0)
     # Stretch by rounding *up*: the loop then plays slightly slower than the
@@ -57,39 +60,55 @@ def _samples_per_period(period_s: float, rate_hz: float, stretch: bool) -> int:
         raise ExportError(
             f"one period of {period_s:.6g} s is {exact:.6g} samples at {rate_hz:g} Hz, "
             "not a whole number, so the loop cannot close",
-            [BadValue("period_s · rate_hz", exact,
-                     f"an integer (e.g. rate {n / period_s:.6g} Hz), or pass stretch=True "
-                     f"to play the period as {n} samples ({n / rate_hz:.6g} s)")],
+            [
+                BadValue(
+                    "period_s · rate_hz",
+                    exact,
+                    f"an integer (e.g. rate {n / period_s:.6g} Hz), or pass stretch=True "
+                    f"to play the period as {n} samples ({n / rate_hz:.6g} s)",
+                )
+            ],
         )
     if n < 2:
-        raise ExportError("a period shorter than two samples cannot be a table loop",
-                          [BadValue("period_s · rate_hz", exact, ">= 2 samples")])
+        raise ExportError(
+            "a period shorter than two samples cannot be a table loop",
+            [BadValue("period_s · rate_hz", exact, ">= 2 samples")],
+        )
     return n
 
 
 def _one_period(t: np.ndarray, y: np.ndarray, period_s: float) -> tuple[np.ndarray, np.ndarray]:
     """Input samples of one period, closed: last time t0 + period, last row = first row."""
     if t.ndim != 1 or y.ndim != 2 or t.shape[0] != y.shape[0] or t.shape[0] < 2:
-        raise ExportError("times and angles do not match",
-                          [BadValue("t.shape / angles.shape", (t.shape, y.shape),
-                                   "t of shape (M,), M >= 2, angles of shape (M,) or (M, J)")])
+        raise ExportError(
+            "times and angles do not match",
+            [
+                BadValue(
+                    "t.shape / angles.shape",
+                    (t.shape, y.shape),
+                    "t of shape (M,), M >= 2, angles of shape (M,) or (M, J)",
+                )
+            ],
+        )
     if not (np.all(np.isfinite(t)) and np.all(np.isfinite(y))):
-        raise ExportError("times or angles contain NaN or inf",
-                          [BadValue("t, angles", "non-finite", "finite values")])
+        raise ExportError("times or angles contain NaN or inf", [BadValue("t, angles", "non-finite", "finite values")])
     if np.any(np.diff(t) <= 0):
-        raise ExportError("sample times must increase strictly",
-                          [BadValue("t", "non-increasing", "strictly increasing times in s")])
+        raise ExportError(
+            "sample times must increase strictly", [BadValue("t", "non-increasing", "strictly increasing times in s")]
+        )
     span = t[-1] - t[0]
     tol = 1e-9 * max(period_s, 1.0)
     if span > period_s + tol:
-        raise ExportError("input spans more than one period",
-                          [BadValue("t[-1] - t[0]", float(span), f"<= period_s = {period_s} s")])
+        raise ExportError(
+            "input spans more than one period", [BadValue("t[-1] - t[0]", float(span), f"<= period_s = {period_s} s")]
+        )
     if abs(span - period_s) <= tol:
         gap = float(np.max(np.abs(y[-1] - y[0])))
         if gap > CLOSE_TOL_RAD:
-            raise ExportError("the gait is not periodic: the sample at t0 + period differs from t0",
-                              [BadValue("|angles[-1] - angles[0]|", gap,
-                                       f"<= {CLOSE_TOL_RAD} rad for a periodic gait")])
+            raise ExportError(
+                "the gait is not periodic: the sample at t0 + period differs from t0",
+                [BadValue("|angles[-1] - angles[0]|", gap, f"<= {CLOSE_TOL_RAD} rad for a periodic gait")],
+            )
         return np.append(t[:-1], t[0] + period_s), np.vstack([y[:-1], y[:1]])
     return np.append(t, t[0] + period_s), np.vstack([y, y[:1]])
 

@@ -112,10 +112,7 @@ class SetpointTable:
     def check_limits(self) -> None:
         """Raise :class:`ExportError` naming every out-of-limit setpoint."""
         if self.pulses_us.ndim != 2 or self.pulses_us.shape[1] != len(self.joint_names):
-            raise ExportError(
-                f"table shape {self.pulses_us.shape} does not match "
-                f"{len(self.joint_names)} joints"
-            )
+            raise ExportError(f"table shape {self.pulses_us.shape} does not match {len(self.joint_names)} joints")
         problems = self.violations()
         if problems:
             raise ExportError(

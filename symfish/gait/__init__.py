@@ -55,16 +55,23 @@ __all__ = [
     "spline_derivatives",
 ]
 
-__getattr__, __dir__ = lazy_exports(__name__, {
-    "symfish.gait.chain": ("HEADS", "PlanarChain", "chain_points", "planar_chain"),
-    "symfish.gait.checked": ("CheckedGait", "GaitOptions", "checked_gait"),
-    "symfish.gait.fit": ("head_pose", "midline_residual"),
-    "symfish.gait.gait": (
-        "Gait", "difference_derivatives", "gait_from_angles", "sample_times", "spline_derivatives",
-    ),
-    "symfish.gait.generate": ("METHODS", "is_periodic", "solve_gait"),
-    "symfish.gait.ik": ("BACKENDS", "QPIK", "IKOptions", "build_qp_ik", "fit_closed_form"),
-    "symfish.gait.motion": ("DEFAULT_NEWTON_STEPS", "build_joint_motion", "evaluate_motion"),
-    "symfish.gait.servo": ("ENVELOPES", "JointCheck", "ServoCheck", "check_servos"),
-    "symfish.gait.torques": ("Torques", "gait_torques", "prescribed_states"),
-})
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "symfish.gait.chain": ("HEADS", "PlanarChain", "chain_points", "planar_chain"),
+        "symfish.gait.checked": ("CheckedGait", "GaitOptions", "checked_gait"),
+        "symfish.gait.fit": ("head_pose", "midline_residual"),
+        "symfish.gait.gait": (
+            "Gait",
+            "difference_derivatives",
+            "gait_from_angles",
+            "sample_times",
+            "spline_derivatives",
+        ),
+        "symfish.gait.generate": ("METHODS", "is_periodic", "solve_gait"),
+        "symfish.gait.ik": ("BACKENDS", "QPIK", "IKOptions", "build_qp_ik", "fit_closed_form"),
+        "symfish.gait.motion": ("DEFAULT_NEWTON_STEPS", "build_joint_motion", "evaluate_motion"),
+        "symfish.gait.servo": ("ENVELOPES", "JointCheck", "ServoCheck", "check_servos"),
+        "symfish.gait.torques": ("Torques", "gait_torques", "prescribed_states"),
+    },
+)

@@ -47,8 +47,7 @@ import numpy as np
 from symfish.errors import BadValue, GaitError
 from symfish.model import FishModel
 
-__all__ = ["PlanarChain", "planar_chain", "chain_points", "HEADS",
-           "check_head"]
+__all__ = ["PlanarChain", "planar_chain", "chain_points", "HEADS", "check_head"]
 
 
 @dataclass(frozen=True)
@@ -85,11 +84,11 @@ def planar_chain(model: FishModel) -> PlanarChain:
     problems = []
     for i, j in enumerate(model.joints):
         if abs(math.remainder(j.alpha_rad, 2 * math.pi)) > 1e-12:
-            problems.append(BadValue(f"joints[{i}].alpha_rad", j.alpha_rad,
-                                    "0: the gait IK handles planar yaw chains only"))
+            problems.append(
+                BadValue(f"joints[{i}].alpha_rad", j.alpha_rad, "0: the gait IK handles planar yaw chains only")
+            )
         if not j.a_m < 0:
-            problems.append(BadValue(f"joints[{i}].a_m", j.a_m,
-                                    "< 0: links must extend tailward from their joint"))
+            problems.append(BadValue(f"joints[{i}].a_m", j.a_m, "< 0: links must extend tailward from their joint"))
     if problems:
         raise GaitError(f"model {model.name!r} is not a planar tailward yaw chain", problems)
     js = model.joints
@@ -113,9 +112,9 @@ def check_head(head: str) -> None:
         raise GaitError("unknown head reference", [BadValue("head", head, f"one of {HEADS}")])
 
 
-def chain_points(chain: PlanarChain, q: Any, stations: int = 0,
-                 include_fixed: bool = False, pose: tuple[Any, Any] | None = None
-                 ) -> tuple[Any, Any]:
+def chain_points(
+    chain: PlanarChain, q: Any, stations: int = 0, include_fixed: bool = False, pose: tuple[Any, Any] | None = None
+) -> tuple[Any, Any]:
     """Wave-frame coordinates ``(x, y)`` (m) of the fit points for joint angles ``q``.
 
     ``q``: NumPy array ``(..., n)`` (rad) or a CasADi SX/MX column of n.
@@ -156,4 +155,3 @@ def chain_points(chain: PlanarChain, q: Any, stations: int = 0,
         y0, phi0 = np.asarray(y0)[..., None], np.asarray(phi0)[..., None]
     c0, s0 = cos(phi0), sin(phi0)
     return c0 * X - s0 * Y, y0 + s0 * X + c0 * Y
-

@@ -49,14 +49,19 @@ class CheckedGait:
     check: ServoCheck
 
 
-def checked_gait(model: FishModel, wave: Wave, options: GaitOptions | None = None,
-                 periods: float = 1.0, gait: Gait | None = None,
-                 progress: Callable[[str], None] | None = None) -> CheckedGait:
+def checked_gait(
+    model: FishModel,
+    wave: Wave,
+    options: GaitOptions | None = None,
+    periods: float = 1.0,
+    gait: Gait | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> CheckedGait:
     """Solve ``periods`` tail beats of ``wave`` on ``model`` (or take ``gait``) and check the servos."""
     options = options or GaitOptions()
     if gait is None:
-        gait = solve_gait(model, wave, rate_hz=options.rate_hz, periods=periods,
-                          method=options.method, progress=progress)
+        gait = solve_gait(
+            model, wave, rate_hz=options.rate_hz, periods=periods, method=options.method, progress=progress
+        )
     torques = gait_torques(model, gait, forward_speed_m_s=options.forward_speed_m_s)
-    return CheckedGait(model, wave, gait, torques,
-                       check_servos(model, gait, torques, envelope=options.envelope))
+    return CheckedGait(model, wave, gait, torques, check_servos(model, gait, torques, envelope=options.envelope))

@@ -71,6 +71,7 @@ def _rz_t(beta: Jet, cos_sin: tuple[Any, Any], w: Vec) -> Vec:
 
     def turn(a: Any, b: Any) -> tuple[Any, Any]:
         return c * a + s * b, c * b - s * a
+
     e0, f0 = turn(x0, y0)
     g1, h1 = turn(x1, y1)
     e1, f1 = g1 + beta[1] * f0, h1 - beta[1] * e0
@@ -100,8 +101,7 @@ def _aim(e: Vec, frame: bool, reach: bool) -> tuple[Jet, Any, Any]:
     return beta, cos_sin, (r2 * inv, r1, (x1 * x1 + y1 * y1 + x * x2 + y * y2 - r1 * r1) * inv)
 
 
-def _targets(chain: SpatialChain, family: str, L: float, direction: str, t: Any,
-             p: Any) -> list[Vec]:
+def _targets(chain: SpatialChain, family: str, L: float, direction: str, t: Any, p: Any) -> list[Vec]:
     """Head-frame unit-end targets ``C_e`` (m) as jets (``h_t``, ``h_tt`` by forward AD at
     the fixed station: fewer operations than the registry's Function of ``x`` and ``t``)."""
     fam = get_family(family)
@@ -116,8 +116,7 @@ def _targets(chain: SpatialChain, family: str, L: float, direction: str, t: Any,
     return out
 
 
-def _unit(chain: SpatialChain, unit: tuple[int, ...], e: Vec, frame: bool
-          ) -> list[tuple[Jet, Any]]:
+def _unit(chain: SpatialChain, unit: tuple[int, ...], e: Vec, frame: bool) -> list[tuple[Jet, Any]]:
     """Aim the joints of ``unit`` in turn at the target ``e`` (parent-frame jets of the
     first joint); per joint ``(β jet, (cos β, sin β) if frame else None)``."""
     out = []
@@ -127,8 +126,7 @@ def _unit(chain: SpatialChain, unit: tuple[int, ...], e: Vec, frame: bool
         out.append((beta, cos_sin))
         if not last:
             a, d = chain.a_m[i], chain.d_m[i]
-            e = _rx_t(chain.alpha_rad[i], ((-r[0] - a, -r[1], -r[2]), (0.0, 0.0, 0.0),
-                                           (e[2][0] - d, e[2][1], e[2][2])))
+            e = _rx_t(chain.alpha_rad[i], ((-r[0] - a, -r[1], -r[2]), (0.0, 0.0, 0.0), (e[2][0] - d, e[2][1], e[2][2])))
     return out
 
 
@@ -148,12 +146,10 @@ def _chord(chain: SpatialChain, family: str, L: float, direction: str) -> ca.Fun
     q = ca.vertcat(*[b[0] - chain.theta_offset_rad[i] for i, b, _ in done])
     dq = ca.vertcat(*[b[1] for _, b, _ in done])
     ddq = ca.vertcat(*[b[2] for _, b, _ in done])
-    return ca.Function("joint_motion", [t, p], ca.cse([q, dq, ddq]), ["t", "p"],
-                       ["q", "dq", "ddq"])
+    return ca.Function("joint_motion", [t, p], ca.cse([q, dq, ddq]), ["t", "p"], ["q", "dq", "ddq"])
 
 
-def chord_spatial_motion(chain: SpatialChain, family: str, L: float,
-                         direction: str = "tailward") -> ca.Function:
+def chord_spatial_motion(chain: SpatialChain, family: str, L: float, direction: str = "tailward") -> ca.Function:
     """Named Function "joint_motion" ``(t, p) → (q, dq, ddq)`` (rad, rad/s, rad/s²) of the
     3-D chord fit, all joints in model order (see module doc)."""
     key = ("chord", chain, family_key(family), float(L), direction)

@@ -33,8 +33,9 @@ def _times(t: Any) -> np.ndarray:
     return ta
 
 
-def _walk(wave: Wave, t: np.ndarray, x: np.ndarray, y: np.ndarray, length: float, i: int,
-          tol_m: float, max_iter: int) -> tuple[np.ndarray, np.ndarray]:
+def _walk(
+    wave: Wave, t: np.ndarray, x: np.ndarray, y: np.ndarray, length: float, i: int, tol_m: float, max_iter: int
+) -> tuple[np.ndarray, np.ndarray]:
     """The midline point tailward of (x, y) at distance ``length``: (x, h)."""
     xn = x + length / np.sqrt(1 + ((wave.h(x + length, t) - y) / length) ** 2)
     for _ in range(max_iter):
@@ -48,14 +49,16 @@ def _walk(wave: Wave, t: np.ndarray, x: np.ndarray, y: np.ndarray, length: float
     miss = np.abs(np.hypot(xn - x, yn - y) - length)
     if not np.all(miss <= 1e-9 * length):
         k = int(np.argmax(np.where(np.isfinite(miss), miss, np.inf)))
-        raise GaitError(f"segment {i} of the chain cannot reach the midline",
-                        [BadValue("t", float(t[k]), "a midline the chain can follow "
-                                 "(smaller amplitude or slope)")])
+        raise GaitError(
+            f"segment {i} of the chain cannot reach the midline",
+            [BadValue("t", float(t[k]), "a midline the chain can follow (smaller amplitude or slope)")],
+        )
     return xn, yn
 
 
-def head_pose(model: FishModel | PlanarChain, wave: Wave, t: Any, head: str = "axis",
-              tol_m: float = 1e-15, max_iter: int = 60) -> tuple[np.ndarray, np.ndarray]:
+def head_pose(
+    model: FishModel | PlanarChain, wave: Wave, t: Any, head: str = "axis", tol_m: float = 1e-15, max_iter: int = 60
+) -> tuple[np.ndarray, np.ndarray]:
     """Nose lateral position y0 (m) and head yaw φ0 (rad) in the wave frame at times t."""
     check_head(head)
     chain = model if isinstance(model, PlanarChain) else planar_chain(model)
@@ -67,15 +70,24 @@ def head_pose(model: FishModel | PlanarChain, wave: Wave, t: Any, head: str = "a
     return y0, np.arctan2(y1 - y0, x1)
 
 
-def fit_closed_form(model: FishModel | PlanarChain | SpatialChain, wave: Wave, t: Any,
-                    head: str = "axis", tol_m: float = 1e-15, max_iter: int = 60) -> np.ndarray:
+def fit_closed_form(
+    model: FishModel | PlanarChain | SpatialChain,
+    wave: Wave,
+    t: Any,
+    head: str = "axis",
+    tol_m: float = 1e-15,
+    max_iter: int = 60,
+) -> np.ndarray:
     """Unconstrained recursive fit: joint angles ``(N, n)`` (rad) at times ``t`` (s).
 
     A model with pitch joints (or a :class:`~symfish.gait.spatial.SpatialChain`)
     takes the 3-D fit :func:`~symfish.gait.fit3d.fit_closed_form_3d` (head on the axis).
     """
-    spatial = model if isinstance(model, SpatialChain) else (
-        None if isinstance(model, PlanarChain) else spatial_fit_needed(model, wave.family))
+    spatial = (
+        model
+        if isinstance(model, SpatialChain)
+        else (None if isinstance(model, PlanarChain) else spatial_fit_needed(model, wave.family))
+    )
     if spatial is not None:
         _axis_only(head)
         return fit_closed_form_3d(spatial, wave, t)
@@ -95,13 +107,21 @@ def fit_closed_form(model: FishModel | PlanarChain | SpatialChain, wave: Wave, t
 def _axis_only(head: str) -> None:
     check_head(head)
     if head != "axis":
-        raise GaitError("the 3-D chain fit holds the head on the body axis",
-                        [BadValue("head", head, "'axis' for a chain with pitch joints")])
+        raise GaitError(
+            "the 3-D chain fit holds the head on the body axis",
+            [BadValue("head", head, "'axis' for a chain with pitch joints")],
+        )
 
 
-def midline_residual(chain: PlanarChain | SpatialChain, wave: Wave, t: np.ndarray,
-                     q: np.ndarray, stations: int = 0, head: str = "axis",
-                     newton_steps: int = 6) -> np.ndarray:
+def midline_residual(
+    chain: PlanarChain | SpatialChain,
+    wave: Wave,
+    t: np.ndarray,
+    q: np.ndarray,
+    stations: int = 0,
+    head: str = "axis",
+    newton_steps: int = 6,
+) -> np.ndarray:
     """Per-sample RMS distance (m) of the chain's points to the midline ``y = h(x, t)``.
 
     A :class:`~symfish.gait.spatial.SpatialChain` is measured against the 3-D

@@ -45,14 +45,14 @@ def fit_closed_form_3d(chain: SpatialChain, wave: Wave, t: Any) -> np.ndarray:
     bad = ~np.isfinite(miss) | (miss > FIT_TOL * chain.length_m) | ~np.isfinite(q).all(axis=0)
     if bad.any():
         k = int(np.argmax(bad))
-        raise GaitError("the chain cannot reach the 3-D midline",
-                        [BadValue("t", float(ta[k]), "a midline the chain can follow "
-                                 "(smaller amplitude or slope)")])
+        raise GaitError(
+            "the chain cannot reach the 3-D midline",
+            [BadValue("t", float(ta[k]), "a midline the chain can follow (smaller amplitude or slope)")],
+        )
     return q.T
 
 
-def chain_points_3d(chain: SpatialChain, q: np.ndarray, stations: int = 0,
-                    include_fixed: bool = True) -> np.ndarray:
+def chain_points_3d(chain: SpatialChain, q: np.ndarray, stations: int = 0, include_fixed: bool = True) -> np.ndarray:
     """Wave-frame points ``(N, 3, m)`` (m) of the chain at angles ``q`` ``(N, n)``.
 
     Order: with ``include_fixed`` the nose, ``stations`` interior points of
@@ -72,8 +72,9 @@ def chain_points_3d(chain: SpatialChain, q: np.ndarray, stations: int = 0,
     return np.concatenate([fixed, pts], axis=2)
 
 
-def midline_residual_3d(chain: SpatialChain, wave: Wave, t: np.ndarray, q: np.ndarray,
-                        stations: int = 0, newton_steps: int = 6) -> np.ndarray:
+def midline_residual_3d(
+    chain: SpatialChain, wave: Wave, t: np.ndarray, q: np.ndarray, stations: int = 0, newton_steps: int = 6
+) -> np.ndarray:
     """Per-sample RMS distance (m) of all the chain's points to the 3-D midline."""
     ta = _times(t)
     pts = chain_points_3d(chain, q, stations)

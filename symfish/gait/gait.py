@@ -20,8 +20,7 @@ from scipy.signal.windows import hann
 
 from symfish.errors import BadValue, GaitError
 
-__all__ = ["Gait", "sample_times", "gait_from_angles", "spline_derivatives",
-           "difference_derivatives", "round_corners"]
+__all__ = ["Gait", "sample_times", "gait_from_angles", "spline_derivatives", "difference_derivatives", "round_corners"]
 
 
 @dataclass(frozen=True)
@@ -82,8 +81,9 @@ class Gait:
     def joint_index(self, name: str) -> int:
         """Column of joint ``name``; GaitError for an unknown joint."""
         if name not in self.joint_names:
-            raise GaitError(f"unknown joint {name!r}",
-                            [BadValue("joint", name, "one of " + ", ".join(self.joint_names))])
+            raise GaitError(
+                f"unknown joint {name!r}", [BadValue("joint", name, "one of " + ", ".join(self.joint_names))]
+            )
         return self.joint_names.index(name)
 
 
@@ -98,13 +98,13 @@ def sample_times(duration_s: float, rate_hz: float) -> np.ndarray:
         raise GaitError("invalid gait sampling", problems)
     n = max(4, int(round(duration_s * rate_hz)))
     if n > 10_000_000:
-        raise GaitError("too many gait samples",
-                        [BadValue("duration_s * rate_hz", n, "at most 1e7 samples")])
+        raise GaitError("too many gait samples", [BadValue("duration_s * rate_hz", n, "at most 1e7 samples")])
     return np.arange(n) * (duration_s / n)
 
 
-def spline_derivatives(t: np.ndarray, q: np.ndarray, duration_s: float,
-                       periodic: bool) -> tuple[np.ndarray, np.ndarray]:
+def spline_derivatives(
+    t: np.ndarray, q: np.ndarray, duration_s: float, periodic: bool
+) -> tuple[np.ndarray, np.ndarray]:
     """First and second time derivatives of sampled angles by a cubic spline.
 
     Periodic gaits use a periodic spline through the samples and sample 0
@@ -119,8 +119,7 @@ def spline_derivatives(t: np.ndarray, q: np.ndarray, duration_s: float,
     return spline(t, 1), spline(t, 2)
 
 
-def difference_derivatives(t: np.ndarray, q: np.ndarray,
-                           periodic: bool) -> tuple[np.ndarray, np.ndarray]:
+def difference_derivatives(t: np.ndarray, q: np.ndarray, periodic: bool) -> tuple[np.ndarray, np.ndarray]:
     """Central first and second differences (wrapping when ``periodic``, one-sided at the ends).
 
     Used where the angles have corners (a limit was active): a central
@@ -153,13 +152,16 @@ def round_corners(q: np.ndarray, width_samples: int, periodic: bool) -> np.ndarr
         return np.array(q, dtype=float)
     odd = width_samples | 1  # centred on the sample
     w = hann(odd + 2)[1:-1]  # the zero end points carry no weight
-    return convolve1d(np.asarray(q, dtype=float), w / w.sum(), axis=0,
-                      mode="wrap" if periodic else "nearest")
+    return convolve1d(np.asarray(q, dtype=float), w / w.sum(), axis=0, mode="wrap" if periodic else "nearest")
 
 
-def gait_from_angles(t: Sequence[float] | np.ndarray, q: np.ndarray,
-                     joint_names: Sequence[str], duration_s: float | None = None,
-                     periodic: bool = True) -> Gait:
+def gait_from_angles(
+    t: Sequence[float] | np.ndarray,
+    q: np.ndarray,
+    joint_names: Sequence[str],
+    duration_s: float | None = None,
+    periodic: bool = True,
+) -> Gait:
     """A :class:`Gait` from sampled joint angles (rad) at uniform times ``t`` (s).
 
     Velocities and accelerations come from :func:`spline_derivatives`;
@@ -171,8 +173,7 @@ def gait_from_angles(t: Sequence[float] | np.ndarray, q: np.ndarray,
         qa = qa[:, None]
     problems = []
     if ta.ndim != 1 or ta.size < 4 or qa.shape != (ta.size, len(joint_names)):
-        problems.append(BadValue("q", qa.shape,
-                                f"shape (N, {len(joint_names)}) with N = len(t) >= 4"))
+        problems.append(BadValue("q", qa.shape, f"shape (N, {len(joint_names)}) with N = len(t) >= 4"))
     elif not (np.isfinite(ta).all() and np.isfinite(qa).all()):
         problems.append(BadValue("t, q", "non-finite", "finite numbers"))
     elif np.any(np.diff(ta) <= 0) or np.ptp(np.diff(ta)) > 1e-9 * max(1.0, ta[-1]):
@@ -182,5 +183,16 @@ def gait_from_angles(t: Sequence[float] | np.ndarray, q: np.ndarray,
     dt = ta[1] - ta[0]
     duration = float(duration_s) if duration_s is not None else ta.size * dt
     dq, ddq = spline_derivatives(ta, qa, duration, periodic)
-    return Gait(ta, qa, dq, ddq, tuple(joint_names), 1.0 / dt, duration, periodic, "samples",
-                np.zeros(ta.size), np.zeros(qa.shape, dtype=bool))
+    return Gait(
+        ta,
+        qa,
+        dq,
+        ddq,
+        tuple(joint_names),
+        1.0 / dt,
+        duration,
+        periodic,
+        "samples",
+        np.zeros(ta.size),
+        np.zeros(qa.shape, dtype=bool),
+    )

@@ -52,7 +52,6 @@ from symfish.waves import Wave
 __all__ = ["solve_gait", "is_periodic", "METHODS"]
 
 
-
 def is_periodic(wave: Wave, duration_s: float) -> bool:
     """True when ``wave`` has a frequency, ``duration_s`` spans whole periods and h repeats."""
     f = wave.frequency_hz
@@ -71,17 +70,25 @@ def _duration(wave: Wave, periods: float, duration_s: float | None) -> float:
     if duration_s is not None:
         return float(duration_s)
     if wave.frequency_hz is None:
-        raise GaitError(f"wave {wave.family!r} has no frequency: give duration_s",
-                        [BadValue("duration_s", None, "finite number > 0 (s)")])
+        raise GaitError(
+            f"wave {wave.family!r} has no frequency: give duration_s",
+            [BadValue("duration_s", None, "finite number > 0 (s)")],
+        )
     if not (isinstance(periods, (int, float)) and math.isfinite(periods) and periods > 0):
         raise GaitError("invalid gait length", [BadValue("periods", periods, "finite number > 0")])
     return periods / wave.frequency_hz
 
 
-def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: float = 1.0,
-               duration_s: float | None = None, method: str = "qp",
-               options: IKOptions | None = None,
-               progress: Callable[[str], None] | None = None) -> Gait:
+def solve_gait(
+    model: FishModel,
+    wave: Wave,
+    rate_hz: float = 1000.0,
+    periods: float = 1.0,
+    duration_s: float | None = None,
+    method: str = "qp",
+    options: IKOptions | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> Gait:
     """Joint trajectories that put ``model``'s chain on ``wave``'s midline.
 
     ``rate_hz`` (Hz) sample rate; ``periods`` tail-beat periods (or
@@ -94,8 +101,9 @@ def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: f
     if method not in METHODS:
         raise GaitError("unknown gait method", [BadValue("method", method, f"one of {METHODS}")])
     if not isinstance(wave, Wave):
-        raise GaitError("solve_gait needs a symfish.waves.Wave",
-                        [BadValue("wave", type(wave).__name__, "a Wave from make_wave")])
+        raise GaitError(
+            "solve_gait needs a symfish.waves.Wave", [BadValue("wave", type(wave).__name__, "a Wave from make_wave")]
+        )
     opts = options or IKOptions()
     spatial = spatial_fit_needed(model, wave.family)  # a yaw/pitch chain, or None if planar
     chain = planar_chain(model) if spatial is None else spatial
@@ -128,9 +136,23 @@ def solve_gait(model: FishModel, wave: Wave, rate_hz: float = 1000.0, periods: f
                 dq, ddq = difference_derivatives(t, q, periodic)
         stations = opts.stations
     residual = midline_residual(chain, wave, t, q, stations, opts.head)
-    if not (np.isfinite(q).all() and np.isfinite(dq).all() and np.isfinite(ddq).all()
-            and np.isfinite(residual).all()):
-        raise GaitError("the gait has non-finite values",
-                        [BadValue("wave", wave.family, "a midline the chain can follow")])
-    return Gait(t, q, dq, ddq, chain.joint_names, t.size / duration, duration, periodic, method,
-                residual, active, wave.family, dict(wave.params), opts.head)
+    if not (np.isfinite(q).all() and np.isfinite(dq).all() and np.isfinite(ddq).all() and np.isfinite(residual).all()):
+        raise GaitError(
+            "the gait has non-finite values", [BadValue("wave", wave.family, "a midline the chain can follow")]
+        )
+    return Gait(
+        t,
+        q,
+        dq,
+        ddq,
+        chain.joint_names,
+        t.size / duration,
+        duration,
+        periodic,
+        method,
+        residual,
+        active,
+        wave.family,
+        dict(wave.params),
+        opts.head,
+    )

@@ -53,8 +53,15 @@ __all__ = ["IKOptions", "QPIK", "build_qp_ik", "fit_closed_form", "BACKENDS"]
 # re-linearises and re-solves), so OSQP's iteration cap is not a failure.
 _ACCEPTED = ("solved", "solved inaccurate", "maximum iterations reached")
 _POLISH = "polishing" if int(osqp.__version__.split(".")[0]) >= 1 else "polish"
-_OSQP_SETTINGS = {"verbose": False, "eps_abs": 1e-10, "eps_rel": 1e-10, _POLISH: False,
-                  "warm_starting": True, "max_iter": 10000, "check_termination": 5}
+_OSQP_SETTINGS = {
+    "verbose": False,
+    "eps_abs": 1e-10,
+    "eps_rel": 1e-10,
+    _POLISH: False,
+    "warm_starting": True,
+    "max_iter": 10000,
+    "check_termination": 5,
+}
 
 
 class QPIK:
@@ -81,8 +88,7 @@ class QPIK:
         #: a square zero-residual problem (Gauss–Newton is Newton's method): see solve_sample
         self.square = options.stations == 0 and m == n
         self._in = (np.zeros(n), np.zeros(1), np.ascontiguousarray(wave.p, dtype=float))
-        self._out = (np.zeros(m), np.zeros(m * n), np.zeros(n * (n + 1) // 2),
-                     np.zeros(n), np.zeros(n))
+        self._out = (np.zeros(m), np.zeros(m * n), np.zeros(n * (n + 1) // 2), np.zeros(n), np.zeros(n))
         self._buf, self._run = self.function.buffer()
         for i, a in enumerate(self._in):
             self._buf.set_arg(i, memoryview(a))
@@ -91,8 +97,9 @@ class QPIK:
         cols, rows = np.tril_indices(n)
         pattern = sp.csc_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
         self._osqp = osqp.OSQP()
-        self._osqp.setup(P=pattern, q=np.zeros(n), A=sp.identity(n, format="csc"),
-                         l=-np.ones(n), u=np.ones(n), **_OSQP_SETTINGS)
+        self._osqp.setup(
+            P=pattern, q=np.zeros(n), A=sp.identity(n, format="csc"), l=-np.ones(n), u=np.ones(n), **_OSQP_SETTINGS
+        )
         # the C solver object: skips ~40 µs of Python overhead per call (public API as fallback)
         self._raw = getattr(self._osqp, "_solver", None)
         self.solver_calls = 0
@@ -150,8 +157,9 @@ class QPIK:
             hi = np.minimum(hi, q_prev + self.max_speed * dt)
         return lo, hi
 
-    def solve_sample(self, t: float, guess: np.ndarray, lo: np.ndarray,
-                     hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def solve_sample(
+        self, t: float, guess: np.ndarray, lo: np.ndarray, hi: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Gauss–Newton from ``guess`` within ``[lo, hi]``: angles (rad) and the active mask.
 
         Stops once a step is below ``tol_rad``, or, for the default fit (no
@@ -178,9 +186,13 @@ class QPIK:
     def _touches(q: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
         return (q <= lo + 1e-9) | (q >= hi - 1e-9)
 
-    def solve(self, t: np.ndarray, start: np.ndarray | None = None,
-              q_prev: np.ndarray | None = None,
-              reference: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    def solve(
+        self,
+        t: np.ndarray,
+        start: np.ndarray | None = None,
+        q_prev: np.ndarray | None = None,
+        reference: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Angles ``(N, n)`` and active masks at uniform times ``t``, warm-started in sequence.
 
         ``start``: initial guess at ``t[0]`` (default: the closed-form fit);
@@ -211,8 +223,8 @@ class QPIK:
             if reference is not None:
                 same = same + 1 if np.abs(q[k] - reference[k]).max() <= 1e-12 else 0
                 if same >= 3:
-                    q[k + 1:] = reference[k + 1:]
-                    active[k + 1:] = self._touches_all(reference, k + 1, dt)
+                    q[k + 1 :] = reference[k + 1 :]
+                    active[k + 1 :] = self._touches_all(reference, k + 1, dt)
                     break
         return q, active
 
@@ -221,8 +233,8 @@ class QPIK:
         lo = np.broadcast_to(self.lo, q[start:].shape)
         hi = np.broadcast_to(self.hi, q[start:].shape)
         if self.options.speed_limits:
-            lo = np.maximum(lo, q[start - 1:-1] - self.max_speed * dt)
-            hi = np.minimum(hi, q[start - 1:-1] + self.max_speed * dt)
+            lo = np.maximum(lo, q[start - 1 : -1] - self.max_speed * dt)
+            hi = np.minimum(hi, q[start - 1 : -1] + self.max_speed * dt)
         return self._touches(q[start:], lo, hi)
 
 
@@ -235,6 +247,8 @@ def build_qp_ik(model: FishModel, wave: Wave, options: IKOptions | None = None) 
     options = options or IKOptions()
     spatial = spatial_fit_needed(model, wave.family)
     if spatial is not None and options.head != "axis":
-        raise GaitError("the 3-D chain fit holds the head on the body axis",
-                        [BadValue("head", options.head, "'axis' for a chain with pitch joints")])
+        raise GaitError(
+            "the 3-D chain fit holds the head on the body axis",
+            [BadValue("head", options.head, "'axis' for a chain with pitch joints")],
+        )
     return QPIK(planar_chain(model) if spatial is None else spatial, wave, options)

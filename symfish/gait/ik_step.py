@@ -19,7 +19,7 @@ __all__ = ["IKOptions", "step_function", "BACKENDS", "CORNER_PERIODS", "CORNER_S
 
 BACKENDS = ("osqp", "qpsolvers")
 CORNER_PERIODS = 0.1  #: default rounding time of a limited fit's corners, in wave periods
-CORNER_S = 0.05       #: the same for a wave without a frequency (s)
+CORNER_S = 0.05  #: the same for a wave without a frequency (s)
 
 
 @dataclass(frozen=True)
@@ -74,8 +74,7 @@ class IKOptions:
         if speeds is not None:
             vals = (speeds,) * n_joints if isinstance(speeds, (int, float)) else tuple(speeds)
             if len(vals) != n_joints or not all(math.isfinite(v) and v > 0 for v in vals):
-                probs.append(BadValue("max_speed_rad_s", speeds,
-                                     f"finite number(s) > 0 (rad/s), one or {n_joints}"))
+                probs.append(BadValue("max_speed_rad_s", speeds, f"finite number(s) > 0 (rad/s), one or {n_joints}"))
         if self.head not in HEADS:
             probs.append(BadValue("head", self.head, f"one of {HEADS}"))
         if not (math.isfinite(self.damping) and self.damping >= 0):
@@ -89,8 +88,9 @@ class IKOptions:
 _STEPS: Memo[ca.Function] = Memo("IK step functions", 32)  #: per (chain, family, L, ...)
 
 
-def step_function(chain: PlanarChain | SpatialChain, wave: Wave, stations: int, damping: float,
-                  head: str = "axis") -> ca.Function:
+def step_function(
+    chain: PlanarChain | SpatialChain, wave: Wave, stations: int, damping: float, head: str = "axis"
+) -> ca.Function:
     """Named "ik_step" ``(q, t, p) → (r, J, Px, c, d)`` (cached per chain and wave family).
 
     ``r`` (m) lateral residuals ``y − h(x, t)`` of the movable fit points
@@ -107,8 +107,7 @@ def step_function(chain: PlanarChain | SpatialChain, wave: Wave, stations: int, 
     return _STEPS.get(key, lambda: _build_step(chain, wave, stations, damping, head))
 
 
-def _residual_3d(chain: SpatialChain, wave: Wave, q: ca.SX, t: ca.SX, p: ca.SX,
-                 stations: int) -> ca.SX:
+def _residual_3d(chain: SpatialChain, wave: Wave, q: ca.SX, t: ca.SX, p: ca.SX, stations: int) -> ca.SX:
     pts = forward_points(chain, q, stations)
     if stations == 0:
         pts = ca.horzcat(*[pts[:, u[-1]] for u in chain.units])
@@ -133,12 +132,12 @@ def _step_outputs(q: ca.SX, t: ca.SX, p: ca.SX, r: ca.SX, damping: float) -> ca.
     c = J.T @ r
     cols, rows = np.tril_indices(n)
     Px = ca.vertcat(*[P[int(i), int(j)] for i, j in zip(rows, cols, strict=True)])
-    return ca.Function("ik_step", [q, t, p], [r, J, Px, c, -ca.solve(P, c)],
-                       ["q", "t", "p"], ["r", "J", "Px", "c", "d"])
+    return ca.Function(
+        "ik_step", [q, t, p], [r, J, Px, c, -ca.solve(P, c)], ["q", "t", "p"], ["r", "J", "Px", "c", "d"]
+    )
 
 
-def _build_step(chain: PlanarChain, wave: Wave, stations: int, damping: float,
-                head: str) -> ca.Function:
+def _build_step(chain: PlanarChain, wave: Wave, stations: int, damping: float, head: str) -> ca.Function:
     n = chain.n_joints
     q, t = ca.SX.sym("q", n), ca.SX.sym("t")
     p = ca.SX.sym("p", len(wave.spec.param_names))

@@ -36,8 +36,7 @@ from symfish.gait.spatial import spatial_fit_needed
 from symfish.model import FishModel
 from symfish.waves import Wave, family_key, get_family
 
-__all__ = ["build_joint_motion", "evaluate_motion", "head_pose_expr", "midline_function",
-           "DEFAULT_NEWTON_STEPS"]
+__all__ = ["build_joint_motion", "evaluate_motion", "head_pose_expr", "midline_function", "DEFAULT_NEWTON_STEPS"]
 
 DEFAULT_NEWTON_STEPS = 8
 _BUILT: Memo[ca.Function] = Memo("joint motions", 32)  #: per (chain, family, L, direction, steps)
@@ -55,8 +54,7 @@ def midline_function(family_name: str, L: float, direction: str) -> tuple[ca.Fun
     return fn, len(fam.param_names)
 
 
-def _intersect(mid: ca.Function, t: Any, p: Any, xi: Any, yi: Any,
-               length: float, steps: int) -> Any:
+def _intersect(mid: ca.Function, t: Any, p: Any, xi: Any, yi: Any, length: float, steps: int) -> Any:
     """x of the circle–midline intersection tailward of ``(xi, yi)``."""
     h_end = mid(xi + length, t, p)[0]
     x = xi + length / ca.sqrt(1 + ((h_end - yi) / length) ** 2)
@@ -68,8 +66,9 @@ def _intersect(mid: ca.Function, t: Any, p: Any, xi: Any, yi: Any,
     return x
 
 
-def head_pose_expr(mid: ca.Function, t: Any, p: Any, head_length: float, head: str,
-                   steps: int = DEFAULT_NEWTON_STEPS) -> tuple[Any, Any]:
+def head_pose_expr(
+    mid: ca.Function, t: Any, p: Any, head_length: float, head: str, steps: int = DEFAULT_NEWTON_STEPS
+) -> tuple[Any, Any]:
     """Symbolic nose position y0 (m) and head yaw φ0 (rad), see :mod:`symfish.gait.chain`."""
     if head == "axis":
         return ca.SX(0.0), ca.SX(0.0)
@@ -78,9 +77,14 @@ def head_pose_expr(mid: ca.Function, t: Any, p: Any, head_length: float, head: s
     return y0, ca.atan2(mid(x1, t, p)[0] - y0, x1)
 
 
-def build_joint_motion(model: FishModel, wave: Wave | str, L: float | None = None,
-                       direction: str = "tailward", head: str = "axis",
-                       newton_steps: int | None = None) -> ca.Function:
+def build_joint_motion(
+    model: FishModel,
+    wave: Wave | str,
+    L: float | None = None,
+    direction: str = "tailward",
+    head: str = "axis",
+    newton_steps: int | None = None,
+) -> ca.Function:
     """Named Function "joint_motion" ``(t, p) → (q, dq, ddq)``.
 
     ``t`` (s) scalar; ``p`` the wave parameters in the family's
@@ -104,21 +108,21 @@ def build_joint_motion(model: FishModel, wave: Wave | str, L: float | None = Non
     if newton_steps is None:
         newton_steps = DEFAULT_NEWTON_STEPS if spatial is None else DEFAULT_NEWTON_STEPS_3D
     if not isinstance(newton_steps, int) or not 1 <= newton_steps <= 50:
-        raise GaitError("invalid Newton step count",
-                        [BadValue("newton_steps", newton_steps, "integer in 1..50")])
+        raise GaitError("invalid Newton step count", [BadValue("newton_steps", newton_steps, "integer in 1..50")])
     check_head(head)
     if spatial is not None:
         if head != "axis":
-            raise GaitError("the 3-D chain fit holds the head on the body axis",
-                            [BadValue("head", head, "'axis' for a 3-D chain or wave")])
+            raise GaitError(
+                "the 3-D chain fit holds the head on the body axis",
+                [BadValue("head", head, "'axis' for a 3-D chain or wave")],
+            )
         return build_spatial_motion(spatial, family, float(L), direction, newton_steps)
     chain = planar_chain(model)
     key = (chain, family_key(family), float(L), direction, head, newton_steps)
     return _BUILT.get(key, lambda: _build(chain, family, float(L), direction, head, newton_steps))
 
 
-def _build(chain: PlanarChain, family: str, L: float, direction: str, head: str,
-           newton_steps: int) -> ca.Function:
+def _build(chain: PlanarChain, family: str, L: float, direction: str, head: str, newton_steps: int) -> ca.Function:
     mid, n_p = midline_function(family, L, direction)
     t, p = ca.SX.sym("t"), ca.SX.sym("p", n_p)
     y0, phi_prev = head_pose_expr(mid, t, p, chain.head_length_m, head, newton_steps)
@@ -137,8 +141,9 @@ def _build(chain: PlanarChain, family: str, L: float, direction: str, head: str,
     return ca.Function("joint_motion", [t, p], [qv, dq, ddq], ["t", "p"], ["q", "dq", "ddq"])
 
 
-def evaluate_motion(motion: ca.Function, t: Sequence[float] | np.ndarray,
-                    p: Sequence[float] | np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def evaluate_motion(
+    motion: ca.Function, t: Sequence[float] | np.ndarray, p: Sequence[float] | np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Evaluate "joint_motion" at all times ``t`` (s) in one mapped call.
 
     Returns q, dq, ddq as ``(N, n)`` arrays; GaitError if any value is not
@@ -147,13 +152,16 @@ def evaluate_motion(motion: ca.Function, t: Sequence[float] | np.ndarray,
     ta = np.atleast_1d(np.asarray(t, dtype=float))
     pa = np.asarray(p, dtype=float).reshape(-1, 1)
     if not (np.isfinite(ta).all() and np.isfinite(pa).all()):
-        raise GaitError("joint motion needs finite times and parameters",
-                        [BadValue("t, p", "non-finite", "finite numbers")])
+        raise GaitError(
+            "joint motion needs finite times and parameters", [BadValue("t, p", "non-finite", "finite numbers")]
+        )
     mapped = _MAPPED.get((id(motion), ta.size), lambda: (motion, motion.map(ta.size, "serial")))[1]
     outs = mapped(ta.reshape(1, -1), pa)
     q, dq, ddq = (np.asarray(o).T for o in outs)
     if not (np.isfinite(q).all() and np.isfinite(dq).all() and np.isfinite(ddq).all()):
         bad = int(np.argwhere(~np.isfinite(np.hstack([q, dq, ddq])))[0, 0])
-        raise GaitError("the chain fit produced a non-finite value",
-                        [BadValue("t", float(ta[bad]), "a time where the midline meets the chain")])
+        raise GaitError(
+            "the chain fit produced a non-finite value",
+            [BadValue("t", float(ta[bad]), "a time where the midline meets the chain")],
+        )
     return q, dq, ddq

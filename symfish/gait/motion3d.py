@@ -40,8 +40,13 @@ from symfish.gait.chord3d import chord_spatial_motion
 from symfish.gait.spatial import SpatialChain, joint_step, rot_x, rot_z
 from symfish.waves import family_key, get_family
 
-__all__ = ["build_spatial_motion", "spatial_fit_function", "chord_spatial_motion",
-           "midline3_function", "DEFAULT_NEWTON_STEPS_3D"]
+__all__ = [
+    "build_spatial_motion",
+    "spatial_fit_function",
+    "chord_spatial_motion",
+    "midline3_function",
+    "DEFAULT_NEWTON_STEPS_3D",
+]
 
 DEFAULT_NEWTON_STEPS_3D = 6  #: the aimed start converges in 4 (to 2e-16 m at a 0.8 L tail amplitude)
 _BUILT: Memo[ca.Function] = Memo("3-D joint motions", 32)
@@ -54,12 +59,10 @@ def midline3_function(family: str, L: float, direction: str) -> tuple[ca.Functio
     s, t = ca.SX.sym("s"), ca.SX.sym("t")
     p = ca.SX.sym("p", len(fam.param_names))
     h_y, h_z = fam.expr_yz(s, t, p, L, direction)
-    return ca.Function("midline3", [s, t, p], [ca.vertcat(-s, -h_y, h_z)],
-                       ["s", "t", "p"], ["T"]), len(fam.param_names)
+    return ca.Function("midline3", [s, t, p], [ca.vertcat(-s, -h_y, h_z)], ["s", "t", "p"], ["T"]), len(fam.param_names)
 
 
-def _unit_function(chain: SpatialChain, unit: tuple[int, ...], mid: ca.Function,
-                   n_p: int) -> ca.Function:
+def _unit_function(chain: SpatialChain, unit: tuple[int, ...], mid: ca.Function, n_p: int) -> ca.Function:
     """``(z, P, R, t, p) → (F, J, P_end, R_end)`` of one unit, z = (q_unit, s)."""
     k = len(unit)
     z, P, R = ca.SX.sym("z", k + 1), ca.SX.sym("P", 3), ca.SX.sym("R", 3, 3)
@@ -73,8 +76,7 @@ def _unit_function(chain: SpatialChain, unit: tuple[int, ...], mid: ca.Function,
     return ca.Function("ik_unit", [z, P, R, t, p], [F, ca.jacobian(F, z), P_end, R_end])
 
 
-def _fit(chain: SpatialChain, family: str, L: float, direction: str,
-         steps: int) -> tuple[Any, Any, Any, Any]:
+def _fit(chain: SpatialChain, family: str, L: float, direction: str, steps: int) -> tuple[Any, Any, Any, Any]:
     """Symbols t, p and the unrolled fit's q (n) and largest residual norm (m)."""
     mid, n_p = midline3_function(family, L, direction)
     t, p = ca.SX.sym("t"), ca.SX.sym("p", n_p)
@@ -106,8 +108,7 @@ def _aim(chain: SpatialChain, unit: tuple[int, ...], target: Any, P: Any, R: Any
     return q
 
 
-def _guess(chain: SpatialChain, unit: tuple[int, ...], mid: ca.Function, t: Any, p: Any,
-           P: Any, R: Any, s: Any) -> Any:
+def _guess(chain: SpatialChain, unit: tuple[int, ...], mid: ca.Function, t: Any, p: Any, P: Any, R: Any, s: Any) -> Any:
     """Newton's start: s on the chord guess, the joints aimed at the midline point there."""
     length = sum(-chain.a_m[i] for i in unit)
     offset = ca.DM([chain.head_length_m, 0.0, 0.0])
@@ -118,12 +119,12 @@ def _guess(chain: SpatialChain, unit: tuple[int, ...], mid: ca.Function, t: Any,
 
 def _checked(chain: SpatialChain, steps: int) -> None:
     if not isinstance(steps, int) or not 1 <= steps <= 50:
-        raise GaitError("invalid Newton step count",
-                        [BadValue("newton_steps", steps, "integer in 1..50")])
+        raise GaitError("invalid Newton step count", [BadValue("newton_steps", steps, "integer in 1..50")])
 
 
-def build_spatial_motion(chain: SpatialChain, family: str, L: float, direction: str = "tailward",
-                         newton_steps: int = DEFAULT_NEWTON_STEPS_3D) -> ca.Function:
+def build_spatial_motion(
+    chain: SpatialChain, family: str, L: float, direction: str = "tailward", newton_steps: int = DEFAULT_NEWTON_STEPS_3D
+) -> ca.Function:
     """Named Function "joint_motion" ``(t, p) → (q, dq, ddq)`` of the 3-D chain fit (rad, rad/s, rad/s²)."""
     _checked(chain, newton_steps)
     key = ("chain", chain, family_key(family), float(L), direction, newton_steps)
@@ -131,11 +132,13 @@ def build_spatial_motion(chain: SpatialChain, family: str, L: float, direction: 
     def build() -> ca.Function:
         t, p, qv, _ = _fit(chain, family, float(L), direction, newton_steps)
         return _motion(t, p, qv)
+
     return _BUILT.get(key, build)
 
 
-def spatial_fit_function(chain: SpatialChain, family: str, L: float, direction: str = "tailward",
-                         newton_steps: int = DEFAULT_NEWTON_STEPS_3D) -> ca.Function:
+def spatial_fit_function(
+    chain: SpatialChain, family: str, L: float, direction: str = "tailward", newton_steps: int = DEFAULT_NEWTON_STEPS_3D
+) -> ca.Function:
     """Function "spatial_fit" ``(t, p) → (q, miss)``: angles (rad) and the last residual (m)."""
     _checked(chain, newton_steps)
     key = ("fit", chain, family_key(family), float(L), direction, newton_steps)
@@ -143,6 +146,7 @@ def spatial_fit_function(chain: SpatialChain, family: str, L: float, direction: 
     def build() -> ca.Function:
         t, p, qv, miss = _fit(chain, family, float(L), direction, newton_steps)
         return ca.Function("spatial_fit", [t, p], [qv, miss], ["t", "p"], ["q", "miss"])
+
     return _BUILT.get(key, build)
 
 

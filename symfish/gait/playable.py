@@ -27,8 +27,8 @@ from symfish.waves.registry import get_family
 
 __all__ = ["PlayableWave", "playable_wave", "peak_use", "amplitude_params", "TARGET_USE", "MAX_ROUNDS"]
 
-TARGET_USE = 0.9   #: a scaled wave aims its most-used servo limit at this fraction
-MAX_ROUNDS = 6     #: scaled checks at most
+TARGET_USE = 0.9  #: a scaled wave aims its most-used servo limit at this fraction
+MAX_ROUNDS = 6  #: scaled checks at most
 
 
 @dataclass(frozen=True)
@@ -50,8 +50,10 @@ class PlayableWave:
             return "the wave given on the command line"
         if self.amplitude_scale == 1.0:
             return "the default wave (its servo check passes)"
-        return (f"the default wave with its amplitude (c1, c2, c3) scaled by {self.amplitude_scale:.3g}: "
-                f"at full amplitude the servos of this fish exceed their limits")
+        return (
+            f"the default wave with its amplitude (c1, c2, c3) scaled by {self.amplitude_scale:.3g}: "
+            f"at full amplitude the servos of this fish exceed their limits"
+        )
 
 
 def amplitude_params() -> tuple[str, ...]:
@@ -65,10 +67,18 @@ def peak_use(cg: CheckedGait) -> float:
     return max(j.usage[j.binding] for j in cg.check.joints)
 
 
-def playable_wave(model: FishModel, options: GaitOptions | None = None, *, family: str | None = None,
-                  params: Mapping[str, float] | None = None, wavelength_L: float | None = None,
-                  f_hz: float | None = None, k_rad_m: float | None = None,
-                  target_use: float = TARGET_USE, max_rounds: int = MAX_ROUNDS) -> PlayableWave:
+def playable_wave(
+    model: FishModel,
+    options: GaitOptions | None = None,
+    *,
+    family: str | None = None,
+    params: Mapping[str, float] | None = None,
+    wavelength_L: float | None = None,
+    f_hz: float | None = None,
+    k_rad_m: float | None = None,
+    target_use: float = TARGET_USE,
+    max_rounds: int = MAX_ROUNDS,
+) -> PlayableWave:
     """The wave for ``model``: the user's choice as given, else the default scaled until its servo check passes.
 
     ``family``/``params``/``wavelength_L``/``f_hz``/``k_rad_m`` as
@@ -77,8 +87,7 @@ def playable_wave(model: FishModel, options: GaitOptions | None = None, *, famil
     ``max_rounds`` passes (the last usage is named).
     """
     options = options or GaitOptions()
-    user = (bool(params) or f_hz is not None or k_rad_m is not None
-            or family not in (None, DEFAULT_WAVE.family))
+    user = bool(params) or f_hz is not None or k_rad_m is not None or family not in (None, DEFAULT_WAVE.family)
     wave = wave_for(model.body_length_m, family, params, wavelength_L, f_hz=f_hz, k_rad_m=k_rad_m)
     cg = checked_gait(model, wave, options)
     if user or cg.check.passed:
@@ -90,6 +99,13 @@ def playable_wave(model: FishModel, options: GaitOptions | None = None, *, famil
         cg = checked_gait(model, wave_for(model.body_length_m, None, scaled, wavelength_L), options)
         if cg.check.passed:
             return PlayableWave(cg, scale, False)
-    raise GaitError(f"{model.name}: no amplitude of the default wave passes the servo check",
-                    [BadValue("amplitude scale", f"{scale:.3g} (peak use {peak_use(cg):.3f})",
-                              f"a servo check that passes within {max_rounds} scalings")])
+    raise GaitError(
+        f"{model.name}: no amplitude of the default wave passes the servo check",
+        [
+            BadValue(
+                "amplitude scale",
+                f"{scale:.3g} (peak use {peak_use(cg):.3f})",
+                f"a servo check that passes within {max_rounds} scalings",
+            )
+        ],
+    )

@@ -33,8 +33,7 @@ from symfish.waves import Wave
 __all__ = ["plot_midline", "plot_joint_angles", "plot_torques", "plot_gait"]
 
 
-def plot_midline(model: FishModel, wave: Wave, gait: Gait, path: str | Path,
-                 snapshots: int = 6) -> Path:
+def plot_midline(model: FishModel, wave: Wave, gait: Gait, path: str | Path, snapshots: int = 6) -> Path:
     """Midline and fitted chain at ``snapshots`` instants evenly spread over the first period.
 
     A model with pitch joints gets the top and side views of
@@ -45,8 +44,7 @@ def plot_midline(model: FishModel, wave: Wave, gait: Gait, path: str | Path,
     chain = planar_chain(model)
     idx = snapshot_indices(wave, gait, snapshots)
     t = gait.t[idx]
-    px, py = chain_points(chain, gait.q[idx], include_fixed=True,
-                          pose=head_pose(chain, wave, t, gait.head))
+    px, py = chain_points(chain, gait.q[idx], include_fixed=True, pose=head_pose(chain, wave, t, gait.head))
     x = np.linspace(0.0, wave.L, 200)
     fig, ax = plt.subplots(figsize=(8, 4))
     colours = plt.cm.viridis(np.linspace(0.0, 0.9, idx.size))
@@ -55,8 +53,11 @@ def plot_midline(model: FishModel, wave: Wave, gait: Gait, path: str | Path,
         ax.plot(px[k], py[k], "o-", color=colour, ms=4, lw=2.0, label=f"t = {t[k]:.3f} s")
     ax.set_xlabel("x from the nose (m)")
     ax.set_ylabel("lateral displacement h (m)")
-    ax.set_title(f"{model.name}, {wave.family}: midline (thin) and fitted chain (dots); "
-                 f"max residual {1e3 * gait.max_residual_m:.2f} mm", fontsize=9)
+    ax.set_title(
+        f"{model.name}, {wave.family}: midline (thin) and fitted chain (dots); "
+        f"max residual {1e3 * gait.max_residual_m:.2f} mm",
+        fontsize=9,
+    )
     ax.legend(fontsize=7, loc="upper left")
     ax.grid(alpha=0.3)
     return save(fig, path)
@@ -64,8 +65,7 @@ def plot_midline(model: FishModel, wave: Wave, gait: Gait, path: str | Path,
 
 def plot_joint_angles(model: FishModel, gait: Gait, path: str | Path) -> Path:
     """Joint angles (rad) and speeds (rad/s) over time, with angle limits and no-load speeds."""
-    fig, axes = plt.subplots(2, gait.n_joints, figsize=(4.5 * gait.n_joints, 6), squeeze=False,
-                             sharex=True)
+    fig, axes = plt.subplots(2, gait.n_joints, figsize=(4.5 * gait.n_joints, 6), squeeze=False, sharex=True)
     for i, joint in enumerate(model.joints):
         a_ax, s_ax = axes[0, i], axes[1, i]
         a_ax.plot(gait.t, gait.q[:, i], label="q")
@@ -76,16 +76,16 @@ def plot_joint_angles(model: FishModel, gait: Gait, path: str | Path) -> Path:
         s_ax.plot(gait.t, gait.dq[:, i], color="tab:orange")
         for limit in (-w_max, w_max):
             s_ax.axhline(limit, color="r", ls="--", lw=1)
-        s_ax.set(title=f"{joint.name}: speed (no-load speed dashed)", xlabel="t (s)",
-                 ylabel="q̇ (rad/s)")
+        s_ax.set(title=f"{joint.name}: speed (no-load speed dashed)", xlabel="t (s)", ylabel="q̇ (rad/s)")
         for ax in (a_ax, s_ax):
             ax.grid(alpha=0.3)
     fig.tight_layout()
     return save(fig, path)
 
 
-def plot_torques(model: FishModel, gait: Gait, torques: Torques, path: str | Path,
-                 envelope: str = "torque-speed") -> Path:
+def plot_torques(
+    model: FishModel, gait: Gait, torques: Torques, path: str | Path, envelope: str = "torque-speed"
+) -> Path:
     """Servo torque over time (flat limit dashed) and in the torque–speed plane (envelope line).
 
     ``envelope`` is the limit the servo check used ("torque-speed" or "flat"):
@@ -101,15 +101,30 @@ def plot_torques(model: FishModel, gait: Gait, torques: Torques, path: str | Pat
         t_ax.plot(torques.t, torques.tau[:, i], label="τ servo")
         t_ax.plot(torques.t, torques.tau_hydro[:, i], lw=0.8, label="τ hydro part")
         for n, limit in enumerate((-flat, flat)):
-            t_ax.axhline(limit, color="r", ls="--", lw=0.8 if checked_line else 2.0,
-                         label=None if n else ("flat limit" + ("" if checked_line else " (checked)")))
+            t_ax.axhline(
+                limit,
+                color="r",
+                ls="--",
+                lw=0.8 if checked_line else 2.0,
+                label=None if n else ("flat limit" + ("" if checked_line else " (checked)")),
+            )
         t_ax.set(title=f"{joint.name}: torque", xlabel="t (s)", ylabel="τ (N·m)")
         t_ax.legend(fontsize=7)
         w0, stall = servo.no_load_speed_rad_s, servo.stall_torque_N_m
-        e_ax.plot([0.0, w0], [stall, 0.0], "r-", lw=2.0 if checked_line else 0.8,
-                  label="torque–speed envelope" + (" (checked)" if checked_line else ""))
-        e_ax.axhline(flat, color="r", ls="--", lw=0.8 if checked_line else 2.0,
-                     label="flat limit" + ("" if checked_line else " (checked)"))
+        e_ax.plot(
+            [0.0, w0],
+            [stall, 0.0],
+            "r-",
+            lw=2.0 if checked_line else 0.8,
+            label="torque–speed envelope" + (" (checked)" if checked_line else ""),
+        )
+        e_ax.axhline(
+            flat,
+            color="r",
+            ls="--",
+            lw=0.8 if checked_line else 2.0,
+            label="flat limit" + ("" if checked_line else " (checked)"),
+        )
         e_ax.plot(np.abs(gait.dq[:, i]), np.abs(torques.tau[:, i]), ".", ms=2, label="samples")
         e_ax.set(title=f"{joint.name}: |τ| vs |q̇|", xlabel="|q̇| (rad/s)", ylabel="|τ| (N·m)")
         e_ax.set_xlim(left=0.0)
@@ -118,19 +133,24 @@ def plot_torques(model: FishModel, gait: Gait, torques: Torques, path: str | Pat
         for ax in (t_ax, e_ax):
             ax.grid(alpha=0.3)
     other = "flat torque limit" if checked_line else "torque–speed envelope"
-    fig.suptitle(f"servo check against the {'torque–speed envelope' if checked_line else 'flat torque limit'}"
-                 f" (thick); the {other} thin, for reference")
+    fig.suptitle(
+        f"servo check against the {'torque–speed envelope' if checked_line else 'flat torque limit'}"
+        f" (thick); the {other} thin, for reference"
+    )
     fig.tight_layout()
     return save(fig, path)
 
 
-def plot_gait(model: FishModel, wave: Wave, gait: Gait, torques: Torques,
-              out_dir: str | Path, envelope: str = "torque-speed") -> list[Path]:
+def plot_gait(
+    model: FishModel, wave: Wave, gait: Gait, torques: Torques, out_dir: str | Path, envelope: str = "torque-speed"
+) -> list[Path]:
     """The three figures into ``out_dir``: midline.png, joint_angles.png, torques.png.
 
     ``envelope``: the servo limit that was checked (see :func:`plot_torques`).
     """
     out = Path(out_dir)
-    return [plot_midline(model, wave, gait, out / "midline.png"),
-            plot_joint_angles(model, gait, out / "joint_angles.png"),
-            plot_torques(model, gait, torques, out / "torques.png", envelope)]
+    return [
+        plot_midline(model, wave, gait, out / "midline.png"),
+        plot_joint_angles(model, gait, out / "joint_angles.png"),
+        plot_torques(model, gait, torques, out / "torques.png", envelope),
+    ]

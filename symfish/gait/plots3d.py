@@ -29,8 +29,9 @@ def snapshot_indices(wave: Wave, gait: Gait, snapshots: int) -> np.ndarray:
     return idx[idx < gait.n_samples]
 
 
-def plot_midline_3d(name: str, chain: SpatialChain, wave: Wave, gait: Gait, path: str | Path,
-                    snapshots: int = 6) -> Path:
+def plot_midline_3d(
+    name: str, chain: SpatialChain, wave: Wave, gait: Gait, path: str | Path, snapshots: int = 6
+) -> Path:
     """Top and side views of the midline (thin) and the fitted chain (dots) at a few instants."""
     idx = snapshot_indices(wave, gait, snapshots)
     t = gait.t[idx]
@@ -42,11 +43,11 @@ def plot_midline_3d(name: str, chain: SpatialChain, wave: Wave, gait: Gait, path
         h_y, h_z = wave.components(x, t[k])
         for ax, h, row in ((top, h_y, 1), (side, h_z, 2)):
             ax.plot(x, h, "-", color=colour, lw=1.0, alpha=0.7)
-            ax.plot(pts[k, 0], pts[k, row], "o-", color=colour, ms=4, lw=2.0,
-                    label=f"t = {t[k]:.3f} s")
-    top.set(ylabel="lateral h_y (m, to the right)",
-            title=f"{name}, {wave.family}: top view; max residual "
-                  f"{1e3 * gait.max_residual_m:.2f} mm")
+            ax.plot(pts[k, 0], pts[k, row], "o-", color=colour, ms=4, lw=2.0, label=f"t = {t[k]:.3f} s")
+    top.set(
+        ylabel="lateral h_y (m, to the right)",
+        title=f"{name}, {wave.family}: top view; max residual {1e3 * gait.max_residual_m:.2f} mm",
+    )
     side.set(xlabel="x from the nose (m)", ylabel="vertical h_z (m, up)", title="side view")
     top.legend(fontsize=7, loc="upper left")
     for ax in (top, side):

@@ -83,23 +83,34 @@ class ServoCheck:
         for j in self.joints:
             if j.name == name:
                 return j
-        raise GaitError(f"unknown joint {name!r}",
-                        [BadValue("joint", name,
-                                 "one of " + ", ".join(j.name for j in self.joints))])
+        raise GaitError(
+            f"unknown joint {name!r}", [BadValue("joint", name, "one of " + ", ".join(j.name for j in self.joints))]
+        )
 
     def report(self) -> str:
         """A plain-text table: peaks, usage of each limit, binding limit, violations."""
         kinds = list(self.joints[0].usage) if self.joints else []
-        head = (f"{'joint':<12}{'|q| rad':>9}{'|dq| rad/s':>12}{'|tau| N.m':>11}"
-                + "".join(f"{k + ' %':>12}" for k in kinds) + f"  {'binds':<10}result")
-        lines = [f"servo check ({self.envelope} envelope): "
-                 + ("PASSED" if self.passed else "FAILED"), head, "-" * len(head)]
+        head = (
+            f"{'joint':<12}{'|q| rad':>9}{'|dq| rad/s':>12}{'|tau| N.m':>11}"
+            + "".join(f"{k + ' %':>12}" for k in kinds)
+            + f"  {'binds':<10}result"
+        )
+        lines = [
+            f"servo check ({self.envelope} envelope): " + ("PASSED" if self.passed else "FAILED"),
+            head,
+            "-" * len(head),
+        ]
         for j in self.joints:
             usage = "".join(f"{100 * j.usage[k]:>12.1f}" for k in kinds)
-            result = "ok" if j.passed else "exceeds " + ", ".join(
-                f"{k} at {_spans(j.violations[k], self.sample_dt_s)}" for k in j.violated)
-            lines.append(f"{j.name:<12}{j.peak_angle_rad:>9.3f}{j.peak_speed_rad_s:>12.3f}"
-                         f"{j.peak_torque_N_m:>11.3f}{usage}  {j.binding:<10}{result}")
+            result = (
+                "ok"
+                if j.passed
+                else "exceeds " + ", ".join(f"{k} at {_spans(j.violations[k], self.sample_dt_s)}" for k in j.violated)
+            )
+            lines.append(
+                f"{j.name:<12}{j.peak_angle_rad:>9.3f}{j.peak_speed_rad_s:>12.3f}"
+                f"{j.peak_torque_N_m:>11.3f}{usage}  {j.binding:<10}{result}"
+            )
         return "\n".join(lines)
 
 
@@ -113,8 +124,7 @@ def _spans(times: np.ndarray, dt: float) -> str:
     return f"{', '.join(runs)} s ({more}{times.size} samples)"
 
 
-def _usage(model: FishModel, gait: Gait, tau: np.ndarray,
-           envelope: str) -> list[dict[str, np.ndarray]]:
+def _usage(model: FishModel, gait: Gait, tau: np.ndarray, envelope: str) -> list[dict[str, np.ndarray]]:
     out = []
     for i, joint in enumerate(model.joints):
         q, dq, tq = gait.q[:, i], np.abs(gait.dq[:, i]), np.abs(tau[:, i])
@@ -129,8 +139,7 @@ def _usage(model: FishModel, gait: Gait, tau: np.ndarray,
     return out
 
 
-def check_servos(model: FishModel, gait: Gait, torques: Torques | None,
-                 envelope: str = "torque-speed") -> ServoCheck:
+def check_servos(model: FishModel, gait: Gait, torques: Torques | None, envelope: str = "torque-speed") -> ServoCheck:
     """Check ``gait`` and its ``torques`` against ``model``'s servo and joint limits.
 
     ``torques=None`` checks the kinematic limits only (torque taken as 0).
@@ -140,23 +149,22 @@ def check_servos(model: FishModel, gait: Gait, torques: Torques | None,
         problems.append(BadValue("envelope", envelope, f"one of {ENVELOPES}"))
     names = tuple(j.name for j in model.joints)
     if gait.joint_names != names:
-        problems.append(BadValue("gait.joint_names", gait.joint_names,
-                                f"the model's joints {names}"))
-    if torques is not None and (torques.tau.shape != gait.q.shape
-                                or not np.array_equal(torques.t, gait.t)):
-        problems.append(BadValue("torques", torques.tau.shape,
-                                f"computed on this gait {gait.q.shape}"))
+        problems.append(BadValue("gait.joint_names", gait.joint_names, f"the model's joints {names}"))
+    if torques is not None and (torques.tau.shape != gait.q.shape or not np.array_equal(torques.t, gait.t)):
+        problems.append(BadValue("torques", torques.tau.shape, f"computed on this gait {gait.q.shape}"))
     if problems:
         raise GaitError("cannot check servos", problems)
     tau = np.zeros(gait.q.shape) if torques is None else torques.tau
     joints = []
     for i, u in enumerate(_usage(model, gait, tau, envelope)):
-        joints.append(JointCheck(
-            name=names[i],
-            peak_angle_rad=float(np.abs(gait.q[:, i]).max()),
-            peak_speed_rad_s=float(np.abs(gait.dq[:, i]).max()),
-            peak_torque_N_m=float(np.abs(tau[:, i]).max()),
-            usage={k: float(v.max()) for k, v in u.items()},
-            violations={k: gait.t[v > 1 + _TOL] for k, v in u.items()},
-        ))
+        joints.append(
+            JointCheck(
+                name=names[i],
+                peak_angle_rad=float(np.abs(gait.q[:, i]).max()),
+                peak_speed_rad_s=float(np.abs(gait.dq[:, i]).max()),
+                peak_torque_N_m=float(np.abs(tau[:, i]).max()),
+                usage={k: float(v.max()) for k, v in u.items()},
+                violations={k: gait.t[v > 1 + _TOL] for k, v in u.items()},
+            )
+        )
     return ServoCheck(envelope, tuple(joints), gait.duration_s, gait.duration_s / gait.n_samples)

@@ -25,9 +25,9 @@ from symfish.gait.ik import QPIK
 
 __all__ = ["settle_period", "MAX_PASSES", "STALL_PASSES"]
 
-MAX_PASSES = 40        #: at most this many passes over the period
-STALL_PASSES = 4       #: give up when the gap has not reached a new low for this many passes
-MEMORY = 4             #: Anderson memory (previous passes used in the extrapolation)
+MAX_PASSES = 40  #: at most this many passes over the period
+STALL_PASSES = 4  #: give up when the gap has not reached a new low for this many passes
+MEMORY = 4  #: Anderson memory (previous passes used in the extrapolation)
 
 Progress = Callable[[str], None]
 
@@ -53,19 +53,27 @@ def _needed_speed(ik: QPIK, t: np.ndarray) -> np.ndarray:
 def _stalled(ik: QPIK, t: np.ndarray, passes: int, gap: np.ndarray) -> GaitError:
     j = int(np.argmax(gap))
     name, limit = ik.chain.joint_names[j], ik.max_speed[j]
-    head = (f"the speed-limited gait does not settle into a period: after {passes} passes it "
-            f"still fails to close by {gap[j]:.2g} rad at {name}")
+    head = (
+        f"the speed-limited gait does not settle into a period: after {passes} passes it "
+        f"still fails to close by {gap[j]:.2g} rad at {name}"
+    )
     try:
         need = _needed_speed(ik, t)[j]
     except GaitError:  # the unconstrained fit cannot follow the midline everywhere either
-        return GaitError(head, [BadValue("wave", "a midline the chain cannot reach",
-                                         "a wave the chain and its servos can nearly follow")])
+        return GaitError(
+            head,
+            [BadValue("wave", "a midline the chain cannot reach", "a wave the chain and its servos can nearly follow")],
+        )
     return GaitError(
-        f"{head}, which the wave drives at up to {need:.3g} rad/s against the servo's "
-        f"{limit:.3g} rad/s",
-        [BadValue("wave", f"{need / limit:.2g}× the speed limit at {name}",
-                  "a wave the servos can nearly follow: lower the frequency or amplitude, "
-                  "or raise the sample rate")])
+        f"{head}, which the wave drives at up to {need:.3g} rad/s against the servo's {limit:.3g} rad/s",
+        [
+            BadValue(
+                "wave",
+                f"{need / limit:.2g}× the speed limit at {name}",
+                "a wave the servos can nearly follow: lower the frequency or amplitude, or raise the sample rate",
+            )
+        ],
+    )
 
 
 def _passes_needed(gaps: list[float], tol: float) -> float:
@@ -97,8 +105,9 @@ def _close(q: np.ndarray, step: np.ndarray) -> np.ndarray:
     return out
 
 
-def settle_period(ik: QPIK, t: np.ndarray, q: np.ndarray, active: np.ndarray,
-                  progress: Progress | None = None) -> tuple[np.ndarray, np.ndarray]:
+def settle_period(
+    ik: QPIK, t: np.ndarray, q: np.ndarray, active: np.ndarray, progress: Progress | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """The periodic speed-limited fit from a first pass ``q`` (N, n) rad; GaitError if it won't close.
 
     Plain passes until the gap shrinks at a steady rate (the active sets have

@@ -38,9 +38,15 @@ from symfish.errors import BadValue, GaitError
 from symfish.model import FishModel
 from symfish.waves import get_family
 
-__all__ = ["SpatialChain", "spatial_chain", "is_planar_model", "spatial_fit_needed",
-           "forward_points", "points_function",
-           "head_to_wave"]
+__all__ = [
+    "SpatialChain",
+    "spatial_chain",
+    "is_planar_model",
+    "spatial_fit_needed",
+    "forward_points",
+    "points_function",
+    "head_to_wave",
+]
 
 
 @dataclass(frozen=True)
@@ -98,10 +104,17 @@ def spatial_fit_needed(model: FishModel, family: str) -> SpatialChain | None:
     if not is_planar_model(model):
         return spatial_chain(model)
     if get_family(family).is_3d:
-        raise GaitError(f"model {model.name!r} bends only sideways (every joint is a yaw "
-                        f"joint): the 3-D wave family {family!r} needs pitch joints",
-                        [BadValue("family", family, "a planar family for this model, or a "
-                                 "model with pitch joints (e.g. paper_fish_3d)")])
+        raise GaitError(
+            f"model {model.name!r} bends only sideways (every joint is a yaw "
+            f"joint): the 3-D wave family {family!r} needs pitch joints",
+            [
+                BadValue(
+                    "family",
+                    family,
+                    "a planar family for this model, or a model with pitch joints (e.g. paper_fish_3d)",
+                )
+            ],
+        )
     return None
 
 
@@ -123,24 +136,30 @@ def spatial_chain(model: FishModel) -> SpatialChain:
     problems = []
     for i, (j, (kind, _)) in enumerate(zip(model.joints, kinds, strict=True)):
         if kind == "other":
-            problems.append(BadValue(f"joints[{i}] ({j.name})", "axis neither z0 nor y0",
-                                     "a yaw or pitch joint in the straight body"))
+            problems.append(
+                BadValue(
+                    f"joints[{i}] ({j.name})", "axis neither z0 nor y0", "a yaw or pitch joint in the straight body"
+                )
+            )
         if not j.a_m < 0:
-            problems.append(BadValue(f"joints[{i}].a_m", j.a_m,
-                                     "< 0: links must extend tailward from their joint"))
+            problems.append(BadValue(f"joints[{i}].a_m", j.a_m, "< 0: links must extend tailward from their joint"))
     if problems:
         raise GaitError(f"model {model.name!r} is not a tailward yaw/pitch chain", problems)
     js = model.joints
     kind_names = tuple(k for k, _ in kinds)
     return SpatialChain(
-        joint_names=tuple(j.name for j in js), head_length_m=model.links[0].length_m,
-        a_m=tuple(j.a_m for j in js), d_m=tuple(j.d_m for j in js),
+        joint_names=tuple(j.name for j in js),
+        head_length_m=model.links[0].length_m,
+        a_m=tuple(j.a_m for j in js),
+        d_m=tuple(j.d_m for j in js),
         theta_offset_rad=tuple(j.theta_offset_rad for j in js),
-        alpha_rad=tuple(j.alpha_rad for j in js), kinds=kind_names,
+        alpha_rad=tuple(j.alpha_rad for j in js),
+        kinds=kind_names,
         angle_min_rad=tuple(j.angle_min_rad for j in js),
         angle_max_rad=tuple(j.angle_max_rad for j in js),
         max_speed_rad_s=tuple(j.servo.no_load_speed_rad_s for j in js),
-        units=_units(kind_names))
+        units=_units(kind_names),
+    )
 
 
 def _clean(v: float) -> float:

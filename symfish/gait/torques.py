@@ -73,8 +73,9 @@ class Torques:
         return np.abs(self.tau).max(axis=0)
 
 
-def prescribed_states(gait: Gait, n_base: int,
-                      forward_speed_m_s: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def prescribed_states(
+    gait: Gait, n_base: int, forward_speed_m_s: float = 0.0
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """States ``(q, dq, ddq)``, ``(nq, N)`` arrays: base on its path, joints from the gait."""
     N = gait.n_samples
     base_q, base_dq = np.zeros((n_base, N)), np.zeros((n_base, N))
@@ -91,8 +92,13 @@ def _hydro_function(model: FishModel, dyn: Dynamics, options: HydroOptions) -> c
     return _HYDRO.get(key, lambda: build_hydro(model, dyn, options))
 
 
-def gait_torques(model: FishModel, gait: Gait, forward_speed_m_s: float = 0.0,
-                 hydro: bool | HydroOptions = True, dynamics: Dynamics | None = None) -> Torques:
+def gait_torques(
+    model: FishModel,
+    gait: Gait,
+    forward_speed_m_s: float = 0.0,
+    hydro: bool | HydroOptions = True,
+    dynamics: Dynamics | None = None,
+) -> Torques:
     """Servo torques (N·m) of ``gait`` with the head on a steady path at U m/s.
 
     ``hydro``: True (default :class:`~symfish.hydro.HydroOptions`), options,
@@ -102,13 +108,21 @@ def gait_torques(model: FishModel, gait: Gait, forward_speed_m_s: float = 0.0,
     bare rigid chain).
     """
     if not (isinstance(forward_speed_m_s, (int, float)) and math.isfinite(forward_speed_m_s)):
-        raise GaitError("invalid forward speed",
-                        [BadValue("forward_speed_m_s", forward_speed_m_s, "finite number (m/s)")])
+        raise GaitError(
+            "invalid forward speed", [BadValue("forward_speed_m_s", forward_speed_m_s, "finite number (m/s)")]
+        )
     dyn = dynamics or build_dynamics(model)
     if gait.n_joints != dyn.n_joints or gait.joint_names != tuple(j.name for j in model.joints):
-        raise GaitError("the gait does not belong to this model",
-                        [BadValue("gait.joint_names", gait.joint_names,
-                                 "the model's joints: " + ", ".join(j.name for j in model.joints))])
+        raise GaitError(
+            "the gait does not belong to this model",
+            [
+                BadValue(
+                    "gait.joint_names",
+                    gait.joint_names,
+                    "the model's joints: " + ", ".join(j.name for j in model.joints),
+                )
+            ],
+        )
     nb, N = dyn.n_base, gait.n_samples
     q, dq, ddq = prescribed_states(gait, nb, float(forward_speed_m_s))
     total = np.asarray(dyn.inverse_dynamics.map(N)(q, dq, ddq))
@@ -120,5 +134,13 @@ def gait_torques(model: FishModel, gait: Gait, forward_speed_m_s: float = 0.0,
     servo = total - load
     if not np.isfinite(servo).all():
         raise GaitError("non-finite torques", [BadValue("gait", gait.method, "finite states")])
-    return Torques(gait.t, servo[nb:].T, total[nb:].T, -load[nb:].T, servo[:nb].T,
-                   gait.joint_names, float(forward_speed_m_s), hydro is not False)
+    return Torques(
+        gait.t,
+        servo[nb:].T,
+        total[nb:].T,
+        -load[nb:].T,
+        servo[:nb].T,
+        gait.joint_names,
+        float(forward_speed_m_s),
+        hydro is not False,
+    )

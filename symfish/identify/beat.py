@@ -49,7 +49,13 @@ def beat_figures(replay: Replay, case: ReplayCase, poses: np.ndarray) -> dict[st
     sim = simulated_track(replay, case, poses)
     yaw_m, yaw_s = (harmonic(t, tr.yaw, f)[0] for tr in (case.track, sim))
     surge_m, surge_s = (2 * math.pi * 2 * f * harmonic(t, measured_along(tr), 2 * f)[0] for tr in (case.track, sim))
-    return {"fin_marker_amplitude_m": fin, "chain_tip_amplitude_m": tip, "tip_amplitude_ratio": tip / fin,
-            "tip_phase_deg": _wrap_deg(tip_phase - fin_phase),
-            "yaw_amplitude_measured_deg": math.degrees(yaw_m), "yaw_amplitude_simulated_deg": math.degrees(yaw_s),
-            "surge_amplitude_measured_m_s": surge_m, "surge_amplitude_simulated_m_s": surge_s}
+    return {
+        "fin_marker_amplitude_m": fin,
+        "chain_tip_amplitude_m": tip,
+        "tip_amplitude_ratio": tip / fin,
+        "tip_phase_deg": _wrap_deg(tip_phase - fin_phase),
+        "yaw_amplitude_measured_deg": math.degrees(yaw_m),
+        "yaw_amplitude_simulated_deg": math.degrees(yaw_s),
+        "surge_amplitude_measured_m_s": surge_m,
+        "surge_amplitude_simulated_m_s": surge_s,
+    }

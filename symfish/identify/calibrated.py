@@ -93,17 +93,30 @@ def read_calibration(model: FishModel) -> Calibration | None:
     k = len(prov["fitted"])
     cov_arr = np.asarray(cov, dtype=float) if cov is not None else None
     if cov_arr is not None and cov_arr.shape != (k, k):
-        raise IdentifyError(f"{model.path}: invalid calibration covariance",
-                            [BadValue("provenance.covariance", list(cov_arr.shape), f"{k}×{k} (one per fitted)",
-                                      str(model.path))])
-    band = {key: tuple(float(v) for v in prov[key]) if key in prov else None
-            for key in ("band_tail_beat_hz", "band_tail_amplitude_m")}
-    return Calibration(tuple(prov["fitted"]), tuple(float(v) for v in prov.get("values", [])), cov_arr,
-                       band["band_tail_beat_hz"], band["band_tail_amplitude_m"])  # type: ignore[arg-type]
+        raise IdentifyError(
+            f"{model.path}: invalid calibration covariance",
+            [BadValue("provenance.covariance", list(cov_arr.shape), f"{k}×{k} (one per fitted)", str(model.path))],
+        )
+    band = {
+        key: tuple(float(v) for v in prov[key]) if key in prov else None
+        for key in ("band_tail_beat_hz", "band_tail_amplitude_m")
+    }
+    return Calibration(
+        tuple(prov["fitted"]),
+        tuple(float(v) for v in prov.get("values", [])),
+        cov_arr,
+        band["band_tail_beat_hz"],
+        band["band_tail_amplitude_m"],
+    )  # type: ignore[arg-type]
 
 
-def calibrated_text(model: FishModel, fit: Fit, files: dict[str, str], when: str | None = None,
-                    band: dict[str, tuple[float, float]] | None = None) -> str:
+def calibrated_text(
+    model: FishModel,
+    fit: Fit,
+    files: dict[str, str],
+    when: str | None = None,
+    band: dict[str, tuple[float, float]] | None = None,
+) -> str:
     """The calibrated model file's text (``files``: recording path → SHA-256; ``band``: the recordings'
     ``tail_beat_hz`` and ``tail_amplitude_m`` ranges)."""
     if not model.path:
@@ -119,24 +132,29 @@ def calibrated_text(model: FishModel, fit: Fit, files: dict[str, str], when: str
     values["source"] = f"symfish identify on {', '.join(Path(f).name for f in files)}"
     lines = _set_in_table(lines, "water", values)
     when = when or _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
-    prov = ["", "# Written by `symfish identify` (the values above in [water] are fitted; see identify.json).",
-            "[provenance]",
-            f"calibrated_from = {_toml_value(Path(model.path).name)}",
-            # the input file's own hash (a model changed in memory, e.g. another friction law, carries a suffix)
-            f"calibrated_from_sha256 = {_toml_value(model.sha256.split(':', 1)[0])}",
-            f"date = {_toml_value(when)}",
-            f"recordings = {_toml_value([Path(f).name for f in files])}",
-            f"recordings_sha256 = {_toml_value(list(files.values()))}",
-            f"fitted = {_toml_value(list(fit.names))}",
-            f"values = {_toml_value([float(v) for v in fit.values])}",
-            f"std_errors = {_toml_value([float(v) for v in fit.std_errors])}",
-            # each fitted coefficient's physical range (its record's), in the order of `fitted`
-            f"ranges = {_toml_value([list(record(model, n).range) for n in fit.names])}",
-            f"residual_rms_m = {_toml_value([float(v) for v in fit.residual_rms_m.values()])}",
-            f"warnings = {_toml_value(list(fit.warnings))}"]
+    prov = [
+        "",
+        "# Written by `symfish identify` (the values above in [water] are fitted; see identify.json).",
+        "[provenance]",
+        f"calibrated_from = {_toml_value(Path(model.path).name)}",
+        # the input file's own hash (a model changed in memory, e.g. another friction law, carries a suffix)
+        f"calibrated_from_sha256 = {_toml_value(model.sha256.split(':', 1)[0])}",
+        f"date = {_toml_value(when)}",
+        f"recordings = {_toml_value([Path(f).name for f in files])}",
+        f"recordings_sha256 = {_toml_value(list(files.values()))}",
+        f"fitted = {_toml_value(list(fit.names))}",
+        f"values = {_toml_value([float(v) for v in fit.values])}",
+        f"std_errors = {_toml_value([float(v) for v in fit.std_errors])}",
+        # each fitted coefficient's physical range (its record's), in the order of `fitted`
+        f"ranges = {_toml_value([list(record(model, n).range) for n in fit.names])}",
+        f"residual_rms_m = {_toml_value([float(v) for v in fit.residual_rms_m.values()])}",
+        f"warnings = {_toml_value(list(fit.warnings))}",
+    ]
     if fit.covariance is not None:
-        prov += [f"covariance = {_toml_value([[float(v) for v in row] for row in fit.covariance])}",
-                 f"covariance_inflation = {_toml_value(float(fit.inflation))}"]
+        prov += [
+            f"covariance = {_toml_value([[float(v) for v in row] for row in fit.covariance])}",
+            f"covariance_inflation = {_toml_value(float(fit.inflation))}",
+        ]
     for key, (lo, hi) in (band or {}).items():
         prov.append(f"band_{key} = {_toml_value([float(lo), float(hi)])}")
     if any(line.strip() == "[provenance]" for line in lines):
@@ -146,16 +164,24 @@ def calibrated_text(model: FishModel, fit: Fit, files: dict[str, str], when: str
     try:
         parse_model(tomllib.loads(text), "<calibrated>", hashlib.sha256(text.encode()).hexdigest())
     except tomllib.TOMLDecodeError as exc:  # pragma: no cover - the writer's own bug
-        raise IdentifyError("the calibrated model text is not valid TOML",
-                            [BadValue("toml", str(exc), "valid")]) from None
+        raise IdentifyError(
+            "the calibrated model text is not valid TOML", [BadValue("toml", str(exc), "valid")]
+        ) from None
     return text
 
 
-def write_calibrated(model: FishModel, fit: Fit, files: dict[str, str], out_dir: str | Path,
-                     band: dict[str, tuple[float, float]] | None = None) -> Path:
+def write_calibrated(
+    model: FishModel,
+    fit: Fit,
+    files: dict[str, str],
+    out_dir: str | Path,
+    band: dict[str, tuple[float, float]] | None = None,
+) -> Path:
     """Write ``out_dir/<model>-calibrated.toml``; refuse to overwrite the input model."""
     target = Path(out_dir) / f"{model.name}-calibrated.toml"
     if model.path and target.resolve() == Path(model.path).resolve():
-        raise IdentifyError("refusing to overwrite the input model",
-                            [BadValue("out", str(out_dir), "a folder other than the model file's, or another name")])
+        raise IdentifyError(
+            "refusing to overwrite the input model",
+            [BadValue("out", str(out_dir), "a folder other than the model file's, or another name")],
+        )
     return atomic_write_text(target, calibrated_text(model, fit, files, band=band))

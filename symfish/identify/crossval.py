@@ -115,13 +115,22 @@ class SetResult:
         return sum(1 for h in self.held_out if h.at_bound)
 
 
-def crossval(model: FishModel, files: Sequence[str | Path], fps: float, scale: MarkerScale | None,
-             head: tuple[int, int], term_sets: Sequence[TermSet] = TERM_SETS,
-             progress: Callable[[str], None] | None = None, max_evaluations: int = 120) -> list[SetResult]:
+def crossval(
+    model: FishModel,
+    files: Sequence[str | Path],
+    fps: float,
+    scale: MarkerScale | None,
+    head: tuple[int, int],
+    term_sets: Sequence[TermSet] = TERM_SETS,
+    progress: Callable[[str], None] | None = None,
+    max_evaluations: int = 120,
+) -> list[SetResult]:
     """Leave-one-out of every term set on ``files`` (at least three recordings; module docstring)."""
     if len(files) < 3:
-        raise IdentifyError("leave-one-out needs at least three recordings",
-                            [BadValue("--markers", [str(f) for f in files], "three or more CSV files")])
+        raise IdentifyError(
+            "leave-one-out needs at least three recordings",
+            [BadValue("--markers", [str(f) for f in files], "three or more CSV files")],
+        )
     recs = [read_markers(f, fps, scale, head) for f in files]
     out = []
     for ts in term_sets:
@@ -136,14 +145,24 @@ def crossval(model: FishModel, files: Sequence[str | Path], fps: float, scale: M
             pred = predict(replay, [case], fit.coefficients, fit.covariance, fit.names)[0]
             bound = next((w for w in fit.warnings if w.startswith("at a physical bound")), "")
             at = tuple(n.strip() for n in bound.split(":", 1)[1].split(",")) if bound else ()
-            result.held_out.append(HeldOut(Path(case.recording.file).name, pred.measured_speed_m_s,
-                                           pred.predicted_speed_m_s, dict(zip(fit.names, fit.values.tolist(),
-                                                                              strict=True)),
-                                           at, fit.status, fit.seconds, pred.predicted_speed_low_m_s,
-                                           pred.predicted_speed_high_m_s))
+            result.held_out.append(
+                HeldOut(
+                    Path(case.recording.file).name,
+                    pred.measured_speed_m_s,
+                    pred.predicted_speed_m_s,
+                    dict(zip(fit.names, fit.values.tolist(), strict=True)),
+                    at,
+                    fit.status,
+                    fit.seconds,
+                    pred.predicted_speed_low_m_s,
+                    pred.predicted_speed_high_m_s,
+                )
+            )
             if progress:
-                progress(f"{ts.name}: {Path(case.recording.file).name} held out: {pred.error_pct:+.1f} %"
-                         + (f" (on a bound: {', '.join(at)})" if at else ""))
+                progress(
+                    f"{ts.name}: {Path(case.recording.file).name} held out: {pred.error_pct:+.1f} %"
+                    + (f" (on a bound: {', '.join(at)})" if at else "")
+                )
         out.append(result)
     return out
 

@@ -48,8 +48,16 @@ from symfish.model import FishModel
 from symfish.water.catalogue import CORE, LAMINAR_FRICTION
 from symfish.water.records import coefficient_names, default_coefficients, record
 
-__all__ = ["BOUNDS", "LAMINAR_FRICTION_BOUNDS", "coefficient_bounds", "Fit", "Prediction", "identify", "predict",
-           "fit_statistics"]
+__all__ = [
+    "BOUNDS",
+    "LAMINAR_FRICTION_BOUNDS",
+    "coefficient_bounds",
+    "Fit",
+    "Prediction",
+    "identify",
+    "predict",
+    "fit_statistics",
+]
 
 #: physical ranges of today's coefficients (lower, upper); friction's under the quadratic law (Cf) —
 #: the records' (:mod:`symfish.water.catalogue`, with their sources)
@@ -61,6 +69,7 @@ LAMINAR_FRICTION_BOUNDS = (LAMINAR_FRICTION.lo, LAMINAR_FRICTION.hi)
 def coefficient_bounds(name: str, model: FishModel) -> tuple[float, float]:
     """(lower, upper): the physical range of coefficient ``name``'s record for ``model``."""
     return record(model, name).range
+
 
 CONDITION_LIMIT = 1e6
 CORRELATION_LIMIT = 0.98
@@ -111,23 +120,29 @@ class Prediction:
 
     def as_dict(self) -> dict:
         """The JSON row of ``symfish predict``."""
-        return {"file": self.file, "tail_beat_hz": self.tail_beat_hz,
-                "measured_speed_m_s": self.measured_speed_m_s,
-                "predicted_speed_m_s": self.predicted_speed_m_s,
-                "predicted_speed_low_m_s": self.predicted_speed_low_m_s,
-                "predicted_speed_high_m_s": self.predicted_speed_high_m_s, "error_pct": self.error_pct}
+        return {
+            "file": self.file,
+            "tail_beat_hz": self.tail_beat_hz,
+            "measured_speed_m_s": self.measured_speed_m_s,
+            "predicted_speed_m_s": self.predicted_speed_m_s,
+            "predicted_speed_low_m_s": self.predicted_speed_low_m_s,
+            "predicted_speed_high_m_s": self.predicted_speed_high_m_s,
+            "error_pct": self.error_pct,
+        }
 
 
 def _check_names(fit: Sequence[str], names: Sequence[str]) -> list[int]:
     bad = [n for n in fit if n not in names]
     if bad or not fit or len(set(fit)) != len(fit):
-        raise IdentifyError("invalid coefficients to fit",
-                            [BadValue("fit", list(fit), f"distinct names among {tuple(names)}")])
+        raise IdentifyError(
+            "invalid coefficients to fit", [BadValue("fit", list(fit), f"distinct names among {tuple(names)}")]
+        )
     return [list(names).index(n) for n in fit]
 
 
-def fit_statistics(J: np.ndarray, r: np.ndarray, names: Sequence[str]) -> tuple[np.ndarray, np.ndarray,
-                                                                                float, list[str]]:
+def fit_statistics(
+    J: np.ndarray, r: np.ndarray, names: Sequence[str]
+) -> tuple[np.ndarray, np.ndarray, float, list[str]]:
     """Standard errors, correlation matrix, scaled condition number and rank warnings from J and r."""
     m, p = J.shape
     scale = np.linalg.norm(J, axis=0)
@@ -146,8 +161,9 @@ def fit_statistics(J: np.ndarray, r: np.ndarray, names: Sequence[str]) -> tuple[
     for i in range(p):
         for j in range(i + 1, p):
             if abs(corr[i, j]) > CORRELATION_LIMIT:
-                warnings.append(f"{names[i]} and {names[j]} are indistinguishable on these data "
-                                f"(correlation {corr[i, j]:+.3f})")
+                warnings.append(
+                    f"{names[i]} and {names[j]} are indistinguishable on these data (correlation {corr[i, j]:+.3f})"
+                )
     return se, corr, cond, warnings
 
 
@@ -169,9 +185,15 @@ def _gauss_newton_step(J: np.ndarray, r: np.ndarray, x: np.ndarray, lo: np.ndarr
     return step
 
 
-def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] | None = None,
-             start: np.ndarray | None = None, progress: Callable[[int, float], None] | None = None,
-             max_evaluations: int = 80, step_tol_sigma: float = STEP_TOL_SIGMA) -> Fit:
+def identify(
+    replay: Replay,
+    cases: Sequence[ReplayCase],
+    fit: Sequence[str] | None = None,
+    start: np.ndarray | None = None,
+    progress: Callable[[int, float], None] | None = None,
+    max_evaluations: int = 80,
+    step_tol_sigma: float = STEP_TOL_SIGMA,
+) -> Fit:
     """Fit the coefficients ``fit`` (default: every identifiable record of the model) on ``cases``
     (module docstring), each within its record's physical range; start from the model's values.
 
@@ -201,8 +223,10 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] | N
         key = theta.tobytes()
         if key not in cache:
             try:
-                runs = [run_case(replay, case, full(theta), v0=theta[k + N_START * i:k + N_START * (i + 1)])
-                        for i, case in enumerate(cases)]
+                runs = [
+                    run_case(replay, case, full(theta), v0=theta[k + N_START * i : k + N_START * (i + 1)])
+                    for i, case in enumerate(cases)
+                ]
             except SimulationError:
                 if not history:  # the start itself: nothing to fall back on
                     raise
@@ -215,7 +239,7 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] | N
             for i, run in enumerate(runs):
                 B = np.zeros((run.r.size, theta.size))
                 B[:, :k] = run.J[:, idx]
-                B[:, k + N_START * i:k + N_START * (i + 1)] = run.J[:, nc:]
+                B[:, k + N_START * i : k + N_START * (i + 1)] = run.J[:, nc:]
                 blocks.append(B)
             cache.clear()
             cache[key] = (np.concatenate([run.r for run in runs]), np.concatenate(blocks), runs)
@@ -244,10 +268,19 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] | N
 
     t0 = time.perf_counter()
     theta0 = np.concatenate([np.clip(c0[idx], lo[:k] + 1e-9, hi[:k] - 1e-9)] + [c.x0[4:7] for c in cases])
-    with threadpool_limits(1, user_api="blas"):    # small dense algebra: BLAS threads only cost (docstring)
-        sol = least_squares(lambda th: evaluate(th)[0], theta0, jac=jac, bounds=(lo, hi), method="dogbox",
-                            x_scale="jac", max_nfev=max_evaluations, xtol=1e-10, ftol=1e-12,
-                            callback=converged)
+    with threadpool_limits(1, user_api="blas"):  # small dense algebra: BLAS threads only cost (docstring)
+        sol = least_squares(
+            lambda th: evaluate(th)[0],
+            theta0,
+            jac=jac,
+            bounds=(lo, hi),
+            method="dogbox",
+            x_scale="jac",
+            max_nfev=max_evaluations,
+            xtol=1e-10,
+            ftol=1e-12,
+            callback=converged,
+        )
     if sol.status == -2:
         sol.message = f"converged: the Gauss–Newton step is < {step_tol_sigma:g} σ in every parameter"
     r, J = evaluate(sol.x)
@@ -255,26 +288,50 @@ def identify(replay: Replay, cases: Sequence[ReplayCase], fit: Sequence[str] | N
     names = list(fit) + [f"{v}[{i}]" for i in range(len(cases)) for v in ("vx0", "vy0", "wz0")]
     se, corr, cond, warnings = fit_statistics(J, r, names)
     warnings = [w for w in warnings if not ("[" in w.split(" and ")[0] and "[" in w.split(" and ")[-1])]
-    rms = {case.recording.file: float(np.sqrt(np.mean(run.r[: case.recording.n_frames] ** 2)))
-           for case, run in zip(cases, runs, strict=True)}
-    at_bound = [n for n, v, a, b in zip(fit, sol.x[:k], lo[:k], hi[:k], strict=True)
-                if min(v - a, b - v) < 1e-3 * (b - a)]
+    rms = {
+        case.recording.file: float(np.sqrt(np.mean(run.r[: case.recording.n_frames] ** 2)))
+        for case, run in zip(cases, runs, strict=True)
+    }
+    at_bound = [
+        n for n, v, a, b in zip(fit, sol.x[:k], lo[:k], hi[:k], strict=True) if min(v - a, b - v) < 1e-3 * (b - a)
+    ]
     if at_bound:
         warnings.append("at a physical bound (the data push beyond it): " + ", ".join(at_bound))
     if counts["diverged"]:
         warnings.append(f"{counts['diverged']} trial step(s) made a replay diverge and were rejected")
     # the autocorrelation blocks: each recording's distance and yaw residuals (its one speed entry has none)
-    blocks = [b for case, run in zip(cases, runs, strict=True)
-              for b in np.split(run.r[:2 * case.recording.n_frames], 2)]
+    blocks = [
+        b for case, run in zip(cases, runs, strict=True) for b in np.split(run.r[: 2 * case.recording.n_frames], 2)
+    ]
     cov, tau = inflated_covariance(J, r, blocks)
-    return Fit(tuple(fit), sol.x[:k].copy(), se[:k], corr[:k, :k], full(sol.x), c0, rms, cond, tuple(warnings),
-               counts["rollouts"], counts["jacobians"], time.perf_counter() - t0, sol.message, history,
-               start_velocities=[sol.x[k + N_START * i:k + N_START * (i + 1)].copy() for i in range(len(cases))],
-               covariance=cov[:k, :k], inflation=tau)
+    return Fit(
+        tuple(fit),
+        sol.x[:k].copy(),
+        se[:k],
+        corr[:k, :k],
+        full(sol.x),
+        c0,
+        rms,
+        cond,
+        tuple(warnings),
+        counts["rollouts"],
+        counts["jacobians"],
+        time.perf_counter() - t0,
+        sol.message,
+        history,
+        start_velocities=[sol.x[k + N_START * i : k + N_START * (i + 1)].copy() for i in range(len(cases))],
+        covariance=cov[:k, :k],
+        inflation=tau,
+    )
 
 
-def predict(replay: Replay, cases: Sequence[ReplayCase], coefficients: np.ndarray,
-            covariance: np.ndarray | None = None, fitted: Sequence[str] = ()) -> list[Prediction]:
+def predict(
+    replay: Replay,
+    cases: Sequence[ReplayCase],
+    coefficients: np.ndarray,
+    covariance: np.ndarray | None = None,
+    fitted: Sequence[str] = (),
+) -> list[Prediction]:
     """Swim each recording's measured kinematics with ``coefficients``; measured vs predicted speed.
 
     Each swim starts from the recording's measured initial state (no fitting on it).

@@ -33,22 +33,50 @@ def fit_dataset(model: FishModel, fit: Fit, shas: dict[str, str], command: str |
 
     files = list(fit.residual_rms_m)
     return xr.Dataset(
-        {"value": var("coefficient", np.asarray(fit.values, float), "1", "fitted value"),
-         "std_error": var("coefficient", np.asarray(fit.std_errors, float), "1",
-                          "standard error from the Jacobian (frames taken as independent)"),
-         "correlation": var(("coefficient", "coefficient_2"), np.asarray(fit.correlation, float), "1",
-                            "correlation of the fitted values"),
-         "start": var("all_coefficients", np.asarray(fit.start, float), "1", "value before the fit"),
-         "identified": var("all_coefficients", np.asarray(fit.coefficients, float), "1",
-                           "value after the fit (unfitted ones unchanged)"),
-         "residual_rms": var("recording", np.array([fit.residual_rms_m[f] for f in files]), "m",
-                             "RMS residual of the head track"),
-         "recording_sha256": ("recording", np.array([shas.get(f, "") for f in files], dtype=str))},
-        coords={"coefficient": list(fit.names), "coefficient_2": list(fit.names),
-                "all_coefficients": list(coefficient_names(model)), "recording": [Path(f).name for f in files]},
-        attrs=provenance(model, command, study="identify", status=fit.status, rollouts=fit.rollouts,
-                         jacobian_evaluations=fit.jacobians, condition_number=float(fit.condition),
-                         fit_seconds=float(fit.seconds), warnings="; ".join(fit.warnings) or "none"))
+        {
+            "value": var("coefficient", np.asarray(fit.values, float), "1", "fitted value"),
+            "std_error": var(
+                "coefficient",
+                np.asarray(fit.std_errors, float),
+                "1",
+                "standard error from the Jacobian (frames taken as independent)",
+            ),
+            "correlation": var(
+                ("coefficient", "coefficient_2"),
+                np.asarray(fit.correlation, float),
+                "1",
+                "correlation of the fitted values",
+            ),
+            "start": var("all_coefficients", np.asarray(fit.start, float), "1", "value before the fit"),
+            "identified": var(
+                "all_coefficients",
+                np.asarray(fit.coefficients, float),
+                "1",
+                "value after the fit (unfitted ones unchanged)",
+            ),
+            "residual_rms": var(
+                "recording", np.array([fit.residual_rms_m[f] for f in files]), "m", "RMS residual of the head track"
+            ),
+            "recording_sha256": ("recording", np.array([shas.get(f, "") for f in files], dtype=str)),
+        },
+        coords={
+            "coefficient": list(fit.names),
+            "coefficient_2": list(fit.names),
+            "all_coefficients": list(coefficient_names(model)),
+            "recording": [Path(f).name for f in files],
+        },
+        attrs=provenance(
+            model,
+            command,
+            study="identify",
+            status=fit.status,
+            rollouts=fit.rollouts,
+            jacobian_evaluations=fit.jacobians,
+            condition_number=float(fit.condition),
+            fit_seconds=float(fit.seconds),
+            warnings="; ".join(fit.warnings) or "none",
+        ),
+    )
 
 
 def predictions_dataset(model: FishModel, preds: Sequence[Prediction], command: str | None = None) -> xr.Dataset:
@@ -58,18 +86,35 @@ def predictions_dataset(model: FishModel, preds: Sequence[Prediction], command: 
 
     band = {}
     if preds and all(p.predicted_speed_low_m_s is not None for p in preds):
-        band = {f"predicted_speed_{end}": var("recording", np.array([getattr(p, f"predicted_speed_{end}_m_s")
-                                                                     for p in preds]), "m/s",
-                                              f"{end} end of the prediction's 95 % band (coefficient covariance)")
-                for end in ("low", "high")}
+        band = {
+            f"predicted_speed_{end}": var(
+                "recording",
+                np.array([getattr(p, f"predicted_speed_{end}_m_s") for p in preds]),
+                "m/s",
+                f"{end} end of the prediction's 95 % band (coefficient covariance)",
+            )
+            for end in ("low", "high")
+        }
     return xr.Dataset(
-        {**band, "tail_beat_frequency": var("recording", np.array([p.tail_beat_hz for p in preds]), "Hz",
-                                    "measured dominant tail-beat frequency"),
-         "measured_speed": var("recording", np.array([p.measured_speed_m_s for p in preds]), "m/s",
-                               "measured cruising speed (head-marker midpoint along the head axis)"),
-         "predicted_speed": var("recording", np.array([p.predicted_speed_m_s for p in preds]), "m/s",
-                                "predicted cruising speed, same protocol on the simulated head"),
-         "error": var("recording", np.array([p.error_pct for p in preds]), "%",
-                      "(predicted - measured) / measured")},
+        {
+            **band,
+            "tail_beat_frequency": var(
+                "recording", np.array([p.tail_beat_hz for p in preds]), "Hz", "measured dominant tail-beat frequency"
+            ),
+            "measured_speed": var(
+                "recording",
+                np.array([p.measured_speed_m_s for p in preds]),
+                "m/s",
+                "measured cruising speed (head-marker midpoint along the head axis)",
+            ),
+            "predicted_speed": var(
+                "recording",
+                np.array([p.predicted_speed_m_s for p in preds]),
+                "m/s",
+                "predicted cruising speed, same protocol on the simulated head",
+            ),
+            "error": var("recording", np.array([p.error_pct for p in preds]), "%", "(predicted - measured) / measured"),
+        },
         coords={"recording": [Path(p.file).name for p in preds]},
-        attrs=provenance(model, command, study="predict"))
+        attrs=provenance(model, command, study="predict"),
+    )

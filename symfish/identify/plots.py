@@ -19,8 +19,10 @@ from symfish.plots import plt, save
 __all__ = ["plot_fit", "plot_speeds", "head_paths", "heading_drift_deg", "HEADING_NOTE"]
 
 #: Why the simulated head does not follow the measured one's turn (the x–y panel's legend title).
-HEADING_NOTE = ("same start pose; the replayed gait is symmetric,\nso it cannot turn: the fit compares "
-                "distance\nalong the head axis and detrended yaw, not the turn")
+HEADING_NOTE = (
+    "same start pose; the replayed gait is symmetric,\nso it cannot turn: the fit compares "
+    "distance\nalong the head axis and detrended yaw, not the turn"
+)
 
 
 def _name(case: ReplayCase) -> str:
@@ -49,8 +51,14 @@ def head_paths(ax, measured: HeadTrack, simulated: HeadTrack) -> None:
     ax.legend(fontsize=7, title=HEADING_NOTE, title_fontsize=6)
 
 
-def plot_fit(replay: Replay, cases: Sequence[ReplayCase], poses: Sequence[np.ndarray],
-             path: str | Path, title: str, beats: Sequence[dict] | None = None) -> Path:
+def plot_fit(
+    replay: Replay,
+    cases: Sequence[ReplayCase],
+    poses: Sequence[np.ndarray],
+    path: str | Path,
+    title: str,
+    beats: Sequence[dict] | None = None,
+) -> Path:
     """Three rows per recording: head position vs time, trajectory overlay, lateral tail-tip motion.
 
     ``beats`` (:func:`symfish.identify.beat.beat_figures` per recording) titles the rows with the
@@ -70,9 +78,12 @@ def plot_fit(replay: Replay, cases: Sequence[ReplayCase], poses: Sequence[np.nda
         head_paths(ax, case.track, sim)
         if beats:
             b = beats[j]
-            ax.set_title(f"yaw {b['yaw_amplitude_measured_deg']:.1f}° / {b['yaw_amplitude_simulated_deg']:.1f}°, "
-                         f"surge {1000 * b['surge_amplitude_measured_m_s']:.0f} / "
-                         f"{1000 * b['surge_amplitude_simulated_m_s']:.0f} mm/s (meas. / sim.)", fontsize=8)
+            ax.set_title(
+                f"yaw {b['yaw_amplitude_measured_deg']:.1f}° / {b['yaw_amplitude_simulated_deg']:.1f}°, "
+                f"surge {1000 * b['surge_amplitude_measured_m_s']:.0f} / "
+                f"{1000 * b['surge_amplitude_simulated_m_s']:.0f} mm/s (meas. / sim.)",
+                fontsize=8,
+            )
         ax = axes[2, j]
         tip = chain_polyline(chain, case.gait.angles(t))[:, -1, 1]
         rec = case.recording
@@ -84,16 +95,24 @@ def plot_fit(replay: Replay, cases: Sequence[ReplayCase], poses: Sequence[np.nda
         ax.set(xlabel="t (s)", ylabel="lateral (mm)")
         if beats:
             b = beats[j]
-            ax.set_title(f"tip amplitude {100 * b['tip_amplitude_ratio']:.1f} % of the fin marker's, "
-                         f"phase {b['tip_phase_deg']:+.1f}°", fontsize=8)
+            ax.set_title(
+                f"tip amplitude {100 * b['tip_amplitude_ratio']:.1f} % of the fin marker's, "
+                f"phase {b['tip_phase_deg']:+.1f}°",
+                fontsize=8,
+            )
         ax.legend(fontsize=7)
     fig.suptitle(title)
     fig.tight_layout()
     return save(fig, path)
 
 
-def plot_speeds(predictions: Sequence[Prediction], path: str | Path, title: str,
-                peer: Sequence[float] | None = None, fitted_on: Sequence[str] = ()) -> Path:
+def plot_speeds(
+    predictions: Sequence[Prediction],
+    path: str | Path,
+    title: str,
+    peer: Sequence[float] | None = None,
+    fitted_on: Sequence[str] = (),
+) -> Path:
     """Cruising speed vs tail-beat frequency: measured points, predictions with their 95 % bands as error
     bars where they have one (and the EBT peer); one point per recording, none joined by a line."""
     fig, ax = plt.subplots(figsize=(6, 4))
@@ -102,20 +121,36 @@ def plot_speeds(predictions: Sequence[Prediction], path: str | Path, title: str,
     speed = np.array([p.predicted_speed_m_s for p in predictions])
     banded = [p.predicted_speed_low_m_s is not None for p in predictions]
     if any(banded):
-        lo = np.array([p.predicted_speed_low_m_s if b else p.predicted_speed_m_s
-                       for p, b in zip(predictions, banded, strict=True)])
-        hi = np.array([p.predicted_speed_high_m_s if b else p.predicted_speed_m_s
-                       for p, b in zip(predictions, banded, strict=True)])
-        ax.errorbar(f, speed, yerr=[speed - lo, hi - speed], fmt="C1s", ls="none", capsize=3,
-                    label="symfish prediction (95 % band)")
+        lo = np.array(
+            [
+                p.predicted_speed_low_m_s if b else p.predicted_speed_m_s
+                for p, b in zip(predictions, banded, strict=True)
+            ]
+        )
+        hi = np.array(
+            [
+                p.predicted_speed_high_m_s if b else p.predicted_speed_m_s
+                for p, b in zip(predictions, banded, strict=True)
+            ]
+        )
+        ax.errorbar(
+            f,
+            speed,
+            yerr=[speed - lo, hi - speed],
+            fmt="C1s",
+            ls="none",
+            capsize=3,
+            label="symfish prediction (95 % band)",
+        )
     else:
         ax.plot(f, speed, "C1s", ls="none", label="symfish prediction")
     if peer is not None:
         ax.plot(f, peer, "C2^", ls="none", label="EBT peer")
     for p in predictions:
         if Path(p.file).name in fitted_on:
-            ax.annotate("fit", (p.tail_beat_hz, p.measured_speed_m_s), textcoords="offset points",
-                        xytext=(4, -10), fontsize=7)
+            ax.annotate(
+                "fit", (p.tail_beat_hz, p.measured_speed_m_s), textcoords="offset points", xytext=(4, -10), fontsize=7
+            )
     ax.set(xlabel="tail-beat frequency (Hz)", ylabel="cruising speed (m/s)", title=title)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)

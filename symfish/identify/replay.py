@@ -100,7 +100,7 @@ def _stage(system: SwimSystem, nc: int) -> ca.Function:
     rhs = system.functions["rhs"]
     x, p = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p)
     f = rhs(x, p)
-    return ca.Function("replay_stage", [x, p], [f, ca.jacobian(f, x), ca.jacobian(f, p[system.n_p - nc:])])
+    return ca.Function("replay_stage", [x, p], [f, ca.jacobian(f, x), ca.jacobian(f, p[system.n_p - nc :])])
 
 
 def _rk4_frame(system: SwimSystem, nc: int, h: float) -> ca.Function:
@@ -116,12 +116,12 @@ def _rk4_frame(system: SwimSystem, nc: int, h: float) -> ca.Function:
     k2, K2 = at(x + h / 2 * k1, S + h / 2 * K1)
     k3, K3 = at(x + h / 2 * k2, S + h / 2 * K2)
     k4, K4 = at(x + h * k3, S + h * K3)
-    return ca.Function("replay_step", [x, S, p], [x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4),
-                                                 S + h / 6 * (K1 + 2 * K2 + 2 * K3 + K4)])
+    return ca.Function(
+        "replay_step", [x, S, p], [x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4), S + h / 6 * (K1 + 2 * K2 + 2 * K3 + K4)]
+    )
 
 
-def build_replay(model: FishModel, fps: float, order: int = 6, substeps: int = 1,
-                 compiled: bool = True) -> Replay:
+def build_replay(model: FishModel, fps: float, order: int = 6, substeps: int = 1, compiled: bool = True) -> Replay:
     """The replay swimmer of ``model`` at ``fps`` frames/s, RK4 step ``1/(fps·substeps)`` s."""
     dyn = build_dynamics(model)
     system = build_swim(model, dyn, fourier_motion(model.n_joints, order), coefficients=True, lean=True)
@@ -129,9 +129,10 @@ def build_replay(model: FishModel, fps: float, order: int = 6, substeps: int = 1
     ns = nc + N_START
     x, S, p = ca.MX.sym("x", nx), ca.MX.sym("S", nx, ns), ca.MX.sym("p", npar)
     step = _rk4_frame(system, nc, 1.0 / (fps * substeps))
-    Xs, Ss = step.mapaccum("frame", substeps, [0, 1], [0, 1])(x, S, p)   # every substep, side by side
-    frame = ca.Function(f"replay_{model.name}_{order}", [x, S, p], [Xs[:, -1], Ss[:, -ns:]], ["x", "S", "p"],
-                        ["x_next", "S_next"])
+    Xs, Ss = step.mapaccum("frame", substeps, [0, 1], [0, 1])(x, S, p)  # every substep, side by side
+    frame = ca.Function(
+        f"replay_{model.name}_{order}", [x, S, p], [Xs[:, -1], Ss[:, -ns:]], ["x", "S", "p"], ["x_next", "S_next"]
+    )
     if compiled:
         library = build_library(generate_c([frame]), frame.name(), REPLAY_FLAGS, REPLAY_COMPILERS)
         frame = load_external([frame.name()], library)[frame.name()]
@@ -150,10 +151,9 @@ def _smooth_start(t: np.ndarray, v: np.ndarray, f: float) -> tuple[float, float]
 
 def initial_state(model: FishModel, track: HeadTrack, f: float, head_distance_m: float) -> np.ndarray:
     """Prescribed-mode start state ``(t=0, X, Y, ψ, Ẋ, Ẏ, ψ̇)`` of frame 0 (joint 1) from the head track."""
-    ahead = model.links[0].length_m - head_distance_m / 2       # joint 1 → head-marker midpoint
+    ahead = model.links[0].length_m - head_distance_m / 2  # joint 1 → head-marker midpoint
     origin = track.xy - ahead * track.axis
-    pose, rate = zip(*(_smooth_start(track.t, v, f) for v in (origin[:, 0], origin[:, 1], track.yaw)),
-                     strict=True)
+    pose, rate = zip(*(_smooth_start(track.t, v, f) for v in (origin[:, 0], origin[:, 1], track.yaw)), strict=True)
     return np.array([0.0, *pose, *rate])
 
 
@@ -161,13 +161,16 @@ def replay_case(replay: Replay, rec: Recording, gait: MeasuredGait) -> ReplayCas
     """Prepare a recording for the fit and the prediction (:func:`symfish.identify.fit.identify`,
     :func:`symfish.identify.fit.predict`)."""
     if abs(rec.fps - replay.fps) > 1e-9:
-        raise IdentifyError("recordings must share the frame rate of the replay",
-                            [BadValue("fps", rec.fps, f"{replay.fps} (as the first recording)", rec.file)])
+        raise IdentifyError(
+            "recordings must share the frame rate of the replay",
+            [BadValue("fps", rec.fps, f"{replay.fps} (as the first recording)", rec.file)],
+        )
     if gait.order > replay.order:
         raise IdentifyError(f"{rec.file}: gait order {gait.order} above the replay's {replay.order}")
     if replay.model.base != "planar":
-        raise IdentifyError("identification needs a planar model", [BadValue("model.base", replay.model.base,
-                                                                             "planar")])
+        raise IdentifyError(
+            "identification needs a planar model", [BadValue("model.base", replay.model.base, "planar")]
+        )
     track = head_track(rec)
     d = float(np.median(np.linalg.norm(rec.xy[:, rec.head[0]] - rec.xy[:, rec.head[1]], axis=1)))
     try:

@@ -36,8 +36,14 @@ from symfish.model import FishModel, load_model
 from symfish.skin_friction import with_friction_law
 from symfish.water.records import coefficient_names, default_coefficients
 
-__all__ = ["IdentifyReport", "load_cases", "run_identify", "run_predict", "write_predictions",
-           "write_predictions_netcdf"]
+__all__ = [
+    "IdentifyReport",
+    "load_cases",
+    "run_identify",
+    "run_predict",
+    "write_predictions",
+    "write_predictions_netcdf",
+]
 
 Progress = Callable[[str], None]
 
@@ -57,9 +63,16 @@ class IdentifyReport:
     beats: list[dict] = field(default_factory=list)
 
 
-def load_cases(model: FishModel, files: Sequence[str | Path], fps: float, scale: MarkerScale | None,
-               head: tuple[int, int], repair: bool = False, order: int = 6,
-               progress: Progress | None = None) -> tuple[Replay, list[ReplayCase], float]:
+def load_cases(
+    model: FishModel,
+    files: Sequence[str | Path],
+    fps: float,
+    scale: MarkerScale | None,
+    head: tuple[int, int],
+    repair: bool = False,
+    order: int = 6,
+    progress: Progress | None = None,
+) -> tuple[Replay, list[ReplayCase], float]:
     """Read recordings, fit their gaits, build the replay: (replay, cases, build seconds)."""
     if not files:
         raise IdentifyError("no recordings given", [BadValue("--markers", [], "one or more CSV files")])
@@ -72,8 +85,9 @@ def load_cases(model: FishModel, files: Sequence[str | Path], fps: float, scale:
     gaits = [measured_gait(r, model, max_order=order) for r in recs]
     for r, g in zip(recs, gaits, strict=True):
         if progress:
-            progress(f"{Path(r.file).name}: {g.f_hz:.3f} Hz, Fourier order {g.order}, "
-                     f"body residual {g.residual_mm:.2f} mm")
+            progress(
+                f"{Path(r.file).name}: {g.f_hz:.3f} Hz, Fourier order {g.order}, body residual {g.residual_mm:.2f} mm"
+            )
     t0 = time.perf_counter()
     if progress:
         progress(f"building the replay swimmer of {model.name} (compiled once, then cached)")
@@ -81,10 +95,18 @@ def load_cases(model: FishModel, files: Sequence[str | Path], fps: float, scale:
     return replay, [replay_case(replay, r, g) for r, g in zip(recs, gaits, strict=True)], time.perf_counter() - t0
 
 
-def run_identify(model_source: str | Path, files: Sequence[str | Path], fps: float,
-                 scale: MarkerScale | None, head: tuple[int, int], out_dir: str | Path,
-                 fit: Sequence[str] | None = None, repair: bool = False,
-                 progress: Progress | None = None, friction_law: str | None = None) -> IdentifyReport:
+def run_identify(
+    model_source: str | Path,
+    files: Sequence[str | Path],
+    fps: float,
+    scale: MarkerScale | None,
+    head: tuple[int, int],
+    out_dir: str | Path,
+    fit: Sequence[str] | None = None,
+    repair: bool = False,
+    progress: Progress | None = None,
+    friction_law: str | None = None,
+) -> IdentifyReport:
     """Identify ``model_source``'s coefficients on ``files`` and write the results into ``out_dir``.
 
     ``friction_law`` (:data:`symfish.skin_friction.FRICTION_LAWS`) swims the model
@@ -106,30 +128,55 @@ def run_identify(model_source: str | Path, files: Sequence[str | Path], fps: flo
     band = {"tail_beat_hz": (min(freqs), max(freqs)), "tail_amplitude_m": (min(amps), max(amps))}
     calibrated = write_calibrated(model, result, shas, out, band)
     plot = plot_fit(replay, cases, poses, out / "identify.png", f"{model.name}: identified coefficients", beats)
-    doc = {"model": model.name, "model_sha256": model.sha256, "calibrated_model": calibrated.name,
-           "friction_law": model.water.friction_law,
-           "fitted": list(result.names), "values": result.values.tolist(),
-           "std_errors": result.std_errors.tolist(), "correlation": result.correlation.tolist(),
-           "covariance": None if result.covariance is None else result.covariance.tolist(),
-           "covariance_inflation": result.inflation, "band": band,
-           "coefficients": dict(zip(coefficient_names(model), result.coefficients.tolist(), strict=True)),
-           "start": dict(zip(coefficient_names(model), result.start.tolist(), strict=True)),
-           "condition_number": result.condition, "warnings": list(result.warnings),
-           "residual_rms_m": result.residual_rms_m, "rollouts": result.rollouts,
-           "jacobian_evaluations": result.jacobians, "fit_seconds": result.seconds,
-           "build_seconds": build_s, "status": result.status,
-           "recordings": [{"file": c.recording.file, "sha256": c.recording.sha256,
-                           "fourier_order": c.gait.order, "body_residual_mm": c.gait.residual_mm, **s,
-                           "within_beat": b}
-                          for c, s, b in zip(cases, summaries, beats, strict=True)]}
+    doc = {
+        "model": model.name,
+        "model_sha256": model.sha256,
+        "calibrated_model": calibrated.name,
+        "friction_law": model.water.friction_law,
+        "fitted": list(result.names),
+        "values": result.values.tolist(),
+        "std_errors": result.std_errors.tolist(),
+        "correlation": result.correlation.tolist(),
+        "covariance": None if result.covariance is None else result.covariance.tolist(),
+        "covariance_inflation": result.inflation,
+        "band": band,
+        "coefficients": dict(zip(coefficient_names(model), result.coefficients.tolist(), strict=True)),
+        "start": dict(zip(coefficient_names(model), result.start.tolist(), strict=True)),
+        "condition_number": result.condition,
+        "warnings": list(result.warnings),
+        "residual_rms_m": result.residual_rms_m,
+        "rollouts": result.rollouts,
+        "jacobian_evaluations": result.jacobians,
+        "fit_seconds": result.seconds,
+        "build_seconds": build_s,
+        "status": result.status,
+        "recordings": [
+            {
+                "file": c.recording.file,
+                "sha256": c.recording.sha256,
+                "fourier_order": c.gait.order,
+                "body_residual_mm": c.gait.residual_mm,
+                **s,
+                "within_beat": b,
+            }
+            for c, s, b in zip(cases, summaries, beats, strict=True)
+        ],
+    }
     js = atomic_write_text(out / "identify.json", json.dumps(doc, indent=2) + "\n")
     nc = write_netcdf(fit_dataset(model, result, shas), out / "identify.nc")
     return IdentifyReport(model, result, calibrated, js, plot, nc, summaries, build_s, beats)
 
 
-def run_predict(model_source: str | Path, files: Sequence[str | Path], fps: float,
-                scale: MarkerScale | None, head: tuple[int, int], plot: str | Path | None = None,
-                repair: bool = False, progress: Progress | None = None) -> list[Prediction]:
+def run_predict(
+    model_source: str | Path,
+    files: Sequence[str | Path],
+    fps: float,
+    scale: MarkerScale | None,
+    head: tuple[int, int],
+    plot: str | Path | None = None,
+    repair: bool = False,
+    progress: Progress | None = None,
+) -> list[Prediction]:
     """Measured vs predicted cruising speed of each recording swum by ``model_source``.
 
     A calibrated model (its file records the fit's covariance, :func:`read_calibration`) gives each
@@ -139,8 +186,13 @@ def run_predict(model_source: str | Path, files: Sequence[str | Path], fps: floa
     replay, cases, _ = load_cases(model, files, fps, scale, head, repair, progress=progress)
     cal = read_calibration(model)
     with_band = cal is not None and cal.covariance is not None
-    preds = predict(replay, cases, default_coefficients(model), cal.covariance if with_band else None,
-                    cal.fitted if with_band else ())
+    preds = predict(
+        replay,
+        cases,
+        default_coefficients(model),
+        cal.covariance if with_band else None,
+        cal.fitted if with_band else (),
+    )
     if plot is not None:
         plot_speeds(preds, plot, f"{model.name}: measured vs predicted speed")
     return preds
@@ -154,10 +206,16 @@ def write_predictions(preds: Sequence[Prediction], path: str | Path) -> Path:
     rows = [p.as_dict() for p in preds]
     mean = float(np.mean([abs(p.error_pct) for p in preds])) if preds else None
     banded = [p for p in preds if p.predicted_speed_low_m_s is not None]
-    coverage = (float(np.mean([p.predicted_speed_low_m_s <= p.measured_speed_m_s <= p.predicted_speed_high_m_s
-                               for p in banded])) if banded else None)
-    return atomic_write_text(path, json.dumps({"recordings": rows, "mean_abs_error_pct": mean,
-                                               "band_coverage": coverage}, indent=2) + "\n")
+    coverage = (
+        float(
+            np.mean([p.predicted_speed_low_m_s <= p.measured_speed_m_s <= p.predicted_speed_high_m_s for p in banded])
+        )
+        if banded
+        else None
+    )
+    return atomic_write_text(
+        path, json.dumps({"recordings": rows, "mean_abs_error_pct": mean, "band_coverage": coverage}, indent=2) + "\n"
+    )
 
 
 def write_predictions_netcdf(model_source: str | Path, preds: Sequence[Prediction], path: str | Path) -> Path:

@@ -36,8 +36,16 @@ from symfish.errors import SimulationError
 from symfish.identify.replay import N_START, Replay, ReplayCase
 from symfish.markers.summary import HeadTrack, track_speed
 
-__all__ = ["CaseRun", "run_case", "residual", "simulated_track", "measured_along", "predicted_speed",
-           "YAW_WEIGHT_M", "SPEED_WEIGHT"]
+__all__ = [
+    "CaseRun",
+    "run_case",
+    "residual",
+    "simulated_track",
+    "measured_along",
+    "predicted_speed",
+    "YAW_WEIGHT_M",
+    "SPEED_WEIGHT",
+]
 
 YAW_WEIGHT_M = 0.05
 SPEED_WEIGHT = 1.0  #: the speed residual's weight, in units of T √(N/3) (module docstring)
@@ -53,8 +61,9 @@ class CaseRun:
     J: np.ndarray
 
 
-def run_case(replay: Replay, case: ReplayCase, c: np.ndarray, with_jacobian: bool = True,
-             v0: np.ndarray | None = None) -> CaseRun:
+def run_case(
+    replay: Replay, case: ReplayCase, c: np.ndarray, with_jacobian: bool = True, v0: np.ndarray | None = None
+) -> CaseRun:
     """Replay ``case`` with coefficients ``c`` (and start velocities ``v0``, default the case's).
 
     ``J`` has one column per coefficient, then one per start velocity (Ẋ, Ẏ, ψ̇).
@@ -65,7 +74,7 @@ def run_case(replay: Replay, case: ReplayCase, c: np.ndarray, with_jacobian: boo
     if v0 is not None:
         x[4:7] = v0
     S = np.zeros((x.size, nc))
-    S[4:7, replay.n_coefficients:] = np.eye(N_START)
+    S[4:7, replay.n_coefficients :] = np.eye(N_START)
     n = case.recording.n_frames
     poses, sens = np.empty((n, 3)), np.empty((n, 3, nc))
     poses[0], sens[0] = x[1:4], S[1:4]
@@ -93,8 +102,9 @@ def _detrend(x: np.ndarray) -> np.ndarray:
     return x - (A @ coef).reshape(x.shape)
 
 
-def _residual(replay: Replay, case: ReplayCase, poses: np.ndarray,
-              sens: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+def _residual(
+    replay: Replay, case: ReplayCase, poses: np.ndarray, sens: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray]:
     """Residual (2N + 1) and, with ``sens`` (N×3×m), its exact Jacobian ((2N + 1)×m), by the chain rule."""
     a = replay.model.links[0].length_m - case.head_distance_m / 2
     psi = poses[:, 2]
@@ -107,19 +117,19 @@ def _residual(replay: Replay, case: ReplayCase, poses: np.ndarray,
     s_meas = measured_along(case.track)
     t = np.arange(psi.size) / replay.fps  # the frame times (the recording's, from its first frame)
     slope = _slope_weights(t)
-    r = np.concatenate([s_sim - s_meas, YAW_WEIGHT_M * _detrend(psi - case.track.yaw),
-                        [_speed_weight(t) * slope @ (s_sim - s_meas)]])
+    r = np.concatenate(
+        [s_sim - s_meas, YAW_WEIGHT_M * _detrend(psi - case.track.yaw), [_speed_weight(t) * slope @ (s_sim - s_meas)]]
+    )
     if sens is None:
         return r, np.zeros((r.size, 0))
     eperp = np.stack([-e[:, 1], e[:, 0]], 1)
-    dmid = sens[:, :2, :] + a * eperp[:, :, None] * sens[:, None, 2, :]           # N×2×m
+    dmid = sens[:, :2, :] + a * eperp[:, :, None] * sens[:, None, 2, :]  # N×2×m
     dstep = np.diff(dmid, axis=0)
-    dybar = (sens[1:, 2, :] + sens[:-1, 2, :]) / 2                               # (N−1)×m
+    dybar = (sens[1:, 2, :] + sens[:-1, 2, :]) / 2  # (N−1)×m
     ebperp = np.stack([-eb[:, 1], eb[:, 0]], 1)
     dinc = np.einsum("ijk,ij->ik", dstep, eb) + np.einsum("ij,ij->i", step, ebperp)[:, None] * dybar
     ds = np.concatenate([np.zeros((1, sens.shape[2])), np.cumsum(dinc, axis=0)])
-    return r, np.concatenate([ds, YAW_WEIGHT_M * _detrend(sens[:, 2, :]),
-                              _speed_weight(t) * (slope @ ds)[None, :]])
+    return r, np.concatenate([ds, YAW_WEIGHT_M * _detrend(sens[:, 2, :]), _speed_weight(t) * (slope @ ds)[None, :]])
 
 
 def _slope_weights(t: np.ndarray) -> np.ndarray:

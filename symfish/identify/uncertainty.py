@@ -42,7 +42,7 @@ def autocorrelation_time(x: np.ndarray) -> float:
     spec = np.fft.rfft(x, n=2 * n)
     acf = np.fft.irfft(spec * np.conj(spec))[:n]
     rho = acf / acf[0]
-    pairs = rho[: n - n % 2].reshape(-1, 2).sum(axis=1)     # Γ_i = ρ_2i + ρ_2i+1, Γ_0 includes ρ_0 = 1
+    pairs = rho[: n - n % 2].reshape(-1, 2).sum(axis=1)  # Γ_i = ρ_2i + ρ_2i+1, Γ_0 includes ρ_0 = 1
     stop = int(np.argmax(pairs <= 0)) if np.any(pairs <= 0) else pairs.size
     return float(max(1.0, -1.0 + 2.0 * pairs[:stop].sum()))
 

@@ -21,8 +21,17 @@ from symfish.lazy import lazy_exports
 if TYPE_CHECKING:
     from symfish.model import FishModel
 
-__all__ = ["urdf_text", "write_urdf", "mjcf_text", "write_mjcf", "import_urdf", "write_imported",
-           "ImportedModel", "export_model", "FORMATS"]
+__all__ = [
+    "urdf_text",
+    "write_urdf",
+    "mjcf_text",
+    "write_mjcf",
+    "import_urdf",
+    "write_imported",
+    "ImportedModel",
+    "export_model",
+    "FORMATS",
+]
 
 FORMATS = ("urdf", "mjcf")
 
@@ -40,8 +49,11 @@ def export_model(model: FishModel, fmt: str, out: str | Path) -> Path:
     raise ExportError(f"unknown model format {fmt!r}: one of {', '.join(FORMATS)}")
 
 
-__getattr__, __dir__ = lazy_exports(__name__, {
-    "symfish.interop.mjcf": ("mjcf_text", "write_mjcf"),
-    "symfish.interop.urdf": ("urdf_text", "write_urdf"),
-    "symfish.interop.urdf_import": ("ImportedModel", "import_urdf", "write_imported"),
-})
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "symfish.interop.mjcf": ("mjcf_text", "write_mjcf"),
+        "symfish.interop.urdf": ("urdf_text", "write_urdf"),
+        "symfish.interop.urdf_import": ("ImportedModel", "import_urdf", "write_imported"),
+    },
+)

@@ -69,8 +69,9 @@ def _frame0(point: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     raise AssertionError("unreachable: x and y cannot both be along z")
 
 
-def _next_frame(o: np.ndarray, z: np.ndarray, x_prev: np.ndarray,
-                p: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _next_frame(
+    o: np.ndarray, z: np.ndarray, x_prev: np.ndarray, p: np.ndarray, u: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Origin and x axis of frame i from axis i (o, z) and axis i+1 (p, u)."""
     w = np.cross(z, u)
     r = p - o
@@ -91,15 +92,19 @@ def _next_frame(o: np.ndarray, z: np.ndarray, x_prev: np.ndarray,
     return foot_next, x
 
 
-def _row(o0: np.ndarray, x0: np.ndarray, z0: np.ndarray,
-         o1: np.ndarray, x1: np.ndarray, z1: np.ndarray) -> DhRow:
+def _row(o0: np.ndarray, x0: np.ndarray, z0: np.ndarray, o1: np.ndarray, x1: np.ndarray, z1: np.ndarray) -> DhRow:
     r = o1 - o0
-    return DhRow(math.atan2(float(np.cross(x0, x1) @ z0), float(x0 @ x1)), float(r @ z0),
-                 float(r @ x1), math.atan2(float(np.cross(z0, z1) @ x1), float(z0 @ z1)))
+    return DhRow(
+        math.atan2(float(np.cross(x0, x1) @ z0), float(x0 @ x1)),
+        float(r @ z0),
+        float(r @ x1),
+        math.atan2(float(np.cross(z0, z1) @ x1), float(z0 @ z1)),
+    )
 
 
-def fit_dh(points: list[np.ndarray], axes: list[np.ndarray],
-           last_axes: np.ndarray | None = None) -> tuple[Pose, list[DhRow]]:
+def fit_dh(
+    points: list[np.ndarray], axes: list[np.ndarray], last_axes: np.ndarray | None = None
+) -> tuple[Pose, list[DhRow]]:
     """Frame 0 in the root frame and the n DH rows for joint axes (point, unit direction)."""
     z = _unit(np.asarray(axes[0], dtype=float))
     o, x = _frame0(np.asarray(points[0], dtype=float), z)
@@ -132,7 +137,8 @@ def dh_frames(frame0: Pose, rows: list[DhRow]) -> list[Pose]:
     """DH frames 0…n at q = 0 as the rows compose them (what symfish computes), root frame."""
     frames = [frame0]
     for row in rows:
-        step = Pose(rot_z(row.theta_offset_rad), np.zeros(3)) @ Pose(rot_x(row.alpha_rad),
-                                                                     np.array([row.a_m, 0.0, row.d_m]))
+        step = Pose(rot_z(row.theta_offset_rad), np.zeros(3)) @ Pose(
+            rot_x(row.alpha_rad), np.array([row.a_m, 0.0, row.d_m])
+        )
         frames.append(frames[-1] @ step)
     return frames

@@ -38,8 +38,16 @@ from symfish.errors import BadValue, ModelError
 from symfish.interop.frames import num
 from symfish.model import FishModel
 
-__all__ = ["ModelTables", "model_tables", "toml_value", "parse_toml_value", "flat_fields", "is_numeric",
-           "IN_FORMAT_LINK_KEYS", "IN_FORMAT_JOINT_KEYS"]
+__all__ = [
+    "ModelTables",
+    "model_tables",
+    "toml_value",
+    "parse_toml_value",
+    "flat_fields",
+    "is_numeric",
+    "IN_FORMAT_LINK_KEYS",
+    "IN_FORMAT_JOINT_KEYS",
+]
 
 #: Link fields the URDF/MJCF elements themselves hold (not repeated in the extension).
 IN_FORMAT_LINK_KEYS = ("name", "mass_kg", "com_m", "inertia_kg_m2")
@@ -66,16 +74,22 @@ class ModelTables:
 
 def _plain(value: Any) -> Any:
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        return {f.name: _plain(getattr(value, f.name)) for f in dataclasses.fields(value)
-                if getattr(value, f.name) is not None}
+        return {
+            f.name: _plain(getattr(value, f.name))
+            for f in dataclasses.fields(value)
+            if getattr(value, f.name) is not None
+        }
     if isinstance(value, tuple | list):
         return [_plain(v) for v in value]
     return value
 
 
 def _fields(obj: Any, skip: tuple[str, ...]) -> dict[str, Any]:
-    return {f.name: _plain(getattr(obj, f.name)) for f in dataclasses.fields(obj)
-            if f.name not in skip and getattr(obj, f.name) is not None}
+    return {
+        f.name: _plain(getattr(obj, f.name))
+        for f in dataclasses.fields(obj)
+        if f.name not in skip and getattr(obj, f.name) is not None
+    }
 
 
 def _water_table(model: FishModel) -> dict[str, Any]:
@@ -135,8 +149,9 @@ def parse_toml_value(text: str, file: str, where: str) -> Any:
     try:
         return tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError as exc:
-        raise ModelError(f"cannot import {file}", [BadValue(
-            where, text, f"must be a TOML value (symfish extension): {exc}", file)]) from None
+        raise ModelError(
+            f"cannot import {file}", [BadValue(where, text, f"must be a TOML value (symfish extension): {exc}", file)]
+        ) from None
 
 
 def flat_fields(tables: ModelTables) -> dict[str, Any]:

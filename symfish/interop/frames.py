@@ -25,9 +25,23 @@ import numpy as np
 
 from symfish.model import FishModel, Joint, Link
 
-__all__ = ["Pose", "rot_x", "rot_y", "rot_z", "dh_fixed", "joint_placements", "link_offsets",
-           "inertia_matrix", "box_size", "rpy_of", "rpy_matrix", "quat_of", "num", "nums",
-           "MIN_BOX_M"]
+__all__ = [
+    "Pose",
+    "rot_x",
+    "rot_y",
+    "rot_z",
+    "dh_fixed",
+    "joint_placements",
+    "link_offsets",
+    "inertia_matrix",
+    "box_size",
+    "rpy_of",
+    "rpy_matrix",
+    "quat_of",
+    "num",
+    "nums",
+    "MIN_BOX_M",
+]
 
 #: Smallest box edge written (m): a zero span or volume is drawn this thin.
 MIN_BOX_M = 1e-3
@@ -128,8 +142,12 @@ def rpy_of(R: np.ndarray) -> tuple[float, float, float]:
 def quat_of(R: np.ndarray) -> tuple[float, float, float, float]:
     """Unit quaternion ``(w, x, y, z)`` of a rotation matrix, ``w ≥ 0`` (MuJoCo's order)."""
     w2 = 1.0 + R[0, 0] + R[1, 1] + R[2, 2]
-    candidates = (w2, 1.0 + R[0, 0] - R[1, 1] - R[2, 2], 1.0 - R[0, 0] + R[1, 1] - R[2, 2],
-                  1.0 - R[0, 0] - R[1, 1] + R[2, 2])
+    candidates = (
+        w2,
+        1.0 + R[0, 0] - R[1, 1] - R[2, 2],
+        1.0 - R[0, 0] + R[1, 1] - R[2, 2],
+        1.0 - R[0, 0] - R[1, 1] + R[2, 2],
+    )
     k = int(np.argmax(candidates))
     s = 2.0 * math.sqrt(candidates[k])
     if k == 0:

@@ -37,24 +37,27 @@ def _row(ext: ModelTables, name: str, file: str) -> DhRow | None:
     values = [table[k] for k in ROW_KEYS]
     for key, v in zip(ROW_KEYS, values, strict=True):
         if isinstance(v, bool) or not isinstance(v, int | float):
-            raise ModelError(f"cannot import URDF {file}", [BadValue(
-                f"joint {name!r}.symfish:joint.{key}", v, "must be a number", file)])
+            raise ModelError(
+                f"cannot import URDF {file}",
+                [BadValue(f"joint {name!r}.symfish:joint.{key}", v, "must be a number", file)],
+            )
     return DhRow(*(float(v) for v in values))
 
 
 def _mismatch(chain: UrdfChain, frames: list[Pose], ext: ModelTables) -> str | None:
     for frame, joint in zip(frames, chain.joints, strict=False):
         z = frame.R[:, 2]
-        if np.linalg.norm(z - joint.axis) > MATCH_TOL or \
-                np.linalg.norm(np.cross(frame.p - joint.point_m, joint.axis)) > MATCH_TOL:
+        if (
+            np.linalg.norm(z - joint.axis) > MATCH_TOL
+            or np.linalg.norm(np.cross(frame.p - joint.point_m, joint.axis)) > MATCH_TOL
+        ):
             return f"joint {joint.name!r}'s axis"
     for frame, body in zip(frames, chain.bodies, strict=True):
         centre = ext.links.get(body.name, {}).get("centre_m")
         if body.box is None or centre is None:
             continue
         box = body.box[0]
-        if np.max(np.abs(frame.R - box.R)) > MATCH_TOL or \
-                np.linalg.norm(frame.point(centre) - box.p) > MATCH_TOL:
+        if np.max(np.abs(frame.R - box.R)) > MATCH_TOL or np.linalg.norm(frame.point(centre) - box.p) > MATCH_TOL:
             return f"link {body.name!r}'s box"
     return None
 
@@ -68,8 +71,10 @@ def stored_rows(ext: ModelTables | None, chain: UrdfChain, frame0: Pose) -> tupl
         return None, "symfish extension: not every joint has its DH row; rows fitted to the axes"
     mismatch = _mismatch(chain, dh_frames(frame0, rows), ext)  # type: ignore[arg-type]
     if mismatch is not None:
-        return None, (f"symfish extension: its DH rows do not reproduce {mismatch} (URDF edited after "
-                      f"export?): rows fitted, the extension's link extents and centres not used")
+        return None, (
+            f"symfish extension: its DH rows do not reproduce {mismatch} (URDF edited after "
+            f"export?): rows fitted, the extension's link extents and centres not used"
+        )
     return rows, None  # type: ignore[return-value]
 
 
@@ -82,13 +87,20 @@ def water_fields(ext: ModelTables | None, placeholder: dict[str, float]) -> tupl
         fields[key] = Field(placeholder[key], "ASSUMPTION")
     if "source" not in fields:
         fields["source"] = Field("placeholder values written by symfish import-model")
-    notes = [f"water: {', '.join(missing)} = placeholders (fresh water, the bundled fish's coefficients)"
-             + ("" if ext is not None else "; its other keys take the model format's defaults")] if missing else []
+    notes = (
+        [
+            f"water: {', '.join(missing)} = placeholders (fresh water, the bundled fish's coefficients)"
+            + ("" if ext is not None else "; its other keys take the model format's defaults")
+        ]
+        if missing
+        else []
+    )
     return fields, notes
 
 
-def ext_servos(ext: ModelTables | None, chain: UrdfChain,
-               notes: list[str]) -> tuple[dict[str, dict[str, Field]], list[str]] | None:
+def ext_servos(
+    ext: ModelTables | None, chain: UrdfChain, notes: list[str]
+) -> tuple[dict[str, dict[str, Field]], list[str]] | None:
     """Servo tables and each joint's servo from the extension, or ``None`` when it lacks them."""
     if ext is None:
         return None
@@ -98,10 +110,13 @@ def ext_servos(ext: ModelTables | None, chain: UrdfChain,
     for joint, name in zip(chain.joints, names, strict=True):
         servo = ext.servos[name]
         limit = servo.get("torque_limit_fraction", 0.0) * servo.get("stall_torque_N_m", 0.0)
-        if not math.isclose(limit, joint.effort_N_m, rel_tol=1e-12) or \
-                not math.isclose(servo.get("no_load_speed_rad_s", 0.0), joint.velocity_rad_s, rel_tol=1e-12):
-            notes.append(f"joint {joint.name!r}: URDF effort/velocity ({joint.effort_N_m}, {joint.velocity_rad_s}) "
-                         f"differ from servo {name!r} of the symfish extension; the extension's servo kept")
+        if not math.isclose(limit, joint.effort_N_m, rel_tol=1e-12) or not math.isclose(
+            servo.get("no_load_speed_rad_s", 0.0), joint.velocity_rad_s, rel_tol=1e-12
+        ):
+            notes.append(
+                f"joint {joint.name!r}: URDF effort/velocity ({joint.effort_N_m}, {joint.velocity_rad_s}) "
+                f"differ from servo {name!r} of the symfish extension; the extension's servo kept"
+            )
     used = dict.fromkeys(names)
     return {n: {k: Field(v) for k, v in ext.servos[n].items()} for n in used}, names  # type: ignore[misc]
 

@@ -56,20 +56,32 @@ ROOT_JOINTS = ("root_x", "root_y", "root_yaw")
 
 def _body_content(body: ET.Element, link: Link, offset: Pose) -> None:
     I = offset.R @ inertia_matrix(link) @ offset.R.T  # MuJoCo: fullinertia in the body frame
-    ET.SubElement(body, "inertial", pos=nums(offset.point(link.com_m)), mass=num(link.mass_kg),
-                  fullinertia=nums((I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2])))
+    ET.SubElement(
+        body,
+        "inertial",
+        pos=nums(offset.point(link.com_m)),
+        mass=num(link.mass_kg),
+        fullinertia=nums((I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2])),
+    )
     half = [s / 2 for s in box_size(link)]
-    ET.SubElement(body, "geom", name=f"{link.name}_box", type="box", size=nums(half),
-                  pos=nums(offset.point(link.centre_m)), quat=nums(quat_of(offset.R)),
-                  contype="0", conaffinity="0")
+    ET.SubElement(
+        body,
+        "geom",
+        name=f"{link.name}_box",
+        type="box",
+        size=nums(half),
+        pos=nums(offset.point(link.centre_m)),
+        quat=nums(quat_of(offset.R)),
+        contype="0",
+        conaffinity="0",
+    )
 
 
 def _root(head: ET.Element, base: str) -> None:
     if base == "6dof":
         ET.SubElement(head, "freejoint", name="root")
         return
-    for name, kind, axis in zip(ROOT_JOINTS, ("slide", "slide", "hinge"),
-                                ("1 0 0", "0 1 0", "0 0 1"), strict=True):
+    for name, kind, axis in zip(ROOT_JOINTS, ("slide", "slide", "hinge"), ("1 0 0", "0 1 0", "0 0 1"), strict=True):
         ET.SubElement(head, "joint", name=name, type=kind, axis=axis)
 
 
@@ -82,10 +94,18 @@ def _custom(root: ET.Element, model: FishModel) -> None:
             ET.SubElement(custom, "text", name=name, data=toml_value(value))
 
 
-def mjcf_text(model: FishModel, *, timestep_s: float = 1e-3, gravity: bool = True,
-              viscosity_Pa_s: float | None = None, integrator: str | None = None,
-              kp: float | None = None, kv: float | None = None, force_limited: bool = True,
-              base: str | None = None) -> str:
+def mjcf_text(
+    model: FishModel,
+    *,
+    timestep_s: float = 1e-3,
+    gravity: bool = True,
+    viscosity_Pa_s: float | None = None,
+    integrator: str | None = None,
+    kp: float | None = None,
+    kv: float | None = None,
+    force_limited: bool = True,
+    base: str | None = None,
+) -> str:
     """MJCF text of the model (see the module docstring); ``base`` overrides the model's root."""
     base = base or model.base
     note = f"Root: {'freejoint' if base == '6dof' else 'slide x, slide y, hinge z'} on the head."
@@ -96,8 +116,12 @@ def mjcf_text(model: FishModel, *, timestep_s: float = 1e-3, gravity: bool = Tru
     water = model.water
     if viscosity_Pa_s is None:
         viscosity_Pa_s = water.density_kg_m3 * water.kinematic_viscosity_m2_s
-    option = {"timestep": num(timestep_s), "density": num(water.density_kg_m3),
-              "viscosity": num(viscosity_Pa_s), "gravity": nums((0.0, 0.0, -g))}
+    option = {
+        "timestep": num(timestep_s),
+        "density": num(water.density_kg_m3),
+        "viscosity": num(viscosity_Pa_s),
+        "gravity": nums((0.0, 0.0, -g)),
+    }
     if integrator:
         option["integrator"] = integrator
     ET.SubElement(root, "option", option)
@@ -108,18 +132,29 @@ def mjcf_text(model: FishModel, *, timestep_s: float = 1e-3, gravity: bool = Tru
     _root(body, base)
     _body_content(body, model.links[0], offsets[0])
     for i, (joint, placement) in enumerate(zip(model.joints, joint_placements(model), strict=True)):
-        body = ET.SubElement(body, "body", name=model.links[i + 1].name, pos=nums(placement.p),
-                             quat=nums(quat_of(placement.R)))
-        ET.SubElement(body, "joint", name=joint.name, type="hinge", axis="0 0 1",
-                      range=nums((joint.angle_min_rad, joint.angle_max_rad)))
+        body = ET.SubElement(
+            body, "body", name=model.links[i + 1].name, pos=nums(placement.p), quat=nums(quat_of(placement.R))
+        )
+        ET.SubElement(
+            body,
+            "joint",
+            name=joint.name,
+            type="hinge",
+            axis="0 0 1",
+            range=nums((joint.angle_min_rad, joint.angle_max_rad)),
+        )
         _body_content(body, model.links[i + 1], offsets[i + 1])
     actuators = ET.SubElement(root, "actuator")
     for joint in model.joints:
         limit = joint.servo.torque_limit_fraction * joint.servo.stall_torque_N_m
         gain = kp if kp is not None else limit / 0.05
-        attrs = {"name": f"{joint.name}_servo", "joint": joint.name, "kp": num(gain),
-                 "kv": num(kv if kv is not None else gain * 0.025),
-                 "ctrlrange": nums((joint.angle_min_rad, joint.angle_max_rad))}
+        attrs = {
+            "name": f"{joint.name}_servo",
+            "joint": joint.name,
+            "kp": num(gain),
+            "kv": num(kv if kv is not None else gain * 0.025),
+            "ctrlrange": nums((joint.angle_min_rad, joint.angle_max_rad)),
+        }
         if force_limited:
             attrs["forcerange"] = nums((-limit, limit))
         ET.SubElement(actuators, "position", attrs)

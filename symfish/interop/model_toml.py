@@ -52,9 +52,15 @@ def _lines(table: dict[str, Field | dict]) -> list[str]:
     return out
 
 
-def model_toml(header: list[str], model: dict[str, Field], water: dict[str, Field],
-               servos: dict[str, dict[str, Field]], links: list[dict[str, Field]],
-               joints: list[dict[str, Any]], tables: dict[str, dict[str, Field]] | None = None) -> str:
+def model_toml(
+    header: list[str],
+    model: dict[str, Field],
+    water: dict[str, Field],
+    servos: dict[str, dict[str, Field]],
+    links: list[dict[str, Field]],
+    joints: list[dict[str, Any]],
+    tables: dict[str, dict[str, Field]] | None = None,
+) -> str:
     """The TOML text of a model table (see the module docstring); ``tables``: other tables ([markers])."""
     out = [f"# {line}" for line in header]
     out += ["", "[model]", *_lines(model), "", "[water]", *_lines(water)]

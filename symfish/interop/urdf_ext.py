@@ -61,13 +61,29 @@ def read_urdf_extension(path: str | Path) -> ModelTables | None:
     head = root.find(f"{ns}model")
     if head is None:
         return None
-    servos = {el.get("name", ""): _table(el, file, f"symfish:servo {el.get('name')!r}", ("name",))
-              for el in root.findall(f"{ns}servo")}
-    links = {el.get("name"): _table(el.find(f"{ns}link"), file, f"link {el.get('name')!r}.symfish:link")
-             for el in root.findall("link") if el.find(f"{ns}link") is not None}
-    joints = {el.get("name"): _table(el.find(f"{ns}joint"), file, f"joint {el.get('name')!r}.symfish:joint")
-              for el in root.findall("joint") if el.find(f"{ns}joint") is not None}
-    tables = {el.get("name", ""): _table(el, file, f"symfish:table {el.get('name')!r}", ("name",))
-              for el in root.findall(f"{ns}table")}
-    return ModelTables(_table(head, file, "symfish:model"), _table(root.find(f"{ns}water"), file, "symfish:water"),
-                       servos, links, joints, tables)
+    servos = {
+        el.get("name", ""): _table(el, file, f"symfish:servo {el.get('name')!r}", ("name",))
+        for el in root.findall(f"{ns}servo")
+    }
+    links = {
+        el.get("name"): _table(el.find(f"{ns}link"), file, f"link {el.get('name')!r}.symfish:link")
+        for el in root.findall("link")
+        if el.find(f"{ns}link") is not None
+    }
+    joints = {
+        el.get("name"): _table(el.find(f"{ns}joint"), file, f"joint {el.get('name')!r}.symfish:joint")
+        for el in root.findall("joint")
+        if el.find(f"{ns}joint") is not None
+    }
+    tables = {
+        el.get("name", ""): _table(el, file, f"symfish:table {el.get('name')!r}", ("name",))
+        for el in root.findall(f"{ns}table")
+    }
+    return ModelTables(
+        _table(head, file, "symfish:model"),
+        _table(root.find(f"{ns}water"), file, "symfish:water"),
+        servos,
+        links,
+        joints,
+        tables,
+    )

@@ -53,11 +53,20 @@ from symfish.water.catalogue import CORE
 __all__ = ["ImportedModel", "import_urdf", "write_imported", "PLACEHOLDER_WATER", "PLACEHOLDER_SERVO"]
 
 #: fresh water and today's terms' coefficients at their records' defaults (:data:`symfish.water.catalogue.CORE`)
-PLACEHOLDER_WATER = {"density_kg_m3": 1000.0, "gravity_m_s2": 9.81,
-                     **{s.key: s.default for s in CORE if s.key != "trailing_edge_scale"}}
+PLACEHOLDER_WATER = {
+    "density_kg_m3": 1000.0,
+    "gravity_m_s2": 9.81,
+    **{s.key: s.default for s in CORE if s.key != "trailing_edge_scale"},
+}
 PLACEHOLDER_SERVO = {"stall_torque_N_m": 1.108, "no_load_speed_rad_s": 5.24}  # HS-5646WP
-_CALIBRATION = {"neutral_us": 1500, "us_per_rad": 572.96, "direction": 1, "min_us": 900,
-                "max_us": 2100, "deadband_us": 3}
+_CALIBRATION = {
+    "neutral_us": 1500,
+    "us_per_rad": 572.96,
+    "direction": 1,
+    "min_us": 900,
+    "max_us": 2100,
+    "deadband_us": 3,
+}
 _FRACTION = 0.5
 
 
@@ -75,12 +84,21 @@ class ImportedModel:
 
 def _inertial_fields(body: UrdfBody, frame: Pose, file: str) -> dict[str, Field]:
     if body.mass_kg <= 0:
-        raise ModelError(f"cannot import URDF {file}", [BadValue(
-            f"link {body.name!r}.inertial.mass", body.mass_kg,
-            f"symfish needs a mass > 0 per moving body (links merged: {body.links})", file)])
+        raise ModelError(
+            f"cannot import URDF {file}",
+            [
+                BadValue(
+                    f"link {body.name!r}.inertial.mass",
+                    body.mass_kg,
+                    f"symfish needs a mass > 0 per moving body (links merged: {body.links})",
+                    file,
+                )
+            ],
+        )
     I = frame.R.T @ body.inertia_kg_m2 @ frame.R
     fields: dict[str, Field] = {
-        "name": Field(body.name), "mass_kg": Field(body.mass_kg),
+        "name": Field(body.name),
+        "mass_kg": Field(body.mass_kg),
         "com_m": Field([float(v) for v in frame.inverse().point(body.com_m)]),
         "inertia_kg_m2": Field([I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]]),
     }
@@ -89,27 +107,42 @@ def _inertial_fields(body: UrdfBody, frame: Pose, file: str) -> dict[str, Field]
     return fields
 
 
-def _geometry(body: UrdfBody, frame: Pose, default_length: float,
-              density: float) -> tuple[dict[str, Field], dict[str, str]]:
+def _geometry(
+    body: UrdfBody, frame: Pose, default_length: float, density: float
+) -> tuple[dict[str, Field], dict[str, str]]:
     """The link's section, volume and centres from its box (or placeholders), and what was assumed."""
     inv = frame.inverse()
     if body.box is not None:
         box_frame, size = body.box
         A = np.abs(frame.R.T @ box_frame.R)  # box edges projected on the DH axes
-        return ({"length_m": Field(float(A[0] @ size)),
-                 "centre_m": Field([float(v) for v in inv.point(box_frame.p)]),
-                 "span_m": Field(float(A[2] @ size)), "width_m": Field(float(A[1] @ size)),
-                 "volume_m3": Field(float(np.prod(size)), "ASSUMPTION: the box's volume")},
-                {"volume_m3": "the box's volume", "buoyancy_centre_m": "the box's centre"})
+        return (
+            {
+                "length_m": Field(float(A[0] @ size)),
+                "centre_m": Field([float(v) for v in inv.point(box_frame.p)]),
+                "span_m": Field(float(A[2] @ size)),
+                "width_m": Field(float(A[1] @ size)),
+                "volume_m3": Field(float(np.prod(size)), "ASSUMPTION: the box's volume"),
+            },
+            {"volume_m3": "the box's volume", "buoyancy_centre_m": "the box's centre"},
+        )
     why = "no box visual/collision in the URDF"
     com = [float(v) for v in inv.point(body.com_m)]
-    return ({"length_m": Field(max(default_length, 1e-3), f"ASSUMPTION ({why}): joint-to-joint distance"),
-             "centre_m": Field(com, "ASSUMPTION: at the COM"),
-             "span_m": Field(0.0, "ASSUMPTION: 0 = no water forces on this link; set the body depth"),
-             "volume_m3": Field(body.mass_kg / density, "ASSUMPTION: neutrally buoyant, mass / density")},
-            {"length_m": f"joint-to-joint distance ({why})", "centre_m": "the COM",
-             "span_m": "0 (no water forces)", "width_m": "the span", "volume_m3": "mass / density (neutral)",
-             "buoyancy_centre_m": "the centre"})
+    return (
+        {
+            "length_m": Field(max(default_length, 1e-3), f"ASSUMPTION ({why}): joint-to-joint distance"),
+            "centre_m": Field(com, "ASSUMPTION: at the COM"),
+            "span_m": Field(0.0, "ASSUMPTION: 0 = no water forces on this link; set the body depth"),
+            "volume_m3": Field(body.mass_kg / density, "ASSUMPTION: neutrally buoyant, mass / density"),
+        },
+        {
+            "length_m": f"joint-to-joint distance ({why})",
+            "centre_m": "the COM",
+            "span_m": "0 (no water forces)",
+            "width_m": "the span",
+            "volume_m3": "mass / density (neutral)",
+            "buoyancy_centre_m": "the centre",
+        },
+    )
 
 
 def _ext_geometry(ext: ModelTables | None, name: str) -> dict[str, Field] | None:
@@ -121,9 +154,17 @@ def _ext_geometry(ext: ModelTables | None, name: str) -> dict[str, Field] | None
 
 def _limits(joint: UrdfJoint, file: str, notes: list[str]) -> tuple[Field, Field]:
     if joint.lower_rad > 0 or joint.upper_rad < 0:
-        raise ModelError(f"cannot import URDF {file}", [BadValue(
-            f"joint {joint.name!r}.limit", [joint.lower_rad, joint.upper_rad],
-            "symfish needs lower <= 0 <= upper (the zero angle is the servo's neutral)", file)])
+        raise ModelError(
+            f"cannot import URDF {file}",
+            [
+                BadValue(
+                    f"joint {joint.name!r}.limit",
+                    [joint.lower_rad, joint.upper_rad],
+                    "symfish needs lower <= 0 <= upper (the zero angle is the servo's neutral)",
+                    file,
+                )
+            ],
+        )
     out = []
     for value, bound in ((joint.lower_rad, -math.pi), (joint.upper_rad, math.pi)):
         if abs(value) > math.pi:
@@ -141,8 +182,7 @@ def _servo_key(joint: UrdfJoint) -> tuple[float, float, bool]:
 
 
 def _servos(chain: UrdfChain, notes: list[str]) -> tuple[dict[str, dict[str, Field]], list[str]]:
-    notes.append(f"servos: voltage 6 V, mass 0 kg, torque_limit_fraction {_FRACTION} (stall = effort / "
-                 f"{_FRACTION})")
+    notes.append(f"servos: voltage 6 V, mass 0 kg, torque_limit_fraction {_FRACTION} (stall = effort / {_FRACTION})")
     names: dict[tuple[float, float, bool], str] = {}
     per_joint = []
     for joint in chain.joints:
@@ -155,19 +195,30 @@ def _servos(chain: UrdfChain, notes: list[str]) -> tuple[dict[str, dict[str, Fie
     tables = {}
     for (stall, speed, placeholder), name in names.items():
         note = "ASSUMPTION: HS-5646WP" if placeholder else f"ASSUMPTION: URDF effort / {_FRACTION}"
-        tables[name] = {"stall_torque_N_m": Field(stall, note),
-                        "no_load_speed_rad_s": Field(speed, None if not placeholder else note),
-                        "voltage_V": Field(6.0, "ASSUMPTION"), "mass_kg": Field(0.0, "ASSUMPTION: in the link masses"),
-                        "torque_limit_fraction": Field(_FRACTION, "ASSUMPTION")}
+        tables[name] = {
+            "stall_torque_N_m": Field(stall, note),
+            "no_load_speed_rad_s": Field(speed, None if not placeholder else note),
+            "voltage_V": Field(6.0, "ASSUMPTION"),
+            "mass_kg": Field(0.0, "ASSUMPTION: in the link masses"),
+            "torque_limit_fraction": Field(_FRACTION, "ASSUMPTION"),
+        }
     return tables, per_joint
 
 
-def _joint_fields(joint: UrdfJoint, row: DhRow, servo: str, file: str, notes: list[str],
-                 ext: ModelTables | None) -> dict[str, Field]:
+def _joint_fields(
+    joint: UrdfJoint, row: DhRow, servo: str, file: str, notes: list[str], ext: ModelTables | None
+) -> dict[str, Field]:
     lo, hi = _limits(joint, file, notes)
-    fields = {"name": Field(joint.name), "servo": Field(servo), "theta_offset_rad": Field(row.theta_offset_rad),
-              "d_m": Field(row.d_m), "a_m": Field(row.a_m), "alpha_rad": Field(row.alpha_rad),
-              "angle_min_rad": lo, "angle_max_rad": hi}
+    fields = {
+        "name": Field(joint.name),
+        "servo": Field(servo),
+        "theta_offset_rad": Field(row.theta_offset_rad),
+        "d_m": Field(row.d_m),
+        "a_m": Field(row.a_m),
+        "alpha_rad": Field(row.alpha_rad),
+        "angle_min_rad": lo,
+        "angle_max_rad": hi,
+    }
     extra = joint_extra(ext, joint.name)  # the calibration and any other key of the extension
     if "calibration" not in extra:
         note = "ASSUMPTION: placeholder calibration, calibrate the servo"
@@ -176,8 +227,15 @@ def _joint_fields(joint: UrdfJoint, row: DhRow, servo: str, file: str, notes: li
     return {**fields, **extra}
 
 
-def _links(chain: UrdfChain, rows: list[DhRow], frames: list[Pose], ext: ModelTables | None,
-           use_geometry: bool, density: float, notes: list[str]) -> list[dict[str, Field]]:
+def _links(
+    chain: UrdfChain,
+    rows: list[DhRow],
+    frames: list[Pose],
+    ext: ModelTables | None,
+    use_geometry: bool,
+    density: float,
+    notes: list[str],
+) -> list[dict[str, Field]]:
     links = []
     for k, body in enumerate(chain.bodies):
         fields = _inertial_fields(body, frames[k], chain.file)
@@ -209,8 +267,9 @@ def _import(chain: UrdfChain, ext: ModelTables | None, base: str | None) -> Impo
         if ext is None:
             notes.append("base: planar (a URDF has no floating base; --base 6dof for a 6-DOF one)")
     last_box = chain.bodies[-1].box
-    frame0, rows = fit_dh([j.point_m for j in chain.joints], [j.axis for j in chain.joints],
-                          None if last_box is None else last_box[0].R)
+    frame0, rows = fit_dh(
+        [j.point_m for j in chain.joints], [j.axis for j in chain.joints], None if last_box is None else last_box[0].R
+    )
     stored, why = stored_rows(ext, chain, frame0)
     if why:
         notes.append(why)
@@ -220,19 +279,28 @@ def _import(chain: UrdfChain, ext: ModelTables | None, base: str | None) -> Impo
     notes += more
     links = _links(chain, rows, frames, ext, stored is not None, float(water["density_kg_m3"].value), notes)
     servos, per_joint = ext_servos(ext, chain, notes) or _servos(chain, notes)
-    joints = [_joint_fields(j, r, s, chain.file, notes, ext)
-              for j, r, s in zip(chain.joints, rows, per_joint, strict=True)]
-    description = (ext.model.get("description") if ext is not None else None) or \
-        f"imported from {Path(chain.file).name} by symfish import-model"
-    text = model_toml(_header(chain, base, frame0, ext is not None, stored is not None),
-                      {"name": Field(chain.name), "description": Field(description), "base": Field(base)},
-                      water, servos, links, joints,
-                      {} if ext is None else {n: {k: Field(v) for k, v in t.items()} for n, t in ext.tables.items()})
+    joints = [
+        _joint_fields(j, r, s, chain.file, notes, ext) for j, r, s in zip(chain.joints, rows, per_joint, strict=True)
+    ]
+    description = (
+        ext.model.get("description") if ext is not None else None
+    ) or f"imported from {Path(chain.file).name} by symfish import-model"
+    text = model_toml(
+        _header(chain, base, frame0, ext is not None, stored is not None),
+        {"name": Field(chain.name), "description": Field(description), "base": Field(base)},
+        water,
+        servos,
+        links,
+        joints,
+        {} if ext is None else {n: {k: Field(v) for k, v in t.items()} for n, t in ext.tables.items()},
+    )
     model = parse_model(tomllib.loads(text), f"<imported from {chain.file}>")
     tilt = math.acos(max(-1.0, min(1.0, float(frame0.R[2, 2]))))
     if base == "planar" and tilt > 1e-9:
-        notes.append(f"planar base: the swimming plane is DH frame 0's x-y plane, tilted {tilt:.6g} rad "
-                     f"from root link {chain.root_link!r}'s x-y plane (joint 1's axis is not the root's +z)")
+        notes.append(
+            f"planar base: the swimming plane is DH frame 0's x-y plane, tilted {tilt:.6g} rad "
+            f"from root link {chain.root_link!r}'s x-y plane (joint 1's axis is not the root's +z)"
+        )
     return ImportedModel(text, model, tuple(notes), frame0, chain.root_link, chain.file)
 
 
@@ -242,8 +310,11 @@ def _reach(frame: Pose, body: UrdfBody) -> float:
 
 
 def _header(chain: UrdfChain, base: str, frame0: Pose, extension: bool, stored: bool) -> list[str]:
-    rows = ("DH rows from the symfish extension (they reproduce the URDF's joint axes and boxes)." if stored
-            else "DH rows fitted to the joint axes (common normals).")
+    rows = (
+        "DH rows from the symfish extension (they reproduce the URDF's joint axes and boxes)."
+        if stored
+        else "DH rows fitted to the joint axes (common normals)."
+    )
     return [
         f"Imported by symfish import-model from {Path(chain.file).name} (robot {chain.name!r}).",
         f"Joint angles are the URDF's. {rows}",

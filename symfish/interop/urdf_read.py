@@ -94,12 +94,15 @@ def _vector(file: str, el: ET.Element | None, key: str, default: str, where: str
 
 def _origin(file: str, el: ET.Element, where: str) -> Pose:
     o = el.find("origin")
-    return Pose(rpy_matrix(_vector(file, o, "rpy", "0 0 0", f"{where}.origin", ANGLE_RAD)),
-                _vector(file, o, "xyz", "0 0 0", f"{where}.origin", POSITION_M))
+    return Pose(
+        rpy_matrix(_vector(file, o, "rpy", "0 0 0", f"{where}.origin", ANGLE_RAD)),
+        _vector(file, o, "xyz", "0 0 0", f"{where}.origin", POSITION_M),
+    )
 
 
-def _number(file: str, el: ET.Element | None, key: str, where: str, bound: Bound,
-            default: float | None = None) -> float:
+def _number(
+    file: str, el: ET.Element | None, key: str, where: str, bound: Bound, default: float | None = None
+) -> float:
     text = None if el is None else el.get(key)
     if text is None:
         if default is not None:
@@ -123,8 +126,9 @@ def _add_inertial(file: str, body: UrdfBody, link: ET.Element, pose: Pose) -> No
     where = f"link {link.get('name')!r}.inertial"
     m = _number(file, inertial.find("mass"), "value", f"{where}.mass", MASS_KG)
     el = inertial.find("inertia")
-    ixx, ixy, ixz, iyy, iyz, izz = (_number(file, el, k, f"{where}.inertia", INERTIA_KG_M2, 0.0)
-                                    for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"))
+    ixx, ixy, ixz, iyy, iyz, izz = (
+        _number(file, el, k, f"{where}.inertia", INERTIA_KG_M2, 0.0) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+    )
     frame = pose @ _origin(file, inertial, where)
     I = frame.R @ np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]) @ frame.R.T
     total = body.mass_kg + m
@@ -147,8 +151,9 @@ def _box(file: str, link: ET.Element, pose: Pose) -> tuple[Pose, np.ndarray] | N
             box = shape.find("geometry/box")
             if box is not None:
                 where = f"link {link.get('name')!r}.{tag}.geometry.box"
-                return pose @ _origin(file, shape, f"link {link.get('name')!r}.{tag}"), \
-                    _vector(file, box, "size", "", where, LENGTH_M)
+                return pose @ _origin(file, shape, f"link {link.get('name')!r}.{tag}"), _vector(
+                    file, box, "size", "", where, LENGTH_M
+                )
     return None
 
 
@@ -181,12 +186,20 @@ def read_urdf_chain(path: str | Path) -> UrdfChain:
             if link not in links:
                 raise _fail(file, f"joint {name!r}.{role}", link, "must name a <link> of the file")
         if kind not in ("revolute", "fixed"):
-            raise _fail(file, f"joint {name!r}.type", kind,
-                        "symfish imports revolute joints (and fixed ones, merged); "
-                        "continuous, prismatic, planar and floating joints are not supported")
+            raise _fail(
+                file,
+                f"joint {name!r}.type",
+                kind,
+                "symfish imports revolute joints (and fixed ones, merged); "
+                "continuous, prismatic, planar and floating joints are not supported",
+            )
         if child in parent_of:
-            raise _fail(file, f"link {child!r}", f"child of joints {parent_of[child]!r} and {name!r}",
-                        "not a tree: a link has one parent joint")
+            raise _fail(
+                file,
+                f"link {child!r}",
+                f"child of joints {parent_of[child]!r} and {name!r}",
+                "not a tree: a link has one parent joint",
+            )
         parent_of[child] = name
         children[parent].append(j)
     roots = [n for n in links if n not in parent_of]
@@ -218,8 +231,12 @@ def _walk(file: str, robot: str, root_name: str, links: dict, children: dict) ->
         bodies.append(body)
         if len(moving) > 1:
             names = [j.get("name") for j, _ in moving]
-            raise _fail(file, f"link {body.name!r}", f"moving child joints {names}",
-                        "not a serial chain: each body may have one moving child joint")
+            raise _fail(
+                file,
+                f"link {body.name!r}",
+                f"moving child joints {names}",
+                "not a serial chain: each body may have one moving child joint",
+            )
         start = None
         if moving:
             j, pose = moving[0]
@@ -242,8 +259,12 @@ def _joint(file: str, j: ET.Element, pose: Pose) -> UrdfJoint:
     limit = j.find("limit")
     if limit is None:
         raise _fail(file, f"{where}.limit", None, "a revolute joint needs <limit lower upper effort velocity>")
-    return UrdfJoint(j.get("name"), pose.p, pose.R @ (axis / norm),
-                     _number(file, limit, "lower", f"{where}.limit", _LIMIT, 0.0),
-                     _number(file, limit, "upper", f"{where}.limit", _LIMIT, 0.0),
-                     _number(file, limit, "effort", f"{where}.limit", EFFORT_N_M, 0.0),
-                     _number(file, limit, "velocity", f"{where}.limit", SPEED_RAD_S, 0.0))
+    return UrdfJoint(
+        j.get("name"),
+        pose.p,
+        pose.R @ (axis / norm),
+        _number(file, limit, "lower", f"{where}.limit", _LIMIT, 0.0),
+        _number(file, limit, "upper", f"{where}.limit", _LIMIT, 0.0),
+        _number(file, limit, "effort", f"{where}.limit", EFFORT_N_M, 0.0),
+        _number(file, limit, "velocity", f"{where}.limit", SPEED_RAD_S, 0.0),
+    )

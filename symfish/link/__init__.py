@@ -25,9 +25,12 @@ __all__ = [
     "upload_table",
 ]
 
-__getattr__, __dir__ = lazy_exports(__name__, {
-    "symfish.link.board": ("Board", "RejectedError"),
-    "symfish.link.messages": ("BoardInfo", "BoardStatus"),
-    "symfish.link.protocol": ("Frame", "FrameError", "MsgType", "Reason", "decode_frame", "encode_frame"),
-    "symfish.link.upload": ("UploadReport", "plan_upload", "upload", "upload_table"),
-})
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "symfish.link.board": ("Board", "RejectedError"),
+        "symfish.link.messages": ("BoardInfo", "BoardStatus"),
+        "symfish.link.protocol": ("Frame", "FrameError", "MsgType", "Reason", "decode_frame", "encode_frame"),
+        "symfish.link.upload": ("UploadReport", "plan_upload", "upload", "upload_table"),
+    },
+)

@@ -51,9 +51,7 @@ class RejectedError(LinkError):
 
     def __init__(self, port: str, request: int, reason: int, detail: int) -> None:
         self.port, self.request, self.reason, self.detail = port, request, reason, detail
-        super().__init__(
-            f"board on {port} rejected {_name(request)}: {reason_text(reason)} (detail {detail})"
-        )
+        super().__init__(f"board on {port} rejected {_name(request)}: {reason_text(reason)} (detail {detail})")
 
 
 class Board:
@@ -113,9 +111,7 @@ class Board:
     def __enter__(self) -> Board:
         return self.open() if self._serial is None else self
 
-    def __exit__(
-        self, t: type[BaseException] | None, e: BaseException | None, tb: TracebackType | None
-    ) -> None:
+    def __exit__(self, t: type[BaseException] | None, e: BaseException | None, tb: TracebackType | None) -> None:
         self.close()
 
     # -- transport ------------------------------------------------------------
@@ -146,8 +142,9 @@ class Board:
             if not data:
                 time.sleep(0.0002)
 
-    def request(self, kind: int, payload: bytes = b"", *, timeout_s: float | None = None,
-                retries: int | None = None) -> bytes:
+    def request(
+        self, kind: int, payload: bytes = b"", *, timeout_s: float | None = None, retries: int | None = None
+    ) -> bytes:
         """Send one request; return the ACK payload after the echoed type.
 
         Raises :class:`RejectedError` on NAK and :class:`LinkError` when the
@@ -215,8 +212,7 @@ class Board:
         """Stop playing: every joint goes to its neutral pulse."""
         self.request(MsgType.STOP)
 
-    def set_setpoint(self, joint: int, pulse_us: int, *,
-                     timeout_s: float = DEFAULT_SET_TIMEOUT_MS / 1000) -> None:
+    def set_setpoint(self, joint: int, pulse_us: int, *, timeout_s: float = DEFAULT_SET_TIMEOUT_MS / 1000) -> None:
         """Stop the table and hold ``joint`` at ``pulse_us`` (µs); others hold.
 
         The board moves there within its slew limit, and returns the joint to
@@ -230,16 +226,19 @@ class Board:
         """
         info = self.info if self.info is not None else self.hello()
         if not (isinstance(joint, int) and 0 <= joint < info.joints):
-            raise LinkError(f"set-setpoint joint {joint!r}: the board on {self.port} drives "
-                            f"joints 0..{info.joints - 1}; nothing sent")
+            raise LinkError(
+                f"set-setpoint joint {joint!r}: the board on {self.port} drives "
+                f"joints 0..{info.joints - 1}; nothing sent"
+            )
         lo, hi = info.min_us[joint], info.max_us[joint]
         if not (isinstance(pulse_us, int) and lo <= pulse_us <= hi):
-            raise LinkError(f"set-setpoint {pulse_us!r} µs for joint {joint} is outside the "
-                            f"limits of the board on {self.port}, [{lo}, {hi}] µs; nothing sent")
+            raise LinkError(
+                f"set-setpoint {pulse_us!r} µs for joint {joint} is outside the "
+                f"limits of the board on {self.port}, [{lo}, {hi}] µs; nothing sent"
+            )
         timeout_ms = round(float(timeout_s) * 1000)
         if not 1 <= timeout_ms <= 0xFFFF:
-            raise LinkError(f"set-setpoint timeout {timeout_s!r} s: allowed 0.001..65.535 s; "
-                            "nothing sent")
+            raise LinkError(f"set-setpoint timeout {timeout_s!r} s: allowed 0.001..65.535 s; nothing sent")
         self.request(MsgType.SET, set_payload(joint, pulse_us, timeout_ms))
 
     def persist(self) -> int:

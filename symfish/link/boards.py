@@ -38,8 +38,17 @@ from pathlib import Path
 
 from symfish.atomic import atomic_write_text
 
-__all__ = ["AvrBoard", "BOARDS", "get_board", "board_help", "generated_blocks", "render_block",
-           "write_blocks", "check_blocks", "BLOCK_FILES"]
+__all__ = [
+    "AvrBoard",
+    "BOARDS",
+    "get_board",
+    "board_help",
+    "generated_blocks",
+    "render_block",
+    "write_blocks",
+    "check_blocks",
+    "BLOCK_FILES",
+]
 
 
 @dataclass(frozen=True)
@@ -85,12 +94,36 @@ class AvrBoard:
 
 
 BOARDS: tuple[AvrBoard, ...] = (
-    AvrBoard("uno", "atmega328p", "Uno", "__AVR_ATmega328P__", 1, "B", (1, 2), ("D9", "D10"),
-             ("USART_RX_vect", "USART_UDRE_vect"), 200, 32 * 1024, 512,
-             ("arduino", "m328p", 115200, ())),
-    AvrBoard("mega", "atmega2560", "Mega", "__AVR_ATmega2560__", 2, "B", (5, 6, 7), ("D11", "D12", "D13"),
-             ("USART0_RX_vect", "USART0_UDRE_vect"), 1500, 256 * 1024, 8 * 1024,
-             ("wiring", "m2560", 115200, ("-D",))),  # stk500v2 bootloader: no chip erase
+    AvrBoard(
+        "uno",
+        "atmega328p",
+        "Uno",
+        "__AVR_ATmega328P__",
+        1,
+        "B",
+        (1, 2),
+        ("D9", "D10"),
+        ("USART_RX_vect", "USART_UDRE_vect"),
+        200,
+        32 * 1024,
+        512,
+        ("arduino", "m328p", 115200, ()),
+    ),
+    AvrBoard(
+        "mega",
+        "atmega2560",
+        "Mega",
+        "__AVR_ATmega2560__",
+        2,
+        "B",
+        (5, 6, 7),
+        ("D11", "D12", "D13"),
+        ("USART0_RX_vect", "USART0_UDRE_vect"),
+        1500,
+        256 * 1024,
+        8 * 1024,
+        ("wiring", "m2560", 115200, ("-D",)),
+    ),  # stk500v2 bootloader: no chip erase
 )
 """The boards, in the order builds, listings and generated blocks use."""
 
@@ -112,18 +145,22 @@ def board_help() -> str:
 def _board_h() -> list[str]:
     lines = []
     for i, b in enumerate(BOARDS):
-        outs = ", ".join(f"OC1{'ABC'[j]} = P{b.servo_port}{bit} ({pin})"
-                         for j, (bit, pin) in enumerate(zip(b.servo_bits, b.arduino_pins, strict=True)))
+        outs = ", ".join(
+            f"OC1{'ABC'[j]} = P{b.servo_port}{bit} ({pin})"
+            for j, (bit, pin) in enumerate(zip(b.servo_bits, b.arduino_pins, strict=True))
+        )
         mask = " | ".join(f"_BV(P{b.servo_port}{bit})" for bit in b.servo_bits)
-        lines += [f"#{'el' if i else ''}if defined({b.macro})",
-                  f"/* {b.label}: {outs}. */",
-                  f"#define BOARD_MCU_ID MCU_ID_{b.mcu.upper()}",
-                  f"#define BOARD_MAX_JOINTS {b.max_joints}",
-                  f"#define BOARD_SERVO_DDR DDR{b.servo_port}",
-                  f"#define BOARD_SERVO_MASK ({mask})",
-                  f"#define BOARD_UART_RX_vect {b.uart[0]}",
-                  f"#define BOARD_UART_UDRE_vect {b.uart[1]}",
-                  f"#define BOARD_RAM_VALUES {b.ram_values}u  /* per RAM table buffer (two) */"]
+        lines += [
+            f"#{'el' if i else ''}if defined({b.macro})",
+            f"/* {b.label}: {outs}. */",
+            f"#define BOARD_MCU_ID MCU_ID_{b.mcu.upper()}",
+            f"#define BOARD_MAX_JOINTS {b.max_joints}",
+            f"#define BOARD_SERVO_DDR DDR{b.servo_port}",
+            f"#define BOARD_SERVO_MASK ({mask})",
+            f"#define BOARD_UART_RX_vect {b.uart[0]}",
+            f"#define BOARD_UART_UDRE_vect {b.uart[1]}",
+            f"#define BOARD_RAM_VALUES {b.ram_values}u  /* per RAM table buffer (two) */",
+        ]
     names = " and ".join(f"{b.mcu} ({b.label})" for b in BOARDS)
     return [*lines, "#else", f'#error "symfish firmware supports {names} only"', "#endif"]
 
@@ -140,28 +177,48 @@ def _makefile() -> list[str]:
 
 
 def _harness_c() -> list[str]:
-    rows = [f'    {{"{b.mcu}", \'{b.servo_port}\', {b.max_joints}, {{{", ".join(map(str, b.servo_bits))}}}}},'
-            for b in BOARDS]
+    rows = [
+        f"    {{\"{b.mcu}\", '{b.servo_port}', {b.max_joints}, {{{', '.join(map(str, b.servo_bits))}}}}},"
+        for b in BOARDS
+    ]
     width = max(b.max_joints for b in BOARDS)
-    return ["/* The servo outputs (Timer1 compare pins) of each MCU: port, count, bits. */",
-            f"static const struct {{ const char *mcu; char port; int n; int bits[{width}]; }} SIM_BOARDS[] = {{",
-            *rows, "};"]
+    return [
+        "/* The servo outputs (Timer1 compare pins) of each MCU: port, count, bits. */",
+        f"static const struct {{ const char *mcu; char port; int n; int bits[{width}]; }} SIM_BOARDS[] = {{",
+        *rows,
+        "};",
+    ]
 
 
 #: firmware file (relative to ``codegen/firmware``) → its comment syntax and block lines
-BLOCK_FILES = {"src/board.h": ("/*", " */", _board_h), "src/protocol.h": ("/*", " */", _protocol_h),
-               "Makefile": ("#", "", _makefile), "sim/harness.c": ("/*", " */", _harness_c)}
+BLOCK_FILES = {
+    "src/board.h": ("/*", " */", _board_h),
+    "src/protocol.h": ("/*", " */", _protocol_h),
+    "Makefile": ("#", "", _makefile),
+    "sim/harness.c": ("/*", " */", _harness_c),
+}
 
 
 def render_block(name: str) -> str:
     """The generated block of firmware file ``name`` (a :data:`BLOCK_FILES` key), markers included."""
     start, end, lines = BLOCK_FILES[name]
-    return "\n".join([f"{start} BEGIN generated by symfish.link.boards: do not edit{end}", *lines(),
-                      f"{start} END generated by symfish.link.boards{end}"]) + "\n"
+    return (
+        "\n".join(
+            [
+                f"{start} BEGIN generated by symfish.link.boards: do not edit{end}",
+                *lines(),
+                f"{start} END generated by symfish.link.boards{end}",
+            ]
+        )
+        + "\n"
+    )
 
 
-_BLOCK = re.compile(r"^\S+ BEGIN generated by symfish\.link\.boards.*?^\S+ END generated by "
-                    r"symfish\.link\.boards.*?\n", re.S | re.M)
+_BLOCK = re.compile(
+    r"^\S+ BEGIN generated by symfish\.link\.boards.*?^\S+ END generated by "
+    r"symfish\.link\.boards.*?\n",
+    re.S | re.M,
+)
 
 
 def generated_blocks(firmware_dir: Path) -> dict[str, str]:

@@ -37,8 +37,15 @@ from symfish.link.boards import BOARDS
 from symfish.link.messages import BoardInfo
 from symfish.resources import firmware_path
 
-__all__ = ["AVRDUDE_SETTINGS", "FlashReport", "firmware_dir", "build_firmware",
-           "avrdude_command", "flash_hex", "flash_board"]
+__all__ = [
+    "AVRDUDE_SETTINGS",
+    "FlashReport",
+    "firmware_dir",
+    "build_firmware",
+    "avrdude_command",
+    "flash_hex",
+    "flash_board",
+]
 
 AVRDUDE_SETTINGS: dict[str, tuple[str, ...]] = {b.key: b.avrdude_args for b in BOARDS}
 """avrdude options for each board's stock bootloader (Optiboot; stk500v2 with no chip erase),
@@ -70,13 +77,19 @@ def firmware_dir() -> Path:
     except SymfishError as exc:
         raise LinkError(f"{exc}: pass firmware=/path/to/codegen/firmware") from None
     if not (folder / "Makefile").is_file():
-        raise LinkError(f"firmware sources incomplete at {folder} (no Makefile): "
-                        "pass firmware=/path/to/codegen/firmware")
+        raise LinkError(
+            f"firmware sources incomplete at {folder} (no Makefile): pass firmware=/path/to/codegen/firmware"
+        )
     return folder
 
 
-def build_firmware(header: str | os.PathLike[str], mcu: str | Mcu, build_dir: str | os.PathLike[str],
-                   *, firmware: str | os.PathLike[str] | None = None) -> Path:
+def build_firmware(
+    header: str | os.PathLike[str],
+    mcu: str | Mcu,
+    build_dir: str | os.PathLike[str],
+    *,
+    firmware: str | os.PathLike[str] | None = None,
+) -> Path:
     """``make`` the firmware for ``mcu`` with the table ``header`` into ``build_dir``.
 
     Returns ``build_dir/<mcu>/symfish.hex`` (its ELF is ``symfish.elf`` beside it).
@@ -84,12 +97,24 @@ def build_firmware(header: str | os.PathLike[str], mcu: str | Mcu, build_dir: st
     board = get_mcu(mcu)
     source = Path(firmware) if firmware is not None else firmware_dir()
     if shutil.which("make") is None or shutil.which("avr-gcc") is None:
-        raise CompileError("building the firmware needs make and avr-gcc "
-                           "(apt-get install make gcc-avr avr-libc binutils-avr)")
+        raise CompileError(
+            "building the firmware needs make and avr-gcc (apt-get install make gcc-avr avr-libc binutils-avr)"
+        )
     build = Path(build_dir).resolve()
-    proc = subprocess.run(["make", "-s", "-C", str(source), f"BUILD={build}",
-                           f"TABLE={Path(header).resolve()}", f"MCUS={board.name}", "firmware"],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [
+            "make",
+            "-s",
+            "-C",
+            str(source),
+            f"BUILD={build}",
+            f"TABLE={Path(header).resolve()}",
+            f"MCUS={board.name}",
+            "firmware",
+        ],
+        capture_output=True,
+        text=True,
+    )
     hex_path = build / board.name / "symfish.hex"
     if proc.returncode != 0 or not hex_path.is_file():
         tail = "\n".join(proc.stderr.strip().splitlines()[:12])
@@ -97,8 +122,9 @@ def build_firmware(header: str | os.PathLike[str], mcu: str | Mcu, build_dir: st
     return hex_path
 
 
-def avrdude_command(mcu: str | Mcu, port: str, hex_path: str | os.PathLike[str], *,
-                    avrdude: str = "avrdude") -> list[str]:
+def avrdude_command(
+    mcu: str | Mcu, port: str, hex_path: str | os.PathLike[str], *, avrdude: str = "avrdude"
+) -> list[str]:
     """The avrdude command line that flashes ``hex_path`` through the board's bootloader."""
     board = get_mcu(mcu)
     return [avrdude, *AVRDUDE_SETTINGS[board.key], "-P", port, "-U", f"flash:w:{hex_path}:i"]
@@ -107,16 +133,18 @@ def avrdude_command(mcu: str | Mcu, port: str, hex_path: str | os.PathLike[str],
 def _check_tools(avrdude: str, port: str) -> str:
     exe = shutil.which(avrdude)
     if exe is None:
-        raise LinkError(f"avrdude not found ({avrdude!r} is not on PATH): install it with "
-                        "`apt-get install avrdude` (or `make apt`)")
+        raise LinkError(
+            f"avrdude not found ({avrdude!r} is not on PATH): install it with `apt-get install avrdude` (or `make apt`)"
+        )
     if "://" not in port and not Path(port).exists():
-        raise LinkError(f"serial port {port} does not exist: is the board plugged in? "
-                        "(an Arduino is usually /dev/ttyACM0 or /dev/ttyUSB0)")
+        raise LinkError(
+            f"serial port {port} does not exist: is the board plugged in? "
+            "(an Arduino is usually /dev/ttyACM0 or /dev/ttyUSB0)"
+        )
     return exe
 
 
-def flash_hex(hex_path: str | os.PathLike[str], mcu: str | Mcu, port: str, *,
-              avrdude: str = "avrdude") -> list[str]:
+def flash_hex(hex_path: str | os.PathLike[str], mcu: str | Mcu, port: str, *, avrdude: str = "avrdude") -> list[str]:
     """Flash ``hex_path`` through the bootloader of the board on ``port``; return the command.
 
     :class:`LinkError` when avrdude or the port is missing, or avrdude fails
@@ -137,22 +165,29 @@ def _check_board(board: Board, mcu: Mcu, table: SetpointTable) -> BoardInfo:
     """HELLO and STATUS must show this build: MCU, joints, limits, the table's CRC."""
     info = board.hello()
     found = (info.mcu, info.joints, info.min_us, info.max_us, info.neutral_us)
-    wanted = (mcu.name, table.joints, tuple(table.min_us), tuple(table.max_us),
-              tuple(table.neutral_us))
+    wanted = (mcu.name, table.joints, tuple(table.min_us), tuple(table.max_us), tuple(table.neutral_us))
     status = board.status()
-    if found != wanted or not info.flash_table_valid or status.source != "flash" \
-            or status.crc16 != table.crc16:
+    if found != wanted or not info.flash_table_valid or status.source != "flash" or status.crc16 != table.crc16:
         raise LinkError(
             f"the board on {board.port} answers but does not run the firmware just flashed: "
             f"HELLO {found}, flash table valid {info.flash_table_valid}, STATUS table "
-            f"{status.source} 0x{status.crc16:04x}; expected {wanted}, flash 0x{table.crc16:04x}")
+            f"{status.source} 0x{status.crc16:04x}; expected {wanted}, flash 0x{table.crc16:04x}"
+        )
     return info
 
 
-def flash_board(header: str | os.PathLike[str], mcu: str | Mcu, port: str, *,
-                avrdude: str = "avrdude", build_dir: str | os.PathLike[str] | None = None,
-                firmware: str | os.PathLike[str] | None = None, connect_timeout_s: float = 8.0,
-                start: bool = False, log: Callable[[str], None] | None = None) -> FlashReport:
+def flash_board(
+    header: str | os.PathLike[str],
+    mcu: str | Mcu,
+    port: str,
+    *,
+    avrdude: str = "avrdude",
+    build_dir: str | os.PathLike[str] | None = None,
+    firmware: str | os.PathLike[str] | None = None,
+    connect_timeout_s: float = 8.0,
+    start: bool = False,
+    log: Callable[[str], None] | None = None,
+) -> FlashReport:
     """Build the firmware with ``header``, flash it onto the board on ``port``, HELLO it.
 
     ``log`` receives one line per step. Raises :class:`ExportError` for a table
@@ -178,8 +213,10 @@ def flash_board(header: str | os.PathLike[str], mcu: str | Mcu, port: str, *,
         link.hello()
         held = link.status()
         if held.source == "persisted":  # an `upload --persist` table replaces the compiled one
-            say(f"the board holds a persisted table (CRC 0x{held.crc16:04x}) that would play "
-                "instead of the flashed one: forgetting it (the board restarts)")
+            say(
+                f"the board holds a persisted table (CRC 0x{held.crc16:04x}) that would play "
+                "instead of the flashed one: forgetting it (the board restarts)"
+            )
             link.forget()
         info = _check_board(link, board, table)
         if start:

@@ -24,11 +24,9 @@ class Identity:
     status: BoardStatus
 
 
-def read_identity(port: str, *, timeout_s: float = 0.3, retries: int = 3,
-                  connect_timeout_s: float = 3.0) -> Identity:
+def read_identity(port: str, *, timeout_s: float = 0.3, retries: int = 3, connect_timeout_s: float = 3.0) -> Identity:
     """HELLO and STATUS of the board on ``port`` (:class:`~symfish.errors.LinkError` if none)."""
-    with Board(port, timeout_s=timeout_s, retries=retries,
-               connect_timeout_s=connect_timeout_s) as board:
+    with Board(port, timeout_s=timeout_s, retries=retries, connect_timeout_s=connect_timeout_s) as board:
         return Identity(port, board.hello(), board.status())
 
 
@@ -44,15 +42,13 @@ def describe(ident: Identity) -> list[str]:
         f"{s.rate_hz} Hz, slew limit {steps} µs per frame",
         f"persisted table (EEPROM): {s.stored}"
         + (f", CRC 0x{s.stored_crc16:04x}" if s.stored == "valid" else "")
-        + (f", {s.store_written} of {s.store_total} bytes written" if s.stored == "writing"
-           else ""),
-        f"mode: {s.mode}" + (" (ramping to the first sample)" if s.ramping else "")
-        + (f", failsafe returned joint(s) {', '.join(map(str, s.failsafe))} to neutral"
-           if s.failsafe else "")
+        + (f", {s.store_written} of {s.store_total} bytes written" if s.stored == "writing" else ""),
+        f"mode: {s.mode}"
+        + (" (ramping to the first sample)" if s.ramping else "")
+        + (f", failsafe returned joint(s) {', '.join(map(str, s.failsafe))} to neutral" if s.failsafe else "")
         + f", pulses {' '.join(f'{p} µs' for p in s.pulse_us)}, frame {s.frames}",
         "last reset: " + (", ".join(s.reset_cause) if s.reset_cause else "seen and cleared by a host"),
-        f"link: {s.bad_frames} bad frames, {s.uart_overruns} UART overruns; stack never reached "
-        f"{s.stack_free_bytes} B",
+        f"link: {s.bad_frames} bad frames, {s.uart_overruns} UART overruns; stack never reached {s.stack_free_bytes} B",
     ]
     if not i.flash_table_valid:
         lines.append("compiled-in table: none or invalid")

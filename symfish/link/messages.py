@@ -8,20 +8,33 @@ from dataclasses import dataclass
 from symfish.export.firmware import MCUS
 from symfish.link.protocol import FrameError
 
-__all__ = ["BoardInfo", "BoardStatus", "MCU_NAMES", "MODE_NAMES", "SOURCE_NAMES", "RESET_UNSEEN",
-           "STORE_NAMES", "reset_cause"]
+__all__ = [
+    "BoardInfo",
+    "BoardStatus",
+    "MCU_NAMES",
+    "MODE_NAMES",
+    "SOURCE_NAMES",
+    "RESET_UNSEEN",
+    "STORE_NAMES",
+    "reset_cause",
+]
 
 MCU_NAMES = {m.mcu_id: m.name for m in MCUS.values()}
 MODE_NAMES = {0: "neutral", 1: "playing", 2: "manual"}
 SOURCE_NAMES = {0: "none", 1: "flash", 2: "ram", 3: "persisted"}
 #: STATUS state of the persisted table (EEPROM record): why it is (not) used at power-on
-STORE_NAMES = {0: "none", 1: "valid", 2: "writing", 3: "incomplete (a write never finished)",
-               4: "invalid (unknown record version)",
-               5: "invalid (joints, rate or length this board cannot play)",
-               6: "invalid (CRC mismatch)", 7: "invalid (a pulse outside the board's limits)"}
+STORE_NAMES = {
+    0: "none",
+    1: "valid",
+    2: "writing",
+    3: "incomplete (a write never finished)",
+    4: "invalid (unknown record version)",
+    5: "invalid (joints, rate or length this board cannot play)",
+    6: "invalid (CRC mismatch)",
+    7: "invalid (a pulse outside the board's limits)",
+}
 RESET_UNSEEN = 0x80  # STATUS reset flags: a reset the host has not cleared
-_MCUSR_BITS = ((0x01, "power-on"), (0x02, "external"), (0x04, "brown-out"),
-               (0x08, "watchdog"), (0x10, "jtag"))
+_MCUSR_BITS = ((0x01, "power-on"), (0x02, "external"), (0x04, "brown-out"), (0x08, "watchdog"), (0x10, "jtag"))
 
 
 def reset_cause(flags: int) -> tuple[str, ...]:
@@ -59,9 +72,7 @@ class BoardInfo:
         """Parse the ACK payload of HELLO (after the echoed request type)."""
         if len(data) < 8:
             raise FrameError(f"HELLO reply of {len(data)} bytes is too short")
-        proto, major, minor, mcu, joints, max_samples, flash_ok = struct.unpack_from(
-            "<BBBBBHB", data
-        )
+        proto, major, minor, mcu, joints, max_samples, flash_ok = struct.unpack_from("<BBBBBHB", data)
         if len(data) != 8 + 6 * joints:
             raise FrameError(f"HELLO reply of {len(data)} bytes for {joints} joints")
         lims = struct.unpack_from(f"<{3 * joints}H", data, 8)
@@ -133,9 +144,28 @@ class BoardStatus:
         head = struct.Struct("<BBBBHHHIBHHHBHBHHHBB")
         if len(data) < head.size:
             raise FrameError(f"STATUS reply of {len(data)} bytes is malformed")
-        (mode, src, joints, rate, length, crc, index, frames, up, received, bad, overruns,
-         flags, stack_free, stored, stored_crc, written, total, ramping,
-         failsafe) = head.unpack_from(data)
+        (
+            mode,
+            src,
+            joints,
+            rate,
+            length,
+            crc,
+            index,
+            frames,
+            up,
+            received,
+            bad,
+            overruns,
+            flags,
+            stack_free,
+            stored,
+            stored_crc,
+            written,
+            total,
+            ramping,
+            failsafe,
+        ) = head.unpack_from(data)
         if len(data) != head.size + 4 * joints:
             raise FrameError(f"STATUS reply of {len(data)} bytes for {joints} joints")
         steps = struct.unpack_from(f"<{joints}H", data, head.size)

@@ -109,7 +109,7 @@ _REASON_TEXT = {
     Reason.NO_TABLE: "no valid table to start",
     Reason.BAD_JOINT: "joint index out of range (detail: joint)",
     Reason.SLEW: "a step between consecutive samples (or from the last back to the first) "
-                 "exceeds the joint's slew limit (detail: value index)",
+    "exceeds the joint's slew limit (detail: value index)",
     Reason.BUSY: "the board is writing its EEPROM (detail: bytes left)",
     Reason.BAD_TIMEOUT: "SET failsafe timeout of 0 ms",
     Reason.BAD_STEP: "slew limit of 0 µs per frame (detail: joint)",
@@ -196,8 +196,7 @@ class FrameSplitter:
         return out
 
 
-def begin_payload(joints: int, rate_hz: int, length: int, crc16: int,
-                  max_step_us: tuple[int, ...]) -> bytes:
+def begin_payload(joints: int, rate_hz: int, length: int, crc16: int, max_step_us: tuple[int, ...]) -> bytes:
     """BEGIN payload: joint count, rate (Hz), samples, whole-table CRC, slew limit per joint.
 
     ``max_step_us[j]`` is the largest change of joint j's pulse per frame (µs,

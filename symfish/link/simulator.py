@@ -82,8 +82,10 @@ def parse_record(text: str, f_cpu_hz: int = F_CPU_HZ) -> SimRecord:
 
 
 def _check(harness: Path, elf: Path) -> None:
-    for p, what in ((harness, "simavr harness (make -C codegen/firmware harness)"),
-                    (elf, "firmware ELF (make -C codegen/firmware)")):
+    for p, what in (
+        (harness, "simavr harness (make -C codegen/firmware harness)"),
+        (elf, "firmware ELF (make -C codegen/firmware)"),
+    ):
         if not Path(p).is_file():
             raise LinkError(f"{what} not found at {p}")
 
@@ -92,8 +94,7 @@ def _eeprom_args(eeprom: Path | None) -> list[str]:
     return [] if eeprom is None else ["-e", str(eeprom)]
 
 
-def run_sim(harness: Path, elf: Path, mcu: str, seconds: float,
-            eeprom: Path | None = None) -> SimRecord:
+def run_sim(harness: Path, elf: Path, mcu: str, seconds: float, eeprom: Path | None = None) -> SimRecord:
     """Run ``elf`` for ``seconds`` of simulated time, no UART input.
 
     ``eeprom``: a file holding the MCU's EEPROM across runs (loaded at
@@ -102,8 +103,7 @@ def run_sim(harness: Path, elf: Path, mcu: str, seconds: float,
     _check(harness, elf)
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "record.txt"
-        cmd = [str(harness), "-m", mcu, "-t", str(seconds), "-o", str(out),
-               *_eeprom_args(eeprom), str(elf)]
+        cmd = [str(harness), "-m", mcu, "-t", str(seconds), "-o", str(out), *_eeprom_args(eeprom), str(elf)]
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
         if proc.returncode != 0:
             raise LinkError(f"simavr harness failed ({proc.returncode}): {proc.stderr.strip()}")
@@ -120,8 +120,9 @@ class SimulatedBoard:
     it is at that moment (e.g. in the middle of a write).
     """
 
-    def __init__(self, harness: Path, elf: Path, mcu: str, max_seconds: float = 60.0,
-                 eeprom: Path | None = None) -> None:
+    def __init__(
+        self, harness: Path, elf: Path, mcu: str, max_seconds: float = 60.0, eeprom: Path | None = None
+    ) -> None:
         _check(harness, elf)
         self.harness, self.elf, self.mcu, self.max_seconds = harness, elf, mcu, max_seconds
         self.eeprom = eeprom
@@ -135,8 +136,18 @@ class SimulatedBoard:
         self._tmp = tempfile.TemporaryDirectory()
         out = os.path.join(self._tmp.name, "record.txt")
         self._err = open(os.path.join(self._tmp.name, "stderr.txt"), "w+")  # noqa: SIM115
-        cmd = [str(self.harness), "-m", self.mcu, "-t", str(self.max_seconds), "-p",
-               "-o", out, *_eeprom_args(self.eeprom), str(self.elf)]
+        cmd = [
+            str(self.harness),
+            "-m",
+            self.mcu,
+            "-t",
+            str(self.max_seconds),
+            "-p",
+            "-o",
+            out,
+            *_eeprom_args(self.eeprom),
+            str(self.elf),
+        ]
         self._proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=self._err, text=True)
         assert self._proc.stdout is not None
         for line in self._proc.stdout:
@@ -161,9 +172,7 @@ class SimulatedBoard:
             raise LinkError("the simulated board is not running")
         self._proc.send_signal(signal.SIGUSR1)
 
-    def __exit__(
-        self, t: type[BaseException] | None, e: BaseException | None, tb: TracebackType | None
-    ) -> None:
+    def __exit__(self, t: type[BaseException] | None, e: BaseException | None, tb: TracebackType | None) -> None:
         assert self._proc is not None and self._tmp is not None
         if self._proc.poll() is None:
             self._proc.send_signal(signal.SIGTERM)

@@ -20,8 +20,7 @@ from symfish.errors import BadValue, ExportError
 from symfish.export.table import SetpointTable
 from symfish.model import FishModel
 
-__all__ = ["DEFAULT_SERVO_US_PER_S", "model_max_step_us", "default_max_step_us",
-           "table_steps_us", "check_slew"]
+__all__ = ["DEFAULT_SERVO_US_PER_S", "model_max_step_us", "default_max_step_us", "table_steps_us", "check_slew"]
 
 DEFAULT_SERVO_US_PER_S = 3000.0
 """Pulse speed (µs/s) assumed when no model is known: the HS-5646WP of the bundled
@@ -34,8 +33,7 @@ def _steps(speeds_us_s: list[float], rate_hz: float) -> tuple[int, ...]:
 
 def model_max_step_us(model: FishModel, rate_hz: float) -> tuple[int, ...]:
     """Per-joint slew limit (µs per frame at ``rate_hz`` Hz) from the model's servos."""
-    return _steps([j.servo.no_load_speed_rad_s * j.calibration.us_per_rad for j in model.joints],
-                  rate_hz)
+    return _steps([j.servo.no_load_speed_rad_s * j.calibration.us_per_rad for j in model.joints], rate_hz)
 
 
 def default_max_step_us(joints: int, rate_hz: float) -> tuple[int, ...]:
@@ -52,8 +50,7 @@ def table_steps_us(table: SetpointTable) -> np.ndarray:
 def check_slew(table: SetpointTable, max_step_us: tuple[int, ...], consequence: str) -> None:
     """Refuse a table with a step above ``max_step_us`` (naming joint, sample, step and limit)."""
     if len(max_step_us) != table.joints:
-        raise ExportError(f"slew limits for {len(max_step_us)} joints, the table has "
-                          f"{table.joints}; {consequence}")
+        raise ExportError(f"slew limits for {len(max_step_us)} joints, the table has {table.joints}; {consequence}")
     p = np.asarray(table.pulses_us, dtype=np.int64)
     step = np.abs(np.roll(p, -1, axis=0) - p)
     problems = []
@@ -65,10 +62,12 @@ def check_slew(table: SetpointTable, max_step_us: tuple[int, ...], consequence: 
         bad = np.nonzero(step[:, j] > limit)[0]
         if bad.size:
             i = int(bad[0])
-            problems.append(BadValue(
-                f"joint {name}, sample {i} -> {(i + 1) % table.length} ({bad.size} steps in all)",
-                int(step[i, j]), f"at most {limit} µs per frame (the servo's speed limit at "
-                                 f"{float(table.rate_hz):g} Hz)"))
+            problems.append(
+                BadValue(
+                    f"joint {name}, sample {i} -> {(i + 1) % table.length} ({bad.size} steps in all)",
+                    int(step[i, j]),
+                    f"at most {limit} µs per frame (the servo's speed limit at {float(table.rate_hz):g} Hz)",
+                )
+            )
     if problems:
-        raise ExportError(f"the table moves faster than the servos can follow; {consequence}",
-                          problems)
+        raise ExportError(f"the table moves faster than the servos can follow; {consequence}", problems)

@@ -10,14 +10,32 @@
 from symfish.lazy import lazy_exports
 
 __all__ = [
-    "HeadTrack", "MarkerScale", "MarkerSummary", "Recording", "dominant_frequency", "head_track",
-    "parse_pair", "parse_scale", "read_markers", "summarise", "track_from_markers", "track_speed",
+    "HeadTrack",
+    "MarkerScale",
+    "MarkerSummary",
+    "Recording",
+    "dominant_frequency",
+    "head_track",
+    "parse_pair",
+    "parse_scale",
+    "read_markers",
+    "summarise",
+    "track_from_markers",
+    "track_speed",
 ]
 
-__getattr__, __dir__ = lazy_exports(__name__, {
-    "symfish.markers.read": ("MarkerScale", "Recording", "parse_pair", "parse_scale", "read_markers"),
-    "symfish.markers.summary": (
-        "HeadTrack", "MarkerSummary", "dominant_frequency", "head_track", "summarise",
-        "track_from_markers", "track_speed",
-    ),
-})
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "symfish.markers.read": ("MarkerScale", "Recording", "parse_pair", "parse_scale", "read_markers"),
+        "symfish.markers.summary": (
+            "HeadTrack",
+            "MarkerSummary",
+            "dominant_frequency",
+            "head_track",
+            "summarise",
+            "track_from_markers",
+            "track_speed",
+        ),
+    },
+)

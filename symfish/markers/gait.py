@@ -86,8 +86,9 @@ def _rms_mm(d: np.ndarray) -> float:
     return float(np.sqrt(np.mean(d**2)) * 1000)
 
 
-def measured_gait(rec: Recording, model: FishModel, max_order: int = 6,
-                  tolerance: float = 0.05, f_hz: float | None = None) -> MeasuredGait:
+def measured_gait(
+    rec: Recording, model: FishModel, max_order: int = 6, tolerance: float = 0.05, f_hz: float | None = None
+) -> MeasuredGait:
     """Fit the joint-angle series of ``rec`` for ``model`` (module docstring).
 
     ``f_hz`` defaults to the measured tail-beat frequency (:func:`summarise`).
@@ -110,15 +111,22 @@ def measured_gait(rec: Recording, model: FishModel, max_order: int = 6,
     qs = fourier_basis(rec.t, f, K) @ fits[K - 1].T
     if (qs < lo).any() or (qs > hi).any():
         j = int(np.argmax(((qs < lo) | (qs > hi)).any(axis=0)))
-        raise MarkerError(f"{rec.file}: the measured motion leaves joint {j + 1}'s range",
-                          [BadValue(f"joints[{j}]", f"{math.degrees(np.abs(qs[:, j]).max()):.1f} deg",
-                                   f"within [{lo[j]:.3g}, {hi[j]:.3g}] rad", rec.file)])
-    return MeasuredGait(rec.file, f, K, fits[K - 1], resid[K - 1], floor, _rms_mm(cubic), tuple(resid),
-                        rec.t, q)
+        raise MarkerError(
+            f"{rec.file}: the measured motion leaves joint {j + 1}'s range",
+            [
+                BadValue(
+                    f"joints[{j}]",
+                    f"{math.degrees(np.abs(qs[:, j]).max()):.1f} deg",
+                    f"within [{lo[j]:.3g}, {hi[j]:.3g}] rad",
+                    rec.file,
+                )
+            ],
+        )
+    return MeasuredGait(rec.file, f, K, fits[K - 1], resid[K - 1], floor, _rms_mm(cubic), tuple(resid), rec.t, q)
 
 
 def fourier_motion(n_joints: int, order: int) -> ca.Function:
-    """"joint_motion" ``(t, p) → (q, dq, ddq)`` (rad, rad/s, rad/s²) of an order-K series (module docstring)."""
+    """ "joint_motion" ``(t, p) → (q, dq, ddq)`` (rad, rad/s, rad/s²) of an order-K series (module docstring)."""
     t = ca.SX.sym("t")
     p = ca.SX.sym("p", 1 + n_joints * (2 * order + 1))
     w = 2 * ca.pi * p[0]

@@ -32,17 +32,33 @@ def check_layout(rec: Recording, layout: MarkerLayout) -> float:
     """The RMS offset (m) of ``rec``'s markers from ``layout``; MarkerError when they do not fit."""
     where = "the model's [markers] table"
     if rec.n_markers != layout.count:
-        raise MarkerError(f"{rec.file}: {rec.n_markers} markers, the model expects {layout.count}", [BadValue(
-            "markers", f"{rec.n_markers} markers ({2 * rec.n_markers} columns)",
-            f"{layout.count} markers ({2 * layout.count} columns), as {where} lists", rec.file)])
+        raise MarkerError(
+            f"{rec.file}: {rec.n_markers} markers, the model expects {layout.count}",
+            [
+                BadValue(
+                    "markers",
+                    f"{rec.n_markers} markers ({2 * rec.n_markers} columns)",
+                    f"{layout.count} markers ({2 * layout.count} columns), as {where} lists",
+                    rec.file,
+                )
+            ],
+        )
     expected = np.asarray(layout.positions_m) - layout.positions_m[0]
     off = marker_distances(rec) - expected
-    rms = float(np.sqrt(np.mean(off ** 2)))
+    rms = float(np.sqrt(np.mean(off**2)))
     if rms > layout.tolerance_m:
         k = int(np.argmax(np.abs(off)))
-        raise MarkerError(f"{rec.file}: the markers do not sit where the model puts them", [BadValue(
-            "marker spacing", f"{1000 * rms:.1f} mm RMS off (marker {k}: {expected[k] + off[k]:.4g} m behind "
-            f"marker 0, expected {expected[k]:.4g} m)",
-            f"at most {1000 * layout.tolerance_m:.1f} mm RMS ({where}; another fish's recording, another "
-            "marker order or a wrong --scale?)", rec.file)])
+        raise MarkerError(
+            f"{rec.file}: the markers do not sit where the model puts them",
+            [
+                BadValue(
+                    "marker spacing",
+                    f"{1000 * rms:.1f} mm RMS off (marker {k}: {expected[k] + off[k]:.4g} m behind "
+                    f"marker 0, expected {expected[k]:.4g} m)",
+                    f"at most {1000 * layout.tolerance_m:.1f} mm RMS ({where}; another fish's recording, another "
+                    "marker order or a wrong --scale?)",
+                    rec.file,
+                )
+            ],
+        )
     return rms

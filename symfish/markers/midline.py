@@ -46,8 +46,16 @@ from symfish.markers.read import Recording
 from symfish.markers.summary import head_track
 from symfish.model import FishModel
 
-__all__ = ["BodyFrames", "CubicMidline", "body_frames", "chain_polyline", "frame_angles", "polyline_distance",
-           "fit_tail_length", "tip_on_marker"]
+__all__ = [
+    "BodyFrames",
+    "CubicMidline",
+    "body_frames",
+    "chain_polyline",
+    "frame_angles",
+    "polyline_distance",
+    "fit_tail_length",
+    "tip_on_marker",
+]
 
 
 @dataclass(frozen=True)
@@ -79,8 +87,9 @@ class CubicMidline:
         x, t = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(t, dtype=float))
         c1, c2, c3 = self._coeffs(t)
         s = x - self.x0
-        return SimpleNamespace(h=((c3 * s + c2) * s + c1) * s, h_x=(3 * c3 * s + 2 * c2) * s + c1,
-                               h_xx=6 * c3 * s + 2 * c2)
+        return SimpleNamespace(
+            h=((c3 * s + c2) * s + c1) * s, h_x=(3 * c3 * s + 2 * c2) * s + c1, h_xx=6 * c3 * s + 2 * c2
+        )
 
     def h(self, x: np.ndarray, t: np.ndarray) -> np.ndarray:
         """Lateral position (m) of the midline at x (m behind the nose), time t (s)."""
@@ -95,12 +104,19 @@ def body_frames(rec: Recording, chain: PlanarChain) -> BodyFrames:
     rel = rec.xy - rec.xy[:, rec.head[0]][:, None, :]
     x = -np.einsum("nkd,nd->nk", rel, e)
     y = -np.einsum("nkd,nd->nk", rel, n)
-    tail = tuple(k for k in range(rec.n_markers)
-                 if k not in rec.head and x[:, k].mean() >= chain.head_length_m)
+    tail = tuple(k for k in range(rec.n_markers) if k not in rec.head and x[:, k].mean() >= chain.head_length_m)
     if len(tail) < 3:
-        raise MarkerError(f"{rec.file}: too few tail markers for a midline",
-                          [BadValue("markers", len(tail), f"at least 3 markers behind joint 1 "
-                                   f"({chain.head_length_m:.3g} m behind the nose)", rec.file)])
+        raise MarkerError(
+            f"{rec.file}: too few tail markers for a midline",
+            [
+                BadValue(
+                    "markers",
+                    len(tail),
+                    f"at least 3 markers behind joint 1 ({chain.head_length_m:.3g} m behind the nose)",
+                    rec.file,
+                )
+            ],
+        )
     offsets = y[:, tail].mean(axis=0)
     return BodyFrames(rec.t, tail, x[:, tail], y[:, tail] - offsets, offsets)
 
@@ -108,7 +124,7 @@ def body_frames(rec: Recording, chain: PlanarChain) -> BodyFrames:
 def _cubic_fit(frames: BodyFrames, x0: float) -> tuple[np.ndarray, np.ndarray]:
     """Per-frame cubic coefficients (N×3) and RMS residual (N, m)."""
     s = frames.x - x0
-    A = np.stack([s, s**2, s**3], axis=2)                # N×K×3
+    A = np.stack([s, s**2, s**3], axis=2)  # N×K×3
     AtA = np.einsum("nki,nkj->nij", A, A)
     Atb = np.einsum("nki,nk->ni", A, frames.y)
     c = np.linalg.solve(AtA, Atb[..., None])[..., 0]
@@ -135,8 +151,8 @@ def polyline_distance(vertices: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.
     tip (the fin marker, tracked a little behind the model's tip) is measured
     against the last link's line, on which it sits rigidly.
     """
-    a, b = vertices[:, None, :-1, :], vertices[:, None, 1:, :]     # N×1×S×2
-    p = np.stack([x, y], axis=2)[:, :, None, :]                    # N×K×1×2
+    a, b = vertices[:, None, :-1, :], vertices[:, None, 1:, :]  # N×1×S×2
+    p = np.stack([x, y], axis=2)[:, :, None, :]  # N×K×1×2
     ab = b - a
     hi = np.ones(ab.shape[2])
     hi[-1] = 2.0
@@ -150,7 +166,7 @@ def frame_angles(rec: Recording, model: FishModel) -> tuple[np.ndarray, BodyFram
     chain = planar_chain(model)
     frames = body_frames(rec, chain)
     last_joint = chain.head_length_m + float(np.sum(chain.lengths_m[:-1]))
-    fin = frames.x[:, -1].mean() > last_joint   # the last tail marker is on the last link: the fin tip
+    fin = frames.x[:, -1].mean() > last_joint  # the last tail marker is on the last link: the fin tip
     if fin:
         frames = fit_tail_length(frames, chain)
     c, resid = _cubic_fit(frames, chain.head_length_m)
@@ -180,9 +196,17 @@ def tip_on_marker(chain: PlanarChain, q: np.ndarray, y_tip: np.ndarray, file: st
     reach = (np.asarray(y_tip, dtype=float) - V[:, -2, 1]) / chain.lengths_m[-1]
     if not np.all(np.abs(reach) < 1.0):
         i = int(np.argmax(np.abs(reach)))
-        raise MarkerError(f"{file}: the fin marker is out of the last link's reach",
-                          [BadValue(f"frame {i + 1}", f"{abs(reach[i]) * chain.lengths_m[-1]:.4g} m sideways",
-                                    f"< the last link's {chain.lengths_m[-1]:.4g} m", file)])
+        raise MarkerError(
+            f"{file}: the fin marker is out of the last link's reach",
+            [
+                BadValue(
+                    f"frame {i + 1}",
+                    f"{abs(reach[i]) * chain.lengths_m[-1]:.4g} m sideways",
+                    f"< the last link's {chain.lengths_m[-1]:.4g} m",
+                    file,
+                )
+            ],
+        )
     out = np.array(q, dtype=float, copy=True)
     out[:, -1] = np.arcsin(reach) - before - chain.theta_offset_rad[-1]
     return out

@@ -47,12 +47,20 @@ from symfish.bounds import Bound
 from symfish.errors import BadValue, MarkerError
 from symfish.guard import read_input
 
-__all__ = ["MarkerScale", "Recording", "parse_scale", "parse_pair", "read_markers", "MAX_DUPLICATE_FRACTION",
-           "MARKER_COORDINATE"]
+__all__ = [
+    "MarkerScale",
+    "Recording",
+    "parse_scale",
+    "parse_pair",
+    "read_markers",
+    "MAX_DUPLICATE_FRACTION",
+    "MARKER_COORDINATE",
+]
 
 #: A marker coordinate as the tracker writes it (pixels, or metres)
-MARKER_COORDINATE = Bound(-1.0e6, 1.0e6, "px or m", "a camera image is at most a few 10 000 pixels "
-                          "across, a tank far less in metres")
+MARKER_COORDINATE = Bound(
+    -1.0e6, 1.0e6, "px or m", "a camera image is at most a few 10 000 pixels across, a tank far less in metres"
+)
 #: Most repeated frames (rows equal to the row before) ``repair`` interpolates, as a fraction of the frames
 MAX_DUPLICATE_FRACTION = 0.1
 
@@ -182,11 +190,20 @@ def _duplicates(file: str, data: np.ndarray, repair: bool) -> int:
         return 0
     n = data.shape[0]
     if not repair or same.size > MAX_DUPLICATE_FRACTION * n:
-        why = ("a resampled video or a tracker that repeats frames: the frame rate of the file is not the "
-               "camera's; remove the repeats" if same.size > MAX_DUPLICATE_FRACTION * n
-               else "distinct rows, or repair=True (--repair) to interpolate repeated frames")
-        raise _fail(file, f"{same.size} of {n} frames repeat the row before", int(same[0]) + 1, None,
-                    f"{same.size} repeated frames", why)
+        why = (
+            "a resampled video or a tracker that repeats frames: the frame rate of the file is not the "
+            "camera's; remove the repeats"
+            if same.size > MAX_DUPLICATE_FRACTION * n
+            else "distinct rows, or repair=True (--repair) to interpolate repeated frames"
+        )
+        raise _fail(
+            file,
+            f"{same.size} of {n} frames repeat the row before",
+            int(same[0]) + 1,
+            None,
+            f"{same.size} repeated frames",
+            why,
+        )
     data[same] = math.nan
     return int(same.size)
 
@@ -222,13 +239,20 @@ def _lost_frames(xy: np.ndarray, k: int, step_m: float) -> np.ndarray:
     return lost
 
 
-def _repair(file: str, xy: np.ndarray, step_m: float, max_gap: int, repair: bool,
-            missing: list[tuple[int, int, str]]) -> dict[str, int]:
+def _repair(
+    file: str, xy: np.ndarray, step_m: float, max_gap: int, repair: bool, missing: list[tuple[int, int, str]]
+) -> dict[str, int]:
     """Interpolate lost marker-frames in place (or raise); return the counts."""
     if missing and not repair:
         r, c, text = missing[0]
-        raise _fail(file, f"empty or NaN/inf cell ({len(missing)} in all)", r + 1, c + 1, text,
-                    "a number, or repair=True (--repair) to interpolate lost markers")
+        raise _fail(
+            file,
+            f"empty or NaN/inf cell ({len(missing)} in all)",
+            r + 1,
+            c + 1,
+            text,
+            "a number, or repair=True (--repair) to interpolate lost markers",
+        )
     counts = {"missing": len({(r, c // 2) for r, c, _ in missing}), "jumps": 0}
     n = xy.shape[0]
     for k in range(xy.shape[1]):
@@ -237,19 +261,36 @@ def _repair(file: str, xy: np.ndarray, step_m: float, max_gap: int, repair: bool
         jumped = lost & ~absent
         if jumped.any() and not repair:
             r = int(np.argmax(jumped))
-            raise _fail(file, f"marker {k} jumps (tracker loss?)", r + 1, 2 * k + 1,
-                        f"{np.linalg.norm(np.diff(xy[r - 1:r + 1, k], axis=0)):.4g} m in one frame",
-                        f"at most {step_m:.4g} m per frame, or repair=True (--repair)")
+            raise _fail(
+                file,
+                f"marker {k} jumps (tracker loss?)",
+                r + 1,
+                2 * k + 1,
+                f"{np.linalg.norm(np.diff(xy[r - 1 : r + 1, k], axis=0)):.4g} m in one frame",
+                f"at most {step_m:.4g} m per frame, or repair=True (--repair)",
+            )
         if not lost.any():
             continue
         if lost.sum() > n // 2:
-            raise _fail(file, f"marker {k} is lost in {lost.sum()} of {n} frames", None, 2 * k + 1,
-                        int(lost.sum()), "tracked in most frames")
+            raise _fail(
+                file,
+                f"marker {k} is lost in {lost.sum()} of {n} frames",
+                None,
+                2 * k + 1,
+                int(lost.sum()),
+                "tracked in most frames",
+            )
         edges = np.diff(np.concatenate([[0], lost.astype(int), [0]]))
         for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True):
             if b - a > max_gap:
-                raise _fail(file, f"marker {k} lost for {b - a} frames", int(a) + 1, 2 * k + 1,
-                            int(b - a), f"gaps of at most {max_gap} frames")
+                raise _fail(
+                    file,
+                    f"marker {k} lost for {b - a} frames",
+                    int(a) + 1,
+                    2 * k + 1,
+                    int(b - a),
+                    f"gaps of at most {max_gap} frames",
+                )
         good = np.flatnonzero(~lost)
         for d in range(2):
             xy[lost, k, d] = np.interp(np.flatnonzero(lost), good, xy[good, k, d])
@@ -257,9 +298,17 @@ def _repair(file: str, xy: np.ndarray, step_m: float, max_gap: int, repair: bool
     return counts
 
 
-def read_markers(path: str | Path, fps: float, scale: MarkerScale | None = None,
-                 head: tuple[int, int] = (0, 1), *, repair: bool = False, min_frames: int = 60,
-                 max_speed_m_s: float = 3.0, max_gap_frames: int = 6) -> Recording:
+def read_markers(
+    path: str | Path,
+    fps: float,
+    scale: MarkerScale | None = None,
+    head: tuple[int, int] = (0, 1),
+    *,
+    repair: bool = False,
+    min_frames: int = 60,
+    max_speed_m_s: float = 3.0,
+    max_gap_frames: int = 6,
+) -> Recording:
     """Read and check one recording (module docstring); positions in metres.
 
     ``fps`` frames per second; ``scale`` None when the file is in metres;
@@ -281,5 +330,4 @@ def read_markers(path: str | Path, fps: float, scale: MarkerScale | None = None,
     mpu = _scale(file, xy, scale)
     xy = xy * mpu
     repairs = _repair(file, xy, max_speed_m_s / fps, max_gap_frames, repair, missing) | {"duplicates": duplicates}
-    return Recording(file, float(fps), xy, (int(head[0]), int(head[1])), mpu,
-                     hashlib.sha256(raw).hexdigest(), repairs)
+    return Recording(file, float(fps), xy, (int(head[0]), int(head[1])), mpu, hashlib.sha256(raw).hexdigest(), repairs)

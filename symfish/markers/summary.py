@@ -30,8 +30,15 @@ import numpy as np
 from symfish.errors import BadValue, MarkerError
 from symfish.markers.read import Recording
 
-__all__ = ["HeadTrack", "MarkerSummary", "head_track", "track_from_markers", "track_speed", "dominant_frequency",
-           "summarise"]
+__all__ = [
+    "HeadTrack",
+    "MarkerSummary",
+    "head_track",
+    "track_from_markers",
+    "track_speed",
+    "dominant_frequency",
+    "summarise",
+]
 
 
 @dataclass(frozen=True)
@@ -77,8 +84,9 @@ def track_from_markers(t: np.ndarray, front: np.ndarray, rear: np.ndarray, file:
     norm = np.linalg.norm(d, axis=1)
     if not np.all(norm > 0):
         i = int(np.argmin(norm))
-        raise MarkerError(f"{file}: head markers coincide",
-                          [BadValue(f"row {i + 1}", 0.0, "distinct head markers", file)])
+        raise MarkerError(
+            f"{file}: head markers coincide", [BadValue(f"row {i + 1}", 0.0, "distinct head markers", file)]
+        )
     axis = d / norm[:, None]
     yaw = np.unwrap(np.arctan2(axis[:, 1], axis[:, 0]))
     return HeadTrack(np.asarray(t, dtype=float), (front + rear) / 2, axis, yaw)
@@ -104,7 +112,7 @@ def dominant_frequency(signal: np.ndarray, fps: float, pad: int = 16) -> float:
     n = int(2 ** math.ceil(math.log2(pad * x.size)))
     spec = np.abs(np.fft.rfft(x * np.hanning(x.size), n=n))
     k = int(np.argmax(spec[1:-1])) + 1
-    a, b, c = np.log(spec[k - 1:k + 2] + 1e-300)
+    a, b, c = np.log(spec[k - 1 : k + 2] + 1e-300)
     shift = 0.5 * (a - c) / (a - 2 * b + c) if (a - 2 * b + c) < 0 else 0.0
     return float((k + shift) * fps / n)
 
@@ -132,21 +140,36 @@ def summarise(rec: Recording, tail_marker: int | None = None, min_beats: float =
     """
     k = rec.n_markers - 1 if tail_marker is None else int(tail_marker)
     if not 0 <= k < rec.n_markers or k in rec.head:
-        raise MarkerError(f"{rec.file}: invalid tail marker",
-                          [BadValue("tail_marker", tail_marker, f"a non-head marker index < {rec.n_markers}",
-                                    rec.file)])
+        raise MarkerError(
+            f"{rec.file}: invalid tail marker",
+            [BadValue("tail_marker", tail_marker, f"a non-head marker index < {rec.n_markers}", rec.file)],
+        )
     track = head_track(rec)
     lat = _lateral(rec, track, k)
     f = dominant_frequency(lat, rec.fps)
     if f * rec.duration_s < min_beats:
-        raise MarkerError(f"{rec.file}: too short to measure a tail beat",
-                          [BadValue("duration_s", rec.duration_s, f"at least {min_beats} beats of the "
-                                   f"{f:.3g} Hz peak", rec.file)])
+        raise MarkerError(
+            f"{rec.file}: too short to measure a tail beat",
+            [BadValue("duration_s", rec.duration_s, f"at least {min_beats} beats of the {f:.3g} Hz peak", rec.file)],
+        )
     amp = _sine_amplitude(rec.t, lat, f)
     speed = track_speed(track)
     if not speed > 0:
-        raise MarkerError(f"{rec.file}: the fish does not swim forward",
-                          [BadValue("speed_m_s", speed, "> 0 (head marker 0 must be the front one)", rec.file)])
+        raise MarkerError(
+            f"{rec.file}: the fish does not swim forward",
+            [BadValue("speed_m_s", speed, "> 0 (head marker 0 must be the front one)", rec.file)],
+        )
     drift = float(np.polyfit(rec.t, track.yaw, 1)[0] * rec.duration_s)
-    return MarkerSummary(rec.file, rec.n_frames, rec.duration_s, f, amp, speed, speed / f,
-                         f * 2 * amp / speed, math.degrees(drift), rec.metres_per_unit, dict(rec.repairs))
+    return MarkerSummary(
+        rec.file,
+        rec.n_frames,
+        rec.duration_s,
+        f,
+        amp,
+        speed,
+        speed / f,
+        f * 2 * amp / speed,
+        math.degrees(drift),
+        rec.metres_per_unit,
+        dict(rec.repairs),
+    )

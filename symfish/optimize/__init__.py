@@ -11,16 +11,32 @@
 from symfish.lazy import lazy_exports
 
 __all__ = [
-    "CheckReport", "GroupMargin", "OptimizeReport", "Problem", "Scenario", "Solution", "Variable",
-    "build_problem", "build_solver", "check_solution", "load_scenario", "resimulate", "run_optimize",
-    "solve_multistart", "solve_problem", "start_points",
+    "CheckReport",
+    "GroupMargin",
+    "OptimizeReport",
+    "Problem",
+    "Scenario",
+    "Solution",
+    "Variable",
+    "build_problem",
+    "build_solver",
+    "check_solution",
+    "load_scenario",
+    "resimulate",
+    "run_optimize",
+    "solve_multistart",
+    "solve_problem",
+    "start_points",
 ]
 
-__getattr__, __dir__ = lazy_exports(__name__, {
-    "symfish.optimize.check": ("CheckReport", "check_solution", "resimulate"),
-    "symfish.optimize.problem": ("Problem", "build_problem"),
-    "symfish.optimize.run": ("OptimizeReport", "run_optimize"),
-    "symfish.optimize.scenario": ("Scenario", "Variable", "load_scenario"),
-    "symfish.optimize.solution": ("GroupMargin", "Solution"),
-    "symfish.optimize.solve": ("build_solver", "solve_multistart", "solve_problem", "start_points"),
-})
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "symfish.optimize.check": ("CheckReport", "check_solution", "resimulate"),
+        "symfish.optimize.problem": ("Problem", "build_problem"),
+        "symfish.optimize.run": ("OptimizeReport", "run_optimize"),
+        "symfish.optimize.scenario": ("Scenario", "Variable", "load_scenario"),
+        "symfish.optimize.solution": ("GroupMargin", "Solution"),
+        "symfish.optimize.solve": ("build_solver", "solve_multistart", "solve_problem", "start_points"),
+    },
+)

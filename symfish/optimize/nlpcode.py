@@ -37,15 +37,16 @@ import casadi as ca
 from symfish.compile.cache import build_library
 from symfish.optimize.problem import Problem
 
-__all__ = ["oracle", "nlp_source", "nlp_library", "mark_kernels", "NLP_FLAGS", "NLP_COMPILERS",
-           "KERNEL"]
+__all__ = ["oracle", "nlp_source", "nlp_library", "mark_kernels", "NLP_FLAGS", "NLP_COMPILERS", "KERNEL"]
 
 NLP_FLAGS = ("-O1", "-fPIC", "-shared")  #: the kernels' level; the glue is compiled unoptimised
 NLP_COMPILERS = ("clang",)  #: tried before gcc; ``$CC`` still wins
 KERNEL = "swim_stage"  #: generated functions whose name contains this are optimised
 
-_OFF = ('#ifdef __clang__\n#pragma clang optimize off\n#else\n#pragma GCC push_options\n'
-        '#pragma GCC optimize ("O0")\n#endif\n')
+_OFF = (
+    "#ifdef __clang__\n#pragma clang optimize off\n#else\n#pragma GCC push_options\n"
+    '#pragma GCC optimize ("O0")\n#endif\n'
+)
 _ON = "#ifdef __clang__\n#pragma clang optimize on\n#else\n#pragma GCC pop_options\n#endif\n"
 _FUNCTION = re.compile(r"\n(?=/\* (\w+):\()")  # CasADi writes "/* name:(inputs)->(outputs) */" first
 
@@ -82,5 +83,4 @@ def nlp_source(solver: ca.Function, nlp: ca.Function) -> str:
 
 def nlp_library(problem: Problem, solver: ca.Function, nlp: ca.Function) -> Path:
     """The compiled library of ``problem``'s NLP (built once per distinct source)."""
-    return build_library(nlp_source(solver, nlp), f"nlp_{problem.scenario.model.name}", NLP_FLAGS,
-                         NLP_COMPILERS)
+    return build_library(nlp_source(solver, nlp), f"nlp_{problem.scenario.model.name}", NLP_FLAGS, NLP_COMPILERS)

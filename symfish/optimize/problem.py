@@ -78,14 +78,22 @@ from symfish.swim.motion import ramped, wave_joint_motion
 from symfish.swim.system import SwimSystem, build_swim, fish_com
 from symfish.waves import FREQUENCY, get_family
 
-__all__ = ["Problem", "build_problem", "ConstraintGroup", "smooth_max", "RAMP_S", "PATH_EPS_M", "KS_RHO",
-           "N_POSE_PARAMS"]
+__all__ = [
+    "Problem",
+    "build_problem",
+    "ConstraintGroup",
+    "smooth_max",
+    "RAMP_S",
+    "PATH_EPS_M",
+    "KS_RHO",
+    "N_POSE_PARAMS",
+]
 
-RAMP_S = 0.5        #: the gait ramps up from rest over this time (s)
-PATH_EPS_M = 1e-4   #: smoothing of each path segment length (m)
+RAMP_S = 0.5  #: the gait ramps up from rest over this time (s)
+PATH_EPS_M = 1e-4  #: smoothing of each path segment length (m)
 KI, MAX_OFFSET_RAD = 0.3, 0.5  #: fixed heading-controller settings
-KS_RHO = 100.0      #: sharpness of the smooth max over a limit's nodes (values normalised to O(1))
-N_POSE_PARAMS = 5   #: p = (start x, y, ψ, target x, y, coefficients...)
+KS_RHO = 100.0  #: sharpness of the smooth max over a limit's nodes (values normalised to O(1))
+N_POSE_PARAMS = 5  #: p = (start x, y, ψ, target x, y, coefficients...)
 
 
 @dataclass(frozen=True)
@@ -123,8 +131,10 @@ class Problem:
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Scaled lower and upper bounds."""
-        return (np.array([v.lower for v in self.variables]) / self.scale,
-                np.array([v.upper for v in self.variables]) / self.scale)
+        return (
+            np.array([v.lower for v in self.variables]) / self.scale,
+            np.array([v.upper for v in self.variables]) / self.scale,
+        )
 
     def initial(self) -> np.ndarray:
         """The scenario's initial guess, scaled."""
@@ -145,8 +155,9 @@ class Problem:
         """Entries of ``p`` before the coefficients: start (x, y[, z]), ψ, target (x, y[, z])."""
         return 2 * self.dims + 1
 
-    def parameters(self, heading_rad: float | None = None,
-                   coefficients: np.ndarray | list[float] | None = None) -> np.ndarray:
+    def parameters(
+        self, heading_rad: float | None = None, coefficients: np.ndarray | list[float] | None = None
+    ) -> np.ndarray:
         """NLP parameter vector: start (x, y[, z], ψ), target (x, y[, z]), coefficients (default the model file's)."""
         sc = self.scenario
         psi = sc.start_heading_rad if heading_rad is None else heading_rad
@@ -154,8 +165,10 @@ class Problem:
         coef = self.system.default_coefficients if coefficients is None else coefficients
         coef = np.asarray(coef, dtype=float).ravel()
         if coef.size != len(self.coefficient_names):
-            raise ScenarioError(f"{sc.path}: expected {len(self.coefficient_names)} coefficients "
-                                f"{self.coefficient_names}, got {coef.size}")
+            raise ScenarioError(
+                f"{sc.path}: expected {len(self.coefficient_names)} coefficients "
+                f"{self.coefficient_names}, got {coef.size}"
+            )
         return np.array([*sc.start_m, psi, *target, *coef])
 
     def values(self, z_scaled: np.ndarray) -> dict[str, float]:
@@ -169,8 +182,7 @@ def _value(sc: Scenario, name: str, v: ca.MX, index: dict[str, int], default: fl
     if name in sc.fixed:
         return sc.fixed[name]
     if default is None:
-        raise ScenarioError(f"{sc.path}: {name!r} is neither a variable nor fixed, and has no default",
-                            [])
+        raise ScenarioError(f"{sc.path}: {name!r} is neither a variable nor fixed, and has no default", [])
     return default
 
 
@@ -186,8 +198,9 @@ def _stage(system: SwimSystem, nb: int) -> ca.Function:
     x, p = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p)
     y = out(x, p)
     both = ca.cse(ca.vertcat(rhs(x, p), y[sl["com"]], y[sl["tau"]], y[sl["dq"]][nb:], y[sl["q"]][nb:]))
-    return ca.Function("swim_stage", [x, p], [both[:system.n_x], both[system.n_x:]], ["x", "p"],
-                       ["xdot", "node"], {"max_num_dir": 1})
+    return ca.Function(
+        "swim_stage", [x, p], [both[: system.n_x], both[system.n_x :]], ["x", "p"], ["xdot", "node"], {"max_num_dir": 1}
+    )
 
 
 def _step(system: SwimSystem, stage: ca.Function) -> ca.Function:
@@ -209,8 +222,7 @@ def build_problem(sc: Scenario) -> Problem:
     controlled = sc.kind == "point-to-point"
     motion = ramped(wave_joint_motion(model, sc.wave), RAMP_S)
     depth = scaled_controller(model)  # the pitch channel's settings (6-DOF)
-    system = build_swim(model, dyn, motion, controller=HeadingController() if controlled else None,
-                        coefficients=True)
+    system = build_swim(model, dyn, motion, controller=HeadingController() if controlled else None, coefficients=True)
     nb, nj = dyn.n_base, model.n_joints
     d = len(sc.start_m)  # 2, or 3 on a 6-DOF base
     variables = sc.variables
@@ -223,11 +235,25 @@ def build_problem(sc: Scenario) -> Problem:
     i_f = fam.role_index(FREQUENCY)
     f = wave[i_f] if i_f is not None else 1.0  # a family without a frequency: periods of 1 s
     T = _duration(sc, v, index, f) if controlled else sc.periods / f
-    ctrl = control_vector({"target_x": par[d + 1], "target_y": par[d + 2], "kp": _value(sc, "gain", v, index, 4.0),
-                           "ki": KI, "max_offset": MAX_OFFSET_RAD, "on": 1.0,
-                           "target_z": par[2 * d] if nb == 6 else 0.0, "kp_pitch": depth.kp_pitch,
-                           "ki_pitch": depth.ki_pitch, "max_pitch_offset": depth.max_pitch_offset_rad},
-                          nb) if controlled else []
+    ctrl = (
+        control_vector(
+            {
+                "target_x": par[d + 1],
+                "target_y": par[d + 2],
+                "kp": _value(sc, "gain", v, index, 4.0),
+                "ki": KI,
+                "max_offset": MAX_OFFSET_RAD,
+                "on": 1.0,
+                "target_z": par[2 * d] if nb == 6 else 0.0,
+                "kp_pitch": depth.kp_pitch,
+                "ki_pitch": depth.ki_pitch,
+                "max_pitch_offset": depth.max_pitch_offset_rad,
+            },
+            nb,
+        )
+        if controlled
+        else []
+    )
     P = ca.vertcat(*wave, *ctrl, par[n_pose:])
     pose = _start_pose(model, dyn, par, d)
     x0 = system.functions["initial"](pose, P)
@@ -237,19 +263,21 @@ def build_problem(sc: Scenario) -> Problem:
     X, before = roll(x0, ca.repmat(P, 1, n_steps), ca.repmat(T / n_steps, 1, n_steps))
     nodes = ca.horzcat(before, stage(X[:, -1], P)[1])  # t = 0, T/N, ..., T
     com = nodes[0:d, :]
-    tau, dq, qj = (nodes[d + k * nj:d + (k + 1) * nj, :] for k in range(3))
+    tau, dq, qj = (nodes[d + k * nj : d + (k + 1) * nj, :] for k in range(3))
     J, metrics = _objective(sc, model, com, tau[:, 1:], dq[:, 1:], T, n_steps, par)
     g, peaks, lbg, ubg, groups = _constraints(sc, model, com, tau, dq, qj, T, n_steps, par)
     nlp = {"x": z, "p": par, "f": J + sc.time_weight * T, "g": g}
-    fns = {"trajectory": ca.Function("trajectory", [z, par], [com, tau, dq, qj, T], ["z", "p"],
-                                     ["com", "tau", "dq", "q", "T"]),
-           "objective": ca.Function("objective", [z, par], [nlp["f"], *metrics.values()], ["z", "p"],
-                                    ["f", *metrics]),
-           "constraints": ca.Function("constraints", [z, par], [g], ["z", "p"], ["g"]),
-           "peaks": ca.Function("peaks", [z, par], [peaks], ["z", "p"], ["peak"]),
-           "wave_params": ca.Function("wave_params", [z], [ca.vertcat(*wave)], ["z"], ["wave"]),
-           "start_pose": ca.Function("start_pose", [par], [pose], ["p"], ["pose"]),
-           "swim_params": ca.Function("swim_params", [z, par], [P], ["z", "p"], ["swim_p"])}
+    fns = {
+        "trajectory": ca.Function(
+            "trajectory", [z, par], [com, tau, dq, qj, T], ["z", "p"], ["com", "tau", "dq", "q", "T"]
+        ),
+        "objective": ca.Function("objective", [z, par], [nlp["f"], *metrics.values()], ["z", "p"], ["f", *metrics]),
+        "constraints": ca.Function("constraints", [z, par], [g], ["z", "p"], ["g"]),
+        "peaks": ca.Function("peaks", [z, par], [peaks], ["z", "p"], ["peak"]),
+        "wave_params": ca.Function("wave_params", [z], [ca.vertcat(*wave)], ["z"], ["wave"]),
+        "start_pose": ca.Function("start_pose", [par], [pose], ["p"], ["pose"]),
+        "swim_params": ca.Function("swim_params", [z, par], [P], ["z", "p"], ["swim_p"]),
+    }
     return Problem(sc, system, variables, n_steps, nlp, lbg, ubg, tuple(groups), fns)
 
 
@@ -276,7 +304,7 @@ def _objective(sc: Scenario, model, com, tau, dq, T, n, par) -> tuple[ca.MX, dic
     d = com[:, 1:] - com[:, :-1]
     path = ca.sum2(ca.sqrt(ca.sum1(d * d) + PATH_EPS_M**2))
     dims = com.shape[0]
-    start, target = par[:dims], par[dims + 1:2 * dims + 1]
+    start, target = par[:dims], par[dims + 1 : 2 * dims + 1]
     if sc.kind == "point-to-point":  # close the path with the straight piece left to the target
         rest = com[:, -1] - target
         path = path + ca.sqrt(ca.sumsqr(rest) + PATH_EPS_M**2)
@@ -286,9 +314,13 @@ def _objective(sc: Scenario, model, com, tau, dq, T, n, par) -> tuple[ca.MX, dic
     last = com[0, -1] - com[0, -1 - max(1, sc.steps_per_period)]
     speed = last / (T * max(1, sc.steps_per_period) / n)
     metrics = {"path_length": path, "energy": energy, "duration": T, "mean_speed": speed}
-    chosen = {"path-length": path, "time": T, "energy": energy,
-              "cost-of-transport": energy / (model.total_mass_kg * 9.81 * straight),
-              "max-speed": -speed}[sc.objective]
+    chosen = {
+        "path-length": path,
+        "time": T,
+        "energy": energy,
+        "cost-of-transport": energy / (model.total_mass_kg * 9.81 * straight),
+        "max-speed": -speed,
+    }[sc.objective]
     return chosen, metrics
 
 
@@ -331,7 +363,7 @@ def _constraints(sc: Scenario, model, com, tau, dq, qj, T, n, par):
         add(f"angle {joint.name}", ca.horzcat(u, -u), 1.0)
     if sc.kind == "point-to-point":
         dims = com.shape[0]
-        add("reach target", ca.sumsqr(com[:, -1] - par[dims + 1:2 * dims + 1]) / sc.target_tolerance_m**2, 1.0)
+        add("reach target", ca.sumsqr(com[:, -1] - par[dims + 1 : 2 * dims + 1]) / sc.target_tolerance_m**2, 1.0)
     elif sc.min_mean_speed_m_s > 0:
         last = com[0, -1] - com[0, -1 - max(1, sc.steps_per_period)]
         add("mean speed", -last / (T * max(1, sc.steps_per_period) / n) / sc.min_mean_speed_m_s, -1.0)

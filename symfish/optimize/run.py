@@ -63,6 +63,7 @@ class OptimizeReport:
     def to_dataset(self, command: str | None = None):
         """Every start of the multistart as an xarray Dataset (:func:`symfish.optimize.starts.multistart_dataset`)."""
         return multistart_dataset(self.problem, self.starts, command)
+
     diverged_starts: int = 0  #: starts whose IPOPT iterations met a non-finite (diverging) rollout
     sensitivity: Sensitivity | None = None  #: ∂J*/∂c of the best optimum
     export_refused: str | None = None  #: why ``export=True`` wrote no tables (the check failed), else None
@@ -85,9 +86,19 @@ def baseline_path(problem: Problem, max_s: float = 20.0) -> tuple[float | None, 
     stopped at the closest approach, closed with the straight segment left."""
     sc = problem.scenario
     z0 = problem.initial()
-    guess = Solution(sc.name, problem.values(z0),
-                     tuple(float(w) for w in np.array(problem.functions["wave_params"](z0)).ravel()),
-                     np.nan, {"duration": max_s, "path_length": np.nan}, "initial guess", False, 0, 0.0, (), z=z0)
+    guess = Solution(
+        sc.name,
+        problem.values(z0),
+        tuple(float(w) for w in np.array(problem.functions["wave_params"](z0)).ravel()),
+        np.nan,
+        {"duration": max_s, "path_length": np.nan},
+        "initial guess",
+        False,
+        0,
+        0.0,
+        (),
+        z=z0,
+    )
     res = resimulate(problem, guess, 1e-3, duration_s=max_s)
     if sc.target_m is None:
         return None, res.com
@@ -106,8 +117,9 @@ def _plots(report: OptimizeReport, out: Path, before: np.ndarray) -> list[Path]:
         ax.plot(before[:, 0], before[:, j], "--", label=f"initial guess ({report.baseline_path_m or 0:.4f} m)")
         ax.plot(after.com[:, 0], after.com[:, j], "-", label=f"optimum ({report.check.path_length_m:.4f} m)")
         if sc.target_m:
-            ax.plot([sc.start_m[0], sc.target_m[0]], [sc.start_m[j], sc.target_m[j]], ":k", lw=0.8,
-                    label="straight line")
+            ax.plot(
+                [sc.start_m[0], sc.target_m[0]], [sc.start_m[j], sc.target_m[j]], ":k", lw=0.8, label="straight line"
+            )
             ax.plot([sc.target_m[0]], [sc.target_m[j]], "r*", ms=10)
         ax.set_aspect("equal")
         ax.set(xlabel="x (m)", ylabel=ylabel, title=f"{sc.name}: centre-of-mass path" + (f", {view}" if view else ""))
@@ -115,8 +127,7 @@ def _plots(report: OptimizeReport, out: Path, before: np.ndarray) -> list[Path]:
     paths = [save(fig, out / "trajectory.png")]
     fig, axes = plt.subplots(sc.model.n_joints, 1, figsize=(7, 2.2 * sc.model.n_joints), sharex=True)
     use = limit_use(prob, after)
-    label = ("|τ|/τ_stall + |q̇|/ω_noload" if sc.envelope == "torque-speed"
-             else "max(|τ|/τ_limit, |q̇|/ω_noload)")
+    label = "|τ|/τ_stall + |q̇|/ω_noload" if sc.envelope == "torque-speed" else "max(|τ|/τ_limit, |q̇|/ω_noload)"
     for j, (axj, joint) in enumerate(zip(np.atleast_1d(axes), sc.model.joints, strict=True)):
         axj.plot(after.t, use[:, j], label=label)
         axj.axhline(1.0, color="r", lw=1, label="servo limit")
@@ -128,9 +139,17 @@ def _plots(report: OptimizeReport, out: Path, before: np.ndarray) -> list[Path]:
     return paths
 
 
-def run_optimize(scenario_path: str | Path, out_dir: str | Path, *, starts: int | None = None,
-                 scheduler: str | None = None, export: bool = False, verbose: bool = False,
-                 formats: tuple[str, ...] = (), command: str | None = None) -> OptimizeReport:
+def run_optimize(
+    scenario_path: str | Path,
+    out_dir: str | Path,
+    *,
+    starts: int | None = None,
+    scheduler: str | None = None,
+    export: bool = False,
+    verbose: bool = False,
+    formats: tuple[str, ...] = (),
+    command: str | None = None,
+) -> OptimizeReport:
     """Solve ``scenario_path`` (multistart), verify, and write the results into ``out_dir``.
 
     ``formats`` containing ``"nc"`` also writes ``multistart.nc`` (every start,
@@ -150,8 +169,16 @@ def run_optimize(scenario_path: str | Path, out_dir: str | Path, *, starts: int 
         raise
 
 
-def _solve_and_write(sc, out: Path, starts: int | None, scheduler: str | None, export: bool,
-                     verbose: bool, formats: tuple[str, ...], command: str | None) -> OptimizeReport:
+def _solve_and_write(
+    sc,
+    out: Path,
+    starts: int | None,
+    scheduler: str | None,
+    export: bool,
+    verbose: bool,
+    formats: tuple[str, ...],
+    command: str | None,
+) -> OptimizeReport:
     problem = build_problem(sc)
     build_solver(problem, verbose)
     executor = get_executor(scheduler) if scheduler else None
@@ -161,33 +188,53 @@ def _solve_and_write(sc, out: Path, starts: int | None, scheduler: str | None, e
     if not solutions:
         n = len(failures)
         hit = f"; {diverged} of {n} hit a diverging rollout" if diverged else ""
-        raise SolverError(f"{sc.name}: none of the {n} starts reached a feasible optimum{hit}; "
-                          "nothing exported",
-                          status="; ".join(sorted({f.removeprefix(f"{sc.name}: ") for f in failures}))[:500])
+        raise SolverError(
+            f"{sc.name}: none of the {n} starts reached a feasible optimum{hit}; nothing exported",
+            status="; ".join(sorted({f.removeprefix(f"{sc.name}: ") for f in failures}))[:500],
+        )
     index = {id(r): i for i, (_z, _h, r) in enumerate(runs)}
     secured = secure_optimum(problem, solutions, [f"start {index.get(id(s), '?')}" for s in solutions])
     best, check = secured.solution, secured.check
-    headings = ({h: heading_check(problem, best, h) for h in sc.start_headings_rad[1:]}
-                if sc.target_m is not None else {})
+    headings = (
+        {h: heading_check(problem, best, h) for h in sc.start_headings_rad[1:]} if sc.target_m is not None else {}
+    )
     base, before = baseline_path(problem) if sc.kind == "point-to-point" else (None, np.zeros((1, 2)))
-    report = OptimizeReport(problem, best, solutions, failures, check, headings, base, starts=runs,
-                            diverged_starts=diverged, sensitivity=coefficient_sensitivity(problem, best),
-                            attempts=secured.attempts)
+    report = OptimizeReport(
+        problem,
+        best,
+        solutions,
+        failures,
+        check,
+        headings,
+        base,
+        starts=runs,
+        diverged_starts=diverged,
+        sensitivity=coefficient_sensitivity(problem, best),
+        attempts=secured.attempts,
+    )
     files = _plots(report, out, before)
-    doc = {"best": best.to_dict(), "check": check.__dict__, "baseline_path_m": base,
-           "spread": [s.objective for s in solutions], "failures": failures,
-           "diverged_starts": diverged, "checked": [a.line() for a in secured.attempts],
-           "bounds": {g.name: float((best.ubg if best.ubg is not None else problem.ubg)[g.start])
-                      for g in problem.groups},
-           "coefficient_sensitivity": report.sensitivity.to_dict(),
-           "heading_closest_approach_m": {str(h): d for h, d in headings.items()}}
+    doc = {
+        "best": best.to_dict(),
+        "check": check.__dict__,
+        "baseline_path_m": base,
+        "spread": [s.objective for s in solutions],
+        "failures": failures,
+        "diverged_starts": diverged,
+        "checked": [a.line() for a in secured.attempts],
+        "bounds": {g.name: float((best.ubg if best.ubg is not None else problem.ubg)[g.start]) for g in problem.groups},
+        "coefficient_sensitivity": report.sensitivity.to_dict(),
+        "heading_closest_approach_m": {str(h): d for h, d in headings.items()},
+    }
     files.append(atomic_write_text(out / "result.json", json.dumps(doc, indent=1, sort_keys=True, default=float)))
     if "nc" in formats:
         files.append(write_netcdf(report.to_dataset(command), out / "multistart.nc"))
     report.files.extend(files)
     if export and not check.passed:  # the report, its files and the reason survive; no table is written
-        return replace(report, export_refused=f"{sc.name}: the optimum fails its re-simulation check; "
-                                              "nothing exported: " + "; ".join(check.notes))
+        return replace(
+            report,
+            export_refused=f"{sc.name}: the optimum fails its re-simulation check; "
+            "nothing exported: " + "; ".join(check.notes),
+        )
     if export:
         report.files.extend(_export(problem, best, check, out))
     return report
@@ -215,17 +262,27 @@ def _export(problem: Problem, best: Solution, check: CheckReport, out: Path) -> 
     """
     sc = problem.scenario
     if not check.passed:
-        raise SolverError(f"{sc.name}: the optimum fails its re-simulation check; nothing exported: "
-                          + "; ".join(check.notes))
+        raise SolverError(
+            f"{sc.name}: the optimum fails its re-simulation check; nothing exported: " + "; ".join(check.notes)
+        )
     params = dict(zip(_param_names(sc.wave), best.wave_params, strict=True))
     if get_family(sc.wave).frequency is None:
-        raise SolverError(f"{sc.name}: wave {sc.wave!r} has no tail-beat frequency (role 'frequency'); "
-                          "a table must loop")
+        raise SolverError(
+            f"{sc.name}: wave {sc.wave!r} has no tail-beat frequency (role 'frequency'); a table must loop"
+        )
     wave = make_wave(sc.wave, L=sc.model.body_length_m, **params)
-    swim = FreeSwimCheck(True, f"free-swimming 1 ms re-simulation, peak {sc.envelope} limit use "
-                               + ", ".join(f"{u:.3f}" for u in check.envelope_use))
-    gt = gait_table(sc.model, wave, options=GaitOptions(method="chord", envelope=sc.envelope),
-                    free_swim=swim, metadata={"scenario": sc.name})
+    swim = FreeSwimCheck(
+        True,
+        f"free-swimming 1 ms re-simulation, peak {sc.envelope} limit use "
+        + ", ".join(f"{u:.3f}" for u in check.envelope_use),
+    )
+    gt = gait_table(
+        sc.model,
+        wave,
+        options=GaitOptions(method="chord", envelope=sc.envelope),
+        free_swim=swim,
+        metadata={"scenario": sc.name},
+    )
     return write_tables(gt.table, out, f"{sc.name}_table", playable_formats(gt.table)[0])
 
 

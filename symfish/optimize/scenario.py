@@ -29,8 +29,17 @@ from symfish.model import FishModel, load_model
 from symfish.validate import Reader, read_toml
 from symfish.waves import get_family
 
-__all__ = ["Variable", "Scenario", "load_scenario", "scenario_with_model", "model_source",
-           "KINDS", "OBJECTIVES", "ENVELOPES", "CONTROL_VARIABLES"]
+__all__ = [
+    "Variable",
+    "Scenario",
+    "load_scenario",
+    "scenario_with_model",
+    "model_source",
+    "KINDS",
+    "OBJECTIVES",
+    "ENVELOPES",
+    "CONTROL_VARIABLES",
+]
 
 KINDS = ("point-to-point", "periodic")
 OBJECTIVES = ("path-length", "time", "energy", "cost-of-transport", "max-speed")
@@ -99,8 +108,13 @@ def _variables(r: Reader, table: dict, allowed: tuple[str, ...]) -> tuple[tuple[
     for name, spec in table.items():
         path = f"variables.{name}"
         if name not in allowed:
-            r.fail(path, name, "not a parameter of the wave family nor one of " + ", ".join(CONTROL_VARIABLES)
-                   + f"; allowed: {', '.join(allowed)}")
+            r.fail(
+                path,
+                name,
+                "not a parameter of the wave family nor one of "
+                + ", ".join(CONTROL_VARIABLES)
+                + f"; allowed: {', '.join(allowed)}",
+            )
             continue
         if isinstance(spec, int | float) and not isinstance(spec, bool):
             fixed[name] = r.number(table, name, "variables", lo=-_VALUE_LIMIT, hi=_VALUE_LIMIT)
@@ -115,8 +129,9 @@ def _variables(r: Reader, table: dict, allowed: tuple[str, ...]) -> tuple[tuple[
             r.fail(f"{path}.upper", hi, f"must exceed lower = {lo:g}")
         elif not lo <= init <= hi:
             r.fail(f"{path}.initial", init, f"must lie in [{lo:g}, {hi:g}]")
-        scale = r.number(spec, "scale", path, lo=0.0, hi=_VALUE_LIMIT, strict_lo=True,
-                         default=max(abs(lo), abs(hi)) or 1.0)
+        scale = r.number(
+            spec, "scale", path, lo=0.0, hi=_VALUE_LIMIT, strict_lo=True, default=max(abs(lo), abs(hi)) or 1.0
+        )
         out.append(Variable(name, lo, hi, init, scale))
     return tuple(out), fixed
 
@@ -129,8 +144,9 @@ def _frequency(wave: str) -> str:
         return ""  # reported by _family_parameters
 
 
-def _in_band(r: Reader, model: FishModel | None, variables: tuple[Variable, ...], fixed: dict[str, float],
-             how: str, fname: str) -> tuple[tuple[Variable, ...], str, str]:
+def _in_band(
+    r: Reader, model: FishModel | None, variables: tuple[Variable, ...], fixed: dict[str, float], how: str, fname: str
+) -> tuple[tuple[Variable, ...], str, str]:
     """The frequency (parameter ``fname``) kept in a calibrated model's band (module docstring):
     (variables, note, warning)."""
     f = next((v for v in variables if v.name == fname), None) if fname else None
@@ -177,8 +193,9 @@ def _model(r: Reader, name: str, base: Path) -> FishModel | None:
         return None
 
 
-def scenario_with_model(path: str | Path, model: str | Path, out: str | Path,
-                        settings: Mapping[str, int | float] | None = None) -> Path:
+def scenario_with_model(
+    path: str | Path, model: str | Path, out: str | Path, settings: Mapping[str, int | float] | None = None
+) -> Path:
     """Write a copy of the scenario at ``path`` to ``out`` with ``scenario.model`` = ``model``.
 
     ``model`` is a bundled name or a model file (written as an absolute path);
@@ -192,8 +209,12 @@ def scenario_with_model(path: str | Path, model: str | Path, out: str | Path,
     path, out = Path(path), Path(out)
     text = path.read_text(encoding="utf-8")
     for key, value in (settings or {}).items():
-        text, n = re.subn(rf"(?m)^({re.escape(key)}\s*=\s*)[^#\n]*?(\s*(#.*)?)$",
-                          lambda m, v=value: f"{m.group(1)}{v!r}{m.group(2)}", text, count=1)
+        text, n = re.subn(
+            rf"(?m)^({re.escape(key)}\s*=\s*)[^#\n]*?(\s*(#.*)?)$",
+            lambda m, v=value: f"{m.group(1)}{v!r}{m.group(2)}",
+            text,
+            count=1,
+        )
         if n != 1:
             raise bad(str(path), key, "missing", f"a {key} = ... line to replace")
     original = load_scenario(path)
@@ -202,7 +223,7 @@ def scenario_with_model(path: str | Path, model: str | Path, out: str | Path,
     line = f"model = {json.dumps(ref)}"
     text, n = re.subn(r'(?m)^model\s*=\s*"[^"]*"', lambda _: line, text, count=1)
     if n != 1:
-        raise bad(str(path), "scenario.model", "missing", "a model = \"...\" line to replace")
+        raise bad(str(path), "scenario.model", "missing", 'a model = "..." line to replace')
     if chosen.sha256 != original.model.sha256:
         text = re.sub(r'(?m)^name\s*=\s*"([^"]*)"', f'name = "{chosen.name}_\\1"', text, count=1)
     atomic_write_text(out, text)
@@ -224,8 +245,9 @@ def _point(r: Reader, t: dict, key: str, path: str, model: FishModel | None) -> 
     return r.vector(t, key, path, 2, SWIM_POSITION_M)
 
 
-def _check_duration(r: Reader, kind: str, variables: tuple[Variable, ...], fixed: dict[str, float],
-                    periods: object) -> None:
+def _check_duration(
+    r: Reader, kind: str, variables: tuple[Variable, ...], fixed: dict[str, float], periods: object
+) -> None:
     """A point-to-point swim needs its length: ``tail_beats`` (T = beats / f) or ``duration_s``, not both.
 
     ``tail_beats`` may not exceed ``discretisation.periods``: the transcription
@@ -237,10 +259,17 @@ def _check_duration(r: Reader, kind: str, variables: tuple[Variable, ...], fixed
     given = {v.name: v.upper for v in variables} | fixed
     if ("tail_beats" in given) == ("duration_s" in given):
         r.fail("variables", sorted(given), "a point-to-point scenario needs exactly one of tail_beats, duration_s")
-    elif ("tail_beats" in given and isinstance(periods, int | float) and not isinstance(periods, bool)
-          and given["tail_beats"] > periods):
-        r.fail("variables.tail_beats", given["tail_beats"],
-               f"at most discretisation.periods = {periods:g} (each beat needs steps_per_period RK4 steps)")
+    elif (
+        "tail_beats" in given
+        and isinstance(periods, int | float)
+        and not isinstance(periods, bool)
+        and given["tail_beats"] > periods
+    ):
+        r.fail(
+            "variables.tail_beats",
+            given["tail_beats"],
+            f"at most discretisation.periods = {periods:g} (each beat needs steps_per_period RK4 steps)",
+        )
 
 
 def load_scenario(path: str | Path) -> Scenario:
@@ -259,8 +288,9 @@ def load_scenario(path: str | Path) -> Scenario:
     target = r.table(data, "target", "", required=kind == "point-to-point")
     r.unknown_keys(target, {"position_m", "tolerance_m"}, "target")
     lim = r.table(data, "limits", "")
-    r.unknown_keys(lim, {"envelope", "torque_scale", "speed_scale", "min_mean_speed_m_s", "margin",
-                         "calibrated_band"}, "limits")
+    r.unknown_keys(
+        lim, {"envelope", "torque_scale", "speed_scale", "min_mean_speed_m_s", "margin", "calibrated_band"}, "limits"
+    )
     disc = r.table(data, "discretisation", "")
     r.unknown_keys(disc, {"steps_per_period", "periods", "time_weight"}, "discretisation")
     sol = r.table(data, "solver", "", required=False)
@@ -270,26 +300,32 @@ def load_scenario(path: str | Path) -> Scenario:
     how = r.string(lim, "calibrated_band", "limits", choices=("keep", "widen"), default="keep")
     variables, band_note, band_warning = _in_band(r, model, variables, fixed, how, _frequency(wave))
     headings = start.get("headings_rad", [start.get("heading_rad", 0.0)])
-    if (not isinstance(headings, list) or not headings
-            or not all(isinstance(h, int | float) and not isinstance(h, bool) and abs(h) <= 3.2 for h in headings)):
+    if (
+        not isinstance(headings, list)
+        or not headings
+        or not all(isinstance(h, int | float) and not isinstance(h, bool) and abs(h) <= 3.2 for h in headings)
+    ):
         r.fail("start.headings_rad", headings, "must be a non-empty list of angles in [-3.2, 3.2] (rad)")
         headings = [0.0]
     scenario = Scenario(
         name=r.string(s, "name", "scenario"),
         description=r.string(s, "description", "scenario", default="(no description)"),
-        path=str(path), model=model, wave=wave, kind=kind,  # type: ignore[arg-type]
+        path=str(path),
+        model=model,
+        wave=wave,
+        kind=kind,  # type: ignore[arg-type]
         objective=r.string(s, "objective", "scenario", choices=OBJECTIVES),
         start_m=_point(r, start, "position_m", "start", model),
         start_heading_rad=r.number(start, "heading_rad", "start", lo=-3.2, hi=3.2, default=0.0),
         target_m=_point(r, target, "position_m", "target", model) if kind == "point-to-point" else None,
-        target_tolerance_m=r.number(target, "tolerance_m", "target", lo=0.0, hi=1.0, strict_lo=True,
-                                    default=0.01),
+        target_tolerance_m=r.number(target, "tolerance_m", "target", lo=0.0, hi=1.0, strict_lo=True, default=0.01),
         envelope=r.string(lim, "envelope", "limits", choices=ENVELOPES, default="torque-speed"),
         torque_scale=r.number(lim, "torque_scale", "limits", lo=0.0, hi=1.0, strict_lo=True, default=1.0),
         speed_scale=r.number(lim, "speed_scale", "limits", lo=0.0, hi=1.0, strict_lo=True, default=1.0),
         min_mean_speed_m_s=r.number(lim, "min_mean_speed_m_s", "limits", lo=0.0, hi=10.0, default=0.0),
         limit_margin=r.number(lim, "margin", "limits", lo=0.0, hi=0.5, default=0.05),
-        variables=variables, fixed=fixed,
+        variables=variables,
+        fixed=fixed,
         steps_per_period=r.integer(disc, "steps_per_period", "discretisation", lo=4, hi=1000),
         periods=r.number(disc, "periods", "discretisation", lo=0.0, hi=1000.0, strict_lo=True),
         time_weight=r.number(disc, "time_weight", "discretisation", lo=0.0, hi=1e3, default=0.0),
@@ -299,7 +335,8 @@ def load_scenario(path: str | Path) -> Scenario:
         multistart=int(r.number(sol, "multistart", "solver", lo=1, hi=1000, default=1)),
         seed=int(r.number(sol, "seed", "solver", lo=0, hi=2**31, default=0)),
         start_headings_rad=tuple(float(h) for h in headings),
-        band_note=band_note, band_warning=band_warning,
+        band_note=band_note,
+        band_warning=band_warning,
     )
     r.raise_if_any(ScenarioError, f"invalid scenario file {path}")
     return scenario

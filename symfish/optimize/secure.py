@@ -25,8 +25,8 @@ from symfish.optimize.solve import build_solver, solve_problem
 
 __all__ = ["Attempt", "Secured", "secure_optimum", "fine_row_peaks", "tightened_bounds", "ROUNDS", "PAD"]
 
-ROUNDS = 3   #: at most this many tightened re-solves of the best optimum
-PAD = 0.01   #: a violated row's bound is lowered by the fine swim's excess plus this (fraction of the limit)
+ROUNDS = 3  #: at most this many tightened re-solves of the best optimum
+PAD = 0.01  #: a violated row's bound is lowered by the fine swim's excess plus this (fraction of the limit)
 FEAS_TOL = 1e-5  #: a re-solve counts when every row holds within this
 
 
@@ -37,8 +37,8 @@ class Attempt:
     label: str
     objective: float
     passed: bool
-    peak_use: float          #: the fine swim's largest servo limit use (1 = the limit)
-    notes: tuple[str, ...]   #: the check's failures (empty when it passed)
+    peak_use: float  #: the fine swim's largest servo limit use (1 = the limit)
+    notes: tuple[str, ...]  #: the check's failures (empty when it passed)
 
     def line(self) -> str:
         """One readable line: label, objective, verdict."""
@@ -63,14 +63,15 @@ def fine_row_peaks(problem: Problem, res) -> dict[str, float]:
     """
     sc, out = problem.scenario, {}
     use = limit_use(problem, res)
-    tau, dq = np.abs(res.tau), np.abs(res.dq[:, problem.system.n_base:])
+    tau, dq = np.abs(res.tau), np.abs(res.dq[:, problem.system.n_base :])
     for j, joint in enumerate(sc.model.joints):
         s = joint.servo
         if sc.envelope == "torque-speed":
             out[f"envelope {joint.name}"] = float(use[:, j].max())
         else:
-            out[f"torque {joint.name}"] = float(tau[:, j].max() / (sc.torque_scale * s.torque_limit_fraction
-                                                                   * s.stall_torque_N_m))
+            out[f"torque {joint.name}"] = float(
+                tau[:, j].max() / (sc.torque_scale * s.torque_limit_fraction * s.stall_torque_N_m)
+            )
             out[f"speed {joint.name}"] = float(dq[:, j].max() / (sc.speed_scale * s.no_load_speed_rad_s))
     return out
 
@@ -81,7 +82,7 @@ def tightened_bounds(problem: Problem, ubg: np.ndarray, fine: dict[str, float], 
     for grp in problem.groups:
         excess = fine.get(grp.name, 0.0) - 1.0
         if excess > 0:
-            new[grp.start:grp.stop] -= excess + pad
+            new[grp.start : grp.stop] -= excess + pad
     return new
 
 
@@ -94,18 +95,33 @@ def _servo_only(problem: Problem, sol: Solution, check: CheckReport) -> bool:
     return not check.passed and all(n.startswith("servo limit") for n in check.notes)
 
 
-def _tighten(problem: Problem, best: Solution, check: CheckReport, label: str, rounds: int,
-             attempts: list[Attempt]) -> tuple[Solution, CheckReport] | None:
+def _tighten(
+    problem: Problem, best: Solution, check: CheckReport, label: str, rounds: int, attempts: list[Attempt]
+) -> tuple[Solution, CheckReport] | None:
     """Re-solve ``best`` with its violated rows tightened until the check passes (or ``rounds`` run out)."""
     sol, ubg = best, best.ubg if best.ubg is not None else problem.ubg
     solver = build_solver(problem)
     for k in range(1, rounds + 1):
         ubg = tightened_bounds(problem, ubg, fine_row_peaks(problem, resimulate(problem, sol)))
-        sol = solve_problem(problem, sol.z, heading_rad=sol.start.get("heading_rad"), solver=solver,
-                            coefficients=sol.coefficients or None, ubg=ubg, raise_on_failure=False)
+        sol = solve_problem(
+            problem,
+            sol.z,
+            heading_rad=sol.start.get("heading_rad"),
+            solver=solver,
+            coefficients=sol.coefficients or None,
+            ubg=ubg,
+            raise_on_failure=False,
+        )
         if not sol.is_feasible(FEAS_TOL):
-            attempts.append(Attempt(f"{label}, tightened round {k}", sol.objective, False, np.nan,
-                                    (f"re-solve infeasible ({sol.status})",)))
+            attempts.append(
+                Attempt(
+                    f"{label}, tightened round {k}",
+                    sol.objective,
+                    False,
+                    np.nan,
+                    (f"re-solve infeasible ({sol.status})",),
+                )
+            )
             return None
         check = check_solution(problem, sol)
         attempts.append(_attempt(f"{label}, tightened round {k}", sol, check))
@@ -116,8 +132,9 @@ def _tighten(problem: Problem, best: Solution, check: CheckReport, label: str, r
     return None
 
 
-def secure_optimum(problem: Problem, solutions: list[Solution], labels: list[str] | None = None,
-                   rounds: int = ROUNDS) -> Secured:
+def secure_optimum(
+    problem: Problem, solutions: list[Solution], labels: list[str] | None = None, rounds: int = ROUNDS
+) -> Secured:
     """The best of ``solutions`` (feasible, best first) whose 1 ms re-simulation passes its check.
 
     The best is checked first; if it fails on servo limits only it is

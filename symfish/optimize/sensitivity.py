@@ -45,15 +45,16 @@ class Sensitivity:
 
     names: tuple[str, ...]
     values: tuple[float, ...]
-    gradient: tuple[float, ...]   #: dJ*/dc (objective units per coefficient unit; all four are dimensionless)
+    gradient: tuple[float, ...]  #: dJ*/dc (objective units per coefficient unit; all four are dimensionless)
     objective: float
 
     @property
     def effect_pct(self) -> tuple[float, ...]:
         """First-order change of J* (% of |J*|) for a +STEP_PCT % change of each coefficient."""
         scale = abs(self.objective) or 1.0
-        return tuple(100.0 * (STEP_PCT / 100.0) * v * g / scale
-                     for v, g in zip(self.values, self.gradient, strict=True))
+        return tuple(
+            100.0 * (STEP_PCT / 100.0) * v * g / scale for v, g in zip(self.values, self.gradient, strict=True)
+        )
 
     def dominant(self) -> str:
         """The coefficient whose relative change moves the optimum most."""
@@ -61,17 +62,20 @@ class Sensitivity:
 
     def to_dict(self) -> dict:
         """JSON-able: per coefficient value, dJ*/dc and effect of +10 % (% of J*)."""
-        return {n: {"value": v, "dJ_dc": g, f"effect_of_plus_{STEP_PCT:g}_pct": e}
-                for n, v, g, e in zip(self.names, self.values, self.gradient, self.effect_pct, strict=True)}
+        return {
+            n: {"value": v, "dJ_dc": g, f"effect_of_plus_{STEP_PCT:g}_pct": e}
+            for n, v, g, e in zip(self.names, self.values, self.gradient, self.effect_pct, strict=True)
+        }
 
 
 def lagrangian_gradient(problem: Problem) -> ca.Function:
     """``(z, p, lam_g) → ∂(f + lam_gᵀ g)/∂c``: the Lagrangian's gradient in the coefficients."""
+
     def build() -> tuple[Problem, ca.Function]:
         nlp = problem.nlp
         lam = ca.MX.sym("lam_g", nlp["g"].numel())
         lag = nlp["f"] + ca.dot(lam, nlp["g"])
-        grad = ca.gradient(lag, nlp["p"])[problem.n_pose:]
+        grad = ca.gradient(lag, nlp["p"])[problem.n_pose :]
         return problem, ca.Function("dL_dc", [nlp["x"], nlp["p"], lam], [grad], ["z", "p", "lam_g"], ["dL_dc"])
 
     return _FUNCTIONS.get(id(problem), build)[1]
@@ -83,5 +87,9 @@ def coefficient_sensitivity(problem: Problem, sol: Solution) -> Sensitivity:
         raise SolverError(f"{problem.scenario.name}: the solution carries no constraint multipliers (lam_g)")
     par = problem.parameters(sol.start.get("heading_rad"), sol.coefficients or None)
     grad = np.asarray(lagrangian_gradient(problem)(sol.z, par, sol.lam_g)).ravel()
-    return Sensitivity(problem.coefficient_names, tuple(float(c) for c in par[problem.n_pose:]),
-                       tuple(float(g) for g in grad), float(sol.objective))
+    return Sensitivity(
+        problem.coefficient_names,
+        tuple(float(c) for c in par[problem.n_pose :]),
+        tuple(float(g) for g in grad),
+        float(sol.objective),
+    )

@@ -74,8 +74,7 @@ class Solution:
 
     def violations(self, tol: float = 1e-6) -> dict[str, float]:
         """Each violated group and by how much (fraction of its limit); a non-finite margin counts as inf."""
-        return {m.name: (-m.margin if np.isfinite(m.margin) else np.inf)
-                for m in self.margins if not m.margin >= -tol}
+        return {m.name: (-m.margin if np.isfinite(m.margin) else np.inf) for m in self.margins if not m.margin >= -tol}
 
     def is_feasible(self, tol: float = 1e-6) -> bool:
         """True when the objective is finite and every constraint holds within ``tol``."""
@@ -83,9 +82,17 @@ class Solution:
 
     def to_dict(self) -> dict:
         """A JSON-able summary."""
-        return {"scenario": self.scenario, "values": self.values, "objective": self.objective,
-                "metrics": self.metrics, "status": self.status, "success": self.success,
-                "iterations": self.iterations, "wall_s": self.wall_s, "start": self.start,
-                "active": [m.name for m in self.active],
-                "margins": {m.name: m.margin for m in self.margins},
-                "peaks": {m.name: m.peak for m in self.margins}}
+        return {
+            "scenario": self.scenario,
+            "values": self.values,
+            "objective": self.objective,
+            "metrics": self.metrics,
+            "status": self.status,
+            "success": self.success,
+            "iterations": self.iterations,
+            "wall_s": self.wall_s,
+            "start": self.start,
+            "active": [m.name for m in self.active],
+            "margins": {m.name: m.margin for m in self.margins},
+            "peaks": {m.name: m.peak for m in self.margins},
+        }

@@ -28,8 +28,17 @@ from symfish.optimize.problem import Problem, build_problem
 from symfish.optimize.scenario import load_scenario
 from symfish.optimize.solution import GroupMargin, Solution
 
-__all__ = ["build_solver", "solve_problem", "solve_multistart", "solve_starts", "split_starts",
-           "start_points", "margins", "diverged_starts", "DIVERGED"]
+__all__ = [
+    "build_solver",
+    "solve_problem",
+    "solve_multistart",
+    "solve_starts",
+    "split_starts",
+    "start_points",
+    "margins",
+    "diverged_starts",
+    "DIVERGED",
+]
 
 #: the words a failed start's message carries when its rollout diverged (counted by the report)
 DIVERGED = "hit a diverging rollout"
@@ -56,22 +65,33 @@ def _quiet(verbose: bool) -> Iterator[io.StringIO | None]:
 
 
 #: IPOPT options of a warm start from a converged primal–dual point (the same local optimum is tracked)
-WARM_OPTIONS = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-8,
-                "ipopt.warm_start_bound_push": 1e-9, "ipopt.warm_start_slack_bound_push": 1e-9,
-                "ipopt.warm_start_mult_bound_push": 1e-9}
+WARM_OPTIONS = {
+    "ipopt.warm_start_init_point": "yes",
+    "ipopt.mu_init": 1e-8,
+    "ipopt.warm_start_bound_push": 1e-9,
+    "ipopt.warm_start_slack_bound_push": 1e-9,
+    "ipopt.warm_start_mult_bound_push": 1e-9,
+}
 
 
 def _options(problem: Problem, verbose: bool, warm: bool = False) -> dict:
     sc = problem.scenario
-    return (WARM_OPTIONS if warm else {}) | {"ipopt.print_level": 5 if verbose else 0, "print_time": verbose,
-            "ipopt.sb": "yes", "ipopt.max_iter": sc.max_iter, "ipopt.tol": sc.tol,
-            "ipopt.acceptable_tol": max(sc.tol * 100, 1e-4),
-            "ipopt.hessian_approximation": sc.hessian, "ipopt.limited_memory_max_history": LBFGS_HISTORY,
-            "error_on_fail": False}
+    return (WARM_OPTIONS if warm else {}) | {
+        "ipopt.print_level": 5 if verbose else 0,
+        "print_time": verbose,
+        "ipopt.sb": "yes",
+        "ipopt.max_iter": sc.max_iter,
+        "ipopt.tol": sc.tol,
+        "ipopt.acceptable_tol": max(sc.tol * 100, 1e-4),
+        "ipopt.hessian_approximation": sc.hessian,
+        "ipopt.limited_memory_max_history": LBFGS_HISTORY,
+        "error_on_fail": False,
+    }
 
 
-def build_solver(problem: Problem, verbose: bool = False, compiled: bool | None = None,
-                 warm: bool = False) -> ca.Function:
+def build_solver(
+    problem: Problem, verbose: bool = False, compiled: bool | None = None, warm: bool = False
+) -> ca.Function:
     """The IPOPT solver of ``problem``, from compiled C (cached on disk) unless ``compiled=False``.
 
     ``warm``: the same compiled functions with IPOPT's warm-start options
@@ -82,8 +102,9 @@ def build_solver(problem: Problem, verbose: bool = False, compiled: bool | None 
     alone takes ~15–40 s to build (the NLP's C, with its derivatives, was not timed).
     """
     compiled = problem.system.n_base == 3 if compiled is None else compiled
-    return _SOLVERS.get((id(problem), verbose, compiled, warm),
-                        lambda: (problem, _build_solver(problem, verbose, compiled, warm)))[1]
+    return _SOLVERS.get(
+        (id(problem), verbose, compiled, warm), lambda: (problem, _build_solver(problem, verbose, compiled, warm))
+    )[1]
 
 
 def _build_solver(problem: Problem, verbose: bool, compiled: bool, warm: bool = False) -> ca.Function:
@@ -97,13 +118,16 @@ def _build_solver(problem: Problem, verbose: bool, compiled: bool, warm: bool = 
     return solver
 
 
-def margins(problem: Problem, g: np.ndarray, peaks: np.ndarray,
-            ubg: np.ndarray | None = None) -> tuple[GroupMargin, ...]:
+def margins(
+    problem: Problem, g: np.ndarray, peaks: np.ndarray, ubg: np.ndarray | None = None
+) -> tuple[GroupMargin, ...]:
     """What is left of every limit: ``ubg − g`` of its row (``ubg`` default the problem's), and the
     exact peak over its nodes."""
     ubg = problem.ubg if ubg is None else ubg
-    return tuple(GroupMargin(grp.name, float(ubg[grp.start] - g[grp.start]), float(peaks[i]))
-                 for i, grp in enumerate(problem.groups))
+    return tuple(
+        GroupMargin(grp.name, float(ubg[grp.start] - g[grp.start]), float(peaks[i]))
+        for i, grp in enumerate(problem.groups)
+    )
 
 
 def start_points(problem: Problem, count: int, seed: int = 0) -> np.ndarray:
@@ -119,10 +143,18 @@ def start_points(problem: Problem, count: int, seed: int = 0) -> np.ndarray:
     return np.array(pts[:count])
 
 
-def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad: float | None = None,
-          verbose: bool = False, solver: ca.Function | None = None, raise_on_failure: bool = True,
-          coefficients: np.ndarray | list[float] | None = None, warm_from: Solution | None = None,
-          ubg: np.ndarray | None = None) -> Solution:
+def solve_problem(
+    problem: Problem,
+    z0: np.ndarray | None = None,
+    *,
+    heading_rad: float | None = None,
+    verbose: bool = False,
+    solver: ca.Function | None = None,
+    raise_on_failure: bool = True,
+    coefficients: np.ndarray | list[float] | None = None,
+    warm_from: Solution | None = None,
+    ubg: np.ndarray | None = None,
+) -> Solution:
     """Solve from ``z0`` (scaled; default the scenario's guess); SolverError if infeasible.
 
     ``coefficients``: the hydrodynamic coefficients (``problem.coefficient_names``
@@ -146,8 +178,9 @@ def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad
     par = problem.parameters(heading_rad, coefficients)
     t0 = time.perf_counter()
     with _quiet(verbose) as log:
-        res = solver(x0=z0, lbx=lo, ubx=hi, lbg=problem.lbg, ubg=ubg, p=par,
-                     **{k: v for k, v in warm.items() if v is not None})
+        res = solver(
+            x0=z0, lbx=lo, ubx=hi, lbg=problem.lbg, ubg=ubg, p=par, **{k: v for k, v in warm.items() if v is not None}
+        )
     wall = time.perf_counter() - t0
     nan_evaluations = log.getvalue().count("NaN detected") if log is not None else 0
     stats = solver.stats()
@@ -161,18 +194,31 @@ def solve_problem(problem: Problem, z0: np.ndarray | None = None, *, heading_rad
     names = problem.functions["objective"].name_out()
     metrics = {n: float(v) for n, v in zip(names[1:], obj[1:], strict=True)}
     sol = Solution(
-        scenario=problem.scenario.name, values=problem.values(z),
+        scenario=problem.scenario.name,
+        values=problem.values(z),
         wave_params=tuple(float(w) for w in np.array(problem.functions["wave_params"](z)).ravel()),
-        objective=float(obj[0]), metrics=metrics, status=str(stats["return_status"]),
-        success=bool(stats["success"]), iterations=int(stats["iter_count"]), wall_s=wall,
-        margins=margins(problem, g, peaks, ubg), ubg=ubg, start={"heading_rad": float(par[problem.dims])}, z=z,
-        nan_evaluations=nan_evaluations, lam_g=np.array(res["lam_g"]).ravel(),
+        objective=float(obj[0]),
+        metrics=metrics,
+        status=str(stats["return_status"]),
+        success=bool(stats["success"]),
+        iterations=int(stats["iter_count"]),
+        wall_s=wall,
+        margins=margins(problem, g, peaks, ubg),
+        ubg=ubg,
+        start={"heading_rad": float(par[problem.dims])},
+        z=z,
+        nan_evaluations=nan_evaluations,
+        lam_g=np.array(res["lam_g"]).ravel(),
         lam_x=np.array(res["lam_x"]).ravel(),
-        coefficients=tuple(float(c) for c in par[problem.n_pose:]))
+        coefficients=tuple(float(c) for c in par[problem.n_pose :]),
+    )
     if raise_on_failure and not sol.is_feasible(1e-5):
         hit = f" ({DIVERGED})" if nan_evaluations else ""
-        raise SolverError(f"{problem.scenario.name}: no feasible optimum found from this start{hit}",
-                          status=sol.status, violations=sol.violations(1e-5))
+        raise SolverError(
+            f"{problem.scenario.name}: no feasible optimum found from this start{hit}",
+            status=sol.status,
+            violations=sol.violations(1e-5),
+        )
     return sol
 
 
@@ -197,8 +243,14 @@ def _solve_item(item: tuple[str, np.ndarray, float]) -> Solution | str:
         return f"{type(exc).__name__}: {exc} (after {time.perf_counter() - t0:.1f} s)"
 
 
-def solve_starts(problem: Problem, count: int | None = None, *, seed: int | None = None, executor=None,
-                 headings: list[float] | None = None) -> list[tuple[np.ndarray, float, Solution | str]]:
+def solve_starts(
+    problem: Problem,
+    count: int | None = None,
+    *,
+    seed: int | None = None,
+    executor=None,
+    headings: list[float] | None = None,
+) -> list[tuple[np.ndarray, float, Solution | str]]:
     """Every start in order: (scaled start point, heading rad, its Solution — feasible or not — or an error).
 
     ``executor`` is any :mod:`symfish.executor` executor (local processes by
@@ -213,8 +265,9 @@ def solve_starts(problem: Problem, count: int | None = None, *, seed: int | None
     return [(z0, h, r) for (_, z0, h), r in zip(items, results, strict=True)]
 
 
-def split_starts(problem: Problem, runs: list[tuple[np.ndarray, float, Solution | str]],
-                 tol: float = 1e-5) -> tuple[list[Solution], list[str]]:
+def split_starts(
+    problem: Problem, runs: list[tuple[np.ndarray, float, Solution | str]], tol: float = 1e-5
+) -> tuple[list[Solution], list[str]]:
     """(feasible solutions best first, one message per start without a feasible optimum)."""
     good, failures = [], []
     for _z0, _h, r in runs:
@@ -222,15 +275,28 @@ def split_starts(problem: Problem, runs: list[tuple[np.ndarray, float, Solution 
             good.append(r)
         elif isinstance(r, Solution):
             hit = f" ({DIVERGED})" if r.nan_evaluations else ""
-            failures.append(str(SolverError(f"{problem.scenario.name}: no feasible optimum found from this start{hit}",
-                                            status=r.status, violations=r.violations(tol))))
+            failures.append(
+                str(
+                    SolverError(
+                        f"{problem.scenario.name}: no feasible optimum found from this start{hit}",
+                        status=r.status,
+                        violations=r.violations(tol),
+                    )
+                )
+            )
         else:
             failures.append(r)
     return sorted(good, key=lambda s: s.objective), failures
 
 
-def solve_multistart(problem: Problem, count: int | None = None, *, seed: int | None = None,
-                     executor=None, headings: list[float] | None = None) -> tuple[list[Solution], list[str]]:
+def solve_multistart(
+    problem: Problem,
+    count: int | None = None,
+    *,
+    seed: int | None = None,
+    executor=None,
+    headings: list[float] | None = None,
+) -> tuple[list[Solution], list[str]]:
     """Solve from ``count`` starts (× each start heading); return (feasible solutions best first, failures)."""
     return split_starts(problem, solve_starts(problem, count, seed=seed, executor=executor, headings=headings))
 

@@ -28,8 +28,7 @@ __all__ = ["multistart_dataset", "variable_units"]
 #: units of the decision variables that are not wave parameters
 _OTHER_UNITS = {"gain": "1", "tail_beats": "1", "duration_s": "s"}
 #: units of each objective (max-speed is minimised as −speed)
-_OBJECTIVE_UNITS = {"path-length": "m", "time": "s", "energy": "J", "cost-of-transport": "1",
-                    "max-speed": "m s-1"}
+_OBJECTIVE_UNITS = {"path-length": "m", "time": "s", "energy": "J", "cost-of-transport": "1", "max-speed": "m s-1"}
 
 
 def variable_units(problem: Problem) -> list[str]:
@@ -38,8 +37,12 @@ def variable_units(problem: Problem) -> list[str]:
     return [wave.get(n, _OTHER_UNITS.get(n, "1")) for n in problem.names]
 
 
-def multistart_dataset(problem: Problem, runs: list[tuple[np.ndarray, float, Solution | str]],
-                       command: str | None = None, tol: float = 1e-5) -> xr.Dataset:
+def multistart_dataset(
+    problem: Problem,
+    runs: list[tuple[np.ndarray, float, Solution | str]],
+    command: str | None = None,
+    tol: float = 1e-5,
+) -> xr.Dataset:
     """Every start of a multistart (see the module docstring), with units and provenance."""
     import xarray as xr
 
@@ -75,6 +78,13 @@ def multistart_dataset(problem: Problem, runs: list[tuple[np.ndarray, float, Sol
         "heading_rad": (S, heading, {"units": "rad", "long_name": "start heading"}),
     }
     coords = {"start": ("start", np.arange(n, dtype=np.int32)), "parameter": ("parameter", names)}
-    attrs = provenance(sc.model, command, study="multistart optimisation", scenario=sc.name,
-                       wave=sc.wave, seed=sc.seed, missing="NaN for a start that raised")
+    attrs = provenance(
+        sc.model,
+        command,
+        study="multistart optimisation",
+        scenario=sc.name,
+        wave=sc.wave,
+        seed=sc.seed,
+        missing="NaN for a start that raised",
+    )
     return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -12,19 +12,41 @@ and write CSV files and figures into a folder.
 from symfish.lazy import lazy_exports
 
 __all__ = [
-    "Fish", "SwimWave", "HeadingController", "ORESweep", "P2PRow", "P2PStudy", "ServoModel",
-    "SweepSpec", "SwimMetrics", "SwimReport", "SwimResult", "SwimSystem", "build_fish",
-    "build_integrator", "build_swim", "format_table", "wave_params", "p2p_families", "run_p2p", "run_sweep",
-    "run_swim", "simulate", "simulate_batch",
+    "Fish",
+    "SwimWave",
+    "HeadingController",
+    "ORESweep",
+    "P2PRow",
+    "P2PStudy",
+    "ServoModel",
+    "SweepSpec",
+    "SwimMetrics",
+    "SwimReport",
+    "SwimResult",
+    "SwimSystem",
+    "build_fish",
+    "build_integrator",
+    "build_swim",
+    "format_table",
+    "wave_params",
+    "p2p_families",
+    "run_p2p",
+    "run_sweep",
+    "run_swim",
+    "simulate",
+    "simulate_batch",
 ]
 
-__getattr__, __dir__ = lazy_exports(__name__, {
-    "symfish.swim.control": ("HeadingController",),
-    "symfish.swim.fish": ("Fish", "SwimWave", "build_fish", "wave_params"),
-    "symfish.swim.ore": ("ORESweep", "SweepSpec", "run_sweep"),
-    "symfish.swim.options": ("p2p_families",),
-    "symfish.swim.p2p": ("P2PRow", "P2PStudy", "format_table", "run_p2p"),
-    "symfish.swim.report": ("SwimMetrics", "SwimReport", "run_swim"),
-    "symfish.swim.simulate": ("SwimResult", "build_integrator", "simulate", "simulate_batch"),
-    "symfish.swim.system": ("ServoModel", "SwimSystem", "build_swim"),
-})
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "symfish.swim.control": ("HeadingController",),
+        "symfish.swim.fish": ("Fish", "SwimWave", "build_fish", "wave_params"),
+        "symfish.swim.ore": ("ORESweep", "SweepSpec", "run_sweep"),
+        "symfish.swim.options": ("p2p_families",),
+        "symfish.swim.p2p": ("P2PRow", "P2PStudy", "format_table", "run_p2p"),
+        "symfish.swim.report": ("SwimMetrics", "SwimReport", "run_swim"),
+        "symfish.swim.simulate": ("SwimResult", "build_integrator", "simulate", "simulate_batch"),
+        "symfish.swim.system": ("ServoModel", "SwimSystem", "build_swim"),
+    },
+)

@@ -38,8 +38,7 @@ from symfish.labelled import open_result
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["Animation", "animate_dataset", "animate_file", "default_suffix", "HEAD_COLOUR",
-           "BODY_COLOUR", "MAX_FRAMES"]
+__all__ = ["Animation", "animate_dataset", "animate_file", "default_suffix", "HEAD_COLOUR", "BODY_COLOUR", "MAX_FRAMES"]
 
 MAX_FRAMES = 100_000  #: most frames an animation may have (1.9 h of swim at 15 frames/s)
 HEAD_COLOUR = "#e6550d"  #: fill of the head link (orange)
@@ -82,19 +81,30 @@ def _one_swim(ds: xr.Dataset, family: str | None) -> tuple[xr.Dataset, str]:
 
 _T, _TL, _L = ("time_s",), ("time_s", "link"), ("link",)
 #: what a swim needs: variable → its dimensions and the bound of its values
-_SWIM_VARIABLES = {"time_s": (_T, Bound(0.0, 1.0e6, "s", "11 days: no saved swim is longer")),
-                   "link_x": (_TL, RESULT_POSITION_M), "link_y": (_TL, RESULT_POSITION_M),
-                   "link_angle": (_TL, RESULT_ANGLE_RAD), "link_length": (_L, LENGTH_M),
-                   "link_span": (_L, LENGTH_M), "com_x": (_T, RESULT_POSITION_M), "com_y": (_T, RESULT_POSITION_M)}
+_SWIM_VARIABLES = {
+    "time_s": (_T, Bound(0.0, 1.0e6, "s", "11 days: no saved swim is longer")),
+    "link_x": (_TL, RESULT_POSITION_M),
+    "link_y": (_TL, RESULT_POSITION_M),
+    "link_angle": (_TL, RESULT_ANGLE_RAD),
+    "link_length": (_L, LENGTH_M),
+    "link_span": (_L, LENGTH_M),
+    "com_x": (_T, RESULT_POSITION_M),
+    "com_y": (_T, RESULT_POSITION_M),
+}
 
 
 #: what a swim may have (a 6-DOF swim's side view, the links' widths): checked when present
-_OPTIONAL = {"link_width": (_L, LENGTH_M), "link_z": (_TL, RESULT_POSITION_M),
-             "link_elevation": (_TL, RESULT_ANGLE_RAD), "com_z": (_T, RESULT_POSITION_M)}
+_OPTIONAL = {
+    "link_width": (_L, LENGTH_M),
+    "link_z": (_TL, RESULT_POSITION_M),
+    "link_elevation": (_TL, RESULT_ANGLE_RAD),
+    "com_z": (_T, RESULT_POSITION_M),
+}
 
 
 def _check_swim(one: xr.Dataset, file: str) -> None:
     """ExportError naming the variable when a (possibly corrupted) swim cannot be drawn."""
+
     def bad(name: str, value: object, allowed: str) -> ExportError:
         return ExportError(f"{file}: not a swim that can be animated", [BadValue(name, value, allowed, file)])
 
@@ -136,8 +146,10 @@ def _limits(lx: np.ndarray, ly: np.ndarray, reach: float, target: tuple[float, f
 
 
 def _patches(ax, n: int) -> list[Polygon]:  # noqa: ANN001
-    return [ax.add_patch(Polygon(np.zeros((4, 2)), closed=True, ec="k", lw=0.5,
-                                 fc=HEAD_COLOUR if k == 0 else BODY_COLOUR)) for k in range(n)]
+    return [
+        ax.add_patch(Polygon(np.zeros((4, 2)), closed=True, ec="k", lw=0.5, fc=HEAD_COLOUR if k == 0 else BODY_COLOUR))
+        for k in range(n)
+    ]
 
 
 def _side_view(one: xr.Dataset) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -159,10 +171,9 @@ def _side_axes(ax, one: xr.Dataset, side, length: np.ndarray, xlim):  # noqa: AN
         tz = float(one.attrs["target_z_m"])
         zs += [tz - reach / 2, tz + reach / 2]
         ax.axhline(tz, color="red", lw=0.8, ls="--", label="target depth")
-    ax.set(xlim=xlim, ylim=(min(zs), max(zs)), aspect="equal", xlabel="x (m)", ylabel="z (m, up)",
-           title="side (x–z)")
+    ax.set(xlim=xlim, ylim=(min(zs), max(zs)), aspect="equal", xlabel="x (m)", ylabel="z (m, up)", title="side (x–z)")
     ax.set_autoscale_on(False)
-    path, = ax.plot([], [], "-", color="0.55", lw=1, label="COM path")
+    (path,) = ax.plot([], [], "-", color="0.55", lw=1, label="COM path")
     links = _patches(ax, len(length))
     ax.legend(loc="lower right", fontsize=7)
     cx = one["com_x"].values
@@ -175,30 +186,37 @@ def _side_axes(ax, one: xr.Dataset, side, length: np.ndarray, xlim):  # noqa: AN
     return draw
 
 
-def animate_dataset(ds: xr.Dataset, path: str | Path, *, family: str | None = None, fps: float = 15.0,
-                    size_in: tuple[float, float] = (6.4, 4.8), dpi: int = 100) -> Animation:
+def animate_dataset(
+    ds: xr.Dataset,
+    path: str | Path,
+    *,
+    family: str | None = None,
+    fps: float = 15.0,
+    size_in: tuple[float, float] = (6.4, 4.8),
+    dpi: int = 100,
+) -> Animation:
     """Animate one swim of ``ds`` (``family`` of a p2p result, default its shortest path) into ``path``."""
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in (".gif", ".mp4"):
         raise ExportError(f"animation {str(path)!r}: the file must end in .gif or .mp4")
     if suffix == ".mp4" and not animation.writers.is_available("ffmpeg"):
-        raise ExportError(f"animation {str(path)!r}: MP4 needs ffmpeg, which is not installed; "
-                          "write a .gif instead")
+        raise ExportError(f"animation {str(path)!r}: MP4 needs ffmpeg, which is not installed; write a .gif instead")
     one, label = _one_swim(ds, family)
     _check_swim(one, repr(str(ds.encoding.get("source", "the dataset"))))
     t = one["time_s"].values
     if not (np.isfinite(fps) and fps > 0) or t[-1] * fps >= MAX_FRAMES:
-        raise ExportError(f"animation {str(path)!r}: {t[-1]:.6g} s at {fps:g} frames/s", [BadValue(
-            "frames", f"{t[-1] * fps:.6g}", f"fps > 0 and at most {MAX_FRAMES} frames")])
+        raise ExportError(
+            f"animation {str(path)!r}: {t[-1]:.6g} s at {fps:g} frames/s",
+            [BadValue("frames", f"{t[-1] * fps:.6g}", f"fps > 0 and at most {MAX_FRAMES} frames")],
+        )
     lx, ly, la = (one[k].values for k in ("link_x", "link_y", "link_angle"))
     length = one["link_length"].values
     width = one["link_width"].values if "link_width" in one else one["link_span"].values
     side = _side_view(one) if "link_z" in one else None
     top_len = length * np.cos(side[2]) if side is not None else np.broadcast_to(length, la.shape)
     cx, cy = one["com_x"].values, one["com_y"].values
-    target = ((float(one.attrs["target_x_m"]), float(one.attrs["target_y_m"]))
-              if "target_x_m" in one.attrs else None)
+    target = (float(one.attrs["target_x_m"]), float(one.attrs["target_y_m"])) if "target_x_m" in one.attrs else None
     samples = np.searchsorted(t, np.arange(0.0, t[-1] + 1e-9, 1.0 / fps))
     samples = np.minimum(samples, len(t) - 1)
     if side is None:
@@ -206,11 +224,17 @@ def animate_dataset(ds: xr.Dataset, path: str | Path, *, family: str | None = No
     else:
         fig, (ax, ax_side) = plt.subplots(1, 2, figsize=(size_in[0] * 1.8, size_in[1]), dpi=dpi)
     xlim, ylim = _limits(lx, ly, float(length.max()), target)
-    ax.set(xlim=xlim, ylim=ylim, aspect="equal", xlabel="x (m)", ylabel="y (m)",
-           title=f"{one.attrs.get('model', 'fish')}: {label}".rstrip(": ") + (" — top" if side else ""))
+    ax.set(
+        xlim=xlim,
+        ylim=ylim,
+        aspect="equal",
+        xlabel="x (m)",
+        ylabel="y (m)",
+        title=f"{one.attrs.get('model', 'fish')}: {label}".rstrip(": ") + (" — top" if side else ""),
+    )
     ax.set_autoscale_on(False)
-    path_line, = ax.plot([], [], "-", color="0.55", lw=1, label="COM path")
-    mid_line, = ax.plot([], [], "k-", lw=1, label="midline")
+    (path_line,) = ax.plot([], [], "-", color="0.55", lw=1, label="COM path")
+    (mid_line,) = ax.plot([], [], "k-", lw=1, label="midline")
     links = _patches(ax, len(length))
     if target is not None:
         ax.plot(*target, marker="*", color="red", ms=12, ls="none", label="target")
@@ -224,8 +248,7 @@ def animate_dataset(ds: xr.Dataset, path: str | Path, *, family: str | None = No
         for k, patch in enumerate(links):
             patch.set_xy(_outline(lx[s, k], ly[s, k], la[s, k], top_len[s, k], width[k]))
         ends = np.c_[lx[s] - np.cos(la[s]) * top_len[s] / 2, ly[s] - np.sin(la[s]) * top_len[s] / 2]
-        nose = [lx[s, 0] + np.cos(la[s, 0]) * top_len[s, 0] / 2,
-                ly[s, 0] + np.sin(la[s, 0]) * top_len[s, 0] / 2]
+        nose = [lx[s, 0] + np.cos(la[s, 0]) * top_len[s, 0] / 2, ly[s, 0] + np.sin(la[s, 0]) * top_len[s, 0] / 2]
         mid = np.vstack([nose, ends])
         mid_line.set_data(mid[:, 0], mid[:, 1])
         path_line.set_data(cx[: s + 1], cy[: s + 1])
@@ -233,8 +256,7 @@ def animate_dataset(ds: xr.Dataset, path: str | Path, *, family: str | None = No
         if draw_side is not None:
             draw_side(s)
 
-    writer = (animation.PillowWriter(fps=fps) if suffix == ".gif"
-              else animation.FFMpegWriter(fps=fps))
+    writer = animation.PillowWriter(fps=fps) if suffix == ".gif" else animation.FFMpegWriter(fps=fps)
     height = fig.bbox.height
 
     def to_pixels(x: float, y: float) -> tuple[float, float]:
@@ -260,15 +282,17 @@ def animate_dataset(ds: xr.Dataset, path: str | Path, *, family: str | None = No
     return Animation(path, len(samples), size, samples, to_pixels)
 
 
-def animate_file(result: str | Path, out: str | Path | None = None, *, family: str | None = None,
-                 fps: float = 15.0) -> Animation:
+def animate_file(
+    result: str | Path, out: str | Path | None = None, *, family: str | None = None, fps: float = 15.0
+) -> Animation:
     """``symfish animate RESULT``: animate a saved swim/p2p NetCDF result (default out: beside it)."""
     src = Path(result)
     ds = open_result(src)
     if "link_x" not in ds:
         raise ExportError(f"{str(src)!r} holds no swim (no link poses): animate a swim.nc or p2p.nc")
     ds.encoding["source"] = str(src)
-    target = Path(out) if out is not None else src.with_name(
-        src.stem + (f"_{family}" if family else "") + default_suffix())
+    target = (
+        Path(out) if out is not None else src.with_name(src.stem + (f"_{family}" if family else "") + default_suffix())
+    )
     with guarded(ExportError, repr(str(src)), "a swim that can be animated"):  # whatever slipped past the checks
         return animate_dataset(ds, target, family=family, fps=fps)

@@ -76,9 +76,11 @@ class EulerMap:
         """``Ẇ q̇_a`` for Euler rates ``q̇_a = (ψ̇, θ̇, φ̇)`` (rad/s²)."""
         dpsi, dth, dph = rates[0], rates[1], rates[2]
         cth, sth, cph, sph = self.angles
-        return ca.vertcat(-cth * dth * dpsi,
-                          (cph * cth * dph - sph * sth * dth) * dpsi - sph * dph * dth,
-                          (-sph * cth * dph - cph * sth * dth) * dpsi - cph * dph * dth)
+        return ca.vertcat(
+            -cth * dth * dpsi,
+            (cph * cth * dph - sph * sth * dth) * dpsi - sph * dph * dth,
+            (-sph * cth * dph - cph * sth * dth) * dpsi - cph * dph * dth,
+        )
 
 
 #: (ω_x, ω_y, ω_z) → the zero pose's Euler rates (ψ̇, θ̇, φ̇)
@@ -88,13 +90,13 @@ _S = ca.DM([[0, 0, 1], [0, 1, 0], [1, 0, 0]])
 def euler_map(qb: ca.SX, n_joints: int) -> EulerMap:
     """``G`` at base coordinates ``qb = (x, y, z, ψ, θ, φ)`` (m, rad)."""
     psi, theta, phi = qb[3], qb[4], qb[5]
-    cps, sps, cth, sth, cph, sph = (ca.cos(psi), ca.sin(psi), ca.cos(theta), ca.sin(theta),
-                                    ca.cos(phi), ca.sin(phi))
+    cps, sps, cth, sth, cph, sph = (ca.cos(psi), ca.sin(psi), ca.cos(theta), ca.sin(theta), ca.cos(phi), ca.sin(phi))
     Rz = ca.vertcat(ca.horzcat(cps, -sps, 0), ca.horzcat(sps, cps, 0), ca.horzcat(0, 0, 1))
     Ry = ca.vertcat(ca.horzcat(cth, 0, sth), ca.horzcat(0, 1, 0), ca.horzcat(-sth, 0, cth))
     Rx = ca.vertcat(ca.horzcat(1, 0, 0), ca.horzcat(0, cph, -sph), ca.horzcat(0, sph, cph))
     # ω_body = W (ψ̇, θ̇, φ̇)
     W = ca.vertcat(ca.horzcat(-sth, 0, 1), ca.horzcat(sph * cth, cph, 0), ca.horzcat(cph * cth, -sph, 0))
-    W_inv = ca.vertcat(ca.horzcat(0, sph / cth, cph / cth), ca.horzcat(0, cph, -sph),
-                       ca.horzcat(1, sph * sth / cth, cph * sth / cth))
+    W_inv = ca.vertcat(
+        ca.horzcat(0, sph / cth, cph / cth), ca.horzcat(0, cph, -sph), ca.horzcat(1, sph * sth / cth, cph * sth / cth)
+    )
     return EulerMap(Rz @ Ry @ Rx, W, W_inv, n_joints, (cth, sth, cph, sph))

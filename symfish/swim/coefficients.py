@@ -60,8 +60,7 @@ class CoefficientLoads:
         """``D(q; Cm) q̈ + bias(q, q̇; Cm)`` by the recursive Newton–Euler functions (linear in Cm too)."""
         return self._blend("inverse_dynamics", c, q, dq, ddq)[0]
 
-    def body_dynamics(self, qj: ca.SX, u: ca.SX, du: ca.SX, up: ca.SX, w: ca.SX,
-                      c: ca.SX) -> tuple[ca.SX, ca.SX]:
+    def body_dynamics(self, qj: ca.SX, u: ca.SX, du: ca.SX, up: ca.SX, w: ca.SX, c: ca.SX) -> tuple[ca.SX, ca.SX]:
         """The head-frame RNEA ``inverse_dynamics_body`` of a 6-DOF model (tau, twists), linear in Cm
         likewise (the external wrenches ``w`` cancel in the difference; the twists do not depend on Cm)."""
         tau, own = self._blend("inverse_dynamics_body", c, qj, u, du, up, w)
@@ -88,5 +87,10 @@ def _with_cm(model: FishModel, cm: float) -> FishModel:
 def coefficient_loads(model: FishModel, dyn: Dynamics, hydro: ca.Function | None = None) -> CoefficientLoads:
     """The coefficient-dependent loads of ``model`` (``hydro`` must take ``(q, dq, c)``)."""
     hydro = hydro if hydro is not None else build_hydro(model, dyn, coefficients=True)
-    return CoefficientLoads(dyn, build_dynamics(_with_cm(model, 1.0)), build_dynamics(_with_cm(model, 0.0)),
-                            hydro, model.water.added_mass_coefficient)
+    return CoefficientLoads(
+        dyn,
+        build_dynamics(_with_cm(model, 1.0)),
+        build_dynamics(_with_cm(model, 0.0)),
+        hydro,
+        model.water.added_mass_coefficient,
+    )

@@ -81,17 +81,30 @@ import numpy as np
 from symfish.errors import BadValue, SimulationError
 from symfish.model import FishModel
 
-__all__ = ["HeadingController", "N_CONTROL_STATES", "N_CONTROL_PARAMS", "CONTROL_PARAMS", "CONTROL_PARAMS_6DOF",
-           "control_params", "control_vector", "controller_rhs",
-           "control_sizes", "steer", "offset_basis", "scaled_controller", "target_distance",
-           "climb_angle", "REFERENCE_JOINTS", "CLIMB_V0_M_S"]
+__all__ = [
+    "HeadingController",
+    "N_CONTROL_STATES",
+    "N_CONTROL_PARAMS",
+    "CONTROL_PARAMS",
+    "CONTROL_PARAMS_6DOF",
+    "control_params",
+    "control_vector",
+    "controller_rhs",
+    "control_sizes",
+    "steer",
+    "offset_basis",
+    "scaled_controller",
+    "target_distance",
+    "climb_angle",
+    "REFERENCE_JOINTS",
+    "CLIMB_V0_M_S",
+]
 
 N_CONTROL_STATES = 4  #: planar base
 #: The controller's slice of the swim parameter vector, by name: the heading channel (target x, y
 #: in m, k_p, k_i, offset bound in rad, on = 1/off = 0), then on a 6-DOF base the depth channel.
 CONTROL_PARAMS: tuple[str, ...] = ("target_x", "target_y", "kp", "ki", "max_offset", "on")
-CONTROL_PARAMS_6DOF: tuple[str, ...] = (*CONTROL_PARAMS, "target_z", "kp_pitch", "ki_pitch",
-                                        "max_pitch_offset")
+CONTROL_PARAMS_6DOF: tuple[str, ...] = (*CONTROL_PARAMS, "target_z", "kp_pitch", "ki_pitch", "max_pitch_offset")
 N_CONTROL_PARAMS = len(CONTROL_PARAMS)  #: planar base
 CLIMB_V0_M_S = 0.01  #: regularises the climb angle at rest (m/s)
 #: joints per channel the default offset bounds are set for (the paper fish's two yaw joints)
@@ -137,12 +150,22 @@ class HeadingController:
         """The controller's slice of the simulation parameter vector (planar or 6-DOF base)."""
         tx, ty, tz = self.target3()
         if n_base == 3 and len(self.target_m) > 2:
-            raise SimulationError("a planar fish swims in the plane: its target is (x, y)",
-                                  [BadValue("target_m", tuple(self.target_m), "two numbers (m) for a planar base")])
-        values = {"target_x": tx, "target_y": ty, "kp": self.kp, "ki": self.ki,
-                  "max_offset": self.max_offset_rad, "on": 1.0 if self.enabled else 0.0, "target_z": tz,
-                  "kp_pitch": self.kp_pitch, "ki_pitch": self.ki_pitch,
-                  "max_pitch_offset": self.max_pitch_offset_rad}
+            raise SimulationError(
+                "a planar fish swims in the plane: its target is (x, y)",
+                [BadValue("target_m", tuple(self.target_m), "two numbers (m) for a planar base")],
+            )
+        values = {
+            "target_x": tx,
+            "target_y": ty,
+            "kp": self.kp,
+            "ki": self.ki,
+            "max_offset": self.max_offset_rad,
+            "on": 1.0 if self.enabled else 0.0,
+            "target_z": tz,
+            "kp_pitch": self.kp_pitch,
+            "ki_pitch": self.ki_pitch,
+            "max_pitch_offset": self.max_pitch_offset_rad,
+        }
         return control_vector(values, n_base)
 
     def initial_state(self, psi0: float, gamma0: float | None = None) -> list:
@@ -183,9 +206,15 @@ def scaled_controller(model: FishModel, ctrl: HeadingController | None = None) -
     kinds = [k for k, _ in model.joint_kinds()]
     sy = max(1.0, kinds.count("yaw") / REFERENCE_JOINTS)
     sp = max(1.0, kinds.count("pitch") / REFERENCE_JOINTS)
-    return replace(ctrl, kp=ctrl.kp / sy, ki=ctrl.ki / sy, max_offset_rad=ctrl.max_offset_rad / sy,
-                   kp_pitch=ctrl.kp_pitch / sp, ki_pitch=ctrl.ki_pitch / sp,
-                   max_pitch_offset_rad=ctrl.max_pitch_offset_rad / sp)
+    return replace(
+        ctrl,
+        kp=ctrl.kp / sy,
+        ki=ctrl.ki / sy,
+        max_offset_rad=ctrl.max_offset_rad / sy,
+        kp_pitch=ctrl.kp_pitch / sp,
+        ki_pitch=ctrl.ki_pitch / sp,
+        max_pitch_offset_rad=ctrl.max_pitch_offset_rad / sp,
+    )
 
 
 def offset_basis(model: FishModel) -> np.ndarray:
@@ -215,8 +244,9 @@ def target_distance(points: np.ndarray, target: tuple[float, ...]) -> np.ndarray
     return np.linalg.norm(pts - tgt, axis=1)
 
 
-def _channel(e: ca.SX, z: ca.SX, offset: ca.SX, rate: ca.SX, kp: ca.SX, ki: ca.SX, omax: ca.SX,
-             on: ca.SX, w: float) -> tuple[ca.SX, ca.SX]:
+def _channel(
+    e: ca.SX, z: ca.SX, offset: ca.SX, rate: ca.SX, kp: ca.SX, ki: ca.SX, omax: ca.SX, on: ca.SX, w: float
+) -> tuple[ca.SX, ca.SX]:
     """One PI channel: (ż, offset acceleration) for error e, integral z, offset and its rate."""
     sat = ca.tanh((kp * e + ki * z) / omax)
     cmd = on * omax * sat
@@ -224,8 +254,9 @@ def _channel(e: ca.SX, z: ca.SX, offset: ca.SX, rate: ca.SX, kp: ca.SX, ki: ca.S
     return on * e * (1 - sat * sat), accel
 
 
-def controller_rhs(ctrl: HeadingController, c: ca.SX, pos: ca.SX, psi: ca.SX,
-                   pc: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+def controller_rhs(
+    ctrl: HeadingController, c: ca.SX, pos: ca.SX, psi: ca.SX, pc: ca.SX
+) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
     """(ċ, δ, δ̇, δ̈) of the heading channel for states ``c``, COM ``pos`` (x, y), head yaw ``psi``."""
     psi_f, z, delta, ddelta = c[0], c[1], c[2], c[3]
     p = _named(pc, 3)  # the heading channel leads either layout
@@ -242,14 +273,16 @@ def climb_angle(velocity: ca.SX) -> ca.SX:
     return ca.atan2(velocity[2], ca.sqrt(velocity[0] ** 2 + velocity[1] ** 2 + CLIMB_V0_M_S**2))
 
 
-def _depth_rhs(ctrl: HeadingController, c: ca.SX, pos: ca.SX, gamma: ca.SX,
-               pc: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+def _depth_rhs(
+    ctrl: HeadingController, c: ca.SX, pos: ca.SX, gamma: ca.SX, pc: ca.SX
+) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
     """(ċ_θ, ε, ε̇, ε̈) of the depth channel: states ``c`` = (γ_f, z_θ, ε, ε̇), COM ``pos``
     (x, y, z), the head's climb angle ``gamma``."""
     gamma_f, z, eps, deps = c[0], c[1], c[2], c[3]
     p = _named(pc, 6)
-    xt, yt, on, zt, kp, ki, emax = (p[n] for n in ("target_x", "target_y", "on", "target_z", "kp_pitch",
-                                                   "ki_pitch", "max_pitch_offset"))
+    xt, yt, on, zt, kp, ki, emax = (
+        p[n] for n in ("target_x", "target_y", "on", "target_z", "kp_pitch", "ki_pitch", "max_pitch_offset")
+    )
     rho2 = (xt - pos[0]) ** 2 + (yt - pos[1]) ** 2 + 1e-6
     look = ctrl.lookahead_m
     rho = ca.sqrt(rho2) * look / ca.sqrt(rho2 + look * look)  # the shorter of ρ and Δ, smoothly
@@ -259,8 +292,9 @@ def _depth_rhs(ctrl: HeadingController, c: ca.SX, pos: ca.SX, gamma: ca.SX,
     return ca.vertcat((gamma - gamma_f) / ctrl.climb_filter_s, zdot, deps, ddeps), eps, deps, ddeps
 
 
-def steer(ctrl: HeadingController, model: FishModel, c: ca.SX, com: ca.SX, base: ca.SX,
-          com_rate: ca.SX | None, pc: ca.SX) -> tuple[ca.SX, tuple[ca.SX, ca.SX, ca.SX], ca.SX]:
+def steer(
+    ctrl: HeadingController, model: FishModel, c: ca.SX, com: ca.SX, base: ca.SX, com_rate: ca.SX | None, pc: ca.SX
+) -> tuple[ca.SX, tuple[ca.SX, ca.SX, ca.SX], ca.SX]:
     """Controller ODE and the joint offsets it commands.
 
     ``c`` controller states, ``com`` the centre of mass (x, y[, z]) and
@@ -274,8 +308,10 @@ def steer(ctrl: HeadingController, model: FishModel, c: ca.SX, com: ca.SX, base:
         cdot, d0, d1, d2 = controller_rhs(ctrl, c, com, base[2], pc)
         return cdot, (d0, d1, d2), d0
     if com.numel() < 3 or com_rate is None:
-        raise SimulationError("the depth controller needs the centre of mass's height",
-                              [BadValue("com", com.numel(), "3 rows (x, y, z) and their rates")])
+        raise SimulationError(
+            "the depth controller needs the centre of mass's height",
+            [BadValue("com", com.numel(), "3 rows (x, y, z) and their rates")],
+        )
     B = ca.DM(offset_basis(model))
     hdot, d0, d1, d2 = controller_rhs(ctrl, c[:4], com, base[3], pc)
     pdot, e0, e1, e2 = _depth_rhs(ctrl, c[4:], com, climb_angle(com_rate), pc)

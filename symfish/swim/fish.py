@@ -85,10 +85,17 @@ def _model(name: str | FishModel) -> tuple[FishModel, Dynamics]:
     return _DYN.get(name, build)
 
 
-def build_fish(model: str | FishModel = "paper_fish", family: str = DEFAULT_WAVE.family, *,
-               mode: str = "torque", controller: HeadingController | None = None,
-               direction: str = "tailward", ramp_s: float = 0.5, method: str = "chord",
-               servo: ServoModel | None = None) -> Fish:
+def build_fish(
+    model: str | FishModel = "paper_fish",
+    family: str = DEFAULT_WAVE.family,
+    *,
+    mode: str = "torque",
+    controller: HeadingController | None = None,
+    direction: str = "tailward",
+    ramp_s: float = 0.5,
+    method: str = "chord",
+    servo: ServoModel | None = None,
+) -> Fish:
     """Build (or reuse) the swimmer of ``family`` in ``mode`` ("torque" or "prescribed").
 
     Swimmers are cached by the family's identity (:func:`symfish.waves.family_key`):
@@ -100,9 +107,17 @@ def build_fish(model: str | FishModel = "paper_fish", family: str = DEFAULT_WAVE
     def build() -> Fish:
         scaled = scaled_family(family)
         motion = ramped(wave_joint_motion(m, scaled, direction, method=method), ramp_s)
-        system = build_swim(m, dyn, motion, mode=mode, controller=controller, servo=servo,
-                            family=family, ramp_s=ramp_s,
-                            frequency_index=get_family(scaled).role_index(FREQUENCY))
+        system = build_swim(
+            m,
+            dyn,
+            motion,
+            mode=mode,
+            controller=controller,
+            servo=servo,
+            family=family,
+            ramp_s=ramp_s,
+            frequency_index=get_family(scaled).role_index(FREQUENCY),
+        )
         return Fish(m, dyn, system, scaled)
 
     return _FISH.get(key, build)

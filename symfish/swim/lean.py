@@ -21,8 +21,9 @@ from symfish.swim.ldl import spd_solve
 __all__ = ["lean_planar_rhs"]
 
 
-def lean_planar_rhs(dyn: Dynamics, hydro: ca.Function, loads: CoefficientLoads | None, coef: ca.SX,
-                    q: ca.SX, dq: ca.SX, ddqw: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
+def lean_planar_rhs(
+    dyn: Dynamics, hydro: ca.Function, loads: CoefficientLoads | None, coef: ca.SX, q: ca.SX, dq: ca.SX, ddqw: ca.SX
+) -> tuple[ca.SX, ca.SX, ca.SX]:
     """(τ, q̈_b, Q) of a planar prescribed swim from ``D_bb`` and ``D_bj q̈_j + bias`` by Newton–Euler.
 
     ``D_bb q̈_b = Q_b − rnea(q, q̇, (0, q̈_j))_b``; τ (an output only) by a second pass at the

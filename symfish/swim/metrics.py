@@ -34,9 +34,18 @@ import numpy as np
 from symfish.errors import BadValue, SimulationError
 
 __all__ = [
-    "path_length", "straight_distance", "deviation_percent", "performance_index", "mean_speed",
-    "stride_length", "strouhal", "cost_of_transport", "froude_efficiency",
-    "lighthill_efficiency", "tail_excursion", "chain_froude_efficiency",
+    "path_length",
+    "straight_distance",
+    "deviation_percent",
+    "performance_index",
+    "mean_speed",
+    "stride_length",
+    "strouhal",
+    "cost_of_transport",
+    "froude_efficiency",
+    "lighthill_efficiency",
+    "tail_excursion",
+    "chain_froude_efficiency",
 ]
 
 G = 9.81
@@ -49,9 +58,10 @@ def _points(xy: Points, name: str = "xy", least: int = 2, dims: tuple[int, ...] 
     a = np.asarray(xy, dtype=float)
     if a.ndim != 2 or a.shape[1] not in dims or a.shape[0] < least or not np.isfinite(a).all():
         what = " or ".join({2: "(x, y)", 3: "(x, y, z)"}[d] for d in dims)
-        raise SimulationError(f"{name} must be at least {least} finite {what} points",
-                              [BadValue(name, getattr(a, "shape", None),
-                                        f"shape (N ≥ {least}, {' or '.join(map(str, dims))})")])
+        raise SimulationError(
+            f"{name} must be at least {least} finite {what} points",
+            [BadValue(name, getattr(a, "shape", None), f"shape (N ≥ {least}, {' or '.join(map(str, dims))})")],
+        )
     return a
 
 
@@ -70,8 +80,7 @@ def straight_distance(start: Sequence[float], end: Sequence[float]) -> float:
     return float(np.hypot(end[0] - start[0], end[1] - start[1]))
 
 
-def deviation_percent(xy: Points, start: Sequence[float] | None = None,
-                      end: Sequence[float] | None = None) -> float:
+def deviation_percent(xy: Points, start: Sequence[float] | None = None, end: Sequence[float] | None = None) -> float:
     """Excess of the path over the straight line, in % (start/end default to the path's ends)."""
     a = _points(xy, dims=(2, 3))
     d = straight_distance(a[0] if start is None else start, a[-1] if end is None else end)
@@ -84,13 +93,15 @@ def performance_index(d_without: float, d_with: float, d_total: float | None = N
     """Eq 17, ``(d_without − d_with)/d_total`` (1); ``d_total`` defaults to ``d_without``."""
     total = d_without if d_total is None else d_total
     if not total > 0:
-        raise SimulationError("performance index needs a positive total distance",
-                              [BadValue("d_total", total, "> 0 (m)")])
+        raise SimulationError(
+            "performance index needs a positive total distance", [BadValue("d_total", total, "> 0 (m)")]
+        )
     return (d_without - d_with) / total
 
 
-def mean_speed(t: Sequence[float] | np.ndarray, xy: Sequence[Sequence[float]] | np.ndarray,
-               t_from: float | None = None) -> float:
+def mean_speed(
+    t: Sequence[float] | np.ndarray, xy: Sequence[Sequence[float]] | np.ndarray, t_from: float | None = None
+) -> float:
     """Net displacement over elapsed time from ``t_from`` (default: the start) to the end (m/s)."""
     ta, a = np.asarray(t, dtype=float), _points(xy, dims=(2, 3))
     i = 0 if t_from is None else int(np.searchsorted(ta, t_from))
@@ -149,8 +160,7 @@ def _direction(xy: np.ndarray) -> np.ndarray:
     return d / np.hypot(*d)
 
 
-def froude_efficiency(t: np.ndarray, tip_xy: np.ndarray, tail_axis: np.ndarray,
-                      ref_xy: np.ndarray) -> float:
+def froude_efficiency(t: np.ndarray, tip_xy: np.ndarray, tail_axis: np.ndarray, ref_xy: np.ndarray) -> float:
     """Eq 5 from simulated kinematics over whole samples ``t`` (use whole periods).
 
     ``tip_xy`` tail-tip positions (N×2, m), ``tail_axis`` unit headward axis
@@ -180,8 +190,7 @@ def lighthill_efficiency(U: float, f: float, wavelength_m: float) -> float:
     return 0.5 * (1.0 + U / (f * wavelength_m))
 
 
-def chain_froude_efficiency(t: np.ndarray, q_joints: np.ndarray, lengths_m: Sequence[float],
-                            U: float) -> float:
+def chain_froude_efficiency(t: np.ndarray, q_joints: np.ndarray, lengths_m: Sequence[float], U: float) -> float:
     """Eq 5 on a planar yaw chain's own kinematics: head on the x axis moving at U (m/s).
 
     ``q_joints`` (N×n, rad) relative joint angles; ``lengths_m`` the n links

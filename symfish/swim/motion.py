@@ -38,8 +38,7 @@ from symfish.model import FishModel
 from symfish.waves import get_family, make_wave
 from symfish.waves.scaled import scaled_family
 
-__all__ = ["wave_joint_motion", "chord_joint_motion", "scaled_family", "ramped", "tail_amplitude",
-           "METHODS"]
+__all__ = ["wave_joint_motion", "chord_joint_motion", "scaled_family", "ramped", "tail_amplitude", "METHODS"]
 
 #: The wave → joints fits of :func:`wave_joint_motion`.
 METHODS = ("chord", "chain")
@@ -72,16 +71,14 @@ def chord_joint_motion(model: FishModel, family: str, direction: str = "tailward
     return ca.Function("joint_motion", [t, p], [qv, dq, ddq], ["t", "p"], ["q", "dq", "ddq"])
 
 
-def wave_joint_motion(model: FishModel, family: str, direction: str = "tailward",
-                      method: str = "chord") -> ca.Function:
+def wave_joint_motion(model: FishModel, family: str, direction: str = "tailward", method: str = "chord") -> ca.Function:
     """Joint motion ``(t, p) → (q, dq, ddq)`` (rad, rad/s, rad/s²) of every joint for a wave.
 
     ``method="chord"`` (fast) or ``"chain"`` (the gait stage's fit); ``p``
     the family's parameters in ``param_names`` order.
     """
     if method not in METHODS:
-        raise GaitError("unknown wave → joints fit",
-                        [BadValue("method", method, f"one of {METHODS}")])
+        raise GaitError("unknown wave → joints fit", [BadValue("method", method, f"one of {METHODS}")])
     if method == "chord":
         return chord_joint_motion(model, family, direction)
     return build_joint_motion(model, family, L=model.body_length_m, direction=direction)

@@ -45,16 +45,30 @@ class MujocoSwim:
     fluid_model: str = "legacy inertia-box (density, viscosity)"
 
 
-def fish_mjcf(model: FishModel, dt_s: float = 1e-3, kp: float = 12.0, kv: float = 0.3,
-              base: str = "planar") -> str:
+def fish_mjcf(model: FishModel, dt_s: float = 1e-3, kp: float = 12.0, kv: float = 0.3, base: str = "planar") -> str:
     """MJCF text of the fish on a planar root (or, ``base="6dof"``, a free joint) with position
     actuators on every joint (no gravity)."""
-    return mjcf_text(model, timestep_s=dt_s, gravity=False, viscosity_Pa_s=0.0009, integrator="RK4",
-                     kp=kp, kv=kv, force_limited=False, base=base)
+    return mjcf_text(
+        model,
+        timestep_s=dt_s,
+        gravity=False,
+        viscosity_Pa_s=0.0009,
+        integrator="RK4",
+        kp=kp,
+        kv=kv,
+        force_limited=False,
+        base=base,
+    )
 
 
-def mujoco_swim(model: FishModel, motion: ca.Function, wave_params: np.ndarray,
-                duration_s: float, dt_s: float = 1e-3, base: str = "planar") -> MujocoSwim:
+def mujoco_swim(
+    model: FishModel,
+    motion: ca.Function,
+    wave_params: np.ndarray,
+    duration_s: float,
+    dt_s: float = 1e-3,
+    base: str = "planar",
+) -> MujocoSwim:
     """Roll the MuJoCo fish out for ``duration_s`` with controls ``q_ref(t)`` from ``motion``
     (``base="6dof"``: a free joint at the head, :func:`fish_mjcf`)."""
     try:

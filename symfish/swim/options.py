@@ -48,7 +48,8 @@ class SweepSpec:
     model: str = "paper_fish"
     family: str = DEFAULT_WAVE.family
     params: tuple[tuple[str, float], ...] = tuple(
-        (k, v) for k, v in DEFAULT_WAVE.params.items() if k != DEFAULT_WAVE.frequency)
+        (k, v) for k, v in DEFAULT_WAVE.params.items() if k != DEFAULT_WAVE.frequency
+    )
     tail_amplitude_L: float | None = None
     duration_s: float = 10.0
     max_duration_s: float = 30.0

@@ -43,8 +43,17 @@ from symfish.swim.simulate import build_integrator, sample_count
 from symfish.swim.step import StepChoice, choose_step
 from symfish.waves import FREQUENCY, WAVE_NUMBER, get_family
 
-__all__ = ["SweepSpec", "ORESweep", "run_sweep", "sweep_chunk", "sweep_params", "grid_metrics",
-           "sweep_step", "DEFAULT_F_HZ", "DEFAULT_WAVELENGTH_L"]
+__all__ = [
+    "SweepSpec",
+    "ORESweep",
+    "run_sweep",
+    "sweep_chunk",
+    "sweep_params",
+    "grid_metrics",
+    "sweep_step",
+    "DEFAULT_F_HZ",
+    "DEFAULT_WAVELENGTH_L",
+]
 
 #: the default grid: 50 tail-beat frequencies (Hz) ...
 DEFAULT_F_HZ = np.linspace(0.0, 2.8, 50)
@@ -55,20 +64,19 @@ DEFAULT_WAVELENGTH_L = np.linspace(0.8, 2.2, 50)
 
 def _check_spec(spec: SweepSpec) -> None:
     if not (spec.duration_s > 0 and spec.max_duration_s >= spec.duration_s):
-        raise SimulationError("the longest sweep swim must not be shorter than the shortest",
-                              [BadValue("max_duration_s", spec.max_duration_s,
-                                        f"≥ duration_s ({spec.duration_s:g} s)")])
+        raise SimulationError(
+            "the longest sweep swim must not be shorter than the shortest",
+            [BadValue("max_duration_s", spec.max_duration_s, f"≥ duration_s ({spec.duration_s:g} s)")],
+        )
     if spec.method not in ("auto", "rk4"):
-        raise SimulationError("unknown sweep step method",
-                              [BadValue("method", spec.method, "'auto' or 'rk4'")])
+        raise SimulationError("unknown sweep step method", [BadValue("method", spec.method, "'auto' or 'rk4'")])
 
 
 def sweep_params(spec: SweepSpec, f_hz: np.ndarray, wavelength_L: np.ndarray) -> np.ndarray:
     """Wave parameter vectors (nλ·nf × n_wave), λ-major, for the scaled family: the
     family's frequency and wave-number roles set from the grid."""
     fish = build_fish(spec.model, spec.family, mode="torque")
-    ref = wave_params(fish.model, SwimWave(spec.family, 1.0, 1.0, spec.tail_amplitude_L,
-                                       dict(spec.params)))
+    ref = wave_params(fish.model, SwimWave(spec.family, 1.0, 1.0, spec.tail_amplitude_L, dict(spec.params)))
 
     fam = get_family(fish.family)  # the scaled family: ``ref``'s layout
     i_f, i_k = fam.role_index(FREQUENCY), fam.role_index(WAVE_NUMBER)
@@ -91,8 +99,9 @@ def sweep_step(spec: SweepSpec, W: np.ndarray) -> StepChoice:
     sample_count(spec.duration_s, spec.output_dt_s)
     i = system.frequency_index
     rows = [W[int(np.argmin(W[:, i]))], W[int(np.argmax(W[:, i]))]] if i is not None else [W[0]]
-    choices = [choose_step(system, system.params(w), spec.dt_s, spec.output_dt_s,
-                           rosw=spec.method != "rk4") for w in rows]
+    choices = [
+        choose_step(system, system.params(w), spec.dt_s, spec.output_dt_s, rosw=spec.method != "rk4") for w in rows
+    ]
     for method in ("cvodes", "rosw", "rk4"):  # one step for every cell: the most cautious
         picked = [c for c in choices if c.method == method]
         if method == "rosw" and picked and len(picked) < len(choices):
@@ -102,8 +111,9 @@ def sweep_step(spec: SweepSpec, W: np.ndarray) -> StepChoice:
     raise AssertionError(choices)
 
 
-def grid_metrics(f_hz: np.ndarray, wavelength_m: np.ndarray, speed: np.ndarray,
-                 excursion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def grid_metrics(
+    f_hz: np.ndarray, wavelength_m: np.ndarray, speed: np.ndarray, excursion: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Strouhal number and Lighthill efficiency ([λ, f] arrays); 0 where the fish does not swim."""
     st, eta = np.zeros_like(speed), np.zeros_like(speed)
     for i, lam in enumerate(wavelength_m):
@@ -114,11 +124,18 @@ def grid_metrics(f_hz: np.ndarray, wavelength_m: np.ndarray, speed: np.ndarray,
     return st, eta
 
 
-def run_sweep(f_hz: Sequence[float] | None = None, wavelength_L: Sequence[float] | None = None,
-              out_dir: str | Path | None = None, *, spec: SweepSpec | None = None,
-              executor: Executor | None = None, scheduler: str | None = None,
-              progress: bool = False, formats: Sequence[str] = ("csv",),
-              command: str | None = None) -> ORESweep:
+def run_sweep(
+    f_hz: Sequence[float] | None = None,
+    wavelength_L: Sequence[float] | None = None,
+    out_dir: str | Path | None = None,
+    *,
+    spec: SweepSpec | None = None,
+    executor: Executor | None = None,
+    scheduler: str | None = None,
+    progress: bool = False,
+    formats: Sequence[str] = ("csv",),
+    command: str | None = None,
+) -> ORESweep:
     """Forward speed, power, St, efficiency over the grid (defaults: :data:`DEFAULT_F_HZ` ×
     :data:`DEFAULT_WAVELENGTH_L`, which holds the default wave's 0.95 L), each cell judged
     by the steady rule (:mod:`symfish.swim.ore_cells`; ``sweep.status``), the servo
@@ -142,9 +159,10 @@ def run_sweep(f_hz: Sequence[float] | None = None, wavelength_L: Sequence[float]
     fish = build_fish(spec.model, spec.family, mode="torque")
     choice = sweep_step(spec, W)
     if choice.method != "cvodes":  # compile once in the parent; forked workers reuse it
-        build_integrator(fish.system, round_s(spec), choice.dt_s, spec.output_dt_s, True,
-                         batch=spec.chunk, method=choice.method)
-    tasks = [(spec, W[i:i + spec.chunk], choice) for i in range(0, len(W), spec.chunk)]
+        build_integrator(
+            fish.system, round_s(spec), choice.dt_s, spec.output_dt_s, True, batch=spec.chunk, method=choice.method
+        )
+    tasks = [(spec, W[i : i + spec.chunk], choice) for i in range(0, len(W), spec.chunk)]
     ex = executor or get_executor(scheduler)
     t0 = time.perf_counter()
 
@@ -166,13 +184,25 @@ def run_sweep(f_hz: Sequence[float] | None = None, wavelength_L: Sequence[float]
     speed, power, excursion = grid[..., 0], grid[..., 1], grid[..., 2]
     status = grid[..., 3].astype(np.int8)
     st, eta = grid_metrics(f, lam * fish.model.body_length_m, speed, excursion)
-    failures = tuple(f"f = {f[k % len(f)]:.4g} Hz, λ = {lam[k // len(f)]:.4g} L: {why}"
-                     for k, why in zip(order, reasons, strict=True) if why is not None)
-    sweep = ORESweep(f, lam, speed, spec, {"wall_s": wall, "executor": repr(ex), "swims": len(W),
-                                           "method": choice.method, "dt_s": choice.dt_s},
-                     power=power, strouhal=st, efficiency=eta, status=status,
-                     saturated=grid[..., 4] > 0, swim_s=grid[..., 5],
-                     failures=failures)
+    failures = tuple(
+        f"f = {f[k % len(f)]:.4g} Hz, λ = {lam[k // len(f)]:.4g} L: {why}"
+        for k, why in zip(order, reasons, strict=True)
+        if why is not None
+    )
+    sweep = ORESweep(
+        f,
+        lam,
+        speed,
+        spec,
+        {"wall_s": wall, "executor": repr(ex), "swims": len(W), "method": choice.method, "dt_s": choice.dt_s},
+        power=power,
+        strouhal=st,
+        efficiency=eta,
+        status=status,
+        saturated=grid[..., 4] > 0,
+        swim_s=grid[..., 5],
+        failures=failures,
+    )
     if out_dir is not None:
         files = write_sweep(sweep, Path(out_dir), formats, model=fish.model, command=command)
         sweep = replace(sweep, files=tuple(files))

@@ -41,8 +41,7 @@ def drive_saturated(r: SwimResult, sel: np.ndarray, servo: ServoModel) -> bool:
     """True when some servo's drive ``|τ/τ_stall + q̇/ω_noload|`` reaches full (the DC-motor
     envelope of :class:`~symfish.swim.system.ServoModel`) at a selected sample."""
     nb = 3 if r.n_base == 3 else 6
-    u = (r.tau[sel] / np.asarray(servo.stall_torque_N_m)
-         + r.dq[sel, nb:] / np.asarray(servo.no_load_speed_rad_s))
+    u = r.tau[sel] / np.asarray(servo.stall_torque_N_m) + r.dq[sel, nb:] / np.asarray(servo.no_load_speed_rad_s)
     return bool(np.abs(u).max(initial=0.0) >= SATURATION)
 
 
@@ -77,9 +76,16 @@ def _failed(e: SimulationError, swum: float) -> tuple[np.ndarray, str]:
 
 def _one(spec, system, w: np.ndarray, choice, servo: ServoModel, f: float):  # noqa: ANN001
     try:
-        r, v = simulate_until_steady(system, w, f, spec.duration_s, spec.max_duration_s,
-                                     dt_s=spec.dt_s, output_dt_s=spec.output_dt_s,
-                                     method=choice.method)
+        r, v = simulate_until_steady(
+            system,
+            w,
+            f,
+            spec.duration_s,
+            spec.max_duration_s,
+            dt_s=spec.dt_s,
+            output_dt_s=spec.output_dt_s,
+            method=choice.method,
+        )
     except SimulationError as e:
         return _failed(e, float("nan"))
     return cell_metrics(r, v, spec.measure_s, servo), None
@@ -106,17 +112,16 @@ def _batched(spec, system, servo, W, freq, choice):  # noqa: ANN001, ANN202
     P = np.stack([system.params(w) for w in Wp], axis=1)
     X = np.asarray(system.functions["initial"].map(M_)(np.zeros((system.n_base, M_)), P))
     Y0 = np.asarray(system.functions["output"].map(M_)(X, P))
-    fn = build_integrator(system, round_s(spec), choice.dt_s, spec.output_dt_s, True, batch=M_,
-                          method=choice.method)
+    fn = build_integrator(system, round_s(spec), choice.dt_s, spec.output_dt_s, True, batch=M_, method=choice.method)
     blocks: list[list[np.ndarray]] = [[] for _ in range(n)]
     out, why = np.zeros((n, len(COLUMNS))), [None] * n
     pending, work, swum = set(range(n)), np.zeros(M_), 0.0
     while pending:
         Y, X = (np.asarray(a) for a in fn(X, P))
         N = Y.shape[1] // M_
-        swum = float(np.nanmax(Y[0, N - 1::N]))  # t, the same in every column
+        swum = float(np.nanmax(Y[0, N - 1 :: N]))  # t, the same in every column
         for i in sorted(pending):
-            y = Y[:, i * N:(i + 1) * N].copy()
+            y = Y[:, i * N : (i + 1) * N].copy()
             y[-1] += work[i]
             blocks[i].append(y)
             if swum < spec.duration_s - 1e-9:
@@ -132,6 +137,5 @@ def _batched(spec, system, servo, W, freq, choice):  # noqa: ANN001, ANN202
                 out[i] = cell_metrics(r, v, spec.measure_s, servo)
                 pending.discard(i)
                 blocks[i] = []
-        work += Y[-1, N - 1::N]
+        work += Y[-1, N - 1 :: N]
     return out, why
-

@@ -25,8 +25,9 @@ __all__ = ["write_sweep", "PAPER_PEAK"]
 PAPER_PEAK = {"speed_m_s": 0.1735, "f_hz": 1.1, "wavelength": 1.45}
 
 
-def write_sweep(sweep: ORESweep, out_dir: Path, formats: Sequence[str] = ("csv",), *, model=None,
-                command: str | None = None) -> list[Path]:
+def write_sweep(
+    sweep: ORESweep, out_dir: Path, formats: Sequence[str] = ("csv",), *, model=None, command: str | None = None
+) -> list[Path]:
     """Write ``ore.csv`` and/or ``ore.nc``, ``ore_map.png``, ``ore_lines.png`` as one set; return the paths.
 
     The CSV has one row per grid point (f, λ, speed, power, St, efficiency, and when known
@@ -50,18 +51,26 @@ def _csv(sweep: ORESweep) -> str:
     fh = io.StringIO(newline="")
     w = csv.writer(fh)
     flags = sweep.status is not None
-    w.writerow(["f_hz", "wavelength_L", "speed_m_s", "mean_servo_power_W", "strouhal", "efficiency"]
-               + (["status", "servo_saturated", "swim_s"] if flags else []))
+    w.writerow(
+        ["f_hz", "wavelength_L", "speed_m_s", "mean_servo_power_W", "strouhal", "efficiency"]
+        + (["status", "servo_saturated", "swim_s"] if flags else [])
+    )
     zero = np.zeros_like(sweep.speed)
     extra = [zero if a is None else a for a in (sweep.power, sweep.strouhal, sweep.efficiency)]
     for i, lam in enumerate(sweep.wavelength_L):
         for j, f in enumerate(sweep.f_hz):
-            more = ([STATUS_MEANINGS[int(sweep.status[i, j])],
-                     int(sweep.saturated[i, j]) if sweep.saturated is not None else 0,
-                     f"{sweep.swim_s[i, j]:.6g}" if sweep.swim_s is not None else ""]
-                    if flags else [])
-            w.writerow([f"{f:.6g}", f"{lam:.6g}", f"{sweep.speed[i, j]:.6g}",
-                        *(f"{a[i, j]:.6g}" for a in extra), *more])
+            more = (
+                [
+                    STATUS_MEANINGS[int(sweep.status[i, j])],
+                    int(sweep.saturated[i, j]) if sweep.saturated is not None else 0,
+                    f"{sweep.swim_s[i, j]:.6g}" if sweep.swim_s is not None else "",
+                ]
+                if flags
+                else []
+            )
+            w.writerow(
+                [f"{f:.6g}", f"{lam:.6g}", f"{sweep.speed[i, j]:.6g}", *(f"{a[i, j]:.6g}" for a in extra), *more]
+            )
     return fh.getvalue()
 
 
@@ -70,8 +79,15 @@ def _mark_band(ax, model) -> None:  # noqa: ANN001 - a matplotlib Axes, a FishMo
     band = fitted_band(model) if model is not None else None
     if band is not None and band.tail_beat_hz is not None:
         lo, hi = band.tail_beat_hz
-        ax.axvspan(lo, hi, fill=False, hatch="//", ec="w", lw=1.2,
-                   label=f"calibrated band {lo:.2f}–{hi:.2f} Hz ({', '.join(band.recordings)})")
+        ax.axvspan(
+            lo,
+            hi,
+            fill=False,
+            hatch="//",
+            ec="w",
+            lw=1.2,
+            label=f"calibrated band {lo:.2f}–{hi:.2f} Hz ({', '.join(band.recordings)})",
+        )
 
 
 def _map(sweep: ORESweep, path: Path, model=None) -> None:  # noqa: ANN001 - a FishModel or None
@@ -82,8 +98,11 @@ def _map(sweep: ORESweep, path: Path, model=None) -> None:  # noqa: ANN001 - a F
     _mark_band(ax, model)
     _marks(ax, sweep)
     ax.plot([fp], [lp], "w*", ms=12, label=f"peak {up * 100:.2f} cm/s at {fp:.2f} Hz, λ={lp:.2f} L")
-    ax.set(xlabel="tail-beat frequency (Hz)", ylabel="propulsive wavelength λ (body lengths)",
-           title=f"Operating region: {sweep.spec.family}")
+    ax.set(
+        xlabel="tail-beat frequency (Hz)",
+        ylabel="propulsive wavelength λ (body lengths)",
+        title=f"Operating region: {sweep.spec.family}",
+    )
     ax.legend(loc="lower right", fontsize=8)
     fig.tight_layout()
     save(fig, path)
@@ -91,11 +110,13 @@ def _map(sweep: ORESweep, path: Path, model=None) -> None:  # noqa: ANN001 - a F
 
 def _cells(sweep: ORESweep, mask: np.ndarray) -> list[tuple[float, float, float, float]]:
     """(x0, y0, width, height) of the grid cells where ``mask`` [λ, f] is set."""
+
     def edges(c: np.ndarray) -> np.ndarray:
         if c.size == 1:
             return np.array([c[0] - 0.5, c[0] + 0.5])
         mid = (c[1:] + c[:-1]) / 2
         return np.r_[2 * c[0] - mid[0], mid, 2 * c[-1] - mid[-1]]
+
     fe, le = edges(sweep.f_hz), edges(sweep.wavelength_L)
     return [(fe[j], le[i], fe[j + 1] - fe[j], le[i + 1] - le[i]) for i, j in zip(*np.nonzero(mask), strict=True)]
 
@@ -103,16 +124,29 @@ def _cells(sweep: ORESweep, mask: np.ndarray) -> list[tuple[float, float, float,
 def _marks(ax, sweep: ORESweep) -> None:  # noqa: ANN001
     """Hatch the cells not steady (//), at f = 0 (..) and failed (xx); dot servo saturation."""
     if sweep.status is not None:
-        for code, hatch, what in ((NOT_STEADY, "///", "not steady"), (NO_BEATS, "..", "f = 0: no beats"),
-                                  (FAILED, "xx", "failed")):
+        for code, hatch, what in (
+            (NOT_STEADY, "///", "not steady"),
+            (NO_BEATS, "..", "f = 0: no beats"),
+            (FAILED, "xx", "failed"),
+        ):
             cells = _cells(sweep, sweep.status == code)
             for k, (x, y, w, h) in enumerate(cells):
-                ax.add_patch(Rectangle((x, y), w, h, fill=False, hatch=hatch, lw=0, ec="0.15",
-                                       label=what if k == 0 else None))
+                ax.add_patch(
+                    Rectangle((x, y), w, h, fill=False, hatch=hatch, lw=0, ec="0.15", label=what if k == 0 else None)
+                )
     if sweep.saturated is not None and sweep.saturated.any():
         i, j = np.nonzero(sweep.saturated)
-        ax.plot(sweep.f_hz[j], sweep.wavelength_L[i], "o", ms=2, mfc="w", mec="k", mew=0.3,
-                ls="none", label="servo saturated")
+        ax.plot(
+            sweep.f_hz[j],
+            sweep.wavelength_L[i],
+            "o",
+            ms=2,
+            mfc="w",
+            mec="k",
+            mew=0.3,
+            ls="none",
+            label="servo saturated",
+        )
 
 
 def _lines(sweep: ORESweep, path: Path) -> None:

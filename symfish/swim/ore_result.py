@@ -19,8 +19,17 @@ from symfish.swim.options import SweepSpec
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["SweepSpec", "ORESweep", "combine_sweeps", "STEADY", "NOT_STEADY", "NO_BEATS", "FAILED",
-           "STATUS_MEANINGS", "status_summary"]
+__all__ = [
+    "SweepSpec",
+    "ORESweep",
+    "combine_sweeps",
+    "STEADY",
+    "NOT_STEADY",
+    "NO_BEATS",
+    "FAILED",
+    "STATUS_MEANINGS",
+    "status_summary",
+]
 
 #: cell status codes (the NetCDF ``status`` variable): steady by :mod:`symfish.swim.steady` ...
 STEADY = 1
@@ -30,8 +39,7 @@ NOT_STEADY = 0
 NO_BEATS = -1
 #: ... the swim diverged (``ORESweep.failures`` says where and why; its numbers are 0)
 FAILED = -2
-STATUS_MEANINGS = {STEADY: "steady", NOT_STEADY: "not steady", NO_BEATS: "no beats (f = 0)",
-                   FAILED: "failed"}
+STATUS_MEANINGS = {STEADY: "steady", NOT_STEADY: "not steady", NO_BEATS: "no beats (f = 0)", FAILED: "failed"}
 
 
 @dataclass(frozen=True)
@@ -86,31 +94,48 @@ class ORESweep:
         dims = ("frequency_hz", "wavelength_L")
         data = {"speed": var(dims, self.speed.T, "m s-1", "forward speed of the centre of mass")}
         for name, values, units, long in (
-                ("mean_servo_power", self.power, "W", "mean positive servo power"),
-                ("strouhal", self.strouhal, "1", "Strouhal number f A / U"),
-                ("efficiency", self.efficiency, "1", "Lighthill's Froude efficiency (1 + U/c)/2")):
+            ("mean_servo_power", self.power, "W", "mean positive servo power"),
+            ("strouhal", self.strouhal, "1", "Strouhal number f A / U"),
+            ("efficiency", self.efficiency, "1", "Lighthill's Froude efficiency (1 + U/c)/2"),
+        ):
             if values is not None:
                 data[name] = var(dims, values.T, units, long)
         if self.status is not None:
-            data["status"] = var(dims, self.status.T.astype(np.int8), "1",
-                                 "steady rule: " + ", ".join(f"{k} {v}" for k, v in
-                                                             STATUS_MEANINGS.items()))
+            data["status"] = var(
+                dims,
+                self.status.T.astype(np.int8),
+                "1",
+                "steady rule: " + ", ".join(f"{k} {v}" for k, v in STATUS_MEANINGS.items()),
+            )
         if self.saturated is not None:
-            data["servo_saturated"] = var(dims, self.saturated.T.astype(np.int8), "1",
-                                          "a servo drive at full in the measured beats (1)")
+            data["servo_saturated"] = var(
+                dims, self.saturated.T.astype(np.int8), "1", "a servo drive at full in the measured beats (1)"
+            )
         if self.swim_s is not None:
             data["swim_s"] = var(dims, self.swim_s.T, "s", "length of the swim")
         s = self.spec
-        coords = {"frequency_hz": ("frequency_hz", self.f_hz, {"units": "Hz",
-                                                               "long_name": "tail-beat frequency"}),
-                  "wavelength_L": ("wavelength_L", self.wavelength_L,
-                                   {"units": "body lengths", "long_name": "propulsive wavelength"}),
-                  "family": ((), s.family, {"long_name": "wave family"})}
-        attrs = provenance(model, command, study="operating-region sweep", model_name=s.model,
-                           tail_amplitude_L=s.tail_amplitude_L, duration_s=s.duration_s,
-                           max_duration_s=s.max_duration_s,
-                           measure_s=s.measure_s, dt_s=s.dt_s, output_dt_s=s.output_dt_s,
-                           wave_params=repr(dict(s.params)))
+        coords = {
+            "frequency_hz": ("frequency_hz", self.f_hz, {"units": "Hz", "long_name": "tail-beat frequency"}),
+            "wavelength_L": (
+                "wavelength_L",
+                self.wavelength_L,
+                {"units": "body lengths", "long_name": "propulsive wavelength"},
+            ),
+            "family": ((), s.family, {"long_name": "wave family"}),
+        }
+        attrs = provenance(
+            model,
+            command,
+            study="operating-region sweep",
+            model_name=s.model,
+            tail_amplitude_L=s.tail_amplitude_L,
+            duration_s=s.duration_s,
+            max_duration_s=s.max_duration_s,
+            measure_s=s.measure_s,
+            dt_s=s.dt_s,
+            output_dt_s=s.output_dt_s,
+            wave_params=repr(dict(s.params)),
+        )
         if self.failures:
             attrs["failed_cells"] = "\n".join(self.failures)
         return xr.Dataset(data, coords=coords, attrs=attrs)
@@ -120,8 +145,7 @@ def combine_sweeps(sweeps: list[ORESweep], model=None, command: str | None = Non
     """Sweeps of several families over one grid, stacked along a ``family`` dimension."""
     import xarray as xr
 
-    return xr.concat([s.to_dataset(model, command) for s in sweeps], dim="family",
-                     combine_attrs="drop_conflicts")
+    return xr.concat([s.to_dataset(model, command) for s in sweeps], dim="family", combine_attrs="drop_conflicts")
 
 
 def status_summary(sweep: ORESweep) -> str:
@@ -129,10 +153,15 @@ def status_summary(sweep: ORESweep) -> str:
     if sweep.status is None:
         return "steady rule not applied"
     n = {k: int((sweep.status == k).sum()) for k in (STEADY, NOT_STEADY, NO_BEATS, FAILED)}
-    parts = [f"{n[STEADY]} steady", f"{n[NOT_STEADY]} not steady within "
-             f"{sweep.spec.max_duration_s:g} s (hatched)", f"{n[NO_BEATS]} at f = 0 (no beats)"]
+    parts = [
+        f"{n[STEADY]} steady",
+        f"{n[NOT_STEADY]} not steady within {sweep.spec.max_duration_s:g} s (hatched)",
+        f"{n[NO_BEATS]} at f = 0 (no beats)",
+    ]
     if n[FAILED]:
         parts.append(f"{n[FAILED]} failed")
     sat = int(sweep.saturated.sum()) if sweep.saturated is not None else 0
-    return (f"cells: {', '.join(parts)}; servo saturated in {sat} (dotted); "
-            f"swims of {sweep.swim_s.min():.3g}–{sweep.swim_s.max():.3g} s")
+    return (
+        f"cells: {', '.join(parts)}; servo saturated in {sat} (dotted); "
+        f"swims of {sweep.swim_s.min():.3g}–{sweep.swim_s.max():.3g} s"
+    )

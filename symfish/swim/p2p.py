@@ -68,9 +68,23 @@ from symfish.swim.track import LinkTrack, link_track, swim_dataset
 if TYPE_CHECKING:
     import xarray as xr
 
-__all__ = ["p2p_families", "BASELINE", "SwimFailed", "P2PRow", "P2PStudy", "run_p2p", "write_p2p", "format_table",
-           "PAPER_DEVIATION_PERCENT", "PAPER_PI_PERCENT", "MAX_TIME_S", "check_p2p_inputs",
-           "TAIL_AMPLITUDE_L", "P2P_WAVE", "p2p_points"]
+__all__ = [
+    "p2p_families",
+    "BASELINE",
+    "SwimFailed",
+    "P2PRow",
+    "P2PStudy",
+    "run_p2p",
+    "write_p2p",
+    "format_table",
+    "PAPER_DEVIATION_PERCENT",
+    "PAPER_PI_PERCENT",
+    "MAX_TIME_S",
+    "check_p2p_inputs",
+    "TAIL_AMPLITUDE_L",
+    "P2P_WAVE",
+    "p2p_points",
+]
 
 _OUTPUT_DT_S = 0.01
 _CHUNK = 200  # samples (2 s) per compiled call: arrival is checked after each
@@ -78,9 +92,16 @@ _CHUNK = 200  # samples (2 s) per compiled call: arrival is checked after each
 #: the study's wave: the default wave's frequency and wavelength at TAIL_AMPLITUDE_L (family: each)
 P2P_WAVE = SwimWave(tail_amplitude_L=TAIL_AMPLITUDE_L)
 #: SPEC §6 published deviations from the shortest path (%), for the side-by-side table.
-PAPER_DEVIATION_PERCENT = {"lh-cubic": 1.2, "lh-quadratic": 1.22, "oscillating-sine": 1.25,
-                           "sinc": 1.27, "dirichlet": 1.28, "anguilliform": 1.24,
-                           "nurbs-cubic": 3.44, "nurbs-quadratic": 4.19}
+PAPER_DEVIATION_PERCENT = {
+    "lh-cubic": 1.2,
+    "lh-quadratic": 1.22,
+    "oscillating-sine": 1.25,
+    "sinc": 1.27,
+    "dirichlet": 1.28,
+    "anguilliform": 1.24,
+    "nurbs-cubic": 3.44,
+    "nurbs-quadratic": 4.19,
+}
 #: SPEC §6 published performance indices (%).
 PAPER_PI_PERCENT = {"lh-cubic": 17.94, "lh-quadratic": 16.32, "anguilliform": 14.7}
 
@@ -114,10 +135,21 @@ class P2PRow:
 
 
 #: units of the P2PRow fields in the Dataset (booleans and names have none)
-_ROW_UNITS = {"time_s": "s", "path_length_m": "m", "deviation_percent": "%", "pi_percent": "%",
-              "pi_time_percent": "%", "energy_J": "J", "cost_of_transport": "1",
-              "mean_speed_m_s": "m s-1", "closest_m": "m", "paper_deviation_percent": "%",
-              "paper_pi_percent": "%", "arrived": "1", "cruise_speed_m_s": "m s-1"}
+_ROW_UNITS = {
+    "time_s": "s",
+    "path_length_m": "m",
+    "deviation_percent": "%",
+    "pi_percent": "%",
+    "pi_time_percent": "%",
+    "energy_J": "J",
+    "cost_of_transport": "1",
+    "mean_speed_m_s": "m s-1",
+    "closest_m": "m",
+    "paper_deviation_percent": "%",
+    "paper_pi_percent": "%",
+    "arrived": "1",
+    "cruise_speed_m_s": "m s-1",
+}
 
 
 @dataclass(frozen=True)
@@ -162,14 +194,21 @@ class P2PStudy:
         Table fields are variables on ``family`` (``time_s`` of the table is
         ``time_to_target_s``; None → NaN); the baseline family has only its swim.
         """
-        attrs = provenance(self.model, command, study="point-to-point", baseline=self.baseline or "none",
-                           failed_families="\n".join(f"{r.family}: {r.failure}" for r in self.rows
-                                                     if r.failure) or None,
-                           start_x_m=self.start[0], start_y_m=self.start[1],
-                           target_x_m=self.target[0], target_y_m=self.target[1],
-                           start_z_m=self.start[2] if len(self.start) > 2 else None,
-                           target_z_m=self.target[2] if len(self.target) > 2 else None,
-                           straight_m=self.straight_m, shortest_path_family=self.best().family)
+        attrs = provenance(
+            self.model,
+            command,
+            study="point-to-point",
+            baseline=self.baseline or "none",
+            failed_families="\n".join(f"{r.family}: {r.failure}" for r in self.rows if r.failure) or None,
+            start_x_m=self.start[0],
+            start_y_m=self.start[1],
+            target_x_m=self.target[0],
+            target_y_m=self.target[1],
+            start_z_m=self.start[2] if len(self.start) > 2 else None,
+            target_z_m=self.target[2] if len(self.target) > 2 else None,
+            straight_m=self.straight_m,
+            shortest_path_family=self.best().family,
+        )
         ds = swim_dataset(self.swims, self.tracks, attrs)
         fams = list(ds["family"].values)
         for name, units in _ROW_UNITS.items():
@@ -187,6 +226,7 @@ class P2PStudy:
 
 class SwimFailed(SimulationError):
     """A family's swim failed: the reason (time, state), last good time (s), closest (m)."""
+
     def __init__(self, message: str, t_s: float, closest_m: float) -> None:
         super().__init__(message)
         self.t_s, self.closest_m = t_s, closest_m
@@ -206,13 +246,21 @@ def _start_pose(fish, start: tuple[float, ...], psi0: float) -> np.ndarray:
     return pose
 
 
-def _swim(family: str, ctrl: HeadingController, start: tuple[float, ...], psi0: float,
-          wave: SwimWave, max_time_s: float, dt_s: float, model: str | FishModel, method: str,
-          compiled: bool) -> tuple[SwimResult, bool, float, LinkTrack]:
+def _swim(
+    family: str,
+    ctrl: HeadingController,
+    start: tuple[float, ...],
+    psi0: float,
+    wave: SwimWave,
+    max_time_s: float,
+    dt_s: float,
+    model: str | FishModel,
+    method: str,
+    compiled: bool,
+) -> tuple[SwimResult, bool, float, LinkTrack]:
     fish = build_fish(model, family, mode="torque", controller=ctrl, method=method)
     system = fish.system
-    p = system.params(wave_params(fish.model, SwimWave(family, wave.f_hz, wave.wavelength_L,
-                                                       wave.tail_amplitude_L)))
+    p = system.params(wave_params(fish.model, SwimWave(family, wave.f_hz, wave.wavelength_L, wave.tail_amplitude_L)))
     x0 = np.asarray(system.functions["initial"](_start_pose(fish, start, psi0), p)).ravel()
     y0 = np.asarray(system.functions["output"](x0, p)).ravel()
     com, target = system.output_slices["com"], tuple(ctrl.target_m)
@@ -235,8 +283,9 @@ def _swim(family: str, ctrl: HeadingController, start: tuple[float, ...], psi0: 
     return r, ok, closest, link_track(fish.model, fish.dyn, r)
 
 
-def p2p_points(model: FishModel, start: Sequence[float], target: Sequence[float]
-               ) -> tuple[tuple[float, ...], tuple[float, ...]]:
+def p2p_points(
+    model: FishModel, start: Sequence[float], target: Sequence[float]
+) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """``start`` and ``target`` in the model's space: (x, y) for a planar fish, (x, y, z) on a
     6-DOF base (a 2-D point there means z = 0). SimulationError for a 3-D point on a planar fish."""
     dims = 2 if model.base == "planar" else 3
@@ -252,8 +301,14 @@ def p2p_points(model: FishModel, start: Sequence[float], target: Sequence[float]
     return out[0], out[1]
 
 
-def check_p2p_inputs(start: tuple[float, ...], target: tuple[float, ...], heading0_rad: float,
-                     max_time_s: float, dt_s: float, stop_radius_m: float) -> None:
+def check_p2p_inputs(
+    start: tuple[float, ...],
+    target: tuple[float, ...],
+    heading0_rad: float,
+    max_time_s: float,
+    dt_s: float,
+    stop_radius_m: float,
+) -> None:
     """SimulationError listing every bad input: non-finite points, a target within the stop
     radius of the start, a swim longer than ``MAX_TIME_S``, a non-positive step bound."""
     bad = []
@@ -261,8 +316,13 @@ def check_p2p_inputs(start: tuple[float, ...], target: tuple[float, ...], headin
         if len(pt) not in (2, 3) or len(pt) != len(start) or not all(np.isfinite(v) for v in pt):
             bad.append(BadValue(name, tuple(pt), "finite numbers X,Y (m), or X,Y,Z for a 6-DOF fish"))
     if not bad and M.straight_distance(start, target) <= stop_radius_m:
-        bad.append(BadValue("target", tuple(target),
-                           f"farther than the stop radius {stop_radius_m:g} m from the start {tuple(start)}"))
+        bad.append(
+            BadValue(
+                "target",
+                tuple(target),
+                f"farther than the stop radius {stop_radius_m:g} m from the start {tuple(start)}",
+            )
+        )
     if not np.isfinite(heading0_rad):
         bad.append(BadValue("heading", heading0_rad, "a finite angle (rad)"))
     if not (np.isfinite(max_time_s) and 0 < max_time_s <= MAX_TIME_S):
@@ -278,14 +338,26 @@ def _path(r: SwimResult, ok: bool, target: tuple[float, ...]) -> np.ndarray:
     return np.vstack([r.com, np.asarray(target)[None, :]]) if ok else r.com
 
 
-def run_p2p(families: Sequence[str] | None = None, out_dir: str | Path | None = None, *,
-            model: str | FishModel = "paper_fish", start: Sequence[float] = (0.5, 0.0297),
-            target: Sequence[float] = (0.9, 0.3), wave: SwimWave = P2P_WAVE,
-            baseline: str | None = BASELINE,
-            controller: HeadingController | None = None, max_time_s: float = 20.0,
-            dt_s: float = 2e-3, heading0_rad: float = 0.0, method: str = "chord",
-            progress: bool = False, formats: Sequence[str] = ("csv",), animate: bool = False,
-            command: str | None = None, compiled: bool | None = None) -> P2PStudy:
+def run_p2p(
+    families: Sequence[str] | None = None,
+    out_dir: str | Path | None = None,
+    *,
+    model: str | FishModel = "paper_fish",
+    start: Sequence[float] = (0.5, 0.0297),
+    target: Sequence[float] = (0.9, 0.3),
+    wave: SwimWave = P2P_WAVE,
+    baseline: str | None = BASELINE,
+    controller: HeadingController | None = None,
+    max_time_s: float = 20.0,
+    dt_s: float = 2e-3,
+    heading0_rad: float = 0.0,
+    method: str = "chord",
+    progress: bool = False,
+    formats: Sequence[str] = ("csv",),
+    animate: bool = False,
+    command: str | None = None,
+    compiled: bool | None = None,
+) -> P2PStudy:
     """Swim every family from ``start`` to ``target`` (m) starting at heading ``heading0_rad``.
 
     The performance indices compare with ``baseline`` (default :data:`BASELINE`; ``None``:
@@ -311,8 +383,11 @@ def run_p2p(families: Sequence[str] | None = None, out_dir: str | Path | None = 
         remove_stale(out_dir, "p2p")  # left by a killed run: gone before this one starts
     fish_model = swim_model(model)[0]
     start, target = p2p_points(fish_model, start, controller.target_m if controller else target)
-    ctrl = replace(controller, target_m=target) if controller else scaled_controller(
-        fish_model, HeadingController(target_m=target))
+    ctrl = (
+        replace(controller, target_m=target)
+        if controller
+        else scaled_controller(fish_model, HeadingController(target_m=target))
+    )
     check_p2p_inputs(start, target, heading0_rad, max_time_s, dt_s, ctrl.stop_radius_m)
     compiled = fish_model.base == "planar" if compiled is None else compiled
     families = p2p_families() if families is None else families  # None: every family of the study
@@ -325,8 +400,7 @@ def run_p2p(families: Sequence[str] | None = None, out_dir: str | Path | None = 
         task = bar.add_task("point-to-point swims", total=len(fams))
         for fam in fams:
             try:
-                runs[fam] = _swim(fam, ctrl, start, heading0_rad, wave, max_time_s, dt_s, model,
-                                  method, compiled)
+                runs[fam] = _swim(fam, ctrl, start, heading0_rad, wave, max_time_s, dt_s, model, method, compiled)
             except SimulationError as e:
                 failures[fam] = e if isinstance(e, SwimFailed) else SwimFailed(str(e), 0.0, np.nan)
             bar.advance(task)
@@ -342,36 +416,75 @@ def run_p2p(families: Sequence[str] | None = None, out_dir: str | Path | None = 
         pub = (PAPER_DEVIATION_PERCENT.get(fam), PAPER_PI_PERCENT.get(fam)) if paper else (None, None)
         if fam in failures:
             e, what = failures[fam], "baseline " if fam == baseline else ""
-            rows.append(P2PRow(fam, False, e.t_s, None, None, None, None, None, None, None,
-                               e.closest_m, *pub, failure=f"{what}swim failed: {e}"))
+            rows.append(
+                P2PRow(
+                    fam,
+                    False,
+                    e.t_s,
+                    None,
+                    None,
+                    None,
+                    None,
+                    None,
+                    None,
+                    None,
+                    e.closest_m,
+                    *pub,
+                    failure=f"{what}swim failed: {e}",
+                )
+            )
             continue
         r, ok, closest, _ = runs[fam]
         d = M.path_length(_path(r, ok, target))
         work = float(r.servo_work[-1])
         both = ok and base is not None and base[1]  # indices compare completed swims only
         cruise = swim_steady(r, wave.f_hz)
-        rows.append(P2PRow(
-            family=fam, arrived=ok, time_s=float(r.t[-1]), path_length_m=d,
-            deviation_percent=(d - straight) / straight * 100.0 if ok else None,
-            pi_percent=100.0 * M.performance_index(d_base, d) if both else None,
-            pi_time_percent=100.0 * (t_base - float(r.t[-1])) / t_base if both else None,
-            energy_J=work, cost_of_transport=M.cost_of_transport(work, mass, max(d, 1e-9)),
-            mean_speed_m_s=M.mean_speed(r.t, r.com), closest_m=closest,
-            paper_deviation_percent=pub[0], paper_pi_percent=pub[1],
-            cruise_speed_m_s=cruise.speed_m_s if cruise.steady else None))
+        rows.append(
+            P2PRow(
+                family=fam,
+                arrived=ok,
+                time_s=float(r.t[-1]),
+                path_length_m=d,
+                deviation_percent=(d - straight) / straight * 100.0 if ok else None,
+                pi_percent=100.0 * M.performance_index(d_base, d) if both else None,
+                pi_time_percent=100.0 * (t_base - float(r.t[-1])) / t_base if both else None,
+                energy_J=work,
+                cost_of_transport=M.cost_of_transport(work, mass, max(d, 1e-9)),
+                mean_speed_m_s=M.mean_speed(r.t, r.com),
+                closest_m=closest,
+                paper_deviation_percent=pub[0],
+                paper_pi_percent=pub[1],
+                cruise_speed_m_s=cruise.speed_m_s if cruise.steady else None,
+            )
+        )
     fams = [f for f in fams if f in runs]
     paths = {f: _path(runs[f][0], runs[f][1], target) for f in fams}
-    study = P2PStudy(tuple(rows), paths, start, target, straight,
-                     swims={f: runs[f][0] for f in fams}, tracks={f: runs[f][3] for f in fams},
-                     arrived={f: runs[f][1] for f in fams}, model=fish_model, baseline=baseline)
+    study = P2PStudy(
+        tuple(rows),
+        paths,
+        start,
+        target,
+        straight,
+        swims={f: runs[f][0] for f in fams},
+        tracks={f: runs[f][3] for f in fams},
+        arrived={f: runs[f][1] for f in fams},
+        model=fish_model,
+        baseline=baseline,
+    )
     if out_dir is not None:
         files = write_p2p(study, Path(out_dir), formats, animate=animate, command=command)
         study = replace(study, files=tuple(files))
     return study
 
 
-def write_p2p(study: P2PStudy, out_dir: Path, formats: Sequence[str] = ("csv",), *,
-              animate: bool = False, command: str | None = None) -> list[Path]:
+def write_p2p(
+    study: P2PStudy,
+    out_dir: Path,
+    formats: Sequence[str] = ("csv",),
+    *,
+    animate: bool = False,
+    command: str | None = None,
+) -> list[Path]:
     """``p2p.csv``/``p2p.nc``, ``p2p.png`` (all trajectories) [and ``p2p.gif``] as one set; the paths."""
     formats = check_formats(formats)
     with FileSet(out_dir, "p2p") as fs:

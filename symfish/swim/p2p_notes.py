@@ -32,15 +32,15 @@ SAME_TOLERANCE = 1e-9
 
 #: why a family swims another's wave at equal tail amplitude (see the module docstring)
 WHY = {
-    frozenset({"lh-quadratic", "nurb-norm-quadratic"}):
-        "the normalised envelope is the Lighthill one over a constant, which the equal tail "
-        "amplitude scales out",
-    frozenset({"lh-cubic", "nurb-norm-cubic"}):
-        "the normalised envelope is the Lighthill one over a constant, which the equal tail "
-        "amplitude scales out",
-    frozenset({"nurbs-quadratic", "nurbs-cubic"}):
-        "both default control values give the same Videler-Hess envelope (a quadratic both "
-        "spline degrees hold exactly)",
+    frozenset(
+        {"lh-quadratic", "nurb-norm-quadratic"}
+    ): "the normalised envelope is the Lighthill one over a constant, which the equal tail amplitude scales out",
+    frozenset(
+        {"lh-cubic", "nurb-norm-cubic"}
+    ): "the normalised envelope is the Lighthill one over a constant, which the equal tail amplitude scales out",
+    frozenset(
+        {"nurbs-quadratic", "nurbs-cubic"}
+    ): "both default control values give the same Videler-Hess envelope (a quadratic both spline degrees hold exactly)",
 }
 
 

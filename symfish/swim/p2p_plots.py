@@ -60,8 +60,14 @@ def _figure_planar(study: P2PStudy, path: Path) -> Path:
     box = [np.array([[sx, sy], [tx, ty]])]
     for n, (fam, xy) in enumerate(study.paths.items()):
         ok = _arrived(study, fam, xy)
-        ax.plot(xy[:, 0], xy[:, 1], styles[n % len(styles)] if ok else ":", color=colours[n],
-                lw=1.2, label=fam if ok else f"{fam} (did not arrive)")
+        ax.plot(
+            xy[:, 0],
+            xy[:, 1],
+            styles[n % len(styles)] if ok else ":",
+            color=colours[n],
+            lw=1.2,
+            label=fam if ok else f"{fam} (did not arrive)",
+        )
         box.append(xy)
     ax.plot([sx], [sy], "ko")
     ax.plot([tx], [ty], "r*", ms=12)

@@ -28,25 +28,31 @@ def baseline_line(study) -> str:  # noqa: ANN001 - a P2PStudy (symfish.swim.p2p 
 
 def format_table(study) -> str:  # noqa: ANN001 - a P2PStudy
     """The table as aligned text (module docstring)."""
-    paper = any(r.paper_deviation_percent is not None or r.paper_pi_percent is not None
-                for r in study.rows)
+    paper = any(r.paper_deviation_percent is not None or r.paper_pi_percent is not None for r in study.rows)
     cols = [("dev%", "deviation_percent")] + ([("paper%", "paper_deviation_percent")] if paper else [])
     cols += [("PI%", "pi_percent")] + ([("paperPI", "paper_pi_percent")] if paper else [])
     cols += [("PIt%", "pi_time_percent")]
-    head = (f"{'family':22s} {'arr':>3s} {'t(s)':>6s} {'path(m)':>8s} "
-            + " ".join(f"{c:>7s}" for c, _ in cols) + f" {'E(J)':>7s} {'cruise':>7s}")
+    head = (
+        f"{'family':22s} {'arr':>3s} {'t(s)':>6s} {'path(m)':>8s} "
+        + " ".join(f"{c:>7s}" for c, _ in cols)
+        + f" {'E(J)':>7s} {'cruise':>7s}"
+    )
     lines = [head]
     for r in study.rows:
         if r.failure is not None:
             lines.append(f"{r.family:22s} {'n':>3s} {r.time_s:6.2f} FAILED: {r.failure}")
             continue
         v = [_cell(getattr(r, name)) for _, name in cols]
-        lines.append(f"{r.family:22s} {'y' if r.arrived else 'n':>3s} {r.time_s:6.2f} "
-                     f"{r.path_length_m:8.4f} {' '.join(v)} {r.energy_J:7.3f} "
-                     f"{_cell(r.cruise_speed_m_s, '7.4f')}")
+        lines.append(
+            f"{r.family:22s} {'y' if r.arrived else 'n':>3s} {r.time_s:6.2f} "
+            f"{r.path_length_m:8.4f} {' '.join(v)} {r.energy_J:7.3f} "
+            f"{_cell(r.cruise_speed_m_s, '7.4f')}"
+        )
     lines.append(baseline_line(study))
-    lines.append("cruise: the steady speed (m/s), shown only where the swim reached steady "
-                 "swimming; a manoeuvre makes no steady claim")
+    lines.append(
+        "cruise: the steady speed (m/s), shown only where the swim reached steady "
+        "swimming; a manoeuvre makes no steady claim"
+    )
     return "\n".join(lines + notes(study.swims))  # families that swam one motion under two names
 
 

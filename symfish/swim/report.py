@@ -80,20 +80,31 @@ class SwimReport:
     def to_dataset(self, command: str | None = None) -> xr.Dataset:
         """The swim on (``time_s``, ``link``, ``joint``), the metrics as scalar variables, with units."""
         g = self.wave
-        attrs = provenance(self.model, command, study="swim", family=g.family, f_hz=g.f_hz,
-                           wavelength_L=g.wavelength_L, tail_amplitude_L=g.tail_amplitude_L,
-                           swim_mode=self.result.meta.get("mode"))
+        attrs = provenance(
+            self.model,
+            command,
+            study="swim",
+            family=g.family,
+            f_hz=g.f_hz,
+            wavelength_L=g.wavelength_L,
+            tail_amplitude_L=g.tail_amplitude_L,
+            swim_mode=self.result.meta.get("mode"),
+        )
         ds = swim_dataset(self.result, self.track, attrs)
         for name, value in asdict(self.metrics).items():
             ds[name] = ((), value, {"units": udunits(name), "long_name": name.replace("_", " ")})
         s = self.steady
-        ds["steady"] = ((), np.int8(-1 if s.steady is None else int(s.steady)),
-                        {"units": "1", "long_name": "steady by symfish.swim.steady: 1 yes, 0 no, "
-                                                    "-1 the rule does not apply (f = 0)",
-                         "reason": s.reason})
+        ds["steady"] = (
+            (),
+            np.int8(-1 if s.steady is None else int(s.steady)),
+            {
+                "units": "1",
+                "long_name": "steady by symfish.swim.steady: 1 yes, 0 no, -1 the rule does not apply (f = 0)",
+                "reason": s.reason,
+            },
+        )
         if s.measured:
-            ds["steady_from_s"] = ((), s.t_from_s, {"units": "s",
-                                                   "long_name": "start of the measured whole beats"})
+            ds["steady_from_s"] = ((), s.t_from_s, {"units": "s", "long_name": "start of the measured whole beats"})
         return ds
 
 
@@ -114,20 +125,27 @@ def yaw_chain(model: FishModel) -> tuple[np.ndarray, list[float]]:
     return signs, lengths
 
 
-def _horizontal(result: SwimResult, sel: np.ndarray, model: FishModel | None,
-                lengths_m: list[float]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, list[float]]:
+def _horizontal(
+    result: SwimResult, sel: np.ndarray, model: FishModel | None, lengths_m: list[float]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, list[float]]:
     """(COM x y, tip x y, tail heading, yaw-joint angles, their lengths) of the selected samples."""
     nb, q = result.n_base, result.q[sel]
     if nb == 3 or model is None:
-        return result.com[sel], result.tip[sel], q[:, nb - 1:].sum(axis=1), q[:, nb:], lengths_m
+        return result.com[sel], result.tip[sel], q[:, nb - 1 :].sum(axis=1), q[:, nb:], lengths_m
     signs, lengths = yaw_chain(model)
     qy = q[:, nb:][:, signs != 0] * signs[signs != 0]
     return result.com[sel][:, :2], result.tip[sel][:, :2], q[:, 3] + qy.sum(axis=1), qy, lengths
 
 
-def swim_metrics(result: SwimResult, wave: SwimWave, body_length_m: float, mass_kg: float,
-                 lengths_m: list[float], model: FishModel | None = None,
-                 steady: Steady | None = None) -> SwimMetrics:
+def swim_metrics(
+    result: SwimResult,
+    wave: SwimWave,
+    body_length_m: float,
+    mass_kg: float,
+    lengths_m: list[float],
+    model: FishModel | None = None,
+    steady: Steady | None = None,
+) -> SwimMetrics:
     """Metrics over the whole beats of the steady rule's last window (``steady``, when it
     held both windows; its speed is the window's), else the last whole periods in the
     second half of ``result``.
@@ -149,20 +167,23 @@ def swim_metrics(result: SwimResult, wave: SwimWave, body_length_m: float, mass_
     A = M.tail_excursion(tip, com)
     moving = U > 1e-6 and f > 0
     eta = M.froude_efficiency(t[:-1], tip[:-1], axis[:-1], com[:-1]) if moving else 0.0
-    eta_chain = (M.chain_froude_efficiency(t[:-1], q_yaw[:-1], lengths_m, U)
-                 if moving else 0.0)
+    eta_chain = M.chain_froude_efficiency(t[:-1], q_yaw[:-1], lengths_m, U) if moving else 0.0
     eta_lh = M.lighthill_efficiency(U, f, wave.wavelength_L * body_length_m) if moving else 0.0
     power = _mean_positive_power(result, sel)
     dist = M.straight_distance(com3[0], com3[-1])
     return _floats(
-        mean_speed_m_s=U, stride_L=U / f / body_length_m if f > 0 else 0.0,
-        strouhal=M.strouhal(f, A, U) if moving else 0.0, tail_excursion_m=A,
-        froude_efficiency=eta, froude_efficiency_chain=eta_chain,
-        froude_efficiency_lighthill=eta_lh, mean_servo_power_W=power,
-        cost_of_transport=M.cost_of_transport(power * (t[-1] - t[0]), mass_kg, dist)
-        if dist > 0 else 0.0,
+        mean_speed_m_s=U,
+        stride_L=U / f / body_length_m if f > 0 else 0.0,
+        strouhal=M.strouhal(f, A, U) if moving else 0.0,
+        tail_excursion_m=A,
+        froude_efficiency=eta,
+        froude_efficiency_chain=eta_chain,
+        froude_efficiency_lighthill=eta_lh,
+        mean_servo_power_W=power,
+        cost_of_transport=M.cost_of_transport(power * (t[-1] - t[0]), mass_kg, dist) if dist > 0 else 0.0,
         path_length_m=M.path_length(result.com),
-        deviation_percent=M.deviation_percent(result.com) if dist > 0 else 0.0)
+        deviation_percent=M.deviation_percent(result.com) if dist > 0 else 0.0,
+    )
 
 
 def _mean_positive_power(result: SwimResult, sel: np.ndarray) -> float:
@@ -191,13 +212,25 @@ def swim_wave(wave: Wave, tail_amplitude_L: float | None = None) -> SwimWave:
     return SwimWave(wave.family, f, lam, tail_amplitude_L, dict(wave.params), wave.direction)
 
 
-def run_swim(out_dir: str | Path | None = None, *, model: str | FishModel = "paper_fish",
-             wave: Wave | None = None, family: str | None = None, f_hz: float | None = None,
-             wavelength_L: float | None = None, tail_amplitude_L: float | None = None,
-             duration_s: float = 20.0, max_duration_s: float | None = None,
-             mode: str = "torque", dt_s: float = 1e-3,
-             output_dt_s: float = 0.01, formats: Sequence[str] = ("csv",), animate: bool = False,
-             command: str | None = None, compiled: bool | None = None) -> SwimReport:
+def run_swim(
+    out_dir: str | Path | None = None,
+    *,
+    model: str | FishModel = "paper_fish",
+    wave: Wave | None = None,
+    family: str | None = None,
+    f_hz: float | None = None,
+    wavelength_L: float | None = None,
+    tail_amplitude_L: float | None = None,
+    duration_s: float = 20.0,
+    max_duration_s: float | None = None,
+    mode: str = "torque",
+    dt_s: float = 1e-3,
+    output_dt_s: float = 0.01,
+    formats: Sequence[str] = ("csv",),
+    animate: bool = False,
+    command: str | None = None,
+    compiled: bool | None = None,
+) -> SwimReport:
     """Swim straight from rest; write the swim's files into ``out_dir`` if given (:func:`write_swim`).
 
     The wave is ``wave``, or :func:`symfish.waves.wave_for` of ``family``,
@@ -226,20 +259,32 @@ def run_swim(out_dir: str | Path | None = None, *, model: str | FishModel = "pap
         r = simulate(fish.system, w, duration_s, dt_s=dt_s, output_dt_s=out_dt, compiled=compiled)
         verdict = swim_steady(r, sw.f_hz)
     else:
-        r, verdict = simulate_until_steady(fish.system, w, sw.f_hz, duration_s, max_duration_s,
-                                           dt_s=dt_s, output_dt_s=out_dt, compiled=compiled)
+        r, verdict = simulate_until_steady(
+            fish.system, w, sw.f_hz, duration_s, max_duration_s, dt_s=dt_s, output_dt_s=out_dt, compiled=compiled
+        )
     lengths = [-j.a_m for j in fish.model.joints]
-    rep = SwimReport(r, sw, swim_metrics(r, sw, fish.model.body_length_m,
-                                         fish.model.total_mass_kg, lengths, fish.model, verdict),
-                     verdict, link_track(fish.model, fish.dyn, r), fish.model)
+    rep = SwimReport(
+        r,
+        sw,
+        swim_metrics(r, sw, fish.model.body_length_m, fish.model.total_mass_kg, lengths, fish.model, verdict),
+        verdict,
+        link_track(fish.model, fish.dyn, r),
+        fish.model,
+    )
     if out_dir is not None:
         files = write_swim(rep, Path(out_dir), formats, animate=animate, command=command)
         rep = replace(rep, files=tuple(files))
     return rep
 
 
-def write_swim(rep: SwimReport, out_dir: Path, formats: Sequence[str] = ("csv",), *,
-               animate: bool = False, command: str | None = None) -> list[Path]:
+def write_swim(
+    rep: SwimReport,
+    out_dir: Path,
+    formats: Sequence[str] = ("csv",),
+    *,
+    animate: bool = False,
+    command: str | None = None,
+) -> list[Path]:
     """As one set: ``swim.csv`` + ``swim_metrics.csv`` (CSV) and/or ``swim.nc`` (NetCDF,
     :meth:`SwimReport.to_dataset`), ``swim.png`` and with ``animate`` ``swim.gif``; the paths."""
     formats = check_formats(formats)
@@ -260,9 +305,14 @@ def _csv(rep: SwimReport, fs: FileSet) -> None:
     nj = r.tau.shape[1]
     base = ["x_m", "y_m", "psi_rad"] if r.n_base == 3 else ["x_m", "y_m", "z_m", "psi_rad", "theta_rad", "phi_rad"]
     axes = "xyz"[: r.com.shape[1]]
-    head = (["t_s", *base] + [f"q{i + 1}_rad" for i in range(nj)]
-            + [f"tau{i + 1}_N_m" for i in range(nj)] + ["servo_power_W"]
-            + [f"com_{a}_m" for a in axes] + [f"tip_{a}_m" for a in axes])
+    head = (
+        ["t_s", *base]
+        + [f"q{i + 1}_rad" for i in range(nj)]
+        + [f"tau{i + 1}_N_m" for i in range(nj)]
+        + ["servo_power_W"]
+        + [f"com_{a}_m" for a in axes]
+        + [f"tip_{a}_m" for a in axes]
+    )
     data = np.column_stack([r.t, r.q, r.tau, r.servo_power, r.com, r.tip])
     fh = io.StringIO(newline="")
     w = csv.writer(fh)
@@ -273,7 +323,11 @@ def _csv(rep: SwimReport, fs: FileSet) -> None:
     w = csv.writer(fh)
     w.writerows(asdict(rep.metrics).items())
     s = rep.steady
-    w.writerows([("steady", "n/a" if s.steady is None else int(s.steady)),
-                 ("swim_s", f"{r.t[-1]:.9g}"),
-                 ("steady_from_s", f"{s.t_from_s:.9g}" if s.measured else "n/a")])
+    w.writerows(
+        [
+            ("steady", "n/a" if s.steady is None else int(s.steady)),
+            ("swim_s", f"{r.t[-1]:.9g}"),
+            ("steady_from_s", f"{s.t_from_s:.9g}" if s.measured else "n/a"),
+        ]
+    )
     atomic_write_text(fs.path("swim_metrics.csv"), fh.getvalue())

@@ -34,11 +34,14 @@ __all__ = ["GAMMA", "ALPHA", "GAMMAS", "B", "build_rosw_step", "servo_jacobian",
 
 #: ROS34PW2's diagonal γ, its α_ij and γ_ij (strictly lower, by rows) and weights b.
 GAMMA = 4.3586652150845900e-01
-ALPHA = ((), (8.7173304301691801e-01,), (8.4457060015369423e-01, -1.1299064236484185e-01),
-         (0.0, 0.0, 1.0))
-GAMMAS = ((), (-8.7173304301691801e-01,), (-9.0338057013044082e-01, 5.4180672388095326e-02),
-          (2.4212380706095346e-01, -1.2232505839045147e+00, 5.4526025533510214e-01))
-B = (2.4212380706095346e-01, -1.2232505839045147e+00, 1.5452602553351020e+00, 4.3586652150845900e-01)
+ALPHA = ((), (8.7173304301691801e-01,), (8.4457060015369423e-01, -1.1299064236484185e-01), (0.0, 0.0, 1.0))
+GAMMAS = (
+    (),
+    (-8.7173304301691801e-01,),
+    (-9.0338057013044082e-01, 5.4180672388095326e-02),
+    (2.4212380706095346e-01, -1.2232505839045147e00, 5.4526025533510214e-01),
+)
+B = (2.4212380706095346e-01, -1.2232505839045147e00, 1.5452602553351020e00, 4.3586652150845900e-01)
 
 
 def _rows(system: SwimSystem) -> tuple[slice, slice, int]:
@@ -50,8 +53,9 @@ def build_rosw_step(system: SwimSystem, h: float) -> ca.Function:
     """``step(x, p) → (x_next, P)``: one ROS34PW2 step of length ``h`` (s); P the servo power at x (W)."""
     fns = system.functions
     if "stiff" not in fns:
-        raise SimulationError(f"{system.model_name}: the 'rosw' step needs a servo-driven (torque "
-                              f"mode) swim; this one is {system.mode}")
+        raise SimulationError(
+            f"{system.model_name}: the 'rosw' step needs a servo-driven (torque mode) swim; this one is {system.mode}"
+        )
     nx, nb = system.n_x, system.n_base
     iq, iv, nj = _rows(system)
     x, p = ca.SX.sym("x", nx), ca.SX.sym("p", system.n_p)
@@ -89,8 +93,8 @@ def servo_jacobian(system: SwimSystem, x: np.ndarray, p: np.ndarray, other: bool
     E = np.zeros((system.n_q, nj))
     E[nb:] = np.eye(nj)
     Minv_E = np.linalg.solve(Mv, E)
-    W[iv, iq.start + nb:iq.stop] = -Minv_E * kq.ravel()
-    W[iv, iv.start + nb:iv.stop] = -Minv_E * kv.ravel()
+    W[iv, iq.start + nb : iq.stop] = -Minv_E * kq.ravel()
+    W[iv, iv.start + nb : iv.stop] = -Minv_E * kv.ravel()
     W[iv, 0] = Minv_E @ kt.ravel()
     return W
 

@@ -14,8 +14,18 @@ from symfish.swim.coefficients import CoefficientLoads
 __all__ = ["servo_loop"]
 
 
-def servo_loop(dyn: Dynamics, loads: CoefficientLoads | None, coef: ca.SX, t: ca.SX, q: ca.SX,
-                dq: ca.SX, tau: ca.SX, nb: int, kp: float, kd: float) -> tuple[ca.SX, ...]:
+def servo_loop(
+    dyn: Dynamics,
+    loads: CoefficientLoads | None,
+    coef: ca.SX,
+    t: ca.SX,
+    q: ca.SX,
+    dq: ca.SX,
+    tau: ca.SX,
+    nb: int,
+    kp: float,
+    kd: float,
+) -> tuple[ca.SX, ...]:
     """The servo loop of a torque-mode swim (:mod:`symfish.swim.rosw`): the mass matrix in the
     state's velocity coordinates (kg, kg·m, kg·m²) and each joint's ``−∂τ/∂q`` (N·m/rad),
     ``−∂τ/∂q̇`` (N·m·s/rad) and ``∂τ/∂t`` (N·m/s, the gait's pull); then ``−∂τ/∂q``, ``−∂τ/∂q̇``

@@ -29,17 +29,26 @@ def swim_steady(result: SwimResult, f_hz: float) -> Steady:
     return steady_state(result.t, result.com, f_hz, att)
 
 
-def simulate_until_steady(system: SwimSystem, wave_params: np.ndarray, f_hz: float,
-                          min_duration_s: float, max_duration_s: float, *,
-                          pose: tuple[float, ...] | None = None, dt_s: float = 1e-3,
-                          output_dt_s: float = 0.01, compiled: bool = True,
-                          method: str = "auto") -> tuple[SwimResult, Steady]:
+def simulate_until_steady(
+    system: SwimSystem,
+    wave_params: np.ndarray,
+    f_hz: float,
+    min_duration_s: float,
+    max_duration_s: float,
+    *,
+    pose: tuple[float, ...] | None = None,
+    dt_s: float = 1e-3,
+    output_dt_s: float = 0.01,
+    compiled: bool = True,
+    method: str = "auto",
+) -> tuple[SwimResult, Steady]:
     """Swim at least ``min_duration_s`` and until steady or ``max_duration_s`` (s); the swim
     and the rule's verdict on it. SimulationError when the bound is below the minimum."""
     if not max_duration_s >= min_duration_s:
-        raise SimulationError("the longest swim must not be shorter than the shortest",
-                              [BadValue("max_duration_s", max_duration_s,
-                                        f"≥ the minimum duration {min_duration_s:g} s")])
+        raise SimulationError(
+            "the longest swim must not be shorter than the shortest",
+            [BadValue("max_duration_s", max_duration_s, f"≥ the minimum duration {min_duration_s:g} s")],
+        )
     p = system.params(wave_params)
     n_min = sample_count(min_duration_s, output_dt_s)
     n_max = sample_count(max_duration_s, output_dt_s)

@@ -41,9 +41,21 @@ from symfish.swim.compiled import compile_c
 from symfish.swim.step import ATOL, RK4_FLOOR_S, RK4_FLOOR_VM_S, RTOL, StepChoice, build_step, cached_terms, choose_step
 from symfish.swim.system import SwimSystem
 
-__all__ = ["SwimResult", "build_integrator", "simulate", "simulate_batch", "truncate_at_target",
-           "result_from_outputs", "rollout", "step_for", "cvodes_chunk", "sample_count", "MAX_SAMPLES", "CHUNK_SAMPLES",
-           "PITCH_LIMIT_RAD"]
+__all__ = [
+    "SwimResult",
+    "build_integrator",
+    "simulate",
+    "simulate_batch",
+    "truncate_at_target",
+    "result_from_outputs",
+    "rollout",
+    "step_for",
+    "cvodes_chunk",
+    "sample_count",
+    "MAX_SAMPLES",
+    "CHUNK_SAMPLES",
+    "PITCH_LIMIT_RAD",
+]
 
 #: The most samples one swim keeps (≈ 70 MB for a 6-joint fish); longer swims are refused.
 MAX_SAMPLES = 200_000
@@ -109,9 +121,15 @@ class SwimResult:
         return (self.com[-1] - self.com[i]) / (self.t[-1] - self.t[i])
 
 
-def build_integrator(system: SwimSystem, duration_s: float, dt_s: float = 1e-3,
-                     output_dt_s: float = 0.01, compiled: bool = True,
-                     batch: int = 1, method: str = "rk4") -> ca.Function:
+def build_integrator(
+    system: SwimSystem,
+    duration_s: float,
+    dt_s: float = 1e-3,
+    output_dt_s: float = 0.01,
+    compiled: bool = True,
+    batch: int = 1,
+    method: str = "rk4",
+) -> ca.Function:
     """Function ``swim(x0, p) → (y (n_y+1 × N·batch), x_end)`` for N = duration/output_dt samples.
 
     The last row of ``y`` is the positive servo work since ``x0`` (J).
@@ -124,9 +142,9 @@ def build_integrator(system: SwimSystem, duration_s: float, dt_s: float = 1e-3,
     out, nx, nT = system.functions["output"], system.n_x, cached_terms(system)
     step = build_step(system, float(dt_s), method)
     xw, p = ca.SX.sym("xw", nx + nT + 1), ca.SX.sym("p", system.n_p)  # state, time terms, work
-    xp = step(xw[:nx + nT], p)
+    xp = step(xw[: nx + nT], p)
     h = float(dt_s)
-    acc = ca.Function("step_work", [xw, p], [ca.vertcat(xp[:nx + nT], xw[-1] + h * ca.fmax(xp[-1], 0))])
+    acc = ca.Function("step_work", [xw, p], [ca.vertcat(xp[: nx + nT], xw[-1] + h * ca.fmax(xp[-1], 0))])
     xm, pm = ca.MX.sym("x", nx + nT + 1), ca.MX.sym("p", system.n_p)
     x_k = acc.mapaccum("steps", K)(xm, ca.repmat(pm, 1, K))[:, -1]
     chunk = ca.Function("chunk", [xm, pm], [x_k, ca.vertcat(out(x_k[:nx], pm), x_k[-1])])
@@ -137,9 +155,13 @@ def build_integrator(system: SwimSystem, duration_s: float, dt_s: float = 1e-3,
     swim = ca.Function("swim", [x0, p0], [Y, X[:nx, -1]], ["x0", "p"], ["y", "x_end"])
     if batch > 1:
         swim = swim.map(batch, "serial")
-        swim = ca.Function(f"swim_batch{batch}", [xm := ca.MX.sym("x0", nx, batch),
-                                                   pm := ca.MX.sym("p", system.n_p, batch)],
-                           swim(xm, pm), ["x0", "p"], ["y", "x_end"])
+        swim = ca.Function(
+            f"swim_batch{batch}",
+            [xm := ca.MX.sym("x0", nx, batch), pm := ca.MX.sym("p", system.n_p, batch)],
+            swim(xm, pm),
+            ["x0", "p"],
+            ["y", "x_end"],
+        )
     fn = compile_c(swim)[0] if compiled else swim
     system.integrators[key] = fn
     return fn
@@ -157,26 +179,35 @@ def _fail(system: SwimSystem, Y: np.ndarray, max_speed: float) -> None:
     i = int(np.argmax(bad | fast | steep))
     last = Y[i] if not bad[i] else (Y[i - 1] if i > 0 else Y[i])
     fam = f", {system.family}" if system.family else ""
-    state = (f"state at t = {last[0]:.4g} s: q = {np.array2string(last[s['q']], precision=4)}, "
-             f"dq = {np.array2string(last[s['dq']], precision=4)}")
+    state = (
+        f"state at t = {last[0]:.4g} s: q = {np.array2string(last[s['q']], precision=4)}, "
+        f"dq = {np.array2string(last[s['dq']], precision=4)}"
+    )
     if steep[i] and not bad[i]:
         raise SimulationError(
             f"the swim of {system.model_name} ({system.mode} mode{fam}) pitched to "
             f"{math.degrees(Y[i, s['q'].start + 4]):.1f}° at t = {Y[i, 0]:.4g} s, beyond "
             f"±{math.degrees(PITCH_LIMIT_RAD):.0f}°: the Z-Y-X Euler angles of the 6-DOF base are "
             f"singular at ±90°; {state}",
-            [BadValue("theta_rad", float(Y[i, s["q"].start + 4]), f"|θ| ≤ {PITCH_LIMIT_RAD:.4f} rad")])
+            [BadValue("theta_rad", float(Y[i, s["q"].start + 4]), f"|θ| ≤ {PITCH_LIMIT_RAD:.4f} rad")],
+        )
     raise SimulationError(
         f"the swim of {system.model_name} ({system.mode} mode{fam}) diverged at "
-        f"t = {Y[i, 0]:.4g} s (" + ("non-finite state" if bad[i] else f"base speed above {max_speed} m/s")
+        f"t = {Y[i, 0]:.4g} s ("
+        + ("non-finite state" if bad[i] else f"base speed above {max_speed} m/s")
         + f"); {state}; try a smaller dt bound or check the gait and the model"
-        + ("; the pitch was near ±90°, where the Euler angles are singular"
-           if nb == 6 and abs(last[s["q"].start + 4]) > math.radians(60.0) else ""),
-        [BadValue("t_s", float(Y[i, 0]), "a finite swim")])
+        + (
+            "; the pitch was near ±90°, where the Euler angles are singular"
+            if nb == 6 and abs(last[s["q"].start + 4]) > math.radians(60.0)
+            else ""
+        ),
+        [BadValue("t_s", float(Y[i, 0]), "a finite swim")],
+    )
 
 
-def result_from_outputs(system: SwimSystem, y: np.ndarray, y0: np.ndarray,
-                        max_speed: float = 50.0, meta: dict | None = None) -> SwimResult:
+def result_from_outputs(
+    system: SwimSystem, y: np.ndarray, y0: np.ndarray, max_speed: float = 50.0, meta: dict | None = None
+) -> SwimResult:
     """Unpack a (n_y [+1 work row] × N) output block (plus the initial sample y0) into a SwimResult."""
     y = np.asarray(y)
     y0 = np.asarray(y0, dtype=float).ravel()
@@ -188,15 +219,26 @@ def result_from_outputs(system: SwimSystem, y: np.ndarray, y0: np.ndarray,
     col = lambda k: Y[:, s[k]]  # noqa: E731
     one = lambda k: Y[:, s[k]][:, 0]  # noqa: E731
     work = Y[:, -1] if Y.shape[1] > s["delta"].stop else None
-    return SwimResult(t=Y[:, 0], q=col("q"), dq=col("dq"), tau=col("tau"), Q=col("Q"),
-                      servo_power=one("servo_power"), water_power=one("water_power"),
-                      com=col("com"), tip=col("tip"), delta=one("delta"), n_base=system.n_base,
-                      meta={"mode": system.mode, "model": system.model_name,
-                            "family": system.family, **(meta or {})}, servo_work=work)
+    return SwimResult(
+        t=Y[:, 0],
+        q=col("q"),
+        dq=col("dq"),
+        tau=col("tau"),
+        Q=col("Q"),
+        servo_power=one("servo_power"),
+        water_power=one("water_power"),
+        com=col("com"),
+        tip=col("tip"),
+        delta=one("delta"),
+        n_base=system.n_base,
+        meta={"mode": system.mode, "model": system.model_name, "family": system.family, **(meta or {})},
+        servo_work=work,
+    )
 
 
-def step_for(system: SwimSystem, p: np.ndarray, dt_s: float, output_dt_s: float,
-             method: str = "auto", compiled: bool = True) -> StepChoice:
+def step_for(
+    system: SwimSystem, p: np.ndarray, dt_s: float, output_dt_s: float, method: str = "auto", compiled: bool = True
+) -> StepChoice:
     """The step to use: chosen from the model (``method="auto"``, ``dt_s`` a bound) or as given."""
     if method == "auto":
         return choose_step(system, p, dt_s, output_dt_s, RK4_FLOOR_S if compiled else RK4_FLOOR_VM_S)
@@ -207,14 +249,16 @@ def step_for(system: SwimSystem, p: np.ndarray, dt_s: float, output_dt_s: float,
 def sample_count(duration_s: float, output_dt_s: float) -> int:
     """Samples of a swim; SimulationError for a bad duration or more than ``MAX_SAMPLES``."""
     if not (math.isfinite(duration_s) and duration_s > 0):
-        raise SimulationError("a swim needs a positive, finite duration",
-                              [BadValue("duration_s", duration_s, "> 0 (s)")])
+        raise SimulationError(
+            "a swim needs a positive, finite duration", [BadValue("duration_s", duration_s, "> 0 (s)")]
+        )
     n = max(1, math.ceil(duration_s / output_dt_s - 1e-9))
     if n > MAX_SAMPLES:
         raise SimulationError(
             f"a swim of {duration_s:g} s sampled every {output_dt_s:g} s has {n} samples; "
             f"symfish keeps at most {MAX_SAMPLES}",
-            [BadValue("duration_s", duration_s, f"≤ {MAX_SAMPLES * output_dt_s:g} s at this sampling")])
+            [BadValue("duration_s", duration_s, f"≤ {MAX_SAMPLES * output_dt_s:g} s at this sampling")],
+        )
     return n
 
 
@@ -223,17 +267,27 @@ def cvodes_chunk(system: SwimSystem, output_dt_s: float, n: int, max_step_s: flo
     key = ("cvodes", float(output_dt_s), int(n), float(max_step_s))
     if key not in system.integrators:
         x, p = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p)
-        dae = {"x": x, "p": p, "ode": system.functions["rhs"](x, p),
-               "quad": ca.fmax(system.functions["power"](x, p), 0)}
+        dae = {
+            "x": x,
+            "p": p,
+            "ode": system.functions["rhs"](x, p),
+            "quad": ca.fmax(system.functions["power"](x, p), 0),
+        }
         grid = [output_dt_s * (i + 1) for i in range(n)]
-        opts = {"abstol": ATOL, "reltol": RTOL, "max_step_size": float(max_step_s),
-                "max_num_steps": 1_000_000, "disable_internal_warnings": True}
+        opts = {
+            "abstol": ATOL,
+            "reltol": RTOL,
+            "max_step_size": float(max_step_s),
+            "max_num_steps": 1_000_000,
+            "disable_internal_warnings": True,
+        }
         system.integrators[key] = ca.integrator("swim_cvodes", "cvodes", dae, 0.0, grid, opts)
     return system.integrators[key]
 
 
-def _cvodes_blocks(system: SwimSystem, p: np.ndarray, x: np.ndarray, n_samples: int,
-                   choice: StepChoice, chunk: int) -> Iterator[np.ndarray]:
+def _cvodes_blocks(
+    system: SwimSystem, p: np.ndarray, x: np.ndarray, n_samples: int, choice: StepChoice, chunk: int
+) -> Iterator[np.ndarray]:
     nc = min(n_samples, chunk)
     F = cvodes_chunk(system, choice.per_sample * choice.dt_s, nc, choice.dt_s)
     out = system.functions["output"].map(nc)
@@ -246,18 +300,24 @@ def _cvodes_blocks(system: SwimSystem, p: np.ndarray, x: np.ndarray, n_samples: 
             raise SimulationError(
                 f"the swim of {system.model_name} ({system.mode} mode{fam}) failed in CVODES "
                 f"after t = {x[0]:.4g} s; state there: {np.array2string(x, precision=4)} "
-                f"({str(e).splitlines()[0][:120]})") from None
+                f"({str(e).splitlines()[0][:120]})"
+            ) from None
         xf = np.asarray(r["xf"])
-        Y = np.vstack([np.asarray(out(xf, np.repeat(p[:, None], nc, axis=1))),
-                       np.asarray(r["qf"])]).T[: min(nc, left)]
+        Y = np.vstack([np.asarray(out(xf, np.repeat(p[:, None], nc, axis=1))), np.asarray(r["qf"])]).T[: min(nc, left)]
         x = xf[:, -1].copy()
         left -= Y.shape[0]
         yield Y
 
 
-def rollout(system: SwimSystem, p: np.ndarray, x0: np.ndarray, n_samples: int,
-            choice: StepChoice, compiled: bool = True,
-            chunk: int = CHUNK_SAMPLES) -> Iterator[np.ndarray]:
+def rollout(
+    system: SwimSystem,
+    p: np.ndarray,
+    x0: np.ndarray,
+    n_samples: int,
+    choice: StepChoice,
+    compiled: bool = True,
+    chunk: int = CHUNK_SAMPLES,
+) -> Iterator[np.ndarray]:
     """Output blocks (samples × (n_y + 1), the last column the servo work since x0, J) of a swim.
 
     Runs ``n_samples`` samples in compiled chunks of at most ``chunk``;
@@ -265,8 +325,9 @@ def rollout(system: SwimSystem, p: np.ndarray, x0: np.ndarray, n_samples: int,
     """
     if choice.method == "cvodes":
         work = 0.0
-        for Y in _cvodes_blocks(system, np.asarray(p, dtype=float), np.asarray(x0, dtype=float).ravel(),
-                                n_samples, choice, chunk):
+        for Y in _cvodes_blocks(
+            system, np.asarray(p, dtype=float), np.asarray(x0, dtype=float).ravel(), n_samples, choice, chunk
+        ):
             _fail(system, Y, 50.0)
             Y[:, -1] += work
             work = float(Y[-1, -1])
@@ -274,8 +335,14 @@ def rollout(system: SwimSystem, p: np.ndarray, x0: np.ndarray, n_samples: int,
         return
     n_chunks = max(1, math.ceil(n_samples / chunk))
     nc = math.ceil(n_samples / n_chunks)
-    fn = build_integrator(system, nc * choice.per_sample * choice.dt_s, choice.dt_s,
-                          choice.per_sample * choice.dt_s, compiled, method=choice.method)
+    fn = build_integrator(
+        system,
+        nc * choice.per_sample * choice.dt_s,
+        choice.dt_s,
+        choice.per_sample * choice.dt_s,
+        compiled,
+        method=choice.method,
+    )
     # Called through a buffer: CasADi reads x, p and writes y, x_end in these arrays' memory
     # (y column-major = an (N, n_y + 1) C array), with no DM round trip (~9 ms per 60 s swim).
     x = np.array(x0, dtype=float).ravel()
@@ -298,9 +365,17 @@ def rollout(system: SwimSystem, p: np.ndarray, x0: np.ndarray, n_samples: int,
         yield Y
 
 
-def simulate(system: SwimSystem, wave_params: np.ndarray | list[float], duration_s: float,
-             *, pose: tuple[float, ...] | None = None, dt_s: float = 1e-3,
-             output_dt_s: float = 0.01, compiled: bool = True, method: str = "auto") -> SwimResult:
+def simulate(
+    system: SwimSystem,
+    wave_params: np.ndarray | list[float],
+    duration_s: float,
+    *,
+    pose: tuple[float, ...] | None = None,
+    dt_s: float = 1e-3,
+    output_dt_s: float = 0.01,
+    compiled: bool = True,
+    method: str = "auto",
+) -> SwimResult:
     """One swim of ``duration_s`` s from ``pose`` (base coordinates, default 0) at rest.
 
     ``dt_s`` bounds the step (``method="auto"``, the default) or is the step
@@ -318,9 +393,16 @@ def simulate(system: SwimSystem, wave_params: np.ndarray | list[float], duration
     return result_from_outputs(system, np.vstack(blocks).T, y0, meta=meta)
 
 
-def simulate_batch(system: SwimSystem, wave_params: np.ndarray, duration_s: float,
-                   *, dt_s: float = 5e-3, output_dt_s: float = 0.05,
-                   compiled: bool = True, method: str = "rk4") -> list[SwimResult]:
+def simulate_batch(
+    system: SwimSystem,
+    wave_params: np.ndarray,
+    duration_s: float,
+    *,
+    dt_s: float = 5e-3,
+    output_dt_s: float = 0.05,
+    compiled: bool = True,
+    method: str = "rk4",
+) -> list[SwimResult]:
     """Swims for each row of ``wave_params`` (M × n_wave) in one mapped call, from rest at 0."""
     W = np.atleast_2d(np.asarray(wave_params, dtype=float))
     M = W.shape[0]
@@ -332,11 +414,10 @@ def simulate_batch(system: SwimSystem, wave_params: np.ndarray, duration_s: floa
     Y = np.asarray(Y)
     N = Y.shape[1] // M
     Y0 = np.asarray(system.functions["output"].map(M)(X0, P))
-    return [result_from_outputs(system, Y[:, i * N:(i + 1) * N], Y0[:, i]) for i in range(M)]
+    return [result_from_outputs(system, Y[:, i * N : (i + 1) * N], Y0[:, i]) for i in range(M)]
 
 
-def truncate_at_target(result: SwimResult, target: tuple[float, ...],
-                       radius_m: float) -> tuple[SwimResult, bool]:
+def truncate_at_target(result: SwimResult, target: tuple[float, ...], radius_m: float) -> tuple[SwimResult, bool]:
     """The swim up to the first sample within ``radius_m`` of ``target``, and whether it arrived.
 
     A 2-D target (x, y) is compared with the COM seen from above; a 3-D one with its 3-D path.
@@ -347,7 +428,9 @@ def truncate_at_target(result: SwimResult, target: tuple[float, ...],
     if hit.size == 0:
         return result, False
     n = int(hit[0]) + 1
-    arrays = {k: getattr(result, k)[:n] for k in ("t", "q", "dq", "tau", "Q", "servo_power",
-                                                 "water_power", "com", "tip", "delta")}
+    arrays = {
+        k: getattr(result, k)[:n]
+        for k in ("t", "q", "dq", "tau", "Q", "servo_power", "water_power", "com", "tip", "delta")
+    }
     work = None if result.servo_work is None else result.servo_work[:n]
     return SwimResult(**arrays, n_base=result.n_base, meta=dict(result.meta), servo_work=work), True

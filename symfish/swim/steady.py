@@ -30,8 +30,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Steady", "steady_state", "window_beats", "window_speed", "SPEED_TOL",
-           "SPEED_FLOOR_M_S", "ATTITUDE_TOL_RAD", "WINDOW_S", "MIN_BEATS"]
+__all__ = [
+    "Steady",
+    "steady_state",
+    "window_beats",
+    "window_speed",
+    "SPEED_TOL",
+    "SPEED_FLOOR_M_S",
+    "ATTITUDE_TOL_RAD",
+    "WINDOW_S",
+    "MIN_BEATS",
+]
 
 #: largest relative change of the window speed between the last two windows of a steady swim
 SPEED_TOL = 0.005
@@ -94,8 +103,7 @@ def _window_mean(t: np.ndarray, a: np.ndarray, t0: float, t1: float) -> np.ndarr
     return np.trapezoid(aa, tt, axis=0) / (t1 - t0)
 
 
-def steady_state(t: np.ndarray, com: np.ndarray, f_hz: float,
-                 attitude: np.ndarray | None = None) -> Steady:
+def steady_state(t: np.ndarray, com: np.ndarray, f_hz: float, attitude: np.ndarray | None = None) -> Steady:
     """The rule (module docstring) on samples ``t`` (s), COM ``com`` (N×2 or N×3, m) of a wave
     of ``f_hz`` (Hz); ``attitude`` (N×2: pitch, roll, rad) on a 6-DOF base."""
     t, com = np.asarray(t, dtype=float), np.asarray(com, dtype=float)
@@ -105,20 +113,27 @@ def steady_state(t: np.ndarray, com: np.ndarray, f_hz: float,
     span = n / f_hz
     t_end = float(t[-1])
     if t_end - 2 * span < float(t[0]) - 1e-9:
-        return Steady(False, f"the {t_end - t[0]:.3g} s swim is shorter than the two windows of "
-                             f"{n} beats ({2 * span:.3g} s) the rule compares")
+        return Steady(
+            False,
+            f"the {t_end - t[0]:.3g} s swim is shorter than the two windows of "
+            f"{n} beats ({2 * span:.3g} s) the rule compares",
+        )
     a0, b0 = t_end - 2 * span, t_end - span
     ub, ua = window_speed(t, com, b0, t_end), window_speed(t, com, a0, b0)
     change = abs(ub - ua) / max(ub, SPEED_FLOOR_M_S)
     att = 0.0
     if attitude is not None:
         diff = _window_mean(t, np.asarray(attitude, float), b0, t_end) - _window_mean(
-            t, np.asarray(attitude, float), a0, b0)
+            t, np.asarray(attitude, float), a0, b0
+        )
         att = float(np.abs(diff).max())
     ok = bool(change <= SPEED_TOL and att <= ATTITUDE_TOL_RAD)
-    words = (f"speed {ua:.4g} → {ub:.4g} m/s ({100 * change:.2g} % change, tolerance "
-             f"{100 * SPEED_TOL:g} %) between the last two windows of {n} beats")
+    words = (
+        f"speed {ua:.4g} → {ub:.4g} m/s ({100 * change:.2g} % change, tolerance "
+        f"{100 * SPEED_TOL:g} %) between the last two windows of {n} beats"
+    )
     if attitude is not None:
-        words += (f"; mean pitch/roll changed by {math.degrees(att):.2g}° (tolerance "
-                  f"{math.degrees(ATTITUDE_TOL_RAD):g}°)")
+        words += (
+            f"; mean pitch/roll changed by {math.degrees(att):.2g}° (tolerance {math.degrees(ATTITUDE_TOL_RAD):g}°)"
+        )
     return Steady(ok, words, b0, t_end, n, ub, ua, float(change), att)

@@ -62,8 +62,18 @@ from symfish.errors import BadValue, SimulationError
 from symfish.swim.rosw import build_rosw_step, rosw_amplification, servo_jacobian
 from symfish.swim.system import SwimSystem
 
-__all__ = ["METHODS", "StepChoice", "build_step", "cached_terms", "choose_step", "linearisations", "RK4_FLOOR_S",
-           "RK4_FLOOR_VM_S", "RTOL", "ATOL"]
+__all__ = [
+    "METHODS",
+    "StepChoice",
+    "build_step",
+    "cached_terms",
+    "choose_step",
+    "linearisations",
+    "RK4_FLOOR_S",
+    "RK4_FLOOR_VM_S",
+    "RTOL",
+    "ATOL",
+]
 
 METHODS = ("rk4", "rosw", "cvodes")
 MARGIN = 1.05
@@ -188,15 +198,23 @@ def _frequency_hint(system: SwimSystem, p: np.ndarray) -> float:
     return float(p[i]) if i is not None and np.isfinite(p[i]) and p[i] > 0 else 1.0
 
 
-def choose_step(system: SwimSystem, p: np.ndarray, dt_max_s: float, output_dt_s: float,
-                floor_s: float = RK4_FLOOR_S, rosw: bool = True) -> StepChoice:
+def choose_step(
+    system: SwimSystem,
+    p: np.ndarray,
+    dt_max_s: float,
+    output_dt_s: float,
+    floor_s: float = RK4_FLOOR_S,
+    rosw: bool = True,
+) -> StepChoice:
     """The method and step for a swim: RK4 at the largest stable step ``≤ dt_max_s`` dividing
     ``output_dt_s``, or CVODES (step bounded by ``dt_max_s``) when that step is below both
     ``dt_max_s`` and ``floor_s``.
     """
     if not (math.isfinite(dt_max_s) and dt_max_s > 0 and math.isfinite(output_dt_s) and output_dt_s > 0):
-        raise SimulationError("the step bound and output interval must be positive",
-                              [BadValue("dt_s", dt_max_s, "> 0 (s)"), BadValue("output_dt_s", output_dt_s, "> 0 (s)")])
+        raise SimulationError(
+            "the step bound and output interval must be positive",
+            [BadValue("dt_s", dt_max_s, "> 0 (s)"), BadValue("output_dt_s", output_dt_s, "> 0 (s)")],
+        )
     p = np.asarray(p, dtype=float)
     key = ("step", p.tobytes(), float(dt_max_s), float(output_dt_s), float(floor_s), rosw)
     if key not in system.integrators:
@@ -204,12 +222,15 @@ def choose_step(system: SwimSystem, p: np.ndarray, dt_max_s: float, output_dt_s:
     return system.integrators[key]
 
 
-def _choose(system: SwimSystem, p: np.ndarray, dt_max_s: float, output_dt_s: float,
-            floor_s: float, rosw_ok: bool) -> StepChoice:
+def _choose(
+    system: SwimSystem, p: np.ndarray, dt_max_s: float, output_dt_s: float, floor_s: float, rosw_ok: bool
+) -> StepChoice:
     lins = linearisations(system, p)
     if not all(np.isfinite(J).all() for J in lins):
-        raise SimulationError(f"{system.model_name} ({system.family or 'this gait'}): the swim's "
-                              "right-hand side is not finite on the gait; check the gait parameters")
+        raise SimulationError(
+            f"{system.model_name} ({system.family or 'this gait'}): the swim's "
+            "right-hand side is not finite on the gait; check the gait parameters"
+        )
     eigs = [np.linalg.eigvals(J) for J in lins]
     stiff = max(float(np.abs(e).max()) for e in eigs)
     k0 = max(1, math.ceil(output_dt_s / dt_max_s - 1e-9))
@@ -220,8 +241,9 @@ def _choose(system: SwimSystem, p: np.ndarray, dt_max_s: float, output_dt_s: flo
         grow = [max(0.0, float(np.linalg.eigvals(J).real.max())) for J, _W in pairs]
         h_max = min(dt_max_s, ROSW_MAX_HL / stiff, 1.0 / (ROSW_STEPS_PER_BEAT * _frequency_hint(system, p)))
         kw = max(k0, math.ceil(output_dt_s / h_max - 1e-9))
-        rosw = _largest(lambda h: _rosw_stable(pairs, grow, h), kw, output_dt_s,
-                        min(max(floor, ROSW_FLOOR_S), output_dt_s / k0))
+        rosw = _largest(
+            lambda h: _rosw_stable(pairs, grow, h), kw, output_dt_s, min(max(floor, ROSW_FLOOR_S), output_dt_s / k0)
+        )
         if rosw is not None:
             return StepChoice("rosw", output_dt_s / rosw, rosw, stiff)
     if rk4 is not None:
@@ -256,4 +278,3 @@ def _rosw_stable(pairs: list[tuple], grow: list[float], h: float) -> bool:
         if not (np.isfinite(rho) and rho <= math.exp(2 * h * MARGIN * g) + 1e-9):
             return False
     return True
-

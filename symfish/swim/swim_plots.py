@@ -44,8 +44,11 @@ def swim_figure(rep: SwimReport, path: Path) -> Path:
     a1.legend(fontsize=8)
     _joints(a2, rep)
     a3.plot(r.t, np.hypot(r.dq[:, 0], r.dq[:, 1]))
-    a3.set(xlabel="t (s)", ylabel="head speed (m/s)",
-           title=f"U = {rep.metrics.mean_speed_m_s:.3f} m/s, St = {rep.metrics.strouhal:.2f}")
+    a3.set(
+        xlabel="t (s)",
+        ylabel="head speed (m/s)",
+        title=f"U = {rep.metrics.mean_speed_m_s:.3f} m/s, St = {rep.metrics.strouhal:.2f}",
+    )
     fig.tight_layout()
     return save(fig, path)
 
@@ -68,8 +71,7 @@ def _figure_3d(rep: SwimReport, path: Path) -> Path:
     _joints(joints, rep)
     depth.plot(r.t, -r.com[:, 2])
     depth.invert_yaxis()
-    depth.set(xlabel="t (s)", ylabel="depth −z (m)",
-              title=f"COM depth; U = {rep.metrics.mean_speed_m_s:.3f} m/s")
+    depth.set(xlabel="t (s)", ylabel="depth −z (m)", title=f"COM depth; U = {rep.metrics.mean_speed_m_s:.3f} m/s")
     for k, name in enumerate(("yaw ψ", "pitch θ (+ nose down)", "roll φ")):
         att.plot(r.t, np.degrees(r.q[:, 3 + k]), lw=1, label=name)
     att.set(xlabel="t (s)", ylabel="angle (deg)", title="head attitude")

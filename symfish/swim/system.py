@@ -45,9 +45,17 @@ from symfish.swim.lean import lean_planar_rhs
 from symfish.swim.options import MODES
 from symfish.swim.servo_loop import servo_loop
 
-__all__ = ["ServoModel", "SwimSystem", "build_swim", "fish_com", "position_rows", "spd_solve", "ldl_factor",
-           "ldl_solve", "MODES"]
-
+__all__ = [
+    "ServoModel",
+    "SwimSystem",
+    "build_swim",
+    "fish_com",
+    "position_rows",
+    "spd_solve",
+    "ldl_factor",
+    "ldl_solve",
+    "MODES",
+]
 
 
 @dataclass(frozen=True)
@@ -78,9 +86,12 @@ class ServoModel:
     def from_model(model: FishModel, **overrides: float | str) -> ServoModel:
         """Servo data of every joint from the model file; gains may be overridden."""
         js = model.joints
-        return ServoModel(tuple(j.servo.stall_torque_N_m for j in js),
-                          tuple(j.servo.no_load_speed_rad_s for j in js),
-                          tuple(j.servo.torque_limit_fraction for j in js), **overrides)  # type: ignore[arg-type]
+        return ServoModel(
+            tuple(j.servo.stall_torque_N_m for j in js),
+            tuple(j.servo.no_load_speed_rad_s for j in js),
+            tuple(j.servo.torque_limit_fraction for j in js),
+            **overrides,
+        )  # type: ignore[arg-type]
 
     def torque(self, e: ca.SX, de: ca.SX, dq: ca.SX) -> ca.SX:
         """Motor torques (N·m) for tracking errors e (rad), de (rad/s) at joint speeds dq."""
@@ -146,8 +157,9 @@ class SwimSystem:
         """Parameter vector size (wave + controller)."""
         return self.functions["rhs"].size1_in(1)
 
-    def params(self, wave_params: np.ndarray | list[float],
-               coefficients: np.ndarray | list[float] | None = None) -> np.ndarray:
+    def params(
+        self, wave_params: np.ndarray | list[float], coefficients: np.ndarray | list[float] | None = None
+    ) -> np.ndarray:
         """The full parameter vector: wave parameters, the controller's, then the hydrodynamic coefficients.
 
         ``coefficients`` (:attr:`coefficient_names` order) default to the model file's;
@@ -159,8 +171,9 @@ class SwimSystem:
         extra = self.controller.params(self.n_base) if self.controller else []
         coef = self.default_coefficients if coefficients is None else np.asarray(coefficients, dtype=float).ravel()
         if len(coef) != len(self.coefficient_names):
-            raise SimulationError(f"expected {len(self.coefficient_names)} coefficients "
-                                  f"{self.coefficient_names}, got {len(coef)}")
+            raise SimulationError(
+                f"expected {len(self.coefficient_names)} coefficients {self.coefficient_names}, got {len(coef)}"
+            )
         return np.concatenate([wp, np.asarray(extra, dtype=float), np.asarray(coef, dtype=float)])
 
 
@@ -173,14 +186,24 @@ def fish_com(model: FishModel, com: ca.SX) -> ca.SX:
     """Centre of mass (m) of the rigid fish from the per-link COM columns (3×(n+1)):
     (x, y) for a planar fish, (x, y, z) on a 6-DOF base."""
     masses = np.array([link.mass_kg for link in model.links])
-    return (com[:position_rows(model), :] @ ca.DM(masses)) / masses.sum()
+    return (com[: position_rows(model), :] @ ca.DM(masses)) / masses.sum()
 
 
-def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: str = "prescribed",
-               hydro: ca.Function | None = None, servo: ServoModel | None = None,
-               controller: HeadingController | None = None, family: str = "",
-               ramp_s: float = 0.0, frequency_index: int | None = None,
-               coefficients: bool = False, lean: bool = False) -> SwimSystem:
+def build_swim(
+    model: FishModel,
+    dyn: Dynamics,
+    motion: ca.Function,
+    *,
+    mode: str = "prescribed",
+    hydro: ca.Function | None = None,
+    servo: ServoModel | None = None,
+    controller: HeadingController | None = None,
+    family: str = "",
+    ramp_s: float = 0.0,
+    frequency_index: int | None = None,
+    coefficients: bool = False,
+    lean: bool = False,
+) -> SwimSystem:
     """Assemble the swimmer's ODE from compiled dynamics, hydrodynamics and a joint motion.
 
     ``motion`` is any Function ``(t, p_wave) → (q_j, dq_j, ddq_j)`` (e.g.
@@ -208,15 +231,15 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
     nc, npc = control_sizes(nb) if controller else (0, 0)
     nqs = nb if mode == "prescribed" else nq
     x, p = ca.SX.sym("x", 1 + 2 * nqs + nc), ca.SX.sym("p", nw + npc + nco)
-    coef = p[nw + npc:]
-    t, qs, dqs, c = x[0], x[1:1 + nqs], x[1 + nqs:1 + 2 * nqs], x[1 + 2 * nqs:]
+    coef = p[nw + npc :]
+    t, qs, dqs, c = x[0], x[1 : 1 + nqs], x[1 + nqs : 1 + 2 * nqs], x[1 + 2 * nqs :]
     qw, dqw, ddqw = motion(t, p[:nw])
     if controller:  # heading (and on a 6-DOF base depth) offsets on the wave (symfish.swim.control)
         q_guess = ca.vertcat(qs[:nb], qw) if mode == "prescribed" else qs
         com_now = fish_com(model, dyn.link_poses(q_guess)[2])
         dq_guess = ca.vertcat(dqs[:nb], dqw) if mode == "prescribed" else dqs
         com_rate = None if nb == 3 else _com_rate(model, dyn)(q_guess, dq_guess)  # depth: the COM's climb
-        cdot, (o0, o1, o2), d0 = steer(controller, model, c, com_now, qs[:nb], com_rate, p[nw:nw + npc])
+        cdot, (o0, o1, o2), d0 = steer(controller, model, c, com_now, qs[:nb], com_rate, p[nw : nw + npc])
         qw, dqw, ddqw = qw - o0, dqw - o1, ddqw - o2
     else:
         cdot, d0 = ca.SX(0, 1), ca.SX(0)
@@ -225,7 +248,7 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
         terms = ca.vertcat(qw, dqw, ddqw, _joint_terms(dyn, loads, coef, qw))
         T = ca.SX.sym("T", terms.numel())
         nj = nq - nb
-        qw, dqw, ddqw = T[:nj], T[nj:2 * nj], T[2 * nj:3 * nj]
+        qw, dqw, ddqw = T[:nj], T[nj : 2 * nj], T[2 * nj : 3 * nj]
     if mode == "prescribed":
         q, dq = ca.vertcat(qs, qw), ca.vertcat(dqs, dqw)
     else:
@@ -234,8 +257,9 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
         tau, ddqs, Q = lean_planar_rhs(dyn, hydro, loads, coef, q, dq, ddqw)
     elif nb == 6:
         water = _Water(hydro, build_link_water(model, coefficients=coefficients) if own_water else None, loads)
-        tau, ddqs, Q = _level_frame_rhs(dyn, water, coef, mode, servo, q, dq, qw, dqw, ddqw,
-                                        None if T is None else T[3 * (nq - nb):])
+        tau, ddqs, Q = _level_frame_rhs(
+            dyn, water, coef, mode, servo, q, dq, qw, dqw, ddqw, None if T is None else T[3 * (nq - nb) :]
+        )
     else:
         D, bias, Q = loads(q, dq, coef) if loads else (dyn.mass_matrix(q), dyn.bias(q, dq), hydro(q, dq))
         if mode == "prescribed":
@@ -246,15 +270,27 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
             tau = servo.torque(qw - q[nb:], dqw - dq[nb:], dq[nb:])
             ddqs = spd_solve(D, Q + ca.vertcat(ca.SX.zeros(nb), tau) - bias)
     xdot = ca.vertcat(1, dqs, ddqs, cdot)
-    stiff = servo_loop(dyn, loads, coef, t, q, dqs, tau, nb, servo.kp_N_m_rad, servo.kd_N_m_s_rad) \
-        if mode == "torque" else None
+    stiff = (
+        servo_loop(dyn, loads, coef, t, q, dqs, tau, nb, servo.kp_N_m_rad, servo.kd_N_m_s_rad)
+        if mode == "torque"
+        else None
+    )
     _o, rot, com_links, centre = dyn.link_poses(q)
     tail = model.links[-1].length_m / 2
     rows = position_rows(model)
     tip = centre[:rows, -1] - rot[:rows, 3 * (len(model.links) - 1)] * tail
-    parts = {"t": t, "q": q, "dq": dq, "tau": tau, "Q": Q, "servo_power": ca.dot(tau, dq[nb:]),
-             "water_power": ca.dot(Q, dq), "com": fish_com(model, com_links), "tip": tip,
-             "delta": d0}
+    parts = {
+        "t": t,
+        "q": q,
+        "dq": dq,
+        "tau": tau,
+        "Q": Q,
+        "servo_power": ca.dot(tau, dq[nb:]),
+        "water_power": ca.dot(Q, dq),
+        "com": fish_com(model, com_links),
+        "tip": tip,
+        "delta": d0,
+    }
     slices, start = {}, 0
     for k, v in parts.items():
         slices[k] = slice(start, start + v.numel())
@@ -262,26 +298,43 @@ def build_swim(model: FishModel, dyn: Dynamics, motion: ca.Function, *, mode: st
     y, power = ca.vertcat(*parts.values()), parts["servo_power"]
     cache = {}
     if T is not None:
-        cache = {"time_terms": ca.Function("swim_time_terms", [t, p], [terms], ["t", "p"], ["T"]),
-                 "rhs_cached": ca.Function("swim_rhs_cached", [x, p, T], [xdot], ["x", "p", "T"], ["xdot"]),
-                 "power_cached": ca.Function("swim_power_cached", [x, p, T], [power], ["x", "p", "T"], ["P"])}
+        cache = {
+            "time_terms": ca.Function("swim_time_terms", [t, p], [terms], ["t", "p"], ["T"]),
+            "rhs_cached": ca.Function("swim_rhs_cached", [x, p, T], [xdot], ["x", "p", "T"], ["xdot"]),
+            "power_cached": ca.Function("swim_power_cached", [x, p, T], [power], ["x", "p", "T"], ["P"]),
+        }
         xdot, y, power = (ca.substitute(e, T, terms) for e in (xdot, y, power))
     pose, u = ca.SX.sym("pose", nb), ca.SX.sym("u")
     x0 = _initial(model, dyn, motion, mode, controller, pose, p, nw, 0, 0, loads)
     xt = _initial(model, dyn, motion, mode, controller, pose, p, nw, t, u, loads)
-    fns = {"rhs": ca.Function("swim_rhs", [x, p], [xdot], ["x", "p"], ["xdot"]),
-           "output": ca.Function("swim_output", [x, p], [y], ["x", "p"], ["y"]),
-           "initial": ca.Function("swim_initial", [pose, p], [x0], ["pose", "p"], ["x0"]),
-           "probe": ca.Function("swim_probe", [t, pose, u, p], [xt], ["t", "pose", "u", "p"], ["x"]),
-           "power": ca.Function("swim_power", [x, p], [power], ["x", "p"], ["P"]), **cache}
+    fns = {
+        "rhs": ca.Function("swim_rhs", [x, p], [xdot], ["x", "p"], ["xdot"]),
+        "output": ca.Function("swim_output", [x, p], [y], ["x", "p"], ["y"]),
+        "initial": ca.Function("swim_initial", [pose, p], [x0], ["pose", "p"], ["x0"]),
+        "probe": ca.Function("swim_probe", [t, pose, u, p], [xt], ["t", "pose", "u", "p"], ["x"]),
+        "power": ca.Function("swim_power", [x, p], [power], ["x", "p"], ["P"]),
+        **cache,
+    }
     if stiff is not None:
-        fns["stiff"] = ca.Function("swim_servo_loop", [x, p], list(stiff), ["x", "p"],
-                                     ["M_v", "k_q", "k_v", "tau_t", "k_q_alt", "k_v_alt"])
-    return SwimSystem(model.name, mode, nq, nb, nw, controller, slices, fns, family=family,
-                      ramp_s=ramp_s, body_length_m=model.body_length_m,
-                      frequency_index=frequency_index,
-                      coefficient_names=coefficient_names(model) if coefficients else (),
-                      default_coefficients=tuple(default_coefficients(model)) if coefficients else ())
+        fns["stiff"] = ca.Function(
+            "swim_servo_loop", [x, p], list(stiff), ["x", "p"], ["M_v", "k_q", "k_v", "tau_t", "k_q_alt", "k_v_alt"]
+        )
+    return SwimSystem(
+        model.name,
+        mode,
+        nq,
+        nb,
+        nw,
+        controller,
+        slices,
+        fns,
+        family=family,
+        ramp_s=ramp_s,
+        body_length_m=model.body_length_m,
+        frequency_index=frequency_index,
+        coefficient_names=coefficient_names(model) if coefficients else (),
+        default_coefficients=tuple(default_coefficients(model)) if coefficients else (),
+    )
 
 
 def _joint_terms(dyn: Dynamics, loads: CoefficientLoads | None, coef: ca.SX, qj: ca.SX) -> ca.SX:
@@ -300,12 +353,22 @@ def _unpack_joint_terms(terms: ca.SX, nj: int) -> tuple[list[list], list, ca.SX]
     for i in range(6):
         for j in range(i):
             Lm[i][j], k = terms[k], k + 1
-    return Lm, [terms[k + i] for i in range(6)], ca.reshape(terms[k + 6:k + 6 + 6 * nj], nj, 6)
+    return Lm, [terms[k + i] for i in range(6)], ca.reshape(terms[k + 6 : k + 6 + 6 * nj], nj, 6)
 
 
-def _level_frame_rhs(dyn: Dynamics, water: _Water, coef: ca.SX, mode: str, servo: ServoModel,
-                     q: ca.SX, dq: ca.SX, qw: ca.SX, dqw: ca.SX, ddqw: ca.SX,
-                     joint_terms: ca.SX | None = None) -> tuple[ca.SX, ca.SX, ca.SX]:
+def _level_frame_rhs(
+    dyn: Dynamics,
+    water: _Water,
+    coef: ca.SX,
+    mode: str,
+    servo: ServoModel,
+    q: ca.SX,
+    dq: ca.SX,
+    qw: ca.SX,
+    dqw: ca.SX,
+    ddqw: ca.SX,
+    joint_terms: ca.SX | None = None,
+) -> tuple[ca.SX, ca.SX, ca.SX]:
     """(τ, base or full q̈, Q) of a 6-DOF swim, its loads in the head's own frame.
 
     :mod:`symfish.swim.base6`: with ``u = G q̇`` the equations are
@@ -338,6 +401,7 @@ def _level_frame_rhs(dyn: Dynamics, water: _Water, coef: ca.SX, mode: str, servo
             return rnea(du, none)[0] - Q0
         w = water.links(rnea(du, none)[1], coef) if loads else water.links(rnea(du, none)[1])
         return rnea(du, w)[0]
+
     if mode == "prescribed":
         nj = q.numel() - nb
         if joint_terms is None:
@@ -376,16 +440,26 @@ def _com_rate(model: FishModel, dyn: Dynamics) -> ca.Function:
     return ca.Function("com_rate", [q, dq], [ca.jtimes(com, q, dq)], ["q", "dq"], ["com_rate"])
 
 
-def _initial(model: FishModel, dyn: Dynamics, motion: ca.Function, mode: str,
-             controller: HeadingController | None, pose: ca.SX, p: ca.SX, nw: int,
-             t: ca.SX | float, u: ca.SX | float, loads: CoefficientLoads | None = None) -> ca.SX:
+def _initial(
+    model: FishModel,
+    dyn: Dynamics,
+    motion: ca.Function,
+    mode: str,
+    controller: HeadingController | None,
+    pose: ca.SX,
+    p: ca.SX,
+    nw: int,
+    t: ca.SX | float,
+    u: ca.SX | float,
+    loads: CoefficientLoads | None = None,
+) -> ca.SX:
     """A state at time ``t``: joints on the gait, base at ``pose`` with zero generalised base
     momentum plus a forward speed ``u`` (m/s) along the heading (``t = u = 0``: released at rest).
     """
     nb = dyn.n_base
     qj, dqj, _ = motion(t, p[:nw])
     q = ca.vertcat(pose, qj)
-    D = loads.mass_matrix(q, p[p.numel() - len(coefficient_names(model)):]) if loads else dyn.mass_matrix(q)
+    D = loads.mass_matrix(q, p[p.numel() - len(coefficient_names(model)) :]) if loads else dyn.mass_matrix(q)
     dqb = -ca.solve(D[:nb, :nb], D[:nb, nb:] @ dqj)
     yaw = pose[nb - 1] if nb == 3 else pose[3]
     dqb[0] += u * ca.cos(yaw)

@@ -56,40 +56,51 @@ def link_track(model: FishModel, dyn: Dynamics, result: SwimResult) -> LinkTrack
     axis_x = rot[:, :, 0::3]  # each link's x axis (3 × N × n)
     angle = np.arctan2(axis_x[1], axis_x[0])
     spatial = result.n_base == 6
-    return LinkTrack(tuple(link.name for link in model.links), tuple(j.name for j in model.joints),
-                     np.array([link.length_m for link in model.links]),
-                     np.array([link.span_m for link in model.links]),
-                     centre3[:2].transpose(1, 2, 0), angle,
-                     np.array([link.section_m[0] for link in model.links]),
-                     centre3[2] if spatial else None,
-                     np.arcsin(np.clip(axis_x[2], -1.0, 1.0)) if spatial else None)
+    return LinkTrack(
+        tuple(link.name for link in model.links),
+        tuple(j.name for j in model.joints),
+        np.array([link.length_m for link in model.links]),
+        np.array([link.span_m for link in model.links]),
+        centre3[:2].transpose(1, 2, 0),
+        angle,
+        np.array([link.section_m[0] for link in model.links]),
+        centre3[2] if spatial else None,
+        np.arcsin(np.clip(axis_x[2], -1.0, 1.0)) if spatial else None,
+    )
 
 
 def _series(r: SwimResult, track: LinkTrack) -> dict[str, tuple[tuple[str, ...], np.ndarray, str, str]]:
     nb = r.n_base
     T, J, K = ("time_s",), ("time_s", "joint"), ("time_s", "link")
-    spatial = {} if r.com.shape[1] == 2 else {
-        "com_z": (T, r.com[:, 2], "m", "centre of mass z (up)"),
-        "tip_z": (T, r.tip[:, 2], "m", "tail tip z (up)"),
-        "pitch": (T, r.attitude[:, 1], "rad", "head pitch (Z-Y-X Euler)"),
-        "roll": (T, r.attitude[:, 2], "rad", "head roll (Z-Y-X Euler)"),
-    }
+    spatial = (
+        {}
+        if r.com.shape[1] == 2
+        else {
+            "com_z": (T, r.com[:, 2], "m", "centre of mass z (up)"),
+            "tip_z": (T, r.tip[:, 2], "m", "tail tip z (up)"),
+            "pitch": (T, r.attitude[:, 1], "rad", "head pitch (Z-Y-X Euler)"),
+            "roll": (T, r.attitude[:, 2], "rad", "head roll (Z-Y-X Euler)"),
+        }
+    )
     if track.centre_z is not None:
         spatial["link_z"] = (K, track.centre_z, "m", "link centre z (up)")
         spatial["link_elevation"] = (K, track.elevation, "rad", "link x axis above the horizontal")
-    return {**{
-        "com_x": (T, r.com[:, 0], "m", "centre of mass x"),
-        "com_y": (T, r.com[:, 1], "m", "centre of mass y"),
-        "tip_x": (T, r.tip[:, 0], "m", "tail tip x"),
-        "tip_y": (T, r.tip[:, 1], "m", "tail tip y"),
-        "heading": (T, r.heading, "rad", "head yaw"),
-        "servo_power": (T, r.servo_power, "W", "servo power (all joints)"),
-        "joint_angle": (J, r.q[:, nb:], "rad", "joint angle"),
-        "joint_torque": (J, r.tau, "N m", "servo torque"),
-        "link_x": (K, track.centre[:, :, 0], "m", "link centre x"),
-        "link_y": (K, track.centre[:, :, 1], "m", "link centre y"),
-        "link_angle": (K, track.angle, "rad", "link heading (x axis, headward)"),
-    }, **spatial}
+    return {
+        **{
+            "com_x": (T, r.com[:, 0], "m", "centre of mass x"),
+            "com_y": (T, r.com[:, 1], "m", "centre of mass y"),
+            "tip_x": (T, r.tip[:, 0], "m", "tail tip x"),
+            "tip_y": (T, r.tip[:, 1], "m", "tail tip y"),
+            "heading": (T, r.heading, "rad", "head yaw"),
+            "servo_power": (T, r.servo_power, "W", "servo power (all joints)"),
+            "joint_angle": (J, r.q[:, nb:], "rad", "joint angle"),
+            "joint_torque": (J, r.tau, "N m", "servo torque"),
+            "link_x": (K, track.centre[:, :, 0], "m", "link centre x"),
+            "link_y": (K, track.centre[:, :, 1], "m", "link centre y"),
+            "link_angle": (K, track.angle, "rad", "link heading (x axis, headward)"),
+        },
+        **spatial,
+    }
 
 
 def _pad(values: np.ndarray, n: int) -> np.ndarray:
@@ -98,8 +109,9 @@ def _pad(values: np.ndarray, n: int) -> np.ndarray:
     return out
 
 
-def swim_dataset(swims: SwimResult | Mapping[str, SwimResult],
-                 tracks: LinkTrack | Mapping[str, LinkTrack], attrs: dict) -> xr.Dataset:
+def swim_dataset(
+    swims: SwimResult | Mapping[str, SwimResult], tracks: LinkTrack | Mapping[str, LinkTrack], attrs: dict
+) -> xr.Dataset:
     """One swim on (``time_s``, ``link``, ``joint``), or several stacked along ``family``.
 
     Several swims share the ``time_s`` axis of the longest; after its last
@@ -125,13 +137,18 @@ def swim_dataset(swims: SwimResult | Mapping[str, SwimResult],
     data["link_length"] = ("link", first.length_m, {"units": "m", "long_name": "link length"})
     data["link_span"] = ("link", first.span_m, {"units": "m", "long_name": "link span (vertical)"})
     if first.width_m is not None:
-        data["link_width"] = ("link", first.width_m,
-                              {"units": "m", "long_name": "link width (across the flow)"})
-    coords = {"time_s": ("time_s", longest.t, {"units": "s", "long_name": "time"}),
-              "link": ("link", list(first.names)), "joint": ("joint", list(first.joints))}
+        data["link_width"] = ("link", first.width_m, {"units": "m", "long_name": "link width (across the flow)"})
+    coords = {
+        "time_s": ("time_s", longest.t, {"units": "s", "long_name": "time"}),
+        "link": ("link", list(first.names)),
+        "joint": ("joint", list(first.joints)),
+    }
     if not single:
         coords["family"] = ("family", list(runs))
-        data["n_samples"] = ("family", np.array([len(r.t) for r in runs.values()], dtype=np.int32),
-                             {"units": "1", "long_name": "samples of this swim (NaN after them)"})
+        data["n_samples"] = (
+            "family",
+            np.array([len(r.t) for r in runs.values()], dtype=np.int32),
+            {"units": "1", "long_name": "samples of this swim (NaN after them)"},
+        )
         attrs = {**attrs, "missing": "NaN after a swim's last sample (n_samples)"}
     return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -12,9 +12,17 @@ from __future__ import annotations
 __all__ = ["METRIC_UNITS", "udunits", "for_people"]
 
 METRIC_UNITS: dict[str, str] = {
-    "mean_speed_m_s": "m s-1", "stride_L": "body lengths", "strouhal": "1", "tail_excursion_m": "m",
-    "froude_efficiency": "1", "froude_efficiency_chain": "1", "froude_efficiency_lighthill": "1",
-    "mean_servo_power_W": "W", "cost_of_transport": "1", "path_length_m": "m", "deviation_percent": "%",
+    "mean_speed_m_s": "m s-1",
+    "stride_L": "body lengths",
+    "strouhal": "1",
+    "tail_excursion_m": "m",
+    "froude_efficiency": "1",
+    "froude_efficiency_chain": "1",
+    "froude_efficiency_lighthill": "1",
+    "mean_servo_power_W": "W",
+    "cost_of_transport": "1",
+    "path_length_m": "m",
+    "deviation_percent": "%",
 }
 """Each metric's unit, UDUNITS spelling (``body lengths`` is a count of the body's length)."""
 
@@ -35,7 +43,7 @@ def for_people(metric: str) -> str:
     up, down = [], []
     for factor in unit.split():
         symbol = factor.rstrip("-0123456789")
-        power = factor[len(symbol):]
+        power = factor[len(symbol) :]
         if power.startswith("-"):
             down.append(symbol + _superscript(power[1:]))
         else:

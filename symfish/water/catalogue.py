@@ -16,8 +16,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["CoefficientSpec", "CORE", "OPTIONAL", "LAMINAR_FRICTION", "BODY_FRICTION", "FRICTION_LAWS",
-           "term_specs", "spec"]
+__all__ = [
+    "CoefficientSpec",
+    "CORE",
+    "OPTIONAL",
+    "LAMINAR_FRICTION",
+    "BODY_FRICTION",
+    "FRICTION_LAWS",
+    "term_specs",
+    "spec",
+]
 
 #: the skin-friction laws of ``[water] friction_law`` (:mod:`symfish.water.skin_friction`)
 FRICTION_LAWS = ("quadratic", "laminar", "ittc57", "transition")
@@ -41,53 +49,127 @@ class CoefficientSpec:
 
 #: today's terms' coefficients, in the order of the runtime vector's first four entries
 CORE = (
-    CoefficientSpec("added_mass", "added_mass_coefficient", 1.0, 0.5, 1.5,
-                    "slender-body theory gives 1 (Lighthill 1960); 0.5–1.5 brackets measured sections "
-                    "(issue 20's floor)", "1 (multiple of ¼πρs² per length)", True, "added_mass"),
-    CoefficientSpec("drag", "drag_coefficient", 1.5, 0.2, 3.0,
-                    "cross-flow drag of cylinders ≈ 1.2 and flat plates ≈ 2 (Hoerner 1965, ch. 3)",
-                    "1 (C_D on the projected extent)", True, "normal_drag"),
-    CoefficientSpec("friction", "friction_coefficient", 0.02, 0.002, 0.05,
-                    "smooth-plate mean C_f 0.004–0.013 at Re 1e4–1e6 (Blasius, ITTC-57), up to 4× for an "
-                    "undulating body (Ehrenstein & Eloy 2013)", "1 (C_f on the wetted perimeter)", True,
-                    "skin_friction"),
-    CoefficientSpec("trailing_edge", "trailing_edge_scale", 1.0, 0.25, 1.5,
-                    "1 = Lighthill's elongated-body force (Lighthill 1971); finite-span losses of a "
-                    "low-aspect-ratio fin lower it (Candelier et al. 2011)", "1 (multiple of Lighthill's)",
-                    True, "trailing_edge"),
+    CoefficientSpec(
+        "added_mass",
+        "added_mass_coefficient",
+        1.0,
+        0.5,
+        1.5,
+        "slender-body theory gives 1 (Lighthill 1960); 0.5–1.5 brackets measured sections (issue 20's floor)",
+        "1 (multiple of ¼πρs² per length)",
+        True,
+        "added_mass",
+    ),
+    CoefficientSpec(
+        "drag",
+        "drag_coefficient",
+        1.5,
+        0.2,
+        3.0,
+        "cross-flow drag of cylinders ≈ 1.2 and flat plates ≈ 2 (Hoerner 1965, ch. 3)",
+        "1 (C_D on the projected extent)",
+        True,
+        "normal_drag",
+    ),
+    CoefficientSpec(
+        "friction",
+        "friction_coefficient",
+        0.02,
+        0.002,
+        0.05,
+        "smooth-plate mean C_f 0.004–0.013 at Re 1e4–1e6 (Blasius, ITTC-57), up to 4× for an "
+        "undulating body (Ehrenstein & Eloy 2013)",
+        "1 (C_f on the wetted perimeter)",
+        True,
+        "skin_friction",
+    ),
+    CoefficientSpec(
+        "trailing_edge",
+        "trailing_edge_scale",
+        1.0,
+        0.25,
+        1.5,
+        "1 = Lighthill's elongated-body force (Lighthill 1971); finite-span losses of a "
+        "low-aspect-ratio fin lower it (Candelier et al. 2011)",
+        "1 (multiple of Lighthill's)",
+        True,
+        "trailing_edge",
+    ),
 )
 
 #: the friction coefficient under the laminar law: the multiple of Blasius' flat-plate value
 LAMINAR_FRICTION = CoefficientSpec(
-    "friction", "friction_coefficient", 1.0, 0.5, 10.0,
+    "friction",
+    "friction_coefficient",
+    1.0,
+    0.5,
+    10.0,
     "1 = a smooth flat plate (Blasius); boundary-layer thinning by the undulation raises it 2–5× "
-    "(Bone & Lighthill; Ehrenstein & Eloy 2013)", "1 (multiple of Blasius' 0.664/√Re_x)", True,
-    "skin_friction")
+    "(Bone & Lighthill; Ehrenstein & Eloy 2013)",
+    "1 (multiple of Blasius' 0.664/√Re_x)",
+    True,
+    "skin_friction",
+)
 
 #: the friction coefficient under the Reynolds-dependent body laws (ITTC-57, transition): the multiple of the
 #: law's smooth body (with its form factor)
 BODY_FRICTION = CoefficientSpec(
-    "friction", "friction_coefficient", 1.0, 0.5, 5.0,
+    "friction",
+    "friction_coefficient",
+    1.0,
+    0.5,
+    5.0,
     "1 = a smooth body of revolution (the law's C_F(Re) times Hoerner's form factor); the normal motion of an "
     "undulating body thins its boundary layer, raising friction 1.5–5× (Bone & Lighthill 1974; Ehrenstein & "
     "Eloy 2013; Anderson, McGillis & Grosenbaugh 2001 measured 1.5–3× on swimming fish)",
-    "1 (multiple of the law's (1 + k) C_F(Re))", True, "skin_friction")
+    "1 (multiple of the law's (1 + k) C_F(Re))",
+    True,
+    "skin_friction",
+)
 
 #: optional terms (named in ``[water] terms``) and their coefficients
 OPTIONAL: dict[str, tuple[CoefficientSpec, ...]] = {
-    "head_form_drag": (CoefficientSpec(
-        "form_drag", "form_drag_coefficient", 0.5, 0.05, 1.2,
-        "axial pressure drag on the frontal area: streamlined nose 0.05–0.1, hemisphere 0.3, flat-faced "
-        "cylinder 0.8 (Hoerner 1965, ch. 3)", "1 (C_D on the head's frontal area)", True, "head_form_drag"),),
-    "boundary_layer_thinning": (CoefficientSpec(
-        "thinning", "boundary_layer_thinning", 1.0, 0.1, 30.0,
-        "friction raised 1.5–5× by the normal motion of the body (Bone & Lighthill 1974; "
-        "Ehrenstein & Eloy 2013)", "1 (weight of v_n² in the slip speed)", True, "boundary_layer_thinning"),),
-    "trailing_edge_stall": (CoefficientSpec(
-        "stall_ratio", "trailing_edge_stall_ratio", 1.5, 0.3, 10.0,
-        "flow separation at the fin above St ≈ 0.4 (Triantafyllou et al. 1993; Anderson et al. 1998): half "
-        "the force lost at a tip lateral/forward speed ratio of order 1", "1 (w_n/u at half force)", True,
-        "trailing_edge_stall"),),
+    "head_form_drag": (
+        CoefficientSpec(
+            "form_drag",
+            "form_drag_coefficient",
+            0.5,
+            0.05,
+            1.2,
+            "axial pressure drag on the frontal area: streamlined nose 0.05–0.1, hemisphere 0.3, flat-faced "
+            "cylinder 0.8 (Hoerner 1965, ch. 3)",
+            "1 (C_D on the head's frontal area)",
+            True,
+            "head_form_drag",
+        ),
+    ),
+    "boundary_layer_thinning": (
+        CoefficientSpec(
+            "thinning",
+            "boundary_layer_thinning",
+            1.0,
+            0.1,
+            30.0,
+            "friction raised 1.5–5× by the normal motion of the body (Bone & Lighthill 1974; Ehrenstein & Eloy 2013)",
+            "1 (weight of v_n² in the slip speed)",
+            True,
+            "boundary_layer_thinning",
+        ),
+    ),
+    "trailing_edge_stall": (
+        CoefficientSpec(
+            "stall_ratio",
+            "trailing_edge_stall_ratio",
+            1.5,
+            0.3,
+            10.0,
+            "flow separation at the fin above St ≈ 0.4 (Triantafyllou et al. 1993; Anderson et al. 1998): half "
+            "the force lost at a tip lateral/forward speed ratio of order 1",
+            "1 (w_n/u at half force)",
+            True,
+            "trailing_edge_stall",
+        ),
+    ),
     # Lamb's finite-length added mass of the head, surge included: from its geometry, no coefficient
     "head_added_mass": (),
     # the caudal fin's added mass as a plate of its chord and span (times Cm): from its geometry

@@ -34,8 +34,15 @@ from symfish.water.terms import (
     perimeter_m,
 )
 
-__all__ = ["OPTIONAL_TERMS", "HeadFormDrag", "BoundaryLayerThinning", "TrailingEdgeStall", "HeadAddedMass",
-           "FinAddedMass", "frontal_area_m2"]
+__all__ = [
+    "OPTIONAL_TERMS",
+    "HeadFormDrag",
+    "BoundaryLayerThinning",
+    "TrailingEdgeStall",
+    "HeadAddedMass",
+    "FinAddedMass",
+    "frontal_area_m2",
+]
 
 
 def frontal_area_m2(model: FishModel) -> float:
@@ -85,8 +92,7 @@ class BoundaryLayerThinning(DistributedTerm):
 
     name, owns, switch, group = "boundary_layer_thinning", ("thinning",), "friction", "boundary_layer_thinning"
 
-    def station(self, model: FishModel, k: LinkMotion, v: ca.SX, u: ca.SX, vn: ca.SX, c: Coefs,
-                eps2: float) -> ca.SX:
+    def station(self, model: FishModel, k: LinkMotion, v: ca.SX, u: ca.SX, vn: ca.SX, c: Coefs, eps2: float) -> ca.SX:
         slip2 = u * u + c["thinning"] * ca.dot(vn, vn)
         base = friction_speed(model, k.index, u, eps2)
         rho = model.water.density_kg_m3
@@ -154,6 +160,6 @@ class FinAddedMass(InertiaTerm):
 
 
 #: name → term; each one's coefficients are in :data:`symfish.water.catalogue.OPTIONAL`
-OPTIONAL_TERMS: dict[str, Term] = {t.name: t for t in (HeadFormDrag(), BoundaryLayerThinning(),
-                                                       TrailingEdgeStall(), HeadAddedMass(),
-                                                       FinAddedMass())}
+OPTIONAL_TERMS: dict[str, Term] = {
+    t.name: t for t in (HeadFormDrag(), BoundaryLayerThinning(), TrailingEdgeStall(), HeadAddedMass(), FinAddedMass())
+}

@@ -34,8 +34,16 @@ import math
 
 import casadi as ca
 
-__all__ = ["RE_FLOOR", "TRANSITION_SHARPNESS", "blasius_mean", "ittc57", "prandtl_schlichting", "transition",
-           "hoerner_form_factor", "MEAN_LAWS"]
+__all__ = [
+    "RE_FLOOR",
+    "TRANSITION_SHARPNESS",
+    "blasius_mean",
+    "ittc57",
+    "prandtl_schlichting",
+    "transition",
+    "hoerner_form_factor",
+    "MEAN_LAWS",
+]
 
 RE_FLOOR = 1.0e3
 #: δ of the smooth maximum ``½(a + b + √((a − b)² + δ²))`` joining Blasius and Prandtl–Schlichting (1e-5
@@ -71,19 +79,19 @@ def prandtl_schlichting(re):
     """Turbulent plate with laminar leading part, ``0.455/(log₁₀ Re)^2.58 − 1700/Re`` (negative at low Re)."""
     r = _floored(re)
     lg = _log10(r)
-    return 0.455 / lg ** 2.58 - 1700.0 / r
+    return 0.455 / lg**2.58 - 1700.0 / r
 
 
 def transition(re):
     """The larger of :func:`blasius_mean` and :func:`prandtl_schlichting`, joined smoothly."""
     a, b = blasius_mean(re), prandtl_schlichting(re)
-    return 0.5 * (a + b + _sqrt((a - b) * (a - b) + TRANSITION_SHARPNESS ** 2))
+    return 0.5 * (a + b + _sqrt((a - b) * (a - b) + TRANSITION_SHARPNESS**2))
 
 
 def hoerner_form_factor(diameter_m: float, length_m: float) -> float:
     """``1 + k = 1 + 1.5 (d/L)^1.5 + 7 (d/L)³`` (Hoerner 1965, ch. 6)."""
     r = diameter_m / length_m
-    return 1.0 + 1.5 * r ** 1.5 + 7.0 * r ** 3
+    return 1.0 + 1.5 * r**1.5 + 7.0 * r**3
 
 
 #: friction-law name → its mean C_F(Re) (the laws :mod:`symfish.water.skin_friction` evaluates by difference)

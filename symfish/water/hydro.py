@@ -108,9 +108,18 @@ from symfish.water.terms import (
     trailing_edge_masses,
 )
 
-__all__ = ["HydroOptions", "build_hydro", "build_hydro_terms", "build_link_water", "trailing_edge_mass",
-           "trailing_edge_masses", "perimeter_m", "COEFFICIENT_NAMES", "default_coefficients",
-           "coefficient_names"]
+__all__ = [
+    "HydroOptions",
+    "build_hydro",
+    "build_hydro_terms",
+    "build_link_water",
+    "trailing_edge_mass",
+    "trailing_edge_masses",
+    "perimeter_m",
+    "COEFFICIENT_NAMES",
+    "default_coefficients",
+    "coefficient_names",
+]
 
 #: today's runtime coefficients, in the order of the ``c`` input of a model naming no optional term
 COEFFICIENT_NAMES = ("added_mass", "drag", "friction", "trailing_edge")
@@ -141,8 +150,9 @@ def trailing_edge_mass(model: FishModel) -> float:
 
 def _active(model: FishModel, opts: HydroOptions) -> list[Term]:
     if not 1 <= opts.gauss_points <= 5:
-        raise SimulationError("invalid hydrodynamic options",
-                              [BadValue("gauss_points", opts.gauss_points, "integer in 1..5")])
+        raise SimulationError(
+            "invalid hydrodynamic options", [BadValue("gauss_points", opts.gauss_points, "integer in 1..5")]
+        )
     return [t for t in model_terms(model) if t.switch is None or getattr(opts, t.switch)]
 
 
@@ -156,8 +166,9 @@ def _groups(terms: list[Term]) -> dict[str, list[Term]]:
     return out
 
 
-def _distributed(model: FishModel, opts: HydroOptions, terms: list[Term], k: LinkMotion,
-                 c: Coefs) -> tuple[ca.SX, ca.SX]:
+def _distributed(
+    model: FishModel, opts: HydroOptions, terms: list[Term], k: LinkMotion, c: Coefs
+) -> tuple[ca.SX, ca.SX]:
     """Resultant ``Σ f ds`` (N) and first moment ``Σ s f ds`` (N·m) of the distributed ``terms`` on a link.
 
     A station at ``s`` along the axis moves at ``v = v_c + s τ̇``; the
@@ -167,7 +178,7 @@ def _distributed(model: FishModel, opts: HydroOptions, terms: list[Term], k: Lin
     F, M = ca.SX.zeros(3), ca.SX.zeros(3)
     if not terms:
         return F, M
-    eps2, tau = opts.eps_m_s ** 2, k.frame[0]
+    eps2, tau = opts.eps_m_s**2, k.frame[0]
     nodes, weights = np.polynomial.legendre.leggauss(opts.gauss_points)
     half = k.link.length_m / 2.0
     for xi, wi in zip(nodes, weights, strict=True):
@@ -201,18 +212,20 @@ def _world(model: FishModel, dyn: Dynamics, q: ca.SX, dq: ca.SX) -> _World:
     taus = [rot[:, 3 * i] for i in range(n + 1)]  # link axes (frame x), headward
     frames = [(rot[:, 3 * i], rot[:, 3 * i + 1], rot[:, 3 * i + 2]) for i in range(n + 1)]
     flat = [i for i, link in enumerate(model.links) if link.section_m[0] != link.section_m[1]]
-    geometry = ca.vertcat(*[ca.vertcat(centre[:, i], taus[i]) for i in range(n + 1)],
-                          *[frames[i][1] for i in flat])  # then e_y of each non-round link (roll)
+    geometry = ca.vertcat(
+        *[ca.vertcat(centre[:, i], taus[i]) for i in range(n + 1)], *[frames[i][1] for i in flat]
+    )  # then e_y of each non-round link (roll)
     rates = ca.jtimes(geometry, q, dq)  # (v_c, τ̇) of every link, then ė_y
-    dey = rates[6 * (n + 1):]
-    roll = {i: ca.dot(dey[3 * j:3 * j + 3], frames[i][2]) for j, i in enumerate(flat)}  # ω_x = ė_y · e_z
-    motions = [LinkMotion(i, link, frames[i], rates[6 * i:6 * i + 3], rates[6 * i + 3:6 * i + 6], roll.get(i))
-               for i, link in enumerate(model.links)]
+    dey = rates[6 * (n + 1) :]
+    roll = {i: ca.dot(dey[3 * j : 3 * j + 3], frames[i][2]) for j, i in enumerate(flat)}  # ω_x = ė_y · e_z
+    motions = [
+        LinkMotion(i, link, frames[i], rates[6 * i : 6 * i + 3], rates[6 * i + 3 : 6 * i + 6], roll.get(i))
+        for i, link in enumerate(model.links)
+    ]
     return _World(geometry, rates, centre, flat, motions)
 
 
-def _group_loads(model: FishModel, opts: HydroOptions, terms: list[Term], w: _World,
-                 c: Coefs) -> list[ca.SX]:
+def _group_loads(model: FishModel, opts: HydroOptions, terms: list[Term], w: _World, c: Coefs) -> list[ca.SX]:
     """Loads on the geometry (:class:`_World`) of a group's distributed and roll terms.
 
     Roll: ``ω_x = ė_y · e_z``, so a moment ``M_x`` does power ``(M_x e_z) · ė_y``: its load on ``e_y``
@@ -230,11 +243,17 @@ def _group_loads(model: FishModel, opts: HydroOptions, terms: list[Term], w: _Wo
     return loads
 
 
-def _points(model: FishModel, opts: HydroOptions, terms: list[Term], motions: list[LinkMotion],
-            c: Coefs) -> list[tuple[int, float, ca.SX]]:
+def _points(
+    model: FishModel, opts: HydroOptions, terms: list[Term], motions: list[LinkMotion], c: Coefs
+) -> list[tuple[int, float, ca.SX]]:
     """``(link, offset, force)`` of each point term in ``terms``."""
-    return [(k.index, *t.point(model, k, c, opts.eps_m_s)) for t in terms if isinstance(t, PointTerm)
-            for k in motions if t.applies(model, k.index)]
+    return [
+        (k.index, *t.point(model, k, c, opts.eps_m_s))
+        for t in terms
+        if isinstance(t, PointTerm)
+        for k in motions
+        if t.applies(model, k.index)
+    ]
 
 
 def _along(s: float, x: ca.SX) -> ca.SX:
@@ -243,8 +262,15 @@ def _along(s: float, x: ca.SX) -> ca.SX:
     return -((-s) * x) if s < 0 else s * x
 
 
-def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
-           q: ca.SX, dq: ca.SX, c: ca.SX | None = None, fused: bool = False) -> dict[str, ca.SX]:
+def _terms(
+    model: FishModel,
+    dyn: Dynamics,
+    opts: HydroOptions,
+    q: ca.SX,
+    dq: ca.SX,
+    c: ca.SX | None = None,
+    fused: bool = False,
+) -> dict[str, ca.SX]:
     """Generalised forces ``Q_<group>`` of each group of terms (nq each) and the world trailing-edge force.
 
     ``c``: runtime coefficients (:func:`coefficient_names`), None for the model file's.
@@ -264,8 +290,8 @@ def _terms(model: FishModel, dyn: Dynamics, opts: HydroOptions,
             total += ca.vertcat(*loads[g])
         for g in groups:
             for i, s, F in points[g]:
-                total[6 * i:6 * i + 3] += F
-                total[6 * i + 3:6 * i + 6] += _along(s, F)
+                total[6 * i : 6 * i + 3] += F
+                total[6 * i + 3 : 6 * i + 6] += _along(s, F)
         return {"Q": ca.jtimes(w.geometry, q, total, True)}
     out = {}
     for g in groups:
@@ -286,8 +312,9 @@ def _sum(t: dict[str, ca.SX]) -> ca.SX:
     return Q
 
 
-def build_hydro(model: FishModel, dyn: Dynamics,
-                options: HydroOptions | None = None, coefficients: bool = False) -> ca.Function:
+def build_hydro(
+    model: FishModel, dyn: Dynamics, options: HydroOptions | None = None, coefficients: bool = False
+) -> ca.Function:
     """Named ``casadi.Function`` "hydro_forces" ``(q, dq) → Q``, or ``(q, dq, c) → Q`` with ``coefficients``.
 
     ``q`` (m, rad), ``dq`` (m/s, rad/s), ``Q`` (N for base translations,
@@ -306,8 +333,7 @@ def build_hydro(model: FishModel, dyn: Dynamics,
     return ca.Function("hydro_forces", [q, dq, c], [Q], ["q", "dq", "c"], ["Q"])
 
 
-def build_hydro_terms(model: FishModel, dyn: Dynamics,
-                      options: HydroOptions | None = None) -> ca.Function:
+def build_hydro_terms(model: FishModel, dyn: Dynamics, options: HydroOptions | None = None) -> ca.Function:
     """Diagnostics "hydro_terms" ``(q, dq) → (Q_te, Q_drag, Q_friction, F_te, power[, Q_<term>...])``.
 
     Each ``Q_*`` (nq) is one group of terms' generalised force (``Q_drag``
@@ -322,13 +348,17 @@ def build_hydro_terms(model: FishModel, dyn: Dynamics,
     power = ca.dot(_sum(t), dq)
     names = ["Q_te", "Q_drag", "Q_friction", "F_te"]
     extra = [k for k in t if k not in names]
-    return ca.Function("hydro_terms", [q, dq], [t[k] for k in names] + [power] + [t[k] for k in extra],
-                       ["q", "dq"], names + ["power"] + extra)
+    return ca.Function(
+        "hydro_terms",
+        [q, dq],
+        [t[k] for k in names] + [power] + [t[k] for k in extra],
+        ["q", "dq"],
+        names + ["power"] + extra,
+    )
 
 
-def build_link_water(model: FishModel, options: HydroOptions | None = None,
-                     coefficients: bool = False) -> ca.Function:
-    """"link_water" ``(twists[, c]) → w``: the same loads as :func:`build_hydro`, link by link.
+def build_link_water(model: FishModel, options: HydroOptions | None = None, coefficients: bool = False) -> ca.Function:
+    """ "link_water" ``(twists[, c]) → w``: the same loads as :func:`build_hydro`, link by link.
 
     ``twists`` (6×(n+1), head first): each link's ``(ω, v)`` (rad/s, m/s of its
     frame origin) in its own frame; ``w`` (6×(n+1)): the water's wrench

@@ -44,8 +44,15 @@ from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["LambCoefficients", "lamb_coefficients", "head_water", "HeadWater", "PLATE_CA", "plate_coefficient",
-           "fin_reduction"]
+__all__ = [
+    "LambCoefficients",
+    "lamb_coefficients",
+    "head_water",
+    "HeadWater",
+    "PLATE_CA",
+    "plate_coefficient",
+    "fin_reduction",
+]
 
 
 class LambCoefficients(NamedTuple):
@@ -62,11 +69,11 @@ def lamb_coefficients(aspect: float) -> LambCoefficients:
         raise ValueError(f"aspect ratio {aspect} < 1 (a prolate spheroid's a/b)")
     if aspect - 1.0 < 1e-6:  # the sphere (the series' limit)
         return LambCoefficients(0.5, 0.5, 0.0)
-    e2 = 1.0 - 1.0 / aspect ** 2
+    e2 = 1.0 - 1.0 / aspect**2
     e = math.sqrt(e2)
     log = math.log((1.0 + e) / (1.0 - e))
-    alpha = 2.0 * (1.0 - e2) / e ** 3 * (0.5 * log - e)
-    beta = 1.0 / e2 - (1.0 - e2) / (2.0 * e ** 3) * log
+    alpha = 2.0 * (1.0 - e2) / e**3 * (0.5 * log - e)
+    beta = 1.0 / e2 - (1.0 - e2) / (2.0 * e**3) * log
     k_yaw = e2 * e2 * (beta - alpha) / ((2.0 - e2) * (2.0 * e2 - (2.0 - e2) * (beta - alpha)))
     return LambCoefficients(alpha / (2.0 - alpha), beta / (2.0 - beta), k_yaw)
 
@@ -88,20 +95,33 @@ def head_water(length_m: float, section_m: tuple[float, float], volume_m3: float
     sy, sz = section_m
     volume = volume_m3 if volume_m3 > 0 else 0.25 * math.pi * sy * sz * length_m
     strip = 0.25 * math.pi * density_kg_m3 * length_m
-    lz = lamb_coefficients(max(1.0, length_m / sz))   # sway pushes the extent along z
-    ly = lamb_coefficients(max(1.0, length_m / sy))   # heave pushes the extent along y
+    lz = lamb_coefficients(max(1.0, length_m / sz))  # sway pushes the extent along z
+    ly = lamb_coefficients(max(1.0, length_m / sy))  # heave pushes the extent along y
     axial = lamb_coefficients(max(1.0, length_m / math.sqrt(sy * sz)))
-    my, mz = lz.k2 * strip * sz ** 2, ly.k2 * strip * sy ** 2
-    iz = lz.k_yaw * strip * sz ** 2 * length_m ** 2 / 12.0
-    iy = ly.k_yaw * strip * sy ** 2 * length_m ** 2 / 12.0
+    my, mz = lz.k2 * strip * sz**2, ly.k2 * strip * sy**2
+    iz = lz.k_yaw * strip * sz**2 * length_m**2 / 12.0
+    iy = ly.k_yaw * strip * sy**2 * length_m**2 / 12.0
     return HeadWater(axial.k1 * density_kg_m3 * volume, my, mz, iy, iz, lz, ly)
 
 
 #: rectangular flat plate moving normal to itself, sides a ≤ b: added mass ``C_A ρ (π/4) a² b`` —
 #: (b/a, C_A) from DNV-RP-C205 (2010) Table A-2 (after Meyerhoff 1970); b/a → ∞ is the 2-D strip, 1
-PLATE_CA = ((1.0, 0.579), (1.25, 0.642), (1.5, 0.690), (1.59, 0.704), (2.0, 0.757), (2.5, 0.801),
-            (3.0, 0.830), (3.17, 0.840), (4.0, 0.872), (5.0, 0.897), (6.25, 0.917), (8.0, 0.934),
-            (10.0, 0.947), (math.inf, 1.0))
+PLATE_CA = (
+    (1.0, 0.579),
+    (1.25, 0.642),
+    (1.5, 0.690),
+    (1.59, 0.704),
+    (2.0, 0.757),
+    (2.5, 0.801),
+    (3.0, 0.830),
+    (3.17, 0.840),
+    (4.0, 0.872),
+    (5.0, 0.897),
+    (6.25, 0.917),
+    (8.0, 0.934),
+    (10.0, 0.947),
+    (math.inf, 1.0),
+)
 
 
 def plate_coefficient(aspect: float) -> float:

@@ -18,11 +18,22 @@ import numpy as np
 from symfish.model import FishModel
 from symfish.water.catalogue import CORE, CoefficientSpec, spec, term_specs
 
-__all__ = ["Coefficient", "coefficient_records", "coefficient_names", "default_coefficients", "record",
-           "with_coefficients", "with_terms"]
+__all__ = [
+    "Coefficient",
+    "coefficient_records",
+    "coefficient_names",
+    "default_coefficients",
+    "record",
+    "with_coefficients",
+    "with_terms",
+]
 
-_CORE_FIELDS = {"added_mass": "added_mass_coefficient", "drag": "drag_coefficient",
-                "friction": "friction_coefficient", "trailing_edge": "trailing_edge_scale"}
+_CORE_FIELDS = {
+    "added_mass": "added_mass_coefficient",
+    "drag": "drag_coefficient",
+    "friction": "friction_coefficient",
+    "trailing_edge": "trailing_edge_scale",
+}
 
 
 @dataclass(frozen=True)
@@ -50,15 +61,22 @@ class Coefficient:
     def as_dict(self) -> dict:
         """JSON-able record."""
         s = self.spec
-        return {"name": s.name, "key": s.key, "value": self.value, "range": [s.lo, s.hi],
-                "range_source": s.source, "units": s.units, "identifiable": s.identifiable, "term": s.term}
+        return {
+            "name": s.name,
+            "key": s.key,
+            "value": self.value,
+            "range": [s.lo, s.hi],
+            "range_source": s.source,
+            "units": s.units,
+            "identifiable": s.identifiable,
+            "term": s.term,
+        }
 
 
 def coefficient_records(model: FishModel) -> tuple[Coefficient, ...]:
     """The model's coefficients: today's four, then the optional terms' (module docstring)."""
     w = model.water
-    core = tuple(Coefficient(spec(s.name, w.friction_law), float(getattr(w, _CORE_FIELDS[s.name])))
-                 for s in CORE)
+    core = tuple(Coefficient(spec(s.name, w.friction_law), float(getattr(w, _CORE_FIELDS[s.name]))) for s in CORE)
     extra = dict(w.extra)
     return core + tuple(Coefficient(s, float(extra.get(s.key, s.default))) for s in term_specs(w.terms))
 

@@ -53,8 +53,16 @@ from symfish.model import FishModel
 from symfish.water.catalogue import FRICTION_LAWS
 from symfish.water.friction_laws import MEAN_LAWS, hoerner_form_factor
 
-__all__ = ["FRICTION_LAWS", "BLASIUS_LOCAL", "friction_speed", "laminar_factor", "with_friction_law",
-           "form_factor", "mean_law_speed", "link_span_m"]
+__all__ = [
+    "FRICTION_LAWS",
+    "BLASIUS_LOCAL",
+    "friction_speed",
+    "laminar_factor",
+    "with_friction_law",
+    "form_factor",
+    "mean_law_speed",
+    "link_span_m",
+]
 BLASIUS_LOCAL = 0.664  #: Blasius: local c_f √Re_x of a laminar flat-plate boundary layer
 
 
@@ -101,8 +109,9 @@ def friction_speed(model: FishModel, i: int, u: ca.SX, eps2: float) -> ca.SX:
         return laminar_factor(model, i) * (u * u + eps2) ** 0.25
     if law in MEAN_LAWS:
         return mean_law_speed(model, i, u * u, eps2)
-    raise SimulationError("unknown friction law",
-                          [BadValue("water.friction_law", law, " or ".join(FRICTION_LAWS), model.path or "")])
+    raise SimulationError(
+        "unknown friction law", [BadValue("water.friction_law", law, " or ".join(FRICTION_LAWS), model.path or "")]
+    )
 
 
 def with_friction_law(model: FishModel, law: str) -> FishModel:

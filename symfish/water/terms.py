@@ -42,9 +42,24 @@ from symfish.water.lamb import fin_reduction
 from symfish.water.records import coefficient_records
 from symfish.water.skin_friction import friction_speed
 
-__all__ = ["LinkMotion", "Coefs", "Term", "DistributedTerm", "PointTerm", "RollTerm", "InertiaTerm",
-           "AddedMass", "TrailingEdge", "NormalDrag", "SkinFriction", "RollDrag", "CORE_TERMS",
-           "trailing_edge_masses", "fin_reductions", "perimeter_m"]
+__all__ = [
+    "LinkMotion",
+    "Coefs",
+    "Term",
+    "DistributedTerm",
+    "PointTerm",
+    "RollTerm",
+    "InertiaTerm",
+    "AddedMass",
+    "TrailingEdge",
+    "NormalDrag",
+    "SkinFriction",
+    "RollDrag",
+    "CORE_TERMS",
+    "trailing_edge_masses",
+    "fin_reductions",
+    "perimeter_m",
+]
 
 
 @dataclass(frozen=True)
@@ -103,8 +118,7 @@ class Term:
 class DistributedTerm(Term):
     """A force per unit length along the link axis."""
 
-    def station(self, model: FishModel, k: LinkMotion, v: ca.SX, u: ca.SX, vn: ca.SX, c: Coefs,
-                eps2: float) -> ca.SX:
+    def station(self, model: FishModel, k: LinkMotion, v: ca.SX, u: ca.SX, vn: ca.SX, c: Coefs, eps2: float) -> ca.SX:
         """Force per unit length (N/m) at a station moving at ``v`` (``u = v·τ``, ``vn = v − u τ``)."""
         raise NotImplementedError
 
@@ -147,7 +161,7 @@ def trailing_edge_masses(model: FishModel) -> tuple[float, float]:
     w = model.water
     k = w.added_mass_coefficient * 0.25 * math.pi * w.density_kg_m3
     sy, sz = model.links[-1].section_m
-    m = (k * sz ** 2, k * sy ** 2)
+    m = (k * sz**2, k * sy**2)
     if "fin_added_mass" in w.terms:
         ky, kz = fin_reductions(model)
         m = (m[0] * ky, m[1] * kz)
@@ -196,7 +210,7 @@ class TrailingEdge(PointTerm):
         else:
             kk = c["added_mass"] * c["trailing_edge"] * 0.25 * math.pi * model.water.density_kg_m3
             sy, sz = model.links[-1].section_m
-            my, mz = kk * sz ** 2, kk * sy ** 2
+            my, mz = kk * sz**2, kk * sy**2
             if "fin_added_mass" in model.water.terms:
                 ky, kz = fin_reductions(model)
                 my, mz = my * ky, mz * kz
@@ -213,8 +227,7 @@ class NormalDrag(DistributedTerm):
 
     name, owns, switch, group = "normal_drag", ("drag",), "drag", "drag"
 
-    def station(self, model: FishModel, k: LinkMotion, v: ca.SX, u: ca.SX, vn: ca.SX, c: Coefs,
-                eps2: float) -> ca.SX:
+    def station(self, model: FishModel, k: LinkMotion, v: ca.SX, u: ca.SX, vn: ca.SX, c: Coefs, eps2: float) -> ca.SX:
         kk = 0.5 * model.water.density_kg_m3 * c["drag"]
         sy, sz = k.link.section_m
         if sy == sz:
@@ -229,11 +242,17 @@ class SkinFriction(DistributedTerm):
 
     name, owns, switch, group = "skin_friction", ("friction",), "friction", "friction"
 
-    def station(self, model: FishModel, k: LinkMotion, v: ca.SX, u: ca.SX, vn: ca.SX, c: Coefs,
-                eps2: float) -> ca.SX:
+    def station(self, model: FishModel, k: LinkMotion, v: ca.SX, u: ca.SX, vn: ca.SX, c: Coefs, eps2: float) -> ca.SX:
         rho = model.water.density_kg_m3
-        return -0.5 * rho * c["friction"] * perimeter_m(k.link.section_m) * friction_speed(model, k.index, u, eps2) \
-            * u * k.frame[0]
+        return (
+            -0.5
+            * rho
+            * c["friction"]
+            * perimeter_m(k.link.section_m)
+            * friction_speed(model, k.index, u, eps2)
+            * u
+            * k.frame[0]
+        )
 
 
 class RollDrag(RollTerm):
@@ -254,4 +273,3 @@ class RollDrag(RollTerm):
 
 #: today's terms, in the order their loads are summed
 CORE_TERMS: tuple[Term, ...] = (AddedMass(), TrailingEdge(), NormalDrag(), SkinFriction(), RollDrag())
-

@@ -83,21 +83,42 @@ __all__ = [
     "register_sympy_family",
 ]
 
-__getattr__, __dir__ = lazy_exports(__name__, {
-    "symfish.waves.options": ("DEFAULT_WAVE", "WaveChoice"),
-    "symfish.waves.defaults": ("family_defaults", "wave_for", "wave_label"),
-    "symfish.waves.builtin": ("BUILTIN_FAMILIES", "PUBLISHED_C3", "PUBLISHED_C12"),
-    "symfish.waves.lighthill": (
-        "LighthillResult", "added_mass_per_length", "build_lighthill_function", "lateral_velocity", "lighthill",
-    ),
-    "symfish.waves.nurbs": ("nurbs_envelope", "nurbs_envelope_yz", "register_nurbs3d_family", "register_nurbs_family"),
-    "symfish.waves.registry": (
-        "DERIVATIVE_NAMES", "DIRECTIONS", "Family", "ParamSpec", "add_resolver", "families", "get_family",
-        "family_key", "lookup", "register_family",
-    ),
-    "symfish.waves.spatial": ("ROLL_SUFFIX", "SPATIAL_FAMILIES", "rolled_family"),
-    "symfish.waves.params": ("AMPLITUDE", "FREQUENCY", "GAIN", "ROLE_UNITS", "WAVE_NUMBER"),
-    "symfish.waves.scaled": ("GAIN_SUFFIX", "scaled_family"),
-    "symfish.waves.user": ("register_sympy_family",),
-    "symfish.waves.wave": ("Wave", "WaveDerivatives", "make_wave"),
-}, first=("symfish.waves.builtin", "symfish.waves.spatial", "symfish.waves.scaled"))  # built-in families, resolvers
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "symfish.waves.options": ("DEFAULT_WAVE", "WaveChoice"),
+        "symfish.waves.defaults": ("family_defaults", "wave_for", "wave_label"),
+        "symfish.waves.builtin": ("BUILTIN_FAMILIES", "PUBLISHED_C3", "PUBLISHED_C12"),
+        "symfish.waves.lighthill": (
+            "LighthillResult",
+            "added_mass_per_length",
+            "build_lighthill_function",
+            "lateral_velocity",
+            "lighthill",
+        ),
+        "symfish.waves.nurbs": (
+            "nurbs_envelope",
+            "nurbs_envelope_yz",
+            "register_nurbs3d_family",
+            "register_nurbs_family",
+        ),
+        "symfish.waves.registry": (
+            "DERIVATIVE_NAMES",
+            "DIRECTIONS",
+            "Family",
+            "ParamSpec",
+            "add_resolver",
+            "families",
+            "get_family",
+            "family_key",
+            "lookup",
+            "register_family",
+        ),
+        "symfish.waves.spatial": ("ROLL_SUFFIX", "SPATIAL_FAMILIES", "rolled_family"),
+        "symfish.waves.params": ("AMPLITUDE", "FREQUENCY", "GAIN", "ROLE_UNITS", "WAVE_NUMBER"),
+        "symfish.waves.scaled": ("GAIN_SUFFIX", "scaled_family"),
+        "symfish.waves.user": ("register_sympy_family",),
+        "symfish.waves.wave": ("Wave", "WaveDerivatives", "make_wave"),
+    },
+    first=("symfish.waves.builtin", "symfish.waves.spatial", "symfish.waves.scaled"),
+)  # built-in families, resolvers

@@ -77,8 +77,16 @@ EPS_T = ParamSpec("eps_t", "1", "regularisation of 1/sin(2πft)", lo=0.0, lo_ope
 C_POS = (ParamSpec("c1", "1", lo=0.0), ParamSpec("c2", "1/m", lo=0.0))
 
 DEFAULTS: dict[str, float] = {
-    "c1": PUBLISHED_C12[0][0], "c2": PUBLISHED_C12[0][1], "c3": PUBLISHED_C3[0], "f": 1.1,
-    "N": 3.0, "alpha": 2.18, "a": 1.0, "eps": 0.05, "eps_x": 1e-4, "eps_t": 0.05,
+    "c1": PUBLISHED_C12[0][0],
+    "c2": PUBLISHED_C12[0][1],
+    "c3": PUBLISHED_C3[0],
+    "f": 1.1,
+    "N": 3.0,
+    "alpha": 2.18,
+    "a": 1.0,
+    "eps": 0.05,
+    "eps_x": 1e-4,
+    "eps_t": 0.05,
 }
 
 
@@ -193,8 +201,12 @@ def _nonzero_norm(*names: str) -> Any:
     def check(p: Mapping[str, float]) -> list[BadValue]:
         if sum(p[n] ** 2 for n in names) > 0:
             return []
-        return [BadValue(",".join(names), tuple(p[n] for n in names),
-                        "not all zero (the envelope is divided by their norm)")]
+        return [
+            BadValue(
+                ",".join(names), tuple(p[n] for n in names), "not all zero (the envelope is divided by their norm)"
+            )
+        ]
+
     return check
 
 
@@ -205,10 +217,8 @@ def _register_builtins() -> tuple[str, ...]:
         ("lh-cubic", lh_cubic, (C1, C2, C3, K, F), "paper", None),
         ("nurbs-quadratic", 2, 4),
         ("nurbs-cubic", 3, 5),
-        ("nurb-norm-quadratic", nurb_norm_quadratic, (C1, C2, K, F), "paper",
-         _nonzero_norm("c1", "c2")),
-        ("nurb-norm-cubic", nurb_norm_cubic, (C1, C2, C3, K, F), "paper",
-         _nonzero_norm("c1", "c2", "c3")),
+        ("nurb-norm-quadratic", nurb_norm_quadratic, (C1, C2, K, F), "paper", _nonzero_norm("c1", "c2")),
+        ("nurb-norm-cubic", nurb_norm_cubic, (C1, C2, C3, K, F), "paper", _nonzero_norm("c1", "c2", "c3")),
         ("sinc", sinc_wave, (C1, C2, K, F), "paper", None),
         ("sinc-literal", sinc_literal, (C1, C2, K, F, EPS), "paper", None),
         ("dirichlet", dirichlet, (C1, C2, K, F, N), "paper", None),
@@ -222,9 +232,17 @@ def _register_builtins() -> tuple[str, ...]:
             continue
         builder, params, convention, check = row
         defaults = {s.name: DEFAULTS[s.name] for s in params if s.name in DEFAULTS}
-        register_family(name, builder, params, defaults, convention=convention,
-                        doc=builder.__doc__ or "", check=check, replace=True,
-                        study=name not in PRINTED_WITH_POLES)
+        register_family(
+            name,
+            builder,
+            params,
+            defaults,
+            convention=convention,
+            doc=builder.__doc__ or "",
+            check=check,
+            replace=True,
+            study=name not in PRINTED_WITH_POLES,
+        )
     return tuple(row[0] for row in table)
 
 
@@ -234,4 +252,3 @@ PRINTED_WITH_POLES = ("sinc-literal", "dirichlet-literal")
 
 
 BUILTIN_FAMILIES: tuple[str, ...] = _register_builtins()
-

@@ -60,10 +60,16 @@ def family_defaults(family: str) -> dict[str, float]:
     return values
 
 
-def wave_for(body_length_m: float, family: str | None = None,
-             params: Mapping[str, float] | None = None, wavelength_L: float | None = None,
-             direction: str = "tailward", *, f_hz: float | None = None,
-             k_rad_m: float | None = None) -> Wave:
+def wave_for(
+    body_length_m: float,
+    family: str | None = None,
+    params: Mapping[str, float] | None = None,
+    wavelength_L: float | None = None,
+    direction: str = "tailward",
+    *,
+    f_hz: float | None = None,
+    k_rad_m: float | None = None,
+) -> Wave:
     """The validated :class:`Wave` of a (partial) choice for a body ``body_length_m`` long.
 
     ``family`` defaults to the default wave's; ``params`` (SI) override;
@@ -90,9 +96,16 @@ def wave_for(body_length_m: float, family: str | None = None,
 def _role_param(fam: Family, role: str, value: float) -> str:
     name = fam.role(role)
     if name is None:
-        raise WaveError(f"wave family {fam.name!r} has no {role.replace('_', ' ')} parameter",
-                        [BadValue(role, value, f"a family with a {role!r} role; "
-                                  f"{fam.name} has {', '.join(fam.param_names) or 'no parameters'}")])
+        raise WaveError(
+            f"wave family {fam.name!r} has no {role.replace('_', ' ')} parameter",
+            [
+                BadValue(
+                    role,
+                    value,
+                    f"a family with a {role!r} role; {fam.name} has {', '.join(fam.param_names) or 'no parameters'}",
+                )
+            ],
+        )
     return name
 
 

@@ -62,9 +62,11 @@ class LighthillResult:
 
 def added_mass_per_length(span: float, rho: float = 1000.0, Cm: float = 1.0) -> float:
     """m = Cm · ¼ π ρ s² (kg/m) for span s (m), density ρ (kg/m³), coefficient Cm."""
-    probs = [BadValue(n, v, "finite number > 0") for n, v in
-             (("span", span), ("rho", rho), ("Cm", Cm))
-             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0)]
+    probs = [
+        BadValue(n, v, "finite number > 0")
+        for n, v in (("span", span), ("rho", rho), ("Cm", Cm))
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0)
+    ]
     if probs:
         raise WaveError("invalid added-mass inputs", probs)
     return Cm * 0.25 * math.pi * rho * span**2
@@ -78,9 +80,11 @@ def lateral_velocity(wave: Wave, x: Any, t: Any, U: float) -> np.ndarray:
 
 def _planar_only(family: Family) -> None:
     if family.is_3d:
-        raise WaveError(f"Lighthill's elongated-body quantities here are planar: wave family "
-                        f"{family.name!r} has a vertical component",
-                        [BadValue("family", family.name, "a planar family (h_z = 0)")])
+        raise WaveError(
+            f"Lighthill's elongated-body quantities here are planar: wave family "
+            f"{family.name!r} has a vertical component",
+            [BadValue("family", family.name, "a planar family (h_z = 0)")],
+        )
 
 
 def _means(W: Any, hx: Any, U: Any, mean: Any) -> tuple[Any, Any, Any]:
@@ -88,8 +92,17 @@ def _means(W: Any, hx: Any, U: Any, mean: Any) -> tuple[Any, Any, Any]:
     return mean(W * V), mean(V * V), mean(W * W - U * U * hx * hx)
 
 
-def lighthill(wave: Wave, U: float, span: float, rho: float = 1000.0, Cm: float = 1.0,
-              *, n: int = 256, t0: float = 0.0, period: float | None = None) -> LighthillResult:
+def lighthill(
+    wave: Wave,
+    U: float,
+    span: float,
+    rho: float = 1000.0,
+    Cm: float = 1.0,
+    *,
+    n: int = 256,
+    t0: float = 0.0,
+    period: float | None = None,
+) -> LighthillResult:
     """Lighthill efficiency, thrust and power of ``wave`` swimming at U (m/s).
 
     span: s(L) at the tail (m); rho (kg/m³); Cm added-mass coefficient; n
@@ -110,16 +123,23 @@ def lighthill(wave: Wave, U: float, span: float, rho: float = 1000.0, Cm: float 
     mean_wv, mean_v2, mean_thr = (float(v) for v in _means(d.h_t, d.h_x, U, np.mean))
     scale = float(np.mean(d.h_t**2)) + U * U * float(np.mean(d.h_x**2))
     if not abs(mean_wv) > 1e-14 * scale:
-        raise WaveError(f"wave {wave.family!r}: Froude efficiency undefined at U = {U} m/s",
-                        [BadValue("mean(W V)", mean_wv, "non-zero (the tail does work)")])
+        raise WaveError(
+            f"wave {wave.family!r}: Froude efficiency undefined at U = {U} m/s",
+            [BadValue("mean(W V)", mean_wv, "non-zero (the tail does work)")],
+        )
     return LighthillResult(
-        U=float(U), added_mass=m, mean_WV=mean_wv, mean_V2=mean_v2,
+        U=float(U),
+        added_mass=m,
+        mean_WV=mean_wv,
+        mean_V2=mean_v2,
         froude_efficiency=1.0 - 0.5 * mean_v2 / mean_wv,
-        thrust=0.5 * m * mean_thr, power=m * U * mean_wv, wake_power=0.5 * m * U * mean_v2)
+        thrust=0.5 * m * mean_thr,
+        power=m * U * mean_wv,
+        wake_power=0.5 * m * U * mean_v2,
+    )
 
 
-def build_lighthill_function(family: Family, n: int = 64,
-                             direction: str = "tailward") -> ca.Function:
+def build_lighthill_function(family: Family, n: int = 64, direction: str = "tailward") -> ca.Function:
     """CasADi Function ``(p, L, U, m) -> (eta, thrust, power, mean_WV, mean_V2)``.
 
     Symbolic counterpart of :func:`lighthill` for the optimiser: p the
@@ -130,8 +150,7 @@ def build_lighthill_function(family: Family, n: int = 64,
     _planar_only(family)
     i_f = family.role_index(FREQUENCY)
     if i_f is None:
-        raise WaveError(f"wave family {family.name!r} has no frequency parameter (role 'frequency') "
-                        "to set a period")
+        raise WaveError(f"wave family {family.name!r} has no frequency parameter (role 'frequency') to set a period")
     F = family.function(direction)
     Fm = F.map(f"{F.name()}_period", "serial", n, [2, 3], [])
     p = ca.MX.sym("p", len(family.params))
@@ -141,6 +160,10 @@ def build_lighthill_function(family: Family, n: int = 64,
     outs = Fm(L * ca.DM.ones(1, n), t, p, L)
     mean_wv, mean_v2, mean_thr = _means(outs[1], outs[2], U, lambda a: ca.sum2(a) / n)
     eta = 1 - 0.5 * mean_v2 / mean_wv
-    return ca.Function(f"lighthill_{F.name()}", [p, L, U, m],
-                       [eta, 0.5 * m * mean_thr, m * U * mean_wv, mean_wv, mean_v2],
-                       ["p", "L", "U", "m"], ["eta", "thrust", "power", "mean_WV", "mean_V2"])
+    return ca.Function(
+        f"lighthill_{F.name()}",
+        [p, L, U, m],
+        [eta, 0.5 * m * mean_thr, m * U * mean_wv, mean_wv, mean_v2],
+        ["p", "L", "U", "m"],
+        ["eta", "thrust", "power", "mean_WV", "mean_V2"],
+    )

@@ -46,8 +46,10 @@ __all__ = [
 def clamped_uniform_knots(n_points: int, degree: int) -> np.ndarray:
     """Clamped (open) uniform knot vector on [0, 1] for n_points control values."""
     if degree < 1 or n_points < degree + 1:
-        raise WaveError("a NURBS needs degree >= 1 and at least degree + 1 control points",
-                        [BadValue("n_points", n_points, f">= degree + 1 = {degree + 1}")])
+        raise WaveError(
+            "a NURBS needs degree >= 1 and at least degree + 1 control points",
+            [BadValue("n_points", n_points, f">= degree + 1 = {degree + 1}")],
+        )
     inner = np.linspace(0.0, 1.0, n_points - degree + 1)[1:-1]
     return np.concatenate([np.zeros(degree + 1), inner, np.ones(degree + 1)])
 
@@ -82,8 +84,10 @@ def _spline(u: Any, coef: Sequence[Any], starts: np.ndarray, pieces: np.ndarray)
     n_basis, n_spans, order = pieces.shape
     span_polys = []
     for j in range(n_spans):
-        c = [sum((coef[i] * float(pieces[i, j, m]) for i in range(n_basis)
-                  if pieces[i, j, m] != 0.0), start=0.0) for m in range(order)]
+        c = [
+            sum((coef[i] * float(pieces[i, j, m]) for i in range(n_basis) if pieces[i, j, m] != 0.0), start=0.0)
+            for m in range(order)
+        ]
         span_polys.append(_poly(c, u - float(starts[j])))
     out = span_polys[-1]
     for j in range(n_spans - 2, -1, -1):
@@ -98,8 +102,10 @@ def nurbs_envelope(u: Any, P: Sequence[Any], w: Sequence[Any], degree: int) -> A
     type of the inputs (SX/MX).
     """
     if len(P) != len(w):
-        raise WaveError("NURBS control values and weights differ in number",
-                        [BadValue("w", len(w), f"{len(P)} weights, one per control value")])
+        raise WaveError(
+            "NURBS control values and weights differ in number",
+            [BadValue("w", len(w), f"{len(P)} weights, one per control value")],
+        )
     knots = clamped_uniform_knots(len(P), degree)
     starts, pieces = _pieces(tuple(knots), degree)
     # if_else, not fmin/fmax: at u = 0 and u = 1 exactly, AD must give the inside
@@ -110,8 +116,7 @@ def nurbs_envelope(u: Any, P: Sequence[Any], w: Sequence[Any], degree: int) -> A
     return num / den
 
 
-def nurbs_envelope_yz(u: Any, P: Sequence[Any], Z: Sequence[Any], w: Sequence[Any],
-                      degree: int) -> tuple[Any, Any]:
+def nurbs_envelope_yz(u: Any, P: Sequence[Any], Z: Sequence[Any], w: Sequence[Any], degree: int) -> tuple[Any, Any]:
     """The two components of a NURBS with control points ``(Pi, Zi)`` (m) and weights wi.
 
     Shared weights: ``A_y = Σ wi Pi Ni / Σ wi Ni`` and ``A_z = Σ wi Zi Ni / Σ wi Ni``
@@ -119,8 +124,10 @@ def nurbs_envelope_yz(u: Any, P: Sequence[Any], Z: Sequence[Any], w: Sequence[An
     all ``Zi = 0``, ``A_y`` is :func:`nurbs_envelope` and ``A_z = 0``.
     """
     if not len(P) == len(Z) == len(w):
-        raise WaveError("NURBS control points and weights differ in number",
-                        [BadValue("Z, w", (len(Z), len(w)), f"{len(P)} each, one per point")])
+        raise WaveError(
+            "NURBS control points and weights differ in number",
+            [BadValue("Z, w", (len(Z), len(w)), f"{len(P)} each, one per point")],
+        )
     knots = clamped_uniform_knots(len(P), degree)
     starts, pieces = _pieces(tuple(knots), degree)
     uc = ca.if_else(u > 1.0, 1.0, ca.if_else(u < 0.0, 0.0, u))
@@ -145,9 +152,9 @@ def _videler_hess_defaults(n_points: int, degree: int, L: float = 0.45) -> dict[
     return out
 
 
-def register_nurbs_family(name: str, degree: int, n_points: int,
-                          defaults: Mapping[str, float] | None = None,
-                          replace: bool = False) -> Family:
+def register_nurbs_family(
+    name: str, degree: int, n_points: int, defaults: Mapping[str, float] | None = None, replace: bool = False
+) -> Family:
     """Register ``name``: h = A(x/L) sin(kx + 2πft), A a degree-p NURBS of n_points.
 
     Parameters ``P0..P{n-1}`` (m), ``w0..w{n-1}`` (> 0), ``k`` (rad/m), ``f``
@@ -165,21 +172,23 @@ def register_nurbs_family(name: str, degree: int, n_points: int,
         return env * ca.sin(p["k"] * x + 2 * math.pi * p["f"] * t)
 
     specs = [ParamSpec(f"P{i}", "m", "NURBS control value") for i in range(n_points)]
-    specs += [ParamSpec(f"w{i}", "1", "NURBS weight", lo=0.0, lo_open=True)
-              for i in range(n_points)]
-    specs += [ParamSpec("k", "rad/m", "wave number", lo=0.0, role=WAVE_NUMBER),
-              ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True, role=FREQUENCY)]
+    specs += [ParamSpec(f"w{i}", "1", "NURBS weight", lo=0.0, lo_open=True) for i in range(n_points)]
+    specs += [
+        ParamSpec("k", "rad/m", "wave number", lo=0.0, role=WAVE_NUMBER),
+        ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True, role=FREQUENCY),
+    ]
     full_defaults = {**_videler_hess_defaults(n_points, degree), "f": 1.1, **(defaults or {})}
-    doc = (f"eq 9: degree-{degree} NURBS envelope of {n_points} control values "
-           f"(clamped uniform knots, u = x/L) times sin(kx + 2πft). The default control "
-           f"values fit the Videler–Hess envelope exactly (the same curve at every degree >= 2).")
-    return register_family(name, builder, specs, full_defaults, convention="paper",
-                           doc=doc, replace=replace)
+    doc = (
+        f"eq 9: degree-{degree} NURBS envelope of {n_points} control values "
+        f"(clamped uniform knots, u = x/L) times sin(kx + 2πft). The default control "
+        f"values fit the Videler–Hess envelope exactly (the same curve at every degree >= 2)."
+    )
+    return register_family(name, builder, specs, full_defaults, convention="paper", doc=doc, replace=replace)
 
 
-def register_nurbs3d_family(name: str, degree: int, n_points: int,
-                            defaults: Mapping[str, float] | None = None,
-                            replace: bool = False) -> Family:
+def register_nurbs3d_family(
+    name: str, degree: int, n_points: int, defaults: Mapping[str, float] | None = None, replace: bool = False
+) -> Family:
     """Register the 3-D ``name``: ``h_y = A_y(x/L) sin φ``, ``h_z = A_z(x/L) sin(φ + phase_z)``.
 
     ``(A_y, A_z)`` is a degree-p NURBS of n_points two-component control
@@ -203,17 +212,20 @@ def register_nurbs3d_family(name: str, degree: int, n_points: int,
 
     specs = [ParamSpec(f"P{i}", "m", "NURBS control point, lateral") for i in range(n_points)]
     specs += [ParamSpec(f"Z{i}", "m", "NURBS control point, vertical") for i in range(n_points)]
-    specs += [ParamSpec(f"w{i}", "1", "NURBS weight", lo=0.0, lo_open=True)
-              for i in range(n_points)]
-    specs += [ParamSpec("k", "rad/m", "wave number", lo=0.0, role=WAVE_NUMBER),
-              ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True, role=FREQUENCY),
-              ParamSpec("phase_z", "rad", "phase lead of the vertical component")]
+    specs += [ParamSpec(f"w{i}", "1", "NURBS weight", lo=0.0, lo_open=True) for i in range(n_points)]
+    specs += [
+        ParamSpec("k", "rad/m", "wave number", lo=0.0, role=WAVE_NUMBER),
+        ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True, role=FREQUENCY),
+        ParamSpec("phase_z", "rad", "phase lead of the vertical component"),
+    ]
     base = _videler_hess_defaults(n_points, degree)
     vertical = {f"Z{i}": round(0.5 * base[f"P{i}"], 9) for i in range(n_points)}
-    full_defaults = {**base, **vertical, "f": 1.1, "phase_z": round(math.pi / 2, 15),
-                     **(defaults or {})}
-    doc = (f"eq 9 in 3-D: degree-{degree} NURBS of {n_points} control points (P_i, Z_i) with "
-           f"shared weights (clamped uniform knots, u = x/L): h_y = A_y sin(kx + 2πft), "
-           f"h_z = A_z sin(kx + 2πft + phase_z).")
-    return register_family(name, builder, specs, full_defaults, convention="paper",
-                           doc=doc, replace=replace, components=2)
+    full_defaults = {**base, **vertical, "f": 1.1, "phase_z": round(math.pi / 2, 15), **(defaults or {})}
+    doc = (
+        f"eq 9 in 3-D: degree-{degree} NURBS of {n_points} control points (P_i, Z_i) with "
+        f"shared weights (clamped uniform knots, u = x/L): h_y = A_y sin(kx + 2πft), "
+        f"h_z = A_z sin(kx + 2πft + phase_z)."
+    )
+    return register_family(
+        name, builder, specs, full_defaults, convention="paper", doc=doc, replace=replace, components=2
+    )

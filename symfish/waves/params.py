@@ -71,8 +71,9 @@ class ParamSpec:
         return not (v > self.hi or (self.hi_open and v == self.hi))
 
 
-def assign_roles(specs: tuple[ParamSpec, ...], roles: Mapping[str, str] | None
-                 ) -> tuple[tuple[ParamSpec, ...], list[BadValue]]:
+def assign_roles(
+    specs: tuple[ParamSpec, ...], roles: Mapping[str, str] | None
+) -> tuple[tuple[ParamSpec, ...], list[BadValue]]:
     """``specs`` with ``roles`` (role → parameter name) applied, and what is wrong with them.
 
     A parameter given a role whose unit is fixed and that has the default
@@ -82,14 +83,17 @@ def assign_roles(specs: tuple[ParamSpec, ...], roles: Mapping[str, str] | None
     """
     roles = dict(roles or {})
     names = {s.name for s in specs}
-    probs = [BadValue("roles", role, f"one of {', '.join(ROLE_UNITS)}") for role in roles
-             if role not in ROLE_UNITS]
-    probs += [BadValue(f"roles.{role}", name, "a parameter of the family") for role, name in roles.items()
-              if role in ROLE_UNITS and name not in names]
+    probs = [BadValue("roles", role, f"one of {', '.join(ROLE_UNITS)}") for role in roles if role not in ROLE_UNITS]
+    probs += [
+        BadValue(f"roles.{role}", name, "a parameter of the family")
+        for role, name in roles.items()
+        if role in ROLE_UNITS and name not in names
+    ]
     out = []
     for spec in specs:
         given = {r for r, n in roles.items() if n == spec.name and r in ROLE_UNITS} | (
-            {spec.role} if spec.role else set())
+            {spec.role} if spec.role else set()
+        )
         if len(given) > 1:
             probs.append(BadValue(f"{spec.name}.role", sorted(given), "one role per parameter"))
         elif given:
@@ -107,7 +111,8 @@ def assign_roles(specs: tuple[ParamSpec, ...], roles: Mapping[str, str] | None
         elif spec.role in held:
             probs.append(BadValue(f"{spec.name}.role", spec.role, f"held by {held[spec.role]!r} already"))
         elif ROLE_UNITS[spec.role] not in (None, spec.unit):
-            probs.append(BadValue(f"{spec.name}.unit", spec.unit,
-                                  f"{ROLE_UNITS[spec.role]} (the unit of the {spec.role} role)"))
+            probs.append(
+                BadValue(f"{spec.name}.unit", spec.unit, f"{ROLE_UNITS[spec.role]} (the unit of the {spec.role} role)")
+            )
         held.setdefault(spec.role or "", spec.name)
     return tuple(out), probs

@@ -134,21 +134,22 @@ class Family:
         known = set(self.param_names)
         for name in params:
             if name not in known:
-                probs.append(BadValue(f"{where}: {name}", params[name],
-                                     f"unknown parameter; known: {', '.join(self.param_names)}"))
+                probs.append(
+                    BadValue(
+                        f"{where}: {name}", params[name], f"unknown parameter; known: {', '.join(self.param_names)}"
+                    )
+                )
         full: dict[str, float] = {}
         for spec in self.params:
             value = params.get(spec.name, self.defaults.get(spec.name))
             if value is None:
-                probs.append(BadValue(f"{where}: {spec.name}", None,
-                                     f"missing; required {spec.allowed()}"))
+                probs.append(BadValue(f"{where}: {spec.name}", None, f"missing; required {spec.allowed()}"))
             elif not spec.check(value):
                 probs.append(BadValue(f"{where}: {spec.name}", value, spec.allowed()))
             else:
                 full[spec.name] = float(value)
         if not probs and self.check is not None:
-            probs.extend(BadValue(f"{where}: {p.field}", p.value, p.allowed)
-                         for p in self.check(full))
+            probs.extend(BadValue(f"{where}: {p.field}", p.value, p.allowed) for p in self.check(full))
         if probs:
             raise WaveError(f"invalid parameters for wave family {self.name!r}", probs)
         return full
@@ -160,25 +161,28 @@ class Family:
         in :attr:`param_names` order; x, t, L may be SX, MX or numbers.
         """
         if direction not in DIRECTIONS:
-            raise WaveError(f"unknown direction {direction!r}",
-                            [BadValue("direction", direction, f"one of {DIRECTIONS}")])
+            raise WaveError(
+                f"unknown direction {direction!r}", [BadValue("direction", direction, f"one of {DIRECTIONS}")]
+            )
         if not isinstance(p, Mapping):
             size = p.numel() if hasattr(p, "numel") else len(p)
             if size != len(self.params):
-                raise WaveError(f"wave {self.name!r}: parameter vector has the wrong size",
-                                [BadValue("p", size, f"{len(self.params)} entries: "
-                                         + ", ".join(self.param_names))])
+                raise WaveError(
+                    f"wave {self.name!r}: parameter vector has the wrong size",
+                    [BadValue("p", size, f"{len(self.params)} entries: " + ", ".join(self.param_names))],
+                )
             p = {name: p[i] for i, name in enumerate(self.param_names)}
         missing = [n for n in self.param_names if n not in p]
         if missing:
-            raise WaveError(f"wave {self.name!r}: missing parameters",
-                            [BadValue("p", missing, "a value or symbol for every parameter")])
+            raise WaveError(
+                f"wave {self.name!r}: missing parameters",
+                [BadValue("p", missing, "a value or symbol for every parameter")],
+            )
         t_eff = t if self.convention in (direction, "standing") else -t
         h = self.builder(x, t_eff, p, L)
         return ca.vertcat(*h) if self.is_3d and isinstance(h, (tuple, list)) else h
 
-    def expr_yz(self, x: Any, t: Any, p: Any, L: Any, direction: str = "tailward"
-                ) -> tuple[Any, Any]:
+    def expr_yz(self, x: Any, t: Any, p: Any, L: Any, direction: str = "tailward") -> tuple[Any, Any]:
         """Lateral and vertical components ``(h_y, h_z)`` (m); ``h_z = 0`` for a planar family."""
         h = self.expr(x, t, p, L, direction)
         if self.is_3d:
@@ -201,8 +205,12 @@ class Family:
             h_t, h_x = d(h, t), d(h, x)
             outs = ca.cse([h, h_t, h_x, d(h_t, t), d(h_x, t), d(h_x, x)])  # common subexpressions: ~25 % fewer ops
             self._cache[key] = ca.Function(
-                f"wave_{_sanitise(self.name)}_{direction}", [x, t, p, L], outs,
-                ["x", "t", "p", "L"], list(DERIVATIVE_NAMES))
+                f"wave_{_sanitise(self.name)}_{direction}",
+                [x, t, p, L],
+                outs,
+                ["x", "t", "p", "L"],
+                list(DERIVATIVE_NAMES),
+            )
         return self._cache[key]
 
     def _chunk_function(self, direction: str, derivatives: bool) -> ca.Function:
@@ -214,12 +222,12 @@ class Family:
             xb, tb = ca.SX.sym("x", 1, _BLOCK), ca.SX.sym("t", 1, _BLOCK)
             pb, Lb = ca.SX.sym("p", len(self.params)), ca.SX.sym("L")
             block = ca.Function("block", [xb, tb, pb, Lb], f.map(_BLOCK).call([xb, tb, pb, Lb]))
-            self._cache[key] = block.expand().map(
-                f.name() + "_chunk", "serial", _CHUNK_BLOCKS, [2, 3], [])
+            self._cache[key] = block.expand().map(f.name() + "_chunk", "serial", _CHUNK_BLOCKS, [2, 3], [])
         return self._cache[key]
 
-    def evaluate(self, x: Any, t: Any, p: Sequence[float], L: float,
-                 direction: str = "tailward", derivatives: bool = False) -> list[np.ndarray]:
+    def evaluate(
+        self, x: Any, t: Any, p: Sequence[float], L: float, direction: str = "tailward", derivatives: bool = False
+    ) -> list[np.ndarray]:
         """Evaluate on NumPy arrays (broadcast x and t); one array per output.
 
         With ``derivatives=False`` only ``[h]``; otherwise the six
@@ -233,9 +241,10 @@ class Family:
             raise WaveError(f"wave {self.name!r}: x and t must be finite numbers")
         pv = np.ascontiguousarray(p, dtype=float).ravel()
         if pv.size != len(self.params) or not np.isfinite(pv).all():
-            raise WaveError(f"wave {self.name!r}: bad parameter vector",
-                            [BadValue("p", pv.tolist(), f"{len(self.params)} finite numbers: "
-                                     + ", ".join(self.param_names))])
+            raise WaveError(
+                f"wave {self.name!r}: bad parameter vector",
+                [BadValue("p", pv.tolist(), f"{len(self.params)} finite numbers: " + ", ".join(self.param_names))],
+            )
         fc = self._chunk_function(direction, derivatives)
         size = _BLOCK * _CHUNK_BLOCKS
         npad = max(size, -(-n // size) * size)
@@ -248,16 +257,18 @@ class Family:
         buf.set_arg(2, memoryview(pv))
         buf.set_arg(3, memoryview(Lv))
         for s in range(0, npad, size):
-            buf.set_arg(0, memoryview(xs[s:s + size]))
-            buf.set_arg(1, memoryview(ts[s:s + size]))
+            buf.set_arg(0, memoryview(xs[s : s + size]))
+            buf.set_arg(1, memoryview(ts[s : s + size]))
             for i in range(fc.n_out()):
-                buf.set_res(i, memoryview(outs[i, s:s + size].reshape(-1)))
+                buf.set_res(i, memoryview(outs[i, s : s + size].reshape(-1)))
             run()
         outs = outs[:, :n]
         if not np.isfinite(outs).all():
             j = int(np.argwhere(~np.isfinite(outs))[0, 1])
-            raise WaveError(f"wave {self.name!r} produced a non-finite value",
-                            [BadValue("(x, t)", (float(xs[j]), float(ts[j])), "finite output")])
+            raise WaveError(
+                f"wave {self.name!r} produced a non-finite value",
+                [BadValue("(x, t)", (float(xs[j]), float(ts[j])), "finite output")],
+            )
         tail = (rows,) if self.is_3d else ()
         return [o.reshape(shape + tail) for o in outs]
 
@@ -309,20 +320,38 @@ def register_family(
     if name in _REGISTRY and not replace:
         raise WaveError(f"wave family {name!r} is already registered (pass replace=True)")
     if convention not in (*DIRECTIONS, "standing"):
-        raise WaveError(f"wave family {name!r}: unknown convention",
-                        [BadValue("convention", convention, "'tailward', 'paper' or 'standing'")])
+        raise WaveError(
+            f"wave family {name!r}: unknown convention",
+            [BadValue("convention", convention, "'tailward', 'paper' or 'standing'")],
+        )
     if components not in (1, 2):
-        raise WaveError(f"wave family {name!r}: unknown component count",
-                        [BadValue("components", components, "1 (planar) or 2 (h_y, h_z)")])
+        raise WaveError(
+            f"wave family {name!r}: unknown component count",
+            [BadValue("components", components, "1 (planar) or 2 (h_y, h_z)")],
+        )
     specs, role_probs = assign_roles(tuple(_as_spec(p) for p in params), roles)
     if role_probs:
         raise WaveError(f"wave family {name!r}: bad parameter roles", role_probs)
     names = [s.name for s in specs]
     if len(set(names)) != len(names) or {"x", "t", "L"} & set(names):
-        raise WaveError(f"wave family {name!r}: parameter names must be unique, not x/t/L",
-                        [BadValue("params", names, "unique names other than x, t, L")])
-    fam = Family(name, builder, specs, dict(defaults or {}), convention, doc, check, components,
-                 listed, study, derived_from, next(_SERIAL))
+        raise WaveError(
+            f"wave family {name!r}: parameter names must be unique, not x/t/L",
+            [BadValue("params", names, "unique names other than x, t, L")],
+        )
+    fam = Family(
+        name,
+        builder,
+        specs,
+        dict(defaults or {}),
+        convention,
+        doc,
+        check,
+        components,
+        listed,
+        study,
+        derived_from,
+        next(_SERIAL),
+    )
     try:
         h = fam.expr(ca.SX.sym("x"), ca.SX.sym("t"), ca.SX.sym("p", len(specs)), ca.SX.sym("L"))
         ok = isinstance(h, (ca.SX, ca.MX, float, int)) and ca.SX(h).shape == (components, 1)
@@ -330,8 +359,9 @@ def register_family(
         raise WaveError(f"wave family {name!r}: builder failed on CasADi symbols: {exc}") from exc
     if not ok:
         want = "scalar casadi.SX" if components == 1 else "a pair (h_y, h_z) of scalar SX"
-        raise WaveError(f"wave family {name!r}: builder must return {want}",
-                        [BadValue("builder", type(h).__name__, want)])
+        raise WaveError(
+            f"wave family {name!r}: builder must return {want}", [BadValue("builder", type(h).__name__, want)]
+        )
     _REGISTRY[name] = fam
     return fam
 
@@ -352,9 +382,9 @@ def get_family(name: str) -> Family:
             fam = resolve(name)
             if fam is not None:
                 return fam
-        raise WaveError(f"unknown wave family {name!r}",
-                        [BadValue("family", name, f"one of {', '.join(sorted(_REGISTRY))}")]
-                        ) from None
+        raise WaveError(
+            f"unknown wave family {name!r}", [BadValue("family", name, f"one of {', '.join(sorted(_REGISTRY))}")]
+        ) from None
 
 
 def add_resolver(resolve: Callable[[str], Family | None]) -> None:

@@ -35,10 +35,19 @@ def _derive(base: Family) -> Family:
         h = base.builder(x, t, p, L)
         return tuple(p["gain"] * c for c in h) if base.is_3d else p["gain"] * h
 
-    return register_family(base.name + GAIN_SUFFIX, builder, [*base.params, _GAIN],
-                           {**base.defaults, "gain": 1.0}, convention=base.convention,
-                           doc=f"{base.name} times a gain", check=None, components=base.components,
-                           replace=True, listed=False, derived_from=base)
+    return register_family(
+        base.name + GAIN_SUFFIX,
+        builder,
+        [*base.params, _GAIN],
+        {**base.defaults, "gain": 1.0},
+        convention=base.convention,
+        doc=f"{base.name} times a gain",
+        check=None,
+        components=base.components,
+        replace=True,
+        listed=False,
+        derived_from=base,
+    )
 
 
 def _resolve_scaled(name: str) -> Family | None:

@@ -46,10 +46,8 @@ __all__ = ["ROLL_SUFFIX", "SPATIAL_FAMILIES", "helical", "rolled_family"]
 #: A family name ending in this is the planar family before it in a rolled plane.
 ROLL_SUFFIX = "+roll"
 
-HANDEDNESS = ParamSpec("handedness", "1", "+1 right-handed helix, -1 left-handed",
-                       lo=-1.0, hi=1.0, integer=True)
-ROLL = ParamSpec("roll", "rad", "roll of the wave's plane about the body axis, +y toward +z",
-                 lo=-math.pi, hi=math.pi)
+HANDEDNESS = ParamSpec("handedness", "1", "+1 right-handed helix, -1 left-handed", lo=-1.0, hi=1.0, integer=True)
+ROLL = ParamSpec("roll", "rad", "roll of the wave's plane about the body axis, +y toward +z", lo=-math.pi, hi=math.pi)
 HELICAL_DEFAULTS = {"c1": 0.002, "c2": 0.00835, "c3": 0.346, "f": 1.1, "handedness": 1.0}
 
 
@@ -77,18 +75,31 @@ def rolled_family(base_name: str) -> Family:
         return existing
     base = get_family(base_name)
     if base.is_3d or "roll" in base.param_names:
-        raise WaveError(f"only a planar family can be rolled: {base_name!r} is 3-D",
-                        [BadValue("family", name, "<planar family>+roll")])
+        raise WaveError(
+            f"only a planar family can be rolled: {base_name!r} is 3-D",
+            [BadValue("family", name, "<planar family>+roll")],
+        )
 
     def builder(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> tuple[Any, Any]:
         h = base.builder(x, t, p, L)
         return h * ca.cos(p["roll"]), h * ca.sin(p["roll"])
 
-    doc = (f"{base_name} in a plane rolled by `roll` (rad) about the body axis: "
-           f"h_y = h cos(roll), h_z = h sin(roll).\n\n{base.doc}")
-    return register_family(name, builder, (*base.params, ROLL), {**base.defaults, "roll": 0.0},
-                           convention=base.convention, doc=doc, check=base.check, components=2,
-                           replace=True, derived_from=base)
+    doc = (
+        f"{base_name} in a plane rolled by `roll` (rad) about the body axis: "
+        f"h_y = h cos(roll), h_z = h sin(roll).\n\n{base.doc}"
+    )
+    return register_family(
+        name,
+        builder,
+        (*base.params, ROLL),
+        {**base.defaults, "roll": 0.0},
+        convention=base.convention,
+        doc=doc,
+        check=base.check,
+        components=2,
+        replace=True,
+        derived_from=base,
+    )
 
 
 def _resolve_rolled(name: str) -> Family | None:
@@ -102,15 +113,24 @@ def _resolve_rolled(name: str) -> Family | None:
 
 
 def _register_spatial() -> tuple[str, ...]:
-    register_family("helical", helical,
-                    (ParamSpec("c1", "1", "linear envelope coefficient"),
-                     ParamSpec("c2", "1/m", "quadratic envelope coefficient"),
-                     ParamSpec("c3", "1/m^2", "cubic envelope coefficient"),
-                     ParamSpec("k", "rad/m", "wave number 2π/λ", lo=0.0, role=WAVE_NUMBER),
-                     ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True, role=FREQUENCY),
-                     HANDEDNESS),
-                    HELICAL_DEFAULTS, convention="paper", doc=helical.__doc__ or "",
-                    check=_nonzero_handedness, replace=True, components=2)
+    register_family(
+        "helical",
+        helical,
+        (
+            ParamSpec("c1", "1", "linear envelope coefficient"),
+            ParamSpec("c2", "1/m", "quadratic envelope coefficient"),
+            ParamSpec("c3", "1/m^2", "cubic envelope coefficient"),
+            ParamSpec("k", "rad/m", "wave number 2π/λ", lo=0.0, role=WAVE_NUMBER),
+            ParamSpec("f", "Hz", "tail-beat frequency", lo=0.0, lo_open=True, role=FREQUENCY),
+            HANDEDNESS,
+        ),
+        HELICAL_DEFAULTS,
+        convention="paper",
+        doc=helical.__doc__ or "",
+        check=_nonzero_handedness,
+        replace=True,
+        components=2,
+    )
     add_resolver(_resolve_rolled)
     rolled_family("lh-cubic")
     register_nurbs3d_family("nurbs3d-quadratic", degree=2, n_points=4, replace=True)

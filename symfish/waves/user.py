@@ -26,11 +26,28 @@ __all__ = ["CASADI_MODULE", "sympy_builder", "register_sympy_family"]
 
 #: SymPy function name → CasADi function, used by ``sympy.lambdify``.
 CASADI_MODULE: dict[str, Any] = {
-    "sin": ca.sin, "cos": ca.cos, "tan": ca.tan, "exp": ca.exp, "log": ca.log,
-    "sqrt": ca.sqrt, "Abs": ca.fabs, "sinh": ca.sinh, "cosh": ca.cosh, "tanh": ca.tanh,
-    "asin": ca.asin, "acos": ca.acos, "atan": ca.atan, "atan2": ca.atan2,
-    "sign": ca.sign, "floor": ca.floor, "ceiling": ca.ceil, "Min": ca.fmin, "Max": ca.fmax,
-    "sinc": sinc, "pi": math.pi, "E": math.e,
+    "sin": ca.sin,
+    "cos": ca.cos,
+    "tan": ca.tan,
+    "exp": ca.exp,
+    "log": ca.log,
+    "sqrt": ca.sqrt,
+    "Abs": ca.fabs,
+    "sinh": ca.sinh,
+    "cosh": ca.cosh,
+    "tanh": ca.tanh,
+    "asin": ca.asin,
+    "acos": ca.acos,
+    "atan": ca.atan,
+    "atan2": ca.atan2,
+    "sign": ca.sign,
+    "floor": ca.floor,
+    "ceiling": ca.ceil,
+    "Min": ca.fmin,
+    "Max": ca.fmax,
+    "sinc": sinc,
+    "pi": math.pi,
+    "E": math.e,
 }
 
 
@@ -49,12 +66,13 @@ def sympy_builder(expr: sp.Expr, params: Sequence[str]) -> Any:
     free = sorted(str(s) for s in expr.free_symbols)
     unknown = [s for s in free if s not in names]
     if unknown:
-        raise WaveError("SymPy wave uses unknown symbols",
-                        [BadValue("symbols", unknown, f"only {', '.join(names)}")])
+        raise WaveError("SymPy wave uses unknown symbols", [BadValue("symbols", unknown, f"only {', '.join(names)}")])
     funcs = sorted({type(f).__name__ for f in expr.atoms(sp.Function)} - set(CASADI_MODULE))
     if funcs:
-        raise WaveError("SymPy wave uses functions without a CasADi translation",
-                        [BadValue("functions", funcs, f"one of {', '.join(CASADI_MODULE)}")])
+        raise WaveError(
+            "SymPy wave uses functions without a CasADi translation",
+            [BadValue("functions", funcs, f"one of {', '.join(CASADI_MODULE)}")],
+        )
     fn = sp.lambdify([sp.Symbol(n) for n in names], expr, modules=[CASADI_MODULE])
 
     def builder(x: Any, t: Any, p: Mapping[str, Any], L: Any) -> Any:
@@ -81,5 +99,6 @@ def register_sympy_family(
     """
     names = [p.name if isinstance(p, ParamSpec) else str(p) for p in params]
     builder = sympy_builder(expr, names)
-    return register_family(name, builder, params, defaults, convention=convention,
-                           doc=builder.__doc__ or "", replace=replace, roles=roles)
+    return register_family(
+        name, builder, params, defaults, convention=convention, doc=builder.__doc__ or "", replace=replace, roles=roles
+    )

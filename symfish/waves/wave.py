@@ -59,8 +59,10 @@ class Wave:
     def __post_init__(self) -> None:
         fam = get_family(self.family)
         if self.direction not in ("tailward", "paper"):
-            raise WaveError(f"wave {self.family!r}: unknown direction",
-                            [BadValue("direction", self.direction, "'tailward' or 'paper'")])
+            raise WaveError(
+                f"wave {self.family!r}: unknown direction",
+                [BadValue("direction", self.direction, "'tailward' or 'paper'")],
+            )
         full = fam.validate(dict(self.params), self.L)
         object.__setattr__(self, "params", full)
         object.__setattr__(self, "L", float(self.L))
@@ -92,8 +94,10 @@ class Wave:
         """Tail-beat period 1/f (s); WaveError if the family has no frequency role."""
         f = self.frequency_hz
         if f is None:
-            raise WaveError(f"wave {self.family!r} has no frequency parameter (role 'frequency')",
-                            [BadValue("frequency", None, "a period needs a frequency > 0 (Hz)")])
+            raise WaveError(
+                f"wave {self.family!r} has no frequency parameter (role 'frequency')",
+                [BadValue("frequency", None, "a period needs a frequency > 0 (Hz)")],
+            )
         return 1.0 / f
 
     @property

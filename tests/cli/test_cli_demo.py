@@ -11,12 +11,21 @@ from symfish.cli import demo, main
 from symfish.errors import SimulationError
 
 FILES = [
-    "poses.png", "codegen/paper_fish/paper_fish.c",
-    "paper_fish-lh-cubic.csv", "paper_fish-lh-cubic.json", "paper_fish-lh-cubic.h",
-    "gait/midline.png", "gait/joint_angles.png", "gait/torques.png",
-    "p2p/p2p.csv", "p2p/p2p.png",
-    "ore/ore.csv", "ore/ore_map.png", "ore/ore_lines.png",
-    "p2p3d/p2p.csv", "p2p3d/p2p.png",
+    "poses.png",
+    "codegen/paper_fish/paper_fish.c",
+    "paper_fish-lh-cubic.csv",
+    "paper_fish-lh-cubic.json",
+    "paper_fish-lh-cubic.h",
+    "gait/midline.png",
+    "gait/joint_angles.png",
+    "gait/torques.png",
+    "p2p/p2p.csv",
+    "p2p/p2p.png",
+    "ore/ore.csv",
+    "ore/ore_map.png",
+    "ore/ore_lines.png",
+    "p2p3d/p2p.csv",
+    "p2p3d/p2p.png",
 ]
 
 
@@ -51,10 +60,14 @@ def test_demo_writes_every_stage(quick_demo):
 
 def test_demo_prints_stage_headers_and_files(quick_demo):
     _, text, out = quick_demo
-    for header in ("1. dynamics", "2. gait", "3. swimming: closed-loop point-to-point",
-                   "4. swimming: operating region",
-                   "7. 3-D manoeuvre: paper_fish_3d, 0.2 m deeper and 90° to the side",
-                   "paper_fish is planar: the bundled 6-DOF fish paper_fish_3d swims this stage"):
+    for header in (
+        "1. dynamics",
+        "2. gait",
+        "3. swimming: closed-loop point-to-point",
+        "4. swimming: operating region",
+        "7. 3-D manoeuvre: paper_fish_3d, 0.2 m deeper and 90° to the side",
+        "paper_fish is planar: the bundled 6-DOF fish paper_fish_3d swims this stage",
+    ):
         assert header in text
     assert "servo check (torque-speed envelope): PASSED" in text
     assert "coarse demo grid" in text and "demo finished" in text

@@ -27,8 +27,20 @@ def test_taper5_stage_2_passes_with_a_scaled_default(tmp_path, monkeypatch, caps
 
 def test_demo_takes_the_gait_verbs_wave_options(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(demo, "STAGES", [demo.stage_gait])
-    args = ["demo", "--quick", "--model", str(TAPER5), "--out", str(tmp_path), "--c3", "0.12", "--f", "0.9",
-            "--param", "c2=0.003"]
+    args = [
+        "demo",
+        "--quick",
+        "--model",
+        str(TAPER5),
+        "--out",
+        str(tmp_path),
+        "--c3",
+        "0.12",
+        "--f",
+        "0.9",
+        "--param",
+        "c2=0.003",
+    ]
     assert main(args) == 0
     params = read_table(tmp_path / "taper5-lh-cubic.json").metadata["wave"]["parameters"]
     assert params["c3"] == 0.12 and params["f"] == 0.9 and params["c2"] == 0.003

@@ -53,8 +53,11 @@ def test_c_header_defines_and_compiles(tmp_path):
     rc, path = _export(tmp_path, "table.h", "--format", "h")
     assert rc == 0
     text = path.read_text()
-    for line in ("#define SYMFISH_TABLE_JOINTS 2", "#define SYMFISH_TABLE_LENGTH 46",
-                 "#define SYMFISH_TABLE_RATE_HZ 50"):
+    for line in (
+        "#define SYMFISH_TABLE_JOINTS 2",
+        "#define SYMFISH_TABLE_LENGTH 46",
+        "#define SYMFISH_TABLE_RATE_HZ 50",
+    ):
         assert line in text
     assert "PROGMEM = {" in text and "#define SYMFISH_TABLE_CRC16 0x" in text
     if shutil.which("gcc"):

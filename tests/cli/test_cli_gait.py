@@ -10,8 +10,21 @@ from symfish.cli import main
 from symfish.model import load_model
 
 PNG = b"\x89PNG\r\n\x1a\n"
-PAPER = ["paper_fish", "--wave", "lh-cubic", "--c1", "0.002", "--c2", "0.00835", "--c3", "0.346",
-         "--f", "1.1", "--rate", "200"]
+PAPER = [
+    "paper_fish",
+    "--wave",
+    "lh-cubic",
+    "--c1",
+    "0.002",
+    "--c2",
+    "0.00835",
+    "--c3",
+    "0.346",
+    "--f",
+    "1.1",
+    "--rate",
+    "200",
+]
 
 
 def test_paper_wave_passes_and_writes_plots(tmp_path, capsys):
@@ -45,13 +58,16 @@ def test_big_amplitude_fails_the_servo_check_with_exit_1(tmp_path, capsys):
     assert (tmp_path / "torques.png").exists()  # the plots show what failed
 
 
-@pytest.mark.parametrize(("option", "named"), [
-    (["--f", "-1"], "f = -1.0"),
-    (["--param", "foo=2"], "foo = 2.0: unknown parameter"),
-    (["--param", "N"], "--param = 'N'"),
-    (["--wave", "no-such-wave"], "'no-such-wave'"),
-    (["--wave", "lh-quadratic", "--c3", "0.3"], "c3 = 0.3: unknown parameter"),
-])
+@pytest.mark.parametrize(
+    ("option", "named"),
+    [
+        (["--f", "-1"], "f = -1.0"),
+        (["--param", "foo=2"], "foo = 2.0: unknown parameter"),
+        (["--param", "N"], "--param = 'N'"),
+        (["--wave", "no-such-wave"], "'no-such-wave'"),
+        (["--wave", "lh-quadratic", "--c3", "0.3"], "c3 = 0.3: unknown parameter"),
+    ],
+)
 def test_bad_wave_parameter_is_exit_2_naming_it(tmp_path, capsys, option, named):
     assert main(["gait", *PAPER, *option, "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
@@ -60,8 +76,20 @@ def test_bad_wave_parameter_is_exit_2_naming_it(tmp_path, capsys, option, named)
 
 
 def test_other_family_with_param_option(tmp_path, capsys):
-    args = ["gait", "paper_fish", "--wave", "dirichlet", "--param", "N=2", "--rate", "200",
-            "--method", "closed-form", "--out", str(tmp_path)]
+    args = [
+        "gait",
+        "paper_fish",
+        "--wave",
+        "dirichlet",
+        "--param",
+        "N=2",
+        "--rate",
+        "200",
+        "--method",
+        "closed-form",
+        "--out",
+        str(tmp_path),
+    ]
     assert main(args) == 0
     text = capsys.readouterr().out
     assert "dirichlet(c1=0.002, c2=0.00835, k=" in text and "N=2)" in text

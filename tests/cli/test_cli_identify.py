@@ -20,7 +20,7 @@ from symfish.markers.midline import chain_polyline
 from symfish.model import bundled_model_path, load_model
 
 FPS, N, WARM = 30.0, 121, 60
-FRICTION = 0.045                      # the synthetic water: the file's values except Cf
+FRICTION = 0.045  # the synthetic water: the file's values except Cf
 
 
 def _recording(replay, path, f: float) -> None:
@@ -42,9 +42,18 @@ def _recording(replay, path, f: float) -> None:
     c = np.array([1.0, 1.5, FRICTION, 1.0])
     poses = run_case(replay, Truth, c, with_jacobian=False).poses[WARM:]
     assert truth.gait is gait
-    V = chain_polyline(chain, fourier_basis(t, f, 1) @ coeffs.T)          # nose, joint 1, joint 2, tip
-    local = np.stack([V[:, 0], np.stack([np.full(N, 0.1), np.zeros(N)], 1), (V[:, 1] + V[:, 2]) / 2, V[:, 2],
-                      (V[:, 2] + V[:, 3]) / 2, V[:, 3]], 1)
+    V = chain_polyline(chain, fourier_basis(t, f, 1) @ coeffs.T)  # nose, joint 1, joint 2, tip
+    local = np.stack(
+        [
+            V[:, 0],
+            np.stack([np.full(N, 0.1), np.zeros(N)], 1),
+            (V[:, 1] + V[:, 2]) / 2,
+            V[:, 2],
+            (V[:, 2] + V[:, 3]) / 2,
+            V[:, 3],
+        ],
+        1,
+    )
     e = np.stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])], 1)
     n = np.stack([-e[:, 1], e[:, 0]], 1)
     nose = poses[:, :2] + model.links[0].length_m * e
@@ -78,18 +87,18 @@ def test_identify_then_predict(recordings, tmp_path, capsys):
     assert doc["values"][0] == pytest.approx(FRICTION, rel=0.25)
     assert doc["rollouts"] >= 2 and doc["jacobian_evaluations"] >= 1
     assert (tmp_path / "identify.png").stat().st_size > 10_000
-    for rec in doc["recordings"]:                           # within a beat: the replay is the recording
+    for rec in doc["recordings"]:  # within a beat: the replay is the recording
         b = rec["within_beat"]
         assert b["tip_amplitude_ratio"] == pytest.approx(1.0, abs=0.03) and abs(b["tip_phase_deg"]) < 5.0
         # measured: 16.3° / 16.9° and 16.4° / 16.9° (the fitted water is the truth's to ~16 % in Cf)
         assert b["yaw_amplitude_simulated_deg"] == pytest.approx(b["yaw_amplitude_measured_deg"], rel=0.1)
-    calibrated = load_model(tmp_path / "paper_fish-calibrated.toml")      # round-trips through load_model
+    calibrated = load_model(tmp_path / "paper_fish-calibrated.toml")  # round-trips through load_model
     assert calibrated.water.friction_coefficient == pytest.approx(doc["values"][0], rel=1e-12)
     assert hashlib.sha256(bundled_model_path("paper_fish").read_bytes()).hexdigest() == before
     text = (tmp_path / "paper_fish-calibrated.toml").read_text()
     assert "[provenance]" in text and hashlib.sha256(recordings[0].read_bytes()).hexdigest() in text
 
-    ds = open_result(tmp_path / "identify.nc")              # the fit as a labelled Dataset
+    ds = open_result(tmp_path / "identify.nc")  # the fit as a labelled Dataset
     assert list(ds["value"].coords["coefficient"].values) == ["friction"]
     assert ds["value"].values[0] == doc["values"][0] and ds["std_error"].values[0] == doc["std_errors"][0]
     assert ds["correlation"].dims == ("coefficient", "coefficient_2") and ds["value"].attrs["units"] == "1"
@@ -98,23 +107,46 @@ def test_identify_then_predict(recordings, tmp_path, capsys):
     assert list(ds["recording_sha256"].values) == [hashlib.sha256(p.read_bytes()).hexdigest() for p in recordings]
 
     js, nc = tmp_path / "predict.json", tmp_path / "predict.nc"
-    assert main(["predict", str(tmp_path / "paper_fish-calibrated.toml"), *common, "--json", str(js),
-                 "--nc", str(nc), "--plot", str(tmp_path / "speeds.png")]) == 0
+    assert (
+        main(
+            [
+                "predict",
+                str(tmp_path / "paper_fish-calibrated.toml"),
+                *common,
+                "--json",
+                str(js),
+                "--nc",
+                str(nc),
+                "--plot",
+                str(tmp_path / "speeds.png"),
+            ]
+        )
+        == 0
+    )
     rows = json.loads(js.read_text())["recordings"]
     pred = open_result(nc)
     assert pred["predicted_speed"].attrs["units"] == "m/s" and pred.attrs["study"] == "predict"
     assert pred["error"].values.tolist() == [r["error_pct"] for r in rows]
     assert pred["measured_speed"].values.tolist() == [r["measured_speed_m_s"] for r in rows]
-    assert [set(r) for r in rows] == [{"file", "tail_beat_hz", "measured_speed_m_s", "predicted_speed_m_s",
-                                       "predicted_speed_low_m_s", "predicted_speed_high_m_s", "error_pct"}] * 2
+    assert [set(r) for r in rows] == [
+        {
+            "file",
+            "tail_beat_hz",
+            "measured_speed_m_s",
+            "predicted_speed_m_s",
+            "predicted_speed_low_m_s",
+            "predicted_speed_high_m_s",
+            "error_pct",
+        }
+    ] * 2
     assert all(abs(r["error_pct"]) < 5 for r in rows)
-    for r in rows:                                          # the calibrated file's covariance gives the bands
+    for r in rows:  # the calibrated file's covariance gives the bands
         assert r["predicted_speed_low_m_s"] < r["predicted_speed_m_s"] < r["predicted_speed_high_m_s"]
     assert pred["predicted_speed_low"].values.tolist() == [r["predicted_speed_low_m_s"] for r in rows]
     cal = read_calibration(calibrated)
     assert cal.covariance.shape == (1, 1) and cal.covariance[0, 0] == pytest.approx(doc["covariance"][0][0])
     assert cal.tail_beat_hz == tuple(doc["band"]["tail_beat_hz"]) and cal.tail_beat_hz[0] < cal.tail_beat_hz[1]
-    assert main(["predict", "paper_fish", *common, "--json", str(js)]) == 0   # no calibration: no bands
+    assert main(["predict", "paper_fish", *common, "--json", str(js)]) == 0  # no calibration: no bands
     assert "no 95 % bands" in capsys.readouterr().out
     assert all(r["predicted_speed_low_m_s"] is None for r in json.loads(js.read_text())["recordings"])
     assert (tmp_path / "speeds.png").is_file()

@@ -74,14 +74,15 @@ def test_the_library_swims_the_default_wave_the_cli_swims(tmp_path, monkeypatch)
     default = inspect.signature(run_p2p).parameters["wave"].default
     assert default is P2P_WAVE and p2p["wave"] == P2P_WAVE
     for family in p2p_families():  # each family at the study's frequency, wavelength and amplitude
-        one = [wave_params(model, SwimWave(family, w.f_hz, w.wavelength_L, w.tail_amplitude_L))
-               for w in (p2p["wave"], default)]
+        one = [
+            wave_params(model, SwimWave(family, w.f_hz, w.wavelength_L, w.tail_amplitude_L))
+            for w in (p2p["wave"], default)
+        ]
         assert one[0].tolist() == one[1].tolist()
 
 
 def test_swim_swims_the_wave_the_options_name(tmp_path, capsys):
-    args = ["swim", "--c3", "0.2", "--f", "1.3", "--duration", "1", "--dt", "0.002",
-            "--out", str(tmp_path)]
+    args = ["swim", "--c3", "0.2", "--f", "1.3", "--duration", "1", "--dt", "0.002", "--out", str(tmp_path)]
     assert main(args) == 0
     assert "lh-cubic(c1=0.002, c2=0.00835, c3=0.2, k=14.6975, f=1.3)" in capsys.readouterr().out
 
@@ -134,12 +135,11 @@ def test_demo_model_is_used_by_every_stage(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr("symfish.swim.run_p2p", p2p)  # the stages import these when they run
     monkeypatch.setattr("symfish.swim.run_sweep", sweep)
     monkeypatch.setattr("symfish.optimize.run.run_optimize", optimize)
-    monkeypatch.setattr(demo, "STAGES", [demo.stage_gait, demo.stage_p2p, demo.stage_ore,
-                                         demo.stage_optimize])
+    monkeypatch.setattr(demo, "STAGES", [demo.stage_gait, demo.stage_p2p, demo.stage_ore, demo.stage_optimize])
     assert main(["demo", "--quick", "--model", str(USER_FISH), "--out", str(tmp_path)]) == 1
     table = read_table(tmp_path / "four_joint_fish-lh-cubic.json")
     assert table.joint_names == ("yaw1", "yaw2", "yaw3", "yaw4")
-    assert not (tmp_path / "four_joint_fish-lh-cubic.h").exists()   # no board plays 4 joints
+    assert not (tmp_path / "four_joint_fish-lh-cubic.h").exists()  # no board plays 4 joints
     assert seen["p2p"] == seen["ore"] == str(USER_FISH)
     optimised = seen["optimize"]
     assert optimised.name == "four_joint_fish" and optimised.n_joints == 4
@@ -158,8 +158,7 @@ def test_tables_leave_out_the_c_header_only_when_no_board_plays_them():
     tables = {}
     for name in ("paper_fish", str(USER_FISH)):
         model = load_model(name)
-        tables[name] = gait_table(model, wave_for(model.body_length_m),
-                                  options=GaitOptions(rate_hz=200.0)).table
+        tables[name] = gait_table(model, wave_for(model.body_length_m), options=GaitOptions(rate_hz=200.0)).table
     assert playable_formats(tables["paper_fish"]) == (TABLE_FORMATS, [])
     formats, notes = playable_formats(tables[str(USER_FISH)])
     assert "h" not in formats and set(formats) == set(TABLE_FORMATS) - {"h"}

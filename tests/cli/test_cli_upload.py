@@ -73,13 +73,11 @@ def test_upload_refuses_a_csv_without_integrity_lines(tmp_path, capsys):
     fields = lines[row].split(",")
     fields[1] = str(int(fields[1]) + 7)
     lines[row] = ",".join(fields)
-    path.write_text("".join(line for line in lines
-                            if not line.startswith(("# crc16:", "# samples_sha256:"))))
+    path.write_text("".join(line for line in lines if not line.startswith(("# crc16:", "# samples_sha256:"))))
     assert main(["upload", str(path), "--port", "/dev/does-not-exist", "--dry-run"]) == 2
     err = capsys.readouterr().err
     assert "crc16" in err and "gait.csv" in err and "--allow-unverified" in err
-    assert main(["upload", str(path), "--port", "/dev/does-not-exist", "--dry-run",
-                 "--allow-unverified"]) == 0
+    assert main(["upload", str(path), "--port", "/dev/does-not-exist", "--dry-run", "--allow-unverified"]) == 0
     out = capsys.readouterr().out
     assert "unverified" in out and "would send" in out
 

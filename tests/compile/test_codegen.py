@@ -46,10 +46,12 @@ def test_jit_library_matches_interpreted_and_is_reused():
         q, dq, ddq = rng.normal(size=(3, dyn.n_q))
         for name in ("mass_matrix", "inverse_dynamics"):
             args = (q,) if name == "mass_matrix" else (q, dq, ddq)
-            np.testing.assert_allclose(np.array(jit.functions[name](*args)),
-                                       np.array(dyn.functions[name](*args)), rtol=1e-13, atol=1e-15)
-            np.testing.assert_allclose(np.array(again.functions[name](*args)),
-                                       np.array(dyn.functions[name](*args)), rtol=1e-13, atol=1e-15)
+            np.testing.assert_allclose(
+                np.array(jit.functions[name](*args)), np.array(dyn.functions[name](*args)), rtol=1e-13, atol=1e-15
+            )
+            np.testing.assert_allclose(
+                np.array(again.functions[name](*args)), np.array(dyn.functions[name](*args)), rtol=1e-13, atol=1e-15
+            )
 
 
 @pytest.mark.parametrize("threads", [1, 2])

@@ -26,8 +26,8 @@ def _symbolic_c_and_h(sym):
     symbols.update({str(s): q[i] for i, s in enumerate(sym.kin.q)})
     symbols.update({str(s): dq[i] for i, s in enumerate(sym.kin.dq)})
     flat = to_casadi(list(sym.C) + list(sym.h), symbols)
-    C = ca.reshape(ca.vertcat(*flat[:nq * nq]), nq, nq).T
-    return ca.Function("sym", [q, dq], [C, ca.vertcat(*flat[nq * nq:])])
+    C = ca.reshape(ca.vertcat(*flat[: nq * nq]), nq, nq).T
+    return ca.Function("sym", [q, dq], [C, ca.vertcat(*flat[nq * nq :])])
 
 
 @pytest.mark.parametrize("water", [True, False])
@@ -81,8 +81,10 @@ def test_ddot_minus_2c_is_exactly_skew_and_d_exactly_symmetric() -> None:
 def test_function_names_and_sizes_are_unchanged() -> None:
     dyn = compile_dynamics(derive_dynamics(load_model("paper_fish")))
     assert set(dyn.functions) == {*FUNCTION_NAMES, "inverse_dynamics_lagrange"}
-    io = {name: ([f.name_in(i) for i in range(f.n_in())], [f.name_out(i) for i in range(f.n_out())])
-          for name, f in dyn.functions.items()}
+    io = {
+        name: ([f.name_in(i) for i in range(f.n_in())], [f.name_out(i) for i in range(f.n_out())])
+        for name, f in dyn.functions.items()
+    }
     assert io["coriolis_matrix"] == (["q", "dq"], ["C"])
     assert io["bias"] == (["q", "dq"], ["bias"])
     assert io["inverse_dynamics"] == (["q", "dq", "ddq"], ["tau"])

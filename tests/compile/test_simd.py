@@ -27,8 +27,7 @@ def _inputs(f: ca.Function, n: int, seed: int) -> list[np.ndarray]:
     out = []
     for i in range(f.n_in()):
         scale = np.pi if f.name_in(i) == "q" else 1.0
-        out.append(rng.uniform(-scale, scale, (n, f.nnz_in(i))) if scale != 1.0
-                   else rng.normal(size=(n, f.nnz_in(i))))
+        out.append(rng.uniform(-scale, scale, (n, f.nnz_in(i))) if scale != 1.0 else rng.normal(size=(n, f.nnz_in(i))))
     return out
 
 
@@ -43,13 +42,13 @@ def _reference(f: ca.Function, ins: list[np.ndarray]) -> list[np.ndarray]:
 
 
 def _worst(ours: list[np.ndarray], ref: list[np.ndarray]) -> float:
-    return max(float(np.max(np.abs(o - r)) / np.max(np.abs(r)))
-               for o, r in zip(ours, ref, strict=True))
+    return max(float(np.max(np.abs(o - r)) / np.max(np.abs(r))) for o, r in zip(ours, ref, strict=True))
 
 
 @pytest.mark.parametrize("name", bundled_models())
-@pytest.mark.parametrize("function", ["mass_matrix", "inverse_dynamics", "bias", "coriolis_matrix",
-                                      "forward_dynamics", "jacobians"])
+@pytest.mark.parametrize(
+    "function", ["mass_matrix", "inverse_dynamics", "bias", "coriolis_matrix", "forward_dynamics", "jacobians"]
+)
 def test_simd_matches_casadi(name: str, function: str) -> None:
     model = load_model(name)
     f = build_dynamics(model).functions[function]
@@ -92,7 +91,7 @@ def test_unsupported_operation_falls_back_to_scalar_loop() -> None:
 
 def test_mx_function_is_expanded() -> None:
     x = ca.MX.sym("x", 3)
-    f = ca.Function("mx_fn", [x], [ca.sin(x) * ca.cos(x[0]) + x ** 2])
+    f = ca.Function("mx_fn", [x], [ca.sin(x) * ca.cos(x[0]) + x**2])
     batch = BatchedFunction(f, threads=1)
     assert batch.kernel == "simd"
     ins = _inputs(f, 40, seed=1)

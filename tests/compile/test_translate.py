@@ -21,8 +21,15 @@ def _eval(expr_sx, x_sx, value):
 @pytest.mark.parametrize("lib", [sp, se])
 def test_functions_and_powers_match_numeric_evaluation(lib):
     a = lib.Symbol("a")
-    exprs = [lib.sin(a) ** 2 + lib.cos(a) ** 3, lib.sqrt(a) / (1 + a), lib.exp(-a) * lib.atan(a),
-             a ** lib.Rational(3, 2), lib.Abs(a - 2) + lib.pi, a ** -2, lib.tanh(a) * lib.log(a)]
+    exprs = [
+        lib.sin(a) ** 2 + lib.cos(a) ** 3,
+        lib.sqrt(a) / (1 + a),
+        lib.exp(-a) * lib.atan(a),
+        a ** lib.Rational(3, 2),
+        lib.Abs(a - 2) + lib.pi,
+        a**-2,
+        lib.tanh(a) * lib.log(a),
+    ]
     x = ca.SX.sym("x")
     out = to_casadi(exprs, {"a": x})
     for e, sx in zip(exprs, out, strict=True):
@@ -39,12 +46,17 @@ def test_cse_and_memo_share_subexpressions():
     with_cse = ca.Function("f", [x, y], to_casadi(exprs, {"a": x, "b": y}))
     without = ca.Function("g", [x, y], to_casadi(exprs, {"a": x, "b": y}, cse=False))
     assert with_cse.n_instructions() <= without.n_instructions() <= 16
-    naive = ca.Function("h", [x, y], [(ca.sin(x) * ca.cos(y) + x * y) ** 2 + 1,
-                                      2 * (ca.sin(x) * ca.cos(y) + x * y) ** 2,
-                                      ca.sin((ca.sin(x) * ca.cos(y) + x * y) ** 2)])
+    naive = ca.Function(
+        "h",
+        [x, y],
+        [
+            (ca.sin(x) * ca.cos(y) + x * y) ** 2 + 1,
+            2 * (ca.sin(x) * ca.cos(y) + x * y) ** 2,
+            ca.sin((ca.sin(x) * ca.cos(y) + x * y) ** 2),
+        ],
+    )
     assert with_cse.n_instructions() < naive.n_instructions()
-    np.testing.assert_allclose(np.array(with_cse(0.3, 0.4)).ravel(),
-                               np.array(without(0.3, 0.4)).ravel())
+    np.testing.assert_allclose(np.array(with_cse(0.3, 0.4)).ravel(), np.array(without(0.3, 0.4)).ravel())
 
 
 def test_numbers_and_constants_fold():

@@ -20,8 +20,10 @@ from tests.helpers.derive import chain_model, compiled, evaluate
 
 def _lateral_added_mass(model: FishModel) -> float:
     w = model.water
-    return sum(w.added_mass_coefficient * 0.25 * math.pi * w.density_kg_m3 * link.span_m**2
-               * link.length_m for link in model.links)
+    return sum(
+        w.added_mass_coefficient * 0.25 * math.pi * w.density_kg_m3 * link.span_m**2 * link.length_m
+        for link in model.links
+    )
 
 
 @pytest.mark.parametrize("name", ["paper_fish", "fish_4link"])

@@ -47,9 +47,12 @@ def reference_frames(model: FishModel, q: np.ndarray) -> list[np.ndarray]:
         nb = 6
     frames = [T]
     for i, j in enumerate(model.joints):
-        row = (_h(_rot("z", j.theta_offset_rad + q[nb + i]), [0, 0, 0])
-               @ _h(np.eye(3), [0, 0, j.d_m]) @ _h(np.eye(3), [j.a_m, 0, 0])
-               @ _h(_rot("x", j.alpha_rad), [0, 0, 0]))
+        row = (
+            _h(_rot("z", j.theta_offset_rad + q[nb + i]), [0, 0, 0])
+            @ _h(np.eye(3), [0, 0, j.d_m])
+            @ _h(np.eye(3), [j.a_m, 0, 0])
+            @ _h(_rot("x", j.alpha_rad), [0, 0, 0])
+        )
         frames.append(frames[-1] @ row)
     return frames
 
@@ -65,15 +68,15 @@ def test_link_poses_match_dh_chain(name, make) -> None:
         for i, T in enumerate(reference_frames(model, q)):
             link = model.links[i]
             np.testing.assert_allclose(origin[:, i], T[:3, 3], atol=1e-13)
-            np.testing.assert_allclose(rotation[:, 3 * i:3 * i + 3], T[:3, :3], atol=1e-13)
+            np.testing.assert_allclose(rotation[:, 3 * i : 3 * i + 3], T[:3, :3], atol=1e-13)
             np.testing.assert_allclose(com[:, i], T[:3, :3] @ link.com_m + T[:3, 3], atol=1e-13)
-            np.testing.assert_allclose(centre[:, i], T[:3, :3] @ link.centre_m + T[:3, 3],
-                                       atol=1e-13)
+            np.testing.assert_allclose(centre[:, i], T[:3, :3] @ link.centre_m + T[:3, 3], atol=1e-13)
 
 
 def _com_jacobian_fd(dyn, q: np.ndarray, eps: float = 1e-6) -> np.ndarray:
     def com(qq):
         return np.array(dyn.link_poses(qq)[2]).T.ravel()  # link by link, x y z
+
     columns = [(com(q + eps * e) - com(q - eps * e)) / (2 * eps) for e in np.eye(dyn.n_q)]
     return np.column_stack(columns)
 
@@ -108,5 +111,5 @@ def test_compiled_angular_jacobian_of_a_horizontal_fish() -> None:
     Jw = np.array(dyn.jacobians(q)[1])
     expected = np.zeros((3 * len(model.links), dyn.n_q))
     for i in range(len(model.links)):
-        expected[3 * i + 2, 2:3 + i] = 1.0  # z row: psi and joints 1..i
+        expected[3 * i + 2, 2 : 3 + i] = 1.0  # z row: psi and joints 1..i
     np.testing.assert_allclose(Jw, expected, atol=1e-13)

@@ -26,8 +26,9 @@ def _link_symbols(i: int) -> tuple:
     return sp.symbols(f"m{i} cx{i} cy{i} cz{i} Ixx{i} Iyy{i} Izz{i} Ixy{i} Ixz{i} Iyz{i}")
 
 
-def _rigid_body(i: int, N: me.ReferenceFrame, frame: me.ReferenceFrame, origin: me.Point,
-                symbols: tuple) -> me.RigidBody:
+def _rigid_body(
+    i: int, N: me.ReferenceFrame, frame: me.ReferenceFrame, origin: me.Point, symbols: tuple
+) -> me.RigidBody:
     """Link i fixed in ``frame`` at ``origin``, its COM velocity set in the world frame N."""
     m, cx, cy, cz, ixx, iyy, izz, ixy, ixz, iyz = symbols
     com = origin.locatenew(f"G{i}", cx * frame.x + cy * frame.y + cz * frame.z)

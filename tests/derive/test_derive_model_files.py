@@ -47,14 +47,17 @@ def test_the_unmodified_paper_fish_loads(tmp_path: Path, paper_fish_table: dict)
     assert isinstance(model, FishModel) and model.n_joints == 2
 
 
-@pytest.mark.parametrize(("delete", "field"), [
-    (("links", 1, "mass_kg"), "links[1].mass_kg"),
-    (("joints", 0, "a_m"), "joints[0].a_m"),
-    (("joints", 1, "calibration", "neutral_us"), "joints[1].calibration.neutral_us"),
-    (("water",), "water"),
-    (("model", "name"), "model.name"),
-    (("links", 2, "inertia_kg_m2"), "links[2].inertia_kg_m2"),
-])
+@pytest.mark.parametrize(
+    ("delete", "field"),
+    [
+        (("links", 1, "mass_kg"), "links[1].mass_kg"),
+        (("joints", 0, "a_m"), "joints[0].a_m"),
+        (("joints", 1, "calibration", "neutral_us"), "joints[1].calibration.neutral_us"),
+        (("water",), "water"),
+        (("model", "name"), "model.name"),
+        (("links", 2, "inertia_kg_m2"), "links[2].inertia_kg_m2"),
+    ],
+)
 def test_missing_field_is_named(tmp_path: Path, paper_fish_table: dict, delete, field) -> None:
     table = copy.deepcopy(paper_fish_table)
     parent = table
@@ -75,8 +78,7 @@ def test_negative_mass_is_rejected(tmp_path: Path, paper_fish_table: dict) -> No
     assert "(0, 1000]" in error.problems[0].allowed
 
 
-@pytest.mark.parametrize(("key", "value"),
-                         [("a_m", "-0.15 m"), ("d_m", True), ("alpha_rad", [0.0])])
+@pytest.mark.parametrize(("key", "value"), [("a_m", "-0.15 m"), ("d_m", True), ("alpha_rad", [0.0])])
 def test_non_numeric_value_is_rejected(tmp_path: Path, paper_fish_table: dict, key, value) -> None:
     table = copy.deepcopy(paper_fish_table)
     table["joints"][1][key] = value
@@ -113,8 +115,9 @@ def test_links_must_outnumber_joints_by_one(tmp_path: Path, paper_fish_table: di
     assert "one more link than joints" in str(error)
 
 
-@pytest.mark.parametrize(("section", "index", "field"), [("links", 2, "links[2].name"),
-                                                         ("joints", 1, "joints[1].name")])
+@pytest.mark.parametrize(
+    ("section", "index", "field"), [("links", 2, "links[2].name"), ("joints", 1, "joints[1].name")]
+)
 def test_duplicated_names(tmp_path: Path, paper_fish_table: dict, section, index, field) -> None:
     table = copy.deepcopy(paper_fish_table)
     table[section][index]["name"] = table[section][0]["name"]
@@ -134,11 +137,14 @@ def test_max_joints_itself_is_accepted() -> None:
     assert parse_model(chain_table(MAX_JOINTS)).n_joints == MAX_JOINTS
 
 
-@pytest.mark.parametrize("inertia", [
-    [1e-4, 1e-4, 5e-4, 0.0, 0.0, 0.0],   # violates the triangle inequality
-    [1e-4, 1e-4, 1e-4, 2e-4, 0.0, 0.0],  # indefinite (Ixy too large)
-    [-1e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0],  # negative moment
-])
+@pytest.mark.parametrize(
+    "inertia",
+    [
+        [1e-4, 1e-4, 5e-4, 0.0, 0.0, 0.0],  # violates the triangle inequality
+        [1e-4, 1e-4, 1e-4, 2e-4, 0.0, 0.0],  # indefinite (Ixy too large)
+        [-1e-4, 8e-4, 8e-4, 0.0, 0.0, 0.0],  # negative moment
+    ],
+)
 def test_non_positive_definite_inertia(tmp_path: Path, paper_fish_table: dict, inertia) -> None:
     table = copy.deepcopy(paper_fish_table)
     table["links"][1]["inertia_kg_m2"] = inertia
@@ -204,15 +210,18 @@ FUZZ = settings(max_examples=120, deadline=None, suppress_health_check=[HealthCh
 
 # Integers beyond the float range included: TOML integers are unbounded.
 _SCALARS = st.one_of(
-    st.none(), st.booleans(),
+    st.none(),
+    st.booleans(),
     st.integers(-(10**400), 10**400),
     st.floats(allow_nan=True, allow_infinity=True),
     st.sampled_from([0.0, -0.0, 1e308, -1e308, 5e-324, math.nan, math.inf, 2**63, -(2**63)]),
     st.text(max_size=12),
 )
-_VALUES = st.recursive(_SCALARS, lambda inner: st.one_of(
-    st.lists(inner, max_size=4), st.dictionaries(st.text(max_size=8), inner, max_size=3)),
-    max_leaves=8)
+_VALUES = st.recursive(
+    _SCALARS,
+    lambda inner: st.one_of(st.lists(inner, max_size=4), st.dictionaries(st.text(max_size=8), inner, max_size=3)),
+    max_leaves=8,
+)
 
 
 def _paths(node, prefix=()):
@@ -256,10 +265,32 @@ def test_fuzz_parsed_table(paper_fish_table: dict, data) -> None:
     _loads_or_model_error(lambda: parse_model(table, "fuzz.toml"))
 
 
-_TOKENS = st.sampled_from([
-    "nan", "inf", "-inf", "-1", "0", "1e400", "1" + "0" * 300, '"x"', "[]", "[1, 2]", "true",
-    "{}", "{a = 1}", "=", "[", "]]", "[[links]]", "[[joints]]", "[servos.X]", "\n", '"', "#",
-])
+_TOKENS = st.sampled_from(
+    [
+        "nan",
+        "inf",
+        "-inf",
+        "-1",
+        "0",
+        "1e400",
+        "1" + "0" * 300,
+        '"x"',
+        "[]",
+        "[1, 2]",
+        "true",
+        "{}",
+        "{a = 1}",
+        "=",
+        "[",
+        "]]",
+        "[[links]]",
+        "[[joints]]",
+        "[servos.X]",
+        "\n",
+        '"',
+        "#",
+    ]
+)
 
 
 @FUZZ
@@ -290,7 +321,12 @@ def test_huge_inertia_is_a_model_error_not_an_overflow(tmp_path) -> None:
     """Float ``**`` overflows on 1e300; the positive-definiteness check must still report the field."""
     text = (Path(__file__).resolve().parents[2] / "symfish" / "models" / "paper_fish.toml").read_text()
     bad = tmp_path / "huge.toml"
-    bad.write_text(text.replace("inertia_kg_m2 = [1.2e-4, 8.0e-4, 8.0e-4, 0.0, 0.0, 0.0]",
-                                "inertia_kg_m2 = [1.2e-4, 8.0e-4, 8.0e-4, 1e300, 0.0, 0.0]", 1))
+    bad.write_text(
+        text.replace(
+            "inertia_kg_m2 = [1.2e-4, 8.0e-4, 8.0e-4, 0.0, 0.0, 0.0]",
+            "inertia_kg_m2 = [1.2e-4, 8.0e-4, 8.0e-4, 1e300, 0.0, 0.0]",
+            1,
+        )
+    )
     with pytest.raises(ModelError, match=r"links\[0\]\.inertia_kg_m2"):
         load_model(bad)

@@ -50,8 +50,7 @@ def compare_with_pinocchio(model: FishModel, seed: int) -> dict[str, float]:
         tau = pin.rnea(pm, data, q, dq, ddq).copy()
         worst["D"] = max(worst["D"], _relative(evaluate(dyn.mass_matrix, q), D_pin))
         worst["bias"] = max(worst["bias"], _relative(evaluate(dyn.bias, q, dq).ravel(), nle))
-        worst["tau"] = max(worst["tau"],
-                           _relative(evaluate(dyn.inverse_dynamics, q, dq, ddq).ravel(), tau))
+        worst["tau"] = max(worst["tau"], _relative(evaluate(dyn.inverse_dynamics, q, dq, ddq).ravel(), tau))
     return worst
 
 

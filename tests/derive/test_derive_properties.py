@@ -68,8 +68,7 @@ def test_mass_matrix_is_symmetric_positive_definite(name, water, q, dq) -> None:
     assert np.max(np.abs(D - D.T)) <= 1e-13 * np.max(np.abs(D))
     eig = np.linalg.eigvalsh((D + D.T) / 2)
     assert eig.min() > 1e-9 * eig.max()
-    np.testing.assert_allclose(evaluate(compiled(model, water).mass_matrix, q), D,
-                               rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(evaluate(compiled(model, water).mass_matrix, q), D, rtol=1e-12, atol=1e-14)
 
 
 def _skew_residual_function(model: FishModel, water: bool) -> ca.Function:
@@ -96,7 +95,7 @@ def test_Ddot_minus_2C_is_skew_symmetric(name, water, q, dq) -> None:
     terms = np.max(np.abs(D)) * np.max(np.abs(dq))
     scale = max(np.max(np.abs(Ddot)), np.max(np.abs(N - Ddot)), terms, 1e-300)
     assert np.max(np.abs(N + N.T)) <= 1e-12 * scale
-    if np.max(np.abs(dq[-model.n_joints:])) > 0.1:
+    if np.max(np.abs(dq[-model.n_joints :])) > 0.1:
         assert np.max(np.abs(N)) > 1e-6 * scale
 
 
@@ -159,8 +158,7 @@ def test_power_balance(name, water, q, dq, ddq) -> None:
     assert abs(gap) <= 1e-12 * max(T, 1e-12)
 
 
-def _rk4_energy_drift(model: FishModel, water: bool, x0: np.ndarray, dt: float,
-                      steps: int) -> float:
+def _rk4_energy_drift(model: FishModel, water: bool, x0: np.ndarray, dt: float, steps: int) -> float:
     """Max |E(t) − E(0)| / T(0) along a passive (τ = 0) RK4 simulation."""
     dyn = compiled(model, water)
     nq = dyn.n_q
@@ -182,9 +180,10 @@ def _rk4_energy_drift(model: FishModel, water: bool, x0: np.ndarray, dt: float,
     return float(np.max(np.abs(E - E[0])) / float(np.array(T).ravel()[0]))
 
 
-@pytest.mark.parametrize(("name", "water"),
-                         [("paper_fish", False), ("6dof2", False), ("planar3", False),
-                          ("paper_fish", True), ("6dof2", True)])
+@pytest.mark.parametrize(
+    ("name", "water"),
+    [("paper_fish", False), ("6dof2", False), ("planar3", False), ("paper_fish", True), ("6dof2", True)],
+)
 def test_energy_is_conserved_in_a_passive_simulation(name, water) -> None:
     """τ = 0 for 1 s, RK4 with dt = 1 ms: relative energy drift ≤ 1e-6 (RK4 error ~ dt⁴)."""
     model = _model(name)

@@ -27,8 +27,7 @@ def _boom(*args: object, **kwargs: object) -> None:
 
 
 @pytest.mark.parametrize("stage", ["replace", "fsync"])
-def test_failure_keeps_old_file_and_removes_temp(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
-                                                 stage: str) -> None:
+def test_failure_keeps_old_file_and_removes_temp(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, stage: str) -> None:
     target = tmp_path / "table.json"
     target.write_bytes(b"old")
     monkeypatch.setattr(atomic_mod.os, stage, _boom)
@@ -39,8 +38,9 @@ def test_failure_keeps_old_file_and_removes_temp(tmp_path: Path, monkeypatch: py
     assert os.listdir(tmp_path) == ["table.json"]
 
 
-def test_failure_midway_through_a_table_write(table: SetpointTable, tmp_path: Path,
-                                              monkeypatch: pytest.MonkeyPatch) -> None:
+def test_failure_midway_through_a_table_write(
+    table: SetpointTable, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     target = write_table(table, tmp_path / "gait.csv")
     before = target.read_bytes()
     real_fdopen = os.fdopen

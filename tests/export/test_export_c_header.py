@@ -62,15 +62,19 @@ def _run(cmd: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
 
 @pytest.mark.skipif(GCC is None, reason="gcc not on PATH")
 def test_header_passes_gcc_syntax_check(header: Path) -> None:
-    _run([GCC, "-fsyntax-only", "-std=c99", "-pedantic", "-x", "c", str(header)],  # type: ignore[list-item]
-         header.parent)
+    _run(
+        [GCC, "-fsyntax-only", "-std=c99", "-pedantic", "-x", "c", str(header)],  # type: ignore[list-item]
+        header.parent,
+    )
 
 
 @pytest.mark.skipif(AVR_GCC is None, reason="avr-gcc not on PATH")
 @pytest.mark.parametrize("mcu", ["atmega328p", "atmega2560"])
 def test_header_passes_avr_gcc_syntax_check(header: Path, mcu: str) -> None:
-    _run([AVR_GCC, f"-mmcu={mcu}", "-fsyntax-only", "-x", "c", str(header)],  # type: ignore[list-item]
-         header.parent)
+    _run(
+        [AVR_GCC, f"-mmcu={mcu}", "-fsyntax-only", "-x", "c", str(header)],  # type: ignore[list-item]
+        header.parent,
+    )
 
 
 @pytest.mark.skipif(GCC is None, reason="gcc not on PATH")
@@ -78,8 +82,10 @@ def test_compiled_program_prints_the_samples_and_crc(table: SetpointTable, heade
     src = header.parent / "print_table.c"
     src.write_text(PRINT_PROGRAM)
     exe = header.parent / "print_table"
-    _run([GCC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-o", str(exe), str(src)],  # type: ignore[list-item]
-         header.parent)
+    _run(
+        [GCC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-o", str(exe), str(src)],  # type: ignore[list-item]
+        header.parent,
+    )
     lines = _run([str(exe)], header.parent).stdout.splitlines()
     assert lines[0].split() == ["2", "50", "50"]
     limits = [tuple(map(int, ln.split())) for ln in lines[1:3]]
@@ -91,8 +97,7 @@ def test_compiled_program_prints_the_samples_and_crc(table: SetpointTable, heade
     assert crc_c == crc_define == binascii.crc_hqx(le, 0) == table.crc16
 
 
-def test_crc_define_is_crc_hqx_of_little_endian_samples(table: SetpointTable,
-                                                        header: Path) -> None:
+def test_crc_define_is_crc_hqx_of_little_endian_samples(table: SetpointTable, header: Path) -> None:
     match = re.search(r"#define SYMFISH_TABLE_CRC16 0x([0-9a-f]{4})u\n", header.read_text())
     assert match is not None
     le = np.asarray(table.pulses_us, dtype="<u2").tobytes()
@@ -113,7 +118,7 @@ def test_three_joint_header_compiles(tmp_path: Path) -> None:
 def test_table_too_big_for_avr_refused_unless_lifted(paper_fish: FishModel, tmp_path: Path) -> None:
     from symfish.errors import ExportError
 
-    big = build_table(paper_fish, np.zeros((8192, 2)), 50.0)      # 32768 bytes
+    big = build_table(paper_fish, np.zeros((8192, 2)), 50.0)  # 32768 bytes
     with pytest.raises(ExportError, match="no symfish board") as err:
         write_table(big, tmp_path / "big.h")
     assert "8191 samples" in str(err.value)

@@ -18,13 +18,15 @@ from symfish.model import FishModel
 def test_pulses_match_hand_computed_values(paper_fish: FishModel) -> None:
     # body_yaw: 1500 + 572.96·a; tail_yaw is mirrored (direction −1): 1500 − 572.96·a.
     angles = np.array([[0.0, 0.0], [0.1, 0.1], [-0.5, -0.5], [0.9, 0.9], [-0.9, 0.0]])
-    expected = np.array([
-        [1500, 1500],
-        [1557, 1443],   # 1557.296 / 1442.704
-        [1214, 1786],   # 1213.52 / 1786.48
-        [2016, 984],    # 2015.664 / 984.336
-        [984, 1500],
-    ])
+    expected = np.array(
+        [
+            [1500, 1500],
+            [1557, 1443],  # 1557.296 / 1442.704
+            [1214, 1786],  # 1213.52 / 1786.48
+            [2016, 984],  # 2015.664 / 984.336
+            [984, 1500],
+        ]
+    )
     got = angles_to_pulses(paper_fish, angles)
     assert got.dtype.kind == "i"
     np.testing.assert_array_equal(got, expected)
@@ -77,11 +79,10 @@ def test_angle_outside_limit_is_refused_with_joint_time_value_limit(paper_fish: 
 
 def test_pulse_outside_servo_limit_is_refused(paper_fish: FishModel) -> None:
     joint = paper_fish.joints[0]
-    narrow = dataclasses.replace(joint, calibration=dataclasses.replace(joint.calibration,
-                                                                       min_us=1100))
+    narrow = dataclasses.replace(joint, calibration=dataclasses.replace(joint.calibration, min_us=1100))
     model = dataclasses.replace(paper_fish, joints=(narrow, paper_fish.joints[1]))
     angles = np.zeros((4, 2))
-    angles[2, 0] = -0.8          # 1500 − 458.368 → 1042 µs < 1100 µs
+    angles[2, 0] = -0.8  # 1500 − 458.368 → 1042 µs < 1100 µs
     with pytest.raises(ExportError) as err:
         build_table(model, angles, 100.0)
     text = str(err.value)
@@ -102,7 +103,7 @@ def test_non_finite_angles_are_refused(paper_fish: FishModel, bad: float, clip: 
 def test_clip_counts_and_clips(paper_fish: FishModel) -> None:
     angles = np.zeros((6, 2))
     angles[1, 0] = 1.0
-    angles[1, 1] = -2.0      # same row: one sample, two setpoints
+    angles[1, 1] = -2.0  # same row: one sample, two setpoints
     angles[4, 1] = 0.95
     table = build_table(paper_fish, angles, clip=True)
     assert clipped_count(table) == 2
@@ -115,10 +116,9 @@ def test_clip_counts_and_clips(paper_fish: FishModel) -> None:
 
 def test_clip_to_pulse_limit_keeps_angle_consistent(paper_fish: FishModel) -> None:
     joint = paper_fish.joints[1]
-    narrow = dataclasses.replace(joint, calibration=dataclasses.replace(joint.calibration,
-                                                                       max_us=1600))
+    narrow = dataclasses.replace(joint, calibration=dataclasses.replace(joint.calibration, max_us=1600))
     model = dataclasses.replace(paper_fish, joints=(paper_fish.joints[0], narrow))
-    angles = np.array([[0.0, -0.5], [0.0, 0.1]])    # tail −0.5 rad → 1786 µs > 1600
+    angles = np.array([[0.0, -0.5], [0.0, 0.1]])  # tail −0.5 rad → 1786 µs > 1600
     table = build_table(model, angles, clip=True)
     assert clipped_count(table) == 1
     assert table.pulses_us[0, 1] == 1600

@@ -21,8 +21,9 @@ from symfish.export.firmware import (
 
 def table(joints: int = 2, n: int = 50, rate: float = 50.0) -> SetpointTable:
     pulses = np.full((n, joints), 1500) + np.arange(n)[:, None] % 7
-    return SetpointTable(tuple(f"j{k}" for k in range(joints)), rate, pulses,
-                         (900,) * joints, (2100,) * joints, (1500,) * joints)
+    return SetpointTable(
+        tuple(f"j{k}" for k in range(joints)), rate, pulses, (900,) * joints, (2100,) * joints, (1500,) * joints
+    )
 
 
 @pytest.mark.parametrize("rate", [39.0, 30.0, 101.0, 50.5])
@@ -61,8 +62,7 @@ def test_pulse_range_applies_to_limits_and_samples():
     wide = dataclasses.replace(table(), max_us=(2100, PULSE_MAX_US + 100))
     problems = playable_problems(wide, "mega", compiled=True)
     assert [p.field for p in problems] == ["joint j1 max_us"]
-    assert not playable_problems(dataclasses.replace(table(), max_us=(2100, PULSE_MAX_US)),
-                                 "uno", compiled=True)
+    assert not playable_problems(dataclasses.replace(table(), max_us=(2100, PULSE_MAX_US)), "uno", compiled=True)
 
 
 def test_board_names():

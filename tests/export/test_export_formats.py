@@ -56,10 +56,14 @@ tables = st.builds(
         joint_names=tuple(f"j{k}" for k in range(j)),
         rate_hz=rate,
         pulses_us=np.random.default_rng(seed).integers(800, 2201, size=(n, j)),
-        min_us=(800,) * j, max_us=(2200,) * j, neutral_us=(1500,) * j,
+        min_us=(800,) * j,
+        max_us=(2200,) * j,
+        neutral_us=(1500,) * j,
         metadata={"seed": seed},
     ),
-    st.integers(1, 5), st.integers(1, 200), st.sampled_from([25.0, 50.0, 100.0, 333.0, 1000.0]),
+    st.integers(1, 5),
+    st.integers(1, 200),
+    st.sampled_from([25.0, 50.0, 100.0, 333.0, 1000.0]),
     st.integers(0, 2**32 - 1),
 )
 
@@ -69,6 +73,7 @@ tables = st.builds(
 def test_round_trip_random_tables(t: SetpointTable) -> None:
     from symfish.export.csv_format import parse_csv
     from symfish.export.json_format import parse_json
+
     _same(t, parse_csv(render_table(t, "csv")))
     _same(t, parse_json(render_table(t, "json")))
 
@@ -88,9 +93,15 @@ def test_csv_header_has_units_model_and_columns(table: SetpointTable) -> None:
     lines = render_table(table, "csv").splitlines()
     assert lines[0] == "# symfish setpoint table"
     head = "\n".join(lines[:14])
-    for part in ("paper_fish (sha256 " + table.metadata["model"]["sha256"],
-                 "# wave: lh-cubic", "# rate_hz: 50.0", "(µs)", "(rad)", "(s)",
-                 f"# crc16: 0x{table.crc16:04x}"):
+    for part in (
+        "paper_fish (sha256 " + table.metadata["model"]["sha256"],
+        "# wave: lh-cubic",
+        "# rate_hz: 50.0",
+        "(µs)",
+        "(rad)",
+        "(s)",
+        f"# crc16: 0x{table.crc16:04x}",
+    ):
         assert part in head
     assert lines[14] == "t_s,body_yaw_us,tail_yaw_us,body_yaw_rad,tail_yaw_rad"
     assert lines[15].startswith("0.000000,")
@@ -105,8 +116,7 @@ def test_json_metadata(table: SetpointTable) -> None:
     assert doc["wave"] == WAVE
     assert doc["rate_hz"] == 50.0 and doc["symfish_version"] == symfish.__version__
     assert doc["joint_names"] == ["body_yaw", "tail_yaw"] and doc["length"] == 50
-    assert doc["limits"] == {"min_us": [900, 900], "max_us": [2100, 2100],
-                             "neutral_us": [1500, 1500]}
+    assert doc["limits"] == {"min_us": [900, 900], "max_us": [2100, 2100], "neutral_us": [1500, 1500]}
     le = np.asarray(table.pulses_us, dtype="<u2").tobytes()
     assert doc["crc16"] == binascii.crc_hqx(le, 0) == table.crc16
     assert doc["samples_sha256"] == table.samples_sha256
@@ -120,8 +130,7 @@ def _out_of_limit(table: SetpointTable) -> SetpointTable:
 
 
 @pytest.mark.parametrize("suffix", [".csv", ".json", ".h"])
-def test_writer_refuses_out_of_limit_and_writes_nothing(table: SetpointTable, tmp_path: Path,
-                                                        suffix: str) -> None:
+def test_writer_refuses_out_of_limit_and_writes_nothing(table: SetpointTable, tmp_path: Path, suffix: str) -> None:
     bad = _out_of_limit(table)
     fresh = tmp_path / f"new{suffix}"
     with pytest.raises(ExportError, match="outside the servo limits") as err:
@@ -206,8 +215,7 @@ def test_header_matches_the_fixed_format(table: SetpointTable) -> None:
         "static const uint16_t symfish_min_us[SYMFISH_TABLE_JOINTS] = {900, 900};",
         "static const uint16_t symfish_max_us[SYMFISH_TABLE_JOINTS] = {2100, 2100};",
         "static const uint16_t symfish_neutral_us[SYMFISH_TABLE_JOINTS] = {1500, 1500};",
-        "static const uint16_t symfish_table[SYMFISH_TABLE_LENGTH][SYMFISH_TABLE_JOINTS]"
-        " PROGMEM = {",
+        "static const uint16_t symfish_table[SYMFISH_TABLE_LENGTH][SYMFISH_TABLE_JOINTS] PROGMEM = {",
         "  {{{}, {}}},".format(*table.pulses_us[0]),
     ]
     assert lines[-2:] == ["};", "#endif"]
@@ -223,8 +231,9 @@ def test_header_comment_cannot_be_broken_by_metadata(table: SetpointTable) -> No
 def _strip_integrity(text: str) -> str:
     """An edited table: one µs value changed, the crc16 and samples_sha256 lines deleted."""
     text = text.replace("\n0.020000,1", "\n0.020000,2", 1)
-    return "".join(line for line in text.splitlines(keepends=True)
-                   if not line.startswith(("# crc16:", "# samples_sha256:")))
+    return "".join(
+        line for line in text.splitlines(keepends=True) if not line.startswith(("# crc16:", "# samples_sha256:"))
+    )
 
 
 def test_csv_without_integrity_lines_is_refused(table: SetpointTable, tmp_path: Path) -> None:
@@ -239,14 +248,16 @@ def test_csv_without_integrity_lines_is_refused(table: SetpointTable, tmp_path: 
     edited = read_table(csv, allow_unverified=True)  # only when the user says so
     assert edited.pulses_us[1, 0] != table.pulses_us[1, 0]
     only_sha = write_table(table, tmp_path / "sha.csv")
-    only_sha.write_text("".join(line for line in only_sha.read_text().splitlines(keepends=True)
-                                if not line.startswith("# samples_sha256:")))
+    only_sha.write_text(
+        "".join(
+            line for line in only_sha.read_text().splitlines(keepends=True) if not line.startswith("# samples_sha256:")
+        )
+    )
     with pytest.raises(ExportError, match="samples_sha256"):
         read_csv(only_sha)
 
 
-def test_json_without_integrity_keys_needs_allow_unverified(table: SetpointTable,
-                                                            tmp_path: Path) -> None:
+def test_json_without_integrity_keys_needs_allow_unverified(table: SetpointTable, tmp_path: Path) -> None:
     js = write_table(table, tmp_path / "t.json")
     doc = json.loads(js.read_text())
     doc["samples"][1][0] += 1

@@ -27,8 +27,7 @@ def test_resampled_period_matches_the_gait_and_closes(with_endpoint: bool) -> No
     assert not np.allclose(out.angles_rad[-1], out.angles_rad[0])
     # Looping: the step from the last sample back to the first is the gait's own step.
     seam = out.angles_rad[0] - out.angles_rad[-1]
-    np.testing.assert_allclose(seam, _gait(np.array([period]), period)[0] - out.angles_rad[-1],
-                               atol=1e-8)
+    np.testing.assert_allclose(seam, _gait(np.array([period]), period)[0] - out.angles_rad[-1], atol=1e-8)
 
 
 def test_coarse_input_is_interpolated_smoothly_across_the_seam() -> None:
@@ -47,7 +46,7 @@ def test_start_time_offset_sets_the_phase() -> None:
 
 
 def test_non_integer_samples_per_period_refused_unless_stretched() -> None:
-    period = 1 / 1.1                         # the paper's 1.1 Hz tail beat at 50 Hz: 45.45 samples
+    period = 1 / 1.1  # the paper's 1.1 Hz tail beat at 50 Hz: 45.45 samples
     t = np.linspace(0.0, period, 201)
     y = np.sin(2 * np.pi * t / period)
     with pytest.raises(ExportError, match="not a whole number"):
@@ -67,11 +66,11 @@ def test_non_periodic_input_refused() -> None:
 @pytest.mark.parametrize(
     "t, y, period",
     [
-        (np.linspace(0, 2, 21), np.zeros(21), 1.0),           # more than a period
-        (np.array([0.0, 0.5, 0.4]), np.zeros(3), 1.0),         # not increasing
+        (np.linspace(0, 2, 21), np.zeros(21), 1.0),  # more than a period
+        (np.array([0.0, 0.5, 0.4]), np.zeros(3), 1.0),  # not increasing
         (np.array([0.0, 0.5]), np.array([0.0, np.nan]), 1.0),  # NaN
-        (np.array([0.0, 0.5]), np.zeros(3), 1.0),              # length mismatch
-        (np.array([0.0, 0.5]), np.zeros(2), -1.0),             # bad period
+        (np.array([0.0, 0.5]), np.zeros(3), 1.0),  # length mismatch
+        (np.array([0.0, 0.5]), np.zeros(2), -1.0),  # bad period
     ],
 )
 def test_bad_input_refused(t: np.ndarray, y: np.ndarray, period: float) -> None:

@@ -42,7 +42,14 @@ def test_host_tables_are_the_board_table():
     for b in B.BOARDS:
         m = MCUS[b.key]
         assert (m.name, m.board, m.mcu_id, m.max_joints, m.ram_values, m.flash_bytes, m.bootloader_bytes) == (
-            b.mcu, b.label, b.mcu_id, b.max_joints, b.ram_values, b.flash_bytes, b.bootloader_bytes)
+            b.mcu,
+            b.label,
+            b.mcu_id,
+            b.max_joints,
+            b.ram_values,
+            b.flash_bytes,
+            b.bootloader_bytes,
+        )
         assert AVRDUDE_SETTINGS[b.key] == b.avrdude_args
     assert len({b.mcu_id for b in B.BOARDS}) == len(B.BOARDS)
 
@@ -66,12 +73,17 @@ def test_cli_help_names_every_board():
 def test_entry_matches_avr_gcc(board):
     """avr-gcc defines the entry's macro for its -mmcu, and the pins and vectors exist."""
     require(["avr-gcc"])
-    probe = "\n".join(["#include <avr/io.h>", *(f"int b{i} = P{board.servo_port}{bit};"
-                                                  for i, bit in enumerate(board.servo_bits)),
-                       f"int ddr = sizeof(DDR{board.servo_port});",
-                       *(f"#ifndef {v}\n#error {v}\n#endif" for v in board.uart)])
-    proc = subprocess.run(["avr-gcc", f"-mmcu={board.mcu}", "-dM", "-E", "-x", "c", "-"],
-                          input=probe, capture_output=True, text=True)
+    probe = "\n".join(
+        [
+            "#include <avr/io.h>",
+            *(f"int b{i} = P{board.servo_port}{bit};" for i, bit in enumerate(board.servo_bits)),
+            f"int ddr = sizeof(DDR{board.servo_port});",
+            *(f"#ifndef {v}\n#error {v}\n#endif" for v in board.uart),
+        ]
+    )
+    proc = subprocess.run(
+        ["avr-gcc", f"-mmcu={board.mcu}", "-dM", "-E", "-x", "c", "-"], input=probe, capture_output=True, text=True
+    )
     assert proc.returncode == 0, proc.stderr
     macros = dict(re.findall(r"^#define (\w+) (.*)$", proc.stdout, re.M))
     assert board.macro in macros
@@ -79,16 +91,27 @@ def test_entry_matches_avr_gcc(board):
 
 
 def test_harness_refuses_a_board_not_in_the_table(fw, tmp_path):
-    proc = subprocess.run([str(fw.harness), "-m", "atmega168", "-t", "0.01", "-o", str(tmp_path / "o"),
-                           str(fw.elf("atmega328p"))], capture_output=True, text=True, timeout=60)
+    proc = subprocess.run(
+        [str(fw.harness), "-m", "atmega168", "-t", "0.01", "-o", str(tmp_path / "o"), str(fw.elf("atmega328p"))],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert proc.returncode == 2 and "no servo pins" in proc.stderr
 
 
 def test_a_new_entry_reaches_every_block(monkeypatch):
     """The walk of adding a board: one entry, and every generated block names it."""
-    extra = dataclasses.replace(B.BOARDS[0], key="nano-every", mcu="atmega4809", label="Nano Every",
-                                macro="__AVR_ATmega4809__", mcu_id=3, servo_bits=(0, 1, 2),
-                                arduino_pins=("D6", "D3", "D5"))
+    extra = dataclasses.replace(
+        B.BOARDS[0],
+        key="nano-every",
+        mcu="atmega4809",
+        label="Nano Every",
+        macro="__AVR_ATmega4809__",
+        mcu_id=3,
+        servo_bits=(0, 1, 2),
+        arduino_pins=("D6", "D3", "D5"),
+    )
     monkeypatch.setattr(B, "BOARDS", (*B.BOARDS, extra))
     board_h, protocol_h = B.render_block("src/board.h"), B.render_block("src/protocol.h")
     makefile, harness = B.render_block("Makefile"), B.render_block("sim/harness.c")
@@ -96,5 +119,5 @@ def test_a_new_entry_reaches_every_block(monkeypatch):
     assert "#define MCU_ID_ATMEGA4809 3u" in protocol_h
     assert "ALL_MCUS := atmega328p atmega2560 atmega4809" in makefile
     assert "MAX_JOINTS_atmega4809 := 3" in makefile
-    assert '{"atmega4809", \'B\', 3, {0, 1, 2}},' in harness
+    assert "{\"atmega4809\", 'B', 3, {0, 1, 2}}," in harness
     assert "nano-every (ATmega4809, <= 3 joints)" in B.board_help()

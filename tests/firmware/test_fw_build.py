@@ -54,11 +54,23 @@ def test_compiling_a_three_joint_table_for_the_uno_by_hand_reports_only_the_reas
     """Without the Makefile (avr-gcc directly) the one error is the joint count, not OCR1C."""
     write_header(sine_table(20, joints=3), tmp_path / "symfish_table.h")
     src = FIRMWARE / "src"
-    files = [str(src / f) for f in ("main.c", "player.c", "link.c", "uart.c", "frame.c",
-                                    "table.c")]
-    proc = subprocess.run(["avr-gcc", "-mmcu=atmega328p", "-std=gnu99", "-Os",
-                           "-DF_CPU=16000000UL", f"-I{src}", f"-I{tmp_path}", "-c", *files],
-                          capture_output=True, text=True, cwd=tmp_path)
+    files = [str(src / f) for f in ("main.c", "player.c", "link.c", "uart.c", "frame.c", "table.c")]
+    proc = subprocess.run(
+        [
+            "avr-gcc",
+            "-mmcu=atmega328p",
+            "-std=gnu99",
+            "-Os",
+            "-DF_CPU=16000000UL",
+            f"-I{src}",
+            f"-I{tmp_path}",
+            "-c",
+            *files,
+        ],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
     errors = [line for line in proc.stderr.splitlines() if ": error:" in line]
     assert proc.returncode != 0 and len(errors) == 1, proc.stderr
     assert "table.c" in errors[0] and "more joints than Timer1" in errors[0]
@@ -72,8 +84,17 @@ def test_unsupported_rate_is_refused_before_compiling(fw, tmp_path, rate):
     first = proc.stderr.strip().splitlines()[0]
     assert f"rate {rate:.0f} Hz, the firmware plays 40-100 Hz" in first, proc.stderr
     assert not (tmp_path / "b" / "atmega328p").exists()
-    direct = subprocess.run(["avr-gcc", "-mmcu=atmega328p", "-DF_CPU=16000000UL",
-                             f"-I{FIRMWARE / 'src'}", f"-I{tmp_path}", "-fsyntax-only",
-                             str(FIRMWARE / "src" / "table.c")],
-                            capture_output=True, text=True)
+    direct = subprocess.run(
+        [
+            "avr-gcc",
+            "-mmcu=atmega328p",
+            "-DF_CPU=16000000UL",
+            f"-I{FIRMWARE / 'src'}",
+            f"-I{tmp_path}",
+            "-fsyntax-only",
+            str(FIRMWARE / "src" / "table.c"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert "table rate must be an integer in [40, 100] Hz" in direct.stderr  # the C guard stays

@@ -16,8 +16,9 @@ def test_cli_upload_plays_the_exported_table(fw, tmp_path, capsys):
     path = write_table(table, tmp_path / "gait.csv")
     wide = table.pulses_us.copy()
     wide[3, 1] = 2300  # fine for the file's limits, not for the board's (2100 µs)
-    wide_path = write_table(SetpointTable(table.joint_names, 50.0, wide, (900, 900),
-                                          (2400, 2400), (1500, 1500)), tmp_path / "wide.csv")
+    wide_path = write_table(
+        SetpointTable(table.joint_names, 50.0, wide, (900, 900), (2400, 2400), (1500, 1500)), tmp_path / "wide.csv"
+    )
     with SimulatedBoard(fw.harness, fw.elf(mcu), mcu) as sim:
         assert main(["upload", str(path), "--port", sim.port, "--dry-run"]) == 0
         assert "would send 7 frames" in capsys.readouterr().out
@@ -38,12 +39,11 @@ def test_cli_upload_plays_the_exported_table(fw, tmp_path, capsys):
     k = ramp_frames(sim.record, fw.table, upto=15)
     widths = steady_widths(sim.record, 0, skip=k)
     swap = next(i for i, w in enumerate(widths) if w != fw.table.pulses_us[i % 50, 0])
-    assert swap > 0 and max_step(widths[swap - 1:]) <= 60
+    assert swap > 0 and max_step(widths[swap - 1 :]) <= 60
     assert ramp_frames(sim.record, table, skip=k + swap) >= 0
 
 
 def test_cli_names_a_missing_port(tmp_path, capsys):
     path = write_table(sine_table(20), tmp_path / "gait.json")
-    assert main(["upload", str(path), "--port", "/dev/nonexistent-symfish",
-                 "--max-step-us", "200"]) == 2
+    assert main(["upload", str(path), "--port", "/dev/nonexistent-symfish", "--max-step-us", "200"]) == 2
     assert "cannot open serial port /dev/nonexistent-symfish" in capsys.readouterr().err

@@ -21,10 +21,23 @@ from tests.helpers.firmware import FIRMWARE, avr_size, make, require, sine_table
 
 def _macros(mcu: str, include: Path) -> dict[str, str]:
     """Every macro ``board.h`` defines when compiled for ``mcu``."""
-    proc = subprocess.run(["avr-gcc", f"-mmcu={mcu}", "-DF_CPU=16000000UL", "-dM", "-E",
-                           f"-I{FIRMWARE / 'src'}", f"-I{include}", "-x", "c",
-                           str(FIRMWARE / "src" / "board.h")],
-                          capture_output=True, text=True, check=True)
+    proc = subprocess.run(
+        [
+            "avr-gcc",
+            f"-mmcu={mcu}",
+            "-DF_CPU=16000000UL",
+            "-dM",
+            "-E",
+            f"-I{FIRMWARE / 'src'}",
+            f"-I{include}",
+            "-x",
+            "c",
+            str(FIRMWARE / "src" / "board.h"),
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     return dict(re.findall(r"^#define (\w+) (.*)$", proc.stdout, re.M))
 
 
@@ -68,8 +81,7 @@ def test_makefile_states_the_same_contract() -> None:
     for mcu in contract.MCUS.values():
         assert int(var[f"MAX_JOINTS_{mcu.name}"]) == mcu.max_joints
         assert var[f"BOARD_{mcu.name}"] == mcu.board
-    assert (int(var["RATE_MIN"]), int(var["RATE_MAX"])) == (contract.RATE_MIN_HZ,
-                                                           contract.RATE_MAX_HZ)
+    assert (int(var["RATE_MIN"]), int(var["RATE_MAX"])) == (contract.RATE_MIN_HZ, contract.RATE_MAX_HZ)
 
 
 def test_firmware_code_fits_its_flash_reserve(fw) -> None:

@@ -45,5 +45,5 @@ def test_a_dead_hosts_set_stream_returns_to_neutral_within_the_slew_limit(fw):
     first_move = int(np.argmax(after & (widths < 1800)))
     # 250 ms = 12.5 frames: stale 13 frames after the frame the SET arrived in
     assert last_set + 12 * FRAME <= rises[first_move] <= last_set + F // 4 + 2 * FRAME
-    assert max_step(widths[first_move - 1:]) <= 30 and widths[-1] == 1500
+    assert max_step(widths[first_move - 1 :]) <= 30 and widths[-1] == 1500
     assert np.count_nonzero(widths[first_move:] < 1800) >= 300 // 30  # a ramp, not a jump

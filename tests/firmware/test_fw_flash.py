@@ -45,17 +45,38 @@ def hex_image(path: Path) -> bytearray:
         assert kind in (0, 1), f"unexpected record type {kind}"
         if kind == 0:
             image.extend(b"\xff" * max(0, addr + n - len(image)))
-            image[addr:addr + n] = bytes.fromhex(line[9:9 + 2 * n])
+            image[addr : addr + n] = bytes.fromhex(line[9 : 9 + 2 * n])
     return image
 
 
 def test_avrdude_command_lines_use_the_arduino_bootloaders():
     assert avrdude_command("uno", "/dev/ttyACM0", "/b/symfish.hex") == [
-        "avrdude", "-c", "arduino", "-p", "m328p", "-b", "115200", "-P", "/dev/ttyACM0",
-        "-U", "flash:w:/b/symfish.hex:i"]
+        "avrdude",
+        "-c",
+        "arduino",
+        "-p",
+        "m328p",
+        "-b",
+        "115200",
+        "-P",
+        "/dev/ttyACM0",
+        "-U",
+        "flash:w:/b/symfish.hex:i",
+    ]
     assert avrdude_command("mega", "/dev/ttyACM1", "/b/symfish.hex") == [
-        "avrdude", "-c", "wiring", "-p", "m2560", "-b", "115200", "-D", "-P", "/dev/ttyACM1",
-        "-U", "flash:w:/b/symfish.hex:i"]
+        "avrdude",
+        "-c",
+        "wiring",
+        "-p",
+        "m2560",
+        "-b",
+        "115200",
+        "-D",
+        "-P",
+        "/dev/ttyACM1",
+        "-U",
+        "flash:w:/b/symfish.hex:i",
+    ]
     require(["avrdude"])
     programmers = subprocess.run(["avrdude", "-c", "?"], capture_output=True, text=True).stderr
     parts = subprocess.run(["avrdude", "-p", "?"], capture_output=True, text=True).stderr
@@ -74,8 +95,8 @@ def test_real_avrdude_writes_the_hex_through_the_bootloader(fw, key):
         cmd = flash_hex(image, key, boot.port)
     data = hex_image(image)
     assert cmd == avrdude_command(key, boot.port, image, avrdude=cmd[0])
-    assert boot.flash[:len(data)] == data and len(data) > 4000
-    assert set(boot.flash[len(data):]) == {0xFF}  # nothing written beyond the image
+    assert boot.flash[: len(data)] == data and len(data) > 4000
+    assert set(boot.flash[len(data) :]) == {0xFF}  # nothing written beyond the image
     if key == "mega":
         assert 0x12 not in boot.commands  # -D: no chip erase, which stk500boot mishandles
         assert 0x14 in boot.commands  # avrdude read the flash back and verified it
@@ -97,8 +118,18 @@ def test_flash_builds_flashes_and_the_board_answers_hello(fw, tmp_path, capsys):
     with SimulatedBoard(fw.harness, elf, UNO) as sim:
         with Board(sim.port) as board:
             board.stop()  # as after a reset: stopped at neutral
-        args = ["flash", str(header), "--mcu", "uno", "--port", sim.port,
-                "--avrdude", str(avrdude), "--build", str(build)]
+        args = [
+            "flash",
+            str(header),
+            "--mcu",
+            "uno",
+            "--port",
+            sim.port,
+            "--avrdude",
+            str(avrdude),
+            "--build",
+            str(build),
+        ]
         rc_stopped = main(args)
         stopped = capsys.readouterr().out
         rc = main([*args, "--start"])
@@ -120,18 +151,18 @@ def test_flash_builds_flashes_and_the_board_answers_hello(fw, tmp_path, capsys):
 def test_a_board_running_other_firmware_is_reported(fw, tmp_path):
     header = write_header(sine_table(30, amp=100.0), tmp_path / "other.h")
     avrdude, _ = recording_avrdude(tmp_path)
-    with SimulatedBoard(fw.harness, fw.elf(UNO), UNO) as sim, \
-            pytest.raises(LinkError, match="does not run the firmware just flashed"):
-        flash_board(header, "uno", sim.port, avrdude=str(avrdude), build_dir=tmp_path / "b",
-                    connect_timeout_s=3.0)
+    with (
+        SimulatedBoard(fw.harness, fw.elf(UNO), UNO) as sim,
+        pytest.raises(LinkError, match="does not run the firmware just flashed"),
+    ):
+        flash_board(header, "uno", sim.port, avrdude=str(avrdude), build_dir=tmp_path / "b", connect_timeout_s=3.0)
 
 
 def test_missing_avrdude_or_port_is_a_link_error_before_any_build(tmp_path):
     header = write_header(sine_table(20), tmp_path / "t.h")
     build = tmp_path / "never"
     with pytest.raises(LinkError, match="avrdude not found .*apt-get install avrdude"):
-        flash_board(header, "uno", "/dev/null", avrdude=str(tmp_path / "no-avrdude"),
-                    build_dir=build)
+        flash_board(header, "uno", "/dev/null", avrdude=str(tmp_path / "no-avrdude"), build_dir=build)
     avrdude, _ = recording_avrdude(tmp_path)
     with pytest.raises(LinkError, match="serial port /dev/ttyNOPE0 does not exist"):
         flash_board(header, "uno", "/dev/ttyNOPE0", avrdude=str(avrdude), build_dir=build)
@@ -140,8 +171,7 @@ def test_missing_avrdude_or_port_is_a_link_error_before_any_build(tmp_path):
 
 def test_failing_avrdude_is_a_link_error_with_its_reason(fw, tmp_path):
     header = write_header(sine_table(20), tmp_path / "t.h")
-    avrdude, _ = recording_avrdude(tmp_path, rc=1,
-                                   stderr="avrdude: stk500_recv(): programmer is not responding")
+    avrdude, _ = recording_avrdude(tmp_path, rc=1, stderr="avrdude: stk500_recv(): programmer is not responding")
     with pytest.raises(LinkError, match="exit 1.*programmer is not responding"):
         flash_board(header, "mega", "/dev/null", avrdude=str(avrdude), build_dir=tmp_path / "b")
 
@@ -149,8 +179,23 @@ def test_failing_avrdude_is_a_link_error_with_its_reason(fw, tmp_path):
 def test_a_table_the_board_cannot_play_is_refused_before_building(tmp_path, capsys):
     header = write_header(sine_table(20, joints=3), tmp_path / "t3.h")
     avrdude = shutil.which("true") or "true"
-    assert main(["flash", str(header), "--mcu", "uno", "--port", "/dev/null", "--avrdude",
-                 avrdude, "--build", str(tmp_path / "b")]) == 2
+    assert (
+        main(
+            [
+                "flash",
+                str(header),
+                "--mcu",
+                "uno",
+                "--port",
+                "/dev/null",
+                "--avrdude",
+                avrdude,
+                "--build",
+                str(tmp_path / "b"),
+            ]
+        )
+        == 2
+    )
     err = " ".join(capsys.readouterr().err.split())
     assert "it would fit the Mega (atmega2560)); nothing flashed" in err
     assert not (tmp_path / "b").exists()

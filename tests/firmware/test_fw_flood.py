@@ -38,8 +38,7 @@ def floods() -> dict[str, bytes]:
     return {
         "hello x400": b"".join(encode_frame(Frame(i % 255, MsgType.HELLO)) for i in range(400)),
         "corrupted x600": b"".join(corrupted),
-        "status x1000": b"".join(encode_frame(Frame(i % 255, MsgType.STATUS))
-                                 for i in range(1000)),
+        "status x1000": b"".join(encode_frame(Frame(i % 255, MsgType.STATUS)) for i in range(1000)),
         "noise 1e4 half zeros": noise,
     }
 
@@ -66,8 +65,7 @@ def _flood(board: Board, data: bytes, timeout_s: float = 20.0) -> BoardStatus:
 
 def test_floods_neither_reset_nor_start_a_stopped_board(fw):
     table = sine_table(100, amp=200.0, phase=1.0)
-    with SimulatedBoard(fw.harness, fw.elf(UNO), UNO) as sim, \
-            Board(sim.port, timeout_s=1.0) as board:
+    with SimulatedBoard(fw.harness, fw.elf(UNO), UNO) as sim, Board(sim.port, timeout_s=1.0) as board:
         board.hello()
         upload(board, table, progress=False)
         board.stop()
@@ -80,7 +78,7 @@ def test_floods_neither_reset_nor_start_a_stopped_board(fw):
     rec = sim.record
     assert len(rec.resets) == 0, f"the board reset at cycles {rec.resets[:, 0].tolist()}"
     for name, st in after.items():
-        assert st.frames > before.frames, name            # the same boot, still counting
+        assert st.frames > before.frames, name  # the same boot, still counting
         assert (st.mode, st.pulse_us) == ("neutral", (1500, 1500)), name
         assert (st.source, st.length, st.crc16) == ("ram", 100, table.crc16), name
         assert st.reset_flags == before.reset_flags, name

@@ -41,23 +41,31 @@ def test_c_and_python_frames_are_identical(tmp_path):
     src = tmp_path / "x.c"
     src.write_text(MAIN)
     exe = tmp_path / "x"
-    subprocess.run(["gcc", "-O1", "-I", str(FIRMWARE / "src"), "-o", str(exe), str(src),
-                    str(FIRMWARE / "src" / "frame.c")], check=True)
+    subprocess.run(
+        ["gcc", "-O1", "-I", str(FIRMWARE / "src"), "-o", str(exe), str(src), str(FIRMWARE / "src" / "frame.c")],
+        check=True,
+    )
     rng = random.Random(5)
     for _ in range(60):
-        frame = Frame(rng.randrange(256), rng.randrange(256),
-                      bytes(rng.choice([0, rng.randrange(256)]) for _ in range(rng.randrange(67))))
+        frame = Frame(
+            rng.randrange(256),
+            rng.randrange(256),
+            bytes(rng.choice([0, rng.randrange(256)]) for _ in range(rng.randrange(67))),
+        )
         py = encode_frame(frame)
         other = encode_frame(Frame(frame.seq ^ 1, frame.type, frame.payload))[1:-1]
         bad = bytearray(py[1:-1])
         bad[-1] ^= 0x40 if bad[-1] != 0x40 else 0x41
-        for probe, want in ((other, f"OK {frame.seq ^ 1} {frame.type} {len(frame.payload)}"),
-                            (bytes(bad), "BAD")):
-            out = subprocess.run([str(exe), str(frame.seq), str(frame.type), frame.payload.hex()],
-                                 input=probe.hex() + "\n", capture_output=True, text=True,
-                                 check=True).stdout.split("\n")
+        for probe, want in ((other, f"OK {frame.seq ^ 1} {frame.type} {len(frame.payload)}"), (bytes(bad), "BAD")):
+            out = subprocess.run(
+                [str(exe), str(frame.seq), str(frame.type), frame.payload.hex()],
+                input=probe.hex() + "\n",
+                capture_output=True,
+                text=True,
+                check=True,
+            ).stdout.split("\n")
             assert bytes.fromhex(out[0]) == py  # C encoder == Python encoder
-            assert out[1] == want               # C decoder takes Python frames, drops bad ones
+            assert out[1] == want  # C decoder takes Python frames, drops bad ones
         assert decode_frame(bytes.fromhex(out[0])) == frame
 
 
@@ -86,12 +94,13 @@ def test_firmware_parser_takes_the_frame_after_a_cut_one(tmp_path):
     src = tmp_path / "s.c"
     src.write_text(STREAM)
     exe = tmp_path / "s"
-    subprocess.run(["gcc", "-O1", "-I", str(FIRMWARE / "src"), "-o", str(exe), str(src),
-                    str(FIRMWARE / "src" / "frame.c")], check=True)
+    subprocess.run(
+        ["gcc", "-O1", "-I", str(FIRMWARE / "src"), "-o", str(exe), str(src), str(FIRMWARE / "src" / "frame.c")],
+        check=True,
+    )
     cut = encode_frame(Frame(3, 0x03, bytes(range(1, 40))))
     full = encode_frame(Frame(4, 0x08, b""))
     for k in range(2, len(cut) - 1):
         stream = cut[:k] + full + b"\x00\x00" + full
-        out = subprocess.run([str(exe), stream.hex()], capture_output=True, text=True,
-                             check=True).stdout.split()
+        out = subprocess.run([str(exe), stream.hex()], capture_output=True, text=True, check=True).stdout.split()
         assert " ".join(out) == "BAD OK 4 8 0 OK 4 8 0", k

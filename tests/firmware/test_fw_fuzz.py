@@ -16,16 +16,18 @@ from tests.helpers.firmware import FIRMWARE, require
 def host_fuzz(tmp_path_factory):
     require(["make", "clang"])
     build = tmp_path_factory.mktemp("fuzz")
-    proc = subprocess.run(["make", "-s", "-C", str(FIRMWARE), f"BUILD={build}", "fuzz"],
-                          capture_output=True, text=True, timeout=300)
+    proc = subprocess.run(
+        ["make", "-s", "-C", str(FIRMWARE), f"BUILD={build}", "fuzz"], capture_output=True, text=True, timeout=300
+    )
     assert proc.returncode == 0, proc.stderr
     return build / "host"
 
 
 def test_a_million_corrupted_frames_none_accepted(host_fuzz):
     t0 = time.monotonic()
-    proc = subprocess.run([str(host_fuzz / "corpus_run"), "1000000", "24301"],
-                          capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [str(host_fuzz / "corpus_run"), "1000000", "24301"], capture_output=True, text=True, timeout=120
+    )
     wall = time.monotonic() - t0
     assert proc.returncode == 0, proc.stdout + proc.stderr
     stats = json.loads(proc.stdout)
@@ -42,9 +44,10 @@ def test_libfuzzer_finds_no_crash(host_fuzz, tmp_path):
     corpus = tmp_path / "corpus"
     corpus.mkdir()
     proc = subprocess.run(
-        [str(host_fuzz / "fuzz_frame"), "-max_total_time=15", "-runs=2000000",
-         "-print_final_stats=1", str(corpus)],
-        capture_output=True, text=True, timeout=120,
+        [str(host_fuzz / "fuzz_frame"), "-max_total_time=15", "-runs=2000000", "-print_final_stats=1", str(corpus)],
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert proc.returncode == 0, proc.stderr[-2000:]
     runs = int(re.search(r"stat::number_of_executed_units:\s*(\d+)", proc.stderr).group(1))

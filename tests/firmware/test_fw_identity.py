@@ -38,10 +38,10 @@ def test_status_names_the_table_after_an_upload_and_after_a_reset(fw, tmp_path, 
         time.sleep(0.3)
         assert main(["status", "--port", sim.port, "--timeout", "0.5"]) == 0  # reconnect
         second = capsys.readouterr().out
-    assert f"checked: the board plays table CRC 0x{table.crc16:04x}, 80 samples of 2 joints at " \
-           "50 Hz" in uploaded
-    assert f"table: ram, CRC 0x{table.crc16:04x}, 80 samples of 2 joints at 50 Hz, slew limit " \
-           "60/60 µs per frame" in first
+    assert f"checked: the board plays table CRC 0x{table.crc16:04x}, 80 samples of 2 joints at 50 Hz" in uploaded
+    assert (
+        f"table: ram, CRC 0x{table.crc16:04x}, 80 samples of 2 joints at 50 Hz, slew limit 60/60 µs per frame" in first
+    )
     assert "atmega328p, firmware 1.2, link protocol v3" in first
     assert "persisted table (EEPROM): none" in first and "last reset: power-on" in first
     # the reset pin: the RAM table is gone, the compiled one is ready, the cause is named

@@ -52,14 +52,14 @@ def test_upload_swaps_the_table_at_the_next_frame(fw):
         upload(board, new, progress=False, max_step_us=(1200, 1200))
         after = board.status()
         wait_frames(board, 10)
-    assert (after.source, after.length, after.crc16, after.mode) == ("ram", 100, new.crc16,
-                                                                     "playing")
+    assert (after.source, after.length, after.crc16, after.mode) == ("ram", 100, new.crc16, "playing")
     rec = sim.record
     commit = [r for r in wire_frames(rec.rx) if r[0].type == MsgType.COMMIT]
     assert len(commit) == 1
     t_commit = commit[0][2]
-    ack = next(r for r in wire_frames(rec.tx) if r[0].type == MsgType.ACK
-               and r[0].payload[:1] == bytes([MsgType.COMMIT]))
+    ack = next(
+        r for r in wire_frames(rec.tx) if r[0].type == MsgType.ACK and r[0].payload[:1] == bytes([MsgType.COMMIT])
+    )
     k = ramp_frames(rec, fw.table, upto=15)  # the power-on ramp
     assert k >= 1
     for j in range(2):
@@ -190,8 +190,7 @@ def test_stop_set_and_start(fw):
 def test_mega_without_table_boots_neutral_and_takes_a_2x500_upload_fast(fw):
     mega = "atmega2560"
     big = sine_table(500, amp=400.0)
-    with SimulatedBoard(fw.harness, fw.elf(mega, notable=True), mega) as sim, \
-            Board(sim.port) as board:
+    with SimulatedBoard(fw.harness, fw.elf(mega, notable=True), mega) as sim, Board(sim.port) as board:
         info = board.hello()
         boot = board.status()
         with pytest.raises(RejectedError, match="NO_TABLE"):
@@ -207,8 +206,7 @@ def test_mega_without_table_boots_neutral_and_takes_a_2x500_upload_fast(fw):
     rx = wire_frames(rec.rx)
     tx = wire_frames(rec.tx)
     begin = next(r for r in rx if r[0].type == MsgType.BEGIN)
-    commit_ack = next(r for r in tx if r[0].type == MsgType.ACK
-                      and r[0].payload[:1] == bytes([MsgType.COMMIT]))
+    commit_ack = next(r for r in tx if r[0].type == MsgType.ACK and r[0].payload[:1] == bytes([MsgType.COMMIT]))
     upload_s = (commit_ack[2] - begin[1]) / F
     assert upload_s <= 1.0, upload_s
     for j in range(2):

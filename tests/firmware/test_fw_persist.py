@@ -47,17 +47,15 @@ def test_a_persisted_table_survives_a_reset_and_plays_after_a_power_cycle(fw, tm
             after_reset = status_after_reset(board)
             held = wait_frames(board, 5)
     assert f"persisted: {16 + 400} bytes of EEPROM" in out, out
-    assert (persisted.source, persisted.stored, persisted.stored_crc16) == (
-        "persisted", "valid", table.crc16)
+    assert (persisted.source, persisted.stored, persisted.stored_crc16) == ("persisted", "valid", table.crc16)
     assert persisted.store_written == persisted.store_total == 416
     # after the reset the persisted table (not the compiled one) is ready, not playing
-    assert (after_reset.source, after_reset.crc16, after_reset.length) == (
-        "persisted", table.crc16, 100)
+    assert (after_reset.source, after_reset.crc16, after_reset.length) == ("persisted", table.crc16, 100)
     assert after_reset.reset_cause == ("external",) and after_reset.stored == "valid"
     assert (held.mode, held.pulse_us) == ("neutral", (1500, 1500))
     image = eeprom.read_bytes()
     assert len(image) == 1024 and image[0] == 0xA5 and image[416:] == b"\xff" * (1024 - 416)
-    values = np.frombuffer(image[RECORD_HEADER:RECORD_HEADER + 400], dtype="<u2")
+    values = np.frombuffer(image[RECORD_HEADER : RECORD_HEADER + 400], dtype="<u2")
     assert np.array_equal(values.reshape(100, 2), table.pulses_us)
 
     # a power cycle: the board powers on with that EEPROM and ramps into the persisted table
@@ -67,7 +65,7 @@ def test_a_persisted_table_survives_a_reset_and_plays_after_a_power_cycle(fw, tm
     for j in range(2):
         widths = steady_widths(rec, j)
         assert len(widths) >= 145
-        assert max_step(np.append(1500, widths[:k + 1])) <= 60  # the limit sent with it
+        assert max_step(np.append(1500, widths[: k + 1])) <= 60  # the limit sent with it
         expect = table.pulses_us[np.arange(len(widths) - k) % 100, j]
         assert np.array_equal(rec.pulses[j][k:, 1], expect * CYCLES_PER_US)  # exact to the cycle
     assert eeprom.read_bytes() == image  # reading it changed nothing
@@ -77,8 +75,7 @@ def test_power_lost_mid_write_leaves_the_compiled_table(fw, tmp_path):
     eeprom = tmp_path / "mega.eeprom"
     first = sine_table(100, amp=150.0)
     second = sine_table(500, amp=300.0, phase=0.5)
-    with SimulatedBoard(fw.harness, fw.elf(MEGA), MEGA, eeprom=eeprom) as sim, \
-            Board(sim.port) as board:
+    with SimulatedBoard(fw.harness, fw.elf(MEGA), MEGA, eeprom=eeprom) as sim, Board(sim.port) as board:
         upload(board, first, progress=False, persist=True)  # a valid record to lose
         valid = board.status()
         upload(board, second, progress=False)
@@ -95,8 +92,7 @@ def test_power_lost_mid_write_leaves_the_compiled_table(fw, tmp_path):
     rec = run_sim(fw.harness, fw.elf(MEGA), MEGA, 2.0, eeprom=eeprom)
     k = ramp_frames(rec, fw.table)  # the compiled table, neither of the uploaded ones
     assert k >= 1
-    with SimulatedBoard(fw.harness, fw.elf(MEGA), MEGA, eeprom=eeprom) as sim, \
-            Board(sim.port) as board:
+    with SimulatedBoard(fw.harness, fw.elf(MEGA), MEGA, eeprom=eeprom) as sim, Board(sim.port) as board:
         boot = board.status()
     assert (boot.source, boot.crc16, boot.mode) == ("flash", fw.table.crc16, "playing")
     assert boot.stored == "incomplete (a write never finished)"
@@ -105,14 +101,12 @@ def test_power_lost_mid_write_leaves_the_compiled_table(fw, tmp_path):
 def test_a_corrupted_record_is_ignored_with_the_reason(fw, tmp_path):
     eeprom = tmp_path / "uno.eeprom"
     table = sine_table(60, amp=100.0)
-    with SimulatedBoard(fw.harness, fw.elf(UNO), UNO, eeprom=eeprom) as sim, \
-            Board(sim.port) as board:
+    with SimulatedBoard(fw.harness, fw.elf(UNO), UNO, eeprom=eeprom) as sim, Board(sim.port) as board:
         upload(board, table, progress=False, persist=True)
     image = bytearray(eeprom.read_bytes())
     image[RECORD_HEADER + 7] ^= 0x01  # one bit of one sample
     eeprom.write_bytes(bytes(image))
-    with SimulatedBoard(fw.harness, fw.elf(UNO), UNO, eeprom=eeprom) as sim, \
-            Board(sim.port) as board:
+    with SimulatedBoard(fw.harness, fw.elf(UNO), UNO, eeprom=eeprom) as sim, Board(sim.port) as board:
         boot = board.status()
         idle = wait_frames(board, 3)
     assert boot.stored == "invalid (CRC mismatch)"
@@ -134,8 +128,7 @@ def test_flash_forgets_a_persisted_table_so_the_flashed_one_plays(fw, tmp_path):
             restarted = status_after_reset(board)
             assert board.forget() is False  # nothing left to forget: no restart
             upload(board, sine_table(60, amp=100.0), progress=False, persist=True)
-        report = flash_board(header, "uno", sim.port, avrdude=str(avrdude),
-                             build_dir=fw.dir, log=lines.append)
+        report = flash_board(header, "uno", sim.port, avrdude=str(avrdude), build_dir=fw.dir, log=lines.append)
         with Board(sim.port) as board:
             after = board.status()
     assert (restarted.source, restarted.stored, restarted.mode) == ("flash", "none", "neutral")

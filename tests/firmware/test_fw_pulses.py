@@ -33,7 +33,7 @@ def test_pulses_play_the_compiled_table_exactly(fw, mcu):
     for j in range(fw.table.joints):
         cycles = rec.pulses[j][:, 1]
         assert len(cycles) >= 145  # 3 s at 50 Hz
-        ramp = np.append(1500, cycles[:k + 1] // CYCLES_PER_US)
+        ramp = np.append(1500, cycles[: k + 1] // CYCLES_PER_US)
         assert max_step(ramp) <= board_steps(fw.table)[j]
         # sample i plays in frame k + i, with 0 µs error
         expect = pulses[np.arange(len(cycles) - k) % len(pulses), j]
@@ -67,8 +67,7 @@ def test_table_with_a_bad_crc_is_not_played(fw, tmp_path):
     build = tmp_path / "b"
     proc = make(build, header, str(build / "atmega328p" / "symfish.elf"), "harness")
     assert proc.returncode == 0, proc.stderr
-    rec = run_sim(build / "host" / "harness", build / "atmega328p" / "symfish.elf",
-                  "atmega328p", seconds=0.5)
+    rec = run_sim(build / "host" / "harness", build / "atmega328p" / "symfish.elf", "atmega328p", seconds=0.5)
     assert np.all(steady_widths(rec, 0, skip=0) == 1500)
     assert np.all(steady_widths(rec, 1, skip=0) == 1500)
 
@@ -79,8 +78,7 @@ def test_three_joints_on_mega_and_another_rate(fw, tmp_path):
     build = tmp_path / "b"
     proc = make(build, header, str(build / "atmega2560" / "symfish.elf"), "harness")
     assert proc.returncode == 0, proc.stderr
-    rec = run_sim(build / "host" / "harness", build / "atmega2560" / "symfish.elf",
-                  "atmega2560", seconds=1.0)
+    rec = run_sim(build / "host" / "harness", build / "atmega2560" / "symfish.elf", "atmega2560", seconds=1.0)
     assert ramp_frames(rec, table) >= 0
     for j in range(3):
         assert np.all(np.diff(rec.pulses[j][:, 0]) == 16_000_000 // 80)
@@ -105,13 +103,12 @@ def test_watchdog_resets_a_hung_main_loop_and_the_board_comes_up_stopped(fw):
     assert 25 + 11 <= first <= 25 + 15
     # joint 0 holds neutral (its sample 0) while joint 1 ramps in, then the table
     # plays; the last pulse before the reset may be cut short
-    k = next(k for k in range(15) if np.array_equal(us[k:first - 1],
-                                                     col[np.arange(first - 1 - k) % 50]))
+    k = next(k for k in range(15) if np.array_equal(us[k : first - 1], col[np.arange(first - 1 - k) % 50]))
     before = slice(0, first - 1)
     assert 1 <= k <= 10 and np.all(us[:k] == 1500)
     assert np.max(np.abs(exact[before] - us[before])) <= 0.25
     # issue 11: after a watchdog reset the board stays at neutral (it used to
     # replay its compiled table from sample 0)
     upto = int(np.searchsorted(rises, rec.resets[1, 0])) if len(rec.resets) > 1 else len(us)
-    after = us[first:upto - 1]
+    after = us[first : upto - 1]
     assert len(after) >= 20 and np.all(after == 1500), after[:10]

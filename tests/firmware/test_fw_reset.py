@@ -50,8 +50,7 @@ def test_external_reset_mid_session_board_stops_and_host_goes_on(fw):
     assert (after.mode, after.source, after.reset_cause) == ("neutral", "flash", ("external",))
     assert after.frames < playing.frames  # a new boot
     assert held.mode == "neutral" and held.reset_flags == 0x82 and second_clear == 0x82
-    assert (again.mode, again.source, again.crc16, again.reset_flags) == (
-        "playing", "ram", table.crc16, 0)
+    assert (again.mode, again.source, again.crc16, again.reset_flags) == ("playing", "ram", table.crc16, 0)
     # pulses went on being recorded after the reset, neutral until the START
     for j in range(2):
         rises, widths = rec.pulses[j][:, 0], np.rint(rec.pulses[j][:, 1] / CYCLES_PER_US)
@@ -70,8 +69,7 @@ def test_watchdog_resets_in_a_pty_session_leave_the_harness_talking(fw):
     assert proc.returncode == 0, proc.stderr
     t0 = time.monotonic()
     causes = set()
-    with SimulatedBoard(fw.harness, elf, UNO) as sim, \
-            Board(sim.port, timeout_s=0.1, retries=2) as board:
+    with SimulatedBoard(fw.harness, elf, UNO) as sim, Board(sim.port, timeout_s=0.1, retries=2) as board:
         board.hello()
         # talk for 2.5 s, and on (a slow host runs the simulation slower than
         # real time) until a reply came from a board reset by its watchdog

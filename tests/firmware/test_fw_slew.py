@@ -38,7 +38,7 @@ def test_a_crc_valid_table_with_a_jump_is_refused_and_never_played(fw):
             board.request(MsgType.BEGIN, begin_payload(2, 50, 40, t.crc16, (60, 60)))
             try:
                 for off in range(0, 80, 32):
-                    board.request(MsgType.CHUNK, chunk_payload(off, values[off:off + 32]))
+                    board.request(MsgType.CHUNK, chunk_payload(off, values[off : off + 32]))
                 board.request(MsgType.COMMIT)
             except RejectedError as err:
                 rejections.append((err.request, err.reason, err.detail))
@@ -90,8 +90,12 @@ def test_start_set_stop_and_a_swap_move_within_the_limit(fw):
         assert (2000, 1000, 2100)[j] in widths and (j == 0 or 2100 in widths)  # setpoints reached
     # the swap: the far table plays from its first sample
     tail = [steady_widths(sim.record, j) for j in range(2)]
-    start = next(i for i in range(len(tail[0])) if tail[0][i] == far.pulses_us[0, 0]
-                 and tail[1][i] == far.pulses_us[0, 1]
-                 and tail[0][i + 1] == far.pulses_us[1, 0])
+    start = next(
+        i
+        for i in range(len(tail[0]))
+        if tail[0][i] == far.pulses_us[0, 0]
+        and tail[1][i] == far.pulses_us[0, 1]
+        and tail[0][i + 1] == far.pulses_us[1, 0]
+    )
     for j in range(2):
-        assert np.array_equal(tail[j][start:start + 50], far.pulses_us[:, j])
+        assert np.array_equal(tail[j][start : start + 50], far.pulses_us[:, j])

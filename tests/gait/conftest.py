@@ -41,9 +41,15 @@ def _register_polyline(model: FishModel) -> None:
         seg2 = y2 + ca.tan(phi2) * (x - x2)
         return ca.if_else(x <= x1, seg0, ca.if_else(x <= x2, seg1, seg2))
 
-    register_family(POLYLINE, builder, ["a1", "a2", "f", "lag", "sway", "yaw"],
-                    {"a1": 0.3, "a2": 0.5, "f": 1.1, "lag": 1.0, "sway": 0.0, "yaw": 0.0},
-                    replace=True, roles={"frequency": "f"}, study=False)
+    register_family(
+        POLYLINE,
+        builder,
+        ["a1", "a2", "f", "lag", "sway", "yaw"],
+        {"a1": 0.3, "a2": 0.5, "f": 1.1, "lag": 1.0, "sway": 0.0, "yaw": 0.0},
+        replace=True,
+        roles={"frequency": "f"},
+        study=False,
+    )
 
 
 @pytest.fixture(scope="session")
@@ -62,12 +68,10 @@ def recoiling(model: FishModel, polyline: Wave) -> Wave:
 @pytest.fixture(scope="session")
 def cubic(model: FishModel) -> Wave:
     """Lighthill cubic of moderate amplitude: no joint limit is reached."""
-    return make_wave("lh-cubic", L=model.body_length_m, c1=0.05, c2=0.01736, c3=0.346,
-                     k=2 * math.pi / 0.45, f=1.1)
+    return make_wave("lh-cubic", L=model.body_length_m, c1=0.05, c2=0.01736, c3=0.346, k=2 * math.pi / 0.45, f=1.1)
 
 
 @pytest.fixture(scope="session")
 def big_cubic(model: FishModel) -> Wave:
     """Lighthill cubic with the paper's large coefficients: beyond the angle and speed limits."""
-    return make_wave("lh-cubic", L=model.body_length_m, c1=0.2, c2=0.01736, c3=0.346,
-                     k=2 * math.pi / 0.45, f=1.1)
+    return make_wave("lh-cubic", L=model.body_length_m, c1=0.2, c2=0.01736, c3=0.346, k=2 * math.pi / 0.45, f=1.1)

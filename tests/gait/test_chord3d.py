@@ -88,9 +88,13 @@ def test_equals_the_jtimes_construction(fish3d, family, direction):
 
 def test_equals_the_jtimes_construction_on_a_general_chain(fish3d):
     """Offsets d, θ0, a twist that is no multiple of π/2 and 1-DOF units take every path."""
-    chain = dataclasses.replace(spatial_chain(fish3d), d_m=(0.004, -0.003, 0.002, 0.005),
-                                theta_offset_rad=(0.05, -0.04, 0.03, 0.02),
-                                alpha_rad=(1.2, -np.pi / 2, 0.3, 0.0), units=((0, 1), (2,), (3,)))
+    chain = dataclasses.replace(
+        spatial_chain(fish3d),
+        d_m=(0.004, -0.003, 0.002, 0.005),
+        theta_offset_rad=(0.05, -0.04, 0.03, 0.02),
+        alpha_rad=(1.2, -np.pi / 2, 0.3, 0.0),
+        units=((0, 1), (2,), (3,)),
+    )
     L = fish3d.body_length_m
     for family in ("helical", "lh-cubic+roll", "lh-cubic"):
         T, P = random_inputs(L, family, seed=7)
@@ -118,6 +122,7 @@ def test_costs_under_half_the_jtimes_construction(fish3d):
     def instructions(f):
         t, p = ca.SX.sym("t"), ca.SX.sym("p", f.size1_in(1))
         return ca.Function("g", [t, p], ca.cse(f(t, p))).n_instructions()
+
     for family in ("helical", "lh-quadratic", "nurbs3d-cubic"):
         new = instructions(chord_spatial_motion(chain, family, L))
         assert new <= 0.6 * instructions(reference_chord(chain, family, L)), family
@@ -127,6 +132,8 @@ def test_swims_use_it(fish3d):
     wave = wave_for(fish3d.body_length_m, "helical")
     T = np.linspace(0.0, 1.0, 9)
     ref = reference_chord(spatial_chain(fish3d), "helical", wave.L)
-    assert_same(evaluate_motion(wave_joint_motion(fish3d, "helical"), T, wave.p),
-                [o.T for o in outputs(ref, T, np.asarray(wave.p)[:, None] * np.ones(T.size))],
-                1e-12)
+    assert_same(
+        evaluate_motion(wave_joint_motion(fish3d, "helical"), T, wave.p),
+        [o.T for o in outputs(ref, T, np.asarray(wave.p)[:, None] * np.ones(T.size))],
+        1e-12,
+    )

@@ -67,8 +67,7 @@ def test_refusals_name_the_problem(fish3d):
     with pytest.raises(GaitError, match="needs pitch joints"):
         solve_gait(load_model("paper_fish"), wave_for(0.45, "helical"), rate_hz=100.0)
     with pytest.raises(GaitError, match="head on the body axis"):
-        solve_gait(fish3d, wave_for(fish3d.body_length_m, "helical"), rate_hz=100.0,
-                   options=IKOptions(head="chord"))
+        solve_gait(fish3d, wave_for(fish3d.body_length_m, "helical"), rate_hz=100.0, options=IKOptions(head="chord"))
 
 
 def test_closed_form_converges_far_beyond_the_joint_limits(fish3d):

@@ -40,8 +40,7 @@ def test_closed_form_recovers_a_chain_drawn_midline(model, polyline):
 @pytest.mark.parametrize("method", ["closed-form", "qp"])
 @pytest.mark.parametrize("stations", [0, 2])
 def test_gait_residual_is_zero_on_a_representable_wave(model, polyline, method, stations):
-    gait = solve_gait(model, polyline, rate_hz=200.0, method=method,
-                      options=IKOptions(stations=stations))
+    gait = solve_gait(model, polyline, rate_hz=200.0, method=method, options=IKOptions(stations=stations))
     p = polyline.params
     exact = polyline_angles(gait.t, p["a1"], p["a2"], p["f"], p["lag"])
     assert gait.max_residual_m <= 1e-9
@@ -90,9 +89,15 @@ def test_constrained_sample_matches_scipy_least_squares(model, big_cubic):
     k = int(np.argmax(np.abs(free).max(axis=1)))
     q, active = ik.solve_sample(float(T[k]), free[k], lo, hi)
     assert active.any()
-    ref = least_squares(lambda x: ik.linearise(x, float(T[k]))[0], np.clip(free[k], lo, hi),
-                        jac=lambda x: ik.linearise(x, float(T[k]))[1], bounds=(lo, hi),
-                        xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    ref = least_squares(
+        lambda x: ik.linearise(x, float(T[k]))[0],
+        np.clip(free[k], lo, hi),
+        jac=lambda x: ik.linearise(x, float(T[k]))[1],
+        bounds=(lo, hi),
+        xtol=1e-15,
+        ftol=1e-15,
+        gtol=1e-15,
+    )
     assert np.abs(q - ref.x).max() <= 1e-7
 
 
@@ -148,8 +153,7 @@ def test_spliced_second_pass_equals_a_full_one(model, big_cubic):
 
 
 @settings(max_examples=15, deadline=None)
-@given(c1=st.floats(0.0, 0.3), c3=st.floats(0.0, 0.5), wavelength=st.floats(0.3, 1.0),
-       f=st.floats(0.3, 2.5))
+@given(c1=st.floats(0.0, 0.3), c3=st.floats(0.0, 0.5), wavelength=st.floats(0.3, 1.0), f=st.floats(0.3, 2.5))
 # found by hypothesis: no limit active (steps 5.2398 rad/s), the spline's dq 5.2411 > 5.24
 @example(c1=0.236328125, c3=0.0, wavelength=0.8055292111152661, f=0.9935425350384699)
 def test_any_moderate_wave_gives_a_finite_gait_within_limits(model, c1, c3, wavelength, f):
@@ -174,8 +178,7 @@ def test_chord_head_recovers_a_recoiling_chain(model, recoiling, method):
     """head="chord": the midline is expressed in the head frame; joint angles are recovered."""
     p = recoiling.params
     exact = polyline_angles(T, p["a1"], p["a2"], p["f"], p["lag"])
-    gait = solve_gait(model, recoiling, rate_hz=200.0, method=method,
-                      options=IKOptions(head="chord"))
+    gait = solve_gait(model, recoiling, rate_hz=200.0, method=method, options=IKOptions(head="chord"))
     assert np.abs(gait.q - exact).max() <= 1e-9 and gait.max_residual_m <= 1e-9
     y0, phi0 = head_pose(model, recoiling, T, "chord")
     w = 2 * math.pi * p["f"] * T

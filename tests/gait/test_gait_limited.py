@@ -76,8 +76,11 @@ def test_a_gait_that_cannot_close_fails_fast_naming_the_joint(monkeypatch):
     monkeypatch.setattr(settle_module, "MAX_PASSES", 3)
     model = load_model(FOUR_JOINTS)
     lines: list[str] = []
-    with pytest.raises(GaitError, match=r"after 3 passes .* at yaw\d, which the wave drives at up "
-                                        r"to [\d.]+ rad/s against the servo's 5.24 rad/s"):
+    with pytest.raises(
+        GaitError,
+        match=r"after 3 passes .* at yaw\d, which the wave drives at up "
+        r"to [\d.]+ rad/s against the servo's 5.24 rad/s",
+    ):
         solve_gait(model, _wave(model, 0.8, 2.0), rate_hz=100.0, progress=lines.append)
     assert len([line for line in lines if "pass" in line]) == 3
 
@@ -85,8 +88,9 @@ def test_a_gait_that_cannot_close_fails_fast_naming_the_joint(monkeypatch):
 def test_closing_makes_the_speed_limit_exact_across_the_boundary():
     step = np.array([0.01, 0.02])
     # joint 0: the wrap step 3e-9 over its limit; joint 1: at full speed across the boundary
-    q = np.column_stack([[0.0, 0.008, 0.0, -0.008, -0.008, -0.008, -0.01 - 3e-9],
-                         [0.02 + 3e-9, 0.03, 0.03, 0.01, -0.01, -0.02, 0.0]])
+    q = np.column_stack(
+        [[0.0, 0.008, 0.0, -0.008, -0.008, -0.008, -0.01 - 3e-9], [0.02 + 3e-9, 0.03, 0.03, 0.01, -0.01, -0.02, 0.0]]
+    )
     assert (np.abs(np.diff(q, axis=0)) <= step + 1e-15).all()
     closed = settle_module._close(q, step)
     wrap = np.abs(np.diff(np.vstack([closed, closed[:1]]), axis=0))

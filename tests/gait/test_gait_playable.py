@@ -34,8 +34,7 @@ def test_taper5_gets_the_default_wave_scaled_until_it_passes(taper5):
     assert peak_use(chosen.checked) <= 1 and peak_use(chosen.checked) > 0.5 * TARGET_USE
     assert amplitude_params() == ("c1", "c2", "c3")
     for name in amplitude_params():
-        assert chosen.wave.params[name] == pytest.approx(DEFAULT_WAVE.params[name] * chosen.amplitude_scale,
-                                                         rel=1e-12)
+        assert chosen.wave.params[name] == pytest.approx(DEFAULT_WAVE.params[name] * chosen.amplitude_scale, rel=1e-12)
     assert chosen.wave.params["f"] == DEFAULT_WAVE.params["f"]
     assert "scaled by" in chosen.note()
 
@@ -51,7 +50,6 @@ def test_the_users_wave_is_used_as_given_even_when_it_fails(taper5):
     chosen = playable_wave(taper5, OPTIONS, params={"c3": 0.346})
     assert chosen.chosen_by_user and chosen.amplitude_scale == 1.0
     assert chosen.wave.params["c3"] == 0.346 and not chosen.checked.check.passed
-    other = playable_wave(taper5, OPTIONS, family="lh-cubic", params={"c3": 0.1}, f_hz=0.8,
-                          wavelength_L=1.2)
+    other = playable_wave(taper5, OPTIONS, family="lh-cubic", params={"c3": 0.1}, f_hz=0.8, wavelength_L=1.2)
     assert other.wave.params["c3"] == 0.1 and other.wave.params["f"] == 0.8
     assert other.wave.params["k"] == pytest.approx(2 * 3.141592653589793 / (1.2 * taper5.body_length_m))

@@ -48,8 +48,7 @@ def test_envelope_is_the_torque_speed_line(model):
     gait = sinusoid(model, 0.5)
     n = gait.n_samples
     tau = np.full((n, 2), 0.4)
-    torques = Torques(gait.t, tau, tau, np.zeros((n, 2)), np.zeros((n, 3)), gait.joint_names,
-                      0.0, False)
+    torques = Torques(gait.t, tau, tau, np.zeros((n, 2)), np.zeros((n, 3)), gait.joint_names, 0.0, False)
     check = check_servos(model, gait, torques)
     servo = model.joints[0].servo
     speed = np.abs(gait.dq[:, 0]).max()
@@ -57,8 +56,7 @@ def test_envelope_is_the_torque_speed_line(model):
     assert check.joints[0].usage["envelope"] == pytest.approx(expected)
     assert check.passed == bool(expected <= 1.0)
     flat = check_servos(model, gait, torques, envelope="flat")
-    assert flat.joints[0].usage["torque"] == pytest.approx(
-        0.4 / (servo.torque_limit_fraction * servo.stall_torque_N_m))
+    assert flat.joints[0].usage["torque"] == pytest.approx(0.4 / (servo.torque_limit_fraction * servo.stall_torque_N_m))
     assert flat.joints[0].margin == pytest.approx(1 - max(flat.joints[0].usage.values()))
 
 

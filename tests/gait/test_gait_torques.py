@@ -30,8 +30,7 @@ def test_torques_match_pinocchio_with_water_off(model, gait):
     pm = pinocchio_chain(model)
     data = pm.createData()
     q, dq, ddq = prescribed_states(gait, 3, U)
-    ref = np.array([pin.rnea(pm, data, q[:, k], dq[:, k], ddq[:, k])
-                    for k in range(gait.n_samples)])
+    ref = np.array([pin.rnea(pm, data, q[:, k], dq[:, k], ddq[:, k]) for k in range(gait.n_samples)])
     assert np.abs(torques.tau - ref[:, 3:]).max() <= 1e-9
     assert np.abs(torques.base_force - ref[:, :3]).max() <= 1e-9
     # the mass matrix too (Pinocchio's CRBA fills only the upper triangle)
@@ -54,8 +53,9 @@ def test_batched_equals_per_sample(model, gait):
 def test_hydro_switches(model, gait):
     none = gait_torques(model, gait, forward_speed_m_s=0.15, hydro=False)
     assert not none.hydro and np.abs(none.tau_hydro).max() == 0.0
-    drag_only = gait_torques(model, gait, forward_speed_m_s=0.15,
-                             hydro=HydroOptions(trailing_edge=False, friction=False))
+    drag_only = gait_torques(
+        model, gait, forward_speed_m_s=0.15, hydro=HydroOptions(trailing_edge=False, friction=False)
+    )
     full = gait_torques(model, gait, forward_speed_m_s=0.15)
     assert np.abs(drag_only.tau_hydro).max() > 0.0
     assert not np.allclose(drag_only.tau, full.tau)

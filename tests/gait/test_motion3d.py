@@ -56,8 +56,7 @@ def test_chain_fit_puts_the_joints_on_the_3d_midline(fish3d, family):
 def test_planar_family_leaves_pitch_joints_at_zero(fish3d):
     wave = wave_for(fish3d.body_length_m)
     for method in ("chord", "chain"):
-        q, dq, ddq = evaluate_motion(wave_joint_motion(fish3d, wave.family, method=method),
-                                     T, wave.p)
+        q, dq, ddq = evaluate_motion(wave_joint_motion(fish3d, wave.family, method=method), T, wave.p)
         assert q.shape == (T.size, 4)
         assert not np.any(q[:, [1, 3]]) and not np.any(ddq[:, [1, 3]])
         assert np.abs(q[:, 2]).max() > 0.2
@@ -66,8 +65,7 @@ def test_planar_family_leaves_pitch_joints_at_zero(fish3d):
 def test_wave_rolled_to_vertical_leaves_yaw_joints_at_zero(fish3d):
     wave = wave_for(fish3d.body_length_m, "lh-cubic+roll", {"roll": math.pi / 2, "c3": 0.346})
     for method in ("chord", "chain"):
-        q, _, _ = evaluate_motion(wave_joint_motion(fish3d, wave.family, method=method),
-                                  T, wave.p)
+        q, _, _ = evaluate_motion(wave_joint_motion(fish3d, wave.family, method=method), T, wave.p)
         assert np.abs(q[:, [0, 2]]).max() <= 1e-15 and np.abs(q[:, 3]).max() > 0.2
 
 

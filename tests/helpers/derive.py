@@ -18,10 +18,21 @@ from symfish.compile.functions import Dynamics, compile_dynamics
 from symfish.derive import SymbolicDynamics, derive_dynamics
 from symfish.model import FishModel, parse_model
 
-_SERVO = {"stall_torque_N_m": 1.108, "no_load_speed_rad_s": 5.24, "voltage_V": 6.0,
-          "mass_kg": 0.061, "torque_limit_fraction": 0.5}
-_CALIBRATION = {"neutral_us": 1500, "us_per_rad": 572.96, "direction": 1,
-                "min_us": 900, "max_us": 2100, "deadband_us": 3}
+_SERVO = {
+    "stall_torque_N_m": 1.108,
+    "no_load_speed_rad_s": 5.24,
+    "voltage_V": 6.0,
+    "mass_kg": 0.061,
+    "torque_limit_fraction": 0.5,
+}
+_CALIBRATION = {
+    "neutral_us": 1500,
+    "us_per_rad": 572.96,
+    "direction": 1,
+    "min_us": 900,
+    "max_us": 2100,
+    "deadband_us": 3,
+}
 
 
 def random_inertia(rng: np.random.Generator) -> list[float]:
@@ -35,8 +46,14 @@ def random_inertia(rng: np.random.Generator) -> list[float]:
     a, b, c = sy + sz, sx + sz, sx + sy
     Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
     inertia = Q @ np.diag([a, b, c]) @ Q.T
-    return [float(inertia[0, 0]), float(inertia[1, 1]), float(inertia[2, 2]),
-            float(inertia[0, 1]), float(inertia[0, 2]), float(inertia[1, 2])]
+    return [
+        float(inertia[0, 0]),
+        float(inertia[1, 1]),
+        float(inertia[2, 2]),
+        float(inertia[0, 1]),
+        float(inertia[0, 2]),
+        float(inertia[1, 2]),
+    ]
 
 
 def chain_table(n: int, base: str = "planar", seed: int = 0, spatial_dh: bool = True) -> dict:
@@ -49,31 +66,42 @@ def chain_table(n: int, base: str = "planar", seed: int = 0, spatial_dh: bool = 
     rng = np.random.default_rng(seed)
     links = []
     for i in range(n + 1):
-        links.append({
-            "name": f"link{i}",
-            "mass_kg": float(rng.uniform(0.05, 0.5)),
-            "com_m": [float(v) for v in rng.uniform(-0.08, 0.08, size=3)],
-            "inertia_kg_m2": random_inertia(rng),
-            "length_m": float(rng.uniform(0.05, 0.2)),
-            "centre_m": [float(v) for v in rng.uniform(-0.08, 0.08, size=3)],
-            "span_m": float(rng.uniform(0.02, 0.1)),
-            "volume_m3": float(rng.uniform(0.5e-4, 4e-4)),
-        })
+        links.append(
+            {
+                "name": f"link{i}",
+                "mass_kg": float(rng.uniform(0.05, 0.5)),
+                "com_m": [float(v) for v in rng.uniform(-0.08, 0.08, size=3)],
+                "inertia_kg_m2": random_inertia(rng),
+                "length_m": float(rng.uniform(0.05, 0.2)),
+                "centre_m": [float(v) for v in rng.uniform(-0.08, 0.08, size=3)],
+                "span_m": float(rng.uniform(0.02, 0.1)),
+                "volume_m3": float(rng.uniform(0.5e-4, 4e-4)),
+            }
+        )
     joints = []
     for i in range(n):
-        joints.append({
-            "name": f"joint{i + 1}", "servo": "S",
-            "theta_offset_rad": float(rng.uniform(-1.0, 1.0)) if spatial_dh else 0.0,
-            "d_m": float(rng.uniform(-0.05, 0.05)) if spatial_dh else 0.0,
-            "a_m": float(-rng.uniform(0.05, 0.2)),
-            "alpha_rad": float(rng.uniform(-1.5, 1.5)) if spatial_dh else 0.0,
-            "angle_min_rad": -0.9, "angle_max_rad": 0.9,
-            "calibration": dict(_CALIBRATION),
-        })
+        joints.append(
+            {
+                "name": f"joint{i + 1}",
+                "servo": "S",
+                "theta_offset_rad": float(rng.uniform(-1.0, 1.0)) if spatial_dh else 0.0,
+                "d_m": float(rng.uniform(-0.05, 0.05)) if spatial_dh else 0.0,
+                "a_m": float(-rng.uniform(0.05, 0.2)),
+                "alpha_rad": float(rng.uniform(-1.5, 1.5)) if spatial_dh else 0.0,
+                "angle_min_rad": -0.9,
+                "angle_max_rad": 0.9,
+                "calibration": dict(_CALIBRATION),
+            }
+        )
     return {
         "model": {"name": f"chain{n}_{base}_{seed}", "base": base},
-        "water": {"density_kg_m3": 1000.0, "gravity_m_s2": 9.81, "added_mass_coefficient": 1.0,
-                  "drag_coefficient": 1.5, "friction_coefficient": 0.02},
+        "water": {
+            "density_kg_m3": 1000.0,
+            "gravity_m_s2": 9.81,
+            "added_mass_coefficient": 1.0,
+            "drag_coefficient": 1.5,
+            "friction_coefficient": 0.02,
+        },
         "servos": {"S": dict(_SERVO)},
         "links": links,
         "joints": joints,
@@ -110,12 +138,11 @@ def symbolic_evaluator(model: FishModel, water: bool = True):
 
     dyn = derived(model, water)
     nq = dyn.n_q
-    f = se.Lambdify(list(dyn.kin.q) + list(dyn.kin.dq), list(dyn.D) + list(dyn.h) + list(dyn.c),
-                    cse=True)
+    f = se.Lambdify(list(dyn.kin.q) + list(dyn.kin.dq), list(dyn.D) + list(dyn.h) + list(dyn.c), cse=True)
 
     def evaluate(q: np.ndarray, dq: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         out = np.asarray(f(np.concatenate([q, dq])), dtype=float).ravel()
-        return out[: nq * nq].reshape(nq, nq), out[nq * nq: nq * nq + nq], out[nq * nq + nq:]
+        return out[: nq * nq].reshape(nq, nq), out[nq * nq : nq * nq + nq], out[nq * nq + nq :]
 
     return evaluate
 
@@ -138,8 +165,7 @@ def _toml_value(value) -> str:
     if isinstance(value, str):
         return json.dumps(value, ensure_ascii=False)
     if isinstance(value, float):
-        return repr(value) if np.isfinite(value) else ("nan" if np.isnan(value) else
-                                                       ("inf" if value > 0 else "-inf"))
+        return repr(value) if np.isfinite(value) else ("nan" if np.isnan(value) else ("inf" if value > 0 else "-inf"))
     if isinstance(value, list):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
     return str(value)

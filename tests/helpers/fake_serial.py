@@ -18,19 +18,50 @@ from symfish.link.protocol import (
 Responder = Callable[[Frame], bytes]
 
 
-def hello_payload(proto: int = PROTO_VERSION, joints: int = 2, max_samples: int = 128,
-                  lo: int = 900, hi: int = 2100) -> bytes:
+def hello_payload(
+    proto: int = PROTO_VERSION, joints: int = 2, max_samples: int = 128, lo: int = 900, hi: int = 2100
+) -> bytes:
     """The ACK payload of HELLO as the firmware builds it."""
     head = bytes([MsgType.HELLO, proto, 1, 0, 1, joints]) + struct.pack("<HB", max_samples, 1)
     return head + b"".join(struct.pack("<HHH", lo, hi, 1500) for _ in range(joints))
 
 
-def status_payload(joints: int = 2, source: int = 2, rate: int = 50, length: int = 0,
-                   crc: int = 0, steps: tuple[int, ...] = (), stored: int = 0,
-                   stored_crc: int = 0, written: int = 0, total: int = 0) -> bytes:
+def status_payload(
+    joints: int = 2,
+    source: int = 2,
+    rate: int = 50,
+    length: int = 0,
+    crc: int = 0,
+    steps: tuple[int, ...] = (),
+    stored: int = 0,
+    stored_crc: int = 0,
+    written: int = 0,
+    total: int = 0,
+) -> bytes:
     """The ACK data of STATUS (v3) as the firmware builds it (mode neutral, pulses 1500)."""
-    head = struct.pack("<BBBBHHHIBHHHBHBHHHBB", 0, source, joints, rate, length, crc, 0, 0, 0,
-                       0, 0, 0, 0, 512, stored, stored_crc, written, total, 0, 0)
+    head = struct.pack(
+        "<BBBBHHHIBHHHBHBHHHBB",
+        0,
+        source,
+        joints,
+        rate,
+        length,
+        crc,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        0,
+        512,
+        stored,
+        stored_crc,
+        written,
+        total,
+        0,
+        0,
+    )
     steps = steps or (1,) * joints
     return head + struct.pack(f"<{joints}H{joints}H", *steps, *([1500] * joints))
 
@@ -107,9 +138,21 @@ class TableBoard:
         if f.type == MsgType.STATUS:
             joints, rate, length, crc, *steps = self.begin or (2, 50, 0, 0, 1, 1)
             size = 16 + 2 * length * joints
-            return ack(f, status_payload(joints, 3 if self.persisted else 2, rate, length, crc,
-                                         tuple(steps), 1 if self.persisted else 0, crc,
-                                         size if self.persisted else 0, size))
+            return ack(
+                f,
+                status_payload(
+                    joints,
+                    3 if self.persisted else 2,
+                    rate,
+                    length,
+                    crc,
+                    tuple(steps),
+                    1 if self.persisted else 0,
+                    crc,
+                    size if self.persisted else 0,
+                    size,
+                ),
+            )
         if f.type == MsgType.PERSIST:
             self.persisted = True
             return ack(f, struct.pack("<H", 16 + 2 * len(self.values)))

@@ -30,19 +30,16 @@ def require(tools: list[str], headers: list[str] = ()) -> None:
         pytest.skip(msg)
 
 
-def sine_table(n: int, joints: int = 2, amp: float = 300.0, rate: float = 50.0,
-               phase: float = 0.0) -> SetpointTable:
+def sine_table(n: int, joints: int = 2, amp: float = 300.0, rate: float = 50.0, phase: float = 0.0) -> SetpointTable:
     """A smooth test gait of ``n`` samples, distinct per joint (µs)."""
     i = np.arange(n)[:, None]
     j = np.arange(joints)[None, :]
     pulses = np.rint(1500 + amp * np.sin(2 * np.pi * i / n + phase + j * np.pi / 3)).astype(int)
     names = tuple(f"joint{k + 1}" for k in range(joints))
-    return SetpointTable(names, rate, pulses, (900,) * joints, (2100,) * joints,
-                         (1500,) * joints)
+    return SetpointTable(names, rate, pulses, (900,) * joints, (2100,) * joints, (1500,) * joints)
 
 
-def write_header(table: SetpointTable, path: Path, crc: int | None = None,
-                 host_only: bool = False) -> Path:
+def write_header(table: SetpointTable, path: Path, crc: int | None = None, host_only: bool = False) -> Path:
     """The exporter's C header of ``table``; ``crc`` overrides its checksum.
 
     ``host_only`` skips the exporter's firmware checks, to make headers the
@@ -50,8 +47,7 @@ def write_header(table: SetpointTable, path: Path, crc: int | None = None,
     """
     text = table_to_c_header(table, host_only=host_only)
     if crc is not None:
-        text = re.sub(r"SYMFISH_TABLE_CRC16 0x[0-9a-f]+u", f"SYMFISH_TABLE_CRC16 0x{crc:04x}u",
-                      text)
+        text = re.sub(r"SYMFISH_TABLE_CRC16 0x[0-9a-f]+u", f"SYMFISH_TABLE_CRC16 0x{crc:04x}u", text)
     path.write_text(text)
     return path
 
@@ -60,7 +56,9 @@ def make(build: Path, header: Path, *targets: str) -> subprocess.CompletedProces
     """Run the firmware Makefile into ``build`` with ``header`` as the table."""
     return subprocess.run(
         ["make", "-s", "-C", str(FIRMWARE), f"BUILD={build}", f"TABLE={header}", *targets],
-        capture_output=True, text=True, timeout=300,
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
 
 
@@ -139,8 +137,7 @@ def wait_frames(board, n: int, timeout_s: float = 10.0):
         time.sleep(0.01)
 
 
-def ramp_frames(rec: SimRecord, table: SetpointTable, skip: int = 0,
-                upto: int | None = None) -> int:
+def ramp_frames(rec: SimRecord, table: SetpointTable, skip: int = 0, upto: int | None = None) -> int:
     """Frames (after ``skip``) before every joint plays ``table`` from sample 0 to the end
     (or to pulse ``upto``).
 
@@ -185,17 +182,14 @@ def status_after_reset(board, timeout_s: float = 10.0):
 
 def avr_size(elf) -> tuple[int, int]:
     """(flash bytes, static RAM bytes) of an ELF, from avr-size -A."""
-    out = subprocess.run(["avr-size", "-A", str(elf)], capture_output=True, text=True,
-                         check=True).stdout
+    out = subprocess.run(["avr-size", "-A", str(elf)], capture_output=True, text=True, check=True).stdout
     sec = {m[0]: int(m[1]) for m in re.findall(r"^(\.\w+)\s+(\d+)", out, re.M)}
-    return (sec.get(".text", 0) + sec.get(".data", 0),
-            sec.get(".data", 0) + sec.get(".bss", 0) + sec.get(".noinit", 0))
+    return (sec.get(".text", 0) + sec.get(".data", 0), sec.get(".data", 0) + sec.get(".bss", 0) + sec.get(".noinit", 0))
 
 
 def recording_avrdude(tmp_path: Path, rc: int = 0, stderr: str = "") -> tuple[Path, Path]:
     """An executable that writes its arguments, one per line, to a log and exits ``rc``."""
     log, exe = tmp_path / "avrdude-argv.txt", tmp_path / "avrdude"
-    exe.write_text(f"#!/bin/sh\nprintf '%s\\n' \"$@\" > '{log}'\nprintf '%s\\n' '{stderr}' >&2\n"
-                   f"exit {rc}\n")
+    exe.write_text(f"#!/bin/sh\nprintf '%s\\n' \"$@\" > '{log}'\nprintf '%s\\n' '{stderr}' >&2\nexit {rc}\n")
     exe.chmod(0o755)
     return exe, log

@@ -27,10 +27,31 @@ __all__ = ["LEAVES", "mutated_bytes", "mutated_document", "toml_text", "ends_in_
 
 #: hostile values a field may be given
 LEAVES = st.one_of(
-    st.sampled_from([math.nan, math.inf, -math.inf, 1e300, -1e300, 1e-300, -1.0, 0.0, -0, 2**64, -2**70,
-                     "", "é∂ƒ\u202e🐟", "nan", [], {}, True, [math.nan, 1.0, 2.0], [1e300, 0.0, 0.0]]),
+    st.sampled_from(
+        [
+            math.nan,
+            math.inf,
+            -math.inf,
+            1e300,
+            -1e300,
+            1e-300,
+            -1.0,
+            0.0,
+            -0,
+            2**64,
+            -(2**70),
+            "",
+            "é∂ƒ\u202e🐟",
+            "nan",
+            [],
+            {},
+            True,
+            [math.nan, 1.0, 2.0],
+            [1e300, 0.0, 0.0],
+        ]
+    ),
     st.floats(allow_nan=True, allow_infinity=True),
-    st.integers(min_value=-2**80, max_value=2**80),
+    st.integers(min_value=-(2**80), max_value=2**80),
     st.text(max_size=12),
     st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=7),
 )
@@ -103,10 +124,10 @@ def mutated_bytes(draw: st.DrawFn, raw: bytes) -> bytes:
         return raw[:at] + draw(st.text(min_size=1, max_size=20)).encode("utf-8", "surrogatepass") + raw[at:]
     span = draw(st.binary(min_size=1, max_size=64))
     if kind == "overwrite":
-        return raw[:at] + span + raw[at + len(span):]
+        return raw[:at] + span + raw[at + len(span) :]
     if kind == "insert":
         return raw[:at] + span + raw[at:]
-    return raw[:at] + raw[at + len(span):]
+    return raw[:at] + raw[at + len(span) :]
 
 
 def toml_text(doc: dict) -> str:

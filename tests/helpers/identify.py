@@ -15,9 +15,9 @@ from symfish.markers.gait import MeasuredGait
 __all__ = ["FPS", "N", "TRUE", "WARM", "synthetic_case"]
 
 FPS = 30.0
-N = 91                      # 3 s
-WARM = 60                   # 2 s of swimming before the recording starts
-TRUE = np.array([1.0, 2.4, 0.045, 0.8])   # what the synthetic water really is
+N = 91  # 3 s
+WARM = 60  # 2 s of swimming before the recording starts
+TRUE = np.array([1.0, 2.4, 0.045, 0.8])  # what the synthetic water really is
 
 
 def _gait(f: float, amp: float) -> MeasuredGait:
@@ -26,8 +26,9 @@ def _gait(f: float, amp: float) -> MeasuredGait:
     return MeasuredGait("synthetic", f, 1, coeffs, 0.0, 0.0, 0.0, (0.0,), t, np.zeros((N, 2)))
 
 
-def synthetic_case(replay, tmp_path, name: str, f: float, noise_m: float, seed: int, drop: int,
-                    truth_c: np.ndarray = TRUE) -> ReplayCase:
+def synthetic_case(
+    replay, tmp_path, name: str, f: float, noise_m: float, seed: int, drop: int, truth_c: np.ndarray = TRUE
+) -> ReplayCase:
     """A recording made by the model itself (true coefficients), written as CSV, read back with --repair."""
     model = replay.model
     gait = _gait(f, 0.5)
@@ -35,7 +36,7 @@ def synthetic_case(replay, tmp_path, name: str, f: float, noise_m: float, seed: 
     # the truth swims WARM frames (from 0.15 m/s straight ahead) before the recording starts at t = 0,
     # so the recording shows a steady swim, as a real one does
     x0 = np.array([-WARM / FPS, 0.0, 0.0, 0.0, 0.15, 0.0, 0.0])
-    truth = ReplayCase(None, gait, None, x0, d)   # type: ignore[arg-type]
+    truth = ReplayCase(None, gait, None, x0, d)  # type: ignore[arg-type]
     poses = run_case(replay, _PosesOnly(truth, WARM + N), truth_c, with_jacobian=False).poses[WARM:]
     e = np.stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])], 1)
     front = poses[:, :2] + model.links[0].length_m * e
@@ -43,7 +44,7 @@ def synthetic_case(replay, tmp_path, name: str, f: float, noise_m: float, seed: 
     rng = np.random.default_rng(seed)
     xy = np.stack([front, rear], 1) + rng.normal(0, noise_m, (N, 2, 2))
     rows = [",".join(f"{v:.6f}" for v in row) for row in xy.reshape(N, 4)]
-    for k in rng.choice(np.arange(5, N - 5), drop, replace=False):   # dropped frames: empty cells
+    for k in rng.choice(np.arange(5, N - 5), drop, replace=False):  # dropped frames: empty cells
         rows[k] = ",,,"
     path = tmp_path / f"{name}.csv"
     path.write_text("\n".join(rows) + "\n")

@@ -28,5 +28,8 @@ def random_states(model: FishModel, n: int, seed: int):
 def symfish_terms(model: FishModel, q, dq, ddq) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """symfish's water-off D(q), h + c and τ (RNEA)."""
     dyn = compiled(model, water=False)
-    return (evaluate(dyn.mass_matrix, q), evaluate(dyn.bias, q, dq).ravel(),
-            evaluate(dyn.inverse_dynamics, q, dq, ddq).ravel())
+    return (
+        evaluate(dyn.mass_matrix, q),
+        evaluate(dyn.bias, q, dq).ravel(),
+        evaluate(dyn.inverse_dynamics, q, dq, ddq).ravel(),
+    )

@@ -21,8 +21,7 @@ import tty
 INSYNC, OK, EOP = 0x14, 0x10, 0x20
 SIGNATURE_M328P = bytes([0x1E, 0x95, 0x0F])
 #: command byte → fixed argument bytes before the EOP (PROG_PAGE is variable)
-ARGS = {0x30: 0, 0x41: 1, 0x42: 20, 0x45: 5, 0x50: 0, 0x51: 0, 0x55: 2, 0x56: 4, 0x74: 3,
-        0x75: 0}
+ARGS = {0x30: 0, 0x41: 1, 0x42: 20, 0x45: 5, 0x50: 0, 0x51: 0, 0x55: 2, 0x56: 4, 0x74: 3, 0x75: 0}
 
 
 class _PtyDevice:
@@ -100,10 +99,10 @@ class Optiboot(_PtyDevice):
             return b"\x00"
         elif cmd == 0x64 and args[2:3] == b"F":
             data = args[3:]
-            self.flash[self._address:self._address + len(data)] = data
+            self.flash[self._address : self._address + len(data)] = data
         elif cmd == 0x74:
             size = args[0] << 8 | args[1]
-            return bytes(self.flash[self._address:self._address + size])
+            return bytes(self.flash[self._address : self._address + size])
         elif cmd == 0x75:
             return SIGNATURE_M328P
         return b""
@@ -135,7 +134,7 @@ class Stk500v2Boot(_PtyDevice):
         size = buf[2] << 8 | buf[3]
         if len(buf) < 6 + size:
             return None
-        msg, self._buf = bytes(buf[:6 + size]), buf[6 + size:]
+        msg, self._buf = bytes(buf[: 6 + size]), buf[6 + size :]
         body = msg[5:-1]
         self.commands.append(body[0])
         answer = bytes([body[0], 0x00]) + self._answer(body)
@@ -155,11 +154,11 @@ class Stk500v2Boot(_PtyDevice):
             self._address = 2 * (int.from_bytes(body[1:5], "big") & 0x7FFFFFFF)
         elif cmd == 0x13:  # PROGRAM_FLASH_ISP: size, mode, delay, 3 cmds, 2 polls, data
             n = body[1] << 8 | body[2]
-            self.flash[self._address:self._address + n] = body[10:10 + n]
+            self.flash[self._address : self._address + n] = body[10 : 10 + n]
             self._address += n
         elif cmd == 0x14:  # READ_FLASH_ISP
             n = body[1] << 8 | body[2]
-            data = bytes(self.flash[self._address:self._address + n])
+            data = bytes(self.flash[self._address : self._address + n])
             self._address += n
             return data + b"\x00"
         elif cmd == 0x1B:  # READ_SIGNATURE_ISP: index in the 3rd SPI byte

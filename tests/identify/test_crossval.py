@@ -13,8 +13,9 @@ from symfish.water.catalogue import FRICTION_LAWS, OPTIONAL
 def _result(name: str, errors: list[float], bound: bool = False) -> SetResult:
     r = SetResult(TermSet(name, "laminar"))
     for i, e in enumerate(errors):
-        r.held_out.append(HeldOut(f"r{i}", 0.1, 0.1 * (1 + e / 100), {}, ("drag",) if bound and i == 0 else (),
-                                  "converged", 0.0))
+        r.held_out.append(
+            HeldOut(f"r{i}", 0.1, 0.1 * (1 + e / 100), {}, ("drag",) if bound and i == 0 else (), "converged", 0.0)
+        )
     return r
 
 
@@ -23,7 +24,7 @@ def test_the_selected_set_has_the_least_held_out_error_among_those_off_their_bou
     assert a.mean_abs_error_pct == pytest.approx(5.0) and b.fits_on_a_bound == 1
     assert a.mean_abs_error_m_s == pytest.approx(0.005)
     assert selected([a, b, c]) is a  # b is better but ends on a bound: a defect, not a result
-    assert selected([b]) is b        # when every set has one, the least error
+    assert selected([b]) is b  # when every set has one, the least error
 
 
 def test_candidate_sets_name_known_terms() -> None:
@@ -40,7 +41,7 @@ def test_leave_one_out_needs_three_recordings(tmp_path) -> None:
 
 def test_band_coverage_counts_the_held_out_speeds_inside_their_bands() -> None:
     r = SetResult(TermSet("x", "laminar"))
-    r.held_out.append(HeldOut("a", 0.10, 0.11, {}, (), "converged", 0.0, 0.09, 0.12))   # covers
-    r.held_out.append(HeldOut("b", 0.10, 0.13, {}, (), "converged", 0.0, 0.12, 0.14))   # misses
+    r.held_out.append(HeldOut("a", 0.10, 0.11, {}, (), "converged", 0.0, 0.09, 0.12))  # covers
+    r.held_out.append(HeldOut("b", 0.10, 0.13, {}, (), "converged", 0.0, 0.12, 0.14))  # misses
     assert [h.covered for h in r.held_out] == [True, False] and r.band_coverage == 0.5
     assert _result("n", [1.0]).band_coverage is None  # no band: no coverage

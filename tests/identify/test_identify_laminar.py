@@ -28,16 +28,18 @@ def test_laminar_friction_multiple_is_recovered_within_2_percent(laminar, tmp_pa
     model, replay = laminar
     assert model.water.friction_law == "laminar" and model.water.friction_coefficient == 1.0
     assert coefficient_bounds("friction", model) == LAMINAR_FRICTION_BOUNDS
-    cases = [synthetic_case(replay, tmp_path, "slow", 0.9, 0.0015, 1, 3, TRUE_LAMINAR),
-             synthetic_case(replay, tmp_path, "fast", 1.6, 0.0015, 2, 3, TRUE_LAMINAR)]
+    cases = [
+        synthetic_case(replay, tmp_path, "slow", 0.9, 0.0015, 1, 3, TRUE_LAMINAR),
+        synthetic_case(replay, tmp_path, "fast", 1.6, 0.0015, 2, 3, TRUE_LAMINAR),
+    ]
     start = TRUE_LAMINAR.copy()
-    start[2] = 1.0                        # from the smooth flat plate; the others known
+    start[2] = 1.0  # from the smooth flat plate; the others known
     fit = identify(replay, cases, fit=("friction",), start=start)
     assert fit.values[0] == pytest.approx(TRUE_LAMINAR[2], rel=0.02)
     assert fit.status.startswith("converged")
     text = calibrated_text(model, fit, {"slow.csv": "0" * 64, "fast.csv": "1" * 64}, when="2026-01-01T00:00:00Z")
     # the input file's own SHA-256 (written with a ":friction_law=laminar" suffix before the fix)
     assert f'calibrated_from_sha256 = "{load_model("paper_fish").sha256}"' in text
-    back = parse_model(tomllib.loads(text))          # the law is written with its coefficient
+    back = parse_model(tomllib.loads(text))  # the law is written with its coefficient
     assert back.water.friction_law == "laminar"
     assert back.water.friction_coefficient == pytest.approx(fit.values[0], rel=1e-12)

@@ -15,18 +15,20 @@ from tests.helpers.identify import TRUE, synthetic_case
 @pytest.fixture(scope="module")
 def cases(paper_replay, tmp_path_factory):
     tmp = tmp_path_factory.mktemp("synthetic")
-    return [synthetic_case(paper_replay, tmp, "slow", 0.9, 0.0015, 1, 3),
-            synthetic_case(paper_replay, tmp, "fast", 1.6, 0.0015, 2, 3)]
+    return [
+        synthetic_case(paper_replay, tmp, "slow", 0.9, 0.0015, 1, 3),
+        synthetic_case(paper_replay, tmp, "fast", 1.6, 0.0015, 2, 3),
+    ]
 
 
 def test_one_coefficient_is_recovered_within_2_percent(paper_replay, cases):
     start = TRUE.copy()
-    start[2] = 0.02                      # friction starts at the typical value, the others are known
+    start[2] = 0.02  # friction starts at the typical value, the others are known
     fit = identify(paper_replay, cases, fit=("friction",), start=start)
     assert fit.values[0] == pytest.approx(TRUE[2], rel=0.02)
     assert not fit.warnings
     assert fit.rollouts >= 2 and fit.jacobians >= 1
-    assert all(rms < 0.003 for rms in fit.residual_rms_m.values())   # residual at the noise level
+    assert all(rms < 0.003 for rms in fit.residual_rms_m.values())  # residual at the noise level
 
 
 def test_indistinguishable_pair_is_within_2_sigma_and_warned(paper_replay, cases):
@@ -44,7 +46,7 @@ def test_exact_jacobian_matches_finite_differences(paper_replay, cases):
     c = default_coefficients(paper_replay.model)
     run = run_case(paper_replay, cases[0], c)
     v0 = cases[0].x0[4:7]
-    for j in (1, 4):                      # drag, and the start velocity Ẋ
+    for j in (1, 4):  # drag, and the start velocity Ẋ
         h = 1e-6
         z = np.concatenate([c, v0])
         zp, zm = z.copy(), z.copy()
@@ -66,7 +68,7 @@ def test_rank_deficiency_warning_fires_on_identical_columns():
 
 def test_predict_reports_the_measured_protocol(paper_replay, cases):
     preds = predict(paper_replay, cases, TRUE)
-    for p in preds:   # the true water predicts its own recordings' speed (noise aside)
+    for p in preds:  # the true water predicts its own recordings' speed (noise aside)
         assert abs(p.error_pct) < 2.0
 
 
@@ -84,6 +86,7 @@ def test_a_trial_step_whose_replay_diverges_is_rejected_not_fatal(paper_replay, 
             tripped.append(c[2])
             raise SimulationError("the replay diverged (test)")
         return real(replay, case, c, **kw)
+
     monkeypatch.setattr(fit_module, "run_case", fragile)
     start = TRUE.copy()
     start[2] = 0.02
@@ -105,8 +108,10 @@ def test_speed_band_gradient_matches_finite_differences_of_the_predicted_speed(p
         cp, cm = TRUE.copy(), TRUE.copy()
         cp[j] += h
         cm[j] -= h
-        fd = [predicted_speed(paper_replay, case, run_case(paper_replay, case, c, with_jacobian=False).poses)
-              for c in (cp, cm)]
+        fd = [
+            predicted_speed(paper_replay, case, run_case(paper_replay, case, c, with_jacobian=False).poses)
+            for c in (cp, cm)
+        ]
         assert g[j] == pytest.approx((fd[0] - fd[1]) / (2 * h), rel=1e-4, abs=1e-9)
 
 

@@ -28,7 +28,7 @@ def test_inflation_weighs_blocks_by_their_squared_residuals():
     a, b = _ar1(0.9, 4000, 1), 1e-3 * _ar1(0.0, 4000, 2)
     J = np.random.default_rng(0).normal(size=(8000, 2))
     cov, tau = inflated_covariance(J, np.concatenate([a, b]), [a, b])
-    assert tau == pytest.approx(autocorrelation_time(a), rel=1e-3)     # the tiny white block hardly counts
+    assert tau == pytest.approx(autocorrelation_time(a), rel=1e-3)  # the tiny white block hardly counts
     r = np.concatenate([a, b])
     plain = float(r @ r) / (8000 - 2) * np.linalg.inv(J.T @ J)
     assert np.allclose(cov, tau * plain, rtol=1e-10)

@@ -35,8 +35,11 @@ def worst_against_pinocchio(model, seed: int) -> dict[str, float]:
     for q, dq, ddq in random_states(model, N_STATES, seed):
         D = pin.crba(pm, data, q).copy()
         D = np.triu(D) + np.triu(D, 1).T
-        ref = {"D": D, "bias": pin.nonLinearEffects(pm, data, q, dq).copy(),
-               "tau": pin.rnea(pm, data, q, dq, ddq).copy()}
+        ref = {
+            "D": D,
+            "bias": pin.nonLinearEffects(pm, data, q, dq).copy(),
+            "tau": pin.rnea(pm, data, q, dq, ddq).copy(),
+        }
         for key, ours in zip(ref, symfish_terms(model, q, dq, ddq), strict=True):
             worst[key] = max(worst[key], relative(ours, ref[key]))
     return worst
@@ -112,8 +115,9 @@ def test_adam_loads_the_urdf_and_agrees_with_symfish(tmp_path) -> None:
 
     model = load_model("fish_4link")
     path = write_urdf(model, tmp_path / "fish.urdf")
-    kd = KinDynComputations(str(path), [j.name for j in model.joints],
-                            gravity=np.array([0.0, 0.0, -9.81, 0.0, 0.0, 0.0]))
+    kd = KinDynComputations(
+        str(path), [j.name for j in model.joints], gravity=np.array([0.0, 0.0, -9.81, 0.0, 0.0, 0.0])
+    )
     rows = [0, 1, 5] + list(range(6, 6 + model.n_joints))  # x, y, yaw of the free flyer, joints
     worst = 0.0
     for q, _, _ in random_states(model, 10, 4):

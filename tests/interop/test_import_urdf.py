@@ -41,10 +41,14 @@ def _rooted_at_frame0(urdf: str, imported) -> str:
     root = ET.fromstring(urdf)
     inverse = imported.base_frame.inverse()
     root.insert(0, ET.fromstring('<link name="symfish_frame0"/>'))
-    root.insert(1, ET.fromstring(
-        f'<joint name="symfish_frame0_fixed" type="fixed"><parent link="symfish_frame0"/>'
-        f'<child link="{imported.root_link}"/>'
-        f'<origin xyz="{nums(inverse.p)}" rpy="{nums(rpy_of(inverse.R))}"/></joint>'))
+    root.insert(
+        1,
+        ET.fromstring(
+            f'<joint name="symfish_frame0_fixed" type="fixed"><parent link="symfish_frame0"/>'
+            f'<child link="{imported.root_link}"/>'
+            f'<origin xyz="{nums(inverse.p)}" rpy="{nums(rpy_of(inverse.R))}"/></joint>'
+        ),
+    )
     return ET.tostring(root, encoding="unicode")
 
 
@@ -56,8 +60,11 @@ def worst_against_pinocchio(urdf: str, imported, seed: int, n: int = 30) -> dict
     worst = dict.fromkeys(("D", "bias", "tau"), 0.0)
     for q, dq, ddq in random_states(model, n, seed):
         D = pin.crba(pm, data, q).copy()
-        ref = {"D": np.triu(D) + np.triu(D, 1).T, "bias": pin.nonLinearEffects(pm, data, q, dq).copy(),
-               "tau": pin.rnea(pm, data, q, dq, ddq).copy()}
+        ref = {
+            "D": np.triu(D) + np.triu(D, 1).T,
+            "bias": pin.nonLinearEffects(pm, data, q, dq).copy(),
+            "tau": pin.rnea(pm, data, q, dq, ddq).copy(),
+        }
         for key, ours in zip(ref, symfish_terms(model, q, dq, ddq), strict=True):
             worst[key] = max(worst[key], relative(ours, ref[key]))
     return worst
@@ -101,8 +108,7 @@ def test_imported_file_loads_and_marks_assumptions(tmp_path) -> None:
     assert import_urdf(ARM, "planar").text == imported.text  # deterministic
 
 
-@pytest.mark.parametrize(("n", "base", "spatial"), [(3, "planar", False), (3, "planar", True),
-                                                    (3, "6dof", True)])
+@pytest.mark.parametrize(("n", "base", "spatial"), [(3, "planar", False), (3, "planar", True), (3, "6dof", True)])
 def test_export_import_round_trip_gives_identical_dynamics(n: int, base: str, spatial: bool, tmp_path) -> None:
     original = chain_model(n, base, seed=80 + n, spatial_dh=spatial)
     (tmp_path / "c.urdf").write_text(urdf_text(original))
@@ -116,8 +122,11 @@ def test_export_import_round_trip_gives_identical_dynamics(n: int, base: str, sp
     for water in (False, True):
         a, b = compiled(original, water), compiled(back.model, water)
         for q, dq, ddq in random_states(original, 20, n):
-            worst = max(worst, relative(evaluate(b.mass_matrix, q), evaluate(a.mass_matrix, q)),
-                        relative(evaluate(b.inverse_dynamics, q, dq, ddq), evaluate(a.inverse_dynamics, q, dq, ddq)))
+            worst = max(
+                worst,
+                relative(evaluate(b.mass_matrix, q), evaluate(a.mass_matrix, q)),
+                relative(evaluate(b.inverse_dynamics, q, dq, ddq), evaluate(a.inverse_dynamics, q, dq, ddq)),
+            )
     print(f"round trip {base} n={n} spatial={spatial}: worst relative difference {worst:.3g}")
     assert worst <= RTOL
 
@@ -151,17 +160,24 @@ def _edited(tmp_path: Path, old: str, new: str) -> Path:
     return path
 
 
-@pytest.mark.parametrize(("old", "new", "words"), [
-    ('name="j2" type="revolute"', 'name="j2" type="continuous"', ["j2", "continuous"]),
-    ('name="j3" type="revolute"', 'name="j3" type="prismatic"', ["j3", "prismatic"]),
-    ('<link name="tip">', '<joint name="extra" type="revolute"><parent link="fore"/><child link="tip2"/>'
-     '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
-     '<link name="tip2"><inertial><mass value="0.1"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5"/>'
-     '</inertial></link><link name="tip">', ["not a serial chain", "fore", "extra", "j3"]),
-    ('lower="-1.2" upper="1.0"', 'lower="0.2" upper="1.0"', ["j1", "0.2", "lower <= 0 <= upper"]),
-    ('<mass value="0.3"/>', '<mass value="0.0"/>', ["upper", "mass > 0"]),
-    ('<child link="fore"/>', '<child link="forearm"/>', ["j2", "forearm", "must name a <link>"]),
-])
+@pytest.mark.parametrize(
+    ("old", "new", "words"),
+    [
+        ('name="j2" type="revolute"', 'name="j2" type="continuous"', ["j2", "continuous"]),
+        ('name="j3" type="revolute"', 'name="j3" type="prismatic"', ["j3", "prismatic"]),
+        (
+            '<link name="tip">',
+            '<joint name="extra" type="revolute"><parent link="fore"/><child link="tip2"/>'
+            '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+            '<link name="tip2"><inertial><mass value="0.1"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5"/>'
+            '</inertial></link><link name="tip">',
+            ["not a serial chain", "fore", "extra", "j3"],
+        ),
+        ('lower="-1.2" upper="1.0"', 'lower="0.2" upper="1.0"', ["j1", "0.2", "lower <= 0 <= upper"]),
+        ('<mass value="0.3"/>', '<mass value="0.0"/>', ["upper", "mass > 0"]),
+        ('<child link="fore"/>', '<child link="forearm"/>', ["j2", "forearm", "must name a <link>"]),
+    ],
+)
 def test_unsupported_urdfs_are_clear_model_errors(tmp_path, old: str, new: str, words: list[str]) -> None:
     path = _edited(tmp_path, old, new)
     with pytest.raises(ModelError) as err:

@@ -77,8 +77,11 @@ def dynamics_difference(a: FishModel, b: FishModel) -> dict[str, float]:
         fa, fb = compiled(a, water), compiled(b, water)
         for q, dq in _states(a):
             for key, f, args in (("D", "mass_matrix", (q,)), ("bias", "bias", (q, dq)), ("c", "gravity", (q,))):
-                worst.add(f"{key} water {'on' if water else 'off'}", evaluate(getattr(fb, f), *args),
-                          evaluate(getattr(fa, f), *args))
+                worst.add(
+                    f"{key} water {'on' if water else 'off'}",
+                    evaluate(getattr(fb, f), *args),
+                    evaluate(getattr(fa, f), *args),
+                )
     return worst.relative()
 
 
@@ -94,8 +97,13 @@ def _assert_same_file(a: FishModel, b: FishModel) -> None:
     whole = [f.name for f in dataclasses.fields(a) if f.name not in ("links", "joints", "path", "sha256")]
     assert [getattr(b, k) for k in whole] == [getattr(a, k) for k in whole]  # water, base, markers, …
     for ja, jb in zip(a.joints, b.joints, strict=True):
-        assert (jb.name, jb.servo, jb.calibration, jb.angle_min_rad, jb.angle_max_rad) == \
-            (ja.name, ja.servo, ja.calibration, ja.angle_min_rad, ja.angle_max_rad)
+        assert (jb.name, jb.servo, jb.calibration, jb.angle_min_rad, jb.angle_max_rad) == (
+            ja.name,
+            ja.servo,
+            ja.calibration,
+            ja.angle_min_rad,
+            ja.angle_max_rad,
+        )
         row = ("theta_offset_rad", "d_m", "a_m", "alpha_rad")
         assert [getattr(jb, k) for k in row] == [getattr(ja, k) for k in row]
     for la, lb in zip(a.links, b.links, strict=True):
@@ -119,8 +127,9 @@ def test_urdf_round_trip_gives_the_model_back(name: str, base: str, tmp_path) ->
 def test_the_comparison_sees_a_dropped_width_and_buoyancy_centre(tmp_path) -> None:
     """Without the extension's link data (the old export), D and c differ: the test can fail."""
     model = load_model("paper_fish_3d")
-    stripped = dataclasses.replace(model, links=tuple(
-        dataclasses.replace(link, width_m=None, buoyancy_centre_m=None) for link in model.links))
+    stripped = dataclasses.replace(
+        model, links=tuple(dataclasses.replace(link, width_m=None, buoyancy_centre_m=None) for link in model.links)
+    )
     worst = dynamics_difference(model, stripped)
     assert worst["D water on"] > 0.1 and worst["c water on"] > 0.1, worst
 
@@ -169,11 +178,11 @@ def _custom_fields(mujoco, m) -> dict[str, object]:
     out: dict[str, object] = {}
     for i in range(m.nnumeric):
         name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_NUMERIC, i)
-        data = m.numeric_data[m.numeric_adr[i]: m.numeric_adr[i] + m.numeric_size[i]]
+        data = m.numeric_data[m.numeric_adr[i] : m.numeric_adr[i] + m.numeric_size[i]]
         out[name] = [float(v) for v in data] if len(data) > 1 else float(data[0])
     for i in range(m.ntext):
         name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_TEXT, i)
-        raw = m.text_data[m.text_adr[i]: m.text_adr[i] + m.text_size[i] - 1]
+        raw = m.text_data[m.text_adr[i] : m.text_adr[i] + m.text_size[i] - 1]
         out[name] = tomllib.loads(f"v = {raw.decode() if isinstance(raw, bytes) else raw}")["v"]
     return out
 

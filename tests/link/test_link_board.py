@@ -151,18 +151,20 @@ def test_upload_sends_every_value_in_order_with_progress():
     assert fake_board.values == t.pulses_us.ravel().tolist() and fake_board.committed
     kinds = [f.type for f in fake.requests]
     # after the commit the host reads STATUS back (identity check), then starts
-    assert kinds[:2] == [MsgType.HELLO, MsgType.BEGIN] and kinds[-3:] == [MsgType.COMMIT,
-                                                                           MsgType.STATUS,
-                                                                           MsgType.START]
+    assert kinds[:2] == [MsgType.HELLO, MsgType.BEGIN] and kinds[-3:] == [MsgType.COMMIT, MsgType.STATUS, MsgType.START]
     assert report.frames == 9 and report.retransmissions == 0 and report.crc16 == t.crc16
 
 
 def test_setpoints_outside_the_boards_limits_are_never_sent():
     """The host checks the per-joint limits from HELLO, not only 0..65535 (issue 11)."""
     board, fake = session(lambda f: ack(f))  # limits [900, 2100] µs, 2 joints
-    for joint, us, reason in [(0, 899, r"\[900, 2100\]"), (1, 2101, r"\[900, 2100\]"),
-                              (0, 70000, "outside"), (2, 1500, "joints 0..1"),
-                              (-1, 1500, "joints 0..1")]:
+    for joint, us, reason in [
+        (0, 899, r"\[900, 2100\]"),
+        (1, 2101, r"\[900, 2100\]"),
+        (0, 70000, "outside"),
+        (2, 1500, "joints 0..1"),
+        (-1, 1500, "joints 0..1"),
+    ]:
         with pytest.raises(LinkError, match=reason):
             board.set_setpoint(joint, us)
     assert fake.requests == []  # nothing went on the wire
@@ -186,8 +188,11 @@ def test_upload_checks_the_boards_table_after_the_commit():
             return super().__call__(f)
 
     board, _ = session(WrongTable())
-    with pytest.raises(LinkError, match=r"does not play the uploaded table after the commit: "
-                                        r"CRC 0x1234 \(expected 0x[0-9a-f]{4}\)$"):
+    with pytest.raises(
+        LinkError,
+        match=r"does not play the uploaded table after the commit: "
+        r"CRC 0x1234 \(expected 0x[0-9a-f]{4}\)$",
+    ):
         upload(board, table(), progress=False, max_step_us=(60, 60))
 
 
@@ -206,8 +211,11 @@ def test_persist_waits_for_the_board_and_reports_a_bad_record():
             return super().__call__(f)
 
     board, _ = session(BadRecord())
-    with pytest.raises(LinkError, match="did not persist the table: its EEPROM record is "
-                                        r"invalid \(CRC mismatch\)"):
+    with pytest.raises(
+        LinkError,
+        match="did not persist the table: its EEPROM record is "
+        r"invalid \(CRC mismatch\)",
+    ):
         upload(board, t, progress=False, persist=True)
 
 
@@ -215,7 +223,6 @@ def test_set_carries_the_failsafe_timeout():
     board, fake = session(lambda f: ack(f))
     board.set_setpoint(0, 1600)
     board.set_setpoint(1, 1400, timeout_s=1.5)
-    assert [f.payload for f in fake.requests] == [bytes([0, 0x40, 0x06, 250, 0]),
-                                                  bytes([1, 0x78, 0x05, 0xDC, 0x05])]
+    assert [f.payload for f in fake.requests] == [bytes([0, 0x40, 0x06, 250, 0]), bytes([1, 0x78, 0x05, 0xDC, 0x05])]
     with pytest.raises(LinkError, match="timeout 0 s"):
         board.set_setpoint(0, 1500, timeout_s=0)

@@ -59,8 +59,7 @@ def _flip(body: bytes, bits: list[int]) -> bytes:
 @given(frames, st.data())
 def test_bit_flips_are_rejected(frame, data):
     body = encode_frame(frame)[1:-1]
-    bits = data.draw(st.lists(st.integers(0, 8 * len(body) - 1), min_size=1, max_size=3,
-                              unique=True))
+    bits = data.draw(st.lists(st.integers(0, 8 * len(body) - 1), min_size=1, max_size=3, unique=True))
     corrupted = _flip(body, bits)
     for part in corrupted.split(b"\x00"):  # a flip to 0x00 splits the frame
         with pytest.raises(FrameError):
@@ -74,7 +73,7 @@ def test_truncated_inserted_deleted_are_rejected(frame, data):
     cut = data.draw(st.integers(0, len(body) - 1))
     at = data.draw(st.integers(0, len(body) - 1))
     extra = data.draw(st.integers(1, 255))
-    for bad in (body[:cut], body[:at] + bytes([extra]) + body[at:], body[:at] + body[at + 1:]):
+    for bad in (body[:cut], body[:at] + bytes([extra]) + body[at:], body[:at] + body[at + 1 :]):
         with pytest.raises(FrameError):
             decode_frame(bad)
 
@@ -101,10 +100,10 @@ def test_hundred_thousand_corrupted_frames_none_accepted():
             bits = rng.sample(range(8 * len(body)), rng.randint(1, 3))
             bad = _flip(body, bits).split(b"\x00")
         elif kind == 1:
-            bad = [body[:rng.randrange(len(body))]]
+            bad = [body[: rng.randrange(len(body))]]
         elif kind == 2:
             at = rng.randrange(len(body))
-            bad = [body[:at] + body[at + 1:]]
+            bad = [body[:at] + body[at + 1 :]]
         else:
             bad = [bytes(rng.randint(1, 255) for _ in range(rng.randint(1, 80)))]
         for part in bad:

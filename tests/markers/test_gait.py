@@ -30,11 +30,12 @@ def _synthetic_recording(noise_m: float = 0.0, seed: int = 0) -> Recording:
     """
     t = np.arange(360) / 60.0
     q = fourier_basis(t, F, 1) @ COEFFS.T
-    V = chain_polyline(CHAIN, q)                        # head frame: x behind the nose, y lateral
-    mids = (V[:, 2:-1] + V[:, 3:]) / 2                  # tail link centres
-    local = np.concatenate([V[:, :1], np.stack([np.full(len(t), 0.142), np.zeros(len(t))], 1)[:, None],
-                            mids, V[:, -1:]], axis=1)   # N × 8 × 2
-    yaw = 0.05 * np.sin(2 * math.pi * F * t)            # the head's recoil
+    V = chain_polyline(CHAIN, q)  # head frame: x behind the nose, y lateral
+    mids = (V[:, 2:-1] + V[:, 3:]) / 2  # tail link centres
+    local = np.concatenate(
+        [V[:, :1], np.stack([np.full(len(t), 0.142), np.zeros(len(t))], 1)[:, None], mids, V[:, -1:]], axis=1
+    )  # N × 8 × 2
+    yaw = 0.05 * np.sin(2 * math.pi * F * t)  # the head's recoil
     e = np.stack([np.cos(yaw), np.sin(yaw)], 1)
     n = np.stack([-e[:, 1], e[:, 0]], 1)
     nose = np.stack([0.1 * t, 0.005 * np.sin(2 * math.pi * F * t)], 1)
@@ -58,12 +59,12 @@ def test_synthetic_joint_motion_is_recovered():
     # lateral offsets are removed over 7.2 beats, a 2.2 mm bias on the true tip's
     tip_error = (got[:, -1, 1] - got[:, -1, 1].mean()) - (true[:, -1, 1] - true[:, -1, 1].mean())
     assert np.abs(tip_error).max() < 2e-4
-    assert shift.max() < 2.8e-3 and np.sqrt((shift**2).mean()) < 1.3e-3   # measured 2.60 / 1.23 mm (was 2.47 / 1.14)
+    assert shift.max() < 2.8e-3 and np.sqrt((shift**2).mean()) < 1.3e-3  # measured 2.60 / 1.23 mm (was 2.47 / 1.14)
 
 
 def test_noise_gives_a_residual_at_the_noise_level():
     g = measured_gait(_synthetic_recording(noise_m=0.002, seed=3), MODEL)
-    assert 0.8 < g.residual_mm < 3.0                    # 2 mm per coordinate noise, smoothed by the fits
+    assert 0.8 < g.residual_mm < 3.0  # 2 mm per coordinate noise, smoothed by the fits
     assert np.abs(g.angles(g.t) - fourier_basis(g.t, F, 1) @ COEFFS.T).max() < 0.12
 
 
@@ -71,7 +72,7 @@ def test_real_recordings_give_smooth_periodic_gaits(fishsim):
     for rec in fishsim.values():
         g = measured_gait(rec, MODEL)
         assert 1 <= g.order <= 6
-        assert g.midline_residual_mm < 3.0               # README: cubic midline 0.8–2.6 mm
+        assert g.midline_residual_mm < 3.0  # README: cubic midline 0.8–2.6 mm
         assert g.frame_residual_mm < 4.0
         assert g.frame_residual_mm < g.residual_mm < 10.0
         assert g.residual_mm <= 1.05 * min(g.residual_by_order_mm) + 1e-12

@@ -40,6 +40,7 @@ class _Built(Exception):
 def no_build(monkeypatch):
     def built(*args, **kwargs):
         raise _Built()
+
     monkeypatch.setattr(run, "build_replay", built)
 
 
@@ -105,12 +106,15 @@ def test_a_bad_cell_is_reported_with_its_text(tmp_path, text):
     assert f"row 8, column 5 (x2) = {text!r}" in str(err.value)
 
 
-@pytest.mark.parametrize("value, words", [
-    ("[0.0, 0.3, 0.2]", "non-decreasing"),
-    ("[0.0]", "2 to 64"),
-    ("[0.0, 1e300]", "[0, 100] m"),
-    ('"front"', "2 to 64"),
-])
+@pytest.mark.parametrize(
+    "value, words",
+    [
+        ("[0.0, 0.3, 0.2]", "non-decreasing"),
+        ("[0.0]", "2 to 64"),
+        ("[0.0, 1e300]", "[0, 100] m"),
+        ('"front"', "2 to 64"),
+    ],
+)
 def test_a_bad_marker_layout_is_a_model_error(tmp_path, value, words):
     text = bundled_model_path("srl_tendon_fish").read_text(encoding="utf-8")
     old = "positions_m = [0.0, 0.142, 0.357, 0.376, 0.406, 0.438, 0.468, 0.488, 0.551]"

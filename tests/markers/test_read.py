@@ -54,18 +54,22 @@ def _set(row: int, col: int, value: str):
         cells = rows[row].split(",")
         cells[col] = value
         rows[row] = ",".join(cells)
+
     return edit
 
 
-@pytest.mark.parametrize("edit, message, where", [
-    (lambda r: r.__setitem__(7, r[7] + ",1.0"), "ragged row", "row 8"),
-    (_set(5, 3, ""), "empty or NaN", "row 6, column 4 (y1)"),
-    (_set(9, 0, "nan"), "empty or NaN", "row 10, column 1 (x0)"),
-    (lambda r: r.insert(0, ",".join(f"c{i}" for i in range(8))), "header", "row 1, column 1 (x0)"),
-    (_set(3, 2, "abc"), "not a number", "row 4, column 3 (x1)"),
-    (_set(40, 6, "5000"), "marker 3 jumps", "row 41, column 7 (x3)"),
-    (lambda r: r.__setitem__(20, ""), "ragged row", "row 21"),
-])
+@pytest.mark.parametrize(
+    "edit, message, where",
+    [
+        (lambda r: r.__setitem__(7, r[7] + ",1.0"), "ragged row", "row 8"),
+        (_set(5, 3, ""), "empty or NaN", "row 6, column 4 (y1)"),
+        (_set(9, 0, "nan"), "empty or NaN", "row 10, column 1 (x0)"),
+        (lambda r: r.insert(0, ",".join(f"c{i}" for i in range(8))), "header", "row 1, column 1 (x0)"),
+        (_set(3, 2, "abc"), "not a number", "row 4, column 3 (x1)"),
+        (_set(40, 6, "5000"), "marker 3 jumps", "row 41, column 7 (x3)"),
+        (lambda r: r.__setitem__(20, ""), "ragged row", "row 21"),
+    ],
+)
 def test_bad_file_names_row_and_column(tmp_path, edit, message, where):
     rows = _rows(_good())
     edit(rows)
@@ -89,10 +93,10 @@ def test_too_few_frames_and_empty_file(tmp_path):
 def test_repair_interpolates_and_counts(tmp_path):
     good = _good()
     bad = good.copy()
-    bad[10, 2:4] = np.nan           # marker 1 lost in one frame
-    bad[50:53, 6] += 300.0          # marker 3 jumps away for 3 frames and comes back
+    bad[10, 2:4] = np.nan  # marker 1 lost in one frame
+    bad[50:53, 6] += 300.0  # marker 3 jumps away for 3 frames and comes back
     rows = _rows(bad)
-    _set(30, 0, "")(rows)           # marker 0, empty x
+    _set(30, 0, "")(rows)  # marker 0, empty x
     rec = read_markers(_write(tmp_path, rows), 60, SCALE, repair=True)
     assert rec.repairs == {"missing": 2, "jumps": 3, "duplicates": 0}
     scale = rec.metres_per_unit

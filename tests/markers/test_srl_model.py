@@ -21,9 +21,9 @@ def test_geometry_follows_the_data_readme():
     chain = planar_chain(MODEL)
     hinges = chain.head_length_m + np.concatenate([[0.0], np.cumsum(chain.lengths_m[:-1])])
     assert np.allclose(hinges, [0.362, 0.391, 0.422, 0.453, 0.478], atol=1e-12)
-    assert chain.length_m == pytest.approx(0.551)          # the fin tip, marker 8
-    assert MODEL.links[0].mass_kg == pytest.approx(1.45)   # rigid front part
-    assert MODEL.links[-1].span_m == pytest.approx(0.20)   # caudal fin span
+    assert chain.length_m == pytest.approx(0.551)  # the fin tip, marker 8
+    assert MODEL.links[0].mass_kg == pytest.approx(1.45)  # rigid front part
+    assert MODEL.links[-1].span_m == pytest.approx(0.20)  # caudal fin span
     assert all(0.005 <= link.mass_kg <= 0.02 for link in MODEL.links[1:])
 
 
@@ -37,5 +37,5 @@ def test_swim_replays_the_measured_body_motion(fishsim):
     fn = build_integrator(system, 1.0, 1 / 120, 1 / 60, compiled=False)
     y = np.asarray(fn(x0, p)[0])
     q = y[system.output_slices["q"]]
-    assert np.allclose(q[3:].T, gait.angles(np.arange(1, 61) / 60), atol=1e-12)   # the joints replay the series
-    assert np.isfinite(y).all() and q[0, -1] > 0.05                                 # and the fish swims forward
+    assert np.allclose(q[3:].T, gait.angles(np.arange(1, 61) / 60), atol=1e-12)  # the joints replay the series
+    assert np.isfinite(y).all() and q[0, -1] > 0.05  # and the fish swims forward

@@ -31,7 +31,7 @@ def test_synthetic_swim_is_recovered():
     s = summarise(_synthetic())
     assert s.tail_beat_hz == pytest.approx(1.3, abs=2e-3)
     assert s.speed_m_s == pytest.approx(0.12, rel=1e-6)
-    assert s.tail_amplitude_m == pytest.approx(0.05, rel=0.03)   # the slow turn leaks into the lateral motion
+    assert s.tail_amplitude_m == pytest.approx(0.05, rel=0.03)  # the slow turn leaks into the lateral motion
     assert s.strouhal == pytest.approx(1.3 * 0.1 / 0.12, rel=0.03)
     assert s.heading_drift_deg == pytest.approx(math.degrees(0.02 * 599 / 60), rel=1e-6)
 
@@ -53,8 +53,7 @@ def test_too_short_or_backwards_is_refused():
 
 
 # README: the tail's dominant frequency is ≈ 0.38, 0.75, 1.31, 1.66 Hz; stride 0.058 → 0.133 m
-README_HZ = {"markers_f0_50.csv": 0.38, "markers_f1_00.csv": 0.75, "markers_f1_75.csv": 1.31,
-             "markers_f2_25.csv": 1.66}
+README_HZ = {"markers_f0_50.csv": 0.38, "markers_f1_00.csv": 0.75, "markers_f1_75.csv": 1.31, "markers_f2_25.csv": 1.66}
 
 
 def test_real_recordings_match_the_readme(fishsim):
@@ -62,8 +61,8 @@ def test_real_recordings_match_the_readme(fishsim):
     for name, rec in fishsim.items():
         s = summarise(rec)
         assert s.tail_beat_hz == pytest.approx(README_HZ[name], abs=0.01)
-        assert 0.04 < s.tail_amplitude_m < 0.08      # the fin sweeps ±4–8 cm
+        assert 0.04 < s.tail_amplitude_m < 0.08  # the fin sweeps ±4–8 cm
         strides.append(s.stride_m)
     assert strides[0] == pytest.approx(0.058, abs=0.003)
     assert strides[-1] == pytest.approx(0.133, abs=0.003)
-    assert np.all(np.diff(strides) > 0)               # stride length rises with frequency
+    assert np.all(np.diff(strides) > 0)  # stride length rises with frequency

@@ -24,9 +24,13 @@ RTOL, ATOL = 1e-5, 1e-8
 @pytest.fixture(scope="module")
 def jacobians(problem):
     x, p = problem.nlp["x"], problem.nlp["p"]
-    return ca.Function("nlp_jacobians", [x, p],
-                       [problem.nlp["f"], ca.jacobian(problem.nlp["f"], x), ca.jacobian(problem.nlp["g"], x)],
-                       ["z", "p"], ["f", "df_dz", "dg_dz"])
+    return ca.Function(
+        "nlp_jacobians",
+        [x, p],
+        [problem.nlp["f"], ca.jacobian(problem.nlp["f"], x), ca.jacobian(problem.nlp["g"], x)],
+        ["z", "p"],
+        ["f", "df_dz", "dg_dz"],
+    )
 
 
 def _central(fn, z, p) -> np.ndarray:

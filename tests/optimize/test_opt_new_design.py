@@ -29,16 +29,15 @@ def test_nodes_include_the_start_of_the_swim(problem):
     assert tau.shape == dq.shape == q.shape == (problem.scenario.model.n_joints, problem.n_steps + 1)
     system = problem.system
     swim_p = np.array(problem.functions["swim_params"](z, p)).ravel()
-    x0 = np.array(system.functions["initial"](np.array(problem.functions["start_pose"](p)).ravel(),
-                                              swim_p)).ravel()
+    x0 = np.array(system.functions["initial"](np.array(problem.functions["start_pose"](p)).ravel(), swim_p)).ravel()
     y0 = np.array(system.functions["output"](x0, swim_p)).ravel()
     sl = system.output_slices
     assert np.array_equal(tau[:, 0], y0[sl["tau"]])
-    assert np.array_equal(dq[:, 0], y0[sl["dq"]][system.n_base:])
+    assert np.array_equal(dq[:, 0], y0[sl["dq"]][system.n_base :])
     assert np.array_equal(com[:, 0], y0[sl["com"]])
     peaks = np.array(problem.functions["peaks"](z, p)).ravel()
     joint = problem.scenario.model.joints[0]
-    use0 = (abs(tau[0, 0]) / joint.servo.stall_torque_N_m + abs(dq[0, 0]) / joint.servo.no_load_speed_rad_s)
+    use0 = abs(tau[0, 0]) / joint.servo.stall_torque_N_m + abs(dq[0, 0]) / joint.servo.no_load_speed_rad_s
     assert peaks[0] >= use0  # the envelope row's node maximum covers t = 0
 
 
@@ -89,9 +88,14 @@ def test_a_new_target_or_bound_gives_the_same_c(problem):
 
     sc = problem.scenario
     moved = dataclasses.replace(
-        sc, target_m=(sc.target_m[0] + 0.1, sc.target_m[1] - 0.05), start_m=(0.4, 0.0), limit_margin=0.1,
-        variables=tuple(dataclasses.replace(v, upper=v.upper * 0.9, initial=min(v.initial, v.upper * 0.9))
-                        for v in sc.variables))
+        sc,
+        target_m=(sc.target_m[0] + 0.1, sc.target_m[1] - 0.05),
+        start_m=(0.4, 0.0),
+        limit_margin=0.1,
+        variables=tuple(
+            dataclasses.replace(v, upper=v.upper * 0.9, initial=min(v.initial, v.upper * 0.9)) for v in sc.variables
+        ),
+    )
     other = build_problem(moved)
     assert not np.array_equal(other.ubg, problem.ubg) and not np.array_equal(other.bounds()[1], problem.bounds()[1])
     assert source(other) == source(problem)

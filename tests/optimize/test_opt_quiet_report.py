@@ -42,9 +42,16 @@ def test_diverging_rollouts_are_counted_not_printed(problem, solver, capfd):
 
 def _report(problem, optimum, **changes) -> str:
     check = check_solution(problem, optimum)
-    report = OptimizeReport(problem, optimum, [optimum], ["x: no feasible optimum found from this "
-                                                          "start (hit a diverging rollout)"],
-                            check, {0.3: 0.002, -0.3: 0.05}, 0.51, diverged_starts=1)
+    report = OptimizeReport(
+        problem,
+        optimum,
+        [optimum],
+        ["x: no feasible optimum found from this start (hit a diverging rollout)"],
+        check,
+        {0.3: 0.002, -0.3: 0.05},
+        0.51,
+        diverged_starts=1,
+    )
     report = dataclasses.replace(report, **changes)
     if report.sensitivity is None:
         from symfish.optimize.sensitivity import coefficient_sensitivity
@@ -72,8 +79,7 @@ def test_report_names_the_objective_the_head_room_and_a_heading_miss(problem, op
 
 def test_cruise_report_has_no_distance_to_a_target(problem, optimum):
     cruise = dataclasses.replace(problem.scenario, kind="periodic", target_m=None)
-    text = _report(dataclasses.replace(problem, scenario=cruise), optimum, heading_checks={},
-                   baseline_path_m=None)
+    text = _report(dataclasses.replace(problem, scenario=cruise), optimum, heading_checks={}, baseline_path_m=None)
     assert "from the target" not in text and "closest approach" not in text
     assert "1 ms re-simulation: " in text
 
@@ -120,8 +126,13 @@ def test_failed_optimize_is_one_message_and_leaves_no_folder(tmp_path):
     path = write_scenario(tmp_path, "paper_p2p_slow_servos", ("speed_scale = 1.0", "speed_scale = 0.05"))
     out = tmp_path / "out"
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    run = subprocess.run([sys.executable, "-m", "symfish.cli", "optimize", str(path), "--starts", "1",
-                          "--out", str(out)], capture_output=True, text=True, env=env, timeout=600)
+    run = subprocess.run(
+        [sys.executable, "-m", "symfish.cli", "optimize", str(path), "--starts", "1", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=600,
+    )
     assert run.returncode == 2
     message = " ".join(run.stderr.split())  # the start may also be counted as one that hit a diverging rollout
     assert "none of the 1 starts reached a feasible optimum;" in message and "; nothing exported" in message

@@ -63,24 +63,33 @@ def _drop_table(text: str, table: str) -> str:
 
 BAD = {
     "unknown wave": (('wave = "lh-cubic"', 'wave = "lh-cubik"'), "scenario.wave"),
-    "not a parameter of the family": (("[variables]\n", "[variables]\nc9 = { lower = 0, upper = 1, initial = 0.5 }\n"),
-                                      "variables.c9"),
-    "lower equals upper": (("c3 = { lower = 0.0, upper = 1.0,", "c3 = { lower = 1.0, upper = 1.0,"),
-                           "variables.c3.upper"),
-    "lower above upper": (("k = { lower = 5.0, upper = 30.0,", "k = { lower = 31.0, upper = 30.0,"),
-                          "variables.k.upper"),
+    "not a parameter of the family": (
+        ("[variables]\n", "[variables]\nc9 = { lower = 0, upper = 1, initial = 0.5 }\n"),
+        "variables.c9",
+    ),
+    "lower equals upper": (
+        ("c3 = { lower = 0.0, upper = 1.0,", "c3 = { lower = 1.0, upper = 1.0,"),
+        "variables.c3.upper",
+    ),
+    "lower above upper": (
+        ("k = { lower = 5.0, upper = 30.0,", "k = { lower = 31.0, upper = 30.0,"),
+        "variables.k.upper",
+    ),
     "initial outside bounds": (("initial = 13.96", "initial = 31.0"), "variables.k.initial"),
     "bad objective": (('objective = "path-length"', 'objective = "shortest"'), "scenario.objective"),
     "bad kind": (('kind = "point-to-point"', 'kind = "p2p"'), "scenario.kind"),
     "bad envelope": (('envelope = "torque-speed"', 'envelope = "round"'), "limits.envelope"),
     "unknown key": (("torque_scale = 1.0", "torque_scael = 1.0"), "limits.torque_scael"),
-    "unknown variable key": (("initial = 1.1, scale = 2.0", "initial = 1.1, scale = 2.0, step = 0.1"),
-                             "variables.f.step"),
+    "unknown variable key": (
+        ("initial = 1.1, scale = 2.0", "initial = 1.1, scale = 2.0, step = 0.1"),
+        "variables.f.step",
+    ),
     "torque scale out of range": (("torque_scale = 1.0", "torque_scale = 0.0"), "limits.torque_scale"),
     "non-positive scale": (("initial = 4.0, scale = 8.0", "initial = 4.0, scale = -8.0"), "variables.gain.scale"),
-    "more tail beats than the discretisation has periods": (("tail_beats = { lower = 2.0, upper = 8.0,",
-                                                             "tail_beats = { lower = 2.0, upper = 9.0,"),
-                                                            "variables.tail_beats"),
+    "more tail beats than the discretisation has periods": (
+        ("tail_beats = { lower = 2.0, upper = 8.0,", "tail_beats = { lower = 2.0, upper = 9.0,"),
+        "variables.tail_beats",
+    ),
     "too few steps": (("steps_per_period = 8 ", "steps_per_period = 2 "), "discretisation.steps_per_period"),
     "unknown model": (('model = "paper_fish"', 'model = "no_such_fish"'), "scenario.model"),
     "bad start point": (("position_m = [0.5, 0.0297]", "position_m = [0.5]"), "start.position_m"),
@@ -110,14 +119,22 @@ def test_periodic_scenario_needs_no_target(tmp_path):
 
 
 def test_every_problem_is_reported_at_once(tmp_path):
-    text = scenario_text(('objective = "path-length"', 'objective = "shortest"'),
-                         ("initial = 13.96", "initial = 31.0"),
-                         ("c3 = { lower = 0.0, upper = 1.0,", "c3 = { lower = 1.0, upper = 1.0,"),
-                         ('envelope = "torque-speed"', 'envelope = "round"'),
-                         ("time_weight = 0.01", "time_wieght = 0.01"))
+    text = scenario_text(
+        ('objective = "path-length"', 'objective = "shortest"'),
+        ("initial = 13.96", "initial = 31.0"),
+        ("c3 = { lower = 0.0, upper = 1.0,", "c3 = { lower = 1.0, upper = 1.0,"),
+        ('envelope = "torque-speed"', 'envelope = "round"'),
+        ("time_weight = 0.01", "time_wieght = 0.01"),
+    )
     err = _error(tmp_path, text.replace("[variables]\n", "[variables]\nc9 = 1.0\n"))
-    expected = {"scenario.objective", "variables.k.initial", "variables.c3.upper", "limits.envelope",
-                "discretisation.time_wieght", "variables.c9"}
+    expected = {
+        "scenario.objective",
+        "variables.k.initial",
+        "variables.c3.upper",
+        "limits.envelope",
+        "discretisation.time_wieght",
+        "variables.c9",
+    }
     assert expected <= _fields(err), err
     assert f"{len(err.problems)} problem(s)" in str(err)
     for field in expected:
@@ -144,8 +161,9 @@ def test_not_utf8(tmp_path):
 
 
 def test_fixed_parameter_is_not_a_variable(tmp_path):
-    path = write_scenario(tmp_path, "fixed_c1", ("c1 = { lower = 0.0, upper = 0.05, initial = 0.002, scale = 0.05 }",
-                                                  "c1 = 0.002"))
+    path = write_scenario(
+        tmp_path, "fixed_c1", ("c1 = { lower = 0.0, upper = 0.05, initial = 0.002, scale = 0.05 }", "c1 = 0.002")
+    )
     sc = load_scenario(path)
     assert sc.fixed == {"c1": 0.002}
     assert "c1" not in [v.name for v in sc.variables]

@@ -66,9 +66,14 @@ def test_secure_optimum_tightens_until_the_check_passes(tight):
     row = next(g for g in pr.groups if g.name.startswith("envelope tail"))
     assert sec.solution.ubg[row.start] < pr.ubg[row.start]  # the violated row was tightened
     assert [m.margin for m in sec.solution.margins] == pytest.approx(
-        [sec.solution.ubg[g.start] - v for g, v in
-         zip(pr.groups, np.array(pr.functions["constraints"](sec.solution.z, pr.parameters())).ravel(),
-             strict=True)], abs=1e-12)
+        [
+            sec.solution.ubg[g.start] - v
+            for g, v in zip(
+                pr.groups, np.array(pr.functions["constraints"](sec.solution.z, pr.parameters())).ravel(), strict=True
+            )
+        ],
+        abs=1e-12,
+    )
 
 
 def test_without_rounds_the_next_passing_start_is_chosen(tight):

@@ -29,8 +29,9 @@ def test_optimum_is_feasible_and_converged(problem, optimum):
     assert np.all(z >= lo - 1e-7) and np.all(z <= hi + 1e-7)  # IPOPT relaxes bounds by 1e-8 (relative)
     assert optimum.values["gain"] >= problem.scenario.variable("gain").lower * (1 - 1e-7)  # the steering stays on
     sc = problem.scenario
-    assert optimum.objective == pytest.approx(optimum.metrics["path_length"]
-                                              + sc.time_weight * optimum.metrics["duration"], rel=1e-9)
+    assert optimum.objective == pytest.approx(
+        optimum.metrics["path_length"] + sc.time_weight * optimum.metrics["duration"], rel=1e-9
+    )
 
 
 def test_optimum_passes_its_1ms_check(problem, optimum):
@@ -84,8 +85,9 @@ def test_margins_and_active_groups_agree_with_g(problem, optimum):
         assert m.active == (abs(m.margin) < ACTIVE_MARGIN)
     by_name = {m.name: m for m in optimum.margins}
     for j, joint in enumerate(sc.model.joints):  # the envelope's peak recomputed from the nodes
-        use = (np.abs(tau[j]) / (sc.torque_scale * joint.servo.stall_torque_N_m)
-               + np.abs(dq[j]) / (sc.speed_scale * joint.servo.no_load_speed_rad_s))
+        use = np.abs(tau[j]) / (sc.torque_scale * joint.servo.stall_torque_N_m) + np.abs(dq[j]) / (
+            sc.speed_scale * joint.servo.no_load_speed_rad_s
+        )
         assert by_name[f"envelope {joint.name}"].peak == pytest.approx(use.max(), rel=1e-12)
     end = np.sum((com[:, -1] - np.array(sc.target_m)) ** 2) / sc.target_tolerance_m**2
     assert by_name["reach target"].peak == pytest.approx(end, rel=1e-12)
@@ -129,8 +131,7 @@ def test_dask_cluster_gives_the_same_best(problem, local_multistart):
     distributed = pytest.importorskip("distributed")
     from symfish.executor import DaskExecutor
 
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         executor = DaskExecutor(cluster.scheduler_address)
         try:
             solutions, failures = solve_multistart(problem, 2, seed=problem.scenario.seed, executor=executor)
@@ -168,8 +169,9 @@ def test_run_optimize_exports_the_tables(tmp_path):
     assert ds.sizes["start"] == 1 and ds.attrs["command"] == "symfish optimize t"
     assert ds.attrs["model_sha256"] == report.problem.scenario.model.sha256
     assert [float(ds["value"].sel(start=0, parameter=n)) for n in names] == [report.best.values[n] for n in names]
-    assert np.allclose(ds["start_value"].values[0], report.problem.initial() * report.problem.scale, rtol=0,
-                       atol=1e-15)  # start 0 is the scenario's guess
+    assert np.allclose(
+        ds["start_value"].values[0], report.problem.initial() * report.problem.scale, rtol=0, atol=1e-15
+    )  # start 0 is the scenario's guess
     assert float(ds["objective"][0]) == report.best.objective and str(ds["status"].values[0]) == report.best.status
     assert bool(ds["feasible"][0]) and int(ds["iterations"][0]) == report.best.iterations
     units = dict(zip(names, ds["parameter_units"].values, strict=True))
@@ -195,9 +197,14 @@ def diverging(tmp_path_factory):
     duration instead (up to 15 s at up to 2 Hz: 30 beats on 64 steps), as the
     scenario once did, where parts of the box diverge.
     """
-    path = write_scenario(tmp_path_factory.mktemp("diverging"), "free_duration",
-                          ("tail_beats = { lower = 2.0, upper = 8.0, initial = 6.0, scale = 8.0 }",
-                           "duration_s = { lower = 2.0, upper = 15.0, initial = 8.0, scale = 15.0 }"))
+    path = write_scenario(
+        tmp_path_factory.mktemp("diverging"),
+        "free_duration",
+        (
+            "tail_beats = { lower = 2.0, upper = 8.0, initial = 6.0, scale = 8.0 }",
+            "duration_s = { lower = 2.0, upper = 15.0, initial = 8.0, scale = 15.0 }",
+        ),
+    )
     problem = build_problem(load_scenario(path))
     p = problem.parameters()
     for z in start_points(problem, 64, seed=0):

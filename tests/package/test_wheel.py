@@ -39,8 +39,14 @@ class Installed:
     work: Path
 
     def run(self, *args: str, timeout: float = 600) -> subprocess.CompletedProcess[str]:
-        return subprocess.run([str(self.venv / "bin" / args[0]), *args[1:]], cwd=self.work, env=_clean_env(),
-                              capture_output=True, text=True, timeout=timeout)
+        return subprocess.run(
+            [str(self.venv / "bin" / args[0]), *args[1:]],
+            cwd=self.work,
+            env=_clean_env(),
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+        )
 
     def package_path(self, *parts: str) -> Path:
         out = self.run("python", "-c", "import symfish, pathlib; print(pathlib.Path(symfish.__file__).parent)")
@@ -69,15 +75,24 @@ def installed(tmp_path_factory: pytest.TempPathFactory) -> Installed:
     root = tmp_path_factory.mktemp("wheel")
     src = _copy_sources(root / "src")
     pip = [sys.executable, "-m", "pip", "-q", "--disable-pip-version-check"]
-    built = subprocess.run([*pip, "wheel", "--no-deps", "--no-build-isolation", "-w", str(root / "dist"),
-                            str(src)], capture_output=True, text=True, timeout=600, env=_clean_env())
+    built = subprocess.run(
+        [*pip, "wheel", "--no-deps", "--no-build-isolation", "-w", str(root / "dist"), str(src)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env=_clean_env(),
+    )
     assert built.returncode == 0, built.stderr
     wheel = next((root / "dist").glob("symfish-*.whl"))
     venv = root / "venv"
     subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True, timeout=300)
-    done = subprocess.run([*pip, "--python", str(venv / "bin" / "python"), "install", "--no-deps",
-                           "--no-index", str(wheel)], capture_output=True, text=True, timeout=600,
-                          env=_clean_env())
+    done = subprocess.run(
+        [*pip, "--python", str(venv / "bin" / "python"), "install", "--no-deps", "--no-index", str(wheel)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env=_clean_env(),
+    )
     assert done.returncode == 0, done.stderr
     # after the install: pip would take the test environment's symfish for this one
     purelib = next((venv / "lib").glob("python*/site-packages"))
@@ -88,10 +103,16 @@ def installed(tmp_path_factory: pytest.TempPathFactory) -> Installed:
 
 def test_the_wheel_carries_what_the_cli_runs_from(installed):
     names = set(zipfile.ZipFile(installed.wheel).namelist())
-    for name in ("symfish/resources/ocp/paper_p2p.toml", "symfish/resources/ocp/models/slim5.toml",
-                 "symfish/resources/firmware/Makefile", "symfish/resources/firmware/src/main.c",
-                 "symfish/resources/firmware/sim/harness.c", "symfish/models/paper_fish.toml",
-                 "symfish/data/fishsim/markers_f1_00.csv", "symfish/data/fishsim/LICENSE"):
+    for name in (
+        "symfish/resources/ocp/paper_p2p.toml",
+        "symfish/resources/ocp/models/slim5.toml",
+        "symfish/resources/firmware/Makefile",
+        "symfish/resources/firmware/src/main.c",
+        "symfish/resources/firmware/sim/harness.c",
+        "symfish/models/paper_fish.toml",
+        "symfish/data/fishsim/markers_f1_00.csv",
+        "symfish/data/fishsim/LICENSE",
+    ):
         assert name in names, name
     assert not any(n.startswith(("tests/", "ocp/", "codegen/")) for n in names)
     package = installed.package_path()
@@ -117,12 +138,16 @@ def test_the_installed_package_exports_and_flashes_a_simulated_board(installed):
     out = installed.run("symfish", "export", "paper_fish", "--format", "h", "--mcu", "mega", "--out", "gait.h")
     assert out.returncode == 0, out.stderr
     firmware, build = installed.package_path("resources", "firmware"), installed.work / "fw"
-    harness = subprocess.run(["make", "-s", "-C", str(firmware), f"BUILD={build}", "harness"],
-                             capture_output=True, text=True, timeout=600)
+    harness = subprocess.run(
+        ["make", "-s", "-C", str(firmware), f"BUILD={build}", "harness"], capture_output=True, text=True, timeout=600
+    )
     assert harness.returncode == 0, harness.stderr
     assert not (firmware / "build").exists()  # nothing is written into the installed package
-    image = installed.run("python", "-c", "import sys; from symfish.link.flash import build_firmware; "
-                          "print(build_firmware('gait.h', 'mega', 'fw'))")
+    image = installed.run(
+        "python",
+        "-c",
+        "import sys; from symfish.link.flash import build_firmware; print(build_firmware('gait.h', 'mega', 'fw'))",
+    )
     assert image.returncode == 0, image.stderr
     avrdude = installed.work / "avrdude"
     avrdude.write_text("#!/bin/sh\nexit 0\n")
@@ -131,16 +156,41 @@ def test_the_installed_package_exports_and_flashes_a_simulated_board(installed):
     with SimulatedBoard(build / "host" / "harness", elf, "atmega2560") as sim:
         with Board(sim.port) as board:
             board.stop()
-        out = installed.run("symfish", "flash", "gait.h", "--mcu", "mega", "--port", sim.port,
-                            "--avrdude", str(avrdude), "--build", "fw")
+        out = installed.run(
+            "symfish",
+            "flash",
+            "gait.h",
+            "--mcu",
+            "mega",
+            "--port",
+            sim.port,
+            "--avrdude",
+            str(avrdude),
+            "--build",
+            "fw",
+        )
     assert out.returncode == 0, out.stdout + out.stderr
     assert "flashed" in out.stdout and "atmega2560" in out.stdout
 
 
 def test_the_installed_package_identifies_the_bundled_recordings(installed):
     data = installed.package_path("data", "fishsim")
-    out = installed.run("symfish", "identify", "srl_tendon_fish", "--markers", str(data / "markers_f1_00.csv"),
-                        "--markers", str(data / "markers_f1_75.csv"), "--fps", "60", "--scale", "0,1=0.142",
-                        "--head", "0,1", "--out", "calib")
+    out = installed.run(
+        "symfish",
+        "identify",
+        "srl_tendon_fish",
+        "--markers",
+        str(data / "markers_f1_00.csv"),
+        "--markers",
+        str(data / "markers_f1_75.csv"),
+        "--fps",
+        "60",
+        "--scale",
+        "0,1=0.142",
+        "--head",
+        "0,1",
+        "--out",
+        "calib",
+    )
     assert out.returncode == 0, out.stdout[-2000:] + out.stderr[-2000:]
     assert sorted(p.suffix for p in (installed.work / "calib").glob("*.toml"))

@@ -49,8 +49,13 @@ MARKERS = np.loadtxt(data_path("fishsim/markers_f1_00.csv"), delimiter=",")[:80]
 
 
 def _settings(n: int):
-    return settings(max_examples=n, deadline=None, derandomize=True, database=None,
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+    return settings(
+        max_examples=n,
+        deadline=None,
+        derandomize=True,
+        database=None,
+        suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+    )
 
 
 def _scratch(name: str, data: bytes | str) -> Path:
@@ -61,6 +66,7 @@ def _scratch(name: str, data: bytes | str) -> Path:
 
 
 # -- model TOML ----------------------------------------------------------------------------------
+
 
 def _valid_model(m: FishModel) -> None:
     assert isinstance(m, FishModel)
@@ -86,6 +92,7 @@ def test_model_bytes(data) -> None:
 
 # -- scenario TOML -------------------------------------------------------------------------------
 
+
 def _valid_scenario(sc) -> None:
     assert sc.model is not None and all(math.isfinite(v) for v in sc.start_m)
 
@@ -104,8 +111,28 @@ def test_scenario_documents_and_bytes(data) -> None:
 # -- URDF ----------------------------------------------------------------------------------------
 
 ATTRIBUTE_VALUES = st.one_of(
-    st.sampled_from(["nan", "inf", "-inf", "1e300", "-1e300", "-1", "0", "", "1e300 0 0", "0 0 0",
-                     "nan 0 0", "1 2", "é∂ƒ", "0x1p3", "revolute", "continuous", "fixed", "base"]),
+    st.sampled_from(
+        [
+            "nan",
+            "inf",
+            "-inf",
+            "1e300",
+            "-1e300",
+            "-1",
+            "0",
+            "",
+            "1e300 0 0",
+            "0 0 0",
+            "nan 0 0",
+            "1 2",
+            "é∂ƒ",
+            "0x1p3",
+            "revolute",
+            "continuous",
+            "fixed",
+            "base",
+        ]
+    ),
     LEAVES.map(str),
 )
 
@@ -155,8 +182,9 @@ def test_urdf_bytes(raw: bytes) -> None:
 
 # -- marker CSV ----------------------------------------------------------------------------------
 
-CELLS = st.sampled_from(["nan", "NaN", "inf", "-inf", "1e300", "-1e300", "", "abc", "é", "0x10", "1,2",
-                         "1e-300", "-0", " 5 "])
+CELLS = st.sampled_from(
+    ["nan", "NaN", "inf", "-inf", "1e300", "-1e300", "", "abc", "é", "0x10", "1,2", "1e-300", "-0", " 5 "]
+)
 
 
 @st.composite
@@ -164,8 +192,11 @@ def mutated_markers(draw) -> str:
     rows = [[f"{v:.6g}" for v in row] for row in MARKERS]
     for _ in range(draw(st.integers(1, 4))):
         r, c = draw(st.integers(0, len(rows) - 1)), draw(st.integers(0, len(rows[0]) - 1))
-        kind = draw(st.sampled_from(["cell", "cell", "cell", "repeat-row", "drop-row", "drop-column",
-                                     "swap-markers", "huge-jump"]))
+        kind = draw(
+            st.sampled_from(
+                ["cell", "cell", "cell", "repeat-row", "drop-row", "drop-column", "swap-markers", "huge-jump"]
+            )
+        )
         if kind == "cell":
             rows[r][c] = draw(CELLS)
         elif kind == "repeat-row":
@@ -173,10 +204,10 @@ def mutated_markers(draw) -> str:
         elif kind == "drop-row":
             del rows[r]
         elif kind == "drop-column":
-            rows = [row[:c] + row[c + 1:] for row in rows]
+            rows = [row[:c] + row[c + 1 :] for row in rows]
         elif kind == "swap-markers":
             k = c // 2 * 2
-            rows = [row[:k] + row[k + 2:k + 4] + row[k:k + 2] + row[k + 4:] for row in rows]
+            rows = [row[:k] + row[k + 2 : k + 4] + row[k : k + 2] + row[k + 4 :] for row in rows]
         else:
             rows[r][c] = str(float(rows[r][c]) + 1e4) if rows[r][c] not in ("", "abc") else rows[r][c]
         if not rows or not rows[0]:
@@ -205,16 +236,19 @@ def test_marker_bytes(raw: bytes, repair: bool) -> None:
 
 # -- setpoint tables -----------------------------------------------------------------------------
 
+
 def _table() -> SetpointTable:
     phase = 2 * np.pi * np.arange(20) / 20
     pulses = np.rint(1500 + np.stack([300 * np.sin(phase), 250 * np.sin(phase - 0.8)], axis=1)).astype(np.int64)
-    return SetpointTable(("j1", "j2"), 50.0, pulses, (900, 900), (2100, 2100), (1500, 1500),
-                         metadata={"model": "fuzz"})
+    return SetpointTable(("j1", "j2"), 50.0, pulses, (900, 900), (2100, 2100), (1500, 1500), metadata={"model": "fuzz"})
 
 
 TABLE = _table()
-TABLE_FILES = {"t.csv": (table_to_csv(TABLE), read_csv), "t.json": (table_to_json(TABLE), read_json),
-               "t.h": (table_to_c_header(TABLE), read_c_header)}
+TABLE_FILES = {
+    "t.csv": (table_to_csv(TABLE), read_csv),
+    "t.json": (table_to_json(TABLE), read_json),
+    "t.h": (table_to_c_header(TABLE), read_c_header),
+}
 
 
 def _valid_table(table: SetpointTable) -> None:
@@ -241,20 +275,26 @@ def test_table_json_documents(doc) -> None:
 
 # -- NetCDF results ------------------------------------------------------------------------------
 
+
 @_settings(30)
 @given(mutated_bytes((CORPUS / "swim.nc").read_bytes()))
 def test_netcdf_bytes_through_animate(raw: bytes) -> None:
     path = _scratch("swim.nc", raw)
-    ends_in_symfish_error_or(lambda: animate_file(path, path.with_suffix(".gif"), fps=2.0),
-                             lambda anim: anim.frames >= 1)
+    ends_in_symfish_error_or(
+        lambda: animate_file(path, path.with_suffix(".gif"), fps=2.0), lambda anim: anim.frames >= 1
+    )
 
 
 # -- the corpus ----------------------------------------------------------------------------------
 
 CORPUS_FILES = sorted(p for p in CORPUS.iterdir() if p.suffix in (".nc", ".toml", ".urdf", ".csv", ".json"))
-READERS = {".nc": lambda p: animate_file(p, Path(tempfile.mkdtemp()) / "a.gif", fps=2.0),
-           ".toml": load_model, ".urdf": import_urdf,
-           ".csv": lambda p: read_markers(p, 60.0, SCALE), ".json": read_json}
+READERS = {
+    ".nc": lambda p: animate_file(p, Path(tempfile.mkdtemp()) / "a.gif", fps=2.0),
+    ".toml": load_model,
+    ".urdf": import_urdf,
+    ".csv": lambda p: read_markers(p, 60.0, SCALE),
+    ".json": read_json,
+}
 
 
 @pytest.mark.parametrize("path", CORPUS_FILES, ids=[p.name for p in CORPUS_FILES])

@@ -80,7 +80,7 @@ def test_a_urdf_over_its_size_limit_is_refused_by_size_and_the_limit_can_be_rais
 def test_a_model_over_its_size_limit_is_refused(tmp_path, monkeypatch) -> None:
     monkeypatch.delenv(LIMIT_ENV, raising=False)
     path = tmp_path / "long.toml"
-    path.write_text(PAPER.replace('[model]\n', '[model]\n# ' + "y" * (5 * 1048576) + "\n", 1))
+    path.write_text(PAPER.replace("[model]\n", "[model]\n# " + "y" * (5 * 1048576) + "\n", 1))
     with pytest.raises(ModelError, match="too large"):
         load_model(path)
 

@@ -50,17 +50,18 @@ def test_forward_dynamics_body_inverts_the_rnea_and_equals_d(fish3d) -> None:
 def test_torque_rhs_satisfies_the_world_frame_equations(fish3d, own_water: bool) -> None:
     model, dyn = fish3d
     hydro = build_hydro(model, dyn)
-    system = build_swim(model, dyn, wave_joint_motion(model, "helical"), mode="torque",
-                        hydro=None if own_water else hydro)
+    system = build_swim(
+        model, dyn, wave_joint_motion(model, "helical"), mode="torque", hydro=None if own_water else hydro
+    )
     p = wave_for(model.body_length_m, "helical", {"handedness": 1.0}).p
     rng = np.random.default_rng(11)
     nq, s = dyn.n_q, system.output_slices
     for _ in range(5):
         x = np.r_[rng.uniform(0, 3), rng.normal(size=2 * nq)]
         x[5] = rng.uniform(-1.2, 1.2)  # pitch away from the Euler singularity
-        ddq = np.asarray(system.functions["rhs"](x, p)).ravel()[1 + nq:1 + 2 * nq]
+        ddq = np.asarray(system.functions["rhs"](x, p)).ravel()[1 + nq : 1 + 2 * nq]
         tau = np.asarray(system.functions["output"](x, p)).ravel()[s["tau"]]
-        q, dq = x[1:1 + nq], x[1 + nq:]
+        q, dq = x[1 : 1 + nq], x[1 + nq :]
         lhs = np.asarray(dyn.mass_matrix(q)) @ ddq + np.asarray(dyn.bias(q, dq)).ravel()
         rhs = np.asarray(hydro(q, dq)).ravel() + np.r_[np.zeros(6), tau]
         assert np.abs(lhs - rhs).max() <= 1e-10 * max(1.0, np.abs(rhs).max())

@@ -40,8 +40,7 @@ def swims(servo_fish):
 
 def test_speed_grows_linearly_with_frequency(swims):
     f = np.array(sorted(swims))
-    U = np.array([M.mean_speed(swims[x].t[_steady(swims[x], x)], swims[x].com[_steady(swims[x], x)])
-                  for x in f])
+    U = np.array([M.mean_speed(swims[x].t[_steady(swims[x], x)], swims[x].com[_steady(swims[x], x)]) for x in f])
     a, b = np.polyfit(f, U, 1)
     r2 = 1 - np.sum((U - (a * f + b)) ** 2) / np.sum((U - U.mean()) ** 2)
     assert r2 >= 0.99

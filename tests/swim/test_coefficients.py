@@ -33,20 +33,21 @@ def test_default_vector_reproduces_the_baked_swim(systems, gait, model):
     a, b = _swim(baked, gait), _swim(runtime, gait)
     assert a.shape == b.shape
     assert np.abs(a - b).max() <= 1e-12
-    assert np.abs(a[1]).max() > 0.1          # the fish did swim (x moved by more than 10 cm)
+    assert np.abs(a[1]).max() > 0.1  # the fish did swim (x moved by more than 10 cm)
 
 
 def test_other_values_match_a_model_file_with_them(systems, gait, model, motion):
     """Cm through the added-mass correction, Cd and Cf through the hydro inputs: as if derived with them."""
     _, runtime = systems
     c = np.array([1.3, 2.1, 0.035, 1.0])
-    water = dataclasses.replace(model.water, added_mass_coefficient=1.3, drag_coefficient=2.1,
-                                friction_coefficient=0.035)
+    water = dataclasses.replace(
+        model.water, added_mass_coefficient=1.3, drag_coefficient=2.1, friction_coefficient=0.035
+    )
     other = dataclasses.replace(model, water=water, sha256="test-other-coefficients")
     reference = build_swim(other, build_dynamics(other), motion)
     a, b = _swim(reference, gait), _swim(runtime, gait, c)
     assert np.abs(a - b).max() <= 1e-9
-    assert np.abs(a - _swim(runtime, gait)).max() > 1e-3   # and they differ from the defaults
+    assert np.abs(a - _swim(runtime, gait)).max() > 1e-3  # and they differ from the defaults
 
 
 def test_trailing_edge_and_friction_act_in_the_right_direction(systems, gait):

@@ -33,8 +33,16 @@ def test_planar_controlled_swim_is_unchanged(model, mode):
     ref = np.load(GOLDEN)
     fish = build_fish(model, "lh-cubic", mode=mode, controller=HeadingController(target_m=(0.5, 0.6)))
     wave = SwimWave("lh-cubic", 1.1, 0.95, 0.1)  # 1.1 Hz, 0.95 L, 0.1 L tail amplitude
-    r = simulate(fish.system, wave_params(fish.model, wave), 3.0, pose=(0.1, -0.05, 0.2),
-                 dt_s=1e-3, output_dt_s=0.1, method="rk4", compiled=False)
+    r = simulate(
+        fish.system,
+        wave_params(fish.model, wave),
+        3.0,
+        pose=(0.1, -0.05, 0.2),
+        dt_s=1e-3,
+        output_dt_s=0.1,
+        method="rk4",
+        compiled=False,
+    )
     assert np.abs(r.delta).max() > 0.1  # the controller acted
     np.testing.assert_allclose(r.q, ref[f"{model}_{mode}_q"], rtol=0, atol=1e-12)
     np.testing.assert_allclose(r.delta, ref[f"{model}_{mode}_delta"], rtol=0, atol=1e-12)

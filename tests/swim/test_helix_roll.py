@@ -26,8 +26,11 @@ def _mean_roll(family: str, **params: float) -> float:
 
 @pytest.fixture(scope="module")
 def rolls() -> dict[str, float]:
-    return {"right": _mean_roll("helical", handedness=1.0), "left": _mean_roll("helical", handedness=-1.0),
-            "planar": _mean_roll("lh-cubic")}
+    return {
+        "right": _mean_roll("helical", handedness=1.0),
+        "left": _mean_roll("helical", handedness=-1.0),
+        "planar": _mean_roll("lh-cubic"),
+    }
 
 
 def test_a_helix_rolls_the_fish_and_the_handedness_sets_the_sense(rolls):

@@ -52,8 +52,9 @@ def test_head_frame_rnea_is_the_euler_angle_rnea_mapped_by_g(fish3d) -> None:
     nq, nj = dyn.n_q, dyn.n_joints
     q, dq, ddq = (ca.SX.sym(k, nq) for k in ("q", "dq", "ddq"))
     G = euler_map(q[:6], nj)
-    body, _ = dyn.inverse_dynamics_body(q[6:], G.apply(dq), G.apply(ddq) + G.rate(dq), G.R[2, :].T,
-                                        ca.SX.zeros(6, nj + 1))
+    body, _ = dyn.inverse_dynamics_body(
+        q[6:], G.apply(dq), G.apply(ddq) + G.rate(dq), G.R[2, :].T, ca.SX.zeros(6, nj + 1)
+    )
     ref = G.inverse_transpose(dyn.inverse_dynamics(q, dq, ddq))
     f = ca.Function("f", [q, dq, ddq], [body, ref])
     for state in _random_states(nq):
@@ -69,8 +70,9 @@ def _round_fish3d():
     return model, build_dynamics(model)
 
 
-@pytest.mark.parametrize(("coefficients", "variant"), [(False, "flat"), (True, "flat"), (False, "round"),
-                                                       (False, "2 gauss points")])
+@pytest.mark.parametrize(
+    ("coefficients", "variant"), [(False, "flat"), (True, "flat"), (False, "round"), (False, "2 gauss points")]
+)
 def test_link_frame_water_is_the_world_frame_hydro(fish3d, coefficients: bool, variant: str) -> None:
     model, dyn = _round_fish3d() if variant == "round" else fish3d
     opts = HydroOptions(gauss_points=2) if variant == "2 gauss points" else None
@@ -100,8 +102,10 @@ def test_link_frame_water_follows_the_switches(fish3d) -> None:
     nu = np.random.default_rng(5).normal(size=(6, n))
     off = build_link_water(model, HydroOptions(trailing_edge=False, drag=False, friction=False))(nu)
     assert np.all(np.asarray(off) == 0.0)
-    parts = [np.asarray(build_link_water(model, HydroOptions(trailing_edge=te, drag=d, friction=fr))(nu))
-             for te, d, fr in ((True, False, False), (False, True, False), (False, False, True))]
+    parts = [
+        np.asarray(build_link_water(model, HydroOptions(trailing_edge=te, drag=d, friction=fr))(nu))
+        for te, d, fr in ((True, False, False), (False, True, False), (False, False, True))
+    ]
     whole = np.asarray(build_link_water(model)(nu))
     assert all(np.max(np.abs(p)) > 0 for p in parts)
     assert np.allclose(sum(parts), whole, rtol=1e-13, atol=1e-15)
@@ -113,8 +117,11 @@ def test_a_step_that_hands_its_time_terms_on_swims_the_same(fish3d) -> None:
     model, dyn = fish3d
     system = build_swim(model, dyn, wave_joint_motion(model, "helical"))
     assert cached_terms(system) > 0
-    plain = dataclasses.replace(system, integrators={}, functions={
-        k: f for k, f in system.functions.items() if k not in ("time_terms", "rhs_cached", "power_cached")})
+    plain = dataclasses.replace(
+        system,
+        integrators={},
+        functions={k: f for k, f in system.functions.items() if k not in ("time_terms", "rhs_cached", "power_cached")},
+    )
     assert cached_terms(plain) == 0
     p = wave_for(model.body_length_m, "helical", {"handedness": 1.0}).p
     a, b = simulate(system, p, 3.0), simulate(plain, p, 3.0)
@@ -133,8 +140,13 @@ def test_runtime_coefficients_swim_as_a_model_file_with_them(fish3d, mode: str) 
     motion = wave_joint_motion(model, "helical")
     p = wave_for(model.body_length_m, "helical", {"handedness": 1.0}).p
     c = np.array([1.3, 2.1, 0.035, 0.8])
-    water = dataclasses.replace(model.water, added_mass_coefficient=1.3, drag_coefficient=2.1,
-                                friction_coefficient=0.035, trailing_edge_scale=0.8)
+    water = dataclasses.replace(
+        model.water,
+        added_mass_coefficient=1.3,
+        drag_coefficient=2.1,
+        friction_coefficient=0.035,
+        trailing_edge_scale=0.8,
+    )
     other = dataclasses.replace(model, water=water, sha256="test-other-coefficients-3d")
     reference = simulate(build_swim(other, build_dynamics(other), motion, mode=mode), p, 1.0)
     system = build_swim(model, dyn, motion, mode=mode, coefficients=True)

@@ -36,7 +36,6 @@ def test_local_processes_equal_inline(inline, tmp_path):
 
 def test_dask_local_cluster_equals_local(inline):
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         d = run_sweep(F, LAM, spec=SPEC, scheduler=cluster.scheduler_address)
     assert np.allclose(d.speed, inline.speed, rtol=0, atol=1e-12)

@@ -24,8 +24,9 @@ SPEC = SweepSpec(duration_s=4.0, max_duration_s=4.0, measure_s=2.0, chunk=5)  # 
 @pytest.fixture(scope="module")
 def saved(tmp_path_factory):
     out = tmp_path_factory.mktemp("ore")
-    sweep = run_sweep(F, LAM, out, spec=SPEC, executor=LocalExecutor(1), formats=("csv", "nc"),
-                      command="symfish sweep --test")
+    sweep = run_sweep(
+        F, LAM, out, spec=SPEC, executor=LocalExecutor(1), formats=("csv", "nc"), command="symfish sweep --test"
+    )
     return sweep, out
 
 
@@ -35,12 +36,24 @@ def test_netcdf_dims_coords_units_and_values(saved):
         ds = ds.load()
     assert ds["speed"].dims == ("frequency_hz", "wavelength_L")
     assert np.array_equal(ds["frequency_hz"].values, F) and np.array_equal(ds["wavelength_L"].values, LAM)
-    units = {k: ds[k].attrs["units"] for k in ("speed", "mean_servo_power", "strouhal", "efficiency",
-                                               "frequency_hz", "wavelength_L")}
-    assert units == {"speed": "m s-1", "mean_servo_power": "W", "strouhal": "1", "efficiency": "1",
-                     "frequency_hz": "Hz", "wavelength_L": "body lengths"}
-    for name, values in (("speed", sweep.speed), ("mean_servo_power", sweep.power),
-                         ("strouhal", sweep.strouhal), ("efficiency", sweep.efficiency)):
+    units = {
+        k: ds[k].attrs["units"]
+        for k in ("speed", "mean_servo_power", "strouhal", "efficiency", "frequency_hz", "wavelength_L")
+    }
+    assert units == {
+        "speed": "m s-1",
+        "mean_servo_power": "W",
+        "strouhal": "1",
+        "efficiency": "1",
+        "frequency_hz": "Hz",
+        "wavelength_L": "body lengths",
+    }
+    for name, values in (
+        ("speed", sweep.speed),
+        ("mean_servo_power", sweep.power),
+        ("strouhal", sweep.strouhal),
+        ("efficiency", sweep.efficiency),
+    ):
         assert np.array_equal(ds[name].values, values.T), name
     assert str(ds["family"].values) == sweep.spec.family == "lh-cubic"  # the default wave's
     assert ds.attrs["model_sha256"] == load_model("paper_fish").sha256
@@ -63,8 +76,7 @@ def test_csv_matches_and_files_are_a_set(saved):
     rows = list(csv.DictReader(open(out / "ore.csv")))
     assert len(rows) == F.size * LAM.size
     assert float(rows[-1]["strouhal"]) == pytest.approx(sweep.strouhal[-1, -1], rel=1e-5)
-    assert [p.name for p in sweep.files] == ["ore.csv", "ore.nc", "ore_map.png", "ore_lines.png",
-                                             "ore.manifest.json"]
+    assert [p.name for p in sweep.files] == ["ore.csv", "ore.nc", "ore_map.png", "ore_lines.png", "ore.manifest.json"]
     assert open_result(out / "ore.nc").attrs["study"] == "operating-region sweep"
 
 

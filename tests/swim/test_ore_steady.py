@@ -85,9 +85,25 @@ def test_a_failed_cell_keeps_the_others(monkeypatch):
 
 def test_cli_exit_1_when_a_cell_failed(monkeypatch, tmp_path, capsys):
     _fail_second_cell(monkeypatch)
-    args = ["sweep", "--grid", "3x1", "--f-range", "1:2.4", "--wavelength-range", "1.2:1.2",
-            "--duration", "4", "--max-duration", "4", "--measure", "2", "--workers", "1",
-            "--out", str(tmp_path)]
+    args = [
+        "sweep",
+        "--grid",
+        "3x1",
+        "--f-range",
+        "1:2.4",
+        "--wavelength-range",
+        "1.2:1.2",
+        "--duration",
+        "4",
+        "--max-duration",
+        "4",
+        "--measure",
+        "2",
+        "--workers",
+        "1",
+        "--out",
+        str(tmp_path),
+    ]
     assert main(args) == 1
     text = capsys.readouterr().out
     assert "1 failed" in text and "failed cell: f = 1.7 Hz" in text
@@ -107,8 +123,18 @@ def test_drive_saturation_is_full_drive_on_the_dc_line():
     z = np.zeros(n)
 
     def result(tau):
-        return SwimResult(np.arange(n) * 0.1, np.zeros((n, 3 + nj)), dq, tau, np.zeros((n, 3 + nj)),
-                          z, z, np.zeros((n, 2)), np.zeros((n, 2)), z)
+        return SwimResult(
+            np.arange(n) * 0.1,
+            np.zeros((n, 3 + nj)),
+            dq,
+            tau,
+            np.zeros((n, 3 + nj)),
+            z,
+            z,
+            np.zeros((n, 2)),
+            np.zeros((n, 2)),
+            z,
+        )
 
     sel = np.ones(n, bool)
     assert cells.drive_saturated(result(np.tile(0.5 * ts, (n, 1))), sel, servo)  # u = 1: full drive

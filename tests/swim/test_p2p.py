@@ -52,8 +52,7 @@ def test_run_swim_writes_csv_and_metrics(tmp_path):
     from symfish.swim.report import run_swim
 
     # the SPEC §6/§8 comparison swim: lh-quadratic at a 0.1 L tail amplitude (not the default wave)
-    rep = run_swim(tmp_path, family="lh-quadratic", tail_amplitude_L=0.1, duration_s=6.0,
-                   formats=("csv", "nc"))
+    rep = run_swim(tmp_path, family="lh-quadratic", tail_amplitude_L=0.1, duration_s=6.0, formats=("csv", "nc"))
     m = rep.metrics
     assert 0.1 < m.mean_speed_m_s < 0.5 and 0.2 <= m.strouhal <= 0.4
     assert m.deviation_percent < 1.0

@@ -18,8 +18,16 @@ START, TARGET = (0.0, 0.0, 0.0), (0.0, 1.5, -0.2)  # 0.2 m deeper, 90° to the f
 @pytest.fixture(scope="module")
 def study(tmp_path_factory):
     out = tmp_path_factory.mktemp("p2p3d")
-    return run_p2p(["lh-cubic"], out, model="paper_fish_3d", start=START, target=TARGET,
-                   max_time_s=14.0, formats=("csv", "nc"), command="test p2p 3d"), out
+    return run_p2p(
+        ["lh-cubic"],
+        out,
+        model="paper_fish_3d",
+        start=START,
+        target=TARGET,
+        max_time_s=14.0,
+        formats=("csv", "nc"),
+        command="test p2p 3d",
+    ), out
 
 
 def test_reaches_a_target_deeper_and_to_the_side(study):
@@ -72,8 +80,14 @@ def test_positive_pitch_offset_dives():
     """Sign convention of the depth channel: a target far below → tail pitched down (ε > 0), the fish dives."""
     ctrl = HeadingController(target_m=(3.0, 0.0, -1.0))
     fish = build_fish("paper_fish_3d", "lh-cubic", mode="torque", controller=ctrl)
-    r = simulate(fish.system, wave_params(fish.model, SwimWave("lh-cubic", 1.1, 0.95, 0.1)), 5.0, dt_s=1e-3,
-                 method="rk4", compiled=False)
+    r = simulate(
+        fish.system,
+        wave_params(fish.model, SwimWave("lh-cubic", 1.1, 0.95, 0.1)),
+        5.0,
+        dt_s=1e-3,
+        method="rk4",
+        compiled=False,
+    )
     tail_pitch = r.q[:, r.n_base + 3]  # joint_kinds sign −1: q = wave + ε
     assert tail_pitch[r.t > 1].mean() > 0.1
     assert r.com[-1, 2] < r.com[0, 2] - 0.03 and r.q[r.t > 2, 4].mean() > 0.05  # deeper, nose down

@@ -16,9 +16,15 @@ def _study(d: int) -> SimpleNamespace:
     arrived = start + t * (target - start)
     wandered = np.hstack([3.0 * t, -2.0 * t, -0.9 * t][:d])  # far off, did not arrive
     rows = [SimpleNamespace(family="lh-cubic", arrived=True), SimpleNamespace(family="sine", arrived=False)]
-    return SimpleNamespace(start=tuple(start), target=tuple(target), paths={"lh-cubic": arrived, "sine": wandered},
-                           rows=rows, arrived={"lh-cubic": True, "sine": False}, swims={},
-                           best=lambda: rows[0])
+    return SimpleNamespace(
+        start=tuple(start),
+        target=tuple(target),
+        paths={"lh-cubic": arrived, "sine": wandered},
+        rows=rows,
+        arrived={"lh-cubic": True, "sine": False},
+        swims={},
+        best=lambda: rows[0],
+    )
 
 
 @pytest.mark.parametrize("d", [2, 3])

@@ -17,8 +17,11 @@ def _baseline_pitches_over(monkeypatch):
 
     def swim(family, *a, **k):
         if family == BASELINE:
-            raise SwimFailed("the swim of fish pitched to 85.3° at t = 1.23 s, beyond ±85°; "
-                             "state at t = 1.23 s: q = [0 0 0]", 1.22, 0.4)
+            raise SwimFailed(
+                "the swim of fish pitched to 85.3° at t = 1.23 s, beyond ±85°; state at t = 1.23 s: q = [0 0 0]",
+                1.22,
+                0.4,
+            )
         return real(family, *a, **k)
 
     monkeypatch.setattr(p2p, "_swim", swim)

@@ -48,8 +48,12 @@ def converged_swim(model, family: str) -> tuple[float, float, str]:
     return float(np.hypot(*(da - db))), float(np.hypot(*db)), a.meta["method"]
 
 
-@settings(max_examples=4, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@settings(
+    max_examples=4,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
 @given(fish_and_family())
 def test_random_fish_swim_converged(case):
     model, family = case

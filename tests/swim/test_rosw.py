@@ -105,6 +105,7 @@ def test_accuracy_against_rk4(model):
 def test_rk4_where_the_bound_sets_its_step(model):
     """At the 1 ms default RK4 is stable on every bundled fish: the swims (and goldens) keep it."""
     from pathlib import Path
+
     name = str(Path(__file__).parent.parent / "data" / "four_joint_fish.toml") if model == "four_joint" else model
     fish = build_fish(name, mode="torque")
     p = fish.system.params(wave_params(fish.model, SwimWave(tail_amplitude_L=0.1)))
@@ -120,8 +121,12 @@ def moderate_fish(draw):
     return random_fish(masses, lengths, spans)
 
 
-@settings(max_examples=3, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much])
+@settings(
+    max_examples=3,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much],
+)
 @given(moderate_fish())
 def test_random_fish_rosw_against_rk4(model):
     """Random fish that choose ROS34PW2 under the 10 ms bound swim 5 s within 1 % (+0.1 mm) of

@@ -79,8 +79,15 @@ def test_torque_mode_tracks_a_slow_gait(model, dyn, motion, gait):
 def test_divergence_raises(model, dyn, motion, gait):
     """A forced RK4 step far beyond stability diverges; the error names model, time and state."""
     with pytest.raises(SimulationError, match=r"paper_fish \(torque mode\) diverged at t = .* q = "):
-        simulate(build_swim(model, dyn, motion, mode="torque"), gait, 2.0,
-                 dt_s=0.2, output_dt_s=0.2, compiled=False, method="rk4")
+        simulate(
+            build_swim(model, dyn, motion, mode="torque"),
+            gait,
+            2.0,
+            dt_s=0.2,
+            output_dt_s=0.2,
+            compiled=False,
+            method="rk4",
+        )
 
 
 def test_batch_equals_single(model, dyn, motion, gait):

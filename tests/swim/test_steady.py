@@ -68,8 +68,10 @@ def taper5_swims():
     """The issue's user fish and wave: from 5 s until steady, and a fixed 40 s swim."""
     model = load_model(TAPER5)
     wave = wave_for(model.body_length_m, None, {"c3": 0.15, "f": 0.8}, None)
-    return (run_swim(model=model, wave=wave, duration_s=5.0, max_duration_s=60.0),
-            run_swim(model=model, wave=wave, duration_s=40.0))
+    return (
+        run_swim(model=model, wave=wave, duration_s=5.0, max_duration_s=60.0),
+        run_swim(model=model, wave=wave, duration_s=40.0),
+    )
 
 
 def test_taper5_from_5_s_reports_the_steady_speed(taper5_swims):
@@ -90,8 +92,7 @@ def test_fixed_5_s_swim_says_it_is_not_steady():
 
 def test_cli_says_how_long_and_whether_steady(tmp_path, capsys):
     out = tmp_path / "s"
-    assert main(["swim", "--duration", "2", "--max-duration", "2", "--dt", "0.002",
-                 "--out", str(out)]) == 0
+    assert main(["swim", "--duration", "2", "--max-duration", "2", "--dt", "0.002", "--out", str(out)]) == 0
     text = capsys.readouterr().out
     assert "NOT STEADY after 2 s" in text and "not steady" in text
     rows = dict(line.split(",", 1) for line in (out / "swim_metrics.csv").read_text().splitlines())

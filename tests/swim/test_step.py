@@ -37,8 +37,9 @@ def test_user_fixture_is_the_4_joint_paper_fish_variant():
     assert m.body_length_m == pytest.approx(0.50) and m.total_mass_kg == pytest.approx(1.0)
 
 
-@pytest.mark.parametrize(("model", "bound", "stiffness", "step"), [
-    ("paper_fish", 0.01, 281, 1 / 110), ("fish_4link", 0.01, 951, 1 / 360)])
+@pytest.mark.parametrize(
+    ("model", "bound", "stiffness", "step"), [("paper_fish", 0.01, 281, 1 / 110), ("fish_4link", 0.01, 951, 1 / 360)]
+)
 def test_step_from_the_stiffness(model, bound, stiffness, step):
     """RK4's real stability limit is |hλ| ≤ 2.785: the step keeps 5 % head-room under it."""
     fish = build_fish(model, "lh-quadratic", mode="torque")
@@ -66,8 +67,7 @@ def test_fish_4link_sweeps_at_the_default_bound():
     The wave is named (lh-quadratic at 0.1 L, the sweep's old default): the
     default wave's small amplitude swims slower than the 1 cm/s checked here.
     """
-    spec = SweepSpec(model="fish_4link", family="lh-quadratic", tail_amplitude_L=0.1,
-                     duration_s=3.0, measure_s=1.5)
+    spec = SweepSpec(model="fish_4link", family="lh-quadratic", tail_amplitude_L=0.1, duration_s=3.0, measure_s=1.5)
     s = run_sweep([0.5, 1.5, 2.5], [1.2, 1.7, 2.2], spec=spec, executor=_Inline())
     assert np.isfinite(s.speed).all() and (s.speed > 0.01).all() and s.speed.max() < 1.0
     assert s.meta["method"] == "rosw" and s.meta["dt_s"] > 0.005  # RK4 would need 2.8 ms
@@ -93,13 +93,16 @@ def test_stiff_light_fish_swims_with_cvodes():
     assert da > 1e-3 and abs(da - db) < 0.01 * db
 
 
-@pytest.mark.parametrize(("kw", "field"), [
-    ({"target": (0.5, 0.0297)}, "target"),
-    ({"target": (float("nan"), 0.0)}, "target"),
-    ({"start": (0.0, float("inf"))}, "start"),
-    ({"max_time_s": 1e6}, "max_time"),
-    ({"heading0_rad": float("nan")}, "heading"),
-])
+@pytest.mark.parametrize(
+    ("kw", "field"),
+    [
+        ({"target": (0.5, 0.0297)}, "target"),
+        ({"target": (float("nan"), 0.0)}, "target"),
+        ({"start": (0.0, float("inf"))}, "start"),
+        ({"max_time_s": 1e6}, "max_time"),
+        ({"heading0_rad": float("nan")}, "heading"),
+    ],
+)
 def test_p2p_inputs_are_refused_before_any_swim(kw, field):
     """Were a ZeroDivisionError, silently accepted NaN, and unbounded memory (11.7 GB at 2e4 s)."""
     with pytest.raises(SimulationError) as e:

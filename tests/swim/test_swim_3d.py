@@ -58,12 +58,20 @@ def _motion(n_joints: int, q: ca.SX | None = None, p: ca.SX | None = None, t: ca
     p = ca.SX.sym("p", 1) if p is None else p
     q = ca.SX.zeros(n_joints) if q is None else q
     dq = ca.jtimes(q, t, ca.DM(1))
-    return ca.Function("joint_motion", [t, p], [q, dq, ca.jtimes(dq, t, ca.DM(1))],
-                       ["t", "p"], ["q", "dq", "ddq"])
+    return ca.Function("joint_motion", [t, p], [q, dq, ca.jtimes(dq, t, ca.DM(1))], ["t", "p"], ["q", "dq", "ddq"])
 
 
-def _table(name: str, *, section: tuple[float, float], drop_m: float, volume_fraction: float = 1.0,
-           mass_kg: float = 0.25, length_m: float = 0.15, cm: float = 1.0, gravity: float = G) -> dict:
+def _table(
+    name: str,
+    *,
+    section: tuple[float, float],
+    drop_m: float,
+    volume_fraction: float = 1.0,
+    mass_kg: float = 0.25,
+    length_m: float = 0.15,
+    cm: float = 1.0,
+    gravity: float = G,
+) -> dict:
     """Two identical links (head on [0, ℓ], tail on [−ℓ, 0] in frame 0) joined by one yaw joint.
 
     Each link: COM ``drop_m`` below its axis, geometric centre and centre of
@@ -73,23 +81,60 @@ def _table(name: str, *, section: tuple[float, float], drop_m: float, volume_fra
     sy, sz = section
     ixx = mass_kg * (sy * sy + sz * sz) / 16.0
     iyy = mass_kg * length_m * length_m / 12.0
-    link = {"mass_kg": mass_kg, "com_m": [length_m / 2, 0.0, -drop_m],
-            "inertia_kg_m2": [ixx, iyy, iyy, 0.0, 0.0, 0.0], "length_m": length_m,
-            "centre_m": [length_m / 2, 0.0, 0.0], "buoyancy_centre_m": [length_m / 2, 0.0, 0.0],
-            "span_m": sz, "width_m": sy, "volume_m3": volume_fraction * mass_kg / RHO}
-    joint = {"name": "yaw", "servo": "S", "theta_offset_rad": 0.0, "d_m": 0.0, "a_m": -length_m,
-             "alpha_rad": 0.0, "angle_min_rad": -0.9, "angle_max_rad": 0.9,
-             "calibration": {"neutral_us": 1500, "us_per_rad": 572.96, "direction": 1,
-                             "min_us": 900, "max_us": 2100, "deadband_us": 3}}
-    return {"model": {"name": name, "base": "6dof"},
-            "water": {"density_kg_m3": RHO, "gravity_m_s2": gravity, "added_mass_coefficient": cm,
-                      "drag_coefficient": 1.5, "friction_coefficient": 0.02},
-            "servos": {"S": {"stall_torque_N_m": 1.1, "no_load_speed_rad_s": 5.2, "voltage_V": 6.0,
-                             "mass_kg": 0.06, "torque_limit_fraction": 0.5}},
-            "links": [{"name": "head", **link}, {"name": "tail", **copy.deepcopy(link)}], "joints": [joint]}
+    link = {
+        "mass_kg": mass_kg,
+        "com_m": [length_m / 2, 0.0, -drop_m],
+        "inertia_kg_m2": [ixx, iyy, iyy, 0.0, 0.0, 0.0],
+        "length_m": length_m,
+        "centre_m": [length_m / 2, 0.0, 0.0],
+        "buoyancy_centre_m": [length_m / 2, 0.0, 0.0],
+        "span_m": sz,
+        "width_m": sy,
+        "volume_m3": volume_fraction * mass_kg / RHO,
+    }
+    joint = {
+        "name": "yaw",
+        "servo": "S",
+        "theta_offset_rad": 0.0,
+        "d_m": 0.0,
+        "a_m": -length_m,
+        "alpha_rad": 0.0,
+        "angle_min_rad": -0.9,
+        "angle_max_rad": 0.9,
+        "calibration": {
+            "neutral_us": 1500,
+            "us_per_rad": 572.96,
+            "direction": 1,
+            "min_us": 900,
+            "max_us": 2100,
+            "deadband_us": 3,
+        },
+    }
+    return {
+        "model": {"name": name, "base": "6dof"},
+        "water": {
+            "density_kg_m3": RHO,
+            "gravity_m_s2": gravity,
+            "added_mass_coefficient": cm,
+            "drag_coefficient": 1.5,
+            "friction_coefficient": 0.02,
+        },
+        "servos": {
+            "S": {
+                "stall_torque_N_m": 1.1,
+                "no_load_speed_rad_s": 5.2,
+                "voltage_V": 6.0,
+                "mass_kg": 0.06,
+                "torque_limit_fraction": 0.5,
+            }
+        },
+        "links": [{"name": "head", **link}, {"name": "tail", **copy.deepcopy(link)}],
+        "joints": [joint],
+    }
 
 
 # --- (a) a planar gait on the 6-DOF base ---------------------------------------------------------
+
 
 def _paper_fish_6dof():
     """paper_fish on a 6-DOF base, each link's centre of buoyancy at its COM (no pitching couple)."""
@@ -121,6 +166,7 @@ def test_planar_gait_on_6dof_base_stays_in_plane_and_matches_planar(mode: str, d
 
 
 # --- (b) righting in roll -------------------------------------------------------------------------
+
 
 def _roll_period(t: np.ndarray, phi: np.ndarray) -> tuple[float, np.ndarray]:
     """Mean period (s) from the downward and upward zero crossings, and the peak |φ| per half period."""
@@ -168,8 +214,9 @@ def test_righting_dry_period_is_the_small_angle_pendulum() -> None:
     t, phi = _righting_swim(_table("dry_roll", section=SECTION, drop_m=DROP, cm=0.0), "none")
     period, peaks = _roll_period(t, phi)
     expected = _added_mass_period(0.0)
-    assert expected == pytest.approx(2 * math.pi * math.sqrt(
-        2 * LINK_MASS * (SECTION[0] ** 2 + SECTION[1] ** 2) / 16.0 / (2 * LINK_MASS * G * DROP)))
+    assert expected == pytest.approx(
+        2 * math.pi * math.sqrt(2 * LINK_MASS * (SECTION[0] ** 2 + SECTION[1] ** 2) / 16.0 / (2 * LINK_MASS * G * DROP))
+    )
     assert len(peaks) >= 6
     assert period == pytest.approx(expected, rel=0.01)
     assert peaks.min() >= 0.999 * 0.05  # undamped: no water
@@ -194,6 +241,7 @@ def test_righting_in_water_is_damped() -> None:
 
 # --- (c) conservation without water ---------------------------------------------------------------
 
+
 def _dry_paper_fish_3d(gravity: float):
     data = tomllib.loads(bundled_model_path("paper_fish_3d").read_text())
     data["water"]["gravity_m_s2"] = gravity
@@ -207,9 +255,9 @@ def _momenta(model, dyn, q: np.ndarray, dq: np.ndarray) -> tuple[np.ndarray, np.
     _o, rot, com, _c = (np.asarray(a) for a in dyn.link_poses(q))
     p, L = np.zeros(3), np.zeros(3)
     for i, link in enumerate(model.links):
-        v, w = Jv[3 * i:3 * i + 3] @ dq, Jw[3 * i:3 * i + 3] @ dq
+        v, w = Jv[3 * i : 3 * i + 3] @ dq, Jw[3 * i : 3 * i + 3] @ dq
         ixx, iyy, izz, ixy, ixz, iyz = link.inertia_kg_m2
-        R = rot[:, 3 * i:3 * i + 3]
+        R = rot[:, 3 * i : 3 * i + 3]
         I_world = R @ np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]) @ R.T
         p += link.mass_kg * v
         L += link.mass_kg * np.cross(com[:, i], v) + I_world @ w
@@ -220,8 +268,9 @@ def _gait_3d() -> ca.Function:
     """Yaw and pitch joints of paper_fish_3d swinging at 1.3 Hz (rad), parameter: amplitude."""
     t, p = ca.SX.sym("t"), ca.SX.sym("p", 1)
     w = 2 * math.pi * 1.3
-    q = p[0] * ca.vertcat(ca.sin(w * t), 0.5 * ca.sin(w * t + 0.7), 1.4 * ca.sin(w * t - 1.1),
-                          0.6 * ca.sin(w * t - 0.4))
+    q = p[0] * ca.vertcat(
+        ca.sin(w * t), 0.5 * ca.sin(w * t + 0.7), 1.4 * ca.sin(w * t - 1.1), 0.6 * ca.sin(w * t - 0.4)
+    )
     return _motion(4, q, p, t)
 
 
@@ -266,6 +315,7 @@ def test_passive_dry_fish_keeps_its_energy() -> None:
 
 # --- (d) cross-check: steady sinking under quadratic drag -----------------------------------------
 
+
 def test_sinking_speed_matches_the_analytic_terminal_velocity() -> None:
     """A rigid (joint locked), negatively buoyant flat body sinks at the analytic terminal speed.
 
@@ -298,6 +348,7 @@ def test_sinking_speed_matches_the_analytic_terminal_velocity() -> None:
 
 # --- the Euler singularity ------------------------------------------------------------------------
 
+
 def test_pitching_past_85_degrees_is_refused_with_time_and_state() -> None:
     """A fish whose centre of buoyancy is far ahead of its COM turns nose-up past 85°."""
     table = _table("nose_up", section=(0.04, 0.04), drop_m=0.0, cm=0.0)
@@ -313,6 +364,7 @@ def test_pitching_past_85_degrees_is_refused_with_time_and_state() -> None:
 
 
 # --- runtime coefficients on a 6-DOF fish ---------------------------------------------------------
+
 
 def test_runtime_coefficients_on_a_6dof_fish() -> None:
     """``coefficients=True``: the model file's vector gives the same Q; the swim the same path,

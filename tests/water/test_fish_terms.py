@@ -76,9 +76,17 @@ def test_boundary_layer_thinning_raises_friction_by_the_slip_speed(law: str, pow
     assert (plain + extra) / plain == pytest.approx((1 + gamma * V**2 / U**2) ** power, rel=1e-9)
     if law == "laminar":  # the laminar plain friction is Blasius' flat plate: ½ ρ C P · k_i √U · U per link
         w = model.water
-        blasius = -sum(0.5 * w.density_kg_m3 * w.friction_coefficient * perimeter_m(link.section_m)
-                       * laminar_factor(model, i) * math.sqrt(U) * U * link.length_m
-                       for i, link in enumerate(model.links))
+        blasius = -sum(
+            0.5
+            * w.density_kg_m3
+            * w.friction_coefficient
+            * perimeter_m(link.section_m)
+            * laminar_factor(model, i)
+            * math.sqrt(U)
+            * U
+            * link.length_m
+            for i, link in enumerate(model.links)
+        )
         assert plain == pytest.approx(blasius, rel=1e-9)
     dq[1] = 0.0  # no normal motion: no thinning
     assert _out(model, dyn, dq, "Q_boundary_layer_thinning")[0] == pytest.approx(0.0, abs=1e-15)
@@ -115,16 +123,19 @@ def test_link_frame_wrenches_equal_the_world_frame_with_each_term(term: str) -> 
     f = ca.Function("f", [qj, u, up, c], [pushed, world, world - only])
     rng = np.random.default_rng(11)
     for _ in range(4):
-        got, want, part = (np.asarray(v).ravel() for v in f(rng.normal(size=nj) * 0.6, rng.normal(size=nq),
-                                                             [0, 0, 1], default_coefficients(model)))
+        got, want, part = (
+            np.asarray(v).ravel()
+            for v in f(rng.normal(size=nj) * 0.6, rng.normal(size=nq), [0, 0, 1], default_coefficients(model))
+        )
         assert np.max(np.abs(part)) > 1e-4  # the term loads the fish
         assert np.max(np.abs(got - want)) <= 1e-12 * np.max(np.abs(want))
 
 
 def test_terms_and_their_keys_are_read_and_checked() -> None:
     text = re.sub(r"\nterms = .*\n", "\n", Path(load_model("srl_tendon_fish").path).read_text())  # none named
-    named = text.replace("[water]\n", '[water]\nterms = ["head_form_drag", "trailing_edge_stall"]\n'
-                                      "form_drag_coefficient = 0.7\n", 1)
+    named = text.replace(
+        "[water]\n", '[water]\nterms = ["head_form_drag", "trailing_edge_stall"]\nform_drag_coefficient = 0.7\n', 1
+    )
     model = parse_model(tomllib.loads(named), "fish.toml")
     assert model.water.terms == ("head_form_drag", "trailing_edge_stall")
     assert coefficient_names(model)[4:] == ("form_drag", "stall_ratio")

@@ -35,7 +35,7 @@ def test_blasius_and_prandtl_schlichting_and_their_transition() -> None:
     """Blasius' mean 1.328/√Re (1e6: 0.001328); Prandtl–Schlichting 0.455/(log Re)^2.58 − 1700/Re (1e6: 0.00277,
     Schlichting's transition curve); the transition law is Blasius where the layer is laminar, P–S beyond."""
     assert fl.blasius_mean(1e6) == pytest.approx(1.328e-3, rel=1e-6)
-    assert fl.prandtl_schlichting(1e6) == pytest.approx(0.455 / 6 ** 2.58 - 1.7e-3, rel=1e-6)
+    assert fl.prandtl_schlichting(1e6) == pytest.approx(0.455 / 6**2.58 - 1.7e-3, rel=1e-6)
     assert fl.prandtl_schlichting(1e6) == pytest.approx(2.77e-3, abs=1e-5)
     for re in (1e4, 5e4, 1e5, 3e5):  # laminar: P–S is far below Blasius (negative at 1e5)
         assert fl.transition(re) == pytest.approx(fl.blasius_mean(re), rel=1e-5)
@@ -58,7 +58,7 @@ def test_laws_take_casadi_and_are_smooth_at_rest() -> None:
 
 def test_hoerner_form_factor() -> None:
     """1 + 1.5 (d/L)^1.5 + 7 (d/L)³: d/L = 0.2 → 1.1902; srl_tendon_fish (0.10 m head, 0.551 m long) → 1.158."""
-    assert fl.hoerner_form_factor(0.2, 1.0) == pytest.approx(1 + 1.5 * 0.2 ** 1.5 + 7 * 0.008, rel=1e-12)
+    assert fl.hoerner_form_factor(0.2, 1.0) == pytest.approx(1 + 1.5 * 0.2**1.5 + 7 * 0.008, rel=1e-12)
     assert fl.hoerner_form_factor(0.2, 1.0) == pytest.approx(1.1902, abs=1e-4)
     assert form_factor(load_model("srl_tendon_fish")) == pytest.approx(fl.hoerner_form_factor(0.10, 0.551), rel=1e-9)
 
@@ -83,12 +83,13 @@ def test_straight_glide_is_the_laws_body_friction(srl, law: str) -> None:
     """Uniform section s over the body length L, gliding at U: the links' differences telescope to the
     body's ``½ ρ U² (1 + k) C_F(U L/ν) π s L`` (the textbook mean-coefficient drag)."""
     model, dyn = srl
-    m = with_friction_law(dataclasses.replace(model, links=tuple(dataclasses.replace(k, span_m=0.1)
-                                                                 for k in model.links)), law)
+    m = with_friction_law(
+        dataclasses.replace(model, links=tuple(dataclasses.replace(k, span_m=0.1) for k in model.links)), law
+    )
     L, w = sum(k.length_m for k in m.links), m.water
     for U in (0.05, 0.15, 0.6):
         cf = fl.MEAN_LAWS[law](U * L / w.kinematic_viscosity_m2_s)
-        expect = -0.5 * w.density_kg_m3 * U ** 2 * form_factor(m) * cf * math.pi * 0.1 * L
+        expect = -0.5 * w.density_kg_m3 * U**2 * form_factor(m) * cf * math.pi * 0.1 * L
         assert _glide(m, dyn, U) == pytest.approx(expect, rel=1e-9)
 
 
@@ -100,9 +101,10 @@ def test_ittc_friction_grows_as_its_line_says_and_its_coefficient_scales_it(srl)
     assert 3.0 < ratio < 4.0  # between laminar 2^1.5 = 2.83 and quadratic 4
     # head link alone has x_a = 0: its force ratio is exactly 4 C_F(0.2 ℓ/ν)/C_F(0.1 ℓ/ν)
     head = 0.5 * m.water.density_kg_m3 * perimeter_m(m.links[0].section_m) * m.links[0].length_m
-    phi = ca.Function("phi", [], [mean_law_speed(m, 0, ca.SX(0.2 ** 2), EPS ** 2)])
+    phi = ca.Function("phi", [], [mean_law_speed(m, 0, ca.SX(0.2**2), EPS**2)])
     assert float(phi()["o0"]) * 0.2 * head == pytest.approx(
-        head * 0.04 * form_factor(m) * fl.ittc57(0.2 * m.links[0].length_m / nu), rel=1e-9)
+        head * 0.04 * form_factor(m) * fl.ittc57(0.2 * m.links[0].length_m / nu), rel=1e-9
+    )
     assert L > 0
     c = np.array([r.value for r in (record(m, "added_mass"), record(m, "drag"))] + [2.5, 1.0])
     assert _glide(m, dyn, 0.1, c) == pytest.approx(2.5 * _glide(m, dyn, 0.1), rel=1e-12)
@@ -115,8 +117,11 @@ def test_blasius_mean_by_difference_is_the_laminar_law(srl) -> None:
     nu, U = model.water.kinematic_viscosity_m2_s, 0.3
     x = np.cumsum([0.0] + [k.length_m for k in model.links])
     for i in range(1, len(model.links)):
-        diff = (x[i + 1] * fl.blasius_mean(U * x[i + 1] / nu) - x[i] * fl.blasius_mean(U * x[i] / nu)) \
-            / model.links[i].length_m * U
+        diff = (
+            (x[i + 1] * fl.blasius_mean(U * x[i + 1] / nu) - x[i] * fl.blasius_mean(U * x[i] / nu))
+            / model.links[i].length_m
+            * U
+        )
         assert diff == pytest.approx(laminar_factor(model, i) * math.sqrt(U), rel=1e-4)
 
 
@@ -130,14 +135,23 @@ def test_thinning_under_ittc_evaluates_the_line_at_the_slip_speed(srl) -> None:
     f = build_hydro_terms(model, dyn, HydroOptions(eps_m_s=EPS))
     out = dict(zip(f.name_out(), f(np.zeros(dyn.n_q), dq), strict=True))
     plain, extra = float(out["Q_friction"][0]), float(out["Q_boundary_layer_thinning"][0])
-    slip = math.sqrt(U ** 2 + gamma * V ** 2)
+    slip = math.sqrt(U**2 + gamma * V**2)
     nu, w = model.water.kinematic_viscosity_m2_s, model.water
     x = np.cumsum([0.0] + [k.length_m for k in model.links])
 
     def force(speed: float) -> float:  # Σ ½ ρ C P (x_b C_F − x_a C_F)(1 + k) · speed · U  (straight: u = U)
-        return -sum(0.5 * w.density_kg_m3 * w.friction_coefficient * perimeter_m(k.section_m) * form_factor(model)
-                    * (x[i + 1] * fl.ittc57(speed * x[i + 1] / nu) - x[i] * fl.ittc57(speed * x[i] / nu)) * speed * U
-                    for i, k in enumerate(model.links))
+        return -sum(
+            0.5
+            * w.density_kg_m3
+            * w.friction_coefficient
+            * perimeter_m(k.section_m)
+            * form_factor(model)
+            * (x[i + 1] * fl.ittc57(speed * x[i + 1] / nu) - x[i] * fl.ittc57(speed * x[i] / nu))
+            * speed
+            * U
+            for i, k in enumerate(model.links)
+        )
+
     assert plain == pytest.approx(force(U), rel=1e-9)
     assert plain + extra == pytest.approx(force(slip), rel=1e-9)
 

@@ -21,11 +21,14 @@ from symfish.water.lamb import fin_reduction, head_water, lamb_coefficients, pla
 from symfish.water.records import coefficient_names, default_coefficients, with_terms
 
 
-@pytest.mark.parametrize(("aspect", "k1", "k2", "k_yaw"), [
-    (2.0, 0.210, 0.704, 0.239),     # Lamb (1932) §373 table; Newman (1977) fig. 4.8
-    (4.0, 0.082, 0.860, 0.608),
-    (10.0, 0.021, 0.960, 0.883),
-])
+@pytest.mark.parametrize(
+    ("aspect", "k1", "k2", "k_yaw"),
+    [
+        (2.0, 0.210, 0.704, 0.239),  # Lamb (1932) §373 table; Newman (1977) fig. 4.8
+        (4.0, 0.082, 0.860, 0.608),
+        (10.0, 0.021, 0.960, 0.883),
+    ],
+)
 def test_lamb_coefficients_match_lambs_table(aspect: float, k1: float, k2: float, k_yaw: float) -> None:
     got = lamb_coefficients(aspect)
     assert got.k1 == pytest.approx(k1, abs=1.5e-3)
@@ -48,8 +51,9 @@ def test_lamb_limits_sphere_and_slender_body() -> None:
 def _srl(terms=("head_added_mass",), cm: float | None = None):
     m = with_terms(load_model("srl_tendon_fish"), terms)
     if cm is not None:
-        m = dataclasses.replace(m, water=dataclasses.replace(m.water, added_mass_coefficient=cm),
-                                sha256=f"{m.sha256}:Cm={cm}")
+        m = dataclasses.replace(
+            m, water=dataclasses.replace(m.water, added_mass_coefficient=cm), sha256=f"{m.sha256}:Cm={cm}"
+        )
     return m
 
 
@@ -57,10 +61,10 @@ def test_srl_head_water_is_lambs_at_its_length_to_height() -> None:
     """Head + body 0.362 m long, 0.10 m high (ℓ/h = 3.62): sway 0.842 of the strip value ¼πρh²ℓ = 2.843 kg,
     yaw 0.561 of its ℓ²/12 moment, surge 0.094 ρV = 0.136 kg; not scaled by the fitted Cm; the tail's strip."""
     model = _srl(cm=0.3)
-    w, strip = entrained_water(model, 0), 0.25 * np.pi * 1000 * 0.1 ** 2 * 0.362
+    w, strip = entrained_water(model, 0), 0.25 * np.pi * 1000 * 0.1**2 * 0.362
     k = lamb_coefficients(3.62)
     assert w.mass_y == pytest.approx(k.k2 * strip, rel=1e-12) and w.mass_y == pytest.approx(2.3935, rel=1e-4)
-    assert w.inertia_z == pytest.approx(k.k_yaw * strip * 0.362 ** 2 / 12, rel=1e-12)
+    assert w.inertia_z == pytest.approx(k.k_yaw * strip * 0.362**2 / 12, rel=1e-12)
     assert w.mass_x == pytest.approx(k.k1 * 1000 * 1.45e-3, rel=1e-12) and w.mass_x == pytest.approx(0.1362, rel=1e-3)
     assert entrained_water(_srl(cm=1.0), 0) == w
     plain = entrained_water(with_terms(load_model("srl_tendon_fish"), ()), 0)  # no term: strip at Cm = 1, no surge
@@ -136,5 +140,6 @@ def test_fin_term_scales_the_fins_water_and_trailing_edge_mass() -> None:
     rng = np.random.default_rng(1)
     for _ in range(5):  # the runtime trailing-edge force at the file's coefficients is the file's
         q, dq = rng.uniform(-0.5, 0.5, model.n_q), rng.normal(size=model.n_q)
-        assert np.allclose(np.array(fixed(q, dq)), np.array(runtime(q, dq, default_coefficients(model))),
-                           rtol=1e-12, atol=1e-14)
+        assert np.allclose(
+            np.array(fixed(q, dq)), np.array(runtime(q, dq, default_coefficients(model))), rtol=1e-12, atol=1e-14
+        )

@@ -37,6 +37,7 @@ def test_todays_terms_reproduce_the_loads_of_before_exactly(tmp_path) -> None:
     spec = importlib.util.spec_from_file_location("water_loads_make", GOLDEN / "water_loads_make.py")
     assert spec and spec.loader
     import sys
+
     argv, sys.argv = sys.argv, ["water_loads_make.py", str(tmp_path / "now.npz")]
     try:
         spec.loader.exec_module(importlib.util.module_from_spec(spec))
@@ -55,10 +56,18 @@ def test_records_name_the_model_files_values_within_their_ranges() -> None:
         extra = {"srl_tendon_fish": ("form_drag",)}.get(name, ())  # its file names the selected term set
         assert coefficient_names(model) == ("added_mass", "drag", "friction", "trailing_edge") + extra
         w = model.water
-        assert [r.value for r in records[:4]] == [w.added_mass_coefficient, w.drag_coefficient,
-                                                 w.friction_coefficient, w.trailing_edge_scale]
-        assert [r.key for r in records[:4]] == ["added_mass_coefficient", "drag_coefficient", "friction_coefficient",
-                                               "trailing_edge_scale"]
+        assert [r.value for r in records[:4]] == [
+            w.added_mass_coefficient,
+            w.drag_coefficient,
+            w.friction_coefficient,
+            w.trailing_edge_scale,
+        ]
+        assert [r.key for r in records[:4]] == [
+            "added_mass_coefficient",
+            "drag_coefficient",
+            "friction_coefficient",
+            "trailing_edge_scale",
+        ]
         for r in records:
             lo, hi = r.range
             assert lo <= r.value <= hi, (name, r.name)
@@ -69,11 +78,12 @@ def test_records_name_the_model_files_values_within_their_ranges() -> None:
 
 def _model_text(terms: str) -> str:
     text = (Path(load_model("paper_fish").path)).read_text()
-    return text.replace('[water]\n', f'[water]\nterms = {terms}\n', 1)
+    return text.replace("[water]\n", f"[water]\nterms = {terms}\n", 1)
 
 
 def test_an_unknown_term_is_refused_naming_the_field() -> None:
     import tomllib
+
     with pytest.raises(ModelError) as err:
         parse_model(tomllib.loads(_model_text('["no_such_term"]')), "fish.toml")
     assert "water.terms" in str(err.value) and "no_such_term" in str(err.value)
@@ -93,12 +103,18 @@ class _NosePush(PointTerm):
 
 @pytest.fixture
 def with_nose_push(monkeypatch):
-    monkeypatch.setitem(catalogue.OPTIONAL, "nose_push",
-                        (CoefficientSpec("push", "nose_push_N", 0.3, 0.0, 1.0, "a test", "N", True, "nose_push"),))
+    monkeypatch.setitem(
+        catalogue.OPTIONAL,
+        "nose_push",
+        (CoefficientSpec("push", "nose_push_N", 0.3, 0.0, 1.0, "a test", "N", True, "nose_push"),),
+    )
     monkeypatch.setitem(OPTIONAL_TERMS, "nose_push", _NosePush())
     import tomllib
-    return parse_model(tomllib.loads(_model_text('["nose_push"]').replace(
-        "[water]\n", "[water]\nnose_push_N = 0.25\n", 1)), "fish.toml")
+
+    return parse_model(
+        tomllib.loads(_model_text('["nose_push"]').replace("[water]\n", "[water]\nnose_push_N = 0.25\n", 1)),
+        "fish.toml",
+    )
 
 
 def test_a_new_term_is_one_class_in_both_frames(with_nose_push) -> None:

@@ -41,23 +41,23 @@ REFERENCE = {
     "oscillating-sine": lambda x, t, p: quad(x, p) * np.sin(2 * math.pi * p["f"] * t),
     "lh-quadratic": lambda x, t, p: quad(x, p) * np.sin(phase(x, t, p)),
     "lh-cubic": lambda x, t, p: cubic(x, p) * np.sin(phase(x, t, p)),
-    "nurb-norm-quadratic": lambda x, t, p: quad(x, p) / math.hypot(p["c1"], p["c2"])
-    * np.sin(phase(x, t, p)),
-    "nurb-norm-cubic": lambda x, t, p: cubic(x, p) / math.sqrt(p["c1"] ** 2 + p["c2"] ** 2
-                                                              + p["c3"] ** 2)
-    * np.sin(phase(x, t, p)),
+    "nurb-norm-quadratic": lambda x, t, p: quad(x, p) / math.hypot(p["c1"], p["c2"]) * np.sin(phase(x, t, p)),
+    "nurb-norm-cubic": lambda x, t, p: (
+        cubic(x, p) / math.sqrt(p["c1"] ** 2 + p["c2"] ** 2 + p["c3"] ** 2) * np.sin(phase(x, t, p))
+    ),
     "sinc": lambda x, t, p: quad(x, p) * np_sinc(phase(x, t, p)),
-    "sinc-literal": lambda x, t, p: quad(x, p) * np.sin(phase(x, t, p))
-    * reg(2 * math.pi * p["f"] * t, p["eps"]),
-    "dirichlet": lambda x, t, p: quad(x, p) * np.sin(p["N"] * phase(x, t, p))
-    / (p["N"] * np.sin(phase(x, t, p))),
-    "dirichlet-literal": lambda x, t, p: quad(x, p) * np.sin(p["N"] * phase(x, t, p))
-    * reg(p["N"] * np.sin(2 * math.pi * p["f"] * t), p["eps"]),
-    "dirichlet-damped": lambda x, t, p: p["a"] * np.sin(phase(x, t, p))
-    / np.sqrt(quad(x, p) ** 2 + p["eps_x"] ** 2)
-    * reg(np.sin(2 * math.pi * p["f"] * t), p["eps_t"]),
-    "anguilliform": lambda x, t, p: quad(x, p) * np.exp(p["alpha"] * (x / L - 1))
-    * np.sin(phase(x, t, p)),
+    "sinc-literal": lambda x, t, p: quad(x, p) * np.sin(phase(x, t, p)) * reg(2 * math.pi * p["f"] * t, p["eps"]),
+    "dirichlet": lambda x, t, p: quad(x, p) * np.sin(p["N"] * phase(x, t, p)) / (p["N"] * np.sin(phase(x, t, p))),
+    "dirichlet-literal": lambda x, t, p: (
+        quad(x, p) * np.sin(p["N"] * phase(x, t, p)) * reg(p["N"] * np.sin(2 * math.pi * p["f"] * t), p["eps"])
+    ),
+    "dirichlet-damped": lambda x, t, p: (
+        p["a"]
+        * np.sin(phase(x, t, p))
+        / np.sqrt(quad(x, p) ** 2 + p["eps_x"] ** 2)
+        * reg(np.sin(2 * math.pi * p["f"] * t), p["eps_t"])
+    ),
+    "anguilliform": lambda x, t, p: quad(x, p) * np.exp(p["alpha"] * (x / L - 1)) * np.sin(phase(x, t, p)),
 }
 ANALYTIC = sorted(REFERENCE)
 
@@ -139,8 +139,7 @@ def test_literal_forms_approach_the_paper_far_from_poles():
         if name == "sinc-literal":
             paper = quad(x, p) * np.sin(phase(x, t, p)) / (2 * math.pi * F * t)
         else:
-            paper = quad(x, p) * np.sin(p["N"] * phase(x, t, p)) / (
-                p["N"] * np.sin(2 * math.pi * F * t))
+            paper = quad(x, p) * np.sin(p["N"] * phase(x, t, p)) / (p["N"] * np.sin(2 * math.pi * F * t))
         ok = np.abs(np.sin(2 * math.pi * F * t)) > 0.1
         np.testing.assert_allclose(w.h(x, t)[ok], paper[ok], rtol=1e-9)
 
@@ -148,8 +147,7 @@ def test_literal_forms_approach_the_paper_far_from_poles():
 def test_travelling_direction_of_the_crest():
     x = np.linspace(0.0, L, 4501)
     for direction, sign in (("tailward", 1.0), ("paper", -1.0)):
-        w = make_wave("lh-quadratic", L=L, c1=0.1, c2=0.0, k=4 * math.pi / L, f=1.0,
-                      direction=direction)
+        w = make_wave("lh-quadratic", L=L, c1=0.1, c2=0.0, k=4 * math.pi / L, f=1.0, direction=direction)
         crest = []
         for t in (0.0, 0.02, 0.04):
             h = w.h(x, t) / x.clip(1e-9)  # remove the envelope: the pure carrier

@@ -28,13 +28,15 @@ L = 0.45
 def _travelling(scale: float):
     def builder(x, t, p, L):  # noqa: ANN001, ANN202
         return scale * p["a"] * x * ca.sin(p["k"] * x - 2 * np.pi * p["f"] * t)
+
     return builder
 
 
 def _register(name: str, builder, params=("a", "k", "f")) -> None:  # noqa: ANN001
     specs = {"a": "a", "k": ParamSpec("k", "rad/m", role=WAVE_NUMBER), "f": ParamSpec("f", "Hz", role=FREQUENCY)}
-    register_family(name, builder, [specs[n] for n in params], {"a": 0.05, "k": 12.0, "f": 1.2},
-                    replace=True, study=False)
+    register_family(
+        name, builder, [specs[n] for n in params], {"a": 0.05, "k": 12.0, "f": 1.2}, replace=True, study=False
+    )
 
 
 def _tail(name: str, **extra: float) -> np.ndarray:
@@ -93,11 +95,16 @@ def test_listing_holds_what_users_may_name():
 def test_p2p_families_come_from_the_registry():
     from symfish.swim.options import p2p_families
 
-    assert p2p_families()[:5] == ("oscillating-sine", "lh-quadratic", "lh-cubic", "nurbs-quadratic",
-                                  "nurbs-cubic")
+    assert p2p_families()[:5] == ("oscillating-sine", "lh-quadratic", "lh-cubic", "nurbs-quadratic", "nurbs-cubic")
     assert "sinc-literal" not in p2p_families() and "helical" not in p2p_families()
-    register_family("test-id-p2p", _travelling(1.0), ["a", "k", "f"], {"a": 0.05, "f": 1.2},
-                    replace=True, roles={FREQUENCY: "f", WAVE_NUMBER: "k"})
+    register_family(
+        "test-id-p2p",
+        _travelling(1.0),
+        ["a", "k", "f"],
+        {"a": 0.05, "f": 1.2},
+        replace=True,
+        roles={FREQUENCY: "f", WAVE_NUMBER: "k"},
+    )
     try:
         assert p2p_families()[-1] == "test-id-p2p"  # a new family enters the study
     finally:

@@ -28,13 +28,19 @@ def pure(x, t, p, L):
     return p["a"] * ca.sin(p["k"] * x - 2 * math.pi * p["f"] * t)
 
 
-register_family("test-pure-travelling", pure, ["a", "k", "f"], {"a": 0.02}, replace=True,
-                roles={"frequency": "f", "wave_number": "k"}, study=False)
+register_family(
+    "test-pure-travelling",
+    pure,
+    ["a", "k", "f"],
+    {"a": 0.02},
+    replace=True,
+    roles={"frequency": "f", "wave_number": "k"},
+    study=False,
+)
 
 
 @settings(max_examples=40, deadline=None)
-@given(k=st.floats(2.0, 40.0), f=st.floats(0.2, 4.0), ratio=st.floats(0.0, 0.95),
-       t0=st.floats(-3.0, 3.0))
+@given(k=st.floats(2.0, 40.0), f=st.floats(0.2, 4.0), ratio=st.floats(0.0, 0.95), t0=st.floats(-3.0, 3.0))
 def test_pure_travelling_wave_efficiency_is_half_one_plus_u_over_c(k, f, ratio, t0):
     w = make_wave("test-pure-travelling", L=L, k=k, f=f)
     c = 2 * math.pi * f / k  # wave speed (m/s)

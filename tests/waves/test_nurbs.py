@@ -93,16 +93,14 @@ def test_wave_is_envelope_times_travelling_sine():
     x = np.linspace(0.0, L, 37)
     t = 0.3
     env = np.array([crv.evaluate_single(float(v))[1] for v in x / L])
-    np.testing.assert_allclose(wave.h(x, t), env * np.sin(k * x - 2 * math.pi * f * t),
-                               rtol=1e-11, atol=1e-15)
+    np.testing.assert_allclose(wave.h(x, t), env * np.sin(k * x - 2 * math.pi * f * t), rtol=1e-11, atol=1e-15)
 
 
 def test_default_envelope_is_close_to_videler_hess():
     wave = make_wave("nurbs-quadratic", L=0.45, k=14.0, f=1.0)
     fam = wave.spec
     u = ca.SX.sym("u")
-    A = ca.Function("A", [u], [nurbs_envelope(u, [wave.params[f"P{i}"] for i in range(4)],
-                                             [1.0] * 4, 2)])
+    A = ca.Function("A", [u], [nurbs_envelope(u, [wave.params[f"P{i}"] for i in range(4)], [1.0] * 4, 2)])
     assert fam.defaults["P3"] == pytest.approx(0.045)  # tail amplitude 0.1 L
     vh = 0.45 * (0.02 - 0.08 * U + 0.16 * U**2)
     np.testing.assert_allclose([float(A(v)) for v in U], vh, rtol=1e-6, atol=1e-9)

@@ -33,18 +33,26 @@ L = 0.45  # paper fish body length (m)
 
 
 def _omega_builder(x, t, p, L):  # noqa: ANN001, ANN202
-    return lh_cubic(x, t, {"c1": p["c1"], "c2": p["c2"], "c3": p["c3"], "k": p["kappa"],
-                           "f": p["omega"]}, L)
+    return lh_cubic(x, t, {"c1": p["c1"], "c2": p["c2"], "c3": p["c3"], "k": p["kappa"], "f": p["omega"]}, L)
 
 
 def _register() -> None:
-    register_family(OMEGA, _omega_builder,
-                    [ParamSpec("omega", lo=0.0, lo_open=True, doc="tail-beat frequency"),
-                     "c1", ParamSpec("c2", "1/m"), ParamSpec("c3", "1/m^2"),
-                     ParamSpec("kappa", "rad/m", lo=0.0)],
-                    {k: v for k, v in DEFAULT_WAVE.params.items() if k != "f"} | {"omega": 1.1},
-                    convention="paper", replace=True,
-                    roles={FREQUENCY: "omega", WAVE_NUMBER: "kappa"}, study=False)
+    register_family(
+        OMEGA,
+        _omega_builder,
+        [
+            ParamSpec("omega", lo=0.0, lo_open=True, doc="tail-beat frequency"),
+            "c1",
+            ParamSpec("c2", "1/m"),
+            ParamSpec("c3", "1/m^2"),
+            ParamSpec("kappa", "rad/m", lo=0.0),
+        ],
+        {k: v for k, v in DEFAULT_WAVE.params.items() if k != "f"} | {"omega": 1.1},
+        convention="paper",
+        replace=True,
+        roles={FREQUENCY: "omega", WAVE_NUMBER: "kappa"},
+        study=False,
+    )
 
 
 _register()
@@ -91,8 +99,9 @@ def test_bad_roles_are_refused_naming_them():
 
 def test_a_name_is_not_a_role():
     """A parameter called f without the frequency role is just a parameter: no period."""
-    register_family("test-f-not-role", lambda x, t, p, L: p["a"] * x + 0 * t, ["a", "f"],
-                    {"a": 0.01, "f": 2.0}, replace=True)
+    register_family(
+        "test-f-not-role", lambda x, t, p, L: p["a"] * x + 0 * t, ["a", "f"], {"a": 0.01, "f": 2.0}, replace=True
+    )
     w = make_wave("test-f-not-role", L=L)
     assert w.frequency_hz is None
     with pytest.raises(WaveError, match="frequency"):
@@ -139,8 +148,9 @@ def test_sweep_by_role():
 
     f, lam = np.array([0.9, 1.6]), np.array([1.0])
     spec = SweepSpec(duration_s=2.0, max_duration_s=2.0, measure_s=1.0, chunk=2, tail_amplitude_L=0.08)
-    twin_spec = SweepSpec(family=OMEGA, params=(), duration_s=2.0, max_duration_s=2.0, measure_s=1.0,
-                          chunk=2, tail_amplitude_L=0.08)
+    twin_spec = SweepSpec(
+        family=OMEGA, params=(), duration_s=2.0, max_duration_s=2.0, measure_s=1.0, chunk=2, tail_amplitude_L=0.08
+    )
     wa, wb = sweep_params(spec, f, lam), sweep_params(twin_spec, f, lam)
     assert list(wb[:, 0]) == [0.9, 1.6]  # omega leads its family's vector
     a = run_sweep(f, lam, spec=spec, executor=LocalExecutor(1))
@@ -155,8 +165,11 @@ def test_optimiser_by_role(tmp_path):
     from symfish.optimize import build_problem, load_scenario
 
     src = (_ROOT / "ocp" / "cruise_max_speed.toml").read_text()
-    twin = src.replace('wave = "lh-cubic"', f'wave = "{OMEGA}"').replace("\nk = {", "\nkappa = {") \
+    twin = (
+        src.replace('wave = "lh-cubic"', f'wave = "{OMEGA}"')
+        .replace("\nk = {", "\nkappa = {")
         .replace("\nf = {", "\nomega = {")
+    )
     assert twin != src
     (tmp_path / "a.toml").write_text(src)
     (tmp_path / "b.toml").write_text(twin)
@@ -166,8 +179,9 @@ def test_optimiser_by_role(tmp_path):
     z = pa.initial()
     np.testing.assert_array_equal(pb.initial(), z)
     for fn in ("objective", "constraints", "trajectory"):
-        outs = zip(pa.functions[fn].call([z, pa.parameters()]), pb.functions[fn].call([z, pb.parameters()]),
-                   strict=True)
+        outs = zip(
+            pa.functions[fn].call([z, pa.parameters()]), pb.functions[fn].call([z, pb.parameters()]), strict=True
+        )
         for out_a, out_b in outs:
             np.testing.assert_allclose(np.asarray(out_b), np.asarray(out_a), rtol=1e-12, atol=1e-12)
     assert float(pb.functions["trajectory"].call([z, pb.parameters()])[-1]) == pytest.approx(4 / 1.1)  # T = periods/f
@@ -182,11 +196,11 @@ def test_cli_verbs_by_role(tmp_path, capsys):
     assert "frequency" in listed and "wave number" in listed
     assert main(["gait", "paper_fish", *base, "--rate", "200", "--out", str(tmp_path / "g")]) in (0, 1)
     assert "omega=1.3" in capsys.readouterr().out
-    assert main(["export", "paper_fish", *base,
-                 "--out", str(tmp_path / "t.csv")]) == 0
+    assert main(["export", "paper_fish", *base, "--out", str(tmp_path / "t.csv")]) == 0
     assert "1.3" in (tmp_path / "t.csv").read_text()
-    assert main(["swim", "paper_fish", *base, "--duration", "1", "--max-duration", "1",
-                 "--out", str(tmp_path / "s")]) == 0
+    assert (
+        main(["swim", "paper_fish", *base, "--duration", "1", "--max-duration", "1", "--out", str(tmp_path / "s")]) == 0
+    )
     out = capsys.readouterr().out
     assert "omega=1.3" in out and "kappa=12.69" in out
 

@@ -17,9 +17,11 @@ from symfish.waves import get_family, make_wave
 MODEL = load_model("paper_fish")
 L = MODEL.body_length_m
 X, T = (a.ravel() for a in np.meshgrid(np.linspace(0.0, L, 61), np.linspace(0.0, 2 / 1.1, 41)))
-PAIRS = [("lh-quadratic", "nurb-norm-quadratic", {}),
-         ("lh-cubic", "nurb-norm-cubic", {"c3": 0.01}),  # the same coefficients on both sides
-         ("nurbs-quadratic", "nurbs-cubic", {})]
+PAIRS = [
+    ("lh-quadratic", "nurb-norm-quadratic", {}),
+    ("lh-cubic", "nurb-norm-cubic", {"c3": 0.01}),  # the same coefficients on both sides
+    ("nurbs-quadratic", "nurbs-cubic", {}),
+]
 
 
 def scaled_h(family: str, params: dict | None = None, amplitude: float | None = 0.1) -> np.ndarray:
@@ -43,8 +45,7 @@ def test_normalised_envelope_is_the_lighthill_one_over_its_norm():
     assert np.abs(norm - plain).max() > 0.1  # unscaled they differ by a factor ~116
 
 
-@pytest.mark.parametrize(("pair", "change"), [
-    (2, {"P2": 0.02}), (0, {"c2": 0.02}), (1, {"c3": 0.3})])
+@pytest.mark.parametrize(("pair", "change"), [(2, {"P2": 0.02}), (0, {"c2": 0.02}), (1, {"c3": 0.3})])
 def test_other_coefficients_give_another_wave(pair, change):
     """Not an alias in the registry or a cache: one changed coefficient separates the pair."""
     one, other, params = PAIRS[pair]
@@ -53,9 +54,13 @@ def test_other_coefficients_give_another_wave(pair, change):
 
 def test_identical_swims_are_found_from_the_samples_alone():
     q = np.linspace(0.0, 1.0, 30).reshape(10, 3)
-    swims = {"a": SimpleNamespace(q=q), "b": SimpleNamespace(q=q + 1e-12),
-             "c": SimpleNamespace(q=q + 1e-6), "nurbs-quadratic": SimpleNamespace(q=2 * q),
-             "nurbs-cubic": SimpleNamespace(q=2 * q)}
+    swims = {
+        "a": SimpleNamespace(q=q),
+        "b": SimpleNamespace(q=q + 1e-12),
+        "c": SimpleNamespace(q=q + 1e-6),
+        "nurbs-quadratic": SimpleNamespace(q=2 * q),
+        "nurbs-cubic": SimpleNamespace(q=2 * q),
+    }
     assert identical_swims(swims) == [("a", "b"), ("nurbs-quadratic", "nurbs-cubic")]
     text = notes(swims)
     assert text[0] == "note: b swam exactly as a: their waves coincide at equal tail amplitude"

@@ -44,8 +44,7 @@ def test_helical_magnitude_is_the_envelope(c3, k, hand):
     h = wave.h(X, T)
     a = 0.002 * X + 0.00835 * X**2 + c3 * X**3
     assert h.shape == (23, 17, 2)
-    np.testing.assert_allclose(np.hypot(h[..., 0], h[..., 1]), np.broadcast_to(a, (23, 17)),
-                               rtol=1e-13, atol=1e-16)
+    np.testing.assert_allclose(np.hypot(h[..., 0], h[..., 1]), np.broadcast_to(a, (23, 17)), rtol=1e-13, atol=1e-16)
 
 
 def test_handedness_flips_only_h_z():
@@ -149,8 +148,8 @@ def test_lighthill_refuses_a_3d_wave():
 
 def test_a_3d_user_builder_must_return_two_components():
     with pytest.raises(WaveError, match="pair"):
-        register_family("test-bad-3d", lambda x, t, p, L: x * p["a"], ["a"], components=2,
-                        replace=True)
-    fam = register_family("test-good-3d", lambda x, t, p, L: (x * p["a"], -x * p["a"]), ["a"],
-                          {"a": 2.0}, components=2, replace=True)
+        register_family("test-bad-3d", lambda x, t, p, L: x * p["a"], ["a"], components=2, replace=True)
+    fam = register_family(
+        "test-good-3d", lambda x, t, p, L: (x * p["a"], -x * p["a"]), ["a"], {"a": 2.0}, components=2, replace=True
+    )
     assert fam.evaluate([0.1, 0.2], 0.0, [2.0], L)[0].tolist() == [[0.2, -0.2], [0.4, -0.4]]

@@ -119,8 +119,7 @@ def test_user_family_from_sympy():
     # exact derivative from the SymPy side agrees with CasADi AD
     dt = sp.lambdify((x, t, L_, a, k, f), sp.diff(expr, t))(xs, ts, L, 0.02, 8.0, 1.5)
     np.testing.assert_allclose(w.derivatives(xs, ts).h_t, dt, rtol=1e-12, atol=1e-15)
-    register_sympy_family("test-sympy-str", "a*exp(-x/L)*cos(k*x - 2*pi*f*t)", ["a", "k", "f"],
-                          replace=True)
+    register_sympy_family("test-sympy-str", "a*exp(-x/L)*cos(k*x - 2*pi*f*t)", ["a", "k", "f"], replace=True)
     w2 = make_wave("test-sympy-str", L=L, a=0.01, k=3.0, f=1.0)
     ref = 0.01 * math.exp(-0.2 / L) * math.cos(0.6 - 0.2 * math.pi)
     assert w2.h(0.2, 0.1) == pytest.approx(ref)

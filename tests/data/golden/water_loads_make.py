@@ -20,9 +20,20 @@ rng = np.random.default_rng(1)
 for name in ["paper_fish", "fish_4link", "srl_tendon_fish", "paper_fish_3d"]:
     m = load_model(name)
     if name == "srl_tendon_fish":  # as the file was at 547c415
-        m = dataclasses.replace(m, water=dataclasses.replace(
-            m.water, added_mass_coefficient=1.0, drag_coefficient=1.5, friction_coefficient=0.02,
-            trailing_edge_scale=1.0, friction_law="quadratic", terms=(), extra=()), sha256=m.sha256 + ":547c415")
+        m = dataclasses.replace(
+            m,
+            water=dataclasses.replace(
+                m.water,
+                added_mass_coefficient=1.0,
+                drag_coefficient=1.5,
+                friction_coefficient=0.02,
+                trailing_edge_scale=1.0,
+                friction_law="quadratic",
+                terms=(),
+                extra=(),
+            ),
+            sha256=m.sha256 + ":547c415",
+        )
     dyn = build_dynamics(m)
     q = rng.normal(size=dyn.n_q) * 0.3
     dq = rng.normal(size=dyn.n_q) * 0.3
