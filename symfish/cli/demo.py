@@ -45,6 +45,7 @@ from symfish.cli.optimize import print_report
 from symfish.cli.progress import step
 from symfish.cli.sweep import edge_note
 from symfish.errors import SymfishError
+from symfish.resources import scenario_path
 from symfish.swim.options import p2p_families
 
 __all__ = [
@@ -249,7 +250,6 @@ def stage_optimize(demo: Demo) -> list[Path]:
     from symfish.model import load_model
     from symfish.optimize.run import run_optimize
     from symfish.optimize.scenario import scenario_with_model
-    from symfish.resources import scenario_path
 
     c = demo.console
     folder = demo.out / "optimize"

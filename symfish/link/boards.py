@@ -37,6 +37,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from symfish.atomic import atomic_write_text
+from symfish.resources import firmware_path
 
 __all__ = [
     "AvrBoard",
@@ -250,6 +251,6 @@ def write_blocks(firmware_dir: Path) -> list[str]:
 
 
 if __name__ == "__main__":
-    root = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parents[2] / "codegen" / "firmware"
+    root = Path(sys.argv[1]) if len(sys.argv) > 1 else firmware_path()
     for name in write_blocks(root):
         print(f"rewrote {root / name}")
