@@ -51,6 +51,8 @@ MEANING: dict[str, str] = {
     "skin-friction slip speed.",
     "water.trailing_edge_stall_ratio": "`trailing_edge_stall` term: tip lateral/forward speed ratio at "
     "which the trailing-edge force is halved.",
+    "water.fin_separation_fraction": "`fin_separation` term: fraction of the caudal fin's leading-edge "
+    "suction (the axial part of Lighthill's trailing-edge force) lost to separated flow, 0–1.",
     "servos": "One table per servo type, `[servos.NAME]`; joints name it.",
     "servos.NAME.stall_torque_N_m": "Stall torque at `voltage_V` (N·m).",
     "servos.NAME.no_load_speed_rad_s": "No-load speed at `voltage_V` (rad/s).",

@@ -53,6 +53,12 @@ TERM_SETS = (
     TermSet("laminar+form+head+fin", "laminar", ("head_form_drag", "head_added_mass", "fin_added_mass")),
     TermSet("ittc57+form+head+fin", "ittc57", ("head_form_drag", "head_added_mass", "fin_added_mass")),
     TermSet("laminar+form+stall", "laminar", ("head_form_drag", "trailing_edge_stall")),
+    TermSet("laminar+form+head+sep", "laminar", ("head_form_drag", "head_added_mass", "fin_separation")),
+    TermSet(
+        "laminar+form+head+fin+sep",
+        "laminar",
+        ("head_form_drag", "head_added_mass", "fin_added_mass", "fin_separation"),
+    ),
 )
 
 

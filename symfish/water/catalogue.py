@@ -170,6 +170,20 @@ OPTIONAL: dict[str, tuple[CoefficientSpec, ...]] = {
             "trailing_edge_stall",
         ),
     ),
+    "fin_separation": (
+        CoefficientSpec(
+            "separation",
+            "fin_separation_fraction",
+            0.5,
+            0.0,
+            1.0,
+            "0 = attached flow, Lighthill's (Jones 1946) full leading-edge suction; 1 = a separated sharp edge, "
+            "the force normal to the plate (Kirchhoff 1869; Polhamus 1966)",
+            "1 (fraction of the fin's leading-edge suction lost)",
+            True,
+            "fin_separation",
+        ),
+    ),
     # Lamb's finite-length added mass of the head, surge included: from its geometry, no coefficient
     "head_added_mass": (),
     # the caudal fin's added mass as a plate of its chord and span (times Cm): from its geometry

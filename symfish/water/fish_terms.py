@@ -11,7 +11,9 @@ range and its source — is in :data:`symfish.water.catalogue.OPTIONAL`.
   fin's lateral speed dominates the forward one (high Strouhal number);
 * :class:`HeadAddedMass` (``head_added_mass``) — the head's added mass, yaw inertia and surge
   added mass as a body of finite length (Lamb's coefficients);
-* :class:`FinAddedMass` (``fin_added_mass``) — the caudal fin's added mass as a plate, not a strip.
+* :class:`FinAddedMass` (``fin_added_mass``) — the caudal fin's added mass as a plate, not a strip;
+* :class:`~symfish.water.fin_terms.FinSeparation` (``fin_separation``) — the leading-edge suction a
+  separated fin loses (:mod:`symfish.water.fin_terms`).
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ import math
 import casadi as ca
 
 from symfish.model import FishModel
+from symfish.water.fin_terms import FinSeparation
 from symfish.water.friction_laws import MEAN_LAWS
 from symfish.water.skin_friction import friction_speed, mean_law_speed
 from symfish.water.terms import (
@@ -161,5 +164,13 @@ class FinAddedMass(InertiaTerm):
 
 #: name → term; each one's coefficients are in :data:`symfish.water.catalogue.OPTIONAL`
 OPTIONAL_TERMS: dict[str, Term] = {
-    t.name: t for t in (HeadFormDrag(), BoundaryLayerThinning(), TrailingEdgeStall(), HeadAddedMass(), FinAddedMass())
+    t.name: t
+    for t in (
+        HeadFormDrag(),
+        BoundaryLayerThinning(),
+        TrailingEdgeStall(),
+        HeadAddedMass(),
+        FinAddedMass(),
+        FinSeparation(),
+    )
 }

@@ -108,7 +108,7 @@ def test_trailing_edge_stall_halves_the_force_at_the_stall_ratio() -> None:
         assert F_te[1] < 0 and F_te[0] > 0
 
 
-@pytest.mark.parametrize("term", ["head_form_drag", "boundary_layer_thinning", "trailing_edge_stall"])
+@pytest.mark.parametrize("term", ["head_form_drag", "boundary_layer_thinning", "trailing_edge_stall", "fin_separation"])
 def test_link_frame_wrenches_equal_the_world_frame_with_each_term(term: str) -> None:
     model, dyn = _terms(term, model="paper_fish_3d")
     nq, nj = dyn.n_q, dyn.n_joints
