@@ -50,7 +50,6 @@ os.environ["SYMFISH_CACHE"] = tempfile.mkdtemp(prefix="symfish-bench-")
 
 import numpy as np  # noqa: E402
 
-from symfish.caches import clear_caches  # noqa: E402
 from symfish.data import FISHSIM_RECORDINGS, data_path  # noqa: E402
 from symfish.gait.chain import planar_chain  # noqa: E402
 from symfish.identify.beat import harmonic  # noqa: E402
@@ -58,6 +57,7 @@ from symfish.identify.crossval import crossval, selected  # noqa: E402
 from symfish.identify.ebt import ebt_inputs, fit_ebt  # noqa: E402
 from symfish.identify.fit import identify, predict  # noqa: E402
 from symfish.identify.replay import build_replay, replay_case  # noqa: E402
+from symfish.infra.caches import clear_caches  # noqa: E402
 from symfish.markers import parse_scale, read_markers, summarise  # noqa: E402
 from symfish.markers.gait import measured_gait  # noqa: E402
 from symfish.markers.midline import body_frames, chain_polyline  # noqa: E402

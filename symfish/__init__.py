@@ -1,7 +1,7 @@
 """symfish: the physics of a robotic fish, turned into optimal servo commands."""
 
-from symfish.caches import clear_caches
-from symfish.errors import SymfishError
+from symfish.infra.caches import clear_caches
+from symfish.infra.errors import SymfishError
 
 __version__ = "0.1.0"
 

@@ -1,27 +1,5 @@
-"""Re-export of :mod:`symfish.water.hydro` (the water physics lives in :mod:`symfish.water`)."""
+"""Moved to :mod:`symfish.water.hydro`; this path warns once and is removed in symfish 0.3."""
 
-from symfish.water.hydro import (
-    COEFFICIENT_NAMES,
-    HydroOptions,
-    build_hydro,
-    build_hydro_terms,
-    build_link_water,
-    coefficient_names,
-    default_coefficients,
-    perimeter_m,
-    trailing_edge_mass,
-    trailing_edge_masses,
-)
+from symfish.infra.lazy import moved_module
 
-__all__ = [
-    "HydroOptions",
-    "build_hydro",
-    "build_hydro_terms",
-    "build_link_water",
-    "trailing_edge_mass",
-    "trailing_edge_masses",
-    "perimeter_m",
-    "COEFFICIENT_NAMES",
-    "default_coefficients",
-    "coefficient_names",
-]
+__getattr__, __dir__ = moved_module(__name__)

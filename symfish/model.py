@@ -2,7 +2,7 @@
 
 All quantities are SI (m, kg, s, rad, N·m); the file names each unit in its
 keys (``mass_kg``, ``a_m``, ``stall_torque_N_m``). :func:`load_model` checks the
-whole file and raises one :class:`~symfish.errors.ModelError` listing every
+whole file and raises one :class:`~symfish.infra.errors.ModelError` listing every
 problem (file, field path, value, what is allowed).
 
 Frames follow standard Denavit–Hartenberg (SPEC §1):
@@ -22,7 +22,7 @@ from pathlib import Path
 
 from symfish.bounds import INERTIA_KG_M2, POSITION_M
 from symfish.derive.options import BASES
-from symfish.errors import ModelError
+from symfish.infra.errors import ModelError
 from symfish.marker_layout import MarkerLayout, parse_markers
 from symfish.validate import Reader, read_toml
 from symfish.water.catalogue import FRICTION_LAWS, OPTIONAL, term_specs
@@ -56,7 +56,7 @@ class Water:
     friction_coefficient: float
     source: str
     trailing_edge_scale: float = 1.0
-    #: skin-friction law (:data:`symfish.skin_friction.FRICTION_LAWS`): "quadratic" (constant Cf,
+    #: skin-friction law (:data:`symfish.water.skin_friction.FRICTION_LAWS`): "quadratic" (constant Cf,
     #: force ∝ U²), "laminar" (Blasius, Cf ∝ Re^−½, force ∝ U^1.5; friction_coefficient scales it),
     #: "ittc57" or "transition" (a body's C_F(Re) with its form factor; :mod:`symfish.water.friction_laws`)
     friction_law: str = "quadratic"

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from symfish.errors import MissingBackendError
+from symfish.infra.errors import MissingBackendError
 from symfish.interop.frames import rot_x, rot_z
 from symfish.interop.urdf import urdf_text
 from symfish.model import FishModel, Joint, Link

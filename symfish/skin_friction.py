@@ -1,5 +1,5 @@
-"""Re-export of :mod:`symfish.water.skin_friction` (the water physics lives in :mod:`symfish.water`)."""
+"""Moved to :mod:`symfish.water.skin_friction`; this path warns once and is removed in symfish 0.3."""
 
-from symfish.water.skin_friction import BLASIUS_LOCAL, FRICTION_LAWS, friction_speed, laminar_factor, with_friction_law
+from symfish.infra.lazy import moved_module
 
-__all__ = ["FRICTION_LAWS", "BLASIUS_LOCAL", "friction_speed", "laminar_factor", "with_friction_law"]
+__getattr__, __dir__ = moved_module(__name__)

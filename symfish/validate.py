@@ -1,6 +1,6 @@
 """A field reader that validates a parsed TOML table and collects problems.
 
-Every accessor records a :class:`~symfish.errors.BadValue` instead of raising,
+Every accessor records a :class:`~symfish.infra.errors.BadValue` instead of raising,
 so a whole file is checked in one pass and every mistake is reported at once.
 Accessors return a harmless placeholder when a field is bad; the caller raises
 once at the end with :meth:`Reader.raise_if_any`.
@@ -15,8 +15,8 @@ from pathlib import Path
 from typing import Any
 
 from symfish.bounds import Bound
-from symfish.errors import BadValue, SymfishError
-from symfish.guard import check_depth, guarded, read_input
+from symfish.infra.errors import BadValue, SymfishError
+from symfish.infra.guard import check_depth, guarded, read_input
 
 __all__ = ["Reader", "read_toml"]
 
@@ -173,8 +173,8 @@ def read_toml(path: Path, error: type[SymfishError], kind: str) -> tuple[dict, b
     """Parse a TOML file; ``error`` (naming the file) if it cannot be read or parsed.
 
     Returns the table and the raw bytes (for hashing). ``kind`` names the file
-    in messages and picks its size limit (:data:`symfish.guard.LIMITS_MB`):
-    ``"model"`` or ``"scenario"``. Nesting is bounded (:func:`symfish.guard.check_depth`).
+    in messages and picks its size limit (:data:`symfish.infra.guard.LIMITS_MB`):
+    ``"model"`` or ``"scenario"``. Nesting is bounded (:func:`symfish.infra.guard.check_depth`).
     """
     raw = read_input(path, kind, error)
     with guarded(error, str(path), "a valid TOML file"):

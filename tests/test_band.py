@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from symfish.band import clip_range, fitted_band, keep_in_band
-from symfish.errors import ScenarioError
+from symfish.infra.errors import ScenarioError
 from symfish.model import load_model
 from symfish.optimize.scenario import load_scenario
 
@@ -90,7 +90,7 @@ def test_p2p_and_sweep_say_what_they_keep():
 
 
 def test_the_ore_map_outlines_the_calibrated_band():
-    from symfish.plots import plt
+    from symfish.infra.plots import plt
     from symfish.swim.ore_plots import _mark_band
 
     fig, ax = plt.subplots()

@@ -9,13 +9,13 @@ from pathlib import Path
 import pytest
 
 import symfish
-from symfish.caches import Memo, memos
+from symfish.infra.caches import Memo, memos
 
 #: module-level mutable maps that are not caches (what users register must stay)
 NOT_CACHES = {
     ("symfish.waves.registry", "_REGISTRY"),
-    ("symfish.caches", "_MEMOS"),
-    ("symfish.caches", "_CLEARERS"),
+    ("symfish.infra.caches", "_MEMOS"),
+    ("symfish.infra.caches", "_CLEARERS"),
     ("symfish.waves.registry", "_RESOLVERS"),
 }  # registered resolvers, deduplicated
 
@@ -75,7 +75,7 @@ def _unbounded_caches(name: str, tree: ast.Module) -> list[str]:
         else:
             target = None
         if isinstance(target, ast.Name) and _empty_container(node.value) and (name, target.id) not in NOT_CACHES:
-            found.append(f"{name}.{target.id} (an empty container: use symfish.caches.Memo)")
+            found.append(f"{name}.{target.id} (an empty container: use symfish.infra.caches.Memo)")
         if isinstance(node, ast.FunctionDef):
             for dec in node.decorator_list:
                 call = dec.func if isinstance(dec, ast.Call) else dec

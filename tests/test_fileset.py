@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 import symfish.swim.ore_plots as ore_plots
-from symfish.errors import ExportError
-from symfish.fileset import FileSet, check_set
+from symfish.infra.errors import ExportError
+from symfish.infra.fileset import FileSet, check_set
 from symfish.swim.ore_result import ORESweep, SweepSpec
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -127,7 +127,7 @@ def test_sweep_writer_killed_at_random_moments(tmp_path):
 
 STAGER = textwrap.dedent("""
     import sys, time
-    from symfish.fileset import FileSet
+    from symfish.infra.fileset import FileSet
     with FileSet(sys.argv[1], "ore") as fs:
         fs.path("ore.csv").write_text("half")
         print("staged", flush=True)

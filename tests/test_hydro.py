@@ -11,8 +11,8 @@ from scipy.special import ellipe
 
 from symfish.compile import compile_dynamics
 from symfish.derive import derive_dynamics
-from symfish.hydro import HydroOptions, build_hydro, build_hydro_terms, perimeter_m, trailing_edge_mass
 from symfish.model import load_model
+from symfish.water.hydro import HydroOptions, build_hydro, build_hydro_terms, perimeter_m, trailing_edge_mass
 
 EPS = 1e-9  # tiny |v| regularisation so closed forms hold to ~1e-9
 

@@ -11,9 +11,9 @@ import pytest
 
 from symfish.compile import compile_dynamics
 from symfish.derive import derive_dynamics
-from symfish.errors import ModelError
-from symfish.hydro import HydroOptions, build_hydro
+from symfish.infra.errors import ModelError
 from symfish.model import bundled_model_path, load_model, parse_model
+from symfish.water.hydro import HydroOptions, build_hydro
 from symfish.water.records import with_terms
 from symfish.water.skin_friction import with_friction_law
 

@@ -55,7 +55,7 @@ def lazy_targets(node: ast.AST) -> set[str]:
 
 
 def lazy_names() -> dict[str, dict[str, str]]:
-    """Package → {name: the module it is lazily exported from} (see :mod:`symfish.lazy`)."""
+    """Package → {name: the module it is lazily exported from} (see :mod:`symfish.infra.lazy`)."""
     out: dict[str, dict[str, str]] = {}
     for name, path in module_files().items():
         if path.name != "__init__.py":
@@ -115,7 +115,7 @@ def test_the_cycle_finder_finds_a_planted_cycle() -> None:
 
 def test_the_graph_sees_in_function_and_relative_imports() -> None:
     graph = import_graph()
-    assert "symfish.errors" in graph["symfish"]  # package __init__
+    assert "symfish.infra.errors" in graph["symfish"]  # package __init__
     assert "symfish.swim.fish" in graph["symfish.swim"]
     assert "symfish.gait.plots" in graph["symfish.cli.gait"]  # imported inside run()
 

@@ -240,7 +240,7 @@ def _delete(data: dict, path: str) -> dict:
 
 def _is_required(data: dict, path: str, servo_names: set[str]) -> bool:
     """True when the reader reports the field itself once it is left out."""
-    from symfish.errors import ModelError
+    from symfish.infra.errors import ModelError
     from symfish.model import parse_model
 
     try:

@@ -1,7 +1,7 @@
 """The ``symfish`` command line: one thin module per verb.
 
 Each verb module defines ``add_parser(subparsers)`` and ``run(args) -> int``;
-``main`` parses, dispatches, and turns a :class:`~symfish.errors.SymfishError`
+``main`` parses, dispatches, and turns a :class:`~symfish.infra.errors.SymfishError`
 into a one-paragraph message and exit status 2 (never a traceback).
 """
 
@@ -17,7 +17,7 @@ from rich.markup import escape
 from symfish import __version__
 from symfish.cli.args import resolve_model
 from symfish.cli.console import make_console
-from symfish.errors import SymfishError
+from symfish.infra.errors import SymfishError
 
 __all__ = ["main", "VERBS"]
 

@@ -22,7 +22,7 @@ on the demo's model:
    a planar demo model cannot leave its plane, so the stage then swims the
    bundled ``paper_fish_3d`` and says so in its header.
 
-A stage that raises a :class:`~symfish.errors.SymfishError` is reported and
+A stage that raises a :class:`~symfish.infra.errors.SymfishError` is reported and
 the demo goes on with the next; the exit status is then 1.
 """
 
@@ -44,7 +44,7 @@ from symfish.cli.gait import add_wave_arguments, print_check, wave_params
 from symfish.cli.optimize import print_report
 from symfish.cli.progress import step
 from symfish.cli.sweep import edge_note
-from symfish.errors import SymfishError
+from symfish.infra.errors import SymfishError
 from symfish.resources import scenario_path
 from symfish.swim.options import p2p_families
 
@@ -114,8 +114,8 @@ def stage_derive(console: Console, model_name: str, out: Path, quick: bool = Fal
     import numpy as np
 
     from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
+    from symfish.infra.plots import plot_poses
     from symfish.model import load_model
-    from symfish.plots import plot_poses
 
     model = load_model(model_name)
     t0 = time.perf_counter()

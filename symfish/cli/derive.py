@@ -11,7 +11,7 @@ from rich.table import Table
 
 from symfish.cli.console import make_console
 from symfish.derive.options import WHAT_HELP
-from symfish.errors import BadValue, DerivationError
+from symfish.infra.errors import BadValue, DerivationError
 
 __all__ = ["add_parser", "run"]
 

@@ -17,8 +17,8 @@ from rich.console import Console
 from symfish.cli.args import add_model_argument, finite_float, positive_float
 from symfish.cli.console import make_console
 from symfish.cli.progress import step
-from symfish.errors import BadValue, WaveError
 from symfish.gait.options import ENVELOPES, METHODS
+from symfish.infra.errors import BadValue, WaveError
 from symfish.waves.options import DEFAULT_WAVE
 
 if TYPE_CHECKING:

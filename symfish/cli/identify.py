@@ -14,7 +14,7 @@ from rich.table import Table
 
 from symfish.cli.args import positive_float
 from symfish.cli.console import make_console
-from symfish.errors import MarkerError
+from symfish.infra.errors import MarkerError
 
 __all__ = ["add_parser", "add_predict_parser", "run", "run_predict_cli", "add_recording_arguments"]
 

@@ -16,7 +16,7 @@ from symfish.cli.args import add_result_arguments, positive_float, positive_int,
 from symfish.cli.console import make_console
 from symfish.cli.progress import step
 from symfish.cli.swim import add_swim_gait_arguments, duration_span
-from symfish.errors import BadValue, SimulationError
+from symfish.infra.errors import BadValue, SimulationError
 from symfish.swim.options import SweepSpec
 from symfish.waves.options import DEFAULT_WAVE
 
@@ -193,7 +193,7 @@ def sweep_spec(args: argparse.Namespace) -> SweepSpec:
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from symfish.executor import LocalExecutor
+    from symfish.infra.executor import LocalExecutor
     from symfish.swim import run_sweep
     from symfish.swim.ore_plots import PAPER_PEAK
     from symfish.swim.ore_result import status_summary

@@ -21,7 +21,7 @@ from symfish.cli.args import add_model_argument, add_result_arguments, positive_
 from symfish.cli.console import make_console
 from symfish.cli.gait import add_wave_arguments, wave_from_args
 from symfish.cli.progress import step
-from symfish.errors import BadValue, SimulationError
+from symfish.infra.errors import BadValue, SimulationError
 from symfish.swim.options import MODES
 from symfish.swim.units import for_people
 from symfish.waves.options import DEFAULT_WAVE

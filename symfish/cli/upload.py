@@ -7,8 +7,8 @@ from typing import TYPE_CHECKING
 
 from symfish.cli.args import nonnegative_int, positive_float
 from symfish.cli.console import make_console
-from symfish.errors import BadValue, ExportError
 from symfish.export.firmware import PULSE_MAX_US, PULSE_MIN_US
+from symfish.infra.errors import BadValue, ExportError
 
 if TYPE_CHECKING:
     from symfish.model import FishModel

@@ -1,6 +1,6 @@
 """Compilation: SymEngine/SymPy → CasADi SX → named Functions, C code and shared libraries."""
 
-from symfish.lazy import lazy_exports
+from symfish.infra.lazy import lazy_exports
 
 __all__ = ["Dynamics", "FUNCTION_NAMES", "compile_dynamics", "to_casadi"]
 

@@ -17,7 +17,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.compile.rnea import DHRow, LinkBody, _body_force, _dh_joints, _motion_cross, _to_child
-from symfish.errors import DerivationError
+from symfish.infra.errors import DerivationError
 from symfish.swim.ldl import spd_solve
 
 __all__ = ["aba_body_chain"]

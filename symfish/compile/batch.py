@@ -32,7 +32,7 @@ import numpy as np
 
 from symfish.compile.cache import build_library, generate_c
 from symfish.compile.simd import SIMD_FLAGS, UnsupportedOperation, as_sx, simd_source
-from symfish.errors import CompileError
+from symfish.infra.errors import CompileError
 
 __all__ = ["BatchedFunction"]
 

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from symfish.errors import CompileError
+from symfish.infra.errors import CompileError
 
 __all__ = ["cache_dir", "generate_c", "build_library", "load_external", "DEFAULT_FLAGS"]
 

@@ -39,7 +39,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.derive.params import entrained_water, quarter_turns
-from symfish.errors import DerivationError
+from symfish.infra.errors import DerivationError
 from symfish.model import FishModel
 
 __all__ = [
@@ -330,7 +330,7 @@ def rnea_body_chain(
     (``ν̇`` is the head's spatial acceleration in its frame), ``up`` world up in
     the head frame (``Rᵀ e_z``: gravity and buoyancy point along it), ``w``
     (6×(n+1), head first) external wrenches (n, f) on each link at its frame
-    origin, in its frame (N·m, N; the water's, :func:`symfish.hydro.build_link_water`).
+    origin, in its frame (N·m, N; the water's, :func:`symfish.water.hydro.build_link_water`).
     ``tau`` (N, N·m) is ordered as ``u``: the force and the reordered moment
     ``S n`` the head needs, then the joints' τ; ``twists`` (6×(n+1)) every
     link's (ω, v) in its frame. With ``w = 0`` and ``u = G q̇``,

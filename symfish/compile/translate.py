@@ -15,7 +15,7 @@ from typing import Any
 import casadi as ca
 import symengine
 
-from symfish.errors import DerivationError
+from symfish.infra.errors import DerivationError
 
 __all__ = ["to_casadi", "FUNCTIONS"]
 

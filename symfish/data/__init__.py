@@ -10,7 +10,7 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
-from symfish.errors import SymfishError
+from symfish.infra.errors import SymfishError
 
 __all__ = ["data_path", "FISHSIM_RECORDINGS"]
 

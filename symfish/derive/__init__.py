@@ -5,7 +5,7 @@ SymEngine matrices that convert losslessly to SymPy (``sympy.sympify``) for
 display, LaTeX and user code. See :func:`derive_dynamics`.
 """
 
-from symfish.lazy import lazy_exports
+from symfish.infra.lazy import lazy_exports
 
 __all__ = [
     "ChainParameters",

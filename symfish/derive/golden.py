@@ -29,9 +29,9 @@ from typing import Any
 import numpy as np
 import symengine as se
 
-from symfish.atomic import atomic_write_text
 from symfish.derive.dynamics import SymbolicDynamics, derive_dynamics
-from symfish.errors import DerivationError
+from symfish.infra.atomic import atomic_write_text
+from symfish.infra.errors import DerivationError
 from symfish.model import FishModel
 
 __all__ = [

@@ -24,7 +24,7 @@ import sympy as sp
 from symfish.derive.dynamics import SymbolicDynamics
 from symfish.derive.kinematics import dh_transform
 from symfish.derive.options import WHAT_HELP
-from symfish.errors import DerivationError
+from symfish.infra.errors import DerivationError
 
 __all__ = ["Shown", "show", "WHAT_HELP", "INVARIANT"]
 

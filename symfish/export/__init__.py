@@ -6,7 +6,7 @@ JSON or C header; atomic, deterministic bytes). :mod:`.firmware` states what
 the firmware plays (rates, joints per board, table sizes, pulse range).
 """
 
-from symfish.lazy import lazy_exports
+from symfish.infra.lazy import lazy_exports
 
 __all__ = [
     "gait_table",

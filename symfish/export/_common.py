@@ -10,9 +10,9 @@ from typing import Any
 
 import numpy as np
 
-from symfish.errors import BadValue, ExportError
 from symfish.export.table import SetpointTable
-from symfish.guard import guarded, read_input
+from symfish.infra.errors import BadValue, ExportError
+from symfish.infra.guard import guarded, read_input
 
 __all__ = [
     "check_writable",
@@ -137,7 +137,7 @@ def missing_integrity(source: str, what: str, key: str) -> ExportError:
 
 def read_table_file(path: str | os.PathLike[str], parse: Callable[[str, str], SetpointTable]) -> SetpointTable:
     """``parse(text, file)`` of a table file, read under the guard: size limit
-    (:data:`symfish.guard.LIMITS_MB` ``"table"``), UTF-8, and any error other than an
+    (:data:`symfish.infra.guard.LIMITS_MB` ``"table"``), UTF-8, and any error other than an
     :class:`ExportError` (or a NumPy warning) turned into one naming the file."""
     raw = read_input(path, "table", ExportError)
     try:

@@ -1,5 +1,5 @@
-"""Atomic file writes for the exporters (the implementation is :mod:`symfish.atomic`)."""
+"""Atomic file writes for the exporters (the implementation is :mod:`symfish.infra.atomic`)."""
 
-from symfish.atomic import atomic_write_bytes, atomic_write_text
+from symfish.infra.atomic import atomic_write_bytes, atomic_write_text
 
 __all__ = ["atomic_write_bytes", "atomic_write_text"]

@@ -51,11 +51,11 @@ from pathlib import Path
 
 import numpy as np
 
-from symfish.errors import BadValue, ExportError
 from symfish.export._common import check_writable, model_summary, read_table_file, wave_summary
 from symfish.export.atomic import atomic_write_text
 from symfish.export.firmware import AVR_MAX_OBJECT_BYTES, Mcu, check_playable
 from symfish.export.table import SetpointTable, table_crc16
+from symfish.infra.errors import BadValue, ExportError
 
 __all__ = ["table_to_c_header", "write_c_header", "parse_c_header", "read_c_header", "AVR_MAX_OBJECT_BYTES"]
 

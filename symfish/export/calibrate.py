@@ -23,8 +23,8 @@ from typing import Any
 
 import numpy as np
 
-from symfish.errors import BadValue, ExportError
 from symfish.export.table import SetpointTable
+from symfish.infra.errors import BadValue, ExportError
 from symfish.model import FishModel
 
 __all__ = [

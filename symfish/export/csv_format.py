@@ -34,7 +34,6 @@ from pathlib import Path
 import numpy as np
 
 import symfish
-from symfish.errors import BadValue, ExportError
 from symfish.export._common import (
     FORMAT_NAME,
     check_writable,
@@ -46,7 +45,8 @@ from symfish.export._common import (
 )
 from symfish.export.atomic import atomic_write_text
 from symfish.export.table import SetpointTable, table_crc16, table_sha256
-from symfish.guard import check_depth
+from symfish.infra.errors import BadValue, ExportError
+from symfish.infra.guard import check_depth
 
 __all__ = ["table_to_csv", "write_csv", "read_csv", "parse_csv"]
 

@@ -28,7 +28,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from symfish.errors import BadValue, ExportError
+from symfish.infra.errors import BadValue, ExportError
 from symfish.link.boards import BOARDS
 
 if TYPE_CHECKING:

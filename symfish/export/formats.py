@@ -17,12 +17,12 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from symfish.errors import BadValue, ExportError
 from symfish.export.c_header import table_to_c_header, write_c_header
 from symfish.export.csv_format import read_csv, table_to_csv, write_csv
 from symfish.export.json_format import read_json, table_to_json, write_json
 from symfish.export.options import TABLE_FORMATS
 from symfish.export.table import SetpointTable
+from symfish.infra.errors import BadValue, ExportError
 
 __all__ = [
     "TABLE_FORMATS",

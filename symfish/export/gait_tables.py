@@ -8,7 +8,7 @@
 2. its servo check — the tethered check of the gait stage (head on a steady
    path), or, when ``free_swim`` is given, the free-swimming re-simulation
    that ``symfish optimize`` ran (the tethered check is then recorded too);
-   a failed governing check is refused (:class:`~symfish.errors.ExportError`)
+   a failed governing check is refused (:class:`~symfish.infra.errors.ExportError`)
    unless ``clip``;
 3. one period resampled to the table rate by a periodic spline; when the
    period is not a whole number of table samples it is rounded *up* and the
@@ -30,7 +30,6 @@ from typing import Any
 
 import numpy as np
 
-from symfish.errors import BadValue, ExportError
 from symfish.export.calibrate import build_table
 from symfish.export.firmware import unplayable_reasons
 from symfish.export.formats import TABLE_FORMATS, write_table
@@ -46,6 +45,7 @@ from symfish.gait import (
     is_periodic,
     sample_times,
 )
+from symfish.infra.errors import BadValue, ExportError
 from symfish.model import FishModel
 from symfish.swim.motion import chord_joint_motion
 from symfish.waves import Wave

@@ -27,11 +27,11 @@ from typing import Any
 import numpy as np
 
 import symfish
-from symfish.errors import BadValue, ExportError
 from symfish.export._common import FORMAT_NAME, check_writable, dumps_json, missing_integrity, read_table_file
 from symfish.export.atomic import atomic_write_text
 from symfish.export.table import SetpointTable, table_crc16, table_sha256
-from symfish.guard import check_depth
+from symfish.infra.errors import BadValue, ExportError
+from symfish.infra.guard import check_depth
 
 __all__ = [
     "table_to_dict",

@@ -16,7 +16,7 @@ from typing import Any, NamedTuple
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from symfish.errors import BadValue, ExportError
+from symfish.infra.errors import BadValue, ExportError
 
 __all__ = ["PeriodicSamples", "resample_periodic", "CLOSE_TOL_RAD"]
 

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from symfish.errors import BadValue, ExportError
+from symfish.infra.errors import BadValue, ExportError
 
 __all__ = ["SetpointTable", "table_crc16", "table_sha256"]
 

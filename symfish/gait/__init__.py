@@ -18,7 +18,7 @@ joints bend the chain onto the midline (:mod:`symfish.gait.chain`).
 Function for the optimiser and the simulator.
 """
 
-from symfish.lazy import lazy_exports
+from symfish.infra.lazy import lazy_exports
 
 __all__ = [
     "BACKENDS",

@@ -44,7 +44,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from symfish.errors import BadValue, GaitError
+from symfish.infra.errors import BadValue, GaitError
 from symfish.model import FishModel
 
 __all__ = ["PlanarChain", "planar_chain", "chain_points", "HEADS", "check_head"]

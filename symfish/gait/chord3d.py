@@ -38,8 +38,8 @@ from typing import Any
 
 import casadi as ca
 
-from symfish.caches import Memo
 from symfish.gait.spatial import SpatialChain, rot_x
+from symfish.infra.caches import Memo
 from symfish.waves import family_key, get_family
 
 __all__ = ["chord_spatial_motion"]

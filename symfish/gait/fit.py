@@ -16,10 +16,10 @@ from typing import Any
 
 import numpy as np
 
-from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import PlanarChain, chain_points, check_head, planar_chain
 from symfish.gait.fit3d import fit_closed_form_3d, midline_residual_3d
 from symfish.gait.spatial import SpatialChain, spatial_fit_needed
+from symfish.infra.errors import BadValue, GaitError
 from symfish.model import FishModel
 from symfish.waves import Wave
 

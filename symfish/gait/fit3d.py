@@ -16,10 +16,10 @@ from typing import Any
 
 import numpy as np
 
-from symfish.caches import Memo
-from symfish.errors import BadValue, GaitError
 from symfish.gait.motion3d import spatial_fit_function
 from symfish.gait.spatial import SpatialChain, points_function
+from symfish.infra.caches import Memo
+from symfish.infra.errors import BadValue, GaitError
 from symfish.waves import Wave
 
 __all__ = ["fit_closed_form_3d", "chain_points_3d", "midline_residual_3d", "FIT_TOL"]

@@ -18,7 +18,7 @@ from scipy.interpolate import CubicSpline
 from scipy.ndimage import convolve1d
 from scipy.signal.windows import hann
 
-from symfish.errors import BadValue, GaitError
+from symfish.infra.errors import BadValue, GaitError
 
 __all__ = ["Gait", "sample_times", "gait_from_angles", "spline_derivatives", "difference_derivatives", "round_corners"]
 

@@ -30,7 +30,6 @@ from collections.abc import Callable
 
 import numpy as np
 
-from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import planar_chain
 from symfish.gait.fit import midline_residual
 from symfish.gait.fit3d import fit_closed_form_3d
@@ -46,6 +45,7 @@ from symfish.gait.motion import build_joint_motion, evaluate_motion
 from symfish.gait.options import METHODS
 from symfish.gait.settle import settle_period
 from symfish.gait.spatial import spatial_fit_needed
+from symfish.infra.errors import BadValue, GaitError
 from symfish.model import FishModel
 from symfish.waves import Wave
 

@@ -39,11 +39,11 @@ import osqp
 import qpsolvers
 import scipy.sparse as sp
 
-from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import PlanarChain, planar_chain
 from symfish.gait.fit import fit_closed_form
 from symfish.gait.ik_step import BACKENDS, IKOptions, step_function
 from symfish.gait.spatial import SpatialChain, spatial_fit_needed
+from symfish.infra.errors import BadValue, GaitError
 from symfish.model import FishModel
 from symfish.waves import Wave
 

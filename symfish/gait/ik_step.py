@@ -8,11 +8,11 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from symfish.caches import Memo
-from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import HEADS, PlanarChain, chain_points
 from symfish.gait.motion import head_pose_expr, midline_function
 from symfish.gait.spatial import SpatialChain, forward_points
+from symfish.infra.caches import Memo
+from symfish.infra.errors import BadValue, GaitError
 from symfish.waves import Wave, family_key
 
 __all__ = ["IKOptions", "step_function", "BACKENDS", "CORNER_PERIODS", "CORNER_S"]

@@ -28,11 +28,11 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from symfish.caches import Memo
-from symfish.errors import BadValue, GaitError
 from symfish.gait.chain import PlanarChain, check_head, planar_chain
 from symfish.gait.motion3d import DEFAULT_NEWTON_STEPS_3D, build_spatial_motion
 from symfish.gait.spatial import spatial_fit_needed
+from symfish.infra.caches import Memo
+from symfish.infra.errors import BadValue, GaitError
 from symfish.model import FishModel
 from symfish.waves import Wave, family_key, get_family
 

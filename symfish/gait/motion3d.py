@@ -34,10 +34,10 @@ from typing import Any
 
 import casadi as ca
 
-from symfish.caches import Memo
-from symfish.errors import BadValue, GaitError
 from symfish.gait.chord3d import chord_spatial_motion
 from symfish.gait.spatial import SpatialChain, joint_step, rot_x, rot_z
+from symfish.infra.caches import Memo
+from symfish.infra.errors import BadValue, GaitError
 from symfish.waves import family_key, get_family
 
 __all__ = [

@@ -18,8 +18,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from symfish.errors import BadValue, GaitError
 from symfish.gait.checked import CheckedGait, GaitOptions, checked_gait
+from symfish.infra.errors import BadValue, GaitError
 from symfish.model import FishModel
 from symfish.waves.defaults import wave_for
 from symfish.waves.options import DEFAULT_WAVE

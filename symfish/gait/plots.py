@@ -1,6 +1,6 @@
 """Figures of a gait: the fitted chain on the midline, joint angles and torques against limits.
 
-Each function draws one PNG (Agg backend, through :func:`symfish.plots.save`)
+Each function draws one PNG (Agg backend, through :func:`symfish.infra.plots.save`)
 and returns its path. Units on the axes: m, s, rad, rad/s, N·m.
 
 * :func:`plot_midline` — the body-wave midline ``h(x, t)`` at a few instants
@@ -26,8 +26,8 @@ from symfish.gait.gait import Gait
 from symfish.gait.plots3d import plot_midline_3d, snapshot_indices
 from symfish.gait.spatial import is_planar_model, spatial_chain
 from symfish.gait.torques import Torques
+from symfish.infra.plots import save  # also selects the Agg backend
 from symfish.model import FishModel
-from symfish.plots import save  # also selects the Agg backend
 from symfish.waves import Wave
 
 __all__ = ["plot_midline", "plot_joint_angles", "plot_torques", "plot_gait"]

@@ -15,7 +15,7 @@ import numpy as np
 from symfish.gait.fit3d import chain_points_3d
 from symfish.gait.gait import Gait
 from symfish.gait.spatial import SpatialChain
-from symfish.plots import save  # also selects the Agg backend
+from symfish.infra.plots import save  # also selects the Agg backend
 from symfish.waves import Wave
 
 __all__ = ["plot_midline_3d", "snapshot_indices"]

@@ -21,10 +21,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from symfish.errors import BadValue, GaitError
 from symfish.gait.gait import Gait
 from symfish.gait.options import ENVELOPES
 from symfish.gait.torques import Torques
+from symfish.infra.errors import BadValue, GaitError
 from symfish.model import FishModel
 
 __all__ = ["JointCheck", "ServoCheck", "check_servos", "ENVELOPES"]

@@ -19,9 +19,9 @@ from collections.abc import Callable
 
 import numpy as np
 
-from symfish.errors import BadValue, GaitError
 from symfish.gait.fit import fit_closed_form
 from symfish.gait.ik import QPIK
+from symfish.infra.errors import BadValue, GaitError
 
 __all__ = ["settle_period", "MAX_PASSES", "STALL_PASSES"]
 

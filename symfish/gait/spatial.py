@@ -34,7 +34,7 @@ from typing import Any
 
 import casadi as ca
 
-from symfish.errors import BadValue, GaitError
+from symfish.infra.errors import BadValue, GaitError
 from symfish.model import FishModel
 from symfish.waves import get_family
 

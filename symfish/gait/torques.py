@@ -9,7 +9,7 @@ while the joints follow the gait. Then for every sample
 
 where ``ID`` is the compiled ``inverse_dynamics`` (rigid links plus each
 link's entrained-water added mass, the ideal-fluid reactive load) and
-``Q_hydro`` the generalised force of :func:`symfish.hydro.build_hydro`
+``Q_hydro`` the generalised force of :func:`symfish.water.hydro.build_hydro`
 (trailing-edge reactive force, normal drag, skin friction) that the water
 exerts, which the servos must overcome. The base rows of the same sum are the
 force and moment an external holder would need to keep the head on its path
@@ -27,13 +27,13 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from symfish.caches import Memo
 from symfish.compile.build import build_dynamics
 from symfish.compile.functions import Dynamics
-from symfish.errors import BadValue, GaitError
 from symfish.gait.gait import Gait
-from symfish.hydro import HydroOptions, build_hydro
+from symfish.infra.caches import Memo
+from symfish.infra.errors import BadValue, GaitError
 from symfish.model import FishModel
+from symfish.water.hydro import HydroOptions, build_hydro
 
 __all__ = ["Torques", "gait_torques", "prescribed_states"]
 
@@ -101,7 +101,7 @@ def gait_torques(
 ) -> Torques:
     """Servo torques (N·m) of ``gait`` with the head on a steady path at U m/s.
 
-    ``hydro``: True (default :class:`~symfish.hydro.HydroOptions`), options,
+    ``hydro``: True (default :class:`~symfish.water.hydro.HydroOptions`), options,
     or False for the added-mass-only load already in the dynamics.
     ``dynamics``: compiled dynamics to use (default ``build_dynamics(model)``,
     with water added mass; pass ``build_dynamics(model, water=False)`` for the

@@ -24,9 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
-from symfish.atomic import atomic_write_text
-from symfish.errors import BadValue, IdentifyError
 from symfish.identify.fit import Fit
+from symfish.infra.atomic import atomic_write_text
+from symfish.infra.errors import BadValue, IdentifyError
 from symfish.model import FishModel, parse_model
 from symfish.water.catalogue import CORE
 from symfish.water.records import record

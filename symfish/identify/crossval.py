@@ -21,9 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-from symfish.errors import BadValue, IdentifyError
 from symfish.identify.fit import identify, predict
 from symfish.identify.replay import build_replay, replay_case
+from symfish.infra.errors import BadValue, IdentifyError
 from symfish.markers import MarkerScale, read_markers
 from symfish.markers.gait import measured_gait
 from symfish.model import FishModel

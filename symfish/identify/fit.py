@@ -39,10 +39,10 @@ import numpy as np
 from scipy.optimize import least_squares
 from threadpoolctl import threadpool_limits
 
-from symfish.errors import BadValue, IdentifyError, SimulationError
 from symfish.identify.replay import N_START, Replay, ReplayCase
 from symfish.identify.track import predicted_speed, run_case
 from symfish.identify.uncertainty import inflated_covariance, speed_band, speed_gradient
+from symfish.infra.errors import BadValue, IdentifyError, SimulationError
 from symfish.markers.summary import track_speed
 from symfish.model import FishModel
 from symfish.water.catalogue import CORE, LAMINAR_FRICTION

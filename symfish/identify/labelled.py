@@ -1,4 +1,4 @@
-"""Identification and prediction results as labelled xarray Datasets (see :mod:`symfish.labelled`).
+"""Identification and prediction results as labelled xarray Datasets (see :mod:`symfish.infra.labelled`).
 
 :func:`fit_dataset` holds a fit: the fitted values with their standard errors
 and correlation on a ``coefficient`` dimension, the full coefficient vector
@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from symfish.identify.fit import Fit, Prediction
-from symfish.labelled import provenance, var
+from symfish.infra.labelled import provenance, var
 from symfish.model import FishModel
 from symfish.water.records import coefficient_names
 

@@ -12,9 +12,9 @@ from symfish.gait.chain import planar_chain
 from symfish.identify.fit import Prediction
 from symfish.identify.replay import Replay, ReplayCase
 from symfish.identify.track import measured_along, simulated_track
+from symfish.infra.plots import plt, save
 from symfish.markers.midline import chain_polyline
 from symfish.markers.summary import HeadTrack
-from symfish.plots import plt, save
 
 __all__ = ["plot_fit", "plot_speeds", "head_paths", "heading_drift_deg", "HEADING_NOTE"]
 

@@ -38,7 +38,7 @@ import numpy as np
 
 from symfish.compile.build import build_dynamics
 from symfish.compile.cache import build_library, generate_c, load_external
-from symfish.errors import BadValue, IdentifyError, SymfishError
+from symfish.infra.errors import BadValue, IdentifyError, SymfishError
 from symfish.markers.gait import MeasuredGait, fourier_basis, fourier_motion
 from symfish.markers.read import Recording
 from symfish.markers.summary import HeadTrack, head_track

@@ -19,8 +19,6 @@ from pathlib import Path
 
 import numpy as np
 
-from symfish.atomic import atomic_write_text
-from symfish.errors import BadValue, IdentifyError
 from symfish.identify.beat import beat_figures
 from symfish.identify.calibrated import read_calibration, write_calibrated
 from symfish.identify.fit import Fit, Prediction, identify, predict
@@ -28,13 +26,15 @@ from symfish.identify.labelled import fit_dataset, predictions_dataset
 from symfish.identify.plots import plot_fit, plot_speeds
 from symfish.identify.replay import Replay, ReplayCase, build_replay, replay_case
 from symfish.identify.track import run_case
-from symfish.labelled import write_netcdf
+from symfish.infra.atomic import atomic_write_text
+from symfish.infra.errors import BadValue, IdentifyError
+from symfish.infra.labelled import write_netcdf
 from symfish.markers import MarkerScale, read_markers, summarise
 from symfish.markers.gait import measured_gait
 from symfish.markers.layout import check_layout
 from symfish.model import FishModel, load_model
-from symfish.skin_friction import with_friction_law
 from symfish.water.records import coefficient_names, default_coefficients
+from symfish.water.skin_friction import with_friction_law
 
 __all__ = [
     "IdentifyReport",
@@ -109,7 +109,7 @@ def run_identify(
 ) -> IdentifyReport:
     """Identify ``model_source``'s coefficients on ``files`` and write the results into ``out_dir``.
 
-    ``friction_law`` (:data:`symfish.skin_friction.FRICTION_LAWS`) swims the model
+    ``friction_law`` (:data:`symfish.water.skin_friction.FRICTION_LAWS`) swims the model
     under that skin-friction law instead of its file's (the calibrated file records it).
     """
     model = load_model(model_source)

@@ -32,8 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from symfish.errors import SimulationError
 from symfish.identify.replay import N_START, Replay, ReplayCase
+from symfish.infra.errors import SimulationError
 from symfish.markers.summary import HeadTrack, track_speed
 
 __all__ = [

@@ -15,8 +15,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from symfish.errors import ExportError
-from symfish.lazy import lazy_exports
+from symfish.infra.errors import ExportError
+from symfish.infra.lazy import lazy_exports
 
 if TYPE_CHECKING:
     from symfish.model import FishModel

@@ -34,7 +34,7 @@ import tomllib
 from dataclasses import dataclass
 from typing import Any
 
-from symfish.errors import BadValue, ModelError
+from symfish.infra.errors import BadValue, ModelError
 from symfish.interop.frames import num
 from symfish.model import FishModel
 

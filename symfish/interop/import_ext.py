@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from symfish.errors import BadValue, ModelError
+from symfish.infra.errors import BadValue, ModelError
 from symfish.interop.dh_fit import DhRow, dh_frames
 from symfish.interop.extension import ModelTables
 from symfish.interop.frames import Pose

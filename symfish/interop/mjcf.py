@@ -33,7 +33,7 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from symfish.atomic import atomic_write_text
+from symfish.infra.atomic import atomic_write_text
 from symfish.interop.extension import flat_fields, is_numeric, model_tables, toml_value
 from symfish.interop.frames import (
     Pose,

@@ -38,7 +38,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from symfish import __version__
-from symfish.atomic import atomic_write_text
+from symfish.infra.atomic import atomic_write_text
 from symfish.interop.extension import ModelTables, model_tables
 from symfish.interop.frames import (
     Pose,

@@ -27,8 +27,8 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any
 
-from symfish.errors import ModelError
-from symfish.guard import read_input
+from symfish.infra.errors import ModelError
+from symfish.infra.guard import read_input
 from symfish.interop.extension import ModelTables, parse_toml_value, toml_value
 
 __all__ = ["NAMESPACE", "PREFIX", "ext_element", "read_urdf_extension"]

@@ -37,9 +37,9 @@ from pathlib import Path
 
 import numpy as np
 
-from symfish.atomic import atomic_write_text
-from symfish.errors import BadValue, ModelError
-from symfish.guard import guarded
+from symfish.infra.atomic import atomic_write_text
+from symfish.infra.errors import BadValue, ModelError
+from symfish.infra.guard import guarded
 from symfish.interop.dh_fit import DhRow, dh_frames, fit_dh
 from symfish.interop.extension import ModelTables
 from symfish.interop.frames import Pose, num, rpy_of

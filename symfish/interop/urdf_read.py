@@ -7,7 +7,7 @@ chain, or a fixed side branch (a sensor frame), is fine. The moving joints
 must be ``revolute`` and form one serial chain from the root: a body with two
 moving child joints, a link with two parents, several roots, a joint naming a
 missing link, or a ``continuous``, ``prismatic``, ``planar`` or ``floating``
-joint is a :class:`~symfish.errors.ModelError` naming the file, the joint or
+joint is a :class:`~symfish.infra.errors.ModelError` naming the file, the joint or
 link, and the value.
 
 Everything is expressed in the root link's frame at q = 0 (SI units, as URDF).
@@ -24,8 +24,8 @@ from pathlib import Path
 import numpy as np
 
 from symfish.bounds import ANGLE_RAD, EFFORT_N_M, INERTIA_KG_M2, LENGTH_M, MASS_KG, POSITION_M, SPEED_RAD_S, Bound
-from symfish.errors import BadValue, ModelError
-from symfish.guard import read_input
+from symfish.infra.errors import BadValue, ModelError
+from symfish.infra.guard import read_input
 from symfish.interop.frames import Pose, rpy_matrix
 from symfish.model import MAX_JOINTS
 

@@ -6,7 +6,7 @@
 - :mod:`.simulator`: the firmware in simavr, behind a pty, for tests and demos.
 """
 
-from symfish.lazy import lazy_exports
+from symfish.infra.lazy import lazy_exports
 
 __all__ = [
     "Board",

@@ -6,7 +6,7 @@ the board reports a corrupted frame; the board answers a repeated sequence
 number (and type) from its reply cache, so a retry never runs a request
 twice. Every session starts with HELLO (sent automatically if needed), which
 clears that cache, so a new session never receives an old session's reply. Every
-failure is a :class:`~symfish.errors.LinkError` naming the port and the reason.
+failure is a :class:`~symfish.infra.errors.LinkError` naming the port and the reason.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from typing import Any
 
 import serial
 
-from symfish.errors import LinkError
+from symfish.infra.errors import LinkError
 from symfish.link.messages import BoardInfo, BoardStatus
 from symfish.link.protocol import (
     DEFAULT_SET_TIMEOUT_MS,

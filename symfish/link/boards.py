@@ -36,7 +36,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from symfish.atomic import atomic_write_text
+from symfish.infra.atomic import atomic_write_text
 from symfish.resources import firmware_path
 
 __all__ = [

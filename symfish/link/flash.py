@@ -28,10 +28,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from symfish.compile.cache import cache_dir
-from symfish.errors import CompileError, LinkError, SymfishError
 from symfish.export.c_header import read_c_header
 from symfish.export.firmware import Mcu, check_playable, get_mcu
 from symfish.export.table import SetpointTable
+from symfish.infra.errors import CompileError, LinkError, SymfishError
 from symfish.link.board import BAUDRATE, Board
 from symfish.link.boards import BOARDS
 from symfish.link.messages import BoardInfo

@@ -25,7 +25,7 @@ class Identity:
 
 
 def read_identity(port: str, *, timeout_s: float = 0.3, retries: int = 3, connect_timeout_s: float = 3.0) -> Identity:
-    """HELLO and STATUS of the board on ``port`` (:class:`~symfish.errors.LinkError` if none)."""
+    """HELLO and STATUS of the board on ``port`` (:class:`~symfish.infra.errors.LinkError` if none)."""
     with Board(port, timeout_s=timeout_s, retries=retries, connect_timeout_s=connect_timeout_s) as board:
         return Identity(port, board.hello(), board.status())
 

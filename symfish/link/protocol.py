@@ -23,7 +23,7 @@ from enum import IntEnum
 
 from cobs import cobs
 
-from symfish.errors import LinkError
+from symfish.infra.errors import LinkError
 
 __all__ = [
     "PROTO_VERSION",

@@ -20,7 +20,7 @@ from typing import IO
 
 import numpy as np
 
-from symfish.errors import LinkError
+from symfish.infra.errors import LinkError
 
 __all__ = ["F_CPU_HZ", "SimRecord", "parse_record", "run_sim", "SimulatedBoard"]
 

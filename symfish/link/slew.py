@@ -16,8 +16,8 @@ import math
 
 import numpy as np
 
-from symfish.errors import BadValue, ExportError
 from symfish.export.table import SetpointTable
+from symfish.infra.errors import BadValue, ExportError
 from symfish.model import FishModel
 
 __all__ = ["DEFAULT_SERVO_US_PER_S", "model_max_step_us", "default_max_step_us", "table_steps_us", "check_slew"]

@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 from rich.progress import Progress
 
-from symfish.errors import BadValue, ExportError, LinkError
 from symfish.export.firmware import MCUS, RATE_MAX_HZ, RATE_MIN_HZ, check_playable
 from symfish.export.table import SetpointTable
+from symfish.infra.errors import BadValue, ExportError, LinkError
 from symfish.link.board import Board
 from symfish.link.messages import BoardInfo, BoardStatus
 from symfish.link.protocol import (

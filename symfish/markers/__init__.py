@@ -7,7 +7,7 @@
     print(summarise(rec))       # tail-beat frequency, amplitude, speed, Strouhal, drift
 """
 
-from symfish.lazy import lazy_exports
+from symfish.infra.lazy import lazy_exports
 
 __all__ = [
     "HeadTrack",

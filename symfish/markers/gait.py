@@ -23,8 +23,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from symfish.errors import BadValue, MarkerError
 from symfish.gait.chain import planar_chain
+from symfish.infra.errors import BadValue, MarkerError
 from symfish.markers.midline import chain_polyline, frame_angles, polyline_distance
 from symfish.markers.read import Recording
 from symfish.markers.summary import summarise

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from symfish.errors import BadValue, MarkerError
+from symfish.infra.errors import BadValue, MarkerError
 from symfish.marker_layout import MarkerLayout
 from symfish.markers.read import Recording
 

@@ -39,9 +39,9 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from symfish.errors import BadValue, MarkerError
 from symfish.gait.chain import PlanarChain, planar_chain
 from symfish.gait.fit import fit_closed_form
+from symfish.infra.errors import BadValue, MarkerError
 from symfish.markers.read import Recording
 from symfish.markers.summary import head_track
 from symfish.model import FishModel

@@ -8,7 +8,7 @@ own scale. Image axes are taken as the world's (x, y): with image y pointing
 down the world is mirrored, which flips the sign of yaw and lateral motion
 but no speed, frequency or amplitude.
 
-What is rejected (:class:`~symfish.errors.MarkerError`, naming file, row and
+What is rejected (:class:`~symfish.infra.errors.MarkerError`, naming file, row and
 column, 1-based as an editor shows them) and what may be repaired
 (``repair=True``; the counts are in :attr:`Recording.repairs`):
 
@@ -44,8 +44,8 @@ from pathlib import Path
 import numpy as np
 
 from symfish.bounds import Bound
-from symfish.errors import BadValue, MarkerError
-from symfish.guard import read_input
+from symfish.infra.errors import BadValue, MarkerError
+from symfish.infra.guard import read_input
 
 __all__ = [
     "MarkerScale",

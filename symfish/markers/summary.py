@@ -27,7 +27,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from symfish.errors import BadValue, MarkerError
+from symfish.infra.errors import BadValue, MarkerError
 from symfish.markers.read import Recording
 
 __all__ = [

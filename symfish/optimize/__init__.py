@@ -8,7 +8,7 @@
     print(sol.values, sol.active, check_solution(problem, sol).passed)
 """
 
-from symfish.lazy import lazy_exports
+from symfish.infra.lazy import lazy_exports
 
 __all__ = [
     "CheckReport",

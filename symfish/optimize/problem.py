@@ -70,7 +70,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.compile.build import build_dynamics
-from symfish.errors import ScenarioError
+from symfish.infra.errors import ScenarioError
 from symfish.optimize.scenario import Scenario, Variable
 from symfish.swim.coefficients import coefficient_names
 from symfish.swim.control import HeadingController, control_vector, scaled_controller

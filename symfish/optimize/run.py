@@ -23,13 +23,14 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from symfish.errors import SolverError
-from symfish.executor import get_executor
 from symfish.export import FreeSwimCheck, gait_table, write_tables
 from symfish.export.atomic import atomic_write_text
 from symfish.export.gait_tables import playable_formats
 from symfish.gait import GaitOptions
-from symfish.labelled import write_netcdf
+from symfish.infra.errors import SolverError
+from symfish.infra.executor import get_executor
+from symfish.infra.labelled import write_netcdf
+from symfish.infra.plots import save
 from symfish.optimize.check import CheckReport, limit_use, resimulate
 from symfish.optimize.problem import Problem, build_problem
 from symfish.optimize.scenario import load_scenario
@@ -38,7 +39,6 @@ from symfish.optimize.sensitivity import Sensitivity, coefficient_sensitivity
 from symfish.optimize.solution import Solution
 from symfish.optimize.solve import build_solver, diverged_starts, solve_starts, split_starts
 from symfish.optimize.starts import multistart_dataset
-from symfish.plots import save
 from symfish.swim.control import target_distance
 from symfish.swim.metrics import path_length
 from symfish.waves import get_family, make_wave

@@ -3,7 +3,7 @@
 A scenario names the model, the wave family, the objective, the servo limits,
 the decision variables (bounds, initial guess, scale), the discretisation and
 the solver options. :func:`load_scenario` checks the whole file and raises one
-:class:`~symfish.errors.ScenarioError` listing every problem.
+:class:`~symfish.infra.errors.ScenarioError` listing every problem.
 
 On a calibrated model (:mod:`symfish.band`) the tail-beat frequency ``f`` is
 kept inside the model's fitted band by default: its bounds are clipped to it
@@ -20,11 +20,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from symfish.atomic import atomic_write_text
 from symfish.band import keep_in_band
 from symfish.bounds import SWIM_POSITION_M
-from symfish.errors import BadValue, ModelError, ScenarioError, WaveError
 from symfish.gait.options import ENVELOPES
+from symfish.infra.atomic import atomic_write_text
+from symfish.infra.errors import BadValue, ModelError, ScenarioError, WaveError
 from symfish.model import FishModel, load_model
 from symfish.validate import Reader, read_toml
 from symfish.waves import get_family

@@ -28,8 +28,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from symfish.caches import Memo
-from symfish.errors import SolverError
+from symfish.infra.caches import Memo
+from symfish.infra.errors import SolverError
 from symfish.optimize.problem import Problem
 from symfish.optimize.solution import Solution
 

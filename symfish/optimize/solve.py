@@ -20,9 +20,9 @@ from collections.abc import Iterator
 import casadi as ca
 import numpy as np
 
-from symfish.caches import Memo
-from symfish.errors import SolverError, SymfishError
-from symfish.executor import get_executor
+from symfish.infra.caches import Memo
+from symfish.infra.errors import SolverError, SymfishError
+from symfish.infra.executor import get_executor
 from symfish.optimize.nlpcode import nlp_library, oracle
 from symfish.optimize.problem import Problem, build_problem
 from symfish.optimize.scenario import load_scenario
@@ -253,7 +253,7 @@ def solve_starts(
 ) -> list[tuple[np.ndarray, float, Solution | str]]:
     """Every start in order: (scaled start point, heading rad, its Solution — feasible or not — or an error).
 
-    ``executor`` is any :mod:`symfish.executor` executor (local processes by
+    ``executor`` is any :mod:`symfish.infra.executor` executor (local processes by
     default, forked so they reuse the compiled solver; Dask with a scheduler).
     """
     sc = problem.scenario

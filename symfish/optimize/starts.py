@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from symfish.labelled import provenance
+from symfish.infra.labelled import provenance
 from symfish.optimize.problem import Problem
 from symfish.optimize.solution import Solution
 from symfish.waves import get_family

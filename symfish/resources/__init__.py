@@ -13,7 +13,7 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
-from symfish.errors import SymfishError
+from symfish.infra.errors import SymfishError
 
 __all__ = ["resource_path", "scenario_path", "firmware_path"]
 

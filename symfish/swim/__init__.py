@@ -2,14 +2,14 @@
 
 Pipeline: :func:`~symfish.swim.fish.build_fish` (model + wave family → a
 :class:`~symfish.swim.system.SwimSystem`, the ODE with
-:mod:`symfish.hydro` forces) → :func:`~symfish.swim.simulate.simulate`
+:mod:`symfish.water.hydro` forces) → :func:`~symfish.swim.simulate.simulate`
 (compiled RK4 + ``mapaccum`` at a step chosen from the model,
 :mod:`~symfish.swim.step`; CVODES for a stiff fish) → :mod:`~symfish.swim.metrics`. The studies
 :func:`run_swim`, :func:`run_p2p` and :func:`run_sweep` return result objects
 and write CSV files and figures into a folder.
 """
 
-from symfish.lazy import lazy_exports
+from symfish.infra.lazy import lazy_exports
 
 __all__ = [
     "Fish",

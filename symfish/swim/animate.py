@@ -9,7 +9,7 @@ the others in :data:`BODY_COLOUR`), the midline through the joints, the centre
 of mass's path so far, the target when the swim had one, and the time. A
 6-DOF swim gets a side view (x–z) beside it: each link as its projected length
 × span (its vertical extent), the COM's depth path and the target's depth. The
-file gets the mode every other written file gets (0o666 & ~umask, :func:`symfish.atomic.file_mode`). Frames are
+file gets the mode every other written file gets (0o666 & ~umask, :func:`symfish.infra.atomic.file_mode`). Frames are
 ``fps`` per simulated second (real time). A ``.gif`` is written by Pillow
 (matplotlib's ``PillowWriter``), an ``.mp4`` by ffmpeg when it is installed.
 :func:`animate_file` is ``symfish animate RESULT``.
@@ -24,16 +24,16 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import matplotlib.pyplot as plt  # the Agg backend: symfish.plots sets it on import
+import matplotlib.pyplot as plt  # the Agg backend: symfish.infra.plots sets it on import
 import numpy as np
 from matplotlib import animation
 from matplotlib.patches import Polygon
 
-from symfish.atomic import file_mode
 from symfish.bounds import LENGTH_M, RESULT_ANGLE_RAD, RESULT_POSITION_M, Bound
-from symfish.errors import BadValue, ExportError
-from symfish.guard import guarded
-from symfish.labelled import open_result
+from symfish.infra.atomic import file_mode
+from symfish.infra.errors import BadValue, ExportError
+from symfish.infra.guard import guarded
+from symfish.infra.labelled import open_result
 
 if TYPE_CHECKING:
     import xarray as xr

@@ -5,7 +5,7 @@ is installed (:data:`SWIM_COMPILERS`), else gcc; ``$CC`` overrides — into the
 content-hashed cache of :mod:`symfish.compile.cache`
 (``$SYMFISH_CACHE``, default ``~/.cache/symfish``) and loads it with
 ``casadi.external``; the same C is never compiled twice, and a process loads
-each library once. Failures raise :class:`~symfish.errors.CompileError`.
+each library once. Failures raise :class:`~symfish.infra.errors.CompileError`.
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ from pathlib import Path
 
 import casadi as ca
 
-from symfish.caches import Memo
 from symfish.compile.cache import build_library, generate_c, load_external
+from symfish.infra.caches import Memo
 
 __all__ = ["compile_c", "SWIM_FLAGS", "SWIM_COMPILERS"]
 

@@ -78,7 +78,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from symfish.errors import BadValue, SimulationError
+from symfish.infra.errors import BadValue, SimulationError
 from symfish.model import FishModel
 
 __all__ = [

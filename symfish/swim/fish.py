@@ -25,9 +25,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from symfish.caches import Memo
 from symfish.compile import Dynamics, compile_dynamics
 from symfish.derive import derive_dynamics
+from symfish.infra.caches import Memo
 from symfish.model import FishModel, load_model
 from symfish.swim.control import HeadingController
 from symfish.swim.motion import ramped, scaled_family, tail_amplitude, wave_joint_motion

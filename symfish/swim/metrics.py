@@ -31,7 +31,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from symfish.errors import BadValue, SimulationError
+from symfish.infra.errors import BadValue, SimulationError
 
 __all__ = [
     "path_length",

@@ -30,10 +30,10 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from symfish.errors import BadValue, GaitError
 from symfish.gait.motion import build_joint_motion
 from symfish.gait.motion3d import chord_spatial_motion
 from symfish.gait.spatial import spatial_fit_needed
+from symfish.infra.errors import BadValue, GaitError
 from symfish.model import FishModel
 from symfish.waves import get_family, make_wave
 from symfish.waves.scaled import scaled_family

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from symfish.errors import MissingBackendError
+from symfish.infra.errors import MissingBackendError
 from symfish.interop.mjcf import mjcf_text
 from symfish.model import FishModel
 

@@ -13,7 +13,7 @@ setting of SPEC §7 with the envelope raised to a 0.1 L tail amplitude.
 
 The grid is cut into chunks of ``chunk`` parameter sets; each chunk is one
 call of a compiled, ``map``-batched swim function, and the chunks run on an
-:mod:`symfish.executor` (local processes by default, or Dask distributed).
+:mod:`symfish.infra.executor` (local processes by default, or Dask distributed).
 ``dt_s`` bounds the step: :func:`sweep_step` picks, from the model, the
 largest RK4 step stable at the grid's lowest and highest frequency (9.1 ms
 under the default 10 ms bound for the paper fish, 2.8 ms for ``fish_4link``);
@@ -31,9 +31,9 @@ from pathlib import Path
 import numpy as np
 from rich.progress import Progress
 
-from symfish.errors import BadValue, SimulationError
-from symfish.executor import Executor, get_executor
-from symfish.fileset import remove_stale
+from symfish.infra.errors import BadValue, SimulationError
+from symfish.infra.executor import Executor, get_executor
+from symfish.infra.fileset import remove_stale
 from symfish.swim import metrics as M
 from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.ore_cells import round_s, sweep_chunk
@@ -144,7 +144,7 @@ def run_sweep(
     ``scheduler`` (``tcp://host:port``) runs the chunks on Dask; otherwise
     ``executor`` or a local process pool. Writes ``ore.csv`` and/or ``ore.nc``
     (``formats``), ``ore_map.png`` and ``ore_lines.png`` into ``out_dir`` when
-    given, as one set (:mod:`symfish.fileset`); ``sweep.files`` lists them.
+    given, as one set (:mod:`symfish.infra.fileset`); ``sweep.files`` lists them.
     ``command`` is recorded in the NetCDF file (default: this process's).
     """
     spec = spec or SweepSpec()

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from symfish.errors import SimulationError
+from symfish.infra.errors import SimulationError
 from symfish.swim import metrics as M
 from symfish.swim.fish import build_fish
 from symfish.swim.ore_result import FAILED, NO_BEATS, NOT_STEADY, STEADY

@@ -7,15 +7,15 @@ import io
 from collections.abc import Sequence
 from pathlib import Path
 
-import matplotlib.pyplot as plt  # the Agg backend: symfish.plots sets it on import
+import matplotlib.pyplot as plt  # the Agg backend: symfish.infra.plots sets it on import
 import numpy as np
 from matplotlib.patches import Rectangle
 
-from symfish.atomic import atomic_write_text
 from symfish.band import fitted_band
-from symfish.fileset import FileSet
-from symfish.labelled import check_formats, write_netcdf
-from symfish.plots import save
+from symfish.infra.atomic import atomic_write_text
+from symfish.infra.fileset import FileSet
+from symfish.infra.labelled import check_formats, write_netcdf
+from symfish.infra.plots import save
 from symfish.swim.ore_result import FAILED, NO_BEATS, NOT_STEADY, STATUS_MEANINGS, ORESweep
 
 __all__ = ["write_sweep", "PAPER_PEAK"]

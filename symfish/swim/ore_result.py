@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from symfish.labelled import provenance, var
+from symfish.infra.labelled import provenance, var
 from symfish.swim.options import SweepSpec
 
 if TYPE_CHECKING:

@@ -17,7 +17,7 @@ its samples (100 Hz) are kept for the table, the NetCDF file and the animation,
 so memory is bounded by ``MAX_TIME_S`` (≈ 25 MB per family at most); energy is
 the servo work integrated at the simulation rate. The step is chosen from the model
 (:func:`symfish.swim.step.choose_step`), ``dt_s`` bounding it; a swim that
-still fails raises :class:`~symfish.errors.SimulationError` naming the
+still fails raises :class:`~symfish.infra.errors.SimulationError` naming the
 family, the time and the state.
 
 Per family: path length (eq 18), deviation from the straight line (%), the
@@ -48,10 +48,10 @@ from pathlib import Path
 import numpy as np
 from rich.progress import Progress
 
-from symfish.atomic import atomic_write_text
-from symfish.errors import BadValue, SimulationError
-from symfish.fileset import FileSet, remove_stale
-from symfish.labelled import check_formats, write_netcdf
+from symfish.infra.atomic import atomic_write_text
+from symfish.infra.errors import BadValue, SimulationError
+from symfish.infra.fileset import FileSet, remove_stale
+from symfish.infra.labelled import check_formats, write_netcdf
 from symfish.model import FishModel
 from symfish.swim import metrics as M
 from symfish.swim.animate import animate_dataset

@@ -14,10 +14,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-import matplotlib.pyplot as plt  # the Agg backend: symfish.plots sets it on import
+import matplotlib.pyplot as plt  # the Agg backend: symfish.infra.plots sets it on import
 import numpy as np
 
-from symfish.plots import save
+from symfish.infra.plots import save
 
 #: a :class:`~symfish.swim.p2p.P2PStudy` (typed loosely: that module imports this one)
 P2PStudy = Any

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from symfish.labelled import provenance
+from symfish.infra.labelled import provenance
 from symfish.model import FishModel
 from symfish.swim.options import BASELINE
 from symfish.swim.simulate import SwimResult

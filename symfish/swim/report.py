@@ -22,9 +22,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from symfish.atomic import atomic_write_text
-from symfish.fileset import FileSet, remove_stale
-from symfish.labelled import check_formats, provenance, write_netcdf
+from symfish.infra.atomic import atomic_write_text
+from symfish.infra.fileset import FileSet, remove_stale
+from symfish.infra.labelled import check_formats, provenance, write_netcdf
 from symfish.model import FishModel, load_model
 from symfish.swim import metrics as M
 from symfish.swim.animate import animate_dataset

@@ -26,7 +26,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from symfish.errors import SimulationError
+from symfish.infra.errors import SimulationError
 from symfish.swim.ldl import ldl_factor, ldl_solve
 from symfish.swim.system import SwimSystem
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from symfish.errors import BadValue, SimulationError
+from symfish.infra.errors import BadValue, SimulationError
 from symfish.swim.simulate import SwimResult, result_from_outputs, rollout, sample_count, step_for
 from symfish.swim.steady import Steady, steady_state
 from symfish.swim.system import SwimSystem

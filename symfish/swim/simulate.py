@@ -20,7 +20,7 @@ rollout runs in chunks of at most ``CHUNK_SAMPLES`` samples (checked as they
 come, so a diverging swim stops early) and a swim keeps at most
 ``MAX_SAMPLES`` samples — a longer one is refused up front. A swim that
 goes non-finite or faster than ``max_speed`` raises
-:class:`~symfish.errors.SimulationError` naming the model, family, time and
+:class:`~symfish.infra.errors.SimulationError` naming the model, family, time and
 state (no NaN is ever returned). On a 6-DOF base a sample with pitch
 ``|θ| > PITCH_LIMIT_RAD`` (85°) raises too: the Z-Y-X Euler angles are
 singular at ±90° (yaw and roll become one axis, their rates unbounded), so
@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from symfish.errors import BadValue, SimulationError
+from symfish.infra.errors import BadValue, SimulationError
 from symfish.swim.compiled import compile_c
 from symfish.swim.step import ATOL, RK4_FLOOR_S, RK4_FLOOR_VM_S, RTOL, StepChoice, build_step, cached_terms, choose_step
 from symfish.swim.system import SwimSystem

@@ -58,7 +58,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from symfish.errors import BadValue, SimulationError
+from symfish.infra.errors import BadValue, SimulationError
 from symfish.swim.rosw import build_rosw_step, rosw_amplification, servo_jacobian
 from symfish.swim.system import SwimSystem
 

@@ -5,7 +5,7 @@ parameters ``p = (wave parameters, controller parameters)``. Two modes:
 
 * ``"prescribed"``: the joints follow the gait exactly; the base (free, no
   actuator) obeys the base rows of eq 3,
-  ``D_bb q̈_b = Q_b − D_bj q̈_j − bias_b`` (``Q`` = :mod:`symfish.hydro`), and
+  ``D_bb q̈_b = Q_b − D_bj q̈_j − bias_b`` (``Q`` = :mod:`symfish.water.hydro`), and
   the joint torques follow from the joint rows,
   ``τ = D_jb q̈_b + D_jj q̈_j + bias_j − Q_j``;
 * ``"torque"``: every joint is driven by a position-controlled DC servo
@@ -22,7 +22,7 @@ controller).
 The base may be planar ``(x, y, ψ)`` or 6-DOF ``(x, y, z, ψ, θ, φ)`` (Z-Y-X
 Euler angles): one code path, the model's derived dynamics carrying
 hydrostatics (weight at the COMs, buoyancy at the centres of buoyancy) and
-:mod:`symfish.hydro` the 3-D water loads. The Euler angles are singular at
+:mod:`symfish.water.hydro` the 3-D water loads. The Euler angles are singular at
 pitch ±90°; :mod:`symfish.swim.simulate` refuses a swim that comes near it.
 """
 
@@ -34,8 +34,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.compile.functions import Dynamics
-from symfish.errors import SimulationError
-from symfish.hydro import build_hydro, build_link_water
+from symfish.infra.errors import SimulationError
 from symfish.model import FishModel
 from symfish.swim.base6 import euler_map
 from symfish.swim.coefficients import CoefficientLoads, coefficient_loads, coefficient_names, default_coefficients
@@ -44,6 +43,7 @@ from symfish.swim.ldl import ldl_factor, ldl_solve, spd_solve
 from symfish.swim.lean import lean_planar_rhs
 from symfish.swim.options import MODES
 from symfish.swim.servo_loop import servo_loop
+from symfish.water.hydro import build_hydro, build_link_water
 
 __all__ = [
     "ServoModel",
@@ -208,7 +208,7 @@ def build_swim(
 
     ``motion`` is any Function ``(t, p_wave) → (q_j, dq_j, ddq_j)`` (e.g.
     :func:`symfish.swim.motion.wave_joint_motion`); ``hydro`` defaults to
-    :func:`symfish.hydro.build_hydro`; ``servo`` (torque mode) to the model's.
+    :func:`symfish.water.hydro.build_hydro`; ``servo`` (torque mode) to the model's.
     With ``coefficients`` the hydrodynamic coefficients are the last entries of
     ``p`` (:mod:`symfish.swim.coefficients`; ``hydro`` then takes ``(q, dq, c)``).
     On a 6-DOF base ``hydro`` is evaluated for the level fish at the origin
@@ -376,7 +376,7 @@ def _level_frame_rhs(
     recursive Newton–Euler bias (``inverse_dynamics_body``: gravity and buoyancy
     along the head frame's up), and ``q̈ = G⁻¹ (u̇ − Ġ q̇)``. The model's own
     water (``water.links``) enters that pass as each link's wrench in its frame,
-    from the twists of the same pass (:func:`symfish.hydro.build_link_water`);
+    from the twists of the same pass (:func:`symfish.water.hydro.build_link_water`);
     a caller's ``hydro`` Function enters as ``Q(q₀, u)``. ``D(q₀)`` and the
     RNEA's joint transforms depend on the joint angles alone. Servo-driven joints take ``u̇`` from
     the articulated-body algorithm (``forward_dynamics_body``, O(n), no ``D(q₀)``; with runtime
@@ -426,7 +426,7 @@ def _level_frame_rhs(
 @dataclass(frozen=True)
 class _Water:
     """A swim's water: ``hydro(q, q̇[, c]) → Q``, and, for the model's own water on a 6-DOF
-    base, ``links`` (:func:`symfish.hydro.build_link_water`); ``loads`` with runtime coefficients."""
+    base, ``links`` (:func:`symfish.water.hydro.build_link_water`); ``loads`` with runtime coefficients."""
 
     hydro: ca.Function
     links: ca.Function | None

@@ -43,7 +43,7 @@ module adds what the Lagrangian cannot produce:
      perimeter P (an ellipse of the two extents, :func:`perimeter_m`; round:
      ``π s``); with ``[water] friction_law = "laminar"`` the
      Reynolds-dependent Blasius law instead, ``Cf = C · 0.664/√Re_x``
-     (force ∝ U^1.5; :mod:`symfish.skin_friction`);
+     (force ∝ U^1.5; :mod:`symfish.water.skin_friction`);
    - roll drag of a non-round section, ``M_x = −¼ ρ Cd (a² − b²)² |ω_x| ω_x``
      per unit length (a, b the half-extents; the cross-flow drag on the
      edges of a turning flat section; zero for a round one).
@@ -93,7 +93,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.compile.functions import Dynamics
-from symfish.errors import BadValue, SimulationError
+from symfish.infra.errors import BadValue, SimulationError
 from symfish.model import FishModel
 from symfish.water.records import coefficient_names, default_coefficients
 from symfish.water.registry import model_terms

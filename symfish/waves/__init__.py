@@ -37,7 +37,7 @@ Example::
     h_y, h_z = helix.components(0.45, 0.1)           # lateral, vertical (m)
 """
 
-from symfish.lazy import lazy_exports
+from symfish.infra.lazy import lazy_exports
 
 __all__ = [
     "AMPLITUDE",

@@ -46,7 +46,7 @@ from typing import Any
 
 import casadi as ca
 
-from symfish.errors import BadValue
+from symfish.infra.errors import BadValue
 from symfish.waves.nurbs import register_nurbs_family
 from symfish.waves.params import AMPLITUDE, FREQUENCY, WAVE_NUMBER
 from symfish.waves.registry import ParamSpec, register_family

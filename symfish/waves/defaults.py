@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
-from symfish.errors import BadValue, WaveError
+from symfish.infra.errors import BadValue, WaveError
 from symfish.waves.options import DEFAULT_WAVE, WaveChoice
 from symfish.waves.params import FREQUENCY, WAVE_NUMBER
 from symfish.waves.registry import Family, get_family

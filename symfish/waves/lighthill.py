@@ -26,7 +26,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from symfish.errors import BadValue, WaveError
+from symfish.infra.errors import BadValue, WaveError
 from symfish.waves.params import FREQUENCY
 from symfish.waves.registry import Family
 from symfish.waves.wave import Wave

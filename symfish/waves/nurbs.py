@@ -29,8 +29,8 @@ import casadi as ca
 import numpy as np
 from scipy.interpolate import BSpline, PPoly, make_lsq_spline
 
-from symfish.caches import register_clear
-from symfish.errors import BadValue, WaveError
+from symfish.infra.caches import register_clear
+from symfish.infra.errors import BadValue, WaveError
 from symfish.waves.params import FREQUENCY, WAVE_NUMBER
 from symfish.waves.registry import Family, ParamSpec, register_family
 

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from symfish.errors import BadValue
+from symfish.infra.errors import BadValue
 
 __all__ = ["ParamSpec", "assign_roles", "FREQUENCY", "WAVE_NUMBER", "AMPLITUDE", "GAIN", "ROLE_UNITS"]
 

@@ -38,7 +38,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from symfish.errors import BadValue, WaveError
+from symfish.infra.errors import BadValue, WaveError
 from symfish.waves.params import FREQUENCY, GAIN, WAVE_NUMBER, ParamSpec, assign_roles
 
 __all__ = [

@@ -29,7 +29,7 @@ from typing import Any
 
 import casadi as ca
 
-from symfish.errors import BadValue, WaveError
+from symfish.infra.errors import BadValue, WaveError
 from symfish.waves.nurbs import register_nurbs3d_family
 from symfish.waves.params import FREQUENCY, WAVE_NUMBER
 from symfish.waves.registry import (

@@ -18,7 +18,7 @@ from typing import Any
 import casadi as ca
 import sympy as sp
 
-from symfish.errors import BadValue, WaveError
+from symfish.infra.errors import BadValue, WaveError
 from symfish.waves.registry import Family, ParamSpec, register_family
 from symfish.waves.special import sinc
 

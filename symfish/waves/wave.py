@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from symfish.errors import BadValue, WaveError
+from symfish.infra.errors import BadValue, WaveError
 from symfish.waves.registry import Family, get_family
 
 __all__ = ["Wave", "WaveDerivatives", "make_wave"]

@@ -8,7 +8,7 @@ import sys
 import pytest
 
 from symfish.cli import demo, main
-from symfish.errors import SimulationError
+from symfish.infra.errors import SimulationError
 
 FILES = [
     "poses.png",

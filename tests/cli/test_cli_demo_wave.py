@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from symfish.cli import demo, main
-from symfish.errors import WaveError
 from symfish.export import read_table
+from symfish.infra.errors import WaveError
 
 TAPER5 = Path(__file__).resolve().parents[1] / "data" / "user-fish" / "taper5.toml"
 

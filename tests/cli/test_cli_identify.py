@@ -14,7 +14,7 @@ from symfish.gait.chain import planar_chain
 from symfish.identify.calibrated import read_calibration
 from symfish.identify.replay import ReplayCase
 from symfish.identify.track import run_case
-from symfish.labelled import open_result
+from symfish.infra.labelled import open_result
 from symfish.markers.gait import MeasuredGait, fourier_basis
 from symfish.markers.midline import chain_polyline
 from symfish.model import bundled_model_path, load_model

@@ -10,9 +10,9 @@ from pathlib import Path
 import pytest
 
 from symfish.cli import demo, main
-from symfish.errors import SimulationError, SolverError
 from symfish.export import gait_table, read_table, write_table
 from symfish.gait import GaitOptions
+from symfish.infra.errors import SimulationError, SolverError
 from symfish.model import load_model
 from symfish.optimize import load_scenario
 from symfish.swim import SweepSpec

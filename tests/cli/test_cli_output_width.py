@@ -10,7 +10,7 @@ import pytest
 
 from symfish.cli import main
 from symfish.cli.console import make_console
-from symfish.errors import SymfishError
+from symfish.infra.errors import SymfishError
 from symfish.interop.urdf_import import import_urdf
 
 ARM = Path(__file__).parent.parent / "data" / "urdf" / "arm_not_dh.urdf"

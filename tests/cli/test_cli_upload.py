@@ -32,7 +32,7 @@ def test_table_wider_than_the_model_is_refused(tmp_path, capsys):
     import dataclasses
 
     from symfish.cli.upload import check_against_model
-    from symfish.errors import ExportError
+    from symfish.infra.errors import ExportError
 
     model = load_model("paper_fish")
     table = build_table(model, np.zeros((10, 2)), 50.0)

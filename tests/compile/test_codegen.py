@@ -67,7 +67,7 @@ def test_batched_inverse_dynamics_matches_single_calls(threads):
 
 
 def test_batched_wrong_shape_is_a_clear_error():
-    from symfish.errors import CompileError
+    from symfish.infra.errors import CompileError
 
     dyn = build_dynamics(load_model("paper_fish"))
     batch = BatchedFunction(dyn.mass_matrix, threads=1)

@@ -15,7 +15,7 @@ from symfish.compile.batch import BatchedFunction
 from symfish.compile.build import build_dynamics
 from symfish.compile.rnea import build_rnea
 from symfish.compile.simd import UnsupportedOperation, simd_source
-from symfish.errors import CompileError
+from symfish.infra.errors import CompileError
 from symfish.model import bundled_models, load_model
 
 RTOL = 1e-12

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from symfish.compile.translate import to_casadi
-from symfish.errors import DerivationError
+from symfish.infra.errors import DerivationError
 
 
 def _eval(expr_sx, x_sx, value):

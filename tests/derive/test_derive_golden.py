@@ -24,7 +24,7 @@ from symfish.derive.golden import (
     load_golden,
     write_golden,
 )
-from symfish.errors import DerivationError
+from symfish.infra.errors import DerivationError
 from symfish.model import load_model
 from tests.helpers.derive import chain_model, compiled
 

@@ -17,7 +17,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from symfish.errors import ModelError, SymfishError
+from symfish.infra.errors import ModelError, SymfishError
 from symfish.model import MAX_JOINTS, FishModel, load_model, parse_model
 from tests.helpers.derive import chain_table, to_toml
 

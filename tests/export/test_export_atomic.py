@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from symfish import atomic as atomic_mod
-from symfish.errors import ExportError
 from symfish.export import SetpointTable, atomic_write_bytes, atomic_write_text, write_table
+from symfish.infra import atomic as atomic_mod
+from symfish.infra.errors import ExportError
 
 
 def test_writes_and_creates_parent_dirs(tmp_path: Path) -> None:

@@ -116,7 +116,7 @@ def test_three_joint_header_compiles(tmp_path: Path) -> None:
 
 
 def test_table_too_big_for_avr_refused_unless_lifted(paper_fish: FishModel, tmp_path: Path) -> None:
-    from symfish.errors import ExportError
+    from symfish.infra.errors import ExportError
 
     big = build_table(paper_fish, np.zeros((8192, 2)), 50.0)  # 32768 bytes
     with pytest.raises(ExportError, match="no symfish board") as err:

@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from symfish.errors import ExportError
 from symfish.export import angles_to_pulses, build_table, clipped_count, pulses_to_angles
+from symfish.infra.errors import ExportError
 from symfish.model import FishModel
 
 

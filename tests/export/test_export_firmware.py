@@ -7,7 +7,6 @@ import dataclasses
 import numpy as np
 import pytest
 
-from symfish.errors import ExportError
 from symfish.export import SetpointTable, write_table
 from symfish.export.firmware import (
     MCUS,
@@ -17,6 +16,7 @@ from symfish.export.firmware import (
     get_mcu,
     playable_problems,
 )
+from symfish.infra.errors import ExportError
 
 
 def table(joints: int = 2, n: int = 50, rate: float = 50.0) -> SetpointTable:

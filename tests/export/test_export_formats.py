@@ -13,7 +13,6 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import symfish
-from symfish.errors import ExportError
 from symfish.export import (
     SetpointTable,
     build_table,
@@ -24,6 +23,7 @@ from symfish.export import (
     table_to_c_header,
     write_table,
 )
+from symfish.infra.errors import ExportError
 from symfish.model import FishModel
 from tests.helpers.export import WAVE, gait_angles
 

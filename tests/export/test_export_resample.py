@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symfish.errors import ExportError
 from symfish.export import resample_periodic
+from symfish.infra.errors import ExportError
 
 
 def _gait(t: np.ndarray, period: float) -> np.ndarray:

@@ -13,9 +13,9 @@ from pathlib import Path
 
 import pytest
 
-from symfish.errors import ExportError
 from symfish.export import firmware as contract
 from symfish.export.c_header import table_to_c_header
+from symfish.infra.errors import ExportError
 from tests.helpers.firmware import FIRMWARE, avr_size, make, require, sine_table, write_header
 
 

@@ -18,8 +18,8 @@ from pathlib import Path
 import pytest
 
 from symfish.cli import main
-from symfish.errors import LinkError
 from symfish.export.firmware import MCUS
+from symfish.infra.errors import LinkError
 from symfish.link.board import Board
 from symfish.link.flash import avrdude_command, build_firmware, flash_board, flash_hex
 from symfish.link.simulator import SimulatedBoard

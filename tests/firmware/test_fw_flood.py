@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 
-from symfish.errors import LinkError
+from symfish.infra.errors import LinkError
 from symfish.link.board import Board
 from symfish.link.messages import BoardStatus
 from symfish.link.protocol import Frame, MsgType, encode_frame

@@ -11,7 +11,7 @@ import time
 import numpy as np
 import pytest
 
-from symfish.errors import LinkError
+from symfish.infra.errors import LinkError
 from symfish.link.board import Board, RejectedError
 from symfish.link.protocol import (
     Frame,

@@ -12,7 +12,7 @@ import time
 
 import numpy as np
 
-from symfish.errors import LinkError
+from symfish.infra.errors import LinkError
 from symfish.link.board import Board
 from symfish.link.simulator import SimulatedBoard
 from symfish.link.upload import upload

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symfish.errors import ExportError
 from symfish.export.table import SetpointTable
+from symfish.infra.errors import ExportError
 from symfish.link.board import Board, RejectedError
 from symfish.link.protocol import MsgType, Reason, begin_payload, chunk_payload
 from symfish.link.simulator import SimulatedBoard

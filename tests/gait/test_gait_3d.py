@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symfish.errors import GaitError
 from symfish.gait import IKOptions, build_qp_ik, fit_closed_form, midline_residual, solve_gait
 from symfish.gait.chain import planar_chain
 from symfish.gait.fit3d import midline_residual_3d
 from symfish.gait.plots import plot_midline
 from symfish.gait.spatial import spatial_chain
+from symfish.infra.errors import GaitError
 from symfish.model import load_model
 from symfish.waves import wave_for
 

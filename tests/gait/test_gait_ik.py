@@ -12,7 +12,6 @@ from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import least_squares
 
-from symfish.errors import GaitError
 from symfish.gait import (
     IKOptions,
     build_qp_ik,
@@ -24,6 +23,7 @@ from symfish.gait import (
     sample_times,
     solve_gait,
 )
+from symfish.infra.errors import GaitError
 from symfish.model import bundled_model_path, parse_model
 from symfish.waves import make_wave
 from tests.helpers.gait import polyline_angles

@@ -18,10 +18,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from symfish.errors import GaitError
 from symfish.gait import gait_torques, planar_chain, solve_gait
 from symfish.gait import settle as settle_module
 from symfish.gait.gait import round_corners
+from symfish.infra.errors import GaitError
 from symfish.model import load_model
 from symfish.waves import make_wave
 

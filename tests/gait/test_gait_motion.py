@@ -8,8 +8,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from symfish.errors import GaitError
 from symfish.gait import build_joint_motion, evaluate_motion, fit_closed_form, sample_times
+from symfish.infra.errors import GaitError
 from symfish.waves import make_wave
 
 FAMILIES = {

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from symfish.compile.build import build_dynamics
-from symfish.errors import GaitError
 from symfish.gait import Torques, check_servos, gait_from_angles, gait_torques, sample_times
+from symfish.infra.errors import GaitError
 
 F = 1.1
 

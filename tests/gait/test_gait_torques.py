@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from symfish.compile.build import build_dynamics
-from symfish.errors import GaitError
 from symfish.gait import gait_torques, prescribed_states, solve_gait
-from symfish.hydro import HydroOptions
+from symfish.infra.errors import GaitError
 from symfish.reference import pinocchio_chain
+from symfish.water.hydro import HydroOptions
 
 pin = pytest.importorskip("pinocchio")
 

@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from symfish.errors import GaitError
 from symfish.gait.motion import build_joint_motion, evaluate_motion
 from symfish.gait.motion3d import build_spatial_motion, chord_spatial_motion, spatial_fit_function
 from symfish.gait.spatial import points_function, spatial_chain
+from symfish.infra.errors import GaitError
 from symfish.model import load_model
 from symfish.swim.motion import chord_joint_motion, wave_joint_motion
 from symfish.waves import wave_for

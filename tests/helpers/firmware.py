@@ -169,7 +169,7 @@ def status_after_reset(board, timeout_s: float = 10.0):
     """STATUS once the board answers again after a reset."""
     import time
 
-    from symfish.errors import LinkError
+    from symfish.infra.errors import LinkError
 
     deadline = time.monotonic() + timeout_s
     while True:

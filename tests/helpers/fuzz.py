@@ -20,7 +20,7 @@ from typing import Any
 
 from hypothesis import strategies as st
 
-from symfish.errors import SymfishError
+from symfish.infra.errors import SymfishError
 from symfish.interop.extension import toml_value
 
 __all__ = ["LEAVES", "mutated_bytes", "mutated_document", "toml_text", "ends_in_symfish_error_or"]

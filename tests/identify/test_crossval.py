@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from symfish.errors import IdentifyError
 from symfish.identify.crossval import TERM_SETS, HeldOut, SetResult, TermSet, crossval, selected
+from symfish.infra.errors import IdentifyError
 from symfish.model import load_model
 from symfish.water.catalogue import FRICTION_LAWS, OPTIONAL
 

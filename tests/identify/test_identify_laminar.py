@@ -11,7 +11,7 @@ from symfish.identify.calibrated import calibrated_text
 from symfish.identify.fit import LAMINAR_FRICTION_BOUNDS, coefficient_bounds, identify
 from symfish.identify.replay import build_replay
 from symfish.model import load_model, parse_model
-from symfish.skin_friction import with_friction_law
+from symfish.water.skin_friction import with_friction_law
 from tests.helpers.identify import FPS, synthetic_case
 
 TRUE_LAMINAR = np.array([1.0, 2.4, 6.0, 0.8])  #: friction = 6 × Blasius' flat-plate value

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symfish.hydro import default_coefficients
 from symfish.identify.fit import fit_statistics, identify, predict
 from symfish.identify.track import run_case
+from symfish.water.hydro import default_coefficients
 from tests.helpers.identify import TRUE, synthetic_case
 
 
@@ -76,7 +76,7 @@ def test_a_trial_step_whose_replay_diverges_is_rejected_not_fatal(paper_replay, 
     """A coefficient set the swim cannot follow (here: the first trial step, made to diverge) is a
     rejected step: the trust region shrinks, the fit still recovers the friction and says it rejected one."""
     import symfish.identify.fit as fit_module
-    from symfish.errors import SimulationError
+    from symfish.infra.errors import SimulationError
 
     real = fit_module.run_case
     tripped = []

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from symfish.errors import ModelError
+from symfish.infra.errors import ModelError
 from symfish.interop.dh_fit import dh_frames, fit_dh
 from symfish.interop.frames import nums, rpy_of
 from symfish.interop.urdf import urdf_text

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symfish.errors import ExportError, LinkError
 from symfish.export.table import SetpointTable
+from symfish.infra.errors import ExportError, LinkError
 from symfish.link.board import Board, RejectedError
 from symfish.link.messages import BoardInfo
 from symfish.link.protocol import PROTO_VERSION, Frame, MsgType, Reason

@@ -108,7 +108,7 @@ def test_replayed_tip_follows_the_fin_marker_on_every_recording(fishsim):
 
 
 def test_tip_on_marker_puts_the_tip_there_and_keeps_the_other_angles():
-    from symfish.errors import MarkerError
+    from symfish.infra.errors import MarkerError
     from symfish.markers.midline import tip_on_marker
 
     q = fourier_basis(np.linspace(0, 1, 40), F, 1) @ COEFFS.T

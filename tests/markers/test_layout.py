@@ -12,7 +12,7 @@ import pytest
 
 import symfish.identify.run as run
 from symfish.data import FISHSIM_RECORDINGS, data_path
-from symfish.errors import MarkerError, ModelError
+from symfish.infra.errors import MarkerError, ModelError
 from symfish.markers import parse_scale, read_markers
 from symfish.markers.layout import check_layout
 from symfish.model import bundled_model_path, load_model

@@ -8,7 +8,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from symfish.data import data_path
-from symfish.errors import MarkerError, SymfishError
+from symfish.infra.errors import MarkerError, SymfishError
 from symfish.markers import parse_pair, parse_scale, read_markers
 
 SCALE = parse_scale("0,1=0.142")

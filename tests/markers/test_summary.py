@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from symfish.errors import MarkerError
+from symfish.infra.errors import MarkerError
 from symfish.markers import Recording, dominant_frequency, summarise
 
 

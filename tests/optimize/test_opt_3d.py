@@ -13,7 +13,7 @@ import re
 import numpy as np
 import pytest
 
-from symfish.errors import ScenarioError
+from symfish.infra.errors import ScenarioError
 from symfish.optimize import build_problem, build_solver, load_scenario, solve_problem
 from symfish.optimize.check import check_solution
 from tests.helpers.optimize import OCP, scenario_text

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import pytest
 
-from symfish.errors import SolverError
+from symfish.infra.errors import SolverError
 from symfish.optimize import build_problem, build_solver, load_scenario, solve_problem
 from symfish.optimize.run import run_optimize
 from tests.helpers.optimize import write_scenario

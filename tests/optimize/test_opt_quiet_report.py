@@ -15,7 +15,7 @@ import pytest
 from rich.console import Console
 
 from symfish.cli.optimize import objective_line, print_report
-from symfish.errors import ScenarioError
+from symfish.infra.errors import ScenarioError
 from symfish.optimize import load_scenario, solve_problem, start_points
 from symfish.optimize.check import check_solution
 from symfish.optimize.run import OptimizeReport

@@ -7,7 +7,7 @@ import re
 import numpy as np
 import pytest
 
-from symfish.errors import ScenarioError
+from symfish.infra.errors import ScenarioError
 from symfish.optimize import build_problem, load_scenario
 from tests.helpers.optimize import OCP, scenario_text, write_scenario
 
@@ -197,8 +197,8 @@ def test_calibrated_scenario_swims_the_identified_water():
     rollout takes the identified coefficients (NLP parameters), not the bundled model's typical ones."""
     import tomllib
 
-    from symfish.hydro import coefficient_names, default_coefficients
     from symfish.model import load_model
+    from symfish.water.hydro import coefficient_names, default_coefficients
 
     sc = load_scenario(OCP / "srl_cruise_calibrated.toml")
     calibrated = OCP / "models" / "srl_tendon_fish-calibrated.toml"

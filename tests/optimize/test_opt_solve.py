@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symfish.errors import SolverError
+from symfish.infra.errors import SolverError
 from symfish.optimize import (
     build_problem,
     build_solver,
@@ -129,7 +129,7 @@ def test_multistart_sorted_and_feasible(problem, optimum, local_multistart):
 
 def test_dask_cluster_gives_the_same_best(problem, local_multistart):
     distributed = pytest.importorskip("distributed")
-    from symfish.executor import DaskExecutor
+    from symfish.infra.executor import DaskExecutor
 
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         executor = DaskExecutor(cluster.scheduler_address)

@@ -14,8 +14,8 @@ from pathlib import Path
 import pytest
 
 from symfish.cli import main
-from symfish.errors import ModelError, SymfishError
-from symfish.guard import LIMIT_ENV, LIMITS_MB, check_depth, input_limit, read_input
+from symfish.infra.errors import ModelError, SymfishError
+from symfish.infra.guard import LIMIT_ENV, LIMITS_MB, check_depth, input_limit, read_input
 from symfish.interop.urdf_import import import_urdf
 from symfish.model import bundled_model_path, load_model
 
@@ -103,8 +103,8 @@ def test_an_error_quoting_markup_like_text_is_printed_as_text(tmp_path, capsys) 
 
 @pytest.mark.parametrize("depth", [40, 100_000])
 def test_a_deeply_nested_json_table_is_an_export_error(depth) -> None:
-    from symfish.errors import ExportError
     from symfish.export.json_format import parse_json
+    from symfish.infra.errors import ExportError
 
     with pytest.raises(ExportError, match="nested|recursion"):  # 100 000 deep was a RecursionError
         parse_json('{"metadata": ' + "[" * depth + "]" * depth + "}")

@@ -13,9 +13,9 @@ from pathlib import Path
 import pytest
 
 from symfish.cli import main
-from symfish.errors import ExportError
-from symfish.guard import LIMITS_MB
-from symfish.labelled import open_result
+from symfish.infra.errors import ExportError
+from symfish.infra.guard import LIMITS_MB
+from symfish.infra.labelled import open_result
 from symfish.swim.animate import animate_file
 
 CORPUS = Path(__file__).parent.parent / "data" / "fuzz-corpus"

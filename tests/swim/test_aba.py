@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 
 from symfish.compile.build import build_dynamics
-from symfish.hydro import build_hydro
 from symfish.model import load_model
 from symfish.swim.motion import wave_joint_motion
 from symfish.swim.simulate import simulate
 from symfish.swim.system import build_swim
+from symfish.water.hydro import build_hydro
 from symfish.waves import wave_for
 
 

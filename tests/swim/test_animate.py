@@ -8,8 +8,8 @@ from matplotlib.colors import to_rgb
 from PIL import Image
 
 from symfish.cli import main
-from symfish.errors import ExportError
-from symfish.labelled import open_result
+from symfish.infra.errors import ExportError
+from symfish.infra.labelled import open_result
 from symfish.swim.animate import BODY_COLOUR, HEAD_COLOUR, animate_dataset
 from symfish.swim.report import run_swim
 

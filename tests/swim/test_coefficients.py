@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from symfish.compile.build import build_dynamics
-from symfish.errors import SimulationError
-from symfish.hydro import COEFFICIENT_NAMES, default_coefficients
+from symfish.infra.errors import SimulationError
 from symfish.swim.simulate import build_integrator
 from symfish.swim.system import build_swim
+from symfish.water.hydro import COEFFICIENT_NAMES, default_coefficients
 
 
 def _swim(system, gait, coefficients=None, duration=3.0):

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from symfish.errors import SimulationError
+from symfish.infra.errors import SimulationError
 from symfish.model import load_model
 from symfish.swim.control import (
     HeadingController,

@@ -21,13 +21,13 @@ import numpy as np
 import pytest
 
 from symfish.compile.build import build_dynamics
-from symfish.hydro import HydroOptions, build_hydro, build_link_water
 from symfish.model import load_model
 from symfish.swim.base6 import euler_map
 from symfish.swim.motion import wave_joint_motion
 from symfish.swim.simulate import build_integrator, rollout, simulate, step_for
 from symfish.swim.step import cached_terms
 from symfish.swim.system import build_swim
+from symfish.water.hydro import HydroOptions, build_hydro, build_link_water
 from symfish.waves import wave_for
 
 

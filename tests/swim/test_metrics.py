@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symfish.errors import SimulationError
+from symfish.infra.errors import SimulationError
 from symfish.swim.metrics import (
     cost_of_transport,
     deviation_percent,

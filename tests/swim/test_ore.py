@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symfish.executor import LocalExecutor
+from symfish.infra.executor import LocalExecutor
 from symfish.swim.ore import SweepSpec, run_sweep
 
 F = np.array([0.0, 0.8, 1.6, 2.4])

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from symfish.errors import ExportError
-from symfish.executor import LocalExecutor
-from symfish.labelled import open_result
+from symfish.infra.errors import ExportError
+from symfish.infra.executor import LocalExecutor
+from symfish.infra.labelled import open_result
 from symfish.model import load_model
 from symfish.swim import metrics as M
 from symfish.swim.ore import SweepSpec, run_sweep

@@ -9,8 +9,8 @@ import xarray as xr
 
 import symfish.swim.ore_cells as cells
 from symfish.cli import main
-from symfish.errors import SimulationError
-from symfish.executor import LocalExecutor
+from symfish.infra.errors import SimulationError
+from symfish.infra.executor import LocalExecutor
 from symfish.swim.fish import build_fish
 from symfish.swim.ore import DEFAULT_WAVELENGTH_L, SweepSpec, run_sweep, sweep_params
 from symfish.swim.ore_result import FAILED, NO_BEATS, NOT_STEADY, STEADY

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symfish.errors import SimulationError
+from symfish.infra.errors import SimulationError
 from symfish.swim import metrics as M
 from symfish.swim.control import HeadingController
 from symfish.swim.fish import SwimWave, build_fish, wave_params

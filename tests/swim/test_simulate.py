@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symfish.errors import SimulationError
+from symfish.infra.errors import SimulationError
 from symfish.swim.simulate import simulate
 from symfish.swim.system import ServoModel, build_swim
 

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from symfish.errors import SimulationError
+from symfish.infra.errors import SimulationError
 from symfish.model import load_model
 from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.ore import SweepSpec, run_sweep

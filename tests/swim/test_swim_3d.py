@@ -35,13 +35,13 @@ import pytest
 
 from symfish.compile import compile_dynamics
 from symfish.derive import derive_dynamics
-from symfish.errors import SimulationError
-from symfish.hydro import HydroOptions, build_hydro, default_coefficients
+from symfish.infra.errors import SimulationError
 from symfish.model import bundled_model_path, load_model, parse_model
 from symfish.swim.motion import chord_joint_motion, ramped, scaled_family
 from symfish.swim.simulate import rollout, simulate, step_for
 from symfish.swim.system import ServoModel, build_swim
 from symfish.swim.track import link_track, swim_dataset
+from symfish.water.hydro import HydroOptions, build_hydro, default_coefficients
 
 RHO, G = 1000.0, 9.81
 RK4 = {"dt_s": 1e-3, "method": "rk4", "compiled": False}

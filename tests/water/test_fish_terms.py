@@ -19,12 +19,12 @@ import numpy as np
 import pytest
 
 from symfish.compile.build import build_dynamics
-from symfish.errors import ModelError
-from symfish.hydro import HydroOptions, build_hydro, build_hydro_terms, build_link_water, perimeter_m
+from symfish.infra.errors import ModelError
 from symfish.interop.urdf import urdf_text
 from symfish.interop.urdf_import import import_urdf
 from symfish.model import load_model, parse_model
 from symfish.water.fish_terms import frontal_area_m2
+from symfish.water.hydro import HydroOptions, build_hydro, build_hydro_terms, build_link_water, perimeter_m
 from symfish.water.records import coefficient_names, default_coefficients, with_terms
 from symfish.water.skin_friction import laminar_factor, with_friction_law
 

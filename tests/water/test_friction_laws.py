@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 from symfish.compile.build import build_dynamics
-from symfish.errors import ModelError
-from symfish.hydro import HydroOptions, build_hydro, build_hydro_terms, perimeter_m
+from symfish.infra.errors import ModelError
 from symfish.model import bundled_model_path, load_model, parse_model
 from symfish.water import friction_laws as fl
+from symfish.water.hydro import HydroOptions, build_hydro, build_hydro_terms, perimeter_m
 from symfish.water.records import record, with_terms
 from symfish.water.skin_friction import form_factor, laminar_factor, mean_law_speed, with_friction_law
 

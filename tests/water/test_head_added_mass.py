@@ -14,9 +14,9 @@ import pytest
 from symfish.compile.build import build_dynamics
 from symfish.compile.rnea import build_rnea
 from symfish.derive.params import entrained_water
-from symfish.hydro import build_hydro, trailing_edge_masses
 from symfish.model import load_model
 from symfish.swim.coefficients import coefficient_loads
+from symfish.water.hydro import build_hydro, trailing_edge_masses
 from symfish.water.lamb import fin_reduction, head_water, lamb_coefficients, plate_coefficient
 from symfish.water.records import coefficient_names, default_coefficients, with_terms
 

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from symfish.errors import WaveError
+from symfish.infra.errors import WaveError
 from symfish.waves import (
     added_mass_per_length,
     build_lighthill_function,

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.interpolate import BSpline
 
-from symfish.errors import WaveError
+from symfish.infra.errors import WaveError
 from symfish.waves import make_wave, nurbs_envelope, register_nurbs_family
 from symfish.waves.nurbs import clamped_uniform_knots
 

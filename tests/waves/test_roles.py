@@ -15,7 +15,7 @@ import math
 import numpy as np
 import pytest
 
-from symfish.errors import WaveError
+from symfish.infra.errors import WaveError
 from symfish.waves import (
     DEFAULT_WAVE,
     FREQUENCY,
@@ -143,7 +143,7 @@ def test_swim_by_role(model):
 
 
 def test_sweep_by_role():
-    from symfish.executor import LocalExecutor
+    from symfish.infra.executor import LocalExecutor
     from symfish.swim.ore import SweepSpec, run_sweep, sweep_params
 
     f, lam = np.array([0.9, 1.6]), np.array([1.0])

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from symfish.errors import WaveError
+from symfish.infra.errors import WaveError
 from symfish.waves import (
     BUILTIN_FAMILIES,
     Wave,

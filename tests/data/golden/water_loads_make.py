@@ -12,8 +12,8 @@ import sys
 import numpy as np
 
 from symfish.compile.build import build_dynamics
-from symfish.hydro import HydroOptions, build_hydro, build_hydro_terms, build_link_water
 from symfish.model import load_model
+from symfish.water.hydro import HydroOptions, build_hydro, build_hydro_terms, build_link_water
 
 out = {}
 rng = np.random.default_rng(1)
