@@ -18,8 +18,8 @@ import numpy as np
 import pytest
 
 from symfish.compile.build import build_dynamics
-from symfish.hydro import HydroOptions, build_hydro_terms, trailing_edge_mass
 from symfish.model import load_model
+from symfish.water.hydro import HydroOptions, build_hydro_terms, trailing_edge_mass
 from symfish.water.records import coefficient_names, default_coefficients, with_coefficients, with_terms
 
 OPTS = HydroOptions(eps_m_s=1e-9)

@@ -20,10 +20,10 @@ import casadi as ca
 import numpy as np
 
 from symfish.compile.build import build_dynamics
-from symfish.hydro import HydroOptions, build_hydro
 from symfish.model import load_model
 from symfish.swim.control import HeadingController
 from symfish.swim.system import ServoModel, build_swim
+from symfish.water.hydro import HydroOptions, build_hydro
 
 #: (model, mode, own water, coefficients, controller, lean, servo envelope)
 VARIANTS = [
