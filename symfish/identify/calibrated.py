@@ -52,16 +52,23 @@ def _toml_value(v: object) -> str:
 
 
 def _set_in_table(lines: list[str], table: str, values: dict[str, object]) -> list[str]:
-    """Replace or add ``key = value`` lines inside ``[table]``."""
+    """Replace or add ``key = value`` lines inside ``[table]`` (a replaced line's inline comment and its
+    indented continuation lines go with the old value)."""
     start = next((i for i, line in enumerate(lines) if line.strip() == f"[{table}]"), None)
     if start is None:
         raise IdentifyError(f"the model file has no [{table}] table line to edit")
     end = next((i for i in range(start + 1, len(lines)) if lines[i].lstrip().startswith("[")), len(lines))
-    todo = dict(values)
+    todo, dropped = dict(values), set()
     for i in range(start + 1, end):
         m = re.match(r"\s*([A-Za-z0-9_]+)\s*=", lines[i])
         if m and m.group(1) in todo:
             lines[i] = f"{m.group(1)} = {_toml_value(todo.pop(m.group(1)))}"
+            j = i + 1  # its comment's indented continuation lines described the old value: they go too
+            while j < end and re.match(r"\s+#", lines[j]):
+                dropped.add(j)
+                j += 1
+    lines = [line for i, line in enumerate(lines) if i not in dropped]
+    end -= len(dropped)
     insert = [f"{k} = {_toml_value(v)}" for k, v in todo.items()]
     while end > start + 1 and not lines[end - 1].strip():
         end -= 1
