@@ -25,6 +25,11 @@ quadratic law with no optional term (the calibration before issue 20), each line
 * ``summary`` — mean |error| (% and mm/s) over the held-out recordings, for symfish and the peer, and how
   many held-out measured speeds fall inside their prediction's 95 % band (coefficient covariance inflated
   for correlated frames, :mod:`symfish.identify.uncertainty`) with the bands' mean half-width (%);
+* ``nominal`` — per recording, the bundled model at its file's typical coefficients: measured and
+  predicted speed, the head's within-beat yaw (deg) and surge (m/s) amplitudes, measured and simulated;
+* ``bounds_lifted`` — the fit on the same two recordings with added mass, friction and the trailing-edge
+  scale boxed only by ``LIFTED`` (far outside their physical ranges): where the data push them; then
+  ``bounds_lifted_swim`` — the ``nominal`` figures at those values;
 * ``loo`` (only with ``--crossval``) — the term-set table of ``symfish identify --crossval``: per term set
   and recording held out, measured and predicted speed, error, band and whether it covers, fitted values and
   those on a bound; ``loo_set`` per set: mean |error| (%, mm/s), fits on a bound, band coverage, seconds;
@@ -52,17 +57,18 @@ import numpy as np  # noqa: E402
 
 from symfish.data import FISHSIM_RECORDINGS, data_path  # noqa: E402
 from symfish.gait.chain import planar_chain  # noqa: E402
-from symfish.identify.beat import harmonic  # noqa: E402
+from symfish.identify.beat import beat_figures, harmonic  # noqa: E402
 from symfish.identify.crossval import crossval, selected  # noqa: E402
 from symfish.identify.ebt import ebt_inputs, fit_ebt  # noqa: E402
 from symfish.identify.fit import identify, predict  # noqa: E402
 from symfish.identify.replay import build_replay, replay_case  # noqa: E402
+from symfish.identify.track import predicted_speed, run_case  # noqa: E402
 from symfish.infra.caches import clear_caches  # noqa: E402
 from symfish.markers import parse_scale, read_markers, summarise  # noqa: E402
 from symfish.markers.gait import measured_gait  # noqa: E402
 from symfish.markers.midline import body_frames, chain_polyline  # noqa: E402
 from symfish.model import load_model  # noqa: E402
-from symfish.water.records import record, with_terms  # noqa: E402
+from symfish.water.records import default_coefficients, record, with_terms  # noqa: E402
 
 TRAIN = ("markers_f1_00.csv", "markers_f1_75.csv")
 
@@ -283,6 +289,41 @@ def fin_kinematics(model, recs: dict, gaits: dict) -> None:
         )
 
 
+#: the bounds lifted in ``bounds_lifted`` (coefficient → box): far beyond every physical range
+LIFTED = {"added_mass": (1e-3, 50.0), "friction": (1e-3, 50.0), "trailing_edge": (1e-3, 50.0)}
+
+
+def where_the_data_push(model, recs: dict, gaits: dict) -> None:
+    """``nominal``: per recording, the speed and the head's within-beat yaw and surge (measured, simulated) at
+    the model file's typical coefficients; ``bounds_lifted``: the fit on TRAIN with the coefficients that end
+    on a bound boxed only by :data:`LIFTED` (a diagnosis of where the data push, not a calibration), then the
+    same figures per recording at its values."""
+    replay = build_replay(model, 60.0, order=max(g.order for g in gaits.values()))
+    cases = {n: replay_case(replay, recs[n], gaits[n]) for n in FISHSIM_RECORDINGS}
+    fit = identify(replay, [cases[n] for n in TRAIN], bounds=LIFTED, max_evaluations=200)
+    emit(
+        bench="bounds_lifted",
+        term_set="bundled",
+        lifted={k: list(v) for k, v in LIFTED.items()},
+        fitted=dict(zip(fit.names, fit.values.tolist(), strict=True)),
+        ranges=_record_ranges(model, fit.names),
+        status=fit.status,
+        warnings=list(fit.warnings),
+    )
+    for label, c in (("nominal", default_coefficients(model)), ("bounds_lifted_swim", fit.coefficients)):
+        for n, case in cases.items():
+            poses = run_case(replay, case, c, with_jacobian=False).poses
+            b = beat_figures(replay, case, poses)
+            emit(
+                bench=label,
+                term_set="bundled",
+                file=n,
+                measured_speed_m_s=summarise(recs[n]).speed_m_s,
+                predicted_speed_m_s=predicted_speed(replay, case, poses),
+                **{k: v for k, v in b.items() if k.startswith(("yaw", "surge"))},
+            )
+
+
 def _load() -> dict:
     with open("/proc/loadavg", encoding="ascii") as f:
         one, five, fifteen = (float(x) for x in f.read().split()[:3])
@@ -299,6 +340,7 @@ def main() -> None:
     phases(recs, gaits)
     run_set("bundled", model, recs, gaits, peer)
     run_set("quadratic", with_terms(model, (), "quadratic"), recs, gaits, peer)
+    where_the_data_push(model, recs, gaits)
     if "--crossval" in sys.argv:
         loo(model)
     emit(bench="machine_after", **_load())

@@ -193,9 +193,11 @@ def identify(
     progress: Callable[[int, float], None] | None = None,
     max_evaluations: int = 80,
     step_tol_sigma: float = STEP_TOL_SIGMA,
+    bounds: dict[str, tuple[float, float]] | None = None,
 ) -> Fit:
     """Fit the coefficients ``fit`` (default: every identifiable record of the model) on ``cases``
-    (module docstring), each within its record's physical range; start from the model's values.
+    (module docstring), each within its record's physical range (or the ``bounds`` given for it by name:
+    a diagnosis of where the data push, never a calibration); start from the model's values.
 
     Each recording's start velocity (Ẋ, Ẏ, ψ̇) is fitted with them as a nuisance
     parameter (3 per recording; the standard errors are the coefficients'
@@ -209,8 +211,9 @@ def identify(
         raise IdentifyError("identify needs at least one recording")
     c0 = default_coefficients(replay.model) if start is None else np.asarray(start, dtype=float)
     k, nc = len(idx), replay.n_coefficients
-    lo = np.concatenate([[coefficient_bounds(n, replay.model)[0] for n in fit], np.full(N_START * len(cases), -5.0)])
-    hi = np.concatenate([[coefficient_bounds(n, replay.model)[1] for n in fit], np.full(N_START * len(cases), 5.0)])
+    box = [(bounds or {}).get(n) or coefficient_bounds(n, replay.model) for n in fit]
+    lo = np.concatenate([[b[0] for b in box], np.full(N_START * len(cases), -5.0)])
+    hi = np.concatenate([[b[1] for b in box], np.full(N_START * len(cases), 5.0)])
     counts, cache, history, sizes = {"rollouts": 0, "jacobians": 0, "diverged": 0}, {}, [], {}
     diverged: set[bytes] = set()
 

@@ -43,3 +43,15 @@ def test_laminar_friction_multiple_is_recovered_within_2_percent(laminar, tmp_pa
     back = parse_model(tomllib.loads(text))  # the law is written with its coefficient
     assert back.water.friction_law == "laminar"
     assert back.water.friction_coefficient == pytest.approx(fit.values[0], rel=1e-12)
+
+
+def test_bounds_given_by_name_replace_the_records_range(laminar, tmp_path):
+    """A diagnosis fit (bench_identify's ``unbounded`` line) boxes a coefficient by name: the data push
+    friction (true 6 × Blasius) to the top of a [3, 4] box, and the warning names it."""
+    model, replay = laminar
+    cases = [synthetic_case(replay, tmp_path, "slow", 0.9, 0.0015, 1, 3, TRUE_LAMINAR)]
+    start = TRUE_LAMINAR.copy()
+    start[2] = 3.5
+    fit = identify(replay, cases, fit=("friction",), start=start, bounds={"friction": (3.0, 4.0)})
+    assert fit.values[0] == pytest.approx(4.0, abs=1e-3)
+    assert any(w.startswith("at a physical bound") and "friction" in w for w in fit.warnings)
