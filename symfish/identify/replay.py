@@ -1,6 +1,6 @@
 """Swim a model with a recording's measured body motion, and the exact sensitivities to the coefficients.
 
-The swimmer is :func:`symfish.swim.system.build_swim` in prescribed mode with
+The swimmer is a :class:`symfish.swim.spec.SwimSpec` in prescribed mode (the lean path) with
 the joint motion :func:`symfish.markers.gait.fourier_motion` and the
 hydrodynamic coefficients as runtime inputs (:mod:`symfish.swim.coefficients`).
 One compiled C library, ``frame(x, S, p) → (x⁺, S⁺)``, advances the state
@@ -43,7 +43,9 @@ from symfish.markers.gait import MeasuredGait, fourier_basis, fourier_motion
 from symfish.markers.read import Recording
 from symfish.markers.summary import HeadTrack, head_track
 from symfish.model import FishModel
-from symfish.swim.system import SwimSystem, build_swim
+from symfish.swim.compose import compose_swim
+from symfish.swim.spec import SwimSpec
+from symfish.swim.swimmer import SwimSystem
 from symfish.water.records import coefficient_names
 
 __all__ = ["Replay", "ReplayCase", "build_replay", "replay_case", "initial_state", "N_START"]
@@ -124,7 +126,8 @@ def _rk4_frame(system: SwimSystem, nc: int, h: float) -> ca.Function:
 def build_replay(model: FishModel, fps: float, order: int = 6, substeps: int = 1, compiled: bool = True) -> Replay:
     """The replay swimmer of ``model`` at ``fps`` frames/s, RK4 step ``1/(fps·substeps)`` s."""
     dyn = build_dynamics(model)
-    system = build_swim(model, dyn, fourier_motion(model.n_joints, order), coefficients=True, lean=True)
+    spec = SwimSpec(model, dyn, fourier_motion(model.n_joints, order), coefficients=True, lean=True)
+    system = compose_swim(spec)
     nx, npar, nc = system.n_x, system.n_p, len(coefficient_names(model))
     ns = nc + N_START
     x, S, p = ca.MX.sym("x", nx), ca.MX.sym("S", nx, ns), ca.MX.sym("p", npar)

@@ -73,9 +73,12 @@ from symfish.compile.build import build_dynamics
 from symfish.infra.errors import ScenarioError
 from symfish.optimize.scenario import Scenario, Variable
 from symfish.swim.coefficients import coefficient_names
+from symfish.swim.compose import compose_swim
 from symfish.swim.control import HeadingController, control_vector, scaled_controller
 from symfish.swim.motion import ramped, wave_joint_motion
-from symfish.swim.system import SwimSystem, build_swim, fish_com
+from symfish.swim.outputs import fish_com
+from symfish.swim.spec import SwimSpec
+from symfish.swim.swimmer import SwimSystem
 from symfish.waves import FREQUENCY, get_family
 
 __all__ = [
@@ -222,7 +225,8 @@ def build_problem(sc: Scenario) -> Problem:
     controlled = sc.kind == "point-to-point"
     motion = ramped(wave_joint_motion(model, sc.wave), RAMP_S)
     depth = scaled_controller(model)  # the pitch channel's settings (6-DOF)
-    system = build_swim(model, dyn, motion, controller=HeadingController() if controlled else None, coefficients=True)
+    heading = HeadingController() if controlled else None
+    system = compose_swim(SwimSpec(model, dyn, motion, controller=heading, coefficients=True))
     nb, nj = dyn.n_base, model.n_joints
     d = len(sc.start_m)  # 2, or 3 on a 6-DOF base
     variables = sc.variables

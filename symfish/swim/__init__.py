@@ -1,8 +1,9 @@
 """Free swimming: compiled simulation, heading control, metrics, point-to-point and ORE studies.
 
 Pipeline: :func:`~symfish.swim.fish.build_fish` (model + wave family → a
-:class:`~symfish.swim.system.SwimSystem`, the ODE with
-:mod:`symfish.water.hydro` forces) → :func:`~symfish.swim.simulate.simulate`
+:class:`~symfish.swim.spec.SwimSpec`, what to swim, composed by
+:func:`~symfish.swim.compose.compose_swim` into a :class:`~symfish.swim.swimmer.SwimSystem`,
+the ODE with :mod:`symfish.water.hydro` forces) → :func:`~symfish.swim.simulate.simulate`
 (compiled RK4 + ``mapaccum`` at a step chosen from the model,
 :mod:`~symfish.swim.step`; CVODES for a stiff fish) → :mod:`~symfish.swim.metrics`. The studies
 :func:`run_swim`, :func:`run_p2p` and :func:`run_sweep` return result objects
@@ -23,10 +24,12 @@ __all__ = [
     "SwimMetrics",
     "SwimReport",
     "SwimResult",
+    "SwimSpec",
     "SwimSystem",
     "build_fish",
     "build_integrator",
     "build_swim",
+    "compose_swim",
     "format_table",
     "wave_params",
     "p2p_families",
@@ -47,6 +50,10 @@ __getattr__, __dir__ = lazy_exports(
         "symfish.swim.p2p": ("P2PRow", "P2PStudy", "format_table", "run_p2p"),
         "symfish.swim.report": ("SwimMetrics", "SwimReport", "run_swim"),
         "symfish.swim.simulate": ("SwimResult", "build_integrator", "simulate", "simulate_batch"),
-        "symfish.swim.system": ("ServoModel", "SwimSystem", "build_swim"),
+        "symfish.swim.compose": ("compose_swim",),
+        "symfish.swim.servo": ("ServoModel",),
+        "symfish.swim.spec": ("SwimSpec",),
+        "symfish.swim.swimmer": ("SwimSystem",),
+        "symfish.swim.system": ("build_swim",),
     },
 )

@@ -21,7 +21,7 @@ head-frame Newton–Euler pass at the twist ``u = G q̇``
 equations ``D(q₀) u̇ + b = Q + (0, τ)`` in ``u``; :meth:`EulerMap.rate` gives
 the ``Ġ q̇`` that turns ``u̇`` back into ``q̈ = G⁻¹ (u̇ − Ġ q̇)``. The model's
 water enters that pass link by link in the links' frames. Used by
-:func:`symfish.swim.system.build_swim` for every 6-DOF swim; the planar base
+:mod:`symfish.swim.level_frame` for every 6-DOF swim; the planar base
 uses ``D``, ``Q`` directly.
 """
 

@@ -29,9 +29,12 @@ from symfish.compile import Dynamics, compile_dynamics
 from symfish.derive import derive_dynamics
 from symfish.infra.caches import Memo
 from symfish.model import FishModel, load_model
+from symfish.swim.compose import compose_swim
 from symfish.swim.control import HeadingController
 from symfish.swim.motion import ramped, scaled_family, tail_amplitude, wave_joint_motion
-from symfish.swim.system import ServoModel, SwimSystem, build_swim
+from symfish.swim.servo import ServoModel
+from symfish.swim.spec import SwimSpec
+from symfish.swim.swimmer import SwimSystem
 from symfish.waves import DEFAULT_WAVE, FREQUENCY, family_defaults, family_key, get_family
 
 __all__ = ["SwimWave", "Fish", "build_fish", "swim_model", "wave_params"]
@@ -107,7 +110,7 @@ def build_fish(
     def build() -> Fish:
         scaled = scaled_family(family)
         motion = ramped(wave_joint_motion(m, scaled, direction, method=method), ramp_s)
-        system = build_swim(
+        spec = SwimSpec(
             m,
             dyn,
             motion,
@@ -118,6 +121,7 @@ def build_fish(
             ramp_s=ramp_s,
             frequency_index=get_family(scaled).role_index(FREQUENCY),
         )
+        system = compose_swim(spec)
         return Fish(m, dyn, system, scaled)
 
     return _FISH.get(key, build)

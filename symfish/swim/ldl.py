@@ -1,6 +1,6 @@
 """Unrolled LDLᵀ factorisation and solve of small symmetric positive-definite SX matrices.
 
-The swims' mass-matrix solves (:mod:`symfish.swim.system`): no pivoting is
+The swims' mass-matrix solves (:mod:`symfish.swim.equations`, :mod:`symfish.swim.level_frame`): no pivoting is
 needed, since D (the mass matrix with added mass) is SPD at every
 configuration, and unrolled in SX the factorisation is ~n³/6 operations.
 """

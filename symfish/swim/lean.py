@@ -1,6 +1,7 @@
 """The lean right-hand side of a planar prescribed swim: base rows by Newton–Euler.
 
-:func:`symfish.swim.system.build_swim` with ``lean=True``. The free base obeys
+A :class:`symfish.swim.spec.SwimSpec` with ``lean=True``
+(:class:`symfish.swim.equations.LeanPlanarEquations`). The free base obeys
 ``D_bb q̈_b = Q_b − (D_bj q̈_j + bias_b)``; the bracket is one recursive
 Newton–Euler pass at ``q̈ = (0, q̈_j)`` instead of D's base rows and the
 symbolic bias, and with runtime coefficients the added mass enters as

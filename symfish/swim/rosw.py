@@ -18,7 +18,7 @@ step is not bounded by it. Eliminating ``δq`` the stage system is one SPD solve
 of ``M_v + hγ K_v + (hγ)² K_q`` (factorised once per step, LDLᵀ) per stage.
 
 ``system.functions["stiff"](x, p) → (M_v, k_q, k_v)`` is built by
-:func:`symfish.swim.system.build_swim` in torque mode.
+:func:`symfish.swim.compose.compose_swim` in torque mode.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ import numpy as np
 
 from symfish.infra.errors import SimulationError
 from symfish.swim.ldl import ldl_factor, ldl_solve
-from symfish.swim.system import SwimSystem
+from symfish.swim.swimmer import SwimSystem
 
 __all__ = ["GAMMA", "ALPHA", "GAMMAS", "B", "build_rosw_step", "servo_jacobian", "rosw_amplification"]
 

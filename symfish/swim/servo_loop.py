@@ -1,6 +1,6 @@
 """The servo loop of a torque-mode swim, for the Rosenbrock-W step (:mod:`symfish.swim.rosw`).
 
-Built by :func:`symfish.swim.system.build_swim` into ``functions["stiff"]``.
+Built by :func:`symfish.swim.compose.compose_swim` into ``functions["stiff"]`` (:class:`symfish.swim.drive.ServoDrive`).
 """
 
 from __future__ import annotations

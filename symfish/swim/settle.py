@@ -15,7 +15,7 @@ import numpy as np
 from symfish.infra.errors import BadValue, SimulationError
 from symfish.swim.simulate import SwimResult, result_from_outputs, rollout, sample_count, step_for
 from symfish.swim.steady import Steady, steady_state
-from symfish.swim.system import SwimSystem
+from symfish.swim.swimmer import SwimSystem
 
 __all__ = ["simulate_until_steady", "swim_steady", "STEADY_CHUNK"]
 

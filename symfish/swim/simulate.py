@@ -39,7 +39,7 @@ import numpy as np
 from symfish.infra.errors import BadValue, SimulationError
 from symfish.swim.compiled import compile_c
 from symfish.swim.step import ATOL, RK4_FLOOR_S, RK4_FLOOR_VM_S, RTOL, StepChoice, build_step, cached_terms, choose_step
-from symfish.swim.system import SwimSystem
+from symfish.swim.swimmer import SwimSystem
 
 __all__ = [
     "SwimResult",

@@ -60,7 +60,7 @@ import numpy as np
 
 from symfish.infra.errors import BadValue, SimulationError
 from symfish.swim.rosw import build_rosw_step, rosw_amplification, servo_jacobian
-from symfish.swim.system import SwimSystem
+from symfish.swim.swimmer import SwimSystem
 
 __all__ = [
     "METHODS",

@@ -1,0 +1,243 @@
+"""A swim's ODE ``ẋ = f(x, p)`` composed from the parts its :class:`~symfish.swim.spec.SwimSpec` names.
+
+State ``x = (t, states, their speeds, controller states)``, parameters
+``p = (wave parameters, controller parameters, runtime coefficients)``
+(:class:`_Layout`). The parts, each from one field of the spec:
+
+* the joint wave: the spec's ``motion`` at ``(t, p_wave)``
+  (:class:`~symfish.swim.drive.JointWave`);
+* the heading controller (:func:`_steering`, :func:`symfish.swim.control.steer`):
+  its ODE and the offsets it takes off the wave;
+* the water (:func:`symfish.swim.equations.swim_water`): the model's own or a
+  caller's, with the runtime coefficients' blended loads;
+* the base's equations of motion (:func:`_equations`): planar
+  (:class:`~symfish.swim.equations.PlanarEquations`, or
+  :class:`~symfish.swim.equations.LeanPlanarEquations`) or 6-DOF
+  (:class:`~symfish.swim.level_frame.LevelFrameEquations`);
+* the joint drive (:func:`_drive`): prescribed joints or servos
+  (:mod:`symfish.swim.drive`), which picks the states and solves the equations;
+* the time-only terms (:class:`_TimeTerms`): when the joints are prescribed,
+  no controller bends the wave and the equations have terms of the joint angles
+  alone, they become an input that an RK4 step computes once per step;
+* the outputs (:mod:`symfish.swim.outputs`) and the initial state
+  (:func:`_initial`: joints on the gait, zero base momentum).
+
+On a 6-DOF base the Euler angles are singular at pitch ±90°:
+:mod:`symfish.swim.simulate` refuses a swim that comes near it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import casadi as ca
+
+from symfish.swim.control import climb_angle, control_sizes, steer
+from symfish.swim.drive import Equations, JointWave, PrescribedDrive, ServoDrive
+from symfish.swim.equations import LeanPlanarEquations, PlanarEquations, Water, swim_water
+from symfish.swim.level_frame import LevelFrameEquations
+from symfish.swim.outputs import com_rate, fish_com, output_rows, row_slices
+from symfish.swim.spec import SwimSpec
+from symfish.swim.swimmer import SwimSystem
+from symfish.water.records import coefficient_names, default_coefficients
+
+__all__ = ["compose_swim"]
+
+
+def compose_swim(spec: SwimSpec) -> SwimSystem:
+    """The swimmer of ``spec``: its ODE, outputs, initial state and the integrators' helpers."""
+    model, dyn, drive = spec.model, spec.dynamics, _drive(spec)
+    lay = _Layout.of(spec, drive)
+    cdot, wave, delta = _steering(spec, drive, lay, JointWave(*spec.motion(lay.t, lay.wave_params)))
+    water = swim_water(model, dyn, spec.hydro, spec.coefficients)
+    eqs = _equations(spec, water, lay.coef)
+    cache = _TimeTerms.of(eqs, wave) if _time_only(spec, drive, eqs) else None
+    if cache is not None:
+        wave, eqs = cache.wave, dataclasses.replace(eqs, joint_terms=cache.joint_terms)
+    q, dq = drive.configuration(lay.qs, lay.dqs, wave)
+    tau, ddqs, Q = drive.accelerations(eqs, q, dq, wave)
+    xdot = ca.vertcat(1, lay.dqs, ddqs, cdot)
+    stiff = drive.servo_loop(dyn, water.loads, lay.coef, lay.t, q, lay.dqs, tau)
+    parts = output_rows(model, dyn, lay.t, q, dq, tau, Q, delta)
+    y, power = ca.vertcat(*parts.values()), parts["servo_power"]
+    fns = {}
+    if cache is not None:
+        fns = cache.functions(lay, xdot, power)
+        xdot, y, power = (ca.substitute(e, cache.T, cache.terms) for e in (xdot, y, power))
+    fns = _functions(spec, drive, lay, water, xdot, y, power) | fns
+    if stiff is not None:
+        names = ["M_v", "k_q", "k_v", "tau_t", "k_q_alt", "k_v_alt"]
+        fns["stiff"] = ca.Function("swim_servo_loop", [lay.x, lay.p], list(stiff), ["x", "p"], names)
+    coefs = spec.coefficients
+    return SwimSystem(
+        model.name,
+        spec.mode,
+        dyn.n_q,
+        dyn.n_base,
+        lay.nw,
+        spec.controller,
+        row_slices(parts),
+        fns,
+        family=spec.family,
+        ramp_s=spec.ramp_s,
+        body_length_m=model.body_length_m,
+        frequency_index=spec.frequency_index,
+        coefficient_names=coefficient_names(model) if coefs else (),
+        default_coefficients=tuple(default_coefficients(model)) if coefs else (),
+    )
+
+
+@dataclass(frozen=True)
+class _Layout:
+    """The symbols ``x`` and ``p`` and their pieces (module docstring)."""
+
+    x: ca.SX
+    p: ca.SX
+    nqs: int
+    nw: int
+    npc: int
+
+    @staticmethod
+    def of(spec: SwimSpec, drive: PrescribedDrive | ServoDrive) -> _Layout:
+        nb, nqs = spec.dynamics.n_base, drive.n_states(spec.dynamics)
+        nc, npc = control_sizes(nb) if spec.controller else (0, 0)
+        nco = len(coefficient_names(spec.model)) if spec.coefficients else 0
+        nw = spec.n_wave_params
+        return _Layout(ca.SX.sym("x", 1 + 2 * nqs + nc), ca.SX.sym("p", nw + npc + nco), nqs, nw, npc)
+
+    @property
+    def t(self) -> ca.SX:
+        return self.x[0]
+
+    @property
+    def qs(self) -> ca.SX:
+        return self.x[1 : 1 + self.nqs]
+
+    @property
+    def dqs(self) -> ca.SX:
+        return self.x[1 + self.nqs : 1 + 2 * self.nqs]
+
+    @property
+    def c(self) -> ca.SX:
+        return self.x[1 + 2 * self.nqs :]
+
+    @property
+    def wave_params(self) -> ca.SX:
+        return self.p[: self.nw]
+
+    @property
+    def controller_params(self) -> ca.SX:
+        return self.p[self.nw : self.nw + self.npc]
+
+    @property
+    def coef(self) -> ca.SX:
+        return self.p[self.nw + self.npc :]
+
+
+def _drive(spec: SwimSpec) -> PrescribedDrive | ServoDrive:
+    """The joint drive of ``spec.mode``."""
+    return ServoDrive(spec.servos) if spec.mode == "torque" else PrescribedDrive()
+
+
+def _equations(spec: SwimSpec, water: Water, coef: ca.SX) -> Equations:
+    """The base's equations of motion: 6-DOF level frame, planar lean or planar."""
+    if spec.base != "planar":
+        return LevelFrameEquations(spec.dynamics, water, coef)
+    return (LeanPlanarEquations if spec.lean else PlanarEquations)(spec.dynamics, water, coef)
+
+
+def _steering(
+    spec: SwimSpec, drive: PrescribedDrive | ServoDrive, lay: _Layout, wave: JointWave
+) -> tuple[ca.SX, JointWave, ca.SX]:
+    """(the controller's ODE, the wave it commands, heading offset δ (rad)); the wave as it is
+    and no states without a controller. The controller sees the fish on the uncorrected wave."""
+    if spec.controller is None:
+        return ca.SX(0, 1), wave, ca.SX(0)
+    model, dyn, nb = spec.model, spec.dynamics, spec.dynamics.n_base
+    q, dq = drive.configuration(lay.qs, lay.dqs, wave)
+    com_now = fish_com(model, dyn.link_poses(q)[2])
+    rate = None if nb == 3 else com_rate(model, dyn)(q, dq)  # depth: the COM's climb
+    cdot, offsets, delta = steer(spec.controller, model, lay.c, com_now, lay.qs[:nb], rate, lay.controller_params)
+    return cdot, wave.offset(offsets), delta
+
+
+def _time_only(spec: SwimSpec, drive: PrescribedDrive | ServoDrive, eqs: Equations) -> bool:
+    """Whether the joints and the equations' joint terms are functions of ``(t, p)`` alone."""
+    return not drive.joints_are_states and spec.controller is None and eqs.time_terms
+
+
+@dataclass(frozen=True)
+class _TimeTerms:
+    """The terms of ``(t, p)`` alone, ``terms`` (the joint wave, then the equations' joint terms),
+    and the symbol ``T`` that stands for them in the cached Functions."""
+
+    terms: ca.SX
+    T: ca.SX
+    n_joints: int
+
+    @staticmethod
+    def of(eqs: LevelFrameEquations, wave: JointWave) -> _TimeTerms:
+        terms = ca.vertcat(wave.q, wave.dq, wave.ddq, eqs.joint_terms_of(wave.q))
+        return _TimeTerms(terms, ca.SX.sym("T", terms.numel()), wave.q.numel())
+
+    @property
+    def wave(self) -> JointWave:
+        nj, T = self.n_joints, self.T
+        return JointWave(T[:nj], T[nj : 2 * nj], T[2 * nj : 3 * nj])
+
+    @property
+    def joint_terms(self) -> ca.SX:
+        return self.T[3 * self.n_joints :]
+
+    def functions(self, lay: _Layout, xdot: ca.SX, power: ca.SX) -> dict[str, ca.Function]:
+        """``time_terms(t, p) → T``, ``rhs_cached(x, p, T)`` and ``power_cached(x, p, T)``."""
+        x, p, T = lay.x, lay.p, self.T
+        return {
+            "time_terms": ca.Function("swim_time_terms", [lay.t, p], [self.terms], ["t", "p"], ["T"]),
+            "rhs_cached": ca.Function("swim_rhs_cached", [x, p, T], [xdot], ["x", "p", "T"], ["xdot"]),
+            "power_cached": ca.Function("swim_power_cached", [x, p, T], [power], ["x", "p", "T"], ["P"]),
+        }
+
+
+def _functions(
+    spec: SwimSpec, drive: PrescribedDrive | ServoDrive, lay: _Layout, water: Water, xdot: ca.SX, y: ca.SX, P: ca.SX
+) -> dict[str, ca.Function]:
+    """``rhs``, ``output``, ``power``, ``initial`` and ``probe`` (:class:`~symfish.swim.swimmer.SwimSystem`)."""
+    x, p, t = lay.x, lay.p, lay.t
+    pose, u = ca.SX.sym("pose", spec.dynamics.n_base), ca.SX.sym("u")
+    x0 = _initial(spec, drive, water, lay, pose, 0, 0)
+    xt = _initial(spec, drive, water, lay, pose, t, u)
+    return {
+        "rhs": ca.Function("swim_rhs", [x, p], [xdot], ["x", "p"], ["xdot"]),
+        "output": ca.Function("swim_output", [x, p], [y], ["x", "p"], ["y"]),
+        "initial": ca.Function("swim_initial", [pose, p], [x0], ["pose", "p"], ["x0"]),
+        "probe": ca.Function("swim_probe", [t, pose, u, p], [xt], ["t", "pose", "u", "p"], ["x"]),
+        "power": ca.Function("swim_power", [x, p], [P], ["x", "p"], ["P"]),
+    }
+
+
+def _initial(
+    spec: SwimSpec,
+    drive: PrescribedDrive | ServoDrive,
+    water: Water,
+    lay: _Layout,
+    pose: ca.SX,
+    t: ca.SX | float,
+    u: ca.SX | float,
+) -> ca.SX:
+    """A state at time ``t``: joints on the gait, base at ``pose`` with zero generalised base
+    momentum plus a forward speed ``u`` (m/s) along the heading (``t = u = 0``: released at rest).
+    """
+    dyn, nb = spec.dynamics, spec.dynamics.n_base
+    qj, dqj, _ = spec.motion(t, lay.wave_params)
+    q = ca.vertcat(pose, qj)
+    D = water.loads.mass_matrix(q, lay.coef) if water.loads else dyn.mass_matrix(q)
+    dqb = -ca.solve(D[:nb, :nb], D[:nb, nb:] @ dqj)
+    yaw = pose[nb - 1] if nb == 3 else pose[3]
+    dqb[0] += u * ca.cos(yaw)
+    dqb[1] += u * ca.sin(yaw)
+    ctrl = ca.SX(0, 1)
+    if spec.controller:
+        ctrl = ca.vertcat(*spec.controller.initial_state(yaw, None if nb == 3 else climb_angle(dqb[:3])))
+    return drive.state(t, pose, qj, dqb, dqj, ctrl)

@@ -1,0 +1,127 @@
+"""The 6-DOF base's equations of motion, its loads in the head's own frame.
+
+:mod:`symfish.swim.base6`: with ``u = G q̇`` the equations are
+``D(q₀) u̇ + b(q_j, u, Rᵀe_z) = Q(q₀, u) + (0, τ)``, ``b`` the head-frame
+recursive Newton–Euler bias (``inverse_dynamics_body``: gravity and buoyancy
+along the head frame's up), and ``q̈ = G⁻¹ (u̇ − Ġ q̇)``. The model's own
+water (``water.links``) enters that pass as each link's wrench in its frame,
+from the twists of the same pass (:func:`symfish.water.hydro.build_link_water`);
+a caller's ``hydro`` Function enters as ``Q(q₀, u)``. ``D(q₀)`` and the
+RNEA's joint transforms depend on the joint angles alone. Servo-driven joints
+take ``u̇`` from the articulated-body algorithm (``forward_dynamics_body``,
+O(n), no ``D(q₀)``; with runtime coefficients, which blend D, ``D(q₀)`` is
+factorised). Prescribed joints need only the base block of ``D(q₀)``:
+``D_bj q̈_j + b`` is one head-frame pass at ``u̇ = (0, q̈_j)``; that block's
+LDLᵀ factors and ``D_jb`` are terms of the joint angles alone
+(:meth:`LevelFrameEquations.joint_terms_of`), which a prescribed swim without
+a controller computes once per step (:mod:`symfish.swim.step`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import casadi as ca
+
+from symfish.compile.functions import Dynamics
+from symfish.swim.base6 import EulerMap, euler_map
+from symfish.swim.coefficients import CoefficientLoads
+from symfish.swim.equations import Water
+from symfish.swim.ldl import ldl_factor, ldl_solve, spd_solve
+
+__all__ = ["LevelFrameEquations"]
+
+NB = 6
+
+
+@dataclass(frozen=True)
+class _Frame:
+    """One base pose seen as the level fish at the origin: ``G``, ``q₀``, ``u₀ = G q̇``, the head's
+    up ``Rᵀ e_z`` and the water's generalised forces ``Q(q₀, u₀)`` there."""
+
+    G: EulerMap
+    q0: ca.SX
+    u0: ca.SX
+    up: ca.SX
+    Q0: ca.SX
+
+
+@dataclass(frozen=True)
+class LevelFrameEquations:
+    """Eq 3 of a 6-DOF base in the level frame (module docstring); ``joint_terms`` the cached
+    terms of the joint angles (:meth:`joint_terms_of`), or ``None`` to compute them here."""
+
+    dyn: Dynamics
+    water: Water
+    coef: ca.SX
+    joint_terms: ca.SX | None = None
+    #: whether a prescribed swim's terms of the joint angles alone can be cached between steps
+    time_terms: ClassVar[bool] = True
+
+    @property
+    def _loads(self) -> CoefficientLoads | None:
+        return self.water.loads
+
+    def joint_terms_of(self, qj: ca.SX) -> ca.SX:
+        """The terms of the joint angles alone: ``D(q₀)``'s base block as its LDLᵀ factors
+        (L below the diagonal by rows, then d) and the joint-base block ``D_jb`` (by columns)."""
+        q0 = ca.vertcat(ca.SX.zeros(NB), qj)
+        D0 = self._loads.mass_matrix(q0, self.coef) if self._loads else self.dyn.mass_matrix(q0)
+        Lm, d = ldl_factor(D0[:NB, :NB])
+        return ca.vertcat(*[Lm[i][j] for i in range(NB) for j in range(i)], *d, ca.vec(D0[NB:, :NB]))
+
+    def _frame(self, q: ca.SX, dq: ca.SX) -> _Frame:
+        G = euler_map(q[:NB], q.numel() - NB)
+        q0, u0, up = ca.vertcat(ca.SX.zeros(NB), q[NB:]), G.apply(dq), G.R[2, :].T
+        Q0 = self._loads.hydro(q0, u0, self.coef) if self._loads else self.water.hydro(q0, u0)
+        return _Frame(G, q0, u0, up, Q0)
+
+    def _rnea(self, f: _Frame, qj: ca.SX, du: ca.SX, w: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """The head-frame Newton–Euler pass: (generalised forces, link twists)."""
+        if self._loads:
+            return self._loads.body_dynamics(qj, f.u0, du, f.up, w, self.coef)
+        return self.dyn.inverse_dynamics_body(qj, f.u0, du, f.up, w)
+
+    def _residual(self, f: _Frame, qj: ca.SX, du: ca.SX) -> ca.SX:
+        """``D(q₀) du + b − Q`` (in ``u``'s order) for ``du = (0, q̈_j)`` or 0."""
+        none = ca.SX.zeros(6, qj.numel() + 1)
+        if self.water.links is None:
+            return self._rnea(f, qj, du, none)[0] - f.Q0
+        twists = self._rnea(f, qj, du, none)[1]
+        w = self.water.links(twists, self.coef) if self._loads else self.water.links(twists)
+        return self._rnea(f, qj, du, w)[0]
+
+    def prescribed(self, q: ca.SX, dq: ca.SX, ddq_j: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
+        """(τ, q̈_b, Q) with the joints' accelerations given."""
+        f, qj = self._frame(q, dq), q[NB:]
+        terms = self.joint_terms if self.joint_terms is not None else self.joint_terms_of(qj)
+        Lm, d, D_jb = _unpack(terms, qj.numel())
+        rn = self._residual(f, qj, ca.vertcat(ca.SX.zeros(NB), ddq_j))  # (D_bj q̈_j + b_b − Q_b, D_jj q̈_j + b_j − Q_j)
+        ab = ldl_solve(Lm, d, -rn[:NB])  # u̇ of the head
+        tau = D_jb @ ab + rn[NB:]
+        return tau, f.G.inverse(ca.vertcat(ab, ddq_j) - f.G.rate(dq))[:NB], f.G.transpose(f.Q0)
+
+    def driven(self, q: ca.SX, dq: ca.SX, tau: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """(q̈, Q) with the joint torques given."""
+        f, qj, nq = self._frame(q, dq), q[NB:], q.numel()
+        none = ca.SX.zeros(6, qj.numel() + 1)
+        if self._loads:  # runtime coefficients blend D: factorise it
+            D0 = self._loads.mass_matrix(f.q0, self.coef)
+            a = spd_solve(D0, ca.vertcat(ca.SX.zeros(NB), tau) - self._residual(f, qj, ca.SX.zeros(nq)))
+        elif self.water.links is None:  # articulated bodies, the caller's water as generalised forces
+            a = self.dyn.forward_dynamics_body(qj, f.u0, tau, f.up, none, f.Q0)
+        else:  # articulated bodies, the model's water as the links' wrenches
+            twists = self._rnea(f, qj, ca.SX.zeros(nq), none)[1]
+            a = self.dyn.forward_dynamics_body(qj, f.u0, tau, f.up, self.water.links(twists), ca.SX.zeros(nq))
+        return f.G.inverse(a - f.G.rate(dq)), f.G.transpose(f.Q0)
+
+
+def _unpack(terms: ca.SX, nj: int) -> tuple[list[list], list, ca.SX]:
+    """:meth:`LevelFrameEquations.joint_terms_of`' vector back to (L, d, D_jb)."""
+    Lm: list[list] = [[None] * NB for _ in range(NB)]
+    k = 0
+    for i in range(NB):
+        for j in range(i):
+            Lm[i][j], k = terms[k], k + 1
+    return Lm, [terms[k + i] for i in range(NB)], ca.reshape(terms[k + NB : k + NB + NB * nj], nj, NB)
