@@ -13,7 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 from symfish.infra.errors import BadValue, SimulationError
-from symfish.swim.simulate import SwimResult, result_from_outputs, rollout, sample_count, step_for
+from symfish.swim.result import SwimResult
+from symfish.swim.samples import result_from_outputs, sample_count
+from symfish.swim.simulate import rollout, step_for
 from symfish.swim.steady import Steady, steady_state
 from symfish.swim.swimmer import SwimSystem
 

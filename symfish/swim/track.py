@@ -20,7 +20,7 @@ import numpy as np
 
 from symfish.compile import Dynamics
 from symfish.model import FishModel
-from symfish.swim.simulate import SwimResult
+from symfish.swim.result import SwimResult
 
 if TYPE_CHECKING:
     import xarray as xr

@@ -1,0 +1,98 @@
+"""Compiled swims: one step → ``mapaccum`` → one call per chunk of samples (or per batch), or CVODES.
+
+:func:`build_integrator` turns a :class:`~symfish.swim.swimmer.SwimSystem`
+into a CasADi Function ``swim(x0, p) → (y, x_end)``: a step of
+:mod:`symfish.swim.step` (length ``dt_s``),
+repeated ``K = output_dt/dt`` times in an inner ``mapaccum`` and sampled
+every ``output_dt`` in an outer one, so a block of samples is one call with
+no Python loop per step. Below the sampled outputs ``y`` carries one more row:
+the positive servo work ``∫ max(Σ τ q̇, 0) dt`` (J) since ``x0``, summed at the
+simulation rate (so power and cost of transport do not alias with the
+samples). With ``compiled=True`` the function is generated as C and compiled
+once (cached on disk, :mod:`symfish.swim.compiled`). ``batch=M`` maps it
+over M parameter sets (``casadi`` ``map``) so a sweep is one call per chunk
+of the grid. :func:`cvodes_chunk` is the same swim for a fish too stiff for
+an explicit step: SUNDIALS CVODES over a block of samples.
+Both are cached on the system (``SwimSystem.integrators``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+
+from symfish.swim.compiled import compile_c
+from symfish.swim.step import ATOL, RTOL, build_step, cached_terms
+from symfish.swim.swimmer import SwimSystem
+
+__all__ = ["build_integrator", "cvodes_chunk"]
+
+
+def build_integrator(
+    system: SwimSystem,
+    duration_s: float,
+    dt_s: float = 1e-3,
+    output_dt_s: float = 0.01,
+    compiled: bool = True,
+    batch: int = 1,
+    method: str = "rk4",
+) -> ca.Function:
+    """Function ``swim(x0, p) → (y (n_y+1 × N·batch), x_end)`` for N = duration/output_dt samples.
+
+    The last row of ``y`` is the positive servo work since ``x0`` (J).
+    """
+    K = max(1, round(output_dt_s / dt_s))
+    N = max(1, math.ceil(duration_s / (K * dt_s) - 1e-9))
+    key = (float(dt_s), K, N, bool(compiled), int(batch), method)
+    if key in system.integrators:
+        return system.integrators[key]
+    out, nx, nT = system.functions["output"], system.n_x, cached_terms(system)
+    step = build_step(system, float(dt_s), method)
+    xw, p = ca.SX.sym("xw", nx + nT + 1), ca.SX.sym("p", system.n_p)  # state, time terms, work
+    xp = step(xw[: nx + nT], p)
+    h = float(dt_s)
+    acc = ca.Function("step_work", [xw, p], [ca.vertcat(xp[: nx + nT], xw[-1] + h * ca.fmax(xp[-1], 0))])
+    xm, pm = ca.MX.sym("x", nx + nT + 1), ca.MX.sym("p", system.n_p)
+    x_k = acc.mapaccum("steps", K)(xm, ca.repmat(pm, 1, K))[:, -1]
+    chunk = ca.Function("chunk", [xm, pm], [x_k, ca.vertcat(out(x_k[:nx], pm), x_k[-1])])
+    outer = chunk.mapaccum("samples", N)
+    x0, p0 = ca.MX.sym("x0", nx), ca.MX.sym("p", system.n_p)
+    terms = [system.functions["time_terms"](x0[0], p0)] if nT else []  # then handed on, step to step
+    X, Y = outer(ca.vertcat(x0, *terms, 0), ca.repmat(p0, 1, N))
+    swim = ca.Function("swim", [x0, p0], [Y, X[:nx, -1]], ["x0", "p"], ["y", "x_end"])
+    if batch > 1:
+        swim = swim.map(batch, "serial")
+        swim = ca.Function(
+            f"swim_batch{batch}",
+            [xm := ca.MX.sym("x0", nx, batch), pm := ca.MX.sym("p", system.n_p, batch)],
+            swim(xm, pm),
+            ["x0", "p"],
+            ["y", "x_end"],
+        )
+    fn = compile_c(swim)[0] if compiled else swim
+    system.integrators[key] = fn
+    return fn
+
+
+def cvodes_chunk(system: SwimSystem, output_dt_s: float, n: int, max_step_s: float) -> ca.Function:
+    """``F(x0, p) → (xf (n_x × n), qf (1 × n))``: CVODES over n samples, qf the positive servo work."""
+    key = ("cvodes", float(output_dt_s), int(n), float(max_step_s))
+    if key not in system.integrators:
+        x, p = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p)
+        dae = {
+            "x": x,
+            "p": p,
+            "ode": system.functions["rhs"](x, p),
+            "quad": ca.fmax(system.functions["power"](x, p), 0),
+        }
+        grid = [output_dt_s * (i + 1) for i in range(n)]
+        opts = {
+            "abstol": ATOL,
+            "reltol": RTOL,
+            "max_step_size": float(max_step_s),
+            "max_num_steps": 1_000_000,
+            "disable_internal_warnings": True,
+        }
+        system.integrators[key] = ca.integrator("swim_cvodes", "cvodes", dae, 0.0, grid, opts)
+    return system.integrators[key]
