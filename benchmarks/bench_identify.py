@@ -95,7 +95,7 @@ def phases(recs: dict, gaits: dict) -> None:
     replay = prof.runcall(build_replay, model, 60.0, order=order)
     total = time.perf_counter() - t0
     st = pstats.Stats(prof)
-    swim = _cumulative(st, "system.py:build_swim") - _cumulative(st, "coefficients.py:coefficient_loads")
+    swim = _cumulative(st, "compose.py:compose_swim") - _cumulative(st, "coefficients.py:coefficient_loads")
     part = {
         "derive_s": _cumulative(st, "build.py:build_dynamics"),
         "swim_assembly_s": swim,

@@ -49,12 +49,13 @@ import numpy as np  # noqa: E402
 
 from symfish.compile.build import build_dynamics  # noqa: E402
 from symfish.model import load_model  # noqa: E402
+from symfish.swim.compose import compose_swim  # noqa: E402
 from symfish.swim.fish import SwimWave, build_fish, wave_params  # noqa: E402
 from symfish.swim.motion import chord_joint_motion, ramped, wave_joint_motion  # noqa: E402
 from symfish.swim.ore import SweepSpec, run_sweep  # noqa: E402
 from symfish.swim.simulate import CHUNK_SAMPLES, build_integrator, simulate  # noqa: E402
+from symfish.swim.spec import SwimSpec  # noqa: E402
 from symfish.swim.step import choose_step  # noqa: E402
-from symfish.swim.system import build_swim  # noqa: E402
 from symfish.waves import wave_for  # noqa: E402
 
 
@@ -161,7 +162,7 @@ def bench_swims_3d(wave: str = "hand") -> float:
     walls = {}
     for mode in ("prescribed", "torque"):
         t0 = time.perf_counter()
-        system = build_swim(model, dyn, motion, mode=mode)
+        system = compose_swim(SwimSpec(model, dyn, motion, mode=mode))
         build_s = time.perf_counter() - t0
         t0 = time.perf_counter()
         choice = choose_step(system, system.params(p), 1e-3, 0.01)

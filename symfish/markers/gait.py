@@ -11,7 +11,7 @@ drawn with the series' angles (:func:`~symfish.markers.midline.polyline_distance
 :func:`fourier_motion` is the same series as a CasADi Function
 ``(t, p) → (q, dq, ddq)`` with ``p = (f, a_·0, a_·1, b_·1, …, a_·K, b_·K)``
 (joint-major within each harmonic), the joint-motion signature of
-:attr:`symfish.swim.spec.SwimSpec.motion`: a swim replays the recording's body
+the ``motion`` of a :class:`symfish.swim.spec.SwimSpec`: a swim replays the recording's body
 motion, and is differentiable in t and in the coefficients.
 """
 

@@ -2,25 +2,25 @@
 
 State ``x = (t, states, their speeds, controller states)``, parameters
 ``p = (wave parameters, controller parameters, runtime coefficients)``
-(:class:`_Layout`). The parts, each from one field of the spec:
+(``_Layout``). The parts, each from one field of the spec:
 
 * the joint wave: the spec's ``motion`` at ``(t, p_wave)``
   (:class:`~symfish.swim.drive.JointWave`);
-* the heading controller (:func:`_steering`, :func:`symfish.swim.control.steer`):
+* the heading controller (``_steering``, :func:`symfish.swim.control.steer`):
   its ODE and the offsets it takes off the wave;
 * the water (:func:`symfish.swim.equations.swim_water`): the model's own or a
   caller's, with the runtime coefficients' blended loads;
-* the base's equations of motion (:func:`_equations`): planar
+* the base's equations of motion (``_equations``): planar
   (:class:`~symfish.swim.equations.PlanarEquations`, or
   :class:`~symfish.swim.equations.LeanPlanarEquations`) or 6-DOF
   (:class:`~symfish.swim.level_frame.LevelFrameEquations`);
-* the joint drive (:func:`_drive`): prescribed joints or servos
+* the joint drive (``_drive``): prescribed joints or servos
   (:mod:`symfish.swim.drive`), which picks the states and solves the equations;
-* the time-only terms (:class:`_TimeTerms`): when the joints are prescribed,
+* the time-only terms (``_TimeTerms``): when the joints are prescribed,
   no controller bends the wave and the equations have terms of the joint angles
   alone, they become an input that an RK4 step computes once per step;
 * the outputs (:mod:`symfish.swim.outputs`) and the initial state
-  (:func:`_initial`: joints on the gait, zero base momentum).
+  (``_initial``: joints on the gait, zero base momentum).
 
 On a 6-DOF base the Euler angles are singular at pitch ±90°:
 :mod:`symfish.swim.simulate` refuses a swim that comes near it.

@@ -4,7 +4,7 @@ A drive says which coordinates are states (the base alone, or all of ``q``),
 how the configuration follows from the states and the joint wave, how the
 equations of motion (:mod:`symfish.swim.equations`,
 :mod:`symfish.swim.level_frame`) give the state's accelerations and the joint
-torques, and how a state is laid out (:meth:`PrescribedDrive.state`).
+torques, and how a state is laid out (:meth:`symfish.swim.drive.PrescribedDrive.state`).
 """
 
 from __future__ import annotations

@@ -68,7 +68,7 @@ class SwimSystem:
         """The full parameter vector: wave parameters, the controller's, then the hydrodynamic coefficients.
 
         ``coefficients`` (:attr:`coefficient_names` order) default to the model file's;
-        only a system built with runtime coefficients (:attr:`symfish.swim.spec.SwimSpec.coefficients`) has them.
+        only a system built with runtime coefficients (:class:`symfish.swim.spec.SwimSpec`) has them.
         """
         wp = np.asarray(wave_params, dtype=float).ravel()
         if wp.size != self.n_wave_params:

@@ -11,8 +11,9 @@ from symfish.gait.chain import planar_chain
 from symfish.markers import summarise
 from symfish.markers.gait import fourier_motion, measured_gait
 from symfish.model import load_model
+from symfish.swim.compose import compose_swim
 from symfish.swim.simulate import build_integrator
-from symfish.swim.system import build_swim
+from symfish.swim.spec import SwimSpec
 
 MODEL = load_model("srl_tendon_fish")
 
@@ -30,7 +31,7 @@ def test_geometry_follows_the_data_readme():
 def test_swim_replays_the_measured_body_motion(fishsim):
     rec = fishsim["markers_f1_00.csv"]
     gait = measured_gait(rec, MODEL)
-    system = build_swim(MODEL, compile_dynamics(derive_dynamics(MODEL)), fourier_motion(5, gait.order))
+    system = compose_swim(SwimSpec(MODEL, compile_dynamics(derive_dynamics(MODEL)), fourier_motion(5, gait.order)))
     p = gait.params()
     x0 = np.asarray(system.functions["initial"](np.zeros(3), p)).ravel()
     x0[4] = summarise(rec).speed_m_s

@@ -15,9 +15,10 @@ import pytest
 
 from symfish.compile.build import build_dynamics
 from symfish.model import load_model
+from symfish.swim.compose import compose_swim
 from symfish.swim.motion import wave_joint_motion
 from symfish.swim.simulate import simulate
-from symfish.swim.system import build_swim
+from symfish.swim.spec import SwimSpec
 from symfish.water.hydro import build_hydro
 from symfish.waves import wave_for
 
@@ -50,8 +51,8 @@ def test_forward_dynamics_body_inverts_the_rnea_and_equals_d(fish3d) -> None:
 def test_torque_rhs_satisfies_the_world_frame_equations(fish3d, own_water: bool) -> None:
     model, dyn = fish3d
     hydro = build_hydro(model, dyn)
-    system = build_swim(
-        model, dyn, wave_joint_motion(model, "helical"), mode="torque", hydro=None if own_water else hydro
+    system = compose_swim(
+        SwimSpec(model, dyn, wave_joint_motion(model, "helical"), mode="torque", hydro=None if own_water else hydro)
     )
     p = wave_for(model.body_length_m, "helical", {"handedness": 1.0}).p
     rng = np.random.default_rng(11)
@@ -72,6 +73,6 @@ def test_swim_equals_the_factorised_d_swim(fish3d) -> None:
     model, dyn = fish3d
     motion = wave_joint_motion(model, "helical")
     p = wave_for(model.body_length_m, "helical", {"handedness": 1.0}).p
-    aba = simulate(build_swim(model, dyn, motion, mode="torque"), p, 1.0, method="rk4")
-    ldl = simulate(build_swim(model, dyn, motion, mode="torque", coefficients=True), p, 1.0, method="rk4")
+    aba = simulate(compose_swim(SwimSpec(model, dyn, motion, mode="torque")), p, 1.0, method="rk4")
+    ldl = simulate(compose_swim(SwimSpec(model, dyn, motion, mode="torque", coefficients=True)), p, 1.0, method="rk4")
     assert np.abs(aba.q - ldl.q).max() <= 1e-9 and np.abs(aba.tau - ldl.tau).max() <= 1e-9

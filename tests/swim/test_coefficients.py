@@ -10,8 +10,9 @@ import pytest
 
 from symfish.compile.build import build_dynamics
 from symfish.infra.errors import SimulationError
+from symfish.swim.compose import compose_swim
 from symfish.swim.simulate import build_integrator
-from symfish.swim.system import build_swim
+from symfish.swim.spec import SwimSpec
 from symfish.water.hydro import COEFFICIENT_NAMES, default_coefficients
 
 
@@ -23,7 +24,7 @@ def _swim(system, gait, coefficients=None, duration=3.0):
 
 @pytest.fixture(scope="module")
 def systems(model, dyn, motion):
-    return build_swim(model, dyn, motion), build_swim(model, dyn, motion, coefficients=True)
+    return compose_swim(SwimSpec(model, dyn, motion)), compose_swim(SwimSpec(model, dyn, motion, coefficients=True))
 
 
 def test_default_vector_reproduces_the_baked_swim(systems, gait, model):
@@ -44,7 +45,7 @@ def test_other_values_match_a_model_file_with_them(systems, gait, model, motion)
         model.water, added_mass_coefficient=1.3, drag_coefficient=2.1, friction_coefficient=0.035
     )
     other = dataclasses.replace(model, water=water, sha256="test-other-coefficients")
-    reference = build_swim(other, build_dynamics(other), motion)
+    reference = compose_swim(SwimSpec(other, build_dynamics(other), motion))
     a, b = _swim(reference, gait), _swim(runtime, gait, c)
     assert np.abs(a - b).max() <= 1e-9
     assert np.abs(a - _swim(runtime, gait)).max() > 1e-3  # and they differ from the defaults
@@ -70,8 +71,8 @@ def test_wrong_coefficient_count_is_refused(systems, gait):
 def test_lean_form_is_the_same_ode(model, dyn, motion, coefficients):
     """``lean=True`` (base rows by Newton–Euler, two dynamics for Cm) gives the default form's ẋ and
     outputs (τ, Q, …) to rounding, at random states and coefficients away from the file's."""
-    full = build_swim(model, dyn, motion, coefficients=coefficients)
-    lean = build_swim(model, dyn, motion, coefficients=coefficients, lean=True)
+    full = compose_swim(SwimSpec(model, dyn, motion, coefficients=coefficients))
+    lean = compose_swim(SwimSpec(model, dyn, motion, coefficients=coefficients, lean=True))
     assert lean.functions["rhs"].n_instructions() < full.functions["rhs"].n_instructions()
     rng = np.random.default_rng(3)
     for _ in range(5):

@@ -23,10 +23,11 @@ import pytest
 from symfish.compile.build import build_dynamics
 from symfish.model import load_model
 from symfish.swim.base6 import euler_map
+from symfish.swim.compose import compose_swim
 from symfish.swim.motion import wave_joint_motion
 from symfish.swim.simulate import build_integrator, rollout, simulate, step_for
+from symfish.swim.spec import SwimSpec
 from symfish.swim.step import cached_terms
-from symfish.swim.system import build_swim
 from symfish.water.hydro import HydroOptions, build_hydro, build_link_water
 from symfish.waves import wave_for
 
@@ -115,7 +116,7 @@ def test_a_step_that_hands_its_time_terms_on_swims_the_same(fish3d) -> None:
     """The prescribed 6-DOF swim carries its joint-only terms from one RK4 step to the next
     (``time_terms``); the same system stepping without them gives the same swim."""
     model, dyn = fish3d
-    system = build_swim(model, dyn, wave_joint_motion(model, "helical"))
+    system = compose_swim(SwimSpec(model, dyn, wave_joint_motion(model, "helical")))
     assert cached_terms(system) > 0
     plain = dataclasses.replace(
         system,
@@ -129,7 +130,7 @@ def test_a_step_that_hands_its_time_terms_on_swims_the_same(fish3d) -> None:
     for field in ("q", "dq", "tau", "servo_work"):
         x, y = getattr(a, field), getattr(b, field)
         assert np.max(np.abs(x - y)) <= 1e-10 * max(1.0, np.max(np.abs(y)))
-    assert cached_terms(build_swim(model, dyn, wave_joint_motion(model, "helical"), mode="torque")) == 0
+    assert cached_terms(compose_swim(SwimSpec(model, dyn, wave_joint_motion(model, "helical"), mode="torque"))) == 0
 
 
 @pytest.mark.parametrize("mode", ["prescribed", "torque"])
@@ -148,8 +149,8 @@ def test_runtime_coefficients_swim_as_a_model_file_with_them(fish3d, mode: str) 
         trailing_edge_scale=0.8,
     )
     other = dataclasses.replace(model, water=water, sha256="test-other-coefficients-3d")
-    reference = simulate(build_swim(other, build_dynamics(other), motion, mode=mode), p, 1.0)
-    system = build_swim(model, dyn, motion, mode=mode, coefficients=True)
+    reference = simulate(compose_swim(SwimSpec(other, build_dynamics(other), motion, mode=mode)), p, 1.0)
+    system = compose_swim(SwimSpec(model, dyn, motion, mode=mode, coefficients=True))
     pc = system.params(p, c)
     x0 = np.asarray(system.functions["initial"](np.zeros(6), pc)).ravel()
     Y = np.vstack(list(rollout(system, pc, x0, 100, step_for(system, pc, 1e-3, 0.01, "rk4", True), True)))
@@ -161,7 +162,7 @@ def test_runtime_coefficients_swim_as_a_model_file_with_them(fish3d, mode: str) 
 def test_a_batch_of_cached_swims_is_the_swims_one_by_one(fish3d) -> None:
     """``batch=2`` maps the swim with its time-only terms over two parameter sets."""
     model, dyn = fish3d
-    system = build_swim(model, dyn, wave_joint_motion(model, "helical"))
+    system = compose_swim(SwimSpec(model, dyn, wave_joint_motion(model, "helical")))
     p = wave_for(model.body_length_m, "helical", {"handedness": 1.0}).p
     ps = np.stack([system.params(p), system.params(p * [1, 1, 1, 1, 1.2, 1])], 1)
     x0 = np.stack([np.asarray(system.functions["initial"](np.zeros(6), ps[:, i])).ravel() for i in range(2)], 1)

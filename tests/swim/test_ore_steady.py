@@ -112,8 +112,8 @@ def test_cli_exit_1_when_a_cell_failed(monkeypatch, tmp_path, capsys):
 
 def test_drive_saturation_is_full_drive_on_the_dc_line():
     from symfish.model import load_model
+    from symfish.swim.servo import ServoModel
     from symfish.swim.simulate import SwimResult
-    from symfish.swim.system import ServoModel
 
     servo = ServoModel.from_model(load_model("paper_fish"))
     n, nj = 5, len(servo.stall_torque_N_m)

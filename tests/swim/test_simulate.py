@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 
 from symfish.infra.errors import SimulationError
+from symfish.swim.compose import compose_swim
+from symfish.swim.servo import ServoModel
 from symfish.swim.simulate import simulate
-from symfish.swim.system import ServoModel, build_swim
+from symfish.swim.spec import SwimSpec
 
 
 def _momentum(dyn, r):
@@ -17,7 +19,7 @@ def _momentum(dyn, r):
 
 
 def test_dry_fish_com_does_not_move(model, dry_dyn, no_hydro, motion, gait):
-    sysm = build_swim(model, dry_dyn, motion, hydro=no_hydro)
+    sysm = compose_swim(SwimSpec(model, dry_dyn, motion, hydro=no_hydro))
     r = simulate(sysm, gait, 5.0)
     drift = np.abs(r.com - r.com[0]).max()
     assert drift < 1e-8
@@ -25,7 +27,7 @@ def test_dry_fish_com_does_not_move(model, dry_dyn, no_hydro, motion, gait):
 
 
 def test_water_free_linear_momentum_is_conserved(model, dry_dyn, no_hydro, motion, gait):
-    sysm = build_swim(model, dry_dyn, motion, hydro=no_hydro)
+    sysm = compose_swim(SwimSpec(model, dry_dyn, motion, hydro=no_hydro))
     r = simulate(sysm, gait, 3.0)
     p = _momentum(dry_dyn, r)
     assert np.abs(p[:, :2]).max() < 1e-9  # zero at the start, stays zero
@@ -33,13 +35,13 @@ def test_water_free_linear_momentum_is_conserved(model, dry_dyn, no_hydro, motio
 
 
 def test_ideal_fluid_added_mass_conserves_impulse(model, dyn, no_hydro, motion, gait):
-    sysm = build_swim(model, dyn, motion, hydro=no_hydro)
+    sysm = compose_swim(SwimSpec(model, dyn, motion, hydro=no_hydro))
     r = simulate(sysm, gait, 3.0)
     assert np.abs(_momentum(dyn, r)[:, :3]).max() < 1e-9
 
 
 def test_symmetric_gait_swims_straight(model, dyn, motion, gait):
-    r = simulate(build_swim(model, dyn, motion), gait, 10.0)
+    r = simulate(compose_swim(SwimSpec(model, dyn, motion)), gait, 10.0)
     dx, dy = r.com[-1] - r.com[0]
     assert dx > 0.5  # swims forward (head first), ~0.15 m/s
     assert abs(dy) < 0.03 * dx
@@ -48,7 +50,7 @@ def test_symmetric_gait_swims_straight(model, dyn, motion, gait):
 
 
 def test_compiled_equals_interpreted(model, dyn, motion, gait):
-    sysm = build_swim(model, dyn, motion)
+    sysm = compose_swim(SwimSpec(model, dyn, motion))
     a = simulate(sysm, gait, 0.5, compiled=True)
     b = simulate(sysm, gait, 0.5, compiled=False)
     assert np.allclose(a.q, b.q, atol=1e-12) and np.allclose(a.tau, b.tau, atol=1e-10)
@@ -59,7 +61,7 @@ def test_servo_envelope_is_respected(model, dyn, motion, gait):
     fast = gait.copy()
     fast[3] = 2.5  # Hz: beyond what the servos can follow at this amplitude
     fast[4] = 20.0
-    r = simulate(build_swim(model, dyn, motion, mode="torque", servo=servo), fast, 4.0)
+    r = simulate(compose_swim(SwimSpec(model, dyn, motion, mode="torque", servo=servo)), fast, 4.0)
     ts, w = np.array(servo.stall_torque_N_m), np.array(servo.no_load_speed_rad_s)
     dqj = r.dq[:, 3:]
     driving = r.tau * dqj >= 0
@@ -70,8 +72,8 @@ def test_servo_envelope_is_respected(model, dyn, motion, gait):
 
 
 def test_torque_mode_tracks_a_slow_gait(model, dyn, motion, gait):
-    pres = simulate(build_swim(model, dyn, motion), gait, 6.0)
-    torq = simulate(build_swim(model, dyn, motion, mode="torque"), gait, 6.0)
+    pres = simulate(compose_swim(SwimSpec(model, dyn, motion)), gait, 6.0)
+    torq = simulate(compose_swim(SwimSpec(model, dyn, motion, mode="torque")), gait, 6.0)
     U_p, U_t = pres.mean_velocity(3.0)[0], torq.mean_velocity(3.0)[0]
     assert U_t == pytest.approx(U_p, rel=0.1)
 
@@ -80,7 +82,7 @@ def test_divergence_raises(model, dyn, motion, gait):
     """A forced RK4 step far beyond stability diverges; the error names model, time and state."""
     with pytest.raises(SimulationError, match=r"paper_fish \(torque mode\) diverged at t = .* q = "):
         simulate(
-            build_swim(model, dyn, motion, mode="torque"),
+            compose_swim(SwimSpec(model, dyn, motion, mode="torque")),
             gait,
             2.0,
             dt_s=0.2,
@@ -93,7 +95,7 @@ def test_divergence_raises(model, dyn, motion, gait):
 def test_batch_equals_single(model, dyn, motion, gait):
     from symfish.swim.simulate import simulate_batch
 
-    sysm = build_swim(model, dyn, motion, mode="torque")
+    sysm = compose_swim(SwimSpec(model, dyn, motion, mode="torque"))
     W = np.stack([gait, gait * np.array([1, 1, 1, 1.5, 0.5])])
     batch = simulate_batch(sysm, W, 2.0, dt_s=5e-3, output_dt_s=0.05)
     for w, b in zip(W, batch, strict=True):

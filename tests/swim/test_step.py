@@ -51,9 +51,10 @@ def test_step_from_the_stiffness(model, bound, stiffness, step):
 
 def test_dt_is_a_bound_not_a_requirement(model, dyn, motion, gait):
     """A 0.2 s bound on the paper fish swims at its stable step and matches a 1 ms swim."""
-    from symfish.swim.system import build_swim
+    from symfish.swim.compose import compose_swim
+    from symfish.swim.spec import SwimSpec
 
-    sysm = build_swim(model, dyn, motion, mode="torque")
+    sysm = compose_swim(SwimSpec(model, dyn, motion, mode="torque"))
     coarse = simulate(sysm, gait, 3.0, dt_s=0.2, output_dt_s=0.2, compiled=False)
     fine = simulate(sysm, gait, 3.0, dt_s=1e-3, output_dt_s=0.2, compiled=False)
     assert coarse.meta["method"] == "rosw" and coarse.meta["dt_s"] <= 1 / 54  # no f known: 1 Hz; RK4 < 0.01
@@ -112,10 +113,11 @@ def test_p2p_inputs_are_refused_before_any_swim(kw, field):
 
 
 def test_a_swim_longer_than_the_sample_limit_is_refused(model, dyn, motion, gait):
-    from symfish.swim.system import build_swim
+    from symfish.swim.compose import compose_swim
+    from symfish.swim.spec import SwimSpec
 
     with pytest.raises(SimulationError, match=str(MAX_SAMPLES)):
-        simulate(build_swim(model, dyn, motion), gait, 1e6)
+        simulate(compose_swim(SwimSpec(model, dyn, motion)), gait, 1e6)
 
 
 def test_fast_gait_power_is_not_aliased():

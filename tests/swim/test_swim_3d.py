@@ -2,7 +2,7 @@
 
 Every swim here runs CasADi's virtual machine (``compiled=False``: no C
 compile in a test) at a fixed 1 ms RK4 step, through the same
-``build_swim``/``simulate`` path as every swim.
+``SwimSpec``/``compose_swim``/``simulate`` path as every swim.
 
 * a planar gait on an up-down-symmetric, neutrally buoyant fish on the 6-DOF
   base stays in its plane and reproduces the planar swim (x, y, ψ);
@@ -37,9 +37,11 @@ from symfish.compile import compile_dynamics
 from symfish.derive import derive_dynamics
 from symfish.infra.errors import SimulationError
 from symfish.model import bundled_model_path, load_model, parse_model
+from symfish.swim.compose import compose_swim
 from symfish.swim.motion import chord_joint_motion, ramped, scaled_family
+from symfish.swim.servo import ServoModel
 from symfish.swim.simulate import rollout, simulate, step_for
-from symfish.swim.system import ServoModel, build_swim
+from symfish.swim.spec import SwimSpec
 from symfish.swim.track import link_track, swim_dataset
 from symfish.water.hydro import HydroOptions, build_hydro, default_coefficients
 
@@ -153,7 +155,7 @@ def test_planar_gait_on_6dof_base_stays_in_plane_and_matches_planar(mode: str, d
     runs = {}
     for m in (planar, spatial):
         dyn = compile_dynamics(derive_dynamics(m))
-        runs[m.base] = simulate(build_swim(m, dyn, motion, mode=mode), gait, duration, **RK4)
+        runs[m.base] = simulate(compose_swim(SwimSpec(m, dyn, motion, mode=mode)), gait, duration, **RK4)
     p, s = runs["planar"], runs["6dof"]
     assert s.com.shape[1] == 3 and p.com.shape[1] == 2
     assert np.abs(p.com[-1] - p.com[0]).max() > 0.005  # it swims
@@ -181,7 +183,7 @@ def _righting_swim(table: dict, hydro: str, duration: float = 2.0) -> tuple[np.n
     model = parse_model(table)
     dyn = compile_dynamics(derive_dynamics(model))
     Q = {"none": _zero_hydro(dyn.n_q), "full": build_hydro(model, dyn)}[hydro]
-    system = build_swim(model, dyn, _motion(1), hydro=Q)
+    system = compose_swim(SwimSpec(model, dyn, _motion(1), hydro=Q))
     r = simulate(system, [0.0], duration, pose=(0, 0, 0, 0, 0, 0.05), output_dt_s=1e-3, **RK4)
     return r.t, r.q[:, 5]
 
@@ -278,7 +280,7 @@ def _gait_3d() -> ca.Function:
 def test_driven_dry_fish_conserves_momentum(speed: float) -> None:
     """3-D gait, no water, no gravity: p and L constant; from zero momentum the COM stays fixed."""
     model, dyn = _dry_paper_fish_3d(0.0)
-    system = build_swim(model, dyn, _gait_3d(), hydro=_zero_hydro(dyn.n_q))
+    system = compose_swim(SwimSpec(model, dyn, _gait_3d(), hydro=_zero_hydro(dyn.n_q)))
     p = system.params([0.4])
     x0 = np.asarray(system.functions["probe"](0.0, np.zeros(6), speed, p)).ravel()
     choice = step_for(system, p, 1e-3, 0.01, "rk4", compiled=False)
@@ -304,7 +306,7 @@ def test_passive_dry_fish_keeps_its_energy() -> None:
     t, p = ca.SX.sym("t"), ca.SX.sym("p", 1)
     start = _motion(4, ca.DM([0.3, -0.2, 0.5, 0.1]) + t * ca.DM([1.5, -1.0, 2.0, 0.8]), p, t)
     servo = ServoModel((1.0,) * 4, (1e300,) * 4, (1.0,) * 4, kp_N_m_rad=0.0, kd_N_m_s_rad=0.0)
-    system = build_swim(model, dyn, start, mode="torque", hydro=_zero_hydro(dyn.n_q), servo=servo)
+    system = compose_swim(SwimSpec(model, dyn, start, mode="torque", hydro=_zero_hydro(dyn.n_q), servo=servo))
     r = simulate(system, [0.0], 1.0, pose=(0, 0, 0, 0.3, 0.2, 0.1), **RK4)
     assert np.abs(r.tau).max() < 1e-250  # passive
     E = np.array([float(sum(dyn.energy(a, b))) for a, b in zip(r.q, r.dq, strict=True)])
@@ -331,7 +333,7 @@ def test_sinking_speed_matches_the_analytic_terminal_velocity() -> None:
     model = parse_model(table)
     dyn = compile_dynamics(derive_dynamics(model))
     opts = HydroOptions(trailing_edge=False)
-    system = build_swim(model, dyn, _motion(1), hydro=build_hydro(model, dyn, opts))
+    system = compose_swim(SwimSpec(model, dyn, _motion(1), hydro=build_hydro(model, dyn, opts)))
     r = simulate(system, [0.0], 4.0, **RK4)
     W = G * 2 * (LINK_MASS - RHO * 0.8 * LINK_MASS / RHO)
     K = W / (0.5 * RHO * 1.5 * sy * 2 * LENGTH)
@@ -355,7 +357,7 @@ def test_pitching_past_85_degrees_is_refused_with_time_and_state() -> None:
     table["links"][0]["buoyancy_centre_m"] = [0.15, 0.0, 0.0]  # at the nose
     model = parse_model(table)
     dyn = compile_dynamics(derive_dynamics(model))
-    system = build_swim(model, dyn, _motion(1), hydro=_zero_hydro(dyn.n_q))
+    system = compose_swim(SwimSpec(model, dyn, _motion(1), hydro=_zero_hydro(dyn.n_q)))
     with pytest.raises(SimulationError) as err:
         simulate(system, [0.0], 5.0, pose=(0, 0, 0, 0, 0, 0.01), **RK4)
     text = str(err.value)
@@ -380,8 +382,8 @@ def test_runtime_coefficients_on_a_6dof_fish() -> None:
         assert np.abs(a - b).max() <= 1e-12 * np.abs(a).max()
     t, p = ca.SX.sym("t"), ca.SX.sym("p", 1)
     gait = _motion(4, p[0] * ca.vertcat(ca.sin(7 * t), 0.3 * ca.sin(7 * t), 1.5 * ca.sin(7 * t - 1.2), 0), p, t)
-    plain = simulate(build_swim(model, dyn, gait), [0.3], 0.5, **RK4)
-    system = build_swim(model, dyn, gait, coefficients=True)
+    plain = simulate(compose_swim(SwimSpec(model, dyn, gait)), [0.3], 0.5, **RK4)
+    system = compose_swim(SwimSpec(model, dyn, gait, coefficients=True))
     same = simulate(system, [0.3], 0.5, **RK4)
     assert np.abs(same.q - plain.q).max() <= 1e-10
     c = system.params([0.3], coefficients=c0 * np.array([1.0, 2.0, 1.0, 1.0]))
