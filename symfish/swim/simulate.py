@@ -22,26 +22,17 @@ import numpy as np
 
 from symfish.infra.errors import SimulationError
 from symfish.swim.integrator import build_integrator, cvodes_chunk
-from symfish.swim.result import SwimResult, truncate_at_target
-from symfish.swim.samples import MAX_SAMPLES, PITCH_LIMIT_RAD, check_samples, result_from_outputs, sample_count
+from symfish.swim.result import SwimResult
+from symfish.swim.result import truncate_at_target as truncate_at_target
+from symfish.swim.samples import MAX_SAMPLES as MAX_SAMPLES
+from symfish.swim.samples import PITCH_LIMIT_RAD as PITCH_LIMIT_RAD
+from symfish.swim.samples import check_samples, result_from_outputs, sample_count
 from symfish.swim.step import RK4_FLOOR_S, RK4_FLOOR_VM_S, StepChoice, choose_step
 from symfish.swim.swimmer import SwimSystem
 
-__all__ = [
-    "SwimResult",
-    "build_integrator",
-    "simulate",
-    "simulate_batch",
-    "truncate_at_target",
-    "result_from_outputs",
-    "rollout",
-    "step_for",
-    "cvodes_chunk",
-    "sample_count",
-    "MAX_SAMPLES",
-    "CHUNK_SAMPLES",
-    "PITCH_LIMIT_RAD",
-]
+#: what this module defines; the names it had before the split (``SwimResult``,
+#: ``build_integrator``, ``result_from_outputs``, ``sample_count``, …) are still importable from it
+__all__ = ["CHUNK_SAMPLES", "rollout", "simulate", "simulate_batch", "step_for"]
 
 #: Samples per compiled call of a chunked rollout.
 CHUNK_SAMPLES = 2000

@@ -27,26 +27,19 @@ from symfish.compile.functions import Dynamics
 from symfish.model import FishModel
 from symfish.swim.compose import compose_swim
 from symfish.swim.control import HeadingController
-from symfish.swim.ldl import ldl_factor, ldl_solve, spd_solve
-from symfish.swim.options import MODES
-from symfish.swim.outputs import fish_com, position_rows
+from symfish.swim.ldl import ldl_factor as ldl_factor
+from symfish.swim.ldl import ldl_solve as ldl_solve
+from symfish.swim.ldl import spd_solve as spd_solve
+from symfish.swim.options import MODES as MODES
+from symfish.swim.outputs import fish_com as fish_com
+from symfish.swim.outputs import position_rows as position_rows
 from symfish.swim.servo import ServoModel
 from symfish.swim.spec import SwimSpec
 from symfish.swim.swimmer import SwimSystem
 
-__all__ = [
-    "ServoModel",
-    "SwimSpec",
-    "SwimSystem",
-    "build_swim",
-    "compose_swim",
-    "fish_com",
-    "position_rows",
-    "spd_solve",
-    "ldl_factor",
-    "ldl_solve",
-    "MODES",
-]
+#: what this module defines; the names it had before the parts moved out (``ServoModel``,
+#: ``SwimSystem``, ``fish_com``, ``position_rows``, ``MODES``, the LDLᵀ solves) are still importable from it
+__all__ = ["build_swim"]
 
 
 def build_swim(
