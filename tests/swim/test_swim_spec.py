@@ -20,7 +20,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from symfish.errors import SimulationError
+from symfish.infra.errors import SimulationError
 from symfish.swim.compose import compose_swim
 from symfish.swim.control import HeadingController
 from symfish.swim.servo import ServoModel
