@@ -37,10 +37,11 @@ demo: $(RUNTIME)
 	$(VENV)/bin/symfish demo --out $(DEMO_DIR)
 
 # The whole suite, one test file per worker process (pytest-xdist; a file's module fixtures
-# are built once), as many workers as cores, at most 4. The notebooks run once, in
-# tests/test_docs.py's build of the site.
+# are built once), as many workers as cores, at most 4, the longest files first (tests/conftest.py
+# orders them; --no-loadscope-reorder keeps that order). The notebooks run once, two at a time,
+# in tests/test_docs.py's build of the site.
 test: $(STAMP) apt
-	$(PY) -m pytest tests -n auto --maxprocesses 4 --dist loadfile
+	$(PY) -m pytest tests -n auto --maxprocesses 4 --dist loadfile --no-loadscope-reorder
 
 # The documentation site (docs/, Sphinx): executes the notebooks, warnings are errors.
 docs: $(STAMP)

@@ -43,6 +43,9 @@ myst_heading_anchors = 3
 
 # Notebooks: executed once per build (a fresh kernel each), a failing cell fails the build.
 nb_execution_mode = os.environ.get("SYMFISH_DOCS_EXECUTE", "force")
+# "cache": outputs from the jupyter-cache at $SYMFISH_DOCS_CACHE where they match (tests/test_docs.py
+# fills one in parallel first), a notebook not found there is executed here
+nb_execution_cache_path = os.environ.get("SYMFISH_DOCS_CACHE", "")
 nb_execution_timeout = 900
 nb_execution_raise_on_error = True
 nb_execution_show_tb = True

@@ -37,3 +37,26 @@ def paper_replay():
     from tests.helpers.identify import FPS
 
     return build_replay(load_model("paper_fish"), FPS, order=1, substeps=2, compiled=False)
+
+
+#: the test files that take longest (measured on 2 cores), in that order: `make test` (xdist
+#: --dist loadfile --no-loadscope-reorder) starts them first, so no long file is left running
+#: alone at the end while the other workers idle. Every other file keeps its collection order.
+LONG_FILES = (
+    "tests/test_docs.py",
+    "tests/compile/test_simd.py",
+    "tests/package/test_wheel.py",
+    "tests/test_readme.py",
+    "tests/cli/test_cli_swim.py",
+    "tests/interop/test_round_trip.py",
+    "tests/swim/test_level_frame.py",
+    "tests/optimize/test_opt_3d.py",
+    "tests/optimize/test_opt_solve.py",
+    "tests/cli/test_cli_demo.py",
+)
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """The long files first (a stable sort: within a file, and among the rest, the order is unchanged)."""
+    rank = {name: i for i, name in enumerate(LONG_FILES)}
+    items.sort(key=lambda item: rank.get(item.nodeid.split("::", 1)[0], len(rank)))

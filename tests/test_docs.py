@@ -1,15 +1,17 @@
 """The documentation site builds with no warning, and what it generates from the code is whole.
 
-``test_the_site_builds_without_warnings`` runs ``sphinx-build -W --keep-going -n``
-(warnings and unresolved references are errors) into a scratch folder; the
-build executes every notebook once (myst-nb, a fresh kernel each) and a cell
-that raises fails it, so this test is also the notebooks' test. No network:
-the configuration has no intersphinx.
+``test_the_site_builds_without_warnings`` executes every notebook once (a fresh
+kernel each, two at a time: ``tests.helpers.docs``) into a scratch jupyter-cache,
+and a cell that raises fails it, so this test is also the notebooks' test; then
+it runs ``sphinx-build -W --keep-going -n`` (warnings and unresolved references
+are errors) into a scratch folder, rendering the notebooks with those outputs
+(myst-nb's ``cache`` mode). No network: the configuration has no intersphinx.
 """
 
 from __future__ import annotations
 
 import importlib.util
+import json
 import os
 import subprocess
 import sys
@@ -17,6 +19,11 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
+#: the notebooks as the site reads them (docs/notebooks links to notebooks/), the longest first
+#: so that neither process of the pool is left with a long one at the end
+NOTEBOOKS = sorted(
+    (DOCS / "notebooks").glob("*.ipynb"), key=lambda p: (p.name not in ("03_swim.ipynb", "04_optimize.ipynb"), p.name)
+)
 
 
 def _extension(name: str):
@@ -60,8 +67,26 @@ def test_every_public_module_is_in_the_api_reference():
     assert not missing, f"add to a page in docs/api/: {missing}"
 
 
+def _execute_notebooks(cache: Path, env: dict[str, str]) -> None:
+    """Every notebook executed (two at a time) into the jupyter-cache ``cache``; a failing cell fails the test."""
+    done = subprocess.run(
+        [sys.executable, "-m", "tests.helpers.docs", str(cache), *map(str, NOTEBOOKS)],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=3000,
+    )
+    assert done.returncode == 0, done.stderr[-20000:]
+    report = json.loads(done.stdout.splitlines()[-1])
+    assert not report["failed"], "\n\n".join(f"{uri}:\n{tb[-8000:]}" for uri, tb in report["failed"].items())
+    assert len(report["seconds"]) == len(NOTEBOOKS), report
+
+
 def test_the_site_builds_without_warnings(tmp_path):
-    env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg", "SYMFISH_DOCS_EXECUTE": "force"}
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
+    _execute_notebooks(tmp_path / "jupyter-cache", env)
+    env.update(SYMFISH_DOCS_EXECUTE="cache", SYMFISH_DOCS_CACHE=str(tmp_path / "jupyter-cache"))
     run = subprocess.run(
         [
             sys.executable,
