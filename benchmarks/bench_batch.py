@@ -58,7 +58,7 @@ from symfish.compile.build import build_dynamics
 from symfish.compile.rnea import build_rnea
 from symfish.interop.urdf import urdf_text
 from symfish.model import FishModel, load_model, parse_model
-from symfish.reference import pinocchio_chain as reference_chain
+from symfish.reference.pinocchio import pinocchio_chain as reference_chain
 
 __all__ = ["main", "chain_model", "pinocchio_chain", "urdf_text", "adam_inverse_dynamics", "trig_floor", "machine_info"]
 
@@ -148,7 +148,7 @@ def chain_model(n: int) -> FishModel:
 
 
 def pinocchio_chain(model: FishModel):
-    """The rigid chain in Pinocchio: its URDF parser on symfish's URDF export (:mod:`symfish.reference`)."""
+    """The rigid chain in Pinocchio: its URDF parser on symfish's URDF export (:mod:`symfish.reference.pinocchio`)."""
     return reference_chain(model)
 
 

@@ -33,10 +33,10 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from symfish.model import load_model  # noqa: E402
+from symfish.studies.ore import SweepSpec, run_sweep, sweep_params  # noqa: E402
+from symfish.studies.ore_result import STEADY  # noqa: E402
 from symfish.swim import run_swim  # noqa: E402
 from symfish.swim.fish import build_fish  # noqa: E402
-from symfish.swim.ore import SweepSpec, run_sweep, sweep_params  # noqa: E402
-from symfish.swim.ore_result import STEADY  # noqa: E402
 from symfish.swim.settle import simulate_until_steady  # noqa: E402
 from symfish.waves import wave_for  # noqa: E402
 

@@ -26,10 +26,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from symfish.studies.ore import SweepSpec, run_sweep, sweep_params, sweep_step  # noqa: E402
+from symfish.studies.ore_cells import round_s  # noqa: E402
+from symfish.studies.ore_result import STEADY  # noqa: E402
 from symfish.swim.fish import build_fish  # noqa: E402
-from symfish.swim.ore import SweepSpec, run_sweep, sweep_params, sweep_step  # noqa: E402
-from symfish.swim.ore_cells import round_s  # noqa: E402
-from symfish.swim.ore_result import STEADY  # noqa: E402
 from symfish.swim.simulate import build_integrator  # noqa: E402
 
 DATA = Path(__file__).resolve().parents[1] / "tests" / "data"

@@ -49,10 +49,10 @@ import numpy as np  # noqa: E402
 
 from symfish.compile.build import build_dynamics  # noqa: E402
 from symfish.model import load_model  # noqa: E402
+from symfish.studies.ore import SweepSpec, run_sweep  # noqa: E402
 from symfish.swim.compose import compose_swim  # noqa: E402
 from symfish.swim.fish import SwimWave, build_fish, wave_params  # noqa: E402
 from symfish.swim.motion import chord_joint_motion, ramped, wave_joint_motion  # noqa: E402
-from symfish.swim.ore import SweepSpec, run_sweep  # noqa: E402
 from symfish.swim.simulate import CHUNK_SAMPLES, build_integrator, simulate  # noqa: E402
 from symfish.swim.spec import SwimSpec  # noqa: E402
 from symfish.swim.step import choose_step  # noqa: E402
@@ -110,7 +110,7 @@ def bench_swims(model: str) -> float:
 
 def bench_mujoco(symfish_wall: float) -> None:
     try:
-        from symfish.swim.mujoco_check import mujoco_swim
+        from symfish.reference.mujoco import mujoco_swim
     except ImportError:
         emit(bench="mujoco_rollout_60s", skipped="mujoco not installed")
         return
@@ -192,7 +192,7 @@ def bench_swims_3d(wave: str = "hand") -> float:
             pitch_roll_range_deg=[round(float(np.degrees(np.ptp(r.q[:, k]))), 2) for k in (4, 5)],
         )
     try:
-        from symfish.swim.mujoco_check import mujoco_swim
+        from symfish.reference.mujoco import mujoco_swim
     except ImportError:
         emit(bench="mujoco_rollout_3d_60s", skipped="mujoco not installed")
         return walls["prescribed"]

@@ -6,9 +6,9 @@ from pathlib import Path
 
 import pytest
 
-from symfish.band import clip_range, fitted_band, keep_in_band
 from symfish.infra.errors import ScenarioError
 from symfish.model import load_model
+from symfish.model.band import clip_range, fitted_band, keep_in_band
 from symfish.optimize.scenario import load_scenario
 
 OCP = Path(__file__).resolve().parents[1] / "ocp"
@@ -72,7 +72,7 @@ def test_the_calibrated_cruise_keeps_f_in_the_band_unless_widened(tmp_path):
 def test_p2p_and_sweep_say_what_they_keep():
     from symfish.cli.p2p import _in_band as p2p_band
     from symfish.cli.sweep import _in_band as sweep_band
-    from symfish.swim import SweepSpec
+    from symfish.studies import SweepSpec
 
     out = Printed()
     model = str(OCP / "models" / "srl_tendon_fish-calibrated.toml")
@@ -91,7 +91,7 @@ def test_p2p_and_sweep_say_what_they_keep():
 
 def test_the_ore_map_outlines_the_calibrated_band():
     from symfish.infra.plots import plt
-    from symfish.swim.ore_plots import _mark_band
+    from symfish.studies.ore_plots import _mark_band
 
     fig, ax = plt.subplots()
     _mark_band(ax, CALIBRATED)

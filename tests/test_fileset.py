@@ -15,10 +15,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import symfish.swim.ore_plots as ore_plots
+import symfish.studies.ore_plots as ore_plots
 from symfish.infra.errors import ExportError
 from symfish.infra.fileset import FileSet, check_set
-from symfish.swim.ore_result import ORESweep, SweepSpec
+from symfish.studies.ore_result import ORESweep, SweepSpec
 
 ROOT = Path(__file__).resolve().parents[1]
 F, LAM = np.array([0.5, 1.0, 1.5]), np.array([1.2, 1.7])
@@ -82,8 +82,8 @@ def test_foreign_files_kept_and_stale_staging_removed(tmp_path):
 WRITER = textwrap.dedent("""
     import sys, numpy as np
     from pathlib import Path
-    from symfish.swim.ore_plots import write_sweep
-    from symfish.swim.ore_result import ORESweep, SweepSpec
+    from symfish.studies.ore_plots import write_sweep
+    from symfish.studies.ore_result import ORESweep, SweepSpec
     F, LAM = np.array([0.5, 1.0, 1.5]), np.array([1.2, 1.7])
     out, k = Path(sys.argv[1]), 0
     while True:
@@ -182,7 +182,7 @@ def test_a_live_writers_staging_is_kept_by_another_run(tmp_path):
 
 def test_a_sweep_removes_stale_staging_before_it_computes(tmp_path, monkeypatch):
     """Fails before: only a sweep that got as far as writing its files cleaned up."""
-    import symfish.swim.ore as ore
+    import symfish.studies.ore as ore
 
     stale = tmp_path / f".ore.staging-{os.getpid()}-old"
     stale.mkdir()

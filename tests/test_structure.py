@@ -10,101 +10,15 @@ that its module (or, for a CLI verb, the command line) has not loaded yet.
 from __future__ import annotations
 
 import ast
-import graphlib
 import subprocess
 import sys
 from pathlib import Path
 
-import symfish
 from symfish.cli import VERBS
-
-PACKAGE = Path(symfish.__file__).parent
+from tests.helpers.imports import find_cycles, from_target, import_graph, import_target, lazy_names, module_files
 
 #: cycles another change removes; a stale entry fails the test (the sweep writer's is gone)
 KNOWN_CYCLES: set[frozenset[str]] = set()
-
-
-def module_files() -> dict[str, Path]:
-    """Dotted module name → file, for every module of the package."""
-    out = {}
-    for path in sorted(PACKAGE.rglob("*.py")):
-        parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
-        if parts[-1] == "__init__":
-            parts.pop()
-        out[".".join(parts)] = path
-    return out
-
-
-def _target(module: str, is_package: bool, node: ast.ImportFrom) -> str:
-    if not node.level:
-        return node.module or ""
-    base = module.split(".") if is_package else module.split(".")[:-1]
-    base = base[: len(base) - node.level + 1]
-    return ".".join(base + ([node.module] if node.module else []))
-
-
-def lazy_targets(node: ast.AST) -> set[str]:
-    """The modules a ``lazy_exports(__name__, {module: names}, first=(...))`` call imports on use."""
-    if not (isinstance(node, ast.Call) and getattr(node.func, "id", None) == "lazy_exports"):
-        return set()
-    found = set()
-    for arg in [*node.args[1:], *(k.value for k in node.keywords)]:
-        keys = arg.keys if isinstance(arg, ast.Dict) else getattr(arg, "elts", [])
-        found.update(k.value for k in keys if isinstance(k, ast.Constant) and isinstance(k.value, str))
-    return found
-
-
-def lazy_names() -> dict[str, dict[str, str]]:
-    """Package → {name: the module it is lazily exported from} (see :mod:`symfish.infra.lazy`)."""
-    out: dict[str, dict[str, str]] = {}
-    for name, path in module_files().items():
-        if path.name != "__init__.py":
-            continue
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-            if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "lazy_exports":
-                exports = node.args[1]
-                for key, value in zip(exports.keys, exports.values, strict=True):
-                    out.setdefault(name, {}).update({e.value: key.value for e in value.elts})
-    return out
-
-
-def _from_target(base: str, alias: str, files: dict[str, Path], lazy: dict[str, dict[str, str]]) -> str:
-    """The module ``from base import alias`` loads: a submodule, a lazy export's module, or base."""
-    if f"{base}.{alias}" in files:
-        return f"{base}.{alias}"
-    return lazy.get(base, {}).get(alias, base)
-
-
-def import_graph() -> dict[str, set[str]]:
-    """Module → the symfish modules it imports anywhere in its body, lazily exported ones
-    included (itself excluded)."""
-    files, lazy = module_files(), lazy_names()
-    graph: dict[str, set[str]] = {}
-    for name, path in files.items():
-        edges = set()
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-            edges |= lazy_targets(node)
-            if isinstance(node, ast.Import):
-                edges.update(alias.name for alias in node.names)
-            elif isinstance(node, ast.ImportFrom):
-                base = _target(name, path.name == "__init__.py", node)
-                edges.update(_from_target(base, alias.name, files, lazy) for alias in node.names)
-        graph[name] = {e for e in edges if e in files and e != name}
-    return graph
-
-
-def find_cycles(graph: dict[str, set[str]]) -> list[list[str]]:
-    """Cycles of ``graph``: one per strongly connected tangle, found by breaking an edge at a time."""
-    graph = {k: set(v) for k, v in graph.items()}
-    cycles = []
-    while True:
-        try:
-            graphlib.TopologicalSorter(graph).prepare()
-            return cycles
-        except graphlib.CycleError as exc:
-            cycle = exc.args[1]  # [a, ..., a], each importing the one before it
-            cycles.append(cycle)
-            graph[cycle[1]].discard(cycle[0])
 
 
 def test_the_cycle_finder_finds_a_planted_cycle() -> None:
@@ -163,8 +77,8 @@ def _names(
 ) -> set[str]:
     if isinstance(node, ast.Import):
         return {alias.name for alias in node.names}
-    base = _target(module, is_package, node)
-    return {_from_target(base, a.name, files, lazy) for a in node.names}
+    base = import_target(module, is_package, node)
+    return {from_target(base, a.name, files, lazy) for a in node.names}
 
 
 class _Imports(ast.NodeVisitor):
@@ -287,9 +201,9 @@ def test_in_function_imports_only_defer_heavy_packages() -> None:
 
 def test_the_deferral_check_sees_a_heavy_import() -> None:
     found = {(m, dep): defers for m, _, dep, defers in deferred_imports()}
-    assert found[("symfish.swim.mujoco_check", "mujoco")] == {"mujoco"}
-    assert found[("symfish.cli.swim", "symfish.model")] == {"symfish.model"}  # a verb's work, off the start
-    assert "symfish.model" not in cli_start_modules() and "symfish.cli.console" in cli_start_modules()
+    assert found[("symfish.reference.mujoco", "mujoco")] == {"mujoco"}
+    assert found[("symfish.cli.swim", "symfish.model.read")] == {"symfish.model.read"}  # a verb's work, off the start
+    assert "symfish.model.read" not in cli_start_modules() and "symfish.cli.console" in cli_start_modules()
 
 
 def test_the_cli_start_up_is_what_the_check_assumes() -> None:

@@ -88,7 +88,7 @@ MEANING: dict[str, str] = {
     "joints[].calibration.min_us": "Smallest pulse ever exported or sent (µs).",
     "joints[].calibration.max_us": "Largest pulse ever exported or sent (µs).",
     "joints[].calibration.deadband_us": "The servo's dead band (µs).",
-    "markers": "Optional: which tracked markers the fish's recordings hold (`symfish.marker_layout`).",
+    "markers": "Optional: which tracked markers the fish's recordings hold (`symfish.model.markers`).",
     "markers.positions_m": "Each marker's distance behind marker 0 along the straight body (m), in "
     "column order, non-decreasing, 2 to 64 of them.",
     "markers.tolerance_m": "How far a recording's median marker distances may be off (m, RMS).",
@@ -123,7 +123,7 @@ def _range(lo, hi, strict_lo: bool = False) -> str:
 
 @contextmanager
 def _recording(fields: dict[str, Field], servo_names: set[str], accepted: list[str], label: str):
-    from symfish.validate import Reader
+    from symfish.model.validate import Reader
 
     saved = {
         name: getattr(Reader, name)

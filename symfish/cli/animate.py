@@ -29,7 +29,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from symfish.swim.animate import animate_file
+    from symfish.studies.animate import animate_file
 
     console = make_console()
     with console.status(f"animating {args.result}"):

@@ -52,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
     from symfish.compile.build import build_dynamics, jit_dynamics, write_codegen
     from symfish.derive.dynamics import derive_dynamics
     from symfish.derive.inspect import show
-    from symfish.model import load_model
+    from symfish.model.read import load_model
 
     console = make_console()
     orphans = [flag for flag, given in (("--latex", args.latex), ("--symbolic", args.symbolic)) if given]

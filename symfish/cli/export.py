@@ -21,16 +21,17 @@ from rich.console import Console
 
 from symfish.cli.args import positive_float, positive_int
 from symfish.cli.console import make_console
-from symfish.cli.gait import add_gait_arguments, gait_options, print_check, wave_from_args
 from symfish.cli.progress import step
+from symfish.cli.show import print_check, print_table_notes
+from symfish.cli.wave_args import add_gait_arguments, gait_options, wave_from_args
 from symfish.export.firmware import MCUS, boards_for, check_playable, unplayable_reasons
 from symfish.export.options import TABLE_FORMATS
 from symfish.link.boards import board_help
 
 if TYPE_CHECKING:
-    from symfish.export import GaitTable, SetpointTable
+    from symfish.export.table import SetpointTable
 
-__all__ = ["add_parser", "run", "print_table_notes", "GAIT_RATE_HZ"]
+__all__ = ["add_parser", "run", "GAIT_RATE_HZ"]
 
 #: Gait samples per second used to build the table (resampled to the table rate).
 GAIT_RATE_HZ = 1000.0
@@ -66,13 +67,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     return p
 
 
-def print_table_notes(console: Console, gt: GaitTable) -> None:
-    """The notes of a table (stretched period, exported on clip or on the free-swim check)."""
-    for note in gt.notes:
-        style = "yellow" if "exceed" in note or "fails" in note or "despite" in note else None
-        console.print(("warning: " if style else "") + note, style=style, highlight=False, soft_wrap=True)
-
-
 def _check_uploadable(console: Console, table: SetpointTable, mcu: str | None) -> None:
     """CSV/JSON are for uploads: refuse for ``--mcu``'s board, else warn if no board takes it."""
     if mcu is not None:
@@ -87,9 +81,10 @@ def _check_uploadable(console: Console, table: SetpointTable, mcu: str | None) -
 
 
 def run(args: argparse.Namespace) -> int:
-    from symfish.export import clipped_count, gait_table, write_table
-    from symfish.export.formats import format_for_path
-    from symfish.model import load_model
+    from symfish.export.calibrate import clipped_count
+    from symfish.export.formats import format_for_path, write_table
+    from symfish.export.gait_tables import gait_table
+    from symfish.model.read import load_model
 
     console = make_console()
     model = load_model(args.model)

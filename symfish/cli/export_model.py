@@ -38,7 +38,7 @@ def format_of(fmt: str | None, out: str | None) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from symfish.model import load_model
+    from symfish.model.read import load_model
 
     model = load_model(args.model)
     fmt = format_of(args.format, args.out)

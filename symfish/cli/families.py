@@ -26,6 +26,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def family_table(name: str) -> Table:
     """One family's parameters: name, unit, allowed range, default (the default wave's, if it is)."""
+
     from symfish.waves import WAVE_NUMBER, family_defaults, get_family
 
     fam = get_family(name)
@@ -44,6 +45,7 @@ def family_table(name: str) -> Table:
 
 
 def _defaults_line(name: str) -> str:
+
     from symfish.waves import WAVE_NUMBER, family_defaults, get_family
 
     fam = get_family(name)
@@ -61,6 +63,7 @@ def _defaults_line(name: str) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+
     from symfish.waves import families, get_family
 
     console = make_console()

@@ -1,4 +1,4 @@
-"""``symfish identify`` and ``symfish predict``: calibrate a model on marker recordings, predict speeds.
+"""``symfish identify``: calibrate a model on marker recordings (``symfish predict`` is :mod:`symfish.cli.predict`).
 
 The jobs are :func:`symfish.identify.run.run_identify` and :func:`~symfish.identify.run.run_predict`;
 this module parses arguments and prints.
@@ -12,57 +12,10 @@ from pathlib import Path
 from rich.console import Console
 from rich.table import Table
 
-from symfish.cli.args import positive_float
 from symfish.cli.console import make_console
-from symfish.infra.errors import MarkerError
+from symfish.cli.recordings import add_recording_arguments
 
-__all__ = ["add_parser", "add_predict_parser", "run", "run_predict_cli", "add_recording_arguments"]
-
-
-def _arg(parser: str):  # symfish.markers.read.<parser>, called on the option's text; MarkerError → argparse
-    def convert(text: str):
-        from symfish.markers import read  # NumPy: loaded only when the option is given
-
-        try:
-            return getattr(read, parser)(text)
-        except MarkerError as exc:
-            raise argparse.ArgumentTypeError(str(exc)) from None
-
-    return convert
-
-
-def add_recording_arguments(p: argparse.ArgumentParser) -> None:
-    """MODEL, --markers (one or more files; repeatable), --fps, --scale, --head, --repair."""
-    p.add_argument("model", help="model file or bundled name (e.g. srl_tendon_fish)")
-    p.add_argument(
-        "--markers",
-        action="extend",
-        nargs="+",
-        required=True,
-        metavar="CSV",
-        help="tracker CSV (frames × x0,y0,x1,y1,…); several recordings as --markers A.csv B.csv "
-        "or --markers A.csv --markers B.csv",
-    )
-    p.add_argument("--fps", type=positive_float, required=True, help="frame rate (frames/s)")
-    p.add_argument(
-        "--scale",
-        type=_arg("parse_scale"),
-        default=None,
-        metavar="I,J=METRES",
-        help="markers I and J are METRES apart (files in pixels); omit for files in metres",
-    )
-    p.add_argument(
-        "--head",
-        type=_arg("parse_pair"),
-        default=(0, 1),
-        metavar="FRONT,REAR",
-        help="the head's front (nose) and rear markers (default 0,1)",
-    )
-    p.add_argument(
-        "--repair",
-        action="store_true",
-        help="interpolate lost or jumping markers (counts reported) instead of refusing the file",
-    )
+__all__ = ["add_parser", "run"]
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -95,20 +48,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         "force ∝ U^1.5), ittc57 or transition (a body's Cf(Re) times its form factor); friction = "
         "the multiple of the law's smooth-plate value; default the model file's",
     )
-    return p
-
-
-def add_predict_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    p = sub.add_parser(
-        "predict",
-        help="swim a model with measured kinematics; measured vs predicted speed",
-        description="Replays each recording's body motion on MODEL and compares the cruising "
-        "speed (head-marker midpoint along the head axis) with the measured one.",
-    )
-    add_recording_arguments(p)
-    p.add_argument("--json", default=None, metavar="FILE", help="write the table as JSON")
-    p.add_argument("--nc", default=None, metavar="FILE", help="write the table as NetCDF (xarray Dataset)")
-    p.add_argument("--plot", default=None, metavar="PNG", help="speed vs tail-beat frequency plot")
     return p
 
 
@@ -163,47 +102,9 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def run_predict_cli(args: argparse.Namespace) -> int:
-    from symfish.identify.run import run_predict, write_predictions, write_predictions_netcdf
-
-    console = make_console()
-    preds = run_predict(
-        args.model, args.markers, args.fps, args.scale, args.head, args.plot, args.repair, progress=console.print
-    )
-    table = Table(title="measured vs predicted cruising speed")
-    for col in ("recording", "tail beat (Hz)", "measured (m/s)", "predicted (m/s)", "95 % band (m/s)", "error (%)"):
-        table.add_column(col, justify="right")
-    for p in preds:
-        band = (
-            "–"
-            if p.predicted_speed_low_m_s is None
-            else f"{p.predicted_speed_low_m_s:.4f}–{p.predicted_speed_high_m_s:.4f}"
-        )
-        table.add_row(
-            Path(p.file).name,
-            f"{p.tail_beat_hz:.3f}",
-            f"{p.measured_speed_m_s:.4f}",
-            f"{p.predicted_speed_m_s:.4f}",
-            band,
-            f"{p.error_pct:+.1f}",
-        )
-    console.print(table)
-    if preds and preds[0].predicted_speed_low_m_s is None:
-        console.print(
-            "no 95 % bands: the model file records no calibration covariance (calibrate it with `symfish identify`)"
-        )
-    if args.json:
-        console.print(f"wrote {write_predictions(preds, args.json)}")
-    if args.nc:
-        console.print(f"wrote {write_predictions_netcdf(args.model, preds, args.nc)}")
-    if args.plot:
-        console.print(f"wrote {args.plot}")
-    return 0
-
-
 def _run_crossval(args: argparse.Namespace, console: Console) -> int:
     from symfish.identify.crossval import crossval, selected
-    from symfish.model import load_model
+    from symfish.model.read import load_model
 
     results = crossval(load_model(args.model), args.markers, args.fps, args.scale, args.head, progress=console.print)
     files = [h.file for h in results[0].held_out]

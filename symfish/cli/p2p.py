@@ -17,7 +17,7 @@ from dataclasses import replace
 from symfish.cli.args import add_result_arguments, finite_float, positive_float, result_formats
 from symfish.cli.console import make_console
 from symfish.cli.progress import step
-from symfish.cli.swim import add_swim_gait_arguments
+from symfish.cli.wave_args import add_swim_gait_arguments
 from symfish.swim.options import BASELINE, MAX_TIME_S, TAIL_AMPLITUDE_L, p2p_families
 
 __all__ = ["add_parser", "run", "point", "families", "baseline"]
@@ -130,9 +130,9 @@ def _in_band(
     amplitude_L: float | None,  # noqa: ANN001 - a rich Console
     widen: bool,
 ) -> tuple[float, float | None]:
-    """Frequency and amplitude (body lengths) kept in a calibrated model's band (:mod:`symfish.band`), said."""
-    from symfish.band import keep_in_band
-    from symfish.model import load_model
+    """Frequency and amplitude (body lengths) kept in a calibrated model's band (:mod:`symfish.model.band`), said."""
+    from symfish.model.band import keep_in_band
+    from symfish.model.read import load_model
 
     model = load_model(model_name)
     L = model.body_length_m
@@ -149,8 +149,7 @@ def _in_band(
 
 
 def run(args: argparse.Namespace) -> int:
-    from symfish.swim import format_table, run_p2p
-    from symfish.swim.p2p import P2P_WAVE
+    from symfish.studies.p2p import P2P_WAVE, format_table, run_p2p
     from symfish.waves import get_family
 
     args.families = p2p_families() if args.families is None else args.families

@@ -15,28 +15,12 @@ from dataclasses import replace
 from symfish.cli.args import add_result_arguments, positive_float, positive_int, result_formats
 from symfish.cli.console import make_console
 from symfish.cli.progress import step
-from symfish.cli.swim import add_swim_gait_arguments, duration_span
+from symfish.cli.wave_args import add_swim_gait_arguments, duration_span
 from symfish.infra.errors import BadValue, SimulationError
 from symfish.swim.options import SweepSpec
 from symfish.waves.options import DEFAULT_WAVE
 
-__all__ = ["add_parser", "run", "grid", "span", "sweep_spec", "edge_note"]
-
-
-def edge_note(sweep) -> str:  # noqa: ANN001 - an ORESweep
-    """``" — on the edge of the grid (…)"`` when the fastest point is on a grid boundary."""
-    import numpy as np
-
-    f, lam, _ = sweep.peak()
-    i, j = int(np.flatnonzero(sweep.wavelength_L == lam)[0]), int(np.flatnonzero(sweep.f_hz == f)[0])
-    sides = []
-    if sweep.f_hz.size > 1 and j in (0, sweep.f_hz.size - 1):
-        sides.append("frequency")
-    if sweep.wavelength_L.size > 1 and i in (0, sweep.wavelength_L.size - 1):
-        sides.append("wavelength")
-    if not sides:
-        return ""
-    return f" — on the edge of the grid ({' and '.join(sides)} range): the true peak may lie outside it"
+__all__ = ["add_parser", "run", "grid", "span", "sweep_spec"]
 
 
 def grid(text: str) -> tuple[int, int]:
@@ -146,9 +130,9 @@ def _in_band(
     f_range: tuple[float, float],  # noqa: ANN001 - a rich Console
     widen: bool,
 ) -> tuple[tuple[float, float], SweepSpec]:
-    """The frequency range (and amplitude) kept in a calibrated model's band (:mod:`symfish.band`), said."""
-    from symfish.band import keep_in_band
-    from symfish.model import load_model
+    """The frequency range (and amplitude) kept in a calibrated model's band (:mod:`symfish.model.band`), said."""
+    from symfish.model.band import keep_in_band
+    from symfish.model.read import load_model
 
     model = load_model(spec.model)
     L = model.body_length_m
@@ -163,6 +147,7 @@ def _in_band(
 
 def sweep_spec(args: argparse.Namespace) -> SweepSpec:
     """The :class:`SweepSpec` of the options; SimulationError if the measuring window is bad."""
+
     from symfish.waves import get_family
 
     if not 0 < args.measure < args.duration:
@@ -194,9 +179,9 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from symfish.infra.executor import LocalExecutor
-    from symfish.swim import run_sweep
-    from symfish.swim.ore_plots import PAPER_PEAK
-    from symfish.swim.ore_result import status_summary
+    from symfish.studies.ore import run_sweep
+    from symfish.studies.ore_plots import PAPER_PEAK
+    from symfish.studies.ore_result import edge_note, status_summary
 
     console = make_console()
     spec = sweep_spec(args)

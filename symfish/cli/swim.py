@@ -19,76 +19,25 @@ from rich.table import Table
 
 from symfish.cli.args import add_model_argument, add_result_arguments, positive_float, result_formats
 from symfish.cli.console import make_console
-from symfish.cli.gait import add_wave_arguments, wave_from_args
 from symfish.cli.progress import step
+from symfish.cli.wave_args import (
+    MAX_SWIM_S,
+    add_wave_arguments,
+    amplitude,
+    duration_span,
+    wave_from_args,
+)
 from symfish.infra.errors import BadValue, SimulationError
 from symfish.swim.options import MODES
 from symfish.swim.units import for_people
-from symfish.waves.options import DEFAULT_WAVE
 
 if TYPE_CHECKING:
-    from symfish.swim import SwimMetrics
+    from symfish.studies.free_swim import SwimMetrics
 
 if TYPE_CHECKING:
     from symfish.swim.steady import Steady
 
-__all__ = [
-    "add_parser",
-    "run",
-    "add_swim_gait_arguments",
-    "amplitude",
-    "metrics_table",
-    "steady_line",
-    "duration_span",
-    "MAX_SWIM_S",
-]
-
-#: the longest swim `symfish swim` swims looking for steady swimming (s)
-MAX_SWIM_S = 120.0
-
-
-def amplitude(text: str) -> float | None:
-    """``--amplitude`` value: a tail amplitude in body lengths, or ``none``."""
-    if text.strip().lower() == "none":
-        return None
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number or 'none'") from None
-    if not 0 < value <= 0.5:
-        raise argparse.ArgumentTypeError(f"{text!r}: a tail amplitude must be in (0, 0.5] body lengths")
-    return value
-
-
-def add_swim_gait_arguments(
-    p: argparse.ArgumentParser, frequency: bool = True, *, amplitude_default: float | None
-) -> None:
-    """MODEL / --model, --f, --wavelength, --amplitude (the gait the swim studies share)."""
-
-    add_model_argument(p)
-    if frequency:
-        p.add_argument(
-            "--f",
-            type=positive_float,
-            default=DEFAULT_WAVE.f_hz,
-            help=f"tail-beat frequency (Hz, default {DEFAULT_WAVE.f_hz:g})",
-        )
-        p.add_argument(
-            "--wavelength",
-            type=positive_float,
-            default=DEFAULT_WAVE.wavelength_L,
-            metavar="LAMBDA",
-            help=f"propulsive wavelength (body lengths, k = 2π/(λL); default {DEFAULT_WAVE.wavelength_L:g})",
-        )
-    shown = "none" if amplitude_default is None else f"{amplitude_default:g}"
-    p.add_argument(
-        "--amplitude",
-        type=amplitude,
-        default=amplitude_default,
-        metavar="A",
-        help="tail amplitude (body lengths): the envelope is scaled to it; 'none' "
-        f"keeps the wave's own coefficients (default {shown})",
-    )
+__all__ = ["add_parser", "run", "metrics_table", "steady_line"]
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -161,11 +110,6 @@ def metrics_table(metrics: SwimMetrics, title: str) -> Table:
     return table
 
 
-def duration_span(lo: float, hi: float) -> str:
-    """``"2–30 s"``, or ``"2 s"`` when both are equal."""
-    return f"{lo:g} s" if lo == hi else f"{lo:g}–{hi:g} s"
-
-
 def steady_line(steady: Steady, swum_s: float, max_s: float) -> str:
     """One sentence: how long the swim took and whether its metrics are steady."""
     if steady.steady is None:
@@ -180,8 +124,8 @@ def steady_line(steady: Steady, swum_s: float, max_s: float) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from symfish.model import load_model
-    from symfish.swim import run_swim
+    from symfish.model.read import load_model
+    from symfish.studies.free_swim import run_swim
     from symfish.waves import wave_label
 
     console = make_console()

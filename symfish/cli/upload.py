@@ -11,7 +11,7 @@ from symfish.export.firmware import PULSE_MAX_US, PULSE_MIN_US
 from symfish.infra.errors import BadValue, ExportError
 
 if TYPE_CHECKING:
-    from symfish.model import FishModel
+    from symfish.model.fish import FishModel
 
 __all__ = ["add_parser", "run", "check_against_model"]
 
@@ -55,7 +55,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from symfish.export import read_table
+    from symfish.export.formats import read_table
     from symfish.link.slew import model_max_step_us
     from symfish.link.upload import upload_table
 
@@ -130,7 +130,7 @@ def _steps(text: str) -> tuple[int, ...]:
 
 def _model_for(table, name: str | None) -> FishModel | None:
     """The model to check against: ``--model``, else the bundled model the table names (same hash)."""
-    from symfish.model import bundled_models, load_model
+    from symfish.model.read import bundled_models, load_model
 
     if name:
         return load_model(name)

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 import casadi as ca
 import numpy as np
 
-from symfish.compile.rnea import DHRow, LinkBody, _body_force, _dh_joints, _motion_cross, _to_child
+from symfish.compile.spatial_algebra import DHRow, LinkBody, _body_force, _dh_joints, _motion_cross, _to_child
 from symfish.infra.errors import DerivationError
 from symfish.swim.ldl import spd_solve
 

@@ -25,11 +25,12 @@ import casadi as ca
 
 from symfish import __version__
 from symfish.compile.cache import build_library, cache_dir, generate_c, load_external
-from symfish.compile.functions import FUNCTION_NAMES, Dynamics, compile_dynamics
+from symfish.compile.functions import FUNCTION_NAMES, compile_dynamics
+from symfish.compile.functionset import Dynamics
 from symfish.derive.dynamics import derive_dynamics
 from symfish.infra.atomic import atomic_write_text
 from symfish.infra.caches import Memo
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 
 __all__ = ["build_dynamics", "write_codegen", "jit_dynamics", "codegen_files"]
 

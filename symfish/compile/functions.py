@@ -35,14 +35,14 @@ Functions (inputs → outputs, all column vectors of length nq unless noted):
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import casadi as ca
 import numpy as np
 import symengine as se
 
 from symfish.compile.aba import aba_body_chain
-from symfish.compile.rnea import LinkBody, rnea_body_chain, rnea_chain
+from symfish.compile.functionset import Dynamics
+from symfish.compile.rnea import rnea_body_chain, rnea_chain
+from symfish.compile.spatial_algebra import LinkBody
 from symfish.compile.translate import to_casadi
 from symfish.derive.dynamics import SymbolicDynamics, potential_energy
 
@@ -59,37 +59,6 @@ FUNCTION_NAMES = (
     "link_poses",
     "jacobians",
 )
-
-
-@dataclass(frozen=True)
-class Dynamics:
-    """Compiled dynamics of one model: named ``casadi.Function`` objects."""
-
-    model_name: str
-    base: str
-    names: tuple[str, ...]
-    n_joints: int
-    functions: dict[str, ca.Function] = field(repr=False)
-
-    @property
-    def n_q(self) -> int:
-        """Number of generalised coordinates."""
-        return len(self.names)
-
-    @property
-    def n_base(self) -> int:
-        """Number of base coordinates (3 planar, 6 spatial)."""
-        return self.n_q - self.n_joints
-
-    def __getattr__(self, name: str) -> ca.Function:
-        functions = self.__dict__.get("functions", {})
-        if name in functions:
-            return functions[name]
-        raise AttributeError(name)
-
-    def instructions(self) -> dict[str, int]:
-        """CasADi instruction count of every function (a size measure)."""
-        return {name: f.n_instructions() for name, f in self.functions.items()}
 
 
 def _flat(matrices: tuple[se.DenseMatrix, ...]) -> list[se.Basic]:

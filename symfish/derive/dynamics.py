@@ -27,9 +27,10 @@ from functools import cached_property
 
 import symengine as se
 
+from symfish.derive.chain import ChainParameters
 from symfish.derive.kinematics import Kinematics, derive_kinematics
-from symfish.derive.params import ChainParameters, chain_parameters
-from symfish.model import FishModel
+from symfish.derive.params import chain_parameters
+from symfish.model.fish import FishModel
 
 __all__ = ["SymbolicDynamics", "derive_dynamics", "derive_chain", "christoffel", "potential_energy"]
 

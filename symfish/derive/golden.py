@@ -32,7 +32,7 @@ import symengine as se
 from symfish.derive.dynamics import SymbolicDynamics, derive_dynamics
 from symfish.infra.atomic import atomic_write_text
 from symfish.infra.errors import DerivationError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 
 __all__ = [
     "GOLDEN_FORMAT",

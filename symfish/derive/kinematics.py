@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import symengine as se
 
-from symfish.derive.params import ChainParameters
+from symfish.derive.chain import ChainParameters
 
 __all__ = ["Kinematics", "derive_kinematics", "coordinate_names", "rot_x", "rot_y", "rot_z", "homogeneous"]
 

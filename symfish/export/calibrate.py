@@ -25,7 +25,7 @@ import numpy as np
 
 from symfish.export.table import SetpointTable
 from symfish.infra.errors import BadValue, ExportError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 
 __all__ = [
     "angles_to_pulses",

@@ -35,18 +35,13 @@ from symfish.export.firmware import unplayable_reasons
 from symfish.export.formats import TABLE_FORMATS, write_table
 from symfish.export.resample import resample_periodic
 from symfish.export.table import SetpointTable
-from symfish.gait import (
-    CheckedGait,
-    Gait,
-    GaitOptions,
-    ServoCheck,
-    checked_gait,
-    evaluate_motion,
-    is_periodic,
-    sample_times,
-)
+from symfish.gait.checked import CheckedGait, GaitOptions, checked_gait
+from symfish.gait.gait import Gait, sample_times
+from symfish.gait.generate import is_periodic
+from symfish.gait.motion import evaluate_motion
+from symfish.gait.servo import ServoCheck
 from symfish.infra.errors import BadValue, ExportError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.swim.motion import chord_joint_motion
 from symfish.waves import Wave
 

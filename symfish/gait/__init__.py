@@ -2,7 +2,7 @@
 
 The usual path::
 
-    from symfish.model import load_model
+    from symfish.model.read import load_model
     from symfish.waves import make_wave
     from symfish.gait import solve_gait, gait_torques, check_servos
 

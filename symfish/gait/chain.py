@@ -45,7 +45,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.infra.errors import BadValue, GaitError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 
 __all__ = ["PlanarChain", "planar_chain", "chain_points", "HEADS", "check_head"]
 

@@ -15,7 +15,7 @@ from symfish.gait.gait import Gait
 from symfish.gait.generate import solve_gait
 from symfish.gait.servo import ServoCheck, check_servos
 from symfish.gait.torques import Torques, gait_torques
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.waves import Wave
 
 __all__ = ["GaitOptions", "CheckedGait", "checked_gait"]

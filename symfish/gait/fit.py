@@ -17,10 +17,11 @@ from typing import Any
 import numpy as np
 
 from symfish.gait.chain import PlanarChain, chain_points, check_head, planar_chain
+from symfish.gait.dimension import spatial_fit_needed
 from symfish.gait.fit3d import fit_closed_form_3d, midline_residual_3d
-from symfish.gait.spatial import SpatialChain, spatial_fit_needed
+from symfish.gait.spatial import SpatialChain
 from symfish.infra.errors import BadValue, GaitError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.waves import Wave
 
 __all__ = ["fit_closed_form", "head_pose", "midline_residual"]

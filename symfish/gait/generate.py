@@ -31,6 +31,7 @@ from collections.abc import Callable
 import numpy as np
 
 from symfish.gait.chain import planar_chain
+from symfish.gait.dimension import spatial_fit_needed
 from symfish.gait.fit import midline_residual
 from symfish.gait.fit3d import fit_closed_form_3d
 from symfish.gait.gait import (
@@ -44,9 +45,8 @@ from symfish.gait.ik import IKOptions, build_qp_ik
 from symfish.gait.motion import build_joint_motion, evaluate_motion
 from symfish.gait.options import METHODS
 from symfish.gait.settle import settle_period
-from symfish.gait.spatial import spatial_fit_needed
 from symfish.infra.errors import BadValue, GaitError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.waves import Wave
 
 __all__ = ["solve_gait", "is_periodic", "METHODS"]

@@ -40,11 +40,12 @@ import qpsolvers
 import scipy.sparse as sp
 
 from symfish.gait.chain import PlanarChain, planar_chain
+from symfish.gait.dimension import spatial_fit_needed
 from symfish.gait.fit import fit_closed_form
 from symfish.gait.ik_step import BACKENDS, IKOptions, step_function
-from symfish.gait.spatial import SpatialChain, spatial_fit_needed
+from symfish.gait.spatial import SpatialChain
 from symfish.infra.errors import BadValue, GaitError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.waves import Wave
 
 __all__ = ["IKOptions", "QPIK", "build_qp_ik", "fit_closed_form", "BACKENDS"]

@@ -29,11 +29,11 @@ import casadi as ca
 import numpy as np
 
 from symfish.gait.chain import PlanarChain, check_head, planar_chain
+from symfish.gait.dimension import spatial_fit_needed
 from symfish.gait.motion3d import DEFAULT_NEWTON_STEPS_3D, build_spatial_motion
-from symfish.gait.spatial import spatial_fit_needed
 from symfish.infra.caches import Memo
 from symfish.infra.errors import BadValue, GaitError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.waves import Wave, family_key, get_family
 
 __all__ = ["build_joint_motion", "evaluate_motion", "head_pose_expr", "midline_function", "DEFAULT_NEWTON_STEPS"]

@@ -13,7 +13,7 @@ the head held on the body axis (joint 1 at wave-frame ``(ℓ_head, 0, 0)``):
   unit's straight length) with the unit's joints aimed at ``C(s0)``. Exact AD derivatives, as the planar fit of
   :mod:`symfish.gait.motion`. :func:`spatial_fit_function` adds the size of
   the last Newton residual, so a numeric caller can check convergence.
-* :func:`chord_spatial_motion` — the swimmer's cheap fit: unit ends at the
+* :func:`symfish.gait.chord3d.chord_spatial_motion` — the swimmer's cheap fit: unit ends at the
   fixed stations ``x_e`` (cumulative lengths from the nose) on the midline,
   ``C_e = C(x_e)``; from the unit's start ``C_s`` each joint of the unit in
   turn points the rest of the unit at ``C_e`` within its bending plane:
@@ -34,7 +34,6 @@ from typing import Any
 
 import casadi as ca
 
-from symfish.gait.chord3d import chord_spatial_motion
 from symfish.gait.spatial import SpatialChain, joint_step, rot_x, rot_z
 from symfish.infra.caches import Memo
 from symfish.infra.errors import BadValue, GaitError
@@ -43,7 +42,6 @@ from symfish.waves import family_key, get_family
 __all__ = [
     "build_spatial_motion",
     "spatial_fit_function",
-    "chord_spatial_motion",
     "midline3_function",
     "DEFAULT_NEWTON_STEPS_3D",
 ]

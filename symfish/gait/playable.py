@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 from symfish.gait.checked import CheckedGait, GaitOptions, checked_gait
 from symfish.infra.errors import BadValue, GaitError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.waves.defaults import wave_for
 from symfish.waves.options import DEFAULT_WAVE
 from symfish.waves.registry import get_family

@@ -27,7 +27,7 @@ from symfish.gait.plots3d import plot_midline_3d, snapshot_indices
 from symfish.gait.spatial import is_planar_model, spatial_chain
 from symfish.gait.torques import Torques
 from symfish.infra.plots import save  # also selects the Agg backend
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.waves import Wave
 
 __all__ = ["plot_midline", "plot_joint_angles", "plot_torques", "plot_gait"]

@@ -25,7 +25,7 @@ from symfish.gait.gait import Gait
 from symfish.gait.options import ENVELOPES
 from symfish.gait.torques import Torques
 from symfish.infra.errors import BadValue, GaitError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 
 __all__ = ["JointCheck", "ServoCheck", "check_servos", "ENVELOPES"]
 

@@ -16,11 +16,11 @@ asks of it and the servo's, when the gap stops shrinking.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any, Protocol
 
 import numpy as np
 
 from symfish.gait.fit import fit_closed_form
-from symfish.gait.ik import QPIK
 from symfish.infra.errors import BadValue, GaitError
 
 __all__ = ["settle_period", "MAX_PASSES", "STALL_PASSES"]
@@ -30,6 +30,22 @@ STALL_PASSES = 4  #: give up when the gap has not reached a new low for this man
 MEMORY = 4  #: Anderson memory (previous passes used in the extrapolation)
 
 Progress = Callable[[str], None]
+
+
+class SpeedLimitedIK(Protocol):
+    """What settling needs of an IK (:class:`symfish.gait.ik.QPIK` is one): its chain, wave and
+    options, the joints' speed limits (rad/s) and angle range (rad), and one pass over the samples."""
+
+    chain: Any
+    wave: Any
+    options: Any
+    max_speed: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+
+    def solve(
+        self, t: np.ndarray, start: np.ndarray | None = ..., q_prev: np.ndarray | None = ..., reference: Any = ...
+    ) -> tuple[np.ndarray, np.ndarray]: ...
 
 
 def _anderson(s_hist: list[np.ndarray], g_hist: list[np.ndarray]) -> np.ndarray:
@@ -43,14 +59,14 @@ def _anderson(s_hist: list[np.ndarray], g_hist: list[np.ndarray]) -> np.ndarray:
     return g - dG @ gamma
 
 
-def _needed_speed(ik: QPIK, t: np.ndarray) -> np.ndarray:
+def _needed_speed(ik: SpeedLimitedIK, t: np.ndarray) -> np.ndarray:
     """Peak joint speed (rad/s) of the unconstrained fit: what the wave asks of each joint."""
     q = fit_closed_form(ik.chain, ik.wave, t, ik.options.head)
     dt = float(t[1] - t[0])
     return np.abs(np.diff(np.vstack([q, q[:1]]), axis=0)).max(axis=0) / dt
 
 
-def _stalled(ik: QPIK, t: np.ndarray, passes: int, gap: np.ndarray) -> GaitError:
+def _stalled(ik: SpeedLimitedIK, t: np.ndarray, passes: int, gap: np.ndarray) -> GaitError:
     j = int(np.argmax(gap))
     name, limit = ik.chain.joint_names[j], ik.max_speed[j]
     head = (
@@ -106,7 +122,7 @@ def _close(q: np.ndarray, step: np.ndarray) -> np.ndarray:
 
 
 def settle_period(
-    ik: QPIK, t: np.ndarray, q: np.ndarray, active: np.ndarray, progress: Progress | None = None
+    ik: SpeedLimitedIK, t: np.ndarray, q: np.ndarray, active: np.ndarray, progress: Progress | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
     """The periodic speed-limited fit from a first pass ``q`` (N, n) rad; GaitError if it won't close.
 

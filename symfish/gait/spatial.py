@@ -35,14 +35,12 @@ from typing import Any
 import casadi as ca
 
 from symfish.infra.errors import BadValue, GaitError
-from symfish.model import FishModel
-from symfish.waves import get_family
+from symfish.model.fish import FishModel
 
 __all__ = [
     "SpatialChain",
     "spatial_chain",
     "is_planar_model",
-    "spatial_fit_needed",
     "forward_points",
     "points_function",
     "head_to_wave",
@@ -93,29 +91,6 @@ class SpatialChain:
 def is_planar_model(model: FishModel) -> bool:
     """True when every joint is a yaw joint with α = 0 (the planar chain of :mod:`~symfish.gait.chain`)."""
     return all(abs(math.remainder(j.alpha_rad, 2 * math.pi)) <= 1e-12 for j in model.joints)
-
-
-def spatial_fit_needed(model: FishModel, family: str) -> SpatialChain | None:
-    """The 3-D chain when ``model`` has pitch joints, None for a planar chain and family.
-
-    GaitError for a planar (yaw-only) model and a 3-D family: its joints cannot
-    follow a vertical component.
-    """
-    if not is_planar_model(model):
-        return spatial_chain(model)
-    if get_family(family).is_3d:
-        raise GaitError(
-            f"model {model.name!r} bends only sideways (every joint is a yaw "
-            f"joint): the 3-D wave family {family!r} needs pitch joints",
-            [
-                BadValue(
-                    "family",
-                    family,
-                    "a planar family for this model, or a model with pitch joints (e.g. paper_fish_3d)",
-                )
-            ],
-        )
-    return None
 
 
 def _units(kinds: tuple[str, ...]) -> tuple[tuple[int, ...], ...]:

@@ -28,11 +28,11 @@ import casadi as ca
 import numpy as np
 
 from symfish.compile.build import build_dynamics
-from symfish.compile.functions import Dynamics
+from symfish.compile.functionset import Dynamics
 from symfish.gait.gait import Gait
 from symfish.infra.caches import Memo
 from symfish.infra.errors import BadValue, GaitError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.water.hydro import HydroOptions, build_hydro
 
 __all__ = ["Torques", "gait_torques", "prescribed_states"]

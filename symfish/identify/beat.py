@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from symfish.gait.chain import planar_chain
-from symfish.identify.replay import Replay, ReplayCase
+from symfish.identify.cases import Replay, ReplayCase
 from symfish.identify.track import measured_along, simulated_track
 from symfish.markers.midline import body_frames, chain_polyline
 

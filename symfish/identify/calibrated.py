@@ -8,7 +8,7 @@ residuals, the standard errors, the covariance of the fitted values (inflated
 for correlated frames, :mod:`symfish.identify.uncertainty`, with its factor)
 and the fitted band: the recordings' measured tail-beat frequency (Hz) and
 tail amplitude (m) ranges (``band_tail_beat_hz``, ``band_tail_amplitude_m``;
-:mod:`symfish.band` defines them and hands them to the optimiser and the studies). The text is checked with
+:mod:`symfish.model.band` defines them and hands them to the optimiser and the studies). The text is checked with
 :func:`symfish.model.parse_model` before it is written (atomically); the input
 model is never overwritten.
 """
@@ -24,10 +24,11 @@ from pathlib import Path
 
 import numpy as np
 
-from symfish.identify.fit import Fit
+from symfish.identify.results import Fit
 from symfish.infra.atomic import atomic_write_text
 from symfish.infra.errors import BadValue, IdentifyError
-from symfish.model import FishModel, parse_model
+from symfish.model.fish import FishModel
+from symfish.model.read import parse_model
 from symfish.water.catalogue import CORE
 from symfish.water.records import record
 

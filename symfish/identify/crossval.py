@@ -24,9 +24,9 @@ import numpy as np
 from symfish.identify.fit import identify, predict
 from symfish.identify.replay import build_replay, replay_case
 from symfish.infra.errors import BadValue, IdentifyError
-from symfish.markers import MarkerScale, read_markers
 from symfish.markers.gait import measured_gait
-from symfish.model import FishModel
+from symfish.markers.read import MarkerScale, read_markers
+from symfish.model.fish import FishModel
 from symfish.water.records import with_terms
 
 __all__ = ["TermSet", "TERM_SETS", "HeldOut", "SetResult", "crossval", "selected"]

@@ -25,7 +25,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from symfish.infra.errors import IdentifyError
-from symfish.markers.gait import fourier_basis
+from symfish.markers.measured import fourier_basis
 from symfish.markers.read import Recording
 from symfish.markers.summary import head_track, summarise
 

@@ -33,18 +33,18 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import least_squares
 from threadpoolctl import threadpool_limits
 
-from symfish.identify.replay import N_START, Replay, ReplayCase
+from symfish.identify.cases import N_START, Replay, ReplayCase
+from symfish.identify.results import Fit, Prediction
 from symfish.identify.track import predicted_speed, run_case
 from symfish.identify.uncertainty import inflated_covariance, speed_band, speed_gradient
 from symfish.infra.errors import BadValue, IdentifyError, SimulationError
 from symfish.markers.summary import track_speed
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.water.catalogue import CORE, LAMINAR_FRICTION
 from symfish.water.records import coefficient_names, default_coefficients, record
 
@@ -75,60 +75,6 @@ CONDITION_LIMIT = 1e6
 CORRELATION_LIMIT = 0.98
 #: converged when an accepted step moves every parameter by less than this fraction of its standard error
 STEP_TOL_SIGMA = 0.1
-
-
-@dataclass(frozen=True)
-class Fit:
-    """An identification: fitted values, standard errors, correlation, residual per recording (RMS, m)."""
-
-    names: tuple[str, ...]
-    values: np.ndarray
-    std_errors: np.ndarray
-    correlation: np.ndarray
-    coefficients: np.ndarray
-    start: np.ndarray
-    residual_rms_m: dict[str, float]
-    condition: float
-    warnings: tuple[str, ...]
-    rollouts: int
-    jacobians: int
-    seconds: float
-    status: str
-    history: list[float] = field(default_factory=list)
-    start_velocities: list[np.ndarray] = field(default_factory=list)
-    #: covariance of ``values`` inflated for correlated frames, and its factor τ (:mod:`~symfish.identify.uncertainty`)
-    covariance: np.ndarray | None = None
-    inflation: float = 1.0
-
-
-@dataclass(frozen=True)
-class Prediction:
-    """Measured and predicted cruising speed of one recording (m/s), error in %; the prediction's 95 %
-    band (low, high) from the coefficient covariance, None without one."""
-
-    file: str
-    tail_beat_hz: float
-    measured_speed_m_s: float
-    predicted_speed_m_s: float
-    predicted_speed_low_m_s: float | None = None
-    predicted_speed_high_m_s: float | None = None
-
-    @property
-    def error_pct(self) -> float:
-        """(predicted − measured) / measured × 100."""
-        return 100.0 * (self.predicted_speed_m_s - self.measured_speed_m_s) / self.measured_speed_m_s
-
-    def as_dict(self) -> dict:
-        """The JSON row of ``symfish predict``."""
-        return {
-            "file": self.file,
-            "tail_beat_hz": self.tail_beat_hz,
-            "measured_speed_m_s": self.measured_speed_m_s,
-            "predicted_speed_m_s": self.predicted_speed_m_s,
-            "predicted_speed_low_m_s": self.predicted_speed_low_m_s,
-            "predicted_speed_high_m_s": self.predicted_speed_high_m_s,
-            "error_pct": self.error_pct,
-        }
 
 
 def _check_names(fit: Sequence[str], names: Sequence[str]) -> list[int]:

@@ -16,9 +16,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from symfish.identify.fit import Fit, Prediction
+from symfish.identify.results import Fit, Prediction
 from symfish.infra.labelled import provenance, var
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.water.records import coefficient_names
 
 if TYPE_CHECKING:

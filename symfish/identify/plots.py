@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 
 from symfish.gait.chain import planar_chain
-from symfish.identify.fit import Prediction
-from symfish.identify.replay import Replay, ReplayCase
+from symfish.identify.cases import Replay, ReplayCase
+from symfish.identify.results import Prediction
 from symfish.identify.track import measured_along, simulated_track
 from symfish.infra.plots import plt, save
 from symfish.markers.midline import chain_polyline

@@ -31,18 +31,19 @@ on the head axis at the nose and ``head_distance_m`` behind it.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 
 from symfish.compile.build import build_dynamics
 from symfish.compile.cache import build_library, generate_c, load_external
+from symfish.identify.cases import N_START, Replay, ReplayCase
 from symfish.infra.errors import BadValue, IdentifyError, SymfishError
-from symfish.markers.gait import MeasuredGait, fourier_basis, fourier_motion
+from symfish.markers.gait import fourier_motion
+from symfish.markers.measured import MeasuredGait, fourier_basis
 from symfish.markers.read import Recording
 from symfish.markers.summary import HeadTrack, head_track
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.swim.compose import compose_swim
 from symfish.swim.spec import SwimSpec
 from symfish.swim.swimmer import SwimSystem
@@ -50,50 +51,11 @@ from symfish.water.records import coefficient_names
 
 __all__ = ["Replay", "ReplayCase", "build_replay", "replay_case", "initial_state", "N_START"]
 
-N_START = 3  # initial base velocities (Ẋ, Ẏ, ψ̇) carried as sensitivity columns
 
 #: compiler flags of the replay's C: clang -O1 gave the shortest compile + fit of -O0 to -O2 and gcc
 #: (the figures: benchmarks/HISTORY.md)
 REPLAY_FLAGS = ("-O1", "-fPIC", "-shared")
 REPLAY_COMPILERS = ("clang",)  #: tried before gcc; ``$CC`` still wins
-
-
-@dataclass(frozen=True)
-class Replay:
-    """A model's replay swimmer: ``system`` and the compiled one-frame step with sensitivities."""
-
-    model: FishModel
-    system: SwimSystem
-    order: int
-    fps: float
-    substeps: int
-    frame: ca.Function
-    _rollouts: dict[int, ca.Function] = field(default_factory=dict, init=False, repr=False, compare=False)
-
-    @property
-    def n_coefficients(self) -> int:
-        """Number of runtime coefficients (the model's records; 4 with no optional term)."""
-        return len(self.system.coefficient_names)
-
-    def rollout(self, n_frames: int) -> ca.Function:
-        """``(x₀, S₀, p) → (X, S)``: ``n_frames − 1`` frame steps in one call (``frame``'s
-        ``mapaccum``, looped by CasADi, not Python), every state and sensitivity side by side."""
-        if n_frames not in self._rollouts:
-            steps = self.frame.mapaccum("frames", n_frames - 1, [0, 1], [0, 1])
-            x, S, p = (ca.MX.sym(n, self.frame.sparsity_in(i)) for i, n in enumerate(("x", "S", "p")))
-            self._rollouts[n_frames] = ca.Function("rollout", [x, S, p], steps(x, S, ca.repmat(p, 1, n_frames - 1)))
-        return self._rollouts[n_frames]
-
-
-@dataclass(frozen=True)
-class ReplayCase:
-    """One recording ready to replay: its gait, measured head track, start state, head-marker spacing."""
-
-    recording: Recording
-    gait: MeasuredGait
-    track: HeadTrack
-    x0: np.ndarray
-    head_distance_m: float
 
 
 def _stage(system: SwimSystem, nc: int) -> ca.Function:

@@ -21,18 +21,22 @@ import numpy as np
 
 from symfish.identify.beat import beat_figures
 from symfish.identify.calibrated import read_calibration, write_calibrated
-from symfish.identify.fit import Fit, Prediction, identify, predict
+from symfish.identify.cases import Replay, ReplayCase
+from symfish.identify.fit import identify, predict
 from symfish.identify.labelled import fit_dataset, predictions_dataset
 from symfish.identify.plots import plot_fit, plot_speeds
-from symfish.identify.replay import Replay, ReplayCase, build_replay, replay_case
+from symfish.identify.replay import build_replay, replay_case
+from symfish.identify.results import Fit, Prediction
 from symfish.identify.track import run_case
 from symfish.infra.atomic import atomic_write_text
 from symfish.infra.errors import BadValue, IdentifyError
 from symfish.infra.labelled import write_netcdf
-from symfish.markers import MarkerScale, read_markers, summarise
 from symfish.markers.gait import measured_gait
 from symfish.markers.layout import check_layout
-from symfish.model import FishModel, load_model
+from symfish.markers.read import MarkerScale, read_markers
+from symfish.markers.summary import summarise
+from symfish.model.fish import FishModel
+from symfish.model.read import load_model
 from symfish.water.records import coefficient_names, default_coefficients
 from symfish.water.skin_friction import with_friction_law
 
@@ -123,7 +127,7 @@ def run_identify(
     summaries = [summarise(c.recording).as_dict() for c in cases]
     poses = [run_case(replay, c, result.coefficients, with_jacobian=False).poses for c in cases]
     beats = [beat_figures(replay, c, P) for c, P in zip(cases, poses, strict=True)]
-    # the fitted band (symfish.band): measured tail-beat frequencies, fin amplitudes in the head frame
+    # the fitted band (symfish.model.band): measured tail-beat frequencies, fin amplitudes in the head frame
     freqs, amps = [s["tail_beat_hz"] for s in summaries], [b["fin_marker_amplitude_m"] for b in beats]
     band = {"tail_beat_hz": (min(freqs), max(freqs)), "tail_amplitude_m": (min(amps), max(amps))}
     calibrated = write_calibrated(model, result, shas, out, band)

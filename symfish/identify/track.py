@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from symfish.identify.replay import N_START, Replay, ReplayCase
+from symfish.identify.cases import N_START, Replay, ReplayCase
 from symfish.infra.errors import SimulationError
 from symfish.markers.summary import HeadTrack, track_speed
 

@@ -1,7 +1,7 @@
 """Labelled results: xarray Datasets with units and provenance, saved as NetCDF.
 
-Every study (:mod:`symfish.swim.ore`, :mod:`symfish.swim.p2p`,
-:mod:`symfish.swim.report`, :mod:`symfish.optimize.run`) has a
+Every study (:mod:`symfish.studies.ore`, :mod:`symfish.studies.p2p`,
+:mod:`symfish.studies.free_swim`, :mod:`symfish.optimize.run`) has a
 ``to_dataset()`` that builds its :class:`xarray.Dataset` — named dimensions
 and coordinates, a ``units`` (and ``long_name``) attribute on every variable,
 and :func:`provenance` attributes (model name and SHA-256, symfish version,

@@ -6,7 +6,7 @@ small, light part of a package (the command line's option lists, say) does
 not load the NumPy/CasADi stages beside it::
 
     __getattr__, __dir__ = lazy_exports(__name__, {
-        "symfish.swim.report": ("SwimReport", "run_swim"),
+        "symfish.studies.free_swim": ("SwimReport", "run_swim"),
     })
 
 ``from symfish.swim import run_swim`` works as before; ``__all__`` lists the
@@ -15,7 +15,7 @@ the module, and ``lighthill``, its function), the name stays the function once t
 module is imported, as it did when the package imported everything up front.
 
 A module that moved keeps its old path for one release as an alias
-(:func:`moved_module`): reading a name from it imports the new module, returns
+(:func:`symfish.infra.moved.moved_module`): reading a name from it imports the new module, returns
 its object and warns once (``DeprecationWarning``) where to import it from now.
 """
 
@@ -28,9 +28,7 @@ import warnings
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
-from symfish.infra.moved import MOVED, REMOVED_IN
-
-__all__ = ["lazy_exports", "exported_names", "moved_module"]
+__all__ = ["lazy_exports", "exported_names"]
 
 
 def exported_names(exports: Mapping[str, Sequence[str]]) -> list[str]:
@@ -49,13 +47,18 @@ class _LazyPackage(types.ModuleType):
 
 
 def lazy_exports(
-    package: str, exports: Mapping[str, Sequence[str]], first: Sequence[str] = ()
+    package: str,
+    exports: Mapping[str, Sequence[str]],
+    first: Sequence[str] = (),
+    moved: Mapping[str, str] | None = None,
 ) -> tuple[Callable[[str], Any], Callable[[], list[str]]]:
     """The ``__getattr__`` and ``__dir__`` of ``package`` for the names ``exports`` maps
     (module → names it provides); a name is looked up in its module on first use, then kept.
 
     ``first`` are modules imported before the first name is looked up, for what
     they do on import (the wave package's built-in families register themselves).
+    ``moved`` maps names this package still exports but that now belong to
+    another package to it: the first read of each warns (``DeprecationWarning``).
     """
     where = {name: module for module, names in exports.items() for name in names}
     home = sys.modules[package]
@@ -70,39 +73,14 @@ def lazy_exports(
         for needed in first:
             importlib.import_module(needed)
         value = getattr(importlib.import_module(module), name)
+        if moved and name in moved:
+            warnings.warn(
+                f"{package}.{name} moved to {moved[name]}: import it from there", DeprecationWarning, stacklevel=2
+            )
         setattr(sys.modules[package], name, value)  # the next read is a plain attribute
         return value
 
     def __dir__() -> list[str]:
         return sorted(set(vars(sys.modules[package])) | set(where))
-
-    return __getattr__, __dir__
-
-
-def moved_module(old: str) -> tuple[Callable[[str], Any], Callable[[], list[str]]]:
-    """The ``__getattr__`` and ``__dir__`` of the alias left at ``old``, a path in
-    :data:`symfish.infra.moved.MOVED`: names resolve in the new module, the first read warns."""
-    new = MOVED[old]
-    warned = False
-
-    def __getattr__(name: str) -> Any:
-        nonlocal warned
-        if name.startswith("__"):
-            raise AttributeError(f"module {old!r} has no attribute {name!r}")
-        try:
-            value = getattr(importlib.import_module(new), name)
-        except AttributeError:
-            raise AttributeError(f"module {old!r} (now {new!r}) has no attribute {name!r}") from None
-        if not warned:
-            warned = True
-            warnings.warn(
-                f"{old} moved to {new}: import {name} from {new} ({old} is removed in symfish {REMOVED_IN})",
-                DeprecationWarning,
-                stacklevel=2,
-            )
-        return value
-
-    def __dir__() -> list[str]:
-        return sorted(getattr(importlib.import_module(new), "__all__", ()))
 
     return __getattr__, __dir__

@@ -19,7 +19,7 @@ from symfish.infra.errors import ExportError
 from symfish.infra.lazy import lazy_exports
 
 if TYPE_CHECKING:
-    from symfish.model import FishModel
+    from symfish.model.fish import FishModel
 
 __all__ = [
     "urdf_text",

@@ -36,7 +36,7 @@ from typing import Any
 
 from symfish.infra.errors import BadValue, ModelError
 from symfish.interop.frames import num
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 
 __all__ = [
     "ModelTables",

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from symfish.model import FishModel, Joint, Link
+from symfish.model.fish import FishModel, Joint, Link
 
 __all__ = [
     "Pose",

@@ -46,7 +46,7 @@ from symfish.interop.frames import (
     quat_of,
 )
 from symfish.interop.urdf import header_comment
-from symfish.model import FishModel, Link
+from symfish.model.fish import FishModel, Link
 
 __all__ = ["mjcf_text", "write_mjcf", "ROOT_JOINTS"]
 

@@ -51,7 +51,7 @@ from symfish.interop.frames import (
     rpy_of,
 )
 from symfish.interop.urdf_ext import NAMESPACE, PREFIX, ext_element
-from symfish.model import FishModel, Link
+from symfish.model.fish import FishModel, Link
 
 __all__ = ["urdf_text", "write_urdf", "header_comment"]
 

@@ -37,6 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
+from symfish.derive.options import BASES
 from symfish.infra.atomic import atomic_write_text
 from symfish.infra.errors import BadValue, ModelError
 from symfish.infra.guard import guarded
@@ -47,7 +48,8 @@ from symfish.interop.import_ext import ext_servos, joint_extra, stored_rows, wat
 from symfish.interop.model_toml import Field, model_toml
 from symfish.interop.urdf_ext import read_urdf_extension
 from symfish.interop.urdf_read import UrdfBody, UrdfChain, UrdfJoint, read_urdf_chain
-from symfish.model import BASES, FishModel, parse_model
+from symfish.model.fish import FishModel
+from symfish.model.read import parse_model
 from symfish.water.catalogue import CORE
 
 __all__ = ["ImportedModel", "import_urdf", "write_imported", "PLACEHOLDER_WATER", "PLACEHOLDER_SERVO"]

@@ -23,11 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
-from symfish.bounds import ANGLE_RAD, EFFORT_N_M, INERTIA_KG_M2, LENGTH_M, MASS_KG, POSITION_M, SPEED_RAD_S, Bound
 from symfish.infra.errors import BadValue, ModelError
 from symfish.infra.guard import read_input
 from symfish.interop.frames import Pose, rpy_matrix
-from symfish.model import MAX_JOINTS
+from symfish.model.bounds import ANGLE_RAD, EFFORT_N_M, INERTIA_KG_M2, LENGTH_M, MASS_KG, POSITION_M, SPEED_RAD_S, Bound
+from symfish.model.fish import MAX_JOINTS
 
 __all__ = ["UrdfBody", "UrdfJoint", "UrdfChain", "read_urdf_chain", "MAX_ELEMENTS"]
 

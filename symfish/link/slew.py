@@ -18,7 +18,7 @@ import numpy as np
 
 from symfish.export.table import SetpointTable
 from symfish.infra.errors import BadValue, ExportError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 
 __all__ = ["DEFAULT_SERVO_US_PER_S", "model_max_step_us", "default_max_step_us", "table_steps_us", "check_slew"]
 

@@ -1,4 +1,4 @@
-"""A recording checked against the marker layout its model declares (``[markers]``, :mod:`symfish.marker_layout`).
+"""A recording checked against the marker layout its model declares (``[markers]``, :mod:`symfish.model.markers`).
 
 Two things must fit: the number of markers, and where they sit. Each
 marker's distance from marker 0 (median over the recording, m after the
@@ -17,8 +17,8 @@ from __future__ import annotations
 import numpy as np
 
 from symfish.infra.errors import BadValue, MarkerError
-from symfish.marker_layout import MarkerLayout
 from symfish.markers.read import Recording
+from symfish.model.fish import MarkerLayout
 
 __all__ = ["marker_distances", "check_layout"]
 

@@ -44,7 +44,7 @@ from symfish.gait.fit import fit_closed_form
 from symfish.infra.errors import BadValue, MarkerError
 from symfish.markers.read import Recording
 from symfish.markers.summary import head_track
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 
 __all__ = [
     "BodyFrames",

@@ -43,9 +43,9 @@ from pathlib import Path
 
 import numpy as np
 
-from symfish.bounds import Bound
 from symfish.infra.errors import BadValue, MarkerError
 from symfish.infra.guard import read_input
+from symfish.model.bounds import Bound
 
 __all__ = [
     "MarkerScale",

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from symfish.optimize.problem import Problem
+from symfish.optimize.nlp import Problem
 from symfish.optimize.solution import Solution
 from symfish.swim.control import target_distance
 from symfish.swim.metrics import path_length

@@ -35,7 +35,7 @@ from pathlib import Path
 import casadi as ca
 
 from symfish.compile.cache import build_library
-from symfish.optimize.problem import Problem
+from symfish.optimize.nlp import Problem
 
 __all__ = ["oracle", "nlp_source", "nlp_library", "mark_kernels", "NLP_FLAGS", "NLP_COMPILERS", "KERNEL"]
 

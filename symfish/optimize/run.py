@@ -23,21 +23,21 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from symfish.export import FreeSwimCheck, gait_table, write_tables
 from symfish.export.atomic import atomic_write_text
-from symfish.export.gait_tables import playable_formats
-from symfish.gait import GaitOptions
+from symfish.export.gait_tables import FreeSwimCheck, gait_table, playable_formats, write_tables
+from symfish.gait.checked import GaitOptions
 from symfish.infra.errors import SolverError
 from symfish.infra.executor import get_executor
 from symfish.infra.labelled import write_netcdf
 from symfish.infra.plots import save
 from symfish.optimize.check import CheckReport, limit_use, resimulate
-from symfish.optimize.problem import Problem, build_problem
+from symfish.optimize.nlp import Problem
+from symfish.optimize.problem import build_problem
 from symfish.optimize.scenario import load_scenario
 from symfish.optimize.secure import Attempt, secure_optimum
 from symfish.optimize.sensitivity import Sensitivity, coefficient_sensitivity
 from symfish.optimize.solution import Solution
-from symfish.optimize.solve import build_solver, diverged_starts, solve_starts, split_starts
+from symfish.optimize.solve import bound_resolver, build_solver, diverged_starts, solve_starts, split_starts
 from symfish.optimize.starts import multistart_dataset
 from symfish.swim.control import target_distance
 from symfish.swim.metrics import path_length
@@ -193,7 +193,8 @@ def _solve_and_write(
             status="; ".join(sorted({f.removeprefix(f"{sc.name}: ") for f in failures}))[:500],
         )
     index = {id(r): i for i, (_z, _h, r) in enumerate(runs)}
-    secured = secure_optimum(problem, solutions, [f"start {index.get(id(s), '?')}" for s in solutions])
+    labels = [f"start {index.get(id(s), '?')}" for s in solutions]
+    secured = secure_optimum(problem, solutions, labels, resolve=bound_resolver(problem))
     best, check = secured.solution, secured.check
     headings = (
         {h: heading_check(problem, best, h) for h in sc.start_headings_rad[1:]} if sc.target_m is not None else {}

@@ -5,7 +5,7 @@ the decision variables (bounds, initial guess, scale), the discretisation and
 the solver options. :func:`load_scenario` checks the whole file and raises one
 :class:`~symfish.infra.errors.ScenarioError` listing every problem.
 
-On a calibrated model (:mod:`symfish.band`) the tail-beat frequency ``f`` is
+On a calibrated model (:mod:`symfish.model.band`) the tail-beat frequency ``f`` is
 kept inside the model's fitted band by default: its bounds are clipped to it
 (a fixed ``f`` outside it is refused), and :attr:`Scenario.band_note` says so;
 ``[limits] calibrated_band = "widen"`` keeps the file's bounds and sets
@@ -20,13 +20,14 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from symfish.band import keep_in_band
-from symfish.bounds import SWIM_POSITION_M
 from symfish.gait.options import ENVELOPES
 from symfish.infra.atomic import atomic_write_text
 from symfish.infra.errors import BadValue, ModelError, ScenarioError, WaveError
-from symfish.model import FishModel, load_model
-from symfish.validate import Reader, read_toml
+from symfish.model.band import keep_in_band
+from symfish.model.bounds import SWIM_POSITION_M
+from symfish.model.fish import FishModel
+from symfish.model.read import load_model
+from symfish.model.validate import Reader, read_toml
 from symfish.waves import get_family
 
 __all__ = [

@@ -10,24 +10,31 @@ measured (plus :data:`PAD`) and re-solves from that optimum, up to
 :data:`ROUNDS` times: the tightened optimum stays near the best one, where
 another start may be far worse. Every attempt is recorded
 (:class:`Attempt`), so the report says what was tried and what passed.
+
+The re-solve itself is the caller's (:data:`Resolve`; the optimiser passes
+:func:`symfish.optimize.solve.bound_resolver`), so this policy is apart from the
+solver it drives.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from symfish.optimize.check import CheckReport, check_solution, limit_use, resimulate
-from symfish.optimize.problem import Problem
+from symfish.optimize.nlp import Problem
 from symfish.optimize.solution import Solution
-from symfish.optimize.solve import build_solver, solve_problem
 
-__all__ = ["Attempt", "Secured", "secure_optimum", "fine_row_peaks", "tightened_bounds", "ROUNDS", "PAD"]
+__all__ = ["Attempt", "Secured", "Resolve", "secure_optimum", "fine_row_peaks", "tightened_bounds", "ROUNDS", "PAD"]
 
 ROUNDS = 3  #: at most this many tightened re-solves of the best optimum
 PAD = 0.01  #: a violated row's bound is lowered by the fine swim's excess plus this (fraction of the limit)
 FEAS_TOL = 1e-5  #: a re-solve counts when every row holds within this
+
+#: re-solve from a solution with new constraint upper bounds ``ubg`` (scaled rows), warm-started there
+Resolve = Callable[[Solution, np.ndarray], Solution]
 
 
 @dataclass(frozen=True)
@@ -96,22 +103,18 @@ def _servo_only(problem: Problem, sol: Solution, check: CheckReport) -> bool:
 
 
 def _tighten(
-    problem: Problem, best: Solution, check: CheckReport, label: str, rounds: int, attempts: list[Attempt]
+    problem: Problem,
+    best: Solution,
+    label: str,
+    rounds: int,
+    attempts: list[Attempt],
+    resolve: Resolve,
 ) -> tuple[Solution, CheckReport] | None:
     """Re-solve ``best`` with its violated rows tightened until the check passes (or ``rounds`` run out)."""
     sol, ubg = best, best.ubg if best.ubg is not None else problem.ubg
-    solver = build_solver(problem)
     for k in range(1, rounds + 1):
         ubg = tightened_bounds(problem, ubg, fine_row_peaks(problem, resimulate(problem, sol)))
-        sol = solve_problem(
-            problem,
-            sol.z,
-            heading_rad=sol.start.get("heading_rad"),
-            solver=solver,
-            coefficients=sol.coefficients or None,
-            ubg=ubg,
-            raise_on_failure=False,
-        )
+        sol = resolve(sol, ubg)
         if not sol.is_feasible(FEAS_TOL):
             attempts.append(
                 Attempt(
@@ -133,13 +136,17 @@ def _tighten(
 
 
 def secure_optimum(
-    problem: Problem, solutions: list[Solution], labels: list[str] | None = None, rounds: int = ROUNDS
+    problem: Problem,
+    solutions: list[Solution],
+    labels: list[str] | None = None,
+    rounds: int = ROUNDS,
+    resolve: Resolve | None = None,
 ) -> Secured:
     """The best of ``solutions`` (feasible, best first) whose 1 ms re-simulation passes its check.
 
     The best is checked first; if it fails on servo limits only it is
-    re-solved with the violated rows tightened (:func:`tightened_bounds`) up
-    to ``rounds`` times. Then the other optima are checked best first, only
+    re-solved by ``resolve`` with the violated rows tightened (:func:`tightened_bounds`) up
+    to ``rounds`` times (none without ``resolve``). Then the other optima are checked best first, only
     those better than what already passed. The result is the passing optimum
     of least objective; if none passes, the best optimum with its failed check.
     """
@@ -150,8 +157,8 @@ def secure_optimum(
     attempts.append(_attempt(labels[0], solutions[0], first))
     if first.passed:
         return Secured(solutions[0], first, tuple(attempts))
-    if rounds and _servo_only(problem, solutions[0], first):
-        found = _tighten(problem, solutions[0], first, labels[0], rounds, attempts)
+    if rounds and resolve is not None and _servo_only(problem, solutions[0], first):
+        found = _tighten(problem, solutions[0], labels[0], rounds, attempts, resolve)
         passing += [found] if found else []
     for sol, label in zip(solutions[1:], labels[1:], strict=False):
         if passing and sol.objective >= passing[0][0].objective:

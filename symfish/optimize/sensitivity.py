@@ -30,7 +30,7 @@ import numpy as np
 
 from symfish.infra.caches import Memo
 from symfish.infra.errors import SolverError
-from symfish.optimize.problem import Problem
+from symfish.optimize.nlp import Problem
 from symfish.optimize.solution import Solution
 
 __all__ = ["Sensitivity", "coefficient_sensitivity", "lagrangian_gradient", "STEP_PCT"]

@@ -15,7 +15,7 @@ import contextlib
 import io
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 import casadi as ca
 import numpy as np
@@ -23,12 +23,14 @@ import numpy as np
 from symfish.infra.caches import Memo
 from symfish.infra.errors import SolverError, SymfishError
 from symfish.infra.executor import get_executor
+from symfish.optimize.nlp import Problem
 from symfish.optimize.nlpcode import nlp_library, oracle
-from symfish.optimize.problem import Problem, build_problem
+from symfish.optimize.problem import build_problem
 from symfish.optimize.scenario import load_scenario
 from symfish.optimize.solution import GroupMargin, Solution
 
 __all__ = [
+    "bound_resolver",
     "build_solver",
     "solve_problem",
     "solve_multistart",
@@ -304,3 +306,23 @@ def solve_multistart(
 def diverged_starts(solutions: list[Solution], failures: list[str]) -> int:
     """How many starts met a non-finite (diverging) rollout on the way, solved or not."""
     return sum(s.nan_evaluations > 0 for s in solutions) + sum(DIVERGED in f for f in failures)
+
+
+def bound_resolver(problem: Problem) -> Callable[[Solution, np.ndarray], Solution]:
+    """A re-solve of ``problem`` from a solution with new constraint upper bounds (scaled rows),
+    warm-started at it, on the problem's solver (built on the first call); failures are returned, not raised."""
+    solver: list = []
+
+    def resolve(sol: Solution, ubg: np.ndarray) -> Solution:
+        solver[:] = solver or [build_solver(problem)]
+        return solve_problem(
+            problem,
+            sol.z,
+            heading_rad=sol.start.get("heading_rad"),
+            solver=solver[0],
+            coefficients=sol.coefficients or None,
+            ubg=ubg,
+            raise_on_failure=False,
+        )
+
+    return resolve

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from symfish.infra.labelled import provenance
-from symfish.optimize.problem import Problem
+from symfish.optimize.nlp import Problem
 from symfish.optimize.solution import Solution
 from symfish.waves import get_family
 

@@ -1,13 +1,14 @@
-"""Free swimming: compiled simulation, heading control, metrics, point-to-point and ORE studies.
+"""Free swimming, the engine: the swimmer's ODE, its compiled simulation, heading control, metrics.
 
 Pipeline: :func:`~symfish.swim.fish.build_fish` (model + wave family → a
 :class:`~symfish.swim.spec.SwimSpec`, what to swim, composed by
 :func:`~symfish.swim.compose.compose_swim` into a :class:`~symfish.swim.swimmer.SwimSystem`,
 the ODE with :mod:`symfish.water.hydro` forces) → :func:`~symfish.swim.simulate.simulate`
 (compiled RK4 + ``mapaccum`` at a step chosen from the model,
-:mod:`~symfish.swim.step`; CVODES for a stiff fish) → :mod:`~symfish.swim.metrics`. The studies
-:func:`run_swim`, :func:`run_p2p` and :func:`run_sweep` return result objects
-and write CSV files and figures into a folder.
+:mod:`~symfish.swim.step`; CVODES for a stiff fish) → :mod:`~symfish.swim.metrics`.
+The studies built on it (one swim, point to point, operating-region maps) are
+:mod:`symfish.studies`; their names are still exported here until symfish 0.3,
+with a warning on first use.
 """
 
 from symfish.infra.lazy import lazy_exports
@@ -45,10 +46,10 @@ __getattr__, __dir__ = lazy_exports(
     {
         "symfish.swim.control": ("HeadingController",),
         "symfish.swim.fish": ("Fish", "SwimWave", "build_fish", "wave_params"),
-        "symfish.swim.ore": ("ORESweep", "SweepSpec", "run_sweep"),
+        "symfish.studies.ore": ("ORESweep", "SweepSpec", "run_sweep"),
         "symfish.swim.options": ("p2p_families",),
-        "symfish.swim.p2p": ("P2PRow", "P2PStudy", "format_table", "run_p2p"),
-        "symfish.swim.report": ("SwimMetrics", "SwimReport", "run_swim"),
+        "symfish.studies.p2p": ("P2PRow", "P2PStudy", "format_table", "run_p2p"),
+        "symfish.studies.free_swim": ("SwimMetrics", "SwimReport", "run_swim"),
         "symfish.swim.integrator": ("build_integrator",),
         "symfish.swim.result": ("SwimResult",),
         "symfish.swim.simulate": ("simulate", "simulate_batch"),
@@ -57,5 +58,10 @@ __getattr__, __dir__ = lazy_exports(
         "symfish.swim.spec": ("SwimSpec",),
         "symfish.swim.swimmer": ("SwimSystem",),
         "symfish.swim.system": ("build_swim",),
+    },
+    moved={
+        name: "symfish.studies"
+        for name in ("ORESweep", "SweepSpec", "run_sweep", "P2PRow", "P2PStudy", "format_table", "run_p2p")
+        + ("SwimMetrics", "SwimReport", "run_swim")
     },
 )

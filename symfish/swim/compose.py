@@ -8,7 +8,7 @@ State ``x = (t, states, their speeds, controller states)``, parameters
   (:class:`~symfish.swim.drive.JointWave`);
 * the heading controller (``_steering``, :func:`symfish.swim.control.steer`):
   its ODE and the offsets it takes off the wave;
-* the water (:func:`symfish.swim.equations.swim_water`): the model's own or a
+* the water (:func:`swim_water`): the model's own or a
   caller's, with the runtime coefficients' blended loads;
 * the base's equations of motion (``_equations``): planar
   (:class:`~symfish.swim.equations.PlanarEquations`, or
@@ -33,16 +33,21 @@ from dataclasses import dataclass
 
 import casadi as ca
 
+from symfish.compile.functionset import Dynamics
+from symfish.model.fish import FishModel
+from symfish.swim.coefficients import coefficient_loads
 from symfish.swim.control import climb_angle, control_sizes, steer
 from symfish.swim.drive import Equations, JointWave, PrescribedDrive, ServoDrive
-from symfish.swim.equations import LeanPlanarEquations, PlanarEquations, Water, swim_water
+from symfish.swim.equations import LeanPlanarEquations, PlanarEquations
 from symfish.swim.level_frame import LevelFrameEquations
+from symfish.swim.loads import Water
 from symfish.swim.outputs import com_rate, fish_com, output_rows, row_slices
 from symfish.swim.spec import SwimSpec
 from symfish.swim.swimmer import SwimSystem
+from symfish.water.hydro import build_hydro, build_link_water
 from symfish.water.records import coefficient_names, default_coefficients
 
-__all__ = ["compose_swim"]
+__all__ = ["compose_swim", "swim_water"]
 
 
 def compose_swim(spec: SwimSpec) -> SwimSystem:
@@ -241,3 +246,12 @@ def _initial(
     if spec.controller:
         ctrl = ca.vertcat(*spec.controller.initial_state(yaw, None if nb == 3 else climb_angle(dqb[:3])))
     return drive.state(t, pose, qj, dqb, dqj, ctrl)
+
+
+def swim_water(model: FishModel, dyn: Dynamics, hydro: ca.Function | None, coefficients: bool) -> Water:
+    """The water of a swim: ``hydro`` or the model's own, with runtime coefficients if asked."""
+    own = hydro is None
+    hydro = hydro if hydro is not None else build_hydro(model, dyn, coefficients=coefficients)
+    loads = coefficient_loads(model, dyn, hydro) if coefficients else None
+    links = build_link_water(model, coefficients=coefficients) if own and dyn.n_base == 6 else None
+    return Water(hydro, links, loads)

@@ -65,7 +65,7 @@ same total angle.
 
 Stopping rule: a swim ends when the centre of mass first comes within
 ``stop_radius_m`` of the target — the 3-D distance on a 6-DOF base
-(:func:`target_distance`, used by :mod:`symfish.swim.p2p` and
+(:func:`target_distance`, used by :mod:`symfish.studies.p2p` and
 :func:`symfish.swim.simulate.truncate_at_target`).
 """
 
@@ -79,7 +79,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.infra.errors import BadValue, SimulationError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 
 __all__ = [
     "HeadingController",

@@ -14,8 +14,8 @@ from typing import ClassVar, Protocol
 
 import casadi as ca
 
-from symfish.compile.functions import Dynamics
-from symfish.swim.coefficients import CoefficientLoads
+from symfish.compile.functionset import Dynamics
+from symfish.swim.coefficient_loads import CoefficientLoads
 from symfish.swim.servo import ServoModel
 from symfish.swim.servo_loop import servo_loop
 

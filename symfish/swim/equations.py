@@ -16,33 +16,12 @@ from typing import ClassVar
 
 import casadi as ca
 
-from symfish.compile.functions import Dynamics
-from symfish.model import FishModel
-from symfish.swim.coefficients import CoefficientLoads, coefficient_loads
+from symfish.compile.functionset import Dynamics
 from symfish.swim.ldl import spd_solve
 from symfish.swim.lean import lean_planar_rhs
-from symfish.water.hydro import build_hydro, build_link_water
+from symfish.swim.loads import Water
 
-__all__ = ["LeanPlanarEquations", "PlanarEquations", "Water", "swim_water"]
-
-
-@dataclass(frozen=True)
-class Water:
-    """A swim's water: ``hydro(q, q̇[, c]) → Q``; for the model's own water on a 6-DOF base
-    ``links`` (:func:`symfish.water.hydro.build_link_water`); ``loads`` with runtime coefficients."""
-
-    hydro: ca.Function
-    links: ca.Function | None
-    loads: CoefficientLoads | None
-
-
-def swim_water(model: FishModel, dyn: Dynamics, hydro: ca.Function | None, coefficients: bool) -> Water:
-    """The water of a swim: ``hydro`` or the model's own, with runtime coefficients if asked."""
-    own = hydro is None
-    hydro = hydro if hydro is not None else build_hydro(model, dyn, coefficients=coefficients)
-    loads = coefficient_loads(model, dyn, hydro) if coefficients else None
-    links = build_link_water(model, coefficients=coefficients) if own and dyn.n_base == 6 else None
-    return Water(hydro, links, loads)
+__all__ = ["LeanPlanarEquations", "PlanarEquations"]
 
 
 @dataclass(frozen=True)

@@ -25,10 +25,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from symfish.compile import Dynamics, compile_dynamics
-from symfish.derive import derive_dynamics
+from symfish.compile.functions import compile_dynamics
+from symfish.compile.functionset import Dynamics
+from symfish.derive.dynamics import derive_dynamics
 from symfish.infra.caches import Memo
-from symfish.model import FishModel, load_model
+from symfish.model.fish import FishModel
+from symfish.model.read import load_model
 from symfish.swim.compose import compose_swim
 from symfish.swim.control import HeadingController
 from symfish.swim.motion import ramped, scaled_family, tail_amplitude, wave_joint_motion

@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import casadi as ca
 
-from symfish.compile.functions import Dynamics
-from symfish.swim.coefficients import CoefficientLoads
+from symfish.compile.functionset import Dynamics
+from symfish.swim.coefficient_loads import CoefficientLoads
 from symfish.swim.ldl import spd_solve
 
 __all__ = ["lean_planar_rhs"]

@@ -24,11 +24,11 @@ from typing import ClassVar
 
 import casadi as ca
 
-from symfish.compile.functions import Dynamics
+from symfish.compile.functionset import Dynamics
 from symfish.swim.base6 import EulerMap, euler_map
-from symfish.swim.coefficients import CoefficientLoads
-from symfish.swim.equations import Water
+from symfish.swim.coefficient_loads import CoefficientLoads
 from symfish.swim.ldl import ldl_factor, ldl_solve, spd_solve
+from symfish.swim.loads import Water
 
 __all__ = ["LevelFrameEquations"]
 

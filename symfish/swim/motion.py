@@ -30,11 +30,11 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
+from symfish.gait.chord3d import chord_spatial_motion
+from symfish.gait.dimension import spatial_fit_needed
 from symfish.gait.motion import build_joint_motion
-from symfish.gait.motion3d import chord_spatial_motion
-from symfish.gait.spatial import spatial_fit_needed
 from symfish.infra.errors import BadValue, GaitError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.waves import get_family, make_wave
 from symfish.waves.scaled import scaled_family
 
@@ -48,7 +48,7 @@ def chord_joint_motion(model: FishModel, family: str, direction: str = "tailward
     """The chord fit's "joint_motion" ``(t, p) → (q, dq, ddq)`` (rad, rad/s, rad/s²).
 
     A model with pitch joints takes the 3-D chord fit
-    (:func:`symfish.gait.motion3d.chord_spatial_motion`).
+    (:func:`symfish.gait.chord3d.chord_spatial_motion`).
     """
     spatial = spatial_fit_needed(model, family)
     if spatial is not None:

@@ -24,6 +24,7 @@ def p2p_families() -> tuple[str, ...]:
     family with a frequency that is not kept out of the studies (``study=False``), in
     registration order — the built-in ones are the paper's eleven, and a family registered
     later enters too. (Loads the wave stage.)"""
+
     from symfish.waves import families, get_family
 
     chosen = (get_family(name) for name in families())
@@ -41,7 +42,7 @@ class SweepSpec:
     """What every grid point shares: model, family, envelope, swim length (s), step (s).
 
     Each swim lasts ``duration_s`` and, until it is steady, further ``duration_s`` at a
-    time up to ``max_duration_s`` (:mod:`symfish.swim.ore_cells`); ``measure_s`` is the
+    time up to ``max_duration_s`` (:mod:`symfish.studies.ore_cells`); ``measure_s`` is the
     window of a swim the rule cannot measure (shorter than its two windows, or f = 0).
     """
 

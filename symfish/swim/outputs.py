@@ -12,8 +12,8 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from symfish.compile.functions import Dynamics
-from symfish.model import FishModel
+from symfish.compile.functionset import Dynamics
+from symfish.model.fish import FishModel
 
 __all__ = ["com_rate", "fish_com", "output_rows", "position_rows", "row_slices"]
 

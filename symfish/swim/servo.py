@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 
 __all__ = ["ENVELOPES", "ServoModel"]
 

@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import casadi as ca
 
-from symfish.compile.functions import Dynamics
+from symfish.compile.functionset import Dynamics
 from symfish.swim.base6 import euler_map
-from symfish.swim.coefficients import CoefficientLoads
+from symfish.swim.coefficient_loads import CoefficientLoads
 
 __all__ = ["servo_loop"]
 

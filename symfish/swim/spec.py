@@ -18,9 +18,9 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 
-from symfish.compile.functions import Dynamics
+from symfish.compile.functionset import Dynamics
 from symfish.infra.errors import BadValue, SimulationError, SymfishError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.swim.control import HeadingController
 from symfish.swim.options import MODES
 from symfish.swim.servo import ENVELOPES, ServoModel

@@ -23,8 +23,8 @@ from __future__ import annotations
 
 import casadi as ca
 
-from symfish.compile.functions import Dynamics
-from symfish.model import FishModel
+from symfish.compile.functionset import Dynamics
+from symfish.model.fish import FishModel
 from symfish.swim.compose import compose_swim
 from symfish.swim.control import HeadingController
 from symfish.swim.ldl import ldl_factor as ldl_factor

@@ -18,8 +18,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from symfish.compile import Dynamics
-from symfish.model import FishModel
+from symfish.compile.functionset import Dynamics
+from symfish.model.fish import FishModel
 from symfish.swim.result import SwimResult
 
 if TYPE_CHECKING:

@@ -1,6 +1,6 @@
 """The units of the swim metrics, stated once, and their two renderings — standard library only.
 
-:data:`METRIC_UNITS` spells each :class:`symfish.swim.report.SwimMetrics` field's
+:data:`METRIC_UNITS` spells each :class:`symfish.studies.free_swim.SwimMetrics` field's
 unit in UDUNITS syntax (what NetCDF's ``units`` attribute carries: powers as
 ``s-1``, factors separated by spaces). :func:`udunits` gives that spelling,
 :func:`for_people` the one the command line prints (``m/s``; ``L`` for body

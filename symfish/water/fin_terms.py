@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import casadi as ca
 
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.water.terms import Coefs, LinkMotion, PointTerm, TrailingEdge
 
 __all__ = ["FinSeparation"]

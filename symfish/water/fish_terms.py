@@ -22,8 +22,7 @@ import math
 
 import casadi as ca
 
-from symfish.model import FishModel
-from symfish.water.fin_terms import FinSeparation
+from symfish.model.fish import FishModel
 from symfish.water.friction_laws import MEAN_LAWS
 from symfish.water.skin_friction import friction_speed, mean_law_speed
 from symfish.water.terms import (
@@ -32,13 +31,11 @@ from symfish.water.terms import (
     InertiaTerm,
     LinkMotion,
     PointTerm,
-    Term,
     TrailingEdge,
     perimeter_m,
 )
 
 __all__ = [
-    "OPTIONAL_TERMS",
     "HeadFormDrag",
     "BoundaryLayerThinning",
     "TrailingEdgeStall",
@@ -160,17 +157,3 @@ class FinAddedMass(InertiaTerm):
     ``added_mass × trailing_edge`` at 0.14–0.25 — the missing physics they compensated for."""
 
     name, group = "fin_added_mass", "fin_added_mass"
-
-
-#: name → term; each one's coefficients are in :data:`symfish.water.catalogue.OPTIONAL`
-OPTIONAL_TERMS: dict[str, Term] = {
-    t.name: t
-    for t in (
-        HeadFormDrag(),
-        BoundaryLayerThinning(),
-        TrailingEdgeStall(),
-        HeadAddedMass(),
-        FinAddedMass(),
-        FinSeparation(),
-    )
-}

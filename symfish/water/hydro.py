@@ -92,9 +92,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from symfish.compile.functions import Dynamics
+from symfish.compile.functionset import Dynamics
 from symfish.infra.errors import BadValue, SimulationError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.water.records import coefficient_names, default_coefficients
 from symfish.water.registry import model_terms
 from symfish.water.terms import (

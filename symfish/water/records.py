@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.water.catalogue import CORE, CoefficientSpec, spec, term_specs
 
 __all__ = [

@@ -2,11 +2,26 @@
 
 from __future__ import annotations
 
-from symfish.model import FishModel
-from symfish.water.fish_terms import OPTIONAL_TERMS
+from symfish.model.fish import FishModel
+from symfish.water.fin_terms import FinSeparation
+from symfish.water.fish_terms import BoundaryLayerThinning, FinAddedMass, HeadAddedMass, HeadFormDrag, TrailingEdgeStall
 from symfish.water.terms import CORE_TERMS, Term
 
 __all__ = ["model_terms", "OPTIONAL_TERMS"]
+
+
+#: name → term; each one's coefficients are in :data:`symfish.water.catalogue.OPTIONAL`
+OPTIONAL_TERMS: dict[str, Term] = {
+    t.name: t
+    for t in (
+        HeadFormDrag(),
+        BoundaryLayerThinning(),
+        TrailingEdgeStall(),
+        HeadAddedMass(),
+        FinAddedMass(),
+        FinSeparation(),
+    )
+}
 
 
 def model_terms(model: FishModel) -> tuple[Term, ...]:

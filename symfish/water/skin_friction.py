@@ -49,7 +49,7 @@ import math
 import casadi as ca
 
 from symfish.infra.errors import BadValue, SimulationError
-from symfish.model import FishModel
+from symfish.model.fish import FishModel
 from symfish.water.catalogue import FRICTION_LAWS
 from symfish.water.friction_laws import MEAN_LAWS, hoerner_form_factor
 

@@ -37,7 +37,7 @@ from typing import ClassVar
 import casadi as ca
 from scipy.special import ellipe
 
-from symfish.model import FishModel, Link
+from symfish.model.fish import FishModel, Link
 from symfish.water.lamb import fin_reduction
 from symfish.water.records import coefficient_records
 from symfish.water.skin_friction import friction_speed

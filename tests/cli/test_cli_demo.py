@@ -7,7 +7,8 @@ import sys
 
 import pytest
 
-from symfish.cli import demo, main
+from symfish.cli import main
+from symfish.demo import pipeline as demo
 from symfish.infra.errors import SimulationError
 
 FILES = [
@@ -78,7 +79,7 @@ def test_failing_stage_is_reported_and_the_demo_goes_on(tmp_path, monkeypatch, c
     def broken(*args, **kwargs):
         raise SimulationError("p2p exploded on purpose")
 
-    monkeypatch.setattr("symfish.swim.run_p2p", broken)  # the stage imports it when it runs
+    monkeypatch.setattr("symfish.studies.p2p.run_p2p", broken)  # the stage imports it when it runs
     monkeypatch.setattr(demo, "STAGES", [demo.stage_p2p, demo.stage_ore])
     assert main(["demo", "--out", str(tmp_path), "--quick"]) == 1
     text = capsys.readouterr().out

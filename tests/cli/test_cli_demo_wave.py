@@ -7,7 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from symfish.cli import demo, main
+from symfish.cli import demo as demo_cli
+from symfish.cli import main
+from symfish.demo import pipeline as demo
 from symfish.export import read_table
 from symfish.infra.errors import WaveError
 
@@ -50,7 +52,7 @@ def test_demo_takes_the_gait_verbs_wave_options(tmp_path, monkeypatch, capsys):
 def test_a_bad_param_is_refused_before_anything_is_written(tmp_path):
     out = tmp_path / "never"
     with pytest.raises(WaveError, match="--param"):
-        demo.run(demo_args(out, "--param", "c3"))
+        demo_cli.run(demo_args(out, "--param", "c3"))
     assert not out.exists()
 
 
@@ -58,5 +60,5 @@ def demo_args(out: Path, *extra: str):
     import argparse
 
     parser = argparse.ArgumentParser()
-    demo.add_parser(parser.add_subparsers())
+    demo_cli.add_parser(parser.add_subparsers())
     return parser.parse_args(["demo", "--out", str(out), *extra])

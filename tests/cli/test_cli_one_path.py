@@ -9,13 +9,14 @@ from pathlib import Path
 
 import pytest
 
-from symfish.cli import demo, main
+from symfish.cli import main
+from symfish.demo import pipeline as demo
 from symfish.export import gait_table, read_table, write_table
 from symfish.gait import GaitOptions
 from symfish.infra.errors import SimulationError, SolverError
 from symfish.model import load_model
 from symfish.optimize import load_scenario
-from symfish.swim import SweepSpec
+from symfish.studies import SweepSpec
 from symfish.waves import DEFAULT_WAVE, families, wave_for
 
 USER_FISH = Path(__file__).resolve().parents[1] / "data" / "four_joint_fish.toml"
@@ -58,19 +59,20 @@ def _captured(monkeypatch, target: str, argv: list[str]) -> dict:
 
 def test_the_library_swims_the_default_wave_the_cli_swims(tmp_path, monkeypatch):
     """``SwimWave()`` / ``run_p2p()`` swim what ``symfish swim`` / ``symfish p2p`` swim by default."""
-    from symfish.swim import SwimWave, run_p2p, wave_params
-    from symfish.swim.p2p import P2P_WAVE, p2p_families
-    from symfish.swim.report import swim_wave
+    from symfish.studies import run_p2p
+    from symfish.studies.free_swim import swim_wave
+    from symfish.studies.p2p import P2P_WAVE, p2p_families
+    from symfish.swim import SwimWave, wave_params
 
     model = load_model("paper_fish")
-    swim = _captured(monkeypatch, "symfish.swim.run_swim", ["swim", "--out", str(tmp_path)])
+    swim = _captured(monkeypatch, "symfish.studies.free_swim.run_swim", ["swim", "--out", str(tmp_path)])
     cli = wave_params(model, swim_wave(swim["wave"], swim["tail_amplitude_L"]))
     library = wave_params(model, SwimWave())
     assert cli.tolist() == library.tolist()
     k = 2 * math.pi / (DEFAULT_WAVE.wavelength_L * model.body_length_m)
     assert library.tolist() == [0.002, 0.00835, 0.346, k, 1.1, 1.0]  # DEFAULT_WAVE, gain 1
 
-    p2p = _captured(monkeypatch, "symfish.swim.run_p2p", ["p2p", "--out", str(tmp_path)])
+    p2p = _captured(monkeypatch, "symfish.studies.p2p.run_p2p", ["p2p", "--out", str(tmp_path)])
     default = inspect.signature(run_p2p).parameters["wave"].default
     assert default is P2P_WAVE and p2p["wave"] == P2P_WAVE
     for family in p2p_families():  # each family at the study's frequency, wavelength and amplitude
@@ -132,8 +134,8 @@ def test_demo_model_is_used_by_every_stage(tmp_path, monkeypatch, capsys):
         seen["optimize"] = load_scenario(scenario).model
         raise SolverError("stopped by the test")
 
-    monkeypatch.setattr("symfish.swim.run_p2p", p2p)  # the stages import these when they run
-    monkeypatch.setattr("symfish.swim.run_sweep", sweep)
+    monkeypatch.setattr("symfish.studies.p2p.run_p2p", p2p)  # the stages import these when they run
+    monkeypatch.setattr("symfish.studies.ore.run_sweep", sweep)
     monkeypatch.setattr("symfish.optimize.run.run_optimize", optimize)
     monkeypatch.setattr(demo, "STAGES", [demo.stage_gait, demo.stage_p2p, demo.stage_ore, demo.stage_optimize])
     assert main(["demo", "--quick", "--model", str(USER_FISH), "--out", str(tmp_path)]) == 1

@@ -20,7 +20,7 @@ import pytest
 pin = pytest.importorskip("pinocchio")
 
 from symfish.model import FishModel, load_model  # noqa: E402
-from symfish.reference import pinocchio_chain  # noqa: E402
+from symfish.reference.pinocchio import pinocchio_chain  # noqa: E402
 from tests.helpers.derive import chain_model, compiled, evaluate  # noqa: E402
 
 N_STATES = 100

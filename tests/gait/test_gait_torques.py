@@ -12,7 +12,7 @@ import pytest
 from symfish.compile.build import build_dynamics
 from symfish.gait import gait_torques, prescribed_states, solve_gait
 from symfish.infra.errors import GaitError
-from symfish.reference import pinocchio_chain
+from symfish.reference.pinocchio import pinocchio_chain
 from symfish.water.hydro import HydroOptions
 
 pin = pytest.importorskip("pinocchio")

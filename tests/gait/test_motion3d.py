@@ -7,8 +7,9 @@ import math
 import numpy as np
 import pytest
 
+from symfish.gait.chord3d import chord_spatial_motion
 from symfish.gait.motion import build_joint_motion, evaluate_motion
-from symfish.gait.motion3d import build_spatial_motion, chord_spatial_motion, spatial_fit_function
+from symfish.gait.motion3d import build_spatial_motion, spatial_fit_function
 from symfish.gait.spatial import points_function, spatial_chain
 from symfish.infra.errors import GaitError
 from symfish.model import load_model

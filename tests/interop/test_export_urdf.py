@@ -17,7 +17,7 @@ import pytest
 
 from symfish.interop.urdf import urdf_text, write_urdf
 from symfish.model import load_model
-from symfish.reference import pinocchio_chain_by_hand, pinocchio_from_urdf
+from symfish.reference.pinocchio import pinocchio_chain_by_hand, pinocchio_from_urdf
 from tests.helpers.derive import chain_model
 from tests.helpers.interop import random_states, relative, symfish_terms
 

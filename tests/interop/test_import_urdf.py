@@ -26,7 +26,7 @@ from symfish.interop.frames import nums, rpy_of
 from symfish.interop.urdf import urdf_text
 from symfish.interop.urdf_import import import_urdf, write_imported
 from symfish.model import load_model
-from symfish.reference import pinocchio_from_urdf
+from symfish.reference.pinocchio import pinocchio_from_urdf
 from tests.helpers.derive import chain_model, compiled, evaluate
 from tests.helpers.interop import random_states, relative, symfish_terms
 

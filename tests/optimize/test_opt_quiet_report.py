@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 from rich.console import Console
 
-from symfish.cli.optimize import objective_line, print_report
+from symfish.cli.show import objective_line, print_report
 from symfish.infra.errors import ScenarioError
 from symfish.optimize import load_scenario, solve_problem, start_points
 from symfish.optimize.check import check_solution

@@ -17,6 +17,7 @@ from symfish.optimize import build_problem, solve_problem
 from symfish.optimize.check import check_solution
 from symfish.optimize.run import run_optimize
 from symfish.optimize.secure import PAD, fine_row_peaks, secure_optimum, tightened_bounds
+from symfish.optimize.solve import bound_resolver
 from tests.helpers.optimize import write_scenario
 
 
@@ -57,7 +58,7 @@ def test_fine_row_peaks_are_the_checks_envelope_use(tight):
 
 def test_secure_optimum_tightens_until_the_check_passes(tight):
     pr, sol, check = tight
-    sec = secure_optimum(pr, [sol])
+    sec = secure_optimum(pr, [sol], resolve=bound_resolver(pr))
     assert sec.check.passed and max(sec.check.envelope_use) <= 1
     assert sec.check == check_solution(pr, sec.solution)  # its own check, not a copy of another's
     assert sec.solution.is_feasible(1e-5) and sec.solution.objective >= sol.objective - 1e-9
@@ -78,7 +79,7 @@ def test_secure_optimum_tightens_until_the_check_passes(tight):
 
 def test_without_rounds_the_next_passing_start_is_chosen(tight):
     pr, sol, _ = tight
-    passing = secure_optimum(pr, [sol]).solution
+    passing = secure_optimum(pr, [sol], resolve=bound_resolver(pr)).solution
     sec = secure_optimum(pr, [sol, passing], ["best", "next"], rounds=0)
     assert sec.solution is passing and sec.check.passed
     assert [(a.label, a.passed) for a in sec.attempts] == [("best", False), ("next", True)]

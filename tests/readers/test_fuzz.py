@@ -33,7 +33,7 @@ from symfish.markers import parse_scale, read_markers
 from symfish.markers.layout import check_layout
 from symfish.model import FishModel, bundled_model_path, bundled_models, load_model, parse_model
 from symfish.optimize.scenario import load_scenario
-from symfish.swim.animate import animate_file
+from symfish.studies.animate import animate_file
 from tests.helpers.fuzz import LEAVES, ends_in_symfish_error_or, mutated_bytes, mutated_document, toml_text
 
 TESTS = Path(__file__).parent.parent

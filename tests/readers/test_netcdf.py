@@ -16,7 +16,7 @@ from symfish.cli import main
 from symfish.infra.errors import ExportError
 from symfish.infra.guard import LIMITS_MB
 from symfish.infra.labelled import open_result
-from symfish.swim.animate import animate_file
+from symfish.studies.animate import animate_file
 
 CORPUS = Path(__file__).parent.parent / "data" / "fuzz-corpus"
 CORRUPT = sorted(CORPUS.glob("swim-corrupt-*.nc"))

@@ -10,8 +10,8 @@ from PIL import Image
 from symfish.cli import main
 from symfish.infra.errors import ExportError
 from symfish.infra.labelled import open_result
-from symfish.swim.animate import BODY_COLOUR, HEAD_COLOUR, animate_dataset
-from symfish.swim.report import run_swim
+from symfish.studies.animate import BODY_COLOUR, HEAD_COLOUR, animate_dataset
+from symfish.studies.free_swim import run_swim
 
 FPS = 10.0
 

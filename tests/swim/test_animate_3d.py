@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-import symfish.swim.animate as animate
+import symfish.studies.animate as animate
 from symfish.model import load_model
-from symfish.swim import run_swim
+from symfish.studies import run_swim
 
 
 @pytest.fixture(scope="module")

@@ -9,6 +9,7 @@ import pytest
 
 from symfish.infra.errors import SimulationError
 from symfish.model import load_model
+from symfish.studies.p2p import BASELINE, run_p2p
 from symfish.swim.control import (
     HeadingController,
     control_sizes,
@@ -17,7 +18,6 @@ from symfish.swim.control import (
     target_distance,
 )
 from symfish.swim.fish import SwimWave, build_fish, wave_params
-from symfish.swim.p2p import BASELINE, run_p2p
 from symfish.swim.simulate import simulate
 from symfish.waves import DEFAULT_WAVE
 

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from symfish.model import load_model
-from symfish.swim import run_swim
+from symfish.studies import run_swim
 from symfish.waves import wave_for
 
 

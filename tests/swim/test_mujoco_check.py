@@ -6,9 +6,9 @@ import pytest
 
 pytest.importorskip("mujoco")
 
+from symfish.reference.mujoco import mujoco_swim  # noqa: E402
 from symfish.swim.fish import SwimWave, build_fish, wave_params  # noqa: E402
 from symfish.swim.motion import chord_joint_motion, ramped  # noqa: E402
-from symfish.swim.mujoco_check import mujoco_swim  # noqa: E402
 from symfish.swim.simulate import simulate  # noqa: E402
 
 

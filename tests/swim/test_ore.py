@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from symfish.infra.executor import LocalExecutor
-from symfish.swim.ore import SweepSpec, run_sweep
+from symfish.studies.ore import SweepSpec, run_sweep
 
 F = np.array([0.0, 0.8, 1.6, 2.4])
 LAM = np.array([1.2, 1.7, 2.2])

@@ -12,9 +12,9 @@ from symfish.infra.errors import ExportError
 from symfish.infra.executor import LocalExecutor
 from symfish.infra.labelled import open_result
 from symfish.model import load_model
+from symfish.studies.ore import SweepSpec, run_sweep
+from symfish.studies.ore_result import ORESweep, combine_sweeps
 from symfish.swim import metrics as M
-from symfish.swim.ore import SweepSpec, run_sweep
-from symfish.swim.ore_result import ORESweep, combine_sweeps
 
 F = np.array([0.0, 1.0, 1.6])
 LAM = np.array([1.2, 2.2])

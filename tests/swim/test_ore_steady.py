@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 import xarray as xr
 
-import symfish.swim.ore_cells as cells
+import symfish.studies.ore_cells as cells
 from symfish.cli import main
 from symfish.infra.errors import SimulationError
 from symfish.infra.executor import LocalExecutor
+from symfish.studies.ore import DEFAULT_WAVELENGTH_L, SweepSpec, run_sweep, sweep_params
+from symfish.studies.ore_result import FAILED, NO_BEATS, NOT_STEADY, STEADY
 from symfish.swim.fish import build_fish
-from symfish.swim.ore import DEFAULT_WAVELENGTH_L, SweepSpec, run_sweep, sweep_params
-from symfish.swim.ore_result import FAILED, NO_BEATS, NOT_STEADY, STEADY
 from symfish.swim.settle import simulate_until_steady
 from symfish.waves import DEFAULT_WAVE
 

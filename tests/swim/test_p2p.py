@@ -7,9 +7,9 @@ import csv
 import numpy as np
 import pytest
 
+from symfish.studies.p2p import BASELINE, format_table, run_p2p
 from symfish.swim.control import HeadingController
 from symfish.swim.fish import SwimWave, build_fish, wave_params
-from symfish.swim.p2p import BASELINE, format_table, run_p2p
 from symfish.swim.simulate import simulate
 
 
@@ -49,7 +49,7 @@ def test_positive_offset_turns_left(model):
 
 
 def test_run_swim_writes_csv_and_metrics(tmp_path):
-    from symfish.swim.report import run_swim
+    from symfish.studies.free_swim import run_swim
 
     # the SPEC §6/§8 comparison swim: lh-quadratic at a 0.1 L tail amplitude (not the default wave)
     rep = run_swim(tmp_path, family="lh-quadratic", tail_amplitude_L=0.1, duration_s=6.0, formats=("csv", "nc"))

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from symfish.infra.errors import SimulationError
+from symfish.studies.p2p import BASELINE, format_table, run_p2p
 from symfish.swim import metrics as M
 from symfish.swim.control import HeadingController
 from symfish.swim.fish import SwimWave, build_fish, wave_params
-from symfish.swim.p2p import BASELINE, format_table, run_p2p
 from symfish.swim.simulate import simulate
 
 START, TARGET = (0.0, 0.0, 0.0), (0.0, 1.5, -0.2)  # 0.2 m deeper, 90° to the fish's left

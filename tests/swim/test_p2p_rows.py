@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import csv
 
-import symfish.swim.p2p as p2p
+import symfish.studies.p2p as p2p
 from symfish.cli import main
-from symfish.swim.p2p import BASELINE, SwimFailed, format_table, run_p2p
+from symfish.studies.p2p import BASELINE, SwimFailed, format_table, run_p2p
 
 ARGS = ["p2p", "--families", "lh-cubic", "--max-time", "3", "--dt", "0.004"]
 

@@ -10,7 +10,7 @@ import pytest
 
 from symfish.cli import main
 from symfish.model import load_model
-from symfish.swim import run_swim
+from symfish.studies import run_swim
 from symfish.swim.steady import ATTITUDE_TOL_RAD, SPEED_TOL, steady_state, window_beats
 from symfish.waves import wave_for
 

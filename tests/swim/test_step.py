@@ -15,10 +15,10 @@ import pytest
 
 from symfish.infra.errors import SimulationError
 from symfish.model import load_model
+from symfish.studies.free_swim import run_swim
+from symfish.studies.ore import SweepSpec, run_sweep
+from symfish.studies.p2p import MAX_TIME_S, run_p2p
 from symfish.swim.fish import SwimWave, build_fish, wave_params
-from symfish.swim.ore import SweepSpec, run_sweep
-from symfish.swim.p2p import MAX_TIME_S, run_p2p
-from symfish.swim.report import run_swim
 from symfish.swim.simulate import MAX_SAMPLES, simulate
 from symfish.swim.step import choose_step
 from tests.helpers.fishgen import random_fish

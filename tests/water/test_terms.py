@@ -25,9 +25,9 @@ from symfish.infra.errors import ModelError
 from symfish.model import bundled_models, load_model, parse_model
 from symfish.water import catalogue
 from symfish.water.catalogue import CoefficientSpec
-from symfish.water.fish_terms import OPTIONAL_TERMS
 from symfish.water.hydro import HydroOptions, build_hydro, build_link_water
 from symfish.water.records import coefficient_names, coefficient_records, default_coefficients, with_coefficients
+from symfish.water.registry import OPTIONAL_TERMS
 from symfish.water.terms import Coefs, LinkMotion, PointTerm
 
 GOLDEN = Path(__file__).parent.parent / "data" / "golden"

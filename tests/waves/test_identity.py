@@ -114,7 +114,7 @@ def test_p2p_families_come_from_the_registry():
 
 def test_metric_units_one_source_two_renderings():
     from symfish.cli.swim import metrics_table
-    from symfish.swim.report import SwimMetrics
+    from symfish.studies.free_swim import SwimMetrics
     from symfish.swim.units import METRIC_UNITS, for_people, udunits
 
     fields = [f.name for f in dataclasses.fields(SwimMetrics)]

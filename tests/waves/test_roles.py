@@ -133,7 +133,7 @@ def test_gait_and_export_by_role(model):
 
 
 def test_swim_by_role(model):
-    from symfish.swim import run_swim
+    from symfish.studies import run_swim
 
     ref, twin = _pair()
     a = run_swim(model=model, wave=ref, tail_amplitude_L=0.08, duration_s=2.0, compiled=False)
@@ -144,7 +144,7 @@ def test_swim_by_role(model):
 
 def test_sweep_by_role():
     from symfish.infra.executor import LocalExecutor
-    from symfish.swim.ore import SweepSpec, run_sweep, sweep_params
+    from symfish.studies.ore import SweepSpec, run_sweep, sweep_params
 
     f, lam = np.array([0.9, 1.6]), np.array([1.0])
     spec = SweepSpec(duration_s=2.0, max_duration_s=2.0, measure_s=1.0, chunk=2, tail_amplitude_L=0.08)

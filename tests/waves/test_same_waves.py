@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from symfish.model import load_model
+from symfish.studies.p2p_notes import identical_swims, notes
 from symfish.swim.fish import SwimWave, wave_params
-from symfish.swim.p2p_notes import identical_swims, notes
 from symfish.waves import get_family, make_wave
 
 MODEL = load_model("paper_fish")

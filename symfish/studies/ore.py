@@ -1,0 +1,209 @@
+"""Operating-region maps (SPEC §7): forward speed over tail-beat frequency × wavelength.
+
+Every grid point is a servo-driven swim (:mod:`symfish.swim.system`,
+``mode="torque"``, so the servos' torque–speed envelope shapes the map) of
+``duration_s`` from rest; its speed is the COM's net displacement over the
+last ``measure_s`` divided by that time. Wavelength is in body lengths
+(``k = 2π/(λ L)``); the envelope is by default that of
+:data:`symfish.waves.DEFAULT_WAVE` (the paper's lh-cubic, c1 = 0.002,
+c2 = 0.00835, c3 = 0.346) as given, or scaled to ``tail_amplitude_L``
+(see :mod:`symfish.swim.fish`). ``family="lh-quadratic"``,
+``params=(("c1", 0.002), ("c2", 0.00835))``, ``tail_amplitude_L=0.1`` is the
+setting of SPEC §7 with the envelope raised to a 0.1 L tail amplitude.
+
+The grid is cut into chunks of ``chunk`` parameter sets; each chunk is one
+call of a compiled, ``map``-batched swim function, and the chunks run on an
+:mod:`symfish.infra.executor` (local processes by default, or Dask distributed).
+``dt_s`` bounds the step: :func:`sweep_step` picks, from the model, the
+largest RK4 step stable at the grid's lowest and highest frequency (9.1 ms
+under the default 10 ms bound for the paper fish, 2.8 ms for ``fish_4link``);
+a fish too stiff for RK4 is swum point by point with CVODES.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+from rich.progress import Progress
+
+from symfish.infra.errors import BadValue, SimulationError
+from symfish.infra.executor import Executor, get_executor
+from symfish.infra.fileset import remove_stale
+from symfish.studies.ore_cells import round_s, sweep_chunk
+from symfish.studies.ore_plots import write_sweep
+from symfish.studies.ore_result import ORESweep, SweepSpec
+from symfish.swim import metrics as M
+from symfish.swim.fish import SwimWave, build_fish, wave_params
+from symfish.swim.simulate import build_integrator, sample_count
+from symfish.swim.step import StepChoice, choose_step
+from symfish.waves import FREQUENCY, WAVE_NUMBER, get_family
+
+__all__ = [
+    "SweepSpec",
+    "ORESweep",
+    "run_sweep",
+    "sweep_chunk",
+    "sweep_params",
+    "grid_metrics",
+    "sweep_step",
+    "DEFAULT_F_HZ",
+    "DEFAULT_WAVELENGTH_L",
+]
+
+#: the default grid: 50 tail-beat frequencies (Hz) ...
+DEFAULT_F_HZ = np.linspace(0.0, 2.8, 50)
+#: ... × 50 wavelengths (body lengths): the paper's 1.2–2.2 L widened to hold the default
+#: wave's 0.95 L (:data:`symfish.waves.DEFAULT_WAVE`)
+DEFAULT_WAVELENGTH_L = np.linspace(0.8, 2.2, 50)
+
+
+def _check_spec(spec: SweepSpec) -> None:
+    if not (spec.duration_s > 0 and spec.max_duration_s >= spec.duration_s):
+        raise SimulationError(
+            "the longest sweep swim must not be shorter than the shortest",
+            [BadValue("max_duration_s", spec.max_duration_s, f"≥ duration_s ({spec.duration_s:g} s)")],
+        )
+    if spec.method not in ("auto", "rk4"):
+        raise SimulationError("unknown sweep step method", [BadValue("method", spec.method, "'auto' or 'rk4'")])
+
+
+def sweep_params(spec: SweepSpec, f_hz: np.ndarray, wavelength_L: np.ndarray) -> np.ndarray:
+    """Wave parameter vectors (nλ·nf × n_wave), λ-major, for the scaled family: the
+    family's frequency and wave-number roles set from the grid."""
+    fish = build_fish(spec.model, spec.family, mode="torque")
+    ref = wave_params(fish.model, SwimWave(spec.family, 1.0, 1.0, spec.tail_amplitude_L, dict(spec.params)))
+
+    fam = get_family(fish.family)  # the scaled family: ``ref``'s layout
+    i_f, i_k = fam.role_index(FREQUENCY), fam.role_index(WAVE_NUMBER)
+    L = fish.model.body_length_m
+    rows = []
+    for lam in wavelength_L:
+        for f in f_hz:
+            row = ref.copy()
+            if i_f is not None:
+                row[i_f] = f
+            if i_k is not None:
+                row[i_k] = 2 * math.pi / (lam * L)
+            rows.append(row)
+    return np.array(rows)
+
+
+def sweep_step(spec: SweepSpec, W: np.ndarray) -> StepChoice:
+    """The step of the whole grid: the smallest chosen at the rows of lowest and highest f."""
+    system = build_fish(spec.model, spec.family, mode="torque").system
+    sample_count(spec.duration_s, spec.output_dt_s)
+    i = system.frequency_index
+    rows = [W[int(np.argmin(W[:, i]))], W[int(np.argmax(W[:, i]))]] if i is not None else [W[0]]
+    choices = [
+        choose_step(system, system.params(w), spec.dt_s, spec.output_dt_s, rosw=spec.method != "rk4") for w in rows
+    ]
+    for method in ("cvodes", "rosw", "rk4"):  # one step for every cell: the most cautious
+        picked = [c for c in choices if c.method == method]
+        if method == "rosw" and picked and len(picked) < len(choices):
+            continue  # RK4 at some rows: RK4 (its step does not depend on the beat) at all
+        if picked:
+            return min(picked, key=lambda c: c.dt_s)
+    raise AssertionError(choices)
+
+
+def grid_metrics(
+    f_hz: np.ndarray, wavelength_m: np.ndarray, speed: np.ndarray, excursion: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Strouhal number and Lighthill efficiency ([λ, f] arrays); 0 where the fish does not swim."""
+    st, eta = np.zeros_like(speed), np.zeros_like(speed)
+    for i, lam in enumerate(wavelength_m):
+        for j, f in enumerate(f_hz):
+            if f > 0 and speed[i, j] > 1e-6:
+                st[i, j] = M.strouhal(f, excursion[i, j], speed[i, j])
+                eta[i, j] = M.lighthill_efficiency(speed[i, j], f, lam)
+    return st, eta
+
+
+def run_sweep(
+    f_hz: Sequence[float] | None = None,
+    wavelength_L: Sequence[float] | None = None,
+    out_dir: str | Path | None = None,
+    *,
+    spec: SweepSpec | None = None,
+    executor: Executor | None = None,
+    scheduler: str | None = None,
+    progress: bool = False,
+    formats: Sequence[str] = ("csv",),
+    command: str | None = None,
+) -> ORESweep:
+    """Forward speed, power, St, efficiency over the grid (defaults: :data:`DEFAULT_F_HZ` ×
+    :data:`DEFAULT_WAVELENGTH_L`, which holds the default wave's 0.95 L), each cell judged
+    by the steady rule (:mod:`symfish.studies.ore_cells`; ``sweep.status``), the servo
+    saturation of its measured beats, and a diverged cell's reason (``sweep.failures``).
+
+    ``scheduler`` (``tcp://host:port``) runs the chunks on Dask; otherwise
+    ``executor`` or a local process pool. Writes ``ore.csv`` and/or ``ore.nc``
+    (``formats``), ``ore_map.png`` and ``ore_lines.png`` into ``out_dir`` when
+    given, as one set (:mod:`symfish.infra.fileset`); ``sweep.files`` lists them.
+    ``command`` is recorded in the NetCDF file (default: this process's).
+    """
+    spec = spec or SweepSpec()
+    _check_spec(spec)
+    if out_dir is not None:
+        remove_stale(out_dir, "ore")  # left by a killed sweep: gone before this one starts
+    f = DEFAULT_F_HZ if f_hz is None else np.asarray(f_hz, dtype=float)
+    lam = DEFAULT_WAVELENGTH_L if wavelength_L is None else np.asarray(wavelength_L, float)
+    # frequency-major: a chunk holds cells of one beat, which settle alike (ore_cells)
+    order = np.arange(len(lam) * len(f)).reshape(len(lam), len(f)).T.ravel()
+    W = sweep_params(spec, f, lam)[order]
+    fish = build_fish(spec.model, spec.family, mode="torque")
+    choice = sweep_step(spec, W)
+    if choice.method != "cvodes":  # compile once in the parent; forked workers reuse it
+        build_integrator(
+            fish.system, round_s(spec), choice.dt_s, spec.output_dt_s, True, batch=spec.chunk, method=choice.method
+        )
+    tasks = [(spec, W[i : i + spec.chunk], choice) for i in range(0, len(W), spec.chunk)]
+    ex = executor or get_executor(scheduler)
+    t0 = time.perf_counter()
+
+    try:
+        with Progress(disable=not progress, transient=True) as bar:
+            task = bar.add_task(f"ORE sweep: {len(W)} swims on {ex!r}", total=len(W))
+            parts, reasons = [], []
+            for part, why in ex.imap(sweep_chunk, tasks):
+                parts.append(part)
+                reasons += why
+                bar.advance(task, len(part))
+    finally:
+        if executor is None and hasattr(ex, "close"):
+            ex.close()  # a client opened here is closed here
+    wall = time.perf_counter() - t0
+    flat = np.empty((len(W), parts[0].shape[1]))
+    flat[order] = np.concatenate(parts)
+    grid = flat.reshape(len(lam), len(f), -1)
+    speed, power, excursion = grid[..., 0], grid[..., 1], grid[..., 2]
+    status = grid[..., 3].astype(np.int8)
+    st, eta = grid_metrics(f, lam * fish.model.body_length_m, speed, excursion)
+    failures = tuple(
+        f"f = {f[k % len(f)]:.4g} Hz, λ = {lam[k // len(f)]:.4g} L: {why}"
+        for k, why in zip(order, reasons, strict=True)
+        if why is not None
+    )
+    sweep = ORESweep(
+        f,
+        lam,
+        speed,
+        spec,
+        {"wall_s": wall, "executor": repr(ex), "swims": len(W), "method": choice.method, "dt_s": choice.dt_s},
+        power=power,
+        strouhal=st,
+        efficiency=eta,
+        status=status,
+        saturated=grid[..., 4] > 0,
+        swim_s=grid[..., 5],
+        failures=failures,
+    )
+    if out_dir is not None:
+        files = write_sweep(sweep, Path(out_dir), formats, model=fish.model, command=command)
+        sweep = replace(sweep, files=tuple(files))
+    return sweep
