@@ -7,7 +7,8 @@ __all__ = ["Dynamics", "FUNCTION_NAMES", "compile_dynamics", "to_casadi"]
 __getattr__, __dir__ = lazy_exports(
     __name__,
     {
-        "symfish.compile.functions": ("FUNCTION_NAMES", "Dynamics", "compile_dynamics"),
+        "symfish.compile.functions": ("FUNCTION_NAMES", "compile_dynamics"),
+        "symfish.compile.functionset": ("Dynamics",),
         "symfish.compile.translate": ("to_casadi",),
     },
 )

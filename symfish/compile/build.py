@@ -63,12 +63,12 @@ def write_codegen(dyn: Dynamics, folder: str | Path) -> list[Path]:
 
 
 def _code_hash() -> str:
-    """SHA-256 of the derivation and compilation sources: a change to them is a new library."""
+    """SHA-256 of the sources the compiled dynamics follow from (the model package, the derivation,
+    the compilation and the entrained water of :mod:`symfish.water.lamb`): a change to them is a new library."""
     root = Path(str(resources.files("symfish")))
     digest = hashlib.sha256()
-    for path in sorted(
-        [*root.joinpath("derive").glob("*.py"), *root.joinpath("compile").glob("*.py"), root / "model.py"]
-    ):
+    folders = ("model", "derive", "compile")
+    for path in sorted([*(p for f in folders for p in root.joinpath(f).glob("*.py")), root / "water" / "lamb.py"]):
         digest.update(path.read_bytes())
     return digest.hexdigest()
 

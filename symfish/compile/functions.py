@@ -46,7 +46,7 @@ from symfish.compile.spatial_algebra import LinkBody
 from symfish.compile.translate import to_casadi
 from symfish.derive.dynamics import SymbolicDynamics, potential_energy
 
-__all__ = ["Dynamics", "compile_dynamics", "christoffel_ad", "rnea_function", "FUNCTION_NAMES", "SYMBOLIC_H_MAX_JOINTS"]
+__all__ = ["compile_dynamics", "christoffel_ad", "rnea_function", "FUNCTION_NAMES", "SYMBOLIC_H_MAX_JOINTS"]
 
 FUNCTION_NAMES = (
     "mass_matrix",

@@ -53,16 +53,7 @@ from symfish.derive.params import entrained_water
 from symfish.infra.errors import DerivationError
 from symfish.model.fish import FishModel
 
-__all__ = [
-    "DHRow",
-    "LinkBody",
-    "build_rnea",
-    "model_chain",
-    "rnea_body_chain",
-    "rnea_chain",
-    "rnea_tau",
-    "spatial_inertia",
-]
+__all__ = ["build_rnea", "model_chain", "rnea_body_chain", "rnea_chain", "rnea_tau", "spatial_inertia"]
 
 
 def model_chain(model: FishModel, water: bool = True) -> tuple[list[DHRow], list[LinkBody]]:

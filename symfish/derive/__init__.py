@@ -21,6 +21,7 @@ __getattr__, __dir__ = lazy_exports(
     {
         "symfish.derive.dynamics": ("SymbolicDynamics", "derive_dynamics"),
         "symfish.derive.kinematics": ("Kinematics", "derive_kinematics"),
-        "symfish.derive.params": ("ChainParameters", "chain_parameters"),
+        "symfish.derive.params": ("chain_parameters",),
+        "symfish.derive.chain": ("ChainParameters",),
     },
 )

@@ -17,15 +17,7 @@ from symfish.derive.chain import BodyParameters, ChainParameters, EntrainedWater
 from symfish.model.fish import FishModel
 from symfish.water.lamb import fin_reduction, head_water
 
-__all__ = [
-    "BodyParameters",
-    "ChainParameters",
-    "chain_parameters",
-    "added_mass",
-    "entrained_water",
-    "EntrainedWater",
-    "quarter_turns",
-]
+__all__ = ["chain_parameters", "added_mass", "entrained_water"]
 
 
 def entrained_water(model: FishModel, link_index: int) -> EntrainedWater:

@@ -48,16 +48,7 @@ from symfish.model.fish import FishModel
 from symfish.water.catalogue import CORE, LAMINAR_FRICTION
 from symfish.water.records import coefficient_names, default_coefficients, record
 
-__all__ = [
-    "BOUNDS",
-    "LAMINAR_FRICTION_BOUNDS",
-    "coefficient_bounds",
-    "Fit",
-    "Prediction",
-    "identify",
-    "predict",
-    "fit_statistics",
-]
+__all__ = ["BOUNDS", "LAMINAR_FRICTION_BOUNDS", "coefficient_bounds", "identify", "predict", "fit_statistics"]
 
 #: physical ranges of today's coefficients (lower, upper); friction's under the quadratic law (Cf) —
 #: the records' (:mod:`symfish.water.catalogue`, with their sources)

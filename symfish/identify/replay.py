@@ -49,7 +49,7 @@ from symfish.swim.spec import SwimSpec
 from symfish.swim.swimmer import SwimSystem
 from symfish.water.records import coefficient_names
 
-__all__ = ["Replay", "ReplayCase", "build_replay", "replay_case", "initial_state", "N_START"]
+__all__ = ["build_replay", "replay_case", "initial_state"]
 
 
 #: compiler flags of the replay's C: clang -O1 gave the shortest compile + fit of -O0 to -O2 and gcc

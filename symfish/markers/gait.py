@@ -30,7 +30,7 @@ from symfish.markers.read import Recording
 from symfish.markers.summary import summarise
 from symfish.model.fish import FishModel
 
-__all__ = ["MeasuredGait", "measured_gait", "fourier_motion", "fourier_basis"]
+__all__ = ["measured_gait", "fourier_motion"]
 
 
 def _rms_mm(d: np.ndarray) -> float:

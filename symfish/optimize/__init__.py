@@ -33,7 +33,8 @@ __getattr__, __dir__ = lazy_exports(
     __name__,
     {
         "symfish.optimize.check": ("CheckReport", "check_solution", "resimulate"),
-        "symfish.optimize.problem": ("Problem", "build_problem"),
+        "symfish.optimize.problem": ("build_problem",),
+        "symfish.optimize.nlp": ("Problem",),
         "symfish.optimize.run": ("OptimizeReport", "run_optimize"),
         "symfish.optimize.scenario": ("Scenario", "Variable", "load_scenario"),
         "symfish.optimize.solution": ("GroupMargin", "Solution"),

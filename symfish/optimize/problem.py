@@ -80,16 +80,7 @@ from symfish.swim.swimmer import SwimSystem
 from symfish.water.records import coefficient_names
 from symfish.waves import FREQUENCY, get_family
 
-__all__ = [
-    "Problem",
-    "build_problem",
-    "ConstraintGroup",
-    "smooth_max",
-    "RAMP_S",
-    "PATH_EPS_M",
-    "KS_RHO",
-    "N_POSE_PARAMS",
-]
+__all__ = ["build_problem", "smooth_max", "RAMP_S", "PATH_EPS_M", "KS_RHO", "N_POSE_PARAMS"]
 
 RAMP_S = 0.5  #: the gait ramps up from rest over this time (s)
 PATH_EPS_M = 1e-4  #: smoothing of each path segment length (m)

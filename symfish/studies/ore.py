@@ -44,7 +44,6 @@ from symfish.swim.step import StepChoice, choose_step
 from symfish.waves import FREQUENCY, WAVE_NUMBER, get_family
 
 __all__ = [
-    "SweepSpec",
     "ORESweep",
     "run_sweep",
     "sweep_chunk",

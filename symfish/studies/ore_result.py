@@ -21,7 +21,6 @@ if TYPE_CHECKING:
 
 __all__ = [
     "edge_note",
-    "SweepSpec",
     "ORESweep",
     "combine_sweeps",
     "STEADY",

@@ -33,7 +33,7 @@ from symfish.swim.coefficient_loads import CoefficientLoads
 from symfish.water.hydro import COEFFICIENT_NAMES, build_hydro
 from symfish.water.records import coefficient_names, default_coefficients
 
-__all__ = ["COEFFICIENT_NAMES", "coefficient_names", "default_coefficients", "CoefficientLoads", "coefficient_loads"]
+__all__ = ["COEFFICIENT_NAMES", "coefficient_names", "default_coefficients", "coefficient_loads"]
 
 
 def _with_cm(model: FishModel, cm: float) -> FishModel:
