@@ -2,10 +2,7 @@
 
 :func:`~symfish.model.read.load_model` returns a :class:`FishModel`.
 
-All quantities are SI (m, kg, s, rad, N·m); the file names each unit in its
-keys (``mass_kg``, ``a_m``, ``stall_torque_N_m``). :func:`load_model` checks the
-whole file and raises one :class:`~symfish.infra.errors.ModelError` listing every
-problem (file, field path, value, what is allowed).
+All quantities are SI (m, kg, s, rad, N·m).
 
 Frames follow standard Denavit–Hartenberg (SPEC §1):
 ``T(i-1, i) = Rz(theta_offset_i + q_i) · Tz(d_i) · Tx(a_i) · Rx(alpha_i)``.

@@ -1,15 +1,9 @@
 """Reading a fish model file: a TOML file checked whole into a :class:`~symfish.model.fish.FishModel`.
 
-All quantities are SI (m, kg, s, rad, N·m); the file names each unit in its
-keys (``mass_kg``, ``a_m``, ``stall_torque_N_m``). :func:`load_model` checks the
+The file names each unit in its keys (``mass_kg``, ``a_m``, ``stall_torque_N_m``);
+the units and frames are :mod:`symfish.model.fish`'s. :func:`load_model` checks the
 whole file and raises one :class:`~symfish.infra.errors.ModelError` listing every
 problem (file, field path, value, what is allowed).
-
-Frames follow standard Denavit–Hartenberg (SPEC §1):
-``T(i-1, i) = Rz(theta_offset_i + q_i) · Tz(d_i) · Tx(a_i) · Rx(alpha_i)``.
-Frame 0 is the head, rigidly attached to the floating base; link ``i`` (0-based
-in :attr:`FishModel.links`) lives in frame ``i``; its COM, inertia and
-geometric centre are expressed in that frame, after the whole DH row.
 """
 
 from __future__ import annotations
