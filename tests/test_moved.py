@@ -51,3 +51,15 @@ def test_a_name_the_new_module_lacks_is_an_attribute_error():
 
     with pytest.raises(AttributeError, match="now 'symfish.infra.guard'"):
         symfish.guard.no_such_reader  # noqa: B018
+
+
+def test_setting_a_name_through_an_old_path_sets_it_where_the_code_reads_it(monkeypatch):
+    import symfish.plots
+
+    import symfish.infra.plots
+
+    def fake_save(fig, path):  # noqa: ANN001, ANN202
+        return path
+
+    monkeypatch.setattr(symfish.plots, "save", fake_save)
+    assert symfish.infra.plots.save is fake_save

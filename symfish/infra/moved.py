@@ -83,6 +83,20 @@ def moved_module(old: str) -> tuple[Callable[[str], Any], Callable[[], list[str]
     return __getattr__, __dir__
 
 
+class _Alias(types.ModuleType):
+    """An old path's module: names are read from the new module, and set there (so a test's
+    ``monkeypatch.setattr(old_module, name, ...)`` patches what the code runs)."""
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name.startswith("__"):
+            super().__setattr__(name, value)
+        else:
+            setattr(importlib.import_module(MOVED[self.__name__]), name, value)
+
+    def __delattr__(self, name: str) -> None:
+        delattr(importlib.import_module(MOVED[self.__name__]), name)
+
+
 class MovedFinder(importlib.abc.MetaPathFinder, importlib.abc.Loader):
     """Answers the old paths of :data:`MOVED` (and nothing else) with their alias modules; first on
     ``sys.meta_path``, so a stale copy of an old file (another checkout on the path) is never imported."""
@@ -92,14 +106,16 @@ class MovedFinder(importlib.abc.MetaPathFinder, importlib.abc.Loader):
     ) -> importlib.machinery.ModuleSpec | None:
         return importlib.util.spec_from_loader(fullname, self) if fullname in MOVED else None
 
-    def create_module(self, spec: importlib.machinery.ModuleSpec) -> None:
-        return None  # the default module object
+    def create_module(self, spec: importlib.machinery.ModuleSpec) -> types.ModuleType:
+        return _Alias(spec.name)
 
     def exec_module(self, module: types.ModuleType) -> None:
         module.__doc__ = (
             f"Moved to {MOVED[module.__name__]}; this path warns once and is removed in symfish {REMOVED_IN}."
         )
-        module.__getattr__, module.__dir__ = moved_module(module.__name__)
+        getattr_, dir_ = moved_module(module.__name__)
+        object.__setattr__(module, "__getattr__", getattr_)
+        object.__setattr__(module, "__dir__", dir_)
 
 
 def install() -> None:

@@ -64,7 +64,7 @@ def test_plots_and_dataset(study):
 
 def test_side_view_draws_the_swims_across_the_side_it_names(study, tmp_path, monkeypatch):
     """The target lies to the side (y): the side view is y–z for the paths too, not only for the line."""
-    from symfish.swim import p2p_plots
+    from symfish.studies import p2p_plots
 
     figs = []
     monkeypatch.setattr(p2p_plots, "save", lambda fig, path: figs.append(fig) or path)

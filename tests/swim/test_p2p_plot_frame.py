@@ -7,7 +7,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from symfish.swim import p2p_plots
+from symfish.studies import p2p_plots
 
 
 def _study(d: int) -> SimpleNamespace:
