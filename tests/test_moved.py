@@ -61,5 +61,6 @@ def test_setting_a_name_through_an_old_path_sets_it_where_the_code_reads_it(monk
     def fake_save(fig, path):  # noqa: ANN001, ANN202
         return path
 
-    monkeypatch.setattr(symfish.plots, "save", fake_save)
+    with pytest.warns(DeprecationWarning, match="symfish.plots moved to symfish.infra.plots"):
+        monkeypatch.setattr(symfish.plots, "save", fake_save)  # reads the old value first: the one warning
     assert symfish.infra.plots.save is fake_save
