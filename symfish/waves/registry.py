@@ -39,6 +39,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.infra.errors import BadValue, WaveError
+from symfish.waves.chunked import chunk_function, run_chunks
 from symfish.waves.params import FREQUENCY, GAIN, WAVE_NUMBER, ParamSpec, assign_roles
 
 __all__ = [
@@ -61,9 +62,6 @@ DIRECTIONS = ("tailward", "paper")
 DERIVATIVE_NAMES = ("h", "h_t", "h_x", "h_tt", "h_xt", "h_xx")
 
 Builder = Callable[[Any, Any, Mapping[str, Any], Any], Any]
-
-_BLOCK = 64  # samples inlined per expanded SX block
-_CHUNK_BLOCKS = 16  # blocks per buffered call (1024 samples)
 
 
 def _sanitise(name: str) -> str:
@@ -216,13 +214,7 @@ class Family:
     def _chunk_function(self, direction: str, derivatives: bool) -> ca.Function:
         key = ("chunk", direction, derivatives)
         if key not in self._cache:
-            f = self.function(direction)
-            if not derivatives:
-                f = f.slice(f.name() + "_h", [0, 1, 2, 3], [0])
-            xb, tb = ca.SX.sym("x", 1, _BLOCK), ca.SX.sym("t", 1, _BLOCK)
-            pb, Lb = ca.SX.sym("p", len(self.params)), ca.SX.sym("L")
-            block = ca.Function("block", [xb, tb, pb, Lb], f.map(_BLOCK).call([xb, tb, pb, Lb]))
-            self._cache[key] = block.expand().map(f.name() + "_chunk", "serial", _CHUNK_BLOCKS, [2, 3], [])
+            self._cache[key] = chunk_function(self.function(direction), derivatives)
         return self._cache[key]
 
     def evaluate(
@@ -236,7 +228,7 @@ class Family:
         outputs (no NaN/inf leaves the library).
         """
         xa, ta = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(t, dtype=float))
-        shape, n = xa.shape, xa.size
+        shape = xa.shape
         if not (np.isfinite(xa).all() and np.isfinite(ta).all()):
             raise WaveError(f"wave {self.name!r}: x and t must be finite numbers")
         pv = np.ascontiguousarray(p, dtype=float).ravel()
@@ -245,29 +237,14 @@ class Family:
                 f"wave {self.name!r}: bad parameter vector",
                 [BadValue("p", pv.tolist(), f"{len(self.params)} finite numbers: " + ", ".join(self.param_names))],
             )
-        fc = self._chunk_function(direction, derivatives)
-        size = _BLOCK * _CHUNK_BLOCKS
-        npad = max(size, -(-n // size) * size)
-        xs, ts = np.zeros(npad), np.zeros(npad)
-        xs[:n], ts[:n] = xa.ravel(), ta.ravel()
+        xf, tf = xa.ravel(), ta.ravel()
         rows = self.components
-        outs = np.zeros((fc.n_out(), npad, rows))  # CasADi's column-major 2×n is (n, 2) C-order
-        Lv = np.array([float(L)])
-        buf, run = fc.buffer()
-        buf.set_arg(2, memoryview(pv))
-        buf.set_arg(3, memoryview(Lv))
-        for s in range(0, npad, size):
-            buf.set_arg(0, memoryview(xs[s : s + size]))
-            buf.set_arg(1, memoryview(ts[s : s + size]))
-            for i in range(fc.n_out()):
-                buf.set_res(i, memoryview(outs[i, s : s + size].reshape(-1)))
-            run()
-        outs = outs[:, :n]
+        outs = run_chunks(self._chunk_function(direction, derivatives), xf, tf, pv, L, rows)
         if not np.isfinite(outs).all():
             j = int(np.argwhere(~np.isfinite(outs))[0, 1])
             raise WaveError(
                 f"wave {self.name!r} produced a non-finite value",
-                [BadValue("(x, t)", (float(xs[j]), float(ts[j])), "finite output")],
+                [BadValue("(x, t)", (float(xf[j]), float(tf[j])), "finite output")],
             )
         tail = (rows,) if self.is_3d else ()
         return [o.reshape(shape + tail) for o in outs]
