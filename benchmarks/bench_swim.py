@@ -72,6 +72,35 @@ def best(fn, repeats: int) -> float:
     return min(times)
 
 
+def timed_swim(system, p: np.ndarray, build_s: float) -> tuple[object, float, dict]:  # noqa: ANN001 - a SwimSystem
+    """A 60 s swim of ``system`` at a 1 ms bound: the chosen step, the cold compile, the best of 7
+    rollouts; the result, the best wall (s) and the JSON fields every swim row has."""
+    t0 = time.perf_counter()
+    choice = choose_step(system, system.params(p), 1e-3, 0.01)
+    choose_s = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    build_integrator(system, CHUNK_SAMPLES * 0.01, choice.dt_s, 0.01)
+    compile_s = time.perf_counter() - t0
+    r = simulate(system, p, 60.0)
+    wall = best(lambda: simulate(system, p, 60.0), 7)
+    steps = round(60.0 / r.meta["dt_s"])
+    return (
+        r,
+        wall,
+        {
+            "method": r.meta["method"],
+            "dt_s": r.meta["dt_s"],
+            "steps": steps,
+            "wall_s": round(wall, 4),
+            "us_per_step": round(wall / steps * 1e6, 3),
+            "build_s": round(build_s, 3),
+            "choose_s": round(choose_s, 3),
+            "cold_compile_s": round(compile_s, 3),
+            "stiffness_per_s": round(choice.stiffness_per_s, 1),
+        },
+    )
+
+
 def bench_swims(model: str) -> float:
     walls = {}
     for mode in ("prescribed", "torque"):
@@ -79,30 +108,13 @@ def bench_swims(model: str) -> float:
         fish = build_fish(model, "lh-quadratic", mode=mode)
         p = wave_params(fish.model, SwimWave("lh-quadratic", f_hz=1.1, tail_amplitude_L=0.1))
         build_s = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        choice = choose_step(fish.system, fish.system.params(p), 1e-3, 0.01)
-        choose_s = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        build_integrator(fish.system, CHUNK_SAMPLES * 0.01, choice.dt_s, 0.01)
-        compile_s = time.perf_counter() - t0
-        r = simulate(fish.system, p, 60.0)
-        wall = best(lambda fish=fish, p=p: simulate(fish.system, p, 60.0), 7)
-        walls[mode] = wall
-        steps = round(60.0 / r.meta["dt_s"])
+        r, walls[mode], fields = timed_swim(fish.system, p, build_s)
         emit(
             bench="swim_60s",
             model=model,
             mode=mode,
-            method=r.meta["method"],
-            dt_s=r.meta["dt_s"],
-            steps=steps,
-            wall_s=round(wall, 4),
-            us_per_step=round(wall / steps * 1e6, 3),
-            build_s=round(build_s, 3),
-            choose_s=round(choose_s, 3),
-            cold_compile_s=round(compile_s, 3),
+            **fields,
             target_s=0.08 if model == "paper_fish" else None,
-            stiffness_per_s=round(choice.stiffness_per_s, 1),
             mean_speed_m_s=round(float(r.mean_velocity(30.0)[0]), 4),
         )
     return walls["prescribed"]
@@ -164,30 +176,14 @@ def bench_swims_3d(wave: str = "hand") -> float:
         t0 = time.perf_counter()
         system = compose_swim(SwimSpec(model, dyn, motion, mode=mode))
         build_s = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        choice = choose_step(system, system.params(p), 1e-3, 0.01)
-        choose_s = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        build_integrator(system, CHUNK_SAMPLES * 0.01, choice.dt_s, 0.01)
-        compile_s = time.perf_counter() - t0
-        r = simulate(system, p, 60.0)
-        walls[mode] = wall = best(lambda system=system: simulate(system, p, 60.0), 7)
-        steps = round(60.0 / r.meta["dt_s"])
+        r, walls[mode], fields = timed_swim(system, p, build_s)
         emit(
             bench="swim3d_60s",
             model=model.name,
             wave=wave,
             mode=mode,
-            method=r.meta["method"],
-            dt_s=r.meta["dt_s"],
-            steps=steps,
-            wall_s=round(wall, 4),
-            us_per_step=round(wall / steps * 1e6, 3),
-            build_s=round(build_s, 3),
-            choose_s=round(choose_s, 3),
-            cold_compile_s=round(compile_s, 3),
+            **fields,
             target_s=0.2,
-            stiffness_per_s=round(choice.stiffness_per_s, 1),
             mean_velocity_m_s=[round(float(v), 4) for v in r.mean_velocity(30.0)],
             pitch_roll_range_deg=[round(float(np.degrees(np.ptp(r.q[:, k]))), 2) for k in (4, 5)],
         )
