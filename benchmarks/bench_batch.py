@@ -132,7 +132,8 @@ def chain_model(n: int) -> FishModel:
         }
 
     servo_table = {k: v for k, v in vars(servo).items() if k != "name"}
-    water = {k: v for k, v in vars(fish.water).items()}
+    water = {k: v for k, v in vars(fish.water).items() if k not in ("terms", "extra")}
+    water.update(terms=list(fish.water.terms), **dict(fish.water.extra))  # the file's spelling of both
     return parse_model(
         {
             "model": {"name": f"chain{n}", "base": "planar"},

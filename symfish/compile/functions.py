@@ -41,6 +41,7 @@ import symengine as se
 
 from symfish.compile.aba import aba_body_chain
 from symfish.compile.functionset import Dynamics
+from symfish.compile.native import NATIVE_MIN_JOINTS, NativeChain
 from symfish.compile.rnea import rnea_body_chain, rnea_chain
 from symfish.compile.spatial_algebra import LinkBody
 from symfish.compile.translate import to_casadi
@@ -162,33 +163,18 @@ def rnea_function(sym: SymbolicDynamics, name: str = "inverse_dynamics", body_fr
     return rnea_chain(sym.base, dh, bodies, name)
 
 
-def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
-    """Translate a derivation to SX (one CSE pass) and build the named functions.
-
-    Only D (upper triangle), c, T, P and the kinematics go through SymEngine's
-    CSE; C is built from the translated D by CasADi AD
-    (:func:`christoffel_ad`), which is far cheaper than translating the
-    symbolic C (``sym.C`` stays available for display). ``h`` in ``bias``
-    is the symbolic ``sym.h`` for planar chains of up to
-    :data:`SYMBOLIC_H_MAX_JOINTS` joints, the AD ``h`` beyond; on a 6-DOF
-    base ``bias`` is the recursive Newton–Euler ``inverse_dynamics(q, q̇, 0)``
-    (the same ``h + c``: 1.3 k instructions for paper_fish_3d against 14 k by
-    AD of its Euler-angle D).
-    """
-    nq, n_links = sym.n_q, len(sym.params.bodies)
-    q, dq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq)
-    ddq, tau = ca.SX.sym("ddq", nq), ca.SX.sym("tau", nq)
+def _translated(sym: SymbolicDynamics, q: ca.SX, dq: ca.SX) -> dict[str, object]:
+    """The pieces :func:`compile_dynamics` assembles, translated from the symbolic derivation (one CSE pass)."""
+    nq, n_links, kin = sym.n_q, len(sym.params.bodies), sym.kin
     symbols: dict[str, object] = {str(k): v for k, v in sym.params.values.items()}
-    symbols.update({str(s): q[i] for i, s in enumerate(sym.kin.q)})
-    symbols.update({str(s): dq[i] for i, s in enumerate(sym.kin.dq)})
-    kin = sym.kin
-    P = potential_energy(kin, sym.params)
+    symbols.update({str(s): q[i] for i, s in enumerate(kin.q)})
+    symbols.update({str(s): dq[i] for i, s in enumerate(kin.dq)})
     groups = {
         "D": _upper(sym.D),
         "c": list(sym.c),
         "h": list(sym.h) if len(sym.params.dh) <= SYMBOLIC_H_MAX_JOINTS and sym.base == "planar" else [],
         "T": [_kinetic_energy(sym)],
-        "P": [P],
+        "P": [potential_energy(kin, sym.params)],
         "origin": _flat(tuple(T[:3, 3] for T in kin.frames)),
         "rotation": _flat(tuple(T[:3, :3].T for T in kin.frames)),  # column-major 3×3 blocks
         "com": _flat(kin.com),
@@ -201,30 +187,84 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
     flat = to_casadi([e for v in groups.values() for e in v], symbols)
     sx, start = {}, 0
     for key, size in sizes.items():
-        sx[key] = ca.vertcat(*flat[start : start + size]) if size else ca.SX(0, 1)
+        sx[key] = ca.vertcat(*flat[start : start + size]) if size else None
         start += size
-    D, _ = _symmetric(sx["D"], nq)
-    C, h = christoffel_ad(sx["D"], q, dq)
-    h = sx["h"] if sizes["h"] else h
-    c = sx["c"]
-    T, Pe = sx["T"], sx["P"]
-    L = T - Pe
-    g_dq = ca.gradient(L, dq)
-    tau_ad = ca.jtimes(g_dq, dq, ddq) + ca.jtimes(g_dq, q, dq) - ca.gradient(L, q)
     R = [ca.reshape(sx["rotation"][9 * i : 9 * i + 9], 3, 3) for i in range(n_links)]
 
     def stack(key: str) -> list[ca.SX]:
         return [ca.reshape(sx[key][3 * nq * i : 3 * nq * (i + 1)], 3, nq) for i in range(n_links)]
 
-    Jw = ca.vertcat(*[R[i] @ J for i, J in enumerate(stack("Jw_body"))])
-    Jvc = ca.vertcat(*[R[i] @ J for i, J in enumerate(stack("Jv_centre_body"))])
-    Jv_com = ca.vertcat(*stack("Jv_com"))
+    return {
+        "D": sx["D"],
+        "c": sx["c"],
+        "h": sx["h"],
+        "T": sx["T"],
+        "P": sx["P"],
+        "R": R,
+        "origin": ca.reshape(sx["origin"], 3, n_links),
+        "com": ca.reshape(sx["com"], 3, n_links),
+        "centre": ca.reshape(sx["centre"], 3, n_links),
+        "Jv_com": ca.vertcat(*stack("Jv_com")),
+        "Jw": ca.vertcat(*[R[i] @ J for i, J in enumerate(stack("Jw_body"))]),
+        "Jv_centre": ca.vertcat(*[R[i] @ J for i, J in enumerate(stack("Jv_centre_body"))]),
+        "rnea": rnea_function(sym),
+    }
 
-    def three(key: str) -> ca.SX:
-        return ca.reshape(sx[key], 3, n_links)
 
-    rnea = rnea_function(sym)
-    bias = h + c if sym.base == "planar" else rnea(q, dq, ca.SX.zeros(nq))
+def _native(sym: SymbolicDynamics, q: ca.SX, dq: ca.SX, ddq: ca.SX) -> dict[str, object]:
+    """The same pieces built in SX from the chain's numbers (:mod:`symfish.compile.native`)."""
+    chain = NativeChain(sym.base, *chain_numbers(sym), q, dq, ddq)
+    R = chain.rotations
+    return {
+        "D": chain.mass_upper(),
+        "c": chain.at(0.0, 0.0),
+        "h": None,
+        "bias": chain.at(None, 0.0),
+        "T": chain.kinetic_energy(),
+        "P": chain.potential_energy(),
+        "R": R,
+        "origin": ca.horzcat(*chain.origins),
+        "com": ca.horzcat(*chain.points("com")),
+        "centre": ca.horzcat(*chain.points("centre")),
+        "Jv_com": ca.vertcat(*[ca.jacobian(p, q) for p in chain.points("com")]),
+        "Jw": ca.vertcat(*[R[i] @ J for i, J in enumerate(chain.body_jacobians(None))]),
+        "Jv_centre": ca.vertcat(*[R[i] @ J for i, J in enumerate(chain.body_jacobians("centre"))]),
+        "rnea": ca.Function("inverse_dynamics", [q, dq, ddq], [chain.tau], ["q", "dq", "ddq"], ["tau"]),
+    }
+
+
+def compile_dynamics(sym: SymbolicDynamics, native: bool | None = None) -> Dynamics:
+    """Translate a derivation to SX (one CSE pass) and build the named functions.
+
+    Only D (upper triangle), c, T, P and the kinematics go through SymEngine's
+    CSE; C is built from the translated D by CasADi AD
+    (:func:`christoffel_ad`), which is far cheaper than translating the
+    symbolic C (``sym.C`` stays available for display). ``h`` in ``bias``
+    is the symbolic ``sym.h`` for planar chains of up to
+    :data:`SYMBOLIC_H_MAX_JOINTS` joints, the AD ``h`` beyond; on a 6-DOF
+    base ``bias`` is the recursive Newton–Euler ``inverse_dynamics(q, q̇, 0)``
+    (the same ``h + c``: 1.3 k instructions for paper_fish_3d against 14 k by
+    AD of its Euler-angle D). Chains of :data:`symfish.compile.native.NATIVE_MIN_JOINTS`
+    joints or more skip the translation: the same functions are built in SX
+    from the chain's numbers (:mod:`symfish.compile.native`; ``bias`` by RNEA).
+    ``native`` forces one route (None: by the number of joints).
+    """
+    nq = sym.n_q
+    q, dq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq)
+    ddq, tau = ca.SX.sym("ddq", nq), ca.SX.sym("tau", nq)
+    native = len(sym.params.dh) >= NATIVE_MIN_JOINTS if native is None else native
+    parts = _native(sym, q, dq, ddq) if native else _translated(sym, q, dq)
+    D, _ = _symmetric(parts["D"], nq)
+    C, h = christoffel_ad(parts["D"], q, dq)
+    h = parts["h"] if parts["h"] is not None else h
+    c, T, Pe, R, rnea = parts["c"], parts["T"], parts["P"], parts["R"], parts["rnea"]
+    L = T - Pe
+    g_dq = ca.gradient(L, dq)
+    tau_ad = ca.jtimes(g_dq, dq, ddq) + ca.jtimes(g_dq, q, dq) - ca.gradient(L, q)
+    if native:
+        bias = parts["bias"]
+    else:
+        bias = h + c if sym.base == "planar" else rnea(q, dq, ca.SX.zeros(nq))
     ldl_d, ldl_lt, ldl_p = ca.ldl(D)
     F = ca.Function
     fns = [
@@ -245,13 +285,13 @@ def compile_dynamics(sym: SymbolicDynamics) -> Dynamics:
         F(
             "link_poses",
             [q],
-            [three("origin"), ca.horzcat(*R), three("com"), three("centre")],
+            [parts["origin"], ca.horzcat(*R), parts["com"], parts["centre"]],
             ["q"],
             ["origin", "rotation", "com", "centre"],
         ),
-        F("jacobians", [q], [Jv_com, Jw, Jvc], ["q"], ["Jv_com", "Jw", "Jv_centre"]),
+        F("jacobians", [q], [parts["Jv_com"], parts["Jw"], parts["Jv_centre"]], ["q"], ["Jv_com", "Jw", "Jv_centre"]),
     ]
     if sym.base == "6dof":
         fns.append(rnea_function(sym, "inverse_dynamics_body", body_frame=True))
         fns.append(aba_body_chain(*chain_numbers(sym)))
-    return Dynamics(sym.model_name, sym.base, kin.names, len(sym.params.dh), {f.name(): f for f in fns})
+    return Dynamics(sym.model_name, sym.base, sym.kin.names, len(sym.params.dh), {f.name(): f for f in fns})

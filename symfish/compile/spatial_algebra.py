@@ -92,7 +92,7 @@ def _rot(axis: int, angle: ca.SX | float) -> ca.SX:
 
 
 def _cross(a: ca.SX, b: ca.SX) -> ca.SX:
-    return ca.vertcat(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+    return ca.cross(a, b)
 
 
 def _motion_cross(v: ca.SX, m: ca.SX) -> ca.SX:

@@ -37,11 +37,12 @@ __all__ = ["SymbolicDynamics", "derive_dynamics", "derive_chain", "christoffel",
 
 @dataclass(frozen=True)
 class SymbolicDynamics:
-    """D (nq×nq), h = C q̇ (nq×1), c (nq×1) with their kinematics; C (nq×nq) on first use.
+    """D (nq×nq), c (nq×1) with their kinematics; h = C q̇ (nq×1) and C (nq×nq) on first use.
 
-    ``C`` needs nq derivatives of the whole of D (for Ḋ), the costliest step of
-    a derivation, and only display needs its symbolic form (the compiled
-    ``coriolis_matrix`` is built from D by CasADi AD), so it is derived lazily.
+    ``h`` and ``C`` need derivatives of the whole of D, the costliest steps of
+    a derivation (12 joints: D 0.15 s, h 16 s), and only display, goldens and
+    short chains' ``bias`` need their symbolic form (the compiled functions
+    build them from D by CasADi AD), so they are derived lazily.
     """
 
     model_name: str
@@ -49,8 +50,14 @@ class SymbolicDynamics:
     kin: Kinematics
     params: ChainParameters
     D: se.DenseMatrix
-    h: se.DenseMatrix
     c: se.DenseMatrix
+
+    @cached_property
+    def h(self) -> se.DenseMatrix:
+        """``h = C q̇ = ∂(D q̇)/∂q q̇ − ½ ∂(D q̇)/∂qᵀ q̇`` (symbolic; N·m or N)."""
+        q, dq = se.DenseMatrix(list(self.kin.q)), se.DenseMatrix(list(self.kin.dq))
+        Jb = (self.D * dq).jacobian(q)
+        return Jb * dq - (Jb.T * dq) / 2
 
     @cached_property
     def C(self) -> se.DenseMatrix:  # noqa: N802  (the textbook name)
@@ -98,14 +105,11 @@ def potential_energy(kin: Kinematics, params: ChainParameters) -> se.Basic:
 
 
 def derive_chain(model_name: str, base: str, params: ChainParameters) -> SymbolicDynamics:
-    """Derive D, h, c (and, on first use, C) for a chain given its base type and parameters."""
+    """Derive D, c (and, on first use, h and C) for a chain given its base type and parameters."""
     kin = derive_kinematics(base, params)
-    q, dq = se.DenseMatrix(list(kin.q)), se.DenseMatrix(list(kin.dq))
     D = _mass_matrix(kin, params)
-    Jb = (D * dq).jacobian(q)
-    h = Jb * dq - (Jb.T * dq) / 2
-    c = se.DenseMatrix([potential_energy(kin, params)]).jacobian(q).T
-    return SymbolicDynamics(model_name, base, kin, params, D, h, c)
+    c = se.DenseMatrix([potential_energy(kin, params)]).jacobian(se.DenseMatrix(list(kin.q))).T
+    return SymbolicDynamics(model_name, base, kin, params, D, c)
 
 
 def derive_dynamics(model: FishModel, symbolic: bool = False, water: bool = True) -> SymbolicDynamics:
