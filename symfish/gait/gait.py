@@ -16,7 +16,6 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.ndimage import convolve1d
-from scipy.signal.windows import hann
 
 from symfish.infra.errors import BadValue, GaitError
 
@@ -151,7 +150,7 @@ def round_corners(q: np.ndarray, width_samples: int, periodic: bool) -> np.ndarr
     if width_samples < 3:
         return np.array(q, dtype=float)
     odd = width_samples | 1  # centred on the sample
-    w = hann(odd + 2)[1:-1]  # the zero end points carry no weight
+    w = np.hanning(odd + 2)[1:-1]  # the zero end points carry no weight
     return convolve1d(np.asarray(q, dtype=float), w / w.sum(), axis=0, mode="wrap" if periodic else "nearest")
 
 

@@ -24,13 +24,13 @@ physics (which the held-out errors measure).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from statistics import NormalDist
 
 import numpy as np
-from scipy.stats import norm
 
 __all__ = ["autocorrelation_time", "inflated_covariance", "speed_gradient", "speed_band", "Z95"]
 
-Z95 = float(norm.ppf(0.975))
+Z95 = NormalDist().inv_cdf(0.975)  #: the standard normal's 97.5 % quantile (two-sided 95 %)
 
 
 def autocorrelation_time(x: np.ndarray) -> float:

@@ -239,11 +239,12 @@ def run_p2p(
     default one is :func:`~symfish.swim.control.scaled_controller` of the model.
     On a 6-DOF model ``start`` and ``target`` are (x, y, z) (m; z = 0 if left out).
     ``method`` is the wave → joints fit (:func:`symfish.swim.motion.wave_joint_motion`);
-    ``dt_s`` bounds the step; ``compiled=False`` swims interpreted (no C compiler needed);
-    the default (``None``) compiles a planar fish's swims and interprets a 6-DOF
-    fish's: one family's 3-D point-to-point (paper_fish_3d to (0, 1.5, −0.2), an
-    11 s swim) took 2.8 s interpreted against 5.3 s compiled with clang and 7.5 s
-    with gcc, compile included (2 shared cores, load 2.5), and every family is a new swim.
+    ``dt_s`` bounds the step; ``compiled=True`` compiles each family's swim to C first,
+    the default (``None`` or ``False``) interprets it: every family is a new swim, and a
+    swim of at most ``max_time_s`` is over before its C would be compiled (the paper
+    fish's lh-cubic, sinc and dirichlet swims took 1.7 s of CPU interpreted against 7.4 s
+    compiled with clang -O3, 4.8 s at -O1, compile included, the same rows to 1e-15;
+    paper_fish_3d's 11 s swim 2.8 s against 5.3 s with clang and 7.5 s with gcc).
     """
     if out_dir is not None:
         remove_stale(out_dir, "p2p")  # left by a killed run: gone before this one starts
@@ -255,7 +256,7 @@ def run_p2p(
         else scaled_controller(fish_model, HeadingController(target_m=target))
     )
     check_p2p_inputs(start, target, heading0_rad, max_time_s, dt_s, ctrl.stop_radius_m)
-    compiled = fish_model.base == "planar" if compiled is None else compiled
+    compiled = bool(compiled)
     families = p2p_families() if families is None else families  # None: every family of the study
     fams = list(dict.fromkeys(([baseline] if baseline else []) + list(families)))
     formats = check_formats(formats)
