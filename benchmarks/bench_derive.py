@@ -28,7 +28,10 @@ that measurement's own peak resident memory. Prints one JSON line each:
 * ``paper_fish`` — numeric-parameter derive + compile of the bundled model.
 * ``jit_cache`` — ``jit_dynamics`` in a first process (compiles) and a later
   one (loads the cached shared library from disk), with a private cache.
-* ``target`` — each Target of issue 2 with its value, limit and ``met``.
+* ``derive_long`` — the ``planar`` chain at n = ``N_LONG`` joints, symfish with symbolic
+  parameters and with numeric ones + water (``derive_dynamics(model)``); ``KanesMethod``
+  from n = ``KANE_LONG_FROM`` up while a run stays within ``KANE_BUDGET_S``.
+* ``target`` — each Target of issues 2 and 22 with its value, limit and ``met``.
 
 Times are the fastest of ``REPEATS`` processes (slow peers: one run).
 """
@@ -51,6 +54,8 @@ LAGRANGE_MAX = 3
 KANE_GENERAL_MAX = 4
 REPEATS = 2
 TIMEOUT_S = 900
+N_LONG = 12  #: the long chain of issue 22 (derive + compile <= 2 s)
+KANE_LONG_FROM, KANE_BUDGET_S = 7, 120  #: KanesMethod from n = 7 up to N_LONG while a run takes <= 120 s
 
 
 def _maxrss_mib() -> float:
@@ -95,15 +100,30 @@ def _child_symfish(n: int, general: bool) -> dict:
     derived = time.perf_counter()
     dyn = compile_dynamics(sym)
     end = time.perf_counter()
-    ops = {k: int(sum(se.count_ops(e) for e in M)) for k, M in (("D", sym.D), ("C", sym.C), ("h", sym.h), ("c", sym.c))}
-    return {
-        "seconds": end - start,
-        "derive_s": derived - start,
-        "compile_s": end - derived,
-        "ops": ops["D"] + ops["h"] + ops["c"],
-        "ops_by_matrix": ops,
-        "casadi_instructions": dyn.instructions(),
-    }
+    out = {"seconds": end - start, "derive_s": derived - start, "compile_s": end - derived}
+    if n <= N_MAX:  # the symbolic h and C of a long chain take minutes to form and count: not measured
+        ops = {
+            k: int(sum(se.count_ops(e) for e in M)) for k, M in (("D", sym.D), ("C", sym.C), ("h", sym.h), ("c", sym.c))
+        }
+        out.update(ops=ops["D"] + ops["h"] + ops["c"], ops_by_matrix=ops)
+    return {**out, "casadi_instructions": dyn.instructions()}
+
+
+def _child_symfish_numeric(n: int, _: bool) -> dict:
+    """The same chain as a user derives it: numeric parameters, entrained water on."""
+    from bench_batch import chain_model
+
+    from symfish.compile.functions import compile_dynamics
+    from symfish.derive import derive_dynamics
+
+    model = chain_model(n)
+    start = time.perf_counter()
+    sym = derive_dynamics(model)
+    derived = time.perf_counter()
+    dyn = compile_dynamics(sym)
+    end = time.perf_counter()
+    times = {"seconds": end - start, "derive_s": derived - start, "compile_s": end - derived}
+    return {**times, "casadi_instructions": dyn.instructions()}
 
 
 def _mechanics_chain(n: int, general: bool):
@@ -206,6 +226,7 @@ def _child_jit(_: int, __: bool) -> dict:
 
 CHILDREN = {
     "symfish": _child_symfish,
+    "symfish_numeric": _child_symfish_numeric,
     "kane": _child_kane,
     "lagrange": _child_lagrange,
     "paper_fish": _child_paper_fish,
@@ -239,21 +260,23 @@ def _child(kind: str, n: int, chain: str) -> None:
 # --- parent ------------------------------------------------------------------------------------
 
 
-def _run_once(kind: str, n: int, chain: str, env: dict | None) -> dict:
+def _run_once(kind: str, n: int, chain: str, env: dict | None, timeout: float = TIMEOUT_S) -> dict:
     cmd = [sys.executable, __file__, "--child", kind, str(n), chain]
     try:
-        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=TIMEOUT_S, env={**os.environ, **(env or {})})
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env={**os.environ, **(env or {})})
     except subprocess.TimeoutExpired:
-        return {"error": f"timeout after {TIMEOUT_S} s"}
+        return {"error": f"timeout after {timeout} s"}
     if proc.returncode != 0:
         lines = proc.stderr.strip().splitlines()
         return {"error": lines[-1] if lines else f"exit status {proc.returncode}"}
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def _run(kind: str, n: int = 0, chain: str = "planar", env: dict | None = None, repeats: int = 1) -> dict:
+def _run(
+    kind: str, n: int = 0, chain: str = "planar", env: dict | None = None, repeats: int = 1, timeout: float = TIMEOUT_S
+) -> dict:
     """The fastest of ``repeats`` fresh-process runs (peak memory: the largest)."""
-    runs = [_run_once(kind, n, chain, env) for _ in range(repeats)]
+    runs = [_run_once(kind, n, chain, env, timeout) for _ in range(repeats)]
     good = [r for r in runs if "seconds" in r]
     if not good:
         return runs[-1]
@@ -291,7 +314,25 @@ def _scaling() -> dict[tuple[str, str], dict[int, dict]]:
     return results
 
 
-def _targets(results: dict[tuple[str, str], dict[int, dict]], paper: dict, jit: dict) -> None:
+def _long_chain() -> dict:
+    """The N_LONG-joint planar chain: symfish (symbolic and numeric parameters) and KanesMethod's climb."""
+    rows = {}
+    for kind, parameters in (("symfish", "symbolic"), ("symfish_numeric", "numeric")):
+        rows[parameters] = row = _run(kind, N_LONG, "planar", repeats=REPEATS)
+        _emit("derive_long", tool="symfish", chain="planar", joints=N_LONG, parameters=parameters, **_round(row))
+    for n in range(KANE_LONG_FROM, N_LONG + 1):  # symfish at the same n in the same run, for the ratio
+        ours = rows["symbolic"] if n == N_LONG else _run("symfish", n, "planar", repeats=REPEATS)
+        row = _run("kane", n, "planar", timeout=KANE_BUDGET_S)
+        out = {"tool": "kane", "chain": "planar", "joints": n, "parameters": "symbolic", "budget_s": KANE_BUDGET_S}
+        if "seconds" in row and "seconds" in ours:
+            out.update(symfish_s=ours["seconds"], speedup=row["seconds"] / ours["seconds"])
+        _emit("derive_long", **out, **_round(row))
+        if "seconds" not in row:
+            break
+    return rows
+
+
+def _targets(results: dict[tuple[str, str], dict[int, dict]], paper: dict, jit: dict, long: dict) -> None:
     planar, general = results["symfish", "planar"], results["symfish", "general"]
     times = {n: r["seconds"] for n, r in planar.items() if "seconds" in r}
     growth = None  # geometric mean over n = 3 … N_MAX: single steps are too noisy on shared cores
@@ -310,6 +351,10 @@ def _targets(results: dict[tuple[str, str], dict[int, dict]], paper: dict, jit: 
         (f"per-joint time growth <= 1.8x (planar; geometric mean n = 3 -> {N_MAX})", growth, 1.8),
         ("peak memory <= 1 GiB (MiB, worst child)", peak, 1024.0),
         ("second jit_dynamics (cached .so from disk) <= 10 ms (s)", jit.get("seconds"), 0.010),
+    ]
+    checks += [
+        (f"{N_LONG}-joint planar chain, {p}, derive + compile <= 2 s (issue 22)", long[p].get("seconds"), 2.0)
+        for p in ("symbolic", "numeric")
     ]
     for name, value, limit in checks:
         _emit(
@@ -344,7 +389,8 @@ def main() -> None:
         second = _run("jit", env={"SYMFISH_CACHE": cache}, repeats=REPEATS)
     _emit("jit_cache", run="first (compiles)", **_round(first))
     _emit("jit_cache", run="later (loads from disk)", **_round(second))
-    _targets(results, paper, second)
+    long = _long_chain()
+    _targets(results, paper, second, long)
 
 
 if __name__ == "__main__":

@@ -123,9 +123,13 @@ def chain_numbers(sym: SymbolicDynamics) -> tuple[list, list[LinkBody]]:
     """``sym``'s DH rows and link bodies in numbers (symbols replaced by their values)."""
     values = sym.params.values
 
+    def value(e: object) -> float:
+        e = se.sympify(e)
+        return float(e.subs({s: values[s] for s in e.free_symbols if s in values}) if e.free_symbols else e)
+
     def num(m: object) -> np.ndarray:
         entries = list(m) if isinstance(m, (tuple, se.DenseMatrix)) else [m]
-        return np.array([float(se.sympify(e).subs(values)) for e in entries])
+        return np.array([value(e) for e in entries])
 
     dh = [tuple(float(v) for v in num(row)) for row in sym.params.dh]
     bodies = [
