@@ -53,18 +53,19 @@ class CheckReport:
 
 
 def resimulate(
-    problem: Problem, sol: Solution, dt_s: float = 1e-3, duration_s: float | None = None, compiled: bool | None = None
+    problem: Problem, sol: Solution, dt_s: float = 1e-3, duration_s: float | None = None, compiled: bool = False
 ) -> SwimResult:
-    """The swim of ``sol`` with the plain simulator at step ``dt_s`` (10 ms samples);
-    ``compiled=False`` runs it interpreted (no C compiler, no build time), the
-    default for a 6-DOF fish (its C takes longer to build than the swim to interpret)."""
+    """The swim of ``sol`` with the plain simulator at step ``dt_s`` (10 ms samples),
+    interpreted by default: each optimum swims for its own duration, a new function
+    whose C would take longer to build than the swim takes to interpret (paper_p2p's
+    four starts: the checks took 2.5 s of CPU interpreted against 8.4 s compiled with
+    clang, the same check); ``compiled=True`` compiles it."""
     system = problem.system
     par = problem.parameters(sol.start.get("heading_rad"), sol.coefficients or None)
     p = np.asarray(problem.functions["swim_params"](sol.z, par)).ravel()  # the optimiser's own mapping
     pose = np.asarray(problem.functions["start_pose"](par)).ravel()
     x0 = np.asarray(system.functions["initial"](pose, p)).ravel()
     T = float(sol.metrics["duration"]) if duration_s is None else duration_s
-    compiled = system.n_base == 3 if compiled is None else compiled
     swim = build_integrator(system, T, dt_s, output_dt_s=dt_s * max(1, round(0.01 / dt_s)), compiled=compiled)
     y, _ = swim(x0, p)
     return result_from_outputs(system, np.asarray(y), np.asarray(system.functions["output"](x0, p)).ravel())
@@ -87,7 +88,7 @@ def limit_use(problem: Problem, res: SwimResult) -> np.ndarray:
     )
 
 
-def check_solution(problem: Problem, sol: Solution, dt_s: float = 1e-3, compiled: bool | None = None) -> CheckReport:
+def check_solution(problem: Problem, sol: Solution, dt_s: float = 1e-3, compiled: bool = False) -> CheckReport:
     """Re-simulate ``sol`` at step ``dt_s`` and verify limits, end point and objective."""
     sc, system = problem.scenario, problem.system
     res = resimulate(problem, sol, dt_s, compiled=compiled)
