@@ -2,12 +2,21 @@
 
 :func:`identify` minimises ``½ Σ_recordings |r(c)|²`` (:mod:`symfish.identify.track`)
 over the coefficients named in ``fit`` (the others stay at the model's
-values) with SciPy's bounded least squares, ``dogbox`` (a trust-region
+values) with SciPy's bounded least squares and the exact Jacobian of the
+replayed swim, in two stages (:data:`STAGES`): ``dogbox`` (a trust-region
 Gauss–Newton method whose active set pins a coefficient the data push
-against a physical bound — on the real recordings added mass and the
-trailing-edge scale end there; the interior-point ``trf`` crawled along that
-bound and stopped at its evaluation cap, measured) and the exact Jacobian of
-the replayed swim. It stops when it has **converged**: when the full
+against a physical bound — with the bundled water it converges in ~15
+evaluations where the interior-point ``trf`` takes ~55, measured) for a
+quarter of the evaluation cap; if it has not converged by then, ``trf``
+(reflective trust region, unit ``x_scale``: the coefficients are O(1)
+multiples of their physical references, the start velocities m/s) from where
+it stopped, for the rest. Dogbox alone crawls when several coefficients sit
+on bounds at once and a direction is flat (srl_tendon_fish with
+``fin_added_mass`` + ``fin_separation``: added mass, drag and the separated
+fraction on bounds, friction trading against form drag — 300 evaluations
+without converging, cost still falling 0.5 % per step; ``trf`` from the same
+start converges in 79, to the same minimum from three starts, measured).
+It stops when it has **converged**: when the full
 Gauss–Newton step from the current point would move every parameter by less
 than ``STEP_TOL_SIGMA`` (0.1) of its standard error — a change the data cannot
 tell from noise — not at the evaluation cap (which remains as a guard; the
@@ -66,6 +75,8 @@ CONDITION_LIMIT = 1e6
 CORRELATION_LIMIT = 0.98
 #: converged when an accepted step moves every parameter by less than this fraction of its standard error
 STEP_TOL_SIGMA = 0.1
+#: the solver's stages (module docstring): SciPy method, share of the evaluation cap, ``x_scale``
+STAGES = (("dogbox", 0.25, "jac"), ("trf", 1.0, 1.0))
 
 
 def _check_names(fit: Sequence[str], names: Sequence[str]) -> list[int]:
@@ -207,22 +218,31 @@ def identify(
             raise StopIteration
 
     t0 = time.perf_counter()
-    theta0 = np.concatenate([np.clip(c0[idx], lo[:k] + 1e-9, hi[:k] - 1e-9)] + [c.x0[4:7] for c in cases])
+    theta = np.concatenate([np.clip(c0[idx], lo[:k] + 1e-9, hi[:k] - 1e-9)] + [c.x0[4:7] for c in cases])
+    budget = max_evaluations
     with threadpool_limits(1, user_api="blas"):  # small dense algebra: BLAS threads only cost (docstring)
-        sol = least_squares(
-            lambda th: evaluate(th)[0],
-            theta0,
-            jac=jac,
-            bounds=(lo, hi),
-            method="dogbox",
-            x_scale="jac",
-            max_nfev=max_evaluations,
-            xtol=1e-10,
-            ftol=1e-12,
-            callback=converged,
-        )
+        for method, share, scale in STAGES:
+            n0 = len(history)
+            sol = least_squares(
+                lambda th: evaluate(th)[0],
+                theta,
+                jac=jac,
+                bounds=(lo, hi),
+                method=method,
+                x_scale=scale,
+                tr_solver="exact",
+                max_nfev=max(1, min(budget, math.ceil(share * max_evaluations))),
+                xtol=1e-10,
+                ftol=1e-12,
+                callback=converged,
+            )
+            budget -= len(history) - n0
+            theta = np.clip(sol.x, lo, hi)
+            if sol.status != 0 or budget <= 0:  # converged (or scipy's own tolerance): no second stage
+                break
+            accepted.clear()
     if sol.status == -2:
-        sol.message = f"converged: the Gauss–Newton step is < {step_tol_sigma:g} σ in every parameter"
+        sol.message = f"converged ({method}): the Gauss–Newton step is < {step_tol_sigma:g} σ in every parameter"
     r, J = evaluate(sol.x)
     runs = cache[sol.x.tobytes()][2]
     names = list(fit) + [f"{v}[{i}]" for i in range(len(cases)) for v in ("vx0", "vy0", "wz0")]

@@ -129,3 +129,24 @@ def test_a_fit_carries_an_inflated_covariance_and_predict_its_bands(paper_replay
         assert b.predicted_speed_low_m_s < b.predicted_speed_m_s < b.predicted_speed_high_m_s
         half = (b.predicted_speed_high_m_s - b.predicted_speed_low_m_s) / 2
         assert half / Z95 < 0.05 * b.predicted_speed_m_s
+
+
+def test_a_fit_dogbox_leaves_unconverged_is_finished_by_trf_within_the_cap(paper_replay, cases, monkeypatch):
+    """The solver's second stage: with the first (dogbox) allowed a single evaluation it stops capped;
+    trf continues from there, recovers the friction and says it converged, all within the one cap."""
+    import symfish.identify.fit as fit_module
+
+    monkeypatch.setattr(fit_module, "STAGES", (("dogbox", 1e-6, "jac"), ("trf", 1.0, 1.0)))
+    start = TRUE.copy()
+    start[2] = 0.02
+    fit = identify(paper_replay, cases, fit=("friction",), start=start, max_evaluations=40)
+    assert fit.status.startswith("converged (trf)"), fit.status
+    assert fit.values[0] == pytest.approx(TRUE[2], rel=0.02)
+    assert 2 <= len(fit.history) <= 40
+
+
+def test_a_fit_dogbox_converges_needs_no_second_stage(paper_replay, cases):
+    start = TRUE.copy()
+    start[2] = 0.02
+    fit = identify(paper_replay, cases, fit=("friction",), start=start)
+    assert fit.status.startswith("converged (dogbox)"), fit.status
