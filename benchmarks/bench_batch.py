@@ -22,6 +22,7 @@ states (``q`` uniform in ±π, ``dq``, ``ddq`` standard normal):
   same kernels;
 * ``trig floor``, ``trig floor scalar`` — a function computing only sin/cos of
   ψ, q1…qn per state in the same kernels: no variant of that kernel can beat it;
+  ``state floor`` (:func:`state_floor`, issue 22) also reads every entry of q, q̇, q̈;
 * ``pin.rneaInParallel`` — Pinocchio's batched C++ RNEA on the model its URDF
   parser builds from symfish's URDF export (``ModelPool``),
   1 and 2 threads, on (nq, N) matrices; ``pin.rnea`` from a Python loop on a
@@ -42,25 +43,32 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import platform
 import tempfile
 import time
 from collections.abc import Callable
-from importlib import metadata
 from pathlib import Path
 
 import casadi as ca
 import numpy as np
+from bench_common import chain_model, machine_info, state_floor, trig_floor
 
 from symfish.compile.batch import BatchedFunction
 from symfish.compile.build import build_dynamics
 from symfish.compile.rnea import build_rnea
 from symfish.interop.urdf import urdf_text
-from symfish.model import FishModel, load_model, parse_model
+from symfish.model import FishModel, load_model
 from symfish.reference.pinocchio import pinocchio_chain as reference_chain
 
-__all__ = ["main", "chain_model", "pinocchio_chain", "urdf_text", "adam_inverse_dynamics", "trig_floor", "machine_info"]
+__all__ = [
+    "main",
+    "chain_model",
+    "pinocchio_chain",
+    "urdf_text",
+    "adam_inverse_dynamics",
+    "trig_floor",
+    "state_floor",
+    "machine_info",
+]
 
 N_STATES = 100_000
 N_LOOP = 10_000
@@ -69,80 +77,6 @@ REPEATS = 30
 
 def _emit(bench: str, **fields: object) -> None:
     print(json.dumps({"bench": bench, **fields}, sort_keys=True), flush=True)
-
-
-def machine_info() -> dict[str, object]:
-    """nproc, usable cores, CPU model, current load and library versions."""
-    cpu = "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    info: dict[str, object] = {
-        "nproc": os.cpu_count(),
-        "cpu_model": cpu,
-        "python": platform.python_version(),
-        "casadi": ca.__version__,
-    }
-    if hasattr(os, "sched_getaffinity"):
-        info["usable_cores"] = len(os.sched_getaffinity(0))
-    if hasattr(os, "getloadavg"):
-        info["load_average_1min"] = round(os.getloadavg()[0], 2)  # other users of the cores
-    for dist in ("pin", "adam-robotics", "numpy"):
-        try:
-            info[dist] = metadata.version(dist)
-        except metadata.PackageNotFoundError:
-            info[dist] = None
-    return info
-
-
-def chain_model(n: int) -> FishModel:
-    """The paper fish's geometry generalised to n yaw joints (n + 1 equal body links)."""
-    fish = load_model("paper_fish")
-    head, body = fish.links[0], fish.links[1]
-    servo = fish.joints[0].servo
-    j0 = fish.joints[0]
-
-    def link(i: int, src) -> dict:
-        return {
-            "name": f"link{i}",
-            "mass_kg": src.mass_kg,
-            "com_m": list(src.com_m),
-            "inertia_kg_m2": list(src.inertia_kg_m2),
-            "length_m": src.length_m,
-            "centre_m": list(src.centre_m),
-            "span_m": src.span_m,
-            "volume_m3": src.volume_m3,
-        }
-
-    def joint(i: int) -> dict:
-        return {
-            "name": f"joint{i + 1}",
-            "servo": servo.name,
-            "theta_offset_rad": 0.0,
-            "d_m": 0.0,
-            "a_m": j0.a_m,
-            "alpha_rad": 0.0,
-            "angle_min_rad": -0.9,
-            "angle_max_rad": 0.9,
-            "calibration": vars(j0.calibration),
-        }
-
-    servo_table = {k: v for k, v in vars(servo).items() if k != "name"}
-    water = {k: v for k, v in vars(fish.water).items() if k not in ("terms", "extra")}
-    water.update(terms=list(fish.water.terms), **dict(fish.water.extra))  # the file's spelling of both
-    return parse_model(
-        {
-            "model": {"name": f"chain{n}", "base": "planar"},
-            "water": water,
-            "servos": {servo.name: servo_table},
-            "links": [link(0, head)] + [link(i + 1, body) for i in range(n)],
-            "joints": [joint(i) for i in range(n)],
-        }
-    )
 
 
 # --- the same chain in Pinocchio and adam (both from symfish's URDF export) ----------------------
@@ -263,15 +197,6 @@ def _batched_jobs(variants: dict[str, ca.Function], q, dq, ddq) -> dict[str, Job
     return jobs
 
 
-def trig_floor(model: FishModel) -> ca.Function:
-    """Only the sin and cos of every angle (ψ, q1…qn) per state: the floor of any variant."""
-    nq, first = model.n_q, model.n_base - 1
-    q, dq, ddq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq), ca.SX.sym("ddq", nq)
-    angles = q[first:]
-    tau = ca.vertcat(q[:first], ca.sin(angles) * dq[first:] + ca.cos(angles) * ddq[first:])
-    return ca.Function("trig_floor", [q, dq, ddq], [tau], ["q", "dq", "ddq"], ["tau"])
-
-
 def _simd_agreement(variants: dict[str, ca.Function], pm, q, dq, ddq) -> None:
     """The SIMD kernel (rows layout) on 1000 states against ``pin.rnea``."""
     import pinocchio as pin
@@ -343,7 +268,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as folder:
         if have_adam:
             variants["adam"] = adam_inverse_dynamics(model, folder)
-        jobs = _batched_jobs({**variants, "trig floor": trig_floor(model)}, q, dq, ddq)
+        floors = {"trig floor": trig_floor(model), "state floor": state_floor(model)}
+        jobs = _batched_jobs({**variants, **floors}, q, dq, ddq)
         for name in ("symfish", "adam"):
             if name in variants:
                 jobs[f"{name} casadi jit map/1"] = _casadi_map_jit(variants[name], q, dq, ddq)
@@ -374,7 +300,22 @@ def main() -> None:
             name="batched inverse dynamics <= 0.05 us/state and >= 10x faster than rneaInParallel",
             **_target(times),
         )
+        _emit(
+            "target", name="issue 22: >= 30x rneaInParallel (2 threads each), <= 1.3x the state floor", **_floor(times)
+        )
         _instruction_counts(folder, have_adam)
+
+
+def _floor(times: dict[str, float]) -> dict[str, object]:
+    """Issue 22's target: the default path against Pinocchio on 2 threads and against the state floor."""
+    ours, floor = times["symfish/2"], min(times["state floor/1"], times["state floor/2"])
+    out = {"default_2_threads_us_per_state": round(ours, 4), "state_floor_us_per_state": round(floor, 4)}
+    out["ratio_default_vs_state_floor"] = round(min(times["symfish/1"], ours) / floor, 3)
+    pin = times.get("pin.rneaInParallel/2")
+    if pin:
+        out.update(pin_2_threads_us_per_state=round(pin, 4), speedup_2_threads=round(pin / ours, 1))
+    out["met"] = bool(pin and pin / ours >= 30 and out["ratio_default_vs_state_floor"] <= 1.3)
+    return out
 
 
 def _target(times: dict[str, float]) -> dict[str, object]:

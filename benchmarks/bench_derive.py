@@ -5,7 +5,7 @@ so that times are cold (no memo, no warm SymPy caches) and ``ru_maxrss`` is
 that measurement's own peak resident memory. Prints one JSON line each:
 
 * ``derive`` — n = 1…6 joints of the paper-fish-like chain of
-  :func:`bench_batch.chain_model`, every parameter a symbol, in two flavours
+  :func:`bench_common.chain_model`, every parameter a symbol, in two flavours
   (``chain``):
 
   - ``planar`` — the same chain and the same symbols in every tool: DH rows
@@ -75,7 +75,7 @@ def _symfish_parameters(n: int, general: bool):
     from dataclasses import replace
 
     import symengine as se
-    from bench_batch import chain_model
+    from bench_common import chain_model
 
     from symfish.derive import chain_parameters
 
@@ -111,7 +111,7 @@ def _child_symfish(n: int, general: bool) -> dict:
 
 def _child_symfish_numeric(n: int, _: bool) -> dict:
     """The same chain as a user derives it: numeric parameters, entrained water on."""
-    from bench_batch import chain_model
+    from bench_common import chain_model
 
     from symfish.compile.functions import compile_dynamics
     from symfish.derive import derive_dynamics
@@ -378,7 +378,7 @@ def _targets(results: dict[tuple[str, str], dict[int, dict]], paper: dict, jit: 
 def main() -> None:
     """Run every measurement (each in a subprocess) and print JSON lines."""
     sys.path.insert(0, str(Path(__file__).resolve().parent))
-    from bench_batch import machine_info
+    from bench_common import machine_info
 
     _emit("machine", **machine_info())
     results = _scaling()

@@ -42,10 +42,15 @@ __all__ = ["simd_source", "as_sx", "SIMD_FLAGS", "BLOCK", "UnsupportedOperation"
 #: compiler flags of SIMD kernels: ``-fopenmp-simd`` honours ``#pragma omp simd`` (no OpenMP
 #: runtime); ``-fno-math-errno`` lets sqrt vectorise; ``-fno-builtin-sin/cos`` stop GCC fusing
 #: a sin and a cos of one angle into ``sincos``, which has no SIMD form and blocks
-#: vectorisation; ``-z defs`` turns a missing libmvec symbol into a build error (→ scalar path)
+#: vectorisation; ``-z defs`` turns a missing libmvec symbol into a build error (→ scalar path);
+#: ``-mprefer-vector-width=256``: 4 states per instruction (and libmvec's AVX2 sin/cos) where
+#: ``-march=native`` would tune for 128-bit vectors (GCC 12 takes a 2-core AMD EPYC VM for znver1:
+#: the paper fish's RNEA 2.6× faster, 0.137 → 0.052 µs/state, 2026-12-24); on CPUs without AVX it
+#: changes nothing, and GCC already prefers 256 bits on the AVX-512 Xeons of earlier runs
 SIMD_FLAGS = (
     "-O3",
     "-march=native",
+    "-mprefer-vector-width=256",
     "-fno-math-errno",
     "-fopenmp-simd",
     "-fno-builtin-sin",
