@@ -40,6 +40,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 class RichIO:
     """The demo's :class:`~symfish.demo.io.DemoIO` on a rich console."""
 
+    live = True
+
     def __init__(self, console: Console) -> None:
         self.console = console
 

@@ -38,7 +38,10 @@ class DemoOptions:
 
 class DemoIO(Protocol):
     """Where a stage reports: titles, plain lines (``style`` one of :data:`STYLES`), library
-    results to show, files written, and long steps."""
+    results to show, files written, and long steps. ``live``: whether what a stage shows while it
+    works (a progress bar) is seen; False for a report kept to be shown later."""
+
+    live: bool
 
     def title(self, text: str) -> None: ...
 
@@ -53,6 +56,8 @@ class DemoIO(Protocol):
 
 class PlainIO:
     """A :class:`DemoIO` that prints plain lines (``print`` or any ``write`` of one line)."""
+
+    live = True
 
     def __init__(self, write=print) -> None:  # noqa: ANN001 - a callable taking one str
         self.write = write

@@ -23,19 +23,22 @@ files it wrote. Every one runs on the demo's model:
    a planar demo model cannot leave its plane, so the stage then swims the
    bundled ``paper_fish_3d`` and says so in its header.
 
-:func:`run_demo` runs them; a stage that raises a
+:func:`run_demo` runs them, stages 6 and 7 beside the others in a second process
+(:data:`BESIDE`; their reports come in stage order); a stage that raises a
 :class:`~symfish.infra.errors.SymfishError` is reported and the demo goes on with the next.
 """
 
 from __future__ import annotations
 
 import math
+import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from symfish.data import FISHSIM_RECORDINGS, data_path
+from symfish.demo.beside import Recording, replay, start_beside
 from symfish.demo.io import DemoIO, DemoOptions, PlainIO
 from symfish.infra.errors import SymfishError
 from symfish.model.read import load_model
@@ -48,6 +51,7 @@ __all__ = [
     "StageOutcome",
     "Stage",
     "STAGES",
+    "BESIDE",
     "stage_derive",
     "stage_gait",
     "stage_p2p",
@@ -154,7 +158,7 @@ def stage_p2p(demo: DemoOptions, io: DemoIO) -> list[Path]:
     families = ("lh-cubic",) if demo.quick else p2p_families()
     with io.step(f"{len(families)} point-to-point swims", spinner=False):
         study = run_p2p(
-            families, demo.out / "p2p", model=demo.model, max_time_s=2.0 if demo.quick else 20.0, progress=True
+            families, demo.out / "p2p", model=demo.model, max_time_s=2.0 if demo.quick else 20.0, progress=io.live
         )
     io.say(format_table(study))
     return io.files([demo.out / "p2p" / "p2p.csv", demo.out / "p2p" / "p2p.png"])
@@ -179,7 +183,7 @@ def stage_ore(demo: DemoOptions, io: DemoIO) -> list[Path]:
     lam0, lam1 = DEFAULT_WAVELENGTH_L[[0, -1]]
     with io.step(f"{nf * nl} swims", spinner=False):
         sweep = run_sweep(
-            np.linspace(0.0, 2.8, nf), np.linspace(lam0, lam1, nl), demo.out / "ore", spec=spec, progress=True
+            np.linspace(0.0, 2.8, nf), np.linspace(lam0, lam1, nl), demo.out / "ore", spec=spec, progress=io.live
         )
     f, lam, u = sweep.peak()
     io.say(status_summary(sweep))
@@ -273,7 +277,7 @@ def stage_manoeuvre_3d(demo: DemoOptions, io: DemoIO) -> list[Path]:
             start=start,
             target=target,
             max_time_s=2.0 if demo.quick else 20.0,
-            progress=True,
+            progress=io.live,
         )
     io.say(format_table(study))
     r = study.swims["lh-cubic"]
@@ -298,6 +302,9 @@ STAGES = [
 
 
 Stage = Callable[[DemoOptions, DemoIO], list[Path]]
+#: Stages :func:`run_demo` runs beside the others by default: the calibration and the 3-D
+#: manoeuvre use one core each and read nothing the earlier stages write.
+BESIDE = (stage_calibrate, stage_manoeuvre_3d)
 
 
 @dataclass(frozen=True)
@@ -323,21 +330,49 @@ class DemoReport:
         return [o.name for o in self.outcomes if o.error is not None]
 
 
-def run_demo(options: DemoOptions, io: DemoIO | None = None, stages: Sequence[Stage] | None = None) -> DemoReport:
+def run_demo(
+    options: DemoOptions,
+    io: DemoIO | None = None,
+    stages: Sequence[Stage] | None = None,
+    beside: Sequence[Stage] | None = None,
+) -> DemoReport:
     """Run ``stages`` (default :data:`STAGES`, read when called) on ``options``.
 
-    Each stage reports through ``io`` (default :class:`~symfish.demo.io.PlainIO`);
-    a :class:`~symfish.infra.errors.SymfishError` in one is said (style
-    ``"error"``) and recorded, and the next stage runs.
+    Each stage reports through ``io`` (default :class:`~symfish.demo.io.PlainIO`),
+    in stage order; a :class:`~symfish.infra.errors.SymfishError` in one is said
+    (style ``"error"``) and recorded, and the next stage runs. The stages also in
+    ``beside`` (default :data:`BESIDE` on a machine of two cores or more; ``()``:
+    none) run in one more process while the others run here, and their reports
+    are replayed when their turn comes (:mod:`symfish.demo.beside`).
     """
     io = io or PlainIO()
     options.out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
+    order = list(STAGES if stages is None else stages)
+    if beside is None:
+        beside = BESIDE if (os.cpu_count() or 1) >= 2 else ()
+    futures, pool = start_beside([s for s in order if s in beside], options)
     outcomes = []
-    for stage in list(STAGES if stages is None else stages):
-        try:
-            outcomes.append(StageOutcome(stage.__name__, tuple(stage(options, io))))
-        except SymfishError as exc:
-            io.say(f"{stage.__name__} failed: {exc}", "error")
-            outcomes.append(StageOutcome(stage.__name__, (), str(exc)))
+    try:
+        for stage in order:
+            if stage.__name__ in futures:
+                rec: Recording = futures[stage.__name__].result()
+                replay(rec, io)
+                files, error = rec.files, rec.error
+            else:
+                files, error = _run_here(stage, options, io)
+            if error is not None:
+                io.say(f"{stage.__name__} failed: {error}", "error")
+            outcomes.append(StageOutcome(stage.__name__, files, error))
+    finally:
+        if pool is not None:
+            pool.shutdown(cancel_futures=True)
     return DemoReport(options.out, tuple(outcomes), time.perf_counter() - t0)
+
+
+def _run_here(stage: Stage, options: DemoOptions, io: DemoIO) -> tuple[tuple[Path, ...], str | None]:
+    """``stage`` in this process: its files and its SymfishError's text (None: it finished)."""
+    try:
+        return tuple(stage(options, io)), None
+    except SymfishError as exc:
+        return (), str(exc)
