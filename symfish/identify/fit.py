@@ -15,7 +15,8 @@ on bounds at once and a direction is flat (srl_tendon_fish with
 ``fin_added_mass`` + ``fin_separation``: added mass, drag and the separated
 fraction on bounds, friction trading against form drag — 300 evaluations
 without converging, cost still falling 0.5 % per step; ``trf`` from the same
-start converges in 79, to the same minimum from three starts, measured).
+start converges in 79, and from three starts to the same place, the flat pair
+apart, measured).
 It stops when it has **converged**: when the full
 Gauss–Newton step from the current point would move every parameter by less
 than ``STEP_TOL_SIGMA`` (0.1) of its standard error — a change the data cannot
