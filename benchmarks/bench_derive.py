@@ -326,7 +326,7 @@ def _long_chain() -> dict:
         out = {"tool": "kane", "chain": "planar", "joints": n, "parameters": "symbolic", "budget_s": KANE_BUDGET_S}
         if "seconds" in row and "seconds" in ours:
             out.update(symfish_s=ours["seconds"], speedup=row["seconds"] / ours["seconds"])
-        _emit("derive_long", **out, **_round(row))
+        _emit("derive_long", **_round({**out, **row}))
         if "seconds" not in row:
             break
     return rows
