@@ -55,25 +55,48 @@ def _compiler(prefer: Sequence[str] = ()) -> str:
     raise CompileError("no C compiler found (set CC, or install gcc: apt-get install gcc)")
 
 
-def build_library(source: str, stem: str, flags: Sequence[str] = DEFAULT_FLAGS, prefer: Sequence[str] = ()) -> Path:
+def build_library(
+    source: str | Sequence[str], stem: str, flags: Sequence[str] = DEFAULT_FLAGS, prefer: Sequence[str] = ()
+) -> Path:
     """Compile ``source`` to a shared library in the cache; reuse it if present.
 
-    ``prefer``: compilers to try before gcc (``$CC`` still wins); flags must suit every one.
+    ``source`` may be several translation units: they are compiled at once, one
+    compiler process each (``flags`` without ``-shared``), and linked into one
+    library, so a large build uses every core (each unit generated under a
+    ``CodeGenerator`` name of its own: CasADi names a unit's exported helpers
+    after it). ``prefer``: compilers to try
+    before gcc (``$CC`` still wins); flags must suit every one.
     """
+    sources = [source] if isinstance(source, str) else list(source)
     cc = _compiler(prefer)
-    key = hashlib.sha256("\0".join([source, cc, *flags]).encode()).hexdigest()[:20]
+    key = hashlib.sha256("\0".join([*sources, cc, *flags]).encode()).hexdigest()[:20]
     target = cache_dir() / f"{stem}-{key}.so"
     if target.is_file():
         return target
     with tempfile.TemporaryDirectory(dir=cache_dir()) as tmp:
-        c_file = Path(tmp) / f"{stem}.c"
-        c_file.write_text(source)
         so_tmp = Path(tmp) / f"{stem}.so"
-        proc = subprocess.run([cc, *flags, str(c_file), "-o", str(so_tmp), "-lm"], capture_output=True, text=True)
-        if proc.returncode != 0:
-            raise CompileError(f"{cc} failed on generated code for {stem}: {proc.stderr.strip()[:2000]}")
+        if len(sources) == 1:
+            c_file = Path(tmp) / f"{stem}.c"
+            c_file.write_text(sources[0])
+            _run([[cc, *flags, str(c_file), "-o", str(so_tmp), "-lm"]], cc, stem)
+        else:
+            units = [Path(tmp) / f"{stem}_{i}.c" for i in range(len(sources))]
+            for unit, text in zip(units, sources, strict=True):
+                unit.write_text(text)
+            compile_flags = [f for f in flags if f != "-shared"]
+            _run([[cc, *compile_flags, "-c", str(u), "-o", str(u.with_suffix(".o"))] for u in units], cc, stem)
+            _run([[cc, "-shared", *(str(u.with_suffix(".o")) for u in units), "-o", str(so_tmp), "-lm"]], cc, stem)
         os.replace(so_tmp, target)
     return target
+
+
+def _run(commands: list[list[str]], cc: str, stem: str) -> None:
+    """Run the compiler ``commands`` side by side; CompileError with the first failure's output."""
+    procs = [subprocess.Popen(c, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for c in commands]
+    errors = [p.communicate()[1] for p in procs]
+    for p, err in zip(procs, errors, strict=True):
+        if p.returncode != 0:
+            raise CompileError(f"{cc} failed on generated code for {stem}: {err.strip()[:2000]}")
 
 
 def load_external(names: Sequence[str], library: Path) -> dict[str, ca.Function]:

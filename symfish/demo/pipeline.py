@@ -232,7 +232,7 @@ def stage_calibrate(demo: DemoOptions, io: DemoIO) -> list[Path]:
         io.say("quick mode: identify/predict skipped (their first run compiles the replay swimmer)")
         return []
     out = demo.out / "calibrate"
-    # the bundled model's water is the term set leave-one-out selects (symfish identify --crossval)
+    # the bundled model's own water terms (symfish identify --crossval compares the term sets)
     rep = run_identify(model.path, files[1:3], 60.0, scale, (0, 1), out, progress=io.say)
     io.say(
         ", ".join(

@@ -16,7 +16,8 @@ C took 82 s of CPU (loop passes over the glue), ``-O0`` 1.8 s but the solve
 ran 2.3 × slower; ``-O1`` on the SX kernels only (``#pragma clang optimize
 off`` around the glue; ``#pragma GCC optimize`` under gcc) took 6.3 s and
 solved as fast as with the glue at ``-O1`` too (2.3–2.5 s of CPU for the
-same 79 iterations).
+same 79 iterations). The C is two translation units, compiled side by side
+(:data:`SEPARATE`) and linked into one library.
 
 :func:`nlp_library` compiles the source into the content-addressed cache of
 :mod:`symfish.compile.cache` (clang when installed, else gcc; ``$CC``
@@ -37,11 +38,15 @@ import casadi as ca
 from symfish.compile.cache import build_library
 from symfish.optimize.nlp import Problem
 
-__all__ = ["oracle", "nlp_source", "nlp_library", "mark_kernels", "NLP_FLAGS", "NLP_COMPILERS", "KERNEL"]
+__all__ = ["oracle", "nlp_source", "nlp_library", "mark_kernels", "NLP_FLAGS", "NLP_COMPILERS", "KERNEL", "SEPARATE"]
 
 NLP_FLAGS = ("-O1", "-fPIC", "-shared")  #: the kernels' level; the glue is compiled unoptimised
 NLP_COMPILERS = ("clang",)  #: tried before gcc; ``$CC`` still wins
 KERNEL = "swim_stage"  #: generated functions whose name contains this are optimised
+#: functions compiled in a translation unit of their own, beside the rest: the constraints' Jacobian
+#: holds the kernel's forward derivative, the largest function (taper5_p2p: 787 kB of C, 17.9 s of
+#: clang -O1; the rest 727 kB, 8.9 s; the single 1.35 MB unit 29.2 s)
+SEPARATE = ("nlp_jac_g",)
 
 _OFF = (
     "#ifdef __clang__\n#pragma clang optimize off\n#else\n#pragma GCC push_options\n"
@@ -72,13 +77,23 @@ def mark_kernels(source: str, kernel: str = KERNEL) -> str:
     return "\n".join(out)
 
 
-def nlp_source(solver: ca.Function, nlp: ca.Function) -> str:
-    """C of the oracle and of every function the ``nlpsol`` ``solver`` of ``nlp`` derived from it."""
-    cg = ca.CodeGenerator("symfish_nlp.c", {"with_header": False, "verbose": False})
-    cg.add(nlp)
-    for name in solver.get_function():
-        cg.add(solver.get_function(name))
-    return mark_kernels(cg.dump())
+def nlp_source(solver: ca.Function, nlp: ca.Function) -> tuple[str, ...]:
+    """C of the oracle and of every function the ``nlpsol`` ``solver`` of ``nlp`` derived from it:
+    translation units built side by side, the oracle with the rest first, then
+    :data:`SEPARATE`'s functions (when the solver has them); each unit holds its own copy
+    of the kernels it calls."""
+    names = list(solver.get_function())
+    separate = [n for n in names if n in SEPARATE]
+    groups = [[n for n in names if n not in SEPARATE]] + ([separate] if separate else [])
+    units = []
+    for i, group in enumerate(groups):
+        cg = ca.CodeGenerator(f"symfish_nlp_{i}.c", {"with_header": False, "verbose": False})
+        if i == 0:
+            cg.add(nlp)
+        for name in group:
+            cg.add(solver.get_function(name))
+        units.append(mark_kernels(cg.dump()))
+    return tuple(units)
 
 
 def nlp_library(problem: Problem, solver: ca.Function, nlp: ca.Function) -> Path:

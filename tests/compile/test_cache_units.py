@@ -1,0 +1,50 @@
+"""A library built from several translation units: compiled side by side, linked into one, cached.
+
+The optimiser's NLP is two units (``symfish.optimize.nlpcode.nlp_source``): each function of
+every unit must be callable from the one library, and a unit that does not compile is a
+CompileError naming the library, with the compiler's message.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from symfish.compile.cache import build_library, load_external
+from symfish.infra.errors import CompileError
+
+
+def _functions() -> tuple[ca.Function, ca.Function]:
+    x = ca.SX.sym("x", 2)
+    return ca.Function("unit_a", [x], [ca.sin(x) * 3]), ca.Function("unit_b", [x], [ca.dot(x, x)])
+
+
+def _unit(fn: ca.Function, name: str) -> str:
+    """C of ``fn`` under its own generator name (CasADi prefixes a unit's exported helpers with it)."""
+    cg = ca.CodeGenerator(name, {"with_header": False})
+    cg.add(fn)
+    return cg.dump()
+
+
+def test_two_units_link_into_one_library_and_are_built_once(tmp_path, monkeypatch):
+    monkeypatch.setenv("SYMFISH_CACHE", str(tmp_path))
+    a, b = _functions()
+    units = [_unit(a, "unit_0"), _unit(b, "unit_1")]  # each unit has its own static helpers
+    library = build_library(units, "two_units", ("-O1", "-fPIC", "-shared"))
+    loaded = load_external(["unit_a", "unit_b"], library)
+    x = np.array([0.3, -1.2])
+    np.testing.assert_allclose(np.asarray(loaded["unit_a"](x)).ravel(), 3 * np.sin(x), rtol=1e-15)
+    assert float(loaded["unit_b"](x)) == pytest.approx(float(x @ x), rel=1e-15)
+    stamp = library.stat().st_mtime_ns
+    assert build_library(units, "two_units", ("-O1", "-fPIC", "-shared")) == library  # from the cache
+    assert library.stat().st_mtime_ns == stamp
+    assert build_library(units[::-1], "two_units", ("-O1", "-fPIC", "-shared")) != library  # other sources
+
+
+def test_a_unit_that_does_not_compile_is_a_compile_error(tmp_path, monkeypatch):
+    monkeypatch.setenv("SYMFISH_CACHE", str(tmp_path))
+    a, _ = _functions()
+    with pytest.raises(CompileError, match="two_units.*error"):
+        build_library([_unit(a, "unit_0"), "int broken( {"], "two_units", ("-O1", "-fPIC", "-shared"))
+    assert not list(tmp_path.glob("two_units-*.so"))  # nothing half-built is left in the cache
