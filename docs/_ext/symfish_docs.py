@@ -4,6 +4,12 @@
 (``pkgutil``; names starting with ``_`` skipped), each with its members, so a
 module added to the package appears in the reference without editing a page.
 
+The Python domain's lookups are memoised (:class:`MemoPythonDomain`): with
+``autodoc_typehints = "signature"`` every annotation is a reference that
+Sphinx resolves by scanning every documented name when it is not one
+(``float``, ``np.ndarray``, ``Path``): the same few names thousands of times.
+The answers are Sphinx's own, computed once per question.
+
 ``symfish-model-fields``: the table of every field the model reader accepts
 (:func:`symfish.model.parse_model`), with its type, range and default as the
 reader checks them (recorded from the reader's own calls on a model that
@@ -20,11 +26,12 @@ import re
 
 from docutils import nodes
 from docutils.statemachine import StringList
+from sphinx.domains.python import PythonDomain
 from sphinx.util import logging
 from sphinx.util.docutils import SphinxDirective
 from sphinx.util.nodes import nested_parse_with_titles
 
-__all__ = ["setup"]
+__all__ = ["MemoPythonDomain", "setup"]
 
 LOG = logging.getLogger(__name__)
 
@@ -177,8 +184,29 @@ def resolve_short_names(app, env, node, contnode):
     return make_refnode(app.builder, node["refdoc"], entry.docname, entry.node_id, contnode, found[0])
 
 
+_FOUND: dict[tuple, list] = {}
+
+
+def _forget(*_args) -> None:
+    """Drop the memoised lookups (the documented objects may change while documents are read)."""
+    _FOUND.clear()
+
+
+class MemoPythonDomain(PythonDomain):
+    """Sphinx's Python domain, with ``find_obj`` answered once per question while the objects stay the same."""
+
+    def find_obj(self, env, modname, classname, name, type, searchmode=0):  # noqa: A002 - Sphinx's signature
+        key = (id(self), len(self.objects), modname, classname, name, type, searchmode)
+        if key not in _FOUND:
+            _FOUND[key] = super().find_obj(env, modname, classname, name, type, searchmode)
+        return list(_FOUND[key])
+
+
 def setup(app):
     """Register the directives and the docstring and reference hooks."""
+    app.add_domain(MemoPythonDomain, override=True)
+    app.connect("env-before-read-docs", _forget)
+    app.connect("env-updated", _forget)
     app.add_directive("symfish-api", ApiDirective)
     app.connect("autodoc-process-docstring", numpy_sections)
     app.connect("autodoc-process-docstring", absolute_bars)
