@@ -233,7 +233,7 @@ def _native(sym: SymbolicDynamics, q: ca.SX, dq: ca.SX, ddq: ca.SX) -> dict[str,
         "Jv_com": ca.vertcat(*[ca.jacobian(p, q) for p in chain.points("com")]),
         "Jw": ca.vertcat(*[R[i] @ J for i, J in enumerate(chain.body_jacobians(None))]),
         "Jv_centre": ca.vertcat(*[R[i] @ J for i, J in enumerate(chain.body_jacobians("centre"))]),
-        "rnea": ca.Function("inverse_dynamics", [q, dq, ddq], [chain.tau], ["q", "dq", "ddq"], ["tau"]),
+        "rnea": rnea_function(sym),
     }
 
 

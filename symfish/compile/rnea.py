@@ -36,6 +36,7 @@ from collections.abc import Sequence
 import casadi as ca
 import numpy as np
 
+from symfish.compile.rnea_planar import is_level_planar, planar_tau
 from symfish.compile.spatial_algebra import (
     _BASES,
     Body,
@@ -157,13 +158,16 @@ def rnea_chain(
     per joint; ``bodies``: the head (carried by the last base joint) then one
     link per joint. The one chain assembly both :func:`build_rnea` (from a
     model file) and :func:`symfish.compile.functions.rnea_function` (from a
-    derivation's parameters) use.
+    derivation's parameters) use; a planar chain with vertical joint axes
+    takes the in-plane passes of :mod:`symfish.compile.rnea_planar`.
     """
     if len(bodies) != len(dh) + 1:
         raise DerivationError(f"RNEA chain: {len(bodies)} bodies for {len(dh)} joints (need joints + 1)")
     n_base = len(_BASES[base])
     nq = n_base + len(dh)
     q, dq, ddq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq), ca.SX.sym("ddq", nq)
+    if is_level_planar(base, dh):  # the in-plane passes: the same τ with the zero terms left out
+        return ca.Function(name, [q, dq, ddq], [planar_tau(dh, bodies, q, dq, ddq)], ["q", "dq", "ddq"], ["tau"])
     carried: list[Body] = [None] * (n_base - 1)
     carried += [
         (b.spatial_inertia, np.array(b.com_m), b.weight_N, np.array(b.buoyancy_offset_m), b.buoyancy_N) for b in bodies
