@@ -167,7 +167,13 @@ def rnea_chain(
     nq = n_base + len(dh)
     q, dq, ddq = ca.SX.sym("q", nq), ca.SX.sym("dq", nq), ca.SX.sym("ddq", nq)
     if is_level_planar(base, dh):  # the in-plane passes: the same τ with the zero terms left out
-        return ca.Function(name, [q, dq, ddq], [planar_tau(dh, bodies, q, dq, ddq)], ["q", "dq", "ddq"], ["tau"])
+        return ca.Function(
+            name,
+            [q, dq, ddq],
+            [planar_tau(dh, [b.spatial_inertia for b in bodies], q, dq, ddq)],
+            ["q", "dq", "ddq"],
+            ["tau"],
+        )
     carried: list[Body] = [None] * (n_base - 1)
     carried += [
         (b.spatial_inertia, np.array(b.com_m), b.weight_N, np.array(b.buoyancy_offset_m), b.buoyancy_N) for b in bodies

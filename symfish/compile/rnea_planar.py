@@ -20,12 +20,13 @@ from collections.abc import Sequence
 import casadi as ca
 import numpy as np
 
-from symfish.compile.spatial_algebra import DHRow, LinkBody
 from symfish.derive.chain import quarter_turns
 
 __all__ = ["is_level_planar", "planar_tau"]
 
 _PLANE = [2, 3, 4]  #: ω_z, v_x, v_y of a spatial vector (angular first)
+
+DHRow = tuple[float, float, float, float]  #: (θ0, d, a, α): rad, m, m, rad
 
 
 def is_level_planar(base: str, dh: Sequence[DHRow]) -> bool:
@@ -44,12 +45,15 @@ def _force(M: np.ndarray, V: tuple, A: tuple) -> list:
     return [f[0] + n, f[1] - w * hy, f[2] + w * hx]
 
 
-def planar_tau(dh: Sequence[DHRow], bodies: Sequence[LinkBody], q: ca.SX, dq: ca.SX, ddq: ca.SX) -> ca.SX:
-    """τ (N, N, N·m, then N·m per joint) of ``q = (x, y, ψ, q_1…q_n)``; ``bodies``: the head, then one per joint."""
+def planar_tau(dh: Sequence[DHRow], inertias: Sequence[np.ndarray], q: ca.SX, dq: ca.SX, ddq: ca.SX) -> ca.SX:
+    """τ (N, N, N·m, then N·m per joint) of ``q = (x, y, ψ, q_1…q_n)``.
+
+    ``inertias``: each link's 6×6 spatial inertia (``LinkBody.spatial_inertia``), the head first.
+    """
     c, s = ca.cos(q[2]), ca.sin(q[2])
     V = (dq[2], c * dq[0] + s * dq[1], c * dq[1] - s * dq[0])
     A = (ddq[2], c * ddq[0] + s * ddq[1] + V[2] * dq[2], c * ddq[1] - s * ddq[0] - V[1] * dq[2])
-    frames, forces = [], [_force(bodies[0].spatial_inertia, V, A)]
+    frames, forces = [], [_force(inertias[0], V, A)]
     for k, (theta0, _, a, _) in enumerate(dh):
         angle = q[3 + k] + theta0 if theta0 else q[3 + k]
         ck, sk, qd, qdd = ca.cos(angle), ca.sin(angle), dq[3 + k], ddq[3 + k]
@@ -60,7 +64,7 @@ def planar_tau(dh: Sequence[DHRow], bodies: Sequence[LinkBody], q: ca.SX, dq: ca
         ay0 = ck * A[2] - sk * A[1]
         A = (alpha, ck * A[1] + sk * A[2] + qd * vy0, (ay0 + a * alpha if a else ay0) - qd * V[1])
         frames.append((ck, sk, a))
-        forces.append(_force(bodies[k + 1].spatial_inertia, V, A))
+        forces.append(_force(inertias[k + 1], V, A))
     tau = [None] * len(dh)
     for k in range(len(dh) - 1, -1, -1):
         ck, sk, a = frames[k]

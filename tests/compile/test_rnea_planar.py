@@ -62,5 +62,5 @@ def test_a_tilted_axis_keeps_the_general_passes() -> None:
     rng = np.random.default_rng(8)
     x = rng.uniform(-3.0, 3.0, (3, 6))
     np.testing.assert_allclose(np.array(rnea_chain("planar", tilted, bodies)(*x)), np.array(general(*x)), rtol=1e-15)
-    level = ca.Function("level", [q, dq, ddq], [planar_tau(tilted, bodies, q, dq, ddq)])
+    level = ca.Function("level", [q, dq, ddq], [planar_tau(tilted, [b.spatial_inertia for b in bodies], q, dq, ddq)])
     assert np.max(np.abs(np.array(level(*x)) - np.array(general(*x)))) > 1e-6  # the tilt matters
