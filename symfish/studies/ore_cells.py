@@ -8,7 +8,9 @@ batched call, so only the chunks that need it pay for it (the
 grid is chunked by frequency, :func:`symfish.studies.ore.run_sweep`, and
 settling depends mostly on the beat). Each cell is measured when it is first
 steady, over the rule's last window of whole beats, or at the bound (not
-steady). A cell that diverges is reported as failed with the reason (time
+steady). The cells of a chunk are judged together, on one array of their samples
+(:func:`symfish.swim.steady.steady_states`, :func:`symfish.swim.samples.failing`), with
+the numbers a one-swim check gives. A cell that diverges is reported as failed with the reason (time
 and state) and never stops the others.
 
 :func:`sweep_chunk` returns, per row, the columns :data:`COLUMNS` and the
@@ -23,10 +25,11 @@ from symfish.infra.errors import SimulationError
 from symfish.studies.ore_result import FAILED, NO_BEATS, NOT_STEADY, STEADY
 from symfish.swim import metrics as M
 from symfish.swim.fish import build_fish
+from symfish.swim.samples import failing
 from symfish.swim.servo import ServoModel
 from symfish.swim.settle import simulate_until_steady, swim_steady
 from symfish.swim.simulate import SwimResult, build_integrator, result_from_outputs
-from symfish.swim.steady import Steady, window_speed
+from symfish.swim.steady import Steady, steady_states, window_speed
 
 __all__ = ["sweep_chunk", "cell_metrics", "drive_saturated", "round_s", "COLUMNS", "SATURATION"]
 
@@ -113,29 +116,53 @@ def _batched(spec, system, servo, W, freq, choice):  # noqa: ANN001, ANN202
     X = np.asarray(system.functions["initial"].map(M_)(np.zeros((system.n_base, M_)), P))
     Y0 = np.asarray(system.functions["output"].map(M_)(X, P))
     fn = build_integrator(system, round_s(spec), choice.dt_s, spec.output_dt_s, True, batch=M_, method=choice.method)
-    blocks: list[list[np.ndarray]] = [[] for _ in range(n)]
+    first = np.vstack([Y0, np.zeros((1, M_))]).T[:, None, :]  # (cells × 1 × outputs + work)
+    blocks: list[np.ndarray] = [first]
     out, why = np.zeros((n, len(COLUMNS))), [None] * n
-    pending, work, swum = set(range(n)), np.zeros(M_), 0.0
-    while pending:
-        Y, X = (np.asarray(a) for a in fn(X, P))
+    pending, work, swum = np.ones(n, bool), np.zeros(M_), 0.0
+    while pending.any():
+        Y, X = fn(X, P)
+        Y, X = Y.full(), X.full()
         N = Y.shape[1] // M_
         swum = float(np.nanmax(Y[0, N - 1 :: N]))  # t, the same in every column
-        for i in sorted(pending):
-            y = Y[:, i * N : (i + 1) * N].copy()
-            y[-1] += work[i]
-            blocks[i].append(y)
-            if swum < spec.duration_s - 1e-9:
-                continue
+        Y3 = Y.reshape(Y.shape[0], M_, N)  # outputs × cells × samples
+        Y3[-1] += work[:, None]
+        work = Y3[-1, :, -1].copy()
+        blocks.append(Y3.transpose(1, 2, 0))
+        if swum >= spec.duration_s - 1e-9:
+            blocks = [np.concatenate(blocks, axis=1)]  # cells × samples × (outputs + work)
+            _judge(spec, system, servo, blocks[0][:n], freq, swum, pending, out, why)
+    return out, why
+
+
+def _judge(spec, system, servo, S, freq, swum, pending, out, why) -> None:  # noqa: ANN001
+    """Measure and retire the pending cells of S that are steady, cannot be, failed, or hit the bound."""
+    failed = failing(system, S)
+    for i in np.flatnonzero(pending & failed):
+        try:
+            result_from_outputs(system, S[i, 1:].T, S[i, 0, :-1])
+        except SimulationError as e:
+            out[i], why[i] = _failed(e, swum)
+            pending[i] = False
+    ok = np.flatnonzero(pending)
+    t = S[ok[0], :, 0] if ok.size else None
+    verdicts = {}
+    for f in sorted({freq[i] for i in ok}):
+        group = [i for i in ok if freq[i] == f]
+        com = S[group][:, :, system.output_slices["com"]]
+        same_t = system.n_base == 3 and all(np.array_equal(S[i, :, 0], t) for i in group)
+        vs = steady_states(t, com, f) if same_t else [_one_verdict(system, S[i], f) for i in group]
+        verdicts.update(zip(group, vs, strict=True))
+    for i, v in verdicts.items():
+        if v.steady is not False or swum >= spec.max_duration_s - 1e-9:
             try:
-                r = result_from_outputs(system, np.hstack(blocks[i]), Y0[:, i])
+                r = result_from_outputs(system, S[i, 1:].T, S[i, 0, :-1])
             except SimulationError as e:
                 out[i], why[i] = _failed(e, swum)
-                pending.discard(i)
-                continue
-            v = swim_steady(r, freq[i])
-            if v.steady is not False or swum >= spec.max_duration_s - 1e-9:
+            else:
                 out[i] = cell_metrics(r, v, spec.measure_s, servo)
-                pending.discard(i)
-                blocks[i] = []
-        work += Y[-1, N - 1 :: N]
-    return out, why
+            pending[i] = False
+
+
+def _one_verdict(system, samples: np.ndarray, f: float) -> Steady:  # noqa: ANN001
+    return swim_steady(result_from_outputs(system, samples[1:].T, samples[0, :-1]), f)

@@ -20,7 +20,7 @@ from symfish.infra.errors import BadValue, SimulationError
 from symfish.swim.result import SwimResult
 from symfish.swim.swimmer import SwimSystem
 
-__all__ = ["MAX_SAMPLES", "PITCH_LIMIT_RAD", "check_samples", "result_from_outputs", "sample_count"]
+__all__ = ["MAX_SAMPLES", "PITCH_LIMIT_RAD", "check_samples", "failing", "result_from_outputs", "sample_count"]
 
 #: The most samples one swim keeps (≈ 70 MB for a 6-joint fish); longer swims are refused.
 MAX_SAMPLES = 200_000
@@ -28,13 +28,26 @@ MAX_SAMPLES = 200_000
 PITCH_LIMIT_RAD = math.radians(85.0)
 
 
+def _flags(system: SwimSystem, Y: np.ndarray, max_speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per sample (the last axis of Y holds a sample's outputs): non-finite, too fast, too steep."""
+    s, nb = system.output_slices, system.n_base
+    bad = ~np.isfinite(Y).all(axis=-1)
+    with np.errstate(invalid="ignore"):
+        fast = np.abs(Y[..., s["dq"]][..., : nb - 1 if nb == 3 else 3]).max(axis=-1) > max_speed
+        steep = np.abs(Y[..., s["q"].start + 4]) > PITCH_LIMIT_RAD if nb == 6 else np.zeros(Y.shape[:-1], bool)
+    return bad, fast, steep
+
+
+def failing(system: SwimSystem, Y: np.ndarray, max_speed: float = 50.0) -> np.ndarray:
+    """Per swim of Y (swims × samples × outputs): True where :func:`check_samples` would raise."""
+    bad, fast, steep = _flags(system, Y, max_speed)
+    return (bad | fast | steep).any(axis=-1)
+
+
 def check_samples(system: SwimSystem, Y: np.ndarray, max_speed: float) -> None:
     """Raise SimulationError at the first non-finite, too fast or (6-DOF) near-vertical sample of Y."""
     s, nb = system.output_slices, system.n_base
-    bad = ~np.isfinite(Y).all(axis=1)
-    with np.errstate(invalid="ignore"):
-        fast = np.abs(Y[:, s["dq"]][:, : nb - 1 if nb == 3 else 3]).max(axis=1) > max_speed
-        steep = np.abs(Y[:, s["q"].start + 4]) > PITCH_LIMIT_RAD if nb == 6 else np.zeros(len(Y), bool)
+    bad, fast, steep = _flags(system, Y, max_speed)
     if not (bad.any() or fast.any() or steep.any()):
         return
     i = int(np.argmax(bad | fast | steep))

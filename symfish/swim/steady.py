@@ -33,8 +33,10 @@ import numpy as np
 __all__ = [
     "Steady",
     "steady_state",
+    "steady_states",
     "window_beats",
     "window_speed",
+    "window_speeds",
     "SPEED_TOL",
     "SPEED_FLOOR_M_S",
     "ATTITUDE_TOL_RAD",
@@ -95,6 +97,31 @@ def window_speed(t: np.ndarray, com: np.ndarray, t0: float, t1: float) -> float:
     return float(np.linalg.norm(_at(t, com, t1) - _at(t, com, t0)) / (t1 - t0))
 
 
+def _interp_at(t: np.ndarray, values: np.ndarray, when: float) -> np.ndarray:
+    """``np.interp(when, t, v)`` for every series ``v`` along the second-last axis of ``values``
+    (… × N × d), with numpy's arithmetic (the same bits)."""
+    j = int(np.searchsorted(t, when, side="right")) - 1
+    if j < 0:
+        return values[..., 0, :]
+    if j >= len(t) - 1 or t[j] == when:
+        return values[..., j, :]
+    lo, hi = values[..., j, :], values[..., j + 1, :]
+    slope = (hi - lo) / (t[j + 1] - t[j])
+    out = slope * (when - t[j]) + lo
+    nan = np.isnan(out)
+    if nan.any():  # numpy's fallbacks for an infinite slope
+        alt = slope * (when - t[j + 1]) + hi
+        out = np.where(nan, np.where(np.isnan(alt) & (lo == hi), lo, alt), out)
+    return out
+
+
+def window_speeds(t: np.ndarray, com: np.ndarray, t0: float, t1: float) -> np.ndarray:
+    """:func:`window_speed` of each swim of ``com`` (swims × N × 2 or 3, m) sampled at the
+    shared times ``t`` (s): m/s, one per swim, equal to the one-swim value."""
+    d = _interp_at(t, com, t1) - _interp_at(t, com, t0)
+    return np.array([np.linalg.norm(r) for r in d]) / (t1 - t0)
+
+
 def _window_mean(t: np.ndarray, a: np.ndarray, t0: float, t1: float) -> np.ndarray:
     """Time mean of the columns of ``a`` over [t0, t1] (trapezoids, ends interpolated)."""
     inside = (t > t0) & (t < t1)
@@ -120,20 +147,38 @@ def steady_state(t: np.ndarray, com: np.ndarray, f_hz: float, attitude: np.ndarr
         )
     a0, b0 = t_end - 2 * span, t_end - span
     ub, ua = window_speed(t, com, b0, t_end), window_speed(t, com, a0, b0)
-    change = abs(ub - ua) / max(ub, SPEED_FLOOR_M_S)
     att = 0.0
     if attitude is not None:
         diff = _window_mean(t, np.asarray(attitude, float), b0, t_end) - _window_mean(
             t, np.asarray(attitude, float), a0, b0
         )
         att = float(np.abs(diff).max())
+    return _verdict(n, b0, t_end, ub, ua, att, attitude is not None)
+
+
+def _verdict(n: int, b0: float, t_end: float, ub: float, ua: float, att: float, has_att: bool) -> Steady:
+    change = abs(ub - ua) / max(ub, SPEED_FLOOR_M_S)
     ok = bool(change <= SPEED_TOL and att <= ATTITUDE_TOL_RAD)
     words = (
         f"speed {ua:.4g} → {ub:.4g} m/s ({100 * change:.2g} % change, tolerance "
         f"{100 * SPEED_TOL:g} %) between the last two windows of {n} beats"
     )
-    if attitude is not None:
+    if has_att:
         words += (
             f"; mean pitch/roll changed by {math.degrees(att):.2g}° (tolerance {math.degrees(ATTITUDE_TOL_RAD):g}°)"
         )
     return Steady(ok, words, b0, t_end, n, ub, ua, float(change), att)
+
+
+def steady_states(t: np.ndarray, com: np.ndarray, f_hz: float) -> list[Steady]:
+    """:func:`steady_state` of each planar swim of ``com`` (swims × N × 2 or 3, m) sampled at the
+    shared times ``t`` (s), all of ``f_hz`` (Hz): the same verdicts, one per swim."""
+    t, com = np.asarray(t, dtype=float), np.asarray(com, dtype=float)
+    if not f_hz > 0 or float(t[-1]) - 2 * window_beats(f_hz) / f_hz < float(t[0]) - 1e-9:
+        return [steady_state(t, c, f_hz) for c in com]
+    n = window_beats(f_hz)
+    span = n / f_hz
+    t_end = float(t[-1])
+    a0, b0 = t_end - 2 * span, t_end - span
+    ub, ua = window_speeds(t, com, b0, t_end), window_speeds(t, com, a0, b0)
+    return [_verdict(n, b0, t_end, float(u), float(a), 0.0, False) for u, a in zip(ub, ua, strict=True)]

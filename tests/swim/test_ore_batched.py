@@ -1,0 +1,113 @@
+"""The ORE chunk judged on arrays (all its cells at once) gives the same bits as one cell at a
+time: the interpolation, the steady verdicts, the divergence check and a whole chunk's columns."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import symfish.studies.ore_cells as cells
+from symfish.infra.errors import SimulationError
+from symfish.studies.ore import SweepSpec, sweep_params, sweep_step
+from symfish.swim.fish import build_fish
+from symfish.swim.samples import check_samples, failing, result_from_outputs
+from symfish.swim.servo import ServoModel
+from symfish.swim.settle import swim_steady
+from symfish.swim.simulate import build_integrator
+from symfish.swim.steady import _interp_at, steady_state, steady_states
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    n=st.integers(2, 40),
+    seed=st.integers(0, 2**31 - 1),
+    where=st.floats(-0.5, 1.5),
+    on_sample=st.booleans(),
+)
+def test_interp_is_numpys_to_the_bit(n, seed, where, on_sample):
+    rng = np.random.default_rng(seed)
+    t = np.cumsum(rng.uniform(0.01, 1.0, n))
+    v = rng.normal(size=(3, n, 2)) * 10.0 ** rng.integers(-6, 6)
+    x = float(t[int(abs(where) * (n - 1)) % n]) if on_sample else float(t[0] + where * (t[-1] - t[0]))
+    got = _interp_at(t, v, x)
+    want = np.array([[np.interp(x, t, v[s, :, k]) for k in range(2)] for s in range(3)])
+    assert np.array_equal(got, want)
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), f=st.sampled_from([0.0, 0.3, 0.8, 1.37, 2.8]), dur=st.floats(1.0, 12.0))
+def test_steady_states_equal_steady_state_per_swim(seed, f, dur):
+    rng = np.random.default_rng(seed)
+    t = np.arange(0.0, dur + 1e-9, 0.1)
+    drift = rng.uniform(0.0, 0.2, (4, 1, 2)) * t[None, :, None] * (1 - np.exp(-t[None, :, None] / rng.uniform(0.5, 5)))
+    com = drift + 1e-3 * rng.normal(size=(4, len(t), 2))
+    assert steady_states(t, com, f) == [steady_state(t, c, f) for c in com]
+
+
+def test_failing_flags_exactly_the_swims_check_samples_refuses():
+    system = build_fish("paper_fish", mode="torque").system
+    s = system.output_slices
+    rng = np.random.default_rng(3)
+    Y = rng.normal(scale=0.1, size=(4, 20, system.output_slices["delta"].stop + 1))
+    Y[1, 7, s["com"].start] = np.nan
+    Y[2, 11, s["dq"].start] = 60.0  # base speed above the 50 m/s limit
+    flags = failing(system, Y)
+    for y, flag in zip(Y, flags, strict=True):
+        if flag:
+            with pytest.raises(SimulationError):
+                check_samples(system, y, 50.0)
+        else:
+            check_samples(system, y, 50.0)
+    assert flags.tolist() == [False, True, True, False]
+
+
+def _per_cell(spec, system, servo, W, freq, choice):  # noqa: ANN001, ANN202
+    """The chunk as it was judged before (one cell at a time, a SwimResult per cell per round)."""
+    n, M_ = W.shape[0], spec.chunk
+    Wp = np.vstack([W, np.repeat(W[-1:], M_ - n, axis=0)]) if n < M_ else W
+    P = np.stack([system.params(w) for w in Wp], axis=1)
+    X = np.asarray(system.functions["initial"].map(M_)(np.zeros((system.n_base, M_)), P))
+    Y0 = np.asarray(system.functions["output"].map(M_)(X, P))
+    fn = build_integrator(system, cells.round_s(spec), choice.dt_s, spec.output_dt_s, True, M_, choice.method)
+    blocks: list[list[np.ndarray]] = [[] for _ in range(n)]
+    out, why = np.zeros((n, len(cells.COLUMNS))), [None] * n
+    pending, work, swum = set(range(n)), np.zeros(M_), 0.0
+    while pending:
+        Y, X = (np.asarray(a) for a in fn(X, P))
+        N = Y.shape[1] // M_
+        swum = float(np.nanmax(Y[0, N - 1 :: N]))
+        for i in sorted(pending):
+            y = Y[:, i * N : (i + 1) * N].copy()
+            y[-1] += work[i]
+            blocks[i].append(y)
+            if swum < spec.duration_s - 1e-9:
+                continue
+            try:
+                r = result_from_outputs(system, np.hstack(blocks[i]), Y0[:, i])
+            except SimulationError as e:
+                out[i], why[i] = cells._failed(e, swum)
+                pending.discard(i)
+                continue
+            v = swim_steady(r, freq[i])
+            if v.steady is not False or swum >= spec.max_duration_s - 1e-9:
+                out[i] = cells.cell_metrics(r, v, spec.measure_s, servo)
+                pending.discard(i)
+        work += Y[-1, N - 1 :: N]
+    return out, why
+
+
+def test_a_chunk_judged_on_arrays_equals_the_per_cell_chunk():
+    """Two beats in one chunk (f = 0, 0.8, 2.4 Hz; the 0.8 Hz cells swim on to the bound), the last
+    cell padded: every column and reason the same bits."""
+    spec = SweepSpec(duration_s=4.0, max_duration_s=12.0, measure_s=2.0, chunk=8)
+    W = sweep_params(spec, np.array([0.0, 0.8, 2.4]), np.array([1.0, 1.6]))[[0, 3, 1, 4, 2, 5, 2]]
+    fish = build_fish(spec.model, spec.family, mode="torque")
+    system, servo = fish.system, ServoModel.from_model(fish.model)
+    freq = [float(w[system.frequency_index]) for w in W]
+    choice = sweep_step(spec, W)
+    new = cells._batched(spec, system, servo, W, freq, choice)
+    old = _per_cell(spec, system, servo, W, freq, choice)
+    assert np.array_equal(new[0], old[0]) and new[1] == old[1]
+    assert sorted(set(new[0][:, 3])) == [-1, 0, 1]  # no beats, not steady and steady cells all present
