@@ -62,10 +62,10 @@ def build_library(
 
     ``source`` may be several translation units: they are compiled at once, one
     compiler process each (``flags`` without ``-shared``), and linked into one
-    library, so a large build uses every core (each unit generated under a
+    library, so a large build uses every core. Generate each unit under a
     ``CodeGenerator`` name of its own: CasADi names a unit's exported helpers
-    after it). ``prefer``: compilers to try
-    before gcc (``$CC`` still wins); flags must suit every one.
+    after it. ``prefer``: compilers to try before gcc (``$CC`` still wins);
+    flags must suit every one.
     """
     sources = [source] if isinstance(source, str) else list(source)
     cc = _compiler(prefer)
