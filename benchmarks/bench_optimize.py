@@ -63,7 +63,6 @@ from __future__ import annotations
 
 import json
 import os
-import platform
 import tempfile
 import time
 import warnings
@@ -103,28 +102,11 @@ def emit(**kw: object) -> None:
 
 
 def machine_info() -> dict[str, object]:
-    """nproc, usable cores, CPU model, current load and library versions."""
-    cpu = "unknown"
-    try:
-        cpu = next(
-            line.split(":", 1)[1].strip()
-            for line in Path("/proc/cpuinfo").read_text().splitlines()
-            if line.startswith("model name")
-        )
-    except (OSError, StopIteration):
-        pass
-    info: dict[str, object] = {
-        "nproc": os.cpu_count(),
-        "cpu_model": cpu,
-        "python": platform.python_version(),
-        "casadi": ca.__version__,
-        "scipy": scipy.__version__,
-        "numpy": np.__version__,
-    }
-    if hasattr(os, "sched_getaffinity"):
-        info["usable_cores"] = len(os.sched_getaffinity(0))
-    if hasattr(os, "getloadavg"):
-        info["load_average_1min"] = round(os.getloadavg()[0], 2)
+    """bench_common's machine line (cores, CPU, load, versions) with SciPy's and symfish's versions."""
+    from bench_common import machine_info as common
+
+    info = common()
+    info["scipy"] = scipy.__version__
     try:
         info["symfish"] = metadata.version("symfish")
     except metadata.PackageNotFoundError:
