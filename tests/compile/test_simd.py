@@ -2,7 +2,7 @@
 
 Accuracy is ``max|batched − casadi| / max|casadi|`` per output over random
 states (q uniform in ±π, q̇, q̈, τ standard normal), ≤ 1e-12: the kernel is
-compiled with -ffast-math and libmvec sin/cos (see symfish.compile.simd).
+IEEE arithmetic in CasADi's order (no -ffast-math) with libmvec sin/cos (see symfish.compile.simd).
 """
 
 from __future__ import annotations
