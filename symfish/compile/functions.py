@@ -211,7 +211,6 @@ def _translated(sym: SymbolicDynamics, q: ca.SX, dq: ca.SX) -> dict[str, object]
         "Jv_com": ca.vertcat(*stack("Jv_com")),
         "Jw": ca.vertcat(*[R[i] @ J for i, J in enumerate(stack("Jw_body"))]),
         "Jv_centre": ca.vertcat(*[R[i] @ J for i, J in enumerate(stack("Jv_centre_body"))]),
-        "rnea": rnea_function(sym),
     }
 
 
@@ -233,7 +232,6 @@ def _native(sym: SymbolicDynamics, q: ca.SX, dq: ca.SX, ddq: ca.SX) -> dict[str,
         "Jv_com": ca.vertcat(*[ca.jacobian(p, q) for p in chain.points("com")]),
         "Jw": ca.vertcat(*[R[i] @ J for i, J in enumerate(chain.body_jacobians(None))]),
         "Jv_centre": ca.vertcat(*[R[i] @ J for i, J in enumerate(chain.body_jacobians("centre"))]),
-        "rnea": rnea_function(sym),
     }
 
 
@@ -261,7 +259,7 @@ def compile_dynamics(sym: SymbolicDynamics, native: bool | None = None) -> Dynam
     D, _ = _symmetric(parts["D"], nq)
     C, h = christoffel_ad(parts["D"], q, dq)
     h = parts["h"] if parts["h"] is not None else h
-    c, T, Pe, R, rnea = parts["c"], parts["T"], parts["P"], parts["R"], parts["rnea"]
+    c, T, Pe, R, rnea = parts["c"], parts["T"], parts["P"], parts["R"], rnea_function(sym)
     L = T - Pe
     g_dq = ca.gradient(L, dq)
     tau_ad = ca.jtimes(g_dq, dq, ddq) + ca.jtimes(g_dq, q, dq) - ca.gradient(L, q)

@@ -32,7 +32,7 @@ import numpy as np
 from symfish.compile.rnea import rnea_tau
 from symfish.compile.spatial_algebra import _BASES, Body, DHRow, LinkBody, _joints, _to_child
 
-__all__ = ["NATIVE_MIN_JOINTS", "NativeChain", "native_chain"]
+__all__ = ["NATIVE_MIN_JOINTS", "NativeChain"]
 
 #: from this many joints on, compile_dynamics builds the functions here (the bundled models have ≤ 5 joints)
 NATIVE_MIN_JOINTS = 7
@@ -115,9 +115,3 @@ def _frames_and_twists(joints, dq: ca.SX) -> tuple[list[ca.SX], list[ca.SX], lis
         origins.append(o)
         twists.append((m[:3], m[3:]))
     return rotations, origins, twists
-
-
-def native_chain(base: str, dh: Sequence[DHRow], bodies: Sequence[LinkBody]) -> NativeChain:
-    """The chain's SX expressions (:class:`NativeChain`) in fresh symbols ``q``, ``dq``, ``ddq``."""
-    nq = len(_BASES[base]) + len(dh)
-    return NativeChain(base, dh, bodies, ca.SX.sym("q", nq), ca.SX.sym("dq", nq), ca.SX.sym("ddq", nq))
