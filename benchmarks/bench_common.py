@@ -1,4 +1,4 @@
-"""Shared by the batch and derive benchmarks: the machine line, the n-joint chain, and the floor kernels.
+"""Shared by the benchmarks: the machine line, the n-joint chain, and the floor kernels.
 
 * :func:`machine_info` — nproc, usable cores, CPU model, load and library versions;
 * :func:`chain_model` — the paper fish's geometry generalised to n yaw joints;

@@ -28,11 +28,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
+
+from bench_common import machine_info
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = sorted(str(p) for p in (ROOT / "ocp").glob("*.toml")) + [
@@ -69,21 +70,11 @@ print(json.dumps({"bench": "build", "scenario": sc.name, "model": sc.model.name,
 """
 
 
-def _machine() -> dict:
-    return {
-        "bench": "machine",
-        "nproc": os.cpu_count(),
-        "load_average_1min": os.getloadavg()[0],
-        "cpu_model": platform.processor() or platform.machine(),
-        "python": platform.python_version(),
-    }
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scenarios", nargs="*", default=SCENARIOS)
     args = ap.parse_args()
-    print(json.dumps(_machine()), flush=True)
+    print(json.dumps({"bench": "machine", **machine_info()}), flush=True)
     for path in args.scenarios:
         with tempfile.TemporaryDirectory() as cache:
             env = {**os.environ, "SYMFISH_CACHE": cache, "PYTHONPATH": str(ROOT)}
