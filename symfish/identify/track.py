@@ -89,11 +89,15 @@ def run_case(
     rollout = replay.rollout(n)
     with replay.lock:
         buf, call = rollout.buffer()
-    for i, a in enumerate((x, S.ravel(order="F"), np.ascontiguousarray(p, dtype=float))):
+    # the buffer keeps pointers, not references: every array it reads must outlive call() (a temporary
+    # freed after set_arg was reused by another thread's allocation: the threaded fits' wrong sensitivities)
+    args = (x, S.ravel(order="F"), np.ascontiguousarray(p, dtype=float))
+    for i, a in enumerate(args):
         buf.set_arg(i, memoryview(a))
     for i, a in enumerate((Xs, Ss)):
         buf.set_res(i, memoryview(a))
     call()
+    del args
     poses[1:], sens[1:] = Xs[:, 1:4], Ss[:, :, 1:4].transpose(0, 2, 1)
     if not (np.isfinite(poses).all() and np.isfinite(sens).all()):
         raise SimulationError(f"{case.recording.file}: the replay diverged at coefficients {list(np.round(c, 6))}")
