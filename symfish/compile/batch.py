@@ -4,7 +4,10 @@
 once (cached, see :mod:`symfish.compile.cache`) and calls it through
 ``ctypes`` directly on NumPy memory — no conversion to ``casadi.DM``, no
 Python loop per state. Work is split in ``threads`` chunks run concurrently
-(ctypes releases the GIL). Two kernels:
+(ctypes releases the GIL): the calling thread runs the first chunk and a pool
+of ``threads - 1`` workers the others, which call the C function directly (no
+Python of theirs to wait on the GIL for); a call with less work than
+:data:`MIN_WORK_PER_THREAD` per thread uses fewer threads. Two kernels:
 
 * ``simd=True`` (default) — :mod:`symfish.compile.simd`: the SX instruction
   list as one loop vectorised across states (IEEE arithmetic, libmvec
@@ -34,7 +37,14 @@ from symfish.compile.cache import build_library, generate_c
 from symfish.compile.simd import SIMD_FLAGS, UnsupportedOperation, as_sx, simd_source
 from symfish.infra.errors import CompileError
 
-__all__ = ["BatchedFunction"]
+__all__ = ["BatchedFunction", "MIN_WORK_PER_THREAD"]
+
+#: the least work (SX instructions × states) given a thread of its own: waking a pool thread and
+#: joining it costs ≈ 55 µs on the 2-core VM of 2026-12-24, and the paper fish's RNEA kernel
+#: (176 instructions) runs at ≈ 0.11 ns per instruction·state, so 2¹⁹ ≈ 55 µs of work; below
+#: that a call runs on fewer threads than asked (states are independent; a state evaluated in a
+#: loop's scalar tail rather than a SIMD lane can differ by an ulp of libm against libmvec)
+MIN_WORK_PER_THREAD = 1 << 19
 
 _LOOP = """
 int symfish_batch_{name}(const casadi_real** in, casadi_real** out, long long n) {{
@@ -72,15 +82,18 @@ class BatchedFunction:
                 self.fallback_reason = str(exc)
         if self.kernel == "scalar":
             self._build_scalar()
-        self._pool = ThreadPoolExecutor(self.threads) if self.threads > 1 else None
+        # the caller runs one chunk itself: threads - 1 workers
+        self._pool = ThreadPoolExecutor(self.threads - 1) if self.threads > 1 else None
 
     def _build_simd(self) -> None:
         symbol = f"symfish_simd_{self.f.name()}"
-        source = simd_source(as_sx(self.f), symbol, self.layout)
+        sx = as_sx(self.f)
+        source = simd_source(sx, symbol, self.layout)
         self.library = build_library(source, f"simd_{self.f.name()}", SIMD_FLAGS)
         self._fn = getattr(ctypes.CDLL(str(self.library)), symbol)
-        self._fn.restype = None
+        self._fn.restype = None  # void: its status reads None (no error)
         self._fn.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_long, ctypes.c_long, ctypes.c_long]
+        self._work = max(1, sx.n_instructions())  # per state, for the thread split (MIN_WORK_PER_THREAD)
 
     def _build_scalar(self) -> None:
         f = self.f
@@ -98,18 +111,14 @@ class BatchedFunction:
         self._fn = getattr(ctypes.CDLL(str(self.library)), f"symfish_batch_{f.name()}")
         self._fn.restype = ctypes.c_int
         self._fn.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_longlong]
+        self._work = max(1, f.n_instructions())  # per state (an MX function's are fewer than its SX's)
 
-    def _run(self, ins: list[np.ndarray], outs: list[np.ndarray], lo: int, hi: int, n: int) -> int:
-        if self.kernel == "simd":
-            in_p = (ctypes.c_void_p * max(1, len(ins)))(*[a.ctypes.data for a in ins])
-            out_p = (ctypes.c_void_p * max(1, len(outs)))(*[a.ctypes.data for a in outs])
-            self._fn(in_p, out_p, lo, hi, n)
-            return 0
-        ins_at = [a.ctypes.data + lo * w * 8 for a, w in zip(ins, self.nnz_in, strict=True)]
-        outs_at = [a.ctypes.data + lo * w * 8 for a, w in zip(outs, self.nnz_out, strict=True)]
-        in_p = (ctypes.c_void_p * max(1, len(ins)))(*ins_at)
-        out_p = (ctypes.c_void_p * max(1, len(outs)))(*outs_at)
-        return self._fn(in_p, out_p, hi - lo)
+    def _pointers(self, arrays: list[np.ndarray], widths: list[int], lo: int) -> ctypes.Array:
+        """``(void*)[]`` of the arrays' data (the scalar kernel's: offset to state ``lo``)."""
+        step = 0 if self.kernel == "simd" else lo * 8
+        return (ctypes.c_void_p * max(1, len(arrays)))(
+            *[a.ctypes.data + step * w for a, w in zip(arrays, widths, strict=True)]
+        )
 
     def _shape(self, n: int, width: int) -> tuple[int, int]:
         return (width, n) if self.layout == "columns" else (n, width)
@@ -151,14 +160,18 @@ class BatchedFunction:
         return outs
 
     def _evaluate(self, ins: list[np.ndarray], outs: list[np.ndarray], n: int) -> None:
-        bounds = [int(b) for b in np.linspace(0, n, self.threads + 1)]
-        if self._pool is None or n < 64:
-            status = [self._run(ins, outs, 0, n, n)]
+        parts = min(self.threads, max(1, n * self._work // MIN_WORK_PER_THREAD))
+        bounds = [n * p // parts for p in range(parts + 1)]
+        if self.kernel == "simd":  # one pair of pointer arrays for every chunk: the kernel takes lo, hi
+            in_p, out_p = self._pointers(ins, self.nnz_in, 0), self._pointers(outs, self.nnz_out, 0)
+            calls = [(in_p, out_p, lo, hi, n) for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)]
         else:
-            jobs = [
-                self._pool.submit(self._run, ins, outs, lo, hi, n)
+            calls = [
+                (self._pointers(ins, self.nnz_in, lo), self._pointers(outs, self.nnz_out, lo), hi - lo)
                 for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)
             ]
-            status = [j.result() for j in jobs]
+        # chunks 1… on the pool (the ctypes call releases the GIL), chunk 0 in this thread
+        jobs = [self._pool.submit(self._fn, *c) for c in calls[1:]] if self._pool is not None else []
+        status = [self._fn(*calls[0])] + [j.result() for j in jobs]
         if any(status):
             raise CompileError(f"{self.f.name()} reported an evaluation error")

@@ -140,3 +140,25 @@ def test_compile_failure_falls_back_to_scalar_loop(monkeypatch: pytest.MonkeyPat
     assert batch.kernel == "scalar" and "failed" in batch.fallback_reason
     ins = _inputs(f, 30, seed=4)
     np.testing.assert_allclose(batch(*ins)[0], _reference(f, ins)[0], rtol=1e-13, atol=1e-13)
+
+
+@pytest.mark.parametrize("simd", [True, False])
+@pytest.mark.parametrize("layout", ["rows", "columns"])
+def test_threads_split_the_states(monkeypatch: pytest.MonkeyPatch, simd: bool, layout: str) -> None:
+    """With threads=3 every chunk (one in the caller, two on the pool) lands where it belongs."""
+    import symfish.compile.batch as batch_module
+
+    monkeypatch.setattr(batch_module, "MIN_WORK_PER_THREAD", 1)  # split even these few states
+    f = build_rnea(load_model("paper_fish"), water=False)
+    batch = BatchedFunction(f, threads=3, simd=simd, layout=layout)
+    assert batch.kernel == ("simd" if simd else "scalar")
+    submitted = []
+    submit = batch._pool.submit
+    monkeypatch.setattr(batch._pool, "submit", lambda fn, *a: submitted.append(a[2:]) or submit(fn, *a))
+    ins = _inputs(f, N, seed=7)
+    args = ins if layout == "rows" else [np.ascontiguousarray(a.T) for a in ins]
+    (tau,) = batch(*args)
+    rows = tau if layout == "rows" else tau.T
+    # chunks 1 and 2 of [0, 100), [100, 200), [200, 301): the SIMD kernel takes (lo, hi, n), the scalar one a count
+    assert submitted == ([(100, 200, N), (200, 301, N)] if simd else [(100,), (101,)])
+    assert _worst([rows], _reference(f, ins)) <= RTOL
