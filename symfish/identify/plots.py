@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -15,8 +17,9 @@ from symfish.identify.track import measured_along, simulated_track
 from symfish.infra.plots import plt, save
 from symfish.markers.midline import chain_polyline
 from symfish.markers.summary import HeadTrack
+from symfish.model.fish import FishModel
 
-__all__ = ["plot_fit", "plot_speeds", "head_paths", "heading_drift_deg", "HEADING_NOTE"]
+__all__ = ["FitPage", "begin_fit", "plot_fit", "plot_speeds", "head_paths", "heading_drift_deg", "HEADING_NOTE"]
 
 #: Why the simulated head does not follow the measured one's turn (the x–y panel's legend title).
 HEADING_NOTE = (
@@ -44,11 +47,98 @@ def head_paths(ax, measured: HeadTrack, simulated: HeadTrack) -> None:
     along the head axis and the detrended yaw, leaving the turn out
     (:mod:`symfish.identify.track`). The legend's title says so.
     """
+    _measured_path(ax, measured)
+    _simulated_path(ax, simulated)
+
+
+def _measured_path(ax, measured: HeadTrack) -> None:
     ax.plot(*measured.xy.T, "k-", lw=1, label=f"measured head (turns {heading_drift_deg(measured):+.1f}°)")
+
+
+def _simulated_path(ax, simulated: HeadTrack) -> None:
     ax.plot(*simulated.xy.T, "C1--", lw=1, label=f"simulated head (turns {heading_drift_deg(simulated):+.1f}°)")
     ax.set(xlabel="x (m)", ylabel="y (m)")
     ax.set_aspect("equal", adjustable="datalim")  # 1:1, the panel keeps its size
     ax.legend(fontsize=7, title=HEADING_NOTE, title_fontsize=6)
+
+
+@dataclass
+class FitPage:
+    """:func:`plot_fit`'s page in two steps: :func:`begin_fit` draws what the recordings alone give
+    (before the fit: the measured head, the fin marker and the replayed gait's tail tip, the page's
+    layout), :meth:`finish` adds the simulated head and the within-beat titles and saves. Each
+    panel gets its lines in the order they always came (measured, then simulated) and a draw
+    makes nothing of the split: the PNG is byte for byte the one drawn in one go."""
+
+    fig: Any
+    axes: np.ndarray
+    cases: Sequence[ReplayCase]
+
+    def finish(
+        self, replay: Replay, poses: Sequence[np.ndarray], path: str | Path, beats: Sequence[dict] | None = None
+    ) -> Path:
+        """Add each recording's simulated head (``poses``) and ``beats``' titles; save the PNG at ``path``."""
+        for j, (case, P) in enumerate(zip(self.cases, poses, strict=True)):
+            sim = simulated_track(replay, case, P)
+            ax = self.axes[0, j]
+            ax.plot(case.recording.t, measured_along(sim), "C1--", label="simulated")
+            ax.legend(fontsize=7)
+            ax = self.axes[1, j]
+            _simulated_path(ax, sim)
+            if beats:
+                b = beats[j]
+                ax.set_title(
+                    f"yaw {b['yaw_amplitude_measured_deg']:.1f}° / {b['yaw_amplitude_simulated_deg']:.1f}°, "
+                    f"surge {1000 * b['surge_amplitude_measured_m_s']:.0f} / "
+                    f"{1000 * b['surge_amplitude_simulated_m_s']:.0f} mm/s (meas. / sim.)",
+                    fontsize=8,
+                )
+            ax = self.axes[2, j]
+            if beats:
+                b = beats[j]
+                ax.set_title(
+                    f"tip amplitude {100 * b['tip_amplitude_ratio']:.1f} % of the fin marker's, "
+                    f"phase {b['tip_phase_deg']:+.1f}°",
+                    fontsize=8,
+                )
+            ax.legend(fontsize=7)
+        return save(self.fig, path, crop=False)
+
+    def close(self) -> None:
+        """Discard the page unsaved (its figure closed)."""
+        plt.close(self.fig)
+
+
+#: major ticks made per axis by :func:`begin_fit` (a draw makes more if it needs them; the ones it does
+#: not need are never drawn)
+TICKS_AHEAD = 10
+
+
+def begin_fit(model: FishModel, cases: Sequence[ReplayCase], title: str) -> FitPage:
+    """The part of :func:`plot_fit`'s page the recordings alone give (:class:`FitPage`)."""
+    chain = planar_chain(model)
+    fig, axes = plt.subplots(3, len(cases), figsize=(4.2 * len(cases), 9), squeeze=False)
+    for j, case in enumerate(cases):
+        t = case.recording.t
+        ax = axes[0, j]
+        ax.plot(t, measured_along(case.track), "k-", label="measured")
+        ax.set(title=_name(case), xlabel="t (s)", ylabel="head distance along its axis (m)")
+        _measured_path(axes[1, j], case.track)
+        ax = axes[2, j]
+        tip = chain_polyline(chain, case.gait.angles(t))[:, -1, 1]
+        rec = case.recording
+        e, n0 = case.track.axis, rec.xy[:, rec.head[0]]
+        rel = rec.xy[:, -1] - n0
+        lateral = -(rel[:, 0] * -e[:, 1] + rel[:, 1] * e[:, 0])
+        ax.plot(t, 1000 * (lateral - lateral.mean()), "k.", ms=2, label="fin marker (head frame)")
+        ax.plot(t, 1000 * tip, "C1-", lw=1, label="replayed chain tip")
+        ax.set(xlabel="t (s)", ylabel="lateral (mm)")
+    fig.suptitle(title)
+    _fixed_layout(fig, len(cases))
+    for ax in axes.flat:  # the tick artists drawing makes on demand, made now (draw uses the first it needs)
+        ax.xaxis.get_major_ticks(TICKS_AHEAD)
+        ax.yaxis.get_major_ticks(TICKS_AHEAD)
+    return FitPage(fig, axes, cases)
 
 
 def plot_fit(
@@ -63,47 +153,10 @@ def plot_fit(
 
     ``beats`` (:func:`symfish.identify.beat.beat_figures` per recording) titles the rows with the
     within-beat figures: yaw and surge amplitudes measured / simulated, the tip's amplitude and phase.
+    The page is :func:`begin_fit` then :meth:`FitPage.finish` (``symfish identify`` draws the first
+    part while the fit runs).
     """
-    chain = planar_chain(replay.model)
-    fig, axes = plt.subplots(3, len(cases), figsize=(4.2 * len(cases), 9), squeeze=False)
-    for j, (case, P) in enumerate(zip(cases, poses, strict=True)):
-        sim = simulated_track(replay, case, P)
-        t = case.recording.t
-        ax = axes[0, j]
-        ax.plot(t, measured_along(case.track), "k-", label="measured")
-        ax.plot(t, measured_along(sim), "C1--", label="simulated")
-        ax.set(title=_name(case), xlabel="t (s)", ylabel="head distance along its axis (m)")
-        ax.legend(fontsize=7)
-        ax = axes[1, j]
-        head_paths(ax, case.track, sim)
-        if beats:
-            b = beats[j]
-            ax.set_title(
-                f"yaw {b['yaw_amplitude_measured_deg']:.1f}° / {b['yaw_amplitude_simulated_deg']:.1f}°, "
-                f"surge {1000 * b['surge_amplitude_measured_m_s']:.0f} / "
-                f"{1000 * b['surge_amplitude_simulated_m_s']:.0f} mm/s (meas. / sim.)",
-                fontsize=8,
-            )
-        ax = axes[2, j]
-        tip = chain_polyline(chain, case.gait.angles(t))[:, -1, 1]
-        rec = case.recording
-        e, n0 = case.track.axis, rec.xy[:, rec.head[0]]
-        rel = rec.xy[:, -1] - n0
-        lateral = -(rel[:, 0] * -e[:, 1] + rel[:, 1] * e[:, 0])
-        ax.plot(t, 1000 * (lateral - lateral.mean()), "k.", ms=2, label="fin marker (head frame)")
-        ax.plot(t, 1000 * tip, "C1-", lw=1, label="replayed chain tip")
-        ax.set(xlabel="t (s)", ylabel="lateral (mm)")
-        if beats:
-            b = beats[j]
-            ax.set_title(
-                f"tip amplitude {100 * b['tip_amplitude_ratio']:.1f} % of the fin marker's, "
-                f"phase {b['tip_phase_deg']:+.1f}°",
-                fontsize=8,
-            )
-        ax.legend(fontsize=7)
-    fig.suptitle(title)
-    _fixed_layout(fig, len(cases))
-    return save(fig, path, crop=False)
+    return begin_fit(replay.model, cases, title).finish(replay, poses, path, beats)
 
 
 def _fixed_layout(fig, columns: int) -> None:

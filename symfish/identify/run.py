@@ -15,7 +15,9 @@ import json
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,11 +26,11 @@ from symfish.identify.calibrated import read_calibration, write_calibrated
 from symfish.identify.cases import Replay, ReplayCase
 from symfish.identify.fit import identify, predict
 from symfish.identify.labelled import predictions_dataset, write_fit_netcdf
-from symfish.identify.plots import plot_fit, plot_speeds
 from symfish.identify.replay import build_replay, replay_case
 from symfish.identify.results import Fit, Prediction
 from symfish.identify.track import run_case
 from symfish.infra.atomic import atomic_write_text
+from symfish.infra.background import beside
 from symfish.infra.errors import BadValue, IdentifyError
 from symfish.infra.labelled import write_netcdf
 from symfish.markers.gait import measured_gait
@@ -39,6 +41,9 @@ from symfish.model.fish import FishModel
 from symfish.model.read import load_model
 from symfish.water.records import coefficient_names, default_coefficients
 from symfish.water.skin_friction import with_friction_law
+
+if TYPE_CHECKING:
+    from symfish.identify.plots import FitPage
 
 __all__ = [
     "IdentifyReport",
@@ -99,6 +104,12 @@ def load_cases(
     return replay, [replay_case(replay, r, g) for r, g in zip(recs, gaits, strict=True)], time.perf_counter() - t0
 
 
+def _begin_page(model: FishModel, cases: Sequence[ReplayCase], title: str) -> FitPage:
+    from symfish.identify.plots import begin_fit  # Matplotlib, imported here: on the page's own thread
+
+    return begin_fit(model, cases, title)
+
+
 PROGRESS_EVERY = 10  #: the fit's progress line every this many evaluations (and the first)
 
 
@@ -134,17 +145,23 @@ def run_identify(
         model = with_friction_law(model, friction_law)
     replay, cases, build_s = load_cases(model, files, fps, scale, head, repair, progress=progress)
     step = _every(PROGRESS_EVERY, progress) if progress else None
-    result = identify(replay, cases, fit, progress=step)
-    out = Path(out_dir)
-    shas = {c.recording.file: c.recording.sha256 for c in cases}
-    summaries = [summarise(c.recording).as_dict() for c in cases]
-    poses = [run_case(replay, c, result.coefficients, with_jacobian=False).poses for c in cases]
-    beats = [beat_figures(replay, c, P) for c, P in zip(cases, poses, strict=True)]
-    # the fitted band (symfish.model.band): measured tail-beat frequencies, fin amplitudes in the head frame
-    freqs, amps = [s["tail_beat_hz"] for s in summaries], [b["fin_marker_amplitude_m"] for b in beats]
-    band = {"tail_beat_hz": (min(freqs), max(freqs)), "tail_amplitude_m": (min(amps), max(amps))}
-    calibrated = write_calibrated(model, result, shas, out, band)
-    plot = plot_fit(replay, cases, poses, out / "identify.png", f"{model.name}: identified coefficients", beats)
+    # identify.png's first half (and Matplotlib's import) beside the fit: its replays hold no GIL
+    page = beside(partial(_begin_page, model, cases, f"{model.name}: identified coefficients"), "symfish-plot")
+    try:
+        result = identify(replay, cases, fit, progress=step)
+        out = Path(out_dir)
+        shas = {c.recording.file: c.recording.sha256 for c in cases}
+        summaries = [summarise(c.recording).as_dict() for c in cases]
+        poses = [run_case(replay, c, result.coefficients, with_jacobian=False).poses for c in cases]
+        beats = [beat_figures(replay, c, P) for c, P in zip(cases, poses, strict=True)]
+        # the fitted band (symfish.model.band): measured tail-beat frequencies, fin amplitudes in the head frame
+        freqs, amps = [s["tail_beat_hz"] for s in summaries], [b["fin_marker_amplitude_m"] for b in beats]
+        band = {"tail_beat_hz": (min(freqs), max(freqs)), "tail_amplitude_m": (min(amps), max(amps))}
+        calibrated = write_calibrated(model, result, shas, out, band)
+        plot = page.result().finish(replay, poses, out / "identify.png", beats)
+    except BaseException:
+        page.discard(lambda p: p.close())  # a page never finished is closed, not left open
+        raise
     doc = {
         "model": model.name,
         "model_sha256": model.sha256,
@@ -211,6 +228,8 @@ def run_predict(
         cal.fitted if with_band else (),
     )
     if plot is not None:
+        from symfish.identify.plots import plot_speeds  # Matplotlib: only when a plot is asked for
+
         plot_speeds(preds, plot, f"{model.name}: measured vs predicted speed")
     return preds
 
