@@ -207,10 +207,15 @@ def simd_source(f: ca.Function, symbol: str, layout: str = "rows") -> str:
     body = _body(f, "a{a}[{i} * BLOCK + k]", "r{a}[{i} * BLOCK + k]")
     bufs = [f"  double a{a}[{max(1, f.nnz_in(a))} * BLOCK];" for a in range(f.n_in())]
     bufs += [f"  double r{a}[{max(1, f.nnz_out(a))} * BLOCK];" for a in range(f.n_out())]
+    # one loop per input entry (strided reads, contiguous writes): against one loop over states with
+    # the entries inside, thread CPU time of the kernel alone, 2·10⁴ states, four runs at load 3-4
+    # (2026-12-24): paper fish RNEA 0.80-0.93×, its state floor 0.79-0.89×, fish_4link mass
+    # matrix 0.74-1.02×, its inverse/forward dynamics and Jacobians 0.89-1.01×; the same per
+    # output entry is 1.4× slower for the mass matrix and the Jacobians, so the scatter keeps one loop
     gather = [
-        f"    for (long k = 0; k < m; ++k) for (long i = 0; i < {f.nnz_in(a)}; ++i) "
-        f"a{a}[i * BLOCK + k] = i{a}[(k0 + k) * {f.nnz_in(a)} + i];"
+        f"    for (long k = 0; k < m; ++k) a{a}[{i} * BLOCK + k] = i{a}[(k0 + k) * {f.nnz_in(a)} + {i}];"
         for a in range(f.n_in())
+        for i in range(f.nnz_in(a))
     ]
     scatter = [
         f"    for (long k = 0; k < m; ++k) for (long i = 0; i < {f.nnz_out(a)}; ++i) "
