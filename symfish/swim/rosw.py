@@ -30,7 +30,16 @@ from symfish.infra.errors import SimulationError
 from symfish.swim.ldl import ldl_factor, ldl_solve
 from symfish.swim.swimmer import SwimSystem
 
-__all__ = ["GAMMA", "ALPHA", "GAMMAS", "B", "build_rosw_step", "servo_jacobian", "rosw_amplification"]
+__all__ = [
+    "GAMMA",
+    "ALPHA",
+    "GAMMAS",
+    "B",
+    "build_rosw_step",
+    "rosw_pilot_step",
+    "servo_jacobian",
+    "rosw_amplification",
+]
 
 #: ROS34PW2's diagonal γ, its α_ij and γ_ij (strictly lower, by rows) and weights b.
 GAMMA = 4.3586652150845900e-01
@@ -51,6 +60,26 @@ def _rows(system: SwimSystem) -> tuple[slice, slice, int]:
 
 def build_rosw_step(system: SwimSystem, h: float) -> ca.Function:
     """``step(x, p) → (x_next, P)``: one ROS34PW2 step of length ``h`` (s); P the servo power at x (W)."""
+    x, p = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p)
+    xn = _rosw_next(system, x, p, h)
+    out = ca.cse(ca.vertcat(xn, system.functions["power"](x, p)))
+    return ca.Function("rosw_step", [x, p], [out], ["x", "p"], ["xp"])
+
+
+def rosw_pilot_step(system: SwimSystem) -> ca.Function:
+    """``step(x, p, h) → (x_next, P)``: :func:`build_rosw_step` with the step ``h`` an input (the
+    step's accuracy check in :func:`symfish.swim.step.choose_step` runs it at several steps,
+    uncompiled); built once per system."""
+    key = ("rosw pilot",)
+    if key not in system.integrators:
+        x, p, h = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p), ca.SX.sym("h")
+        out = ca.cse(ca.vertcat(_rosw_next(system, x, p, h), system.functions["power"](x, p)))
+        system.integrators[key] = ca.Function("rosw_pilot_step", [x, p, h], [out], ["x", "p", "h"], ["xp"])
+    return system.integrators[key]
+
+
+def _rosw_next(system: SwimSystem, x: ca.SX, p: ca.SX, h: float | ca.SX) -> ca.SX:
+    """The state after one ROS34PW2 step of length ``h`` from ``x`` (the module docstring's stages)."""
     fns = system.functions
     if "stiff" not in fns:
         raise SimulationError(
@@ -58,7 +87,6 @@ def build_rosw_step(system: SwimSystem, h: float) -> ca.Function:
         )
     nx, nb = system.n_x, system.n_base
     iq, iv, nj = _rows(system)
-    x, p = ca.SX.sym("x", nx), ca.SX.sym("p", system.n_p)
     Mv, kq, kv, kt = fns["stiff"](x, p)[:4]
     hg = h * GAMMA
     zb = ca.SX.zeros(nb)
@@ -76,9 +104,7 @@ def build_rosw_step(system: SwimSystem, h: float) -> ca.Function:
         k[iq] = hg * kv_i + rho
         k[iv] = kv_i
         ks.append(k)
-    xn = x + sum((b * k for b, k in zip(B, ks, strict=True)), ca.SX.zeros(nx))
-    out = ca.cse(ca.vertcat(xn, fns["power"](x, p)))
-    return ca.Function("rosw_step", [x, p], [out], ["x", "p"], ["xp"])
+    return x + sum((b * k for b, k in zip(B, ks, strict=True)), ca.SX.zeros(nx))
 
 
 def servo_jacobian(system: SwimSystem, x: np.ndarray, p: np.ndarray, other: bool = False) -> np.ndarray:

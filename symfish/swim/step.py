@@ -34,15 +34,32 @@ step would be below both ``dt_max`` and a floor (``RK4_FLOOR_S`` for compiled sw
 
 Where that RK4 step is set by the stiffness (below the bound's own step) a
 servo-driven swim takes the ``"rosw"`` step instead: the largest dividing the
-output interval that is at most ``dt_max``, 1/``ROSW_STEPS_PER_BEAT`` of a beat
-and ``ROSW_MAX_HL/|λ|max``, at least ``ROSW_FLOOR_S``, and whose one-step matrix
-(the linearisations with the step's ``W``, and with each drive switched about
-its saturation in ``W`` or in ``∂f/∂x``) grows no mode faster than the swim.
+output interval that is at most ``dt_max`` and ``ROSW_MAX_HL/|λ|max``, at least
+``ROSW_FLOOR_S``, whose one-step matrix (the linearisations with the step's ``W``,
+and with each drive switched about its saturation in ``W`` or in ``∂f/∂x``) grows
+no mode faster than the swim, and whose *pilot* is accurate: a swim from rest over
+the ramp and ``ROSW_PILOT_S`` more (uncompiled, :func:`symfish.swim.rosw.rosw_pilot_step`)
+at the step and at a quarter of it must end with centres of mass within
+``ROSW_TOL_DISTANCE`` of the distance swum (plus ``ROSW_ATOL_L`` body lengths) and
+servo works within ``ROSW_TOL_WORK`` (:func:`rosw_pilot_error`). The step is fixed for
+the whole swim: the samples stay on their grid and the compiled swim is one kernel.
 An RK4 step at its stability edge damps the stiff mode hardly at all
 (``|R(hλ)| ≈ 0.9``), and the servo work, summed from τ q̇ at the steps,
 suffers: the paper fish at 9.1 ms does 11 % less work than at 1 ms; ROS34PW2
 at 10 ms is within 0.1 % (``benchmarks/README.md``). A swim whose RK4 step is
 the bound's (the 1 ms default on every bundled fish) is integrated exactly as before.
+
+The pilot's error, not ROS34PW2's embedded second-order estimate: a random 3-joint fish
+(``tests/swim/test_rosw.py``'s seed 9) that hardly swims (6.5 cm in 5 s: its error is a slow
+drift of the heading, 5.6 % of the distance at 10 ms) has a smaller embedded estimate at
+6.25 ms (its 5 s swim 1.15 % off) than ``fish_4link`` at 10 ms (its 10 s swim 0.53 % off); the
+pilot's errors order them as the swims do (≈ 1.1 % and 0.7 %; at 10 ms on the bundled fish's
+1.1 Hz gait 0.05–0.7 %). The pilot runs 4 s past the ramp because that drift's share of the distance grows
+with it (a pilot over the ramp and two beats accepted 5.9 ms for seed 9, where its 5 s swim is
+0.96 % off).
+It replaced a cap of 1/54 of a beat, which held the paper fish at 2.8 Hz (λ = 0.8 L) to
+6.25 ms (its pilot accepts 10 ms) and let the 4-joint test fish swim 1.5 % off there (over
+1.3 s; its pilot asks for 3.8 ms).
 
 (A two-stage Rosenbrock-W step with the servo terms implicit was tried and
 dropped: at 1 ms on ``fish_4link`` its distance was 0.4 % and its servo work
@@ -59,7 +76,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.infra.errors import BadValue, SimulationError
-from symfish.swim.rosw import build_rosw_step, rosw_amplification, servo_jacobian
+from symfish.swim.rosw import build_rosw_step, rosw_amplification, rosw_pilot_step, servo_jacobian
 from symfish.swim.swimmer import SwimSystem
 
 __all__ = [
@@ -73,6 +90,7 @@ __all__ = [
     "linearisations",
     "RK4_FLOOR_S",
     "RK4_FLOOR_VM_S",
+    "rosw_pilot_error",
     "RTOL",
     "ATOL",
 ]
@@ -83,10 +101,16 @@ MARGIN = 1.05
 RK4_FLOOR_S = 1e-4
 #: ... and an interpreted one (CasADi's virtual machine, far costlier per RK4 step).
 RK4_FLOOR_VM_S = 1e-3
-#: The Rosenbrock-W step (``"rosw"``) is bounded by accuracy, not stiffness: at most 1/54 of a
-#: tail beat (f = 2.8 Hz: 6.6 ms; fish_4link's hardest, saturated cell 2.8 Hz, λ = 0.8 L then
-#: swims within 1.2 % of RK4 at 0.25 ms) ...
-ROSW_STEPS_PER_BEAT = 54
+#: The Rosenbrock-W step (``"rosw"``) is bounded by accuracy, not stiffness: its pilot swim (the
+#: ramp and this long after it (s), from rest) at the step is within ``ROSW_TOL_DISTANCE`` of the
+#: distance swum and ``ROSW_TOL_WORK`` of the servo work of the pilot at a quarter of the step
+#: (half issue 22's floors: the pilot is shorter than a swim, and a drifting heading's share grows
+#: with the distance) ...
+ROSW_PILOT_S = 4.0
+ROSW_TOL_DISTANCE = 0.005
+ROSW_TOL_WORK = 0.01
+#: ... plus this many body lengths (a fish that hardly moves: the gait at 0 Hz).
+ROSW_ATOL_L = 1e-4
 #: ... and ``|hλ| ≤`` this: a stiffer fish's drives saturate and recover within a step, which a
 #: step over the kink resolves poorly (a fish of 2 cm, 10 g links swam 32 % short at 5 ms, |hλ| =
 #: 2600; a 4-joint random fish at |hλ| = 50 1.4 % short).
@@ -259,13 +283,16 @@ def _choose(
     if rosw_ok and "stiff" in system.functions and (rk4 is None or rk4 > k0):
         pairs = _rosw_pairs(system, p, lins)
         grow = [max(0.0, float(np.linalg.eigvals(J).real.max())) for J, _W in pairs]
-        h_max = min(dt_max_s, ROSW_MAX_HL / stiff, 1.0 / (ROSW_STEPS_PER_BEAT * _frequency_hint(system, p)))
-        kw = max(k0, math.ceil(output_dt_s / h_max - 1e-9))
-        rosw = _largest(
-            lambda h: _rosw_stable(pairs, grow, h), kw, output_dt_s, min(max(floor, ROSW_FLOOR_S), output_dt_s / k0)
-        )
-        if rosw is not None:
-            return StepChoice("rosw", output_dt_s / rosw, rosw, stiff)
+        kw = max(k0, math.ceil(output_dt_s * stiff / ROSW_MAX_HL - 1e-9))
+        rosw_floor = min(max(floor, ROSW_FLOOR_S), output_dt_s / k0)
+        rosw = _largest(lambda h: _rosw_stable(pairs, grow, h), kw, output_dt_s, rosw_floor)
+        while rosw is not None:
+            err = rosw_pilot_error(system, p, output_dt_s / rosw, output_dt_s)
+            if err <= 1.0:
+                return StepChoice("rosw", output_dt_s / rosw, rosw, stiff)
+            # the pilot's error ∝ h³: the step that would meet it (then the next stable one)
+            k = max(rosw + 1, math.ceil(rosw * min(err, 1e3) ** (1 / 3) - 1e-9)) if math.isfinite(err) else 2 * rosw
+            rosw = _largest(lambda h: _rosw_stable(pairs, grow, h), k, output_dt_s, rosw_floor)
     if rk4 is not None:
         return StepChoice("rk4", output_dt_s / rk4, rk4, stiff)
     return StepChoice("cvodes", output_dt_s / k0, k0, stiff)
@@ -298,3 +325,41 @@ def _rosw_stable(pairs: list[tuple], grow: list[float], h: float) -> bool:
         if not (np.isfinite(rho) and rho <= math.exp(2 * h * MARGIN * g) + 1e-9):
             return False
     return True
+
+
+def rosw_pilot_error(system: SwimSystem, p: np.ndarray, h: float, output_dt_s: float) -> float:
+    """The pilot's error at step ``h`` (module docstring) over its tolerance (≤ 1: accurate).
+
+    ROS34PW2 from rest at ``h`` and at ``h/4`` for the ramp and ``ROSW_PILOT_S``, rounded up
+    to whole samples: the larger of the centre-of-mass gap over
+    ``ROSW_TOL_DISTANCE`` × the distance (plus ``ROSW_ATOL_L`` body lengths) and the servo works'
+    relative gap over ``ROSW_TOL_WORK``; ``inf`` if either pilot goes non-finite.
+    """
+    p = np.asarray(p, dtype=float)
+    n = max(1, math.ceil((system.ramp_s + ROSW_PILOT_S) / output_dt_s - 1e-9))
+    k = max(1, round(output_dt_s / h))
+    x0 = np.asarray(system.functions["initial"](np.zeros(system.n_base), p)).ravel()
+    (c0, c1, w1), (_, c4, w4) = (_pilot(system, p, x0, output_dt_s / m, n * m) for m in (k, 4 * k))
+    if not (np.isfinite(np.r_[c1, c4]).all() and math.isfinite(w1) and math.isfinite(w4)):
+        return math.inf
+    moved = float(np.linalg.norm(c4 - c0))
+    dist = float(np.linalg.norm(c1 - c4)) / (ROSW_TOL_DISTANCE * moved + ROSW_ATOL_L * system.body_length_m)
+    work = abs(w1 - w4) / (ROSW_TOL_WORK * abs(w4)) if w4 > 0 else 0.0
+    return max(dist, work)
+
+
+def _pilot(system: SwimSystem, p: np.ndarray, x0: np.ndarray, h: float, n: int) -> tuple:
+    """ROS34PW2 for ``n`` steps of ``h`` from ``x0``, uncompiled: (com at x0, com at the end, servo work)."""
+    key = ("rosw pilot work",)
+    if key not in system.integrators:
+        nx = system.n_x
+        xw, ps, hs = ca.SX.sym("xw", nx + 1), ca.SX.sym("p", system.n_p), ca.SX.sym("h")
+        xp = rosw_pilot_step(system)(xw[:nx], ps, hs)
+        system.integrators[key] = ca.Function(
+            "rosw_pilot_work", [xw, ps, hs], [ca.vertcat(xp[:nx], xw[-1] + hs * ca.fmax(xp[-1], 0))]
+        )
+    run = system.integrators[key].mapaccum("rosw_pilot", n)
+    xe = np.asarray(run(np.r_[x0, 0.0], np.repeat(p[:, None], n, axis=1), np.full((1, n), h)))[:, -1]
+    out, com = system.functions["output"], system.output_slices["com"]
+    c0, c1 = (np.asarray(out(x, p)).ravel()[com] for x in (x0, xe[:-1]))
+    return c0, c1, float(xe[-1])

@@ -2,10 +2,11 @@
 
 ROS34PW2 is a W-method: order 3 whatever ``W`` is (checked against ``scipy.linalg.expm``
 on random linear systems), L-stable when ``W`` is the Jacobian. The compiled step's
-eliminated stage solve equals the dense textbook form; on the bundled fish it swims
-within 1 % of RK4's distance and 2 % of its servo work at a 1 ms step (issue 22's floor),
-and of six seeded random fish that choose it, five meet the same floor against RK4 at a small
-step; the sixth is a known failure, marked strict (it fails until the step has an error control).
+eliminated stage solve equals the dense textbook form; its step is the largest whose pilot
+swim (from rest, against a quarter of the step) is accurate (``step.rosw_pilot_error``).
+On the bundled fish it swims within 1 % of RK4's distance and 2 % of its servo work under
+the sweep's 10 ms bound (issue 22's floor), and so do six seeded random fish that choose it
+against RK4 at a small step (seed 9's fish, 5.6 % off at 10 ms, takes 4.8 ms).
 """
 
 from __future__ import annotations
@@ -15,9 +16,18 @@ import pytest
 from scipy.linalg import expm
 
 from symfish.swim.fish import SwimWave, build_fish, wave_params
-from symfish.swim.rosw import ALPHA, GAMMA, GAMMAS, B, build_rosw_step, rosw_amplification, servo_jacobian
+from symfish.swim.rosw import (
+    ALPHA,
+    GAMMA,
+    GAMMAS,
+    B,
+    build_rosw_step,
+    rosw_amplification,
+    rosw_pilot_step,
+    servo_jacobian,
+)
 from symfish.swim.simulate import simulate
-from symfish.swim.step import _jacobian, choose_step
+from symfish.swim.step import _jacobian, choose_step, rosw_pilot_error
 from tests.helpers.fishgen import random_fish
 
 
@@ -72,6 +82,15 @@ def test_compiled_step_is_the_dense_textbook_step():
     assert np.abs(step - dense).max() <= 1e-10 * np.abs(dense).max()
 
 
+def test_pilot_step_is_the_compiled_step():
+    """The pilot's step, ``h`` an input, is the swim's step with ``h`` a constant (to rounding)."""
+    system, p, x = _on_gait("fish_4link")
+    for h in (0.01, 1 / 120):
+        a = np.asarray(build_rosw_step(system, h)(x, p)).ravel()
+        b = np.asarray(rosw_pilot_step(system)(x, p, h)).ravel()
+        assert np.abs(a - b).max() <= 1e-12 * np.abs(a).max()
+
+
 def test_W_is_the_servo_part_of_the_jacobian():
     """On a tracking (unsaturated) state the time column — the gait's pull through the servo,
     the only explicit time dependence — is exactly the Jacobian's; the joint-speed block is
@@ -89,14 +108,15 @@ def _swim_pair(model, w, bound: float, ref_dt: float, duration: float = 10.0):
     return a, np.hypot(*(da - db)), np.hypot(*db), a.servo_work[-1] / b.servo_work[-1] - 1
 
 
-@pytest.mark.parametrize("model", ["paper_fish", "fish_4link"])
-def test_accuracy_against_rk4(model):
+@pytest.mark.parametrize(("model", "step"), [("paper_fish", 0.01), ("fish_4link", 0.1 / 12)])
+def test_accuracy_against_rk4(model, step):
     """The accuracy table (benchmarks/README.md) on two bundled fish: the sweep's 10 ms bound,
-    ROS34PW2 chosen, against RK4 at 1 ms — distance within 1 %, servo work within 2 %."""
+    ROS34PW2 chosen (fish_4link's pilot is 0.7 % off at 10 ms: 8.3 ms), against RK4 at 1 ms —
+    distance within 1 %, servo work within 2 %."""
     fish = build_fish(model, mode="torque")
     w = wave_params(fish.model, SwimWave(tail_amplitude_L=0.1))
     a, err, dist, work = _swim_pair(fish.system, w, 0.01, 1e-3)
-    assert a.meta["method"] == "rosw" and a.meta["dt_s"] == pytest.approx(0.01)
+    assert a.meta["method"] == "rosw" and a.meta["dt_s"] == pytest.approx(step)
     assert err <= 0.01 * dist and abs(work) <= 0.02
 
 
@@ -125,16 +145,19 @@ def _seeded_fish(seed: int):
 
 
 #: the first six seeds from 0 whose fish choose ROS34PW2 under the 10 ms bound (seeds 0, 1, 4 and 6
-#: choose RK4). Seed 9's fish (3 joints, |λ|max 525 1/s) swims 5.6 % off RK4's distance at 10 ms: the
-#: step is bounded by 1/54 of a beat and |hλ| ≤ 20, not by an error estimate (issue 22, item 3, open)
-ROSW_SEEDS = [
-    2,
-    3,
-    5,
-    7,
-    8,
-    pytest.param(9, marks=pytest.mark.xfail(strict=True, reason="ROS34PW2 at 10 ms: 5.6 % off RK4 (no error control)")),
-]
+#: choose RK4). Seed 9's fish (3 joints, |λ|max 525 1/s) swam 5.6 % off RK4's distance at 10 ms
+#: (its heading drifts; it swims 6.5 cm in 5 s): its pilot rejects the 10 ms step (the next test)
+ROSW_SEEDS = [2, 3, 5, 7, 8, 9]
+
+
+def test_pilot_rejects_the_bound_where_it_is_inaccurate():
+    """Seed 9's pilot at the 10 ms bound is off by several tolerances; the chosen step's is within
+    one, and the chosen step is smaller than the bound (the seeds' test then checks the swim)."""
+    fish = build_fish(_seeded_fish(9), mode="torque")
+    p = fish.system.params(wave_params(fish.model, SwimWave(tail_amplitude_L=0.1)))
+    c = choose_step(fish.system, p, 0.01, 0.1, 1e-3)
+    assert c.method == "rosw" and c.dt_s < 0.01
+    assert rosw_pilot_error(fish.system, p, 0.01, 0.1) > 2 and rosw_pilot_error(fish.system, p, c.dt_s, 0.1) <= 1
 
 
 @pytest.mark.parametrize("seed", ROSW_SEEDS)

@@ -57,7 +57,7 @@ def test_dt_is_a_bound_not_a_requirement(model, dyn, motion, gait):
     sysm = compose_swim(SwimSpec(model, dyn, motion, mode="torque"))
     coarse = simulate(sysm, gait, 3.0, dt_s=0.2, output_dt_s=0.2, compiled=False)
     fine = simulate(sysm, gait, 3.0, dt_s=1e-3, output_dt_s=0.2, compiled=False)
-    assert coarse.meta["method"] == "rosw" and coarse.meta["dt_s"] <= 1 / 54  # no f known: 1 Hz; RK4 < 0.01
+    assert coarse.meta["method"] == "rosw" and coarse.meta["dt_s"] < 0.05  # the pilot's step; RK4 < 0.01
     moved = np.hypot(*(fine.com[-1] - fine.com[0]))
     assert np.abs(coarse.com - fine.com).max() < 0.01 * moved
 
