@@ -43,6 +43,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import tempfile
 import time
 from collections.abc import Callable
@@ -214,6 +215,34 @@ def _simd_agreement(variants: dict[str, ca.Function], pm, q, dq, ddq) -> None:
         )
 
 
+def _breakdown(variants: dict[str, ca.Function], q, dq, ddq, repeats: int = REPEATS) -> dict[str, float]:
+    """Where the default path's time goes, in thread CPU time (``time.thread_time``: others' load
+    on the cores inflates it far less than wall time), 1 thread, interleaved, minimum of repeats.
+
+    For each variant: the C kernel alone on rows and on columns (``BatchedFunction``'s compiled
+    function called directly, no Python), and the whole 1-thread ``BatchedFunction`` call on rows.
+    """
+    cols = [np.ascontiguousarray(x.T) for x in (q, dq, ddq)]
+    n, jobs = len(q), {}
+    for name, f in variants.items():
+        for layout, ins in (("rows", [q, dq, ddq]), ("columns", cols)):
+            bf = BatchedFunction(f, threads=1, layout=layout)
+            outs = [np.empty_like(ins[0])]
+            in_p, out_p = bf._pointers(ins, bf.nnz_in, 0), bf._pointers(outs, bf.nnz_out, 0)  # its private call
+            jobs[f"{name} kernel {layout}"] = (lambda b=bf, i=in_p, o=out_p: b._fn(i, o, 0, n, n), (ins, outs))
+            if layout == "rows":
+                jobs[f"{name} call rows"] = (lambda b=bf, o=outs: b(q, dq, ddq, out=o), None)
+    best = dict.fromkeys(jobs, math.inf)
+    for fn, _ in jobs.values():
+        fn()
+    for _ in range(repeats):
+        for name, (fn, _) in jobs.items():
+            start = time.thread_time()
+            fn()
+            best[name] = min(best[name], time.thread_time() - start)
+    return {name: t / n * 1e6 for name, t in best.items()}
+
+
 def _casadi_map_jit(f: ca.Function, q, dq, ddq) -> Job:
     """CasADi's own route: a JIT-compiled serial ``map`` over DM inputs (conversion excluded)."""
     n = len(q)
@@ -279,6 +308,8 @@ def main() -> None:
             _simd_agreement(variants, pm, q, dq, ddq)
             jobs.update(_pin_jobs(pm, q, dq, ddq))
         times = _round_robin(jobs)
+        cpu = _breakdown({"symfish": variants["symfish"], "state floor": floors["state floor"]}, q, dq, ddq)
+        _emit("breakdown", **_breakdown_row(cpu), load_average_1min=round(os.getloadavg()[0], 2))
         for key, us in times.items():
             name, threads = key.rsplit("/", 1)
             row = {
@@ -304,6 +335,22 @@ def main() -> None:
             "target", name="issue 22: >= 30x rneaInParallel (2 threads each), <= 1.3x the state floor", **_floor(times)
         )
         _instruction_counts(folder, have_adam)
+
+
+def _breakdown_row(cpu: dict[str, float]) -> dict[str, object]:
+    """The breakdown line: thread CPU µs/state of each piece and the differences that matter."""
+    row: dict[str, object] = {"unit": "thread CPU us/state, 1 thread", "states": N_STATES}
+    row.update({k.replace(" ", "_"): round(v, 4) for k, v in cpu.items()})
+    ours, floor = cpu["symfish kernel rows"], cpu["state floor kernel rows"]
+    row.update(
+        transposition_symfish=round(ours - cpu["symfish kernel columns"], 4),  # rows' block transposes
+        transposition_state_floor=round(floor - cpu["state floor kernel columns"], 4),
+        arithmetic_over_state_floor=round(cpu["symfish kernel columns"] - cpu["state floor kernel columns"], 4),
+        python_call_us_per_call=round((cpu["symfish call rows"] - ours) * N_STATES, 1),  # checks, ctypes
+        ratio_kernel_vs_state_floor_rows=round(ours / floor, 3),
+        ratio_kernel_vs_state_floor_columns=round(cpu["symfish kernel columns"] / cpu["state floor kernel columns"], 3),
+    )
+    return row
 
 
 def _floor(times: dict[str, float]) -> dict[str, object]:
