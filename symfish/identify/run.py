@@ -28,7 +28,7 @@ from symfish.identify.fit import identify, predict
 from symfish.identify.labelled import predictions_dataset, write_fit_netcdf
 from symfish.identify.replay import build_replay, replay_case
 from symfish.identify.results import Fit, Prediction
-from symfish.identify.track import run_case
+from symfish.identify.track import run_case, side_by_side
 from symfish.infra.atomic import atomic_write_text
 from symfish.infra.background import beside
 from symfish.infra.errors import BadValue, IdentifyError
@@ -152,7 +152,8 @@ def run_identify(
         out = Path(out_dir)
         shas = {c.recording.file: c.recording.sha256 for c in cases}
         summaries = [summarise(c.recording).as_dict() for c in cases]
-        poses = [run_case(replay, c, result.coefficients, with_jacobian=False).poses for c in cases]
+        runs = side_by_side([partial(run_case, replay, c, result.coefficients, with_jacobian=False) for c in cases])
+        poses = [run.poses for run in runs]
         beats = [beat_figures(replay, c, P) for c, P in zip(cases, poses, strict=True)]
         # the fitted band (symfish.model.band): measured tail-beat frequencies, fin amplitudes in the head frame
         freqs, amps = [s["tail_beat_hz"] for s in summaries], [b["fin_marker_amplitude_m"] for b in beats]

@@ -107,10 +107,12 @@ def run_case(
 
 T = TypeVar("T")
 #: at most this many recordings replay at once (None: one per core of the process); 1 (the default)
-#: replays them in turn on the calling thread. Side by side is not the default: two recordings of the
-#: same length share one rollout Function, and threads calling it at once changed the fit (srl_tendon_fish
-#: on f1_00 + f1_75, 301 frames each: friction 4.2659 / 4.6530 / 4.6428 / 4.6428 in four threaded fits of
-#: one process, 4.6428 in every fit in turn; measured)
+#: replays them in turn on the calling thread. Side by side gives the fit in turn bit for bit (each call
+#: has its own buffer, work vectors and memory, and its inputs live until it returns: the threaded fits'
+#: race was an input freed before the call, tests/identify/test_replay_buffer.py), but it is not the
+#: default: on this project's shared 2-core machine it is not reliably faster (a pair of f1_00 + f1_75
+#: replays at load 1.7: best 8.3 ms side by side vs 10.8 ms in turn, median 12.2 vs 11.5 ms; a quiet
+#: warm symfish identify took 5.1-5.3 s side by side vs 3.8-4.3 s in turn)
 MAX_WORKERS: int | None = 1
 _POOL: dict[int, ThreadPoolExecutor] = {}  #: workers → pool, made on first use
 if hasattr(os, "register_at_fork"):  # a forked worker (LocalExecutor) has none of the parent's threads
