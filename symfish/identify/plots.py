@@ -109,9 +109,9 @@ class FitPage:
         plt.close(self.fig)
 
 
-#: major ticks made per axis by :func:`begin_fit` (a draw makes more if it needs them; the ones it does
-#: not need are never drawn)
-TICKS_AHEAD = 10
+#: major ticks made per axis by :func:`begin_fit` (identify.png's axes draw 6-9; a draw makes more if
+#: it needs them, and those it does not need are never drawn)
+TICKS_AHEAD = 8
 
 
 def begin_fit(model: FishModel, cases: Sequence[ReplayCase], title: str) -> FitPage:
