@@ -7,9 +7,16 @@ Prints JSON lines (``bench`` names each):
   and the peers: a bare interpreter (``python -c pass``) and ``python -c "import numpy"`` /
   ``"import casadi"`` (what the command line must not load to answer); the median and the
   best of ``--repeat`` runs (s) and the modules the command left loaded (target ≤ 0.3 s for
-  the ``symfish`` lines on a quiet machine).
+  the ``symfish`` lines on a quiet machine);
+* ``identify`` — issue 22's warm ``symfish identify`` of ``srl_tendon_fish`` on the bundled pair
+  (``markers_f1_00`` + ``markers_f1_75``, plot and files included) after one run that fills the
+  replay cache: wall median and best of ``--identify-repeat`` runs (s), their CPU median (s, every
+  thread), the fit's own seconds (``identify.json``), whether every run wrote the same fit
+  (values, errors, covariance), and beside it in the same run the peer ``imports_s``: a bare
+  interpreter importing what the verb needs (NumPy, SciPy's optimiser, CasADi, Matplotlib's
+  pyplot), the floor no change to symfish can go below; the floor 3 s (median, quiet machine).
 
-Run: ``.venv/bin/python benchmarks/bench_cli.py [--repeat 7]``.
+Run: ``.venv/bin/python benchmarks/bench_cli.py [--repeat 7] [--identify-repeat 3]``.
 """
 
 from __future__ import annotations
@@ -17,12 +24,16 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 from symfish.cli import VERBS
+from symfish.data import data_path
 
 COUNT = "import sys, atexit; atexit.register(lambda: print(len(sys.modules), file=sys.stderr)); "
 
@@ -37,9 +48,73 @@ def _run(code: str, repeat: int) -> dict:
     return {"median_s": round(statistics.median(times), 4), "best_s": round(min(times), 4), "modules": modules}
 
 
+IDENTIFY_FLOOR_S = 3.0  #: issue 22: warm symfish identify on the bundled pair, plot and files included
+IMPORTS = "import numpy, scipy.optimize, casadi, matplotlib; matplotlib.use('Agg'); import matplotlib.pyplot"
+
+
+def _identify_argv(out: Path) -> list[str]:
+    markers = [str(data_path(f"fishsim/markers_f1_{n}.csv")) for n in ("00", "75")]
+    return [
+        sys.executable,
+        "-m",
+        "symfish.cli",
+        "identify",
+        "srl_tendon_fish",
+        "--markers",
+        markers[0],
+        "--markers",
+        markers[1],
+        "--fps",
+        "60",
+        "--scale",
+        "0,1=0.142",
+        "--head",
+        "0,1",
+        "--out",
+        str(out),
+    ]
+
+
+def _fit_of(out: Path) -> tuple:
+    doc = json.loads((out / "identify.json").read_text())
+    return doc["values"], doc["std_errors"], doc["covariance"], doc["fit_seconds"]
+
+
+def _identify(repeat: int) -> dict:
+    """The warm identify runs (one first to fill the cache) and the imports peer, interleaved."""
+    walls, cpus, peers, fits = [], [], [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "out"
+        subprocess.run(_identify_argv(out), capture_output=True, check=True)  # fills the replay cache
+        for _ in range(repeat):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t0 = time.perf_counter()
+            subprocess.run(_identify_argv(out), capture_output=True, check=True)
+            walls.append(time.perf_counter() - t0)
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+            fits.append(_fit_of(out))
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, "-c", IMPORTS], capture_output=True, check=True)
+            peers.append(time.perf_counter() - t0)
+    median = statistics.median(walls)
+    return {
+        "median_s": round(median, 3),
+        "best_s": round(min(walls), 3),
+        "cpu_median_s": round(statistics.median(cpus), 3),
+        "fit_median_s": round(statistics.median(f[3] for f in fits), 3),
+        "same_fit": all(f[:3] == fits[0][:3] for f in fits),
+        "imports_s": round(statistics.median(peers), 3),
+        "floor_s": IDENTIFY_FLOOR_S,
+        "met": median <= IDENTIFY_FLOOR_S,
+        "load_1min_after": os.getloadavg()[0],
+    }
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--identify-repeat", type=int, default=3, help="warm symfish identify runs (0: none)")
     args = ap.parse_args()
     print(json.dumps({"bench": "machine", "cores": os.cpu_count(), "load_1min": os.getloadavg()[0]}))
     peers = {
@@ -56,6 +131,8 @@ def main() -> None:
                 {"bench": "startup", "command": "symfish " + " ".join(argv), "peer": False, **_run(code, args.repeat)}
             )
         )
+    if args.identify_repeat > 0:
+        print(json.dumps({"bench": "identify", "runs": args.identify_repeat, **_identify(args.identify_repeat)}))
 
 
 if __name__ == "__main__":
