@@ -2,8 +2,9 @@
 
 :func:`simd_source` walks a CasADi SX function's instruction list
 (``instruction_id`` / ``_input`` / ``_output`` / ``_constant``) and emits it as
-the body of a single ``for`` loop over states: every work-vector slot becomes
-a local ``double``, so under ``#pragma omp simd`` GCC evaluates 4 (AVX2) or 8
+the body of a single ``for`` loop over states: every instruction's result becomes
+a local ``double`` (the calls — sin, cos, … — and what they need first, see
+``_body``), so under ``#pragma omp simd`` GCC evaluates 4 (AVX2) or 8
 (AVX-512) states per instruction, and sin/cos/exp/log become glibc libmvec's
 SIMD versions. Two memory layouts:
 
@@ -126,23 +127,55 @@ def _constant(value: float) -> str:
     return repr(float(value))
 
 
+#: operations emitted as a call (libm or libmvec): a call clobbers every vector register
+_CALLS = frozenset(
+    (ca.OP_SIN, ca.OP_COS, ca.OP_TAN, ca.OP_EXP, ca.OP_LOG, ca.OP_ASIN, ca.OP_ACOS, ca.OP_ATAN, ca.OP_SINH)
+    + (ca.OP_COSH, ca.OP_TANH, ca.OP_ERF, ca.OP_POW, ca.OP_CONSTPOW, ca.OP_ATAN2, ca.OP_FMOD)
+)
+
+
 def _body(f: ca.Function, load: str, store: str) -> list[str]:
-    lines, written = [], set()
+    """The instruction list as C statements, one ``double v<k>`` per instruction (SSA).
+
+    Order: first the calls (sin, cos, …) and the instructions they need, then the rest,
+    each part in CasADi's order (a topological order: the first part is closed under
+    dependencies). A call clobbers every vector register, so values live across it are
+    spilled: CasADi's order puts the paper fish's sin/cos of q1 and q2 amid the RNEA's
+    forward pass, with a dozen values live across them (same arithmetic, bit for bit the
+    same results; the RNEA kernel 4-5 % faster: see the commit of 2026-12-24).
+    """
+    slot: dict[int, int] = {}  # work-vector slot -> the instruction whose value it holds
+    lines, deps, written = [], [], set()
     for k in range(f.n_instructions()):
         op, arg, res = f.instruction_id(k), f.instruction_input(k), f.instruction_output(k)
         if op == ca.OP_INPUT:
-            lines.append(f"w{res[0]} = " + load.format(a=arg[0], i=arg[1]) + ";")
+            lines.append(f"double v{k} = " + load.format(a=arg[0], i=arg[1]) + ";")
+            deps.append(())
         elif op == ca.OP_OUTPUT:
-            lines.append(store.format(a=res[0], i=res[1]) + f" = w{arg[0]};")
+            lines.append(store.format(a=res[0], i=res[1]) + f" = v{slot[arg[0]]};")
+            deps.append((slot[arg[0]],))
             written.add((res[0], res[1]))
+            continue  # writes no slot
         elif op == ca.OP_CONST:
-            lines.append(f"w{res[0]} = {_constant(f.instruction_constant(k))};")
+            lines.append(f"double v{k} = {_constant(f.instruction_constant(k))};")
+            deps.append(())
         elif op in _UNARY:
-            lines.append(f"w{res[0]} = " + _UNARY[op].format(f"w{arg[0]}") + ";")
+            lines.append(f"double v{k} = " + _UNARY[op].format(f"v{slot[arg[0]]}") + ";")
+            deps.append((slot[arg[0]],))
         elif op in _BINARY:
-            lines.append(f"w{res[0]} = " + _BINARY[op].format(f"w{arg[0]}", f"w{arg[1]}") + ";")
+            a, b = slot[arg[0]], slot[arg[1]]
+            lines.append(f"double v{k} = " + _BINARY[op].format(f"v{a}", f"v{b}") + ";")
+            deps.append((a, b))
         else:
             raise UnsupportedOperation(f"CasADi operation {op} in {f.name()}")
+        slot[res[0]] = k
+    first, todo = set(), [k for k in range(f.n_instructions()) if f.instruction_id(k) in _CALLS]
+    while todo:
+        k = todo.pop()
+        if k not in first:
+            first.add(k)
+            todo.extend(deps[k])
+    lines = [lines[k] for k in sorted(first)] + [line for k, line in enumerate(lines) if k not in first]
     for a in range(f.n_out()):  # nonzeros no instruction writes (CasADi skips structural zeros)
         lines += [store.format(a=a, i=i) + " = 0.0;" for i in range(f.nnz_out(a)) if (a, i) not in written]
     return lines
@@ -186,7 +219,6 @@ def simd_source(f: ca.Function, symbol: str, layout: str = "rows") -> str:
     f = as_sx(f)
     if layout not in ("rows", "columns"):
         raise ValueError(f"layout must be 'rows' or 'columns', got {layout!r}")
-    local = f"    double {', '.join(f'w{i}' for i in range(max(1, f.sz_w())))};\n"
     probe = _body(f, "i", "o")
     head = (
         _declarations(probe) + f"#define BLOCK {BLOCK}\n"
@@ -199,7 +231,6 @@ def simd_source(f: ca.Function, symbol: str, layout: str = "rows") -> str:
         return (
             head
             + "  #pragma omp simd\n  for (long k = lo; k < hi; ++k) {\n"
-            + local
             + "    "
             + "\n    ".join(body)
             + "\n  }\n}\n"
@@ -226,8 +257,7 @@ def simd_source(f: ca.Function, symbol: str, layout: str = "rows") -> str:
         head + "\n".join(bufs) + "\n  (void)n;\n"
         "  for (long k0 = lo; k0 < hi; k0 += BLOCK) {\n"
         "    long m = hi - k0 < BLOCK ? hi - k0 : BLOCK;\n" + "\n".join(gather) + "\n"
-        "    #pragma omp simd\n    for (long k = 0; k < m; ++k) {\n  "
-        + local
+        "    #pragma omp simd\n    for (long k = 0; k < m; ++k) {\n"
         + "      "
         + "\n      ".join(body)
         + "\n    }\n"
