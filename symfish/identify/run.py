@@ -30,7 +30,7 @@ from symfish.identify.replay import build_replay, replay_case
 from symfish.identify.results import Fit, Prediction
 from symfish.identify.track import run_case, side_by_side
 from symfish.infra.atomic import atomic_write_text
-from symfish.infra.background import beside
+from symfish.infra.background import beside, prompt_switching
 from symfish.infra.errors import BadValue, IdentifyError
 from symfish.infra.labelled import write_netcdf
 from symfish.markers.gait import measured_gait
@@ -110,6 +110,8 @@ def _begin_page(model: FishModel, cases: Sequence[ReplayCase], title: str) -> Fi
     return begin_fit(model, cases, title)
 
 
+#: the GIL switch interval while the page begins beside the fit (infra.background.prompt_switching)
+SWITCH_INTERVAL_S = 0.001
 PROGRESS_EVERY = 10  #: the fit's progress line every this many evaluations (and the first)
 
 
@@ -145,10 +147,17 @@ def run_identify(
         model = with_friction_law(model, friction_law)
     replay, cases, build_s = load_cases(model, files, fps, scale, head, repair, progress=progress)
     step = _every(PROGRESS_EVERY, progress) if progress else None
-    # identify.png's first half (and Matplotlib's import) beside the fit: its replays hold no GIL
-    page = beside(partial(_begin_page, model, cases, f"{model.name}: identified coefficients"), "symfish-plot")
+    # identify.png's first half (and Matplotlib's import) on a thread of its own beside the fit, whose
+    # replays hold no GIL; each replay gets the GIL back within 1 ms of returning (not 5)
+    with prompt_switching(SWITCH_INTERVAL_S):
+        page = beside(partial(_begin_page, model, cases, f"{model.name}: identified coefficients"), "symfish-plot")
+        try:
+            result = identify(replay, cases, fit, progress=step)
+            started = page.result()
+        except BaseException:
+            page.discard(lambda p: p.close())  # a page never finished is closed, not left open
+            raise
     try:
-        result = identify(replay, cases, fit, progress=step)
         out = Path(out_dir)
         shas = {c.recording.file: c.recording.sha256 for c in cases}
         summaries = [summarise(c.recording).as_dict() for c in cases]
@@ -159,9 +168,9 @@ def run_identify(
         freqs, amps = [s["tail_beat_hz"] for s in summaries], [b["fin_marker_amplitude_m"] for b in beats]
         band = {"tail_beat_hz": (min(freqs), max(freqs)), "tail_amplitude_m": (min(amps), max(amps))}
         calibrated = write_calibrated(model, result, shas, out, band)
-        plot = page.result().finish(replay, poses, out / "identify.png", beats)
+        plot = started.finish(replay, poses, out / "identify.png", beats)
     except BaseException:
-        page.discard(lambda p: p.close())  # a page never finished is closed, not left open
+        started.close()
         raise
     doc = {
         "model": model.name,

@@ -3,16 +3,21 @@
 :func:`beside` is for work that holds the GIL little while the caller's own work releases it
 (``symfish identify`` imports Matplotlib and draws the recordings' half of its page while the
 fit's compiled replays run). The caller joins it with :meth:`Beside.result` (the work's value, or
-its exception re-raised) or, on a path that no longer needs it, :meth:`Beside.discard`.
+its exception re-raised) or, on a path that no longer needs it, :meth:`Beside.discard`. While the
+two share the interpreter, :func:`prompt_switching` shortens the interval after which a thread waiting
+for the GIL makes its holder let go (5 ms by default): a caller coming back from compiled code then
+waits at most that long for the thread beside it, not 5 ms each time.
 """
 
 from __future__ import annotations
 
+import sys
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import Generic, TypeVar
 
-__all__ = ["Beside", "beside"]
+__all__ = ["Beside", "beside", "prompt_switching"]
 
 T = TypeVar("T")
 
@@ -51,3 +56,15 @@ class Beside(Generic[T]):
 def beside(fn: Callable[[], T], name: str = "symfish-beside") -> Beside[T]:
     """Start ``fn()`` on a thread of its own now (:class:`Beside`)."""
     return Beside(fn, name)
+
+
+@contextmanager
+def prompt_switching(seconds: float) -> Iterator[None]:
+    """Within the block, :func:`sys.setswitchinterval` is at most ``seconds``; the interval it had is
+    restored after it."""
+    before = sys.getswitchinterval()
+    sys.setswitchinterval(min(before, seconds))
+    try:
+        yield
+    finally:
+        sys.setswitchinterval(before)

@@ -1,10 +1,11 @@
 """run_identify draws identify.png's first half on a thread of its own beside the fit
 (symfish.identify.plots.begin_fit): the page is the one plot_fit draws on the caller's thread, and a run
-that fails leaves no figure open."""
+that fails leaves no figure open (nor the GIL's switch interval changed)."""
 
 from __future__ import annotations
 
 import hashlib
+import sys
 
 import pytest
 
@@ -51,8 +52,8 @@ def test_a_failed_fit_leaves_no_figure_open(paper_replay, cases, tmp_path, monke
         raise IdentifyError("the fit failed")
 
     monkeypatch.setattr(run, "identify", fails)
-    before = plots.plt.get_fignums()
+    before, interval = plots.plt.get_fignums(), sys.getswitchinterval()
     with pytest.raises(IdentifyError, match="the fit failed"):
         run.run_identify("paper_fish", ["unused.csv"], 30.0, None, (0, 1), tmp_path / "out")
-    assert plots.plt.get_fignums() == before
+    assert plots.plt.get_fignums() == before and sys.getswitchinterval() == interval
     assert not (tmp_path / "out" / "identify.png").exists()
