@@ -288,7 +288,8 @@ def _have(module: str) -> bool:
 
 def main() -> None:
     """Run every measurement and print JSON lines."""
-    _emit("machine", **machine_info())
+    machine = machine_info()
+    _emit("machine", **machine)
     model = load_model("paper_fish")
     dyn = build_dynamics(model, water=False)
     q, dq, ddq = _states(model.n_q, N_STATES)
@@ -331,8 +332,11 @@ def main() -> None:
             name="batched inverse dynamics <= 0.05 us/state and >= 10x faster than rneaInParallel",
             **_target(times),
         )
+        load = {"load_average_1min_start": machine.get("load_average_1min"), "nproc": machine.get("nproc")}
         _emit(
-            "target", name="issue 22: >= 30x rneaInParallel (2 threads each), <= 1.3x the state floor", **_floor(times)
+            "target",
+            name="issue 22: >= 30x rneaInParallel (2 threads each, quiet), <= 1.3x the state floor",
+            **_floor(times, load),
         )
         _instruction_counts(folder, have_adam)
 
@@ -353,8 +357,14 @@ def _breakdown_row(cpu: dict[str, float]) -> dict[str, object]:
     return row
 
 
-def _floor(times: dict[str, float]) -> dict[str, object]:
-    """Issue 22's target: the default path against Pinocchio on 2 threads and against the state floor."""
+def _floor(times: dict[str, float], load: dict[str, object]) -> dict[str, object]:
+    """Issue 22's target: the default path against Pinocchio on 2 threads and against the state floor.
+
+    The issue asks for quiet cores: ``quiet`` says whether the 1-minute load average at the start
+    was below 1. Others' work on the 2 cores moves every 2-thread figure, Pinocchio's most
+    (``rneaInParallel`` on 2 threads 0.73 µs/state at load 0.4, 0.8-2.2 at load 3-7 on
+    2026-12-24); ``met`` is computed either way, so read it with ``quiet``.
+    """
     ours, floor = times["symfish/2"], min(times["state floor/1"], times["state floor/2"])
     out = {"default_2_threads_us_per_state": round(ours, 4), "state_floor_us_per_state": round(floor, 4)}
     out["ratio_default_vs_state_floor"] = round(min(times["symfish/1"], ours) / floor, 3)
@@ -362,6 +372,8 @@ def _floor(times: dict[str, float]) -> dict[str, object]:
     if pin:
         out.update(pin_2_threads_us_per_state=round(pin, 4), speedup_2_threads=round(pin / ours, 1))
     out["met"] = bool(pin and pin / ours >= 30 and out["ratio_default_vs_state_floor"] <= 1.3)
+    start = load.get("load_average_1min_start")
+    out.update(load_average_1min_start=start, quiet=bool(start is not None and start < 1.0))
     return out
 
 
