@@ -29,6 +29,10 @@ def _laminar(model, spans=None):
 @pytest.fixture(scope="module")
 def srl():
     model = with_friction_law(with_terms(load_model("srl_tendon_fish"), ()), "quadratic")  # friction alone
+    whole = tuple(
+        dataclasses.replace(k, wetted_length_m=None, centre_m=(k.length_m / 2, 0.0, 0.0)) for k in model.links
+    )
+    model = dataclasses.replace(model, links=whole, sha256=f"{model.sha256}:whole")  # every link wetted all along
     return model, compile_dynamics(derive_dynamics(model))
 
 

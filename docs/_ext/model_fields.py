@@ -72,6 +72,9 @@ MEANING: dict[str, str] = {
     "links[].volume_m3": "Displaced volume (m³): buoyancy ρgV.",
     "links[].width_m": "Extent of the section along the frame's y axis (m); default `span_m` (a round section).",
     "links[].buoyancy_centre_m": "Centre of buoyancy in the link's frame (m); default `centre_m`.",
+    "links[].wetted_length_m": "Length of the axis that meets the water (m), centred on `centre_m`; default "
+    "`length_m`. A short plate on a longer hinge spacing, or a fin behind a gap; the last link's wetted part "
+    "must end at the tail tip (the trailing edge).",
     "joints": "`[[joints]]`: joint i connects link i to link i + 1; its DH row places frame i.",
     "joints[].name": "Unique joint name.",
     "joints[].servo": "Name of the `[servos.NAME]` table that drives it.",
@@ -204,6 +207,7 @@ def _full_models() -> list[dict]:
     data = tomllib.loads(bundled_model_path("paper_fish").read_text(encoding="utf-8"))
     data["links"][0]["width_m"] = 0.05
     data["links"][0]["buoyancy_centre_m"] = [0.075, 0.0, 0.005]
+    data["links"][0]["wetted_length_m"] = data["links"][0]["length_m"]
     data["markers"] = {"positions_m": [0.0, 0.15, 0.3], "tolerance_m": 0.05}
     data["provenance"] = {}
     water = data["water"]

@@ -23,9 +23,10 @@ __all__ = ["chain_parameters", "added_mass", "entrained_water"]
 def entrained_water(model: FishModel, link_index: int) -> EntrainedWater:
     """Added mass and added inertia of one link's entrained water, in its frame.
 
-    Strip theory over the link length ℓ with Lighthill's slender-body value
-    per unit length (SPEC §2), the section's extents ``(s_y, s_z) =
-    Link.section_m`` (along the frame's y and z):
+    Strip theory over the link's wetted length ℓ (``Link.wetted_m``, centred on
+    ``centre_m``) with Lighthill's slender-body value per unit length (SPEC §2),
+    the section's extents ``(s_y, s_z) = Link.section_m`` (along the frame's y
+    and z):
 
     * motion along y pushes the extent along z: ``m_y = Cm ¼ π ρ s_z² ℓ``;
       along z, the extent along y: ``m_z = Cm ¼ π ρ s_y² ℓ``; none along x;
@@ -46,22 +47,22 @@ def entrained_water(model: FishModel, link_index: int) -> EntrainedWater:
         return _fin_water(model)
     k = water.added_mass_coefficient * 0.25 * math.pi * water.density_kg_m3
     sy, sz = link.section_m
-    my = k * link.span_m**2 * link.length_m  # evaluated in the planar derivation's order, bit for bit
+    my = k * link.span_m**2 * link.wetted_m  # evaluated in the planar derivation's order, bit for bit
     if sy == sz:
-        iz = my * link.length_m**2 / 12.0
+        iz = my * link.wetted_m**2 / 12.0
         return EntrainedWater(my, my, 0.0, iz, iz, True)
-    mz = k * sy**2 * link.length_m
+    mz = k * sy**2 * link.wetted_m
     a2, b2 = (sy / 2) ** 2, (sz / 2) ** 2
-    ix = water.added_mass_coefficient * math.pi * water.density_kg_m3 * (a2 - b2) ** 2 / 8.0 * link.length_m
-    return EntrainedWater(my, mz, ix, mz * link.length_m**2 / 12.0, my * link.length_m**2 / 12.0, False)
+    ix = water.added_mass_coefficient * math.pi * water.density_kg_m3 * (a2 - b2) ** 2 / 8.0 * link.wetted_m
+    return EntrainedWater(my, mz, ix, mz * link.wetted_m**2 / 12.0, my * link.wetted_m**2 / 12.0, False)
 
 
 def _head_water(model: FishModel) -> EntrainedWater:
     link, water = model.links[0], model.water
-    h = head_water(link.length_m, link.section_m, link.volume_m3, water.density_kg_m3)
+    h = head_water(link.wetted_m, link.section_m, link.volume_m3, water.density_kg_m3)
     sy, sz = link.section_m
     a2, b2 = (sy / 2) ** 2, (sz / 2) ** 2
-    ix = water.added_mass_coefficient * math.pi * water.density_kg_m3 * (a2 - b2) ** 2 / 8.0 * link.length_m
+    ix = water.added_mass_coefficient * math.pi * water.density_kg_m3 * (a2 - b2) ** 2 / 8.0 * link.wetted_m
     return EntrainedWater(h.mass_y, h.mass_z, ix, h.inertia_y, h.inertia_z, sy == sz, h.mass_x)
 
 
@@ -70,7 +71,7 @@ def _fin_water(model: FishModel) -> EntrainedWater:
     plain = dataclasses.replace(model, water=dataclasses.replace(water, terms=()))
     w = entrained_water(plain, len(model.links) - 1)
     sy, sz = link.section_m
-    ky, kz = fin_reduction(link.length_m, sz), fin_reduction(link.length_m, sy)  # y pushes s_z, z pushes s_y
+    ky, kz = fin_reduction(link.wetted_m, sz), fin_reduction(link.wetted_m, sy)  # y pushes s_z, z pushes s_y
     return dataclasses.replace(
         w, mass_y=ky * w.mass_y, mass_z=kz * w.mass_z, inertia_y=kz * w.inertia_y, inertia_z=ky * w.inertia_z
     )

@@ -10,7 +10,7 @@ Namespace :data:`NAMESPACE` (prefix ``symfish``), written by
   per other table of the model (``[markers]``);
 * in each ``<link>``: ``<symfish:link …/>`` — ``length_m``, ``span_m``,
   ``width_m``, ``volume_m3``, ``centre_m``, ``buoyancy_centre_m`` (points in
-  the link's DH frame i, as in the model file);
+  the link's DH frame i, as in the model file), ``wetted_length_m``;
 * in each ``<joint>``: ``<symfish:joint …/>`` — ``servo``, the DH row
   (``theta_offset_rad d_m a_m alpha_rad``) and ``calibration`` (an inline table).
 

@@ -99,7 +99,11 @@ class Link:
     along the frame's y axis (default ``span_m``: a round section). Added mass
     and normal drag for motion along y use the extent along z, and vice versa.
     Buoyancy ``ρ g V`` acts at ``buoyancy_centre_m`` (frame i; default the
-    geometric centre ``centre_m``).
+    geometric centre ``centre_m``). The water loads act on ``wetted_length_m``
+    of the axis centred on ``centre_m`` (default the whole ``length_m``): a link
+    that is a short plate on a longer hinge spacing (a segmented tail) or a fin
+    behind a gap meets the water only there; the last link's wetted part ends
+    at the tail tip, where the trailing-edge force acts.
     """
 
     name: str
@@ -112,6 +116,12 @@ class Link:
     volume_m3: float
     width_m: float | None = None
     buoyancy_centre_m: tuple[float, float, float] | None = None
+    wetted_length_m: float | None = None
+
+    @property
+    def wetted_m(self) -> float:
+        """Length (m) of the link's axis that meets the water, centred on ``centre_m``."""
+        return self.length_m if self.wetted_length_m is None else self.wetted_length_m
 
     @property
     def section_m(self) -> tuple[float, float]:

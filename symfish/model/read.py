@@ -67,6 +67,7 @@ def parse_model(data: dict, file: str | None = None, sha256: str = "") -> FishMo
     if links and joint_tables and len(links) != len(joint_tables) + 1:
         r.fail("links", f"{len(links)} links, {len(joint_tables)} joints", "need exactly one more link than joints")
     _unique(r, "links", [link.name for link in links])
+    _wetted_at_tip(r, links)
     _unique(r, "joints", [j.name for j in joints])
     markers = parse_markers(r, data["markers"]) if "markers" in data else None
     r.raise_if_any(ModelError, f"invalid model file {file or '<table>'}")
@@ -155,6 +156,7 @@ def _link(r: Reader, t: dict, path: str) -> Link:
         "volume_m3",
         "width_m",
         "buoyancy_centre_m",
+        "wetted_length_m",
     }
     r.unknown_keys(t, keys, path)
     mass = r.number(t, "mass_kg", path, lo=0.0, hi=1000.0, strict_lo=True)
@@ -162,7 +164,7 @@ def _link(r: Reader, t: dict, path: str) -> Link:
     inertia = r.vector(t, "inertia_kg_m2", path, 6, INERTIA_KG_M2)
     if len(r.problems) == before:  # a malformed vector is reported once, not again as indefinite
         _check_inertia(r, inertia, f"{path}.inertia_kg_m2")
-    return Link(
+    link = Link(
         name=r.string(t, "name", path),
         mass_kg=mass,
         com_m=r.vector(t, "com_m", path, 3, POSITION_M),  # type: ignore[arg-type]
@@ -177,7 +179,47 @@ def _link(r: Reader, t: dict, path: str) -> Link:
             if "buoyancy_centre_m" in t
             else None
         ),
+        wetted_length_m=(
+            r.number(t, "wetted_length_m", path, lo=0.0, hi=100.0, strict_lo=True) if "wetted_length_m" in t else None
+        ),
     )
+    _check_wetted(r, link, path)
+    return link
+
+
+WETTED_TOL_M = 1e-9  #: how far (m) a wetted extent may pass its link's ends (rounding of the file's decimals)
+
+
+def _check_wetted(r: Reader, link: Link, path: str) -> None:
+    """The wetted part ``centre ± wetted/2`` lies on the link, between its rear end (x = 0) and its front
+    (x = ``length_m``)."""
+    if link.wetted_length_m is None:
+        return
+    cx, half = link.centre_m[0], link.wetted_length_m / 2.0
+    if not (math.isfinite(cx) and math.isfinite(half) and math.isfinite(link.length_m)):
+        return  # reported where it was read
+    if cx - half < -WETTED_TOL_M or cx + half > link.length_m + WETTED_TOL_M:
+        r.fail(
+            f"{path}.wetted_length_m",
+            link.wetted_length_m,
+            f"centre_m[0] ± wetted_length_m/2 = [{cx - half:g}, {cx + half:g}] m must lie on the link, "
+            f"within [0, length_m = {link.length_m:g}] m",
+        )
+
+
+def _wetted_at_tip(r: Reader, links: list[Link]) -> None:
+    """The last link's wetted part reaches the tail tip (its frame origin), where the trailing edge acts."""
+    if not links or links[-1].wetted_length_m is None:
+        return
+    last = links[-1]
+    rear = last.centre_m[0] - last.wetted_length_m / 2.0
+    if abs(rear) > WETTED_TOL_M:
+        r.fail(
+            f"links[{len(links) - 1}].wetted_length_m",
+            last.wetted_length_m,
+            f"the last link's wetted part must end at the tail tip: centre_m[0] − wetted_length_m/2 = {rear:g} m, "
+            "not 0 (the trailing-edge force acts at the tip)",
+        )
 
 
 def _check_inertia(r: Reader, inertia: tuple[float, ...], field: str) -> None:

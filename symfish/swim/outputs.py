@@ -43,7 +43,7 @@ def output_rows(
     """The outputs of the module docstring, by name, in the order of a swim's ``y``."""
     nb = dyn.n_base
     _o, rot, com_links, centre = dyn.link_poses(q)
-    tail = model.links[-1].length_m / 2
+    tail = model.links[-1].wetted_m / 2  # the wetted part ends at the tip (model validation)
     rows = position_rows(model)
     tip = centre[:rows, -1] - rot[:rows, 3 * (len(model.links) - 1)] * tail
     return {

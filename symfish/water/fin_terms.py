@@ -48,7 +48,7 @@ class FinSeparation(PointTerm):
         return i == len(model.links) - 1
 
     def point(self, model: FishModel, k: LinkMotion, c: Coefs, eps: float) -> tuple[float, ca.SX]:
-        s = -k.link.length_m / 2.0
+        s = -k.link.wetted_m / 2.0
         tau = k.frame[0]
         suction = ca.dot(TrailingEdge.force(model, k.point_velocity(s), k.frame, c), tau)  # M w_n ⊥ τ
         return s, -c["separation"] * suction * tau

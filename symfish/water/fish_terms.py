@@ -68,7 +68,7 @@ class HeadFormDrag(PointTerm):
         return i == 0
 
     def point(self, model: FishModel, k: LinkMotion, c: Coefs, eps: float) -> tuple[float, ca.SX]:
-        s = k.link.length_m / 2.0
+        s = k.link.wetted_m / 2.0
         tau = k.frame[0]
         u = ca.dot(k.point_velocity(s), tau)
         area = frontal_area_m2(model)
@@ -128,7 +128,7 @@ class TrailingEdgeStall(PointTerm):
         return i == len(model.links) - 1
 
     def point(self, model: FishModel, k: LinkMotion, c: Coefs, eps: float) -> tuple[float, ca.SX]:
-        s = -k.link.length_m / 2.0
+        s = -k.link.wetted_m / 2.0
         v = k.point_velocity(s)
         tau = k.frame[0]
         u = ca.dot(v, tau)
@@ -153,7 +153,7 @@ class FinAddedMass(InertiaTerm):
     itself, ``C_A ρ (π/4) a² b`` (a ≤ b its sides; DNV-RP-C205 Table A-2 after Meyerhoff 1970), instead
     of strip theory's ``¼ π ρ s² ℓ`` (which assumes ℓ ≫ s): a factor :func:`~symfish.water.lamb.fin_reduction`
     on the last link's entrained water (in ``D``) and on the trailing-edge mass, both still times the fitted
-    ``added_mass``. For srl_tendon_fish's 0.073 × 0.20 m fin it is 0.30; the fits without it ended with
+    ``added_mass``. For srl_tendon_fish's 0.06 × 0.20 m fin plate it is 0.25; the fits without it ended with
     ``added_mass × trailing_edge`` at 0.14–0.25 — the missing physics they compensated for."""
 
     name, group = "fin_added_mass", "fin_added_mass"

@@ -180,7 +180,7 @@ def _distributed(
         return F, M
     eps2, tau = opts.eps_m_s**2, k.frame[0]
     nodes, weights = np.polynomial.legendre.leggauss(opts.gauss_points)
-    half = k.link.length_m / 2.0
+    half = k.link.wetted_m / 2.0
     for xi, wi in zip(nodes, weights, strict=True):
         s, ds = float(xi * half), float(wi * half)
         v = k.velocity(s)

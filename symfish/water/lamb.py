@@ -4,7 +4,7 @@ Head: Lamb's coefficients of a prolate spheroid (below). Fin: a thin plate of
 chord ℓ and span s moving normal to itself has the added mass ``C_A ρ (π/4) a² b``
 (a ≤ b its sides; DNV-RP-C205 Table A-2, after Meyerhoff 1970), which for a
 fin whose span exceeds its chord is far below strip theory's ``¼ π ρ s² ℓ``
-(srl_tendon_fish: 0.073 × 0.20 m, 0.30 of it): :func:`fin_reduction`, applied
+(srl_tendon_fish's fin plate: 0.06 × 0.20 m, 0.25 of it): :func:`fin_reduction`, applied
 with the ``fin_added_mass`` term to the last link's entrained water and to the
 trailing-edge mass (both still times the fitted ``added_mass``, ``Cm``).
 

@@ -68,18 +68,23 @@ BLASIUS_LOCAL = 0.664  #: Blasius: local c_f √Re_x of a laminar flat-plate bou
 
 def laminar_factor(model: FishModel, i: int) -> float:
     """``k_i = 0.664 √ν · 2 (√x_b − √x_a) / ℓ_i`` (m^½ s^-½) of link ``i`` (module docstring)."""
-    xa = sum(link.length_m for link in model.links[:i])
-    length = model.links[i].length_m
+    xa, xb = link_span_m(model, i)
+    length = model.links[i].wetted_m
     nu = model.water.kinematic_viscosity_m2_s
     if length <= 0.0:  # a zero-length link (a joint bracket) has no stations' weight: the local value
         return BLASIUS_LOCAL * math.sqrt(nu / xa) if xa > 0.0 else 0.0
-    return BLASIUS_LOCAL * math.sqrt(nu) * 2.0 * (math.sqrt(xa + length) - math.sqrt(xa)) / length
+    return BLASIUS_LOCAL * math.sqrt(nu) * 2.0 * (math.sqrt(xb) - math.sqrt(xa)) / length
 
 
 def link_span_m(model: FishModel, i: int) -> tuple[float, float]:
-    """``(x_a, x_b)``: arc length (m) from the nose to link ``i``'s front and rear end (links in series)."""
+    """``(x_a, x_b)``: arc length (m) from the nose to the front and rear end of link ``i``'s wetted part
+    (links in series; the whole link unless its file gives ``wetted_length_m``)."""
     xa = sum(link.length_m for link in model.links[:i])
-    return xa, xa + model.links[i].length_m
+    link = model.links[i]
+    if link.wetted_length_m is None:
+        return xa, xa + link.length_m
+    front = xa + link.length_m - (link.centre_m[0] + link.wetted_length_m / 2.0)
+    return front, front + link.wetted_length_m
 
 
 def form_factor(model: FishModel) -> float:

@@ -174,7 +174,7 @@ def fin_reductions(model: FishModel) -> tuple[float, float]:
     if "fin_added_mass" not in model.water.terms:
         return 1.0, 1.0
     link = model.links[-1]
-    return fin_reduction(link.length_m, link.section_m[1]), fin_reduction(link.length_m, link.section_m[0])
+    return fin_reduction(link.wetted_m, link.section_m[1]), fin_reduction(link.wetted_m, link.section_m[0])
 
 
 class AddedMass(InertiaTerm):
@@ -196,7 +196,7 @@ class TrailingEdge(PointTerm):
         return i == len(model.links) - 1
 
     def point(self, model: FishModel, k: LinkMotion, c: Coefs, eps: float) -> tuple[float, ca.SX]:
-        s = -k.link.length_m / 2.0
+        s = -k.link.wetted_m / 2.0
         return s, self.force(model, k.point_velocity(s), k.frame, c)
 
     @staticmethod
@@ -268,7 +268,7 @@ class RollDrag(RollTerm):
         kk = 0.25 * model.water.density_kg_m3 * c["drag"]
         a, b = link.section_m[0] / 2, link.section_m[1] / 2
         rate = ca.sqrt(wx * wx + (eps / max(a, b)) ** 2)
-        return -kk * (a * a - b * b) ** 2 * link.length_m * rate * wx
+        return -kk * (a * a - b * b) ** 2 * link.wetted_m * rate * wx
 
 
 #: today's terms, in the order their loads are summed

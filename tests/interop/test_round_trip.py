@@ -107,7 +107,17 @@ def _assert_same_file(a: FishModel, b: FishModel) -> None:
         row = ("theta_offset_rad", "d_m", "a_m", "alpha_rad")
         assert [getattr(jb, k) for k in row] == [getattr(ja, k) for k in row]
     for la, lb in zip(a.links, b.links, strict=True):
-        exact = ("name", "mass_kg", "length_m", "centre_m", "span_m", "width_m", "volume_m3", "buoyancy_centre_m")
+        exact = (
+            "name",
+            "mass_kg",
+            "length_m",
+            "centre_m",
+            "span_m",
+            "width_m",
+            "volume_m3",
+            "buoyancy_centre_m",
+            "wetted_length_m",
+        )
         assert [getattr(lb, k) for k in exact] == [getattr(la, k) for k in exact]
         np.testing.assert_allclose(lb.com_m, la.com_m, rtol=0, atol=1e-15)
         np.testing.assert_allclose(lb.inertia_kg_m2, la.inertia_kg_m2, rtol=0, atol=1e-15 * max(la.inertia_kg_m2))

@@ -74,7 +74,7 @@ def test_boundary_layer_thinning_raises_friction_by_the_slip_speed(law: str, pow
     extra = _out(model, dyn, dq, "Q_boundary_layer_thinning")[0]
     assert plain < 0
     assert (plain + extra) / plain == pytest.approx((1 + gamma * V**2 / U**2) ** power, rel=1e-9)
-    if law == "laminar":  # the laminar plain friction is Blasius' flat plate: ½ ρ C P · k_i √U · U per link
+    if law == "laminar":  # the laminar plain friction is Blasius' flat plate: ½ ρ C P · k_i √U · U per wetted length
         w = model.water
         blasius = -sum(
             0.5
@@ -84,7 +84,7 @@ def test_boundary_layer_thinning_raises_friction_by_the_slip_speed(law: str, pow
             * laminar_factor(model, i)
             * math.sqrt(U)
             * U
-            * link.length_m
+            * link.wetted_m
             for i, link in enumerate(model.links)
         )
         assert plain == pytest.approx(blasius, rel=1e-9)

@@ -17,7 +17,7 @@ from symfish.model import bundled_model_path, load_model, parse_model
 from symfish.water import friction_laws as fl
 from symfish.water.hydro import HydroOptions, build_hydro, build_hydro_terms, perimeter_m
 from symfish.water.records import record, with_terms
-from symfish.water.skin_friction import form_factor, laminar_factor, mean_law_speed, with_friction_law
+from symfish.water.skin_friction import form_factor, laminar_factor, link_span_m, mean_law_speed, with_friction_law
 
 EPS = 1e-9
 OPTS = HydroOptions(eps_m_s=EPS, drag=False, trailing_edge=False)
@@ -81,11 +81,11 @@ def _glide(model, dyn, U: float, c: np.ndarray | None = None) -> float:
 @pytest.mark.parametrize("law", ["ittc57", "transition"])
 def test_straight_glide_is_the_laws_body_friction(srl, law: str) -> None:
     """Uniform section s over the body length L, gliding at U: the links' differences telescope to the
-    body's ``½ ρ U² (1 + k) C_F(U L/ν) π s L`` (the textbook mean-coefficient drag)."""
+    body's ``½ ρ U² (1 + k) C_F(U L/ν) π s L`` (the textbook mean-coefficient drag; every link wetted over
+    its whole length, the fin's too)."""
     model, dyn = srl
-    m = with_friction_law(
-        dataclasses.replace(model, links=tuple(dataclasses.replace(k, span_m=0.1) for k in model.links)), law
-    )
+    uniform = tuple(dataclasses.replace(k, span_m=0.1, wetted_length_m=None) for k in model.links)
+    m = with_friction_law(dataclasses.replace(model, links=uniform), law)
     L, w = sum(k.length_m for k in m.links), m.water
     for U in (0.05, 0.15, 0.6):
         cf = fl.MEAN_LAWS[law](U * L / w.kinematic_viscosity_m2_s)
@@ -115,13 +115,9 @@ def test_blasius_mean_by_difference_is_the_laminar_law(srl) -> None:
     laminar law's closed form), to the Reynolds-number floor's 1e-4."""
     model, _ = srl
     nu, U = model.water.kinematic_viscosity_m2_s, 0.3
-    x = np.cumsum([0.0] + [k.length_m for k in model.links])
     for i in range(1, len(model.links)):
-        diff = (
-            (x[i + 1] * fl.blasius_mean(U * x[i + 1] / nu) - x[i] * fl.blasius_mean(U * x[i] / nu))
-            / model.links[i].length_m
-            * U
-        )
+        xa, xb = link_span_m(model, i)  # the wetted part's arc length from the nose (the fin's: behind a gap)
+        diff = (xb * fl.blasius_mean(U * xb / nu) - xa * fl.blasius_mean(U * xa / nu)) / model.links[i].wetted_m * U
         assert diff == pytest.approx(laminar_factor(model, i) * math.sqrt(U), rel=1e-4)
 
 
@@ -137,7 +133,7 @@ def test_thinning_under_ittc_evaluates_the_line_at_the_slip_speed(srl) -> None:
     plain, extra = float(out["Q_friction"][0]), float(out["Q_boundary_layer_thinning"][0])
     slip = math.sqrt(U**2 + gamma * V**2)
     nu, w = model.water.kinematic_viscosity_m2_s, model.water
-    x = np.cumsum([0.0] + [k.length_m for k in model.links])
+    x = [link_span_m(model, i) for i in range(len(model.links))]  # each link's wetted (x_a, x_b)
 
     def force(speed: float) -> float:  # Σ ½ ρ C P (x_b C_F − x_a C_F)(1 + k) · speed · U  (straight: u = U)
         return -sum(
@@ -146,7 +142,7 @@ def test_thinning_under_ittc_evaluates_the_line_at_the_slip_speed(srl) -> None:
             * w.friction_coefficient
             * perimeter_m(k.section_m)
             * form_factor(model)
-            * (x[i + 1] * fl.ittc57(speed * x[i + 1] / nu) - x[i] * fl.ittc57(speed * x[i] / nu))
+            * (x[i][1] * fl.ittc57(speed * x[i][1] / nu) - x[i][0] * fl.ittc57(speed * x[i][0] / nu))
             * speed
             * U
             for i, k in enumerate(model.links)

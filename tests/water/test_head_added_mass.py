@@ -122,15 +122,18 @@ def test_plate_coefficient_table_and_limits() -> None:
 
 
 def test_fin_reduction_of_srl_and_the_slender_limit() -> None:
-    """srl's fin link 0.073 × 0.20: C_A(2.74) (0.073/0.20) = 0.816 × 0.365 = 0.298; a chord ≫ span → strip."""
-    assert fin_reduction(0.073, 0.20) == pytest.approx(plate_coefficient(0.2 / 0.073) * 0.073 / 0.2, rel=1e-12)
+    """srl's fin plate 0.06 × 0.20: C_A(3.33) (0.06/0.20) = 0.848 × 0.3 = 0.254 (the whole 0.073 m link's:
+    0.816 × 0.365 = 0.298); a chord ≫ span → strip."""
+    assert fin_reduction(0.06, 0.20) == pytest.approx(plate_coefficient(0.2 / 0.06) * 0.06 / 0.2, rel=1e-12)
+    assert fin_reduction(0.06, 0.20) == pytest.approx(0.254, abs=1e-3)
     assert fin_reduction(0.073, 0.20) == pytest.approx(0.298, abs=1e-3)
+    assert load_model("srl_tendon_fish").links[-1].wetted_m == 0.06
     assert fin_reduction(100.0, 0.2) == pytest.approx(1.0, abs=2e-3)
 
 
 def test_fin_term_scales_the_fins_water_and_trailing_edge_mass() -> None:
     model, plain = _srl(("fin_added_mass",)), _srl(())
-    k, last = fin_reduction(0.073, 0.20), len(model.links) - 1
+    k, last = fin_reduction(model.links[-1].wetted_m, 0.20), len(model.links) - 1  # the fin plate, 0.06 × 0.20
     a, b = entrained_water(model, last), entrained_water(plain, last)
     assert a.mass_y == pytest.approx(k * b.mass_y, rel=1e-12) and a.inertia_z == pytest.approx(k * b.inertia_z)
     assert entrained_water(model, 0) == entrained_water(plain, 0)

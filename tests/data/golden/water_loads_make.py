@@ -2,7 +2,8 @@
 
 Generated with the hydro.py of commit 547c415 (before the terms protocol), which the terms must
 reproduce. srl_tendon_fish is taken with the [water] table it had then (quadratic law, typical
-coefficients, no optional term): its bundled file now names the selected term set (issue 20).
+coefficients, no optional term) and its fin link wetted all along (centre 0.0365 m): its bundled
+file now names the selected term set and the fin plate's wetted length (issue 20).
 Usage: ``python water_loads_make.py OUT.npz``.
 """
 
@@ -32,6 +33,7 @@ for name in ["paper_fish", "fish_4link", "srl_tendon_fish", "paper_fish_3d"]:
                 terms=(),
                 extra=(),
             ),
+            links=m.links[:-1] + (dataclasses.replace(m.links[-1], centre_m=(0.0365, 0.0, 0.0), wetted_length_m=None),),
             sha256=m.sha256 + ":547c415",
         )
     dyn = build_dynamics(m)
