@@ -60,7 +60,7 @@ def beside(fn: Callable[[], T], name: str = "symfish-beside") -> Beside[T]:
 
 @contextmanager
 def prompt_switching(seconds: float) -> Iterator[None]:
-    """Within the block, :func:`sys.setswitchinterval` is at most ``seconds``; the interval it had is
+    """Within the block, ``sys.setswitchinterval`` is at most ``seconds``; the interval it had is
     restored after it."""
     before = sys.getswitchinterval()
     sys.setswitchinterval(min(before, seconds))
