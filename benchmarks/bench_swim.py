@@ -23,7 +23,7 @@ with a fresh ``SYMFISH_CACHE`` so they are cold.
   ``helical`` family through the swims' chord fit (every joint moves);
 * ``ore`` — 25×25 and 50×50 grids (TBF 0–2.8 Hz × λ 1.2–2.2 L) of 10 s
   servo-driven swims at a 10 ms step bound (the chosen step is reported:
-  9.1 ms for the paper fish, 2.8 ms for ``fish_4link``), on the local
+  ROS34PW2 at 10 ms for the paper fish, 7.1 ms for ``fish_4link``), on the local
   executor (all cores); target ≤ 5 s for the paper fish's 50×50.
 * ``property`` (only with ``--property N``) — N random planar fish (2–6
   joints, 0.01–2 kg, 0.02–0.3 m, spans 0.01–0.2 m) × every wave family, 10 s
