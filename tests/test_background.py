@@ -8,7 +8,8 @@ import threading
 
 import pytest
 
-from symfish.infra.background import beside, prompt_switching
+from symfish.infra import background
+from symfish.infra.background import a_core_is_idle, beside, in_turn, prompt_switching
 from symfish.infra.errors import SymfishError
 
 
@@ -48,3 +49,36 @@ def test_prompt_switching_shortens_the_interval_in_its_block_and_restores_it():
     with pytest.raises(SymfishError), prompt_switching(before / 5):
         raise SymfishError("inside")
     assert sys.getswitchinterval() == before
+
+
+def test_in_turn_calls_here_and_now_behind_the_same_result_and_discard():
+    calls = []
+    done = in_turn(lambda: calls.append(threading.get_ident()) or "page")
+    assert calls == [threading.get_ident()]  # made before in_turn returned, on this thread
+    assert done.result() == "page"
+
+    def fails():
+        raise SymfishError("in turn")
+
+    failed = in_turn(fails)
+    with pytest.raises(SymfishError, match="in turn"):
+        failed.result()
+    cleaned = []
+    failed.discard(cleaned.append)
+    in_turn(lambda: "page").discard(cleaned.append)
+    assert cleaned == ["page"]
+
+
+@pytest.mark.parametrize(("load", "idle"), [(0.2, True), (1.0, True), (1.3, False), (5.0, False)])
+def test_a_core_is_idle_when_the_load_leaves_one_of_the_cores(monkeypatch, load, idle):
+    monkeypatch.setattr(background.os, "sched_getaffinity", lambda pid: {0, 1}, raising=False)
+    monkeypatch.setattr(background.os, "getloadavg", lambda: (load, 0.0, 0.0))
+    assert a_core_is_idle() is idle
+
+
+def test_no_load_average_means_no_idle_core_assumed(monkeypatch):
+    def unavailable():
+        raise OSError("no load average")
+
+    monkeypatch.setattr(background.os, "getloadavg", unavailable)
+    assert a_core_is_idle() is False

@@ -30,7 +30,7 @@ from symfish.identify.replay import build_replay, replay_case
 from symfish.identify.results import Fit, Prediction
 from symfish.identify.track import run_case, side_by_side
 from symfish.infra.atomic import atomic_write_text
-from symfish.infra.background import beside, prompt_switching
+from symfish.infra.background import a_core_is_idle, beside, in_turn, prompt_switching
 from symfish.infra.errors import BadValue, IdentifyError
 from symfish.infra.labelled import write_netcdf
 from symfish.markers.gait import measured_gait
@@ -148,9 +148,11 @@ def run_identify(
     replay, cases, build_s = load_cases(model, files, fps, scale, head, repair, progress=progress)
     step = _every(PROGRESS_EVERY, progress) if progress else None
     # identify.png's first half (and Matplotlib's import) on a thread of its own beside the fit, whose
-    # replays hold no GIL; each replay gets the GIL back within 1 ms of returning (not 5)
+    # replays hold no GIL, when a core is idle (each replay then gets the GIL back within 1 ms of
+    # returning, not 5); else here, first (on busy cores the two threads' GIL handoffs cost, measured)
+    begin = partial(_begin_page, model, cases, f"{model.name}: identified coefficients")
     with prompt_switching(SWITCH_INTERVAL_S):
-        page = beside(partial(_begin_page, model, cases, f"{model.name}: identified coefficients"), "symfish-plot")
+        page = beside(begin, "symfish-plot") if a_core_is_idle() else in_turn(begin)
         try:
             result = identify(replay, cases, fit, progress=step)
             started = page.result()

@@ -6,31 +6,42 @@ fit's compiled replays run). The caller joins it with :meth:`Beside.result` (the
 its exception re-raised) or, on a path that no longer needs it, :meth:`Beside.discard`. While the
 two share the interpreter, :func:`prompt_switching` shortens the interval after which a thread waiting
 for the GIL makes its holder let go (5 ms by default): a caller coming back from compiled code then
-waits at most that long for the thread beside it, not 5 ms each time.
+waits at most that long for the thread beside it, not 5 ms each time. A thread beside pays only
+when a core is idle (:func:`a_core_is_idle`); :func:`in_turn` makes the same call here and now,
+behind the same ``result`` and ``discard``.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Generic, TypeVar
 
-__all__ = ["Beside", "beside", "prompt_switching"]
+__all__ = ["Beside", "a_core_is_idle", "beside", "in_turn", "prompt_switching"]
 
 T = TypeVar("T")
 
 
 class Beside(Generic[T]):
-    """A call running on its own thread (:func:`beside`)."""
+    """A call running on its own thread (:func:`beside`), or, with ``thread=False``, made here and
+    now (:func:`in_turn`: the same ``result`` and ``discard``)."""
 
-    def __init__(self, fn: Callable[[], T], name: str) -> None:
+    def __init__(self, fn: Callable[[], T], name: str, thread: bool = True) -> None:
         self._fn = fn
         self._value: T | None = None
         self._error: BaseException | None = None
-        self._thread = threading.Thread(target=self._run, name=name)
-        self._thread.start()
+        self._thread = threading.Thread(target=self._run, name=name) if thread else None
+        if self._thread is None:
+            self._run()
+        else:
+            self._thread.start()
+
+    def _join(self) -> None:
+        if self._thread is not None:
+            self._thread.join()
 
     def _run(self) -> None:
         try:
@@ -40,7 +51,7 @@ class Beside(Generic[T]):
 
     def result(self) -> T:
         """Wait for the call; its value, or its exception raised here."""
-        self._thread.join()
+        self._join()
         if self._error is not None:
             raise self._error
         return self._value  # type: ignore[return-value]
@@ -48,7 +59,7 @@ class Beside(Generic[T]):
     def discard(self, cleanup: Callable[[T], None] | None = None) -> None:
         """Wait for the call and drop its result (``cleanup`` on it first, if it succeeded); its
         exception, if any, is dropped too (the caller is already raising one of its own)."""
-        self._thread.join()
+        self._join()
         if self._error is None and cleanup is not None:
             cleanup(self._value)  # type: ignore[arg-type]
 
@@ -56,6 +67,22 @@ class Beside(Generic[T]):
 def beside(fn: Callable[[], T], name: str = "symfish-beside") -> Beside[T]:
     """Start ``fn()`` on a thread of its own now (:class:`Beside`)."""
     return Beside(fn, name)
+
+
+def in_turn(fn: Callable[[], T]) -> Beside[T]:
+    """Call ``fn()`` here and now; its value or exception is kept for ``result`` as :func:`beside`'s is."""
+    return Beside(fn, "", thread=False)
+
+
+def a_core_is_idle() -> bool:
+    """Whether this process's cores had one to spare over the last minute (1-minute load average at
+    most one less than the cores it may run on). A thread beside the caller helps only then: on
+    cores others keep busy the two threads' GIL handoffs cost (the preempted thread holds it)."""
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+    try:
+        return os.getloadavg()[0] <= cores - 1
+    except OSError:  # no load average on this platform
+        return False
 
 
 @contextmanager

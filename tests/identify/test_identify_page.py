@@ -1,6 +1,6 @@
-"""run_identify draws identify.png's first half on a thread of its own beside the fit
-(symfish.identify.plots.begin_fit): the page is the one plot_fit draws on the caller's thread, and a run
-that fails leaves no figure open (nor the GIL's switch interval changed)."""
+"""run_identify draws identify.png's first half (symfish.identify.plots.begin_fit) on a thread of its own
+beside the fit when a core is idle, else in turn: the page is the one plot_fit draws on the caller's
+thread, and a run that fails leaves no figure open (nor the GIL's switch interval changed), either way."""
 
 from __future__ import annotations
 
@@ -45,8 +45,10 @@ def test_the_page_begun_on_another_thread_during_other_work_is_plot_fits_page(pa
     assert _png(halves) == _png(whole)
 
 
-def test_a_failed_fit_leaves_no_figure_open(paper_replay, cases, tmp_path, monkeypatch):
+@pytest.mark.parametrize("idle", [True, False], ids=["page beside the fit", "page in turn"])
+def test_a_failed_fit_leaves_no_figure_open(paper_replay, cases, tmp_path, monkeypatch, idle):
     monkeypatch.setattr(run, "load_cases", lambda *a, **k: (paper_replay, cases, 0.0))
+    monkeypatch.setattr(run, "a_core_is_idle", lambda: idle)
 
     def fails(*a, **k):
         raise IdentifyError("the fit failed")
