@@ -45,7 +45,8 @@ __all__ = ["simd_source", "as_sx", "SIMD_FLAGS", "BLOCK", "UnsupportedOperation"
 #: a sin and a cos of one angle into ``sincos``, which has no SIMD form and blocks
 #: vectorisation; ``-z defs`` turns a missing libmvec symbol into a build error (→ scalar path);
 #: ``-mprefer-vector-width=256``: 4 states per instruction (and libmvec's AVX2 sin/cos) where
-#: ``-march=native`` would tune for 128-bit vectors (GCC 12 takes a 2-core AMD EPYC VM for znver1:
+#: ``-march=native`` would tune for 128-bit vectors (GCC 12 on a 2-core AMD EPYC VM, znver3 per
+#: ``gcc -march=native -Q --help=target``, not znver1 as first written:
 #: the paper fish's RNEA 2.6× faster, 0.137 → 0.052 µs/state, 2026-12-24); on CPUs without AVX it
 #: changes nothing, and GCC already prefers 256 bits on the AVX-512 Xeons of earlier runs
 SIMD_FLAGS = (
