@@ -2,7 +2,8 @@
 
 The extension's DH rows are used when they reproduce the URDF itself: each
 frame i-1 they give has its z axis on joint i's axis, and each link's box
-sits in its DH frame at the extension's ``centre_m`` (within
+sits in its DH frame at the extension's ``centre_m`` (the middle of its
+``length_m`` when a ``wetted_length_m`` puts the water on part of it; within
 :data:`MATCH_TOL`). Then the link tables (frame-bound: extents, centres) apply
 as written. Otherwise (a URDF edited after export) the rows are fitted, the
 frame-bound link data are dropped and :func:`stored_rows` says why.
@@ -53,9 +54,12 @@ def _mismatch(chain: UrdfChain, frames: list[Pose], ext: ModelTables) -> str | N
         ):
             return f"joint {joint.name!r}'s axis"
     for frame, body in zip(frames, chain.bodies, strict=True):
-        centre = ext.links.get(body.name, {}).get("centre_m")
+        table = ext.links.get(body.name, {})
+        centre = table.get("centre_m")
         if body.box is None or centre is None:
             continue
+        if "wetted_length_m" in table and "length_m" in table:  # the box is the whole link's (Link.body_centre_m)
+            centre = [table["length_m"] / 2.0, *centre[1:]]
         box = body.box[0]
         if np.max(np.abs(frame.R - box.R)) > MATCH_TOL or np.linalg.norm(frame.point(centre) - box.p) > MATCH_TOL:
             return f"link {body.name!r}'s box"

@@ -70,7 +70,7 @@ def _body_content(body: ET.Element, link: Link, offset: Pose) -> None:
         name=f"{link.name}_box",
         type="box",
         size=nums(half),
-        pos=nums(offset.point(link.centre_m)),
+        pos=nums(offset.point(link.body_centre_m)),
         quat=nums(quat_of(offset.R)),
         contype="0",
         conaffinity="0",

@@ -86,7 +86,7 @@ def _link(link: Link, offset: Pose, tables: ModelTables) -> ET.Element:
     )
     for tag in ("visual", "collision"):
         shape = ET.SubElement(el, tag)
-        _origin(shape, Pose(offset.R, offset.point(link.centre_m)))
+        _origin(shape, Pose(offset.R, offset.point(link.body_centre_m)))
         ET.SubElement(ET.SubElement(shape, "geometry"), "box", size=nums(box_size(link)))
     el.append(ext_element("link", tables.links[link.name]))
     return el

@@ -98,8 +98,8 @@ class Link:
     depth, for a yaw chain whose frames keep z up) and ``width_m`` its extent
     along the frame's y axis (default ``span_m``: a round section). Added mass
     and normal drag for motion along y use the extent along z, and vice versa.
-    Buoyancy ``ρ g V`` acts at ``buoyancy_centre_m`` (frame i; default the
-    geometric centre ``centre_m``). The water loads act on ``wetted_length_m``
+    Buoyancy ``ρ g V`` acts at ``buoyancy_centre_m`` (frame i; default
+    ``centre_m``, the centre of the part in the water). The water loads act on ``wetted_length_m``
     of the axis centred on ``centre_m`` (default the whole ``length_m``): a link
     that is a short plate on a longer hinge spacing (a segmented tail) or a fin
     behind a gap meets the water only there; the last link's wetted part ends
@@ -122,6 +122,15 @@ class Link:
     def wetted_m(self) -> float:
         """Length (m) of the link's axis that meets the water, centred on ``centre_m``."""
         return self.length_m if self.wetted_length_m is None else self.wetted_length_m
+
+    @property
+    def body_centre_m(self) -> tuple[float, float, float]:
+        """Centre (m, frame i) of the link's own extent ``x ∈ [0, length_m]``, where drawings and exported
+        boxes put it: ``centre_m``, unless a wetted length puts the water on part of the link, then
+        ``(length_m/2, centre_m[1], centre_m[2])``."""
+        if self.wetted_length_m is None:
+            return self.centre_m
+        return (self.length_m / 2.0, self.centre_m[1], self.centre_m[2])
 
     @property
     def section_m(self) -> tuple[float, float]:

@@ -183,8 +183,15 @@ def _link(r: Reader, t: dict, path: str) -> Link:
             r.number(t, "wetted_length_m", path, lo=0.0, hi=100.0, strict_lo=True) if "wetted_length_m" in t else None
         ),
     )
-    _check_wetted(r, link, path)
+    geometry = (f"{path}.length_m", f"{path}.centre_m", f"{path}.wetted_length_m")
+    if not _reported(r, geometry):  # a value the reader refused is reported once, not again here
+        _check_wetted(r, link, path)
     return link
+
+
+def _reported(r: Reader, fields: tuple[str, ...]) -> bool:
+    """Whether a problem has been reported on one of ``fields`` (or an entry of one)."""
+    return any(p.field == f or p.field.startswith(f + "[") for p in r.problems for f in fields)
 
 
 WETTED_TOL_M = 1e-9  #: how far (m) a wetted extent may pass its link's ends (rounding of the file's decimals)
@@ -196,8 +203,6 @@ def _check_wetted(r: Reader, link: Link, path: str) -> None:
     if link.wetted_length_m is None:
         return
     cx, half = link.centre_m[0], link.wetted_length_m / 2.0
-    if not (math.isfinite(cx) and math.isfinite(half) and math.isfinite(link.length_m)):
-        return  # reported where it was read
     if cx - half < -WETTED_TOL_M or cx + half > link.length_m + WETTED_TOL_M:
         r.fail(
             f"{path}.wetted_length_m",
@@ -211,11 +216,13 @@ def _wetted_at_tip(r: Reader, links: list[Link]) -> None:
     """The last link's wetted part reaches the tail tip (its frame origin), where the trailing edge acts."""
     if not links or links[-1].wetted_length_m is None:
         return
-    last = links[-1]
+    last, path = links[-1], f"links[{len(links) - 1}]"
+    if _reported(r, (f"{path}.length_m", f"{path}.centre_m", f"{path}.wetted_length_m")):
+        return  # its wetted part is already reported (or a value it needs)
     rear = last.centre_m[0] - last.wetted_length_m / 2.0
     if abs(rear) > WETTED_TOL_M:
         r.fail(
-            f"links[{len(links) - 1}].wetted_length_m",
+            f"{path}.wetted_length_m",
             last.wetted_length_m,
             f"the last link's wetted part must end at the tail tip: centre_m[0] − wetted_length_m/2 = {rear:g} m, "
             "not 0 (the trailing-edge force acts at the tip)",

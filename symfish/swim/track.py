@@ -47,13 +47,17 @@ class LinkTrack:
 
 
 def link_track(model: FishModel, dyn: Dynamics, result: SwimResult) -> LinkTrack:
-    """The pose of every link at every sample of ``result`` (planar: x, y and heading)."""
+    """The pose of every link at every sample of ``result`` (planar: x, y and heading): the centre of its own
+    extent (:attr:`~symfish.model.Link.body_centre_m`), its length and section."""
     n, nl = len(result.t), len(model.links)
     poses = dyn.functions["link_poses"].map(n)
     _o, rot, _com, centre = (np.asarray(a) for a in poses(result.q.T))
     centre3 = centre.reshape(3, n, nl)
     rot = rot.reshape(3, n, 3 * nl)
     axis_x = rot[:, :, 0::3]  # each link's x axis (3 × N × n)
+    for i, link in enumerate(model.links):  # a wetted part off the link's middle: draw the link's own extent
+        if link.wetted_length_m is not None:
+            centre3[:, :, i] += axis_x[:, :, i] * (link.body_centre_m[0] - link.centre_m[0])
     angle = np.arctan2(axis_x[1], axis_x[0])
     spatial = result.n_base == 6
     return LinkTrack(

@@ -6,8 +6,9 @@ Each link's section has two extents, ``(s_y, s_z) = Link.section_m`` along
 its frame's y and z axes (``span_m`` is ``s_z``; a round section has
 ``s_y = s_z``, the planar models' case). The compiled dynamics
 (:mod:`symfish.compile.functions`) already carry the *ideal-fluid reactive*
-load: each link's entrained water at its geometric centre — added mass
+load: each link's entrained water at its ``centre_m`` — added mass
 ``m_y = Cm · ¼ π ρ s_z² · ℓ`` for motion along y, ``m_z = Cm · ¼ π ρ s_y² · ℓ``
+(ℓ the link's wetted length, ``Link.wetted_m``: the whole link unless its file says)
 along z, none along the axis; the inertia of those strips about z and y
 (``m_y ℓ²/12``, ``m_z ℓ²/12``) and, for a non-round (elliptic) section, the
 roll added inertia ``Cm π ρ (a² − b²)²/8 · ℓ`` (:func:`symfish.derive.params.entrained_water`).

@@ -3,7 +3,7 @@
 A term has a ``name``, the coefficients it ``owns`` (records of
 :mod:`symfish.water.records`, by name) and what it adds to one link, written
 once in the link's own geometry — its axes ``(τ, e_y, e_z)``, the velocity of
-its geometric centre and the rate of its axis (:class:`LinkMotion`). Those
+the centre of its wetted part (``centre_m``) and the rate of its axis (:class:`LinkMotion`). Those
 vectors are world columns in the world-frame pass and constants in the
 link-frame pass; the term does not know which. What it adds is one of:
 
@@ -65,7 +65,7 @@ __all__ = [
 @dataclass(frozen=True)
 class LinkMotion:
     """Link ``index`` seen by a term: axes ``frame = (τ, e_y, e_z)`` (τ headward), the velocity
-    ``vc`` of its geometric centre (m/s) and the rate ``dtau`` of τ (1/s); ``roll_rate`` ω_x (rad/s)
+    ``vc`` of its wetted part's centre ``centre_m`` (m/s) and the rate ``dtau`` of τ (1/s); ``roll_rate`` ω_x (rad/s)
     for a non-round section (None for a round one)."""
 
     index: int
@@ -170,7 +170,7 @@ def trailing_edge_masses(model: FishModel) -> tuple[float, float]:
 
 def fin_reductions(model: FishModel) -> tuple[float, float]:
     """The ``fin_added_mass`` term's factors on the fin's added mass along y and z (1, 1 without the term):
-    the plate of the last link's length and span over strip theory (:func:`symfish.water.lamb.fin_reduction`)."""
+    the plate of the last link's wetted length and span over strip theory (:func:`symfish.water.lamb.fin_reduction`)."""
     if "fin_added_mass" not in model.water.terms:
         return 1.0, 1.0
     link = model.links[-1]

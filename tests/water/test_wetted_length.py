@@ -111,12 +111,51 @@ def _text(**link5: object) -> dict:
 def test_reader_takes_the_wetted_length_and_refuses_one_off_the_link_or_short_of_the_tip() -> None:
     m = parse_model(_text(wetted_length_m=0.06, centre_m=[0.03, 0.0, 0.0]))
     assert m.links[5].wetted_m == 0.06 and m.links[4].wetted_m == m.links[4].length_m
-    with pytest.raises(ModelError) as err:  # 0.04 ± 0.05 passes the tip (x = 0)
-        parse_model(_text(wetted_length_m=0.10, centre_m=[0.04, 0.0, 0.0]))
-    assert "links[5].wetted_length_m" in str(err.value) and "0.1" in str(err.value) and "length_m" in str(err.value)
-    with pytest.raises(ModelError) as err:  # on the link, but the fin would end 0.01 m ahead of the tip
-        parse_model(_text(wetted_length_m=0.04, centre_m=[0.03, 0.0, 0.0]))
-    assert "tail tip" in str(err.value) and "links[5].wetted_length_m" in str(err.value)
-    with pytest.raises(ModelError) as err:
-        parse_model(_text(wetted_length_m=-0.01))
-    assert "links[5].wetted_length_m" in str(err.value)
+    cases = [
+        # 0.04 ± 0.05 passes the tip (x = 0): off the link, reported once (not again by the tip rule)
+        ({"wetted_length_m": 0.10, "centre_m": [0.04, 0.0, 0.0]}, ("0.1", "must lie on the link", "length_m = 0.073")),
+        # on the link, but the fin would end 0.01 m ahead of the tip
+        ({"wetted_length_m": 0.04, "centre_m": [0.03, 0.0, 0.0]}, ("0.04", "tail tip", "= 0.01 m")),
+        # the reader's own refusal, and nothing more about a value the user never wrote
+        ({"wetted_length_m": -0.01}, ("-0.01", "in (0, 100]")),
+        ({"wetted_length_m": 0.06, "centre_m": [0.03, "x", 0.0]}, ("links[5].centre_m",)),
+    ]
+    for changes, words in cases:
+        with pytest.raises(ModelError) as err:
+            parse_model(_text(**changes))
+        assert len(err.value.problems) == 1, err.value.problems
+        text = str(err.value.problems[0])
+        assert all(w in text for w in words), text
+        assert "links[5]." in text
+
+
+def test_bundled_fin_plate_spans_its_last_0_06_m_and_its_link_is_drawn_whole() -> None:
+    """srl_tendon_fish's fin: wetted over 0.491–0.551 m of arc (the link's 0.478–0.551 m: 0.013 m unwetted
+    behind the last hinge), its link drawn and exported over the whole 0.073 m."""
+    model = load_model("srl_tendon_fish")
+    xa, xb = link_span_m(model, 5)
+    assert (xa, xb) == pytest.approx((0.491, 0.551), abs=1e-12)
+    fin = model.links[5]
+    assert fin.body_centre_m == (0.0365, 0.0, 0.0) and fin.centre_m == (0.03, 0.0, 0.0)
+    assert all(link.body_centre_m == link.centre_m for link in model.links[:5])
+
+
+def test_cross_flow_drag_of_a_translating_link_scales_with_its_wetted_length(srl) -> None:
+    """The whole fish sliding sideways at V (no rotation, no axial speed): each link's cross-flow drag is
+    ``−½ ρ Cd s |V| V ℓ_wetted`` — a third of a link wetted over a third of it."""
+    model, dyn = srl
+    plain = dataclasses.replace(model, water=dataclasses.replace(model.water, terms=()), sha256=f"{model.sha256}:p")
+    short = _with_links(plain, "wetted=1/3 drag", **{"2": {"wetted_length_m": plain.links[2].length_m / 3.0}})
+    opts = HydroOptions(trailing_edge=False, friction=False, eps_m_s=1e-9)
+    V = 0.2
+    dq = np.zeros(dyn.n_q)
+    dq[1] = V
+    q = np.zeros(dyn.n_q)
+    full, part = (float(np.array(build_hydro(m, dyn, opts)(q, dq)).ravel()[1]) for m in (plain, short))
+    w = plain.water
+    per_length = -0.5 * w.density_kg_m3 * w.drag_coefficient * plain.links[2].span_m * V * V
+    assert full - part == pytest.approx(per_length * plain.links[2].length_m * 2.0 / 3.0, rel=1e-9)
+    assert full == pytest.approx(
+        sum(-0.5 * w.density_kg_m3 * w.drag_coefficient * k.span_m * V * V * k.wetted_m for k in plain.links),
+        rel=1e-9,
+    )
