@@ -21,6 +21,8 @@ with a fresh ``SYMFISH_CACHE`` so they are cold.
   ``rollout`` of the same fish on a free joint with the same joint motion;
   ``wave="hand"`` that wave, ``wave="helical"`` the registered right-handed
   ``helical`` family through the swims' chord fit (every joint moves);
+* ``swim3d_torque_ratio`` — the same two swims' torque / prescribed ratio by thread CPU
+  time, best of 9 alternated in one process (:func:`torque_ratio`); issue 22's floor ≤ 1.2;
 * ``ore`` — 25×25 and 50×50 grids (TBF 0–2.8 Hz × λ 1.2–2.2 L) of 10 s
   servo-driven swims at a 10 ms step bound (the chosen step is reported:
   ROS34PW2 at 10 ms for the paper fish, 7.1 ms for ``fish_4link``), on the local
@@ -171,10 +173,10 @@ def bench_swims_3d(wave: str = "hand") -> float:
     motion, p = motion_3d(), np.array([0.3, 1.1])
     if wave == "helical":
         motion, p = helical_motion(model)
-    walls = {}
+    walls, systems = {}, {}
     for mode in ("prescribed", "torque"):
         t0 = time.perf_counter()
-        system = compose_swim(SwimSpec(model, dyn, motion, mode=mode))
+        system = systems[mode] = compose_swim(SwimSpec(model, dyn, motion, mode=mode))
         build_s = time.perf_counter() - t0
         r, walls[mode], fields = timed_swim(system, p, build_s)
         emit(
@@ -187,6 +189,7 @@ def bench_swims_3d(wave: str = "hand") -> float:
             mean_velocity_m_s=[round(float(v), 4) for v in r.mean_velocity(30.0)],
             pitch_roll_range_deg=[round(float(np.degrees(np.ptp(r.q[:, k]))), 2) for k in (4, 5)],
         )
+    torque_ratio(systems, p, wave)
     try:
         from symfish.reference.mujoco import mujoco_swim
     except ImportError:
@@ -207,6 +210,34 @@ def bench_swims_3d(wave: str = "hand") -> float:
         target_speedup=5.0,
     )
     return walls["prescribed"]
+
+
+def torque_ratio(systems: dict, p: np.ndarray, wave: str, repeats: int = 9) -> None:
+    """``swim3d_torque_ratio``: the torque swim's 60 s over the prescribed one's, each the best
+    thread CPU time of ``repeats`` compiled rollouts, the two modes alternated in this process (the
+    2 cores are shared: another process's load lengthens wall time, not this thread's CPU, and
+    both modes see the same spells); issue 22's floor ≤ 1.2."""
+    cpu: dict[str, list[float]] = {mode: [] for mode in systems}
+    load = os.getloadavg()[0]
+    for _ in range(repeats):
+        for mode, system in systems.items():
+            t0 = time.thread_time()
+            simulate(system, p, 60.0)
+            cpu[mode].append(time.thread_time() - t0)
+    low = {mode: min(v) for mode, v in cpu.items()}
+    emit(
+        bench="swim3d_torque_ratio",
+        model=systems["torque"].model_name,
+        wave=wave,
+        repeats=repeats,
+        prescribed_cpu_s=round(low["prescribed"], 4),
+        torque_cpu_s=round(low["torque"], 4),
+        ratio=round(low["torque"] / low["prescribed"], 3),
+        median_ratio=round(float(np.median(cpu["torque"]) / np.median(cpu["prescribed"])), 3),
+        target_ratio=1.2,
+        load_start=round(load, 2),
+        load_end=round(os.getloadavg()[0], 2),
+    )
 
 
 def bench_ore(model: str) -> None:

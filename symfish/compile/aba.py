@@ -7,6 +7,17 @@ returns the accelerations ``u̇`` that the head-frame equations
 ``D(q₀) u̇ + b(q_j, u, up, w) = (0, τ) + f_u`` give, in O(n) and without
 forming ``D(q₀)``. The links' constant spatial inertias carry their entrained
 water, so added mass is in the articulated inertias exactly as in ``D``.
+
+A DH joint's motion transform factors as ``X = X_c X_z(θ)``: a constant ``X_c``
+(``Rₓ(α)`` and the offset ``(a, 0, d)``, mostly zeros and ±1 at α a multiple of π/2) after
+a turn about z by the joint angle. The backward pass carries each articulated
+inertia to the parent as ``X_zᵀ (X_cᵀ I X_c) X_z`` (the constant product over its
+nonzeros, then rows and columns (0, 1) and (3, 4) turned, the symmetric 2×2 blocks
+by the double angle) instead of the dense ``Xᵀ I X``, and forces and accelerations
+through the same factors; each joint's ``1/d`` and the base's LDLᵀ solve take
+one division per pivot (:func:`symfish.swim.ldl.spd_solve` with ``reciprocal``).
+On paper_fish_3d after ``casadi.cse``: 1 749 instructions instead of 2 016, 9 divisions
+instead of 40; the same accelerations to rounding.
 """
 
 from __future__ import annotations
@@ -16,15 +27,19 @@ from collections.abc import Sequence
 import casadi as ca
 import numpy as np
 
-from symfish.compile.spatial_algebra import DHRow, LinkBody, _body_force, _dh_joints, _motion_cross, _to_child
+from symfish.compile.spatial_algebra import (
+    DHRow,
+    LinkBody,
+    _body_force,
+    _dh_joints,
+    _motion_cross,
+    _sincos,
+    _to_child,
+)
 from symfish.infra.errors import DerivationError
-from symfish.swim.ldl import spd_solve
+from symfish.swim.ldl import _reciprocal, spd_solve
 
 __all__ = ["aba_body_chain"]
-
-
-def _skew(p: ca.SX) -> ca.SX:
-    return ca.vertcat(ca.horzcat(0, -p[2], p[1]), ca.horzcat(p[2], 0, -p[0]), ca.horzcat(-p[1], p[0], 0))
 
 
 def _symmetric(entry) -> ca.SX:  # noqa: ANN001 - (i, j) → SX
@@ -34,6 +49,71 @@ def _symmetric(entry) -> ca.SX:  # noqa: ANN001 - (i, j) → SX
         for j in range(i, 6):
             M[i, j] = M[j, i] = entry(i, j)
     return M
+
+
+def _fixed_transform(a: float, d: float, alpha: float) -> np.ndarray:
+    """The constant factor ``X_c`` of a DH joint's motion transform ``X = X_c X_z(θ)``:
+    ``X_c = [[Rₓ(α)ᵀ, 0], [−Rₓ(α)ᵀ [p_c]×, Rₓ(α)ᵀ]]`` at ``p_c = (a, 0, d)``, ``X_z(θ) = diag(R_z(θ)ᵀ, R_z(θ)ᵀ)``
+    (``R = R_z Rₓ``, ``p = R_z p_c``)."""
+    sa, cal = _sincos(alpha)
+    RxT = np.array([[1.0, 0.0, 0.0], [0.0, cal, -sa], [0.0, sa, cal]]).T
+    pc = np.array([a, 0.0, d])
+    skew = np.array([[0.0, -pc[2], pc[1]], [pc[2], 0.0, -pc[0]], [-pc[1], pc[0], 0.0]])
+    return np.block([[RxT, np.zeros((3, 3))], [-RxT @ skew, RxT]])
+
+
+def _congruence(M: ca.SX, X: np.ndarray) -> ca.SX:
+    """``Xᵀ M X`` of a symmetric ``M`` and a constant ``X``, over ``X``'s nonzeros (each entry once)."""
+    cols = [[(r, float(X[r, j])) for r in range(6) if X[r, j] != 0.0] for j in range(6)]
+
+    def times(c: float, e: ca.SX) -> ca.SX:
+        return e if c == 1.0 else -e if c == -1.0 else c * e
+
+    def col(j: int) -> list:
+        return [_sum([times(c, M[a, r]) for r, c in cols[j]]) for a in range(6)]
+
+    B = [col(j) for j in range(6)]
+    return _symmetric(lambda i, j: _sum([times(c, B[j][r]) for r, c in cols[i]]))
+
+
+def _sum(terms: list) -> ca.SX:
+    out = terms[0] if terms else ca.SX(0)
+    for e in terms[1:]:
+        out = out + e
+    return out
+
+
+def _turned(M: ca.SX, c: ca.SX, s: ca.SX) -> ca.SX:
+    """``X_zᵀ M X_z`` of a symmetric ``M`` (:func:`_fixed_transform`): ``diag(R_z, R_z) M diag(R_z, R_z)ᵀ``,
+    ``R_z = [[c, −s, 0], [s, c, 0], [0, 0, 1]]``: rows and columns (0, 1) and (3, 4) turned, the
+    symmetric 2×2 blocks by the double angle (``c₂ = c² − s²``, ``s₂ = 2cs``)."""
+    out = ca.SX(M)
+    c2, s2 = c * c - s * s, 2 * (c * s)
+    for i in (0, 3):  # R M Rᵀ of [[m00, m01], [m01, m11]]
+        m00, m01, m11 = M[i, i], M[i, i + 1], M[i + 1, i + 1]
+        h, g = 0.5 * (m00 + m11), 0.5 * (m00 - m11)
+        e = g * c2 - m01 * s2
+        out[i, i], out[i + 1, i + 1] = h + e, h - e
+        out[i, i + 1] = out[i + 1, i] = g * s2 + m01 * c2
+    for i, j in ((0, 2), (0, 5), (3, 2), (3, 5)):  # R m of a column beside a pair
+        a, b = c * M[i, j] - s * M[i + 1, j], s * M[i, j] + c * M[i + 1, j]
+        out[i, j] = out[j, i] = a
+        out[i + 1, j] = out[j, i + 1] = b
+    A = [[c * M[0, 3] - s * M[1, 3], c * M[0, 4] - s * M[1, 4]], [s * M[0, 3] + c * M[1, 3], s * M[0, 4] + c * M[1, 4]]]
+    for r in range(2):  # (R A) Rᵀ of the pairs' cross block
+        out[r, 3] = out[3, r] = A[r][0] * c - A[r][1] * s
+        out[r, 4] = out[4, r] = A[r][0] * s + A[r][1] * c
+    return out
+
+
+def _turned_force(f: ca.SX, c: ca.SX, s: ca.SX) -> ca.SX:
+    """``X_zᵀ f = diag(R_z, R_z) f`` (:func:`_turned`)."""
+    return ca.vertcat(c * f[0] - s * f[1], s * f[0] + c * f[1], f[2], c * f[3] - s * f[4], s * f[3] + c * f[4], f[5])
+
+
+def _turned_motion(m: ca.SX, c: ca.SX, s: ca.SX) -> ca.SX:
+    """``X_z m = diag(R_zᵀ, R_zᵀ) m``."""
+    return ca.vertcat(c * m[0] + s * m[1], c * m[1] - s * m[0], m[2], c * m[3] + s * m[4], c * m[4] - s * m[3], m[5])
 
 
 def _twist(x: ca.SX) -> ca.SX:
@@ -60,6 +140,9 @@ def aba_body_chain(dh: Sequence[DHRow], bodies: Sequence[LinkBody], name: str = 
         (b.spatial_inertia, np.array(b.com_m), b.weight_N, np.array(b.buoyancy_offset_m), b.buoyancy_N) for b in bodies
     ]
     joints = _dh_joints(dh, qj)
+    fixed = [_fixed_transform(a, d_, alpha) for _theta0, d_, a, alpha in dh]
+    Xc = [ca.DM(ca.sparsify(ca.DM(X))) for X in fixed]
+    turns = [(R[0, 0], R[1, 0]) for R, _p, _S in joints]  # R_z(θ)'s (cos θ, sin θ): R = R_z Rₓ(α)
     v, ups, cs, ps = [_twist(u)], [up], [None], []
     for k, (R, p, S) in enumerate(joints):
         vS = ca.SX(ca.DM(S)) * u[6 + k]
@@ -69,26 +152,24 @@ def aba_body_chain(dh: Sequence[DHRow], bodies: Sequence[LinkBody], name: str = 
     ps = [_body_force(carried[i], v[i], ca.SX.zeros(6), ups[i]) - w[:, i] for i in range(nj + 1)]
     ps[0] = ps[0] - _twist(fu[:6])
     IA = [ca.SX(ca.DM(c[0])) for c in carried]
-    U, d, uu = [None] * nj, [None] * nj, [None] * nj
+    U, d, rd, uu = [None] * nj, [None] * nj, [None] * nj, [None] * nj
     for k in range(nj - 1, -1, -1):
-        R, p, S = joints[k]
-        Sx = ca.SX(ca.DM(S))
+        Sx = ca.SX(ca.DM(joints[k][2]))
         I = IA[k + 1]
         U[k] = I @ Sx
         d[k] = ca.dot(Sx, U[k])
         uu[k] = tau[k] + fu[6 + k] - ca.dot(Sx, ps[k + 1])
-        Ud = U[k] / d[k]
+        rd[k] = _reciprocal(d[k])
+        Ud = U[k] * rd[k]
         Ia = _symmetric(lambda i, j: I[i, j] - U[k][i] * Ud[j])  # noqa: B023
         pa = ps[k + 1] + Ia @ cs[k + 1] + Ud * uu[k]
-        Tm = ca.vertcat(ca.horzcat(R.T, ca.SX.zeros(3, 3)), ca.horzcat(-R.T @ _skew(p), R.T))
-        B = Ia @ Tm
-        IA[k] = IA[k] + _symmetric(lambda i, j: ca.dot(Tm[:, i], B[:, j]))  # noqa: B023
-        ps[k] = ps[k] + Tm.T @ pa
-    a0 = a = spd_solve(IA[0], -ps[0])
+        IA[k] = IA[k] + _turned(_congruence(Ia, fixed[k]), *turns[k])
+        ps[k] = ps[k] + _turned_force(Xc[k].T @ pa, *turns[k])
+    a0 = a = spd_solve(IA[0], -ps[0], reciprocal=True)
     ddq = []
-    for k, (R, p, S) in enumerate(joints):
-        a = _to_child(R, p, a) + cs[k + 1]
-        ddq.append((uu[k] - ca.dot(U[k], a)) / d[k])
+    for k, (_R, _p, S) in enumerate(joints):
+        a = Xc[k] @ _turned_motion(a, *turns[k]) + cs[k + 1]
+        ddq.append((uu[k] - ca.dot(U[k], a)) * rd[k])
         a = a + ca.SX(ca.DM(S)) * ddq[-1]
     du = ca.vertcat(a0[3], a0[4], a0[5], a0[2], a0[1], a0[0], *ddq)
     return ca.Function(name, [qj, u, tau, up, w, fu], [du], ["qj", "u", "tau", "up", "w", "f_u"], ["du"])
