@@ -37,6 +37,7 @@ from typing import TypeVar
 import numpy as np
 
 from symfish.identify.cases import N_START, Replay, ReplayCase
+from symfish.infra.background import usable_cores
 from symfish.infra.errors import SimulationError
 from symfish.markers.summary import HeadTrack, track_speed
 
@@ -120,7 +121,7 @@ if hasattr(os, "register_at_fork"):  # a forked worker (LocalExecutor) has none 
 
 
 def _workers() -> int:
-    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+    return usable_cores()
 
 
 def side_by_side(calls: Sequence[Callable[[], T]]) -> list[T]:

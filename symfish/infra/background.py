@@ -20,7 +20,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Generic, TypeVar
 
-__all__ = ["Beside", "a_core_is_idle", "beside", "in_turn", "prompt_switching"]
+__all__ = ["Beside", "a_core_is_idle", "beside", "in_turn", "prompt_switching", "usable_cores"]
 
 T = TypeVar("T")
 
@@ -74,13 +74,17 @@ def in_turn(fn: Callable[[], T]) -> Beside[T]:
     return Beside(fn, "", thread=False)
 
 
+def usable_cores() -> int:
+    """The cores this process may run on (its CPU affinity where the platform has one)."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
 def a_core_is_idle() -> bool:
     """Whether this process's cores had one to spare over the last minute (1-minute load average at
     most one less than the cores it may run on). A thread beside the caller helps only then: on
     cores others keep busy the two threads' GIL handoffs cost (the preempted thread holds it)."""
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
     try:
-        return os.getloadavg()[0] <= cores - 1
+        return os.getloadavg()[0] <= usable_cores() - 1
     except OSError:  # no load average on this platform
         return False
 
