@@ -19,27 +19,40 @@ __all__ = ["ldl_factor", "ldl_solve", "spd_solve"]
 
 def ldl_factor(A: ca.SX, reciprocal: bool = False) -> tuple[list[list], list]:
     """Unrolled LDLᵀ of a symmetric positive-definite A: (unit lower L by rows, diagonal d)."""
+    Lm, d, _r = _factor(A, reciprocal)
+    return Lm, d
+
+
+def _factor(A: ca.SX, reciprocal: bool) -> tuple[list[list], list, list | None]:
+    """:func:`ldl_factor`'s (L, d) and, with ``reciprocal``, the diagonal's reciprocals it divided by."""
     n = A.shape[0]
     Lm: list[list] = [[None] * n for _ in range(n)]
     d: list = [None] * n
+    r: list | None = [None] * n if reciprocal else None
     for j in range(n):
         d[j] = A[j, j] - sum((Lm[j][k] ** 2 * d[k] for k in range(j)), ca.SX(0))
-        r = _reciprocal(d[j]) if reciprocal else None  # one division per column
+        if r is not None:
+            r[j] = _reciprocal(d[j])  # one division per column
         for i in range(j + 1, n):
             acc = sum((Lm[i][k] * Lm[j][k] * d[k] for k in range(j)), ca.SX(0))
-            Lm[i][j] = (A[i, j] - acc) * r if reciprocal else (A[i, j] - acc) / d[j]
-    return Lm, d
+            Lm[i][j] = (A[i, j] - acc) * r[j] if r is not None else (A[i, j] - acc) / d[j]
+    return Lm, d, r
 
 
 def ldl_solve(Lm: list[list], d: list, b: ca.SX, reciprocal: bool = False) -> ca.SX:
     """``A⁻¹ b`` from :func:`ldl_factor`'s factors (forward, diagonal, backward)."""
+    return _solve(Lm, d, [_reciprocal(v) for v in d] if reciprocal else None, b)
+
+
+def _solve(Lm: list[list], d: list, r: list | None, b: ca.SX) -> ca.SX:
+    """:func:`ldl_solve` with the diagonal's reciprocals ``r`` given (None: divide by ``d``)."""
     n = len(d)
     z: list = [None] * n
     for i in range(n):
         z[i] = b[i] - sum((Lm[i][k] * z[k] for k in range(i)), ca.SX(0))
     x: list = [None] * n
     for i in reversed(range(n)):
-        zd = z[i] * _reciprocal(d[i]) if reciprocal else z[i] / d[i]
+        zd = z[i] * r[i] if r is not None else z[i] / d[i]
         x[i] = zd - sum((Lm[k][i] * x[k] for k in range(i + 1, n)), ca.SX(0))
     return ca.vertcat(*x)
 
@@ -56,4 +69,4 @@ def spd_solve(A: ca.SX, b: ca.SX, reciprocal: bool = False) -> ca.SX:
     ~n³/6 + n² operations instead of the ~2n³ of a symbolic QR; D (the mass
     matrix with added mass) is SPD at every configuration.
     """
-    return ldl_solve(*ldl_factor(A, reciprocal), b, reciprocal)
+    return _solve(*_factor(A, reciprocal), b)  # the solve takes the factor's reciprocals
