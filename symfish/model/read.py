@@ -183,15 +183,9 @@ def _link(r: Reader, t: dict, path: str) -> Link:
             r.number(t, "wetted_length_m", path, lo=0.0, hi=100.0, strict_lo=True) if "wetted_length_m" in t else None
         ),
     )
-    geometry = (f"{path}.length_m", f"{path}.centre_m", f"{path}.wetted_length_m")
-    if not _reported(r, geometry):  # a value the reader refused is reported once, not again here
-        _check_wetted(r, link, path)
+    if not r.reported(f"{path}.length_m", f"{path}.centre_m", f"{path}.wetted_length_m"):
+        _check_wetted(r, link, path)  # a value the reader refused is reported once, not again here
     return link
-
-
-def _reported(r: Reader, fields: tuple[str, ...]) -> bool:
-    """Whether a problem has been reported on one of ``fields`` (or an entry of one)."""
-    return any(p.field == f or p.field.startswith(f + "[") for p in r.problems for f in fields)
 
 
 WETTED_TOL_M = 1e-9  #: how far (m) a wetted extent may pass its link's ends (rounding of the file's decimals)
@@ -217,7 +211,7 @@ def _wetted_at_tip(r: Reader, links: list[Link]) -> None:
     if not links or links[-1].wetted_length_m is None:
         return
     last, path = links[-1], f"links[{len(links) - 1}]"
-    if _reported(r, (f"{path}.length_m", f"{path}.centre_m", f"{path}.wetted_length_m")):
+    if r.reported(f"{path}.length_m", f"{path}.centre_m", f"{path}.wetted_length_m"):
         return  # its wetted part is already reported (or a value it needs)
     rear = last.centre_m[0] - last.wetted_length_m / 2.0
     if abs(rear) > WETTED_TOL_M:

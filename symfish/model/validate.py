@@ -32,6 +32,10 @@ class Reader:
         """Record one problem."""
         self.problems.append(BadValue(field, value, allowed, self.file))
 
+    def reported(self, *fields: str) -> bool:
+        """Whether a problem is already reported on one of ``fields`` (or an entry of one, ``field[i]``)."""
+        return any(p.field == f or p.field.startswith(f + "[") for p in self.problems for f in fields)
+
     def table(self, data: Any, key: str, path: str, required: bool = True) -> dict:
         """A sub-table; ``{}`` when missing or not a table."""
         if not isinstance(data, Mapping):
