@@ -82,3 +82,12 @@ def test_no_load_average_means_no_idle_core_assumed(monkeypatch):
 
     monkeypatch.setattr(background.os, "getloadavg", unavailable)
     assert a_core_is_idle() is False
+
+
+def test_the_local_pool_counts_the_cores_this_process_may_run_on(monkeypatch):
+    from symfish.infra.executor import LocalExecutor
+
+    monkeypatch.setattr(background.os, "sched_getaffinity", lambda pid: {3}, raising=False)
+    assert background.usable_cores() == 1
+    assert LocalExecutor().workers == 1  # not os.cpu_count(): a pool wider than the affinity only queues
+    assert LocalExecutor(4).workers == 4  # an explicit width is kept

@@ -31,7 +31,6 @@ files it wrote. Every one runs on the demo's model:
 from __future__ import annotations
 
 import math
-import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -40,6 +39,7 @@ from pathlib import Path
 from symfish.data import FISHSIM_RECORDINGS, data_path
 from symfish.demo.beside import Recording, replay, start_beside
 from symfish.demo.io import DemoIO, DemoOptions, PlainIO
+from symfish.infra.background import usable_cores
 from symfish.infra.errors import SymfishError
 from symfish.model.read import load_model
 from symfish.resources import scenario_path
@@ -350,7 +350,7 @@ def run_demo(
     t0 = time.perf_counter()
     order = list(STAGES if stages is None else stages)
     if beside is None:
-        beside = BESIDE if (os.cpu_count() or 1) >= 2 else ()
+        beside = BESIDE if usable_cores() >= 2 else ()
     futures, pool = start_beside([s for s in order if s in beside], options)
     outcomes = []
     try:

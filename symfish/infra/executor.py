@@ -3,7 +3,8 @@
 An executor maps a picklable top-level function over a list of items and
 returns the results in order:
 
-* :class:`LocalExecutor` — a process pool with one worker per core by default
+* :class:`LocalExecutor` — a process pool with one worker per core this process may run on
+  (:func:`~symfish.infra.background.usable_cores`) by default
   (``workers=1`` runs inline, no subprocess). On Linux the workers are
   forked, so whatever the parent already built (compiled CasADi functions,
   loaded shared libraries) is reused without rebuilding; CasADi calls hold
@@ -19,12 +20,12 @@ returns the results in order:
 from __future__ import annotations
 
 import multiprocessing as mp
-import os
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any, Protocol
 
+from symfish.infra.background import usable_cores
 from symfish.infra.errors import MissingBackendError, SymfishError
 
 __all__ = ["Executor", "ExecutorError", "LocalExecutor", "DaskExecutor", "get_executor"]
@@ -49,10 +50,10 @@ class Executor(Protocol):
 
 
 class LocalExecutor:
-    """A process pool on this machine (``workers`` default: all cores)."""
+    """A process pool on this machine (``workers`` default: the cores this process may run on)."""
 
     def __init__(self, workers: int | None = None) -> None:
-        self.workers = max(1, int(workers or os.cpu_count() or 1))
+        self.workers = max(1, int(workers or usable_cores()))
 
     def imap(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> Iterator[Any]:
         """Run ``fn`` over ``items`` in up to ``workers`` processes, yielding in order."""
