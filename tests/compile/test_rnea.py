@@ -21,77 +21,15 @@ import pytest
 from symfish.compile.build import build_dynamics
 from symfish.compile.rnea import build_rnea, spatial_inertia
 from symfish.model import FishModel, load_model, parse_model
+from tests.helpers.derive import chain_table
 
 RTOL = 1e-10
 N_STATES = 40
-_UPPER = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))  # Ixx Iyy Izz Ixy Ixz Iyz
 
 
 def _spatial_chain(n: int, base: str, seed: int) -> FishModel:
-    """A random valid n-joint chain with a general DH geometry."""
-    rng = np.random.default_rng(seed)
-    links, joints = [], []
-    for i in range(n + 1):
-        sx, sy, sz = rng.uniform(2e-5, 5e-4, size=3)
-        Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
-        inertia = Q @ np.diag([sy + sz, sx + sz, sx + sy]) @ Q.T
-        links.append(
-            {
-                "name": f"link{i}",
-                "mass_kg": float(rng.uniform(0.05, 0.5)),
-                "com_m": rng.uniform(-0.08, 0.08, 3).tolist(),
-                "inertia_kg_m2": [float(inertia[r, c]) for r, c in _UPPER],
-                "length_m": float(rng.uniform(0.05, 0.2)),
-                "centre_m": rng.uniform(-0.08, 0.08, 3).tolist(),
-                "span_m": float(rng.uniform(0.02, 0.1)),
-                "volume_m3": float(rng.uniform(0.5e-4, 4e-4)),
-                "width_m": float(rng.uniform(0.01, 0.1)),  # a non-round section: anisotropic water
-            }
-        )
-    for i in range(n):
-        joints.append(
-            {
-                "name": f"joint{i + 1}",
-                "servo": "S",
-                "theta_offset_rad": float(rng.uniform(-1, 1)),
-                "d_m": float(rng.uniform(-0.05, 0.05)),
-                "a_m": float(-rng.uniform(0.05, 0.2)),
-                "alpha_rad": float(rng.uniform(-1.5, 1.5)),
-                "angle_min_rad": -0.9,
-                "angle_max_rad": 0.9,
-                "calibration": {
-                    "neutral_us": 1500,
-                    "us_per_rad": 572.96,
-                    "direction": 1,
-                    "min_us": 900,
-                    "max_us": 2100,
-                    "deadband_us": 3,
-                },
-            }
-        )
-    return parse_model(
-        {
-            "model": {"name": f"rnea_chain{n}_{base}_{seed}", "base": base},
-            "water": {
-                "density_kg_m3": 1000.0,
-                "gravity_m_s2": 9.81,
-                "added_mass_coefficient": 1.0,
-                "drag_coefficient": 1.5,
-                "friction_coefficient": 0.02,
-            },
-            "servos": {
-                "S": {
-                    "stall_torque_N_m": 1.1,
-                    "no_load_speed_rad_s": 5.2,
-                    "voltage_V": 6.0,
-                    "mass_kg": 0.06,
-                    "torque_limit_fraction": 0.5,
-                }
-            },
-            "links": links,
-            "joints": joints,
-        }
-    )
+    """A random valid n-joint chain with a general DH geometry and non-round sections."""
+    return parse_model(chain_table(n, base, seed, widths=True))
 
 
 def _states(nq: int, seed: int, count: int = N_STATES):

@@ -17,22 +17,7 @@ import numpy as np
 from symfish.compile.functions import Dynamics, compile_dynamics
 from symfish.derive import SymbolicDynamics, derive_dynamics
 from symfish.model import FishModel, parse_model
-
-_SERVO = {
-    "stall_torque_N_m": 1.108,
-    "no_load_speed_rad_s": 5.24,
-    "voltage_V": 6.0,
-    "mass_kg": 0.061,
-    "torque_limit_fraction": 0.5,
-}
-_CALIBRATION = {
-    "neutral_us": 1500,
-    "us_per_rad": 572.96,
-    "direction": 1,
-    "min_us": 900,
-    "max_us": 2100,
-    "deadband_us": 3,
-}
+from tests.helpers.fishgen import CALIBRATION, SERVO
 
 
 def random_inertia(rng: np.random.Generator) -> list[float]:
@@ -56,12 +41,13 @@ def random_inertia(rng: np.random.Generator) -> list[float]:
     ]
 
 
-def chain_table(n: int, base: str = "planar", seed: int = 0, spatial_dh: bool = True) -> dict:
+def chain_table(n: int, base: str = "planar", seed: int = 0, spatial_dh: bool = True, widths: bool = False) -> dict:
     """The parsed-TOML table of a random n-joint chain.
 
     ``spatial_dh``: draw nonzero ``d`` and ``alpha`` and ``theta_offset`` (a
     general 3-D chain); otherwise only ``a`` (a horizontal planar fish whose
-    joints all stay vertical).
+    joints all stay vertical). ``widths``: draw each link's ``width_m`` too (a
+    non-round section, whose added mass and inertia differ along y and z).
     """
     rng = np.random.default_rng(seed)
     links = []
@@ -78,6 +64,8 @@ def chain_table(n: int, base: str = "planar", seed: int = 0, spatial_dh: bool = 
                 "volume_m3": float(rng.uniform(0.5e-4, 4e-4)),
             }
         )
+        if widths:
+            links[-1]["width_m"] = float(rng.uniform(0.01, 0.1))
     joints = []
     for i in range(n):
         joints.append(
@@ -90,7 +78,7 @@ def chain_table(n: int, base: str = "planar", seed: int = 0, spatial_dh: bool = 
                 "alpha_rad": float(rng.uniform(-1.5, 1.5)) if spatial_dh else 0.0,
                 "angle_min_rad": -0.9,
                 "angle_max_rad": 0.9,
-                "calibration": dict(_CALIBRATION),
+                "calibration": dict(CALIBRATION),
             }
         )
     return {
@@ -102,7 +90,7 @@ def chain_table(n: int, base: str = "planar", seed: int = 0, spatial_dh: bool = 
             "drag_coefficient": 1.5,
             "friction_coefficient": 0.02,
         },
-        "servos": {"S": dict(_SERVO)},
+        "servos": {"S": dict(SERVO)},
         "links": links,
         "joints": joints,
     }

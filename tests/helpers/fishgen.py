@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 from symfish.model import FishModel, parse_model
 
-__all__ = ["fish_table", "random_fish"]
+__all__ = ["fish_table", "random_fish", "SERVO", "WATER", "CALIBRATION"]
 
 SERVO = {
     "stall_torque_N_m": 1.108,
@@ -22,6 +22,15 @@ WATER = {
     "drag_coefficient": 1.5,
     "friction_coefficient": 0.02,
     "source": "test",
+}
+#: a joint's servo calibration (µs) in the test models
+CALIBRATION = {
+    "neutral_us": 1500,
+    "us_per_rad": 572.96,
+    "direction": 1,
+    "min_us": 900,
+    "max_us": 2100,
+    "deadband_us": 3,
 }
 
 
@@ -57,14 +66,7 @@ def fish_table(name: str, masses: Sequence[float], lengths: Sequence[float], spa
             "alpha_rad": 0.0,
             "angle_min_rad": -0.9,
             "angle_max_rad": 0.9,
-            "calibration": {
-                "neutral_us": 1500,
-                "us_per_rad": 572.96,
-                "direction": 1,
-                "min_us": 900,
-                "max_us": 2100,
-                "deadband_us": 3,
-            },
+            "calibration": dict(CALIBRATION),
         }
         for i, ell in enumerate(lengths[1:])
     ]

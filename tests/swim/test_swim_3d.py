@@ -44,6 +44,7 @@ from symfish.swim.simulate import rollout, simulate, step_for
 from symfish.swim.spec import SwimSpec
 from symfish.swim.track import link_track, swim_dataset
 from symfish.water.hydro import HydroOptions, build_hydro, default_coefficients
+from tests.helpers.fishgen import CALIBRATION
 
 RHO, G = 1000.0, 9.81
 RK4 = {"dt_s": 1e-3, "method": "rk4", "compiled": False}
@@ -103,14 +104,7 @@ def _table(
         "alpha_rad": 0.0,
         "angle_min_rad": -0.9,
         "angle_max_rad": 0.9,
-        "calibration": {
-            "neutral_us": 1500,
-            "us_per_rad": 572.96,
-            "direction": 1,
-            "min_us": 900,
-            "max_us": 2100,
-            "deadband_us": 3,
-        },
+        "calibration": dict(CALIBRATION),
     }
     return {
         "model": {"name": name, "base": "6dof"},
