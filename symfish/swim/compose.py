@@ -33,6 +33,7 @@ import dataclasses
 from dataclasses import dataclass
 
 import casadi as ca
+import numpy as np
 
 from symfish.compile.functionset import Dynamics
 from symfish.compile.rnea import model_chain, rnea_body_chain
@@ -41,7 +42,7 @@ from symfish.swim.coefficients import coefficient_loads
 from symfish.swim.control import climb_angle, control_sizes, steer
 from symfish.swim.drive import Equations, JointWave, PrescribedDrive, ServoDrive
 from symfish.swim.equations import LeanPlanarEquations, PlanarEquations
-from symfish.swim.level_frame import LevelFrameEquations
+from symfish.swim.level_frame import LevelFrameEquations, composite_blocks
 from symfish.swim.loads import Water
 from symfish.swim.outputs import com_rate, fish_com, output_rows, row_slices
 from symfish.swim.spec import SwimSpec
@@ -150,13 +151,29 @@ def _drive(spec: SwimSpec) -> PrescribedDrive | ServoDrive:
 def _equations(spec: SwimSpec, water: Water, coef: ca.SX) -> Equations:
     """The base's equations of motion: 6-DOF level frame, planar lean or planar."""
     if spec.base != "planar":
-        return LevelFrameEquations(spec.dynamics, water, coef)
+        chain = _composite_chain(spec) if spec.mode == "prescribed" and not spec.coefficients else None
+        return LevelFrameEquations(spec.dynamics, water, coef, chain=chain)
     if spec.lean:
         return LeanPlanarEquations(spec.dynamics, water, coef)
     if spec.hydro is not None or spec.coefficients:  # a caller's water, or runtime coefficients: world frame
         return PlanarEquations(spec.dynamics, water, coef)
     body = rnea_body_chain(*model_chain(spec.model)) if spec.mode == "prescribed" else None
     return PlanarEquations(spec.dynamics, water, coef, level=True, body=body)  # the model's own: still water
+
+
+def _composite_chain(spec: SwimSpec) -> tuple | None:
+    """The model's chain (wet, else dry) whose composite inertias are ``spec.dynamics``' mass
+    matrix (base and joint-base blocks at a bent pose, to 1e-12 of its largest entry), or None."""
+    nj = spec.dynamics.n_q - spec.dynamics.n_base
+    qj = np.linspace(0.3, -0.4, nj) if nj > 1 else np.full(nj, 0.3)
+    D = np.asarray(spec.dynamics.mass_matrix(np.r_[np.zeros(spec.dynamics.n_base), qj]))
+    want = np.r_[D[:6, :6].ravel(), D[6:, :6].ravel()]
+    for wet in (True, False):
+        chain = model_chain(spec.model, water=wet)
+        D_bb, D_jb = (np.asarray(ca.evalf(B)) for B in composite_blocks(*chain, ca.SX(qj)))
+        if np.abs(np.r_[D_bb.ravel(), D_jb.ravel()] - want).max() <= 1e-12 * np.abs(want).max():
+            return chain
+    return None
 
 
 def _steering(

@@ -9,7 +9,9 @@
   world frame) at the level pose, with the model file's and with runtime
   coefficients;
 * a swim whose RK4 steps hand on the terms of time alone swims as RK4 on
-  its right-hand side itself.
+  its right-hand side itself;
+* the composite inertias' blocks of ``D(q₀)`` are the derivation's mass matrix's, wet and dry,
+  and a prescribed swim takes them only from the chain its dynamics were derived with.
 """
 
 from __future__ import annotations
@@ -21,9 +23,11 @@ import numpy as np
 import pytest
 
 from symfish.compile.build import build_dynamics
+from symfish.compile.rnea import model_chain
 from symfish.model import load_model
 from symfish.swim.base6 import euler_map
-from symfish.swim.compose import compose_swim
+from symfish.swim.compose import _composite_chain, compose_swim
+from symfish.swim.level_frame import composite_blocks
 from symfish.swim.motion import wave_joint_motion
 from symfish.swim.samples import result_from_outputs
 from symfish.swim.simulate import build_integrator, rollout, simulate, step_for
@@ -195,3 +199,27 @@ def test_a_batch_of_cached_swims_is_the_swims_one_by_one(fish3d) -> None:
     singles = [np.asarray(one(x0[:, i], ps[:, i])[0]) for i in range(2)]
     assert np.max(np.abs(singles[0] - singles[1])) > 1e-4  # two different swims
     assert np.allclose(Y, np.hstack(singles), rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("wet", [True, False])
+def test_composite_inertias_give_the_mass_matrix_blocks(fish3d, wet: bool) -> None:
+    model, _ = fish3d
+    dyn = build_dynamics(model, water=wet)
+    nj = dyn.n_joints
+    qj = ca.SX.sym("qj", nj)
+    D_bb, D_jb = composite_blocks(*model_chain(model, water=wet), qj)
+    blocks = ca.Function("blocks", [qj], [D_bb, D_jb])
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        x = rng.uniform(-1.5, 1.5, nj)
+        D = np.asarray(dyn.mass_matrix(np.r_[np.zeros(6), x]))
+        bb, jb = (np.asarray(B) for B in blocks(x))
+        scale = np.abs(D).max()
+        assert np.abs(bb - D[:6, :6]).max() <= 1e-14 * scale
+        assert np.abs(jb - D[6:, :6]).max() <= 1e-14 * scale
+    spec = SwimSpec(model, dyn, wave_joint_motion(model, "helical"), mode="prescribed")
+    dh, bodies = _composite_chain(spec)
+    want_dh, want = model_chain(model, water=wet)
+    assert dh == want_dh
+    for b, w in zip(bodies, want, strict=True):
+        np.testing.assert_array_equal(b.spatial_inertia, w.spatial_inertia)
