@@ -182,10 +182,46 @@ def time_split(system: SwimSystem) -> TimeSplit:
         terms = ca.substitute([ca.vertcat(*values) if values else ca.SX(0, 1)], [x[0]], [t])[0]
         nx = system.n_x
         system.integrators[key] = TimeSplit(
-            ca.Function("swim_time_split", [t, p], [terms], ["t", "p"], ["T"]),
+            _atan_of_ratio(ca.Function("swim_time_split", [t, p], [terms], ["t", "p"], ["T"])),
             ca.Function("swim_rhs_split", [x, p, T], [rest[:nx], rest[nx]], ["x", "p", "T"], ["xdot", "P"]),
         )
     return system.integrators[key]
+
+
+def _atan_of_ratio(fn: ca.Function) -> ca.Function:
+    """``fn`` (an SX Function) with every ``atan2(y, c)`` of a constant ``c > 0`` evaluated as
+    ``atan(y/c)``: the same angle to rounding, at about half the cost (glibc's ``atan2`` takes
+    ≈ 16 ns here against ≈ 8 ns for ``atan`` and a division; the planar chord fit aims each joint
+    with one, two per time point on the paper fish). Every other operation is rebuilt as it was."""
+    if not any(fn.instruction_id(k) == ca.OP_ATAN2 for k in range(fn.n_instructions())):
+        return fn
+    args = [ca.SX.sym(fn.name_in(i), fn.sparsity_in(i)) for i in range(fn.n_in())]
+    outs = [ca.SX(fn.sparsity_out(i)) for i in range(fn.n_out())]
+    work: dict[int, ca.SX] = {}
+    consts: dict[int, float] = {}
+    for k in range(fn.n_instructions()):
+        op, i, o = fn.instruction_id(k), fn.instruction_input(k), fn.instruction_output(k)
+        if op == ca.OP_OUTPUT:
+            outs[o[0]].nz[o[1]] = work[i[0]]
+            continue
+        if op == ca.OP_INPUT:
+            value = args[i[0]].nz[i[1]]
+        elif op == ca.OP_CONST:
+            value = ca.SX(fn.instruction_constant(k))
+        elif op == ca.OP_ATAN2 and consts.get(i[1], 0.0) > 0:
+            value = ca.atan(work[i[0]] / work[i[1]])
+        elif len(i) == 2:
+            value = ca.SX.binary(op, work[i[0]], work[i[1]])
+        elif len(i) == 1:
+            value = ca.SX.unary(op, work[i[0]])
+        else:  # not an elementwise operation: leave the Function as it is
+            return fn
+        work[o[0]] = value  # the work slot is overwritten (its constant too)
+        if op == ca.OP_CONST:
+            consts[o[0]] = fn.instruction_constant(k)
+        else:
+            consts.pop(o[0], None)
+    return ca.Function(fn.name(), args, outs, fn.name_in(), fn.name_out())
 
 
 def cached_terms(system: SwimSystem, method: str = "rk4") -> int:

@@ -129,3 +129,30 @@ def test_fast_gait_power_is_not_aliased():
     assert rep.metrics.mean_servo_power_W > 0.05
     assert rep.metrics.mean_servo_power_W == pytest.approx(sampled, rel=0.1)
     assert rep.metrics.cost_of_transport > 0
+
+
+def test_atan2_of_a_positive_constant_is_evaluated_as_atan():
+    import casadi as ca
+
+    from symfish.swim.step import _atan_of_ratio, time_split
+
+    t, p = ca.SX.sym("t"), ca.SX.sym("p", 2)
+    y = p[0] * ca.sin(t) - p[1]
+    fn = ca.Function("f", [t, p], [ca.vertcat(ca.atan2(y, 0.15), ca.atan2(y, -0.15), ca.atan2(y, p[1]) * t)])
+    cheap = _atan_of_ratio(fn)
+    ids = [cheap.instruction_id(k) for k in range(cheap.n_instructions())]
+    assert ids.count(ca.OP_ATAN) == 1 and ids.count(ca.OP_ATAN2) == 2  # only the positive constant's
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        a = (rng.uniform(0, 10), rng.normal(size=2))
+        np.testing.assert_allclose(np.asarray(cheap(*a)), np.asarray(fn(*a)), rtol=4e-16, atol=0)
+    fish = build_fish("paper_fish", "lh-quadratic", mode="prescribed")
+    split, system = time_split(fish.system), fish.system
+    ids = [split.terms.instruction_id(k) for k in range(split.terms.n_instructions())]
+    assert ca.OP_ATAN2 not in ids and ids.count(ca.OP_ATAN) == 2  # the chord fit's two aims
+    pv = system.params(wave_params(fish.model, SwimWave("lh-quadratic", f_hz=1.1, tail_amplitude_L=0.1)))
+    for tk in np.linspace(0.0, 3.0, 13):
+        x = np.r_[tk, rng.normal(size=system.n_x - 1)]
+        got = np.asarray(split.rhs(x, pv, split.terms(tk, pv))[0]).ravel()
+        want = np.asarray(system.functions["rhs"](x, pv)).ravel()
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-12 * np.abs(want).max())
