@@ -27,10 +27,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from symfish.studies.ore import SweepSpec, run_sweep, sweep_params, sweep_step  # noqa: E402
-from symfish.studies.ore_cells import round_s  # noqa: E402
+from symfish.studies.ore_cells import chunk_swim  # noqa: E402
 from symfish.studies.ore_result import STEADY  # noqa: E402
 from symfish.swim.fish import build_fish  # noqa: E402
-from symfish.swim.simulate import build_integrator  # noqa: E402
 
 DATA = Path(__file__).resolve().parents[1] / "tests" / "data"
 FISH = {"paper_fish": "paper_fish", "fish_4link": "fish_4link", "four_joint_fish": str(DATA / "four_joint_fish.toml")}
@@ -57,9 +56,7 @@ def bench_fish(name: str, n: int) -> dict:
         order = np.arange(n * n).reshape(n, n).T.ravel()
         choice = sweep_step(spec, sweep_params(spec, f, lam)[order])
         if choice.method != "cvodes":  # compiled before the clock starts
-            build_integrator(
-                system, round_s(spec), choice.dt_s, spec.output_dt_s, True, batch=spec.chunk, method=choice.method
-            )
+            chunk_swim(system, spec, choice)
         t0 = time.perf_counter()
         sweep = run_sweep(f, lam, spec=spec)
         out[method] = (time.perf_counter() - t0, sweep)

@@ -34,12 +34,12 @@ from rich.progress import Progress
 from symfish.infra.errors import BadValue, SimulationError
 from symfish.infra.executor import Executor, get_executor
 from symfish.infra.fileset import remove_stale
-from symfish.studies.ore_cells import round_s, sweep_chunk
+from symfish.studies.ore_cells import chunk_swim, sweep_chunk
 from symfish.studies.ore_plots import write_sweep
 from symfish.studies.ore_result import ORESweep, SweepSpec
 from symfish.swim import metrics as M
 from symfish.swim.fish import SwimWave, build_fish, wave_params
-from symfish.swim.simulate import build_integrator, sample_count
+from symfish.swim.simulate import sample_count
 from symfish.swim.step import StepChoice, choose_step
 from symfish.waves import FREQUENCY, WAVE_NUMBER, get_family
 
@@ -158,9 +158,7 @@ def run_sweep(
     fish = build_fish(spec.model, spec.family, mode="torque")
     choice = sweep_step(spec, W)
     if choice.method != "cvodes":  # compile once in the parent; forked workers reuse it
-        build_integrator(
-            fish.system, round_s(spec), choice.dt_s, spec.output_dt_s, True, batch=spec.chunk, method=choice.method
-        )
+        chunk_swim(fish.system, spec, choice)
     tasks = [(spec, W[i : i + spec.chunk], choice) for i in range(0, len(W), spec.chunk)]
     ex = executor or get_executor(scheduler)
     t0 = time.perf_counter()

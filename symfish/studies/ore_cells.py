@@ -19,19 +19,23 @@ failure reasons (``None`` for a cell that swam).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from symfish.compile.lanes import LaneRollout
 from symfish.infra.errors import SimulationError
 from symfish.studies.ore_result import FAILED, NO_BEATS, NOT_STEADY, STEADY
 from symfish.swim import metrics as M
 from symfish.swim.fish import build_fish
-from symfish.swim.samples import failing
+from symfish.swim.integrator import build_lane_swim
+from symfish.swim.samples import failing, result_from_samples
 from symfish.swim.servo import ServoModel
 from symfish.swim.settle import simulate_until_steady, swim_steady
-from symfish.swim.simulate import SwimResult, build_integrator, result_from_outputs
+from symfish.swim.simulate import SwimResult, build_integrator
 from symfish.swim.steady import Steady, steady_states, window_speed
 
-__all__ = ["sweep_chunk", "cell_metrics", "drive_saturated", "round_s", "COLUMNS", "SATURATION"]
+__all__ = ["sweep_chunk", "chunk_swim", "cell_metrics", "drive_saturated", "round_s", "COLUMNS", "SATURATION"]
 
 #: the per-row numbers of a chunk: speed (m/s), mean positive servo power (W), tail excursion
 #: (m), status code (ore_result), servo drive saturated in the measured beats (0/1), swum (s)
@@ -109,38 +113,67 @@ def sweep_chunk(task: tuple) -> tuple[np.ndarray, list[str | None]]:
     return _batched(spec, system, servo, W, freq, choice)
 
 
+def chunk_swim(system, spec, choice):  # noqa: ANN001, ANN201 - SwimSystem, SweepSpec, StepChoice
+    """The compiled swim of one round of a chunk: ``swim(X (n_x × chunk), P) → (Y (chunk ×
+    samples × n_y + 1), X_end)``, the cells as SIMD lanes of one kernel
+    (:func:`symfish.swim.integrator.build_lane_swim`), or where that kernel cannot be built
+    CasADi's ``map`` of the scalar swim. Built once per system (``run_sweep`` builds it in the
+    parent, so forked workers reuse it)."""
+    lanes = build_lane_swim(system, round_s(spec), choice.dt_s, spec.output_dt_s, choice.method)
+    if lanes is not None:
+        return lanes
+    M_ = spec.chunk
+    fn = build_integrator(system, round_s(spec), choice.dt_s, spec.output_dt_s, True, batch=M_, method=choice.method)
+
+    def swim(X: np.ndarray, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        Y, X_end = fn(X, P)
+        Y = Y.full()
+        return Y.reshape(Y.shape[0], M_, Y.shape[1] // M_).transpose(1, 2, 0), X_end.full()
+
+    return swim
+
+
 def _batched(spec, system, servo, W, freq, choice):  # noqa: ANN001, ANN202
-    n, M_ = W.shape[0], spec.chunk
+    fn = chunk_swim(system, spec, choice)
+    lanes = isinstance(fn, LaneRollout)  # lanes: any number of cells per call, so only the pending swim on
+    n = W.shape[0]
+    M_ = n if lanes else spec.chunk
     Wp = np.vstack([W, np.repeat(W[-1:], M_ - n, axis=0)]) if n < M_ else W
     P = np.stack([system.params(w) for w in Wp], axis=1)
     X = np.asarray(system.functions["initial"].map(M_)(np.zeros((system.n_base, M_)), P))
     Y0 = np.asarray(system.functions["output"].map(M_)(X, P))
-    fn = build_integrator(system, round_s(spec), choice.dt_s, spec.output_dt_s, True, batch=M_, method=choice.method)
-    first = np.vstack([Y0, np.zeros((1, M_))]).T[:, None, :]  # (cells × 1 × outputs + work)
-    blocks: list[np.ndarray] = [first]
+    S = np.zeros((n, 1, Y0.shape[0] + 1))  # cells × samples × (outputs + work), grown once below
+    S[:, 0, :-1] = Y0.T[:n]
     out, why = np.zeros((n, len(COLUMNS))), [None] * n
-    pending, work, swum = np.ones(n, bool), np.zeros(M_), 0.0
+    pending, failed, got = np.ones(n, bool), np.zeros(n, bool), 1
+    live = np.arange(n)  # the cells swum in this round (lanes: the pending ones; else the whole batch)
     while pending.any():
-        Y, X = fn(X, P)
-        Y, X = Y.full(), X.full()
-        N = Y.shape[1] // M_
-        swum = float(np.nanmax(Y[0, N - 1 :: N]))  # t, the same in every column
-        Y3 = Y.reshape(Y.shape[0], M_, N)  # outputs × cells × samples
-        Y3[-1] += work[:, None]
-        work = Y3[-1, :, -1].copy()
-        blocks.append(Y3.transpose(1, 2, 0))
+        if lanes:
+            live = np.flatnonzero(pending)
+            Y, X[:, live] = fn(X[:, live], P[:, live])  # cells × samples × (outputs + work)
+        else:
+            Y, X = fn(X, P)
+        block = Y[: len(live) if lanes else n]
+        rows = live if lanes else np.arange(n)
+        if got + block.shape[1] > S.shape[1]:  # room for every round up to the bound (one more: rounding)
+            rounds = math.ceil(spec.max_duration_s / round_s(spec) - 1e-9) + 1
+            S = np.concatenate([S, np.zeros((n, rounds * block.shape[1], S.shape[2]))], axis=1)
+        block[:, :, -1] += S[rows, got - 1, -1][:, None]  # the work since the swim's start
+        S[rows, got : got + block.shape[1]] = block
+        failed[rows] |= failing(system, block)
+        got += block.shape[1]
+        swum = float(np.nanmax(block[:, -1, 0]))  # t, the same in every cell
         if swum >= spec.duration_s - 1e-9:
-            blocks = [np.concatenate(blocks, axis=1)]  # cells × samples × (outputs + work)
-            _judge(spec, system, servo, blocks[0][:n], freq, swum, pending, out, why)
+            _judge(spec, system, servo, S[:, :got], freq, swum, pending, failed, out, why)
     return out, why
 
 
-def _judge(spec, system, servo, S, freq, swum, pending, out, why) -> None:  # noqa: ANN001
-    """Measure and retire the pending cells of S that are steady, cannot be, failed, or hit the bound."""
-    failed = failing(system, S)
+def _judge(spec, system, servo, S, freq, swum, pending, failed, out, why) -> None:  # noqa: ANN001
+    """Measure and retire the pending cells of S that are steady, cannot be, failed (``failed``:
+    :func:`~symfish.swim.samples.failing` on their samples so far), or hit the bound."""
     for i in np.flatnonzero(pending & failed):
         try:
-            result_from_outputs(system, S[i, 1:].T, S[i, 0, :-1])
+            result_from_samples(system, S[i])
         except SimulationError as e:
             out[i], why[i] = _failed(e, swum)
             pending[i] = False
@@ -149,14 +182,14 @@ def _judge(spec, system, servo, S, freq, swum, pending, out, why) -> None:  # no
     verdicts = {}
     for f in sorted({freq[i] for i in ok}):
         group = [i for i in ok if freq[i] == f]
-        com = S[group][:, :, system.output_slices["com"]]
-        same_t = system.n_base == 3 and all(np.array_equal(S[i, :, 0], t) for i in group)
+        com = S[:, :, system.output_slices["com"]][group]
+        same_t = system.n_base == 3 and bool((S[:, :, 0][group] == t).all())
         vs = steady_states(t, com, f) if same_t else [_one_verdict(system, S[i], f) for i in group]
         verdicts.update(zip(group, vs, strict=True))
     for i, v in verdicts.items():
         if v.steady is not False or swum >= spec.max_duration_s - 1e-9:
-            try:
-                r = result_from_outputs(system, S[i, 1:].T, S[i, 0, :-1])
+            try:  # the samples passed ``failing`` already
+                r = result_from_samples(system, S[i], check=False)
             except SimulationError as e:
                 out[i], why[i] = _failed(e, swum)
             else:
@@ -165,4 +198,4 @@ def _judge(spec, system, servo, S, freq, swum, pending, out, why) -> None:  # no
 
 
 def _one_verdict(system, samples: np.ndarray, f: float) -> Steady:  # noqa: ANN001
-    return swim_steady(result_from_outputs(system, samples[1:].T, samples[0, :-1]), f)
+    return swim_steady(result_from_samples(system, samples, check=False), f)

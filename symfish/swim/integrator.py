@@ -22,11 +22,13 @@ import math
 
 import casadi as ca
 
+from symfish.compile.lanes import LaneRollout, UnsupportedOperation
+from symfish.infra.errors import CompileError
 from symfish.swim.compiled import compile_c
 from symfish.swim.step import ATOL, RTOL, build_step, cached_terms, time_split
 from symfish.swim.swimmer import SwimSystem
 
-__all__ = ["build_integrator", "cvodes_chunk"]
+__all__ = ["build_integrator", "build_lane_swim", "cvodes_chunk"]
 
 
 def build_integrator(
@@ -48,11 +50,7 @@ def build_integrator(
     if key in system.integrators:
         return system.integrators[key]
     out, nx, nT = merged(system.functions["output"]), system.n_x, cached_terms(system, method)
-    step = build_step(system, float(dt_s), method)
-    xw, p = ca.SX.sym("xw", nx + nT + 1), ca.SX.sym("p", system.n_p)  # state, time terms, work
-    xp = step(xw[: nx + nT], p)
-    h = float(dt_s)
-    acc = ca.Function("step_work", [xw, p], [ca.vertcat(xp[: nx + nT], xw[-1] + h * ca.fmax(xp[-1], 0))])
+    acc = _step_work(system, dt_s, method)
     xm, pm = ca.MX.sym("x", nx + nT + 1), ca.MX.sym("p", system.n_p)
     x_k = acc.mapaccum("steps", K)(xm, ca.repmat(pm, 1, K))[:, -1]
     chunk = ca.Function("chunk", [xm, pm], [x_k, ca.vertcat(out(x_k[:nx], pm), x_k[-1])])
@@ -73,6 +71,44 @@ def build_integrator(
     fn = compile_c(swim)[0] if compiled else swim
     system.integrators[key] = fn
     return fn
+
+
+def _step_work(system: SwimSystem, dt_s: float, method: str) -> ca.Function:
+    """``step_work(xw, p) → xw'``: one step on ``xw = (x, time terms, servo work)``, the work
+    summed as ``h · max(P, 0)`` at the step's start."""
+    nx, nT = system.n_x, cached_terms(system, method)
+    step = build_step(system, float(dt_s), method)
+    xw, p = ca.SX.sym("xw", nx + nT + 1), ca.SX.sym("p", system.n_p)  # state, time terms, work
+    xp = step(xw[: nx + nT], p)
+    h = float(dt_s)
+    return ca.Function("step_work", [xw, p], [ca.vertcat(xp[: nx + nT], xw[-1] + h * ca.fmax(xp[-1], 0))])
+
+
+def build_lane_swim(
+    system: SwimSystem, duration_s: float, dt_s: float, output_dt_s: float, method: str = "rk4"
+) -> LaneRollout | None:
+    """:func:`build_integrator`'s swim for many parameter sets at once, one per SIMD lane
+    (:class:`symfish.compile.lanes.LaneRollout`): ``swim(x0 (n_x × m), p (n_p × m)) →
+    (y (m × N × n_y + 1), x_end (n_x × m))``, the same steps, outputs and work row, equal
+    to the scalar kernel's up to rounding (libmvec's sin/cos/atan2). None where that kernel
+    cannot be built (an operation it cannot emit, no compiler for it): then use
+    :func:`build_integrator` with ``batch``."""
+    K = max(1, round(output_dt_s / dt_s))
+    N = max(1, math.ceil(duration_s / (K * dt_s) - 1e-9))
+    key = ("lanes", float(dt_s), K, N, method)
+    if key not in system.integrators:
+        nx, nT = system.n_x, cached_terms(system, method)
+        out = merged(system.functions["output"])
+        xw, p, x0 = ca.SX.sym("xw", nx + nT + 1), ca.SX.sym("p", system.n_p), ca.SX.sym("x0", nx)
+        terms = [time_split(system).terms(x0[0], p)] if nT else []
+        init = ca.Function("lane_init", [x0, p], [ca.vertcat(x0, *terms, 0)])
+        sample = ca.Function("lane_out", [xw, p], [ca.vertcat(out(xw[:nx], p), xw[-1])])
+        try:
+            fn = LaneRollout(init, _step_work(system, dt_s, method), sample, f"swim_{method}", K, N, nx)
+        except (UnsupportedOperation, CompileError):
+            fn = None
+        system.integrators[key] = fn
+    return system.integrators[key]
 
 
 def merged(fn: ca.Function) -> ca.Function:

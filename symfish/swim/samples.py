@@ -20,7 +20,15 @@ from symfish.infra.errors import BadValue, SimulationError
 from symfish.swim.result import SwimResult
 from symfish.swim.swimmer import SwimSystem
 
-__all__ = ["MAX_SAMPLES", "PITCH_LIMIT_RAD", "check_samples", "failing", "result_from_outputs", "sample_count"]
+__all__ = [
+    "MAX_SAMPLES",
+    "PITCH_LIMIT_RAD",
+    "check_samples",
+    "failing",
+    "result_from_outputs",
+    "result_from_samples",
+    "sample_count",
+]
 
 #: The most samples one swim keeps (≈ 70 MB for a 6-joint fish); longer swims are refused.
 MAX_SAMPLES = 200_000
@@ -87,8 +95,16 @@ def result_from_outputs(
     y0 = np.asarray(y0, dtype=float).ravel()
     if y.shape[0] == y0.size + 1:
         y0 = np.r_[y0, 0.0]
-    Y = np.hstack([y0.reshape(-1, 1), y]).T
-    check_samples(system, Y, max_speed)
+    return result_from_samples(system, np.hstack([y0.reshape(-1, 1), y]).T, max_speed, meta)
+
+
+def result_from_samples(
+    system: SwimSystem, Y: np.ndarray, max_speed: float = 50.0, meta: dict | None = None, check: bool = True
+) -> SwimResult:
+    """A SwimResult of samples ``Y`` (N × n_y [+1 work column], the first at the swim's start);
+    ``check=False`` where :func:`failing` has already passed them (the same test)."""
+    if check:
+        check_samples(system, Y, max_speed)
     s = system.output_slices
     col = lambda k: Y[:, s[k]]  # noqa: E731
     one = lambda k: Y[:, s[k]][:, 0]  # noqa: E731

@@ -15,7 +15,6 @@ from symfish.swim.fish import build_fish
 from symfish.swim.samples import check_samples, failing, result_from_outputs
 from symfish.swim.servo import ServoModel
 from symfish.swim.settle import swim_steady
-from symfish.swim.simulate import build_integrator
 from symfish.swim.steady import _interp_at, steady_state, steady_states
 
 
@@ -70,13 +69,14 @@ def _per_cell(spec, system, servo, W, freq, choice):  # noqa: ANN001, ANN202
     P = np.stack([system.params(w) for w in Wp], axis=1)
     X = np.asarray(system.functions["initial"].map(M_)(np.zeros((system.n_base, M_)), P))
     Y0 = np.asarray(system.functions["output"].map(M_)(X, P))
-    fn = build_integrator(system, cells.round_s(spec), choice.dt_s, spec.output_dt_s, True, M_, choice.method)
+    fn = cells.chunk_swim(system, spec, choice)  # the chunk's kernel (its own test: test_lanes)
     blocks: list[list[np.ndarray]] = [[] for _ in range(n)]
     out, why = np.zeros((n, len(cells.COLUMNS))), [None] * n
     pending, work, swum = set(range(n)), np.zeros(M_), 0.0
     while pending:
-        Y, X = (np.asarray(a) for a in fn(X, P))
-        N = Y.shape[1] // M_
+        Y3, X = fn(X, P)  # cells × samples × (outputs + work)
+        N = Y3.shape[1]
+        Y = Y3.transpose(2, 0, 1).reshape(Y3.shape[2], -1)  # CasADi's map layout: (outputs + work) × (cells · samples)
         swum = float(np.nanmax(Y[0, N - 1 :: N]))
         for i in sorted(pending):
             y = Y[:, i * N : (i + 1) * N].copy()

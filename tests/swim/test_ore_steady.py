@@ -62,15 +62,15 @@ def test_the_default_grid_holds_the_default_wave():
 
 
 def _fail_second_cell(monkeypatch):
-    real, calls = cells.result_from_outputs, {"n": 0}
+    real, calls = cells.result_from_samples, {"n": 0}
 
-    def flaky(system, y, y0, *a, **k):  # the second cell of the chunk diverges
+    def flaky(system, Y, *a, **k):  # the second cell of the chunk diverges
         calls["n"] += 1
         if calls["n"] == 2:
             raise SimulationError("the swim of paper_fish diverged at t = 3.2 s (non-finite state)")
-        return real(system, y, y0, *a, **k)
+        return real(system, Y, *a, **k)
 
-    monkeypatch.setattr(cells, "result_from_outputs", flaky)
+    monkeypatch.setattr(cells, "result_from_samples", flaky)
 
 
 def test_a_failed_cell_keeps_the_others(monkeypatch):
