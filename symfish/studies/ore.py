@@ -11,13 +11,17 @@ c2 = 0.00835, c3 = 0.346) as given, or scaled to ``tail_amplitude_L``
 ``params=(("c1", 0.002), ("c2", 0.00835))``, ``tail_amplitude_L=0.1`` is the
 setting of SPEC §7 with the envelope raised to a 0.1 L tail amplitude.
 
-The grid is cut into chunks of ``chunk`` parameter sets; each chunk is one
-call of a compiled, ``map``-batched swim function, and the chunks run on an
-:mod:`symfish.infra.executor` (local processes by default, or Dask distributed).
-``dt_s`` bounds the step: :func:`sweep_step` picks, from the model, the
-largest RK4 step stable at the grid's lowest and highest frequency (9.1 ms
-under the default 10 ms bound for the paper fish, 2.8 ms for ``fish_4link``);
-a fish too stiff for RK4 is swum point by point with CVODES.
+The grid is cut into chunks of ``chunk`` parameter sets (frequency-major); each chunk's
+cells swim as the SIMD lanes of one compiled kernel (:mod:`symfish.studies.ore_cells`),
+and the chunks run on an :mod:`symfish.infra.executor` (local processes by default, or
+Dask distributed). ``dt_s`` bounds the step: :func:`sweep_steps` picks, from the model,
+one per band of frequencies (:data:`STEP_BANDS`): the step
+:func:`~symfish.swim.step.choose_step` takes at the band's highest frequency (and the
+lowest band's also at the grid's lowest) — RK4 at its largest stable step, or ROS34PW2
+where RK4's is set by the stiffness (its pilot's step: 10 ms for the paper fish;
+``fish_4link`` 10–19 steps per 0.1 s sample from the lowest band to the highest);
+a fish too stiff for both is swum point by point with CVODES. :func:`sweep_step` is the
+one step of the whole grid (its lowest and highest frequency).
 """
 
 from __future__ import annotations
@@ -50,6 +54,8 @@ __all__ = [
     "sweep_params",
     "grid_metrics",
     "sweep_step",
+    "sweep_steps",
+    "STEP_BANDS",
     "DEFAULT_F_HZ",
     "DEFAULT_WAVELENGTH_L",
 ]
@@ -92,22 +98,53 @@ def sweep_params(spec: SweepSpec, f_hz: np.ndarray, wavelength_L: np.ndarray) ->
     return np.array(rows)
 
 
-def sweep_step(spec: SweepSpec, W: np.ndarray) -> StepChoice:
-    """The step of the whole grid: the smallest chosen at the rows of lowest and highest f."""
-    system = build_fish(spec.model, spec.family, mode="torque").system
-    sample_count(spec.duration_s, spec.output_dt_s)
-    i = system.frequency_index
-    rows = [W[int(np.argmin(W[:, i]))], W[int(np.argmax(W[:, i]))]] if i is not None else [W[0]]
-    choices = [
-        choose_step(system, system.params(w), spec.dt_s, spec.output_dt_s, rosw=spec.method != "rk4") for w in rows
-    ]
-    for method in ("cvodes", "rosw", "rk4"):  # one step for every cell: the most cautious
+#: the grid's frequencies are cut into this many bands (contiguous, about equal), each with a step
+#: of its own: the step :func:`~symfish.swim.step.choose_step` picks at the band's highest beat
+#: (the most demanding: the ROS34PW2 pilot's step shrinks as the beat rises, e.g. ``fish_4link``
+#: 10 → 19 steps per 0.1 s sample from 0.06 to 2.8 Hz at λ = 0.8 L, the 4-joint test fish 10 → 26)
+STEP_BANDS = 4
+
+
+def _cautious(choices: list[StepChoice]) -> StepChoice:
+    """The step for cells whose rows chose ``choices``: the most cautious."""
+    for method in ("cvodes", "rosw", "rk4"):
         picked = [c for c in choices if c.method == method]
         if method == "rosw" and picked and len(picked) < len(choices):
             continue  # RK4 at some rows: RK4 (its step does not depend on the beat) at all
         if picked:
             return min(picked, key=lambda c: c.dt_s)
     raise AssertionError(choices)
+
+
+def _choose_at(spec: SweepSpec, rows: list[np.ndarray]) -> list[StepChoice]:
+    system = build_fish(spec.model, spec.family, mode="torque").system
+    sample_count(spec.duration_s, spec.output_dt_s)
+    rosw = spec.method != "rk4"
+    return [choose_step(system, system.params(w), spec.dt_s, spec.output_dt_s, rosw=rosw) for w in rows]
+
+
+def sweep_step(spec: SweepSpec, W: np.ndarray) -> StepChoice:
+    """The step of the whole grid: the smallest chosen at the rows of lowest and highest f."""
+    i = build_fish(spec.model, spec.family, mode="torque").system.frequency_index
+    rows = [W[int(np.argmin(W[:, i]))], W[int(np.argmax(W[:, i]))]] if i is not None else [W[0]]
+    return _cautious(_choose_at(spec, rows))
+
+
+def sweep_steps(spec: SweepSpec, W: np.ndarray) -> list[StepChoice]:
+    """The step of each chunk of ``W`` (rows ``spec.chunk`` at a time): that of the frequency
+    band(s) its rows are in (:data:`STEP_BANDS`), each band's chosen at its first row of highest
+    f (and the lowest band's also at the grid's first row of lowest f, as :func:`sweep_step`)."""
+    i = build_fish(spec.model, spec.family, mode="torque").system.frequency_index
+    chunks = range(0, len(W), spec.chunk)
+    if i is None:
+        return [sweep_step(spec, W)] * len(chunks)
+    bands = np.array_split(np.unique(W[:, i]), min(STEP_BANDS, len(np.unique(W[:, i]))))
+    band_of = {float(f): b for b, fs in enumerate(bands) for f in fs}
+    rows = [W[int(np.flatnonzero(W[:, i] == fs[-1])[0])] for fs in bands]
+    lowest = W[int(np.argmin(W[:, i]))]
+    picked = _choose_at(spec, [lowest, *rows])
+    per_band = [_cautious([picked[0], picked[1]])] + picked[2:]
+    return [_cautious([per_band[band_of[float(f)]] for f in np.unique(W[c : c + spec.chunk, i])]) for c in chunks]
 
 
 def grid_metrics(
@@ -156,10 +193,10 @@ def run_sweep(
     order = np.arange(len(lam) * len(f)).reshape(len(lam), len(f)).T.ravel()
     W = sweep_params(spec, f, lam)[order]
     fish = build_fish(spec.model, spec.family, mode="torque")
-    choice = sweep_step(spec, W)
-    if choice.method != "cvodes":  # compile once in the parent; forked workers reuse it
-        chunk_swim(fish.system, spec, choice)
-    tasks = [(spec, W[i : i + spec.chunk], choice) for i in range(0, len(W), spec.chunk)]
+    choices = sweep_steps(spec, W)
+    for choice in set(choices) - {c for c in choices if c.method == "cvodes"}:
+        chunk_swim(fish.system, spec, choice)  # compiled once in the parent; forked workers reuse them
+    tasks = [(spec, W[i : i + spec.chunk], c) for i, c in zip(range(0, len(W), spec.chunk), choices, strict=True)]
     ex = executor or get_executor(scheduler)
     t0 = time.perf_counter()
 
@@ -191,7 +228,14 @@ def run_sweep(
         lam,
         speed,
         spec,
-        {"wall_s": wall, "executor": repr(ex), "swims": len(W), "method": choice.method, "dt_s": choice.dt_s},
+        {
+            "wall_s": wall,
+            "executor": repr(ex),
+            "swims": len(W),
+            "method": _cautious(choices).method,
+            "dt_s": _cautious(choices).dt_s,
+            "dt_s_chunks": tuple(c.dt_s for c in choices),
+        },
         power=power,
         strouhal=st,
         efficiency=eta,
