@@ -3,11 +3,15 @@
 :class:`BatchedFunction` compiles one CasADi function plus a loop over states
 once (cached, see :mod:`symfish.compile.cache`) and calls it through
 ``ctypes`` directly on NumPy memory — no conversion to ``casadi.DM``, no
-Python loop per state. Work is split in ``threads`` chunks run concurrently
-(ctypes releases the GIL): the calling thread runs the first chunk and a pool
-of ``threads - 1`` workers the others, which call the C function directly (no
-Python of theirs to wait on the GIL for); a call with less work than
-:data:`MIN_WORK_PER_THREAD` per thread uses fewer threads. Two kernels:
+Python loop per state. Work runs on up to ``threads`` threads (ctypes releases
+the GIL); a call with less work than :data:`MIN_WORK_PER_THREAD` per thread
+uses fewer threads. The SIMD kernel's call starts ``threads - 1`` POSIX threads
+in C, and the caller's thread and those take :data:`~symfish.compile.simd.CHUNK`
+states at a time until none are left (a thread that starts late or is preempted
+by another process does less of the work; the results do not depend on the
+number of threads); the scalar kernel's states are split in ``threads`` equal
+chunks, the calling thread running the first and a pool of ``threads - 1``
+workers the others. Two kernels:
 
 * ``simd=True`` (default) — :mod:`symfish.compile.simd`: the SX instruction
   list as one loop vectorised across states (IEEE arithmetic, libmvec
@@ -34,16 +38,17 @@ import casadi as ca
 import numpy as np
 
 from symfish.compile.cache import build_library, generate_c
-from symfish.compile.simd import SIMD_FLAGS, UnsupportedOperation, as_sx, simd_source
+from symfish.compile.simd import CHUNK, SIMD_FLAGS, UnsupportedOperation, as_sx, simd_source
 from symfish.infra.errors import CompileError
 
 __all__ = ["BatchedFunction", "MIN_WORK_PER_THREAD"]
 
 #: the least work (SX instructions × states) given a thread of its own: waking a pool thread and
-#: joining it costs ≈ 55 µs on the 2-core VM of 2026-12-24, and the paper fish's RNEA kernel
-#: (176 instructions) runs at ≈ 0.11 ns per instruction·state, so 2¹⁹ ≈ 55 µs of work; below
-#: that a call runs on fewer threads than asked (states are independent; a state evaluated in a
-#: loop's scalar tail rather than a SIMD lane can differ by an ulp of libm against libmvec)
+#: joining it costs ≈ 55 µs on the 2-core VM of 2026-12-24, starting and joining a POSIX thread
+#: ≈ 34 µs (median of 1000, load 3.5; it runs 18 µs after pthread_create), and the paper fish's
+#: RNEA kernel (176 instructions) runs at ≈ 0.11 ns per instruction·state, so 2¹⁹ ≈ 55 µs of
+#: work; below that a call runs on fewer threads than asked (the SIMD kernel's results do not
+#: depend on it; the scalar kernel's are IEEE and per state, so neither do they)
 MIN_WORK_PER_THREAD = 1 << 19
 
 _LOOP = """
@@ -82,8 +87,10 @@ class BatchedFunction:
                 self.fallback_reason = str(exc)
         if self.kernel == "scalar":
             self._build_scalar()
-        # the caller runs one chunk itself: threads - 1 workers
-        self._pool = ThreadPoolExecutor(self.threads - 1) if self.threads > 1 else None
+        # the scalar kernel's chunks: the caller runs one itself, threads - 1 workers the others
+        # (the SIMD kernel starts its own threads in C: simd._DRIVER)
+        scalar_threads = self.threads > 1 and self.kernel == "scalar"
+        self._pool = ThreadPoolExecutor(self.threads - 1) if scalar_threads else None
 
     def _build_simd(self) -> None:
         symbol = f"symfish_simd_{self.f.name()}"
@@ -93,6 +100,9 @@ class BatchedFunction:
         self._fn = getattr(ctypes.CDLL(str(self.library)), symbol)
         self._fn.restype = None  # void: its status reads None (no error)
         self._fn.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_long, ctypes.c_long, ctypes.c_long]
+        self._threaded = getattr(ctypes.CDLL(str(self.library)), f"{symbol}_threads")
+        self._threaded.restype = None
+        self._threaded.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_long, ctypes.c_long]
         self._work = max(1, sx.n_instructions())  # per state, for the thread split (MIN_WORK_PER_THREAD)
 
     def _build_scalar(self) -> None:
@@ -161,15 +171,16 @@ class BatchedFunction:
 
     def _evaluate(self, ins: list[np.ndarray], outs: list[np.ndarray], n: int) -> None:
         parts = min(self.threads, max(1, n * self._work // MIN_WORK_PER_THREAD))
-        bounds = [n * p // parts for p in range(parts + 1)]
-        if self.kernel == "simd":  # one pair of pointer arrays for every chunk: the kernel takes lo, hi
+        if self.kernel == "simd":  # one C call: its threads take CHUNK states at a time (simd._DRIVER)
+            parts = min(parts, -(-n // CHUNK))
             in_p, out_p = self._pointers(ins, self.nnz_in, 0), self._pointers(outs, self.nnz_out, 0)
-            calls = [(in_p, out_p, lo, hi, n) for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)]
-        else:
-            calls = [
-                (self._pointers(ins, self.nnz_in, lo), self._pointers(outs, self.nnz_out, lo), hi - lo)
-                for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)
-            ]
+            self._threaded(in_p, out_p, n, parts)
+            return
+        bounds = [n * p // parts for p in range(parts + 1)]
+        calls = [
+            (self._pointers(ins, self.nnz_in, lo), self._pointers(outs, self.nnz_out, lo), hi - lo)
+            for lo, hi in zip(bounds[:-1], bounds[1:], strict=True)
+        ]
         # chunks 1… on the pool (the ctypes call releases the GIL), chunk 0 in this thread
         jobs = [self._pool.submit(self._fn, *c) for c in calls[1:]] if self._pool is not None else []
         status = [self._fn(*calls[0])] + [j.result() for j in jobs]

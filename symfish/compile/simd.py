@@ -55,6 +55,7 @@ SIMD_FLAGS = (
     "-mprefer-vector-width=256",
     "-fno-math-errno",
     "-fopenmp-simd",
+    "-pthread",
     "-fno-builtin-sin",
     "-fno-builtin-cos",
     "-fPIC",
@@ -67,6 +68,36 @@ _VECTOR_MATH = ("sin", "cos", "exp", "log", "pow")
 
 #: states per transposed block in the ``"rows"`` layout
 BLOCK = 16
+
+#: states per chunk a thread takes at a time in ``<symbol>_threads`` (a multiple of :data:`BLOCK`
+#: and of every vector width, so each state is evaluated in the same lane and block position
+#: whatever the number of threads: the results do not depend on it)
+CHUNK = 1024
+
+#: the threaded driver: ``threads - 1`` POSIX threads started for the call, the caller the
+#: last; each takes the next :data:`CHUNK` states from a shared counter until none are left, so
+#: a thread that starts late (a sleeping core's wake-up) or is preempted does less of the work
+_DRIVER = """
+#include <pthread.h>
+struct {symbol}_job {{ const double** in; double** out; long n; long next; }};
+static void* {symbol}_take(void* p) {{
+  struct {symbol}_job* job = p;
+  for (;;) {{
+    long lo = __atomic_fetch_add(&job->next, {chunk}, __ATOMIC_RELAXED);
+    if (lo >= job->n) return 0;
+    {symbol}(job->in, job->out, lo, lo + {chunk} < job->n ? lo + {chunk} : job->n, job->n);
+  }}
+}}
+void {symbol}_threads(const double** in, double** out, long n, long threads) {{
+  struct {symbol}_job job = {{in, out, n, 0}};
+  pthread_t pool[64];
+  long started = 0;
+  for (long t = 1; t < threads && t < 64; ++t)
+    if (pthread_create(&pool[started], 0, {symbol}_take, &job) == 0) ++started;
+  {symbol}_take(&job);
+  for (long t = 0; t < started; ++t) pthread_join(pool[t], 0);
+}}
+"""
 
 _UNARY = {
     ca.OP_NEG: "-{0}",
@@ -215,9 +246,14 @@ def simd_source(f: ca.Function, symbol: str, layout: str = "rows") -> str:
 
     Evaluates states ``lo ≤ k < hi`` of ``n``; ``in[a]`` / ``out[a]`` point at
     the whole (N, nnz) (``layout="rows"``) or (nnz, N) (``"columns"``) arrays.
+    Also ``void symbol_threads(const double** in, double** out, long n, long threads)``:
+    all ``n`` states on ``threads`` threads (:data:`_DRIVER`).
     Raises :class:`UnsupportedOperation` for an operation it cannot emit.
     """
-    f = as_sx(f)
+    return _kernel_source(as_sx(f), symbol, layout) + _DRIVER.format(symbol=symbol, chunk=CHUNK)
+
+
+def _kernel_source(f: ca.Function, symbol: str, layout: str) -> str:
     if layout not in ("rows", "columns"):
         raise ValueError(f"layout must be 'rows' or 'columns', got {layout!r}")
     probe = _body(f, "i", "o")

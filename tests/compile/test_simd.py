@@ -142,16 +142,15 @@ def test_compile_failure_falls_back_to_scalar_loop(monkeypatch: pytest.MonkeyPat
     np.testing.assert_allclose(batch(*ins)[0], _reference(f, ins)[0], rtol=1e-13, atol=1e-13)
 
 
-@pytest.mark.parametrize("simd", [True, False])
 @pytest.mark.parametrize("layout", ["rows", "columns"])
-def test_threads_split_the_states(monkeypatch: pytest.MonkeyPatch, simd: bool, layout: str) -> None:
-    """With threads=3 every chunk (one in the caller, two on the pool) lands where it belongs."""
+def test_threads_split_the_states(monkeypatch: pytest.MonkeyPatch, layout: str) -> None:
+    """The scalar kernel with threads=3: every chunk (one in the caller, two on the pool) lands where it belongs."""
     import symfish.compile.batch as batch_module
 
     monkeypatch.setattr(batch_module, "MIN_WORK_PER_THREAD", 1)  # split even these few states
     f = build_rnea(load_model("paper_fish"), water=False)
-    batch = BatchedFunction(f, threads=3, simd=simd, layout=layout)
-    assert batch.kernel == ("simd" if simd else "scalar")
+    batch = BatchedFunction(f, threads=3, simd=False, layout=layout)
+    assert batch.kernel == "scalar"
     submitted = []
     submit = batch._pool.submit
     monkeypatch.setattr(batch._pool, "submit", lambda fn, *a: submitted.append(a[2:]) or submit(fn, *a))
@@ -159,6 +158,29 @@ def test_threads_split_the_states(monkeypatch: pytest.MonkeyPatch, simd: bool, l
     args = ins if layout == "rows" else [np.ascontiguousarray(a.T) for a in ins]
     (tau,) = batch(*args)
     rows = tau if layout == "rows" else tau.T
-    # chunks 1 and 2 of [0, 100), [100, 200), [200, 301): the SIMD kernel takes (lo, hi, n), the scalar one a count
-    assert submitted == ([(100, 200, N), (200, 301, N)] if simd else [(100,), (101,)])
+    # chunks 1 and 2 of [0, 100), [100, 200), [200, 301) by their state counts
+    assert submitted == [(100,), (101,)]
     assert _worst([rows], _reference(f, ins)) <= RTOL
+
+
+@pytest.mark.parametrize("layout", ["rows", "columns"])
+def test_simd_threads_take_chunks_and_change_nothing(monkeypatch: pytest.MonkeyPatch, layout: str) -> None:
+    """The SIMD kernel on 3 threads (C threads taking CHUNK states at a time): the 1-thread result bit for bit."""
+    import symfish.compile.batch as batch_module
+    from symfish.compile.simd import CHUNK
+
+    monkeypatch.setattr(batch_module, "MIN_WORK_PER_THREAD", 1)  # split even these few states
+    f = build_rnea(load_model("paper_fish"), water=False)
+    n = 3 * CHUNK + N  # four chunks, the last one short and not a multiple of the vector width
+    ins = _inputs(f, n, seed=7)
+    args = ins if layout == "rows" else [np.ascontiguousarray(a.T) for a in ins]
+    one, three = BatchedFunction(f, threads=1, layout=layout), BatchedFunction(f, threads=3, layout=layout)
+    assert one.kernel == three.kernel == "simd"
+    calls = []
+    threaded = three._threaded
+    monkeypatch.setattr(three, "_threaded", lambda i, o, *a: calls.append(a) or threaded(i, o, *a))
+    (tau,) = three(*args)
+    assert calls == [(n, 3)]
+    np.testing.assert_array_equal(tau, one(*args)[0])
+    rows = tau if layout == "rows" else tau.T
+    assert _worst([rows[::7]], _reference(f, [a[::7] for a in ins])) <= RTOL
