@@ -69,6 +69,39 @@ _VECTOR_MATH = ("sin", "cos", "exp", "log", "pow")
 #: states per transposed block in the ``"rows"`` layout
 BLOCK = 16
 
+#: the rows kernel's transposition of a whole block with AVX (x86-64 with AVX; elsewhere loops):
+#: entries j, j + 1 of 4 states (rows of w entries, 16-byte loads) to or from 4 states of each
+#: entry in the block (32-byte stores or loads), the last pair of an odd w overlapping the one before
+_TRANSPOSE = """#ifdef __AVX__
+#include <immintrin.h>
+static inline void sf_gather(double* restrict a, const double* restrict s, long w) {
+  for (long i = 0; i < w; i += 2) {
+    long j = i + 2 <= w ? i : w - 2;
+    __m256d x = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(s + j)), _mm_loadu_pd(s + 2 * w + j), 1);
+    __m256d y = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(s + w + j)), _mm_loadu_pd(s + 3 * w + j), 1);
+    _mm256_store_pd(a + j * BLOCK, _mm256_unpacklo_pd(x, y));
+    _mm256_store_pd(a + (j + 1) * BLOCK, _mm256_unpackhi_pd(x, y));
+  }
+}
+static inline void sf_scatter(double* restrict d, const double* restrict r, long w) {
+  for (long i = 0; i < w; i += 2) {
+    long j = i + 2 <= w ? i : w - 2;
+    __m256d e = _mm256_load_pd(r + j * BLOCK), f = _mm256_load_pd(r + (j + 1) * BLOCK);
+    __m256d lo = _mm256_unpacklo_pd(e, f), hi = _mm256_unpackhi_pd(e, f);
+    _mm_storeu_pd(d + j, _mm256_castpd256_pd128(lo));
+    _mm_storeu_pd(d + w + j, _mm256_castpd256_pd128(hi));
+    _mm_storeu_pd(d + 2 * w + j, _mm256_extractf128_pd(lo, 1));
+    _mm_storeu_pd(d + 3 * w + j, _mm256_extractf128_pd(hi, 1));
+  }
+}
+#endif
+"""
+
+#: the widest output :data:`_TRANSPOSE` scatters: kernel alone, thread CPU time, 2·10⁴ states, old and
+#: new interleaved at load 3.5-4.2 (2026-12-24): fish_4link's mass matrix (36 entries) 0.70-0.89×,
+#: its inverse and forward dynamics (6) 0.91-0.93×, but its Jacobians (3 × 72) 1.19-1.32× the loop
+_SCATTER_MAX = 36
+
 #: states per chunk a thread takes at a time in ``<symbol>_threads`` (a multiple of :data:`BLOCK`
 #: and of every vector width, so each state is evaluated in the same lane and block position
 #: whatever the number of threads: the results do not depend on it)
@@ -258,8 +291,10 @@ def _kernel_source(f: ca.Function, symbol: str, layout: str) -> str:
         raise ValueError(f"layout must be 'rows' or 'columns', got {layout!r}")
     probe = _body(f, "i", "o")
     head = (
-        _declarations(probe) + f"#define BLOCK {BLOCK}\n"
-        f"void {symbol}(const double** in, double** out, long lo, long hi, long n) {{\n"
+        _declarations(probe)
+        + f"#define BLOCK {BLOCK}\n"
+        + (_TRANSPOSE if layout == "rows" else "")
+        + f"void {symbol}(const double** in, double** out, long lo, long hi, long n) {{\n"
     )
     head += "".join(f"  const double* restrict i{a} = in[{a}];\n" for a in range(f.n_in()))
     head += "".join(f"  double* restrict o{a} = out[{a}];\n" for a in range(f.n_out()))
@@ -273,31 +308,56 @@ def _kernel_source(f: ca.Function, symbol: str, layout: str) -> str:
             + "\n  }\n}\n"
         )
     body = _body(f, "a{a}[{i} * BLOCK + k]", "r{a}[{i} * BLOCK + k]")
-    bufs = [f"  double a{a}[{max(1, f.nnz_in(a))} * BLOCK];" for a in range(f.n_in())]
-    bufs += [f"  double r{a}[{max(1, f.nnz_out(a))} * BLOCK];" for a in range(f.n_out())]
-    # one loop per input entry (strided reads, contiguous writes): against one loop over states with
-    # the entries inside, thread CPU time of the kernel alone, 2·10⁴ states, four runs at load 3-4
-    # (2026-12-24): paper fish RNEA 0.80-0.93×, its state floor 0.79-0.89×, fish_4link mass
-    # matrix 0.74-1.02×, its inverse/forward dynamics and Jacobians 0.89-1.01×; the same per
-    # output entry is 1.4× slower for the mass matrix and the Jacobians, so the scatter keeps one loop
+    bufs = [f"  double a{a}[{max(1, f.nnz_in(a))} * BLOCK] __attribute__((aligned(32)));" for a in range(f.n_in())]
+    bufs += [f"  double r{a}[{max(1, f.nnz_out(a))} * BLOCK] __attribute__((aligned(32)));" for a in range(f.n_out())]
+    # a part block (the last of a call): one loop per input entry (strided reads, contiguous writes):
+    # against one loop over states with the entries inside, thread CPU time of the kernel alone,
+    # 2·10⁴ states, four runs at load 3-4 (2026-12-24): paper fish RNEA 0.80-0.93×, its state floor
+    # 0.79-0.89×, fish_4link mass matrix 0.74-1.02×, its inverse/forward dynamics and Jacobians
+    # 0.89-1.01×; the same per output entry is 1.4× slower for the mass matrix and the Jacobians,
+    # so the scatter keeps one loop. A whole block with AVX: _TRANSPOSE's pairs of entries
     gather = [
-        f"    for (long k = 0; k < m; ++k) a{a}[{i} * BLOCK + k] = i{a}[(k0 + k) * {f.nnz_in(a)} + {i}];"
+        f"      for (long k = 0; k < m; ++k) a{a}[{i} * BLOCK + k] = i{a}[(k0 + k) * {f.nnz_in(a)} + {i}];"
         for a in range(f.n_in())
         for i in range(f.nnz_in(a))
     ]
     scatter = [
-        f"    for (long k = 0; k < m; ++k) for (long i = 0; i < {f.nnz_out(a)}; ++i) "
+        f"      for (long k = 0; k < m; ++k) for (long i = 0; i < {f.nnz_out(a)}; ++i) "
         f"o{a}[(k0 + k) * {f.nnz_out(a)} + i] = r{a}[i * BLOCK + k];"
         for a in range(f.n_out())
     ]
+    wide = [(a, f.nnz_in(a)) for a in range(f.n_in()) if f.nnz_in(a) >= 2]
+    loop = "      for (long k = 0; k < BLOCK; k += 4) "
+    gather_avx = [f"{loop}sf_gather(a{a} + k, i{a} + (k0 + k) * {w}, {w});" for a, w in wide]
+    wide = [(a, f.nnz_out(a)) for a in range(f.n_out()) if f.nnz_out(a) >= 2]
+    scatter_avx = [f"{loop}sf_scatter(o{a} + (k0 + k) * {w}, r{a} + k, {w});" for a, w in wide if w <= _SCATTER_MAX]
+    entries = [a for a in range(f.n_in()) for _ in range(f.nnz_in(a))]  # the input of each gather line
+    narrow_in = [line for a, line in zip(entries, gather, strict=True) if f.nnz_in(a) < 2]
+    narrow_out = [line for a, line in enumerate(scatter) if not 2 <= f.nnz_out(a) <= _SCATTER_MAX]
+
+    def whole(avx: list[str], narrow: list[str], part: list[str]) -> str:
+        if not avx:
+            return "\n".join(part) + "\n"
+        return (
+            "#ifdef __AVX__\n    if (m == BLOCK) {\n"
+            + "\n".join(avx)
+            + "\n"
+            + "\n".join(narrow)
+            + ("\n" if narrow else "")
+            + "    } else\n#endif\n    {\n"
+            + "\n".join(part)
+            + "\n    }\n"
+        )
+
     return (
         head + "\n".join(bufs) + "\n  (void)n;\n"
         "  for (long k0 = lo; k0 < hi; k0 += BLOCK) {\n"
-        "    long m = hi - k0 < BLOCK ? hi - k0 : BLOCK;\n" + "\n".join(gather) + "\n"
-        "    #pragma omp simd\n    for (long k = 0; k < m; ++k) {\n"
+        "    long m = hi - k0 < BLOCK ? hi - k0 : BLOCK;\n"
+        + whole(gather_avx, narrow_in, gather)
+        + "    #pragma omp simd\n    for (long k = 0; k < m; ++k) {\n"
         + "      "
         + "\n      ".join(body)
         + "\n    }\n"
-        + "\n".join(scatter)
-        + "\n  }\n}\n"
+        + whole(scatter_avx, narrow_out, scatter)
+        + "  }\n}\n"
     )
