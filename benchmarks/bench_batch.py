@@ -34,7 +34,10 @@ states (``q`` uniform in ±π, ``dq``, ``ddq`` standard normal):
   JIT-compiled ``map`` on ``DM`` inputs (conversion excluded).
 
 ``ratio_vs_pin`` is µs/state of the variant over ``pin.rneaInParallel`` with
-the same thread count in the same run (< 1: faster). Agreement lines give the
+the same thread count in the same run (< 1: faster). The ``threads`` line gives
+each variant's 1-thread time over its 2-thread one (what the second core gains,
+Pinocchio's and ours, in the same run); issue 22's target line also carries the
+kernel-alone ratio RNEA / state floor (thread CPU time, from ``breakdown``). Agreement lines give the
 worst relative error ``max|τ − τ_pin| / max|τ_pin|`` over 100 states.
 Instruction counts of each inverse-dynamics function for n = 1…6 close.
 """
@@ -333,10 +336,12 @@ def main() -> None:
             **_target(times),
         )
         load = {"load_average_1min_start": machine.get("load_average_1min"), "nproc": machine.get("nproc")}
+        _emit("threads", **_scaling(times), load_average_1min=round(os.getloadavg()[0], 2))
         _emit(
             "target",
             name="issue 22: >= 30x rneaInParallel (2 threads each, quiet), <= 1.3x the state floor",
             **_floor(times, load),
+            ratio_kernel_vs_state_floor_rows=round(cpu["symfish kernel rows"] / cpu["state floor kernel rows"], 3),
         )
         _instruction_counts(folder, have_adam)
 
@@ -354,6 +359,16 @@ def _breakdown_row(cpu: dict[str, float]) -> dict[str, object]:
         ratio_kernel_vs_state_floor_rows=round(ours / floor, 3),
         ratio_kernel_vs_state_floor_columns=round(cpu["symfish kernel columns"] / cpu["state floor kernel columns"], 3),
     )
+    return row
+
+
+def _scaling(times: dict[str, float]) -> dict[str, object]:
+    """What the second thread gains (µs/state on 1 thread over 2) for each variant run on both, this run."""
+    row: dict[str, object] = {"unit": "us/state 1 thread / 2 threads, wall"}
+    for key in times:
+        name, threads = key.rsplit("/", 1)
+        if threads == "1" and f"{name}/2" in times:
+            row[name.replace(" ", "_").replace(".", "_")] = round(times[key] / times[f"{name}/2"], 2)
     return row
 
 
