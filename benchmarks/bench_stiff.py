@@ -85,7 +85,7 @@ def bench_fish(name: str, n: int) -> dict:
             "method_option": method,
             "method": s.meta["method"],
             "dt_s": round(s.meta["dt_s"], 6),
-            "dt_s_bands": sorted({round(d, 6) for d in s.meta["dt_s_chunks"]}),
+            "dt_s_bands": sorted({round(float(d), 6) for d in s.meta["dt_s_grid"].ravel()}),
             "wall_s": round(wall, 3),
             "cpu_s": round(cpu, 3),
             "step_choice_s": round(choose_s, 3),

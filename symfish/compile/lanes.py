@@ -39,7 +39,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.compile.cache import build_library
-from symfish.compile.simd import SIMD_FLAGS, UnsupportedOperation, as_sx
+from symfish.compile.simd import UnsupportedOperation, as_sx
 from symfish.infra.errors import CompileError
 
 __all__ = ["LaneRollout", "rollout_source", "LANES", "LANES_FLAGS", "UnsupportedOperation"]
@@ -47,9 +47,21 @@ __all__ = ["LaneRollout", "rollout_source", "LANES", "LANES_FLAGS", "Unsupported
 #: lanes are padded to a multiple of this (4 doubles per AVX2 vector; 8 would suit AVX-512,
 #: which ``SIMD_FLAGS``' 256-bit preference does not use)
 LANES = 4
-#: the kernels' compiler flags: :data:`symfish.compile.simd.SIMD_FLAGS` (GCC, libmvec, no
-#: ``-ffast-math``)
-LANES_FLAGS = SIMD_FLAGS
+#: the kernels' compiler flags, those of :data:`symfish.compile.simd.SIMD_FLAGS` without its
+#: threads (GCC, ``omp simd`` without the OpenMP runtime, libmvec, no ``-ffast-math``): kept here
+#: so that a change there does not rebuild (or change) the sweeps' kernels
+LANES_FLAGS = (
+    "-O3",
+    "-march=native",
+    "-mprefer-vector-width=256",
+    "-fno-math-errno",
+    "-fopenmp-simd",
+    "-fno-builtin-sin",
+    "-fno-builtin-cos",
+    "-fPIC",
+    "-shared",
+    "-Wl,-z,defs",
+)
 
 _UNARY = {
     ca.OP_NEG: "-{0}",

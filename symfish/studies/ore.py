@@ -15,11 +15,11 @@ The grid is cut into chunks of ``chunk`` parameter sets (frequency-major); each 
 cells swim as the SIMD lanes of one compiled kernel (:mod:`symfish.studies.ore_cells`),
 and the chunks run on an :mod:`symfish.infra.executor` (local processes by default, or
 Dask distributed). ``dt_s`` bounds the step: :func:`sweep_steps` picks, from the model,
-one per band of frequencies (:data:`STEP_BANDS`): the step
-:func:`~symfish.swim.step.choose_step` takes at the band's highest frequency (and the
-lowest band's also at the grid's lowest) — RK4 at its largest stable step, or ROS34PW2
+one per band of frequency × wavelength (:data:`STEP_BANDS`): the step
+:func:`~symfish.swim.step.choose_step` takes at the band's highest frequency and shortest
+wave (and the first band's also at the grid's lowest frequency) — RK4 at its largest stable step, or ROS34PW2
 where RK4's is set by the stiffness (its pilot's step: 10 ms for the paper fish;
-``fish_4link`` 10–19 steps per 0.1 s sample from the lowest band to the highest);
+``fish_4link`` 10–19 steps per 0.1 s sample from band to band);
 a fish too stiff for both is swum point by point with CVODES. :func:`sweep_step` is the
 one step of the whole grid (its lowest and highest frequency).
 """
@@ -38,7 +38,7 @@ from rich.progress import Progress
 from symfish.infra.errors import BadValue, SimulationError
 from symfish.infra.executor import Executor, get_executor
 from symfish.infra.fileset import remove_stale
-from symfish.studies.ore_cells import chunk_swim, sweep_chunk
+from symfish.studies.ore_cells import cautious_step, chunk_swim, sweep_chunk
 from symfish.studies.ore_plots import write_sweep
 from symfish.studies.ore_result import ORESweep, SweepSpec
 from symfish.swim import metrics as M
@@ -98,22 +98,13 @@ def sweep_params(spec: SweepSpec, f_hz: np.ndarray, wavelength_L: np.ndarray) ->
     return np.array(rows)
 
 
-#: the grid's frequencies are cut into this many bands (contiguous, about equal), each with a step
-#: of its own: the step :func:`~symfish.swim.step.choose_step` picks at the band's highest beat
-#: (the most demanding: the ROS34PW2 pilot's step shrinks as the beat rises, e.g. ``fish_4link``
-#: 10 → 19 steps per 0.1 s sample from 0.06 to 2.8 Hz at λ = 0.8 L, the 4-joint test fish 10 → 26)
-STEP_BANDS = 4
-
-
-def _cautious(choices: list[StepChoice]) -> StepChoice:
-    """The step for cells whose rows chose ``choices``: the most cautious."""
-    for method in ("cvodes", "rosw", "rk4"):
-        picked = [c for c in choices if c.method == method]
-        if method == "rosw" and picked and len(picked) < len(choices):
-            continue  # RK4 at some rows: RK4 (its step does not depend on the beat) at all
-        if picked:
-            return min(picked, key=lambda c: c.dt_s)
-    raise AssertionError(choices)
+#: the grid is cut into bands of frequency × wavelength (contiguous, about equal in count), each
+#: with a step of its own: the step :func:`~symfish.swim.step.choose_step` picks at the band's
+#: most demanding corner, its highest beat and shortest wave (the ROS34PW2 pilot's step shrinks
+#: as the beat rises and the wave shortens: ``fish_4link`` 10 → 19 steps per 0.1 s sample from
+#: 0.06 to 2.8 Hz at λ = 0.8 L and 14 at 2.8 Hz, 1.15 L; the 4-joint test fish 10 → 26 at 0.8 L,
+#: ≤ 12 from 1.15 L and 10 from 1.5 L)
+STEP_BANDS = (4, 3)
 
 
 def _choose_at(spec: SweepSpec, rows: list[np.ndarray]) -> list[StepChoice]:
@@ -127,24 +118,41 @@ def sweep_step(spec: SweepSpec, W: np.ndarray) -> StepChoice:
     """The step of the whole grid: the smallest chosen at the rows of lowest and highest f."""
     i = build_fish(spec.model, spec.family, mode="torque").system.frequency_index
     rows = [W[int(np.argmin(W[:, i]))], W[int(np.argmax(W[:, i]))]] if i is not None else [W[0]]
-    return _cautious(_choose_at(spec, rows))
+    return cautious_step(_choose_at(spec, rows))
+
+
+def _bands(values: np.ndarray, n: int) -> tuple[list[np.ndarray], np.ndarray]:
+    """The distinct ``values`` in ``n`` contiguous bands (about equal), and each value's band."""
+    distinct = np.unique(values)
+    bands = np.array_split(distinct, min(n, len(distinct)))
+    index = np.concatenate([np.full(len(b), k) for k, b in enumerate(bands)])
+    return bands, index[np.searchsorted(distinct, values)]
 
 
 def sweep_steps(spec: SweepSpec, W: np.ndarray) -> list[StepChoice]:
-    """The step of each chunk of ``W`` (rows ``spec.chunk`` at a time): that of the frequency
-    band(s) its rows are in (:data:`STEP_BANDS`), each band's chosen at its first row of highest
-    f (and the lowest band's also at the grid's first row of lowest f, as :func:`sweep_step`)."""
-    i = build_fish(spec.model, spec.family, mode="torque").system.frequency_index
-    chunks = range(0, len(W), spec.chunk)
-    if i is None:
-        return [sweep_step(spec, W)] * len(chunks)
-    bands = np.array_split(np.unique(W[:, i]), min(STEP_BANDS, len(np.unique(W[:, i]))))
-    band_of = {float(f): b for b, fs in enumerate(bands) for f in fs}
-    rows = [W[int(np.flatnonzero(W[:, i] == fs[-1])[0])] for fs in bands]
-    lowest = W[int(np.argmin(W[:, i]))]
-    picked = _choose_at(spec, [lowest, *rows])
-    per_band = [_cautious([picked[0], picked[1]])] + picked[2:]
-    return [_cautious([per_band[band_of[float(f)]] for f in np.unique(W[c : c + spec.chunk, i])]) for c in chunks]
+    """The step of each row of ``W``: that of its band of frequency × wavelength
+    (:data:`STEP_BANDS`), chosen at the band's highest frequency and shortest wave (largest wave
+    number); the band of lowest frequency and shortest waves also at the grid's lowest frequency,
+    as :func:`sweep_step`. One step for every row where the family has no frequency."""
+    fish = build_fish(spec.model, spec.family, mode="torque")
+    i_f, i_k = fish.system.frequency_index, get_family(fish.family).role_index(WAVE_NUMBER)
+    if i_f is None:
+        return [sweep_step(spec, W)] * len(W)
+    f_bands, f_of = _bands(W[:, i_f], STEP_BANDS[0])
+    if i_k is None:
+        k_bands, k_of = [np.array([np.nan])], np.zeros(len(W), int)
+    else:
+        k_bands, k_of = _bands(-W[:, i_k], STEP_BANDS[1])  # by -k: the first band the shortest waves
+    corners = []
+    for fs in f_bands:
+        for ks in k_bands:
+            row = W[int(np.flatnonzero(W[:, i_f] == fs[-1])[0])].copy()
+            if i_k is not None:
+                row[i_k] = -ks[0]
+            corners.append(row)
+    picked = _choose_at(spec, [W[int(np.argmin(W[:, i_f]))], *corners])
+    per_band = [cautious_step([picked[0], picked[1]])] + picked[2:]
+    return [per_band[a * len(k_bands) + b] for a, b in zip(f_of, k_of, strict=True)]
 
 
 def grid_metrics(
@@ -194,9 +202,9 @@ def run_sweep(
     W = sweep_params(spec, f, lam)[order]
     fish = build_fish(spec.model, spec.family, mode="torque")
     choices = sweep_steps(spec, W)
-    for choice in set(choices) - {c for c in choices if c.method == "cvodes"}:
+    for choice in {c for c in choices if c.method != "cvodes"}:
         chunk_swim(fish.system, spec, choice)  # compiled once in the parent; forked workers reuse them
-    tasks = [(spec, W[i : i + spec.chunk], c) for i, c in zip(range(0, len(W), spec.chunk), choices, strict=True)]
+    tasks = [(spec, W[i : i + spec.chunk], choices[i : i + spec.chunk]) for i in range(0, len(W), spec.chunk)]
     ex = executor or get_executor(scheduler)
     t0 = time.perf_counter()
 
@@ -215,6 +223,9 @@ def run_sweep(
     flat = np.empty((len(W), parts[0].shape[1]))
     flat[order] = np.concatenate(parts)
     grid = flat.reshape(len(lam), len(f), -1)
+    dt_grid = np.empty(len(W))
+    dt_grid[order] = [c.dt_s for c in choices]
+    dt_grid = dt_grid.reshape(len(lam), len(f))  # each cell's step (s), [λ, f]
     speed, power, excursion = grid[..., 0], grid[..., 1], grid[..., 2]
     status = grid[..., 3].astype(np.int8)
     st, eta = grid_metrics(f, lam * fish.model.body_length_m, speed, excursion)
@@ -232,9 +243,9 @@ def run_sweep(
             "wall_s": wall,
             "executor": repr(ex),
             "swims": len(W),
-            "method": _cautious(choices).method,
-            "dt_s": _cautious(choices).dt_s,
-            "dt_s_chunks": tuple(c.dt_s for c in choices),
+            "method": cautious_step(choices).method,
+            "dt_s": cautious_step(choices).dt_s,
+            "dt_s_grid": dt_grid,
         },
         power=power,
         strouhal=st,

@@ -20,6 +20,7 @@ failure reasons (``None`` for a cell that swam).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -34,8 +35,18 @@ from symfish.swim.servo import ServoModel
 from symfish.swim.settle import simulate_until_steady, swim_steady
 from symfish.swim.simulate import SwimResult, build_integrator
 from symfish.swim.steady import Steady, steady_states, window_speed
+from symfish.swim.step import StepChoice
 
-__all__ = ["sweep_chunk", "chunk_swim", "cell_metrics", "drive_saturated", "round_s", "COLUMNS", "SATURATION"]
+__all__ = [
+    "sweep_chunk",
+    "chunk_swim",
+    "cautious_step",
+    "cell_metrics",
+    "drive_saturated",
+    "round_s",
+    "COLUMNS",
+    "SATURATION",
+]
 
 #: the per-row numbers of a chunk: speed (m/s), mean positive servo power (W), tail excursion
 #: (m), status code (ore_result), servo drive saturated in the measured beats (0/1), swum (s)
@@ -98,19 +109,35 @@ def _one(spec, system, w: np.ndarray, choice, servo: ServoModel, f: float):  # n
     return cell_metrics(r, v, spec.measure_s, servo), None
 
 
+def cautious_step(choices: Sequence[StepChoice]) -> StepChoice:
+    """One step for cells whose rows chose ``choices``: the most cautious (CVODES if any
+    chose it; RK4 at the smallest RK4 step if any chose RK4, its step not depending on the
+    beat; else the smallest ROS34PW2 step)."""
+    for method in ("cvodes", "rosw", "rk4"):
+        picked = [c for c in choices if c.method == method]
+        if method == "rosw" and picked and len(picked) < len(choices):
+            continue  # RK4 at some rows: RK4 at all
+        if picked:
+            return min(picked, key=lambda c: c.dt_s)
+    raise AssertionError(choices)
+
+
 def sweep_chunk(task: tuple) -> tuple[np.ndarray, list[str | None]]:
     """(n × len(COLUMNS)) numbers and n failure reasons of one chunk of rows: batched
-    compiled calls (RK4 or Rosenbrock-W), or one CVODES swim per row for a fish too stiff for RK4.
-    ``task`` is ``(spec, rows, StepChoice)``."""
-    spec, W, choice = task
+    compiled calls (RK4 or Rosenbrock-W, each row at its own step), or one CVODES swim per row
+    for a fish too stiff for RK4. ``task`` is ``(spec, rows, steps)``: a StepChoice per row, or
+    one for all."""
+    spec, W, choices = task
+    choices = [choices] * len(W) if isinstance(choices, StepChoice) else list(choices)
     fish = build_fish(spec.model, spec.family, mode="torque")
     system, servo = fish.system, ServoModel.from_model(fish.model)
     i_f = system.frequency_index
     freq = [float(w[i_f]) if i_f is not None else 0.0 for w in W]
-    if choice.method == "cvodes":
-        cells = [_one(spec, system, w, choice, servo, f) for w, f in zip(W, freq, strict=True)]
+    if cautious_step(choices).method == "cvodes":
+        one = cautious_step(choices)
+        cells = [_one(spec, system, w, one, servo, f) for w, f in zip(W, freq, strict=True)]
         return np.array([c[0] for c in cells]), [c[1] for c in cells]
-    return _batched(spec, system, servo, W, freq, choice)
+    return _batched(spec, system, servo, W, freq, choices)
 
 
 def chunk_swim(system, spec, choice):  # noqa: ANN001, ANN201 - SwimSystem, SweepSpec, StepChoice
@@ -133,9 +160,14 @@ def chunk_swim(system, spec, choice):  # noqa: ANN001, ANN201 - SwimSystem, Swee
     return swim
 
 
-def _batched(spec, system, servo, W, freq, choice):  # noqa: ANN001, ANN202
-    fn = chunk_swim(system, spec, choice)
-    lanes = isinstance(fn, LaneRollout)  # lanes: any number of cells per call, so only the pending swim on
+def _batched(spec, system, servo, W, freq, choices):  # noqa: ANN001, ANN202
+    kinds = sorted(set(choices), key=lambda c: (c.method, c.dt_s))
+    fns = [chunk_swim(system, spec, c) for c in kinds]
+    lanes = all(isinstance(fn, LaneRollout) for fn in fns)  # any number of cells per call
+    if not lanes:  # CasADi's map: one step for the whole chunk
+        kinds = [cautious_step(choices)]
+        fns = [chunk_swim(system, spec, kinds[0])]
+    kind = np.array([kinds.index(c) if lanes else 0 for c in choices])
     n = W.shape[0]
     M_ = n if lanes else spec.chunk
     Wp = np.vstack([W, np.repeat(W[-1:], M_ - n, axis=0)]) if n < M_ else W
@@ -146,31 +178,39 @@ def _batched(spec, system, servo, W, freq, choice):  # noqa: ANN001, ANN202
     S[:, 0, :-1] = Y0.T[:n]
     out, why = np.zeros((n, len(COLUMNS))), [None] * n
     pending, failed, got = np.ones(n, bool), np.zeros(n, bool), 1
-    live = np.arange(n)  # the cells swum in this round (lanes: the pending ones; else the whole batch)
     while pending.any():
+        calls = []  # (cells, their samples this round): with lanes only the pending cells swim on
         if lanes:
-            live = np.flatnonzero(pending)
-            Y, X[:, live] = fn(X[:, live], P[:, live])  # cells × samples × (outputs + work)
+            for g, fn in enumerate(fns):
+                live = np.flatnonzero(pending & (kind == g))
+                if live.size:
+                    Y, X[:, live] = fn(X[:, live], P[:, live])  # cells × samples × (outputs + work)
+                    calls.append((live, Y))
         else:
-            Y, X = fn(X, P)
-        block = Y[: len(live) if lanes else n]
-        rows = live if lanes else np.arange(n)
-        if got + block.shape[1] > S.shape[1]:  # room for every round up to the bound (one more: rounding)
+            Y, X = fns[0](X, P)
+            calls.append((np.arange(n), Y[:n]))
+        width = calls[0][1].shape[1]
+        if got + width > S.shape[1]:  # room for every round up to the bound (one more: rounding)
             rounds = math.ceil(spec.max_duration_s / round_s(spec) - 1e-9) + 1
-            S = np.concatenate([S, np.zeros((n, rounds * block.shape[1], S.shape[2]))], axis=1)
-        block[:, :, -1] += S[rows, got - 1, -1][:, None]  # the work since the swim's start
-        S[rows, got : got + block.shape[1]] = block
-        failed[rows] |= failing(system, block)
-        got += block.shape[1]
-        swum = float(np.nanmax(block[:, -1, 0]))  # t, the same in every cell
+            S = np.concatenate([S, np.zeros((n, rounds * width, S.shape[2]))], axis=1)
+        swum = 0.0
+        for rows, block in calls:
+            if block.shape[1] != width:
+                raise AssertionError("the chunk's kernels sample a round differently")
+            block[:, :, -1] += S[rows, got - 1, -1][:, None]  # the work since the swim's start
+            S[rows, got : got + width] = block
+            failed[rows] |= failing(system, block)
+            swum = max(swum, float(np.nanmax(block[:, -1, 0])))  # t, the same in every cell
+        got += width
         if swum >= spec.duration_s - 1e-9:
-            _judge(spec, system, servo, S[:, :got], freq, swum, pending, failed, out, why)
+            _judge(spec, system, servo, S[:, :got], freq, kind, swum, pending, failed, out, why)
     return out, why
 
 
-def _judge(spec, system, servo, S, freq, swum, pending, failed, out, why) -> None:  # noqa: ANN001
+def _judge(spec, system, servo, S, freq, kind, swum, pending, failed, out, why) -> None:  # noqa: ANN001
     """Measure and retire the pending cells of S that are steady, cannot be, failed (``failed``:
-    :func:`~symfish.swim.samples.failing` on their samples so far), or hit the bound."""
+    :func:`~symfish.swim.samples.failing` on their samples so far), or hit the bound; the cells
+    of one frequency and step (``kind``) judged together."""
     for i in np.flatnonzero(pending & failed):
         try:
             result_from_samples(system, S[i])
@@ -178,10 +218,10 @@ def _judge(spec, system, servo, S, freq, swum, pending, failed, out, why) -> Non
             out[i], why[i] = _failed(e, swum)
             pending[i] = False
     ok = np.flatnonzero(pending)
-    t = S[ok[0], :, 0] if ok.size else None
     verdicts = {}
-    for f in sorted({freq[i] for i in ok}):
-        group = [i for i in ok if freq[i] == f]
+    for f, g in sorted({(freq[i], kind[i]) for i in ok}):
+        group = [i for i in ok if freq[i] == f and kind[i] == g]
+        t = S[group[0], :, 0]
         com = S[:, :, system.output_slices["com"]][group]
         same_t = system.n_base == 3 and bool((S[:, :, 0][group] == t).all())
         vs = steady_states(t, com, f) if same_t else [_one_verdict(system, S[i], f) for i in group]

@@ -16,6 +16,7 @@ from symfish.swim.samples import check_samples, failing, result_from_outputs
 from symfish.swim.servo import ServoModel
 from symfish.swim.settle import swim_steady
 from symfish.swim.steady import _interp_at, steady_state, steady_states
+from symfish.swim.step import StepChoice
 
 
 @settings(max_examples=60, deadline=None)
@@ -107,7 +108,24 @@ def test_a_chunk_judged_on_arrays_equals_the_per_cell_chunk():
     system, servo = fish.system, ServoModel.from_model(fish.model)
     freq = [float(w[system.frequency_index]) for w in W]
     choice = sweep_step(spec, W)
-    new = cells._batched(spec, system, servo, W, freq, choice)
+    new = cells._batched(spec, system, servo, W, freq, [choice] * len(W))
     old = _per_cell(spec, system, servo, W, freq, choice)
     assert np.array_equal(new[0], old[0]) and new[1] == old[1]
     assert sorted(set(new[0][:, 3])) == [-1, 0, 1]  # no beats, not steady and steady cells all present
+
+
+def test_a_chunk_of_two_steps_equals_its_cells_at_each():
+    """Cells of one chunk at two steps (ROS34PW2 at 10 ms, RK4 at 1/11 of the sample): the same
+    bits as the chunk of each step alone."""
+    spec = SweepSpec(duration_s=4.0, max_duration_s=8.0, measure_s=2.0, chunk=6)
+    W = sweep_params(spec, np.array([0.0, 0.8, 2.4]), np.array([1.0, 1.6]))[[0, 3, 1, 4, 2, 5]]
+    fish = build_fish(spec.model, spec.family, mode="torque")
+    system, servo = fish.system, ServoModel.from_model(fish.model)
+    freq = [float(w[system.frequency_index]) for w in W]
+    rosw, rk4 = StepChoice("rosw", 0.01, 10, float("nan")), StepChoice("rk4", 0.1 / 11, 11, float("nan"))
+    mixed = [rosw, rk4, rk4, rosw, rosw, rk4]
+    got = cells._batched(spec, system, servo, W, freq, mixed)
+    for c in (rosw, rk4):
+        rows = [i for i, m in enumerate(mixed) if m == c]
+        alone = cells._batched(spec, system, servo, W[rows], [freq[i] for i in rows], [c] * len(rows))
+        assert np.array_equal(got[0][rows], alone[0]) and [got[1][i] for i in rows] == alone[1]

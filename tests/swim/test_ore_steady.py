@@ -141,19 +141,17 @@ def test_drive_saturation_is_full_drive_on_the_dc_line():
     assert not cells.drive_saturated(result(np.tile(0.4 * ts, (n, 1))), sel, servo)
 
 
-def test_each_frequency_band_swims_at_its_own_step():
-    """fish_4link, three beats in three bands: each chunk at the step chosen at its band's highest
-    beat (λ = the grid's lowest), smaller as the beat rises; the sweep records them per chunk."""
+def test_each_band_of_the_grid_swims_at_its_own_step():
+    """fish_4link, 2 beats × 2 wavelengths (four bands of one cell each): each row at the step
+    chosen at its own cell, shorter at the higher beat and the shorter wave; the sweep step is the
+    smallest of them."""
     from symfish.studies import ore
     from symfish.swim.step import choose_step
 
-    spec = SweepSpec(model="fish_4link", duration_s=2.0, max_duration_s=2.0, measure_s=1.0, chunk=2)
-    f, lam = np.array([0.3, 1.6, 2.8]), np.array([0.8, 1.5])
-    W = ore.sweep_params(spec, f, lam)[[0, 3, 1, 4, 2, 5]]  # frequency-major, as run_sweep orders it
+    spec = SweepSpec(model="fish_4link")
+    W = ore.sweep_params(spec, np.array([1.6, 2.8]), np.array([0.8, 1.5]))[[0, 2, 1, 3]]  # frequency-major
     steps = ore.sweep_steps(spec, W)
     system = build_fish(spec.model, spec.family, mode="torque").system
-    want = [choose_step(system, system.params(W[2 * k]), spec.dt_s, spec.output_dt_s) for k in range(3)]
-    assert steps == want
-    assert steps[0].dt_s > steps[2].dt_s and steps[2] == ore.sweep_step(spec, W)
-    sweep = run_sweep(f, lam, spec=spec, executor=LocalExecutor(1))
-    assert sweep.meta["dt_s_chunks"] == tuple(c.dt_s for c in steps) and sweep.meta["dt_s"] == steps[2].dt_s
+    assert steps == [choose_step(system, system.params(w), spec.dt_s, spec.output_dt_s) for w in W]
+    assert steps[0].dt_s > steps[2].dt_s and steps[1].dt_s > steps[0].dt_s  # λ 0.8 L, 1.5 L at 1.6 Hz; 2.8 Hz
+    assert min(c.dt_s for c in steps) == ore.sweep_step(spec, W).dt_s
