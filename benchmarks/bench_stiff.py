@@ -30,6 +30,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from symfish.infra.executor import LocalExecutor  # noqa: E402
 from symfish.studies.ore import SweepSpec, run_sweep, sweep_params, sweep_steps  # noqa: E402
 from symfish.studies.ore_cells import chunk_swim  # noqa: E402
 from symfish.studies.ore_result import STEADY  # noqa: E402
@@ -66,7 +67,7 @@ def bench_fish(name: str, n: int) -> dict:
         system = build_fish(path, spec.family, mode="torque").system
         order = np.arange(n * n).reshape(n, n).T.ravel()
         t0 = time.perf_counter()
-        choices = sweep_steps(spec, sweep_params(spec, f, lam)[order])  # cached on the system
+        choices = sweep_steps(spec, sweep_params(spec, f, lam)[order], LocalExecutor())  # as run_sweep: kept
         choose_s = time.perf_counter() - t0
         for choice in {c for c in choices if c.method != "cvodes"}:  # compiled before the clock starts
             chunk_swim(system, spec, choice)

@@ -35,8 +35,9 @@ from pathlib import Path
 import numpy as np
 from rich.progress import Progress
 
+from symfish.infra.caches import Memo
 from symfish.infra.errors import BadValue, SimulationError
-from symfish.infra.executor import Executor, get_executor
+from symfish.infra.executor import Executor, LocalExecutor, get_executor
 from symfish.infra.fileset import remove_stale
 from symfish.studies.ore_cells import cautious_step, chunk_swim, sweep_chunk
 from symfish.studies.ore_plots import write_sweep
@@ -105,6 +106,7 @@ def sweep_params(spec: SweepSpec, f_hz: np.ndarray, wavelength_L: np.ndarray) ->
 #: 0.06 to 2.8 Hz at λ = 0.8 L and 14 at 2.8 Hz, 1.15 L; the 4-joint test fish 10 → 26 at 0.8 L,
 #: ≤ 12 from 1.15 L and 10 from 1.5 L)
 STEP_BANDS = (4, 3)
+_STEPS: Memo[tuple[StepChoice, ...]] = Memo("sweep steps", 16)  #: per spec and grid
 
 
 def _choose_at(spec: SweepSpec, rows: list[np.ndarray]) -> list[StepChoice]:
@@ -129,15 +131,28 @@ def _bands(values: np.ndarray, n: int) -> tuple[list[np.ndarray], np.ndarray]:
     return bands, index[np.searchsorted(distinct, values)]
 
 
-def sweep_steps(spec: SweepSpec, W: np.ndarray) -> list[StepChoice]:
+def _pilot(task: tuple) -> StepChoice:
+    """``choose_step`` at one row (``task = (spec, row)``), in a worker."""
+    spec, row = task
+    return _choose_at(spec, [row])[0]
+
+
+def sweep_steps(spec: SweepSpec, W: np.ndarray, executor: Executor | None = None) -> list[StepChoice]:
     """The step of each row of ``W``: that of its band of frequency × wavelength
     (:data:`STEP_BANDS`), chosen at the band's highest frequency and shortest wave (largest wave
     number); the band of lowest frequency and shortest waves also at the grid's lowest frequency,
-    as :func:`sweep_step`. One step for every row where the family has no frequency."""
+    as :func:`sweep_step`. One step for every row where the family has no frequency. The pilots
+    run on ``executor``'s processes when it is a :class:`~symfish.infra.executor.LocalExecutor`
+    (else here); the answer is kept per spec and grid for this process."""
+    key = (spec, W.shape, W.tobytes(), STEP_BANDS)
+    return list(_STEPS.get(key, lambda: _sweep_steps(spec, W, executor)))
+
+
+def _sweep_steps(spec: SweepSpec, W: np.ndarray, executor: Executor | None) -> tuple[StepChoice, ...]:
     fish = build_fish(spec.model, spec.family, mode="torque")
     i_f, i_k = fish.system.frequency_index, get_family(fish.family).role_index(WAVE_NUMBER)
     if i_f is None:
-        return [sweep_step(spec, W)] * len(W)
+        return (sweep_step(spec, W),) * len(W)
     f_bands, f_of = _bands(W[:, i_f], STEP_BANDS[0])
     if i_k is None:
         k_bands, k_of = [np.array([np.nan])], np.zeros(len(W), int)
@@ -150,9 +165,13 @@ def sweep_steps(spec: SweepSpec, W: np.ndarray) -> list[StepChoice]:
             if i_k is not None:
                 row[i_k] = -ks[0]
             corners.append(row)
-    picked = _choose_at(spec, [W[int(np.argmin(W[:, i_f]))], *corners])
+    rows = [W[int(np.argmin(W[:, i_f]))], *corners]
+    if isinstance(executor, LocalExecutor) and executor.workers > 1:
+        picked = executor.map(_pilot, [(spec, row) for row in rows])
+    else:
+        picked = _choose_at(spec, rows)
     per_band = [cautious_step([picked[0], picked[1]])] + picked[2:]
-    return [per_band[a * len(k_bands) + b] for a, b in zip(f_of, k_of, strict=True)]
+    return tuple(per_band[a * len(k_bands) + b] for a, b in zip(f_of, k_of, strict=True))
 
 
 def grid_metrics(
@@ -201,14 +220,13 @@ def run_sweep(
     order = np.arange(len(lam) * len(f)).reshape(len(lam), len(f)).T.ravel()
     W = sweep_params(spec, f, lam)[order]
     fish = build_fish(spec.model, spec.family, mode="torque")
-    choices = sweep_steps(spec, W)
-    for choice in {c for c in choices if c.method != "cvodes"}:
-        chunk_swim(fish.system, spec, choice)  # compiled once in the parent; forked workers reuse them
-    tasks = [(spec, W[i : i + spec.chunk], choices[i : i + spec.chunk]) for i in range(0, len(W), spec.chunk)]
     ex = executor or get_executor(scheduler)
-    t0 = time.perf_counter()
-
     try:
+        choices = sweep_steps(spec, W, ex)
+        for choice in {c for c in choices if c.method != "cvodes"}:
+            chunk_swim(fish.system, spec, choice)  # compiled once in the parent; forked workers reuse them
+        tasks = [(spec, W[i : i + spec.chunk], choices[i : i + spec.chunk]) for i in range(0, len(W), spec.chunk)]
+        t0 = time.perf_counter()
         with Progress(disable=not progress, transient=True) as bar:
             task = bar.add_task(f"ORE sweep: {len(W)} swims on {ex!r}", total=len(W))
             parts, reasons = [], []

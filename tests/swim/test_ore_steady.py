@@ -144,13 +144,13 @@ def test_drive_saturation_is_full_drive_on_the_dc_line():
 def test_each_band_of_the_grid_swims_at_its_own_step():
     """fish_4link, 2 beats × 2 wavelengths (four bands of one cell each): each row at the step
     chosen at its own cell, shorter at the higher beat and the shorter wave; the sweep step is the
-    smallest of them."""
+    smallest of them; the pilots run on the executor's processes."""
     from symfish.studies import ore
     from symfish.swim.step import choose_step
 
     spec = SweepSpec(model="fish_4link")
     W = ore.sweep_params(spec, np.array([1.6, 2.8]), np.array([0.8, 1.5]))[[0, 2, 1, 3]]  # frequency-major
-    steps = ore.sweep_steps(spec, W)
+    steps = ore.sweep_steps(spec, W, LocalExecutor(2))  # the pilots on two processes
     system = build_fish(spec.model, spec.family, mode="torque").system
     assert steps == [choose_step(system, system.params(w), spec.dt_s, spec.output_dt_s) for w in W]
     assert steps[0].dt_s > steps[2].dt_s and steps[1].dt_s > steps[0].dt_s  # λ 0.8 L, 1.5 L at 1.6 Hz; 2.8 Hz
