@@ -20,6 +20,9 @@ states (``q`` uniform in ±π, ``dq``, ``ddq`` standard normal):
 * ``symfish lagrange``, ``… columns``, ``… scalar`` —
   ``Dynamics.inverse_dynamics_lagrange`` (CasADi AD of the Lagrangian) in the
   same kernels;
+* ``symfish 1e+06 states``, ``state floor 1e+06 states`` — the default kernel on
+  :data:`N_LONG` states (calls of ~10 ms: what the second thread gains once its
+  start-up delay is small against the call);
 * ``trig floor``, ``trig floor scalar`` — a function computing only sin/cos of
   ψ, q1…qn per state in the same kernels: no variant of that kernel can beat it;
   ``state floor`` (:func:`state_floor`, issue 22) also reads every entry of q, q̇, q̈;
@@ -75,6 +78,10 @@ __all__ = [
 ]
 
 N_STATES = 100_000
+#: the long calls: the default kernel and the state floor only (a Pinocchio call of 1e5 states
+#: already lasts 40-90 ms; ours of 1e5 about 1 ms, which a second thread's start-up delay on a
+#: shared machine, up to ~2 ms when another process holds the other core, can take whole)
+N_LONG = 1_000_000
 N_LOOP = 10_000
 REPEATS = 30
 
@@ -201,6 +208,17 @@ def _batched_jobs(variants: dict[str, ca.Function], q, dq, ddq) -> dict[str, Job
     return jobs
 
 
+def _long_jobs(variants: dict[str, ca.Function], nq: int) -> dict[str, Job]:
+    """The default kernel (rows) on :data:`N_LONG` states, 1 and 2 threads."""
+    q, dq, ddq = _states(nq, N_LONG, seed=1)
+    jobs: dict[str, Job] = {}
+    for name, f in variants.items():
+        for threads in (1, 2):
+            bf, tau = BatchedFunction(f, threads=threads), np.empty_like(q)
+            jobs[f"{name} {N_LONG:.0e} states/{threads}"] = (lambda b=bf, t=tau: b(q, dq, ddq, out=[t]), N_LONG)
+    return jobs
+
+
 def _simd_agreement(variants: dict[str, ca.Function], pm, q, dq, ddq) -> None:
     """The SIMD kernel (rows layout) on 1000 states against ``pin.rnea``."""
     import pinocchio as pin
@@ -303,6 +321,7 @@ def main() -> None:
             variants["adam"] = adam_inverse_dynamics(model, folder)
         floors = {"trig floor": trig_floor(model), "state floor": state_floor(model)}
         jobs = _batched_jobs({**variants, **floors}, q, dq, ddq)
+        jobs.update(_long_jobs({"symfish": variants["symfish"], "state floor": floors["state floor"]}, model.n_q))
         for name in ("symfish", "adam"):
             if name in variants:
                 jobs[f"{name} casadi jit map/1"] = _casadi_map_jit(variants[name], q, dq, ddq)
@@ -320,7 +339,7 @@ def main() -> None:
                 "variant": name,
                 "threads": int(threads),
                 "us_per_state": round(us, 4),
-                "states": N_LOOP if "loop" in name else N_STATES,
+                "states": jobs[key][1],
                 "model": model.name,
                 "water": False,
             }
@@ -395,7 +414,7 @@ def _floor(times: dict[str, float], load: dict[str, object]) -> dict[str, object
 def _target(times: dict[str, float]) -> dict[str, object]:
     """The Target for the default user path (``Dynamics.inverse_dynamics``, rows) and the best."""
     default = min(v for k, v in times.items() if k.split("/")[0] == "symfish")
-    shipped = [k for k in times if k.startswith("symfish") and "jit map" not in k]
+    shipped = [k for k in times if k.startswith("symfish") and "jit map" not in k and " states" not in k]  # 1e5 states
     best_key = min(shipped, key=times.__getitem__)
     floor = min(v for k, v in times.items() if k.split("/")[0] == "trig floor")
     pins = [v for k, v in times.items() if k.startswith("pin.rneaInParallel")]
