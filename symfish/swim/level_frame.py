@@ -18,7 +18,7 @@ a controller computes once per step (:mod:`symfish.swim.step`).
 
 In the model's own water those two blocks come from the chain's composite inertias
 (:func:`composite_blocks`, the composite-rigid-body recursion on the same link inertias, added
-mass included, as the head-frame pass): on ``paper_fish_3d`` 635 instead of 1435 instructions
+mass included, as the head-frame pass): on ``paper_fish_3d`` 524 instead of 1435 instructions
 for both blocks, the same values to rounding (≤ 5e-16 apart).
 """
 
@@ -29,10 +29,10 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import casadi as ca
-import numpy as np
 
+from symfish.compile.aba import _congruence, _fixed_transform, _turned, _turned_force
 from symfish.compile.functionset import Dynamics
-from symfish.compile.spatial_algebra import DHRow, LinkBody, _dh_joints, _sincos, _to_parent
+from symfish.compile.spatial_algebra import DHRow, LinkBody, _dh_joints
 from symfish.swim.base6 import EulerMap, euler_map
 from symfish.swim.coefficient_loads import CoefficientLoads
 from symfish.swim.ldl import ldl_factor, ldl_solve, spd_solve
@@ -140,17 +140,16 @@ _U = tuple(_TWIST.index(a) for a in range(NB))  #: and back: ``u_a = ν_{_U[a]}`
 def composite_blocks(dh: Sequence[DHRow], bodies: Sequence[LinkBody], qj: ca.SX) -> tuple[ca.SX, ca.SX]:
     """``D(q₀)``'s base block (6×6) and joint-base block (n×6), in ``u``'s order, from the chain's
     composite inertias: ``I_c,k−1 = M_k−1 + X_kᵀ I_c,k X_k`` from the tail (``X_k`` joint k's
-    motion transform parent → child, :func:`symfish.compile.spatial_algebra._to_child`), ``D_bb``
-    the head's ``I_c,0``, joint k's row of ``D_jb`` its ``I_c,k S_k`` carried to the head.
-    ``X_k = Rx(α) T(a, 0, d) Rz(θ0 + q_k)``: the constant part's congruence, then the turn's;
-    each symmetric product formed once per pair of entries."""
+    motion transform parent → child), ``D_bb`` the head's ``I_c,0``, joint k's row of ``D_jb`` its
+    ``I_c,k S_k`` carried to the head. ``X_k = X_c X_z(θ0 + q_k)`` is applied as the
+    articulated-body pass applies it (:mod:`symfish.compile.aba`): the constant factor over its
+    nonzeros, then the turn's rows and columns, the symmetric 2×2 blocks by the double angle."""
+    joints = _dh_joints(dh, qj)
+    fixed = [_fixed_transform(a, d, alpha) for _theta0, d, a, alpha in dh]
+    turns = [(R[0, 0], R[1, 0]) for R, _p, _S in joints]  # R_z(θ)'s (cos θ, sin θ): R = R_z Rₓ(α)
     Ic = [ca.SX(ca.DM(ca.sparsify(ca.DM(b.spatial_inertia)))) for b in bodies]
     for k in reversed(range(len(dh))):
-        theta0, d, a, alpha = dh[k]
-        turn = theta0 + qj[k]
-        rotated = _congruence(_congruence(Ic[k + 1], ca.DM(ca.sparsify(ca.DM(_fixed(a, d, alpha))))), _rz6(turn))
-        Ic[k] = Ic[k] + rotated
-    joints = _dh_joints(dh, qj)
+        Ic[k] = Ic[k] + _turned(_congruence(Ic[k + 1], fixed[k]), *turns[k])
     D_bb = ca.SX(NB, NB)
     for i in range(NB):
         for j in range(NB):
@@ -158,39 +157,11 @@ def composite_blocks(dh: Sequence[DHRow], bodies: Sequence[LinkBody], qj: ca.SX)
     D_jb = ca.SX(len(dh), NB)
     for k, (_R, _p, S) in enumerate(joints):
         f = Ic[k + 1] @ ca.DM(S)
-        for R, p, _S in reversed(joints[: k + 1]):
-            f = _to_parent(R, p, f)
+        for m in range(k, -1, -1):  # X_mᵀ f = X_zᵀ (X_cᵀ f), joint by joint to the head
+            f = _turned_force(ca.DM(ca.sparsify(ca.DM(fixed[m]))).T @ f, *turns[m])
         for j in range(NB):
             D_jb[k, j] = f[_U[j]]
     return D_bb, D_jb
-
-
-def _fixed(a: float, d: float, alpha: float) -> np.ndarray:
-    """The constant part of a DH joint's motion transform: ``Rx(α)ᵀ`` after the offset ``(a, 0, d)``."""
-    s, c = _sincos(alpha)
-    R = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-    T = np.eye(6)
-    T[3:, :3] = -np.array([[0.0, -d, 0.0], [d, 0.0, -a], [0.0, a, 0.0]])  # v + ω × r, r = (a, 0, d)
-    return np.kron(np.eye(2), R.T) @ T
-
-
-def _rz6(angle: ca.SX) -> ca.SX:
-    """``diag(Rz(angle)ᵀ, Rz(angle)ᵀ)``."""
-    c, s = ca.cos(angle), ca.sin(angle)
-    Rt = ca.SX.eye(3)
-    Rt[0, 0], Rt[0, 1], Rt[1, 0], Rt[1, 1] = c, s, -s, c
-    return ca.diagcat(Rt, Rt)
-
-
-def _congruence(M: ca.SX, X: ca.SX | ca.DM) -> ca.SX:
-    """``Xᵀ M X`` of a symmetric ``M``, each pair of entries formed once."""
-    Y = M @ X
-    out = ca.SX(NB, NB)
-    for i in range(NB):
-        for j in range(i, NB):
-            out[i, j] = ca.dot(X[:, i], Y[:, j])
-            out[j, i] = out[i, j]
-    return out
 
 
 def _unpack(terms: ca.SX, nj: int) -> tuple[list[list], list, ca.SX]:
