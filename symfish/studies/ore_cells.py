@@ -161,13 +161,12 @@ def chunk_swim(system, spec, choice):  # noqa: ANN001, ANN201 - SwimSystem, Swee
 
 
 def _batched(spec, system, servo, W, freq, choices):  # noqa: ANN001, ANN202
-    kinds = sorted(set(choices), key=lambda c: (c.method, c.dt_s))
-    fns = [chunk_swim(system, spec, c) for c in kinds]
+    steps = sorted({(c.method, c.dt_s) for c in choices})  # one kernel each (choices differ in stiffness too)
+    fns = [chunk_swim(system, spec, StepChoice(m, dt, 0, math.nan)) for m, dt in steps]
     lanes = all(isinstance(fn, LaneRollout) for fn in fns)  # any number of cells per call
     if not lanes:  # CasADi's map: one step for the whole chunk
-        kinds = [cautious_step(choices)]
-        fns = [chunk_swim(system, spec, kinds[0])]
-    kind = np.array([kinds.index(c) if lanes else 0 for c in choices])
+        fns = [chunk_swim(system, spec, cautious_step(choices))]
+    kind = np.array([steps.index((c.method, c.dt_s)) if lanes else 0 for c in choices])
     n = W.shape[0]
     M_ = n if lanes else spec.chunk
     Wp = np.vstack([W, np.repeat(W[-1:], M_ - n, axis=0)]) if n < M_ else W
