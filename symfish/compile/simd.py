@@ -107,28 +107,52 @@ _SCATTER_MAX = 36
 #: whatever the number of threads: the results do not depend on it)
 CHUNK = 1024
 
-#: the threaded driver: ``threads - 1`` POSIX threads started for the call, the caller the
-#: last; each takes the next :data:`CHUNK` states from a shared counter until none are left, so
-#: a thread that starts late (a sleeping core's wake-up) or is preempted does less of the work
+#: the threaded driver: ``threads - 1`` detached POSIX threads started for the call, the caller
+#: the last; each takes the next :data:`CHUNK` states from a shared counter until none are left,
+#: so a thread that starts late (a sleeping core's wake-up, or a core another process holds) or
+#: is preempted does less of the work. The caller returns once every chunk is done, waiting only
+#: for the threads still inside one (``active``), not for those yet to start: they find no work
+#: and leave; the job lives on the heap until the last of them has left (``refs``)
 _DRIVER = """
 #include <pthread.h>
-struct {symbol}_job {{ const double** in; double** out; long n; long next; }};
-static void* {symbol}_take(void* p) {{
-  struct {symbol}_job* job = p;
+#include <sched.h>
+#include <stdlib.h>
+struct {symbol}_job {{ const double** in; double** out; long n; long next; long active; long refs; }};
+static void {symbol}_leave(struct {symbol}_job* job) {{
+  if (__atomic_sub_fetch(&job->refs, 1, __ATOMIC_ACQ_REL) == 0) free(job);
+}}
+static void {symbol}_take(struct {symbol}_job* job) {{
   for (;;) {{
-    long lo = __atomic_fetch_add(&job->next, {chunk}, __ATOMIC_RELAXED);
-    if (lo >= job->n) return 0;
+    __atomic_add_fetch(&job->active, 1, __ATOMIC_SEQ_CST);
+    long lo = __atomic_fetch_add(&job->next, {chunk}, __ATOMIC_SEQ_CST);
+    if (lo >= job->n) {{
+      __atomic_sub_fetch(&job->active, 1, __ATOMIC_RELEASE);
+      return;
+    }}
     {symbol}(job->in, job->out, lo, lo + {chunk} < job->n ? lo + {chunk} : job->n, job->n);
+    __atomic_sub_fetch(&job->active, 1, __ATOMIC_RELEASE);
   }}
 }}
+static void* {symbol}_worker(void* p) {{
+  {symbol}_take(p);
+  {symbol}_leave(p);
+  return 0;
+}}
 void {symbol}_threads(const double** in, double** out, long n, long threads) {{
-  struct {symbol}_job job = {{in, out, n, 0}};
-  pthread_t pool[64];
-  long started = 0;
-  for (long t = 1; t < threads && t < 64; ++t)
-    if (pthread_create(&pool[started], 0, {symbol}_take, &job) == 0) ++started;
-  {symbol}_take(&job);
-  for (long t = 0; t < started; ++t) pthread_join(pool[t], 0);
+  struct {symbol}_job* job = malloc(sizeof *job);
+  if (!job) {{ {symbol}(in, out, 0, n, n); return; }}
+  job->in = in; job->out = out; job->n = n; job->next = 0; job->active = 0; job->refs = threads > 1 ? threads : 1;
+  pthread_attr_t attr;
+  int detached = threads > 1 && pthread_attr_init(&attr) == 0;
+  if (detached) pthread_attr_setdetachstate(&attr, PTHREAD_CREATE_DETACHED);
+  for (long t = 1; t < threads; ++t) {{
+    pthread_t thread;
+    if (!detached || pthread_create(&thread, &attr, {symbol}_worker, job) != 0) {symbol}_leave(job);
+  }}
+  if (detached) pthread_attr_destroy(&attr);
+  {symbol}_take(job);
+  while (__atomic_load_n(&job->active, __ATOMIC_SEQ_CST) != 0) sched_yield();
+  {symbol}_leave(job);
 }}
 """
 
