@@ -34,6 +34,7 @@ fish's ROS34PW2 / RK4 step, ``fish_4link``'s and the 4-joint test fish's ROS34PW
 from __future__ import annotations
 
 import ctypes
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -231,15 +232,23 @@ class LaneRollout:
     ) -> None:
         symbol = f"symfish_lanes_{name}"
         source = rollout_source(init, step, out, symbol, K, N, n_xend)
-        self.library = build_library(source, f"lanes_{name}", LANES_FLAGS)
+        library = build_library(source, f"lanes_{name}", LANES_FLAGS)
+        self._load(str(library), symbol, (init.nnz_in(0), init.nnz_in(1), out.nnz_out(0), N, n_xend))
+
+    def _load(self, library: str, symbol: str, sizes: tuple[int, int, int, int, int]) -> None:
         try:
-            self._fn = getattr(ctypes.CDLL(str(self.library)), symbol)
+            self._fn = getattr(ctypes.CDLL(library), symbol)
         except OSError as exc:
-            raise CompileError(f"cannot load {symbol} from {self.library}: {exc}") from None
+            raise CompileError(f"cannot load {symbol} from {library}: {exc}") from None
         self._fn.restype = ctypes.c_int
         self._fn.argtypes = [ctypes.c_void_p] * 4 + [ctypes.c_long]
-        self.n_x0, self.n_p, self.n_y = init.nnz_in(0), init.nnz_in(1), out.nnz_out(0)
-        self.N, self.n_xend = N, n_xend
+        self.library, self._symbol, self._sizes = Path(library), symbol, sizes
+        self.n_x0, self.n_p, self.n_y, self.N, self.n_xend = sizes
+
+    def __reduce__(self) -> tuple:
+        """Pickled as its library and sizes: another process (a worker that built it) loads the
+        same compiled kernel."""
+        return (_loaded, (str(self.library), self._symbol, self._sizes))
 
     def __call__(self, x0: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         x0 = np.ascontiguousarray(x0, dtype=np.float64)
@@ -253,3 +262,10 @@ class LaneRollout:
         if self._fn(x0.ctypes.data, p.ctypes.data, y.ctypes.data, x_end.ctypes.data, m):
             raise CompileError(f"the lane rollout of {m} lanes could not allocate its buffers")
         return y, x_end
+
+
+def _loaded(library: str, symbol: str, sizes: tuple[int, int, int, int, int]) -> LaneRollout:
+    """A :class:`LaneRollout` of an already built ``library`` (unpickling)."""
+    fn = LaneRollout.__new__(LaneRollout)
+    fn._load(library, symbol, sizes)
+    return fn

@@ -35,15 +35,17 @@ from pathlib import Path
 import numpy as np
 from rich.progress import Progress
 
+from symfish.compile.lanes import LaneRollout
 from symfish.infra.caches import Memo
 from symfish.infra.errors import BadValue, SimulationError
 from symfish.infra.executor import Executor, LocalExecutor, get_executor
 from symfish.infra.fileset import remove_stale
-from symfish.studies.ore_cells import cautious_step, chunk_swim, sweep_chunk
+from symfish.studies.ore_cells import cautious_step, chunk_swim, round_s, sweep_chunk
 from symfish.studies.ore_plots import write_sweep
 from symfish.studies.ore_result import ORESweep, SweepSpec
 from symfish.swim import metrics as M
 from symfish.swim.fish import SwimWave, build_fish, wave_params
+from symfish.swim.integrator import build_lane_swim, lane_swim_missing, lane_swims_built
 from symfish.swim.simulate import sample_count
 from symfish.swim.step import StepChoice, choose_step
 from symfish.waves import FREQUENCY, WAVE_NUMBER, get_family
@@ -137,6 +139,26 @@ def _pilot(task: tuple) -> StepChoice:
     return _choose_at(spec, [row])[0]
 
 
+def _lanes(task: tuple) -> LaneRollout | None:
+    """The lane kernel of one step (``task = (spec, method, dt_s)``), built in a worker."""
+    spec, method, dt_s = task
+    system = build_fish(spec.model, spec.family, mode="torque").system
+    return build_lane_swim(system, round_s(spec), dt_s, spec.output_dt_s, method)
+
+
+def _build_kernels(system, spec: SweepSpec, choices: list[StepChoice], ex: Executor) -> None:  # noqa: ANN001
+    """Build the chunks' kernels before the sweep, in this process (forked workers reuse them):
+    those not built yet on the local executor's processes when there are several (each worker
+    generates and compiles some; this process loads the libraries)."""
+    steps = sorted({(c.method, c.dt_s) for c in choices if c.method != "cvodes"})
+    swims = [(round_s(spec), dt, spec.output_dt_s, m) for m, dt in steps]
+    todo = lane_swim_missing(system, swims)
+    if isinstance(ex, LocalExecutor) and ex.workers > 1 and len(todo) > 1:
+        lane_swims_built(system, todo, ex.map(_lanes, [(spec, m, dt) for _, dt, _, m in todo]))
+    for m, dt in steps:
+        chunk_swim(system, spec, StepChoice(m, dt, 0, math.nan))
+
+
 def sweep_steps(spec: SweepSpec, W: np.ndarray, executor: Executor | None = None) -> list[StepChoice]:
     """The step of each row of ``W``: that of its band of frequency × wavelength
     (:data:`STEP_BANDS`), chosen at the band's highest frequency and shortest wave (largest wave
@@ -223,8 +245,7 @@ def run_sweep(
     ex = executor or get_executor(scheduler)
     try:
         choices = sweep_steps(spec, W, ex)
-        for choice in {c for c in choices if c.method != "cvodes"}:
-            chunk_swim(fish.system, spec, choice)  # compiled once in the parent; forked workers reuse them
+        _build_kernels(fish.system, spec, choices, ex)
         tasks = [(spec, W[i : i + spec.chunk], choices[i : i + spec.chunk]) for i in range(0, len(W), spec.chunk)]
         t0 = time.perf_counter()
         with Progress(disable=not progress, transient=True) as bar:

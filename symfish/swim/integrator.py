@@ -28,7 +28,7 @@ from symfish.swim.compiled import compile_c
 from symfish.swim.step import ATOL, RTOL, build_step, cached_terms, time_split
 from symfish.swim.swimmer import SwimSystem
 
-__all__ = ["build_integrator", "build_lane_swim", "cvodes_chunk"]
+__all__ = ["build_integrator", "build_lane_swim", "lane_swim_missing", "lane_swims_built", "cvodes_chunk"]
 
 
 def build_integrator(
@@ -93,9 +93,8 @@ def build_lane_swim(
     to the scalar kernel's up to rounding (libmvec's sin/cos/atan2). None where that kernel
     cannot be built (an operation it cannot emit, no compiler for it): then use
     :func:`build_integrator` with ``batch``."""
-    K = max(1, round(output_dt_s / dt_s))
-    N = max(1, math.ceil(duration_s / (K * dt_s) - 1e-9))
-    key = ("lanes", float(dt_s), K, N, method)
+    key = _lanes_key(duration_s, dt_s, output_dt_s, method)
+    K, N = key[2], key[3]
     if key not in system.integrators:
         nx, nT = system.n_x, cached_terms(system, method)
         out = merged(system.functions["output"])
@@ -109,6 +108,24 @@ def build_lane_swim(
             fn = None
         system.integrators[key] = fn
     return system.integrators[key]
+
+
+def _lanes_key(duration_s: float, dt_s: float, output_dt_s: float, method: str) -> tuple:
+    K = max(1, round(output_dt_s / dt_s))
+    return ("lanes", float(dt_s), K, max(1, math.ceil(duration_s / (K * dt_s) - 1e-9)), method)
+
+
+def lane_swims_built(system: SwimSystem, swims: list[tuple], built: list[LaneRollout | None]) -> None:
+    """Keep ``built[i]`` as :func:`build_lane_swim`'s answer for ``swims[i]`` (``(duration_s,
+    dt_s, output_dt_s, method)``): kernels built by other processes (a LaneRollout pickles as its
+    library), so this one only loads them."""
+    for args, fn in zip(swims, built, strict=True):
+        system.integrators.setdefault(_lanes_key(*args), fn)
+
+
+def lane_swim_missing(system: SwimSystem, swims: list[tuple]) -> list[tuple]:
+    """Those of ``swims`` (``(duration_s, dt_s, output_dt_s, method)``) this process has not built."""
+    return [args for args in swims if _lanes_key(*args) not in system.integrators]
 
 
 def merged(fn: ca.Function) -> ca.Function:

@@ -137,3 +137,18 @@ def test_a_lane_does_not_depend_on_its_neighbours():
     for cells in ([4], [5, 0], [3, 1, 2]):
         Yc, Xc = lanes(X[:, cells], P[:, cells])
         assert np.array_equal(Yc, Y[cells]) and np.array_equal(Xc, X_end[:, cells])
+
+
+def test_a_lane_rollout_pickles_as_its_library():
+    """Another process gets the same compiled kernel (the library is loaded, nothing rebuilt)."""
+    import pickle
+
+    spec = SweepSpec()
+    system = build_fish(spec.model, spec.family, mode="torque").system
+    W = sweep_params(spec, np.array([1.4]), np.array([0.9, 1.7]))
+    P = np.stack([system.params(w) for w in W], axis=1)
+    X = np.asarray(system.functions["initial"].map(2)(np.zeros((system.n_base, 2)), P))
+    lanes = build_lane_swim(system, 1.0, 0.01, 0.1, "rosw")
+    again = pickle.loads(pickle.dumps(lanes))
+    assert again.library == lanes.library and len(pickle.dumps(lanes)) < 1000
+    assert all(np.array_equal(a, b) for a, b in zip(again(X, P), lanes(X, P), strict=True))

@@ -129,3 +129,28 @@ def test_a_chunk_of_two_steps_equals_its_cells_at_each():
         rows = [i for i, m in enumerate(mixed) if m == c]
         alone = cells._batched(spec, system, servo, W[rows], [freq[i] for i in rows], [c] * len(rows))
         assert np.array_equal(got[0][rows], alone[0]) and [got[1][i] for i in rows] == alone[1]
+
+
+def test_kernels_of_several_steps_are_built_on_the_workers():
+    """Two steps this process has not built yet: built on two processes, then loaded here and
+    kept (the chunks' kernels), giving the numbers of their libraries."""
+    from symfish.infra.executor import LocalExecutor
+    from symfish.studies import ore
+    from symfish.swim.integrator import build_lane_swim
+
+    spec = SweepSpec(duration_s=3.0, max_duration_s=3.0)  # 1.5 s rounds: kernels of their own
+    system = build_fish(spec.model, spec.family, mode="torque").system
+    rosw, rk4 = StepChoice("rosw", 0.01, 10, float("nan")), StepChoice("rk4", 0.1 / 11, 11, float("nan"))
+    swims = [(1.5, c.dt_s, spec.output_dt_s, c.method) for c in (rosw, rk4)]
+    assert len(ore.lane_swim_missing(system, swims)) == 2
+    ore._build_kernels(system, spec, [rosw, rk4, rosw], LocalExecutor(2))
+    assert ore.lane_swim_missing(system, swims) == []
+    W = sweep_params(spec, np.array([1.4]), np.array([0.9, 1.7]))
+    P = np.stack([system.params(w) for w in W], axis=1)
+    X = np.asarray(system.functions["initial"].map(2)(np.zeros((system.n_base, 2)), P))
+    for c in (rosw, rk4):
+        got = cells.chunk_swim(system, spec, c)
+        assert got is build_lane_swim(system, 1.5, c.dt_s, spec.output_dt_s, c.method)
+        here = cells.LaneRollout.__new__(cells.LaneRollout)
+        here._load(str(got.library), got._symbol, got._sizes)
+        assert all(np.array_equal(a, b) for a, b in zip(got(X, P), here(X, P), strict=True))
