@@ -163,9 +163,12 @@ def sweep_steps(spec: SweepSpec, W: np.ndarray, executor: Executor | None = None
     """The step of each row of ``W``: that of its band of frequency × wavelength
     (:data:`STEP_BANDS`), chosen at the band's highest frequency and shortest wave (largest wave
     number); the band of lowest frequency and shortest waves also at the grid's lowest frequency,
-    as :func:`sweep_step`. One step for every row where the family has no frequency. The pilots
-    run on ``executor``'s processes when it is a :class:`~symfish.infra.executor.LocalExecutor`
-    (else here); the answer is kept per spec and grid for this process."""
+    as :func:`sweep_step`. The highest beats' bands are piloted first; a band below one of them
+    of the same or longer waves, where that one takes the bound's own step with ROS34PW2, takes
+    it too without a pilot (the bands' corners already stand for their cells on that ordering).
+    One step for every row where the family has no frequency. Each round of pilots runs on
+    ``executor``'s processes when it is a :class:`~symfish.infra.executor.LocalExecutor` (else
+    here); the answer is kept per spec and grid for this process."""
     key = (spec, W.shape, W.tobytes(), STEP_BANDS)
     return list(_STEPS.get(key, lambda: _sweep_steps(spec, W, executor)))
 
@@ -180,20 +183,38 @@ def _sweep_steps(spec: SweepSpec, W: np.ndarray, executor: Executor | None) -> t
         k_bands, k_of = [np.array([np.nan])], np.zeros(len(W), int)
     else:
         k_bands, k_of = _bands(-W[:, i_k], STEP_BANDS[1])  # by -k: the first band the shortest waves
-    corners = []
-    for fs in f_bands:
-        for ks in k_bands:
-            row = W[int(np.flatnonzero(W[:, i_f] == fs[-1])[0])].copy()
-            if i_k is not None:
-                row[i_k] = -ks[0]
-            corners.append(row)
-    rows = [W[int(np.argmin(W[:, i_f]))], *corners]
-    if isinstance(executor, LocalExecutor) and executor.workers > 1:
-        picked = executor.map(_pilot, [(spec, row) for row in rows])
-    else:
-        picked = _choose_at(spec, rows)
-    per_band = [cautious_step([picked[0], picked[1]])] + picked[2:]
-    return tuple(per_band[a * len(k_bands) + b] for a, b in zip(f_of, k_of, strict=True))
+    nk, k0 = len(k_bands), max(1, math.ceil(spec.output_dt_s / spec.dt_s - 1e-9))
+
+    def corner(a: int, b: int) -> np.ndarray:
+        row = W[int(np.flatnonzero(W[:, i_f] == f_bands[a][-1])[0])].copy()
+        if i_k is not None:
+            row[i_k] = -k_bands[b][0]
+        return row
+
+    def pilots(rows: list[np.ndarray]) -> list[StepChoice]:
+        if isinstance(executor, LocalExecutor) and executor.workers > 1 and len(rows) > 1:
+            return executor.map(_pilot, [(spec, row) for row in rows])
+        return _choose_at(spec, rows)
+
+    top, lowest = len(f_bands) - 1, W[int(np.argmin(W[:, i_f]))]
+    picked: dict[tuple[int, int], StepChoice] = {}
+    # two rounds of pilots: the highest beats' bands (and the grid's lowest beat), then the rest but
+    # those under a band of the first round that takes the bound's own step with ROS34PW2
+    first = [(top, b) for b in range(nk)]
+    got = pilots([corner(a, b) for a, b in first] + [lowest])
+    picked.update(zip(first, got[:-1], strict=True))
+    at_bound = [(b, c) for (_, b), c in picked.items() if c.method == "rosw" and c.per_sample == k0]
+    rest = []
+    for a in range(top):
+        for b in range(nk):
+            implied = [c for b2, c in at_bound if b2 <= b]
+            if implied:  # a more demanding band takes the bound's own step: so does this one
+                picked[a, b] = implied[0]
+            else:
+                rest.append((a, b))
+    picked.update(zip(rest, pilots([corner(a, b) for a, b in rest]), strict=True))
+    picked[0, 0] = cautious_step([got[-1], picked[0, 0]])
+    return tuple(picked[a, b] for a, b in zip(f_of, k_of, strict=True))
 
 
 def grid_metrics(

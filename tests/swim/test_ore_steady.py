@@ -155,3 +155,25 @@ def test_each_band_of_the_grid_swims_at_its_own_step():
     assert steps == [choose_step(system, system.params(w), spec.dt_s, spec.output_dt_s) for w in W]
     assert steps[0].dt_s > steps[2].dt_s and steps[1].dt_s > steps[0].dt_s  # λ 0.8 L, 1.5 L at 1.6 Hz; 2.8 Hz
     assert min(c.dt_s for c in steps) == ore.sweep_step(spec, W).dt_s
+
+
+def test_bands_under_one_at_the_bound_take_its_step_without_a_pilot(monkeypatch):
+    """Paper fish: its highest beat takes the bound's own step with ROS34PW2 at every wavelength,
+    so the lower bands are not piloted, and their steps are those their own pilots choose."""
+    from symfish.studies import ore
+
+    spec = SweepSpec(dt_s=0.0105)  # a bound of its own (still 10 steps a sample): no pilot cached elsewhere
+    W = ore.sweep_params(spec, np.array([1.0, 2.8]), np.array([0.8, 1.5, 2.2]))[[0, 2, 4, 1, 3, 5]]
+    system = build_fish(spec.model, spec.family, mode="torque").system
+    real, beats = ore.choose_step, []
+
+    def counted(system, p, *a, **k):  # noqa: ANN001, ANN202
+        beats.append(float(p[system.frequency_index]))
+        return real(system, p, *a, **k)
+
+    monkeypatch.setattr(ore, "choose_step", counted)
+    steps = ore.sweep_steps(spec, W)
+    assert len(beats) == 4  # the 2.8 Hz band's three wavelengths and the grid's lowest beat
+    want = [real(system, system.params(w), spec.dt_s, spec.output_dt_s) for w in W]
+    assert [(c.method, c.dt_s) for c in steps] == [(c.method, c.dt_s) for c in want]
+    assert {(c.method, c.per_sample) for c in steps} == {("rosw", 10)}
