@@ -112,7 +112,11 @@ CHUNK = 1024
 #: so a thread that starts late (a sleeping core's wake-up, or a core another process holds) or
 #: is preempted does less of the work. The caller returns once every chunk is done, waiting only
 #: for the threads still inside one (``active``), not for those yet to start: they find no work
-#: and leave; the job lives on the heap until the last of them has left (``refs``)
+#: and leave; the job lives on the heap until the last of them has left (``refs``). On Linux each
+#: thread is bound to one of the process's allowed cores other than the caller's: left to the
+#: scheduler, a thread created after the cores had been idle a few ms landed on the caller's own
+#: core 54-86 % of the time on the 2-core VM of 2026-12-24 and ran only once the caller waited
+#: (start after a 2 ms pause: median 1.9 ms unbound, 0.10 ms bound; after 20 ms: 3.9 / 0.11 ms)
 _DRIVER = """
 #include <pthread.h>
 #include <sched.h>
@@ -145,8 +149,25 @@ void {symbol}_threads(const double** in, double** out, long n, long threads) {{
   pthread_attr_t attr;
   int detached = threads > 1 && pthread_attr_init(&attr) == 0;
   if (detached) pthread_attr_setdetachstate(&attr, PTHREAD_CREATE_DETACHED);
+#ifdef __linux__
+  cpu_set_t allowed, one;
+  int others = 0, self = sched_getcpu();
+  if (threads > 1 && sched_getaffinity(0, sizeof allowed, &allowed) == 0)
+    for (int c = 0; c < CPU_SETSIZE; ++c) others += c != self && CPU_ISSET(c, &allowed);
+#endif
   for (long t = 1; t < threads; ++t) {{
     pthread_t thread;
+#ifdef __linux__
+    if (detached && others > 0) {{  /* thread t on the ((t - 1) mod others)-th allowed core but the caller's */
+      for (int c = 0, k = (int)((t - 1) % others); c < CPU_SETSIZE; ++c)
+        if (c != self && CPU_ISSET(c, &allowed) && k-- == 0) {{
+          CPU_ZERO(&one);
+          CPU_SET(c, &one);
+          pthread_attr_setaffinity_np(&attr, sizeof one, &one);
+          break;
+        }}
+    }}
+#endif
     if (!detached || pthread_create(&thread, &attr, {symbol}_worker, job) != 0) {symbol}_leave(job);
   }}
   if (detached) pthread_attr_destroy(&attr);
@@ -315,7 +336,8 @@ def _kernel_source(f: ca.Function, symbol: str, layout: str) -> str:
         raise ValueError(f"layout must be 'rows' or 'columns', got {layout!r}")
     probe = _body(f, "i", "o")
     head = (
-        _declarations(probe)
+        "#define _GNU_SOURCE\n"  # the driver's sched_getcpu, pthread_attr_setaffinity_np
+        + _declarations(probe)
         + f"#define BLOCK {BLOCK}\n"
         + (_TRANSPOSE if layout == "rows" else "")
         + f"void {symbol}(const double** in, double** out, long lo, long hi, long n) {{\n"
