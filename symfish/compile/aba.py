@@ -10,14 +10,17 @@ water, so added mass is in the articulated inertias exactly as in ``D``.
 
 A DH joint's motion transform factors as ``X = X_c X_z(θ)``: a constant ``X_c``
 (``Rₓ(α)`` and the offset ``(a, 0, d)``, mostly zeros and ±1 at α a multiple of π/2) after
-a turn about z by the joint angle. The backward pass carries each articulated
-inertia to the parent as ``X_zᵀ (X_cᵀ I X_c) X_z`` (the constant product over its
-nonzeros, then rows and columns (0, 1) and (3, 4) turned, the symmetric 2×2 blocks
-by the double angle) instead of the dense ``Xᵀ I X``, and forces and accelerations
-through the same factors; each joint's ``1/d`` and the base's LDLᵀ solve take
-one division per pivot (:func:`symfish.swim.ldl.spd_solve` with ``reciprocal``).
-On paper_fish_3d after ``casadi.cse``: 1 749 instructions instead of 2 016, 9 divisions
-instead of 40; the same accelerations to rounding.
+a turn about z by the joint angle. The backward pass works in each joint's own frame
+(between the two factors), where the joint's motion subspace is ``e_z``: the child's
+articulated inertia there is ``J = X_cᵀ I X_c`` (the constant product over its nonzeros),
+``U = J e_z``, ``d = J₂₂``, and the projected inertia ``J − U Uᵀ/d`` has row and column 2
+exactly zero (they are kept structurally zero, so its bias product and its turn skip them);
+the velocity product ``c`` there is ``v_J × e_z q̇`` (4 nonzeros). It reaches the parent
+as ``X_zᵀ (·) X_z``: rows and columns (0, 1) and (3, 4) turned, the symmetric 2×2 blocks
+by the double angle. Forces and accelerations go through the same factors; each joint's
+``1/d`` and the base's LDLᵀ solve (by rows, :func:`symfish.swim.ldl.spd_solve_rows`) take
+one division per pivot. On paper_fish_3d after ``casadi.cse``: 1 507 instructions (2 016
+with dense transforms), 9 divisions; the same accelerations to rounding.
 """
 
 from __future__ import annotations
@@ -32,12 +35,11 @@ from symfish.compile.spatial_algebra import (
     LinkBody,
     _body_force,
     _dh_joints,
-    _motion_cross,
     _sincos,
     _to_child,
 )
 from symfish.infra.errors import DerivationError
-from symfish.swim.ldl import _reciprocal, spd_solve
+from symfish.swim.ldl import _reciprocal, spd_solve_rows
 
 __all__ = ["aba_body_chain"]
 
@@ -60,6 +62,14 @@ def _fixed_transform(a: float, d: float, alpha: float) -> np.ndarray:
     pc = np.array([a, 0.0, d])
     skew = np.array([[0.0, -pc[2], pc[1]], [pc[2], 0.0, -pc[0]], [-pc[1], pc[0], 0.0]])
     return np.block([[RxT, np.zeros((3, 3))], [-RxT @ skew, RxT]])
+
+
+def _fixed_inverse(X: np.ndarray) -> np.ndarray:
+    """``X_c⁻¹ = [[Rₓ(α), 0], [[p_c]× Rₓ(α), Rₓ(α)]]`` of :func:`_fixed_transform`'s ``X_c`` (exact:
+    transposes and products of its own entries)."""
+    RxT, Rx = X[:3, :3], X[:3, :3].T
+    skew_Rx = -(RxT.T @ X[3:, :3])  # X[3:, :3] = −Rₓᵀ [p_c]×, so [p_c]× = −Rₓ X[3:, :3]
+    return np.block([[Rx, np.zeros((3, 3))], [skew_Rx @ Rx, Rx]])
 
 
 def _congruence(M: ca.SX, X: np.ndarray) -> ca.SX:
@@ -142,34 +152,36 @@ def aba_body_chain(dh: Sequence[DHRow], bodies: Sequence[LinkBody], name: str = 
     joints = _dh_joints(dh, qj)
     fixed = [_fixed_transform(a, d_, alpha) for _theta0, d_, a, alpha in dh]
     Xc = [ca.DM(ca.sparsify(ca.DM(X))) for X in fixed]
+    inverse = [ca.DM(ca.sparsify(ca.DM(_fixed_inverse(X)))) for X in fixed]
     turns = [(R[0, 0], R[1, 0]) for R, _p, _S in joints]  # R_z(θ)'s (cos θ, sin θ): R = R_z Rₓ(α)
-    v, ups, cs, ps = [_twist(u)], [up], [None], []
+    v, ups = [_twist(u)], [up]
     for k, (R, p, S) in enumerate(joints):
-        vS = ca.SX(ca.DM(S)) * u[6 + k]
-        v.append(_to_child(R, p, v[-1]) + vS)
-        cs.append(_motion_cross(v[-1], vS))
+        v.append(_to_child(R, p, v[-1]) + ca.SX(ca.DM(S)) * u[6 + k])
         ups.append(R.T @ ups[-1])
     ps = [_body_force(carried[i], v[i], ca.SX.zeros(6), ups[i]) - w[:, i] for i in range(nj + 1)]
     ps[0] = ps[0] - _twist(fu[:6])
     IA = [ca.SX(ca.DM(c[0])) for c in carried]
-    U, d, rd, uu = [None] * nj, [None] * nj, [None] * nj, [None] * nj
-    for k in range(nj - 1, -1, -1):
-        Sx = ca.SX(ca.DM(joints[k][2]))
-        I = IA[k + 1]
-        U[k] = I @ Sx
-        d[k] = ca.dot(Sx, U[k])
-        uu[k] = tau[k] + fu[6 + k] - ca.dot(Sx, ps[k + 1])
-        rd[k] = _reciprocal(d[k])
+    U, rd, uu, cj = [None] * nj, [None] * nj, [None] * nj, [None] * nj
+    for k in range(nj - 1, -1, -1):  # in joint k's own frame (X_c's parent side), where S = e_z
+        J, pj = _congruence(IA[k + 1], fixed[k]), Xc[k].T @ ps[k + 1]
+        U[k] = J[:, 2]
+        uu[k] = tau[k] + fu[6 + k] - pj[2]
+        rd[k] = _reciprocal(J[2, 2])
         Ud = U[k] * rd[k]
-        Ia = _symmetric(lambda i, j: I[i, j] - U[k][i] * Ud[j])  # noqa: B023
-        pa = ps[k + 1] + Ia @ cs[k + 1] + Ud * uu[k]
-        IA[k] = IA[k] + _turned(_congruence(Ia, fixed[k]), *turns[k])
-        ps[k] = ps[k] + _turned_force(Xc[k].T @ pa, *turns[k])
-    a0 = a = spd_solve(IA[0], -ps[0], reciprocal=True)
+        Ia = _symmetric(lambda i, j: ca.SX(0) if 2 in (i, j) else J[i, j] - U[k][i] * Ud[j])  # noqa: B023
+        vj = inverse[k] @ v[k + 1]  # the child's twist in the joint frame: c = vj ×m (e_z q̇) there
+        qd = u[6 + k]
+        cj[k] = ca.vertcat(vj[1] * qd, -(vj[0] * qd), 0, vj[4] * qd, -(vj[3] * qd), 0)
+        pa = pj + Ia @ cj[k] + Ud * uu[k]
+        pa[2] = tau[k] + fu[6 + k]  # e_zᵀ pa: the joint's own torque (Ia e_z = 0)
+        IA[k] = IA[k] + _turned(Ia, *turns[k])
+        ps[k] = ps[k] + _turned_force(pa, *turns[k])
+    a0 = a = spd_solve_rows(IA[0], -ps[0])
     ddq = []
-    for k, (_R, _p, S) in enumerate(joints):
-        a = Xc[k] @ _turned_motion(a, *turns[k]) + cs[k + 1]
-        ddq.append((uu[k] - ca.dot(U[k], a)) * rd[k])
-        a = a + ca.SX(ca.DM(S)) * ddq[-1]
+    for k in range(nj):
+        aj = _turned_motion(a, *turns[k]) + cj[k]
+        ddq.append((uu[k] - ca.dot(U[k], aj)) * rd[k])
+        aj[2] = aj[2] + ddq[-1]
+        a = Xc[k] @ aj
     du = ca.vertcat(a0[3], a0[4], a0[5], a0[2], a0[1], a0[0], *ddq)
     return ca.Function(name, [qj, u, tau, up, w, fu], [du], ["qj", "u", "tau", "up", "w", "f_u"], ["du"])

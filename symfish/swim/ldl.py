@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import casadi as ca
 
-__all__ = ["ldl_factor", "ldl_solve", "spd_solve"]
+__all__ = ["ldl_factor", "ldl_solve", "spd_solve", "spd_solve_rows"]
 
 
 def ldl_factor(A: ca.SX, reciprocal: bool = False) -> tuple[list[list], list]:
@@ -70,3 +70,22 @@ def spd_solve(A: ca.SX, b: ca.SX, reciprocal: bool = False) -> ca.SX:
     matrix with added mass) is SPD at every configuration.
     """
     return _solve(*_factor(A, reciprocal), b)  # the solve takes the factor's reciprocals
+
+
+def spd_solve_rows(A: ca.SX, b: ca.SX) -> ca.SX:
+    """``A⁻¹ b`` for a symmetric positive-definite A, as :func:`spd_solve` with ``reciprocal``, but
+    factorised by rows (Crout): row i's unscaled entries ``t_ij = A_ij − Σ_k t_ik L_jk`` (k < j)
+    give ``L_ij = t_ij / d_j`` and ``d_i = A_ii − Σ_j t_ij L_ij``, so each term of the sums is one
+    product, not ``L_ik L_jk d_k``'s two. The same solution to rounding."""
+    n = A.shape[0]
+    Lm: list[list] = [[None] * n for _ in range(n)]
+    d: list = [None] * n
+    r: list = [None] * n
+    for i in range(n):
+        t = [None] * i
+        for j in range(i):
+            t[j] = A[i, j] - sum((t[k] * Lm[j][k] for k in range(j)), ca.SX(0))
+            Lm[i][j] = t[j] * r[j]
+        d[i] = A[i, i] - sum((t[j] * Lm[i][j] for j in range(i)), ca.SX(0))
+        r[i] = _reciprocal(d[i])
+    return _solve(Lm, d, r, b)
