@@ -46,8 +46,13 @@ the whole swim: the samples stay on their grid and the compiled swim is one kern
 An RK4 step at its stability edge damps the stiff mode hardly at all
 (``|R(hλ)| ≈ 0.9``), and the servo work, summed from τ q̇ at the steps,
 suffers: the paper fish at 9.1 ms does 11 % less work than at 1 ms; ROS34PW2
-at 10 ms is within 0.1 % (``benchmarks/README.md``). A swim whose RK4 step is
-the bound's (the 1 ms default on every bundled fish) is integrated exactly as before.
+at 10 ms is within 0.1 % (``benchmarks/README.md``). So an RK4 step with ``|hλ|max``
+above ``RK4_PILOT_HL`` is held to the same pilot (RK4 at the step and at a quarter of it,
+:func:`pilot_error`): at the bound's own step a failing pilot hands a servo-driven swim to
+ROS34PW2 as a stiffness-limited step does, and an RK4 step (ROS34PW2 off or refused) is
+shortened until its pilot passes (the paper fish under a 10 ms bound without ROS34PW2: 4.5 ms
+instead of 9.1). A swim whose RK4 step is the bound's and resolves the stiffest mode (the 1 ms
+default on every bundled fish) is integrated exactly as before, and no pilot runs.
 
 The pilot's error, not ROS34PW2's embedded second-order estimate: a random 3-joint fish
 (``tests/swim/test_rosw.py``'s seed 9) that hardly swims (6.5 cm in 5 s: its error is a slow
@@ -91,6 +96,8 @@ __all__ = [
     "RK4_FLOOR_S",
     "RK4_FLOOR_VM_S",
     "rosw_pilot_error",
+    "pilot_error",
+    "RK4_PILOT_HL",
     "RTOL",
     "ATOL",
 ]
@@ -117,6 +124,12 @@ ROSW_ATOL_L = 1e-4
 ROSW_MAX_HL = 20.0
 #: ... and a step under this (s) is left to RK4 or CVODES.
 ROSW_FLOOR_S = 1e-3
+#: An RK4 step with ``|hλ|max`` above this is checked by the same pilot as ROS34PW2's (RK4 at the
+#: step and a quarter of it, the same tolerances) and shortened until it passes; at or below it the
+#: stiffest mode is resolved (``R(−1) = 0.375`` against ``e^{−1} = 0.368``) and no pilot runs. The
+#: paper fish at 9.1 ms (``|hλ|`` 2.55, RK4's stability edge 2.79) does 12 % less servo work than
+#: at 1 ms, at 5 ms (1.4) 0.2 %; ``fish_4link`` at 2.8 ms (2.64) 0.7 % (ORE cells, 2026-12-24).
+RK4_PILOT_HL = 1.0
 #: CVODES relative and absolute tolerances (state in m, rad, m/s, rad/s).
 RTOL, ATOL = 1e-7, 1e-9
 
@@ -315,8 +328,14 @@ def _choose(
     stiff = max(float(np.abs(e).max()) for e in eigs)
     k0 = max(1, math.ceil(output_dt_s / dt_max_s - 1e-9))
     floor = min(floor_s, output_dt_s / k0)
-    rk4 = _largest(lambda h: _stable(eigs, h), k0, output_dt_s, floor)
-    if rosw_ok and "stiff" in system.functions and (rk4 is None or rk4 > k0):
+
+    def stable(h: float) -> bool:
+        return _stable(eigs, h)
+
+    rk4 = _largest(stable, k0, output_dt_s, floor)
+    # RK4 at the bound's own step, if it is stable there: its pilot's error (0 where no pilot is needed)
+    rk4_err = _rk4_error(system, p, output_dt_s / k0, output_dt_s, stiff) if rk4 == k0 else math.inf
+    if rosw_ok and "stiff" in system.functions and rk4_err > 1.0:
         pairs = _rosw_pairs(system, p, lins)
         grow = [max(0.0, float(np.linalg.eigvals(J).real.max())) for J, _W in pairs]
         kw = max(k0, math.ceil(output_dt_s * stiff / ROSW_MAX_HL - 1e-9))
@@ -329,9 +348,22 @@ def _choose(
             # the pilot's error ∝ h³: the step that would meet it (then the next stable one)
             k = max(rosw + 1, math.ceil(rosw * min(err, 1e3) ** (1 / 3) - 1e-9)) if math.isfinite(err) else 2 * rosw
             rosw = _largest(lambda h: _rosw_stable(pairs, grow, h), k, output_dt_s, rosw_floor)
-    if rk4 is not None:
-        return StepChoice("rk4", output_dt_s / rk4, rk4, stiff)
+    if rk4 is not None and rk4 > k0:
+        rk4_err = _rk4_error(system, p, output_dt_s / rk4, output_dt_s, stiff)
+    while rk4 is not None:  # the largest stable step whose pilot is accurate (its error ∝ h⁴)
+        if rk4_err <= 1.0:
+            return StepChoice("rk4", output_dt_s / rk4, rk4, stiff)
+        e = min(rk4_err, 1e4)
+        k = max(rk4 + 1, math.ceil(rk4 * e**0.25 - 1e-9)) if math.isfinite(rk4_err) else 2 * rk4
+        rk4 = _largest(stable, k, output_dt_s, floor)
+        if rk4 is not None:
+            rk4_err = _rk4_error(system, p, output_dt_s / rk4, output_dt_s, stiff)
     return StepChoice("cvodes", output_dt_s / k0, k0, stiff)
+
+
+def _rk4_error(system: SwimSystem, p: np.ndarray, h: float, output_dt_s: float, stiff: float) -> float:
+    """RK4's :func:`pilot_error` at ``h`` (s), or 0 where ``|hλ|max ≤ RK4_PILOT_HL`` (no pilot run)."""
+    return 0.0 if h * stiff <= RK4_PILOT_HL else pilot_error(system, p, h, output_dt_s, "rk4")
 
 
 def _largest(stable, k: int, output_dt_s: float, floor: float) -> int | None:  # noqa: ANN001
@@ -364,9 +396,14 @@ def _rosw_stable(pairs: list[tuple], grow: list[float], h: float) -> bool:
 
 
 def rosw_pilot_error(system: SwimSystem, p: np.ndarray, h: float, output_dt_s: float) -> float:
+    """:func:`pilot_error` of ROS34PW2 at step ``h`` (s)."""
+    return pilot_error(system, p, h, output_dt_s, "rosw")
+
+
+def pilot_error(system: SwimSystem, p: np.ndarray, h: float, output_dt_s: float, method: str) -> float:
     """The pilot's error at step ``h`` (module docstring) over its tolerance (≤ 1: accurate).
 
-    ROS34PW2 from rest at ``h`` and at ``h/4`` for the ramp and ``ROSW_PILOT_S``, rounded up
+    ``method`` (``"rosw"`` or ``"rk4"``) from rest at ``h`` and at ``h/4`` for the ramp and ``ROSW_PILOT_S``, rounded up
     to whole samples: the larger of the centre-of-mass gap over
     ``ROSW_TOL_DISTANCE`` × the distance (plus ``ROSW_ATOL_L`` body lengths) and the servo works'
     relative gap over ``ROSW_TOL_WORK``; ``inf`` if either pilot goes non-finite.
@@ -375,7 +412,7 @@ def rosw_pilot_error(system: SwimSystem, p: np.ndarray, h: float, output_dt_s: f
     n = max(1, math.ceil((system.ramp_s + ROSW_PILOT_S) / output_dt_s - 1e-9))
     k = max(1, round(output_dt_s / h))
     x0 = np.asarray(system.functions["initial"](np.zeros(system.n_base), p)).ravel()
-    (c0, c1, w1), (_, c4, w4) = (_pilot(system, p, x0, output_dt_s / m, n * m) for m in (k, 4 * k))
+    (c0, c1, w1), (_, c4, w4) = (_pilot(system, p, x0, output_dt_s / m, n * m, method) for m in (k, 4 * k))
     if not (np.isfinite(np.r_[c1, c4]).all() and math.isfinite(w1) and math.isfinite(w4)):
         return math.inf
     moved = float(np.linalg.norm(c4 - c0))
@@ -384,18 +421,31 @@ def rosw_pilot_error(system: SwimSystem, p: np.ndarray, h: float, output_dt_s: f
     return max(dist, work)
 
 
-def _pilot(system: SwimSystem, p: np.ndarray, x0: np.ndarray, h: float, n: int) -> tuple:
-    """ROS34PW2 for ``n`` steps of ``h`` from ``x0``, uncompiled: (com at x0, com at the end, servo work)."""
-    key = ("rosw pilot work",)
+def _pilot(system: SwimSystem, p: np.ndarray, x0: np.ndarray, h: float, n: int, method: str) -> tuple:
+    """``method`` for ``n`` steps of ``h`` from ``x0``, uncompiled: (com at x0, com at the end, servo work)."""
+    key = (f"{method} pilot work",)
     if key not in system.integrators:
         nx = system.n_x
         xw, ps, hs = ca.SX.sym("xw", nx + 1), ca.SX.sym("p", system.n_p), ca.SX.sym("h")
-        xp = rosw_pilot_step(system)(xw[:nx], ps, hs)
+        xp = (rosw_pilot_step(system) if method == "rosw" else _rk4_pilot_step(system))(xw[:nx], ps, hs)
         system.integrators[key] = ca.Function(
-            "rosw_pilot_work", [xw, ps, hs], [ca.vertcat(xp[:nx], xw[-1] + hs * ca.fmax(xp[-1], 0))]
+            f"{method}_pilot_work", [xw, ps, hs], [ca.vertcat(xp[:nx], xw[-1] + hs * ca.fmax(xp[-1], 0))]
         )
-    run = system.integrators[key].mapaccum("rosw_pilot", n)
+    run = system.integrators[key].mapaccum(f"{method}_pilot", n)
     xe = np.asarray(run(np.r_[x0, 0.0], np.repeat(p[:, None], n, axis=1), np.full((1, n), h)))[:, -1]
     out, com = system.functions["output"], system.output_slices["com"]
     c0, c1 = (np.asarray(out(x, p)).ravel()[com] for x in (x0, xe[:-1]))
     return c0, c1, float(xe[-1])
+
+
+def _rk4_pilot_step(system: SwimSystem) -> ca.Function:
+    """``step(x, p, h) → (x_next, P)``: one classical RK4 step of the swim's right-hand side with
+    the step ``h`` an input, and the servo power at ``x`` (W), as :func:`build_step`'s."""
+    x, p, h = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p), ca.SX.sym("h")
+    f = system.functions["rhs"]
+    k1 = f(x, p)
+    k2 = f(x + 0.5 * h * k1, p)
+    k3 = f(x + 0.5 * h * k2, p)
+    k4 = f(x + h * k3, p)
+    out = ca.cse(ca.vertcat(x + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4), system.functions["power"](x, p)))
+    return ca.Function("rk4_pilot_step", [x, p, h], [out], ["x", "p", "h"], ["xp"])

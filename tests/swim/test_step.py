@@ -20,7 +20,7 @@ from symfish.studies.ore import SweepSpec, run_sweep
 from symfish.studies.p2p import MAX_TIME_S, run_p2p
 from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.simulate import MAX_SAMPLES, simulate
-from symfish.swim.step import choose_step
+from symfish.swim.step import RK4_PILOT_HL, choose_step, pilot_error
 from tests.helpers.fishgen import random_fish
 
 USER_FISH = Path(__file__).parent.parent / "data" / "four_joint_fish.toml"
@@ -37,16 +37,29 @@ def test_user_fixture_is_the_4_joint_paper_fish_variant():
     assert m.body_length_m == pytest.approx(0.50) and m.total_mass_kg == pytest.approx(1.0)
 
 
-@pytest.mark.parametrize(
-    ("model", "bound", "stiffness", "step"), [("paper_fish", 0.01, 281, 1 / 110), ("fish_4link", 0.01, 951, 1 / 360)]
-)
-def test_step_from_the_stiffness(model, bound, stiffness, step):
-    """RK4's real stability limit is |hλ| ≤ 2.785: the step keeps 5 % head-room under it."""
+@pytest.mark.parametrize(("model", "stiffness", "edge"), [("paper_fish", 281, 1 / 110), ("fish_4link", 951, 1 / 360)])
+def test_rk4_step_is_stable_and_accurate(model, stiffness, edge):
+    """RK4's real stability limit is |hλ| ≤ 2.785: the step keeps 5 % head-room under it. At that
+    edge (the largest stable step dividing 0.1 s) neither fish's pilot passes on this gait (the
+    paper fish's cells do 12 % too little servo work there), and the step is shortened until it does."""
     fish = build_fish(model, "lh-quadratic", mode="torque")
     p = fish.system.params(wave_params(fish.model, SwimWave("lh-quadratic", tail_amplitude_L=0.1)))
-    c = choose_step(fish.system, p, bound, 0.1, rosw=False)
+    c = choose_step(fish.system, p, 0.01, 0.1, rosw=False)
     assert c.method == "rk4" and c.stiffness_per_s == pytest.approx(stiffness, rel=0.01)
-    assert c.dt_s == pytest.approx(step) and 1.05 * c.stiffness_per_s * c.dt_s < 2.785
+    assert 1.05 * c.stiffness_per_s * edge < 2.785 < 1.05 * c.stiffness_per_s * 0.1 / (round(0.1 / edge) - 1)
+    assert c.dt_s < edge and c.stiffness_per_s * c.dt_s > RK4_PILOT_HL
+    assert pilot_error(fish.system, p, edge, 0.1, "rk4") > 1 >= pilot_error(fish.system, p, c.dt_s, 0.1, "rk4")
+
+
+def test_an_rk4_step_that_resolves_the_stiffest_mode_runs_no_pilot(monkeypatch):
+    """|hλ| ≤ RK4_PILOT_HL: the step is the bound's, and the pilot is never run (the 1 ms default)."""
+    from symfish.swim import step as step_module
+
+    fish = build_fish("fish_4link", "lh-quadratic", mode="torque")
+    p = fish.system.params(wave_params(fish.model, SwimWave("lh-quadratic", tail_amplitude_L=0.1)))
+    monkeypatch.setattr(step_module, "pilot_error", lambda *a: pytest.fail("pilot run"))
+    c = choose_step(fish.system, p, 1e-3, 0.1, rosw=False)
+    assert c.method == "rk4" and c.dt_s == pytest.approx(1e-3) and c.stiffness_per_s * c.dt_s <= RK4_PILOT_HL
 
 
 def test_dt_is_a_bound_not_a_requirement(model, dyn, motion, gait):
