@@ -202,10 +202,10 @@ def time_split(system: SwimSystem) -> TimeSplit:
 
 
 def _atan_of_ratio(fn: ca.Function) -> ca.Function:
-    """``fn`` (an SX Function) with every ``atan2(y, c)`` of a constant ``c > 0`` evaluated as
-    ``atan(y/c)``: the same angle to rounding, at about half the cost (glibc's ``atan2`` takes
-    ≈ 16 ns here against ≈ 8 ns for ``atan`` and a division; the planar chord fit aims each joint
-    with one, two per time point on the paper fish). Every other operation is rebuilt as it was."""
+    """``fn`` (an SX Function) with every ``atan2(y, c)`` of a finite constant ``c > 0`` evaluated
+    as ``atan(y/c)`` (rad): the same angle to rounding, with a cheaper call than ``atan2`` (the
+    planar chord fit aims each joint with one, two per time point on the paper fish). Every other
+    operation is rebuilt as it was."""
     if not any(fn.instruction_id(k) == ca.OP_ATAN2 for k in range(fn.n_instructions())):
         return fn
     args = [ca.SX.sym(fn.name_in(i), fn.sparsity_in(i)) for i in range(fn.n_in())]
@@ -221,7 +221,7 @@ def _atan_of_ratio(fn: ca.Function) -> ca.Function:
             value = args[i[0]].nz[i[1]]
         elif op == ca.OP_CONST:
             value = ca.SX(fn.instruction_constant(k))
-        elif op == ca.OP_ATAN2 and consts.get(i[1], 0.0) > 0:
+        elif op == ca.OP_ATAN2 and 0 < consts.get(i[1], 0.0) < math.inf:  # atan2(±inf, inf) = ±π/4
             value = ca.atan(work[i[0]] / work[i[1]])
         elif len(i) == 2:
             value = ca.SX.binary(op, work[i[0]], work[i[1]])

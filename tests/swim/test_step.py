@@ -151,10 +151,13 @@ def test_atan2_of_a_positive_constant_is_evaluated_as_atan():
 
     t, p = ca.SX.sym("t"), ca.SX.sym("p", 2)
     y = p[0] * ca.sin(t) - p[1]
-    fn = ca.Function("f", [t, p], [ca.vertcat(ca.atan2(y, 0.15), ca.atan2(y, -0.15), ca.atan2(y, p[1]) * t)])
+    inf = ca.SX(np.inf)
+    atans = ca.vertcat(ca.atan2(y, 0.15), ca.atan2(y, -0.15), ca.atan2(y, p[1]) * t, ca.atan2(y * inf, inf))
+    fn = ca.Function("f", [t, p], [atans])
     cheap = _atan_of_ratio(fn)
     ids = [cheap.instruction_id(k) for k in range(cheap.n_instructions())]
-    assert ids.count(ca.OP_ATAN) == 1 and ids.count(ca.OP_ATAN2) == 2  # only the positive constant's
+    assert ids.count(ca.OP_ATAN) == 1 and ids.count(ca.OP_ATAN2) == 3  # only the finite positive constant's
+    assert float(cheap(1.0, [1.0, 0.0])[3]) == pytest.approx(np.pi / 4)  # atan2(inf, inf), not atan(inf/inf)
     rng = np.random.default_rng(5)
     for _ in range(20):
         a = (rng.uniform(0, 10), rng.normal(size=2))
