@@ -19,13 +19,13 @@ the velocity product ``c`` there is ``v_J × e_z q̇`` (4 nonzeros). It reaches 
 as ``X_zᵀ (·) X_z``: rows and columns (0, 1) and (3, 4) turned, the symmetric 2×2 blocks
 by the double angle. Forces and accelerations go through the same factors; each joint's
 ``1/d`` and the base's LDLᵀ solve (by rows, :func:`symfish.swim.ldl.spd_solve_rows`) take
-one division per pivot. On paper_fish_3d after ``casadi.cse``: 1 507 instructions (2 016
+one division per pivot. On paper_fish_3d after ``casadi.cse``: 1 466 instructions (2 016
 with dense transforms), 9 divisions; the same accelerations to rounding.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import casadi as ca
 import numpy as np
@@ -36,12 +36,11 @@ from symfish.compile.spatial_algebra import (
     _body_force,
     _dh_joints,
     _sincos,
-    _to_child,
 )
 from symfish.infra.errors import DerivationError
 from symfish.swim.ldl import _reciprocal, spd_solve_rows
 
-__all__ = ["aba_body_chain"]
+__all__ = ["aba_body_chain", "articulated_body"]
 
 
 def _symmetric(entry) -> ca.SX:  # noqa: ANN001 - (i, j) → SX
@@ -62,14 +61,6 @@ def _fixed_transform(a: float, d: float, alpha: float) -> np.ndarray:
     pc = np.array([a, 0.0, d])
     skew = np.array([[0.0, -pc[2], pc[1]], [pc[2], 0.0, -pc[0]], [-pc[1], pc[0], 0.0]])
     return np.block([[RxT, np.zeros((3, 3))], [-RxT @ skew, RxT]])
-
-
-def _fixed_inverse(X: np.ndarray) -> np.ndarray:
-    """``X_c⁻¹ = [[Rₓ(α), 0], [[p_c]× Rₓ(α), Rₓ(α)]]`` of :func:`_fixed_transform`'s ``X_c`` (exact:
-    transposes and products of its own entries)."""
-    RxT, Rx = X[:3, :3], X[:3, :3].T
-    skew_Rx = -(RxT.T @ X[3:, :3])  # X[3:, :3] = −Rₓᵀ [p_c]×, so [p_c]× = −Rₓ X[3:, :3]
-    return np.block([[Rx, np.zeros((3, 3))], [skew_Rx @ Rx, Rx]])
 
 
 def _congruence(M: ca.SX, X: np.ndarray) -> ca.SX:
@@ -141,23 +132,44 @@ def aba_body_chain(dh: Sequence[DHRow], bodies: Sequence[LinkBody], name: str = 
     forces in ``u``'s order (N, N·m). ``du`` solves
     ``inverse_dynamics_body(qj, u, du, up, w) = (0, tau) + f_u``.
     """
-    if len(bodies) != len(dh) + 1:
-        raise DerivationError(f"ABA chain: {len(bodies)} bodies for {len(dh)} joints (need joints + 1)")
     nj = len(dh)
     qj, u, tau, up = ca.SX.sym("qj", nj), ca.SX.sym("u", 6 + nj), ca.SX.sym("tau", nj), ca.SX.sym("up", 3)
     w, fu = ca.SX.sym("w", 6, nj + 1), ca.SX.sym("f_u", 6 + nj)
+    du = articulated_body(dh, bodies, qj, u, tau, up, lambda _twists: w, fu)
+    return ca.Function(name, [qj, u, tau, up, w, fu], [du], ["qj", "u", "tau", "up", "w", "f_u"], ["du"])
+
+
+def articulated_body(
+    dh: Sequence[DHRow],
+    bodies: Sequence[LinkBody],
+    qj: ca.SX,
+    u: ca.SX,
+    tau: ca.SX,
+    up: ca.SX,
+    wrenches: Callable[[ca.SX], ca.SX],
+    fu: ca.SX,
+) -> ca.SX:
+    """:func:`aba_body_chain`'s ``du`` as an SX expression, the external wrenches a function of the
+    links' twists: ``wrenches(twists) → w``, ``twists`` (6×(n+1), head first) each link's ``(ω, v)``
+    in its frame (rad/s, m/s; :func:`symfish.water.hydro.build_link_water`'s input), which the
+    forward pass computes once for the water and for the bodies' own forces."""
+    if len(bodies) != len(dh) + 1:
+        raise DerivationError(f"ABA chain: {len(bodies)} bodies for {len(dh)} joints (need joints + 1)")
+    nj = len(dh)
     carried = [
         (b.spatial_inertia, np.array(b.com_m), b.weight_N, np.array(b.buoyancy_offset_m), b.buoyancy_N) for b in bodies
     ]
     joints = _dh_joints(dh, qj)
     fixed = [_fixed_transform(a, d_, alpha) for _theta0, d_, a, alpha in dh]
     Xc = [ca.DM(ca.sparsify(ca.DM(X))) for X in fixed]
-    inverse = [ca.DM(ca.sparsify(ca.DM(_fixed_inverse(X)))) for X in fixed]
     turns = [(R[0, 0], R[1, 0]) for R, _p, _S in joints]  # R_z(θ)'s (cos θ, sin θ): R = R_z Rₓ(α)
-    v, ups = [_twist(u)], [up]
-    for k, (R, p, S) in enumerate(joints):
-        v.append(_to_child(R, p, v[-1]) + ca.SX(ca.DM(S)) * u[6 + k])
+    v, vj, ups = [_twist(u)], [], [up]
+    for k, (R, _p, _S) in enumerate(joints):
+        vj.append(_turned_motion(v[-1], *turns[k]))  # the child's twist in joint k's frame
+        vj[-1][2] = vj[-1][2] + u[6 + k]
+        v.append(Xc[k] @ vj[-1])
         ups.append(R.T @ ups[-1])
+    w = wrenches(ca.horzcat(*v))
     ps = [_body_force(carried[i], v[i], ca.SX.zeros(6), ups[i]) - w[:, i] for i in range(nj + 1)]
     ps[0] = ps[0] - _twist(fu[:6])
     IA = [ca.SX(ca.DM(c[0])) for c in carried]
@@ -169,9 +181,8 @@ def aba_body_chain(dh: Sequence[DHRow], bodies: Sequence[LinkBody], name: str = 
         rd[k] = _reciprocal(J[2, 2])
         Ud = U[k] * rd[k]
         Ia = _symmetric(lambda i, j: ca.SX(0) if 2 in (i, j) else J[i, j] - U[k][i] * Ud[j])  # noqa: B023
-        vj = inverse[k] @ v[k + 1]  # the child's twist in the joint frame: c = vj ×m (e_z q̇) there
-        qd = u[6 + k]
-        cj[k] = ca.vertcat(vj[1] * qd, -(vj[0] * qd), 0, vj[4] * qd, -(vj[3] * qd), 0)
+        x, qd = vj[k], u[6 + k]  # c = vj ×m (e_z q̇)
+        cj[k] = ca.vertcat(x[1] * qd, -(x[0] * qd), 0, x[4] * qd, -(x[3] * qd), 0)
         pa = pj + Ia @ cj[k] + Ud * uu[k]
         pa[2] = tau[k] + fu[6 + k]  # e_zᵀ pa: the joint's own torque (Ia e_z = 0)
         IA[k] = IA[k] + _turned(Ia, *turns[k])
@@ -183,5 +194,4 @@ def aba_body_chain(dh: Sequence[DHRow], bodies: Sequence[LinkBody], name: str = 
         ddq.append((uu[k] - ca.dot(U[k], aj)) * rd[k])
         aj[2] = aj[2] + ddq[-1]
         a = Xc[k] @ aj
-    du = ca.vertcat(a0[3], a0[4], a0[5], a0[2], a0[1], a0[0], *ddq)
-    return ca.Function(name, [qj, u, tau, up, w, fu], [du], ["qj", "u", "tau", "up", "w", "f_u"], ["du"])
+    return ca.vertcat(a0[3], a0[4], a0[5], a0[2], a0[1], a0[0], *ddq)

@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from symfish.compile.aba import articulated_body
 from symfish.compile.functionset import Dynamics
 from symfish.compile.rnea import model_chain, rnea_body_chain
 from symfish.model.fish import FishModel
@@ -152,7 +153,9 @@ def _equations(spec: SwimSpec, water: Water, coef: ca.SX) -> Equations:
     """The base's equations of motion: 6-DOF level frame, planar lean or planar."""
     if spec.base != "planar":
         chain = _composite_chain(spec) if spec.mode == "prescribed" and not spec.coefficients else None
-        return LevelFrameEquations(spec.dynamics, water, coef, chain=chain)
+        own = spec.mode == "torque" and water.links is not None and not spec.coefficients
+        articulated = _articulated_chain(spec) if own else None
+        return LevelFrameEquations(spec.dynamics, water, coef, chain=chain, articulated=articulated)
     if spec.lean:
         return LeanPlanarEquations(spec.dynamics, water, coef)
     if spec.hydro is not None or spec.coefficients:  # a caller's water, or runtime coefficients: world frame
@@ -172,6 +175,24 @@ def _composite_chain(spec: SwimSpec) -> tuple | None:
         chain = model_chain(spec.model, water=wet)
         D_bb, D_jb = (np.asarray(ca.evalf(B)) for B in composite_blocks(*chain, ca.SX(qj)))
         if np.abs(np.r_[D_bb.ravel(), D_jb.ravel()] - want).max() <= 1e-12 * np.abs(want).max():
+            return chain
+    return None
+
+
+def _articulated_chain(spec: SwimSpec) -> tuple | None:
+    """The model's chain (wet, else dry) whose articulated-body pass is ``spec.dynamics``'
+    ``forward_dynamics_body`` (accelerations at a bent, moving pose under wrenches, to 1e-12 of
+    their largest), or None."""
+    dyn = spec.dynamics
+    nj = dyn.n_q - dyn.n_base
+    rng = np.random.default_rng(5)
+    qj, u, tau = rng.uniform(-0.6, 0.6, nj), rng.normal(size=6 + nj), rng.normal(size=nj)
+    up, w = np.array([0.3, -0.2, 0.93]), 0.1 * rng.normal(size=(6, nj + 1))
+    want = np.asarray(dyn.forward_dynamics_body(qj, u, tau, up, w, np.zeros(6 + nj))).ravel()
+    for wet in (True, False):
+        chain = model_chain(spec.model, water=wet)
+        du = articulated_body(*chain, ca.SX(qj), ca.SX(u), ca.SX(tau), ca.SX(up), lambda _t: ca.SX(w), ca.SX(6 + nj, 1))
+        if np.abs(np.asarray(ca.evalf(du)).ravel() - want).max() <= 1e-12 * np.abs(want).max():
             return chain
     return None
 

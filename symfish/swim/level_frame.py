@@ -30,7 +30,7 @@ from typing import ClassVar
 
 import casadi as ca
 
-from symfish.compile.aba import _congruence, _fixed_transform, _turned, _turned_force
+from symfish.compile.aba import _congruence, _fixed_transform, _turned, _turned_force, articulated_body
 from symfish.compile.functionset import Dynamics
 from symfish.compile.spatial_algebra import DHRow, LinkBody, _dh_joints
 from symfish.swim.base6 import EulerMap, euler_map
@@ -67,6 +67,11 @@ class LevelFrameEquations:
     #: the model's chain (DH rows, link bodies) whose composite inertias give ``D(q₀)``'s base and
     #: joint-base blocks (:func:`composite_blocks`), or ``None``: from ``dyn.mass_matrix``
     chain: tuple[Sequence[DHRow], Sequence[LinkBody]] | None = None
+    #: the model's chain (DH rows, link bodies) whose articulated-body pass is ``dyn``'s
+    #: ``forward_dynamics_body``, or ``None``: servo-driven joints in the model's own water then
+    #: take that pass inline (:func:`symfish.compile.aba.articulated_body`), its forward pass's
+    #: twists also the water's; otherwise the Function, the water's twists from the RNEA
+    articulated: tuple[Sequence[DHRow], Sequence[LinkBody]] | None = None
     #: whether a prescribed swim's terms of the joint angles alone can be cached between steps
     time_terms: ClassVar[bool] = True
 
@@ -126,6 +131,8 @@ class LevelFrameEquations:
             a = spd_solve(D0, ca.vertcat(ca.SX.zeros(NB), tau) - self._residual(f, qj, ca.SX.zeros(nq)))
         elif self.water.links is None:  # articulated bodies, the caller's water as generalised forces
             a = self.dyn.forward_dynamics_body(qj, f.u0, tau, f.up, none, f.Q0)
+        elif self.articulated is not None:  # the model's water from the pass's own twists
+            a = articulated_body(*self.articulated, qj, f.u0, tau, f.up, self.water.links, ca.SX.zeros(nq))
         else:  # articulated bodies, the model's water as the links' wrenches
             twists = self._rnea(f, qj, ca.SX.zeros(nq), none)[1]
             a = self.dyn.forward_dynamics_body(qj, f.u0, tau, f.up, self.water.links(twists), ca.SX.zeros(nq))
