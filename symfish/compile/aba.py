@@ -19,7 +19,7 @@ the velocity product ``c`` there is ``v_J × e_z q̇`` (4 nonzeros). It reaches 
 as ``X_zᵀ (·) X_z``: rows and columns (0, 1) and (3, 4) turned, the symmetric 2×2 blocks
 by the double angle. Forces and accelerations go through the same factors; each joint's
 ``1/d`` and the base's LDLᵀ solve (by rows, :func:`symfish.swim.ldl.spd_solve_rows`) take
-one division per pivot. On paper_fish_3d after ``casadi.cse``: 1 466 instructions (2 016
+one division per pivot. On paper_fish_3d after ``casadi.cse``: 1 415 instructions (2 016
 with dense transforms), 9 divisions; the same accelerations to rounding.
 """
 
@@ -86,24 +86,30 @@ def _sum(terms: list) -> ca.SX:
 
 def _turned(M: ca.SX, c: ca.SX, s: ca.SX) -> ca.SX:
     """``X_zᵀ M X_z`` of a symmetric ``M`` (:func:`_fixed_transform`): ``diag(R_z, R_z) M diag(R_z, R_z)ᵀ``,
-    ``R_z = [[c, −s, 0], [s, c, 0], [0, 0, 1]]``: rows and columns (0, 1) and (3, 4) turned, the
-    symmetric 2×2 blocks by the double angle (``c₂ = c² − s²``, ``s₂ = 2cs``)."""
+    ``R_z = [[c, −s, 0], [s, c, 0], [0, 0, 1]]``: rows and columns (0, 1) and (3, 4) turned. A symmetric
+    2×2 block ``[[m₀₀, m₀₁], [m₀₁, m₁₁]]`` turns as ``m₀₀ − e``, ``m₁₁ + e``, ``g cs + m₀₁ c₂`` with
+    ``g = m₀₀ − m₁₁``, ``e = g s² + m₀₁ s₂`` (``c₂ = c² − s²``, ``s₂ = 2cs``); the pairs' cross block
+    as its symmetric part turned so plus its antisymmetric part, which a plane turn keeps."""
     out = ca.SX(M)
-    c2, s2 = c * c - s * s, 2 * (c * s)
+    ss, cs = s * s, c * s
+    c2, s2 = c * c - ss, 2 * cs
     for i in (0, 3):  # R M Rᵀ of [[m00, m01], [m01, m11]]
         m00, m01, m11 = M[i, i], M[i, i + 1], M[i + 1, i + 1]
-        h, g = 0.5 * (m00 + m11), 0.5 * (m00 - m11)
-        e = g * c2 - m01 * s2
-        out[i, i], out[i + 1, i + 1] = h + e, h - e
-        out[i, i + 1] = out[i + 1, i] = g * s2 + m01 * c2
+        g = m00 - m11
+        e = g * ss + m01 * s2
+        out[i, i], out[i + 1, i + 1] = m00 - e, m11 + e
+        out[i, i + 1] = out[i + 1, i] = g * cs + m01 * c2
     for i, j in ((0, 2), (0, 5), (3, 2), (3, 5)):  # R m of a column beside a pair
         a, b = c * M[i, j] - s * M[i + 1, j], s * M[i, j] + c * M[i + 1, j]
         out[i, j] = out[j, i] = a
         out[i + 1, j] = out[j, i + 1] = b
-    A = [[c * M[0, 3] - s * M[1, 3], c * M[0, 4] - s * M[1, 4]], [s * M[0, 3] + c * M[1, 3], s * M[0, 4] + c * M[1, 4]]]
-    for r in range(2):  # (R A) Rᵀ of the pairs' cross block
-        out[r, 3] = out[3, r] = A[r][0] * c - A[r][1] * s
-        out[r, 4] = out[4, r] = A[r][0] * s + A[r][1] * c
+    a, b, k, d = M[0, 3], M[0, 4], M[1, 3], M[1, 4]  # R A Rᵀ of the pairs' cross block A = [[a, b], [k, d]]
+    g, h, w = a - d, b + k, 0.5 * (b - k)  # A = [[a, h/2], [h/2, d]] + [[0, w], [−w, 0]]
+    e, m = g * ss + h * cs, g * cs + 0.5 * (h * c2)
+    out[0, 3] = out[3, 0] = a - e
+    out[1, 4] = out[4, 1] = d + e
+    out[0, 4] = out[4, 0] = m + w
+    out[1, 3] = out[3, 1] = m - w
     return out
 
 

@@ -18,7 +18,7 @@ a controller computes once per step (:mod:`symfish.swim.step`).
 
 In the model's own water those two blocks come from the chain's composite inertias
 (:func:`composite_blocks`, the composite-rigid-body recursion on the same link inertias, added
-mass included, as the head-frame pass): on ``paper_fish_3d`` 524 instead of 1435 instructions
+mass included, as the head-frame pass): on ``paper_fish_3d`` 477 instead of 1435 instructions
 for both blocks, the same values to rounding (≤ 5e-16 apart).
 """
 
