@@ -154,3 +154,21 @@ def test_kernels_of_several_steps_are_built_on_the_workers():
         here = cells.LaneRollout.__new__(cells.LaneRollout)
         here._load(str(got.library), got._symbol, got._sizes)
         assert all(np.array_equal(a, b) for a, b in zip(got(X, P), here(X, P), strict=True))
+
+
+def test_the_scalar_fallback_gives_the_lanes_sweep(monkeypatch):
+    """Where the lane kernel cannot be built (``build_lane_swim`` None: not x86, glibc < 2.35, a
+    failed build) a sweep runs on CasADi's ``map`` of the scalar swim: the same statuses and swim
+    lengths, speed and power to rounding (libmvec's sin/cos/atan2 against libm's)."""
+    from symfish.infra.executor import LocalExecutor
+    from symfish.studies import ore
+
+    spec = SweepSpec(duration_s=3.0, max_duration_s=9.0, measure_s=1.5, chunk=3)
+    f, lam = np.array([0.0, 0.7, 1.6, 2.8]), np.array([0.8, 2.2])
+    lanes = ore.run_sweep(f, lam, spec=spec, executor=LocalExecutor(1))
+    monkeypatch.setattr(cells, "build_lane_swim", lambda *a, **k: None)
+    scalar = ore.run_sweep(f, lam, spec=spec, executor=LocalExecutor(1))
+    assert np.array_equal(scalar.status, lanes.status) and np.array_equal(scalar.swim_s, lanes.swim_s)
+    assert len(set(lanes.status.ravel().tolist())) >= 2  # more than one verdict compared
+    for a, b in ((scalar.speed, lanes.speed), (scalar.power, lanes.power)):
+        assert np.allclose(a, b, rtol=1e-12, atol=0.0, equal_nan=True)
