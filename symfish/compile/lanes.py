@@ -18,17 +18,15 @@ branch-free selects: GCC 12 does not vectorise a loop that holds both a ``?:`` a
 libmvec call), so GCC evaluates 4 lanes per instruction (AVX2) and sin, cos, exp, log,
 pow, atan, atan2, tanh, … are glibc libmvec's SIMD versions (most since glibc 2.35). Every
 lane takes the vector path, so a lane's numbers do not depend on the other lanes or their
-number. Returns 1 when it
-cannot allocate its buffers, else 0.
+number. Returns 1 when it cannot allocate its buffers (or m < 1), else 0. It builds with GCC only (``#error`` under
+clang or another compiler, which would not vectorise it): there, :class:`LaneRollout` raises
+:class:`~symfish.infra.errors.CompileError`.
 
 Accuracy: IEEE double in CasADi's order (no ``-ffast-math``; fused multiply-adds as GCC
 contracts them, like the scalar swims' ``-ffp-contract=fast``); selects and comparisons
 are C's to the bit (NaN, ±0 and ±inf included), libmvec's functions within 4 ulp where
 libm's are within 1, so a swim differs from the scalar kernel's by rounding
 (``tests/compile/test_lanes.py``: ≤ 1e-11 of each output's range over 2 s of the paper fish).
-Speed (2026-12-24, 2-core AMD EPYC VM, GCC 12, AVX2): 3.6–4.1 × CasADi's ``map`` of the
-clang-compiled scalar swim — per cell and step 0.40 / 0.30 / 0.60 / 0.95 µs for the paper
-fish's ROS34PW2 / RK4 step, ``fish_4link``'s and the 4-joint test fish's ROS34PW2 step.
 """
 
 from __future__ import annotations
@@ -41,7 +39,7 @@ import numpy as np
 
 from symfish.compile.cache import build_library
 from symfish.compile.simd import UnsupportedOperation, as_sx
-from symfish.infra.errors import CompileError
+from symfish.infra.errors import BadValue, CompileError, SimulationError
 
 __all__ = ["LaneRollout", "rollout_source", "LANES", "LANES_FLAGS", "UnsupportedOperation"]
 
@@ -114,8 +112,13 @@ _MATH = {
 
 
 #: ``SEL(c, a, b)``: ``c ? a : b`` without a branch (bit masks), so GCC 12 vectorises a loop
-#: that also calls libmvec (it does not if-convert a ``?:`` in a loop with calls)
-_PREAMBLE = """#include <stdlib.h>
+#: that also calls libmvec (it does not if-convert a ``?:`` in a loop with calls). A compiler
+#: other than GCC (clang under ``$CC``: it builds the kernel without vectorising it or calling
+#: libmvec) stops at the ``#error``, so the build fails and the sweep uses the scalar swim.
+_PREAMBLE = """#if defined(__clang__) || !defined(__GNUC__)
+#error "symfish lane kernels need GCC (omp simd with libmvec): another compiler builds them scalar"
+#endif
+#include <stdlib.h>
 #include <string.h>
 static inline double symfish_sel(long long m, double a, double b) {
   long long ia, ib, r; double o;
@@ -224,7 +227,9 @@ class LaneRollout:
 
     ``rollout(x0, p) → (y, x_end)``: ``x0`` (n_x0 × m), ``p`` (n_p × m) → ``y`` (m × N × n_y),
     ``x_end`` (n_xend × m). Raises :class:`UnsupportedOperation` for an operation the kernel
-    cannot emit and :class:`~symfish.infra.errors.CompileError` when it does not build.
+    cannot emit and :class:`~symfish.infra.errors.CompileError` when it does not build;
+    a call with other shapes or no lane (m = 0) raises :class:`~symfish.infra.errors.SimulationError`
+    naming them.
     """
 
     def __init__(
@@ -253,14 +258,17 @@ class LaneRollout:
     def __call__(self, x0: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         x0 = np.ascontiguousarray(x0, dtype=np.float64)
         p = np.ascontiguousarray(p, dtype=np.float64)
-        m = x0.shape[1] if x0.ndim == 2 else 1
-        if x0.shape != (self.n_x0, m) or p.shape != (self.n_p, m):
-            raise CompileError(
-                f"a lane rollout takes x0 ({self.n_x0} × m) and p ({self.n_p} × m), got {x0.shape} and {p.shape}"
-            )
+        m = x0.shape[1] if x0.ndim == 2 else 0
+        problems = [
+            BadValue(name, a.shape, f"({n} × m), m ≥ 1")
+            for name, a, n in (("x0", x0, self.n_x0), ("p", p, self.n_p))
+            if a.shape != (n, m) or m < 1
+        ]
+        if problems:
+            raise SimulationError("a lane rollout takes one column of x0 and p per lane", problems)
         y, x_end = np.empty((m, self.N, self.n_y)), np.empty((self.n_xend, m))
         if self._fn(x0.ctypes.data, p.ctypes.data, y.ctypes.data, x_end.ctypes.data, m):
-            raise CompileError(f"the lane rollout of {m} lanes could not allocate its buffers")
+            raise SimulationError(f"the lane rollout of {m} lanes could not allocate its buffers (out of memory)")
         return y, x_end
 
 

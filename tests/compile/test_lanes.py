@@ -152,3 +152,47 @@ def test_a_lane_rollout_pickles_as_its_library():
     again = pickle.loads(pickle.dumps(lanes))
     assert again.library == lanes.library and len(pickle.dumps(lanes)) < 1000
     assert all(np.array_equal(a, b) for a, b in zip(again(X, P), lanes(X, P), strict=True))
+
+
+def test_a_call_of_other_shapes_or_no_lane_names_them():
+    """x0 and p of other shapes, or m = 0 lanes: a SimulationError naming x0 / p, not a build error."""
+    from symfish.infra.errors import CompileError, SimulationError
+
+    x, p = ca.SX.sym("x", 2), ca.SX.sym("p", 1)
+    init = ca.Function("init", [x, p], [x * p])
+    same = ca.Function("same", [x, p], [x])
+    lanes = LaneRollout(init, same, same, "shape_test", 1, 2, 2)
+    assert np.array_equal(lanes(np.ones((2, 3)), np.full((1, 3), 2.0))[1], np.full((2, 3), 2.0))
+    for x0, pp, bad in (
+        (np.zeros((2, 2)), np.zeros((1, 3)), {"p"}),
+        (np.zeros((3, 2)), np.zeros((1, 2)), {"x0"}),
+        (np.zeros((2, 0)), np.zeros((1, 0)), {"x0", "p"}),
+    ):
+        with pytest.raises(SimulationError) as e:
+            lanes(x0, pp)
+        assert not isinstance(e.value, CompileError)
+        assert {b.field for b in e.value.problems} == bad
+        assert all("m ≥ 1" in b.allowed for b in e.value.problems)
+
+
+@pytest.mark.parametrize("cc", ["gcc -D__clang__", "clang"])
+def test_the_kernel_is_refused_by_a_compiler_other_than_gcc(cc, monkeypatch):
+    """clang would build it without vectorising it: the build stops at the ``#error`` (so the
+    sweep takes the scalar swim). Under gcc the same source builds."""
+    import shutil
+
+    from symfish.compile.cache import build_library
+    from symfish.compile.lanes import LANES_FLAGS
+    from symfish.infra.errors import CompileError
+
+    compiler, *define = cc.split()
+    if shutil.which(compiler) is None:
+        pytest.skip(f"{compiler} is not installed")
+    x, p = ca.SX.sym("x", 1), ca.SX.sym("p", 0)
+    f = ca.Function("f", [x, p], [ca.sin(x)])
+    source = rollout_source(f, f, f, "symfish_lanes_cc_test", 1, 1, 1)
+    monkeypatch.setenv("CC", compiler)
+    with pytest.raises(CompileError, match="need GCC"):
+        build_library(source, "lanes_cc_test", (*LANES_FLAGS, *define))
+    monkeypatch.setenv("CC", "gcc")
+    assert build_library(source, "lanes_cc_test", LANES_FLAGS).is_file()
