@@ -204,7 +204,7 @@ def run(args: argparse.Namespace) -> int:
     f, lam, u = sweep.peak()
     console.print(
         f"{sweep.meta['swims']} swims ({sweep.meta['method']}, "
-        f"step {1e3 * sweep.meta['dt_s']:.3g} ms) in {sweep.meta['wall_s']:.2f} s on "
+        f"{_steps(sweep.meta)}) in {sweep.meta['wall_s']:.2f} s on "
         f"{sweep.meta['executor']}",
         highlight=False,
     )
@@ -225,3 +225,12 @@ def run(args: argparse.Namespace) -> int:
         console.print(f"failed cell: {line}", highlight=False, markup=False)
     console.print("files: " + ", ".join(str(p) for p in sweep.files), highlight=False)
     return 1 if sweep.failures else 0
+
+
+def _steps(meta: dict) -> str:
+    """The cells' integration steps (ms): ``step 10 ms`` or, where the bands differ, ``steps 5.26–10 ms``."""
+    import numpy as np
+
+    grid = np.asarray(meta.get("dt_s_grid", meta["dt_s"]), dtype=float)
+    lo, hi = 1e3 * float(grid.min()), 1e3 * float(grid.max())
+    return f"step {lo:.3g} ms" if f"{lo:.3g}" == f"{hi:.3g}" else f"steps {lo:.3g}–{hi:.3g} ms"

@@ -177,3 +177,10 @@ def test_bands_under_one_at_the_bound_take_its_step_without_a_pilot(monkeypatch)
     want = [real(system, system.params(w), spec.dt_s, spec.output_dt_s) for w in W]
     assert [(c.method, c.dt_s) for c in steps] == [(c.method, c.dt_s) for c in want]
     assert {(c.method, c.per_sample) for c in steps} == {("rosw", 10)}
+
+
+def test_the_cli_prints_the_cells_range_of_steps():
+    from symfish.cli.sweep import _steps
+
+    assert _steps({"dt_s": 0.1 / 19, "dt_s_grid": np.array([[0.01, 0.1 / 19], [0.1 / 11, 0.01]])}) == "steps 5.26–10 ms"
+    assert _steps({"dt_s": 0.01, "dt_s_grid": np.full((2, 3), 0.01)}) == "step 10 ms"
