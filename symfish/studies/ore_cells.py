@@ -176,7 +176,7 @@ def _batched(spec, system, servo, W, freq, choices):  # noqa: ANN001, ANN202
     S = np.zeros((n, 1, Y0.shape[0] + 1))  # cells × samples × (outputs + work), grown once below
     S[:, 0, :-1] = Y0.T[:n]
     out, why = np.zeros((n, len(COLUMNS))), [None] * n
-    pending, failed, got = np.ones(n, bool), np.zeros(n, bool), 1
+    pending, failed, got = np.ones(n, bool), failing(system, S), 1  # the initial sample too
     while pending.any():
         calls = []  # (cells, their samples this round): with lanes only the pending cells swim on
         if lanes:

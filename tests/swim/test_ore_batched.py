@@ -172,3 +172,49 @@ def test_the_scalar_fallback_gives_the_lanes_sweep(monkeypatch):
     assert len(set(lanes.status.ravel().tolist())) >= 2  # more than one verdict compared
     for a, b in ((scalar.speed, lanes.speed), (scalar.power, lanes.power)):
         assert np.allclose(a, b, rtol=1e-12, atol=0.0, equal_nan=True)
+
+
+def test_a_cell_whose_state_goes_non_finite_fails_alone(monkeypatch):
+    """One cell's end state made NaN after the first round (the kernel's real divergence path, not a
+    raising stub): that cell is FAILED with a reason and leaves the lanes; every other cell gives
+    the clean run's bits. A non-finite initial sample is refused too."""
+    spec = SweepSpec(duration_s=4.0, max_duration_s=12.0, measure_s=2.0, chunk=8)
+    W = sweep_params(spec, np.array([0.8, 2.4]), np.array([1.0, 1.6, 2.0]))[[0, 2, 4, 1, 3, 5]]
+    fish = build_fish(spec.model, spec.family, mode="torque")
+    system, servo = fish.system, ServoModel.from_model(fish.model)
+    freq = [float(w[system.frequency_index]) for w in W]
+    choices = [sweep_step(spec, W)] * len(W)
+    clean = cells._batched(spec, system, servo, W, freq, choices)
+    target, real, lanes = system.params(W[1]), cells.LaneRollout.__call__, []
+
+    def diverge(self, x0, p):  # noqa: ANN001, ANN202
+        y, x_end = real(self, x0, p)
+        lanes.append(p.shape[1])
+        if len(lanes) == 1:
+            x_end[3, [k for k in range(p.shape[1]) if np.array_equal(p[:, k], target)]] = np.nan
+        return y, x_end
+
+    monkeypatch.setattr(cells.LaneRollout, "__call__", diverge)
+    got = cells._batched(spec, system, servo, W, freq, choices)
+    assert got[0][1, 3] == cells.FAILED and "non-finite" in got[1][1]
+    others = [0, 2, 3, 4, 5]
+    assert np.array_equal(got[0][others], clean[0][others])
+    assert [got[1][i] for i in others] == [clean[1][i] for i in others]
+    assert lanes[0] == 6 and len(lanes) > 2 and max(lanes[2:]) < 6  # it swims one round more, then leaves
+    monkeypatch.setattr(cells.LaneRollout, "__call__", real)
+    output = system.functions["output"]  # the initial sample, made outside the kernel
+
+    class FirstSampleNaN:
+        def map(self, m):  # noqa: ANN001, ANN201
+            def first(X, P):  # noqa: ANN001, ANN202
+                Y0 = np.asarray(output.map(m)(X, P))
+                Y0[1, 2] = np.nan  # one output of the third cell
+                return Y0
+
+            return first
+
+    monkeypatch.setitem(system.functions, "output", FirstSampleNaN())
+    got = cells._batched(spec, system, servo, W, freq, choices)
+    assert got[0][2, 3] == cells.FAILED and "non-finite" in got[1][2]
+    others = [0, 1, 3, 4, 5]
+    assert np.array_equal(got[0][others], clean[0][others])
