@@ -19,8 +19,10 @@ the velocity product ``c`` there is ``v_J × e_z q̇`` (4 nonzeros). It reaches 
 as ``X_zᵀ (·) X_z``: rows and columns (0, 1) and (3, 4) turned, the symmetric 2×2 blocks
 by the double angle. Forces and accelerations go through the same factors; each joint's
 ``1/d`` and the base's LDLᵀ solve (by rows, :func:`symfish.swim.ldl.spd_solve_rows`) take
-one division per pivot. On paper_fish_3d after ``casadi.cse``: 1 415 instructions (2 016
-with dense transforms), 9 divisions; the same accelerations to rounding.
+one division per pivot; the head's articulated inertia has its own constant row and column 2
+(joint 1 turns about its z), so that solve pivots on them first and its first column of L is
+constant. On paper_fish_3d after ``casadi.cse``: 1 377 instructions (2 016
+with dense transforms), 8 divisions; the same accelerations to rounding.
 """
 
 from __future__ import annotations
@@ -193,7 +195,9 @@ def articulated_body(
         pa[2] = tau[k] + fu[6 + k]  # e_zᵀ pa: the joint's own torque (Ia e_z = 0)
         IA[k] = IA[k] + _turned(Ia, *turns[k])
         ps[k] = ps[k] + _turned_force(pa, *turns[k])
-    a0 = a = spd_solve_rows(IA[0], -ps[0])
+    order = [2, 0, 1, 3, 4, 5]  # the head's row and column 2 are its own constants (Ia e_z = 0): pivot them first
+    x = spd_solve_rows(IA[0][order, order], -ps[0][order])
+    a0 = a = ca.vertcat(*[x[order.index(i)] for i in range(6)])
     ddq = []
     for k in range(nj):
         aj = _turned_motion(a, *turns[k]) + cj[k]
