@@ -38,7 +38,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.compile.cache import build_library
-from symfish.compile.simd import UnsupportedOperation, as_sx
+from symfish.compile.simd import ARITHMETIC_BINARY, ARITHMETIC_UNARY, UnsupportedOperation, as_sx
 from symfish.infra.errors import BadValue, CompileError, SimulationError
 
 __all__ = ["LaneRollout", "rollout_source", "LANES", "LANES_FLAGS", "UnsupportedOperation"]
@@ -63,37 +63,12 @@ LANES_FLAGS = (
 )
 
 _UNARY = {
-    ca.OP_NEG: "-{0}",
-    ca.OP_SQ: "{0} * {0}",
-    ca.OP_TWICE: "2.0 * {0}",
-    ca.OP_INV: "1.0 / {0}",
-    ca.OP_SQRT: "__builtin_sqrt({0})",
-    ca.OP_SIN: "sin({0})",
-    ca.OP_COS: "cos({0})",
-    ca.OP_EXP: "exp({0})",
-    ca.OP_LOG: "log({0})",
-    ca.OP_FABS: "__builtin_fabs({0})",
-    ca.OP_TANH: "tanh({0})",
-    ca.OP_ATAN: "atan({0})",
-    ca.OP_ASIN: "asin({0})",
-    ca.OP_ACOS: "acos({0})",
-    ca.OP_SINH: "sinh({0})",
-    ca.OP_COSH: "cosh({0})",
-    ca.OP_ERF: "erf({0})",
-    ca.OP_FLOOR: "__builtin_floor({0})",
-    ca.OP_CEIL: "__builtin_ceil({0})",
-    ca.OP_ASSIGN: "{0}",
+    **ARITHMETIC_UNARY,
     ca.OP_NOT: "SEL({0} == 0.0, 1.0, 0.0)",
     ca.OP_SIGN: "SEL({0} > 0.0, 1.0, SEL({0} < 0.0, -1.0, {0}))",  # CasADi: 0, -0 and NaN as they are
 }
 _BINARY = {
-    ca.OP_ADD: "{0} + {1}",
-    ca.OP_SUB: "{0} - {1}",
-    ca.OP_MUL: "{0} * {1}",
-    ca.OP_DIV: "{0} / {1}",
-    ca.OP_POW: "pow({0}, {1})",
-    ca.OP_CONSTPOW: "pow({0}, {1})",
-    ca.OP_ATAN2: "atan2({0}, {1})",
+    **ARITHMETIC_BINARY,
     ca.OP_FMIN: "SEL(({0} < {1}) | ({1} != {1}), {0}, {1})",
     ca.OP_FMAX: "SEL(({0} > {1}) | ({1} != {1}), {0}, {1})",
     ca.OP_LT: "SEL({0} < {1}, 1.0, 0.0)",

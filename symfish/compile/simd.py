@@ -177,7 +177,9 @@ void {symbol}_threads(const double** in, double** out, long n, long threads) {{
 }}
 """
 
-_UNARY = {
+#: C of the elementwise operations without a branch or a comparison, shared with the lane kernels
+#: (:mod:`symfish.compile.lanes`), which add their own branch-free selects
+ARITHMETIC_UNARY = {
     ca.OP_NEG: "-{0}",
     ca.OP_SQ: "{0} * {0}",
     ca.OP_TWICE: "2.0 * {0}",
@@ -185,7 +187,6 @@ _UNARY = {
     ca.OP_SQRT: "__builtin_sqrt({0})",
     ca.OP_SIN: "sin({0})",
     ca.OP_COS: "cos({0})",
-    ca.OP_TAN: "tan({0})",
     ca.OP_EXP: "exp({0})",
     ca.OP_LOG: "log({0})",
     ca.OP_FABS: "__builtin_fabs({0})",
@@ -199,9 +200,8 @@ _UNARY = {
     ca.OP_FLOOR: "__builtin_floor({0})",
     ca.OP_CEIL: "__builtin_ceil({0})",
     ca.OP_ASSIGN: "{0}",
-    ca.OP_SIGN: "(({0}) > 0.0 ? 1.0 : (({0}) < 0.0 ? -1.0 : 0.0))",
 }
-_BINARY = {
+ARITHMETIC_BINARY = {
     ca.OP_ADD: "{0} + {1}",
     ca.OP_SUB: "{0} - {1}",
     ca.OP_MUL: "{0} * {1}",
@@ -209,6 +209,14 @@ _BINARY = {
     ca.OP_POW: "pow({0}, {1})",
     ca.OP_CONSTPOW: "pow({0}, {1})",
     ca.OP_ATAN2: "atan2({0}, {1})",
+}
+_UNARY = {
+    **ARITHMETIC_UNARY,
+    ca.OP_TAN: "tan({0})",
+    ca.OP_SIGN: "(({0}) > 0.0 ? 1.0 : (({0}) < 0.0 ? -1.0 : 0.0))",
+}
+_BINARY = {
+    **ARITHMETIC_BINARY,
     ca.OP_FMIN: "__builtin_fmin({0}, {1})",
     ca.OP_FMAX: "__builtin_fmax({0}, {1})",
     ca.OP_FMOD: "fmod({0}, {1})",
