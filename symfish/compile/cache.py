@@ -2,7 +2,8 @@
 
 CasADi's own JIT does not cache across processes, so symfish generates C with
 ``casadi.CodeGenerator``, compiles it once with the system C compiler into a
-shared library named by the SHA-256 of its source and flags, and loads it with
+shared library named by the SHA-256 of its source, flags and toolchain (the
+compiler binary, and the host CPU where a flag says ``native``), and loads it with
 ``casadi.external`` (or ``ctypes`` for batched calls) afterwards. Libraries
 live in ``$SYMFISH_CACHE`` (default ``~/.cache/symfish``); files appear
 atomically (compile to a temporary name, then rename), so a crash mid-build
@@ -11,8 +12,10 @@ never leaves a half-written library.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
+import platform
 import shutil
 import subprocess
 import tempfile
@@ -55,6 +58,44 @@ def _compiler(prefer: Sequence[str] = ()) -> str:
     raise CompileError("no C compiler found (set CC, or install gcc: apt-get install gcc)")
 
 
+@functools.cache
+def _toolchain(cc: str) -> str:
+    """What else a library's bytes depend on: the compiler binary it resolves to.
+
+    Its real path, size and modification time stand for its version, so an
+    upgraded compiler builds anew; no process is started.
+    """
+    path = os.path.realpath(shutil.which(cc) or cc)
+    try:
+        st = os.stat(path)
+    except OSError:
+        return path
+    return f"{path}:{st.st_size}:{st.st_mtime_ns}"
+
+
+@functools.cache
+def _host_cpu() -> str:
+    """The host CPU that ``-march=native`` tunes for: its model and feature flags (Linux), else its name."""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return f"{platform.machine()}:{platform.processor()}"
+    wanted = ("vendor_id", "model name", "flags", "Features", "CPU part")
+    lines = {}
+    for line in text.splitlines():
+        name, _, value = line.partition(":")
+        name = name.strip()
+        if name in wanted and name not in lines:  # the first processor's
+            lines[name] = value.strip()
+    return "\n".join(f"{k}={lines[k]}" for k in sorted(lines)) or platform.machine()
+
+
+def _key_parts(cc: str, flags: Sequence[str]) -> list[str]:
+    """The toolchain's part of a library's key: the compiler, and the CPU where a flag is ``native``."""
+    native = any(f.endswith("=native") for f in flags)
+    return [_toolchain(cc)] + ([_host_cpu()] if native else [])
+
+
 def build_library(
     source: str | Sequence[str],
     stem: str,
@@ -77,7 +118,7 @@ def build_library(
     if len(extra) != len(sources):
         raise CompileError(f"{stem}: {len(extra)} unit flag sets for {len(sources)} units")
     cc = _compiler(prefer)
-    parts = [*sources, cc, *flags] + ([repr(extra)] if any(extra) else [])  # no unit flags: the key as before
+    parts = [*sources, cc, *flags, *_key_parts(cc, flags)] + ([repr(extra)] if any(extra) else [])
     key = hashlib.sha256("\0".join(parts).encode()).hexdigest()[:20]
     target = cache_dir() / f"{stem}-{key}.so"
     if target.is_file():

@@ -68,3 +68,20 @@ def test_unit_flags_reach_their_own_unit_only_and_name_another_library(tmp_path,
         assert getattr(lib, name)() == want
     with pytest.raises(CompileError, match="2 units"):
         build_library(units, "two_units", flags, unit_flags=[()])
+
+
+def test_the_key_names_the_compiler_binary_and_for_native_flags_the_cpu(tmp_path, monkeypatch):
+    """A library built for one CPU or by one compiler is not reused by another (its code may not run there)."""
+    from symfish.compile import cache
+
+    monkeypatch.setenv("SYMFISH_CACHE", str(tmp_path))
+    a, _ = _functions()
+    unit = _unit(a, "unit_0")
+    portable, native = ("-O1", "-fPIC", "-shared"), ("-O1", "-march=native", "-fPIC", "-shared")
+    first = {flags: build_library(unit, "keyed", flags) for flags in (portable, native)}
+    assert cache._host_cpu()  # this machine's CPU is described, whatever the platform
+    monkeypatch.setattr(cache, "_host_cpu", lambda: "another cpu")
+    assert build_library(unit, "keyed", portable) == first[portable]  # no native flag: the CPU does not matter
+    assert build_library(unit, "keyed", native) != first[native]
+    monkeypatch.setattr(cache, "_toolchain", lambda cc: "an upgraded compiler")
+    assert build_library(unit, "keyed", portable) != first[portable]
