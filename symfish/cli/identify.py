@@ -7,6 +7,10 @@ this module parses arguments and prints.
 from __future__ import annotations
 
 import argparse
+import atexit
+import gc
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -53,7 +57,36 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     return p
 
 
+@contextmanager
+def _uncollected() -> Iterator[None]:
+    """The job without the cyclic garbage collector (its state restored after), and, at the
+    process's exit, every object frozen (``gc.freeze``) so the interpreter's teardown does not
+    traverse them. A warm identify allocates ~120 000 tracked objects, most of them the imports'
+    (modules, classes, functions: alive until exit anyway) and makes little cyclic garbage; the
+    collector's passes over them (two full ones during the imports) and the teardown's
+    (clearing ~1 000 modules, then collecting) were ~15 % of its wall time, measured."""
+    global _FREEZE_AT_EXIT
+    if not _FREEZE_AT_EXIT:
+        atexit.register(gc.freeze)
+        _FREEZE_AT_EXIT = True
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
+_FREEZE_AT_EXIT = False  #: whether :func:`_uncollected` registered its exit hook
+
+
 def run(args: argparse.Namespace) -> int:
+    with _uncollected():
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
     from rich.table import Table  # rich: loaded when a table is printed, not by --help
 
     from symfish.identify.run import run_identify
