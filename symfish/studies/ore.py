@@ -11,7 +11,8 @@ c2 = 0.00835, c3 = 0.346) as given, or scaled to ``tail_amplitude_L``
 ``params=(("c1", 0.002), ("c2", 0.00835))``, ``tail_amplitude_L=0.1`` is the
 setting of SPEC §7 with the envelope raised to a 0.1 L tail amplitude.
 
-The grid is cut into chunks of ``chunk`` parameter sets (frequency-major); each chunk's
+The grid is cut into chunks of ``chunk`` parameter sets (by step, frequency-major within one:
+:func:`chunk_order`); each chunk's
 cells swim as the SIMD lanes of one compiled kernel (:mod:`symfish.studies.ore_cells`),
 and the chunks run on an :mod:`symfish.infra.executor` (local processes by default, or
 Dask distributed). ``dt_s`` bounds the step: :func:`sweep_steps` picks, from the model,
@@ -60,6 +61,7 @@ __all__ = [
     "grid_metrics",
     "sweep_step",
     "sweep_steps",
+    "chunk_order",
     "STEP_BANDS",
     "DEFAULT_F_HZ",
     "DEFAULT_WAVELENGTH_L",
@@ -219,6 +221,17 @@ def _sweep_steps(spec: SweepSpec, W: np.ndarray, executor: Executor | None) -> t
     return tuple(picked[a, b] for a, b in zip(f_of, k_of, strict=True))
 
 
+def chunk_order(choices: Sequence[StepChoice]) -> np.ndarray:
+    """The order the cells are chunked in: by step (smallest first, the costliest chunks
+    started first so that the pool's last chunks are short), frequency-major within a step
+    (a stable sort of the grid's order). A chunk then mostly holds cells of one step: one lane
+    kernel call per round, its lanes padded once (cells of several steps in a chunk swim as one
+    call per step, each padded to a multiple of :data:`~symfish.compile.lanes.LANES`). The
+    cells' numbers do not depend on their chunk (each lane swims alone)."""
+    rank = {m: i for i, m in enumerate(("cvodes", "rk4", "rosw"))}
+    return np.array(sorted(range(len(choices)), key=lambda i: (choices[i].dt_s, rank[choices[i].method])), dtype=int)
+
+
 def grid_metrics(
     f_hz: np.ndarray, wavelength_m: np.ndarray, speed: np.ndarray, excursion: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -261,7 +274,7 @@ def run_sweep(
         remove_stale(out_dir, "ore")  # left by a killed sweep: gone before this one starts
     f = DEFAULT_F_HZ if f_hz is None else np.asarray(f_hz, dtype=float)
     lam = DEFAULT_WAVELENGTH_L if wavelength_L is None else np.asarray(wavelength_L, float)
-    # frequency-major: a chunk holds cells of one beat, which settle alike (ore_cells)
+    # frequency-major (then by step, chunk_order): a chunk's cells of one beat settle alike (ore_cells)
     order = np.arange(len(lam) * len(f)).reshape(len(lam), len(f)).T.ravel()
     W = sweep_params(spec, f, lam)[order]
     fish = build_fish(spec.model, spec.family, mode="torque")
@@ -269,6 +282,8 @@ def run_sweep(
     try:
         choices = sweep_steps(spec, W, ex)
         _build_kernels(fish.system, spec, choices, ex)
+        by_step = chunk_order(choices)
+        order, W, choices = order[by_step], W[by_step], [choices[i] for i in by_step]
         tasks = [(spec, W[i : i + spec.chunk], choices[i : i + spec.chunk]) for i in range(0, len(W), spec.chunk)]
         t0 = time.perf_counter()
         with Progress(disable=not progress, transient=True) as bar:

@@ -131,6 +131,16 @@ def test_a_chunk_of_two_steps_equals_its_cells_at_each():
         assert np.array_equal(got[0][rows], alone[0]) and [got[1][i] for i in rows] == alone[1]
 
 
+def test_cells_are_chunked_by_step_smallest_first():
+    """run_sweep's chunk order: the smallest step's cells first, the grid's (frequency-major)
+    order kept within a step, so a chunk holds one step's cells where it can."""
+    from symfish.studies import ore
+
+    rosw, rk4 = StepChoice("rosw", 0.01, 10, float("nan")), StepChoice("rk4", 0.1 / 11, 11, float("nan"))
+    fine = StepChoice("rosw", 0.005, 20, float("nan"))
+    assert ore.chunk_order([rosw, rk4, rosw, fine, rk4, fine]).tolist() == [3, 5, 1, 4, 0, 2]
+
+
 def test_kernels_of_several_steps_are_built_on_the_workers():
     """Two steps this process has not built yet: built on two processes, then loaded here and
     kept (the chunks' kernels), giving the numbers of their libraries."""
