@@ -26,11 +26,12 @@ from symfish.identify.calibrated import read_calibration, write_calibrated
 from symfish.identify.cases import Replay, ReplayCase
 from symfish.identify.fit import identify, predict
 from symfish.identify.labelled import predictions_dataset, write_fit_netcdf
+from symfish.identify.page import page_beside, page_in_turn
 from symfish.identify.replay import build_replay, replay_case
 from symfish.identify.results import Fit, Prediction
 from symfish.identify.track import run_case, side_by_side
 from symfish.infra.atomic import atomic_write_text
-from symfish.infra.background import a_core_is_idle, beside, in_turn, prompt_switching
+from symfish.infra.background import a_core_is_idle
 from symfish.infra.errors import BadValue, IdentifyError
 from symfish.infra.labelled import write_netcdf
 from symfish.markers.gait import measured_gait
@@ -105,13 +106,11 @@ def load_cases(
 
 
 def _begin_page(model: FishModel, cases: Sequence[ReplayCase], title: str) -> FitPage:
-    from symfish.identify.plots import begin_fit  # Matplotlib, imported here: on the page's own thread
+    from symfish.identify.plots import begin_fit  # Matplotlib, imported here: in the page's own process
 
     return begin_fit(model, cases, title)
 
 
-#: the GIL switch interval while the page begins beside the fit (infra.background.prompt_switching)
-SWITCH_INTERVAL_S = 0.001
 PROGRESS_EVERY = 10  #: the fit's progress line every this many evaluations (and the first)
 
 
@@ -147,19 +146,14 @@ def run_identify(
         model = with_friction_law(model, friction_law)
     replay, cases, build_s = load_cases(model, files, fps, scale, head, repair, progress=progress)
     step = _every(PROGRESS_EVERY, progress) if progress else None
-    # identify.png's first half (and Matplotlib's import) on a thread of its own beside the fit, whose
-    # replays hold no GIL, when a core is idle (each replay then gets the GIL back within 1 ms of
-    # returning, not 5); else here, first (on busy cores the two threads' GIL handoffs cost, measured)
+    # identify.png's first half (and Matplotlib's import) in a child process beside the fit, which then
+    # finishes and saves it while this process writes the other files (identify.page), when a core is
+    # idle; else here, first (on busy cores the two processes only share them, and the child's copies
+    # of the parent's pages cost: 0.15-0.4 s more CPU at load 8, measured)
     begin = partial(_begin_page, model, cases, f"{model.name}: identified coefficients")
-    with prompt_switching(SWITCH_INTERVAL_S):
-        page = beside(begin, "symfish-plot") if a_core_is_idle() else in_turn(begin)
-        try:
-            result = identify(replay, cases, fit, progress=step)
-            started = page.result()
-        except BaseException:
-            page.discard(lambda p: p.close())  # a page never finished is closed, not left open
-            raise
+    page = (page_beside if a_core_is_idle() else page_in_turn)(begin, replay)
     try:
+        result = identify(replay, cases, fit, progress=step)
         out = Path(out_dir)
         shas = {c.recording.file: c.recording.sha256 for c in cases}
         summaries = [summarise(c.recording).as_dict() for c in cases]
@@ -170,46 +164,49 @@ def run_identify(
         freqs, amps = [s["tail_beat_hz"] for s in summaries], [b["fin_marker_amplitude_m"] for b in beats]
         band = {"tail_beat_hz": (min(freqs), max(freqs)), "tail_amplitude_m": (min(amps), max(amps))}
         calibrated = write_calibrated(model, result, shas, out, band)
-        plot = started.finish(replay, poses, out / "identify.png", beats)
     except BaseException:
-        started.close()
+        page.discard()  # a page never finished is closed, not left open, nor written
         raise
-    doc = {
-        "model": model.name,
-        "model_sha256": model.sha256,
-        "calibrated_model": calibrated.name,
-        "friction_law": model.water.friction_law,
-        "fitted": list(result.names),
-        "values": result.values.tolist(),
-        "std_errors": result.std_errors.tolist(),
-        "correlation": result.correlation.tolist(),
-        "covariance": None if result.covariance is None else result.covariance.tolist(),
-        "covariance_inflation": result.inflation,
-        "band": band,
-        "coefficients": dict(zip(coefficient_names(model), result.coefficients.tolist(), strict=True)),
-        "start": dict(zip(coefficient_names(model), result.start.tolist(), strict=True)),
-        "condition_number": result.condition,
-        "warnings": list(result.warnings),
-        "residual_rms_m": result.residual_rms_m,
-        "rollouts": result.rollouts,
-        "jacobian_evaluations": result.jacobians,
-        "fit_seconds": result.seconds,
-        "build_seconds": build_s,
-        "status": result.status,
-        "recordings": [
-            {
-                "file": c.recording.file,
-                "sha256": c.recording.sha256,
-                "fourier_order": c.gait.order,
-                "body_residual_mm": c.gait.residual_mm,
-                **s,
-                "within_beat": b,
-            }
-            for c, s, b in zip(cases, summaries, beats, strict=True)
-        ],
-    }
-    js = atomic_write_text(out / "identify.json", json.dumps(doc, indent=2) + "\n")
-    nc = write_fit_netcdf(model, result, shas, out / "identify.nc")
+    page.finish(poses, out / "identify.png", beats)  # saved beside the files below
+    try:
+        doc = {
+            "model": model.name,
+            "model_sha256": model.sha256,
+            "calibrated_model": calibrated.name,
+            "friction_law": model.water.friction_law,
+            "fitted": list(result.names),
+            "values": result.values.tolist(),
+            "std_errors": result.std_errors.tolist(),
+            "correlation": result.correlation.tolist(),
+            "covariance": None if result.covariance is None else result.covariance.tolist(),
+            "covariance_inflation": result.inflation,
+            "band": band,
+            "coefficients": dict(zip(coefficient_names(model), result.coefficients.tolist(), strict=True)),
+            "start": dict(zip(coefficient_names(model), result.start.tolist(), strict=True)),
+            "condition_number": result.condition,
+            "warnings": list(result.warnings),
+            "residual_rms_m": result.residual_rms_m,
+            "rollouts": result.rollouts,
+            "jacobian_evaluations": result.jacobians,
+            "fit_seconds": result.seconds,
+            "build_seconds": build_s,
+            "status": result.status,
+            "recordings": [
+                {
+                    "file": c.recording.file,
+                    "sha256": c.recording.sha256,
+                    "fourier_order": c.gait.order,
+                    "body_residual_mm": c.gait.residual_mm,
+                    **s,
+                    "within_beat": b,
+                }
+                for c, s, b in zip(cases, summaries, beats, strict=True)
+            ],
+        }
+        js = atomic_write_text(out / "identify.json", json.dumps(doc, indent=2) + "\n")
+        nc = write_fit_netcdf(model, result, shas, out / "identify.nc")
+    finally:
+        plot = page.result()
     return IdentifyReport(model, result, calibrated, js, plot, nc, summaries, build_s, beats)
 
 

@@ -1,18 +1,23 @@
-"""run_identify draws identify.png's first half (symfish.identify.plots.begin_fit) on a thread of its own
-beside the fit when a core is idle, else in turn: the page is the one plot_fit draws on the caller's
-thread, and a run that fails leaves no figure open (nor the GIL's switch interval changed), either way."""
+"""run_identify draws identify.png's first half (symfish.identify.plots.begin_fit) in a child process
+beside the fit when a core is idle (symfish.identify.page), else in turn: the page is the one plot_fit
+draws on the caller's thread, a page that fails in its process raises here, and a run that fails
+leaves no figure open, no page written and no child process behind (nor the GIL's switch interval
+changed), either way."""
 
 from __future__ import annotations
 
 import hashlib
+import os
 import sys
+from functools import partial
 
 import pytest
 
+from symfish.identify import page as page_module
 from symfish.identify import plots, run
 from symfish.identify.track import run_case
 from symfish.infra.background import beside
-from symfish.infra.errors import IdentifyError
+from symfish.infra.errors import ExportError, IdentifyError
 from tests.helpers.identify import TRUE, synthetic_case
 
 
@@ -45,8 +50,50 @@ def test_the_page_begun_on_another_thread_during_other_work_is_plot_fits_page(pa
     assert _png(halves) == _png(whole)
 
 
+forks = pytest.mark.skipif(not page_module.CAN_FORK, reason="the page's process is forked on Linux only")
+
+
+@pytest.fixture
+def forking(monkeypatch):
+    """page_beside forks here even if the test runner has threads of its own (pytest-xdist's execnet:
+    they hold none of the locks the page's child takes, its imports' and its streams')."""
+    monkeypatch.setattr(page_module, "can_fork", lambda: page_module.CAN_FORK)
+
+
+def _reaped(page) -> bool:
+    try:
+        os.waitpid(page.process, os.WNOHANG)
+    except ChildProcessError:  # not a child any more: it ended and was waited for
+        return True
+    return False
+
+
+@forks
+def test_the_page_drawn_in_its_own_process_during_the_fit_is_plot_fits_page(paper_replay, cases, tmp_path, forking):
+    poses = [run_case(paper_replay, c, TRUE, with_jacobian=False).poses for c in cases]
+    beats = [dict.fromkeys(BEAT_KEYS, 1.0)]
+    whole = plots.plot_fit(paper_replay, cases, poses, tmp_path / "whole.png", "title", beats)
+    page = page_module.page_beside(partial(plots.begin_fit, paper_replay.model, cases, "title"), paper_replay)
+    [run_case(paper_replay, c, TRUE) for c in cases]  # the fit's place: replays while the page begins
+    page.finish(poses, tmp_path / "forked.png", beats)
+    assert page.result() == tmp_path / "forked.png"
+    assert _png(tmp_path / "forked.png") == _png(whole)
+    assert page.process is not None and _reaped(page)
+
+
+@forks
+def test_a_page_that_fails_in_its_process_raises_here(paper_replay, cases, tmp_path, forking):
+    poses = [run_case(paper_replay, c, TRUE, with_jacobian=False).poses for c in cases]
+    (tmp_path / "a_file").write_text("not a folder")
+    page = page_module.page_beside(partial(plots.begin_fit, paper_replay.model, cases, "title"), paper_replay)
+    page.finish(poses, tmp_path / "a_file" / "identify.png", [dict.fromkeys(BEAT_KEYS, 1.0)])
+    with pytest.raises(ExportError, match="cannot create directory"):  # the child's own, raised here
+        page.result()
+    assert _reaped(page)
+
+
 @pytest.mark.parametrize("idle", [True, False], ids=["page beside the fit", "page in turn"])
-def test_a_failed_fit_leaves_no_figure_open(paper_replay, cases, tmp_path, monkeypatch, idle):
+def test_a_failed_fit_leaves_no_figure_open(paper_replay, cases, tmp_path, monkeypatch, idle, forking):
     monkeypatch.setattr(run, "load_cases", lambda *a, **k: (paper_replay, cases, 0.0))
     monkeypatch.setattr(run, "a_core_is_idle", lambda: idle)
 
@@ -54,8 +101,20 @@ def test_a_failed_fit_leaves_no_figure_open(paper_replay, cases, tmp_path, monke
         raise IdentifyError("the fit failed")
 
     monkeypatch.setattr(run, "identify", fails)
+    pages = []
+    monkeypatch.setattr(run, "page_beside", lambda *a: pages.append(page_module.page_beside(*a)) or pages[-1])
     before, interval = plots.plt.get_fignums(), sys.getswitchinterval()
     with pytest.raises(IdentifyError, match="the fit failed"):
         run.run_identify("paper_fish", ["unused.csv"], 30.0, None, (0, 1), tmp_path / "out")
     assert plots.plt.get_fignums() == before and sys.getswitchinterval() == interval
     assert not (tmp_path / "out" / "identify.png").exists()
+    assert len(pages) == (1 if idle else 0)
+    assert all((p.process is not None) == page_module.CAN_FORK and (p.process is None or _reaped(p)) for p in pages)
+
+
+def test_a_process_running_other_threads_does_not_fork(monkeypatch):
+    monkeypatch.setattr(page_module, "CAN_FORK", True)
+    monkeypatch.setattr(page_module.threading, "active_count", lambda: 2)
+    assert page_module.can_fork() is False
+    monkeypatch.setattr(page_module.threading, "active_count", lambda: 1)
+    assert page_module.can_fork() is True
