@@ -11,8 +11,10 @@ Prints JSON lines (``bench`` names each):
 * ``identify`` — issue 22's warm ``symfish identify`` of ``srl_tendon_fish`` on the bundled pair
   (``markers_f1_00`` + ``markers_f1_75``, plot and files included) after one run that fills the
   replay cache: wall median and best of ``--identify-repeat`` runs (s), their CPU median (s, every
-  thread), the fit's own seconds (``identify.json``), whether every run wrote the same fit
-  (values, errors, covariance), and beside it in the same run the peer ``imports_s``: a bare
+  thread, the page's child process included), the fit's own seconds (``identify.json``), how many
+  runs started with a core idle (``page_beside_runs``: those draw identify.png in a child process
+  beside the fit, the others in turn, :mod:`symfish.identify.page`), whether every run wrote the
+  same fit (values, errors, covariance), and beside it in the same run the peer ``imports_s``: a bare
   interpreter importing what the verb needs (NumPy, SciPy's optimiser, CasADi, Matplotlib's
   pyplot), the floor no change to symfish can go below; the floor 3 s (median, quiet machine).
 
@@ -34,6 +36,7 @@ from pathlib import Path
 
 from symfish.cli import VERBS
 from symfish.data import data_path
+from symfish.infra.background import a_core_is_idle
 
 COUNT = "import sys, atexit; atexit.register(lambda: print(len(sys.modules), file=sys.stderr)); "
 
@@ -82,11 +85,12 @@ def _fit_of(out: Path) -> tuple:
 
 def _identify(repeat: int) -> dict:
     """The warm identify runs (one first to fill the cache) and the imports peer, interleaved."""
-    walls, cpus, peers, fits = [], [], [], []
+    walls, cpus, peers, fits, idle = [], [], [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "out"
         subprocess.run(_identify_argv(out), capture_output=True, check=True)  # fills the replay cache
         for _ in range(repeat):
+            idle.append(a_core_is_idle())  # the rule run_identify applies as it starts
             before = resource.getrusage(resource.RUSAGE_CHILDREN)
             t0 = time.perf_counter()
             subprocess.run(_identify_argv(out), capture_output=True, check=True)
@@ -103,6 +107,7 @@ def _identify(repeat: int) -> dict:
         "best_s": round(min(walls), 3),
         "cpu_median_s": round(statistics.median(cpus), 3),
         "fit_median_s": round(statistics.median(f[3] for f in fits), 3),
+        "page_beside_runs": sum(idle),
         "same_fit": all(f[:3] == fits[0][:3] for f in fits),
         "imports_s": round(statistics.median(peers), 3),
         "floor_s": IDENTIFY_FLOOR_S,
