@@ -19,7 +19,7 @@ Dask distributed). ``dt_s`` bounds the step: :func:`sweep_steps` picks, from the
 one per band of frequency × wavelength (:data:`STEP_BANDS`): the step
 :func:`~symfish.swim.step.choose_step` takes at the band's highest frequency and shortest
 wave (and the first band's also at the grid's lowest frequency) — RK4 at its largest stable
-step that passes its accuracy pilot (:func:`~symfish.swim.step.pilot_error`), or ROS34PW2
+step that passes its accuracy pilot (:func:`~symfish.swim.pilot.pilot_error`), or ROS34PW2
 where RK4's is set by the stiffness (its pilot's step: 10 ms for the paper fish;
 ``fish_4link`` on the default 50 × 50 grid 10–19 steps per 0.1 s sample from band to band,
 19 at the highest beats with λ ≤ 1.23 L);

@@ -38,17 +38,17 @@ output interval that is at most ``dt_max`` and ``ROSW_MAX_HL/|λ|max``, at least
 ``ROSW_FLOOR_S``, whose one-step matrix (the linearisations with the step's ``W``,
 and with each drive switched about its saturation in ``W`` or in ``∂f/∂x``) grows
 no mode faster than the swim, and whose *pilot* is accurate: a swim from rest over
-the ramp and ``ROSW_PILOT_S`` more (uncompiled, :func:`symfish.swim.rosw.rosw_pilot_step`)
+the ramp and ``ROSW_PILOT_S`` more (uncompiled, :func:`symfish.swim.rosw.rosw_pilot_step`; :mod:`symfish.swim.pilot`)
 at the step and at a quarter of it must end with centres of mass within
 ``ROSW_TOL_DISTANCE`` of the distance swum (plus ``ROSW_ATOL_L`` body lengths) and
-servo works within ``ROSW_TOL_WORK`` (:func:`rosw_pilot_error`). The step is fixed for
+servo works within ``ROSW_TOL_WORK`` (:func:`~symfish.swim.pilot.rosw_pilot_error`). The step is fixed for
 the whole swim: the samples stay on their grid and the compiled swim is one kernel.
 An RK4 step at its stability edge damps the stiff mode hardly at all
 (``|R(hλ)| ≈ 0.9``), and the servo work, summed from τ q̇ at the steps,
 suffers: the paper fish at 9.1 ms does 11 % less work than at 1 ms; ROS34PW2
 at 10 ms is within 0.1 % (``benchmarks/README.md``). So an RK4 step with ``|hλ|max``
 above ``RK4_PILOT_HL`` is held to the same pilot (RK4 at the step and at a quarter of it,
-:func:`pilot_error`): at the bound's own step a failing pilot hands a servo-driven swim to
+:func:`~symfish.swim.pilot.pilot_error`): at the bound's own step a failing pilot hands a servo-driven swim to
 ROS34PW2 as a stiffness-limited step does, and an RK4 step (ROS34PW2 off or refused) is
 shortened until its pilot passes (the paper fish under a 10 ms bound without ROS34PW2: 4.5 ms
 instead of 9.1). A swim whose RK4 step is the bound's and resolves the stiffest mode (the 1 ms
@@ -81,7 +81,8 @@ import casadi as ca
 import numpy as np
 
 from symfish.infra.errors import BadValue, SimulationError
-from symfish.swim.rosw import build_rosw_step, rosw_amplification, rosw_pilot_step, servo_jacobian
+from symfish.swim.pilot import pilot_error, rosw_pilot_error
+from symfish.swim.rosw import build_rosw_step, rosw_amplification, servo_jacobian
 from symfish.swim.swimmer import SwimSystem
 
 __all__ = [
@@ -95,8 +96,6 @@ __all__ = [
     "linearisations",
     "RK4_FLOOR_S",
     "RK4_FLOOR_VM_S",
-    "rosw_pilot_error",
-    "pilot_error",
     "RK4_PILOT_HL",
     "RTOL",
     "ATOL",
@@ -108,17 +107,8 @@ MARGIN = 1.05
 RK4_FLOOR_S = 1e-4
 #: ... and an interpreted one (CasADi's virtual machine, far costlier per RK4 step).
 RK4_FLOOR_VM_S = 1e-3
-#: The Rosenbrock-W step (``"rosw"``) is bounded by accuracy, not stiffness: its pilot swim (the
-#: ramp and this long after it (s), from rest) at the step is within ``ROSW_TOL_DISTANCE`` of the
-#: distance swum and ``ROSW_TOL_WORK`` of the servo work of the pilot at a quarter of the step
-#: (half issue 22's floors: the pilot is shorter than a swim, and a drifting heading's share grows
-#: with the distance) ...
-ROSW_PILOT_S = 4.0
-ROSW_TOL_DISTANCE = 0.005
-ROSW_TOL_WORK = 0.01
-#: ... plus this many body lengths (a fish that hardly moves: the gait at 0 Hz).
-ROSW_ATOL_L = 1e-4
-#: ... and ``|hλ| ≤`` this: a stiffer fish's drives saturate and recover within a step, which a
+#: The Rosenbrock-W step's pilot and its tolerances are :mod:`symfish.swim.pilot`'s; its step is
+#: also held to ``|hλ| ≤`` this: a stiffer fish's drives saturate and recover within a step, which a
 #: step over the kink resolves poorly (a fish of 2 cm, 10 g links swam 32 % short at 5 ms, |hλ| =
 #: 2600; a 4-joint random fish at |hλ| = 50 1.4 % short).
 ROSW_MAX_HL = 20.0
@@ -362,7 +352,7 @@ def _choose(
 
 
 def _rk4_error(system: SwimSystem, p: np.ndarray, h: float, output_dt_s: float, stiff: float) -> float:
-    """RK4's :func:`pilot_error` at ``h`` (s), or 0 where ``|hλ|max ≤ RK4_PILOT_HL`` (no pilot run)."""
+    """RK4's :func:`~symfish.swim.pilot.pilot_error` at ``h`` (s), or 0 where ``|hλ|max ≤ RK4_PILOT_HL``."""
     return 0.0 if h * stiff <= RK4_PILOT_HL else pilot_error(system, p, h, output_dt_s, "rk4")
 
 
@@ -393,59 +383,3 @@ def _rosw_stable(pairs: list[tuple], grow: list[float], h: float) -> bool:
         if not (np.isfinite(rho) and rho <= math.exp(2 * h * MARGIN * g) + 1e-9):
             return False
     return True
-
-
-def rosw_pilot_error(system: SwimSystem, p: np.ndarray, h: float, output_dt_s: float) -> float:
-    """:func:`pilot_error` of ROS34PW2 at step ``h`` (s)."""
-    return pilot_error(system, p, h, output_dt_s, "rosw")
-
-
-def pilot_error(system: SwimSystem, p: np.ndarray, h: float, output_dt_s: float, method: str) -> float:
-    """The pilot's error at step ``h`` (module docstring) over its tolerance (≤ 1: accurate).
-
-    ``method`` (``"rosw"`` or ``"rk4"``) from rest at ``h`` and at ``h/4`` for the ramp and ``ROSW_PILOT_S``, rounded up
-    to whole samples: the larger of the centre-of-mass gap over
-    ``ROSW_TOL_DISTANCE`` × the distance (plus ``ROSW_ATOL_L`` body lengths) and the servo works'
-    relative gap over ``ROSW_TOL_WORK``; ``inf`` if either pilot goes non-finite.
-    """
-    p = np.asarray(p, dtype=float)
-    n = max(1, math.ceil((system.ramp_s + ROSW_PILOT_S) / output_dt_s - 1e-9))
-    k = max(1, round(output_dt_s / h))
-    x0 = np.asarray(system.functions["initial"](np.zeros(system.n_base), p)).ravel()
-    (c0, c1, w1), (_, c4, w4) = (_pilot(system, p, x0, output_dt_s / m, n * m, method) for m in (k, 4 * k))
-    if not (np.isfinite(np.r_[c1, c4]).all() and math.isfinite(w1) and math.isfinite(w4)):
-        return math.inf
-    moved = float(np.linalg.norm(c4 - c0))
-    dist = float(np.linalg.norm(c1 - c4)) / (ROSW_TOL_DISTANCE * moved + ROSW_ATOL_L * system.body_length_m)
-    work = abs(w1 - w4) / (ROSW_TOL_WORK * abs(w4)) if w4 > 0 else 0.0
-    return max(dist, work)
-
-
-def _pilot(system: SwimSystem, p: np.ndarray, x0: np.ndarray, h: float, n: int, method: str) -> tuple:
-    """``method`` for ``n`` steps of ``h`` from ``x0``, uncompiled: (com at x0, com at the end, servo work)."""
-    key = (f"{method} pilot work",)
-    if key not in system.integrators:
-        nx = system.n_x
-        xw, ps, hs = ca.SX.sym("xw", nx + 1), ca.SX.sym("p", system.n_p), ca.SX.sym("h")
-        xp = (rosw_pilot_step(system) if method == "rosw" else _rk4_pilot_step(system))(xw[:nx], ps, hs)
-        system.integrators[key] = ca.Function(
-            f"{method}_pilot_work", [xw, ps, hs], [ca.vertcat(xp[:nx], xw[-1] + hs * ca.fmax(xp[-1], 0))]
-        )
-    run = system.integrators[key].mapaccum(f"{method}_pilot", n)
-    xe = np.asarray(run(np.r_[x0, 0.0], np.repeat(p[:, None], n, axis=1), np.full((1, n), h)))[:, -1]
-    out, com = system.functions["output"], system.output_slices["com"]
-    c0, c1 = (np.asarray(out(x, p)).ravel()[com] for x in (x0, xe[:-1]))
-    return c0, c1, float(xe[-1])
-
-
-def _rk4_pilot_step(system: SwimSystem) -> ca.Function:
-    """``step(x, p, h) → (x_next, P)``: one classical RK4 step of the swim's right-hand side with
-    the step ``h`` an input, and the servo power at ``x`` (W), as :func:`build_step`'s."""
-    x, p, h = ca.SX.sym("x", system.n_x), ca.SX.sym("p", system.n_p), ca.SX.sym("h")
-    f = system.functions["rhs"]
-    k1 = f(x, p)
-    k2 = f(x + 0.5 * h * k1, p)
-    k3 = f(x + 0.5 * h * k2, p)
-    k4 = f(x + h * k3, p)
-    out = ca.cse(ca.vertcat(x + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4), system.functions["power"](x, p)))
-    return ca.Function("rk4_pilot_step", [x, p, h], [out], ["x", "p", "h"], ["xp"])

@@ -3,7 +3,7 @@
 ROS34PW2 is a W-method: order 3 whatever ``W`` is (checked against ``scipy.linalg.expm``
 on random linear systems), L-stable when ``W`` is the Jacobian. The compiled step's
 eliminated stage solve equals the dense textbook form; its step is the largest whose pilot
-swim (from rest, against a quarter of the step) is accurate (``step.rosw_pilot_error``).
+swim (from rest, against a quarter of the step) is accurate (``pilot.rosw_pilot_error``).
 On the bundled fish it swims within 1 % of RK4's distance and 2 % of its servo work under
 the sweep's 10 ms bound (issue 22's floor), and so do six seeded random fish that choose it
 against RK4 at a small step (seed 9's fish, 5.6 % off at 10 ms, takes 4.8 ms).
@@ -16,6 +16,7 @@ import pytest
 from scipy.linalg import expm
 
 from symfish.swim.fish import SwimWave, build_fish, wave_params
+from symfish.swim.pilot import rosw_pilot_error
 from symfish.swim.rosw import (
     ALPHA,
     GAMMA,
@@ -27,7 +28,7 @@ from symfish.swim.rosw import (
     servo_jacobian,
 )
 from symfish.swim.simulate import simulate
-from symfish.swim.step import _jacobian, choose_step, rosw_pilot_error
+from symfish.swim.step import _jacobian, choose_step
 from tests.helpers.fishgen import random_fish
 
 

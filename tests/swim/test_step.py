@@ -19,8 +19,9 @@ from symfish.studies.free_swim import run_swim
 from symfish.studies.ore import SweepSpec, run_sweep
 from symfish.studies.p2p import MAX_TIME_S, run_p2p
 from symfish.swim.fish import SwimWave, build_fish, wave_params
+from symfish.swim.pilot import pilot_error
 from symfish.swim.simulate import MAX_SAMPLES, simulate
-from symfish.swim.step import RK4_PILOT_HL, choose_step, pilot_error
+from symfish.swim.step import RK4_PILOT_HL, choose_step
 from tests.helpers.fishgen import random_fish
 
 USER_FISH = Path(__file__).parent.parent / "data" / "four_joint_fish.toml"
