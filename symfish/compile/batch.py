@@ -6,7 +6,7 @@ once (cached, see :mod:`symfish.compile.cache`) and calls it through
 Python loop per state. Work runs on up to ``threads`` threads (ctypes releases
 the GIL); a call with less work than :data:`MIN_WORK_PER_THREAD` per thread
 uses fewer threads. The SIMD kernel's call starts ``threads - 1`` POSIX threads
-in C, and the caller's thread and those take :data:`~symfish.compile.simd.CHUNK`
+in C, and the caller's thread and those take :data:`~symfish.compile.threads.CHUNK`
 states at a time until none are left (a thread that starts late or is preempted
 by another process does less of the work; the results do not depend on the
 number of threads); the scalar kernel's states are split in ``threads`` equal
@@ -38,7 +38,8 @@ import casadi as ca
 import numpy as np
 
 from symfish.compile.cache import build_library, generate_c
-from symfish.compile.simd import CHUNK, SIMD_FLAGS, UnsupportedOperation, as_sx, simd_source
+from symfish.compile.simd import SIMD_FLAGS, UnsupportedOperation, as_sx, simd_source
+from symfish.compile.threads import CHUNK
 from symfish.infra.errors import CompileError
 
 __all__ = ["BatchedFunction", "MIN_WORK_PER_THREAD"]
@@ -88,7 +89,7 @@ class BatchedFunction:
         if self.kernel == "scalar":
             self._build_scalar()
         # the scalar kernel's chunks: the caller runs one itself, threads - 1 workers the others
-        # (the SIMD kernel starts its own threads in C: simd._DRIVER)
+        # (the SIMD kernel starts its own threads in C: compile.threads)
         scalar_threads = self.threads > 1 and self.kernel == "scalar"
         self._pool = ThreadPoolExecutor(self.threads - 1) if scalar_threads else None
 
@@ -171,7 +172,7 @@ class BatchedFunction:
 
     def _evaluate(self, ins: list[np.ndarray], outs: list[np.ndarray], n: int) -> None:
         parts = min(self.threads, max(1, n * self._work // MIN_WORK_PER_THREAD))
-        if self.kernel == "simd":  # one C call: its threads take CHUNK states at a time (simd._DRIVER)
+        if self.kernel == "simd":  # one C call: its threads take CHUNK states at a time (compile.threads)
             parts = min(parts, -(-n // CHUNK))
             in_p, out_p = self._pointers(ins, self.nnz_in, 0), self._pointers(outs, self.nnz_out, 0)
             self._threaded(in_p, out_p, n, parts)

@@ -38,6 +38,8 @@ import re
 
 import casadi as ca
 
+from symfish.compile.threads import driver_source
+
 __all__ = ["simd_source", "as_sx", "SIMD_FLAGS", "BLOCK", "UnsupportedOperation"]
 
 #: compiler flags of SIMD kernels: ``-fopenmp-simd`` honours ``#pragma omp simd`` (no OpenMP
@@ -101,81 +103,6 @@ static inline void sf_scatter(double* restrict d, const double* restrict r, long
 #: new interleaved at load 3.5-4.2 (2026-12-24): fish_4link's mass matrix (36 entries) 0.70-0.89×,
 #: its inverse and forward dynamics (6) 0.91-0.93×, but its Jacobians (3 × 72) 1.19-1.32× the loop
 _SCATTER_MAX = 36
-
-#: states per chunk a thread takes at a time in ``<symbol>_threads`` (a multiple of :data:`BLOCK`
-#: and of every vector width, so each state is evaluated in the same lane and block position
-#: whatever the number of threads: the results do not depend on it)
-CHUNK = 1024
-
-#: the threaded driver: ``threads - 1`` detached POSIX threads started for the call, the caller
-#: the last; each takes the next :data:`CHUNK` states from a shared counter until none are left,
-#: so a thread that starts late (a sleeping core's wake-up, or a core another process holds) or
-#: is preempted does less of the work. The caller returns once every chunk is done, waiting only
-#: for the threads still inside one (``active``), not for those yet to start: they find no work
-#: and leave; the job lives on the heap until the last of them has left (``refs``). On Linux each
-#: thread is bound to one of the process's allowed cores other than the caller's: left to the
-#: scheduler, a thread created after the cores had been idle a few ms landed on the caller's own
-#: core 54-86 % of the time on the 2-core VM of 2026-12-24 and ran only once the caller waited
-#: (start after a 2 ms pause: median 1.9 ms unbound, 0.10 ms bound; after 20 ms: 3.9 / 0.11 ms)
-_DRIVER = """
-#include <pthread.h>
-#include <sched.h>
-#include <stdlib.h>
-struct {symbol}_job {{ const double** in; double** out; long n; long next; long active; long refs; }};
-static void {symbol}_leave(struct {symbol}_job* job) {{
-  if (__atomic_sub_fetch(&job->refs, 1, __ATOMIC_ACQ_REL) == 0) free(job);
-}}
-static void {symbol}_take(struct {symbol}_job* job) {{
-  for (;;) {{
-    __atomic_add_fetch(&job->active, 1, __ATOMIC_SEQ_CST);
-    long lo = __atomic_fetch_add(&job->next, {chunk}, __ATOMIC_SEQ_CST);
-    if (lo >= job->n) {{
-      __atomic_sub_fetch(&job->active, 1, __ATOMIC_RELEASE);
-      return;
-    }}
-    {symbol}(job->in, job->out, lo, lo + {chunk} < job->n ? lo + {chunk} : job->n, job->n);
-    __atomic_sub_fetch(&job->active, 1, __ATOMIC_RELEASE);
-  }}
-}}
-static void* {symbol}_worker(void* p) {{
-  {symbol}_take(p);
-  {symbol}_leave(p);
-  return 0;
-}}
-void {symbol}_threads(const double** in, double** out, long n, long threads) {{
-  struct {symbol}_job* job = malloc(sizeof *job);
-  if (!job) {{ {symbol}(in, out, 0, n, n); return; }}
-  job->in = in; job->out = out; job->n = n; job->next = 0; job->active = 0; job->refs = threads > 1 ? threads : 1;
-  pthread_attr_t attr;
-  int detached = threads > 1 && pthread_attr_init(&attr) == 0;
-  if (detached) pthread_attr_setdetachstate(&attr, PTHREAD_CREATE_DETACHED);
-#ifdef __linux__
-  cpu_set_t allowed, one;
-  int others = 0, self = sched_getcpu();
-  if (threads > 1 && sched_getaffinity(0, sizeof allowed, &allowed) == 0)
-    for (int c = 0; c < CPU_SETSIZE; ++c) others += c != self && CPU_ISSET(c, &allowed);
-#endif
-  for (long t = 1; t < threads; ++t) {{
-    pthread_t thread;
-#ifdef __linux__
-    if (detached && others > 0) {{  /* thread t on the ((t - 1) mod others)-th allowed core but the caller's */
-      for (int c = 0, k = (int)((t - 1) % others); c < CPU_SETSIZE; ++c)
-        if (c != self && CPU_ISSET(c, &allowed) && k-- == 0) {{
-          CPU_ZERO(&one);
-          CPU_SET(c, &one);
-          pthread_attr_setaffinity_np(&attr, sizeof one, &one);
-          break;
-        }}
-    }}
-#endif
-    if (!detached || pthread_create(&thread, &attr, {symbol}_worker, job) != 0) {symbol}_leave(job);
-  }}
-  if (detached) pthread_attr_destroy(&attr);
-  {symbol}_take(job);
-  while (__atomic_load_n(&job->active, __ATOMIC_SEQ_CST) != 0) sched_yield();
-  {symbol}_leave(job);
-}}
-"""
 
 #: C of the elementwise operations without a branch or a comparison, shared with the lane kernels
 #: (:mod:`symfish.compile.lanes`), which add their own branch-free selects
@@ -333,10 +260,11 @@ def simd_source(f: ca.Function, symbol: str, layout: str = "rows") -> str:
     Evaluates states ``lo ≤ k < hi`` of ``n``; ``in[a]`` / ``out[a]`` point at
     the whole (N, nnz) (``layout="rows"``) or (nnz, N) (``"columns"``) arrays.
     Also ``void symbol_threads(const double** in, double** out, long n, long threads)``:
-    all ``n`` states on ``threads`` threads (:data:`_DRIVER`).
+    all ``n`` states on up to ``threads`` threads, and ``long symbol_workers(long threads)``, how
+    many (:func:`symfish.compile.threads.driver_source`).
     Raises :class:`UnsupportedOperation` for an operation it cannot emit.
     """
-    return _kernel_source(as_sx(f), symbol, layout) + _DRIVER.format(symbol=symbol, chunk=CHUNK)
+    return _kernel_source(as_sx(f), symbol, layout) + driver_source(symbol)
 
 
 def _kernel_source(f: ca.Function, symbol: str, layout: str) -> str:
@@ -344,7 +272,7 @@ def _kernel_source(f: ca.Function, symbol: str, layout: str) -> str:
         raise ValueError(f"layout must be 'rows' or 'columns', got {layout!r}")
     probe = _body(f, "i", "o")
     head = (
-        "#define _GNU_SOURCE\n"  # the driver's sched_getcpu, pthread_attr_setaffinity_np
+        "#define _GNU_SOURCE\n"  # the driver's sched_getcpu, pthread_attr_setaffinity_np (before any header)
         + _declarations(probe)
         + f"#define BLOCK {BLOCK}\n"
         + (_TRANSPOSE if layout == "rows" else "")

@@ -167,7 +167,7 @@ def test_threads_split_the_states(monkeypatch: pytest.MonkeyPatch, layout: str) 
 def test_simd_threads_take_chunks_and_change_nothing(monkeypatch: pytest.MonkeyPatch, layout: str) -> None:
     """The SIMD kernel on 3 threads (C threads taking CHUNK states at a time): the 1-thread result bit for bit."""
     import symfish.compile.batch as batch_module
-    from symfish.compile.simd import CHUNK
+    from symfish.compile.threads import CHUNK
 
     monkeypatch.setattr(batch_module, "MIN_WORK_PER_THREAD", 1)  # split even these few states
     f = build_rnea(load_model("paper_fish"), water=False)
@@ -184,3 +184,26 @@ def test_simd_threads_take_chunks_and_change_nothing(monkeypatch: pytest.MonkeyP
     np.testing.assert_array_equal(tau, one(*args)[0])
     rows = tau if layout == "rows" else tau.T
     assert _worst([rows[::7]], _reference(f, [a[::7] for a in ins])) <= RTOL
+
+
+def test_under_one_allowed_core_a_call_starts_no_thread() -> None:
+    """``symbol_workers``: a call asking for 3 threads runs on the caller alone when its affinity allows
+    one core (a thread there would only take turns with it), on 3 otherwise; the result is the same."""
+    import ctypes
+    import os
+
+    f = build_rnea(load_model("paper_fish"), water=False)
+    batch = BatchedFunction(f, threads=3)
+    assert batch.kernel == "simd"
+    workers = getattr(ctypes.CDLL(str(batch.library)), f"symfish_simd_{f.name()}_workers")
+    workers.restype, workers.argtypes = ctypes.c_long, [ctypes.c_long]
+    ins = _inputs(f, 2 * 1024 + 5, seed=3)
+    allowed = os.sched_getaffinity(0)
+    try:
+        os.sched_setaffinity(0, {min(allowed)})  # this thread only: the C reads the caller's own mask
+        alone, (tau_alone,) = workers(3), batch(*ins)
+    finally:
+        os.sched_setaffinity(0, allowed)
+    assert alone == 1 and workers(1) == 1
+    assert workers(3) == (3 if len(allowed) > 1 else 1)
+    np.testing.assert_array_equal(tau_alone, batch(*ins)[0])
