@@ -36,7 +36,7 @@ from pathlib import Path
 
 from symfish.cli import VERBS
 from symfish.data import data_path
-from symfish.infra.background import a_core_is_idle
+from symfish.identify.page import a_core_is_free
 
 COUNT = "import sys, atexit; atexit.register(lambda: print(len(sys.modules), file=sys.stderr)); "
 
@@ -90,7 +90,7 @@ def _identify(repeat: int) -> dict:
         out = Path(tmp) / "out"
         subprocess.run(_identify_argv(out), capture_output=True, check=True)  # fills the replay cache
         for _ in range(repeat):
-            idle.append(a_core_is_idle())  # the rule run_identify applies as it starts
+            idle.append(a_core_is_free())  # the rule run_identify applies as it starts
             before = resource.getrusage(resource.RUSAGE_CHILDREN)
             t0 = time.perf_counter()
             subprocess.run(_identify_argv(out), capture_output=True, check=True)

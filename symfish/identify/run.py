@@ -26,12 +26,11 @@ from symfish.identify.calibrated import read_calibration, write_calibrated
 from symfish.identify.cases import Replay, ReplayCase
 from symfish.identify.fit import identify, predict
 from symfish.identify.labelled import predictions_dataset, write_fit_netcdf
-from symfish.identify.page import page_beside, page_in_turn
+from symfish.identify.page import a_core_is_free, page_beside, page_in_turn
 from symfish.identify.replay import build_replay, replay_case
 from symfish.identify.results import Fit, Prediction
 from symfish.identify.track import run_case, side_by_side
 from symfish.infra.atomic import atomic_write_text
-from symfish.infra.background import a_core_is_idle
 from symfish.infra.errors import BadValue, IdentifyError
 from symfish.infra.labelled import write_netcdf
 from symfish.markers.gait import measured_gait
@@ -151,7 +150,7 @@ def run_identify(
     # idle; else here, first (on busy cores the two processes only share them, and the child's copies
     # of the parent's pages cost: 0.15-0.4 s more CPU at load 8, measured)
     begin = partial(_begin_page, model, cases, f"{model.name}: identified coefficients")
-    page = (page_beside if a_core_is_idle() else page_in_turn)(begin, replay)
+    page = (page_beside if a_core_is_free() else page_in_turn)(begin, replay)
     try:
         result = identify(replay, cases, fit, progress=step)
         out = Path(out_dir)

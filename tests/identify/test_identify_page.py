@@ -95,7 +95,7 @@ def test_a_page_that_fails_in_its_process_raises_here(paper_replay, cases, tmp_p
 @pytest.mark.parametrize("idle", [True, False], ids=["page beside the fit", "page in turn"])
 def test_a_failed_fit_leaves_no_figure_open(paper_replay, cases, tmp_path, monkeypatch, idle, forking):
     monkeypatch.setattr(run, "load_cases", lambda *a, **k: (paper_replay, cases, 0.0))
-    monkeypatch.setattr(run, "a_core_is_idle", lambda: idle)
+    monkeypatch.setattr(run, "a_core_is_free", lambda: idle)
 
     def fails(*a, **k):
         raise IdentifyError("the fit failed")
@@ -118,3 +118,21 @@ def test_a_process_running_other_threads_does_not_fork(monkeypatch):
     assert page_module.can_fork() is False
     monkeypatch.setattr(page_module.threading, "active_count", lambda: 1)
     assert page_module.can_fork() is True
+
+
+@pytest.mark.parametrize(
+    ("minute", "now", "free"),
+    [(True, 8, True), (False, 1, True), (False, 2, False), (False, None, False)],
+    ids=["the minute's load left a core", "nothing else runnable now", "another task runnable now", "no /proc"],
+)
+def test_a_core_is_free_when_the_minute_or_the_moment_leaves_one(monkeypatch, minute, now, free):
+    monkeypatch.setattr(page_module, "a_core_is_idle", lambda: minute)
+    monkeypatch.setattr(page_module, "runnable_now", lambda: now)
+    monkeypatch.setattr(page_module, "usable_cores", lambda: 2)
+    assert page_module.a_core_is_free() is free
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/loadavg"), reason="no /proc/loadavg")
+def test_runnable_now_counts_this_process():
+    now = page_module.runnable_now()
+    assert isinstance(now, int) and now >= 1  # this process runs while it reads
