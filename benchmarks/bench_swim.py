@@ -12,7 +12,11 @@ with a fresh ``SYMFISH_CACHE`` so they are cold.
   (Jacobians at 17 states); target ≤ 0.08 s (paper fish) and ≥ 5× faster
   than MuJoCo;
 * ``mujoco_rollout_60s`` — the same fish, same joint motion through position
-  actuators, MuJoCo 4 ``rollout`` at 1 ms, legacy inertia-box fluid model;
+  actuators, MuJoCo 4 ``rollout`` at 1 ms, legacy inertia-box fluid model; its
+  ``PEER_ROUNDS`` runs alternate with 3 of our swims each (:func:`peer_interleaved`),
+  and ``speedup_symfish_vs_mujoco`` is the peer's best over ours (``symfish_wall_s``,
+  the swim row's best of 7 included) from the same spells of the machine; issue 22's
+  floor ≥ 15× (``paper_fish_3d`` helical: ≥ 10×);
 * ``swim3d_60s`` — 60 s of ``paper_fish_3d`` on its 6-DOF base at a 1 ms
   bound (RK4 at 1 ms chosen), both modes, a travelling wave on its two yaw
   joints (0.3 and 0.45 rad, 1.1 Hz, 1.2 rad apart) and a 0.1 rad pitch beat
@@ -31,6 +35,14 @@ with a fresh ``SYMFISH_CACHE`` so they are cold.
   joints, 0.01–2 kg, 0.02–0.3 m, spans 0.01–0.2 m) × every wave family, 10 s
   default swims against their half-step runs (tests/swim/test_property_swim.py
   runs 4 such cases): worst relative disagreement in distance, methods used.
+
+* ``swim_layout`` (only with ``--layout``) — the paper fish's compiled 60 s swim called
+  straight from C with its work array at ``w`` (bytes past a page boundary, every 64 by
+  default) and the C stack moved down by ``stack`` bytes, the configurations in random
+  order, ``LAYOUT_PASSES`` passes, thread CPU per call; a row per stack offset (the fastest
+  and slowest configuration's best µs/step) and a summary. Tells a layout effect (a
+  configuration slow in every pass) from the machine's own slow spells (every
+  configuration slow at once).
 
 ``--3d`` runs only the 6-DOF case and its peer; ``--no-ore`` skips the sweeps.
 """
@@ -60,6 +72,9 @@ from symfish.swim.spec import SwimSpec  # noqa: E402
 from symfish.swim.step import choose_step  # noqa: E402
 from symfish.waves import wave_for  # noqa: E402
 
+#: MuJoCo rollouts per peer row, each followed by 3 of our swims (:func:`peer_interleaved`)
+PEER_ROUNDS = 5
+
 
 def emit(**kw: object) -> None:
     print(json.dumps({"machine": f"{platform.machine()} {os.cpu_count()} cores", **kw}), flush=True)
@@ -72,6 +87,18 @@ def best(fn, repeats: int) -> float:
         fn()
         times.append(time.perf_counter() - t0)
     return min(times)
+
+
+def peer_interleaved(peer, system, p: np.ndarray, ours_s: float, rounds: int = PEER_ROUNDS) -> tuple[list, float]:
+    """``rounds`` runs of ``peer()`` (a MuJoCo rollout), each followed by the best of 3 of our
+    60 s swim of ``system``: both see the same spells of this shared machine (the cores' speed
+    drifts by up to 1.5x for seconds at a time, whatever runs), so their ratio does too. The
+    peer's results and our best wall (s), ``ours_s`` (the swim row's own best) included."""
+    runs, ours = [], [ours_s]
+    for _ in range(rounds):
+        runs.append(peer())
+        ours.append(best(lambda: simulate(system, p, 60.0), 3))
+    return runs, min(ours)
 
 
 def timed_swim(system, p: np.ndarray, build_s: float) -> tuple[object, float, dict]:  # noqa: ANN001 - a SwimSystem
@@ -103,14 +130,16 @@ def timed_swim(system, p: np.ndarray, build_s: float) -> tuple[object, float, di
     )
 
 
-def bench_swims(model: str) -> float:
-    walls = {}
+def bench_swims(model: str) -> tuple[float, object]:
+    """``swim_60s`` of ``model`` (module docstring); the prescribed swim's best wall (s) and its system."""
+    walls, systems = {}, {}
     for mode in ("prescribed", "torque"):
         t0 = time.perf_counter()
         fish = build_fish(model, "lh-quadratic", mode=mode)
         p = wave_params(fish.model, SwimWave("lh-quadratic", f_hz=1.1, tail_amplitude_L=0.1))
         build_s = time.perf_counter() - t0
         r, walls[mode], fields = timed_swim(fish.system, p, build_s)
+        systems[mode] = fish.system
         emit(
             bench="swim_60s",
             model=model,
@@ -119,10 +148,12 @@ def bench_swims(model: str) -> float:
             target_s=0.08 if model == "paper_fish" else None,
             mean_speed_m_s=round(float(r.mean_velocity(30.0)[0]), 4),
         )
-    return walls["prescribed"]
+    return walls["prescribed"], systems["prescribed"]
 
 
-def bench_mujoco(symfish_wall: float) -> None:
+def bench_mujoco(symfish_wall: float, system) -> None:  # noqa: ANN001 - a SwimSystem
+    """``mujoco_rollout_60s`` against the paper fish's prescribed ``system`` (its best wall
+    ``symfish_wall`` s so far)."""
     try:
         from symfish.reference.mujoco import mujoco_swim
     except ImportError:
@@ -131,7 +162,7 @@ def bench_mujoco(symfish_wall: float) -> None:
     fish = build_fish("paper_fish", "lh-quadratic", mode="prescribed")
     p = wave_params(fish.model, SwimWave("lh-quadratic", f_hz=1.1, tail_amplitude_L=0.1))
     motion = ramped(chord_joint_motion(fish.model, fish.family), 0.5)
-    runs = [mujoco_swim(fish.model, motion, p, 60.0) for _ in range(3)]
+    runs, ours = peer_interleaved(lambda: mujoco_swim(fish.model, motion, p, 60.0), system, p, symfish_wall)
     wall = min(r.wall_s for r in runs)
     emit(
         bench="mujoco_rollout_60s",
@@ -140,8 +171,10 @@ def bench_mujoco(symfish_wall: float) -> None:
         us_per_step=round(wall / 60000 * 1e6, 3),
         fluid_model=runs[0].fluid_model,
         mean_speed_m_s=round(float(runs[0].mean_velocity[0]), 5),
-        speedup_symfish_vs_mujoco=round(wall / symfish_wall, 2),
-        target_speedup=5.0,
+        rounds=len(runs),
+        symfish_wall_s=round(ours, 4),
+        speedup_symfish_vs_mujoco=round(wall / ours, 2),
+        target_speedup=15.0,
     )
 
 
@@ -195,7 +228,9 @@ def bench_swims_3d(wave: str = "hand") -> float:
     except ImportError:
         emit(bench="mujoco_rollout_3d_60s", skipped="mujoco not installed")
         return walls["prescribed"]
-    runs = [mujoco_swim(model, motion, p, 60.0, base="6dof") for _ in range(3)]
+    runs, ours = peer_interleaved(
+        lambda: mujoco_swim(model, motion, p, 60.0, base="6dof"), systems["prescribed"], p, walls["prescribed"]
+    )
     wall = min(r.wall_s for r in runs)
     emit(
         bench="mujoco_rollout_3d_60s",
@@ -206,8 +241,10 @@ def bench_swims_3d(wave: str = "hand") -> float:
         us_per_step=round(wall / 60000 * 1e6, 3),
         fluid_model=runs[0].fluid_model,
         mean_velocity_m_s=[round(float(v), 5) for v in runs[0].mean_velocity],
-        speedup_symfish_vs_mujoco=round(wall / walls["prescribed"], 2),
-        target_speedup=5.0,
+        rounds=len(runs),
+        symfish_wall_s=round(ours, 4),
+        speedup_symfish_vs_mujoco=round(wall / ours, 2),
+        target_speedup=10.0 if wave == "helical" else 5.0,
     )
     return walls["prescribed"]
 
@@ -235,6 +272,96 @@ def torque_ratio(systems: dict, p: np.ndarray, wave: str, repeats: int = 9) -> N
         ratio=round(low["torque"] / low["prescribed"], 3),
         median_ratio=round(float(np.median(cpu["torque"]) / np.median(cpu["prescribed"])), 3),
         target_ratio=1.2,
+        load_start=round(load, 2),
+        load_end=round(os.getloadavg()[0], 2),
+    )
+
+
+#: passes over the configurations of ``--layout`` (each in a new random order)
+LAYOUT_PASSES = 4
+
+_LAYOUT_SHIM = r"""
+#include <alloca.h>
+#include <time.h>
+typedef int (*kernel)(const double**, double**, long long*, double*, int);
+/* best thread CPU time (s) of `reps` calls of f with its stack `down` bytes lower */
+double call_shifted(void* f, const double** arg, double** res, double* w, int down, int reps) {
+  volatile char* pad = alloca(down + 64);
+  pad[0] = 0;
+  double best = 1e30;
+  for (int r = 0; r < reps; r++) {
+    struct timespec a, b;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
+    ((kernel)f)(arg, res, 0, w, 0);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+    double t = (b.tv_sec - a.tv_sec) + 1e-9 * (b.tv_nsec - a.tv_nsec);
+    if (t < best) best = t;
+  }
+  return best;
+}
+"""
+
+
+def bench_layout(step: int = 64, stacks: tuple[int, ...] = (0, 1024, 2048, 3072)) -> None:
+    """``swim_layout`` (module docstring): the kernel's speed against where its memory lies."""
+    import ctypes
+    import random
+
+    from symfish.compile.cache import build_library
+    from symfish.swim.compiled import compile_c
+
+    fish = build_fish("paper_fish", "lh-quadratic", mode="prescribed")
+    system = fish.system
+    p = system.params(wave_params(fish.model, SwimWave("lh-quadratic", f_hz=1.1, tail_amplitude_L=0.1)))
+    choice = choose_step(system, p, 1e-3, 0.01)
+    K = choice.per_sample
+    swim = build_integrator(system, CHUNK_SAMPLES * K * choice.dt_s, choice.dt_s, K * choice.dt_s, compiled=False)
+    fn, library = compile_c(swim)
+    kernel = ctypes.cast(ctypes.CDLL(str(library)).swim, ctypes.c_void_p)
+    shim = ctypes.CDLL(str(build_library(_LAYOUT_SHIM, "layout_shim", ("-O2", "-fPIC", "-shared"))))
+    shim.call_shifted.restype = ctypes.c_double
+    shim.call_shifted.argtypes = [ctypes.c_void_p] * 4 + [ctypes.c_int, ctypes.c_int]
+    x0 = np.asarray(system.functions["initial"](np.zeros(system.n_base), p), dtype=float).ravel()
+    pv = np.asarray(p, dtype=float).ravel()
+    y, x_end = np.empty(fn.nnz_out(0)), np.empty(fn.nnz_out(1))
+    arg = (ctypes.c_void_p * fn.sz_arg())(x0.ctypes.data, pv.ctypes.data)
+    res = (ctypes.c_void_p * fn.sz_res())(y.ctypes.data, x_end.ctypes.data)
+    work = np.zeros(fn.sz_w() + 1024)
+    page = (work.ctypes.data + 4095) // 4096 * 4096
+    steps = CHUNK_SAMPLES * K
+    configs = [(w, st) for w in range(0, 4096, step) for st in stacks]
+    times: dict[tuple[int, int], list[float]] = {c: [] for c in configs}
+    first = None
+    load = os.getloadavg()[0]
+    for _ in range(LAYOUT_PASSES):
+        random.shuffle(configs)
+        for w, st in configs:
+            t = shim.call_shifted(kernel, arg, res, page + w, st, 2)
+            times[(w, st)].append(t / steps * 1e6)
+            first = y.copy() if first is None else first
+            if not np.array_equal(y, first):
+                raise AssertionError(f"the swim's samples changed with its memory at w={w}, stack={st}")
+    low = {c: min(v) for c, v in times.items()}
+    median = float(np.median(list(low.values())))
+    for st in stacks:
+        row = {w: low[(w, s)] for (w, s) in low if s == st}
+        emit(
+            bench="swim_layout",
+            model="paper_fish",
+            stack_down_bytes=st,
+            w_offsets=f"0-{4096 - step} step {step}",
+            fastest_us_per_step=round(min(row.values()), 3),
+            slowest_us_per_step=round(max(row.values()), 3),
+            slowest_w_offset=max(row, key=row.get),
+        )
+    slow = {f"{w}/{s}": [round(t, 3) for t in times[(w, s)]] for (w, s), v in low.items() if v > 1.15 * median}
+    emit(
+        bench="swim_layout_summary",
+        configurations=len(low),
+        passes=LAYOUT_PASSES,
+        median_best_us_per_step=round(median, 3),
+        slow_in_every_pass=slow,
+        samples_identical=True,
         load_start=round(load, 2),
         load_end=round(os.getloadavg()[0], 2),
     )
@@ -310,15 +437,21 @@ def bench_property(n_models: int) -> None:
 
 
 if __name__ == "__main__":
+    if {"-h", "--help"} & set(sys.argv):
+        print(__doc__)
+        sys.exit(0)
     if "--property" in sys.argv:
         bench_property(int(sys.argv[sys.argv.index("--property") + 1]))
+        sys.exit(0)
+    if "--layout" in sys.argv:
+        bench_layout()
         sys.exit(0)
     if "--3d" in sys.argv:
         bench_swims_3d()
         bench_swims_3d("helical")
         sys.exit(0)
-    wall = bench_swims("paper_fish")
-    bench_mujoco(wall)
+    wall, system = bench_swims("paper_fish")
+    bench_mujoco(wall, system)
     bench_swims_3d()
     bench_swims_3d("helical")
     if "--no-ore" in sys.argv:

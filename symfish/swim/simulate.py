@@ -26,7 +26,7 @@ from symfish.swim.result import SwimResult
 from symfish.swim.result import truncate_at_target as truncate_at_target
 from symfish.swim.samples import MAX_SAMPLES as MAX_SAMPLES
 from symfish.swim.samples import PITCH_LIMIT_RAD as PITCH_LIMIT_RAD
-from symfish.swim.samples import check_samples, result_from_outputs, sample_count
+from symfish.swim.samples import check_samples, result_from_outputs, result_from_samples, sample_count
 from symfish.swim.step import RK4_FLOOR_S, RK4_FLOOR_VM_S, StepChoice, choose_step
 from symfish.swim.swimmer import SwimSystem
 
@@ -150,10 +150,19 @@ def simulate(
     choice = step_for(system, p, dt_s, output_dt_s, method, compiled)
     pose_v = np.zeros(system.n_base) if pose is None else np.asarray(pose, dtype=float)
     x0 = np.asarray(system.functions["initial"](pose_v, p)).ravel()
-    blocks = list(rollout(system, p, x0, n, choice, compiled))
     y0 = np.asarray(system.functions["output"](x0, p)).ravel()
+    Y, row = None, 1
+    for block in rollout(system, p, x0, n, choice, compiled):  # each block checked as it comes
+        if Y is None:
+            # the samples one after another, the initial one first (its servo work 0), columns
+            # contiguous as result_from_outputs leaves them: one copy of each block, not three
+            Y = np.empty((n + 1, block.shape[1]), order="F")
+            Y[0, : y0.size], Y[0, y0.size :] = y0, 0.0
+        Y[row : row + block.shape[0]] = block
+        row += block.shape[0]
+    check_samples(system, Y[:1], 50.0)  # the initial sample (rollout checked the others)
     meta = {"method": choice.method, "dt_s": choice.dt_s, "stiffness_per_s": choice.stiffness_per_s}
-    return result_from_outputs(system, np.vstack(blocks).T, y0, meta=meta)
+    return result_from_samples(system, Y, meta=meta, check=False)
 
 
 def simulate_batch(

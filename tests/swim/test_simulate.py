@@ -111,3 +111,33 @@ def test_four_link_fish_swims_forward():
     r = simulate(fish.system, wave_params(fish.model, wave), 6.0, dt_s=2e-3)
     u = r.mean_velocity(3.0)
     assert u[0] > 0.1 and abs(u[1]) < 0.1 * u[0]
+
+
+def test_samples_assembled_as_the_blocks_come(model, dyn, motion, gait, monkeypatch):
+    """simulate lays the initial sample and each checked block of its rollout one after
+    another (one copy each): the same numbers, bit for bit, as result_from_outputs of the
+    stacked blocks, across chunk boundaries (here 3 chunks of a 0.5 s swim), servo work
+    from 0 on."""
+    import sys
+
+    from symfish.swim.samples import result_from_outputs
+
+    sim = sys.modules["symfish.swim.simulate"]  # the module (symfish.swim.simulate is also its function)
+
+    sysm = compose_swim(SwimSpec(model, dyn, motion, mode="torque"))
+    blocks, rollout = [], sim.rollout
+
+    def chunked(*args, **kwargs):
+        for Y in rollout(*args, **{**kwargs, "chunk": 20}):
+            blocks.append(Y.copy())
+            yield Y
+
+    monkeypatch.setattr(sim, "rollout", chunked)
+    r = simulate(sysm, gait, 0.5, compiled=False)
+    assert [len(b) for b in blocks] == [17, 17, 16]
+    p = sysm.params(gait)
+    y0 = np.asarray(sysm.functions["output"](sysm.functions["initial"](np.zeros(sysm.n_base), p), p)).ravel()
+    ref = result_from_outputs(sysm, np.vstack(blocks).T, y0)
+    for name in ("t", "q", "dq", "tau", "Q", "servo_power", "water_power", "com", "tip", "delta", "servo_work"):
+        assert np.array_equal(getattr(r, name), getattr(ref, name)), name
+    assert r.servo_work[0] == 0.0 and r.servo_work[-1] > 0
