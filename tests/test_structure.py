@@ -24,6 +24,7 @@ from tests.helpers.imports import (
     lazy_first,
     lazy_names,
     module_files,
+    parse_file,
 )
 
 #: cycles another change removes; a stale entry fails the test (the sweep writer's is gone)
@@ -131,9 +132,17 @@ class _Imports(ast.NodeVisitor):
     visit_ImportFrom = visit_Import
 
 
+#: each file's scan, per syntax tree (:func:`~tests.helpers.imports.parse_file` gives one per text):
+#: ``deferred_imports`` rescans a module for every CLI module whose start-up reaches it. Only read.
+_SCANS: dict[ast.Module, _Imports] = {}
+
+
 def _scan(path: Path) -> _Imports:
-    found = _Imports()
-    found.visit(ast.parse(path.read_text(encoding="utf-8")))
+    tree = parse_file(path)
+    found = _SCANS.get(tree)
+    if found is None:
+        found = _SCANS[tree] = _Imports()
+        found.visit(tree)
     return found
 
 

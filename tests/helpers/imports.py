@@ -8,6 +8,7 @@ exports (:mod:`symfish.infra.lazy`) take ``name`` from.
 from __future__ import annotations
 
 import ast
+import functools
 import graphlib
 from pathlib import Path
 
@@ -22,15 +23,35 @@ __all__ = [
     "lazy_names",
     "import_graph",
     "find_cycles",
+    "parse_file",
 ]
 
 PACKAGE = Path(symfish.__file__).parent
 
+#: (file, its text) → its syntax tree: the structure and layout tests walk the package's files
+#: many times over (every CLI module's start-up set rescans the modules it reaches); a tree is
+#: parsed once per text, so an edited file is parsed again. The trees are only read.
+_TREES: dict[tuple[Path, str], ast.Module] = {}
+
+
+def parse_file(path: Path) -> ast.Module:
+    """The syntax tree of ``path``'s current text (parsed once per text; do not modify it)."""
+    text = path.read_text(encoding="utf-8")
+    tree = _TREES.get((path, text))
+    if tree is None:
+        tree = _TREES[(path, text)] = ast.parse(text)
+    return tree
+
 
 def module_files() -> dict[str, Path]:
-    """Dotted module name → file, for every module of the package."""
+    """Dotted module name → file, for every module of the package (a new dict each call)."""
+    return dict(_module_files(tuple(sorted(PACKAGE.rglob("*.py")))))
+
+
+@functools.cache
+def _module_files(paths: tuple[Path, ...]) -> dict[str, Path]:
     out = {}
-    for path in sorted(PACKAGE.rglob("*.py")):
+    for path in paths:
         parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
         if parts[-1] == "__init__":
             parts.pop()
@@ -63,7 +84,7 @@ def lazy_names() -> dict[str, dict[str, str]]:
     for name, path in module_files().items():
         if path.name != "__init__.py":
             continue
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        for node in ast.walk(parse_file(path)):
             if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "lazy_exports":
                 exports = node.args[1]
                 for key, value in zip(exports.keys, exports.values, strict=True):
@@ -78,7 +99,7 @@ def lazy_first() -> dict[str, tuple[str, ...]]:
     for name, path in module_files().items():
         if path.name != "__init__.py":
             continue
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        for node in ast.walk(parse_file(path)):
             if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "lazy_exports":
                 for kw in node.keywords:
                     if kw.arg == "first" and isinstance(kw.value, ast.Tuple | ast.List):
@@ -100,7 +121,7 @@ def import_graph() -> dict[str, set[str]]:
     graph: dict[str, set[str]] = {}
     for name, path in files.items():
         edges = set()
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        for node in ast.walk(parse_file(path)):
             edges |= lazy_targets(node)
             if isinstance(node, ast.Import):
                 edges.update(alias.name for alias in node.names)
