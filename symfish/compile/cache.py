@@ -58,7 +58,7 @@ def _compiler(prefer: Sequence[str] = ()) -> str:
     raise CompileError("no C compiler found (set CC, or install gcc: apt-get install gcc)")
 
 
-@functools.cache
+@functools.lru_cache(maxsize=8)  # one entry per compiler name a process uses
 def _toolchain(cc: str) -> str:
     """What else a library's bytes depend on: the compiler binary it resolves to.
 
