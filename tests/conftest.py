@@ -39,20 +39,31 @@ def paper_replay():
     return build_replay(load_model("paper_fish"), FPS, order=1, substeps=2, compiled=False)
 
 
-#: the test files that take longest (measured on 2 cores), in that order: `make test` (xdist
-#: --dist loadfile --no-loadscope-reorder) starts them first, so no long file is left running
-#: alone at the end while the other workers idle. Every other file keeps its collection order.
+#: the test files that take longest (measured on 2 cores: `make test`'s --durations on a fresh
+#: cache, 2026-12-24 17:12-17:48 UTC), longest first: `make test` (xdist --dist loadfile
+#: --no-loadscope-reorder) starts them first, so no long file is left running alone at the end
+#: while the other worker idles (collection order alone put test_fin_separation's one 64 s test
+#: and test_fileset's 51 s one among the last). Every other file keeps its collection order.
 LONG_FILES = (
     "tests/test_docs.py",
     "tests/compile/test_simd.py",
-    "tests/package/test_wheel.py",
     "tests/test_readme.py",
-    "tests/cli/test_cli_swim.py",
-    "tests/interop/test_round_trip.py",
+    "tests/swim/test_step.py",
     "tests/swim/test_level_frame.py",
-    "tests/optimize/test_opt_3d.py",
+    "tests/package/test_wheel.py",
+    "tests/swim/test_steady.py",
+    "tests/cli/test_cli_swim.py",
     "tests/optimize/test_opt_solve.py",
+    "tests/swim/test_simulate.py",
+    "tests/optimize/test_opt_3d.py",
+    "tests/swim/test_rosw.py",
     "tests/cli/test_cli_demo.py",
+    "tests/derive/test_derive_properties.py",
+    "tests/swim/test_property_swim.py",
+    "tests/water/test_fin_separation.py",
+    "tests/test_fileset.py",
+    "tests/cli/test_cli_one_path.py",
+    "tests/interop/test_round_trip.py",
 )
 
 
