@@ -160,8 +160,23 @@ def _equations(spec: SwimSpec, water: Water, coef: ca.SX) -> Equations:
         return LeanPlanarEquations(spec.dynamics, water, coef)
     if spec.hydro is not None or spec.coefficients:  # a caller's water, or runtime coefficients: world frame
         return PlanarEquations(spec.dynamics, water, coef)
-    body = rnea_body_chain(*model_chain(spec.model)) if spec.mode == "prescribed" else None
-    return PlanarEquations(spec.dynamics, water, coef, level=True, body=body)  # the model's own: still water
+    eqs = PlanarEquations(spec.dynamics, water, coef, level=True, body=rnea_body_chain(*model_chain(spec.model)))
+    if spec.mode != "prescribed" and not _body_pass_agrees(eqs):
+        eqs = dataclasses.replace(eqs, body=None)  # the servo-driven swim's bias − Q as derived
+    return eqs  # the model's own: still water
+
+
+def _body_pass_agrees(eqs: PlanarEquations) -> bool:
+    """Whether ``eqs``' head-frame pass gives ``bias − Q`` of its derived dynamics and generalised
+    water (at a bent, moving pose, to 1e-12 of their largest): a driven swim then takes it."""
+    dyn, nb = eqs.dyn, eqs.dyn.n_base
+    nj = dyn.n_q - nb
+    rng = np.random.default_rng(7)
+    qj, u = rng.uniform(-0.6, 0.6, nj), 0.3 * rng.normal(size=dyn.n_q)
+    _, bias, Q = eqs.loads(ca.SX(np.r_[np.zeros(nb), qj]), ca.SX(u))
+    want = np.asarray(ca.evalf(bias - Q)).ravel()
+    got = np.asarray(ca.evalf(eqs._body_residual(ca.SX(qj), ca.SX(u), ca.SX.zeros(nj)))).ravel()
+    return bool(np.abs(got - want).max() <= 1e-12 * np.abs(want).max())
 
 
 def _composite_chain(spec: SwimSpec) -> tuple | None:

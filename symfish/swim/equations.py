@@ -44,7 +44,8 @@ class PlanarEquations:
     #: the reciprocals of its LDLᵀ diagonal (:mod:`symfish.swim.ldl`)
     level: bool = False
     #: the chain's head-frame Newton–Euler pass (:func:`symfish.compile.rnea.rnea_body_chain`) for a
-    #: prescribed swim in the model's own water (``water.links``), or None (``D``, bias and ``Q``)
+    #: swim in the model's own water (``water.links``): a prescribed swim's τ, a driven one's bias − Q;
+    #: or None (``D``, bias and ``Q``)
     body: ca.Function | None = None
     #: whether a prescribed swim's terms of the joint angles alone can be cached between steps
     time_terms: ClassVar[bool] = False
@@ -90,8 +91,15 @@ class PlanarEquations:
         return ca.vertcat(r[0], r[1], r[3], r[6:])
 
     def driven(self, q: ca.SX, dq: ca.SX, tau: ca.SX) -> tuple[ca.SX, ca.SX]:
-        """(q̈, Q): ``D q̈ = Q + (0, τ) − bias``."""
+        """(q̈, Q): ``D q̈ = Q + (0, τ) − bias``; in the model's own still water ``bias − Q`` by the
+        head-frame pass at zero accelerations (:meth:`_body_residual`, linear in the links)
+        instead of the derived bias (cubic) and the generalised water."""
         g, q0, u = self._frame(q, dq)
+        nb = self.dyn.n_base
+        if self.body is not None and self.level and self.water.links is not None and not self.water.loads:
+            r = self._body_residual(q0[nb:], u, ca.SX.zeros(q0.numel() - nb))
+            a = spd_solve(self.mass_matrix(q0), ca.vertcat(ca.SX.zeros(nb), tau) - r, self.level)
+            return g.transpose(a), g.transpose(self.water.hydro(q0, u))
         D, bias, Q = self.loads(q0, u)
         a = spd_solve(D, Q + ca.vertcat(ca.SX.zeros(self.dyn.n_base), tau) - bias, self.level)
         return g.transpose(a), g.transpose(Q)
