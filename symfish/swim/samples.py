@@ -52,8 +52,21 @@ def failing(system: SwimSystem, Y: np.ndarray, max_speed: float = 50.0) -> np.nd
     return (bad | fast | steep).any(axis=-1)
 
 
+def _clean(system: SwimSystem, Y: np.ndarray, max_speed: float) -> bool:
+    """No sample of Y is flagged by :func:`_flags` (whole-array reductions: a quarter of its time)."""
+    s, nb = system.output_slices, system.n_base
+    if not np.isfinite(Y).all():
+        return False
+    v = Y[..., s["dq"]][..., : nb - 1 if nb == 3 else 3]
+    if v.size and max(v.max(), -v.min()) > max_speed:
+        return False
+    return nb != 6 or not Y.size or np.abs(Y[..., s["q"].start + 4]).max() <= PITCH_LIMIT_RAD
+
+
 def check_samples(system: SwimSystem, Y: np.ndarray, max_speed: float) -> None:
     """Raise SimulationError at the first non-finite, too fast or (6-DOF) near-vertical sample of Y."""
+    if _clean(system, Y, max_speed):
+        return
     s, nb = system.output_slices, system.n_base
     bad, fast, steep = _flags(system, Y, max_speed)
     if not (bad.any() or fast.any() or steep.any()):

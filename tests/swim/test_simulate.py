@@ -141,3 +141,40 @@ def test_samples_assembled_as_the_blocks_come(model, dyn, motion, gait, monkeypa
     for name in ("t", "q", "dq", "tau", "Q", "servo_power", "water_power", "com", "tip", "delta", "servo_work"):
         assert np.array_equal(getattr(r, name), getattr(ref, name)), name
     assert r.servo_work[0] == 0.0 and r.servo_work[-1] > 0
+
+
+@pytest.mark.parametrize("n_base", [3, 6])
+def test_check_samples_refuses_exactly_what_failing_flags(n_base):
+    """check_samples' whole-array shortcut for clean samples: it raises on exactly the
+    samples failing() flags (non-finite, too fast either way, past the pitch limit either
+    way) and passes the edges (speed and pitch exactly at their limits)."""
+    from types import SimpleNamespace
+
+    from symfish.swim.samples import PITCH_LIMIT_RAD, check_samples, failing
+
+    nq = n_base + 2
+    s = {"t": slice(0, 1), "q": slice(1, 1 + nq), "dq": slice(1 + nq, 1 + 2 * nq)}
+    s["delta"] = slice(1 + 2 * nq, 2 + 2 * nq)
+    system = SimpleNamespace(output_slices=s, n_base=n_base, model_name="stub", mode="prescribed", family="")
+    pitch, speed = s["q"].start + 4, s["dq"].start + 1
+    cases = [  # (sample, column), value, flagged
+        (None, 0.0, False),
+        ((3, 0), np.nan, True),
+        ((4, s["delta"].start), np.inf, True),
+        ((5, speed), 50.0, False),
+        ((5, speed), 50.5, True),
+        ((6, speed), -50.5, True),
+    ]
+    if n_base == 6:
+        cases += [((7, pitch), PITCH_LIMIT_RAD, False), ((7, pitch), 1.5, True), ((8, pitch), -1.5, True)]
+    rng = np.random.default_rng(5)
+    for where, value, flagged in cases:
+        Y = rng.normal(scale=0.1, size=(10, s["delta"].stop + 1))
+        if where is not None:
+            Y[where] = value
+        assert bool(failing(system, Y[None])[0]) == flagged, (where, value)
+        if flagged:
+            with pytest.raises(SimulationError):
+                check_samples(system, Y, 50.0)
+        else:
+            check_samples(system, Y, 50.0)
