@@ -24,7 +24,7 @@ from pathlib import Path
 import casadi as ca
 
 from symfish import __version__
-from symfish.compile.cache import build_library, cache_dir, generate_c, load_external
+from symfish.compile.cache import build_library, cache_dir, generate_c, load_external, toolchain_key
 from symfish.compile.functions import FUNCTION_NAMES, compile_dynamics
 from symfish.compile.functionset import Dynamics
 from symfish.derive.dynamics import derive_dynamics
@@ -74,7 +74,7 @@ def _code_hash() -> str:
 
 
 def _jit_stem(model: FishModel, water: bool) -> str:
-    ident = f"{model.sha256}|{water}|{__version__}|{ca.__version__}|{_code_hash()}"
+    ident = f"{model.sha256}|{water}|{__version__}|{ca.__version__}|{_code_hash()}|{toolchain_key()}"
     return f"{model.name}-{hashlib.sha256(ident.encode()).hexdigest()[:16]}"
 
 

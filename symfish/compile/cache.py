@@ -26,7 +26,7 @@ import casadi as ca
 
 from symfish.infra.errors import CompileError
 
-__all__ = ["cache_dir", "generate_c", "build_library", "load_external", "DEFAULT_FLAGS"]
+__all__ = ["cache_dir", "generate_c", "build_library", "load_external", "toolchain_key", "DEFAULT_FLAGS"]
 
 DEFAULT_FLAGS = ("-O3", "-march=native", "-fPIC", "-shared")
 
@@ -94,6 +94,16 @@ def _key_parts(cc: str, flags: Sequence[str]) -> list[str]:
     """The toolchain's part of a library's key: the compiler, and the CPU where a flag is ``native``."""
     native = any(f.endswith("=native") for f in flags)
     return [_toolchain(cc)] + ([_host_cpu()] if native else [])
+
+
+def toolchain_key(flags: Sequence[str] = DEFAULT_FLAGS, prefer: Sequence[str] = ()) -> str:
+    """The toolchain's part of a library's key (the compiler :func:`build_library` would use, and the
+    CPU where a flag is ``native``), for a manifest that names a library it loads without building."""
+    try:
+        cc = _compiler(prefer)
+    except CompileError:  # no compiler: a cached library may still load
+        return "no compiler"
+    return "|".join(_key_parts(cc, flags))
 
 
 def build_library(

@@ -45,7 +45,7 @@ import casadi as ca
 import numpy as np
 
 from symfish import __version__
-from symfish.compile.cache import build_library, cache_dir, generate_c, load_external
+from symfish.compile.cache import build_library, cache_dir, generate_c, load_external, toolchain_key
 from symfish.identify.cases import N_START, Replay, ReplayCase
 from symfish.infra.atomic import atomic_write_text
 from symfish.infra.errors import BadValue, IdentifyError, SymfishError
@@ -131,7 +131,8 @@ def _code_hash() -> str:
 def _manifest(model: FishModel, fps: float, order: int, substeps: int) -> Path:
     """The cache manifest of this replay: keyed by the model's full description (not only its file's
     hash: a model changed in code is another model), the frame rate, order and substeps, the compiler
-    choice, symfish's and CasADi's versions and :func:`_code_hash`."""
+    choice and toolchain (:func:`~symfish.compile.cache.toolchain_key`), symfish's and CasADi's versions
+    and :func:`_code_hash`."""
     ident = "|".join(
         [
             hashlib.sha256(repr(model).encode()).hexdigest(),
@@ -142,6 +143,7 @@ def _manifest(model: FishModel, fps: float, order: int, substeps: int) -> Path:
             os.environ.get("CC", ""),
             *REPLAY_COMPILERS,
             *REPLAY_FLAGS,
+            toolchain_key(REPLAY_FLAGS, REPLAY_COMPILERS),
             __version__,
             ca.__version__,
             _code_hash(),

@@ -85,3 +85,23 @@ def test_the_key_names_the_compiler_binary_and_for_native_flags_the_cpu(tmp_path
     assert build_library(unit, "keyed", native) != first[native]
     monkeypatch.setattr(cache, "_toolchain", lambda cc: "an upgraded compiler")
     assert build_library(unit, "keyed", portable) != first[portable]
+
+
+def test_manifests_that_load_a_library_without_building_name_the_toolchain_too(monkeypatch):
+    """The compiled dynamics' and the replays' manifests (read before any build) change with the CPU
+    (their flags say native, or not) and with the compiler, so neither loads another machine's library."""
+    from symfish.compile import build, cache
+    from symfish.identify import replay
+    from symfish.model import load_model
+
+    model = load_model("paper_fish")
+
+    def names() -> tuple[str, str]:
+        return build._jit_stem(model, True), replay._manifest(model, 60.0, 4, 2).name
+
+    jit, rep = names()
+    monkeypatch.setattr(cache, "_host_cpu", lambda: "another cpu")
+    assert names()[0] != jit  # -march=native
+    assert names()[1] == rep  # the replay's flags are portable: the CPU does not matter
+    monkeypatch.setattr(cache, "_toolchain", lambda cc: "an upgraded compiler")
+    assert names()[1] != rep
