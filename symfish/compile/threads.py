@@ -63,6 +63,7 @@ static long {symbol}_plan(long threads, int self, int* others, void* allowed) {{
   if (sched_getaffinity(0, sizeof(cpu_set_t), allowed) == 0) {{
     *others = 0;
     for (int c = 0; c < CPU_SETSIZE; ++c) *others += c != self && CPU_ISSET(c, (cpu_set_t*)allowed);
+    if (CPU_COUNT((cpu_set_t*)allowed) <= 1) *others = 0;  /* also where sched_getcpu failed (-1) */
   }}
   if (*others == 0) return 1;  /* the caller's core alone: a thread would only take turns with it */
 #else

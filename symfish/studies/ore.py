@@ -308,7 +308,7 @@ def run_sweep(
     st, eta = grid_metrics(f, lam * fish.model.body_length_m, speed, excursion)
     failures = tuple(
         f"f = {f[k % len(f)]:.4g} Hz, λ = {lam[k // len(f)]:.4g} L: {why}"
-        for k, why in zip(order, reasons, strict=True)
+        for k, why in sorted(zip(order, reasons, strict=True))  # in grid order, whatever the chunking
         if why is not None
     )
     sweep = ORESweep(
