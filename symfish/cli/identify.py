@@ -82,6 +82,8 @@ _FREEZE_AT_EXIT = False  #: whether :func:`_uncollected` registered its exit hoo
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.crossval:  # many fits: the collector stays on
+        return _run(args)
     with _uncollected():
         return _run(args)
 
