@@ -9,6 +9,8 @@ from __future__ import annotations
 import argparse
 import atexit
 import gc
+import os
+import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -17,6 +19,13 @@ from typing import TYPE_CHECKING
 from symfish.cli.console import make_console
 from symfish.cli.recordings import add_recording_arguments
 from symfish.cli.verbs import SUMMARIES
+
+# Loaded when the verb is chosen, before its arguments are read (which loads NumPy): the process's
+# NumPy then starts a one-thread OpenBLAS (unless OPENBLAS_NUM_THREADS is set), with no pool of
+# native threads, so identify.png's process may fork (symfish.identify.page.can_fork); the fit's
+# matrices are small
+if "numpy" not in sys.modules:
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 if TYPE_CHECKING:
     from rich.console import Console

@@ -37,8 +37,8 @@ if TYPE_CHECKING:
 
 __all__ = ["CAN_FORK", "Page", "a_core_is_free", "can_fork", "page_beside", "page_in_turn", "runnable_now"]
 
-#: whether :func:`page_beside` may fork (Linux: the platform where a fork after NumPy, CasADi and the
-#: compiled replay were loaded is safe; macOS's system libraries are not fork safe)
+#: whether :func:`page_beside` may fork at all (Linux; macOS's system libraries are not fork safe);
+#: it forks only a process of one thread (:func:`can_fork`)
 CAN_FORK = sys.platform.startswith("linux") and hasattr(os, "fork")
 
 
@@ -69,9 +69,19 @@ def a_core_is_free() -> bool:
 
 
 def can_fork() -> bool:
-    """Whether :func:`page_beside` forks: on Linux, from a process running no other Python thread
-    (another thread may hold a lock the child would wait for forever: an import's, a stream's)."""
-    return CAN_FORK and threading.active_count() == 1
+    """Whether :func:`page_beside` forks: on Linux, from a process of one thread, counted by the
+    kernel (``/proc/self/task``: Python's threads and native ones, e.g. a BLAS library's pool,
+    which the child would lack while their locks stay taken). ``symfish identify`` starts NumPy
+    with a one-thread OpenBLAS (``OPENBLAS_NUM_THREADS``, unless set) so that it may fork."""
+    return CAN_FORK and threading.active_count() == 1 and os_threads() == 1
+
+
+def os_threads() -> int | None:
+    """The threads of this process the kernel counts (``/proc/self/task``; None where it cannot tell)."""
+    try:
+        return len(os.listdir("/proc/self/task"))
+    except OSError:
+        return None
 
 
 class Page:
@@ -153,9 +163,12 @@ class _Forked(Page):
         from_child, outbox = os.pipe()  # the child writes its answer, the parent reads it
         pid = os.fork()
         if pid == 0:  # pragma: no cover - the child (its work is checked through the parent)
-            os.close(to_child)
-            os.close(from_child)
-            _child(begin, replay, inbox, outbox)
+            try:
+                os.close(to_child)
+                os.close(from_child)
+                _child(begin, replay, inbox, outbox)
+            finally:  # nothing raised here may reach the parent's code in the child
+                os._exit(1)
         os.close(inbox)
         os.close(outbox)
         self.process = pid
@@ -178,7 +191,8 @@ class _Forked(Page):
                 blob = self._from.read()
             _, status = os.waitpid(pid, 0)
             try:
-                self._reply = pickle.loads(blob) if blob else ("failed", f"its process ended (status {status})")
+                code = os.waitstatus_to_exitcode(status)
+                self._reply = pickle.loads(blob) if blob else ("failed", f"its process ended (exit code {code})")
             except Exception as exc:  # an exception that does not unpickle: its text
                 self._reply = ("failed", f"its process's answer did not read back ({exc})")
         return self._reply

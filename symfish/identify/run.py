@@ -11,6 +11,7 @@ speed-vs-frequency plot).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import time
 from collections.abc import Callable, Sequence
@@ -163,10 +164,10 @@ def run_identify(
         freqs, amps = [s["tail_beat_hz"] for s in summaries], [b["fin_marker_amplitude_m"] for b in beats]
         band = {"tail_beat_hz": (min(freqs), max(freqs)), "tail_amplitude_m": (min(amps), max(amps))}
         calibrated = write_calibrated(model, result, shas, out, band)
+        page.finish(poses, out / "identify.png", beats)  # saved beside the files below
     except BaseException:
         page.discard()  # a page never finished is closed, not left open, nor written
         raise
-    page.finish(poses, out / "identify.png", beats)  # saved beside the files below
     try:
         doc = {
             "model": model.name,
@@ -204,8 +205,11 @@ def run_identify(
         }
         js = atomic_write_text(out / "identify.json", json.dumps(doc, indent=2) + "\n")
         nc = write_fit_netcdf(model, result, shas, out / "identify.nc")
-    finally:
-        plot = page.result()
+    except BaseException:
+        with contextlib.suppress(Exception):  # the page's process is reaped; the write's error is raised
+            page.result()
+        raise
+    plot = page.result()
     return IdentifyReport(model, result, calibrated, js, plot, nc, summaries, build_s, beats)
 
 

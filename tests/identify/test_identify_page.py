@@ -113,11 +113,47 @@ def test_a_failed_fit_leaves_no_figure_open(paper_replay, cases, tmp_path, monke
 
 
 def test_a_process_running_other_threads_does_not_fork(monkeypatch):
+    """Python's threads, or native ones only the kernel counts (a BLAS pool's), or a count it cannot tell."""
     monkeypatch.setattr(page_module, "CAN_FORK", True)
+    monkeypatch.setattr(page_module, "os_threads", lambda: 1)
     monkeypatch.setattr(page_module.threading, "active_count", lambda: 2)
     assert page_module.can_fork() is False
     monkeypatch.setattr(page_module.threading, "active_count", lambda: 1)
     assert page_module.can_fork() is True
+    for native in (3, None):
+        monkeypatch.setattr(page_module, "os_threads", lambda native=native: native)
+        assert page_module.can_fork() is False
+
+
+def test_the_kernel_counts_this_process_threads():
+    import threading
+
+    count = page_module.os_threads()
+    if count is None:
+        pytest.skip("no /proc/self/task here")
+    started, stop = threading.Event(), threading.Event()
+    t = threading.Thread(target=lambda: (started.set(), stop.wait()))
+    t.start()
+    started.wait()
+    try:
+        assert page_module.os_threads() == count + 1
+    finally:
+        stop.set()
+        t.join()
+
+
+def test_the_identify_verb_starts_numpy_with_a_one_thread_blas():
+    """In a fresh process the verb's module sets OPENBLAS_NUM_THREADS before NumPy loads (unless set),
+    so NumPy starts no native pool and identify.png's process may fork."""
+    import subprocess
+
+    code = (
+        "import os, sys; os.environ.pop('OPENBLAS_NUM_THREADS', None); import symfish.cli.identify; "
+        "import numpy, symfish.identify.page as p; print(os.environ['OPENBLAS_NUM_THREADS'], p.os_threads())"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    blas, threads = done.stdout.split()
+    assert blas == "1" and threads in ("1", "None")
 
 
 @pytest.mark.parametrize(
