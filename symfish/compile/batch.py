@@ -6,7 +6,8 @@ once (cached, see :mod:`symfish.compile.cache`) and calls it through
 Python loop per state. Work runs on up to ``threads`` threads (ctypes releases
 the GIL); a call with less work than :data:`MIN_WORK_PER_THREAD` per thread
 uses fewer threads. The SIMD kernel's call starts up to ``threads - 1`` POSIX
-threads in C (none where the affinity allows one core: :mod:`symfish.compile.threads`), and the caller's thread and those take :data:`~symfish.compile.threads.CHUNK`
+threads in C (none where the affinity allows one core: :mod:`symfish.compile.threads`),
+and the caller's thread and those take :data:`~symfish.compile.threads.CHUNK`
 states at a time until none are left (a thread that starts late or is preempted
 by another process does less of the work; the results do not depend on the
 number of threads); the scalar kernel's states are split in ``threads`` equal

@@ -10,8 +10,9 @@ path, or the child's exception raised in the parent. A child takes no share of t
 GIL: a thread beside the fit overlapped it little (Matplotlib's import holds the GIL, and the
 fit's replays waited for it each time they returned from compiled code, measured).
 
-:func:`page_in_turn` is the same interface with the page begun here and now (no fork: other
-platforms, where forking a process that has imported native libraries is not safe).
+:func:`page_in_turn` is the same interface with the page begun here and now: on other
+platforms, and in a process running other threads (:func:`can_fork`), where a forked child
+could wait forever for a lock one of them held.
 """
 
 from __future__ import annotations

@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import os
 import sys
+import threading
 from functools import partial
 
 import pytest
@@ -16,7 +17,6 @@ import pytest
 from symfish.identify import page as page_module
 from symfish.identify import plots, run
 from symfish.identify.track import run_case
-from symfish.infra.background import beside
 from symfish.infra.errors import ExportError, IdentifyError
 from tests.helpers.identify import TRUE, synthetic_case
 
@@ -44,9 +44,12 @@ def test_the_page_begun_on_another_thread_during_other_work_is_plot_fits_page(pa
     poses = [run_case(paper_replay, c, TRUE, with_jacobian=False).poses for c in cases]
     beats = [dict.fromkeys(BEAT_KEYS, 1.0)]
     whole = plots.plot_fit(paper_replay, cases, poses, tmp_path / "whole.png", "title", beats)
-    page = beside(lambda: plots.begin_fit(paper_replay.model, cases, "title"))
+    begun = []
+    thread = threading.Thread(target=lambda: begun.append(plots.begin_fit(paper_replay.model, cases, "title")))
+    thread.start()
     [run_case(paper_replay, c, TRUE) for c in cases]  # the fit's place: replays while the page begins
-    halves = page.result().finish(paper_replay, poses, tmp_path / "halves.png", beats)
+    thread.join()
+    halves = begun[0].finish(paper_replay, poses, tmp_path / "halves.png", beats)
     assert _png(halves) == _png(whole)
 
 
