@@ -30,6 +30,7 @@ On a 6-DOF base the Euler angles are singular at pitch ±90°:
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import casadi as ca
@@ -52,6 +53,10 @@ from symfish.water.hydro import build_hydro, build_link_water
 from symfish.water.records import coefficient_names, default_coefficients
 
 __all__ = ["compose_swim", "swim_water"]
+
+#: how closely a chain's own pass (composite inertias, articulated body, head-frame bias) must give the
+#: derived dynamics at a sample pose, relative to their largest entry, to stand in for them
+AGREE_RTOL = 1e-12
 
 
 def compose_swim(spec: SwimSpec) -> SwimSystem:
@@ -174,9 +179,7 @@ def _body_pass_agrees(eqs: PlanarEquations) -> bool:
     rng = np.random.default_rng(7)
     qj, u = rng.uniform(-0.6, 0.6, nj), 0.3 * rng.normal(size=dyn.n_q)
     _, bias, Q = eqs.loads(ca.SX(np.r_[np.zeros(nb), qj]), ca.SX(u))
-    want = np.asarray(ca.evalf(bias - Q)).ravel()
-    got = np.asarray(ca.evalf(eqs._body_residual(ca.SX(qj), ca.SX(u), ca.SX.zeros(nj)))).ravel()
-    return bool(np.abs(got - want).max() <= 1e-12 * np.abs(want).max())
+    return _agrees(ca.evalf(eqs._body_residual(ca.SX(qj), ca.SX(u), ca.SX.zeros(nj))), ca.evalf(bias - Q))
 
 
 def _composite_chain(spec: SwimSpec) -> tuple | None:
@@ -186,12 +189,12 @@ def _composite_chain(spec: SwimSpec) -> tuple | None:
     qj = np.linspace(0.3, -0.4, nj) if nj > 1 else np.full(nj, 0.3)
     D = np.asarray(spec.dynamics.mass_matrix(np.r_[np.zeros(spec.dynamics.n_base), qj]))
     want = np.r_[D[:6, :6].ravel(), D[6:, :6].ravel()]
-    for wet in (True, False):
-        chain = model_chain(spec.model, water=wet)
+
+    def matches(chain: tuple) -> bool:
         D_bb, D_jb = (np.asarray(ca.evalf(B)) for B in composite_blocks(*chain, ca.SX(qj)))
-        if np.abs(np.r_[D_bb.ravel(), D_jb.ravel()] - want).max() <= 1e-12 * np.abs(want).max():
-            return chain
-    return None
+        return _agrees(np.r_[D_bb.ravel(), D_jb.ravel()], want)
+
+    return _first_chain(spec, matches)
 
 
 def _articulated_chain(spec: SwimSpec) -> tuple | None:
@@ -203,11 +206,27 @@ def _articulated_chain(spec: SwimSpec) -> tuple | None:
     rng = np.random.default_rng(5)
     qj, u, tau = rng.uniform(-0.6, 0.6, nj), rng.normal(size=6 + nj), rng.normal(size=nj)
     up, w = np.array([0.3, -0.2, 0.93]), 0.1 * rng.normal(size=(6, nj + 1))
-    want = np.asarray(dyn.forward_dynamics_body(qj, u, tau, up, w, np.zeros(6 + nj))).ravel()
+    want = dyn.forward_dynamics_body(qj, u, tau, up, w, np.zeros(6 + nj))
+
+    def matches(chain: tuple) -> bool:
+        du = articulated_body(*chain, ca.SX(qj), ca.SX(u), ca.SX(tau), ca.SX(up), lambda _t: ca.SX(w), ca.SX(6 + nj, 1))
+        return _agrees(ca.evalf(du), want)
+
+    return _first_chain(spec, matches)
+
+
+def _agrees(got, want) -> bool:  # noqa: ANN001 - arrays, DM
+    """Whether ``got`` equals ``want`` within :data:`AGREE_RTOL` of ``want``'s largest entry (both
+    flattened): a chain's own pass then stands in for the derived dynamics it was checked against."""
+    got, want = np.asarray(got, dtype=float).ravel(), np.asarray(want, dtype=float).ravel()
+    return bool(np.abs(got - want).max() <= AGREE_RTOL * np.abs(want).max())
+
+
+def _first_chain(spec: SwimSpec, matches: Callable[[tuple], bool]) -> tuple | None:
+    """The model's chain (DH rows, link bodies), with its water if ``matches`` accepts it, else dry, or None."""
     for wet in (True, False):
         chain = model_chain(spec.model, water=wet)
-        du = articulated_body(*chain, ca.SX(qj), ca.SX(u), ca.SX(tau), ca.SX(up), lambda _t: ca.SX(w), ca.SX(6 + nj, 1))
-        if np.abs(np.asarray(ca.evalf(du)).ravel() - want).max() <= 1e-12 * np.abs(want).max():
+        if matches(chain):
             return chain
     return None
 
