@@ -49,6 +49,8 @@ MEANING: dict[str, str] = {
     "water.form_drag_coefficient": "`head_form_drag` term: axial pressure drag coefficient on the head's frontal area.",
     "water.boundary_layer_thinning": "`boundary_layer_thinning` term: weight of the normal speed in the "
     "skin-friction slip speed.",
+    "water.swept_area_drag_coefficient": "`swept_area_drag` term: pressure drag coefficient on the frontal "
+    "area a section sweeps, the axial drag growing with the undulation.",
     "water.trailing_edge_stall_ratio": "`trailing_edge_stall` term: tip lateral/forward speed ratio at "
     "which the trailing-edge force is halved.",
     "water.fin_separation_fraction": "`fin_separation` term: fraction of the caudal fin's leading-edge "

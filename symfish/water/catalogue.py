@@ -156,6 +156,20 @@ OPTIONAL: dict[str, tuple[CoefficientSpec, ...]] = {
             "boundary_layer_thinning",
         ),
     ),
+    "swept_area_drag": (
+        CoefficientSpec(
+            "swept_drag",
+            "swept_area_drag_coefficient",
+            0.5,
+            0.02,
+            2.0,
+            "pressure drag on a section's projected frontal area: streamlined 0.02–0.1, flat plate broadside "
+            "1.2–2 (Hoerner 1965, ch. 3); the amplitude-dependent drag of a swimming robot (Gibouin et al. 2018)",
+            "1 (C_D on the frontal area the section sweeps, h |sin θ| per length)",
+            True,
+            "swept_area_drag",
+        ),
+    ),
     "trailing_edge_stall": (
         CoefficientSpec(
             "stall_ratio",

@@ -7,6 +7,8 @@ range and its source — is in :data:`symfish.water.catalogue.OPTIONAL`.
 * :class:`HeadFormDrag` (``head_form_drag``) — pressure drag of the blunt nose;
 * :class:`BoundaryLayerThinning` (``boundary_layer_thinning``) — skin friction raised by the
   undulation;
+* :class:`SweptAreaDrag` (``swept_area_drag``) — the pressure drag of the frontal area an undulating
+  section presents to its own motion (drag growing with the amplitude);
 * :class:`TrailingEdgeStall` (``trailing_edge_stall``) — the trailing-edge force lost when the
   fin's lateral speed dominates the forward one (high Strouhal number);
 * :class:`HeadAddedMass` (``head_added_mass``) — the head's added mass, yaw inertia and surge
@@ -38,6 +40,7 @@ from symfish.water.terms import (
 __all__ = [
     "HeadFormDrag",
     "BoundaryLayerThinning",
+    "SweptAreaDrag",
     "TrailingEdgeStall",
     "HeadAddedMass",
     "FinAddedMass",
@@ -103,6 +106,34 @@ class BoundaryLayerThinning(DistributedTerm):
         power = 0.25 if model.water.friction_law == "laminar" else 0.5
         ratio = ((slip2 + eps2) / (u * u + eps2)) ** power
         return -0.5 * rho * c["friction"] * perimeter_m(k.link.section_m) * base * (ratio - 1.0) * u * k.frame[0]
+
+
+class SweptAreaDrag(DistributedTerm):
+    """Axial pressure drag of the frontal area an undulating section presents to its own motion:
+
+    ``f = −½ ρ C_A √(s_z² v_y² + s_y² v_z²) u τ`` per unit length (round: ``−½ ρ C_A s |v_n| u τ``),
+
+    ``u = v·τ``, ``v_n = v − u τ`` = ``(v_y, v_z)`` in the section's axes, ``C_A`` = ``swept_drag``. A
+    section of height ``h`` at angle θ to its velocity ``v`` shows the flow the frontal area ``h |sin θ|``
+    per unit length; its pressure drag ``½ ρ C_A h |sin θ| |v|²`` along ``−v`` is ``−½ ρ C_A h |v_n| v``.
+    The part normal to the section is the cross-flow drag :class:`~symfish.water.terms.NormalDrag`
+    already holds (Hoerner 1965's cross-flow principle); this term is the part along the axis,
+    ``−½ ρ C_A h |v_n| u τ``, which the cross-flow principle leaves out. A straight fish swims through
+    water at rest with no such drag; an undulating one sweeps a frontal area growing with its
+    amplitude: the amplitude-dependent drag Gibouin, Raufaste, Bouret & Argentina (2018, Phys. Fluids
+    30, 091901) report for a swimming robotic fish, written here section by section (a time-local
+    form of ours: the swept area from the section's normal speed, not from the beat's amplitude).
+    """
+
+    name, owns, switch, group = "swept_area_drag", ("swept_drag",), "drag", "swept_area_drag"
+
+    def station(self, model: FishModel, k: LinkMotion, v: ca.SX, u: ca.SX, vn: ca.SX, c: Coefs, eps2: float) -> ca.SX:
+        kk = 0.5 * model.water.density_kg_m3 * c["swept_drag"]
+        sy, sz = k.link.section_m
+        if sy == sz:
+            return -kk * sz * ca.sqrt(ca.dot(vn, vn) + eps2) * u * k.frame[0]
+        vy, vz = ca.dot(vn, k.frame[1]), ca.dot(vn, k.frame[2])
+        return -kk * ca.sqrt(sz * sz * vy * vy + sy * sy * vz * vz + eps2 * sy * sz) * u * k.frame[0]
 
 
 class TrailingEdgeStall(PointTerm):

@@ -4,7 +4,14 @@ from __future__ import annotations
 
 from symfish.model.fish import FishModel
 from symfish.water.fin_terms import FinSeparation
-from symfish.water.fish_terms import BoundaryLayerThinning, FinAddedMass, HeadAddedMass, HeadFormDrag, TrailingEdgeStall
+from symfish.water.fish_terms import (
+    BoundaryLayerThinning,
+    FinAddedMass,
+    HeadAddedMass,
+    HeadFormDrag,
+    SweptAreaDrag,
+    TrailingEdgeStall,
+)
 from symfish.water.terms import CORE_TERMS, Term
 
 __all__ = ["model_terms", "OPTIONAL_TERMS"]
@@ -16,6 +23,7 @@ OPTIONAL_TERMS: dict[str, Term] = {
     for t in (
         HeadFormDrag(),
         BoundaryLayerThinning(),
+        SweptAreaDrag(),
         TrailingEdgeStall(),
         HeadAddedMass(),
         FinAddedMass(),

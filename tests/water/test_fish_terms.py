@@ -108,7 +108,32 @@ def test_trailing_edge_stall_halves_the_force_at_the_stall_ratio() -> None:
         assert F_te[1] < 0 and F_te[0] > 0
 
 
-@pytest.mark.parametrize("term", ["head_form_drag", "boundary_layer_thinning", "trailing_edge_stall", "fin_separation"])
+def test_swept_area_drag_is_the_axial_part_of_a_yawed_plates_pressure_drag() -> None:
+    """A straight fish (every section of height h) moving at speed V at angle θ to its axis: the pressure
+    drag on the swept frontal area h |sin θ| per length is ½ ρ C h |sin θ| V² along −v̂; the term holds its
+    axial part, ½ ρ C h V² |sin θ| cos θ per length backwards, and nothing across the axis (the cross-flow
+    drag's part). Along the axis (θ = 0) or broadside (θ = 90°) there is none."""
+    model, dyn = _terms("swept_area_drag")
+    C = dict(zip(coefficient_names(model), default_coefficients(model), strict=True))["swept_drag"]
+    rho, V = model.water.density_kg_m3, 0.25
+    heights = sum(link.section_m[1] * link.wetted_m for link in model.links)  # ∫ h dl (planar: sway along y)
+    for theta in (0.0, math.radians(20), math.radians(45), math.radians(70), math.pi / 2):
+        dq = np.zeros(dyn.n_q)
+        dq[0], dq[1] = V * math.cos(theta), V * math.sin(theta)
+        Q = _out(model, dyn, dq, "Q_swept_area_drag")
+        want = -0.5 * rho * C * heights * V**2 * math.sin(theta) * math.cos(theta)
+        # abs: the regularised |v_n| ≈ √(v_n² + ε²) leaves ½ ρ C ∫h dl · ε · u ≈ 4e-9 N along the axis
+        assert Q[0] == pytest.approx(want, rel=1e-9, abs=1e-8)
+        assert np.allclose(Q[1:], 0, atol=1e-12)  # along the axis, on the axis: no sway force, no moment
+    dq = np.zeros(dyn.n_q)
+    dq[0], dq[1] = -0.2, 0.1  # backwards: the drag pushes forwards
+    assert _out(model, dyn, dq, "Q_swept_area_drag")[0] > 0
+    assert _out(model, dyn, dq, "Q_swept_area_drag")[0] == pytest.approx(0.5 * rho * C * heights * 0.1 * 0.2, rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    "term", ["head_form_drag", "boundary_layer_thinning", "trailing_edge_stall", "fin_separation", "swept_area_drag"]
+)
 def test_link_frame_wrenches_equal_the_world_frame_with_each_term(term: str) -> None:
     model, dyn = _terms(term, model="paper_fish_3d")
     nq, nj = dyn.n_q, dyn.n_joints
