@@ -9,7 +9,7 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt  # the Agg backend: symfish.infra.plots sets it on import
 import numpy as np
-from matplotlib.patches import Rectangle
+from matplotlib.collections import PolyCollection
 
 from symfish.infra.atomic import atomic_write_text
 from symfish.infra.fileset import FileSet
@@ -130,9 +130,11 @@ def _marks(ax, sweep: ORESweep) -> None:  # noqa: ANN001
             (FAILED, "xx", "failed"),
         ):
             cells = _cells(sweep, sweep.status == code)
-            for k, (x, y, w, h) in enumerate(cells):
-                ax.add_patch(
-                    Rectangle((x, y), w, h, fill=False, hatch=hatch, lw=0, ec="0.15", label=what if k == 0 else None)
+            if cells:  # one collection a status: a 50 × 50 map's hatching drawn as one artist, not a patch a cell
+                boxes = [((x, y), (x + w, y), (x + w, y + h), (x, y + h)) for x, y, w, h in cells]
+                ax.add_collection(
+                    PolyCollection(boxes, facecolors="none", edgecolors="0.15", linewidths=0, hatch=hatch, label=what),
+                    autolim=False,
                 )
     if sweep.saturated is not None and sweep.saturated.any():
         i, j = np.nonzero(sweep.saturated)
