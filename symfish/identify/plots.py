@@ -92,6 +92,7 @@ class FitPage:
                     f"surge {1000 * b['surge_amplitude_measured_m_s']:.0f} / "
                     f"{1000 * b['surge_amplitude_simulated_m_s']:.0f} mm/s (meas. / sim.)",
                     fontsize=8,
+                    y=TITLE_Y,
                 )
             ax = self.axes[2, j]
             if beats:
@@ -100,6 +101,7 @@ class FitPage:
                     f"tip amplitude {100 * b['tip_amplitude_ratio']:.1f} % of the fin marker's, "
                     f"phase {b['tip_phase_deg']:+.1f}°",
                     fontsize=8,
+                    y=TITLE_Y,
                 )
             ax.legend(fontsize=7)
         return save(self.fig, path, crop=False)
@@ -108,6 +110,12 @@ class FitPage:
         """Discard the page unsaved (its figure closed)."""
         plt.close(self.fig)
 
+
+#: the panels' titles' height (axes fraction), set rather than placed by the draw: Matplotlib places a
+#: title above whatever sits at the axes' top (top ticks, the y axis's offset text), measuring every
+#: panel's y tick labels to find out (~14 % of the page's drawing calls); these panels have no top
+#: ticks and no offset text (:func:`begin_fit` turns the y offset off), so the place is always 1.0
+TITLE_Y = 1.0
 
 #: major ticks made per axis by :func:`begin_fit` (identify.png's axes draw 6-9; a draw makes more if
 #: it needs them, and those it does not need are never drawn)
@@ -122,7 +130,8 @@ def begin_fit(model: FishModel, cases: Sequence[ReplayCase], title: str) -> FitP
         t = case.recording.t
         ax = axes[0, j]
         ax.plot(t, measured_along(case.track), "k-", label="measured")
-        ax.set(title=_name(case), xlabel="t (s)", ylabel="head distance along its axis (m)")
+        ax.set(xlabel="t (s)", ylabel="head distance along its axis (m)")
+        ax.set_title(_name(case), y=TITLE_Y)
         _measured_path(axes[1, j], case.track)
         ax = axes[2, j]
         tip = chain_polyline(chain, case.gait.angles(t))[:, -1, 1]
@@ -136,6 +145,7 @@ def begin_fit(model: FishModel, cases: Sequence[ReplayCase], title: str) -> FitP
     fig.suptitle(title)
     _fixed_layout(fig, len(cases))
     for ax in axes.flat:  # the tick artists drawing makes on demand, made now (draw uses the first it needs)
+        ax.ticklabel_format(axis="y", useOffset=False)  # nothing at the top for the title to clear (TITLE_Y)
         ax.xaxis.get_major_ticks(TICKS_AHEAD)
         ax.yaxis.get_major_ticks(TICKS_AHEAD)
     return FitPage(fig, axes, cases)

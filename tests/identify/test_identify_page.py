@@ -53,6 +53,16 @@ def test_the_page_begun_on_another_thread_during_other_work_is_plot_fits_page(pa
     assert _png(halves) == _png(whole)
 
 
+def test_the_titles_set_at_their_height_are_where_matplotlib_places_them(paper_replay, cases, tmp_path, monkeypatch):
+    """plots.TITLE_Y spares the draw its search for a title's place: the page is the same, bytes and all."""
+    poses = [run_case(paper_replay, c, TRUE, with_jacobian=False).poses for c in cases]
+    beats = [dict.fromkeys(BEAT_KEYS, 1.0)]
+    set_here = plots.plot_fit(paper_replay, cases, poses, tmp_path / "set.png", "title", beats)
+    monkeypatch.setattr(plots, "TITLE_Y", None)  # Matplotlib's automatic placement
+    placed = plots.plot_fit(paper_replay, cases, poses, tmp_path / "placed.png", "title", beats)
+    assert _png(set_here) == _png(placed)
+
+
 forks = pytest.mark.skipif(not page_module.CAN_FORK, reason="the page's process is forked on Linux only")
 
 
