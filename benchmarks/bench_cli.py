@@ -17,6 +17,13 @@ Prints JSON lines (``bench`` names each):
   same fit (values, errors, covariance), and beside it in the same run the peer ``imports_s``: a bare
   interpreter importing what the verb needs (NumPy, SciPy's optimiser, CasADi, Matplotlib's
   pyplot), the floor no change to symfish can go below; the floor 3 s (median, quiet machine).
+  Python keeps its bytecode cache for these runs as it does by default (``bytecode_cache``: the
+  compiled modules under the run's temporary folder, ``PYTHONPYCACHEPREFIX``, filled by the first
+  run, whatever ``PYTHONDONTWRITEBYTECODE`` the caller has: a warm command reads its modules'
+  bytecode, it does not compile the ~70 symfish sources it imports again, ~0.1 s); alternated with
+  them in the same loop, the same runs without it (``no_bytecode_cache``: every module without a
+  cached ``.pyc`` compiled from source each run, as under ``PYTHONDONTWRITEBYTECODE=1`` with an
+  editable install, the condition of this benchmark's figures before 20:30 UTC 2026-12-24).
 
 Run: ``.venv/bin/python benchmarks/bench_cli.py [--repeat 7] [--identify-repeat 3]``.
 """
@@ -83,36 +90,66 @@ def _fit_of(out: Path) -> tuple:
     return doc["values"], doc["std_errors"], doc["covariance"], doc["fit_seconds"]
 
 
+def _environments(tmp: str) -> dict[str, dict[str, str]]:
+    """The runs' environments: Python's bytecode cache kept (in ``tmp``), and none (module docstring)."""
+    cached = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    cached["PYTHONPYCACHEPREFIX"] = str(Path(tmp) / "pycache")
+    bare = {k: v for k, v in os.environ.items() if k != "PYTHONPYCACHEPREFIX"}
+    bare["PYTHONDONTWRITEBYTECODE"] = "1"
+    return {"bytecode_cache": cached, "no_bytecode_cache": bare}
+
+
 def _identify(repeat: int) -> dict:
-    """The warm identify runs (one first to fill the cache) and the imports peer, interleaved."""
-    walls, cpus, peers, fits, idle = [], [], [], [], []
+    """The warm identify runs (one first to fill the caches) and the imports peer, interleaved, with
+    Python's bytecode cache and without it, alternated."""
+    walls, cpus, peers, fits, idle = ({"bytecode_cache": [], "no_bytecode_cache": []} for _ in range(5))
     with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "out"
-        subprocess.run(_identify_argv(out), capture_output=True, check=True)  # fills the replay cache
+        out, envs = Path(tmp) / "out", _environments(tmp)
+        # fills the replay cache and the bytecode cache
+        subprocess.run(_identify_argv(out), capture_output=True, check=True, env=envs["bytecode_cache"])
+        subprocess.run([sys.executable, "-c", IMPORTS], capture_output=True, check=True, env=envs["bytecode_cache"])
         for _ in range(repeat):
-            idle.append(a_core_is_free())  # the rule run_identify applies as it starts
-            before = resource.getrusage(resource.RUSAGE_CHILDREN)
-            t0 = time.perf_counter()
-            subprocess.run(_identify_argv(out), capture_output=True, check=True)
-            walls.append(time.perf_counter() - t0)
-            after = resource.getrusage(resource.RUSAGE_CHILDREN)
-            cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
-            fits.append(_fit_of(out))
-            t0 = time.perf_counter()
-            subprocess.run([sys.executable, "-c", IMPORTS], capture_output=True, check=True)
-            peers.append(time.perf_counter() - t0)
-    median = statistics.median(walls)
+            for mode, env in envs.items():
+                idle[mode].append(a_core_is_free())  # the rule run_identify applies as it starts
+                before = resource.getrusage(resource.RUSAGE_CHILDREN)
+                t0 = time.perf_counter()
+                subprocess.run(_identify_argv(out), capture_output=True, check=True, env=env)
+                walls[mode].append(time.perf_counter() - t0)
+                after = resource.getrusage(resource.RUSAGE_CHILDREN)
+                cpus[mode].append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+                fits[mode].append(_fit_of(out))
+                t0 = time.perf_counter()
+                subprocess.run([sys.executable, "-c", IMPORTS], capture_output=True, check=True, env=env)
+                peers[mode].append(time.perf_counter() - t0)
+    every = fits["bytecode_cache"] + fits["no_bytecode_cache"]
+    median = statistics.median(walls["bytecode_cache"])
     return {
-        "median_s": round(median, 3),
-        "best_s": round(min(walls), 3),
-        "cpu_median_s": round(statistics.median(cpus), 3),
-        "fit_median_s": round(statistics.median(f[3] for f in fits), 3),
-        "page_beside_runs": sum(idle),
-        "same_fit": all(f[:3] == fits[0][:3] for f in fits),
-        "imports_s": round(statistics.median(peers), 3),
+        **_figures(walls["bytecode_cache"], cpus["bytecode_cache"], fits["bytecode_cache"], peers["bytecode_cache"]),
+        "page_beside_runs": sum(idle["bytecode_cache"]),
+        "no_bytecode_cache": {
+            **_figures(
+                walls["no_bytecode_cache"],
+                cpus["no_bytecode_cache"],
+                fits["no_bytecode_cache"],
+                peers["no_bytecode_cache"],
+            ),
+            "page_beside_runs": sum(idle["no_bytecode_cache"]),
+        },
+        "same_fit": all(f[:3] == every[0][:3] for f in every),
         "floor_s": IDENTIFY_FLOOR_S,
         "met": median <= IDENTIFY_FLOOR_S,
         "load_1min_after": os.getloadavg()[0],
+    }
+
+
+def _figures(walls: list[float], cpus: list[float], fits: list[tuple], peers: list[float]) -> dict:
+    """Median and best wall, median CPU and fit seconds, and the imports peer's median (s)."""
+    return {
+        "median_s": round(statistics.median(walls), 3),
+        "best_s": round(min(walls), 3),
+        "cpu_median_s": round(statistics.median(cpus), 3),
+        "fit_median_s": round(statistics.median(f[3] for f in fits), 3),
+        "imports_s": round(statistics.median(peers), 3),
     }
 
 
