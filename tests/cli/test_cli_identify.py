@@ -158,3 +158,45 @@ def test_bad_recording_is_one_clean_error(tmp_path, capsys):
     assert main(["identify", "paper_fish", "--markers", str(bad), "--fps", "30", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "header" in err and "row 1" in err and "Traceback" not in err
+
+
+def test_the_job_runs_uncollected_and_hands_its_objects_to_the_oldest_generation():
+    """cli.identify._uncollected: the collector off during the job, on after; what the job made is not
+    left for the youngest generation's next pass to traverse, yet its garbage is still collected."""
+    import gc
+    import weakref
+
+    from symfish.cli import identify as verb
+
+    class Node:
+        pass
+
+    assert gc.isenabled()
+    gone = []
+    with verb._uncollected():
+        assert not gc.isenabled()
+        a, b = Node(), Node()
+        a.other, b.other = b, a  # a cycle: only the collector frees it
+        kept = [Node() for _ in range(100)]
+        weakref.finalize(a, gone.append, "freed")
+        del a, b
+    assert gc.isenabled()
+    young = {id(o) for o in gc.get_objects(0)} | {id(o) for o in gc.get_objects(1)}
+    assert not young & {id(o) for o in kept}
+    gc.collect()
+    assert gone == ["freed"]
+
+
+def test_objects_frozen_before_the_job_stay_frozen():
+    import gc
+
+    from symfish.cli import identify as verb
+
+    gc.freeze()
+    try:
+        frozen = gc.get_freeze_count()
+        with verb._uncollected():
+            pass
+        assert gc.get_freeze_count() == frozen and gc.isenabled()
+    finally:
+        gc.unfreeze()
