@@ -89,6 +89,7 @@ __all__ = [
     "METHODS",
     "StepChoice",
     "build_step",
+    "rk4_body",
     "cached_terms",
     "choose_step",
     "time_split",
@@ -151,16 +152,25 @@ def build_step(system: SwimSystem, h: float, method: str = "rk4") -> ca.Function
     if method != "rk4":
         raise SimulationError(f"no fixed step for method {method!r}; the fixed steps are 'rk4' and 'rosw'")
     split, nx = time_split(system), system.n_x
+    xa, p = ca.SX.sym("x", nx + split.terms.size1_out(0)), ca.SX.sym("p", system.n_p)
+    xp = rk4_body(system, h)(xa, p, split.terms(xa[0] + h / 2, p), split.terms(xa[0] + h, p))
+    return ca.Function("rk4_step", [xa, p], [ca.cse(xp)], ["x", "p"], ["xp"])
+
+
+def rk4_body(system: SwimSystem, h: float) -> ca.Function:
+    """:func:`build_step`'s RK4 step with its time terms at ``t + h/2`` and ``t + h`` as inputs:
+    ``rk4_body(xa, p, T2, T4) → (xa_next, P)`` (a caller may compute them another way)."""
+    split, nx = time_split(system), system.n_x
     nT = split.terms.size1_out(0)
     xa, p = ca.SX.sym("x", nx + nT), ca.SX.sym("p", system.n_p)
-    x = xa[:nx]
-    T1, T2, T4 = xa[nx:], split.terms(x[0] + h / 2, p), split.terms(x[0] + h, p)
+    T2, T4 = ca.SX.sym("T2", nT), ca.SX.sym("T4", nT)
+    x, T1 = xa[:nx], xa[nx:]
     k1, power = split.rhs(x, p, T1)
     k2 = split.rhs(x + h / 2 * k1, p, T2)[0]
     k3 = split.rhs(x + h / 2 * k2, p, T2)[0]
     k4 = split.rhs(x + h * k3, p, T4)[0]
     xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return ca.Function("rk4_step", [xa, p], [ca.cse(ca.vertcat(xn, T4, power))], ["x", "p"], ["xp"])
+    return ca.Function("rk4_body", [xa, p, T2, T4], [ca.cse(ca.vertcat(xn, T4, power))], ["x", "p", "T2", "T4"], ["xp"])
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,8 @@
   world frame) at the level pose, with the model file's and with runtime
   coefficients;
 * a swim whose RK4 steps hand on the terms of time alone swims as RK4 on
-  its right-hand side itself;
+  its right-hand side itself, and after its smooth start takes them without the aims'
+  trigonometry (``steady_terms``): the same terms and the same swim to rounding;
 * the composite inertias' blocks of ``D(q₀)`` are the derivation's mass matrix's, wet and dry,
   and a prescribed swim takes them only from the chain its dynamics were derived with.
 """
@@ -27,8 +28,9 @@ from symfish.compile.rnea import model_chain
 from symfish.model import load_model
 from symfish.swim.base6 import euler_map
 from symfish.swim.compose import _composite_chain, compose_swim
+from symfish.swim.integrator import steady_terms
 from symfish.swim.level_frame import composite_blocks
-from symfish.swim.motion import wave_joint_motion
+from symfish.swim.motion import ramped, wave_joint_motion
 from symfish.swim.samples import result_from_outputs
 from symfish.swim.simulate import build_integrator, rollout, simulate, step_for
 from symfish.swim.spec import SwimSpec
@@ -158,6 +160,35 @@ def test_a_step_that_hands_its_time_terms_on_swims_the_same(fish3d, mode: str) -
     for field in ("q", "dq", "tau", "servo_work"):
         x, y = getattr(a, field), getattr(b, field)
         assert np.max(np.abs(x - y)) <= 1e-10 * max(1.0, np.max(np.abs(y)))
+
+
+def test_after_the_smooth_start_the_aims_turn_the_joints_without_trigonometry(fish3d) -> None:
+    """From the end of the ramp on (its ``fmin`` settled at 1) the time terms take each joint's
+    ``sin``/``cos`` from the chord fit's aim vector, not from ``atan2`` then ``sincos``: only the
+    wave's phases keep a call; the terms are the same to rounding there, and the compiled swim
+    (VM here) is the plain step's sample for sample over the ramp and the same to 1e-12 after it."""
+    model, dyn = fish3d
+    motion = ramped(wave_joint_motion(model, "helical"), 0.5)
+    system, plain = (compose_swim(SwimSpec(model, dyn, motion, mode="prescribed")) for _ in range(2))
+    plain.integrators[("steady terms",)] = None  # the integrator's memo: no steady terms, the plain step throughout
+    split = time_split(system)
+    steady = steady_terms(split.terms)
+    assert 0.5 < steady.t_from_s < 0.5 + 1e-5
+    ids = [steady.terms.instruction_id(k) for k in range(steady.terms.n_instructions())]
+    assert ca.OP_ATAN2 not in ids and ca.OP_ATAN not in ids
+    assert ids.count(ca.OP_SIN) == ids.count(ca.OP_COS) == 2  # the wave's phase at the two unit ends
+    p = system.params(wave_for(model.body_length_m, "helical", {"handedness": 1.0}).p)
+    for t in np.linspace(steady.t_from_s, 6.0, 23):
+        got, want = np.asarray(steady.terms(t, p)).ravel(), np.asarray(split.terms(t, p)).ravel()
+        assert np.max(np.abs(got - want)) <= 1e-13 * np.max(np.abs(want))
+    unramped = compose_swim(SwimSpec(model, dyn, wave_joint_motion(model, "helical"), mode="prescribed"))
+    assert steady_terms(time_split(unramped).terms).t_from_s == -np.inf  # no ramp: steady throughout
+    a, b = (simulate(s, p, 1.2, method="rk4", compiled=False) for s in (system, plain))
+    ramp = a.t < 0.5 + 1e-9  # samples 0, 0.01, …, 0.5: each the end of steps from before t_from_s
+    assert ramp.sum() == 51 and np.array_equal(a.q[ramp], b.q[ramp]) and np.array_equal(a.tau[ramp], b.tau[ramp])
+    for field in ("q", "dq", "tau", "Q", "servo_work"):
+        x, y = getattr(a, field), getattr(b, field)
+        assert np.max(np.abs(x - y)) <= 1e-12 * np.max(np.abs(y))
 
 
 @pytest.mark.parametrize("mode", ["prescribed", "torque"])
