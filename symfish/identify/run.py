@@ -157,7 +157,13 @@ def run_identify(
         out = Path(out_dir)
         shas = {c.recording.file: c.recording.sha256 for c in cases}
         summaries = [summarise(c.recording).as_dict() for c in cases]
-        runs = side_by_side([partial(run_case, replay, c, result.coefficients, with_jacobian=False) for c in cases])
+        # each recording replayed as fitted: the coefficients and its fitted start velocities
+        runs = side_by_side(
+            [
+                partial(run_case, replay, c, result.coefficients, with_jacobian=False, v0=v0)
+                for c, v0 in zip(cases, result.start_velocities, strict=True)
+            ]
+        )
         poses = [run.poses for run in runs]
         beats = [beat_figures(replay, c, P) for c, P in zip(cases, poses, strict=True)]
         # the fitted band (symfish.model.band): measured tail-beat frequencies, fin amplitudes in the head frame

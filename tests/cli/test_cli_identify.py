@@ -152,6 +152,37 @@ def test_identify_then_predict(recordings, tmp_path, capsys):
     assert (tmp_path / "speeds.png").is_file()
 
 
+def test_the_page_and_the_beats_replay_each_recording_as_fitted(recordings, tmp_path, monkeypatch):
+    """identify.png's simulated tracks and identify.json's within-beat figures come from the fit's own
+    replays: its coefficients and each recording's fitted start velocities (vx0, vy0, wz0), not the
+    measured start the fit only began from (on the bundled srl pair the measured start gave f1_00's
+    simulated surge 12.9 mm/s where the fitted replay's is 9.0)."""
+    import symfish.identify.run as run_module
+
+    fits, replayed = [], []
+    real_identify, real_run_case = run_module.identify, run_module.run_case
+
+    def identify(*a, **k):
+        fits.append(real_identify(*a, **k))
+        return fits[-1]
+
+    def spy_run_case(replay, case, c, with_jacobian=True, v0=None):
+        replayed.append((np.array(c), None if v0 is None else np.array(v0)))
+        return real_run_case(replay, case, c, with_jacobian=with_jacobian, v0=v0)
+
+    monkeypatch.setattr(run_module, "identify", identify)
+    monkeypatch.setattr(run_module, "run_case", spy_run_case)
+    args = [a for p in recordings for a in ("--markers", str(p))]
+    common = args + ["--fps", "30", "--scale", "0,1=0.1", "--head", "0,1", "--fit", "friction"]
+    assert main(["identify", "paper_fish", *common, "--out", str(tmp_path)]) == 0
+    (fit,) = fits
+    assert len(replayed) == len(recordings) == len(fit.start_velocities)
+    for (c, v0), fitted in zip(replayed, fit.start_velocities, strict=True):
+        np.testing.assert_array_equal(c, fit.coefficients)
+        assert v0 is not None
+        np.testing.assert_array_equal(v0, fitted)
+
+
 def test_bad_recording_is_one_clean_error(tmp_path, capsys):
     bad = tmp_path / "bad.csv"
     bad.write_text("x0,y0,x1,y1\n1,2,3,4\n")
