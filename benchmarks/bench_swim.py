@@ -44,7 +44,8 @@ with a fresh ``SYMFISH_CACHE`` so they are cold.
   configuration slow in every pass) from the machine's own slow spells (every
   configuration slow at once).
 
-``--3d`` runs only the 6-DOF case and its peer; ``--no-ore`` skips the sweeps.
+``--3d`` runs only the 6-DOF case and its peer (``--helical``: only its helical rows);
+``--no-ore`` skips the sweeps.
 """
 
 from __future__ import annotations
@@ -446,8 +447,9 @@ if __name__ == "__main__":
     if "--layout" in sys.argv:
         bench_layout()
         sys.exit(0)
-    if "--3d" in sys.argv:
-        bench_swims_3d()
+    if "--3d" in sys.argv or "--helical" in sys.argv:
+        if "--helical" not in sys.argv:
+            bench_swims_3d()
         bench_swims_3d("helical")
         sys.exit(0)
     wall, system = bench_swims("paper_fish")
