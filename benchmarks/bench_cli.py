@@ -23,7 +23,7 @@ Prints JSON lines (``bench`` names each):
   bytecode, it does not compile the ~70 symfish sources it imports again, ~0.1 s); alternated with
   them in the same loop, the same runs without it (``no_bytecode_cache``: every module without a
   cached ``.pyc`` compiled from source each run, as under ``PYTHONDONTWRITEBYTECODE=1`` with an
-  editable install, the condition of this benchmark's figures before 20:30 UTC 2026-12-24).
+  editable install, the condition of this benchmark's figures before 2026-12-24 20:22 UTC).
 
 Run: ``.venv/bin/python benchmarks/bench_cli.py [--repeat 7] [--identify-repeat 3]``.
 """
@@ -108,8 +108,8 @@ def _identify(repeat: int) -> dict:
         # fills the replay cache and the bytecode cache
         subprocess.run(_identify_argv(out), capture_output=True, check=True, env=envs["bytecode_cache"])
         subprocess.run([sys.executable, "-c", IMPORTS], capture_output=True, check=True, env=envs["bytecode_cache"])
-        for _ in range(repeat):
-            for mode, env in envs.items():
+        for k in range(repeat):
+            for mode, env in sorted(envs.items(), reverse=k % 2 == 1):  # each mode first in every other round
                 idle[mode].append(a_core_is_free())  # the rule run_identify applies as it starts
                 before = resource.getrusage(resource.RUSAGE_CHILDREN)
                 t0 = time.perf_counter()

@@ -303,7 +303,8 @@ def where_the_data_push(model, recs: dict, gaits: dict) -> None:
     """``nominal``: per recording, the speed and the head's within-beat yaw and surge (measured, simulated) at
     the model file's typical coefficients; ``bounds_lifted``: the fit on TRAIN with the coefficients that end
     on a bound boxed only by :data:`LIFTED` (a diagnosis of where the data push, not a calibration), then the
-    same figures per recording at its values."""
+    same figures per recording at its values (TRAIN's from their fitted start velocities, the others' from
+    the measured start)."""
     replay = build_replay(model, 60.0, order=max(g.order for g in gaits.values()))
     cases = {n: replay_case(replay, recs[n], gaits[n]) for n in FISHSIM_RECORDINGS}
     fit = identify(replay, [cases[n] for n in TRAIN], bounds=LIFTED, max_evaluations=200)
@@ -316,9 +317,11 @@ def where_the_data_push(model, recs: dict, gaits: dict) -> None:
         status=fit.status,
         warnings=list(fit.warnings),
     )
+    fitted_start = dict(zip(TRAIN, fit.start_velocities, strict=True))  # the training recordings as fitted
     for label, c in (("nominal", default_coefficients(model)), ("bounds_lifted_swim", fit.coefficients)):
         for n, case in cases.items():
-            poses = run_case(replay, case, c, with_jacobian=False).poses
+            v0 = fitted_start.get(n) if label == "bounds_lifted_swim" else None  # else from the measured start
+            poses = run_case(replay, case, c, with_jacobian=False, v0=v0).poses
             b = beat_figures(replay, case, poses)
             emit(
                 bench=label,

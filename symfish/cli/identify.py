@@ -73,12 +73,12 @@ def _uncollected() -> Iterator[None]:
     traverse them. A warm identify allocates ~120 000 tracked objects, most of them the imports'
     (modules, classes, functions: alive until exit anyway) and makes little cyclic garbage; the
     collector's passes over them (two full ones during the imports) and the teardown's
-    (clearing ~1 000 modules, then collecting) were ~15 % of its wall time, measured.
+    (clearing ~1 000 modules, then collecting) are work the job does not need.
 
-    What the job allocated is handed to the oldest generation as the collector is switched back
-    on (``gc.freeze`` then ``gc.unfreeze``: two list splices), not left in the youngest, whose
-    first collection after it would traverse all of them (~170 000 objects: 0.10-0.15 s of a warm
-    identify, measured); garbage among them is collected with the oldest generation. Not when
+    The young objects (what the job allocated, and any others still young) are handed to the
+    oldest generation as the collector is switched back on (``gc.freeze`` then ``gc.unfreeze``: two
+    list splices), not left in the youngest, whose first collection after it would traverse all of
+    them (~170 000 objects); garbage among them is collected with the oldest generation. Not when
     objects were frozen before (``gc.get_freeze_count``): unfreezing would thaw them too."""
     global _FREEZE_AT_EXIT
     if not _FREEZE_AT_EXIT:

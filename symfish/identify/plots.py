@@ -113,8 +113,9 @@ class FitPage:
 
 #: the panels' titles' height (axes fraction), set rather than placed by the draw: Matplotlib places a
 #: title above whatever sits at the axes' top (top ticks, the y axis's offset text), measuring every
-#: panel's y tick labels to find out (~14 % of the page's drawing calls); these panels have no top
-#: ticks and no offset text (:func:`begin_fit` turns the y offset off), so the place is always 1.0
+#: panel's y tick labels to find out; these panels have no top ticks and no offset text (:func:`begin_fit`
+#: turns the y offset off; their values, metres, millimetres and seconds of a tank swim, never reach
+#: the ×10ⁿ of scientific notation), so the place is always 1.0
 TITLE_Y = 1.0
 
 #: major ticks made per axis by :func:`begin_fit` (identify.png's axes draw 6-9; a draw makes more if
@@ -145,7 +146,7 @@ def begin_fit(model: FishModel, cases: Sequence[ReplayCase], title: str) -> FitP
     fig.suptitle(title)
     _fixed_layout(fig, len(cases))
     for ax in axes.flat:  # the tick artists drawing makes on demand, made now (draw uses the first it needs)
-        ax.ticklabel_format(axis="y", useOffset=False)  # nothing at the top for the title to clear (TITLE_Y)
+        ax.ticklabel_format(axis="y", useOffset=False)  # no offset text at the top for the title to clear (TITLE_Y)
         ax.xaxis.get_major_ticks(TICKS_AHEAD)
         ax.yaxis.get_major_ticks(TICKS_AHEAD)
     return FitPage(fig, axes, cases)

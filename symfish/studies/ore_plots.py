@@ -134,7 +134,7 @@ def _marks(ax, sweep: ORESweep) -> None:  # noqa: ANN001
                 boxes = [((x, y), (x + w, y), (x + w, y + h), (x, y + h)) for x, y, w, h in cells]
                 ax.add_collection(
                     PolyCollection(boxes, facecolors="none", edgecolors="0.15", linewidths=0, hatch=hatch, label=what),
-                    autolim=False,
+                    autolim=True,  # one limit update a collection (a 1 × N grid: pcolormesh spans no width)
                 )
     if sweep.saturated is not None and sweep.saturated.any():
         i, j = np.nonzero(sweep.saturated)

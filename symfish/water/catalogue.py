@@ -161,10 +161,10 @@ OPTIONAL: dict[str, tuple[CoefficientSpec, ...]] = {
             "swept_drag",
             "swept_area_drag_coefficient",
             0.5,
-            0.02,
+            0.0,
             2.0,
-            "pressure drag on a section's projected frontal area: streamlined 0.02–0.1, flat plate broadside "
-            "1.2–2 (Hoerner 1965, ch. 3); the amplitude-dependent drag of a swimming robot (Gibouin et al. 2018)",
+            "phenomenological (Gibouin et al. 2018's amplitude-dependent drag): 0 = none, as slender-body theory "
+            "and the cross-flow principle have it; up to a broadside plate's C_D ≈ 2 on the swept area (Hoerner 1965)",
             "1 (C_D on the frontal area the section sweeps, h |sin θ| per length)",
             True,
             "swept_area_drag",

@@ -7,8 +7,8 @@ range and its source — is in :data:`symfish.water.catalogue.OPTIONAL`.
 * :class:`HeadFormDrag` (``head_form_drag``) — pressure drag of the blunt nose;
 * :class:`BoundaryLayerThinning` (``boundary_layer_thinning``) — skin friction raised by the
   undulation;
-* :class:`SweptAreaDrag` (``swept_area_drag``) — the pressure drag of the frontal area an undulating
-  section presents to its own motion (drag growing with the amplitude);
+* :class:`SweptAreaDrag` (``swept_area_drag``) — an axial drag growing with the undulation (phenomenological,
+  on the frontal area a section sweeps);
 * :class:`TrailingEdgeStall` (``trailing_edge_stall``) — the trailing-edge force lost when the
   fin's lateral speed dominates the forward one (high Strouhal number);
 * :class:`HeadAddedMass` (``head_added_mass``) — the head's added mass, yaw inertia and surge
@@ -109,20 +109,19 @@ class BoundaryLayerThinning(DistributedTerm):
 
 
 class SweptAreaDrag(DistributedTerm):
-    """Axial pressure drag of the frontal area an undulating section presents to its own motion:
+    """An axial drag growing with the undulation, phenomenological: per unit length
 
-    ``f = −½ ρ C_A √(s_z² v_y² + s_y² v_z²) u τ`` per unit length (round: ``−½ ρ C_A s |v_n| u τ``),
+    ``f = −½ ρ C_A √(s_z² v_y² + s_y² v_z²) u τ`` (round: ``−½ ρ C_A s |v_n| u τ``),
 
-    ``u = v·τ``, ``v_n = v − u τ`` = ``(v_y, v_z)`` in the section's axes, ``C_A`` = ``swept_drag``. A
-    section of height ``h`` at angle θ to its velocity ``v`` shows the flow the frontal area ``h |sin θ|``
-    per unit length; its pressure drag ``½ ρ C_A h |sin θ| |v|²`` along ``−v`` is ``−½ ρ C_A h |v_n| v``.
-    The part normal to the section is the cross-flow drag :class:`~symfish.water.terms.NormalDrag`
-    already holds (Hoerner 1965's cross-flow principle); this term is the part along the axis,
-    ``−½ ρ C_A h |v_n| u τ``, which the cross-flow principle leaves out. A straight fish swims through
-    water at rest with no such drag; an undulating one sweeps a frontal area growing with its
-    amplitude: the amplitude-dependent drag Gibouin, Raufaste, Bouret & Argentina (2018, Phys. Fluids
-    30, 091901) report for a swimming robotic fish, written here section by section (a time-local
-    form of ours: the swept area from the section's normal speed, not from the beat's amplitude).
+    ``u = v·τ``, ``v_n = v − u τ`` = ``(v_y, v_z)`` in the section's axes, ``C_A`` = ``swept_drag``:
+    the drag ``½ ρ C_A h |sin θ| |v|²`` of the frontal area ``h |sin θ|`` a section of height ``h`` at
+    angle θ to its velocity would show a bluff body, taken along the axis only. It is not slender-body
+    physics: there the pressure force on a yawed section is normal to it (Hoerner 1965's cross-flow
+    principle, :class:`~symfish.water.terms.NormalDrag`), and the axial force is skin friction alone,
+    so ``C_A = 0``. It is the amplitude-dependent drag Gibouin, Raufaste, Bouret & Argentina (2018,
+    Phys. Fluids 30, 091901) report for a swimming robotic fish, written section by section (a
+    time-local form of ours: the swept area from the section's normal speed, not from the beat's
+    amplitude), for a fit to say whether a recording asks for it. A straight fish has none.
     """
 
     name, owns, switch, group = "swept_area_drag", ("swept_drag",), "drag", "swept_area_drag"

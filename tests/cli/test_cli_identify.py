@@ -167,7 +167,7 @@ def test_the_page_and_the_beats_replay_each_recording_as_fitted(recordings, tmp_
         return fits[-1]
 
     def spy_run_case(replay, case, c, with_jacobian=True, v0=None):
-        replayed.append((np.array(c), None if v0 is None else np.array(v0)))
+        replayed.append((case.recording.file, np.array(c), None if v0 is None else np.array(v0)))
         return real_run_case(replay, case, c, with_jacobian=with_jacobian, v0=v0)
 
     monkeypatch.setattr(run_module, "identify", identify)
@@ -177,10 +177,11 @@ def test_the_page_and_the_beats_replay_each_recording_as_fitted(recordings, tmp_
     assert main(["identify", "paper_fish", *common, "--out", str(tmp_path)]) == 0
     (fit,) = fits
     assert len(replayed) == len(recordings) == len(fit.start_velocities)
-    for (c, v0), fitted in zip(replayed, fit.start_velocities, strict=True):
+    fitted = dict(zip((str(p) for p in recordings), fit.start_velocities, strict=True))  # the fit's case order
+    for file, c, v0 in replayed:  # matched by recording, whatever order the replays ran in
         np.testing.assert_array_equal(c, fit.coefficients)
         assert v0 is not None
-        np.testing.assert_array_equal(v0, fitted)
+        np.testing.assert_array_equal(v0, fitted[str(file)])
 
 
 def test_bad_recording_is_one_clean_error(tmp_path, capsys):

@@ -54,3 +54,18 @@ def test_no_collection_for_a_status_no_cell_has() -> None:
         assert not [c for c in ax.collections if isinstance(c, PolyCollection)]
     finally:
         plt.close(fig)
+
+
+def test_a_one_frequency_grid_keeps_its_hatched_cells_in_view() -> None:
+    """One frequency: pcolormesh's mesh has no width, so the hatched cells (half-way to a mirrored
+    neighbour: ±0.5 Hz) set the axes' x limits, as the per-cell patches they replaced did."""
+    status = np.array([[NOT_STEADY], [STEADY]], dtype=np.int8)
+    sweep = ORESweep(np.array([1.0]), np.array([1.0, 1.5]), np.ones((2, 1)), SweepSpec(), status=status)
+    fig, ax = plt.subplots()
+    try:
+        ax.pcolormesh(sweep.f_hz, sweep.wavelength_L, sweep.speed, shading="auto")
+        _marks(ax, sweep)
+        lo, hi = ax.get_xlim()
+        assert lo <= 0.5 and hi >= 1.5
+    finally:
+        plt.close(fig)

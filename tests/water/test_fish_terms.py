@@ -108,11 +108,11 @@ def test_trailing_edge_stall_halves_the_force_at_the_stall_ratio() -> None:
         assert F_te[1] < 0 and F_te[0] > 0
 
 
-def test_swept_area_drag_is_the_axial_part_of_a_yawed_plates_pressure_drag() -> None:
-    """A straight fish (every section of height h) moving at speed V at angle θ to its axis: the pressure
-    drag on the swept frontal area h |sin θ| per length is ½ ρ C h |sin θ| V² along −v̂; the term holds its
-    axial part, ½ ρ C h V² |sin θ| cos θ per length backwards, and nothing across the axis (the cross-flow
-    drag's part). Along the axis (θ = 0) or broadside (θ = 90°) there is none."""
+def test_swept_area_drag_is_the_axial_part_of_a_swept_frontal_areas_drag() -> None:
+    """A straight fish (every section of height h) moving at speed V at angle θ to its axis: a bluff
+    body's drag on the swept frontal area h |sin θ| per length is ½ ρ C h |sin θ| V² along −v̂; the term
+    is its axial part, ½ ρ C h V² |sin θ| cos θ per length backwards, and nothing across the axis.
+    Along the axis (θ = 0) or broadside (θ = 90°) there is none."""
     model, dyn = _terms("swept_area_drag")
     C = dict(zip(coefficient_names(model), default_coefficients(model), strict=True))["swept_drag"]
     rho, V = model.water.density_kg_m3, 0.25
@@ -129,6 +129,25 @@ def test_swept_area_drag_is_the_axial_part_of_a_yawed_plates_pressure_drag() -> 
     dq[0], dq[1] = -0.2, 0.1  # backwards: the drag pushes forwards
     assert _out(model, dyn, dq, "Q_swept_area_drag")[0] > 0
     assert _out(model, dyn, dq, "Q_swept_area_drag")[0] == pytest.approx(0.5 * rho * C * heights * 0.1 * 0.2, rel=1e-9)
+
+
+def test_swept_area_drag_on_a_flat_section_uses_the_extent_across_the_motion() -> None:
+    """Sections half as wide (frame y) as deep (frame z): a straight fish swaying along y at V while
+    moving along its axis at U sweeps the depth s_z, so the term is ½ ρ C s_z V U per length backwards,
+    not the width's ½ ρ C s_y V U (the non-round branch, √(s_z² v_y² + s_y² v_z²))."""
+    model, _ = _terms("swept_area_drag")
+    flat = tuple(dataclasses.replace(link, width_m=link.span_m / 2) for link in model.links)
+    model = dataclasses.replace(model, links=flat, sha256=f"{model.sha256}:half-width sections")
+    dyn = build_dynamics(model)
+    assert all(link.section_m[0] != link.section_m[1] for link in model.links)
+    C = dict(zip(coefficient_names(model), default_coefficients(model), strict=True))["swept_drag"]
+    U, V = 0.2, 0.1
+    dq = np.zeros(dyn.n_q)
+    dq[0], dq[1] = U, V
+    Q = _out(model, dyn, dq, "Q_swept_area_drag")
+    depth = sum(link.section_m[1] * link.wetted_m for link in model.links)
+    assert Q[0] == pytest.approx(-0.5 * model.water.density_kg_m3 * C * depth * V * U, rel=1e-9)
+    assert np.allclose(Q[1:], 0, atol=1e-12)
 
 
 @pytest.mark.parametrize(
