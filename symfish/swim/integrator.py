@@ -20,10 +20,8 @@ the end of the smooth start on, :func:`steady_terms`' rebuild of them: each join
 from the chord fit's aim vector instead of ``atan2`` then ``sincos`` (the same values to
 rounding). A sample whose steps all lie past that time takes the steady step (a ``casadi``
 switch per sample, which runs one of the two), every other sample the plain one, so a swim
-is the plain step's over the ramp, sample for sample. On ``paper_fish_3d``'s helical swim:
-925 → 865 instructions per evaluation of the terms, 24 → 16 ``sincos`` and 6 ``atan2`` + 2
-``atan`` → 0 per step, the 60 s swim ≈ 10 % less thread CPU, the same swim to 1.2e-14 of each
-output's largest.
+is the plain step's over the ramp, sample for sample, and the same swim to rounding after it
+(``paper_fish_3d``'s helical wave: no ``atan2`` or ``atan`` left, two thirds of the ``sincos``).
 """
 
 from __future__ import annotations

@@ -73,7 +73,8 @@ class SwimSystem:
     controller: HeadingController | None
     output_slices: dict[str, slice]
     functions: dict[str, ca.Function] = field(repr=False)
-    integrators: dict[tuple, ca.Function] = field(default_factory=dict, repr=False, compare=False)
+    #: what is built from the system, by key: swims (Functions), lane kernels (LaneRollout), steady terms
+    integrators: dict[tuple, object] = field(default_factory=dict, repr=False, compare=False)
     family: str = ""
     ramp_s: float = 0.0
     body_length_m: float = 1.0
