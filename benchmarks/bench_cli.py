@@ -43,7 +43,7 @@ from pathlib import Path
 
 from symfish.cli import VERBS
 from symfish.data import data_path
-from symfish.identify.page import a_core_is_free
+from symfish.infra.background import a_core_is_free
 
 COUNT = "import sys, atexit; atexit.register(lambda: print(len(sys.modules), file=sys.stderr)); "
 

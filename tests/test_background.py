@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
 
 from symfish.infra import background
@@ -30,3 +32,21 @@ def test_the_local_pool_counts_the_cores_this_process_may_run_on(monkeypatch):
     assert background.usable_cores() == 1
     assert LocalExecutor().workers == 1  # not os.cpu_count(): a pool wider than the affinity only queues
     assert LocalExecutor(4).workers == 4  # an explicit width is kept
+
+
+@pytest.mark.parametrize(
+    ("minute", "now", "free"),
+    [(True, 8, True), (False, 1, True), (False, 2, False), (False, None, False)],
+    ids=["the minute's load left a core", "nothing else runnable now", "another task runnable now", "no /proc"],
+)
+def test_a_core_is_free_when_the_minute_or_the_moment_leaves_one(monkeypatch, minute, now, free):
+    monkeypatch.setattr(background, "a_core_is_idle", lambda: minute)
+    monkeypatch.setattr(background, "runnable_now", lambda: now)
+    monkeypatch.setattr(background, "usable_cores", lambda: 2)
+    assert background.a_core_is_free() is free
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/loadavg"), reason="no /proc/loadavg")
+def test_runnable_now_counts_this_process():
+    now = background.runnable_now()
+    assert isinstance(now, int) and now >= 1  # this process runs while it reads

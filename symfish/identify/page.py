@@ -21,7 +21,6 @@ import os
 import pickle
 import sys
 import threading
-import time
 import traceback
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -29,44 +28,17 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from symfish.infra.background import a_core_is_idle, usable_cores
 from symfish.infra.errors import IdentifyError
 
 if TYPE_CHECKING:
     from symfish.identify.cases import Replay
     from symfish.identify.plots import FitPage
 
-__all__ = ["CAN_FORK", "Page", "a_core_is_free", "can_fork", "page_beside", "page_in_turn", "runnable_now"]
+__all__ = ["CAN_FORK", "Page", "can_fork", "page_beside", "page_in_turn"]
 
 #: whether :func:`page_beside` may fork at all (Linux; macOS's system libraries are not fork safe);
 #: it forks only a process of one thread (:func:`can_fork`)
 CAN_FORK = sys.platform.startswith("linux") and hasattr(os, "fork")
-
-
-def runnable_now(samples: int = 3, gap_s: float = 0.002) -> int | None:
-    """The tasks runnable on the machine now, this process included: the median of ``samples``
-    readings of ``/proc/loadavg``'s fourth field ``gap_s`` apart (None without it)."""
-    counts = []
-    try:
-        for i in range(samples):
-            if i:
-                time.sleep(gap_s)
-            with open("/proc/loadavg", encoding="ascii") as f:
-                counts.append(int(f.read().split()[3].split("/")[0]))
-    except (OSError, ValueError, IndexError):
-        return None
-    return sorted(counts)[len(counts) // 2]
-
-
-def a_core_is_free() -> bool:
-    """Whether a core is spare for the page's process: the last minute's load left one
-    (:func:`symfish.infra.background.a_core_is_idle`), or none of the other cores has a task to run
-    now (:func:`runnable_now`: the minute's average lags, e.g. behind this command's own previous
-    runs, or a benchmark's before it, on a machine idle since)."""
-    if a_core_is_idle():
-        return True
-    now = runnable_now()
-    return now is not None and now <= usable_cores() - 1
 
 
 def can_fork() -> bool:

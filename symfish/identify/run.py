@@ -27,11 +27,12 @@ from symfish.identify.calibrated import read_calibration, write_calibrated
 from symfish.identify.cases import Replay, ReplayCase
 from symfish.identify.fit import identify, predict
 from symfish.identify.labelled import predictions_dataset, write_fit_netcdf
-from symfish.identify.page import a_core_is_free, page_beside, page_in_turn
+from symfish.identify.page import page_beside, page_in_turn
 from symfish.identify.replay import build_replay, replay_case
 from symfish.identify.results import Fit, Prediction
 from symfish.identify.track import run_case, side_by_side
 from symfish.infra.atomic import atomic_write_text
+from symfish.infra.background import a_core_is_free
 from symfish.infra.errors import BadValue, IdentifyError
 from symfish.infra.labelled import write_netcdf
 from symfish.markers.gait import measured_gait

@@ -167,21 +167,3 @@ def test_the_identify_verb_starts_numpy_with_a_one_thread_blas():
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     blas, threads = done.stdout.split()
     assert blas == "1" and threads in ("1", "None")
-
-
-@pytest.mark.parametrize(
-    ("minute", "now", "free"),
-    [(True, 8, True), (False, 1, True), (False, 2, False), (False, None, False)],
-    ids=["the minute's load left a core", "nothing else runnable now", "another task runnable now", "no /proc"],
-)
-def test_a_core_is_free_when_the_minute_or_the_moment_leaves_one(monkeypatch, minute, now, free):
-    monkeypatch.setattr(page_module, "a_core_is_idle", lambda: minute)
-    monkeypatch.setattr(page_module, "runnable_now", lambda: now)
-    monkeypatch.setattr(page_module, "usable_cores", lambda: 2)
-    assert page_module.a_core_is_free() is free
-
-
-@pytest.mark.skipif(not os.path.exists("/proc/loadavg"), reason="no /proc/loadavg")
-def test_runnable_now_counts_this_process():
-    now = page_module.runnable_now()
-    assert isinstance(now, int) and now >= 1  # this process runs while it reads
