@@ -36,13 +36,23 @@ MAX_SAMPLES = 200_000
 PITCH_LIMIT_RAD = math.radians(85.0)
 
 
+def _base_speeds(system: SwimSystem, Y: np.ndarray) -> np.ndarray:
+    """The base's translational speeds of each sample of Y (planar: ẋ, ẏ; 6-DOF: ẋ, ẏ, ż)."""
+    nb = system.n_base
+    return Y[..., system.output_slices["dq"]][..., : nb - 1 if nb == 3 else 3]
+
+
+def _pitch(system: SwimSystem, Y: np.ndarray) -> np.ndarray:
+    """The 6-DOF base's pitch θ (rad) of each sample of Y."""
+    return Y[..., system.output_slices["q"].start + 4]
+
+
 def _flags(system: SwimSystem, Y: np.ndarray, max_speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per sample (the last axis of Y holds a sample's outputs): non-finite, too fast, too steep."""
-    s, nb = system.output_slices, system.n_base
     bad = ~np.isfinite(Y).all(axis=-1)
     with np.errstate(invalid="ignore"):
-        fast = np.abs(Y[..., s["dq"]][..., : nb - 1 if nb == 3 else 3]).max(axis=-1) > max_speed
-        steep = np.abs(Y[..., s["q"].start + 4]) > PITCH_LIMIT_RAD if nb == 6 else np.zeros(Y.shape[:-1], bool)
+        fast = np.abs(_base_speeds(system, Y)).max(axis=-1) > max_speed
+        steep = np.abs(_pitch(system, Y)) > PITCH_LIMIT_RAD if system.n_base == 6 else np.zeros(Y.shape[:-1], bool)
     return bad, fast, steep
 
 
@@ -54,13 +64,12 @@ def failing(system: SwimSystem, Y: np.ndarray, max_speed: float = 50.0) -> np.nd
 
 def _clean(system: SwimSystem, Y: np.ndarray, max_speed: float) -> bool:
     """No sample of Y is flagged by :func:`_flags` (whole-array reductions: a quarter of its time)."""
-    s, nb = system.output_slices, system.n_base
     if not np.isfinite(Y).all():
         return False
-    v = Y[..., s["dq"]][..., : nb - 1 if nb == 3 else 3]
+    v = _base_speeds(system, Y)
     if v.size and max(v.max(), -v.min()) > max_speed:
         return False
-    return nb != 6 or not Y.size or np.abs(Y[..., s["q"].start + 4]).max() <= PITCH_LIMIT_RAD
+    return system.n_base != 6 or not Y.size or np.abs(_pitch(system, Y)).max() <= PITCH_LIMIT_RAD
 
 
 def check_samples(system: SwimSystem, Y: np.ndarray, max_speed: float) -> None:
@@ -68,9 +77,7 @@ def check_samples(system: SwimSystem, Y: np.ndarray, max_speed: float) -> None:
     if _clean(system, Y, max_speed):
         return
     s, nb = system.output_slices, system.n_base
-    bad, fast, steep = _flags(system, Y, max_speed)
-    if not (bad.any() or fast.any() or steep.any()):
-        return
+    bad, fast, steep = _flags(system, Y, max_speed)  # some sample is flagged (_clean said so)
     i = int(np.argmax(bad | fast | steep))
     last = Y[i] if not bad[i] else (Y[i - 1] if i > 0 else Y[i])
     fam = f", {system.family}" if system.family else ""
@@ -81,10 +88,10 @@ def check_samples(system: SwimSystem, Y: np.ndarray, max_speed: float) -> None:
     if steep[i] and not bad[i]:
         raise SimulationError(
             f"the swim of {system.model_name} ({system.mode} mode{fam}) pitched to "
-            f"{math.degrees(Y[i, s['q'].start + 4]):.1f}° at t = {Y[i, 0]:.4g} s, beyond "
+            f"{math.degrees(_pitch(system, Y[i])):.1f}° at t = {Y[i, 0]:.4g} s, beyond "
             f"±{math.degrees(PITCH_LIMIT_RAD):.0f}°: the Z-Y-X Euler angles of the 6-DOF base are "
             f"singular at ±90°; {state}",
-            [BadValue("theta_rad", float(Y[i, s["q"].start + 4]), f"|θ| ≤ {PITCH_LIMIT_RAD:.4f} rad")],
+            [BadValue("theta_rad", float(_pitch(system, Y[i])), f"|θ| ≤ {PITCH_LIMIT_RAD:.4f} rad")],
         )
     raise SimulationError(
         f"the swim of {system.model_name} ({system.mode} mode{fam}) diverged at "
@@ -93,7 +100,7 @@ def check_samples(system: SwimSystem, Y: np.ndarray, max_speed: float) -> None:
         + f"); {state}; try a smaller dt bound or check the gait and the model"
         + (
             "; the pitch was near ±90°, where the Euler angles are singular"
-            if nb == 6 and abs(last[s["q"].start + 4]) > math.radians(60.0)
+            if nb == 6 and abs(_pitch(system, last)) > math.radians(60.0)
             else ""
         ),
         [BadValue("t_s", float(Y[i, 0]), "a finite swim")],
