@@ -149,10 +149,13 @@ def identify(
     max_evaluations: int = 300,
     step_tol_sigma: float = STEP_TOL_SIGMA,
     bounds: dict[str, tuple[float, float]] | None = None,
+    workers: int | None = None,
 ) -> Fit:
     """Fit the coefficients ``fit`` (default: every identifiable record of the model) on ``cases``
     (module docstring), each within its record's physical range (or the ``bounds`` given for it by name:
     a diagnosis of where the data push, never a calibration); start from the model's values.
+    ``workers``: recordings replayed at once (:func:`symfish.identify.track.side_by_side`; None: its
+    default, in turn); the fit is the same bit for bit.
 
     Each recording's start velocity (Ẋ, Ẏ, ψ̇) is fitted with them as a nuisance
     parameter (3 per recording; the standard errors are the coefficients'
@@ -181,11 +184,12 @@ def identify(
         key = theta.tobytes()
         if key not in cache:
             try:
-                runs = side_by_side(  # in turn by default (track.MAX_WORKERS)
+                runs = side_by_side(
                     [
                         partial(run_case, replay, case, full(theta), v0=theta[k + N_START * i : k + N_START * (i + 1)])
                         for i, case in enumerate(cases)
-                    ]
+                    ],
+                    workers,
                 )
             except SimulationError:
                 if not history:  # the start itself: nothing to fall back on

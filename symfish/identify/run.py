@@ -112,6 +112,9 @@ def _begin_page(model: FishModel, cases: Sequence[ReplayCase], title: str) -> Fi
     return begin_fit(model, cases, title)
 
 
+#: recordings :func:`run_identify` replays at once when a core is free (this one and the free one)
+SIDE_BY_SIDE = 2
+
 PROGRESS_EVERY = 10  #: the fit's progress line every this many evaluations (and the first)
 
 
@@ -150,11 +153,16 @@ def run_identify(
     # identify.png's first half (and Matplotlib's import) in a child process beside the fit, which then
     # finishes and saves it while this process writes the other files (identify.page), when a core is
     # idle; else here, first (on busy cores the two processes only share them, and the child's copies
-    # of the parent's pages cost: 0.15-0.4 s more CPU at load 8, measured)
+    # of the parent's pages cost: 0.15-0.4 s more CPU at load 8, measured). With a core free the fit
+    # also replays the recordings side by side (this core and that one; the same fit bit for bit): a
+    # warm identify of the bundled pair took 3.09 / 3.20 s (median of 10) against 3.50 / 3.82 s in
+    # turn, alternated, load 0.9-1.0, the page's process beside both
+    free = a_core_is_free()
+    workers = SIDE_BY_SIDE if free else 1
     begin = partial(_begin_page, model, cases, f"{model.name}: identified coefficients")
-    page = (page_beside if a_core_is_free() else page_in_turn)(begin, replay)
+    page = (page_beside if free else page_in_turn)(begin, replay)
     try:
-        result = identify(replay, cases, fit, progress=step)
+        result = identify(replay, cases, fit, progress=step, workers=workers)
         out = Path(out_dir)
         shas = {c.recording.file: c.recording.sha256 for c in cases}
         summaries = [summarise(c.recording).as_dict() for c in cases]
@@ -163,7 +171,8 @@ def run_identify(
             [
                 partial(run_case, replay, c, result.coefficients, with_jacobian=False, v0=v0)
                 for c, v0 in zip(cases, result.start_velocities, strict=True)
-            ]
+            ],
+            workers,
         )
         poses = [run.poses for run in runs]
         beats = [beat_figures(replay, c, P) for c, P in zip(cases, poses, strict=True)]

@@ -107,13 +107,14 @@ def run_case(
 
 
 T = TypeVar("T")
-#: at most this many recordings replay at once (None: one per core of the process); 1 (the default)
-#: replays them in turn on the calling thread. Side by side gives the fit in turn bit for bit (each call
-#: has its own buffer, work vectors and memory, and its inputs live until it returns: the threaded fits'
-#: race was an input freed before the call, tests/identify/test_replay_buffer.py), but it is not the
-#: default: on this project's shared 2-core machine it is not reliably faster (a pair of f1_00 + f1_75
-#: replays at load 1.7: best 8.3 ms side by side vs 10.8 ms in turn, median 12.2 vs 11.5 ms; a quiet
-#: warm symfish identify took 5.1-5.3 s side by side vs 3.8-4.3 s in turn)
+#: at most this many recordings replay at once by default (None: one per core of the process); 1 (the
+#: default) replays them in turn on the calling thread; a caller may ask for more (``side_by_side``'s
+#: ``workers``: ``symfish identify`` does when a core is free, :func:`symfish.identify.run.run_identify`).
+#: Side by side gives the fit in turn bit for bit (each call has its own buffer, work vectors and memory,
+#: and its inputs live until it returns: the threaded fits' race was an input freed before the call,
+#: tests/identify/test_replay_buffer.py), but it is not the library's default: on busy shared cores it
+#: is not reliably faster (a pair of f1_00 + f1_75 replays at load 1.7: best 8.3 ms side by side vs
+#: 10.8 ms in turn, median 12.2 vs 11.5 ms)
 MAX_WORKERS: int | None = 1
 _POOL: dict[int, ThreadPoolExecutor] = {}  #: workers → pool, made on first use
 if hasattr(os, "register_at_fork"):  # a forked worker (LocalExecutor) has none of the parent's threads
@@ -124,12 +125,13 @@ def _workers() -> int:
     return usable_cores()
 
 
-def side_by_side(calls: Sequence[Callable[[], T]]) -> list[T]:
-    """Each call's result, in order, the calls run on up to :data:`MAX_WORKERS` of this process's
-    cores at once (threads: a replay's compiled rollout runs without the GIL, through its call
-    buffer); the first call's exception, in order, if any raised. One worker, one core or one call:
-    in turn, here (the default)."""
-    workers = min(len(calls), _workers(), MAX_WORKERS or len(calls))
+def side_by_side(calls: Sequence[Callable[[], T]], workers: int | None = None) -> list[T]:
+    """Each call's result, in order, the calls run on up to ``workers`` (None: :data:`MAX_WORKERS`) of
+    this process's cores at once (threads: a replay's compiled rollout runs without the GIL, through
+    its call buffer); the first call's exception, in order, if any raised. One worker, one core or one
+    call: in turn, here (the default)."""
+    cap = MAX_WORKERS if workers is None else workers
+    workers = min(len(calls), _workers(), cap or len(calls))
     if workers <= 1:
         return [call() for call in calls]
     pool = _POOL.get(workers) or _POOL.setdefault(workers, ThreadPoolExecutor(workers, "symfish-replay"))

@@ -125,6 +125,23 @@ def test_a_failed_fit_leaves_no_figure_open(paper_replay, cases, tmp_path, monke
     assert all((p.process is not None) == page_module.CAN_FORK and (p.process is None or _reaped(p)) for p in pages)
 
 
+@pytest.mark.parametrize("idle", [True, False], ids=["a core free", "no core free"])
+def test_the_fit_replays_side_by_side_when_a_core_is_free(paper_replay, cases, tmp_path, monkeypatch, idle, forking):
+    """The rule that puts the page beside the fit also puts the recordings side by side, or in turn."""
+    monkeypatch.setattr(run, "load_cases", lambda *a, **k: (paper_replay, cases, 0.0))
+    monkeypatch.setattr(run, "a_core_is_free", lambda: idle)
+    asked = []
+
+    def fit(*a, workers=None, **k):
+        asked.append(workers)
+        raise IdentifyError("stopped here")
+
+    monkeypatch.setattr(run, "identify", fit)
+    with pytest.raises(IdentifyError, match="stopped here"):
+        run.run_identify("paper_fish", ["unused.csv"], 30.0, None, (0, 1), tmp_path / "out")
+    assert asked == [run.SIDE_BY_SIDE if idle else 1] and run.SIDE_BY_SIDE == 2
+
+
 def test_a_process_running_other_threads_does_not_fork(monkeypatch):
     """Python's threads, or native ones only the kernel counts (a BLAS pool's), or a count it cannot tell."""
     monkeypatch.setattr(page_module, "CAN_FORK", True)

@@ -1,4 +1,5 @@
-"""The recordings replay in turn by default; side by side (threads, opt-in through track.MAX_WORKERS): the
+"""The recordings replay in turn by default; side by side (threads, opt-in through track.MAX_WORKERS or a
+call's ``workers``, which symfish identify asks for when a core is free): the
 same fit as one after the other, bit for bit, with the VM's replay and with the compiled one (two recordings of
 one length share its rollout Function), errors in order, and a forked worker that inherits the parent's pool
 still runs."""
@@ -110,5 +111,7 @@ def test_max_workers_one_replays_in_turn_on_the_calling_thread(two_workers, monk
     monkeypatch.setattr(track, "MAX_WORKERS", 1)
     here = threading.get_ident()
     assert track.side_by_side([threading.get_ident, threading.get_ident]) == [here, here]
+    assert here not in track.side_by_side([threading.get_ident, threading.get_ident], workers=2)  # asked for
+    assert track.side_by_side([threading.get_ident, threading.get_ident], workers=1) == [here, here]
     monkeypatch.setattr(track, "MAX_WORKERS", None)
     assert here not in track.side_by_side([threading.get_ident, threading.get_ident])
