@@ -16,8 +16,8 @@ an explicit step: SUNDIALS CVODES over a block of samples.
 Both are cached on the system (``SwimSystem.integrators``).
 
 An RK4 step's time terms (the joint wave, the joints' geometry, ``D(q₀)``'s factors) are, from
-the end of the smooth start on, :func:`steady_terms`' rebuild of them: each joint's ``sin``/``cos``
-from the chord fit's aim vector instead of ``atan2`` then ``sincos`` (the same values to
+the end of the smooth start on, :func:`~symfish.swim.steady_terms.steady_terms`' rebuild of them:
+each joint's ``sin``/``cos`` from the chord fit's aim vector instead of ``atan2`` then ``sincos`` (the same values to
 rounding). A sample whose steps all lie past that time takes the steady step (a ``casadi``
 switch per sample, which runs one of the two), every other sample the plain one, so a swim
 is the plain step's over the ramp, sample for sample, and the same swim to rounding after it
@@ -27,14 +27,13 @@ is the plain step's over the ramp, sample for sample, and the same swim to round
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from fractions import Fraction
 
 import casadi as ca
 
 from symfish.compile.lanes import LaneRollout, UnsupportedOperation
 from symfish.infra.errors import CompileError
 from symfish.swim.compiled import compile_c
+from symfish.swim.steady_terms import SteadyTerms, steady_terms
 from symfish.swim.step import ATOL, RTOL, build_step, cached_terms, rk4_body, time_split
 from symfish.swim.swimmer import SwimSystem
 
@@ -44,8 +43,6 @@ __all__ = [
     "lane_swim_missing",
     "lane_swims_built",
     "cvodes_chunk",
-    "steady_terms",
-    "SteadyTerms",
 ]
 
 
@@ -197,149 +194,3 @@ def cvodes_chunk(system: SwimSystem, output_dt_s: float, n: int, max_step_s: flo
         }
         system.integrators[key] = ca.integrator("swim_cvodes", "cvodes", dae, 0.0, grid, opts)
     return system.integrators[key]
-
-
-@dataclass(frozen=True)
-class SteadyTerms:
-    """A time split's ``terms(t, p)`` rebuilt for ``t ≥ t_from_s`` (:func:`steady_terms`): the
-    same values to rounding, with ``sin``/``cos`` of an aim ``atan2(u, v)`` as ``u/√(u²+v²)``,
-    ``v/√(u²+v²)``."""
-
-    terms: ca.Function
-    t_from_s: float  #: -inf: the rebuilt terms hold at every time
-
-
-def steady_terms(fn: ca.Function) -> SteadyTerms | None:
-    """``fn`` (``terms(t, p) → T``, an SX Function) where its ``fmin``/``fmax`` of affine functions
-    of ``t`` have settled (a smooth start's ramp clipped at 1: from the last breakpoint on, plus
-    10⁻⁶ of it), each folded to the side it takes there, and every ``sin``/``cos`` of an angle that
-    is an ``atan2(u, v)`` or ``atan(w)`` plus constants that cancel exactly (a joint's offset added
-    back to the aim it was taken from) evaluated without a trigonometric call: ``sin = u/r``,
-    ``cos = v/r``, ``1/r = √(r²)/r²``, ``r² = u² + v²`` (the chord fits aim every joint with one; the dynamics turn
-    by ``θ₀ + q``). The same values to rounding. None when nothing is rewritten."""
-    t0, breaks = -math.inf, _rebuild(fn, None)[1]
-    for _ in range(8):  # a folded fmin/fmax is affine again: its user's breakpoint comes next
-        if not breaks or max(breaks) < t0:
-            break
-        t0 = max(breaks) + 1e-6 * max(1.0, abs(max(breaks)))
-        breaks = _rebuild(fn, t0)[1]
-    else:
-        return None
-    steady, _, turned = _rebuild(fn, t0)
-    return SteadyTerms(steady, t0) if turned else None
-
-
-def _rebuild(fn: ca.Function, t0: float | None) -> tuple[ca.Function, list[float], int]:
-    """``fn`` rebuilt instruction by instruction (``t0`` None: as it is, collecting the breakpoints
-    of its ``fmin``/``fmax`` of affine functions of its first input; else folded for ``t ≥ t0`` and
-    the aims' trigonometry rewritten); the breakpoints and the count of rewritten calls."""
-    args = [ca.SX.sym(fn.name_in(i), fn.sparsity_in(i)) for i in range(fn.n_in())]
-    outs = [ca.SX(fn.sparsity_out(i)) for i in range(fn.n_out())]
-    work: dict[int, ca.SX] = {}
-    aff: dict[int, tuple[float, float] | None] = {}  # value = slope·t + offset
-    ang: dict[int, tuple[ca.SX, ca.SX, Fraction] | None] = {}  # value = atan2(u, v) + offset
-    breaks: list[float] = []
-    turned = 0
-    for k in range(fn.n_instructions()):
-        op, i, o = fn.instruction_id(k), fn.instruction_input(k), fn.instruction_output(k)
-        form, angle = None, None
-        if op == ca.OP_OUTPUT:
-            outs[o[0]].nz[o[1]] = work[i[0]]
-            continue
-        if op == ca.OP_INPUT:
-            value = args[i[0]].nz[i[1]]
-            form = (1.0, 0.0) if (i[0], i[1]) == (0, 0) and fn.sparsity_in(0).nnz() == 1 else None
-        elif op == ca.OP_CONST:
-            c = fn.instruction_constant(k)
-            value, form = ca.SX(c), (0.0, c) if math.isfinite(c) else None
-        elif len(i) == 2 and op in (ca.OP_FMIN, ca.OP_FMAX):
-            x, y = work[i[0]], work[i[1]]
-            value = ca.SX.binary(op, x, y)
-            d = _difference(aff.get(i[0]), aff.get(i[1]))
-            if d is not None and d[0] != 0.0:
-                breaks.append(-d[1] / d[0])
-            side = _side(d, t0) if t0 is not None else 0
-            if side:  # x > y (side 1) or x < y (-1) at every t ≥ t0
-                keep = i[0] if (side > 0) == (op == ca.OP_FMAX) else i[1]
-                value, form, angle = work[keep], aff.get(keep), ang.get(keep)
-        elif len(i) == 2:
-            value = ca.SX.binary(op, work[i[0]], work[i[1]])
-            form = _affine(op, aff.get(i[0]), aff.get(i[1]))
-            if t0 is not None:
-                angle = _angle(op, value, [work[i[0]], work[i[1]]], [ang.get(i[0]), ang.get(i[1])])
-        elif len(i) == 1:
-            x, angle_x = work[i[0]], ang.get(i[0])
-            if t0 is not None and op in (ca.OP_SIN, ca.OP_COS) and angle_x is not None and angle_x[2] == 0:
-                u, v, _ = angle_x
-                r2 = _sq(_bare(v)) + _sq(_bare(u))
-                inv = ca.sqrt(r2) / r2  # 1/r, not as 1/x: CasADi would turn each product with it into a division
-                value, turned = (u if op == ca.OP_SIN else v) * inv, turned + 1
-            else:
-                value = ca.SX.unary(op, x)
-                form = _affine(op, aff.get(i[0]), None)
-                if t0 is not None and op == ca.OP_ATAN:
-                    angle = (x, ca.SX(1.0), Fraction(0))
-                elif t0 is not None:
-                    angle = _angle(op, value, [x], [angle_x])
-        else:  # not an elementwise operation: nothing to rebuild
-            return fn, [], 0
-        work[o[0]], aff[o[0]], ang[o[0]] = value, form, angle
-    rebuilt = ca.Function(fn.name(), args, ca.cse(outs), fn.name_in(), fn.name_out())
-    return rebuilt, breaks, turned
-
-
-def _sq(x: ca.SX) -> ca.SX:
-    return ca.SX.unary(ca.OP_SQ, x)
-
-
-def _bare(x: ca.SX) -> ca.SX:
-    """``x`` without a leading negation (the same square)."""
-    return x.dep(0) if x.is_op(ca.OP_NEG) else x
-
-
-def _difference(a: tuple | None, b: tuple | None) -> tuple[float, float] | None:
-    return None if a is None or b is None else (a[0] - b[0], a[1] - b[1])
-
-
-def _side(d: tuple | None, t0: float) -> int:
-    """1 if the affine ``d`` (slope, offset) is positive at every ``t ≥ t0``, -1 if negative, else 0."""
-    if d is None or not math.isfinite(t0):
-        return 0
-    v, tol = d[0] * t0 + d[1], 1e-9 * (abs(d[0] * t0) + abs(d[1]) + 1.0)
-    if d[0] >= 0.0 and v > tol:
-        return 1
-    if d[0] <= 0.0 and v < -tol:
-        return -1
-    return 0
-
-
-def _affine(op: int, a: tuple | None, b: tuple | None) -> tuple[float, float] | None:
-    """The affine form (slope, offset) in t of ``op`` on affine forms ``a``, ``b`` (None: not affine)."""
-    if op in (ca.OP_NEG, ca.OP_TWICE) and a is not None:
-        return (-a[0], -a[1]) if op == ca.OP_NEG else (2 * a[0], 2 * a[1])
-    if a is None or b is None:
-        return None
-    if op in (ca.OP_ADD, ca.OP_SUB):
-        s = 1.0 if op == ca.OP_ADD else -1.0
-        return (a[0] + s * b[0], a[1] + s * b[1])
-    if op == ca.OP_MUL and (a[0] == 0.0 or b[0] == 0.0):
-        return (a[0] * b[1] + b[0] * a[1], a[1] * b[1])
-    if op == ca.OP_DIV and b[0] == 0.0 and b[1] != 0.0:
-        return (a[0] / b[1], a[1] / b[1])
-    return None
-
-
-def _angle(op: int, value: ca.SX, xs: list[ca.SX], angles: list) -> tuple | None:
-    """``value``'s angle form (``atan2(u, v) + offset``, the offset exact) from its operands'."""
-    for x, a in zip(xs, angles, strict=True):  # a simplification that returned an operand (1·x, x + 0)
-        if a is not None and ca.is_equal(value, x, 0):
-            return a
-    if op == ca.OP_ATAN2:
-        return (xs[0], xs[1], Fraction(0))
-    if op in (ca.OP_ADD, ca.OP_SUB) and len(xs) == 2:
-        (a, b), (x, y) = angles, xs
-        if a is not None and y.is_constant():
-            return (a[0], a[1], a[2] + (1 if op == ca.OP_ADD else -1) * Fraction(float(y)))
-        if op == ca.OP_ADD and b is not None and x.is_constant():
-            return (b[0], b[1], b[2] + Fraction(float(x)))
-    return None

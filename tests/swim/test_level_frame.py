@@ -28,12 +28,12 @@ from symfish.compile.rnea import model_chain
 from symfish.model import load_model
 from symfish.swim.base6 import euler_map
 from symfish.swim.compose import _composite_chain, compose_swim
-from symfish.swim.integrator import steady_terms
 from symfish.swim.level_frame import composite_blocks
 from symfish.swim.motion import ramped, wave_joint_motion
 from symfish.swim.samples import result_from_outputs
 from symfish.swim.simulate import build_integrator, rollout, simulate, step_for
 from symfish.swim.spec import SwimSpec
+from symfish.swim.steady_terms import steady_terms
 from symfish.swim.step import cached_terms, time_split
 from symfish.water.hydro import HydroOptions, build_hydro, build_link_water
 from symfish.waves import wave_for
