@@ -25,7 +25,7 @@ Prints JSON lines (``bench`` names each):
   cached ``.pyc`` compiled from source each run, as under ``PYTHONDONTWRITEBYTECODE=1`` with an
   editable install, the condition of this benchmark's figures before 2026-12-24 20:22 UTC).
 
-Run: ``.venv/bin/python benchmarks/bench_cli.py [--repeat 7] [--identify-repeat 3]``.
+Run: ``.venv/bin/python benchmarks/bench_cli.py [--repeat 7] [--identify-repeat 7]``.
 """
 
 from __future__ import annotations
@@ -156,7 +156,7 @@ def _figures(walls: list[float], cpus: list[float], fits: list[tuple], peers: li
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7)
-    ap.add_argument("--identify-repeat", type=int, default=3, help="warm symfish identify runs (0: none)")
+    ap.add_argument("--identify-repeat", type=int, default=7, help="warm symfish identify runs (0: none)")
     args = ap.parse_args()
     print(json.dumps({"bench": "machine", "cores": os.cpu_count(), "load_1min": os.getloadavg()[0]}))
     peers = {
