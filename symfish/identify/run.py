@@ -154,9 +154,8 @@ def run_identify(
     # finishes and saves it while this process writes the other files (identify.page), when a core is
     # idle; else here, first (on busy cores the two processes only share them, and the child's copies
     # of the parent's pages cost: 0.15-0.4 s more CPU at load 8, measured). With a core free the fit
-    # also replays the recordings side by side (this core and that one; the same fit bit for bit): a
-    # warm identify of the bundled pair took 3.09 / 3.20 s (median of 10) against 3.50 / 3.82 s in
-    # turn, alternated, load 0.9-1.0, the page's process beside both
+    # also replays the recordings side by side (this core and that one; the same fit bit for bit; the
+    # measurements: benchmarks/README.md, bench_cli)
     free = a_core_is_free()
     workers = SIDE_BY_SIDE if free else 1
     begin = partial(_begin_page, model, cases, f"{model.name}: identified coefficients")

@@ -113,8 +113,7 @@ T = TypeVar("T")
 #: Side by side gives the fit in turn bit for bit (each call has its own buffer, work vectors and memory,
 #: and its inputs live until it returns: the threaded fits' race was an input freed before the call,
 #: tests/identify/test_replay_buffer.py), but it is not the library's default: on busy shared cores it
-#: is not reliably faster (a pair of f1_00 + f1_75 replays at load 1.7: best 8.3 ms side by side vs
-#: 10.8 ms in turn, median 12.2 vs 11.5 ms)
+#: is not reliably faster (benchmarks/README.md, bench_cli)
 MAX_WORKERS: int | None = 1
 _POOL: dict[int, ThreadPoolExecutor] = {}  #: workers → pool, made on first use
 if hasattr(os, "register_at_fork"):  # a forked worker (LocalExecutor) has none of the parent's threads
@@ -131,10 +130,10 @@ def side_by_side(calls: Sequence[Callable[[], T]], workers: int | None = None) -
     its call buffer); the first call's exception, in order, if any raised. One worker, one core or one
     call: in turn, here (the default)."""
     cap = MAX_WORKERS if workers is None else workers
-    workers = min(len(calls), _workers(), cap or len(calls))
-    if workers <= 1:
+    n = min(len(calls), _workers(), cap or len(calls))
+    if n <= 1:
         return [call() for call in calls]
-    pool = _POOL.get(workers) or _POOL.setdefault(workers, ThreadPoolExecutor(workers, "symfish-replay"))
+    pool = _POOL.get(n) or _POOL.setdefault(n, ThreadPoolExecutor(n, "symfish-replay"))
     return [future.result() for future in [pool.submit(call) for call in calls]]
 
 

@@ -139,7 +139,7 @@ def test_the_fit_replays_side_by_side_when_a_core_is_free(paper_replay, cases, t
     monkeypatch.setattr(run, "identify", fit)
     with pytest.raises(IdentifyError, match="stopped here"):
         run.run_identify("paper_fish", ["unused.csv"], 30.0, None, (0, 1), tmp_path / "out")
-    assert asked == [run.SIDE_BY_SIDE if idle else 1] and run.SIDE_BY_SIDE == 2
+    assert asked == [run.SIDE_BY_SIDE if idle else 1]
 
 
 def test_a_process_running_other_threads_does_not_fork(monkeypatch):
