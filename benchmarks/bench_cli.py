@@ -13,7 +13,8 @@ Prints JSON lines (``bench`` names each):
   replay cache: wall median and best of ``--identify-repeat`` runs (s), their CPU median (s, every
   thread, the page's child process included), the fit's own seconds (``identify.json``), how many
   runs started with a core idle (``page_beside_runs``: those draw identify.png in a child process
-  beside the fit, the others in turn, :mod:`symfish.identify.page`), whether every run wrote the
+  beside the fit and replay the two recordings side by side, the others both in turn,
+  :mod:`symfish.identify.page`, :func:`symfish.identify.run.run_identify`), whether every run wrote the
   same fit (values, errors, covariance), and beside it in the same run the peer ``imports_s``: a bare
   interpreter importing what the verb needs (NumPy, SciPy's optimiser, CasADi, Matplotlib's
   pyplot), the floor no change to symfish can go below; the floor 3 s (median, quiet machine).

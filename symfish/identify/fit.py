@@ -154,13 +154,16 @@ def identify(
     """Fit the coefficients ``fit`` (default: every identifiable record of the model) on ``cases``
     (module docstring), each within its record's physical range (or the ``bounds`` given for it by name:
     a diagnosis of where the data push, never a calibration); start from the model's values.
-    ``workers``: recordings replayed at once (:func:`symfish.identify.track.side_by_side`; None: its
-    default, in turn); the fit is the same bit for bit.
+    ``workers``: recordings replayed at once, 1 or more (:func:`symfish.identify.track.side_by_side`;
+    None: :data:`symfish.identify.track.MAX_WORKERS`, in turn unless changed); the fit is the same bit
+    for bit.
 
     Each recording's start velocity (Ẋ, Ẏ, ψ̇) is fitted with them as a nuisance
     parameter (3 per recording; the standard errors are the coefficients'
     marginal ones, nuisance included).
     """
+    if workers is not None and (not isinstance(workers, int) or workers < 1):
+        raise IdentifyError("invalid replay workers", [BadValue("workers", workers, "1 or more, or None")])
     names = coefficient_names(replay.model)
     if fit is None:
         fit = [n for n in names if record(replay.model, n).spec.identifiable]

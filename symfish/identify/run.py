@@ -30,7 +30,7 @@ from symfish.identify.labelled import predictions_dataset, write_fit_netcdf
 from symfish.identify.page import page_beside, page_in_turn
 from symfish.identify.replay import build_replay, replay_case
 from symfish.identify.results import Fit, Prediction
-from symfish.identify.track import run_case, side_by_side
+from symfish.identify.track import close_pools, run_case, side_by_side
 from symfish.infra.atomic import atomic_write_text
 from symfish.infra.background import a_core_is_free
 from symfish.infra.errors import BadValue, IdentifyError
@@ -112,8 +112,8 @@ def _begin_page(model: FishModel, cases: Sequence[ReplayCase], title: str) -> Fi
     return begin_fit(model, cases, title)
 
 
-#: recordings :func:`run_identify` replays at once when a core is free (this one and the free one)
-SIDE_BY_SIDE = 2
+#: threads :func:`run_identify` replays the recordings on when a core is free (this one and the free one)
+REPLAY_THREADS = 2
 
 PROGRESS_EVERY = 10  #: the fit's progress line every this many evaluations (and the first)
 
@@ -157,7 +157,7 @@ def run_identify(
     # also replays the recordings side by side (this core and that one; the same fit bit for bit; the
     # measurements: benchmarks/README.md, bench_cli)
     free = a_core_is_free()
-    workers = SIDE_BY_SIDE if free else 1
+    workers = REPLAY_THREADS if free else 1
     begin = partial(_begin_page, model, cases, f"{model.name}: identified coefficients")
     page = (page_beside if free else page_in_turn)(begin, replay)
     try:
@@ -183,6 +183,9 @@ def run_identify(
     except BaseException:
         page.discard()  # a page never finished is closed, not left open, nor written
         raise
+    finally:
+        if workers > 1:  # the replays' threads joined: a later fork in this process finds none
+            close_pools()
     try:
         doc = {
             "model": model.name,

@@ -45,6 +45,7 @@ __all__ = [
     "CaseRun",
     "run_case",
     "side_by_side",
+    "close_pools",
     "residual",
     "simulated_track",
     "measured_along",
@@ -125,16 +126,25 @@ def _workers() -> int:
 
 
 def side_by_side(calls: Sequence[Callable[[], T]], workers: int | None = None) -> list[T]:
-    """Each call's result, in order, the calls run on up to ``workers`` (None: :data:`MAX_WORKERS`) of
-    this process's cores at once (threads: a replay's compiled rollout runs without the GIL, through
-    its call buffer); the first call's exception, in order, if any raised. One worker, one core or one
-    call: in turn, here (the default)."""
+    """Each call's result, in order, the calls run on up to ``workers`` (1 or more; None:
+    :data:`MAX_WORKERS`) of this process's cores at once (threads: a replay's compiled rollout runs
+    without the GIL, through its call buffer); the first call's exception, in order, if any raised.
+    One worker, one core or one call: in turn, here (the default)."""
     cap = MAX_WORKERS if workers is None else workers
     n = min(len(calls), _workers(), cap or len(calls))
     if n <= 1:
         return [call() for call in calls]
     pool = _POOL.get(n) or _POOL.setdefault(n, ThreadPoolExecutor(n, "symfish-replay"))
     return [future.result() for future in [pool.submit(call) for call in calls]]
+
+
+def close_pools() -> None:
+    """Shut down the pools :func:`side_by_side` made, their threads joined: a process that forks
+    afterwards (identify.png's page, :class:`~symfish.infra.executor.LocalExecutor`'s workers) has
+    none of them. The next side-by-side call makes its pool again."""
+    while _POOL:
+        _, pool = _POOL.popitem()
+        pool.shutdown(wait=True)
 
 
 def _detrend(x: np.ndarray) -> np.ndarray:

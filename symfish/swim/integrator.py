@@ -101,7 +101,8 @@ def build_integrator(
 def _step_work(system: SwimSystem, dt_s: float, method: str, steady: bool = False) -> ca.Function:
     """``step_work(xw, p) → xw'``: one step on ``xw = (x, time terms, servo work)``, the work
     summed as ``h · max(P, 0)`` at the step's start; with ``steady`` an RK4 step whose time terms
-    are :func:`steady_terms`' (valid from their ``t_from_s`` on: the caller picks the step)."""
+    are :func:`~symfish.swim.steady_terms.steady_terms`' (valid from their ``t_from_s`` on: the
+    caller picks the step)."""
     nx, nT, h = system.n_x, cached_terms(system, method), float(dt_s)
     xw, p = ca.SX.sym("xw", nx + nT + 1), ca.SX.sym("p", system.n_p)  # state, time terms, work
     rebuilt = _steady(system) if steady and method == "rk4" and nT else None
@@ -114,7 +115,7 @@ def _step_work(system: SwimSystem, dt_s: float, method: str, steady: bool = Fals
 
 
 def _steady(system: SwimSystem) -> SteadyTerms | None:
-    """:func:`steady_terms` of the system's time split, built once per system."""
+    """:func:`~symfish.swim.steady_terms.steady_terms` of the system's time split, built once per system."""
     key = ("steady terms",)
     if key not in system.integrators:
         system.integrators[key] = steady_terms(time_split(system).terms)

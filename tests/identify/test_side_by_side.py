@@ -15,7 +15,7 @@ import pytest
 from symfish.identify import track
 from symfish.identify.fit import identify
 from symfish.identify.replay import build_replay
-from symfish.infra.errors import SimulationError
+from symfish.infra.errors import IdentifyError, SimulationError
 from symfish.model import load_model
 from tests.helpers.identify import FPS, TRUE, synthetic_case
 
@@ -41,6 +41,26 @@ def test_results_come_in_order_and_the_first_error_in_order_is_raised(two_worker
 
 def _child(queue) -> None:
     queue.put(track.side_by_side([lambda: 2, lambda: 3]))
+
+
+def test_closed_pools_leave_no_thread_and_are_made_again(two_workers):
+    import threading
+
+    track.close_pools()  # any an earlier test left
+    before = threading.active_count()
+    assert track.side_by_side([lambda: 0, lambda: 1], workers=2) == [0, 1]
+    assert threading.active_count() > before and track._POOL
+    track.close_pools()
+    assert threading.active_count() == before and not track._POOL
+    assert track.side_by_side([lambda: 2, lambda: 3], workers=2) == [2, 3]
+    track.close_pools()
+
+
+@pytest.mark.parametrize("workers", [0, -1, 1.5])
+def test_the_fit_refuses_workers_below_one(paper_replay, tmp_path, workers):
+    case = synthetic_case(paper_replay, tmp_path, "slow", 0.9, 0.0015, 1, 3)
+    with pytest.raises(IdentifyError, match="workers"):
+        identify(paper_replay, [case], fit=("drag",), workers=workers)
 
 
 def test_a_forked_child_gets_a_pool_of_its_own(two_workers):
