@@ -36,7 +36,8 @@ number exceeds ``1e6`` or two coefficients correlate beyond ±0.98, a warning
 names the pair (e.g. drag and friction indistinguishable on the data).
 A trial step whose replay diverges (a coefficient set the swim cannot follow)
 is rejected: its residuals are infinite, which SciPy's trust-region methods
-never accept (they shrink the region and try again); a warning counts them.
+never accept (they shrink the region and try again); a warning counts them
+(the objective, its replays and counts: :mod:`symfish.identify.objective`).
 The solver's linear algebra (the ~1 200 × 10 Jacobian's least squares, a few
 per step) runs on one BLAS thread (``threadpoolctl``): OpenBLAS's threads cost
 more than they give at that size and, spinning, slow the rollouts too.
@@ -47,17 +48,17 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Sequence
-from functools import partial
 
 import numpy as np
 from scipy.optimize import least_squares
 from threadpoolctl import threadpool_limits
 
 from symfish.identify.cases import N_START, Replay, ReplayCase
+from symfish.identify.objective import Objective
 from symfish.identify.results import Fit, Prediction
-from symfish.identify.track import predicted_speed, run_case, side_by_side
+from symfish.identify.track import predicted_speed, run_case
 from symfish.identify.uncertainty import inflated_covariance, speed_band, speed_gradient
-from symfish.infra.errors import BadValue, IdentifyError, SimulationError
+from symfish.infra.errors import BadValue, IdentifyError
 from symfish.markers.summary import track_speed
 from symfish.model.fish import FishModel
 from symfish.water.catalogue import CORE, LAMINAR_FRICTION
@@ -171,63 +172,18 @@ def identify(
     if not cases:
         raise IdentifyError("identify needs at least one recording")
     c0 = default_coefficients(replay.model) if start is None else np.asarray(start, dtype=float)
-    k, nc = len(idx), replay.n_coefficients
+    k = len(idx)
     box = [(bounds or {}).get(n) or coefficient_bounds(n, replay.model) for n in fit]
     lo = np.concatenate([[b[0] for b in box], np.full(N_START * len(cases), -5.0)])
     hi = np.concatenate([[b[1] for b in box], np.full(N_START * len(cases), 5.0)])
-    counts, cache, history, sizes = {"rollouts": 0, "jacobians": 0, "diverged": 0}, {}, [], {}
-    diverged: set[bytes] = set()
-
-    def full(theta: np.ndarray) -> np.ndarray:
-        c = c0.copy()
-        c[idx] = theta[:k]
-        return c
-
-    def evaluate(theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        key = theta.tobytes()
-        if key not in cache:
-            try:
-                runs = side_by_side(
-                    [
-                        partial(run_case, replay, case, full(theta), v0=theta[k + N_START * i : k + N_START * (i + 1)])
-                        for i, case in enumerate(cases)
-                    ],
-                    workers,
-                )
-            except SimulationError:
-                if not history:  # the start itself: nothing to fall back on
-                    raise
-                counts["diverged"] += 1  # a trial step the swim cannot follow: rejected, not fatal
-                diverged.add(key)
-                return np.full(sizes["r"], np.inf), np.zeros((sizes["r"], theta.size))
-            sizes["r"] = sum(run.r.size for run in runs)
-            counts["rollouts"] += len(runs)
-            blocks = []
-            for i, run in enumerate(runs):
-                B = np.zeros((run.r.size, theta.size))
-                B[:, :k] = run.J[:, idx]
-                B[:, k + N_START * i : k + N_START * (i + 1)] = run.J[:, nc:]
-                blocks.append(B)
-            cache.clear()
-            cache[key] = (np.concatenate([run.r for run in runs]), np.concatenate(blocks), runs)
-            history.append(float(cache[key][0] @ cache[key][0]))
-            if progress:
-                progress(len(history), history[-1])
-        return cache[key][0], cache[key][1]
-
-    def jac(theta: np.ndarray) -> np.ndarray:
-        if theta.tobytes() in diverged:  # scipy never accepts a non-finite trial point
-            raise IdentifyError("the fit asked for the Jacobian at a point whose replay diverged")
-        counts["jacobians"] += 1
-        return evaluate(theta)[1]
-
+    objective = Objective(replay, cases, c0, idx, workers, progress)
     accepted: list[float] = []
 
     def converged(x: np.ndarray) -> None:
         """Stop once the full Gauss–Newton step would move every parameter by < step_tol_sigma σ
         and the last accepted step lowered the cost by < 1 % (far from the optimum σ, taken from
         the residual, is large too: the step test alone stopped a fit at its start, measured)."""
-        r, J = evaluate(x)
+        r, J = objective.evaluate(x)
         accepted.append(float(r @ r))
         settled = len(accepted) > 1 and accepted[-2] - accepted[-1] < 0.01 * accepted[-1]
         if settled and np.all(np.abs(_gauss_newton_step(J, r, x, lo, hi)) <= step_tol_sigma * _standard_errors(J, r)):
@@ -238,11 +194,11 @@ def identify(
     budget = max_evaluations
     with threadpool_limits(1, user_api="blas"):  # small dense algebra: BLAS threads only cost (docstring)
         for method, evaluations, scale in STAGES:
-            n0 = len(history)
+            n0 = len(objective.history)
             sol = least_squares(
-                lambda th: evaluate(th)[0],
+                objective.residuals,
                 theta,
-                jac=jac,
+                jac=objective.jacobian,
                 bounds=(lo, hi),
                 method=method,
                 x_scale=scale,
@@ -252,15 +208,28 @@ def identify(
                 ftol=1e-12,
                 callback=converged,
             )
-            budget -= len(history) - n0
+            budget -= len(objective.history) - n0
             theta = np.clip(sol.x, lo, hi)
             if sol.status != 0 or budget <= 0:  # converged (or scipy's own tolerance): no second stage
                 break
             accepted.clear()
     if sol.status == -2:
         sol.message = f"converged ({method}): the Gauss–Newton step is < {step_tol_sigma:g} σ in every parameter"
-    r, J = evaluate(sol.x)
-    runs = cache[sol.x.tobytes()][2]
+    return _fit_at(objective, tuple(fit), sol.x, sol.message, (lo, hi), time.perf_counter() - t0)
+
+
+def _fit_at(
+    objective: Objective,
+    fit: tuple[str, ...],
+    x: np.ndarray,
+    message: str,
+    box: tuple[np.ndarray, np.ndarray],
+    seconds: float,
+) -> Fit:
+    """The :class:`Fit` at the solver's point ``x``: statistics, residuals per recording, warnings."""
+    cases, k, (lo, hi) = objective.cases, objective.k, box
+    r, J = objective.evaluate(x)
+    runs = objective.runs(x)
     names = list(fit) + [f"{v}[{i}]" for i in range(len(cases)) for v in ("vx0", "vy0", "wz0")]
     se, corr, cond, warnings = fit_statistics(J, r, names)
     warnings = [w for w in warnings if not ("[" in w.split(" and ")[0] and "[" in w.split(" and ")[-1])]
@@ -268,11 +237,10 @@ def identify(
         case.recording.file: float(np.sqrt(np.mean(run.r[: case.recording.n_frames] ** 2)))
         for case, run in zip(cases, runs, strict=True)
     }
-    at_bound = [
-        n for n, v, a, b in zip(fit, sol.x[:k], lo[:k], hi[:k], strict=True) if min(v - a, b - v) < 1e-3 * (b - a)
-    ]
+    at_bound = [n for n, v, a, b in zip(fit, x[:k], lo[:k], hi[:k], strict=True) if min(v - a, b - v) < 1e-3 * (b - a)]
     if at_bound:
         warnings.append("at a physical bound (the data push beyond it): " + ", ".join(at_bound))
+    counts = objective.counts
     if counts["diverged"]:
         warnings.append(f"{counts['diverged']} trial step(s) made a replay diverge and were rejected")
     # the autocorrelation blocks: each recording's distance and yaw residuals (its one speed entry has none)
@@ -281,21 +249,21 @@ def identify(
     ]
     cov, tau = inflated_covariance(J, r, blocks)
     return Fit(
-        tuple(fit),
-        sol.x[:k].copy(),
+        fit,
+        x[:k].copy(),
         se[:k],
         corr[:k, :k],
-        full(sol.x),
-        c0,
+        objective.coefficients(x),
+        objective.c0,
         rms,
         cond,
         tuple(warnings),
         counts["rollouts"],
         counts["jacobians"],
-        time.perf_counter() - t0,
-        sol.message,
-        history,
-        start_velocities=[sol.x[k + N_START * i : k + N_START * (i + 1)].copy() for i in range(len(cases))],
+        seconds,
+        message,
+        objective.history,
+        start_velocities=[objective.start_velocity(x, i).copy() for i in range(len(cases))],
         covariance=cov[:k, :k],
         inflation=tau,
     )

@@ -75,10 +75,10 @@ def test_predict_reports_the_measured_protocol(paper_replay, cases):
 def test_a_trial_step_whose_replay_diverges_is_rejected_not_fatal(paper_replay, cases, monkeypatch):
     """A coefficient set the swim cannot follow (here: the first trial step, made to diverge) is a
     rejected step: the trust region shrinks, the fit still recovers the friction and says it rejected one."""
-    import symfish.identify.fit as fit_module
+    import symfish.identify.objective as objective_module
     from symfish.infra.errors import SimulationError
 
-    real = fit_module.run_case
+    real = objective_module.run_case
     tripped = []
 
     def fragile(replay, case, c, **kw):  # noqa: ANN001, ANN202
@@ -87,7 +87,7 @@ def test_a_trial_step_whose_replay_diverges_is_rejected_not_fatal(paper_replay, 
             raise SimulationError("the replay diverged (test)")
         return real(replay, case, c, **kw)
 
-    monkeypatch.setattr(fit_module, "run_case", fragile)
+    monkeypatch.setattr(objective_module, "run_case", fragile)
     start = TRUE.copy()
     start[2] = 0.02
     fit = identify(paper_replay, cases, fit=("friction",), start=start)
