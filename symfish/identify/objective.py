@@ -41,7 +41,7 @@ class Objective:
         self.replay, self.cases, self.c0, self.idx = replay, cases, c0, list(idx)
         self.k, self.workers, self.progress = len(self.idx), workers, progress
         self.counts = {"rollouts": 0, "jacobians": 0, "diverged": 0}
-        self.history: list[float] = []  #: |r|² of every point replayed, in order (m²)
+        self.history: list[float] = []  #: ``|r|²`` of every point replayed, in order (m²)
         self._diverged: set[bytes] = set()
         self._last: dict[bytes, tuple[np.ndarray, np.ndarray, list[CaseRun]]] = {}
         self._size = 0
