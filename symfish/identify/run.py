@@ -187,40 +187,7 @@ def run_identify(
         if workers > 1:  # the replays' threads joined: a later fork in this process finds none
             close_pools()
     try:
-        doc = {
-            "model": model.name,
-            "model_sha256": model.sha256,
-            "calibrated_model": calibrated.name,
-            "friction_law": model.water.friction_law,
-            "fitted": list(result.names),
-            "values": result.values.tolist(),
-            "std_errors": result.std_errors.tolist(),
-            "correlation": result.correlation.tolist(),
-            "covariance": None if result.covariance is None else result.covariance.tolist(),
-            "covariance_inflation": result.inflation,
-            "band": band,
-            "coefficients": dict(zip(coefficient_names(model), result.coefficients.tolist(), strict=True)),
-            "start": dict(zip(coefficient_names(model), result.start.tolist(), strict=True)),
-            "condition_number": result.condition,
-            "warnings": list(result.warnings),
-            "residual_rms_m": result.residual_rms_m,
-            "rollouts": result.rollouts,
-            "jacobian_evaluations": result.jacobians,
-            "fit_seconds": result.seconds,
-            "build_seconds": build_s,
-            "status": result.status,
-            "recordings": [
-                {
-                    "file": c.recording.file,
-                    "sha256": c.recording.sha256,
-                    "fourier_order": c.gait.order,
-                    "body_residual_mm": c.gait.residual_mm,
-                    **s,
-                    "within_beat": b,
-                }
-                for c, s, b in zip(cases, summaries, beats, strict=True)
-            ],
-        }
+        doc = _fit_document(model, result, cases, summaries, beats, band, calibrated.name, build_s)
         js = atomic_write_text(out / "identify.json", json.dumps(doc, indent=2) + "\n")
         nc = write_fit_netcdf(model, result, shas, out / "identify.nc")
     except BaseException:
@@ -229,6 +196,54 @@ def run_identify(
         raise
     plot = page.result()
     return IdentifyReport(model, result, calibrated, js, plot, nc, summaries, build_s, beats)
+
+
+def _fit_document(
+    model: FishModel,
+    result: Fit,
+    cases: Sequence[ReplayCase],
+    summaries: Sequence[dict],
+    beats: Sequence[dict],
+    band: dict,
+    calibrated_name: str,
+    build_s: float,
+) -> dict:
+    """identify.json's content: the fit (values, errors, covariance, warnings, counts, seconds), the
+    fitted band and each recording's figures (its summary and within-beat figures)."""
+    return {
+        "model": model.name,
+        "model_sha256": model.sha256,
+        "calibrated_model": calibrated_name,
+        "friction_law": model.water.friction_law,
+        "fitted": list(result.names),
+        "values": result.values.tolist(),
+        "std_errors": result.std_errors.tolist(),
+        "correlation": result.correlation.tolist(),
+        "covariance": None if result.covariance is None else result.covariance.tolist(),
+        "covariance_inflation": result.inflation,
+        "band": band,
+        "coefficients": dict(zip(coefficient_names(model), result.coefficients.tolist(), strict=True)),
+        "start": dict(zip(coefficient_names(model), result.start.tolist(), strict=True)),
+        "condition_number": result.condition,
+        "warnings": list(result.warnings),
+        "residual_rms_m": result.residual_rms_m,
+        "rollouts": result.rollouts,
+        "jacobian_evaluations": result.jacobians,
+        "fit_seconds": result.seconds,
+        "build_seconds": build_s,
+        "status": result.status,
+        "recordings": [
+            {
+                "file": c.recording.file,
+                "sha256": c.recording.sha256,
+                "fourier_order": c.gait.order,
+                "body_residual_mm": c.gait.residual_mm,
+                **s,
+                "within_beat": b,
+            }
+            for c, s, b in zip(cases, summaries, beats, strict=True)
+        ],
+    }
 
 
 def run_predict(
