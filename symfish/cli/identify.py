@@ -1,6 +1,6 @@
 """``symfish identify``: calibrate a model on marker recordings (``symfish predict`` is :mod:`symfish.cli.predict`).
 
-The jobs are :func:`symfish.identify.run.run_identify` and :func:`~symfish.identify.run.run_predict`;
+The jobs are :func:`symfish.identify.run.run_identify` and :func:`~symfish.identify.prediction.run_predict`;
 this module parses arguments and prints.
 """
 

@@ -1,6 +1,6 @@
 """``symfish predict``: swim a model with each recording's measured kinematics; measured vs predicted speed.
 
-The job is :func:`symfish.identify.run.run_predict`; this module parses arguments and prints.
+The job is :func:`symfish.identify.prediction.run_predict`; this module parses arguments and prints.
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     from rich.table import Table  # rich: loaded when a table is printed, not by --help
 
-    from symfish.identify.run import run_predict, write_predictions, write_predictions_netcdf
+    from symfish.identify.prediction import run_predict, write_predictions, write_predictions_netcdf
 
     console = make_console()
     preds = run_predict(

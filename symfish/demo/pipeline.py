@@ -213,7 +213,8 @@ def stage_optimize(demo: DemoOptions, io: DemoIO) -> list[Path]:
 
 def stage_calibrate(demo: DemoOptions, io: DemoIO) -> list[Path]:
     """The real fish: recordings' figures and gaits; (full demo) identify on two, predict all four."""
-    from symfish.identify.run import run_identify, run_predict, write_predictions
+    from symfish.identify.prediction import run_predict, write_predictions
+    from symfish.identify.run import run_identify
     from symfish.markers.gait import measured_gait
     from symfish.markers.read import parse_scale, read_markers
     from symfish.markers.summary import summarise

@@ -1,12 +1,11 @@
-"""The identify and predict jobs (one library function each; the CLI, demo and notebook call them).
+"""The identify job (one library function; the CLI, demo and notebook call it).
 
 :func:`run_identify` reads the recordings, fits their gaits, builds (or loads
 from the cache) the model's replay library, fits the coefficients, and writes
 ``<model>-calibrated.toml``, ``identify.json``, ``identify.nc`` (the fit as a
 labelled Dataset) and ``identify.png`` into the output folder.
-:func:`run_predict` swims a model with each recording's measured kinematics
-and compares the cruising speeds (``predict.json``-style rows, a
-speed-vs-frequency plot).
+:func:`load_cases` (the recordings read and ready to replay) serves the predict
+job too (:mod:`symfish.identify.prediction`).
 """
 
 from __future__ import annotations
@@ -20,28 +19,25 @@ from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import numpy as np
-
 from symfish.identify.beat import beat_figures
-from symfish.identify.calibrated import read_calibration, write_calibrated
+from symfish.identify.calibrated import write_calibrated
 from symfish.identify.cases import Replay, ReplayCase
-from symfish.identify.fit import identify, predict
-from symfish.identify.labelled import predictions_dataset, write_fit_netcdf
+from symfish.identify.fit import identify
+from symfish.identify.labelled import write_fit_netcdf
 from symfish.identify.page import page_beside, page_in_turn
 from symfish.identify.replay import build_replay, replay_case
-from symfish.identify.results import Fit, Prediction
+from symfish.identify.results import Fit
 from symfish.identify.track import close_pools, run_case, side_by_side
 from symfish.infra.atomic import atomic_write_text
 from symfish.infra.background import a_core_is_free
 from symfish.infra.errors import BadValue, IdentifyError
-from symfish.infra.labelled import write_netcdf
 from symfish.markers.gait import measured_gait
 from symfish.markers.layout import check_layout
 from symfish.markers.read import MarkerScale, read_markers
 from symfish.markers.summary import summarise
 from symfish.model.fish import FishModel
 from symfish.model.read import load_model
-from symfish.water.records import coefficient_names, default_coefficients
+from symfish.water.records import coefficient_names
 from symfish.water.skin_friction import with_friction_law
 
 if TYPE_CHECKING:
@@ -51,9 +47,6 @@ __all__ = [
     "IdentifyReport",
     "load_cases",
     "run_identify",
-    "run_predict",
-    "write_predictions",
-    "write_predictions_netcdf",
 ]
 
 Progress = Callable[[str], None]
@@ -244,61 +237,3 @@ def _fit_document(
             for c, s, b in zip(cases, summaries, beats, strict=True)
         ],
     }
-
-
-def run_predict(
-    model_source: str | Path,
-    files: Sequence[str | Path],
-    fps: float,
-    scale: MarkerScale | None,
-    head: tuple[int, int],
-    plot: str | Path | None = None,
-    repair: bool = False,
-    progress: Progress | None = None,
-) -> list[Prediction]:
-    """Measured vs predicted cruising speed of each recording swum by ``model_source``.
-
-    A calibrated model (its file records the fit's covariance, :func:`read_calibration`) gives each
-    prediction its 95 % band; any other model gives none (the JSON fields are null).
-    """
-    model = load_model(model_source)
-    replay, cases, _ = load_cases(model, files, fps, scale, head, repair, progress=progress)
-    cal = read_calibration(model)
-    with_band = cal is not None and cal.covariance is not None
-    preds = predict(
-        replay,
-        cases,
-        default_coefficients(model),
-        cal.covariance if with_band else None,
-        cal.fitted if with_band else (),
-    )
-    if plot is not None:
-        from symfish.identify.plots import plot_speeds  # Matplotlib: only when a plot is asked for
-
-        plot_speeds(preds, plot, f"{model.name}: measured vs predicted speed")
-    return preds
-
-
-def write_predictions(preds: Sequence[Prediction], path: str | Path) -> Path:
-    """``{"recordings": [{file, tail_beat_hz, measured_speed_m_s, predicted_speed_m_s, predicted_speed_low_m_s,
-    predicted_speed_high_m_s, error_pct}], "mean_abs_error_pct", "band_coverage"}`` (the band fields null, and
-    ``band_coverage`` null, without a calibration covariance; coverage = the fraction of measured speeds
-    inside their band)."""
-    rows = [p.as_dict() for p in preds]
-    mean = float(np.mean([abs(p.error_pct) for p in preds])) if preds else None
-    banded = [p for p in preds if p.predicted_speed_low_m_s is not None]
-    coverage = (
-        float(
-            np.mean([p.predicted_speed_low_m_s <= p.measured_speed_m_s <= p.predicted_speed_high_m_s for p in banded])
-        )
-        if banded
-        else None
-    )
-    return atomic_write_text(
-        path, json.dumps({"recordings": rows, "mean_abs_error_pct": mean, "band_coverage": coverage}, indent=2) + "\n"
-    )
-
-
-def write_predictions_netcdf(model_source: str | Path, preds: Sequence[Prediction], path: str | Path) -> Path:
-    """The predictions as a labelled NetCDF Dataset (:func:`~symfish.identify.labelled.predictions_dataset`)."""
-    return write_netcdf(predictions_dataset(load_model(model_source), preds), path)
