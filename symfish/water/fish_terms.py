@@ -34,6 +34,7 @@ from symfish.water.terms import (
     LinkMotion,
     PointTerm,
     TrailingEdge,
+    cross_flow_factor,
     perimeter_m,
 )
 
@@ -127,12 +128,7 @@ class SweptAreaDrag(DistributedTerm):
     name, owns, switch, group = "swept_area_drag", ("swept_drag",), "drag", "swept_area_drag"
 
     def station(self, model: FishModel, k: LinkMotion, v: ca.SX, u: ca.SX, vn: ca.SX, c: Coefs, eps2: float) -> ca.SX:
-        kk = 0.5 * model.water.density_kg_m3 * c["swept_drag"]
-        sy, sz = k.link.section_m
-        if sy == sz:
-            return -kk * sz * ca.sqrt(ca.dot(vn, vn) + eps2) * u * k.frame[0]
-        vy, vz = ca.dot(vn, k.frame[1]), ca.dot(vn, k.frame[2])
-        return -kk * ca.sqrt(sz * sz * vy * vy + sy * sy * vz * vz + eps2 * sy * sz) * u * k.frame[0]
+        return cross_flow_factor(model, k, vn, c["swept_drag"], eps2) * u * k.frame[0]
 
 
 class TrailingEdgeStall(PointTerm):

@@ -59,6 +59,7 @@ __all__ = [
     "trailing_edge_masses",
     "fin_reductions",
     "perimeter_m",
+    "cross_flow_factor",
 ]
 
 
@@ -141,6 +142,18 @@ class RollTerm(Term):
 
 class InertiaTerm(Term):
     """Entrained water in ``D`` (no wrench)."""
+
+
+def cross_flow_factor(model: FishModel, k: LinkMotion, vn: ca.SX, coefficient: ca.SX, eps2: float) -> ca.SX:
+    """``−½ ρ C √(s_z² v_y² + s_y² v_z² + ε² s_y s_z)`` (round: ``−½ ρ C s √(|v_n|² + ε²)``, N·s/m²):
+    a quadratic drag per unit length on the frontal width a section shows its normal velocity ``v_n``
+    (``(v_y, v_z)`` in the section's axes), times the direction it acts along (:class:`NormalDrag`: ``v_n``)."""
+    kk = 0.5 * model.water.density_kg_m3 * coefficient
+    sy, sz = k.link.section_m
+    if sy == sz:
+        return -kk * sz * ca.sqrt(ca.dot(vn, vn) + eps2)
+    vy, vz = ca.dot(vn, k.frame[1]), ca.dot(vn, k.frame[2])
+    return -kk * ca.sqrt(sz * sz * vy * vy + sy * sy * vz * vz + eps2 * sy * sz)
 
 
 def perimeter_m(section: tuple[float, float]) -> float:
@@ -228,12 +241,7 @@ class NormalDrag(DistributedTerm):
     name, owns, switch, group = "normal_drag", ("drag",), "drag", "drag"
 
     def station(self, model: FishModel, k: LinkMotion, v: ca.SX, u: ca.SX, vn: ca.SX, c: Coefs, eps2: float) -> ca.SX:
-        kk = 0.5 * model.water.density_kg_m3 * c["drag"]
-        sy, sz = k.link.section_m
-        if sy == sz:
-            return -kk * sz * ca.sqrt(ca.dot(vn, vn) + eps2) * vn
-        vy, vz = ca.dot(vn, k.frame[1]), ca.dot(vn, k.frame[2])
-        return -kk * ca.sqrt(sz * sz * vy * vy + sy * sy * vz * vz + eps2 * sy * sz) * vn
+        return cross_flow_factor(model, k, vn, c["drag"], eps2) * vn
 
 
 class SkinFriction(DistributedTerm):
