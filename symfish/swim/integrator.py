@@ -71,12 +71,14 @@ def build_integrator(
         x_k = acc.mapaccum("steps", K)(xm, ca.repmat(pm, 1, K))[:, -1]
         return ca.Function("chunk", [xm, pm], [x_k, ca.vertcat(out(x_k[:nx], pm), x_k[-1])])
 
-    chunk = sample(_step_work(system, dt_s, method))
     steady = _steady(system) if method == "rk4" and nT else None
-    if steady is not None and not math.isfinite(steady.t_from_s):
-        chunk = sample(_step_work(system, dt_s, method, steady=True))
-    elif steady is not None:  # a sample's steps whose time terms are all from t_from_s on take them steady
-        pick = ca.Function.conditional("chunk", [chunk], sample(_step_work(system, dt_s, method, steady=True)))
+    if steady is None:
+        chunk = sample(_step_work(system, dt_s, method))
+    elif not math.isfinite(steady.t_from_s):  # the rebuilt terms hold at every time: no plain step
+        chunk = sample(_step_work(system, dt_s, method, steady))
+    else:  # a sample's steps whose time terms are all from t_from_s on take them steady
+        plain = sample(_step_work(system, dt_s, method))
+        pick = ca.Function.conditional("chunk", [plain], sample(_step_work(system, dt_s, method, steady)))
         steady_now = xm[0] + 0.5 * float(dt_s) >= steady.t_from_s
         chunk = ca.Function("chunk", [xm, pm], pick(steady_now, xm, pm))
     outer = chunk.mapaccum("samples", N)
@@ -98,18 +100,17 @@ def build_integrator(
     return fn
 
 
-def _step_work(system: SwimSystem, dt_s: float, method: str, steady: bool = False) -> ca.Function:
+def _step_work(system: SwimSystem, dt_s: float, method: str, steady: SteadyTerms | None = None) -> ca.Function:
     """``step_work(xw, p) → xw'``: one step on ``xw = (x, time terms, servo work)``, the work
-    summed as ``h · max(P, 0)`` at the step's start; with ``steady`` an RK4 step whose time terms
-    are :func:`~symfish.swim.steady_terms.steady_terms`' (valid from their ``t_from_s`` on: the
-    caller picks the step)."""
+    summed as ``h · max(P, 0)`` at the step's start; with ``steady`` (:func:`_steady`'s, of an RK4
+    swim) the RK4 step whose time terms are those (valid from their ``t_from_s`` on: the caller picks
+    the step)."""
     nx, nT, h = system.n_x, cached_terms(system, method), float(dt_s)
     xw, p = ca.SX.sym("xw", nx + nT + 1), ca.SX.sym("p", system.n_p)  # state, time terms, work
-    rebuilt = _steady(system) if steady and method == "rk4" and nT else None
-    if rebuilt is None:
+    if steady is None:
         xp = build_step(system, h, method)(xw[: nx + nT], p)
     else:
-        T2, T4 = rebuilt.terms(xw[0] + h / 2, p), rebuilt.terms(xw[0] + h, p)
+        T2, T4 = steady.terms(xw[0] + h / 2, p), steady.terms(xw[0] + h, p)
         xp = ca.cse(rk4_body(system, h)(xw[: nx + nT], p, T2, T4))
     return ca.Function("step_work", [xw, p], [ca.vertcat(xp[: nx + nT], xw[-1] + h * ca.fmax(xp[-1], 0))])
 
