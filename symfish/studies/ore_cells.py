@@ -26,66 +26,23 @@ import numpy as np
 
 from symfish.compile.lanes import LaneRollout
 from symfish.infra.errors import SimulationError
-from symfish.studies.ore_result import FAILED, NO_BEATS, NOT_STEADY, STEADY
-from symfish.swim import metrics as M
+from symfish.studies.ore_metrics import COLUMNS, cell_metrics, swims_metrics
+from symfish.studies.ore_result import FAILED
 from symfish.swim.fish import build_fish
 from symfish.swim.integrator import build_lane_swim
 from symfish.swim.samples import failing, result_from_samples
 from symfish.swim.servo import ServoModel
 from symfish.swim.settle import simulate_until_steady, swim_steady
-from symfish.swim.simulate import SwimResult, build_integrator
-from symfish.swim.steady import Steady, steady_states, window_speed
+from symfish.swim.simulate import build_integrator
+from symfish.swim.steady import Steady, steady_states
 from symfish.swim.step import StepChoice
 
-__all__ = [
-    "sweep_chunk",
-    "chunk_swim",
-    "cautious_step",
-    "cell_metrics",
-    "drive_saturated",
-    "round_s",
-    "COLUMNS",
-    "SATURATION",
-]
-
-#: the per-row numbers of a chunk: speed (m/s), mean positive servo power (W), tail excursion
-#: (m), status code (ore_result), servo drive saturated in the measured beats (0/1), swum (s)
-COLUMNS = ("speed", "power", "excursion", "status", "saturated", "swim_s")
-#: a servo drive at this fraction of full (|u| = |τ/τ_stall + q̇/ω_noload|) counts as saturated
-SATURATION = 1.0 - 1e-6
-
-
-def drive_saturated(r: SwimResult, sel: np.ndarray, servo: ServoModel) -> bool:
-    """True when some servo's drive ``|τ/τ_stall + q̇/ω_noload|`` reaches full (the DC-motor
-    envelope of :class:`~symfish.swim.system.ServoModel`) at a selected sample."""
-    nb = 3 if r.n_base == 3 else 6
-    u = r.tau[sel] / np.asarray(servo.stall_torque_N_m) + r.dq[sel, nb:] / np.asarray(servo.no_load_speed_rad_s)
-    return bool(np.abs(u).max(initial=0.0) >= SATURATION)
+__all__ = ["sweep_chunk", "chunk_swim", "cautious_step", "round_s"]
 
 
 def round_s(spec) -> float:  # noqa: ANN001 - a SweepSpec
     """Simulated time per batched call (s): half the minimum swim."""
     return spec.duration_s / 2
-
-
-def _status(v: Steady) -> int:
-    return NO_BEATS if v.steady is None else (STEADY if v.steady else NOT_STEADY)
-
-
-def cell_metrics(r: SwimResult, v: Steady, measure_s: float, servo: ServoModel) -> np.ndarray:
-    """The :data:`COLUMNS` of one swim: over the rule's last window when it held both
-    windows, else (too short, or f = 0) over the last ``measure_s``."""
-    t0 = v.t_from_s if v.measured else float(r.t[-1]) - measure_s
-    t1 = float(r.t[-1])
-    sel = r.t >= t0 - 1e-9
-    speed = v.speed_m_s if v.measured else window_speed(r.t, r.com, max(t0, r.t[0]), t1)
-    if r.servo_work is not None:
-        power = (r.servo_work[-1] - np.interp(t0, r.t, r.servo_work)) / (t1 - t0)
-    else:
-        power = float(np.mean(np.maximum(r.servo_power[sel], 0.0)))
-    moved = np.hypot(*(r.xy[-1] - r.xy[sel][0])) > 0
-    excursion = M.tail_excursion(r.tip[sel, :2], r.xy[sel]) if moved else 0.0
-    return np.array([speed, power, excursion, _status(v), drive_saturated(r, sel, servo), t1])
 
 
 def _failed(e: SimulationError, swum: float) -> tuple[np.ndarray, str]:
@@ -191,7 +148,9 @@ def _batched(spec, system, servo, W, freq, choices):  # noqa: ANN001, ANN202
         width = calls[0][1].shape[1]
         if got + width > S.shape[1]:  # room for every round up to the bound (one more: rounding)
             rounds = math.ceil(spec.max_duration_s / round_s(spec) - 1e-9) + 1
-            S = np.concatenate([S, np.zeros((n, rounds * width, S.shape[2]))], axis=1)
+            grown = np.empty((n, S.shape[1] + rounds * width, S.shape[2]))  # only what is swum is written
+            grown[:, : S.shape[1]] = S
+            S = grown
         swum = 0.0
         for rows, block in calls:
             if block.shape[1] != width:
@@ -217,23 +176,17 @@ def _judge(spec, system, servo, S, freq, kind, swum, pending, failed, out, why) 
             out[i], why[i] = _failed(e, swum)
             pending[i] = False
     ok = np.flatnonzero(pending)
-    verdicts = {}
     for f, g in sorted({(freq[i], kind[i]) for i in ok}):
         group = [i for i in ok if freq[i] == f and kind[i] == g]
         t = S[group[0], :, 0]
         com = S[:, :, system.output_slices["com"]][group]
         same_t = system.n_base == 3 and bool((S[:, :, 0][group] == t).all())
         vs = steady_states(t, com, f) if same_t else [_one_verdict(system, S[i], f) for i in group]
-        verdicts.update(zip(group, vs, strict=True))
-    for i, v in verdicts.items():
-        if v.steady is not False or swum >= spec.max_duration_s - 1e-9:
-            try:  # the samples passed ``failing`` already
-                r = result_from_samples(system, S[i], check=False)
-            except SimulationError as e:
-                out[i], why[i] = _failed(e, swum)
-            else:
-                out[i] = cell_metrics(r, v, spec.measure_s, servo)
-            pending[i] = False
+        done = [k for k, v in enumerate(vs) if v.steady is not False or swum >= spec.max_duration_s - 1e-9]
+        if done:  # the samples passed ``failing`` already
+            rows = [group[k] for k in done]
+            out[rows] = swims_metrics(system, S[rows], [vs[k] for k in done], spec.measure_s, servo)
+            pending[rows] = False
 
 
 def _one_verdict(system, samples: np.ndarray, f: float) -> Steady:  # noqa: ANN001

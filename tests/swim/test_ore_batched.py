@@ -9,13 +9,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import symfish.studies.ore_cells as cells
+import symfish.studies.ore_metrics as ore_metrics
 from symfish.infra.errors import SimulationError
 from symfish.studies.ore import SweepSpec, sweep_params, sweep_step
 from symfish.swim.fish import build_fish
-from symfish.swim.samples import check_samples, failing, result_from_outputs
+from symfish.swim.samples import check_samples, failing, result_from_outputs, result_from_samples
 from symfish.swim.servo import ServoModel
 from symfish.swim.settle import swim_steady
-from symfish.swim.steady import _interp_at, steady_state, steady_states
+from symfish.swim.steady import Steady, _interp_at, steady_state, steady_states
 from symfish.swim.step import StepChoice
 
 
@@ -63,6 +64,36 @@ def test_failing_flags_exactly_the_swims_check_samples_refuses():
     assert flags.tolist() == [False, True, True, False]
 
 
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), measured=st.booleans(), frac=st.floats(0.05, 0.9), still=st.integers(0, 2))
+def test_the_swims_measured_at_once_equal_each_measured_alone(seed, measured, frac, still):
+    """swims_metrics (a chunk's retiring swims on their arrays) gives cell_metrics' bits for each
+    swim: speed, power, tail excursion (swims that did not move included), saturation."""
+    fish = build_fish("paper_fish", mode="torque")
+    system, servo, s = fish.system, ServoModel.from_model(fish.model), fish.system.output_slices
+    rng = np.random.default_rng(seed)
+    n, N = 5, 60
+    S = rng.normal(size=(n, N, s["delta"].stop + 1))
+    S[:, :, 0] = np.arange(N) * 0.1
+    S[:, :, s["com"]] = np.cumsum(rng.normal(0.01, 0.01, (n, N, 2)), axis=1)
+    S[:still, :, s["com"]] = S[:still, :1, s["com"]]  # swims that did not move: no excursion
+    S[:, :, s["tau"]] *= np.array([0.01, 10.0, 0.01, 10.0, 0.01])[:, None, None]  # two drives saturate
+    S[:, :, -1] = np.cumsum(rng.uniform(0, 0.1, (n, N)), axis=1)
+    t0 = float(S[0, -1, 0]) * frac
+    if measured:
+        vs = [Steady(True, "", t0, float(S[0, -1, 0]), 2, float(u)) for u in rng.uniform(0, 0.3, n)]
+    else:
+        vs = [Steady(None, "no beats")] * n
+    got = ore_metrics.swims_metrics(system, S, vs, 2.0, servo)
+    want = [
+        ore_metrics.cell_metrics(result_from_samples(system, y, check=False), v, 2.0, servo)
+        for y, v in zip(S, vs, strict=True)
+    ]
+    assert np.array_equal(got, np.array(want))
+    assert got[:, 4].tolist() == [0, 1, 0, 1, 0]  # saturated and unsaturated swims compared
+    assert (got[:still, 2] == 0).all() and (got[still:, 2] > 0).all()  # and swims that did not move
+
+
 def _per_cell(spec, system, servo, W, freq, choice):  # noqa: ANN001, ANN202
     """The chunk as it was judged before (one cell at a time, a SwimResult per cell per round)."""
     n, M_ = W.shape[0], spec.chunk
@@ -72,7 +103,7 @@ def _per_cell(spec, system, servo, W, freq, choice):  # noqa: ANN001, ANN202
     Y0 = np.asarray(system.functions["output"].map(M_)(X, P))
     fn = cells.chunk_swim(system, spec, choice)  # the chunk's kernel (its own test: test_lanes)
     blocks: list[list[np.ndarray]] = [[] for _ in range(n)]
-    out, why = np.zeros((n, len(cells.COLUMNS))), [None] * n
+    out, why = np.zeros((n, len(ore_metrics.COLUMNS))), [None] * n
     pending, work, swum = set(range(n)), np.zeros(M_), 0.0
     while pending:
         Y3, X = fn(X, P)  # cells × samples × (outputs + work)
@@ -93,7 +124,7 @@ def _per_cell(spec, system, servo, W, freq, choice):  # noqa: ANN001, ANN202
                 continue
             v = swim_steady(r, freq[i])
             if v.steady is not False or swum >= spec.max_duration_s - 1e-9:
-                out[i] = cells.cell_metrics(r, v, spec.measure_s, servo)
+                out[i] = ore_metrics.cell_metrics(r, v, spec.measure_s, servo)
                 pending.discard(i)
         work += Y[-1, N - 1 :: N]
     return out, why

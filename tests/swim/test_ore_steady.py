@@ -8,8 +8,8 @@ import pytest
 import xarray as xr
 
 import symfish.studies.ore_cells as cells
+import symfish.studies.ore_metrics as ore_metrics
 from symfish.cli import main
-from symfish.infra.errors import SimulationError
 from symfish.infra.executor import LocalExecutor
 from symfish.studies.ore import DEFAULT_WAVELENGTH_L, SweepSpec, run_sweep, sweep_params
 from symfish.studies.ore_result import FAILED, NO_BEATS, NOT_STEADY, STEADY
@@ -62,15 +62,17 @@ def test_the_default_grid_holds_the_default_wave():
 
 
 def _fail_second_cell(monkeypatch):
-    real, calls = cells.result_from_samples, {"n": 0}
+    """The chunk's second cell (its middle frequency) diverges at t = 3.2 s: its kernel lane's
+    samples from then on are non-finite (the path a real divergence takes)."""
+    real = cells.LaneRollout.__call__
 
-    def flaky(system, Y, *a, **k):  # the second cell of the chunk diverges
-        calls["n"] += 1
-        if calls["n"] == 2:
-            raise SimulationError("the swim of paper_fish diverged at t = 3.2 s (non-finite state)")
-        return real(system, Y, *a, **k)
+    def diverge(self, x0, p):  # noqa: ANN001, ANN202
+        y, x_end = real(self, x0, p)
+        if p.shape[1] == 3:  # the round that holds every cell
+            y[1, y[1, :, 0] >= 3.2 - 1e-9, 1] = np.nan
+        return y, x_end
 
-    monkeypatch.setattr(cells, "result_from_samples", flaky)
+    monkeypatch.setattr(cells.LaneRollout, "__call__", diverge)
 
 
 def test_a_failed_cell_keeps_the_others(monkeypatch):
@@ -137,8 +139,8 @@ def test_drive_saturation_is_full_drive_on_the_dc_line():
         )
 
     sel = np.ones(n, bool)
-    assert cells.drive_saturated(result(np.tile(0.5 * ts, (n, 1))), sel, servo)  # u = 1: full drive
-    assert not cells.drive_saturated(result(np.tile(0.4 * ts, (n, 1))), sel, servo)
+    assert ore_metrics.drive_saturated(result(np.tile(0.5 * ts, (n, 1))), sel, servo)  # u = 1: full drive
+    assert not ore_metrics.drive_saturated(result(np.tile(0.4 * ts, (n, 1))), sel, servo)
 
 
 def test_each_band_of_the_grid_swims_at_its_own_step():

@@ -1,0 +1,94 @@
+"""The numbers an operating-region cell reports, from its samples and its steady verdict.
+
+:func:`cell_metrics` measures one swim (a :class:`~symfish.swim.simulate.SwimResult`) over the
+steady rule's last window, or its last ``measure_s`` where the rule did not hold both windows;
+:func:`swims_metrics` measures the swims a chunk retires in one round straight from the chunk's
+sample array (:mod:`symfish.studies.ore_cells`), all at once, with the same bits.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from symfish.studies.ore_result import NO_BEATS, NOT_STEADY, STEADY
+from symfish.swim import metrics as M
+from symfish.swim.samples import result_from_samples
+from symfish.swim.servo import ServoModel
+from symfish.swim.simulate import SwimResult
+from symfish.swim.steady import Steady, _interp_at, window_speed, window_speeds
+from symfish.swim.swimmer import SwimSystem
+
+__all__ = ["COLUMNS", "SATURATION", "cell_metrics", "drive_saturated", "swims_metrics"]
+
+#: the per-row numbers of a chunk: speed (m/s), mean positive servo power (W), tail excursion
+#: (m), status code (ore_result), servo drive saturated in the measured beats (0/1), swum (s)
+COLUMNS = ("speed", "power", "excursion", "status", "saturated", "swim_s")
+#: a servo drive at this fraction of full (|u| = |τ/τ_stall + q̇/ω_noload|) counts as saturated
+SATURATION = 1.0 - 1e-6
+
+
+def drive_saturated(r: SwimResult, sel: np.ndarray, servo: ServoModel) -> bool:
+    """True when some servo's drive ``|τ/τ_stall + q̇/ω_noload|`` reaches full (the DC-motor
+    envelope of :class:`~symfish.swim.system.ServoModel`) at a selected sample."""
+    nb = 3 if r.n_base == 3 else 6
+    u = r.tau[sel] / np.asarray(servo.stall_torque_N_m) + r.dq[sel, nb:] / np.asarray(servo.no_load_speed_rad_s)
+    return bool(np.abs(u).max(initial=0.0) >= SATURATION)
+
+
+def _status(v: Steady) -> int:
+    return NO_BEATS if v.steady is None else (STEADY if v.steady else NOT_STEADY)
+
+
+def cell_metrics(r: SwimResult, v: Steady, measure_s: float, servo: ServoModel) -> np.ndarray:
+    """The :data:`COLUMNS` of one swim: over the rule's last window when it held both
+    windows, else (too short, or f = 0) over the last ``measure_s``."""
+    t0 = v.t_from_s if v.measured else float(r.t[-1]) - measure_s
+    t1 = float(r.t[-1])
+    sel = r.t >= t0 - 1e-9
+    speed = v.speed_m_s if v.measured else window_speed(r.t, r.com, max(t0, r.t[0]), t1)
+    if r.servo_work is not None:
+        power = (r.servo_work[-1] - np.interp(t0, r.t, r.servo_work)) / (t1 - t0)
+    else:
+        power = float(np.mean(np.maximum(r.servo_power[sel], 0.0)))
+    moved = np.hypot(*(r.xy[-1] - r.xy[sel][0])) > 0
+    excursion = M.tail_excursion(r.tip[sel, :2], r.xy[sel]) if moved else 0.0
+    return np.array([speed, power, excursion, _status(v), drive_saturated(r, sel, servo), t1])
+
+
+def swims_metrics(
+    system: SwimSystem, S: np.ndarray, vs: Sequence[Steady], measure_s: float, servo: ServoModel
+) -> np.ndarray:
+    """:func:`cell_metrics` of each swim of ``S`` (swims × samples × (outputs + work), as a
+    chunk holds them) with its verdict in ``vs``: one row per swim, the same bits. Swims sampled
+    at the same times whose verdicts share the window (one beat, one round) are measured on the
+    arrays at once, others one at a time."""
+    t, s, nb = S[0, :, 0], system.output_slices, 3 if system.n_base == 3 else 6
+    t0s = {v.t_from_s if v.measured else float(t[-1]) - measure_s for v in vs}
+    t1 = float(t[-1])
+    sel = t >= min(t0s) - 1e-9
+    if len(t0s) > 1 or sel.sum() < 2 or not (S[:, :, 0] == t).all():
+        return np.array(
+            [
+                cell_metrics(result_from_samples(system, y, check=False), v, measure_s, servo)
+                for y, v in zip(S, vs, strict=True)
+            ]
+        )
+    (t0,) = t0s
+    com = S[:, :, s["com"]]
+    speed = np.array([v.speed_m_s for v in vs]) if vs[0].measured else window_speeds(t, com, max(t0, t[0]), t1)
+    work = S[:, :, -1:]
+    power = (work[:, -1, 0] - _interp_at(t, work, t0)[:, 0]) / (t1 - t0)
+    ref, tip = com[:, sel, :2], S[:, :, s["tip"]][:, sel, :2]
+    d = ref[:, -1] - ref[:, 0]
+    moved = np.hypot(d[:, 0], d[:, 1]) > 0
+    e = d[moved] / np.hypot(d[moved, 0], d[moved, 1])[:, None]
+    lateral = np.matmul(tip[moved] - ref[moved], np.stack([-e[:, 1], e[:, 0]], axis=1)[:, :, None])[..., 0]
+    excursion = np.zeros(len(S))
+    excursion[moved] = lateral.max(axis=1) - lateral.min(axis=1)
+    u = S[:, :, s["tau"]][:, sel] / np.asarray(servo.stall_torque_N_m)
+    u = u + S[:, :, s["dq"]][:, sel, nb:] / np.asarray(servo.no_load_speed_rad_s)
+    saturated = np.abs(u).reshape(len(S), -1).max(axis=1, initial=0.0) >= SATURATION
+    status = [_status(v) for v in vs]
+    return np.stack([speed, power, excursion, status, saturated, np.full(len(S), t1)], axis=1)
