@@ -119,7 +119,8 @@ def window_speeds(t: np.ndarray, com: np.ndarray, t0: float, t1: float) -> np.nd
     """:func:`window_speed` of each swim of ``com`` (swims × N × 2 or 3, m) sampled at the
     shared times ``t`` (s): m/s, one per swim, equal to the one-swim value."""
     d = _interp_at(t, com, t1) - _interp_at(t, com, t0)
-    return np.array([np.linalg.norm(r) for r in d]) / (t1 - t0)
+    # each row's dot product with itself, as np.linalg.norm takes it (numpy's dot per row: the same bits)
+    return np.sqrt((d[:, None, :] @ d[:, :, None])[:, 0, 0]) / (t1 - t0)
 
 
 def _window_mean(t: np.ndarray, a: np.ndarray, t0: float, t1: float) -> np.ndarray:
