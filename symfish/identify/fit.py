@@ -266,6 +266,7 @@ def _fit_at(
         start_velocities=[objective.start_velocity(x, i).copy() for i in range(len(cases))],
         covariance=cov[:k, :k],
         inflation=tau,
+        poses=[run.poses for run in runs],
     )
 
 

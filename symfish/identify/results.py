@@ -32,6 +32,9 @@ class Fit:
     #: covariance of ``values`` inflated for correlated frames, and its factor τ (:mod:`~symfish.identify.uncertainty`)
     covariance: np.ndarray | None = None
     inflation: float = 1.0
+    #: each recording's simulated head (x, y, ψ) per frame (m, rad) at the fit: its replay at
+    #: ``coefficients`` and its ``start_velocities``
+    poses: list[np.ndarray] = field(default_factory=list)
 
 
 @dataclass(frozen=True)

@@ -27,7 +27,7 @@ from symfish.identify.labelled import write_fit_netcdf
 from symfish.identify.page import page_beside, page_in_turn
 from symfish.identify.replay import build_replay, replay_case
 from symfish.identify.results import Fit
-from symfish.identify.track import close_pools, run_case, side_by_side
+from symfish.identify.track import close_pools
 from symfish.infra.atomic import atomic_write_text
 from symfish.infra.background import a_core_is_free
 from symfish.infra.errors import BadValue, IdentifyError
@@ -158,15 +158,7 @@ def run_identify(
         out = Path(out_dir)
         shas = {c.recording.file: c.recording.sha256 for c in cases}
         summaries = [summarise(c.recording).as_dict() for c in cases]
-        # each recording replayed as fitted: the coefficients and its fitted start velocities
-        runs = side_by_side(
-            [
-                partial(run_case, replay, c, result.coefficients, with_jacobian=False, v0=v0)
-                for c, v0 in zip(cases, result.start_velocities, strict=True)
-            ],
-            workers,
-        )
-        poses = [run.poses for run in runs]
+        poses = result.poses  # each recording replayed as fitted: the coefficients, its start velocities
         beats = [beat_figures(replay, c, P) for c, P in zip(cases, poses, strict=True)]
         # the fitted band (symfish.model.band): measured tail-beat frequencies, fin amplitudes in the head frame
         freqs, amps = [s["tail_beat_hz"] for s in summaries], [b["fin_marker_amplitude_m"] for b in beats]

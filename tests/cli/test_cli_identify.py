@@ -156,32 +156,35 @@ def test_the_page_and_the_beats_replay_each_recording_as_fitted(recordings, tmp_
     """identify.png's simulated tracks and identify.json's within-beat figures come from the fit's own
     replays: its coefficients and each recording's fitted start velocities (vx0, vy0, wz0), not the
     measured start the fit only began from (on the bundled srl pair the measured start gave f1_00's
-    simulated surge 12.9 mm/s where the fitted replay's is 9.0)."""
+    simulated surge 12.9 mm/s where the fitted replay's is 9.0). The poses are the fit's last
+    evaluation's (``Fit.poses``), which a fresh replay at those inputs gives bit for bit."""
     import symfish.identify.run as run_module
+    from symfish.identify.track import run_case
 
-    fits, replayed = [], []
-    real_identify, real_run_case = run_module.identify, run_module.run_case
+    fits, beats = [], []
+    real_identify, real_beats = run_module.identify, run_module.beat_figures
 
     def identify(*a, **k):
         fits.append(real_identify(*a, **k))
         return fits[-1]
 
-    def spy_run_case(replay, case, c, with_jacobian=True, v0=None):
-        replayed.append((case.recording.file, np.array(c), None if v0 is None else np.array(v0)))
-        return real_run_case(replay, case, c, with_jacobian=with_jacobian, v0=v0)
+    def spy_beats(replay, case, poses):
+        beats.append((replay, case, np.array(poses)))
+        return real_beats(replay, case, poses)
 
     monkeypatch.setattr(run_module, "identify", identify)
-    monkeypatch.setattr(run_module, "run_case", spy_run_case)
+    monkeypatch.setattr(run_module, "beat_figures", spy_beats)
     args = [a for p in recordings for a in ("--markers", str(p))]
     common = args + ["--fps", "30", "--scale", "0,1=0.1", "--head", "0,1", "--fit", "friction"]
     assert main(["identify", "paper_fish", *common, "--out", str(tmp_path)]) == 0
     (fit,) = fits
-    assert len(replayed) == len(recordings) == len(fit.start_velocities)
-    fitted = dict(zip((str(p) for p in recordings), fit.start_velocities, strict=True))  # the fit's case order
-    for file, c, v0 in replayed:  # matched by recording, whatever order the replays ran in
-        np.testing.assert_array_equal(c, fit.coefficients)
-        assert v0 is not None
-        np.testing.assert_array_equal(v0, fitted[str(file)])
+    assert len(beats) == len(recordings) == len(fit.start_velocities) == len(fit.poses)
+    for (replay, case, poses), v0, fitted in zip(beats, fit.start_velocities, fit.poses, strict=True):
+        again = run_case(replay, case, fit.coefficients, with_jacobian=False, v0=v0).poses
+        np.testing.assert_array_equal(poses, again)
+        np.testing.assert_array_equal(poses, fitted)
+        measured = run_case(replay, case, fit.coefficients, with_jacobian=False).poses  # the measured start
+        assert not np.array_equal(poses, measured)
 
 
 def test_bad_recording_is_one_clean_error(tmp_path, capsys):

@@ -13,6 +13,7 @@ import threading
 from functools import partial
 from types import SimpleNamespace
 
+import numpy as np
 import pytest
 
 from symfish.identify import page as page_module
@@ -128,8 +129,8 @@ def test_a_failed_fit_leaves_no_figure_open(paper_replay, cases, tmp_path, monke
 
 @pytest.mark.parametrize("idle", [True, False], ids=["a core free", "no core free"])
 def test_the_fit_and_its_replays_run_side_by_side_when_a_core_is_free(paper_replay, cases, tmp_path, monkeypatch, idle):
-    """The rule that puts the page beside the fit also puts the recordings side by side (the fit's
-    replays and the fitted one after it), and the threads are joined when the run ends; else in turn."""
+    """The rule that puts the page beside the fit also puts the fit's replays of the recordings side
+    by side, and the threads are joined when the run ends; else in turn."""
     monkeypatch.setattr(run, "load_cases", lambda *a, **k: (paper_replay, cases, 0.0))
     monkeypatch.setattr(run, "a_core_is_free", lambda: idle)
     events = []
@@ -140,21 +141,22 @@ def test_the_fit_and_its_replays_run_side_by_side_when_a_core_is_free(paper_repl
 
     monkeypatch.setattr(run, "page_beside", lambda *a: events.append("page beside") or Page())
     monkeypatch.setattr(run, "page_in_turn", lambda *a: events.append("page in turn") or Page())
-    fitted = SimpleNamespace(coefficients=TRUE, start_velocities=[c.x0[4:7] for c in cases])
+    poses = [np.zeros((c.recording.n_frames, 3)) for c in cases]
+    fitted = SimpleNamespace(coefficients=TRUE, start_velocities=[c.x0[4:7] for c in cases], poses=poses)
     monkeypatch.setattr(run, "identify", lambda *a, workers=None, **k: events.append(("fit", workers)) or fitted)
 
-    def replays(calls, workers=None):
-        events.append(("replays", workers))
+    def beats(replay, case, P):
+        events.append(("beats", P is poses[0]))
         raise IdentifyError("stopped here")
 
-    monkeypatch.setattr(run, "side_by_side", replays)
+    monkeypatch.setattr(run, "beat_figures", beats)
     monkeypatch.setattr(run, "summarise", lambda rec: SimpleNamespace(as_dict=dict))  # a synthetic recording
     monkeypatch.setattr(run, "close_pools", lambda: events.append("threads joined"))
     with pytest.raises(IdentifyError, match="stopped here"):
         run.run_identify("paper_fish", ["unused.csv"], 30.0, None, (0, 1), tmp_path / "out")
     n = run.REPLAY_THREADS if idle else 1
     page = "page beside" if idle else "page in turn"
-    assert events == [page, ("fit", n), ("replays", n), "page discarded"] + (["threads joined"] if idle else [])
+    assert events == [page, ("fit", n), ("beats", True), "page discarded"] + (["threads joined"] if idle else [])
 
 
 def test_a_process_running_other_threads_does_not_fork(monkeypatch):
