@@ -13,7 +13,7 @@ steady). The cells of a chunk are judged together, on one array of their samples
 the numbers a one-swim check gives. A cell that diverges is reported as failed with the reason (time
 and state) and never stops the others.
 
-:func:`sweep_chunk` returns, per row, the columns :data:`COLUMNS` and the
+:func:`sweep_chunk` returns, per row, the columns :data:`~symfish.studies.ore_metrics.COLUMNS` and the
 failure reasons (``None`` for a cell that swam).
 """
 

@@ -63,12 +63,13 @@ def swims_metrics(
     """:func:`cell_metrics` of each swim of ``S`` (swims × samples × (outputs + work), as a
     chunk holds them) with its verdict in ``vs``: one row per swim, the same bits. Swims sampled
     at the same times whose verdicts share the window (one beat, one round) are measured on the
-    arrays at once, others one at a time."""
+    arrays at once (the last column of ``S`` their positive servo work), others one at a time."""
     t, s, nb = S[0, :, 0], system.output_slices, 3 if system.n_base == 3 else 6
     t0s = {v.t_from_s if v.measured else float(t[-1]) - measure_s for v in vs}
     t1 = float(t[-1])
     sel = t >= min(t0s) - 1e-9
-    if len(t0s) > 1 or sel.sum() < 2 or not (S[:, :, 0] == t).all():
+    together = len(t0s) == 1 and sel.sum() >= 2 and bool((S[:, :, 0] == t).all())
+    if not together or S.shape[2] <= s["delta"].stop:  # several windows or times, or no work column
         return np.array(
             [
                 cell_metrics(result_from_samples(system, y, check=False), v, measure_s, servo)

@@ -3,6 +3,8 @@ time: the interpolation, the steady verdicts, the divergence check and a whole c
 
 from __future__ import annotations
 
+from unittest import mock
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -84,7 +86,8 @@ def test_the_swims_measured_at_once_equal_each_measured_alone(seed, measured, fr
         vs = [Steady(True, "", t0, float(S[0, -1, 0]), 2, float(u)) for u in rng.uniform(0, 0.3, n)]
     else:
         vs = [Steady(None, "no beats")] * n
-    got = ore_metrics.swims_metrics(system, S, vs, 2.0, servo)
+    with mock.patch.object(ore_metrics, "result_from_samples", side_effect=AssertionError("one at a time")):
+        got = ore_metrics.swims_metrics(system, S, vs, 2.0, servo)  # on the arrays: no SwimResult per swim
     want = [
         ore_metrics.cell_metrics(result_from_samples(system, y, check=False), v, 2.0, servo)
         for y, v in zip(S, vs, strict=True)
