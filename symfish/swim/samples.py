@@ -58,6 +58,8 @@ def _flags(system: SwimSystem, Y: np.ndarray, max_speed: float) -> tuple[np.ndar
 
 def failing(system: SwimSystem, Y: np.ndarray, max_speed: float = 50.0) -> np.ndarray:
     """Per swim of Y (swims × samples × outputs): True where :func:`check_samples` would raise."""
+    if _clean(system, Y, max_speed):  # the usual case, by whole-array reductions
+        return np.zeros(Y.shape[0], dtype=bool)
     bad, fast, steep = _flags(system, Y, max_speed)
     return (bad | fast | steep).any(axis=-1)
 
