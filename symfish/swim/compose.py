@@ -168,6 +168,8 @@ def _equations(spec: SwimSpec, water: Water, coef: ca.SX) -> Equations:
     eqs = PlanarEquations(spec.dynamics, water, coef, level=True, body=rnea_body_chain(*model_chain(spec.model)))
     if spec.mode != "prescribed" and not _body_pass_agrees(eqs):
         eqs = dataclasses.replace(eqs, body=None)  # the servo-driven swim's bias − Q as derived
+    if spec.mode != "prescribed":  # servo-driven: the chain's articulated bodies where they give its D's answer
+        eqs = dataclasses.replace(eqs, articulated=_planar_articulated_chain(spec, eqs))
     return eqs  # the model's own: still water
 
 
@@ -180,6 +182,23 @@ def _body_pass_agrees(eqs: PlanarEquations) -> bool:
     qj, u = rng.uniform(-0.6, 0.6, nj), 0.3 * rng.normal(size=dyn.n_q)
     _, bias, Q = eqs.loads(ca.SX(np.r_[np.zeros(nb), qj]), ca.SX(u))
     return _agrees(ca.evalf(eqs._body_residual(ca.SX(qj), ca.SX(u), ca.SX.zeros(nj))), ca.evalf(bias - Q))
+
+
+def _planar_articulated_chain(spec: SwimSpec, eqs: PlanarEquations) -> tuple | None:
+    """The model's chain (wet, else dry) whose articulated-body pass in the plane gives ``eqs``'
+    driven accelerations (``D`` factorised) at a turned, bent, moving pose under joint torques, to
+    1e-12 of their largest, or None."""
+    nq, nb = eqs.dyn.n_q, eqs.dyn.n_base
+    rng = np.random.default_rng(11)
+    q = np.r_[rng.normal(size=nb), rng.uniform(-0.6, 0.6, nq - nb)]
+    dq, tau = 0.3 * rng.normal(size=nq), 0.05 * rng.normal(size=nq - nb)
+    want = ca.evalf(eqs.driven(ca.SX(q), ca.SX(dq), ca.SX(tau))[0])
+
+    def matches(chain: tuple) -> bool:
+        got = dataclasses.replace(eqs, articulated=chain).driven(ca.SX(q), ca.SX(dq), ca.SX(tau))[0]
+        return _agrees(ca.evalf(got), want)
+
+    return _first_chain(spec, matches)
 
 
 def _composite_chain(spec: SwimSpec) -> tuple | None:

@@ -14,18 +14,25 @@ and the water have no heading trigonometry and ``D(q₀)`` is a function of the 
 alone (which a prescribed swim's step computes once per time point, :mod:`symfish.swim.step`);
 the same ODE to rounding.
 :class:`LeanPlanarEquations` answers the first by Newton–Euler
-(:mod:`symfish.swim.lean`); the 6-DOF base's form is
+(:mod:`symfish.swim.lean`). In the model's own still water a servo-driven swim answers the second
+by the chain's articulated-body pass in its plane (``PlanarEquations._articulated``: O(n), no
+``D`` to assemble and factorise; paper fish 771 → 563, the 4-joint test fish 1674 → 984
+instructions of the right-hand side) where that pass gives ``D``'s accelerations, which
+:mod:`symfish.swim.compose` checks per model; the 6-DOF base's form is
 :class:`symfish.swim.level_frame.LevelFrameEquations`.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import ClassVar
 
 import casadi as ca
 
+from symfish.compile.aba import articulated_body
 from symfish.compile.functionset import Dynamics
+from symfish.compile.spatial_algebra import DHRow, LinkBody
 from symfish.swim.ldl import spd_solve
 from symfish.swim.lean import lean_planar_rhs
 from symfish.swim.loads import Water
@@ -47,6 +54,10 @@ class PlanarEquations:
     #: swim in the model's own water (``water.links``): a prescribed swim's τ, a driven one's bias − Q;
     #: or None (``D``, bias and ``Q``)
     body: ca.Function | None = None
+    #: the model's chain (DH rows, link bodies) whose articulated-body pass, the chain moving in its
+    #: plane (``_articulated``), gives a driven swim's accelerations in the model's own water; or
+    #: None: ``D`` factorised
+    articulated: tuple[Sequence[DHRow], Sequence[LinkBody]] | None = None
     #: whether a prescribed swim's terms of the joint angles alone can be cached between steps
     time_terms: ClassVar[bool] = False
 
@@ -96,13 +107,30 @@ class PlanarEquations:
         instead of the derived bias (cubic) and the generalised water."""
         g, q0, u = self._frame(q, dq)
         nb = self.dyn.n_base
-        if self.body is not None and self.level and self.water.links is not None and not self.water.loads:
+        own = self.level and self.water.links is not None and not self.water.loads  # the model's still water
+        if own and self.articulated is not None:
+            return g.transpose(self._articulated(q0[nb:], u, tau)), g.transpose(self.water.hydro(q0, u))
+        if own and self.body is not None:
             r = self._body_residual(q0[nb:], u, ca.SX.zeros(q0.numel() - nb))
             a = spd_solve(self.mass_matrix(q0), ca.vertcat(ca.SX.zeros(nb), tau) - r, self.level)
             return g.transpose(a), g.transpose(self.water.hydro(q0, u))
         D, bias, Q = self.loads(q0, u)
         a = spd_solve(D, Q + ca.vertcat(ca.SX.zeros(self.dyn.n_base), tau) - bias, self.level)
         return g.transpose(a), g.transpose(Q)
+
+    def _articulated(self, qj: ca.SX, u: ca.SX, tau: ca.SX) -> ca.SX:
+        """The level fish's ``u̇`` (``G q̈``) by the articulated-body pass of the chain moving in its
+        plane (:func:`symfish.compile.aba.articulated_body`, O(n), no ``D``): ``u = (v_x, v_y, 0, ω_z,
+        0, 0, q̇_j)`` in the pass's order, the links' water from its twists. The pass gives the head's
+        acceleration in its own turning frame, ``d/dt(Rᵀ ṗ) = Rᵀ p̈ + (ω v_y, −ω v_x)``; the
+        generalised one is the difference. The chain's motion out of its plane is not a coordinate:
+        the pass stands in for ``D`` where its in-plane rows do not feel it (checked per model,
+        :func:`symfish.swim.compose.compose_swim`)."""
+        nj, zero = qj.numel(), ca.SX.zeros(1)
+        u6 = ca.vertcat(u[0], u[1], zero, u[2], zero, zero, u[3:])
+        up = ca.DM([0.0, 0.0, 1.0])
+        a = articulated_body(*self.articulated, qj, u6, tau, up, self.water.links, ca.SX.zeros(6 + nj))
+        return ca.vertcat(a[0] - u[2] * u[1], a[1] + u[2] * u[0], a[3], a[6:])
 
     def mass_matrix(self, q: ca.SX) -> ca.SX:
         """``D(q)`` (kg, kg·m, kg·m²)."""
