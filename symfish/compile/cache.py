@@ -26,7 +26,15 @@ import casadi as ca
 
 from symfish.infra.errors import CompileError
 
-__all__ = ["cache_dir", "generate_c", "build_library", "load_external", "toolchain_key", "DEFAULT_FLAGS"]
+__all__ = [
+    "cache_dir",
+    "generate_c",
+    "build_library",
+    "load_external",
+    "toolchain_key",
+    "host_cpu_field",
+    "DEFAULT_FLAGS",
+]
 
 DEFAULT_FLAGS = ("-O3", "-march=native", "-fPIC", "-shared")
 
@@ -88,6 +96,16 @@ def _host_cpu() -> str:
         if name in wanted and name not in lines:  # the first processor's
             lines[name] = value.strip()
     return "\n".join(f"{k}={lines[k]}" for k in sorted(lines)) or platform.machine()
+
+
+def host_cpu_field(name: str) -> str:
+    """One field of the host CPU's description (Linux ``/proc/cpuinfo``: ``vendor_id``,
+    ``model name``, ``flags`` …) of its first processor, or "" where it has none."""
+    for line in _host_cpu().splitlines():
+        key, _, value = line.partition("=")
+        if key == name:
+            return value
+    return ""
 
 
 def _key_parts(cc: str, flags: Sequence[str]) -> list[str]:

@@ -87,6 +87,15 @@ def test_the_key_names_the_compiler_binary_and_for_native_flags_the_cpu(tmp_path
     assert build_library(unit, "keyed", portable) != first[portable]
 
 
+def test_a_field_of_the_host_cpu_is_read_from_its_description(monkeypatch):
+    from symfish.compile import cache
+
+    monkeypatch.setattr(cache, "_host_cpu", lambda: "flags=fpu avx2\nvendor_id=AuthenticAMD")
+    assert cache.host_cpu_field("vendor_id") == "AuthenticAMD"
+    assert cache.host_cpu_field("flags") == "fpu avx2"
+    assert cache.host_cpu_field("model name") == ""  # not described
+
+
 def test_manifests_that_load_a_library_without_building_name_the_toolchain_too(monkeypatch):
     """The compiled dynamics' and the replays' manifests (read before any build) change with the CPU
     (their flags say native, or not) and with the compiler, so neither loads another machine's library."""

@@ -14,7 +14,7 @@ import pytest
 from symfish.compile.batch import BatchedFunction
 from symfish.compile.build import build_dynamics
 from symfish.compile.rnea import build_rnea
-from symfish.compile.simd import UnsupportedOperation, simd_source
+from symfish.compile.simd import SIMD_FLAGS, UnsupportedOperation, simd_source, vector_width
 from symfish.infra.errors import CompileError
 from symfish.model import bundled_models, load_model
 
@@ -207,3 +207,15 @@ def test_under_one_allowed_core_a_call_starts_no_thread() -> None:
     assert alone == 1 and workers(1) == 1
     assert workers(3) == (3 if len(allowed) > 1 else 1)
     np.testing.assert_array_equal(tau_alone, batch(*ins)[0])
+
+
+def test_the_vector_width_is_512_bits_only_on_amd_cpus_with_avx512() -> None:
+    """8 states per instruction where measured faster (an AMD CPU with AVX-512F), 4 elsewhere: on
+    Intel's AVX-512 CPUs, on AVX2-only ones and where the CPU is not described."""
+    amd, intel = "AuthenticAMD", "GenuineIntel"
+    assert vector_width(amd, "fpu sse2 avx2 avx512f avx512dq") == 512
+    assert vector_width(amd, "fpu sse2 avx2 fma") == 256
+    assert vector_width(amd, "fpu avx512fp16") == 256  # a flag that only starts with avx512f
+    assert vector_width(intel, "fpu sse2 avx2 avx512f avx512dq") == 256
+    assert vector_width("", "") == 256
+    assert sum(f.startswith("-mprefer-vector-width=") for f in SIMD_FLAGS) == 1
