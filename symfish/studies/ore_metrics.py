@@ -3,7 +3,8 @@
 :func:`cell_metrics` measures one swim (a :class:`~symfish.swim.simulate.SwimResult`) over the
 steady rule's last window, or its last ``measure_s`` where the rule did not hold both windows;
 :func:`swims_metrics` measures the swims a chunk retires in one round straight from the chunk's
-sample array (:mod:`symfish.studies.ore_cells`), all at once, with the same bits.
+sample array (:mod:`symfish.studies.ore_cells`), with the same bits: all at once where they share
+their window and their sample times, else one at a time.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from symfish.swim import metrics as M
 from symfish.swim.samples import result_from_samples
 from symfish.swim.servo import ServoModel
 from symfish.swim.simulate import SwimResult
-from symfish.swim.steady import Steady, _interp_at, window_speed, window_speeds
+from symfish.swim.steady import Steady, interp_at, window_speed, window_speeds
 from symfish.swim.swimmer import SwimSystem
 
 __all__ = ["COLUMNS", "SATURATION", "cell_metrics", "drive_saturated", "swims_metrics"]
@@ -62,25 +63,28 @@ def swims_metrics(
 ) -> np.ndarray:
     """:func:`cell_metrics` of each swim of ``S`` (swims × samples × (outputs + work), as a
     chunk holds them) with its verdict in ``vs``: one row per swim, the same bits. Swims sampled
-    at the same times whose verdicts share the window (one beat, one round) are measured on the
-    arrays at once (the last column of ``S`` their positive servo work), others one at a time."""
+    at the same times whose verdicts are of one kind (each measured, or none) and share the
+    window (as one frequency's swims retired in one round do) are measured on the arrays at once
+    (the last column of ``S`` their positive servo work); others one at a time."""
+    if not len(vs):
+        return np.empty((0, len(COLUMNS)))
     t, s, nb = S[0, :, 0], system.output_slices, 3 if system.n_base == 3 else 6
-    t0s = {v.t_from_s if v.measured else float(t[-1]) - measure_s for v in vs}
-    t1 = float(t[-1])
-    sel = t >= min(t0s) - 1e-9
-    together = len(t0s) == 1 and sel.sum() >= 2 and bool((S[:, :, 0] == t).all())
-    if not together or S.shape[2] <= s["delta"].stop:  # several windows or times, or no work column
+    windows = {(v.measured, v.t_from_s if v.measured else float(t[-1]) - measure_s) for v in vs}
+    t0, t1 = min(w[1] for w in windows), float(t[-1])
+    sel = t >= t0 - 1e-9
+    # one window, at least two samples in it, the same times, and a work column
+    together = len(windows) == 1 and sel.sum() >= 2 and bool((S[:, :, 0] == t).all()) and S.shape[2] > s["delta"].stop
+    if not together:
         return np.array(
             [
                 cell_metrics(result_from_samples(system, y, check=False), v, measure_s, servo)
                 for y, v in zip(S, vs, strict=True)
             ]
         )
-    (t0,) = t0s
     com = S[:, :, s["com"]]
     speed = np.array([v.speed_m_s for v in vs]) if vs[0].measured else window_speeds(t, com, max(t0, t[0]), t1)
     work = S[:, :, -1:]
-    power = (work[:, -1, 0] - _interp_at(t, work, t0)[:, 0]) / (t1 - t0)
+    power = (work[:, -1, 0] - interp_at(t, work, t0)[:, 0]) / (t1 - t0)
     ref, tip = com[:, sel, :2], S[:, :, s["tip"]][:, sel, :2]
     d = ref[:, -1] - ref[:, 0]
     moved = np.hypot(d[:, 0], d[:, 1]) > 0

@@ -187,7 +187,10 @@ def _body_pass_agrees(eqs: PlanarEquations) -> bool:
 def _planar_articulated_chain(spec: SwimSpec, eqs: PlanarEquations) -> tuple | None:
     """The model's chain (wet, else dry) whose articulated-body pass in the plane gives ``eqs``'
     driven accelerations (``D`` factorised) at a turned, bent, moving pose under joint torques, to
-    1e-12 of their largest, or None."""
+    1e-12 of their largest, or None (also where ``driven`` would not take the pass: not the level
+    fish in the model's own still water)."""
+    if not eqs.in_own_still_water:
+        return None
     nq, nb = eqs.dyn.n_q, eqs.dyn.n_base
     rng = np.random.default_rng(11)
     q = np.r_[rng.normal(size=nb), rng.uniform(-0.6, 0.6, nq - nb)]

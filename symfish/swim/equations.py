@@ -51,8 +51,8 @@ class PlanarEquations:
     #: the reciprocals of its LDLᵀ diagonal (:mod:`symfish.swim.ldl`)
     level: bool = False
     #: the chain's head-frame Newton–Euler pass (:func:`symfish.compile.rnea.rnea_body_chain`) for a
-    #: swim in the model's own water (``water.links``): a prescribed swim's τ, a driven one's bias − Q;
-    #: or None (``D``, bias and ``Q``)
+    #: swim in the model's own water (``water.links``): a prescribed swim's τ, a driven one's bias − Q
+    #: (where ``articulated`` is None); or None (``D``, bias and ``Q``)
     body: ca.Function | None = None
     #: the model's chain (DH rows, link bodies) whose articulated-body pass, the chain moving in its
     #: plane (``_articulated``), gives a driven swim's accelerations in the model's own water; or
@@ -101,13 +101,20 @@ class PlanarEquations:
         r = self.body(qj, u6, du6, up, self.water.links(twists))[0]
         return ca.vertcat(r[0], r[1], r[3], r[6:])
 
+    @property
+    def in_own_still_water(self) -> bool:
+        """Whether this is the level fish in the model's own still water (``water.links``, no
+        coefficient loads), where ``driven`` can take the chain's passes."""
+        return self.level and self.water.links is not None and not self.water.loads
+
     def driven(self, q: ca.SX, dq: ca.SX, tau: ca.SX) -> tuple[ca.SX, ca.SX]:
-        """(q̈, Q): ``D q̈ = Q + (0, τ) − bias``; in the model's own still water ``bias − Q`` by the
-        head-frame pass at zero accelerations (:meth:`_body_residual`, linear in the links)
-        instead of the derived bias (cubic) and the generalised water."""
+        """(q̈, Q): ``D q̈ = Q + (0, τ) − bias``. In the model's own still water the articulated-body
+        pass in the plane (``_articulated``, no ``D``) where ``articulated`` is set; else ``bias − Q``
+        by the head-frame pass at zero accelerations (``_body_residual``, linear in the links)
+        instead of the derived bias (cubic) and the generalised water, where ``body`` is set."""
         g, q0, u = self._frame(q, dq)
         nb = self.dyn.n_base
-        own = self.level and self.water.links is not None and not self.water.loads  # the model's still water
+        own = self.in_own_still_water
         if own and self.articulated is not None:
             return g.transpose(self._articulated(q0[nb:], u, tau)), g.transpose(self.water.hydro(q0, u))
         if own and self.body is not None:

@@ -37,6 +37,7 @@ __all__ = [
     "window_beats",
     "window_speed",
     "window_speeds",
+    "interp_at",
     "SPEED_TOL",
     "SPEED_FLOOR_M_S",
     "ATTITUDE_TOL_RAD",
@@ -97,7 +98,7 @@ def window_speed(t: np.ndarray, com: np.ndarray, t0: float, t1: float) -> float:
     return float(np.linalg.norm(_at(t, com, t1) - _at(t, com, t0)) / (t1 - t0))
 
 
-def _interp_at(t: np.ndarray, values: np.ndarray, when: float) -> np.ndarray:
+def interp_at(t: np.ndarray, values: np.ndarray, when: float) -> np.ndarray:
     """``np.interp(when, t, v)`` for every series ``v`` along the second-last axis of ``values``
     (… × N × d), with numpy's arithmetic (the same bits)."""
     j = int(np.searchsorted(t, when, side="right")) - 1
@@ -118,7 +119,7 @@ def _interp_at(t: np.ndarray, values: np.ndarray, when: float) -> np.ndarray:
 def window_speeds(t: np.ndarray, com: np.ndarray, t0: float, t1: float) -> np.ndarray:
     """:func:`window_speed` of each swim of ``com`` (swims × N × 2 or 3, m) sampled at the
     shared times ``t`` (s): m/s, one per swim, equal to the one-swim value."""
-    d = _interp_at(t, com, t1) - _interp_at(t, com, t0)
+    d = interp_at(t, com, t1) - interp_at(t, com, t0)
     # each row's dot product with itself, as np.linalg.norm takes it (numpy's dot per row: the same bits)
     return np.sqrt((d[:, None, :] @ d[:, :, None])[:, 0, 0]) / (t1 - t0)
 

@@ -18,7 +18,7 @@ from symfish.swim.fish import build_fish
 from symfish.swim.samples import check_samples, failing, result_from_outputs, result_from_samples
 from symfish.swim.servo import ServoModel
 from symfish.swim.settle import swim_steady
-from symfish.swim.steady import Steady, _interp_at, steady_state, steady_states
+from symfish.swim.steady import Steady, interp_at, steady_state, steady_states
 from symfish.swim.step import StepChoice
 
 
@@ -34,7 +34,7 @@ def test_interp_is_numpys_to_the_bit(n, seed, where, on_sample):
     t = np.cumsum(rng.uniform(0.01, 1.0, n))
     v = rng.normal(size=(3, n, 2)) * 10.0 ** rng.integers(-6, 6)
     x = float(t[int(abs(where) * (n - 1)) % n]) if on_sample else float(t[0] + where * (t[-1] - t[0]))
-    got = _interp_at(t, v, x)
+    got = interp_at(t, v, x)
     want = np.array([[np.interp(x, t, v[s, :, k]) for k in range(2)] for s in range(3)])
     assert np.array_equal(got, want)
 
@@ -95,6 +95,28 @@ def test_the_swims_measured_at_once_equal_each_measured_alone(seed, measured, fr
     assert np.array_equal(got, np.array(want))
     assert got[:, 4].tolist() == [0, 1, 0, 1, 0]  # saturated and unsaturated swims compared
     assert (got[:still, 2] == 0).all() and (got[still:, 2] > 0).all()  # and swims that did not move
+
+
+def test_measured_and_unmeasured_verdicts_sharing_a_window_start_are_each_measured_as_alone():
+    """A measured verdict whose window starts where an unmeasured one's last ``measure_s`` does
+    keeps its own speed (not the window's), and no verdicts give no rows."""
+    fish = build_fish("paper_fish", mode="torque")
+    system, servo, s = fish.system, ServoModel.from_model(fish.model), fish.system.output_slices
+    rng = np.random.default_rng(3)
+    S = rng.normal(size=(2, 40, s["delta"].stop + 1))
+    S[:, :, 0] = np.arange(40) * 0.1
+    S[:, :, s["com"]] = np.cumsum(rng.normal(0.01, 0.01, (2, 40, 2)), axis=1)
+    S[:, :, -1] = np.cumsum(rng.uniform(0, 0.1, (2, 40)), axis=1)
+    t1 = float(S[0, -1, 0])
+    vs = [Steady(True, "", t1 - 2.0, t1, 2, 0.123), Steady(None, "no beats")]
+    got = ore_metrics.swims_metrics(system, S, vs, 2.0, servo)
+    want = [
+        ore_metrics.cell_metrics(result_from_samples(system, y, check=False), v, 2.0, servo)
+        for y, v in zip(S, vs, strict=True)
+    ]
+    assert np.array_equal(got, np.array(want))
+    assert got[0, 0] == 0.123 and got[1, 0] != 0.123
+    assert ore_metrics.swims_metrics(system, S[:0], [], 2.0, servo).shape == (0, len(ore_metrics.COLUMNS))
 
 
 def _per_cell(spec, system, servo, W, freq, choice):  # noqa: ANN001, ANN202
