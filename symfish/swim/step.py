@@ -83,6 +83,7 @@ import numpy as np
 from symfish.infra.errors import BadValue, SimulationError
 from symfish.swim.pilot import pilot_error, rosw_pilot_error
 from symfish.swim.rosw import build_rosw_step, rosw_amplification, servo_jacobian
+from symfish.swim.stage_trig import AngleAddition, angle_addition
 from symfish.swim.swimmer import SwimSystem
 
 __all__ = [
@@ -159,16 +160,26 @@ def build_step(system: SwimSystem, h: float, method: str = "rk4") -> ca.Function
 
 def rk4_body(system: SwimSystem, h: float) -> ca.Function:
     """:func:`build_step`'s RK4 step with its time terms at ``t + h/2`` and ``t + h`` as inputs:
-    ``rk4_body(xa, p, T2, T4) → (xa_next, P)`` (a caller may compute them another way)."""
+    ``rk4_body(xa, p, T2, T4) → (xa_next, P)`` (a caller may compute them another way). Stages 2–4
+    take the sin/cos of the state's angles from the start's by angle addition
+    (:mod:`symfish.swim.stage_trig`): the same step to rounding, no trigonometric call after stage 1."""
     split, nx = time_split(system), system.n_x
     nT = split.terms.size1_out(0)
     xa, p = ca.SX.sym("x", nx + nT), ca.SX.sym("p", system.n_p)
     T2, T4 = ca.SX.sym("T2", nT), ca.SX.sym("T4", nT)
     x, T1 = xa[:nx], xa[nx:]
     k1, power = split.rhs(x, p, T1)
-    k2 = split.rhs(x + h / 2 * k1, p, T2)[0]
-    k3 = split.rhs(x + h / 2 * k2, p, T2)[0]
-    k4 = split.rhs(x + h * k3, p, T4)[0]
+    turn = _angle_addition(system)
+    if turn is None:
+        k2 = split.rhs(x + h / 2 * k1, p, T2)[0]
+        k3 = split.rhs(x + h / 2 * k2, p, T2)[0]
+        k4 = split.rhs(x + h * k3, p, T4)[0]
+    else:
+        a = list(turn.angles)
+        s, c = ca.sin(x[a]), ca.cos(x[a])  # stage 1's own (one sincos each once merged)
+        k2 = turn.turned(x + h / 2 * k1, p, T2, s, c, h / 2 * k1[a])[0]
+        k3 = turn.turned(x + h / 2 * k2, p, T2, s, c, h / 2 * k2[a])[0]
+        k4 = turn.turned(x + h * k3, p, T4, s, c, h * k3[a])[0]
     xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
     return ca.Function("rk4_body", [xa, p, T2, T4], [ca.cse(ca.vertcat(xn, T4, power))], ["x", "p", "T2", "T4"], ["xp"])
 
@@ -235,6 +246,14 @@ def _atan_of_ratio(fn: ca.Function) -> ca.Function:
         else:
             consts.pop(o[0], None)
     return ca.Function(fn.name(), args, outs, fn.name_in(), fn.name_out())
+
+
+def _angle_addition(system: SwimSystem) -> AngleAddition | None:
+    """:func:`~symfish.swim.stage_trig.angle_addition` of the system's split right-hand side, built once."""
+    key = ("angle addition",)
+    if key not in system.integrators:
+        system.integrators[key] = angle_addition(time_split(system).rhs)
+    return system.integrators[key]
 
 
 def cached_terms(system: SwimSystem, method: str = "rk4") -> int:
