@@ -179,8 +179,8 @@ def _judge(spec, system, servo, S, freq, kind, swum, pending, failed, out, why) 
     for f, g in sorted({(freq[i], kind[i]) for i in ok}):
         group = [i for i in ok if freq[i] == f and kind[i] == g]
         t = S[group[0], :, 0]
-        com = S[:, :, system.output_slices["com"]][group]
-        same_t = system.n_base == 3 and bool((S[:, :, 0][group] == t).all())
+        com = S[group, :, system.output_slices["com"]]
+        same_t = system.n_base == 3 and bool((S[group, :, 0] == t).all())
         vs = steady_states(t, com, f) if same_t else [_one_verdict(system, S[i], f) for i in group]
         done = [k for k, v in enumerate(vs) if v.steady is not False or swum >= spec.max_duration_s - 1e-9]
         if done:  # the samples passed ``failing`` already

@@ -94,11 +94,9 @@ class PlanarEquations:
         The planar fish is that chain moving in its plane: ``u = (v_x, v_y, 0, ω_z, 0, 0, q̇_j)``;
         rows ``f_x, f_y, n_z`` and the joints'. The pass takes the head's acceleration in its own
         (turning) frame, ``d/dt(Rᵀ ṗ) = Rᵀ p̈ − ω × v``: zero ``Rᵀ p̈`` is ``(ω v_y, −ω v_x)``."""
-        nj, zero = qj.numel(), ca.SX.zeros(1)
-        u6 = ca.vertcat(u[0], u[1], zero, u[2], zero, zero, u[3:])
-        du6, up = ca.vertcat(u[2] * u[1], -u[2] * u[0], ca.SX.zeros(4), ddq_j), ca.DM([0.0, 0.0, 1.0])
-        twists = self.body(qj, u6, du6, up, ca.SX.zeros(6, nj + 1))[1]
-        r = self.body(qj, u6, du6, up, self.water.links(twists))[0]
+        u6, du6 = _in_space(u), ca.vertcat(u[2] * u[1], -u[2] * u[0], ca.SX.zeros(4), ddq_j)
+        twists = self.body(qj, u6, du6, _UP, ca.SX.zeros(6, qj.numel() + 1))[1]
+        r = self.body(qj, u6, du6, _UP, self.water.links(twists))[0]
         return ca.vertcat(r[0], r[1], r[3], r[6:])
 
     @property
@@ -133,15 +131,23 @@ class PlanarEquations:
         generalised one is the difference. The chain's motion out of its plane is not a coordinate:
         the pass stands in for ``D`` where its in-plane rows do not feel it (checked per model,
         :func:`symfish.swim.compose.compose_swim`)."""
-        nj, zero = qj.numel(), ca.SX.zeros(1)
-        u6 = ca.vertcat(u[0], u[1], zero, u[2], zero, zero, u[3:])
-        up = ca.DM([0.0, 0.0, 1.0])
-        a = articulated_body(*self.articulated, qj, u6, tau, up, self.water.links, ca.SX.zeros(6 + nj))
+        u6 = _in_space(u)
+        a = articulated_body(*self.articulated, qj, u6, tau, _UP, self.water.links, ca.SX.zeros(6 + qj.numel()))
         return ca.vertcat(a[0] - u[2] * u[1], a[1] + u[2] * u[0], a[3], a[6:])
 
     def mass_matrix(self, q: ca.SX) -> ca.SX:
         """``D(q)`` (kg, kg·m, kg·m²)."""
         return self.water.loads.mass_matrix(q, self.coef) if self.water.loads else self.dyn.mass_matrix(q)
+
+
+_UP = ca.DM([0.0, 0.0, 1.0])  # the plane's normal, the chain's up in the passes
+
+
+def _in_space(u: ca.SX) -> ca.SX:
+    """The level planar fish's speeds ``(v_x, v_y, ω_z, q̇_j)`` as its chain's in space, in the
+    passes' order: ``(v_x, v_y, 0, ω_z, 0, 0, q̇_j)``."""
+    zero = ca.SX.zeros(1)
+    return ca.vertcat(u[0], u[1], zero, u[2], zero, zero, u[3:])
 
 
 @dataclass(frozen=True)

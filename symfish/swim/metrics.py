@@ -127,7 +127,7 @@ def stride_length(U: float, f: float) -> float:
 def tail_excursion(tip_xy: np.ndarray, ref_xy: np.ndarray) -> float:
     """Peak-to-peak lateral excursion (m) of the tail tip about the swimming line.
 
-    The line is the least-squares direction of ``ref_xy`` (e.g. the COM path);
+    The line runs along ``ref_xy`` (e.g. the COM path) from its first point to its last;
     the excursion is the range of the tip's offset normal to it.
     """
     tip, ref = _points(tip_xy, "tip_xy"), _points(ref_xy, "ref_xy")

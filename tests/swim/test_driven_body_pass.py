@@ -21,6 +21,7 @@ from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.waves import DEFAULT_WAVE
 
 FOUR_JOINT = str(Path(__file__).resolve().parents[1] / "data" / "four_joint_fish.toml")
+SLIM5 = str(Path(__file__).resolve().parents[2] / "ocp" / "models" / "slim5.toml")  # a 5-joint design
 
 
 @pytest.mark.parametrize("model", ["paper_fish", FOUR_JOINT])
@@ -51,7 +52,7 @@ def test_a_pass_that_disagrees_is_not_taken():
     assert _body_pass_agrees(wet) and not _body_pass_agrees(dry)
 
 
-@pytest.mark.parametrize("model", ["paper_fish", "fish_4link", FOUR_JOINT, "srl_tendon_fish"])
+@pytest.mark.parametrize("model", ["paper_fish", "fish_4link", FOUR_JOINT, "srl_tendon_fish", SLIM5])
 def test_the_articulated_pass_gives_the_factorised_swim(model, monkeypatch):
     """The composed servo-driven swim (its right-hand side and servo power) with the articulated
     pass against the same swim factorising ``D``, at states on the gait: equal to 1e-12 of the
@@ -100,3 +101,12 @@ def test_an_articulated_pass_the_plane_does_not_decouple_is_not_taken(coupling):
     eqs = _equations(model)
     assert _body_pass_agrees(eqs)
     assert _planar_articulated_chain(SimpleNamespace(model=model), eqs) is None
+    rng = np.random.default_rng(2)  # the refused pass, taken anyway, would swim another fish
+    nq, nb = eqs.dyn.n_q, eqs.dyn.n_base
+    q = ca.SX(np.r_[rng.normal(size=nb), rng.uniform(-0.6, 0.6, nq - nb)])
+    dq, tau = ca.SX(0.3 * rng.normal(size=nq)), ca.SX(0.05 * rng.normal(size=nq - nb))
+    want = np.asarray(ca.evalf(eqs.driven(q, dq, tau)[0])).ravel()
+    for wet in (True, False):
+        forced = dataclasses.replace(eqs, articulated=model_chain(model, water=wet))
+        got = np.asarray(ca.evalf(forced.driven(q, dq, tau)[0])).ravel()
+        assert np.abs(got - want).max() > 1e-6 * np.abs(want).max(), wet
