@@ -99,8 +99,9 @@ def _host_cpu() -> str:
 
 
 def host_cpu_field(name: str) -> str:
-    """One field of the host CPU's description (Linux ``/proc/cpuinfo``: ``vendor_id``,
-    ``model name``, ``flags`` …) of its first processor, or "" where it has none."""
+    """One of the fields of the host CPU's description the cache keys read (Linux ``/proc/cpuinfo``
+    of its first processor: ``vendor_id``, ``model name``, ``flags``, ``Features``, ``CPU part``),
+    or "" where it has none (any other field is "" too)."""
     for line in _host_cpu().splitlines():
         key, _, value = line.partition("=")
         if key == name:

@@ -11,7 +11,8 @@ from the start's ``s_i = sin x_i``, ``c_i = cos x_i`` (libm, once per step) and 
 of ``sin δ``, ``cos δ`` through ``δ¹¹``/``δ¹²`` (:func:`small_sincos`): no trigonometric call in
 the later stages. The series' error is under ``|δ|¹³/13!``: below rounding for ``|δ| ≤ 0.2`` rad,
 2·10⁻¹⁴ at 0.5, 1.6·10⁻¹⁰ at 1 (a step that turns a joint by a radian is far outside RK4's own
-accuracy there). Every other instruction is rebuilt as it was.
+accuracy there); past that the polynomial grows without bound (0.2 at 5 rad), where a swim has
+diverged either way and its samples' check stops it. Every other instruction is rebuilt as it was.
 """
 
 from __future__ import annotations

@@ -162,7 +162,8 @@ def rk4_body(system: SwimSystem, h: float) -> ca.Function:
     """:func:`build_step`'s RK4 step with its time terms at ``t + h/2`` and ``t + h`` as inputs:
     ``rk4_body(xa, p, T2, T4) → (xa_next, P)`` (a caller may compute them another way). Stages 2–4
     take the sin/cos of the state's angles from the start's by angle addition
-    (:mod:`symfish.swim.stage_trig`): the same step to rounding, no trigonometric call after stage 1."""
+    (:mod:`symfish.swim.stage_trig`): the same step to rounding, no sin/cos of a state entry after
+    stage 1 (those of other terms, and ``atan2``, stay calls)."""
     split, nx = time_split(system), system.n_x
     nT = split.terms.size1_out(0)
     xa, p = ca.SX.sym("x", nx + nT), ca.SX.sym("p", system.n_p)

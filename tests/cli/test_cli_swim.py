@@ -7,7 +7,7 @@ import csv
 import pytest
 
 from symfish.cli import main
-from tests.helpers.clusters import NO_FIXED_PORT
+from tests.helpers.clusters import local_cluster
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -183,9 +183,7 @@ def test_unreachable_scheduler_is_a_clear_error(tmp_path, monkeypatch, capsys):
 
 def test_sweep_on_a_dask_cluster(tmp_path, capsys):
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(
-        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=NO_FIXED_PORT
-    ) as cluster:
+    with local_cluster(distributed, n_workers=1, threads_per_worker=1, processes=False) as cluster:
         args = [
             "sweep",
             "--grid",

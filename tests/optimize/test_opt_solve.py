@@ -18,7 +18,7 @@ from symfish.optimize import (
 )
 from symfish.optimize.run import heading_check, run_optimize
 from symfish.optimize.solution import ACTIVE_MARGIN
-from tests.helpers.clusters import NO_FIXED_PORT
+from tests.helpers.clusters import local_cluster
 from tests.helpers.optimize import PAPER, STRAIGHT_M, write_scenario
 
 
@@ -132,9 +132,7 @@ def test_dask_cluster_gives_the_same_best(problem, local_multistart):
     distributed = pytest.importorskip("distributed")
     from symfish.infra.executor import DaskExecutor
 
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=NO_FIXED_PORT
-    ) as cluster:
+    with local_cluster(distributed, n_workers=2, threads_per_worker=1, processes=True) as cluster:
         executor = DaskExecutor(cluster.scheduler_address)
         try:
             solutions, failures = solve_multistart(problem, 2, seed=problem.scenario.seed, executor=executor)

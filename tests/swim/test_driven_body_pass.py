@@ -101,12 +101,21 @@ def test_an_articulated_pass_the_plane_does_not_decouple_is_not_taken(coupling):
     eqs = _equations(model)
     assert _body_pass_agrees(eqs)
     assert _planar_articulated_chain(SimpleNamespace(model=model), eqs) is None
-    rng = np.random.default_rng(2)  # the refused pass, taken anyway, would swim another fish
+    # the refused pass, taken anyway, would swim another fish: the wet chain gives the bundled
+    # fish's D accelerations at a turned, bent, moving pose, and other ones with the mass off the plane
+    assert _forced_error(plain) <= 1e-12
+    assert _forced_error(model) > 1e-6
+
+
+def _forced_error(model) -> float:  # noqa: ANN001 - a FishModel
+    """The largest difference, relative to the largest entry, between the wet chain's articulated
+    accelerations and D's at a random pose of ``model``'s planar fish."""
+    eqs = _equations(model)
     nq, nb = eqs.dyn.n_q, eqs.dyn.n_base
+    rng = np.random.default_rng(2)
     q = ca.SX(np.r_[rng.normal(size=nb), rng.uniform(-0.6, 0.6, nq - nb)])
     dq, tau = ca.SX(0.3 * rng.normal(size=nq)), ca.SX(0.05 * rng.normal(size=nq - nb))
     want = np.asarray(ca.evalf(eqs.driven(q, dq, tau)[0])).ravel()
-    for wet in (True, False):
-        forced = dataclasses.replace(eqs, articulated=model_chain(model, water=wet))
-        got = np.asarray(ca.evalf(forced.driven(q, dq, tau)[0])).ravel()
-        assert np.abs(got - want).max() > 1e-6 * np.abs(want).max(), wet
+    forced = dataclasses.replace(eqs, articulated=model_chain(model, water=True))
+    got = np.asarray(ca.evalf(forced.driven(q, dq, tau)[0])).ravel()
+    return float(np.abs(got - want).max() / np.abs(want).max())

@@ -7,7 +7,7 @@ import pytest
 
 from symfish.infra.executor import LocalExecutor
 from symfish.studies.ore import SweepSpec, run_sweep
-from tests.helpers.clusters import NO_FIXED_PORT
+from tests.helpers.clusters import local_cluster
 
 F = np.array([0.0, 0.8, 1.6, 2.4])
 LAM = np.array([1.2, 1.7, 2.2])
@@ -37,8 +37,6 @@ def test_local_processes_equal_inline(inline, tmp_path):
 
 def test_dask_local_cluster_equals_local(inline):
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=NO_FIXED_PORT
-    ) as cluster:
+    with local_cluster(distributed, n_workers=2, threads_per_worker=1, processes=True) as cluster:
         d = run_sweep(F, LAM, spec=SPEC, scheduler=cluster.scheduler_address)
     assert np.allclose(d.speed, inline.speed, rtol=0, atol=1e-12)

@@ -42,16 +42,17 @@ def _on_the_gait(fish, k: int, rng) -> tuple[np.ndarray, np.ndarray]:  # noqa: A
     return x + 0.02 * rng.normal(size=x.size), p
 
 
-@pytest.mark.parametrize("model", ["paper_fish", "fish_4link", FOUR_JOINT])
+@pytest.mark.parametrize("model", ["paper_fish", "fish_4link", FOUR_JOINT, "paper_fish_3d"])
 @pytest.mark.parametrize("mode", ["prescribed", "torque"])
 def test_the_turned_right_hand_side_is_the_right_hand_side(model, mode):
     """At ``x + d`` from ``x``'s sin/cos: the same ẋ and power to rounding; a servo-driven fish turns
-    its joints as well as its heading."""
+    its joints as well as its heading (planar) or its three attitude angles (6-DOF)."""
     fish = build_fish(model, mode=mode)
     system, split = fish.system, time_split(fish.system)
     turn = angle_addition(split.rhs)
     assert turn is not None
-    assert len(turn.angles) == (fish.dyn.n_q - fish.dyn.n_base + 1 if mode == "torque" else 1)
+    base_angles = 1 if fish.dyn.n_base == 3 else 3
+    assert len(turn.angles) == base_angles + (fish.dyn.n_q - fish.dyn.n_base if mode == "torque" else 0)
     rng = np.random.default_rng(5)
     a = list(turn.angles)
     for k in range(4):
@@ -70,12 +71,15 @@ def test_a_right_hand_side_without_the_state_in_a_sine_is_not_rebuilt():
     assert angle_addition(fn) is None  # sin of a parameter, cos of a sum: left to libm
 
 
-@pytest.mark.parametrize("model", ["paper_fish", FOUR_JOINT])
+@pytest.mark.parametrize(
+    ("model", "h"), [("paper_fish", 1e-3), ("paper_fish", 1e-2), (FOUR_JOINT, 1e-3), ("paper_fish_3d", 1e-3)]
+)
 @pytest.mark.parametrize("mode", ["prescribed", "torque"])
-def test_the_step_is_the_step_with_a_trigonometric_call_in_every_stage(model, mode):
+def test_the_step_is_the_step_with_a_trigonometric_call_in_every_stage(model, h, mode):
+    """The same step to rounding at 1 ms (milliradians per stage) and at 10 ms on the paper fish
+    (its stages' turns ten times larger), planar and 6-DOF."""
     fish = build_fish(model, mode=mode)
     system = fish.system
-    h = 1e-3
     new = build_step(system, h)
     with mock.patch.object(step_module, "_angle_addition", lambda system: None):
         old = build_step(system, h)
