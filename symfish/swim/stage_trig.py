@@ -22,6 +22,8 @@ from dataclasses import dataclass
 
 import casadi as ca
 
+from symfish.compile.rebuild import Instruction, rebuild
+
 __all__ = ["AngleAddition", "angle_addition", "small_sincos"]
 
 #: Taylor coefficients of sin δ / δ and of cos δ in powers of z = δ² (through δ¹¹ and δ¹²)
@@ -54,39 +56,25 @@ class AngleAddition:
 def angle_addition(fn: ca.Function) -> AngleAddition | None:
     """:class:`AngleAddition` of ``fn`` (an SX Function whose first input is the state), or None
     when it takes no ``sin``/``cos`` of an entry of its first input."""
-    args = [ca.SX.sym(fn.name_in(i), fn.sparsity_in(i)) for i in range(fn.n_in())]
-    outs = [ca.SX(fn.sparsity_out(i)) for i in range(fn.n_out())]
-    work: dict[int, ca.SX] = {}
     state: dict[int, int] = {}  # work slot → the entry of x it holds as read
     turned: dict[int, tuple[ca.SX, ca.SX, ca.SX, ca.SX, ca.SX]] = {}  # entry → s, c, d, sin, cos
-    for k in range(fn.n_instructions()):
-        op, i, o = fn.instruction_id(k), fn.instruction_input(k), fn.instruction_output(k)
-        if op == ca.OP_OUTPUT:
-            outs[o[0]].nz[o[1]] = work[i[0]]
-            continue
-        if op in (ca.OP_SIN, ca.OP_COS) and i[0] in state:
-            entry = state[i[0]]
-            if entry not in turned:
-                turned[entry] = _turned(entry)
-            value = turned[entry][3 if op == ca.OP_SIN else 4]
-        elif op == ca.OP_INPUT:
-            value = args[i[0]].nz[i[1]]
-        elif op == ca.OP_CONST:
-            value = ca.SX(fn.instruction_constant(k))
-        elif len(i) == 2:
-            value = ca.SX.binary(op, work[i[0]], work[i[1]])
-        elif len(i) == 1:
-            value = ca.SX.unary(op, work[i[0]])
-        else:  # not an elementwise operation: leave the right-hand side as it is
-            return None
-        work[o[0]] = value  # the slot is overwritten (what it held of x too)
-        if op == ca.OP_INPUT and i[0] == 0:
-            state[o[0]] = i[1]
+
+    def rule(ins: Instruction, value: ca.SX, work: dict[int, ca.SX]) -> ca.SX:
+        entry = state.get(ins.inputs[0]) if ins.op in (ca.OP_SIN, ca.OP_COS) else None
+        if ins.op == ca.OP_INPUT and ins.inputs[0] == 0:
+            state[ins.slot] = ins.inputs[1]
         else:
-            state.pop(o[0], None)
-    if not turned:
+            state.pop(ins.slot, None)  # the slot is overwritten (what it held of x too)
+        if entry is None:
+            return value
+        if entry not in turned:
+            turned[entry] = _turned(entry)
+        return turned[entry][3 if ins.op == ca.OP_SIN else 4]
+
+    rebuilt = rebuild(fn, rule)
+    if rebuilt is None or not turned:
         return None
-    angles = tuple(sorted(turned))
+    (args, outs), angles = rebuilt, tuple(sorted(turned))
     s, c, d = (ca.vertcat(*(turned[e][j] for e in angles)) for j in range(3))
     names = [*fn.name_in(), "s", "c", "d"]
     return AngleAddition(ca.Function(f"{fn.name()}_turned", [*args, s, c, d], outs, names, fn.name_out()), angles)

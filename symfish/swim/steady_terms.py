@@ -17,6 +17,8 @@ from fractions import Fraction
 
 import casadi as ca
 
+from symfish.compile.rebuild import Instruction, rebuild
+
 __all__ = ["SteadyTerms", "steady_terms"]
 
 
@@ -54,28 +56,21 @@ def _rebuild(fn: ca.Function, t0: float | None) -> tuple[ca.Function, list[float
     """``fn`` rebuilt instruction by instruction (``t0`` None: as it is, collecting the breakpoints
     of its ``fmin``/``fmax`` of affine functions of its first input; else folded for ``t ≥ t0`` and
     the aims' trigonometry rewritten); the breakpoints and the count of rewritten calls."""
-    args = [ca.SX.sym(fn.name_in(i), fn.sparsity_in(i)) for i in range(fn.n_in())]
-    outs = [ca.SX(fn.sparsity_out(i)) for i in range(fn.n_out())]
-    work: dict[int, ca.SX] = {}
-    aff: dict[int, tuple[float, float] | None] = {}  # value = slope·t + offset
-    ang: dict[int, tuple[ca.SX, ca.SX, Fraction] | None] = {}  # value = atan2(u, v) + offset
+    aff: dict[int, tuple[float, float] | None] = {}  # work slot → its value = slope·t + offset
+    ang: dict[int, tuple[ca.SX, ca.SX, Fraction] | None] = {}  # work slot → value = atan2(u, v) + offset
     breaks: list[float] = []
     turned = 0
-    for k in range(fn.n_instructions()):
-        op, i, o = fn.instruction_id(k), fn.instruction_input(k), fn.instruction_output(k)
+    scalar_t = fn.sparsity_in(0).nnz() == 1
+
+    def rule(ins: Instruction, value: ca.SX, work: dict[int, ca.SX]) -> ca.SX:
+        nonlocal turned
+        op, i = ins.op, ins.inputs
         form, angle = None, None
-        if op == ca.OP_OUTPUT:
-            outs[o[0]].nz[o[1]] = work[i[0]]
-            continue
         if op == ca.OP_INPUT:
-            value = args[i[0]].nz[i[1]]
-            form = (1.0, 0.0) if (i[0], i[1]) == (0, 0) and fn.sparsity_in(0).nnz() == 1 else None
+            form = (1.0, 0.0) if i == (0, 0) and scalar_t else None
         elif op == ca.OP_CONST:
-            c = fn.instruction_constant(k)
-            value, form = ca.SX(c), (0.0, c) if math.isfinite(c) else None
+            form = (0.0, float(value)) if math.isfinite(float(value)) else None
         elif len(i) == 2 and op in (ca.OP_FMIN, ca.OP_FMAX):
-            x, y = work[i[0]], work[i[1]]
-            value = ca.SX.binary(op, x, y)
             d = _difference(aff.get(i[0]), aff.get(i[1]))
             if d is not None and d[0] != 0.0:
                 breaks.append(-d[1] / d[0])
@@ -84,11 +79,10 @@ def _rebuild(fn: ca.Function, t0: float | None) -> tuple[ca.Function, list[float
                 keep = i[0] if (side > 0) == (op == ca.OP_FMAX) else i[1]
                 value, form, angle = work[keep], aff.get(keep), ang.get(keep)
         elif len(i) == 2:
-            value = ca.SX.binary(op, work[i[0]], work[i[1]])
             form = _affine(op, aff.get(i[0]), aff.get(i[1]))
             if t0 is not None:
                 angle = _angle(op, value, [work[i[0]], work[i[1]]], [ang.get(i[0]), ang.get(i[1])])
-        elif len(i) == 1:
+        else:
             x, angle_x = work[i[0]], ang.get(i[0])
             if t0 is not None and op in (ca.OP_SIN, ca.OP_COS) and angle_x is not None and angle_x[2] == 0:
                 u, v, _ = angle_x
@@ -96,17 +90,19 @@ def _rebuild(fn: ca.Function, t0: float | None) -> tuple[ca.Function, list[float
                 inv = ca.sqrt(r2) / r2  # 1/r, not as 1/x: CasADi would turn each product with it into a division
                 value, turned = (u if op == ca.OP_SIN else v) * inv, turned + 1
             else:
-                value = ca.SX.unary(op, x)
                 form = _affine(op, aff.get(i[0]), None)
                 if t0 is not None and op == ca.OP_ATAN:
                     angle = (x, ca.SX(1.0), Fraction(0))
                 elif t0 is not None:
                     angle = _angle(op, value, [x], [angle_x])
-        else:  # not an elementwise operation: nothing to rebuild
-            return fn, [], 0
-        work[o[0]], aff[o[0]], ang[o[0]] = value, form, angle
-    rebuilt = ca.Function(fn.name(), args, ca.cse(outs), fn.name_in(), fn.name_out())
-    return rebuilt, breaks, turned
+        aff[ins.slot], ang[ins.slot] = form, angle
+        return value
+
+    rebuilt = rebuild(fn, rule)
+    if rebuilt is None:  # not an elementwise operation: nothing to rebuild
+        return fn, [], 0
+    args, outs = rebuilt
+    return ca.Function(fn.name(), args, ca.cse(outs), fn.name_in(), fn.name_out()), breaks, turned
 
 
 def _sq(x: ca.SX) -> ca.SX:

@@ -80,6 +80,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from symfish.compile.rebuild import Instruction, rebuild
 from symfish.infra.errors import BadValue, SimulationError
 from symfish.swim.pilot import pilot_error, rosw_pilot_error
 from symfish.swim.rosw import build_rosw_step, rosw_amplification, servo_jacobian
@@ -220,33 +221,20 @@ def _atan_of_ratio(fn: ca.Function) -> ca.Function:
     operation is rebuilt as it was."""
     if not any(fn.instruction_id(k) == ca.OP_ATAN2 for k in range(fn.n_instructions())):
         return fn
-    args = [ca.SX.sym(fn.name_in(i), fn.sparsity_in(i)) for i in range(fn.n_in())]
-    outs = [ca.SX(fn.sparsity_out(i)) for i in range(fn.n_out())]
-    work: dict[int, ca.SX] = {}
-    consts: dict[int, float] = {}
-    for k in range(fn.n_instructions()):
-        op, i, o = fn.instruction_id(k), fn.instruction_input(k), fn.instruction_output(k)
-        if op == ca.OP_OUTPUT:
-            outs[o[0]].nz[o[1]] = work[i[0]]
-            continue
-        if op == ca.OP_INPUT:
-            value = args[i[0]].nz[i[1]]
-        elif op == ca.OP_CONST:
-            value = ca.SX(fn.instruction_constant(k))
-        elif op == ca.OP_ATAN2 and 0 < consts.get(i[1], 0.0) < math.inf:  # atan2(±inf, inf) = ±π/4
-            value = ca.atan(work[i[0]] / work[i[1]])
-        elif len(i) == 2:
-            value = ca.SX.binary(op, work[i[0]], work[i[1]])
-        elif len(i) == 1:
-            value = ca.SX.unary(op, work[i[0]])
-        else:  # not an elementwise operation: leave the Function as it is
-            return fn
-        work[o[0]] = value  # the work slot is overwritten (its constant too)
-        if op == ca.OP_CONST:
-            consts[o[0]] = fn.instruction_constant(k)
+    consts: dict[int, float] = {}  # work slot → the constant it holds
+
+    def rule(ins: Instruction, value: ca.SX, work: dict[int, ca.SX]) -> ca.SX:
+        c = consts.get(ins.inputs[1], 0.0) if ins.op == ca.OP_ATAN2 else 0.0
+        if ins.op == ca.OP_CONST:
+            consts[ins.slot] = float(value)
         else:
-            consts.pop(o[0], None)
-    return ca.Function(fn.name(), args, outs, fn.name_in(), fn.name_out())
+            consts.pop(ins.slot, None)  # the slot is overwritten (its constant too)
+        if 0 < c < math.inf:  # atan2(±inf, inf) = ±π/4
+            return ca.atan(work[ins.inputs[0]] / work[ins.inputs[1]])
+        return value
+
+    rebuilt = rebuild(fn, rule)
+    return fn if rebuilt is None else ca.Function(fn.name(), *rebuilt, fn.name_in(), fn.name_out())
 
 
 def _angle_addition(system: SwimSystem) -> AngleAddition | None:
