@@ -37,7 +37,7 @@ Rule = Callable[[Instruction, ca.SX, dict[int, ca.SX]], ca.SX]
 
 def rebuild(fn: ca.Function, rule: Rule) -> tuple[list[ca.SX], list[ca.SX]] | None:
     """``fn``'s input symbols and its outputs rebuilt on them through ``rule``, or None where ``fn``
-    has an instruction that is not elementwise (a call, a linear solve: nothing to rebuild)."""
+    has an instruction that is not elementwise (a call kept as a call: nothing to rebuild)."""
     args = [ca.SX.sym(fn.name_in(i), fn.sparsity_in(i)) for i in range(fn.n_in())]
     outs = [ca.SX(fn.sparsity_out(i)) for i in range(fn.n_out())]
     work: dict[int, ca.SX] = {}
