@@ -46,6 +46,13 @@ with a fresh ``SYMFISH_CACHE`` so they are cold.
 
 ``--3d`` runs only the 6-DOF case and its peer (``--helical``: only its helical rows);
 ``--no-ore`` skips the sweeps.
+
+* ``swim3d_processes`` (only with ``--3d`` or ``--helical`` and ``--processes N``) — the same
+  6-DOF rows from N fresh processes, one after another, each compiling into its own cache (so
+  each loads its libraries anew: where their code lands moves the swims' speed by up to a third,
+  benchmarks/README), every child's rows passed on, then per wave the N torque ÷ prescribed
+  ratios and speed-ups over MuJoCo with their medians (``median_ratio``, ``median_speedup``)
+  against issue 22's floors.
 """
 
 from __future__ import annotations
@@ -53,6 +60,7 @@ from __future__ import annotations
 import json
 import os
 import platform
+import subprocess
 import sys
 import tempfile
 import time
@@ -437,6 +445,32 @@ def bench_property(n_models: int) -> None:
     )
 
 
+def bench_processes(n: int, args: list[str]) -> None:
+    """``swim3d_processes`` (module docstring): this script with ``args`` in ``n`` fresh processes."""
+    rows = []
+    for _ in range(n):
+        done = subprocess.run([sys.executable, __file__, *args], capture_output=True, text=True, check=True)
+        for line in done.stdout.splitlines():
+            print(line, flush=True)
+            rows.append(json.loads(line))
+    for wave in sorted({r["wave"] for r in rows if r["bench"] == "swim3d_torque_ratio"}):
+        ratios = [r["ratio"] for r in rows if r["bench"] == "swim3d_torque_ratio" and r["wave"] == wave]
+        peer = [r for r in rows if r["bench"] == "mujoco_rollout_3d_60s" and r["wave"] == wave]
+        speedups = [r["speedup_symfish_vs_mujoco"] for r in peer if "speedup_symfish_vs_mujoco" in r]
+        emit(
+            bench="swim3d_processes",
+            model="paper_fish_3d",
+            wave=wave,
+            processes=n,
+            ratios=ratios,
+            median_ratio=round(float(np.median(ratios)), 3),
+            target_ratio=1.2,
+            speedups=speedups,
+            median_speedup=round(float(np.median(speedups)), 2) if speedups else None,
+            target_speedup=10.0 if wave == "helical" else 5.0,
+        )
+
+
 if __name__ == "__main__":
     if {"-h", "--help"} & set(sys.argv):
         print(__doc__)
@@ -446,6 +480,10 @@ if __name__ == "__main__":
         sys.exit(0)
     if "--layout" in sys.argv:
         bench_layout()
+        sys.exit(0)
+    if ("--3d" in sys.argv or "--helical" in sys.argv) and "--processes" in sys.argv:
+        at = sys.argv.index("--processes")
+        bench_processes(int(sys.argv[at + 1]), sys.argv[1:at] + sys.argv[at + 2 :])
         sys.exit(0)
     if "--3d" in sys.argv or "--helical" in sys.argv:
         if "--helical" not in sys.argv:
