@@ -13,6 +13,7 @@ import pytest
 
 from symfish.compile.batch import BatchedFunction
 from symfish.compile.build import build_dynamics
+from symfish.compile.cache import host_cpu_field
 from symfish.compile.rnea import build_rnea
 from symfish.compile.simd import SIMD_FLAGS, UnsupportedOperation, simd_source, vector_width
 from symfish.infra.errors import CompileError
@@ -218,4 +219,5 @@ def test_the_vector_width_is_512_bits_only_on_amd_cpus_with_avx512() -> None:
     assert vector_width(amd, "fpu avx512fp16") == 256  # a flag that only starts with avx512f
     assert vector_width(intel, "fpu sse2 avx2 avx512f avx512dq") == 256
     assert vector_width("", "") == 256
-    assert sum(f.startswith("-mprefer-vector-width=") for f in SIMD_FLAGS) == 1
+    host = vector_width(host_cpu_field("vendor_id"), host_cpu_field("flags"))
+    assert [f for f in SIMD_FLAGS if f.startswith("-mprefer-vector-width=")] == [f"-mprefer-vector-width={host}"]
