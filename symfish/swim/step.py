@@ -82,6 +82,7 @@ import numpy as np
 
 from symfish.compile.rebuild import Instruction, rebuild
 from symfish.infra.errors import BadValue, SimulationError
+from symfish.swim.paired_terms import paired_terms
 from symfish.swim.pilot import pilot_error, rosw_pilot_error
 from symfish.swim.rosw import build_rosw_step, rosw_amplification, servo_jacobian
 from symfish.swim.stage_trig import AngleAddition, angle_addition
@@ -155,7 +156,9 @@ def build_step(system: SwimSystem, h: float, method: str = "rk4") -> ca.Function
         raise SimulationError(f"no fixed step for method {method!r}; the fixed steps are 'rk4' and 'rosw'")
     split, nx = time_split(system), system.n_x
     xa, p = ca.SX.sym("x", nx + split.terms.size1_out(0)), ca.SX.sym("p", system.n_p)
-    xp = rk4_body(system, h)(xa, p, split.terms(xa[0] + h / 2, p), split.terms(xa[0] + h, p))
+    pair = _paired_terms(system, h)
+    T2, T4 = pair(xa[0], p) if pair is not None else (split.terms(xa[0] + h / 2, p), split.terms(xa[0] + h, p))
+    xp = rk4_body(system, h)(xa, p, T2, T4)
     return ca.Function("rk4_step", [xa, p], [ca.cse(xp)], ["x", "p"], ["xp"])
 
 
@@ -235,6 +238,14 @@ def _atan_of_ratio(fn: ca.Function) -> ca.Function:
 
     rebuilt = rebuild(fn, rule)
     return fn if rebuilt is None else ca.Function(fn.name(), *rebuilt, fn.name_in(), fn.name_out())
+
+
+def _paired_terms(system: SwimSystem, h: float) -> ca.Function | None:
+    """:func:`~symfish.swim.paired_terms.paired_terms` of the system's time split for a step ``h`` (s), built once."""
+    key = ("paired terms", float(h))
+    if key not in system.integrators:
+        system.integrators[key] = paired_terms(time_split(system).terms, h)
+    return system.integrators[key]
 
 
 def _angle_addition(system: SwimSystem) -> AngleAddition | None:
