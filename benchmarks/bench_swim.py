@@ -5,7 +5,7 @@ minimum over repeats (the 2 cores are shared), compile times are measured
 with a fresh ``SYMFISH_CACHE`` so they are cold.
 
 * ``swim_60s`` — 60 s of the paper fish and of ``fish_4link`` at a 1 ms
-  bound (both get RK4 at 1 ms from :func:`symfish.swim.step.choose_step`,
+  bound (both get RK4 at 1 ms from :func:`symfish.swim.step_choice.choose_step`,
   60 000 steps), Lighthill-quadratic gait at 1.1 Hz, 0.1 L tail amplitude,
   outputs at 100 Hz, rolled out in 2000-sample chunks; ``prescribed`` joints
   and ``torque`` (servo-driven) modes; ``choose_s`` the one-off step choice
@@ -78,7 +78,7 @@ from symfish.swim.fish import SwimWave, build_fish, wave_params  # noqa: E402
 from symfish.swim.motion import chord_joint_motion, ramped, wave_joint_motion  # noqa: E402
 from symfish.swim.simulate import CHUNK_SAMPLES, build_integrator, simulate  # noqa: E402
 from symfish.swim.spec import SwimSpec  # noqa: E402
-from symfish.swim.step import choose_step  # noqa: E402
+from symfish.swim.step_choice import choose_step  # noqa: E402
 from symfish.waves import wave_for  # noqa: E402
 
 #: MuJoCo rollouts per peer row, each followed by 3 of our swims (:func:`peer_interleaved`)

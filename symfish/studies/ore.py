@@ -17,7 +17,7 @@ cells swim as the SIMD lanes of one compiled kernel (:mod:`symfish.studies.ore_c
 and the chunks run on an :mod:`symfish.infra.executor` (local processes by default, or
 Dask distributed). ``dt_s`` bounds the step: :func:`sweep_steps` picks, from the model,
 one per band of frequency × wavelength (:data:`STEP_BANDS`): the step
-:func:`~symfish.swim.step.choose_step` takes at the band's highest frequency and shortest
+:func:`~symfish.swim.step_choice.choose_step` takes at the band's highest frequency and shortest
 wave (and the first band's also at the grid's lowest frequency) — RK4 at its largest stable
 step that passes its accuracy pilot (:func:`~symfish.swim.pilot.pilot_error`), or ROS34PW2
 where RK4's is set by the stiffness (its pilot's step: 10 ms for the paper fish;
@@ -50,7 +50,7 @@ from symfish.swim import metrics as M
 from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.integrator import build_lane_swim, lane_swim_missing, lane_swims_built
 from symfish.swim.simulate import sample_count
-from symfish.swim.step import StepChoice, choose_step
+from symfish.swim.step_choice import StepChoice, choose_step
 from symfish.waves import FREQUENCY, WAVE_NUMBER, get_family
 
 __all__ = [
@@ -106,7 +106,7 @@ def sweep_params(spec: SweepSpec, f_hz: np.ndarray, wavelength_L: np.ndarray) ->
 
 
 #: the grid is cut into bands of frequency × wavelength (contiguous, about equal in count), each
-#: with a step of its own: the step :func:`~symfish.swim.step.choose_step` picks at the band's
+#: with a step of its own: the step :func:`~symfish.swim.step_choice.choose_step` picks at the band's
 #: most demanding corner, its highest beat and shortest wave (the ROS34PW2 pilot's step shrinks
 #: as the beat rises and the wave shortens: ``fish_4link`` 10 → 19 steps per 0.1 s sample from
 #: 0.06 to 2.8 Hz at λ = 0.8 L and 14 at 2.8 Hz, 1.15 L; the 4-joint test fish 10 → 26 at 0.8 L,

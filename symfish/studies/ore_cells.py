@@ -35,7 +35,7 @@ from symfish.swim.servo import ServoModel
 from symfish.swim.settle import simulate_until_steady, swim_steady
 from symfish.swim.simulate import build_integrator
 from symfish.swim.steady import Steady, steady_states
-from symfish.swim.step import StepChoice
+from symfish.swim.step_choice import StepChoice
 
 __all__ = ["sweep_chunk", "chunk_swim", "cautious_step", "round_s"]
 

@@ -16,7 +16,7 @@ closest approach. Each swim is rolled out in 2 s chunks and stops at arrival;
 its samples (100 Hz) are kept for the table, the NetCDF file and the animation,
 so memory is bounded by ``MAX_TIME_S`` (≈ 25 MB per family at most); energy is
 the servo work integrated at the simulation rate. The step is chosen from the model
-(:func:`symfish.swim.step.choose_step`), ``dt_s`` bounding it; a swim that
+(:func:`symfish.swim.step_choice.choose_step`), ``dt_s`` bounding it; a swim that
 still fails raises :class:`~symfish.infra.errors.SimulationError` naming the
 family, the time and the state.
 

@@ -5,7 +5,7 @@ Pipeline: :func:`~symfish.swim.fish.build_fish` (model + wave family → a
 :func:`~symfish.swim.compose.compose_swim` into a :class:`~symfish.swim.swimmer.SwimSystem`,
 the ODE with :mod:`symfish.water.hydro` forces) → :func:`~symfish.swim.simulate.simulate`
 (compiled RK4 + ``mapaccum`` at a step chosen from the model,
-:mod:`~symfish.swim.step`; CVODES for a stiff fish) → :mod:`~symfish.swim.metrics`.
+:mod:`~symfish.swim.step_choice`; CVODES for a stiff fish) → :mod:`~symfish.swim.metrics`.
 The studies built on it (one swim, point to point, operating-region maps) are
 :mod:`symfish.studies`; their names are still exported here until symfish 0.3,
 with a warning on first use.

@@ -58,6 +58,6 @@ class SweepSpec:
     dt_s: float = 0.01
     output_dt_s: float = 0.1
     chunk: int = 50
-    #: ``"auto"``: the step from the model (:func:`symfish.swim.step.choose_step`); ``"rk4"``: never
+    #: ``"auto"``: the step from the model (:func:`symfish.swim.step_choice.choose_step`); ``"rk4"``: never
     #: the Rosenbrock-W step
     method: str = "auto"

@@ -1,8 +1,8 @@
 """The accuracy pilot of a fixed-step swim: the step against a quarter of it, from rest.
 
-:func:`symfish.swim.step.choose_step` holds a ROS34PW2 step, and an RK4 step above
+:func:`symfish.swim.step_choice.choose_step` holds a ROS34PW2 step, and an RK4 step above
 ``RK4_PILOT_HL``, to this pilot (the reasons, and what it replaced, are in
-:mod:`symfish.swim.step`'s docstring): the method swims from rest over the ramp and
+:mod:`symfish.swim.step_choice`'s docstring): the method swims from rest over the ramp and
 ``ROSW_PILOT_S`` more (uncompiled) at the step and at a quarter of it, and the two must end with
 centres of mass within ``ROSW_TOL_DISTANCE`` of the distance swum (plus ``ROSW_ATOL_L`` body
 lengths) and servo works within ``ROSW_TOL_WORK``.

@@ -13,7 +13,7 @@ drive saturates but back-EMF), ``W`` maps ``(δq, δq̇)`` to
 ``(δq̇, −M_v⁻¹ E (k_q δq_j + k_v δq̇_j))`` (``E`` the joint rows; time,
 base positions and controller states have zero rows). That is the
 stiff part of a light link on a strongly damped servo (``−k_v/I``: the
-stiffest eigenvalue of :mod:`symfish.swim.step`'s linearisation), so the
+stiffest eigenvalue of :mod:`symfish.swim.step_choice`'s linearisation), so the
 step is not bounded by it. Eliminating ``δq`` the stage system is one SPD solve
 of ``M_v + hγ K_v + (hγ)² K_q`` (factorised once per step, LDLᵀ) per stage.
 
@@ -68,7 +68,7 @@ def build_rosw_step(system: SwimSystem, h: float) -> ca.Function:
 
 def rosw_pilot_step(system: SwimSystem) -> ca.Function:
     """``step(x, p, h) → (x_next, P)``: :func:`build_rosw_step` with the step ``h`` an input (the
-    step's accuracy check in :func:`symfish.swim.step.choose_step` runs it at several steps,
+    step's accuracy check in :func:`symfish.swim.step_choice.choose_step` runs it at several steps,
     uncompiled); built once per system."""
     key = ("rosw pilot",)
     if key not in system.integrators:

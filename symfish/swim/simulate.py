@@ -1,7 +1,7 @@
 """Run a swim: the step chosen from the model, the rollout in checked chunks, the result.
 
 :func:`simulate` runs one swim: the step is chosen from the model
-(:func:`symfish.swim.step.choose_step`; ``dt_s`` is an upper bound; a fish
+(:func:`symfish.swim.step_choice.choose_step`; ``dt_s`` is an upper bound; a fish
 too stiff for RK4 is integrated by CVODES, :func:`symfish.swim.integrator.cvodes_chunk`), the
 rollout runs in chunks of at most ``CHUNK_SAMPLES`` samples of the compiled swim
 (:func:`symfish.swim.integrator.build_integrator`), checked as they
@@ -27,7 +27,7 @@ from symfish.swim.result import truncate_at_target as truncate_at_target
 from symfish.swim.samples import MAX_SAMPLES as MAX_SAMPLES
 from symfish.swim.samples import PITCH_LIMIT_RAD as PITCH_LIMIT_RAD
 from symfish.swim.samples import check_samples, result_from_outputs, result_from_samples, sample_count
-from symfish.swim.step import RK4_FLOOR_S, RK4_FLOOR_VM_S, StepChoice, choose_step
+from symfish.swim.step_choice import RK4_FLOOR_S, RK4_FLOOR_VM_S, StepChoice, choose_step
 from symfish.swim.swimmer import SwimSystem
 
 #: what this module defines; the names it had before the split (``SwimResult``,

@@ -48,7 +48,7 @@ class SwimSpec:
     * ``lean``: planar base, prescribed joints only: the base rows by one Newton–Euler pass
       (:mod:`symfish.swim.lean`), the same ODE to rounding;
     * ``family``, ``ramp_s`` (s) and ``frequency_index`` (the tail-beat frequency's position in
-      ``p_wave``) tell the step chooser where a beat is (:mod:`symfish.swim.step`).
+      ``p_wave``) tell the step chooser where a beat is (:mod:`symfish.swim.step_choice`).
 
     The base, planar ``(x, y, ψ)`` or 6-DOF, is the model's (:attr:`base`).
     """

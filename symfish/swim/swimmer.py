@@ -55,7 +55,7 @@ class SwimSystem:
     swims built by :func:`symfish.swim.simulate.build_integrator`. ``family``
     (the wave family simulated), ``ramp_s`` (its smooth start, s),
     ``body_length_m`` and ``frequency_index`` (the position of the tail-beat
-    frequency in ``p``, if any) tell :func:`symfish.swim.step.choose_step`
+    frequency in ``p``, if any) tell :func:`symfish.swim.step_choice.choose_step`
     where a beat is; ``functions`` also holds ``power`` (servo power, W) and
     ``probe`` (a state on the gait at time t, swimming at a given speed), and
     for a prescribed 6-DOF swim without a controller ``time_terms(t, p) → T``

@@ -19,7 +19,7 @@ from symfish.swim.samples import check_samples, failing, result_from_outputs, re
 from symfish.swim.servo import ServoModel
 from symfish.swim.settle import swim_steady
 from symfish.swim.steady import Steady, interp_at, steady_state, steady_states
-from symfish.swim.step import StepChoice
+from symfish.swim.step_choice import StepChoice
 
 
 @settings(max_examples=60, deadline=None)

@@ -148,7 +148,7 @@ def test_each_band_of_the_grid_swims_at_its_own_step():
     chosen at its own cell, shorter at the higher beat and the shorter wave; the sweep step is the
     smallest of them; the pilots run on the executor's processes."""
     from symfish.studies import ore
-    from symfish.swim.step import choose_step
+    from symfish.swim.step_choice import choose_step
 
     spec = SweepSpec(model="fish_4link")
     W = ore.sweep_params(spec, np.array([1.6, 2.8]), np.array([0.8, 1.5]))[[0, 2, 1, 3]]  # frequency-major

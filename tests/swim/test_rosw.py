@@ -28,7 +28,7 @@ from symfish.swim.rosw import (
     servo_jacobian,
 )
 from symfish.swim.simulate import simulate
-from symfish.swim.step import _jacobian, choose_step
+from symfish.swim.step_choice import _jacobian, choose_step
 from tests.helpers.fishgen import random_fish
 
 

@@ -21,7 +21,7 @@ from symfish.studies.p2p import MAX_TIME_S, run_p2p
 from symfish.swim.fish import SwimWave, build_fish, wave_params
 from symfish.swim.pilot import pilot_error
 from symfish.swim.simulate import MAX_SAMPLES, simulate
-from symfish.swim.step import RK4_PILOT_HL, choose_step
+from symfish.swim.step_choice import RK4_PILOT_HL, choose_step
 from tests.helpers.fishgen import random_fish
 
 USER_FISH = Path(__file__).parent.parent / "data" / "four_joint_fish.toml"
@@ -54,11 +54,11 @@ def test_rk4_step_is_stable_and_accurate(model, stiffness, edge):
 
 def test_an_rk4_step_that_resolves_the_stiffest_mode_runs_no_pilot(monkeypatch):
     """|hλ| ≤ RK4_PILOT_HL: the step is the bound's, and the pilot is never run (the 1 ms default)."""
-    from symfish.swim import step as step_module
+    from symfish.swim import step_choice
 
     fish = build_fish("fish_4link", "lh-quadratic", mode="torque")
     p = fish.system.params(wave_params(fish.model, SwimWave("lh-quadratic", tail_amplitude_L=0.1)))
-    monkeypatch.setattr(step_module, "pilot_error", lambda *a: pytest.fail("pilot run"))
+    monkeypatch.setattr(step_choice, "pilot_error", lambda *a: pytest.fail("pilot run"))
     c = choose_step(fish.system, p, 1e-3, 0.1, rosw=False)
     assert c.method == "rk4" and c.dt_s == pytest.approx(1e-3) and c.stiffness_per_s * c.dt_s <= RK4_PILOT_HL
 
