@@ -30,6 +30,7 @@ __all__ = [
     "cache_dir",
     "generate_c",
     "build_library",
+    "build_object",
     "load_external",
     "toolchain_key",
     "host_cpu_field",
@@ -131,6 +132,7 @@ def build_library(
     flags: Sequence[str] = DEFAULT_FLAGS,
     prefer: Sequence[str] = (),
     unit_flags: Sequence[Sequence[str]] | None = None,
+    objects: Sequence[Path] = (),
 ) -> Path:
     """Compile ``source`` to a shared library in the cache; reuse it if present.
 
@@ -140,14 +142,18 @@ def build_library(
     under gcc and clang), and linked into one library, so a large build uses
     every core. Generate each unit under a ``CodeGenerator`` name of its own:
     CasADi names a unit's exported helpers after it. ``prefer``: compilers to
-    try before gcc (``$CC`` still wins); flags must suit every one.
+    try before gcc (``$CC`` still wins); flags must suit every one. ``objects``: object
+    files to link in (:func:`build_object`'s, content-named, so their names key the library; libm's
+    linker script brings glibc's libmvec where they call it).
     """
     sources = [source] if isinstance(source, str) else list(source)
     extra = [tuple(f) for f in unit_flags] if unit_flags is not None else [()] * len(sources)
     if len(extra) != len(sources):
         raise CompileError(f"{stem}: {len(extra)} unit flag sets for {len(sources)} units")
     cc = _compiler(prefer)
+    linked = [str(o) for o in objects]
     parts = [*sources, cc, *flags, *_key_parts(cc, flags)] + ([repr(extra)] if any(extra) else [])
+    parts += [Path(o).name for o in objects]
     key = hashlib.sha256("\0".join(parts).encode()).hexdigest()[:20]
     target = cache_dir() / f"{stem}-{key}.so"
     if target.is_file():
@@ -157,7 +163,7 @@ def build_library(
         if len(sources) == 1:
             c_file = Path(tmp) / f"{stem}.c"
             c_file.write_text(sources[0])
-            _run([[cc, *flags, *extra[0], str(c_file), "-o", str(so_tmp), "-lm"]], cc, stem)
+            _run([[cc, *flags, *extra[0], str(c_file), *linked, "-o", str(so_tmp), "-lm"]], cc, stem)
         else:
             units = [Path(tmp) / f"{stem}_{i}.c" for i in range(len(sources))]
             for unit, text in zip(units, sources, strict=True):
@@ -168,8 +174,28 @@ def build_library(
                 for u, own in zip(units, extra, strict=True)
             ]
             _run(compiles, cc, stem)
-            _run([[cc, "-shared", *(str(u.with_suffix(".o")) for u in units), "-o", str(so_tmp), "-lm"]], cc, stem)
+            objs = [*(str(u.with_suffix(".o")) for u in units), *linked]
+            _run([[cc, "-shared", *objs, "-o", str(so_tmp), "-lm"]], cc, stem)
         os.replace(so_tmp, target)
+    return target
+
+
+def build_object(source: str, stem: str, flags: Sequence[str], prefer: Sequence[str] = ()) -> Path:
+    """Compile ``source`` to an object file in the cache (``flags`` without ``-shared``, then
+    ``-c``), named like :func:`build_library`'s libraries by the SHA-256 of its source, flags and
+    toolchain; reuse it if present. For a unit one compiler builds and another links
+    (``build_library(..., objects=...)``)."""
+    cc = _compiler(prefer)
+    compile_flags = [f for f in flags if f != "-shared" and not f.startswith("-Wl,")]
+    key = hashlib.sha256("\0".join([source, cc, *compile_flags, *_key_parts(cc, flags)]).encode()).hexdigest()[:20]
+    target = cache_dir() / f"{stem}-{key}.o"
+    if target.is_file():
+        return target
+    with tempfile.TemporaryDirectory(dir=cache_dir()) as tmp:
+        c_file, o_tmp = Path(tmp) / f"{stem}.c", Path(tmp) / f"{stem}.o"
+        c_file.write_text(source)
+        _run([[cc, *compile_flags, "-c", str(c_file), "-o", str(o_tmp)]], cc, stem)
+        os.replace(o_tmp, target)
     return target
 
 

@@ -41,7 +41,7 @@ from symfish.compile.cache import build_library
 from symfish.compile.simd import ARITHMETIC_BINARY, ARITHMETIC_UNARY, UnsupportedOperation, as_sx
 from symfish.infra.errors import BadValue, CompileError, SimulationError
 
-__all__ = ["LaneRollout", "rollout_source", "LANES", "LANES_FLAGS", "UnsupportedOperation"]
+__all__ = ["LaneRollout", "rollout_source", "lane_loop_source", "LANES", "LANES_FLAGS", "UnsupportedOperation"]
 
 #: lanes are padded to a multiple of this (4 doubles per AVX2 vector; 8 would suit AVX-512,
 #: which :data:`LANES_FLAGS`' 256-bit preference does not use, whatever ``simd_flags()`` choose)
@@ -154,6 +154,23 @@ def _loop(name: str, f: ca.Function, ins: tuple[str, ...], outs: tuple[str, ...]
     )
 
 
+def _declarations(text: str) -> str:
+    """The ``omp declare simd`` declarations of the libm functions ``text`` calls (libmvec's)."""
+    return "".join(
+        "#pragma omp declare simd notinbranch\n" + f"double {name}({', '.join(['double'] * n)});\n"
+        for name, n in _MATH.items()
+        if f"{name}(" in text
+    )
+
+
+def lane_loop_source(name: str, f: ca.Function, ins: tuple[str, ...], outs: tuple[str, ...]) -> tuple[str, str]:
+    """``static void name(IN0, …, OUT0, …, long mp)``: ``f`` (expanded to SX) over lanes
+    ``0 ≤ k < mp`` of (nnz × mp) buffers, as the rollout kernels' own functions, and the head
+    of a unit that holds it (the GCC check, ``SEL``, the libmvec declarations it needs)."""
+    text = _loop(name, as_sx(f), ins, outs)
+    return text, _PREAMBLE + _declarations(text)
+
+
 def rollout_source(
     init: ca.Function, step: ca.Function, out: ca.Function, symbol: str, K: int, N: int, n_xend: int
 ) -> str:
@@ -166,14 +183,9 @@ def rollout_source(
     parts = [_loop("lane_init", init, ("x", "p"), ("s",)), _loop("lane_step", step, ("s", "p"), ("s",))]
     parts.append(_loop("lane_out", out, ("s", "p"), ("y",)))
     text = "\n".join(parts)
-    decl = "".join(
-        "#pragma omp declare simd notinbranch\n" + f"double {name}({', '.join(['double'] * n)});\n"
-        for name, n in _MATH.items()
-        if f"{name}(" in text
-    )
     return (
         _PREAMBLE
-        + decl
+        + _declarations(text)
         + text
         + f"""
 int {symbol}(const double* x0, const double* p, double* y, double* x_end, long m) {{

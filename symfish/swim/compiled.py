@@ -10,6 +10,7 @@ each library once. Failures raise :class:`~symfish.infra.errors.CompileError`.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import casadi as ca
@@ -27,7 +28,9 @@ SWIM_COMPILERS = ("clang",)
 _LOADED: Memo[ca.Function] = Memo("loaded swim libraries", 32)  #: per library path
 
 
-def compile_c(fn: ca.Function) -> tuple[ca.Function, Path]:
-    """The function compiled to C (loaded from the cache when present) and its library path."""
-    library = build_library(generate_c([fn]), fn.name(), SWIM_FLAGS, SWIM_COMPILERS)
+def compile_c(fn: ca.Function, objects: Sequence[Path] = ()) -> tuple[ca.Function, Path]:
+    """The function compiled to C (loaded from the cache when present) and its library path;
+    ``objects``: the object files of the external Functions it calls
+    (:class:`symfish.compile.time_lanes.TimeLanes`), linked in."""
+    library = build_library(generate_c([fn]), fn.name(), SWIM_FLAGS, SWIM_COMPILERS, objects=objects)
     return _LOADED.get(str(library), lambda: load_external([fn.name()], library)[fn.name()]), library

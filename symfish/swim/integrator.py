@@ -35,14 +35,16 @@ import math
 import casadi as ca
 
 from symfish.compile.lanes import LaneRollout, UnsupportedOperation
+from symfish.compile.time_lanes import TimeLanes, time_lanes
 from symfish.infra.errors import CompileError
 from symfish.swim.compiled import compile_c
 from symfish.swim.steady_terms import SteadyTerms, steady_terms
-from symfish.swim.step import ATOL, RTOL, build_step, cached_terms, time_split
+from symfish.swim.step import ATOL, RTOL, build_step, cached_terms, rk4_body, time_split
 from symfish.swim.swimmer import SwimSystem
 
 __all__ = [
     "build_integrator",
+    "sample_lanes",
     "build_lane_swim",
     "lane_swim_missing",
     "lane_swims_built",
@@ -76,12 +78,15 @@ def _integrator(
     out, nx, nT = merged(system.functions["output"]), system.n_x, cached_terms(system, method)
     xm, pm = ca.MX.sym("x", nx + nT + 1), ca.MX.sym("p", system.n_p)
 
-    def sample(acc: ca.Function) -> ca.Function:  # K steps, then the outputs
-        x_k = acc.mapaccum("steps", K)(xm, ca.repmat(pm, 1, K))[:, -1]
+    def sample(acc: ca.Function, *terms: ca.MX) -> ca.Function:  # K steps, then the outputs
+        x_k = acc.mapaccum("steps", K)(xm, ca.repmat(pm, 1, K), *terms)[:, -1]
         return ca.Function("chunk", [xm, pm], [x_k, ca.vertcat(out(x_k[:nx], pm), x_k[-1])])
 
-    steady = _steady(system) if method == "rk4" and nT else None
-    if steady is None:
+    lanes = sample_lanes(system, dt_s, K) if compiled and method == "rk4" and nT else None
+    steady = _steady(system) if method == "rk4" and nT and lanes is None else None
+    if lanes is not None:  # the sample's time terms at its 2K stage times in one SIMD call
+        chunk = sample(_step_work(system, dt_s, method, calls=True, given_terms=True), *lanes.function(xm[0], pm))
+    elif steady is None:
         chunk = sample(_step_work(system, dt_s, method, calls=True))
     elif not math.isfinite(steady.t_from_s):  # the rebuilt terms hold at every time: no plain step
         chunk = sample(_step_work(system, dt_s, method, steady, calls=True))
@@ -104,22 +109,54 @@ def _integrator(
             ["x0", "p"],
             ["y", "x_end"],
         )
-    return compile_c(swim)[0] if compiled else swim
+    return compile_c(swim, (lanes.object,) if lanes is not None else ())[0] if compiled else swim
 
 
 def _step_work(
-    system: SwimSystem, dt_s: float, method: str, steady: SteadyTerms | None = None, calls: bool = False
+    system: SwimSystem,
+    dt_s: float,
+    method: str,
+    steady: SteadyTerms | None = None,
+    calls: bool = False,
+    given_terms: bool = False,
 ) -> ca.Function:
     """``step_work(xw, p) → xw'``: one step on ``xw = (x, time terms, servo work)``, the work
     summed as ``h · max(P, 0)`` at the step's start; with ``steady`` (:func:`_steady`'s, of an RK4
     swim) the RK4 step whose time terms are those (valid from their ``t_from_s`` on: the caller picks
     the step). ``calls``: an RK4 step's stages, and the steady terms at its two times, as calls
     where :func:`~symfish.swim.step.stage_calls` (:func:`~symfish.swim.step.rk4_body`; the lane
-    kernels, which emit none, take the default)."""
+    kernels, which emit none, take the default). ``given_terms``: the RK4 step
+    ``step_work(xw, p, T2, T4) → xw'`` with its time terms at ``t + h/2`` and ``t + h`` as inputs
+    (:func:`sample_lanes`')."""
     nx, nT, h = system.n_x, cached_terms(system, method), float(dt_s)
     xw, p = ca.SX.sym("xw", nx + nT + 1), ca.SX.sym("p", system.n_p)  # state, time terms, work
-    xp = build_step(system, h, method, calls, steady.terms if steady is not None else None)(xw[: nx + nT], p)
-    return ca.Function("step_work", [xw, p], [ca.vertcat(xp[: nx + nT], xw[-1] + h * ca.fmax(xp[-1], 0))])
+    if given_terms:
+        T2, T4 = ca.SX.sym("T2", nT), ca.SX.sym("T4", nT)
+        ins, xp = [xw, p, T2, T4], rk4_body(system, h, calls)(xw[: nx + nT], p, T2, T4)
+    else:
+        ins, xp = (
+            [xw, p],
+            build_step(system, h, method, calls, steady.terms if steady is not None else None)(xw[: nx + nT], p),
+        )
+    return ca.Function("step_work", ins, [ca.vertcat(xp[: nx + nT], xw[-1] + h * ca.fmax(xp[-1], 0))])
+
+
+def sample_lanes(system: SwimSystem, dt_s: float, K: int) -> TimeLanes | None:
+    """The time terms of an RK4 swim's sample of ``K`` steps of ``dt_s`` (s) at its ``2K`` stage
+    times, ``t + (i + ½) h`` and ``t + (i + 1) h`` for step ``i`` from the sample's start ``t``, as
+    one SIMD call (:func:`symfish.compile.time_lanes.time_lanes` of the system's time split:
+    ``(T_half (n_T × K), T_full (n_T × K))``), built once per system; None where it cannot be
+    built (no GCC, an operation the lanes cannot emit): then the steps compute their own."""
+    h = float(dt_s)
+
+    def build() -> TimeLanes | None:
+        offsets = ([h * (i + 0.5) for i in range(K)], [h * (i + 1) for i in range(K)])
+        try:
+            return time_lanes(time_split(system).terms, offsets, "swim_sample_terms")
+        except (UnsupportedOperation, CompileError):
+            return None
+
+    return system.built(("sample lanes", h, int(K)), build)
 
 
 def _steady(system: SwimSystem) -> SteadyTerms | None:
