@@ -26,6 +26,14 @@ is the plain step's over the ramp, sample for sample, and the same swim to round
 Where one stage is large (:func:`~symfish.swim.step.stage_calls`: the 6-DOF fish), the step
 calls one stage Function four times and its steady terms one Function twice rather than
 repeating their code: the same values, one copy of each. The lane kernels inline them.
+
+A compiled RK4 swim with time terms takes them, where GCC is installed, from one SIMD call per
+sample (:func:`sample_lanes`: the time split at the sample's ``2K`` stage times, one time per
+lane, glibc's libmvec for its trigonometry), and the sin/cos of its steps' start angles from
+another (:func:`angle_lanes_of`); its steps then take the terms as inputs
+(:func:`~symfish.swim.step.rk4_body`), and neither the steady terms nor the per-sample switch
+are needed. The same swim to rounding (libmvec within 4 ulp of libm). Without GCC the steps
+compute their own, as above.
 """
 
 from __future__ import annotations
@@ -35,16 +43,17 @@ import math
 import casadi as ca
 
 from symfish.compile.lanes import LaneRollout, UnsupportedOperation
-from symfish.compile.time_lanes import TimeLanes, time_lanes
+from symfish.compile.time_lanes import TimeLanes, angle_lanes, time_lanes
 from symfish.infra.errors import CompileError
 from symfish.swim.compiled import compile_c
 from symfish.swim.steady_terms import SteadyTerms, steady_terms
-from symfish.swim.step import ATOL, RTOL, build_step, cached_terms, rk4_body, time_split
+from symfish.swim.step import ATOL, RTOL, build_step, cached_terms, rk4_body, time_split, turned_angles
 from symfish.swim.swimmer import SwimSystem
 
 __all__ = [
     "build_integrator",
     "sample_lanes",
+    "angle_lanes_of",
     "build_lane_swim",
     "lane_swim_missing",
     "lane_swims_built",
@@ -84,8 +93,10 @@ def _integrator(
 
     lanes = sample_lanes(system, dt_s, K) if compiled and method == "rk4" and nT else None
     steady = _steady(system) if method == "rk4" and nT and lanes is None else None
+    trig = angle_lanes_of(system) if lanes is not None else None
     if lanes is not None:  # the sample's time terms at its 2K stage times in one SIMD call
-        chunk = sample(_step_work(system, dt_s, method, calls=True, given_terms=True), *lanes.function(xm[0], pm))
+        work = _step_work(system, dt_s, method, calls=True, given_terms=True, trig=trig)
+        chunk = sample(work, *lanes.function(xm[0], pm))
     elif steady is None:
         chunk = sample(_step_work(system, dt_s, method, calls=True))
     elif not math.isfinite(steady.t_from_s):  # the rebuilt terms hold at every time: no plain step
@@ -109,7 +120,8 @@ def _integrator(
             ["x0", "p"],
             ["y", "x_end"],
         )
-    return compile_c(swim, (lanes.object,) if lanes is not None else ())[0] if compiled else swim
+    objects = [lane.object for lane in (lanes, trig) if lane is not None]
+    return compile_c(swim, objects)[0] if compiled else swim
 
 
 def _step_work(
@@ -119,6 +131,7 @@ def _step_work(
     steady: SteadyTerms | None = None,
     calls: bool = False,
     given_terms: bool = False,
+    trig: TimeLanes | None = None,
 ) -> ca.Function:
     """``step_work(xw, p) → xw'``: one step on ``xw = (x, time terms, servo work)``, the work
     summed as ``h · max(P, 0)`` at the step's start; with ``steady`` (:func:`_steady`'s, of an RK4
@@ -127,18 +140,35 @@ def _step_work(
     where :func:`~symfish.swim.step.stage_calls` (:func:`~symfish.swim.step.rk4_body`; the lane
     kernels, which emit none, take the default). ``given_terms``: the RK4 step
     ``step_work(xw, p, T2, T4) → xw'`` with its time terms at ``t + h/2`` and ``t + h`` as inputs
-    (:func:`sample_lanes`')."""
+    (:func:`sample_lanes`'), and ``trig`` (:func:`angle_lanes_of`) the sin/cos of its start's angles."""
     nx, nT, h = system.n_x, cached_terms(system, method), float(dt_s)
     xw, p = ca.SX.sym("xw", nx + nT + 1), ca.SX.sym("p", system.n_p)  # state, time terms, work
     if given_terms:
         T2, T4 = ca.SX.sym("T2", nT), ca.SX.sym("T4", nT)
-        ins, xp = [xw, p, T2, T4], rk4_body(system, h, calls)(xw[: nx + nT], p, T2, T4)
+        body = rk4_body(system, h, calls, trig.function if trig is not None else None)
+        ins, xp = [xw, p, T2, T4], body(xw[: nx + nT], p, T2, T4)
     else:
         ins, xp = (
             [xw, p],
             build_step(system, h, method, calls, steady.terms if steady is not None else None)(xw[: nx + nT], p),
         )
     return ca.Function("step_work", ins, [ca.vertcat(xp[: nx + nT], xw[-1] + h * ca.fmax(xp[-1], 0))])
+
+
+def angle_lanes_of(system: SwimSystem) -> TimeLanes | None:
+    """The sin and cos of the angles an RK4 step of ``system`` takes at its start
+    (:func:`~symfish.swim.step.turned_angles`) as one SIMD call
+    (:func:`symfish.compile.time_lanes.angle_lanes`), built once per system; None where it has none
+    or it cannot be built (then the step calls ``sin`` and ``cos``)."""
+
+    def build() -> TimeLanes | None:
+        n = len(turned_angles(system))
+        try:
+            return angle_lanes(n, "swim_angles") if n else None
+        except (UnsupportedOperation, CompileError):
+            return None
+
+    return system.built(("angle lanes",), build)
 
 
 def sample_lanes(system: SwimSystem, dt_s: float, K: int) -> TimeLanes | None:

@@ -37,6 +37,7 @@ __all__ = [
     "build_step",
     "rk4_body",
     "stage_calls",
+    "turned_angles",
     "kept_as_call",
     "built_call",
     "STAGE_CALL_MIN",
@@ -90,7 +91,7 @@ def build_step(
     return ca.Function("rk4_step", [xa, p], [ca.cse(xp)], ["x", "p"], ["xp"])
 
 
-def rk4_body(system: SwimSystem, h: float, calls: bool = False) -> ca.Function:
+def rk4_body(system: SwimSystem, h: float, calls: bool = False, trig: ca.Function | None = None) -> ca.Function:
     """:func:`build_step`'s RK4 step with its time terms at ``t + h/2`` and ``t + h`` as inputs:
     ``rk4_body(xa, p, T2, T4) → (xa_next, P)`` (a caller may compute them another way). Stages 2–4
     take the sin/cos of the state's angles from the start's by angle addition
@@ -102,7 +103,9 @@ def rk4_body(system: SwimSystem, h: float, calls: bool = False) -> ca.Function:
     are then the start's to the bit, but for the sign of a zero), not four copies of the
     right-hand side in one straight line: the same values, one copy of the stage's code instead
     of four (what the swims of :func:`symfish.swim.integrator.build_integrator` take; the lane
-    kernels, which emit no calls, do not)."""
+    kernels, which emit no calls, do not). ``trig``: a Function ``trig(a) → (sin a, cos a)`` of the
+    start's angles (:func:`turned_angles`) that stage 1 calls instead of ``sin`` and ``cos``
+    (:func:`symfish.compile.time_lanes.angle_lanes`: the same values to rounding)."""
     split, nx, calls = time_split(system), system.n_x, calls and stage_calls(system)
     nT = split.terms.size1_out(0)
     xa, p = ca.SX.sym("x", nx + nT), ca.SX.sym("p", system.n_p)
@@ -117,7 +120,7 @@ def rk4_body(system: SwimSystem, h: float, calls: bool = False) -> ca.Function:
         k4 = f(x + h * k3, p, T4)[0]
     else:
         a = list(turn.angles)
-        s, c = ca.sin(x[a]), ca.cos(x[a])  # stage 1's own (one sincos each once merged)
+        s, c = trig(x[a]) if trig is not None else (ca.sin(x[a]), ca.cos(x[a]))  # stage 1's own
         g = built_call(system, "turned stage", turn.turned) if calls else turn.turned
         k1, power = g(x, p, T1, s, c, ca.SX.zeros(len(a))) if calls else split.rhs(x, p, T1)
         k2 = g(x + h / 2 * k1, p, T2, s, c, h / 2 * k1[a])[0]
@@ -125,6 +128,13 @@ def rk4_body(system: SwimSystem, h: float, calls: bool = False) -> ca.Function:
         k4 = g(x + h * k3, p, T4, s, c, h * k3[a])[0]
     xn = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
     return ca.Function("rk4_body", [xa, p, T2, T4], [ca.cse(ca.vertcat(xn, T4, power))], ["x", "p", "T2", "T4"], ["xp"])
+
+
+def turned_angles(system: SwimSystem) -> tuple[int, ...]:
+    """The entries of ``system``'s state whose sin/cos its right-hand side takes (none: ``()``):
+    an RK4 step takes them once, at its start (:func:`rk4_body`)."""
+    turn = _angle_addition(system)
+    return () if turn is None else turn.angles
 
 
 def stage_calls(system: SwimSystem) -> bool:
