@@ -25,6 +25,10 @@ with a fresh ``SYMFISH_CACHE`` so they are cold.
   ``rollout`` of the same fish on a free joint with the same joint motion;
   ``wave="hand"`` that wave, ``wave="helical"`` the registered right-handed
   ``helical`` family through the swims' chord fit (every joint moves);
+  the peer's row also has ``speedup_torque_vs_mujoco``: the torque (servo-driven) swim's best
+  of 3 after each MuJoCo run against the same peer (MuJoCo drives the joints through position
+  actuators, as servos); the benchmarks page proposes ≥ 10/1.2 = 8.3× on the helical wave in
+  place of the ratio's floor;
 * ``swim3d_torque_ratio`` — the same two swims' torque / prescribed ratio by thread CPU
   time, best of 9 alternated in one process (:func:`torque_ratio`); issue 22's floor ≤ 1.2;
 * ``ore`` — 25×25 and 50×50 grids (TBF 0–2.8 Hz × λ 1.2–2.2 L) of 10 s
@@ -98,16 +102,21 @@ def best(fn, repeats: int) -> float:
     return min(times)
 
 
-def peer_interleaved(peer, system, p: np.ndarray, ours_s: float, rounds: int = PEER_ROUNDS) -> tuple[list, float]:
+def peer_interleaved(
+    peer, system, p: np.ndarray, ours_s: float, rounds: int = PEER_ROUNDS, also=None
+) -> tuple[list, float, float | None]:
     """``rounds`` runs of ``peer()`` (a MuJoCo rollout), each followed by the best of 3 of our
     60 s swim of ``system``: both see the same spells of this shared machine (the cores' speed
     drifts by up to 1.5x for seconds at a time, whatever runs), so their ratio does too. The
-    peer's results and our best wall (s), ``ours_s`` (the swim row's own best) included."""
-    runs, ours = [], [ours_s]
+    peer's results and our best wall (s), ``ours_s`` (the swim row's own best) included; with
+    ``also`` (another system), the best of 3 of its swim after each run too, and its best wall."""
+    runs, ours, other = [], [ours_s], []
     for _ in range(rounds):
         runs.append(peer())
         ours.append(best(lambda: simulate(system, p, 60.0), 3))
-    return runs, min(ours)
+        if also is not None:
+            other.append(best(lambda: simulate(also, p, 60.0), 3))
+    return runs, min(ours), (min(other) if other else None)
 
 
 def timed_swim(system, p: np.ndarray, build_s: float) -> tuple[object, float, dict]:  # noqa: ANN001 - a SwimSystem
@@ -171,7 +180,7 @@ def bench_mujoco(symfish_wall: float, system) -> None:  # noqa: ANN001 - a SwimS
     fish = build_fish("paper_fish", "lh-quadratic", mode="prescribed")
     p = wave_params(fish.model, SwimWave("lh-quadratic", f_hz=1.1, tail_amplitude_L=0.1))
     motion = ramped(chord_joint_motion(fish.model, fish.family), 0.5)
-    runs, ours = peer_interleaved(lambda: mujoco_swim(fish.model, motion, p, 60.0), system, p, symfish_wall)
+    runs, ours, _ = peer_interleaved(lambda: mujoco_swim(fish.model, motion, p, 60.0), system, p, symfish_wall)
     wall = min(r.wall_s for r in runs)
     emit(
         bench="mujoco_rollout_60s",
@@ -237,9 +246,14 @@ def bench_swims_3d(wave: str = "hand") -> float:
     except ImportError:
         emit(bench="mujoco_rollout_3d_60s", skipped="mujoco not installed")
         return walls["prescribed"]
-    runs, ours = peer_interleaved(
-        lambda: mujoco_swim(model, motion, p, 60.0, base="6dof"), systems["prescribed"], p, walls["prescribed"]
+    runs, ours, torque = peer_interleaved(
+        lambda: mujoco_swim(model, motion, p, 60.0, base="6dof"),
+        systems["prescribed"],
+        p,
+        walls["prescribed"],
+        also=systems["torque"],
     )
+    torque = min(torque, walls["torque"])
     wall = min(r.wall_s for r in runs)
     emit(
         bench="mujoco_rollout_3d_60s",
@@ -254,6 +268,8 @@ def bench_swims_3d(wave: str = "hand") -> float:
         symfish_wall_s=round(ours, 4),
         speedup_symfish_vs_mujoco=round(wall / ours, 2),
         target_speedup=10.0 if wave == "helical" else 5.0,
+        torque_wall_s=round(torque, 4),
+        speedup_torque_vs_mujoco=round(wall / torque, 2),
     )
     return walls["prescribed"]
 
@@ -457,6 +473,7 @@ def bench_processes(n: int, args: list[str]) -> None:
         ratios = [r["ratio"] for r in rows if r["bench"] == "swim3d_torque_ratio" and r["wave"] == wave]
         peer = [r for r in rows if r["bench"] == "mujoco_rollout_3d_60s" and r["wave"] == wave]
         speedups = [r["speedup_symfish_vs_mujoco"] for r in peer if "speedup_symfish_vs_mujoco" in r]
+        torque = [r["speedup_torque_vs_mujoco"] for r in peer if "speedup_torque_vs_mujoco" in r]
         emit(
             bench="swim3d_processes",
             model="paper_fish_3d",
@@ -468,6 +485,8 @@ def bench_processes(n: int, args: list[str]) -> None:
             speedups=speedups,
             median_speedup=round(float(np.median(speedups)), 2) if speedups else None,
             target_speedup=10.0 if wave == "helical" else 5.0,
+            torque_speedups=torque,
+            median_torque_speedup=round(float(np.median(torque)), 2) if torque else None,
         )
 
 

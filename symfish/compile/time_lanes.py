@@ -81,7 +81,7 @@ def _built(draft: str, name: str) -> TimeLanes:
     symbol = f"{name}_{hashlib.sha256(draft.encode()).hexdigest()[:16]}"
     source, flags = draft.replace(_DRAFT, symbol), simd_flags()
     obj = build_object(source, name, flags, ("gcc",))
-    library = build_library(source, name, flags, ("gcc",))
+    library = build_library("", name, flags, ("gcc",), objects=[obj])  # the object, linked alone
     return TimeLanes(load_external([symbol], library)[symbol], obj)
 
 
