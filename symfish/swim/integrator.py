@@ -144,14 +144,12 @@ def _step_work(
     nx, nT, h = system.n_x, cached_terms(system, method), float(dt_s)
     xw, p = ca.SX.sym("xw", nx + nT + 1), ca.SX.sym("p", system.n_p)  # state, time terms, work
     if given_terms:
-        T2, T4 = ca.SX.sym("T2", nT), ca.SX.sym("T4", nT)
-        body = rk4_body(system, h, calls, trig.function if trig is not None else None)
-        ins, xp = [xw, p, T2, T4], body(xw[: nx + nT], p, T2, T4)
+        T = [ca.SX.sym("T2", nT), ca.SX.sym("T4", nT)]
+        xp = rk4_body(system, h, calls, trig.function if trig is not None else None)(xw[: nx + nT], p, *T)
     else:
-        ins, xp = (
-            [xw, p],
-            build_step(system, h, method, calls, steady.terms if steady is not None else None)(xw[: nx + nT], p),
-        )
+        T = []
+        xp = build_step(system, h, method, calls, steady.terms if steady is not None else None)(xw[: nx + nT], p)
+    ins = [xw, p, *T]
     return ca.Function("step_work", ins, [ca.vertcat(xp[: nx + nT], xw[-1] + h * ca.fmax(xp[-1], 0))])
 
 

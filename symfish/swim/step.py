@@ -104,8 +104,9 @@ def rk4_body(system: SwimSystem, h: float, calls: bool = False, trig: ca.Functio
     right-hand side in one straight line: the same values, one copy of the stage's code instead
     of four (what the swims of :func:`symfish.swim.integrator.build_integrator` take; the lane
     kernels, which emit no calls, do not). ``trig``: a Function ``trig(a) → (sin a, cos a)`` of the
-    start's angles (:func:`turned_angles`) that stage 1 calls instead of ``sin`` and ``cos``
-    (:func:`symfish.compile.time_lanes.angle_lanes`: the same values to rounding)."""
+    start's angles (:func:`turned_angles`) that the step calls instead of ``sin`` and ``cos``
+    (:func:`symfish.compile.time_lanes.angle_lanes`: the same values to rounding); stage 1 is then
+    the angle-added one at a zero turn too."""
     split, nx, calls = time_split(system), system.n_x, calls and stage_calls(system)
     nT = split.terms.size1_out(0)
     xa, p = ca.SX.sym("x", nx + nT), ca.SX.sym("p", system.n_p)
@@ -122,7 +123,8 @@ def rk4_body(system: SwimSystem, h: float, calls: bool = False, trig: ca.Functio
         a = list(turn.angles)
         s, c = trig(x[a]) if trig is not None else (ca.sin(x[a]), ca.cos(x[a]))  # stage 1's own
         g = built_call(system, "turned stage", turn.turned) if calls else turn.turned
-        k1, power = g(x, p, T1, s, c, ca.SX.zeros(len(a))) if calls else split.rhs(x, p, T1)
+        turned_first = calls or trig is not None  # else stage 1's own sin/cos, merged with s and c
+        k1, power = g(x, p, T1, s, c, ca.SX.zeros(len(a))) if turned_first else split.rhs(x, p, T1)
         k2 = g(x + h / 2 * k1, p, T2, s, c, h / 2 * k1[a])[0]
         k3 = g(x + h / 2 * k2, p, T2, s, c, h / 2 * k2[a])[0]
         k4 = g(x + h * k3, p, T4, s, c, h * k3[a])[0]
