@@ -31,6 +31,11 @@ with a fresh ``SYMFISH_CACHE`` so they are cold.
   place of the ratio's floor;
 * ``swim3d_torque_ratio`` — the same two swims' torque / prescribed ratio by thread CPU
   time, best of 9 alternated in one process (:func:`torque_ratio`); issue 22's floor ≤ 1.2;
+  each swim's joint ranges (``prescribed_joint_range_deg``, ``torque_joint_range_deg``). The hand
+  wave holds the tail pitch joint at zero: the prescribed swim folds that constant joint, the torque
+  swim drives it as a servo that the water's loads deflect, so ``wave="hand_pitched"`` adds the
+  ratio of the same wave with that joint beating (``HAND_TAIL_PITCH``, with the tail yaw), where
+  both swims move every joint;
 * ``ore`` — 25×25 and 50×50 grids (TBF 0–2.8 Hz × λ 1.2–2.2 L) of 10 s
   servo-driven swims at a 10 ms step bound (the chosen step is reported:
   ROS34PW2 at 10 ms for the paper fish, 7.1 ms for ``fish_4link``), on the local
@@ -85,6 +90,8 @@ from symfish.swim.spec import SwimSpec  # noqa: E402
 from symfish.swim.step_choice import choose_step  # noqa: E402
 from symfish.waves import wave_for  # noqa: E402
 
+#: the tail pitch joint's beat (rad) of ``swim3d_torque_ratio``'s ``hand_pitched`` row (:func:`motion_3d`)
+HAND_TAIL_PITCH = 0.05
 #: MuJoCo rollouts per peer row, each followed by 3 of our swims (:func:`peer_interleaved`)
 PEER_ROUNDS = 5
 
@@ -196,12 +203,13 @@ def bench_mujoco(symfish_wall: float, system) -> None:  # noqa: ANN001 - a SwimS
     )
 
 
-def motion_3d() -> ca.Function:
+def motion_3d(tail_pitch: float = 0.0) -> ca.Function:
     """paper_fish_3d's joints (head_yaw, body_pitch, tail_yaw, tail_pitch) (rad), ramped over 0.5 s;
-    parameters (yaw amplitude rad, f Hz)."""
+    parameters (yaw amplitude rad, f Hz). ``tail_pitch``: the tail pitch joint's amplitude (rad),
+    beating with the tail yaw; 0 holds it at exactly zero, a constant the prescribed swim folds."""
     t, p = ca.SX.sym("t"), ca.SX.sym("p", 2)
     w = 2 * np.pi * p[1] * t
-    q = ca.vertcat(p[0] * ca.sin(w), 0.1 * ca.sin(w), 1.5 * p[0] * ca.sin(w - 1.2), 0)
+    q = ca.vertcat(p[0] * ca.sin(w), 0.1 * ca.sin(w), 1.5 * p[0] * ca.sin(w - 1.2), tail_pitch * ca.sin(w - 1.2))
     dq = ca.jtimes(q, t, ca.DM(1))
     return ramped(
         ca.Function("joint_motion", [t, p], [q, dq, ca.jtimes(dq, t, ca.DM(1))], ["t", "p"], ["q", "dq", "ddq"]), 0.5
@@ -241,6 +249,12 @@ def bench_swims_3d(wave: str = "hand") -> float:
             pitch_roll_range_deg=[round(float(np.degrees(np.ptp(r.q[:, k]))), 2) for k in (4, 5)],
         )
     torque_ratio(systems, p, wave)
+    if wave == "hand":  # the same wave with its tail pitch joint beating: every joint moves in both swims
+        beat = motion_3d(tail_pitch=HAND_TAIL_PITCH)
+        pitched = {mode: compose_swim(SwimSpec(model, dyn, beat, mode=mode)) for mode in systems}
+        for system in pitched.values():
+            simulate(system, p, 60.0)  # compiled before the timing
+        torque_ratio(pitched, p, "hand_pitched")
     try:
         from symfish.reference.mujoco import mujoco_swim
     except ImportError:
@@ -280,12 +294,14 @@ def torque_ratio(systems: dict, p: np.ndarray, wave: str, repeats: int = 9) -> N
     2 cores are shared: another process's load lengthens wall time, not this thread's CPU, and
     both modes see the same spells); issue 22's floor ≤ 1.2."""
     cpu: dict[str, list[float]] = {mode: [] for mode in systems}
+    ranges: dict[str, list[float]] = {}
     load = os.getloadavg()[0]
     for _ in range(repeats):
         for mode, system in systems.items():
             t0 = time.thread_time()
-            simulate(system, p, 60.0)
+            r = simulate(system, p, 60.0)
             cpu[mode].append(time.thread_time() - t0)
+            ranges[mode] = [round(float(np.degrees(np.ptp(r.q[:, k]))), 3) for k in range(6, r.q.shape[1])]
     low = {mode: min(v) for mode, v in cpu.items()}
     emit(
         bench="swim3d_torque_ratio",
@@ -297,6 +313,8 @@ def torque_ratio(systems: dict, p: np.ndarray, wave: str, repeats: int = 9) -> N
         ratio=round(low["torque"] / low["prescribed"], 3),
         median_ratio=round(float(np.median(cpu["torque"]) / np.median(cpu["prescribed"])), 3),
         target_ratio=1.2,
+        prescribed_joint_range_deg=ranges["prescribed"],
+        torque_joint_range_deg=ranges["torque"],
         load_start=round(load, 2),
         load_end=round(os.getloadavg()[0], 2),
     )
