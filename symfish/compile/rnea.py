@@ -50,7 +50,7 @@ from symfish.compile.spatial_algebra import (
     _to_child,
     _to_parent,
 )
-from symfish.derive.params import entrained_water
+from symfish.derive.params import entrained_water, net_weight
 from symfish.infra.errors import DerivationError
 from symfish.model.fish import FishModel
 
@@ -76,7 +76,7 @@ def model_chain(model: FishModel, water: bool = True) -> tuple[list[DHRow], list
                 tuple(link.centre_m),
                 madd,
                 iadd,
-                g * (link.mass_kg - (rho * link.volume_m3 if water else 0.0)),
+                net_weight(model, i, water),
                 g * rho * link.volume_m3 if water else 0.0,
                 offset if water else (0.0, 0.0, 0.0),
             )

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 
 import symengine as se
 
@@ -17,7 +18,13 @@ from symfish.derive.chain import BodyParameters, ChainParameters, EntrainedWater
 from symfish.model.fish import FishModel
 from symfish.water.lamb import fin_reduction, head_water
 
-__all__ = ["chain_parameters", "added_mass", "entrained_water"]
+__all__ = ["chain_parameters", "added_mass", "entrained_water", "net_weight", "NEUTRAL_RTOL"]
+
+#: a link is neutrally buoyant when its mass and displaced water (ρV, kg) differ by at most this
+#: fraction of the larger: the difference is then rounding (0.07 kg against 1000 kg/m³ × 7e-5 m³
+#: differ by 1.4e-17 kg), and its net weight is exactly 0, so no weight term of that link is left
+#: in c or in a pass (as a DH angle at a multiple of π/2 is exact)
+NEUTRAL_RTOL = 8 * sys.float_info.epsilon
 
 
 def entrained_water(model: FishModel, link_index: int) -> EntrainedWater:
@@ -55,6 +62,18 @@ def entrained_water(model: FishModel, link_index: int) -> EntrainedWater:
     a2, b2 = (sy / 2) ** 2, (sz / 2) ** 2
     ix = water.added_mass_coefficient * math.pi * water.density_kg_m3 * (a2 - b2) ** 2 / 8.0 * link.wetted_m
     return EntrainedWater(my, mz, ix, mz * link.wetted_m**2 / 12.0, my * link.wetted_m**2 / 12.0, False)
+
+
+def net_weight(model: FishModel, link_index: int, water: bool = True) -> float:
+    """A link's weight less its buoyancy (N, along world −z): ``g (m − ρV)``, exactly 0 for a
+    neutrally buoyant link (:data:`NEUTRAL_RTOL`); ``water=False``: ``g m``."""
+    link, g = model.links[link_index], model.water.gravity_m_s2
+    if not water:
+        return g * link.mass_kg
+    displaced = model.water.density_kg_m3 * link.volume_m3
+    if abs(link.mass_kg - displaced) <= NEUTRAL_RTOL * max(link.mass_kg, displaced):
+        return 0.0
+    return g * (link.mass_kg - displaced)
 
 
 def _head_water(model: FishModel) -> EntrainedWater:
@@ -123,7 +142,6 @@ def chain_parameters(model: FishModel, symbolic: bool = False, water: bool = Tru
     bodies = []
     for i, link in enumerate(model.links):
         ixx, iyy, izz, ixy, ixz, iyz = link.inertia_kg_m2
-        weight = g * (link.mass_kg - (rho * link.volume_m3 if water else 0.0))
         inertia = [
             [par(f"Ixx_{i}", ixx), par(f"Ixy_{i}", ixy), par(f"Ixz_{i}", ixz)],
             [None, par(f"Iyy_{i}", iyy), par(f"Iyz_{i}", iyz)],
@@ -143,7 +161,7 @@ def chain_parameters(model: FishModel, symbolic: bool = False, water: bool = Tru
                 centre=se.DenseMatrix(3, 1, [par(f"g{ax}_{i}", v) for ax, v in zip("xyz", link.centre_m, strict=True)]),
                 added_mass=madd,
                 added_inertia=iadd,
-                weight=par(f"w_{i}", weight),
+                weight=par(f"w_{i}", net_weight(model, i, water)),
                 buoyancy=par(f"B_{i}", g * rho * link.volume_m3) if buoyant else se.Integer(0),
                 buoyancy_offset=(
                     se.DenseMatrix(3, 1, [par(f"b{ax}_{i}", v) for ax, v in zip("xyz", offset, strict=True)])

@@ -99,11 +99,12 @@ class Link:
     along the frame's y axis (default ``span_m``: a round section). Added mass
     and normal drag for motion along y use the extent along z, and vice versa.
     Buoyancy ``ρ g V`` acts at ``buoyancy_centre_m`` (frame i; default
-    ``centre_m``, the centre of the part in the water). The water loads act on ``wetted_length_m``
-    of the axis centred on ``centre_m`` (default the whole ``length_m``): a link
-    that is a short plate on a longer hinge spacing (a segmented tail) or a fin
-    behind a gap meets the water only there; the last link's wetted part ends
-    at the tail tip, where the trailing-edge force acts.
+    ``centre_m``, the centre of the part in the water); a link whose mass and ``ρV`` agree to
+    rounding is neutrally buoyant, its net weight exactly 0 (:func:`symfish.derive.params.net_weight`).
+    The water loads act on ``wetted_length_m`` of the axis centred on ``centre_m`` (default the
+    whole ``length_m``): a link that is a short plate on a longer hinge spacing (a segmented tail)
+    or a fin behind a gap meets the water only there; the last link's wetted part ends at the tail
+    tip, where the trailing-edge force acts.
     """
 
     name: str

@@ -9,11 +9,14 @@ Tolerance: 1e-12 relative.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
+from symfish.compile.rnea import model_chain
+from symfish.derive.params import NEUTRAL_RTOL, chain_parameters, net_weight
 from symfish.model import FishModel, load_model
 from tests.helpers.derive import chain_model, compiled, evaluate
 
@@ -63,3 +66,23 @@ def test_weight_and_buoyancy_in_c(water: bool) -> None:
     net = sum(link.mass_kg - (rho * link.volume_m3 if water else 0.0) for link in model.links)
     assert c[2] == pytest.approx(g * net, rel=1e-12)
     assert c[0] == 0.0 and c[1] == 0.0  # horizontal position does not change P
+
+
+def test_a_neutrally_buoyant_link_carries_no_weight() -> None:
+    """paper_fish_3d's links displace their own mass (0.07 kg against 1000 kg/m³ × 7e-5 m³, which
+    differ by rounding): their net weight is exactly 0 in the derivation's and the passes' parameters,
+    so no weight term of theirs is left in c; a real imbalance of 1e-9 keeps ``g (m − ρV)``."""
+    model = load_model("paper_fish_3d")
+    g, rho = model.water.gravity_m_s2, model.water.density_kg_m3
+    rounding = [i for i, link in enumerate(model.links) if link.mass_kg != rho * link.volume_m3]
+    assert rounding  # the bundled file has links whose m and ρV differ in the last bits
+    for i, link in enumerate(model.links):
+        assert abs(link.mass_kg - rho * link.volume_m3) <= NEUTRAL_RTOL * link.mass_kg
+        assert net_weight(model, i) == 0.0
+        assert net_weight(model, i, water=False) == g * link.mass_kg
+    assert all(b.weight == 0 for b in chain_parameters(model).bodies)
+    assert all(b.weight_N == 0.0 for b in model_chain(model)[1])
+    heavier = dataclasses.replace(model.links[1], volume_m3=model.links[1].volume_m3 * (1 - 1e-9))
+    model = dataclasses.replace(model, links=(model.links[0], heavier, *model.links[2:]))
+    assert net_weight(model, 1) == g * (heavier.mass_kg - rho * heavier.volume_m3) > 0.0
+    assert model_chain(model)[1][1].weight_N == net_weight(model, 1)

@@ -1,7 +1,9 @@
 """A swim is described by a SwimSpec, refused whole when it has no meaning, and composed into
 the same ODE as the ``build_swim`` of commit fa957ab.
 
-``tests/data/golden/swim_rhs.npz`` (written by ``swim_rhs_make.py`` beside it, at fa957ab)
+``tests/data/golden/swim_rhs.npz`` (written by ``swim_rhs_make.py`` beside it, at fa957ab;
+``paper_fish_3d``'s variants recorded again at the same inputs when its neutral links' net weight
+became exactly 0: the maker's docstring)
 holds, for each variant of :data:`VARIANTS` (model, joint drive, water, runtime coefficients,
 heading controller, lean path, servo envelope), every Function of the built system at random
 inputs: ``rhs``, ``output``, ``initial``, ``probe``, ``power`` and, where the variant has them,

@@ -3,7 +3,8 @@
 * The generalised forces, the diagnostics and the link-frame wrenches of the
   four bundled models at random states equal those of the hydro.py before
   the terms protocol (commit 547c415; ``tests/data/golden/water_loads.npz``,
-  written by ``water_loads_make.py`` beside it) exactly.
+  written by ``water_loads_make.py`` beside it) exactly (``paper_fish_3d``'s written again when
+  its neutral links' net weight became exactly 0: the maker's docstring).
 * A term added in a test (a constant axial force at the nose) is one class
   and a catalogue entry: the world-frame ``Q`` is ``J_noseᵀ F``, and the
   link-frame wrenches agree with it, without touching the assembly.

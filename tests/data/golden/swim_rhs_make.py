@@ -7,7 +7,14 @@ model (planar ``paper_fish``, 6-DOF ``paper_fish_3d``), the joint drive (prescri
 the water (the model's own, or a caller's Function with 2 Gauss points), runtime coefficients,
 the heading controller, the lean planar Newton–Euler path, the servo envelope. The joint motion
 is a plain travelling sine (:func:`sine_motion`), so the wave stage does not enter.
-Usage: ``python swim_rhs_make.py OUT.npz``.
+Usage: ``python swim_rhs_make.py OUT.npz``; ``python swim_rhs_make.py OUT.npz --only MODEL``
+records that model's variants again at the same random inputs and keeps the rest of ``OUT.npz``.
+
+``paper_fish_3d``'s variants were recorded again so (2026-12-25, stop 39) when a neutrally
+buoyant link's net weight became exactly 0 (:func:`symfish.derive.params.net_weight`): its
+links' rounding residue (1.4e-16 N) had moved those values by up to 1.7e-11 of their largest,
+while the composed swims of that commit, given the residue back, gave fa957ab's records to 5e-15.
+``paper_fish``'s records are fa957ab's.
 """
 
 from __future__ import annotations
@@ -150,9 +157,16 @@ def record(system, rng: np.random.Generator) -> dict[str, np.ndarray]:  # noqa: 
     return {k: np.stack(v) for k, v in rows.items()}
 
 
-def main(path: str) -> None:
-    out, ms = {}, models()
+def main(path: str, only: str | None = None) -> None:
+    """Write ``path``; ``only``: record that model's variants again and keep the rest of ``path``."""
+    ms = models()
+    out = {}
+    if only is not None:
+        with np.load(path) as kept:
+            out = {k: kept[k] for k in kept.files if not k.startswith(f"{only}-")}
     for variant in VARIANTS:
+        if only is not None and variant[0] != only:
+            continue
         system, key = build(variant, ms), tag(variant)
         rng = np.random.default_rng(zlib.crc32(key.encode()))
         out |= {f"{key}/{k}": v for k, v in {**layout(system), **record(system, rng)}.items()}
@@ -160,4 +174,4 @@ def main(path: str) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1], sys.argv[sys.argv.index("--only") + 1] if "--only" in sys.argv else None)

@@ -5,6 +5,12 @@ reproduce. srl_tendon_fish is taken with the [water] table it had then (quadrati
 coefficients, no optional term) and its fin link wetted all along (centre 0.0365 m): its bundled
 file now names the selected term set and the fin plate's wetted length (issue 20).
 Usage: ``python water_loads_make.py OUT.npz``.
+
+Written again on 2026-12-25 (stop 39) when a neutrally buoyant link's net weight became
+exactly 0 (:func:`symfish.derive.params.net_weight`). That rewrite left the three planar models'
+loads bit for bit the same. ``paper_fish_3d``'s moved by rounding, at most 4.4e-16, through its
+derivation's shared expression graph. With the rounding residue of its links' weights given back,
+the code of that commit reproduced the 547c415 file exactly.
 """
 
 import dataclasses
