@@ -71,7 +71,7 @@ def test_weight_and_buoyancy_in_c(water: bool) -> None:
 def test_a_neutrally_buoyant_link_carries_no_weight() -> None:
     """paper_fish_3d's links displace their own mass (0.07 kg against 1000 kg/m³ × 7e-5 m³, which
     differ by rounding): their net weight is exactly 0 in the derivation's and the passes' parameters,
-    so no weight term of theirs is left in c; a real imbalance of 1e-9 keeps ``g (m − ρV)``."""
+    so no pass computes a weight term of theirs; a real imbalance of 1e-9 keeps ``g (m − ρV)``."""
     model = load_model("paper_fish_3d")
     g, rho = model.water.gravity_m_s2, model.water.density_kg_m3
     rounding = [i for i, link in enumerate(model.links) if link.mass_kg != rho * link.volume_m3]
