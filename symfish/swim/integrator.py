@@ -39,6 +39,8 @@ compute their own, as above.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import TypeVar
 
 import casadi as ca
 
@@ -59,6 +61,8 @@ __all__ = [
     "lane_swims_built",
     "cvodes_chunk",
 ]
+
+_Kernel = TypeVar("_Kernel")  #: what :func:`_built_if_buildable` builds
 
 
 def build_integrator(
@@ -159,14 +163,8 @@ def angle_lanes_of(system: SwimSystem) -> TimeLanes | None:
     (:func:`symfish.compile.time_lanes.angle_lanes`), built once per system; None where it has none
     or it cannot be built (then the step calls ``sin`` and ``cos``)."""
 
-    def build() -> TimeLanes | None:
-        n = len(turned_angles(system))
-        try:
-            return angle_lanes(n, "swim_angles") if n else None
-        except (UnsupportedOperation, CompileError):
-            return None
-
-    return system.built(("angle lanes",), build)
+    n = len(turned_angles(system))
+    return _built_if_buildable(system, ("angle lanes",), lambda: angle_lanes(n, "swim_angles") if n else None)
 
 
 def sample_lanes(system: SwimSystem, dt_s: float, K: int) -> TimeLanes | None:
@@ -176,15 +174,26 @@ def sample_lanes(system: SwimSystem, dt_s: float, K: int) -> TimeLanes | None:
     ``(T_half (n_T × K), T_full (n_T × K))``), built once per system; None where it cannot be
     built (no GCC, an operation the lanes cannot emit): then the steps compute their own."""
     h = float(dt_s)
+    offsets = ([h * (i + 0.5) for i in range(K)], [h * (i + 1) for i in range(K)])
 
-    def build() -> TimeLanes | None:
-        offsets = ([h * (i + 0.5) for i in range(K)], [h * (i + 1) for i in range(K)])
+    def build() -> TimeLanes:
+        return time_lanes(time_split(system).terms, offsets, "swim_sample_terms")
+
+    return _built_if_buildable(system, ("sample lanes", h, int(K)), build)
+
+
+def _built_if_buildable(system: SwimSystem, key: tuple, build: Callable[[], _Kernel]) -> _Kernel | None:
+    """``system.built(key, build)``, or None (kept too) where ``build`` cannot emit an operation or
+    its compiler fails (:class:`UnsupportedOperation`, :class:`CompileError`): a SIMD kernel
+    that cannot be built leaves the caller its scalar path."""
+
+    def guarded() -> _Kernel | None:
         try:
-            return time_lanes(time_split(system).terms, offsets, "swim_sample_terms")
+            return build()
         except (UnsupportedOperation, CompileError):
             return None
 
-    return system.built(("sample lanes", h, int(K)), build)
+    return system.built(key, guarded)
 
 
 def _steady(system: SwimSystem) -> SteadyTerms | None:
@@ -204,19 +213,16 @@ def build_lane_swim(
     key = _lanes_key(duration_s, dt_s, output_dt_s, method)
     K, N = key[2], key[3]
 
-    def build() -> LaneRollout | None:
+    def build() -> LaneRollout:
         nx, nT = system.n_x, cached_terms(system, method)
         out = merged(system.functions["output"])
         xw, p, x0 = ca.SX.sym("xw", nx + nT + 1), ca.SX.sym("p", system.n_p), ca.SX.sym("x0", nx)
         terms = [time_split(system).terms(x0[0], p)] if nT else []
         init = ca.Function("lane_init", [x0, p], [ca.vertcat(x0, *terms, 0)])
         sample = ca.Function("lane_out", [xw, p], [ca.vertcat(out(xw[:nx], p), xw[-1])])
-        try:
-            return LaneRollout(init, _step_work(system, dt_s, method), sample, f"swim_{method}", K, N, nx)
-        except (UnsupportedOperation, CompileError):
-            return None
+        return LaneRollout(init, _step_work(system, dt_s, method), sample, f"swim_{method}", K, N, nx)
 
-    return system.built(key, build)
+    return _built_if_buildable(system, key, build)
 
 
 def _lanes_key(duration_s: float, dt_s: float, output_dt_s: float, method: str) -> tuple:
