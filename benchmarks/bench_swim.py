@@ -294,15 +294,18 @@ def torque_ratio(systems: dict, p: np.ndarray, wave: str, repeats: int = 9) -> N
     2 cores are shared: another process's load lengthens wall time, not this thread's CPU, and
     both modes see the same spells); issue 22's floor ≤ 1.2."""
     cpu: dict[str, list[float]] = {mode: [] for mode in systems}
-    ranges: dict[str, list[float]] = {}
+    last = {}
     load = os.getloadavg()[0]
     for _ in range(repeats):
         for mode, system in systems.items():
             t0 = time.thread_time()
-            r = simulate(system, p, 60.0)
+            last[mode] = simulate(system, p, 60.0)
             cpu[mode].append(time.thread_time() - t0)
-            ranges[mode] = [round(float(np.degrees(np.ptp(r.q[:, k]))), 3) for k in range(6, r.q.shape[1])]
     low = {mode: min(v) for mode, v in cpu.items()}
+    ranges = {
+        mode: [round(float(np.degrees(np.ptp(r.q[:, k]))), 3) for k in range(6, r.q.shape[1])]
+        for mode, r in last.items()
+    }
     emit(
         bench="swim3d_torque_ratio",
         model=systems["torque"].model_name,
