@@ -38,7 +38,7 @@ import casadi as ca
 import numpy as np
 
 from symfish.compile.cache import build_library
-from symfish.compile.simd import ARITHMETIC_BINARY, ARITHMETIC_UNARY, UnsupportedOperation, as_sx
+from symfish.compile.simd import ARITHMETIC_BINARY, ARITHMETIC_UNARY, UnsupportedOperation, as_sx, libm_prototypes
 from symfish.infra.errors import BadValue, CompileError, SimulationError
 
 __all__ = ["LaneRollout", "rollout_source", "lane_loop_source", "LANES", "LANES_FLAGS", "UnsupportedOperation"]
@@ -81,10 +81,7 @@ _BINARY = {
     ca.OP_IF_ELSE_ZERO: "SEL({0} != 0.0, {1}, 0.0)",
 }
 #: libm functions the kernels call, all with a SIMD version in glibc's libmvec (atan2 since 2.35)
-_MATH = {
-    **dict.fromkeys(("sin", "cos", "exp", "log", "tanh", "atan", "asin", "acos", "sinh", "cosh", "erf"), 1),
-    **dict.fromkeys(("pow", "atan2"), 2),
-}
+_MATH = frozenset(("sin", "cos", "exp", "log", "tanh", "atan", "asin", "acos", "sinh", "cosh", "erf", "pow", "atan2"))
 
 
 #: ``SEL(c, a, b)``: ``c ? a : b`` without a branch (bit masks), so GCC 12 vectorises a loop
@@ -154,21 +151,12 @@ def _loop(name: str, f: ca.Function, ins: tuple[str, ...], outs: tuple[str, ...]
     )
 
 
-def _declarations(text: str) -> str:
-    """The ``omp declare simd`` declarations of the libm functions ``text`` calls (libmvec's)."""
-    return "".join(
-        "#pragma omp declare simd notinbranch\n" + f"double {name}({', '.join(['double'] * n)});\n"
-        for name, n in _MATH.items()
-        if f"{name}(" in text
-    )
-
-
 def lane_loop_source(name: str, f: ca.Function, ins: tuple[str, ...], outs: tuple[str, ...]) -> tuple[str, str]:
     """``static void name(IN0, …, OUT0, …, long mp)``: ``f`` (expanded to SX) over lanes
     ``0 ≤ k < mp`` of (nnz × mp) buffers, as the rollout kernels' own functions, and the head
     of a unit that holds it (the GCC check, ``SEL``, the libmvec declarations it needs)."""
     text = _loop(name, as_sx(f), ins, outs)
-    return text, _PREAMBLE + _declarations(text)
+    return text, _PREAMBLE + libm_prototypes(text, _MATH)
 
 
 def rollout_source(
@@ -185,7 +173,7 @@ def rollout_source(
     text = "\n".join(parts)
     return (
         _PREAMBLE
-        + _declarations(text)
+        + libm_prototypes(text, _MATH)
         + text
         + f"""
 int {symbol}(const double* x0, const double* p, double* y, double* x_end, long m) {{

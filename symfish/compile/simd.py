@@ -36,13 +36,14 @@ from __future__ import annotations
 import functools
 import math
 import re
+from collections.abc import Collection
 
 import casadi as ca
 
 from symfish.compile.cache import host_cpu_field
 from symfish.compile.threads import driver_source
 
-__all__ = ["simd_source", "as_sx", "vector_width", "simd_flags", "BLOCK", "UnsupportedOperation"]
+__all__ = ["simd_source", "as_sx", "vector_width", "simd_flags", "libm_prototypes", "BLOCK", "UnsupportedOperation"]
 
 
 def vector_width(vendor: str, flags: str) -> int:
@@ -242,31 +243,22 @@ def _body(f: ca.Function, load: str, store: str) -> list[str]:
     return lines
 
 
-def _declarations(body: list[str]) -> str:
-    """Prototypes of the libm functions the body calls (SIMD ones ``omp declare simd``)."""
-    text, out = "\n".join(body), []
-    names = {
-        "sin",
-        "cos",
-        "tan",
-        "exp",
-        "log",
-        "asin",
-        "acos",
-        "atan",
-        "sinh",
-        "cosh",
-        "tanh",
-        "erf",
-        "pow",
-        "atan2",
-        "fmod",
-    }
-    for name in sorted(names):
+#: the libm functions the kernels' C may call, with their number of arguments
+LIBM_ARITY = {
+    **dict.fromkeys(("sin", "cos", "tan", "exp", "log", "asin", "acos", "atan"), 1),
+    **dict.fromkeys(("sinh", "cosh", "tanh", "erf"), 1),
+    **dict.fromkeys(("pow", "atan2", "fmod"), 2),
+}
+
+
+def libm_prototypes(text: str, vector: Collection[str]) -> str:
+    """Prototypes of the :data:`LIBM_ARITY` functions ``text`` calls, in name order; those in
+    ``vector`` declared ``omp declare simd`` (the compiler may then call libmvec's versions)."""
+    out = []
+    for name in sorted(LIBM_ARITY):
         if re.search(rf"\b{name}\(", text):
-            args = "double, double" if name in ("pow", "atan2", "fmod") else "double"
-            simd = "#pragma omp declare simd notinbranch\n" if name in _VECTOR_MATH else ""
-            out.append(f"{simd}double {name}({args});\n")
+            simd = "#pragma omp declare simd notinbranch\n" if name in vector else ""
+            out.append(f"{simd}double {name}({', '.join(['double'] * LIBM_ARITY[name])});\n")
     return "".join(out)
 
 
@@ -289,7 +281,7 @@ def _kernel_source(f: ca.Function, symbol: str, layout: str) -> str:
     probe = _body(f, "i", "o")
     head = (
         "#define _GNU_SOURCE\n"  # the driver's sched_getcpu, pthread_attr_setaffinity_np (before any header)
-        + _declarations(probe)
+        + libm_prototypes("\n".join(probe), _VECTOR_MATH)
         + f"#define BLOCK {BLOCK}\n"
         + (_TRANSPOSE if layout == "rows" else "")
         + f"void {symbol}(const double** in, double** out, long lo, long hi, long n) {{\n"

@@ -15,7 +15,7 @@ from symfish.compile.batch import BatchedFunction
 from symfish.compile.build import build_dynamics
 from symfish.compile.cache import host_cpu_field
 from symfish.compile.rnea import build_rnea
-from symfish.compile.simd import UnsupportedOperation, simd_flags, simd_source, vector_width
+from symfish.compile.simd import UnsupportedOperation, libm_prototypes, simd_flags, simd_source, vector_width
 from symfish.infra.errors import CompileError
 from symfish.model import bundled_models, load_model
 
@@ -109,6 +109,18 @@ def test_structural_zeros_are_written() -> None:
     ins = _inputs(f, 20, seed=2)
     got = batch(*ins, out=[np.full((20, f.nnz_out(0)), np.nan)])
     np.testing.assert_allclose(got[0], _reference(f, ins)[0], rtol=RTOL, atol=0)
+
+
+def test_the_prototypes_name_each_called_function_once_and_mark_only_the_vector_ones() -> None:
+    """The kernels' and the lanes' C heads: a call inside a longer name (``asin(``) declares no
+    ``sin``; a function outside ``vector`` gets a plain prototype; none for a name never called."""
+    text = "w0 = asin(x); w1 = pow(w0, y); w2 = atan2(w1, w0); w3 = asin(w2);"
+    assert libm_prototypes(text, vector={"pow", "sin"}) == (
+        "double asin(double);\n"
+        "double atan2(double, double);\n"
+        "#pragma omp declare simd notinbranch\ndouble pow(double, double);\n"
+    )
+    assert libm_prototypes("w0 = x * y;", vector={"sin"}) == ""
 
 
 def test_bad_layout_and_output_are_clear_errors() -> None:
