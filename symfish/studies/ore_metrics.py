@@ -34,8 +34,13 @@ def drive_saturated(r: SwimResult, sel: np.ndarray, servo: ServoModel) -> bool:
     """True when some servo's drive ``|τ/τ_stall + q̇/ω_noload|`` reaches full (the DC-motor
     envelope of :class:`~symfish.swim.system.ServoModel`) at a selected sample."""
     nb = 3 if r.n_base == 3 else 6
-    u = r.tau[sel] / np.asarray(servo.stall_torque_N_m) + r.dq[sel, nb:] / np.asarray(servo.no_load_speed_rad_s)
-    return bool(np.abs(u).max(initial=0.0) >= SATURATION)
+    return bool(_drives_saturated(r.tau[sel][None], r.dq[sel, nb:][None], servo)[0])
+
+
+def _drives_saturated(tau: np.ndarray, dq_joints: np.ndarray, servo: ServoModel) -> np.ndarray:
+    """:func:`drive_saturated` per swim of (swims, samples, joints) torques (N m) and joint rates (rad/s)."""
+    u = tau / np.asarray(servo.stall_torque_N_m) + dq_joints / np.asarray(servo.no_load_speed_rad_s)
+    return np.abs(u).reshape(len(u), -1).max(axis=1, initial=0.0) >= SATURATION
 
 
 def _status(v: Steady) -> int:
@@ -88,12 +93,8 @@ def swims_metrics(
     ref, tip = com[:, sel, :2], S[:, :, s["tip"]][:, sel, :2]
     d = ref[:, -1] - ref[:, 0]
     moved = np.hypot(d[:, 0], d[:, 1]) > 0
-    e = d[moved] / np.hypot(d[moved, 0], d[moved, 1])[:, None]
-    lateral = np.matmul(tip[moved] - ref[moved], np.stack([-e[:, 1], e[:, 0]], axis=1)[:, :, None])[..., 0]
     excursion = np.zeros(len(S))
-    excursion[moved] = lateral.max(axis=1) - lateral.min(axis=1)
-    u = S[:, :, s["tau"]][:, sel] / np.asarray(servo.stall_torque_N_m)
-    u = u + S[:, :, s["dq"]][:, sel, nb:] / np.asarray(servo.no_load_speed_rad_s)
-    saturated = np.abs(u).reshape(len(S), -1).max(axis=1, initial=0.0) >= SATURATION
+    excursion[moved] = M.tail_excursions(tip[moved], ref[moved])
+    saturated = _drives_saturated(S[:, :, s["tau"]][:, sel], S[:, :, s["dq"]][:, sel, nb:], servo)
     status = [_status(v) for v in vs]
     return np.stack([speed, power, excursion, status, saturated, np.full(len(S), t1)], axis=1)

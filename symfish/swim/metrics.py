@@ -45,6 +45,7 @@ __all__ = [
     "froude_efficiency",
     "lighthill_efficiency",
     "tail_excursion",
+    "tail_excursions",
     "chain_froude_efficiency",
 ]
 
@@ -131,10 +132,19 @@ def tail_excursion(tip_xy: np.ndarray, ref_xy: np.ndarray) -> float:
     the excursion is the range of the tip's offset normal to it.
     """
     tip, ref = _points(tip_xy, "tip_xy"), _points(ref_xy, "ref_xy")
-    e = _direction(ref)
-    n = np.array([-e[1], e[0]])
-    lateral = (tip - ref) @ n
-    return float(lateral.max() - lateral.min())
+    _direction(ref)
+    return float(tail_excursions(tip[None], ref[None])[0])
+
+
+def tail_excursions(tip_xy: np.ndarray, ref_xy: np.ndarray) -> np.ndarray:
+    """:func:`tail_excursion` of many swims at once (m): ``tip_xy`` and ``ref_xy`` of shape
+    (swims, N, 2), each ``ref_xy`` path with a net direction; the same bits per swim as one at a
+    time (element-wise arithmetic, no reduction across swims)."""
+    d = ref_xy[:, -1] - ref_xy[:, 0]
+    e = d / np.hypot(d[:, 0], d[:, 1])[:, None]
+    offset = tip_xy - ref_xy
+    lateral = offset[..., 0] * -e[:, None, 1] + offset[..., 1] * e[:, None, 0]
+    return lateral.max(axis=1) - lateral.min(axis=1)
 
 
 def strouhal(f: float, A: float, U: float) -> float:
