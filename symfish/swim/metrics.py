@@ -132,7 +132,7 @@ def tail_excursion(tip_xy: np.ndarray, ref_xy: np.ndarray) -> float:
     the excursion is the range of the tip's offset normal to it.
     """
     tip, ref = _points(tip_xy, "tip_xy"), _points(ref_xy, "ref_xy")
-    _direction(ref)
+    _direction(ref)  # raises where the path has no net direction
     return float(tail_excursions(tip[None], ref[None])[0])
 
 

@@ -18,6 +18,7 @@ from symfish.swim.metrics import (
     stride_length,
     strouhal,
     tail_excursion,
+    tail_excursions,
 )
 
 
@@ -63,6 +64,24 @@ def test_tail_excursion_about_a_slanted_line():
     ref = np.outer(t, e)
     tip = ref + np.outer(0.02 * np.sin(2 * np.pi * 3 * t), n)
     assert tail_excursion(tip, ref) == pytest.approx(0.04, rel=1e-3)
+
+
+def test_tail_excursions_of_a_stack_are_each_swims_own_bits():
+    """Swims along different lines (one heading back on itself), stacked: each row of
+    ``tail_excursions`` is ``tail_excursion`` of that swim alone, bit for bit; a path that does
+    not move is refused one at a time."""
+    rng = np.random.default_rng(3)
+    t = np.linspace(0, 1, 201)
+    refs, tips = [], []
+    for angle in (0.3, 2.0, -2.9):
+        e = np.array([np.cos(angle), np.sin(angle)])
+        refs.append(np.outer(t, e) + rng.normal(scale=1e-3, size=(len(t), 2)))
+        tips.append(refs[-1] + rng.normal(scale=0.02, size=(len(t), 2)))
+    got = tail_excursions(np.stack(tips), np.stack(refs))
+    assert got.tolist() == [tail_excursion(tip, ref) for tip, ref in zip(tips, refs, strict=True)]
+    assert (got > 0.05).all()  # the range of 201 normal offsets of σ = 0.02 m
+    with pytest.raises(SimulationError, match="no net direction"):
+        tail_excursion(tips[0], np.zeros((len(t), 2)))
 
 
 def test_froude_efficiency_of_a_travelling_wave():
