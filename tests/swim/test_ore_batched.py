@@ -80,6 +80,7 @@ def test_the_swims_measured_at_once_equal_each_measured_alone(seed, measured, fr
     S[:, :, s["com"]] = np.cumsum(rng.normal(0.01, 0.01, (n, N, 2)), axis=1)
     S[:still, :, s["com"]] = S[:still, :1, s["com"]]  # swims that did not move: no excursion
     S[:, :, s["tau"]] *= np.array([0.01, 10.0, 0.01, 10.0, 0.01])[:, None, None]  # two drives saturate
+    S[:, :, s["dq"]] *= 0.1  # joint rates far inside the no-load speed (u's σ ≈ 0.02): the torques decide
     S[:, :, -1] = np.cumsum(rng.uniform(0, 0.1, (n, N)), axis=1)
     t0 = float(S[0, -1, 0]) * frac
     if measured:
