@@ -80,7 +80,8 @@ _BINARY = {
     ca.OP_OR: "SEL(({0} != 0.0) | ({1} != 0.0), 1.0, 0.0)",
     ca.OP_IF_ELSE_ZERO: "SEL({0} != 0.0, {1}, 0.0)",
 }
-#: libm functions the kernels call, all with a SIMD version in glibc's libmvec (atan2 since 2.35)
+#: the libm functions the kernels may call, each declared ``omp declare simd`` (all have a SIMD
+#: version in glibc's libmvec, atan2 since 2.35)
 _MATH = frozenset(("sin", "cos", "exp", "log", "tanh", "atan", "asin", "acos", "sinh", "cosh", "erf", "pow", "atan2"))
 
 

@@ -43,7 +43,16 @@ import casadi as ca
 from symfish.compile.cache import host_cpu_field
 from symfish.compile.threads import driver_source
 
-__all__ = ["simd_source", "as_sx", "vector_width", "simd_flags", "libm_prototypes", "BLOCK", "UnsupportedOperation"]
+__all__ = [
+    "simd_source",
+    "as_sx",
+    "vector_width",
+    "simd_flags",
+    "libm_prototypes",
+    "LIBM_ARITY",
+    "BLOCK",
+    "UnsupportedOperation",
+]
 
 
 def vector_width(vendor: str, flags: str) -> int:
@@ -245,8 +254,7 @@ def _body(f: ca.Function, load: str, store: str) -> list[str]:
 
 #: the libm functions the kernels' C may call, with their number of arguments
 LIBM_ARITY = {
-    **dict.fromkeys(("sin", "cos", "tan", "exp", "log", "asin", "acos", "atan"), 1),
-    **dict.fromkeys(("sinh", "cosh", "tanh", "erf"), 1),
+    **dict.fromkeys(("sin", "cos", "tan", "exp", "log", "asin", "acos", "atan", "sinh", "cosh", "tanh", "erf"), 1),
     **dict.fromkeys(("pow", "atan2", "fmod"), 2),
 }
 

@@ -67,19 +67,22 @@ def test_tail_excursion_about_a_slanted_line():
 
 
 def test_tail_excursions_of_a_stack_are_each_swims_own_bits():
-    """Swims along different lines (one heading back on itself), stacked: each row of
-    ``tail_excursions`` is ``tail_excursion`` of that swim alone, bit for bit; a path that does
-    not move is refused one at a time."""
+    """Swims along three headings (one against the x axis), stacked: each row of
+    ``tail_excursions`` is the range of the tip's offset normal to its line, whatever its offset
+    along the line, and ``tail_excursion`` of that swim alone, bit for bit; a path that does not
+    move is refused."""
     rng = np.random.default_rng(3)
     t = np.linspace(0, 1, 201)
-    refs, tips = [], []
+    refs, tips, want = [], [], []
     for angle in (0.3, 2.0, -2.9):
         e = np.array([np.cos(angle), np.sin(angle)])
-        refs.append(np.outer(t, e) + rng.normal(scale=1e-3, size=(len(t), 2)))
-        tips.append(refs[-1] + rng.normal(scale=0.02, size=(len(t), 2)))
+        normal, along = rng.normal(scale=0.02, size=len(t)), rng.normal(scale=0.05, size=len(t))
+        refs.append(np.outer(t, e))
+        tips.append(refs[-1] + np.outer(normal, [-e[1], e[0]]) + np.outer(along, e))
+        want.append(np.ptp(normal))
     got = tail_excursions(np.stack(tips), np.stack(refs))
+    np.testing.assert_allclose(got, want, rtol=1e-12)
     assert got.tolist() == [tail_excursion(tip, ref) for tip, ref in zip(tips, refs, strict=True)]
-    assert (got > 0.05).all()  # the range of 201 normal offsets of σ = 0.02 m
     with pytest.raises(SimulationError, match="no net direction"):
         tail_excursion(tips[0], np.zeros((len(t), 2)))
 
