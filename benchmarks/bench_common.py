@@ -1,6 +1,8 @@
 """Shared by the benchmarks: the machine line, the n-joint chain, and the floor kernels.
 
-* :func:`machine_info` — nproc, usable cores, CPU model, load and library versions;
+* :func:`machine_info` — nproc, usable cores, CPU model, its widest vector set, load and library
+  versions;
+* :func:`vector_isa` — the host CPU's widest vector instruction set;
 * :func:`chain_model` — the paper fish's geometry generalised to n yaw joints;
 * :func:`trig_floor`, :func:`state_floor` — what any batched inverse dynamics must at
   least evaluate (sin/cos of the angles) or read, evaluate and write (issue 22's floor).
@@ -15,13 +17,23 @@ from pathlib import Path
 
 import casadi as ca
 
+from symfish.compile.cache import host_cpu_field
 from symfish.model import FishModel, load_model, parse_model
 
-__all__ = ["machine_info", "chain_model", "trig_floor", "state_floor"]
+__all__ = ["machine_info", "vector_isa", "chain_model", "trig_floor", "state_floor"]
+
+
+def vector_isa() -> str:
+    """The host CPU's widest x86 vector set ("avx512f", "avx2", "avx", "sse2"), else its machine
+    name. The compiled kernels' speed over their peers depends on it (AVX-512 has 32 vector
+    registers to AVX2's 16, so a long swim step spills fewer values; the benchmarks page), so the
+    benchmarks' machine lines name it."""
+    flags = set(host_cpu_field("flags").split())
+    return next((isa for isa in ("avx512f", "avx2", "avx", "sse2") if isa in flags), platform.machine())
 
 
 def machine_info() -> dict[str, object]:
-    """nproc, usable cores, CPU model, current load and library versions."""
+    """nproc, usable cores, CPU model, :func:`vector_isa`, current load and library versions."""
     cpu = "unknown"
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -33,6 +45,7 @@ def machine_info() -> dict[str, object]:
     info: dict[str, object] = {
         "nproc": os.cpu_count(),
         "cpu_model": cpu,
+        "vector_isa": vector_isa(),
         "python": platform.python_version(),
         "casadi": ca.__version__,
     }

@@ -30,6 +30,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from bench_common import vector_isa  # noqa: E402
+
 from symfish.infra.executor import LocalExecutor  # noqa: E402
 from symfish.studies.ore import SweepSpec, run_sweep, sweep_params, sweep_steps  # noqa: E402
 from symfish.studies.ore_cells import chunk_swim  # noqa: E402
@@ -114,6 +116,7 @@ if __name__ == "__main__":
         bench="machine",
         machine=f"{platform.machine()} {os.cpu_count()} cores",
         cpu=platform.processor() or platform.machine(),
+        vector_isa=vector_isa(),
         load_average_1min=os.getloadavg()[0],
     )
     walls = {name: bench_fish(name, n) for name in names}

@@ -78,6 +78,7 @@ os.environ["SYMFISH_CACHE"] = tempfile.mkdtemp(prefix="symfish-bench-")
 
 import casadi as ca  # noqa: E402
 import numpy as np  # noqa: E402
+from bench_common import vector_isa  # noqa: E402
 
 from symfish.compile.build import build_dynamics  # noqa: E402
 from symfish.model import load_model  # noqa: E402
@@ -96,8 +97,12 @@ HAND_TAIL_PITCH = 0.05
 PEER_ROUNDS = 5
 
 
+#: every row's ``machine``: architecture, cores and the widest vector set (bench_common.vector_isa)
+MACHINE = f"{platform.machine()} {os.cpu_count()} cores {vector_isa()}"
+
+
 def emit(**kw: object) -> None:
-    print(json.dumps({"machine": f"{platform.machine()} {os.cpu_count()} cores", **kw}), flush=True)
+    print(json.dumps({"machine": MACHINE, **kw}), flush=True)
 
 
 def best(fn, repeats: int) -> float:
