@@ -2,7 +2,9 @@
 
 Prints one JSON line per measurement (``bench`` names it). Times are the
 minimum over repeats (the 2 cores are shared), compile times are measured
-with a fresh ``SYMFISH_CACHE`` so they are cold.
+with a fresh ``SYMFISH_CACHE`` so they are cold. Every row's ``machine`` names the architecture,
+the cores and the CPU's widest vector set (:data:`MACHINE`): the swims' ratios to their peer
+differ between AVX2 and AVX-512 hosts.
 
 * ``swim_60s`` — 60 s of the paper fish and of ``fish_4link`` at a 1 ms
   bound (both get RK4 at 1 ms from :func:`symfish.swim.step_choice.choose_step`,
