@@ -13,7 +13,6 @@ from __future__ import annotations
 import os
 import platform
 from importlib import metadata
-from pathlib import Path
 
 import casadi as ca
 
@@ -34,17 +33,9 @@ def vector_isa() -> str:
 
 def machine_info() -> dict[str, object]:
     """nproc, usable cores, CPU model, :func:`vector_isa`, current load and library versions."""
-    cpu = "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
     info: dict[str, object] = {
         "nproc": os.cpu_count(),
-        "cpu_model": cpu,
+        "cpu_model": host_cpu_field("model name") or "unknown",
         "vector_isa": vector_isa(),
         "python": platform.python_version(),
         "casadi": ca.__version__,
