@@ -40,7 +40,7 @@ from symfish.compile.spatial_algebra import (
     _sincos,
 )
 from symfish.infra.errors import DerivationError
-from symfish.swim.ldl import _reciprocal, spd_solve_rows
+from symfish.swim.ldl import exact_reciprocal, spd_solve_rows
 
 __all__ = ["aba_body_chain", "articulated_body"]
 
@@ -186,7 +186,7 @@ def articulated_body(
         J, pj = _congruence(IA[k + 1], fixed[k]), Xc[k].T @ ps[k + 1]
         U[k] = J[:, 2]
         uu[k] = tau[k] + fu[6 + k] - pj[2]
-        rd[k] = _reciprocal(J[2, 2])
+        rd[k] = exact_reciprocal(J[2, 2])
         Ud = U[k] * rd[k]
         Ia = _symmetric(lambda i, j: ca.SX(0) if 2 in (i, j) else J[i, j] - U[k][i] * Ud[j])  # noqa: B023
         x, qd = vj[k], u[6 + k]  # c = vj ×m (e_z q̇)

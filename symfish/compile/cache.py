@@ -16,6 +16,7 @@ import functools
 import hashlib
 import os
 import platform
+import re
 import shutil
 import subprocess
 import tempfile
@@ -29,6 +30,7 @@ from symfish.infra.errors import CompileError
 __all__ = [
     "cache_dir",
     "generate_c",
+    "direct_inputs",
     "build_library",
     "build_object",
     "load_external",
@@ -57,6 +59,37 @@ def generate_c(functions: Sequence[ca.Function], extra: str = "") -> str:
     for f in functions:
         cg.add(f)
     return cg.dump() + extra
+
+
+#: an SX function's read of one input entry in CasADi's generated C (``a007=arg[2]? arg[2][51] : 0``)
+_ENTRY_READ = re.compile(r"arg\[(\d+)\]\? arg\[\1\]\[(\d+)\] : 0")
+#: the first line of a generated function's body
+_FUNCTION_HEAD = re.compile(
+    r"^(?:static )?int \w+\(const casadi_real\*\* arg, casadi_real\*\* res, "
+    r"casadi_int\* iw, casadi_real\* w, int mem\) \{\n",
+    re.M,
+)
+
+
+def direct_inputs(source: str) -> str:
+    """``source`` (:func:`generate_c`'s) with each SX function's inputs read through one pointer per
+    input, ``arg[i]`` or a zero array where it is null, chosen at the function's start: CasADi tests
+    ``arg[i]`` again at every entry it reads (``arg[i]? arg[i][j] : 0``), a branch each that splits
+    a long straight-line function into short blocks the compiler schedules one by one. The same
+    values are read (a null input still reads as zeros); other text is unchanged."""
+    heads = list(_FUNCTION_HEAD.finditer(source))
+    if not heads:
+        return source
+    parts = [source[: heads[0].start()]]
+    for k, head in enumerate(heads):
+        body = source[head.end() : heads[k + 1].start() if k + 1 < len(heads) else len(source)]
+        sizes: dict[int, int] = {}
+        for i, j in _ENTRY_READ.findall(body):
+            sizes[int(i)] = max(sizes.get(int(i), 0), int(j) + 1)
+        lines = [f"  static const casadi_real sf_zeros[{max(sizes.values())}];\n"] if sizes else []
+        lines += [f"  const casadi_real* sf_in{i} = arg[{i}] ? arg[{i}] : sf_zeros;\n" for i in sorted(sizes)]
+        parts += [head.group(0), *lines, _ENTRY_READ.sub(r"sf_in\1[\2]", body)]
+    return "".join(parts)
 
 
 def _compiler(prefer: Sequence[str] = ()) -> str:

@@ -31,6 +31,8 @@ from dataclasses import dataclass
 
 import casadi as ca
 
+from symfish.swim.ldl import exact_reciprocal
+
 __all__ = ["EulerMap", "euler_map"]
 
 
@@ -96,7 +98,8 @@ def euler_map(qb: ca.SX, n_joints: int) -> EulerMap:
     Rx = ca.vertcat(ca.horzcat(1, 0, 0), ca.horzcat(0, cph, -sph), ca.horzcat(0, sph, cph))
     # ω_body = W (ψ̇, θ̇, φ̇)
     W = ca.vertcat(ca.horzcat(-sth, 0, 1), ca.horzcat(sph * cth, cph, 0), ca.horzcat(cph * cth, -sph, 0))
+    sec = exact_reciprocal(cth)  # one division for W⁻¹'s four: x·(1/cos θ) for x/cos θ, the same to rounding
     W_inv = ca.vertcat(
-        ca.horzcat(0, sph / cth, cph / cth), ca.horzcat(0, cph, -sph), ca.horzcat(1, sph * sth / cth, cph * sth / cth)
+        ca.horzcat(0, sph * sec, cph * sec), ca.horzcat(0, cph, -sph), ca.horzcat(1, sph * sth * sec, cph * sth * sec)
     )
     return EulerMap(Rz @ Ry @ Rx, W, W_inv, n_joints, (cth, sth, cph, sph))

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from symfish.compile.cache import build_library, generate_c, load_external
+from symfish.compile.cache import build_library, direct_inputs, generate_c, load_external
 from symfish.infra.caches import Memo
 
 __all__ = ["compile_c", "SWIM_FLAGS", "SWIM_COMPILERS"]
@@ -32,5 +32,6 @@ def compile_c(fn: ca.Function, objects: Sequence[Path] = ()) -> tuple[ca.Functio
     """The function compiled to C (loaded from the cache when present) and its library path;
     ``objects``: the object files of the external Functions it calls
     (:class:`symfish.compile.time_lanes.TimeLanes`), linked in."""
-    library = build_library(generate_c([fn]), fn.name(), SWIM_FLAGS, SWIM_COMPILERS, objects=objects)
+    source = direct_inputs(generate_c([fn]))
+    library = build_library(source, fn.name(), SWIM_FLAGS, SWIM_COMPILERS, objects=objects)
     return _LOADED.get(str(library), lambda: load_external([fn.name()], library)[fn.name()]), library

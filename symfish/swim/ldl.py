@@ -7,14 +7,25 @@ configuration, and unrolled in SX the factorisation is ~n³/6 operations. With
 (factor and solve share them; a division's latency is several multiplications'):
 the same values to rounding (``x·(1/d)`` for ``x/d``), which the swims in the model's
 own water take (:mod:`symfish.swim.equations`); the default keeps the divisions, so
-the optimiser's and the identification's arithmetic is as it was.
+the optimiser's and the identification's arithmetic is as it was. A factorisation computed
+elsewhere can hand on its reciprocals instead of its diagonal (:func:`reciprocals`,
+:func:`ldl_solve_reciprocals`: no division in the solve), as a prescribed 6-DOF swim's joint
+terms do (:mod:`symfish.swim.level_frame`).
 """
 
 from __future__ import annotations
 
 import casadi as ca
 
-__all__ = ["ldl_factor", "ldl_solve", "spd_solve", "spd_solve_rows"]
+__all__ = [
+    "ldl_factor",
+    "ldl_solve",
+    "ldl_solve_reciprocals",
+    "exact_reciprocal",
+    "reciprocals",
+    "spd_solve",
+    "spd_solve_rows",
+]
 
 
 def ldl_factor(A: ca.SX, reciprocal: bool = False) -> tuple[list[list], list]:
@@ -32,7 +43,7 @@ def _factor(A: ca.SX, reciprocal: bool) -> tuple[list[list], list, list | None]:
     for j in range(n):
         d[j] = A[j, j] - sum((Lm[j][k] ** 2 * d[k] for k in range(j)), ca.SX(0))
         if r is not None:
-            r[j] = _reciprocal(d[j])  # one division per column
+            r[j] = exact_reciprocal(d[j])  # one division per column
         for i in range(j + 1, n):
             acc = sum((Lm[i][k] * Lm[j][k] * d[k] for k in range(j)), ca.SX(0))
             Lm[i][j] = (A[i, j] - acc) * r[j] if r is not None else (A[i, j] - acc) / d[j]
@@ -41,7 +52,20 @@ def _factor(A: ca.SX, reciprocal: bool) -> tuple[list[list], list, list | None]:
 
 def ldl_solve(Lm: list[list], d: list, b: ca.SX, reciprocal: bool = False) -> ca.SX:
     """``A⁻¹ b`` from :func:`ldl_factor`'s factors (forward, diagonal, backward)."""
-    return _solve(Lm, d, [_reciprocal(v) for v in d] if reciprocal else None, b)
+    return _solve(Lm, d, reciprocals(d) if reciprocal else None, b)
+
+
+def reciprocals(d: list) -> list:
+    """The reciprocals ``1/d_i`` of :func:`ldl_factor`'s diagonal, each one division (for
+    :func:`ldl_solve_reciprocals`)."""
+    return [exact_reciprocal(v) for v in d]
+
+
+def ldl_solve_reciprocals(Lm: list[list], r: list, b: ca.SX) -> ca.SX:
+    """:func:`ldl_solve` with ``reciprocal``, from L and the diagonal's reciprocals ``r``
+    (:func:`reciprocals`) computed elsewhere: no division (a prescribed 6-DOF swim takes them
+    with its joints' other terms, once per time point)."""
+    return _solve(Lm, r, r, b)
 
 
 def _solve(Lm: list[list], d: list, r: list | None, b: ca.SX) -> ca.SX:
@@ -57,7 +81,7 @@ def _solve(Lm: list[list], d: list, r: list | None, b: ca.SX) -> ca.SX:
     return ca.vertcat(*x)
 
 
-def _reciprocal(v: ca.SX) -> ca.SX:
+def exact_reciprocal(v: ca.SX) -> ca.SX:
     """``1/v`` exactly (``2/v`` is ``2·fl(1/v)``, halving is exact), in a form CasADi does not fold
     back into a division when multiplied (``x·(1/v)`` it simplifies to ``x/v``)."""
     return 0.5 * (2 / v)
@@ -87,5 +111,5 @@ def spd_solve_rows(A: ca.SX, b: ca.SX) -> ca.SX:
             t[j] = A[i, j] - sum((t[k] * Lm[j][k] for k in range(j)), ca.SX(0))
             Lm[i][j] = t[j] * r[j]
         d[i] = A[i, i] - sum((t[j] * Lm[i][j] for j in range(i)), ca.SX(0))
-        r[i] = _reciprocal(d[i])
+        r[i] = exact_reciprocal(d[i])
     return _solve(Lm, d, r, b)

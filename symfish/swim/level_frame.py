@@ -35,7 +35,7 @@ from symfish.compile.functionset import Dynamics
 from symfish.compile.spatial_algebra import DHRow, LinkBody, _dh_joints
 from symfish.swim.base6 import EulerMap, euler_map
 from symfish.swim.coefficient_loads import CoefficientLoads
-from symfish.swim.ldl import ldl_factor, ldl_solve, spd_solve
+from symfish.swim.ldl import ldl_factor, ldl_solve_reciprocals, reciprocals, spd_solve
 from symfish.swim.loads import Water
 
 __all__ = ["LevelFrameEquations", "composite_blocks"]
@@ -81,7 +81,9 @@ class LevelFrameEquations:
 
     def joint_terms_of(self, qj: ca.SX) -> ca.SX:
         """The terms of the joint angles alone: ``D(q₀)``'s base block as its LDLᵀ factors
-        (L below the diagonal by rows, then d) and the joint-base block ``D_jb`` (by columns)."""
+        (L below the diagonal by rows, then the diagonal's reciprocals ``1/d``: the step's solve
+        multiplies, :func:`~symfish.swim.ldl.ldl_solve_reciprocals`) and the joint-base block
+        ``D_jb`` (by columns)."""
         if self.chain is not None and not self._loads:
             D_bb, D_jb = composite_blocks(*self.chain, qj)
         else:
@@ -89,7 +91,7 @@ class LevelFrameEquations:
             D0 = self._loads.mass_matrix(q0, self.coef) if self._loads else self.dyn.mass_matrix(q0)
             D_bb, D_jb = D0[:NB, :NB], D0[NB:, :NB]
         Lm, d = ldl_factor(D_bb)
-        return ca.vertcat(*[Lm[i][j] for i in range(NB) for j in range(i)], *d, ca.vec(D_jb))
+        return ca.vertcat(*[Lm[i][j] for i in range(NB) for j in range(i)], *reciprocals(d), ca.vec(D_jb))
 
     def _frame(self, q: ca.SX, dq: ca.SX) -> _Frame:
         G = euler_map(q[:NB], q.numel() - NB)
@@ -116,9 +118,9 @@ class LevelFrameEquations:
         """(τ, q̈_b, Q) with the joints' accelerations given."""
         f, qj = self._frame(q, dq), q[NB:]
         terms = self.joint_terms if self.joint_terms is not None else self.joint_terms_of(qj)
-        Lm, d, D_jb = _unpack(terms, qj.numel())
+        Lm, r, D_jb = _unpack(terms, qj.numel())
         rn = self._residual(f, qj, ca.vertcat(ca.SX.zeros(NB), ddq_j))  # (D_bj q̈_j + b_b − Q_b, D_jj q̈_j + b_j − Q_j)
-        ab = ldl_solve(Lm, d, -rn[:NB])  # u̇ of the head
+        ab = ldl_solve_reciprocals(Lm, r, -rn[:NB])  # u̇ of the head
         tau = D_jb @ ab + rn[NB:]
         return tau, f.G.inverse(ca.vertcat(ab, ddq_j) - f.G.rate(dq))[:NB], f.G.transpose(f.Q0)
 
@@ -172,7 +174,7 @@ def composite_blocks(dh: Sequence[DHRow], bodies: Sequence[LinkBody], qj: ca.SX)
 
 
 def _unpack(terms: ca.SX, nj: int) -> tuple[list[list], list, ca.SX]:
-    """:meth:`LevelFrameEquations.joint_terms_of`' vector back to (L, d, D_jb)."""
+    """:meth:`LevelFrameEquations.joint_terms_of`' vector back to (L, 1/d, D_jb)."""
     Lm: list[list] = [[None] * NB for _ in range(NB)]
     k = 0
     for i in range(NB):

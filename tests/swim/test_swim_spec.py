@@ -9,7 +9,9 @@ heading controller, lean path, servo envelope), every Function of the built syst
 inputs: ``rhs``, ``output``, ``initial``, ``probe``, ``power`` and, where the variant has them,
 the servo loop's terms and the cached time terms. The systems built now must give the same
 values to 1e-12 (relative to each array's largest entry) and the same layout. ``build_swim``,
-the keyword form, stays the same build.
+the keyword form, stays the same build. One meaning has changed since the recording: a 6-DOF
+prescribed swim's cached time terms hold ``D(q₀)``'s LDLᵀ diagonal as its reciprocals ``1/d``
+(so the step's solve multiplies), which :func:`recorded_as_now` applies to the recorded ``d``.
 """
 
 from __future__ import annotations
@@ -71,6 +73,19 @@ def spec_of(variant: tuple, models: dict) -> SwimSpec:
     )
 
 
+def recorded_as_now(variant: tuple, name: str, value: np.ndarray, models: dict) -> np.ndarray:
+    """A recorded output in today's meaning: a 6-DOF prescribed swim's ``time_terms`` (the joints'
+    q, q̇, q̈, then L by rows, the diagonal, ``D_jb``: :meth:`LevelFrameEquations.joint_terms_of`)
+    with the diagonal's six entries as their reciprocals; every other output as recorded."""
+    model = models[variant[0]][0]
+    if name != "time_terms" or model.base != "6dof" or variant[1] != "prescribed":
+        return value
+    first = 3 * model.n_joints + 15  # after the wave and L's 15 entries below the diagonal
+    now = np.array(value, dtype=float)
+    now[first : first + 6] = 1 / now[first : first + 6]
+    return now
+
+
 @pytest.mark.parametrize("variant", VARIANTS, ids=MAKE.tag)
 def test_the_built_swim_is_the_recorded_one(variant, reference, models):
     key = MAKE.tag(variant)
@@ -87,7 +102,7 @@ def test_the_built_swim_is_the_recorded_one(variant, reference, models):
         got = MAKE.evaluate(system, arg)
         assert sorted(got) == sorted(outputs)
         for name in outputs:
-            want = ref[name][i]
+            want = recorded_as_now(variant, name, ref[name][i], models)
             scale = max(1.0, float(np.abs(want).max()))
             np.testing.assert_allclose(got[name], want, rtol=0, atol=1e-12 * scale, err_msg=f"{key}: {name}")
 
