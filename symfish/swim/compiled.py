@@ -5,7 +5,10 @@ is installed (:data:`SWIM_COMPILERS`), else gcc; ``$CC`` overrides — into the
 content-hashed cache of :mod:`symfish.compile.cache`
 (``$SYMFISH_CACHE``, default ``~/.cache/symfish``) and loads it with
 ``casadi.external``; the same C is never compiled twice, and a process loads
-each library once. Failures raise :class:`~symfish.infra.errors.CompileError`.
+each library once. Failures raise :class:`~symfish.infra.errors.CompileError`. The C is
+CasADi's with each SX function's inputs read through one pointer per input
+(:func:`symfish.compile.cache.direct_inputs`): a long stage is then one straight-line block
+for the compiler to schedule, not one block per input entry read.
 """
 
 from __future__ import annotations

@@ -5,8 +5,10 @@
 recursive Newton–Euler bias (``inverse_dynamics_body``: gravity and buoyancy
 along the head frame's up), and ``q̈ = G⁻¹ (u̇ − Ġ q̇)``. The model's own
 water (``water.links``) enters that pass as each link's wrench in its frame,
-from the twists of the same pass (:func:`symfish.water.hydro.build_link_water`);
-a caller's ``hydro`` Function enters as ``Q(q₀, u)``. ``D(q₀)`` and the
+from the twists of the same pass (:func:`symfish.water.hydro.build_link_water`), and a
+prescribed swim reports its generalised force ``Q`` as the pass without those wrenches less the
+pass with them (no second evaluation of the water); a caller's ``hydro`` Function enters as
+``Q(q₀, u)``. ``D(q₀)`` and the
 RNEA's joint transforms depend on the joint angles alone. Servo-driven joints
 take ``u̇`` from the articulated-body algorithm (``forward_dynamics_body``,
 O(n), no ``D(q₀)``; with runtime coefficients, which blend D, ``D(q₀)`` is
@@ -114,6 +116,19 @@ class LevelFrameEquations:
         w = self.water.links(twists, self.coef) if self._loads else self.water.links(twists)
         return self._rnea(f, qj, du, w)[0]
 
+    def _water_force(self, f: _Frame, qj: ca.SX, du: ca.SX) -> ca.SX:
+        """``Q(q₀, u₀)`` (in ``u``'s order): where the model's water enters the pass as the links'
+        wrenches, the pass without them less the pass with them at the same ``du`` (the pass is
+        linear in the wrenches; the same generalised force as ``Q0`` to rounding, ``tests/swim/
+        test_level_frame.py``), which shares the pass's forward sweep and the wrenches with
+        :meth:`_residual` instead of evaluating the water a second time; else ``f.Q0``."""
+        if self.water.links is None:
+            return f.Q0
+        none = ca.SX.zeros(6, qj.numel() + 1)
+        bare, twists = self._rnea(f, qj, du, none)
+        w = self.water.links(twists, self.coef) if self._loads else self.water.links(twists)
+        return bare - self._rnea(f, qj, du, w)[0]
+
     def prescribed(self, q: ca.SX, dq: ca.SX, ddq_j: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
         """(τ, q̈_b, Q) with the joints' accelerations given."""
         f, qj = self._frame(q, dq), q[NB:]
@@ -122,7 +137,8 @@ class LevelFrameEquations:
         rn = self._residual(f, qj, ca.vertcat(ca.SX.zeros(NB), ddq_j))  # (D_bj q̈_j + b_b − Q_b, D_jj q̈_j + b_j − Q_j)
         ab = ldl_solve_reciprocals(Lm, r, -rn[:NB])  # u̇ of the head
         tau = D_jb @ ab + rn[NB:]
-        return tau, f.G.inverse(ca.vertcat(ab, ddq_j) - f.G.rate(dq))[:NB], f.G.transpose(f.Q0)
+        Q = f.G.transpose(self._water_force(f, qj, ca.vertcat(ca.SX.zeros(NB), ddq_j)))
+        return tau, f.G.inverse(ca.vertcat(ab, ddq_j) - f.G.rate(dq))[:NB], Q
 
     def driven(self, q: ca.SX, dq: ca.SX, tau: ca.SX) -> tuple[ca.SX, ca.SX]:
         """(q̈, Q) with the joint torques given."""
