@@ -76,7 +76,9 @@ def direct_inputs(source: str) -> str:
     input, ``arg[i]`` or a zero array where it is null, chosen at the function's start: CasADi tests
     ``arg[i]`` again at every entry it reads (``arg[i]? arg[i][j] : 0``), a branch each that splits
     a long straight-line function into short blocks the compiler schedules one by one. The same
-    values are read (a null input still reads as zeros); other text is unchanged."""
+    values are read (a null input still reads as zeros); other text is unchanged. The form matched
+    is CasADi's for SX functions; its MX functions read ``arg[i] ? arg[i][j] : 0``, spaced, and
+    pass pointers on (``arg[4] = arg[0]? arg[0] + 13 : 0``), which are left as they are."""
     heads = list(_FUNCTION_HEAD.finditer(source))
     if not heads:
         return source
@@ -86,7 +88,7 @@ def direct_inputs(source: str) -> str:
         sizes: dict[int, int] = {}
         for i, j in _ENTRY_READ.findall(body):
             sizes[int(i)] = max(sizes.get(int(i), 0), int(j) + 1)
-        lines = [f"  static const casadi_real sf_zeros[{max(sizes.values())}];\n"] if sizes else []
+        lines = [f"  static const casadi_real sf_zeros[{max(sizes.values())}] = {{0}};\n"] if sizes else []
         lines += [f"  const casadi_real* sf_in{i} = arg[{i}] ? arg[{i}] : sf_zeros;\n" for i in sorted(sizes)]
         parts += [head.group(0), *lines, _ENTRY_READ.sub(r"sf_in\1[\2]", body)]
     return "".join(parts)

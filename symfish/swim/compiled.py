@@ -8,7 +8,8 @@ content-hashed cache of :mod:`symfish.compile.cache`
 each library once. Failures raise :class:`~symfish.infra.errors.CompileError`. The C is
 CasADi's with each SX function's inputs read through one pointer per input
 (:func:`symfish.compile.cache.direct_inputs`): a long stage is then one straight-line block
-for the compiler to schedule, not one block per input entry read.
+for the compiler to schedule (but for its output stores, each behind a test of its pointer), not
+one block per input entry read.
 """
 
 from __future__ import annotations

@@ -7,10 +7,10 @@ configuration, and unrolled in SX the factorisation is ~n³/6 operations. With
 (factor and solve share them; a division's latency is several multiplications'):
 the same values to rounding (``x·(1/d)`` for ``x/d``), which the swims in the model's
 own water take (:mod:`symfish.swim.equations`); the default keeps the divisions, so
-the optimiser's and the identification's arithmetic is as it was. A factorisation computed
+the planar optimiser's and the identification's arithmetic is as it was. A factorisation computed
 elsewhere can hand on its reciprocals instead of its diagonal (:func:`reciprocals`,
 :func:`ldl_solve_reciprocals`: no division in the solve), as a prescribed 6-DOF swim's joint
-terms do (:mod:`symfish.swim.level_frame`).
+terms do (:mod:`symfish.swim.level_frame`), the optimiser's 6-DOF problems included.
 """
 
 from __future__ import annotations

@@ -109,36 +109,32 @@ class LevelFrameEquations:
 
     def _residual(self, f: _Frame, qj: ca.SX, du: ca.SX) -> ca.SX:
         """``D(q₀) du + b − Q`` (in ``u``'s order) for ``du = (0, q̈_j)`` or 0."""
-        none = ca.SX.zeros(6, qj.numel() + 1)
-        if self.water.links is None:
-            return self._rnea(f, qj, du, none)[0] - f.Q0
-        twists = self._rnea(f, qj, du, none)[1]
-        w = self.water.links(twists, self.coef) if self._loads else self.water.links(twists)
-        return self._rnea(f, qj, du, w)[0]
+        return self._residual_and_water(f, qj, du)[0]
 
-    def _water_force(self, f: _Frame, qj: ca.SX, du: ca.SX) -> ca.SX:
-        """``Q(q₀, u₀)`` (in ``u``'s order): where the model's water enters the pass as the links'
-        wrenches, the pass without them less the pass with them at the same ``du`` (the pass is
-        linear in the wrenches; the same generalised force as ``Q0`` to rounding, ``tests/swim/
-        test_level_frame.py``), which shares the pass's forward sweep and the wrenches with
-        :meth:`_residual` instead of evaluating the water a second time; else ``f.Q0``."""
-        if self.water.links is None:
-            return f.Q0
+    def _residual_and_water(self, f: _Frame, qj: ca.SX, du: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """(:meth:`_residual`, ``Q(q₀, u₀)``), both in ``u``'s order. Where the model's water enters
+        the pass as the links' wrenches, ``Q`` is the pass without them less the pass with them at
+        the same ``du`` (the pass is linear in the wrenches; the same generalised force as ``Q0`` to
+        rounding, ``tests/swim/test_level_frame.py``): one forward sweep and one evaluation of the
+        water for both, not the water's Function again; else ``f.Q0``."""
         none = ca.SX.zeros(6, qj.numel() + 1)
+        if self.water.links is None:
+            return self._rnea(f, qj, du, none)[0] - f.Q0, f.Q0
         bare, twists = self._rnea(f, qj, du, none)
         w = self.water.links(twists, self.coef) if self._loads else self.water.links(twists)
-        return bare - self._rnea(f, qj, du, w)[0]
+        rn = self._rnea(f, qj, du, w)[0]
+        return rn, bare - rn
 
     def prescribed(self, q: ca.SX, dq: ca.SX, ddq_j: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
         """(τ, q̈_b, Q) with the joints' accelerations given."""
         f, qj = self._frame(q, dq), q[NB:]
         terms = self.joint_terms if self.joint_terms is not None else self.joint_terms_of(qj)
         Lm, r, D_jb = _unpack(terms, qj.numel())
-        rn = self._residual(f, qj, ca.vertcat(ca.SX.zeros(NB), ddq_j))  # (D_bj q̈_j + b_b − Q_b, D_jj q̈_j + b_j − Q_j)
+        du = ca.vertcat(ca.SX.zeros(NB), ddq_j)
+        rn, Q0 = self._residual_and_water(f, qj, du)  # rn: (D_bj q̈_j + b_b − Q_b, D_jj q̈_j + b_j − Q_j)
         ab = ldl_solve_reciprocals(Lm, r, -rn[:NB])  # u̇ of the head
         tau = D_jb @ ab + rn[NB:]
-        Q = f.G.transpose(self._water_force(f, qj, ca.vertcat(ca.SX.zeros(NB), ddq_j)))
-        return tau, f.G.inverse(ca.vertcat(ab, ddq_j) - f.G.rate(dq))[:NB], Q
+        return tau, f.G.inverse(ca.vertcat(ab, ddq_j) - f.G.rate(dq))[:NB], f.G.transpose(Q0)
 
     def driven(self, q: ca.SX, dq: ca.SX, tau: ca.SX) -> tuple[ca.SX, ca.SX]:
         """(q̈, Q) with the joint torques given."""

@@ -22,11 +22,23 @@ FLAGS = ("-O2", "-ffp-contract=off", "-fPIC", "-shared")
 
 
 def _function() -> ca.Function:
-    """An SX function of two inputs that calls another SX function kept as a call (as a swim's step does)."""
+    """An SX function of two inputs that calls another SX function kept as a call twice (as a swim's
+    step does): once on its own inputs, which CasADi passes on as pointers (a null input reaches
+    the callee null), once on computed ones."""
     x, y = ca.SX.sym("x", 3), ca.SX.sym("y", 2)
     inner = kept_as_call(ca.Function("inner", [x, y], [ca.vertcat(x[0] * y[1] + ca.sin(x[2]), y[0] - x[1] / 3)]))
-    z = inner(x * 2, y + 1)
+    z = inner(x, y) + inner(x * 2, y + 1)
     return ca.Function("outer", [x, y], [ca.vertcat(z, x[2] * y[0]), ca.dot(x, x)], ["x", "y"], ["z", "n"])
+
+
+def _undone(rewritten: str) -> str:
+    """CasADi's text back from :func:`direct_inputs`' (its lines out, its reads as they were)."""
+    kept = [
+        line
+        for line in rewritten.splitlines(keepends=True)
+        if not line.startswith(("  static const casadi_real sf_zeros", "  const casadi_real* sf_in"))
+    ]
+    return re.sub(r"sf_in(\d+)\[(\d+)\]", r"arg[\1]? arg[\1][\2] : 0", "".join(kept))
 
 
 def _call(library, name: str, inputs: list[np.ndarray | None], f: ca.Function) -> list[np.ndarray]:
@@ -43,13 +55,18 @@ def _call(library, name: str, inputs: list[np.ndarray | None], f: ca.Function) -
     return outs
 
 
-def test_no_entry_is_read_through_a_test_of_its_pointer():
-    source = generate_c([_function()])
-    assert re.search(r"arg\[\d+\]\? arg\[\d+\]\[\d+\] : 0", source)  # CasADi's form, which the rewrite targets
-    rewritten = direct_inputs(source)
-    assert not re.search(r"arg\[\d+\]\? arg\[\d+\]\[\d+\] : 0", rewritten)
-    assert re.search(r"const casadi_real\* sf_in1 = arg\[1\] \? arg\[1\] : sf_zeros;", rewritten)
-    assert direct_inputs(rewritten) == rewritten  # nothing left to rewrite
+def test_no_entry_is_read_through_a_test_of_its_pointer_and_nothing_else_changes():
+    f = _function()
+    sx = generate_c([f])
+    both = generate_c([f, f.map(3)])  # with an MX function (the map), which reads and passes on its own way
+    for source in (sx, both):
+        assert re.search(r"arg\[\d+\]\? arg\[\d+\]\[\d+\] : 0", source)  # CasADi's form, which the rewrite targets
+        assert re.search(r"arg\[\d+\] = arg\[\d+\]\? arg\[\d+\] \+ \d+ : 0", source)  # a pointer passed on
+        rewritten = direct_inputs(source)
+        assert not re.search(r"arg\[\d+\]\? arg\[\d+\]\[\d+\] : 0", rewritten)
+        assert re.search(r"const casadi_real\* sf_in1 = arg\[1\] \? arg\[1\] : sf_zeros;", rewritten)
+        assert _undone(rewritten) == source  # every other line as CasADi wrote it
+        assert direct_inputs(rewritten) == rewritten  # nothing left to rewrite
     assert direct_inputs("int answer(void) { return 42; }\n") == "int answer(void) { return 42; }\n"
 
 

@@ -103,7 +103,7 @@ def test_the_built_swim_is_the_recorded_one(variant, reference, models):
         assert sorted(got) == sorted(outputs)
         for name in outputs:
             want = recorded_as_now(variant, name, ref[name][i], models)
-            scale = max(1.0, float(np.abs(want).max()))
+            scale = max(1.0, float(np.abs(ref[name][i]).max()))  # the recording's own scale
             np.testing.assert_allclose(got[name], want, rtol=0, atol=1e-12 * scale, err_msg=f"{key}: {name}")
 
 
