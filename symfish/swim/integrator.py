@@ -31,9 +31,12 @@ A compiled RK4 swim with time terms takes them, where GCC is installed, from one
 sample (:func:`sample_lanes`: the time split at the sample's ``2K`` stage times, one time per
 lane, glibc's libmvec for its trigonometry), and the sin/cos of its steps' start angles from
 another (:func:`angle_lanes_of`); its steps then take the terms as inputs
-(:func:`~symfish.swim.step.rk4_body`), and neither the steady terms nor the per-sample switch
-are needed. The same swim to rounding (libmvec within 4 ulp of libm). Without GCC the steps
-compute their own, as above.
+(:func:`~symfish.swim.step.rk4_body`). The samples past the smooth start take them from a second
+such call, of the steady terms (the same switch per sample: square roots and divisions in the
+lanes instead of libmvec's ``sin``, ``cos`` and ``atan2``; the figures are on the benchmarks
+page). Either call divides by a shared value once (:func:`~symfish.swim.step.shared_reciprocals`).
+The same swim to rounding (libmvec within 4 ulp of libm). Without GCC the steps compute their
+own, as above.
 """
 
 from __future__ import annotations
@@ -49,7 +52,16 @@ from symfish.compile.time_lanes import TimeLanes, angle_lanes, time_lanes
 from symfish.infra.errors import CompileError
 from symfish.swim.compiled import compile_c
 from symfish.swim.steady_terms import SteadyTerms, steady_terms
-from symfish.swim.step import ATOL, RTOL, build_step, cached_terms, rk4_body, time_split, turned_angles
+from symfish.swim.step import (
+    ATOL,
+    RTOL,
+    build_step,
+    cached_terms,
+    rk4_body,
+    shared_reciprocals,
+    time_split,
+    turned_angles,
+)
 from symfish.swim.swimmer import SwimSystem
 
 __all__ = [
@@ -96,18 +108,24 @@ def _integrator(
         return ca.Function("chunk", [xm, pm], [x_k, ca.vertcat(out(x_k[:nx], pm), x_k[-1])])
 
     lanes = sample_lanes(system, dt_s, K) if compiled and method == "rk4" and nT else None
-    steady = _steady(system) if method == "rk4" and nT and lanes is None else None
+    steady = _steady(system) if method == "rk4" and nT else None
     trig = angle_lanes_of(system) if lanes is not None else None
+    later = sample_lanes(system, dt_s, K, steady) if lanes is not None and steady is not None else None
     if lanes is not None:  # the sample's time terms at its 2K stage times in one SIMD call
         work = _step_work(system, dt_s, method, calls=True, given_terms=True, trig=trig)
-        chunk = sample(work, *lanes.function(xm[0], pm))
-    elif steady is None:
-        chunk = sample(_step_work(system, dt_s, method, calls=True))
+        steady = steady if later is not None else None
+
+    def chunk_of(settled: bool) -> ca.Function:  # a sample whose time terms are the steady ones or not
+        if lanes is not None:
+            return sample(work, *(later if settled else lanes).function(xm[0], pm))
+        return sample(_step_work(system, dt_s, method, steady if settled else None, calls=True))
+
+    if steady is None:
+        chunk = chunk_of(False)
     elif not math.isfinite(steady.t_from_s):  # the rebuilt terms hold at every time: no plain step
-        chunk = sample(_step_work(system, dt_s, method, steady, calls=True))
+        chunk = chunk_of(True)
     else:  # a sample's steps whose time terms are all from t_from_s on take them steady
-        plain = sample(_step_work(system, dt_s, method, calls=True))
-        pick = ca.Function.conditional("chunk", [plain], sample(_step_work(system, dt_s, method, steady, True)))
+        pick = ca.Function.conditional("chunk", [chunk_of(False)], chunk_of(True))
         steady_now = xm[0] + 0.5 * float(dt_s) >= steady.t_from_s
         chunk = ca.Function("chunk", [xm, pm], pick(steady_now, xm, pm))
     outer = chunk.mapaccum("samples", N)
@@ -124,7 +142,7 @@ def _integrator(
             ["x0", "p"],
             ["y", "x_end"],
         )
-    objects = [lane.object for lane in (lanes, trig) if lane is not None]
+    objects = [lane.object for lane in (lanes, later, trig) if lane is not None]
     return compile_c(swim, objects)[0] if compiled else swim
 
 
@@ -167,19 +185,23 @@ def angle_lanes_of(system: SwimSystem) -> TimeLanes | None:
     return _built_if_buildable(system, ("angle lanes",), lambda: angle_lanes(n, "swim_angles") if n else None)
 
 
-def sample_lanes(system: SwimSystem, dt_s: float, K: int) -> TimeLanes | None:
+def sample_lanes(system: SwimSystem, dt_s: float, K: int, steady: SteadyTerms | None = None) -> TimeLanes | None:
     """The time terms of an RK4 swim's sample of ``K`` steps of ``dt_s`` (s) at its ``2K`` stage
     times, ``t + (i + ½) h`` and ``t + (i + 1) h`` for step ``i`` from the sample's start ``t``, as
-    one SIMD call (:func:`symfish.compile.time_lanes.time_lanes` of the system's time split:
+    one SIMD call (:func:`symfish.compile.time_lanes.time_lanes` of the system's time split, or of
+    its ``steady`` rebuild (:func:`_steady`'s) for samples from its ``t_from_s`` on:
     ``(T_half (n_T × K), T_full (n_T × K))``), built once per system; None where it cannot be
-    built (no GCC, an operation the lanes cannot emit): then the steps compute their own."""
+    built (no GCC, an operation the lanes cannot emit): then the steps compute their own. Its
+    divisions by a shared value multiply by one reciprocal
+    (:func:`~symfish.swim.step.shared_reciprocals`: the same terms to rounding)."""
     h = float(dt_s)
     offsets = ([h * (i + 0.5) for i in range(K)], [h * (i + 1) for i in range(K)])
 
     def build() -> TimeLanes:
-        return time_lanes(time_split(system).terms, offsets, "swim_sample_terms")
+        terms = time_split(system).terms if steady is None else steady.terms
+        return time_lanes(shared_reciprocals(terms), offsets, "swim_sample_terms")
 
-    return _built_if_buildable(system, ("sample lanes", h, int(K)), build)
+    return _built_if_buildable(system, ("sample lanes", h, int(K), steady is not None), build)
 
 
 def _built_if_buildable(system: SwimSystem, key: tuple, build: Callable[[], _Kernel]) -> _Kernel | None:
