@@ -34,9 +34,8 @@ another (:func:`angle_lanes_of`); its steps then take the terms as inputs
 (:func:`~symfish.swim.step.rk4_body`). The samples past the smooth start take them from a second
 such call, of the steady terms (the same switch per sample: square roots and divisions in the
 lanes instead of libmvec's ``sin``, ``cos`` and ``atan2``; the figures are on the benchmarks
-page). Either call divides by a shared value once (:func:`~symfish.swim.step.shared_reciprocals`).
-The same swim to rounding (libmvec within 4 ulp of libm). Without GCC the steps compute their
-own, as above.
+page). The same swim to rounding (libmvec within 4 ulp of libm). Without GCC the steps compute
+their own, as above.
 """
 
 from __future__ import annotations
@@ -52,16 +51,7 @@ from symfish.compile.time_lanes import TimeLanes, angle_lanes, time_lanes
 from symfish.infra.errors import CompileError
 from symfish.swim.compiled import compile_c
 from symfish.swim.steady_terms import SteadyTerms, steady_terms
-from symfish.swim.step import (
-    ATOL,
-    RTOL,
-    build_step,
-    cached_terms,
-    rk4_body,
-    shared_reciprocals,
-    time_split,
-    turned_angles,
-)
+from symfish.swim.step import ATOL, RTOL, build_step, cached_terms, rk4_body, time_split, turned_angles
 from symfish.swim.swimmer import SwimSystem
 
 __all__ = [
@@ -191,15 +181,13 @@ def sample_lanes(system: SwimSystem, dt_s: float, K: int, steady: SteadyTerms | 
     one SIMD call (:func:`symfish.compile.time_lanes.time_lanes` of the system's time split, or of
     its ``steady`` rebuild (:func:`_steady`'s) for samples from its ``t_from_s`` on:
     ``(T_half (n_T × K), T_full (n_T × K))``), built once per system; None where it cannot be
-    built (no GCC, an operation the lanes cannot emit): then the steps compute their own. Its
-    divisions by a shared value multiply by one reciprocal
-    (:func:`~symfish.swim.step.shared_reciprocals`: the same terms to rounding)."""
+    built (no GCC, an operation the lanes cannot emit): then the steps compute their own."""
     h = float(dt_s)
     offsets = ([h * (i + 0.5) for i in range(K)], [h * (i + 1) for i in range(K)])
 
     def build() -> TimeLanes:
         terms = time_split(system).terms if steady is None else steady.terms
-        return time_lanes(shared_reciprocals(terms), offsets, "swim_sample_terms")
+        return time_lanes(terms, offsets, "swim_sample_terms")
 
     return _built_if_buildable(system, ("sample lanes", h, int(K), steady is not None), build)
 

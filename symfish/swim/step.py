@@ -27,7 +27,6 @@ import casadi as ca
 
 from symfish.compile.rebuild import Instruction, rebuild
 from symfish.infra.errors import SimulationError
-from symfish.swim.ldl import exact_reciprocal
 from symfish.swim.paired_terms import paired_terms
 from symfish.swim.rosw import build_rosw_step
 from symfish.swim.stage_trig import AngleAddition, angle_addition
@@ -44,7 +43,6 @@ __all__ = [
     "STAGE_CALL_MIN",
     "cached_terms",
     "time_split",
-    "shared_reciprocals",
     "TimeSplit",
     "RTOL",
     "ATOL",
@@ -212,38 +210,6 @@ def _atan_of_ratio(fn: ca.Function) -> ca.Function:
 
     rebuilt = rebuild(fn, rule)
     return fn if rebuilt is None else ca.Function(fn.name(), *rebuilt, fn.name_in(), fn.name_out())
-
-
-def shared_reciprocals(fn: ca.Function) -> ca.Function:
-    """``fn`` (an SX Function) with every division by a value that two or more of its divisions
-    share (not a constant) as a product with that value's reciprocal, computed once
-    (:func:`~symfish.swim.ldl.exact_reciprocal`): the same values to rounding (``x·fl(1/d)`` is
-    within an ulp of ``x/d``), one division per denominator (a time term's normalised aims and
-    pivots divide several entries each). Every other operation is rebuilt as it was."""
-    uses: dict[int, int] = {}  # the instruction that computes a denominator → its divisions
-    inverse: dict[int, ca.SX] = {}  # the same → its reciprocal, in the rebuilt Function
-
-    def walk(share: bool) -> tuple[list[ca.SX], list[ca.SX]] | None:  # count the divisions, or share
-        writer: dict[int, int] = {}  # work slot → the instruction that last wrote it
-
-        def rule(ins: Instruction, value: ca.SX, work: dict[int, ca.SX]) -> ca.SX:
-            divides = ins.op == ca.OP_DIV and not work[ins.inputs[1]].is_constant()
-            d = writer[ins.inputs[1]] if divides else -1
-            writer[ins.slot] = ins.k
-            if d < 0 or (share and uses[d] < 2):
-                return value
-            if not share:
-                uses[d] = uses.get(d, 0) + 1
-                return value
-            if d not in inverse:
-                inverse[d] = exact_reciprocal(work[ins.inputs[1]])
-            return work[ins.inputs[0]] * inverse[d]
-
-        return rebuild(fn, rule)
-
-    if walk(share=False) is None or max(uses.values(), default=0) < 2:
-        return fn
-    return ca.Function(fn.name(), *walk(share=True), fn.name_in(), fn.name_out())
 
 
 def _paired_terms(system: SwimSystem, h: float) -> ca.Function | None:
