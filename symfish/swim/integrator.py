@@ -101,12 +101,13 @@ def _integrator(
     steady = _steady(system) if method == "rk4" and nT else None
     trig = angle_lanes_of(system) if lanes is not None else None
     later = sample_lanes(system, dt_s, K, steady) if lanes is not None and steady is not None else None
-    if lanes is not None:  # the sample's time terms at its 2K stage times in one SIMD call
-        work = _step_work(system, dt_s, method, calls=True, given_terms=True, trig=trig)
-        steady = steady if later is not None else None
+    if lanes is not None and later is None:  # the lanes' swim takes the steady terms from lanes only
+        steady = None
+    # with the lanes, the sample's time terms at its 2K stage times in one SIMD call; one step for both
+    work = _step_work(system, dt_s, method, calls=True, given_terms=True, trig=trig) if lanes is not None else None
 
     def chunk_of(settled: bool) -> ca.Function:  # a sample whose time terms are the steady ones or not
-        if lanes is not None:
+        if work is not None:
             return sample(work, *(later if settled else lanes).function(xm[0], pm))
         return sample(_step_work(system, dt_s, method, steady if settled else None, calls=True))
 

@@ -62,7 +62,8 @@ def test_the_swim_with_lanes_is_the_swim_without_to_rounding(model, mode, monkey
 def test_the_lanes_hold_every_time_of_a_sample(steady):
     fish = build_fish("paper_fish_3d", mode="prescribed", family="helical")
     settled = integrator._steady(fish.system) if steady else None
-    assert settled is not None or not steady  # the helical wave's terms have a steady rebuild
+    if steady:
+        assert settled is not None  # the helical wave's terms have a steady rebuild
     lanes = sample_lanes(fish.system, 1e-3, 10, settled)
     assert lanes is not None
     p = fish.system.params(wave_params(fish.model, SwimWave("helical", f_hz=1.1, tail_amplitude_L=0.1)))
