@@ -100,16 +100,16 @@ def _integrator(
     lanes = sample_lanes(system, dt_s, K) if compiled and method == "rk4" and nT else None
     steady = _steady(system) if method == "rk4" and nT else None
     trig = angle_lanes_of(system) if lanes is not None else None
-    later = sample_lanes(system, dt_s, K, steady) if lanes is not None and steady is not None else None
-    if lanes is not None and later is None:  # the lanes' swim takes the steady terms from lanes only
+    steady_lanes = sample_lanes(system, dt_s, K, steady=True) if lanes is not None and steady is not None else None
+    if lanes is not None and steady_lanes is None:  # no steady lanes: the plain lanes throughout
         steady = None
     # with the lanes, the sample's time terms at its 2K stage times in one SIMD call; one step for both
     work = _step_work(system, dt_s, method, calls=True, given_terms=True, trig=trig) if lanes is not None else None
 
-    def chunk_of(settled: bool) -> ca.Function:  # a sample whose time terms are the steady ones or not
+    def chunk_of(from_steady: bool) -> ca.Function:  # a sample whose time terms are the steady ones or not
         if work is not None:
-            return sample(work, *(later if settled else lanes).function(xm[0], pm))
-        return sample(_step_work(system, dt_s, method, steady if settled else None, calls=True))
+            return sample(work, *(steady_lanes if from_steady else lanes).function(xm[0], pm))
+        return sample(_step_work(system, dt_s, method, steady if from_steady else None, calls=True))
 
     if steady is None:
         chunk = chunk_of(False)
@@ -133,7 +133,7 @@ def _integrator(
             ["x0", "p"],
             ["y", "x_end"],
         )
-    objects = [lane.object for lane in (lanes, later, trig) if lane is not None]
+    objects = [lane.object for lane in (lanes, steady_lanes, trig) if lane is not None]
     return compile_c(swim, objects)[0] if compiled else swim
 
 
@@ -176,21 +176,25 @@ def angle_lanes_of(system: SwimSystem) -> TimeLanes | None:
     return _built_if_buildable(system, ("angle lanes",), lambda: angle_lanes(n, "swim_angles") if n else None)
 
 
-def sample_lanes(system: SwimSystem, dt_s: float, K: int, steady: SteadyTerms | None = None) -> TimeLanes | None:
+def sample_lanes(system: SwimSystem, dt_s: float, K: int, steady: bool = False) -> TimeLanes | None:
     """The time terms of an RK4 swim's sample of ``K`` steps of ``dt_s`` (s) at its ``2K`` stage
     times, ``t + (i + ½) h`` and ``t + (i + 1) h`` for step ``i`` from the sample's start ``t``, as
-    one SIMD call (:func:`symfish.compile.time_lanes.time_lanes` of the system's time split, or of
-    its ``steady`` rebuild (:func:`_steady`'s) for samples from its ``t_from_s`` on:
-    ``(T_half (n_T × K), T_full (n_T × K))``), built once per system; None where it cannot be
-    built (no GCC, an operation the lanes cannot emit): then the steps compute their own."""
+    one SIMD call (:func:`symfish.compile.time_lanes.time_lanes` of the system's time split, or with
+    ``steady`` of its steady rebuild, :func:`_steady`'s, valid from its ``t_from_s`` on:
+    ``(T_half (n_T × K), T_full (n_T × K))``), built once per system, step and ``K``. None where it
+    cannot be built (no GCC, an operation the lanes cannot emit, no steady rebuild): then the steps
+    compute their own terms (the plain call) or take the plain call's throughout (the steady one)."""
     h = float(dt_s)
     offsets = ([h * (i + 0.5) for i in range(K)], [h * (i + 1) for i in range(K)])
+    rebuilt = _steady(system) if steady else None
+    if steady and rebuilt is None:
+        return None
 
     def build() -> TimeLanes:
-        terms = time_split(system).terms if steady is None else steady.terms
+        terms = time_split(system).terms if rebuilt is None else rebuilt.terms
         return time_lanes(terms, offsets, "swim_sample_terms")
 
-    return _built_if_buildable(system, ("sample lanes", h, int(K), steady is not None), build)
+    return _built_if_buildable(system, ("sample lanes", h, int(K), bool(steady)), build)
 
 
 def _built_if_buildable(system: SwimSystem, key: tuple, build: Callable[[], _Kernel]) -> _Kernel | None:
