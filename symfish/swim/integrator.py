@@ -100,7 +100,7 @@ def _integrator(
     lanes = sample_lanes(system, dt_s, K) if compiled and method == "rk4" and nT else None
     steady = _steady(system) if method == "rk4" and nT else None
     trig = angle_lanes_of(system) if lanes is not None else None
-    steady_lanes = sample_lanes(system, dt_s, K, steady=True) if lanes is not None and steady is not None else None
+    steady_lanes = sample_lanes(system, dt_s, K, steady=True) if lanes is not None else None  # None: no rebuild
     if lanes is not None and steady_lanes is None:  # no steady lanes: the plain lanes throughout
         steady = None
     # with the lanes, the sample's time terms at its 2K stage times in one SIMD call; one step for both
